@@ -1,0 +1,50 @@
+//! The `spacearm` binary: the only place in the workspace that does file or terminal I/O.
+
+mod fuzzy_cmd;
+mod plot;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+#[derive(Parser)]
+#[command(name = "spacearm", version, about = "Control of planar manipulators on the ground and in orbit")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Fuzzy inference systems: evaluate and plot MATLAB .fis files.
+    #[command(subcommand)]
+    Fuzzy(fuzzy_cmd::FuzzyCommand),
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(err) => {
+            if !err.use_stderr() {
+                // --help and --version go to stdout and succeed.
+                let _ = err.print();
+                return ExitCode::SUCCESS;
+            }
+            // One line naming the argument and what was expected; the usage block is noise here.
+            let rendered = err.render().to_string();
+            let line = rendered.lines().next().unwrap_or("error: invalid arguments");
+            eprintln!("{line}");
+            return ExitCode::from(2);
+        }
+    };
+    let result = match cli.command {
+        Command::Fuzzy(cmd) => fuzzy_cmd::run(cmd),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,1 @@
+//! Fuzzy inference: terms, variables, rules, Mamdani and Sugeno systems, MATLAB .fis files.

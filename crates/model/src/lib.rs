@@ -1,0 +1,1 @@
+//! Planar serial chains on a fixed or free-floating base: dynamics, kinematics, integrators.

@@ -1,0 +1,1 @@
+//! Trajectories, controllers, the closed loop, metrics and scenarios.

@@ -1,0 +1,355 @@
+//! Integrators for ẋ = f(t, x) over states of any size: classical RK4 with a fixed step and
+//! adaptive Dormand–Prince 5(4).
+//!
+//! The shape follows argmin's solver/state split: a stepper holds its options and stage buffers,
+//! and steps a state it does not own. Stage buffers are allocated once from a template state, so
+//! stepping never allocates, whatever the state type.
+
+use nalgebra::{DVector, SVector};
+
+/// A state vector an integrator can step: a flat slice of f64 underneath.
+pub trait OdeState: Clone {
+    fn as_slice(&self) -> &[f64];
+    fn as_mut_slice(&mut self) -> &mut [f64];
+}
+
+impl<const N: usize> OdeState for [f64; N] {
+    fn as_slice(&self) -> &[f64] {
+        self
+    }
+    fn as_mut_slice(&mut self) -> &mut [f64] {
+        self
+    }
+}
+
+impl OdeState for Vec<f64> {
+    fn as_slice(&self) -> &[f64] {
+        self
+    }
+    fn as_mut_slice(&mut self) -> &mut [f64] {
+        self
+    }
+}
+
+impl<const N: usize> OdeState for SVector<f64, N> {
+    fn as_slice(&self) -> &[f64] {
+        nalgebra::Matrix::as_slice(self)
+    }
+    fn as_mut_slice(&mut self) -> &mut [f64] {
+        nalgebra::Matrix::as_mut_slice(self)
+    }
+}
+
+impl OdeState for DVector<f64> {
+    fn as_slice(&self) -> &[f64] {
+        nalgebra::Matrix::as_slice(self)
+    }
+    fn as_mut_slice(&mut self) -> &mut [f64] {
+        nalgebra::Matrix::as_mut_slice(self)
+    }
+}
+
+/// A right-hand side ẋ = f(t, x). `&mut self` lets it keep scratch space (e.g. a model's
+/// [`crate::Data`]); an `Err` stops the integration (e.g. a state that went non-finite).
+pub trait OdeSystem<S: OdeState> {
+    type Error;
+    fn derivative(&mut self, t: f64, x: &S, dxdt: &mut S) -> Result<(), Self::Error>;
+}
+
+/// `y = x + Σ c_i k_i`, elementwise over slices of equal length.
+#[inline]
+fn combine(y: &mut [f64], x: &[f64], terms: &[(f64, &[f64])]) {
+    y.copy_from_slice(x);
+    for &(c, k) in terms {
+        if c != 0.0 {
+            for (yi, ki) in y.iter_mut().zip(k) {
+                *yi += c * ki;
+            }
+        }
+    }
+}
+
+/// Classical fourth-order Runge–Kutta with a fixed step.
+#[derive(Debug, Clone)]
+pub struct Rk4<S> {
+    k1: S,
+    k2: S,
+    k3: S,
+    k4: S,
+    tmp: S,
+}
+
+impl<S: OdeState> Rk4<S> {
+    /// Stage buffers shaped like `template`.
+    pub fn new(template: &S) -> Self {
+        Rk4 {
+            k1: template.clone(),
+            k2: template.clone(),
+            k3: template.clone(),
+            k4: template.clone(),
+            tmp: template.clone(),
+        }
+    }
+
+    /// Advance `x` from `t` to `t + h` in one step.
+    pub fn step<F: OdeSystem<S>>(&mut self, sys: &mut F, t: f64, x: &mut S, h: f64) -> Result<(), F::Error> {
+        sys.derivative(t, x, &mut self.k1)?;
+        combine(self.tmp.as_mut_slice(), x.as_slice(), &[(0.5 * h, self.k1.as_slice())]);
+        sys.derivative(t + 0.5 * h, &self.tmp, &mut self.k2)?;
+        combine(self.tmp.as_mut_slice(), x.as_slice(), &[(0.5 * h, self.k2.as_slice())]);
+        sys.derivative(t + 0.5 * h, &self.tmp, &mut self.k3)?;
+        combine(self.tmp.as_mut_slice(), x.as_slice(), &[(h, self.k3.as_slice())]);
+        sys.derivative(t + h, &self.tmp, &mut self.k4)?;
+        let (k1, k2, k3, k4) = (self.k1.as_slice(), self.k2.as_slice(), self.k3.as_slice(), self.k4.as_slice());
+        let h6 = h / 6.0;
+        for (i, xi) in x.as_mut_slice().iter_mut().enumerate() {
+            *xi += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        Ok(())
+    }
+
+    /// Advance `x` from `t0` to `t1` in `steps` equal steps.
+    pub fn integrate<F: OdeSystem<S>>(
+        &mut self,
+        sys: &mut F,
+        t0: f64,
+        x: &mut S,
+        t1: f64,
+        steps: usize,
+    ) -> Result<(), F::Error> {
+        let steps = steps.max(1);
+        let h = (t1 - t0) / steps as f64;
+        for i in 0..steps {
+            self.step(sys, t0 + i as f64 * h, x, h)?;
+        }
+        Ok(())
+    }
+}
+
+/// Options of the adaptive Dormand–Prince 5(4) integrator.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DormandPrinceOptions {
+    /// Relative tolerance per component.
+    pub rtol: f64,
+    /// Absolute tolerance per component.
+    pub atol: f64,
+    /// Largest step, also the first step tried when no earlier step is known.
+    pub max_step: f64,
+    /// Smallest step before the integrator gives up.
+    pub min_step: f64,
+    /// Most steps (accepted or rejected) per [`DormandPrince::integrate`] call.
+    pub max_steps: usize,
+}
+
+impl Default for DormandPrinceOptions {
+    fn default() -> Self {
+        DormandPrinceOptions {
+            rtol: 1e-9,
+            atol: 1e-12,
+            max_step: f64::INFINITY,
+            min_step: 1e-14,
+            max_steps: 1_000_000,
+        }
+    }
+}
+
+/// Why an adaptive integration stopped early.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum IntegrateError<E> {
+    /// The right-hand side failed.
+    #[error("right-hand side failed at t = {t}: {source}")]
+    System { t: f64, source: E },
+    /// The tolerances asked for a step below `min_step`.
+    #[error("step size {h} fell below the minimum at t = {t}")]
+    StepTooSmall { t: f64, h: f64 },
+    /// `max_steps` steps did not reach the end.
+    #[error("{steps} steps did not reach the end time (stopped at t = {t})")]
+    TooManySteps { t: f64, steps: usize },
+}
+
+/// Counters of one adaptive integration.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct IntegrationStats {
+    pub accepted: usize,
+    pub rejected: usize,
+    pub evaluations: usize,
+}
+
+// Dormand–Prince 5(4) tableau (Dormand & Prince 1980; Hairer, Nørsett & Wanner, Table 5.2).
+const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
+const A2: [f64; 1] = [1.0 / 5.0];
+const A3: [f64; 2] = [3.0 / 40.0, 9.0 / 40.0];
+const A4: [f64; 3] = [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0];
+const A5: [f64; 4] = [19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0];
+const A6: [f64; 5] = [9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0];
+/// Fifth-order weights (also row 7 of A: the method is first-same-as-last).
+const B: [f64; 7] = [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0, 0.0];
+/// Fifth-order minus fourth-order weights: the local error estimate.
+const E: [f64; 7] = [
+    71.0 / 57600.0,
+    0.0,
+    -71.0 / 16695.0,
+    71.0 / 1920.0,
+    -17253.0 / 339200.0,
+    22.0 / 525.0,
+    -1.0 / 40.0,
+];
+
+/// Adaptive Dormand–Prince 5(4) with error control per component,
+/// `|err_i| ≤ atol + rtol·max(|x_i|, |x_new_i|)` in the RMS norm.
+#[derive(Debug, Clone)]
+pub struct DormandPrince<S> {
+    pub options: DormandPrinceOptions,
+    k: [S; 7],
+    tmp: S,
+    x_new: S,
+    /// Step to try next; carried across calls so that consecutive control periods start warm.
+    h_next: Option<f64>,
+}
+
+impl<S: OdeState> DormandPrince<S> {
+    pub fn new(template: &S, options: DormandPrinceOptions) -> Self {
+        DormandPrince {
+            options,
+            k: std::array::from_fn(|_| template.clone()),
+            tmp: template.clone(),
+            x_new: template.clone(),
+            h_next: None,
+        }
+    }
+
+    /// Forget the step-size history (e.g. when the right-hand side jumps).
+    pub fn reset(&mut self) {
+        self.h_next = None;
+    }
+
+    /// Advance `x` from `t0` to exactly `t1` with adaptive steps.
+    ///
+    /// The first stage is evaluated afresh at `t0`, so the right-hand side may change between
+    /// calls (a zero-order-hold torque, say) without corrupting the first-same-as-last reuse.
+    pub fn integrate<F: OdeSystem<S>>(
+        &mut self,
+        sys: &mut F,
+        t0: f64,
+        x: &mut S,
+        t1: f64,
+    ) -> Result<IntegrationStats, IntegrateError<F::Error>> {
+        let mut stats = IntegrationStats::default();
+        let span = t1 - t0;
+        if span <= 0.0 {
+            return Ok(stats);
+        }
+        let opts = self.options;
+        let mut t = t0;
+        sys.derivative(t, x, &mut self.k[0]).map_err(|source| IntegrateError::System { t, source })?;
+        stats.evaluations += 1;
+        let mut h = self
+            .h_next
+            .unwrap_or_else(|| self.initial_step(x, span))
+            .min(opts.max_step);
+        while t < t1 {
+            if stats.accepted + stats.rejected >= opts.max_steps {
+                return Err(IntegrateError::TooManySteps {
+                    t,
+                    steps: opts.max_steps,
+                });
+            }
+            // Land exactly on t1 without leaving a sliver step behind.
+            let remaining = t1 - t;
+            let last = h >= remaining * (1.0 - 1e-12);
+            let h_try = if last { remaining } else { h.min(remaining) };
+            let err = self.attempt(sys, t, x, h_try).map_err(|(t, source)| IntegrateError::System { t, source })?;
+            stats.evaluations += 6;
+            // Standard controller: safety 0.9, growth bounded to [0.2, 5].
+            let factor = if err == 0.0 {
+                5.0
+            } else {
+                (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
+            };
+            if err <= 1.0 {
+                t = if last { t1 } else { t + h_try };
+                x.as_mut_slice().copy_from_slice(self.x_new.as_slice());
+                // First same as last: stage 7 is f(t + h, x_new).
+                self.k.swap(0, 6);
+                stats.accepted += 1;
+                let grown = (h_try * factor).min(opts.max_step);
+                // A step clipped to land on t1 says nothing against the longer step planned.
+                h = if h_try < h { grown.max(h) } else { grown };
+            } else {
+                stats.rejected += 1;
+                h = h_try * factor.min(1.0);
+                if h < opts.min_step {
+                    return Err(IntegrateError::StepTooSmall { t, h });
+                }
+            }
+        }
+        self.h_next = Some(h);
+        Ok(stats)
+    }
+
+    /// One trial step from (t, x) with step h; stages in `self.k`, result in `self.x_new`.
+    /// Returns the scaled RMS error (accept when ≤ 1).
+    fn attempt<F: OdeSystem<S>>(&mut self, sys: &mut F, t: f64, x: &S, h: f64) -> Result<f64, (f64, F::Error)> {
+        let rows: [&[f64]; 5] = [&A2, &A3, &A4, &A5, &A6];
+        for (stage, row) in rows.iter().enumerate() {
+            let s = stage + 1;
+            {
+                let (done, _) = self.k.split_at(s);
+                let y = self.tmp.as_mut_slice();
+                y.copy_from_slice(x.as_slice());
+                for (a, k) in row.iter().zip(done) {
+                    for (yi, ki) in y.iter_mut().zip(k.as_slice()) {
+                        *yi += h * a * ki;
+                    }
+                }
+            }
+            let ts = t + C[s] * h;
+            sys.derivative(ts, &self.tmp, &mut self.k[s]).map_err(|e| (ts, e))?;
+        }
+        {
+            let y = self.x_new.as_mut_slice();
+            y.copy_from_slice(x.as_slice());
+            for (b, k) in B.iter().zip(&self.k[..6]) {
+                if *b != 0.0 {
+                    for (yi, ki) in y.iter_mut().zip(k.as_slice()) {
+                        *yi += h * b * ki;
+                    }
+                }
+            }
+        }
+        let ts = t + h;
+        sys.derivative(ts, &self.x_new, &mut self.k[6]).map_err(|e| (ts, e))?;
+        let opts = self.options;
+        let n = x.as_slice().len().max(1);
+        let mut sum = 0.0;
+        for i in 0..x.as_slice().len() {
+            let mut e = 0.0;
+            for (j, ej) in E.iter().enumerate() {
+                e += ej * self.k[j].as_slice()[i];
+            }
+            e *= h;
+            let scale = opts.atol + opts.rtol * x.as_slice()[i].abs().max(self.x_new.as_slice()[i].abs());
+            sum += (e / scale) * (e / scale);
+        }
+        let err = (sum / n as f64).sqrt();
+        Ok(if err.is_finite() { err } else { f64::INFINITY })
+    }
+
+    /// Hairer's starting-step heuristic, bounded by the span and the maximum step.
+    fn initial_step(&self, x: &S, span: f64) -> f64 {
+        let opts = self.options;
+        let (mut d0, mut d1) = (0.0, 0.0);
+        for (xi, fi) in x.as_slice().iter().zip(self.k[0].as_slice()) {
+            let sc = opts.atol + opts.rtol * xi.abs();
+            d0 += (xi / sc).powi(2);
+            d1 += (fi / sc).powi(2);
+        }
+        let h = if d0 < 1e-10 || d1 < 1e-10 {
+            1e-6
+        } else {
+            0.01 * (d0 / d1).sqrt()
+        };
+        h.min(span).min(opts.max_step).max(opts.min_step)
+    }
+}

@@ -155,7 +155,12 @@ impl Model {
                     expected,
                 }
             };
-            check(link.mass, link.mass > 0.0, "a positive mass in kg", bad("mass"))?;
+            check(
+                link.mass,
+                link.mass > 0.0,
+                "a positive mass in kg",
+                bad("mass"),
+            )?;
             check(
                 link.inertia,
                 link.inertia > 0.0,
@@ -185,7 +190,12 @@ impl Model {
                     expected,
                 }
             };
-            check(base.mass, base.mass > 0.0, "a positive mass in kg", bad("mass"))?;
+            check(
+                base.mass,
+                base.mass > 0.0,
+                "a positive mass in kg",
+                bad("mass"),
+            )?;
             check(
                 base.inertia,
                 base.inertia > 0.0,

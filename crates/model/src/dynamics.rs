@@ -59,9 +59,15 @@ impl Model {
                 let w2 = omega * omega;
                 d.pivot_vel[j] = vel;
                 d.com_vel[j] = [vel[0] + body.to_com * du[0], vel[1] + body.to_com * du[1]];
-                d.com_acc[j] = [acc[0] - body.to_com * w2 * u[0], acc[1] - body.to_com * w2 * u[1]];
+                d.com_acc[j] = [
+                    acc[0] - body.to_com * w2 * u[0],
+                    acc[1] - body.to_com * w2 * u[1],
+                ];
                 vel = [vel[0] + body.to_next * du[0], vel[1] + body.to_next * du[1]];
-                acc = [acc[0] - body.to_next * w2 * u[0], acc[1] - body.to_next * w2 * u[1]];
+                acc = [
+                    acc[0] - body.to_next * w2 * u[0],
+                    acc[1] - body.to_next * w2 * u[1],
+                ];
             }
             p = [p[0] + body.to_next * u[0], p[1] + body.to_next * u[1]];
         }
@@ -71,7 +77,9 @@ impl Model {
     /// Fill `d.mass_matrix` from the positions of the last pass.
     pub(crate) fn fill_mass_matrix(&self, d: &mut Data) {
         let t = self.trans_dofs();
-        let m = &mut d.mass_matrix;
+        let nq = d.nq;
+        // Column-major storage: entry (r, c) at c·nq + r. Written symmetrically.
+        let m = d.mass_matrix.as_mut_slice();
         let (mut s0, mut s1, mut s2) = (0.0, [0.0, 0.0], 0.0);
         for j in (0..self.bodies.len()).rev() {
             let b = &self.bodies[j];
@@ -80,26 +88,27 @@ impl Model {
             s1 = [s1[0] + b.mass * c[0], s1[1] + b.mass * c[1]];
             s2 += b.mass * dot(c, c) + b.inertia;
             let pj = d.pivot[j];
-            for i in 0..=j {
-                let pi = d.pivot[i];
+            let cj = t + j;
+            for (i, &pi) in d.pivot[..=j].iter().enumerate() {
                 let v = s2 - dot([pi[0] + pj[0], pi[1] + pj[1]], s1) + dot(pi, pj) * s0;
-                m[(t + i, t + j)] = v;
-                m[(t + j, t + i)] = v;
+                let ci = t + i;
+                m[cj * nq + ci] = v;
+                m[ci * nq + cj] = v;
             }
             if t == 2 {
                 let mx = -(s1[1] - pj[1] * s0);
                 let my = s1[0] - pj[0] * s0;
-                m[(0, t + j)] = mx;
-                m[(t + j, 0)] = mx;
-                m[(1, t + j)] = my;
-                m[(t + j, 1)] = my;
+                m[cj * nq] = mx;
+                m[cj] = mx;
+                m[cj * nq + 1] = my;
+                m[nq + cj] = my;
             }
         }
         if t == 2 {
-            m[(0, 0)] = s0;
-            m[(1, 1)] = s0;
-            m[(0, 1)] = 0.0;
-            m[(1, 0)] = 0.0;
+            m[0] = s0;
+            m[nq + 1] = s0;
+            m[1] = 0.0;
+            m[nq] = 0.0;
         }
     }
 
@@ -132,7 +141,11 @@ impl Model {
     }
 
     /// Mass matrix M(q), symmetric positive definite, into `d.mass_matrix`.
-    pub fn mass_matrix<'d>(&self, d: &'d mut Data, q: &[f64]) -> Result<&'d DMatrix<f64>, ModelError> {
+    pub fn mass_matrix<'d>(
+        &self,
+        d: &'d mut Data,
+        q: &[f64],
+    ) -> Result<&'d DMatrix<f64>, ModelError> {
         self.check_state(q, None)?;
         self.pass(d, q, None);
         self.fill_mass_matrix(d);
@@ -140,7 +153,12 @@ impl Model {
     }
 
     /// Bias h(q, q̇) = C(q, q̇)q̇ + G(q), into `d.bias`.
-    pub fn bias<'d>(&self, d: &'d mut Data, q: &[f64], qd: &[f64]) -> Result<&'d DVector<f64>, ModelError> {
+    pub fn bias<'d>(
+        &self,
+        d: &'d mut Data,
+        q: &[f64],
+        qd: &[f64],
+    ) -> Result<&'d DVector<f64>, ModelError> {
         self.check_state(q, Some(qd))?;
         self.pass(d, q, Some(qd));
         let mut h = std::mem::take(&mut d.bias);
@@ -156,7 +174,12 @@ impl Model {
 
     /// Gravity vector of this chain as if it stood on the ground under `g` — what a controller
     /// with a ground model computes, whatever the plant's actual environment.
-    pub fn gravity_vector_for(&self, d: &mut Data, q: &[f64], g: f64) -> Result<DVector<f64>, ModelError> {
+    pub fn gravity_vector_for(
+        &self,
+        d: &mut Data,
+        q: &[f64],
+        g: f64,
+    ) -> Result<DVector<f64>, ModelError> {
         self.check_state(q, None)?;
         self.pass(d, q, None);
         let mut out = DVector::zeros(self.nq());
@@ -165,7 +188,12 @@ impl Model {
     }
 
     /// Coriolis matrix C(q, q̇) with C q̇ + G = h and Ṁ − 2C skew-symmetric.
-    pub fn coriolis_matrix(&self, d: &mut Data, q: &[f64], qd: &[f64]) -> Result<DMatrix<f64>, ModelError> {
+    pub fn coriolis_matrix(
+        &self,
+        d: &mut Data,
+        q: &[f64],
+        qd: &[f64],
+    ) -> Result<DMatrix<f64>, ModelError> {
         self.check_state(q, Some(qd))?;
         self.pass(d, q, Some(qd));
         let t = self.trans_dofs();
@@ -175,7 +203,10 @@ impl Model {
             // Column of angular coordinate j: Σ_{k≥j} m_k J_kᵀ (ẑ × (ċ_k − ṗ_j)).
             for k in j..nb {
                 let m = self.bodies[k].mass;
-                let w = [d.com_vel[k][0] - d.pivot_vel[j][0], d.com_vel[k][1] - d.pivot_vel[j][1]];
+                let w = [
+                    d.com_vel[k][0] - d.pivot_vel[j][0],
+                    d.com_vel[k][1] - d.pivot_vel[j][1],
+                ];
                 if t == 2 {
                     c[(0, t + j)] += -m * w[1];
                     c[(1, t + j)] += m * w[0];
@@ -237,7 +268,10 @@ impl Model {
             .bodies
             .iter()
             .enumerate()
-            .map(|(k, b)| 0.5 * (b.mass * dot(d.com_vel[k], d.com_vel[k]) + b.inertia * d.omega[k] * d.omega[k]))
+            .map(|(k, b)| {
+                0.5 * (b.mass * dot(d.com_vel[k], d.com_vel[k])
+                    + b.inertia * d.omega[k] * d.omega[k])
+            })
             .sum())
     }
 
@@ -268,7 +302,12 @@ impl Model {
     }
 
     /// Linear momentum Σ m v_c of every moving body.
-    pub fn linear_momentum(&self, d: &mut Data, q: &[f64], qd: &[f64]) -> Result<Vector2<f64>, ModelError> {
+    pub fn linear_momentum(
+        &self,
+        d: &mut Data,
+        q: &[f64],
+        qd: &[f64],
+    ) -> Result<Vector2<f64>, ModelError> {
         self.check_state(q, Some(qd))?;
         self.pass(d, q, Some(qd));
         let mut p = Vector2::zeros();
@@ -298,7 +337,10 @@ impl Model {
 /// `x`. `factor` (n² values) receives the lower factor, row-major. No allocation.
 pub(crate) fn cholesky_solve<S: RawStorage<f64, Dyn, Dyn>>(
     a: &Matrix<f64, Dyn, Dyn, S>,
-    factor: &mut [f64], b: &mut [f64], n: usize) -> Result<(), ModelError> {
+    factor: &mut [f64],
+    b: &mut [f64],
+    n: usize,
+) -> Result<(), ModelError> {
     let l = factor;
     for j in 0..n {
         let row_j = j * n;
@@ -307,7 +349,10 @@ pub(crate) fn cholesky_solve<S: RawStorage<f64, Dyn, Dyn>>(
             diag -= l[row_j + k] * l[row_j + k];
         }
         if !(diag > 0.0 && diag.is_finite()) {
-            return Err(ModelError::NotPositiveDefinite { pivot: j, value: diag });
+            return Err(ModelError::NotPositiveDefinite {
+                pivot: j,
+                value: diag,
+            });
         }
         let diag = diag.sqrt();
         l[row_j + j] = diag;

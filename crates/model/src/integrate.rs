@@ -92,15 +92,38 @@ impl<S: OdeState> Rk4<S> {
     }
 
     /// Advance `x` from `t` to `t + h` in one step.
-    pub fn step<F: OdeSystem<S>>(&mut self, sys: &mut F, t: f64, x: &mut S, h: f64) -> Result<(), F::Error> {
+    pub fn step<F: OdeSystem<S>>(
+        &mut self,
+        sys: &mut F,
+        t: f64,
+        x: &mut S,
+        h: f64,
+    ) -> Result<(), F::Error> {
         sys.derivative(t, x, &mut self.k1)?;
-        combine(self.tmp.as_mut_slice(), x.as_slice(), &[(0.5 * h, self.k1.as_slice())]);
+        combine(
+            self.tmp.as_mut_slice(),
+            x.as_slice(),
+            &[(0.5 * h, self.k1.as_slice())],
+        );
         sys.derivative(t + 0.5 * h, &self.tmp, &mut self.k2)?;
-        combine(self.tmp.as_mut_slice(), x.as_slice(), &[(0.5 * h, self.k2.as_slice())]);
+        combine(
+            self.tmp.as_mut_slice(),
+            x.as_slice(),
+            &[(0.5 * h, self.k2.as_slice())],
+        );
         sys.derivative(t + 0.5 * h, &self.tmp, &mut self.k3)?;
-        combine(self.tmp.as_mut_slice(), x.as_slice(), &[(h, self.k3.as_slice())]);
+        combine(
+            self.tmp.as_mut_slice(),
+            x.as_slice(),
+            &[(h, self.k3.as_slice())],
+        );
         sys.derivative(t + h, &self.tmp, &mut self.k4)?;
-        let (k1, k2, k3, k4) = (self.k1.as_slice(), self.k2.as_slice(), self.k3.as_slice(), self.k4.as_slice());
+        let (k1, k2, k3, k4) = (
+            self.k1.as_slice(),
+            self.k2.as_slice(),
+            self.k3.as_slice(),
+            self.k4.as_slice(),
+        );
         let h6 = h / 6.0;
         for (i, xi) in x.as_mut_slice().iter_mut().enumerate() {
             *xi += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
@@ -181,10 +204,29 @@ const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0]
 const A2: [f64; 1] = [1.0 / 5.0];
 const A3: [f64; 2] = [3.0 / 40.0, 9.0 / 40.0];
 const A4: [f64; 3] = [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0];
-const A5: [f64; 4] = [19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0];
-const A6: [f64; 5] = [9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0];
+const A5: [f64; 4] = [
+    19372.0 / 6561.0,
+    -25360.0 / 2187.0,
+    64448.0 / 6561.0,
+    -212.0 / 729.0,
+];
+const A6: [f64; 5] = [
+    9017.0 / 3168.0,
+    -355.0 / 33.0,
+    46732.0 / 5247.0,
+    49.0 / 176.0,
+    -5103.0 / 18656.0,
+];
 /// Fifth-order weights (also row 7 of A: the method is first-same-as-last).
-const B: [f64; 7] = [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0, 0.0];
+const B: [f64; 7] = [
+    35.0 / 384.0,
+    0.0,
+    500.0 / 1113.0,
+    125.0 / 192.0,
+    -2187.0 / 6784.0,
+    11.0 / 84.0,
+    0.0,
+];
 /// Fifth-order minus fourth-order weights: the local error estimate.
 const E: [f64; 7] = [
     71.0 / 57600.0,
@@ -242,7 +284,8 @@ impl<S: OdeState> DormandPrince<S> {
         }
         let opts = self.options;
         let mut t = t0;
-        sys.derivative(t, x, &mut self.k[0]).map_err(|source| IntegrateError::System { t, source })?;
+        sys.derivative(t, x, &mut self.k[0])
+            .map_err(|source| IntegrateError::System { t, source })?;
         stats.evaluations += 1;
         let mut h = self
             .h_next
@@ -259,7 +302,9 @@ impl<S: OdeState> DormandPrince<S> {
             let remaining = t1 - t;
             let last = h >= remaining * (1.0 - 1e-12);
             let h_try = if last { remaining } else { h.min(remaining) };
-            let err = self.attempt(sys, t, x, h_try).map_err(|(t, source)| IntegrateError::System { t, source })?;
+            let err = self
+                .attempt(sys, t, x, h_try)
+                .map_err(|(t, source)| IntegrateError::System { t, source })?;
             stats.evaluations += 6;
             // Standard controller: safety 0.9, growth bounded to [0.2, 5].
             let factor = if err == 0.0 {
@@ -290,7 +335,13 @@ impl<S: OdeState> DormandPrince<S> {
 
     /// One trial step from (t, x) with step h; stages in `self.k`, result in `self.x_new`.
     /// Returns the scaled RMS error (accept when ≤ 1).
-    fn attempt<F: OdeSystem<S>>(&mut self, sys: &mut F, t: f64, x: &S, h: f64) -> Result<f64, (f64, F::Error)> {
+    fn attempt<F: OdeSystem<S>>(
+        &mut self,
+        sys: &mut F,
+        t: f64,
+        x: &S,
+        h: f64,
+    ) -> Result<f64, (f64, F::Error)> {
         let rows: [&[f64]; 5] = [&A2, &A3, &A4, &A5, &A6];
         for (stage, row) in rows.iter().enumerate() {
             let s = stage + 1;
@@ -305,7 +356,8 @@ impl<S: OdeState> DormandPrince<S> {
                 }
             }
             let ts = t + C[s] * h;
-            sys.derivative(ts, &self.tmp, &mut self.k[s]).map_err(|e| (ts, e))?;
+            sys.derivative(ts, &self.tmp, &mut self.k[s])
+                .map_err(|e| (ts, e))?;
         }
         {
             let y = self.x_new.as_mut_slice();
@@ -319,7 +371,8 @@ impl<S: OdeState> DormandPrince<S> {
             }
         }
         let ts = t + h;
-        sys.derivative(ts, &self.x_new, &mut self.k[6]).map_err(|e| (ts, e))?;
+        sys.derivative(ts, &self.x_new, &mut self.k[6])
+            .map_err(|e| (ts, e))?;
         let opts = self.options;
         let n = x.as_slice().len().max(1);
         let mut sum = 0.0;
@@ -329,7 +382,8 @@ impl<S: OdeState> DormandPrince<S> {
                 e += ej * self.k[j].as_slice()[i];
             }
             e *= h;
-            let scale = opts.atol + opts.rtol * x.as_slice()[i].abs().max(self.x_new.as_slice()[i].abs());
+            let scale =
+                opts.atol + opts.rtol * x.as_slice()[i].abs().max(self.x_new.as_slice()[i].abs());
             sum += (e / scale) * (e / scale);
         }
         let err = (sum / n as f64).sqrt();

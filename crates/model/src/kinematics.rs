@@ -32,7 +32,9 @@ impl std::str::FromStr for Elbow {
         match s {
             "positive" => Ok(Elbow::Positive),
             "negative" => Ok(Elbow::Negative),
-            other => Err(format!("elbow \"{other}\": expected \"positive\" (q2 >= 0) or \"negative\" (q2 <= 0)")),
+            other => Err(format!(
+                "elbow \"{other}\": expected \"positive\" (q2 >= 0) or \"negative\" (q2 <= 0)"
+            )),
         }
     }
 }
@@ -66,7 +68,11 @@ impl Model {
     /// Generalized Jacobian J* = J_m − J_b H_b⁻¹ H_bm (2 × n): end-effector velocity per joint
     /// rate when the arm's total momentum is zero and the base reacts freely (Umetani–Yoshida).
     /// On a fixed mount there is no base to react and J* is the ordinary 2 × n Jacobian.
-    pub fn generalized_jacobian(&self, d: &mut Data, q: &[f64]) -> Result<DMatrix<f64>, ModelError> {
+    pub fn generalized_jacobian(
+        &self,
+        d: &mut Data,
+        q: &[f64],
+    ) -> Result<DMatrix<f64>, ModelError> {
         let jac = self.jacobian(d, q)?;
         if !self.mount().is_free() {
             return Ok(jac);
@@ -78,7 +84,11 @@ impl Model {
         let mut jstar = jac.columns(3, n).into_owned();
         for c in 0..n {
             // Base reaction per unit rate of joint c: q̇_b = −H_b⁻¹ H_bm[:, c].
-            let mut x = [d.mass_matrix[(0, 3 + c)], d.mass_matrix[(1, 3 + c)], d.mass_matrix[(2, 3 + c)]];
+            let mut x = [
+                d.mass_matrix[(0, 3 + c)],
+                d.mass_matrix[(1, 3 + c)],
+                d.mass_matrix[(2, 3 + c)],
+            ];
             cholesky_solve(&hb, &mut factor, &mut x, 3)?;
             for r in 0..2 {
                 jstar[(r, c)] -= jac[(r, 0)] * x[0] + jac[(r, 1)] * x[1] + jac[(r, 2)] * x[2];
@@ -89,7 +99,11 @@ impl Model {
 
     /// Closed-form inverse kinematics of a 2-link arm, for a target given relative to joint 1
     /// in the frame where the base attitude is zero. Returns `[q1, q2]` on the chosen branch.
-    pub fn inverse_kinematics(&self, target: Vector2<f64>, elbow: Elbow) -> Result<[f64; 2], ModelError> {
+    pub fn inverse_kinematics(
+        &self,
+        target: Vector2<f64>,
+        elbow: Elbow,
+    ) -> Result<[f64; 2], ModelError> {
         let links = &self.arm().links;
         if links.len() != 2 {
             return Err(ModelError::IkNeedsTwoLinks { links: links.len() });
@@ -101,7 +115,12 @@ impl Model {
 /// Closed-form 2-link inverse kinematics under eq. (1): x = −l1 sin q1 − l2 sin(q1+q2),
 /// y = l1 cos q1 + l2 cos(q1+q2). Rotating the frame by −90° (X = y, Y = −x) turns this into the
 /// textbook form X = l1 cos q1 + l2 cos(q1+q2), Y = l1 sin q1 + l2 sin(q1+q2).
-pub fn two_link_ik(l1: f64, l2: f64, target: Vector2<f64>, elbow: Elbow) -> Result<[f64; 2], ModelError> {
+pub fn two_link_ik(
+    l1: f64,
+    l2: f64,
+    target: Vector2<f64>,
+    elbow: Elbow,
+) -> Result<[f64; 2], ModelError> {
     let (x, y) = (target.x, target.y);
     let (xr, yr) = (y, -x);
     let r2 = xr * xr + yr * yr;
@@ -143,16 +162,29 @@ pub fn wrap_angle(a: f64) -> f64 {
 pub fn two_link_jacobian(l1: f64, l2: f64, q: [f64; 2]) -> Matrix2<f64> {
     let (s1, c1) = q[0].sin_cos();
     let (s12, c12) = (q[0] + q[1]).sin_cos();
-    Matrix2::new(-l1 * c1 - l2 * c12, -l2 * c12, -l1 * s1 - l2 * s12, -l2 * s12)
+    Matrix2::new(
+        -l1 * c1 - l2 * c12,
+        -l2 * c12,
+        -l1 * s1 - l2 * s12,
+        -l2 * s12,
+    )
 }
 
 /// Joint rates q̇ = J⁻¹ ẋ for a 2-link arm; a singular J (stretched or folded arm) is an error.
-pub fn two_link_joint_rates(l1: f64, l2: f64, q: [f64; 2], xdot: Vector2<f64>) -> Result<Vector2<f64>, ModelError> {
+pub fn two_link_joint_rates(
+    l1: f64,
+    l2: f64,
+    q: [f64; 2],
+    xdot: Vector2<f64>,
+) -> Result<Vector2<f64>, ModelError> {
     let j = two_link_jacobian(l1, l2, q);
     let det = j.determinant();
     // det = l1 l2 sin q2; relative to l1 l2 this is |sin q2|.
     if det.abs() <= 1e-9 * l1 * l2 {
         return Err(ModelError::SingularJacobian { determinant: det });
     }
-    Ok(Vector2::new(j[(1, 1)] * xdot.x - j[(0, 1)] * xdot.y, -j[(1, 0)] * xdot.x + j[(0, 0)] * xdot.y) / det)
+    Ok(Vector2::new(
+        j[(1, 1)] * xdot.x - j[(0, 1)] * xdot.y,
+        -j[(1, 0)] * xdot.x + j[(0, 0)] * xdot.y,
+    ) / det)
 }

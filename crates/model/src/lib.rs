@@ -20,8 +20,10 @@ mod dynamics;
 mod error;
 pub mod integrate;
 mod kinematics;
+mod plant;
 
 pub use chain::{Arm, BaseBody, Link, Model, Mount};
 pub use data::Data;
 pub use error::ModelError;
-pub use kinematics::{two_link_ik, two_link_jacobian, two_link_joint_rates, wrap_angle, Elbow};
+pub use kinematics::{Elbow, two_link_ik, two_link_jacobian, two_link_joint_rates, wrap_angle};
+pub use plant::ArmOde;

@@ -25,7 +25,9 @@ fn along(q: &[f64], dir: &[f64], h: f64) -> Vec<f64> {
 fn bias_from_lagrangian(model: &Model, q: &[f64], qd: &[f64]) -> DVector<f64> {
     let mut d = model.data();
     let nq = model.nq();
-    let t = |d: &mut spacearm_model::Data, q: &[f64], qd: &[f64]| model.kinetic_energy(d, q, qd).unwrap();
+    let t = |d: &mut spacearm_model::Data, q: &[f64], qd: &[f64]| {
+        model.kinetic_energy(d, q, qd).unwrap()
+    };
     let v = |d: &mut spacearm_model::Data, q: &[f64]| model.potential_energy(d, q).unwrap();
     let dv = 1e-3; // T is quadratic in q̇: central differences in q̇ are exact up to round-off.
     let momentum = |d: &mut spacearm_model::Data, q: &[f64], i: usize| {
@@ -33,9 +35,13 @@ fn bias_from_lagrangian(model: &Model, q: &[f64], qd: &[f64]) -> DVector<f64> {
     };
     let eps = 1e-5;
     DVector::from_fn(nq, |i, _| {
-        let dp_dt = (momentum(&mut d, &along(q, qd, eps), i) - momentum(&mut d, &along(q, qd, -eps), i)) / (2.0 * eps);
-        let dt_dq = (t(&mut d, &shifted(q, i, eps), qd) - t(&mut d, &shifted(q, i, -eps), qd)) / (2.0 * eps);
-        let dv_dq = (v(&mut d, &shifted(q, i, eps)) - v(&mut d, &shifted(q, i, -eps))) / (2.0 * eps);
+        let dp_dt = (momentum(&mut d, &along(q, qd, eps), i)
+            - momentum(&mut d, &along(q, qd, -eps), i))
+            / (2.0 * eps);
+        let dt_dq = (t(&mut d, &shifted(q, i, eps), qd) - t(&mut d, &shifted(q, i, -eps), qd))
+            / (2.0 * eps);
+        let dv_dq =
+            (v(&mut d, &shifted(q, i, eps)) - v(&mut d, &shifted(q, i, -eps))) / (2.0 * eps);
         dp_dt - dt_dq + dv_dq
     })
 }
@@ -46,7 +52,12 @@ fn fixed_two_link_mass_matrix_and_gravity_match_the_textbook_closed_form() {
     let mut d = model.data();
     let links = &model.arm().links;
     let (l1, a1, a2) = (links[0].length(), links[0].a, links[1].a);
-    let (m1, m2, i1, i2) = (links[0].mass, links[1].mass, links[0].inertia, links[1].inertia);
+    let (m1, m2, i1, i2) = (
+        links[0].mass,
+        links[1].mass,
+        links[0].inertia,
+        links[1].inertia,
+    );
     for &(q1, q2) in &[(0.0, 0.0), (0.3, -1.2), (-2.0, 2.5), (1.0, 3.0)] {
         let q = [q1, q2];
         let m = model.mass_matrix(&mut d, &q).unwrap().clone();
@@ -63,7 +74,11 @@ fn fixed_two_link_mass_matrix_and_gravity_match_the_textbook_closed_form() {
         let s1 = q1.sin();
         let s12 = (q1 + q2).sin();
         let gv = model.gravity_vector(&mut d, &q).unwrap();
-        assert_relative_eq!(gv[0], -g * (m1 * a1 * s1 + m2 * (l1 * s1 + a2 * s12)), epsilon = 1e-12);
+        assert_relative_eq!(
+            gv[0],
+            -g * (m1 * a1 * s1 + m2 * (l1 * s1 + a2 * s12)),
+            epsilon = 1e-12
+        );
         assert_relative_eq!(gv[1], -g * m2 * a2 * s12, epsilon = 1e-12);
     }
 }
@@ -72,15 +87,30 @@ fn fixed_two_link_mass_matrix_and_gravity_match_the_textbook_closed_form() {
 fn single_link_pendulum_obeys_its_equation_of_motion() {
     // I_pivot q̈ = τ + m g a sin q (angle from the upward vertical: gravity tips it over).
     let arm = spacearm_model::Arm {
-        base: spacearm_model::BaseBody { mass: 1.0, inertia: 1.0, b: 0.0 },
-        links: vec![spacearm_model::Link { a: 0.4, b: 0.6, mass: 2.0, inertia: 0.1 }],
+        base: spacearm_model::BaseBody {
+            mass: 1.0,
+            inertia: 1.0,
+            b: 0.0,
+        },
+        links: vec![spacearm_model::Link {
+            a: 0.4,
+            b: 0.6,
+            mass: 2.0,
+            inertia: 0.1,
+        }],
     };
     let model = Model::new(arm, Mount::Fixed { g: 9.8 }).unwrap();
     let mut d = model.data();
     let ip = 2.0 * 0.4 * 0.4 + 0.1;
     for &q in &[0.0, 0.5, -1.3, 2.9] {
-        let qdd = model.forward_dynamics(&mut d, &[q], &[1.7], &[0.3]).unwrap()[0];
-        assert_relative_eq!(qdd, (0.3 + 2.0 * 9.8 * 0.4 * f64::sin(q)) / ip, max_relative = 1e-13);
+        let qdd = model
+            .forward_dynamics(&mut d, &[q], &[1.7], &[0.3])
+            .unwrap()[0];
+        assert_relative_eq!(
+            qdd,
+            (0.3 + 2.0 * 9.8 * 0.4 * f64::sin(q)) / ip,
+            max_relative = 1e-13
+        );
     }
 }
 
@@ -90,7 +120,9 @@ fn holding_torque_equal_to_gravity_gives_zero_acceleration() {
     let mut d = model.data();
     let q = [0.4, -0.9];
     let g = model.gravity_vector(&mut d, &q).unwrap();
-    let qdd = model.forward_dynamics(&mut d, &q, &[0.0, 0.0], g.as_slice()).unwrap();
+    let qdd = model
+        .forward_dynamics(&mut d, &q, &[0.0, 0.0], g.as_slice())
+        .unwrap();
     assert!(max_abs(qdd.iter().copied()) < 1e-12, "{qdd:?}");
 }
 
@@ -98,11 +130,17 @@ fn holding_torque_equal_to_gravity_gives_zero_acceleration() {
 fn free_base_dynamics_do_not_depend_on_where_the_base_is() {
     let (model, q, qd) = table4_state(Mount::FreeFloating);
     let mut d = model.data();
-    let a = model.forward_dynamics(&mut d, &q, &qd, &[2.0, -1.0]).unwrap().to_vec();
+    let a = model
+        .forward_dynamics(&mut d, &q, &qd, &[2.0, -1.0])
+        .unwrap()
+        .to_vec();
     let mut far = q.clone();
     far[0] += 1.0e4;
     far[1] -= 3.0e3;
-    let b = model.forward_dynamics(&mut d, &far, &qd, &[2.0, -1.0]).unwrap().to_vec();
+    let b = model
+        .forward_dynamics(&mut d, &far, &qd, &[2.0, -1.0])
+        .unwrap()
+        .to_vec();
     for (x, y) in a.iter().zip(&b) {
         assert_relative_eq!(x, y, epsilon = 1e-12);
     }
@@ -114,26 +152,55 @@ fn bad_states_are_errors_not_panics() {
     let mut d = model.data();
     assert!(matches!(
         model.forward_dynamics(&mut d, &[0.0; 4], &[0.0; 5], &[0.0; 2]),
-        Err(ModelError::Dimension { what: "q", expected: 5, got: 4 })
+        Err(ModelError::Dimension {
+            what: "q",
+            expected: 5,
+            got: 4
+        })
     ));
     assert!(matches!(
         model.forward_dynamics(&mut d, &[0.0; 5], &[0.0; 5], &[0.0; 3]),
-        Err(ModelError::Dimension { what: "tau", expected: 2, got: 3 })
+        Err(ModelError::Dimension {
+            what: "tau",
+            expected: 2,
+            got: 3
+        })
     ));
     assert!(matches!(
-        model.forward_dynamics(&mut d, &[0.0, 0.0, f64::NAN, 0.0, 0.0], &[0.0; 5], &[0.0; 2]),
-        Err(ModelError::NotFinite { what: "q", index: 2, .. })
+        model.forward_dynamics(
+            &mut d,
+            &[0.0, 0.0, f64::NAN, 0.0, 0.0],
+            &[0.0; 5],
+            &[0.0; 2]
+        ),
+        Err(ModelError::NotFinite {
+            what: "q",
+            index: 2,
+            ..
+        })
     ));
     let bad = spacearm_model::Arm {
-        links: vec![spacearm_model::Link { a: 0.5, b: 0.5, mass: -1.0, inertia: 0.1 }],
+        links: vec![spacearm_model::Link {
+            a: 0.5,
+            b: 0.5,
+            mass: -1.0,
+            inertia: 0.1,
+        }],
         ..spacearm_model::Arm::paper_table4()
     };
     assert!(matches!(
         Model::new(bad, Mount::Fixed { g: 9.8 }),
-        Err(ModelError::InvalidLink { index: 0, field: "mass", .. })
+        Err(ModelError::InvalidLink {
+            index: 0,
+            field: "mass",
+            ..
+        })
     ));
     assert!(matches!(
-        Model::new(spacearm_model::Arm::paper_table4(), Mount::Fixed { g: -1.0 }),
+        Model::new(
+            spacearm_model::Arm::paper_table4(),
+            Mount::Fixed { g: -1.0 }
+        ),
         Err(ModelError::InvalidGravity { .. })
     ));
 }

@@ -5,11 +5,20 @@ use spacearm_model::{Arm, BaseBody, Link, Model, Mount};
 
 /// Random link parameters in a physically plausible box.
 pub fn link() -> impl Strategy<Value = Link> {
-    (0.0..1.2f64, 0.05..1.2f64, 0.3..10.0f64, 0.01..2.0f64).prop_map(|(a, b, mass, inertia)| Link { a, b, mass, inertia })
+    (0.0..1.2f64, 0.05..1.2f64, 0.3..10.0f64, 0.01..2.0f64).prop_map(|(a, b, mass, inertia)| Link {
+        a,
+        b,
+        mass,
+        inertia,
+    })
 }
 
 pub fn base_body() -> impl Strategy<Value = BaseBody> {
-    (2.0..100.0f64, 0.2..20.0f64, 0.0..1.0f64).prop_map(|(mass, inertia, b)| BaseBody { mass, inertia, b })
+    (2.0..100.0f64, 0.2..20.0f64, 0.0..1.0f64).prop_map(|(mass, inertia, b)| BaseBody {
+        mass,
+        inertia,
+        b,
+    })
 }
 
 pub fn mount() -> impl Strategy<Value = Mount> {
@@ -45,7 +54,11 @@ pub fn max_abs(v: impl IntoIterator<Item = f64>) -> f64 {
 pub fn table4_state(mount: Mount) -> (Model, Vec<f64>, Vec<f64>) {
     let model = Model::paper_table4(mount);
     if mount == Mount::FreeFloating {
-        (model, vec![0.3, -0.2, 0.4, 0.7, -1.1], vec![0.05, -0.1, 0.2, -0.8, 1.3])
+        (
+            model,
+            vec![0.3, -0.2, 0.4, 0.7, -1.1],
+            vec![0.05, -0.1, 0.2, -0.8, 1.3],
+        )
     } else {
         (model, vec![0.7, -1.1], vec![-0.8, 1.3])
     }

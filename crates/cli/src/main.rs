@@ -1,6 +1,8 @@
 //! The `spacearm` binary: the only place in the workspace that does file or terminal I/O.
 
+mod dynamics;
 mod fuzzy_cmd;
+mod load;
 mod plot;
 
 use std::process::ExitCode;
@@ -8,7 +10,11 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 #[derive(Parser)]
-#[command(name = "spacearm", version, about = "Control of planar manipulators on the ground and in orbit")]
+#[command(
+    name = "spacearm",
+    version,
+    about = "Control of planar manipulators on the ground and in orbit"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -16,6 +22,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Print the dynamics of a model at one state as one JSON object.
+    Dynamics(dynamics::DynamicsArgs),
     /// Fuzzy inference systems: evaluate and plot MATLAB .fis files.
     #[command(subcommand)]
     Fuzzy(fuzzy_cmd::FuzzyCommand),
@@ -32,12 +40,23 @@ fn main() -> ExitCode {
             }
             // One line naming the argument and what was expected; the usage block is noise here.
             let rendered = err.render().to_string();
-            let line = rendered.lines().next().unwrap_or("error: invalid arguments");
+            let mut lines = rendered.lines().map(str::trim).filter(|l| !l.is_empty());
+            let mut line = lines
+                .next()
+                .unwrap_or("error: invalid arguments")
+                .to_string();
+            // "the following required arguments were not provided:" names them on the next line.
+            if line.ends_with(':') {
+                if let Some(next) = lines.next() {
+                    line = format!("{line} {next}");
+                }
+            }
             eprintln!("{line}");
             return ExitCode::from(2);
         }
     };
     let result = match cli.command {
+        Command::Dynamics(args) => dynamics::run(args),
         Command::Fuzzy(cmd) => fuzzy_cmd::run(cmd),
     };
     match result {

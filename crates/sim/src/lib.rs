@@ -2,5 +2,7 @@
 
 pub mod arm_spec;
 pub mod error;
+pub mod record;
 
 pub use error::SimError;
+pub use record::Record;

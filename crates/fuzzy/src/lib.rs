@@ -1,1 +1,48 @@
-//! Fuzzy inference: terms, variables, rules, Mamdani and Sugeno systems, MATLAB .fis files.
+//! Fuzzy inference: membership functions, Mamdani and Sugeno systems, MATLAB .fis files.
+//!
+//! A [`FuzzySystem`] is plain data mirroring a .fis file ([`parse_fis`], [`FuzzySystem::to_fis`]).
+//! An [`Engine`] is built from it once, validating everything, and then evaluated with no heap
+//! allocation and no string look-ups:
+//!
+//! ```
+//! use spacearm_fuzzy::{parse_fis, Engine, EngineOptions};
+//!
+//! let fis = "[System]\nName='t'\nType='mamdani'\nNumInputs=1\nNumOutputs=1\nNumRules=2\n\
+//!            AndMethod='min'\nOrMethod='max'\nImpMethod='min'\nAggMethod='max'\nDefuzzMethod='centroid'\n\
+//!            [Input1]\nName='x'\nRange=[0 1]\nNumMFs=2\nMF1='lo':'trimf',[0 0 1]\nMF2='hi':'trimf',[0 1 1]\n\
+//!            [Output1]\nName='y'\nRange=[0 1]\nNumMFs=2\nMF1='lo':'trimf',[0 0 1]\nMF2='hi':'trimf',[0 1 1]\n\
+//!            [Rules]\n1, 1 (1) : 1\n2, 2 (1) : 1\n";
+//! let system = parse_fis(fis)?;
+//! let engine = Engine::new(&system, EngineOptions::default())?;
+//! let mut ws = engine.workspace();
+//! let mut y = [0.0];
+//! let report = engine.evaluate(&[0.5], &mut y, &mut ws)?;
+//! assert!((y[0] - 0.5).abs() < 1e-15);
+//! assert!(report.fallback_outputs().is_empty());
+//! # Ok::<(), spacearm_fuzzy::FuzzyError>(())
+//! ```
+
+mod defuzz;
+mod engine;
+mod error;
+mod fis;
+mod mf;
+mod options;
+mod quad;
+mod system;
+
+pub use engine::{Engine, Workspace, MAX_VARIABLES};
+pub use error::FuzzyError;
+pub use fis::parse_fis;
+pub use mf::{MembershipFunction, SugenoOutput, MF_TYPES};
+pub use options::{EngineOptions, Evaluation, OutOfRange, Resolution, VarSet, MAX_SAMPLES};
+pub use system::{
+    AggregationMethod, AndMethod, Connection, Defuzzifier, FuzzySystem, ImplicationMethod, InputVariable, OrMethod,
+    OutputVariable, Rule, SystemType, Term,
+};
+
+/// Shortest decimal text that parses back to the same `f64` (used by the .fis writer and by
+/// the CLI's CSV output).
+pub fn format_number(x: f64) -> String {
+    fis::format_number(x)
+}

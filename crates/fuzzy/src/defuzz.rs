@@ -1,0 +1,768 @@
+//! Defuzzification of Mamdani outputs: sampled (MATLAB's and fuzzylite's grids), exact
+//! piecewise-linear, and adaptive quadrature. Everything here runs on workspace buffers.
+
+use crate::engine::{Pseudo, Workspace};
+use crate::options::Resolution;
+use crate::quad::GaussLegendre;
+use crate::system::{AggregationMethod, Defuzzifier, ImplicationMethod};
+
+/// Gauss–Legendre points per panel: exact for polynomials up to degree 19, so a probor
+/// aggregate of up to 18 piecewise-linear sets integrates exactly on each panel.
+pub(crate) const GL_POINTS: usize = 10;
+/// Bound on accepted quadrature panels per output and evaluation (keeps the worst case bounded).
+const QUAD_MAX_PANELS: usize = 4096;
+/// Bound on panel halvings.
+const QUAD_MAX_DEPTH: u32 = 48;
+/// Samples used to locate the maximum of a non-piecewise-linear aggregate (mom/som/lom).
+const MAXSET_SAMPLES: usize = 2048;
+const MAX_PEAKS: usize = 64;
+
+#[inline]
+pub(crate) fn implication(imp: ImplicationMethod, w: f64, m: f64) -> f64 {
+    match imp {
+        ImplicationMethod::Min => w.min(m),
+        ImplicationMethod::Prod => w * m,
+    }
+}
+
+#[inline]
+pub(crate) fn aggregate(agg: AggregationMethod, acc: f64, v: f64) -> f64 {
+    match agg {
+        AggregationMethod::Max => acc.max(v),
+        AggregationMethod::Sum => acc + v,
+        AggregationMethod::ProbOr => acc + v - acc * v,
+    }
+}
+
+/// One rule's (or one term's) contribution on a knot interval, in the interval's local
+/// coordinate t in [0, 1]: `min(u + (v - u) t, cap)`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Line {
+    u: f64,
+    v: f64,
+    cap: f64,
+}
+
+impl Line {
+    #[inline]
+    fn at(&self, t: f64) -> f64 {
+        (self.u + (self.v - self.u) * t).min(self.cap)
+    }
+}
+
+pub(crate) struct Ctx<'a> {
+    pub pseudo: &'a [Pseudo],
+    pub lo: f64,
+    pub hi: f64,
+    pub imp: ImplicationMethod,
+    pub agg: AggregationMethod,
+    pub defuzz: Defuzzifier,
+    pub gl: &'a GaussLegendre,
+}
+
+#[derive(Debug)]
+pub(crate) enum Strategy {
+    /// The aggregate on a fixed grid; `table[p * n + i]` is pseudo-term p at `xs[i]`.
+    Sampled { lo: f64, step: f64, offset: f64, xs: Vec<f64>, table: Vec<f64> },
+    /// Closed-form integration of a piecewise-linear aggregate; `seg[p * (K - 1) + i]` holds
+    /// pseudo-term p's values at the ends of knot interval i.
+    Linear { knots: Vec<f64>, seg: Vec<(f64, f64)> },
+    /// Adaptive Gauss–Legendre between knots (and, for piecewise-linear terms, clip points).
+    Quadrature { knots: Vec<f64>, seg: Option<Vec<(f64, f64)>> },
+}
+
+fn knots(pseudo: &[Pseudo], lo: f64, hi: f64) -> Vec<f64> {
+    let mut k = vec![lo, hi];
+    let mut buf = Vec::new();
+    for p in pseudo {
+        buf.clear();
+        p.mf.knots(&mut buf);
+        k.extend(buf.iter().copied().filter(|&x| x > lo && x < hi));
+    }
+    k.sort_by(f64::total_cmp);
+    k.dedup();
+    k
+}
+
+fn seg_table(pseudo: &[Pseudo], knots: &[f64]) -> Option<Vec<(f64, f64)>> {
+    let mut seg = Vec::with_capacity(pseudo.len() * (knots.len() - 1));
+    for p in pseudo {
+        for w in knots.windows(2) {
+            let (u, v) = p.mf.linear_piece(w[0], w[1])?;
+            seg.push(if p.negate { (1.0 - u, 1.0 - v) } else { (u, v) });
+        }
+    }
+    Some(seg)
+}
+
+impl Strategy {
+    pub fn build(
+        pseudo: &[Pseudo],
+        lo: f64,
+        hi: f64,
+        resolution: Resolution,
+        agg: AggregationMethod,
+    ) -> Self {
+        let sampled = |n: usize, step: f64, offset: f64| {
+            let xs: Vec<f64> = (0..n).map(|i| lo + step * (i as f64 + offset)).collect();
+            let mut table = Vec::with_capacity(n * pseudo.len());
+            for p in pseudo {
+                table.extend(xs.iter().map(|&x| p.eval(x)));
+            }
+            Strategy::Sampled { lo, step, offset, xs, table }
+        };
+        match resolution {
+            // x_i = lo + i (hi - lo) / (N - 1), as evalfis computes it.
+            Resolution::Matlab(n) => sampled(n, (hi - lo) / (n as f64 - 1.0), 0.0),
+            Resolution::Midpoint(n) => sampled(n, (hi - lo) / n as f64, 0.5),
+            Resolution::Exact => {
+                let knots = knots(pseudo, lo, hi);
+                let seg = seg_table(pseudo, &knots);
+                match seg {
+                    Some(seg) if agg != AggregationMethod::ProbOr => Strategy::Linear { knots, seg },
+                    seg => Strategy::Quadrature { knots, seg },
+                }
+            }
+        }
+    }
+
+    pub fn samples(&self) -> usize {
+        match self {
+            Self::Sampled { xs, .. } => xs.len(),
+            _ => 0,
+        }
+    }
+
+    /// Split points needed at most per evaluation, given the contribution count.
+    pub fn splits(&self, contrib: usize) -> usize {
+        match self {
+            Self::Sampled { .. } => 0,
+            Self::Linear { .. } => contrib,
+            Self::Quadrature { knots, seg } => knots.len() + if seg.is_some() { contrib * knots.len() } else { 0 },
+        }
+    }
+
+    pub fn is_quadrature(&self) -> bool {
+        matches!(self, Self::Quadrature { .. })
+    }
+
+    /// Defuzzify the contributions in `ws.contrib`. `None`: the output set is empty.
+    pub fn defuzzify(&self, ctx: &Ctx<'_>, ws: &mut Workspace) -> Option<f64> {
+        let y = match self {
+            Self::Sampled { lo, step, offset, xs, table } => sampled(ctx, ws, *lo, *step, *offset, xs, table),
+            Self::Linear { knots, seg } => linear(ctx, ws, knots, seg),
+            Self::Quadrature { knots, seg } => quadrature(ctx, ws, knots, seg.as_deref()),
+        }?;
+        // Rounding can only push a centroid a few ulps past the range; keep it inside.
+        Some(y.clamp(ctx.lo, ctx.hi))
+    }
+}
+
+// ---------------------------------------------------------------- sampled (evalfis / fuzzylite)
+
+fn sampled(ctx: &Ctx<'_>, ws: &mut Workspace, lo: f64, step: f64, offset: f64, xs: &[f64], table: &[f64]) -> Option<f64> {
+    let n = xs.len();
+    let a = &mut ws.agg[..n];
+    a.fill(0.0);
+    for &(w, p) in &ws.contrib {
+        let row = &table[p * n..(p + 1) * n];
+        match (ctx.imp, ctx.agg) {
+            (ImplicationMethod::Min, AggregationMethod::Max) => {
+                for (s, &m) in a.iter_mut().zip(row) {
+                    *s = s.max(w.min(m));
+                }
+            }
+            (imp, agg) => {
+                for (s, &m) in a.iter_mut().zip(row) {
+                    *s = aggregate(agg, *s, implication(imp, w, m));
+                }
+            }
+        }
+    }
+    match ctx.defuzz {
+        Defuzzifier::Centroid => {
+            let (mut total, mut sum) = (0.0, 0.0);
+            for (&m, &x) in a.iter().zip(xs) {
+                total += m;
+                sum += m * x;
+            }
+            (total != 0.0).then(|| sum / total)
+        }
+        Defuzzifier::Bisector => {
+            let area: f64 = a.iter().sum();
+            if area == 0.0 {
+                return None;
+            }
+            let mut sub = 0.0;
+            for (&m, &x) in a.iter().zip(xs) {
+                sub += m;
+                if sub >= area / 2.0 {
+                    return Some(x);
+                }
+            }
+            Some(xs[n - 1])
+        }
+        Defuzzifier::MeanOfMaximum => {
+            let top = a.iter().copied().fold(0.0, f64::max);
+            if top <= 0.0 {
+                return None;
+            }
+            let (mut sum, mut count) = (0.0, 0.0);
+            for (i, &m) in a.iter().enumerate() {
+                if m == top {
+                    sum += i as f64;
+                    count += 1.0;
+                }
+            }
+            Some(lo + step * (sum / count + offset))
+        }
+        Defuzzifier::SmallestOfMaximum | Defuzzifier::LargestOfMaximum => {
+            let top = a.iter().copied().fold(0.0, f64::max);
+            if top <= 0.0 {
+                return None;
+            }
+            let smallest = ctx.defuzz == Defuzzifier::SmallestOfMaximum;
+            // By magnitude, first one wins ties: MATLAB's definition.
+            let mut best: Option<f64> = None;
+            for (&m, &x) in a.iter().zip(xs) {
+                if m == top {
+                    let better = match best {
+                        None => true,
+                        Some(b) if smallest => x.abs() < b.abs(),
+                        Some(b) => x.abs() > b.abs(),
+                    };
+                    if better {
+                        best = Some(x);
+                    }
+                }
+            }
+            best
+        }
+        Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum => unreachable!("Sugeno defuzzifier on a Mamdani output"),
+    }
+}
+
+// ---------------------------------------------------------------- the set where the aggregate peaks
+
+/// Accumulates the set where the aggregate attains its maximum (intervals and points) and
+/// answers mom, som and lom on it. som/lom pick by magnitude, ties to the smaller x (MATLAB).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct MaxSet {
+    len: f64,
+    wsum: f64,
+    npts: f64,
+    psum: f64,
+    last_pt: f64,
+    som: Option<f64>,
+    lom: Option<f64>,
+}
+
+impl MaxSet {
+    fn new() -> Self {
+        Self { len: 0.0, wsum: 0.0, npts: 0.0, psum: 0.0, last_pt: f64::NAN, som: None, lom: None }
+    }
+
+    fn candidate(&mut self, near: f64, far_l: f64, far_r: f64) {
+        if self.som.is_none_or(|s| near.abs() < s.abs() || (near.abs() == s.abs() && near < s)) {
+            self.som = Some(near);
+        }
+        for far in [far_l, far_r] {
+            if self.lom.is_none_or(|s| far.abs() > s.abs() || (far.abs() == s.abs() && far < s)) {
+                self.lom = Some(far);
+            }
+        }
+    }
+
+    fn interval(&mut self, l: f64, r: f64) {
+        if r <= l {
+            return self.point(l);
+        }
+        self.len += r - l;
+        self.wsum += (r - l) * 0.5 * (l + r);
+        let near = if l <= 0.0 && 0.0 <= r { 0.0 } else if r < 0.0 { r } else { l };
+        self.candidate(near, l, r);
+    }
+
+    fn point(&mut self, x: f64) {
+        if x != self.last_pt {
+            self.npts += 1.0;
+            self.psum += x;
+            self.last_pt = x;
+        }
+        self.candidate(x, x, x);
+    }
+
+    fn result(&self, defuzz: Defuzzifier) -> Option<f64> {
+        match defuzz {
+            Defuzzifier::MeanOfMaximum => {
+                if self.len > 0.0 {
+                    Some(self.wsum / self.len)
+                } else if self.npts > 0.0 {
+                    Some(self.psum / self.npts)
+                } else {
+                    None
+                }
+            }
+            Defuzzifier::SmallestOfMaximum => self.som,
+            _ => self.lom,
+        }
+    }
+}
+
+// ---------------------------------------------------------------- exact, piecewise linear
+
+trait Sink {
+    /// A linear piece from (x0, f0) to (x1, f1). Return false to stop.
+    fn piece(&mut self, x0: f64, x1: f64, f0: f64, f1: f64) -> bool;
+}
+
+struct AreaMoment {
+    area: f64,
+    moment: f64,
+}
+
+impl Sink for AreaMoment {
+    #[inline]
+    fn piece(&mut self, x0: f64, x1: f64, f0: f64, f1: f64) -> bool {
+        let h = x1 - x0;
+        self.area += 0.5 * h * (f0 + f1);
+        self.moment += h / 6.0 * (x0 * (2.0 * f0 + f1) + x1 * (f0 + 2.0 * f1));
+        true
+    }
+}
+
+struct Bisect {
+    target: f64,
+    cum: f64,
+    found: Option<f64>,
+    last: f64,
+}
+
+impl Sink for Bisect {
+    fn piece(&mut self, x0: f64, x1: f64, f0: f64, f1: f64) -> bool {
+        let h = x1 - x0;
+        let a = 0.5 * h * (f0 + f1);
+        self.last = x1;
+        if self.cum + a >= self.target {
+            // Solve f0 s + m s^2 / 2 = t for s in [0, h], in the cancellation-free form.
+            let t = (self.target - self.cum).max(0.0);
+            let m = (f1 - f0) / h;
+            let disc = (f0 * f0 + 2.0 * m * t).max(0.0);
+            let den = f0 + disc.sqrt();
+            let s = if den > 0.0 { 2.0 * t / den } else { 0.0 };
+            self.found = Some(x0 + s.clamp(0.0, h));
+            return false;
+        }
+        self.cum += a;
+        true
+    }
+}
+
+struct Top(f64);
+
+impl Sink for Top {
+    #[inline]
+    fn piece(&mut self, _: f64, _: f64, f0: f64, f1: f64) -> bool {
+        self.0 = self.0.max(f0).max(f1);
+        true
+    }
+}
+
+struct Argmax {
+    top: f64,
+    set: MaxSet,
+}
+
+impl Sink for Argmax {
+    fn piece(&mut self, x0: f64, x1: f64, f0: f64, f1: f64) -> bool {
+        match (f0 == self.top, f1 == self.top) {
+            (true, true) => self.set.interval(x0, x1),
+            (true, false) => self.set.point(x0),
+            (false, true) => self.set.point(x1),
+            _ => {}
+        }
+        true
+    }
+}
+
+/// Walk the aggregate as linear pieces, knot interval by knot interval, splitting where a
+/// contribution is clipped and, under max aggregation, where the upper envelope changes line.
+fn linear_pieces<S: Sink>(ctx: &Ctx<'_>, ws: &mut Workspace, knots: &[f64], seg: &[(f64, f64)], sink: &mut S) {
+    let nseg = knots.len() - 1;
+    let (lines, splits) = (&mut ws.lines, &mut ws.splits);
+    for i in 0..nseg {
+        let (l, r) = (knots[i], knots[i + 1]);
+        lines.clear();
+        splits.clear();
+        for &(w, p) in &ws.contrib {
+            let (u, v) = seg[p * nseg + i];
+            if u <= 0.0 && v <= 0.0 {
+                continue;
+            }
+            match ctx.imp {
+                ImplicationMethod::Prod => lines.push(Line { u: w * u, v: w * v, cap: f64::INFINITY }),
+                ImplicationMethod::Min => {
+                    if u <= w && v <= w {
+                        lines.push(Line { u, v, cap: f64::INFINITY });
+                    } else if u >= w && v >= w {
+                        lines.push(Line { u: w, v: w, cap: f64::INFINITY });
+                    } else {
+                        splits.push((w - u) / (v - u));
+                        lines.push(Line { u, v, cap: w });
+                    }
+                }
+            }
+        }
+        if lines.is_empty() {
+            continue;
+        }
+        if lines.len() == 1 && splits.is_empty() {
+            if !sink.piece(l, r, lines[0].u, lines[0].v) {
+                return;
+            }
+            continue;
+        }
+        // Few split points: insertion sort.
+        for a in 1..splits.len() {
+            let mut b = a;
+            while b > 0 && splits[b - 1] > splits[b] {
+                splits.swap(b - 1, b);
+                b -= 1;
+            }
+        }
+        let h = r - l;
+        let mut ta = 0.0;
+        for k in 0..=splits.len() {
+            let tb = if k < splits.len() { splits[k] } else { 1.0 };
+            if tb <= ta {
+                continue;
+            }
+            let xa = l + h * ta;
+            let xb = if k < splits.len() { l + h * tb } else { r };
+            let go = match ctx.agg {
+                AggregationMethod::Sum => {
+                    let (fa, fb) = lines.iter().fold((0.0, 0.0), |(a, b), ln| (a + ln.at(ta), b + ln.at(tb)));
+                    sink.piece(xa, xb, fa, fb)
+                }
+                _ => envelope(lines, ta, tb, xa, xb, sink),
+            };
+            if !go {
+                return;
+            }
+            ta = tb;
+        }
+    }
+}
+
+/// Upper envelope of lines on [xa, xb] (each linear there), emitted as pieces.
+fn envelope<S: Sink>(lines: &[Line], ta: f64, tb: f64, xa: f64, xb: f64, sink: &mut S) -> bool {
+    let val = |j: usize| (lines[j].at(ta), lines[j].at(tb));
+    let (mut ca, mut cb) = val(0);
+    for j in 1..lines.len() {
+        let (a, b) = val(j);
+        if a > ca || (a == ca && b > cb) {
+            ca = a;
+            cb = b;
+        }
+    }
+    let mut s = 0.0;
+    loop {
+        let slope = cb - ca;
+        let (mut best, mut next, mut next_slope) = (1.0, usize::MAX, f64::NEG_INFINITY);
+        for j in 0..lines.len() {
+            let (a, b) = val(j);
+            let sj = b - a;
+            if sj > slope {
+                let t = (ca - a) / (sj - slope);
+                if t > s && (t < best || (t == best && sj > next_slope)) {
+                    best = t;
+                    next = j;
+                    next_slope = sj;
+                }
+            }
+        }
+        let x0 = xa + (xb - xa) * s;
+        let x1 = if next == usize::MAX { xb } else { xa + (xb - xa) * best };
+        let f1 = if next == usize::MAX { cb } else { ca + slope * best };
+        if x1 > x0 && !sink.piece(x0, x1, ca + slope * s, f1) {
+            return false;
+        }
+        if next == usize::MAX {
+            return true;
+        }
+        s = best;
+        (ca, cb) = val(next);
+    }
+}
+
+fn linear(ctx: &Ctx<'_>, ws: &mut Workspace, knots: &[f64], seg: &[(f64, f64)]) -> Option<f64> {
+    match ctx.defuzz {
+        Defuzzifier::Centroid => {
+            let mut s = AreaMoment { area: 0.0, moment: 0.0 };
+            linear_pieces(ctx, ws, knots, seg, &mut s);
+            (s.area > 0.0).then(|| s.moment / s.area)
+        }
+        Defuzzifier::Bisector => {
+            let mut s = AreaMoment { area: 0.0, moment: 0.0 };
+            linear_pieces(ctx, ws, knots, seg, &mut s);
+            if s.area <= 0.0 {
+                return None;
+            }
+            let mut b = Bisect { target: 0.5 * s.area, cum: 0.0, found: None, last: ctx.hi };
+            linear_pieces(ctx, ws, knots, seg, &mut b);
+            Some(b.found.unwrap_or(b.last))
+        }
+        _ => {
+            let mut t = Top(0.0);
+            linear_pieces(ctx, ws, knots, seg, &mut t);
+            if t.0 <= 0.0 {
+                return None;
+            }
+            let mut a = Argmax { top: t.0, set: MaxSet::new() };
+            linear_pieces(ctx, ws, knots, seg, &mut a);
+            a.set.result(ctx.defuzz)
+        }
+    }
+}
+
+// ---------------------------------------------------------------- adaptive quadrature
+
+/// Buffers of the quadrature path (empty when no output of the engine uses it).
+#[derive(Debug, Clone)]
+pub(crate) struct QuadBuffers {
+    panels: Vec<(f64, f64, f64)>,
+    stack: Vec<(f64, f64, f64, f64, u32)>,
+    samples: Vec<(f64, f64)>,
+    peaks: Vec<(usize, f64, f64)>,
+}
+
+impl QuadBuffers {
+    pub fn new(used: bool, splits: usize) -> Self {
+        if !used {
+            return Self { panels: Vec::new(), stack: Vec::new(), samples: Vec::new(), peaks: Vec::new() };
+        }
+        Self {
+            panels: Vec::with_capacity(QUAD_MAX_PANELS + 2),
+            stack: Vec::with_capacity(2 * QUAD_MAX_DEPTH as usize + 8),
+            samples: Vec::with_capacity(MAXSET_SAMPLES + 9 * splits + 2),
+            peaks: Vec::with_capacity(MAX_PEAKS),
+        }
+    }
+}
+
+fn quadrature(ctx: &Ctx<'_>, ws: &mut Workspace, knots: &[f64], seg: Option<&[(f64, f64)]>) -> Option<f64> {
+    // Panel boundaries: the knots, plus the clip points of piecewise-linear terms, so that
+    // every panel holds a polynomial (exact for Gauss–Legendre) when all terms are linear.
+    let splits = &mut ws.splits;
+    splits.clear();
+    splits.extend_from_slice(knots);
+    if let (Some(seg), ImplicationMethod::Min) = (seg, ctx.imp) {
+        let nseg = knots.len() - 1;
+        for &(w, p) in &ws.contrib {
+            for i in 0..nseg {
+                let (u, v) = seg[p * nseg + i];
+                if (u < w && v > w) || (u > w && v < w) {
+                    let t = (w - u) / (v - u);
+                    splits.push(knots[i] + t * (knots[i + 1] - knots[i]));
+                }
+            }
+        }
+        splits.sort_unstable_by(f64::total_cmp);
+        splits.dedup();
+    }
+    let contrib = &ws.contrib;
+    let f = |y: f64| {
+        let mut acc = 0.0;
+        for &(w, p) in contrib {
+            acc = aggregate(ctx.agg, acc, implication(ctx.imp, w, ctx.pseudo[p].eval(y)));
+        }
+        acc
+    };
+    let scale = match ctx.agg {
+        AggregationMethod::Sum => contrib.iter().map(|c| c.0).sum::<f64>(),
+        _ => contrib.iter().map(|c| c.0).fold(0.0, f64::max),
+    };
+    let qb = &mut ws.quad;
+    match ctx.defuzz {
+        Defuzzifier::Centroid | Defuzzifier::Bisector => {
+            let record = ctx.defuzz == Defuzzifier::Bisector;
+            let (area, moment) = adaptive(ctx, &f, splits, scale, record, qb);
+            if area <= 0.0 {
+                return None;
+            }
+            if !record {
+                return Some(moment / area);
+            }
+            let target = 0.5 * area;
+            let mut cum = 0.0;
+            for &(a, b, ar) in &qb.panels {
+                if cum + ar >= target {
+                    return Some(solve_partial_area(ctx.gl, &f, a, b, target - cum, ar, area));
+                }
+                cum += ar;
+            }
+            qb.panels.last().map(|p| p.1)
+        }
+        _ => max_set(ctx, &f, splits, qb),
+    }
+}
+
+fn adaptive(ctx: &Ctx<'_>, f: &impl Fn(f64) -> f64, splits: &[f64], scale: f64, record: bool, qb: &mut QuadBuffers) -> (f64, f64) {
+    let gl = ctx.gl;
+    let tol = 1e-13 * scale.max(f64::MIN_POSITIVE);
+    let xscale = ctx.lo.abs().max(ctx.hi.abs()).max(1e-300);
+    let (mut area, mut moment) = (0.0, 0.0);
+    let mut accepted = 0usize;
+    qb.panels.clear();
+    for w in splits.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        if b <= a {
+            continue;
+        }
+        let whole = gl.area_moment(a, b, f);
+        qb.stack.clear();
+        qb.stack.push((a, b, whole.0, whole.1, 0));
+        while let Some((a, b, wa, wm, depth)) = qb.stack.pop() {
+            let m = 0.5 * (a + b);
+            let l = gl.area_moment(a, m, f);
+            let r = gl.area_moment(m, b, f);
+            let err = (wa - (l.0 + r.0)).abs() + (wm - (l.1 + r.1)).abs() / xscale;
+            if err <= tol * (b - a) || depth >= QUAD_MAX_DEPTH || accepted + 2 > QUAD_MAX_PANELS || m <= a || m >= b {
+                area += l.0 + r.0;
+                moment += l.1 + r.1;
+                accepted += 2;
+                if record {
+                    qb.panels.push((a, m, l.0));
+                    qb.panels.push((m, b, r.0));
+                }
+            } else {
+                qb.stack.push((m, b, r.0, r.1, depth + 1));
+                qb.stack.push((a, m, l.0, l.1, depth + 1));
+            }
+        }
+    }
+    (area, moment)
+}
+
+/// x in [a, b] with ∫_a^x f = t, by Newton steps on exact panel integrals, kept in a bracket.
+fn solve_partial_area(gl: &GaussLegendre, f: &impl Fn(f64) -> f64, a: f64, b: f64, t: f64, panel: f64, total: f64) -> f64 {
+    let (mut lo, mut hi) = (a, b);
+    let mut x = if panel > 0.0 { a + (b - a) * (t / panel).clamp(0.0, 1.0) } else { a };
+    for _ in 0..100 {
+        let g = gl.area_moment(a, x, f).0 - t;
+        if g.abs() <= 1e-16 * total {
+            break;
+        }
+        if g > 0.0 {
+            hi = x;
+        } else {
+            lo = x;
+        }
+        let fx = f(x);
+        let newton = x - g / fx;
+        x = if fx > 0.0 && newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+        if hi - lo <= 4.0 * f64::EPSILON * (lo.abs().max(hi.abs()).max(f64::MIN_POSITIVE)) {
+            break;
+        }
+    }
+    x
+}
+
+fn golden_max(f: &impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> (f64, f64) {
+    let inv = 0.5 * (5f64.sqrt() - 1.0);
+    let mut c = b - inv * (b - a);
+    let mut d = a + inv * (b - a);
+    let (mut fc, mut fd) = (f(c), f(d));
+    for _ in 0..200 {
+        if b - a <= 4.0 * f64::EPSILON * a.abs().max(b.abs()).max(f64::MIN_POSITIVE) {
+            break;
+        }
+        if fc >= fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - inv * (b - a);
+            fc = f(c);
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + inv * (b - a);
+            fd = f(d);
+        }
+    }
+    if fc >= fd { (c, fc) } else { (d, fd) }
+}
+
+/// Boundary of {f >= level} between `out` (below) and `inside` (at or above).
+fn level_edge(f: &impl Fn(f64) -> f64, mut out: f64, mut inside: f64, level: f64) -> f64 {
+    for _ in 0..200 {
+        let m = 0.5 * (out + inside);
+        if m == out || m == inside {
+            break;
+        }
+        if f(m) >= level {
+            inside = m;
+        } else {
+            out = m;
+        }
+    }
+    inside
+}
+
+/// The set where a general aggregate is maximal: dense samples between the panel boundaries,
+/// local maxima refined by golden-section search, plateau edges by bisection on
+/// {f >= max (1 - 1e-12)}.
+fn max_set(ctx: &Ctx<'_>, f: &impl Fn(f64) -> f64, splits: &[f64], qb: &mut QuadBuffers) -> Option<f64> {
+    let range = ctx.hi - ctx.lo;
+    let s = &mut qb.samples;
+    s.clear();
+    for w in splits.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        if b <= a {
+            continue;
+        }
+        let n = ((MAXSET_SAMPLES as f64 * (b - a) / range).ceil() as usize).max(8);
+        for j in 0..n {
+            let x = a + (b - a) * (j as f64 / n as f64);
+            s.push((x, f(x)));
+        }
+    }
+    s.push((ctx.hi, f(ctx.hi)));
+    let mut top = s.iter().map(|p| p.1).fold(0.0, f64::max);
+    qb.peaks.clear();
+    for i in 1..s.len().saturating_sub(1) {
+        let (l, c, r) = (s[i - 1].1, s[i].1, s[i + 1].1);
+        if c > 0.0 && c >= l && c >= r && !(c == l && c == r) && qb.peaks.len() < MAX_PEAKS {
+            let (x, fx) = golden_max(f, s[i - 1].0, s[i + 1].0);
+            let (x, fx) = if fx >= c { (x, fx) } else { (s[i].0, c) };
+            top = top.max(fx);
+            qb.peaks.push((i, x, fx));
+        }
+    }
+    if top <= 0.0 {
+        return None;
+    }
+    let level = top - 1e-12 * top;
+    let mut set = MaxSet::new();
+    let mut i = 0;
+    while i < s.len() {
+        if s[i].1 >= level {
+            let start = i;
+            while i + 1 < s.len() && s[i + 1].1 >= level {
+                i += 1;
+            }
+            let l = if start > 0 { level_edge(f, s[start - 1].0, s[start].0, level) } else { s[start].0 };
+            let r = if i + 1 < s.len() { level_edge(f, s[i + 1].0, s[i].0, level) } else { s[i].0 };
+            set.interval(l, r);
+        }
+        i += 1;
+    }
+    for &(i, x, fx) in &qb.peaks {
+        // A peak between samples that all fall below the level is a point of the set.
+        if fx >= level && s[i].1 < level {
+            set.point(x);
+        }
+    }
+    set.result(ctx.defuzz)
+}

@@ -1,0 +1,467 @@
+//! Membership functions with MATLAB's definitions, parameter order and degenerate cases, and
+//! the Sugeno output functions.
+//!
+//! The definitions follow the Fuzzy Logic Toolbox reference pages and the toolbox's own C
+//! evaluator (`fis.c`): e.g. `trimf` with `a == b` is 1 at `x == a`, `smf`/`zmf` with `a >= b`
+//! are steps at `(a + b) / 2`, `gauss2mf` is the product of a left and a right Gaussian
+//! shoulder, `dsigmf` is the absolute difference of two sigmoids.
+
+use crate::FuzzyError;
+
+/// A type-1 membership function, validated. Parameters are in MATLAB's order.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum MembershipFunction {
+    /// `trimf [a b c]`, `a <= b <= c`.
+    Triangular { a: f64, b: f64, c: f64 },
+    /// `trapmf [a b c d]`, `a <= b`, `c <= d` (`b > c` gives a triangle whose top is below 1).
+    Trapezoidal { a: f64, b: f64, c: f64, d: f64 },
+    /// `gaussmf [sigma c]`, `sigma != 0`.
+    Gaussian { sigma: f64, c: f64 },
+    /// `gauss2mf [sigma1 c1 sigma2 c2]`: left shoulder for `x < c1`, right for `x > c2`, product.
+    Gaussian2 { sigma1: f64, c1: f64, sigma2: f64, c2: f64 },
+    /// `gbellmf [a b c]`: `1 / (1 + |(x - c) / a|^(2b))`, `a != 0`.
+    GeneralizedBell { a: f64, b: f64, c: f64 },
+    /// `sigmf [a c]`: `1 / (1 + exp(-a (x - c)))`.
+    Sigmoid { a: f64, c: f64 },
+    /// `dsigmf [a1 c1 a2 c2]`: `|sig1 - sig2|`.
+    DifferenceSigmoid { a1: f64, c1: f64, a2: f64, c2: f64 },
+    /// `psigmf [a1 c1 a2 c2]`: `sig1 * sig2`.
+    ProductSigmoid { a1: f64, c1: f64, a2: f64, c2: f64 },
+    /// `zmf [a b]` (spline Z; a step down at `(a + b) / 2` when `a >= b`).
+    ZShaped { a: f64, b: f64 },
+    /// `smf [a b]` (spline S; a step up at `(a + b) / 2` when `a >= b`).
+    SShaped { a: f64, b: f64 },
+    /// `pimf [a b c d]` = `smf [a b] * zmf [c d]`.
+    PiShaped { a: f64, b: f64, c: f64, d: f64 },
+    /// `linsmf [a b]`, `a <= b` (a step up at `a` when `a == b`).
+    LinearS { a: f64, b: f64 },
+    /// `linzmf [a b]`, `a <= b` (a step down at `a` when `a == b`).
+    LinearZ { a: f64, b: f64 },
+}
+
+/// The MATLAB names of the supported membership functions, for error messages.
+pub const MF_TYPES: &str = "trimf, trapmf, gaussmf, gauss2mf, gbellmf, sigmf, dsigmf, psigmf, zmf, smf, pimf, linsmf, linzmf";
+
+#[inline]
+fn sig(a: f64, c: f64, x: f64) -> f64 {
+    1.0 / (1.0 + (-a * (x - c)).exp())
+}
+
+#[inline]
+fn smf(a: f64, b: f64, x: f64) -> f64 {
+    if a >= b {
+        return if x >= (a + b) / 2.0 { 1.0 } else { 0.0 };
+    }
+    if x <= a {
+        0.0
+    } else if x <= (a + b) / 2.0 {
+        let t = (x - a) / (b - a);
+        2.0 * t * t
+    } else if x <= b {
+        let t = (b - x) / (b - a);
+        1.0 - 2.0 * t * t
+    } else {
+        1.0
+    }
+}
+
+#[inline]
+fn zmf(a: f64, b: f64, x: f64) -> f64 {
+    if a >= b {
+        return if x <= (a + b) / 2.0 { 1.0 } else { 0.0 };
+    }
+    if x <= a {
+        1.0
+    } else if x <= (a + b) / 2.0 {
+        let t = (x - a) / (b - a);
+        1.0 - 2.0 * t * t
+    } else if x <= b {
+        let t = (b - x) / (b - a);
+        2.0 * t * t
+    } else {
+        0.0
+    }
+}
+
+impl MembershipFunction {
+    /// Build from a MATLAB type name and parameters, checking count and constraints.
+    /// `variable` and `term` only label errors.
+    pub fn from_matlab(
+        mf_type: &str,
+        params: &[f64],
+        variable: &str,
+        term: &str,
+    ) -> Result<Self, FuzzyError> {
+        let expected = match mf_type {
+            "trimf" | "gbellmf" => 3,
+            "trapmf" | "gauss2mf" | "dsigmf" | "psigmf" | "pimf" => 4,
+            "gaussmf" | "sigmf" | "zmf" | "smf" | "linsmf" | "linzmf" => 2,
+            _ => {
+                return Err(FuzzyError::UnknownMembershipFunction {
+                    variable: variable.to_string(),
+                    term: term.to_string(),
+                    mf_type: mf_type.to_string(),
+                    expected: MF_TYPES,
+                });
+            }
+        };
+        if params.len() != expected {
+            return Err(FuzzyError::ParameterCount {
+                variable: variable.to_string(),
+                term: term.to_string(),
+                mf_type: mf_type.to_string(),
+                expected,
+                found: params.len(),
+            });
+        }
+        let invalid = |reason: &'static str| FuzzyError::InvalidParameters {
+            variable: variable.to_string(),
+            term: term.to_string(),
+            mf_type: mf_type.to_string(),
+            params: params.to_vec(),
+            reason,
+        };
+        if params.iter().any(|p| !p.is_finite()) {
+            return Err(invalid("every parameter must be finite"));
+        }
+        let p = params;
+        let mf = match mf_type {
+            "trimf" => {
+                if !(p[0] <= p[1] && p[1] <= p[2]) {
+                    return Err(invalid("trimf needs a <= b <= c"));
+                }
+                Self::Triangular { a: p[0], b: p[1], c: p[2] }
+            }
+            "trapmf" => {
+                if !(p[0] <= p[1] && p[2] <= p[3]) {
+                    return Err(invalid("trapmf needs a <= b and c <= d"));
+                }
+                Self::Trapezoidal { a: p[0], b: p[1], c: p[2], d: p[3] }
+            }
+            "gaussmf" => {
+                if p[0] == 0.0 {
+                    return Err(invalid("gaussmf needs sigma != 0"));
+                }
+                Self::Gaussian { sigma: p[0], c: p[1] }
+            }
+            "gauss2mf" => {
+                if p[0] == 0.0 || p[2] == 0.0 {
+                    return Err(invalid("gauss2mf needs sigma1 != 0 and sigma2 != 0"));
+                }
+                Self::Gaussian2 { sigma1: p[0], c1: p[1], sigma2: p[2], c2: p[3] }
+            }
+            "gbellmf" => {
+                if p[0] == 0.0 {
+                    return Err(invalid("gbellmf needs a != 0"));
+                }
+                Self::GeneralizedBell { a: p[0], b: p[1], c: p[2] }
+            }
+            "sigmf" => Self::Sigmoid { a: p[0], c: p[1] },
+            "dsigmf" => Self::DifferenceSigmoid { a1: p[0], c1: p[1], a2: p[2], c2: p[3] },
+            "psigmf" => Self::ProductSigmoid { a1: p[0], c1: p[1], a2: p[2], c2: p[3] },
+            "zmf" => Self::ZShaped { a: p[0], b: p[1] },
+            "smf" => Self::SShaped { a: p[0], b: p[1] },
+            "pimf" => Self::PiShaped { a: p[0], b: p[1], c: p[2], d: p[3] },
+            "linsmf" => {
+                if p[0] > p[1] {
+                    return Err(invalid("linsmf needs a <= b"));
+                }
+                Self::LinearS { a: p[0], b: p[1] }
+            }
+            "linzmf" => {
+                if p[0] > p[1] {
+                    return Err(invalid("linzmf needs a <= b"));
+                }
+                Self::LinearZ { a: p[0], b: p[1] }
+            }
+            _ => unreachable!("type names were matched above"),
+        };
+        Ok(mf)
+    }
+
+    /// MATLAB's name of this function.
+    pub fn matlab_name(&self) -> &'static str {
+        match self {
+            Self::Triangular { .. } => "trimf",
+            Self::Trapezoidal { .. } => "trapmf",
+            Self::Gaussian { .. } => "gaussmf",
+            Self::Gaussian2 { .. } => "gauss2mf",
+            Self::GeneralizedBell { .. } => "gbellmf",
+            Self::Sigmoid { .. } => "sigmf",
+            Self::DifferenceSigmoid { .. } => "dsigmf",
+            Self::ProductSigmoid { .. } => "psigmf",
+            Self::ZShaped { .. } => "zmf",
+            Self::SShaped { .. } => "smf",
+            Self::PiShaped { .. } => "pimf",
+            Self::LinearS { .. } => "linsmf",
+            Self::LinearZ { .. } => "linzmf",
+        }
+    }
+
+    /// Parameters in MATLAB's order.
+    pub fn params(&self) -> Vec<f64> {
+        match *self {
+            Self::Triangular { a, b, c } | Self::GeneralizedBell { a, b, c } => vec![a, b, c],
+            Self::Trapezoidal { a, b, c, d } | Self::PiShaped { a, b, c, d } => vec![a, b, c, d],
+            Self::Gaussian { sigma, c } => vec![sigma, c],
+            Self::Gaussian2 { sigma1, c1, sigma2, c2 } => vec![sigma1, c1, sigma2, c2],
+            Self::Sigmoid { a, c } => vec![a, c],
+            Self::DifferenceSigmoid { a1, c1, a2, c2 } | Self::ProductSigmoid { a1, c1, a2, c2 } => {
+                vec![a1, c1, a2, c2]
+            }
+            Self::ZShaped { a, b }
+            | Self::SShaped { a, b }
+            | Self::LinearS { a, b }
+            | Self::LinearZ { a, b } => vec![a, b],
+        }
+    }
+
+    /// Membership degree at `x`.
+    #[inline]
+    pub fn eval(&self, x: f64) -> f64 {
+        match *self {
+            Self::Triangular { a, b, c } => {
+                if a == b && b == c {
+                    if x == a { 1.0 } else { 0.0 }
+                } else if a == b {
+                    if b <= x && x <= c { (c - x) / (c - b) } else { 0.0 }
+                } else if b == c {
+                    if a <= x && x <= b { (x - a) / (b - a) } else { 0.0 }
+                } else {
+                    ((x - a) / (b - a)).min((c - x) / (c - b)).max(0.0)
+                }
+            }
+            Self::Trapezoidal { a, b, c, d } => {
+                let y1 = if b <= x {
+                    1.0
+                } else if x < a {
+                    0.0
+                } else {
+                    // a <= x < b, so a != b here.
+                    (x - a) / (b - a)
+                };
+                let y2 = if x <= c {
+                    1.0
+                } else if d < x {
+                    0.0
+                } else {
+                    (d - x) / (d - c)
+                };
+                y1.min(y2)
+            }
+            Self::Gaussian { sigma, c } => {
+                let t = (x - c) / sigma;
+                (-t * t / 2.0).exp()
+            }
+            Self::Gaussian2 { sigma1, c1, sigma2, c2 } => {
+                let left = if x >= c1 {
+                    1.0
+                } else {
+                    let t = (x - c1) / sigma1;
+                    (-t * t / 2.0).exp()
+                };
+                let right = if x <= c2 {
+                    1.0
+                } else {
+                    let t = (x - c2) / sigma2;
+                    (-t * t / 2.0).exp()
+                };
+                left * right
+            }
+            Self::GeneralizedBell { a, b, c } => {
+                let t = (x - c) / a;
+                let t2 = t * t;
+                if t2 == 0.0 && b == 0.0 {
+                    0.5
+                } else if t2 == 0.0 && b < 0.0 {
+                    0.0
+                } else {
+                    1.0 / (1.0 + t2.powf(b))
+                }
+            }
+            Self::Sigmoid { a, c } => sig(a, c, x),
+            Self::DifferenceSigmoid { a1, c1, a2, c2 } => (sig(a1, c1, x) - sig(a2, c2, x)).abs(),
+            Self::ProductSigmoid { a1, c1, a2, c2 } => sig(a1, c1, x) * sig(a2, c2, x),
+            Self::ZShaped { a, b } => zmf(a, b, x),
+            Self::SShaped { a, b } => smf(a, b, x),
+            Self::PiShaped { a, b, c, d } => smf(a, b, x) * zmf(c, d, x),
+            Self::LinearS { a, b } => {
+                if x < a {
+                    0.0
+                } else if x >= b {
+                    1.0
+                } else {
+                    (x - a) / (b - a)
+                }
+            }
+            Self::LinearZ { a, b } => {
+                if x < a {
+                    1.0
+                } else if x >= b {
+                    0.0
+                } else {
+                    (b - x) / (b - a)
+                }
+            }
+        }
+    }
+
+    /// True when the function is piecewise linear between its [`Self::knots`], so that its
+    /// integrals can be taken exactly segment by segment.
+    pub fn is_piecewise_linear(&self) -> bool {
+        matches!(
+            self,
+            Self::Triangular { .. } | Self::Trapezoidal { .. } | Self::LinearS { .. } | Self::LinearZ { .. }
+        )
+    }
+
+    /// Points where the function is not smooth (kinks, jumps, spline joins) or, for smooth bell
+    /// shapes, its peak. Between consecutive knots a piecewise-linear function is linear.
+    pub fn knots(&self, out: &mut Vec<f64>) {
+        match *self {
+            Self::Triangular { a, b, c } => out.extend([a, b, c]),
+            Self::Trapezoidal { a, b, c, d } => {
+                out.extend([a, b, c, d]);
+                if b > c && b > a && d > c {
+                    // The rising and falling ramps cross below 1: that corner is a knot too.
+                    let (r, f) = (b - a, d - c);
+                    out.push((a * f + d * r) / (f + r));
+                }
+            }
+            Self::Gaussian { c, .. } | Self::GeneralizedBell { c, .. } => out.push(c),
+            Self::Gaussian2 { c1, c2, .. } => out.extend([c1, c2]),
+            Self::Sigmoid { .. } | Self::DifferenceSigmoid { .. } | Self::ProductSigmoid { .. } => {}
+            Self::ZShaped { a, b } | Self::SShaped { a, b } => out.extend([a, (a + b) / 2.0, b]),
+            Self::PiShaped { a, b, c, d } => out.extend([a, (a + b) / 2.0, b, c, (c + d) / 2.0, d]),
+            Self::LinearS { a, b } | Self::LinearZ { a, b } => out.extend([a, b]),
+        }
+    }
+
+    /// For a piecewise-linear function and an interval `(l, r)` that contains no knot, the
+    /// one-sided limits at `l` (from the right) and at `r` (from the left) of the linear piece
+    /// covering it. `None` for functions that are not piecewise linear.
+    pub fn linear_piece(&self, l: f64, r: f64) -> Option<(f64, f64)> {
+        let m = 0.5 * (l + r);
+        let ramp_up = |a: f64, b: f64, x: f64| (x - a) / (b - a);
+        let ramp_down = |c: f64, d: f64, x: f64| (d - x) / (d - c);
+        match *self {
+            Self::Triangular { a, b, c } => Some(if m <= a || m >= c {
+                (0.0, 0.0)
+            } else if m < b {
+                (ramp_up(a, b, l), ramp_up(a, b, r))
+            } else {
+                (ramp_down(b, c, l), ramp_down(b, c, r))
+            }),
+            Self::Trapezoidal { a, b, c, d } => {
+                let rise = |x: f64| {
+                    if m >= b {
+                        1.0
+                    } else if m <= a {
+                        0.0
+                    } else {
+                        ramp_up(a, b, x)
+                    }
+                };
+                let fall = |x: f64| {
+                    if m <= c {
+                        1.0
+                    } else if m >= d {
+                        0.0
+                    } else {
+                        ramp_down(c, d, x)
+                    }
+                };
+                // Without a knot inside, one of the two ramps is the smaller on the whole interval.
+                let (r1, f1) = (rise(m), fall(m));
+                Some(if r1 <= f1 { (rise(l), rise(r)) } else { (fall(l), fall(r)) })
+            }
+            Self::LinearS { a, b } => Some(if m <= a {
+                (0.0, 0.0)
+            } else if m >= b {
+                (1.0, 1.0)
+            } else {
+                (ramp_up(a, b, l), ramp_up(a, b, r))
+            }),
+            Self::LinearZ { a, b } => Some(if m <= a {
+                (1.0, 1.0)
+            } else if m >= b {
+                (0.0, 0.0)
+            } else {
+                (ramp_down(a, b, l), ramp_down(a, b, r))
+            }),
+            _ => None,
+        }
+    }
+}
+
+/// A Sugeno (zero- or first-order) output function.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SugenoOutput {
+    /// `constant [c]`.
+    Constant(f64),
+    /// `linear [p1 .. pn c]`: `p · x + c`, one coefficient per input then the constant.
+    Linear(Vec<f64>),
+}
+
+impl SugenoOutput {
+    /// Build from a MATLAB type name (`constant` or `linear`) and parameters.
+    pub fn from_matlab(
+        mf_type: &str,
+        params: &[f64],
+        num_inputs: usize,
+        variable: &str,
+        term: &str,
+    ) -> Result<Self, FuzzyError> {
+        let expected = match mf_type {
+            "constant" => 1,
+            "linear" => num_inputs + 1,
+            _ => {
+                return Err(FuzzyError::UnknownMembershipFunction {
+                    variable: variable.to_string(),
+                    term: term.to_string(),
+                    mf_type: mf_type.to_string(),
+                    expected: "constant, linear",
+                });
+            }
+        };
+        if params.len() != expected {
+            return Err(FuzzyError::ParameterCount {
+                variable: variable.to_string(),
+                term: term.to_string(),
+                mf_type: mf_type.to_string(),
+                expected,
+                found: params.len(),
+            });
+        }
+        if params.iter().any(|p| !p.is_finite()) {
+            return Err(FuzzyError::InvalidParameters {
+                variable: variable.to_string(),
+                term: term.to_string(),
+                mf_type: mf_type.to_string(),
+                params: params.to_vec(),
+                reason: "every parameter must be finite",
+            });
+        }
+        Ok(if mf_type == "constant" {
+            Self::Constant(params[0])
+        } else {
+            Self::Linear(params.to_vec())
+        })
+    }
+
+    /// The rule output at inputs `x`.
+    #[inline]
+    pub fn eval(&self, x: &[f64]) -> f64 {
+        match self {
+            Self::Constant(c) => *c,
+            Self::Linear(p) => {
+                let n = p.len() - 1;
+                let mut acc = 0.0;
+                for (xi, pi) in x.iter().zip(&p[..n]) {
+                    acc += xi * pi;
+                }
+                acc + p[n]
+            }
+        }
+    }
+}

@@ -1,0 +1,171 @@
+//! Engine options: how output sets are integrated and what happens at the edges.
+
+use std::fmt;
+use std::str::FromStr;
+
+use crate::FuzzyError;
+
+/// How Mamdani output sets are defuzzified. Sugeno systems ignore it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Resolution {
+    /// No sampling: piecewise-linear aggregates are integrated piece by piece in closed form
+    /// (max and sum aggregation of trimf/trapmf/linsmf/linzmf consequents); everything else by
+    /// adaptive Gauss–Legendre quadrature split at the terms' knots. See `docs/fuzzy.md`.
+    #[default]
+    Exact,
+    /// N evenly spaced points, both range ends included (MATLAB `evalfis`; N = 101 there).
+    Matlab(usize),
+    /// N equal cells, the aggregate taken at each cell's midpoint (fuzzylite's sampling).
+    Midpoint(usize),
+}
+
+/// Largest sample count accepted by `matlab:N` and `midpoint:N`.
+pub const MAX_SAMPLES: usize = 1_000_000;
+
+impl FromStr for Resolution {
+    type Err = FuzzyError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let bad = || FuzzyError::InvalidResolution { text: s.to_string() };
+        let t = s.trim();
+        if t == "exact" {
+            return Ok(Self::Exact);
+        }
+        if t == "matlab" {
+            return Ok(Self::Matlab(101));
+        }
+        let (kind, n) = t.split_once(':').ok_or_else(bad)?;
+        let n: usize = n.trim().parse().map_err(|_| bad())?;
+        let r = match kind.trim() {
+            "matlab" if n >= 2 => Self::Matlab(n),
+            "midpoint" if n >= 1 => Self::Midpoint(n),
+            _ => return Err(bad()),
+        };
+        if n > MAX_SAMPLES {
+            return Err(bad());
+        }
+        Ok(r)
+    }
+}
+
+impl fmt::Display for Resolution {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Exact => f.write_str("exact"),
+            Self::Matlab(n) => write!(f, "matlab:{n}"),
+            Self::Midpoint(n) => write!(f, "midpoint:{n}"),
+        }
+    }
+}
+
+/// What to do with an input outside its variable's range.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum OutOfRange {
+    /// Use the nearest range end (and report the input in [`crate::Evaluation`]).
+    #[default]
+    Clamp,
+    /// Fail the evaluation with [`FuzzyError::InputOutOfRange`].
+    Error,
+    /// Evaluate the membership functions at the value as given, which is what MATLAB's
+    /// `evalfis` does (it only warns). Still reported in [`crate::Evaluation`].
+    Unclamped,
+}
+
+impl FromStr for OutOfRange {
+    type Err = FuzzyError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim() {
+            "clamp" => Ok(Self::Clamp),
+            "error" => Ok(Self::Error),
+            "unclamped" => Ok(Self::Unclamped),
+            _ => Err(FuzzyError::InvalidOutOfRange { text: s.to_string() }),
+        }
+    }
+}
+
+impl fmt::Display for OutOfRange {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Self::Clamp => "clamp",
+            Self::Error => "error",
+            Self::Unclamped => "unclamped",
+        })
+    }
+}
+
+/// Options fixed when an [`crate::Engine`] is built.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct EngineOptions {
+    pub resolution: Resolution,
+    pub out_of_range: OutOfRange,
+    /// Value of output `k` when no rule fires for it or its output set is empty. `None` (and
+    /// outputs past the end of the vector) take MATLAB's choice, the middle of the range.
+    pub output_defaults: Vec<Option<f64>>,
+}
+
+impl EngineOptions {
+    /// Set the fallback value of output `index`.
+    pub fn with_output_default(mut self, index: usize, value: f64) -> Self {
+        if self.output_defaults.len() <= index {
+            self.output_defaults.resize(index + 1, None);
+        }
+        self.output_defaults[index] = Some(value);
+        self
+    }
+}
+
+/// A set of variable indices (inputs or outputs), at most [`crate::MAX_VARIABLES`]. `Copy`.
+#[derive(Clone, Copy, Default, PartialEq, Eq, Hash)]
+pub struct VarSet(u64);
+
+impl VarSet {
+    #[inline]
+    pub(crate) fn insert(&mut self, i: usize) {
+        self.0 |= 1u64 << i;
+    }
+    /// A set holding `0..n`.
+    pub(crate) fn first_n(n: usize) -> Self {
+        Self(if n >= 64 { u64::MAX } else { (1u64 << n) - 1 })
+    }
+    pub fn contains(&self, i: usize) -> bool {
+        i < 64 && self.0 & (1u64 << i) != 0
+    }
+    pub fn is_empty(&self) -> bool {
+        self.0 == 0
+    }
+    pub fn len(&self) -> usize {
+        self.0.count_ones() as usize
+    }
+    pub fn union(self, other: Self) -> Self {
+        Self(self.0 | other.0)
+    }
+    /// Indices in increasing order.
+    pub fn iter(&self) -> impl Iterator<Item = usize> + '_ {
+        let bits = self.0;
+        (0..64).filter(move |i| bits & (1u64 << i) != 0)
+    }
+}
+
+impl fmt::Debug for VarSet {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_set().entries(self.iter()).finish()
+    }
+}
+
+/// What happened during one evaluation besides the numbers. Small and `Copy`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Evaluation {
+    /// Inputs outside their range: clamped under [`OutOfRange::Clamp`], used as given under
+    /// [`OutOfRange::Unclamped`].
+    pub out_of_range_inputs: VarSet,
+    /// Outputs for which no rule fired (every firing strength zero); they hold their default.
+    pub no_rule_fired: VarSet,
+    /// Outputs whose rules fired but whose aggregated set has zero area or height; default too.
+    pub empty_output_set: VarSet,
+}
+
+impl Evaluation {
+    /// Outputs that hold their default value instead of a defuzzified one.
+    pub fn fallback_outputs(&self) -> VarSet {
+        self.no_rule_fired.union(self.empty_output_set)
+    }
+}

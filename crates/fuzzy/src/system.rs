@@ -1,0 +1,196 @@
+//! `FuzzySystem`: plain data mirroring a MATLAB .fis file, and the typed method names.
+
+use std::fmt;
+use std::str::FromStr;
+
+/// Mamdani or Sugeno.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SystemType {
+    Mamdani,
+    Sugeno,
+}
+
+impl SystemType {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Mamdani => "mamdani",
+            Self::Sugeno => "sugeno",
+        }
+    }
+}
+
+macro_rules! method_enum {
+    ($(#[$meta:meta])* $name:ident, $kind:literal, $expected:literal, { $($variant:ident => $text:literal),+ $(,)? }) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        pub enum $name { $($variant),+ }
+
+        impl $name {
+            /// What the method is called in a .fis file.
+            pub fn as_str(self) -> &'static str {
+                match self { $(Self::$variant => $text),+ }
+            }
+            #[allow(dead_code)]
+            pub(crate) const KIND: &'static str = $kind;
+        }
+
+        impl FromStr for $name {
+            type Err = crate::FuzzyError;
+            fn from_str(s: &str) -> Result<Self, Self::Err> {
+                match s {
+                    $($text => Ok(Self::$variant),)+
+                    _ => Err(crate::FuzzyError::UnknownMethod {
+                        kind: $kind,
+                        name: s.to_string(),
+                        expected: $expected,
+                    }),
+                }
+            }
+        }
+
+        impl fmt::Display for $name {
+            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str(self.as_str())
+            }
+        }
+    };
+}
+
+method_enum!(
+    /// Fuzzy AND (t-norm).
+    AndMethod, "AND", "min, prod", { Min => "min", Prod => "prod" });
+method_enum!(
+    /// Fuzzy OR (t-conorm).
+    OrMethod, "OR", "max, probor", { Max => "max", ProbOr => "probor" });
+method_enum!(
+    /// How a rule's firing strength shapes its consequent set.
+    ImplicationMethod, "implication", "min, prod", { Min => "min", Prod => "prod" });
+method_enum!(
+    /// How the rules' implied sets combine into one output set.
+    AggregationMethod, "aggregation", "max, sum, probor", { Max => "max", Sum => "sum", ProbOr => "probor" });
+method_enum!(
+    /// How an output set (Mamdani) or the rule outputs (Sugeno) become one number.
+    Defuzzifier, "defuzzification", "centroid, bisector, mom, som, lom (Mamdani); wtaver, wtsum (Sugeno)", {
+        Centroid => "centroid",
+        Bisector => "bisector",
+        MeanOfMaximum => "mom",
+        SmallestOfMaximum => "som",
+        LargestOfMaximum => "lom",
+        WeightedAverage => "wtaver",
+        WeightedSum => "wtsum",
+    });
+
+/// A linguistic term of a variable: a name, a MATLAB function name and its parameters,
+/// kept as written so that a file round-trips; the engine validates them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Term {
+    pub name: String,
+    /// `trimf`, `gaussmf`, ... for Mamdani terms and inputs; `constant` or `linear` for Sugeno outputs.
+    pub mf_type: String,
+    pub params: Vec<f64>,
+}
+
+impl Term {
+    pub fn new(name: impl Into<String>, mf_type: impl Into<String>, params: Vec<f64>) -> Self {
+        Self { name: name.into(), mf_type: mf_type.into(), params }
+    }
+}
+
+/// An input variable: name, range (universe of discourse) and terms.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputVariable {
+    pub name: String,
+    pub range: [f64; 2],
+    pub terms: Vec<Term>,
+}
+
+/// An output variable: name, range and terms.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutputVariable {
+    pub name: String,
+    pub range: [f64; 2],
+    pub terms: Vec<Term>,
+}
+
+/// How a rule's antecedents combine.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Connection {
+    /// `1` in a .fis rule line.
+    And,
+    /// `2` in a .fis rule line.
+    Or,
+}
+
+/// One rule in MATLAB's index form: term index per input and per output (1-based; negative =
+/// NOT; 0 = don't care / no consequent for that output), a weight and the connection.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rule {
+    pub antecedents: Vec<i32>,
+    pub consequents: Vec<i32>,
+    pub weight: f64,
+    pub connection: Connection,
+}
+
+/// A fuzzy inference system as plain data, mirroring a .fis file. Method names are kept as
+/// strings so that any file reads and writes back unchanged; [`crate::Engine::new`] checks them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FuzzySystem {
+    pub name: String,
+    pub system_type: SystemType,
+    /// `Version=` of the [System] section, if present (MATLAB writes `2.0`).
+    pub version: Option<String>,
+    pub and_method: String,
+    pub or_method: String,
+    pub implication_method: String,
+    pub aggregation_method: String,
+    pub defuzz_method: String,
+    pub inputs: Vec<InputVariable>,
+    pub outputs: Vec<OutputVariable>,
+    pub rules: Vec<Rule>,
+}
+
+impl FuzzySystem {
+    /// An empty Mamdani system with MATLAB's defaults (min, max, min, max, centroid).
+    pub fn mamdani(name: impl Into<String>) -> Self {
+        Self {
+            name: name.into(),
+            system_type: SystemType::Mamdani,
+            version: Some("2.0".to_string()),
+            and_method: "min".into(),
+            or_method: "max".into(),
+            implication_method: "min".into(),
+            aggregation_method: "max".into(),
+            defuzz_method: "centroid".into(),
+            inputs: Vec::new(),
+            outputs: Vec::new(),
+            rules: Vec::new(),
+        }
+    }
+
+    /// An empty Sugeno system with MATLAB's defaults (prod, probor, prod, sum, wtaver).
+    pub fn sugeno(name: impl Into<String>) -> Self {
+        Self {
+            name: name.into(),
+            system_type: SystemType::Sugeno,
+            version: Some("2.0".to_string()),
+            and_method: "prod".into(),
+            or_method: "probor".into(),
+            implication_method: "prod".into(),
+            aggregation_method: "sum".into(),
+            defuzz_method: "wtaver".into(),
+            inputs: Vec::new(),
+            outputs: Vec::new(),
+            rules: Vec::new(),
+        }
+    }
+
+    /// Position of the input called `name`.
+    pub fn input_index(&self, name: &str) -> Option<usize> {
+        self.inputs.iter().position(|v| v.name == name)
+    }
+
+    /// Position of the output called `name`.
+    pub fn output_index(&self, name: &str) -> Option<usize> {
+        self.outputs.iter().position(|v| v.name == name)
+    }
+}

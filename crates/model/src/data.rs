@@ -30,7 +30,7 @@ pub struct Data {
     pub(crate) tip: V2,
     /// Root position: (x0, y0) on a free base, the origin otherwise.
     pub(crate) root: V2,
-    /// Cholesky factor of the mass matrix, row-major lower triangle.
+    /// LDLᵀ factor of the mass matrix (see `cholesky_solve`).
     pub(crate) factor: Vec<f64>,
     /// Mass matrix M(q) of the last evaluation.
     pub mass_matrix: DMatrix<f64>,
@@ -55,7 +55,7 @@ impl Data {
             pivot_vel: vec![[0.0; 2]; nb],
             tip: [0.0; 2],
             root: [0.0; 2],
-            factor: vec![0.0; nq * nq],
+            factor: vec![0.0; nq * nq + nq],
             mass_matrix: DMatrix::zeros(nq, nq),
             bias: DVector::zeros(nq),
             qdd: DVector::zeros(nq),

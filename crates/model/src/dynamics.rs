@@ -180,11 +180,31 @@ impl Model {
         q: &[f64],
         g: f64,
     ) -> Result<DVector<f64>, ModelError> {
-        self.check_state(q, None)?;
-        self.pass(d, q, None);
         let mut out = DVector::zeros(self.nq());
-        self.generalized_force(d, g, false, out.as_mut_slice());
+        self.gravity_into(d, q, g, out.as_mut_slice())?;
         Ok(out)
+    }
+
+    /// [`Model::gravity_vector_for`] into a caller's buffer of nq values, without allocating:
+    /// the form a controller's gravity compensation calls every sample.
+    pub fn gravity_into(
+        &self,
+        d: &mut Data,
+        q: &[f64],
+        g: f64,
+        out: &mut [f64],
+    ) -> Result<(), ModelError> {
+        self.check_state(q, None)?;
+        if out.len() != self.nq() {
+            return Err(ModelError::Dimension {
+                what: "gravity output",
+                expected: self.nq(),
+                got: out.len(),
+            });
+        }
+        self.pass(d, q, None);
+        self.generalized_force(d, g, false, out);
+        Ok(())
     }
 
     /// Coriolis matrix C(q, q̇) with C q̇ + G = h and Ṁ − 2C skew-symmetric.
@@ -333,52 +353,55 @@ impl Model {
     }
 }
 
-/// Solve `A x = b` for symmetric positive definite `A` (n × n) by Cholesky, overwriting `b` with
-/// `x`. `factor` (n² values) receives the lower factor, row-major. No allocation.
+/// Solve `A x = b` for symmetric positive definite `A` (n × n) by an LDLᵀ factorisation,
+/// overwriting `b` with `x`. `factor` (n² + n values) receives L below the diagonal, D on it and
+/// 1/D after it. LDLᵀ rather than LLᵀ: no square roots and one division per pivot, which is most
+/// of the cost at n = 5. No allocation.
 pub(crate) fn cholesky_solve<S: RawStorage<f64, Dyn, Dyn>>(
     a: &Matrix<f64, Dyn, Dyn, S>,
     factor: &mut [f64],
     b: &mut [f64],
     n: usize,
 ) -> Result<(), ModelError> {
-    let l = factor;
+    let (l, inv_d) = factor.split_at_mut(n * n);
     for j in 0..n {
-        let row_j = j * n;
-        let mut diag = a[(j, j)];
+        let rj = j * n;
+        let mut d = a[(j, j)];
         for k in 0..j {
-            diag -= l[row_j + k] * l[row_j + k];
+            d -= l[rj + k] * l[rj + k] * l[k * n + k];
         }
-        if !(diag > 0.0 && diag.is_finite()) {
-            return Err(ModelError::NotPositiveDefinite {
-                pivot: j,
-                value: diag,
-            });
+        if !(d > 0.0 && d.is_finite()) {
+            return Err(ModelError::NotPositiveDefinite { pivot: j, value: d });
         }
-        let diag = diag.sqrt();
-        l[row_j + j] = diag;
+        l[rj + j] = d;
+        let inv = 1.0 / d;
+        inv_d[j] = inv;
         for i in j + 1..n {
-            let row_i = i * n;
+            let ri = i * n;
             let mut s = a[(i, j)];
             for k in 0..j {
-                s -= l[row_i + k] * l[row_j + k];
+                s -= l[ri + k] * l[rj + k] * l[k * n + k];
             }
-            l[row_i + j] = s / diag;
+            l[ri + j] = s * inv;
         }
     }
-    // L y = b, then Lᵀ x = y.
+    // L y = b, D z = y, Lᵀ x = z.
     for i in 0..n {
         let mut s = b[i];
         for k in 0..i {
             s -= l[i * n + k] * b[k];
         }
-        b[i] = s / l[i * n + i];
+        b[i] = s;
+    }
+    for i in 0..n {
+        b[i] *= inv_d[i];
     }
     for i in (0..n).rev() {
         let mut s = b[i];
         for k in i + 1..n {
             s -= l[k * n + i] * b[k];
         }
-        b[i] = s / l[i * n + i];
+        b[i] = s;
     }
     Ok(())
 }

@@ -80,7 +80,7 @@ impl Model {
         self.fill_mass_matrix(d);
         let n = self.n_joints();
         let hb = d.mass_matrix.view((0, 0), (3, 3));
-        let mut factor = [0.0; 9];
+        let mut factor = [0.0; 12];
         let mut jstar = jac.columns(3, n).into_owned();
         for c in 0..n {
             // Base reaction per unit rate of joint c: q̇_b = −H_b⁻¹ H_bm[:, c].

@@ -2,6 +2,7 @@
 //! steps of both plants, for a heap-backed state (Vec) and a fixed-size one (SVector).
 
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use nalgebra::SVector;
@@ -11,9 +12,16 @@ use spacearm_model::{ArmOde, Model, Mount};
 struct Counting;
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    // Only the measured thread counts: the test harness allocates on its own threads.
+    static WATCHED: Cell<bool> = const { Cell::new(false) };
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        if WATCHED.with(Cell::get) {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        }
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -26,11 +34,12 @@ static GLOBAL: Counting = Counting;
 
 fn allocations_during(f: impl FnOnce()) -> usize {
     let before = ALLOCATIONS.load(Ordering::SeqCst);
+    WATCHED.with(|w| w.set(true));
     f();
+    WATCHED.with(|w| w.set(false));
     ALLOCATIONS.load(Ordering::SeqCst) - before
 }
 
-// One test function: the counter is global, so parallel tests would see each other's allocations.
 #[test]
 fn integrator_steps_do_not_allocate() {
     let free = Model::paper_table4(Mount::FreeFloating);

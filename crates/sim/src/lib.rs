@@ -1,8 +1,17 @@
 //! Trajectories, controllers, the closed loop, metrics and scenarios.
 
 pub mod arm_spec;
+pub mod closed_loop;
+pub mod controller;
 pub mod error;
+pub mod fuzzy_pid;
+pub mod metrics;
+pub mod paper;
 pub mod record;
+pub mod reference;
+pub mod scenario;
+pub mod trajectory;
 
 pub use error::SimError;
+pub use metrics::Metrics;
 pub use record::Record;

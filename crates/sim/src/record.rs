@@ -36,8 +36,18 @@ pub struct Record {
 impl Record {
     /// Empty record with room for `samples` samples of `joints` joints.
     pub fn with_capacity(joints: usize, samples: usize, free_base: bool) -> Self {
-        let per_joint = || (0..joints).map(|_| Vec::with_capacity(samples)).collect::<Vec<_>>();
-        let base = || if free_base { Vec::with_capacity(samples) } else { Vec::new() };
+        let per_joint = || {
+            (0..joints)
+                .map(|_| Vec::with_capacity(samples))
+                .collect::<Vec<_>>()
+        };
+        let base = || {
+            if free_base {
+                Vec::with_capacity(samples)
+            } else {
+                Vec::new()
+            }
+        };
         Record {
             t: Vec::with_capacity(samples),
             q_des: per_joint(),
@@ -95,7 +105,15 @@ impl Record {
         out.clear();
         out.push(self.t[k]);
         for j in 0..self.joints() {
-            for s in [&self.q_des, &self.q, &self.e, &self.tau, &self.kp, &self.ki, &self.kd] {
+            for s in [
+                &self.q_des,
+                &self.q,
+                &self.e,
+                &self.tau,
+                &self.kp,
+                &self.ki,
+                &self.kd,
+            ] {
                 out.push(s[j][k]);
             }
         }

@@ -1,0 +1,152 @@
+//! The closed loop: the controller sampled every dt with zero-order hold on the torque, the plant
+//! integrated in between.
+
+use spacearm_model::integrate::{DormandPrince, DormandPrinceOptions, Rk4};
+use spacearm_model::{ArmOde, Model, ModelError};
+
+use crate::controller::{Command, Controller, Measurement};
+use crate::error::SimError;
+use crate::record::Record;
+use crate::reference::JointReference;
+
+/// How the plant is integrated over one control period.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Integrator {
+    /// Classical RK4 with `substeps` equal steps per control period.
+    Rk4 { substeps: usize },
+    /// Adaptive Dormand–Prince 5(4), landing on every control instant.
+    DormandPrince { rtol: f64, atol: f64 },
+}
+
+impl Integrator {
+    pub fn name(&self) -> &'static str {
+        match self {
+            Integrator::Rk4 { .. } => "rk4",
+            Integrator::DormandPrince { .. } => "dopri5",
+        }
+    }
+}
+
+enum Stepper {
+    Rk4(Rk4<Vec<f64>>, usize),
+    Dp(Box<DormandPrince<Vec<f64>>>),
+}
+
+fn diverged(t: f64, e: impl std::fmt::Display) -> SimError {
+    SimError::Diverged {
+        t,
+        reason: e.to_string(),
+    }
+}
+
+/// Run the loop over every instant of `reference`, starting from `x0 = [q; q̇]` (all generalized
+/// coordinates). Samples t_0..t_N are recorded; the torque computed at t_k acts on [t_k, t_k+1).
+pub fn simulate<C: Controller>(
+    plant: &Model,
+    reference: &JointReference,
+    controller: &C,
+    x0: &[f64],
+    integrator: Integrator,
+) -> Result<Record, SimError> {
+    let nq = plant.nq();
+    let nb = plant.base_dofs();
+    let n = plant.n_joints();
+    if x0.len() != 2 * nq {
+        return Err(SimError::Model(ModelError::Dimension {
+            what: "initial state [q; qd]",
+            expected: 2 * nq,
+            got: x0.len(),
+        }));
+    }
+    let samples = reference.t.len();
+    let dt = if samples > 1 {
+        reference.t[1] - reference.t[0]
+    } else {
+        0.0
+    };
+    let mut rec = Record::with_capacity(n, samples, plant.mount().is_free());
+    let mut x = x0.to_vec();
+    let mut ode = ArmOde::new(plant);
+    let mut data = plant.data();
+    let mut state = controller.new_state();
+    let mut stepper = match integrator {
+        Integrator::Rk4 { substeps } => Stepper::Rk4(Rk4::new(&x), substeps.max(1)),
+        Integrator::DormandPrince { rtol, atol } => Stepper::Dp(Box::new(DormandPrince::new(
+            &x,
+            DormandPrinceOptions {
+                rtol,
+                atol,
+                max_step: dt.max(f64::MIN_POSITIVE),
+                ..Default::default()
+            },
+        ))),
+    };
+    let (mut tau, mut kp, mut ki, mut kd) =
+        (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    for k in 0..samples {
+        let t = reference.t[k];
+        {
+            let (q, qd) = x.split_at(nq);
+            let m = Measurement {
+                t,
+                dt,
+                q_des: &reference.q[k],
+                qd_des: &reference.qd[k],
+                q: &q[nb..],
+                qd: &qd[nb..],
+            };
+            let mut cmd = Command {
+                tau: &mut tau,
+                kp: &mut kp,
+                ki: &mut ki,
+                kd: &mut kd,
+            };
+            controller.update(&mut state, &m, &mut cmd)?;
+            if let Some(bad) = tau.iter().find(|v| !v.is_finite()) {
+                return Err(diverged(t, format!("controller produced torque {bad}")));
+            }
+            let ee = plant
+                .end_effector(&mut data, q)
+                .map_err(|e| diverged(t, e))?;
+            rec.t.push(t);
+            for j in 0..n {
+                rec.q_des[j].push(m.q_des[j]);
+                rec.q[j].push(m.q[j]);
+                rec.e[j].push(m.q_des[j] - m.q[j]);
+                rec.tau[j].push(tau[j]);
+                rec.kp[j].push(kp[j]);
+                rec.ki[j].push(ki[j]);
+                rec.kd[j].push(kd[j]);
+            }
+            let xd = reference.x_world[k];
+            rec.x_des.push(xd.x);
+            rec.y_des.push(xd.y);
+            rec.x.push(ee.x);
+            rec.y.push(ee.y);
+            if nb == 3 {
+                rec.base_x.push(q[0]);
+                rec.base_y.push(q[1]);
+                rec.base_angle.push(q[2]);
+            }
+        }
+        if k + 1 == samples {
+            break;
+        }
+        ode.set_torque(&tau)?;
+        let t1 = reference.t[k + 1];
+        match &mut stepper {
+            Stepper::Rk4(rk, sub) => rk
+                .integrate(&mut ode, t, &mut x, t1, *sub)
+                .map_err(|e| diverged(t, e))?,
+            Stepper::Dp(dp) => {
+                dp.integrate(&mut ode, t, &mut x, t1)
+                    .map_err(|e| diverged(t, e))?;
+            }
+        }
+        if let Some(bad) = x.iter().find(|v| !v.is_finite()) {
+            return Err(diverged(t1, format!("state became {bad}")));
+        }
+    }
+    rec.fuzzy_fallbacks = controller.fallbacks(&state);
+    Ok(rec)
+}

@@ -1,0 +1,236 @@
+//! The paper's fuzzy PID (eq. 8): per joint, a fuzzy system reads the scaled error ke·e and its
+//! scaled change kec·ec and returns ΔKp, ΔKi, ΔKd; the gains in force are
+//! kp = kp⁰ + k1·ΔKp, ki = ki⁰ + k2·ΔKi, kd = kd⁰ + k3·ΔKd.
+
+use spacearm_fuzzy::{Engine, Workspace};
+
+use crate::controller::{Command, Controller, ErrorRate, GravityModel, Measurement, PidState};
+use crate::error::SimError;
+
+/// Which printed table drives which gain. The .fis keeps the printed titles (Table 3 → ΔKp,
+/// Table 1 → ΔKd); `Swapped` exchanges the two, matching the classic fuzzy-PID tables.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TableAssignment {
+    AsPrinted,
+    Swapped,
+}
+
+impl TableAssignment {
+    pub fn name(self) -> &'static str {
+        match self {
+            TableAssignment::AsPrinted => "as-printed",
+            TableAssignment::Swapped => "swapped",
+        }
+    }
+}
+
+/// Lower limit on the scheduled gains.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GainFloor {
+    /// Eq. (8) as written: a gain may go negative (k2·ΔKi can exceed ki⁰).
+    None,
+    /// Gains are clipped at zero.
+    Zero,
+}
+
+impl GainFloor {
+    pub fn name(self) -> &'static str {
+        match self {
+            GainFloor::None => "none",
+            GainFloor::Zero => "zero",
+        }
+    }
+}
+
+/// Fuzzy gain-scheduled PID.
+#[derive(Debug, Clone)]
+pub struct FuzzyPid {
+    pub kp0: Vec<f64>,
+    pub ki0: Vec<f64>,
+    pub kd0: Vec<f64>,
+    pub ke: f64,
+    pub kec: f64,
+    pub k1: f64,
+    pub k2: f64,
+    pub k3: f64,
+    /// Source of ė in the derivative term.
+    pub derivative: ErrorRate,
+    /// Source of the fuzzy input ec: ė (rate) or e_k − e_{k−1} (difference, per sample).
+    pub ec: ErrorRate,
+    /// Clamp ke·e and kec·ec to the input universes before fuzzification.
+    pub saturate_inputs: bool,
+    pub gain_floor: GainFloor,
+    pub gravity: Option<GravityModel>,
+    engine: Engine,
+    /// Engine input indices of e and ec, and output indices feeding kp, ki, kd.
+    inputs: [usize; 2],
+    outputs: [usize; 3],
+    input_ranges: [[f64; 2]; 2],
+}
+
+/// State of a fuzzy PID run: the PID's integral and previous error, the engine's scratch, and
+/// how many samples fell back to an output default.
+#[derive(Debug, Clone)]
+pub struct FuzzyPidState {
+    pub pid: PidState,
+    workspace: Workspace,
+    outputs: Vec<f64>,
+    pub fallbacks: usize,
+}
+
+/// Inputs `e`, `ec` and outputs `dKp`, `dKi`, `dKd` by name, or by position when the names differ.
+fn layout(engine: &Engine) -> Result<([usize; 2], [usize; 3]), SimError> {
+    let sys = engine.system();
+    let inputs = match (sys.input_index("e"), sys.input_index("ec")) {
+        (Some(a), Some(b)) => [a, b],
+        _ if sys.inputs.len() == 2 => [0, 1],
+        _ => {
+            return Err(SimError::Invalid {
+                key: "controller.fuzzy.fis".into(),
+                reason: format!("{} inputs, expected 2 (e, ec)", sys.inputs.len()),
+            });
+        }
+    };
+    let outputs = match (
+        sys.output_index("dKp"),
+        sys.output_index("dKi"),
+        sys.output_index("dKd"),
+    ) {
+        (Some(a), Some(b), Some(c)) => [a, b, c],
+        _ if sys.outputs.len() == 3 => [0, 1, 2],
+        _ => {
+            return Err(SimError::Invalid {
+                key: "controller.fuzzy.fis".into(),
+                reason: format!("{} outputs, expected 3 (dKp, dKi, dKd)", sys.outputs.len()),
+            });
+        }
+    };
+    Ok((inputs, outputs))
+}
+
+/// Everything of a fuzzy PID but its engine.
+#[derive(Debug, Clone)]
+pub struct FuzzyPidParams {
+    pub kp0: Vec<f64>,
+    pub ki0: Vec<f64>,
+    pub kd0: Vec<f64>,
+    pub ke: f64,
+    pub kec: f64,
+    pub k1: f64,
+    pub k2: f64,
+    pub k3: f64,
+    pub derivative: ErrorRate,
+    pub ec: ErrorRate,
+    pub saturate_inputs: bool,
+    pub gain_floor: GainFloor,
+    pub tables: TableAssignment,
+    pub gravity: Option<GravityModel>,
+}
+
+impl FuzzyPid {
+    pub fn new(p: FuzzyPidParams, engine: Engine) -> Result<Self, SimError> {
+        let (inputs, [op, oi, od]) = layout(&engine)?;
+        let outputs = match p.tables {
+            TableAssignment::AsPrinted => [op, oi, od],
+            TableAssignment::Swapped => [od, oi, op],
+        };
+        let input_ranges = [engine.input_range(inputs[0]), engine.input_range(inputs[1])];
+        Ok(FuzzyPid {
+            kp0: p.kp0,
+            ki0: p.ki0,
+            kd0: p.kd0,
+            ke: p.ke,
+            kec: p.kec,
+            k1: p.k1,
+            k2: p.k2,
+            k3: p.k3,
+            derivative: p.derivative,
+            ec: p.ec,
+            saturate_inputs: p.saturate_inputs,
+            gain_floor: p.gain_floor,
+            gravity: p.gravity,
+            engine,
+            inputs,
+            outputs,
+            input_ranges,
+        })
+    }
+
+    pub fn engine(&self) -> &Engine {
+        &self.engine
+    }
+}
+
+impl Controller for FuzzyPid {
+    type State = FuzzyPidState;
+
+    fn new_state(&self) -> FuzzyPidState {
+        FuzzyPidState {
+            pid: PidState::new(self.kp0.len(), self.gravity.as_ref()),
+            workspace: self.engine.workspace(),
+            outputs: vec![0.0; self.engine.num_outputs()],
+            fallbacks: 0,
+        }
+    }
+
+    fn update(
+        &self,
+        s: &mut FuzzyPidState,
+        m: &Measurement,
+        out: &mut Command,
+    ) -> Result<(), SimError> {
+        let mut x = [0.0; 2];
+        let mut fell_back = false;
+        for j in 0..self.kp0.len() {
+            let e = m.q_des[j] - m.q[j];
+            let rate = m.qd_des[j] - m.qd[j];
+            let started = s.pid.started;
+            let previous = s.pid.previous_error[j];
+            let edot = s.pid.advance(j, e, rate, m, self.derivative);
+            let ec = match self.ec {
+                ErrorRate::Rate => rate,
+                ErrorRate::Difference if started => e - previous,
+                ErrorRate::Difference => 0.0,
+            };
+            let mut scaled = [self.ke * e, self.kec * ec];
+            if self.saturate_inputs {
+                for (v, r) in scaled.iter_mut().zip(&self.input_ranges) {
+                    *v = v.clamp(r[0], r[1]);
+                }
+            }
+            x[self.inputs[0]] = scaled[0];
+            x[self.inputs[1]] = scaled[1];
+            let report = self
+                .engine
+                .evaluate(&x, &mut s.outputs, &mut s.workspace)
+                .map_err(|err| {
+                    SimError::Fuzzy(format!("joint {} at t = {} s: {err}", j + 1, m.t))
+                })?;
+            fell_back |= !report.fallback_outputs().is_empty();
+            let floor = |g: f64| match self.gain_floor {
+                GainFloor::None => g,
+                GainFloor::Zero => g.max(0.0),
+            };
+            let kp = floor(self.kp0[j] + self.k1 * s.outputs[self.outputs[0]]);
+            let ki = floor(self.ki0[j] + self.k2 * s.outputs[self.outputs[1]]);
+            let kd = floor(self.kd0[j] + self.k3 * s.outputs[self.outputs[2]]);
+            out.tau[j] = kp * e + ki * s.pid.integral[j] + kd * edot;
+            out.kp[j] = kp;
+            out.ki[j] = ki;
+            out.kd[j] = kd;
+            s.pid.previous_error[j] = e;
+        }
+        s.pid.started = true;
+        if fell_back {
+            s.fallbacks += 1;
+        }
+        if let (Some(g), Some((d, buf))) = (&self.gravity, s.pid.gravity_scratch.as_mut()) {
+            g.add_to(d, m.q, buf, out.tau)?;
+        }
+        Ok(())
+    }
+
+    fn fallbacks(&self, s: &FuzzyPidState) -> usize {
+        s.fallbacks
+    }
+}

@@ -1,0 +1,104 @@
+//! Tracking and effort metrics of a run, in radians, metres and N·m. RMS values are over every
+//! recorded sample.
+
+use serde::Serialize;
+
+use crate::record::Record;
+
+/// Window at the end of a run over which the final error is averaged, s.
+pub const FINAL_WINDOW: f64 = 1.0;
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Metrics {
+    /// RMS of e = q_d − q per joint.
+    pub rms_joint_error: Vec<f64>,
+    /// Largest |e| per joint.
+    pub max_joint_error: Vec<f64>,
+    /// Mean |e| over the last second, per joint: the steady-state error.
+    pub final_joint_error: Vec<f64>,
+    /// RMS of the end-effector distance from the desired point, world frame.
+    pub rms_task_error: f64,
+    /// Largest end-effector distance from the desired point.
+    pub max_task_error: f64,
+    /// Mean end-effector distance over the last second.
+    pub final_task_error: f64,
+    pub max_abs_torque: Vec<f64>,
+    pub rms_torque: Vec<f64>,
+    /// Smallest and largest gains reached, per joint (a plain PID keeps them constant).
+    pub kp_range: Vec<[f64; 2]>,
+    pub ki_range: Vec<[f64; 2]>,
+    pub kd_range: Vec<[f64; 2]>,
+    /// Free base only: how far the base centroid ended from where it started, m, and its final
+    /// attitude change, rad.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub base_displacement: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub base_rotation: Option<f64>,
+    /// Samples at which the fuzzy system fired no rule for some output.
+    pub fuzzy_fallbacks: usize,
+}
+
+fn rms(v: &[f64]) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt()
+}
+
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+fn range(v: &[f64]) -> [f64; 2] {
+    v.iter()
+        .fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], &x| {
+            [lo.min(x), hi.max(x)]
+        })
+}
+
+impl Metrics {
+    pub fn of(rec: &Record) -> Metrics {
+        let n = rec.len();
+        let t_end = rec.t.last().copied().unwrap_or(0.0);
+        // Samples inside the final window (at least the last one).
+        let first_final = rec
+            .t
+            .partition_point(|&t| t < t_end - FINAL_WINDOW - 1e-9)
+            .min(n.saturating_sub(1));
+        let mean_abs = |v: &[f64]| {
+            let w = &v[first_final..];
+            if w.is_empty() {
+                0.0
+            } else {
+                w.iter().map(|x| x.abs()).sum::<f64>() / w.len() as f64
+            }
+        };
+        let task: Vec<f64> = (0..n)
+            .map(|k| (rec.x_des[k] - rec.x[k]).hypot(rec.y_des[k] - rec.y[k]))
+            .collect();
+        let (base_displacement, base_rotation) = if rec.free_base() && n > 0 {
+            (
+                Some((rec.base_x[n - 1] - rec.base_x[0]).hypot(rec.base_y[n - 1] - rec.base_y[0])),
+                Some(rec.base_angle[n - 1] - rec.base_angle[0]),
+            )
+        } else {
+            (None, None)
+        };
+        Metrics {
+            rms_joint_error: rec.e.iter().map(|e| rms(e)).collect(),
+            max_joint_error: rec.e.iter().map(|e| max_abs(e)).collect(),
+            final_joint_error: rec.e.iter().map(|e| mean_abs(e)).collect(),
+            rms_task_error: rms(&task),
+            max_task_error: max_abs(&task),
+            final_task_error: mean_abs(&task),
+            max_abs_torque: rec.tau.iter().map(|v| max_abs(v)).collect(),
+            rms_torque: rec.tau.iter().map(|v| rms(v)).collect(),
+            kp_range: rec.kp.iter().map(|v| range(v)).collect(),
+            ki_range: rec.ki.iter().map(|v| range(v)).collect(),
+            kd_range: rec.kd.iter().map(|v| range(v)).collect(),
+            base_displacement,
+            base_rotation,
+            fuzzy_fallbacks: rec.fuzzy_fallbacks,
+        }
+    }
+}

@@ -1,0 +1,203 @@
+//! Joint references from a task-space path: closed-form IK with q̇_d = J⁻¹ẋ_d, or, on a
+//! free-floating base, resolved rates through the generalized Jacobian.
+//!
+//! The task frame is anchored at joint 1's starting position, with axes along the base's
+//! starting attitude; for a fixed base it is the world frame.
+
+use nalgebra::{DVector, Matrix2, Vector2};
+use spacearm_model::integrate::{OdeSystem, Rk4};
+use spacearm_model::{Data, Elbow, Model, ModelError, two_link_ik, two_link_joint_rates};
+
+use crate::error::SimError;
+use crate::trajectory::Trajectory;
+
+/// How desired joint motion is derived from the task-space path.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum IkMode {
+    /// The paper's reading: joint references as if the base stayed where it started. On a free
+    /// base the end effector follows the path relative to the (drifting) base, not the world.
+    BaseFrame,
+    /// Resolved rates q̇_d = J*⁻¹ ẋ_d with the generalized Jacobian, integrated along the
+    /// zero-momentum motion the base would make under perfect joint tracking, so the end
+    /// effector follows the path in the inertial frame while the base drifts.
+    GeneralizedJacobian,
+}
+
+impl IkMode {
+    pub fn name(self) -> &'static str {
+        match self {
+            IkMode::BaseFrame => "base-frame",
+            IkMode::GeneralizedJacobian => "generalized-jacobian",
+        }
+    }
+}
+
+/// Gain of the closed-loop IK correction K (x_d − x̂) in the resolved-rate integration, 1/s.
+/// It only removes the integration drift of the reference itself; 20/s is far above the path's
+/// bandwidth (0.63 rad/s for the paper's circle) and far below the 1/dt = 100/s stability edge.
+pub const CLIK_GAIN: f64 = 20.0;
+
+/// Desired joint motion at every control instant, and the desired end effector in the world.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointReference {
+    pub t: Vec<f64>,
+    pub q: Vec<[f64; 2]>,
+    pub qd: Vec<[f64; 2]>,
+    /// Desired end-effector position, world frame.
+    pub x_world: Vec<Vector2<f64>>,
+    /// Joint 1's starting position and the base's starting attitude (the task frame).
+    pub anchor: Vector2<f64>,
+    pub anchor_angle: f64,
+}
+
+fn rot(a: f64) -> Matrix2<f64> {
+    let (s, c) = a.sin_cos();
+    Matrix2::new(c, -s, s, c)
+}
+
+fn at_time(t: f64, e: ModelError) -> SimError {
+    SimError::Invalid {
+        key: "trajectory".into(),
+        reason: format!("at t = {t} s: {e}"),
+    }
+}
+
+/// Joint 1's world position for base pose (x0, y0, θ0): the base centroid plus b0 along the
+/// base's +y axis. On a fixed base, the origin.
+pub fn joint1_position(model: &Model, base: [f64; 3]) -> Vector2<f64> {
+    if model.mount().is_free() {
+        let b0 = model.arm().base.b;
+        Vector2::new(base[0] - b0 * base[2].sin(), base[1] + b0 * base[2].cos())
+    } else {
+        Vector2::zeros()
+    }
+}
+
+/// Build the reference at t_k = k·dt, k = 0..=steps. `base0` is the free base's starting pose
+/// (ignored on a fixed base). The model must have two links.
+pub fn joint_reference(
+    model: &Model,
+    path: &Trajectory,
+    mode: IkMode,
+    elbow: Elbow,
+    base0: [f64; 3],
+    dt: f64,
+    steps: usize,
+) -> Result<JointReference, SimError> {
+    let links = &model.arm().links;
+    if links.len() != 2 {
+        return Err(SimError::Model(ModelError::IkNeedsTwoLinks {
+            links: links.len(),
+        }));
+    }
+    let (l1, l2) = (links[0].length(), links[1].length());
+    let free = model.mount().is_free();
+    let anchor = joint1_position(model, base0);
+    let anchor_angle = if free { base0[2] } else { 0.0 };
+    let r = rot(anchor_angle);
+    let mut out = JointReference {
+        t: Vec::with_capacity(steps + 1),
+        q: Vec::with_capacity(steps + 1),
+        qd: Vec::with_capacity(steps + 1),
+        x_world: Vec::with_capacity(steps + 1),
+        anchor,
+        anchor_angle,
+    };
+    let times = (0..=steps).map(|k| k as f64 * dt);
+    if mode == IkMode::BaseFrame || !free {
+        for t in times {
+            let p = path.sample(t);
+            let q = two_link_ik(l1, l2, p.p, elbow).map_err(|e| at_time(t, e))?;
+            let qd = two_link_joint_rates(l1, l2, q, p.v).map_err(|e| at_time(t, e))?;
+            out.t.push(t);
+            out.q.push(q);
+            out.qd.push([qd.x, qd.y]);
+            out.x_world.push(anchor + r * p.p);
+        }
+        return Ok(out);
+    }
+
+    // Resolved rates on the predicted zero-momentum motion; state (x0, y0, θ0, q1, q2).
+    let p0 = path.sample(0.0);
+    let q0 = two_link_ik(l1, l2, p0.p, elbow).map_err(|e| at_time(0.0, e))?;
+    let mut s = vec![base0[0], base0[1], base0[2], q0[0], q0[1]];
+    let mut rates = ResolvedRates {
+        model,
+        data: model.data(),
+        path,
+        anchor,
+        r,
+        joint_rates: [0.0; 2],
+    };
+    let mut rk = Rk4::new(&s);
+    let mut ds = s.clone();
+    for (k, t) in times.enumerate() {
+        // Joint rates at the sample itself, for the controller's q̇_d.
+        rates.derivative(t, &s, &mut ds)?;
+        out.t.push(t);
+        out.q.push([s[3], s[4]]);
+        out.qd.push(rates.joint_rates);
+        out.x_world.push(anchor + r * path.sample(t).p);
+        if k < steps {
+            // Four substeps per control period keep the reference's own error far below
+            // the tracking errors it is compared with.
+            rk.integrate(&mut rates, t, &mut s, t + dt, 4)?;
+        }
+    }
+    Ok(out)
+}
+
+/// ṡ for the predicted free-floating motion: q̇_m = J*⁻¹(ẋ_d + K(x_d − x̂)), q̇_b = −H_b⁻¹H_bm q̇_m.
+struct ResolvedRates<'a> {
+    model: &'a Model,
+    data: Data,
+    path: &'a Trajectory,
+    anchor: Vector2<f64>,
+    r: Matrix2<f64>,
+    joint_rates: [f64; 2],
+}
+
+impl OdeSystem<Vec<f64>> for ResolvedRates<'_> {
+    type Error = SimError;
+
+    fn derivative(&mut self, t: f64, s: &Vec<f64>, ds: &mut Vec<f64>) -> Result<(), SimError> {
+        let m = self.model;
+        let p = self.path.sample(t);
+        let x_d = self.anchor + self.r * p.p;
+        let v_d = self.r * p.v;
+        let x = m.end_effector(&mut self.data, s)?;
+        let jstar = m.generalized_jacobian(&mut self.data, s)?;
+        let js = Matrix2::new(jstar[(0, 0)], jstar[(0, 1)], jstar[(1, 0)], jstar[(1, 1)]);
+        let cmd = v_d + (x_d - x) * CLIK_GAIN;
+        let det = js.determinant();
+        if det.abs() < 1e-9 {
+            return Err(at_time(
+                t,
+                ModelError::SingularJacobian { determinant: det },
+            ));
+        }
+        let qm = js.try_inverse().expect("determinant checked") * cmd;
+        // Base reaction from zero momentum.
+        let mm = m.mass_matrix(&mut self.data, s)?;
+        let hb = mm.view((0, 0), (3, 3)).into_owned();
+        let hbm = mm.view((0, 3), (3, 2)) * qm;
+        let qb = hb
+            .cholesky()
+            .ok_or_else(|| {
+                at_time(
+                    t,
+                    ModelError::NotPositiveDefinite {
+                        pivot: 0,
+                        value: f64::NAN,
+                    },
+                )
+            })?
+            .solve(&hbm);
+        let qb: DVector<f64> = -qb;
+        ds[..3].copy_from_slice(qb.as_slice());
+        ds[3] = qm.x;
+        ds[4] = qm.y;
+        self.joint_rates = [qm.x, qm.y];
+        Ok(())
+    }
+}

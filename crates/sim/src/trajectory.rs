@@ -1,0 +1,175 @@
+//! Task-space paths for the end effector: the paper's circle (eq. 9), a quintic point-to-point
+//! move, and user samples of (t, x, y). Positions are in the task frame (see `reference`).
+
+use nalgebra::Vector2;
+
+use crate::error::SimError;
+
+/// Desired end-effector position and velocity at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TaskPoint {
+    pub p: Vector2<f64>,
+    pub v: Vector2<f64>,
+}
+
+/// A desired end-effector path p_d(t) with its velocity.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Trajectory {
+    /// p = c + r (cos(ωt + φ0), sin(ωt + φ0)), ω = 2π / period (counter-clockwise for period > 0).
+    /// The paper's eq. (9): c = (0.85, 0), r = 0.28, period 10 s (ω = π/5), φ0 = 0.
+    Circle {
+        center: Vector2<f64>,
+        radius: f64,
+        period: f64,
+        phase: f64,
+    },
+    /// Rest-to-rest move from `from` to `to` starting at `start` and lasting `duration`, with the
+    /// quintic time law s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ (zero velocity and acceleration at both ends).
+    PointToPoint {
+        from: Vector2<f64>,
+        to: Vector2<f64>,
+        start: f64,
+        duration: f64,
+    },
+    /// Samples (t, x, y) with strictly increasing t, interpolated by a C¹ cubic Hermite spline
+    /// (Catmull–Rom tangents, one-sided at the ends). Before the first sample and after the last
+    /// the end effector rests at the end points.
+    Samples(Samples),
+}
+
+/// Validated (t, x, y) samples.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Samples {
+    t: Vec<f64>,
+    p: Vec<Vector2<f64>>,
+    /// Tangents dp/dt at each sample.
+    m: Vec<Vector2<f64>>,
+}
+
+impl Samples {
+    /// At least two samples, finite values, strictly increasing times. `what` names the source
+    /// (the file) for errors; rows are reported 1-based among the data rows.
+    pub fn new(rows: &[(f64, f64, f64)], what: &str) -> Result<Self, SimError> {
+        if rows.len() < 2 {
+            return Err(SimError::Invalid {
+                key: what.to_string(),
+                reason: format!(
+                    "{} samples, expected at least 2 rows of t, x, y",
+                    rows.len()
+                ),
+            });
+        }
+        for (i, &(t, x, y)) in rows.iter().enumerate() {
+            if !(t.is_finite() && x.is_finite() && y.is_finite()) {
+                return Err(SimError::Invalid {
+                    key: format!("{what} row {}", i + 1),
+                    reason: format!("({t}, {x}, {y}) is not finite"),
+                });
+            }
+            if i > 0 && t <= rows[i - 1].0 {
+                return Err(SimError::Invalid {
+                    key: format!("{what} row {}", i + 1),
+                    reason: format!("t = {t} does not increase (previous t = {})", rows[i - 1].0),
+                });
+            }
+        }
+        let t: Vec<f64> = rows.iter().map(|r| r.0).collect();
+        let p: Vec<Vector2<f64>> = rows.iter().map(|r| Vector2::new(r.1, r.2)).collect();
+        let n = t.len();
+        let m = (0..n)
+            .map(|i| {
+                let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
+                (p[b] - p[a]) / (t[b] - t[a])
+            })
+            .collect();
+        Ok(Samples { t, p, m })
+    }
+
+    pub fn rows(&self) -> impl Iterator<Item = (f64, f64, f64)> + '_ {
+        self.t.iter().zip(&self.p).map(|(&t, p)| (t, p.x, p.y))
+    }
+
+    fn sample(&self, t: f64) -> TaskPoint {
+        let n = self.t.len();
+        if t <= self.t[0] {
+            return TaskPoint {
+                p: self.p[0],
+                v: Vector2::zeros(),
+            };
+        }
+        if t >= self.t[n - 1] {
+            return TaskPoint {
+                p: self.p[n - 1],
+                v: Vector2::zeros(),
+            };
+        }
+        // Interval i with t_i <= t < t_{i+1}.
+        let i = self.t.partition_point(|&ti| ti <= t) - 1;
+        let h = self.t[i + 1] - self.t[i];
+        let s = (t - self.t[i]) / h;
+        let (s2, s3) = (s * s, s * s * s);
+        let (h00, h10, h01, h11) = (
+            2.0 * s3 - 3.0 * s2 + 1.0,
+            s3 - 2.0 * s2 + s,
+            -2.0 * s3 + 3.0 * s2,
+            s3 - s2,
+        );
+        let (d00, d10, d01, d11) = (
+            6.0 * s2 - 6.0 * s,
+            3.0 * s2 - 4.0 * s + 1.0,
+            -6.0 * s2 + 6.0 * s,
+            3.0 * s2 - 2.0 * s,
+        );
+        let (p0, p1, m0, m1) = (self.p[i], self.p[i + 1], self.m[i], self.m[i + 1]);
+        TaskPoint {
+            p: p0 * h00 + m0 * (h * h10) + p1 * h01 + m1 * (h * h11),
+            v: (p0 * d00 + p1 * d01) / h + m0 * d10 + m1 * d11,
+        }
+    }
+}
+
+impl Trajectory {
+    /// The paper's eq. (9).
+    pub fn paper_circle() -> Self {
+        Trajectory::Circle {
+            center: Vector2::new(0.85, 0.0),
+            radius: 0.28,
+            period: 10.0,
+            phase: 0.0,
+        }
+    }
+
+    /// Desired position and velocity at time t.
+    pub fn sample(&self, t: f64) -> TaskPoint {
+        match self {
+            Trajectory::Circle {
+                center,
+                radius,
+                period,
+                phase,
+            } => {
+                let w = std::f64::consts::TAU / period;
+                let (s, c) = (w * t + phase).sin_cos();
+                TaskPoint {
+                    p: center + Vector2::new(c, s) * *radius,
+                    v: Vector2::new(-s, c) * (radius * w),
+                }
+            }
+            Trajectory::PointToPoint {
+                from,
+                to,
+                start,
+                duration,
+            } => {
+                let tau = ((t - start) / duration).clamp(0.0, 1.0);
+                let s = tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau);
+                let ds = 30.0 * tau * tau * (1.0 - tau) * (1.0 - tau) / duration;
+                TaskPoint {
+                    p: from + (to - from) * s,
+                    v: (to - from) * ds,
+                }
+            }
+            Trajectory::Samples(samples) => samples.sample(t),
+        }
+    }
+}

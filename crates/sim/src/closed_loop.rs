@@ -148,5 +148,6 @@ pub fn simulate<C: Controller>(
         }
     }
     rec.fuzzy_fallbacks = controller.fallbacks(&state);
+    rec.final_state = x;
     Ok(rec)
 }

@@ -352,3 +352,22 @@ pub fn ablation_variants() -> Vec<Variant> {
         },
     ]
 }
+
+/// Largest |G(q_d)| per joint along a case's joint reference, on its own plant: the torque a
+/// controller without gravity compensation must find from its error and integral terms.
+pub fn gravity_load(case: &crate::scenario::Case) -> Result<Vec<f64>, crate::SimError> {
+    let model = &case.plant;
+    let mut d = model.data();
+    let nb = model.base_dofs();
+    let mut q = vec![0.0; model.nq()];
+    let mut g = vec![0.0; model.nq()];
+    let mut worst = vec![0.0f64; model.n_joints()];
+    for qd in &case.reference.q {
+        q[nb..].copy_from_slice(qd);
+        model.gravity_into(&mut d, &q, model.gravity(), &mut g)?;
+        for (w, v) in worst.iter_mut().zip(&g[nb..]) {
+            *w = w.max(v.abs());
+        }
+    }
+    Ok(worst)
+}

@@ -1,0 +1,307 @@
+//! The closed loop against physics and control theory: tracking bounds derived from the plant,
+//! static balance under exact gravity compensation, momentum conservation on the free base,
+//! integrator convergence, the fuzzy PID's gains following eq. (8).
+
+use nalgebra::DVector;
+use spacearm_model::{Model, Mount};
+use spacearm_sim::Metrics;
+use spacearm_sim::closed_loop::{Integrator, simulate};
+use spacearm_sim::controller::{ErrorRate, GravityModel, Pid};
+use spacearm_sim::paper;
+use spacearm_sim::reference::{IkMode, joint_reference};
+use spacearm_sim::scenario::{AnyController, Resources, Scenario};
+use spacearm_sim::trajectory::Trajectory;
+
+fn build(s: &Scenario) -> spacearm_sim::scenario::Case {
+    s.build("test", &Resources::default()).unwrap()
+}
+
+fn paper_case(name: &str) -> Scenario {
+    paper::cases()
+        .into_iter()
+        .find(|s| s.name.as_deref() == Some(name))
+        .unwrap()
+}
+
+/// Largest |M(q_d) q̈_d + C(q_d, q̇_d) q̇_d| along the reference, q̈_d by central differences:
+/// the torque a PD on the error must supply once gravity is compensated exactly.
+fn inertial_load(model: &Model, q: &[[f64; 2]], qd: &[[f64; 2]], dt: f64) -> f64 {
+    let mut d = model.data();
+    let mut worst: f64 = 0.0;
+    for k in 1..q.len() - 1 {
+        let qdd = [
+            (qd[k + 1][0] - qd[k - 1][0]) / (2.0 * dt),
+            (qd[k + 1][1] - qd[k - 1][1]) / (2.0 * dt),
+        ];
+        let m = model.mass_matrix(&mut d, &q[k]).unwrap().clone();
+        let c = model.coriolis_matrix(&mut d, &q[k], &qd[k]).unwrap();
+        let load = m * DVector::from_column_slice(&qdd) + c * DVector::from_column_slice(&qd[k]);
+        worst = worst.max(load.amax());
+    }
+    worst
+}
+
+#[test]
+fn ground_pid_with_exact_gravity_compensation_tracks_within_the_inertial_bound() {
+    // With G compensated exactly, the error obeys M ë + kd ė + kp e = M q̈_d + C q̇_d: at the
+    // circle's 0.63 rad/s the kp term dominates, so after the start-up transient
+    // |e| <= 2·max|M q̈_d + C q̇_d| / kp (factor 2 for the neglected M ω² and kd ω terms).
+    let case = build(&paper_case("fig09-pid-ground"));
+    let rec = case.run().unwrap();
+    let load = inertial_load(&case.plant, &case.reference.q, &case.reference.qd, 0.01);
+    let bound = 2.0 * load / 250.0;
+    let settled = rec.t.partition_point(|&t| t < 5.0);
+    for j in 0..2 {
+        let worst = rec.e[j][settled..]
+            .iter()
+            .fold(0.0f64, |m, e| m.max(e.abs()));
+        assert!(
+            worst <= bound,
+            "joint {}: |e| up to {worst} after 5 s, bound {bound}",
+            j + 1
+        );
+    }
+    let m = Metrics::of(&rec);
+    assert!(m.rms_task_error < 0.01, "task RMS {}", m.rms_task_error);
+}
+
+#[test]
+fn zero_gains_with_exact_gravity_compensation_hold_a_static_pose() {
+    for g in [9.8, 3.71, 1.62] {
+        let plant = Model::paper_table4(Mount::Fixed { g });
+        let p = nalgebra::Vector2::new(0.9, 0.4);
+        let path = Trajectory::PointToPoint {
+            from: p,
+            to: p,
+            start: 0.0,
+            duration: 1.0,
+        };
+        let reference = joint_reference(
+            &plant,
+            &path,
+            IkMode::BaseFrame,
+            spacearm_model::Elbow::Positive,
+            [0.0; 3],
+            0.01,
+            1000,
+        )
+        .unwrap();
+        let pid = Pid {
+            kp: vec![0.0; 2],
+            ki: vec![0.0; 2],
+            kd: vec![0.0; 2],
+            derivative: ErrorRate::Rate,
+            gravity: Some(GravityModel::new(&plant, g).unwrap()),
+        };
+        let q0 = reference.q[0];
+        let rec = simulate(
+            &plant,
+            &reference,
+            &pid,
+            &[q0[0], q0[1], 0.0, 0.0],
+            Integrator::Rk4 { substeps: 1 },
+        )
+        .unwrap();
+        let drift = rec
+            .q
+            .iter()
+            .zip(q0)
+            .map(|(qj, q0j)| qj.iter().fold(0.0f64, |m, q| m.max((q - q0j).abs())))
+            .fold(0.0, f64::max);
+        assert!(drift < 1e-12, "g = {g}: pose drifted by {drift} rad");
+        // A wrong gravity model does not hold it.
+        let wrong = Pid {
+            gravity: Some(GravityModel::new(&plant, g * 0.9).unwrap()),
+            ..pid.clone()
+        };
+        let rec = simulate(
+            &plant,
+            &reference,
+            &wrong,
+            &[q0[0], q0[1], 0.0, 0.0],
+            Integrator::Rk4 { substeps: 1 },
+        )
+        .unwrap();
+        assert!(
+            (rec.q[0].last().unwrap() - q0[0]).abs() > 0.1,
+            "g = {g}: a 10 % wrong model should let the arm fall"
+        );
+    }
+}
+
+/// Largest centre-of-mass displacement over a free-base run, and the final momenta.
+fn momentum_drift(case: &spacearm_sim::scenario::Case) -> (f64, f64, f64, f64) {
+    let rec = case.run().unwrap();
+    let m = &case.plant;
+    let mut d = m.data();
+    let q_at = |k: usize| {
+        [
+            rec.base_x[k],
+            rec.base_y[k],
+            rec.base_angle[k],
+            rec.q[0][k],
+            rec.q[1][k],
+        ]
+    };
+    let c0 = m.center_of_mass(&mut d, &q_at(0)).unwrap();
+    let worst = (0..rec.len())
+        .map(|k| (m.center_of_mass(&mut d, &q_at(k)).unwrap() - c0).norm())
+        .fold(0.0, f64::max);
+    let (q, qd) = rec.final_state.split_at(5);
+    let p = m.linear_momentum(&mut d, q, qd).unwrap().norm();
+    let l = m.angular_momentum(&mut d, q, qd).unwrap().abs();
+    (worst, p, l, Metrics::of(&rec).base_rotation.unwrap())
+}
+
+#[test]
+fn closed_loop_on_the_free_base_conserves_momentum() {
+    // Started at rest, joint torques alone can neither move the centre of mass nor spin the
+    // system. What remains is RK4's truncation error, which falls at fourth order with the step.
+    for name in ["fig10-pid-space", "fig13-fuzzy-space"] {
+        let mut s = paper_case(name);
+        let (com, p, l, rotation) = momentum_drift(&build(&s));
+        assert!(
+            com < 1e-7 && p < 1e-7 && l < 1e-7,
+            "{name}: COM {com:e} m, |P| {p:e}, |L| {l:e}"
+        );
+        assert!(rotation.abs() > 1e-3, "{name}: the base should react");
+        s.simulation.substeps = 10;
+        let (com10, p10, l10, _) = momentum_drift(&build(&s));
+        assert!(
+            com10 < 1e-11 && p10 < 1e-11 && l10 < 1e-11,
+            "{name}: COM {com10:e} m, |P| {p10:e}, |L| {l10:e}"
+        );
+        assert!(
+            com10 < 1e-3 * com.max(1e-300) || com < 1e-13,
+            "{name}: drift {com:e} -> {com10:e} is not fourth order"
+        );
+    }
+}
+
+#[test]
+fn one_rk4_step_per_control_period_is_converged() {
+    for name in ["fig12-fuzzy-ground", "fig13-fuzzy-space"] {
+        let mut s = paper_case(name);
+        let coarse = build(&s).run().unwrap();
+        s.simulation.substeps = 10;
+        let fine = build(&s).run().unwrap();
+        s.simulation.integrator = spacearm_sim::scenario::IntegratorSpec::Dopri5;
+        let adaptive = build(&s).run().unwrap();
+        for j in 0..2 {
+            for k in 0..coarse.len() {
+                assert!(
+                    (coarse.q[j][k] - fine.q[j][k]).abs() < 1e-8,
+                    "{name} joint {j} sample {k}"
+                );
+                assert!(
+                    (adaptive.q[j][k] - fine.q[j][k]).abs() < 1e-8,
+                    "{name} joint {j} sample {k}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn fuzzy_pid_gains_follow_eq_8() {
+    let case = build(&paper_case("fig12-fuzzy-ground"));
+    let rec = case.run().unwrap();
+    let AnyController::Fuzzy(c) = &case.controller else {
+        panic!("fuzzy case")
+    };
+    let engine = c.engine();
+    let sys = engine.system();
+    let (ie, iec) = (
+        sys.input_index("e").unwrap(),
+        sys.input_index("ec").unwrap(),
+    );
+    let (op, oi, od) = (
+        sys.output_index("dKp").unwrap(),
+        sys.output_index("dKi").unwrap(),
+        sys.output_index("dKd").unwrap(),
+    );
+    let dt = 0.01;
+    let mut checked = 0;
+    for k in (1..rec.len()).step_by(97) {
+        for j in 0..2 {
+            // ec = ė = q̇_d − q̇ is not in the record; recover q̇ from the final-state-free
+            // identity of the derivative term: τ = kp e + ki ∫e + kd ė.
+            let e = rec.e[j][k];
+            let integral: f64 = rec.e[j][..=k].iter().sum::<f64>() * dt;
+            let edot = (rec.tau[j][k] - rec.kp[j][k] * e - rec.ki[j][k] * integral) / rec.kd[j][k];
+            let mut x = [0.0; 2];
+            x[ie] = (10.0 * e).clamp(-3.0, 3.0);
+            x[iec] = edot.clamp(-3.0, 3.0);
+            let (y, _) = engine.evaluate_once(&x).unwrap();
+            assert!(
+                (rec.kp[j][k] - (250.0 + 0.1 * y[op])).abs() < 1e-6,
+                "kp at {k}"
+            );
+            assert!(
+                (rec.ki[j][k] - (1.0 + 20.0 * y[oi])).abs() < 1e-5,
+                "ki at {k}"
+            );
+            assert!((rec.kd[j][k] - (50.0 + y[od])).abs() < 1e-6, "kd at {k}");
+            checked += 1;
+        }
+    }
+    assert!(checked > 10);
+    // The scheduler really moves the gains.
+    let m = Metrics::of(&rec);
+    assert!(
+        m.ki_range[0][1] - m.ki_range[0][0] > 1.0,
+        "ki range {:?}",
+        m.ki_range[0]
+    );
+}
+
+#[test]
+fn generalized_jacobian_references_keep_the_end_effector_on_the_world_circle() {
+    let mut s = paper_case("fig13-fuzzy-space");
+    let base_frame = build(&s).run().unwrap();
+    s.ik.mode = spacearm_sim::scenario::IkModeSpec::GeneralizedJacobian;
+    let gj = build(&s).run().unwrap();
+    let (mb, mg) = (Metrics::of(&base_frame), Metrics::of(&gj));
+    // Base-frame references ignore the drift; resolved rates through J* compensate it.
+    assert!(
+        mg.rms_task_error < 0.25 * mb.rms_task_error,
+        "{} vs {}",
+        mg.rms_task_error,
+        mb.rms_task_error
+    );
+    assert!(mg.rms_task_error < 0.01, "task RMS {}", mg.rms_task_error);
+}
+
+#[test]
+fn base_frame_references_satisfy_forward_kinematics_and_differentiate_consistently() {
+    let plant = Model::paper_table4(Mount::Fixed { g: 9.8 });
+    let dt = 0.01;
+    for elbow in [
+        spacearm_model::Elbow::Positive,
+        spacearm_model::Elbow::Negative,
+    ] {
+        let r = joint_reference(
+            &plant,
+            &Trajectory::paper_circle(),
+            IkMode::BaseFrame,
+            elbow,
+            [0.0; 3],
+            dt,
+            1000,
+        )
+        .unwrap();
+        let mut d = plant.data();
+        for k in 1..1000 {
+            let p = plant.end_effector(&mut d, &r.q[k]).unwrap();
+            assert!((p - r.x_world[k]).norm() < 1e-12);
+            for j in 0..2 {
+                let fd = (r.q[k + 1][j] - r.q[k - 1][j]) / (2.0 * dt);
+                assert!(
+                    (fd - r.qd[k][j]).abs() < 1e-3,
+                    "joint {j} at {k}: {fd} vs {}",
+                    r.qd[k][j]
+                );
+            }
+        }
+    }
+}

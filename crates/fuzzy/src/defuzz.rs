@@ -13,6 +13,8 @@ pub(crate) const GL_POINTS: usize = 10;
 const QUAD_MAX_PANELS: usize = 4096;
 /// Bound on panel halvings.
 const QUAD_MAX_DEPTH: u32 = 48;
+/// Halvings always made, so that a lucky agreement of two coarse estimates is not trusted.
+const QUAD_MIN_DEPTH: u32 = 2;
 /// Samples used to locate the maximum of a non-piecewise-linear aggregate (mom/som/lom).
 const MAXSET_SAMPLES: usize = 2048;
 const MAX_PEAKS: usize = 64;
@@ -66,7 +68,7 @@ pub(crate) enum Strategy {
     Sampled { lo: f64, step: f64, offset: f64, xs: Vec<f64>, table: Vec<f64> },
     /// Closed-form integration of a piecewise-linear aggregate; `seg[p * (K - 1) + i]` holds
     /// pseudo-term p's values at the ends of knot interval i.
-    Linear { knots: Vec<f64>, seg: Vec<(f64, f64)> },
+    Linear { knots: Vec<f64>, seg: Vec<(f64, f64)>, support: Vec<(usize, usize)> },
     /// Adaptive Gauss–Legendre between knots (and, for piecewise-linear terms, clip points).
     Quadrature { knots: Vec<f64>, seg: Option<Vec<(f64, f64)>> },
 }
@@ -119,7 +121,18 @@ impl Strategy {
                 let knots = knots(pseudo, lo, hi);
                 let seg = seg_table(pseudo, &knots);
                 match seg {
-                    Some(seg) if agg != AggregationMethod::ProbOr => Strategy::Linear { knots, seg },
+                    Some(seg) if agg != AggregationMethod::ProbOr => {
+                        // Knot intervals where each pseudo-term is non-zero (first, last + 1).
+                        let nseg = knots.len() - 1;
+                        let support = (0..pseudo.len())
+                            .map(|p| {
+                                let nz: Vec<usize> =
+                                    (0..nseg).filter(|&i| seg[p * nseg + i].0 > 0.0 || seg[p * nseg + i].1 > 0.0).collect();
+                                nz.first().map_or((0, 0), |&f| (f, nz[nz.len() - 1] + 1))
+                            })
+                            .collect();
+                        Strategy::Linear { knots, seg, support }
+                    }
                     seg => Strategy::Quadrature { knots, seg },
                 }
             }
@@ -138,7 +151,9 @@ impl Strategy {
         match self {
             Self::Sampled { .. } => 0,
             Self::Linear { .. } => contrib,
-            Self::Quadrature { knots, seg } => knots.len() + if seg.is_some() { contrib * knots.len() } else { 0 },
+            Self::Quadrature { knots, seg } => {
+                knots.len() + if seg.is_some() { contrib * knots.len() } else { knots.len() * KINK_SAMPLES * (contrib + 1) }
+            }
         }
     }
 
@@ -150,7 +165,7 @@ impl Strategy {
     pub fn defuzzify(&self, ctx: &Ctx<'_>, ws: &mut Workspace) -> Option<f64> {
         let y = match self {
             Self::Sampled { lo, step, offset, xs, table } => sampled(ctx, ws, *lo, *step, *offset, xs, table),
-            Self::Linear { knots, seg } => linear(ctx, ws, knots, seg),
+            Self::Linear { knots, seg, support } => linear(ctx, ws, knots, seg, support),
             Self::Quadrature { knots, seg } => quadrature(ctx, ws, knots, seg.as_deref()),
         }?;
         // Rounding can only push a centroid a few ulps past the range; keep it inside.
@@ -387,14 +402,27 @@ impl Sink for Argmax {
 
 /// Walk the aggregate as linear pieces, knot interval by knot interval, splitting where a
 /// contribution is clipped and, under max aggregation, where the upper envelope changes line.
-fn linear_pieces<S: Sink>(ctx: &Ctx<'_>, ws: &mut Workspace, knots: &[f64], seg: &[(f64, f64)], sink: &mut S) {
+fn linear_pieces<S: Sink>(
+    ctx: &Ctx<'_>,
+    ws: &mut Workspace,
+    knots: &[f64],
+    seg: &[(f64, f64)],
+    support: &[(usize, usize)],
+    sink: &mut S,
+) {
     let nseg = knots.len() - 1;
     let (lines, splits) = (&mut ws.lines, &mut ws.splits);
-    for i in 0..nseg {
+    let first = ws.contrib.iter().map(|c| support[c.1].0).min().unwrap_or(0);
+    let last = ws.contrib.iter().map(|c| support[c.1].1).max().unwrap_or(0);
+    for i in first..last {
         let (l, r) = (knots[i], knots[i + 1]);
         lines.clear();
         splits.clear();
         for &(w, p) in &ws.contrib {
+            let (f, e) = support[p];
+            if i < f || i >= e {
+                continue;
+            }
             let (u, v) = seg[p * nseg + i];
             if u <= 0.0 && v <= 0.0 {
                 continue;
@@ -416,8 +444,19 @@ fn linear_pieces<S: Sink>(ctx: &Ctx<'_>, ws: &mut Workspace, knots: &[f64], seg:
         if lines.is_empty() {
             continue;
         }
-        if lines.len() == 1 && splits.is_empty() {
-            if !sink.piece(l, r, lines[0].u, lines[0].v) {
+        let h = r - l;
+        if lines.len() == 1 && splits.len() <= 1 {
+            // A lone contribution: one piece, or two around its clip point.
+            let ln = lines[0];
+            let go = match splits.first() {
+                None => sink.piece(l, r, ln.u, ln.v),
+                Some(&t) => {
+                    let xm = l + h * t;
+                    let fm = ln.at(t);
+                    sink.piece(l, xm, ln.at(0.0), fm) && sink.piece(xm, r, fm, ln.at(1.0))
+                }
+            };
+            if !go {
                 return;
             }
             continue;
@@ -430,7 +469,6 @@ fn linear_pieces<S: Sink>(ctx: &Ctx<'_>, ws: &mut Workspace, knots: &[f64], seg:
                 b -= 1;
             }
         }
-        let h = r - l;
         let mut ta = 0.0;
         for k in 0..=splits.len() {
             let tb = if k < splits.len() { splits[k] } else { 1.0 };
@@ -444,6 +482,7 @@ fn linear_pieces<S: Sink>(ctx: &Ctx<'_>, ws: &mut Workspace, knots: &[f64], seg:
                     let (fa, fb) = lines.iter().fold((0.0, 0.0), |(a, b), ln| (a + ln.at(ta), b + ln.at(tb)));
                     sink.piece(xa, xb, fa, fb)
                 }
+                _ if lines.len() == 2 => envelope2(lines[0], lines[1], ta, tb, xa, xb, sink),
                 _ => envelope(lines, ta, tb, xa, xb, sink),
             };
             if !go {
@@ -451,6 +490,27 @@ fn linear_pieces<S: Sink>(ctx: &Ctx<'_>, ws: &mut Workspace, knots: &[f64], seg:
             }
             ta = tb;
         }
+    }
+}
+
+/// Upper envelope of two lines on [xa, xb]: one piece, or two around their crossing.
+#[inline]
+fn envelope2<S: Sink>(p: Line, q: Line, ta: f64, tb: f64, xa: f64, xb: f64, sink: &mut S) -> bool {
+    let (pa, pb, qa, qb) = (p.at(ta), p.at(tb), q.at(ta), q.at(tb));
+    let (d0, d1) = (pa - qa, pb - qb);
+    if d0 >= 0.0 && d1 >= 0.0 {
+        return sink.piece(xa, xb, pa, pb);
+    }
+    if d0 <= 0.0 && d1 <= 0.0 {
+        return sink.piece(xa, xb, qa, qb);
+    }
+    let s = d0 / (d0 - d1);
+    let xm = xa + (xb - xa) * s;
+    let fm = pa + (pb - pa) * s;
+    if d0 > 0.0 {
+        sink.piece(xa, xm, pa, fm) && sink.piece(xm, xb, fm, qb)
+    } else {
+        sink.piece(xa, xm, qa, fm) && sink.piece(xm, xb, fm, pb)
     }
 }
 
@@ -495,31 +555,31 @@ fn envelope<S: Sink>(lines: &[Line], ta: f64, tb: f64, xa: f64, xb: f64, sink: &
     }
 }
 
-fn linear(ctx: &Ctx<'_>, ws: &mut Workspace, knots: &[f64], seg: &[(f64, f64)]) -> Option<f64> {
+fn linear(ctx: &Ctx<'_>, ws: &mut Workspace, knots: &[f64], seg: &[(f64, f64)], support: &[(usize, usize)]) -> Option<f64> {
     match ctx.defuzz {
         Defuzzifier::Centroid => {
             let mut s = AreaMoment { area: 0.0, moment: 0.0 };
-            linear_pieces(ctx, ws, knots, seg, &mut s);
+            linear_pieces(ctx, ws, knots, seg, support, &mut s);
             (s.area > 0.0).then(|| s.moment / s.area)
         }
         Defuzzifier::Bisector => {
             let mut s = AreaMoment { area: 0.0, moment: 0.0 };
-            linear_pieces(ctx, ws, knots, seg, &mut s);
+            linear_pieces(ctx, ws, knots, seg, support, &mut s);
             if s.area <= 0.0 {
                 return None;
             }
             let mut b = Bisect { target: 0.5 * s.area, cum: 0.0, found: None, last: ctx.hi };
-            linear_pieces(ctx, ws, knots, seg, &mut b);
+            linear_pieces(ctx, ws, knots, seg, support, &mut b);
             Some(b.found.unwrap_or(b.last))
         }
         _ => {
             let mut t = Top(0.0);
-            linear_pieces(ctx, ws, knots, seg, &mut t);
+            linear_pieces(ctx, ws, knots, seg, support, &mut t);
             if t.0 <= 0.0 {
                 return None;
             }
             let mut a = Argmax { top: t.0, set: MaxSet::new() };
-            linear_pieces(ctx, ws, knots, seg, &mut a);
+            linear_pieces(ctx, ws, knots, seg, support, &mut a);
             a.set.result(ctx.defuzz)
         }
     }
@@ -556,7 +616,11 @@ fn quadrature(ctx: &Ctx<'_>, ws: &mut Workspace, knots: &[f64], seg: Option<&[(f
     let splits = &mut ws.splits;
     splits.clear();
     splits.extend_from_slice(knots);
-    if let (Some(seg), ImplicationMethod::Min) = (seg, ctx.imp) {
+    if seg.is_none() {
+        add_kinks(ctx, &ws.contrib, knots, splits);
+        splits.sort_unstable_by(f64::total_cmp);
+        splits.dedup();
+    } else if let (Some(seg), ImplicationMethod::Min) = (seg, ctx.imp) {
         let nseg = knots.len() - 1;
         for &(w, p) in &ws.contrib {
             for i in 0..nseg {
@@ -607,6 +671,67 @@ fn quadrature(ctx: &Ctx<'_>, ws: &mut Workspace, knots: &[f64], seg: Option<&[(f
     }
 }
 
+/// Samples per knot interval used to find kinks of a smooth aggregate.
+const KINK_SAMPLES: usize = 16;
+
+/// Locate the kinks a smooth aggregate has besides the terms' knots: where a contribution is
+/// clipped by min implication (mu = w) and, under max aggregation, where the largest
+/// contribution changes. Found by sampling each knot interval and bisecting every change to
+/// machine precision; panels then end at kinks, which the quadrature error estimate cannot
+/// be trusted to find on its own.
+fn add_kinks(ctx: &Ctx<'_>, contrib: &[(f64, usize)], knots: &[f64], splits: &mut Vec<f64>) {
+    let value = |j: usize, y: f64| implication(ctx.imp, contrib[j].0, ctx.pseudo[contrib[j].1].eval(y));
+    let argmax = |y: f64| {
+        let (mut best, mut bv) = (0, f64::NEG_INFINITY);
+        for j in 0..contrib.len() {
+            let v = value(j, y);
+            if v > bv {
+                best = j;
+                bv = v;
+            }
+        }
+        best
+    };
+    let root = |g: &dyn Fn(f64) -> bool, mut a: f64, mut b: f64| {
+        // g(a) != g(b); shrink to the switch point.
+        let ga = g(a);
+        for _ in 0..200 {
+            let m = 0.5 * (a + b);
+            if m <= a || m >= b {
+                break;
+            }
+            if g(m) == ga {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        0.5 * (a + b)
+    };
+    for w in knots.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let at = |k: usize| a + (b - a) * ((k as f64 + 0.5) / KINK_SAMPLES as f64);
+        for k in 0..KINK_SAMPLES - 1 {
+            let (y0, y1) = (at(k), at(k + 1));
+            if ctx.imp == ImplicationMethod::Min {
+                for &(wj, p) in contrib {
+                    let clipped = |y: f64| ctx.pseudo[p].eval(y) > wj;
+                    if clipped(y0) != clipped(y1) && splits.len() < splits.capacity() {
+                        splits.push(root(&clipped, y0, y1));
+                    }
+                }
+            }
+            if ctx.agg == AggregationMethod::Max && contrib.len() > 1 {
+                let (i0, i1) = (argmax(y0), argmax(y1));
+                if i0 != i1 && splits.len() < splits.capacity() {
+                    let above = |y: f64| value(i0, y) >= value(i1, y);
+                    splits.push(root(&above, y0, y1));
+                }
+            }
+        }
+    }
+}
+
 fn adaptive(ctx: &Ctx<'_>, f: &impl Fn(f64) -> f64, splits: &[f64], scale: f64, record: bool, qb: &mut QuadBuffers) -> (f64, f64) {
     let gl = ctx.gl;
     let tol = 1e-13 * scale.max(f64::MIN_POSITIVE);
@@ -627,7 +752,7 @@ fn adaptive(ctx: &Ctx<'_>, f: &impl Fn(f64) -> f64, splits: &[f64], scale: f64, 
             let l = gl.area_moment(a, m, f);
             let r = gl.area_moment(m, b, f);
             let err = (wa - (l.0 + r.0)).abs() + (wm - (l.1 + r.1)).abs() / xscale;
-            if err <= tol * (b - a) || depth >= QUAD_MAX_DEPTH || accepted + 2 > QUAD_MAX_PANELS || m <= a || m >= b {
+            if (err <= tol * (b - a) && depth >= QUAD_MIN_DEPTH) || depth >= QUAD_MAX_DEPTH || accepted + 2 > QUAD_MAX_PANELS || m <= a || m >= b {
                 area += l.0 + r.0;
                 moment += l.1 + r.1;
                 accepted += 2;

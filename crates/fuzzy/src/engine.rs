@@ -58,6 +58,8 @@ enum OutKind {
         pseudo: Vec<Pseudo>,
         /// (rule, pseudo-term) for every rule with a non-zero consequent here, in rule order.
         cons: Vec<(usize, usize)>,
+        /// Per rule: pseudo-term + 1, or 0 when the rule has no consequent here.
+        by_rule: Vec<usize>,
         strategy: Strategy,
     },
     Sugeno {
@@ -102,6 +104,12 @@ struct Data {
     input_mfs: Vec<MembershipFunction>,
     rules: Vec<RuleC>,
     antes: Vec<Ante>,
+    /// Rules that can only fire when input 0's term t is active: AND rules whose first
+    /// antecedent is term t of input 0 (not negated); `pivot[pivot_start[t]..pivot_start[t + 1]]`.
+    pivot: Vec<usize>,
+    pivot_start: Vec<usize>,
+    /// The other rules, evaluated every time.
+    always: Vec<usize>,
     outputs: Vec<OutputC>,
     gl: GaussLegendre,
     shape: Shape,
@@ -122,6 +130,10 @@ pub struct Workspace {
     pub(crate) x: Vec<f64>,
     pub(crate) mu: Vec<f64>,
     pub(crate) firing: Vec<f64>,
+    /// Rules with a positive firing strength, in rule order.
+    pub(crate) fired: Vec<usize>,
+    /// Rules that may fire this time, in rule order.
+    candidates: Vec<usize>,
     pub(crate) levels: Vec<f64>,
     pub(crate) contrib: Vec<(f64, usize)>,
     pub(crate) agg: Vec<f64>,
@@ -282,6 +294,26 @@ impl Engine {
             rules.push(RuleC { start, end: antes.len(), weight: rule.weight, or: rule.connection == Connection::Or });
         }
 
+        // Index AND rules by their input-0 term, so that rules whose first antecedent is zero
+        // (most of a grid rule base) are skipped without being looked at.
+        let n0 = inputs[0].count;
+        let mut by_term: Vec<Vec<usize>> = vec![Vec::new(); n0];
+        let mut always = Vec::new();
+        for (r, rule) in system.rules.iter().enumerate() {
+            let a = rule.antecedents[0];
+            if rule.connection == Connection::And && a > 0 {
+                by_term[a as usize - 1].push(r);
+            } else {
+                always.push(r);
+            }
+        }
+        let mut pivot_start = vec![0];
+        let mut pivot = Vec::with_capacity(system.rules.len());
+        for list in &by_term {
+            pivot.extend_from_slice(list);
+            pivot_start.push(pivot.len());
+        }
+
         // Outputs.
         let gl = GaussLegendre::new(defuzz::GL_POINTS);
         let mut shape = Shape {
@@ -334,6 +366,7 @@ impl Engine {
                     let mut slot: Vec<Option<usize>> = vec![None; 2 * mfs.len()];
                     let mut pseudo = Vec::new();
                     let mut cons = Vec::new();
+                    let mut by_rule = vec![0; system.rules.len()];
                     for (r, rule) in system.rules.iter().enumerate() {
                         let c = rule.consequents[k];
                         if c == 0 {
@@ -346,6 +379,7 @@ impl Engine {
                             pseudo.len() - 1
                         });
                         cons.push((r, p));
+                        by_rule[r] = p + 1;
                     }
                     let strategy = Strategy::build(&pseudo, lo, hi, options.resolution, agg);
                     let contrib = if agg == AggregationMethod::Max { pseudo.len() } else { cons.len() };
@@ -354,7 +388,7 @@ impl Engine {
                     shape.samples = shape.samples.max(strategy.samples());
                     shape.splits = shape.splits.max(strategy.splits(contrib));
                     shape.quad |= strategy.is_quadrature();
-                    OutKind::Mamdani { pseudo, cons, strategy }
+                    OutKind::Mamdani { pseudo, cons, by_rule, strategy }
                 }
             };
             outputs.push(OutputC { lo, hi, default, kind });
@@ -374,6 +408,9 @@ impl Engine {
                 input_mfs,
                 rules,
                 antes,
+                pivot,
+                pivot_start,
+                always,
                 outputs,
                 gl,
                 shape,
@@ -422,6 +459,8 @@ impl Engine {
             x: vec![0.0; s.inputs],
             mu: vec![0.0; s.mu],
             firing: vec![0.0; s.rules],
+            fired: Vec::with_capacity(s.rules),
+            candidates: Vec::with_capacity(s.rules),
             levels: vec![0.0; s.pseudo],
             contrib: Vec::with_capacity(s.contrib),
             agg: vec![0.0; s.samples],
@@ -476,7 +515,26 @@ impl Engine {
         }
 
         // Firing strengths, combining the inputs in order as evalfis does (rounding included).
-        for (r, rule) in d.rules.iter().enumerate() {
+        ws.fired.clear();
+        ws.firing.fill(0.0);
+        ws.candidates.clear();
+        ws.candidates.extend_from_slice(&d.always);
+        let inp0 = &d.inputs[0];
+        for t in 0..inp0.count {
+            if ws.mu[inp0.first + t] > 0.0 {
+                ws.candidates.extend_from_slice(&d.pivot[d.pivot_start[t]..d.pivot_start[t + 1]]);
+            }
+        }
+        // Keep rule order (it fixes the rounding of sum and probor); usually already sorted.
+        for a in 1..ws.candidates.len() {
+            let mut b = a;
+            while b > 0 && ws.candidates[b - 1] > ws.candidates[b] {
+                ws.candidates.swap(b - 1, b);
+                b -= 1;
+            }
+        }
+        for &r in &ws.candidates {
+            let rule = &d.rules[r];
             let antes = &d.antes[rule.start..rule.end];
             let value = |a: &Ante| {
                 let m = ws.mu[a.mu];
@@ -496,8 +554,15 @@ impl Engine {
                         AndMethod::Prod => acc * v,
                     }
                 };
+                if acc == 0.0 && !rule.or {
+                    break; // min(0, v) = 0 * v = 0: the rest cannot change it
+                }
             }
-            ws.firing[r] = rule.weight * acc;
+            let w = rule.weight * acc;
+            ws.firing[r] = w;
+            if w > 0.0 {
+                ws.fired.push(r);
+            }
         }
 
         match d.system_type {
@@ -527,7 +592,7 @@ impl Engine {
 
     fn sugeno(&self, outputs: &mut [f64], ws: &mut Workspace, ev: &mut Evaluation) {
         let d = &*self.data;
-        let total_w: f64 = ws.firing.iter().sum();
+        let total_w: f64 = ws.fired.iter().map(|&r| ws.firing[r]).sum();
         if total_w == 0.0 {
             ev.no_rule_fired = VarSet::first_n(d.outputs.len());
             for (y, o) in outputs.iter_mut().zip(&d.outputs) {
@@ -538,12 +603,12 @@ impl Engine {
         for (k, o) in d.outputs.iter().enumerate() {
             let OutKind::Sugeno { terms, cons } = &o.kind else { unreachable!("Sugeno system with Mamdani output") };
             let mut num = 0.0;
-            for (r, &c) in cons.iter().enumerate() {
-                let w = ws.firing[r];
-                if w == 0.0 || c == 0 {
-                    continue; // adds exactly zero
+            for &r in &ws.fired {
+                // Rules that did not fire, or have no consequent here, add exactly zero.
+                let c = cons[r];
+                if c != 0 {
+                    num += ws.firing[r] * terms[c - 1].eval(&ws.x);
                 }
-                num += w * terms[c - 1].eval(&ws.x);
             }
             outputs[k] = match d.defuzz {
                 Defuzzifier::WeightedSum => num,
@@ -555,17 +620,17 @@ impl Engine {
     fn mamdani(&self, k: usize, ws: &mut Workspace, ev: &mut Evaluation) -> f64 {
         let d = &*self.data;
         let o = &d.outputs[k];
-        let OutKind::Mamdani { pseudo, cons, strategy } = &o.kind else { unreachable!("Mamdani system with Sugeno output") };
+        let OutKind::Mamdani { pseudo, by_rule, strategy, .. } = &o.kind else { unreachable!("Mamdani system with Sugeno output") };
         ws.contrib.clear();
         if d.agg == AggregationMethod::Max {
             // max_j imp(w_j, mu) = imp(max_j w_j, mu): one level per term (exact, since both
             // implications are monotone in w and rounding is monotone).
             let levels = &mut ws.levels[..pseudo.len()];
             levels.fill(0.0);
-            for &(r, p) in cons {
-                let w = ws.firing[r];
-                if w > levels[p] {
-                    levels[p] = w;
+            for &r in &ws.fired {
+                let p = by_rule[r];
+                if p > 0 && ws.firing[r] > levels[p - 1] {
+                    levels[p - 1] = ws.firing[r];
                 }
             }
             for (p, &w) in levels.iter().enumerate() {
@@ -574,10 +639,10 @@ impl Engine {
                 }
             }
         } else {
-            for &(r, p) in cons {
-                let w = ws.firing[r];
-                if w > 0.0 {
-                    ws.contrib.push((w, p));
+            for &r in &ws.fired {
+                let p = by_rule[r];
+                if p > 0 {
+                    ws.contrib.push((ws.firing[r], p - 1));
                 }
             }
         }

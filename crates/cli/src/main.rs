@@ -1,9 +1,15 @@
 //! The `spacearm` binary: the only place in the workspace that does file or terminal I/O.
 
+#[allow(dead_code)]
+mod charts;
 mod dynamics;
 mod fuzzy_cmd;
 mod load;
+mod output;
 mod plot;
+mod report;
+mod reproduce;
+mod simulate;
 
 use std::process::ExitCode;
 
@@ -22,6 +28,10 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Run the paper's section 4: figures, summary.json and report.md.
+    Reproduce(reproduce::ReproduceArgs),
+    /// Run one scenario file: CSV, resolved scenario, summary.json, figures.
+    Simulate(simulate::SimulateArgs),
     /// Print the dynamics of a model at one state as one JSON object.
     Dynamics(dynamics::DynamicsArgs),
     /// Fuzzy inference systems: evaluate and plot MATLAB .fis files.
@@ -56,6 +66,8 @@ fn main() -> ExitCode {
         }
     };
     let result = match cli.command {
+        Command::Reproduce(args) => reproduce::run(args),
+        Command::Simulate(args) => simulate::run(args),
         Command::Dynamics(args) => dynamics::run(args),
         Command::Fuzzy(cmd) => fuzzy_cmd::run(cmd),
     };

@@ -107,7 +107,13 @@ pub fn joint_reference(
     if mode == IkMode::BaseFrame || !free {
         for t in times {
             let p = path.sample(t);
-            let q = two_link_ik(l1, l2, p.p, elbow).map_err(|e| at_time(t, e))?;
+            let mut q = two_link_ik(l1, l2, p.p, elbow).map_err(|e| at_time(t, e))?;
+            // IK returns angles in (−π, π]; keep the reference continuous across ±π.
+            if let Some(prev) = out.q.last() {
+                for (a, b) in q.iter_mut().zip(prev) {
+                    *a += std::f64::consts::TAU * ((b - *a) / std::f64::consts::TAU).round();
+                }
+            }
             let qd = two_link_joint_rates(l1, l2, q, p.v).map_err(|e| at_time(t, e))?;
             out.t.push(t);
             out.q.push(q);

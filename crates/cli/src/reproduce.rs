@@ -1,0 +1,370 @@
+//! `spacearm reproduce`: the paper's section 4 with its own parameters, the verdict on each of
+//! its claims, an ablation over the choices it leaves open, figures and a report.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::sync::Mutex;
+use std::time::Instant;
+
+use anyhow::Context;
+use clap::Args;
+use rayon::prelude::*;
+use serde_json::{Value, json};
+use spacearm_sim::paper::{self, Claim, PaperResults, Variant, tracks_well};
+use spacearm_sim::scenario::{Case, Resources, Scenario};
+use spacearm_sim::{Metrics, Record};
+
+use crate::charts::{self, Signal};
+use crate::output::{case_summary, write_folder_atomically, write_json};
+use crate::report;
+use crate::simulate::{run_case, write_case};
+
+#[derive(Args, Debug)]
+pub struct ReproduceArgs {
+    /// Output folder. Replaced only when every case has run and every file is written.
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+    /// Skip the PNG/SVG figures.
+    #[arg(long)]
+    no_plots: bool,
+}
+
+/// One line on stderr per finished step; rewritten in place on a terminal.
+struct Progress {
+    total: usize,
+    done: Mutex<usize>,
+    tty: bool,
+}
+
+impl Progress {
+    fn new(total: usize) -> Self {
+        Progress {
+            total,
+            done: Mutex::new(0),
+            tty: std::io::stderr().is_terminal(),
+        }
+    }
+
+    fn tick(&self, what: &str) {
+        let mut done = self.done.lock().unwrap_or_else(|e| e.into_inner());
+        *done += 1;
+        if self.tty {
+            eprint!("\r\x1b[2Kreproduce [{}/{}] {what}", *done, self.total);
+            if *done == self.total {
+                eprintln!();
+            }
+        } else {
+            eprintln!("reproduce [{}/{}] {what}", *done, self.total);
+        }
+    }
+}
+
+/// A case of the paper, built and run.
+pub struct Run {
+    pub case: Case,
+    pub record: Record,
+    pub metrics: Metrics,
+}
+
+/// One row of the ablation table.
+pub struct AblationRow {
+    pub variant: Variant,
+    /// (ground, space) metrics, or why the run failed.
+    pub outcome: Result<(Metrics, Metrics), String>,
+}
+
+impl AblationRow {
+    pub fn c3(&self) -> Option<bool> {
+        self.outcome
+            .as_ref()
+            .ok()
+            .map(|(g, s)| tracks_well(g).0 && tracks_well(s).0)
+    }
+}
+
+fn build(s: &Scenario) -> anyhow::Result<Case> {
+    let name = s.name.clone().unwrap_or_default();
+    s.build(&name, &Resources::default())
+        .with_context(|| format!("case {name}"))
+}
+
+fn run_ablation(ground: &Scenario, space: &Scenario, progress: &Progress) -> Vec<AblationRow> {
+    paper::ablation_variants()
+        .into_par_iter()
+        .map(|variant| {
+            let run = |base: &Scenario| -> Result<Metrics, String> {
+                let mut s = base.clone();
+                (variant.apply)(&mut s);
+                let case = build(&s).map_err(|e| format!("{e:#}"))?;
+                let rec = run_case(&case).map_err(|e| format!("{e:#}"))?;
+                Ok(Metrics::of(&rec))
+            };
+            let outcome = run(ground).and_then(|g| run(space).map(|s| (g, s)));
+            progress.tick(&format!("ablation {} = {}", variant.option, variant.value));
+            AblationRow { variant, outcome }
+        })
+        .collect()
+}
+
+pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
+    let started = Instant::now();
+    let scenarios = paper::cases();
+    let variants = paper::ablation_variants().len();
+    let progress = Progress::new(scenarios.len() + variants + usize::from(!args.no_plots));
+    let runs: Vec<Run> = scenarios
+        .par_iter()
+        .map(|s| {
+            let case = build(s)?;
+            let record = run_case(&case)?;
+            let metrics = Metrics::of(&record);
+            progress.tick(&case.name);
+            Ok(Run {
+                case,
+                record,
+                metrics,
+            })
+        })
+        .collect::<anyhow::Result<_>>()?;
+    let by_name = |name: &str| {
+        runs.iter()
+            .find(|r| r.case.name == name)
+            .with_context(|| format!("internal: case {name} missing"))
+    };
+    let results = PaperResults {
+        pid_ground: &by_name("fig09-pid-ground")?.metrics,
+        pid_space: &by_name("fig10-pid-space")?.metrics,
+        fuzzy_ground: &by_name("fig12-fuzzy-ground")?.metrics,
+        fuzzy_space: &by_name("fig13-fuzzy-space")?.metrics,
+        fuzzy_g49: &by_name("fig14-fuzzy-ground-g4.9")?.metrics,
+        fuzzy_g10: &by_name("fig15-fuzzy-ground-g1.0")?.metrics,
+    };
+    let claims = paper::judge(&results);
+    // Variants start from the paper's scenarios as written, not the resolved ones: a resolved
+    // scenario pins q(0) to the default branch's IK, which a variant may change.
+    let scenario = |name: &str| {
+        scenarios
+            .iter()
+            .find(|s| s.name.as_deref() == Some(name))
+            .with_context(|| format!("internal: scenario {name} missing"))
+    };
+    let (ground, space) = (
+        scenario("fig12-fuzzy-ground")?,
+        scenario("fig13-fuzzy-space")?,
+    );
+    let ablation = run_ablation(ground, space, &progress);
+    let gravity_load = paper::gravity_load(&by_name("fig12-fuzzy-ground")?.case)?;
+
+    write_folder_atomically(&args.out, |dir| {
+        let figures: Vec<Vec<String>> = runs
+            .par_iter()
+            .map(|r| {
+                let sub = dir.join(&r.case.name);
+                std::fs::create_dir(&sub)
+                    .with_context(|| format!("cannot create {}", sub.display()))?;
+                write_case(&sub, &r.case, &r.record, !args.no_plots)
+            })
+            .collect::<anyhow::Result<_>>()?;
+        let comparisons = if args.no_plots {
+            Vec::new()
+        } else {
+            let figs = comparison_figures(&dir.join("figures"), &runs)?;
+            progress.tick("figures");
+            figs
+        };
+        let summary = summary_json(&runs, &claims, &ablation);
+        write_json(&dir.join("summary.json"), &summary)?;
+        let md = report::markdown(&report::Inputs {
+            runs: &runs,
+            figures: &figures,
+            comparisons: &comparisons,
+            claims: &claims,
+            ablation: &ablation,
+            gravity_load: &gravity_load,
+        });
+        std::fs::write(dir.join("report.md"), md).context("cannot write report.md")?;
+        Ok(())
+    })?;
+    let failed: Vec<&str> = claims.iter().filter(|c| !c.holds).map(|c| c.id).collect();
+    eprintln!(
+        "reproduce: {} cases, {} ablation variants in {:.2} s -> {}/report.md; claims not holding: {}",
+        runs.len(),
+        variants,
+        started.elapsed().as_secs_f64(),
+        args.out.display(),
+        if failed.is_empty() {
+            "none".to_string()
+        } else {
+            failed.join(", ")
+        }
+    );
+    Ok(())
+}
+
+/// The cross-case figures: Fig. 11 (gains of the fuzzy cases), torques across environments,
+/// and the end-effector paths.
+fn comparison_figures(
+    dir: &std::path::Path,
+    runs: &[Run],
+) -> anyhow::Result<Vec<(String, String)>> {
+    std::fs::create_dir(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    fn pick<'a>(runs: &'a [Run], names: &[&'static str]) -> Vec<(&'static str, &'a Record)> {
+        names
+            .iter()
+            .filter_map(|n| {
+                runs.iter()
+                    .find(|r| r.case.name == *n)
+                    .map(|r| (*n, &r.record))
+            })
+            .collect()
+    }
+    let fuzzy = pick(runs, &["fig12-fuzzy-ground", "fig13-fuzzy-space"]);
+    let gs = pick(
+        runs,
+        &[
+            "fig12-fuzzy-ground",
+            "fig14-fuzzy-ground-g4.9",
+            "fig15-fuzzy-ground-g1.0",
+            "fig13-fuzzy-space",
+        ],
+    );
+    let pid = pick(runs, &["fig09-pid-ground", "fig10-pid-space"]);
+    let all = pick(
+        runs,
+        &[
+            "fig09-pid-ground",
+            "fig10-pid-space",
+            "fig12-fuzzy-ground",
+            "fig13-fuzzy-space",
+        ],
+    );
+    let jobs: Vec<(
+        &str,
+        &str,
+        Box<dyn Fn() -> anyhow::Result<Vec<String>> + Sync + '_>,
+    )> = vec![
+        (
+            "fig11-kp",
+            "Fig. 11: kp scheduled by the fuzzy system",
+            Box::new(|| {
+                charts::compare_runs(
+                    dir,
+                    "fig11-kp",
+                    "Fig. 11 (a): kp of the fuzzy PID, ground vs space",
+                    Signal::Kp,
+                    &fuzzy,
+                )
+            }),
+        ),
+        (
+            "fig11-ki",
+            "Fig. 11: ki scheduled by the fuzzy system",
+            Box::new(|| {
+                charts::compare_runs(
+                    dir,
+                    "fig11-ki",
+                    "Fig. 11 (b): ki of the fuzzy PID, ground vs space",
+                    Signal::Ki,
+                    &fuzzy,
+                )
+            }),
+        ),
+        (
+            "fig11-kd",
+            "Fig. 11: kd scheduled by the fuzzy system",
+            Box::new(|| {
+                charts::compare_runs(
+                    dir,
+                    "fig11-kd",
+                    "Fig. 11 (c): kd of the fuzzy PID, ground vs space",
+                    Signal::Kd,
+                    &fuzzy,
+                )
+            }),
+        ),
+        (
+            "torques-by-gravity",
+            "Fuzzy PID torques at g = 9.8, 4.9, 1.0 m/s² and in orbit",
+            Box::new(|| {
+                charts::compare_runs(
+                    dir,
+                    "torques-by-gravity",
+                    "Fuzzy PID joint torques: g = 9.8, 4.9, 1.0 m/s² and orbit",
+                    Signal::Tau,
+                    &gs,
+                )
+            }),
+        ),
+        (
+            "errors-by-gravity",
+            "Fuzzy PID joint errors at g = 9.8, 4.9, 1.0 m/s² and in orbit",
+            Box::new(|| {
+                charts::compare_runs(
+                    dir,
+                    "errors-by-gravity",
+                    "Fuzzy PID joint errors: g = 9.8, 4.9, 1.0 m/s² and orbit",
+                    Signal::Error,
+                    &gs,
+                )
+            }),
+        ),
+        (
+            "pid-errors",
+            "PID with 9.8 m/s² gravity compensation: joint errors, ground vs orbit",
+            Box::new(|| {
+                charts::compare_runs(
+                    dir,
+                    "pid-errors",
+                    "PID + gravity compensation: joint errors, ground vs orbit",
+                    Signal::Error,
+                    &pid,
+                )
+            }),
+        ),
+        (
+            "paths",
+            "End-effector paths of the PID and fuzzy PID, ground and orbit",
+            Box::new(|| {
+                charts::compare_paths(
+                    dir,
+                    "paths",
+                    "End-effector paths against the circle of eq. (9)",
+                    &all,
+                )
+            }),
+        ),
+    ];
+    jobs.par_iter()
+        .map(|(stem, caption, draw)| {
+            draw()?;
+            Ok((format!("figures/{stem}.png"), caption.to_string()))
+        })
+        .collect()
+}
+
+fn summary_json(runs: &[Run], claims: &[Claim], ablation: &[AblationRow]) -> Value {
+    let default_c3 = ablation.first().and_then(AblationRow::c3);
+    json!({
+        "cases": runs.iter().map(|r| case_summary(&r.case, &r.metrics, &format!("{0}/{0}.csv", r.case.name))).collect::<Vec<_>>(),
+        "claims": claims,
+        "ablation": ablation.iter().map(|row| {
+            let mut v = json!({
+                "option": row.variant.option,
+                "value": row.variant.value,
+                "note": row.variant.note,
+            });
+            let o = v.as_object_mut().expect("object");
+            match &row.outcome {
+                Ok((g, s)) => {
+                    o.insert("c3_holds".into(), json!(row.c3()));
+                    o.insert("changes_c3".into(), json!(row.c3() != default_c3));
+                    o.insert("ground".into(), json!({"rms_joint_error": g.rms_joint_error, "final_joint_error": g.final_joint_error, "rms_torque": g.rms_torque}));
+                    o.insert("space".into(), json!({"rms_joint_error": s.rms_joint_error, "final_joint_error": s.final_joint_error, "rms_torque": s.rms_torque}));
+                }
+                Err(e) => {
+                    o.insert("error".into(), json!(e));
+                }
+            }
+            v
+        }).collect::<Vec<_>>(),
+    })
+}

@@ -1,0 +1,179 @@
+//! `spacearm simulate SCENARIO.toml` and the pieces `reproduce` shares with it: loading a
+//! scenario and what it refers to, running it, writing one case's files.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, bail};
+use clap::Args;
+use serde_json::json;
+use spacearm_sim::scenario::{Case, Resources, Scenario, TrajectorySpec};
+use spacearm_sim::trajectory::Samples;
+use spacearm_sim::{Metrics, Record};
+
+use crate::charts::{self, CaseInfo};
+use crate::load::{parse_toml, read_text};
+use crate::output::{case_summary, write_csv, write_folder_atomically, write_json, write_scenario};
+
+#[derive(Args, Debug)]
+pub struct SimulateArgs {
+    /// Scenario file (TOML); see examples/ and the README.
+    scenario: PathBuf,
+    /// Output folder (default: out/<scenario name>). Replaced only when the run succeeds.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Skip the PNG/SVG figures.
+    #[arg(long)]
+    no_plots: bool,
+}
+
+/// Read `t, x, y` rows (comma or whitespace separated, optional header) from a CSV trajectory.
+pub fn read_samples(path: &Path) -> anyhow::Result<Samples> {
+    let text = read_text(path)?;
+    let mut rows = Vec::new();
+    let mut first = true;
+    for (i, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let fields: Vec<&str> = line
+            .split(|c: char| c == ',' || c.is_whitespace())
+            .filter(|f| !f.is_empty())
+            .collect();
+        let bad = fields.iter().position(|f| f.parse::<f64>().is_err());
+        if std::mem::take(&mut first) && bad.is_some() {
+            continue; // a header row such as `t,x,y`
+        }
+        if let Some(c) = bad {
+            bail!(
+                "{}:{}: column {}: expected a number, found {:?}",
+                path.display(),
+                i + 1,
+                c + 1,
+                fields[c]
+            );
+        }
+        if fields.len() != 3 {
+            bail!(
+                "{}:{}: expected 3 columns (t, x, y), found {}",
+                path.display(),
+                i + 1,
+                fields.len()
+            );
+        }
+        let v: Vec<f64> = fields
+            .iter()
+            .map(|f| f.parse::<f64>().unwrap_or(f64::NAN))
+            .collect();
+        if let Some(c) = v.iter().position(|x| !x.is_finite()) {
+            bail!(
+                "{}:{}: column {}: expected a finite number, found {}",
+                path.display(),
+                i + 1,
+                c + 1,
+                v[c]
+            );
+        }
+        rows.push((v[0], v[1], v[2]));
+    }
+    Samples::new(&rows, &path.display().to_string()).map_err(anyhow::Error::from)
+}
+
+/// Parse a scenario file, load the files it names (relative to it) and build the case.
+pub fn load_case(path: &Path) -> anyhow::Result<Case> {
+    let text = read_text(path)?;
+    let mut scenario: Scenario = parse_toml(path, &text)?;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let mut res = Resources::default();
+    if let Some(fis) = scenario.fis_file().map(str::to_string) {
+        let fis_path = dir.join(&fis);
+        res.fis_text = Some(
+            read_text(&fis_path)
+                .with_context(|| format!("{}: controller.fuzzy.fis", path.display()))?,
+        );
+        // The resolved scenario must work from wherever it is written.
+        let abs = std::path::absolute(&fis_path).unwrap_or(fis_path);
+        if let Some(f) = scenario.controller.fuzzy.as_mut() {
+            f.fis = abs.display().to_string();
+        }
+    }
+    if let Some(csv) = scenario.csv_file().map(str::to_string) {
+        let csv_path = dir.join(&csv);
+        res.samples = Some(
+            read_samples(&csv_path)
+                .with_context(|| format!("{}: trajectory.file", path.display()))?,
+        );
+        let abs = std::path::absolute(&csv_path).unwrap_or(csv_path);
+        scenario.trajectory = TrajectorySpec::Csv {
+            file: abs.display().to_string(),
+        };
+    }
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "scenario".into());
+    scenario
+        .build(&stem, &res)
+        .with_context(|| path.display().to_string())
+}
+
+/// Run a case, naming it in any error.
+pub fn run_case(case: &Case) -> anyhow::Result<Record> {
+    case.run().with_context(|| format!("case {}", case.name))
+}
+
+/// Write one case's files into `dir`: `<name>.csv`, `scenario.toml` and, unless `plots` is
+/// false, its figures. Returns the figure file names.
+pub fn write_case(
+    dir: &Path,
+    case: &Case,
+    rec: &Record,
+    plots: bool,
+) -> anyhow::Result<Vec<String>> {
+    write_csv(&dir.join(format!("{}.csv", case.name)), rec)?;
+    write_scenario(&dir.join("scenario.toml"), &case.resolved)?;
+    if !plots {
+        return Ok(Vec::new());
+    }
+    let title = case
+        .resolved
+        .description
+        .clone()
+        .unwrap_or_else(|| case.name.clone());
+    charts::case_charts(
+        dir,
+        &CaseInfo {
+            name: &case.name,
+            title: &title,
+        },
+        rec,
+    )
+}
+
+pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
+    let case = load_case(&args.scenario)?;
+    let rec = run_case(&case)?;
+    let metrics = Metrics::of(&rec);
+    let dest = args
+        .out
+        .unwrap_or_else(|| PathBuf::from("out").join(&case.name));
+    write_folder_atomically(&dest, |dir| {
+        write_case(dir, &case, &rec, !args.no_plots)?;
+        let summary = json!({
+            "cases": [case_summary(&case, &metrics, &format!("{}.csv", case.name))],
+            "claims": [],
+        });
+        write_json(&dir.join("summary.json"), &summary)
+    })?;
+    let worst = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(*x));
+    eprintln!(
+        "{}: RMS joint error {:.4} rad, final {:.4} rad, RMS task error {:.4} m, peak torque {:.2} N·m -> {}",
+        case.name,
+        worst(&metrics.rms_joint_error),
+        worst(&metrics.final_joint_error),
+        metrics.rms_task_error,
+        worst(&metrics.max_abs_torque),
+        dest.display()
+    );
+    Ok(())
+}

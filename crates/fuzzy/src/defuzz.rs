@@ -46,9 +46,17 @@ pub(crate) struct Line {
 }
 
 impl Line {
+    /// Values at `ta` and `tb`, for a sub-interval that lies on one side of the clip point.
+    /// The side is decided at the midpoint, not from the (rounded) clip parameter, so that a
+    /// clip point that rounds onto an interval end cannot turn a flat top into a slope.
     #[inline]
-    fn at(&self, t: f64) -> f64 {
-        (self.u + (self.v - self.u) * t).min(self.cap)
+    fn on(&self, ta: f64, tb: f64) -> (f64, f64) {
+        let lin = |t: f64| self.u + (self.v - self.u) * t;
+        if self.cap.is_finite() && lin(0.5 * (ta + tb)) >= self.cap {
+            (self.cap, self.cap)
+        } else {
+            (lin(ta).min(self.cap), lin(tb).min(self.cap))
+        }
     }
 }
 
@@ -383,14 +391,19 @@ impl Sink for Top {
     }
 }
 
+/// Collects where a piecewise-linear aggregate is maximal. Values within `level` of the top
+/// count as maximal, so that plateaus made by sums of sloped pieces are seen despite rounding.
 struct Argmax {
-    top: f64,
+    level: f64,
     set: MaxSet,
 }
 
+/// Relative distance to the maximum within which a value counts as maximal (exact paths).
+const MAX_TOLERANCE: f64 = 1e-12;
+
 impl Sink for Argmax {
     fn piece(&mut self, x0: f64, x1: f64, f0: f64, f1: f64) -> bool {
-        match (f0 == self.top, f1 == self.top) {
+        match (f0 >= self.level, f1 >= self.level) {
             (true, true) => self.set.interval(x0, x1),
             (true, false) => self.set.point(x0),
             (false, true) => self.set.point(x1),
@@ -452,8 +465,9 @@ fn linear_pieces<S: Sink>(
                 None => sink.piece(l, r, ln.u, ln.v),
                 Some(&t) => {
                     let xm = l + h * t;
-                    let fm = ln.at(t);
-                    sink.piece(l, xm, ln.at(0.0), fm) && sink.piece(xm, r, fm, ln.at(1.0))
+                    let (fa, fm) = ln.on(0.0, t);
+                    let (fm2, fb) = ln.on(t, 1.0);
+                    (xm <= l || sink.piece(l, xm, fa, fm)) && (xm >= r || sink.piece(xm, r, fm2, fb))
                 }
             };
             if !go {
@@ -479,7 +493,10 @@ fn linear_pieces<S: Sink>(
             let xb = if k < splits.len() { l + h * tb } else { r };
             let go = match ctx.agg {
                 AggregationMethod::Sum => {
-                    let (fa, fb) = lines.iter().fold((0.0, 0.0), |(a, b), ln| (a + ln.at(ta), b + ln.at(tb)));
+                    let (fa, fb) = lines.iter().fold((0.0, 0.0), |(a, b), ln| {
+                        let (p, q) = ln.on(ta, tb);
+                        (a + p, b + q)
+                    });
                     sink.piece(xa, xb, fa, fb)
                 }
                 _ if lines.len() == 2 => envelope2(lines[0], lines[1], ta, tb, xa, xb, sink),
@@ -496,7 +513,7 @@ fn linear_pieces<S: Sink>(
 /// Upper envelope of two lines on [xa, xb]: one piece, or two around their crossing.
 #[inline]
 fn envelope2<S: Sink>(p: Line, q: Line, ta: f64, tb: f64, xa: f64, xb: f64, sink: &mut S) -> bool {
-    let (pa, pb, qa, qb) = (p.at(ta), p.at(tb), q.at(ta), q.at(tb));
+    let ((pa, pb), (qa, qb)) = (p.on(ta, tb), q.on(ta, tb));
     let (d0, d1) = (pa - qa, pb - qb);
     if d0 >= 0.0 && d1 >= 0.0 {
         return sink.piece(xa, xb, pa, pb);
@@ -516,7 +533,7 @@ fn envelope2<S: Sink>(p: Line, q: Line, ta: f64, tb: f64, xa: f64, xb: f64, sink
 
 /// Upper envelope of lines on [xa, xb] (each linear there), emitted as pieces.
 fn envelope<S: Sink>(lines: &[Line], ta: f64, tb: f64, xa: f64, xb: f64, sink: &mut S) -> bool {
-    let val = |j: usize| (lines[j].at(ta), lines[j].at(tb));
+    let val = |j: usize| lines[j].on(ta, tb);
     let (mut ca, mut cb) = val(0);
     for j in 1..lines.len() {
         let (a, b) = val(j);
@@ -578,7 +595,7 @@ fn linear(ctx: &Ctx<'_>, ws: &mut Workspace, knots: &[f64], seg: &[(f64, f64)], 
             if t.0 <= 0.0 {
                 return None;
             }
-            let mut a = Argmax { top: t.0, set: MaxSet::new() };
+            let mut a = Argmax { level: t.0 - MAX_TOLERANCE * t.0, set: MaxSet::new() };
             linear_pieces(ctx, ws, knots, seg, support, &mut a);
             a.set.result(ctx.defuzz)
         }
@@ -710,8 +727,8 @@ fn add_kinks(ctx: &Ctx<'_>, contrib: &[(f64, usize)], knots: &[f64], splits: &mu
     };
     for w in knots.windows(2) {
         let (a, b) = (w[0], w[1]);
-        let at = |k: usize| a + (b - a) * ((k as f64 + 0.5) / KINK_SAMPLES as f64);
-        for k in 0..KINK_SAMPLES - 1 {
+        let at = |k: usize| if k == KINK_SAMPLES { b } else { a + (b - a) * (k as f64 / KINK_SAMPLES as f64) };
+        for k in 0..KINK_SAMPLES {
             let (y0, y1) = (at(k), at(k + 1));
             if ctx.imp == ImplicationMethod::Min {
                 for &(wj, p) in contrib {
@@ -868,7 +885,7 @@ fn max_set(ctx: &Ctx<'_>, f: &impl Fn(f64) -> f64, splits: &[f64], qb: &mut Quad
     if top <= 0.0 {
         return None;
     }
-    let level = top - 1e-12 * top;
+    let level = top - MAX_TOLERANCE * top;
     let mut set = MaxSet::new();
     let mut i = 0;
     while i < s.len() {

@@ -315,10 +315,36 @@ impl MembershipFunction {
         )
     }
 
-    /// Points where the function is not smooth (kinks, jumps, spline joins) or, for smooth bell
-    /// shapes, its peak. Between consecutive knots a piecewise-linear function is linear.
+    /// Points where the function is not smooth (kinks, jumps, spline joins) and, for smooth
+    /// shapes, points that bound where it changes (peak, ±1 and ±3 widths), so that quadrature
+    /// panels resolve narrow features. Between consecutive knots a piecewise-linear function
+    /// is linear.
     pub fn knots(&self, out: &mut Vec<f64>) {
+        let spread = |out: &mut Vec<f64>, c: f64, w: f64| {
+            let w = w.abs();
+            out.extend([c - 3.0 * w, c - w, c, c + w, c + 3.0 * w]);
+        };
         match *self {
+            Self::Gaussian { sigma, c } => spread(out, c, sigma),
+            Self::GeneralizedBell { a, c, .. } => spread(out, c, a),
+            Self::Gaussian2 { sigma1, c1, sigma2, c2 } => {
+                out.extend([c1 - 3.0 * sigma1.abs(), c1 - sigma1.abs(), c1, c2, c2 + sigma2.abs(), c2 + 3.0 * sigma2.abs()]);
+            }
+            // A sigmoid goes from 2% to 98% within ±3.9/|a| of its centre (20% to 80% within ±1.3/|a|).
+            Self::Sigmoid { a, c } if a != 0.0 => spread(out, c, 1.3 / a),
+            Self::DifferenceSigmoid { a1, c1, a2, c2 } | Self::ProductSigmoid { a1, c1, a2, c2 } => {
+                if matches!(self, Self::DifferenceSigmoid { .. }) && a1 != a2 {
+                    // |sig1 - sig2| has a V-shaped zero where the two arguments are equal.
+                    out.push((a1 * c1 - a2 * c2) / (a1 - a2));
+                }
+                if a1 != 0.0 {
+                    spread(out, c1, 1.3 / a1);
+                }
+                if a2 != 0.0 {
+                    spread(out, c2, 1.3 / a2);
+                }
+            }
+            Self::Sigmoid { .. } => {}
             Self::Triangular { a, b, c } => out.extend([a, b, c]),
             Self::Trapezoidal { a, b, c, d } => {
                 out.extend([a, b, c, d]);
@@ -328,9 +354,6 @@ impl MembershipFunction {
                     out.push((a * f + d * r) / (f + r));
                 }
             }
-            Self::Gaussian { c, .. } | Self::GeneralizedBell { c, .. } => out.push(c),
-            Self::Gaussian2 { c1, c2, .. } => out.extend([c1, c2]),
-            Self::Sigmoid { .. } | Self::DifferenceSigmoid { .. } | Self::ProductSigmoid { .. } => {}
             Self::ZShaped { a, b } | Self::SShaped { a, b } => out.extend([a, (a + b) / 2.0, b]),
             Self::PiShaped { a, b, c, d } => out.extend([a, (a + b) / 2.0, b, c, (c + d) / 2.0, d]),
             Self::LinearS { a, b } | Self::LinearZ { a, b } => out.extend([a, b]),

@@ -1,6 +1,6 @@
 //! Charts of simulation results, each written as PNG and as SVG with the same layout.
 //!
-//! A chart is first described as plain data (a [`Figure`] of [`Panel`]s holding lines and
+//! A chart is first described as plain data (a `Figure` of `Panel`s holding lines and
 //! markers in data units) and then rendered once per backend, so the PNG and the SVG cannot drift
 //! apart and the record is walked only once per figure. Legends sit in a strip right of the plot
 //! so that they never hide data; x–y panels get equal scales on both axes.
@@ -869,21 +869,25 @@ impl Raster {
         let (xs, ys) = (span(a.0, b.0, cx0, cx1), span(a.1, b.1, cy0, cy1));
         let (dx, dy) = (b.0 - a.0, b.1 - a.1);
         let l2 = dx * dx + dy * dy;
+        let inv_l2 = if l2 > 0.0 { 1.0 / l2 } else { 0.0 };
+        // Squared-distance bounds: outside r nothing, inside r − 1 full cover, no sqrt for either.
+        let (outer, inner) = (r * r, (r - 1.0).max(0.0).powi(2));
         for py in ys {
-            let cy = py as f64 + 0.5;
+            let cy = py as f64 + 0.5 - a.1;
             let row = (py - cy0) as usize * self.width;
             for px in xs.clone() {
-                let cx = px as f64 + 0.5;
-                let t = if l2 > 0.0 {
-                    (((cx - a.0) * dx + (cy - a.1) * dy) / l2).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                let d = (cx - a.0 - t * dx).hypot(cy - a.1 - t * dy);
-                let c = (r - d).min(1.0) as f32;
-                if c <= 0.0 {
+                let cx = px as f64 + 0.5 - a.0;
+                let t = ((cx * dx + cy * dy) * inv_l2).clamp(0.0, 1.0);
+                let (ex, ey) = (cx - t * dx, cy - t * dy);
+                let d2 = ex * ex + ey * ey;
+                if d2 >= outer {
                     continue;
                 }
+                let c = if d2 <= inner {
+                    1.0
+                } else {
+                    (r - d2.sqrt()).min(1.0) as f32
+                };
                 let i = row + (px - cx0) as usize;
                 let old = self.coverage[i];
                 if old == 0.0 {
@@ -1048,7 +1052,7 @@ fn draw_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel)
                 .map_err(de)?,
             Glyph::Line(Stroke::Dashed) => area
                 .draw(&DashedPathElement::new(
-                    [(x0, y), (x0 + GLYPH, y)].into_iter(),
+                    [(x0, y), (x0 + GLYPH, y)],
                     DASH,
                     GAP,
                     stroke,
@@ -1247,10 +1251,6 @@ mod tests {
 
     /// A run resembling the paper's: the circle of eq. (9) tracked by a 2-link arm with unit
     /// links, the joints converging from a small error, torques and gains varying.
-    pub fn circle_record_pub(samples: usize, free: bool) -> Record {
-        circle_record(samples, free)
-    }
-
     fn circle_record(samples: usize, free: bool) -> Record {
         let mut r = Record::with_capacity(2, samples, free);
         let dt = 10.0 / (samples.max(2) - 1) as f64;
@@ -1661,47 +1661,5 @@ mod tests {
         ];
         let runs: Vec<_> = finite_runs(&pts).collect();
         assert_eq!(runs, vec![&pts[..1], &pts[2..4]]);
-    }
-}
-#[cfg(test)]
-mod scratch_view {
-    #[test]
-    fn view() {
-        let d = std::path::Path::new("/tmp/charts-view");
-        std::fs::create_dir_all(d).unwrap();
-        let r = super::tests::circle_record_pub(1001, true);
-        let info = super::CaseInfo {
-            name: "fig13-fuzzy-space",
-            title: "Fuzzy PID, free base in orbit",
-        };
-        super::case_charts(d, &info, &r).unwrap();
-        let g = super::tests::circle_record_pub(1001, false);
-        super::compare_runs(
-            d,
-            "cmp_tau",
-            "Fuzzy PID torques: g = 9.8 vs orbit",
-            super::Signal::Tau,
-            &[("g = 9.8", &g), ("orbit", &r)],
-        )
-        .unwrap();
-        super::compare_paths(
-            d,
-            "cmp_paths",
-            "End-effector paths",
-            &[("g = 9.8", &g), ("orbit", &r)],
-        )
-        .unwrap();
-        super::bar_chart(
-            d,
-            "bars",
-            "RMS joint error",
-            "rms error (rad)",
-            &[
-                ("fig09-pid-ground", 0.012),
-                ("fig10-pid-space", 0.3),
-                ("fig12-fuzzy-ground", 0.004),
-            ],
-        )
-        .unwrap();
     }
 }

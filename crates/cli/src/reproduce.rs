@@ -228,15 +228,28 @@ fn comparison_figures(
         ],
     );
     let pid = pick(runs, &["fig09-pid-ground", "fig10-pid-space"]);
-    let all = pick(
-        runs,
-        &[
-            "fig09-pid-ground",
-            "fig10-pid-space",
-            "fig12-fuzzy-ground",
-            "fig13-fuzzy-space",
-        ],
-    );
+    // Ground and orbit anchor the task frame at different world points (joint 1 starts at the
+    // origin on the ground, 0.5 m above the base centroid in orbit): compare in the task frame.
+    let task_frame: Vec<(&str, Record)> = [
+        "fig09-pid-ground",
+        "fig10-pid-space",
+        "fig12-fuzzy-ground",
+        "fig13-fuzzy-space",
+    ]
+    .iter()
+    .filter_map(|n| runs.iter().find(|r| r.case.name == *n))
+    .map(|r| {
+        (
+            r.case.name.as_str(),
+            in_task_frame(
+                &r.record,
+                r.case.reference.anchor,
+                r.case.reference.anchor_angle,
+            ),
+        )
+    })
+    .collect();
+    let all: Vec<(&str, &Record)> = task_frame.iter().map(|(n, r)| (*n, r)).collect();
     let jobs: Vec<(
         &str,
         &str,
@@ -327,7 +340,7 @@ fn comparison_figures(
                 charts::compare_paths(
                     dir,
                     "paths",
-                    "End-effector paths against the circle of eq. (9)",
+                    "End-effector paths in the task frame (joint 1 starts at the origin) against eq. (9)",
                     &all,
                 )
             }),
@@ -339,6 +352,25 @@ fn comparison_figures(
             Ok((format!("figures/{stem}.png"), caption.to_string()))
         })
         .collect()
+}
+
+/// The end-effector signals of a record expressed in the task frame (origin at joint 1's
+/// starting position, axes along the base's starting attitude).
+fn in_task_frame(rec: &Record, anchor: nalgebra::Vector2<f64>, angle: f64) -> Record {
+    let (s, c) = (-angle).sin_cos();
+    let map = |x: &[f64], y: &[f64]| -> (Vec<f64>, Vec<f64>) {
+        x.iter()
+            .zip(y)
+            .map(|(&x, &y)| {
+                let (dx, dy) = (x - anchor.x, y - anchor.y);
+                (c * dx - s * dy, s * dx + c * dy)
+            })
+            .unzip()
+    };
+    let mut out = rec.clone();
+    (out.x, out.y) = map(&rec.x, &rec.y);
+    (out.x_des, out.y_des) = map(&rec.x_des, &rec.y_des);
+    out
 }
 
 fn summary_json(runs: &[Run], claims: &[Claim], ablation: &[AblationRow]) -> Value {

@@ -354,10 +354,88 @@ impl Model {
 }
 
 /// Solve `A x = b` for symmetric positive definite `A` (n × n) by an LDLᵀ factorisation,
-/// overwriting `b` with `x`. `factor` (n² + n values) receives L below the diagonal, D on it and
-/// 1/D after it. LDLᵀ rather than LLᵀ: no square roots and one division per pivot, which is most
-/// of the cost at n = 5. No allocation.
+/// overwriting `b` with `x`. `factor` (n² + n values) is scratch for sizes without a
+/// specialisation. LDLᵀ rather than LLᵀ: no square roots and one division per pivot. No
+/// allocation.
 pub(crate) fn cholesky_solve<S: RawStorage<f64, Dyn, Dyn>>(
+    a: &Matrix<f64, Dyn, Dyn, S>,
+    factor: &mut [f64],
+    b: &mut [f64],
+    n: usize,
+) -> Result<(), ModelError> {
+    // Fixed sizes let the compiler unroll everything and drop bounds checks: at n = 5 this is
+    // several times faster than the general loop, and n ≤ 8 covers a free base with 5 links.
+    macro_rules! fixed {
+        ($($n:literal)*) => {
+            match n {
+                $($n => {
+                    let mut m = [[0.0; $n]; $n];
+                    for (i, row) in m.iter_mut().enumerate() {
+                        for (j, v) in row.iter_mut().enumerate().take(i + 1) {
+                            *v = a[(i, j)];
+                        }
+                    }
+                    let got = b.len();
+                    let rhs: &mut [f64; $n] = b.try_into().map_err(|_| ModelError::Dimension {
+                        what: "right-hand side",
+                        expected: $n,
+                        got,
+                    })?;
+                    return ldlt_solve_fixed(&mut m, rhs);
+                })*
+                _ => {}
+            }
+        };
+    }
+    fixed!(1 2 3 4 5 6 7 8);
+    ldlt_solve_general(a, factor, b, n)
+}
+
+/// LDLᵀ solve on the lower triangle of `m` (overwritten by L and D), `b` overwritten by x.
+fn ldlt_solve_fixed<const N: usize>(
+    m: &mut [[f64; N]; N],
+    b: &mut [f64; N],
+) -> Result<(), ModelError> {
+    let mut inv_d = [0.0; N];
+    for j in 0..N {
+        // w_k = L_jk d_k, reused down column j.
+        let mut w = [0.0; N];
+        let mut d = m[j][j];
+        for k in 0..j {
+            w[k] = m[j][k] * m[k][k];
+            d -= m[j][k] * w[k];
+        }
+        if !(d > 0.0 && d.is_finite()) {
+            return Err(ModelError::NotPositiveDefinite { pivot: j, value: d });
+        }
+        m[j][j] = d;
+        inv_d[j] = 1.0 / d;
+        for i in j + 1..N {
+            let mut s = m[i][j];
+            for k in 0..j {
+                s -= m[i][k] * w[k];
+            }
+            m[i][j] = s * inv_d[j];
+        }
+    }
+    for i in 0..N {
+        for k in 0..i {
+            b[i] -= m[i][k] * b[k];
+        }
+    }
+    for i in 0..N {
+        b[i] *= inv_d[i];
+    }
+    for i in (0..N).rev() {
+        for k in i + 1..N {
+            b[i] -= m[k][i] * b[k];
+        }
+    }
+    Ok(())
+}
+
+/// The same factorisation for any n; `factor` holds L and D (n²) then 1/D (n).
+fn ldlt_solve_general<S: RawStorage<f64, Dyn, Dyn>>(
     a: &Matrix<f64, Dyn, Dyn, S>,
     factor: &mut [f64],
     b: &mut [f64],
@@ -404,4 +482,38 @@ pub(crate) fn cholesky_solve<S: RawStorage<f64, Dyn, Dyn>>(
         b[i] = s;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The specialised and the general factorisations solve the same SPD systems, at every size.
+    #[test]
+    fn fixed_and_general_ldlt_agree() {
+        for n in 1..=10 {
+            // A = BᵀB + n I, SPD; b = A·x_true.
+            let bm = DMatrix::from_fn(n, n, |i, j| {
+                ((i * 7 + j * 3) % 5) as f64 - 2.0 + 0.1 * (i as f64)
+            });
+            let a = bm.transpose() * &bm + DMatrix::identity(n, n) * n as f64;
+            let x_true = DVector::from_fn(n, |i, _| 1.0 + i as f64 * 0.5);
+            let rhs = &a * &x_true;
+            let mut x1 = rhs.as_slice().to_vec();
+            let mut factor = vec![0.0; n * n + n];
+            cholesky_solve(&a, &mut factor, &mut x1, n).unwrap();
+            let mut x2 = rhs.as_slice().to_vec();
+            ldlt_solve_general(&a, &mut factor, &mut x2, n).unwrap();
+            for i in 0..n {
+                assert!((x1[i] - x_true[i]).abs() < 1e-10, "n = {n}");
+                assert!((x2[i] - x_true[i]).abs() < 1e-10, "n = {n}");
+            }
+        }
+        let not_pd = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 1.0]);
+        let mut b = [1.0, 1.0];
+        assert!(matches!(
+            cholesky_solve(&not_pd, &mut [0.0; 6], &mut b, 2),
+            Err(ModelError::NotPositiveDefinite { pivot: 1, .. })
+        ));
+    }
 }

@@ -32,9 +32,9 @@ pub struct Data {
     pub(crate) root: V2,
     /// LDLᵀ factor of the mass matrix (see `cholesky_solve`).
     pub(crate) factor: Vec<f64>,
-    /// Mass matrix M(q) of the last evaluation.
+    /// Mass matrix M(q) of the last [`Model::mass_matrix`] call.
     pub mass_matrix: DMatrix<f64>,
-    /// Bias h(q, q̇) = C(q, q̇)q̇ + G(q) of the last evaluation.
+    /// Bias h(q, q̇) = C(q, q̇)q̇ + G(q) of the last [`Model::bias`] call.
     pub bias: DVector<f64>,
     /// Generalized accelerations of the last forward-dynamics call.
     pub qdd: DVector<f64>,

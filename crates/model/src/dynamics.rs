@@ -263,6 +263,29 @@ impl Model {
         qd: &[f64],
         tau: &[f64],
     ) -> Result<&'d [f64], ModelError> {
+        macro_rules! fixed {
+            ($($n:literal)*) => {
+                match self.bodies.len() {
+                    $($n => {
+                        crate::fast::forward_dynamics::<$n>(self, q, qd, tau, d.qdd.as_mut_slice())?;
+                        return Ok(d.qdd.as_slice());
+                    })*
+                    _ => {}
+                }
+            };
+        }
+        fixed!(1 2 3 4 5 6 7 8);
+        self.forward_dynamics_general(d, q, qd, tau)
+    }
+
+    /// The general path of forward dynamics: any chain length, M and h kept in `d`.
+    pub(crate) fn forward_dynamics_general<'d>(
+        &self,
+        d: &'d mut Data,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+    ) -> Result<&'d [f64], ModelError> {
         self.pass(d, q, Some(qd));
         self.fill_mass_matrix(d);
         let nq = self.nq();
@@ -392,7 +415,7 @@ pub(crate) fn cholesky_solve<S: RawStorage<f64, Dyn, Dyn>>(
 }
 
 /// LDLᵀ solve on the lower triangle of `m` (overwritten by L and D), `b` overwritten by x.
-fn ldlt_solve_fixed<const N: usize>(
+pub(crate) fn ldlt_solve_fixed<const N: usize>(
     m: &mut [[f64; N]; N],
     b: &mut [f64; N],
 ) -> Result<(), ModelError> {
@@ -410,12 +433,12 @@ fn ldlt_solve_fixed<const N: usize>(
         }
         m[j][j] = d;
         inv_d[j] = 1.0 / d;
-        for i in j + 1..N {
-            let mut s = m[i][j];
+        for row in m[j + 1..].iter_mut() {
+            let mut s = row[j];
             for k in 0..j {
-                s -= m[i][k] * w[k];
+                s -= row[k] * w[k];
             }
-            m[i][j] = s * inv_d[j];
+            row[j] = s * inv_d[j];
         }
     }
     for i in 0..N {

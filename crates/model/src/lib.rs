@@ -18,6 +18,7 @@ mod chain;
 mod data;
 mod dynamics;
 mod error;
+mod fast;
 pub mod integrate;
 mod kinematics;
 mod plant;

@@ -318,7 +318,8 @@ fn shared_desired<'r>(runs: &[(&str, &'r Record)], j: usize) -> Option<&'r [f64]
 // ---------------------------------------------------------------------------------------------
 
 const DESIRED: RGBColor = BLACK;
-const START: RGBColor = RGBColor(44, 160, 44);
+/// Start markers: white with a black rim, a colour no data line uses.
+const START: RGBColor = WHITE;
 /// Joint colours: joint 1 blue, joint 2 red, then green and purple.
 const JOINTS: [RGBColor; 4] = [
     RGBColor(31, 119, 180),

@@ -148,6 +148,7 @@ pub fn simulate<C: Controller>(
         }
     }
     rec.fuzzy_fallbacks = controller.fallbacks(&state);
+    rec.fuzzy_saturations = controller.saturations(&state);
     rec.final_state = x;
     Ok(rec)
 }

@@ -43,6 +43,10 @@ pub trait Controller {
     fn fallbacks(&self, _state: &Self::State) -> usize {
         0
     }
+    /// Samples at which a fuzzy system's scaled input left its universe (0 for others).
+    fn saturations(&self, _state: &Self::State) -> usize {
+        0
+    }
 }
 
 /// How the derivative of the error is obtained.

@@ -2,7 +2,7 @@
 //! scaled change kec·ec and returns ΔKp, ΔKi, ΔKd; the gains in force are
 //! kp = kp⁰ + k1·ΔKp, ki = ki⁰ + k2·ΔKi, kd = kd⁰ + k3·ΔKd.
 
-use spacearm_fuzzy::{Engine, Workspace};
+use spacearm_fuzzy::{Engine, EngineOptions, OutOfRange, Workspace};
 
 use crate::controller::{Command, Controller, ErrorRate, GravityModel, Measurement, PidState};
 use crate::error::SimError;
@@ -57,7 +57,8 @@ pub struct FuzzyPid {
     pub derivative: ErrorRate,
     /// Source of the fuzzy input ec: ė (rate) or e_k − e_{k−1} (difference, per sample).
     pub ec: ErrorRate,
-    /// Clamp ke·e and kec·ec to the input universes before fuzzification.
+    /// Clamp ke·e and kec·ec to the input universes before fuzzification; otherwise the
+    /// membership functions are evaluated at the raw values, as MATLAB's evalfis does.
     pub saturate_inputs: bool,
     pub gain_floor: GainFloor,
     pub gravity: Option<GravityModel>,
@@ -65,7 +66,6 @@ pub struct FuzzyPid {
     /// Engine input indices of e and ec, and output indices feeding kp, ki, kd.
     inputs: [usize; 2],
     outputs: [usize; 3],
-    input_ranges: [[f64; 2]; 2],
 }
 
 /// State of a fuzzy PID run: the PID's integral and previous error, the engine's scratch, and
@@ -76,6 +76,8 @@ pub struct FuzzyPidState {
     workspace: Workspace,
     outputs: Vec<f64>,
     pub fallbacks: usize,
+    /// Samples at which a scaled input was outside its universe.
+    pub saturations: usize,
 }
 
 /// Inputs `e`, `ec` and outputs `dKp`, `dKi`, `dKd` by name, or by position when the names differ.
@@ -128,13 +130,28 @@ pub struct FuzzyPidParams {
 }
 
 impl FuzzyPid {
+    /// The engine's out-of-range policy is set from `saturate_inputs` (clamp, or evaluate as
+    /// given), whatever policy it was built with.
     pub fn new(p: FuzzyPidParams, engine: Engine) -> Result<Self, SimError> {
         let (inputs, [op, oi, od]) = layout(&engine)?;
         let outputs = match p.tables {
             TableAssignment::AsPrinted => [op, oi, od],
             TableAssignment::Swapped => [od, oi, op],
         };
-        let input_ranges = [engine.input_range(inputs[0]), engine.input_range(inputs[1])];
+        let policy = if p.saturate_inputs {
+            OutOfRange::Clamp
+        } else {
+            OutOfRange::Unclamped
+        };
+        let engine = if engine.options().out_of_range == policy {
+            engine
+        } else {
+            let options = EngineOptions {
+                out_of_range: policy,
+                ..engine.options().clone()
+            };
+            Engine::new(engine.system(), options).map_err(|e| SimError::Fuzzy(e.to_string()))?
+        };
         Ok(FuzzyPid {
             kp0: p.kp0,
             ki0: p.ki0,
@@ -152,7 +169,6 @@ impl FuzzyPid {
             engine,
             inputs,
             outputs,
-            input_ranges,
         })
     }
 
@@ -170,6 +186,7 @@ impl Controller for FuzzyPid {
             workspace: self.engine.workspace(),
             outputs: vec![0.0; self.engine.num_outputs()],
             fallbacks: 0,
+            saturations: 0,
         }
     }
 
@@ -180,7 +197,7 @@ impl Controller for FuzzyPid {
         out: &mut Command,
     ) -> Result<(), SimError> {
         let mut x = [0.0; 2];
-        let mut fell_back = false;
+        let (mut fell_back, mut saturated) = (false, false);
         for j in 0..self.kp0.len() {
             let e = m.q_des[j] - m.q[j];
             let rate = m.qd_des[j] - m.qd[j];
@@ -192,14 +209,8 @@ impl Controller for FuzzyPid {
                 ErrorRate::Difference if started => e - previous,
                 ErrorRate::Difference => 0.0,
             };
-            let mut scaled = [self.ke * e, self.kec * ec];
-            if self.saturate_inputs {
-                for (v, r) in scaled.iter_mut().zip(&self.input_ranges) {
-                    *v = v.clamp(r[0], r[1]);
-                }
-            }
-            x[self.inputs[0]] = scaled[0];
-            x[self.inputs[1]] = scaled[1];
+            x[self.inputs[0]] = self.ke * e;
+            x[self.inputs[1]] = self.kec * ec;
             let report = self
                 .engine
                 .evaluate(&x, &mut s.outputs, &mut s.workspace)
@@ -207,6 +218,7 @@ impl Controller for FuzzyPid {
                     SimError::Fuzzy(format!("joint {} at t = {} s: {err}", j + 1, m.t))
                 })?;
             fell_back |= !report.fallback_outputs().is_empty();
+            saturated |= !report.out_of_range_inputs.is_empty();
             let floor = |g: f64| match self.gain_floor {
                 GainFloor::None => g,
                 GainFloor::Zero => g.max(0.0),
@@ -221,9 +233,8 @@ impl Controller for FuzzyPid {
             s.pid.previous_error[j] = e;
         }
         s.pid.started = true;
-        if fell_back {
-            s.fallbacks += 1;
-        }
+        s.fallbacks += usize::from(fell_back);
+        s.saturations += usize::from(saturated);
         if let (Some(g), Some((d, buf))) = (&self.gravity, s.pid.gravity_scratch.as_mut()) {
             g.add_to(d, m.q, buf, out.tau)?;
         }
@@ -232,5 +243,9 @@ impl Controller for FuzzyPid {
 
     fn fallbacks(&self, s: &FuzzyPidState) -> usize {
         s.fallbacks
+    }
+
+    fn saturations(&self, s: &FuzzyPidState) -> usize {
+        s.saturations
     }
 }

@@ -36,6 +36,8 @@ pub struct Metrics {
     pub base_rotation: Option<f64>,
     /// Samples at which the fuzzy system fired no rule for some output.
     pub fuzzy_fallbacks: usize,
+    /// Samples at which a scaled fuzzy input was outside its universe.
+    pub fuzzy_saturations: usize,
 }
 
 fn rms(v: &[f64]) -> f64 {
@@ -99,6 +101,7 @@ impl Metrics {
             base_displacement,
             base_rotation,
             fuzzy_fallbacks: rec.fuzzy_fallbacks,
+            fuzzy_saturations: rec.fuzzy_saturations,
         }
     }
 }

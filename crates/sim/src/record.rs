@@ -31,6 +31,9 @@ pub struct Record {
     /// Samples at which the fuzzy engine found no rule firing for some output (it then used the
     /// output's default); zero for controllers without a fuzzy system.
     pub fuzzy_fallbacks: usize,
+    /// Samples at which a scaled fuzzy input was outside its universe (clamped, or evaluated as
+    /// given when saturation is off).
+    pub fuzzy_saturations: usize,
     /// Plant state [q; q̇] (all generalized coordinates) at the last sample, to continue from.
     pub final_state: Vec<f64>,
 }
@@ -67,6 +70,7 @@ impl Record {
             base_y: base(),
             base_angle: base(),
             fuzzy_fallbacks: 0,
+            fuzzy_saturations: 0,
             final_state: Vec::new(),
         }
     }

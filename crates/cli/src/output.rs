@@ -121,3 +121,47 @@ pub fn write_json(path: &Path, v: &Value) -> anyhow::Result<()> {
     text.push('\n');
     std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_failing_fill_keeps_the_previous_folder_and_leaves_nothing_behind() {
+        let root = tempfile::tempdir().unwrap();
+        let dest = root.path().join("results");
+        write_folder_atomically(&dest, |d| Ok(std::fs::write(d.join("a.txt"), "first")?)).unwrap();
+        let err = write_folder_atomically(&dest, |d| {
+            std::fs::write(d.join("a.txt"), "second")?;
+            anyhow::bail!("the run failed half-way")
+        })
+        .unwrap_err();
+        assert!(err.to_string().contains("half-way"));
+        assert_eq!(
+            std::fs::read_to_string(dest.join("a.txt")).unwrap(),
+            "first"
+        );
+        let names: Vec<_> = std::fs::read_dir(root.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names, vec![std::ffi::OsString::from("results")]);
+        // A successful run replaces the folder as a whole: files of the old run do not linger.
+        std::fs::write(dest.join("stale.txt"), "old").unwrap();
+        write_folder_atomically(&dest, |d| Ok(std::fs::write(d.join("a.txt"), "third")?)).unwrap();
+        assert_eq!(
+            std::fs::read_to_string(dest.join("a.txt")).unwrap(),
+            "third"
+        );
+        assert!(!dest.join("stale.txt").exists());
+    }
+
+    #[test]
+    fn a_file_in_the_way_is_an_error() {
+        let root = tempfile::tempdir().unwrap();
+        let dest = root.path().join("file");
+        std::fs::write(&dest, "not a folder").unwrap();
+        let err = write_folder_atomically(&dest, |_| Ok(())).unwrap_err();
+        assert!(err.to_string().contains("not a folder"), "{err}");
+    }
+}

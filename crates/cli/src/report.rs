@@ -140,13 +140,20 @@ fn why(w: &mut String, inp: &Inputs) {
                 }
             }
             "C6" => {
-                let _ = writeln!(
-                    w,
-                    "- **C6.** {} The PID it is compared with carries an exact gravity model on the ground, which the \
-                     fuzzy PID of eq. (8) lacks; in orbit the PID's model is wrong and the fuzzy PID, with no model, \
-                     does better. Neither controller is better in both environments.\n",
-                    c.evidence
+                let rms = |n: &str| find(inp.runs, n).map(|r| worst(&r.metrics.rms_joint_error));
+                let (pg, ps, fg, fs) = (
+                    rms("fig09-pid-ground"),
+                    rms("fig10-pid-space"),
+                    rms("fig12-fuzzy-ground"),
+                    rms("fig13-fuzzy-space"),
                 );
+                let split = matches!((pg, ps, fg, fs), (Some(pg), Some(ps), Some(fg), Some(fs)) if fg > pg && fs < ps);
+                let why = if split {
+                    " The PID it is compared with carries an exact gravity model on the ground, which the fuzzy PID of eq. (8) lacks; in orbit the PID's model is wrong and the fuzzy PID, with no model, does better. Neither controller is better in both environments."
+                } else {
+                    ""
+                };
+                let _ = writeln!(w, "- **C6.** {}{why}\n", c.evidence);
             }
             _ => {
                 let _ = writeln!(w, "- **{}.** {}\n", c.id, c.evidence);
@@ -194,31 +201,50 @@ fn c3_reason(w: &mut String, inp: &Inputs, g: &Metrics, sp: &Metrics) {
             list(&sp.final_joint_error, 4)
         );
     }
-    // What the ablation says about the obvious fix.
+    // What the ablation says about the obvious fix, and whether any reading rescues C3.
     if let Some(row) = inp
         .ablation
         .iter()
         .find(|r| r.variant.option == "controller.gravity_model_g")
     {
         if let Ok((rg, rs)) = &row.outcome {
-            let _ = writeln!(
-                w,
-                "- **Adding the PID's 9.8 m/s² gravity compensation to the fuzzy PID** (ablation row \
-                 `controller.gravity_model_g = 9.8`) fixes the ground case (worst RMS error {:.4} rad) but breaks \
-                 space (worst RMS error {:.4} rad, final {:.4} rad): in orbit the compensation is a constant wrong \
-                 torque, and with k2 = 20 the scheduled ki goes as low as {:.1} when the error is large, so the integral \
-                 pushes the error further instead of removing it. No single reading of the paper makes the same \
-                 controller track in both environments; see the ablation table.\n",
-                worst(&rg.rms_joint_error),
-                worst(&rs.rms_joint_error),
-                worst(&rs.final_joint_error),
-                rs.ki_range
-                    .iter()
-                    .map(|r| r[0])
-                    .fold(f64::INFINITY, f64::min),
-            );
+            if tracks_well(rg).0 && !tracks_well(rs).0 {
+                let _ = writeln!(
+                    w,
+                    "- **Adding the PID's 9.8 m/s² gravity compensation to the fuzzy PID** (ablation row \
+                     `controller.gravity_model_g = 9.8`) fixes the ground case (worst RMS error {:.4} rad) but breaks \
+                     space (worst RMS error {:.4} rad, final {:.4} rad): in orbit the compensation is a constant wrong \
+                     torque, and the scheduled ki (k2 = 20) ranges down to {:.1}, so the integral term does not \
+                     remove the offset.\n",
+                    worst(&rg.rms_joint_error),
+                    worst(&rs.rms_joint_error),
+                    worst(&rs.final_joint_error),
+                    rs.ki_range
+                        .iter()
+                        .map(|r| r[0])
+                        .fold(f64::INFINITY, f64::min),
+                );
+            }
         }
     }
+    let rescuing: Vec<String> = inp
+        .ablation
+        .iter()
+        .filter(|r| r.c3() == Some(true))
+        .map(|r| format!("`{} = {}`", r.variant.option, r.variant.value))
+        .collect();
+    let _ = if rescuing.is_empty() {
+        writeln!(
+            w,
+            "- **No reading in the ablation makes C3 hold**: every row fails on the ground, in space, or both.\n"
+        )
+    } else {
+        writeln!(
+            w,
+            "- C3 holds under {} (see the ablation table).\n",
+            rescuing.join(", ")
+        )
+    };
 }
 
 fn cases_table(w: &mut String, inp: &Inputs) {

@@ -3,8 +3,8 @@
 
 use std::hint::black_box;
 
-use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use spacearm_fuzzy::{parse_fis, Engine, EngineOptions, Resolution};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use spacearm_fuzzy::{Engine, EngineOptions, Resolution, parse_fis};
 
 const PRESET: &str = include_str!("../../../presets/fuzzy_pid.fis");
 
@@ -15,7 +15,10 @@ fn inputs() -> Vec<[f64; 2]> {
     (0..4096)
         .map(|i| {
             let i = i as f64;
-            [-3.0 + 6.0 * ((0.5 + g1 * i) % 1.0), -3.0 + 6.0 * ((0.5 + g2 * i) % 1.0)]
+            [
+                -3.0 + 6.0 * ((0.5 + g1 * i) % 1.0),
+                -3.0 + 6.0 * ((0.5 + g2 * i) % 1.0),
+            ]
         })
         .collect()
 }
@@ -30,7 +33,14 @@ fn bench(c: &mut Criterion) {
         ("matlab_101", Resolution::Matlab(101)),
         ("midpoint_100", Resolution::Midpoint(100)),
     ] {
-        let engine = Engine::new(&system, EngineOptions { resolution, ..Default::default() }).expect("engine builds");
+        let engine = Engine::new(
+            &system,
+            EngineOptions {
+                resolution,
+                ..Default::default()
+            },
+        )
+        .expect("engine builds");
         let mut ws = engine.workspace();
         let mut out = [0.0; 3];
         let mut i = 0;
@@ -38,7 +48,9 @@ fn bench(c: &mut Criterion) {
             b.iter(|| {
                 let x = &xs[i & 4095];
                 i += 1;
-                engine.evaluate(black_box(x), &mut out, &mut ws).expect("evaluates");
+                engine
+                    .evaluate(black_box(x), &mut out, &mut ws)
+                    .expect("evaluates");
                 black_box(out)
             })
         });

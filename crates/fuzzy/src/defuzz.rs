@@ -73,12 +73,25 @@ pub(crate) struct Ctx<'a> {
 #[derive(Debug)]
 pub(crate) enum Strategy {
     /// The aggregate on a fixed grid; `table[p * n + i]` is pseudo-term p at `xs[i]`.
-    Sampled { lo: f64, step: f64, offset: f64, xs: Vec<f64>, table: Vec<f64> },
+    Sampled {
+        lo: f64,
+        step: f64,
+        offset: f64,
+        xs: Vec<f64>,
+        table: Vec<f64>,
+    },
     /// Closed-form integration of a piecewise-linear aggregate; `seg[p * (K - 1) + i]` holds
     /// pseudo-term p's values at the ends of knot interval i.
-    Linear { knots: Vec<f64>, seg: Vec<(f64, f64)>, support: Vec<(usize, usize)> },
+    Linear {
+        knots: Vec<f64>,
+        seg: Vec<(f64, f64)>,
+        support: Vec<(usize, usize)>,
+    },
     /// Adaptive Gauss–Legendre between knots (and, for piecewise-linear terms, clip points).
-    Quadrature { knots: Vec<f64>, seg: Option<Vec<(f64, f64)>> },
+    Quadrature {
+        knots: Vec<f64>,
+        seg: Option<Vec<(f64, f64)>>,
+    },
 }
 
 fn knots(pseudo: &[Pseudo], lo: f64, hi: f64) -> Vec<f64> {
@@ -119,7 +132,13 @@ impl Strategy {
             for p in pseudo {
                 table.extend(xs.iter().map(|&x| p.eval(x)));
             }
-            Strategy::Sampled { lo, step, offset, xs, table }
+            Strategy::Sampled {
+                lo,
+                step,
+                offset,
+                xs,
+                table,
+            }
         };
         match resolution {
             // x_i = lo + i (hi - lo) / (N - 1), as evalfis computes it.
@@ -134,12 +153,19 @@ impl Strategy {
                         let nseg = knots.len() - 1;
                         let support = (0..pseudo.len())
                             .map(|p| {
-                                let nz: Vec<usize> =
-                                    (0..nseg).filter(|&i| seg[p * nseg + i].0 > 0.0 || seg[p * nseg + i].1 > 0.0).collect();
+                                let nz: Vec<usize> = (0..nseg)
+                                    .filter(|&i| {
+                                        seg[p * nseg + i].0 > 0.0 || seg[p * nseg + i].1 > 0.0
+                                    })
+                                    .collect();
                                 nz.first().map_or((0, 0), |&f| (f, nz[nz.len() - 1] + 1))
                             })
                             .collect();
-                        Strategy::Linear { knots, seg, support }
+                        Strategy::Linear {
+                            knots,
+                            seg,
+                            support,
+                        }
                     }
                     seg => Strategy::Quadrature { knots, seg },
                 }
@@ -160,7 +186,12 @@ impl Strategy {
             Self::Sampled { .. } => 0,
             Self::Linear { .. } => contrib,
             Self::Quadrature { knots, seg } => {
-                knots.len() + if seg.is_some() { contrib * knots.len() } else { knots.len() * KINK_SAMPLES * (contrib + 1) }
+                knots.len()
+                    + if seg.is_some() {
+                        contrib * knots.len()
+                    } else {
+                        knots.len() * KINK_SAMPLES * (contrib + 1)
+                    }
             }
         }
     }
@@ -172,8 +203,18 @@ impl Strategy {
     /// Defuzzify the contributions in `ws.contrib`. `None`: the output set is empty.
     pub fn defuzzify(&self, ctx: &Ctx<'_>, ws: &mut Workspace) -> Option<f64> {
         let y = match self {
-            Self::Sampled { lo, step, offset, xs, table } => sampled(ctx, ws, *lo, *step, *offset, xs, table),
-            Self::Linear { knots, seg, support } => linear(ctx, ws, knots, seg, support),
+            Self::Sampled {
+                lo,
+                step,
+                offset,
+                xs,
+                table,
+            } => sampled(ctx, ws, *lo, *step, *offset, xs, table),
+            Self::Linear {
+                knots,
+                seg,
+                support,
+            } => linear(ctx, ws, knots, seg, support),
             Self::Quadrature { knots, seg } => quadrature(ctx, ws, knots, seg.as_deref()),
         }?;
         // Rounding can only push a centroid a few ulps past the range; keep it inside.
@@ -183,7 +224,15 @@ impl Strategy {
 
 // ---------------------------------------------------------------- sampled (evalfis / fuzzylite)
 
-fn sampled(ctx: &Ctx<'_>, ws: &mut Workspace, lo: f64, step: f64, offset: f64, xs: &[f64], table: &[f64]) -> Option<f64> {
+fn sampled(
+    ctx: &Ctx<'_>,
+    ws: &mut Workspace,
+    lo: f64,
+    step: f64,
+    offset: f64,
+    xs: &[f64],
+    table: &[f64],
+) -> Option<f64> {
     let n = xs.len();
     let a = &mut ws.agg[..n];
     a.fill(0.0);
@@ -261,7 +310,9 @@ fn sampled(ctx: &Ctx<'_>, ws: &mut Workspace, lo: f64, step: f64, offset: f64, x
             }
             best
         }
-        Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum => unreachable!("Sugeno defuzzifier on a Mamdani output"),
+        Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum => {
+            unreachable!("Sugeno defuzzifier on a Mamdani output")
+        }
     }
 }
 
@@ -282,15 +333,29 @@ pub(crate) struct MaxSet {
 
 impl MaxSet {
     fn new() -> Self {
-        Self { len: 0.0, wsum: 0.0, npts: 0.0, psum: 0.0, last_pt: f64::NAN, som: None, lom: None }
+        Self {
+            len: 0.0,
+            wsum: 0.0,
+            npts: 0.0,
+            psum: 0.0,
+            last_pt: f64::NAN,
+            som: None,
+            lom: None,
+        }
     }
 
     fn candidate(&mut self, near: f64, far_l: f64, far_r: f64) {
-        if self.som.is_none_or(|s| near.abs() < s.abs() || (near.abs() == s.abs() && near < s)) {
+        if self
+            .som
+            .is_none_or(|s| near.abs() < s.abs() || (near.abs() == s.abs() && near < s))
+        {
             self.som = Some(near);
         }
         for far in [far_l, far_r] {
-            if self.lom.is_none_or(|s| far.abs() > s.abs() || (far.abs() == s.abs() && far < s)) {
+            if self
+                .lom
+                .is_none_or(|s| far.abs() > s.abs() || (far.abs() == s.abs() && far < s))
+            {
                 self.lom = Some(far);
             }
         }
@@ -302,7 +367,13 @@ impl MaxSet {
         }
         self.len += r - l;
         self.wsum += (r - l) * 0.5 * (l + r);
-        let near = if l <= 0.0 && 0.0 <= r { 0.0 } else if r < 0.0 { r } else { l };
+        let near = if l <= 0.0 && 0.0 <= r {
+            0.0
+        } else if r < 0.0 {
+            r
+        } else {
+            l
+        };
         self.candidate(near, l, r);
     }
 
@@ -441,12 +512,24 @@ fn linear_pieces<S: Sink>(
                 continue;
             }
             match ctx.imp {
-                ImplicationMethod::Prod => lines.push(Line { u: w * u, v: w * v, cap: f64::INFINITY }),
+                ImplicationMethod::Prod => lines.push(Line {
+                    u: w * u,
+                    v: w * v,
+                    cap: f64::INFINITY,
+                }),
                 ImplicationMethod::Min => {
                     if u <= w && v <= w {
-                        lines.push(Line { u, v, cap: f64::INFINITY });
+                        lines.push(Line {
+                            u,
+                            v,
+                            cap: f64::INFINITY,
+                        });
                     } else if u >= w && v >= w {
-                        lines.push(Line { u: w, v: w, cap: f64::INFINITY });
+                        lines.push(Line {
+                            u: w,
+                            v: w,
+                            cap: f64::INFINITY,
+                        });
                     } else {
                         splits.push((w - u) / (v - u));
                         lines.push(Line { u, v, cap: w });
@@ -467,7 +550,8 @@ fn linear_pieces<S: Sink>(
                     let xm = l + h * t;
                     let (fa, fm) = ln.on(0.0, t);
                     let (fm2, fb) = ln.on(t, 1.0);
-                    (xm <= l || sink.piece(l, xm, fa, fm)) && (xm >= r || sink.piece(xm, r, fm2, fb))
+                    (xm <= l || sink.piece(l, xm, fa, fm))
+                        && (xm >= r || sink.piece(xm, r, fm2, fb))
                 }
             };
             if !go {
@@ -559,8 +643,16 @@ fn envelope<S: Sink>(lines: &[Line], ta: f64, tb: f64, xa: f64, xb: f64, sink: &
             }
         }
         let x0 = xa + (xb - xa) * s;
-        let x1 = if next == usize::MAX { xb } else { xa + (xb - xa) * best };
-        let f1 = if next == usize::MAX { cb } else { ca + slope * best };
+        let x1 = if next == usize::MAX {
+            xb
+        } else {
+            xa + (xb - xa) * best
+        };
+        let f1 = if next == usize::MAX {
+            cb
+        } else {
+            ca + slope * best
+        };
         if x1 > x0 && !sink.piece(x0, x1, ca + slope * s, f1) {
             return false;
         }
@@ -572,20 +664,37 @@ fn envelope<S: Sink>(lines: &[Line], ta: f64, tb: f64, xa: f64, xb: f64, sink: &
     }
 }
 
-fn linear(ctx: &Ctx<'_>, ws: &mut Workspace, knots: &[f64], seg: &[(f64, f64)], support: &[(usize, usize)]) -> Option<f64> {
+fn linear(
+    ctx: &Ctx<'_>,
+    ws: &mut Workspace,
+    knots: &[f64],
+    seg: &[(f64, f64)],
+    support: &[(usize, usize)],
+) -> Option<f64> {
     match ctx.defuzz {
         Defuzzifier::Centroid => {
-            let mut s = AreaMoment { area: 0.0, moment: 0.0 };
+            let mut s = AreaMoment {
+                area: 0.0,
+                moment: 0.0,
+            };
             linear_pieces(ctx, ws, knots, seg, support, &mut s);
             (s.area > 0.0).then(|| s.moment / s.area)
         }
         Defuzzifier::Bisector => {
-            let mut s = AreaMoment { area: 0.0, moment: 0.0 };
+            let mut s = AreaMoment {
+                area: 0.0,
+                moment: 0.0,
+            };
             linear_pieces(ctx, ws, knots, seg, support, &mut s);
             if s.area <= 0.0 {
                 return None;
             }
-            let mut b = Bisect { target: 0.5 * s.area, cum: 0.0, found: None, last: ctx.hi };
+            let mut b = Bisect {
+                target: 0.5 * s.area,
+                cum: 0.0,
+                found: None,
+                last: ctx.hi,
+            };
             linear_pieces(ctx, ws, knots, seg, support, &mut b);
             Some(b.found.unwrap_or(b.last))
         }
@@ -595,7 +704,10 @@ fn linear(ctx: &Ctx<'_>, ws: &mut Workspace, knots: &[f64], seg: &[(f64, f64)], 
             if t.0 <= 0.0 {
                 return None;
             }
-            let mut a = Argmax { level: t.0 - MAX_TOLERANCE * t.0, set: MaxSet::new() };
+            let mut a = Argmax {
+                level: t.0 - MAX_TOLERANCE * t.0,
+                set: MaxSet::new(),
+            };
             linear_pieces(ctx, ws, knots, seg, support, &mut a);
             a.set.result(ctx.defuzz)
         }
@@ -616,7 +728,12 @@ pub(crate) struct QuadBuffers {
 impl QuadBuffers {
     pub fn new(used: bool, splits: usize) -> Self {
         if !used {
-            return Self { panels: Vec::new(), stack: Vec::new(), samples: Vec::new(), peaks: Vec::new() };
+            return Self {
+                panels: Vec::new(),
+                stack: Vec::new(),
+                samples: Vec::new(),
+                peaks: Vec::new(),
+            };
         }
         Self {
             panels: Vec::with_capacity(QUAD_MAX_PANELS + 2),
@@ -627,7 +744,12 @@ impl QuadBuffers {
     }
 }
 
-fn quadrature(ctx: &Ctx<'_>, ws: &mut Workspace, knots: &[f64], seg: Option<&[(f64, f64)]>) -> Option<f64> {
+fn quadrature(
+    ctx: &Ctx<'_>,
+    ws: &mut Workspace,
+    knots: &[f64],
+    seg: Option<&[(f64, f64)]>,
+) -> Option<f64> {
     // Panel boundaries: the knots, plus the clip points of piecewise-linear terms, so that
     // every panel holds a polynomial (exact for Gauss–Legendre) when all terms are linear.
     let splits = &mut ws.splits;
@@ -697,7 +819,8 @@ const KINK_SAMPLES: usize = 16;
 /// machine precision; panels then end at kinks, which the quadrature error estimate cannot
 /// be trusted to find on its own.
 fn add_kinks(ctx: &Ctx<'_>, contrib: &[(f64, usize)], knots: &[f64], splits: &mut Vec<f64>) {
-    let value = |j: usize, y: f64| implication(ctx.imp, contrib[j].0, ctx.pseudo[contrib[j].1].eval(y));
+    let value =
+        |j: usize, y: f64| implication(ctx.imp, contrib[j].0, ctx.pseudo[contrib[j].1].eval(y));
     let argmax = |y: f64| {
         let (mut best, mut bv) = (0, f64::NEG_INFINITY);
         for j in 0..contrib.len() {
@@ -727,7 +850,13 @@ fn add_kinks(ctx: &Ctx<'_>, contrib: &[(f64, usize)], knots: &[f64], splits: &mu
     };
     for w in knots.windows(2) {
         let (a, b) = (w[0], w[1]);
-        let at = |k: usize| if k == KINK_SAMPLES { b } else { a + (b - a) * (k as f64 / KINK_SAMPLES as f64) };
+        let at = |k: usize| {
+            if k == KINK_SAMPLES {
+                b
+            } else {
+                a + (b - a) * (k as f64 / KINK_SAMPLES as f64)
+            }
+        };
         for k in 0..KINK_SAMPLES {
             let (y0, y1) = (at(k), at(k + 1));
             if ctx.imp == ImplicationMethod::Min {
@@ -749,7 +878,14 @@ fn add_kinks(ctx: &Ctx<'_>, contrib: &[(f64, usize)], knots: &[f64], splits: &mu
     }
 }
 
-fn adaptive(ctx: &Ctx<'_>, f: &impl Fn(f64) -> f64, splits: &[f64], scale: f64, record: bool, qb: &mut QuadBuffers) -> (f64, f64) {
+fn adaptive(
+    ctx: &Ctx<'_>,
+    f: &impl Fn(f64) -> f64,
+    splits: &[f64],
+    scale: f64,
+    record: bool,
+    qb: &mut QuadBuffers,
+) -> (f64, f64) {
     let gl = ctx.gl;
     let tol = 1e-13 * scale.max(f64::MIN_POSITIVE);
     let xscale = ctx.lo.abs().max(ctx.hi.abs()).max(1e-300);
@@ -769,7 +905,12 @@ fn adaptive(ctx: &Ctx<'_>, f: &impl Fn(f64) -> f64, splits: &[f64], scale: f64, 
             let l = gl.area_moment(a, m, f);
             let r = gl.area_moment(m, b, f);
             let err = (wa - (l.0 + r.0)).abs() + (wm - (l.1 + r.1)).abs() / xscale;
-            if (err <= tol * (b - a) && depth >= QUAD_MIN_DEPTH) || depth >= QUAD_MAX_DEPTH || accepted + 2 > QUAD_MAX_PANELS || m <= a || m >= b {
+            if (err <= tol * (b - a) && depth >= QUAD_MIN_DEPTH)
+                || depth >= QUAD_MAX_DEPTH
+                || accepted + 2 > QUAD_MAX_PANELS
+                || m <= a
+                || m >= b
+            {
                 area += l.0 + r.0;
                 moment += l.1 + r.1;
                 accepted += 2;
@@ -787,9 +928,21 @@ fn adaptive(ctx: &Ctx<'_>, f: &impl Fn(f64) -> f64, splits: &[f64], scale: f64, 
 }
 
 /// x in [a, b] with ∫_a^x f = t, by Newton steps on exact panel integrals, kept in a bracket.
-fn solve_partial_area(gl: &GaussLegendre, f: &impl Fn(f64) -> f64, a: f64, b: f64, t: f64, panel: f64, total: f64) -> f64 {
+fn solve_partial_area(
+    gl: &GaussLegendre,
+    f: &impl Fn(f64) -> f64,
+    a: f64,
+    b: f64,
+    t: f64,
+    panel: f64,
+    total: f64,
+) -> f64 {
     let (mut lo, mut hi) = (a, b);
-    let mut x = if panel > 0.0 { a + (b - a) * (t / panel).clamp(0.0, 1.0) } else { a };
+    let mut x = if panel > 0.0 {
+        a + (b - a) * (t / panel).clamp(0.0, 1.0)
+    } else {
+        a
+    };
     for _ in 0..100 {
         let g = gl.area_moment(a, x, f).0 - t;
         if g.abs() <= 1e-16 * total {
@@ -802,7 +955,11 @@ fn solve_partial_area(gl: &GaussLegendre, f: &impl Fn(f64) -> f64, a: f64, b: f6
         }
         let fx = f(x);
         let newton = x - g / fx;
-        x = if fx > 0.0 && newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+        x = if fx > 0.0 && newton > lo && newton < hi {
+            newton
+        } else {
+            0.5 * (lo + hi)
+        };
         if hi - lo <= 4.0 * f64::EPSILON * (lo.abs().max(hi.abs()).max(f64::MIN_POSITIVE)) {
             break;
         }
@@ -855,7 +1012,12 @@ fn level_edge(f: &impl Fn(f64) -> f64, mut out: f64, mut inside: f64, level: f64
 /// The set where a general aggregate is maximal: dense samples between the panel boundaries,
 /// local maxima refined by golden-section search, plateau edges by bisection on
 /// {f >= max (1 - 1e-12)}.
-fn max_set(ctx: &Ctx<'_>, f: &impl Fn(f64) -> f64, splits: &[f64], qb: &mut QuadBuffers) -> Option<f64> {
+fn max_set(
+    ctx: &Ctx<'_>,
+    f: &impl Fn(f64) -> f64,
+    splits: &[f64],
+    qb: &mut QuadBuffers,
+) -> Option<f64> {
     let range = ctx.hi - ctx.lo;
     let s = &mut qb.samples;
     s.clear();
@@ -894,8 +1056,16 @@ fn max_set(ctx: &Ctx<'_>, f: &impl Fn(f64) -> f64, splits: &[f64], qb: &mut Quad
             while i + 1 < s.len() && s[i + 1].1 >= level {
                 i += 1;
             }
-            let l = if start > 0 { level_edge(f, s[start - 1].0, s[start].0, level) } else { s[start].0 };
-            let r = if i + 1 < s.len() { level_edge(f, s[i + 1].0, s[i].0, level) } else { s[i].0 };
+            let l = if start > 0 {
+                level_edge(f, s[start - 1].0, s[start].0, level)
+            } else {
+                s[start].0
+            };
+            let r = if i + 1 < s.len() {
+                level_edge(f, s[i + 1].0, s[i].0, level)
+            } else {
+                s[i].0
+            };
             set.interval(l, r);
         }
         i += 1;

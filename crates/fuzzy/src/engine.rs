@@ -2,14 +2,15 @@
 
 use std::sync::Arc;
 
+use crate::FuzzyError;
 use crate::defuzz::{self, Line, Strategy};
 use crate::mf::{MembershipFunction, SugenoOutput};
 use crate::options::{EngineOptions, Evaluation, OutOfRange, Resolution, VarSet};
 use crate::quad::GaussLegendre;
 use crate::system::{
-    AggregationMethod, AndMethod, Connection, Defuzzifier, FuzzySystem, ImplicationMethod, OrMethod, SystemType,
+    AggregationMethod, AndMethod, Connection, Defuzzifier, FuzzySystem, ImplicationMethod,
+    OrMethod, SystemType,
 };
-use crate::FuzzyError;
 
 /// Most inputs, and most outputs, a system may have (the [`VarSet`] reports are 64-bit masks).
 pub const MAX_VARIABLES: usize = 64;
@@ -143,9 +144,15 @@ pub struct Workspace {
 }
 
 fn check_name(what: &'static str, name: &str) -> Result<(), FuzzyError> {
-    let bad = name.is_empty() || name.contains('\n') || name.contains('\r') || (name.contains('\'') && name.contains('"'));
+    let bad = name.is_empty()
+        || name.contains('\n')
+        || name.contains('\r')
+        || (name.contains('\'') && name.contains('"'));
     if bad {
-        return Err(FuzzyError::InvalidName { what, name: name.to_string() });
+        return Err(FuzzyError::InvalidName {
+            what,
+            name: name.to_string(),
+        });
     }
     Ok(())
 }
@@ -153,7 +160,11 @@ fn check_name(what: &'static str, name: &str) -> Result<(), FuzzyError> {
 fn check_range(name: &str, range: [f64; 2]) -> Result<(), FuzzyError> {
     let [min, max] = range;
     if !(min.is_finite() && max.is_finite() && min < max) {
-        return Err(FuzzyError::InvalidRange { variable: name.to_string(), min, max });
+        return Err(FuzzyError::InvalidRange {
+            variable: name.to_string(),
+            min,
+            max,
+        });
     }
     Ok(())
 }
@@ -171,14 +182,21 @@ impl Engine {
         let n_out = system.outputs.len();
         for (what, count) in [("inputs", n_in), ("outputs", n_out)] {
             if count == 0 || count > MAX_VARIABLES {
-                return Err(FuzzyError::VariableCount { what, count, max: MAX_VARIABLES });
+                return Err(FuzzyError::VariableCount {
+                    what,
+                    count,
+                    max: MAX_VARIABLES,
+                });
             }
         }
         for (i, v) in system.inputs.iter().enumerate() {
             check_name("input", &v.name)?;
             check_range(&v.name, v.range)?;
             if system.inputs[..i].iter().any(|w| w.name == v.name) {
-                return Err(FuzzyError::DuplicateName { what: "input", name: v.name.clone() });
+                return Err(FuzzyError::DuplicateName {
+                    what: "input",
+                    name: v.name.clone(),
+                });
             }
             for t in &v.terms {
                 check_name("term", &t.name)?;
@@ -188,7 +206,10 @@ impl Engine {
             check_name("output", &v.name)?;
             check_range(&v.name, v.range)?;
             if system.outputs[..i].iter().any(|w| w.name == v.name) {
-                return Err(FuzzyError::DuplicateName { what: "output", name: v.name.clone() });
+                return Err(FuzzyError::DuplicateName {
+                    what: "output",
+                    name: v.name.clone(),
+                });
             }
             for t in &v.terms {
                 check_name("term", &t.name)?;
@@ -201,7 +222,10 @@ impl Engine {
         let imp: ImplicationMethod = method(&system.implication_method)?;
         let agg: AggregationMethod = method(&system.aggregation_method)?;
         let defuzz: Defuzzifier = method(&system.defuzz_method)?;
-        let sugeno_defuzz = matches!(defuzz, Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum);
+        let sugeno_defuzz = matches!(
+            defuzz,
+            Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum
+        );
         match (system.system_type, sugeno_defuzz) {
             (SystemType::Mamdani, true) => {
                 return Err(FuzzyError::UnknownMethod {
@@ -223,16 +247,26 @@ impl Engine {
         // Options.
         match options.resolution {
             Resolution::Matlab(n) if !(2..=crate::options::MAX_SAMPLES).contains(&n) => {
-                return Err(FuzzyError::InvalidOption { message: format!("matlab:{n} needs 2 <= N <= {}", crate::options::MAX_SAMPLES) });
+                return Err(FuzzyError::InvalidOption {
+                    message: format!("matlab:{n} needs 2 <= N <= {}", crate::options::MAX_SAMPLES),
+                });
             }
             Resolution::Midpoint(n) if !(1..=crate::options::MAX_SAMPLES).contains(&n) => {
-                return Err(FuzzyError::InvalidOption { message: format!("midpoint:{n} needs 1 <= N <= {}", crate::options::MAX_SAMPLES) });
+                return Err(FuzzyError::InvalidOption {
+                    message: format!(
+                        "midpoint:{n} needs 1 <= N <= {}",
+                        crate::options::MAX_SAMPLES
+                    ),
+                });
             }
             _ => {}
         }
         if options.output_defaults.len() > n_out {
             return Err(FuzzyError::InvalidOption {
-                message: format!("{} output defaults given for {n_out} outputs", options.output_defaults.len()),
+                message: format!(
+                    "{} output defaults given for {n_out} outputs",
+                    options.output_defaults.len()
+                ),
             });
         }
         if let Some((k, v)) = options
@@ -241,7 +275,9 @@ impl Engine {
             .enumerate()
             .find_map(|(k, d)| d.filter(|v| !v.is_finite()).map(|v| (k, v)))
         {
-            return Err(FuzzyError::InvalidOption { message: format!("default of output {k} is {v}, expected a finite number") });
+            return Err(FuzzyError::InvalidOption {
+                message: format!("default of output {k} is {v}, expected a finite number"),
+            });
         }
 
         // Inputs.
@@ -250,9 +286,16 @@ impl Engine {
         for v in &system.inputs {
             let first = input_mfs.len();
             for t in &v.terms {
-                input_mfs.push(MembershipFunction::from_matlab(&t.mf_type, &t.params, &v.name, &t.name)?);
+                input_mfs.push(MembershipFunction::from_matlab(
+                    &t.mf_type, &t.params, &v.name, &t.name,
+                )?);
             }
-            inputs.push(InputC { lo: v.range[0], hi: v.range[1], first, count: v.terms.len() });
+            inputs.push(InputC {
+                lo: v.range[0],
+                hi: v.range[1],
+                first,
+                count: v.terms.len(),
+            });
         }
 
         // Rules: antecedents.
@@ -261,13 +304,26 @@ impl Engine {
         for (r, rule) in system.rules.iter().enumerate() {
             let rule_no = r + 1;
             if rule.antecedents.len() != n_in {
-                return Err(FuzzyError::RuleArity { rule: rule_no, what: "input", expected: n_in, found: rule.antecedents.len() });
+                return Err(FuzzyError::RuleArity {
+                    rule: rule_no,
+                    what: "input",
+                    expected: n_in,
+                    found: rule.antecedents.len(),
+                });
             }
             if rule.consequents.len() != n_out {
-                return Err(FuzzyError::RuleArity { rule: rule_no, what: "output", expected: n_out, found: rule.consequents.len() });
+                return Err(FuzzyError::RuleArity {
+                    rule: rule_no,
+                    what: "output",
+                    expected: n_out,
+                    found: rule.consequents.len(),
+                });
             }
             if !(rule.weight.is_finite() && (0.0..=1.0).contains(&rule.weight)) {
-                return Err(FuzzyError::RuleWeight { rule: rule_no, weight: rule.weight });
+                return Err(FuzzyError::RuleWeight {
+                    rule: rule_no,
+                    weight: rule.weight,
+                });
             }
             let start = antes.len();
             for (i, &a) in rule.antecedents.iter().enumerate() {
@@ -286,12 +342,20 @@ impl Engine {
                         num_terms: inp.count,
                     });
                 }
-                antes.push(Ante { mu: inp.first + idx - 1, negate: a < 0 });
+                antes.push(Ante {
+                    mu: inp.first + idx - 1,
+                    negate: a < 0,
+                });
             }
             if antes.len() == start {
                 return Err(FuzzyError::RuleWithoutPremise { rule: rule_no });
             }
-            rules.push(RuleC { start, end: antes.len(), weight: rule.weight, or: rule.connection == Connection::Or });
+            rules.push(RuleC {
+                start,
+                end: antes.len(),
+                weight: rule.weight,
+                or: rule.connection == Connection::Or,
+            });
         }
 
         // Index AND rules by their input-0 term, so that rules whose first antecedent is zero
@@ -325,7 +389,12 @@ impl Engine {
         let mut outputs = Vec::with_capacity(n_out);
         for (k, v) in system.outputs.iter().enumerate() {
             let (lo, hi) = (v.range[0], v.range[1]);
-            let default = options.output_defaults.get(k).copied().flatten().unwrap_or((lo + hi) / 2.0);
+            let default = options
+                .output_defaults
+                .get(k)
+                .copied()
+                .flatten()
+                .unwrap_or((lo + hi) / 2.0);
             let check_index = |r: usize, c: i32| -> Result<usize, FuzzyError> {
                 let idx = c.unsigned_abs() as usize;
                 if idx > v.terms.len() {
@@ -344,13 +413,18 @@ impl Engine {
                     let terms = v
                         .terms
                         .iter()
-                        .map(|t| SugenoOutput::from_matlab(&t.mf_type, &t.params, n_in, &v.name, &t.name))
+                        .map(|t| {
+                            SugenoOutput::from_matlab(&t.mf_type, &t.params, n_in, &v.name, &t.name)
+                        })
                         .collect::<Result<Vec<_>, _>>()?;
                     let mut cons = Vec::with_capacity(system.rules.len());
                     for (r, rule) in system.rules.iter().enumerate() {
                         let c = rule.consequents[k];
                         if c < 0 {
-                            return Err(FuzzyError::NegatedSugenoConsequent { rule: r + 1, output: v.name.clone() });
+                            return Err(FuzzyError::NegatedSugenoConsequent {
+                                rule: r + 1,
+                                output: v.name.clone(),
+                            });
                         }
                         cons.push(check_index(r, c)?);
                     }
@@ -360,7 +434,9 @@ impl Engine {
                     let mfs = v
                         .terms
                         .iter()
-                        .map(|t| MembershipFunction::from_matlab(&t.mf_type, &t.params, &v.name, &t.name))
+                        .map(|t| {
+                            MembershipFunction::from_matlab(&t.mf_type, &t.params, &v.name, &t.name)
+                        })
                         .collect::<Result<Vec<_>, _>>()?;
                     // One pseudo-term per (term, negated?) pair that some rule uses.
                     let mut slot: Vec<Option<usize>> = vec![None; 2 * mfs.len()];
@@ -375,23 +451,40 @@ impl Engine {
                         let idx = check_index(r, c)? - 1;
                         let key = 2 * idx + usize::from(c < 0);
                         let p = *slot[key].get_or_insert_with(|| {
-                            pseudo.push(Pseudo { mf: mfs[idx], negate: c < 0 });
+                            pseudo.push(Pseudo {
+                                mf: mfs[idx],
+                                negate: c < 0,
+                            });
                             pseudo.len() - 1
                         });
                         cons.push((r, p));
                         by_rule[r] = p + 1;
                     }
                     let strategy = Strategy::build(&pseudo, lo, hi, options.resolution, agg);
-                    let contrib = if agg == AggregationMethod::Max { pseudo.len() } else { cons.len() };
+                    let contrib = if agg == AggregationMethod::Max {
+                        pseudo.len()
+                    } else {
+                        cons.len()
+                    };
                     shape.pseudo = shape.pseudo.max(pseudo.len());
                     shape.contrib = shape.contrib.max(contrib);
                     shape.samples = shape.samples.max(strategy.samples());
                     shape.splits = shape.splits.max(strategy.splits(contrib));
                     shape.quad |= strategy.is_quadrature();
-                    OutKind::Mamdani { pseudo, cons, by_rule, strategy }
+                    OutKind::Mamdani {
+                        pseudo,
+                        cons,
+                        by_rule,
+                        strategy,
+                    }
                 }
             };
-            outputs.push(OutputC { lo, hi, default, kind });
+            outputs.push(OutputC {
+                lo,
+                hi,
+                default,
+                kind,
+            });
         }
 
         Ok(Engine {
@@ -474,13 +567,26 @@ impl Engine {
     /// output). Never allocates; never returns NaN: out-of-range inputs follow the
     /// [`OutOfRange`] policy, outputs with nothing to defuzzify take their default, and both
     /// are reported in the returned [`Evaluation`].
-    pub fn evaluate(&self, inputs: &[f64], outputs: &mut [f64], ws: &mut Workspace) -> Result<Evaluation, FuzzyError> {
+    pub fn evaluate(
+        &self,
+        inputs: &[f64],
+        outputs: &mut [f64],
+        ws: &mut Workspace,
+    ) -> Result<Evaluation, FuzzyError> {
         let d = &*self.data;
         if inputs.len() != d.inputs.len() {
-            return Err(FuzzyError::WrongLength { what: "inputs", expected: d.inputs.len(), found: inputs.len() });
+            return Err(FuzzyError::WrongLength {
+                what: "inputs",
+                expected: d.inputs.len(),
+                found: inputs.len(),
+            });
         }
         if outputs.len() != d.outputs.len() {
-            return Err(FuzzyError::WrongLength { what: "outputs", expected: d.outputs.len(), found: outputs.len() });
+            return Err(FuzzyError::WrongLength {
+                what: "outputs",
+                expected: d.outputs.len(),
+                found: outputs.len(),
+            });
         }
         if ws.shape != d.shape {
             return Err(FuzzyError::WorkspaceMismatch);
@@ -509,7 +615,10 @@ impl Engine {
                 }
             }
             ws.x[i] = x;
-            for (mu, mf) in ws.mu[inp.first..inp.first + inp.count].iter_mut().zip(&d.input_mfs[inp.first..]) {
+            for (mu, mf) in ws.mu[inp.first..inp.first + inp.count]
+                .iter_mut()
+                .zip(&d.input_mfs[inp.first..])
+            {
                 *mu = mf.eval(x);
             }
         }
@@ -522,7 +631,8 @@ impl Engine {
         let inp0 = &d.inputs[0];
         for t in 0..inp0.count {
             if ws.mu[inp0.first + t] > 0.0 {
-                ws.candidates.extend_from_slice(&d.pivot[d.pivot_start[t]..d.pivot_start[t + 1]]);
+                ws.candidates
+                    .extend_from_slice(&d.pivot[d.pivot_start[t]..d.pivot_start[t + 1]]);
             }
         }
         // Keep rule order (it fixes the rounding of sum and probor); usually already sorted.
@@ -576,7 +686,11 @@ impl Engine {
 
         for (k, y) in outputs.iter().enumerate() {
             if !y.is_finite() {
-                return Err(FuzzyError::NonFiniteOutput { index: k, name: d.system.outputs[k].name.clone(), value: *y });
+                return Err(FuzzyError::NonFiniteOutput {
+                    index: k,
+                    name: d.system.outputs[k].name.clone(),
+                    value: *y,
+                });
             }
         }
         Ok(ev)
@@ -601,7 +715,9 @@ impl Engine {
             return;
         }
         for (k, o) in d.outputs.iter().enumerate() {
-            let OutKind::Sugeno { terms, cons } = &o.kind else { unreachable!("Sugeno system with Mamdani output") };
+            let OutKind::Sugeno { terms, cons } = &o.kind else {
+                unreachable!("Sugeno system with Mamdani output")
+            };
             let mut num = 0.0;
             for &r in &ws.fired {
                 // Rules that did not fire, or have no consequent here, add exactly zero.
@@ -620,7 +736,15 @@ impl Engine {
     fn mamdani(&self, k: usize, ws: &mut Workspace, ev: &mut Evaluation) -> f64 {
         let d = &*self.data;
         let o = &d.outputs[k];
-        let OutKind::Mamdani { pseudo, by_rule, strategy, .. } = &o.kind else { unreachable!("Mamdani system with Sugeno output") };
+        let OutKind::Mamdani {
+            pseudo,
+            by_rule,
+            strategy,
+            ..
+        } = &o.kind
+        else {
+            unreachable!("Mamdani system with Sugeno output")
+        };
         ws.contrib.clear();
         if d.agg == AggregationMethod::Max {
             // max_j imp(w_j, mu) = imp(max_j w_j, mu): one level per term (exact, since both
@@ -650,7 +774,15 @@ impl Engine {
             ev.no_rule_fired.insert(k);
             return o.default;
         }
-        let ctx = defuzz::Ctx { pseudo, lo: o.lo, hi: o.hi, imp: d.imp, agg: d.agg, defuzz: d.defuzz, gl: &d.gl };
+        let ctx = defuzz::Ctx {
+            pseudo,
+            lo: o.lo,
+            hi: o.hi,
+            imp: d.imp,
+            agg: d.agg,
+            defuzz: d.defuzz,
+            gl: &d.gl,
+        };
         match strategy.defuzzify(&ctx, ws) {
             Some(y) => y,
             None => {
@@ -664,7 +796,9 @@ impl Engine {
     /// [`Engine::evaluate`] call on `ws` (used for plots and tests). Allocation-free.
     pub fn aggregate_at(&self, k: usize, y: f64, ws: &Workspace) -> f64 {
         let d = &*self.data;
-        let OutKind::Mamdani { pseudo, cons, .. } = &d.outputs[k].kind else { return 0.0 };
+        let OutKind::Mamdani { pseudo, cons, .. } = &d.outputs[k].kind else {
+            return 0.0;
+        };
         let mut acc = 0.0;
         for &(r, p) in cons {
             let w = ws.firing[r];

@@ -28,7 +28,9 @@ pub enum FuzzyError {
     DuplicateName { what: &'static str, name: String },
 
     /// A variable name that the .fis format cannot carry (empty, or containing a quote or line break).
-    #[error("{what} name {name:?} cannot be written to a .fis file (empty, or contains a quote or line break)")]
+    #[error(
+        "{what} name {name:?} cannot be written to a .fis file (empty, or contains a quote or line break)"
+    )]
     InvalidName { what: &'static str, name: String },
 
     /// A range must be finite with `min < max`.
@@ -50,7 +52,9 @@ pub enum FuzzyError {
 
     /// A membership function type that is unknown, or not allowed where it is used
     /// (e.g. `constant` in a Mamdani system, `trimf` as a Sugeno output).
-    #[error("variable '{variable}', term '{term}': unsupported membership function type '{mf_type}' here (expected one of: {expected})")]
+    #[error(
+        "variable '{variable}', term '{term}': unsupported membership function type '{mf_type}' here (expected one of: {expected})"
+    )]
     UnknownMembershipFunction {
         variable: String,
         term: String,
@@ -59,7 +63,9 @@ pub enum FuzzyError {
     },
 
     /// Wrong number of parameters for a membership function.
-    #[error("variable '{variable}', term '{term}': {mf_type} takes {expected} parameters, found {found}")]
+    #[error(
+        "variable '{variable}', term '{term}': {mf_type} takes {expected} parameters, found {found}"
+    )]
     ParameterCount {
         variable: String,
         term: String,
@@ -69,7 +75,9 @@ pub enum FuzzyError {
     },
 
     /// Parameters that violate the function's constraints (ordering, non-zero width, finiteness).
-    #[error("variable '{variable}', term '{term}': {mf_type} parameters {params:?} are invalid: {reason}")]
+    #[error(
+        "variable '{variable}', term '{term}': {mf_type} parameters {params:?} are invalid: {reason}"
+    )]
     InvalidParameters {
         variable: String,
         term: String,
@@ -88,7 +96,9 @@ pub enum FuzzyError {
     },
 
     /// A rule refers to a term that does not exist.
-    #[error("rule {rule}: {what} '{variable}' has {num_terms} terms, term index {index} is out of range")]
+    #[error(
+        "rule {rule}: {what} '{variable}' has {num_terms} terms, term index {index} is out of range"
+    )]
     RuleTermIndex {
         rule: usize,
         what: &'static str,
@@ -106,7 +116,9 @@ pub enum FuzzyError {
     RuleWithoutPremise { rule: usize },
 
     /// Sugeno systems cannot negate a consequent (there is no complement of a crisp value).
-    #[error("rule {rule}: output '{output}' has a negated consequent, which a Sugeno system does not allow")]
+    #[error(
+        "rule {rule}: output '{output}' has a negated consequent, which a Sugeno system does not allow"
+    )]
     NegatedSugenoConsequent { rule: usize, output: String },
 
     /// An [`crate::EngineOptions`] value is unusable.
@@ -114,7 +126,9 @@ pub enum FuzzyError {
     InvalidOption { message: String },
 
     /// A `--resolution` style string could not be parsed.
-    #[error("invalid resolution '{text}' (expected exact, matlab, matlab:N with N >= 2, or midpoint:N with N >= 1)")]
+    #[error(
+        "invalid resolution '{text}' (expected exact, matlab, matlab:N with N >= 2, or midpoint:N with N >= 1)"
+    )]
     InvalidResolution { text: String },
 
     /// An out-of-range policy string could not be parsed.

@@ -8,8 +8,10 @@
 
 use std::collections::BTreeMap;
 
-use crate::system::{Connection, FuzzySystem, InputVariable, OutputVariable, Rule, SystemType, Term};
 use crate::FuzzyError;
+use crate::system::{
+    Connection, FuzzySystem, InputVariable, OutputVariable, Rule, SystemType, Term,
+};
 
 fn err(line: usize, expected: impl Into<String>, found: impl AsRef<str>) -> FuzzyError {
     let found = found.as_ref();
@@ -22,7 +24,11 @@ fn err(line: usize, expected: impl Into<String>, found: impl AsRef<str>) -> Fuzz
         }
         format!("'{s}'")
     };
-    FuzzyError::Parse { line, expected: expected.into(), found }
+    FuzzyError::Parse {
+        line,
+        expected: expected.into(),
+        found,
+    }
 }
 
 /// Remove a `%` or `#` comment that starts outside quotes.
@@ -39,6 +45,9 @@ fn strip_comment(line: &str) -> &str {
     }
     line
 }
+
+/// Key -> (line, raw value) of one section.
+type KeyValues<'a> = BTreeMap<String, (usize, &'a str)>;
 
 struct Section<'a> {
     name: &'a str,
@@ -61,7 +70,11 @@ pub fn parse_fis(text: &str) -> Result<FuzzySystem, FuzzyError> {
             if !line.ends_with(']') {
                 return Err(err(line_no, "a section header like [System]", line));
             }
-            sections.push(Section { name: line[1..line.len() - 1].trim(), line: line_no, body: Vec::new() });
+            sections.push(Section {
+                name: line[1..line.len() - 1].trim(),
+                line: line_no,
+                body: Vec::new(),
+            });
         } else {
             match sections.last_mut() {
                 Some(s) => s.body.push((line_no, line)),
@@ -71,7 +84,7 @@ pub fn parse_fis(text: &str) -> Result<FuzzySystem, FuzzyError> {
     }
     let end_line = last_line + 1;
 
-    let mut system: Option<(usize, BTreeMap<String, (usize, &str)>)> = None;
+    let mut system: Option<(usize, KeyValues<'_>)> = None;
     let mut inputs: BTreeMap<usize, &Section<'_>> = BTreeMap::new();
     let mut outputs: BTreeMap<usize, &Section<'_>> = BTreeMap::new();
     let mut rules: Option<&Section<'_>> = None;
@@ -80,12 +93,20 @@ pub fn parse_fis(text: &str) -> Result<FuzzySystem, FuzzyError> {
             let rest = s.name.strip_prefix(prefix)?;
             Some(match rest.parse::<usize>() {
                 Ok(n) if n >= 1 => Ok(n),
-                _ => Err(err(s.line, format!("a numbered section like [{prefix}1]"), format!("[{}]", s.name))),
+                _ => Err(err(
+                    s.line,
+                    format!("a numbered section like [{prefix}1]"),
+                    format!("[{}]", s.name),
+                )),
             })
         };
         if s.name == "System" {
             if system.is_some() {
-                return Err(err(s.line, "a single [System] section", "a second [System]"));
+                return Err(err(
+                    s.line,
+                    "a single [System] section",
+                    "a second [System]",
+                ));
             }
             system = Some((s.line, key_values(s)?));
         } else if s.name == "Rules" {
@@ -96,15 +117,27 @@ pub fn parse_fis(text: &str) -> Result<FuzzySystem, FuzzyError> {
         } else if let Some(n) = numbered("Input") {
             let n = n?;
             if inputs.insert(n, s).is_some() {
-                return Err(err(s.line, format!("one [Input{n}] section"), "a second one"));
+                return Err(err(
+                    s.line,
+                    format!("one [Input{n}] section"),
+                    "a second one",
+                ));
             }
         } else if let Some(n) = numbered("Output") {
             let n = n?;
             if outputs.insert(n, s).is_some() {
-                return Err(err(s.line, format!("one [Output{n}] section"), "a second one"));
+                return Err(err(
+                    s.line,
+                    format!("one [Output{n}] section"),
+                    "a second one",
+                ));
             }
         } else {
-            return Err(err(s.line, "[System], [InputN], [OutputN] or [Rules]", format!("[{}]", s.name)));
+            return Err(err(
+                s.line,
+                "[System], [InputN], [OutputN] or [Rules]",
+                format!("[{}]", s.name),
+            ));
         }
     }
 
@@ -116,15 +149,15 @@ pub fn parse_fis(text: &str) -> Result<FuzzySystem, FuzzyError> {
     };
     let name = parse_string(get("Name")?)?;
     let (type_line, type_raw) = get("Type")?;
-    let system_type = match parse_string((type_line, type_raw))?.to_ascii_lowercase().as_str() {
+    let system_type = match parse_string((type_line, type_raw))?
+        .to_ascii_lowercase()
+        .as_str()
+    {
         "mamdani" => SystemType::Mamdani,
         "sugeno" => SystemType::Sugeno,
         other => return Err(err(type_line, "Type='mamdani' or Type='sugeno'", other)),
     };
-    let version = match sys.get("Version") {
-        Some(&(_, v)) => Some(unquote(v).to_string()),
-        None => None,
-    };
+    let version = sys.get("Version").map(|&(_, v)| unquote(v).to_string());
     let num_inputs = parse_count(get("NumInputs")?)?;
     let num_outputs = parse_count(get("NumOutputs")?)?;
     let (num_rules_line, num_rules_raw) = get("NumRules")?;
@@ -135,19 +168,28 @@ pub fn parse_fis(text: &str) -> Result<FuzzySystem, FuzzyError> {
     let aggregation_method = parse_string(get("AggMethod")?)?;
     let defuzz_method = parse_string(get("DefuzzMethod")?)?;
 
-    let variables = |map: &BTreeMap<usize, &Section<'_>>, what: &str, count: usize, count_key: &str| {
-        let mut vars = Vec::with_capacity(count);
-        for n in 1..=count {
-            let s = map.get(&n).ok_or_else(|| {
-                err(sys_line, format!("a [{what}{n}] section ({count_key}={count})"), "none")
-            })?;
-            vars.push(variable(s)?);
-        }
-        if let Some((&n, s)) = map.iter().find(|(n, _)| **n > count) {
-            return Err(err(s.line, format!("at most {count} [{what}N] sections ({count_key}={count})"), format!("[{what}{n}]")));
-        }
-        Ok::<_, FuzzyError>(vars)
-    };
+    let variables =
+        |map: &BTreeMap<usize, &Section<'_>>, what: &str, count: usize, count_key: &str| {
+            let mut vars = Vec::with_capacity(count);
+            for n in 1..=count {
+                let s = map.get(&n).ok_or_else(|| {
+                    err(
+                        sys_line,
+                        format!("a [{what}{n}] section ({count_key}={count})"),
+                        "none",
+                    )
+                })?;
+                vars.push(variable(s)?);
+            }
+            if let Some((&n, s)) = map.iter().find(|(n, _)| **n > count) {
+                return Err(err(
+                    s.line,
+                    format!("at most {count} [{what}N] sections ({count_key}={count})"),
+                    format!("[{what}{n}]"),
+                ));
+            }
+            Ok::<_, FuzzyError>(vars)
+        };
     let inputs: Vec<InputVariable> = variables(&inputs, "Input", num_inputs, "NumInputs")?
         .into_iter()
         .map(|(name, range, terms)| InputVariable { name, range, terms })
@@ -161,7 +203,11 @@ pub fn parse_fis(text: &str) -> Result<FuzzySystem, FuzzyError> {
     if let Some(s) = rules {
         for &(line, text) in &s.body {
             if rule_list.len() == num_rules {
-                return Err(err(line, format!("no more rules (NumRules={num_rules} on line {num_rules_line})"), text));
+                return Err(err(
+                    line,
+                    format!("no more rules (NumRules={num_rules} on line {num_rules_line})"),
+                    text,
+                ));
             }
             rule_list.push(parse_rule(line, text, num_inputs, num_outputs)?);
         }
@@ -190,7 +236,7 @@ pub fn parse_fis(text: &str) -> Result<FuzzySystem, FuzzyError> {
     })
 }
 
-fn key_values<'a>(s: &Section<'a>) -> Result<BTreeMap<String, (usize, &'a str)>, FuzzyError> {
+fn key_values<'a>(s: &Section<'a>) -> Result<KeyValues<'a>, FuzzyError> {
     let mut map = BTreeMap::new();
     for &(line, text) in &s.body {
         let (k, v) = text
@@ -198,7 +244,11 @@ fn key_values<'a>(s: &Section<'a>) -> Result<BTreeMap<String, (usize, &'a str)>,
             .ok_or_else(|| err(line, format!("Key=value in [{}]", s.name), text))?;
         let k = k.trim();
         if map.insert(k.to_string(), (line, v.trim())).is_some() {
-            return Err(err(line, format!("one {k}= entry in [{}]", s.name), "a second one"));
+            return Err(err(
+                line,
+                format!("one {k}= entry in [{}]", s.name),
+                "a second one",
+            ));
         }
     }
     Ok(map)
@@ -245,7 +295,13 @@ fn parse_array(line: usize, v: &str, what: &str) -> Result<Vec<f64>, FuzzyError>
     let inner = v
         .strip_prefix('[')
         .and_then(|r| r.strip_suffix(']'))
-        .ok_or_else(|| err(line, format!("a bracketed list of numbers like [0 1] ({what})"), v))?;
+        .ok_or_else(|| {
+            err(
+                line,
+                format!("a bracketed list of numbers like [0 1] ({what})"),
+                v,
+            )
+        })?;
     inner
         .split(|c: char| c.is_whitespace() || c == ',')
         .filter(|t| !t.is_empty())
@@ -254,7 +310,12 @@ fn parse_array(line: usize, v: &str, what: &str) -> Result<Vec<f64>, FuzzyError>
 }
 
 /// A quoted (or bare, up to `stop`) string at the start of `s`; returns it and the rest.
-fn take_string<'a>(line: usize, s: &'a str, what: &str, stop: char) -> Result<(&'a str, &'a str), FuzzyError> {
+fn take_string<'a>(
+    line: usize,
+    s: &'a str,
+    what: &str,
+    stop: char,
+) -> Result<(&'a str, &'a str), FuzzyError> {
     let s = s.trim_start();
     let mut chars = s.chars();
     match chars.next() {
@@ -304,36 +365,63 @@ fn variable(s: &Section<'_>) -> Result<Variable, FuzzyError> {
                     return Err(err(line, "MF1, MF2, ... (numbered from 1)", k));
                 }
                 let (term_name, rest) = take_string(line, v, "term name", ':')?;
-                let rest = rest
-                    .trim_start()
-                    .strip_prefix(':')
-                    .ok_or_else(|| err(line, "':' between the term name and its type, as in 'NB':'trimf',[...]", rest.trim()))?;
+                let rest = rest.trim_start().strip_prefix(':').ok_or_else(|| {
+                    err(
+                        line,
+                        "':' between the term name and its type, as in 'NB':'trimf',[...]",
+                        rest.trim(),
+                    )
+                })?;
                 let (mf_type, rest) = take_string(line, rest, "membership function type", ',')?;
-                let rest = rest
-                    .trim_start()
-                    .strip_prefix(',')
-                    .ok_or_else(|| err(line, "',' before the parameter list, as in 'trimf',[0 1 2]", rest.trim()))?;
+                let rest = rest.trim_start().strip_prefix(',').ok_or_else(|| {
+                    err(
+                        line,
+                        "',' before the parameter list, as in 'trimf',[0 1 2]",
+                        rest.trim(),
+                    )
+                })?;
                 let params = parse_array(line, rest, "membership function parameters")?;
-                let term = Term { name: term_name.to_string(), mf_type: mf_type.to_string(), params };
+                let term = Term {
+                    name: term_name.to_string(),
+                    mf_type: mf_type.to_string(),
+                    params,
+                };
                 if terms.insert(idx, (line, term)).is_some() {
-                    return Err(err(line, format!("one MF{idx}= entry in [{}]", s.name), "a second one"));
+                    return Err(err(
+                        line,
+                        format!("one MF{idx}= entry in [{}]", s.name),
+                        "a second one",
+                    ));
                 }
             }
             _ => {} // unknown keys are ignored (newer toolboxes may add fields)
         }
     }
     let name = name.ok_or_else(|| err(s.line, format!("a Name= entry in [{}]", s.name), "none"))?;
-    let range = range.ok_or_else(|| err(s.line, format!("a Range= entry in [{}]", s.name), "none"))?;
-    let (mfs_line, num_mfs) = num_mfs.ok_or_else(|| err(s.line, format!("a NumMFs= entry in [{}]", s.name), "none"))?;
+    let range =
+        range.ok_or_else(|| err(s.line, format!("a Range= entry in [{}]", s.name), "none"))?;
+    let (mfs_line, num_mfs) =
+        num_mfs.ok_or_else(|| err(s.line, format!("a NumMFs= entry in [{}]", s.name), "none"))?;
     if let Some((&idx, &(line, _))) = terms.iter().find(|(i, _)| **i > num_mfs) {
-        return Err(err(line, format!("at most {num_mfs} terms (NumMFs={num_mfs} on line {mfs_line})"), format!("MF{idx}")));
+        return Err(err(
+            line,
+            format!("at most {num_mfs} terms (NumMFs={num_mfs} on line {mfs_line})"),
+            format!("MF{idx}"),
+        ));
     }
     let mut list = Vec::with_capacity(num_mfs);
     for i in 1..=num_mfs {
         match terms.remove(&i) {
             Some((_, t)) => list.push(t),
             None => {
-                return Err(err(s.line, format!("an MF{i}= entry in [{}] (NumMFs={num_mfs} on line {mfs_line})", s.name), "none"));
+                return Err(err(
+                    s.line,
+                    format!(
+                        "an MF{i}= entry in [{}] (NumMFs={num_mfs} on line {mfs_line})",
+                        s.name
+                    ),
+                    "none",
+                ));
             }
         }
     }
@@ -352,19 +440,27 @@ fn parse_index(line: usize, tok: &str) -> Result<i32, FuzzyError> {
 
 fn parse_rule(line: usize, text: &str, n_in: usize, n_out: usize) -> Result<Rule, FuzzyError> {
     let shape = "a rule like '1 2, 3 (1) : 1' (input terms, output terms, (weight) : connection)";
-    let (body, conn) = text.rsplit_once(':').ok_or_else(|| err(line, shape, text))?;
+    let (body, conn) = text
+        .rsplit_once(':')
+        .ok_or_else(|| err(line, shape, text))?;
     let connection = match conn.trim() {
         "1" => Connection::And,
         "2" => Connection::Or,
         other => return Err(err(line, "connection 1 (AND) or 2 (OR) after ':'", other)),
     };
-    let open = body.find('(').ok_or_else(|| err(line, "a weight in parentheses, like (1)", body.trim()))?;
+    let open = body
+        .find('(')
+        .ok_or_else(|| err(line, "a weight in parentheses, like (1)", body.trim()))?;
     let close = body[open..]
         .find(')')
         .map(|c| c + open)
         .ok_or_else(|| err(line, "')' closing the rule weight", &body[open..]))?;
     if !body[close + 1..].trim().is_empty() {
-        return Err(err(line, "':' right after the weight", body[close + 1..].trim()));
+        return Err(err(
+            line,
+            "':' right after the weight",
+            body[close + 1..].trim(),
+        ));
     }
     let weight = parse_number(line, body[open + 1..close].trim(), "the rule weight")?;
     let indices = &body[..open];
@@ -374,10 +470,18 @@ fn parse_rule(line: usize, text: &str, n_in: usize, n_out: usize) -> Result<Rule
     let (antecedents, consequents) = if let Some((a, c)) = indices.split_once(',') {
         let (a, c) = (tokens(a)?, tokens(c)?);
         if a.len() != n_in {
-            return Err(err(line, format!("{n_in} input term indices before ','"), format!("{} in '{}'", a.len(), indices.trim())));
+            return Err(err(
+                line,
+                format!("{n_in} input term indices before ','"),
+                format!("{} in '{}'", a.len(), indices.trim()),
+            ));
         }
         if c.len() != n_out {
-            return Err(err(line, format!("{n_out} output term indices after ','"), format!("{} in '{}'", c.len(), indices.trim())));
+            return Err(err(
+                line,
+                format!("{n_out} output term indices after ','"),
+                format!("{} in '{}'", c.len(), indices.trim()),
+            ));
         }
         (a, c)
     } else {
@@ -385,13 +489,21 @@ fn parse_rule(line: usize, text: &str, n_in: usize, n_out: usize) -> Result<Rule
         if all.len() != n_in + n_out {
             return Err(err(
                 line,
-                format!("{} term indices ({n_in} inputs, {n_out} outputs)", n_in + n_out),
+                format!(
+                    "{} term indices ({n_in} inputs, {n_out} outputs)",
+                    n_in + n_out
+                ),
                 format!("{} in '{}'", all.len(), indices.trim()),
             ));
         }
         (all[..n_in].to_vec(), all[n_in..].to_vec())
     };
-    Ok(Rule { antecedents, consequents, weight, connection })
+    Ok(Rule {
+        antecedents,
+        consequents,
+        weight,
+        connection,
+    })
 }
 
 /// Shortest text that parses back to the same `f64`, bit for bit; exponent form only for very
@@ -406,7 +518,11 @@ pub(crate) fn format_number(x: f64) -> String {
 }
 
 fn quote(s: &str) -> String {
-    if s.contains('\'') { format!("\"{s}\"") } else { format!("'{s}'") }
+    if s.contains('\'') {
+        format!("\"{s}\"")
+    } else {
+        format!("'{s}'")
+    }
 }
 
 fn write_numbers(out: &mut String, xs: &[f64]) {
@@ -440,24 +556,37 @@ impl FuzzySystem {
         let _ = writeln!(out, "ImpMethod={}", quote(&self.implication_method));
         let _ = writeln!(out, "AggMethod={}", quote(&self.aggregation_method));
         let _ = writeln!(out, "DefuzzMethod={}", quote(&self.defuzz_method));
-        let var = |out: &mut String, header: String, name: &str, range: &[f64; 2], terms: &[Term]| {
-            let _ = writeln!(out, "\n[{header}]");
-            let _ = writeln!(out, "Name={}", quote(name));
-            out.push_str("Range=");
-            write_numbers(out, range);
-            out.push('\n');
-            let _ = writeln!(out, "NumMFs={}", terms.len());
-            for (i, t) in terms.iter().enumerate() {
-                let _ = write!(out, "MF{}={}:{},", i + 1, quote(&t.name), quote(&t.mf_type));
-                write_numbers(out, &t.params);
+        let var =
+            |out: &mut String, header: String, name: &str, range: &[f64; 2], terms: &[Term]| {
+                let _ = writeln!(out, "\n[{header}]");
+                let _ = writeln!(out, "Name={}", quote(name));
+                out.push_str("Range=");
+                write_numbers(out, range);
                 out.push('\n');
-            }
-        };
+                let _ = writeln!(out, "NumMFs={}", terms.len());
+                for (i, t) in terms.iter().enumerate() {
+                    let _ = write!(out, "MF{}={}:{},", i + 1, quote(&t.name), quote(&t.mf_type));
+                    write_numbers(out, &t.params);
+                    out.push('\n');
+                }
+            };
         for (i, v) in self.inputs.iter().enumerate() {
-            var(&mut out, format!("Input{}", i + 1), &v.name, &v.range, &v.terms);
+            var(
+                &mut out,
+                format!("Input{}", i + 1),
+                &v.name,
+                &v.range,
+                &v.terms,
+            );
         }
         for (i, v) in self.outputs.iter().enumerate() {
-            var(&mut out, format!("Output{}", i + 1), &v.name, &v.range, &v.terms);
+            var(
+                &mut out,
+                format!("Output{}", i + 1),
+                &v.name,
+                &v.range,
+                &v.terms,
+            );
         }
         let _ = writeln!(out, "\n[Rules]");
         for r in &self.rules {
@@ -467,7 +596,14 @@ impl FuzzySystem {
                 Connection::And => 1,
                 Connection::Or => 2,
             };
-            let _ = writeln!(out, "{}, {} ({}) : {}", ante.join(" "), cons.join(" "), format_number(r.weight), conn);
+            let _ = writeln!(
+                out,
+                "{}, {} ({}) : {}",
+                ante.join(" "),
+                cons.join(" "),
+                format_number(r.weight),
+                conn
+            );
         }
         out
     }

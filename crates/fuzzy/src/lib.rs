@@ -31,14 +31,14 @@ mod options;
 mod quad;
 mod system;
 
-pub use engine::{Engine, Workspace, MAX_VARIABLES};
+pub use engine::{Engine, MAX_VARIABLES, Workspace};
 pub use error::FuzzyError;
 pub use fis::parse_fis;
-pub use mf::{MembershipFunction, SugenoOutput, MF_TYPES};
-pub use options::{EngineOptions, Evaluation, OutOfRange, Resolution, VarSet, MAX_SAMPLES};
+pub use mf::{MF_TYPES, MembershipFunction, SugenoOutput};
+pub use options::{EngineOptions, Evaluation, MAX_SAMPLES, OutOfRange, Resolution, VarSet};
 pub use system::{
-    AggregationMethod, AndMethod, Connection, Defuzzifier, FuzzySystem, ImplicationMethod, InputVariable, OrMethod,
-    OutputVariable, Rule, SystemType, Term,
+    AggregationMethod, AndMethod, Connection, Defuzzifier, FuzzySystem, ImplicationMethod,
+    InputVariable, OrMethod, OutputVariable, Rule, SystemType, Term,
 };
 
 /// Shortest decimal text that parses back to the same `f64` (used by the .fis writer and by

@@ -18,7 +18,12 @@ pub enum MembershipFunction {
     /// `gaussmf [sigma c]`, `sigma != 0`.
     Gaussian { sigma: f64, c: f64 },
     /// `gauss2mf [sigma1 c1 sigma2 c2]`: left shoulder for `x < c1`, right for `x > c2`, product.
-    Gaussian2 { sigma1: f64, c1: f64, sigma2: f64, c2: f64 },
+    Gaussian2 {
+        sigma1: f64,
+        c1: f64,
+        sigma2: f64,
+        c2: f64,
+    },
     /// `gbellmf [a b c]`: `1 / (1 + |(x - c) / a|^(2b))`, `a != 0`.
     GeneralizedBell { a: f64, b: f64, c: f64 },
     /// `sigmf [a c]`: `1 / (1 + exp(-a (x - c)))`.
@@ -130,38 +135,74 @@ impl MembershipFunction {
                 if !(p[0] <= p[1] && p[1] <= p[2]) {
                     return Err(invalid("trimf needs a <= b <= c"));
                 }
-                Self::Triangular { a: p[0], b: p[1], c: p[2] }
+                Self::Triangular {
+                    a: p[0],
+                    b: p[1],
+                    c: p[2],
+                }
             }
             "trapmf" => {
                 if !(p[0] <= p[1] && p[2] <= p[3]) {
                     return Err(invalid("trapmf needs a <= b and c <= d"));
                 }
-                Self::Trapezoidal { a: p[0], b: p[1], c: p[2], d: p[3] }
+                Self::Trapezoidal {
+                    a: p[0],
+                    b: p[1],
+                    c: p[2],
+                    d: p[3],
+                }
             }
             "gaussmf" => {
                 if p[0] == 0.0 {
                     return Err(invalid("gaussmf needs sigma != 0"));
                 }
-                Self::Gaussian { sigma: p[0], c: p[1] }
+                Self::Gaussian {
+                    sigma: p[0],
+                    c: p[1],
+                }
             }
             "gauss2mf" => {
                 if p[0] == 0.0 || p[2] == 0.0 {
                     return Err(invalid("gauss2mf needs sigma1 != 0 and sigma2 != 0"));
                 }
-                Self::Gaussian2 { sigma1: p[0], c1: p[1], sigma2: p[2], c2: p[3] }
+                Self::Gaussian2 {
+                    sigma1: p[0],
+                    c1: p[1],
+                    sigma2: p[2],
+                    c2: p[3],
+                }
             }
             "gbellmf" => {
                 if p[0] == 0.0 {
                     return Err(invalid("gbellmf needs a != 0"));
                 }
-                Self::GeneralizedBell { a: p[0], b: p[1], c: p[2] }
+                Self::GeneralizedBell {
+                    a: p[0],
+                    b: p[1],
+                    c: p[2],
+                }
             }
             "sigmf" => Self::Sigmoid { a: p[0], c: p[1] },
-            "dsigmf" => Self::DifferenceSigmoid { a1: p[0], c1: p[1], a2: p[2], c2: p[3] },
-            "psigmf" => Self::ProductSigmoid { a1: p[0], c1: p[1], a2: p[2], c2: p[3] },
+            "dsigmf" => Self::DifferenceSigmoid {
+                a1: p[0],
+                c1: p[1],
+                a2: p[2],
+                c2: p[3],
+            },
+            "psigmf" => Self::ProductSigmoid {
+                a1: p[0],
+                c1: p[1],
+                a2: p[2],
+                c2: p[3],
+            },
             "zmf" => Self::ZShaped { a: p[0], b: p[1] },
             "smf" => Self::SShaped { a: p[0], b: p[1] },
-            "pimf" => Self::PiShaped { a: p[0], b: p[1], c: p[2], d: p[3] },
+            "pimf" => Self::PiShaped {
+                a: p[0],
+                b: p[1],
+                c: p[2],
+                d: p[3],
+            },
             "linsmf" => {
                 if p[0] > p[1] {
                     return Err(invalid("linsmf needs a <= b"));
@@ -204,9 +245,15 @@ impl MembershipFunction {
             Self::Triangular { a, b, c } | Self::GeneralizedBell { a, b, c } => vec![a, b, c],
             Self::Trapezoidal { a, b, c, d } | Self::PiShaped { a, b, c, d } => vec![a, b, c, d],
             Self::Gaussian { sigma, c } => vec![sigma, c],
-            Self::Gaussian2 { sigma1, c1, sigma2, c2 } => vec![sigma1, c1, sigma2, c2],
+            Self::Gaussian2 {
+                sigma1,
+                c1,
+                sigma2,
+                c2,
+            } => vec![sigma1, c1, sigma2, c2],
             Self::Sigmoid { a, c } => vec![a, c],
-            Self::DifferenceSigmoid { a1, c1, a2, c2 } | Self::ProductSigmoid { a1, c1, a2, c2 } => {
+            Self::DifferenceSigmoid { a1, c1, a2, c2 }
+            | Self::ProductSigmoid { a1, c1, a2, c2 } => {
                 vec![a1, c1, a2, c2]
             }
             Self::ZShaped { a, b }
@@ -224,9 +271,17 @@ impl MembershipFunction {
                 if a == b && b == c {
                     if x == a { 1.0 } else { 0.0 }
                 } else if a == b {
-                    if b <= x && x <= c { (c - x) / (c - b) } else { 0.0 }
+                    if b <= x && x <= c {
+                        (c - x) / (c - b)
+                    } else {
+                        0.0
+                    }
                 } else if b == c {
-                    if a <= x && x <= b { (x - a) / (b - a) } else { 0.0 }
+                    if a <= x && x <= b {
+                        (x - a) / (b - a)
+                    } else {
+                        0.0
+                    }
                 } else {
                     ((x - a) / (b - a)).min((c - x) / (c - b)).max(0.0)
                 }
@@ -253,7 +308,12 @@ impl MembershipFunction {
                 let t = (x - c) / sigma;
                 (-t * t / 2.0).exp()
             }
-            Self::Gaussian2 { sigma1, c1, sigma2, c2 } => {
+            Self::Gaussian2 {
+                sigma1,
+                c1,
+                sigma2,
+                c2,
+            } => {
                 let left = if x >= c1 {
                     1.0
                 } else {
@@ -311,7 +371,10 @@ impl MembershipFunction {
     pub fn is_piecewise_linear(&self) -> bool {
         matches!(
             self,
-            Self::Triangular { .. } | Self::Trapezoidal { .. } | Self::LinearS { .. } | Self::LinearZ { .. }
+            Self::Triangular { .. }
+                | Self::Trapezoidal { .. }
+                | Self::LinearS { .. }
+                | Self::LinearZ { .. }
         )
     }
 
@@ -327,12 +390,25 @@ impl MembershipFunction {
         match *self {
             Self::Gaussian { sigma, c } => spread(out, c, sigma),
             Self::GeneralizedBell { a, c, .. } => spread(out, c, a),
-            Self::Gaussian2 { sigma1, c1, sigma2, c2 } => {
-                out.extend([c1 - 3.0 * sigma1.abs(), c1 - sigma1.abs(), c1, c2, c2 + sigma2.abs(), c2 + 3.0 * sigma2.abs()]);
+            Self::Gaussian2 {
+                sigma1,
+                c1,
+                sigma2,
+                c2,
+            } => {
+                out.extend([
+                    c1 - 3.0 * sigma1.abs(),
+                    c1 - sigma1.abs(),
+                    c1,
+                    c2,
+                    c2 + sigma2.abs(),
+                    c2 + 3.0 * sigma2.abs(),
+                ]);
             }
             // A sigmoid goes from 2% to 98% within ±3.9/|a| of its centre (20% to 80% within ±1.3/|a|).
             Self::Sigmoid { a, c } if a != 0.0 => spread(out, c, 1.3 / a),
-            Self::DifferenceSigmoid { a1, c1, a2, c2 } | Self::ProductSigmoid { a1, c1, a2, c2 } => {
+            Self::DifferenceSigmoid { a1, c1, a2, c2 }
+            | Self::ProductSigmoid { a1, c1, a2, c2 } => {
                 if matches!(self, Self::DifferenceSigmoid { .. }) && a1 != a2 {
                     // |sig1 - sig2| has a V-shaped zero where the two arguments are equal.
                     out.push((a1 * c1 - a2 * c2) / (a1 - a2));
@@ -396,7 +472,11 @@ impl MembershipFunction {
                 };
                 // Without a knot inside, one of the two ramps is the smaller on the whole interval.
                 let (r1, f1) = (rise(m), fall(m));
-                Some(if r1 <= f1 { (rise(l), rise(r)) } else { (fall(l), fall(r)) })
+                Some(if r1 <= f1 {
+                    (rise(l), rise(r))
+                } else {
+                    (fall(l), fall(r))
+                })
             }
             Self::LinearS { a, b } => Some(if m <= a {
                 (0.0, 0.0)

@@ -25,7 +25,9 @@ pub const MAX_SAMPLES: usize = 1_000_000;
 impl FromStr for Resolution {
     type Err = FuzzyError;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        let bad = || FuzzyError::InvalidResolution { text: s.to_string() };
+        let bad = || FuzzyError::InvalidResolution {
+            text: s.to_string(),
+        };
         let t = s.trim();
         if t == "exact" {
             return Ok(Self::Exact);
@@ -77,7 +79,9 @@ impl FromStr for OutOfRange {
             "clamp" => Ok(Self::Clamp),
             "error" => Ok(Self::Error),
             "unclamped" => Ok(Self::Unclamped),
-            _ => Err(FuzzyError::InvalidOutOfRange { text: s.to_string() }),
+            _ => Err(FuzzyError::InvalidOutOfRange {
+                text: s.to_string(),
+            }),
         }
     }
 }

@@ -62,7 +62,10 @@ mod tests {
         for deg in 0..=19 {
             let (area, _) = gl.area_moment(0.0, 2.0, |y| y.powi(deg));
             let exact = 2f64.powi(deg + 1) / (deg as f64 + 1.0);
-            assert!((area - exact).abs() <= 1e-13 * exact, "degree {deg}: {area} vs {exact}");
+            assert!(
+                (area - exact).abs() <= 1e-13 * exact,
+                "degree {deg}: {area} vs {exact}"
+            );
         }
         let w: f64 = gl.weights.iter().sum();
         assert!((w - 2.0).abs() < 1e-14);

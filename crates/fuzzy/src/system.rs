@@ -69,16 +69,16 @@ method_enum!(
     /// How the rules' implied sets combine into one output set.
     AggregationMethod, "aggregation", "max, sum, probor", { Max => "max", Sum => "sum", ProbOr => "probor" });
 method_enum!(
-    /// How an output set (Mamdani) or the rule outputs (Sugeno) become one number.
-    Defuzzifier, "defuzzification", "centroid, bisector, mom, som, lom (Mamdani); wtaver, wtsum (Sugeno)", {
-        Centroid => "centroid",
-        Bisector => "bisector",
-        MeanOfMaximum => "mom",
-        SmallestOfMaximum => "som",
-        LargestOfMaximum => "lom",
-        WeightedAverage => "wtaver",
-        WeightedSum => "wtsum",
-    });
+/// How an output set (Mamdani) or the rule outputs (Sugeno) become one number.
+Defuzzifier, "defuzzification", "centroid, bisector, mom, som, lom (Mamdani); wtaver, wtsum (Sugeno)", {
+    Centroid => "centroid",
+    Bisector => "bisector",
+    MeanOfMaximum => "mom",
+    SmallestOfMaximum => "som",
+    LargestOfMaximum => "lom",
+    WeightedAverage => "wtaver",
+    WeightedSum => "wtsum",
+});
 
 /// A linguistic term of a variable: a name, a MATLAB function name and its parameters,
 /// kept as written so that a file round-trips; the engine validates them.
@@ -92,7 +92,11 @@ pub struct Term {
 
 impl Term {
     pub fn new(name: impl Into<String>, mf_type: impl Into<String>, params: Vec<f64>) -> Self {
-        Self { name: name.into(), mf_type: mf_type.into(), params }
+        Self {
+            name: name.into(),
+            mf_type: mf_type.into(),
+            params,
+        }
     }
 }
 

@@ -2,7 +2,7 @@
 
 mod common;
 
-use spacearm_fuzzy::{parse_fis, Connection, Engine, EngineOptions, FuzzyError, SystemType};
+use spacearm_fuzzy::{Connection, Engine, EngineOptions, FuzzyError, SystemType, parse_fis};
 
 /// The toolbox's classic tipping example, in the layout `writefis` produces.
 const TIPPER: &str = "[System]
@@ -98,7 +98,17 @@ fn writes_what_it_reads() {
 #[test]
 fn numbers_survive_bit_for_bit() {
     let mut s = parse_fis(TIPPER).unwrap();
-    let tricky = [0.1, 1.0 / 3.0, -0.0, 1e-300, 5e-324, 1.7976931348623157e308, -2.5e-7, 123456789012345680.0, 0.30000000000000004];
+    let tricky = [
+        0.1,
+        1.0 / 3.0,
+        -0.0,
+        1e-300,
+        5e-324,
+        1.7976931348623157e308,
+        -2.5e-7,
+        123456789012345680.0,
+        0.30000000000000004,
+    ];
     s.inputs[0].terms[0].params = vec![tricky[0], tricky[1]];
     s.outputs[0].terms[0].params = tricky[2..5].to_vec();
     s.outputs[0].terms[1].params = tricky[5..8].to_vec();
@@ -123,7 +133,11 @@ fn with_line(n: usize, text: &str) -> String {
 
 fn parse_error(text: &str) -> Option<(usize, String, String)> {
     match parse_fis(text) {
-        Err(FuzzyError::Parse { line, expected, found }) => Some((line, expected, found)),
+        Err(FuzzyError::Parse {
+            line,
+            expected,
+            found,
+        }) => Some((line, expected, found)),
         Err(other) => panic!("expected a parse error, got {other:?}"),
         Ok(_) => None,
     }
@@ -134,38 +148,98 @@ fn malformed_files_name_the_line_and_the_expectation() {
     // Line numbers of TIPPER: 5 NumInputs, 7 NumRules, 14 [Input1], 16 its Range, 17 its
     // NumMFs, 18 its MF1, 27 [Input2]'s MF2, 38-40 the rules.
     let cases: Vec<(String, usize, &str)> = vec![
-        ("Name='x'\n[System]".to_string(), 1, "[System] section header"),
+        (
+            "Name='x'\n[System]".to_string(),
+            1,
+            "[System] section header",
+        ),
         (with_line(5, "NumInputs=two"), 5, "whole number"),
         (with_line(18, "MF1='poor' 'gaussmf',[1.5 0]"), 18, "':'"),
-        (with_line(18, "MF1='poor':'gaussmf',1.5 0"), 18, "bracketed list"),
-        (with_line(18, "MF1='poor':'gaussmf',[1.5 zero]"), 18, "finite number"),
+        (
+            with_line(18, "MF1='poor':'gaussmf',1.5 0"),
+            18,
+            "bracketed list",
+        ),
+        (
+            with_line(18, "MF1='poor':'gaussmf',[1.5 zero]"),
+            18,
+            "finite number",
+        ),
         (with_line(18, "MF1='poor:'gaussmf',[1.5 0]"), 18, "':'"),
-        (with_line(18, "MF1='poor':'gaussmf',[1.5 inf]"), 18, "finite number"),
+        (
+            with_line(18, "MF1='poor':'gaussmf',[1.5 inf]"),
+            18,
+            "finite number",
+        ),
         (with_line(16, "Range=[0]"), 16, "two numbers"),
         (with_line(16, "Range 0 10"), 16, "Key=value"),
-        (with_line(38, "1 1 1, 1 (1) : 2"), 38, "2 input term indices"),
-        (with_line(38, "1 1, 1 (1) : 3"), 38, "connection 1 (AND) or 2 (OR)"),
+        (
+            with_line(38, "1 1 1, 1 (1) : 2"),
+            38,
+            "2 input term indices",
+        ),
+        (
+            with_line(38, "1 1, 1 (1) : 3"),
+            38,
+            "connection 1 (AND) or 2 (OR)",
+        ),
         (with_line(38, "1 1, 1 1 : 2"), 38, "weight in parentheses"),
         (with_line(38, "1 x, 1 (1) : 2"), 38, "integer term index"),
         (with_line(38, "1 1, 1 (1)"), 38, "a rule like"),
-        (with_line(38, "1 1 1 (1) : 2 3"), 38, "connection 1 (AND) or 2 (OR)"),
-        (with_line(14, "[Inputs1]"), 14, "numbered section like [Input1]"),
-        (with_line(14, "[Foo]"), 14, "[System], [InputN], [OutputN] or [Rules]"),
+        (
+            with_line(38, "1 1 1 (1) : 2 3"),
+            38,
+            "connection 1 (AND) or 2 (OR)",
+        ),
+        (
+            with_line(14, "[Inputs1]"),
+            14,
+            "numbered section like [Input1]",
+        ),
+        (
+            with_line(14, "[Foo]"),
+            14,
+            "[System], [InputN], [OutputN] or [Rules]",
+        ),
         (with_line(2, "Title='tipper'"), 1, "Name= entry in [System]"),
-        (with_line(3, "Type='type-2'"), 3, "Type='mamdani' or Type='sugeno'"),
-        (with_line(7, "NumRules=4"), 41, "4 rule lines (NumRules=4 on line 7)"),
+        (
+            with_line(3, "Type='type-2'"),
+            3,
+            "Type='mamdani' or Type='sugeno'",
+        ),
+        (
+            with_line(7, "NumRules=4"),
+            41,
+            "4 rule lines (NumRules=4 on line 7)",
+        ),
         (with_line(7, "NumRules=2"), 40, "no more rules"),
         (with_line(5, "NumInputs=3"), 1, "[Input3] section"),
         (with_line(17, "NumMFs=4"), 14, "MF4= entry"),
         (with_line(17, "NumMFs=2"), 20, "at most 2 terms"),
-        (with_line(27, "MF1='x':'trimf',[0 1 2]"), 27, "one MF1= entry"),
+        (
+            with_line(27, "MF1='x':'trimf',[0 1 2]"),
+            27,
+            "one MF1= entry",
+        ),
         (with_line(16, "Range=[0 10"), 16, "bracketed list"),
     ];
     for (text, line, expected) in cases {
-        let (l, e, found) = parse_error(&text).unwrap_or_else(|| panic!("no error for case {expected:?}"));
-        assert_eq!(l, line, "expected {expected:?}; got line {l}: {e} (found {found})");
-        assert!(e.contains(expected), "line {l}: {e:?} should mention {expected:?}");
-        let msg = FuzzyError::Parse { line: l, expected: e, found }.to_string();
+        let (l, e, found) =
+            parse_error(&text).unwrap_or_else(|| panic!("no error for case {expected:?}"));
+        assert_eq!(
+            l, line,
+            "expected {expected:?}; got line {l}: {e} (found {found})"
+        );
+        assert!(
+            e.contains(expected),
+            "line {l}: {e:?} should mention {expected:?}"
+        );
+        let msg = FuzzyError::Parse {
+            line: l,
+            expected: e,
+            found,
+        }
+        .to_string();
         assert!(msg.starts_with(&format!("line {line}: expected ")), "{msg}");
     }
 }

@@ -6,10 +6,12 @@ mod common;
 
 use common::*;
 use proptest::prelude::*;
-use spacearm_fuzzy::{parse_fis, Engine, EngineOptions, FuzzySystem, Resolution, Rule, Term};
+use spacearm_fuzzy::{Engine, EngineOptions, FuzzySystem, Resolution, Rule, Term, parse_fis};
 
 const PL_TYPES: [&str; 4] = ["trimf", "trapmf", "linsmf", "linzmf"];
-const SMOOTH_TYPES: [&str; 9] = ["gaussmf", "gauss2mf", "gbellmf", "sigmf", "dsigmf", "psigmf", "zmf", "smf", "pimf"];
+const SMOOTH_TYPES: [&str; 9] = [
+    "gaussmf", "gauss2mf", "gbellmf", "sigmf", "dsigmf", "psigmf", "zmf", "smf", "pimf",
+];
 
 /// Sorted distinct-ish points spread over (and a little beyond) [lo, hi].
 fn sorted_points(lo: f64, hi: f64, n: usize) -> impl Strategy<Value = Vec<f64>> {
@@ -26,16 +28,30 @@ fn term_of(kind: &'static str, lo: f64, hi: f64) -> BoxedStrategy<Term> {
     let width = 0.05 * w..0.5 * w;
     let slope = 1.0 / w..10.0 / w;
     match kind {
-        "trimf" => sorted_points(lo, hi, 3).prop_map(|p| term("t", "trimf", &p)).boxed(),
-        "trapmf" => sorted_points(lo, hi, 4).prop_map(|p| term("t", "trapmf", &p)).boxed(),
-        "linsmf" | "linzmf" | "zmf" | "smf" => sorted_points(lo, hi, 2).prop_map(move |p| term("t", kind, &p)).boxed(),
-        "pimf" => sorted_points(lo, hi, 4).prop_map(|p| term("t", "pimf", &p)).boxed(),
-        "gaussmf" => (width, c).prop_map(|(s, c)| term("t", "gaussmf", &[s, c])).boxed(),
+        "trimf" => sorted_points(lo, hi, 3)
+            .prop_map(|p| term("t", "trimf", &p))
+            .boxed(),
+        "trapmf" => sorted_points(lo, hi, 4)
+            .prop_map(|p| term("t", "trapmf", &p))
+            .boxed(),
+        "linsmf" | "linzmf" | "zmf" | "smf" => sorted_points(lo, hi, 2)
+            .prop_map(move |p| term("t", kind, &p))
+            .boxed(),
+        "pimf" => sorted_points(lo, hi, 4)
+            .prop_map(|p| term("t", "pimf", &p))
+            .boxed(),
+        "gaussmf" => (width, c)
+            .prop_map(|(s, c)| term("t", "gaussmf", &[s, c]))
+            .boxed(),
         "gauss2mf" => (width.clone(), sorted_points(lo, hi, 2), width)
             .prop_map(|(s1, p, s2)| term("t", "gauss2mf", &[s1, p[0], s2, p[1]]))
             .boxed(),
-        "gbellmf" => (width, 0.5..4.0, c).prop_map(|(a, b, c)| term("t", "gbellmf", &[a, b, c])).boxed(),
-        "sigmf" => (slope, any::<bool>(), c).prop_map(|(a, neg, c)| term("t", "sigmf", &[if neg { -a } else { a }, c])).boxed(),
+        "gbellmf" => (width, 0.5..4.0, c)
+            .prop_map(|(a, b, c)| term("t", "gbellmf", &[a, b, c]))
+            .boxed(),
+        "sigmf" => (slope, any::<bool>(), c)
+            .prop_map(|(a, neg, c)| term("t", "sigmf", &[if neg { -a } else { a }, c]))
+            .boxed(),
         "dsigmf" | "psigmf" => (slope.clone(), sorted_points(lo, hi, 2), slope)
             .prop_map(move |(a1, p, a2)| {
                 let a2 = if kind == "psigmf" { -a2 } else { a2 };
@@ -46,15 +62,23 @@ fn term_of(kind: &'static str, lo: f64, hi: f64) -> BoxedStrategy<Term> {
     }
 }
 
-fn terms(lo: f64, hi: f64, kinds: &'static [&'static str], n: std::ops::RangeInclusive<usize>) -> BoxedStrategy<Vec<Term>> {
-    prop::collection::vec(prop::sample::select(kinds).prop_flat_map(move |k| term_of(k, lo, hi)), n)
-        .prop_map(|mut ts| {
-            for (i, t) in ts.iter_mut().enumerate() {
-                t.name = format!("T{i}");
-            }
-            ts
-        })
-        .boxed()
+fn terms(
+    lo: f64,
+    hi: f64,
+    kinds: &'static [&'static str],
+    n: std::ops::RangeInclusive<usize>,
+) -> BoxedStrategy<Vec<Term>> {
+    prop::collection::vec(
+        prop::sample::select(kinds).prop_flat_map(move |k| term_of(k, lo, hi)),
+        n,
+    )
+    .prop_map(|mut ts| {
+        for (i, t) in ts.iter_mut().enumerate() {
+            t.name = format!("T{i}");
+        }
+        ts
+    })
+    .boxed()
 }
 
 fn range() -> impl Strategy<Value = [f64; 2]> {
@@ -63,9 +87,18 @@ fn range() -> impl Strategy<Value = [f64; 2]> {
 
 /// A random Mamdani system whose output terms are drawn from `out_kinds`.
 fn mamdani(out_kinds: &'static [&'static str]) -> impl Strategy<Value = FuzzySystem> {
-    let all: &'static [&'static str] = &["trimf", "trapmf", "linsmf", "linzmf", "gaussmf", "gauss2mf", "gbellmf", "sigmf", "dsigmf", "psigmf", "zmf", "smf", "pimf"];
-    let inputs = prop::collection::vec(range().prop_flat_map(move |r| (Just(r), terms(r[0], r[1], all, 1..=4))), 1..=3);
-    let outputs = prop::collection::vec(range().prop_flat_map(move |r| (Just(r), terms(r[0], r[1], out_kinds, 1..=4))), 1..=2);
+    let all: &'static [&'static str] = &[
+        "trimf", "trapmf", "linsmf", "linzmf", "gaussmf", "gauss2mf", "gbellmf", "sigmf", "dsigmf",
+        "psigmf", "zmf", "smf", "pimf",
+    ];
+    let inputs = prop::collection::vec(
+        range().prop_flat_map(move |r| (Just(r), terms(r[0], r[1], all, 1..=4))),
+        1..=3,
+    );
+    let outputs = prop::collection::vec(
+        range().prop_flat_map(move |r| (Just(r), terms(r[0], r[1], out_kinds, 1..=4))),
+        1..=2,
+    );
     let methods = (
         prop::sample::select(&["min", "prod"][..]),
         prop::sample::select(&["max", "probor"][..]),
@@ -73,53 +106,94 @@ fn mamdani(out_kinds: &'static [&'static str]) -> impl Strategy<Value = FuzzySys
         prop::sample::select(&["max", "sum", "probor"][..]),
         prop::sample::select(&["centroid", "bisector", "mom", "som", "lom"][..]),
     );
-    (inputs, outputs, methods).prop_flat_map(|(inputs, outputs, methods)| {
-        let in_terms: Vec<i32> = inputs.iter().map(|(_, t)| t.len() as i32).collect();
-        let out_terms: Vec<i32> = outputs.iter().map(|(_, t)| t.len() as i32).collect();
-        let rule = (
-            in_terms.iter().map(|&n| -n..=n).collect::<Vec<_>>(),
-            out_terms.iter().map(|&n| -n..=n).collect::<Vec<_>>(),
-            prop_oneof![Just(1.0), Just(0.5), 0.0..=1.0f64],
-            any::<bool>(),
-        )
-            .prop_map(|(mut a, c, w, or)| {
-                if a.iter().all(|&x| x == 0) {
-                    a[0] = 1;
-                }
-                rule(&a, &c, w, or)
-            });
-        let rules = prop::collection::vec(rule, 1..=8);
-        (Just((inputs, outputs, methods)), rules)
-    })
-    .prop_map(|((inputs, outputs, (and, or, imp, agg, defuzz)), rules)| {
-        let mut s = FuzzySystem::mamdani("random");
-        s.inputs = inputs.into_iter().enumerate().map(|(i, (r, t))| input(&format!("in{i}"), r, t)).collect();
-        s.outputs = outputs.into_iter().enumerate().map(|(i, (r, t))| output(&format!("out{i}"), r, t)).collect();
-        (s.and_method, s.or_method, s.implication_method, s.aggregation_method, s.defuzz_method) =
-            (and.into(), or.into(), imp.into(), agg.into(), defuzz.into());
-        s.rules = rules;
-        s
-    })
+    (inputs, outputs, methods)
+        .prop_flat_map(|(inputs, outputs, methods)| {
+            let in_terms: Vec<i32> = inputs.iter().map(|(_, t)| t.len() as i32).collect();
+            let out_terms: Vec<i32> = outputs.iter().map(|(_, t)| t.len() as i32).collect();
+            let rule = (
+                in_terms.iter().map(|&n| -n..=n).collect::<Vec<_>>(),
+                out_terms.iter().map(|&n| -n..=n).collect::<Vec<_>>(),
+                prop_oneof![Just(1.0), Just(0.5), 0.0..=1.0f64],
+                any::<bool>(),
+            )
+                .prop_map(|(mut a, c, w, or)| {
+                    if a.iter().all(|&x| x == 0) {
+                        a[0] = 1;
+                    }
+                    rule(&a, &c, w, or)
+                });
+            let rules = prop::collection::vec(rule, 1..=8);
+            (Just((inputs, outputs, methods)), rules)
+        })
+        .prop_map(|((inputs, outputs, (and, or, imp, agg, defuzz)), rules)| {
+            let mut s = FuzzySystem::mamdani("random");
+            s.inputs = inputs
+                .into_iter()
+                .enumerate()
+                .map(|(i, (r, t))| input(&format!("in{i}"), r, t))
+                .collect();
+            s.outputs = outputs
+                .into_iter()
+                .enumerate()
+                .map(|(i, (r, t))| output(&format!("out{i}"), r, t))
+                .collect();
+            (
+                s.and_method,
+                s.or_method,
+                s.implication_method,
+                s.aggregation_method,
+                s.defuzz_method,
+            ) = (and.into(), or.into(), imp.into(), agg.into(), defuzz.into());
+            s.rules = rules;
+            s
+        })
 }
 
 /// Points to evaluate at: inside each input's range, some a little outside.
 fn points(s: &FuzzySystem, raw: &[f64]) -> Vec<Vec<f64>> {
     raw.chunks(s.inputs.len())
         .filter(|c| c.len() == s.inputs.len())
-        .map(|c| c.iter().zip(&s.inputs).map(|(u, v)| v.range[0] + u * (v.range[1] - v.range[0])).collect())
+        .map(|c| {
+            c.iter()
+                .zip(&s.inputs)
+                .map(|(u, v)| v.range[0] + u * (v.range[1] - v.range[0]))
+                .collect()
+        })
         .collect()
 }
 
 fn engine(s: &FuzzySystem, resolution: Resolution) -> Engine {
-    Engine::new(s, EngineOptions { resolution, ..Default::default() }).unwrap_or_else(|e| panic!("{e}\n{}", s.to_fis()))
+    Engine::new(
+        s,
+        EngineOptions {
+            resolution,
+            ..Default::default()
+        },
+    )
+    .unwrap_or_else(|e| panic!("{e}\n{}", s.to_fis()))
 }
 
 fn same_bits(a: &FuzzySystem, b: &FuzzySystem) -> bool {
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     a == b
-        && a.inputs.iter().zip(&b.inputs).all(|(x, y)| bits(&x.range) == bits(&y.range) && x.terms.iter().zip(&y.terms).all(|(s, t)| bits(&s.params) == bits(&t.params)))
-        && a.outputs.iter().zip(&b.outputs).all(|(x, y)| bits(&x.range) == bits(&y.range) && x.terms.iter().zip(&y.terms).all(|(s, t)| bits(&s.params) == bits(&t.params)))
-        && a.rules.iter().zip(&b.rules).all(|(x, y)| x.weight.to_bits() == y.weight.to_bits())
+        && a.inputs.iter().zip(&b.inputs).all(|(x, y)| {
+            bits(&x.range) == bits(&y.range)
+                && x.terms
+                    .iter()
+                    .zip(&y.terms)
+                    .all(|(s, t)| bits(&s.params) == bits(&t.params))
+        })
+        && a.outputs.iter().zip(&b.outputs).all(|(x, y)| {
+            bits(&x.range) == bits(&y.range)
+                && x.terms
+                    .iter()
+                    .zip(&y.terms)
+                    .all(|(s, t)| bits(&s.params) == bits(&t.params))
+        })
+        && a.rules
+            .iter()
+            .zip(&b.rules)
+            .all(|(x, y)| x.weight.to_bits() == y.weight.to_bits())
 }
 
 proptest! {
@@ -250,11 +324,26 @@ proptest! {
 /// Seven triangles on [-3, 3] for two inputs and one output, rules from a 7x7 table (0-based).
 fn grid_system(c: &[[i32; 7]; 7], and: &str, imp: &str, agg: &str, defuzz: &str) -> FuzzySystem {
     let mut s = FuzzySystem::mamdani("grid");
-    s.inputs = vec![input("e", [-3.0, 3.0], seven(3.0)), input("ec", [-3.0, 3.0], seven(3.0))];
+    s.inputs = vec![
+        input("e", [-3.0, 3.0], seven(3.0)),
+        input("ec", [-3.0, 3.0], seven(3.0)),
+    ];
     s.outputs = vec![output("u", [-2.0, 2.0], seven(2.0))];
-    (s.and_method, s.implication_method, s.aggregation_method, s.defuzz_method) = (and.into(), imp.into(), agg.into(), defuzz.into());
+    (
+        s.and_method,
+        s.implication_method,
+        s.aggregation_method,
+        s.defuzz_method,
+    ) = (and.into(), imp.into(), agg.into(), defuzz.into());
     s.rules = (0..49)
-        .map(|n| Rule { ..rule(&[n / 7 + 1, n % 7 + 1], &[c[n as usize / 7][n as usize % 7] + 1], 1.0, false) })
+        .map(|n| Rule {
+            ..rule(
+                &[n / 7 + 1, n % 7 + 1],
+                &[c[n as usize / 7][n as usize % 7] + 1],
+                1.0,
+                false,
+            )
+        })
         .collect();
     s
 }
@@ -271,7 +360,10 @@ fn pi_like_table_is_odd_for_every_defuzzifier_but_the_tie_breaking_ones() {
     for d in ["centroid", "bisector", "mom"] {
         let e = engine(&grid_system(&c, "min", "min", "max", d), Resolution::Exact);
         for k in 0..200 {
-            let x = [-3.0 + 6.0 * ((k as f64 * 0.618_034) % 1.0), -3.0 + 6.0 * ((k as f64 * 0.414_214) % 1.0)];
+            let x = [
+                -3.0 + 6.0 * ((k as f64 * 0.618_034) % 1.0),
+                -3.0 + 6.0 * ((k as f64 * 0.414_214) % 1.0),
+            ];
             let p = e.evaluate_once(&x).unwrap().0[0];
             let m = e.evaluate_once(&[-x[0], -x[1]]).unwrap().0[0];
             assert!((p + m).abs() < 1e-12, "{d} {x:?}: {p} vs {m}");
@@ -283,13 +375,29 @@ fn pi_like_table_is_odd_for_every_defuzzifier_but_the_tie_breaking_ones() {
 #[test]
 fn sugeno_weighted_average_stays_within_its_constants() {
     let mut s = FuzzySystem::sugeno("s");
-    s.inputs = vec![input("e", [-3.0, 3.0], seven(3.0)), input("ec", [-3.0, 3.0], seven(3.0))];
+    s.inputs = vec![
+        input("e", [-3.0, 3.0], seven(3.0)),
+        input("ec", [-3.0, 3.0], seven(3.0)),
+    ];
     let consts: Vec<f64> = (0..7).map(|i| (i as f64 - 3.0) * 0.7).collect();
-    s.outputs = vec![output("u", [-3.0, 3.0], consts.iter().enumerate().map(|(i, c)| term(&format!("c{i}"), "constant", &[*c])).collect())];
-    s.rules = (0..49).map(|n| rule(&[n / 7 + 1, n % 7 + 1], &[(n * 5 % 7) + 1], 1.0, false)).collect();
+    s.outputs = vec![output(
+        "u",
+        [-3.0, 3.0],
+        consts
+            .iter()
+            .enumerate()
+            .map(|(i, c)| term(&format!("c{i}"), "constant", &[*c]))
+            .collect(),
+    )];
+    s.rules = (0..49)
+        .map(|n| rule(&[n / 7 + 1, n % 7 + 1], &[(n * 5 % 7) + 1], 1.0, false))
+        .collect();
     let e = engine(&s, Resolution::Exact);
     for k in 0..500 {
-        let x = [-3.0 + 6.0 * ((k as f64 * 0.618_034) % 1.0), -3.0 + 6.0 * ((k as f64 * 0.414_214) % 1.0)];
+        let x = [
+            -3.0 + 6.0 * ((k as f64 * 0.618_034) % 1.0),
+            -3.0 + 6.0 * ((k as f64 * 0.414_214) % 1.0),
+        ];
         let y = e.evaluate_once(&x).unwrap().0[0];
         assert!((-2.1..=2.1).contains(&y), "{x:?}: {y}");
     }

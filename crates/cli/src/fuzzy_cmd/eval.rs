@@ -1,0 +1,194 @@
+//! `spacearm fuzzy eval FILE.fis [--inputs FILE|-] [--resolution ...] [--out-of-range ...]`
+
+use std::io::{BufWriter, Read, Write};
+use std::path::PathBuf;
+
+use anyhow::{Context, bail};
+use clap::Args;
+use spacearm_fuzzy::{Engine, EngineOptions, OutOfRange, Resolution};
+
+#[derive(Args)]
+pub struct EvalArgs {
+    /// The fuzzy system, a MATLAB .fis file.
+    pub fis: PathBuf,
+    /// Rows of input values, comma or whitespace separated, with an optional header row of
+    /// input names (a first line with no number in it; then columns may come in any order).
+    /// Blank lines are skipped. `-` reads standard input.
+    #[arg(long, default_value = "-")]
+    pub inputs: String,
+    /// How Mamdani outputs are defuzzified: exact, matlab:N (evalfis grid) or midpoint:N.
+    #[arg(long, default_value = "exact")]
+    pub resolution: Resolution,
+    /// What to do with inputs outside their range: clamp, error, or unclamped (as MATLAB).
+    #[arg(long, default_value = "clamp")]
+    pub out_of_range: OutOfRange,
+}
+
+/// Split a data line into fields: on commas if it has any, else on whitespace.
+fn fields(line: &str) -> Vec<&str> {
+    if line.contains(',') {
+        line.split(',').map(str::trim).collect()
+    } else {
+        line.split_whitespace().collect()
+    }
+}
+
+fn csv_field(name: &str) -> String {
+    if name.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", name.replace('"', "\"\""))
+    } else {
+        name.to_string()
+    }
+}
+
+pub fn run(args: EvalArgs) -> anyhow::Result<()> {
+    let system = super::load_fis(&args.fis)?;
+    let options = EngineOptions {
+        resolution: args.resolution,
+        out_of_range: args.out_of_range,
+        ..Default::default()
+    };
+    let engine =
+        Engine::new(&system, options).with_context(|| format!("{}", args.fis.display()))?;
+
+    let (source, text) = if args.inputs == "-" {
+        let mut s = String::new();
+        std::io::stdin()
+            .read_to_string(&mut s)
+            .context("reading standard input")?;
+        ("<stdin>".to_string(), s)
+    } else {
+        let s = std::fs::read_to_string(&args.inputs)
+            .with_context(|| format!("reading {}", args.inputs))?;
+        (args.inputs.clone(), s)
+    };
+
+    let n_in = engine.num_inputs();
+    let n_out = engine.num_outputs();
+    let names: Vec<&str> = system.inputs.iter().map(|v| v.name.as_str()).collect();
+    // column c of a row feeds input order[c]
+    let mut order: Vec<usize> = (0..n_in).collect();
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.trim()))
+        .filter(|(_, l)| !l.is_empty())
+        .peekable();
+
+    if let Some(&(line_no, first)) = lines.peek() {
+        let cols = fields(first);
+        if cols.iter().all(|c| c.parse::<f64>().is_err()) {
+            // A header (no field is a number): map columns to inputs by name.
+            lines.next();
+            let mut seen = vec![false; n_in];
+            order.clear();
+            for (c, raw) in cols.iter().enumerate() {
+                let name = raw.trim_matches('"');
+                let Some(i) = system.input_index(name) else {
+                    bail!(
+                        "{source}: line {line_no}, column {}: unknown input '{name}' in the header (inputs: {})",
+                        c + 1,
+                        names.join(", ")
+                    );
+                };
+                if std::mem::replace(&mut seen[i], true) {
+                    bail!(
+                        "{source}: line {line_no}, column {}: input '{name}' appears twice in the header",
+                        c + 1
+                    );
+                }
+                order.push(i);
+            }
+            if let Some(i) = seen.iter().position(|s| !s) {
+                bail!(
+                    "{source}: line {line_no}: the header has no column for input '{}'",
+                    names[i]
+                );
+            }
+        }
+    }
+
+    // The whole result is built in memory and written at the end, so a bad row leaves no
+    // partial CSV behind (the input is in memory already).
+    let mut out: Vec<u8> = Vec::with_capacity(text.len() + 64);
+    let header: Vec<String> = system.outputs.iter().map(|v| csv_field(&v.name)).collect();
+    out.extend_from_slice(header.join(",").as_bytes());
+    out.push(b'\n');
+
+    let mut ws = engine.workspace();
+    let mut x = vec![0.0; n_in];
+    let mut y = vec![0.0; n_out];
+    let mut row = String::with_capacity(32 * n_out);
+    let (mut rows, mut fallbacks, mut outside) = (0usize, 0usize, 0usize);
+    let (mut first_fallback, mut first_outside) = (None, None);
+    for (line_no, line) in lines {
+        let cols = fields(line);
+        if cols.len() != n_in {
+            let wanted: Vec<&str> = order.iter().map(|&i| names[i]).collect();
+            bail!(
+                "{source}: line {line_no}: expected {n_in} columns ({}), found {}",
+                wanted.join(", "),
+                cols.len()
+            );
+        }
+        for (c, raw) in cols.iter().enumerate() {
+            let v: f64 = raw.parse().map_err(|_| {
+                anyhow::anyhow!(
+                    "{source}: line {line_no}, column {}: expected a number, found '{raw}'",
+                    c + 1
+                )
+            })?;
+            if !v.is_finite() {
+                bail!(
+                    "{source}: line {line_no}, column {}: expected a finite number, found '{raw}'",
+                    c + 1
+                );
+            }
+            x[order[c]] = v;
+        }
+        let ev = engine
+            .evaluate(&x, &mut y, &mut ws)
+            .with_context(|| format!("{source}: line {line_no}"))?;
+        rows += 1;
+        if !ev.fallback_outputs().is_empty() {
+            fallbacks += 1;
+            first_fallback.get_or_insert(line_no);
+        }
+        if !ev.out_of_range_inputs.is_empty() {
+            outside += 1;
+            first_outside.get_or_insert(line_no);
+        }
+        row.clear();
+        for (k, v) in y.iter().enumerate() {
+            if k > 0 {
+                row.push(',');
+            }
+            // Display prints the shortest text that parses back to the same f64.
+            use std::fmt::Write as _;
+            let _ = write!(row, "{v}");
+        }
+        row.push('\n');
+        out.extend_from_slice(row.as_bytes());
+    }
+    let stdout = std::io::stdout();
+    let mut w = BufWriter::with_capacity(1 << 16, stdout.lock());
+    w.write_all(&out)
+        .and_then(|()| w.flush())
+        .context("writing output")?;
+
+    if let Some(line) = first_fallback {
+        eprintln!(
+            "warning: {fallbacks} of {rows} rows had an output with no rule fired (or an empty output set), which took its default; first on {source} line {line}"
+        );
+    }
+    if let Some(line) = first_outside {
+        let what = match args.out_of_range {
+            OutOfRange::Unclamped => "used as given",
+            _ => "clamped",
+        };
+        eprintln!(
+            "warning: {outside} of {rows} rows had inputs outside their range ({what}); first on {source} line {line}"
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,308 @@
+//! `spacearm fuzzy eval` and `spacearm fuzzy plot` end to end.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+use spacearm_fuzzy::{Engine, EngineOptions, parse_fis};
+
+const BIN: &str = env!("CARGO_BIN_EXE_spacearm");
+
+fn preset() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets/fuzzy_pid.fis")
+}
+
+fn run(args: &[&str], stdin: &str) -> Output {
+    let mut child = Command::new(BIN)
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn spacearm");
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(stdin.as_bytes())
+        .unwrap();
+    child.wait_with_output().unwrap()
+}
+
+fn eval(stdin: &str, extra: &[&str]) -> Output {
+    let p = preset();
+    let mut args = vec!["fuzzy", "eval", p.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    run(&args, stdin)
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8(o.stdout.clone()).unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8(o.stderr.clone()).unwrap()
+}
+
+fn rows(o: &Output) -> Vec<Vec<f64>> {
+    stdout(o)
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect()
+}
+
+#[test]
+fn eval_reads_stdin_and_writes_csv() {
+    let o = eval("0 0\n3 -3\n", &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert_eq!(out.lines().next(), Some("dKp,dKi,dKd"));
+    // Term peaks: one rule fires fully, the output is the centroid of its triangle.
+    let r = rows(&o);
+    assert_eq!(r[0], vec![-1.0, 0.0, 0.0]);
+    assert!((r[1][0] - 8.0 / 3.0).abs() < 1e-15 && r[1][1] == 0.0 && r[1][2] == 0.0);
+}
+
+#[test]
+fn eval_numbers_round_trip_exactly() {
+    let o = eval("0.3,-1.2\n-2.9, 0.77\n1.234567 2.5\n", &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let engine = Engine::new(
+        &parse_fis(&std::fs::read_to_string(preset()).unwrap()).unwrap(),
+        EngineOptions::default(),
+    )
+    .unwrap();
+    for (row, x) in rows(&o)
+        .iter()
+        .zip([[0.3, -1.2], [-2.9, 0.77], [1.234567, 2.5]])
+    {
+        let (y, _) = engine.evaluate_once(&x).unwrap();
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(
+            bits(row),
+            bits(&y),
+            "CSV text must parse back to the very same numbers"
+        );
+    }
+}
+
+#[test]
+fn eval_reads_a_file_with_a_header_in_any_column_order() {
+    let dir = tempfile::tempdir().unwrap();
+    let inputs = dir.path().join("in.csv");
+    std::fs::write(&inputs, "ec,e\n-1.2,0.3\n\n2.9,2.5\n").unwrap();
+    let by_name = eval("", &["--inputs", inputs.to_str().unwrap()]);
+    assert!(by_name.status.success(), "{}", stderr(&by_name));
+    let plain = eval("0.3 -1.2\n2.5 2.9\n", &[]);
+    assert_eq!(rows(&by_name), rows(&plain));
+    let quoted = eval("\"e\",\"ec\"\n0.3,-1.2\n", &["--inputs", "-"]);
+    assert_eq!(rows(&quoted)[0], rows(&plain)[0]);
+}
+
+#[test]
+fn eval_resolution_option() {
+    let exact = rows(&eval("0.3 -1.2\n", &[]));
+    let matlab = eval("0.3 -1.2\n", &["--resolution", "matlab:101"]);
+    assert!(matlab.status.success());
+    let matlab = rows(&matlab);
+    assert_ne!(exact, matlab);
+    assert!((exact[0][0] - matlab[0][0]).abs() < 1e-2);
+    let bad = eval("0 0\n", &["--resolution", "cubic"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(stderr(&bad).contains("cubic"), "{}", stderr(&bad));
+}
+
+#[test]
+fn eval_bad_rows_fail_with_file_line_and_column() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("rows.txt");
+    for (text, wanted) in [
+        (
+            "0 0\n1 2 3\n",
+            "line 2: expected 2 columns (e, ec), found 3",
+        ),
+        (
+            "0 0\n0.5 abc\n",
+            "line 2, column 2: expected a number, found 'abc'",
+        ),
+        (
+            "0 nan\n",
+            "line 1, column 2: expected a finite number, found 'nan'",
+        ),
+        (
+            "1,inf\n",
+            "line 1, column 2: expected a finite number, found 'inf'",
+        ),
+        (
+            "e,x\n0 0\n",
+            "line 1, column 2: unknown input 'x' in the header (inputs: e, ec)",
+        ),
+        ("e,e\n0 0\n", "line 1, column 2: input 'e' appears twice"),
+        ("e\n0\n", "line 1: the header has no column for input 'ec'"),
+        ("1,,2\n", "line 1: expected 2 columns"),
+    ] {
+        std::fs::write(&file, text).unwrap();
+        let o = eval("", &["--inputs", file.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{text:?}");
+        let err = stderr(&o);
+        assert!(err.starts_with("error: "), "{err}");
+        assert!(
+            err.contains(&format!("{}: {wanted}", file.display())),
+            "{text:?}: {err}"
+        );
+        assert!(o.stdout.is_empty(), "no partial CSV on error");
+    }
+    let o = eval("5 5\n", &["--out-of-range", "error"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("<stdin>: line 1: input 0 ('e') is 5, outside its range [-3 3]"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn eval_warns_once_about_fallbacks_and_clamping() {
+    let dir = tempfile::tempdir().unwrap();
+    let fis = dir.path().join("gap.fis");
+    std::fs::write(
+        &fis,
+        "[System]\nName='gap'\nType='mamdani'\nNumInputs=1\nNumOutputs=1\nNumRules=1\nAndMethod='min'\nOrMethod='max'\n\
+         ImpMethod='min'\nAggMethod='max'\nDefuzzMethod='centroid'\n[Input1]\nName='x'\nRange=[0 10]\nNumMFs=1\n\
+         MF1='low':'trimf',[0 1 2]\n[Output1]\nName='y'\nRange=[2 6]\nNumMFs=1\nMF1='t':'trimf',[2 4 6]\n[Rules]\n1, 1 (1) : 1\n",
+    )
+    .unwrap();
+    let o = run(&["fuzzy", "eval", fis.to_str().unwrap()], "1\n5\n7\n12\n");
+    assert!(o.status.success(), "{}", stderr(&o));
+    // Row 1 fires its rule (the centroid of [2 4 6], 4 up to rounding); the rest fall back
+    // to the middle of [2, 6].
+    let r = rows(&o);
+    assert!((r[0][0] - 4.0).abs() < 1e-12);
+    assert_eq!(
+        stdout(&o).lines().skip(2).collect::<Vec<_>>(),
+        ["4", "4", "4"]
+    );
+    let err = stderr(&o);
+    assert!(
+        err.contains("warning: 3 of 4 rows had an output with no rule fired")
+            && err.contains("first on <stdin> line 2"),
+        "{err}"
+    );
+    assert!(
+        err.contains(
+            "warning: 1 of 4 rows had inputs outside their range (clamped); first on <stdin> line 4"
+        ),
+        "{err}"
+    );
+    assert_eq!(err.lines().count(), 2, "{err}");
+}
+
+#[test]
+fn eval_reports_missing_and_malformed_fis_files() {
+    let o = run(&["fuzzy", "eval", "/nonexistent/x.fis"], "");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("reading /nonexistent/x.fis"));
+    let dir = tempfile::tempdir().unwrap();
+    let fis = dir.path().join("bad.fis");
+    std::fs::write(&fis, "[System]\nName='x'\nType='fuzzy'\n").unwrap();
+    let o = run(&["fuzzy", "eval", fis.to_str().unwrap()], "");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains(&format!(
+            "{}: line 3: expected Type='mamdani' or Type='sugeno'",
+            fis.display()
+        )),
+        "{}",
+        stderr(&o)
+    );
+}
+
+fn files(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn plot_writes_png_and_svg_and_replaces_the_folder_only_on_success() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("charts");
+    let p = preset();
+    let o = run(
+        &[
+            "fuzzy",
+            "plot",
+            p.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--grid",
+            "24",
+        ],
+        "",
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let names = files(&out);
+    for stem in [
+        "input1_e",
+        "input2_ec",
+        "output1_dKp",
+        "output2_dKi",
+        "output3_dKd",
+        "surface1_dKp",
+        "surface2_dKi",
+        "surface3_dKd",
+    ] {
+        assert!(
+            names.contains(&format!("{stem}.png")) && names.contains(&format!("{stem}.svg")),
+            "{stem} in {names:?}"
+        );
+        let png = std::fs::read(out.join(format!("{stem}.png"))).unwrap();
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+        let svg = std::fs::read_to_string(out.join(format!("{stem}.svg"))).unwrap();
+        assert!(svg.contains("<svg") && svg.contains("</svg>"));
+    }
+    // Term labels are drawn as text.
+    let svg = std::fs::read_to_string(out.join("input1_e.svg")).unwrap();
+    for t in ["NB", "NM", "NS", "ZO", "PS", "PM", "PB"] {
+        assert!(svg.contains(&format!("\n{t}\n</text>")), "label {t}");
+    }
+    // A failing run leaves the existing folder as it was; no temporary folders remain.
+    std::fs::write(out.join("keep.txt"), "mine").unwrap();
+    let bad = dir.path().join("bad.fis");
+    std::fs::write(&bad, "[System]\n").unwrap();
+    let o = run(
+        &[
+            "fuzzy",
+            "plot",
+            bad.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        "",
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(out.join("keep.txt").exists());
+    // A successful run replaces it whole.
+    let o = run(
+        &[
+            "fuzzy",
+            "plot",
+            p.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--grid",
+            "8",
+        ],
+        "",
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!out.join("keep.txt").exists());
+    assert_eq!(
+        files(dir.path()),
+        vec!["bad.fis".to_string(), "charts".to_string()]
+    );
+}

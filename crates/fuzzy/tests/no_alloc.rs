@@ -1,0 +1,115 @@
+//! `Engine::evaluate` allocates nothing, on every path (counted by a global allocator; this
+//! file holds a single test so no other test thread allocates meanwhile).
+
+mod common;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use common::*;
+use spacearm_fuzzy::{Engine, EngineOptions, FuzzySystem, Resolution, parse_fis};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn smooth_system(agg: &str, defuzz: &str) -> FuzzySystem {
+    let mut s = FuzzySystem::mamdani("smooth");
+    s.inputs = vec![
+        input("x", [-3.0, 3.0], seven(3.0)),
+        input(
+            "v",
+            [-1.0, 1.0],
+            vec![
+                term("n", "sigmf", &[-4.0, 0.0]),
+                term("p", "sigmf", &[4.0, 0.0]),
+            ],
+        ),
+    ];
+    s.outputs = vec![output(
+        "y",
+        [-2.0, 2.0],
+        vec![
+            term("a", "gaussmf", &[0.5, -1.0]),
+            term("b", "gbellmf", &[0.6, 2.0, 0.0]),
+            term("c", "pimf", &[0.2, 0.8, 1.2, 1.9]),
+        ],
+    )];
+    s.rules = (0..7)
+        .flat_map(|i| (0..2).map(move |j| rule(&[i + 1, j + 1], &[(i + j) % 3 + 1], 1.0, false)))
+        .collect();
+    s.aggregation_method = agg.into();
+    s.defuzz_method = defuzz.into();
+    s
+}
+
+#[test]
+fn evaluate_never_allocates() {
+    let preset = parse_fis(include_str!("../../../presets/fuzzy_pid.fis")).unwrap();
+    let mut systems = Vec::new();
+    for d in ["centroid", "bisector", "mom", "som", "lom"] {
+        for agg in ["max", "sum", "probor"] {
+            let mut s = preset.clone();
+            s.defuzz_method = d.into();
+            s.aggregation_method = agg.into();
+            systems.push(s);
+            systems.push(smooth_system(agg, d));
+        }
+    }
+    for s in &systems {
+        for res in [
+            Resolution::Exact,
+            Resolution::Matlab(101),
+            Resolution::Midpoint(50),
+        ] {
+            let engine = Engine::new(
+                s,
+                EngineOptions {
+                    resolution: res,
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+            let mut ws = engine.workspace();
+            let mut out = vec![0.0; engine.num_outputs()];
+            let inputs: Vec<[f64; 2]> = (0..64)
+                .map(|k| {
+                    [
+                        -3.3 + 6.6 * ((k as f64 * 0.618_034) % 1.0),
+                        -1.1 + 2.2 * ((k as f64 * 0.414_214) % 1.0),
+                    ]
+                })
+                .collect();
+            let before = ALLOCATIONS.load(Ordering::Relaxed);
+            for x in &inputs {
+                engine.evaluate(x, &mut out, &mut ws).unwrap();
+            }
+            let after = ALLOCATIONS.load(Ordering::Relaxed);
+            assert_eq!(
+                after - before,
+                0,
+                "{res} {} {} {}",
+                s.name,
+                s.aggregation_method,
+                s.defuzz_method
+            );
+        }
+    }
+}

@@ -240,8 +240,10 @@ fn sampled(
         let row = &table[p * n..(p + 1) * n];
         match (ctx.imp, ctx.agg) {
             (ImplicationMethod::Min, AggregationMethod::Max) => {
+                // Written as comparisons (no NaN can occur) so that the loop vectorises.
                 for (s, &m) in a.iter_mut().zip(row) {
-                    *s = s.max(w.min(m));
+                    let v = if m < w { m } else { w };
+                    *s = if v > *s { v } else { *s };
                 }
             }
             (imp, agg) => {

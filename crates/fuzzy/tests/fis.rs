@@ -243,3 +243,42 @@ fn malformed_files_name_the_line_and_the_expectation() {
         assert!(msg.starts_with(&format!("line {line}: expected ")), "{msg}");
     }
 }
+
+mod never_panics {
+    use proptest::prelude::*;
+    use spacearm_fuzzy::{Engine, EngineOptions, parse_fis};
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
+
+        /// Random edits of a valid file: the parser and the engine builder return errors,
+        /// never panic, and whatever builds also evaluates.
+        #[test]
+        fn mutated_files(edits in prop::collection::vec((0..2000usize, prop::sample::select(&["", "'", "\"", "[", "]", ",", ":", "=", "(", ")", "%", "-", "0", "9", "1e999", "nan", " ", "\n", "é", "MF9=", "[Input3]"][..])), 1..6)) {
+            let mut text = super::TIPPER.to_string();
+            for (pos, ins) in edits {
+                let mut p = pos % (text.len() + 1);
+                while !text.is_char_boundary(p) {
+                    p -= 1;
+                }
+                if ins.is_empty() {
+                    if p < text.len() {
+                        let mut end = p + 1;
+                        while !text.is_char_boundary(end) {
+                            end += 1;
+                        }
+                        text.replace_range(p..end, "");
+                    }
+                } else {
+                    text.insert_str(p, ins);
+                }
+            }
+            if let Ok(s) = parse_fis(&text) {
+                if let Ok(e) = Engine::new(&s, EngineOptions::default()) {
+                    let x = vec![5.0; e.num_inputs()];
+                    let _ = e.evaluate_once(&x);
+                }
+            }
+        }
+    }
+}

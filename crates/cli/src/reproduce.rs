@@ -250,108 +250,66 @@ fn comparison_figures(
     })
     .collect();
     let all: Vec<(&str, &Record)> = task_frame.iter().map(|(n, r)| (*n, r)).collect();
-    let jobs: Vec<(
-        &str,
-        &str,
-        Box<dyn Fn() -> anyhow::Result<Vec<String>> + Sync + '_>,
-    )> = vec![
+    // (file stem, caption in the report, chart title, what to draw)
+    let jobs: [(&str, &str, &str, Chart); 7] = [
         (
             "fig11-kp",
             "Fig. 11: kp scheduled by the fuzzy system",
-            Box::new(|| {
-                charts::compare_runs(
-                    dir,
-                    "fig11-kp",
-                    "Fig. 11 (a): kp of the fuzzy PID, ground vs space",
-                    Signal::Kp,
-                    &fuzzy,
-                )
-            }),
+            "Fig. 11 (a): kp of the fuzzy PID, ground vs space",
+            Chart::Runs(Signal::Kp, &fuzzy),
         ),
         (
             "fig11-ki",
             "Fig. 11: ki scheduled by the fuzzy system",
-            Box::new(|| {
-                charts::compare_runs(
-                    dir,
-                    "fig11-ki",
-                    "Fig. 11 (b): ki of the fuzzy PID, ground vs space",
-                    Signal::Ki,
-                    &fuzzy,
-                )
-            }),
+            "Fig. 11 (b): ki of the fuzzy PID, ground vs space",
+            Chart::Runs(Signal::Ki, &fuzzy),
         ),
         (
             "fig11-kd",
             "Fig. 11: kd scheduled by the fuzzy system",
-            Box::new(|| {
-                charts::compare_runs(
-                    dir,
-                    "fig11-kd",
-                    "Fig. 11 (c): kd of the fuzzy PID, ground vs space",
-                    Signal::Kd,
-                    &fuzzy,
-                )
-            }),
+            "Fig. 11 (c): kd of the fuzzy PID, ground vs space",
+            Chart::Runs(Signal::Kd, &fuzzy),
         ),
         (
             "torques-by-gravity",
             "Fuzzy PID torques at g = 9.8, 4.9, 1.0 m/s² and in orbit",
-            Box::new(|| {
-                charts::compare_runs(
-                    dir,
-                    "torques-by-gravity",
-                    "Fuzzy PID joint torques: g = 9.8, 4.9, 1.0 m/s² and orbit",
-                    Signal::Tau,
-                    &gs,
-                )
-            }),
+            "Fuzzy PID joint torques: g = 9.8, 4.9, 1.0 m/s² and orbit",
+            Chart::Runs(Signal::Tau, &gs),
         ),
         (
             "errors-by-gravity",
             "Fuzzy PID joint errors at g = 9.8, 4.9, 1.0 m/s² and in orbit",
-            Box::new(|| {
-                charts::compare_runs(
-                    dir,
-                    "errors-by-gravity",
-                    "Fuzzy PID joint errors: g = 9.8, 4.9, 1.0 m/s² and orbit",
-                    Signal::Error,
-                    &gs,
-                )
-            }),
+            "Fuzzy PID joint errors: g = 9.8, 4.9, 1.0 m/s² and orbit",
+            Chart::Runs(Signal::Error, &gs),
         ),
         (
             "pid-errors",
             "PID with 9.8 m/s² gravity compensation: joint errors, ground vs orbit",
-            Box::new(|| {
-                charts::compare_runs(
-                    dir,
-                    "pid-errors",
-                    "PID + gravity compensation: joint errors, ground vs orbit",
-                    Signal::Error,
-                    &pid,
-                )
-            }),
+            "PID + gravity compensation: joint errors, ground vs orbit",
+            Chart::Runs(Signal::Error, &pid),
         ),
         (
             "paths",
             "End-effector paths of the PID and fuzzy PID, ground and orbit",
-            Box::new(|| {
-                charts::compare_paths(
-                    dir,
-                    "paths",
-                    "End-effector paths in the task frame (joint 1 starts at the origin) against eq. (9)",
-                    &all,
-                )
-            }),
+            "End-effector paths in the task frame (joint 1 starts at the origin) against eq. (9)",
+            Chart::Paths(&all),
         ),
     ];
     jobs.par_iter()
-        .map(|(stem, caption, draw)| {
-            draw()?;
+        .map(|(stem, caption, title, chart)| {
+            match chart {
+                Chart::Runs(signal, runs) => charts::compare_runs(dir, stem, title, *signal, runs)?,
+                Chart::Paths(runs) => charts::compare_paths(dir, stem, title, runs)?,
+            };
             Ok((format!("figures/{stem}.png"), caption.to_string()))
         })
         .collect()
+}
+
+/// A cross-case figure: one signal over several runs, or their end-effector paths.
+enum Chart<'a> {
+    Runs(Signal, &'a [(&'static str, &'a Record)]),
+    Paths(&'a [(&'a str, &'a Record)]),
 }
 
 /// The end-effector signals of a record expressed in the task frame (origin at joint 1's

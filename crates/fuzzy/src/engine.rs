@@ -103,14 +103,22 @@ struct Data {
     defuzz: Defuzzifier,
     inputs: Vec<InputC>,
     input_mfs: Vec<MembershipFunction>,
+    /// Per input term: where it can be non-zero (an infinite interval when it can be anywhere).
+    input_support: Vec<(f64, f64)>,
     rules: Vec<RuleC>,
     antes: Vec<Ante>,
     /// Rules that can only fire when input 0's term t is active: AND rules whose first
     /// antecedent is term t of input 0 (not negated); `pivot[pivot_start[t]..pivot_start[t + 1]]`.
     pivot: Vec<usize>,
     pivot_start: Vec<usize>,
+    /// AND rules whose first two antecedents are terms t of input 0 and u of input 1 (neither
+    /// negated): `pairs[pairs_start[t·n1 + u]..pairs_start[t·n1 + u + 1]]`.
+    pairs: Vec<usize>,
+    pairs_start: Vec<usize>,
     /// The other rules, evaluated every time.
     always: Vec<usize>,
+    /// Whether fired rules must be taken in rule order (sum and probor aggregation, Sugeno).
+    ordered: bool,
     outputs: Vec<OutputC>,
     gl: GaussLegendre,
     shape: Shape,
@@ -358,25 +366,36 @@ impl Engine {
             });
         }
 
-        // Index AND rules by their input-0 term, so that rules whose first antecedent is zero
-        // (most of a grid rule base) are skipped without being looked at.
+        // Index AND rules by the terms of their first antecedents, so that rules with a zero
+        // premise (most of a grid rule base) are skipped without being looked at: by the pair of
+        // input-0 and input-1 terms when both are set and not negated, else by the input-0 term.
         let n0 = inputs[0].count;
+        let n1 = inputs.get(1).map_or(0, |i| i.count);
         let mut by_term: Vec<Vec<usize>> = vec![Vec::new(); n0];
+        let mut by_pair: Vec<Vec<usize>> = vec![Vec::new(); n0 * n1];
         let mut always = Vec::new();
         for (r, rule) in system.rules.iter().enumerate() {
             let a = rule.antecedents[0];
-            if rule.connection == Connection::And && a > 0 {
-                by_term[a as usize - 1].push(r);
-            } else {
-                always.push(r);
+            let b = rule.antecedents.get(1).copied().unwrap_or(0);
+            match (rule.connection == Connection::And, a > 0, b > 0) {
+                (true, true, true) => by_pair[(a as usize - 1) * n1 + b as usize - 1].push(r),
+                (true, true, false) => by_term[a as usize - 1].push(r),
+                _ => always.push(r),
             }
         }
-        let mut pivot_start = vec![0];
-        let mut pivot = Vec::with_capacity(system.rules.len());
-        for list in &by_term {
-            pivot.extend_from_slice(list);
-            pivot_start.push(pivot.len());
-        }
+        let flatten = |lists: &[Vec<usize>]| {
+            let mut start = vec![0];
+            let mut flat = Vec::with_capacity(system.rules.len());
+            for list in lists {
+                flat.extend_from_slice(list);
+                start.push(flat.len());
+            }
+            (flat, start)
+        };
+        let (pivot, pivot_start) = flatten(&by_term);
+        let (pairs, pairs_start) = flatten(&by_pair);
+        // Only sum and probor aggregation and Sugeno sums depend on the order rules are taken in.
+        let ordered = system.system_type == SystemType::Sugeno || agg != AggregationMethod::Max;
 
         // Outputs.
         let gl = GaussLegendre::new(defuzz::GL_POINTS);
@@ -460,7 +479,8 @@ impl Engine {
                         cons.push((r, p));
                         by_rule[r] = p + 1;
                     }
-                    let strategy = Strategy::build(&pseudo, lo, hi, options.resolution, agg);
+                    let strategy =
+                        Strategy::build(&pseudo, lo, hi, options.resolution, (imp, agg, defuzz));
                     let contrib = if agg == AggregationMethod::Max {
                         pseudo.len()
                     } else {
@@ -498,12 +518,22 @@ impl Engine {
                 agg,
                 defuzz,
                 inputs,
+                input_support: input_mfs
+                    .iter()
+                    .map(|m| {
+                        m.zero_outside()
+                            .unwrap_or((f64::NEG_INFINITY, f64::INFINITY))
+                    })
+                    .collect(),
                 input_mfs,
                 rules,
                 antes,
                 pivot,
                 pivot_start,
+                pairs,
+                pairs_start,
                 always,
+                ordered,
                 outputs,
                 gl,
                 shape,
@@ -615,11 +645,13 @@ impl Engine {
                 }
             }
             ws.x[i] = x;
-            for (mu, mf) in ws.mu[inp.first..inp.first + inp.count]
+            let terms = inp.first..inp.first + inp.count;
+            for ((mu, mf), &(lo, hi)) in ws.mu[terms.clone()]
                 .iter_mut()
-                .zip(&d.input_mfs[inp.first..])
+                .zip(&d.input_mfs[terms.clone()])
+                .zip(&d.input_support[terms])
             {
-                *mu = mf.eval(x);
+                *mu = if x >= lo && x <= hi { mf.eval(x) } else { 0.0 };
             }
         }
 
@@ -629,18 +661,32 @@ impl Engine {
         ws.candidates.clear();
         ws.candidates.extend_from_slice(&d.always);
         let inp0 = &d.inputs[0];
+        let n1 = d.inputs.get(1).map_or(0, |i| i.count);
         for t in 0..inp0.count {
             if ws.mu[inp0.first + t] > 0.0 {
                 ws.candidates
                     .extend_from_slice(&d.pivot[d.pivot_start[t]..d.pivot_start[t + 1]]);
+                if n1 > 0 {
+                    let first1 = d.inputs[1].first;
+                    for u in 0..n1 {
+                        if ws.mu[first1 + u] > 0.0 {
+                            let k = t * n1 + u;
+                            ws.candidates.extend_from_slice(
+                                &d.pairs[d.pairs_start[k]..d.pairs_start[k + 1]],
+                            );
+                        }
+                    }
+                }
             }
         }
-        // Keep rule order (it fixes the rounding of sum and probor); usually already sorted.
-        for a in 1..ws.candidates.len() {
-            let mut b = a;
-            while b > 0 && ws.candidates[b - 1] > ws.candidates[b] {
-                ws.candidates.swap(b - 1, b);
-                b -= 1;
+        if d.ordered {
+            // Keep rule order (it fixes the rounding of sums); usually nearly sorted.
+            for a in 1..ws.candidates.len() {
+                let mut b = a;
+                while b > 0 && ws.candidates[b - 1] > ws.candidates[b] {
+                    ws.candidates.swap(b - 1, b);
+                    b -= 1;
+                }
             }
         }
         for &r in &ws.candidates {
@@ -751,11 +797,27 @@ impl Engine {
             // implications are monotone in w and rounding is monotone).
             let levels = &mut ws.levels[..pseudo.len()];
             levels.fill(0.0);
+            let mut any = false;
             for &r in &ws.fired {
                 let p = by_rule[r];
                 if p > 0 && ws.firing[r] > levels[p - 1] {
                     levels[p - 1] = ws.firing[r];
+                    any = true;
                 }
+            }
+            if let Strategy::Chain { traps, order } = strategy {
+                // The chain centroid reads the levels directly; no contribution list needed.
+                if !any {
+                    ev.no_rule_fired.insert(k);
+                    return o.default;
+                }
+                return match defuzz::chain_centroid(traps, order, levels) {
+                    Some(y) => y.clamp(o.lo, o.hi),
+                    None => {
+                        ev.empty_output_set.insert(k);
+                        o.default
+                    }
+                };
             }
             for (p, &w) in levels.iter().enumerate() {
                 if w > 0.0 {

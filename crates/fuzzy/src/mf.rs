@@ -263,6 +263,17 @@ impl MembershipFunction {
         }
     }
 
+    /// The closed interval outside which the function is exactly 0, for the shapes that have one
+    /// (trimf, trapmf); `None` for the others. Lets an engine skip evaluating terms far
+    /// from the input.
+    pub fn zero_outside(&self) -> Option<(f64, f64)> {
+        match *self {
+            Self::Triangular { a, c, .. } => Some((a, c)),
+            Self::Trapezoidal { a, d, .. } => Some((a, d)),
+            _ => None,
+        }
+    }
+
     /// Membership degree at `x`.
     #[inline]
     pub fn eval(&self, x: f64) -> f64 {

@@ -1,9 +1,10 @@
-//! `Engine::evaluate` allocates nothing, on every path (counted by a global allocator; this
-//! file holds a single test so no other test thread allocates meanwhile).
+//! `Engine::evaluate` allocates nothing, on every path (counted by a global allocator, on the
+//! measured thread only: the test harness allocates on its own threads meanwhile).
 
 mod common;
 
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use common::*;
@@ -13,16 +14,26 @@ struct Counting;
 
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    static WATCHED: Cell<bool> = const { Cell::new(false) };
+}
+
+fn count() {
+    if WATCHED.with(Cell::get) {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+    }
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -98,9 +109,11 @@ fn evaluate_never_allocates() {
                 })
                 .collect();
             let before = ALLOCATIONS.load(Ordering::Relaxed);
+            WATCHED.with(|w| w.set(true));
             for x in &inputs {
                 engine.evaluate(x, &mut out, &mut ws).unwrap();
             }
+            WATCHED.with(|w| w.set(false));
             let after = ALLOCATIONS.load(Ordering::Relaxed);
             assert_eq!(
                 after - before,

@@ -56,16 +56,11 @@ pub trait OdeSystem<S: OdeState> {
     fn derivative(&mut self, t: f64, x: &S, dxdt: &mut S) -> Result<(), Self::Error>;
 }
 
-/// `y = x + Σ c_i k_i`, elementwise over slices of equal length.
+/// `y = x + c·k`, elementwise over slices of equal length, in one pass.
 #[inline]
-fn combine(y: &mut [f64], x: &[f64], terms: &[(f64, &[f64])]) {
-    y.copy_from_slice(x);
-    for &(c, k) in terms {
-        if c != 0.0 {
-            for (yi, ki) in y.iter_mut().zip(k) {
-                *yi += c * ki;
-            }
-        }
+fn axpy_into(y: &mut [f64], x: &[f64], c: f64, k: &[f64]) {
+    for ((yi, xi), ki) in y.iter_mut().zip(x).zip(k) {
+        *yi = xi + c * ki;
     }
 }
 
@@ -100,23 +95,21 @@ impl<S: OdeState> Rk4<S> {
         h: f64,
     ) -> Result<(), F::Error> {
         sys.derivative(t, x, &mut self.k1)?;
-        combine(
+        axpy_into(
             self.tmp.as_mut_slice(),
             x.as_slice(),
-            &[(0.5 * h, self.k1.as_slice())],
+            0.5 * h,
+            self.k1.as_slice(),
         );
         sys.derivative(t + 0.5 * h, &self.tmp, &mut self.k2)?;
-        combine(
+        axpy_into(
             self.tmp.as_mut_slice(),
             x.as_slice(),
-            &[(0.5 * h, self.k2.as_slice())],
+            0.5 * h,
+            self.k2.as_slice(),
         );
         sys.derivative(t + 0.5 * h, &self.tmp, &mut self.k3)?;
-        combine(
-            self.tmp.as_mut_slice(),
-            x.as_slice(),
-            &[(h, self.k3.as_slice())],
-        );
+        axpy_into(self.tmp.as_mut_slice(), x.as_slice(), h, self.k3.as_slice());
         sys.derivative(t + h, &self.tmp, &mut self.k4)?;
         let (k1, k2, k3, k4) = (
             self.k1.as_slice(),
@@ -125,8 +118,8 @@ impl<S: OdeState> Rk4<S> {
             self.k4.as_slice(),
         );
         let h6 = h / 6.0;
-        for (i, xi) in x.as_mut_slice().iter_mut().enumerate() {
-            *xi += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        for ((((xi, a), b), c), d) in x.as_mut_slice().iter_mut().zip(k1).zip(k2).zip(k3).zip(k4) {
+            *xi += h6 * (a + 2.0 * b + 2.0 * c + d);
         }
         Ok(())
     }

@@ -7,7 +7,7 @@ use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::Duration;
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{Criterion, criterion_group, criterion_main};
 
 const ROWS: usize = 200_000;
 
@@ -26,17 +26,31 @@ fn bench(c: &mut Criterion) {
     }
     std::fs::write(&rows, text).expect("write rows");
     let mut group = c.benchmark_group("fuzzy_eval_cli");
-    group.sample_size(10).measurement_time(Duration::from_secs(10));
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(10));
     for resolution in ["exact", "matlab:101"] {
         group.bench_function(format!("{ROWS}_rows_{resolution}"), |b| {
             b.iter(|| {
                 let out = Command::new(bin)
-                    .args(["fuzzy", "eval", fis.to_str().unwrap(), "--inputs", rows.to_str().unwrap(), "--resolution", resolution])
+                    .args([
+                        "fuzzy",
+                        "eval",
+                        fis.to_str().unwrap(),
+                        "--inputs",
+                        rows.to_str().unwrap(),
+                        "--resolution",
+                        resolution,
+                    ])
                     .stdout(Stdio::piped())
                     .stderr(Stdio::piped())
                     .output()
                     .expect("run spacearm");
-                assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+                assert!(
+                    out.status.success(),
+                    "{}",
+                    String::from_utf8_lossy(&out.stderr)
+                );
                 assert_eq!(out.stdout.iter().filter(|&&b| b == b'\n').count(), ROWS + 1);
             })
         });

@@ -332,23 +332,22 @@ fn overlap(p: Trap, q: Trap, m: f64) -> (f64, f64) {
 /// Centroid of max_t min(α_t, t(y)) for a chain, α_t = `levels[t]`; `None` if the set is empty.
 pub(crate) fn chain_centroid(traps: &[Trap], order: &[usize], levels: &[f64]) -> Option<f64> {
     let (mut area, mut moment) = (0.0, 0.0);
-    let mut prev: Option<(Trap, f64)> = None;
+    // The previous term in position order and its level (0: inactive, so no overlap).
+    let (mut prev, mut prev_alpha) = (traps[order[0]], 0.0f64);
     for &p in order {
         let (t, alpha) = (traps[p], levels[p]);
         if alpha > 0.0 {
             let (a, m) = clipped(t, alpha);
             area += a;
             moment += m;
-            if let Some((pt, pa)) = prev {
+            if prev_alpha > 0.0 {
                 // max(u, v) = u + v − min(u, v) where neighbours overlap.
-                let (a, m) = overlap(pt, t, pa.min(alpha));
+                let (a, m) = overlap(prev, t, prev_alpha.min(alpha));
                 area -= a;
                 moment -= m;
             }
-            prev = Some((t, alpha));
-        } else {
-            prev = None;
         }
+        (prev, prev_alpha) = (t, alpha);
     }
     // area = area2 / 2, moment = moment6 / 6.
     (area > 0.0).then(|| moment / (3.0 * area))

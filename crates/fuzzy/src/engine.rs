@@ -119,6 +119,10 @@ struct Data {
     always: Vec<usize>,
     /// Whether fired rules must be taken in rule order (sum and probor aggregation, Sugeno).
     ordered: bool,
+    /// The common two-input grid: a Mamdani system with min AND whose every rule ANDs a term of
+    /// input 0 with a term of input 1 (neither negated), every output a chain (see
+    /// `Strategy::Chain`). Firing then needs no antecedent loop and no candidate list.
+    grid2: bool,
     outputs: Vec<OutputC>,
     gl: GaussLegendre,
     shape: Shape,
@@ -507,6 +511,19 @@ impl Engine {
             });
         }
 
+        let grid2 = system.system_type == SystemType::Mamdani
+            && n_in == 2
+            && and_m == AndMethod::Min
+            && pairs.len() == system.rules.len()
+            && outputs.iter().all(|o: &OutputC| {
+                matches!(
+                    &o.kind,
+                    OutKind::Mamdani {
+                        strategy: Strategy::Chain { .. },
+                        ..
+                    }
+                )
+            });
         Ok(Engine {
             data: Arc::new(Data {
                 system: system.clone(),
@@ -534,6 +551,7 @@ impl Engine {
                 pairs_start,
                 always,
                 ordered,
+                grid2,
                 outputs,
                 gl,
                 shape,
@@ -658,6 +676,28 @@ impl Engine {
         // Firing strengths, combining the inputs in order as evalfis does (rounding included).
         ws.fired.clear();
         ws.firing.fill(0.0);
+        if d.grid2 {
+            let (i0, i1) = (&d.inputs[0], &d.inputs[1]);
+            let (mu0, mu1) = ws.mu.split_at(i1.first);
+            let (mu0, mu1) = (&mu0[i0.first..i0.first + i0.count], &mu1[..i1.count]);
+            for (t, &m0) in mu0.iter().enumerate().filter(|(_, m)| **m > 0.0) {
+                for (u, &m1) in mu1.iter().enumerate().filter(|(_, m)| **m > 0.0) {
+                    let k = t * i1.count + u;
+                    let both = m0.min(m1);
+                    for &r in &d.pairs[d.pairs_start[k]..d.pairs_start[k + 1]] {
+                        let w = d.rules[r].weight * both;
+                        ws.firing[r] = w;
+                        if w > 0.0 {
+                            ws.fired.push(r);
+                        }
+                    }
+                }
+            }
+            for (k, y) in outputs.iter_mut().enumerate() {
+                *y = self.mamdani(k, ws, &mut ev);
+            }
+            return Ok(ev);
+        }
         ws.candidates.clear();
         ws.candidates.extend_from_slice(&d.always);
         let inp0 = &d.inputs[0];

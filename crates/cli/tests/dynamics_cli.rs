@@ -1,21 +1,11 @@
 //! `spacearm dynamics` end to end: the JSON keys, physics the numbers must satisfy, and every
 //! kind of bad input giving exit code 2 and one line that names the argument or key.
 
-use std::process::Command;
+mod common;
+
+use common::spacearm;
 
 use serde_json::Value;
-
-fn spacearm(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_spacearm"))
-        .args(args)
-        .output()
-        .expect("run spacearm");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 fn json(args: &[&str]) -> Value {
     let (code, out, err) = spacearm(args);

@@ -2,22 +2,13 @@
 //! report's figures, every example scenario, every bad scenario value, and output folders that
 //! survive failed runs.
 
+mod common;
+
 use std::path::Path;
-use std::process::Command;
+
+use common::spacearm;
 
 use serde_json::Value;
-
-fn spacearm(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_spacearm"))
-        .args(args)
-        .output()
-        .expect("run spacearm");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 fn examples() -> std::path::PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples")

@@ -42,26 +42,10 @@ impl GainFloor {
     }
 }
 
-/// Fuzzy gain-scheduled PID.
+/// Fuzzy gain-scheduled PID: its parameters and the engine built from its .fis.
 #[derive(Debug, Clone)]
 pub struct FuzzyPid {
-    pub kp0: Vec<f64>,
-    pub ki0: Vec<f64>,
-    pub kd0: Vec<f64>,
-    pub ke: f64,
-    pub kec: f64,
-    pub k1: f64,
-    pub k2: f64,
-    pub k3: f64,
-    /// Source of ė in the derivative term.
-    pub derivative: ErrorRate,
-    /// Source of the fuzzy input ec: ė (rate) or e_k − e_{k−1} (difference, per sample).
-    pub ec: ErrorRate,
-    /// Clamp ke·e and kec·ec to the input universes before fuzzification; otherwise the
-    /// membership functions are evaluated at the raw values, as MATLAB's evalfis does.
-    pub saturate_inputs: bool,
-    pub gain_floor: GainFloor,
-    pub gravity: Option<GravityModel>,
+    pub params: FuzzyPidParams,
     engine: Engine,
     /// Engine input indices of e and ec, and output indices feeding kp, ki, kd.
     inputs: [usize; 2],
@@ -113,16 +97,23 @@ fn layout(engine: &Engine) -> Result<([usize; 2], [usize; 3]), SimError> {
 /// Everything of a fuzzy PID but its engine.
 #[derive(Debug, Clone)]
 pub struct FuzzyPidParams {
+    /// Initial gains kp⁰, ki⁰, kd⁰ per joint.
     pub kp0: Vec<f64>,
     pub ki0: Vec<f64>,
     pub kd0: Vec<f64>,
+    /// Input scaling of e and ec.
     pub ke: f64,
     pub kec: f64,
+    /// Output scaling: kp = kp⁰ + k1·ΔKp, ki = ki⁰ + k2·ΔKi, kd = kd⁰ + k3·ΔKd.
     pub k1: f64,
     pub k2: f64,
     pub k3: f64,
+    /// Source of ė in the derivative term.
     pub derivative: ErrorRate,
+    /// Source of the fuzzy input ec: ė (rate) or e_k − e_{k−1} (difference, per sample).
     pub ec: ErrorRate,
+    /// Clamp ke·e and kec·ec to the input universes before fuzzification; otherwise the
+    /// membership functions are evaluated at the raw values, as MATLAB's evalfis does.
     pub saturate_inputs: bool,
     pub gain_floor: GainFloor,
     pub tables: TableAssignment,
@@ -153,19 +144,7 @@ impl FuzzyPid {
             Engine::new(engine.system(), options).map_err(|e| SimError::Fuzzy(e.to_string()))?
         };
         Ok(FuzzyPid {
-            kp0: p.kp0,
-            ki0: p.ki0,
-            kd0: p.kd0,
-            ke: p.ke,
-            kec: p.kec,
-            k1: p.k1,
-            k2: p.k2,
-            k3: p.k3,
-            derivative: p.derivative,
-            ec: p.ec,
-            saturate_inputs: p.saturate_inputs,
-            gain_floor: p.gain_floor,
-            gravity: p.gravity,
+            params: p,
             engine,
             inputs,
             outputs,
@@ -182,7 +161,7 @@ impl Controller for FuzzyPid {
 
     fn new_state(&self) -> FuzzyPidState {
         FuzzyPidState {
-            pid: PidState::new(self.kp0.len(), self.gravity.as_ref()),
+            pid: PidState::new(self.params.kp0.len(), self.params.gravity.as_ref()),
             workspace: self.engine.workspace(),
             outputs: vec![0.0; self.engine.num_outputs()],
             fallbacks: 0,
@@ -198,19 +177,19 @@ impl Controller for FuzzyPid {
     ) -> Result<(), SimError> {
         let mut x = [0.0; 2];
         let (mut fell_back, mut saturated) = (false, false);
-        for j in 0..self.kp0.len() {
+        for j in 0..self.params.kp0.len() {
             let e = m.q_des[j] - m.q[j];
             let rate = m.qd_des[j] - m.qd[j];
             let started = s.pid.started;
             let previous = s.pid.previous_error[j];
-            let edot = s.pid.advance(j, e, rate, m, self.derivative);
-            let ec = match self.ec {
+            let edot = s.pid.advance(j, e, rate, m, self.params.derivative);
+            let ec = match self.params.ec {
                 ErrorRate::Rate => rate,
                 ErrorRate::Difference if started => e - previous,
                 ErrorRate::Difference => 0.0,
             };
-            x[self.inputs[0]] = self.ke * e;
-            x[self.inputs[1]] = self.kec * ec;
+            x[self.inputs[0]] = self.params.ke * e;
+            x[self.inputs[1]] = self.params.kec * ec;
             let report = self
                 .engine
                 .evaluate(&x, &mut s.outputs, &mut s.workspace)
@@ -219,13 +198,13 @@ impl Controller for FuzzyPid {
                 })?;
             fell_back |= !report.fallback_outputs().is_empty();
             saturated |= !report.out_of_range_inputs.is_empty();
-            let floor = |g: f64| match self.gain_floor {
+            let floor = |g: f64| match self.params.gain_floor {
                 GainFloor::None => g,
                 GainFloor::Zero => g.max(0.0),
             };
-            let kp = floor(self.kp0[j] + self.k1 * s.outputs[self.outputs[0]]);
-            let ki = floor(self.ki0[j] + self.k2 * s.outputs[self.outputs[1]]);
-            let kd = floor(self.kd0[j] + self.k3 * s.outputs[self.outputs[2]]);
+            let kp = floor(self.params.kp0[j] + self.params.k1 * s.outputs[self.outputs[0]]);
+            let ki = floor(self.params.ki0[j] + self.params.k2 * s.outputs[self.outputs[1]]);
+            let kd = floor(self.params.kd0[j] + self.params.k3 * s.outputs[self.outputs[2]]);
             out.tau[j] = kp * e + ki * s.pid.integral[j] + kd * edot;
             out.kp[j] = kp;
             out.ki[j] = ki;
@@ -235,7 +214,7 @@ impl Controller for FuzzyPid {
         s.pid.started = true;
         s.fallbacks += usize::from(fell_back);
         s.saturations += usize::from(saturated);
-        if let (Some(g), Some((d, buf))) = (&self.gravity, s.pid.gravity_scratch.as_mut()) {
+        if let (Some(g), Some((d, buf))) = (&self.params.gravity, s.pid.gravity_scratch.as_mut()) {
             g.add_to(d, m.q, buf, out.tau)?;
         }
         Ok(())

@@ -286,7 +286,7 @@ pub fn ablation_variants() -> Vec<Variant> {
         Variant {
             option: "controller.fuzzy.fis",
             value: "preset:classic-ranges",
-            note: "output universes of the classic MATLAB fuzzy-PID example instead of [-3, 3]",
+            note: "output universes of the classic MATLAB fuzzy-PID example instead of [-3, 3], with the paper's k1, k2, k3",
             apply: |s| fuzzy(s).fis = "preset:classic-ranges".into(),
         },
         Variant {

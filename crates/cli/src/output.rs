@@ -9,6 +9,10 @@ use serde_json::{Value, json};
 use spacearm_sim::scenario::{Case, Scenario};
 use spacearm_sim::{Metrics, Record};
 
+/// Marker file in every folder spacearm writes. A non-empty folder without it is never
+/// replaced, so a mistyped `--out` cannot wipe someone's files.
+pub const MARKER: &str = ".spacearm-output";
+
 /// Build a result folder in a temporary sibling, then rename it into place, so that a failed or
 /// interrupted run never leaves a half-written folder and never clobbers an earlier result.
 pub fn write_folder_atomically(
@@ -27,6 +31,18 @@ pub fn write_folder_atomically(
     if dest.exists() && !dest.is_dir() {
         bail!("output {} exists and is not a folder", dest.display());
     }
+    if dest.is_dir() && !dest.join(MARKER).exists() {
+        let empty = std::fs::read_dir(dest)
+            .with_context(|| format!("cannot read {}", dest.display()))?
+            .next()
+            .is_none();
+        if !empty {
+            bail!(
+                "refusing to replace {}: it is not empty and was not written by spacearm (no {MARKER} in it); choose another output folder",
+                dest.display()
+            );
+        }
+    }
     std::fs::create_dir_all(&parent)
         .with_context(|| format!("cannot create {}", parent.display()))?;
     let pid = std::process::id();
@@ -34,7 +50,14 @@ pub fn write_folder_atomically(
     let old = parent.join(format!(".{name}.previous-{pid}"));
     let _ = std::fs::remove_dir_all(&tmp);
     std::fs::create_dir(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
-    if let Err(e) = fill(&tmp) {
+    let filled = fill(&tmp).and_then(|()| {
+        std::fs::write(
+            tmp.join(MARKER),
+            "Written by spacearm; replaced whole by the next run into this folder.\n",
+        )
+        .context("cannot write the output marker")
+    });
+    if let Err(e) = filled {
         let _ = std::fs::remove_dir_all(&tmp);
         return Err(e);
     }
@@ -154,6 +177,25 @@ mod tests {
             "third"
         );
         assert!(!dest.join("stale.txt").exists());
+    }
+
+    #[test]
+    fn a_folder_spacearm_did_not_write_is_never_replaced() {
+        let root = tempfile::tempdir().unwrap();
+        let dest = root.path().join("thesis");
+        std::fs::create_dir(&dest).unwrap();
+        std::fs::write(dest.join("chapter1.tex"), "precious").unwrap();
+        let err = write_folder_atomically(&dest, |_| Ok(())).unwrap_err();
+        assert!(err.to_string().contains("refusing to replace"), "{err}");
+        assert_eq!(
+            std::fs::read_to_string(dest.join("chapter1.tex")).unwrap(),
+            "precious"
+        );
+        // An empty folder is fine to fill.
+        let empty = root.path().join("empty");
+        std::fs::create_dir(&empty).unwrap();
+        write_folder_atomically(&empty, |d| Ok(std::fs::write(d.join("a.txt"), "x")?)).unwrap();
+        assert!(empty.join(MARKER).exists());
     }
 
     #[test]

@@ -489,47 +489,7 @@ pub fn run(args: PlotArgs) -> anyhow::Result<()> {
     if args.grid == 0 || args.grid > 1000 {
         bail!("--grid must be between 1 and 1000, found {}", args.grid);
     }
-    let out = &args.out;
-    if out.exists() && !out.is_dir() {
-        bail!("{} exists and is not a folder", out.display());
-    }
-    let name = out
-        .file_name()
-        .ok_or_else(|| anyhow!("--out {} has no folder name", out.display()))?
-        .to_string_lossy()
-        .into_owned();
-    let parent = match out.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    std::fs::create_dir_all(&parent).with_context(|| format!("creating {}", parent.display()))?;
-    let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
-    if tmp.exists() {
-        std::fs::remove_dir_all(&tmp)
-            .with_context(|| format!("removing stale {}", tmp.display()))?;
-    }
-    std::fs::create_dir(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
-    if let Err(e) = draw_all(&system, &engine, &tmp, args.grid) {
-        let _ = std::fs::remove_dir_all(&tmp);
-        return Err(e);
-    }
-    // Swap into place: the old folder is moved aside first and restored if the swap fails.
-    let old = parent.join(format!(".{name}.old-{}", std::process::id()));
-    let had_old = out.exists();
-    if had_old {
-        std::fs::rename(out, &old)
-            .with_context(|| format!("moving the old {} aside", out.display()))?;
-    }
-    if let Err(e) = std::fs::rename(&tmp, out) {
-        if had_old {
-            let _ = std::fs::rename(&old, out);
-        }
-        let _ = std::fs::remove_dir_all(&tmp);
-        return Err(e).with_context(|| format!("moving the charts into {}", out.display()));
-    }
-    if had_old {
-        std::fs::remove_dir_all(&old)
-            .with_context(|| format!("removing the old {}", old.display()))?;
-    }
-    Ok(())
+    crate::output::write_folder_atomically(&args.out, |tmp| {
+        draw_all(&system, &engine, tmp, args.grid)
+    })
 }

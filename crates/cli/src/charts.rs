@@ -74,7 +74,8 @@ impl Signal {
 // ---------------------------------------------------------------------------------------------
 
 /// Writes, into `dir` (which exists), for one run: `joints`, `errors`, `torques`, `gains`,
-/// `path` and, on a free base, `base`, each as `.png` and `.svg`. Returns the file names written
+/// `path`, on a free base `base`, and for an adaptive controller `gravity-estimate`, each as
+/// `.png` and `.svg`. Returns the file names written
 /// (relative to `dir`).
 pub fn case_charts(dir: &Path, info: &CaseInfo, record: &Record) -> Result<Vec<String>> {
     check_record(record, info.name)?;
@@ -188,6 +189,16 @@ pub fn case_charts(dir: &Path, info: &CaseInfo, record: &Record) -> Result<Vec<S
         figures.push((
             "base",
             Figure::new(title("base drift"), info.name, vec![pos, att]),
+        ));
+    }
+
+    if !record.g_hat.is_empty() {
+        let mut g = Panel::time("gravity estimate ĝ (m/s²)".to_string());
+        g.lines
+            .push(Line::time(t, &record.g_hat, RUNS[0], Stroke::Solid).label("ĝ"));
+        figures.push((
+            "gravity-estimate",
+            Figure::new(title("gravity estimate"), info.name, vec![g]),
         ));
     }
 

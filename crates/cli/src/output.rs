@@ -133,6 +133,7 @@ pub fn case_summary(case: &Case, metrics: &Metrics, csv: &str) -> Value {
             spacearm_sim::scenario::IkModeSpec::BaseFrame => "base-frame",
             spacearm_sim::scenario::IkModeSpec::GeneralizedJacobian => "generalized-jacobian",
         },
+        "release_at": r.release.map(|rel| rel.at),
         "metrics": metrics,
         "csv": csv,
     })

@@ -17,6 +17,9 @@ pub struct Inputs<'a> {
     pub ablation: &'a [AblationRow],
     /// Largest |G(q_d)| per joint along the ground reference at 9.8 m/s².
     pub gravity_load: &'a [f64],
+    /// Runs beyond the paper and their figures.
+    pub beyond: &'a [Run],
+    pub beyond_figures: &'a [Vec<String>],
 }
 
 fn list(v: &[f64], digits: usize) -> String {
@@ -111,6 +114,7 @@ pub fn markdown(inp: &Inputs) -> String {
     }
 
     ablation(w, inp);
+    beyond(w, inp);
     choices(w);
 
     let _ = writeln!(w, "## Files\n");
@@ -337,6 +341,102 @@ fn ablation(w: &mut String, inp: &Inputs) {
         }
     }
     let _ = writeln!(w);
+}
+
+/// Worst-joint RMS and largest |e| over the samples with t in [from, to).
+fn window(run: &Run, from: f64, to: f64) -> (f64, f64) {
+    let rec = &run.record;
+    let inside: Vec<usize> = (0..rec.len())
+        .filter(|&k| rec.t[k] >= from && rec.t[k] < to)
+        .collect();
+    if inside.is_empty() {
+        return (0.0, 0.0);
+    }
+    rec.e.iter().fold((0.0f64, 0.0f64), |(rms, max), e| {
+        let ms = inside.iter().map(|&k| e[k] * e[k]).sum::<f64>() / inside.len() as f64;
+        let m = inside.iter().map(|&k| e[k].abs()).fold(0.0, f64::max);
+        (rms.max(ms.sqrt()), max.max(m))
+    })
+}
+
+fn beyond(w: &mut String, inp: &Inputs) {
+    if inp.beyond.is_empty() {
+        return;
+    }
+    let _ = writeln!(w, "## Beyond the paper\n");
+    let _ = writeln!(
+        w,
+        "Not claims of the paper, and not used in any verdict above: what happens with a controller \
+         built for both environments, and when one run goes from the ground to orbit.\n\n\
+         **Adaptive gravity compensation** (`kind = \"pid-adaptive-gravity\"`): the paper's PID gains, plus \
+         ĝ·φ(q) where φ(q) = G(q; 1) is the gravity regressor of a ground model of the arm (gravity torques \
+         are linear in g) and the estimate ĝ, started at 9.8 m/s², follows dĝ/dt = γ·φ(q)ᵀ(ė + λe) \
+         (γ = 10, λ = 5/s). It knows the arm's geometry and masses, as the paper's gravity-compensated PID \
+         does, but not the local gravity.\n\n\
+         **Ground-to-orbit release** (`[release] at = 10.0`): the arm tracks the circle bolted to the ground \
+         (g = 9.8 m/s²) for 10 s, is released into orbit on the free-floating base (at rest, joint 1 where it \
+         was) and tracks for 10 s more; the controller keeps its state.\n"
+    );
+    let _ = writeln!(
+        w,
+        "| run | RMS e before 10 s | RMS e after 10 s | max abs e after 10 s | final e (rad) | final ĝ (m/s²) |\n\
+         | --- | --- | --- | --- | --- | --- |"
+    );
+    for r in inp.beyond {
+        let released = r.case.release.is_some();
+        let end = r.record.t.last().copied().unwrap_or(0.0) + 1.0;
+        let (before, _) = window(r, 0.0, 10.0);
+        let (after, after_max) = window(r, 10.0, end);
+        let g = r
+            .metrics
+            .final_gravity_estimate
+            .map_or("-".to_string(), |g| format!("{g:.3}"));
+        let _ = writeln!(
+            w,
+            "| {} | {before:.4} | {} | {} | {} | {g} |",
+            r.case.name,
+            if released {
+                format!("{after:.4}")
+            } else {
+                "-".into()
+            },
+            if released {
+                format!("{after_max:.4}")
+            } else {
+                "-".into()
+            },
+            list(&r.metrics.final_joint_error, 4),
+        );
+    }
+    let _ = writeln!(
+        w,
+        "\nErrors are the worse joint's, in rad. The world-frame end-effector path drifts after a release \
+         even when the joints track: the shoulder torque now turns the spacecraft too (see each run's \
+         `base.png`).\n"
+    );
+    for (r, figs) in inp.beyond.iter().zip(inp.beyond_figures) {
+        if figs.is_empty() {
+            continue;
+        }
+        let title = r
+            .case
+            .resolved
+            .description
+            .clone()
+            .unwrap_or_else(|| r.case.name.clone());
+        let _ = writeln!(w, "### {title}\n");
+        for f in figs.iter().filter(|f| f.ends_with(".png")) {
+            let _ = writeln!(
+                w,
+                "![{} {}]({}/{})",
+                r.case.name,
+                f.trim_end_matches(".png"),
+                r.case.name,
+                f
+            );
+        }
+        let _ = writeln!(w);
+    }
 }
 
 fn choices(w: &mut String) {

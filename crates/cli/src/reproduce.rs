@@ -109,22 +109,28 @@ fn run_ablation(ground: &Scenario, space: &Scenario, progress: &Progress) -> Vec
 pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     let started = Instant::now();
     let scenarios = paper::cases();
+    let beyond_scenarios = paper::beyond_cases();
     let variants = paper::ablation_variants().len();
-    let progress = Progress::new(scenarios.len() + variants + usize::from(!args.no_plots));
-    let runs: Vec<Run> = scenarios
-        .par_iter()
-        .map(|s| {
-            let case = build(s)?;
-            let record = run_case(&case)?;
-            let metrics = Metrics::of(&record);
-            progress.tick(&case.name);
-            Ok(Run {
-                case,
-                record,
-                metrics,
+    let progress = Progress::new(
+        scenarios.len() + beyond_scenarios.len() + variants + usize::from(!args.no_plots),
+    );
+    let run_all = |list: &[Scenario]| -> anyhow::Result<Vec<Run>> {
+        list.par_iter()
+            .map(|s| {
+                let case = build(s)?;
+                let record = run_case(&case)?;
+                let metrics = Metrics::of(&record);
+                progress.tick(&case.name);
+                Ok(Run {
+                    case,
+                    record,
+                    metrics,
+                })
             })
-        })
-        .collect::<anyhow::Result<_>>()?;
+            .collect()
+    };
+    let runs = run_all(&scenarios)?;
+    let beyond = run_all(&beyond_scenarios)?;
     let by_name = |name: &str| {
         runs.iter()
             .find(|r| r.case.name == name)
@@ -155,23 +161,26 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     let gravity_load = paper::gravity_load(&by_name("fig12-fuzzy-ground")?.case)?;
 
     write_folder_atomically(&args.out, |dir| {
-        let figures: Vec<Vec<String>> = runs
-            .par_iter()
-            .map(|r| {
-                let sub = dir.join(&r.case.name);
-                std::fs::create_dir(&sub)
-                    .with_context(|| format!("cannot create {}", sub.display()))?;
-                write_case(&sub, &r.case, &r.record, !args.no_plots)
-            })
-            .collect::<anyhow::Result<_>>()?;
+        let write_all = |list: &[Run]| -> anyhow::Result<Vec<Vec<String>>> {
+            list.par_iter()
+                .map(|r| {
+                    let sub = dir.join(&r.case.name);
+                    std::fs::create_dir(&sub)
+                        .with_context(|| format!("cannot create {}", sub.display()))?;
+                    write_case(&sub, &r.case, &r.record, !args.no_plots)
+                })
+                .collect()
+        };
+        let figures = write_all(&runs)?;
+        let beyond_figures = write_all(&beyond)?;
         let comparisons = if args.no_plots {
             Vec::new()
         } else {
-            let figs = comparison_figures(&dir.join("figures"), &runs)?;
+            let figs = comparison_figures(&dir.join("figures"), &runs, &beyond)?;
             progress.tick("figures");
             figs
         };
-        let summary = summary_json(&runs, &claims, &ablation);
+        let summary = summary_json(&runs, &beyond, &claims, &ablation);
         write_json(&dir.join("summary.json"), &summary)?;
         let md = report::markdown(&report::Inputs {
             runs: &runs,
@@ -180,15 +189,18 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
             claims: &claims,
             ablation: &ablation,
             gravity_load: &gravity_load,
+            beyond: &beyond,
+            beyond_figures: &beyond_figures,
         });
         std::fs::write(dir.join("report.md"), md).context("cannot write report.md")?;
         Ok(())
     })?;
     let failed: Vec<&str> = claims.iter().filter(|c| !c.holds).map(|c| c.id).collect();
     eprintln!(
-        "reproduce: {} cases, {} ablation variants in {:.2} s -> {}/report.md; claims not holding: {}",
+        "reproduce: {} cases, {} ablation variants, {} runs beyond the paper in {:.2} s -> {}/report.md; claims not holding: {}",
         runs.len(),
         variants,
+        beyond.len(),
         started.elapsed().as_secs_f64(),
         args.out.display(),
         if failed.is_empty() {
@@ -205,6 +217,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
 fn comparison_figures(
     dir: &std::path::Path,
     runs: &[Run],
+    beyond: &[Run],
 ) -> anyhow::Result<Vec<(String, String)>> {
     std::fs::create_dir(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     fn pick<'a>(runs: &'a [Run], names: &[&'static str]) -> Vec<(&'static str, &'a Record)> {
@@ -251,7 +264,15 @@ fn comparison_figures(
     .collect();
     let all: Vec<(&str, &Record)> = task_frame.iter().map(|(n, r)| (*n, r)).collect();
     // (file stem, caption in the report, chart title, what to draw)
-    let jobs: [(&str, &str, &str, Chart); 7] = [
+    let released = pick(
+        beyond,
+        &[
+            "beyond-release-pid",
+            "beyond-release-fuzzy",
+            "beyond-release-adaptive",
+        ],
+    );
+    let jobs: [(&str, &str, &str, Chart); 9] = [
         (
             "fig11-kp",
             "Fig. 11: kp scheduled by the fuzzy system",
@@ -294,6 +315,18 @@ fn comparison_figures(
             "End-effector paths in the task frame (joint 1 starts at the origin) against eq. (9)",
             Chart::Paths(&all),
         ),
+        (
+            "release-errors",
+            "Beyond the paper: joint errors through a ground-to-orbit release at 10 s",
+            "Joint errors, bolted to the ground for 10 s then released into orbit",
+            Chart::Runs(Signal::Error, &released),
+        ),
+        (
+            "release-torques",
+            "Beyond the paper: joint torques through a ground-to-orbit release at 10 s",
+            "Joint torques, bolted to the ground for 10 s then released into orbit",
+            Chart::Runs(Signal::Tau, &released),
+        ),
     ];
     jobs.par_iter()
         .map(|(stem, caption, title, chart)| {
@@ -331,11 +364,12 @@ fn in_task_frame(rec: &Record, anchor: nalgebra::Vector2<f64>, angle: f64) -> Re
     out
 }
 
-fn summary_json(runs: &[Run], claims: &[Claim], ablation: &[AblationRow]) -> Value {
+fn summary_json(runs: &[Run], beyond: &[Run], claims: &[Claim], ablation: &[AblationRow]) -> Value {
     let default_c3 = ablation.first().and_then(AblationRow::c3);
     json!({
         "cases": runs.iter().map(|r| case_summary(&r.case, &r.metrics, &format!("{0}/{0}.csv", r.case.name))).collect::<Vec<_>>(),
         "claims": claims,
+        "beyond": beyond.iter().map(|r| case_summary(&r.case, &r.metrics, &format!("{0}/{0}.csv", r.case.name))).collect::<Vec<_>>(),
         "ablation": ablation.iter().map(|row| {
             let mut v = json!({
                 "option": row.variant.option,

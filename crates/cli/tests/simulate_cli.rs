@@ -108,6 +108,22 @@ fn reproduce_writes_the_summary_csvs_report_and_figures() {
         );
     }
     assert!(summary["ablation"].as_array().unwrap().len() > 5);
+    // Runs beyond the paper: same entry schema; the adaptive controller's CSV ends with g_hat.
+    let beyond = summary["beyond"].as_array().unwrap();
+    assert!(beyond.len() >= 3);
+    for b in beyond {
+        let csv = out.join(b["csv"].as_str().unwrap());
+        let header = std::fs::read_to_string(&csv)
+            .unwrap()
+            .lines()
+            .next()
+            .unwrap()
+            .to_string();
+        let adaptive = b["controller"] == "pid-adaptive-gravity";
+        assert_eq!(header.ends_with(",g_hat"), adaptive, "{header}");
+        assert!(b["metrics"]["final_gravity_estimate"].is_number() == adaptive);
+        assert!(b["release_at"].is_null() || b["release_at"].as_f64() == Some(10.0));
+    }
     // The report links only figures that exist.
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     let mut links = 0;
@@ -327,6 +343,34 @@ fn bad_scenario_values_name_their_key() {
             &[":3:", "expected"],
         ),
         ("[plant]\nbase = \"fixed\"\n", &["controller", "missing"]),
+        (
+            "[plant]\nbase = \"free\"\n[controller]\nkind = \"pid\"\n[release]\nat = 5.0\n",
+            &["release", "fixed"],
+        ),
+        (
+            "[plant]\nbase = \"fixed\"\n[controller]\nkind = \"pid\"\n[release]\nat = 10.0\n",
+            &["release.at", "before the end"],
+        ),
+        (
+            "[plant]\nbase = \"fixed\"\n[controller]\nkind = \"pid\"\n[release]\nat = 2.005\n",
+            &["release.at", "whole number"],
+        ),
+        (
+            "[plant]\nbase = \"fixed\"\n[controller]\nkind = \"pid\"\n[release]\nwhen = 2.0\n",
+            &["release", "when"],
+        ),
+        (
+            "[plant]\nbase = \"fixed\"\n[controller]\nkind = \"pid-adaptive-gravity\"\n[controller.adaptive]\ngain = -1.0\n",
+            &["controller.adaptive.gain", ">= 0"],
+        ),
+        (
+            "[plant]\nbase = \"fixed\"\n[controller]\nkind = \"pid\"\n[controller.adaptive]\ngain = 1.0\n",
+            &["controller.adaptive", "pid-adaptive-gravity"],
+        ),
+        (
+            "[plant]\nbase = \"fixed\"\n[controller]\nkind = \"pid-adaptive-gravity\"\ngravity_model_g = 9.8\n",
+            &["controller.gravity_model_g", "initial_g"],
+        ),
     ];
     for (i, (text, expect)) in cases.iter().enumerate() {
         let path = dir.path().join(format!("bad{i}.toml"));

@@ -10,7 +10,9 @@ fn main() {
         .into_iter()
         .find(|s| s.name.as_deref() == Some("fig13-fuzzy-space"))
         .expect("the paper's Fig. 13 case");
-    let case = scenario.build("fig13-fuzzy-space", &Resources::default()).expect("builds");
+    let case = scenario
+        .build("fig13-fuzzy-space", &Resources::default())
+        .expect("builds");
     let mut checksum = 0.0;
     for _ in 0..20 {
         checksum += case.run().expect("runs").final_state[0];

@@ -39,6 +39,48 @@ fn diverged(t: f64, e: impl std::fmt::Display) -> SimError {
     }
 }
 
+/// A change of plant during a run: at sample `at_step` the arm, bolted to the ground so far, is
+/// released into orbit on `orbit` (the same arm on a free-floating base). The base starts at rest
+/// with its attitude 0 and its centroid placed so that joint 1 stays where it was; the joints
+/// keep their angles and rates, the controller keeps its state.
+#[derive(Debug, Clone, Copy)]
+pub struct Release<'a> {
+    pub at_step: usize,
+    pub orbit: &'a Model,
+}
+
+/// The plant being integrated, with its scratch and stepper.
+struct Stage<'m> {
+    model: &'m Model,
+    ode: ArmOde<'m>,
+    data: spacearm_model::Data,
+    stepper: Stepper,
+}
+
+impl<'m> Stage<'m> {
+    fn new(model: &'m Model, x: &[f64], integrator: Integrator, dt: f64) -> Self {
+        let x = x.to_vec();
+        let stepper = match integrator {
+            Integrator::Rk4 { substeps } => Stepper::Rk4(Rk4::new(&x), substeps.max(1)),
+            Integrator::DormandPrince { rtol, atol } => Stepper::Dp(Box::new(DormandPrince::new(
+                &x,
+                DormandPrinceOptions {
+                    rtol,
+                    atol,
+                    max_step: dt.max(f64::MIN_POSITIVE),
+                    ..Default::default()
+                },
+            ))),
+        };
+        Stage {
+            model,
+            ode: ArmOde::new(model),
+            data: model.data(),
+            stepper,
+        }
+    }
+}
+
 /// Run the loop over every instant of `reference`, starting from `x0 = [q; q̇]` (all generalized
 /// coordinates). Samples t_0..t_N are recorded; the torque computed at t_k acts on [t_k, t_k+1).
 pub fn simulate<C: Controller>(
@@ -48,15 +90,35 @@ pub fn simulate<C: Controller>(
     x0: &[f64],
     integrator: Integrator,
 ) -> Result<Record, SimError> {
-    let nq = plant.nq();
-    let nb = plant.base_dofs();
+    simulate_with_release(plant, None, reference, controller, x0, integrator)
+}
+
+/// [`simulate`], optionally releasing a ground-mounted arm into orbit part-way (see [`Release`]).
+/// With a release, the base pose is recorded throughout (the bolted base before it).
+pub fn simulate_with_release<C: Controller>(
+    plant: &Model,
+    release: Option<Release>,
+    reference: &JointReference,
+    controller: &C,
+    x0: &[f64],
+    integrator: Integrator,
+) -> Result<Record, SimError> {
     let n = plant.n_joints();
-    if x0.len() != 2 * nq {
+    if x0.len() != 2 * plant.nq() {
         return Err(SimError::Model(ModelError::Dimension {
             what: "initial state [q; qd]",
-            expected: 2 * nq,
+            expected: 2 * plant.nq(),
             got: x0.len(),
         }));
+    }
+    if let Some(r) = release {
+        if plant.mount().is_free() || !r.orbit.mount().is_free() || r.orbit.n_joints() != n {
+            return Err(SimError::Invalid {
+                key: "release".into(),
+                reason: "a release goes from a fixed base to a free-floating base of the same arm"
+                    .into(),
+            });
+        }
     }
     let samples = reference.t.len();
     let dt = if samples > 1 {
@@ -64,27 +126,27 @@ pub fn simulate<C: Controller>(
     } else {
         0.0
     };
-    let mut rec = Record::with_capacity(n, samples, plant.mount().is_free());
+    let mut rec = Record::with_capacity(n, samples, plant.mount().is_free() || release.is_some());
     let mut x = x0.to_vec();
-    let mut ode = ArmOde::new(plant);
-    let mut data = plant.data();
+    let mut stage = Stage::new(plant, &x, integrator, dt);
     let mut state = controller.new_state();
-    let mut stepper = match integrator {
-        Integrator::Rk4 { substeps } => Stepper::Rk4(Rk4::new(&x), substeps.max(1)),
-        Integrator::DormandPrince { rtol, atol } => Stepper::Dp(Box::new(DormandPrince::new(
-            &x,
-            DormandPrinceOptions {
-                rtol,
-                atol,
-                max_step: dt.max(f64::MIN_POSITIVE),
-                ..Default::default()
-            },
-        ))),
-    };
     let (mut tau, mut kp, mut ki, mut kd) =
         (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     for k in 0..samples {
         let t = reference.t[k];
+        if let Some(r) = release.filter(|r| r.at_step == k) {
+            // Bolted until now: the base is at rest where the ground held it.
+            let b0 = r.orbit.arm().base.b;
+            let (q, qd) = x.split_at(n);
+            let mut released = vec![0.0, -b0, 0.0];
+            released.extend_from_slice(q);
+            released.extend([0.0; 3]);
+            released.extend_from_slice(qd);
+            x = released;
+            stage = Stage::new(r.orbit, &x, integrator, dt);
+        }
+        let nq = stage.model.nq();
+        let nb = stage.model.base_dofs();
         {
             let (q, qd) = x.split_at(nq);
             let m = Measurement {
@@ -105,8 +167,9 @@ pub fn simulate<C: Controller>(
             if let Some(bad) = tau.iter().find(|v| !v.is_finite()) {
                 return Err(diverged(t, format!("controller produced torque {bad}")));
             }
-            let ee = plant
-                .end_effector(&mut data, q)
+            let ee = stage
+                .model
+                .end_effector(&mut stage.data, q)
                 .map_err(|e| diverged(t, e))?;
             rec.t.push(t);
             for j in 0..n {
@@ -123,23 +186,30 @@ pub fn simulate<C: Controller>(
             rec.y_des.push(xd.y);
             rec.x.push(ee.x);
             rec.y.push(ee.y);
+            if let Some(g) = controller.gravity_estimate(&state) {
+                rec.g_hat.push(g);
+            }
             if nb == 3 {
                 rec.base_x.push(q[0]);
                 rec.base_y.push(q[1]);
                 rec.base_angle.push(q[2]);
+            } else if let Some(r) = release {
+                rec.base_x.push(0.0);
+                rec.base_y.push(-r.orbit.arm().base.b);
+                rec.base_angle.push(0.0);
             }
         }
         if k + 1 == samples {
             break;
         }
-        ode.set_torque(&tau)?;
+        stage.ode.set_torque(&tau)?;
         let t1 = reference.t[k + 1];
-        match &mut stepper {
+        match &mut stage.stepper {
             Stepper::Rk4(rk, sub) => rk
-                .integrate(&mut ode, t, &mut x, t1, *sub)
+                .integrate(&mut stage.ode, t, &mut x, t1, *sub)
                 .map_err(|e| diverged(t, e))?,
             Stepper::Dp(dp) => {
-                dp.integrate(&mut ode, t, &mut x, t1)
+                dp.integrate(&mut stage.ode, t, &mut x, t1)
                     .map_err(|e| diverged(t, e))?;
             }
         }

@@ -47,6 +47,10 @@ pub trait Controller {
     fn saturations(&self, _state: &Self::State) -> usize {
         0
     }
+    /// The controller's current estimate of gravity, m/s², if it keeps one.
+    fn gravity_estimate(&self, _state: &Self::State) -> Option<f64> {
+        None
+    }
 }
 
 /// How the derivative of the error is obtained.
@@ -86,6 +90,11 @@ impl GravityModel {
 
     pub fn scratch(&self) -> Data {
         self.ground.data()
+    }
+
+    /// G(q; 1) into `buf`: gravity torques are linear in g, so this is their regressor.
+    pub fn unit_into(&self, d: &mut Data, q: &[f64], buf: &mut [f64]) -> Result<(), SimError> {
+        Ok(self.ground.gravity_into(d, q, 1.0, buf)?)
     }
 
     /// Add G(q; g) to `tau`.
@@ -180,5 +189,69 @@ impl Controller for Pid {
             g.add_to(d, m.q, buf, out.tau)?;
         }
         Ok(())
+    }
+}
+
+/// PID plus gravity compensation with an estimate ĝ learnt online, so that the same controller
+/// carries the arm on the ground and stops pushing against a missing gravity in orbit. Gravity
+/// torques are linear in g, G(q; g) = g·φ(q), and ĝ follows the gradient law
+/// dĝ/dt = γ·φ(q)ᵀ(ė + λe) (the adaptive gravity compensation of Slotine and Li, with one
+/// parameter), integrated once per sample.
+#[derive(Debug, Clone)]
+pub struct AdaptiveGravityPid {
+    /// The PID part (its own gravity model must be `None`).
+    pub pid: Pid,
+    /// Ground model of the arm used for the regressor φ(q) = G(q; 1).
+    pub regressor: GravityModel,
+    /// Starting estimate ĝ(0), m/s² (the ground value a controller is tuned with).
+    pub initial_g: f64,
+    /// Adaptation gain γ.
+    pub gain: f64,
+    /// Weight λ of the error in ė + λe, 1/s.
+    pub lambda: f64,
+}
+
+/// State of an adaptive run: the PID's, the estimate, and scratch for the regressor.
+#[derive(Debug, Clone)]
+pub struct AdaptiveGravityState {
+    pub pid: PidState,
+    pub g_hat: f64,
+    scratch: (Data, Vec<f64>),
+}
+
+impl Controller for AdaptiveGravityPid {
+    type State = AdaptiveGravityState;
+
+    fn new_state(&self) -> AdaptiveGravityState {
+        let n = self.pid.kp.len();
+        AdaptiveGravityState {
+            pid: PidState::new(n, None),
+            g_hat: self.initial_g,
+            scratch: (self.regressor.scratch(), vec![0.0; n]),
+        }
+    }
+
+    fn update(
+        &self,
+        s: &mut AdaptiveGravityState,
+        m: &Measurement,
+        out: &mut Command,
+    ) -> Result<(), SimError> {
+        self.pid.update(&mut s.pid, m, out)?;
+        let (d, phi) = &mut s.scratch;
+        self.regressor.unit_into(d, m.q, phi)?;
+        // The estimate moves with this sample's error (as the integral does), then acts.
+        let drive: f64 = (0..phi.len())
+            .map(|j| phi[j] * ((m.qd_des[j] - m.qd[j]) + self.lambda * (m.q_des[j] - m.q[j])))
+            .sum();
+        s.g_hat += self.gain * drive * m.dt;
+        for (t, p) in out.tau.iter_mut().zip(phi.iter()) {
+            *t += s.g_hat * p;
+        }
+        Ok(())
+    }
+
+    fn gravity_estimate(&self, s: &AdaptiveGravityState) -> Option<f64> {
+        Some(s.g_hat)
     }
 }

@@ -43,6 +43,7 @@ fn scenario(
         controller,
         simulation: SimulationSpec::default(),
         initial: InitialSpec::default(),
+        release: None,
     }
 }
 
@@ -55,6 +56,7 @@ fn pid_gravity() -> ControllerSpec {
         derivative: RateSpec::Rate,
         gravity_model_g: Some(9.8),
         fuzzy: None,
+        adaptive: None,
     }
 }
 
@@ -68,6 +70,7 @@ pub fn fuzzy_pid() -> ControllerSpec {
         derivative: RateSpec::Rate,
         gravity_model_g: None,
         fuzzy: Some(FuzzySpec::default()),
+        adaptive: None,
     }
 }
 
@@ -370,4 +373,58 @@ pub fn gravity_load(case: &crate::scenario::Case) -> Result<Vec<f64>, crate::Sim
         }
     }
     Ok(worst)
+}
+
+/// Runs beyond the paper, shown after its results: a PID whose gravity compensation learns g,
+/// on the ground and in orbit, and three controllers carried through a ground-to-orbit release
+/// (10 s bolted down, then 10 s free-floating, one run each).
+pub fn beyond_cases() -> Vec<Scenario> {
+    let adaptive = ControllerSpec {
+        kind: ControllerKind::PidAdaptiveGravity,
+        gravity_model_g: None,
+        adaptive: Some(crate::scenario::AdaptiveSpec::default()),
+        ..pid_gravity()
+    };
+    let released = |mut s: Scenario| {
+        s.simulation.duration = 20.0;
+        s.release = Some(crate::scenario::ReleaseSpec { at: 10.0 });
+        s
+    };
+    vec![
+        scenario(
+            "beyond-adaptive-ground",
+            "PID with adaptive gravity compensation (starts at 9.8 m/s²) on the ground",
+            BaseKind::Fixed,
+            Some(9.8),
+            adaptive.clone(),
+        ),
+        scenario(
+            "beyond-adaptive-space",
+            "PID with adaptive gravity compensation (starts at 9.8 m/s²) on the free-floating base",
+            BaseKind::Free,
+            None,
+            adaptive.clone(),
+        ),
+        released(scenario(
+            "beyond-release-pid",
+            "Ground to orbit in one run: the paper's PID with its fixed 9.8 m/s² model, released at 10 s",
+            BaseKind::Fixed,
+            Some(9.8),
+            pid_gravity(),
+        )),
+        released(scenario(
+            "beyond-release-fuzzy",
+            "Ground to orbit in one run: the paper's fuzzy PID, released at 10 s",
+            BaseKind::Fixed,
+            Some(9.8),
+            fuzzy_pid(),
+        )),
+        released(scenario(
+            "beyond-release-adaptive",
+            "Ground to orbit in one run: PID with adaptive gravity compensation, released at 10 s",
+            BaseKind::Fixed,
+            Some(9.8),
+            adaptive,
+        )),
+    ]
 }

@@ -34,6 +34,9 @@ pub struct Record {
     /// Samples at which a scaled fuzzy input was outside its universe (clamped, or evaluated as
     /// given when saturation is off).
     pub fuzzy_saturations: usize,
+    /// The controller's gravity estimate ĝ at each sample, m/s² (adaptive controllers only;
+    /// empty otherwise). Written as a last CSV column `g_hat` when present.
+    pub g_hat: Vec<f64>,
     /// Plant state [q; q̇] (all generalized coordinates) at the last sample, to continue from.
     pub final_state: Vec<f64>,
 }
@@ -71,6 +74,7 @@ impl Record {
             base_angle: base(),
             fuzzy_fallbacks: 0,
             fuzzy_saturations: 0,
+            g_hat: Vec::new(),
             final_state: Vec::new(),
         }
     }
@@ -92,7 +96,8 @@ impl Record {
     }
 
     /// CSV column names, in order: `t`, per joint j `q{j}_des q{j} e{j} tau{j} kp{j} ki{j} kd{j}`,
-    /// `x_des y_des x y`, and on a free base `base_x base_y base_angle`.
+    /// `x_des y_des x y`, on a free base `base_x base_y base_angle`, and for an adaptive
+    /// controller `g_hat`.
     pub fn columns(&self) -> Vec<String> {
         let mut c = vec!["t".to_string()];
         for j in 1..=self.joints() {
@@ -103,6 +108,9 @@ impl Record {
         c.extend(["x_des", "y_des", "x", "y"].map(String::from));
         if self.free_base() {
             c.extend(["base_x", "base_y", "base_angle"].map(String::from));
+        }
+        if !self.g_hat.is_empty() {
+            c.push("g_hat".to_string());
         }
         c
     }
@@ -127,6 +135,9 @@ impl Record {
         out.extend([self.x_des[k], self.y_des[k], self.x[k], self.y[k]]);
         if self.free_base() {
             out.extend([self.base_x[k], self.base_y[k], self.base_angle[k]]);
+        }
+        if let Some(g) = self.g_hat.get(k) {
+            out.push(*g);
         }
     }
 }

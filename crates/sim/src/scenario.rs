@@ -8,8 +8,8 @@ use spacearm_fuzzy::{Engine, EngineOptions, Resolution};
 use spacearm_model::{Elbow, Model, Mount};
 
 use crate::arm_spec::ArmSpec;
-use crate::closed_loop::{Integrator, simulate};
-use crate::controller::{ErrorRate, GravityModel, Pid};
+use crate::closed_loop::{Integrator, Release, simulate_with_release};
+use crate::controller::{AdaptiveGravityPid, ErrorRate, GravityModel, Pid};
 use crate::error::SimError;
 use crate::fuzzy_pid::{FuzzyPid, FuzzyPidParams, GainFloor, TableAssignment};
 use crate::record::Record;
@@ -202,6 +202,8 @@ pub enum ControllerKind {
     Pid,
     PidGravity,
     FuzzyPid,
+    /// Beyond the paper: PID with a gravity estimate learnt online.
+    PidAdaptiveGravity,
 }
 
 impl ControllerKind {
@@ -210,6 +212,7 @@ impl ControllerKind {
             ControllerKind::Pid => "pid",
             ControllerKind::PidGravity => "pid-gravity",
             ControllerKind::FuzzyPid => "fuzzy-pid",
+            ControllerKind::PidAdaptiveGravity => "pid-adaptive-gravity",
         }
     }
 }
@@ -346,6 +349,43 @@ pub struct ControllerSpec {
     pub gravity_model_g: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fuzzy: Option<FuzzySpec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub adaptive: Option<AdaptiveSpec>,
+}
+
+/// `[controller.adaptive]`: the gravity estimate of `pid-adaptive-gravity`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AdaptiveSpec {
+    /// Starting estimate ĝ(0), m/s² (default 9.8: the ground value the arm was tuned with).
+    #[serde(default = "default_initial_g")]
+    pub initial_g: f64,
+    /// Adaptation gain γ in dĝ/dt = γ·φ(q)ᵀ(ė + λe) (default 10).
+    #[serde(default = "default_adaptation_gain")]
+    pub gain: f64,
+    /// λ, 1/s (default 5).
+    #[serde(default = "default_adaptation_lambda")]
+    pub lambda: f64,
+}
+
+fn default_initial_g() -> f64 {
+    9.8
+}
+fn default_adaptation_gain() -> f64 {
+    10.0
+}
+fn default_adaptation_lambda() -> f64 {
+    5.0
+}
+
+impl Default for AdaptiveSpec {
+    fn default() -> Self {
+        AdaptiveSpec {
+            initial_g: default_initial_g(),
+            gain: default_adaptation_gain(),
+            lambda: default_adaptation_lambda(),
+        }
+    }
 }
 
 fn default_kp() -> Gains {
@@ -435,6 +475,16 @@ pub struct InitialSpec {
     pub base_velocity: Option<[f64; 3]>,
 }
 
+/// `[release]`: beyond the paper, a ground-to-orbit transition in one run. The arm starts
+/// bolted to the ground (`plant.base = "fixed"`) and at `at` seconds is released into orbit on
+/// a free-floating base, at rest, joint 1 where it was; the controller keeps running.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReleaseSpec {
+    /// Release time, s: a whole number of control periods, strictly inside the run.
+    pub at: f64,
+}
+
 /// A whole scenario file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -453,6 +503,8 @@ pub struct Scenario {
     pub simulation: SimulationSpec,
     #[serde(default)]
     pub initial: InitialSpec,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub release: Option<ReleaseSpec>,
 }
 
 /// What a scenario refers to outside itself, loaded by the caller (the library does no I/O).
@@ -469,6 +521,7 @@ pub struct Resources {
 pub enum AnyController {
     Pid(Pid),
     Fuzzy(Box<FuzzyPid>),
+    Adaptive(AdaptiveGravityPid),
 }
 
 /// A validated scenario, ready to run.
@@ -480,23 +533,23 @@ pub struct Case {
     pub controller: AnyController,
     pub x0: Vec<f64>,
     pub integrator: Integrator,
+    /// Ground-to-orbit release: the sample at which it happens and the orbiting plant.
+    pub release: Option<(usize, Model)>,
     /// The scenario with every default filled in.
     pub resolved: Scenario,
 }
 
 impl Case {
     pub fn run(&self) -> Result<Record, SimError> {
+        let (p, r, x0, i) = (&self.plant, &self.reference, &self.x0[..], self.integrator);
+        let rel = self.release.as_ref().map(|(at_step, orbit)| Release {
+            at_step: *at_step,
+            orbit,
+        });
         match &self.controller {
-            AnyController::Pid(c) => {
-                simulate(&self.plant, &self.reference, c, &self.x0, self.integrator)
-            }
-            AnyController::Fuzzy(c) => simulate(
-                &self.plant,
-                &self.reference,
-                c.as_ref(),
-                &self.x0,
-                self.integrator,
-            ),
+            AnyController::Pid(c) => simulate_with_release(p, rel, r, c, x0, i),
+            AnyController::Fuzzy(c) => simulate_with_release(p, rel, r, c.as_ref(), x0, i),
+            AnyController::Adaptive(c) => simulate_with_release(p, rel, r, c, x0, i),
         }
     }
 }
@@ -629,6 +682,36 @@ impl Scenario {
                 rtol: positive("simulation.rtol", sim.rtol)?,
                 atol: positive("simulation.atol", sim.atol)?,
             },
+        };
+
+        // Ground-to-orbit release.
+        let release = match self.release {
+            None => None,
+            Some(ReleaseSpec { at }) => {
+                if mount.is_free() {
+                    return Err(bad(
+                        "release",
+                        "the arm must start on the ground: set plant.base = \"fixed\"",
+                    ));
+                }
+                let at = positive("release.at", at)?;
+                let k = (at / dt).round();
+                if (k * dt - at).abs() > 1e-9 * at.max(1.0) || k as usize >= steps {
+                    return Err(bad(
+                        "release.at",
+                        format!(
+                            "got {at} s, expected a whole number of control periods (dt = {dt} s) before the end ({duration} s)"
+                        ),
+                    ));
+                }
+                // The same arm, as resolved above, on a free-floating base.
+                let arm = resolved
+                    .plant
+                    .arm
+                    .as_ref()
+                    .expect("the arm is resolved before the release");
+                Some((k as usize, arm.to_model(Mount::FreeFloating, "plant.arm.")?))
+            }
         };
 
         // Trajectory.
@@ -778,7 +861,52 @@ impl Scenario {
             GravityModel::new(&plant, g)
         };
         let derivative = c.derivative.to_rate();
+        if c.adaptive.is_some() && c.kind != ControllerKind::PidAdaptiveGravity {
+            return Err(bad(
+                "controller.adaptive",
+                format!(
+                    "given for kind = \"{}\"; it applies to \"pid-adaptive-gravity\" only",
+                    c.kind.name()
+                ),
+            ));
+        }
         let controller = match c.kind {
+            ControllerKind::PidAdaptiveGravity => {
+                if c.fuzzy.is_some() || c.gravity_model_g.is_some() {
+                    return Err(bad(
+                        if c.fuzzy.is_some() {
+                            "controller.fuzzy"
+                        } else {
+                            "controller.gravity_model_g"
+                        },
+                        "given for kind = \"pid-adaptive-gravity\"; its gravity estimate starts at controller.adaptive.initial_g",
+                    ));
+                }
+                let a = c.adaptive.unwrap_or_default();
+                finite("controller.adaptive.initial_g", a.initial_g)?;
+                for (key, v) in [("gain", a.gain), ("lambda", a.lambda)] {
+                    if !(v.is_finite() && v >= 0.0) {
+                        return Err(bad(
+                            format!("controller.adaptive.{key}"),
+                            format!("got {v}, expected a finite value >= 0"),
+                        ));
+                    }
+                }
+                resolved.controller.adaptive = Some(a);
+                AnyController::Adaptive(AdaptiveGravityPid {
+                    pid: Pid {
+                        kp,
+                        ki,
+                        kd,
+                        derivative,
+                        gravity: None,
+                    },
+                    regressor: GravityModel::new(&plant, 1.0)?,
+                    initial_g: a.initial_g,
+                    gain: a.gain,
+                    lambda: a.lambda,
+                })
+            }
             ControllerKind::Pid | ControllerKind::PidGravity => {
                 if c.fuzzy.is_some() {
                     return Err(bad(
@@ -890,6 +1018,7 @@ impl Scenario {
             controller,
             x0,
             integrator,
+            release,
             resolved,
         })
     }

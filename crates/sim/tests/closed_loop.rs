@@ -305,3 +305,115 @@ fn base_frame_references_satisfy_forward_kinematics_and_differentiate_consistent
         }
     }
 }
+
+fn adaptive(base: &str, g: Option<f64>, extra: &str) -> Scenario {
+    let g = g.map(|g| format!("g = {g}\n")).unwrap_or_default();
+    let text = format!(
+        "[plant]\nbase = \"{base}\"\n{g}\n[controller]\nkind = \"pid-adaptive-gravity\"\n{extra}"
+    );
+    toml::from_str(&text).unwrap()
+}
+
+#[test]
+fn adaptive_gravity_compensation_learns_the_local_gravity() {
+    // Starting from the ground value, the estimate converges to whatever gravity acts, and the
+    // steady error vanishes with it.
+    for (base, g, truth) in [
+        ("fixed", Some(9.8), 9.8),
+        ("fixed", Some(3.71), 3.71),
+        ("fixed", Some(1.62), 1.62),
+        ("free", None, 0.0),
+    ] {
+        let case = build(&adaptive(base, g, ""));
+        let rec = case.run().unwrap();
+        let g_end = *rec.g_hat.last().unwrap();
+        assert!(
+            (g_end - truth).abs() < 0.3,
+            "{base} g = {truth}: estimate ended at {g_end}"
+        );
+        let m = Metrics::of(&rec);
+        assert!(
+            m.final_joint_error.iter().all(|e| *e < 2e-3),
+            "{base} g = {truth}: {:?}",
+            m.final_joint_error
+        );
+    }
+}
+
+#[test]
+fn adaptive_gravity_with_zero_gain_is_the_fixed_model_pid() {
+    let frozen = build(&adaptive(
+        "free",
+        None,
+        "[controller.adaptive]\ngain = 0.0\ninitial_g = 9.8\n",
+    ))
+    .run()
+    .unwrap();
+    let pid = build(&paper_case("fig10-pid-space")).run().unwrap();
+    // 9.8·G(q; 1) and G(q; 9.8) differ by rounding only.
+    let gap = |a: &[Vec<f64>], b: &[Vec<f64>]| {
+        a.iter()
+            .zip(b)
+            .flat_map(|(x, y)| x.iter().zip(y).map(|(u, v)| (u - v).abs()))
+            .fold(0.0, f64::max)
+    };
+    assert!(
+        gap(&frozen.tau, &pid.tau) < 1e-9,
+        "torques differ by {}",
+        gap(&frozen.tau, &pid.tau)
+    );
+    assert!(
+        gap(&frozen.q, &pid.q) < 1e-10,
+        "angles differ by {}",
+        gap(&frozen.q, &pid.q)
+    );
+    assert!(frozen.g_hat.iter().all(|g| *g == 9.8));
+}
+
+#[test]
+fn release_into_orbit_keeps_the_ground_run_until_then_and_conserves_momentum_after() {
+    let mut s = paper_case("fig09-pid-ground");
+    s.simulation.duration = 6.0;
+    let ground = build(&s).run().unwrap();
+    s.release = Some(spacearm_sim::scenario::ReleaseSpec { at: 3.0 });
+    let case = build(&s);
+    let rec = case.run().unwrap();
+    let k = 300;
+    // Identical up to the release.
+    for j in 0..2 {
+        assert_eq!(rec.q[j][..=k], ground.q[j][..=k]);
+        assert_eq!(rec.tau[j][..=k], ground.tau[j][..=k]);
+    }
+    assert!(
+        rec.base_x[..=k].iter().all(|x| *x == 0.0) && rec.base_y[..=k].iter().all(|y| *y == -0.5)
+    );
+    // Joint 1 stays at the world origin at the release: the end effector does not jump.
+    assert!((rec.x[k + 1] - rec.x[k]).abs() < 0.01 && (rec.y[k + 1] - rec.y[k]).abs() < 0.01);
+    // After it, no external force: the centre of mass moves in a straight line at the final
+    // momentum's velocity.
+    let (_, orbit) = case.release.as_ref().unwrap();
+    let mut d = orbit.data();
+    let (qf, qdf) = rec.final_state.split_at(5);
+    let v = orbit.linear_momentum(&mut d, qf, qdf).unwrap() / orbit.total_mass();
+    let q_at = |i: usize| {
+        [
+            rec.base_x[i],
+            rec.base_y[i],
+            rec.base_angle[i],
+            rec.q[0][i],
+            rec.q[1][i],
+        ]
+    };
+    let c_r = orbit.center_of_mass(&mut d, &q_at(k)).unwrap();
+    for i in (k..rec.len()).step_by(50) {
+        let c = orbit.center_of_mass(&mut d, &q_at(i)).unwrap();
+        let expected = c_r + v * (rec.t[i] - rec.t[k]);
+        assert!(
+            (c - expected).norm() < 1e-6,
+            "t = {}: COM {c} vs {expected}",
+            rec.t[i]
+        );
+    }
+    // Released while moving and pushing on its base, the spacecraft does move.
+    assert!(rec.base_angle.last().unwrap().abs() > 1e-3);
+}

@@ -10,6 +10,7 @@ mod plot;
 mod report;
 mod reproduce;
 mod simulate;
+mod sweep;
 
 use std::process::ExitCode;
 
@@ -32,6 +33,8 @@ enum Command {
     Reproduce(reproduce::ReproduceArgs),
     /// Run one scenario file: CSV, resolved scenario, summary.json, figures.
     Simulate(simulate::SimulateArgs),
+    /// Run one scenario over a grid of values of any of its keys.
+    Sweep(sweep::SweepArgs),
     /// Print the dynamics of a model at one state as one JSON object.
     Dynamics(dynamics::DynamicsArgs),
     /// Fuzzy inference systems: evaluate and plot MATLAB .fis files.
@@ -68,6 +71,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Reproduce(args) => reproduce::run(args),
         Command::Simulate(args) => simulate::run(args),
+        Command::Sweep(args) => sweep::run(args),
         Command::Dynamics(args) => dynamics::run(args),
         Command::Fuzzy(cmd) => fuzzy_cmd::run(cmd),
     };

@@ -82,7 +82,12 @@ pub fn read_samples(path: &Path) -> anyhow::Result<Samples> {
 /// Parse a scenario file, load the files it names (relative to it) and build the case.
 pub fn load_case(path: &Path) -> anyhow::Result<Case> {
     let text = read_text(path)?;
-    let mut scenario: Scenario = parse_toml(path, &text)?;
+    let scenario: Scenario = parse_toml(path, &text)?;
+    build_case(path, scenario)
+}
+
+/// Load the files `scenario` names (relative to `path`, the file it came from) and build it.
+pub fn build_case(path: &Path, mut scenario: Scenario) -> anyhow::Result<Case> {
     let dir = path.parent().unwrap_or(Path::new("."));
     let mut res = Resources::default();
     if let Some(fis) = scenario.fis_file().map(str::to_string) {

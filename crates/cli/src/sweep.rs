@@ -1,0 +1,357 @@
+//! `spacearm sweep SCENARIO.toml --vary KEY=V1,V2,...`: the same scenario over a grid of values
+//! of any of its keys, in parallel, one row of metrics per combination.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, bail};
+use clap::Args;
+use rayon::prelude::*;
+use serde_json::{Value, json};
+use spacearm_sim::Metrics;
+use spacearm_sim::scenario::Scenario;
+
+use crate::charts;
+use crate::load::{parse_toml, read_text};
+use crate::output::{write_folder_atomically, write_json};
+use crate::simulate::{build_case, run_case};
+
+/// Most runs one sweep may ask for.
+const MAX_RUNS: usize = 10_000;
+
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    /// Scenario file (TOML) to vary.
+    scenario: PathBuf,
+    /// KEY=V1,V2,...: a scenario key (dotted path, e.g. plant.g or controller.fuzzy.k2) and the
+    /// values to try, as TOML values (bare words are strings: tables=as-printed,swapped).
+    /// Repeat for a grid over several keys.
+    #[arg(long = "vary", required = true, value_name = "KEY=V1,V2,...")]
+    vary: Vec<String>,
+    /// Output folder (default: out/sweep-<scenario name>). Replaced only when the sweep succeeds.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Skip the charts.
+    #[arg(long)]
+    no_plots: bool,
+}
+
+/// One varied key and its values.
+#[derive(Debug, Clone)]
+struct Axis {
+    key: String,
+    values: Vec<toml::Value>,
+}
+
+/// Split at commas that are not inside brackets or quotes, so `kp=[250, 200],[100, 80]` works.
+fn split_values(text: &str) -> Vec<&str> {
+    let (mut parts, mut depth, mut quoted, mut start) = (Vec::new(), 0i32, false, 0);
+    for (i, c) in text.char_indices() {
+        match c {
+            '"' => quoted = !quoted,
+            '[' | '{' if !quoted => depth += 1,
+            ']' | '}' if !quoted => depth -= 1,
+            ',' if !quoted && depth == 0 => {
+                parts.push(text[start..i].trim());
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    parts.push(text[start..].trim());
+    parts
+}
+
+fn parse_axis(spec: &str) -> anyhow::Result<Axis> {
+    let Some((key, values)) = spec.split_once('=') else {
+        bail!("--vary {spec}: expected KEY=V1,V2,... (e.g. --vary plant.g=1.62,3.71,9.8)");
+    };
+    let key = key.trim();
+    if key.is_empty() || key.split('.').any(|k| k.trim().is_empty()) {
+        bail!("--vary {spec}: the key must be a dotted path such as controller.kp");
+    }
+    let values = split_values(values)
+        .into_iter()
+        .map(|v| {
+            if v.is_empty() {
+                bail!("--vary {spec}: empty value");
+            }
+            // A TOML value, or else a bare word taken as a string.
+            Ok(toml::from_str::<toml::Table>(&format!("v = {v}"))
+                .ok()
+                .and_then(|mut t| t.remove("v"))
+                .unwrap_or_else(|| toml::Value::String(v.to_string())))
+        })
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    Ok(Axis {
+        key: key.to_string(),
+        values,
+    })
+}
+
+/// Set `key` (dotted) in `table`, creating intermediate tables.
+fn set(table: &mut toml::Table, key: &str, value: toml::Value) -> anyhow::Result<()> {
+    let mut parts: Vec<&str> = key.split('.').map(str::trim).collect();
+    let last = parts.pop().expect("a key has at least one part");
+    let mut t = table;
+    for (i, p) in parts.iter().enumerate() {
+        let entry = t
+            .entry(p.to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        t = entry.as_table_mut().with_context(|| {
+            format!(
+                "--vary {key}: {} is not a table in the scenario",
+                parts[..=i].join(".")
+            )
+        })?;
+    }
+    t.insert(last.to_string(), value);
+    Ok(())
+}
+
+fn show(v: &toml::Value) -> String {
+    match v {
+        toml::Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+fn worst(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m, x| m.max(*x))
+}
+
+pub fn run(args: SweepArgs) -> anyhow::Result<()> {
+    let path = &args.scenario;
+    let text = read_text(path)?;
+    // Parsed once as a scenario for the file's own errors (with lines), once as a table to vary.
+    let base: Scenario = parse_toml(path, &text)?;
+    let table: toml::Table = toml::from_str(&text).with_context(|| path.display().to_string())?;
+    let axes = args
+        .vary
+        .iter()
+        .map(|s| parse_axis(s))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let runs: usize = axes.iter().map(|a| a.values.len()).product();
+    if runs > MAX_RUNS {
+        bail!("--vary: {runs} combinations, at most {MAX_RUNS} allowed");
+    }
+    // Every combination, first axis varying slowest.
+    let mut combos: Vec<Vec<usize>> = vec![Vec::new()];
+    for a in &axes {
+        combos = combos
+            .into_iter()
+            .flat_map(|c| (0..a.values.len()).map(move |i| [c.clone(), vec![i]].concat()))
+            .collect();
+    }
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "scenario".into());
+    let name = base.name_or(&stem);
+    let results: Vec<(Vec<String>, Result<Metrics, String>)> = combos
+        .par_iter()
+        .map(|combo| {
+            let labels: Vec<String> = combo
+                .iter()
+                .zip(&axes)
+                .map(|(&i, a)| show(&a.values[i]))
+                .collect();
+            let outcome = (|| -> anyhow::Result<Metrics> {
+                let mut t = table.clone();
+                for (&i, a) in combo.iter().zip(&axes) {
+                    set(&mut t, &a.key, a.values[i].clone())?;
+                }
+                let scenario: Scenario = serde_path_to_error::deserialize(toml::Value::Table(t))
+                    .map_err(|e| anyhow::anyhow!("key {}: {}", e.path(), e.inner().message()))?;
+                let case = build_case(path, scenario)?;
+                Ok(Metrics::of(&run_case(&case)?))
+            })()
+            .map_err(|e| format!("{e:#}"));
+            (labels, outcome)
+        })
+        .collect();
+    // A key that is wrong for every value is a mistake in the command, not a result.
+    if let Some((_, Err(first))) = results.first() {
+        if results.iter().all(|(_, r)| r.is_err()) {
+            bail!("every run of the sweep failed; the first: {first}");
+        }
+    }
+    let dest = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(format!("sweep-{name}")));
+    write_folder_atomically(&dest, |dir| {
+        write_sweep(dir, path, &axes, &results, !args.no_plots)
+    })?;
+    let ok = results.iter().filter(|(_, r)| r.is_ok()).count();
+    eprintln!(
+        "sweep {name}: {ok} of {} runs completed -> {}",
+        results.len(),
+        dest.display()
+    );
+    Ok(())
+}
+
+fn write_sweep(
+    dir: &Path,
+    path: &Path,
+    axes: &[Axis],
+    results: &[(Vec<String>, Result<Metrics, String>)],
+    plots: bool,
+) -> anyhow::Result<()> {
+    // The table: varied values, then the headline metrics of each run (or why it failed).
+    let joints = results
+        .iter()
+        .find_map(|(_, r)| r.as_ref().ok().map(|m| m.rms_torque.len()))
+        .unwrap_or(0);
+    let mut csv = axes.iter().map(|a| a.key.clone()).collect::<Vec<_>>();
+    csv.extend(
+        [
+            "worst_rms_joint_error",
+            "worst_final_joint_error",
+            "rms_task_error",
+        ]
+        .map(String::from),
+    );
+    csv.extend((1..=joints).map(|j| format!("rms_torque{j}")));
+    csv.extend((1..=joints).map(|j| format!("max_abs_torque{j}")));
+    csv.extend(["final_gravity_estimate", "error"].map(String::from));
+    let quote = |s: &str| {
+        if s.contains([',', '"', '\n']) {
+            format!("\"{}\"", s.replace('"', "\"\""))
+        } else {
+            s.to_string()
+        }
+    };
+    let mut text = csv.join(",") + "\n";
+    let mut entries = Vec::with_capacity(results.len());
+    for (labels, r) in results {
+        let mut row: Vec<String> = labels.iter().map(|l| quote(l)).collect();
+        match r {
+            Ok(m) => {
+                row.extend(
+                    [
+                        worst(&m.rms_joint_error),
+                        worst(&m.final_joint_error),
+                        m.rms_task_error,
+                    ]
+                    .map(|v| format!("{v:?}")),
+                );
+                row.extend(
+                    m.rms_torque
+                        .iter()
+                        .chain(&m.max_abs_torque)
+                        .map(|v| format!("{v:?}")),
+                );
+                row.push(
+                    m.final_gravity_estimate
+                        .map_or(String::new(), |g| format!("{g:?}")),
+                );
+                row.push(String::new());
+            }
+            Err(e) => {
+                row.extend(std::iter::repeat_n(String::new(), 3 + 2 * joints + 1));
+                row.push(quote(e));
+            }
+        }
+        text += &(row.join(",") + "\n");
+        let values: serde_json::Map<String, Value> = axes
+            .iter()
+            .zip(labels)
+            .map(|(a, l)| (a.key.clone(), json!(l)))
+            .collect();
+        entries.push(match r {
+            Ok(m) => json!({"values": values, "metrics": m}),
+            Err(e) => json!({"values": values, "error": e}),
+        });
+    }
+    std::fs::write(dir.join("sweep.csv"), text).context("cannot write sweep.csv")?;
+    let summary = json!({
+        "scenario": path.display().to_string(),
+        "vary": axes.iter().map(|a| json!({"key": a.key, "values": a.values.iter().map(show).collect::<Vec<_>>()})).collect::<Vec<_>>(),
+        "runs": entries,
+    });
+    write_json(&dir.join("summary.json"), &summary)?;
+    if plots {
+        let label = |labels: &[String]| {
+            axes.iter()
+                .zip(labels)
+                .map(|(a, l)| format!("{} = {l}", a.key))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let ok: Vec<(String, &Metrics)> = results
+            .iter()
+            .filter_map(|(l, r)| r.as_ref().ok().map(|m| (label(l), m)))
+            .collect();
+        let bars = |f: &dyn Fn(&Metrics) -> f64| {
+            ok.iter()
+                .map(|(l, m)| (l.as_str(), f(m)))
+                .collect::<Vec<_>>()
+        };
+        charts::bar_chart(
+            dir,
+            "rms-joint-error",
+            "Sweep: worst-joint RMS tracking error",
+            "RMS joint error (rad)",
+            &bars(&|m| worst(&m.rms_joint_error)),
+        )?;
+        charts::bar_chart(
+            dir,
+            "final-joint-error",
+            "Sweep: worst-joint error over the last second",
+            "mean |e| (rad)",
+            &bars(&|m| worst(&m.final_joint_error)),
+        )?;
+        charts::bar_chart(
+            dir,
+            "rms-torque",
+            "Sweep: worst-joint RMS torque",
+            "RMS torque (N·m)",
+            &bars(&|m| worst(&m.rms_torque)),
+        )?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_split_outside_brackets_and_quotes() {
+        assert_eq!(split_values("1, 2.5,3"), vec!["1", "2.5", "3"]);
+        assert_eq!(
+            split_values("[250, 200],[100, 80]"),
+            vec!["[250, 200]", "[100, 80]"]
+        );
+        assert_eq!(split_values("\"a,b\",c"), vec!["\"a,b\"", "c"]);
+    }
+
+    #[test]
+    fn axes_parse_toml_values_and_bare_words() {
+        let a = parse_axis("controller.fuzzy.tables=as-printed,swapped").unwrap();
+        assert_eq!(
+            a.values,
+            vec![
+                toml::Value::String("as-printed".into()),
+                toml::Value::String("swapped".into())
+            ]
+        );
+        let a = parse_axis("plant.g=1.62, 9.8").unwrap();
+        assert_eq!(
+            a.values,
+            vec![toml::Value::Float(1.62), toml::Value::Float(9.8)]
+        );
+        assert!(parse_axis("plant.g").is_err());
+        assert!(parse_axis("=1").is_err());
+        assert!(parse_axis("plant..g=1").is_err());
+    }
+
+    #[test]
+    fn set_creates_tables_and_refuses_to_descend_into_values() {
+        let mut t: toml::Table = toml::from_str("[plant]\nbase = \"fixed\"\n").unwrap();
+        set(&mut t, "controller.fuzzy.k2", toml::Value::Float(10.0)).unwrap();
+        assert_eq!(t["controller"]["fuzzy"]["k2"].as_float(), Some(10.0));
+        assert!(set(&mut t, "plant.base.x", toml::Value::Integer(1)).is_err());
+    }
+}

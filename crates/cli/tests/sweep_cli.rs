@@ -1,0 +1,114 @@
+//! `spacearm sweep` end to end: the grid, the table, physics the rows must show, failures.
+
+mod common;
+
+use common::spacearm;
+
+const PID_NO_GRAVITY: &str = "[plant]\nbase = \"fixed\"\n[controller]\nkind = \"pid\"\nki = 0.0\n";
+
+fn rows(path: &std::path::Path) -> Vec<Vec<String>> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect()
+}
+
+#[test]
+fn sweep_over_gravity_shows_the_uncompensated_load_growing_with_g() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = dir.path().join("pid.toml");
+    std::fs::write(&scenario, PID_NO_GRAVITY).unwrap();
+    let out = dir.path().join("sweep");
+    let (code, _, err) = spacearm(&[
+        "sweep",
+        scenario.to_str().unwrap(),
+        "--vary",
+        "plant.g=1.0,4.9,9.8",
+        "--vary",
+        "controller.kp=250,500",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let table = rows(&out.join("sweep.csv"));
+    assert_eq!(
+        table[0][..3],
+        ["plant.g", "controller.kp", "worst_rms_joint_error"]
+    );
+    assert_eq!(table.len(), 1 + 6, "one row per combination");
+    let col = table[0]
+        .iter()
+        .position(|c| c == "worst_final_joint_error")
+        .unwrap();
+    let fin = |g: &str, kp: &str| -> f64 {
+        table.iter().find(|r| r[0] == g && r[1] == kp).unwrap()[col]
+            .parse()
+            .unwrap()
+    };
+    // Without gravity compensation or integral action the steady error is about G(q)/kp: it
+    // grows in proportion to g and halves when kp doubles.
+    for kp in ["250", "500"] {
+        let (e1, e49, e98) = (fin("1.0", kp), fin("4.9", kp), fin("9.8", kp));
+        assert!(e1 < e49 && e49 < e98, "kp {kp}: {e1} {e49} {e98}");
+        assert!(
+            (e98 / e49 - 2.0).abs() < 0.4,
+            "kp {kp}: ratio {}",
+            e98 / e49
+        );
+    }
+    assert!((fin("9.8", "250") / fin("9.8", "500") - 2.0).abs() < 0.4);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["runs"].as_array().unwrap().len(), 6);
+    assert!(out.join("rms-joint-error.png").is_file() && out.join("rms-torque.svg").is_file());
+}
+
+#[test]
+fn a_run_that_fails_is_a_row_and_a_key_that_always_fails_is_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = dir.path().join("pid.toml");
+    std::fs::write(&scenario, PID_NO_GRAVITY).unwrap();
+    let out = dir.path().join("sweep");
+    let (code, _, err) = spacearm(&[
+        "sweep",
+        scenario.to_str().unwrap(),
+        "--vary",
+        "controller.kp=-5000,250",
+        "--vary",
+        "controller.kd=0",
+        "--no-plots",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let table = rows(&out.join("sweep.csv"));
+    let error = table[0].iter().position(|c| c == "error").unwrap();
+    assert!(
+        table[1].last().unwrap().contains("stopped at t"),
+        "{:?}",
+        table[1]
+    );
+    assert_eq!(table[2].len(), error + 1);
+    assert!(table[2][error].is_empty());
+
+    for (vary, expect) in [
+        ("controller.kp=high", "controller.kp"),
+        ("plant.base.x=1", "plant.base"),
+        ("plant.g", "KEY=V1"),
+        ("nonsense=1", "nonsense"),
+    ] {
+        let (code, _, err) = spacearm(&[
+            "sweep",
+            scenario.to_str().unwrap(),
+            "--vary",
+            vary,
+            "--out",
+            dir.path().join("x").to_str().unwrap(),
+        ]);
+        assert_eq!(code, 2, "{vary}: {err}");
+        assert!(err.contains(expect), "{vary}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+    }
+    assert!(!dir.path().join("x").exists());
+}

@@ -1,6 +1,5 @@
 //! The `spacearm` binary: the only place in the workspace that does file or terminal I/O.
 
-#[allow(dead_code)]
 mod charts;
 mod dynamics;
 mod fuzzy_cmd;

@@ -150,90 +150,56 @@ fn model_files_are_read_and_validated_with_key_paths() {
     assert_eq!(code, 2);
     assert!(err.contains("base") && err.contains("missing"), "{err}");
 
-    let bad = dir.path().join("bad.toml");
-    std::fs::write(&bad, "[[links]]\na = 0.5\nb = 0.5\nmass = 4.0\ninertia = 0.3\n[[links]]\na = 0.5\nb = 0.5\nmass = -3.0\ninertia = 0.25\n").unwrap();
-    let (code, _, err) = spacearm(&[
-        "dynamics",
-        "--base",
-        "fixed",
-        "--model",
-        bad.to_str().unwrap(),
-        "--q",
-        "0",
-        "0",
-        "--qd",
-        "0",
-        "0",
-    ]);
-    assert_eq!(code, 2);
-    assert!(
-        err.contains("links[1].mass") && err.contains("positive"),
-        "{err}"
-    );
-    assert_eq!(err.trim().lines().count(), 1, "{err}");
-
-    let zero = dir.path().join("zero.toml");
-    std::fs::write(
-        &zero,
-        "[[links]]\na = 0.0\nb = 0.0\nmass = 1.0\ninertia = 0.3\n",
-    )
-    .unwrap();
-    let (code, _, err) = spacearm(&[
-        "dynamics",
-        "--base",
-        "fixed",
-        "--model",
-        zero.to_str().unwrap(),
-        "--q",
-        "0",
-        "--qd",
-        "0",
-    ]);
-    assert_eq!(code, 2);
-    assert!(err.contains("links[0]") && err.contains("length"), "{err}");
-
-    let typo = dir.path().join("typo.toml");
-    std::fs::write(
-        &typo,
-        "[[links]]\na = 0.5\nb = 0.5\nmas = 4.0\ninertia = 0.3\n",
-    )
-    .unwrap();
-    let (code, _, err) = spacearm(&[
-        "dynamics",
-        "--base",
-        "fixed",
-        "--model",
-        typo.to_str().unwrap(),
-        "--q",
-        "0",
-        "--qd",
-        "0",
-    ]);
-    assert_eq!(code, 2);
-    assert!(err.contains("typo.toml:4") && err.contains("mas"), "{err}");
-
-    let word = dir.path().join("word.toml");
-    std::fs::write(
-        &word,
-        "[[links]]\na = 0.5\nb = \"long\"\nmass = 4.0\ninertia = 0.3\n",
-    )
-    .unwrap();
-    let (code, _, err) = spacearm(&[
-        "dynamics",
-        "--base",
-        "fixed",
-        "--model",
-        word.to_str().unwrap(),
-        "--q",
-        "0",
-        "--qd",
-        "0",
-    ]);
-    assert_eq!(code, 2);
-    assert!(
-        err.contains("word.toml:3") && err.contains("links[0].b"),
-        "{err}"
-    );
+    // Bad model files: (file name, contents, fixed-base coordinates, what the one-line error names).
+    let one_link = "[[links]]\na = 0.5\nb = 0.5\nmass = 4.0\ninertia = 0.3\n";
+    let cases: [(&str, String, usize, &[&str]); 4] = [
+        (
+            "bad.toml",
+            format!("{one_link}[[links]]\na = 0.5\nb = 0.5\nmass = -3.0\ninertia = 0.25\n"),
+            2,
+            &["links[1].mass", "positive"],
+        ),
+        (
+            "zero.toml",
+            "[[links]]\na = 0.0\nb = 0.0\nmass = 1.0\ninertia = 0.3\n".into(),
+            1,
+            &["links[0]", "length"],
+        ),
+        (
+            "typo.toml",
+            one_link.replace("mass", "mas"),
+            1,
+            &["typo.toml:4", "mas"],
+        ),
+        (
+            "word.toml",
+            one_link.replace("b = 0.5", "b = \"long\""),
+            1,
+            &["word.toml:3", "links[0].b"],
+        ),
+    ];
+    for (name, text, nq, expect) in cases {
+        let file = dir.path().join(name);
+        std::fs::write(&file, text).unwrap();
+        let zeros = vec!["0"; nq];
+        let mut args = vec![
+            "dynamics",
+            "--base",
+            "fixed",
+            "--model",
+            file.to_str().unwrap(),
+            "--q",
+        ];
+        args.extend(&zeros);
+        args.push("--qd");
+        args.extend(&zeros);
+        let (code, _, err) = spacearm(&args);
+        assert_eq!(code, 2, "{name}");
+        assert_eq!(err.trim().lines().count(), 1, "{name}: {err}");
+        for e in expect {
+            assert!(err.contains(e), "{name}: expected {e:?} in {err}");
+        }
+    }
 
     let (code, _, err) = spacearm(&[
         "dynamics",

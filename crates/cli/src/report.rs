@@ -29,6 +29,11 @@ fn list(v: &[f64], digits: usize) -> String {
         .join(" / ")
 }
 
+/// Text for a Markdown table cell: a literal `|` (as in |e|) would end the cell.
+fn cell(text: &str) -> String {
+    text.replace('|', "\\|")
+}
+
 fn worst(v: &[f64]) -> f64 {
     v.iter().fold(0.0, |m, x| m.max(*x))
 }
@@ -44,6 +49,39 @@ fn verdict(holds: bool) -> &'static str {
         "**does not hold**"
     }
 }
+
+/// The report as one self-contained HTML page (same content as the Markdown, styled), for
+/// readers without a Markdown viewer. Figures stay beside it as PNG files.
+pub fn html(markdown: &str) -> String {
+    use pulldown_cmark::{Options, Parser, html::push_html};
+    let mut body = String::new();
+    push_html(&mut body, Parser::new_ext(markdown, Options::ENABLE_TABLES));
+    // Verdicts stand out: the Markdown marks them in bold.
+    let body = body
+        .replace(
+            "<strong>holds</strong>",
+            "<strong class=\"holds\">holds</strong>",
+        )
+        .replace(
+            "<strong>does not hold</strong>",
+            "<strong class=\"fails\">does not hold</strong>",
+        );
+    format!(
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+         <title>spacearm reproduce</title>\n<style>\n{STYLE}</style>\n</head>\n<body>\n<main>\n{body}</main>\n</body>\n</html>\n"
+    )
+}
+
+const STYLE: &str = "body { font-family: system-ui, -apple-system, 'Segoe UI', sans-serif; color: #222; background: #fafafa; margin: 0; }
+main { max-width: 1100px; margin: 0 auto; padding: 1.5rem 2rem 4rem; background: #fff; line-height: 1.5; }
+h1 { font-size: 1.6rem; } h2 { margin-top: 2.5rem; border-bottom: 1px solid #ddd; } h3 { margin-top: 2rem; }
+table { border-collapse: collapse; margin: 1rem 0; font-size: 0.9rem; }
+th, td { border: 1px solid #ddd; padding: 0.35rem 0.6rem; vertical-align: top; }
+th { background: #f0f0f0; } tr:nth-child(even) td { background: #fbfbfb; }
+code { background: #f3f3f3; padding: 0 0.2rem; border-radius: 3px; }
+img { max-width: 100%; height: auto; display: block; margin: 0.5rem 0 1rem; border: 1px solid #eee; }
+.holds { color: #1a7f37; } .fails { color: #c62828; }
+";
 
 pub fn markdown(inp: &Inputs) -> String {
     let mut s = String::new();
@@ -74,9 +112,9 @@ pub fn markdown(inp: &Inputs) -> String {
             w,
             "| {} | {} | {} | {} |",
             c.id,
-            c.statement,
+            cell(c.statement),
             verdict(c.holds),
-            c.evidence
+            cell(&c.evidence)
         );
     }
     let _ = writeln!(w);
@@ -328,14 +366,17 @@ fn ablation(w: &mut String, inp: &Inputs) {
                     worst(&s.final_joint_error),
                     if c3 == Some(true) { "holds" } else { "fails" },
                     if c3 != default_c3 { "**yes**" } else { "no" },
-                    v.note
+                    cell(v.note)
                 );
             }
             Err(e) => {
                 let _ = writeln!(
                     w,
-                    "| `{}` | `{}` | run failed: {e} | | | | {} |",
-                    v.option, v.value, v.note
+                    "| `{}` | `{}` | run failed: {} | | | | {} |",
+                    v.option,
+                    v.value,
+                    cell(e),
+                    cell(v.note)
                 );
             }
         }

@@ -192,6 +192,8 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
             beyond: &beyond,
             beyond_figures: &beyond_figures,
         });
+        std::fs::write(dir.join("report.html"), report::html(&md))
+            .context("cannot write report.html")?;
         std::fs::write(dir.join("report.md"), md).context("cannot write report.md")?;
         Ok(())
     })?;

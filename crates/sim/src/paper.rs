@@ -163,7 +163,7 @@ pub struct PaperResults<'a> {
 /// Judge the paper's conclusions from the numbers, each with its threshold in the evidence.
 pub fn judge(r: &PaperResults) -> Vec<Claim> {
     let tol = format!(
-        "threshold: RMS and final (mean |e| over the last second) joint error <= {TRACK_TOLERANCE} rad on every joint"
+        "Threshold: RMS and final (mean |e| over the last second) joint error <= {TRACK_TOLERANCE} rad on every joint"
     );
     let (c1, e1) = tracks_well(r.pid_ground);
     let (g3, eg3) = tracks_well(r.fuzzy_ground);

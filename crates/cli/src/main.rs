@@ -28,7 +28,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run the paper's section 4: figures, summary.json and report.md.
+    /// Run the paper's section 4: figures, summary.json, report.md and report.html.
     Reproduce(reproduce::ReproduceArgs),
     /// Run one scenario file: CSV, resolved scenario, summary.json, figures.
     Simulate(simulate::SimulateArgs),
@@ -49,6 +49,11 @@ fn main() -> ExitCode {
                 // --help and --version go to stdout and succeed.
                 let _ = err.print();
                 return ExitCode::SUCCESS;
+            }
+            if err.kind() == clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                // `spacearm` alone (or a command group alone): the help is the useful answer.
+                let _ = err.print();
+                return ExitCode::from(2);
             }
             // One line naming the argument and what was expected; the usage block is noise here.
             let rendered = err.render().to_string();

@@ -414,14 +414,17 @@ fn beyond(w: &mut String, inp: &Inputs) {
          are linear in g) and the estimate ĝ, started at 9.8 m/s², follows dĝ/dt = γ·φ(q)ᵀ(ė + λe) \
          (γ = 10, λ = 5/s). It knows the arm's geometry and masses, as the paper's gravity-compensated PID \
          does, but not the local gravity.\n\n\
+         **Task-space tracking on the drifting base** (`ik.mode = \"generalized-jacobian\"`): compare its RMS \
+         task error with fig13-fuzzy-space's in the cases table, where the joints track just as well but \
+         the references assume the base stays put.\n\n\
          **Ground-to-orbit release** (`[release] at = 10.0`): the arm tracks the circle bolted to the ground \
          (g = 9.8 m/s²) for 10 s, is released into orbit on the free-floating base (at rest, joint 1 where it \
          was) and tracks for 10 s more; the controller keeps its state.\n"
     );
     let _ = writeln!(
         w,
-        "| run | RMS e before 10 s | RMS e after 10 s | max abs e after 10 s | final e (rad) | final ĝ (m/s²) |\n\
-         | --- | --- | --- | --- | --- | --- |"
+        "| run | RMS e, 0–10 s | RMS e, 10–20 s | max abs e, 10–20 s | final e (rad) | RMS task error (m) | final ĝ (m/s²) |\n\
+         | --- | --- | --- | --- | --- | --- | --- |"
     );
     for r in inp.beyond {
         let released = r.case.release.is_some();
@@ -434,7 +437,7 @@ fn beyond(w: &mut String, inp: &Inputs) {
             .map_or("-".to_string(), |g| format!("{g:.3}"));
         let _ = writeln!(
             w,
-            "| {} | {before:.4} | {} | {} | {} | {g} |",
+            "| {} | {before:.4} | {} | {} | {} | {:.4} | {g} |",
             r.case.name,
             if released {
                 format!("{after:.4}")
@@ -447,6 +450,7 @@ fn beyond(w: &mut String, inp: &Inputs) {
                 "-".into()
             },
             list(&r.metrics.final_joint_error, 4),
+            r.metrics.rms_task_error,
         );
     }
     let _ = writeln!(

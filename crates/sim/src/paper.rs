@@ -376,7 +376,8 @@ pub fn gravity_load(case: &crate::scenario::Case) -> Result<Vec<f64>, crate::Sim
 }
 
 /// Runs beyond the paper, shown after its results: a PID whose gravity compensation learns g,
-/// on the ground and in orbit, and three controllers carried through a ground-to-orbit release
+/// on the ground and in orbit; task-space tracking on the drifting base through the generalized
+/// Jacobian; and three controllers carried through a ground-to-orbit release
 /// (10 s bolted down, then 10 s free-floating, one run each).
 pub fn beyond_cases() -> Vec<Scenario> {
     let adaptive = ControllerSpec {
@@ -405,6 +406,17 @@ pub fn beyond_cases() -> Vec<Scenario> {
             None,
             adaptive.clone(),
         ),
+        {
+            let mut s = scenario(
+                "beyond-orbit-task-space",
+                "The paper's fuzzy PID in orbit with references through the generalized Jacobian (end effector on the circle in the inertial frame)",
+                BaseKind::Free,
+                None,
+                fuzzy_pid(),
+            );
+            s.ik.mode = IkModeSpec::GeneralizedJacobian;
+            s
+        },
         released(scenario(
             "beyond-release-pid",
             "Ground to orbit in one run: the paper's PID with its fixed 9.8 m/s² model, released at 10 s",

@@ -352,35 +352,28 @@ fn draw_all(system: &FuzzySystem, engine: &Engine, dir: &Path, grid: usize) -> a
             })
             .collect()
     };
-    for (i, v) in system.inputs.iter().enumerate() {
+    // Every input, and the outputs of a Mamdani system (Sugeno outputs are not fuzzy sets).
+    let outputs: &[spacearm_fuzzy::OutputVariable] = match system.system_type {
+        SystemType::Mamdani => &system.outputs,
+        SystemType::Sugeno => &[],
+    };
+    let inputs = system.inputs.iter().map(|v| (&v.name, v.range, &v.terms));
+    let outputs = outputs.iter().map(|v| (&v.name, v.range, &v.terms));
+    let charts = (inputs.enumerate().map(|(k, v)| ("Input", "input", k, v)))
+        .chain(outputs.enumerate().map(|(k, v)| ("Output", "output", k, v)));
+    for (kind, prefix, k, (name, range, terms)) in charts {
         let spec = MfChart {
-            title: format!("Input {}: {}", i + 1, v.name),
-            axis: v.name.clone(),
-            range: v.range,
-            terms: mf_terms(&v.name, &v.terms)?,
+            title: format!("{kind} {}: {name}", k + 1),
+            axis: name.clone(),
+            range,
+            terms: mf_terms(name, terms)?,
         };
         both!(
             dir,
-            format!("input{}_{}", i + 1, slug(&v.name)),
+            format!("{prefix}{}_{}", k + 1, slug(name)),
             mf_chart,
             &spec
         );
-    }
-    if system.system_type == SystemType::Mamdani {
-        for (k, v) in system.outputs.iter().enumerate() {
-            let spec = MfChart {
-                title: format!("Output {}: {}", k + 1, v.name),
-                axis: v.name.clone(),
-                range: v.range,
-                terms: mf_terms(&v.name, &v.terms)?,
-            };
-            both!(
-                dir,
-                format!("output{}_{}", k + 1, slug(&v.name)),
-                mf_chart,
-                &spec
-            );
-        }
     }
 
     let mid: Vec<f64> = system

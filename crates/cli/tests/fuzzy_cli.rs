@@ -306,3 +306,28 @@ fn plot_writes_png_and_svg_and_replaces_the_folder_only_on_success() {
         vec!["bad.fis".to_string(), "charts".to_string()]
     );
 }
+
+#[test]
+fn eval_into_a_reader_that_stops_early_ends_quietly() {
+    use std::io::{BufRead, BufReader};
+    let dir = tempfile::tempdir().unwrap();
+    let inputs = dir.path().join("many.txt");
+    // Far more output than a pipe buffers, so the child is still writing when we hang up.
+    std::fs::write(&inputs, "0.3 -1.2\n".repeat(100_000)).unwrap();
+    let p = preset();
+    let mut child = Command::new(BIN)
+        .args(["fuzzy", "eval", p.to_str().unwrap()])
+        .args(["--inputs", inputs.to_str().unwrap()])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut first)
+        .unwrap();
+    assert_eq!(first, "dKp,dKi,dKd\n");
+    let o = child.wait_with_output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(stderr(&o), "", "a closed pipe is not an error to report");
+}

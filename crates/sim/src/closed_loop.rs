@@ -204,13 +204,24 @@ pub fn simulate_with_release<C: Controller>(
         }
         stage.ode.set_torque(&tau)?;
         let t1 = reference.t[k + 1];
+        // A finite state that fails inside one step means the stages blew up: say so in
+        // control terms, not as the linear-algebra symptom alone.
+        let blew_up = |e: &dyn std::fmt::Display| {
+            diverged(
+                t,
+                format!(
+                    "the plant could not be integrated to t = {t1} s under torque {tau:?} N·m \
+                     ({e}); the closed loop is unstable at this control period or these gains"
+                ),
+            )
+        };
         match &mut stage.stepper {
             Stepper::Rk4(rk, sub) => rk
                 .integrate(&mut stage.ode, t, &mut x, t1, *sub)
-                .map_err(|e| diverged(t, e))?,
+                .map_err(|e| blew_up(&e))?,
             Stepper::Dp(dp) => {
                 dp.integrate(&mut stage.ode, t, &mut x, t1)
-                    .map_err(|e| diverged(t, e))?;
+                    .map_err(|e| blew_up(&e))?;
             }
         }
         if let Some(bad) = x.iter().find(|v| !v.is_finite()) {

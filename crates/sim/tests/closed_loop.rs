@@ -417,3 +417,28 @@ fn release_into_orbit_keeps_the_ground_run_until_then_and_conserves_momentum_aft
     // Released while moving and pushing on its base, the spacecraft does move.
     assert!(rec.base_angle.last().unwrap().abs() > 1e-3);
 }
+
+#[test]
+fn a_sampled_loop_past_its_stability_limit_stops_with_a_reason_in_control_terms() {
+    // A PD on an inertia m sampled with zero-order hold stays stable only while
+    // kp·dt²/m is of order one; kp = 1e9 at dt = 0.01 s puts it near 1e5.
+    let scenario: Scenario = toml::from_str(
+        "[plant]\nbase = \"fixed\"\n\n[controller]\nkind = \"pid-gravity\"\n\
+         kp = 1e9\nki = 0.0\nkd = 50.0\ngravity_model_g = 9.8\n",
+    )
+    .unwrap();
+    let err = build(&scenario).run().unwrap_err();
+    let text = err.to_string();
+    match err {
+        spacearm_sim::SimError::Diverged { t, .. } => assert!(t < 1.0, "{text}"),
+        other => panic!("expected a divergence, got {other}"),
+    }
+    assert!(text.contains("unstable"), "{text}");
+    // Two orders of magnitude lower the same loop runs to the end.
+    let fine: Scenario = toml::from_str(
+        "[plant]\nbase = \"fixed\"\n\n[controller]\nkind = \"pid-gravity\"\n\
+         kp = 1e4\nki = 0.0\nkd = 50.0\ngravity_model_g = 9.8\n",
+    )
+    .unwrap();
+    assert!(build(&fine).run().is_ok());
+}

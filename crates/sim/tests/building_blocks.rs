@@ -1,0 +1,357 @@
+//! The pieces a closed loop is made of, each against mathematics it must satisfy: the task
+//! paths against their closed forms and their own derivatives, the spline's exactness and order,
+//! the PID's sums, gravity compensation against the potential energy, the metrics on signals
+//! whose RMS and mean are known.
+
+use nalgebra::Vector2;
+use proptest::prelude::*;
+use spacearm_model::{Model, Mount};
+use spacearm_sim::Metrics;
+use spacearm_sim::controller::{Command, Controller, ErrorRate, GravityModel, Measurement, Pid};
+use spacearm_sim::record::Record;
+use spacearm_sim::trajectory::{Samples, Trajectory};
+
+/// Central difference of the position: what the reported velocity must agree with.
+fn fd_velocity(path: &Trajectory, t: f64) -> Vector2<f64> {
+    let h = 1e-6;
+    (path.sample(t + h).p - path.sample(t - h).p) / (2.0 * h)
+}
+
+fn circle(period: f64, phase: f64) -> Trajectory {
+    Trajectory::Circle {
+        center: Vector2::new(0.85, -0.1),
+        radius: 0.28,
+        period,
+        phase,
+    }
+}
+
+#[test]
+fn the_paper_circle_is_eq_9() {
+    let path = Trajectory::paper_circle();
+    for t in [0.0, 1.3, 2.5, 7.77, 10.0] {
+        let w = std::f64::consts::PI / 5.0;
+        let s = path.sample(t);
+        let want = Vector2::new(0.85 + 0.28 * (w * t).cos(), 0.28 * (w * t).sin());
+        assert!((s.p - want).norm() < 1e-15, "t = {t}");
+    }
+}
+
+proptest! {
+    #[test]
+    fn circles_stay_on_their_circle_and_report_their_own_derivative(
+        t in -20.0..20.0f64,
+        period in prop_oneof![2.0..30.0f64, -30.0..-2.0f64],
+        phase in -3.2..3.2f64,
+    ) {
+        let path = circle(period, phase);
+        let s = path.sample(t);
+        let c = Vector2::new(0.85, -0.1);
+        let r = s.p - c;
+        prop_assert!((r.norm() - 0.28).abs() < 1e-12);
+        prop_assert!((s.v - fd_velocity(&path, t)).norm() < 1e-7);
+        // Speed r·|ω|, tangent to the circle, turning with the sign of the period.
+        let w = std::f64::consts::TAU / period;
+        prop_assert!((s.v.norm() - 0.28 * w.abs()).abs() < 1e-12);
+        prop_assert!(r.dot(&s.v).abs() < 1e-12);
+        prop_assert!((r.perp(&s.v) > 0.0) == (period > 0.0));
+        prop_assert!((path.sample(t + period).p - s.p).norm() < 1e-12);
+    }
+
+    #[test]
+    fn quintic_moves_are_rest_to_rest_and_report_their_own_derivative(
+        from in (-1.0..1.0f64, -1.0..1.0f64),
+        to in (-1.0..1.0f64, -1.0..1.0f64),
+        start in 0.0..3.0f64,
+        duration in 0.5..5.0f64,
+        s in 0.001..0.999f64,
+    ) {
+        let (from, to) = (Vector2::new(from.0, from.1), Vector2::new(to.0, to.1));
+        let path = Trajectory::PointToPoint { from, to, start, duration };
+        let t = start + s * duration;
+        let d = (to - from).norm();
+        prop_assert!((path.sample(start).p - from).norm() < 1e-15);
+        prop_assert!((path.sample(start + duration).p - to).norm() < 1e-15);
+        for rest in [start - 1.0, start, start + duration, start + duration + 1.0] {
+            prop_assert!(path.sample(rest).v.norm() < 1e-15);
+        }
+        prop_assert!((path.sample(t).v - fd_velocity(&path, t)).norm() < 1e-7 * (1.0 + d));
+        // On the segment, moving forward, fastest at mid-time: 15/8 of the mean speed.
+        let p = path.sample(t).p;
+        prop_assert!(((p - from).norm() + (to - p).norm() - d).abs() < 1e-12);
+        prop_assert!(path.sample(t).v.dot(&(to - from)) >= 0.0);
+        let peak = path.sample(start + duration / 2.0).v.norm();
+        prop_assert!((peak - 15.0 / 8.0 * d / duration).abs() < 1e-12 * (1.0 + d));
+        prop_assert!(path.sample(t).v.norm() <= peak + 1e-12);
+    }
+}
+
+fn samples(rows: &[(f64, f64, f64)]) -> Trajectory {
+    Trajectory::Samples(Samples::new(rows, "test.csv").unwrap())
+}
+
+#[test]
+fn the_spline_passes_through_its_samples_and_reproduces_straight_lines() {
+    // Uneven spacing: Catmull–Rom tangents of a line are its slope, so the spline is the line.
+    let ts = [0.0, 0.3, 1.0, 1.1, 2.5, 4.0];
+    let line = |t: f64| Vector2::new(0.4 + 0.2 * t, -0.3 * t);
+    let rows: Vec<_> = ts.iter().map(|&t| (t, line(t).x, line(t).y)).collect();
+    let path = samples(&rows);
+    for &t in &ts[1..ts.len() - 1] {
+        assert!((path.sample(t).p - line(t)).norm() < 1e-15, "t = {t}");
+    }
+    for k in 0..=400 {
+        let t = 4.0 * k as f64 / 400.0;
+        let s = path.sample(t);
+        assert!((s.p - line(t)).norm() < 1e-14, "t = {t}");
+        if t > 0.0 && t < 4.0 {
+            assert!((s.v - Vector2::new(0.2, -0.3)).norm() < 1e-13, "t = {t}");
+        }
+    }
+    // Outside the samples the end effector rests at the end points.
+    assert_eq!(path.sample(-1.0).p, line(0.0));
+    assert_eq!(path.sample(9.0).p, line(4.0));
+    assert_eq!(path.sample(9.0).v, Vector2::zeros());
+}
+
+#[test]
+fn the_spline_is_continuously_differentiable_and_reports_its_own_derivative() {
+    let rows: Vec<_> = (0..12)
+        .map(|k| {
+            let t = k as f64 * 0.5 + 0.1 * (k as f64).sin();
+            (t, t.cos(), (2.0 * t).sin())
+        })
+        .collect();
+    let path = samples(&rows);
+    for pair in rows.windows(2) {
+        let mid = 0.5 * (pair[0].0 + pair[1].0);
+        assert!((path.sample(mid).v - fd_velocity(&path, mid)).norm() < 1e-7);
+    }
+    // C¹ at the knots: the velocity from both sides agrees.
+    for &(t, _, _) in &rows[1..rows.len() - 1] {
+        let h = 1e-9;
+        assert!((path.sample(t - h).v - path.sample(t + h).v).norm() < 1e-6);
+    }
+}
+
+#[test]
+fn the_spline_of_a_sampled_circle_converges_at_third_order_inside() {
+    // Interpolation error on the interior intervals (one-sided end tangents excluded).
+    let error = |n: usize| {
+        let path = circle(10.0, 0.0);
+        let h = 10.0 / n as f64;
+        let rows: Vec<_> = (0..=n)
+            .map(|k| {
+                let p = path.sample(k as f64 * h).p;
+                (k as f64 * h, p.x, p.y)
+            })
+            .collect();
+        let spline = samples(&rows);
+        (0..=1000)
+            .map(|k| h + (10.0 - 2.0 * h) * k as f64 / 1000.0)
+            .map(|t| (spline.sample(t).p - path.sample(t).p).norm())
+            .fold(0.0, f64::max)
+    };
+    let (coarse, fine) = (error(40), error(80));
+    let order = (coarse / fine).log2();
+    assert!(order > 2.8, "order {order} ({coarse:e} -> {fine:e})");
+}
+
+#[test]
+fn bad_samples_name_their_row() {
+    let err = |rows: &[(f64, f64, f64)]| Samples::new(rows, "path.csv").unwrap_err().to_string();
+    assert!(err(&[(0.0, 0.0, 0.0)]).contains("at least 2"));
+    let e = err(&[(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (1.0, 1.0, 0.0)]);
+    assert!(
+        e.contains("path.csv row 3") && e.contains("does not increase"),
+        "{e}"
+    );
+    let e = err(&[(0.0, 0.0, 0.0), (1.0, f64::NAN, 0.0)]);
+    assert!(
+        e.contains("path.csv row 2") && e.contains("not finite"),
+        "{e}"
+    );
+}
+
+// ---------------------------------------------------------------- controllers
+
+/// Run `controller` for `samples` samples of period dt against a fixed measurement generator.
+fn run_controller<C: Controller>(
+    controller: &C,
+    dt: f64,
+    samples: usize,
+    measure: impl Fn(f64) -> ([f64; 2], [f64; 2], [f64; 2], [f64; 2]),
+) -> Vec<[f64; 2]> {
+    let mut state = controller.new_state();
+    let (mut tau, mut kp, mut ki, mut kd) = ([0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2]);
+    (0..samples)
+        .map(|k| {
+            let t = k as f64 * dt;
+            let (q_des, qd_des, q, qd) = measure(t);
+            let m = Measurement {
+                t,
+                dt,
+                q_des: &q_des,
+                qd_des: &qd_des,
+                q: &q,
+                qd: &qd,
+            };
+            let mut cmd = Command {
+                tau: &mut tau,
+                kp: &mut kp,
+                ki: &mut ki,
+                kd: &mut kd,
+            };
+            controller.update(&mut state, &m, &mut cmd).unwrap();
+            tau
+        })
+        .collect()
+}
+
+fn pid(kp: f64, ki: f64, kd: f64, derivative: ErrorRate, gravity: Option<GravityModel>) -> Pid {
+    Pid {
+        kp: vec![kp; 2],
+        ki: vec![ki; 2],
+        kd: vec![kd; 2],
+        derivative,
+        gravity,
+    }
+}
+
+#[test]
+fn pid_on_a_constant_error_integrates_by_the_rectangle_rule() {
+    let (e, dt) = ([0.2, -0.05], 0.01);
+    let c = pid(250.0, 3.0, 50.0, ErrorRate::Rate, None);
+    let tau = run_controller(&c, dt, 200, |_| (e, [0.0; 2], [0.0; 2], [0.0; 2]));
+    for (k, t) in tau.iter().enumerate() {
+        for j in 0..2 {
+            // The current sample is included: after k + 1 samples ∫e = (k + 1)·e·dt.
+            let want = 250.0 * e[j] + 3.0 * e[j] * dt * (k + 1) as f64;
+            assert!((t[j] - want).abs() < 1e-12 * want.abs().max(1.0), "k = {k}");
+        }
+    }
+}
+
+#[test]
+fn the_two_error_rates_agree_on_a_ramp() {
+    // e(t) = a·t: the measured rate is a; the backward difference is exactly a after one sample.
+    let a = [0.3, -1.1];
+    let measure = |t: f64| ([a[0] * t, a[1] * t], a, [0.0; 2], [0.0; 2]);
+    let kd_only = |rate| pid(0.0, 0.0, 2.0, rate, None);
+    let by_rate = run_controller(&kd_only(ErrorRate::Rate), 0.01, 50, measure);
+    let by_difference = run_controller(&kd_only(ErrorRate::Difference), 0.01, 50, measure);
+    assert_eq!(
+        by_difference[0],
+        [0.0, 0.0],
+        "no previous sample at the first"
+    );
+    for k in 1..50 {
+        for j in 0..2 {
+            assert!((by_rate[k][j] - 2.0 * a[j]).abs() < 1e-15);
+            assert!((by_difference[k][j] - 2.0 * a[j]).abs() < 1e-9, "k = {k}");
+        }
+    }
+}
+
+proptest! {
+    #[test]
+    fn gravity_compensation_is_the_gradient_of_the_potential_and_linear_in_g(
+        q1 in -3.2..3.2f64,
+        q2 in -3.2..3.2f64,
+        g in 0.0..12.0f64,
+    ) {
+        let plant = Model::paper_table4(Mount::Fixed { g });
+        let c = pid(0.0, 0.0, 0.0, ErrorRate::Rate, Some(GravityModel::new(&plant, g).unwrap()));
+        let q = [q1, q2];
+        let tau = run_controller(&c, 0.01, 1, |_| (q, [0.0; 2], q, [0.0; 2]))[0];
+        // τ holds the arm still, so it must equal ∂V/∂q.
+        let mut d = plant.data();
+        let h = 1e-6;
+        for j in 0..2 {
+            let (mut up, mut down) = (q, q);
+            up[j] += h;
+            down[j] -= h;
+            let dv = (plant.potential_energy(&mut d, &up).unwrap()
+                - plant.potential_energy(&mut d, &down).unwrap())
+                / (2.0 * h);
+            prop_assert!((tau[j] - dv).abs() < 1e-6 * (1.0 + dv.abs()), "{} vs {dv}", tau[j]);
+        }
+        // A model of any other gravity scales the same torques.
+        let unit = pid(0.0, 0.0, 0.0, ErrorRate::Rate, Some(GravityModel::new(&plant, 1.0).unwrap()));
+        let tau1 = run_controller(&unit, 0.01, 1, |_| (q, [0.0; 2], q, [0.0; 2]))[0];
+        for j in 0..2 {
+            prop_assert!((tau[j] - g * tau1[j]).abs() < 1e-12 * (1.0 + tau[j].abs()));
+        }
+    }
+}
+
+#[test]
+fn a_ground_model_on_a_free_floating_plant_still_compensates_its_own_gravity() {
+    // The paper's point: the model knows nothing of orbit, so it pushes with the ground's G(q).
+    let ground = Model::paper_table4(Mount::Fixed { g: 9.8 });
+    let orbit = Model::paper_table4(Mount::FreeFloating);
+    let q = [0.4, -1.0];
+    let run = |plant: &Model| {
+        let c = pid(
+            0.0,
+            0.0,
+            0.0,
+            ErrorRate::Rate,
+            Some(GravityModel::new(plant, 9.8).unwrap()),
+        );
+        run_controller(&c, 0.01, 1, |_| (q, [0.0; 2], q, [0.0; 2]))[0]
+    };
+    assert_eq!(run(&ground), run(&orbit));
+    assert!(run(&orbit)[0].abs() > 1.0);
+}
+
+// ---------------------------------------------------------------- metrics
+
+fn record(t: &[f64], e: impl Fn(f64) -> [f64; 2], task: impl Fn(f64) -> [f64; 2]) -> Record {
+    let mut rec = Record::with_capacity(2, t.len(), false);
+    for &t in t {
+        rec.t.push(t);
+        let e = e(t);
+        for j in 0..2 {
+            rec.q_des[j].push(e[j]);
+            rec.q[j].push(0.0);
+            rec.e[j].push(e[j]);
+            rec.tau[j].push(100.0 * e[j]);
+            rec.kp[j].push(250.0);
+            rec.ki[j].push(1.0);
+            rec.kd[j].push(50.0);
+        }
+        let p = task(t);
+        rec.x_des.push(p[0]);
+        rec.y_des.push(p[1]);
+        rec.x.push(0.0);
+        rec.y.push(0.0);
+    }
+    rec
+}
+
+#[test]
+fn metrics_of_signals_with_known_rms_maximum_and_final_mean() {
+    // 10 s at 0.01 s; a sine over whole periods has RMS A/√2 (sampled: exactly A·√(500/1001)).
+    let t: Vec<f64> = (0..=1000).map(|k| k as f64 * 0.01).collect();
+    let w = std::f64::consts::TAU / 2.0;
+    let rec = record(
+        &t,
+        |t| [0.3 * (w * t).sin(), if t >= 9.0 { -0.02 } else { 0.5 }],
+        |_| [0.3, 0.4],
+    );
+    let m = Metrics::of(&rec);
+    assert!((m.rms_joint_error[0] - 0.3 * (500.0f64 / 1001.0).sqrt()).abs() < 1e-12);
+    assert!((m.max_joint_error[0] - 0.3).abs() < 1e-12);
+    assert!((m.max_joint_error[1] - 0.5).abs() < 1e-15);
+    // The final window is the last second, samples at 9.00 … 10.00 included.
+    assert!((m.final_joint_error[1] - 0.02).abs() < 1e-15);
+    assert!(
+        (m.rms_torque[1] - 100.0 * ((900.0 * 0.25 + 101.0 * 4e-4) / 1001.0f64).sqrt()).abs() < 1e-9
+    );
+    assert!((m.max_abs_torque[0] - 30.0).abs() < 1e-9);
+    // The task error is a distance: the 3-4-5 triangle.
+    assert!((m.rms_task_error - 0.5).abs() < 1e-15 && (m.final_task_error - 0.5).abs() < 1e-15);
+    assert_eq!(m.kp_range[0], [250.0, 250.0]);
+    assert_eq!(m.base_displacement, None);
+}

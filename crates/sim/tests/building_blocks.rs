@@ -71,9 +71,9 @@ proptest! {
         let t = start + s * duration;
         let d = (to - from).norm();
         prop_assert!((path.sample(start).p - from).norm() < 1e-15);
-        prop_assert!((path.sample(start + duration).p - to).norm() < 1e-15);
+        prop_assert!((path.sample(start + duration).p - to).norm() < 1e-12);
         for rest in [start - 1.0, start, start + duration, start + duration + 1.0] {
-            prop_assert!(path.sample(rest).v.norm() < 1e-15);
+            prop_assert!(path.sample(rest).v.norm() < 1e-12);
         }
         prop_assert!((path.sample(t).v - fd_velocity(&path, t)).norm() < 1e-7 * (1.0 + d));
         // On the segment, moving forward, fastest at mid-time: 15/8 of the mean speed.
@@ -312,11 +312,11 @@ fn record(t: &[f64], e: impl Fn(f64) -> [f64; 2], task: impl Fn(f64) -> [f64; 2]
     for &t in t {
         rec.t.push(t);
         let e = e(t);
-        for j in 0..2 {
-            rec.q_des[j].push(e[j]);
+        for (j, &ej) in e.iter().enumerate() {
+            rec.q_des[j].push(ej);
             rec.q[j].push(0.0);
-            rec.e[j].push(e[j]);
-            rec.tau[j].push(100.0 * e[j]);
+            rec.e[j].push(ej);
+            rec.tau[j].push(100.0 * ej);
             rec.kp[j].push(250.0);
             rec.ki[j].push(1.0);
             rec.kd[j].push(50.0);

@@ -355,3 +355,55 @@ fn metrics_of_signals_with_known_rms_maximum_and_final_mean() {
     assert_eq!(m.kp_range[0], [250.0, 250.0]);
     assert_eq!(m.base_displacement, None);
 }
+
+// ---------------------------------------------------------------- verdicts
+
+#[test]
+fn each_claim_answers_to_its_own_numbers_and_to_no_others() {
+    use spacearm_sim::paper::{PaperResults, TRACK_TOLERANCE, judge};
+    let t: Vec<f64> = (0..=100).map(|k| k as f64 * 0.1).collect();
+    let base = Metrics::of(&record(&t, |_| [0.0; 2], |_| [0.0; 2]));
+    let with = |rms: f64, fin: f64, torque: f64| Metrics {
+        rms_joint_error: vec![rms; 2],
+        final_joint_error: vec![fin; 2],
+        rms_torque: vec![torque, torque / 3.0],
+        ..base.clone()
+    };
+    // A world in which the paper is right on every count.
+    let ideal = [
+        with(0.004, 0.001, 30.0), // PID, ground
+        with(0.12, 0.14, 2.0),    // PID, space: steady-state error
+        with(0.003, 0.001, 28.0), // fuzzy, ground
+        with(0.002, 0.001, 0.6),  // fuzzy, space
+        with(0.003, 0.001, 14.0), // fuzzy, g = 4.9
+        with(0.003, 0.001, 3.0),  // fuzzy, g = 1.0
+    ];
+    let failing = |m: &[Metrics; 6]| -> Vec<&'static str> {
+        let r = PaperResults {
+            pid_ground: &m[0],
+            pid_space: &m[1],
+            fuzzy_ground: &m[2],
+            fuzzy_space: &m[3],
+            fuzzy_g49: &m[4],
+            fuzzy_g10: &m[5],
+        };
+        let claims = judge(&r);
+        assert!(claims.iter().all(|c| !c.evidence.is_empty()));
+        claims.iter().filter(|c| !c.holds).map(|c| c.id).collect()
+    };
+    assert!(failing(&ideal).is_empty(), "{:?}", failing(&ideal));
+    let above = 1.5 * TRACK_TOLERANCE;
+    let cases: [(usize, Metrics, &str); 6] = [
+        (0, with(above, 0.001, 30.0), "C1"),
+        (1, with(0.12, 0.005, 2.0), "C2"),
+        (2, with(0.003, above, 28.0), "C3"),
+        (3, with(0.002, 0.001, 31.0), "C4"),
+        (4, with(0.003, 0.001, 29.0), "C5"),
+        (0, with(0.001, 0.001, 30.0), "C6"),
+    ];
+    for (slot, metrics, claim) in cases {
+        let mut world = ideal.clone();
+        world[slot] = metrics;
+        assert_eq!(failing(&world), vec![claim]);
+    }
+}

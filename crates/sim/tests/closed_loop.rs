@@ -442,3 +442,20 @@ fn a_sampled_loop_past_its_stability_limit_stops_with_a_reason_in_control_terms(
     .unwrap();
     assert!(build(&fine).run().is_ok());
 }
+
+#[test]
+fn a_zero_gain_floor_keeps_every_scheduled_gain_non_negative() {
+    use spacearm_sim::scenario::GainFloorSpec;
+    // Fig. 13 with the ground's gravity compensation: eq. (8) as written drives ki below zero.
+    let mut s = paper_case("fig13-fuzzy-space");
+    s.controller.gravity_model_g = Some(9.8);
+    let as_written = Metrics::of(&build(&s).run().unwrap());
+    assert!(as_written.ki_range[0][0] < 0.0, "{:?}", as_written.ki_range);
+    s.controller.fuzzy.as_mut().unwrap().gain_floor = GainFloorSpec::Zero;
+    let floored = Metrics::of(&build(&s).run().unwrap());
+    for range in [&floored.kp_range, &floored.ki_range, &floored.kd_range] {
+        assert!(range.iter().all(|r| r[0] >= 0.0), "{range:?}");
+    }
+    // The floor binds: ki sits at exactly zero for part of the run.
+    assert_eq!(floored.ki_range[0][0], 0.0);
+}

@@ -6,11 +6,15 @@ use common::spacearm;
 
 const PID_NO_GRAVITY: &str = "[plant]\nbase = \"fixed\"\n[controller]\nkind = \"pid\"\nki = 0.0\n";
 
+/// The table as a CSV reader sees it: an error message may hold commas inside its quotes.
 fn rows(path: &std::path::Path) -> Vec<Vec<String>> {
-    std::fs::read_to_string(path)
+    csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .from_path(path)
         .unwrap()
-        .lines()
-        .map(|l| l.split(',').map(String::from).collect())
+        .records()
+        .map(|r| r.unwrap().iter().map(String::from).collect())
         .collect()
 }
 
@@ -89,6 +93,7 @@ fn a_run_that_fails_is_a_row_and_a_key_that_always_fails_is_an_error() {
         "{:?}",
         table[1]
     );
+    assert_eq!(table[1].len(), error + 1, "the message is one quoted field");
     assert_eq!(table[2].len(), error + 1);
     assert!(table[2][error].is_empty());
 

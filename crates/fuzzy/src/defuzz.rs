@@ -1224,9 +1224,10 @@ mod chain_tests {
         Pseudo { mf, negate: false }
     }
 
-    /// Midpoint rule on 2·10⁵ cells of max_t min(α_t, μ_t(y)): independent of the closed forms
-    /// (its error, O(h²) at each kink, is below 1e-9 here).
-    fn brute_centroid(pseudo: &[Pseudo], levels: &[f64], lo: f64, hi: f64) -> Option<f64> {
+    /// Midpoint rule on 2·10⁵ cells of max_t min(α_t, μ_t(y)): independent of the closed forms.
+    /// Returns the centroid and the area. Its error is O(h²) at each kink in the area and the
+    /// moment, so on the centroid it grows as the area shrinks (a term barely fired).
+    fn brute_centroid(pseudo: &[Pseudo], levels: &[f64], lo: f64, hi: f64) -> Option<(f64, f64)> {
         let n = 200_000;
         let h = (hi - lo) / n as f64;
         let (mut a, mut m) = (0.0, 0.0);
@@ -1239,7 +1240,7 @@ mod chain_tests {
             a += v;
             m += v * y;
         }
-        (a > 0.0).then(|| m / a)
+        (a > 0.0).then(|| (m / a, a * h))
     }
 
     /// A chain of `n` terms starting at −3: each term rises, may hold a plateau, falls; the next
@@ -1298,7 +1299,10 @@ mod chain_tests {
             let exact = chain_centroid(&traps, &order, &levels);
             let brute = brute_centroid(&terms, &levels, lo, hi);
             match (exact, brute) {
-                (Some(e), Some(b)) => prop_assert!((e - b).abs() < 1e-8, "{e} vs {b}"),
+                (Some(e), Some((b, area))) => {
+                    let tol = 1e-8 + 1e-9 / area;
+                    prop_assert!((e - b).abs() < tol, "{e} vs {b} (area {area})")
+                }
                 (None, None) => {}
                 other => prop_assert!(false, "{other:?}"),
             }

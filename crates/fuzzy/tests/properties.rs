@@ -251,10 +251,17 @@ proptest! {
                 for k in 0..ya.len() {
                     let w = s.outputs[k].range[1] - s.outputs[k].range[0];
                     // mom/som/lom compare maxima exactly, so rounding of sum/probor can move
-                    // them across near-ties; only the integral methods are held to 1e-9.
+                    // them across near-ties; only the integral methods are held to 1e-9. The
+                    // sampled bisector is the first sample past half the area: the same
+                    // rounding can move it by one sample.
                     let d = &s.defuzz_method;
-                    if d == "centroid" || d == "bisector" || s.aggregation_method == "max" {
-                        prop_assert!((ya[k] - yb[k]).abs() <= 1e-9 * w, "{res} {x:?}: {} vs {}", ya[k], yb[k]);
+                    let exact_order = s.aggregation_method == "max";
+                    let tol = match res {
+                        Resolution::Matlab(n) if d == "bisector" && !exact_order => w / (n - 1) as f64,
+                        _ => 0.0,
+                    } + 1e-9 * w;
+                    if d == "centroid" || d == "bisector" || exact_order {
+                        prop_assert!((ya[k] - yb[k]).abs() <= tol, "{res} {x:?}: {} vs {}", ya[k], yb[k]);
                     }
                 }
             }

@@ -123,8 +123,7 @@ proptest! {
     }
 
     #[test]
-    fn generalized_jacobian_is_the_end_effector_velocity_at_zero_momentum((model, q, qd) in model_and_state()) {
-        prop_assume!(model.mount() == Mount::FreeFloating);
+    fn generalized_jacobian_is_the_end_effector_velocity_at_zero_momentum((model, q, qd) in with_state(model_on(Just(Mount::FreeFloating)))) {
         // Choose the base rates that cancel the momentum of the joint rates: H_b q̇_b = −H_bm q̇_m.
         let mut d = model.data();
         let m = model.mass_matrix(&mut d, &q).unwrap().clone();

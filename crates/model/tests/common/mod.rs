@@ -28,15 +28,22 @@ pub fn mount() -> impl Strategy<Value = Mount> {
     ]
 }
 
-/// A random model with 1–4 links on a random mount.
-pub fn model() -> impl Strategy<Value = Model> {
-    (base_body(), prop::collection::vec(link(), 1..=4), mount())
+/// A random model with 1–4 links on a mount drawn from `mount`.
+pub fn model_on(mount: impl Strategy<Value = Mount>) -> impl Strategy<Value = Model> {
+    (base_body(), prop::collection::vec(link(), 1..=4), mount)
         .prop_map(|(base, links, mount)| Model::new(Arm { base, links }, mount).unwrap())
 }
 
-/// A random model with a random state (q, q̇) of matching size.
-pub fn model_and_state() -> impl Strategy<Value = (Model, Vec<f64>, Vec<f64>)> {
-    model().prop_flat_map(|m| {
+/// A random model with 1–4 links on a random mount.
+pub fn model() -> impl Strategy<Value = Model> {
+    model_on(mount())
+}
+
+/// A model from `models` with a random state (q, q̇) of matching size.
+pub fn with_state(
+    models: impl Strategy<Value = Model>,
+) -> impl Strategy<Value = (Model, Vec<f64>, Vec<f64>)> {
+    models.prop_flat_map(|m| {
         let nq = m.nq();
         (
             Just(m),
@@ -44,6 +51,11 @@ pub fn model_and_state() -> impl Strategy<Value = (Model, Vec<f64>, Vec<f64>)> {
             prop::collection::vec(-2.0..2.0f64, nq),
         )
     })
+}
+
+/// A random model with a random state (q, q̇) of matching size.
+pub fn model_and_state() -> impl Strategy<Value = (Model, Vec<f64>, Vec<f64>)> {
+    with_state(model())
 }
 
 pub fn max_abs(v: impl IntoIterator<Item = f64>) -> f64 {

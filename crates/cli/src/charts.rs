@@ -294,6 +294,40 @@ pub fn bar_chart(
     write_figure(dir, file_stem, &Figure::new(title.to_string(), "", vec![p]))
 }
 
+/// One panel of [`series_chart`]: its y label and its `(label, values)` lines.
+pub struct SeriesPanel {
+    pub y_label: String,
+    pub lines: Vec<(String, Vec<f64>)>,
+}
+
+/// Series over a common, non-decreasing x (iterations of a tuner, say): one panel per entry,
+/// one line per series.
+pub fn series_chart(
+    dir: &Path,
+    file_stem: &str,
+    title: &str,
+    x_label: &str,
+    x: &[f64],
+    panels: &[SeriesPanel],
+) -> Result<Vec<String>> {
+    if x.is_empty() || panels.is_empty() {
+        bail!("chart {file_stem}: nothing to draw");
+    }
+    let panels = panels
+        .iter()
+        .map(|panel| {
+            let mut p = Panel::time(panel.y_label.clone());
+            p.x_label = x_label.to_string();
+            for (k, (label, y)) in panel.lines.iter().enumerate() {
+                p.lines
+                    .push(Line::time(x, y, run_colour(k), Stroke::Solid).label(label.clone()));
+            }
+            p
+        })
+        .collect();
+    write_figure(dir, file_stem, &Figure::new(title.to_string(), "", panels))
+}
+
 fn check_record(r: &Record, what: &str) -> Result<()> {
     if r.is_empty() {
         bail!("cannot chart {what}: the record has no samples");

@@ -54,3 +54,56 @@ pub fn finite_f64(s: &str) -> Result<f64, String> {
         Err(_) => Err(format!("expected a number, got {s:?}")),
     }
 }
+
+/// Set `key` (dotted, e.g. `controller.fuzzy.k2`) in a scenario table, creating intermediate
+/// tables; the scenario's own validation then judges the value.
+pub fn set_key(table: &mut toml::Table, key: &str, value: toml::Value) -> anyhow::Result<()> {
+    let mut parts: Vec<&str> = key.split('.').map(str::trim).collect();
+    let last = parts.pop().expect("a key has at least one part");
+    let mut t = table;
+    for (i, p) in parts.iter().enumerate() {
+        let entry = t
+            .entry(p.to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        t = entry
+            .as_table_mut()
+            .with_context(|| format!("{} is not a table in the scenario", parts[..=i].join(".")))?;
+    }
+    t.insert(last.to_string(), value);
+    Ok(())
+}
+
+/// The value at dotted `key` of a table, if every part exists.
+pub fn get_key<'a>(table: &'a toml::Table, key: &str) -> Option<&'a toml::Value> {
+    let mut parts = key.split('.').map(str::trim);
+    let mut v = table.get(parts.next()?)?;
+    for p in parts {
+        v = v.as_table()?.get(p)?;
+    }
+    Some(v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn set_creates_tables_and_refuses_to_descend_into_values() {
+        let mut t: toml::Table = toml::from_str("[plant]\nbase = \"fixed\"\n").unwrap();
+        set_key(&mut t, "controller.fuzzy.k2", toml::Value::Float(10.0)).unwrap();
+        assert_eq!(t["controller"]["fuzzy"]["k2"].as_float(), Some(10.0));
+        assert!(set_key(&mut t, "plant.base.x", toml::Value::Integer(1)).is_err());
+    }
+
+    #[test]
+    fn get_finds_what_set_wrote() {
+        let mut t = toml::Table::new();
+        set_key(&mut t, "controller.fuzzy.k2", toml::Value::Float(10.0)).unwrap();
+        assert_eq!(
+            get_key(&t, "controller.fuzzy.k2"),
+            Some(&toml::Value::Float(10.0))
+        );
+        assert_eq!(get_key(&t, "controller.fuzzy.k3"), None);
+        assert_eq!(get_key(&t, "controller.fuzzy.k2.x"), None);
+    }
+}

@@ -10,6 +10,7 @@ mod report;
 mod reproduce;
 mod simulate;
 mod sweep;
+mod tune;
 
 use std::process::ExitCode;
 
@@ -34,6 +35,8 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// Run one scenario over a grid of values of any of its keys.
     Sweep(sweep::SweepArgs),
+    /// Tune numeric scenario keys (gains, scalings) to minimise the worst cost over scenarios.
+    Tune(tune::TuneArgs),
     /// Print the dynamics of a model at one state as one JSON object.
     Dynamics(dynamics::DynamicsArgs),
     /// Fuzzy inference systems: evaluate and plot MATLAB .fis files.
@@ -76,6 +79,7 @@ fn main() -> ExitCode {
         Command::Reproduce(args) => reproduce::run(args),
         Command::Simulate(args) => simulate::run(args),
         Command::Sweep(args) => sweep::run(args),
+        Command::Tune(args) => tune::run(args),
         Command::Dynamics(args) => dynamics::run(args),
         Command::Fuzzy(cmd) => fuzzy_cmd::run(cmd),
     };

@@ -11,7 +11,7 @@ use spacearm_sim::Metrics;
 use spacearm_sim::scenario::Scenario;
 
 use crate::charts;
-use crate::load::{parse_toml, read_text};
+use crate::load::{parse_toml, read_text, set_key};
 use crate::output::{write_folder_atomically, write_json};
 use crate::simulate::{build_case, run_case};
 
@@ -88,26 +88,6 @@ fn parse_axis(spec: &str) -> anyhow::Result<Axis> {
     })
 }
 
-/// Set `key` (dotted) in `table`, creating intermediate tables.
-fn set(table: &mut toml::Table, key: &str, value: toml::Value) -> anyhow::Result<()> {
-    let mut parts: Vec<&str> = key.split('.').map(str::trim).collect();
-    let last = parts.pop().expect("a key has at least one part");
-    let mut t = table;
-    for (i, p) in parts.iter().enumerate() {
-        let entry = t
-            .entry(p.to_string())
-            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-        t = entry.as_table_mut().with_context(|| {
-            format!(
-                "--vary {key}: {} is not a table in the scenario",
-                parts[..=i].join(".")
-            )
-        })?;
-    }
-    t.insert(last.to_string(), value);
-    Ok(())
-}
-
 fn show(v: &toml::Value) -> String {
     match v {
         toml::Value::String(s) => s.clone(),
@@ -158,7 +138,8 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
             let outcome = (|| -> anyhow::Result<Metrics> {
                 let mut t = table.clone();
                 for (&i, a) in combo.iter().zip(&axes) {
-                    set(&mut t, &a.key, a.values[i].clone())?;
+                    set_key(&mut t, &a.key, a.values[i].clone())
+                        .with_context(|| format!("--vary {}", a.key))?;
                 }
                 let scenario: Scenario = serde_path_to_error::deserialize(toml::Value::Table(t))
                     .map_err(|e| anyhow::anyhow!("key {}: {}", e.path(), e.inner().message()))?;
@@ -345,13 +326,5 @@ mod tests {
         assert!(parse_axis("plant.g").is_err());
         assert!(parse_axis("=1").is_err());
         assert!(parse_axis("plant..g=1").is_err());
-    }
-
-    #[test]
-    fn set_creates_tables_and_refuses_to_descend_into_values() {
-        let mut t: toml::Table = toml::from_str("[plant]\nbase = \"fixed\"\n").unwrap();
-        set(&mut t, "controller.fuzzy.k2", toml::Value::Float(10.0)).unwrap();
-        assert_eq!(t["controller"]["fuzzy"]["k2"].as_float(), Some(10.0));
-        assert!(set(&mut t, "plant.base.x", toml::Value::Integer(1)).is_err());
     }
 }

@@ -11,6 +11,7 @@ pub mod record;
 pub mod reference;
 pub mod scenario;
 pub mod trajectory;
+pub mod tune;
 
 pub use error::SimError;
 pub use metrics::Metrics;

@@ -1,0 +1,477 @@
+//! `spacearm tune SCENARIO.toml [MORE.toml ...] --param KEY=LO..HI ...`: Nelder–Mead over any
+//! numeric scenario keys, minimising the worst cost over all the scenarios given, so that one
+//! set of gains must serve every environment (the ground and orbit, say).
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, bail};
+use clap::{Args, ValueEnum};
+use rayon::prelude::*;
+use serde_json::{Value, json};
+use spacearm_sim::Metrics;
+use spacearm_sim::scenario::{Case, Scenario};
+use spacearm_sim::tune::{Bounds, NelderMead, Simplex, Stop};
+
+use crate::charts;
+use crate::load::{get_key, parse_toml, read_text, set_key};
+use crate::output::{write_folder_atomically, write_json, write_scenario};
+use crate::simulate::{build_case, run_case};
+
+/// Most iterations one tuning run may ask for.
+const MAX_ITERATIONS: usize = 100_000;
+
+#[derive(Args, Debug)]
+pub struct TuneArgs {
+    /// Scenario files (TOML). Every parameter is set in every scenario; the cost is the worst
+    /// over them.
+    #[arg(required = true)]
+    scenarios: Vec<PathBuf>,
+    /// KEY=LO..HI: a numeric scenario key (dotted, e.g. controller.fuzzy.k2) and its bounds.
+    /// Tuning starts from the first scenario's value (clamped into the bounds). Repeat per key.
+    #[arg(long = "param", required = true, value_name = "KEY=LO..HI")]
+    params: Vec<String>,
+    /// What one run costs.
+    #[arg(long, value_enum, default_value_t = Cost::Rms)]
+    cost: Cost,
+    /// Weight on effort: adds W × the worst joint's RMS torque (N·m) to each run's cost.
+    #[arg(long, default_value_t = 0.0, value_parser = non_negative, allow_hyphen_values = true)]
+    effort: f64,
+    /// Most Nelder–Mead iterations.
+    #[arg(long, default_value_t = 200)]
+    iterations: usize,
+    /// Output folder (default: out/tune-<first scenario name>). Replaced only on success.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Skip the chart.
+    #[arg(long)]
+    no_plots: bool,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum Cost {
+    /// Worst joint's RMS tracking error, rad.
+    Rms,
+    /// Worst joint's mean |e| over the last second, rad.
+    Final,
+    /// RMS end-effector error, m.
+    Task,
+}
+
+impl Cost {
+    fn name(self) -> &'static str {
+        match self {
+            Cost::Rms => "worst-joint RMS joint error (rad)",
+            Cost::Final => "worst-joint mean |e| over the last second (rad)",
+            Cost::Task => "RMS task error (m)",
+        }
+    }
+}
+
+fn non_negative(s: &str) -> Result<f64, String> {
+    match crate::load::finite_f64(s)? {
+        v if v >= 0.0 => Ok(v),
+        v => Err(format!("expected a weight >= 0, got {v}")),
+    }
+}
+
+/// One tuned key and its bounds.
+#[derive(Debug, Clone, PartialEq)]
+struct Param {
+    key: String,
+    lo: f64,
+    hi: f64,
+}
+
+fn parse_param(spec: &str) -> anyhow::Result<Param> {
+    let usage = || format!("--param {spec}: expected KEY=LO..HI (e.g. controller.fuzzy.k2=0..60)");
+    let (key, range) = spec.split_once('=').with_context(usage)?;
+    let (lo, hi) = range.split_once("..").with_context(usage)?;
+    let key = key.trim();
+    if key.is_empty() || key.split('.').any(|k| k.trim().is_empty()) {
+        bail!("--param {spec}: the key must be a dotted path such as controller.kp");
+    }
+    let num = |v: &str| {
+        crate::load::finite_f64(v).map_err(|e| anyhow::anyhow!("--param {spec}: bound {e}"))
+    };
+    let (lo, hi) = (num(lo)?, num(hi)?);
+    if lo >= hi {
+        bail!("--param {spec}: expected LO < HI, got {lo}..{hi}");
+    }
+    Ok(Param {
+        key: key.to_string(),
+        lo,
+        hi,
+    })
+}
+
+fn worst(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m, x| m.max(*x))
+}
+
+/// A scenario file, as a table the parameters are written into.
+struct Source {
+    path: PathBuf,
+    table: toml::Table,
+    name: String,
+}
+
+impl Source {
+    fn load(path: &Path) -> anyhow::Result<Self> {
+        let text = read_text(path)?;
+        let scenario: Scenario = parse_toml(path, &text)?;
+        let table: toml::Table =
+            toml::from_str(&text).with_context(|| path.display().to_string())?;
+        let stem = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "scenario".into());
+        Ok(Source {
+            path: path.to_path_buf(),
+            table,
+            name: scenario.name_or(&stem),
+        })
+    }
+
+    /// The case with `x` written into the parameters' keys.
+    fn case(&self, params: &[Param], x: &[f64]) -> anyhow::Result<Case> {
+        let mut t = self.table.clone();
+        for (p, v) in params.iter().zip(x) {
+            set_key(&mut t, &p.key, toml::Value::Float(*v))
+                .with_context(|| format!("--param {}", p.key))?;
+        }
+        let scenario: Scenario =
+            serde_path_to_error::deserialize(toml::Value::Table(t)).map_err(|e| {
+                anyhow::anyhow!(
+                    "{}: key {}: {}",
+                    self.path.display(),
+                    e.path(),
+                    e.inner().message()
+                )
+            })?;
+        build_case(&self.path, scenario)
+    }
+}
+
+/// The parameter's value in a resolved scenario: a number, or a list of equal numbers (one
+/// per joint).
+fn start_value(case: &Case, key: &str) -> anyhow::Result<f64> {
+    let table = toml::Table::try_from(&case.resolved).context("serialising the scenario")?;
+    let v = get_key(&table, key)
+        .with_context(|| format!("--param {key}: the scenario has no such key"))?;
+    let num = |v: &toml::Value| v.as_float().or_else(|| v.as_integer().map(|i| i as f64));
+    match v {
+        toml::Value::Array(a) if !a.is_empty() => {
+            let first = num(&a[0]);
+            if a.iter().all(|x| num(x).is_some() && num(x) == first) {
+                Ok(first.unwrap_or(0.0))
+            } else {
+                bail!("--param {key}: the scenario holds {v}; tuning sets one value for all joints")
+            }
+        }
+        other => num(other).with_context(|| format!("--param {key}: {other} is not a number")),
+    }
+}
+
+/// One evaluated point: per-scenario metrics (or why the run failed) and the combined cost.
+struct Evaluation {
+    runs: Vec<Result<Metrics, String>>,
+    cost: f64,
+}
+
+fn evaluate(
+    sources: &[Source],
+    params: &[Param],
+    x: &[f64],
+    cost: Cost,
+    effort: f64,
+) -> Evaluation {
+    let runs: Vec<Result<Metrics, String>> = sources
+        .par_iter()
+        .map(|s| {
+            s.case(params, x)
+                .and_then(|case| Ok(Metrics::of(&run_case(&case)?)))
+                .map_err(|e| format!("{e:#}"))
+        })
+        .collect();
+    let one = |m: &Metrics| {
+        let error = match cost {
+            Cost::Rms => worst(&m.rms_joint_error),
+            Cost::Final => worst(&m.final_joint_error),
+            Cost::Task => m.rms_task_error,
+        };
+        error + effort * worst(&m.rms_torque)
+    };
+    // A run that fails (diverges) makes the point as bad as it gets.
+    let cost = runs
+        .iter()
+        .fold(0.0f64, |c, r| c.max(r.as_ref().map_or(f64::INFINITY, one)));
+    Evaluation { runs, cost }
+}
+
+pub fn run(args: TuneArgs) -> anyhow::Result<()> {
+    if args.iterations == 0 || args.iterations > MAX_ITERATIONS {
+        bail!(
+            "--iterations {}: expected 1 to {MAX_ITERATIONS}",
+            args.iterations
+        );
+    }
+    let params = args
+        .params
+        .iter()
+        .map(|s| parse_param(s))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    for (i, p) in params.iter().enumerate() {
+        if params[..i].iter().any(|q| q.key == p.key) {
+            bail!("--param {}: given twice", p.key);
+        }
+    }
+    let sources = args
+        .scenarios
+        .iter()
+        .map(|p| Source::load(p))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    // Start from the first scenario's own values; every scenario must accept every key.
+    let first = sources[0].case(&[], &[])?;
+    let x0 = params
+        .iter()
+        .map(|p| start_value(&first, &p.key))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let bounds = Bounds::new(
+        params.iter().map(|p| p.lo).collect(),
+        params.iter().map(|p| p.hi).collect(),
+    )
+    .map_err(|e| anyhow::anyhow!("--param: {e}"))?;
+    let mut x_start = x0.clone();
+    bounds.clamp(&mut x_start);
+    for s in &sources {
+        s.case(&params, &x_start)?;
+    }
+
+    let start = evaluate(&sources, &params, &x_start, args.cost, args.effort);
+    let solver = NelderMead {
+        max_iterations: args.iterations,
+        ..NelderMead::default()
+    };
+    let mut history: Vec<(usize, usize, f64, Vec<f64>)> = Vec::new();
+    let (mut failed, mut evaluations) = (0usize, 0usize);
+    let outcome = solver.minimize(
+        |x| {
+            evaluations += 1;
+            let e = evaluate(&sources, &params, x, args.cost, args.effort);
+            if e.runs.iter().any(|r| r.is_err()) {
+                failed += 1;
+            }
+            e.cost
+        },
+        &bounds,
+        &x_start,
+        |s: &Simplex| {
+            let (x, v) = s.best();
+            history.push((s.iterations, s.evaluations, v, x.to_vec()));
+        },
+    );
+    if !outcome.value.is_finite() {
+        let why = start
+            .runs
+            .iter()
+            .find_map(|r| r.as_ref().err().cloned())
+            .unwrap_or_default();
+        bail!(
+            "every point tried failed to run ({} evaluations); at the start: {why}",
+            evaluations
+        );
+    }
+    let best = evaluate(&sources, &params, &outcome.x, args.cost, args.effort);
+    let best_cases = sources
+        .iter()
+        .map(|s| s.case(&params, &outcome.x))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+
+    let dest = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(format!("tune-{}", sources[0].name)));
+    let report = Report {
+        sources: &sources,
+        params: &params,
+        cost: args.cost,
+        effort: args.effort,
+        x0: &x0,
+        x_start: &x_start,
+        start: &start,
+        x_best: &outcome.x,
+        best: &best,
+        stop: outcome.stop,
+        iterations: outcome.iterations,
+        evaluations: outcome.evaluations,
+        failed,
+        history: &history,
+    };
+    write_folder_atomically(&dest, |dir| report.write(dir, &best_cases, !args.no_plots))?;
+    let shown: Vec<String> = params
+        .iter()
+        .zip(&outcome.x)
+        .map(|(p, v)| format!("{} = {v:.6}", p.key))
+        .collect();
+    eprintln!(
+        "tune: cost {:.6} -> {:.6} in {} iterations ({}, {} runs of {} scenarios) at {} -> {}",
+        start.cost,
+        best.cost,
+        outcome.iterations,
+        match outcome.stop {
+            Stop::Converged => "converged",
+            Stop::MaxIterations => "iteration limit",
+        },
+        outcome.evaluations,
+        sources.len(),
+        shown.join(", "),
+        dest.display()
+    );
+    Ok(())
+}
+
+struct Report<'a> {
+    sources: &'a [Source],
+    params: &'a [Param],
+    cost: Cost,
+    effort: f64,
+    x0: &'a [f64],
+    x_start: &'a [f64],
+    start: &'a Evaluation,
+    x_best: &'a [f64],
+    best: &'a Evaluation,
+    stop: Stop,
+    iterations: usize,
+    evaluations: usize,
+    failed: usize,
+    history: &'a [(usize, usize, f64, Vec<f64>)],
+}
+
+impl Report<'_> {
+    fn point(&self, x: &[f64], e: &Evaluation) -> Value {
+        let values: serde_json::Map<String, Value> = self
+            .params
+            .iter()
+            .zip(x)
+            .map(|(p, v)| (p.key.clone(), json!(v)))
+            .collect();
+        let runs: Vec<Value> = self
+            .sources
+            .iter()
+            .zip(&e.runs)
+            .map(|(s, r)| match r {
+                Ok(m) => json!({"scenario": s.name, "metrics": m}),
+                Err(err) => json!({"scenario": s.name, "error": err}),
+            })
+            .collect();
+        json!({"values": values, "cost": finite_or_null(e.cost), "runs": runs})
+    }
+
+    fn write(&self, dir: &Path, best_cases: &[Case], plots: bool) -> anyhow::Result<()> {
+        let summary = json!({
+            "scenarios": self.sources.iter().map(|s| s.path.display().to_string()).collect::<Vec<_>>(),
+            "params": self.params.iter().zip(self.x0).zip(self.x_best).map(|((p, x0), xb)| json!({
+                "key": p.key, "lo": p.lo, "hi": p.hi, "scenario_value": x0, "best": xb,
+            })).collect::<Vec<_>>(),
+            "cost": {
+                "per_run": self.cost.name(),
+                "effort_weight": self.effort,
+                "combined": "maximum over the scenarios of (per-run cost + effort_weight x worst-joint RMS torque); a failed run costs infinity",
+            },
+            "start": self.point(self.x_start, self.start),
+            "best": self.point(self.x_best, self.best),
+            "stop": match self.stop { Stop::Converged => "converged", Stop::MaxIterations => "max-iterations" },
+            "iterations": self.iterations,
+            "evaluations": self.evaluations,
+            "evaluations_with_a_failed_run": self.failed,
+        });
+        write_json(&dir.join("tune.json"), &summary)?;
+
+        let mut csv = String::from("iteration,evaluations,cost");
+        for p in self.params {
+            csv.push(',');
+            csv.push_str(&p.key);
+        }
+        csv.push('\n');
+        for (it, ev, v, x) in self.history {
+            csv.push_str(&format!("{it},{ev},{v:?}"));
+            for v in x {
+                csv.push_str(&format!(",{v:?}"));
+            }
+            csv.push('\n');
+        }
+        std::fs::write(dir.join("history.csv"), csv).context("cannot write history.csv")?;
+
+        // The tuned scenarios, resolved: `spacearm simulate` on one reproduces its row.
+        let best_dir = dir.join("best");
+        std::fs::create_dir_all(&best_dir).context("cannot create best/")?;
+        for case in best_cases {
+            write_scenario(
+                &best_dir.join(format!("{}.toml", case.name)),
+                &case.resolved,
+            )?;
+        }
+
+        if plots {
+            let x: Vec<f64> = self.history.iter().map(|h| h.0 as f64).collect();
+            let mut panels = vec![charts::SeriesPanel {
+                y_label: "cost".into(),
+                lines: vec![(
+                    "best so far".into(),
+                    self.history.iter().map(|h| h.2).collect(),
+                )],
+            }];
+            for (i, p) in self.params.iter().enumerate() {
+                panels.push(charts::SeriesPanel {
+                    y_label: p.key.clone(),
+                    lines: vec![(
+                        "best vertex".into(),
+                        self.history.iter().map(|h| h.3[i]).collect(),
+                    )],
+                });
+            }
+            charts::series_chart(
+                dir,
+                "convergence",
+                &format!("Tuning: {}", self.cost.name()),
+                "iteration",
+                &x,
+                &panels,
+            )?;
+        }
+        Ok(())
+    }
+}
+
+fn finite_or_null(v: f64) -> Value {
+    if v.is_finite() { json!(v) } else { Value::Null }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn params_parse_bounds_and_refuse_nonsense() {
+        assert_eq!(
+            parse_param("controller.fuzzy.k2 = 0..60").unwrap(),
+            Param {
+                key: "controller.fuzzy.k2".into(),
+                lo: 0.0,
+                hi: 60.0
+            }
+        );
+        assert_eq!(parse_param("controller.kp=-5..1e3").unwrap().lo, -5.0);
+        for bad in [
+            "controller.kp",
+            "controller.kp=1",
+            "controller.kp=3..1",
+            "controller.kp=a..1",
+            "controller.kp=0..inf",
+            "=0..1",
+            "a..b=0..1",
+        ] {
+            assert!(parse_param(bad).is_err(), "{bad}");
+        }
+    }
+}

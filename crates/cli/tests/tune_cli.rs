@@ -1,0 +1,141 @@
+//! `spacearm tune` end to end: a tuning problem whose answer physics gives, the files it
+//! writes, and bad input.
+
+mod common;
+
+use common::spacearm;
+use serde_json::Value;
+
+/// A PD without gravity compensation or integral action: its steady error is about G(q)/kp.
+const PD: &str = "[plant]\nbase = \"fixed\"\ng = G\n[controller]\nkind = \"pid\"\nki = 0.0\n";
+
+fn write(dir: &std::path::Path, name: &str, g: f64) -> String {
+    let path = dir.join(name);
+    std::fs::write(&path, PD.replace("G", &format!("{g:?}"))).unwrap();
+    path.to_str().unwrap().to_string()
+}
+
+fn json(path: &std::path::Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn tuning_kp_of_a_pd_against_gravity_runs_to_the_bound_and_follows_g_over_kp() {
+    let dir = tempfile::tempdir().unwrap();
+    let (earth, moon) = (
+        write(dir.path(), "earth.toml", 9.8),
+        write(dir.path(), "moon.toml", 1.62),
+    );
+    let out = dir.path().join("tuned");
+    let (code, _, err) = spacearm(&[
+        "tune",
+        &earth,
+        &moon,
+        "--param",
+        "controller.kp=100..800",
+        "--cost",
+        "final",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let t = json(&out.join("tune.json"));
+    let kp = t["best"]["values"]["controller.kp"].as_f64().unwrap();
+    assert_eq!(t["params"][0]["scenario_value"].as_f64(), Some(250.0));
+    // The error falls as kp rises: the best kp is the upper bound.
+    assert!((kp - 800.0).abs() < 1.0, "kp {kp}");
+    let fin = |point: &str, run: usize| {
+        t[point]["runs"][run]["metrics"]["final_joint_error"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .fold(0.0, f64::max)
+    };
+    // The cost is the worse environment (the Earth), and G/kp predicts the gain: 250/800.
+    for point in ["start", "best"] {
+        assert_eq!(
+            t[point]["cost"].as_f64(),
+            Some(fin(point, 0).max(fin(point, 1)))
+        );
+        assert!(fin(point, 0) > 4.0 * fin(point, 1), "g ratio 6: {point}");
+    }
+    let ratio = fin("best", 0) / fin("start", 0);
+    assert!(
+        (ratio - 250.0 / kp).abs() < 0.25 * 250.0 / kp,
+        "ratio {ratio}"
+    );
+    // The history never gets worse, and the tuned scenario reproduces the reported run.
+    let history = std::fs::read_to_string(out.join("history.csv")).unwrap();
+    let costs: Vec<f64> = history
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(2).unwrap().parse().unwrap())
+        .collect();
+    assert!(costs.len() > 2 && costs.windows(2).all(|w| w[1] <= w[0]));
+    assert!(out.join("convergence.png").is_file() && out.join("convergence.svg").is_file());
+    let rerun = dir.path().join("rerun");
+    let best = out.join("best/earth.toml");
+    let (code, _, err) = spacearm(&[
+        "simulate",
+        best.to_str().unwrap(),
+        "--no-plots",
+        "--out",
+        rerun.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let s = json(&rerun.join("summary.json"));
+    assert_eq!(
+        s["cases"][0]["metrics"]["final_joint_error"],
+        t["best"]["runs"][0]["metrics"]["final_joint_error"]
+    );
+}
+
+#[test]
+fn bad_tuning_requests_name_the_argument_and_leave_earlier_results_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    let earth = write(dir.path(), "earth.toml", 9.8);
+    let out = dir.path().join("tuned");
+    std::fs::create_dir(&out).unwrap();
+    std::fs::write(out.join(".spacearm-output"), "").unwrap();
+    std::fs::write(out.join("keep.txt"), "earlier").unwrap();
+    for (args, expect) in [
+        (vec!["--param", "controller.kp"], "KEY=LO..HI"),
+        (vec!["--param", "controller.kp=5..1"], "LO < HI"),
+        (vec!["--param", "controller.kp=0..nan"], "finite"),
+        (vec!["--param", "controller.fuzzy.k2=0..10"], "fuzzy"),
+        (vec!["--param", "ik.mode=0..1"], "ik.mode"),
+        (vec!["--param", "plant.nonsense=0..1"], "nonsense"),
+        (
+            vec![
+                "--param",
+                "controller.kp=1..9",
+                "--param",
+                "controller.kp=1..9",
+            ],
+            "twice",
+        ),
+        (
+            vec!["--param", "controller.kp=1..9", "--iterations", "0"],
+            "--iterations",
+        ),
+        (
+            vec!["--param", "controller.kp=1..9", "--effort", "-1"],
+            "--effort",
+        ),
+    ] {
+        let mut all = vec!["tune", earth.as_str(), "--out", out.to_str().unwrap()];
+        all.extend(args.iter().copied());
+        let (code, _, err) = spacearm(&all);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(expect), "{args:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{args:?}: one line: {err}");
+    }
+    assert_eq!(
+        std::fs::read_to_string(out.join("keep.txt")).unwrap(),
+        "earlier"
+    );
+    let (code, _, err) = spacearm(&["tune", "missing.toml", "--param", "controller.kp=1..9"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("missing.toml"), "{err}");
+}

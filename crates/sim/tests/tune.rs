@@ -1,0 +1,118 @@
+//! Nelder–Mead on functions whose minima are known in closed form.
+
+use proptest::prelude::*;
+use spacearm_sim::tune::{Bounds, NelderMead, Stop};
+
+fn rosenbrock(x: &[f64]) -> f64 {
+    (1.0 - x[0]).powi(2) + 100.0 * (x[1] - x[0] * x[0]).powi(2)
+}
+
+#[test]
+fn finds_the_rosenbrock_valley_floor_from_the_classic_start() {
+    let bounds = Bounds::new(vec![-2.0, -2.0], vec![2.0, 3.0]).unwrap();
+    let nm = NelderMead {
+        max_iterations: 2000,
+        value_tolerance: 1e-16,
+        size_tolerance: 1e-10,
+        ..NelderMead::default()
+    };
+    let out = nm.minimize(rosenbrock, &bounds, &[-1.2, 1.0], |_| {});
+    assert_eq!(out.stop, Stop::Converged);
+    assert!(
+        (out.x[0] - 1.0).abs() < 1e-5 && (out.x[1] - 1.0).abs() < 1e-5,
+        "{:?}",
+        out.x
+    );
+    assert!(out.value < 1e-10);
+}
+
+#[test]
+fn the_best_value_never_gets_worse_and_every_trial_stays_in_the_box() {
+    let bounds = Bounds::new(vec![0.0, -1.0, 2.0], vec![1.0, 1.0, 5.0]).unwrap();
+    let inside = |x: &[f64]| {
+        x.iter()
+            .zip(bounds.lo.iter().zip(&bounds.hi))
+            .all(|(v, (l, h))| l <= v && v <= h)
+    };
+    let mut history = Vec::new();
+    let out = NelderMead::default().minimize(
+        |x| {
+            assert!(inside(x), "trial {x:?} outside the box");
+            // Unconstrained minimum (3, 0.2, 1) lies outside in x0 and x2.
+            (x[0] - 3.0).powi(2) + 4.0 * (x[1] - 0.2).powi(2) + (x[2] - 1.0).powi(2)
+        },
+        &bounds,
+        &[0.5, 0.0, 3.0],
+        |s| history.push(s.best().1),
+    );
+    assert!(history.windows(2).all(|w| w[1] <= w[0]));
+    // The constrained minimum is on the faces x0 = 1, x2 = 2.
+    assert!(
+        (out.x[0] - 1.0).abs() < 1e-6 && (out.x[2] - 2.0).abs() < 1e-6,
+        "{:?}",
+        out.x
+    );
+    assert!((out.x[1] - 0.2).abs() < 1e-4);
+}
+
+#[test]
+fn failed_evaluations_are_the_worst_vertex_not_an_abort() {
+    // A "closed loop" that diverges (NaN or +inf) past 0.6, with its best point just before:
+    // the growing steps from the start overshoot into the failures and must come back.
+    let bounds = Bounds::new(vec![0.0], vec![1.0]).unwrap();
+    let mut failures = 0;
+    let out = NelderMead::default().minimize(
+        |x| match x[0] {
+            v if v > 0.8 => {
+                failures += 1;
+                f64::NAN
+            }
+            v if v > 0.6 => {
+                failures += 1;
+                f64::INFINITY
+            }
+            v => (v - 0.55).powi(2),
+        },
+        &bounds,
+        &[0.05],
+        |_| {},
+    );
+    assert!(failures > 0, "the test must reach the failing region");
+    assert!((out.x[0] - 0.55).abs() < 1e-4, "{:?}", out.x);
+}
+
+#[test]
+fn bad_bounds_are_refused_with_the_coordinate() {
+    assert!(
+        Bounds::new(vec![0.0], vec![0.0])
+            .unwrap_err()
+            .contains("coordinate 1")
+    );
+    assert!(
+        Bounds::new(vec![0.0, 1.0], vec![1.0, f64::NAN])
+            .unwrap_err()
+            .contains("coordinate 2")
+    );
+    assert!(Bounds::new(vec![0.0], vec![1.0, 2.0]).is_err());
+    assert!(Bounds::new(vec![], vec![]).is_err());
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn convex_quadratics_reach_their_minimiser(
+        centre in prop::collection::vec(-0.9..0.9f64, 1..5),
+        scale in prop::collection::vec(0.2..5.0f64, 5),
+        start in prop::collection::vec(-1.0..1.0f64, 5),
+    ) {
+        let n = centre.len();
+        let bounds = Bounds::new(vec![-1.0; n], vec![1.0; n]).unwrap();
+        let nm = NelderMead { max_iterations: 5000, value_tolerance: 1e-18, size_tolerance: 1e-9, ..NelderMead::default() };
+        let f = |x: &[f64]| x.iter().zip(&centre).zip(&scale).map(|((v, c), s)| s * (v - c).powi(2)).sum::<f64>();
+        let out = nm.minimize(f, &bounds, &start[..n], |_| {});
+        for (v, c) in out.x.iter().zip(&centre) {
+            prop_assert!((v - c).abs() < 1e-4, "{:?} vs {centre:?}", out.x);
+        }
+    }
+}

@@ -81,6 +81,16 @@ impl<'m> Stage<'m> {
     }
 }
 
+/// What a run may add to the plant and controller.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RunOptions<'a> {
+    /// Release a ground-mounted arm into orbit part-way (see [`Release`]).
+    pub release: Option<Release<'a>>,
+    /// Largest |τ| each actuator delivers, N·m: commands beyond it are clipped, and the record
+    /// holds the torque applied. The controller is not told (no anti-windup).
+    pub torque_limit: Option<&'a [f64]>,
+}
+
 /// Run the loop over every instant of `reference`, starting from `x0 = [q; q̇]` (all generalized
 /// coordinates). Samples t_0..t_N are recorded; the torque computed at t_k acts on [t_k, t_k+1).
 pub fn simulate<C: Controller>(
@@ -90,19 +100,30 @@ pub fn simulate<C: Controller>(
     x0: &[f64],
     integrator: Integrator,
 ) -> Result<Record, SimError> {
-    simulate_with_release(plant, None, reference, controller, x0, integrator)
+    simulate_with(
+        plant,
+        RunOptions::default(),
+        reference,
+        controller,
+        x0,
+        integrator,
+    )
 }
 
-/// [`simulate`], optionally releasing a ground-mounted arm into orbit part-way (see [`Release`]).
-/// With a release, the base pose is recorded throughout (the bolted base before it).
-pub fn simulate_with_release<C: Controller>(
+/// [`simulate`] with a release into orbit or actuator limits. With a release, the base pose is
+/// recorded throughout (the bolted base before it).
+pub fn simulate_with<C: Controller>(
     plant: &Model,
-    release: Option<Release>,
+    options: RunOptions,
     reference: &JointReference,
     controller: &C,
     x0: &[f64],
     integrator: Integrator,
 ) -> Result<Record, SimError> {
+    let RunOptions {
+        release,
+        torque_limit,
+    } = options;
     let n = plant.n_joints();
     if x0.len() != 2 * plant.nq() {
         return Err(SimError::Model(ModelError::Dimension {
@@ -166,6 +187,14 @@ pub fn simulate_with_release<C: Controller>(
             controller.update(&mut state, &m, &mut cmd)?;
             if let Some(bad) = tau.iter().find(|v| !v.is_finite()) {
                 return Err(diverged(t, format!("controller produced torque {bad}")));
+            }
+            if let Some(limit) = torque_limit {
+                let mut clipped = false;
+                for (v, l) in tau.iter_mut().zip(limit) {
+                    clipped |= v.abs() > *l;
+                    *v = v.clamp(-l, *l);
+                }
+                rec.torque_limited_samples += usize::from(clipped);
             }
             let ee = stage
                 .model

@@ -38,6 +38,8 @@ pub struct Metrics {
     pub fuzzy_fallbacks: usize,
     /// Samples at which a scaled fuzzy input was outside its universe.
     pub fuzzy_saturations: usize,
+    /// Samples at which an actuator limit clipped the commanded torque.
+    pub torque_limited_samples: usize,
     /// An adaptive controller's gravity estimate at the end of the run, m/s².
     #[serde(skip_serializing_if = "Option::is_none")]
     pub final_gravity_estimate: Option<f64>,
@@ -105,6 +107,7 @@ impl Metrics {
             base_rotation,
             fuzzy_fallbacks: rec.fuzzy_fallbacks,
             fuzzy_saturations: rec.fuzzy_saturations,
+            torque_limited_samples: rec.torque_limited_samples,
             final_gravity_estimate: rec.g_hat.last().copied(),
         }
     }

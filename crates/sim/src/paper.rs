@@ -34,6 +34,7 @@ fn scenario(
             g,
             preset: Some("table4".into()),
             arm: None,
+            torque_limit: None,
         },
         trajectory: TrajectorySpec::default(),
         ik: IkSpec {

@@ -34,6 +34,8 @@ pub struct Record {
     /// Samples at which a scaled fuzzy input was outside its universe (clamped, or evaluated as
     /// given when saturation is off).
     pub fuzzy_saturations: usize,
+    /// Samples at which some actuator's command exceeded its torque limit and was clipped.
+    pub torque_limited_samples: usize,
     /// The controller's gravity estimate ĝ at each sample, m/s² (adaptive controllers only;
     /// empty otherwise). Written as a last CSV column `g_hat` when present.
     pub g_hat: Vec<f64>,
@@ -74,6 +76,7 @@ impl Record {
             base_angle: base(),
             fuzzy_fallbacks: 0,
             fuzzy_saturations: 0,
+            torque_limited_samples: 0,
             g_hat: Vec::new(),
             final_state: Vec::new(),
         }

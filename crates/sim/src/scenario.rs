@@ -8,7 +8,7 @@ use spacearm_fuzzy::{Engine, EngineOptions, Resolution};
 use spacearm_model::{Elbow, Model, Mount};
 
 use crate::arm_spec::ArmSpec;
-use crate::closed_loop::{Integrator, Release, simulate_with_release};
+use crate::closed_loop::{Integrator, Release, RunOptions, simulate_with};
 use crate::controller::{AdaptiveGravityPid, ErrorRate, GravityModel, Pid};
 use crate::error::SimError;
 use crate::fuzzy_pid::{FuzzyPid, FuzzyPidParams, GainFloor, TableAssignment};
@@ -120,6 +120,10 @@ pub struct PlantSpec {
     pub preset: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub arm: Option<ArmSpec>,
+    /// Actuator limit |τ| ≤ limit, N·m: one number or one per joint; absent, unlimited (the
+    /// paper gives none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torque_limit: Option<Gains>,
 }
 
 /// `[trajectory]`: the end-effector path in the task frame.
@@ -535,6 +539,8 @@ pub struct Case {
     pub integrator: Integrator,
     /// Ground-to-orbit release: the sample at which it happens and the orbiting plant.
     pub release: Option<(usize, Model)>,
+    /// Actuator limits per joint, N·m.
+    pub torque_limit: Option<Vec<f64>>,
     /// The scenario with every default filled in.
     pub resolved: Scenario,
 }
@@ -542,14 +548,17 @@ pub struct Case {
 impl Case {
     pub fn run(&self) -> Result<Record, SimError> {
         let (p, r, x0, i) = (&self.plant, &self.reference, &self.x0[..], self.integrator);
-        let rel = self.release.as_ref().map(|(at_step, orbit)| Release {
-            at_step: *at_step,
-            orbit,
-        });
+        let o = RunOptions {
+            release: self.release.as_ref().map(|(at_step, orbit)| Release {
+                at_step: *at_step,
+                orbit,
+            }),
+            torque_limit: self.torque_limit.as_deref(),
+        };
         match &self.controller {
-            AnyController::Pid(c) => simulate_with_release(p, rel, r, c, x0, i),
-            AnyController::Fuzzy(c) => simulate_with_release(p, rel, r, c.as_ref(), x0, i),
-            AnyController::Adaptive(c) => simulate_with_release(p, rel, r, c, x0, i),
+            AnyController::Pid(c) => simulate_with(p, o, r, c, x0, i),
+            AnyController::Fuzzy(c) => simulate_with(p, o, r, c.as_ref(), x0, i),
+            AnyController::Adaptive(c) => simulate_with(p, o, r, c, x0, i),
         }
     }
 }
@@ -647,6 +656,19 @@ impl Scenario {
                 format!("{n} links; the closed-form IK of the trajectory needs exactly 2"),
             ));
         }
+        let torque_limit = match &self.plant.torque_limit {
+            None => None,
+            Some(g) => {
+                let v = g.resolve("plant.torque_limit", n)?;
+                if let Some(x) = v.iter().find(|x| **x <= 0.0) {
+                    return Err(bad(
+                        "plant.torque_limit",
+                        format!("got {x}, expected a positive limit in N·m"),
+                    ));
+                }
+                Some(v)
+            }
+        };
 
         // Simulation grid.
         let sim = &self.simulation;
@@ -1019,6 +1041,7 @@ impl Scenario {
             x0,
             integrator,
             release,
+            torque_limit,
             resolved,
         })
     }

@@ -459,3 +459,46 @@ fn a_zero_gain_floor_keeps_every_scheduled_gain_non_negative() {
     // The floor binds: ki sits at exactly zero for part of the run.
     assert_eq!(floored.ki_range[0][0], 0.0);
 }
+
+#[test]
+fn actuator_limits_clip_the_applied_torque_and_bind_only_when_reached() {
+    let scenario = |limit: &str| -> Scenario {
+        toml::from_str(&format!(
+            "[plant]\nbase = \"fixed\"\n{limit}\n[controller]\nkind = \"pid-gravity\"\n"
+        ))
+        .unwrap()
+    };
+    let free = build(&scenario("")).run().unwrap();
+    let peak = Metrics::of(&free).max_abs_torque;
+    // Above the peak the limit never binds: the very same run.
+    let loose = build(&scenario(&format!(
+        "torque_limit = [{}, {}]",
+        peak[0] * 1.01,
+        peak[1] * 1.01
+    )))
+    .run()
+    .unwrap();
+    assert_eq!(loose.tau, free.tau);
+    assert_eq!(loose.torque_limited_samples, 0);
+    // Holding the arm on the circle takes up to |G1| = 38.8 N·m at joint 1: with 20 N·m
+    // the actuator saturates and the arm sags far below the circle.
+    let tight = build(&scenario("torque_limit = 20.0")).run().unwrap();
+    let m = Metrics::of(&tight);
+    assert!(tight.tau.iter().flatten().all(|t| t.abs() <= 20.0));
+    assert!((m.max_abs_torque[0] - 20.0).abs() < 1e-12);
+    assert!(
+        tight.torque_limited_samples > 100,
+        "{}",
+        tight.torque_limited_samples
+    );
+    assert!(m.max_joint_error[0] > 0.1, "{:?}", m.max_joint_error);
+    let bad: Scenario = scenario("torque_limit = [20.0, -1.0]");
+    let err = bad
+        .build("t", &Resources::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("plant.torque_limit") && err.contains("-1"),
+        "{err}"
+    );
+}

@@ -67,13 +67,14 @@ fn the_papers_system_sampled_at_cell_midpoints_matches_fuzzylite() {
 
 #[test]
 fn smooth_membership_functions_prod_probor_sum_weights_negation_and_or_rules_match_octave() {
-    let (d, rows) = worst_difference(
-        &data("mixed.fis"),
-        "mixed-octave-matlab101.csv",
-        Resolution::Matlab(101),
-    );
-    assert_eq!(rows, 500);
-    assert!(d < 1e-13, "{d:e}");
+    for (fis, csv) in [
+        ("mixed.fis", "mixed-octave-matlab101.csv"),
+        ("mixed_probor.fis", "mixed-probor-octave-matlab101.csv"),
+    ] {
+        let (d, rows) = worst_difference(&data(fis), csv, Resolution::Matlab(101));
+        assert_eq!(rows, 500);
+        assert!(d < 1e-13, "{fis}: {d:e}");
+    }
 }
 
 #[test]

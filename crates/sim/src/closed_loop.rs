@@ -32,6 +32,20 @@ enum Stepper {
     Dp(Box<DormandPrince<Vec<f64>>>),
 }
 
+/// A finite state that fails inside one step means the stages blew up: say so in control
+/// terms, not as the linear-algebra symptom alone. Cold: kept out of the step loop.
+#[cold]
+#[inline(never)]
+fn blew_up(t: f64, t1: f64, tau: &[f64], e: &dyn std::fmt::Display) -> SimError {
+    diverged(
+        t,
+        format!(
+            "the plant could not be integrated to t = {t1} s under torque {tau:?} N·m ({e}); \
+             the closed loop is unstable at this control period or these gains"
+        ),
+    )
+}
+
 fn diverged(t: f64, e: impl std::fmt::Display) -> SimError {
     SimError::Diverged {
         t,
@@ -233,24 +247,13 @@ pub fn simulate_with<C: Controller>(
         }
         stage.ode.set_torque(&tau)?;
         let t1 = reference.t[k + 1];
-        // A finite state that fails inside one step means the stages blew up: say so in
-        // control terms, not as the linear-algebra symptom alone.
-        let blew_up = |e: &dyn std::fmt::Display| {
-            diverged(
-                t,
-                format!(
-                    "the plant could not be integrated to t = {t1} s under torque {tau:?} N·m \
-                     ({e}); the closed loop is unstable at this control period or these gains"
-                ),
-            )
-        };
         match &mut stage.stepper {
             Stepper::Rk4(rk, sub) => rk
                 .integrate(&mut stage.ode, t, &mut x, t1, *sub)
-                .map_err(|e| blew_up(&e))?,
+                .map_err(|e| blew_up(t, t1, &tau, &e))?,
             Stepper::Dp(dp) => {
                 dp.integrate(&mut stage.ode, t, &mut x, t1)
-                    .map_err(|e| blew_up(&e))?;
+                    .map_err(|e| blew_up(t, t1, &tau, &e))?;
             }
         }
         if let Some(bad) = x.iter().find(|v| !v.is_finite()) {

@@ -1,4 +1,6 @@
 //! The `spacearm` binary: the only place in the workspace that does file or terminal I/O.
+// Doc comments on the argument structs are clap's help text, written for a terminal, not rustdoc.
+#![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
 
 mod charts;
 mod dynamics;

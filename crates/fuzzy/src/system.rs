@@ -141,7 +141,7 @@ pub struct Rule {
 pub struct FuzzySystem {
     pub name: String,
     pub system_type: SystemType,
-    /// `Version=` of the [System] section, if present (MATLAB writes `2.0`).
+    /// `Version=` of the `[System]` section, if present (MATLAB writes `2.0`).
     pub version: Option<String>,
     pub and_method: String,
     pub or_method: String,

@@ -44,25 +44,15 @@ fn worst_difference(fis: &Path, csv: &str, resolution: Resolution) -> (f64, usiz
 }
 
 #[test]
-fn the_papers_system_sampled_as_evalfis_matches_octave() {
-    let (d, rows) = worst_difference(
-        &preset(),
-        "paper-octave-matlab101.csv",
-        Resolution::Matlab(101),
-    );
-    assert_eq!(rows, 569);
-    assert!(d < 1e-13, "{d:e}");
-}
-
-#[test]
-fn the_papers_system_sampled_at_cell_midpoints_matches_fuzzylite() {
-    let (d, rows) = worst_difference(
-        &preset(),
-        "paper-fuzzylite-midpoint100.csv",
-        Resolution::Midpoint(100),
-    );
-    assert_eq!(rows, 569);
-    assert!(d < 1e-13, "{d:e}");
+fn the_papers_system_matches_octave_sampled_as_evalfis_and_fuzzylite_at_cell_midpoints() {
+    for (csv, resolution) in [
+        ("paper-octave-matlab101.csv", Resolution::Matlab(101)),
+        ("paper-fuzzylite-midpoint100.csv", Resolution::Midpoint(100)),
+    ] {
+        let (d, rows) = worst_difference(&preset(), csv, resolution);
+        assert_eq!(rows, 569);
+        assert!(d < 1e-13, "{csv}: {d:e}");
+    }
 }
 
 #[test]

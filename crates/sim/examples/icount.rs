@@ -14,7 +14,9 @@ fn main() {
         .into_iter()
         .find(|s| s.name.as_deref() == Some(name.as_str()))
         .expect("one of the paper's case names");
-    let case = scenario.build(&name, &Resources::default()).expect("builds");
+    let case = scenario
+        .build(&name, &Resources::default())
+        .expect("builds");
     let mut checksum = 0.0;
     for _ in 0..20 {
         checksum += case.run().expect("runs").final_state[0];

@@ -3,6 +3,7 @@
 use std::fmt::Write as _;
 
 use spacearm_sim::Metrics;
+use spacearm_sim::metrics::worst;
 use spacearm_sim::paper::{Claim, TRACK_TOLERANCE, tracks_well};
 
 use crate::reproduce::{AblationRow, Run};
@@ -32,10 +33,6 @@ fn list(v: &[f64], digits: usize) -> String {
 /// Text for a Markdown table cell: a literal `|` (as in |e|) would end the cell.
 fn cell(text: &str) -> String {
     text.replace('|', "\\|")
-}
-
-fn worst(v: &[f64]) -> f64 {
-    v.iter().fold(0.0, |m, x| m.max(*x))
 }
 
 fn find<'a>(runs: &'a [Run], name: &str) -> Option<&'a Run> {

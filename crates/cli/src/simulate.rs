@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, bail};
 use clap::Args;
 use serde_json::json;
+use spacearm_sim::metrics::worst;
 use spacearm_sim::scenario::{Case, Resources, Scenario, TrajectorySpec};
 use spacearm_sim::trajectory::Samples;
 use spacearm_sim::{Metrics, Record};
@@ -170,7 +171,6 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
         });
         write_json(&dir.join("summary.json"), &summary)
     })?;
-    let worst = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(*x));
     eprintln!(
         "{}: RMS joint error {:.4} rad, final {:.4} rad, RMS task error {:.4} m, peak torque {:.2} N·m -> {}",
         case.name,

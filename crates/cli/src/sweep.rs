@@ -8,6 +8,7 @@ use clap::Args;
 use rayon::prelude::*;
 use serde_json::{Value, json};
 use spacearm_sim::Metrics;
+use spacearm_sim::metrics::worst;
 use spacearm_sim::scenario::Scenario;
 
 use crate::charts;
@@ -93,10 +94,6 @@ fn show(v: &toml::Value) -> String {
         toml::Value::String(s) => s.clone(),
         other => other.to_string(),
     }
-}
-
-fn worst(v: &[f64]) -> f64 {
-    v.iter().fold(0.0, |m, x| m.max(*x))
 }
 
 pub fn run(args: SweepArgs) -> anyhow::Result<()> {

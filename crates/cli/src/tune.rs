@@ -9,6 +9,7 @@ use clap::{Args, ValueEnum};
 use rayon::prelude::*;
 use serde_json::{Value, json};
 use spacearm_sim::Metrics;
+use spacearm_sim::metrics::worst;
 use spacearm_sim::scenario::{Case, Scenario};
 use spacearm_sim::tune::{Bounds, NelderMead, Simplex, Stop};
 
@@ -102,10 +103,6 @@ fn parse_param(spec: &str) -> anyhow::Result<Param> {
         lo,
         hi,
     })
-}
-
-fn worst(v: &[f64]) -> f64 {
-    v.iter().fold(0.0, |m, x| m.max(*x))
 }
 
 /// A scenario file, as a table the parameters are written into.

@@ -45,6 +45,11 @@ pub struct Metrics {
     pub final_gravity_estimate: Option<f64>,
 }
 
+/// The worst joint's value of a per-joint metric (they are all ≥ 0; 0 for no joints).
+pub fn worst(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m, x| m.max(*x))
+}
+
 fn rms(v: &[f64]) -> f64 {
     if v.is_empty() {
         return 0.0;

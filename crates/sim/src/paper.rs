@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use crate::metrics::Metrics;
+use crate::metrics::{Metrics, worst};
 use crate::scenario::{
     BaseKind, ControllerKind, ControllerSpec, ElbowSpec, FuzzySpec, GainFloorSpec, Gains,
     IkModeSpec, IkSpec, InitialSpec, PlantSpec, RateSpec, Scenario, SimulationSpec, TablesSpec,
@@ -130,10 +130,6 @@ pub struct Claim {
     pub statement: &'static str,
     pub holds: bool,
     pub evidence: String,
-}
-
-fn worst(v: &[f64]) -> f64 {
-    v.iter().fold(0.0, |m, x| m.max(*x))
 }
 
 /// Whether a run tracks well, and a sentence saying why.

@@ -12,7 +12,7 @@ use spacearm_sim::trajectory::Samples;
 use spacearm_sim::{Metrics, Record};
 
 use crate::charts::{self, CaseInfo};
-use crate::load::{parse_toml, read_text};
+use crate::load::{parse_toml, read_text, set_key};
 use crate::output::{case_summary, write_csv, write_folder_atomically, write_json, write_scenario};
 
 #[derive(Args, Debug)]
@@ -114,13 +114,62 @@ pub fn build_case(path: &Path, mut scenario: Scenario) -> anyhow::Result<Case> {
             file: abs.display().to_string(),
         };
     }
-    let stem = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "scenario".into());
     scenario
-        .build(&stem, &res)
+        .build(&file_stem(path), &res)
         .with_context(|| path.display().to_string())
+}
+
+/// A scenario's fallback name: its file's stem.
+fn file_stem(path: &Path) -> String {
+    path.file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "scenario".into())
+}
+
+/// A scenario file kept as a TOML table too, so that sweeps and tuning can set keys in it
+/// before each build.
+pub struct Template {
+    pub path: PathBuf,
+    /// The scenario's `name`, else its file's stem.
+    pub name: String,
+    table: toml::Table,
+}
+
+impl Template {
+    pub fn load(path: &Path) -> anyhow::Result<Self> {
+        let text = read_text(path)?;
+        // Parsed once as a scenario for the file's own errors (with lines), once as a table.
+        let scenario: Scenario = parse_toml(path, &text)?;
+        let table = toml::from_str(&text).with_context(|| path.display().to_string())?;
+        Ok(Template {
+            path: path.to_path_buf(),
+            name: scenario.name_or(&file_stem(path)),
+            table,
+        })
+    }
+
+    /// The case with `values` set at their dotted keys; `flag` names the command-line option
+    /// they came from, for errors.
+    pub fn case<'a>(
+        &self,
+        flag: &str,
+        values: impl IntoIterator<Item = (&'a str, toml::Value)>,
+    ) -> anyhow::Result<Case> {
+        let mut t = self.table.clone();
+        for (key, value) in values {
+            set_key(&mut t, key, value).with_context(|| format!("{flag} {key}"))?;
+        }
+        let scenario: Scenario =
+            serde_path_to_error::deserialize(toml::Value::Table(t)).map_err(|e| {
+                anyhow::anyhow!(
+                    "{}: key {}: {}",
+                    self.path.display(),
+                    e.path(),
+                    e.inner().message()
+                )
+            })?;
+        build_case(&self.path, scenario)
+    }
 }
 
 /// Run a case, naming it in any error.

@@ -9,12 +9,10 @@ use rayon::prelude::*;
 use serde_json::{Value, json};
 use spacearm_sim::Metrics;
 use spacearm_sim::metrics::worst;
-use spacearm_sim::scenario::Scenario;
 
 use crate::charts;
-use crate::load::{parse_toml, read_text, set_key};
 use crate::output::{write_folder_atomically, write_json};
-use crate::simulate::{build_case, run_case};
+use crate::simulate::{Template, run_case};
 
 /// Most runs one sweep may ask for.
 const MAX_RUNS: usize = 10_000;
@@ -98,10 +96,7 @@ fn show(v: &toml::Value) -> String {
 
 pub fn run(args: SweepArgs) -> anyhow::Result<()> {
     let path = &args.scenario;
-    let text = read_text(path)?;
-    // Parsed once as a scenario for the file's own errors (with lines), once as a table to vary.
-    let base: Scenario = parse_toml(path, &text)?;
-    let table: toml::Table = toml::from_str(&text).with_context(|| path.display().to_string())?;
+    let template = Template::load(path)?;
     let axes = args
         .vary
         .iter()
@@ -119,11 +114,7 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
             .flat_map(|c| (0..a.values.len()).map(move |i| [c.clone(), vec![i]].concat()))
             .collect();
     }
-    let stem = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "scenario".into());
-    let name = base.name_or(&stem);
+    let name = &template.name;
     let results: Vec<(Vec<String>, Result<Metrics, String>)> = combos
         .par_iter()
         .map(|combo| {
@@ -132,18 +123,14 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
                 .zip(&axes)
                 .map(|(&i, a)| show(&a.values[i]))
                 .collect();
-            let outcome = (|| -> anyhow::Result<Metrics> {
-                let mut t = table.clone();
-                for (&i, a) in combo.iter().zip(&axes) {
-                    set_key(&mut t, &a.key, a.values[i].clone())
-                        .with_context(|| format!("--vary {}", a.key))?;
-                }
-                let scenario: Scenario = serde_path_to_error::deserialize(toml::Value::Table(t))
-                    .map_err(|e| anyhow::anyhow!("key {}: {}", e.path(), e.inner().message()))?;
-                let case = build_case(path, scenario)?;
-                Ok(Metrics::of(&run_case(&case)?))
-            })()
-            .map_err(|e| format!("{e:#}"));
+            let values = combo
+                .iter()
+                .zip(&axes)
+                .map(|(&i, a)| (a.key.as_str(), a.values[i].clone()));
+            let outcome = template
+                .case("--vary", values)
+                .and_then(|case| Ok(Metrics::of(&run_case(&case)?)))
+                .map_err(|e| format!("{e:#}"));
             (labels, outcome)
         })
         .collect();

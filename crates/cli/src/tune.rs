@@ -10,13 +10,13 @@ use rayon::prelude::*;
 use serde_json::{Value, json};
 use spacearm_sim::Metrics;
 use spacearm_sim::metrics::worst;
-use spacearm_sim::scenario::{Case, Scenario};
+use spacearm_sim::scenario::Case;
 use spacearm_sim::tune::{Bounds, NelderMead, Simplex, Stop};
 
 use crate::charts;
-use crate::load::{get_key, parse_toml, read_text, set_key};
+use crate::load::get_key;
 use crate::output::{write_folder_atomically, write_json, write_scenario};
-use crate::simulate::{build_case, run_case};
+use crate::simulate::{Template, run_case};
 
 /// Most iterations one tuning run may ask for.
 const MAX_ITERATIONS: usize = 100_000;
@@ -105,48 +105,13 @@ fn parse_param(spec: &str) -> anyhow::Result<Param> {
     })
 }
 
-/// A scenario file, as a table the parameters are written into.
-struct Source {
-    path: PathBuf,
-    table: toml::Table,
-    name: String,
-}
-
-impl Source {
-    fn load(path: &Path) -> anyhow::Result<Self> {
-        let text = read_text(path)?;
-        let scenario: Scenario = parse_toml(path, &text)?;
-        let table: toml::Table =
-            toml::from_str(&text).with_context(|| path.display().to_string())?;
-        let stem = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "scenario".into());
-        Ok(Source {
-            path: path.to_path_buf(),
-            table,
-            name: scenario.name_or(&stem),
-        })
-    }
-
-    /// The case with `x` written into the parameters' keys.
-    fn case(&self, params: &[Param], x: &[f64]) -> anyhow::Result<Case> {
-        let mut t = self.table.clone();
-        for (p, v) in params.iter().zip(x) {
-            set_key(&mut t, &p.key, toml::Value::Float(*v))
-                .with_context(|| format!("--param {}", p.key))?;
-        }
-        let scenario: Scenario =
-            serde_path_to_error::deserialize(toml::Value::Table(t)).map_err(|e| {
-                anyhow::anyhow!(
-                    "{}: key {}: {}",
-                    self.path.display(),
-                    e.path(),
-                    e.inner().message()
-                )
-            })?;
-        build_case(&self.path, scenario)
-    }
+/// The case of `source` with `x` written into the parameters' keys.
+fn case(source: &Template, params: &[Param], x: &[f64]) -> anyhow::Result<Case> {
+    let values = params
+        .iter()
+        .zip(x)
+        .map(|(p, v)| (p.key.as_str(), toml::Value::Float(*v)));
+    source.case("--param", values)
 }
 
 /// The parameter's value in a resolved scenario: a number, or a list of equal numbers (one
@@ -176,7 +141,7 @@ struct Evaluation {
 }
 
 fn evaluate(
-    sources: &[Source],
+    sources: &[Template],
     params: &[Param],
     x: &[f64],
     cost: Cost,
@@ -185,7 +150,7 @@ fn evaluate(
     let runs: Vec<Result<Metrics, String>> = sources
         .par_iter()
         .map(|s| {
-            s.case(params, x)
+            case(s, params, x)
                 .and_then(|case| Ok(Metrics::of(&run_case(&case)?)))
                 .map_err(|e| format!("{e:#}"))
         })
@@ -225,10 +190,10 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
     let sources = args
         .scenarios
         .iter()
-        .map(|p| Source::load(p))
+        .map(|p| Template::load(p))
         .collect::<anyhow::Result<Vec<_>>>()?;
     // Start from the first scenario's own values; every scenario must accept every key.
-    let first = sources[0].case(&[], &[])?;
+    let first = case(&sources[0], &[], &[])?;
     let x0 = params
         .iter()
         .map(|p| start_value(&first, &p.key))
@@ -241,7 +206,7 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
     let mut x_start = x0.clone();
     bounds.clamp(&mut x_start);
     for s in &sources {
-        s.case(&params, &x_start)?;
+        case(s, &params, &x_start)?;
     }
 
     let start = evaluate(&sources, &params, &x_start, args.cost, args.effort);
@@ -281,7 +246,7 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
     let best = evaluate(&sources, &params, &outcome.x, args.cost, args.effort);
     let best_cases = sources
         .iter()
-        .map(|s| s.case(&params, &outcome.x))
+        .map(|s| case(s, &params, &outcome.x))
         .collect::<anyhow::Result<Vec<_>>>()?;
 
     let dest = args
@@ -328,7 +293,7 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
 }
 
 struct Report<'a> {
-    sources: &'a [Source],
+    sources: &'a [Template],
     params: &'a [Param],
     cost: Cost,
     effort: f64,

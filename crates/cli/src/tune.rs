@@ -134,25 +134,23 @@ fn start_value(case: &Case, key: &str) -> anyhow::Result<f64> {
     }
 }
 
-/// One evaluated point: per-scenario metrics (or why the run failed) and the combined cost.
+/// One evaluated point: per scenario the case run and its metrics (or why it failed), and
+/// the combined cost.
 struct Evaluation {
-    runs: Vec<Result<Metrics, String>>,
+    runs: Vec<Result<(Case, Metrics), String>>,
     cost: f64,
 }
 
-fn evaluate(
-    sources: &[Template],
-    params: &[Param],
-    x: &[f64],
-    cost: Cost,
-    effort: f64,
-) -> Evaluation {
-    let runs: Vec<Result<Metrics, String>> = sources
-        .par_iter()
-        .map(|s| {
-            case(s, params, x)
-                .and_then(|case| Ok(Metrics::of(&run_case(&case)?)))
-                .map_err(|e| format!("{e:#}"))
+/// Run the cases of one point (a failed build fails its run) and combine their costs.
+fn score(built: Vec<anyhow::Result<Case>>, cost: Cost, effort: f64) -> Evaluation {
+    let runs: Vec<Result<(Case, Metrics), String>> = built
+        .into_par_iter()
+        .map(|case| {
+            case.and_then(|case| {
+                let metrics = Metrics::of(&run_case(&case)?);
+                Ok((case, metrics))
+            })
+            .map_err(|e| format!("{e:#}"))
         })
         .collect();
     let one = |m: &Metrics| {
@@ -164,10 +162,21 @@ fn evaluate(
         error + effort * worst(&m.rms_torque)
     };
     // A run that fails (diverges) makes the point as bad as it gets.
-    let cost = runs
-        .iter()
-        .fold(0.0f64, |c, r| c.max(r.as_ref().map_or(f64::INFINITY, one)));
+    let cost = runs.iter().fold(0.0f64, |c, r| {
+        c.max(r.as_ref().map_or(f64::INFINITY, |(_, m)| one(m)))
+    });
     Evaluation { runs, cost }
+}
+
+fn evaluate(
+    sources: &[Template],
+    params: &[Param],
+    x: &[f64],
+    cost: Cost,
+    effort: f64,
+) -> Evaluation {
+    let built = sources.iter().map(|s| case(s, params, x)).collect();
+    score(built, cost, effort)
 }
 
 pub fn run(args: TuneArgs) -> anyhow::Result<()> {
@@ -205,20 +214,24 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
     .map_err(|e| anyhow::anyhow!("--param: {e}"))?;
     let mut x_start = x0.clone();
     bounds.clamp(&mut x_start);
-    for s in &sources {
-        case(s, &params, &x_start)?;
-    }
-
-    let start = evaluate(&sources, &params, &x_start, args.cost, args.effort);
+    // Every scenario must accept every key: a build that fails here is a mistake in the command.
+    let start_cases = sources
+        .iter()
+        .map(|s| case(s, &params, &x_start))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let start = score(
+        start_cases.into_iter().map(Ok).collect(),
+        args.cost,
+        args.effort,
+    );
     let solver = NelderMead {
         max_iterations: args.iterations,
         ..NelderMead::default()
     };
     let mut history: Vec<(usize, usize, f64, Vec<f64>)> = Vec::new();
-    let (mut failed, mut evaluations) = (0usize, 0usize);
+    let mut failed = 0usize;
     let outcome = solver.minimize(
         |x| {
-            evaluations += 1;
             let e = evaluate(&sources, &params, x, args.cost, args.effort);
             if e.runs.iter().any(|r| r.is_err()) {
                 failed += 1;
@@ -240,14 +253,10 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
             .unwrap_or_default();
         bail!(
             "every point tried failed to run ({} evaluations); at the start: {why}",
-            evaluations
+            outcome.evaluations
         );
     }
     let best = evaluate(&sources, &params, &outcome.x, args.cost, args.effort);
-    let best_cases = sources
-        .iter()
-        .map(|s| case(s, &params, &outcome.x))
-        .collect::<anyhow::Result<Vec<_>>>()?;
 
     let dest = args
         .out
@@ -269,7 +278,7 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
         failed,
         history: &history,
     };
-    write_folder_atomically(&dest, |dir| report.write(dir, &best_cases, !args.no_plots))?;
+    write_folder_atomically(&dest, |dir| report.write(dir, !args.no_plots))?;
     let shown: Vec<String> = params
         .iter()
         .zip(&outcome.x)
@@ -322,14 +331,14 @@ impl Report<'_> {
             .iter()
             .zip(&e.runs)
             .map(|(s, r)| match r {
-                Ok(m) => json!({"scenario": s.name, "metrics": m}),
+                Ok((_, m)) => json!({"scenario": s.name, "metrics": m}),
                 Err(err) => json!({"scenario": s.name, "error": err}),
             })
             .collect();
         json!({"values": values, "cost": finite_or_null(e.cost), "runs": runs})
     }
 
-    fn write(&self, dir: &Path, best_cases: &[Case], plots: bool) -> anyhow::Result<()> {
+    fn write(&self, dir: &Path, plots: bool) -> anyhow::Result<()> {
         let summary = json!({
             "scenarios": self.sources.iter().map(|s| s.path.display().to_string()).collect::<Vec<_>>(),
             "params": self.params.iter().zip(self.x0).zip(self.x_best).map(|((p, x0), xb)| json!({
@@ -367,7 +376,8 @@ impl Report<'_> {
         // The tuned scenarios, resolved: `spacearm simulate` on one reproduces its row.
         let best_dir = dir.join("best");
         std::fs::create_dir_all(&best_dir).context("cannot create best/")?;
-        for case in best_cases {
+        // The best cost is finite, so every run of the best point succeeded.
+        for (case, _) in self.best.runs.iter().flatten() {
             write_scenario(
                 &best_dir.join(format!("{}.toml", case.name)),
                 &case.resolved,

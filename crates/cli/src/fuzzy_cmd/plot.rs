@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, anyhow, bail};
 use clap::Args;
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use spacearm_fuzzy::{
@@ -79,6 +80,29 @@ fn tick(v: &f64) -> String {
     if r == 0.0 { "0".into() } else { format!("{r}") }
 }
 
+/// Axes with spacearm's tick labels and fonts; `grid` draws light grid lines (not under a
+/// heat map).
+fn draw_axes<DB: DrawingBackend>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    x_desc: &str,
+    y_desc: &str,
+    grid: bool,
+) -> anyhow::Result<()> {
+    let mut mesh = chart.configure_mesh();
+    mesh.x_desc(x_desc)
+        .y_desc(y_desc)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
+        .label_style((FONT, 17))
+        .axis_desc_style((FONT, 19));
+    if grid {
+        mesh.light_line_style(RGBColor(235, 235, 235));
+    } else {
+        mesh.disable_mesh();
+    }
+    mesh.draw().map_err(draw_err)
+}
+
 /// A file-name-safe version of a variable name.
 fn slug(name: &str) -> String {
     let s: String = name
@@ -114,17 +138,7 @@ fn mf_chart<DB: DrawingBackend>(
         .y_label_area_size(70)
         .build_cartesian_2d(lo..hi, 0.0..1.15)
         .map_err(draw_err)?;
-    chart
-        .configure_mesh()
-        .x_desc(&spec.axis)
-        .y_desc("membership")
-        .x_label_formatter(&tick)
-        .y_label_formatter(&tick)
-        .label_style((FONT, 17))
-        .axis_desc_style((FONT, 19))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(draw_err)?;
+    draw_axes(&mut chart, &spec.axis, "membership", true)?;
     let mut placed: Vec<(f64, f64)> = Vec::new();
     for (i, (name, mf)) in spec.terms.iter().enumerate() {
         let c = COLOURS[i % COLOURS.len()];
@@ -226,17 +240,7 @@ fn surface_chart<DB: DrawingBackend>(
         .y_label_area_size(70)
         .build_cartesian_2d(s.x[0]..s.x[1], s.y[0]..s.y[1])
         .map_err(draw_err)?;
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_desc(&s.x_name)
-        .y_desc(&s.y_name)
-        .x_label_formatter(&tick)
-        .y_label_formatter(&tick)
-        .label_style((FONT, 17))
-        .axis_desc_style((FONT, 19))
-        .draw()
-        .map_err(draw_err)?;
+    draw_axes(&mut chart, &s.x_name, &s.y_name, false)?;
     let (dx, dy) = (
         (s.x[1] - s.x[0]) / s.n as f64,
         (s.y[1] - s.y[0]) / s.n as f64,
@@ -300,17 +304,7 @@ fn curve_chart<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, c: &Curve) -> a
         .y_label_area_size(80)
         .build_cartesian_2d(c.x[0]..c.x[1], c.y[0]..c.y[1])
         .map_err(draw_err)?;
-    chart
-        .configure_mesh()
-        .x_desc(&c.x_name)
-        .y_desc(&c.y_name)
-        .x_label_formatter(&tick)
-        .y_label_formatter(&tick)
-        .label_style((FONT, 17))
-        .axis_desc_style((FONT, 19))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(draw_err)?;
+    draw_axes(&mut chart, &c.x_name, &c.y_name, true)?;
     chart
         .draw_series(LineSeries::new(
             c.points.iter().copied(),

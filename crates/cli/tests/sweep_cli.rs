@@ -18,22 +18,35 @@ fn rows(path: &std::path::Path) -> Vec<Vec<String>> {
         .collect()
 }
 
+/// Sweep the uncompensated PID over `args` (the --vary and other options) into `dir/sweep`:
+/// exit code, stderr, the output folder.
+fn sweep(dir: &std::path::Path, args: &[&str]) -> (i32, String, std::path::PathBuf) {
+    let scenario = dir.join("pid.toml");
+    std::fs::write(&scenario, PID_NO_GRAVITY).unwrap();
+    let out = dir.join("sweep");
+    let mut all = vec![
+        "sweep",
+        scenario.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    all.extend_from_slice(args);
+    let (code, _, err) = spacearm(&all);
+    (code, err, out)
+}
+
 #[test]
 fn sweep_over_gravity_shows_the_uncompensated_load_growing_with_g() {
     let dir = tempfile::tempdir().unwrap();
-    let scenario = dir.path().join("pid.toml");
-    std::fs::write(&scenario, PID_NO_GRAVITY).unwrap();
-    let out = dir.path().join("sweep");
-    let (code, _, err) = spacearm(&[
-        "sweep",
-        scenario.to_str().unwrap(),
-        "--vary",
-        "plant.g=1.0,4.9,9.8",
-        "--vary",
-        "controller.kp=250,500",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let (code, err, out) = sweep(
+        dir.path(),
+        &[
+            "--vary",
+            "plant.g=1.0,4.9,9.8",
+            "--vary",
+            "controller.kp=250,500",
+        ],
+    );
     assert_eq!(code, 0, "{err}");
     let table = rows(&out.join("sweep.csv"));
     assert_eq!(
@@ -71,20 +84,16 @@ fn sweep_over_gravity_shows_the_uncompensated_load_growing_with_g() {
 #[test]
 fn a_run_that_fails_is_a_row_and_a_key_that_always_fails_is_an_error() {
     let dir = tempfile::tempdir().unwrap();
-    let scenario = dir.path().join("pid.toml");
-    std::fs::write(&scenario, PID_NO_GRAVITY).unwrap();
-    let out = dir.path().join("sweep");
-    let (code, _, err) = spacearm(&[
-        "sweep",
-        scenario.to_str().unwrap(),
-        "--vary",
-        "controller.kp=-5000,250",
-        "--vary",
-        "controller.kd=0",
-        "--no-plots",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let (code, err, out) = sweep(
+        dir.path(),
+        &[
+            "--vary",
+            "controller.kp=-5000,250",
+            "--vary",
+            "controller.kd=0",
+            "--no-plots",
+        ],
+    );
     assert_eq!(code, 0, "{err}");
     let table = rows(&out.join("sweep.csv"));
     let error = table[0].iter().position(|c| c == "error").unwrap();
@@ -97,6 +106,7 @@ fn a_run_that_fails_is_a_row_and_a_key_that_always_fails_is_an_error() {
     assert_eq!(table[2].len(), error + 1);
     assert!(table[2][error].is_empty());
 
+    let scenario = dir.path().join("pid.toml");
     for (vary, expect) in [
         ("controller.kp=high", "controller.kp"),
         ("plant.base.x=1", "plant.base"),

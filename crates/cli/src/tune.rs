@@ -335,7 +335,8 @@ impl Report<'_> {
                 Err(err) => json!({"scenario": s.name, "error": err}),
             })
             .collect();
-        json!({"values": values, "cost": finite_or_null(e.cost), "runs": runs})
+        // serde_json writes the infinite cost of a failed point as null.
+        json!({"values": values, "cost": e.cost, "runs": runs})
     }
 
     fn write(&self, dir: &Path, plots: bool) -> anyhow::Result<()> {
@@ -413,10 +414,6 @@ impl Report<'_> {
         }
         Ok(())
     }
-}
-
-fn finite_or_null(v: f64) -> Value {
-    if v.is_finite() { json!(v) } else { Value::Null }
 }
 
 #[cfg(test)]

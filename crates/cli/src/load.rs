@@ -46,6 +46,61 @@ pub fn parse_toml<T: DeserializeOwned>(path: &Path, text: &str) -> anyhow::Resul
     })
 }
 
+/// Byte span, in `text`, of the value at `key` (a path such as `trajectory.center[1]` or
+/// `plant.arm.links[0].m`), or of the nearest table or array above it that the text holds.
+pub fn key_span(text: &str, key: &str) -> Option<std::ops::Range<usize>> {
+    use toml::de::{DeTable, DeValue};
+    let root = DeTable::parse(text).ok()?;
+    let mut span = None;
+    let mut value: Option<&DeValue<'_>>;
+    let mut table = Some(root.get_ref());
+    for segment in key.split('.') {
+        let (name, indices) = match segment.find('[') {
+            Some(i) => (&segment[..i], &segment[i..]),
+            None => (segment, ""),
+        };
+        let Some((_, v)) = table?.iter().find(|(k, _)| k.get_ref().as_ref() == name) else {
+            break;
+        };
+        span = Some(v.span());
+        value = Some(v.get_ref());
+        for index in indices
+            .split(['[', ']'])
+            .filter(|s| !s.is_empty())
+            .map(str::parse::<usize>)
+        {
+            let Some(DeValue::Array(items)) = value else {
+                return span;
+            };
+            let Some(item) = index.ok().and_then(|i| items.get(i)) else {
+                return span;
+            };
+            span = Some(item.span());
+            value = Some(item.get_ref());
+        }
+        table = match value {
+            Some(DeValue::Table(t)) => Some(t),
+            _ => None,
+        };
+    }
+    span
+}
+
+/// Put the file, line and column of a scenario key in front of a validation error
+/// (`bad.toml:7:6: key simulation.dt: got -0.01, expected a positive number`).
+pub fn locate(path: &Path, text: &str, err: anyhow::Error) -> anyhow::Error {
+    match err.root_cause().downcast_ref::<spacearm_sim::SimError>() {
+        Some(spacearm_sim::SimError::Invalid { key, reason }) => match key_span(text, key) {
+            Some(span) => {
+                let (l, c) = line_col(text, span.start);
+                anyhow!("{}:{l}:{c}: key {key}: {reason}", path.display())
+            }
+            None => err,
+        },
+        _ => err,
+    }
+}
+
 /// A clap value parser for finite numbers: NaN and infinities are bad input, not values.
 pub fn finite_f64(s: &str) -> Result<f64, String> {
     match s.trim().parse::<f64>() {
@@ -93,6 +148,18 @@ mod tests {
         set_key(&mut t, "controller.fuzzy.k2", toml::Value::Float(10.0)).unwrap();
         assert_eq!(t["controller"]["fuzzy"]["k2"].as_float(), Some(10.0));
         assert!(set_key(&mut t, "plant.base.x", toml::Value::Integer(1)).is_err());
+    }
+
+    #[test]
+    fn spans_point_at_the_key_inside_tables_and_arrays() {
+        let text = "name = \"x\"\n[trajectory]\nkind = \"circle\"\ncenter = [0.8, 0.1]\n\n[[plant.arm.links]]\nm = 4.0\n[[plant.arm.links]]\nm = 3.0\n";
+        let at = |key: &str| key_span(text, key).map(|s| line_col(text, s.start));
+        assert_eq!(at("name"), Some((1, 8)));
+        assert_eq!(at("trajectory.center[1]"), Some((4, 16)));
+        assert_eq!(at("plant.arm.links[1].m"), Some((9, 5)));
+        // A key the file does not hold: the nearest table that does.
+        assert_eq!(at("trajectory.radius").map(|p| p.0), Some(2));
+        assert_eq!(at("simulation.dt"), None);
     }
 
     #[test]

@@ -6,6 +6,7 @@ mod charts;
 mod dynamics;
 mod fuzzy_cmd;
 mod load;
+mod out_dir;
 mod output;
 mod plot;
 mod report;
@@ -60,23 +61,11 @@ fn main() -> ExitCode {
                 let _ = err.print();
                 return ExitCode::from(2);
             }
-            // One line naming the argument and what was expected; the usage block is noise here.
-            let rendered = err.render().to_string();
-            let mut lines = rendered.lines().map(str::trim).filter(|l| !l.is_empty());
-            let mut line = lines
-                .next()
-                .unwrap_or("error: invalid arguments")
-                .to_string();
-            // "the following required arguments were not provided:" names them on the next line.
-            if line.ends_with(':') {
-                if let Some(next) = lines.next() {
-                    line = format!("{line} {next}");
-                }
-            }
-            eprintln!("{line}");
+            eprintln!("{}", one_line(&err.render().to_string()));
             return ExitCode::from(2);
         }
     };
+    out_dir::install_signal_cleanup();
     let result = match cli.command {
         Command::Reproduce(args) => reproduce::run(args),
         Command::Simulate(args) => simulate::run(args),
@@ -93,6 +82,33 @@ fn main() -> ExitCode {
             ExitCode::from(2)
         }
     }
+}
+
+/// clap's message in one line: what is wrong, the possible values and the "did you mean" tip,
+/// without the usage block.
+fn one_line(rendered: &str) -> String {
+    let mut line = String::new();
+    let mut listing = false;
+    for part in rendered
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+    {
+        if line.is_empty() {
+            // "…were not provided:" names them on the next lines; other lines are remarks.
+            listing = part.ends_with(':');
+        } else if line.ends_with(':') || part.starts_with('[') {
+            line.push(' ');
+        } else {
+            line.push_str(if listing { ", " } else { "; " });
+        }
+        line.push_str(part);
+    }
+    if line.is_empty() {
+        line.push_str("error: invalid arguments");
+    }
+    line
 }
 
 /// `spacearm fuzzy eval … | head`: the reader closing the pipe early is what

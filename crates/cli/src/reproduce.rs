@@ -15,14 +15,16 @@ use spacearm_sim::scenario::{Case, Resources, Scenario};
 use spacearm_sim::{Metrics, Record};
 
 use crate::charts::{self, Signal};
-use crate::output::{case_summary, write_folder_atomically, write_json};
+use crate::out_dir::OutputFolder;
+use crate::output::{case_summary, write_json};
 use crate::report;
 use crate::simulate::{run_case, write_case};
 
 #[derive(Args, Debug)]
 pub struct ReproduceArgs {
-    /// Output folder. Replaced only when every case has run and every file is written.
-    #[arg(long, default_value = "out")]
+    /// Output folder. Replaced only when every case has run and every file is written, and
+    /// only if `spacearm reproduce` wrote it.
+    #[arg(long, default_value = "out/reproduce")]
     out: PathBuf,
     /// Skip the PNG/SVG figures.
     #[arg(long)]
@@ -108,6 +110,7 @@ fn run_ablation(ground: &Scenario, space: &Scenario, progress: &Progress) -> Vec
 
 pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     let started = Instant::now();
+    let out = OutputFolder::claim(&args.out, "reproduce")?;
     let scenarios = paper::cases();
     let beyond_scenarios = paper::beyond_cases();
     let variants = paper::ablation_variants().len();
@@ -160,7 +163,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     let ablation = run_ablation(ground, space, &progress);
     let gravity_load = paper::gravity_load(&by_name("fig12-fuzzy-ground")?.case)?;
 
-    write_folder_atomically(&args.out, |dir| {
+    out.commit(|dir| {
         let write_all = |list: &[Run]| -> anyhow::Result<Vec<Vec<String>>> {
             list.par_iter()
                 .map(|r| {

@@ -3,23 +3,26 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, bail};
+use anyhow::Context;
 use clap::Args;
 use serde_json::json;
+use spacearm_sim::SimError;
 use spacearm_sim::metrics::worst;
-use spacearm_sim::scenario::{Case, Resources, Scenario, TrajectorySpec};
+use spacearm_sim::scenario::{Case, Resources, Scenario, TrajectorySpec, check_name};
 use spacearm_sim::trajectory::Samples;
 use spacearm_sim::{Metrics, Record};
 
 use crate::charts::{self, CaseInfo};
-use crate::load::{parse_toml, read_text, set_key};
-use crate::output::{case_summary, write_csv, write_folder_atomically, write_json, write_scenario};
+use crate::load::{locate, parse_toml, read_text, set_key};
+use crate::out_dir::{OutputFolder, default_dest};
+use crate::output::{case_summary, write_csv, write_json, write_scenario};
 
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
     /// Scenario file (TOML); see examples/ and the README.
     scenario: PathBuf,
-    /// Output folder (default: out/<scenario name>). Replaced only when the run succeeds.
+    /// Output folder (default: out/simulate/<scenario name>). Replaced only when the run
+    /// succeeds, and only if `spacearm simulate` wrote it.
     #[arg(long)]
     out: Option<PathBuf>,
     /// Skip the PNG/SVG figures.
@@ -30,61 +33,14 @@ pub struct SimulateArgs {
 /// Read `t, x, y` rows (comma or whitespace separated, optional header) from a CSV trajectory.
 pub fn read_samples(path: &Path) -> anyhow::Result<Samples> {
     let text = read_text(path)?;
-    let mut rows = Vec::new();
-    let mut first = true;
-    for (i, line) in text.lines().enumerate() {
-        let line = line.trim();
-        if line.is_empty() || line.starts_with('#') {
-            continue;
-        }
-        let fields: Vec<&str> = line
-            .split(|c: char| c == ',' || c.is_whitespace())
-            .filter(|f| !f.is_empty())
-            .collect();
-        let bad = fields.iter().position(|f| f.parse::<f64>().is_err());
-        if std::mem::take(&mut first) && bad.is_some() {
-            continue; // a header row such as `t,x,y`
-        }
-        if let Some(c) = bad {
-            bail!(
-                "{}:{}: column {}: expected a number, found {:?}",
-                path.display(),
-                i + 1,
-                c + 1,
-                fields[c]
-            );
-        }
-        if fields.len() != 3 {
-            bail!(
-                "{}:{}: expected 3 columns (t, x, y), found {}",
-                path.display(),
-                i + 1,
-                fields.len()
-            );
-        }
-        let v: Vec<f64> = fields
-            .iter()
-            .map(|f| f.parse::<f64>().unwrap_or(f64::NAN))
-            .collect();
-        if let Some(c) = v.iter().position(|x| !x.is_finite()) {
-            bail!(
-                "{}:{}: column {}: expected a finite number, found {}",
-                path.display(),
-                i + 1,
-                c + 1,
-                v[c]
-            );
-        }
-        rows.push((v[0], v[1], v[2]));
-    }
-    Samples::new(&rows, &path.display().to_string()).map_err(anyhow::Error::from)
+    Samples::parse(&text, &path.display().to_string()).map_err(anyhow::Error::from)
 }
 
 /// Parse a scenario file, load the files it names (relative to it) and build the case.
 pub fn load_case(path: &Path) -> anyhow::Result<Case> {
     let text = read_text(path)?;
     let scenario: Scenario = parse_toml(path, &text)?;
-    build_case(path, scenario)
+    build_case(path, scenario).map_err(|e| locate(path, &text, e))
 }
 
 /// Load the files `scenario` names (relative to `path`, the file it came from) and build it.
@@ -93,10 +49,10 @@ pub fn build_case(path: &Path, mut scenario: Scenario) -> anyhow::Result<Case> {
     let mut res = Resources::default();
     if let Some(fis) = scenario.fis_file().map(str::to_string) {
         let fis_path = dir.join(&fis);
-        res.fis_text = Some(
-            read_text(&fis_path)
-                .with_context(|| format!("{}: controller.fuzzy.fis", path.display()))?,
-        );
+        res.fis_text = Some(read_text(&fis_path).map_err(|e| SimError::Invalid {
+            key: "controller.fuzzy.fis".into(),
+            reason: format!("{e:#}"),
+        })?);
         // The resolved scenario must work from wherever it is written.
         let abs = std::path::absolute(&fis_path).unwrap_or(fis_path);
         if let Some(f) = scenario.controller.fuzzy.as_mut() {
@@ -105,10 +61,11 @@ pub fn build_case(path: &Path, mut scenario: Scenario) -> anyhow::Result<Case> {
     }
     if let Some(csv) = scenario.csv_file().map(str::to_string) {
         let csv_path = dir.join(&csv);
-        res.samples = Some(
-            read_samples(&csv_path)
-                .with_context(|| format!("{}: trajectory.file", path.display()))?,
-        );
+        // Blamed on the scenario's key, so the message also says where the file was named.
+        res.samples = Some(read_samples(&csv_path).map_err(|e| SimError::Invalid {
+            key: "trajectory.file".into(),
+            reason: format!("{e:#}"),
+        })?);
         let abs = std::path::absolute(&csv_path).unwrap_or(csv_path);
         scenario.trajectory = TrajectorySpec::Csv {
             file: abs.display().to_string(),
@@ -132,6 +89,7 @@ pub struct Template {
     pub path: PathBuf,
     /// The scenario's `name`, else its file's stem.
     pub name: String,
+    text: String,
     table: toml::Table,
 }
 
@@ -141,9 +99,14 @@ impl Template {
         // Parsed once as a scenario for the file's own errors (with lines), once as a table.
         let scenario: Scenario = parse_toml(path, &text)?;
         let table = toml::from_str(&text).with_context(|| path.display().to_string())?;
+        // The name picks the output folder, which is claimed before any case is built.
+        if let Some(name) = &scenario.name {
+            check_name(name).with_context(|| path.display().to_string())?;
+        }
         Ok(Template {
             path: path.to_path_buf(),
             name: scenario.name_or(&file_stem(path)),
+            text,
             table,
         })
     }
@@ -155,20 +118,50 @@ impl Template {
         flag: &str,
         values: impl IntoIterator<Item = (&'a str, toml::Value)>,
     ) -> anyhow::Result<Case> {
+        let values: Vec<(&str, toml::Value)> = values.into_iter().collect();
         let mut t = self.table.clone();
-        for (key, value) in values {
-            set_key(&mut t, key, value).with_context(|| format!("{flag} {key}"))?;
+        for (key, value) in &values {
+            set_key(&mut t, key, value.clone()).with_context(|| format!("{flag} {key}"))?;
         }
+        // An error at or under a key set here is that option's fault, not the file's.
+        let blame = |path: &str| {
+            values
+                .iter()
+                .find(|(k, _)| {
+                    path == *k
+                        || path
+                            .strip_prefix(*k)
+                            .is_some_and(|r| r.starts_with(['.', '[']))
+                })
+                .map(|(k, v)| (*k, format!("{flag} {k}={}", show_value(v))))
+        };
         let scenario: Scenario =
             serde_path_to_error::deserialize(toml::Value::Table(t)).map_err(|e| {
-                anyhow::anyhow!(
-                    "{}: key {}: {}",
-                    self.path.display(),
-                    e.path(),
-                    e.inner().message()
-                )
+                let path = e.path().to_string();
+                let message = e.inner().message().trim().replace('\n', " ");
+                match blame(&path) {
+                    Some((_, who)) => anyhow::anyhow!("{who}: {message}"),
+                    None => anyhow::anyhow!("{}: key {path}: {message}", self.path.display()),
+                }
             })?;
-        build_case(&self.path, scenario)
+        build_case(&self.path, scenario).map_err(|e| {
+            match e.root_cause().downcast_ref::<SimError>() {
+                Some(SimError::Invalid { key, reason }) => match blame(key) {
+                    Some((k, who)) if k == key => anyhow::anyhow!("{who}: {reason}"),
+                    Some((_, who)) => anyhow::anyhow!("{who}: {key}: {reason}"),
+                    None => locate(&self.path, &self.text, e),
+                },
+                _ => e,
+            }
+        })
+    }
+}
+
+/// A TOML value as a user would type it on the command line: strings bare.
+pub fn show_value(v: &toml::Value) -> String {
+    match v {
+        toml::Value::String(s) => s.clone(),
+        other => other.to_string(),
     }
 }
 
@@ -207,12 +200,13 @@ pub fn write_case(
 
 pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     let case = load_case(&args.scenario)?;
-    let rec = run_case(&case)?;
-    let metrics = Metrics::of(&rec);
     let dest = args
         .out
-        .unwrap_or_else(|| PathBuf::from("out").join(&case.name));
-    write_folder_atomically(&dest, |dir| {
+        .unwrap_or_else(|| default_dest("simulate", &case.name));
+    let out = OutputFolder::claim(&dest, "simulate")?;
+    let rec = run_case(&case)?;
+    let metrics = Metrics::of(&rec);
+    out.commit(|dir| {
         write_case(dir, &case, &rec, !args.no_plots)?;
         let summary = json!({
             "cases": [case_summary(&case, &metrics, &format!("{}.csv", case.name))],

@@ -11,8 +11,9 @@ use spacearm_sim::Metrics;
 use spacearm_sim::metrics::worst;
 
 use crate::charts;
-use crate::output::{write_folder_atomically, write_json};
-use crate::simulate::{Template, run_case};
+use crate::out_dir::{OutputFolder, default_dest};
+use crate::output::write_json;
+use crate::simulate::{Template, run_case, show_value};
 
 /// Most runs one sweep may ask for.
 const MAX_RUNS: usize = 10_000;
@@ -26,7 +27,8 @@ pub struct SweepArgs {
     /// Repeat for a grid over several keys.
     #[arg(long = "vary", required = true, value_name = "KEY=V1,V2,...")]
     vary: Vec<String>,
-    /// Output folder (default: out/sweep-<scenario name>). Replaced only when the sweep succeeds.
+    /// Output folder (default: out/sweep/<scenario name>). Replaced only when the sweep
+    /// succeeds, and only if `spacearm sweep` wrote it.
     #[arg(long)]
     out: Option<PathBuf>,
     /// Skip the charts.
@@ -87,11 +89,47 @@ fn parse_axis(spec: &str) -> anyhow::Result<Axis> {
     })
 }
 
-fn show(v: &toml::Value) -> String {
-    match v {
-        toml::Value::String(s) => s.clone(),
-        other => other.to_string(),
+/// Refuse a grid that is mistaken as a whole: a key given twice (or inside another varied
+/// key), more combinations than [`MAX_RUNS`], a value that fails on its own.
+fn check_axes(template: &Template, axes: &[Axis]) -> anyhow::Result<()> {
+    for (i, a) in axes.iter().enumerate() {
+        let overlaps = |k: &str| {
+            k == a.key
+                || a.key.starts_with(&format!("{k}."))
+                || k.starts_with(&format!("{}.", a.key))
+        };
+        if let Some(b) = axes[..i].iter().find(|b| overlaps(&b.key)) {
+            if b.key == a.key {
+                bail!(
+                    "--vary {}: given twice; give every value in one --vary",
+                    a.key
+                );
+            }
+            bail!(
+                "--vary {} and --vary {}: one key lies inside the other",
+                b.key,
+                a.key
+            );
+        }
     }
+    let runs = axes
+        .iter()
+        .try_fold(1usize, |n, a| n.checked_mul(a.values.len()))
+        .filter(|&n| n <= MAX_RUNS);
+    if runs.is_none() {
+        let shown: Vec<String> = axes.iter().map(|a| a.values.len().to_string()).collect();
+        bail!(
+            "--vary: {} combinations, at most {MAX_RUNS} allowed",
+            shown.join(" × ")
+        );
+    }
+    // Each value alone, before any run: a typo must not cost the whole grid's time.
+    for a in axes {
+        for v in &a.values {
+            template.case("--vary", [(a.key.as_str(), v.clone())])?;
+        }
+    }
+    Ok(())
 }
 
 pub fn run(args: SweepArgs) -> anyhow::Result<()> {
@@ -102,10 +140,13 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
         .iter()
         .map(|s| parse_axis(s))
         .collect::<anyhow::Result<Vec<_>>>()?;
-    let runs: usize = axes.iter().map(|a| a.values.len()).product();
-    if runs > MAX_RUNS {
-        bail!("--vary: {runs} combinations, at most {MAX_RUNS} allowed");
-    }
+    check_axes(&template, &axes)?;
+    let name = &template.name;
+    let dest = args
+        .out
+        .clone()
+        .unwrap_or_else(|| default_dest("sweep", name));
+    let out = OutputFolder::claim(&dest, "sweep")?;
     // Every combination, first axis varying slowest.
     let mut combos: Vec<Vec<usize>> = vec![Vec::new()];
     for a in &axes {
@@ -114,14 +155,13 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
             .flat_map(|c| (0..a.values.len()).map(move |i| [c.clone(), vec![i]].concat()))
             .collect();
     }
-    let name = &template.name;
     let results: Vec<(Vec<String>, Result<Metrics, String>)> = combos
         .par_iter()
         .map(|combo| {
             let labels: Vec<String> = combo
                 .iter()
                 .zip(&axes)
-                .map(|(&i, a)| show(&a.values[i]))
+                .map(|(&i, a)| show_value(&a.values[i]))
                 .collect();
             let values = combo
                 .iter()
@@ -140,13 +180,7 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
             bail!("every run of the sweep failed; the first: {first}");
         }
     }
-    let dest = args
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("out").join(format!("sweep-{name}")));
-    write_folder_atomically(&dest, |dir| {
-        write_sweep(dir, path, &axes, &results, !args.no_plots)
-    })?;
+    out.commit(|dir| write_sweep(dir, path, &axes, &results, !args.no_plots))?;
     let ok = results.iter().filter(|(_, r)| r.is_ok()).count();
     eprintln!(
         "sweep {name}: {ok} of {} runs completed -> {}",
@@ -232,7 +266,7 @@ fn write_sweep(
     std::fs::write(dir.join("sweep.csv"), text).context("cannot write sweep.csv")?;
     let summary = json!({
         "scenario": path.display().to_string(),
-        "vary": axes.iter().map(|a| json!({"key": a.key, "values": a.values.iter().map(show).collect::<Vec<_>>()})).collect::<Vec<_>>(),
+        "vary": axes.iter().map(|a| json!({"key": a.key, "values": a.values.iter().map(show_value).collect::<Vec<_>>()})).collect::<Vec<_>>(),
         "runs": entries,
     });
     write_json(&dir.join("summary.json"), &summary)?;

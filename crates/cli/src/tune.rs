@@ -15,7 +15,8 @@ use spacearm_sim::tune::{Bounds, NelderMead, Simplex, Stop};
 
 use crate::charts;
 use crate::load::get_key;
-use crate::output::{write_folder_atomically, write_json, write_scenario};
+use crate::out_dir::{OutputFolder, default_dest};
+use crate::output::{write_json, write_scenario};
 use crate::simulate::{Template, run_case};
 
 /// Most iterations one tuning run may ask for.
@@ -40,7 +41,8 @@ pub struct TuneArgs {
     /// Most Nelder–Mead iterations.
     #[arg(long, default_value_t = 200)]
     iterations: usize,
-    /// Output folder (default: out/tune-<first scenario name>). Replaced only on success.
+    /// Output folder (default: out/tune/<first scenario name>). Replaced only on success, and
+    /// only if `spacearm tune` wrote it.
     #[arg(long)]
     out: Option<PathBuf>,
     /// Skip the chart.
@@ -201,6 +203,22 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
         .iter()
         .map(|p| Template::load(p))
         .collect::<anyhow::Result<Vec<_>>>()?;
+    // Each tuned scenario is written as best/<name>.toml: names must differ.
+    for (i, s) in sources.iter().enumerate() {
+        if let Some(t) = sources[..i].iter().find(|t| t.name == s.name) {
+            bail!(
+                "{} and {} are both named \"{}\"; give each scenario its own name",
+                t.path.display(),
+                s.path.display(),
+                s.name
+            );
+        }
+    }
+    let dest = args
+        .out
+        .clone()
+        .unwrap_or_else(|| default_dest("tune", &sources[0].name));
+    let out = OutputFolder::claim(&dest, "tune")?;
     // Start from the first scenario's own values; every scenario must accept every key.
     let first = case(&sources[0], &[], &[])?;
     let x0 = params
@@ -228,7 +246,8 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
         max_iterations: args.iterations,
         ..NelderMead::default()
     };
-    let mut history: Vec<(usize, usize, f64, Vec<f64>)> = Vec::new();
+    // Row 0 is the start point as given (the simplex's first best may be another vertex).
+    let mut history: Vec<(usize, usize, f64, Vec<f64>)> = vec![(0, 0, start.cost, x_start.clone())];
     let mut failed = 0usize;
     let outcome = solver.minimize(
         |x| {
@@ -256,12 +275,15 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
             outcome.evaluations
         );
     }
-    let best = evaluate(&sources, &params, &outcome.x, args.cost, args.effort);
-
-    let dest = args
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("out").join(format!("tune-{}", sources[0].name)));
+    // The solver's best is the best point it evaluated; the start as evaluated above may still
+    // be better if the solver never met it exactly.
+    let evaluated;
+    let (x_best, best): (&[f64], &Evaluation) = if start.cost <= outcome.value {
+        (&x_start, &start)
+    } else {
+        evaluated = evaluate(&sources, &params, &outcome.x, args.cost, args.effort);
+        (&outcome.x, &evaluated)
+    };
     let report = Report {
         sources: &sources,
         params: &params,
@@ -270,22 +292,22 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
         x0: &x0,
         x_start: &x_start,
         start: &start,
-        x_best: &outcome.x,
-        best: &best,
+        x_best,
+        best,
         stop: outcome.stop,
         iterations: outcome.iterations,
         evaluations: outcome.evaluations,
         failed,
         history: &history,
     };
-    write_folder_atomically(&dest, |dir| report.write(dir, !args.no_plots))?;
+    out.commit(|dir| report.write(dir, !args.no_plots))?;
     let shown: Vec<String> = params
         .iter()
-        .zip(&outcome.x)
+        .zip(x_best)
         .map(|(p, v)| format!("{} = {v:.6}", p.key))
         .collect();
     eprintln!(
-        "tune: cost {:.6} -> {:.6} in {} iterations ({}, {} runs of {} scenarios) at {} -> {}",
+        "tune: cost {:.6} -> {:.6} in {} iterations ({}; {} points tried, {failed} of them with a failed run{}) at {} -> {}",
         start.cost,
         best.cost,
         outcome.iterations,
@@ -294,7 +316,11 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
             Stop::MaxIterations => "iteration limit",
         },
         outcome.evaluations,
-        sources.len(),
+        if 2 * failed > outcome.evaluations {
+            ": most of the box fails to run, narrow the bounds"
+        } else {
+            ""
+        },
         shown.join(", "),
         dest.display()
     );

@@ -97,7 +97,7 @@ fn bad_tuning_requests_name_the_argument_and_leave_earlier_results_alone() {
     let earth = write(dir.path(), "earth.toml", 9.8);
     let out = dir.path().join("tuned");
     std::fs::create_dir(&out).unwrap();
-    std::fs::write(out.join(".spacearm-output"), "").unwrap();
+    std::fs::write(out.join(".spacearm-output"), "spacearm tune\n").unwrap();
     std::fs::write(out.join("keep.txt"), "earlier").unwrap();
     for (args, expect) in [
         (vec!["--param", "controller.kp"], "KEY=LO..HI"),

@@ -40,6 +40,33 @@ fn bad(key: impl Into<String>, reason: impl Into<String>) -> SimError {
     }
 }
 
+/// Deserialize a unit enum from its keyword, with errors that list every keyword: toml's own
+/// enum support says only "wanted string or table" for `base = 1.0`.
+macro_rules! keyword_enum {
+    ($ty:ident { $($variant:ident = $text:literal),+ $(,)? }) => {
+        impl<'de> Deserialize<'de> for $ty {
+            fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                const NAMES: &[&str] = &[$($text),+];
+                struct V;
+                impl<'de> Visitor<'de> for V {
+                    type Value = $ty;
+                    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                        let names: Vec<String> = NAMES.iter().map(|n| format!("\"{n}\"")).collect();
+                        write!(f, "one of {}", names.join(", "))
+                    }
+                    fn visit_str<E: de::Error>(self, v: &str) -> Result<$ty, E> {
+                        match v {
+                            $($text => Ok($ty::$variant),)+
+                            _ => Err(E::unknown_variant(v, NAMES)),
+                        }
+                    }
+                }
+                d.deserialize_str(V)
+            }
+        }
+    };
+}
+
 /// One gain for every joint, or one per joint.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(untagged)]
@@ -99,7 +126,7 @@ impl Gains {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum BaseKind {
     Fixed,
@@ -128,29 +155,100 @@ pub struct PlantSpec {
 
 /// `[trajectory]`: the end-effector path in the task frame.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+#[serde(tag = "kind", rename_all = "kebab-case", try_from = "TrajectoryFields")]
 pub enum TrajectorySpec {
     /// Eq. (9) by default: centre (0.85, 0) m, radius 0.28 m, period 10 s, phase 0.
     Circle {
-        #[serde(default = "default_center")]
         center: [f64; 2],
-        #[serde(default = "default_radius")]
         radius: f64,
-        #[serde(default = "default_period")]
         period: f64,
-        #[serde(default)]
         phase: f64,
     },
     /// Quintic rest-to-rest move.
     PointToPoint {
         from: [f64; 2],
         to: [f64; 2],
-        #[serde(default)]
         start: f64,
         duration: f64,
     },
     /// CSV of t, x, y (path relative to the scenario file).
     Csv { file: String },
+}
+
+/// Every key a `[trajectory]` table may hold, read as a plain struct so that a bad value is
+/// reported at its own key (`trajectory.radius`): serde's internally tagged enums buffer the
+/// table and lose the key and position.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TrajectoryFields {
+    kind: TrajectoryKind,
+    center: Option<[f64; 2]>,
+    radius: Option<f64>,
+    period: Option<f64>,
+    phase: Option<f64>,
+    from: Option<[f64; 2]>,
+    to: Option<[f64; 2]>,
+    start: Option<f64>,
+    duration: Option<f64>,
+    file: Option<String>,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum TrajectoryKind {
+    Circle,
+    PointToPoint,
+    Csv,
+}
+
+keyword_enum!(TrajectoryKind { Circle = "circle", PointToPoint = "point-to-point", Csv = "csv" });
+
+impl TryFrom<TrajectoryFields> for TrajectorySpec {
+    type Error = String;
+
+    fn try_from(f: TrajectoryFields) -> Result<Self, String> {
+        let (kind, keys) = match f.kind {
+            TrajectoryKind::Circle => ("circle", &["center", "radius", "period", "phase"][..]),
+            TrajectoryKind::PointToPoint => {
+                ("point-to-point", &["from", "to", "start", "duration"][..])
+            }
+            TrajectoryKind::Csv => ("csv", &["file"][..]),
+        };
+        let given = [
+            ("center", f.center.is_some()),
+            ("radius", f.radius.is_some()),
+            ("period", f.period.is_some()),
+            ("phase", f.phase.is_some()),
+            ("from", f.from.is_some()),
+            ("to", f.to.is_some()),
+            ("start", f.start.is_some()),
+            ("duration", f.duration.is_some()),
+            ("file", f.file.is_some()),
+        ];
+        if let Some((key, _)) = given.iter().find(|(k, g)| *g && !keys.contains(k)) {
+            return Err(format!(
+                "`{key}` does not apply to kind = \"{kind}\", which takes {}",
+                keys.join(", ")
+            ));
+        }
+        let needs = |key: &str| format!("kind = \"{kind}\" needs `{key}`");
+        Ok(match f.kind {
+            TrajectoryKind::Circle => TrajectorySpec::Circle {
+                center: f.center.unwrap_or_else(default_center),
+                radius: f.radius.unwrap_or_else(default_radius),
+                period: f.period.unwrap_or_else(default_period),
+                phase: f.phase.unwrap_or(0.0),
+            },
+            TrajectoryKind::PointToPoint => TrajectorySpec::PointToPoint {
+                from: f.from.ok_or_else(|| needs("from"))?,
+                to: f.to.ok_or_else(|| needs("to"))?,
+                start: f.start.unwrap_or(0.0),
+                duration: f.duration.ok_or_else(|| needs("duration"))?,
+            },
+            TrajectoryKind::Csv => TrajectorySpec::Csv {
+                file: f.file.ok_or_else(|| needs("file"))?,
+            },
+        })
+    }
 }
 
 fn default_center() -> [f64; 2] {
@@ -174,7 +272,7 @@ impl Default for TrajectorySpec {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum IkModeSpec {
     #[default]
@@ -182,7 +280,7 @@ pub enum IkModeSpec {
     GeneralizedJacobian,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum ElbowSpec {
     #[default]
@@ -200,7 +298,7 @@ pub struct IkSpec {
     pub elbow: ElbowSpec,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ControllerKind {
     Pid,
@@ -221,7 +319,7 @@ impl ControllerKind {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum RateSpec {
     #[default]
@@ -238,7 +336,7 @@ impl RateSpec {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum TablesSpec {
     #[default]
@@ -246,7 +344,7 @@ pub enum TablesSpec {
     Swapped,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum GainFloorSpec {
     #[default]
@@ -402,7 +500,7 @@ fn default_kd() -> Gains {
     Gains::All(50.0)
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum IntegratorSpec {
     #[default]
@@ -488,6 +586,15 @@ pub struct ReleaseSpec {
     /// Release time, s: a whole number of control periods, strictly inside the run.
     pub at: f64,
 }
+
+keyword_enum!(BaseKind { Fixed = "fixed", Free = "free" });
+keyword_enum!(IkModeSpec { BaseFrame = "base-frame", GeneralizedJacobian = "generalized-jacobian" });
+keyword_enum!(ElbowSpec { Positive = "positive", Negative = "negative" });
+keyword_enum!(ControllerKind { Pid = "pid", PidGravity = "pid-gravity", FuzzyPid = "fuzzy-pid", PidAdaptiveGravity = "pid-adaptive-gravity" });
+keyword_enum!(RateSpec { Rate = "rate", Difference = "difference" });
+keyword_enum!(TablesSpec { AsPrinted = "as-printed", Swapped = "swapped" });
+keyword_enum!(GainFloorSpec { None = "none", Zero = "zero" });
+keyword_enum!(IntegratorSpec { Rk4 = "rk4", Dopri5 = "dopri5" });
 
 /// A whole scenario file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -579,13 +686,69 @@ fn positive(key: &str, v: f64) -> Result<f64, SimError> {
     }
 }
 
+/// Longest scenario name, in characters.
+pub const MAX_NAME_LEN: usize = 64;
+
+/// A scenario name is a label that also names the result files and folder (`<name>.csv`,
+/// `out/simulate/<name>`): 1 to [`MAX_NAME_LEN`] characters among `A–Z a–z 0–9 . _ -`, starting
+/// with a letter or digit. So it can never be a path (`/abs`, `../x`, `a/b`) or empty.
+pub fn check_name(name: &str) -> Result<(), SimError> {
+    let shown = || {
+        let mut s: String = name.chars().take(MAX_NAME_LEN).collect();
+        if name.chars().count() > MAX_NAME_LEN {
+            s.push('…');
+        }
+        format!("{s:?}")
+    };
+    let allowed = |c: char| c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-');
+    let reason = if name.is_empty() {
+        "is empty".to_string()
+    } else if name.chars().count() > MAX_NAME_LEN {
+        format!("is longer than {MAX_NAME_LEN} characters")
+    } else if let Some(c) = name.chars().find(|c| !allowed(*c)) {
+        format!("contains {c:?}")
+    } else if !name.starts_with(|c: char| c.is_ascii_alphanumeric()) {
+        "does not start with a letter or digit".to_string()
+    } else {
+        return Ok(());
+    };
+    Err(bad(
+        "name",
+        format!(
+            "{} {reason}; a name is 1 to {MAX_NAME_LEN} letters, digits, '.', '_' or '-', starting with a letter or digit (it names the result files)",
+            shown()
+        ),
+    ))
+}
+
+/// A valid name made from any text (a file stem): other characters become '-'.
+pub fn name_from(text: &str) -> String {
+    let mut s: String = text
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-') {
+                c
+            } else {
+                '-'
+            }
+        })
+        .take(MAX_NAME_LEN)
+        .collect();
+    if !s.starts_with(|c: char| c.is_ascii_alphanumeric()) {
+        s.insert(0, 's');
+        s.truncate(MAX_NAME_LEN);
+    }
+    s
+}
+
 /// Largest number of control samples a run may have (10 s at 10 µs).
 pub const MAX_SAMPLES: usize = 1_000_000;
 
 impl Scenario {
-    /// A name for outputs: the scenario's own, or `fallback`.
+    /// A name for outputs: the scenario's own, or `fallback` made into a valid name (see
+    /// [`check_name`]).
     pub fn name_or(&self, fallback: &str) -> String {
-        self.name.clone().unwrap_or_else(|| fallback.to_string())
+        self.name.clone().unwrap_or_else(|| name_from(fallback))
     }
 
     /// Which file, if any, the scenario needs loaded into [`Resources`].
@@ -606,6 +769,9 @@ impl Scenario {
 
     /// Validate everything and build the runnable case.
     pub fn build(&self, fallback_name: &str, res: &Resources) -> Result<Case, SimError> {
+        if let Some(name) = &self.name {
+            check_name(name)?;
+        }
         let mut resolved = self.clone();
 
         // Plant.

@@ -37,6 +37,15 @@ pub enum Trajectory {
     Samples(Samples),
 }
 
+/// At most 40 characters of a piece of input, quoted, for an error message.
+fn shorten(field: &str) -> String {
+    let mut s: String = field.chars().take(40).collect();
+    if field.chars().count() > 40 {
+        s.push('…');
+    }
+    format!("{s:?}")
+}
+
 /// Validated (t, x, y) samples.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Samples {
@@ -83,6 +92,88 @@ impl Samples {
             })
             .collect();
         Ok(Samples { t, p, m })
+    }
+
+    /// Read `t, x, y` rows from CSV text: comma- or whitespace-separated, `#` comments and
+    /// blank lines skipped, an optional header row. Errors name `what` (the file) and the
+    /// line, and quote at most 40 characters of a bad field.
+    pub fn parse(text: &str, what: &str) -> Result<Self, SimError> {
+        let at = |line: usize, reason: String| SimError::Invalid {
+            key: format!("{what}:{line}"),
+            reason,
+        };
+        let mut rows: Vec<(f64, f64, f64)> = Vec::new();
+        let mut first = true;
+        let mut previous_line = 0;
+        for (i, line) in text.lines().enumerate() {
+            let line_no = i + 1;
+            let line = line.trim();
+            if line.is_empty() || line.starts_with('#') {
+                continue;
+            }
+            let mut fields = line
+                .split(|c: char| c == ',' || c.is_whitespace())
+                .filter(|f| !f.is_empty());
+            let mut v = [0.0; 3];
+            let mut count = 0;
+            let mut bad = None;
+            for f in fields.by_ref().take(3) {
+                match f.parse::<f64>() {
+                    Ok(x) => v[count] = x,
+                    Err(_) => bad = bad.or(Some((count, f))),
+                }
+                count += 1;
+            }
+            count += fields.count();
+            if std::mem::take(&mut first) && bad.is_some() {
+                continue; // a header row such as `t,x,y`
+            }
+            if let Some((c, f)) = bad {
+                return Err(at(
+                    line_no,
+                    format!("column {}: expected a number, found {}", c + 1, shorten(f)),
+                ));
+            }
+            if count != 3 {
+                return Err(at(
+                    line_no,
+                    format!("expected 3 columns (t, x, y), found {count}"),
+                ));
+            }
+            if let Some(c) = v.iter().position(|x| !x.is_finite()) {
+                return Err(at(
+                    line_no,
+                    format!(
+                        "column {}: expected a finite number, found {:?}",
+                        c + 1,
+                        v[c]
+                    ),
+                ));
+            }
+            if let Some(&(t0, x0, y0)) = rows.last() {
+                if v[0] <= t0 {
+                    return Err(at(
+                        line_no,
+                        format!(
+                            "t = {:?} does not increase (line {previous_line} has t = {t0:?})",
+                            v[0]
+                        ),
+                    ));
+                }
+                let speed = ((v[1] - x0) / (v[0] - t0)).hypot((v[2] - y0) / (v[0] - t0));
+                if !speed.is_finite() {
+                    return Err(at(
+                        line_no,
+                        format!(
+                            "the path from line {previous_line} moves faster than a number can hold"
+                        ),
+                    ));
+                }
+            }
+            rows.push((v[0], v[1], v[2]));
+            previous_line = line_no;
+        }
+        Samples::new(&rows, what)
     }
 
     pub fn rows(&self) -> impl Iterator<Item = (f64, f64, f64)> + '_ {

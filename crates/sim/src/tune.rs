@@ -176,7 +176,10 @@ impl NelderMead {
             vertices.push(v);
         }
         let z: Vec<Vec<f64>> = vertices.iter().map(|v| bounds.from_box(v)).collect();
-        let vertices: Vec<Vec<f64>> = z.iter().map(|z| bounds.to_box(z)).collect();
+        let mut vertices: Vec<Vec<f64>> = z.iter().map(|z| bounds.to_box(z)).collect();
+        // The start itself, not its round trip through the sine: with wide bounds
+        // lo + (hi − lo)(1 + sin z)/2 rounds a start near lo onto lo.
+        vertices[0] = x;
         let mut evaluations = 0;
         let values = vertices
             .iter()
@@ -273,7 +276,8 @@ impl NelderMead {
     }
 
     /// Minimise `f` over the box from `x0`, calling `observe` after the start and each
-    /// iteration (for a history).
+    /// iteration (for a history). The outcome is the best point evaluated, the start (clamped
+    /// into the box) included, so it is never worse than the start.
     pub fn minimize(
         &self,
         mut f: impl FnMut(&[f64]) -> f64,
@@ -281,6 +285,15 @@ impl NelderMead {
         x0: &[f64],
         mut observe: impl FnMut(&Simplex),
     ) -> Outcome {
+        let mut best: Option<(Vec<f64>, f64)> = None;
+        let mut f = |x: &[f64]| {
+            let v = f(x);
+            let ranked = if v.is_nan() { f64::INFINITY } else { v };
+            if best.as_ref().is_none_or(|(_, b)| ranked < *b) {
+                best = Some((x.to_vec(), ranked));
+            }
+            v
+        };
         let mut s = self.start(&mut f, bounds, x0);
         observe(&s);
         let (mut restarts, mut at_last_restart) = (0, f64::INFINITY);
@@ -306,13 +319,15 @@ impl NelderMead {
             self.step(&mut f, bounds, &mut s);
             observe(&s);
         };
-        let (x, value) = s.best();
+        let (iterations, evaluations) = (s.iterations, s.evaluations);
+        drop(f);
+        let (x, value) = best.unwrap_or_else(|| (s.vertices[0].clone(), s.values[0]));
         Outcome {
-            x: x.to_vec(),
+            x,
             value,
             stop,
-            iterations: s.iterations,
-            evaluations: s.evaluations,
+            iterations,
+            evaluations,
         }
     }
 }

@@ -116,3 +116,29 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn the_outcome_is_never_worse_than_the_start_even_with_bounds_wider_than_the_start() {
+    // With bounds 1..1e300 the sine change of variables rounds a start of 250 onto 1: the
+    // simplex then never sees 250, whose cost is the lowest here. The outcome must be the
+    // best point evaluated, the start included.
+    let bounds = Bounds::new(vec![1.0], vec![1e300]).unwrap();
+    let f = |x: &[f64]| (x[0].ln() - 250f64.ln()).powi(2);
+    let mut first = None;
+    let out = NelderMead {
+        max_iterations: 5,
+        ..NelderMead::default()
+    }
+    .minimize(
+        |x| {
+            first.get_or_insert(x[0]);
+            f(x)
+        },
+        &bounds,
+        &[250.0],
+        |_| {},
+    );
+    assert_eq!(first, Some(250.0), "the start is evaluated exactly");
+    assert!(out.value <= f(&[250.0]), "{} > start", out.value);
+    assert_eq!(f(&out.x), out.value);
+}

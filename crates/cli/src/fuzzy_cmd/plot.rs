@@ -476,7 +476,6 @@ pub fn run(args: PlotArgs) -> anyhow::Result<()> {
     if args.grid == 0 || args.grid > 1000 {
         bail!("--grid must be between 1 and 1000, found {}", args.grid);
     }
-    crate::output::write_folder_atomically(&args.out, |tmp| {
-        draw_all(&system, &engine, tmp, args.grid)
-    })
+    let out = crate::out_dir::OutputFolder::claim(&args.out, "fuzzy-plot")?;
+    out.commit(|tmp| draw_all(&system, &engine, tmp, args.grid))
 }

@@ -224,12 +224,12 @@ pub fn compare_runs(
     let panels = (0..joints)
         .map(|j| {
             let mut p = Panel::time(signal.axis_label(j));
-            if signal == Signal::Q {
-                if let Some(q_des) = shared_desired(runs, j) {
-                    p.lines.push(
-                        Line::time(&runs[0].1.t, q_des, DESIRED, Stroke::Dashed).label("desired"),
-                    );
-                }
+            if signal == Signal::Q
+                && let Some(q_des) = shared_desired(runs, j)
+            {
+                p.lines.push(
+                    Line::time(&runs[0].1.t, q_des, DESIRED, Stroke::Dashed).label("desired"),
+                );
             }
             for (k, (label, r)) in runs.iter().enumerate() {
                 if let Some(y) = signal.series(r).get(j) {

@@ -245,26 +245,25 @@ fn c3_reason(w: &mut String, inp: &Inputs, g: &Metrics, sp: &Metrics) {
         .ablation
         .iter()
         .find(|r| r.variant.option == "controller.gravity_model_g")
+        && let Ok((rg, rs)) = &row.outcome
+        && tracks_well(rg).0
+        && !tracks_well(rs).0
     {
-        if let Ok((rg, rs)) = &row.outcome {
-            if tracks_well(rg).0 && !tracks_well(rs).0 {
-                let _ = writeln!(
-                    w,
-                    "- **Adding the PID's 9.8 m/s² gravity compensation to the fuzzy PID** (ablation row \
+        let _ = writeln!(
+            w,
+            "- **Adding the PID's 9.8 m/s² gravity compensation to the fuzzy PID** (ablation row \
                      `controller.gravity_model_g = 9.8`) fixes the ground case (worst RMS error {:.4} rad) but breaks \
                      space (worst RMS error {:.4} rad, final {:.4} rad): in orbit the compensation is a constant wrong \
                      torque, and the scheduled ki (k2 = 20) ranges down to {:.1}, so the integral term does not \
                      remove the offset.\n",
-                    worst(&rg.rms_joint_error),
-                    worst(&rs.rms_joint_error),
-                    worst(&rs.final_joint_error),
-                    rs.ki_range
-                        .iter()
-                        .map(|r| r[0])
-                        .fold(f64::INFINITY, f64::min),
-                );
-            }
-        }
+            worst(&rg.rms_joint_error),
+            worst(&rs.rms_joint_error),
+            worst(&rs.final_joint_error),
+            rs.ki_range
+                .iter()
+                .map(|r| r[0])
+                .fold(f64::INFINITY, f64::min),
+        );
     }
     let rescuing: Vec<String> = inp
         .ablation

@@ -175,10 +175,10 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
         })
         .collect();
     // A key that is wrong for every value is a mistake in the command, not a result.
-    if let Some((_, Err(first))) = results.first() {
-        if results.iter().all(|(_, r)| r.is_err()) {
-            bail!("every run of the sweep failed; the first: {first}");
-        }
+    if let Some((_, Err(first))) = results.first()
+        && results.iter().all(|(_, r)| r.is_err())
+    {
+        bail!("every run of the sweep failed; the first: {first}");
     }
     out.commit(|dir| write_sweep(dir, path, &axes, &results, !args.no_plots))?;
     let ok = results.iter().filter(|(_, r)| r.is_ok()).count();

@@ -320,7 +320,6 @@ impl NelderMead {
             observe(&s);
         };
         let (iterations, evaluations) = (s.iterations, s.evaluations);
-        drop(f);
         let (x, value) = best.unwrap_or_else(|| (s.vertices[0].clone(), s.values[0]));
         Outcome {
             x,

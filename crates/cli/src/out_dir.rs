@@ -89,8 +89,8 @@ impl OutputFolder {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
         };
-        check_destination(dest, command)?;
         check_ancestors(&parent, dest)?;
+        check_destination(dest, command)?;
         let created = create_parents(&parent)?;
         let lock_path = parent.join(format!(".{name}.lock"));
         let mut claim = OutputFolder {
@@ -235,28 +235,33 @@ impl OutputFolder {
     /// Put `tmp` at the destination; afterwards `tmp` holds the previous results (or nothing).
     fn swap_in(&self, tmp: &Path) -> anyhow::Result<()> {
         let _signals_wait = lock_in_progress();
-        if self.dest.is_dir() {
-            if exchange(tmp, &self.dest)? {
-                return Ok(());
-            }
-            // No atomic exchange here: two renames; a kill between them is repaired by `recover`.
-            let old = self
-                .parent
-                .join(format!(".{}.previous-{}", self.name, std::process::id()));
-            std::fs::rename(&self.dest, &old).with_context(|| {
-                format!("cannot move the previous {} aside", self.dest.display())
-            })?;
-            if let Err(e) = std::fs::rename(tmp, &self.dest) {
-                let _ = std::fs::rename(&old, &self.dest);
-                return Err(e).with_context(|| {
-                    format!("cannot move the new results into {}", self.dest.display())
-                });
-            }
-            std::fs::rename(&old, tmp).or_else(|_| std::fs::remove_dir_all(&old))?;
+        if !self.dest.is_dir() {
+            return std::fs::rename(tmp, &self.dest).with_context(|| {
+                format!("cannot move the new results into {}", self.dest.display())
+            });
+        }
+        if exchange(tmp, &self.dest)? {
             return Ok(());
         }
-        std::fs::rename(tmp, &self.dest)
-            .with_context(|| format!("cannot move the new results into {}", self.dest.display()))
+        self.swap_by_renames(tmp)
+    }
+
+    /// Without an atomic exchange: two renames. A kill between them leaves the previous result
+    /// as `.NAME.previous-PID`, which the next run's [`recover`](Self::recover) puts back.
+    fn swap_by_renames(&self, tmp: &Path) -> anyhow::Result<()> {
+        let old = self
+            .parent
+            .join(format!(".{}.previous-{}", self.name, std::process::id()));
+        std::fs::rename(&self.dest, &old)
+            .with_context(|| format!("cannot move the previous {} aside", self.dest.display()))?;
+        if let Err(e) = std::fs::rename(tmp, &self.dest) {
+            let _ = std::fs::rename(&old, &self.dest);
+            return Err(e).with_context(|| {
+                format!("cannot move the new results into {}", self.dest.display())
+            });
+        }
+        std::fs::rename(&old, tmp).or_else(|_| std::fs::remove_dir_all(&old))?;
+        Ok(())
     }
 }
 
@@ -427,4 +432,192 @@ fn exchange(_: &Path, _: &Path) -> anyhow::Result<bool> {
 /// sit inside another's.
 pub fn default_dest(command: &str, name: &str) -> PathBuf {
     PathBuf::from("out").join(command).join(name)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    fn write(dest: &Path, command: &'static str, text: &str) -> anyhow::Result<()> {
+        OutputFolder::claim(dest, command)?.commit(|d| Ok(std::fs::write(d.join("a.txt"), text)?))
+    }
+
+    #[test]
+    fn a_failing_fill_keeps_the_previous_folder_and_leaves_nothing_behind() {
+        let root = tempfile::tempdir().unwrap();
+        let dest = root.path().join("results");
+        write(&dest, "simulate", "first").unwrap();
+        let err = OutputFolder::claim(&dest, "simulate")
+            .unwrap()
+            .commit(|d| {
+                std::fs::write(d.join("a.txt"), "second")?;
+                anyhow::bail!("cannot write {}: the run failed half-way", d.display())
+            })
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("half-way"), "{err}");
+        // The hidden partial folder is never named; the destination is.
+        assert!(!err.contains(".partial-"), "{err}");
+        assert!(err.contains(&dest.display().to_string()), "{err}");
+        assert_eq!(
+            std::fs::read_to_string(dest.join("a.txt")).unwrap(),
+            "first"
+        );
+        assert_eq!(names(root.path()), ["results"], "no partial, no lock left");
+        // A successful run replaces the folder whole: files of the old run do not linger.
+        std::fs::write(dest.join("stale.txt"), "old").unwrap();
+        write(&dest, "simulate", "third").unwrap();
+        assert_eq!(
+            std::fs::read_to_string(dest.join("a.txt")).unwrap(),
+            "third"
+        );
+        assert!(!dest.join("stale.txt").exists());
+        assert_eq!(names(root.path()), ["results"]);
+        assert_eq!(names(&dest), [MARKER, "a.txt"]);
+    }
+
+    #[test]
+    fn a_folder_spacearm_did_not_write_is_never_replaced() {
+        let root = tempfile::tempdir().unwrap();
+        let dest = root.path().join("thesis");
+        std::fs::create_dir(&dest).unwrap();
+        std::fs::write(dest.join("chapter1.tex"), "precious").unwrap();
+        let err = write(&dest, "reproduce", "x").unwrap_err().to_string();
+        assert!(err.contains("refusing to replace"), "{err}");
+        assert_eq!(
+            std::fs::read_to_string(dest.join("chapter1.tex")).unwrap(),
+            "precious"
+        );
+        // An empty folder is fine to fill.
+        let empty = root.path().join("empty");
+        std::fs::create_dir(&empty).unwrap();
+        write(&empty, "reproduce", "x").unwrap();
+        assert!(empty.join(MARKER).exists());
+    }
+
+    #[test]
+    fn one_command_never_replaces_another_commands_results() {
+        let root = tempfile::tempdir().unwrap();
+        let dest = root.path().join("shared");
+        write(&dest, "sweep", "sweep results").unwrap();
+        let err = write(&dest, "reproduce", "x").unwrap_err().to_string();
+        assert!(err.contains("`spacearm sweep`"), "{err}");
+        assert_eq!(
+            std::fs::read_to_string(dest.join("a.txt")).unwrap(),
+            "sweep results"
+        );
+        // A marker of the first release (no command named) is not replaced either.
+        let legacy = root.path().join("legacy");
+        std::fs::create_dir(&legacy).unwrap();
+        std::fs::write(
+            legacy.join(MARKER),
+            "Written by spacearm; replaced whole by the next run into this folder.\n",
+        )
+        .unwrap();
+        let err = write(&legacy, "reproduce", "x").unwrap_err().to_string();
+        assert!(err.contains("earlier spacearm version"), "{err}");
+    }
+
+    #[test]
+    fn nothing_is_written_inside_another_commands_results() {
+        let root = tempfile::tempdir().unwrap();
+        let owner = root.path().join("paper");
+        write(&owner, "reproduce", "x").unwrap();
+        let inner = owner.join("deep").join("mine");
+        let err = write(&inner, "simulate", "y").unwrap_err().to_string();
+        assert!(err.contains("inside"), "{err}");
+        assert!(!owner.join("deep").exists(), "no folder created on refusal");
+        // Inside a folder of the first release (which owned everything under it) is fine.
+        let legacy = root.path().join("out");
+        std::fs::create_dir(&legacy).unwrap();
+        std::fs::write(legacy.join(MARKER), "Written by spacearm; old.\n").unwrap();
+        write(&legacy.join("simulate").join("x"), "simulate", "z").unwrap();
+    }
+
+    #[test]
+    fn a_second_run_into_the_same_folder_is_refused_while_the_first_holds_it() {
+        let root = tempfile::tempdir().unwrap();
+        let dest = root.path().join("busy");
+        let first = OutputFolder::claim(&dest, "sweep").unwrap();
+        let err = OutputFolder::claim(&dest, "sweep")
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(
+            err.contains("being written by another spacearm run"),
+            "{err}"
+        );
+        assert!(err.contains(&std::process::id().to_string()), "{err}");
+        // Another destination in the same parent is independent.
+        write(&root.path().join("other"), "sweep", "x").unwrap();
+        first
+            .commit(|d| Ok(std::fs::write(d.join("a.txt"), "first")?))
+            .unwrap();
+        // Released: the lock file is gone and the next run proceeds.
+        assert_eq!(names(root.path()), ["busy", "other"]);
+        write(&dest, "sweep", "second").unwrap();
+        assert_eq!(
+            std::fs::read_to_string(dest.join("a.txt")).unwrap(),
+            "second"
+        );
+    }
+
+    #[test]
+    fn leftovers_of_killed_runs_are_removed_and_a_missing_result_restored() {
+        let root = tempfile::tempdir().unwrap();
+        let dest = root.path().join("res");
+        write(&dest, "tune", "kept").unwrap();
+        // A run killed while filling, and one killed between the two renames of the fallback
+        // (its previous result moved aside, the destination missing).
+        let partial = root.path().join(".res.partial-4242");
+        std::fs::create_dir(&partial).unwrap();
+        std::fs::write(partial.join("half.txt"), "half").unwrap();
+        std::fs::rename(&dest, root.path().join(".res.previous-4243")).unwrap();
+        // Names that merely start alike belong to other destinations and stay.
+        let other = root.path().join(".res.partial-12.partial-13");
+        std::fs::create_dir(&other).unwrap();
+        let claim = OutputFolder::claim(&dest, "tune").unwrap();
+        assert_eq!(std::fs::read_to_string(dest.join("a.txt")).unwrap(), "kept");
+        drop(claim);
+        assert_eq!(names(root.path()), [".res.partial-12.partial-13", "res"]);
+    }
+
+    #[test]
+    fn the_fallback_swap_leaves_the_new_result_and_no_leftovers() {
+        let root = tempfile::tempdir().unwrap();
+        let dest = root.path().join("res");
+        write(&dest, "tune", "old").unwrap();
+        let claim = OutputFolder::claim(&dest, "tune").unwrap();
+        let tmp = root.path().join(".res.partial-1");
+        std::fs::create_dir(&tmp).unwrap();
+        std::fs::write(tmp.join("a.txt"), "new").unwrap();
+        claim.swap_by_renames(&tmp).unwrap();
+        assert_eq!(std::fs::read_to_string(dest.join("a.txt")).unwrap(), "new");
+        // The previous result went to tmp, for the caller to remove.
+        assert_eq!(std::fs::read_to_string(tmp.join("a.txt")).unwrap(), "old");
+    }
+
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn exchange_swaps_two_folders_atomically() {
+        let root = tempfile::tempdir().unwrap();
+        let (a, b) = (root.path().join("a"), root.path().join("b"));
+        for (d, t) in [(&a, "A"), (&b, "B")] {
+            std::fs::create_dir(d).unwrap();
+            std::fs::write(d.join("x"), t).unwrap();
+        }
+        if exchange(&a, &b).unwrap() {
+            assert_eq!(std::fs::read_to_string(a.join("x")).unwrap(), "B");
+            assert_eq!(std::fs::read_to_string(b.join("x")).unwrap(), "A");
+        }
+    }
 }

@@ -127,3 +127,40 @@ fn a_run_that_fails_is_a_row_and_a_key_that_always_fails_is_an_error() {
     }
     assert!(!dir.path().join("x").exists());
 }
+
+#[test]
+fn a_mistaken_grid_is_refused_before_any_run_and_names_the_vary_argument() {
+    let dir = tempfile::tempdir().unwrap();
+    // 2^64 combinations wrap to 0 in unchecked arithmetic.
+    let many: Vec<String> = (0..64).map(|i| format!("k{i}=1,2")).collect();
+    let mut args = Vec::new();
+    for m in &many {
+        args.extend(["--vary", m.as_str()]);
+    }
+    for (args, expect) in [
+        (args, "combinations, at most 10000"),
+        (
+            vec!["--vary", "plant.g=1,2", "--vary", "plant.g=3"],
+            "given twice",
+        ),
+        (
+            vec!["--vary", "plant.g=1,abc"],
+            "--vary plant.g=abc: invalid type: string \"abc\"",
+        ),
+        (
+            vec!["--vary", "plant.gravity=1,2"],
+            "--vary plant.gravity=1: unknown field `gravity`",
+        ),
+        (vec!["--vary", "plant.g=1,-2"], "--vary plant.g=-2"),
+        (
+            vec!["--vary", "plant=1", "--vary", "plant.g=1"],
+            "inside the other",
+        ),
+    ] {
+        let (code, err, out) = sweep(dir.path(), &args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(expect), "{args:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(!out.exists(), "{args:?}: nothing written");
+    }
+}

@@ -139,3 +139,58 @@ fn bad_tuning_requests_name_the_argument_and_leave_earlier_results_alone() {
     assert_eq!(code, 2);
     assert!(err.contains("missing.toml"), "{err}");
 }
+
+#[test]
+fn the_best_point_is_never_worse_than_the_start_and_history_starts_there() {
+    // A bound of 1e300 made the sine change of variables round the start (kp = 250) onto 1:
+    // the reported "best" was worse than the start.
+    let dir = tempfile::tempdir().unwrap();
+    let earth = write(dir.path(), "earth.toml", 9.8);
+    let out = dir.path().join("tuned");
+    let (code, _, err) = spacearm(&[
+        "tune",
+        &earth,
+        "--param",
+        "controller.kp=1..1e300",
+        "--iterations",
+        "5",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let summary = json(&out.join("tune.json"));
+    let (start, best) = (
+        summary["start"]["cost"].as_f64().unwrap(),
+        summary["best"]["cost"].as_f64().unwrap(),
+    );
+    assert!(best <= start, "best {best} worse than the start {start}");
+    let history = std::fs::read_to_string(out.join("history.csv")).unwrap();
+    let row0: Vec<f64> = history
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert_eq!(
+        row0,
+        vec![0.0, 0.0, start, 250.0],
+        "row 0 is the start point"
+    );
+    // The summary line counts the points whose runs failed.
+    assert!(err.contains("of them with a failed run"), "{err}");
+    let failed = summary["evaluations_with_a_failed_run"].as_u64().unwrap();
+    assert!(err.contains(&format!("{failed} of them")), "{err}");
+}
+
+#[test]
+fn two_scenarios_of_one_name_are_refused_since_their_tuned_files_would_collide() {
+    let dir = tempfile::tempdir().unwrap();
+    let earth = write(dir.path(), "earth.toml", 9.8);
+    let sub = dir.path().join("sub");
+    std::fs::create_dir(&sub).unwrap();
+    let twin = write(&sub, "earth.toml", 1.62);
+    let (code, _, err) = spacearm(&["tune", &earth, &twin, "--param", "controller.kp=1..9"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("both named \"earth\""), "{err}");
+}

@@ -850,7 +850,7 @@ impl Scenario {
         if steps_f + 1.0 > MAX_SAMPLES as f64 {
             return Err(bad(
                 "simulation.dt",
-                format!("{} samples, at most {MAX_SAMPLES} allowed", steps_f + 1.0),
+                format!("{:?} samples, at most {MAX_SAMPLES} allowed", steps_f + 1.0),
             ));
         }
         let steps = steps_f as usize;

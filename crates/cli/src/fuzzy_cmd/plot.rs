@@ -21,9 +21,10 @@ use crate::plot::{FONT, ensure_font};
 pub struct PlotArgs {
     /// The fuzzy system, a MATLAB .fis file.
     pub fis: PathBuf,
-    /// Folder to write the charts into (replaced as a whole when drawing succeeds).
+    /// Folder to write the charts into (default: out/fuzzy-plot/<file stem>). Replaced as a
+    /// whole when drawing succeeds, and only if `spacearm fuzzy plot` wrote it.
     #[arg(long)]
-    pub out: PathBuf,
+    pub out: Option<PathBuf>,
     /// Cells per axis of the control-surface heat maps.
     #[arg(long, default_value_t = 100)]
     pub grid: usize,
@@ -476,6 +477,10 @@ pub fn run(args: PlotArgs) -> anyhow::Result<()> {
     if args.grid == 0 || args.grid > 1000 {
         bail!("--grid must be between 1 and 1000, found {}", args.grid);
     }
-    let out = crate::out_dir::OutputFolder::claim(&args.out, "fuzzy-plot")?;
+    let dest = args.out.clone().unwrap_or_else(|| {
+        let stem = args.fis.file_stem().unwrap_or_default().to_string_lossy();
+        crate::out_dir::default_dest("fuzzy-plot", &spacearm_sim::scenario::name_from(&stem))
+    });
+    let out = crate::out_dir::OutputFolder::claim(&dest, "fuzzy-plot")?;
     out.commit(|tmp| draw_all(&system, &engine, tmp, args.grid))
 }

@@ -1,0 +1,112 @@
+//! Bad input gets one line that says where and what was expected: file, line, column and key
+//! for scenarios; the argument and its possible values for the command line.
+
+mod common;
+
+use common::spacearm;
+
+fn simulate(text: &str) -> String {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bad.toml");
+    std::fs::write(&path, text).unwrap();
+    let (code, _, err) = spacearm(&["simulate", path.to_str().unwrap(), "--no-plots"]);
+    assert_eq!(code, 2, "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
+    assert!(!err.contains(".partial-"), "no internal names: {err}");
+    err.replace(&dir.path().display().to_string(), "DIR")
+}
+
+const HEAD: &str = "[plant]\nbase = \"fixed\"\n[controller]\nkind = \"pid\"\n";
+
+#[test]
+fn a_bad_value_inside_a_table_is_blamed_on_its_own_key_and_line() {
+    let err = simulate(&format!(
+        "{HEAD}[trajectory]\nkind = \"circle\"\nradius = [0.3]\n"
+    ));
+    assert!(
+        err.contains("bad.toml:7:10: key trajectory.radius"),
+        "{err}"
+    );
+    let err = simulate(&format!(
+        "{HEAD}[trajectory]\nkind = \"circle\"\nfrom = [0.3, 0]\n"
+    ));
+    assert!(
+        err.contains("`from` does not apply to kind = \"circle\""),
+        "{err}"
+    );
+    let err = simulate(&format!("{HEAD}[trajectory]\nkind = \"spiral\"\n"));
+    assert!(err.contains("key trajectory.kind"), "{err}");
+    assert!(err.contains("expected one of `circle`, `point-to-point`, `csv`"), "{err}");
+}
+
+#[test]
+fn a_value_out_of_its_domain_carries_line_and_column() {
+    let err = simulate(&format!("{HEAD}[simulation]\ndt = -0.01\n"));
+    assert!(
+        err.contains("bad.toml:6:6: key simulation.dt: got -0.01"),
+        "{err}"
+    );
+    let err = simulate(&format!("{HEAD}[initial]\nq = [0.1, 0.2, 0.3]\n"));
+    assert!(err.contains("bad.toml:6:5: key initial.q"), "{err}");
+}
+
+#[test]
+fn a_keyword_of_the_wrong_type_lists_the_keywords() {
+    let err = simulate("[plant]\nbase = 1.0\n[controller]\nkind = \"pid\"\n");
+    assert!(err.contains("bad.toml:2:8: key plant.base"), "{err}");
+    assert!(err.contains("expected one of \"fixed\", \"free\""), "{err}");
+}
+
+#[test]
+fn huge_numbers_and_long_fields_are_shortened() {
+    let err = simulate(&format!("{HEAD}[simulation]\nduration = 1e300\n"));
+    assert!(
+        !err.as_bytes()
+            .windows(20)
+            .any(|w| w.iter().all(u8::is_ascii_digit)),
+        "a number printed in full: {err}"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let csv = format!("t,x,y\n0,0.5,0.5\n0.1,{}x,0.5\n", "9".repeat(100_000));
+    std::fs::write(dir.path().join("path.csv"), csv).unwrap();
+    let scenario = dir.path().join("s.toml");
+    std::fs::write(
+        &scenario,
+        format!("{HEAD}[trajectory]\nkind = \"csv\"\nfile = \"path.csv\"\n"),
+    )
+    .unwrap();
+    let (code, _, err) = spacearm(&["simulate", scenario.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.len() < 400, "{} bytes", err.len());
+    assert!(err.contains("s.toml:7:8: key trajectory.file: "), "{err}");
+    assert!(
+        err.contains("path.csv:3: column 2: expected a number"),
+        "{err}"
+    );
+}
+
+#[test]
+fn command_line_mistakes_say_what_would_be_right() {
+    for (args, expect) in [
+        (
+            vec![
+                "dynamics", "--base", "wobbly", "--q", "0", "0", "--qd", "0", "0",
+            ],
+            "[possible values: fixed, free]",
+        ),
+        (
+            vec!["reprodcue"],
+            "a similar subcommand exists: 'reproduce'",
+        ),
+        (
+            vec!["reproduce", "--outt", "x"],
+            "a similar argument exists: '--out'",
+        ),
+        (vec!["simulate"], "not provided: <SCENARIO>"),
+    ] {
+        let (code, _, err) = spacearm(&args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(expect), "{args:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
+    }
+}

@@ -1,0 +1,386 @@
+//! Nothing is lost: a command writes only its own folder, never outside it, never over
+//! another command's results, and a failed, refused or killed run leaves earlier results as
+//! they were.
+
+mod common;
+
+use std::path::Path;
+
+use common::{repo, spacearm_in, tree};
+
+/// A scratch folder with the repository's examples and presets beside it, as in a checkout.
+fn workspace() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    for sub in ["examples", "presets"] {
+        let dest = dir.path().join(sub);
+        std::fs::create_dir(&dest).unwrap();
+        for e in std::fs::read_dir(repo().join(sub)).unwrap().flatten() {
+            std::fs::copy(e.path(), dest.join(e.file_name())).unwrap();
+        }
+    }
+    dir
+}
+
+fn scenario_named(dir: &Path, file: &str, name: &str) -> String {
+    let text = std::fs::read_to_string(repo().join("examples/pid-ground.toml")).unwrap();
+    let text = format!(
+        "name = {name:?}\n{}",
+        text.replace("name = \"pid-ground\"\n", "")
+    );
+    std::fs::write(dir.join(file), text).unwrap();
+    file.to_string()
+}
+
+#[test]
+fn a_scenario_name_is_a_label_never_a_path() {
+    let ws = workspace();
+    let dir = ws.path();
+    let victim = dir.join("victim.csv");
+    std::fs::write(&victim, "precious").unwrap();
+    let before = tree(dir);
+    for name in [
+        dir.join("victim").display().to_string(),
+        "../evil".into(),
+        "moon/test1".into(),
+        String::new(),
+        ".hidden".into(),
+        "a".repeat(65),
+    ] {
+        let file = scenario_named(dir, "named.toml", &name);
+        for args in [
+            vec!["simulate", file.as_str(), "--no-plots"],
+            vec![
+                "sweep",
+                file.as_str(),
+                "--vary",
+                "plant.g=1,2",
+                "--no-plots",
+            ],
+            vec![
+                "tune",
+                file.as_str(),
+                "--param",
+                "controller.kp=1..9",
+                "--iterations",
+                "1",
+            ],
+        ] {
+            let (code, _, err) = spacearm_in(dir, &args);
+            assert_eq!(code, 2, "{name:?} {args:?}: {err}");
+            assert!(err.contains("name"), "{name:?}: {err}");
+            assert_eq!(err.trim().lines().count(), 1, "{err}");
+        }
+    }
+    std::fs::remove_file(dir.join("named.toml")).unwrap();
+    assert_eq!(tree(dir), before, "nothing written anywhere");
+    assert_eq!(std::fs::read_to_string(&victim).unwrap(), "precious");
+    assert!(!dir.join("../evil.csv").exists());
+}
+
+/// The `spacearm` commands of the README's shell blocks, continuation lines joined, comments
+/// and pipelines left out, long tuning runs shortened.
+fn readme_commands() -> Vec<Vec<String>> {
+    let text = std::fs::read_to_string(repo().join("README.md")).unwrap();
+    let mut commands = Vec::new();
+    let mut in_sh = false;
+    let mut pending = String::new();
+    for line in text.lines() {
+        if line.starts_with("```") {
+            in_sh = line == "```sh";
+            continue;
+        }
+        if !in_sh {
+            continue;
+        }
+        pending.push_str(line.trim_end_matches('\\'));
+        pending.push(' ');
+        if line.ends_with('\\') {
+            continue;
+        }
+        let command = std::mem::take(&mut pending);
+        let command = command.split(" #").next().unwrap().trim().to_string();
+        let command = command
+            .strip_prefix("cargo run --release -- ")
+            .map(|c| format!("spacearm {c}"))
+            .unwrap_or(command);
+        if !command.starts_with("spacearm ") || command.contains('|') {
+            continue;
+        }
+        let mut words: Vec<String> = command
+            .split_whitespace()
+            .skip(1)
+            .map(String::from)
+            .collect();
+        if let Some(i) = words.iter().position(|w| w == "--iterations") {
+            words[i + 1] = "2".into();
+        }
+        commands.push(words);
+    }
+    commands
+}
+
+/// Folders holding a spacearm result, with the command their marker names.
+fn results(dir: &Path) -> Vec<(String, String)> {
+    let mut v: Vec<(String, String)> = tree(dir)
+        .into_iter()
+        .filter(|f| f.ends_with(".spacearm-output"))
+        .map(|f| {
+            let marker = std::fs::read_to_string(dir.join(&f)).unwrap();
+            let folder = f.trim_end_matches(".spacearm-output").trim_end_matches('/');
+            (
+                folder.to_string(),
+                marker.lines().next().unwrap().to_string(),
+            )
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn the_readme_commands_in_sequence_keep_every_commands_results() {
+    let ws = workspace();
+    let dir = ws.path();
+    let commands = readme_commands();
+    let kinds: Vec<&str> = commands.iter().map(|c| c[0].as_str()).collect();
+    for kind in [
+        "reproduce",
+        "simulate",
+        "sweep",
+        "tune",
+        "fuzzy",
+        "dynamics",
+    ] {
+        assert!(
+            kinds.contains(&kind),
+            "the README shows no {kind}: {kinds:?}"
+        );
+    }
+    let mut seen: Vec<(String, String)> = Vec::new();
+    // The README's sequence, then the reproduce again that used to delete everything else.
+    let reproduce = commands
+        .iter()
+        .find(|c| c[0] == "reproduce")
+        .unwrap()
+        .clone();
+    for words in commands.iter().chain([&reproduce]) {
+        let args: Vec<&str> = words.iter().map(String::as_str).collect();
+        let (code, _, err) = spacearm_in(dir, &args);
+        assert_eq!(code, 0, "spacearm {}: {err}", words.join(" "));
+        let now = results(dir);
+        for r in &seen {
+            assert!(
+                now.contains(r),
+                "spacearm {} removed {r:?}",
+                words.join(" ")
+            );
+        }
+        seen = now;
+    }
+    let owners: Vec<&str> = seen.iter().map(|(_, c)| c.as_str()).collect();
+    for kind in ["reproduce", "simulate", "sweep", "tune", "fuzzy-plot"] {
+        assert!(
+            owners.contains(&format!("spacearm {kind}").as_str()),
+            "{seen:?}"
+        );
+    }
+    // Every result folder is a separate folder: none lies inside another.
+    for (a, _) in &seen {
+        for (b, _) in &seen {
+            assert!(a == b || !a.starts_with(&format!("{b}/")), "{a} inside {b}");
+        }
+    }
+    assert!(
+        tree(&dir.join("out")).iter().all(|f| !f
+            .split('/')
+            .any(|p| p.contains(".partial-") || p.ends_with(".lock"))),
+        "no hidden leftovers"
+    );
+}
+
+#[test]
+fn the_scenario_reproduce_writes_runs_again_with_simulate_to_the_same_bytes() {
+    let dir = tempfile::tempdir().unwrap();
+    let (code, _, err) = spacearm_in(dir.path(), &["reproduce", "--no-plots"]);
+    assert_eq!(code, 0, "{err}");
+    for case in [
+        "fig09-pid-ground",
+        "fig13-fuzzy-space",
+        "beyond-release-adaptive",
+    ] {
+        let case_dir = dir.path().join("out/reproduce").join(case);
+        let scenario = case_dir.join("scenario.toml");
+        let (code, _, err) = spacearm_in(
+            dir.path(),
+            &["simulate", scenario.to_str().unwrap(), "--no-plots"],
+        );
+        assert_eq!(code, 0, "{case}: {err}");
+        let csv = format!("{case}.csv");
+        assert_eq!(
+            std::fs::read(dir.path().join("out/simulate").join(case).join(&csv)).unwrap(),
+            std::fs::read(case_dir.join(&csv)).unwrap(),
+            "{case}: the resolved scenario reproduces the run"
+        );
+    }
+}
+
+#[test]
+fn a_destination_that_must_be_refused_is_refused_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let mine = dir.path().join("thesis");
+    std::fs::create_dir(&mine).unwrap();
+    std::fs::write(mine.join("chapter1.tex"), "precious").unwrap();
+    let (code, _, err) = spacearm_in(dir.path(), &["reproduce", "--out", "thesis"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("refusing to replace"), "{err}");
+    // Not one case ran: reproduce reports each finished case on stderr.
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert_eq!(tree(dir.path()), ["thesis/chapter1.tex"]);
+    // The same for sweep and tune, into a folder another command wrote.
+    let (code, _, err) = spacearm_in(dir.path(), &["reproduce", "--no-plots", "--out", "paper"]);
+    assert_eq!(code, 0, "{err}");
+    let before = tree(dir.path());
+    let pid = repo().join("examples/pid-ground.toml");
+    for args in [
+        vec![
+            "sweep",
+            pid.to_str().unwrap(),
+            "--vary",
+            "plant.g=1,2",
+            "--out",
+            "paper",
+        ],
+        vec![
+            "tune",
+            pid.to_str().unwrap(),
+            "--param",
+            "controller.kp=1..9",
+            "--out",
+            "paper",
+        ],
+        vec![
+            "simulate",
+            pid.to_str().unwrap(),
+            "--out",
+            "paper/fig09-pid-ground",
+        ],
+    ] {
+        let (code, _, err) = spacearm_in(dir.path(), &args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(err.contains("spacearm reproduce"), "{err}");
+    }
+    assert_eq!(tree(dir.path()), before);
+}
+
+/// Hidden entries (partial folders, lock files) in `dir`.
+fn hidden(dir: &Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('.'))
+        .collect()
+}
+
+/// Start `spacearm ARGS` in `dir`, interrupt it with `signal` at some point, and wait for it.
+/// `when`: milliseconds after the start, or after its partial folder appears when `after_partial`.
+#[cfg(unix)]
+fn interrupt(dir: &Path, args: &[&str], signal: i32, when: u64, after_partial: bool) {
+    use std::time::{Duration, Instant};
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_spacearm"))
+        .current_dir(dir)
+        .args(args)
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let partial = format!(".res.partial-{}", child.id());
+    let start = Instant::now();
+    if after_partial {
+        while !dir.join(&partial).exists() && child.try_wait().unwrap().is_none() {
+            assert!(
+                start.elapsed() < Duration::from_secs(60),
+                "no partial folder"
+            );
+            std::thread::sleep(Duration::from_millis(1));
+        }
+    }
+    std::thread::sleep(Duration::from_millis(when));
+    // SAFETY: signalling a child we started and have not reaped.
+    unsafe { libc::kill(child.id() as i32, signal) };
+    let status = child.wait().unwrap();
+    if signal == libc::SIGINT && status.code().is_some_and(|c| c != 0) {
+        // The handler's exit: 128 + SIGINT. (0 if the run finished first.)
+        assert_eq!(status.code(), Some(130), "{status:?}");
+    }
+}
+
+/// Kill `spacearm ARGS --out res` at many points; `res` must always be a whole result, the
+/// earlier one or the new one, and a later run must leave no hidden leftovers.
+#[cfg(unix)]
+fn survives_kills(first: &[&str], again: &[&str]) {
+    let ws = workspace();
+    let dir = ws.path();
+    let run = |args: &[&str]| {
+        let (code, _, err) = spacearm_in(dir, args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+    };
+    // The two complete results the destination may hold.
+    run(&[again, &["--out", "whole"]].concat());
+    let whole_new = tree(&dir.join("whole"));
+    std::fs::remove_dir_all(dir.join("whole")).unwrap();
+    run(&[first, &["--out", "res"]].concat());
+    let whole_old = tree(&dir.join("res"));
+    assert_ne!(whole_old, whole_new, "the two runs must be told apart");
+    let args = [again, &["--out", "res"]].concat();
+    for i in 0..8u64 {
+        let signal = if i % 2 == 0 {
+            libc::SIGKILL
+        } else {
+            libc::SIGINT
+        };
+        let after_partial = i >= 4;
+        let when = if after_partial {
+            (i - 4) * 40
+        } else {
+            50 + i * 250
+        };
+        interrupt(dir, &args, signal, when, after_partial);
+        let now = tree(&dir.join("res"));
+        assert!(
+            now == whole_old || now == whole_new,
+            "kill {i}: res is neither result ({} files)",
+            now.len()
+        );
+        let summary = std::fs::read_to_string(dir.join("res/summary.json")).unwrap();
+        serde_json::from_str::<serde_json::Value>(&summary).unwrap();
+        if signal == libc::SIGINT {
+            assert_eq!(
+                hidden(dir),
+                Vec::<String>::new(),
+                "kill {i}: SIGINT cleans up"
+            );
+        }
+    }
+    run(&args);
+    assert_eq!(tree(&dir.join("res")), whole_new);
+    assert_eq!(
+        hidden(dir),
+        Vec::<String>::new(),
+        "the next run removes leftovers"
+    );
+}
+
+#[cfg(unix)]
+#[test]
+fn reproduce_killed_anywhere_leaves_the_earlier_result_or_the_new_one() {
+    survives_kills(&["reproduce", "--no-plots"], &["reproduce"]);
+}
+
+#[cfg(unix)]
+#[test]
+fn sweep_killed_anywhere_leaves_the_earlier_result_or_the_new_one() {
+    let kp = "controller.kp=100,120,140,160,180,200,220,240,260,280,300,320";
+    let base = ["sweep", "examples/fuzzy-space.toml", "--vary", kp];
+    survives_kills(&[&base[..], &["--no-plots"]].concat(), &base);
+}

@@ -36,7 +36,10 @@ fn a_bad_value_inside_a_table_is_blamed_on_its_own_key_and_line() {
     );
     let err = simulate(&format!("{HEAD}[trajectory]\nkind = \"spiral\"\n"));
     assert!(err.contains("key trajectory.kind"), "{err}");
-    assert!(err.contains("expected one of `circle`, `point-to-point`, `csv`"), "{err}");
+    assert!(
+        err.contains("expected one of `circle`, `point-to-point`, `csv`"),
+        "{err}"
+    );
 }
 
 #[test]

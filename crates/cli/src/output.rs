@@ -1,7 +1,6 @@
 //! Writing results: CSV time series, resolved scenarios, summary entries.
 
 use std::fmt::Write as _;
-use std::io::Write;
 use std::path::Path;
 
 use anyhow::Context;
@@ -9,33 +8,50 @@ use serde_json::{Value, json};
 use spacearm_sim::scenario::{Case, Scenario};
 use spacearm_sim::{Metrics, Record};
 
-/// The time series as CSV: a header of [`Record::columns`], one row per sample, numbers in the
-/// shortest form that reads back to the same f64.
+/// A CSV file: the csv crate quotes a field that needs it (a key holding a comma, an error
+/// message) and nothing else.
+pub fn csv_file(path: &Path) -> anyhow::Result<csv::Writer<std::fs::File>> {
+    csv::Writer::from_path(path).with_context(|| format!("cannot create {}", path.display()))
+}
+
+/// Numbers in the shortest form that reads back to the same f64 (`{:?}`: 0.1, 1e-7, 250.0).
+pub fn number(v: f64) -> String {
+    format!("{v:?}")
+}
+
+/// Write `rows` (each already in fields) under `header` into `path`.
+pub fn write_table<R, F>(path: &Path, header: &[String], rows: R) -> anyhow::Result<()>
+where
+    R: IntoIterator<Item = Vec<F>>,
+    F: AsRef<[u8]>,
+{
+    let mut w = csv_file(path)?;
+    let fail = |e: csv::Error| anyhow::anyhow!("cannot write {}: {e}", path.display());
+    w.write_record(header).map_err(fail)?;
+    for row in rows {
+        w.write_record(&row).map_err(fail)?;
+    }
+    w.flush()
+        .with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// The time series as CSV: a header of [`Record::columns`], one row per sample.
 pub fn write_csv(path: &Path, rec: &Record) -> anyhow::Result<()> {
-    let file =
-        std::fs::File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
-    let mut w = std::io::BufWriter::new(file);
-    let mut line = rec.columns().join(",");
-    line.push('\n');
-    let mut row = Vec::new();
+    let mut w = csv_file(path)?;
+    let fail = |e: csv::Error| anyhow::anyhow!("cannot write {}: {e}", path.display());
+    w.write_record(rec.columns()).map_err(fail)?;
+    let (mut row, mut field) = (Vec::new(), String::new());
     for k in 0..rec.len() {
         rec.row(k, &mut row);
-        for (i, v) in row.iter().enumerate() {
-            if i > 0 {
-                line.push(',');
-            }
-            let _ = write!(line, "{v:?}");
+        for v in &row {
+            field.clear();
+            let _ = write!(field, "{v:?}");
+            w.write_field(&field).map_err(fail)?;
         }
-        line.push('\n');
-        if line.len() > 1 << 16 {
-            w.write_all(line.as_bytes())?;
-            line.clear();
-        }
+        w.write_record(None::<&[u8]>).map_err(fail)?;
     }
-    w.write_all(line.as_bytes())?;
     w.flush()
-        .with_context(|| format!("cannot write {}", path.display()))?;
-    Ok(())
+        .with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// The resolved scenario as TOML.
@@ -77,4 +93,46 @@ pub fn write_json(path: &Path, v: &Value) -> anyhow::Result<()> {
     let mut text = serde_json::to_string_pretty(v)?;
     text.push('\n');
     std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tables_quote_what_needs_quoting_and_read_back_unchanged() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("t.csv");
+        let header: Vec<String> = ["controller.kp", "error"].map(String::from).into();
+        let rows = vec![
+            vec![
+                "[250, 200]".to_string(),
+                "case x: said \"no\", twice\nthen stopped".into(),
+            ],
+            vec!["250.0".to_string(), String::new()],
+        ];
+        write_table(&path, &header, rows.clone()).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(
+            text.starts_with(
+                "controller.kp,error\n\"[250, 200]\",\"case x: said \"\"no\"\", twice"
+            ),
+            "{text}"
+        );
+        assert!(text.ends_with("\n250.0,\n"), "{text}");
+        let mut r = csv::Reader::from_path(&path).unwrap();
+        assert_eq!(r.headers().unwrap(), &csv::StringRecord::from(header));
+        let back: Vec<Vec<String>> = r
+            .records()
+            .map(|r| r.unwrap().iter().map(String::from).collect())
+            .collect();
+        assert_eq!(back, rows);
+    }
+
+    #[test]
+    fn numbers_read_back_to_the_same_bits() {
+        for v in [0.1, 1e-7, 250.0, -0.0, 1e300, f64::MIN_POSITIVE, 1.0 / 3.0] {
+            assert_eq!(number(v).parse::<f64>().unwrap().to_bits(), v.to_bits());
+        }
+    }
 }

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, bail};
+use anyhow::bail;
 use clap::Args;
 use rayon::prelude::*;
 use serde_json::{Value, json};
@@ -12,7 +12,7 @@ use spacearm_sim::metrics::worst;
 
 use crate::charts;
 use crate::out_dir::{OutputFolder, default_dest};
-use crate::output::write_json;
+use crate::output::{number, write_json, write_table};
 use crate::simulate::{Template, run_case, show_value};
 
 /// Most runs one sweep may ask for.
@@ -214,17 +214,10 @@ fn write_sweep(
     csv.extend((1..=joints).map(|j| format!("rms_torque{j}")));
     csv.extend((1..=joints).map(|j| format!("max_abs_torque{j}")));
     csv.extend(["final_gravity_estimate", "error"].map(String::from));
-    let quote = |s: &str| {
-        if s.contains([',', '"', '\n']) {
-            format!("\"{}\"", s.replace('"', "\"\""))
-        } else {
-            s.to_string()
-        }
-    };
-    let mut text = csv.join(",") + "\n";
+    let mut table = Vec::with_capacity(results.len());
     let mut entries = Vec::with_capacity(results.len());
     for (labels, r) in results {
-        let mut row: Vec<String> = labels.iter().map(|l| quote(l)).collect();
+        let mut row: Vec<String> = labels.clone();
         match r {
             Ok(m) => {
                 row.extend(
@@ -233,26 +226,23 @@ fn write_sweep(
                         worst(&m.final_joint_error),
                         m.rms_task_error,
                     ]
-                    .map(|v| format!("{v:?}")),
+                    .map(number),
                 );
                 row.extend(
                     m.rms_torque
                         .iter()
                         .chain(&m.max_abs_torque)
-                        .map(|v| format!("{v:?}")),
+                        .map(|v| number(*v)),
                 );
-                row.push(
-                    m.final_gravity_estimate
-                        .map_or(String::new(), |g| format!("{g:?}")),
-                );
+                row.push(m.final_gravity_estimate.map_or(String::new(), number));
                 row.push(String::new());
             }
             Err(e) => {
                 row.extend(std::iter::repeat_n(String::new(), 3 + 2 * joints + 1));
-                row.push(quote(e));
+                row.push(e.clone());
             }
         }
-        text += &(row.join(",") + "\n");
+        table.push(row);
         let values: serde_json::Map<String, Value> = axes
             .iter()
             .zip(labels)
@@ -263,7 +253,7 @@ fn write_sweep(
             Err(e) => json!({"values": values, "error": e}),
         });
     }
-    std::fs::write(dir.join("sweep.csv"), text).context("cannot write sweep.csv")?;
+    write_table(&dir.join("sweep.csv"), &csv, table)?;
     let summary = json!({
         "scenario": path.display().to_string(),
         "vary": axes.iter().map(|a| json!({"key": a.key, "values": a.values.iter().map(show_value).collect::<Vec<_>>()})).collect::<Vec<_>>(),

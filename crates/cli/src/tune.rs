@@ -16,7 +16,7 @@ use spacearm_sim::tune::{Bounds, NelderMead, Simplex, Stop};
 use crate::charts;
 use crate::load::get_key;
 use crate::out_dir::{OutputFolder, default_dest};
-use crate::output::{write_json, write_scenario};
+use crate::output::{number, write_json, write_scenario, write_table};
 use crate::simulate::{Template, run_case};
 
 /// Most iterations one tuning run may ask for.
@@ -385,20 +385,16 @@ impl Report<'_> {
         });
         write_json(&dir.join("tune.json"), &summary)?;
 
-        let mut csv = String::from("iteration,evaluations,cost");
-        for p in self.params {
-            csv.push(',');
-            csv.push_str(&p.key);
-        }
-        csv.push('\n');
-        for (it, ev, v, x) in self.history {
-            csv.push_str(&format!("{it},{ev},{v:?}"));
-            for v in x {
-                csv.push_str(&format!(",{v:?}"));
-            }
-            csv.push('\n');
-        }
-        std::fs::write(dir.join("history.csv"), csv).context("cannot write history.csv")?;
+        let mut header: Vec<String> = ["iteration", "evaluations", "cost"]
+            .map(String::from)
+            .into();
+        header.extend(self.params.iter().map(|p| p.key.clone()));
+        let rows = self.history.iter().map(|(it, ev, v, x)| {
+            let mut row = vec![it.to_string(), ev.to_string(), number(*v)];
+            row.extend(x.iter().map(|v| number(*v)));
+            row
+        });
+        write_table(&dir.join("history.csv"), &header, rows)?;
 
         // The tuned scenarios, resolved: `spacearm simulate` on one reproduces its row.
         let best_dir = dir.join("best");

@@ -9,6 +9,7 @@ mod load;
 mod out_dir;
 mod output;
 mod plot;
+mod progress;
 mod report;
 mod reproduce;
 mod simulate;

@@ -1,9 +1,7 @@
 //! `spacearm reproduce`: the paper's section 4 with its own parameters, the verdict on each of
 //! its claims, an ablation over the choices it leaves open, figures and a report.
 
-use std::io::IsTerminal;
 use std::path::PathBuf;
-use std::sync::Mutex;
 use std::time::Instant;
 
 use anyhow::Context;
@@ -17,6 +15,7 @@ use spacearm_sim::{Metrics, Record};
 use crate::charts::{self, Signal};
 use crate::out_dir::OutputFolder;
 use crate::output::{case_summary, write_json};
+use crate::progress::Progress;
 use crate::report;
 use crate::simulate::{run_case, write_case};
 
@@ -29,36 +28,9 @@ pub struct ReproduceArgs {
     /// Skip the PNG/SVG figures.
     #[arg(long)]
     no_plots: bool,
-}
-
-/// One line on stderr per finished step; rewritten in place on a terminal.
-struct Progress {
-    total: usize,
-    done: Mutex<usize>,
-    tty: bool,
-}
-
-impl Progress {
-    fn new(total: usize) -> Self {
-        Progress {
-            total,
-            done: Mutex::new(0),
-            tty: std::io::stderr().is_terminal(),
-        }
-    }
-
-    fn tick(&self, what: &str) {
-        let mut done = self.done.lock().unwrap_or_else(|e| e.into_inner());
-        *done += 1;
-        if self.tty {
-            eprint!("\r\x1b[2Kreproduce [{}/{}] {what}", *done, self.total);
-            if *done == self.total {
-                eprintln!();
-            }
-        } else {
-            eprintln!("reproduce [{}/{}] {what}", *done, self.total);
-        }
-    }
+    /// No progress on stderr (the summary line and errors still print).
+    #[arg(long, short)]
+    quiet: bool,
 }
 
 /// A case of the paper, built and run.
@@ -115,7 +87,9 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     let beyond_scenarios = paper::beyond_cases();
     let variants = paper::ablation_variants().len();
     let progress = Progress::new(
+        "reproduce",
         scenarios.len() + beyond_scenarios.len() + variants + usize::from(!args.no_plots),
+        args.quiet,
     );
     let run_all = |list: &[Scenario]| -> anyhow::Result<Vec<Run>> {
         list.par_iter()
@@ -200,6 +174,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         std::fs::write(dir.join("report.md"), md).context("cannot write report.md")?;
         Ok(())
     })?;
+    progress.finish();
     let failed: Vec<&str> = claims.iter().filter(|c| !c.holds).map(|c| c.id).collect();
     eprintln!(
         "reproduce: {} cases, {} ablation variants, {} runs beyond the paper in {:.2} s -> {}/report.md; claims not holding: {}",

@@ -13,6 +13,7 @@ use spacearm_sim::metrics::worst;
 use crate::charts;
 use crate::out_dir::{OutputFolder, default_dest};
 use crate::output::{number, write_json, write_table};
+use crate::progress::Progress;
 use crate::simulate::{Template, run_case, show_value};
 
 /// Most runs one sweep may ask for.
@@ -34,6 +35,9 @@ pub struct SweepArgs {
     /// Skip the charts.
     #[arg(long)]
     no_plots: bool,
+    /// No progress on stderr (the summary line and errors still print).
+    #[arg(long, short)]
+    quiet: bool,
 }
 
 /// One varied key and its values.
@@ -155,6 +159,7 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
             .flat_map(|c| (0..a.values.len()).map(move |i| [c.clone(), vec![i]].concat()))
             .collect();
     }
+    let progress = Progress::new("sweep", combos.len(), args.quiet);
     let results: Vec<(Vec<String>, Result<Metrics, String>)> = combos
         .par_iter()
         .map(|combo| {
@@ -171,9 +176,11 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
                 .case("--vary", values)
                 .and_then(|case| Ok(Metrics::of(&run_case(&case)?)))
                 .map_err(|e| format!("{e:#}"));
+            progress.tick(&labels.join(", "));
             (labels, outcome)
         })
         .collect();
+    progress.finish();
     // A key that is wrong for every value is a mistake in the command, not a result.
     if let Some((_, Err(first))) = results.first()
         && results.iter().all(|(_, r)| r.is_err())

@@ -17,6 +17,7 @@ use crate::charts;
 use crate::load::get_key;
 use crate::out_dir::{OutputFolder, default_dest};
 use crate::output::{number, write_json, write_scenario, write_table};
+use crate::progress::Progress;
 use crate::simulate::{Template, run_case};
 
 /// Most iterations one tuning run may ask for.
@@ -48,6 +49,9 @@ pub struct TuneArgs {
     /// Skip the chart.
     #[arg(long)]
     no_plots: bool,
+    /// No progress on stderr (the summary line and errors still print).
+    #[arg(long, short)]
+    quiet: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -242,6 +246,8 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
         args.cost,
         args.effort,
     );
+    // One tick per iteration (plus the start); a converged run ends early.
+    let progress = Progress::new("tune", args.iterations + 1, args.quiet);
     let solver = NelderMead {
         max_iterations: args.iterations,
         ..NelderMead::default()
@@ -262,8 +268,10 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
         |s: &Simplex| {
             let (x, v) = s.best();
             history.push((s.iterations, s.evaluations, v, x.to_vec()));
+            progress.tick(&format!("best cost {v:.6}"));
         },
     );
+    progress.finish();
     if !outcome.value.is_finite() {
         let why = start
             .runs

@@ -113,3 +113,45 @@ fn command_line_mistakes_say_what_would_be_right() {
         assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
     }
 }
+
+#[test]
+fn progress_goes_to_stderr_as_a_few_lines_and_quiet_silences_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let pid = common::repo().join("examples/pid-ground.toml");
+    let values = format!(
+        "controller.kp={}",
+        (1..=60)
+            .map(|k| (10 * k).to_string())
+            .collect::<Vec<_>>()
+            .join(",")
+    );
+    let out = dir.path().join("s");
+    let sweep = |quiet: bool| {
+        let mut args = vec![
+            "sweep",
+            pid.to_str().unwrap(),
+            "--vary",
+            &values,
+            "--no-plots",
+        ];
+        args.extend(["--out", out.to_str().unwrap()]);
+        if quiet {
+            args.push("--quiet");
+        }
+        let (code, stdout, err) = spacearm(&args);
+        assert_eq!(code, 0, "{err}");
+        assert!(stdout.is_empty());
+        err
+    };
+    let err = sweep(false);
+    let lines: Vec<&str> = err.lines().collect();
+    // 60 runs: a line every third, not one per run; the last line is the summary.
+    assert_eq!(lines.len(), 21, "{err}");
+    assert!(lines[19].starts_with("sweep [60/60]"), "{err}");
+    assert!(
+        lines[20].starts_with("sweep pid-ground: 60 of 60 runs completed"),
+        "{err}"
+    );
+    let err = sweep(true);
+    assert_eq!(err.lines().count(), 1, "{err}");
+}

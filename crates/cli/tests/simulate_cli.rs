@@ -444,3 +444,104 @@ fn a_failed_run_leaves_an_existing_output_folder_untouched() {
         "temporary folders left behind: {leftovers:?}"
     );
 }
+
+/// Run `spacearm ARGS`, killed if still running after `limit`: the exit code (`None` when it had
+/// to be killed) and stderr. Lets a test of "this no longer hangs" end either way.
+fn spacearm_within(args: &[&str], limit: std::time::Duration) -> (Option<i32>, String) {
+    use std::io::Read;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_spacearm"))
+        .args(args)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run spacearm");
+    let deadline = std::time::Instant::now() + limit;
+    let code = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status.code();
+        }
+        if std::time::Instant::now() > deadline {
+            child.kill().unwrap();
+            child.wait().unwrap();
+            break None;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    };
+    let mut err = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
+    (code, err)
+}
+
+#[test]
+fn runaway_work_and_absurd_physics_fail_fast_naming_the_cause() {
+    let dir = tempfile::tempdir().unwrap();
+    let light = "[plant]\nbase = \"fixed\"\n[plant.arm]\n[[plant.arm.links]]\na = 0.5\nb = 0.5\nmass = 4.0\ninertia = 0.333\n\
+                 [[plant.arm.links]]\na = 0.5\nb = 0.5\nmass = 1e-12\ninertia = 1e-12\n\
+                 [controller]\nkind = \"pid\"\n[simulation]\nintegrator = \"dopri5\"\n";
+    let cases: &[(String, &[&str])] = &[
+        // 5e9 RK4 steps: this ran for about half an hour.
+        (
+            format!("{GOOD}[simulation]\ndt = 2e-5\nsubsteps = 10000\n"),
+            &["simulation.substeps", "5e9 RK4 steps", "at most 1e8"],
+        ),
+        // Dormand–Prince used to take a million ever smaller steps per period on this arm.
+        (light.to_string(), &["unstable"]),
+        // One RK4 step of 100 s: this reported an RMS error of 1e14 rad, with exit 0.
+        (
+            format!("{GOOD}[simulation]\nduration = 100.0\ndt = 100.0\n"),
+            &["unstable", "rad/s"],
+        ),
+        (
+            format!("{GOOD}[simulation]\nduration = 10.0\ndt = 100.0\n"),
+            &["simulation.dt", "longer than the run"],
+        ),
+        // A 1e296 N·m torque at the last sample, with exit 0.
+        (
+            "[plant]\nbase = \"fixed\"\n[controller]\nkind = \"pid\"\nkp = 1e300\nki = 0.0\nkd = 0.0\n[simulation]\nduration = 0.01\n".to_string(),
+            &["unstable", "N·m"],
+        ),
+        (
+            "[plant]\nbase = \"fixed\"\ng = 1e300\n[controller]\nkind = \"pid\"\n".to_string(),
+            &["plant.g", "got 1e300", "1000"],
+        ),
+        (
+            format!("{GOOD}[initial]\nq = [1e300, 0.0]\n"),
+            &["initial.q[0]", "got 1e300"],
+        ),
+        (
+            format!("{GOOD}[initial]\nqd = [1e300, 0.0]\n"),
+            &["initial.qd[0]", "got 1e300"],
+        ),
+    ];
+    for (i, (text, expect)) in cases.iter().enumerate() {
+        let path = dir.path().join(format!("absurd{i}.toml"));
+        std::fs::write(&path, text).unwrap();
+        let out = dir.path().join(format!("out{i}"));
+        let (code, err) = spacearm_within(
+            &[
+                "simulate",
+                path.to_str().unwrap(),
+                "--no-plots",
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            std::time::Duration::from_secs(60),
+        );
+        assert_eq!(code, Some(2), "case {i} {text}: {err}");
+        assert_eq!(
+            err.trim().lines().count(),
+            1,
+            "case {i}: one line, got {err}"
+        );
+        assert!(err.len() < 400, "case {i}: short numbers: {err}");
+        for e in *expect {
+            assert!(err.contains(e), "case {i}: expected {e:?} in {err}");
+        }
+        assert!(!out.exists(), "case {i}: nothing written");
+    }
+}

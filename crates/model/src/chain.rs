@@ -77,10 +77,15 @@ impl Arm {
     }
 }
 
+/// Largest gravity a fixed mount accepts, m/s²: about 100 Earth gravities, four times the
+/// Sun's surface gravity (274 m/s²) and forty times Jupiter's (24.8 m/s²). Beyond it no arm
+/// holds itself up and the forces of the dynamics lose any meaning; at 1e300 they overflow.
+pub const MAX_GRAVITY: f64 = 1000.0;
+
 /// Where the arm is: bolted to the ground under gravity, or floating freely in orbit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Mount {
-    /// Joint 1 at the world origin; gravity `g` (m/s², ≥ 0) along −y.
+    /// Joint 1 at the world origin; gravity `g` (m/s², 0 ≤ g ≤ [`MAX_GRAVITY`]) along −y.
     Fixed { g: f64 },
     /// Base free in the plane with coordinates `[x0, y0, θ0]` ahead of the joints; no gravity,
     /// no external force, torques on the joints only.
@@ -141,7 +146,7 @@ fn check(
 
 impl Model {
     /// Validate an arm on a mount: masses and inertias positive, `a`, `b` not negative, link
-    /// lengths positive, gravity finite and not negative.
+    /// lengths positive, gravity in [0, [`MAX_GRAVITY`]].
     pub fn new(arm: Arm, mount: Mount) -> Result<Self, ModelError> {
         if arm.links.is_empty() {
             return Err(ModelError::NoLinks);
@@ -177,7 +182,7 @@ impl Model {
             )?;
         }
         if let Mount::Fixed { g } = mount {
-            if !(g.is_finite() && g >= 0.0) {
+            if !(0.0..=MAX_GRAVITY).contains(&g) {
                 return Err(ModelError::InvalidGravity { value: g });
             }
         }

@@ -10,7 +10,7 @@ use thiserror::Error;
 #[non_exhaustive]
 pub enum ModelError {
     /// A link parameter is out of its domain (`index` is 0-based, `field` is `a`, `b`, `mass`, `inertia`).
-    #[error("link {index} {field} = {value}: expected {expected}")]
+    #[error("link {index} {field} = {value:?}: expected {expected}")]
     InvalidLink {
         index: usize,
         field: &'static str,
@@ -18,14 +18,17 @@ pub enum ModelError {
         expected: &'static str,
     },
     /// A base-body parameter is out of its domain (`field` is `mass`, `inertia`, `b`).
-    #[error("base {field} = {value}: expected {expected}")]
+    #[error("base {field} = {value:?}: expected {expected}")]
     InvalidBase {
         field: &'static str,
         value: f64,
         expected: &'static str,
     },
-    /// Gravity must be finite and not negative (it always points along −y).
-    #[error("gravity g = {value}: expected a finite value >= 0 (gravity points along -y)")]
+    /// Gravity must lie in [0, [`crate::MAX_GRAVITY`]] (it always points along −y).
+    #[error(
+        "gravity g = {value:?}: expected 0 <= g <= {max} m/s² (gravity points along -y)",
+        max = crate::MAX_GRAVITY
+    )]
     InvalidGravity { value: f64 },
     /// A chain needs at least one link.
     #[error("a chain needs at least one link")]
@@ -38,18 +41,18 @@ pub enum ModelError {
         got: usize,
     },
     /// A state value is NaN or infinite.
-    #[error("{what}[{index}] = {value} is not finite")]
+    #[error("{what}[{index}] = {value:?} is not finite")]
     NotFinite {
         what: &'static str,
         index: usize,
         value: f64,
     },
     /// The mass matrix could not be factorised (a non-finite state, or a degenerate model).
-    #[error("mass matrix is not positive definite (pivot {pivot} = {value})")]
+    #[error("mass matrix is not positive definite (pivot {pivot} = {value:?})")]
     NotPositiveDefinite { pivot: usize, value: f64 },
     /// An inverse-kinematics target outside the workspace.
     #[error(
-        "target ({x}, {y}) is unreachable: its distance {distance} from joint 1 is outside the reachable annulus [{r_min}, {r_max}]"
+        "target ({x:?}, {y:?}) is unreachable: its distance {distance:?} from joint 1 is outside the reachable annulus [{r_min:?}, {r_max:?}]"
     )]
     Unreachable {
         x: f64,
@@ -62,6 +65,8 @@ pub enum ModelError {
     #[error("closed-form inverse kinematics needs exactly 2 links, the model has {links}")]
     IkNeedsTwoLinks { links: usize },
     /// The Jacobian is singular (arm stretched or folded) and cannot be inverted.
-    #[error("Jacobian is singular (determinant {determinant}): the arm is stretched out or folded")]
+    #[error(
+        "Jacobian is singular (determinant {determinant:?}): the arm is stretched out or folded"
+    )]
     SingularJacobian { determinant: f64 },
 }

@@ -174,14 +174,21 @@ impl Default for DormandPrinceOptions {
 #[non_exhaustive]
 pub enum IntegrateError<E> {
     /// The right-hand side failed.
-    #[error("right-hand side failed at t = {t}: {source}")]
+    #[error("right-hand side failed at t = {t:?}: {source}")]
     System { t: f64, source: E },
     /// The tolerances asked for a step below `min_step`.
-    #[error("step size {h} fell below the minimum at t = {t}")]
+    #[error("step size {h:?} fell below the minimum at t = {t:?}")]
     StepTooSmall { t: f64, h: f64 },
-    /// `max_steps` steps did not reach the end.
-    #[error("{steps} steps did not reach the end time (stopped at t = {t})")]
-    TooManySteps { t: f64, steps: usize },
+    /// `max_steps` steps (accepted or rejected; `rejected` of them rejected) did not reach the
+    /// end; `t` is where the last accepted step landed, and the state is left there.
+    #[error(
+        "{steps} steps ({rejected} of them rejected) did not reach the end time (stopped at t = {t:?})"
+    )]
+    TooManySteps {
+        t: f64,
+        steps: usize,
+        rejected: usize,
+    },
 }
 
 /// Counters of one adaptive integration.
@@ -289,6 +296,7 @@ impl<S: OdeState> DormandPrince<S> {
                 return Err(IntegrateError::TooManySteps {
                     t,
                     steps: opts.max_steps,
+                    rejected: stats.rejected,
                 });
             }
             // Land exactly on t1 without leaving a sliver step behind.

@@ -23,7 +23,7 @@ pub mod integrate;
 mod kinematics;
 mod plant;
 
-pub use chain::{Arm, BaseBody, Link, Model, Mount};
+pub use chain::{Arm, BaseBody, Link, MAX_GRAVITY, Model, Mount};
 pub use data::Data;
 pub use error::ModelError;
 pub use kinematics::{Elbow, two_link_ik, two_link_jacobian, two_link_joint_rates, wrap_angle};

@@ -203,6 +203,18 @@ fn bad_states_are_errors_not_panics() {
         ),
         Err(ModelError::InvalidGravity { .. })
     ));
+    // Gravity is bounded: at 1e300 the gravity forces overflow.
+    let gravity = |g| Model::new(spacearm_model::Arm::paper_table4(), Mount::Fixed { g });
+    assert!(gravity(spacearm_model::MAX_GRAVITY).is_ok());
+    for g in [1000.5, 1e300] {
+        let err = gravity(g).unwrap_err();
+        assert!(matches!(err, ModelError::InvalidGravity { .. }), "{err}");
+        let text = err.to_string();
+        assert!(
+            text.contains(&format!("{g:?}")) && text.contains("1000"),
+            "{text}"
+        );
+    }
 }
 
 proptest! {

@@ -5,7 +5,9 @@ mod common;
 
 use approx::assert_relative_eq;
 use common::*;
-use spacearm_model::integrate::{DormandPrince, DormandPrinceOptions, OdeSystem, Rk4};
+use spacearm_model::integrate::{
+    DormandPrince, DormandPrinceOptions, IntegrateError, OdeSystem, Rk4,
+};
 use spacearm_model::{ArmOde, Model, Mount};
 
 fn energy(model: &Model, x: &[f64]) -> f64 {
@@ -236,5 +238,58 @@ fn generalized_jacobian_predicts_the_end_effector_velocity_along_a_free_motion()
             "step {k}: J* q̇ = {v}, path gives {v_fd}"
         );
         assert!(v_fd.norm() > 0.05, "the end effector should be moving");
+    }
+}
+
+/// ẋ = 0 until t = 0.5, then a sudden steep forcing: the steps grown over the quiet part fail
+/// at the kink and are rejected until they are short enough.
+struct Kink;
+impl OdeSystem<[f64; 1]> for Kink {
+    type Error = std::convert::Infallible;
+    fn derivative(&mut self, t: f64, _x: &[f64; 1], dx: &mut [f64; 1]) -> Result<(), Self::Error> {
+        dx[0] = 1e6 * (t - 0.5).max(0.0).powi(3);
+        Ok(())
+    }
+}
+
+#[test]
+fn dormand_prince_counts_rejected_steps_against_its_step_budget() {
+    let run = |max_steps| {
+        let mut dp = DormandPrince::new(
+            &[0.0],
+            DormandPrinceOptions {
+                rtol: 1e-9,
+                atol: 1e-12,
+                max_steps,
+                ..Default::default()
+            },
+        );
+        let mut x = [0.0];
+        (dp.integrate(&mut Kink, 0.0, &mut x, 1.0), x)
+    };
+    let (stats, x) = run(1_000_000);
+    let stats = stats.unwrap();
+    assert!(stats.rejected > 0, "{stats:?}");
+    assert!((x[0] - 1e6 * 0.5f64.powi(4) / 4.0).abs() < 1e-6 * x[0]);
+    let needed = stats.accepted + stats.rejected;
+    assert!(run(needed).0.is_ok());
+    match run(needed - 1) {
+        (
+            Err(IntegrateError::TooManySteps {
+                t, steps, rejected, ..
+            }),
+            x,
+        ) => {
+            assert_eq!(steps, needed - 1);
+            assert!(rejected > 0 && rejected <= stats.rejected);
+            // Stopped short, with the state where the last accepted step left it.
+            assert!(t < 1.0);
+            let exact = 1e6 * (t - 0.5).max(0.0).powi(4) / 4.0;
+            assert!(
+                (x[0] - exact).abs() <= 1e-6 * exact.max(1e-12),
+                "{x:?} at {t}"
+            );
+        }
+        (other, _) => panic!("expected TooManySteps, got {other:?}"),
     }
 }

@@ -109,7 +109,7 @@ pub(crate) fn model_error_key(e: ModelError, prefix: &str) -> SimError {
             expected,
         } => (
             format!("{prefix}links[{index}].{field}"),
-            format!("got {value}, expected {expected}"),
+            format!("got {value:?}, expected {expected}"),
         ),
         ModelError::InvalidBase {
             field,
@@ -117,7 +117,7 @@ pub(crate) fn model_error_key(e: ModelError, prefix: &str) -> SimError {
             expected,
         } => (
             format!("{prefix}base.{field}"),
-            format!("got {value}, expected {expected}"),
+            format!("got {value:?}, expected {expected}"),
         ),
         ModelError::NoLinks => (
             format!("{prefix}links"),
@@ -125,7 +125,10 @@ pub(crate) fn model_error_key(e: ModelError, prefix: &str) -> SimError {
         ),
         ModelError::InvalidGravity { value } => (
             format!("{prefix}g"),
-            format!("got {value}, expected a finite value >= 0 (m/s², along -y)"),
+            format!(
+                "got {value:?}, expected 0 <= g <= {} m/s² (along -y)",
+                spacearm_model::MAX_GRAVITY
+            ),
         ),
         other => (prefix.trim_end_matches('.').to_string(), other.to_string()),
     };

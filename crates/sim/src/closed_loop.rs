@@ -1,7 +1,7 @@
 //! The closed loop: the controller sampled every dt with zero-order hold on the torque, the plant
 //! integrated in between.
 
-use spacearm_model::integrate::{DormandPrince, DormandPrinceOptions, Rk4};
+use spacearm_model::integrate::{DormandPrince, DormandPrinceOptions, IntegrateError, Rk4};
 use spacearm_model::{ArmOde, Model, ModelError};
 
 use crate::controller::{Command, Controller, Measurement};
@@ -27,10 +27,92 @@ impl Integrator {
     }
 }
 
+/// Most plant integration steps one run may take. RK4's are known before the run (control
+/// periods × substeps) and a run asking for more is refused before any work; Dormand–Prince's,
+/// accepted and rejected alike, are counted as the run goes. At 0.2–0.4 µs per RK4 step on this
+/// project's machine this is under a minute of work; every run in the repository takes at most
+/// 1e4 (the paper's take 1e3), and the largest grid a scenario accepts with one step per period
+/// ([`crate::scenario::MAX_SAMPLES`]) 1e6.
+pub const MAX_PLANT_STEPS: u64 = 100_000_000;
+
+/// Most Dormand–Prince steps (accepted and rejected) within one control period: about 0.1 s of
+/// work. The paper's runs take one step per 0.01 s period at rtol = 1e-9 (the step is capped at
+/// the period) and at most six even at rtol = 1e-14; a plant needing more than this per period
+/// is either far too stiff for its tolerances or blowing up between two samples, where the rate
+/// check at the samples cannot see it yet (a 1e-12 kg link now stops within its first period,
+/// after some 0.1 s, instead of after a million steps).
+pub const MAX_STEPS_PER_PERIOD: usize = 100_000;
+
+/// Largest generalized velocity of a run, rad/s for joints and base attitude, m/s for the base
+/// translation: a state beyond it has diverged. 1e4 rad/s is 95 000 rpm, two orders of magnitude
+/// beyond any manipulator joint (industrial arms stay below 10 rad/s, the paper's references
+/// below 1 rad/s) and ten times [`MAX_REFERENCE_RATE`], so a run that only follows its references
+/// never comes near it; yet it is far below where the dynamics overflow (the bias forces grow
+/// as q̇², non-finite past 1e154), so a blow-up is caught while its numbers still say what
+/// happened.
+pub const MAX_RATE: f64 = 1e4;
+
+/// Fastest joint reference, and fastest initial velocity, a run accepts: a tenth of
+/// [`MAX_RATE`], so that tracking what was asked for never looks like a divergence.
+pub const MAX_REFERENCE_RATE: f64 = MAX_RATE / 10.0;
+
+/// The work one run may do; the defaults are [`MAX_PLANT_STEPS`] and [`MAX_STEPS_PER_PERIOD`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct WorkLimit {
+    /// Plant steps over the whole run (RK4 steps, or Dormand–Prince steps accepted or rejected).
+    pub steps_per_run: u64,
+    /// Dormand–Prince steps (accepted or rejected) within one control period.
+    pub steps_per_period: usize,
+}
+
+impl Default for WorkLimit {
+    fn default() -> Self {
+        WorkLimit {
+            steps_per_run: MAX_PLANT_STEPS,
+            steps_per_period: MAX_STEPS_PER_PERIOD,
+        }
+    }
+}
+
+impl Integrator {
+    /// Plant steps a run of `periods` control periods takes, when known before it runs (RK4).
+    pub fn planned_steps(&self, periods: usize) -> Option<u64> {
+        match *self {
+            Integrator::Rk4 { substeps } => {
+                Some((periods as u64).saturating_mul(substeps.max(1) as u64))
+            }
+            Integrator::DormandPrince { .. } => None,
+        }
+    }
+}
+
+/// Refuse, before any work, a run whose RK4 steps (`periods` × substeps) exceed the limit.
+pub fn check_work(
+    periods: usize,
+    integrator: Integrator,
+    limit: WorkLimit,
+) -> Result<(), SimError> {
+    match (integrator, integrator.planned_steps(periods)) {
+        (Integrator::Rk4 { substeps }, Some(steps)) if steps > limit.steps_per_run => {
+            Err(SimError::Invalid {
+                key: "simulation.substeps".into(),
+                reason: format!(
+                    "{periods} control periods × {substeps} substeps = {:e} RK4 steps, at most {:e} \
+                     allowed; lower simulation.substeps or raise simulation.dt",
+                    steps as f64, limit.steps_per_run as f64
+                ),
+            })
+        }
+        _ => Ok(()),
+    }
+}
+
 enum Stepper {
     Rk4(Rk4<Vec<f64>>, usize),
     Dp(Box<DormandPrince<Vec<f64>>>),
 }
+
+const UNSTABLE: &str = "the closed loop is unstable at this control period or these gains";
 
 /// A finite state that fails inside one step means the stages blew up: say so in control
 /// terms, not as the linear-algebra symptom alone. Cold: kept out of the step loop.
@@ -40,8 +122,8 @@ fn blew_up(t: f64, t1: f64, tau: &[f64], e: &dyn std::fmt::Display) -> SimError 
     diverged(
         t,
         format!(
-            "the plant could not be integrated to t = {t1} s under torque {tau:?} N·m ({e}); \
-             the closed loop is unstable at this control period or these gains"
+            "the plant could not be integrated to t = {t1:?} s under torque {tau:?} N·m ({e}); \
+             {UNSTABLE}"
         ),
     )
 }
@@ -51,6 +133,70 @@ fn diverged(t: f64, e: impl std::fmt::Display) -> SimError {
         t,
         reason: e.to_string(),
     }
+}
+
+/// Name and unit of generalized velocity `i` when the first `nb` coordinates are the base's.
+fn velocity_name(nb: usize, i: usize) -> (String, &'static str) {
+    match (nb, i) {
+        (3, 0) => ("the base's velocity along x".into(), "m/s"),
+        (3, 1) => ("the base's velocity along y".into(), "m/s"),
+        (3, 2) => ("the base's rotation rate".into(), "rad/s"),
+        _ => (format!("joint {}'s rate", i + 1 - nb), "rad/s"),
+    }
+}
+
+/// The state after a period: non-finite, or a velocity beyond [`MAX_RATE`], is a divergence.
+fn check_state(t: f64, x: &[f64], nq: usize, nb: usize) -> Result<(), SimError> {
+    if let Some(bad) = x.iter().find(|v| !v.is_finite()) {
+        return Err(diverged(t, format!("state became {bad:?}")));
+    }
+    match x[nq..].iter().position(|v| v.abs() > MAX_RATE) {
+        None => Ok(()),
+        Some(i) => Err(runaway(t, x[nq + i], nb, i)),
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn runaway(t: f64, v: f64, nb: usize, i: usize) -> SimError {
+    let (name, unit) = velocity_name(nb, i);
+    diverged(
+        t,
+        format!("{name} reached {v:?} {unit}, beyond {MAX_RATE:e} {unit}; {UNSTABLE}"),
+    )
+}
+
+/// Dormand–Prince used up its steps: a runaway state if the state shows one, else the work limit.
+#[cold]
+#[inline(never)]
+fn dp_gave_up(
+    stop: (f64, f64),
+    x: &[f64],
+    (nq, nb): (usize, usize),
+    (steps, rejected): (usize, usize),
+    run_total: u64,
+    limit: WorkLimit,
+) -> SimError {
+    let (t, t1) = stop;
+    if let Err(e @ SimError::Diverged { .. }) = check_state(t, x, nq, nb) {
+        return e;
+    }
+    let reason = if steps < limit.steps_per_period {
+        format!(
+            "dopri5 took {:e} steps (accepted and rejected) by t = {t:?} s, at most {} per run; \
+             loosen simulation.rtol and simulation.atol, or shorten the run",
+            run_total as f64, limit.steps_per_run
+        )
+    } else {
+        format!(
+            "dopri5 took {steps} steps ({rejected} of them rejected) within one control period \
+             without reaching t = {t1:?} s, at most {} per period: the plant is far too stiff \
+             for these tolerances (a body far lighter than the others?), or it is blowing up \
+             between two samples",
+            limit.steps_per_period
+        )
+    };
+    SimError::WorkLimit { t, reason }
 }
 
 /// A change of plant during a run: at sample `at_step` the arm, bolted to the ground so far, is
@@ -63,12 +209,36 @@ pub struct Release<'a> {
     pub orbit: &'a Model,
 }
 
+/// Largest |τ| a plant accepts from the controller, N·m, for a control period `dt`: enough to
+/// take the largest inertia any joint can feel, J = Σ (I + m R²) over the moving bodies with R
+/// the distance from joint 1 (or the base centroid) to the tip, to [`MAX_RATE`] within one
+/// period, to balance the Coriolis and centrifugal torques at that rate (at most 2 J ω²) and to
+/// hold the whole arm up against gravity (m g R). Anything beyond accelerates the arm past
+/// [`MAX_RATE`] within the next period whatever else acts on it: a divergence, caught at the
+/// sample that asks for it (the last sample's torque is recorded but never applied).
+fn torque_bound(model: &Model, dt: f64) -> f64 {
+    let arm = model.arm();
+    let mut reach = model.reach();
+    let mut inertia = 0.0;
+    if model.mount().is_free() {
+        reach += arm.base.b;
+        inertia += arm.base.inertia + arm.base.mass * reach * reach;
+    }
+    for l in &arm.links {
+        inertia += l.inertia + l.mass * reach * reach;
+    }
+    inertia * (MAX_RATE / dt + 2.0 * MAX_RATE * MAX_RATE)
+        + model.total_mass() * model.gravity() * reach
+}
+
 /// The plant being integrated, with its scratch and stepper.
 struct Stage<'m> {
     model: &'m Model,
     ode: ArmOde<'m>,
     data: spacearm_model::Data,
     stepper: Stepper,
+    /// See [`torque_bound`].
+    torque_bound: f64,
 }
 
 impl<'m> Stage<'m> {
@@ -91,18 +261,75 @@ impl<'m> Stage<'m> {
             ode: ArmOde::new(model),
             data: model.data(),
             stepper,
+            torque_bound: torque_bound(model, dt),
         }
+    }
+
+    /// Integrate `x` from `t` to `t1` under `tau`; `steps` counts the plant steps of the run.
+    fn advance(
+        &mut self,
+        (t, t1): (f64, f64),
+        x: &mut Vec<f64>,
+        tau: &[f64],
+        steps: &mut u64,
+        limit: WorkLimit,
+    ) -> Result<(), SimError> {
+        self.ode.set_torque(tau)?;
+        let (nq, nb) = (self.model.nq(), self.model.base_dofs());
+        match &mut self.stepper {
+            Stepper::Rk4(rk, sub) => {
+                rk.integrate(&mut self.ode, t, x, t1, *sub)
+                    .map_err(|e| blew_up(t, t1, tau, &e))?;
+                *steps += *sub as u64;
+            }
+            Stepper::Dp(dp) => {
+                let left = limit.steps_per_run.saturating_sub(*steps);
+                dp.options.max_steps = limit
+                    .steps_per_period
+                    .min(usize::try_from(left).unwrap_or(usize::MAX));
+                match dp.integrate(&mut self.ode, t, x, t1) {
+                    Ok(stats) => *steps += (stats.accepted + stats.rejected) as u64,
+                    Err(IntegrateError::TooManySteps {
+                        t: stop,
+                        steps: taken,
+                        rejected,
+                    }) => {
+                        *steps += taken as u64;
+                        let taken = (taken, rejected);
+                        return Err(dp_gave_up((stop, t1), x, (nq, nb), taken, *steps, limit));
+                    }
+                    Err(e) => return Err(blew_up(t, t1, tau, &e)),
+                }
+            }
+        }
+        check_state(t1, x, nq, nb)
     }
 }
 
 /// What a run may add to the plant and controller.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Clone, Copy, Default)]
 pub struct RunOptions<'a> {
     /// Release a ground-mounted arm into orbit part-way (see [`Release`]).
     pub release: Option<Release<'a>>,
     /// Largest |τ| each actuator delivers, N·m: commands beyond it are clipped, and the record
     /// holds the torque applied. The controller is not told (no anti-windup).
     pub torque_limit: Option<&'a [f64]>,
+    /// Bounds on the integration work (see [`WorkLimit`]).
+    pub work_limit: WorkLimit,
+    /// Called as `progress(periods done, periods in all)` at most about 100 times per run, the
+    /// last time with both equal; nothing is done for it when absent.
+    pub progress: Option<&'a dyn Fn(usize, usize)>,
+}
+
+impl std::fmt::Debug for RunOptions<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("RunOptions")
+            .field("release", &self.release)
+            .field("torque_limit", &self.torque_limit)
+            .field("work_limit", &self.work_limit)
+            .field("progress", &self.progress.map(|_| "Fn(usize, usize)"))
+            .finish()
+    }
 }
 
 /// Run the loop over every instant of `reference`, starting from `x0 = [q; q̇]` (all generalized
@@ -124,8 +351,75 @@ pub fn simulate<C: Controller>(
     )
 }
 
-/// [`simulate`] with a release into orbit or actuator limits. With a release, the base pose is
-/// recorded throughout (the bolted base before it).
+/// What [`simulate_with`] checks before any work: the state's shape and speed, the release, the
+/// reference's speed and the RK4 work.
+fn check_inputs(
+    plant: &Model,
+    options: &RunOptions,
+    reference: &JointReference,
+    x0: &[f64],
+    integrator: Integrator,
+) -> Result<(), SimError> {
+    let bad = |key: &str, reason: String| {
+        Err(SimError::Invalid {
+            key: key.into(),
+            reason,
+        })
+    };
+    if x0.len() != 2 * plant.nq() {
+        return Err(SimError::Model(ModelError::Dimension {
+            what: "initial state [q; qd]",
+            expected: 2 * plant.nq(),
+            got: x0.len(),
+        }));
+    }
+    let (q0, v0) = x0.split_at(plant.nq());
+    if let Some(v) = q0.iter().chain(v0).find(|v| !v.is_finite()) {
+        return bad("initial", format!("got {v:?}, expected a finite state"));
+    }
+    if let Some(v) = v0.iter().find(|v| v.abs() > MAX_REFERENCE_RATE) {
+        return bad(
+            "initial",
+            format!("a velocity of {v:?}, at most {MAX_REFERENCE_RATE:e} (rad/s or m/s) allowed"),
+        );
+    }
+    if let Some(r) = options.release {
+        if plant.mount().is_free()
+            || !r.orbit.mount().is_free()
+            || r.orbit.n_joints() != plant.n_joints()
+        {
+            return bad(
+                "release",
+                "a release goes from a fixed base to a free-floating base of the same arm".into(),
+            );
+        }
+    }
+    let fastest = reference
+        .qd
+        .iter()
+        .enumerate()
+        .flat_map(|(k, qd)| qd.iter().enumerate().map(move |(j, v)| (k, j, v.abs())))
+        .find(|(_, _, v)| v.is_nan() || *v > MAX_REFERENCE_RATE);
+    if let Some((k, j, v)) = fastest {
+        return bad(
+            "trajectory",
+            format!(
+                "the joint {} reference reaches {v:?} rad/s at t = {:?} s, at most \
+                 {MAX_REFERENCE_RATE:e} rad/s allowed; slow the path down",
+                j + 1,
+                reference.t[k]
+            ),
+        );
+    }
+    check_work(
+        reference.t.len().saturating_sub(1),
+        integrator,
+        options.work_limit,
+    )
+}
+
+/// [`simulate`] with a release into orbit, actuator limits, a work limit or a progress report.
+/// With a release, the base pose is recorded throughout (the bolted base before it).
 pub fn simulate_with<C: Controller>(
     plant: &Model,
     options: RunOptions,
@@ -134,33 +428,22 @@ pub fn simulate_with<C: Controller>(
     x0: &[f64],
     integrator: Integrator,
 ) -> Result<Record, SimError> {
+    check_inputs(plant, &options, reference, x0, integrator)?;
     let RunOptions {
         release,
         torque_limit,
+        work_limit,
+        progress,
     } = options;
     let n = plant.n_joints();
-    if x0.len() != 2 * plant.nq() {
-        return Err(SimError::Model(ModelError::Dimension {
-            what: "initial state [q; qd]",
-            expected: 2 * plant.nq(),
-            got: x0.len(),
-        }));
-    }
-    if let Some(r) = release {
-        if plant.mount().is_free() || !r.orbit.mount().is_free() || r.orbit.n_joints() != n {
-            return Err(SimError::Invalid {
-                key: "release".into(),
-                reason: "a release goes from a fixed base to a free-floating base of the same arm"
-                    .into(),
-            });
-        }
-    }
     let samples = reference.t.len();
     let dt = if samples > 1 {
         reference.t[1] - reference.t[0]
     } else {
         0.0
     };
+    let periods = samples.saturating_sub(1);
+    let stride = periods.div_ceil(100).max(1);
     let mut rec = Record::with_capacity(n, samples, plant.mount().is_free() || release.is_some());
     let mut x = x0.to_vec();
     let mut stage = Stage::new(plant, &x, integrator, dt);
@@ -199,8 +482,8 @@ pub fn simulate_with<C: Controller>(
                 kd: &mut kd,
             };
             controller.update(&mut state, &m, &mut cmd)?;
-            if let Some(bad) = tau.iter().find(|v| !v.is_finite()) {
-                return Err(diverged(t, format!("controller produced torque {bad}")));
+            if let Some(j) = tau.iter().position(|v| !v.is_finite()) {
+                return Err(torque_runaway(t, j, tau[j], stage.torque_bound));
             }
             if let Some(limit) = torque_limit {
                 let mut clipped = false;
@@ -209,6 +492,9 @@ pub fn simulate_with<C: Controller>(
                     *v = v.clamp(-l, *l);
                 }
                 rec.torque_limited_samples += usize::from(clipped);
+            }
+            if let Some(j) = tau.iter().position(|v| v.abs() > stage.torque_bound) {
+                return Err(torque_runaway(t, j, tau[j], stage.torque_bound));
             }
             let ee = stage
                 .model
@@ -245,23 +531,34 @@ pub fn simulate_with<C: Controller>(
         if k + 1 == samples {
             break;
         }
-        stage.ode.set_torque(&tau)?;
-        let t1 = reference.t[k + 1];
-        match &mut stage.stepper {
-            Stepper::Rk4(rk, sub) => rk
-                .integrate(&mut stage.ode, t, &mut x, t1, *sub)
-                .map_err(|e| blew_up(t, t1, &tau, &e))?,
-            Stepper::Dp(dp) => {
-                dp.integrate(&mut stage.ode, t, &mut x, t1)
-                    .map_err(|e| blew_up(t, t1, &tau, &e))?;
-            }
-        }
-        if let Some(bad) = x.iter().find(|v| !v.is_finite()) {
-            return Err(diverged(t1, format!("state became {bad}")));
+        let span = (t, reference.t[k + 1]);
+        stage.advance(span, &mut x, &tau, &mut rec.plant_steps, work_limit)?;
+        if let Some(report) = progress.filter(|_| (k + 1) % stride == 0 || k + 1 == periods) {
+            report(k + 1, periods);
         }
     }
     rec.fuzzy_fallbacks = controller.fallbacks(&state);
     rec.fuzzy_saturations = controller.saturations(&state);
     rec.final_state = x;
     Ok(rec)
+}
+
+/// A torque beyond [`torque_bound`] (or not finite) is a divergence at the sample asking for it.
+#[cold]
+#[inline(never)]
+fn torque_runaway(t: f64, j: usize, v: f64, bound: f64) -> SimError {
+    let what = if v.is_finite() {
+        format!(
+            "beyond the {bound:.3e} N·m that would spin the arm past {MAX_RATE:e} rad/s within one period"
+        )
+    } else {
+        "not finite".into()
+    };
+    diverged(
+        t,
+        format!(
+            "the controller asked joint {} for {v:?} N·m, {what}; {UNSTABLE}",
+            j + 1
+        ),
+    )
 }

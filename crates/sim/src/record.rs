@@ -41,6 +41,9 @@ pub struct Record {
     pub g_hat: Vec<f64>,
     /// Plant state [q; q̇] (all generalized coordinates) at the last sample, to continue from.
     pub final_state: Vec<f64>,
+    /// Plant integration steps the run took: RK4 steps, or Dormand–Prince steps accepted and
+    /// rejected (see [`crate::closed_loop::WorkLimit`]).
+    pub plant_steps: u64,
 }
 
 impl Record {
@@ -79,6 +82,7 @@ impl Record {
             torque_limited_samples: 0,
             g_hat: Vec::new(),
             final_state: Vec::new(),
+            plant_steps: 0,
         }
     }
 

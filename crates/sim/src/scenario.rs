@@ -5,10 +5,12 @@
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize};
 use spacearm_fuzzy::{Engine, EngineOptions, Resolution};
-use spacearm_model::{Elbow, Model, Mount};
+use spacearm_model::{Elbow, MAX_GRAVITY, Model, Mount};
 
 use crate::arm_spec::ArmSpec;
-use crate::closed_loop::{Integrator, Release, RunOptions, simulate_with};
+use crate::closed_loop::{
+    Integrator, MAX_REFERENCE_RATE, Release, RunOptions, WorkLimit, check_work, simulate_with,
+};
 use crate::controller::{AdaptiveGravityPid, ErrorRate, GravityModel, Pid};
 use crate::error::SimError;
 use crate::fuzzy_pid::{FuzzyPid, FuzzyPidParams, GainFloor, TableAssignment};
@@ -93,7 +95,7 @@ impl Gains {
             }
         };
         if let Some(x) = v.iter().find(|x| !x.is_finite()) {
-            return Err(bad(key, format!("got {x}, expected finite gains")));
+            return Err(bad(key, format!("got {x:?}, expected finite gains")));
         }
         Ok(v)
     }
@@ -462,6 +464,84 @@ impl Default for SimulationSpec {
     }
 }
 
+/// Smallest `simulation.rtol`: ten times the f64 precision, as Hairer's DOPRI5 requires. Below
+/// it the error estimate is rounding noise, and the step shrinks until the integrator gives up
+/// (at rtol = atol = 1e-300 at the very first step).
+pub const MIN_RTOL: f64 = 10.0 * f64::EPSILON;
+
+/// A validated `[simulation]`: the run length, the control period, the number of periods and
+/// the integrator.
+struct Grid {
+    duration: f64,
+    dt: f64,
+    steps: usize,
+    integrator: Integrator,
+}
+
+impl SimulationSpec {
+    /// Validate the grid and the integrator, and refuse before any work a run whose RK4 steps
+    /// exceed [`MAX_PLANT_STEPS`](crate::closed_loop::MAX_PLANT_STEPS).
+    fn grid(&self) -> Result<Grid, SimError> {
+        let duration = positive("simulation.duration", self.duration)?;
+        let dt = positive("simulation.dt", self.dt)?;
+        if dt > duration {
+            return Err(bad(
+                "simulation.dt",
+                format!("{dt:?} s is longer than the run (simulation.duration = {duration:?} s)"),
+            ));
+        }
+        let steps_f = (duration / dt).round();
+        if (steps_f * dt - duration).abs() > 1e-9 * duration.max(1.0) {
+            return Err(bad(
+                "simulation.duration",
+                format!("{duration:?} s is not a whole number of control periods dt = {dt:?} s"),
+            ));
+        }
+        if steps_f + 1.0 > MAX_SAMPLES as f64 {
+            return Err(bad(
+                "simulation.dt",
+                format!("{:e} samples, at most {MAX_SAMPLES} allowed", steps_f + 1.0),
+            ));
+        }
+        let steps = steps_f as usize;
+        let integrator = match self.integrator {
+            IntegratorSpec::Rk4 => {
+                if self.substeps == 0 || self.substeps > 10_000 {
+                    return Err(bad(
+                        "simulation.substeps",
+                        format!("got {}, expected 1 to 10000", self.substeps),
+                    ));
+                }
+                Integrator::Rk4 {
+                    substeps: self.substeps,
+                }
+            }
+            IntegratorSpec::Dopri5 => {
+                if !(self.rtol.is_finite() && self.rtol >= MIN_RTOL) {
+                    return Err(bad(
+                        "simulation.rtol",
+                        format!(
+                            "got {:?}, expected at least {MIN_RTOL:.1e} (ten times the f64 precision)",
+                            self.rtol
+                        ),
+                    ));
+                }
+                Integrator::DormandPrince {
+                    rtol: self.rtol,
+                    atol: positive("simulation.atol", self.atol)?,
+                }
+            }
+        };
+        check_work(steps, integrator, WorkLimit::default())?;
+        Ok(Grid {
+            duration,
+            dt,
+            steps,
+            integrator,
+        })
+    }
+}
+
 /// `[initial]`: starting state. Defaults: q(0) = q_d(0), q̇(0) = 0, a free base at rest at the
 /// origin with θ0 = 0.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
@@ -547,6 +627,15 @@ pub struct Case {
 
 impl Case {
     pub fn run(&self) -> Result<Record, SimError> {
+        self.run_reporting(None)
+    }
+
+    /// [`Case::run`], calling `progress(periods done, periods in all)` at most about 100 times.
+    pub fn run_with_progress(&self, progress: &dyn Fn(usize, usize)) -> Result<Record, SimError> {
+        self.run_reporting(Some(progress))
+    }
+
+    fn run_reporting(&self, progress: Option<&dyn Fn(usize, usize)>) -> Result<Record, SimError> {
         let (p, r, x0, i) = (&self.plant, &self.reference, &self.x0[..], self.integrator);
         let o = RunOptions {
             release: self.release.as_ref().map(|(at_step, orbit)| Release {
@@ -554,6 +643,8 @@ impl Case {
                 orbit,
             }),
             torque_limit: self.torque_limit.as_deref(),
+            progress,
+            ..RunOptions::default()
         };
         match &self.controller {
             AnyController::Pid(c) => simulate_with(p, o, r, c, x0, i),
@@ -567,7 +658,31 @@ fn finite(key: &str, v: f64) -> Result<f64, SimError> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(bad(key, format!("got {v}, expected a finite number")))
+        Err(bad(key, format!("got {v:?}, expected a finite number")))
+    }
+}
+
+/// Gravity in [0, [`MAX_GRAVITY`]] m/s².
+fn gravity(key: &str, g: f64) -> Result<f64, SimError> {
+    if (0.0..=MAX_GRAVITY).contains(&g) {
+        Ok(g)
+    } else {
+        Err(bad(
+            key,
+            format!("got {g:?}, expected 0 <= g <= {MAX_GRAVITY} m/s² (along -y)"),
+        ))
+    }
+}
+
+/// A finite value with |v| ≤ `max` (in `unit`).
+fn bounded(key: &str, v: f64, max: f64, unit: &str) -> Result<f64, SimError> {
+    if v.abs() <= max {
+        Ok(v)
+    } else {
+        Err(bad(
+            key,
+            format!("got {v:?}, expected a value within ±{max} {unit}"),
+        ))
     }
 }
 
@@ -575,12 +690,23 @@ fn positive(key: &str, v: f64) -> Result<f64, SimError> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
-        Err(bad(key, format!("got {v}, expected a positive number")))
+        Err(bad(key, format!("got {v:?}, expected a positive number")))
     }
 }
 
 /// Largest number of control samples a run may have (10 s at 10 µs).
 pub const MAX_SAMPLES: usize = 1_000_000;
+
+/// Largest |initial angle| of a joint or of the free base, rad: 16 turns. The controllers act on
+/// the raw angle error (no wrapping), so a start k turns from the reference asks the arm to
+/// unwind k turns; nothing anyone means lies beyond this, and at 1e300 the error torque alone
+/// overflows.
+pub const MAX_INITIAL_ANGLE: f64 = 100.0;
+
+/// Largest |initial base position| coordinate, m. At 1e6 m a position still resolves 1e-10 m,
+/// far below the millimetres the task metrics report; much further out the arm's motion drowns
+/// in rounding.
+pub const MAX_BASE_OFFSET: f64 = 1e6;
 
 impl Scenario {
     /// A name for outputs: the scenario's own, or `fallback`.
@@ -611,20 +737,14 @@ impl Scenario {
         // Plant.
         let mount = match (self.plant.base, self.plant.g) {
             (BaseKind::Fixed, g) => {
-                let g = g.unwrap_or(9.8);
-                if !(g.is_finite() && g >= 0.0) {
-                    return Err(bad(
-                        "plant.g",
-                        format!("got {g}, expected a finite value >= 0 (m/s², along -y)"),
-                    ));
-                }
+                let g = gravity("plant.g", g.unwrap_or(9.8))?;
                 resolved.plant.g = Some(g);
                 Mount::Fixed { g }
             }
             (BaseKind::Free, Some(g)) => {
                 return Err(bad(
                     "plant.g",
-                    format!("got {g}, but a free-floating base has no gravity; remove plant.g"),
+                    format!("got {g:?}, but a free-floating base has no gravity; remove plant.g"),
                 ));
             }
             (BaseKind::Free, None) => Mount::FreeFloating,
@@ -663,7 +783,7 @@ impl Scenario {
                 if let Some(x) = v.iter().find(|x| **x <= 0.0) {
                     return Err(bad(
                         "plant.torque_limit",
-                        format!("got {x}, expected a positive limit in N·m"),
+                        format!("got {x:?}, expected a positive limit in N·m"),
                     ));
                 }
                 Some(v)
@@ -671,40 +791,12 @@ impl Scenario {
         };
 
         // Simulation grid.
-        let sim = &self.simulation;
-        let duration = positive("simulation.duration", sim.duration)?;
-        let dt = positive("simulation.dt", sim.dt)?;
-        let steps_f = (duration / dt).round();
-        if (steps_f * dt - duration).abs() > 1e-9 * duration.max(1.0) {
-            return Err(bad(
-                "simulation.duration",
-                format!("{duration} s is not a whole number of control periods dt = {dt} s"),
-            ));
-        }
-        if steps_f + 1.0 > MAX_SAMPLES as f64 {
-            return Err(bad(
-                "simulation.dt",
-                format!("{} samples, at most {MAX_SAMPLES} allowed", steps_f + 1.0),
-            ));
-        }
-        let steps = steps_f as usize;
-        let integrator = match sim.integrator {
-            IntegratorSpec::Rk4 => {
-                if sim.substeps == 0 || sim.substeps > 10_000 {
-                    return Err(bad(
-                        "simulation.substeps",
-                        format!("got {}, expected 1 to 10000", sim.substeps),
-                    ));
-                }
-                Integrator::Rk4 {
-                    substeps: sim.substeps,
-                }
-            }
-            IntegratorSpec::Dopri5 => Integrator::DormandPrince {
-                rtol: positive("simulation.rtol", sim.rtol)?,
-                atol: positive("simulation.atol", sim.atol)?,
-            },
-        };
+        let Grid {
+            duration,
+            dt,
+            steps,
+            integrator,
+        } = self.simulation.grid()?;
 
         // Ground-to-orbit release.
         let release = match self.release {
@@ -813,10 +905,16 @@ impl Scenario {
         let base0 = init.base.unwrap_or([0.0; 3]);
         let base_v0 = init.base_velocity.unwrap_or([0.0; 3]);
         for (i, v) in base0.iter().enumerate() {
-            finite(&format!("initial.base[{i}]"), *v)?;
+            let (max, unit) = [(MAX_BASE_OFFSET, "m"); 2]
+                .get(i)
+                .copied()
+                .unwrap_or((MAX_INITIAL_ANGLE, "rad"));
+            bounded(&format!("initial.base[{i}]"), *v, max, unit)?;
         }
         for (i, v) in base_v0.iter().enumerate() {
-            finite(&format!("initial.base_velocity[{i}]"), *v)?;
+            let unit = if i < 2 { "m/s" } else { "rad/s" };
+            let key = format!("initial.base_velocity[{i}]");
+            bounded(&key, *v, MAX_REFERENCE_RATE, unit)?;
         }
         if mode == IkMode::GeneralizedJacobian && base_v0 != [0.0; 3] {
             return Err(bad(
@@ -825,24 +923,28 @@ impl Scenario {
             ));
         }
         let reference = joint_reference(&plant, &path, mode, elbow, base0, dt, steps)?;
-        let joint_values =
-            |key: &str, v: &Option<Vec<f64>>, default: Vec<f64>| -> Result<Vec<f64>, SimError> {
-                match v {
-                    None => Ok(default),
-                    Some(v) if v.len() != n => Err(bad(
-                        key,
-                        format!("{} values, expected {n} (one per joint)", v.len()),
-                    )),
-                    Some(v) => {
-                        for (i, x) in v.iter().enumerate() {
-                            finite(&format!("{key}[{i}]"), *x)?;
-                        }
-                        Ok(v.clone())
-                    }
+        let joint_values = |key: &str, v: &Option<Vec<f64>>, default: Vec<f64>, max, unit| match v {
+            None => Ok(default),
+            Some(v) if v.len() != n => Err(bad(
+                key,
+                format!("{} values, expected {n} (one per joint)", v.len()),
+            )),
+            Some(v) => {
+                for (i, x) in v.iter().enumerate() {
+                    bounded(&format!("{key}[{i}]"), *x, max, unit)?;
                 }
-            };
-        let q0 = joint_values("initial.q", &init.q, reference.q[0].to_vec())?;
-        let qd0 = joint_values("initial.qd", &init.qd, vec![0.0; n])?;
+                Ok(v.clone())
+            }
+        };
+        let q_ref = reference.q[0].to_vec();
+        let q0 = joint_values("initial.q", &init.q, q_ref, MAX_INITIAL_ANGLE, "rad")?;
+        let qd0 = joint_values(
+            "initial.qd",
+            &init.qd,
+            vec![0.0; n],
+            MAX_REFERENCE_RATE,
+            "rad/s",
+        )?;
         if mode == IkMode::GeneralizedJacobian && qd0.iter().any(|v| *v != 0.0) {
             return Err(bad(
                 "initial.qd",
@@ -873,15 +975,8 @@ impl Scenario {
         resolved.controller.kp = Gains::PerJoint(kp.clone());
         resolved.controller.ki = Gains::PerJoint(ki.clone());
         resolved.controller.kd = Gains::PerJoint(kd.clone());
-        let gravity_model = |g: f64| -> Result<GravityModel, SimError> {
-            if !(g.is_finite() && g >= 0.0) {
-                return Err(bad(
-                    "controller.gravity_model_g",
-                    format!("got {g}, expected a finite value >= 0"),
-                ));
-            }
-            GravityModel::new(&plant, g)
-        };
+        let gravity_model =
+            |g: f64| GravityModel::new(&plant, gravity("controller.gravity_model_g", g)?);
         let derivative = c.derivative.to_rate();
         if c.adaptive.is_some() && c.kind != ControllerKind::PidAdaptiveGravity {
             return Err(bad(

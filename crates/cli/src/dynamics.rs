@@ -2,11 +2,11 @@
 
 use std::path::PathBuf;
 
-use anyhow::{Context, bail};
+use anyhow::{Context, anyhow, bail};
 use clap::{Args, ValueEnum};
 use nalgebra::DMatrix;
-use serde_json::{Value, json};
-use spacearm_model::{Model, Mount};
+use serde_json::{Map, Value, json};
+use spacearm_model::{Data, MAX_GRAVITY, Model, ModelError, Mount};
 use spacearm_sim::arm_spec::ArmSpec;
 
 use crate::load::{finite_f64, parse_toml, read_text};
@@ -59,24 +59,167 @@ fn layout(model: &Model) -> String {
     }
 }
 
-pub fn run(args: DynamicsArgs) -> anyhow::Result<()> {
-    let mount = match args.base {
-        BaseKind::Fixed => {
-            let g = args.g.unwrap_or(9.8);
-            if g < 0.0 {
-                bail!("--g {g}: expected a value >= 0 (gravity points along -y)");
+/// The mount the arguments ask for, with gravity in [0, MAX_GRAVITY] on the ground.
+fn mount(args: &DynamicsArgs) -> anyhow::Result<Mount> {
+    match (args.base, args.g) {
+        (BaseKind::Fixed, g) => {
+            let g = g.unwrap_or(9.8);
+            if !(0.0..=MAX_GRAVITY).contains(&g) {
+                bail!("--g {g:?}: expected 0 <= g <= {MAX_GRAVITY} m/s² (gravity points along -y)");
             }
-            Mount::Fixed { g }
+            Ok(Mount::Fixed { g })
         }
-        BaseKind::Free => {
-            if let Some(g) = args.g {
-                bail!(
-                    "--g {g}: a free-floating base has no gravity; --g applies to --base fixed only"
-                );
-            }
-            Mount::FreeFloating
+        (BaseKind::Free, Some(g)) => bail!(
+            "--g {g:?}: a free-floating base has no gravity; --g applies to --base fixed only"
+        ),
+        (BaseKind::Free, None) => Ok(Mount::FreeFloating),
+    }
+}
+
+/// `--flag v1 v2 …` as given (numbers short), to name an input in an error.
+fn flag(name: &str, values: &[f64]) -> String {
+    let values: Vec<String> = values.iter().map(|v| format!("{v:?}")).collect();
+    format!("{name} {}", values.join(" "))
+}
+
+/// Whether a JSON value holds a number that was not finite (serde_json writes those as null).
+fn has_null(v: &Value) -> bool {
+    match v {
+        Value::Null => true,
+        Value::Array(a) => a.iter().any(has_null),
+        Value::Object(o) => o.values().any(has_null),
+        _ => false,
+    }
+}
+
+/// One JSON key, what it is (for errors), its value.
+type Field = (&'static str, &'static str, Value);
+
+/// Results that the input named by `input` is the last to feed: added to `out` when all are
+/// finite, else an error naming that input and the first result that overflowed.
+fn add_checked(
+    out: &mut Map<String, Value>,
+    input: &str,
+    expected: &str,
+    fields: Result<Vec<Field>, ModelError>,
+) -> anyhow::Result<()> {
+    let fields = fields.map_err(|e| anyhow!("{input}: {e}"))?;
+    if let Some((_, what, _)) = fields.iter().find(|(_, _, v)| has_null(v)) {
+        bail!("{input}: overflow in {what} (not finite); expected {expected}");
+    }
+    out.extend(fields.into_iter().map(|(k, _, v)| (k.to_string(), v)));
+    Ok(())
+}
+
+/// What depends on the model and the coordinates only.
+fn kinematics(model: &Model, d: &mut Data, q: &[f64]) -> Result<Vec<Field>, ModelError> {
+    let ee = model.end_effector(d, q)?;
+    let mut fields = vec![
+        (
+            "mass_matrix",
+            "the mass matrix",
+            rows(model.mass_matrix(d, q)?),
+        ),
+        ("end_effector", "the end effector", json!([ee.x, ee.y])),
+        ("jacobian", "the Jacobian", rows(&model.jacobian(d, q)?)),
+    ];
+    if model.mount().is_free() {
+        let gj = model.generalized_jacobian(d, q)?;
+        fields.push((
+            "generalized_jacobian",
+            "the generalized Jacobian",
+            rows(&gj),
+        ));
+    }
+    Ok(fields)
+}
+
+/// What gravity adds.
+fn weight(model: &Model, d: &mut Data, q: &[f64]) -> Result<Vec<Field>, ModelError> {
+    let gravity = model.gravity_vector(d, q)?;
+    Ok(vec![
+        ("gravity", "the gravity forces", json!(gravity.as_slice())),
+        (
+            "potential_energy",
+            "the potential energy",
+            json!(model.potential_energy(d, q)?),
+        ),
+    ])
+}
+
+/// What the rates add.
+fn motion(model: &Model, d: &mut Data, q: &[f64], qd: &[f64]) -> Result<Vec<Field>, ModelError> {
+    let bias = json!(model.bias(d, q, qd)?.as_slice());
+    let mut fields = vec![
+        ("bias", "the bias forces", bias),
+        (
+            "coriolis_matrix",
+            "the Coriolis matrix",
+            rows(&model.coriolis_matrix(d, q, qd)?),
+        ),
+        (
+            "kinetic_energy",
+            "the kinetic energy",
+            json!(model.kinetic_energy(d, q, qd)?),
+        ),
+    ];
+    if model.mount().is_free() {
+        let p = model.linear_momentum(d, q, qd)?;
+        let l = model.angular_momentum(d, q, qd)?;
+        fields.push(("linear_momentum", "the linear momentum", json!([p.x, p.y])));
+        fields.push(("angular_momentum", "the angular momentum", json!(l)));
+    }
+    Ok(fields)
+}
+
+/// Every quantity at (q, q̇, τ), checked group by group in the order the inputs enter them
+/// (model and angles, gravity, rates, torques), so that an overflow names its cause.
+fn quantities(
+    model: &Model,
+    args: &DynamicsArgs,
+    tau: &[f64],
+) -> anyhow::Result<Map<String, Value>> {
+    let mut d = model.data();
+    let (q, qd) = (&args.q[..], &args.qd[..]);
+    // With Table 4 only the arguments can overflow; a model file can hold any finite numbers.
+    let (shape, weight_input) = match &args.model {
+        Some(path) => {
+            let file = format!("--model {}", path.display());
+            (file.clone(), file)
         }
+        None => (flag("--q", q), format!("--g {:?}", model.gravity())),
     };
+    let rates = flag("--qd", qd);
+    let torques = args
+        .tau
+        .as_ref()
+        .map_or(rates.clone(), |t| flag("--tau", t));
+    let mut out = Map::new();
+    let base = if model.mount().is_free() {
+        "free"
+    } else {
+        "fixed"
+    };
+    out.insert("base".into(), json!(base));
+    out.insert("g".into(), json!(model.gravity()));
+    let coordinates: Vec<String> = layout(model).split(' ').map(String::from).collect();
+    out.insert("coordinates".into(), json!(coordinates));
+    let sizes = "masses and lengths whose products are representable";
+    add_checked(&mut out, &shape, sizes, kinematics(model, &mut d, q))?;
+    let w = weight(model, &mut d, q);
+    add_checked(&mut out, &weight_input, "a smaller weight", w)?;
+    let squares = "rates whose squares are representable";
+    add_checked(&mut out, &rates, squares, motion(model, &mut d, q, qd))?;
+    let qdd = model.forward_dynamics(&mut d, q, qd, tau).map(|a| {
+        let qdd = json!(a.to_vec());
+        vec![("qdd", "the accelerations", qdd)]
+    });
+    add_checked(&mut out, &torques, "smaller torques", qdd)?;
+    Ok(out)
+}
+
+pub fn run(args: DynamicsArgs) -> anyhow::Result<()> {
+    let mount = mount(&args)?;
     let model = match &args.model {
         None => Model::paper_table4(mount),
         Some(path) => {
@@ -98,45 +241,9 @@ pub fn run(args: DynamicsArgs) -> anyhow::Result<()> {
     };
     check("--q", &args.q, nq, layout(&model))?;
     check("--qd", &args.qd, nq, layout(&model))?;
-    let tau = args.tau.unwrap_or_else(|| vec![0.0; n]);
+    let tau = args.tau.clone().unwrap_or_else(|| vec![0.0; n]);
     check("--tau", &tau, n, "one torque per joint".into())?;
-
-    let mut d = model.data();
-    let (q, qd) = (&args.q[..], &args.qd[..]);
-    let mass_matrix = model.mass_matrix(&mut d, q)?.clone();
-    let bias = model.bias(&mut d, q, qd)?.clone();
-    let gravity = model.gravity_vector(&mut d, q)?;
-    let coriolis = model.coriolis_matrix(&mut d, q, qd)?;
-    let qdd = model.forward_dynamics(&mut d, q, qd, &tau)?.to_vec();
-    let ee = model.end_effector(&mut d, q)?;
-    let jac = model.jacobian(&mut d, q)?;
-    let mut out = json!({
-        "base": if model.mount().is_free() { "free" } else { "fixed" },
-        "g": model.gravity(),
-        "coordinates": layout(&model).split(' ').collect::<Vec<_>>(),
-        "mass_matrix": rows(&mass_matrix),
-        "bias": bias.as_slice(),
-        "gravity": gravity.as_slice(),
-        "coriolis_matrix": rows(&coriolis),
-        "qdd": qdd,
-        "kinetic_energy": model.kinetic_energy(&mut d, q, qd)?,
-        "potential_energy": model.potential_energy(&mut d, q)?,
-        "end_effector": [ee.x, ee.y],
-        "jacobian": rows(&jac),
-    });
-    if model.mount().is_free() {
-        let p = model.linear_momentum(&mut d, q, qd)?;
-        let obj = out.as_object_mut().expect("json! built an object");
-        obj.insert("linear_momentum".into(), json!([p.x, p.y]));
-        obj.insert(
-            "angular_momentum".into(),
-            json!(model.angular_momentum(&mut d, q, qd)?),
-        );
-        obj.insert(
-            "generalized_jacobian".into(),
-            rows(&model.generalized_jacobian(&mut d, q)?),
-        );
-    }
-    println!("{}", serde_json::to_string(&out)?);
+    let out = quantities(&model, &args, &tau)?;
+    println!("{}", serde_json::to_string(&Value::Object(out))?);
     Ok(())
 }

@@ -277,3 +277,52 @@ fn bad_arguments_exit_2_with_one_line_naming_the_argument() {
         assert!(!err.contains("panicked"), "{err}");
     }
 }
+
+#[test]
+fn results_that_overflow_are_errors_naming_the_input() {
+    let cases: &[(&[&str], &[&str])] = &[
+        (
+            &[
+                "--base", "fixed", "--q", "0.1", "0.2", "--qd", "1e200", "1e200",
+            ],
+            &["--qd 1e200 1e200", "not finite"],
+        ),
+        (
+            &[
+                "--base", "free", "--q", "0", "0", "0", "0.1", "0.2", "--qd", "0", "0", "0",
+                "1e200", "1e200",
+            ],
+            &["--qd", "not finite"],
+        ),
+        (
+            &[
+                "--base", "fixed", "--q", "0.1", "0.2", "--qd", "0", "0", "--tau", "1e308", "1e308",
+            ],
+            &["--tau 1e308 1e308", "not finite"],
+        ),
+        (
+            &[
+                "--base", "fixed", "--g", "1e308", "--q", "0.1", "0.2", "--qd", "0", "0",
+            ],
+            &["--g 1e308", "1000"],
+        ),
+    ];
+    for (args, expect) in cases {
+        let mut all = vec!["dynamics"];
+        all.extend_from_slice(args);
+        let (code, out, err) = spacearm(&all);
+        assert_eq!(code, 2, "{args:?}: {out} {err}");
+        assert!(out.is_empty(), "{args:?} printed {out}");
+        assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.len() < 300, "{args:?}: short numbers: {err}");
+        for e in *expect {
+            assert!(err.contains(e), "{args:?}: expected {e:?} in {err}");
+        }
+    }
+    // Large but representable inputs still print every number.
+    let v = json(&[
+        "dynamics", "--base", "fixed", "--q", "0.1", "0.2", "--qd", "1e100", "1e100", "--tau",
+        "1e200", "1e200",
+    ]);
+    assert!(vector(&v["qdd"]).iter().all(|x| x.is_finite()), "{v}");
+}

@@ -1,7 +1,10 @@
 //! `spacearm simulate SCENARIO.toml` and the pieces `reproduce` shares with it: loading a
 //! scenario and what it refers to, running it, writing one case's files.
 
+use std::cell::Cell;
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
 
 use anyhow::{Context, bail};
 use clap::Args;
@@ -177,6 +180,40 @@ pub fn run_case(case: &Case) -> anyhow::Result<Record> {
     case.run().with_context(|| format!("case {}", case.name))
 }
 
+/// Planned RK4 steps beyond which `simulate` shows its progress on a terminal from the start.
+const LONG_RUN_STEPS: u64 = 1_000_000;
+
+/// [`run_case`], with a progress line on stderr when stderr is a terminal and the run is long:
+/// more than [`LONG_RUN_STEPS`] RK4 steps planned, or still running after a second (the only
+/// sign for Dormand–Prince, whose steps are not known ahead). Nothing otherwise.
+fn run_case_showing_progress(case: &Case) -> anyhow::Result<Record> {
+    if !std::io::stderr().is_terminal() {
+        return run_case(case);
+    }
+    let periods = case.reference.t.len().saturating_sub(1);
+    let long = case
+        .integrator
+        .planned_steps(periods)
+        .is_some_and(|steps| steps > LONG_RUN_STEPS);
+    let start = Instant::now();
+    let shown = Cell::new(false);
+    let show = |done: usize, total: usize| {
+        if long || start.elapsed() >= Duration::from_secs(1) {
+            let percent = done * 100 / total.max(1);
+            eprint!("\r{}: {percent:3}% of {total} control periods", case.name);
+            shown.set(true);
+        }
+    };
+    let rec = case
+        .run_with_progress(&show)
+        .with_context(|| format!("case {}", case.name));
+    if shown.get() {
+        // Erase the progress line: the summary or the error takes its place.
+        eprint!("\r\x1b[2K");
+    }
+    rec
+}
+
 /// Write one case's files into `dir`: `<name>.csv`, `scenario.toml` and, unless `plots` is
 /// false, its figures. Returns the figure file names.
 pub fn write_case(
@@ -207,7 +244,7 @@ pub fn write_case(
 
 pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     let case = load_case(&args.scenario)?;
-    let rec = run_case(&case)?;
+    let rec = run_case_showing_progress(&case)?;
     let metrics = Metrics::of(&rec);
     let dest = args
         .out

@@ -265,6 +265,31 @@ impl<'m> Stage<'m> {
         }
     }
 
+    /// Refuse a non-finite command, clip it to the actuator limits (telling whether any bound),
+    /// and refuse an applied torque beyond [`torque_bound`].
+    #[inline]
+    fn limit_torque(
+        &self,
+        t: f64,
+        tau: &mut [f64],
+        limit: Option<&[f64]>,
+    ) -> Result<bool, SimError> {
+        if let Some(j) = tau.iter().position(|v| !v.is_finite()) {
+            return Err(torque_runaway(t, j, tau[j], self.torque_bound));
+        }
+        let mut clipped = false;
+        if let Some(limit) = limit {
+            for (v, l) in tau.iter_mut().zip(limit) {
+                clipped |= v.abs() > *l;
+                *v = v.clamp(-l, *l);
+            }
+        }
+        if let Some(j) = tau.iter().position(|v| v.abs() > self.torque_bound) {
+            return Err(torque_runaway(t, j, tau[j], self.torque_bound));
+        }
+        Ok(clipped)
+    }
+
     /// Integrate `x` from `t` to `t1` under `tau`; `steps` counts the plant steps of the run.
     fn advance(
         &mut self,
@@ -482,50 +507,21 @@ pub fn simulate_with<C: Controller>(
                 kd: &mut kd,
             };
             controller.update(&mut state, &m, &mut cmd)?;
-            if let Some(j) = tau.iter().position(|v| !v.is_finite()) {
-                return Err(torque_runaway(t, j, tau[j], stage.torque_bound));
-            }
-            if let Some(limit) = torque_limit {
-                let mut clipped = false;
-                for (v, l) in tau.iter_mut().zip(limit) {
-                    clipped |= v.abs() > *l;
-                    *v = v.clamp(-l, *l);
-                }
-                rec.torque_limited_samples += usize::from(clipped);
-            }
-            if let Some(j) = tau.iter().position(|v| v.abs() > stage.torque_bound) {
-                return Err(torque_runaway(t, j, tau[j], stage.torque_bound));
-            }
+            let clipped = stage.limit_torque(t, cmd.tau, torque_limit)?;
+            rec.torque_limited_samples += usize::from(clipped);
             let ee = stage
                 .model
                 .end_effector(&mut stage.data, q)
                 .map_err(|e| diverged(t, e))?;
-            rec.t.push(t);
-            for j in 0..n {
-                rec.q_des[j].push(m.q_des[j]);
-                rec.q[j].push(m.q[j]);
-                rec.e[j].push(m.q_des[j] - m.q[j]);
-                rec.tau[j].push(tau[j]);
-                rec.kp[j].push(kp[j]);
-                rec.ki[j].push(ki[j]);
-                rec.kd[j].push(kd[j]);
-            }
-            let xd = reference.x_world[k];
-            rec.x_des.push(xd.x);
-            rec.y_des.push(xd.y);
-            rec.x.push(ee.x);
-            rec.y.push(ee.y);
+            let base = match release {
+                _ if nb == 3 => Some([q[0], q[1], q[2]]),
+                Some(r) => Some([0.0, -r.orbit.arm().base.b, 0.0]),
+                None => None,
+            };
+            let ends = (reference.x_world[k], ee);
+            push_sample(&mut rec, &m, &cmd, ends, base);
             if let Some(g) = controller.gravity_estimate(&state) {
                 rec.g_hat.push(g);
-            }
-            if nb == 3 {
-                rec.base_x.push(q[0]);
-                rec.base_y.push(q[1]);
-                rec.base_angle.push(q[2]);
-            } else if let Some(r) = release {
-                rec.base_x.push(0.0);
-                rec.base_y.push(-r.orbit.arm().base.b);
-                rec.base_angle.push(0.0);
             }
         }
         if k + 1 == samples {
@@ -541,6 +537,37 @@ pub fn simulate_with<C: Controller>(
     rec.fuzzy_saturations = controller.saturations(&state);
     rec.final_state = x;
     Ok(rec)
+}
+
+/// Record one sample: references and measurement, the command applied, the desired and actual
+/// end effector, the base pose when there is one to record.
+#[inline]
+fn push_sample(
+    rec: &mut Record,
+    m: &Measurement,
+    cmd: &Command,
+    (xd, ee): (nalgebra::Vector2<f64>, nalgebra::Vector2<f64>),
+    base: Option<[f64; 3]>,
+) {
+    rec.t.push(m.t);
+    for j in 0..m.q.len() {
+        rec.q_des[j].push(m.q_des[j]);
+        rec.q[j].push(m.q[j]);
+        rec.e[j].push(m.q_des[j] - m.q[j]);
+        rec.tau[j].push(cmd.tau[j]);
+        rec.kp[j].push(cmd.kp[j]);
+        rec.ki[j].push(cmd.ki[j]);
+        rec.kd[j].push(cmd.kd[j]);
+    }
+    rec.x_des.push(xd.x);
+    rec.y_des.push(xd.y);
+    rec.x.push(ee.x);
+    rec.y.push(ee.y);
+    if let Some([x, y, angle]) = base {
+        rec.base_x.push(x);
+        rec.base_y.push(y);
+        rec.base_angle.push(angle);
+    }
 }
 
 /// A torque beyond [`torque_bound`] (or not finite) is a divergence at the sample asking for it.

@@ -146,20 +146,30 @@ fn velocity_name(nb: usize, i: usize) -> (String, &'static str) {
 }
 
 /// The state after a period: non-finite, or a velocity beyond [`MAX_RATE`], is a divergence.
+#[inline]
 fn check_state(t: f64, x: &[f64], nq: usize, nb: usize) -> Result<(), SimError> {
-    if let Some(bad) = x.iter().find(|v| !v.is_finite()) {
-        return Err(diverged(t, format!("state became {bad:?}")));
-    }
-    match x[nq..].iter().position(|v| v.abs() > MAX_RATE) {
-        None => Ok(()),
-        Some(i) => Err(runaway(t, x[nq + i], nb, i)),
+    let (q, v) = x.split_at(nq);
+    // One pass each, no early exit: a NaN velocity fails `<=` too.
+    if q.iter().all(|q| q.is_finite()) && v.iter().all(|v| v.abs() <= MAX_RATE) {
+        Ok(())
+    } else {
+        Err(runaway(t, x, nq, nb))
     }
 }
 
+/// What [`check_state`] refused: the first non-finite value, else the first runaway velocity.
 #[cold]
 #[inline(never)]
-fn runaway(t: f64, v: f64, nb: usize, i: usize) -> SimError {
+fn runaway(t: f64, x: &[f64], nq: usize, nb: usize) -> SimError {
+    if let Some(bad) = x.iter().find(|v| !v.is_finite()) {
+        return diverged(t, format!("state became {bad:?}"));
+    }
+    let i = x[nq..]
+        .iter()
+        .position(|v| v.abs() > MAX_RATE)
+        .expect("a velocity beyond the bound");
     let (name, unit) = velocity_name(nb, i);
+    let v = x[nq + i];
     diverged(
         t,
         format!("{name} reached {v:?} {unit}, beyond {MAX_RATE:e} {unit}; {UNSTABLE}"),
@@ -274,23 +284,27 @@ impl<'m> Stage<'m> {
         tau: &mut [f64],
         limit: Option<&[f64]>,
     ) -> Result<bool, SimError> {
-        if let Some(j) = tau.iter().position(|v| !v.is_finite()) {
-            return Err(torque_runaway(t, j, tau[j], self.torque_bound));
-        }
+        let bound = self.torque_bound;
         let mut clipped = false;
         if let Some(limit) = limit {
+            // Clipping would turn an infinite command into the limit: refuse it first.
+            if !tau.iter().all(|v| v.is_finite()) {
+                return Err(torque_runaway(t, tau, bound));
+            }
             for (v, l) in tau.iter_mut().zip(limit) {
                 clipped |= v.abs() > *l;
                 *v = v.clamp(-l, *l);
             }
         }
-        if let Some(j) = tau.iter().position(|v| v.abs() > self.torque_bound) {
-            return Err(torque_runaway(t, j, tau[j], self.torque_bound));
+        // Fails for NaN and ±inf too.
+        if !tau.iter().all(|v| v.abs() <= bound) {
+            return Err(torque_runaway(t, tau, bound));
         }
         Ok(clipped)
     }
 
     /// Integrate `x` from `t` to `t1` under `tau`; `steps` counts the plant steps of the run.
+    #[inline]
     fn advance(
         &mut self,
         (t, t1): (f64, f64),
@@ -541,7 +555,7 @@ pub fn simulate_with<C: Controller>(
 
 /// Record one sample: references and measurement, the command applied, the desired and actual
 /// end effector, the base pose when there is one to record.
-#[inline]
+#[inline(always)]
 fn push_sample(
     rec: &mut Record,
     m: &Measurement,
@@ -573,7 +587,13 @@ fn push_sample(
 /// A torque beyond [`torque_bound`] (or not finite) is a divergence at the sample asking for it.
 #[cold]
 #[inline(never)]
-fn torque_runaway(t: f64, j: usize, v: f64, bound: f64) -> SimError {
+fn torque_runaway(t: f64, tau: &[f64], bound: f64) -> SimError {
+    let j = tau
+        .iter()
+        .position(|v| !v.is_finite())
+        .or_else(|| tau.iter().position(|v| v.abs() > bound))
+        .expect("a torque beyond the bound");
+    let v = tau[j];
     let what = if v.is_finite() {
         format!(
             "beyond the {bound:.3e} N·m that would spin the arm past {MAX_RATE:e} rad/s within one period"

@@ -1,5 +1,8 @@
 //! The closed loop: the controller sampled every dt with zero-order hold on the torque, the plant
 //! integrated in between.
+//!
+//! A run does bounded work ([`WorkLimit`]) and succeeds only with physical numbers: a state or
+//! torque beyond its bound ([`MAX_RATE`], `torque_bound`) stops it as [`SimError::Diverged`].
 
 use spacearm_model::integrate::{DormandPrince, DormandPrinceOptions, IntegrateError, Rk4};
 use spacearm_model::{ArmOde, Model, ModelError};
@@ -29,8 +32,8 @@ impl Integrator {
 
 /// Most plant integration steps one run may take. RK4's are known before the run (control
 /// periods × substeps) and a run asking for more is refused before any work; Dormand–Prince's,
-/// accepted and rejected alike, are counted as the run goes. At 0.2–0.4 µs per RK4 step on this
-/// project's machine this is under a minute of work; every run in the repository takes at most
+/// accepted and rejected alike, are counted as the run goes. At 0.2–0.6 µs per step on this
+/// project's machine (controller included) this is about a minute of work at most; every run in the repository takes at most
 /// 1e4 (the paper's take 1e3), and the largest grid a scenario accepts with one step per period
 /// ([`crate::scenario::MAX_SAMPLES`]) 1e6.
 pub const MAX_PLANT_STEPS: u64 = 100_000_000;
@@ -44,7 +47,7 @@ pub const MAX_PLANT_STEPS: u64 = 100_000_000;
 pub const MAX_STEPS_PER_PERIOD: usize = 100_000;
 
 /// Largest generalized velocity of a run, rad/s for joints and base attitude, m/s for the base
-/// translation: a state beyond it has diverged. 1e4 rad/s is 95 000 rpm, two orders of magnitude
+/// translation: a state beyond it has diverged. 1e4 rad/s is 95 000 rpm, three orders of magnitude
 /// beyond any manipulator joint (industrial arms stay below 10 rad/s, the paper's references
 /// below 1 rad/s) and ten times [`MAX_REFERENCE_RATE`], so a run that only follows its references
 /// never comes near it; yet it is far below where the dynamics overflow (the bias forces grow

@@ -196,9 +196,9 @@ fn dp_gave_up(
     }
     let reason = if steps < limit.steps_per_period {
         format!(
-            "dopri5 took {:e} steps (accepted and rejected) by t = {t:?} s, at most {} per run; \
-             loosen simulation.rtol and simulation.atol, or shorten the run",
-            run_total as f64, limit.steps_per_run
+            "dopri5 took {run_total} steps (accepted and rejected) by t = {t:?} s, at most {} per \
+             run; loosen simulation.rtol and simulation.atol, or shorten the run",
+            limit.steps_per_run
         )
     } else {
         format!(

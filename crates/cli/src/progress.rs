@@ -36,7 +36,7 @@ impl Progress {
         } else {
             // A log stays readable: every step of a short job, about twenty lines of a long one.
             Mode::Lines {
-                every: total.div_ceil(20).max(1),
+                every: if total <= 40 { 1 } else { total.div_ceil(20) },
                 done: Mutex::new(0),
             }
         };

@@ -132,7 +132,29 @@ fn every_file_the_readme_links_or_names_exists() {
         if target.starts_with("http") || target.starts_with('#') {
             continue;
         }
-        assert!(repo().join(target).exists(), "README links {target}");
+        let (file, anchor) = target.split_once('#').unwrap_or((target, ""));
+        assert!(repo().join(file).exists(), "README links {target}");
+        if !anchor.is_empty() {
+            // GitHub's heading anchors: lower case, spaces to '-', punctuation dropped.
+            let text = std::fs::read_to_string(repo().join(file)).unwrap();
+            let slugs: Vec<String> = text
+                .lines()
+                .filter_map(|l| l.strip_prefix('#'))
+                .map(|h| {
+                    h.trim_start_matches('#')
+                        .trim()
+                        .to_lowercase()
+                        .chars()
+                        .filter(|c| c.is_alphanumeric() || *c == ' ' || *c == '-')
+                        .map(|c| if c == ' ' { '-' } else { c })
+                        .collect()
+                })
+                .collect();
+            assert!(
+                slugs.iter().any(|s| s == anchor),
+                "{file} has no heading #{anchor}"
+            );
+        }
     }
     for word in text.split(|c: char| c.is_whitespace() || c == '`') {
         if (word.starts_with("examples/") || word.starts_with("presets/")) && word.contains('.') {

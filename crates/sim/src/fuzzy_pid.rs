@@ -194,7 +194,7 @@ impl Controller for FuzzyPid {
                 .engine
                 .evaluate(&x, &mut s.outputs, &mut s.workspace)
                 .map_err(|err| {
-                    SimError::Fuzzy(format!("joint {} at t = {} s: {err}", j + 1, m.t))
+                    SimError::Fuzzy(format!("joint {} at t = {:?} s: {err}", j + 1, m.t))
                 })?;
             fell_back |= !report.fallback_outputs().is_empty();
             saturated |= !report.out_of_range_inputs.is_empty();

@@ -58,7 +58,7 @@ fn rot(a: f64) -> Matrix2<f64> {
 fn at_time(t: f64, e: ModelError) -> SimError {
     SimError::Invalid {
         key: "trajectory".into(),
-        reason: format!("at t = {t} s: {e}"),
+        reason: format!("at t = {t:?} s: {e}"),
     }
 }
 

@@ -2,14 +2,14 @@
 
 use std::path::PathBuf;
 
-use anyhow::{Context, anyhow, bail};
+use anyhow::{anyhow, bail};
 use clap::{Args, ValueEnum};
 use nalgebra::DMatrix;
 use serde_json::{Map, Value, json};
-use spacearm_model::{Data, MAX_GRAVITY, Model, ModelError, Mount};
-use spacearm_sim::arm_spec::ArmSpec;
+use spacearm_model::{Arm, Data, MAX_GRAVITY, Model, ModelError, Mount};
+use spacearm_sim::scenario::arm_model;
 
-use crate::load::{finite_f64, parse_toml, read_text};
+use crate::load::{finite_f64, locate, parse_toml, read_text};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum BaseKind {
@@ -224,9 +224,8 @@ pub fn run(args: DynamicsArgs) -> anyhow::Result<()> {
         None => Model::paper_table4(mount),
         Some(path) => {
             let text = read_text(path)?;
-            let spec: ArmSpec = parse_toml(path, &text)?;
-            spec.to_model(mount, "")
-                .with_context(|| path.display().to_string())?
+            let arm: Arm = parse_toml(path, &text)?;
+            arm_model(&arm, mount, "").map_err(|e| locate(path, &text, e.into()))?
         }
     };
     let (nq, n) = (model.nq(), model.n_joints());

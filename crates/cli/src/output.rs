@@ -74,14 +74,8 @@ pub fn case_summary(case: &Case, metrics: &Metrics, csv: &str) -> Value {
         "g": case.plant.gravity(),
         "controller": c.kind.name(),
         "gravity_model_g": c.gravity_model_g,
-        "elbow": match r.ik.elbow {
-            spacearm_sim::scenario::ElbowSpec::Positive => "positive",
-            spacearm_sim::scenario::ElbowSpec::Negative => "negative",
-        },
-        "ik": match r.ik.mode {
-            spacearm_sim::scenario::IkModeSpec::BaseFrame => "base-frame",
-            spacearm_sim::scenario::IkModeSpec::GeneralizedJacobian => "generalized-jacobian",
-        },
+        "elbow": r.ik.elbow.name(),
+        "ik": r.ik.mode.name(),
         "release_at": r.release.map(|rel| rel.at),
         "metrics": metrics,
         "csv": csv,

@@ -200,10 +200,8 @@ proptest! {
         let dir = tempfile::tempdir().unwrap();
         let source = repo().join(SCENARIOS[which]);
         let mut text = std::fs::read_to_string(&source).unwrap();
-        for file in ["figure-eight.csv"] {
-            let csv = std::fs::read_to_string(repo().join("examples").join(file)).unwrap();
-            std::fs::write(dir.path().join(file), mutate(&csv, &fis_edits)).unwrap();
-        }
+        let csv = std::fs::read_to_string(repo().join("examples/figure-eight.csv")).unwrap();
+        std::fs::write(dir.path().join("figure-eight.csv"), mutate(&csv, &fis_edits)).unwrap();
         if text.contains("fis = \"preset:paper\"") {
             let fis = std::fs::read_to_string(repo().join("presets/fuzzy_pid.fis")).unwrap();
             std::fs::write(dir.path().join("m.fis"), mutate(&fis, &fis_edits)).unwrap();

@@ -8,6 +8,8 @@ use crate::error::ModelError;
 /// `a` runs from the link's inboard joint to its centroid, `b` from the centroid to the next joint,
 /// so the joint-to-joint length is `a + b` (the paper's Table 4 convention).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct Link {
     /// Inboard joint to centroid, m.
     pub a: f64,
@@ -28,6 +30,8 @@ impl Link {
 
 /// The body a free-floating arm is mounted on (the spacecraft).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct BaseBody {
     /// Mass, kg.
     pub mass: f64,
@@ -38,10 +42,17 @@ pub struct BaseBody {
 }
 
 /// The robot itself: a base body and a serial chain of links. The same arm can be mounted on the
-/// ground or float in orbit (see [`Mount`]); on a fixed mount the base body is ignored.
+/// ground or float in orbit (see [`Mount`]); on a fixed mount the base body is not needed, and
+/// ignored when given.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct Arm {
-    pub base: BaseBody,
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub base: Option<BaseBody>,
     pub links: Vec<Link>,
 }
 
@@ -49,11 +60,11 @@ impl Arm {
     /// The paper's Table 4: a 40 kg base and two 1 m links of 4 kg and 3 kg.
     pub fn paper_table4() -> Self {
         Arm {
-            base: BaseBody {
+            base: Some(BaseBody {
                 mass: 40.0,
                 inertia: 6.667,
                 b: 0.5,
-            },
+            }),
             links: vec![
                 Link {
                     a: 0.5,
@@ -181,12 +192,21 @@ impl Model {
                 bad("a"),
             )?;
         }
-        if let Mount::Fixed { g } = mount {
-            if !(0.0..=MAX_GRAVITY).contains(&g) {
-                return Err(ModelError::InvalidGravity { value: g });
-            }
+        if let Mount::Fixed { g } = mount
+            && !(0.0..=MAX_GRAVITY).contains(&g)
+        {
+            return Err(ModelError::InvalidGravity { value: g });
         }
-        let base = arm.base;
+        let base = match (arm.base, mount.is_free()) {
+            (Some(b), true) => b,
+            (None, true) => return Err(ModelError::MissingBase),
+            // Not part of the dynamics on a fixed mount.
+            (_, false) => BaseBody {
+                mass: 0.0,
+                inertia: 0.0,
+                b: 0.0,
+            },
+        };
         if mount.is_free() {
             let bad = |field: &'static str| {
                 move |value, expected| ModelError::InvalidBase {
@@ -245,6 +265,15 @@ impl Model {
 
     pub fn arm(&self) -> &Arm {
         &self.arm
+    }
+
+    /// Base centroid to joint 1, m: the base body's `b` on a free-floating mount, 0 on the ground
+    /// (joint 1 is the world origin).
+    pub fn base_to_joint1(&self) -> f64 {
+        match (self.mount, self.arm.base) {
+            (Mount::FreeFloating, Some(b)) => b.b,
+            _ => 0.0,
+        }
     }
 
     pub fn mount(&self) -> Mount {

@@ -17,6 +17,9 @@ pub enum ModelError {
         value: f64,
         expected: &'static str,
     },
+    /// A free-floating arm needs its base body.
+    #[error("no base body: a free-floating base needs one (mass, inertia, b)")]
+    MissingBase,
     /// A base-body parameter is out of its domain (`field` is `mass`, `inertia`, `b`).
     #[error("base {field} = {value:?}: expected {expected}")]
     InvalidBase {

@@ -128,7 +128,7 @@ mod tests {
             seed in prop::collection::vec(-2.0..2.0f64, 32),
         ) {
             let arm = Arm {
-                base: BaseBody { mass: 30.0, inertia: 5.0, b: 0.4 },
+                base: Some(BaseBody { mass: 30.0, inertia: 5.0, b: 0.4 }),
                 links: links.iter().map(|&(a, b, mass, inertia)| Link { a, b, mass, inertia }).collect(),
             };
             let model = Model::new(arm, if free { Mount::FreeFloating } else { Mount::Fixed { g } }).unwrap();

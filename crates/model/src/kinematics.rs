@@ -9,13 +9,20 @@ use crate::dynamics::cholesky_solve;
 use crate::error::ModelError;
 
 /// Which of the two 2-link inverse-kinematics solutions to take.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Elbow {
     /// q2 ≥ 0.
+    #[default]
     Positive,
     /// q2 ≤ 0.
     Negative,
 }
+
+#[cfg(feature = "serde")]
+crate::keyword_serde!(Elbow {
+    Positive = "positive",
+    Negative = "negative"
+});
 
 impl Elbow {
     pub fn name(self) -> &'static str {

@@ -20,6 +20,7 @@ mod dynamics;
 mod error;
 mod fast;
 pub mod integrate;
+mod keyword;
 mod kinematics;
 mod plant;
 

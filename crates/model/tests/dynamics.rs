@@ -87,11 +87,7 @@ fn fixed_two_link_mass_matrix_and_gravity_match_the_textbook_closed_form() {
 fn single_link_pendulum_obeys_its_equation_of_motion() {
     // I_pivot q̈ = τ + m g a sin q (angle from the upward vertical: gravity tips it over).
     let arm = spacearm_model::Arm {
-        base: spacearm_model::BaseBody {
-            mass: 1.0,
-            inertia: 1.0,
-            b: 0.0,
-        },
+        base: None,
         links: vec![spacearm_model::Link {
             a: 0.4,
             b: 0.6,

@@ -8,7 +8,7 @@ use spacearm_model::integrate::{DormandPrince, DormandPrinceOptions, IntegrateEr
 use spacearm_model::{ArmOde, Model, ModelError};
 
 use crate::controller::{Command, Controller, Measurement};
-use crate::error::SimError;
+use crate::error::{Input, SimError};
 use crate::record::Record;
 use crate::reference::JointReference;
 
@@ -97,11 +97,11 @@ pub fn check_work(
 ) -> Result<(), SimError> {
     match (integrator, integrator.planned_steps(periods)) {
         (Integrator::Rk4 { substeps }, Some(steps)) if steps > limit.steps_per_run => {
-            Err(SimError::Invalid {
-                key: "simulation.substeps".into(),
+            Err(SimError::Input {
+                input: Input::Work,
                 reason: format!(
                     "{periods} control periods × {substeps} substeps = {:e} RK4 steps, at most {:e} \
-                     allowed; lower simulation.substeps or raise simulation.dt",
+                     allowed; use fewer substeps or a longer control period",
                     steps as f64, limit.steps_per_run as f64
                 ),
             })
@@ -233,9 +233,9 @@ fn torque_bound(model: &Model, dt: f64) -> f64 {
     let arm = model.arm();
     let mut reach = model.reach();
     let mut inertia = 0.0;
-    if model.mount().is_free() {
-        reach += arm.base.b;
-        inertia += arm.base.inertia + arm.base.mass * reach * reach;
+    if let (true, Some(base)) = (model.mount().is_free(), arm.base) {
+        reach += base.b;
+        inertia += base.inertia + base.mass * reach * reach;
     }
     for l in &arm.links {
         inertia += l.inertia + l.mass * reach * reach;
@@ -402,12 +402,7 @@ fn check_inputs(
     x0: &[f64],
     integrator: Integrator,
 ) -> Result<(), SimError> {
-    let bad = |key: &str, reason: String| {
-        Err(SimError::Invalid {
-            key: key.into(),
-            reason,
-        })
-    };
+    let bad = |input: Input, reason: String| Err(SimError::Input { input, reason });
     if x0.len() != 2 * plant.nq() {
         return Err(SimError::Model(ModelError::Dimension {
             what: "initial state [q; qd]",
@@ -417,24 +412,26 @@ fn check_inputs(
     }
     let (q0, v0) = x0.split_at(plant.nq());
     if let Some(v) = q0.iter().chain(v0).find(|v| !v.is_finite()) {
-        return bad("initial", format!("got {v:?}, expected a finite state"));
+        return bad(
+            Input::InitialState,
+            format!("got {v:?}, expected a finite state"),
+        );
     }
     if let Some(v) = v0.iter().find(|v| v.abs() > MAX_REFERENCE_RATE) {
         return bad(
-            "initial",
+            Input::InitialState,
             format!("a velocity of {v:?}, at most {MAX_REFERENCE_RATE:e} (rad/s or m/s) allowed"),
         );
     }
-    if let Some(r) = options.release {
-        if plant.mount().is_free()
+    if let Some(r) = options.release
+        && (plant.mount().is_free()
             || !r.orbit.mount().is_free()
-            || r.orbit.n_joints() != plant.n_joints()
-        {
-            return bad(
-                "release",
-                "a release goes from a fixed base to a free-floating base of the same arm".into(),
-            );
-        }
+            || r.orbit.n_joints() != plant.n_joints())
+    {
+        return bad(
+            Input::Release,
+            "a release goes from a fixed base to a free-floating base of the same arm".into(),
+        );
     }
     let fastest = reference
         .qd
@@ -444,7 +441,7 @@ fn check_inputs(
         .find(|(_, _, v)| v.is_nan() || *v > MAX_REFERENCE_RATE);
     if let Some((k, j, v)) = fastest {
         return bad(
-            "trajectory",
+            Input::Path,
             format!(
                 "the joint {} reference reaches {v:?} rad/s at t = {:?} s, at most \
                  {MAX_REFERENCE_RATE:e} rad/s allowed; slow the path down",
@@ -496,7 +493,7 @@ pub fn simulate_with<C: Controller>(
         let t = reference.t[k];
         if let Some(r) = release.filter(|r| r.at_step == k) {
             // Bolted until now: the base is at rest where the ground held it.
-            let b0 = r.orbit.arm().base.b;
+            let b0 = r.orbit.base_to_joint1();
             let (q, qd) = x.split_at(n);
             let mut released = vec![0.0, -b0, 0.0];
             released.extend_from_slice(q);
@@ -532,7 +529,7 @@ pub fn simulate_with<C: Controller>(
                 .map_err(|e| diverged(t, e))?;
             let base = match release {
                 _ if nb == 3 => Some([q[0], q[1], q[2]]),
-                Some(r) => Some([0.0, -r.orbit.arm().base.b, 0.0]),
+                Some(r) => Some([0.0, -r.orbit.base_to_joint1(), 0.0]),
                 None => None,
             };
             let ends = (reference.x_world[k], ee);

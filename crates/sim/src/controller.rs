@@ -54,13 +54,19 @@ pub trait Controller {
 }
 
 /// How the derivative of the error is obtained.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ErrorRate {
     /// ė = q̇_d − q̇ from the measured joint rates (no sampling lag).
+    #[default]
     Rate,
     /// (e_k − e_{k−1}) / dt, a backward difference of sampled errors; zero at the first sample.
     Difference,
 }
+
+spacearm_model::keyword_serde!(ErrorRate {
+    Rate = "rate",
+    Difference = "difference"
+});
 
 impl ErrorRate {
     pub fn name(self) -> &'static str {
@@ -82,9 +88,7 @@ pub struct GravityModel {
 
 impl GravityModel {
     pub fn new(plant: &Model, g: f64) -> Result<Self, SimError> {
-        let ground = plant
-            .remount(Mount::Fixed { g })
-            .map_err(|e| crate::arm_spec::model_error_key(e, "controller.gravity_model_"))?;
+        let ground = plant.remount(Mount::Fixed { g })?;
         Ok(GravityModel { ground, g })
     }
 

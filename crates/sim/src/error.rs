@@ -8,6 +8,10 @@ pub enum SimError {
     /// A scenario or model value is out of its domain; `key` is its path in the file.
     #[error("{key}: {reason}")]
     Invalid { key: String, reason: String },
+    /// An input of a run is out of its domain. Domain code says which input; the scenario
+    /// layer turns this into [`SimError::Invalid`] with the key of the file that set it.
+    #[error("{input}: {reason}")]
+    Input { input: Input, reason: String },
     /// The model rejected a computation (e.g. an unreachable IK target).
     #[error(transparent)]
     Model(#[from] spacearm_model::ModelError),
@@ -22,4 +26,32 @@ pub enum SimError {
     /// [`crate::closed_loop::WorkLimit`]) without a sign of divergence.
     #[error("simulation stopped at t = {t:?} s: {reason}")]
     WorkLimit { t: f64, reason: String },
+}
+
+/// The inputs of a run that domain code judges (see [`SimError::Input`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Input {
+    /// The starting state [q; q̇].
+    InitialState,
+    /// The ground-to-orbit release.
+    Release,
+    /// The integration work asked for (steps per period × periods).
+    Work,
+    /// The fuzzy system of a fuzzy PID.
+    FuzzySystem,
+    /// The task-space path (e.g. a point out of reach).
+    Path,
+}
+
+impl std::fmt::Display for Input {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Input::InitialState => "initial state",
+            Input::Release => "release",
+            Input::Work => "integration work",
+            Input::FuzzySystem => "fuzzy system",
+            Input::Path => "trajectory",
+        })
+    }
 }

@@ -5,15 +5,21 @@
 use spacearm_fuzzy::{Engine, EngineOptions, OutOfRange, Workspace};
 
 use crate::controller::{Command, Controller, ErrorRate, GravityModel, Measurement, PidState};
-use crate::error::SimError;
+use crate::error::{Input, SimError};
 
 /// Which printed table drives which gain. The .fis keeps the printed titles (Table 3 → ΔKp,
 /// Table 1 → ΔKd); `Swapped` exchanges the two, matching the classic fuzzy-PID tables.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum TableAssignment {
+    #[default]
     AsPrinted,
     Swapped,
 }
+
+spacearm_model::keyword_serde!(TableAssignment {
+    AsPrinted = "as-printed",
+    Swapped = "swapped"
+});
 
 impl TableAssignment {
     pub fn name(self) -> &'static str {
@@ -25,13 +31,19 @@ impl TableAssignment {
 }
 
 /// Lower limit on the scheduled gains.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum GainFloor {
     /// Eq. (8) as written: a gain may go negative (k2·ΔKi can exceed ki⁰).
+    #[default]
     None,
     /// Gains are clipped at zero.
     Zero,
 }
+
+spacearm_model::keyword_serde!(GainFloor {
+    None = "none",
+    Zero = "zero"
+});
 
 impl GainFloor {
     pub fn name(self) -> &'static str {
@@ -71,8 +83,8 @@ fn layout(engine: &Engine) -> Result<([usize; 2], [usize; 3]), SimError> {
         (Some(a), Some(b)) => [a, b],
         _ if sys.inputs.len() == 2 => [0, 1],
         _ => {
-            return Err(SimError::Invalid {
-                key: "controller.fuzzy.fis".into(),
+            return Err(SimError::Input {
+                input: Input::FuzzySystem,
                 reason: format!("{} inputs, expected 2 (e, ec)", sys.inputs.len()),
             });
         }
@@ -85,8 +97,8 @@ fn layout(engine: &Engine) -> Result<([usize; 2], [usize; 3]), SimError> {
         (Some(a), Some(b), Some(c)) => [a, b, c],
         _ if sys.outputs.len() == 3 => [0, 1, 2],
         _ => {
-            return Err(SimError::Invalid {
-                key: "controller.fuzzy.fis".into(),
+            return Err(SimError::Input {
+                input: Input::FuzzySystem,
                 reason: format!("{} outputs, expected 3 (dKp, dKi, dKd)", sys.outputs.len()),
             });
         }

@@ -1,6 +1,5 @@
 //! Trajectories, controllers, the closed loop, metrics and scenarios.
 
-pub mod arm_spec;
 pub mod closed_loop;
 pub mod controller;
 pub mod error;

@@ -8,20 +8,26 @@ use nalgebra::{DVector, Matrix2, Vector2};
 use spacearm_model::integrate::{OdeSystem, Rk4};
 use spacearm_model::{Data, Elbow, Model, ModelError, two_link_ik, two_link_joint_rates};
 
-use crate::error::SimError;
+use crate::error::{Input, SimError};
 use crate::trajectory::Trajectory;
 
 /// How desired joint motion is derived from the task-space path.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum IkMode {
     /// The paper's reading: joint references as if the base stayed where it started. On a free
     /// base the end effector follows the path relative to the (drifting) base, not the world.
+    #[default]
     BaseFrame,
     /// Resolved rates q̇_d = J*⁻¹ ẋ_d with the generalized Jacobian, integrated along the
     /// zero-momentum motion the base would make under perfect joint tracking, so the end
     /// effector follows the path in the inertial frame while the base drifts.
     GeneralizedJacobian,
 }
+
+spacearm_model::keyword_serde!(IkMode {
+    BaseFrame = "base-frame",
+    GeneralizedJacobian = "generalized-jacobian"
+});
 
 impl IkMode {
     pub fn name(self) -> &'static str {
@@ -56,8 +62,8 @@ fn rot(a: f64) -> Matrix2<f64> {
 }
 
 fn at_time(t: f64, e: ModelError) -> SimError {
-    SimError::Invalid {
-        key: "trajectory".into(),
+    SimError::Input {
+        input: Input::Path,
         reason: format!("at t = {t:?} s: {e}"),
     }
 }
@@ -66,7 +72,7 @@ fn at_time(t: f64, e: ModelError) -> SimError {
 /// base's +y axis. On a fixed base, the origin.
 pub fn joint1_position(model: &Model, base: [f64; 3]) -> Vector2<f64> {
     if model.mount().is_free() {
-        let b0 = model.arm().base.b;
+        let b0 = model.base_to_joint1();
         Vector2::new(base[0] - b0 * base[2].sin(), base[1] + b0 * base[2].cos())
     } else {
         Vector2::zeros()

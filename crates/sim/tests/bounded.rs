@@ -13,6 +13,7 @@ use spacearm_sim::closed_loop::{
     simulate_with,
 };
 use spacearm_sim::controller::{ErrorRate, Pid};
+use spacearm_sim::error::Input;
 use spacearm_sim::paper;
 use spacearm_sim::reference::{IkMode, joint_reference};
 use spacearm_sim::scenario::{Case, Resources, Scenario};
@@ -32,6 +33,14 @@ fn invalid_key(err: SimError) -> (String, String) {
     match err {
         SimError::Invalid { key, reason } => (key, reason),
         other => panic!("expected a validation error, got {other}"),
+    }
+}
+
+/// Which input domain code refused (the library's own error, before a scenario names a key).
+fn refused_input(err: SimError) -> (Input, String) {
+    match err {
+        SimError::Input { input, reason } => (input, reason),
+        other => panic!("expected a refused input, got {other}"),
     }
 }
 
@@ -90,8 +99,8 @@ fn the_library_refuses_rk4_work_beyond_its_limit_before_doing_any() {
         )
     };
     // 1000 periods × 10 substeps = 10 000 steps: one fewer allowed is refused up front.
-    let (key, reason) = invalid_key(run(9_999).unwrap_err());
-    assert_eq!(key, "simulation.substeps");
+    let (input, reason) = refused_input(run(9_999).unwrap_err());
+    assert_eq!(input, Input::Work);
     assert!(
         reason.contains("1000 control periods × 10 substeps"),
         "{reason}"
@@ -107,7 +116,7 @@ fn dormand_prince_stops_at_its_step_budget_per_run() {
         .into_iter()
         .find(|s| s.name.as_deref() == Some("fig09-pid-ground"))
         .unwrap();
-    s.simulation.integrator = spacearm_sim::scenario::IntegratorSpec::Dopri5;
+    s.simulation.integrator = spacearm_sim::scenario::IntegratorKind::Dopri5;
     let case = s.build("dp", &Resources::default()).unwrap();
     let full = case.run().unwrap();
     // Accepted and rejected steps both count; the paper's run needs at least one per period.
@@ -349,8 +358,8 @@ fn a_reference_faster_than_any_joint_is_refused_as_such() {
         Integrator::Rk4 { substeps: 1 },
     )
     .unwrap_err();
-    let (key, reason) = invalid_key(err);
-    assert_eq!(key, "trajectory");
+    let (input, reason) = refused_input(err);
+    assert_eq!(input, Input::Path);
     assert!(reason.contains("rad/s"), "{reason}");
 }
 

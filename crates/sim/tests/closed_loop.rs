@@ -185,7 +185,7 @@ fn one_rk4_step_per_control_period_is_converged() {
         let coarse = build(&s).run().unwrap();
         s.simulation.substeps = 10;
         let fine = build(&s).run().unwrap();
-        s.simulation.integrator = spacearm_sim::scenario::IntegratorSpec::Dopri5;
+        s.simulation.integrator = spacearm_sim::scenario::IntegratorKind::Dopri5;
         let adaptive = build(&s).run().unwrap();
         for j in 0..2 {
             for k in 0..coarse.len() {
@@ -259,7 +259,7 @@ fn fuzzy_pid_gains_follow_eq_8() {
 fn generalized_jacobian_references_keep_the_end_effector_on_the_world_circle() {
     let mut s = paper_case("fig13-fuzzy-space");
     let base_frame = build(&s).run().unwrap();
-    s.ik.mode = spacearm_sim::scenario::IkModeSpec::GeneralizedJacobian;
+    s.ik.mode = spacearm_sim::reference::IkMode::GeneralizedJacobian;
     let gj = build(&s).run().unwrap();
     let (mb, mg) = (Metrics::of(&base_frame), Metrics::of(&gj));
     // Base-frame references ignore the drift; resolved rates through J* compensate it.
@@ -445,13 +445,13 @@ fn a_sampled_loop_past_its_stability_limit_stops_with_a_reason_in_control_terms(
 
 #[test]
 fn a_zero_gain_floor_keeps_every_scheduled_gain_non_negative() {
-    use spacearm_sim::scenario::GainFloorSpec;
+    use spacearm_sim::fuzzy_pid::GainFloor;
     // Fig. 13 with the ground's gravity compensation: eq. (8) as written drives ki below zero.
     let mut s = paper_case("fig13-fuzzy-space");
     s.controller.gravity_model_g = Some(9.8);
     let as_written = Metrics::of(&build(&s).run().unwrap());
     assert!(as_written.ki_range[0][0] < 0.0, "{:?}", as_written.ki_range);
-    s.controller.fuzzy.as_mut().unwrap().gain_floor = GainFloorSpec::Zero;
+    s.controller.fuzzy.as_mut().unwrap().gain_floor = GainFloor::Zero;
     let floored = Metrics::of(&build(&s).run().unwrap());
     for range in [&floored.kp_range, &floored.ki_range, &floored.kd_range] {
         assert!(range.iter().all(|r| r[0] >= 0.0), "{range:?}");

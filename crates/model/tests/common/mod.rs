@@ -30,8 +30,16 @@ pub fn mount() -> impl Strategy<Value = Mount> {
 
 /// A random model with 1–4 links on a mount drawn from `mount`.
 pub fn model_on(mount: impl Strategy<Value = Mount>) -> impl Strategy<Value = Model> {
-    (base_body(), prop::collection::vec(link(), 1..=4), mount)
-        .prop_map(|(base, links, mount)| Model::new(Arm { base, links }, mount).unwrap())
+    (base_body(), prop::collection::vec(link(), 1..=4), mount).prop_map(|(base, links, mount)| {
+        Model::new(
+            Arm {
+                base: Some(base),
+                links,
+            },
+            mount,
+        )
+        .unwrap()
+    })
 }
 
 /// A random model with 1–4 links on a random mount.

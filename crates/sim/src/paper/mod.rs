@@ -3,11 +3,17 @@
 
 use serde::Serialize;
 
+pub mod params;
+
+use spacearm_model::Elbow;
+
+use crate::controller::ErrorRate;
+use crate::fuzzy_pid::{GainFloor, TableAssignment};
 use crate::metrics::{Metrics, worst};
+use crate::reference::IkMode;
 use crate::scenario::{
-    BaseKind, ControllerKind, ControllerSpec, ElbowSpec, FuzzySpec, GainFloorSpec, Gains,
-    IkModeSpec, IkSpec, InitialSpec, PlantSpec, RateSpec, Scenario, SimulationSpec, TablesSpec,
-    TrajectorySpec,
+    BaseKind, ControllerKind, ControllerSpec, FuzzySpec, IkSpec, InitialSpec, PlantSpec, Scenario,
+    SimulationSpec, TrajectorySpec,
 };
 
 /// "Tracks well": RMS joint error and mean |e| over the last second both at most this, on every
@@ -38,8 +44,8 @@ fn scenario(
         },
         trajectory: TrajectorySpec::default(),
         ik: IkSpec {
-            mode: IkModeSpec::BaseFrame,
-            elbow: ElbowSpec::Positive,
+            mode: IkMode::BaseFrame,
+            elbow: Elbow::Positive,
         },
         controller,
         simulation: SimulationSpec::default(),
@@ -50,28 +56,16 @@ fn scenario(
 
 fn pid_gravity() -> ControllerSpec {
     ControllerSpec {
-        kind: ControllerKind::PidGravity,
-        kp: Gains::All(250.0),
-        ki: Gains::All(1.0),
-        kd: Gains::All(50.0),
-        derivative: RateSpec::Rate,
-        gravity_model_g: Some(9.8),
-        fuzzy: None,
-        adaptive: None,
+        gravity_model_g: Some(params::G),
+        ..ControllerSpec::paper(ControllerKind::PidGravity)
     }
 }
 
 /// The paper's fuzzy PID with every open choice at its default (see `docs/choices.md`).
 pub fn fuzzy_pid() -> ControllerSpec {
     ControllerSpec {
-        kind: ControllerKind::FuzzyPid,
-        kp: Gains::All(250.0),
-        ki: Gains::All(1.0),
-        kd: Gains::All(50.0),
-        derivative: RateSpec::Rate,
-        gravity_model_g: None,
         fuzzy: Some(FuzzySpec::default()),
-        adaptive: None,
+        ..ControllerSpec::paper(ControllerKind::FuzzyPid)
     }
 }
 
@@ -281,7 +275,7 @@ pub fn ablation_variants() -> Vec<Variant> {
             option: "controller.fuzzy.tables",
             value: "swapped",
             note: "Table 1 drives kp and Table 3 kd, as in the classic fuzzy-PID tables",
-            apply: |s| fuzzy(s).tables = TablesSpec::Swapped,
+            apply: |s| fuzzy(s).tables = TableAssignment::Swapped,
         },
         Variant {
             option: "controller.fuzzy.fis",
@@ -293,7 +287,7 @@ pub fn ablation_variants() -> Vec<Variant> {
             option: "controller.fuzzy.ec",
             value: "difference",
             note: "ec = e_k - e_(k-1) per sample instead of the rate de/dt",
-            apply: |s| fuzzy(s).ec = RateSpec::Difference,
+            apply: |s| fuzzy(s).ec = ErrorRate::Difference,
         },
         Variant {
             option: "controller.fuzzy.saturate_inputs",
@@ -305,7 +299,7 @@ pub fn ablation_variants() -> Vec<Variant> {
             option: "controller.fuzzy.gain_floor",
             value: "zero",
             note: "scheduled gains clipped at zero",
-            apply: |s| fuzzy(s).gain_floor = GainFloorSpec::Zero,
+            apply: |s| fuzzy(s).gain_floor = GainFloor::Zero,
         },
         Variant {
             option: "controller.gravity_model_g",
@@ -319,14 +313,14 @@ pub fn ablation_variants() -> Vec<Variant> {
             note: "gravity compensation with gains clipped at zero",
             apply: |s| {
                 s.controller.gravity_model_g = Some(9.8);
-                fuzzy(s).gain_floor = GainFloorSpec::Zero;
+                fuzzy(s).gain_floor = GainFloor::Zero;
             },
         },
         Variant {
             option: "controller.derivative",
             value: "difference",
             note: "derivative term from a backward difference of sampled errors",
-            apply: |s| s.controller.derivative = RateSpec::Difference,
+            apply: |s| s.controller.derivative = ErrorRate::Difference,
         },
         Variant {
             option: "controller.fuzzy.resolution",
@@ -338,7 +332,7 @@ pub fn ablation_variants() -> Vec<Variant> {
             option: "ik.elbow",
             value: "negative",
             note: "the other inverse-kinematics branch (elbow up)",
-            apply: |s| s.ik.elbow = ElbowSpec::Negative,
+            apply: |s| s.ik.elbow = Elbow::Negative,
         },
         Variant {
             option: "ik.mode",
@@ -346,7 +340,7 @@ pub fn ablation_variants() -> Vec<Variant> {
             note: "space case only: references that keep the end effector on the circle in the inertial frame",
             apply: |s| {
                 if s.plant.base == BaseKind::Free {
-                    s.ik.mode = IkModeSpec::GeneralizedJacobian;
+                    s.ik.mode = IkMode::GeneralizedJacobian;
                 }
             },
         },
@@ -411,7 +405,7 @@ pub fn beyond_cases() -> Vec<Scenario> {
                 None,
                 fuzzy_pid(),
             );
-            s.ik.mode = IkModeSpec::GeneralizedJacobian;
+            s.ik.mode = IkMode::GeneralizedJacobian;
             s
         },
         released(scenario(

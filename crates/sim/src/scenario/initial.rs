@@ -1,0 +1,166 @@
+//! `[ik]` and `[initial]`: how joint references come from the path, and where the run starts.
+
+use serde::{Deserialize, Serialize};
+use spacearm_model::{Elbow, Model};
+
+use super::simulation::Grid;
+use super::values::{bad, bounded};
+use crate::closed_loop::MAX_REFERENCE_RATE;
+use crate::error::SimError;
+use crate::reference::{IkMode, JointReference, joint_reference};
+use crate::trajectory::Trajectory;
+
+/// Largest |initial angle| of a joint or of the free base, rad: 16 turns. The controllers act on
+/// the raw angle error (no wrapping), so a start k turns from the reference asks the arm to
+/// unwind k turns; nothing anyone means lies beyond this, and at 1e300 the error torque alone
+/// overflows.
+pub const MAX_INITIAL_ANGLE: f64 = 100.0;
+
+/// Largest |initial base position| coordinate, m. At 1e6 m a position still resolves 1e-10 m,
+/// far below the millimetres the task metrics report; much further out the arm's motion drowns
+/// in rounding.
+pub const MAX_BASE_OFFSET: f64 = 1e6;
+
+/// `[ik]`: how joint references are derived.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct IkSpec {
+    pub mode: IkMode,
+    pub elbow: Elbow,
+}
+
+/// `[initial]`: starting state. Defaults: q(0) = q_d(0), q̇(0) = 0, a free base at rest at the
+/// origin with θ0 = 0.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSpec {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub q: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub qd: Option<Vec<f64>>,
+    /// Free base pose [x0, y0, θ0].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base: Option<[f64; 3]>,
+    /// Free base velocity [ẋ0, ẏ0, θ̇0].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base_velocity: Option<[f64; 3]>,
+}
+
+/// The joint references over the grid and the starting state x0 = [q; q̇] (all generalized
+/// coordinates), with `[initial]` resolved (every value written out).
+pub fn build_start(
+    ik: &IkSpec,
+    init: &InitialSpec,
+    plant: &Model,
+    path: &Trajectory,
+    grid: &Grid,
+) -> Result<(JointReference, Vec<f64>, InitialSpec), SimError> {
+    let free = plant.mount().is_free();
+    let n = plant.n_joints();
+    if n != 2 {
+        return Err(bad(
+            "plant.arm.links",
+            format!("{n} links; the closed-form IK of the trajectory needs exactly 2"),
+        ));
+    }
+    let resting = ik.mode == IkMode::GeneralizedJacobian;
+    if resting && !free {
+        return Err(bad(
+            "ik.mode",
+            "generalized-jacobian needs plant.base = \"free\"",
+        ));
+    }
+    let (base0, base_v0) = base_start(init, free, resting)?;
+    let reference = joint_reference(plant, path, ik.mode, ik.elbow, base0, grid.dt, grid.steps)?;
+    let q_ref = reference.q[0].to_vec();
+    let q0 = joint_values("initial.q", &init.q, q_ref, n, MAX_INITIAL_ANGLE, "rad")?;
+    let qd0 = joint_values(
+        "initial.qd",
+        &init.qd,
+        vec![0.0; n],
+        n,
+        MAX_REFERENCE_RATE,
+        "rad/s",
+    )?;
+    if resting && qd0.iter().any(|v| *v != 0.0) {
+        return Err(bad(
+            "initial.qd",
+            "generalized-jacobian references assume the arm starts at rest; remove initial.qd",
+        ));
+    }
+    let mut x0 = Vec::with_capacity(2 * plant.nq());
+    if free {
+        x0.extend(base0);
+    }
+    x0.extend(&q0);
+    if free {
+        x0.extend(base_v0);
+    }
+    x0.extend(&qd0);
+    let resolved = InitialSpec {
+        q: Some(q0),
+        qd: Some(qd0),
+        base: free.then_some(base0),
+        base_velocity: free.then_some(base_v0),
+    };
+    Ok((reference, x0, resolved))
+}
+
+/// The free base's starting pose and velocity (zero on the ground, where none may be given).
+fn base_start(
+    init: &InitialSpec,
+    free: bool,
+    resting: bool,
+) -> Result<([f64; 3], [f64; 3]), SimError> {
+    if !free && (init.base.is_some() || init.base_velocity.is_some()) {
+        return Err(bad(
+            "initial.base",
+            "only a free-floating base has a base pose; remove it or set plant.base = \"free\"",
+        ));
+    }
+    let base0 = init.base.unwrap_or([0.0; 3]);
+    let base_v0 = init.base_velocity.unwrap_or([0.0; 3]);
+    for (i, v) in base0.iter().enumerate() {
+        let (max, unit) = [(MAX_BASE_OFFSET, "m"); 2]
+            .get(i)
+            .copied()
+            .unwrap_or((MAX_INITIAL_ANGLE, "rad"));
+        bounded(&format!("initial.base[{i}]"), *v, max, unit)?;
+    }
+    for (i, v) in base_v0.iter().enumerate() {
+        let unit = if i < 2 { "m/s" } else { "rad/s" };
+        let key = format!("initial.base_velocity[{i}]");
+        bounded(&key, *v, MAX_REFERENCE_RATE, unit)?;
+    }
+    if resting && base_v0 != [0.0; 3] {
+        return Err(bad(
+            "initial.base_velocity",
+            "generalized-jacobian references assume the arm starts at rest (zero momentum); remove the base velocity",
+        ));
+    }
+    Ok((base0, base_v0))
+}
+
+/// One value per joint, each within ±`max`; `default` when not given.
+fn joint_values(
+    key: &str,
+    v: &Option<Vec<f64>>,
+    default: Vec<f64>,
+    n: usize,
+    max: f64,
+    unit: &str,
+) -> Result<Vec<f64>, SimError> {
+    match v {
+        None => Ok(default),
+        Some(v) if v.len() != n => Err(bad(
+            key,
+            format!("{} values, expected {n} (one per joint)", v.len()),
+        )),
+        Some(v) => {
+            for (i, x) in v.iter().enumerate() {
+                bounded(&format!("{key}[{i}]"), *x, max, unit)?;
+            }
+            Ok(v.clone())
+        }
+    }
+}

@@ -1,0 +1,199 @@
+//! Scenario files (TOML): what to simulate, with every open choice explicit. A [`Scenario`] is
+//! plain serialisable data, one struct per section; each section builds its own domain value
+//! and its resolved form (defaults filled in), and [`Scenario::build`] puts them together into
+//! a runnable [`Case`] whose `resolved` scenario is written beside the results.
+//!
+//! Key paths (`controller.fuzzy.k2`) are named here and only here: domain code returns typed
+//! errors, and this layer says which key of the file set the value.
+
+mod controller;
+mod initial;
+mod name;
+mod path;
+mod plant;
+mod release;
+mod simulation;
+mod values;
+
+use serde::{Deserialize, Serialize};
+use spacearm_model::Model;
+
+pub use controller::{
+    AdaptiveSpec, AnyController, ControllerKind, ControllerSpec, FIS_PRESETS, FuzzySpec, fis_preset,
+};
+pub use initial::{IkSpec, InitialSpec, MAX_BASE_OFFSET, MAX_INITIAL_ANGLE, build_start};
+pub use name::{MAX_NAME_LEN, check_name, name_from};
+pub use path::TrajectorySpec;
+pub use plant::{BaseKind, Plant, PlantSpec, arm_model};
+pub use release::ReleaseSpec;
+pub use simulation::{Grid, IntegratorKind, MAX_SAMPLES, MAX_SUBSTEPS, MIN_RTOL, SimulationSpec};
+pub use values::Gains;
+
+use crate::closed_loop::{Integrator, Release, RunOptions, simulate_with};
+use crate::error::{Input, SimError};
+use crate::record::Record;
+use crate::reference::JointReference;
+use crate::trajectory::Samples;
+
+/// A whole scenario file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
+    pub plant: PlantSpec,
+    #[serde(default)]
+    pub trajectory: TrajectorySpec,
+    #[serde(default)]
+    pub ik: IkSpec,
+    pub controller: ControllerSpec,
+    #[serde(default)]
+    pub simulation: SimulationSpec,
+    #[serde(default)]
+    pub initial: InitialSpec,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub release: Option<ReleaseSpec>,
+}
+
+/// What a scenario refers to outside itself, loaded by the caller (the library does no I/O).
+#[derive(Debug, Clone, Default)]
+pub struct Resources {
+    /// Text of the .fis the scenario names when it is a file, not a preset.
+    pub fis_text: Option<String>,
+    /// Samples of a `csv` trajectory.
+    pub samples: Option<Samples>,
+}
+
+/// A validated scenario, ready to run.
+#[derive(Debug, Clone)]
+pub struct Case {
+    pub name: String,
+    pub plant: Model,
+    pub reference: JointReference,
+    pub controller: AnyController,
+    pub x0: Vec<f64>,
+    pub integrator: Integrator,
+    /// Ground-to-orbit release: the sample at which it happens and the orbiting plant.
+    pub release: Option<(usize, Model)>,
+    /// Actuator limits per joint, N·m.
+    pub torque_limit: Option<Vec<f64>>,
+    /// The scenario with every default filled in.
+    pub resolved: Scenario,
+}
+
+impl Case {
+    pub fn run(&self) -> Result<Record, SimError> {
+        self.run_reporting(None)
+    }
+
+    /// [`Case::run`], calling `progress(periods done, periods in all)` at most about 100 times.
+    pub fn run_with_progress(&self, progress: &dyn Fn(usize, usize)) -> Result<Record, SimError> {
+        self.run_reporting(Some(progress))
+    }
+
+    fn run_reporting(&self, progress: Option<&dyn Fn(usize, usize)>) -> Result<Record, SimError> {
+        let (p, r, x0, i) = (&self.plant, &self.reference, &self.x0[..], self.integrator);
+        let o = RunOptions {
+            release: self.release.as_ref().map(|(at_step, orbit)| Release {
+                at_step: *at_step,
+                orbit,
+            }),
+            torque_limit: self.torque_limit.as_deref(),
+            progress,
+            ..RunOptions::default()
+        };
+        match &self.controller {
+            AnyController::Pid(c) => simulate_with(p, o, r, c, x0, i),
+            AnyController::Fuzzy(c) => simulate_with(p, o, r, c.as_ref(), x0, i),
+            AnyController::Adaptive(c) => simulate_with(p, o, r, c, x0, i),
+        }
+        .map_err(keyed)
+    }
+}
+
+/// The key of the file behind an input that domain code judged.
+fn keyed(e: SimError) -> SimError {
+    match e {
+        SimError::Input { input, reason } => SimError::Invalid {
+            key: match input {
+                Input::InitialState => "initial",
+                Input::Release => "release",
+                Input::Work => "simulation.substeps",
+                Input::FuzzySystem => "controller.fuzzy.fis",
+                _ => "trajectory",
+            }
+            .into(),
+            reason,
+        },
+        other => other,
+    }
+}
+
+impl Scenario {
+    /// A name for outputs: the scenario's own, or `fallback` made into a valid name (see
+    /// [`check_name`]).
+    pub fn name_or(&self, fallback: &str) -> String {
+        self.name.clone().unwrap_or_else(|| name_from(fallback))
+    }
+
+    /// Which file, if any, the scenario needs loaded into [`Resources`].
+    pub fn fis_file(&self) -> Option<&str> {
+        self.controller
+            .fuzzy
+            .as_ref()
+            .map(|f| f.fis.as_str())
+            .filter(|f| !f.starts_with("preset:"))
+    }
+
+    pub fn csv_file(&self) -> Option<&str> {
+        match &self.trajectory {
+            TrajectorySpec::Csv { file } => Some(file),
+            _ => None,
+        }
+    }
+
+    /// Validate everything and build the runnable case, section by section.
+    pub fn build(&self, fallback_name: &str, res: &Resources) -> Result<Case, SimError> {
+        if let Some(name) = &self.name {
+            check_name(name)?;
+        }
+        let (
+            Plant {
+                model,
+                torque_limit,
+            },
+            plant,
+        ) = self.plant.build()?;
+        let grid = self.simulation.grid()?;
+        let arm = plant.arm.as_ref().expect("a resolved plant holds its arm");
+        let release = self
+            .release
+            .map(|r| r.build(model.mount(), arm, &grid))
+            .transpose()?;
+        let path = self.trajectory.build(res)?;
+        let (reference, x0, initial) =
+            build_start(&self.ik, &self.initial, &model, &path, &grid).map_err(keyed)?;
+        let (controller, controller_spec) = self.controller.build(&model, res)?;
+        let name = self.name_or(fallback_name);
+        let resolved = Scenario {
+            name: Some(name.clone()),
+            plant,
+            initial,
+            controller: controller_spec,
+            ..self.clone()
+        };
+        Ok(Case {
+            name,
+            plant: model,
+            reference,
+            controller,
+            x0,
+            integrator: grid.integrator,
+            release,
+            torque_limit,
+            resolved,
+        })
+    }
+}

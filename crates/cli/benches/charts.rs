@@ -20,7 +20,15 @@ mod charts;
 /// A circle-tracking run like the paper's: eq. (9) with a 2-link arm of unit links, joints
 /// converging from an initial error, varying torques and gains, a drifting base.
 fn circle_record(samples: usize, free: bool) -> Record {
-    let mut r = Record::with_capacity(2, samples, free);
+    let mut r = Record::with_capacity(
+        2,
+        samples,
+        free,
+        spacearm_sim::controller::Signals {
+            per_joint: spacearm_sim::controller::GAINS,
+            scalar: &[],
+        },
+    );
     let dt = 10.0 / (samples - 1) as f64;
     let w = std::f64::consts::PI / 5.0;
     for k in 0..samples {
@@ -36,9 +44,9 @@ fn circle_record(samples: usize, free: bool) -> Record {
             r.q[j].push(q[j]);
             r.e[j].push(err[j]);
             r.tau[j].push([60.0, 15.0][j] * (1.0 + 0.3 * (w * t + j as f64).sin()));
-            r.kp[j].push(250.0 + 20.0 * err[j].abs());
-            r.ki[j].push(1.0 + 20.0 * err[j]);
-            r.kd[j].push(50.0 - 5.0 * err[j]);
+            r.joint_signals[0].values[j].push(250.0 + 20.0 * err[j].abs());
+            r.joint_signals[1].values[j].push(1.0 + 20.0 * err[j]);
+            r.joint_signals[2].values[j].push(50.0 - 5.0 * err[j]);
         }
         r.x_des.push(xd);
         r.y_des.push(yd);

@@ -44,13 +44,15 @@ pub enum Signal {
 }
 
 impl Signal {
+    /// The signal's per-joint series; empty when the run's controller does not publish it
+    /// (a controller without gains).
     fn series(self, r: &Record) -> &[Vec<f64>] {
         match self {
             Signal::Tau => &r.tau,
             Signal::Error => &r.e,
-            Signal::Kp => &r.kp,
-            Signal::Ki => &r.ki,
-            Signal::Kd => &r.kd,
+            Signal::Kp => r.joint_signal("kp").unwrap_or_default(),
+            Signal::Ki => r.joint_signal("ki").unwrap_or_default(),
+            Signal::Kd => r.joint_signal("kd").unwrap_or_default(),
             Signal::Q => &r.q,
         }
     }
@@ -192,10 +194,10 @@ pub fn case_charts(dir: &Path, info: &CaseInfo, record: &Record) -> Result<Vec<S
         ));
     }
 
-    if !record.g_hat.is_empty() {
+    if let Some(g_hat) = record.signal("g_hat") {
         let mut g = Panel::time("gravity estimate ĝ (m/s²)".to_string());
         g.lines
-            .push(Line::time(t, &record.g_hat, RUNS[0], Stroke::Solid).label("ĝ"));
+            .push(Line::time(t, g_hat, RUNS[0], Stroke::Solid).label("ĝ"));
         figures.push((
             "gravity-estimate",
             Figure::new(title("gravity estimate"), info.name, vec![g]),
@@ -1298,7 +1300,15 @@ mod tests {
     /// A run resembling the paper's: the circle of eq. (9) tracked by a 2-link arm with unit
     /// links, the joints converging from a small error, torques and gains varying.
     fn circle_record(samples: usize, free: bool) -> Record {
-        let mut r = Record::with_capacity(2, samples, free);
+        let mut r = Record::with_capacity(
+            2,
+            samples,
+            free,
+            spacearm_sim::controller::Signals {
+                per_joint: spacearm_sim::controller::GAINS,
+                scalar: &[],
+            },
+        );
         let dt = 10.0 / (samples.max(2) - 1) as f64;
         for k in 0..samples {
             let t = k as f64 * dt;
@@ -1314,9 +1324,9 @@ mod tests {
                 r.q[j].push(q[j]);
                 r.e[j].push(err[j]);
                 r.tau[j].push([60.0, 15.0][j] * (1.0 + 0.3 * (w * t + j as f64).sin()));
-                r.kp[j].push(250.0 + 0.1 * 10.0 * err[j].abs() * 20.0);
-                r.ki[j].push(1.0 + 20.0 * err[j]);
-                r.kd[j].push(50.0 - 5.0 * err[j]);
+                r.joint_signals[0].values[j].push(250.0 + 0.1 * 10.0 * err[j].abs() * 20.0);
+                r.joint_signals[1].values[j].push(1.0 + 20.0 * err[j]);
+                r.joint_signals[2].values[j].push(50.0 - 5.0 * err[j]);
             }
             r.x_des.push(xd);
             r.y_des.push(yd);
@@ -1557,14 +1567,20 @@ mod tests {
         let mut r = circle_record(301, true);
         // Constant gains (a plain PID), an all-zero error, NaN and infinities inside, a signal
         // that is NaN throughout, a base that never moves.
-        r.kp[0].iter_mut().for_each(|v| *v = 250.0);
-        r.ki[1].iter_mut().for_each(|v| *v = 0.0);
+        r.joint_signals[0].values[0]
+            .iter_mut()
+            .for_each(|v| *v = 250.0);
+        r.joint_signals[1].values[1]
+            .iter_mut()
+            .for_each(|v| *v = 0.0);
         r.e[0].iter_mut().for_each(|v| *v = 0.0);
         r.tau[0][100] = f64::NAN;
         r.tau[1][7] = f64::INFINITY;
         r.q[1][200] = f64::NEG_INFINITY;
         r.x[50] = f64::NAN;
-        r.kd[1].iter_mut().for_each(|v| *v = f64::NAN);
+        r.joint_signals[2].values[1]
+            .iter_mut()
+            .for_each(|v| *v = f64::NAN);
         r.base_x.iter_mut().for_each(|v| *v = 0.0);
         r.base_y.iter_mut().for_each(|v| *v = 0.0);
         r.base_angle.iter_mut().for_each(|v| *v = 1e-12);
@@ -1594,7 +1610,20 @@ mod tests {
             name: "empty",
             title: "Empty",
         };
-        let err = case_charts(dir.path(), &info, &Record::with_capacity(2, 0, true)).unwrap_err();
+        let err = case_charts(
+            dir.path(),
+            &info,
+            &Record::with_capacity(
+                2,
+                0,
+                true,
+                spacearm_sim::controller::Signals {
+                    per_joint: spacearm_sim::controller::GAINS,
+                    scalar: &[],
+                },
+            ),
+        )
+        .unwrap_err();
         assert!(err.to_string().contains("no samples"), "{err}");
         assert!(compare_runs(dir.path(), "x", "x", Signal::Tau, &[]).is_err());
         let empty = Record::default();

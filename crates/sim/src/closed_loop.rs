@@ -483,12 +483,15 @@ pub fn simulate_with<C: Controller>(
     };
     let periods = samples.saturating_sub(1);
     let stride = periods.div_ceil(100).max(1);
-    let mut rec = Record::with_capacity(n, samples, plant.mount().is_free() || release.is_some());
+    let signals = controller.signals();
+    let free = plant.mount().is_free() || release.is_some();
+    let mut rec = Record::with_capacity(n, samples, free, signals);
     let mut x = x0.to_vec();
     let mut stage = Stage::new(plant, &x, integrator, dt);
     let mut state = controller.new_state();
-    let (mut tau, mut kp, mut ki, mut kd) =
-        (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut tau = vec![0.0; n];
+    let mut per_joint = vec![0.0; signals.per_joint.len() * n];
+    let mut scalar = vec![0.0; signals.scalar.len()];
     for k in 0..samples {
         let t = reference.t[k];
         if let Some(r) = release.filter(|r| r.at_step == k) {
@@ -516,9 +519,8 @@ pub fn simulate_with<C: Controller>(
             };
             let mut cmd = Command {
                 tau: &mut tau,
-                kp: &mut kp,
-                ki: &mut ki,
-                kd: &mut kd,
+                per_joint: &mut per_joint,
+                scalar: &mut scalar,
             };
             controller.update(&mut state, &m, &mut cmd)?;
             let clipped = stage.limit_torque(t, cmd.tau, torque_limit)?;
@@ -534,9 +536,6 @@ pub fn simulate_with<C: Controller>(
             };
             let ends = (reference.x_world[k], ee);
             push_sample(&mut rec, &m, &cmd, ends, base);
-            if let Some(g) = controller.gravity_estimate(&state) {
-                rec.g_hat.push(g);
-            }
         }
         if k + 1 == samples {
             break;
@@ -547,8 +546,7 @@ pub fn simulate_with<C: Controller>(
             report(k + 1, periods);
         }
     }
-    rec.fuzzy_fallbacks = controller.fallbacks(&state);
-    rec.fuzzy_saturations = controller.saturations(&state);
+    rec.counters = controller.counters(&state);
     rec.final_state = x;
     Ok(rec)
 }
@@ -569,9 +567,15 @@ fn push_sample(
         rec.q[j].push(m.q[j]);
         rec.e[j].push(m.q_des[j] - m.q[j]);
         rec.tau[j].push(cmd.tau[j]);
-        rec.kp[j].push(cmd.kp[j]);
-        rec.ki[j].push(cmd.ki[j]);
-        rec.kd[j].push(cmd.kd[j]);
+    }
+    let joints = m.q.len();
+    for (s, signal) in rec.joint_signals.iter_mut().enumerate() {
+        for (j, values) in signal.values.iter_mut().enumerate() {
+            values.push(cmd.per_joint[s * joints + j]);
+        }
+    }
+    for (signal, v) in rec.signals.iter_mut().zip(cmd.scalar.iter()) {
+        signal.values.push(*v);
     }
     rec.x_des.push(xd.x);
     rec.y_des.push(xd.y);

@@ -18,13 +18,34 @@ pub struct Measurement<'a> {
     pub qd: &'a [f64],
 }
 
-/// What a controller returns: torques and the gains it used, per joint.
+/// Names of what a controller publishes at every sample besides its torques, for the record
+/// and the figures. The closed loop knows no particular controller: it records these by name.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Signals {
+    /// One value per joint each, e.g. the gains in force `["kp", "ki", "kd"]`.
+    pub per_joint: &'static [&'static str],
+    /// One value each, e.g. a gravity estimate `["g_hat"]`.
+    pub scalar: &'static [&'static str],
+}
+
+/// What a PID-like controller publishes: the gains in force at each sample.
+pub const GAINS: &[&str] = &["kp", "ki", "kd"];
+
+/// What a controller returns: torques, and the values of its [`Signals`].
 #[derive(Debug)]
 pub struct Command<'a> {
     pub tau: &'a mut [f64],
-    pub kp: &'a mut [f64],
-    pub ki: &'a mut [f64],
-    pub kd: &'a mut [f64],
+    /// Per-joint signals, signal-major: entry `s * joints + j` is signal `s` of joint `j`.
+    pub per_joint: &'a mut [f64],
+    pub scalar: &'a mut [f64],
+}
+
+impl Command<'_> {
+    /// Set per-joint signal `signal` (its index in [`Signals::per_joint`]) of `joint`.
+    pub fn set(&mut self, signal: usize, joint: usize, value: f64) {
+        let joints = self.tau.len();
+        self.per_joint[signal * joints + joint] = value;
+    }
 }
 
 /// A sampled joint-space controller.
@@ -32,6 +53,10 @@ pub trait Controller {
     type State;
     /// Fresh state for a run (zero integral, no previous error).
     fn new_state(&self) -> Self::State;
+    /// What [`Controller::update`] publishes besides the torques.
+    fn signals(&self) -> Signals {
+        Signals::default()
+    }
     /// Compute the torques for this sample and advance the state.
     fn update(
         &self,
@@ -39,17 +64,10 @@ pub trait Controller {
         m: &Measurement,
         out: &mut Command,
     ) -> Result<(), SimError>;
-    /// Samples at which a fuzzy system had no rule firing (0 for other controllers).
-    fn fallbacks(&self, _state: &Self::State) -> usize {
-        0
-    }
-    /// Samples at which a fuzzy system's scaled input left its universe (0 for others).
-    fn saturations(&self, _state: &Self::State) -> usize {
-        0
-    }
-    /// The controller's current estimate of gravity, m/s², if it keeps one.
-    fn gravity_estimate(&self, _state: &Self::State) -> Option<f64> {
-        None
+    /// Counts kept over a run, read once at its end (e.g. samples at which a fuzzy system fired
+    /// no rule).
+    fn counters(&self, _state: &Self::State) -> Vec<(&'static str, usize)> {
+        Vec::new()
     }
 }
 
@@ -178,14 +196,21 @@ impl Controller for Pid {
         PidState::new(self.kp.len(), self.gravity.as_ref())
     }
 
+    fn signals(&self) -> Signals {
+        Signals {
+            per_joint: GAINS,
+            scalar: &[],
+        }
+    }
+
     fn update(&self, s: &mut PidState, m: &Measurement, out: &mut Command) -> Result<(), SimError> {
         for j in 0..self.kp.len() {
             let e = m.q_des[j] - m.q[j];
             let edot = s.advance(j, e, m.qd_des[j] - m.qd[j], m, self.derivative);
             out.tau[j] = self.kp[j] * e + self.ki[j] * s.integral[j] + self.kd[j] * edot;
-            out.kp[j] = self.kp[j];
-            out.ki[j] = self.ki[j];
-            out.kd[j] = self.kd[j];
+            out.set(0, j, self.kp[j]);
+            out.set(1, j, self.ki[j]);
+            out.set(2, j, self.kd[j]);
             s.previous_error[j] = e;
         }
         s.started = true;
@@ -235,6 +260,13 @@ impl Controller for AdaptiveGravityPid {
         }
     }
 
+    fn signals(&self) -> Signals {
+        Signals {
+            per_joint: GAINS,
+            scalar: &["g_hat"],
+        }
+    }
+
     fn update(
         &self,
         s: &mut AdaptiveGravityState,
@@ -252,10 +284,7 @@ impl Controller for AdaptiveGravityPid {
         for (t, p) in out.tau.iter_mut().zip(phi.iter()) {
             *t += s.g_hat * p;
         }
+        out.scalar[0] = s.g_hat;
         Ok(())
-    }
-
-    fn gravity_estimate(&self, s: &AdaptiveGravityState) -> Option<f64> {
-        Some(s.g_hat)
     }
 }

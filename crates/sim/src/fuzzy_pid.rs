@@ -4,7 +4,9 @@
 
 use spacearm_fuzzy::{Engine, EngineOptions, OutOfRange, Workspace};
 
-use crate::controller::{Command, Controller, ErrorRate, GravityModel, Measurement, PidState};
+use crate::controller::{
+    Command, Controller, ErrorRate, GAINS, GravityModel, Measurement, PidState, Signals,
+};
 use crate::error::{Input, SimError};
 
 /// Which printed table drives which gain. The .fis keeps the printed titles (Table 3 → ΔKp,
@@ -218,9 +220,9 @@ impl Controller for FuzzyPid {
             let ki = floor(self.params.ki0[j] + self.params.k2 * s.outputs[self.outputs[1]]);
             let kd = floor(self.params.kd0[j] + self.params.k3 * s.outputs[self.outputs[2]]);
             out.tau[j] = kp * e + ki * s.pid.integral[j] + kd * edot;
-            out.kp[j] = kp;
-            out.ki[j] = ki;
-            out.kd[j] = kd;
+            out.set(0, j, kp);
+            out.set(1, j, ki);
+            out.set(2, j, kd);
             s.pid.previous_error[j] = e;
         }
         s.pid.started = true;
@@ -232,11 +234,20 @@ impl Controller for FuzzyPid {
         Ok(())
     }
 
-    fn fallbacks(&self, s: &FuzzyPidState) -> usize {
-        s.fallbacks
+    fn signals(&self) -> Signals {
+        Signals {
+            per_joint: GAINS,
+            scalar: &[],
+        }
     }
 
-    fn saturations(&self, s: &FuzzyPidState) -> usize {
-        s.saturations
+    /// `fuzzy_fallbacks`: samples at which the engine fired no rule for some output (it then
+    /// used the output's default); `fuzzy_saturations`: samples at which a scaled input was
+    /// outside its universe (clamped, or evaluated as given when saturation is off).
+    fn counters(&self, s: &FuzzyPidState) -> Vec<(&'static str, usize)> {
+        vec![
+            ("fuzzy_fallbacks", s.fallbacks),
+            ("fuzzy_saturations", s.saturations),
+        ]
     }
 }

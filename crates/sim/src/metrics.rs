@@ -70,6 +70,12 @@ fn range(v: &[f64]) -> [f64; 2] {
 
 impl Metrics {
     pub fn of(rec: &Record) -> Metrics {
+        // The gains a PID-like controller published (none for others).
+        let ranges = |name: &str| -> Vec<[f64; 2]> {
+            rec.joint_signal(name)
+                .map(|g| g.iter().map(|v| range(v)).collect())
+                .unwrap_or_default()
+        };
         let n = rec.len();
         let t_end = rec.t.last().copied().unwrap_or(0.0);
         // Samples inside the final window (at least the last one).
@@ -105,15 +111,15 @@ impl Metrics {
             final_task_error: mean_abs(&task),
             max_abs_torque: rec.tau.iter().map(|v| max_abs(v)).collect(),
             rms_torque: rec.tau.iter().map(|v| rms(v)).collect(),
-            kp_range: rec.kp.iter().map(|v| range(v)).collect(),
-            ki_range: rec.ki.iter().map(|v| range(v)).collect(),
-            kd_range: rec.kd.iter().map(|v| range(v)).collect(),
+            kp_range: ranges("kp"),
+            ki_range: ranges("ki"),
+            kd_range: ranges("kd"),
             base_displacement,
             base_rotation,
-            fuzzy_fallbacks: rec.fuzzy_fallbacks,
-            fuzzy_saturations: rec.fuzzy_saturations,
+            fuzzy_fallbacks: rec.counter("fuzzy_fallbacks"),
+            fuzzy_saturations: rec.counter("fuzzy_saturations"),
             torque_limited_samples: rec.torque_limited_samples,
-            final_gravity_estimate: rec.g_hat.last().copied(),
+            final_gravity_estimate: rec.signal("g_hat").and_then(|g| g.last().copied()),
         }
     }
 }

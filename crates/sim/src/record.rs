@@ -14,10 +14,9 @@ pub struct Record {
     pub e: Vec<Vec<f64>>,
     /// Joint torques applied from this sample to the next (zero-order hold), N·m.
     pub tau: Vec<Vec<f64>>,
-    /// Gains in force at this sample (constant for a plain PID).
-    pub kp: Vec<Vec<f64>>,
-    pub ki: Vec<Vec<f64>>,
-    pub kd: Vec<Vec<f64>>,
+    /// What the controller published per joint at each sample (see
+    /// [`crate::controller::Signals`]), e.g. the gains in force `kp`, `ki`, `kd`.
+    pub joint_signals: Vec<JointSignal>,
     /// Desired end-effector position, world frame, m.
     pub x_des: Vec<f64>,
     pub y_des: Vec<f64>,
@@ -28,17 +27,14 @@ pub struct Record {
     pub base_x: Vec<f64>,
     pub base_y: Vec<f64>,
     pub base_angle: Vec<f64>,
-    /// Samples at which the fuzzy engine found no rule firing for some output (it then used the
-    /// output's default); zero for controllers without a fuzzy system.
-    pub fuzzy_fallbacks: usize,
-    /// Samples at which a scaled fuzzy input was outside its universe (clamped, or evaluated as
-    /// given when saturation is off).
-    pub fuzzy_saturations: usize,
     /// Samples at which some actuator's command exceeded its torque limit and was clipped.
     pub torque_limited_samples: usize,
-    /// The controller's gravity estimate ĝ at each sample, m/s² (adaptive controllers only;
-    /// empty otherwise). Written as a last CSV column `g_hat` when present.
-    pub g_hat: Vec<f64>,
+    /// What the controller published once per sample, e.g. an adaptive controller's gravity
+    /// estimate `g_hat`. Written as the last CSV columns.
+    pub signals: Vec<Signal>,
+    /// What the controller counted over the run, e.g. samples at which its fuzzy system fired
+    /// no rule (`fuzzy_fallbacks`).
+    pub counters: Vec<(&'static str, usize)>,
     /// Plant state [q; q̇] (all generalized coordinates) at the last sample, to continue from.
     pub final_state: Vec<f64>,
     /// Plant integration steps the run took: RK4 steps, or Dormand–Prince steps accepted and
@@ -46,9 +42,29 @@ pub struct Record {
     pub plant_steps: u64,
 }
 
+/// A per-joint signal: `values[joint][sample]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointSignal {
+    pub name: &'static str,
+    pub values: Vec<Vec<f64>>,
+}
+
+/// A signal with one value per sample.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Signal {
+    pub name: &'static str,
+    pub values: Vec<f64>,
+}
+
 impl Record {
-    /// Empty record with room for `samples` samples of `joints` joints.
-    pub fn with_capacity(joints: usize, samples: usize, free_base: bool) -> Self {
+    /// Empty record with room for `samples` samples of `joints` joints and the controller's
+    /// signals.
+    pub fn with_capacity(
+        joints: usize,
+        samples: usize,
+        free_base: bool,
+        signals: crate::controller::Signals,
+    ) -> Self {
         let per_joint = || {
             (0..joints)
                 .map(|_| Vec::with_capacity(samples))
@@ -67,9 +83,14 @@ impl Record {
             q: per_joint(),
             e: per_joint(),
             tau: per_joint(),
-            kp: per_joint(),
-            ki: per_joint(),
-            kd: per_joint(),
+            joint_signals: signals
+                .per_joint
+                .iter()
+                .map(|&name| JointSignal {
+                    name,
+                    values: per_joint(),
+                })
+                .collect(),
             x_des: Vec::with_capacity(samples),
             y_des: Vec::with_capacity(samples),
             x: Vec::with_capacity(samples),
@@ -77,10 +98,16 @@ impl Record {
             base_x: base(),
             base_y: base(),
             base_angle: base(),
-            fuzzy_fallbacks: 0,
-            fuzzy_saturations: 0,
             torque_limited_samples: 0,
-            g_hat: Vec::new(),
+            signals: signals
+                .scalar
+                .iter()
+                .map(|&name| Signal {
+                    name,
+                    values: Vec::with_capacity(samples),
+                })
+                .collect(),
+            counters: Vec::new(),
             final_state: Vec::new(),
             plant_steps: 0,
         }
@@ -102,23 +129,46 @@ impl Record {
         !self.base_x.is_empty()
     }
 
-    /// CSV column names, in order: `t`, per joint j `q{j}_des q{j} e{j} tau{j} kp{j} ki{j} kd{j}`,
-    /// `x_des y_des x y`, on a free base `base_x base_y base_angle`, and for an adaptive
-    /// controller `g_hat`.
+    /// The per-joint signal the controller published under `name` (`[joint][sample]`).
+    pub fn joint_signal(&self, name: &str) -> Option<&[Vec<f64>]> {
+        self.joint_signals
+            .iter()
+            .find(|s| s.name == name)
+            .map(|s| &s.values[..])
+    }
+
+    /// The signal the controller published under `name`.
+    pub fn signal(&self, name: &str) -> Option<&[f64]> {
+        self.signals
+            .iter()
+            .find(|s| s.name == name)
+            .map(|s| &s.values[..])
+    }
+
+    /// The count the controller kept under `name`, 0 if it keeps none.
+    pub fn counter(&self, name: &str) -> usize {
+        self.counters
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map_or(0, |(_, c)| *c)
+    }
+
+    /// CSV column names, in order: `t`; per joint j `q{j}_des q{j} e{j} tau{j}` and the
+    /// controller's per-joint signals (`kp{j} ki{j} kd{j}` for the PIDs); `x_des y_des x y`; on
+    /// a free base `base_x base_y base_angle`; the controller's other signals (`g_hat`).
     pub fn columns(&self) -> Vec<String> {
         let mut c = vec!["t".to_string()];
         for j in 1..=self.joints() {
-            for name in ["q{}_des", "q{}", "e{}", "tau{}", "kp{}", "ki{}", "kd{}"] {
+            for name in ["q{}_des", "q{}", "e{}", "tau{}"] {
                 c.push(name.replace("{}", &j.to_string()));
             }
+            c.extend(self.joint_signals.iter().map(|s| format!("{}{j}", s.name)));
         }
         c.extend(["x_des", "y_des", "x", "y"].map(String::from));
         if self.free_base() {
             c.extend(["base_x", "base_y", "base_angle"].map(String::from));
         }
-        if !self.g_hat.is_empty() {
-            c.push("g_hat".to_string());
-        }
+        c.extend(self.signals.iter().map(|s| s.name.to_string()));
         c
     }
 
@@ -127,24 +177,15 @@ impl Record {
         out.clear();
         out.push(self.t[k]);
         for j in 0..self.joints() {
-            for s in [
-                &self.q_des,
-                &self.q,
-                &self.e,
-                &self.tau,
-                &self.kp,
-                &self.ki,
-                &self.kd,
-            ] {
+            for s in [&self.q_des, &self.q, &self.e, &self.tau] {
                 out.push(s[j][k]);
             }
+            out.extend(self.joint_signals.iter().map(|s| s.values[j][k]));
         }
         out.extend([self.x_des[k], self.y_des[k], self.x[k], self.y[k]]);
         if self.free_base() {
             out.extend([self.base_x[k], self.base_y[k], self.base_angle[k]]);
         }
-        if let Some(g) = self.g_hat.get(k) {
-            out.push(*g);
-        }
+        out.extend(self.signals.iter().map(|s| s.values[k]));
     }
 }

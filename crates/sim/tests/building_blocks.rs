@@ -183,7 +183,10 @@ fn run_controller<C: Controller>(
     measure: impl Fn(f64) -> ([f64; 2], [f64; 2], [f64; 2], [f64; 2]),
 ) -> Vec<[f64; 2]> {
     let mut state = controller.new_state();
-    let (mut tau, mut kp, mut ki, mut kd) = ([0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2]);
+    let signals = controller.signals();
+    let mut tau = [0.0; 2];
+    let mut per_joint = vec![0.0; 2 * signals.per_joint.len()];
+    let mut scalar = vec![0.0; signals.scalar.len()];
     (0..samples)
         .map(|k| {
             let t = k as f64 * dt;
@@ -198,9 +201,8 @@ fn run_controller<C: Controller>(
             };
             let mut cmd = Command {
                 tau: &mut tau,
-                kp: &mut kp,
-                ki: &mut ki,
-                kd: &mut kd,
+                per_joint: &mut per_joint,
+                scalar: &mut scalar,
             };
             controller.update(&mut state, &m, &mut cmd).unwrap();
             tau
@@ -308,7 +310,15 @@ fn a_ground_model_on_a_free_floating_plant_still_compensates_its_own_gravity() {
 // ---------------------------------------------------------------- metrics
 
 fn record(t: &[f64], e: impl Fn(f64) -> [f64; 2], task: impl Fn(f64) -> [f64; 2]) -> Record {
-    let mut rec = Record::with_capacity(2, t.len(), false);
+    let mut rec = Record::with_capacity(
+        2,
+        t.len(),
+        false,
+        spacearm_sim::controller::Signals {
+            per_joint: spacearm_sim::controller::GAINS,
+            scalar: &[],
+        },
+    );
     for &t in t {
         rec.t.push(t);
         let e = e(t);
@@ -317,9 +327,9 @@ fn record(t: &[f64], e: impl Fn(f64) -> [f64; 2], task: impl Fn(f64) -> [f64; 2]
             rec.q[j].push(0.0);
             rec.e[j].push(ej);
             rec.tau[j].push(100.0 * ej);
-            rec.kp[j].push(250.0);
-            rec.ki[j].push(1.0);
-            rec.kd[j].push(50.0);
+            rec.joint_signals[0].values[j].push(250.0);
+            rec.joint_signals[1].values[j].push(1.0);
+            rec.joint_signals[2].values[j].push(50.0);
         }
         let p = task(t);
         rec.x_des.push(p[0]);

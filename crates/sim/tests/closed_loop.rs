@@ -222,26 +222,25 @@ fn fuzzy_pid_gains_follow_eq_8() {
     );
     let dt = 0.01;
     let mut checked = 0;
+    let gain = |name| {
+        rec.joint_signal(name)
+            .expect("a fuzzy PID publishes its gains")
+    };
+    let (kp, ki, kd) = (gain("kp"), gain("ki"), gain("kd"));
     for k in (1..rec.len()).step_by(97) {
         for j in 0..2 {
             // ec = ė = q̇_d − q̇ is not in the record; recover q̇ from the final-state-free
             // identity of the derivative term: τ = kp e + ki ∫e + kd ė.
             let e = rec.e[j][k];
             let integral: f64 = rec.e[j][..=k].iter().sum::<f64>() * dt;
-            let edot = (rec.tau[j][k] - rec.kp[j][k] * e - rec.ki[j][k] * integral) / rec.kd[j][k];
+            let edot = (rec.tau[j][k] - kp[j][k] * e - ki[j][k] * integral) / kd[j][k];
             let mut x = [0.0; 2];
             x[ie] = (10.0 * e).clamp(-3.0, 3.0);
             x[iec] = edot.clamp(-3.0, 3.0);
             let (y, _) = engine.evaluate_once(&x).unwrap();
-            assert!(
-                (rec.kp[j][k] - (250.0 + 0.1 * y[op])).abs() < 1e-6,
-                "kp at {k}"
-            );
-            assert!(
-                (rec.ki[j][k] - (1.0 + 20.0 * y[oi])).abs() < 1e-5,
-                "ki at {k}"
-            );
-            assert!((rec.kd[j][k] - (50.0 + y[od])).abs() < 1e-6, "kd at {k}");
+            assert!((kp[j][k] - (250.0 + 0.1 * y[op])).abs() < 1e-6, "kp at {k}");
+            assert!((ki[j][k] - (1.0 + 20.0 * y[oi])).abs() < 1e-5, "ki at {k}");
+            assert!((kd[j][k] - (50.0 + y[od])).abs() < 1e-6, "kd at {k}");
             checked += 1;
         }
     }
@@ -326,7 +325,7 @@ fn adaptive_gravity_compensation_learns_the_local_gravity() {
     ] {
         let case = build(&adaptive(base, g, ""));
         let rec = case.run().unwrap();
-        let g_end = *rec.g_hat.last().unwrap();
+        let g_end = *rec.signal("g_hat").unwrap().last().unwrap();
         assert!(
             (g_end - truth).abs() < 0.3,
             "{base} g = {truth}: estimate ended at {g_end}"
@@ -367,7 +366,7 @@ fn adaptive_gravity_with_zero_gain_is_the_fixed_model_pid() {
         "angles differ by {}",
         gap(&frozen.q, &pid.q)
     );
-    assert!(frozen.g_hat.iter().all(|g| *g == 9.8));
+    assert!(frozen.signal("g_hat").unwrap().iter().all(|g| *g == 9.8));
 }
 
 #[test]

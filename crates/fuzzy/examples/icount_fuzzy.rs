@@ -1,5 +1,5 @@
 //! Evaluate the paper's fuzzy-PID system many times, for instruction counting when timers
-//! are too noisy (a shared machine): `valgrind --tool=callgrind target/release/examples/icount
+//! are too noisy (a shared machine): `valgrind --tool=callgrind target/release/examples/icount_fuzzy
 //! exact 100000` and divide the total by the count. Arguments: resolution, evaluations.
 
 use spacearm_fuzzy::{Engine, EngineOptions, Resolution, parse_fis};

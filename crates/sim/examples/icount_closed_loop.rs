@@ -1,6 +1,6 @@
 //! Twenty 10-s closed-loop runs of the paper's fuzzy PID on the free base, for instruction
 //! counting when timers are too noisy (a shared machine):
-//! `valgrind --tool=callgrind target/release/examples/icount [CASE]` and divide the total by 20
+//! `valgrind --tool=callgrind target/release/examples/icount_closed_loop [CASE]` and divide the total by 20
 //! (CASE: any of the paper's case names, default fig13-fuzzy-space).
 
 use spacearm_sim::paper;

@@ -5,12 +5,12 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
-use clap::{Args, ValueEnum};
+use clap::Args;
 use rayon::prelude::*;
 use serde_json::{Value, json};
 use spacearm_sim::Metrics;
-use spacearm_sim::metrics::worst;
 use spacearm_sim::scenario::Case;
+use spacearm_sim::tune::objective::{Cost, Objective};
 use spacearm_sim::tune::{Bounds, NelderMead, Simplex, Stop};
 
 use crate::charts;
@@ -33,8 +33,9 @@ pub struct TuneArgs {
     /// Tuning starts from the first scenario's value (clamped into the bounds). Repeat per key.
     #[arg(long = "param", required = true, value_name = "KEY=LO..HI")]
     params: Vec<String>,
-    /// What one run costs.
-    #[arg(long, value_enum, default_value_t = Cost::Rms)]
+    /// What one run costs: rms (worst-joint RMS error), final (worst-joint mean |e| over the
+    /// last second) or task (RMS end-effector error).
+    #[arg(long, default_value = "rms", value_parser = str::parse::<Cost>)]
     cost: Cost,
     /// Weight on effort: adds W × the worst joint's RMS torque (N·m) to each run's cost.
     #[arg(long, default_value_t = 0.0, value_parser = non_negative, allow_hyphen_values = true)]
@@ -52,26 +53,6 @@ pub struct TuneArgs {
     /// No progress on stderr (the summary line and errors still print).
     #[arg(long, short)]
     quiet: bool,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-enum Cost {
-    /// Worst joint's RMS tracking error, rad.
-    Rms,
-    /// Worst joint's mean |e| over the last second, rad.
-    Final,
-    /// RMS end-effector error, m.
-    Task,
-}
-
-impl Cost {
-    fn name(self) -> &'static str {
-        match self {
-            Cost::Rms => "worst-joint RMS joint error (rad)",
-            Cost::Final => "worst-joint mean |e| over the last second (rad)",
-            Cost::Task => "RMS task error (m)",
-        }
-    }
 }
 
 fn non_negative(s: &str) -> Result<f64, String> {
@@ -148,7 +129,7 @@ struct Evaluation {
 }
 
 /// Run the cases of one point (a failed build fails its run) and combine their costs.
-fn score(built: Vec<anyhow::Result<Case>>, cost: Cost, effort: f64) -> Evaluation {
+fn score(built: Vec<anyhow::Result<Case>>, objective: &Objective) -> Evaluation {
     let runs: Vec<Result<(Case, Metrics), String>> = built
         .into_par_iter()
         .map(|case| {
@@ -159,18 +140,7 @@ fn score(built: Vec<anyhow::Result<Case>>, cost: Cost, effort: f64) -> Evaluatio
             .map_err(|e| format!("{e:#}"))
         })
         .collect();
-    let one = |m: &Metrics| {
-        let error = match cost {
-            Cost::Rms => worst(&m.rms_joint_error),
-            Cost::Final => worst(&m.final_joint_error),
-            Cost::Task => m.rms_task_error,
-        };
-        error + effort * worst(&m.rms_torque)
-    };
-    // A run that fails (diverges) makes the point as bad as it gets.
-    let cost = runs.iter().fold(0.0f64, |c, r| {
-        c.max(r.as_ref().map_or(f64::INFINITY, |(_, m)| one(m)))
-    });
+    let cost = objective.point_cost(runs.iter().map(|r| r.as_ref().ok().map(|(_, m)| m)));
     Evaluation { runs, cost }
 }
 
@@ -178,11 +148,10 @@ fn evaluate(
     sources: &[Template],
     params: &[Param],
     x: &[f64],
-    cost: Cost,
-    effort: f64,
+    objective: &Objective,
 ) -> Evaluation {
     let built = sources.iter().map(|s| case(s, params, x)).collect();
-    score(built, cost, effort)
+    score(built, objective)
 }
 
 pub fn run(args: TuneArgs) -> anyhow::Result<()> {
@@ -241,11 +210,11 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
         .iter()
         .map(|s| case(s, &params, &x_start))
         .collect::<anyhow::Result<Vec<_>>>()?;
-    let start = score(
-        start_cases.into_iter().map(Ok).collect(),
-        args.cost,
-        args.effort,
-    );
+    let objective = Objective {
+        cost: args.cost,
+        effort: args.effort,
+    };
+    let start = score(start_cases.into_iter().map(Ok).collect(), &objective);
     // One tick per iteration (plus the start); a converged run ends early.
     let progress = Progress::new("tune", args.iterations + 1, args.quiet);
     let solver = NelderMead {
@@ -257,7 +226,7 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
     let mut failed = 0usize;
     let outcome = solver.minimize(
         |x| {
-            let e = evaluate(&sources, &params, x, args.cost, args.effort);
+            let e = evaluate(&sources, &params, x, &objective);
             if e.runs.iter().any(|r| r.is_err()) {
                 failed += 1;
             }
@@ -289,14 +258,13 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
     let (x_best, best): (&[f64], &Evaluation) = if start.cost <= outcome.value {
         (&x_start, &start)
     } else {
-        evaluated = evaluate(&sources, &params, &outcome.x, args.cost, args.effort);
+        evaluated = evaluate(&sources, &params, &outcome.x, &objective);
         (&outcome.x, &evaluated)
     };
     let report = Report {
         sources: &sources,
         params: &params,
-        cost: args.cost,
-        effort: args.effort,
+        objective,
         x0: &x0,
         x_start: &x_start,
         start: &start,
@@ -338,8 +306,7 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
 struct Report<'a> {
     sources: &'a [Template],
     params: &'a [Param],
-    cost: Cost,
-    effort: f64,
+    objective: Objective,
     x0: &'a [f64],
     x_start: &'a [f64],
     start: &'a Evaluation,
@@ -380,9 +347,9 @@ impl Report<'_> {
                 "key": p.key, "lo": p.lo, "hi": p.hi, "scenario_value": x0, "best": xb,
             })).collect::<Vec<_>>(),
             "cost": {
-                "per_run": self.cost.name(),
-                "effort_weight": self.effort,
-                "combined": "maximum over the scenarios of (per-run cost + effort_weight x worst-joint RMS torque); a failed run costs infinity",
+                "per_run": self.objective.cost.description(),
+                "effort_weight": self.objective.effort,
+                "combined": Objective::COMBINED,
             },
             "start": self.point(self.x_start, self.start),
             "best": self.point(self.x_best, self.best),
@@ -436,7 +403,7 @@ impl Report<'_> {
             charts::series_chart(
                 dir,
                 "convergence",
-                &format!("Tuning: {}", self.cost.name()),
+                &format!("Tuning: {}", self.objective.cost.description()),
                 "iteration",
                 &x,
                 &panels,

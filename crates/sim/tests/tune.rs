@@ -142,3 +142,54 @@ fn the_outcome_is_never_worse_than_the_start_even_with_bounds_wider_than_the_sta
     assert!(out.value <= f(&[250.0]), "{} > start", out.value);
     assert_eq!(f(&out.x), out.value);
 }
+
+fn metrics(rms: [f64; 2], last: [f64; 2], task: f64, torque: [f64; 2]) -> spacearm_sim::Metrics {
+    spacearm_sim::Metrics {
+        rms_joint_error: rms.to_vec(),
+        max_joint_error: rms.to_vec(),
+        final_joint_error: last.to_vec(),
+        rms_task_error: task,
+        max_task_error: task,
+        final_task_error: task,
+        max_abs_torque: torque.to_vec(),
+        rms_torque: torque.to_vec(),
+        kp_range: vec![],
+        ki_range: vec![],
+        kd_range: vec![],
+        base_displacement: None,
+        base_rotation: None,
+        fuzzy_fallbacks: 0,
+        fuzzy_saturations: 0,
+        torque_limited_samples: 0,
+        final_gravity_estimate: None,
+    }
+}
+
+#[test]
+fn a_point_costs_its_worst_scenario_and_infinity_if_one_failed() {
+    use spacearm_sim::tune::objective::{Cost, Objective};
+    let ground = metrics([0.02, 0.01], [0.03, 0.0], 0.05, [40.0, 10.0]);
+    let orbit = metrics([0.001, 0.004], [0.002, 0.001], 0.2, [2.0, 1.0]);
+    let by = |cost, effort| Objective { cost, effort };
+    assert_eq!(
+        by(Cost::Rms, 0.0).point_cost([Some(&ground), Some(&orbit)]),
+        0.02
+    );
+    assert_eq!(
+        by(Cost::Final, 0.0).point_cost([Some(&ground), Some(&orbit)]),
+        0.03
+    );
+    assert_eq!(
+        by(Cost::Task, 0.0).point_cost([Some(&ground), Some(&orbit)]),
+        0.2
+    );
+    // The effort term adds W × the worst joint's RMS torque to each run before the maximum.
+    let with_effort = by(Cost::Task, 0.01).point_cost([Some(&ground), Some(&orbit)]);
+    assert!((with_effort - (0.05 + 0.4f64).max(0.2 + 0.02)).abs() < 1e-15);
+    assert_eq!(
+        by(Cost::Rms, 0.0).point_cost([Some(&ground), None]),
+        f64::INFINITY
+    );
+    assert_eq!("final".parse::<Cost>(), Ok(Cost::Final));
+    assert!("best".parse::<Cost>().unwrap_err().contains("rms"));
+}

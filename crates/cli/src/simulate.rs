@@ -136,7 +136,12 @@ impl Template {
                             .strip_prefix(*k)
                             .is_some_and(|r| r.starts_with(['.', '[']))
                 })
-                .map(|(k, v)| (*k, format!("{flag} {k}={}", show_value(v))))
+                .map(|(k, v)| {
+                    (
+                        *k,
+                        format!("{flag} {k}={}", spacearm_sim::sweep::show_value(v)),
+                    )
+                })
         };
         let scenario: Scenario =
             serde_path_to_error::deserialize(toml::Value::Table(t)).map_err(|e| {
@@ -157,14 +162,6 @@ impl Template {
                 _ => e,
             }
         })
-    }
-}
-
-/// A TOML value as a user would type it on the command line: strings bare.
-pub fn show_value(v: &toml::Value) -> String {
-    match v {
-        toml::Value::String(s) => s.clone(),
-        other => other.to_string(),
     }
 }
 

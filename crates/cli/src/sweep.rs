@@ -7,17 +7,15 @@ use anyhow::bail;
 use clap::Args;
 use rayon::prelude::*;
 use serde_json::{Value, json};
-use spacearm_sim::Metrics;
 use spacearm_sim::metrics::worst;
+use spacearm_sim::sweep::{Axis, SweepGrid, show_value};
+use spacearm_sim::{Metrics, SimError};
 
 use crate::charts;
 use crate::out_dir::{OutputFolder, default_dest};
 use crate::output::{number, write_json, write_table};
 use crate::progress::Progress;
-use crate::simulate::{Template, run_case, show_value};
-
-/// Most runs one sweep may ask for.
-const MAX_RUNS: usize = 10_000;
+use crate::simulate::{Template, run_case};
 
 #[derive(Args, Debug)]
 pub struct SweepArgs {
@@ -38,13 +36,6 @@ pub struct SweepArgs {
     /// No progress on stderr (the summary line and errors still print).
     #[arg(long, short)]
     quiet: bool,
-}
-
-/// One varied key and its values.
-#[derive(Debug, Clone)]
-struct Axis {
-    key: String,
-    values: Vec<toml::Value>,
 }
 
 /// Split at commas that are not inside brackets or quotes, so `kp=[250, 200],[100, 80]` works.
@@ -93,47 +84,20 @@ fn parse_axis(spec: &str) -> anyhow::Result<Axis> {
     })
 }
 
-/// Refuse a grid that is mistaken as a whole: a key given twice (or inside another varied
-/// key), more combinations than [`MAX_RUNS`], a value that fails on its own.
-fn check_axes(template: &Template, axes: &[Axis]) -> anyhow::Result<()> {
-    for (i, a) in axes.iter().enumerate() {
-        let overlaps = |k: &str| {
-            k == a.key
-                || a.key.starts_with(&format!("{k}."))
-                || k.starts_with(&format!("{}.", a.key))
-        };
-        if let Some(b) = axes[..i].iter().find(|b| overlaps(&b.key)) {
-            if b.key == a.key {
-                bail!(
-                    "--vary {}: given twice; give every value in one --vary",
-                    a.key
-                );
-            }
-            bail!(
-                "--vary {} and --vary {}: one key lies inside the other",
-                b.key,
-                a.key
-            );
-        }
-    }
-    let runs = axes
-        .iter()
-        .try_fold(1usize, |n, a| n.checked_mul(a.values.len()))
-        .filter(|&n| n <= MAX_RUNS);
-    if runs.is_none() {
-        let shown: Vec<String> = axes.iter().map(|a| a.values.len().to_string()).collect();
-        bail!(
-            "--vary: {} combinations, at most {MAX_RUNS} allowed",
-            shown.join(" × ")
-        );
-    }
-    // Each value alone, before any run: a typo must not cost the whole grid's time.
-    for a in axes {
+/// Refuse a grid that is mistaken as a whole (see [`SweepGrid::new`]) or holds a value that
+/// fails on its own, before any run: a typo must not cost the whole grid's time.
+fn check_grid(template: &Template, axes: Vec<Axis>) -> anyhow::Result<SweepGrid> {
+    let grid = SweepGrid::new(axes).map_err(|e| match e {
+        SimError::Invalid { key, reason } if key.is_empty() => anyhow::anyhow!("--vary: {reason}"),
+        SimError::Invalid { key, reason } => anyhow::anyhow!("--vary {key}: {reason}"),
+        other => other.into(),
+    })?;
+    for a in grid.axes() {
         for v in &a.values {
             template.case("--vary", [(a.key.as_str(), v.clone())])?;
         }
     }
-    Ok(())
+    Ok(grid)
 }
 
 pub fn run(args: SweepArgs) -> anyhow::Result<()> {
@@ -144,34 +108,20 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
         .iter()
         .map(|s| parse_axis(s))
         .collect::<anyhow::Result<Vec<_>>>()?;
-    check_axes(&template, &axes)?;
+    let grid = check_grid(&template, axes)?;
     let name = &template.name;
     let dest = args
         .out
         .clone()
         .unwrap_or_else(|| default_dest("sweep", name));
     let out = OutputFolder::claim(&dest, "sweep")?;
-    // Every combination, first axis varying slowest.
-    let mut combos: Vec<Vec<usize>> = vec![Vec::new()];
-    for a in &axes {
-        combos = combos
-            .into_iter()
-            .flat_map(|c| (0..a.values.len()).map(move |i| [c.clone(), vec![i]].concat()))
-            .collect();
-    }
-    let progress = Progress::new("sweep", combos.len(), args.quiet);
-    let results: Vec<(Vec<String>, Result<Metrics, String>)> = combos
-        .par_iter()
-        .map(|combo| {
-            let labels: Vec<String> = combo
-                .iter()
-                .zip(&axes)
-                .map(|(&i, a)| show_value(&a.values[i]))
-                .collect();
-            let values = combo
-                .iter()
-                .zip(&axes)
-                .map(|(&i, a)| (a.key.as_str(), a.values[i].clone()));
+    let progress = Progress::new("sweep", grid.runs(), args.quiet);
+    let results: Vec<(Vec<String>, Result<Metrics, String>)> = (0..grid.runs())
+        .into_par_iter()
+        .map(|k| {
+            let combination = grid.combination(k);
+            let labels: Vec<String> = combination.iter().map(|(_, v)| show_value(v)).collect();
+            let values = combination.into_iter().map(|(key, v)| (key, v.clone()));
             let outcome = template
                 .case("--vary", values)
                 .and_then(|case| Ok(Metrics::of(&run_case(&case)?)))
@@ -187,7 +137,7 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
     {
         bail!("every run of the sweep failed; the first: {first}");
     }
-    out.commit(|dir| write_sweep(dir, path, &axes, &results, !args.no_plots))?;
+    out.commit(|dir| write_sweep(dir, path, grid.axes(), &results, !args.no_plots))?;
     let ok = results.iter().filter(|(_, r)| r.is_ok()).count();
     eprintln!(
         "sweep {name}: {ok} of {} runs completed -> {}",

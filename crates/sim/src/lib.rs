@@ -9,6 +9,7 @@ pub mod paper;
 pub mod record;
 pub mod reference;
 pub mod scenario;
+pub mod sweep;
 pub mod trajectory;
 pub mod tune;
 

@@ -417,3 +417,52 @@ fn each_claim_answers_to_its_own_numbers_and_to_no_others() {
         assert_eq!(failing(&world), vec![claim]);
     }
 }
+
+mod sweep_grid {
+    use proptest::prelude::*;
+    use spacearm_sim::sweep::{Axis, MAX_RUNS, SweepGrid};
+
+    fn axis(key: &str, n: usize) -> Axis {
+        Axis {
+            key: key.into(),
+            values: (0..n).map(|i| toml::Value::Integer(i as i64)).collect(),
+        }
+    }
+
+    proptest! {
+        /// Every combination appears once, the first axis varies slowest, and the count is the
+        /// product of the axes' lengths.
+        #[test]
+        fn combinations_enumerate_the_grid_in_order(lens in prop::collection::vec(1..5usize, 1..4)) {
+            let axes: Vec<Axis> = lens.iter().enumerate().map(|(i, &n)| axis(&format!("k{i}"), n)).collect();
+            let grid = SweepGrid::new(axes).unwrap();
+            prop_assert_eq!(grid.runs(), lens.iter().product::<usize>());
+            let picks: Vec<Vec<i64>> = (0..grid.runs())
+                .map(|k| grid.combination(k).iter().map(|(_, v)| v.as_integer().unwrap()).collect())
+                .collect();
+            let mut sorted = picks.clone();
+            sorted.sort();
+            sorted.dedup();
+            prop_assert_eq!(&sorted, &picks, "lexicographic (first axis slowest) and distinct");
+        }
+    }
+
+    #[test]
+    fn grids_that_wrap_repeat_or_nest_are_refused() {
+        // 2^64 combinations wrap to 0 in unchecked arithmetic.
+        let many: Vec<Axis> = (0..64).map(|i| axis(&format!("k{i}"), 2)).collect();
+        assert!(
+            SweepGrid::new(many)
+                .unwrap_err()
+                .to_string()
+                .contains("combinations")
+        );
+        let big = vec![axis("a", MAX_RUNS), axis("b", 2)];
+        assert!(SweepGrid::new(big).is_err());
+        assert!(SweepGrid::new(vec![axis("a", MAX_RUNS)]).is_ok());
+        assert!(SweepGrid::new(vec![axis("plant.g", 2), axis("plant.g", 1)]).is_err());
+        assert!(SweepGrid::new(vec![axis("plant", 2), axis("plant.g", 1)]).is_err());
+        assert!(SweepGrid::new(vec![axis("plant.g", 2), axis("plant.gg", 1)]).is_ok());
+        assert!(SweepGrid::new(vec![axis("plant.g", 0)]).is_err());
+    }
+}

@@ -1,0 +1,97 @@
+//! A scenario over a grid of values of its keys: the grid's checks and its combinations, in a
+//! fixed order (first axis slowest) so that a sweep's table is the same however it is run.
+
+use crate::error::SimError;
+
+/// Most runs one sweep may ask for.
+pub const MAX_RUNS: usize = 10_000;
+
+/// One varied key (dotted, e.g. `controller.fuzzy.k2`) and the values it takes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    pub key: String,
+    pub values: Vec<toml::Value>,
+}
+
+/// The grid of a sweep, checked: no key twice or inside another varied key, at least one value
+/// per key, at most [`MAX_RUNS`] combinations (counted without overflow).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepGrid {
+    axes: Vec<Axis>,
+    runs: usize,
+}
+
+fn refuse(key: &str, reason: String) -> SimError {
+    SimError::Invalid {
+        key: key.to_string(),
+        reason,
+    }
+}
+
+impl SweepGrid {
+    pub fn new(axes: Vec<Axis>) -> Result<Self, SimError> {
+        for (i, a) in axes.iter().enumerate() {
+            if a.values.is_empty() {
+                return Err(refuse(&a.key, "no values to try".into()));
+            }
+            let inside = |outer: &str, inner: &str| inner.starts_with(&format!("{outer}."));
+            if let Some(b) = axes[..i]
+                .iter()
+                .find(|b| b.key == a.key || inside(&b.key, &a.key) || inside(&a.key, &b.key))
+            {
+                return Err(if b.key == a.key {
+                    refuse(&a.key, "given twice; give all its values at once".into())
+                } else {
+                    refuse(&a.key, format!("one key lies inside the other ({})", b.key))
+                });
+            }
+        }
+        let runs = axes
+            .iter()
+            .try_fold(1usize, |n, a| n.checked_mul(a.values.len()))
+            .filter(|&n| n <= MAX_RUNS);
+        let Some(runs) = runs else {
+            let shown: Vec<String> = axes.iter().map(|a| a.values.len().to_string()).collect();
+            return Err(refuse(
+                "",
+                format!(
+                    "{} combinations, at most {MAX_RUNS} allowed",
+                    shown.join(" × ")
+                ),
+            ));
+        };
+        Ok(SweepGrid { axes, runs })
+    }
+
+    pub fn axes(&self) -> &[Axis] {
+        &self.axes
+    }
+
+    /// Number of combinations.
+    pub fn runs(&self) -> usize {
+        self.runs
+    }
+
+    /// Combination `k` (0 ≤ k < runs) as one (key, value) per axis; the first axis varies
+    /// slowest.
+    pub fn combination(&self, mut k: usize) -> Vec<(&str, &toml::Value)> {
+        let mut picks = vec![0; self.axes.len()];
+        for (i, a) in self.axes.iter().enumerate().rev() {
+            picks[i] = k % a.values.len();
+            k /= a.values.len();
+        }
+        self.axes
+            .iter()
+            .zip(picks)
+            .map(|(a, p)| (a.key.as_str(), &a.values[p]))
+            .collect()
+    }
+}
+
+/// A TOML value as a user would type it: strings bare (`as-printed`), others as TOML.
+pub fn show_value(v: &toml::Value) -> String {
+    match v {
+        toml::Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}

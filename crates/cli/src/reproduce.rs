@@ -1,23 +1,22 @@
 //! `spacearm reproduce`: the paper's section 4 with its own parameters, the verdict on each of
 //! its claims, an ablation over the choices it leaves open, figures and a report.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::Context;
 use clap::Args;
 use rayon::prelude::*;
 use serde_json::{Value, json};
-use spacearm_sim::paper::{self, Claim, PaperResults, Variant, tracks_well};
-use spacearm_sim::scenario::{Case, Resources, Scenario};
-use spacearm_sim::{Metrics, Record};
+use spacearm_sim::Record;
+use spacearm_sim::paper::{self, AblationRow, BeyondCase, PaperCase, Reproduction, Run};
 
 use crate::charts::{self, Signal};
 use crate::out_dir::OutputFolder;
 use crate::output::{case_summary, write_json};
 use crate::progress::Progress;
 use crate::report;
-use crate::simulate::{run_case, write_case};
+use crate::simulate::write_case;
 
 #[derive(Args, Debug)]
 pub struct ReproduceArgs {
@@ -33,154 +32,28 @@ pub struct ReproduceArgs {
     quiet: bool,
 }
 
-/// A case of the paper, built and run.
-pub struct Run {
-    pub case: Case,
-    pub record: Record,
-    pub metrics: Metrics,
-}
-
-/// One row of the ablation table.
-pub struct AblationRow {
-    pub variant: Variant,
-    /// (ground, space) metrics, or why the run failed.
-    pub outcome: Result<(Metrics, Metrics), String>,
-}
-
-impl AblationRow {
-    pub fn c3(&self) -> Option<bool> {
-        self.outcome
-            .as_ref()
-            .ok()
-            .map(|(g, s)| tracks_well(g).0 && tracks_well(s).0)
-    }
-}
-
-fn build(s: &Scenario) -> anyhow::Result<Case> {
-    let name = s.name.clone().unwrap_or_default();
-    s.build(&name, &Resources::default())
-        .with_context(|| format!("case {name}"))
-}
-
-fn run_ablation(ground: &Scenario, space: &Scenario, progress: &Progress) -> Vec<AblationRow> {
-    paper::ablation_variants()
-        .into_par_iter()
-        .map(|variant| {
-            let run = |base: &Scenario| -> Result<Metrics, String> {
-                let mut s = base.clone();
-                (variant.apply)(&mut s);
-                let case = build(&s).map_err(|e| format!("{e:#}"))?;
-                let rec = run_case(&case).map_err(|e| format!("{e:#}"))?;
-                Ok(Metrics::of(&rec))
-            };
-            let outcome = run(ground).and_then(|g| run(space).map(|s| (g, s)));
-            progress.tick(&format!("ablation {} = {}", variant.option, variant.value));
-            AblationRow { variant, outcome }
-        })
-        .collect()
-}
-
 pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     let started = Instant::now();
     let out = OutputFolder::claim(&args.out, "reproduce")?;
-    let scenarios = paper::cases();
-    let beyond_scenarios = paper::beyond_cases();
-    let variants = paper::ablation_variants().len();
     let progress = Progress::new(
         "reproduce",
-        scenarios.len() + beyond_scenarios.len() + variants + usize::from(!args.no_plots),
+        paper::steps() + usize::from(!args.no_plots),
         args.quiet,
     );
-    let run_all = |list: &[Scenario]| -> anyhow::Result<Vec<Run>> {
-        list.par_iter()
-            .map(|s| {
-                let case = build(s)?;
-                let record = run_case(&case)?;
-                let metrics = Metrics::of(&record);
-                progress.tick(&case.name);
-                Ok(Run {
-                    case,
-                    record,
-                    metrics,
-                })
-            })
-            .collect()
-    };
-    let runs = run_all(&scenarios)?;
-    let beyond = run_all(&beyond_scenarios)?;
-    let by_name = |name: &str| {
-        runs.iter()
-            .find(|r| r.case.name == name)
-            .with_context(|| format!("internal: case {name} missing"))
-    };
-    let results = PaperResults {
-        pid_ground: &by_name("fig09-pid-ground")?.metrics,
-        pid_space: &by_name("fig10-pid-space")?.metrics,
-        fuzzy_ground: &by_name("fig12-fuzzy-ground")?.metrics,
-        fuzzy_space: &by_name("fig13-fuzzy-space")?.metrics,
-        fuzzy_g49: &by_name("fig14-fuzzy-ground-g4.9")?.metrics,
-        fuzzy_g10: &by_name("fig15-fuzzy-ground-g1.0")?.metrics,
-    };
-    let claims = paper::judge(&results);
-    // Variants start from the paper's scenarios as written, not the resolved ones: a resolved
-    // scenario pins q(0) to the default branch's IK, which a variant may change.
-    let scenario = |name: &str| {
-        scenarios
-            .iter()
-            .find(|s| s.name.as_deref() == Some(name))
-            .with_context(|| format!("internal: scenario {name} missing"))
-    };
-    let (ground, space) = (
-        scenario("fig12-fuzzy-ground")?,
-        scenario("fig13-fuzzy-space")?,
-    );
-    let ablation = run_ablation(ground, space, &progress);
-    let gravity_load = paper::gravity_load(&by_name("fig12-fuzzy-ground")?.case)?;
-
-    out.commit(|dir| {
-        let write_all = |list: &[Run]| -> anyhow::Result<Vec<Vec<String>>> {
-            list.par_iter()
-                .map(|r| {
-                    let sub = dir.join(&r.case.name);
-                    std::fs::create_dir(&sub)
-                        .with_context(|| format!("cannot create {}", sub.display()))?;
-                    write_case(&sub, &r.case, &r.record, !args.no_plots)
-                })
-                .collect()
-        };
-        let figures = write_all(&runs)?;
-        let beyond_figures = write_all(&beyond)?;
-        let comparisons = if args.no_plots {
-            Vec::new()
-        } else {
-            let figs = comparison_figures(&dir.join("figures"), &runs, &beyond)?;
-            progress.tick("figures");
-            figs
-        };
-        let summary = summary_json(&runs, &beyond, &claims, &ablation);
-        write_json(&dir.join("summary.json"), &summary)?;
-        let md = report::markdown(&report::Inputs {
-            runs: &runs,
-            figures: &figures,
-            comparisons: &comparisons,
-            claims: &claims,
-            ablation: &ablation,
-            gravity_load: &gravity_load,
-            beyond: &beyond,
-            beyond_figures: &beyond_figures,
-        });
-        std::fs::write(dir.join("report.html"), report::html(&md))
-            .context("cannot write report.html")?;
-        std::fs::write(dir.join("report.md"), md).context("cannot write report.md")?;
-        Ok(())
-    })?;
+    let rep = paper::reproduce(&|step| progress.tick(step))?;
+    out.commit(|dir| write_all(dir, &rep, !args.no_plots, &progress))?;
     progress.finish();
-    let failed: Vec<&str> = claims.iter().filter(|c| !c.holds).map(|c| c.id).collect();
+    let failed: Vec<&str> = rep
+        .claims
+        .iter()
+        .filter(|c| !c.holds)
+        .map(|c| c.id)
+        .collect();
     eprintln!(
         "reproduce: {} cases, {} ablation variants, {} runs beyond the paper in {:.2} s -> {}/report.md; claims not holding: {}",
-        runs.len(),
-        variants,
-        beyond.len(),
+        rep.runs.len(),
+        rep.ablation.len(),
+        rep.beyond.len(),
         started.elapsed().as_secs_f64(),
         args.out.display(),
         if failed.is_empty() {
@@ -192,66 +65,89 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The cross-case figures: Fig. 11 (gains of the fuzzy cases), torques across environments,
-/// and the end-effector paths.
-fn comparison_figures(
-    dir: &std::path::Path,
-    runs: &[Run],
-    beyond: &[Run],
-) -> anyhow::Result<Vec<(String, String)>> {
-    std::fs::create_dir(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    fn pick<'a>(runs: &'a [Run], names: &[&'static str]) -> Vec<(&'static str, &'a Record)> {
-        names
-            .iter()
-            .filter_map(|n| {
-                runs.iter()
-                    .find(|r| r.case.name == *n)
-                    .map(|r| (*n, &r.record))
+/// Every file of the reproduction into `dir`: a folder per case, the cross-case figures,
+/// `summary.json`, `report.md` and `report.html`.
+fn write_all(
+    dir: &Path,
+    rep: &Reproduction,
+    plots: bool,
+    progress: &Progress,
+) -> anyhow::Result<()> {
+    let write_runs = |list: &[Run]| -> anyhow::Result<Vec<Vec<String>>> {
+        list.par_iter()
+            .map(|r| {
+                let sub = dir.join(&r.case.name);
+                std::fs::create_dir(&sub)
+                    .with_context(|| format!("cannot create {}", sub.display()))?;
+                write_case(&sub, &r.case, &r.record, plots)
             })
             .collect()
-    }
-    let fuzzy = pick(runs, &["fig12-fuzzy-ground", "fig13-fuzzy-space"]);
-    let gs = pick(
-        runs,
-        &[
-            "fig12-fuzzy-ground",
-            "fig14-fuzzy-ground-g4.9",
-            "fig15-fuzzy-ground-g1.0",
-            "fig13-fuzzy-space",
-        ],
-    );
-    let pid = pick(runs, &["fig09-pid-ground", "fig10-pid-space"]);
+    };
+    let figures = write_runs(&rep.runs)?;
+    let beyond_figures = write_runs(&rep.beyond)?;
+    let comparisons = if plots {
+        let figs = comparison_figures(&dir.join("figures"), rep)?;
+        progress.tick("figures");
+        figs
+    } else {
+        Vec::new()
+    };
+    write_json(&dir.join("summary.json"), &summary_json(rep))?;
+    let md = paper::report::markdown(&paper::report::Inputs {
+        rep,
+        figures: &figures,
+        comparisons: &comparisons,
+        beyond_figures: &beyond_figures,
+    });
+    std::fs::write(dir.join("report.html"), report::html(&md))
+        .context("cannot write report.html")?;
+    std::fs::write(dir.join("report.md"), md).context("cannot write report.md")?;
+    Ok(())
+}
+
+/// The cross-case figures: Fig. 11 (gains of the fuzzy cases), torques across environments,
+/// and the end-effector paths.
+fn comparison_figures(dir: &Path, rep: &Reproduction) -> anyhow::Result<Vec<(String, String)>> {
+    std::fs::create_dir(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let pick = |cases: &[PaperCase]| -> Vec<(&'static str, &Record)> {
+        cases
+            .iter()
+            .map(|c| (c.name(), &rep.run(*c).record))
+            .collect()
+    };
+    use PaperCase::*;
+    let fuzzy = pick(&[Fig12FuzzyGround, Fig13FuzzySpace]);
+    let gs = pick(&[
+        Fig12FuzzyGround,
+        Fig14FuzzyG49,
+        Fig15FuzzyG10,
+        Fig13FuzzySpace,
+    ]);
+    let pid = pick(&[Fig09PidGround, Fig10PidSpace]);
     // Ground and orbit anchor the task frame at different world points (joint 1 starts at the
     // origin on the ground, 0.5 m above the base centroid in orbit): compare in the task frame.
     let task_frame: Vec<(&str, Record)> = [
-        "fig09-pid-ground",
-        "fig10-pid-space",
-        "fig12-fuzzy-ground",
-        "fig13-fuzzy-space",
+        Fig09PidGround,
+        Fig10PidSpace,
+        Fig12FuzzyGround,
+        Fig13FuzzySpace,
     ]
     .iter()
-    .filter_map(|n| runs.iter().find(|r| r.case.name == *n))
-    .map(|r| {
-        (
-            r.case.name.as_str(),
-            in_task_frame(
-                &r.record,
-                r.case.reference.anchor,
-                r.case.reference.anchor_angle,
-            ),
-        )
+    .map(|c| {
+        let r = rep.run(*c);
+        let reference = &r.case.reference;
+        let moved = r
+            .record
+            .in_task_frame(reference.anchor, reference.anchor_angle);
+        (c.name(), moved)
     })
     .collect();
     let all: Vec<(&str, &Record)> = task_frame.iter().map(|(n, r)| (*n, r)).collect();
     // (file stem, caption in the report, chart title, what to draw)
-    let released = pick(
-        beyond,
-        &[
-            "beyond-release-pid",
-            "beyond-release-fuzzy",
-            "beyond-release-adaptive",
-        ],
-    );
+    let released: Vec<(&'static str, &Record)> = BeyondCase::RELEASES
+        .iter()
+        .map(|c| (c.name(), &rep.beyond_run(*c).record))
+        .collect();
     let jobs: [(&str, &str, &str, Chart); 9] = [
         (
             "fig11-kp",
@@ -325,32 +221,18 @@ enum Chart<'a> {
     Paths(&'a [(&'a str, &'a Record)]),
 }
 
-/// The end-effector signals of a record expressed in the task frame (origin at joint 1's
-/// starting position, axes along the base's starting attitude).
-fn in_task_frame(rec: &Record, anchor: nalgebra::Vector2<f64>, angle: f64) -> Record {
-    let (s, c) = (-angle).sin_cos();
-    let map = |x: &[f64], y: &[f64]| -> (Vec<f64>, Vec<f64>) {
-        x.iter()
-            .zip(y)
-            .map(|(&x, &y)| {
-                let (dx, dy) = (x - anchor.x, y - anchor.y);
-                (c * dx - s * dy, s * dx + c * dy)
-            })
-            .unzip()
+fn summary_json(rep: &Reproduction) -> Value {
+    let default_c3 = rep.ablation.first().and_then(AblationRow::c3);
+    let cases = |runs: &[Run]| -> Vec<Value> {
+        runs.iter()
+            .map(|r| case_summary(&r.case, &r.metrics, &format!("{0}/{0}.csv", r.case.name)))
+            .collect()
     };
-    let mut out = rec.clone();
-    (out.x, out.y) = map(&rec.x, &rec.y);
-    (out.x_des, out.y_des) = map(&rec.x_des, &rec.y_des);
-    out
-}
-
-fn summary_json(runs: &[Run], beyond: &[Run], claims: &[Claim], ablation: &[AblationRow]) -> Value {
-    let default_c3 = ablation.first().and_then(AblationRow::c3);
     json!({
-        "cases": runs.iter().map(|r| case_summary(&r.case, &r.metrics, &format!("{0}/{0}.csv", r.case.name))).collect::<Vec<_>>(),
-        "claims": claims,
-        "beyond": beyond.iter().map(|r| case_summary(&r.case, &r.metrics, &format!("{0}/{0}.csv", r.case.name))).collect::<Vec<_>>(),
-        "ablation": ablation.iter().map(|row| {
+        "cases": cases(&rep.runs),
+        "claims": rep.claims,
+        "beyond": cases(&rep.beyond),
+        "ablation": rep.ablation.iter().map(|row| {
             let mut v = json!({
                 "option": row.variant.option,
                 "value": row.variant.value,

@@ -22,6 +22,9 @@ pub enum SimError {
     /// physical bound (see [`crate::closed_loop::MAX_RATE`]), or the integrator failed.
     #[error("simulation stopped at t = {t:?} s: {reason}")]
     Diverged { t: f64, reason: String },
+    /// An error in the named case (of a set of cases run together).
+    #[error("case {name}: {source}")]
+    Case { name: String, source: Box<SimError> },
     /// The run used up the integration work it may do (see
     /// [`crate::closed_loop::WorkLimit`]) without a sign of divergence.
     #[error("simulation stopped at t = {t:?} s: {reason}")]

@@ -145,6 +145,26 @@ impl Record {
             .map(|s| &s.values[..])
     }
 
+    /// The same record with the end-effector signals (desired and actual) in the task frame:
+    /// origin at `anchor` (joint 1's starting position), axes turned by `angle` (the base's
+    /// starting attitude).
+    pub fn in_task_frame(&self, anchor: nalgebra::Vector2<f64>, angle: f64) -> Record {
+        let (s, c) = (-angle).sin_cos();
+        let map = |x: &[f64], y: &[f64]| -> (Vec<f64>, Vec<f64>) {
+            x.iter()
+                .zip(y)
+                .map(|(&x, &y)| {
+                    let (dx, dy) = (x - anchor.x, y - anchor.y);
+                    (c * dx - s * dy, s * dx + c * dy)
+                })
+                .unzip()
+        };
+        let mut out = self.clone();
+        (out.x, out.y) = map(&self.x, &self.y);
+        (out.x_des, out.y_des) = map(&self.x_des, &self.y_des);
+        out
+    }
+
     /// The count the controller kept under `name`, 0 if it keeps none.
     pub fn counter(&self, name: &str) -> usize {
         self.counters

@@ -8,12 +8,12 @@ use clap::Args;
 use rayon::prelude::*;
 use serde_json::{Value, json};
 use spacearm_sim::metrics::worst;
-use spacearm_sim::sweep::{Axis, SweepGrid, show_value};
+use spacearm_sim::sweep::{Axis, RunOutcome, SweepGrid, show_value, table_columns, table_row};
 use spacearm_sim::{Metrics, SimError};
 
 use crate::charts;
 use crate::out_dir::{OutputFolder, default_dest};
-use crate::output::{number, write_json, write_table};
+use crate::output::{write_json, write_table};
 use crate::progress::Progress;
 use crate::simulate::{Template, run_case};
 
@@ -116,7 +116,7 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
         .unwrap_or_else(|| default_dest("sweep", name));
     let out = OutputFolder::claim(&dest, "sweep")?;
     let progress = Progress::new("sweep", grid.runs(), args.quiet);
-    let results: Vec<(Vec<String>, Result<Metrics, String>)> = (0..grid.runs())
+    let results: Vec<(Vec<String>, RunOutcome)> = (0..grid.runs())
         .into_par_iter()
         .map(|k| {
             let combination = grid.combination(k);
@@ -151,66 +151,29 @@ fn write_sweep(
     dir: &Path,
     path: &Path,
     axes: &[Axis],
-    results: &[(Vec<String>, Result<Metrics, String>)],
+    results: &[(Vec<String>, RunOutcome)],
     plots: bool,
 ) -> anyhow::Result<()> {
-    // The table: varied values, then the headline metrics of each run (or why it failed).
     let joints = results
         .iter()
         .find_map(|(_, r)| r.as_ref().ok().map(|m| m.rms_torque.len()))
         .unwrap_or(0);
-    let mut csv = axes.iter().map(|a| a.key.clone()).collect::<Vec<_>>();
-    csv.extend(
-        [
-            "worst_rms_joint_error",
-            "worst_final_joint_error",
-            "rms_task_error",
-        ]
-        .map(String::from),
-    );
-    csv.extend((1..=joints).map(|j| format!("rms_torque{j}")));
-    csv.extend((1..=joints).map(|j| format!("max_abs_torque{j}")));
-    csv.extend(["final_gravity_estimate", "error"].map(String::from));
-    let mut table = Vec::with_capacity(results.len());
-    let mut entries = Vec::with_capacity(results.len());
-    for (labels, r) in results {
-        let mut row: Vec<String> = labels.clone();
-        match r {
-            Ok(m) => {
-                row.extend(
-                    [
-                        worst(&m.rms_joint_error),
-                        worst(&m.final_joint_error),
-                        m.rms_task_error,
-                    ]
-                    .map(number),
-                );
-                row.extend(
-                    m.rms_torque
-                        .iter()
-                        .chain(&m.max_abs_torque)
-                        .map(|v| number(*v)),
-                );
-                row.push(m.final_gravity_estimate.map_or(String::new(), number));
-                row.push(String::new());
+    let rows = results.iter().map(|(l, r)| table_row(l, r, joints));
+    write_table(&dir.join("sweep.csv"), &table_columns(axes, joints), rows)?;
+    let entries: Vec<Value> = results
+        .iter()
+        .map(|(labels, r)| {
+            let values: serde_json::Map<String, Value> = axes
+                .iter()
+                .zip(labels)
+                .map(|(a, l)| (a.key.clone(), json!(l)))
+                .collect();
+            match r {
+                Ok(m) => json!({"values": values, "metrics": m}),
+                Err(e) => json!({"values": values, "error": e}),
             }
-            Err(e) => {
-                row.extend(std::iter::repeat_n(String::new(), 3 + 2 * joints + 1));
-                row.push(e.clone());
-            }
-        }
-        table.push(row);
-        let values: serde_json::Map<String, Value> = axes
-            .iter()
-            .zip(labels)
-            .map(|(a, l)| (a.key.clone(), json!(l)))
-            .collect();
-        entries.push(match r {
-            Ok(m) => json!({"values": values, "metrics": m}),
-            Err(e) => json!({"values": values, "error": e}),
-        });
-    }
-    write_table(&dir.join("sweep.csv"), &csv, table)?;
+        })
+        .collect();
     let summary = json!({
         "scenario": path.display().to_string(),
         "vary": axes.iter().map(|a| json!({"key": a.key, "values": a.values.iter().map(show_value).collect::<Vec<_>>()})).collect::<Vec<_>>(),
@@ -218,44 +181,54 @@ fn write_sweep(
     });
     write_json(&dir.join("summary.json"), &summary)?;
     if plots {
-        let label = |labels: &[String]| {
-            axes.iter()
-                .zip(labels)
-                .map(|(a, l)| format!("{} = {l}", a.key))
-                .collect::<Vec<_>>()
-                .join(", ")
-        };
-        let ok: Vec<(String, &Metrics)> = results
-            .iter()
-            .filter_map(|(l, r)| r.as_ref().ok().map(|m| (label(l), m)))
-            .collect();
-        let bars = |f: &dyn Fn(&Metrics) -> f64| {
-            ok.iter()
-                .map(|(l, m)| (l.as_str(), f(m)))
-                .collect::<Vec<_>>()
-        };
-        charts::bar_chart(
-            dir,
-            "rms-joint-error",
-            "Sweep: worst-joint RMS tracking error",
-            "RMS joint error (rad)",
-            &bars(&|m| worst(&m.rms_joint_error)),
-        )?;
-        charts::bar_chart(
-            dir,
-            "final-joint-error",
-            "Sweep: worst-joint error over the last second",
-            "mean |e| (rad)",
-            &bars(&|m| worst(&m.final_joint_error)),
-        )?;
-        charts::bar_chart(
-            dir,
-            "rms-torque",
-            "Sweep: worst-joint RMS torque",
-            "RMS torque (N·m)",
-            &bars(&|m| worst(&m.rms_torque)),
-        )?;
+        sweep_charts(dir, axes, results)?;
     }
+    Ok(())
+}
+
+/// Bar charts of the headline metrics, one bar per completed run.
+fn sweep_charts(
+    dir: &Path,
+    axes: &[Axis],
+    results: &[(Vec<String>, RunOutcome)],
+) -> anyhow::Result<()> {
+    let label = |labels: &[String]| {
+        axes.iter()
+            .zip(labels)
+            .map(|(a, l)| format!("{} = {l}", a.key))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let ok: Vec<(String, &Metrics)> = results
+        .iter()
+        .filter_map(|(l, r)| r.as_ref().ok().map(|m| (label(l), m)))
+        .collect();
+    let bars = |f: &dyn Fn(&Metrics) -> f64| {
+        ok.iter()
+            .map(|(l, m)| (l.as_str(), f(m)))
+            .collect::<Vec<_>>()
+    };
+    charts::bar_chart(
+        dir,
+        "rms-joint-error",
+        "Sweep: worst-joint RMS tracking error",
+        "RMS joint error (rad)",
+        &bars(&|m| worst(&m.rms_joint_error)),
+    )?;
+    charts::bar_chart(
+        dir,
+        "final-joint-error",
+        "Sweep: worst-joint error over the last second",
+        "mean |e| (rad)",
+        &bars(&|m| worst(&m.final_joint_error)),
+    )?;
+    charts::bar_chart(
+        dir,
+        "rms-torque",
+        "Sweep: worst-joint RMS torque",
+        "RMS torque (N·m)",
+        &bars(&|m| worst(&m.rms_torque)),
+    )?;
     Ok(())
 }
 

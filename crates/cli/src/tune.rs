@@ -11,7 +11,7 @@ use serde_json::{Value, json};
 use spacearm_sim::Metrics;
 use spacearm_sim::scenario::Case;
 use spacearm_sim::tune::objective::{Cost, Objective};
-use spacearm_sim::tune::{Bounds, NelderMead, Simplex, Stop};
+use spacearm_sim::tune::{Bounds, NelderMead, Outcome, Simplex, Stop};
 
 use crate::charts;
 use crate::load::get_key;
@@ -154,7 +154,9 @@ fn evaluate(
     score(built, objective)
 }
 
-pub fn run(args: TuneArgs) -> anyhow::Result<()> {
+/// The parameters and scenarios of a request, checked: keys once each, scenario names distinct
+/// (each tuned scenario is written as `best/<name>.toml`).
+fn request(args: &TuneArgs) -> anyhow::Result<(Vec<Param>, Vec<Template>)> {
     if args.iterations == 0 || args.iterations > MAX_ITERATIONS {
         bail!(
             "--iterations {}: expected 1 to {MAX_ITERATIONS}",
@@ -176,7 +178,6 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
         .iter()
         .map(|p| Template::load(p))
         .collect::<anyhow::Result<Vec<_>>>()?;
-    // Each tuned scenario is written as best/<name>.toml: names must differ.
     for (i, s) in sources.iter().enumerate() {
         if let Some(t) = sources[..i].iter().find(|t| t.name == s.name) {
             bail!(
@@ -187,6 +188,58 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
             );
         }
     }
+    Ok((params, sources))
+}
+
+/// One row of `history.csv`: iteration, evaluations so far, best cost, best point.
+type HistoryRow = (usize, usize, f64, Vec<f64>);
+
+/// What the search found: the solver's outcome, its history (row 0 the start point) and how many
+/// evaluated points had a failed run.
+struct Search {
+    outcome: Outcome,
+    history: Vec<HistoryRow>,
+    failed: usize,
+}
+
+fn search(
+    problem: (&[Template], &[Param], &Objective),
+    bounds: &Bounds,
+    start: (&[f64], f64),
+    iterations: usize,
+    progress: &Progress,
+) -> Search {
+    let (sources, params, objective) = problem;
+    let solver = NelderMead {
+        max_iterations: iterations,
+        ..NelderMead::default()
+    };
+    // Row 0 is the start point as given (the simplex's first best may be another vertex).
+    let mut history: Vec<HistoryRow> = vec![(0, 0, start.1, start.0.to_vec())];
+    let mut failed = 0usize;
+    let outcome = solver.minimize(
+        |x| {
+            let e = evaluate(sources, params, x, objective);
+            failed += usize::from(e.runs.iter().any(|r| r.is_err()));
+            e.cost
+        },
+        bounds,
+        start.0,
+        |s: &Simplex| {
+            let (x, v) = s.best();
+            history.push((s.iterations, s.evaluations, v, x.to_vec()));
+            progress.tick(&format!("best cost {v:.6}"));
+        },
+    );
+    Search {
+        outcome,
+        history,
+        failed,
+    }
+}
+
+pub fn run(args: TuneArgs) -> anyhow::Result<()> {
+    let (params, sources) = request(&args)?;
     let dest = args
         .out
         .clone()
@@ -217,30 +270,16 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
     let start = score(start_cases.into_iter().map(Ok).collect(), &objective);
     // One tick per iteration (plus the start); a converged run ends early.
     let progress = Progress::new("tune", args.iterations + 1, args.quiet);
-    let solver = NelderMead {
-        max_iterations: args.iterations,
-        ..NelderMead::default()
-    };
-    // Row 0 is the start point as given (the simplex's first best may be another vertex).
-    let mut history: Vec<(usize, usize, f64, Vec<f64>)> = vec![(0, 0, start.cost, x_start.clone())];
-    let mut failed = 0usize;
-    let outcome = solver.minimize(
-        |x| {
-            let e = evaluate(&sources, &params, x, &objective);
-            if e.runs.iter().any(|r| r.is_err()) {
-                failed += 1;
-            }
-            e.cost
-        },
+    let problem = (&sources[..], &params[..], &objective);
+    let found = search(
+        problem,
         &bounds,
-        &x_start,
-        |s: &Simplex| {
-            let (x, v) = s.best();
-            history.push((s.iterations, s.evaluations, v, x.to_vec()));
-            progress.tick(&format!("best cost {v:.6}"));
-        },
+        (&x_start, start.cost),
+        args.iterations,
+        &progress,
     );
     progress.finish();
+    let outcome = &found.outcome;
     if !outcome.value.is_finite() {
         let why = start
             .runs
@@ -270,36 +309,10 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
         start: &start,
         x_best,
         best,
-        stop: outcome.stop,
-        iterations: outcome.iterations,
-        evaluations: outcome.evaluations,
-        failed,
-        history: &history,
+        found: &found,
     };
     out.commit(|dir| report.write(dir, !args.no_plots))?;
-    let shown: Vec<String> = params
-        .iter()
-        .zip(x_best)
-        .map(|(p, v)| format!("{} = {v:.6}", p.key))
-        .collect();
-    eprintln!(
-        "tune: cost {:.6} -> {:.6} in {} iterations ({}; {} points tried, {failed} of them with a failed run{}) at {} -> {}",
-        start.cost,
-        best.cost,
-        outcome.iterations,
-        match outcome.stop {
-            Stop::Converged => "converged",
-            Stop::MaxIterations => "iteration limit",
-        },
-        outcome.evaluations,
-        if 2 * failed > outcome.evaluations {
-            ": most of the box fails to run, narrow the bounds"
-        } else {
-            ""
-        },
-        shown.join(", "),
-        dest.display()
-    );
+    eprintln!("{} -> {}", report.summary_line(), dest.display());
     Ok(())
 }
 
@@ -312,14 +325,38 @@ struct Report<'a> {
     start: &'a Evaluation,
     x_best: &'a [f64],
     best: &'a Evaluation,
-    stop: Stop,
-    iterations: usize,
-    evaluations: usize,
-    failed: usize,
-    history: &'a [(usize, usize, f64, Vec<f64>)],
+    found: &'a Search,
 }
 
 impl Report<'_> {
+    /// The line printed at the end: costs, how the search stopped, how many points failed.
+    fn summary_line(&self) -> String {
+        let (outcome, failed) = (&self.found.outcome, self.found.failed);
+        let shown: Vec<String> = self
+            .params
+            .iter()
+            .zip(self.x_best)
+            .map(|(p, v)| format!("{} = {v:.6}", p.key))
+            .collect();
+        format!(
+            "tune: cost {:.6} -> {:.6} in {} iterations ({}; {} points tried, {failed} of them with a failed run{}) at {}",
+            self.start.cost,
+            self.best.cost,
+            outcome.iterations,
+            match outcome.stop {
+                Stop::Converged => "converged",
+                Stop::MaxIterations => "iteration limit",
+            },
+            outcome.evaluations,
+            if 2 * failed > outcome.evaluations {
+                ": most of the box fails to run, narrow the bounds"
+            } else {
+                ""
+            },
+            shown.join(", "),
+        )
+    }
+
     fn point(&self, x: &[f64], e: &Evaluation) -> Value {
         let values: serde_json::Map<String, Value> = self
             .params
@@ -353,10 +390,10 @@ impl Report<'_> {
             },
             "start": self.point(self.x_start, self.start),
             "best": self.point(self.x_best, self.best),
-            "stop": match self.stop { Stop::Converged => "converged", Stop::MaxIterations => "max-iterations" },
-            "iterations": self.iterations,
-            "evaluations": self.evaluations,
-            "evaluations_with_a_failed_run": self.failed,
+            "stop": match self.found.outcome.stop { Stop::Converged => "converged", Stop::MaxIterations => "max-iterations" },
+            "iterations": self.found.outcome.iterations,
+            "evaluations": self.found.outcome.evaluations,
+            "evaluations_with_a_failed_run": self.found.failed,
         });
         write_json(&dir.join("tune.json"), &summary)?;
 
@@ -364,7 +401,7 @@ impl Report<'_> {
             .map(String::from)
             .into();
         header.extend(self.params.iter().map(|p| p.key.clone()));
-        let rows = self.history.iter().map(|(it, ev, v, x)| {
+        let rows = self.found.history.iter().map(|(it, ev, v, x)| {
             let mut row = vec![it.to_string(), ev.to_string(), number(*v)];
             row.extend(x.iter().map(|v| number(*v)));
             row
@@ -383,12 +420,12 @@ impl Report<'_> {
         }
 
         if plots {
-            let x: Vec<f64> = self.history.iter().map(|h| h.0 as f64).collect();
+            let x: Vec<f64> = self.found.history.iter().map(|h| h.0 as f64).collect();
             let mut panels = vec![charts::SeriesPanel {
                 y_label: "cost".into(),
                 lines: vec![(
                     "best so far".into(),
-                    self.history.iter().map(|h| h.2).collect(),
+                    self.found.history.iter().map(|h| h.2).collect(),
                 )],
             }];
             for (i, p) in self.params.iter().enumerate() {
@@ -396,7 +433,7 @@ impl Report<'_> {
                     y_label: p.key.clone(),
                     lines: vec![(
                         "best vertex".into(),
-                        self.history.iter().map(|h| h.3[i]).collect(),
+                        self.found.history.iter().map(|h| h.3[i]).collect(),
                     )],
                 });
             }

@@ -95,3 +95,57 @@ pub fn show_value(v: &toml::Value) -> String {
         other => other.to_string(),
     }
 }
+
+/// The outcome of one run of a sweep: its metrics, or why it failed.
+pub type RunOutcome = Result<crate::Metrics, String>;
+
+/// The columns of a sweep's table: the varied keys, the headline metrics (worst joint), per joint
+/// the RMS and peak torques, the final gravity estimate, and the error of a failed run.
+pub fn table_columns(axes: &[Axis], joints: usize) -> Vec<String> {
+    let mut c: Vec<String> = axes.iter().map(|a| a.key.clone()).collect();
+    c.extend(
+        [
+            "worst_rms_joint_error",
+            "worst_final_joint_error",
+            "rms_task_error",
+        ]
+        .map(String::from),
+    );
+    c.extend((1..=joints).map(|j| format!("rms_torque{j}")));
+    c.extend((1..=joints).map(|j| format!("max_abs_torque{j}")));
+    c.extend(["final_gravity_estimate", "error"].map(String::from));
+    c
+}
+
+/// One row of the table for a run whose varied values read `labels` (numbers in the shortest
+/// form that reads back to the same f64).
+pub fn table_row(labels: &[String], outcome: &RunOutcome, joints: usize) -> Vec<String> {
+    use crate::metrics::worst;
+    let number = |v: f64| format!("{v:?}");
+    let mut row = labels.to_vec();
+    match outcome {
+        Ok(m) => {
+            row.extend(
+                [
+                    worst(&m.rms_joint_error),
+                    worst(&m.final_joint_error),
+                    m.rms_task_error,
+                ]
+                .map(number),
+            );
+            row.extend(
+                m.rms_torque
+                    .iter()
+                    .chain(&m.max_abs_torque)
+                    .map(|v| number(*v)),
+            );
+            row.push(m.final_gravity_estimate.map_or(String::new(), number));
+            row.push(String::new());
+        }
+        Err(e) => {
+            row.extend(std::iter::repeat_n(String::new(), 3 + 2 * joints + 1));
+            row.push(e.clone());
+        }
+    }
+    row
+}

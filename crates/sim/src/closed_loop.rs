@@ -524,6 +524,7 @@ pub fn simulate_with<C: Controller>(
             };
             controller.update(&mut state, &m, &mut cmd)?;
             let clipped = stage.limit_torque(t, cmd.tau, torque_limit)?;
+            controller.applied(&mut state, cmd.tau);
             rec.torque_limited_samples += usize::from(clipped);
             let ee = stage
                 .model

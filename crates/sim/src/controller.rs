@@ -64,6 +64,10 @@ pub trait Controller {
         m: &Measurement,
         out: &mut Command,
     ) -> Result<(), SimError>;
+    /// The torques the actuators applied after this sample's update (the command clipped to
+    /// their limits), for controllers whose estimates depend on the input (an observer, a
+    /// time-delay estimate). The PIDs ignore it: no anti-windup.
+    fn applied(&self, _state: &mut Self::State, _tau: &[f64]) {}
     /// Counts kept over a run, read once at its end (e.g. samples at which a fuzzy system fired
     /// no rule).
     fn counters(&self, _state: &Self::State) -> Vec<(&'static str, usize)> {

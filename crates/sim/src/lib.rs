@@ -1,5 +1,6 @@
 //! Trajectories, controllers, the closed loop, metrics and scenarios.
 
+pub mod adrc;
 pub mod closed_loop;
 pub mod controller;
 pub mod error;
@@ -10,6 +11,7 @@ pub mod record;
 pub mod reference;
 pub mod scenario;
 pub mod sweep;
+pub mod tde;
 pub mod trajectory;
 pub mod tune;
 

@@ -193,8 +193,9 @@ fn c3_ground(w: &mut String, inp: &Inputs, ground: &Run) {
     let g = &ground.metrics;
     let load = &inp.rep.gravity_load;
     let kp0 = match &ground.case.resolved.controller.kp {
-        crate::scenario::Gains::PerJoint(v) => v.first().copied().unwrap_or(params::KP0),
-        crate::scenario::Gains::All(k) => *k,
+        Some(crate::scenario::Gains::PerJoint(v)) => v.first().copied().unwrap_or(params::KP0),
+        Some(crate::scenario::Gains::All(k)) => *k,
+        None => params::KP0,
     };
     let reach = kp_reach(ground).unwrap_or(0.0);
     let _ = writeln!(

@@ -6,10 +6,12 @@ use spacearm_model::Model;
 
 use super::Resources;
 use super::values::{Gains, bad, finite, gravity, non_negative};
+use crate::adrc::Adrc;
 use crate::controller::{AdaptiveGravityPid, ErrorRate, GravityModel, Pid};
 use crate::error::SimError;
 use crate::fuzzy_pid::{FuzzyPid, FuzzyPidParams, GainFloor, TableAssignment};
 use crate::paper::params;
+use crate::tde::Tde;
 
 /// The fuzzy systems shipped with spacearm, by preset name (`fis = "preset:<name>"`).
 pub const FIS_PRESETS: &[(&str, &str)] = &[
@@ -35,13 +37,19 @@ pub enum ControllerKind {
     FuzzyPid,
     /// Beyond the paper: PID with a gravity estimate learnt online.
     PidAdaptiveGravity,
+    /// Beyond the paper, model-free: active disturbance rejection control.
+    Adrc,
+    /// Beyond the paper, model-free: time-delay estimation control.
+    Tde,
 }
 
 spacearm_model::keyword_serde!(ControllerKind {
     Pid = "pid",
     PidGravity = "pid-gravity",
     FuzzyPid = "fuzzy-pid",
-    PidAdaptiveGravity = "pid-adaptive-gravity"
+    PidAdaptiveGravity = "pid-adaptive-gravity",
+    Adrc = "adrc",
+    Tde = "tde"
 });
 
 impl ControllerKind {
@@ -51,7 +59,14 @@ impl ControllerKind {
             ControllerKind::PidGravity => "pid-gravity",
             ControllerKind::FuzzyPid => "fuzzy-pid",
             ControllerKind::PidAdaptiveGravity => "pid-adaptive-gravity",
+            ControllerKind::Adrc => "adrc",
+            ControllerKind::Tde => "tde",
         }
+    }
+
+    /// Whether the controller is a PID with the gains kp, ki, kd.
+    pub fn has_pid_gains(self) -> bool {
+        !matches!(self, ControllerKind::Adrc | ControllerKind::Tde)
     }
 }
 
@@ -118,28 +133,50 @@ impl Default for AdaptiveSpec {
     }
 }
 
-fn kp0() -> Gains {
-    Gains::All(params::KP0)
-}
-fn ki0() -> Gains {
-    Gains::All(params::KI0)
-}
-fn kd0() -> Gains {
-    Gains::All(params::KD0)
+/// `[controller.adrc]`: bandwidths and the nominal input gain. Defaults come from the arm: b₀
+/// from the inertia each joint feels on the ground at the start; ω_c = 10 rad/s, ω_o = 4 ω_c.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct AdrcSpec {
+    /// Controller bandwidth ω_c, rad/s: one number or one per joint.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub controller_bandwidth: Option<Gains>,
+    /// Observer bandwidth ω_o, rad/s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub observer_bandwidth: Option<Gains>,
+    /// Nominal input gain b₀, 1/(kg·m²).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub b0: Option<Gains>,
+    /// Width δ of fal's linear zone, rad: given, the observer uses Han's nonlinear gains.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fal_delta: Option<f64>,
 }
 
-/// `[controller]`. `kind` is required; the gains default to the paper's.
+/// `[controller.tde]`. Defaults: M̄ half the inertia each joint feels on the ground at the
+/// start (TDE needs M̄ below the true inertia, which is lower in orbit), ω_n = 10 rad/s.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct TdeSpec {
+    /// Constant inertia estimate M̄, kg·m²: one number or one per joint.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub inertia: Option<Gains>,
+    /// Bandwidth ω_n of the error dynamics, rad/s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bandwidth: Option<Gains>,
+}
+
+/// `[controller]`. `kind` is required; the PIDs' gains default to the paper's.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerSpec {
     pub kind: ControllerKind,
-    /// Gains (kp⁰, ki⁰, kd⁰ for a fuzzy PID): one number or one per joint.
-    #[serde(default = "kp0")]
-    pub kp: Gains,
-    #[serde(default = "ki0")]
-    pub ki: Gains,
-    #[serde(default = "kd0")]
-    pub kd: Gains,
+    /// Gains of the PIDs (kp⁰, ki⁰, kd⁰ for a fuzzy PID): one number or one per joint.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kp: Option<Gains>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ki: Option<Gains>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kd: Option<Gains>,
     /// Source of ė in the derivative term: `rate` (q̇_d − q̇) or `difference`.
     #[serde(default)]
     pub derivative: ErrorRate,
@@ -151,6 +188,10 @@ pub struct ControllerSpec {
     pub fuzzy: Option<FuzzySpec>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub adaptive: Option<AdaptiveSpec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub adrc: Option<AdrcSpec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tde: Option<TdeSpec>,
 }
 
 impl ControllerSpec {
@@ -158,13 +199,15 @@ impl ControllerSpec {
     pub fn paper(kind: ControllerKind) -> Self {
         ControllerSpec {
             kind,
-            kp: kp0(),
-            ki: ki0(),
-            kd: kd0(),
+            kp: Some(Gains::All(params::KP0)),
+            ki: Some(Gains::All(params::KI0)),
+            kd: Some(Gains::All(params::KD0)),
             derivative: ErrorRate::Rate,
             gravity_model_g: None,
             fuzzy: None,
             adaptive: None,
+            adrc: None,
+            tde: None,
         }
     }
 }
@@ -175,6 +218,8 @@ pub enum AnyController {
     Pid(Pid),
     Fuzzy(Box<FuzzyPid>),
     Adaptive(AdaptiveGravityPid),
+    Adrc(Adrc),
+    Tde(Tde),
 }
 
 /// Gains resolved per joint.
@@ -191,43 +236,93 @@ impl ControllerSpec {
         &self,
         plant: &Model,
         res: &Resources,
+        q_start: &[f64],
     ) -> Result<(AnyController, ControllerSpec), SimError> {
-        let n = plant.n_joints();
-        let gains = PerJoint {
-            kp: self.kp.resolve("controller.kp", n)?,
-            ki: self.ki.resolve("controller.ki", n)?,
-            kd: self.kd.resolve("controller.kd", n)?,
-        };
+        self.check_sections()?;
         let mut resolved = self.clone();
-        resolved.kp = Gains::PerJoint(gains.kp.clone());
-        resolved.ki = Gains::PerJoint(gains.ki.clone());
-        resolved.kd = Gains::PerJoint(gains.kd.clone());
-        if self.adaptive.is_some() && self.kind != ControllerKind::PidAdaptiveGravity {
-            return Err(bad(
-                "controller.adaptive",
-                format!(
-                    "given for kind = \"{}\"; it applies to \"pid-adaptive-gravity\" only",
-                    self.kind.name()
-                ),
-            ));
-        }
-        if self.fuzzy.is_some() && self.kind != ControllerKind::FuzzyPid {
-            return Err(bad(
-                "controller.fuzzy",
-                format!(
-                    "given for kind = \"{}\"; it applies to \"fuzzy-pid\" only",
-                    self.kind.name()
-                ),
-            ));
-        }
         let controller = match self.kind {
-            ControllerKind::PidAdaptiveGravity => self.adaptive_pid(plant, gains, &mut resolved)?,
-            ControllerKind::Pid | ControllerKind::PidGravity => {
-                self.pid(plant, gains, &mut resolved)?
+            ControllerKind::Adrc => self.adrc(plant, q_start, &mut resolved)?,
+            ControllerKind::Tde => self.tde(plant, q_start, &mut resolved)?,
+            kind => {
+                let gains = self.pid_gains(plant.n_joints(), &mut resolved)?;
+                match kind {
+                    ControllerKind::PidAdaptiveGravity => {
+                        self.adaptive_pid(plant, gains, &mut resolved)?
+                    }
+                    ControllerKind::FuzzyPid => self.fuzzy_pid(plant, gains, res, &mut resolved)?,
+                    _ => self.pid(plant, gains, &mut resolved)?,
+                }
             }
-            ControllerKind::FuzzyPid => self.fuzzy_pid(plant, gains, res, &mut resolved)?,
         };
         Ok((controller, resolved))
+    }
+
+    /// Each optional section belongs to one kind; the gains to the PIDs.
+    fn check_sections(&self) -> Result<(), SimError> {
+        let kind = self.kind;
+        let sections = [
+            (
+                "controller.adaptive",
+                self.adaptive.is_some(),
+                ControllerKind::PidAdaptiveGravity,
+            ),
+            (
+                "controller.fuzzy",
+                self.fuzzy.is_some(),
+                ControllerKind::FuzzyPid,
+            ),
+            ("controller.adrc", self.adrc.is_some(), ControllerKind::Adrc),
+            ("controller.tde", self.tde.is_some(), ControllerKind::Tde),
+        ];
+        if let Some((key, _, owner)) = sections
+            .iter()
+            .find(|(_, given, owner)| *given && *owner != kind)
+        {
+            return Err(bad(
+                *key,
+                format!(
+                    "given for kind = \"{}\"; it applies to \"{}\" only",
+                    kind.name(),
+                    owner.name()
+                ),
+            ));
+        }
+        if !kind.has_pid_gains() {
+            let given = [("kp", &self.kp), ("ki", &self.ki), ("kd", &self.kd)];
+            if let Some((key, _)) = given.iter().find(|(_, g)| g.is_some()) {
+                return Err(bad(
+                    format!("controller.{key}"),
+                    format!(
+                        "given for kind = \"{}\", which has no PID gains; see [controller.{}]",
+                        kind.name(),
+                        kind.name()
+                    ),
+                ));
+            }
+            if self.gravity_model_g.is_some() {
+                return Err(bad(
+                    "controller.gravity_model_g",
+                    format!("given for kind = \"{}\", which is model-free", kind.name()),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The PID gains per joint (the paper's where not given), written out in `resolved`.
+    fn pid_gains(&self, n: usize, resolved: &mut ControllerSpec) -> Result<PerJoint, SimError> {
+        let resolve = |key: &str, g: &Option<Gains>, paper: f64| {
+            g.as_ref().unwrap_or(&Gains::All(paper)).resolve(key, n)
+        };
+        let gains = PerJoint {
+            kp: resolve("controller.kp", &self.kp, params::KP0)?,
+            ki: resolve("controller.ki", &self.ki, params::KI0)?,
+            kd: resolve("controller.kd", &self.kd, params::KD0)?,
+        };
+        resolved.kp = Some(Gains::PerJoint(gains.kp.clone()));
+        resolved.ki = Some(Gains::PerJoint(gains.ki.clone()));
+        resolved.kd = Some(Gains::PerJoint(gains.kd.clone()));
+        Ok(gains)
     }
 
     fn gravity_model(&self, plant: &Model, g: f64) -> Result<GravityModel, SimError> {

@@ -8,6 +8,7 @@
 
 mod controller;
 mod initial;
+mod model_free;
 mod name;
 mod path;
 mod plant;
@@ -19,9 +20,13 @@ use serde::{Deserialize, Serialize};
 use spacearm_model::Model;
 
 pub use controller::{
-    AdaptiveSpec, AnyController, ControllerKind, ControllerSpec, FIS_PRESETS, FuzzySpec, fis_preset,
+    AdaptiveSpec, AdrcSpec, AnyController, ControllerKind, ControllerSpec, FIS_PRESETS, FuzzySpec,
+    TdeSpec, fis_preset,
 };
 pub use initial::{IkSpec, InitialSpec, MAX_BASE_OFFSET, MAX_INITIAL_ANGLE, build_start};
+pub use model_free::{
+    ADRC_CONTROLLER_BANDWIDTH, ADRC_OBSERVER_RATIO, TDE_BANDWIDTH, TDE_INERTIA_FRACTION,
+};
 pub use name::{MAX_NAME_LEN, check_name, name_from};
 pub use path::TrajectorySpec;
 pub use plant::{BaseKind, Plant, PlantSpec, arm_model};
@@ -108,6 +113,8 @@ impl Case {
             AnyController::Pid(c) => simulate_with(p, o, r, c, x0, i),
             AnyController::Fuzzy(c) => simulate_with(p, o, r, c.as_ref(), x0, i),
             AnyController::Adaptive(c) => simulate_with(p, o, r, c, x0, i),
+            AnyController::Adrc(c) => simulate_with(p, o, r, c, x0, i),
+            AnyController::Tde(c) => simulate_with(p, o, r, c, x0, i),
         }
         .map_err(keyed)
     }
@@ -175,7 +182,8 @@ impl Scenario {
         let path = self.trajectory.build(res)?;
         let (reference, x0, initial) =
             build_start(&self.ik, &self.initial, &model, &path, &grid).map_err(keyed)?;
-        let (controller, controller_spec) = self.controller.build(&model, res)?;
+        let q_start = &x0[model.base_dofs()..model.nq()];
+        let (controller, controller_spec) = self.controller.build(&model, res, q_start)?;
         let name = self.name_or(fallback_name);
         let resolved = Scenario {
             name: Some(name.clone()),

@@ -1,0 +1,120 @@
+//! Building the model-free controllers of `[controller]`: ADRC and TDE, with defaults taken
+//! from the arm's inertia at the start.
+
+use spacearm_model::{Model, Mount};
+
+use super::controller::{AdrcSpec, AnyController, ControllerSpec, TdeSpec};
+use super::values::{Gains, bad, positive};
+use crate::adrc::{Adrc, FalGains};
+use crate::error::SimError;
+use crate::tde::Tde;
+
+/// Default ADRC controller bandwidth ω_c, rad/s: the paper's circle has 0.63 rad/s, and the
+/// control period 0.01 s leaves room to 1/(10 dt).
+pub const ADRC_CONTROLLER_BANDWIDTH: f64 = 10.0;
+/// Default ratio ω_o / ω_c: the observer several times faster than the loop it serves.
+pub const ADRC_OBSERVER_RATIO: f64 = 4.0;
+/// Default TDE bandwidth ω_n, rad/s.
+pub const TDE_BANDWIDTH: f64 = 10.0;
+/// Default TDE inertia estimate as a fraction of the inertia each joint feels on the ground.
+pub const TDE_INERTIA_FRACTION: f64 = 0.5;
+
+/// The inertia each joint feels at `q` with the others held: the diagonal of the ground
+/// model's mass matrix (the arm bolted down, whatever its mount now).
+fn nominal_inertia(plant: &Model, q: &[f64]) -> Result<Vec<f64>, SimError> {
+    let ground = plant.remount(Mount::Fixed { g: 0.0 })?;
+    let mut d = ground.data();
+    let m = ground.mass_matrix(&mut d, q)?;
+    Ok((0..ground.n_joints()).map(|j| m[(j, j)]).collect())
+}
+
+/// One positive value per joint, `default` per joint when not given.
+fn per_joint_positive(
+    key: &str,
+    given: &Option<Gains>,
+    default: Vec<f64>,
+) -> Result<Vec<f64>, SimError> {
+    let v = match given {
+        Some(g) => g.resolve(key, default.len())?,
+        None => default,
+    };
+    for (j, x) in v.iter().enumerate() {
+        positive(&format!("{key}[{j}]"), *x)?;
+    }
+    Ok(v)
+}
+
+impl ControllerSpec {
+    pub(super) fn adrc(
+        &self,
+        plant: &Model,
+        q_start: &[f64],
+        resolved: &mut ControllerSpec,
+    ) -> Result<AnyController, SimError> {
+        let spec = self.adrc.clone().unwrap_or_default();
+        let n = plant.n_joints();
+        let wc = per_joint_positive(
+            "controller.adrc.controller_bandwidth",
+            &spec.controller_bandwidth,
+            vec![ADRC_CONTROLLER_BANDWIDTH; n],
+        )?;
+        let wo = per_joint_positive(
+            "controller.adrc.observer_bandwidth",
+            &spec.observer_bandwidth,
+            wc.iter().map(|w| ADRC_OBSERVER_RATIO * w).collect(),
+        )?;
+        let inertia = nominal_inertia(plant, q_start)?;
+        let b0 = per_joint_positive(
+            "controller.adrc.b0",
+            &spec.b0,
+            inertia.iter().map(|i| 1.0 / i).collect(),
+        )?;
+        let fal = match spec.fal_delta {
+            None => None,
+            Some(delta) => Some(FalGains {
+                delta: positive("controller.adrc.fal_delta", delta)?,
+            }),
+        };
+        resolved.adrc = Some(AdrcSpec {
+            controller_bandwidth: Some(Gains::PerJoint(wc.clone())),
+            observer_bandwidth: Some(Gains::PerJoint(wo.clone())),
+            b0: Some(Gains::PerJoint(b0.clone())),
+            fal_delta: spec.fal_delta,
+        });
+        Ok(AnyController::Adrc(Adrc {
+            b0,
+            observer_bandwidth: wo,
+            controller_bandwidth: wc,
+            fal,
+        }))
+    }
+
+    pub(super) fn tde(
+        &self,
+        plant: &Model,
+        q_start: &[f64],
+        resolved: &mut ControllerSpec,
+    ) -> Result<AnyController, SimError> {
+        let spec = self.tde.clone().unwrap_or_default();
+        let n = plant.n_joints();
+        let nominal = nominal_inertia(plant, q_start)?;
+        let inertia = per_joint_positive(
+            "controller.tde.inertia",
+            &spec.inertia,
+            nominal.iter().map(|i| TDE_INERTIA_FRACTION * i).collect(),
+        )?;
+        let bandwidth = per_joint_positive(
+            "controller.tde.bandwidth",
+            &spec.bandwidth,
+            vec![TDE_BANDWIDTH; n],
+        )?;
+        if bandwidth.iter().any(|w| !w.is_finite()) {
+            return Err(bad("controller.tde.bandwidth", "expected finite values"));
+        }
+        resolved.tde = Some(TdeSpec {
+            inertia: Some(Gains::PerJoint(inertia.clone())),
+            bandwidth: Some(Gains::PerJoint(bandwidth.clone())),
+        });
+        Ok(AnyController::Tde(Tde { inertia, bandwidth }))
+    }
+}

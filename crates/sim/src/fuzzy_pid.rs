@@ -32,6 +32,23 @@ impl TableAssignment {
     }
 }
 
+/// How the fuzzy outputs move the gains.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum GainScheduling {
+    /// Eq. (8) as written: kp = kp⁰ + k1·ΔKp (and likewise ki, kd). With the paper's k1 = 0.1
+    /// and ΔKp in [−3, 3], kp moves by ±0.3 on 250.
+    #[default]
+    Absolute,
+    /// Scalings relative to the initial gains: kp = kp⁰·(1 + k1·ΔKp), so k1 = 0.1 moves kp by
+    /// ±30 %, and a tuner can reach useful gains whatever kp⁰'s magnitude.
+    Relative,
+}
+
+spacearm_model::keyword_serde!(GainScheduling {
+    Absolute = "absolute",
+    Relative = "relative"
+});
+
 /// Lower limit on the scheduled gains.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum GainFloor {
@@ -131,6 +148,7 @@ pub struct FuzzyPidParams {
     pub saturate_inputs: bool,
     pub gain_floor: GainFloor,
     pub tables: TableAssignment,
+    pub scheduling: GainScheduling,
     pub gravity: Option<GravityModel>,
 }
 
@@ -216,9 +234,14 @@ impl Controller for FuzzyPid {
                 GainFloor::None => g,
                 GainFloor::Zero => g.max(0.0),
             };
-            let kp = floor(self.params.kp0[j] + self.params.k1 * s.outputs[self.outputs[0]]);
-            let ki = floor(self.params.ki0[j] + self.params.k2 * s.outputs[self.outputs[1]]);
-            let kd = floor(self.params.kd0[j] + self.params.k3 * s.outputs[self.outputs[2]]);
+            let p = &self.params;
+            let scheduled = |g0: f64, k: f64, out: usize| match p.scheduling {
+                GainScheduling::Absolute => g0 + k * s.outputs[out],
+                GainScheduling::Relative => g0 * (1.0 + k * s.outputs[out]),
+            };
+            let kp = floor(scheduled(p.kp0[j], p.k1, self.outputs[0]));
+            let ki = floor(scheduled(p.ki0[j], p.k2, self.outputs[1]));
+            let kd = floor(scheduled(p.kd0[j], p.k3, self.outputs[2]));
             out.tau[j] = kp * e + ki * s.pid.integral[j] + kd * edot;
             out.set(0, j, kp);
             out.set(1, j, ki);

@@ -501,3 +501,37 @@ fn actuator_limits_clip_the_applied_torque_and_bind_only_when_reached() {
         "{err}"
     );
 }
+
+#[test]
+fn relative_scheduling_scales_the_gains_by_their_initial_values() {
+    // kp = kp0 (1 + k1 dKp) against eq. (8)'s kp0 + k1 dKp: for the same fuzzy outputs the
+    // relative gains move kp0 times as far from kp0.
+    let build = |scheduling: &str| {
+        let text = format!(
+            "[plant]\nbase = \"free\"\n[controller]\nkind = \"fuzzy-pid\"\n[controller.fuzzy]\nscheduling = \"{scheduling}\"\n[simulation]\nduration = 0.05\n"
+        );
+        let s: spacearm_sim::scenario::Scenario = toml::from_str(&text).unwrap();
+        s.build("t", &spacearm_sim::scenario::Resources::default())
+            .unwrap()
+            .run()
+            .unwrap()
+    };
+    let (abs, rel) = (build("absolute"), build("relative"));
+    let (ka, kr) = (
+        abs.joint_signal("kp").unwrap(),
+        rel.joint_signal("kp").unwrap(),
+    );
+    // The first sample sees the same state in both runs, so the same fuzzy output dKp.
+    for j in 0..2 {
+        let dkp_abs = (ka[j][0] - 250.0) / 0.1;
+        let dkp_rel = (kr[j][0] / 250.0 - 1.0) / 0.1;
+        assert!(
+            dkp_abs.abs() > 1e-3,
+            "joint {j}: the scheduler must move kp for the test to tell"
+        );
+        assert!(
+            (dkp_abs - dkp_rel).abs() < 1e-9,
+            "joint {j}: {dkp_abs} vs {dkp_rel}"
+        );
+    }
+}

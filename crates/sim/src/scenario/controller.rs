@@ -9,7 +9,7 @@ use super::values::{Gains, bad, finite, gravity, non_negative};
 use crate::adrc::Adrc;
 use crate::controller::{AdaptiveGravityPid, ErrorRate, GravityModel, Pid};
 use crate::error::SimError;
-use crate::fuzzy_pid::{FuzzyPid, FuzzyPidParams, GainFloor, TableAssignment};
+use crate::fuzzy_pid::{FuzzyPid, FuzzyPidParams, GainFloor, GainScheduling, TableAssignment};
 use crate::paper::params;
 use crate::tde::Tde;
 
@@ -91,6 +91,8 @@ pub struct FuzzySpec {
     pub gain_floor: GainFloor,
     /// Defuzzification: `exact`, `matlab:N` or `midpoint:N`.
     pub resolution: String,
+    /// `absolute` (eq. 8: kp = kp⁰ + k1·ΔKp) or `relative` (kp = kp⁰·(1 + k1·ΔKp)).
+    pub scheduling: GainScheduling,
 }
 
 impl Default for FuzzySpec {
@@ -107,6 +109,7 @@ impl Default for FuzzySpec {
             saturate_inputs: true,
             gain_floor: GainFloor::None,
             resolution: "exact".into(),
+            scheduling: GainScheduling::Absolute,
         }
     }
 }
@@ -430,6 +433,7 @@ impl ControllerSpec {
             saturate_inputs: f.saturate_inputs,
             gain_floor: f.gain_floor,
             tables: f.tables,
+            scheduling: f.scheduling,
             gravity,
         };
         let controller = FuzzyPid::new(params, engine).map_err(|e| match e {

@@ -193,3 +193,134 @@ fn a_point_costs_its_worst_scenario_and_infinity_if_one_failed() {
     assert_eq!("final".parse::<Cost>(), Ok(Cost::Final));
     assert!("best".parse::<Cost>().unwrap_err().contains("rms"));
 }
+
+mod cma_es {
+    use spacearm_sim::tune::{Bounds, CmaEs, CmaStop};
+
+    fn rastrigin(x: &[f64]) -> f64 {
+        10.0 * x.len() as f64
+            + x.iter()
+                .map(|v| v * v - 10.0 * (std::f64::consts::TAU * v).cos())
+                .sum::<f64>()
+    }
+
+    #[test]
+    fn finds_the_minimum_of_a_shifted_ellipsoid_to_high_accuracy() {
+        let n = 6;
+        let bounds = Bounds::new(vec![-5.0; n], vec![5.0; n]).unwrap();
+        let f = |x: &[f64]| {
+            x.iter()
+                .enumerate()
+                .map(|(i, v)| 10f64.powi(i as i32) * (v - 1.0 - 0.1 * i as f64).powi(2))
+                .sum::<f64>()
+        };
+        let cma = CmaEs {
+            max_evaluations: 20_000,
+            max_restarts: 0,
+            ..CmaEs::default()
+        };
+        let out = cma.minimize(f, &bounds, &[-3.0; 6], |_| {});
+        assert!(out.value < 1e-10, "{} at {:?}", out.value, out.x);
+        for (i, v) in out.x.iter().enumerate() {
+            assert!((v - 1.0 - 0.1 * i as f64).abs() < 1e-5, "{:?}", out.x);
+        }
+    }
+
+    #[test]
+    fn follows_the_rosenbrock_valley() {
+        let bounds = Bounds::new(vec![-2.0; 4], vec![2.0; 4]).unwrap();
+        let f = |x: &[f64]| {
+            x.windows(2)
+                .map(|w| 100.0 * (w[1] - w[0] * w[0]).powi(2) + (1.0 - w[0]).powi(2))
+                .sum::<f64>()
+        };
+        let out = CmaEs {
+            max_evaluations: 30_000,
+            ..CmaEs::default()
+        }
+        .minimize(f, &bounds, &[-1.2, 1.0, -1.2, 1.0], |_| {});
+        assert!(out.value < 1e-8, "{} at {:?}", out.value, out.x);
+    }
+
+    #[test]
+    fn restarts_leave_a_local_basin_that_a_local_search_would_stay_in() {
+        // Rastrigin has a local minimum at every integer point; start far out.
+        let bounds = Bounds::new(vec![-5.12; 2], vec![5.12; 2]).unwrap();
+        let out = CmaEs {
+            seed: 7,
+            max_evaluations: 20_000,
+            max_restarts: 9,
+            ..CmaEs::default()
+        }
+        .minimize(rastrigin, &bounds, &[4.0, -3.0], |_| {});
+        assert!(
+            out.value < 1e-8,
+            "{} at {:?} after {} runs",
+            out.value,
+            out.x,
+            out.runs
+        );
+        assert!(out.runs > 1, "the restarts did the work");
+    }
+
+    #[test]
+    fn a_seed_fixes_the_search_and_the_box_is_never_left() {
+        let bounds = Bounds::new(vec![0.0, -1.0], vec![1.0, 3.0]).unwrap();
+        let inside = |x: &[f64]| {
+            x.iter()
+                .zip(&bounds.lo)
+                .zip(&bounds.hi)
+                .all(|((v, l), h)| l <= v && v <= h)
+        };
+        let f = |x: &[f64]| {
+            assert!(inside(x), "{x:?} outside the box");
+            (x[0] - 2.0).powi(2) + (x[1] - 0.5).powi(2)
+        };
+        let run = |seed| {
+            let mut history = Vec::new();
+            let out = CmaEs {
+                seed,
+                max_evaluations: 500,
+                ..CmaEs::default()
+            }
+            .minimize(f, &bounds, &[0.5, 0.0], |g| history.push(g.best_value));
+            (out.x, history)
+        };
+        let (a, ha) = run(3);
+        let (b, hb) = run(3);
+        assert_eq!(a, b);
+        assert_eq!(ha, hb);
+        assert!(
+            ha.windows(2).all(|w| w[1] <= w[0]),
+            "the best never gets worse"
+        );
+        // The constrained minimum lies on the face x0 = 1.
+        assert!(
+            (a[0] - 1.0).abs() < 1e-6 && (a[1] - 0.5).abs() < 1e-4,
+            "{a:?}"
+        );
+    }
+
+    #[test]
+    fn failed_points_rank_last_and_the_budget_is_kept() {
+        let bounds = Bounds::new(vec![0.0], vec![1.0]).unwrap();
+        let f = |x: &[f64]| {
+            if x[0] > 0.6 {
+                f64::NAN
+            } else {
+                (x[0] - 0.55).powi(2)
+            }
+        };
+        let out = CmaEs {
+            max_evaluations: 300,
+            ..CmaEs::default()
+        }
+        .minimize(f, &bounds, &[0.1], |_| {});
+        assert!((out.x[0] - 0.55).abs() < 1e-4, "{:?}", out.x);
+        assert!(out.evaluations <= 300);
+        assert!(matches!(
+            out.stop,
+            CmaStop::MaxEvaluations | CmaStop::Converged
+        ));
+    }
+}

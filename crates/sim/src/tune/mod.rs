@@ -1,7 +1,11 @@
-//! Tuning scenario values: the solver (Nelder–Mead on a box, in [`nelder_mead`]) and the
-//! objective it minimises over a point's runs (in [`objective`]).
+//! Tuning scenario values: the solvers (Nelder–Mead, a local search, and CMA-ES, a global one,
+//! both on a box) and the objective they minimise over a point's runs (in [`objective`]).
 
+mod cmaes;
 mod nelder_mead;
 pub mod objective;
+mod rng;
 
+pub use cmaes::{CmaEs, CmaOutcome, CmaStop, Generation};
 pub use nelder_mead::{Bounds, NelderMead, Outcome, Simplex, Stop};
+pub use rng::Rng;

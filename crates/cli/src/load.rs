@@ -110,6 +110,15 @@ pub fn finite_f64(s: &str) -> Result<f64, String> {
     }
 }
 
+/// A value given on the command line: a TOML value (`1.5`, `[60.0, 20.0]`, `"x"`), or else a
+/// bare word taken as a string (`as-printed`).
+pub fn toml_value(text: &str) -> toml::Value {
+    toml::from_str::<toml::Table>(&format!("v = {text}"))
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+        .unwrap_or_else(|| toml::Value::String(text.to_string()))
+}
+
 /// Set `key` (dotted, e.g. `controller.fuzzy.k2`) in a scenario table, creating intermediate
 /// tables; the scenario's own validation then judges the value.
 pub fn set_key(table: &mut toml::Table, key: &str, value: toml::Value) -> anyhow::Result<()> {

@@ -71,11 +71,7 @@ fn parse_axis(spec: &str) -> anyhow::Result<Axis> {
             if v.is_empty() {
                 bail!("--vary {spec}: empty value");
             }
-            // A TOML value, or else a bare word taken as a string.
-            Ok(toml::from_str::<toml::Table>(&format!("v = {v}"))
-                .ok()
-                .and_then(|mut t| t.remove("v"))
-                .unwrap_or_else(|| toml::Value::String(v.to_string())))
+            Ok(crate::load::toml_value(v))
         })
         .collect::<anyhow::Result<Vec<_>>>()?;
     Ok(Axis {

@@ -11,7 +11,7 @@ use serde_json::{Value, json};
 use spacearm_sim::Metrics;
 use spacearm_sim::scenario::Case;
 use spacearm_sim::tune::objective::{Cost, Objective};
-use spacearm_sim::tune::{Bounds, NelderMead, Outcome, Simplex, Stop};
+use spacearm_sim::tune::{Bounds, CmaEs, CmaStop, Generation, NelderMead, Simplex, Stop};
 
 use crate::charts;
 use crate::load::get_key;
@@ -40,9 +40,23 @@ pub struct TuneArgs {
     /// Weight on effort: adds W × the worst joint's RMS torque (N·m) to each run's cost.
     #[arg(long, default_value_t = 0.0, value_parser = non_negative, allow_hyphen_values = true)]
     effort: f64,
+    /// The search: nelder-mead (local, from the scenario's values) or cma-es (global, a
+    /// population with restarts).
+    #[arg(long, value_enum, default_value_t = Method::NelderMead)]
+    method: Method,
     /// Most Nelder–Mead iterations.
     #[arg(long, default_value_t = 200)]
     iterations: usize,
+    /// Most CMA-ES evaluations (each runs every scenario once).
+    #[arg(long, default_value_t = 2000)]
+    evaluations: usize,
+    /// Seed of the CMA-ES sampling: the same seed, the same search.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// KEY=VALUE set in every scenario before tuning (e.g. an actuator budget:
+    /// --set plant.torque_limit=[60.0,20.0]). Repeat per key.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
     /// Output folder (default: out/tune/<first scenario name>). Replaced only on success, and
     /// only if `spacearm tune` wrote it.
     #[arg(long)]
@@ -53,6 +67,12 @@ pub struct TuneArgs {
     /// No progress on stderr (the summary line and errors still print).
     #[arg(long, short)]
     quiet: bool,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum Method {
+    NelderMead,
+    CmaEs,
 }
 
 fn non_negative(s: &str) -> Result<f64, String> {
@@ -173,11 +193,20 @@ fn request(args: &TuneArgs) -> anyhow::Result<(Vec<Param>, Vec<Template>)> {
             bail!("--param {}: given twice", p.key);
         }
     }
-    let sources = args
+    let mut sources = args
         .scenarios
         .iter()
         .map(|p| Template::load(p))
         .collect::<anyhow::Result<Vec<_>>>()?;
+    for spec in &args.set {
+        let (key, value) = spec
+            .split_once('=')
+            .with_context(|| format!("--set {spec}: expected KEY=VALUE"))?;
+        let value = crate::load::toml_value(value.trim());
+        for s in &mut sources {
+            s.set("--set", key.trim(), value.clone())?;
+        }
+    }
     for (i, s) in sources.iter().enumerate() {
         if let Some(t) = sources[..i].iter().find(|t| t.name == s.name) {
             bail!(
@@ -194,47 +223,85 @@ fn request(args: &TuneArgs) -> anyhow::Result<(Vec<Param>, Vec<Template>)> {
 /// One row of `history.csv`: iteration, evaluations so far, best cost, best point.
 type HistoryRow = (usize, usize, f64, Vec<f64>);
 
-/// What the search found: the solver's outcome, its history (row 0 the start point) and how many
-/// evaluated points had a failed run.
+/// What the search found: the best point evaluated, why the search stopped, its history (row 0
+/// the start point) and how many evaluated points had a failed run.
 struct Search {
-    outcome: Outcome,
+    x: Vec<f64>,
+    value: f64,
+    /// For the summary line and tune.json.
+    stop: &'static str,
+    /// Nelder–Mead iterations or CMA-ES generations.
+    iterations: usize,
+    evaluations: usize,
     history: Vec<HistoryRow>,
     failed: usize,
 }
 
+/// What is tuned: the scenarios, the parameters, the objective.
+type Problem<'a> = (&'a [Template], &'a [Param], &'a Objective);
+
 fn search(
-    problem: (&[Template], &[Param], &Objective),
+    problem: Problem,
     bounds: &Bounds,
     start: (&[f64], f64),
-    iterations: usize,
+    args: &TuneArgs,
     progress: &Progress,
 ) -> Search {
     let (sources, params, objective) = problem;
-    let solver = NelderMead {
-        max_iterations: iterations,
-        ..NelderMead::default()
-    };
-    // Row 0 is the start point as given (the simplex's first best may be another vertex).
+    // Row 0 is the start point as given (the first best may be another point).
     let mut history: Vec<HistoryRow> = vec![(0, 0, start.1, start.0.to_vec())];
-    let mut failed = 0usize;
-    let outcome = solver.minimize(
-        |x| {
-            let e = evaluate(sources, params, x, objective);
-            failed += usize::from(e.runs.iter().any(|r| r.is_err()));
-            e.cost
-        },
-        bounds,
-        start.0,
-        |s: &Simplex| {
-            let (x, v) = s.best();
-            history.push((s.iterations, s.evaluations, v, x.to_vec()));
-            progress.tick(&format!("best cost {v:.6}"));
-        },
-    );
+    let failed = std::sync::atomic::AtomicUsize::new(0);
+    let f = |x: &[f64]| {
+        let e = evaluate(sources, params, x, objective);
+        if e.runs.iter().any(|r| r.is_err()) {
+            failed.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        }
+        e.cost
+    };
+    let (x, value, stop, iterations, evaluations) = match args.method {
+        Method::NelderMead => {
+            let solver = NelderMead {
+                max_iterations: args.iterations,
+                ..NelderMead::default()
+            };
+            let o = solver.minimize(f, bounds, start.0, |s: &Simplex| {
+                let (x, v) = s.best();
+                history.push((s.iterations, s.evaluations, v, x.to_vec()));
+                progress.tick(&format!("best cost {v:.6}"));
+            });
+            let stop = match o.stop {
+                Stop::Converged => "converged",
+                Stop::MaxIterations => "iteration limit",
+            };
+            (o.x, o.value, stop, o.iterations, o.evaluations)
+        }
+        Method::CmaEs => {
+            let solver = CmaEs {
+                seed: args.seed,
+                max_evaluations: args.evaluations,
+                ..CmaEs::default()
+            };
+            let mut generations = 0;
+            let o = solver.minimize(f, bounds, start.0, |g: &Generation| {
+                generations += 1;
+                history.push((generations, g.evaluations, g.best_value, g.best.to_vec()));
+                progress.tick(&format!("best cost {:.6}", g.best_value));
+            });
+            let stop = match o.stop {
+                CmaStop::Converged => "converged",
+                CmaStop::MaxEvaluations => "evaluation limit",
+            };
+            (o.x, o.value, stop, generations, o.evaluations)
+        }
+    };
     Search {
-        outcome,
+        x,
+        value,
+        stop,
+        iterations,
+        evaluations,
         history,
-        failed,
+        failed: failed.into_inner(),
     }
 }
 
@@ -268,18 +335,16 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
         effort: args.effort,
     };
     let start = score(start_cases.into_iter().map(Ok).collect(), &objective);
-    // One tick per iteration (plus the start); a converged run ends early.
-    let progress = Progress::new("tune", args.iterations + 1, args.quiet);
+    // One tick per iteration or generation; a converged run ends early.
+    let steps = match args.method {
+        Method::NelderMead => args.iterations + 1,
+        Method::CmaEs => args.evaluations / (4 + 3 * params.len()).max(1),
+    };
+    let progress = Progress::new("tune", steps, args.quiet);
     let problem = (&sources[..], &params[..], &objective);
-    let found = search(
-        problem,
-        &bounds,
-        (&x_start, start.cost),
-        args.iterations,
-        &progress,
-    );
+    let found = search(problem, &bounds, (&x_start, start.cost), &args, &progress);
     progress.finish();
-    let outcome = &found.outcome;
+    let outcome = &found;
     if !outcome.value.is_finite() {
         let why = start
             .runs
@@ -310,6 +375,7 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
         x_best,
         best,
         found: &found,
+        method: args.method,
     };
     out.commit(|dir| report.write(dir, !args.no_plots))?;
     eprintln!("{} -> {}", report.summary_line(), dest.display());
@@ -326,12 +392,13 @@ struct Report<'a> {
     x_best: &'a [f64],
     best: &'a Evaluation,
     found: &'a Search,
+    method: Method,
 }
 
 impl Report<'_> {
     /// The line printed at the end: costs, how the search stopped, how many points failed.
     fn summary_line(&self) -> String {
-        let (outcome, failed) = (&self.found.outcome, self.found.failed);
+        let (outcome, failed) = (self.found, self.found.failed);
         let shown: Vec<String> = self
             .params
             .iter()
@@ -343,10 +410,7 @@ impl Report<'_> {
             self.start.cost,
             self.best.cost,
             outcome.iterations,
-            match outcome.stop {
-                Stop::Converged => "converged",
-                Stop::MaxIterations => "iteration limit",
-            },
+            outcome.stop,
             outcome.evaluations,
             if 2 * failed > outcome.evaluations {
                 ": most of the box fails to run, narrow the bounds"
@@ -390,9 +454,10 @@ impl Report<'_> {
             },
             "start": self.point(self.x_start, self.start),
             "best": self.point(self.x_best, self.best),
-            "stop": match self.found.outcome.stop { Stop::Converged => "converged", Stop::MaxIterations => "max-iterations" },
-            "iterations": self.found.outcome.iterations,
-            "evaluations": self.found.outcome.evaluations,
+            "method": match self.method { Method::NelderMead => "nelder-mead", Method::CmaEs => "cma-es" },
+            "stop": self.found.stop,
+            "iterations": self.found.iterations,
+            "evaluations": self.found.evaluations,
             "evaluations_with_a_failed_run": self.found.failed,
         });
         write_json(&dir.join("tune.json"), &summary)?;

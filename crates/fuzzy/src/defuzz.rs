@@ -1,7 +1,7 @@
 //! Defuzzification of Mamdani outputs: sampled (MATLAB's and fuzzylite's grids), exact
 //! piecewise-linear, and adaptive quadrature. Everything here runs on workspace buffers.
 
-use crate::engine::{Pseudo, Workspace};
+use crate::engine::{MAX_TABLE_ENTRIES, Pseudo, Workspace};
 use crate::options::Resolution;
 use crate::quad::GaussLegendre;
 use crate::system::{AggregationMethod, Defuzzifier, ImplicationMethod};
@@ -72,13 +72,15 @@ pub(crate) struct Ctx<'a> {
 
 #[derive(Debug)]
 pub(crate) enum Strategy {
-    /// The aggregate on a fixed grid; `table[p * n + i]` is pseudo-term p at `xs[i]`.
+    /// The aggregate on a fixed grid; `table[p * n + i]` is pseudo-term p at `xs[i]` (`None`
+    /// when that table would exceed [`MAX_TABLE_ENTRIES`]: then the terms are evaluated at
+    /// `xs` each time, giving the same numbers).
     Sampled {
         lo: f64,
         step: f64,
         offset: f64,
         xs: Vec<f64>,
-        table: Vec<f64>,
+        table: Option<Vec<f64>>,
     },
     /// Closed-form integration of a piecewise-linear aggregate; `seg[p * (K - 1) + i]` holds
     /// pseudo-term p's values at the ends of knot interval i.
@@ -99,6 +101,17 @@ pub(crate) enum Strategy {
     },
 }
 
+/// Most split points adaptive quadrature keeps per evaluation (its sample buffer for
+/// mom/som/lom is about nine times as long).
+pub(crate) const MAX_SPLITS: usize = 1 << 20;
+
+/// A table the engine will not build: what it is for and how many entries it needs (`None`:
+/// more than `usize` counts).
+pub(crate) struct TooLarge {
+    pub what: String,
+    pub needed: Option<usize>,
+}
+
 fn knots(pseudo: &[Pseudo], lo: f64, hi: f64) -> Vec<f64> {
     let mut k = vec![lo, hi];
     let mut buf = Vec::new();
@@ -112,15 +125,46 @@ fn knots(pseudo: &[Pseudo], lo: f64, hi: f64) -> Vec<f64> {
     k
 }
 
-fn seg_table(pseudo: &[Pseudo], knots: &[f64]) -> Option<Vec<(f64, f64)>> {
-    let mut seg = Vec::with_capacity(pseudo.len() * (knots.len() - 1));
+/// Every pseudo-term's linear piece on every knot interval, if all are piecewise linear.
+fn seg_table(pseudo: &[Pseudo], knots: &[f64]) -> Result<Option<Vec<(f64, f64)>>, TooLarge> {
+    if !pseudo.iter().all(|p| p.mf.is_piecewise_linear()) {
+        return Ok(None);
+    }
+    let nseg = knots.len() - 1;
+    let needed = pseudo.len().checked_mul(nseg);
+    if needed.is_none_or(|n| n > MAX_TABLE_ENTRIES) {
+        return Err(TooLarge {
+            what: format!(
+                "exact integration of {} terms over {nseg} knot intervals",
+                pseudo.len()
+            ),
+            needed,
+        });
+    }
+    let mut seg = Vec::with_capacity(pseudo.len() * nseg);
     for p in pseudo {
         for w in knots.windows(2) {
-            let (u, v) = p.mf.linear_piece(w[0], w[1])?;
+            let Some((u, v)) = p.mf.linear_piece(w[0], w[1]) else {
+                return Ok(None);
+            };
             seg.push(if p.negate { (1.0 - u, 1.0 - v) } else { (u, v) });
         }
     }
-    Some(seg)
+    Ok(Some(seg))
+}
+
+/// Knot intervals where each pseudo-term is non-zero (first, last + 1).
+fn supports(seg: &[(f64, f64)], n_pseudo: usize, nseg: usize) -> Vec<(usize, usize)> {
+    (0..n_pseudo)
+        .map(|p| {
+            let row = &seg[p * nseg..(p + 1) * nseg];
+            let nz = |s: &(f64, f64)| s.0 > 0.0 || s.1 > 0.0;
+            match (row.iter().position(nz), row.iter().rposition(nz)) {
+                (Some(f), Some(l)) => (f, l + 1),
+                _ => (0, 0),
+            }
+        })
+        .collect()
 }
 
 impl Strategy {
@@ -130,13 +174,19 @@ impl Strategy {
         hi: f64,
         resolution: Resolution,
         (imp, agg, defuzz): (ImplicationMethod, AggregationMethod, Defuzzifier),
-    ) -> Self {
+    ) -> Result<Self, TooLarge> {
         let sampled = |n: usize, step: f64, offset: f64| {
             let xs: Vec<f64> = (0..n).map(|i| lo + step * (i as f64 + offset)).collect();
-            let mut table = Vec::with_capacity(n * pseudo.len());
-            for p in pseudo {
-                table.extend(xs.iter().map(|&x| p.eval(x)));
-            }
+            let table = n
+                .checked_mul(pseudo.len())
+                .filter(|&entries| entries <= MAX_TABLE_ENTRIES)
+                .map(|entries| {
+                    let mut table = Vec::with_capacity(entries);
+                    for p in pseudo {
+                        table.extend(xs.iter().map(|&x| p.eval(x)));
+                    }
+                    table
+                });
             Strategy::Sampled {
                 lo,
                 step,
@@ -145,7 +195,7 @@ impl Strategy {
                 table,
             }
         };
-        match resolution {
+        Ok(match resolution {
             // x_i = lo + i (hi - lo) / (N - 1), as evalfis computes it.
             Resolution::Matlab(n) => sampled(n, (hi - lo) / (n as f64 - 1.0), 0.0),
             Resolution::Midpoint(n) => sampled(n, (hi - lo) / n as f64, 0.5),
@@ -158,25 +208,13 @@ impl Strategy {
                     )
                 {
                     if let Some((traps, order)) = chain(pseudo, lo, hi) {
-                        return Strategy::Chain { traps, order };
+                        return Ok(Strategy::Chain { traps, order });
                     }
                 }
                 let knots = knots(pseudo, lo, hi);
-                let seg = seg_table(pseudo, &knots);
-                match seg {
+                match seg_table(pseudo, &knots)? {
                     Some(seg) if agg != AggregationMethod::ProbOr => {
-                        // Knot intervals where each pseudo-term is non-zero (first, last + 1).
-                        let nseg = knots.len() - 1;
-                        let support = (0..pseudo.len())
-                            .map(|p| {
-                                let nz: Vec<usize> = (0..nseg)
-                                    .filter(|&i| {
-                                        seg[p * nseg + i].0 > 0.0 || seg[p * nseg + i].1 > 0.0
-                                    })
-                                    .collect();
-                                nz.first().map_or((0, 0), |&f| (f, nz[nz.len() - 1] + 1))
-                            })
-                            .collect();
+                        let support = supports(&seg, pseudo.len(), knots.len() - 1);
                         Strategy::Linear {
                             knots,
                             seg,
@@ -186,7 +224,7 @@ impl Strategy {
                     seg => Strategy::Quadrature { knots, seg },
                 }
             }
-        }
+        })
     }
 
     pub fn samples(&self) -> usize {
@@ -196,18 +234,30 @@ impl Strategy {
         }
     }
 
-    /// Split points needed at most per evaluation, given the contribution count.
-    pub fn splits(&self, contrib: usize) -> usize {
+    /// Length of the buffer for one term's samples (sampled outputs without a table).
+    pub fn row(&self) -> usize {
         match self {
-            Self::Sampled { .. } | Self::Chain { .. } => 0,
-            Self::Linear { .. } => contrib,
+            Self::Sampled {
+                xs, table: None, ..
+            } => xs.len(),
+            _ => 0,
+        }
+    }
+
+    /// Split points needed at most per evaluation, given the contribution count (`None`: more
+    /// than `usize` counts).
+    pub fn splits(&self, contrib: usize) -> Option<usize> {
+        match self {
+            Self::Sampled { .. } | Self::Chain { .. } => Some(0),
+            Self::Linear { .. } => Some(contrib),
             Self::Quadrature { knots, seg } => {
-                knots.len()
-                    + if seg.is_some() {
-                        contrib * knots.len()
-                    } else {
-                        knots.len() * KINK_SAMPLES * (contrib + 1)
-                    }
+                let k = knots.len();
+                let per_knot = if seg.is_some() {
+                    Some(contrib)
+                } else {
+                    contrib.checked_add(1)?.checked_mul(KINK_SAMPLES)
+                };
+                per_knot?.checked_mul(k)?.checked_add(k)
             }
         }
     }
@@ -225,7 +275,7 @@ impl Strategy {
                 offset,
                 xs,
                 table,
-            } => sampled(ctx, ws, *lo, *step, *offset, xs, table),
+            } => sampled(ctx, ws, (*lo, *step, *offset), xs, table.as_deref()),
             Self::Linear {
                 knots,
                 seg,
@@ -358,17 +408,24 @@ pub(crate) fn chain_centroid(traps: &[Trap], order: &[usize], levels: &[f64]) ->
 fn sampled(
     ctx: &Ctx<'_>,
     ws: &mut Workspace,
-    lo: f64,
-    step: f64,
-    offset: f64,
+    (lo, step, offset): (f64, f64, f64),
     xs: &[f64],
-    table: &[f64],
+    table: Option<&[f64]>,
 ) -> Option<f64> {
     let n = xs.len();
     let a = &mut ws.agg[..n];
     a.fill(0.0);
     for &(w, p) in &ws.contrib {
-        let row = &table[p * n..(p + 1) * n];
+        let row = match table {
+            Some(table) => &table[p * n..(p + 1) * n],
+            None => {
+                let row = &mut ws.row[..n];
+                for (r, &x) in row.iter_mut().zip(xs) {
+                    *r = ctx.pseudo[p].eval(x);
+                }
+                row
+            }
+        };
         match (ctx.imp, ctx.agg) {
             (ImplicationMethod::Min, AggregationMethod::Max) => {
                 // Written as comparisons (no NaN can occur) so that the loop vectorises.
@@ -632,7 +689,6 @@ fn linear_pieces<S: Sink>(
     let first = ws.contrib.iter().map(|c| support[c.1].0).min().unwrap_or(0);
     let last = ws.contrib.iter().map(|c| support[c.1].1).max().unwrap_or(0);
     for i in first..last {
-        let (l, r) = (knots[i], knots[i + 1]);
         lines.clear();
         splits.clear();
         for &(w, p) in &ws.contrib {
@@ -670,61 +726,154 @@ fn linear_pieces<S: Sink>(
                 }
             }
         }
-        if lines.is_empty() {
-            continue;
-        }
-        let h = r - l;
-        if lines.len() == 1 && splits.len() <= 1 {
-            // A lone contribution: one piece, or two around its clip point.
-            let ln = lines[0];
-            let go = match splits.first() {
-                None => sink.piece(l, r, ln.u, ln.v),
-                Some(&t) => {
-                    let xm = l + h * t;
-                    let (fa, fm) = ln.on(0.0, t);
-                    let (fm2, fb) = ln.on(t, 1.0);
-                    (xm <= l || sink.piece(l, xm, fa, fm))
-                        && (xm >= r || sink.piece(xm, r, fm2, fb))
-                }
-            };
-            if !go {
-                return;
-            }
-            continue;
-        }
-        // Few split points: insertion sort.
-        for a in 1..splits.len() {
-            let mut b = a;
-            while b > 0 && splits[b - 1] > splits[b] {
-                splits.swap(b - 1, b);
-                b -= 1;
-            }
-        }
-        let mut ta = 0.0;
-        for k in 0..=splits.len() {
-            let tb = if k < splits.len() { splits[k] } else { 1.0 };
-            if tb <= ta {
-                continue;
-            }
-            let xa = l + h * ta;
-            let xb = if k < splits.len() { l + h * tb } else { r };
-            let go = match ctx.agg {
-                AggregationMethod::Sum => {
-                    let (fa, fb) = lines.iter().fold((0.0, 0.0), |(a, b), ln| {
-                        let (p, q) = ln.on(ta, tb);
-                        (a + p, b + q)
-                    });
-                    sink.piece(xa, xb, fa, fb)
-                }
-                _ if lines.len() == 2 => envelope2(lines[0], lines[1], ta, tb, xa, xb, sink),
-                _ => envelope(lines, ta, tb, xa, xb, sink),
-            };
-            if !go {
-                return;
-            }
-            ta = tb;
+        if !lines.is_empty()
+            && !interval_pieces(ctx.agg, lines, splits, knots[i], knots[i + 1], sink)
+        {
+            return;
         }
     }
+}
+
+/// Above this many contributions on one knot interval, sum aggregation takes the aggregate's
+/// pieces from running sums (O(n log n)) instead of summing every contribution again at the
+/// ends of every piece (O(n²), each end value a direct sum in contribution order). The two
+/// round differently in the last bits; every system up to this size gets the direct sums.
+const SWEEP_LINES: usize = 32;
+
+/// The pieces of the aggregate on one knot interval [l, r], from its contributions `lines`
+/// (in local coordinates t in [0, 1]) and their clip points `splits`. False: the sink stopped.
+fn interval_pieces<S: Sink>(
+    agg: AggregationMethod,
+    lines: &mut [Line],
+    splits: &mut [f64],
+    l: f64,
+    r: f64,
+    sink: &mut S,
+) -> bool {
+    let h = r - l;
+    if lines.len() == 1 && splits.len() <= 1 {
+        // A lone contribution: one piece, or two around its clip point.
+        let ln = lines[0];
+        return match splits.first() {
+            None => sink.piece(l, r, ln.u, ln.v),
+            Some(&t) => {
+                let xm = l + h * t;
+                let (fa, fm) = ln.on(0.0, t);
+                let (fm2, fb) = ln.on(t, 1.0);
+                (xm <= l || sink.piece(l, xm, fa, fm)) && (xm >= r || sink.piece(xm, r, fm2, fb))
+            }
+        };
+    }
+    if agg == AggregationMethod::Sum && lines.len() > SWEEP_LINES {
+        return sum_sweep(lines, l, r, sink);
+    }
+    // Clip points are strictly inside (0, 1) (never NaN or -0), and equal ones are the
+    // same bits, so this is the one increasing order; in place, no allocation.
+    splits.sort_unstable_by(f64::total_cmp);
+    let mut ta = 0.0;
+    for k in 0..=splits.len() {
+        let tb = if k < splits.len() { splits[k] } else { 1.0 };
+        if tb <= ta {
+            continue;
+        }
+        let xa = l + h * ta;
+        let xb = if k < splits.len() { l + h * tb } else { r };
+        let go = match agg {
+            AggregationMethod::Sum => {
+                let (fa, fb) = lines.iter().fold((0.0, 0.0), |(a, b), ln| {
+                    let (p, q) = ln.on(ta, tb);
+                    (a + p, b + q)
+                });
+                sink.piece(xa, xb, fa, fb)
+            }
+            _ if lines.len() == 2 => envelope2(lines[0], lines[1], ta, tb, xa, xb, sink),
+            _ => envelope(lines, ta, tb, xa, xb, sink),
+        };
+        if !go {
+            return false;
+        }
+        ta = tb;
+    }
+    true
+}
+
+/// Neumaier's compensated sum: the error stays near one rounding however many terms are
+/// added and taken away again.
+#[derive(Clone, Copy, Default)]
+struct Compensated {
+    sum: f64,
+    carry: f64,
+}
+
+impl Compensated {
+    #[inline]
+    fn add(&mut self, x: f64) {
+        let t = self.sum + x;
+        self.carry += if self.sum.abs() >= x.abs() {
+            (self.sum - t) + x
+        } else {
+            (x - t) + self.sum
+        };
+        self.sum = t;
+    }
+
+    #[inline]
+    fn value(&self) -> f64 {
+        self.sum + self.carry
+    }
+}
+
+/// The sum of `lines` on [l, r], piece by piece: lines sorted by clip point, and the sum
+/// kept as a + b·t (unclipped lines) + c (clipped ones) while crossing clip points, each of
+/// which moves one line from one part to the other.
+fn sum_sweep<S: Sink>(lines: &mut [Line], l: f64, r: f64, sink: &mut S) -> bool {
+    // Where a clipped line meets its cap, (w - u) / (v - u) as in `linear_pieces`; a line
+    // without a cap never changes part.
+    let clip = |ln: &Line| {
+        if ln.cap.is_finite() {
+            (ln.cap - ln.u) / (ln.v - ln.u)
+        } else {
+            f64::INFINITY
+        }
+    };
+    lines.sort_unstable_by(|p, q| clip(p).total_cmp(&clip(q)));
+    let (mut a, mut b, mut c) = (
+        Compensated::default(),
+        Compensated::default(),
+        Compensated::default(),
+    );
+    // At t = 0 a rising clipped line is below its cap, a falling one above it.
+    let below_at_start = |ln: &Line| !ln.cap.is_finite() || ln.v > ln.u;
+    for ln in lines.iter() {
+        if below_at_start(ln) {
+            a.add(ln.u);
+            b.add(ln.v - ln.u);
+        } else {
+            c.add(ln.cap);
+        }
+    }
+    let h = r - l;
+    let (mut ta, mut next) = (0.0, 0);
+    while ta < 1.0 {
+        let tb = lines.get(next).map_or(1.0, |ln| clip(ln).min(1.0));
+        if tb > ta {
+            let f = |t: f64| (a.value() + b.value() * t + c.value()).max(0.0);
+            let xb = if tb < 1.0 { l + h * tb } else { r };
+            if !sink.piece(l + h * ta, xb, f(ta), f(tb)) {
+                return false;
+            }
+        }
+        while let Some(ln) = lines.get(next).filter(|ln| clip(ln) <= tb) {
+            // Crossing its clip point: a rising line reaches its cap, a falling one leaves it.
+            let sign = if below_at_start(ln) { -1.0 } else { 1.0 };
+            a.add(sign * ln.u);
+            b.add(sign * (ln.v - ln.u));
+            c.add(-sign * ln.cap);
+            next += 1;
+        }
+        ta = tb;
+    }
+    true
 }
 
 /// Upper envelope of two lines on [xa, xb]: one piece, or two around their crossing.
@@ -906,6 +1055,7 @@ fn quadrature(
         splits.sort_unstable_by(f64::total_cmp);
         splits.dedup();
     }
+    thin(splits, QUAD_MAX_PANELS / 2);
     let contrib = &ws.contrib;
     let f = |y: f64| {
         let mut acc = 0.0;
@@ -941,6 +1091,23 @@ fn quadrature(
         }
         _ => max_set(ctx, &f, splits, qb),
     }
+}
+
+/// Keep at most `windows` + 1 of the sorted points `splits`: the first, the last and evenly
+/// spaced ones between. Every window costs at least two panels, each an evaluation of every
+/// contribution; with more windows than the panel budget (many rules clipped at different
+/// levels), the cost would grow with the square of the rule count. Systems with fewer
+/// windows (all but very large ones) keep every point.
+fn thin(splits: &mut Vec<f64>, windows: usize) {
+    let n = splits.len();
+    if n <= windows + 1 {
+        return;
+    }
+    for j in 0..=windows {
+        // j ≤ i, so each point is read before it is overwritten.
+        splits[j] = splits[j * (n - 1) / windows];
+    }
+    splits.truncate(windows + 1);
 }
 
 /// Samples per knot interval used to find kinks of a smooth aggregate.

@@ -5,15 +5,30 @@ use std::sync::Arc;
 use crate::FuzzyError;
 use crate::defuzz::{self, Line, Strategy};
 use crate::mf::{MembershipFunction, SugenoOutput};
-use crate::options::{EngineOptions, Evaluation, OutOfRange, Resolution, VarSet};
+use crate::options::{EngineOptions, Evaluation, MAX_SAMPLES, OutOfRange, Resolution, VarSet};
 use crate::quad::GaussLegendre;
 use crate::system::{
     AggregationMethod, AndMethod, Connection, Defuzzifier, FuzzySystem, ImplicationMethod,
-    OrMethod, SystemType,
+    OrMethod, Place, Side, SystemLines, SystemType,
 };
 
 /// Most inputs, and most outputs, a system may have (the [`VarSet`] reports are 64-bit masks).
 pub const MAX_VARIABLES: usize = 64;
+
+/// Most entries of a table the engine precomputes for one output: exact integration of
+/// piecewise-linear terms tabulates every used term on every knot interval (terms × knots),
+/// adaptive quadrature keeps up to that many split points. A bigger system is an error
+/// ([`FuzzyError::TooLarge`]) that suggests a sampled resolution. The sampled resolutions
+/// tabulate their terms up to this size too, and beyond it evaluate the terms at the sample
+/// points on each evaluation instead (the same numbers, more slowly).
+pub const MAX_TABLE_ENTRIES: usize = 1 << 22;
+
+/// Variables whose range reaches beyond 2^`FRAME_EXP` in magnitude (outputs: or stays below
+/// 2^−`FRAME_EXP`) are computed on an axis rescaled by a power of two, so that the squares in
+/// the centroid integrals and the differences in the membership functions neither overflow
+/// nor underflow. Power-of-two scaling is exact, so it changes no result bit; ranges within
+/// these bounds (all practical ones) are not rescaled at all.
+const FRAME_EXP: i32 = 400;
 
 #[derive(Debug)]
 struct InputC {
@@ -21,6 +36,8 @@ struct InputC {
     hi: f64,
     first: usize,
     count: usize,
+    /// The axis the membership functions are evaluated on is x · scale (a power of two).
+    scale: f64,
 }
 
 #[derive(Debug)]
@@ -56,6 +73,7 @@ impl Pseudo {
 #[derive(Debug)]
 enum OutKind {
     Mamdani {
+        /// On the output's rescaled axis (see [`OutputC::scale`]).
         pseudo: Vec<Pseudo>,
         /// (rule, pseudo-term) for every rule with a non-zero consequent here, in rule order.
         cons: Vec<(usize, usize)>,
@@ -72,9 +90,13 @@ enum OutKind {
 
 #[derive(Debug)]
 struct OutputC {
+    /// The range on the rescaled axis y · scale, where the strategy works.
     lo: f64,
     hi: f64,
     default: f64,
+    /// Powers of two, scale · unscale = 1 (both 1 for all practical ranges).
+    scale: f64,
+    unscale: f64,
     kind: OutKind,
 }
 
@@ -87,8 +109,39 @@ pub(crate) struct Shape {
     pub pseudo: usize,
     pub contrib: usize,
     pub samples: usize,
+    /// Samples of one term, for sampled outputs too large to tabulate.
+    pub row: usize,
     pub splits: usize,
     pub quad: bool,
+}
+
+/// The validated method names.
+#[derive(Debug, Clone, Copy)]
+struct Methods {
+    and_m: AndMethod,
+    or_m: OrMethod,
+    imp: ImplicationMethod,
+    agg: AggregationMethod,
+    defuzz: Defuzzifier,
+}
+
+/// AND rules indexed by the terms of their first antecedents, so that rules with a zero
+/// premise (most of a grid rule base) are skipped without being looked at.
+#[derive(Debug)]
+struct RuleIndex {
+    /// Rules that can only fire when input 0's term t is active: AND rules whose first
+    /// antecedent is term t of input 0 (not negated); `pivot[pivot_start[t]..pivot_start[t + 1]]`.
+    pivot: Vec<usize>,
+    pivot_start: Vec<usize>,
+    /// AND rules whose first two antecedents are terms t of input 0 and u of input 1 (neither
+    /// negated): `pairs[pairs_start[t·pair_n1 + u]..pairs_start[t·pair_n1 + u + 1]]`.
+    pairs: Vec<usize>,
+    pairs_start: Vec<usize>,
+    /// Terms of input 1 in the pair table; 0 when there is no pair table (one input, or too
+    /// many term pairs for a dense table: then those rules are in `pivot`).
+    pair_n1: usize,
+    /// The other rules, evaluated every time.
+    always: Vec<usize>,
 }
 
 #[derive(Debug)]
@@ -96,27 +149,15 @@ struct Data {
     system: FuzzySystem,
     options: EngineOptions,
     system_type: SystemType,
-    and_m: AndMethod,
-    or_m: OrMethod,
-    imp: ImplicationMethod,
-    agg: AggregationMethod,
-    defuzz: Defuzzifier,
+    m: Methods,
     inputs: Vec<InputC>,
+    /// On each input's rescaled axis (see [`InputC::scale`]).
     input_mfs: Vec<MembershipFunction>,
     /// Per input term: where it can be non-zero (an infinite interval when it can be anywhere).
     input_support: Vec<(f64, f64)>,
     rules: Vec<RuleC>,
     antes: Vec<Ante>,
-    /// Rules that can only fire when input 0's term t is active: AND rules whose first
-    /// antecedent is term t of input 0 (not negated); `pivot[pivot_start[t]..pivot_start[t + 1]]`.
-    pivot: Vec<usize>,
-    pivot_start: Vec<usize>,
-    /// AND rules whose first two antecedents are terms t of input 0 and u of input 1 (neither
-    /// negated): `pairs[pairs_start[t·n1 + u]..pairs_start[t·n1 + u + 1]]`.
-    pairs: Vec<usize>,
-    pairs_start: Vec<usize>,
-    /// The other rules, evaluated every time.
-    always: Vec<usize>,
+    index: RuleIndex,
     /// Whether fired rules must be taken in rule order (sum and probor aggregation, Sugeno).
     ordered: bool,
     /// The common two-input grid: a Mamdani system with min AND whose every rule ANDs a term of
@@ -150,6 +191,7 @@ pub struct Workspace {
     pub(crate) levels: Vec<f64>,
     pub(crate) contrib: Vec<(f64, usize)>,
     pub(crate) agg: Vec<f64>,
+    pub(crate) row: Vec<f64>,
     pub(crate) splits: Vec<f64>,
     pub(crate) lines: Vec<Line>,
     pub(crate) quad: defuzz::QuadBuffers,
@@ -181,208 +223,327 @@ fn check_range(name: &str, range: [f64; 2]) -> Result<(), FuzzyError> {
     Ok(())
 }
 
-fn method<T: std::str::FromStr<Err = FuzzyError>>(s: &str) -> Result<T, FuzzyError> {
-    s.parse::<T>()
+/// 2^k for k in [-1022, 1023].
+fn pow2(k: i32) -> f64 {
+    debug_assert!((-1022..=1023).contains(&k));
+    f64::from_bits(((k + 1023) as u64) << 52)
 }
 
-impl Engine {
-    /// Validate `system` and compile it. Checks variable counts, names, ranges, membership
-    /// function types, parameter counts and constraints, rule arity, term indices, weights,
-    /// method names and their fit with the system type, and the options.
-    pub fn new(system: &FuzzySystem, options: EngineOptions) -> Result<Engine, FuzzyError> {
-        let n_in = system.inputs.len();
-        let n_out = system.outputs.len();
-        for (what, count) in [("inputs", n_in), ("outputs", n_out)] {
-            if count == 0 || count > MAX_VARIABLES {
-                return Err(FuzzyError::VariableCount {
-                    what,
-                    count,
-                    max: MAX_VARIABLES,
-                });
-            }
-        }
-        for (i, v) in system.inputs.iter().enumerate() {
-            check_name("input", &v.name)?;
-            check_range(&v.name, v.range)?;
-            if system.inputs[..i].iter().any(|w| w.name == v.name) {
-                return Err(FuzzyError::DuplicateName {
-                    what: "input",
-                    name: v.name.clone(),
-                });
-            }
-            for t in &v.terms {
-                check_name("term", &t.name)?;
-            }
-        }
-        for (i, v) in system.outputs.iter().enumerate() {
-            check_name("output", &v.name)?;
-            check_range(&v.name, v.range)?;
-            if system.outputs[..i].iter().any(|w| w.name == v.name) {
-                return Err(FuzzyError::DuplicateName {
-                    what: "output",
-                    name: v.name.clone(),
-                });
-            }
-            for t in &v.terms {
-                check_name("term", &t.name)?;
-            }
-        }
-        check_name("system", &system.name)?;
+/// Exponent e with 2^e ≤ m < 2^(e+1), for finite m > 0 (subnormals included).
+fn exponent(m: f64) -> i32 {
+    let biased = ((m.to_bits() >> 52) & 0x7ff) as i32;
+    if biased == 0 {
+        // Subnormal: m = mantissa · 2^-1074.
+        63 - (m.to_bits().leading_zeros() as i32) - 1074
+    } else {
+        biased - 1023
+    }
+}
 
-        let and_m: AndMethod = method(&system.and_method)?;
-        let or_m: OrMethod = method(&system.or_method)?;
-        let imp: ImplicationMethod = method(&system.implication_method)?;
-        let agg: AggregationMethod = method(&system.aggregation_method)?;
-        let defuzz: Defuzzifier = method(&system.defuzz_method)?;
+/// The power of two by which a variable's axis is multiplied before computing with it: 1
+/// unless the range reaches beyond 2^FRAME_EXP in magnitude (or, with `up`, stays below
+/// 2^−FRAME_EXP); then the range's magnitude is brought to that bound.
+fn frame(range: [f64; 2], up: bool) -> f64 {
+    let m = range[0].abs().max(range[1].abs());
+    if m == 0.0 {
+        return 1.0;
+    }
+    let e = exponent(m);
+    if e >= FRAME_EXP {
+        pow2(FRAME_EXP - e)
+    } else if up && e < -FRAME_EXP {
+        pow2(-FRAME_EXP - e)
+    } else {
+        1.0
+    }
+}
+
+/// `mf` on the axis multiplied by `scale`, checked to be computable there: its parameters
+/// finite and their differences too. `scale` = 1 changes nothing but the check.
+fn on_axis(
+    mf: MembershipFunction,
+    scale: f64,
+    variable: &str,
+    term: &str,
+    range: [f64; 2],
+) -> Result<MembershipFunction, FuzzyError> {
+    let out_of_scale = |reason| FuzzyError::OutOfScale {
+        variable: variable.to_string(),
+        term: term.to_string(),
+        params: mf.params(),
+        min: range[0],
+        max: range[1],
+        reason,
+    };
+    let scaled = if scale == 1.0 {
+        mf
+    } else {
+        MembershipFunction::from_matlab(mf.matlab_name(), &mf.scaled_params(scale), variable, term)
+            .map_err(|_| {
+                out_of_scale("rescaled with the range, a width would become 0 or a slope infinite")
+            })?
+    };
+    if !scaled.widths_finite() {
+        return Err(out_of_scale(
+            "two of its parameters are so far apart that their difference overflows",
+        ));
+    }
+    Ok(scaled)
+}
+
+impl Methods {
+    fn of(system: &FuzzySystem) -> Result<Self, FuzzyError> {
+        let key = |f: fn(&SystemLines) -> Option<usize>| system.line_of(Place::Key(f));
+        let m = Methods {
+            and_m: system
+                .and_method
+                .parse()
+                .map_err(|e: FuzzyError| e.at(key(|k| k.and_method)))?,
+            or_m: system
+                .or_method
+                .parse()
+                .map_err(|e: FuzzyError| e.at(key(|k| k.or_method)))?,
+            imp: system
+                .implication_method
+                .parse()
+                .map_err(|e: FuzzyError| e.at(key(|k| k.implication_method)))?,
+            agg: system
+                .aggregation_method
+                .parse()
+                .map_err(|e: FuzzyError| e.at(key(|k| k.aggregation_method)))?,
+            defuzz: system
+                .defuzz_method
+                .parse()
+                .map_err(|e: FuzzyError| e.at(key(|k| k.defuzz_method)))?,
+        };
         let sugeno_defuzz = matches!(
-            defuzz,
+            m.defuzz,
             Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum
         );
-        match (system.system_type, sugeno_defuzz) {
+        let expected = match (system.system_type, sugeno_defuzz) {
             (SystemType::Mamdani, true) => {
-                return Err(FuzzyError::UnknownMethod {
-                    kind: Defuzzifier::KIND,
-                    name: system.defuzz_method.clone(),
-                    expected: "centroid, bisector, mom, som, lom (for a Mamdani system)",
-                });
+                "centroid, bisector, mom, som, lom (for a Mamdani system)"
             }
-            (SystemType::Sugeno, false) => {
-                return Err(FuzzyError::UnknownMethod {
-                    kind: Defuzzifier::KIND,
-                    name: system.defuzz_method.clone(),
-                    expected: "wtaver, wtsum (for a Sugeno system)",
-                });
-            }
-            _ => {}
+            (SystemType::Sugeno, false) => "wtaver, wtsum (for a Sugeno system)",
+            _ => return Ok(m),
+        };
+        Err(FuzzyError::UnknownMethod {
+            kind: Defuzzifier::KIND,
+            name: system.defuzz_method.clone(),
+            expected,
         }
+        .at(key(|k| k.defuzz_method)))
+    }
+}
 
-        // Options.
-        match options.resolution {
-            Resolution::Matlab(n) if !(2..=crate::options::MAX_SAMPLES).contains(&n) => {
-                return Err(FuzzyError::InvalidOption {
-                    message: format!("matlab:{n} needs 2 <= N <= {}", crate::options::MAX_SAMPLES),
-                });
+/// Counts, names and ranges of the variables, and the system's name.
+fn check_variables(system: &FuzzySystem) -> Result<(), FuzzyError> {
+    let counts = [
+        ("inputs", system.inputs.len(), Side::Input),
+        ("outputs", system.outputs.len(), Side::Output),
+    ];
+    for (what, count, side) in counts {
+        if count == 0 || count > MAX_VARIABLES {
+            let key = match side {
+                Side::Input => Place::Key(|k| k.num_inputs),
+                Side::Output => Place::Key(|k| k.num_outputs),
+            };
+            return Err(FuzzyError::VariableCount {
+                what,
+                count,
+                max: MAX_VARIABLES,
             }
-            Resolution::Midpoint(n) if !(1..=crate::options::MAX_SAMPLES).contains(&n) => {
-                return Err(FuzzyError::InvalidOption {
-                    message: format!(
-                        "midpoint:{n} needs 1 <= N <= {}",
-                        crate::options::MAX_SAMPLES
-                    ),
-                });
-            }
-            _ => {}
+            .at(system.line_of(key)));
         }
-        if options.output_defaults.len() > n_out {
+    }
+    let inputs = system.inputs.iter().map(|v| (&v.name, v.range, &v.terms));
+    let outputs = system.outputs.iter().map(|v| (&v.name, v.range, &v.terms));
+    let sides: [(Side, &'static str, Vec<_>); 2] = [
+        (Side::Input, "input", inputs.collect()),
+        (Side::Output, "output", outputs.collect()),
+    ];
+    for (side, what, vars) in &sides {
+        for (i, &(name, range, terms)) in vars.iter().enumerate() {
+            let at = |place| system.line_of(place);
+            check_name(what, name).map_err(|e| e.at(at(Place::VariableName(*side, i))))?;
+            check_range(name, range).map_err(|e| e.at(at(Place::Range(*side, i))))?;
+            if vars[..i].iter().any(|w| w.0 == name) {
+                return Err(FuzzyError::DuplicateName {
+                    what,
+                    name: name.clone(),
+                }
+                .at(at(Place::VariableName(*side, i))));
+            }
+            for (t, term) in terms.iter().enumerate() {
+                check_name("term", &term.name).map_err(|e| e.at(at(Place::Term(*side, i, t))))?;
+            }
+        }
+    }
+    check_name("system", &system.name).map_err(|e| e.at(system.line_of(Place::Key(|k| k.name))))
+}
+
+fn check_options(options: &EngineOptions, n_out: usize) -> Result<(), FuzzyError> {
+    match options.resolution {
+        Resolution::Matlab(n) if !(2..=MAX_SAMPLES).contains(&n) => {
             return Err(FuzzyError::InvalidOption {
-                message: format!(
-                    "{} output defaults given for {n_out} outputs",
-                    options.output_defaults.len()
-                ),
+                message: format!("matlab:{n} needs 2 <= N <= {MAX_SAMPLES}"),
             });
         }
-        if let Some((k, v)) = options
-            .output_defaults
-            .iter()
-            .enumerate()
-            .find_map(|(k, d)| d.filter(|v| !v.is_finite()).map(|v| (k, v)))
-        {
+        Resolution::Midpoint(n) if !(1..=MAX_SAMPLES).contains(&n) => {
             return Err(FuzzyError::InvalidOption {
-                message: format!("default of output {k} is {v}, expected a finite number"),
+                message: format!("midpoint:{n} needs 1 <= N <= {MAX_SAMPLES}"),
             });
         }
+        _ => {}
+    }
+    if options.output_defaults.len() > n_out {
+        return Err(FuzzyError::InvalidOption {
+            message: format!(
+                "{} output defaults given for {n_out} outputs",
+                options.output_defaults.len()
+            ),
+        });
+    }
+    if let Some((k, v)) = options
+        .output_defaults
+        .iter()
+        .enumerate()
+        .find_map(|(k, d)| d.filter(|v| !v.is_finite()).map(|v| (k, v)))
+    {
+        return Err(FuzzyError::InvalidOption {
+            message: format!(
+                "default of output {} is {v}, expected a finite number",
+                k + 1
+            ),
+        });
+    }
+    Ok(())
+}
 
-        // Inputs.
-        let mut inputs = Vec::with_capacity(n_in);
-        let mut input_mfs = Vec::new();
-        for v in &system.inputs {
-            let first = input_mfs.len();
-            for t in &v.terms {
-                input_mfs.push(MembershipFunction::from_matlab(
-                    &t.mf_type, &t.params, &v.name, &t.name,
-                )?);
+/// The inputs and all their membership functions (on each input's rescaled axis), in order.
+fn compile_inputs(
+    system: &FuzzySystem,
+) -> Result<(Vec<InputC>, Vec<MembershipFunction>), FuzzyError> {
+    let mut inputs = Vec::with_capacity(system.inputs.len());
+    let mut input_mfs = Vec::new();
+    for (i, v) in system.inputs.iter().enumerate() {
+        let first = input_mfs.len();
+        // Inputs are only ever scaled down: an input's membership functions divide
+        // differences, which do not underflow on a small range.
+        let scale = frame(v.range, false);
+        for (t, term) in v.terms.iter().enumerate() {
+            let line = system.line_of(Place::Term(Side::Input, i, t));
+            let mf =
+                MembershipFunction::from_matlab(&term.mf_type, &term.params, &v.name, &term.name)
+                    .and_then(|mf| on_axis(mf, scale, &v.name, &term.name, v.range))
+                    .map_err(|e| e.at(line))?;
+            input_mfs.push(mf);
+        }
+        inputs.push(InputC {
+            lo: v.range[0],
+            hi: v.range[1],
+            first,
+            count: v.terms.len(),
+            scale,
+        });
+    }
+    Ok((inputs, input_mfs))
+}
+
+/// Each rule's arity, weight and antecedents.
+fn compile_rules(
+    system: &FuzzySystem,
+    inputs: &[InputC],
+) -> Result<(Vec<RuleC>, Vec<Ante>), FuzzyError> {
+    let (n_in, n_out) = (system.inputs.len(), system.outputs.len());
+    let mut rules = Vec::with_capacity(system.rules.len());
+    let mut antes = Vec::new();
+    for (r, rule) in system.rules.iter().enumerate() {
+        let rule_no = r + 1;
+        let at = |e: FuzzyError| e.at(system.line_of(Place::Rule(r)));
+        for (what, expected, found) in [
+            ("input", n_in, rule.antecedents.len()),
+            ("output", n_out, rule.consequents.len()),
+        ] {
+            if found != expected {
+                return Err(at(FuzzyError::RuleArity {
+                    rule: rule_no,
+                    what,
+                    expected,
+                    found,
+                }));
             }
-            inputs.push(InputC {
-                lo: v.range[0],
-                hi: v.range[1],
-                first,
-                count: v.terms.len(),
-            });
         }
-
-        // Rules: antecedents.
-        let mut rules = Vec::with_capacity(system.rules.len());
-        let mut antes = Vec::new();
-        for (r, rule) in system.rules.iter().enumerate() {
-            let rule_no = r + 1;
-            if rule.antecedents.len() != n_in {
-                return Err(FuzzyError::RuleArity {
+        if !(rule.weight.is_finite() && (0.0..=1.0).contains(&rule.weight)) {
+            return Err(at(FuzzyError::RuleWeight {
+                rule: rule_no,
+                weight: rule.weight,
+            }));
+        }
+        let start = antes.len();
+        for (i, &a) in rule.antecedents.iter().enumerate() {
+            if a == 0 {
+                // Don't care: the identity of AND (1) and of OR (0), so it can be left out.
+                continue;
+            }
+            let inp = &inputs[i];
+            let idx = a.unsigned_abs() as usize;
+            if idx > inp.count {
+                return Err(at(FuzzyError::RuleTermIndex {
                     rule: rule_no,
                     what: "input",
-                    expected: n_in,
-                    found: rule.antecedents.len(),
-                });
+                    variable: system.inputs[i].name.clone(),
+                    index: a,
+                    num_terms: inp.count,
+                }));
             }
-            if rule.consequents.len() != n_out {
-                return Err(FuzzyError::RuleArity {
-                    rule: rule_no,
-                    what: "output",
-                    expected: n_out,
-                    found: rule.consequents.len(),
-                });
-            }
-            if !(rule.weight.is_finite() && (0.0..=1.0).contains(&rule.weight)) {
-                return Err(FuzzyError::RuleWeight {
-                    rule: rule_no,
-                    weight: rule.weight,
-                });
-            }
-            let start = antes.len();
-            for (i, &a) in rule.antecedents.iter().enumerate() {
-                if a == 0 {
-                    // Don't care: the identity of AND (1) and of OR (0), so it can be left out.
-                    continue;
-                }
-                let inp = &inputs[i];
-                let idx = a.unsigned_abs() as usize;
-                if idx > inp.count {
-                    return Err(FuzzyError::RuleTermIndex {
-                        rule: rule_no,
-                        what: "input",
-                        variable: system.inputs[i].name.clone(),
-                        index: a,
-                        num_terms: inp.count,
-                    });
-                }
-                antes.push(Ante {
-                    mu: inp.first + idx - 1,
-                    negate: a < 0,
-                });
-            }
-            if antes.len() == start {
-                return Err(FuzzyError::RuleWithoutPremise { rule: rule_no });
-            }
-            rules.push(RuleC {
-                start,
-                end: antes.len(),
-                weight: rule.weight,
-                or: rule.connection == Connection::Or,
+            antes.push(Ante {
+                mu: inp.first + idx - 1,
+                negate: a < 0,
             });
         }
+        if antes.len() == start {
+            return Err(at(FuzzyError::RuleWithoutPremise { rule: rule_no }));
+        }
+        rules.push(RuleC {
+            start,
+            end: antes.len(),
+            weight: rule.weight,
+            or: rule.connection == Connection::Or,
+        });
+    }
+    Ok((rules, antes))
+}
 
-        // Index AND rules by the terms of their first antecedents, so that rules with a zero
-        // premise (most of a grid rule base) are skipped without being looked at: by the pair of
-        // input-0 and input-1 terms when both are set and not negated, else by the input-0 term.
+impl RuleIndex {
+    /// Index AND rules by the pair of input-0 and input-1 terms when both are set and not
+    /// negated (and the dense pair table stays small), else by the input-0 term.
+    fn new(system: &FuzzySystem, inputs: &[InputC]) -> Self {
         let n0 = inputs[0].count;
         let n1 = inputs.get(1).map_or(0, |i| i.count);
+        // A dense table of term pairs is only worth its memory next to the rules it indexes;
+        // its size comes from the file, so it is checked, not trusted.
+        let limit = system
+            .rules
+            .len()
+            .saturating_mul(16)
+            .clamp(4096, MAX_TABLE_ENTRIES);
+        let pair_n1 = match n0.checked_mul(n1) {
+            Some(cells) if cells <= limit => n1,
+            _ => 0,
+        };
         let mut by_term: Vec<Vec<usize>> = vec![Vec::new(); n0];
-        let mut by_pair: Vec<Vec<usize>> = vec![Vec::new(); n0 * n1];
+        let mut by_pair: Vec<Vec<usize>> = vec![Vec::new(); n0 * pair_n1];
         let mut always = Vec::new();
         for (r, rule) in system.rules.iter().enumerate() {
             let a = rule.antecedents[0];
             let b = rule.antecedents.get(1).copied().unwrap_or(0);
-            match (rule.connection == Connection::And, a > 0, b > 0) {
-                (true, true, true) => by_pair[(a as usize - 1) * n1 + b as usize - 1].push(r),
+            match (
+                rule.connection == Connection::And,
+                a > 0,
+                b > 0 && pair_n1 > 0,
+            ) {
+                (true, true, true) => by_pair[(a as usize - 1) * pair_n1 + b as usize - 1].push(r),
                 (true, true, false) => by_term[a as usize - 1].push(r),
                 _ => always.push(r),
             }
@@ -398,123 +559,208 @@ impl Engine {
         };
         let (pivot, pivot_start) = flatten(&by_term);
         let (pairs, pairs_start) = flatten(&by_pair);
-        // Only sum and probor aggregation and Sugeno sums depend on the order rules are taken in.
-        let ordered = system.system_type == SystemType::Sugeno || agg != AggregationMethod::Max;
+        RuleIndex {
+            pivot,
+            pivot_start,
+            pairs,
+            pairs_start,
+            pair_n1,
+            always,
+        }
+    }
+}
 
-        // Outputs.
-        let gl = GaussLegendre::new(defuzz::GL_POINTS);
+/// Output `k` of a Sugeno system: its functions and each rule's consequent.
+fn sugeno_output(system: &FuzzySystem, k: usize) -> Result<OutKind, FuzzyError> {
+    let v = &system.outputs[k];
+    let n_in = system.inputs.len();
+    let terms = v
+        .terms
+        .iter()
+        .enumerate()
+        .map(|(t, term)| {
+            SugenoOutput::from_matlab(&term.mf_type, &term.params, n_in, &v.name, &term.name)
+                .map_err(|e| e.at(system.line_of(Place::Term(Side::Output, k, t))))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut cons = Vec::with_capacity(system.rules.len());
+    for (r, rule) in system.rules.iter().enumerate() {
+        let c = rule.consequents[k];
+        let at = |e: FuzzyError| e.at(system.line_of(Place::Rule(r)));
+        if c < 0 {
+            return Err(at(FuzzyError::NegatedSugenoConsequent {
+                rule: r + 1,
+                output: v.name.clone(),
+            }));
+        }
+        cons.push(consequent_index(system, k, r, c).map_err(at)?);
+    }
+    Ok(OutKind::Sugeno { terms, cons })
+}
+
+/// |c|, checked against the number of terms of output `k` (for rule `r`'s message).
+fn consequent_index(system: &FuzzySystem, k: usize, r: usize, c: i32) -> Result<usize, FuzzyError> {
+    let v = &system.outputs[k];
+    let idx = c.unsigned_abs() as usize;
+    if idx > v.terms.len() {
+        return Err(FuzzyError::RuleTermIndex {
+            rule: r + 1,
+            what: "output",
+            variable: v.name.clone(),
+            index: c,
+            num_terms: v.terms.len(),
+        });
+    }
+    Ok(idx)
+}
+
+/// Output `k` of a Mamdani system: its terms on the axis multiplied by `scale`, one
+/// pseudo-term per (term, negated?) pair some rule uses, and the defuzzification strategy.
+fn mamdani_output(
+    system: &FuzzySystem,
+    k: usize,
+    scale: f64,
+    options: &EngineOptions,
+    m: &Methods,
+    shape: &mut Shape,
+) -> Result<OutKind, FuzzyError> {
+    let v = &system.outputs[k];
+    let mfs = v
+        .terms
+        .iter()
+        .enumerate()
+        .map(|(t, term)| {
+            MembershipFunction::from_matlab(&term.mf_type, &term.params, &v.name, &term.name)
+                .and_then(|mf| on_axis(mf, scale, &v.name, &term.name, v.range))
+                .map_err(|e| e.at(system.line_of(Place::Term(Side::Output, k, t))))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut slot: Vec<Option<usize>> = vec![None; 2 * mfs.len()];
+    let mut pseudo = Vec::new();
+    let mut cons = Vec::new();
+    let mut by_rule = vec![0; system.rules.len()];
+    for (r, rule) in system.rules.iter().enumerate() {
+        let c = rule.consequents[k];
+        if c == 0 {
+            continue;
+        }
+        let idx = consequent_index(system, k, r, c)
+            .map_err(|e| e.at(system.line_of(Place::Rule(r))))?
+            - 1;
+        let key = 2 * idx + usize::from(c < 0);
+        let p = *slot[key].get_or_insert_with(|| {
+            pseudo.push(Pseudo {
+                mf: mfs[idx],
+                negate: c < 0,
+            });
+            pseudo.len() - 1
+        });
+        cons.push((r, p));
+        by_rule[r] = p + 1;
+    }
+    let (lo, hi) = (v.range[0] * scale, v.range[1] * scale);
+    let methods = (m.imp, m.agg, m.defuzz);
+    let strategy =
+        Strategy::build(&pseudo, lo, hi, options.resolution, methods).map_err(|what| {
+            too_large(what, &v.name).at(system.line_of(Place::Section(Side::Output, k)))
+        })?;
+    let contrib = if m.agg == AggregationMethod::Max {
+        pseudo.len()
+    } else {
+        cons.len()
+    };
+    let splits = strategy
+        .splits(contrib)
+        .filter(|&s| s <= defuzz::MAX_SPLITS);
+    let Some(splits) = splits else {
+        let what = format!(
+            "output '{}': adaptive quadrature of {contrib} contributions",
+            v.name
+        );
+        return Err(FuzzyError::TooLarge {
+            what,
+            needed: strategy.splits(contrib),
+            limit: defuzz::MAX_SPLITS,
+            hint: "; use --resolution matlab:N or midpoint:N",
+        }
+        .at(system.line_of(Place::Section(Side::Output, k))));
+    };
+    shape.pseudo = shape.pseudo.max(pseudo.len());
+    shape.contrib = shape.contrib.max(contrib);
+    shape.samples = shape.samples.max(strategy.samples());
+    shape.row = shape.row.max(strategy.row());
+    shape.splits = shape.splits.max(splits);
+    shape.quad |= strategy.is_quadrature();
+    Ok(OutKind::Mamdani {
+        pseudo,
+        cons,
+        by_rule,
+        strategy,
+    })
+}
+
+fn too_large(what: defuzz::TooLarge, output: &str) -> FuzzyError {
+    FuzzyError::TooLarge {
+        what: format!("output '{}': {}", crate::error::snip(output), what.what),
+        needed: what.needed,
+        limit: MAX_TABLE_ENTRIES,
+        hint: "; use --resolution matlab:N or midpoint:N",
+    }
+}
+
+impl Engine {
+    /// Validate `system` and compile it. Checks variable counts, names, ranges, membership
+    /// function types, parameter counts and constraints, rule arity, term indices, weights,
+    /// method names and their fit with the system type, and the options. Errors about a
+    /// system read from a .fis text name the line of the offending entry.
+    pub fn new(system: &FuzzySystem, options: EngineOptions) -> Result<Engine, FuzzyError> {
+        check_variables(system)?;
+        let m = Methods::of(system)?;
+        check_options(&options, system.outputs.len())?;
+        let (inputs, input_mfs) = compile_inputs(system)?;
+        let (rules, antes) = compile_rules(system, &inputs)?;
+        let index = RuleIndex::new(system, &inputs);
+        // Only sum and probor aggregation and Sugeno sums depend on the order rules are taken in.
+        let ordered = system.system_type == SystemType::Sugeno || m.agg != AggregationMethod::Max;
+
         let mut shape = Shape {
-            inputs: n_in,
+            inputs: system.inputs.len(),
             mu: input_mfs.len(),
             rules: system.rules.len(),
             ..Shape::default()
         };
-        let mut outputs = Vec::with_capacity(n_out);
+        let mut outputs = Vec::with_capacity(system.outputs.len());
         for (k, v) in system.outputs.iter().enumerate() {
-            let (lo, hi) = (v.range[0], v.range[1]);
             let default = options
                 .output_defaults
                 .get(k)
                 .copied()
                 .flatten()
-                .unwrap_or((lo + hi) / 2.0);
-            let check_index = |r: usize, c: i32| -> Result<usize, FuzzyError> {
-                let idx = c.unsigned_abs() as usize;
-                if idx > v.terms.len() {
-                    return Err(FuzzyError::RuleTermIndex {
-                        rule: r + 1,
-                        what: "output",
-                        variable: v.name.clone(),
-                        index: c,
-                        num_terms: v.terms.len(),
-                    });
-                }
-                Ok(idx)
-            };
-            let kind = match system.system_type {
-                SystemType::Sugeno => {
-                    let terms = v
-                        .terms
-                        .iter()
-                        .map(|t| {
-                            SugenoOutput::from_matlab(&t.mf_type, &t.params, n_in, &v.name, &t.name)
-                        })
-                        .collect::<Result<Vec<_>, _>>()?;
-                    let mut cons = Vec::with_capacity(system.rules.len());
-                    for (r, rule) in system.rules.iter().enumerate() {
-                        let c = rule.consequents[k];
-                        if c < 0 {
-                            return Err(FuzzyError::NegatedSugenoConsequent {
-                                rule: r + 1,
-                                output: v.name.clone(),
-                            });
-                        }
-                        cons.push(check_index(r, c)?);
-                    }
-                    OutKind::Sugeno { terms, cons }
-                }
+                .unwrap_or(v.range[0].midpoint(v.range[1]));
+            let (scale, kind) = match system.system_type {
+                SystemType::Sugeno => (1.0, sugeno_output(system, k)?),
                 SystemType::Mamdani => {
-                    let mfs = v
-                        .terms
-                        .iter()
-                        .map(|t| {
-                            MembershipFunction::from_matlab(&t.mf_type, &t.params, &v.name, &t.name)
-                        })
-                        .collect::<Result<Vec<_>, _>>()?;
-                    // One pseudo-term per (term, negated?) pair that some rule uses.
-                    let mut slot: Vec<Option<usize>> = vec![None; 2 * mfs.len()];
-                    let mut pseudo = Vec::new();
-                    let mut cons = Vec::new();
-                    let mut by_rule = vec![0; system.rules.len()];
-                    for (r, rule) in system.rules.iter().enumerate() {
-                        let c = rule.consequents[k];
-                        if c == 0 {
-                            continue;
-                        }
-                        let idx = check_index(r, c)? - 1;
-                        let key = 2 * idx + usize::from(c < 0);
-                        let p = *slot[key].get_or_insert_with(|| {
-                            pseudo.push(Pseudo {
-                                mf: mfs[idx],
-                                negate: c < 0,
-                            });
-                            pseudo.len() - 1
-                        });
-                        cons.push((r, p));
-                        by_rule[r] = p + 1;
-                    }
-                    let strategy =
-                        Strategy::build(&pseudo, lo, hi, options.resolution, (imp, agg, defuzz));
-                    let contrib = if agg == AggregationMethod::Max {
-                        pseudo.len()
-                    } else {
-                        cons.len()
-                    };
-                    shape.pseudo = shape.pseudo.max(pseudo.len());
-                    shape.contrib = shape.contrib.max(contrib);
-                    shape.samples = shape.samples.max(strategy.samples());
-                    shape.splits = shape.splits.max(strategy.splits(contrib));
-                    shape.quad |= strategy.is_quadrature();
-                    OutKind::Mamdani {
-                        pseudo,
-                        cons,
-                        by_rule,
-                        strategy,
-                    }
+                    let scale = frame(v.range, true);
+                    (
+                        scale,
+                        mamdani_output(system, k, scale, &options, &m, &mut shape)?,
+                    )
                 }
             };
             outputs.push(OutputC {
-                lo,
-                hi,
+                lo: v.range[0] * scale,
+                hi: v.range[1] * scale,
                 default,
+                scale,
+                unscale: 1.0 / scale,
                 kind,
             });
         }
 
         let grid2 = system.system_type == SystemType::Mamdani
-            && n_in == 2
-            && and_m == AndMethod::Min
-            && pairs.len() == system.rules.len()
+            && system.inputs.len() == 2
+            && m.and_m == AndMethod::Min
+            && index.pairs.len() == system.rules.len()
             && outputs.iter().all(|o: &OutputC| {
                 matches!(
                     &o.kind,
@@ -524,36 +770,29 @@ impl Engine {
                     }
                 )
             });
+        let input_support = input_mfs
+            .iter()
+            .map(|m| {
+                m.zero_outside()
+                    .unwrap_or((f64::NEG_INFINITY, f64::INFINITY))
+            })
+            .collect();
         Ok(Engine {
             data: Arc::new(Data {
                 system: system.clone(),
                 options,
                 system_type: system.system_type,
-                and_m,
-                or_m,
-                imp,
-                agg,
-                defuzz,
+                m,
                 inputs,
-                input_support: input_mfs
-                    .iter()
-                    .map(|m| {
-                        m.zero_outside()
-                            .unwrap_or((f64::NEG_INFINITY, f64::INFINITY))
-                    })
-                    .collect(),
+                input_support,
                 input_mfs,
                 rules,
                 antes,
-                pivot,
-                pivot_start,
-                pairs,
-                pairs_start,
-                always,
+                index,
                 ordered,
                 grid2,
                 outputs,
-                gl,
+                gl: GaussLegendre::new(defuzz::GL_POINTS),
                 shape,
             }),
         })
@@ -605,6 +844,7 @@ impl Engine {
             levels: vec![0.0; s.pseudo],
             contrib: Vec::with_capacity(s.contrib),
             agg: vec![0.0; s.samples],
+            row: vec![0.0; s.row],
             splits: Vec::with_capacity(s.splits),
             lines: Vec::with_capacity(s.contrib),
             quad: defuzz::QuadBuffers::new(s.quad, s.splits),
@@ -640,7 +880,47 @@ impl Engine {
             return Err(FuzzyError::WorkspaceMismatch);
         }
         let mut ev = Evaluation::default();
+        self.fuzzify(inputs, ws, &mut ev)?;
 
+        // Firing strengths, combining the inputs in order as evalfis does (rounding included).
+        ws.fired.clear();
+        ws.firing.fill(0.0);
+        if d.grid2 {
+            self.fire_grid2(ws);
+        } else {
+            self.fire_candidates(ws);
+        }
+
+        match d.system_type {
+            SystemType::Sugeno => self.sugeno(outputs, ws, &mut ev),
+            SystemType::Mamdani => {
+                for k in 0..d.outputs.len() {
+                    outputs[k] = self.mamdani(k, ws, &mut ev);
+                }
+            }
+        }
+
+        for (k, y) in outputs.iter().enumerate() {
+            if !y.is_finite() {
+                return Err(FuzzyError::NonFiniteOutput {
+                    index: k,
+                    name: d.system.outputs[k].name.clone(),
+                    value: *y,
+                });
+            }
+        }
+        Ok(ev)
+    }
+
+    /// Apply the out-of-range policy to each input (into `ws.x`) and evaluate its terms
+    /// (into `ws.mu`).
+    fn fuzzify(
+        &self,
+        inputs: &[f64],
+        ws: &mut Workspace,
+        ev: &mut Evaluation,
+    ) -> Result<(), FuzzyError> {
+        let d = &*self.data;
         for (i, inp) in d.inputs.iter().enumerate() {
             let mut x = inputs[i];
             if !x.is_finite() {
@@ -663,6 +943,8 @@ impl Engine {
                 }
             }
             ws.x[i] = x;
+            // Exact (a power of two, at most 1), so the terms see the same number rescaled.
+            let x = x * inp.scale;
             let terms = inp.first..inp.first + inp.count;
             for ((mu, mf), &(lo, hi)) in ws.mu[terms.clone()]
                 .iter_mut()
@@ -672,47 +954,52 @@ impl Engine {
                 *mu = if x >= lo && x <= hi { mf.eval(x) } else { 0.0 };
             }
         }
+        Ok(())
+    }
 
-        // Firing strengths, combining the inputs in order as evalfis does (rounding included).
-        ws.fired.clear();
-        ws.firing.fill(0.0);
-        if d.grid2 {
-            let (i0, i1) = (&d.inputs[0], &d.inputs[1]);
-            let (mu0, mu1) = ws.mu.split_at(i1.first);
-            let (mu0, mu1) = (&mu0[i0.first..i0.first + i0.count], &mu1[..i1.count]);
-            for (t, &m0) in mu0.iter().enumerate().filter(|(_, m)| **m > 0.0) {
-                for (u, &m1) in mu1.iter().enumerate().filter(|(_, m)| **m > 0.0) {
-                    let k = t * i1.count + u;
-                    let both = m0.min(m1);
-                    for &r in &d.pairs[d.pairs_start[k]..d.pairs_start[k + 1]] {
-                        let w = d.rules[r].weight * both;
-                        ws.firing[r] = w;
-                        if w > 0.0 {
-                            ws.fired.push(r);
-                        }
+    /// Firing strengths on the two-input grid (see `Data::grid2`): every rule is in the pair
+    /// table, and only the pairs of active terms are visited.
+    fn fire_grid2(&self, ws: &mut Workspace) {
+        let d = &*self.data;
+        let ix = &d.index;
+        let (i0, i1) = (&d.inputs[0], &d.inputs[1]);
+        let (mu0, mu1) = ws.mu.split_at(i1.first);
+        let (mu0, mu1) = (&mu0[i0.first..i0.first + i0.count], &mu1[..i1.count]);
+        for (t, &m0) in mu0.iter().enumerate().filter(|(_, m)| **m > 0.0) {
+            for (u, &m1) in mu1.iter().enumerate().filter(|(_, m)| **m > 0.0) {
+                let k = t * i1.count + u;
+                let both = m0.min(m1);
+                for &r in &ix.pairs[ix.pairs_start[k]..ix.pairs_start[k + 1]] {
+                    let w = d.rules[r].weight * both;
+                    ws.firing[r] = w;
+                    if w > 0.0 {
+                        ws.fired.push(r);
                     }
                 }
             }
-            for (k, y) in outputs.iter_mut().enumerate() {
-                *y = self.mamdani(k, ws, &mut ev);
-            }
-            return Ok(ev);
         }
+    }
+
+    /// Firing strengths of the rules that may fire (those not ruled out by the index), taken
+    /// in rule order when the order fixes the rounding of sums.
+    fn fire_candidates(&self, ws: &mut Workspace) {
+        let d = &*self.data;
+        let ix = &d.index;
         ws.candidates.clear();
-        ws.candidates.extend_from_slice(&d.always);
+        ws.candidates.extend_from_slice(&ix.always);
         let inp0 = &d.inputs[0];
-        let n1 = d.inputs.get(1).map_or(0, |i| i.count);
+        let n1 = ix.pair_n1;
         for t in 0..inp0.count {
             if ws.mu[inp0.first + t] > 0.0 {
                 ws.candidates
-                    .extend_from_slice(&d.pivot[d.pivot_start[t]..d.pivot_start[t + 1]]);
+                    .extend_from_slice(&ix.pivot[ix.pivot_start[t]..ix.pivot_start[t + 1]]);
                 if n1 > 0 {
                     let first1 = d.inputs[1].first;
                     for u in 0..n1 {
                         if ws.mu[first1 + u] > 0.0 {
                             let k = t * n1 + u;
                             ws.candidates.extend_from_slice(
-                                &d.pairs[d.pairs_start[k]..d.pairs_start[k + 1]],
+                                &ix.pairs[ix.pairs_start[k]..ix.pairs_start[k + 1]],
                             );
                         }
                     }
@@ -720,14 +1007,10 @@ impl Engine {
             }
         }
         if d.ordered {
-            // Keep rule order (it fixes the rounding of sums); usually nearly sorted.
-            for a in 1..ws.candidates.len() {
-                let mut b = a;
-                while b > 0 && ws.candidates[b - 1] > ws.candidates[b] {
-                    ws.candidates.swap(b - 1, b);
-                    b -= 1;
-                }
-            }
+            // Rule order fixes the rounding of sums. The candidates are distinct rule indices
+            // (each rule is in exactly one list, each list taken at most once), so sorting
+            // them gives the one increasing order; in place, O(n log n), no allocation.
+            ws.candidates.sort_unstable();
         }
         for &r in &ws.candidates {
             let rule = &d.rules[r];
@@ -740,12 +1023,12 @@ impl Engine {
             for a in &antes[1..] {
                 let v = value(a);
                 acc = if rule.or {
-                    match d.or_m {
+                    match d.m.or_m {
                         OrMethod::Max => acc.max(v),
                         OrMethod::ProbOr => acc + v - acc * v,
                     }
                 } else {
-                    match d.and_m {
+                    match d.m.and_m {
                         AndMethod::Min => acc.min(v),
                         AndMethod::Prod => acc * v,
                     }
@@ -760,26 +1043,6 @@ impl Engine {
                 ws.fired.push(r);
             }
         }
-
-        match d.system_type {
-            SystemType::Sugeno => self.sugeno(outputs, ws, &mut ev),
-            SystemType::Mamdani => {
-                for k in 0..d.outputs.len() {
-                    outputs[k] = self.mamdani(k, ws, &mut ev);
-                }
-            }
-        }
-
-        for (k, y) in outputs.iter().enumerate() {
-            if !y.is_finite() {
-                return Err(FuzzyError::NonFiniteOutput {
-                    index: k,
-                    name: d.system.outputs[k].name.clone(),
-                    value: *y,
-                });
-            }
-        }
-        Ok(ev)
     }
 
     /// Convenience for one-off use: allocates a workspace and the output vector.
@@ -812,7 +1075,7 @@ impl Engine {
                     num += ws.firing[r] * terms[c - 1].eval(&ws.x);
                 }
             }
-            outputs[k] = match d.defuzz {
+            outputs[k] = match d.m.defuzz {
                 Defuzzifier::WeightedSum => num,
                 _ => num / total_w,
             };
@@ -832,7 +1095,7 @@ impl Engine {
             unreachable!("Mamdani system with Sugeno output")
         };
         ws.contrib.clear();
-        if d.agg == AggregationMethod::Max {
+        if d.m.agg == AggregationMethod::Max {
             // max_j imp(w_j, mu) = imp(max_j w_j, mu): one level per term (exact, since both
             // implications are monotone in w and rounding is monotone).
             let levels = &mut ws.levels[..pseudo.len()];
@@ -852,7 +1115,7 @@ impl Engine {
                     return o.default;
                 }
                 return match defuzz::chain_centroid(traps, order, levels) {
-                    Some(y) => y.clamp(o.lo, o.hi),
+                    Some(y) => y.clamp(o.lo, o.hi) * o.unscale,
                     None => {
                         ev.empty_output_set.insert(k);
                         o.default
@@ -880,13 +1143,14 @@ impl Engine {
             pseudo,
             lo: o.lo,
             hi: o.hi,
-            imp: d.imp,
-            agg: d.agg,
-            defuzz: d.defuzz,
+            imp: d.m.imp,
+            agg: d.m.agg,
+            defuzz: d.m.defuzz,
             gl: &d.gl,
         };
         match strategy.defuzzify(&ctx, ws) {
-            Some(y) => y,
+            // Back from the rescaled axis: exact, and inside the range as y was in [lo, hi].
+            Some(y) => y * o.unscale,
             None => {
                 ev.empty_output_set.insert(k);
                 o.default
@@ -898,17 +1162,19 @@ impl Engine {
     /// [`Engine::evaluate`] call on `ws` (used for plots and tests). Allocation-free.
     pub fn aggregate_at(&self, k: usize, y: f64, ws: &Workspace) -> f64 {
         let d = &*self.data;
-        let OutKind::Mamdani { pseudo, cons, .. } = &d.outputs[k].kind else {
+        let o = &d.outputs[k];
+        let OutKind::Mamdani { pseudo, cons, .. } = &o.kind else {
             return 0.0;
         };
+        let y = (y * o.scale).clamp(f64::MIN, f64::MAX);
         let mut acc = 0.0;
         for &(r, p) in cons {
             let w = ws.firing[r];
             if w <= 0.0 {
                 continue;
             }
-            let v = defuzz::implication(d.imp, w, pseudo[p].eval(y));
-            acc = defuzz::aggregate(d.agg, acc, v);
+            let v = defuzz::implication(d.m.imp, w, pseudo[p].eval(y));
+            acc = defuzz::aggregate(d.m.agg, acc, v);
         }
         acc
     }

@@ -5,29 +5,38 @@
 //! plus comments starting with `%` or `#` (outside quotes), names in single or double quotes
 //! or unquoted, and rule lines with or without the comma between antecedents and consequents.
 //! Unknown keys are ignored. Everything else is an error naming the line and what was expected.
+//!
+//! Counts in the file (`NumInputs=`, `NumMFs=`, `NumRules=`, ...) are checked against the
+//! entries actually there and never used to reserve memory, so a count of 10¹⁸ is an error
+//! about a missing entry, not an allocation.
 
 use std::collections::BTreeMap;
 
 use crate::FuzzyError;
+use crate::error::snip;
 use crate::system::{
-    Connection, FuzzySystem, InputVariable, OutputVariable, Rule, SystemType, Term,
+    Connection, FuzzySystem, InputVariable, OutputVariable, Rule, SourceLines, SystemLines,
+    SystemType, Term, VariableLines,
 };
 
+/// A parse error whose `found` is a piece of the input: quoted (with `"` and `\` escaped) and
+/// cut to 60 characters, or "nothing" when empty.
 fn err(line: usize, expected: impl Into<String>, found: impl AsRef<str>) -> FuzzyError {
     let found = found.as_ref();
     let found = if found.is_empty() {
         "nothing".to_string()
     } else {
-        let mut s: String = found.chars().take(60).collect();
-        if found.chars().count() > 60 {
-            s.push('…');
-        }
-        format!("'{s}'")
+        format!("{:?}", snip(found))
     };
+    said(line, expected, found)
+}
+
+/// A parse error whose `found` says in words what is there (not a quote of the input).
+fn said(line: usize, expected: impl Into<String>, found: impl Into<String>) -> FuzzyError {
     FuzzyError::Parse {
         line,
         expected: expected.into(),
-        found,
+        found: found.into(),
     }
 }
 
@@ -55,8 +64,9 @@ struct Section<'a> {
     body: Vec<(usize, &'a str)>,
 }
 
-/// Parse the text of a .fis file.
-pub fn parse_fis(text: &str) -> Result<FuzzySystem, FuzzyError> {
+/// The sections of a text, each with its non-blank lines (comments removed), and the line
+/// after the last one.
+fn sections(text: &str) -> Result<(Vec<Section<'_>>, usize), FuzzyError> {
     let mut sections: Vec<Section<'_>> = Vec::new();
     let mut last_line = 0;
     for (i, raw) in text.lines().enumerate() {
@@ -82,70 +92,100 @@ pub fn parse_fis(text: &str) -> Result<FuzzySystem, FuzzyError> {
             }
         }
     }
-    let end_line = last_line + 1;
-
-    let mut system: Option<(usize, KeyValues<'_>)> = None;
-    let mut inputs: BTreeMap<usize, &Section<'_>> = BTreeMap::new();
-    let mut outputs: BTreeMap<usize, &Section<'_>> = BTreeMap::new();
-    let mut rules: Option<&Section<'_>> = None;
-    for s in &sections {
-        let numbered = |prefix: &str| -> Option<Result<usize, FuzzyError>> {
-            let rest = s.name.strip_prefix(prefix)?;
-            Some(match rest.parse::<usize>() {
-                Ok(n) if n >= 1 => Ok(n),
-                _ => Err(err(
-                    s.line,
-                    format!("a numbered section like [{prefix}1]"),
-                    format!("[{}]", s.name),
-                )),
-            })
-        };
-        if s.name == "System" {
-            if system.is_some() {
-                return Err(err(
-                    s.line,
-                    "a single [System] section",
-                    "a second [System]",
-                ));
-            }
-            system = Some((s.line, key_values(s)?));
-        } else if s.name == "Rules" {
-            if rules.is_some() {
-                return Err(err(s.line, "a single [Rules] section", "a second [Rules]"));
-            }
-            rules = Some(s);
-        } else if let Some(n) = numbered("Input") {
-            let n = n?;
-            if inputs.insert(n, s).is_some() {
-                return Err(err(
-                    s.line,
-                    format!("one [Input{n}] section"),
-                    "a second one",
-                ));
-            }
-        } else if let Some(n) = numbered("Output") {
-            let n = n?;
-            if outputs.insert(n, s).is_some() {
-                return Err(err(
-                    s.line,
-                    format!("one [Output{n}] section"),
-                    "a second one",
-                ));
-            }
-        } else {
-            return Err(err(
-                s.line,
-                "[System], [InputN], [OutputN] or [Rules]",
-                format!("[{}]", s.name),
-            ));
-        }
+    if sections.is_empty() {
+        return Err(FuzzyError::EmptyFile);
     }
+    Ok((sections, last_line + 1))
+}
 
-    let (sys_line, sys) = system.ok_or_else(|| err(1, "a [System] section", "none in the file"))?;
+/// The sections by role.
+#[derive(Default)]
+struct Layout<'s, 'a> {
+    system: Option<(usize, KeyValues<'a>)>,
+    inputs: BTreeMap<usize, &'s Section<'a>>,
+    outputs: BTreeMap<usize, &'s Section<'a>>,
+    rules: Option<&'s Section<'a>>,
+}
+
+impl<'s, 'a> Layout<'s, 'a> {
+    fn of(sections: &'s [Section<'a>]) -> Result<Self, FuzzyError> {
+        let mut layout = Layout::default();
+        for s in sections {
+            let numbered = |prefix: &str| -> Option<Result<usize, FuzzyError>> {
+                let rest = s.name.strip_prefix(prefix)?;
+                Some(match rest.parse::<usize>() {
+                    Ok(n) if n >= 1 => Ok(n),
+                    _ => Err(err(
+                        s.line,
+                        format!("a numbered section like [{prefix}1]"),
+                        format!("[{}]", s.name),
+                    )),
+                })
+            };
+            if s.name == "System" {
+                if layout.system.is_some() {
+                    return Err(said(
+                        s.line,
+                        "a single [System] section",
+                        "a second [System]",
+                    ));
+                }
+                layout.system = Some((s.line, key_values(s)?));
+            } else if s.name == "Rules" {
+                if layout.rules.is_some() {
+                    return Err(said(s.line, "a single [Rules] section", "a second [Rules]"));
+                }
+                layout.rules = Some(s);
+            } else if let Some(n) = numbered("Input") {
+                let n = n?;
+                if layout.inputs.insert(n, s).is_some() {
+                    return Err(said(
+                        s.line,
+                        format!("one [Input{n}] section"),
+                        "a second one",
+                    ));
+                }
+            } else if let Some(n) = numbered("Output") {
+                let n = n?;
+                if layout.outputs.insert(n, s).is_some() {
+                    return Err(said(
+                        s.line,
+                        format!("one [Output{n}] section"),
+                        "a second one",
+                    ));
+                }
+            } else {
+                return Err(err(
+                    s.line,
+                    "[System], [InputN], [OutputN] or [Rules]",
+                    format!("[{}]", s.name),
+                ));
+            }
+        }
+        Ok(layout)
+    }
+}
+
+/// What the `[System]` section says.
+struct Header {
+    line: usize,
+    name: String,
+    system_type: SystemType,
+    version: Option<String>,
+    /// (line, count) of NumInputs, NumOutputs and NumRules.
+    num_inputs: (usize, usize),
+    num_outputs: (usize, usize),
+    num_rules: (usize, usize),
+    /// AND, OR, implication, aggregation and defuzzification method names.
+    methods: [String; 5],
+    keys: SystemLines,
+}
+
+fn header(line: usize, sys: &KeyValues<'_>) -> Result<Header, FuzzyError> {
     let get = |key: &str| -> Result<(usize, &str), FuzzyError> {
         sys.get(key)
             .copied()
-            .ok_or_else(|| err(sys_line, format!("a {key}= entry in [System]"), "none"))
+            .ok_or_else(|| said(line, format!("a {key}= entry in [System]"), "none"))
     };
     let name = parse_string(get("Name")?)?;
     let (type_line, type_raw) = get("Type")?;
@@ -158,73 +198,88 @@ pub fn parse_fis(text: &str) -> Result<FuzzySystem, FuzzyError> {
         other => return Err(err(type_line, "Type='mamdani' or Type='sugeno'", other)),
     };
     let version = sys.get("Version").map(|&(_, v)| unquote(v).to_string());
-    let num_inputs = parse_count(get("NumInputs")?)?;
-    let num_outputs = parse_count(get("NumOutputs")?)?;
-    let (num_rules_line, num_rules_raw) = get("NumRules")?;
-    let num_rules = parse_count((num_rules_line, num_rules_raw))?;
-    let and_method = parse_string(get("AndMethod")?)?;
-    let or_method = parse_string(get("OrMethod")?)?;
-    let implication_method = parse_string(get("ImpMethod")?)?;
-    let aggregation_method = parse_string(get("AggMethod")?)?;
-    let defuzz_method = parse_string(get("DefuzzMethod")?)?;
-
-    let variables =
-        |map: &BTreeMap<usize, &Section<'_>>, what: &str, count: usize, count_key: &str| {
-            let mut vars = Vec::with_capacity(count);
-            for n in 1..=count {
-                let s = map.get(&n).ok_or_else(|| {
-                    err(
-                        sys_line,
-                        format!("a [{what}{n}] section ({count_key}={count})"),
-                        "none",
-                    )
-                })?;
-                vars.push(variable(s)?);
-            }
-            if let Some((&n, s)) = map.iter().find(|(n, _)| **n > count) {
-                return Err(err(
-                    s.line,
-                    format!("at most {count} [{what}N] sections ({count_key}={count})"),
-                    format!("[{what}{n}]"),
-                ));
-            }
-            Ok::<_, FuzzyError>(vars)
-        };
-    let inputs: Vec<InputVariable> = variables(&inputs, "Input", num_inputs, "NumInputs")?
-        .into_iter()
-        .map(|(name, range, terms)| InputVariable { name, range, terms })
-        .collect();
-    let outputs: Vec<OutputVariable> = variables(&outputs, "Output", num_outputs, "NumOutputs")?
-        .into_iter()
-        .map(|(name, range, terms)| OutputVariable { name, range, terms })
-        .collect();
-
-    let mut rule_list = Vec::with_capacity(num_rules);
-    if let Some(s) = rules {
-        for &(line, text) in &s.body {
-            if rule_list.len() == num_rules {
-                return Err(err(
-                    line,
-                    format!("no more rules (NumRules={num_rules} on line {num_rules_line})"),
-                    text,
-                ));
-            }
-            rule_list.push(parse_rule(line, text, num_inputs, num_outputs)?);
-        }
+    let count = |key: &str| -> Result<(usize, usize), FuzzyError> {
+        let (l, v) = get(key)?;
+        Ok((l, parse_count((l, v))?))
+    };
+    let (num_inputs, num_outputs, num_rules) = (
+        count("NumInputs")?,
+        count("NumOutputs")?,
+        count("NumRules")?,
+    );
+    let keys = [
+        "AndMethod",
+        "OrMethod",
+        "ImpMethod",
+        "AggMethod",
+        "DefuzzMethod",
+    ];
+    let mut methods: [String; 5] = Default::default();
+    let mut method_lines = [0; 5];
+    for ((key, m), l) in keys.iter().zip(&mut methods).zip(&mut method_lines) {
+        let entry = get(key)?;
+        *l = entry.0;
+        *m = parse_string(entry)?;
     }
-    if rule_list.len() != num_rules {
-        let line = rules.map_or(end_line, |s| s.body.last().map_or(s.line, |b| b.0) + 1);
-        return Err(err(
-            line,
-            format!("{num_rules} rule lines (NumRules={num_rules} on line {num_rules_line})"),
-            format!("{} rules", rule_list.len()),
-        ));
-    }
-
-    Ok(FuzzySystem {
+    let keys = SystemLines {
+        name: sys.get("Name").map(|e| e.0),
+        num_inputs: Some(num_inputs.0),
+        num_outputs: Some(num_outputs.0),
+        and_method: Some(method_lines[0]),
+        or_method: Some(method_lines[1]),
+        implication_method: Some(method_lines[2]),
+        aggregation_method: Some(method_lines[3]),
+        defuzz_method: Some(method_lines[4]),
+    };
+    Ok(Header {
+        line,
         name,
         system_type,
         version,
+        num_inputs,
+        num_outputs,
+        num_rules,
+        methods,
+        keys,
+    })
+}
+
+/// Parse the text of a .fis file.
+pub fn parse_fis(text: &str) -> Result<FuzzySystem, FuzzyError> {
+    let (sections, end_line) = sections(text)?;
+    let layout = Layout::of(&sections)?;
+    let (sys_line, sys) = layout
+        .system
+        .as_ref()
+        .ok_or_else(|| said(1, "a [System] section", "none in the file"))?;
+    let h = header(*sys_line, sys)?;
+    let (inputs, input_lines): (Vec<_>, Vec<_>) =
+        variables(&layout.inputs, "Input", h.num_inputs, "NumInputs", h.line)?
+            .into_iter()
+            .map(|((name, range, terms), lines)| (InputVariable { name, range, terms }, lines))
+            .unzip();
+    let (outputs, output_lines): (Vec<_>, Vec<_>) = variables(
+        &layout.outputs,
+        "Output",
+        h.num_outputs,
+        "NumOutputs",
+        h.line,
+    )?
+    .into_iter()
+    .map(|((name, range, terms), lines)| (OutputVariable { name, range, terms }, lines))
+    .unzip();
+    let (rules, rule_lines) = rules(layout.rules, &h, end_line)?;
+    let [
+        and_method,
+        or_method,
+        implication_method,
+        aggregation_method,
+        defuzz_method,
+    ] = h.methods;
+    Ok(FuzzySystem {
+        name: h.name,
+        system_type: h.system_type,
+        version: h.version,
         and_method,
         or_method,
         implication_method,
@@ -232,8 +287,80 @@ pub fn parse_fis(text: &str) -> Result<FuzzySystem, FuzzyError> {
         defuzz_method,
         inputs,
         outputs,
-        rules: rule_list,
+        rules,
+        source: SourceLines {
+            keys: h.keys,
+            inputs: input_lines,
+            outputs: output_lines,
+            rules: rule_lines,
+        },
     })
+}
+
+/// The `count` variables `[{what}1]`.. of `map`, in order; a missing one is an error at the
+/// `[System]` line, an extra one at its own.
+fn variables(
+    map: &BTreeMap<usize, &Section<'_>>,
+    what: &str,
+    (count_line, count): (usize, usize),
+    count_key: &str,
+    sys_line: usize,
+) -> Result<Vec<(Variable, VariableLines)>, FuzzyError> {
+    if let Some((&n, s)) = map.iter().find(|(n, _)| **n > count) {
+        return Err(said(
+            s.line,
+            format!(
+                "at most {count} [{what}N] sections ({count_key}={count} on line {count_line})"
+            ),
+            format!("[{what}{n}]"),
+        ));
+    }
+    // Every section numbered 1..=count is in `map` (checked in order below), so the loop
+    // runs at most map.len() + 1 times whatever the count says.
+    let mut vars = Vec::new();
+    for n in 1..=count {
+        let s = map.get(&n).ok_or_else(|| {
+            said(
+                sys_line,
+                format!("a [{what}{n}] section ({count_key}={count})"),
+                "none",
+            )
+        })?;
+        vars.push(variable(s)?);
+    }
+    Ok(vars)
+}
+
+/// The rule lines of `[Rules]`, checked against NumRules, and their line numbers.
+fn rules(
+    section: Option<&Section<'_>>,
+    h: &Header,
+    end_line: usize,
+) -> Result<(Vec<Rule>, Vec<usize>), FuzzyError> {
+    let (num_rules_line, num_rules) = h.num_rules;
+    let (n_in, n_out) = (h.num_inputs.1, h.num_outputs.1);
+    let body = section.map_or(&[][..], |s| &s.body[..]);
+    let (mut list, mut lines) = (Vec::new(), Vec::new());
+    for &(line, text) in body {
+        if list.len() == num_rules {
+            return Err(err(
+                line,
+                format!("no more rules (NumRules={num_rules} on line {num_rules_line})"),
+                text,
+            ));
+        }
+        list.push(parse_rule(line, text, n_in, n_out)?);
+        lines.push(line);
+    }
+    if list.len() != num_rules {
+        let line = section.map_or(end_line, |s| s.body.last().map_or(s.line, |b| b.0) + 1);
+        return Err(said(
+            line,
+            format!("{num_rules} rule lines (NumRules={num_rules} on line {num_rules_line})"),
+            format!("{} rules", list.len()),
+        ));
+    }
+    Ok((list, lines))
 }
 
 fn key_values<'a>(s: &Section<'a>) -> Result<KeyValues<'a>, FuzzyError> {
@@ -241,12 +368,12 @@ fn key_values<'a>(s: &Section<'a>) -> Result<KeyValues<'a>, FuzzyError> {
     for &(line, text) in &s.body {
         let (k, v) = text
             .split_once('=')
-            .ok_or_else(|| err(line, format!("Key=value in [{}]", s.name), text))?;
+            .ok_or_else(|| err(line, format!("Key=value in [{}]", snip(s.name)), text))?;
         let k = k.trim();
         if map.insert(k.to_string(), (line, v.trim())).is_some() {
-            return Err(err(
+            return Err(said(
                 line,
-                format!("one {k}= entry in [{}]", s.name),
+                format!("one {}= entry in [{}]", snip(k), snip(s.name)),
                 "a second one",
             ));
         }
@@ -339,24 +466,51 @@ fn take_string<'a>(
 
 type Variable = (String, [f64; 2], Vec<Term>);
 
-fn variable(s: &Section<'_>) -> Result<Variable, FuzzyError> {
-    let mut name: Option<String> = None;
-    let mut range: Option<[f64; 2]> = None;
+/// `'NB':'trimf',[-3 -3 -2]`, the value of an `MFk=` entry.
+fn mf_entry(line: usize, v: &str) -> Result<Term, FuzzyError> {
+    let (term_name, rest) = take_string(line, v, "term name", ':')?;
+    let rest = rest.trim_start().strip_prefix(':').ok_or_else(|| {
+        err(
+            line,
+            "':' between the term name and its type, as in 'NB':'trimf',[...]",
+            rest.trim(),
+        )
+    })?;
+    let (mf_type, rest) = take_string(line, rest, "membership function type", ',')?;
+    let rest = rest.trim_start().strip_prefix(',').ok_or_else(|| {
+        err(
+            line,
+            "',' before the parameter list, as in 'trimf',[0 1 2]",
+            rest.trim(),
+        )
+    })?;
+    let params = parse_array(line, rest, "membership function parameters")?;
+    Ok(Term {
+        name: term_name.to_string(),
+        mf_type: mf_type.to_string(),
+        params,
+    })
+}
+
+fn variable(s: &Section<'_>) -> Result<(Variable, VariableLines), FuzzyError> {
+    let section = snip(s.name);
+    let mut name: Option<(usize, String)> = None;
+    let mut range: Option<(usize, [f64; 2])> = None;
     let mut num_mfs: Option<(usize, usize)> = None;
     let mut terms: BTreeMap<usize, (usize, Term)> = BTreeMap::new();
     for &(line, text) in &s.body {
         let (k, v) = text
             .split_once('=')
-            .ok_or_else(|| err(line, format!("Key=value in [{}]", s.name), text))?;
+            .ok_or_else(|| err(line, format!("Key=value in [{section}]"), text))?;
         let k = k.trim();
         match k {
-            "Name" => name = Some(parse_string((line, v))?),
+            "Name" => name = Some((line, parse_string((line, v))?)),
             "Range" => {
                 let r = parse_array(line, v, "the range")?;
                 if r.len() != 2 {
                     return Err(err(line, "Range=[min max] with two numbers", v.trim()));
                 }
-                range = Some([r[0], r[1]]);
+                range = Some((line, [r[0], r[1]]));
             }
             "NumMFs" => num_mfs = Some((line, parse_count((line, v))?)),
             _ if k.starts_with("MF") && k[2..].parse::<usize>().is_ok() => {
@@ -364,32 +518,10 @@ fn variable(s: &Section<'_>) -> Result<Variable, FuzzyError> {
                 if idx == 0 {
                     return Err(err(line, "MF1, MF2, ... (numbered from 1)", k));
                 }
-                let (term_name, rest) = take_string(line, v, "term name", ':')?;
-                let rest = rest.trim_start().strip_prefix(':').ok_or_else(|| {
-                    err(
+                if terms.insert(idx, (line, mf_entry(line, v)?)).is_some() {
+                    return Err(said(
                         line,
-                        "':' between the term name and its type, as in 'NB':'trimf',[...]",
-                        rest.trim(),
-                    )
-                })?;
-                let (mf_type, rest) = take_string(line, rest, "membership function type", ',')?;
-                let rest = rest.trim_start().strip_prefix(',').ok_or_else(|| {
-                    err(
-                        line,
-                        "',' before the parameter list, as in 'trimf',[0 1 2]",
-                        rest.trim(),
-                    )
-                })?;
-                let params = parse_array(line, rest, "membership function parameters")?;
-                let term = Term {
-                    name: term_name.to_string(),
-                    mf_type: mf_type.to_string(),
-                    params,
-                };
-                if terms.insert(idx, (line, term)).is_some() {
-                    return Err(err(
-                        line,
-                        format!("one MF{idx}= entry in [{}]", s.name),
+                        format!("one MF{idx}= entry in [{section}]"),
                         "a second one",
                     ));
                 }
@@ -397,35 +529,38 @@ fn variable(s: &Section<'_>) -> Result<Variable, FuzzyError> {
             _ => {} // unknown keys are ignored (newer toolboxes may add fields)
         }
     }
-    let name = name.ok_or_else(|| err(s.line, format!("a Name= entry in [{}]", s.name), "none"))?;
-    let range =
-        range.ok_or_else(|| err(s.line, format!("a Range= entry in [{}]", s.name), "none"))?;
-    let (mfs_line, num_mfs) =
-        num_mfs.ok_or_else(|| err(s.line, format!("a NumMFs= entry in [{}]", s.name), "none"))?;
+    let missing = |key: &str| said(s.line, format!("a {key}= entry in [{section}]"), "none");
+    let (name_line, name) = name.ok_or_else(|| missing("Name"))?;
+    let (range_line, range) = range.ok_or_else(|| missing("Range"))?;
+    let (mfs_line, num_mfs) = num_mfs.ok_or_else(|| missing("NumMFs"))?;
     if let Some((&idx, &(line, _))) = terms.iter().find(|(i, _)| **i > num_mfs) {
-        return Err(err(
+        return Err(said(
             line,
             format!("at most {num_mfs} terms (NumMFs={num_mfs} on line {mfs_line})"),
             format!("MF{idx}"),
         ));
     }
-    let mut list = Vec::with_capacity(num_mfs);
+    // Every key is at most num_mfs now, so this loop ends at the first gap, after at most
+    // terms.len() + 1 steps, whatever NumMFs says.
+    let (mut list, mut lines) = (Vec::new(), Vec::new());
     for i in 1..=num_mfs {
-        match terms.remove(&i) {
-            Some((_, t)) => list.push(t),
-            None => {
-                return Err(err(
-                    s.line,
-                    format!(
-                        "an MF{i}= entry in [{}] (NumMFs={num_mfs} on line {mfs_line})",
-                        s.name
-                    ),
-                    "none",
-                ));
-            }
-        }
+        let Some((line, t)) = terms.remove(&i) else {
+            return Err(said(
+                s.line,
+                format!("an MF{i}= entry in [{section}] (NumMFs={num_mfs} on line {mfs_line})"),
+                "none",
+            ));
+        };
+        list.push(t);
+        lines.push(line);
     }
-    Ok((name, range, list))
+    let lines = VariableLines {
+        section: s.line,
+        name: name_line,
+        range: range_line,
+        terms: lines,
+    };
+    Ok(((name, range, list), lines))
 }
 
 fn parse_index(line: usize, tok: &str) -> Result<i32, FuzzyError> {
@@ -467,33 +602,39 @@ fn parse_rule(line: usize, text: &str, n_in: usize, n_out: usize) -> Result<Rule
     let tokens = |s: &str| -> Result<Vec<i32>, FuzzyError> {
         s.split_whitespace().map(|t| parse_index(line, t)).collect()
     };
+    // "3 in rule "1 1 1, 1"": the count found, then the rule's indices as written.
+    let arity = |expected: String, found: usize| {
+        said(
+            line,
+            expected,
+            format!("{found} in rule {:?}", snip(indices.trim())),
+        )
+    };
     let (antecedents, consequents) = if let Some((a, c)) = indices.split_once(',') {
         let (a, c) = (tokens(a)?, tokens(c)?);
         if a.len() != n_in {
-            return Err(err(
-                line,
+            return Err(arity(
                 format!("{n_in} input term indices before ','"),
-                format!("{} in '{}'", a.len(), indices.trim()),
+                a.len(),
             ));
         }
         if c.len() != n_out {
-            return Err(err(
-                line,
+            return Err(arity(
                 format!("{n_out} output term indices after ','"),
-                format!("{} in '{}'", c.len(), indices.trim()),
+                c.len(),
             ));
         }
         (a, c)
     } else {
         let all = tokens(indices)?;
-        if all.len() != n_in + n_out {
-            return Err(err(
-                line,
+        // Compared without adding: the counts come from the file.
+        if all.len() < n_in || all.len() - n_in != n_out {
+            return Err(arity(
                 format!(
                     "{} term indices ({n_in} inputs, {n_out} outputs)",
-                    n_in + n_out
+                    n_in.saturating_add(n_out)
                 ),
-                format!("{} in '{}'", all.len(), indices.trim()),
+                all.len(),
             ));
         }
         (all[..n_in].to_vec(), all[n_in..].to_vec())

@@ -31,14 +31,14 @@ mod options;
 mod quad;
 mod system;
 
-pub use engine::{Engine, MAX_VARIABLES, Workspace};
+pub use engine::{Engine, MAX_TABLE_ENTRIES, MAX_VARIABLES, Workspace};
 pub use error::FuzzyError;
 pub use fis::parse_fis;
 pub use mf::{MF_TYPES, MembershipFunction, SugenoOutput};
 pub use options::{EngineOptions, Evaluation, MAX_SAMPLES, OutOfRange, Resolution, VarSet};
 pub use system::{
     AggregationMethod, AndMethod, Connection, Defuzzifier, FuzzySystem, ImplicationMethod,
-    InputVariable, OrMethod, OutputVariable, Rule, SystemType, Term,
+    InputVariable, OrMethod, OutputVariable, Rule, SourceLines, SystemType, Term,
 };
 
 /// Shortest decimal text that parses back to the same `f64` (used by the .fis writer and by

@@ -55,11 +55,11 @@ fn sig(a: f64, c: f64, x: f64) -> f64 {
 #[inline]
 fn smf(a: f64, b: f64, x: f64) -> f64 {
     if a >= b {
-        return if x >= (a + b) / 2.0 { 1.0 } else { 0.0 };
+        return if x >= a.midpoint(b) { 1.0 } else { 0.0 };
     }
     if x <= a {
         0.0
-    } else if x <= (a + b) / 2.0 {
+    } else if x <= a.midpoint(b) {
         let t = (x - a) / (b - a);
         2.0 * t * t
     } else if x <= b {
@@ -73,11 +73,11 @@ fn smf(a: f64, b: f64, x: f64) -> f64 {
 #[inline]
 fn zmf(a: f64, b: f64, x: f64) -> f64 {
     if a >= b {
-        return if x <= (a + b) / 2.0 { 1.0 } else { 0.0 };
+        return if x <= a.midpoint(b) { 1.0 } else { 0.0 };
     }
     if x <= a {
         1.0
-    } else if x <= (a + b) / 2.0 {
+    } else if x <= a.midpoint(b) {
         let t = (x - a) / (b - a);
         1.0 - 2.0 * t * t
     } else if x <= b {
@@ -263,6 +263,49 @@ impl MembershipFunction {
         }
     }
 
+    /// The parameters of the same shape on an axis stretched by `s` (a power of two, so that
+    /// every product is exact): positions and widths are multiplied by `s`, sigmoid slopes
+    /// divided by it, `gbellmf`'s exponent kept. Then `f.eval(x) == g.eval(x * s)` for
+    /// `g` built from them, bit for bit, as long as nothing overflows or underflows.
+    pub(crate) fn scaled_params(&self, s: f64) -> Vec<f64> {
+        let mut p = self.params();
+        match self {
+            Self::GeneralizedBell { .. } => {
+                p[0] *= s;
+                p[2] *= s;
+            }
+            Self::Sigmoid { .. } => {
+                p[0] /= s;
+                p[1] *= s;
+            }
+            Self::DifferenceSigmoid { .. } | Self::ProductSigmoid { .. } => {
+                for (i, v) in p.iter_mut().enumerate() {
+                    *v = if i % 2 == 0 { *v / s } else { *v * s };
+                }
+            }
+            _ => p.iter_mut().for_each(|v| *v *= s),
+        }
+        p
+    }
+
+    /// Whether every difference of parameters the evaluation divides by is finite (two
+    /// parameters near ±1.8e308 of opposite signs are not: their difference overflows and the
+    /// ramp between them would come out 0 or NaN).
+    pub(crate) fn widths_finite(&self) -> bool {
+        let fin = |a: f64, b: f64| (b - a).is_finite();
+        match *self {
+            Self::Triangular { a, b, c } => fin(a, b) && fin(b, c),
+            Self::Trapezoidal { a, b, c, d } | Self::PiShaped { a, b, c, d } => {
+                fin(a, b) && fin(c, d) && fin(a, d)
+            }
+            Self::ZShaped { a, b }
+            | Self::SShaped { a, b }
+            | Self::LinearS { a, b }
+            | Self::LinearZ { a, b } => fin(a, b),
+            _ => true,
+        }
+    }
+
     /// The closed interval outside which the function is exactly 0, for the shapes that have one
     /// (trimf, trapmf); `None` for the others. Lets an engine skip evaluating terms far
     /// from the input.
@@ -441,8 +484,8 @@ impl MembershipFunction {
                     out.push((a * f + d * r) / (f + r));
                 }
             }
-            Self::ZShaped { a, b } | Self::SShaped { a, b } => out.extend([a, (a + b) / 2.0, b]),
-            Self::PiShaped { a, b, c, d } => out.extend([a, (a + b) / 2.0, b, c, (c + d) / 2.0, d]),
+            Self::ZShaped { a, b } | Self::SShaped { a, b } => out.extend([a, a.midpoint(b), b]),
+            Self::PiShaped { a, b, c, d } => out.extend([a, a.midpoint(b), b, c, c.midpoint(d), d]),
             Self::LinearS { a, b } | Self::LinearZ { a, b } => out.extend([a, b]),
         }
     }

@@ -151,6 +151,89 @@ pub struct FuzzySystem {
     pub inputs: Vec<InputVariable>,
     pub outputs: Vec<OutputVariable>,
     pub rules: Vec<Rule>,
+    /// Where each part was written, for a system read by [`crate::parse_fis`] (empty for one
+    /// built in code): lets [`crate::Engine::new`] name the line of what it rejects.
+    pub source: SourceLines,
+}
+
+/// Where the parts of a system read from a .fis text were written (1-based line numbers), so
+/// that errors found after parsing, by [`crate::Engine::new`], can name the line. Empty
+/// (`SourceLines::default()`) for a system built in code, whose errors then name no line.
+///
+/// It only labels the system and takes no part in comparisons: two systems that differ only
+/// in where they were read from are equal. Lines whose counts no longer match the system
+/// (after rules, variables or terms were added or removed in code) are ignored; after other
+/// edits that make them wrong, reset them with `system.source = SourceLines::default()`.
+#[derive(Debug, Clone, Default)]
+pub struct SourceLines {
+    pub(crate) keys: SystemLines,
+    pub(crate) inputs: Vec<VariableLines>,
+    pub(crate) outputs: Vec<VariableLines>,
+    pub(crate) rules: Vec<usize>,
+}
+
+impl PartialEq for SourceLines {
+    /// Always true: where a system was written is not part of what it is.
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl SourceLines {
+    /// True for a system built in code (no line is known).
+    pub fn is_empty(&self) -> bool {
+        self.keys == SystemLines::default()
+            && self.inputs.is_empty()
+            && self.outputs.is_empty()
+            && self.rules.is_empty()
+    }
+}
+
+/// Lines of the `[System]` entries that are checked after parsing.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub(crate) struct SystemLines {
+    pub name: Option<usize>,
+    pub num_inputs: Option<usize>,
+    pub num_outputs: Option<usize>,
+    pub and_method: Option<usize>,
+    pub or_method: Option<usize>,
+    pub implication_method: Option<usize>,
+    pub aggregation_method: Option<usize>,
+    pub defuzz_method: Option<usize>,
+}
+
+/// Lines of one `[InputN]` or `[OutputN]` section and of its entries.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct VariableLines {
+    pub section: usize,
+    pub name: usize,
+    pub range: usize,
+    /// The `MFk=` line of each term.
+    pub terms: Vec<usize>,
+}
+
+/// Input or output, for [`Place`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Side {
+    Input,
+    Output,
+}
+
+/// A part of a system whose source line an error may name.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Place {
+    /// A `[System]` entry, chosen by a function of [`SystemLines`].
+    Key(fn(&SystemLines) -> Option<usize>),
+    /// The section of a variable.
+    Section(Side, usize),
+    /// The `Name=` entry of a variable.
+    VariableName(Side, usize),
+    /// The `Range=` entry of a variable.
+    Range(Side, usize),
+    /// The `MFk=` entry of term `.2` of a variable.
+    Term(Side, usize, usize),
+    /// The line of a rule.
+    Rule(usize),
 }
 
 impl FuzzySystem {
@@ -168,6 +251,7 @@ impl FuzzySystem {
             inputs: Vec::new(),
             outputs: Vec::new(),
             rules: Vec::new(),
+            source: SourceLines::default(),
         }
     }
 
@@ -185,6 +269,7 @@ impl FuzzySystem {
             inputs: Vec::new(),
             outputs: Vec::new(),
             rules: Vec::new(),
+            source: SourceLines::default(),
         }
     }
 
@@ -196,5 +281,36 @@ impl FuzzySystem {
     /// Position of the output called `name`.
     pub fn output_index(&self, name: &str) -> Option<usize> {
         self.outputs.iter().position(|v| v.name == name)
+    }
+}
+
+impl FuzzySystem {
+    /// The source line of `place`, if this system was read from a .fis text and the recorded
+    /// lines still fit its shape.
+    pub(crate) fn line_of(&self, place: Place) -> Option<usize> {
+        let src = &self.source;
+        let var = |side: Side, i: usize| {
+            let (lines, count) = match side {
+                Side::Input => (&src.inputs, self.inputs.len()),
+                Side::Output => (&src.outputs, self.outputs.len()),
+            };
+            (lines.len() == count).then(|| lines.get(i)).flatten()
+        };
+        let terms = |side: Side, i: usize| match side {
+            Side::Input => self.inputs.get(i).map(|v| v.terms.len()),
+            Side::Output => self.outputs.get(i).map(|v| v.terms.len()),
+        };
+        match place {
+            Place::Key(key) => key(&src.keys),
+            Place::Section(side, i) => var(side, i).map(|v| v.section),
+            Place::VariableName(side, i) => var(side, i).map(|v| v.name),
+            Place::Range(side, i) => var(side, i).map(|v| v.range),
+            Place::Term(side, i, t) => var(side, i)
+                .filter(|v| Some(v.terms.len()) == terms(side, i))
+                .and_then(|v| v.terms.get(t).copied()),
+            Place::Rule(r) => (src.rules.len() == self.rules.len())
+                .then(|| src.rules.get(r).copied())
+                .flatten(),
+        }
     }
 }

@@ -156,7 +156,7 @@ fn eval_bad_rows_fail_with_file_line_and_column() {
     let o = eval("5 5\n", &["--out-of-range", "error"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
-        stderr(&o).contains("<stdin>: line 1: input 0 ('e') is 5, outside its range [-3 3]"),
+        stderr(&o).contains("<stdin>: line 1: input 1 ('e') is 5, outside its range [-3 3]"),
         "{}",
         stderr(&o)
     );
@@ -215,6 +215,39 @@ fn eval_reports_missing_and_malformed_fis_files() {
         )),
         "{}",
         stderr(&o)
+    );
+}
+
+/// An error found when the engine is built (not by the parser) names the file and the line
+/// of the offending entry; a field echoed from the input is cut short.
+#[test]
+fn eval_names_the_line_of_an_invalid_term_and_cuts_echoed_fields() {
+    let dir = tempfile::tempdir().unwrap();
+    let fis = dir.path().join("bad.fis");
+    let text = std::fs::read_to_string(preset()).unwrap();
+    let (n, line) = text
+        .lines()
+        .enumerate()
+        .find(|(_, l)| l.starts_with("MF2="))
+        .unwrap();
+    let broken = text.replace(line, "MF2='NM':'trimf',[-3 -2]");
+    std::fs::write(&fis, broken).unwrap();
+    let o = run(&["fuzzy", "eval", fis.to_str().unwrap()], "0 0\n");
+    assert_eq!(o.status.code(), Some(2));
+    let wanted = format!(
+        "{}: line {}: variable 'e', term 'NM': trimf takes 3 parameters, found 2",
+        fis.display(),
+        n + 1
+    );
+    assert!(stderr(&o).contains(&wanted), "{}", stderr(&o));
+
+    let long = "9".repeat(100) + "x";
+    let o = eval(&format!("0 {long}\n"), &[]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(
+        err.contains(&format!("found '{}…'", "9".repeat(60))) && err.len() < 200,
+        "{err}"
     );
 }
 

@@ -33,6 +33,15 @@ fn fields(line: &str) -> Vec<&str> {
     }
 }
 
+/// A piece of the input echoed in a message: cut to 60 characters, as the .fis parser does.
+fn echo(text: &str) -> String {
+    let mut s: String = text.chars().take(60).collect();
+    if text.chars().nth(60).is_some() {
+        s.push('…');
+    }
+    s
+}
+
 fn csv_field(name: &str) -> String {
     if name.contains([',', '"', '\n', '\r']) {
         format!("\"{}\"", name.replace('"', "\"\""))
@@ -86,15 +95,17 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
                 let name = raw.trim_matches('"');
                 let Some(i) = system.input_index(name) else {
                     bail!(
-                        "{source}: line {line_no}, column {}: unknown input '{name}' in the header (inputs: {})",
+                        "{source}: line {line_no}, column {}: unknown input '{}' in the header (inputs: {})",
                         c + 1,
-                        names.join(", ")
+                        echo(name),
+                        echo(&names.join(", "))
                     );
                 };
                 if std::mem::replace(&mut seen[i], true) {
                     bail!(
-                        "{source}: line {line_no}, column {}: input '{name}' appears twice in the header",
-                        c + 1
+                        "{source}: line {line_no}, column {}: input '{}' appears twice in the header",
+                        c + 1,
+                        echo(name)
                     );
                 }
                 order.push(i);
@@ -134,14 +145,16 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
         for (c, raw) in cols.iter().enumerate() {
             let v: f64 = raw.parse().map_err(|_| {
                 anyhow::anyhow!(
-                    "{source}: line {line_no}, column {}: expected a number, found '{raw}'",
-                    c + 1
+                    "{source}: line {line_no}, column {}: expected a number, found '{}'",
+                    c + 1,
+                    echo(raw)
                 )
             })?;
             if !v.is_finite() {
                 bail!(
-                    "{source}: line {line_no}, column {}: expected a finite number, found '{raw}'",
-                    c + 1
+                    "{source}: line {line_no}, column {}: expected a finite number, found '{}'",
+                    c + 1,
+                    echo(raw)
                 );
             }
             x[order[c]] = v;

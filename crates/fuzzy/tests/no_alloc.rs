@@ -2,6 +2,8 @@
 //! measured thread only: the test harness allocates on its own threads meanwhile).
 
 mod common;
+#[path = "common/large.rs"]
+mod large;
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -124,5 +126,53 @@ fn evaluate_never_allocates() {
                 s.defuzz_method
             );
         }
+    }
+}
+
+/// The paths taken only by large systems allocate nothing either: sum aggregation of more
+/// than 32 contributions per knot interval (running sums), adaptive quadrature with more
+/// split points than its panel budget (thinned), and a sampled output too large to tabulate.
+#[test]
+fn evaluate_never_allocates_on_the_paths_of_large_systems() {
+    let mut probor = large::large_mamdani_sum([10, 10, 12]);
+    probor.aggregation_method = "probor".into();
+    let preset = parse_fis(include_str!("../../../presets/fuzzy_pid.fis")).unwrap();
+    let cases = [
+        (large::large_mamdani_sum([10, 10, 2]), Resolution::Exact),
+        (probor, Resolution::Exact),
+        (preset, Resolution::Matlab(1_000_000)),
+    ];
+    for (s, res) in &cases {
+        let engine = Engine::new(
+            s,
+            EngineOptions {
+                resolution: *res,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let mut ws = engine.workspace();
+        let mut out = vec![0.0; engine.num_outputs()];
+        let inputs: Vec<Vec<f64>> = (0..2)
+            .map(|k| {
+                (0..engine.num_inputs())
+                    .map(|i| 0.3 * (k + i) as f64 - 0.4)
+                    .collect()
+            })
+            .collect();
+        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        WATCHED.with(|w| w.set(true));
+        for x in &inputs {
+            engine.evaluate(x, &mut out, &mut ws).unwrap();
+        }
+        WATCHED.with(|w| w.set(false));
+        let after = ALLOCATIONS.load(Ordering::Relaxed);
+        assert_eq!(
+            after - before,
+            0,
+            "{res} {} {}",
+            s.name,
+            s.aggregation_method
+        );
     }
 }

@@ -405,13 +405,9 @@ pub(crate) fn chain_centroid(traps: &[Trap], order: &[usize], levels: &[f64]) ->
 
 // ---------------------------------------------------------------- sampled (evalfis / fuzzylite)
 
-fn sampled(
-    ctx: &Ctx<'_>,
-    ws: &mut Workspace,
-    (lo, step, offset): (f64, f64, f64),
-    xs: &[f64],
-    table: Option<&[f64]>,
-) -> Option<f64> {
+/// The aggregate at the sample points `xs`, into `ws.agg`: each contribution's term from the
+/// table, or evaluated into `ws.row` when there is none.
+fn aggregate_samples(ctx: &Ctx<'_>, ws: &mut Workspace, xs: &[f64], table: Option<&[f64]>) {
     let n = xs.len();
     let a = &mut ws.agg[..n];
     a.fill(0.0);
@@ -441,6 +437,18 @@ fn sampled(
             }
         }
     }
+}
+
+fn sampled(
+    ctx: &Ctx<'_>,
+    ws: &mut Workspace,
+    (lo, step, offset): (f64, f64, f64),
+    xs: &[f64],
+    table: Option<&[f64]>,
+) -> Option<f64> {
+    let n = xs.len();
+    aggregate_samples(ctx, ws, xs, table);
+    let a = &ws.agg[..n];
     match ctx.defuzz {
         Defuzzifier::Centroid => {
             let (mut total, mut sum) = (0.0, 0.0);

@@ -658,6 +658,17 @@ pub(crate) fn format_number(x: f64) -> String {
     }
 }
 
+/// How to write a `Version=` value so that it reads back as `v`: bare (MATLAB's `2.0`) when
+/// that works, else in quotes. One of the three is the text `v` was read from, so for a
+/// version that came from [`parse_fis`] one always works.
+fn version_text(v: &str) -> String {
+    let reads_back = |text: &str| unquote(strip_comment(text).trim()) == v;
+    [v.to_string(), format!("'{v}'"), format!("\"{v}\"")]
+        .into_iter()
+        .find(|t| reads_back(t))
+        .unwrap_or_else(|| format!("'{v}'"))
+}
+
 fn quote(s: &str) -> String {
     if s.contains('\'') {
         format!("\"{s}\"")
@@ -687,7 +698,7 @@ impl FuzzySystem {
         let _ = writeln!(out, "Name={}", quote(&self.name));
         let _ = writeln!(out, "Type={}", quote(self.system_type.as_str()));
         if let Some(v) = &self.version {
-            let _ = writeln!(out, "Version={v}");
+            let _ = writeln!(out, "Version={}", version_text(v));
         }
         let _ = writeln!(out, "NumInputs={}", self.inputs.len());
         let _ = writeln!(out, "NumOutputs={}", self.outputs.len());

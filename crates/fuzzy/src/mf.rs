@@ -49,6 +49,11 @@ pub const MF_TYPES: &str = "trimf, trapmf, gaussmf, gauss2mf, gbellmf, sigmf, ds
 
 #[inline]
 fn sig(a: f64, c: f64, x: f64) -> f64 {
+    // Slope 0 is 1/2 everywhere; computed, 0 · (x − c) is NaN where x − c overflows (an
+    // unclamped input far from c).
+    if a == 0.0 {
+        return 0.5;
+    }
     1.0 / (1.0 + (-a * (x - c)).exp())
 }
 

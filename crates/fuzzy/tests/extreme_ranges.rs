@@ -312,3 +312,20 @@ proptest! {
         }
     }
 }
+
+/// A sigmoid of slope 0 is 1/2 everywhere, also at an unclamped input so far away that
+/// x − c overflows (0 · ∞ was NaN, and the rule did not fire).
+#[test]
+fn flat_sigmoids_stay_flat_far_away() {
+    let s = membership_probe([0.0, 1.0], term("flat", "sigmf", &[0.0, -1e308]));
+    let opts = EngineOptions {
+        out_of_range: spacearm_fuzzy::OutOfRange::Unclamped,
+        ..Default::default()
+    };
+    let e = Engine::new(&s, opts).unwrap();
+    for x in [0.5, f64::MAX] {
+        let (y, ev) = e.evaluate_once(&[x]).unwrap();
+        assert!(ev.fallback_outputs().is_empty(), "{x:e}");
+        assert_eq!(y[0], 0.5, "{x:e}");
+    }
+}

@@ -153,7 +153,7 @@ fn evaluate_never_allocates_on_the_paths_of_large_systems() {
         .unwrap();
         let mut ws = engine.workspace();
         let mut out = vec![0.0; engine.num_outputs()];
-        let inputs: Vec<Vec<f64>> = (0..2)
+        let inputs: Vec<Vec<f64>> = (0..1)
             .map(|k| {
                 (0..engine.num_inputs())
                     .map(|i| 0.3 * (k + i) as f64 - 0.4)

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, bail};
 use clap::Args;
-use spacearm_fuzzy::{Engine, EngineOptions, OutOfRange, Resolution};
+use spacearm_fuzzy::{Engine, EngineOptions, FuzzySystem, OutOfRange, Resolution};
 
 #[derive(Args)]
 pub struct EvalArgs {
@@ -50,6 +50,98 @@ fn csv_field(name: &str) -> String {
     }
 }
 
+/// The name of the input rows' source (for messages) and its text; `-` is standard input.
+fn read_inputs(inputs: &str) -> anyhow::Result<(String, String)> {
+    if inputs == "-" {
+        let mut s = String::new();
+        std::io::stdin()
+            .read_to_string(&mut s)
+            .context("reading standard input")?;
+        Ok(("<stdin>".to_string(), s))
+    } else {
+        let s = std::fs::read_to_string(inputs).with_context(|| format!("reading {inputs}"))?;
+        Ok((inputs.to_string(), s))
+    }
+}
+
+/// The numbers of a data line into `x`, column c feeding input `order[c]`.
+fn parse_row(
+    source: &str,
+    line_no: usize,
+    line: &str,
+    order: &[usize],
+    names: &[&str],
+    x: &mut [f64],
+) -> anyhow::Result<()> {
+    let cols = fields(line);
+    if cols.len() != x.len() {
+        let wanted: Vec<&str> = order.iter().map(|&i| names[i]).collect();
+        bail!(
+            "{source}: line {line_no}: expected {} columns ({}), found {}",
+            x.len(),
+            wanted.join(", "),
+            cols.len()
+        );
+    }
+    for (c, raw) in cols.iter().enumerate() {
+        let v: f64 = raw.parse().map_err(|_| {
+            anyhow::anyhow!(
+                "{source}: line {line_no}, column {}: expected a number, found '{}'",
+                c + 1,
+                echo(raw)
+            )
+        })?;
+        if !v.is_finite() {
+            bail!(
+                "{source}: line {line_no}, column {}: expected a finite number, found '{}'",
+                c + 1,
+                echo(raw)
+            );
+        }
+        x[order[c]] = v;
+    }
+    Ok(())
+}
+
+/// The input each column of a header line feeds: columns matched to inputs by name, every
+/// input exactly once.
+fn header_order(
+    source: &str,
+    line_no: usize,
+    cols: &[&str],
+    system: &FuzzySystem,
+) -> anyhow::Result<Vec<usize>> {
+    let names: Vec<&str> = system.inputs.iter().map(|v| v.name.as_str()).collect();
+    let mut seen = vec![false; names.len()];
+    let mut order = Vec::with_capacity(cols.len());
+    for (c, raw) in cols.iter().enumerate() {
+        let name = raw.trim_matches('"');
+        let Some(i) = system.input_index(name) else {
+            bail!(
+                "{source}: line {line_no}, column {}: unknown input '{}' in the header (inputs: {})",
+                c + 1,
+                echo(name),
+                echo(&names.join(", "))
+            );
+        };
+        if std::mem::replace(&mut seen[i], true) {
+            bail!(
+                "{source}: line {line_no}, column {}: input '{}' appears twice in the header",
+                c + 1,
+                echo(name)
+            );
+        }
+        order.push(i);
+    }
+    if let Some(i) = seen.iter().position(|s| !s) {
+        bail!(
+            "{source}: line {line_no}: the header has no column for input '{}'",
+            names[i]
+        );
+    }
+    Ok(order)
+}
+
 pub fn run(args: EvalArgs) -> anyhow::Result<()> {
     let system = super::load_fis(&args.fis)?;
     let options = EngineOptions {
@@ -60,17 +152,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
     let engine =
         Engine::new(&system, options).with_context(|| format!("{}", args.fis.display()))?;
 
-    let (source, text) = if args.inputs == "-" {
-        let mut s = String::new();
-        std::io::stdin()
-            .read_to_string(&mut s)
-            .context("reading standard input")?;
-        ("<stdin>".to_string(), s)
-    } else {
-        let s = std::fs::read_to_string(&args.inputs)
-            .with_context(|| format!("reading {}", args.inputs))?;
-        (args.inputs.clone(), s)
-    };
+    let (source, text) = read_inputs(&args.inputs)?;
 
     let n_in = engine.num_inputs();
     let n_out = engine.num_outputs();
@@ -89,33 +171,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
         if cols.iter().all(|c| c.parse::<f64>().is_err()) {
             // A header (no field is a number): map columns to inputs by name.
             lines.next();
-            let mut seen = vec![false; n_in];
-            order.clear();
-            for (c, raw) in cols.iter().enumerate() {
-                let name = raw.trim_matches('"');
-                let Some(i) = system.input_index(name) else {
-                    bail!(
-                        "{source}: line {line_no}, column {}: unknown input '{}' in the header (inputs: {})",
-                        c + 1,
-                        echo(name),
-                        echo(&names.join(", "))
-                    );
-                };
-                if std::mem::replace(&mut seen[i], true) {
-                    bail!(
-                        "{source}: line {line_no}, column {}: input '{}' appears twice in the header",
-                        c + 1,
-                        echo(name)
-                    );
-                }
-                order.push(i);
-            }
-            if let Some(i) = seen.iter().position(|s| !s) {
-                bail!(
-                    "{source}: line {line_no}: the header has no column for input '{}'",
-                    names[i]
-                );
-            }
+            order = header_order(&source, line_no, &cols, &system)?;
         }
     }
 
@@ -133,32 +189,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
     let (mut rows, mut fallbacks, mut outside) = (0usize, 0usize, 0usize);
     let (mut first_fallback, mut first_outside) = (None, None);
     for (line_no, line) in lines {
-        let cols = fields(line);
-        if cols.len() != n_in {
-            let wanted: Vec<&str> = order.iter().map(|&i| names[i]).collect();
-            bail!(
-                "{source}: line {line_no}: expected {n_in} columns ({}), found {}",
-                wanted.join(", "),
-                cols.len()
-            );
-        }
-        for (c, raw) in cols.iter().enumerate() {
-            let v: f64 = raw.parse().map_err(|_| {
-                anyhow::anyhow!(
-                    "{source}: line {line_no}, column {}: expected a number, found '{}'",
-                    c + 1,
-                    echo(raw)
-                )
-            })?;
-            if !v.is_finite() {
-                bail!(
-                    "{source}: line {line_no}, column {}: expected a finite number, found '{}'",
-                    c + 1,
-                    echo(raw)
-                );
-            }
-            x[order[c]] = v;
-        }
+        parse_row(&source, line_no, line, &order, &names, &mut x)?;
         let ev = engine
             .evaluate(&x, &mut y, &mut ws)
             .with_context(|| format!("{source}: line {line_no}"))?;

@@ -1,0 +1,53 @@
+//! Inputs the `fis` fuzz target (`fuzz/`) found crashing, hanging or running out of memory,
+//! replayed through the same checks on every `cargo test` (`tests/common/fis_check.rs`), with
+//! the files the fuzzer starts from. Each file in `tests/data/fuzz-regressions/` is named
+//! for what went wrong; see `fuzz/README.md` for how to add one.
+
+#[path = "common/fis_check.rs"]
+mod fis_check;
+
+use std::path::Path;
+use std::time::Instant;
+
+fn files(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut v: Vec<_> = std::fs::read_dir(dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_file())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn fuzz_findings_stay_fixed() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz-regressions");
+    let found = files(&dir);
+    assert!(
+        !found.is_empty(),
+        "no regression inputs in {}",
+        dir.display()
+    );
+    for path in found {
+        let data = std::fs::read(&path).unwrap();
+        let start = Instant::now();
+        let run = std::panic::catch_unwind(|| fis_check::check(&data));
+        assert!(run.is_ok(), "{} fails the fuzz checks", path.display());
+        // Generous for an unoptimised build on a busy machine; the fuzzer's limit is 1 s
+        // optimised.
+        let took = start.elapsed();
+        assert!(took.as_secs() < 30, "{} took {took:?}", path.display());
+    }
+}
+
+#[test]
+fn the_fuzzers_seeds_pass_the_checks() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for dir in ["../../presets", "tests/data/reference"] {
+        for path in files(&root.join(dir)) {
+            if path.extension().is_some_and(|e| e == "fis") {
+                fis_check::check(&std::fs::read(&path).unwrap());
+            }
+        }
+    }
+}

@@ -1,6 +1,6 @@
 //! Inputs the `fis` fuzz target (`fuzz/`) found crashing, hanging or running out of memory,
 //! replayed through the same checks on every `cargo test` (`tests/common/fis_check.rs`), with
-//! the files the fuzzer starts from. Each file in `tests/data/fuzz-regressions/` is named
+//! the fuzzer's seeds and corpus. Each file in `tests/data/fuzz-regressions/` is named
 //! for what went wrong; see `fuzz/README.md` for how to add one.
 
 #[path = "common/fis_check.rs"]
@@ -40,14 +40,22 @@ fn fuzz_findings_stay_fixed() {
     }
 }
 
+/// The files the fuzzer starts from: the shipped and reference systems, and the corpus it
+/// kept (`fuzz/corpus/fis/`, minimized), every one through the same checks.
 #[test]
-fn the_fuzzers_seeds_pass_the_checks() {
+fn the_fuzzers_corpus_passes_the_checks() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    for dir in ["../../presets", "tests/data/reference"] {
+    let mut n = 0;
+    for dir in ["../../presets", "tests/data/reference", "../../fuzz/corpus/fis"] {
         for path in files(&root.join(dir)) {
-            if path.extension().is_some_and(|e| e == "fis") {
-                fis_check::check(&std::fs::read(&path).unwrap());
+            let data = std::fs::read(&path).unwrap();
+            let fis = path.extension().is_some_and(|e| e == "fis");
+            if fis || dir.ends_with("corpus/fis") {
+                let run = std::panic::catch_unwind(|| fis_check::check(&data));
+                assert!(run.is_ok(), "{} fails the fuzz checks", path.display());
+                n += 1;
             }
         }
     }
+    assert!(n > 10, "only {n} files");
 }

@@ -280,7 +280,7 @@ fn on_axis(
     } else {
         MembershipFunction::from_matlab(mf.matlab_name(), &mf.scaled_params(scale), variable, term)
             .map_err(|_| {
-                out_of_scale("rescaled with the range, a width would become 0 or a slope infinite")
+                out_of_scale("rescaled with its range by a power of two, a parameter would overflow or a width vanish")
             })?
     };
     if !scaled.widths_finite() {

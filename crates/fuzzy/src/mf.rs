@@ -298,15 +298,14 @@ impl MembershipFunction {
     /// ramp between them would come out 0 or NaN).
     pub(crate) fn widths_finite(&self) -> bool {
         let fin = |a: f64, b: f64| (b - a).is_finite();
+        // The splines divide by b − a only when a < b (else they are steps).
+        let spline = |a: f64, b: f64| a >= b || fin(a, b);
         match *self {
             Self::Triangular { a, b, c } => fin(a, b) && fin(b, c),
-            Self::Trapezoidal { a, b, c, d } | Self::PiShaped { a, b, c, d } => {
-                fin(a, b) && fin(c, d) && fin(a, d)
-            }
-            Self::ZShaped { a, b }
-            | Self::SShaped { a, b }
-            | Self::LinearS { a, b }
-            | Self::LinearZ { a, b } => fin(a, b),
+            Self::Trapezoidal { a, b, c, d } => fin(a, b) && fin(c, d),
+            Self::PiShaped { a, b, c, d } => spline(a, b) && spline(c, d),
+            Self::ZShaped { a, b } | Self::SShaped { a, b } => spline(a, b),
+            Self::LinearS { a, b } | Self::LinearZ { a, b } => fin(a, b),
             _ => true,
         }
     }

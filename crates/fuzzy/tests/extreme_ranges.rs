@@ -141,6 +141,20 @@ fn parameter_differences_that_overflow_are_an_error() {
             && msg.contains("difference overflows"),
         "{msg}"
     );
+    // Far-apart parameters that are never subtracted are fine: a trapezoid's feet (only each
+    // flank's width is divided by), a step (smf with a >= b).
+    for (t, at, want) in [
+        (
+            term("wide", "trapmf", &[-1.7e308, -1.6e308, 1.6e308, 1.7e308]),
+            0.5,
+            1.0,
+        ),
+        (term("step", "smf", &[1.7e308, -1.7e308]), 0.5, 1.0),
+        (term("step", "smf", &[1.7e308, -1.7e308]), 0.0, 1.0),
+    ] {
+        let e = Engine::new(&membership_probe([0.0, 1.0], t), EngineOptions::default()).unwrap();
+        assert_eq!(e.evaluate_once(&[at]).unwrap().0[0], want);
+    }
     // An output term whose parameters are 2^700 times its range: rescaling the range up
     // would make them infinite.
     let s = single_rule(

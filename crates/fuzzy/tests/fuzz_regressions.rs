@@ -46,7 +46,11 @@ fn fuzz_findings_stay_fixed() {
 fn the_fuzzers_corpus_passes_the_checks() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut n = 0;
-    for dir in ["../../presets", "tests/data/reference", "../../fuzz/corpus/fis"] {
+    for dir in [
+        "../../presets",
+        "tests/data/reference",
+        "../../fuzz/corpus/fis",
+    ] {
         for path in files(&root.join(dir)) {
             let data = std::fs::read(&path).unwrap();
             let fis = path.extension().is_some_and(|e| e == "fis");

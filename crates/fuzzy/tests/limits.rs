@@ -308,3 +308,29 @@ fn exact_sum_aggregation_of_many_rules_is_not_quadratic() {
     }
     assert!((y - num / den).abs() < 1e-12, "{y} vs {}", num / den);
 }
+
+/// Sample counts are capped at MAX_SAMPLES, in the option strings and in code, with a message
+/// that states the limit.
+#[test]
+fn sample_counts_beyond_the_cap_are_clear_errors() {
+    let max = spacearm_fuzzy::MAX_SAMPLES;
+    for text in [
+        format!("matlab:{}", max + 1),
+        "midpoint:99999999999999999999".into(),
+    ] {
+        let msg = text.parse::<Resolution>().unwrap_err().to_string();
+        assert!(msg.contains(&format!("N <= {max}")), "{msg}");
+    }
+    let s = parse_fis(SMALL).unwrap();
+    for resolution in [
+        Resolution::Matlab(usize::MAX),
+        Resolution::Midpoint(max + 1),
+    ] {
+        let opts = EngineOptions {
+            resolution,
+            ..Default::default()
+        };
+        let msg = Engine::new(&s, opts).unwrap_err().to_string();
+        assert!(msg.contains(&format!("N <= {max}")), "{msg}");
+    }
+}

@@ -206,10 +206,9 @@ impl Strategy {
                         AggregationMethod::Max,
                         Defuzzifier::Centroid,
                     )
+                    && let Some((traps, order)) = chain(pseudo, lo, hi)
                 {
-                    if let Some((traps, order)) = chain(pseudo, lo, hi) {
-                        return Ok(Strategy::Chain { traps, order });
-                    }
+                    return Ok(Strategy::Chain { traps, order });
                 }
                 let knots = knots(pseudo, lo, hi);
                 match seg_table(pseudo, &knots)? {

@@ -273,12 +273,11 @@ mod never_panics {
                     text.insert_str(p, ins);
                 }
             }
-            if let Ok(s) = parse_fis(&text) {
-                if let Ok(e) = Engine::new(&s, EngineOptions::default()) {
+            if let Ok(s) = parse_fis(&text)
+                && let Ok(e) = Engine::new(&s, EngineOptions::default()) {
                     let x = vec![5.0; e.num_inputs()];
                     let _ = e.evaluate_once(&x);
                 }
-            }
         }
     }
 }

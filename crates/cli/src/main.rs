@@ -8,7 +8,6 @@ mod fuzzy_cmd;
 mod load;
 mod out_dir;
 mod output;
-mod plot;
 mod report;
 mod reproduce;
 mod simulate;

@@ -277,6 +277,9 @@ fn comparison_figures(
             "beyond-release-adaptive",
         ],
     );
+    let release_at = beyond
+        .iter()
+        .find_map(|r| r.case.resolved.release.map(|r| r.at));
     let jobs: [(&str, &str, &str, Chart); 9] = [
         (
             "fig11-kp",
@@ -324,19 +327,24 @@ fn comparison_figures(
             "release-errors",
             "Beyond the paper: joint errors through a ground-to-orbit release at 10 s",
             "Joint errors, bolted to the ground for 10 s then released into orbit",
-            Chart::Runs(Signal::Error, &released),
+            Chart::Released(Signal::Error, &released),
         ),
         (
             "release-torques",
             "Beyond the paper: joint torques through a ground-to-orbit release at 10 s",
             "Joint torques, bolted to the ground for 10 s then released into orbit",
-            Chart::Runs(Signal::Tau, &released),
+            Chart::Released(Signal::Tau, &released),
         ),
     ];
     jobs.par_iter()
         .map(|(stem, caption, title, chart)| {
             match chart {
-                Chart::Runs(signal, runs) => charts::compare_runs(dir, stem, title, *signal, runs)?,
+                Chart::Runs(signal, runs) => {
+                    charts::compare_runs(dir, stem, title, *signal, runs, None)?
+                }
+                Chart::Released(signal, runs) => {
+                    charts::compare_runs(dir, stem, title, *signal, runs, release_at)?
+                }
                 Chart::Paths(runs) => charts::compare_paths(dir, stem, title, runs)?,
             };
             Ok((format!("figures/{stem}.png"), caption.to_string()))
@@ -347,6 +355,8 @@ fn comparison_figures(
 /// A cross-case figure: one signal over several runs, or their end-effector paths.
 enum Chart<'a> {
     Runs(Signal, &'a [(&'static str, &'a Record)]),
+    /// The same through a ground-to-orbit release, marked on the plots.
+    Released(Signal, &'a [(&'static str, &'a Record)]),
     Paths(&'a [(&'a str, &'a Record)]),
 }
 

@@ -193,6 +193,7 @@ pub fn write_case(
         &CaseInfo {
             name: &case.name,
             title: &title,
+            release_at: case.resolved.release.map(|r| r.at),
         },
         rec,
     )

@@ -268,7 +268,7 @@ fn plot_writes_png_and_svg_and_replaces_the_folder_only_on_success() {
     // Term labels are drawn as text.
     let svg = std::fs::read_to_string(out.join("input1_e.svg")).unwrap();
     for t in ["NB", "NM", "NS", "ZO", "PS", "PM", "PB"] {
-        assert!(svg.contains(&format!("\n{t}\n</text>")), "label {t}");
+        assert!(svg.contains(&format!(">{t}</text>")), "label {t}");
     }
     // A failing run leaves the existing folder as it was; no temporary folders remain.
     std::fs::write(out.join("keep.txt"), "mine").unwrap();

@@ -1,21 +1,16 @@
-//! Chart rendering for one case: `case_charts` on a 1001-sample free-base record (10 s at
-//! dt = 0.01 s, the paper's run length) writes 6 figures as PNG and SVG. `reproduce` draws about
-//! six of these plus comparisons inside its 3 s budget; target well under 150 ms per case.
+//! Figure rendering for one case: `case_figures` on a 1001-sample free-base record (10 s at
+//! dt = 0.01 s, the paper's run length) gives 6 figures, each rendered as SVG and as PNG.
+//! `reproduce` draws six such sets plus comparisons inside its 3 s budget.
 //!
-//! The binary crate cannot be linked from a bench, so the chart module is compiled in here.
+//! Besides the whole pipeline, the stages are timed apart: the figure model alone, the SVG text,
+//! and the rasterisation of that SVG (parse, draw, PNG encoding).
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use spacearm_plot::record_figures::{CaseInfo, Signal, case_figures, compare_runs};
+use spacearm_plot::{raster, render, svg};
 use spacearm_sim::Record;
-
-#[allow(dead_code)]
-#[path = "../src/plot.rs"]
-mod plot;
-
-#[allow(dead_code)]
-#[path = "../src/charts.rs"]
-mod charts;
 
 /// A circle-tracking run like the paper's: eq. (9) with a 2-link arm of unit links, joints
 /// converging from an initial error, varying torques and gains, a drifting base.
@@ -53,17 +48,30 @@ fn circle_record(samples: usize, free: bool) -> Record {
     r
 }
 
+const INFO: CaseInfo = CaseInfo {
+    name: "fig13-fuzzy-space",
+    title: "Fuzzy PID, free base",
+    release_at: None,
+};
+
+/// Every figure of the case, SVG and PNG: the bytes of 12 files.
+fn all_files(record: &Record) -> usize {
+    case_figures(&INFO, record)
+        .unwrap()
+        .iter()
+        .map(|(_, fig)| {
+            let out = render(fig).unwrap();
+            out.svg.len() + out.png.len()
+        })
+        .sum()
+}
+
 fn charts(c: &mut Criterion) {
-    let dir = tempfile::tempdir().unwrap();
     let free = circle_record(1001, true);
-    let info = charts::CaseInfo {
-        name: "fig13-fuzzy-space",
-        title: "Fuzzy PID, free base",
-    };
     let mut group = c.benchmark_group("charts");
     group.sample_size(20);
     group.bench_function("case_charts/free_1001_samples_12_files", |b| {
-        b.iter(|| charts::case_charts(dir.path(), &info, black_box(&free)).unwrap())
+        b.iter(|| all_files(black_box(&free)))
     });
 
     let ground = circle_record(1001, false);
@@ -75,13 +83,44 @@ fn charts(c: &mut Criterion) {
     ];
     group.bench_function("compare_runs/tau_4_runs_2_files", |b| {
         b.iter(|| {
-            charts::compare_runs(dir.path(), "tau", "torques", charts::Signal::Tau, &runs).unwrap()
+            let fig = compare_runs("torques", Signal::Tau, black_box(&runs), None).unwrap();
+            render(&fig).unwrap().png.len()
         })
     });
     // A long run (dt = 1 ms): per-column thinning keeps this close to the 1001-sample cost.
     let long = circle_record(10_001, true);
     group.bench_function("case_charts/free_10001_samples_12_files", |b| {
-        b.iter(|| charts::case_charts(dir.path(), &info, black_box(&long)).unwrap())
+        b.iter(|| all_files(black_box(&long)))
+    });
+
+    // The stages of the 1001-sample case apart.
+    group.bench_function("stages/figures_only", |b| {
+        b.iter(|| case_figures(&INFO, black_box(&free)).unwrap().len())
+    });
+    let figs = case_figures(&INFO, &free).unwrap();
+    group.bench_function("stages/svg_text", |b| {
+        b.iter(|| {
+            figs.iter()
+                .map(|(_, f)| svg::render_svg(f).len())
+                .sum::<usize>()
+        })
+    });
+    let svgs: Vec<String> = figs.iter().map(|(_, f)| svg::render_svg(f)).collect();
+    group.bench_function("stages/rasterise", |b| {
+        b.iter(|| {
+            svgs.iter()
+                .map(|s| raster::rasterise(s).unwrap().width())
+                .sum::<u32>()
+        })
+    });
+    let pixmaps: Vec<_> = svgs.iter().map(|s| raster::rasterise(s).unwrap()).collect();
+    group.bench_function("stages/png_encode", |b| {
+        b.iter(|| {
+            pixmaps
+                .iter()
+                .map(|p| raster::encode_png(p).unwrap().len())
+                .sum::<usize>()
+        })
     });
     group.finish();
 }

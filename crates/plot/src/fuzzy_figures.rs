@@ -1,0 +1,327 @@
+//! The figures of a fuzzy system: one chart per variable with every term drawn and labelled at
+//! its peak, and each output's control surface over the first two inputs as a heat map with a
+//! colour bar (a curve for one-input systems; further inputs held at mid-range).
+
+use spacearm_fuzzy::{Engine, FuzzyError, FuzzySystem, MembershipFunction, SystemType, Term};
+
+use crate::figure::{Annotation, Figure, HeatMap, Panel, Range, Series, Stroke};
+use crate::palette;
+
+/// Every figure of `system` (evaluated by `engine`, built from it) with its file stem:
+/// `input{k}_{name}`, for Mamdani systems `output{k}_{name}`, and `surface{k}_{name}` per
+/// output. Heat maps have `grid` × `grid` cells (at least 2).
+pub fn fis_figures(
+    system: &FuzzySystem,
+    engine: &Engine,
+    grid: usize,
+) -> Result<Vec<(String, Figure)>, FuzzyError> {
+    let mut out = Vec::new();
+    // Every input, and the outputs of a Mamdani system (Sugeno outputs are not fuzzy sets).
+    let outputs: &[spacearm_fuzzy::OutputVariable] = match system.system_type {
+        SystemType::Mamdani => &system.outputs,
+        SystemType::Sugeno => &[],
+    };
+    let inputs = system.inputs.iter().map(|v| (&v.name, v.range, &v.terms));
+    let outputs = outputs.iter().map(|v| (&v.name, v.range, &v.terms));
+    let vars = (inputs.enumerate().map(|(k, v)| ("Input", "input", k, v)))
+        .chain(outputs.enumerate().map(|(k, v)| ("Output", "output", k, v)));
+    for (kind, prefix, k, (name, range, terms)) in vars {
+        let fig = membership_figure(&format!("{kind} {}: {name}", k + 1), name, range, terms)?;
+        out.push((format!("{prefix}{}_{}", k + 1, slug(name)), fig));
+    }
+    if system.inputs.len() == 1 {
+        out.extend(curves(system, engine, grid)?);
+    } else if system.inputs.len() >= 2 {
+        out.extend(surfaces(system, engine, grid)?);
+    }
+    Ok(out)
+}
+
+/// A file-name-safe version of a variable name.
+pub fn slug(name: &str) -> String {
+    let s: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if s.is_empty() { "var".into() } else { s }
+}
+
+/// The terms of one variable over its range, each drawn only where it is non-zero (plus the
+/// zero next to it) so that the terms do not paint over each other along the axis, and named
+/// at its peak in its colour.
+fn membership_figure(
+    title: &str,
+    var: &str,
+    range: [f64; 2],
+    terms: &[Term],
+) -> Result<Figure, FuzzyError> {
+    let [lo, hi] = range;
+    let mut panel = Panel::fixed(var, "membership", (lo, hi), (0.0, 1.15));
+    let mut placed: Vec<(f64, f64)> = Vec::new();
+    for (i, term) in terms.iter().enumerate() {
+        let mf = MembershipFunction::from_matlab(&term.mf_type, &term.params, var, &term.name)?;
+        let colour = palette::run(i);
+        let pts = samples(&mf, lo, hi);
+        let mut line = Vec::with_capacity(pts.len());
+        for (k, &p) in pts.iter().enumerate() {
+            let near = |j: usize| pts.get(j).is_some_and(|q| q.1 > 0.0);
+            if p.1 > 0.0 || near(k + 1) || (k > 0 && near(k - 1)) {
+                line.push(p);
+            } else if line.last().is_some_and(|q: &(f64, f64)| q.1.is_finite()) {
+                line.push((f64::NAN, f64::NAN));
+            }
+        }
+        panel
+            .series
+            .push(Series::points(line, colour, Stroke::Solid).width(3.0));
+        let at = label_position(&pts, lo, hi, &mut placed);
+        panel.annotations.push(Annotation {
+            at,
+            text: term.name.clone(),
+            colour,
+        });
+    }
+    Ok(Figure::new(title, "", vec![panel]))
+}
+
+/// Samples of a term: its knots only when it is piecewise linear (straight strokes), else 400
+/// steps plus the knots, so that corners and steps are drawn where they are.
+fn samples(mf: &MembershipFunction, lo: f64, hi: f64) -> Vec<(f64, f64)> {
+    let steps = if mf.is_piecewise_linear() { 1 } else { 400 };
+    let mut xs: Vec<f64> = (0..=steps)
+        .map(|k| lo + (hi - lo) * k as f64 / steps as f64)
+        .collect();
+    let mut knots = Vec::new();
+    mf.knots(&mut knots);
+    let eps = (hi - lo) * 1e-9;
+    for k in knots.into_iter().filter(|k| *k > lo && *k < hi) {
+        xs.extend([k - eps, k, k + eps]);
+    }
+    xs.sort_by(f64::total_cmp);
+    xs.iter().map(|&x| (x, mf.eval(x))).collect()
+}
+
+/// Where a term's name goes: above the middle of its top, nudged up while it would collide
+/// with a name already placed.
+fn label_position(
+    pts: &[(f64, f64)],
+    lo: f64,
+    hi: f64,
+    placed: &mut Vec<(f64, f64)>,
+) -> (f64, f64) {
+    let top = pts.iter().map(|p| p.1).fold(0.0, f64::max);
+    let at_top: Vec<f64> = pts
+        .iter()
+        .filter(|p| p.1 >= top - 1e-9)
+        .map(|p| p.0)
+        .collect();
+    let x = match (at_top.first(), at_top.last()) {
+        (Some(a), Some(b)) => 0.5 * (a + b),
+        _ => 0.5 * (lo + hi),
+    };
+    let x = x.clamp(lo + 0.03 * (hi - lo), hi - 0.03 * (hi - lo));
+    let mut y = top.min(1.0) + 0.02;
+    while placed
+        .iter()
+        .any(|(px, py)| (px - x).abs() < 0.06 * (hi - lo) && (py - y).abs() < 0.05)
+    {
+        y += 0.05;
+    }
+    placed.push((x, y));
+    (x, y)
+}
+
+/// One-input systems: each output as a curve over the input.
+fn curves(
+    system: &FuzzySystem,
+    engine: &Engine,
+    grid: usize,
+) -> Result<Vec<(String, Figure)>, FuzzyError> {
+    let v = &system.inputs[0];
+    let n = grid.max(2) * 4;
+    let mut ws = engine.workspace();
+    let mut y = vec![0.0; engine.num_outputs()];
+    let mut curves: Vec<Vec<(f64, f64)>> = vec![Vec::with_capacity(n + 1); y.len()];
+    for s in 0..=n {
+        let x = v.range[0] + (v.range[1] - v.range[0]) * s as f64 / n as f64;
+        engine.evaluate(&[x], &mut y, &mut ws)?;
+        for (k, c) in curves.iter_mut().enumerate() {
+            c.push((x, y[k]));
+        }
+    }
+    Ok(system
+        .outputs
+        .iter()
+        .zip(curves)
+        .enumerate()
+        .map(|(k, (o, points))| {
+            let mut p = Panel::fixed(&v.name, &o.name, (v.range[0], v.range[1]), (0.0, 1.0));
+            p.y_range = Range::Auto { pad: 0.05 };
+            p.series
+                .push(Series::points(points, palette::run(0), Stroke::Solid).width(3.0));
+            let fig = Figure::new(format!("{} over {}", o.name, v.name), "", vec![p]);
+            (format!("surface{}_{}", k + 1, slug(&o.name)), fig)
+        })
+        .collect())
+}
+
+/// Two or more inputs: each output over the first two as a heat map, cells evaluated at their
+/// centres.
+fn surfaces(
+    system: &FuzzySystem,
+    engine: &Engine,
+    grid: usize,
+) -> Result<Vec<(String, Figure)>, FuzzyError> {
+    let (a, b) = (&system.inputs[0], &system.inputs[1]);
+    let n = grid.max(2);
+    let mut ws = engine.workspace();
+    let mut y = vec![0.0; engine.num_outputs()];
+    let mut values: Vec<Vec<f64>> = vec![Vec::with_capacity(n * n); y.len()];
+    let mut x: Vec<f64> = system
+        .inputs
+        .iter()
+        .map(|v| 0.5 * (v.range[0] + v.range[1]))
+        .collect();
+    for j in 0..n {
+        for i in 0..n {
+            x[0] = a.range[0] + (a.range[1] - a.range[0]) * (i as f64 + 0.5) / n as f64;
+            x[1] = b.range[0] + (b.range[1] - b.range[0]) * (j as f64 + 0.5) / n as f64;
+            engine.evaluate(&x, &mut y, &mut ws)?;
+            for (k, v) in values.iter_mut().enumerate() {
+                v.push(y[k]);
+            }
+        }
+    }
+    let others = if system.inputs.len() > 2 {
+        " (other inputs at mid-range)"
+    } else {
+        ""
+    };
+    Ok(system
+        .outputs
+        .iter()
+        .zip(values)
+        .enumerate()
+        .map(|(k, (o, values))| {
+            let map = HeatMap {
+                x: (a.range[0], a.range[1]),
+                y: (b.range[0], b.range[1]),
+                columns: n,
+                rows: n,
+                range: value_range(&values),
+                values,
+                label: o.name.clone(),
+            };
+            let title = format!("{} over {} and {}{others}", o.name, a.name, b.name);
+            let fig = Figure::new(title, "", vec![Panel::heat_map(&a.name, &b.name, map)]);
+            (format!("surface{}_{}", k + 1, slug(&o.name)), fig)
+        })
+        .collect())
+}
+
+/// Min and max of the values, widened when they coincide so that a colour bar can be drawn.
+fn value_range(values: &[f64]) -> (f64, f64) {
+    let (lo, hi) = values
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+            (l.min(v), h.max(v))
+        });
+    if lo < hi {
+        return (lo, hi);
+    }
+    if !lo.is_finite() {
+        return (-0.5, 0.5);
+    }
+    let pad = if lo != 0.0 { lo.abs() * 0.05 } else { 0.5 };
+    (lo - pad, lo + pad)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use spacearm_fuzzy::{EngineOptions, parse_fis};
+
+    const PAPER: &str = include_str!("../../../presets/fuzzy_pid.fis");
+
+    fn engine(text: &str) -> (FuzzySystem, Engine) {
+        let system = parse_fis(text).unwrap();
+        let engine = Engine::new(&system, EngineOptions::default()).unwrap();
+        (system, engine)
+    }
+
+    #[test]
+    fn the_paper_system_gets_every_term_labelled_and_a_surface_per_output() {
+        let (system, engine) = engine(PAPER);
+        let figs = fis_figures(&system, &engine, 12).unwrap();
+        let stems: Vec<&str> = figs.iter().map(|(s, _)| s.as_str()).collect();
+        assert_eq!(
+            stems,
+            [
+                "input1_e",
+                "input2_ec",
+                "output1_dKp",
+                "output2_dKi",
+                "output3_dKd",
+                "surface1_dKp",
+                "surface2_dKi",
+                "surface3_dKd"
+            ]
+        );
+        let svg = crate::svg::render_svg(&figs[0].1);
+        for t in ["NB", "NM", "NS", "ZO", "PS", "PM", "PB"] {
+            assert!(svg.contains(&format!(">{t}</text>")), "label {t}");
+        }
+        // Each label sits above its term's peak, none on another.
+        let notes = &figs[0].1.panels[0].annotations;
+        assert_eq!(notes.len(), 7);
+        for w in notes.windows(2) {
+            assert!(w[0].at.0 < w[1].at.0);
+        }
+        // The heat map: 12 × 12 cells inside its colour range, a colour bar with its caption.
+        let map = figs[5].1.panels[0].heat_map.as_ref().unwrap();
+        assert_eq!((map.columns, map.rows, map.values.len()), (12, 12, 144));
+        assert!(
+            map.values
+                .iter()
+                .all(|v| *v >= map.range.0 && *v <= map.range.1)
+        );
+        let svg = crate::svg::render_svg(&figs[5].1);
+        assert!(svg.contains("<linearGradient") && svg.contains(">dKp</text>"));
+        let png = crate::render(&figs[5].1).unwrap().png;
+        assert_eq!(&png[..4], b"\x89PNG");
+    }
+
+    #[test]
+    fn a_one_input_system_gets_curves() {
+        let fis = "[System]\nName='t'\nType='mamdani'\nNumInputs=1\nNumOutputs=1\nNumRules=2\n\
+                   AndMethod='min'\nOrMethod='max'\nImpMethod='min'\nAggMethod='max'\nDefuzzMethod='centroid'\n\
+                   [Input1]\nName='x'\nRange=[0 1]\nNumMFs=2\nMF1='lo':'trimf',[0 0 1]\nMF2='hi':'gaussmf',[0.2 1]\n\
+                   [Output1]\nName='y out'\nRange=[0 1]\nNumMFs=2\nMF1='lo':'trimf',[0 0 1]\nMF2='hi':'trimf',[0 1 1]\n\
+                   [Rules]\n1, 1 (1) : 1\n2, 2 (1) : 1\n";
+        let (system, engine) = engine(fis);
+        let figs = fis_figures(&system, &engine, 10).unwrap();
+        let stems: Vec<&str> = figs.iter().map(|(s, _)| s.as_str()).collect();
+        assert_eq!(stems, ["input1_x", "output1_y_out", "surface1_y_out"]);
+        let curve = &figs[2].1.panels[0];
+        assert_eq!(curve.series[0].points.len(), 41);
+        assert!(curve.heat_map.is_none());
+        // The Gaussian term is sampled densely, the triangle by its knots.
+        let terms = &figs[0].1.panels[0].series;
+        assert!(terms[1].points.len() > 100 && terms[0].points.len() < 10);
+    }
+
+    #[test]
+    fn names_become_safe_file_stems() {
+        assert_eq!(slug("d Kp/2"), "d_Kp_2");
+        assert_eq!(slug(""), "var");
+        assert_eq!(value_range(&[2.0, 2.0]), (1.9, 2.1));
+        assert_eq!(value_range(&[f64::NAN]), (-0.5, 0.5));
+    }
+}

@@ -428,7 +428,7 @@ pub fn title_layout(title: &str, tag: &str, width: f64) -> TitleLayout {
             .map(|&s| (s, vec![title.to_string()]))
             .unwrap_or_else(|| {
                 let s = TITLE_SIZES[TITLE_SIZES.len() - 1];
-                (s, wrap(title, s, avail))
+                (s, wrap_title(title, s, avail))
             })
     };
     let widths: Vec<f64> = texts.iter().map(|t| text_width(t, size)).collect();
@@ -461,6 +461,18 @@ pub fn title_layout(title: &str, tag: &str, width: f64) -> TitleLayout {
         };
     }
     TitleLayout { lines, tag, height }
+}
+
+/// A title in two lines after its last ": " (before what the figure shows) when both halves
+/// fit, else wrapped word by word.
+fn wrap_title(title: &str, size: f64, max_w: f64) -> Vec<String> {
+    if let Some(i) = title.rfind(": ") {
+        let (head, tail) = (&title[..=i], &title[i + 2..]);
+        if !tail.is_empty() && [head, tail].iter().all(|t| text_width(t, size) <= max_w) {
+            return vec![head.to_string(), tail.to_string()];
+        }
+    }
+    wrap(title, size, max_w)
 }
 
 /// Greedy word wrap of `text` at `size` into lines at most `max_w` wide; a word wider than that
@@ -542,6 +554,20 @@ mod tests {
             let last = t.lines.last().unwrap();
             assert!(last.baseline + 0.3 * last.size <= t.height);
         }
+    }
+
+    #[test]
+    fn a_title_wraps_before_what_the_figure_shows() {
+        let t = title_layout(LONG, "beyond-release-adaptive", 1000.0);
+        let lines: Vec<&str> = t.lines.iter().map(|l| l.text.as_str()).collect();
+        assert_eq!(
+            lines,
+            [
+                "Ground to orbit in one run: PID with adaptive gravity compensation, released at \
+                 10 s:",
+                "gravity estimate"
+            ]
+        );
     }
 
     #[test]

@@ -18,7 +18,7 @@ use crate::text::{CAP_MIDDLE, FONT_FAMILY};
 const DASH: &str = "9 6";
 const EVENT_DASH: &str = "5 4";
 const MARKER_RADIUS: f64 = 5.5;
-const EVENT_SIZE: f64 = 12.0;
+const EVENT_SIZE: f64 = 11.0;
 const ANNOTATION_SIZE: f64 = 16.0;
 /// Polylines are simplified to within this distance, px: invisible, and far fewer segments.
 const SIMPLIFY_PX: f64 = 0.1;
@@ -210,33 +210,16 @@ fn draw_panel(s: &mut String, i: usize, panel: &Panel, pl: &PanelLayout) {
     }
 }
 
-/// The label of an event line, on a light background right of the line near the top (left of
-/// it when there is no room on the right).
+/// The label of an event line, just above the plot (in its top margin, where no data is),
+/// right of the line, or left of it when there is no room on the right.
 fn event_label(s: &mut String, x: f64, p: Rect, label: &str, c: Colour) {
     let w = crate::text::text_width(label, EVENT_SIZE);
-    let (left, anchor_x, anchor) = if x + 5.0 + w <= p.right() {
-        (x + 5.0, x + 5.0, "start")
+    let (at, anchor) = if x + 3.0 + w <= p.right() {
+        (x + 3.0, "start")
     } else {
-        (x - 5.0 - w, x - 5.0, "end")
+        (x - 3.0, "end")
     };
-    let _ = writeln!(
-        s,
-        "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"{}\" fill-opacity=\"0.85\"/>",
-        N(left - 2.0),
-        N(p.y + 3.0),
-        N(w + 4.0),
-        N(EVENT_SIZE + 4.0),
-        BACKGROUND.hex()
-    );
-    text(
-        s,
-        anchor_x,
-        p.y + 5.0 + EVENT_SIZE * 0.85,
-        EVENT_SIZE,
-        anchor,
-        c,
-        label,
-    );
+    text(s, at, p.y - 2.0, EVENT_SIZE, anchor, c, label);
 }
 
 /// Grid, axis lines, tick marks, tick labels and axis labels.

@@ -22,7 +22,7 @@ pub const LEGEND_GLYPH: f64 = 30.0;
 pub const TICK_LENGTH: f64 = 5.0;
 /// At most this many ticks on x and y (at least [`crate::scale::MIN_TICKS`]).
 pub const X_TICKS: usize = 11;
-pub const Y_TICKS: usize = 10;
+pub const Y_TICKS: usize = 8;
 
 const Y_LABEL_AREA: f64 = 78.0;
 const Y_LABEL_AREA_MAX: f64 = 220.0;

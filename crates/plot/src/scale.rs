@@ -59,12 +59,19 @@ pub fn equal_aspect(xr: (f64, f64), yr: (f64, f64), pw: f64, ph: f64) -> ((f64, 
     ((cx - hx, cx + hx), (cy - hy, cy + hy))
 }
 
+/// The fewest ticks an axis may be asked for: enough for the proof in [`tick_step`].
+pub const MAX_TICKS_FLOOR: usize = 8;
+
 /// The tick step for `range`: the smallest 1, 2 or 5 × 10ᵏ that puts at most `max_ticks` ticks
-/// in it. `max_ticks` is raised to 10 if smaller, which guarantees at least [`MIN_TICKS`]: the
-/// next smaller candidate step s′ ≥ s / 2.5 gave more than 10 ticks, so the span is at least
-/// 10 s′ ≥ 4 s. An empty or non-finite range gets a step of 1.
+/// in it (`max_ticks` raised to [`MAX_TICKS_FLOOR`] if smaller), halved to 2.5 × 10ᵏ when a
+/// 5 × 10ᵏ step leaves fewer than [`MIN_TICKS`].
+///
+/// Why at least [`MIN_TICKS`]: the next smaller candidate s′ gave more than 8 ticks, so the span
+/// is at least 8 s′. After a 1 or a 2, s′ = s / 2 and the span holds 4 steps s. After a 5,
+/// s′ = 2 s / 5 and the span holds 3.2 steps; if that gives 3 ticks the span is under 4 s, so
+/// s / 2 fits at most 8 ticks and at least 6. An empty or non-finite range gets a step of 1.
 pub fn tick_step(range: (f64, f64), max_ticks: usize) -> f64 {
-    let max = max_ticks.max(10);
+    let max = max_ticks.max(MAX_TICKS_FLOOR);
     let span = range.1 - range.0;
     if !(span > 0.0 && span.is_finite() && range.0.is_finite() && range.1.is_finite()) {
         return 1.0;
@@ -74,8 +81,9 @@ pub fn tick_step(range: (f64, f64), max_ticks: usize) -> f64 {
     loop {
         for m in [1.0, 2.0, 5.0] {
             let step = m * 10f64.powi(exp);
-            if step > 0.0 && step.is_finite() && tick_count(range, step) <= max {
-                return step;
+            let n = tick_count(range, step);
+            if step > 0.0 && step.is_finite() && n <= max {
+                return if n < MIN_TICKS { step / 2.0 } else { step };
             }
         }
         exp += 1;
@@ -83,6 +91,18 @@ pub fn tick_step(range: (f64, f64), max_ticks: usize) -> f64 {
             return span;
         }
     }
+}
+
+/// Decimals a tick step needs, and its decade: 0.25 needs 2, 2.5 needs 1, 25 none.
+fn step_digits(step: f64) -> (f64, f64) {
+    let exp = (step.log10() + 1e-9).floor();
+    let mantissa = step / 10f64.powf(exp);
+    let extra = if (mantissa - mantissa.round()).abs() > 1e-6 {
+        1.0
+    } else {
+        0.0
+    };
+    (exp, extra)
 }
 
 /// Indices k of the ticks k·step inside `range` (a hair of slack at both ends for rounding).
@@ -137,13 +157,14 @@ impl TickFormat {
         if !(step > 0.0 && mag > 0.0 && step.is_finite() && mag.is_finite()) {
             return f;
         }
-        let step_exp = (step.log10() + 1e-9).floor();
+        let (step_exp, extra) = step_digits(step);
         if !(1e-3..1e6).contains(&mag) {
             // Mantissa digits enough to tell neighbouring ticks apart.
             f.scientific = true;
-            f.decimals = ((mag.log10() + 1e-9).floor() - step_exp).clamp(0.0, 15.0) as usize;
+            f.decimals =
+                ((mag.log10() + 1e-9).floor() - step_exp + extra).clamp(0.0, 15.0) as usize;
         } else {
-            f.decimals = (-step_exp).clamp(0.0, 17.0) as usize;
+            f.decimals = (extra - step_exp).clamp(0.0, 17.0) as usize;
         }
         f
     }
@@ -346,16 +367,31 @@ mod tests {
     /// Fig. 11 and joint 1 of Fig. 9.
     #[test]
     fn narrow_ranges_of_the_paper_get_enough_ticks() {
-        let kp = labelled_ticks((249.893, 249.9875), 10);
+        let kp = labelled_ticks((249.893, 249.9875), 8);
         assert!(kp.len() >= MIN_TICKS, "{kp:?}");
         assert_eq!(kp[0].1, "249.90");
-        let q1 = labelled_ticks((-3.12, -2.45), 10);
+        let q1 = labelled_ticks((-3.12, -2.45), 8);
         assert!(q1.len() >= MIN_TICKS, "{q1:?}");
         // A label in the top quarter of the axis.
         assert!(q1.last().unwrap().0 > -2.45 - 0.25 * 0.67, "{q1:?}");
         let t = labelled_ticks((0.0, 20.0), 11);
         assert_eq!(t.len(), 11);
         assert_eq!(t[1].1, "2");
+    }
+
+    #[test]
+    fn a_five_step_with_three_ticks_is_halved() {
+        // Steps of 2 give 9 ticks, one too many; steps of 5 only 3.
+        let t = labelled_ticks((0.1, 18.1), 8);
+        let labels: Vec<&str> = t.iter().map(|(_, l)| l.as_str()).collect();
+        assert_eq!(
+            labels,
+            ["2.5", "5.0", "7.5", "10.0", "12.5", "15.0", "17.5"]
+        );
+        assert_eq!(labelled_ticks((0.001, 0.181), 8)[0].1, "0.025");
+        assert_eq!(labelled_ticks((1.0, 181.0), 8)[0].1, "25");
+        let tiny = labelled_ticks((1e-7, 1.81e-5), 8);
+        assert_eq!(tiny.last().unwrap().1, "1.75e-5");
     }
 
     #[test]
@@ -373,18 +409,17 @@ mod tests {
             centre_mantissa in -10.0f64..10.0,
             centre_exp in -30i32..30,
             span_mantissa in 1.0f64..10.0,
-            span_exp in -30i32..30,
+            // Spans below 1e-9 of the magnitude are degenerate: `Bounds::padded` widens them.
+            span_exp_above in -8i32..30,
             max in 0usize..16,
         ) {
             let centre = centre_mantissa * 10f64.powi(centre_exp);
-            let span = span_mantissa * 10f64.powi(span_exp);
-            // Spans below 1e-9 of the magnitude are degenerate: `Bounds::padded` widens them.
-            prop_assume!(span > 1e-9 * centre.abs());
+            let span = span_mantissa * 10f64.powi(centre_exp + span_exp_above);
             let range = (centre - span / 2.0, centre + span / 2.0);
             prop_assume!(range.0 < range.1);
             let t = labelled_ticks(range, max);
             prop_assert!(t.len() >= MIN_TICKS, "{range:?}: {t:?}");
-            prop_assert!(t.len() <= max.max(10), "{range:?}: {t:?}");
+            prop_assert!(t.len() <= max.max(MAX_TICKS_FLOOR), "{range:?}: {t:?}");
             let slack = 1e-6 * (range.1 - range.0);
             for w in t.windows(2) {
                 prop_assert!(w[0].0 < w[1].0);

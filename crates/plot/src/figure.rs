@@ -254,10 +254,11 @@ impl Panel {
 
     /// A heat map filling the plot, no grid.
     pub fn heat_map(x_label: impl Into<String>, y_label: impl Into<String>, map: HeatMap) -> Self {
+        let (x, y) = (map.x, map.y);
         Panel {
             grid: false,
-            heat_map: Some(map.clone()),
-            ..Panel::fixed(x_label, y_label, map.x, map.y)
+            heat_map: Some(map),
+            ..Panel::fixed(x_label, y_label, x, y)
         }
     }
 

@@ -1,5 +1,5 @@
-//! SVG text of a figure, written from its [`Layout`]. The PNG is this SVG rasterised
-//! ([`crate::raster`]), so the two cannot differ.
+//! SVG text of a figure, written from its [`Layout`]. The PNG is this very text rasterised
+//! ([`crate::raster`], with the font the layout measured), so the two agree by construction.
 //!
 //! Every data series is one `<path>` (its gaps are separate subpaths) carrying its label as a
 //! `<title>`, which browsers show on hover.
@@ -22,10 +22,10 @@ const EVENT_SIZE: f64 = 11.0;
 const ANNOTATION_SIZE: f64 = 16.0;
 /// Polylines are simplified to within this distance, px: invisible, and far fewer segments.
 const SIMPLIFY_PX: f64 = 0.1;
-/// 1 px lines at pixel centres are drawn without anti-aliasing: the same pixels, much faster.
 /// Grid and axis lines in opaque greys (12 % and 80 % black on white): no blending to compute.
 const GRID: &str = "#e0e0e0";
 const AXIS: &str = "#333333";
+/// 1 px lines at pixel centres are drawn without anti-aliasing: the same pixels, much faster.
 const CRISP: &str = " shape-rendering=\"crispEdges\"";
 
 /// The SVG of `fig`.

@@ -78,7 +78,7 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) if reader_went_away(&err) => ExitCode::SUCCESS,
         Err(err) => {
-            eprintln!("error: {err:#}");
+            eprintln!("error: {}", shorten_long_words(&format!("{err:#}")));
             ExitCode::from(2)
         }
     }
@@ -109,6 +109,32 @@ fn one_line(rendered: &str) -> String {
         line.push_str("error: invalid arguments");
     }
     line
+}
+
+/// Longest run of characters without a space that an error message repeats whole: longer runs
+/// are pieces of the input (a 3000-character key, a field of a CSV), shortened.
+const LONGEST_WORD: usize = 160;
+
+/// The message with every overlong word cut to its first characters, an ellipsis and its
+/// closing quote, if it had one.
+fn shorten_long_words(message: &str) -> String {
+    message
+        .split(' ')
+        .map(|word| {
+            if word.chars().count() <= LONGEST_WORD {
+                return word.to_string();
+            }
+            let mut cut: String = word.chars().take(60).collect();
+            cut.push('…');
+            if let Some(end) = word.trim_end_matches([':', ',', ';', '.']).chars().last()
+                && matches!(end, '`' | '"' | '\'' | ')' | ']')
+            {
+                cut.push(end);
+            }
+            cut
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// `spacearm fuzzy eval … | head`: the reader closing the pipe early is what

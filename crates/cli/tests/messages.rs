@@ -155,3 +155,16 @@ fn progress_goes_to_stderr_as_a_few_lines_and_quiet_silences_it() {
     let err = sweep(true);
     assert_eq!(err.lines().count(), 1, "{err}");
 }
+
+#[test]
+fn a_huge_key_or_value_in_a_file_is_not_echoed_whole() {
+    let long = "x".repeat(3000);
+    for text in [
+        format!("{HEAD}\"{long}\" = 1\n"),
+        format!("[plant]\nbase = \"fixed\"\n[controller]\nkind = \"{long}\"\n"),
+    ] {
+        let err = simulate(&text);
+        assert!(err.len() < 400, "{} bytes: {}", err.len(), &err[..200]);
+        assert!(err.contains("xxxxxxxxxx…"), "{err}");
+    }
+}

@@ -361,6 +361,19 @@ pub struct RunOptions<'a> {
     /// Called as `progress(periods done, periods in all)` at most about 100 times per run, the
     /// last time with both equal; nothing is done for it when absent.
     pub progress: Option<&'a dyn Fn(usize, usize)>,
+    /// Noise on what the controller measures; the record keeps the true motion.
+    pub noise: Option<SensorNoise>,
+}
+
+/// Gaussian noise added to the joint angles and rates the controller sees, independent at each
+/// sample and joint, from a seeded generator (the same seed, the same run).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SensorNoise {
+    /// Standard deviation on q, rad.
+    pub q: f64,
+    /// Standard deviation on q̇, rad/s.
+    pub qd: f64,
+    pub seed: u64,
 }
 
 impl std::fmt::Debug for RunOptions<'_> {
@@ -370,6 +383,7 @@ impl std::fmt::Debug for RunOptions<'_> {
             .field("torque_limit", &self.torque_limit)
             .field("work_limit", &self.work_limit)
             .field("progress", &self.progress.map(|_| "Fn(usize, usize)"))
+            .field("noise", &self.noise)
             .finish()
     }
 }
@@ -473,6 +487,7 @@ pub fn simulate_with<C: Controller>(
         torque_limit,
         work_limit,
         progress,
+        noise,
     } = options;
     let n = plant.n_joints();
     let samples = reference.t.len();
@@ -492,6 +507,12 @@ pub fn simulate_with<C: Controller>(
     let mut tau = vec![0.0; n];
     let mut per_joint = vec![0.0; signals.per_joint.len() * n];
     let mut scalar = vec![0.0; signals.scalar.len()];
+    let mut sensor = noise.map(|s| Sensor {
+        noise: s,
+        rng: crate::rng::Rng::new(s.seed),
+        q: vec![0.0; n],
+        qd: vec![0.0; n],
+    });
     for k in 0..samples {
         let t = reference.t[k];
         if let Some(r) = release.filter(|r| r.at_step == k) {
@@ -509,13 +530,17 @@ pub fn simulate_with<C: Controller>(
         let nb = stage.model.base_dofs();
         {
             let (q, qd) = x.split_at(nq);
+            let (q_seen, qd_seen) = match sensor.as_mut() {
+                Some(s) => s.measure(&q[nb..], &qd[nb..]),
+                None => (&q[nb..], &qd[nb..]),
+            };
             let m = Measurement {
                 t,
                 dt,
                 q_des: &reference.q[k],
                 qd_des: &reference.qd[k],
-                q: &q[nb..],
-                qd: &qd[nb..],
+                q: q_seen,
+                qd: qd_seen,
             };
             let mut cmd = Command {
                 tau: &mut tau,
@@ -536,7 +561,7 @@ pub fn simulate_with<C: Controller>(
                 None => None,
             };
             let ends = (reference.x_world[k], ee);
-            push_sample(&mut rec, &m, &cmd, ends, base);
+            push_sample(&mut rec, (&m, &q[nb..]), &cmd, ends, base);
         }
         if k + 1 == samples {
             break;
@@ -552,21 +577,43 @@ pub fn simulate_with<C: Controller>(
     Ok(rec)
 }
 
-/// Record one sample: references and measurement, the command applied, the desired and actual
+/// What the controller sees when its sensors are noisy: the true values plus noise, in buffers
+/// made once.
+struct Sensor {
+    noise: SensorNoise,
+    rng: crate::rng::Rng,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+}
+
+impl Sensor {
+    fn measure(&mut self, q: &[f64], qd: &[f64]) -> (&[f64], &[f64]) {
+        for (seen, v) in self.q.iter_mut().zip(q) {
+            *seen = v + self.noise.q * self.rng.normal();
+        }
+        for (seen, v) in self.qd.iter_mut().zip(qd) {
+            *seen = v + self.noise.qd * self.rng.normal();
+        }
+        (&self.q, &self.qd)
+    }
+}
+
+/// Record one sample: the references, the true joint angles `q` (the controller may have seen
+/// them with noise), the command applied, the desired and actual
 /// end effector, the base pose when there is one to record.
 #[inline(always)]
 fn push_sample(
     rec: &mut Record,
-    m: &Measurement,
+    (m, q): (&Measurement, &[f64]),
     cmd: &Command,
     (xd, ee): (nalgebra::Vector2<f64>, nalgebra::Vector2<f64>),
     base: Option<[f64; 3]>,
 ) {
     rec.t.push(m.t);
-    for j in 0..m.q.len() {
-        rec.q_des[j].push(m.q_des[j]);
-        rec.q[j].push(m.q[j]);
-        rec.e[j].push(m.q_des[j] - m.q[j]);
+    for (j, (&q, &q_des)) in q.iter().zip(m.q_des).enumerate() {
+        rec.q_des[j].push(q_des);
+        rec.q[j].push(q);
+        rec.e[j].push(q_des - q);
         rec.tau[j].push(cmd.tau[j]);
     }
     let joints = m.q.len();

@@ -9,6 +9,7 @@ pub mod metrics;
 pub mod paper;
 pub mod record;
 pub mod reference;
+pub mod rng;
 pub mod scenario;
 pub mod sweep;
 pub mod tde;

@@ -466,3 +466,105 @@ mod sweep_grid {
         assert!(SweepGrid::new(vec![axis("plant.g", 0)]).is_err());
     }
 }
+
+mod perturbation_and_noise {
+    use spacearm_model::{Arm, Link};
+    use spacearm_sim::scenario::{Perturbation, Resources, Scenario};
+
+    #[test]
+    fn a_payload_merges_into_the_last_link_with_its_mass_centroid_and_inertia() {
+        let arm = Arm::paper_table4();
+        let p = Perturbation {
+            payload_mass: 5.0,
+            ..Perturbation::default()
+        };
+        let heavy = p.apply(&arm).unwrap();
+        let (before, after): (&Link, &Link) =
+            (arm.links.last().unwrap(), heavy.links.last().unwrap());
+        let l = before.length();
+        assert_eq!(after.length(), l, "the link keeps its length");
+        assert_eq!(after.mass, before.mass + 5.0);
+        // First moment about the joint: m a + m_p l.
+        assert!((after.mass * after.a - (before.mass * before.a + 5.0 * l)).abs() < 1e-12);
+        // Inertia about the joint: I + m a² + m_p l², whatever the centroid.
+        let about_joint = |k: &Link| k.inertia + k.mass * k.a * k.a;
+        assert!((about_joint(after) - (about_joint(before) + 5.0 * l * l)).abs() < 1e-12);
+        assert_eq!(
+            heavy.links[0], arm.links[0],
+            "only the last link carries it"
+        );
+    }
+
+    #[test]
+    fn scaling_scales_every_body_and_the_controller_keeps_the_nominal_arm() {
+        let text = |extra: &str| {
+            format!("[plant]\nbase = \"free\"\n{extra}[controller]\nkind = \"adrc\"\n")
+        };
+        let build = |t: &str| {
+            let s: Scenario = toml::from_str(t).unwrap();
+            s.build("t", &Resources::default()).unwrap()
+        };
+        let nominal = build(&text(""));
+        let heavy = build(&text(
+            "[plant.perturbation]\nmass_scale = 1.2\ninertia_scale = 0.8\n",
+        ));
+        for (a, b) in nominal
+            .plant
+            .arm()
+            .links
+            .iter()
+            .zip(&heavy.plant.arm().links)
+        {
+            assert!(
+                (b.mass - 1.2 * a.mass).abs() < 1e-12
+                    && (b.inertia - 0.8 * a.inertia).abs() < 1e-12
+            );
+        }
+        // b0 comes from the nominal arm: the same in both resolved scenarios.
+        assert_eq!(
+            nominal.resolved.controller.adrc,
+            heavy.resolved.controller.adrc
+        );
+        assert_eq!(heavy.resolved.plant.arm, nominal.resolved.plant.arm);
+    }
+
+    #[test]
+    fn sensor_noise_reaches_the_controller_but_not_the_record_of_the_motion() {
+        let run = |sensor: &str| {
+            let t = format!(
+                "[plant]\nbase = \"fixed\"\n[controller]\nkind = \"pid-gravity\"\n{sensor}[simulation]\nduration = 1.0\n"
+            );
+            let s: Scenario = toml::from_str(&t).unwrap();
+            s.build("t", &Resources::default()).unwrap().run().unwrap()
+        };
+        let clean = run("");
+        assert_eq!(
+            run("[sensor]\nq_noise = 0.0\n"),
+            clean,
+            "zero noise is no noise"
+        );
+        let noisy = run("[sensor]\nq_noise = 1e-3\nseed = 4\n");
+        assert_eq!(
+            noisy,
+            run("[sensor]\nq_noise = 1e-3\nseed = 4\n"),
+            "a seed fixes the run"
+        );
+        assert_ne!(noisy.tau, clean.tau, "the controller saw the noise");
+        // The record keeps the true motion: e = q_d − q with the true q, and the motion is as
+        // smooth as the clean run's (recorded noise would make second differences of several
+        // times 1e-3).
+        let jumps = |q: &[f64]| {
+            q.windows(3)
+                .map(|w| (w[2] - 2.0 * w[1] + w[0]).abs())
+                .fold(0.0, f64::max)
+        };
+        let (j_noisy, j_clean) = (jumps(&noisy.q[0]), jumps(&clean.q[0]));
+        assert!(
+            j_noisy < 2.0 * j_clean && j_noisy < 5e-4,
+            "second differences {j_noisy} vs {j_clean}"
+        );
+        for k in 0..noisy.len() {
+            assert_eq!(noisy.e[0][k], noisy.q_des[0][k] - noisy.q[0][k]);
+        }
+    }
+}

@@ -193,6 +193,7 @@ fn scenario(
             preset: Some("table4".into()),
             arm: None,
             torque_limit: None,
+            perturbation: None,
         },
         trajectory: TrajectorySpec::default(),
         ik: IkSpec {
@@ -203,6 +204,7 @@ fn scenario(
         simulation: SimulationSpec::default(),
         initial: InitialSpec::default(),
         release: None,
+        sensor: None,
     }
 }
 

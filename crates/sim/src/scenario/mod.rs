@@ -13,6 +13,7 @@ mod name;
 mod path;
 mod plant;
 mod release;
+mod sensor;
 mod simulation;
 mod values;
 
@@ -29,8 +30,9 @@ pub use model_free::{
 };
 pub use name::{MAX_NAME_LEN, check_name, name_from};
 pub use path::TrajectorySpec;
-pub use plant::{BaseKind, Plant, PlantSpec, arm_model};
+pub use plant::{BaseKind, Perturbation, Plant, PlantSpec, arm_model};
 pub use release::ReleaseSpec;
+pub use sensor::SensorSpec;
 pub use simulation::{Grid, IntegratorKind, MAX_SAMPLES, MAX_SUBSTEPS, MIN_RTOL, SimulationSpec};
 pub use values::Gains;
 
@@ -60,6 +62,8 @@ pub struct Scenario {
     pub initial: InitialSpec,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub release: Option<ReleaseSpec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensor: Option<SensorSpec>,
 }
 
 /// What a scenario refers to outside itself, loaded by the caller (the library does no I/O).
@@ -84,6 +88,8 @@ pub struct Case {
     pub release: Option<(usize, Model)>,
     /// Actuator limits per joint, N·m.
     pub torque_limit: Option<Vec<f64>>,
+    /// Noise on what the controller measures.
+    pub noise: Option<crate::closed_loop::SensorNoise>,
     /// The scenario with every default filled in.
     pub resolved: Scenario,
 }
@@ -107,6 +113,7 @@ impl Case {
             }),
             torque_limit: self.torque_limit.as_deref(),
             progress,
+            noise: self.noise,
             ..RunOptions::default()
         };
         match &self.controller {
@@ -169,16 +176,17 @@ impl Scenario {
         let (
             Plant {
                 model,
+                simulated,
                 torque_limit,
             },
             plant,
         ) = self.plant.build()?;
         let grid = self.simulation.grid()?;
-        let arm = plant.arm.as_ref().expect("a resolved plant holds its arm");
         let release = self
             .release
-            .map(|r| r.build(model.mount(), arm, &grid))
+            .map(|r| r.build(simulated.mount(), simulated.arm(), &grid))
             .transpose()?;
+        let noise = self.sensor.unwrap_or_default().build()?;
         let path = self.trajectory.build(res)?;
         let (reference, x0, initial) =
             build_start(&self.ik, &self.initial, &model, &path, &grid).map_err(keyed)?;
@@ -194,13 +202,14 @@ impl Scenario {
         };
         Ok(Case {
             name,
-            plant: model,
+            plant: simulated,
             reference,
             controller,
             x0,
             integrator: grid.integrator,
             release,
             torque_limit,
+            noise,
             resolved,
         })
     }

@@ -37,12 +37,69 @@ pub struct PlantSpec {
     /// paper gives none).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub torque_limit: Option<Gains>,
+    /// The arm as it really is, when it differs from the arm above, which the controller was
+    /// designed for (its models and defaults use the arm above).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub perturbation: Option<Perturbation>,
+}
+
+/// `[plant.perturbation]`: how the simulated arm differs from the nominal one.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Perturbation {
+    /// Every link's (and the base's) mass times this.
+    pub mass_scale: f64,
+    /// Every link's (and the base's) centroidal inertia times this.
+    pub inertia_scale: f64,
+    /// A point mass at the end effector (the tip of the last link), kg.
+    pub payload_mass: f64,
+}
+
+impl Default for Perturbation {
+    fn default() -> Self {
+        Perturbation {
+            mass_scale: 1.0,
+            inertia_scale: 1.0,
+            payload_mass: 0.0,
+        }
+    }
+}
+
+impl Perturbation {
+    /// The arm as perturbed: masses and inertias scaled, then the payload merged into the last
+    /// link (its centroid moves towards the tip, its inertia gains the parallel-axis terms).
+    pub fn apply(&self, arm: &Arm) -> Result<Arm, SimError> {
+        let key = |k: &str| format!("plant.perturbation.{k}");
+        super::values::positive(&key("mass_scale"), self.mass_scale)?;
+        super::values::positive(&key("inertia_scale"), self.inertia_scale)?;
+        super::values::non_negative(&key("payload_mass"), self.payload_mass)?;
+        let mut arm = arm.clone();
+        if let Some(b) = arm.base.as_mut() {
+            b.mass *= self.mass_scale;
+            b.inertia *= self.inertia_scale;
+        }
+        for l in &mut arm.links {
+            l.mass *= self.mass_scale;
+            l.inertia *= self.inertia_scale;
+        }
+        if let Some(last) = arm.links.last_mut().filter(|_| self.payload_mass > 0.0) {
+            let (m, mp, l) = (last.mass, self.payload_mass, last.length());
+            let a = (m * last.a + mp * l) / (m + mp);
+            last.inertia += m * (a - last.a).powi(2) + mp * (l - a).powi(2);
+            last.mass = m + mp;
+            (last.a, last.b) = (a, l - a);
+        }
+        Ok(arm)
+    }
 }
 
 /// A built `[plant]`.
 #[derive(Debug, Clone)]
 pub struct Plant {
+    /// The arm the controller was designed for.
     pub model: Model,
+    /// The arm that is simulated: `model`, or its perturbation.
+    pub simulated: Model,
     /// Actuator limits per joint, N·m.
     pub torque_limit: Option<Vec<f64>>,
 }
@@ -100,9 +157,17 @@ impl PlantSpec {
                 Some(v)
             }
         };
+        let simulated = match &self.perturbation {
+            None => model.clone(),
+            Some(p) => {
+                let true_arm = p.apply(resolved.arm.as_ref().expect("resolved above"))?;
+                arm_model(&true_arm, mount, "plant.perturbation: the perturbed arm's ")?
+            }
+        };
         Ok((
             Plant {
                 model,
+                simulated,
                 torque_limit,
             },
             resolved,

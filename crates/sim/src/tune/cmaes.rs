@@ -9,7 +9,7 @@ use nalgebra::{DMatrix, DVector, SymmetricEigen};
 use rayon::prelude::*;
 
 use super::Bounds;
-use super::rng::Rng;
+use crate::rng::Rng;
 
 /// CMA-ES settings.
 #[derive(Debug, Clone, PartialEq)]

@@ -4,8 +4,6 @@
 mod cmaes;
 mod nelder_mead;
 pub mod objective;
-mod rng;
 
 pub use cmaes::{CmaEs, CmaOutcome, CmaStop, Generation};
 pub use nelder_mead::{Bounds, NelderMead, Outcome, Simplex, Stop};
-pub use rng::Rng;

@@ -19,9 +19,9 @@ fn short(message: &str) {
 /// Any bytes as a scenario: TOML → Scenario → Case → Record.
 pub fn scenario(data: &[u8]) {
     let text = String::from_utf8_lossy(data);
-    let scenario: Scenario = match toml::from_str(&text) {
-        Ok(s) => s,
-        Err(e) => return short(&e.to_string()),
+    // TOML's own errors may echo the input; the CLI shortens what it prints of them.
+    let Ok(scenario) = toml::from_str::<Scenario>(&text) else {
+        return;
     };
     // A CSV path gets two samples of a line, so a `csv` trajectory can be built too.
     let res = Resources {
@@ -35,7 +35,9 @@ pub fn scenario(data: &[u8]) {
     // The resolved scenario is the same case written out: it reads back to itself.
     let written = toml::to_string(&case.resolved).expect("a resolved scenario serialises");
     let again: Scenario = toml::from_str(&written).expect("a resolved scenario reads back");
-    let rebuilt = again.build("fuzz", &res).expect("a resolved scenario builds");
+    let rebuilt = again
+        .build("fuzz", &res)
+        .expect("a resolved scenario builds");
     assert_eq!(rebuilt.resolved, case.resolved, "resolving is idempotent");
     if case.reference.t.len() > MAX_RUN_SAMPLES {
         return;

@@ -1,0 +1,43 @@
+//! `[sensor]`: noise on what the controller measures (beyond the paper, which has none).
+
+use serde::{Deserialize, Serialize};
+
+use super::values::non_negative;
+use crate::closed_loop::SensorNoise;
+use crate::error::SimError;
+
+/// `[sensor]`. Defaults: no noise.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SensorSpec {
+    /// Standard deviation of the noise on each joint angle, rad.
+    pub q_noise: f64,
+    /// Standard deviation of the noise on each joint rate, rad/s. A rate differenced from
+    /// angles sampled with noise σ every dt carries about √2·σ/dt.
+    pub qd_noise: f64,
+    /// Seed of the noise: the same seed, the same run.
+    pub seed: u64,
+}
+
+impl Default for SensorSpec {
+    fn default() -> Self {
+        SensorSpec {
+            q_noise: 0.0,
+            qd_noise: 0.0,
+            seed: 1,
+        }
+    }
+}
+
+impl SensorSpec {
+    /// The noise of a run, `None` when there is none.
+    pub fn build(&self) -> Result<Option<SensorNoise>, SimError> {
+        let q = non_negative("sensor.q_noise", self.q_noise)?;
+        let qd = non_negative("sensor.qd_noise", self.qd_noise)?;
+        Ok((q > 0.0 || qd > 0.0).then_some(SensorNoise {
+            q,
+            qd,
+            seed: self.seed,
+        }))
+    }
+}

@@ -54,6 +54,12 @@ impl OdeState for DVector<f64> {
 pub trait OdeSystem<S: OdeState> {
     type Error;
     fn derivative(&mut self, t: f64, x: &S, dxdt: &mut S) -> Result<(), Self::Error>;
+
+    /// Bring a state back onto the manifold it lives on (e.g. rescale a unit quaternion) after
+    /// the integrator has moved it off by a step's truncation error. [`Rk4`] calls it after
+    /// every step, [`DormandPrince`] on every trial step's result before its last stage is
+    /// evaluated there. The default does nothing: states in a vector space need no projection.
+    fn project(&mut self, _x: &mut S) {}
 }
 
 /// `y = x + c·k`, elementwise over slices of equal length, in one pass.
@@ -121,6 +127,7 @@ impl<S: OdeState> Rk4<S> {
         for ((((xi, a), b), c), d) in x.as_mut_slice().iter_mut().zip(k1).zip(k2).zip(k3).zip(k4) {
             *xi += h6 * (a + 2.0 * b + 2.0 * c + d);
         }
+        sys.project(x);
         Ok(())
     }
 
@@ -371,6 +378,7 @@ impl<S: OdeState> DormandPrince<S> {
                 }
             }
         }
+        sys.project(&mut self.x_new);
         let ts = t + h;
         sys.derivative(ts, &self.x_new, &mut self.k[6])
             .map_err(|e| (ts, e))?;

@@ -1,0 +1,90 @@
+//! Scratch buffers and results for one model ([`Data`]): allocated once by [`Model::data`],
+//! overwritten by every algorithm, never reallocated.
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::algebra::{ArticulatedInertia, Force, Inertia, Motion, Transform};
+use crate::model::Model;
+
+/// Everything the algorithms compute for one state, apart from the immutable [`Model`]
+/// (Pinocchio's Model/Data split). Per-joint quantities are in the joint's own frame unless
+/// their name starts with `o` (world).
+#[derive(Debug, Clone)]
+pub struct Data {
+    /// Placement of each joint frame in its parent joint frame (or the world), at the last q.
+    pub(crate) li_m_i: Vec<Transform>,
+    /// Placement of each joint frame in the world.
+    pub(crate) o_m_i: Vec<Transform>,
+    /// Placement of each frame in the world.
+    pub(crate) o_m_f: Vec<Transform>,
+    /// Body twists, body frames.
+    pub(crate) v: Vec<Motion>,
+    /// Body spatial accelerations (gravity included as an upward acceleration of the world).
+    pub(crate) a: Vec<Motion>,
+    /// Velocity-product accelerations `v_i × S_i q̇_i` (ABA).
+    pub(crate) c: Vec<Motion>,
+    /// Body forces (RNEA).
+    pub(crate) f: Vec<Force>,
+    /// Articulated-body inertias and bias forces (ABA).
+    pub(crate) ia: Vec<ArticulatedInertia>,
+    pub(crate) pa: Vec<Force>,
+    /// ABA: `U = IA S`, `1 / (Sᵀ U)`, `τ − Sᵀ pA` of 1-DOF joints.
+    pub(crate) u_col: Vec<Force>,
+    pub(crate) d_inv: Vec<f64>,
+    pub(crate) u: Vec<f64>,
+    /// Composite rigid-body inertias (CRBA).
+    pub(crate) ycrb: Vec<Inertia>,
+    /// Generalized forces of the last [`Model::rnea`], [`Model::nonlinear_effects`] or
+    /// [`Model::gravity_vector`] call (nv values).
+    pub tau: DVector<f64>,
+    /// Generalized accelerations of the last [`Model::aba`] call (nv values).
+    pub ddq: DVector<f64>,
+    /// Mass matrix of the last [`Model::crba`] call (nv × nv, both triangles filled).
+    pub mass_matrix: DMatrix<f64>,
+    /// Frame Jacobian of the last [`Model::frame_jacobian`] call (6 × nv).
+    pub jacobian: DMatrix<f64>,
+    /// Generalized Jacobian of the last [`Model::generalized_jacobian`] call (6 × n).
+    pub generalized_jacobian: DMatrix<f64>,
+}
+
+impl Data {
+    pub(crate) fn new(model: &Model) -> Self {
+        let nb = model.hot.len();
+        let (nv, n) = (model.nv(), model.n_actuated());
+        Data {
+            li_m_i: vec![Transform::IDENTITY; nb],
+            o_m_i: vec![Transform::IDENTITY; nb],
+            o_m_f: vec![Transform::IDENTITY; model.frames.len()],
+            v: vec![Motion::ZERO; nb],
+            a: vec![Motion::ZERO; nb],
+            c: vec![Motion::ZERO; nb],
+            f: vec![Force::ZERO; nb],
+            ia: vec![ArticulatedInertia::default(); nb],
+            pa: vec![Force::ZERO; nb],
+            u_col: vec![Force::ZERO; nb],
+            d_inv: vec![0.0; nb],
+            u: vec![0.0; nb],
+            ycrb: vec![Inertia::ZERO; nb],
+            tau: DVector::zeros(nv),
+            ddq: DVector::zeros(nv),
+            mass_matrix: DMatrix::zeros(nv, nv),
+            jacobian: DMatrix::zeros(6, nv),
+            generalized_jacobian: DMatrix::zeros(6, n),
+        }
+    }
+
+    /// World placements of the joint frames after the last kinematics pass.
+    pub fn joint_placements(&self) -> &[Transform] {
+        &self.o_m_i
+    }
+
+    /// World placements of the frames after the last [`Model::frame_placements`] call.
+    pub fn frame_placements(&self) -> &[Transform] {
+        &self.o_m_f
+    }
+
+    /// Body twists (each in its joint frame) after the last pass that took velocities.
+    pub fn body_velocities(&self) -> &[Motion] {
+        &self.v
+    }
+}

@@ -404,9 +404,10 @@ impl Inertia {
         }
     }
 
-    /// As a 6 × 6 matrix acting on `[v; ω]` to give `[f; n]`.
+    /// As a 6 × 6 matrix acting on `[v; ω]` to give `[f; n]`, exactly symmetric.
     pub fn matrix(&self) -> Matrix6<f64> {
-        ArticulatedInertia::from(*self).matrix()
+        let m = ArticulatedInertia::from(*self).matrix();
+        (m + m.transpose()) * 0.5
     }
 }
 

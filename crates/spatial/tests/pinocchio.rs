@@ -66,7 +66,13 @@ impl Map {
             let j = model.joints().iter().find(|j| &j.name == name).expect(name);
             v.push(j.idx_v);
         }
-        assert_eq!(v.len(), model.nv(), "{}: joints {:?}", case.model, case.joints);
+        assert_eq!(
+            v.len(),
+            model.nv(),
+            "{}: joints {:?}",
+            case.model,
+            case.joints
+        );
         Map { v }
     }
 
@@ -147,7 +153,11 @@ fn run_case(case: &Case, errors: &mut Errors) {
         let rot: Vec<f64> = s.frame_rotation.concat();
         let ours: Vec<f64> = (0..9).map(|k| x.rotation[(k / 3, k % 3)]).collect();
         errors.check("frame rotation", &ours, &rot);
-        errors.check("frame translation", x.translation.as_slice(), &s.frame_translation);
+        errors.check(
+            "frame translation",
+            x.translation.as_slice(),
+            &s.frame_translation,
+        );
         let j = model.frame_jacobian(&mut d, &q, frame).unwrap().clone();
         let mut theirs = vec![0.0; 6 * nv];
         for (r, row) in s.jacobian.iter().enumerate() {
@@ -160,7 +170,11 @@ fn run_case(case: &Case, errors: &mut Errors) {
         errors.check("centre of mass", com.as_slice(), &s.com);
         let h = model.momentum(&mut d, &q, &v).unwrap();
         errors.check("linear momentum", h.linear.as_slice(), &s.momentum_linear);
-        errors.check("angular momentum (origin)", h.angular.as_slice(), &s.momentum_angular);
+        errors.check(
+            "angular momentum (origin)",
+            h.angular.as_slice(),
+            &s.momentum_angular,
+        );
         let t = model.kinetic_energy(&mut d, &q, &v).unwrap();
         errors.check("kinetic energy", &[t], &[s.kinetic]);
         let p = model.potential_energy(&mut d, &q).unwrap();

@@ -149,5 +149,9 @@ fn the_urdf_axes_turn_links_the_planar_way() {
     let phi: f64 = 0.7;
     let x = spatial.frame_placement(&mut d, &[phi, 0.0], tool).unwrap();
     let expected = Vector3::new(-2.0 * phi.sin(), 0.0, B0 + 2.0 * phi.cos());
-    assert!((x.translation - expected).norm() < 1e-14, "{}", x.translation);
+    assert!(
+        (x.translation - expected).norm() < 1e-14,
+        "{}",
+        x.translation
+    );
 }

@@ -1,13 +1,19 @@
-//! Forward dynamics by the articulated-body algorithm, O(n): one forward pass (twists, bias
-//! accelerations, rigid inertias), one backward pass (articulated inertias, each 1-DOF joint
-//! eliminated by a rank-one update), one forward pass (accelerations). On a free-flyer the base
-//! is unactuated: its articulated inertia is solved for the base acceleration at the root.
+//! Forward dynamics by the articulated-body algorithm, O(n), with every quantity in one
+//! reference frame: the world on a fixed base, on a free-flyer the inertial frame that coincides
+//! with the base frame at this instant (so precision does not depend on where the base has
+//! drifted, and the base twist and acceleration need no change of frame). A child's
+//! articulated inertia then adds into its parent's as it is, with no 6 × 6 change of frame.
+//!
+//! Pass 1 (out): placements, motion subspaces S, twists, bias accelerations c = v × S q̇, rigid
+//! inertias and bias forces v ×* I v. Pass 2 (in): each 1-DOF joint eliminated by a rank-one
+//! update of its articulated inertia. Pass 3 (out): accelerations; a free-flyer's base first,
+//! from its 6 × 6 articulated inertia (the base is unactuated).
 
 use nalgebra::DVector;
 
-use crate::algebra::{ArticulatedInertia, Motion};
+use crate::algebra::{Motion, Transform, V3, quaternion_matrix};
+use crate::articulated::ArticulatedInertia;
 use crate::data::Data;
-use crate::dynamics::world_acceleration;
 use crate::error::SpatialError;
 use crate::joint;
 use crate::kinematics::base_twist;
@@ -41,43 +47,56 @@ impl Model {
     ) -> Result<(), SpatialError> {
         self.aba_forward(d, q, v);
         self.aba_backward(d, tau)?;
-        self.aba_accelerations(d)
+        self.aba_accelerations(d, q)
     }
 
     fn aba_forward(&self, d: &mut Data, q: &[f64], v: &[f64]) {
         for (i, h) in self.hot.iter().enumerate() {
-            let x = joint::placement(h, q);
-            d.li_m_i[i] = x;
-            let (vi, ci) = match h.motion {
-                Motion1::FreeFlyer => (base_twist(v, h.iv), Motion::ZERO),
+            let (x, vi) = match h.motion {
+                // The reference frame is the base frame: identity placement, the twist as given,
+                // the inertia as it is.
+                Motion1::FreeFlyer => {
+                    let vi = base_twist(v, h.iv);
+                    let ia = ArticulatedInertia::rigid_local(&h.inertia);
+                    d.r_m_i[i] = Transform::IDENTITY;
+                    d.v[i] = vi;
+                    d.c[i] = Motion::ZERO;
+                    d.pa[i] = vi.cross_force(&ia.apply_rigid(&vi));
+                    d.ia[i] = ia;
+                    continue;
+                }
                 m => {
-                    let vj = joint::motion(&m, v[h.iv]);
-                    let vp = if h.parent == WORLD {
-                        Motion::ZERO
+                    let local = joint::placement(h, q);
+                    let (x, vp) = if h.parent == WORLD {
+                        (local, Motion::ZERO)
                     } else {
-                        d.v[h.parent]
+                        (d.r_m_i[h.parent] * local, d.v[h.parent])
                     };
-                    let vi = x.act_inv_motion(&vp) + vj;
-                    (vi, vi.cross(&vj))
+                    let s = joint::subspace_in(&m, &x);
+                    let vj = s * v[h.iv];
+                    let vi = vp + vj;
+                    d.s[i] = s;
+                    d.c[i] = vi.cross(&vj);
+                    (x, vi)
                 }
             };
+            d.r_m_i[i] = x;
             d.v[i] = vi;
-            d.c[i] = ci;
-            d.ia[i] = ArticulatedInertia::from(h.inertia);
-            d.pa[i] = vi.cross_force(&h.inertia.apply(&vi));
+            let ia = ArticulatedInertia::rigid(&h.inertia, &x);
+            d.pa[i] = vi.cross_force(&ia.apply_rigid(&vi));
+            d.ia[i] = ia;
         }
     }
 
     fn aba_backward(&self, d: &mut Data, tau: &[f64]) -> Result<(), SpatialError> {
         let base = self.base_dofs();
         for (i, h) in self.hot.iter().enumerate().rev() {
-            let m = h.motion;
-            if m == Motion1::FreeFlyer {
+            if h.motion == Motion1::FreeFlyer {
                 continue;
             }
-            let mut ia = d.ia[i];
-            let u_col = joint::inertia_column(&m, &ia);
-            let dd = joint::project(&m, &u_col);
+            let s = d.s[i];
+            let u_col = d.ia[i].apply(&s);
+            let dd = s.dot(&u_col);
             if !(dd > 0.0 && dd.is_finite()) {
                 return Err(SpatialError::NotPositiveDefinite {
                     what: "articulated inertia of a joint",
@@ -86,49 +105,50 @@ impl Model {
                 });
             }
             let d_inv = 1.0 / dd;
-            let u = tau[h.iv - base] - joint::project(&m, &d.pa[i]);
+            let u = tau[h.iv - base] - s.dot(&d.pa[i]);
             d.u_col[i] = u_col;
             d.d_inv[i] = d_inv;
             d.u[i] = u;
             if h.parent != WORLD {
+                // Ia = IA − U Uᵀ/D, pa = pA + Ia c + U u/D, both into the parent.
+                let ia = &mut d.ia[i];
                 ia.sub_rank_one(&u_col, d_inv);
                 let pa = d.pa[i] + ia.apply(&d.c[i]) + u_col * (u * d_inv);
-                let x = d.li_m_i[i];
-                let moved = ia.transformed(&x);
-                d.ia[h.parent].add_assign(&moved);
-                let fp = x.act_force(&pa);
-                d.pa[h.parent] += fp;
+                let ia = d.ia[i];
+                d.ia[h.parent].add_assign(&ia);
+                d.pa[h.parent] += pa;
             }
         }
         Ok(())
     }
 
-    fn aba_accelerations(&self, d: &mut Data) -> Result<(), SpatialError> {
-        let aw = world_acceleration(self.gravity());
+    fn aba_accelerations(&self, d: &mut Data, q: &[f64]) -> Result<(), SpatialError> {
+        // Gravity as an upward acceleration of the world, in the reference frame.
+        let g = V3::new(0.0, 0.0, self.gravity());
+        let aw = match self.base {
+            crate::Base::FreeFlyer { .. } => {
+                let r = quaternion_matrix([q[3], q[4], q[5], q[6]]).unwrap_or_default();
+                Motion::new(r.tr_mul(&g), V3::zeros())
+            }
+            crate::Base::Fixed { .. } => Motion::new(g, V3::zeros()),
+        };
         for (i, h) in self.hot.iter().enumerate() {
-            let x = d.li_m_i[i];
             let ap = if h.parent == WORLD { aw } else { d.a[h.parent] };
-            match h.motion {
-                Motion1::FreeFlyer => {
-                    let ia = d.ia[i].matrix();
-                    let chol = ia.cholesky().ok_or(SpatialError::NotPositiveDefinite {
+            if h.motion == Motion1::FreeFlyer {
+                let a0 = -d.ia[i]
+                    .solve(&d.pa[i])
+                    .ok_or(SpatialError::NotPositiveDefinite {
                         what: "articulated inertia of the base",
                         pivot: 0,
-                        value: ia[(0, 0)],
+                        value: d.ia[i].a.xx,
                     })?;
-                    let a0 = -chol.solve(&d.pa[i].to_vector());
-                    let a0 = Motion::from_vector(&a0);
-                    let rel = a0 - x.act_inv_motion(&ap);
-                    d.ddq.rows_mut(h.iv, 6).copy_from(&rel.to_vector());
-                    d.a[i] = a0;
-                }
-                m => {
-                    let mut ai = x.act_inv_motion(&ap) + d.c[i];
-                    let qdd = (d.u[i] - ai.dot(&d.u_col[i])) * d.d_inv[i];
-                    ai += joint::motion(&m, qdd);
-                    d.a[i] = ai;
-                    d.ddq[h.iv] = qdd;
-                }
+                d.ddq.rows_mut(h.iv, 6).copy_from(&(a0 - ap).to_vector());
+                d.a[i] = a0;
+            } else {
+                let ai = ap + d.c[i];
+                let qdd = (d.u[i] - ai.dot(&d.u_col[i])) * d.d_inv[i];
+                d.a[i] = ai + d.s[i] * qdd;
+                d.ddq[h.iv] = qdd;
             }
         }
         Ok(())

@@ -12,6 +12,51 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 pub type V3 = Vector3<f64>;
 pub type M3 = Matrix3<f64>;
 
+// Small kernels written out on the fields: nalgebra's generic products go through index
+// checks and loops that the hot passes cannot afford.
+
+/// `a × b`.
+#[inline(always)]
+pub(crate) fn cross(a: &V3, b: &V3) -> V3 {
+    V3::new(
+        a.y * b.z - a.z * b.y,
+        a.z * b.x - a.x * b.z,
+        a.x * b.y - a.y * b.x,
+    )
+}
+
+/// `m v`.
+#[inline(always)]
+pub(crate) fn mv(m: &M3, v: &V3) -> V3 {
+    V3::new(
+        m.m11 * v.x + m.m12 * v.y + m.m13 * v.z,
+        m.m21 * v.x + m.m22 * v.y + m.m23 * v.z,
+        m.m31 * v.x + m.m32 * v.y + m.m33 * v.z,
+    )
+}
+
+/// `mᵀ v`.
+#[inline(always)]
+pub(crate) fn mtv(m: &M3, v: &V3) -> V3 {
+    V3::new(
+        m.m11 * v.x + m.m21 * v.y + m.m31 * v.z,
+        m.m12 * v.x + m.m22 * v.y + m.m32 * v.z,
+        m.m13 * v.x + m.m23 * v.y + m.m33 * v.z,
+    )
+}
+
+/// `a b`.
+#[inline(always)]
+pub(crate) fn mm(a: &M3, b: &M3) -> M3 {
+    let col = |x: f64, y: f64, z: f64| mv(a, &V3::new(x, y, z));
+    let (c0, c1, c2) = (
+        col(b.m11, b.m21, b.m31),
+        col(b.m12, b.m22, b.m32),
+        col(b.m13, b.m23, b.m33),
+    );
+    M3::new(c0.x, c1.x, c2.x, c0.y, c1.y, c2.y, c0.z, c1.z, c2.z)
+}
+
 /// The cross-product matrix: `skew(a) * b == a × b`.
 #[inline(always)]
 pub fn skew(a: &V3) -> M3 {
@@ -112,8 +157,8 @@ impl Motion {
     #[inline(always)]
     pub fn cross(&self, m: &Motion) -> Motion {
         Motion {
-            linear: self.angular.cross(&m.linear) + self.linear.cross(&m.angular),
-            angular: self.angular.cross(&m.angular),
+            linear: cross(&self.angular, &m.linear) + cross(&self.linear, &m.angular),
+            angular: cross(&self.angular, &m.angular),
         }
     }
 
@@ -121,8 +166,8 @@ impl Motion {
     #[inline(always)]
     pub fn cross_force(&self, f: &Force) -> Force {
         Force {
-            linear: self.angular.cross(&f.linear),
-            angular: self.angular.cross(&f.angular) + self.linear.cross(&f.linear),
+            linear: cross(&self.angular, &f.linear),
+            angular: cross(&self.angular, &f.angular) + cross(&self.linear, &f.linear),
         }
     }
 
@@ -170,8 +215,8 @@ impl Transform {
     #[inline(always)]
     pub fn compose(&self, other: &Transform) -> Transform {
         Transform {
-            rotation: self.rotation * other.rotation,
-            translation: self.rotation * other.translation + self.translation,
+            rotation: mm(&self.rotation, &other.rotation),
+            translation: mv(&self.rotation, &other.translation) + self.translation,
         }
     }
 
@@ -188,15 +233,15 @@ impl Transform {
     /// Coordinates in a of a point with coordinates `p` in b.
     #[inline(always)]
     pub fn transform_point(&self, p: &V3) -> V3 {
-        self.rotation * p + self.translation
+        mv(&self.rotation, p) + self.translation
     }
 
     /// A motion expressed in b (at b's origin) re-expressed in a (at a's origin).
     #[inline(always)]
     pub fn act_motion(&self, m: &Motion) -> Motion {
-        let angular = self.rotation * m.angular;
+        let angular = mv(&self.rotation, &m.angular);
         Motion {
-            linear: self.rotation * m.linear + self.translation.cross(&angular),
+            linear: mv(&self.rotation, &m.linear) + cross(&self.translation, &angular),
             angular,
         }
     }
@@ -204,30 +249,30 @@ impl Transform {
     /// A motion expressed in a re-expressed in b: the inverse of [`Transform::act_motion`].
     #[inline(always)]
     pub fn act_inv_motion(&self, m: &Motion) -> Motion {
-        let rt = self.rotation.transpose();
+        let r = &self.rotation;
         Motion {
-            linear: rt * (m.linear - self.translation.cross(&m.angular)),
-            angular: rt * m.angular,
+            linear: mtv(r, &(m.linear - cross(&self.translation, &m.angular))),
+            angular: mtv(r, &m.angular),
         }
     }
 
     /// A force expressed in b (about b's origin) re-expressed in a (about a's origin).
     #[inline(always)]
     pub fn act_force(&self, f: &Force) -> Force {
-        let linear = self.rotation * f.linear;
+        let linear = mv(&self.rotation, &f.linear);
         Force {
             linear,
-            angular: self.rotation * f.angular + self.translation.cross(&linear),
+            angular: mv(&self.rotation, &f.angular) + cross(&self.translation, &linear),
         }
     }
 
     /// A force expressed in a re-expressed in b: the inverse of [`Transform::act_force`].
     #[inline(always)]
     pub fn act_inv_force(&self, f: &Force) -> Force {
-        let rt = self.rotation.transpose();
+        let r = &self.rotation;
         Force {
-            linear: rt * f.linear,
-            angular: rt * (f.angular - self.translation.cross(&f.linear)),
+            linear: mtv(r, &f.linear),
+            angular: mtv(r, &(f.angular - cross(&self.translation, &f.linear))),
         }
     }
 }
@@ -374,8 +419,8 @@ impl Inertia {
     #[inline(always)]
     pub fn apply(&self, v: &Motion) -> Force {
         Force {
-            linear: v.linear * self.mass - self.first_moment.cross(&v.angular),
-            angular: self.origin_inertia * v.angular + self.first_moment.cross(&v.linear),
+            linear: v.linear * self.mass - cross(&self.first_moment, &v.angular),
+            angular: mv(&self.origin_inertia, &v.angular) + cross(&self.first_moment, &v.linear),
         }
     }
 
@@ -404,10 +449,19 @@ impl Inertia {
         }
     }
 
-    /// As a 6 × 6 matrix acting on `[v; ω]` to give `[f; n]`, exactly symmetric.
+    /// As a 6 × 6 matrix acting on `[v; ω]` to give `[f; n]`, exactly symmetric:
+    /// `[[m 1, −[h]], [[h], I_o]]`.
     pub fn matrix(&self) -> Matrix6<f64> {
-        let m = ArticulatedInertia::from(*self).matrix();
-        (m + m.transpose()) * 0.5
+        let mut m = Matrix6::zeros();
+        let sh = skew(&self.first_moment);
+        m.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(M3::identity() * self.mass));
+        m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-sh));
+        m.fixed_view_mut::<3, 3>(3, 0).copy_from(&sh);
+        let io = self.origin_inertia;
+        m.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&((io + io.transpose()) * 0.5));
+        m
     }
 }
 
@@ -427,92 +481,6 @@ impl AddAssign for Inertia {
     #[inline(always)]
     fn add_assign(&mut self, o: Inertia) {
         *self = *self + o;
-    }
-}
-
-/// A general symmetric 6 × 6 inertia (articulated-body inertia) in blocks:
-/// `f = A v + B ω`, `n = Bᵀ v + C ω`, with A and C symmetric.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct ArticulatedInertia {
-    pub a: M3,
-    pub b: M3,
-    pub c: M3,
-}
-
-impl Default for ArticulatedInertia {
-    fn default() -> Self {
-        ArticulatedInertia {
-            a: M3::zeros(),
-            b: M3::zeros(),
-            c: M3::zeros(),
-        }
-    }
-}
-
-impl From<Inertia> for ArticulatedInertia {
-    #[inline(always)]
-    fn from(i: Inertia) -> Self {
-        ArticulatedInertia {
-            a: M3::identity() * i.mass,
-            b: -skew(&i.first_moment),
-            c: i.origin_inertia,
-        }
-    }
-}
-
-impl ArticulatedInertia {
-    #[inline(always)]
-    pub fn apply(&self, m: &Motion) -> Force {
-        Force {
-            linear: self.a * m.linear + self.b * m.angular,
-            angular: self.b.tr_mul(&m.linear) + self.c * m.angular,
-        }
-    }
-
-    /// The same inertia expressed in the parent frame p, given `x = pMc` and self in c:
-    /// `Xᵀ I X` with X the motion transform from p to c.
-    #[inline(always)]
-    pub fn transformed(&self, x: &Transform) -> ArticulatedInertia {
-        let e = &x.rotation;
-        let et = e.transpose();
-        let a1 = e * self.a * et;
-        let b1 = e * self.b * et;
-        let c1 = e * self.c * et;
-        let sr = skew(&x.translation);
-        let b = b1 - a1 * sr;
-        let rb1 = sr * b1;
-        ArticulatedInertia {
-            a: a1,
-            b,
-            c: c1 + sr * b + rb1.transpose(),
-        }
-    }
-
-    #[inline(always)]
-    pub fn add_assign(&mut self, o: &ArticulatedInertia) {
-        self.a += o.a;
-        self.b += o.b;
-        self.c += o.c;
-    }
-
-    /// `self −= u uᵀ / d` for the force-like column u.
-    #[inline(always)]
-    pub fn sub_rank_one(&mut self, u: &Force, inv_d: f64) {
-        let ul = u.linear * inv_d;
-        let ua = u.angular * inv_d;
-        self.a -= ul * u.linear.transpose();
-        self.b -= ul * u.angular.transpose();
-        self.c -= ua * u.angular.transpose();
-    }
-
-    pub fn matrix(&self) -> Matrix6<f64> {
-        let mut m = Matrix6::zeros();
-        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.a);
-        m.fixed_view_mut::<3, 3>(0, 3).copy_from(&self.b);
-        m.fixed_view_mut::<3, 3>(3, 0)
-            .copy_from(&self.b.transpose());
-        m.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.c);
-        m
     }
 }
 
@@ -650,16 +618,5 @@ mod tests {
         let back = xm.transpose() * ia.matrix() * xm;
         assert!((back - i.matrix()).norm() < 1e-12);
         assert!((ia.com() - x.transform_point(&i.com())).norm() < 1e-14);
-        let art = ArticulatedInertia::from(i).transformed(&x);
-        assert!((art.matrix() - ia.matrix()).norm() < 1e-12);
-        // A general symmetric 6 × 6 (not a rigid body) transforms the same way.
-        let mut g = ArticulatedInertia::from(i);
-        g.sub_rank_one(
-            &Force::new(V3::new(0.1, 0.2, 0.3), V3::new(-0.2, 0.1, 0.05)),
-            2.0,
-        );
-        let gm = g.transformed(&x).matrix();
-        let xinv = motion_matrix(&x.inverse());
-        assert!((xinv.transpose() * g.matrix() * xinv - gm).norm() < 1e-12);
     }
 }

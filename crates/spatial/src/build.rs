@@ -13,7 +13,7 @@ use std::collections::HashMap;
 
 use nalgebra::{DMatrix, SymmetricEigen};
 
-use crate::algebra::{Inertia, Transform, V3};
+use crate::algebra::{Inertia, M3, Transform, V3, axis_angle};
 use crate::description::{Inertial, JointDescription, JointType, Limits, RobotDescription};
 use crate::error::{Location, SpatialError};
 use crate::limits::{
@@ -480,9 +480,9 @@ impl<'d> Compiler<'d> {
         }
         let axis = joint_axis(&self.desc.file, jd)?;
         let (kind, motion) = match jd.kind {
-            JointType::Prismatic => (JointKind::Prismatic { axis }, Motion1::Prismatic(axis)),
-            JointType::Continuous => (JointKind::Continuous { axis }, Motion1::Revolute(axis)),
-            _ => (JointKind::Revolute { axis }, Motion1::Revolute(axis)),
+            JointType::Prismatic => (JointKind::Prismatic { axis }, Motion1::Prismatic),
+            JointType::Continuous => (JointKind::Continuous { axis }, Motion1::Revolute),
+            _ => (JointKind::Revolute { axis }, Motion1::Revolute),
         };
         let joint = Joint {
             name: jd.name.clone(),
@@ -510,19 +510,75 @@ impl<'d> Compiler<'d> {
                 end_effector = i;
             }
         }
-        Model {
+        let mut model = Model {
             name: self.desc.name.clone(),
             file: self.desc.file.clone(),
             base: self.base,
             joints: self.joints,
             hot: self.hot,
             frames: self.frames,
+            align: Vec::new(),
+            inertias: Vec::new(),
+            frame_in_joint: Vec::new(),
             nq: self.nq,
             nv: self.nv,
             total_mass,
             end_effector,
-        }
+        };
+        align(&mut model);
+        model
     }
+}
+
+/// A rotation A with A ẑ = `a` (unit): about ẑ × a by the angle between them.
+pub(crate) fn z_to(a: &V3) -> M3 {
+    let k = V3::z().cross(a);
+    let s = k.norm();
+    if s == 0.0 {
+        return if a.z > 0.0 {
+            M3::identity()
+        } else {
+            M3::from_diagonal(&V3::new(1.0, -1.0, -1.0))
+        };
+    }
+    axis_angle(&(k / s), s.atan2(a.z))
+}
+
+/// Turn every 1-DOF joint frame so that its axis is z: joint k's aligned frame sits at its
+/// link frame turned by A_k, so placements become A_pᵀ P A_k, inertias and frames are
+/// re-expressed by A_kᵀ. The description's frames stay what the public API shows.
+fn align(model: &mut Model) {
+    model.align = model
+        .joints
+        .iter()
+        .map(|j| match j.kind {
+            JointKind::Revolute { axis }
+            | JointKind::Continuous { axis }
+            | JointKind::Prismatic { axis } => z_to(&axis),
+            JointKind::FreeFlyer => M3::identity(),
+        })
+        .collect();
+    model.inertias = model.hot.iter().map(|h| h.inertia).collect();
+    let turn = |r: M3| Transform::new(r, V3::zeros());
+    for k in 0..model.hot.len() {
+        let h = &mut model.hot[k];
+        let ap = if h.parent == WORLD {
+            M3::identity()
+        } else {
+            model.align[h.parent]
+        };
+        let a = model.align[k];
+        h.placement = turn(ap.transpose()) * h.placement * turn(a);
+        h.inertia = h.inertia.transformed(&turn(a.transpose()));
+    }
+    model.frame_in_joint = model
+        .frames
+        .iter()
+        .map(|f| match f.parent {
+            Some(k) => turn(model.align[k].transpose()) * f.placement,
+            None => f.placement,
+        })
+        .collect();
 }
 
 /// M at the neutral configuration must be positive definite: a zero pivot names the first joint

@@ -3,7 +3,8 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::algebra::{ArticulatedInertia, Force, Inertia, Motion, Transform};
+use crate::algebra::{Force, Inertia, Motion, Transform};
+use crate::articulated::ArticulatedInertia;
 use crate::model::Model;
 
 /// Everything the algorithms compute for one state, apart from the immutable [`Model`]
@@ -15,13 +16,18 @@ pub struct Data {
     pub(crate) li_m_i: Vec<Transform>,
     /// Placement of each joint frame in the world.
     pub(crate) o_m_i: Vec<Transform>,
+    /// World placement of each joint's link frame ([`Model::forward_kinematics`]).
+    pub(crate) o_m_joint: Vec<Transform>,
     /// Placement of each frame in the world.
     pub(crate) o_m_f: Vec<Transform>,
     /// Body twists, body frames.
     pub(crate) v: Vec<Motion>,
     /// Body spatial accelerations (gravity included as an upward acceleration of the world).
     pub(crate) a: Vec<Motion>,
-    /// Velocity-product accelerations `v_i × S_i q̇_i` (ABA).
+    /// ABA, in its reference frame (the world, or a free-flyer's base frame): placements,
+    /// motion subspaces of 1-DOF joints, velocity-product accelerations `v_i × S_i q̇_i`.
+    pub(crate) r_m_i: Vec<Transform>,
+    pub(crate) s: Vec<Motion>,
     pub(crate) c: Vec<Motion>,
     /// Body forces (RNEA).
     pub(crate) f: Vec<Force>,
@@ -54,9 +60,12 @@ impl Data {
         Data {
             li_m_i: vec![Transform::IDENTITY; nb],
             o_m_i: vec![Transform::IDENTITY; nb],
+            o_m_joint: vec![Transform::IDENTITY; nb],
             o_m_f: vec![Transform::IDENTITY; model.frames.len()],
             v: vec![Motion::ZERO; nb],
             a: vec![Motion::ZERO; nb],
+            r_m_i: vec![Transform::IDENTITY; nb],
+            s: vec![Motion::ZERO; nb],
             c: vec![Motion::ZERO; nb],
             f: vec![Force::ZERO; nb],
             ia: vec![ArticulatedInertia::default(); nb],
@@ -73,18 +82,13 @@ impl Data {
         }
     }
 
-    /// World placements of the joint frames after the last kinematics pass.
+    /// World placements of the joints' link frames after the last [`Model::forward_kinematics`].
     pub fn joint_placements(&self) -> &[Transform] {
-        &self.o_m_i
+        &self.o_m_joint
     }
 
     /// World placements of the frames after the last [`Model::frame_placements`] call.
     pub fn frame_placements(&self) -> &[Transform] {
         &self.o_m_f
-    }
-
-    /// Body twists (each in its joint frame) after the last pass that took velocities.
-    pub fn body_velocities(&self) -> &[Motion] {
-        &self.v
     }
 }

@@ -78,7 +78,7 @@ impl Model {
         }
     }
 
-    /// World placements of every joint frame at `q`.
+    /// World placements of every joint frame (the frame of the link it moves) at `q`.
     pub fn forward_kinematics<'d>(
         &self,
         d: &'d mut Data,
@@ -86,7 +86,10 @@ impl Model {
     ) -> Result<&'d [Transform], SpatialError> {
         self.check_q(q)?;
         self.placements(d, q);
-        Ok(&d.o_m_i)
+        for ((out, o), a) in d.o_m_joint.iter_mut().zip(&d.o_m_i).zip(&self.align) {
+            *out = Transform::new(o.rotation * a.transpose(), o.translation);
+        }
+        Ok(&d.o_m_joint)
     }
 
     /// World placements of every frame (every link) at `q`.
@@ -102,10 +105,15 @@ impl Model {
     }
 
     fn update_frames(&self, d: &mut Data) {
-        for (f, out) in self.frames.iter().zip(d.o_m_f.iter_mut()) {
+        for ((f, x), out) in self
+            .frames
+            .iter()
+            .zip(&self.frame_in_joint)
+            .zip(d.o_m_f.iter_mut())
+        {
             *out = match f.parent {
-                Some(j) => d.o_m_i[j] * f.placement,
-                None => f.placement,
+                Some(j) => d.o_m_i[j] * *x,
+                None => *x,
             };
         }
     }
@@ -120,9 +128,10 @@ impl Model {
         let f = self.check_frame(frame)?;
         self.check_q(q)?;
         self.placements(d, q);
+        let x = self.frame_in_joint[frame];
         Ok(match f.parent {
-            Some(j) => d.o_m_i[j] * f.placement,
-            None => f.placement,
+            Some(j) => d.o_m_i[j] * x,
+            None => x,
         })
     }
 
@@ -144,7 +153,8 @@ impl Model {
         };
         let o = d.o_m_i[j];
         let w = o.rotation * d.v[j].angular;
-        let lin = o.rotation * (d.v[j].linear + d.v[j].angular.cross(&f.placement.translation));
+        let offset = self.frame_in_joint[frame].translation;
+        let lin = o.rotation * (d.v[j].linear + d.v[j].angular.cross(&offset));
         Ok(Motion::new(lin, w))
     }
 
@@ -160,7 +170,7 @@ impl Model {
         let f = self.check_frame(frame)?;
         self.check_q(q)?;
         self.placements(d, q);
-        let (parent, placement) = (f.parent, f.placement);
+        let (parent, placement) = (f.parent, self.frame_in_joint[frame]);
         self.fill_jacobian(d, parent, &placement);
         Ok(&d.jacobian)
     }

@@ -49,6 +49,7 @@
 
 mod aba;
 mod algebra;
+mod articulated;
 mod build;
 mod config;
 mod data;

@@ -1,7 +1,7 @@
 //! The validated, immutable [`Model`]: joints in topological order with their parent indices,
 //! the inertia each joint moves, and frames (every link, moving or merged) apart from joints.
 
-use crate::algebra::{Inertia, Transform, V3};
+use crate::algebra::{Inertia, M3, Transform, V3};
 use crate::data::Data;
 use crate::description::{Limits, RobotDescription};
 use crate::error::SpatialError;
@@ -98,23 +98,25 @@ pub struct Frame {
 /// Marker of "no parent" in the hot arrays.
 pub(crate) const WORLD: usize = usize::MAX;
 
-/// What a joint does, reduced to what the algorithms need.
+/// What a joint does, reduced to what the algorithms need: its axis is z of its (aligned) frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Motion1 {
-    Revolute(V3),
-    Prismatic(V3),
+    Revolute,
+    Prismatic,
     FreeFlyer,
 }
 
-/// The per-joint data the algorithms read, packed apart from names and limits.
+/// The per-joint data the algorithms read, packed apart from names and limits. Frames are the
+/// aligned joint frames (z along the axis), not the description's link frames.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Hot {
     pub parent: usize,
+    /// Aligned parent frame → aligned joint frame at q = 0.
     pub placement: Transform,
     pub motion: Motion1,
     pub iq: usize,
     pub iv: usize,
-    /// Inertia of the body the joint moves (merged links included), in the joint frame.
+    /// Inertia of the body the joint moves (merged links included), aligned joint frame.
     pub inertia: Inertia,
 }
 
@@ -131,6 +133,12 @@ pub struct Model {
     pub(crate) joints: Vec<Joint>,
     pub(crate) hot: Vec<Hot>,
     pub(crate) frames: Vec<Frame>,
+    /// Per joint: the rotation A of its aligned frame in its link frame (A ẑ = axis).
+    pub(crate) align: Vec<M3>,
+    /// Per joint: the inertia it moves in its link frame (what [`Model::body_inertia`] shows).
+    pub(crate) inertias: Vec<Inertia>,
+    /// Per frame: its placement in its joint's aligned frame.
+    pub(crate) frame_in_joint: Vec<Transform>,
     pub(crate) nq: usize,
     pub(crate) nv: usize,
     pub(crate) total_mass: f64,
@@ -200,7 +208,7 @@ impl Model {
 
     /// Inertia moved by joint i, in its frame (links merged through fixed joints included).
     pub fn body_inertia(&self, joint: usize) -> Option<Inertia> {
-        self.hot.get(joint).map(|h| h.inertia)
+        self.inertias.get(joint).copied()
     }
 
     pub fn frames(&self) -> &[Frame] {
@@ -218,7 +226,7 @@ impl Model {
     }
 
     /// The default end-effector frame: the last link of the longest chain (the deepest link; the
-    /// first in the description among equals).
+    /// first in topological order among equals).
     pub fn end_effector(&self) -> usize {
         self.end_effector
     }

@@ -80,6 +80,7 @@ impl Sym3 {
         }
     }
 
+    #[cfg(test)]
     pub fn matrix(&self) -> M3 {
         M3::new(
             self.xx, self.xy, self.xz, self.xy, self.yy, self.yz, self.xz, self.yz, self.zz,
@@ -218,6 +219,7 @@ impl ArticulatedInertia {
         ))
     }
 
+    #[cfg(test)]
     pub fn matrix(&self) -> nalgebra::Matrix6<f64> {
         let mut m = nalgebra::Matrix6::zeros();
         m.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.a.matrix());
@@ -229,8 +231,10 @@ impl ArticulatedInertia {
     }
 }
 
-/// LDLᵀ of the lower triangle of `m` in place, then `x ← m⁻¹ x`.
+/// LDLᵀ of the lower triangle of `m` in place, then `x ← m⁻¹ x`. Written with indices: the
+/// rows and columns of a factorisation are the clearest names.
 #[inline(always)]
+#[allow(clippy::needless_range_loop)]
 fn ldlt6(m: &mut [[f64; 6]; 6], x: &mut [f64; 6]) -> Option<()> {
     let mut inv_d = [0.0; 6];
     for j in 0..6 {

@@ -15,16 +15,11 @@ use nalgebra::{DMatrix, SymmetricEigen};
 
 use crate::algebra::{Inertia, M3, Transform, V3, axis_angle};
 use crate::description::{Inertial, JointDescription, JointType, Limits, RobotDescription};
-use crate::error::{Location, SpatialError};
+use crate::error::{Location, SpatialError, short};
 use crate::limits::{
     MAX_GRAVITY, MAX_INERTIA, MAX_JOINTS, MAX_LENGTH, MAX_LINKS, MAX_MASS, MAX_NAME,
 };
 use crate::model::{Base, Frame, Hot, Joint, JointKind, Model, Motion1, WORLD};
-
-/// A name cut to [`MAX_NAME`] characters, for messages.
-pub(crate) fn short(name: &str) -> String {
-    name.chars().take(MAX_NAME).collect()
-}
 
 fn at(file: &str, line: usize, kind: &str, name: &str) -> Location {
     Location {
@@ -34,7 +29,21 @@ fn at(file: &str, line: usize, kind: &str, name: &str) -> Location {
     }
 }
 
-pub(crate) fn build(desc: &RobotDescription, base: Base) -> Result<Model, SpatialError> {
+impl Model {
+    /// Validate a description on a base (every check listed in this module's header) and
+    /// compile it.
+    pub fn new(description: &RobotDescription, base: Base) -> Result<Model, SpatialError> {
+        build(description, base)
+    }
+
+    /// Read a URDF text and compile it on `base`; `file` names the source in errors.
+    pub fn from_urdf(text: &str, file: &str, base: Base) -> Result<Model, SpatialError> {
+        let description = crate::urdf::parse(text, file)?;
+        build(&description, base)
+    }
+}
+
+fn build(desc: &RobotDescription, base: Base) -> Result<Model, SpatialError> {
     let g = base.gravity();
     if !(0.0..=MAX_GRAVITY).contains(&g) {
         return Err(SpatialError::InvalidGravity { value: g });
@@ -318,7 +327,7 @@ fn joint_axis(file: &str, joint: &JointDescription) -> Result<V3, SpatialError> 
     let a = joint.axis;
     finite_bounded(&loc, "axis", a.as_slice(), MAX_LENGTH, "a finite axis")?;
     let n = a.norm();
-    if !(n > 1e-12) {
+    if n.is_nan() || n <= 1e-12 {
         return Err(SpatialError::ZeroAxis {
             at: loc,
             axis: [a.x, a.y, a.z],

@@ -53,8 +53,15 @@ pub struct Data {
     pub generalized_jacobian: DMatrix<f64>,
 }
 
+impl Model {
+    /// Fresh scratch buffers sized for this model.
+    pub fn data(&self) -> Data {
+        Data::new(self)
+    }
+}
+
 impl Data {
-    pub(crate) fn new(model: &Model) -> Self {
+    fn new(model: &Model) -> Self {
         let nb = model.hot.len();
         let (nv, n) = (model.nv(), model.n_actuated());
         Data {

@@ -5,6 +5,11 @@ use std::fmt;
 
 use thiserror::Error;
 
+/// A name cut to [`crate::limits::MAX_NAME`] characters, for messages.
+pub(crate) fn short(name: &str) -> String {
+    name.chars().take(crate::limits::MAX_NAME).collect()
+}
+
 /// Where in a robot description something is: the file (the name the caller passed), the
 /// 1-based line (0 when the element was built in code), and the element, e.g. `joint "elbow"`.
 #[derive(Debug, Clone, PartialEq, Eq)]

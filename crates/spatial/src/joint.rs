@@ -98,7 +98,7 @@ const ROUND: f64 = 6755399441055744.0;
 /// non-finite ones) go to the library.
 #[inline(always)]
 pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
-    if !(x.abs() < 1e5) {
+    if x.is_nan() || x.abs() >= 1e5 {
         return x.sin_cos();
     }
     let k = (x * std::f64::consts::FRAC_2_PI + ROUND) - ROUND;

@@ -2,8 +2,7 @@
 //! the inertia each joint moves, and frames (every link, moving or merged) apart from joints.
 
 use crate::algebra::{Inertia, M3, Transform, V3};
-use crate::data::Data;
-use crate::description::{Limits, RobotDescription};
+use crate::description::Limits;
 use crate::error::SpatialError;
 
 /// How the tree is attached to the world.
@@ -121,7 +120,7 @@ pub(crate) struct Hot {
 }
 
 /// A validated kinematic tree on a base. It never changes; everything per state lives in
-/// [`Data`].
+/// [`crate::Data`]. Built by [`Model::new`] or [`Model::from_urdf`].
 ///
 /// Joints are in topological order (a parent before its children): depth first from the root
 /// link, children in the order their joints appear in the description.
@@ -146,22 +145,6 @@ pub struct Model {
 }
 
 impl Model {
-    /// Validate a description on a base (see [`crate::build`] for every check) and compile it.
-    pub fn new(description: &RobotDescription, base: Base) -> Result<Model, SpatialError> {
-        crate::build::build(description, base)
-    }
-
-    /// Read a URDF text and compile it on `base`; `file` names the source in errors.
-    pub fn from_urdf(text: &str, file: &str, base: Base) -> Result<Model, SpatialError> {
-        let description = crate::urdf::parse(text, file)?;
-        Model::new(&description, base)
-    }
-
-    /// Fresh scratch buffers sized for this model.
-    pub fn data(&self) -> Data {
-        Data::new(self)
-    }
-
     /// The robot's name (URDF `<robot name>`).
     pub fn name(&self) -> &str {
         &self.name
@@ -221,7 +204,7 @@ impl Model {
             .iter()
             .position(|f| f.name == name)
             .ok_or_else(|| SpatialError::UnknownFrame {
-                name: name.chars().take(crate::limits::MAX_NAME).collect(),
+                name: crate::error::short(name),
             })
     }
 

@@ -6,11 +6,10 @@
 use roxmltree::{Document, Node, ParsingOptions};
 
 use crate::algebra::{Transform, V3};
-use crate::build::short;
 use crate::description::{
     Inertial, JointDescription, JointType, Limits, LinkDescription, RobotDescription,
 };
-use crate::error::{Location, SpatialError};
+use crate::error::{Location, SpatialError, short};
 use crate::limits::{MAX_BYTES, MAX_JOINTS, MAX_LINKS, MAX_NAME, MAX_XML_NODES};
 
 /// Parse a URDF text; `file` is the name errors carry.

@@ -138,6 +138,24 @@ proptest! {
         }
     }
 
+    /// Forward kinematics gives each joint's frame as the frame of the link it moves (the
+    /// frames placed at their joint's origin), whatever the internal alignment of the axes.
+    #[test]
+    fn joint_placements_are_the_frames_of_the_links_they_move((model, q, _v, _tau) in model_state(base(), 8)) {
+        let mut d = model.data();
+        let joints = model.forward_kinematics(&mut d, &q).unwrap().to_vec();
+        let frames = model.frame_placements(&mut d, &q).unwrap().to_vec();
+        let mut seen = 0;
+        for (f, x) in model.frames().iter().zip(&frames) {
+            if let (Some(k), true) = (f.parent, f.placement == spacearm_spatial::Transform::IDENTITY) {
+                prop_assert!((x.rotation - joints[k].rotation).amax() < 1e-14);
+                prop_assert!((x.translation - joints[k].translation).amax() < 1e-14);
+                seen += 1;
+            }
+        }
+        prop_assert!(seen >= model.joints().len());
+    }
+
     /// With the base twist in the base frame, a free-flyer's M(q) and (without gravity) h(q, v)
     /// depend on the joints only: moving and turning the whole system changes nothing.
     #[test]

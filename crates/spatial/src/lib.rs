@@ -26,8 +26,9 @@
 //! - **Inertias**: [`Inertia`] holds mass, centre of mass and rotational inertia about the centre
 //!   of mass (kept internally about the frame origin, so that sums are additions).
 //! - **Trees**: joint i moves body i; joints are in topological order with parent indices
-//!   (depth first from the root link, children in the order of the description), so every
-//!   algorithm is one forward and one backward pass. Fixed joints are merged at load: the child
+//!   (depth first from the root link, children in the order of the description — Pinocchio's
+//!   order on the shipped models and the branched test tree), so every algorithm is a forward
+//!   and a backward pass. [`Model::joints`] gives each joint's `idx_q` and `idx_v`. Fixed joints are merged at load: the child
 //!   link's inertia is added into its parent body and the link stays addressable as a
 //!   [`Frame`]. Every link is a frame.
 //! - **Fixed base** ([`Base::Fixed`]): the root link's frame is the world frame, and links fixed
@@ -46,6 +47,10 @@
 //!   world axes. [`Model::generalized_jacobian`] is J* = J_m − J_b H_b⁻¹ H_bm (6 × n).
 //! - **Momentum**: [`Model::momentum`] is about the world origin, world axes.
 //! - **Units**: SI (m, kg, s, rad, N, N·m).
+//! - **Errors**: one [`SpatialError`]; loading errors name the file (the name passed in), the
+//!   line and the element; every input is bounded ([`limits`]); nothing panics on any input.
+//! - **Allocation**: none after [`Model::data`]; the results of matrix-valued algorithms live in
+//!   [`Data`] and are returned by reference.
 
 mod aba;
 mod algebra;

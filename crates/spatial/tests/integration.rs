@@ -91,15 +91,21 @@ fn the_quaternion_stays_unit_over_a_long_run() {
         atol: 1e-7,
         ..Default::default()
     };
-    let mut dp = DormandPrince::new(&x0, opts);
-    let mut x = x0.clone();
-    let mut worst: f64 = 0.0;
+    let (mut dp, mut dp_raw) = (DormandPrince::new(&x0, opts), DormandPrince::new(&x0, opts));
+    let (mut x, mut y) = (x0.clone(), x0.clone());
+    let (mut worst, mut drift): (f64, f64) = (0.0, 0.0);
     for i in 0..200 {
-        dp.integrate(&mut ode, i as f64, &mut x, (i + 1) as f64)
-            .unwrap();
+        let (t0, t1) = (i as f64, (i + 1) as f64);
+        dp.integrate(&mut ode, t0, &mut x, t1).unwrap();
+        dp_raw.integrate(&mut raw, t0, &mut y, t1).unwrap();
         worst = worst.max(quaternion_error(&x));
+        drift = drift.max(quaternion_error(&y));
     }
     assert!(worst < 1e-12, "Dormand–Prince: ||q| − 1| = {worst:e}");
+    assert!(
+        drift > 1e-10,
+        "Dormand–Prince without the projection should drift, got {drift:e}"
+    );
     let model = shipped("spacecraft7", Base::ORBIT);
     let x0 = moving_spacecraft(&model);
     let pd = Pd::new(&model, &x0, 0.3);

@@ -17,7 +17,7 @@ use crate::data::Data;
 use crate::error::SpatialError;
 use crate::joint;
 use crate::kinematics::base_twist;
-use crate::model::{Model, Motion1, WORLD};
+use crate::model::{Model, Motion1};
 
 impl Model {
     /// Forward dynamics v̇ = M⁻¹(τ − h) into `d.ddq` (nv values). `tau` holds the n joint
@@ -51,51 +51,52 @@ impl Model {
     }
 
     fn aba_forward(&self, d: &mut Data, q: &[f64], v: &[f64]) {
+        let bodies = &mut d.aba;
         for (i, h) in self.hot.iter().enumerate() {
-            let (x, vi) = match h.motion {
+            let (head, tail) = bodies.split_at_mut(i);
+            let b = &mut tail[0];
+            let ia = match h.motion {
                 // The reference frame is the base frame: identity placement, the twist as given,
                 // the inertia as it is.
                 Motion1::FreeFlyer => {
-                    let vi = base_twist(v, h.iv);
-                    let ia = ArticulatedInertia::rigid_local(&h.inertia);
-                    d.r_m_i[i] = Transform::IDENTITY;
-                    d.v[i] = vi;
-                    d.c[i] = Motion::ZERO;
-                    d.pa[i] = vi.cross_force(&ia.apply_rigid(&vi));
-                    d.ia[i] = ia;
-                    continue;
+                    b.x = Transform::IDENTITY;
+                    b.v = base_twist(v, h.iv);
+                    b.c = Motion::ZERO;
+                    ArticulatedInertia::rigid_local(&h.inertia)
                 }
                 m => {
                     let local = joint::placement(h, q);
-                    let (x, vp) = if h.parent == WORLD {
-                        (local, Motion::ZERO)
-                    } else {
-                        (d.r_m_i[h.parent] * local, d.v[h.parent])
+                    let (x, vp) = match head.get(h.parent) {
+                        Some(p) => (p.x * local, p.v),
+                        None => (local, Motion::ZERO),
                     };
                     let s = joint::subspace_in(&m, &x);
                     let vj = s * v[h.iv];
                     let vi = vp + vj;
-                    d.s[i] = s;
-                    d.c[i] = vi.cross(&vj);
-                    (x, vi)
+                    b.x = x;
+                    b.v = vi;
+                    b.s = s;
+                    b.c = vi.cross(&vj);
+                    ArticulatedInertia::rigid(&h.inertia, &x)
                 }
             };
-            d.r_m_i[i] = x;
-            d.v[i] = vi;
-            let ia = ArticulatedInertia::rigid(&h.inertia, &x);
-            d.pa[i] = vi.cross_force(&ia.apply_rigid(&vi));
-            d.ia[i] = ia;
+            let vi = b.v;
+            b.pa = vi.cross_force(&ia.apply_rigid(&vi));
+            b.ia = ia;
         }
     }
 
     fn aba_backward(&self, d: &mut Data, tau: &[f64]) -> Result<(), SpatialError> {
         let base = self.base_dofs();
+        let bodies = &mut d.aba;
         for (i, h) in self.hot.iter().enumerate().rev() {
             if h.motion == Motion1::FreeFlyer {
                 continue;
             }
-            let s = d.s[i];
-            let u_col = d.ia[i].apply(&s);
+            let (head, tail) = bodies.split_at_mut(i);
+            let b = &mut tail[0];
+            let (s, mut ia) = (b.s, b.ia);
+            let u_col = ia.apply(&s);
             let dd = s.dot(&u_col);
             if !(dd > 0.0 && dd.is_finite()) {
                 return Err(SpatialError::NotPositiveDefinite {
@@ -105,18 +106,16 @@ impl Model {
                 });
             }
             let d_inv = 1.0 / dd;
-            let u = tau[h.iv - base] - s.dot(&d.pa[i]);
-            d.u_col[i] = u_col;
-            d.d_inv[i] = d_inv;
-            d.u[i] = u;
-            if h.parent != WORLD {
-                // Ia = IA − U Uᵀ/D, pa = pA + Ia c + U u/D, both into the parent.
-                let ia = &mut d.ia[i];
+            let u = tau[h.iv - base] - s.dot(&b.pa);
+            b.u_col = u_col;
+            b.d_inv = d_inv;
+            b.u = u;
+            if let Some(p) = head.get_mut(h.parent) {
+                // Ia = IA − U Uᵀ/D and pa = pA + Ia c + U u/D go into the parent as they are.
                 ia.sub_rank_one(&u_col, d_inv);
-                let pa = d.pa[i] + ia.apply(&d.c[i]) + u_col * (u * d_inv);
-                let ia = d.ia[i];
-                d.ia[h.parent].add_assign(&ia);
-                d.pa[h.parent] += pa;
+                let pa = b.pa + ia.apply(&b.c) + u_col * (u * d_inv);
+                p.ia.add_assign(&ia);
+                p.pa += pa;
             }
         }
         Ok(())
@@ -132,22 +131,23 @@ impl Model {
             }
             crate::Base::Fixed { .. } => Motion::new(g, V3::zeros()),
         };
+        let bodies = &mut d.aba;
         for (i, h) in self.hot.iter().enumerate() {
-            let ap = if h.parent == WORLD { aw } else { d.a[h.parent] };
+            let (head, tail) = bodies.split_at_mut(i);
+            let b = &mut tail[0];
+            let ap = head.get(h.parent).map_or(aw, |p| p.a);
             if h.motion == Motion1::FreeFlyer {
-                let a0 = -d.ia[i]
-                    .solve(&d.pa[i])
-                    .ok_or(SpatialError::NotPositiveDefinite {
-                        what: "articulated inertia of the base",
-                        pivot: 0,
-                        value: d.ia[i].a.xx,
-                    })?;
+                let a0 = -b.ia.solve(&b.pa).ok_or(SpatialError::NotPositiveDefinite {
+                    what: "articulated inertia of the base",
+                    pivot: 0,
+                    value: b.ia.a.xx,
+                })?;
                 d.ddq.rows_mut(h.iv, 6).copy_from(&(a0 - ap).to_vector());
-                d.a[i] = a0;
+                b.a = a0;
             } else {
-                let ai = ap + d.c[i];
-                let qdd = (d.u[i] - ai.dot(&d.u_col[i])) * d.d_inv[i];
-                d.a[i] = ai + d.s[i] * qdd;
+                let ai = ap + b.c;
+                let qdd = (b.u - ai.dot(&b.u_col)) * b.d_inv;
+                b.a = ai + b.s * qdd;
                 d.ddq[h.iv] = qdd;
             }
         }

@@ -7,6 +7,23 @@ use crate::algebra::{Force, Inertia, Motion, Transform};
 use crate::articulated::ArticulatedInertia;
 use crate::model::Model;
 
+/// One body in the ABA, all in the reference frame (the world, or a free-flyer's base frame):
+/// placement, twist, acceleration, motion subspace S of its joint, bias acceleration c = v × S q̇,
+/// articulated inertia and bias force, and of its 1-DOF joint `U = IA S`, `1/(Sᵀ U)`, `τ − Sᵀ pA`.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct AbaBody {
+    pub x: Transform,
+    pub v: Motion,
+    pub a: Motion,
+    pub s: Motion,
+    pub c: Motion,
+    pub ia: ArticulatedInertia,
+    pub pa: Force,
+    pub u_col: Force,
+    pub d_inv: f64,
+    pub u: f64,
+}
+
 /// Everything the algorithms compute for one state, apart from the immutable [`Model`]
 /// (Pinocchio's Model/Data split). Per-joint quantities are in the joint's own frame unless
 /// their name starts with `o` (world).
@@ -24,20 +41,10 @@ pub struct Data {
     pub(crate) v: Vec<Motion>,
     /// Body spatial accelerations (gravity included as an upward acceleration of the world).
     pub(crate) a: Vec<Motion>,
-    /// ABA, in its reference frame (the world, or a free-flyer's base frame): placements,
-    /// motion subspaces of 1-DOF joints, velocity-product accelerations `v_i × S_i q̇_i`.
-    pub(crate) r_m_i: Vec<Transform>,
-    pub(crate) s: Vec<Motion>,
-    pub(crate) c: Vec<Motion>,
+    /// Per body, what the ABA keeps (one struct per body: one bounds check, one cache line run).
+    pub(crate) aba: Vec<AbaBody>,
     /// Body forces (RNEA).
     pub(crate) f: Vec<Force>,
-    /// Articulated-body inertias and bias forces (ABA).
-    pub(crate) ia: Vec<ArticulatedInertia>,
-    pub(crate) pa: Vec<Force>,
-    /// ABA: `U = IA S`, `1 / (Sᵀ U)`, `τ − Sᵀ pA` of 1-DOF joints.
-    pub(crate) u_col: Vec<Force>,
-    pub(crate) d_inv: Vec<f64>,
-    pub(crate) u: Vec<f64>,
     /// Composite rigid-body inertias (CRBA).
     pub(crate) ycrb: Vec<Inertia>,
     /// Generalized forces of the last [`Model::rnea`], [`Model::nonlinear_effects`] or
@@ -71,15 +78,8 @@ impl Data {
             o_m_f: vec![Transform::IDENTITY; model.frames.len()],
             v: vec![Motion::ZERO; nb],
             a: vec![Motion::ZERO; nb],
-            r_m_i: vec![Transform::IDENTITY; nb],
-            s: vec![Motion::ZERO; nb],
-            c: vec![Motion::ZERO; nb],
+            aba: vec![AbaBody::default(); nb],
             f: vec![Force::ZERO; nb],
-            ia: vec![ArticulatedInertia::default(); nb],
-            pa: vec![Force::ZERO; nb],
-            u_col: vec![Force::ZERO; nb],
-            d_inv: vec![0.0; nb],
-            u: vec![0.0; nb],
             ycrb: vec![Inertia::ZERO; nb],
             tau: DVector::zeros(nv),
             ddq: DVector::zeros(nv),

@@ -77,7 +77,12 @@ impl Model {
                     b.v = vi;
                     b.s = s;
                     b.c = vi.cross(&vj);
-                    ArticulatedInertia::rigid(&h.inertia, &x)
+                    ArticulatedInertia::rigid_centroidal(
+                        h.inertia.mass(),
+                        &h.com,
+                        &h.centroidal,
+                        &x,
+                    )
                 }
             };
             let vi = b.v;

@@ -117,7 +117,33 @@ impl ArticulatedInertia {
         }
     }
 
+    /// The same from mass m, centre of mass c and centroidal inertia I_c (frame b): with
+    /// c' = R c + t, I' = R I_c Rᵀ + m (|c'|² 1 − c' c'ᵀ) and h' = m c'.
     #[inline(always)]
+    pub fn rigid_centroidal(m: f64, com: &V3, ic: &Sym3, x: &Transform) -> ArticulatedInertia {
+        let c1 = mv(&x.rotation, com) + x.translation;
+        let mc = c1 * m;
+        let mut c = ic.rotated(&x.rotation);
+        c.xx += mc.y * c1.y + mc.z * c1.z;
+        c.yy += mc.x * c1.x + mc.z * c1.z;
+        c.zz += mc.x * c1.x + mc.y * c1.y;
+        c.xy -= mc.x * c1.y;
+        c.xz -= mc.x * c1.z;
+        c.yz -= mc.y * c1.z;
+        ArticulatedInertia {
+            a: Sym3 {
+                xx: m,
+                yy: m,
+                zz: m,
+                ..Sym3::default()
+            },
+            b: M3::new(0.0, mc.z, -mc.y, -mc.z, 0.0, mc.x, mc.y, -mc.x, 0.0),
+            c,
+        }
+    }
+
+    #[inline(always)]
+    #[cfg(test)]
     pub fn rigid(inertia: &Inertia, x: &Transform) -> ArticulatedInertia {
         let (r, t) = (&x.rotation, &x.translation);
         let m = inertia.mass();
@@ -284,6 +310,9 @@ mod tests {
         let x = Transform::from_xyz_rpy([0.3, -1.2, 0.7], [0.4, -0.9, 2.1]);
         let art = ArticulatedInertia::rigid(&i, &x);
         assert!((art.matrix() - i.transformed(&x).matrix()).norm() < 1e-13);
+        let ics = Sym3::from_matrix(&i.inertia_com());
+        let cen = ArticulatedInertia::rigid_centroidal(i.mass(), &i.com(), &ics, &x);
+        assert!((cen.matrix() - art.matrix()).norm() < 1e-13);
         let local = ArticulatedInertia::rigid_local(&i);
         assert!((local.matrix() - i.matrix()).norm() < 1e-15);
         let m = Motion::new(V3::new(0.3, -0.1, 0.4), V3::new(0.2, 0.9, -0.5));

@@ -14,6 +14,7 @@ use std::collections::HashMap;
 use nalgebra::{DMatrix, SymmetricEigen};
 
 use crate::algebra::{Inertia, M3, Transform, V3, axis_angle};
+use crate::articulated::Sym3;
 use crate::description::{Inertial, JointDescription, JointType, Limits, RobotDescription};
 use crate::error::{Location, SpatialError, short};
 use crate::limits::{
@@ -446,6 +447,8 @@ impl<'d> Compiler<'d> {
             iq: self.nq,
             iv: self.nv,
             inertia: Inertia::ZERO,
+            com: V3::zeros(),
+            centroidal: Sym3::default(),
         });
         self.nq += joint.kind.nq();
         self.nv += joint.kind.nv();
@@ -579,6 +582,8 @@ fn align(model: &mut Model) {
         let a = model.align[k];
         h.placement = turn(ap.transpose()) * h.placement * turn(a);
         h.inertia = h.inertia.transformed(&turn(a.transpose()));
+        h.com = h.inertia.com();
+        h.centroidal = Sym3::from_matrix(&h.inertia.inertia_com());
     }
     model.frame_in_joint = model
         .frames

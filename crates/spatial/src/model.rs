@@ -2,6 +2,7 @@
 //! the inertia each joint moves, and frames (every link, moving or merged) apart from joints.
 
 use crate::algebra::{Inertia, M3, Transform, V3};
+use crate::articulated::Sym3;
 use crate::description::Limits;
 use crate::error::SpatialError;
 
@@ -117,6 +118,9 @@ pub(crate) struct Hot {
     pub iv: usize,
     /// Inertia of the body the joint moves (merged links included), aligned joint frame.
     pub inertia: Inertia,
+    /// The same inertia as the ABA reads it: centre of mass and rotational inertia about it.
+    pub com: V3,
+    pub centroidal: Sym3,
 }
 
 /// A validated kinematic tree on a base. It never changes; everything per state lives in

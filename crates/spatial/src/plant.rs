@@ -58,12 +58,17 @@ impl<S: OdeState> OdeSystem<S> for TreeOde<'_> {
     fn derivative(&mut self, _t: f64, x: &S, dxdt: &mut S) -> Result<(), SpatialError> {
         let (nq, nv) = (self.model.nq(), self.model.nv());
         let x = x.as_slice();
-        if x.len() != nq + nv {
-            return Err(SpatialError::Dimension {
-                what: "state [q; v]",
-                expected: nq + nv,
-                got: x.len(),
-            });
+        for (what, len) in [
+            ("state [q; v]", x.len()),
+            ("derivative", dxdt.as_slice().len()),
+        ] {
+            if len != nq + nv {
+                return Err(SpatialError::Dimension {
+                    what,
+                    expected: nq + nv,
+                    got: len,
+                });
+            }
         }
         let (q, v) = x.split_at(nq);
         self.model.check_q(q)?;

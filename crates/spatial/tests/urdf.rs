@@ -541,6 +541,29 @@ fn evaluation_errors_name_the_argument() {
         Model::from_urdf(GOOD, FILE, Base::Fixed { g: -1.0 }),
         Err(SpatialError::InvalidGravity { .. })
     ));
+    // The ODE refuses states and derivative buffers of the wrong size instead of slicing them.
+    use spacearm_model::integrate::OdeSystem;
+    let mut ode = spacearm_spatial::TreeOde::new(&m);
+    let (x, mut short) = (vec![0.0; 2], vec![0.0; 1]);
+    let e = ode.derivative(0.0, &x, &mut short).unwrap_err();
+    assert!(matches!(
+        e,
+        SpatialError::Dimension {
+            what: "derivative",
+            expected: 2,
+            got: 1
+        }
+    ));
+    let e = ode
+        .derivative(0.0, &vec![0.0; 3], &mut vec![0.0; 3])
+        .unwrap_err();
+    assert!(matches!(
+        e,
+        SpatialError::Dimension {
+            what: "state [q; v]",
+            ..
+        }
+    ));
 }
 
 /// Byte-level mutations of the shipped files: the reader and the model either accept the text

@@ -289,7 +289,7 @@ pub(crate) fn link_inertia(
     }
     // The largest moment may equal the sum of the others (a flat plate), not exceed it.
     if sorted[2] > (sorted[0] + sorted[1]) * (1.0 + 1e-9) {
-        return Err(bad("principal moments violate the triangle inequality"));
+        return Err(bad("the triangle inequality fails"));
     }
     let r = inertial.origin.rotation;
     Ok(Some(Inertia::new(

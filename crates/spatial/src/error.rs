@@ -121,7 +121,7 @@ pub enum SpatialError {
     NegativeMass { at: Location, mass: f64 },
     /// An inertia no rigid body has: not symmetric positive definite, principal moments violating
     /// the triangle inequality, a mass without rotational inertia or the converse.
-    #[error("{at}: non-physical inertia ({reason}; principal moments {moments:?} kg·m²)")]
+    #[error("{at}: non-physical inertia: {reason} (principal moments {moments:?} kg·m²)")]
     NonPhysicalInertia {
         at: Location,
         reason: &'static str,

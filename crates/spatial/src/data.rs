@@ -1,0 +1,101 @@
+//! Scratch buffers and results for one model ([`Data`]): allocated once by [`Model::data`],
+//! overwritten by every algorithm, never reallocated.
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::algebra::{Force, Inertia, Motion, Transform};
+use crate::articulated::ArticulatedInertia;
+use crate::model::Model;
+
+/// One body in the ABA, all in the reference frame (the world, or a free-flyer's base frame):
+/// placement, twist, acceleration, motion subspace S of its joint, bias acceleration c = v × S q̇,
+/// articulated inertia and bias force, and of its 1-DOF joint `U = IA S`, `1/(Sᵀ U)`, `τ − Sᵀ pA`.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct AbaBody {
+    pub x: Transform,
+    pub v: Motion,
+    pub a: Motion,
+    pub s: Motion,
+    pub c: Motion,
+    pub ia: ArticulatedInertia,
+    pub pa: Force,
+    pub u_col: Force,
+    pub d_inv: f64,
+    pub u: f64,
+}
+
+/// Everything the algorithms compute for one state, apart from the immutable [`Model`]
+/// (Pinocchio's Model/Data split). Per-joint quantities are in the joint's own frame unless
+/// their name starts with `o` (world).
+#[derive(Debug, Clone)]
+pub struct Data {
+    /// Placement of each joint frame in its parent joint frame (or the world), at the last q.
+    pub(crate) li_m_i: Vec<Transform>,
+    /// Placement of each joint frame in the world.
+    pub(crate) o_m_i: Vec<Transform>,
+    /// World placement of each joint's link frame ([`Model::forward_kinematics`]).
+    pub(crate) o_m_joint: Vec<Transform>,
+    /// Placement of each frame in the world.
+    pub(crate) o_m_f: Vec<Transform>,
+    /// Body twists, body frames.
+    pub(crate) v: Vec<Motion>,
+    /// Body spatial accelerations (gravity included as an upward acceleration of the world).
+    pub(crate) a: Vec<Motion>,
+    /// Per body, what the ABA keeps (one struct per body: one bounds check, one cache line run).
+    pub(crate) aba: Vec<AbaBody>,
+    /// Body forces (RNEA).
+    pub(crate) f: Vec<Force>,
+    /// Composite rigid-body inertias (CRBA).
+    pub(crate) ycrb: Vec<Inertia>,
+    /// Generalized forces of the last [`Model::rnea`], [`Model::nonlinear_effects`] or
+    /// [`Model::gravity_vector`] call (nv values).
+    pub tau: DVector<f64>,
+    /// Generalized accelerations of the last [`Model::aba`] call (nv values).
+    pub ddq: DVector<f64>,
+    /// Mass matrix of the last [`Model::crba`] call (nv × nv, both triangles filled).
+    pub mass_matrix: DMatrix<f64>,
+    /// Frame Jacobian of the last [`Model::frame_jacobian`] call (6 × nv).
+    pub jacobian: DMatrix<f64>,
+    /// Generalized Jacobian of the last [`Model::generalized_jacobian`] call (6 × n).
+    pub generalized_jacobian: DMatrix<f64>,
+}
+
+impl Model {
+    /// Fresh scratch buffers sized for this model.
+    pub fn data(&self) -> Data {
+        Data::new(self)
+    }
+}
+
+impl Data {
+    fn new(model: &Model) -> Self {
+        let nb = model.hot.len();
+        let (nv, n) = (model.nv(), model.n_actuated());
+        Data {
+            li_m_i: vec![Transform::IDENTITY; nb],
+            o_m_i: vec![Transform::IDENTITY; nb],
+            o_m_joint: vec![Transform::IDENTITY; nb],
+            o_m_f: vec![Transform::IDENTITY; model.frames.len()],
+            v: vec![Motion::ZERO; nb],
+            a: vec![Motion::ZERO; nb],
+            aba: vec![AbaBody::default(); nb],
+            f: vec![Force::ZERO; nb],
+            ycrb: vec![Inertia::ZERO; nb],
+            tau: DVector::zeros(nv),
+            ddq: DVector::zeros(nv),
+            mass_matrix: DMatrix::zeros(nv, nv),
+            jacobian: DMatrix::zeros(6, nv),
+            generalized_jacobian: DMatrix::zeros(6, n),
+        }
+    }
+
+    /// World placements of the joints' link frames after the last [`Model::forward_kinematics`].
+    pub fn joint_placements(&self) -> &[Transform] {
+        &self.o_m_joint
+    }
+
+    /// World placements of the frames after the last [`Model::frame_placements`] call.
+    pub fn frame_placements(&self) -> &[Transform] {
+        &self.o_m_f
+    }
+}

@@ -1,12 +1,14 @@
 //! Forward dynamics and one RK4 step of the paper's arm, fixed (2 coordinates) and
 //! free-floating (5 coordinates). Target: free-floating forward dynamics ≤ 250 ns.
+//! Forward dynamics of long chains (8 to 64 links, fixed and free), to show how the cost grows
+//! with the number of links.
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::SVector;
 use spacearm_model::integrate::Rk4;
-use spacearm_model::{ArmOde, Model, Mount};
+use spacearm_model::{Arm, ArmOde, BaseBody, Link, Model, Mount};
 
 fn forward_dynamics(c: &mut Criterion) {
     let fixed = Model::paper_table4(Mount::Fixed { g: 9.8 });
@@ -68,5 +70,53 @@ fn rk4_step(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, forward_dynamics, rk4_step);
+/// A chain of `n` links whose parameters vary along it, and a state that moves every joint.
+fn long_chain(n: usize, mount: Mount) -> (Model, Vec<f64>, Vec<f64>, Vec<f64>) {
+    let links = (0..n)
+        .map(|i| {
+            let s = (i as f64 * 0.7).sin();
+            Link {
+                a: 0.2 + 0.05 * s,
+                b: 0.25 - 0.04 * s,
+                mass: 1.0 + 0.3 * s,
+                inertia: 0.02 + 0.005 * s,
+            }
+        })
+        .collect();
+    let base = Some(BaseBody {
+        mass: 40.0,
+        inertia: 6.0,
+        b: 0.5,
+    });
+    let model = Model::new(Arm { base, links }, mount).unwrap();
+    let nq = model.nq();
+    let q = (0..nq).map(|i| 0.3 * (i as f64 * 1.3).cos()).collect();
+    let qd = (0..nq).map(|i| 0.2 * (i as f64 * 0.9).sin()).collect();
+    let tau = (0..n).map(|i| 1.0 - 0.1 * i as f64).collect();
+    (model, q, qd, tau)
+}
+
+fn long_chains(c: &mut Criterion) {
+    let mut group = c.benchmark_group("forward_dynamics_long");
+    for (name, mount) in [
+        ("fixed", Mount::Fixed { g: 9.8 }),
+        ("free", Mount::FreeFloating),
+    ] {
+        for n in [8, 16, 32, 64] {
+            let (model, q, qd, tau) = long_chain(n, mount);
+            let mut d = model.data();
+            group.bench_function(format!("{name}_{n}link"), |b| {
+                b.iter(|| {
+                    let qdd = model
+                        .forward_dynamics(&mut d, black_box(&q), black_box(&qd), black_box(&tau))
+                        .unwrap();
+                    black_box(qdd[0])
+                })
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, forward_dynamics, rk4_step, long_chains);
 criterion_main!(benches);

@@ -121,7 +121,7 @@ fn kinematics(model: &Model, d: &mut Data, q: &[f64]) -> Result<Vec<Field>, Mode
             rows(model.mass_matrix(d, q)?),
         ),
         ("end_effector", "the end effector", json!([ee.x, ee.y])),
-        ("jacobian", "the Jacobian", rows(&model.jacobian(d, q)?)),
+        ("jacobian", "the Jacobian", rows(model.jacobian(d, q)?)),
     ];
     if model.mount().is_free() {
         let gj = model.generalized_jacobian(d, q)?;
@@ -155,7 +155,7 @@ fn motion(model: &Model, d: &mut Data, q: &[f64], qd: &[f64]) -> Result<Vec<Fiel
         (
             "coriolis_matrix",
             "the Coriolis matrix",
-            rows(&model.coriolis_matrix(d, q, qd)?),
+            rows(model.coriolis_matrix(d, q, qd)?),
         ),
         (
             "kinetic_energy",

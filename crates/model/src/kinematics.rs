@@ -5,8 +5,8 @@ use nalgebra::{DMatrix, Matrix2, Vector2};
 
 use crate::chain::Model;
 use crate::data::Data;
-use crate::dynamics::cholesky_solve;
 use crate::error::ModelError;
+use crate::solve::ldlt_solve;
 
 /// Which of the two 2-link inverse-kinematics solutions to take.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -54,54 +54,53 @@ impl Model {
         Ok(Vector2::new(d.root[0] + d.tip[0], d.root[1] + d.tip[1]))
     }
 
-    /// Jacobian ∂(x, y)/∂q of the end effector over every generalized coordinate (2 × nq).
-    pub fn jacobian(&self, d: &mut Data, q: &[f64]) -> Result<DMatrix<f64>, ModelError> {
+    /// Jacobian ∂(x, y)/∂q of the end effector over every generalized coordinate (2 × nq),
+    /// into `d.jacobian`.
+    pub fn jacobian<'d>(&self, d: &'d mut Data, q: &[f64]) -> Result<&'d DMatrix<f64>, ModelError> {
         self.check_len("q", q, self.nq())?;
         self.pass(d, q, None);
         let t = self.trans_dofs();
-        let mut j = DMatrix::zeros(2, self.nq());
+        let j = &mut d.jacobian;
         if t == 2 {
-            j[(0, 0)] = 1.0;
-            j[(1, 1)] = 1.0;
+            j.fixed_columns_mut::<2>(0).fill_with_identity();
         }
         for (k, p) in d.pivot.iter().enumerate() {
             // ẑ × (tip − p)
             j[(0, t + k)] = -(d.tip[1] - p[1]);
             j[(1, t + k)] = d.tip[0] - p[0];
         }
-        Ok(j)
+        Ok(&d.jacobian)
     }
 
-    /// Generalized Jacobian J* = J_m − J_b H_b⁻¹ H_bm (2 × n): end-effector velocity per joint
-    /// rate when the arm's total momentum is zero and the base reacts freely (Umetani–Yoshida).
-    /// On a fixed mount there is no base to react and J* is the ordinary 2 × n Jacobian.
-    pub fn generalized_jacobian(
+    /// Generalized Jacobian J* = J_m − J_b H_b⁻¹ H_bm (2 × n), into `d.generalized_jacobian`:
+    /// end-effector velocity per joint rate when the arm's total momentum is zero and the base
+    /// reacts freely (Umetani–Yoshida). On a fixed mount there is no base to react and J* is the
+    /// ordinary 2 × n Jacobian. Also leaves J in `d.jacobian` and M in `d.mass_matrix`.
+    pub fn generalized_jacobian<'d>(
         &self,
-        d: &mut Data,
+        d: &'d mut Data,
         q: &[f64],
-    ) -> Result<DMatrix<f64>, ModelError> {
-        let jac = self.jacobian(d, q)?;
+    ) -> Result<&'d DMatrix<f64>, ModelError> {
+        self.jacobian(d, q)?;
         if !self.mount().is_free() {
-            return Ok(jac);
+            d.generalized_jacobian.copy_from(&d.jacobian);
+            return Ok(&d.generalized_jacobian);
         }
         self.fill_mass_matrix(d);
-        let n = self.n_joints();
-        let hb = d.mass_matrix.view((0, 0), (3, 3));
-        let mut factor = [0.0; 12];
-        let mut jstar = jac.columns(3, n).into_owned();
-        for c in 0..n {
+        let (m, jac, jstar) = (&d.mass_matrix, &d.jacobian, &mut d.generalized_jacobian);
+        jstar.copy_from(&jac.columns(3, self.n_joints()));
+        // H_b, the base block of M, by its lower triangle.
+        let hb: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|k| m[(i, k)]));
+        for c in 0..self.n_joints() {
             // Base reaction per unit rate of joint c: q̇_b = −H_b⁻¹ H_bm[:, c].
-            let mut x = [
-                d.mass_matrix[(0, 3 + c)],
-                d.mass_matrix[(1, 3 + c)],
-                d.mass_matrix[(2, 3 + c)],
-            ];
-            cholesky_solve(&hb, &mut factor, &mut x, 3)?;
+            let mut x = [m[(0, 3 + c)], m[(1, 3 + c)], m[(2, 3 + c)]];
+            let mut factor = hb;
+            ldlt_solve(&mut factor, &mut x)?;
             for r in 0..2 {
                 jstar[(r, c)] -= jac[(r, 0)] * x[0] + jac[(r, 1)] * x[1] + jac[(r, 2)] * x[2];
             }
         }
-        Ok(jstar)
+        Ok(&d.generalized_jacobian)
     }
 
     /// Closed-form inverse kinematics of a 2-link arm, for a target given relative to joint 1

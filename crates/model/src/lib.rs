@@ -14,6 +14,7 @@
 //! assert_eq!(qdd.len(), 5);
 //! ```
 
+mod aba;
 mod chain;
 mod data;
 mod dynamics;
@@ -23,6 +24,8 @@ pub mod integrate;
 mod keyword;
 mod kinematics;
 mod plant;
+mod recursion;
+mod solve;
 
 pub use chain::{Arm, BaseBody, Link, MAX_GRAVITY, Model, Mount};
 pub use data::Data;

@@ -115,7 +115,7 @@ fn holding_torque_equal_to_gravity_gives_zero_acceleration() {
     let model = Model::paper_table4(Mount::Fixed { g: 9.8 });
     let mut d = model.data();
     let q = [0.4, -0.9];
-    let g = model.gravity_vector(&mut d, &q).unwrap();
+    let g = model.gravity_vector(&mut d, &q).unwrap().clone();
     let qdd = model
         .forward_dynamics(&mut d, &q, &[0.0, 0.0], g.as_slice())
         .unwrap();
@@ -243,8 +243,8 @@ proptest! {
     #[test]
     fn coriolis_matrix_reproduces_the_bias_and_mdot_minus_2c_is_skew((model, q, qd) in model_and_state()) {
         let mut d = model.data();
-        let c = model.coriolis_matrix(&mut d, &q, &qd).unwrap();
-        let g = model.gravity_vector(&mut d, &q).unwrap();
+        let c = model.coriolis_matrix(&mut d, &q, &qd).unwrap().clone();
+        let g = model.gravity_vector(&mut d, &q).unwrap().clone();
         let h = model.bias(&mut d, &q, &qd).unwrap().clone();
         let qdv = DVector::from_column_slice(&qd);
         let scale = 1.0 + max_abs(h.iter().copied());
@@ -262,7 +262,7 @@ proptest! {
     #[test]
     fn gravity_vector_is_the_gradient_of_the_potential((model, q, _qd) in model_and_state()) {
         let mut d = model.data();
-        let g = model.gravity_vector(&mut d, &q).unwrap();
+        let g = model.gravity_vector(&mut d, &q).unwrap().clone();
         let eps = 1e-6;
         for i in 0..model.nq() {
             let fd = (model.potential_energy(&mut d, &shifted(&q, i, eps)).unwrap()
@@ -284,6 +284,29 @@ proptest! {
         for i in 0..model.nq() {
             let expect = if i >= base { tau[i - base] } else { 0.0 };
             prop_assert!((lhs[i] - expect).abs() <= 1e-9 * (1.0 + expect.abs() + lhs[i].abs()));
+        }
+    }
+
+    #[test]
+    fn forward_dynamics_of_long_chains_solves_the_assembled_equation_of_motion(
+        (model, q, qd) in with_state(chain_on(5..=64, mount())),
+        seed in prop::collection::vec(-20.0..20.0f64, 7),
+    ) {
+        // 5–8 bodies go through the stack path, longer chains through the articulated-body
+        // algorithm; both must solve M q̈ = τ − h with M and h assembled independently.
+        let mut d = model.data();
+        let tau: Vec<f64> = (0..model.n_joints()).map(|i| seed[i % seed.len()]).collect();
+        let qdd = DVector::from_column_slice(model.forward_dynamics(&mut d, &q, &qd, &tau).unwrap());
+        let m = model.mass_matrix(&mut d, &q).unwrap().clone();
+        let h = model.bias(&mut d, &q, &qd).unwrap().clone();
+        let base = model.base_dofs();
+        let lhs = &m * &qdd + &h;
+        for i in 0..model.nq() {
+            let expect = if i >= base { tau[i - base] } else { 0.0 };
+            // Relative to the size of the terms that cancel in row i.
+            let terms: f64 = (0..model.nq()).map(|k| (m[(i, k)] * qdd[k]).abs()).sum::<f64>()
+                + h[i].abs() + expect.abs();
+            prop_assert!((lhs[i] - expect).abs() <= 1e-10 * terms, "row {i} of {}: {} vs {expect} (terms {terms})", model.nq(), lhs[i]);
         }
     }
 }

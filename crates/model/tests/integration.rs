@@ -293,3 +293,107 @@ fn dormand_prince_counts_rejected_steps_against_its_step_budget() {
         (other, _) => panic!("expected TooManySteps, got {other:?}"),
     }
 }
+
+/// A chain of `n` links whose parameters vary along it, on a 40 kg base when free.
+fn long_chain(n: usize, mount: Mount) -> Model {
+    let links = (0..n)
+        .map(|i| {
+            let s = (i as f64 * 0.7).sin();
+            spacearm_model::Link {
+                a: 0.2 + 0.05 * s,
+                b: 0.25 - 0.04 * s,
+                mass: 1.0 + 0.3 * s,
+                inertia: 0.02 + 0.005 * s,
+            }
+        })
+        .collect();
+    let base = Some(spacearm_model::BaseBody {
+        mass: 40.0,
+        inertia: 6.0,
+        b: 0.5,
+    });
+    Model::new(spacearm_model::Arm { base, links }, mount).unwrap()
+}
+
+/// Largest change of `invariant` along an RK4 run of `ode` from `x0` over `t_end` in `steps`.
+fn rk4_drift(
+    ode: &mut ArmOde,
+    x0: &[f64],
+    t_end: f64,
+    steps: usize,
+    mut torque: impl FnMut(f64) -> Vec<f64>,
+    mut invariant: impl FnMut(&[f64]) -> f64,
+) -> f64 {
+    let mut x = x0.to_vec();
+    let i0 = invariant(&x);
+    let mut rk = Rk4::new(&x);
+    let h = t_end / steps as f64;
+    let mut worst: f64 = 0.0;
+    for i in 0..steps {
+        let t = i as f64 * h;
+        ode.set_torque(&torque(t)).unwrap();
+        rk.step(ode, t, &mut x, h).unwrap();
+        worst = worst.max((invariant(&x) - i0).abs());
+    }
+    worst
+}
+
+#[test]
+fn a_long_chain_falling_under_gravity_conserves_energy() {
+    // 12 bodies: the articulated-body path. Released from a bent pose with no torque, the
+    // chain whips (joint rates reach tens of rad/s); RK4's energy error must fall at fourth
+    // order with the step, which it cannot if the dynamics are not conservative.
+    let model = long_chain(12, Mount::Fixed { g: 9.8 });
+    let q: Vec<f64> = (0..12).map(|i| 0.3 * (i as f64 * 1.3).cos()).collect();
+    let x0 = state(&q, &[0.0; 12]);
+    let mut ode = ArmOde::new(&model);
+    let drift = |ode: &mut ArmOde, steps| {
+        rk4_drift(
+            ode,
+            &x0,
+            1.0,
+            steps,
+            |_| vec![0.0; 12],
+            |x| energy(&model, x),
+        )
+    };
+    let (coarse, fine) = (drift(&mut ode, 2000), drift(&mut ode, 4000));
+    let scale = model.total_mass() * 9.8 * model.reach();
+    assert!(
+        coarse / fine > 12.0,
+        "drift {coarse:e} then {fine:e}: not fourth order"
+    );
+    assert!(fine < 1e-8 * scale, "energy drift {fine:e} (scale {scale})");
+}
+
+#[test]
+fn a_long_free_chain_conserves_momentum_under_joint_torques() {
+    // 11 bodies on a free base: the articulated-body path with the carrier's 2 × 2 solve.
+    // Joint torques are internal: RK4's momentum error must fall at fourth order.
+    let model = long_chain(10, Mount::FreeFloating);
+    let nq = model.nq();
+    let q: Vec<f64> = (0..nq).map(|i| 0.3 * (i as f64 * 1.3).cos()).collect();
+    let qd: Vec<f64> = (0..nq).map(|i| 0.2 * (i as f64 * 0.9).sin()).collect();
+    let x0 = state(&q, &qd);
+    let mut ode = ArmOde::new(&model);
+    let mut d = model.data();
+    let tau = |t: f64| (0..10).map(|j| (2.0 * t + j as f64).sin()).collect();
+    let mut drift = |ode: &mut ArmOde, steps, which: usize| {
+        rk4_drift(ode, &x0, 1.0, steps, tau, |x| {
+            let (q, qd) = x.split_at(nq);
+            match which {
+                0 => model.linear_momentum(&mut d, q, qd).unwrap().x,
+                1 => model.linear_momentum(&mut d, q, qd).unwrap().y,
+                _ => model.angular_momentum(&mut d, q, qd).unwrap(),
+            }
+        })
+    };
+    for which in 0..3 {
+        let (coarse, fine) = (drift(&mut ode, 500, which), drift(&mut ode, 1000, which));
+        assert!(
+            coarse / fine > 12.0,
+            "component {which}: {coarse:e} then {fine:e}"
+        );
+        assert!(fine < 1e-8, "component {which}: drift {fine:e}");
+    }
+}

@@ -86,7 +86,7 @@ proptest! {
     #[test]
     fn jacobian_matches_finite_differences_of_forward_kinematics((model, q, _qd) in model_and_state()) {
         let mut d = model.data();
-        let j = model.jacobian(&mut d, &q).unwrap();
+        let j = model.jacobian(&mut d, &q).unwrap().clone();
         let eps = 1e-6;
         for i in 0..model.nq() {
             let mut qp = q.clone();
@@ -134,7 +134,7 @@ proptest! {
         let qb = -hb.cholesky().unwrap().solve(&(hbm * &qm));
         let full: Vec<f64> = qb.iter().chain(qm.iter()).copied().collect();
         prop_assert!(model.linear_momentum(&mut d, &q, &full).unwrap().norm() < 1e-9);
-        let jstar = model.generalized_jacobian(&mut d, &q).unwrap();
+        let jstar = model.generalized_jacobian(&mut d, &q).unwrap().clone();
         let jfull = model.jacobian(&mut d, &q).unwrap();
         let v_true = jfull * DVector::from_column_slice(&full);
         let v_star = jstar * qm;

@@ -30,7 +30,15 @@ pub fn mount() -> impl Strategy<Value = Mount> {
 
 /// A random model with 1–4 links on a mount drawn from `mount`.
 pub fn model_on(mount: impl Strategy<Value = Mount>) -> impl Strategy<Value = Model> {
-    (base_body(), prop::collection::vec(link(), 1..=4), mount).prop_map(|(base, links, mount)| {
+    chain_on(1..=4, mount)
+}
+
+/// A random model with a number of links drawn from `links` on a mount drawn from `mount`.
+pub fn chain_on(
+    links: std::ops::RangeInclusive<usize>,
+    mount: impl Strategy<Value = Mount>,
+) -> impl Strategy<Value = Model> {
+    (base_body(), prop::collection::vec(link(), links), mount).prop_map(|(base, links, mount)| {
         Model::new(
             Arm {
                 base: Some(base),

@@ -1,6 +1,6 @@
 //! Forward dynamics and one RK4 step of the paper's arm, fixed (2 coordinates) and
 //! free-floating (5 coordinates). Target: free-floating forward dynamics ≤ 250 ns.
-//! Forward dynamics of long chains (8 to 64 links, fixed and free), to show how the cost grows
+//! Forward dynamics of longer chains (4 to 64 links, fixed and free), to show how the cost grows
 //! with the number of links.
 
 use std::hint::black_box;
@@ -102,7 +102,7 @@ fn long_chains(c: &mut Criterion) {
         ("fixed", Mount::Fixed { g: 9.8 }),
         ("free", Mount::FreeFloating),
     ] {
-        for n in [8, 16, 32, 64] {
+        for n in [4, 8, 16, 32, 64] {
             let (model, q, qd, tau) = long_chain(n, mount);
             let mut d = model.data();
             group.bench_function(format!("{name}_{n}link"), |b| {

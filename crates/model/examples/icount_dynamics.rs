@@ -6,6 +6,10 @@
 //! CASE: `fixed2` and `free5` (the paper's arm, one forward dynamics per call), `rk4-fixed2`
 //! and `rk4-free5` (one RK4 step per call), `fixed-N` and `free-N` (a chain of N links, one
 //! forward dynamics per call).
+//!
+//! With a third argument `time`, it times 300 rounds of CALLS calls instead and prints the
+//! fastest round in ns per call: on a loaded machine the minimum is the round nobody
+//! interrupted, steadier than a mean.
 
 use std::hint::black_box;
 
@@ -38,7 +42,9 @@ fn forward_dynamics(model: &Model, calls: usize) -> f64 {
     let nq = model.nq();
     let q: Vec<f64> = (0..nq).map(|i| 0.3 * (i as f64 * 1.3).cos()).collect();
     let qd: Vec<f64> = (0..nq).map(|i| 0.2 * (i as f64 * 0.9).sin()).collect();
-    let tau: Vec<f64> = (0..model.n_joints()).map(|i| 1.0 - 0.1 * i as f64).collect();
+    let tau: Vec<f64> = (0..model.n_joints())
+        .map(|i| 1.0 - 0.1 * i as f64)
+        .collect();
     let mut d = model.data();
     let mut sum = 0.0;
     for _ in 0..calls {
@@ -62,13 +68,10 @@ fn rk4<const N: usize>(model: &Model, calls: usize) -> f64 {
     x[0]
 }
 
-fn main() {
-    let mut args = std::env::args().skip(1);
-    let case = args.next().unwrap_or_else(|| "free5".into());
-    let calls = args.next().map_or(100_000, |s| s.parse().expect("CALLS"));
+fn run(case: &str, calls: usize) -> f64 {
     let fixed = Mount::Fixed { g: 9.8 };
     let free = Mount::FreeFloating;
-    let out = match case.as_str() {
+    match case {
         "fixed2" => forward_dynamics(&Model::paper_table4(fixed), calls),
         "free5" => forward_dynamics(&Model::paper_table4(free), calls),
         "rk4-fixed2" => rk4::<4>(&Model::paper_table4(fixed), calls),
@@ -81,6 +84,23 @@ fn main() {
             };
             forward_dynamics(&chain(n.parse().expect("N links"), mount), calls)
         }
-    };
-    println!("{out}");
+    }
+}
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let case = args.next().unwrap_or_else(|| "free5".into());
+    let calls = args.next().map_or(100_000, |s| s.parse().expect("CALLS"));
+    if args.next().as_deref() == Some("time") {
+        let fastest = (0..300)
+            .map(|_| {
+                let start = std::time::Instant::now();
+                black_box(run(&case, calls));
+                start.elapsed().as_secs_f64()
+            })
+            .fold(f64::INFINITY, f64::min);
+        println!("{case} {:.1} ns", fastest * 1e9 / calls as f64);
+    } else {
+        println!("{}", run(&case, calls));
+    }
 }

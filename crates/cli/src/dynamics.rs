@@ -128,7 +128,7 @@ fn kinematics(model: &Model, d: &mut Data, q: &[f64]) -> Result<Vec<Field>, Mode
         fields.push((
             "generalized_jacobian",
             "the generalized Jacobian",
-            rows(&gj),
+            rows(gj),
         ));
     }
     Ok(fields)

@@ -1,5 +1,6 @@
 //! One 10-s closed-loop run of the paper (1001 control samples, RK4, one plant step per
-//! period): fuzzy PID on the free-floating base (target ≤ 1 ms), and for scale the PID cases.
+//! period): fuzzy PID on the free-floating base (target ≤ 1 ms), and for scale the PID cases;
+//! and one evaluation of the study's tuner.
 
 use std::hint::black_box;
 
@@ -33,5 +34,18 @@ fn closed_loop(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, closed_loop);
+/// One evaluation of the study's tuner: a contender's cost, i.e. its ground (10 s), orbit
+/// (10 s) and release (20 s) runs under the budget. A tuning run is 2000 of them, two at a time.
+fn study_evaluation(c: &mut Criterion) {
+    use spacearm_sim::study::{Contender, Presets, cost};
+    let presets = Presets::shipped().unwrap();
+    for contender in [Contender::Pid, Contender::Adrc, Contender::TunedFuzzy] {
+        let tuned = presets.get(contender).unwrap();
+        c.bench_function(&format!("study_evaluation/{}", contender.name()), |b| {
+            b.iter(|| black_box(cost(contender, &tuned.controller, &presets.budget)))
+        });
+    }
+}
+
+criterion_group!(benches, closed_loop, study_evaluation);
 criterion_main!(benches);

@@ -11,6 +11,7 @@ pub mod record;
 pub mod reference;
 pub mod rng;
 pub mod scenario;
+pub mod study;
 pub mod sweep;
 pub mod tde;
 pub mod trajectory;

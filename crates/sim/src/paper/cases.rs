@@ -177,7 +177,7 @@ pub fn beyond_cases() -> Vec<Scenario> {
     BeyondCase::ALL.iter().map(|c| c.scenario()).collect()
 }
 
-fn scenario(
+pub(crate) fn scenario(
     name: &str,
     description: &str,
     base: BaseKind,

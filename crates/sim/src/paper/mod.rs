@@ -10,6 +10,7 @@ pub mod report;
 mod reproduce;
 
 pub use ablation::{AblationRow, Variant, ablation_variants};
+pub(crate) use cases::scenario as paper_scenario;
 pub use cases::{BeyondCase, PaperCase, RELEASE_AT, beyond_cases, cases, fuzzy_pid};
 pub use claims::{Claim, PaperResults, STEADY_STATE_RATIO, TRACK_TOLERANCE, judge, tracks_well};
 pub use reproduce::{Reproduction, Run, gravity_load, reproduce, steps};

@@ -20,6 +20,9 @@ pub struct Inputs<'a> {
     pub comparisons: &'a [(String, String)],
     /// Figure files of each run beyond the paper.
     pub beyond_figures: &'a [Vec<String>],
+    /// The study's figure of the errors through the release (path relative to the output
+    /// folder), if drawn.
+    pub study_figure: Option<&'a str>,
 }
 
 fn list(v: &[f64], digits: usize) -> String {
@@ -125,6 +128,11 @@ pub fn markdown(inp: &Inputs) -> String {
 
     ablation(w, inp);
     beyond(w, inp);
+    let _ = writeln!(
+        w,
+        "{}",
+        crate::study::report::markdown(&inp.rep.study, &inp.rep.study_presets, inp.study_figure)
+    );
     choices(w);
 
     let _ = writeln!(w, "## Files\n");

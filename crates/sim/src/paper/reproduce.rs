@@ -10,6 +10,7 @@ use crate::error::SimError;
 use crate::metrics::Metrics;
 use crate::record::Record;
 use crate::scenario::{Case, Resources, Scenario};
+use crate::study::{self, Contender, Evaluation, Presets};
 
 /// A case built and run.
 #[derive(Debug, Clone)]
@@ -31,6 +32,9 @@ pub struct Reproduction {
     pub ablation: Vec<AblationRow>,
     /// Largest |G(q_d)| per joint along the ground reference at 9.8 m/s² (why C3 fails).
     pub gravity_load: Vec<f64>,
+    /// The shipped tuned controllers of the study, and their re-runs.
+    pub study_presets: Presets,
+    pub study: Evaluation,
 }
 
 impl Reproduction {
@@ -47,7 +51,10 @@ impl Reproduction {
 
 /// Steps `reproduce` reports to its progress callback.
 pub fn steps() -> usize {
-    PaperCase::ALL.len() + BeyondCase::ALL.len() + ablation_variants().len()
+    PaperCase::ALL.len()
+        + BeyondCase::ALL.len()
+        + ablation_variants().len()
+        + Contender::ALL.len() * study::runs_per_contender()
 }
 
 fn in_case(name: &str) -> impl Fn(SimError) -> SimError + '_ {
@@ -106,7 +113,11 @@ pub fn reproduce(progress: &(dyn Fn(&str) + Sync)) -> Result<Reproduction, SimEr
         .position(|c| *c == PaperCase::Fig12FuzzyGround)
         .unwrap_or(0)];
     let gravity_load = gravity_load(&ground.case)?;
+    let study_presets = Presets::shipped()?;
+    let study = study::evaluate(&study_presets, &|| progress("study"))?;
     Ok(Reproduction {
+        study_presets,
+        study,
         runs,
         beyond,
         claims,

@@ -198,6 +198,17 @@ pub struct ControllerSpec {
 }
 
 impl ControllerSpec {
+    /// A controller of `kind` with nothing set: every value at its default (the model-free
+    /// kinds have no PID gains).
+    pub fn bare(kind: ControllerKind) -> Self {
+        ControllerSpec {
+            kp: None,
+            ki: None,
+            kd: None,
+            ..ControllerSpec::paper(kind)
+        }
+    }
+
     /// A controller of `kind` with the paper's gains and nothing else set.
     pub fn paper(kind: ControllerKind) -> Self {
         ControllerSpec {

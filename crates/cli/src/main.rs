@@ -12,6 +12,7 @@ mod progress;
 mod report;
 mod reproduce;
 mod simulate;
+mod study;
 mod sweep;
 mod tune;
 
@@ -40,6 +41,9 @@ enum Command {
     Sweep(sweep::SweepArgs),
     /// Tune numeric scenario keys (gains, scalings) to minimise the worst cost over scenarios.
     Tune(tune::TuneArgs),
+    /// Tune every controller under one actuator budget for the ground, orbit and the release,
+    /// and compare them (the study `reproduce` re-runs from presets/study.toml).
+    Study(study::StudyArgs),
     /// Print the dynamics of a model at one state as one JSON object.
     Dynamics(dynamics::DynamicsArgs),
     /// Fuzzy inference systems: evaluate and plot MATLAB .fis files.
@@ -71,6 +75,7 @@ fn main() -> ExitCode {
         Command::Simulate(args) => simulate::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::Tune(args) => tune::run(args),
+        Command::Study(args) => study::run(args),
         Command::Dynamics(args) => dynamics::run(args),
         Command::Fuzzy(cmd) => fuzzy_cmd::run(cmd),
     };

@@ -92,12 +92,18 @@ fn write_all(
     } else {
         Vec::new()
     };
+    let study_dir = dir.join("study");
+    std::fs::create_dir(&study_dir)
+        .with_context(|| format!("cannot create {}", study_dir.display()))?;
+    crate::study::write_study(&study_dir, &rep.study, &rep.study_presets, plots)?;
     write_json(&dir.join("summary.json"), &summary_json(rep))?;
     let md = paper::report::markdown(&paper::report::Inputs {
         rep,
         figures: &figures,
         comparisons: &comparisons,
         beyond_figures: &beyond_figures,
+        study_figure: (plots && !rep.study.releases.is_empty())
+            .then_some("study/errors-through-release.png"),
     });
     std::fs::write(dir.join("report.html"), report::html(&md))
         .context("cannot write report.html")?;
@@ -240,6 +246,7 @@ fn summary_json(rep: &Reproduction) -> Value {
         "cases": cases(&rep.runs),
         "claims": rep.claims,
         "beyond": cases(&rep.beyond),
+        "study": crate::study::summary(&rep.study, &rep.study_presets),
         "ablation": rep.ablation.iter().map(|row| {
             let mut v = json!({
                 "option": row.variant.option,

@@ -110,6 +110,12 @@ fn the_verdict_table_and_quoted_figures_are_those_of_reproduce() {
             "README shows {shown}, reproduce gives {value}"
         );
     }
+    // The study's answer is quoted word for word.
+    let answer = summary["study"]["answer"].as_str().unwrap();
+    assert!(
+        text.contains(&format!("> {answer}")),
+        "README must quote the study's answer: {answer}"
+    );
 }
 
 #[test]

@@ -57,7 +57,7 @@ fn reproduce_writes_the_summary_csvs_report_and_figures() {
     let out = dir.path().join("out");
     let (code, _, err) = spacearm(&["reproduce", "--out", out.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
-    assert!(err.contains("[1/"), "a progress line: {err}");
+    assert!(err.contains("reproduce ["), "a progress line: {err}");
     let summary: Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let cases = summary["cases"].as_array().unwrap();

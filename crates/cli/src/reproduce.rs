@@ -130,31 +130,13 @@ fn comparison_figures(dir: &Path, rep: &Reproduction) -> anyhow::Result<Vec<(Str
         Fig13FuzzySpace,
     ]);
     let pid = pick(&[Fig09PidGround, Fig10PidSpace]);
-    // Ground and orbit anchor the task frame at different world points (joint 1 starts at the
-    // origin on the ground, 0.5 m above the base centroid in orbit): compare in the task frame.
-    let task_frame: Vec<(&str, Record)> = [
-        Fig09PidGround,
-        Fig10PidSpace,
-        Fig12FuzzyGround,
-        Fig13FuzzySpace,
-    ]
-    .iter()
-    .map(|c| {
-        let r = rep.run(*c);
-        let reference = &r.case.reference;
-        let moved = r
-            .record
-            .in_task_frame(reference.anchor, reference.anchor_angle);
-        (c.name(), moved)
-    })
-    .collect();
+    let task_frame = task_frame_runs(rep);
     let all: Vec<(&str, &Record)> = task_frame.iter().map(|(n, r)| (*n, r)).collect();
     // (file stem, caption in the report, chart title, what to draw)
     let released: Vec<(&'static str, &Record)> = BeyondCase::RELEASES
         .iter()
         .map(|c| (c.name(), &rep.beyond_run(*c).record))
         .collect();
-    let release_at = Some(paper::RELEASE_AT);
     let jobs: [(&str, &str, &str, Chart); 9] = [
         (
             "fig11-kp",
@@ -211,6 +193,38 @@ fn comparison_figures(dir: &Path, rep: &Reproduction) -> anyhow::Result<Vec<(Str
             Chart::Released(Signal::Tau, &released),
         ),
     ];
+    draw_all(dir, &jobs)
+}
+
+/// The PID and fuzzy PID runs, ground and orbit, in the task frame. Ground and orbit anchor it
+/// at different world points (joint 1 starts at the origin on the ground, 0.5 m above the base
+/// centroid in orbit), so paths compare there.
+fn task_frame_runs(rep: &Reproduction) -> Vec<(&'static str, Record)> {
+    use PaperCase::*;
+    [
+        Fig09PidGround,
+        Fig10PidSpace,
+        Fig12FuzzyGround,
+        Fig13FuzzySpace,
+    ]
+    .iter()
+    .map(|c| {
+        let r = rep.run(*c);
+        let reference = &r.case.reference;
+        let moved = r
+            .record
+            .in_task_frame(reference.anchor, reference.anchor_angle);
+        (c.name(), moved)
+    })
+    .collect()
+}
+
+/// Draw each (file stem, caption, title, chart) in parallel; the report's (path, caption)s.
+fn draw_all(
+    dir: &Path,
+    jobs: &[(&str, &str, &str, Chart)],
+) -> anyhow::Result<Vec<(String, String)>> {
+    let release_at = Some(paper::RELEASE_AT);
     jobs.par_iter()
         .map(|(stem, caption, title, chart)| {
             match chart {

@@ -32,7 +32,7 @@ struct Num(f64);
 
 impl fmt::Display for Num {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&crate::fis::format_number(self.0))
+        f.write_str(&crate::number::format_number(self.0))
     }
 }
 
@@ -44,7 +44,7 @@ impl fmt::Display for Nums<'_> {
         let all: Vec<String> = self
             .0
             .iter()
-            .map(|&x| crate::fis::format_number(x))
+            .map(|&x| crate::number::format_number(x))
             .collect();
         write!(f, "[{}]", snip(&all.join(" ")))
     }

@@ -14,6 +14,7 @@ use std::collections::BTreeMap;
 
 use crate::FuzzyError;
 use crate::error::snip;
+use crate::number::format_number;
 use crate::system::{
     Connection, FuzzySystem, InputVariable, OutputVariable, Rule, SourceLines, SystemLines,
     SystemType, Term, VariableLines,
@@ -645,17 +646,6 @@ fn parse_rule(line: usize, text: &str, n_in: usize, n_out: usize) -> Result<Rule
         weight,
         connection,
     })
-}
-
-/// Shortest text that parses back to the same `f64`, bit for bit; exponent form only for very
-/// large or small magnitudes. MATLAB's reader accepts both forms.
-pub(crate) fn format_number(x: f64) -> String {
-    let a = x.abs();
-    if a != 0.0 && !(1e-5..1e16).contains(&a) {
-        format!("{x:e}")
-    } else {
-        format!("{x}")
-    }
 }
 
 /// How to write a `Version=` value so that it reads back as `v`: bare (MATLAB's `2.0`) when

@@ -27,22 +27,19 @@ mod engine;
 mod error;
 mod fis;
 mod mf;
+mod number;
 mod options;
 mod quad;
 mod system;
 
-pub use engine::{Engine, MAX_TABLE_ENTRIES, MAX_VARIABLES, Workspace};
+pub use engine::{Engine, MAX_VARIABLES, Workspace};
 pub use error::FuzzyError;
 pub use fis::parse_fis;
 pub use mf::{MF_TYPES, MembershipFunction, SugenoOutput};
-pub use options::{EngineOptions, Evaluation, MAX_SAMPLES, OutOfRange, Resolution, VarSet};
+pub use options::{
+    EngineOptions, Evaluation, MAX_SAMPLES, MAX_TABLE_ENTRIES, OutOfRange, Resolution, VarSet,
+};
 pub use system::{
     AggregationMethod, AndMethod, Connection, Defuzzifier, FuzzySystem, ImplicationMethod,
     InputVariable, OrMethod, OutputVariable, Rule, SourceLines, SystemType, Term,
 };
-
-/// Shortest decimal text that parses back to the same `f64` (used by the .fis writer and by
-/// the CLI's CSV output).
-pub fn format_number(x: f64) -> String {
-    fis::format_number(x)
-}

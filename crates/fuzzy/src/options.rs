@@ -22,6 +22,14 @@ pub enum Resolution {
 /// Largest sample count accepted by `matlab:N` and `midpoint:N`.
 pub const MAX_SAMPLES: usize = 1_000_000;
 
+/// Most entries of a table the engine precomputes for one output: exact integration of
+/// piecewise-linear terms tabulates every used term on every knot interval (terms × knots),
+/// adaptive quadrature keeps up to that many split points. A bigger system is an error
+/// ([`FuzzyError::TooLarge`]) that suggests a sampled resolution. The sampled resolutions
+/// tabulate their terms up to this size too, and beyond it evaluate the terms at the sample
+/// points on each evaluation instead (the same numbers, more slowly).
+pub const MAX_TABLE_ENTRIES: usize = 1 << 22;
+
 impl FromStr for Resolution {
     type Err = FuzzyError;
     fn from_str(s: &str) -> Result<Self, Self::Err> {

@@ -1,0 +1,126 @@
+//! The aggregate on a fixed grid: MATLAB evalfis' (both ends included) or fuzzylite's (cell
+//! midpoints), defuzzified with evalfis' discrete formulas.
+
+use crate::system::{AggregationMethod, Defuzzifier, ImplicationMethod};
+
+use super::terms::{Ctx, aggregate, implication};
+
+/// The aggregate at the sample points `xs`, into `agg`: each contribution's term from the
+/// table, or evaluated into `row` when there is none.
+fn aggregate_samples(
+    ctx: &Ctx<'_>,
+    contrib: &[(f64, usize)],
+    agg: &mut [f64],
+    row: &mut [f64],
+    xs: &[f64],
+    table: Option<&[f64]>,
+) {
+    let n = xs.len();
+    let a = &mut agg[..n];
+    a.fill(0.0);
+    for &(w, p) in contrib {
+        let row = match table {
+            Some(table) => &table[p * n..(p + 1) * n],
+            None => {
+                let row = &mut row[..n];
+                for (r, &x) in row.iter_mut().zip(xs) {
+                    *r = ctx.terms[p].eval(x);
+                }
+                row
+            }
+        };
+        match (ctx.imp, ctx.agg) {
+            (ImplicationMethod::Min, AggregationMethod::Max) => {
+                // Written as comparisons (no NaN can occur) so that the loop vectorises.
+                for (s, &m) in a.iter_mut().zip(row) {
+                    let v = if m < w { m } else { w };
+                    *s = if v > *s { v } else { *s };
+                }
+            }
+            (imp, agg) => {
+                for (s, &m) in a.iter_mut().zip(row) {
+                    *s = aggregate(agg, *s, implication(imp, w, m));
+                }
+            }
+        }
+    }
+}
+
+/// The defuzzified value of the contributions on the grid `lo + step (i + offset)` whose
+/// points are `xs`; `None` when the sampled set is empty.
+pub(super) fn defuzzify(
+    ctx: &Ctx<'_>,
+    contrib: &[(f64, usize)],
+    agg: &mut [f64],
+    row: &mut [f64],
+    (lo, step, offset): (f64, f64, f64),
+    xs: &[f64],
+    table: Option<&[f64]>,
+) -> Option<f64> {
+    let n = xs.len();
+    aggregate_samples(ctx, contrib, agg, row, xs, table);
+    let a = &agg[..n];
+    match ctx.defuzz {
+        Defuzzifier::Centroid => {
+            let (mut total, mut sum) = (0.0, 0.0);
+            for (&m, &x) in a.iter().zip(xs) {
+                total += m;
+                sum += m * x;
+            }
+            (total != 0.0).then(|| sum / total)
+        }
+        Defuzzifier::Bisector => {
+            let area: f64 = a.iter().sum();
+            if area == 0.0 {
+                return None;
+            }
+            let mut sub = 0.0;
+            for (&m, &x) in a.iter().zip(xs) {
+                sub += m;
+                if sub >= area / 2.0 {
+                    return Some(x);
+                }
+            }
+            Some(xs[n - 1])
+        }
+        Defuzzifier::MeanOfMaximum => {
+            let top = a.iter().copied().fold(0.0, f64::max);
+            if top <= 0.0 {
+                return None;
+            }
+            let (mut sum, mut count) = (0.0, 0.0);
+            for (i, &m) in a.iter().enumerate() {
+                if m == top {
+                    sum += i as f64;
+                    count += 1.0;
+                }
+            }
+            Some(lo + step * (sum / count + offset))
+        }
+        Defuzzifier::SmallestOfMaximum | Defuzzifier::LargestOfMaximum => {
+            let top = a.iter().copied().fold(0.0, f64::max);
+            if top <= 0.0 {
+                return None;
+            }
+            let smallest = ctx.defuzz == Defuzzifier::SmallestOfMaximum;
+            // By magnitude, first one wins ties: MATLAB's definition.
+            let mut best: Option<f64> = None;
+            for (&m, &x) in a.iter().zip(xs) {
+                if m == top {
+                    let better = match best {
+                        None => true,
+                        Some(b) if smallest => x.abs() < b.abs(),
+                        Some(b) => x.abs() > b.abs(),
+                    };
+                    if better {
+                        best = Some(x);
+                    }
+                }
+            }
+            best
+        }
+        Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum => {
+            unreachable!("Sugeno defuzzifier on a Mamdani output")
+        }
+    }
+}

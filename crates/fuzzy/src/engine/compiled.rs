@@ -1,0 +1,126 @@
+//! The compiled form of a system: what `Engine::new` builds, stage by stage, and `evaluate`
+//! reads. Plain data; every index in it was checked when it was built.
+
+use crate::defuzz::{OutputTerm, Strategy};
+use crate::mf::{MembershipFunction, SugenoOutput};
+use crate::options::EngineOptions;
+use crate::quad::GaussLegendre;
+use crate::system::{
+    AggregationMethod, AndMethod, Defuzzifier, FuzzySystem, ImplicationMethod, OrMethod, SystemType,
+};
+
+use super::workspace::Shape;
+
+/// An input: its range, where its terms are in the membership buffer, its axis scale.
+#[derive(Debug)]
+pub(crate) struct CompiledInput {
+    pub(crate) lo: f64,
+    pub(crate) hi: f64,
+    pub(crate) first: usize,
+    pub(crate) count: usize,
+    /// The axis the membership functions are evaluated on is x · scale (a power of two).
+    pub(crate) scale: f64,
+}
+
+/// A rule: its antecedents `antecedents[start..end]`, weight and connection.
+#[derive(Debug)]
+pub(crate) struct CompiledRule {
+    pub(crate) start: usize,
+    pub(crate) end: usize,
+    pub(crate) weight: f64,
+    pub(crate) or: bool,
+}
+
+/// One antecedent: which membership degree (index into the workspace's `mu`), negated or not.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Antecedent {
+    pub(crate) mu: usize,
+    pub(crate) negate: bool,
+}
+
+/// What an output is made of, by system type.
+#[derive(Debug)]
+pub(crate) enum OutputKind {
+    Mamdani {
+        /// On the output's rescaled axis (see [`CompiledOutput::scale`]).
+        terms: Vec<OutputTerm>,
+        /// (rule, output term) for every rule with a non-zero consequent here, in rule order.
+        cons: Vec<(usize, usize)>,
+        /// Per rule: output term + 1, or 0 when the rule has no consequent here.
+        by_rule: Vec<usize>,
+        strategy: Strategy,
+    },
+    Sugeno {
+        terms: Vec<SugenoOutput>,
+        /// Per rule: 0 = no consequent (rule output taken as 0, as MATLAB does), else term + 1.
+        cons: Vec<usize>,
+    },
+}
+
+/// An output: its range on the rescaled axis, its default, and its kind.
+#[derive(Debug)]
+pub(crate) struct CompiledOutput {
+    /// The range on the rescaled axis y · scale, where the strategy works.
+    pub(crate) lo: f64,
+    pub(crate) hi: f64,
+    pub(crate) default: f64,
+    /// Powers of two, scale · unscale = 1 (both 1 for all practical ranges).
+    pub(crate) scale: f64,
+    pub(crate) unscale: f64,
+    pub(crate) kind: OutputKind,
+}
+
+/// The validated method names.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Methods {
+    pub(crate) and_m: AndMethod,
+    pub(crate) or_m: OrMethod,
+    pub(crate) imp: ImplicationMethod,
+    pub(crate) agg: AggregationMethod,
+    pub(crate) defuzz: Defuzzifier,
+}
+
+/// AND rules indexed by the terms of their first antecedents, so that rules with a zero
+/// premise (most of a grid rule base) are skipped without being looked at.
+#[derive(Debug)]
+pub(crate) struct RuleIndex {
+    /// Rules that can only fire when input 0's term t is active: AND rules whose first
+    /// antecedent is term t of input 0 (not negated); `pivot[pivot_start[t]..pivot_start[t + 1]]`.
+    pub(crate) pivot: Vec<usize>,
+    pub(crate) pivot_start: Vec<usize>,
+    /// AND rules whose first two antecedents are terms t of input 0 and u of input 1 (neither
+    /// negated): `pairs[pairs_start[t·pair_n1 + u]..pairs_start[t·pair_n1 + u + 1]]`.
+    pub(crate) pairs: Vec<usize>,
+    pub(crate) pairs_start: Vec<usize>,
+    /// Terms of input 1 in the pair table; 0 when there is no pair table (one input, or too
+    /// many term pairs for a dense table: then those rules are in `pivot`).
+    pub(crate) pair_n1: usize,
+    /// The other rules, evaluated every time.
+    pub(crate) always: Vec<usize>,
+}
+
+/// Everything an engine holds (shared by its clones behind an `Arc`).
+#[derive(Debug)]
+pub(crate) struct Compiled {
+    pub(crate) system: FuzzySystem,
+    pub(crate) options: EngineOptions,
+    pub(crate) system_type: SystemType,
+    pub(crate) m: Methods,
+    pub(crate) inputs: Vec<CompiledInput>,
+    /// On each input's rescaled axis (see [`CompiledInput::scale`]).
+    pub(crate) input_mfs: Vec<MembershipFunction>,
+    /// Per input term: where it can be non-zero (an infinite interval when it can be anywhere).
+    pub(crate) input_support: Vec<(f64, f64)>,
+    pub(crate) rules: Vec<CompiledRule>,
+    pub(crate) antecedents: Vec<Antecedent>,
+    pub(crate) index: RuleIndex,
+    /// Whether fired rules must be taken in rule order (sum and probor aggregation, Sugeno).
+    pub(crate) ordered: bool,
+    /// The common two-input grid: a Mamdani system with min AND whose every rule ANDs a term of
+    /// input 0 with a term of input 1 (neither negated), every output a chain (see
+    /// `Strategy::Chain`). Firing then needs no antecedent loop and no candidate list.
+    pub(crate) grid2: bool,
+    pub(crate) outputs: Vec<CompiledOutput>,
+    pub(crate) gl: GaussLegendre,
+    pub(crate) shape: Shape,
+}

@@ -1,0 +1,321 @@
+//! Evaluation: fuzzify, fire, defuzzify; no allocation.
+
+use crate::FuzzyError;
+use crate::defuzz::{self, Strategy, chain_centroid, weighted};
+use crate::options::{Evaluation, OutOfRange, VarSet};
+use crate::system::{AggregationMethod, AndMethod, Defuzzifier, OrMethod, SystemType};
+
+use super::compiled::{Antecedent, Compiled, OutputKind};
+use super::workspace::Workspace;
+
+impl Compiled {
+    /// See [`crate::Engine::evaluate`].
+    pub fn evaluate(
+        &self,
+        inputs: &[f64],
+        outputs: &mut [f64],
+        ws: &mut Workspace,
+    ) -> Result<Evaluation, FuzzyError> {
+        let d = self;
+        if inputs.len() != d.inputs.len() {
+            return Err(FuzzyError::WrongLength {
+                what: "inputs",
+                expected: d.inputs.len(),
+                found: inputs.len(),
+            });
+        }
+        if outputs.len() != d.outputs.len() {
+            return Err(FuzzyError::WrongLength {
+                what: "outputs",
+                expected: d.outputs.len(),
+                found: outputs.len(),
+            });
+        }
+        if ws.shape != d.shape {
+            return Err(FuzzyError::WorkspaceMismatch);
+        }
+        let mut ev = Evaluation::default();
+        self.fuzzify(inputs, ws, &mut ev)?;
+
+        // Firing strengths, combining the inputs in order as evalfis does (rounding included).
+        ws.fired.clear();
+        ws.firing.fill(0.0);
+        if d.grid2 {
+            self.fire_grid2(ws);
+        } else {
+            self.fire_candidates(ws);
+        }
+
+        match d.system_type {
+            SystemType::Sugeno => self.sugeno(outputs, ws, &mut ev),
+            SystemType::Mamdani => {
+                for k in 0..d.outputs.len() {
+                    outputs[k] = self.mamdani(k, ws, &mut ev);
+                }
+            }
+        }
+
+        for (k, y) in outputs.iter().enumerate() {
+            if !y.is_finite() {
+                return Err(FuzzyError::NonFiniteOutput {
+                    index: k,
+                    name: d.system.outputs[k].name.clone(),
+                    value: *y,
+                });
+            }
+        }
+        Ok(ev)
+    }
+
+    /// Apply the out-of-range policy to each input (into `ws.x`) and evaluate its terms
+    /// (into `ws.mu`).
+    fn fuzzify(
+        &self,
+        inputs: &[f64],
+        ws: &mut Workspace,
+        ev: &mut Evaluation,
+    ) -> Result<(), FuzzyError> {
+        let d = self;
+        for (i, inp) in d.inputs.iter().enumerate() {
+            let mut x = inputs[i];
+            if !x.is_finite() {
+                return Err(FuzzyError::NonFiniteInput { index: i, value: x });
+            }
+            if x < inp.lo || x > inp.hi {
+                ev.out_of_range_inputs.insert(i);
+                match d.options.out_of_range {
+                    OutOfRange::Clamp => x = x.clamp(inp.lo, inp.hi),
+                    OutOfRange::Unclamped => {}
+                    OutOfRange::Error => {
+                        return Err(FuzzyError::InputOutOfRange {
+                            index: i,
+                            name: d.system.inputs[i].name.clone(),
+                            value: x,
+                            min: inp.lo,
+                            max: inp.hi,
+                        });
+                    }
+                }
+            }
+            ws.x[i] = x;
+            // Exact (a power of two, at most 1), so the terms see the same number rescaled.
+            let x = x * inp.scale;
+            let terms = inp.first..inp.first + inp.count;
+            for ((mu, mf), &(lo, hi)) in ws.mu[terms.clone()]
+                .iter_mut()
+                .zip(&d.input_mfs[terms.clone()])
+                .zip(&d.input_support[terms])
+            {
+                *mu = if x >= lo && x <= hi { mf.eval(x) } else { 0.0 };
+            }
+        }
+        Ok(())
+    }
+
+    /// Firing strengths on the two-input grid (see `Compiled::grid2`): every rule is in the pair
+    /// table, and only the pairs of active terms are visited.
+    fn fire_grid2(&self, ws: &mut Workspace) {
+        let d = self;
+        let ix = &d.index;
+        let (i0, i1) = (&d.inputs[0], &d.inputs[1]);
+        let (mu0, mu1) = ws.mu.split_at(i1.first);
+        let (mu0, mu1) = (&mu0[i0.first..i0.first + i0.count], &mu1[..i1.count]);
+        for (t, &m0) in mu0.iter().enumerate().filter(|(_, m)| **m > 0.0) {
+            for (u, &m1) in mu1.iter().enumerate().filter(|(_, m)| **m > 0.0) {
+                let k = t * i1.count + u;
+                let both = m0.min(m1);
+                for &r in &ix.pairs[ix.pairs_start[k]..ix.pairs_start[k + 1]] {
+                    let w = d.rules[r].weight * both;
+                    ws.firing[r] = w;
+                    if w > 0.0 {
+                        ws.fired.push(r);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Firing strengths of the rules that may fire (those not ruled out by the index), taken
+    /// in rule order when the order fixes the rounding of sums.
+    fn fire_candidates(&self, ws: &mut Workspace) {
+        let d = self;
+        let ix = &d.index;
+        ws.candidates.clear();
+        ws.candidates.extend_from_slice(&ix.always);
+        let inp0 = &d.inputs[0];
+        let n1 = ix.pair_n1;
+        for t in 0..inp0.count {
+            if ws.mu[inp0.first + t] > 0.0 {
+                ws.candidates
+                    .extend_from_slice(&ix.pivot[ix.pivot_start[t]..ix.pivot_start[t + 1]]);
+                if n1 > 0 {
+                    let first1 = d.inputs[1].first;
+                    for u in 0..n1 {
+                        if ws.mu[first1 + u] > 0.0 {
+                            let k = t * n1 + u;
+                            ws.candidates.extend_from_slice(
+                                &ix.pairs[ix.pairs_start[k]..ix.pairs_start[k + 1]],
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        if d.ordered {
+            // Rule order fixes the rounding of sums. The candidates are distinct rule indices
+            // (each rule is in exactly one list, each list taken at most once), so sorting
+            // them gives the one increasing order; in place, O(n log n), no allocation.
+            ws.candidates.sort_unstable();
+        }
+        for &r in &ws.candidates {
+            let rule = &d.rules[r];
+            let antecedents = &d.antecedents[rule.start..rule.end];
+            let value = |a: &Antecedent| {
+                let m = ws.mu[a.mu];
+                if a.negate { 1.0 - m } else { m }
+            };
+            let mut acc = value(&antecedents[0]);
+            for a in &antecedents[1..] {
+                let v = value(a);
+                acc = if rule.or {
+                    match d.m.or_m {
+                        OrMethod::Max => acc.max(v),
+                        OrMethod::ProbOr => acc + v - acc * v,
+                    }
+                } else {
+                    match d.m.and_m {
+                        AndMethod::Min => acc.min(v),
+                        AndMethod::Prod => acc * v,
+                    }
+                };
+                if acc == 0.0 && !rule.or {
+                    break; // min(0, v) = 0 * v = 0: the rest cannot change it
+                }
+            }
+            let w = rule.weight * acc;
+            ws.firing[r] = w;
+            if w > 0.0 {
+                ws.fired.push(r);
+            }
+        }
+    }
+
+    fn sugeno(&self, outputs: &mut [f64], ws: &mut Workspace, ev: &mut Evaluation) {
+        let d = self;
+        let total_w: f64 = ws.fired.iter().map(|&r| ws.firing[r]).sum();
+        if total_w == 0.0 {
+            ev.no_rule_fired = VarSet::first_n(d.outputs.len());
+            for (y, o) in outputs.iter_mut().zip(&d.outputs) {
+                *y = o.default;
+            }
+            return;
+        }
+        for (k, o) in d.outputs.iter().enumerate() {
+            let OutputKind::Sugeno { terms, cons } = &o.kind else {
+                unreachable!("Sugeno system with Mamdani output")
+            };
+            let num = weighted::sum(&ws.fired, &ws.firing, cons, terms, &ws.x);
+            outputs[k] = match d.m.defuzz {
+                Defuzzifier::WeightedSum => num,
+                _ => num / total_w,
+            };
+        }
+    }
+
+    fn mamdani(&self, k: usize, ws: &mut Workspace, ev: &mut Evaluation) -> f64 {
+        let d = self;
+        let o = &d.outputs[k];
+        let OutputKind::Mamdani {
+            terms,
+            by_rule,
+            strategy,
+            ..
+        } = &o.kind
+        else {
+            unreachable!("Mamdani system with Sugeno output")
+        };
+        ws.out.contrib.clear();
+        if d.m.agg == AggregationMethod::Max {
+            // max_j imp(w_j, mu) = imp(max_j w_j, mu): one level per term (exact, since both
+            // implications are monotone in w and rounding is monotone).
+            let levels = &mut ws.out.levels[..terms.len()];
+            levels.fill(0.0);
+            let mut any = false;
+            for &r in &ws.fired {
+                let p = by_rule[r];
+                if p > 0 && ws.firing[r] > levels[p - 1] {
+                    levels[p - 1] = ws.firing[r];
+                    any = true;
+                }
+            }
+            if let Strategy::Chain { traps, order } = strategy {
+                // The chain centroid reads the levels directly; no contribution list needed.
+                if !any {
+                    ev.no_rule_fired.insert(k);
+                    return o.default;
+                }
+                return match chain_centroid(traps, order, levels) {
+                    Some(y) => y.clamp(o.lo, o.hi) * o.unscale,
+                    None => {
+                        ev.empty_output_set.insert(k);
+                        o.default
+                    }
+                };
+            }
+            for (p, &w) in levels.iter().enumerate() {
+                if w > 0.0 {
+                    ws.out.contrib.push((w, p));
+                }
+            }
+        } else {
+            for &r in &ws.fired {
+                let p = by_rule[r];
+                if p > 0 {
+                    ws.out.contrib.push((ws.firing[r], p - 1));
+                }
+            }
+        }
+        if ws.out.contrib.is_empty() {
+            ev.no_rule_fired.insert(k);
+            return o.default;
+        }
+        let ctx = defuzz::Ctx {
+            terms,
+            lo: o.lo,
+            hi: o.hi,
+            imp: d.m.imp,
+            agg: d.m.agg,
+            defuzz: d.m.defuzz,
+            gl: &d.gl,
+        };
+        match strategy.defuzzify(&ctx, &mut ws.out) {
+            // Back from the rescaled axis: exact, and inside the range as y was in [lo, hi].
+            Some(y) => y * o.unscale,
+            None => {
+                ev.empty_output_set.insert(k);
+                o.default
+            }
+        }
+    }
+
+    /// The aggregated output set of output `k` at `y`, for the firing strengths of the last
+    /// [`crate::Engine::evaluate`] call on `ws` (used for plots and tests). Allocation-free.
+    pub fn aggregate_at(&self, k: usize, y: f64, ws: &Workspace) -> f64 {
+        let d = self;
+        let o = &d.outputs[k];
+        let OutputKind::Mamdani { terms, cons, .. } = &o.kind else {
+            return 0.0;
+        };
+        let y = (y * o.scale).clamp(f64::MIN, f64::MAX);
+        let mut acc = 0.0;
+        for &(r, p) in cons {
+            let w = ws.firing[r];
+            if w <= 0.0 {
+                continue;
+            }
+            let v = defuzz::implication(d.m.imp, w, terms[p].eval(y));
+            acc = defuzz::aggregate(d.m.agg, acc, v);
+        }
+        acc
+    }
+}

@@ -1,0 +1,128 @@
+//! Stages 3 and 4 of `Engine::new`: the rules' antecedents, and the index that skips rules
+//! with a zero premise.
+
+use crate::FuzzyError;
+use crate::options::MAX_TABLE_ENTRIES;
+use crate::system::{Connection, FuzzySystem, Place};
+
+use super::compiled::{Antecedent, CompiledInput, CompiledRule, RuleIndex};
+
+/// Each rule's arity, weight and antecedents.
+pub(super) fn compile(
+    system: &FuzzySystem,
+    inputs: &[CompiledInput],
+) -> Result<(Vec<CompiledRule>, Vec<Antecedent>), FuzzyError> {
+    let (n_in, n_out) = (system.inputs.len(), system.outputs.len());
+    let mut rules = Vec::with_capacity(system.rules.len());
+    let mut antecedents = Vec::new();
+    for (r, rule) in system.rules.iter().enumerate() {
+        let rule_no = r + 1;
+        let at = |e: FuzzyError| e.at(system.line_of(Place::Rule(r)));
+        for (what, expected, found) in [
+            ("input", n_in, rule.antecedents.len()),
+            ("output", n_out, rule.consequents.len()),
+        ] {
+            if found != expected {
+                return Err(at(FuzzyError::RuleArity {
+                    rule: rule_no,
+                    what,
+                    expected,
+                    found,
+                }));
+            }
+        }
+        if !(rule.weight.is_finite() && (0.0..=1.0).contains(&rule.weight)) {
+            return Err(at(FuzzyError::RuleWeight {
+                rule: rule_no,
+                weight: rule.weight,
+            }));
+        }
+        let start = antecedents.len();
+        for (i, &a) in rule.antecedents.iter().enumerate() {
+            if a == 0 {
+                // Don't care: the identity of AND (1) and of OR (0), so it can be left out.
+                continue;
+            }
+            let inp = &inputs[i];
+            let idx = a.unsigned_abs() as usize;
+            if idx > inp.count {
+                return Err(at(FuzzyError::RuleTermIndex {
+                    rule: rule_no,
+                    what: "input",
+                    variable: system.inputs[i].name.clone(),
+                    index: a,
+                    num_terms: inp.count,
+                }));
+            }
+            antecedents.push(Antecedent {
+                mu: inp.first + idx - 1,
+                negate: a < 0,
+            });
+        }
+        if antecedents.len() == start {
+            return Err(at(FuzzyError::RuleWithoutPremise { rule: rule_no }));
+        }
+        rules.push(CompiledRule {
+            start,
+            end: antecedents.len(),
+            weight: rule.weight,
+            or: rule.connection == Connection::Or,
+        });
+    }
+    Ok((rules, antecedents))
+}
+
+impl RuleIndex {
+    /// Index AND rules by the pair of input-0 and input-1 terms when both are set and not
+    /// negated (and the dense pair table stays small), else by the input-0 term.
+    pub(super) fn new(system: &FuzzySystem, inputs: &[CompiledInput]) -> Self {
+        let n0 = inputs[0].count;
+        let n1 = inputs.get(1).map_or(0, |i| i.count);
+        // A dense table of term pairs is only worth its memory next to the rules it indexes;
+        // its size comes from the file, so it is checked, not trusted.
+        let limit = system
+            .rules
+            .len()
+            .saturating_mul(16)
+            .clamp(4096, MAX_TABLE_ENTRIES);
+        let pair_n1 = match n0.checked_mul(n1) {
+            Some(cells) if cells <= limit => n1,
+            _ => 0,
+        };
+        let mut by_term: Vec<Vec<usize>> = vec![Vec::new(); n0];
+        let mut by_pair: Vec<Vec<usize>> = vec![Vec::new(); n0 * pair_n1];
+        let mut always = Vec::new();
+        for (r, rule) in system.rules.iter().enumerate() {
+            let a = rule.antecedents[0];
+            let b = rule.antecedents.get(1).copied().unwrap_or(0);
+            match (
+                rule.connection == Connection::And,
+                a > 0,
+                b > 0 && pair_n1 > 0,
+            ) {
+                (true, true, true) => by_pair[(a as usize - 1) * pair_n1 + b as usize - 1].push(r),
+                (true, true, false) => by_term[a as usize - 1].push(r),
+                _ => always.push(r),
+            }
+        }
+        let flatten = |lists: &[Vec<usize>]| {
+            let mut start = vec![0];
+            let mut flat = Vec::with_capacity(system.rules.len());
+            for list in lists {
+                flat.extend_from_slice(list);
+                start.push(flat.len());
+            }
+            (flat, start)
+        };
+        let (pivot, pivot_start) = flatten(&by_term);
+        let (pairs, pairs_start) = flatten(&by_pair);
+        RuleIndex {
+            pivot,
+            pivot_start,
+            pairs,
+            pairs_start,
+            pair_n1,
+            always,
+        }
+    }
+}

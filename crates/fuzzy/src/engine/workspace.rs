@@ -1,0 +1,51 @@
+//! The scratch buffers of one evaluation, sized once per engine.
+
+use crate::defuzz::Buffers;
+
+/// Buffer sizes a workspace must have for a given engine.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub(crate) struct Shape {
+    pub inputs: usize,
+    pub mu: usize,
+    pub rules: usize,
+    pub terms: usize,
+    pub contrib: usize,
+    pub samples: usize,
+    /// Samples of one term, for sampled outputs too large to tabulate.
+    pub row: usize,
+    pub splits: usize,
+    pub quad: bool,
+}
+
+/// Scratch buffers for [`crate::Engine::evaluate`], allocated once by
+/// [`crate::Engine::workspace`].
+#[derive(Debug, Clone)]
+pub struct Workspace {
+    pub(crate) shape: Shape,
+    /// The inputs after the out-of-range policy.
+    pub(crate) x: Vec<f64>,
+    /// Every input term's membership degree, input by input.
+    pub(crate) mu: Vec<f64>,
+    /// Each rule's firing strength (0 for rules that did not fire).
+    pub(crate) firing: Vec<f64>,
+    /// Rules with a positive firing strength, in rule order.
+    pub(crate) fired: Vec<usize>,
+    /// Rules that may fire this time, in rule order.
+    pub(crate) candidates: Vec<usize>,
+    /// The defuzzification buffers.
+    pub(crate) out: Buffers,
+}
+
+impl Workspace {
+    pub(crate) fn new(s: Shape) -> Self {
+        Workspace {
+            shape: s,
+            x: vec![0.0; s.inputs],
+            mu: vec![0.0; s.mu],
+            firing: vec![0.0; s.rules],
+            fired: Vec::with_capacity(s.rules),
+            candidates: Vec::with_capacity(s.rules),
+            out: Buffers::new(s.terms, s.contrib, s.samples, s.row, s.splits, s.quad),
+        }
+    }
+}

@@ -134,11 +134,16 @@ impl MembershipFunction {
         if params.iter().any(|p| !p.is_finite()) {
             return Err(invalid("every parameter must be finite"));
         }
-        let p = params;
+        Self::from_checked_params(mf_type, params).map_err(invalid)
+    }
+
+    /// The function of MATLAB type `mf_type` (known, with the right parameter count of finite
+    /// values) from `p`, or the constraint `p` breaks.
+    fn from_checked_params(mf_type: &str, p: &[f64]) -> Result<Self, &'static str> {
         let mf = match mf_type {
             "trimf" => {
                 if !(p[0] <= p[1] && p[1] <= p[2]) {
-                    return Err(invalid("trimf needs a <= b <= c"));
+                    return Err("trimf needs a <= b <= c");
                 }
                 Self::Triangular {
                     a: p[0],
@@ -148,7 +153,7 @@ impl MembershipFunction {
             }
             "trapmf" => {
                 if !(p[0] <= p[1] && p[2] <= p[3]) {
-                    return Err(invalid("trapmf needs a <= b and c <= d"));
+                    return Err("trapmf needs a <= b and c <= d");
                 }
                 Self::Trapezoidal {
                     a: p[0],
@@ -159,7 +164,7 @@ impl MembershipFunction {
             }
             "gaussmf" => {
                 if p[0] == 0.0 {
-                    return Err(invalid("gaussmf needs sigma != 0"));
+                    return Err("gaussmf needs sigma != 0");
                 }
                 Self::Gaussian {
                     sigma: p[0],
@@ -168,7 +173,7 @@ impl MembershipFunction {
             }
             "gauss2mf" => {
                 if p[0] == 0.0 || p[2] == 0.0 {
-                    return Err(invalid("gauss2mf needs sigma1 != 0 and sigma2 != 0"));
+                    return Err("gauss2mf needs sigma1 != 0 and sigma2 != 0");
                 }
                 Self::Gaussian2 {
                     sigma1: p[0],
@@ -179,7 +184,7 @@ impl MembershipFunction {
             }
             "gbellmf" => {
                 if p[0] == 0.0 {
-                    return Err(invalid("gbellmf needs a != 0"));
+                    return Err("gbellmf needs a != 0");
                 }
                 Self::GeneralizedBell {
                     a: p[0],
@@ -210,13 +215,13 @@ impl MembershipFunction {
             },
             "linsmf" => {
                 if p[0] > p[1] {
-                    return Err(invalid("linsmf needs a <= b"));
+                    return Err("linsmf needs a <= b");
                 }
                 Self::LinearS { a: p[0], b: p[1] }
             }
             "linzmf" => {
                 if p[0] > p[1] {
-                    return Err(invalid("linzmf needs a <= b"));
+                    return Err("linzmf needs a <= b");
                 }
                 Self::LinearZ { a: p[0], b: p[1] }
             }

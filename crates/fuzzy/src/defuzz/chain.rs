@@ -6,7 +6,7 @@ use super::terms::OutputTerm;
 
 /// A unit-height trapezoid a ≤ b ≤ c ≤ d with a < d (trimf is b = c).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Trap {
+pub(crate) struct Trapezoid {
     a: f64,
     b: f64,
     c: f64,
@@ -14,14 +14,18 @@ pub(crate) struct Trap {
 }
 
 /// The trapezoids of `terms` in position order, if they form a chain inside [lo, hi].
-pub(super) fn chain(terms: &[OutputTerm], lo: f64, hi: f64) -> Option<(Vec<Trap>, Vec<usize>)> {
+pub(super) fn chain(
+    terms: &[OutputTerm],
+    lo: f64,
+    hi: f64,
+) -> Option<(Vec<Trapezoid>, Vec<usize>)> {
     use crate::mf::MembershipFunction as M;
-    let traps: Vec<Trap> = terms
+    let traps: Vec<Trapezoid> = terms
         .iter()
         .map(|p| {
             let t = match (p.negate, p.mf) {
-                (false, M::Triangular { a, b, c }) => Trap { a, b, c: b, d: c },
-                (false, M::Trapezoidal { a, b, c, d }) if b <= c => Trap { a, b, c, d },
+                (false, M::Triangular { a, b, c }) => Trapezoid { a, b, c: b, d: c },
+                (false, M::Trapezoidal { a, b, c, d }) if b <= c => Trapezoid { a, b, c, d },
                 _ => return None,
             };
             (t.a < t.d && t.a >= lo && t.d <= hi).then_some(t)
@@ -63,7 +67,7 @@ fn trapezoid(x0: f64, x1: f64, x2: f64, x3: f64, h: f64) -> (f64, f64) {
 
 /// 2∫ and 6∫y of min(α, t(y)) over the trapezoid's support.
 #[inline(always)]
-fn clipped(t: Trap, alpha: f64) -> (f64, f64) {
+fn clipped(t: Trapezoid, alpha: f64) -> (f64, f64) {
     trapezoid(
         t.a,
         t.a + alpha * (t.b - t.a),
@@ -75,7 +79,7 @@ fn clipped(t: Trap, alpha: f64) -> (f64, f64) {
 
 /// 2∫ and 6∫y of min(m, p's falling flank, q's rising flank) where they overlap.
 #[inline(always)]
-fn overlap(p: Trap, q: Trap, m: f64) -> (f64, f64) {
+fn overlap(p: Trapezoid, q: Trapezoid, m: f64) -> (f64, f64) {
     let (l, r) = (q.a, p.d);
     if r <= l {
         return (0.0, 0.0);
@@ -93,7 +97,7 @@ fn overlap(p: Trap, q: Trap, m: f64) -> (f64, f64) {
 }
 
 /// Centroid of max_t min(α_t, t(y)) for a chain, α_t = `levels[t]`; `None` if the set is empty.
-pub(crate) fn chain_centroid(traps: &[Trap], order: &[usize], levels: &[f64]) -> Option<f64> {
+pub(crate) fn chain_centroid(traps: &[Trapezoid], order: &[usize], levels: &[f64]) -> Option<f64> {
     let (mut area, mut moment) = (0.0, 0.0);
     // The previous term in position order and its level (0: inactive, so no overlap).
     let (mut prev, mut prev_alpha) = (traps[order[0]], 0.0f64);

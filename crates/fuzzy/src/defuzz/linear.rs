@@ -6,7 +6,7 @@
 use crate::system::{AggregationMethod, Defuzzifier, ImplicationMethod};
 
 use super::maxima::{MAX_TOLERANCE, MaxSet};
-use super::terms::Ctx;
+use super::terms::OutputContext;
 
 /// One rule's (or one term's) contribution on a knot interval, in the interval's local
 /// coordinate t in [0, 1]: `min(u + (v - u) t, cap)`.
@@ -32,7 +32,7 @@ impl Line {
     }
 }
 
-trait Sink {
+trait PieceSink {
     /// A linear piece from (x0, f0) to (x1, f1). Return false to stop.
     fn piece(&mut self, x0: f64, x1: f64, f0: f64, f1: f64) -> bool;
 }
@@ -42,7 +42,7 @@ struct AreaMoment {
     moment: f64,
 }
 
-impl Sink for AreaMoment {
+impl PieceSink for AreaMoment {
     #[inline]
     fn piece(&mut self, x0: f64, x1: f64, f0: f64, f1: f64) -> bool {
         let h = x1 - x0;
@@ -52,14 +52,14 @@ impl Sink for AreaMoment {
     }
 }
 
-struct Bisect {
+struct Bisector {
     target: f64,
     cum: f64,
     found: Option<f64>,
     last: f64,
 }
 
-impl Sink for Bisect {
+impl PieceSink for Bisector {
     fn piece(&mut self, x0: f64, x1: f64, f0: f64, f1: f64) -> bool {
         let h = x1 - x0;
         let a = 0.5 * h * (f0 + f1);
@@ -79,9 +79,9 @@ impl Sink for Bisect {
     }
 }
 
-struct Top(f64);
+struct Height(f64);
 
-impl Sink for Top {
+impl PieceSink for Height {
     #[inline]
     fn piece(&mut self, _: f64, _: f64, f0: f64, f1: f64) -> bool {
         self.0 = self.0.max(f0).max(f1);
@@ -96,7 +96,7 @@ struct Argmax {
     set: MaxSet,
 }
 
-impl Sink for Argmax {
+impl PieceSink for Argmax {
     fn piece(&mut self, x0: f64, x1: f64, f0: f64, f1: f64) -> bool {
         match (f0 >= self.level, f1 >= self.level) {
             (true, true) => self.set.interval(x0, x1),
@@ -110,7 +110,7 @@ impl Sink for Argmax {
 
 /// Walk the aggregate as linear pieces, knot interval by knot interval, splitting where a
 /// contribution is clipped and, under max aggregation, where the upper envelope changes line.
-fn linear_pieces<S: Sink>(
+fn linear_pieces<S: PieceSink>(
     walk: &Walk<'_>,
     lines: &mut Vec<Line>,
     splits: &mut Vec<f64>,
@@ -180,7 +180,7 @@ const SWEEP_LINES: usize = 32;
 
 /// The pieces of the aggregate on one knot interval [l, r], from its contributions `lines`
 /// (in local coordinates t in [0, 1]) and their clip points `splits`. False: the sink stopped.
-fn interval_pieces<S: Sink>(
+fn interval_pieces<S: PieceSink>(
     agg: AggregationMethod,
     lines: &mut [Line],
     splits: &mut [f64],
@@ -264,7 +264,7 @@ impl Compensated {
 /// The sum of `lines` on [l, r], piece by piece: lines sorted by clip point, and the sum
 /// kept as a + b·t (unclipped lines) + c (clipped ones) while crossing clip points, each of
 /// which moves one line from one part to the other.
-fn sum_sweep<S: Sink>(lines: &mut [Line], l: f64, r: f64, sink: &mut S) -> bool {
+fn sum_sweep<S: PieceSink>(lines: &mut [Line], l: f64, r: f64, sink: &mut S) -> bool {
     // Where a clipped line meets its cap, (w - u) / (v - u) as in `linear_pieces`; a line
     // without a cap never changes part.
     let clip = |ln: &Line| {
@@ -316,7 +316,15 @@ fn sum_sweep<S: Sink>(lines: &mut [Line], l: f64, r: f64, sink: &mut S) -> bool 
 
 /// Upper envelope of two lines on [xa, xb]: one piece, or two around their crossing.
 #[inline]
-fn envelope2<S: Sink>(p: Line, q: Line, ta: f64, tb: f64, xa: f64, xb: f64, sink: &mut S) -> bool {
+fn envelope2<S: PieceSink>(
+    p: Line,
+    q: Line,
+    ta: f64,
+    tb: f64,
+    xa: f64,
+    xb: f64,
+    sink: &mut S,
+) -> bool {
     let ((pa, pb), (qa, qb)) = (p.on(ta, tb), q.on(ta, tb));
     let (d0, d1) = (pa - qa, pb - qb);
     if d0 >= 0.0 && d1 >= 0.0 {
@@ -336,7 +344,14 @@ fn envelope2<S: Sink>(p: Line, q: Line, ta: f64, tb: f64, xa: f64, xb: f64, sink
 }
 
 /// Upper envelope of lines on [xa, xb] (each linear there), emitted as pieces.
-fn envelope<S: Sink>(lines: &[Line], ta: f64, tb: f64, xa: f64, xb: f64, sink: &mut S) -> bool {
+fn envelope<S: PieceSink>(
+    lines: &[Line],
+    ta: f64,
+    tb: f64,
+    xa: f64,
+    xb: f64,
+    sink: &mut S,
+) -> bool {
     let val = |j: usize| lines[j].on(ta, tb);
     let (mut ca, mut cb) = val(0);
     for j in 1..lines.len() {
@@ -388,7 +403,7 @@ fn envelope<S: Sink>(lines: &[Line], ta: f64, tb: f64, xa: f64, xb: f64, sink: &
 /// `seg[p * (knots - 1) + i]` on knot interval i, non-zero on the intervals `support[p]`.
 #[derive(Clone, Copy)]
 struct Walk<'a> {
-    ctx: &'a Ctx<'a>,
+    ctx: &'a OutputContext<'a>,
     contrib: &'a [(f64, usize)],
     knots: &'a [f64],
     seg: &'a [(f64, f64)],
@@ -398,7 +413,7 @@ struct Walk<'a> {
 /// The defuzzified value of the contributions `contrib`; `None` when the set is empty.
 /// `lines` and `splits` are buffers (capacity: one per contribution).
 pub(super) fn defuzzify(
-    ctx: &Ctx<'_>,
+    ctx: &OutputContext<'_>,
     contrib: &[(f64, usize)],
     lines: &mut Vec<Line>,
     splits: &mut Vec<f64>,
@@ -431,7 +446,7 @@ pub(super) fn defuzzify(
             if s.area <= 0.0 {
                 return None;
             }
-            let mut b = Bisect {
+            let mut b = Bisector {
                 target: 0.5 * s.area,
                 cum: 0.0,
                 found: None,
@@ -441,7 +456,7 @@ pub(super) fn defuzzify(
             Some(b.found.unwrap_or(b.last))
         }
         _ => {
-            let mut t = Top(0.0);
+            let mut t = Height(0.0);
             linear_pieces(&walk, lines, splits, &mut t);
             if t.0 <= 0.0 {
                 return None;

@@ -4,7 +4,7 @@
 
 use crate::system::Defuzzifier;
 
-use super::terms::Ctx;
+use super::terms::OutputContext;
 
 /// Samples used to locate the maximum of a non-piecewise-linear aggregate (mom/som/lom).
 pub(super) const MAXSET_SAMPLES: usize = 2048;
@@ -146,7 +146,7 @@ fn level_edge(f: &impl Fn(f64) -> f64, mut out: f64, mut inside: f64, level: f64
 /// `samples` and `peaks` are buffers (capacities [`MAXSET_SAMPLES`] + 9 per split and
 /// [`MAX_PEAKS`]).
 pub(super) fn max_set(
-    ctx: &Ctx<'_>,
+    ctx: &OutputContext<'_>,
     f: &impl Fn(f64) -> f64,
     splits: &[f64],
     samples: &mut Vec<(f64, f64)>,

@@ -20,8 +20,8 @@ mod terms;
 pub(crate) mod weighted;
 
 pub(crate) use chain::chain_centroid;
-use chain::{Trap, chain};
-pub(crate) use terms::{Ctx, OutputTerm, aggregate, implication};
+use chain::{Trapezoid, chain};
+pub(crate) use terms::{OutputContext, OutputTerm, aggregate, implication};
 
 use crate::options::{MAX_TABLE_ENTRIES, Resolution};
 use crate::system::{AggregationMethod, Defuzzifier, ImplicationMethod};
@@ -55,7 +55,10 @@ pub(crate) enum Strategy {
     /// overlapping only its neighbours and only on their flanks (the usual evenly spaced
     /// triangles). Then ∫max = Σ∫C_t − Σ∫min(C_t, C_t+1), every term in closed form, O(terms)
     /// with no sorting or splitting. `order` lists terms-terms by position.
-    Chain { traps: Vec<Trap>, order: Vec<usize> },
+    Chain {
+        traps: Vec<Trapezoid>,
+        order: Vec<usize>,
+    },
     /// Adaptive Gauss–Legendre between knots (and, for piecewise-linear terms, clip points).
     Quadrature {
         knots: Vec<f64>,
@@ -228,7 +231,7 @@ impl Strategy {
     }
 
     /// Defuzzify the contributions in `b.contrib`. `None`: the output set is empty.
-    pub fn defuzzify(&self, ctx: &Ctx<'_>, b: &mut Buffers) -> Option<f64> {
+    pub fn defuzzify(&self, ctx: &OutputContext<'_>, b: &mut Buffers) -> Option<f64> {
         let contrib = &b.contrib;
         let y = match self {
             Self::Sampled {

@@ -6,7 +6,7 @@ use crate::quad::GaussLegendre;
 use crate::system::{AggregationMethod, Defuzzifier, ImplicationMethod};
 
 use super::maxima::{MAX_PEAKS, MAXSET_SAMPLES, max_set};
-use super::terms::{Ctx, aggregate, implication};
+use super::terms::{OutputContext, aggregate, implication};
 
 /// Bound on accepted quadrature panels per output and evaluation (keeps the worst case bounded).
 const QUAD_MAX_PANELS: usize = 4096;
@@ -46,7 +46,7 @@ impl QuadBuffers {
 /// The defuzzified value of the contributions `contrib` (`seg`: the terms' linear pieces on
 /// the knot intervals, when every term is piecewise linear); `None` when the set is empty.
 pub(super) fn defuzzify(
-    ctx: &Ctx<'_>,
+    ctx: &OutputContext<'_>,
     contrib: &[(f64, usize)],
     splits: &mut Vec<f64>,
     qb: &mut QuadBuffers,
@@ -136,7 +136,12 @@ pub(super) const KINK_SAMPLES: usize = 16;
 /// contribution changes. Found by sampling each knot interval and bisecting every change to
 /// machine precision; panels then end at kinks, which the quadrature error estimate cannot
 /// be trusted to find on its own.
-fn add_kinks(ctx: &Ctx<'_>, contrib: &[(f64, usize)], knots: &[f64], splits: &mut Vec<f64>) {
+fn add_kinks(
+    ctx: &OutputContext<'_>,
+    contrib: &[(f64, usize)],
+    knots: &[f64],
+    splits: &mut Vec<f64>,
+) {
     let value =
         |j: usize, y: f64| implication(ctx.imp, contrib[j].0, ctx.terms[contrib[j].1].eval(y));
     let argmax = |y: f64| {
@@ -197,7 +202,7 @@ fn add_kinks(ctx: &Ctx<'_>, contrib: &[(f64, usize)], knots: &[f64], splits: &mu
 }
 
 fn adaptive(
-    ctx: &Ctx<'_>,
+    ctx: &OutputContext<'_>,
     f: &impl Fn(f64) -> f64,
     splits: &[f64],
     scale: f64,

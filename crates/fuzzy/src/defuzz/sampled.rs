@@ -3,12 +3,12 @@
 
 use crate::system::{AggregationMethod, Defuzzifier, ImplicationMethod};
 
-use super::terms::{Ctx, aggregate, implication};
+use super::terms::{OutputContext, aggregate, implication};
 
 /// The aggregate at the sample points `xs`, into `agg`: each contribution's term from the
 /// table, or evaluated into `row` when there is none.
 fn aggregate_samples(
-    ctx: &Ctx<'_>,
+    ctx: &OutputContext<'_>,
     contrib: &[(f64, usize)],
     agg: &mut [f64],
     row: &mut [f64],
@@ -49,7 +49,7 @@ fn aggregate_samples(
 /// The defuzzified value of the contributions on the grid `lo + step (i + offset)` whose
 /// points are `xs`; `None` when the sampled set is empty.
 pub(super) fn defuzzify(
-    ctx: &Ctx<'_>,
+    ctx: &OutputContext<'_>,
     contrib: &[(f64, usize)],
     agg: &mut [f64],
     row: &mut [f64],

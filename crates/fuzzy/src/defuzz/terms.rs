@@ -24,7 +24,7 @@ pub(crate) fn aggregate(agg: AggregationMethod, acc: f64, v: f64) -> f64 {
 }
 
 /// What a strategy needs to know about the output it defuzzifies.
-pub(crate) struct Ctx<'a> {
+pub(crate) struct OutputContext<'a> {
     pub terms: &'a [OutputTerm],
     pub lo: f64,
     pub hi: f64,

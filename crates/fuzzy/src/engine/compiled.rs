@@ -73,8 +73,8 @@ pub(crate) struct CompiledOutput {
 /// The validated method names.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Methods {
-    pub(crate) and_m: AndMethod,
-    pub(crate) or_m: OrMethod,
+    pub(crate) and: AndMethod,
+    pub(crate) or: OrMethod,
     pub(crate) imp: ImplicationMethod,
     pub(crate) agg: AggregationMethod,
     pub(crate) defuzz: Defuzzifier,
@@ -105,7 +105,7 @@ pub(crate) struct Compiled {
     pub(crate) system: FuzzySystem,
     pub(crate) options: EngineOptions,
     pub(crate) system_type: SystemType,
-    pub(crate) m: Methods,
+    pub(crate) methods: Methods,
     pub(crate) inputs: Vec<CompiledInput>,
     /// On each input's rescaled axis (see [`CompiledInput::scale`]).
     pub(crate) input_mfs: Vec<MembershipFunction>,

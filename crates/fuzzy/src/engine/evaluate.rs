@@ -178,12 +178,12 @@ impl Compiled {
             for a in &antecedents[1..] {
                 let v = value(a);
                 acc = if rule.or {
-                    match d.m.or_m {
+                    match d.methods.or {
                         OrMethod::Max => acc.max(v),
                         OrMethod::ProbOr => acc + v - acc * v,
                     }
                 } else {
-                    match d.m.and_m {
+                    match d.methods.and {
                         AndMethod::Min => acc.min(v),
                         AndMethod::Prod => acc * v,
                     }
@@ -215,7 +215,7 @@ impl Compiled {
                 unreachable!("Sugeno system with Mamdani output")
             };
             let num = weighted::sum(&ws.fired, &ws.firing, cons, terms, &ws.x);
-            outputs[k] = match d.m.defuzz {
+            outputs[k] = match d.methods.defuzz {
                 Defuzzifier::WeightedSum => num,
                 _ => num / total_w,
             };
@@ -235,7 +235,7 @@ impl Compiled {
             unreachable!("Mamdani system with Sugeno output")
         };
         ws.out.contrib.clear();
-        if d.m.agg == AggregationMethod::Max {
+        if d.methods.agg == AggregationMethod::Max {
             // max_j imp(w_j, mu) = imp(max_j w_j, mu): one level per term (exact, since both
             // implications are monotone in w and rounding is monotone).
             let levels = &mut ws.out.levels[..terms.len()];
@@ -279,13 +279,13 @@ impl Compiled {
             ev.no_rule_fired.insert(k);
             return o.default;
         }
-        let ctx = defuzz::Ctx {
+        let ctx = defuzz::OutputContext {
             terms,
             lo: o.lo,
             hi: o.hi,
-            imp: d.m.imp,
-            agg: d.m.agg,
-            defuzz: d.m.defuzz,
+            imp: d.methods.imp,
+            agg: d.methods.agg,
+            defuzz: d.methods.defuzz,
             gl: &d.gl,
         };
         match strategy.defuzzify(&ctx, &mut ws.out) {
@@ -313,8 +313,8 @@ impl Compiled {
             if w <= 0.0 {
                 continue;
             }
-            let v = defuzz::implication(d.m.imp, w, terms[p].eval(y));
-            acc = defuzz::aggregate(d.m.agg, acc, v);
+            let v = defuzz::implication(d.methods.imp, w, terms[p].eval(y));
+            acc = defuzz::aggregate(d.methods.agg, acc, v);
         }
         acc
     }

@@ -54,7 +54,7 @@ impl Engine {
             system.system_type == SystemType::Sugeno || methods.agg != AggregationMethod::Max;
         let grid2 = system.system_type == SystemType::Mamdani
             && system.inputs.len() == 2
-            && methods.and_m == AndMethod::Min
+            && methods.and == AndMethod::Min
             && index.pairs.len() == system.rules.len()
             && outputs.iter().all(is_chain);
         let input_support = input_mfs
@@ -69,7 +69,7 @@ impl Engine {
                 system: system.clone(),
                 options,
                 system_type: system.system_type,
-                m: methods,
+                methods,
                 inputs,
                 input_support,
                 input_mfs,

@@ -47,11 +47,11 @@ impl Methods {
     fn of(system: &FuzzySystem) -> Result<Self, FuzzyError> {
         let key = |f: fn(&SystemLines) -> Option<usize>| system.line_of(Place::Key(f));
         let m = Methods {
-            and_m: system
+            and: system
                 .and_method
                 .parse()
                 .map_err(|e: FuzzyError| e.at(key(|k| k.and_method)))?,
-            or_m: system
+            or: system
                 .or_method
                 .parse()
                 .map_err(|e: FuzzyError| e.at(key(|k| k.or_method)))?,

@@ -121,14 +121,14 @@ fn kinematics(model: &Model, d: &mut Data, q: &[f64]) -> Result<Vec<Field>, Mode
             rows(model.mass_matrix(d, q)?),
         ),
         ("end_effector", "the end effector", json!([ee.x, ee.y])),
-        ("jacobian", "the Jacobian", rows(&model.jacobian(d, q)?)),
+        ("jacobian", "the Jacobian", rows(model.jacobian(d, q)?)),
     ];
     if model.mount().is_free() {
         let gj = model.generalized_jacobian(d, q)?;
         fields.push((
             "generalized_jacobian",
             "the generalized Jacobian",
-            rows(&gj),
+            rows(gj),
         ));
     }
     Ok(fields)
@@ -155,7 +155,7 @@ fn motion(model: &Model, d: &mut Data, q: &[f64], qd: &[f64]) -> Result<Vec<Fiel
         (
             "coriolis_matrix",
             "the Coriolis matrix",
-            rows(&model.coriolis_matrix(d, q, qd)?),
+            rows(model.coriolis_matrix(d, q, qd)?),
         ),
         (
             "kinetic_energy",

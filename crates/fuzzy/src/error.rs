@@ -215,6 +215,17 @@ pub enum FuzzyError {
         reason: &'static str,
     },
 
+    /// Something a file states that this engine cannot evaluate exactly (a fuzzylite hedge,
+    /// norm or term without a counterpart here, a rule mixing `and` and `or`, …): `what` says
+    /// what, and what is supported instead.
+    #[error("{format}: not supported: {what}")]
+    Unsupported { format: &'static str, what: String },
+
+    /// A system that the target format cannot express, in a conversion or a write: `what`
+    /// names the part (variable, term, rule or method) and why.
+    #[error("{format} cannot express {what}")]
+    Inexpressible { format: &'static str, what: String },
+
     /// An [`crate::EngineOptions`] value is unusable.
     #[error("invalid option: {}", Snip(.message))]
     InvalidOption { message: String },

@@ -26,6 +26,7 @@ mod defuzz;
 mod engine;
 mod error;
 mod fis;
+mod format;
 mod mf;
 mod number;
 mod options;
@@ -35,6 +36,7 @@ mod system;
 pub use engine::{Engine, MAX_VARIABLES, Workspace};
 pub use error::FuzzyError;
 pub use fis::parse_fis;
+pub use format::{Document, Format, parse, parse_fcl, parse_fll, write};
 pub use mf::{MF_TYPES, MembershipFunction, SugenoOutput};
 pub use options::{
     EngineOptions, Evaluation, MAX_SAMPLES, MAX_TABLE_ENTRIES, OutOfRange, Resolution, VarSet,

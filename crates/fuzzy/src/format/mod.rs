@@ -1,0 +1,201 @@
+//! The three file formats a system can be read from and written to: MATLAB's `.fis`,
+//! fuzzylite's FLL (`fll`) and IEC 61131-7 FCL (`fcl`). All three read into one
+//! [`Document`]: a [`FuzzySystem`] (the engine's form) and what a file says beyond it about
+//! evaluation (output defaults, the sampling resolution, the input range policy).
+//!
+//! A reader rejects what the engine cannot evaluate exactly, naming the line and the part
+//! ([`FuzzyError::Unsupported`]); a writer rejects what its format cannot express, naming the
+//! part ([`FuzzyError::Inexpressible`]). Whatever both accept converts with its evaluation
+//! unchanged.
+
+mod fcl;
+mod fll;
+mod rule_text;
+mod terms;
+
+use std::fmt;
+use std::str::FromStr;
+
+use crate::FuzzyError;
+use crate::fis::parse_fis;
+use crate::options::{EngineOptions, OutOfRange, Resolution};
+use crate::system::{FuzzySystem, SystemType};
+
+pub use fcl::parse_fcl;
+pub use fll::parse_fll;
+
+/// A file format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// MATLAB's Fuzzy Logic Toolbox `.fis`.
+    Fis,
+    /// fuzzylite's FuzzyLite Language `.fll` (fuzzylite 6; 5's and 7/8's spellings read too).
+    Fll,
+    /// IEC 61131-7 Fuzzy Control Language `.fcl` (with fuzzylite's term classes).
+    Fcl,
+}
+
+impl Format {
+    /// The format of a file name's extension (`fis`, `fll`, `fcl`, any case).
+    pub fn from_extension(path: &str) -> Option<Format> {
+        let ext = path.rsplit_once('.')?.1;
+        ext.parse().ok()
+    }
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Fis => "fis",
+            Self::Fll => "fll",
+            Self::Fcl => "fcl",
+        }
+    }
+
+    /// What messages call it.
+    pub(crate) fn label(self) -> &'static str {
+        match self {
+            Self::Fis => "a .fis file",
+            Self::Fll => "FLL",
+            Self::Fcl => "FCL",
+        }
+    }
+}
+
+impl FromStr for Format {
+    type Err = FuzzyError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.to_ascii_lowercase().as_str() {
+            "fis" => Ok(Self::Fis),
+            "fll" => Ok(Self::Fll),
+            "fcl" => Ok(Self::Fcl),
+            _ => Err(FuzzyError::InvalidOption {
+                message: format!(
+                    "unknown format '{}' (expected fis, fll or fcl)",
+                    crate::error::snip(s)
+                ),
+            }),
+        }
+    }
+}
+
+impl fmt::Display for Format {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// A system as a file gives it: the system and what the file says about evaluating it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Document {
+    pub system: FuzzySystem,
+    /// Per output, the value it takes when nothing can be defuzzified; `None`: the engine's
+    /// default, the middle of the range (a .fis file has none; fuzzylite's `nan` reads as
+    /// `None`, see `docs/fuzzy.md`).
+    pub output_defaults: Vec<Option<f64>>,
+    /// The resolution the file asks for: fuzzylite's integral defuzzifiers sample
+    /// `midpoint:N` (FLL `Centroid 200`); `None` when it says nothing (or outputs disagree).
+    pub resolution: Option<Resolution>,
+    /// fuzzylite's `lock-range` of the inputs: `Clamp` if all are locked, `Unclamped` if none
+    /// is; `None` when the file says nothing.
+    pub out_of_range: Option<OutOfRange>,
+}
+
+impl Document {
+    /// A document with nothing beyond the system.
+    pub fn new(system: FuzzySystem) -> Self {
+        let n = system.outputs.len();
+        Document {
+            system,
+            output_defaults: vec![None; n],
+            resolution: None,
+            out_of_range: None,
+        }
+    }
+
+    /// Engine options saying what the file says (the engine's defaults elsewhere).
+    pub fn options(&self) -> EngineOptions {
+        let d = EngineOptions::default();
+        EngineOptions {
+            resolution: self.resolution.unwrap_or(d.resolution),
+            out_of_range: self.out_of_range.unwrap_or(d.out_of_range),
+            output_defaults: self.output_defaults.clone(),
+        }
+    }
+
+    /// The default of output `k` as the engine takes it.
+    pub(crate) fn default_of(&self, k: usize) -> f64 {
+        let r = self.system.outputs[k].range;
+        self.output_defaults
+            .get(k)
+            .copied()
+            .flatten()
+            .unwrap_or(0.5 * (r[0] + r[1]))
+    }
+}
+
+/// Read `text` in `format`.
+pub fn parse(text: &str, format: Format) -> Result<Document, FuzzyError> {
+    match format {
+        Format::Fis => parse_fis(text).map(Document::new),
+        Format::Fll => parse_fll(text),
+        Format::Fcl => parse_fcl(text),
+    }
+}
+
+/// Write `doc` in `format`, or say what of it the format cannot express.
+pub fn write(doc: &Document, format: Format) -> Result<String, FuzzyError> {
+    match format {
+        Format::Fis => {
+            for (k, v) in doc.system.outputs.iter().enumerate() {
+                let mid = 0.5 * (v.range[0] + v.range[1]);
+                if let Some(d) = doc.output_defaults.get(k).copied().flatten()
+                    && d != mid
+                {
+                    return Err(FuzzyError::Inexpressible {
+                        format: Format::Fis.label(),
+                        what: format!(
+                            "output '{}': a default of {} (MATLAB always takes the middle of the range)",
+                            crate::error::snip(&v.name),
+                            crate::number::format_number(d)
+                        ),
+                    });
+                }
+            }
+            Ok(doc.system.to_fis())
+        }
+        Format::Fll => fll::write_fll(doc),
+        Format::Fcl => fcl::write_fcl(doc),
+    }
+}
+
+/// Checks every writer of fuzzylite's semantics makes: Sugeno rules must conclude on every
+/// output (fuzzylite averages over the rules that conclude on an output, MATLAB over all
+/// rules), and som/lom are MATLAB's by magnitude.
+pub(crate) fn check_fuzzylite_semantics(
+    system: &FuzzySystem,
+    format: &'static str,
+) -> Result<(), FuzzyError> {
+    let inexpressible = |what: String| FuzzyError::Inexpressible { format, what };
+    if system.system_type == SystemType::Sugeno {
+        for (r, rule) in system.rules.iter().enumerate() {
+            if let Some(k) = rule.consequents.iter().position(|&c| c == 0) {
+                return Err(inexpressible(format!(
+                    "rule {}: no consequent for output {} of a Sugeno system (MATLAB counts the rule's firing strength in the weighted average, fuzzylite does not)",
+                    r + 1,
+                    k + 1
+                )));
+            }
+        }
+    }
+    if matches!(system.defuzz_method.as_str(), "som" | "lom") {
+        for v in &system.outputs {
+            if v.range[0] < 0.0 {
+                return Err(inexpressible(format!(
+                    "{} on output '{}', whose range reaches below 0 (MATLAB picks by magnitude, fuzzylite by position)",
+                    system.defuzz_method,
+                    crate::error::snip(&v.name)
+                )));
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,366 @@
+//! Rules written as text, `if e is NB and ec is not PS then du is Z with 0.5`, as FLL and FCL
+//! write them (keywords in any case), read into and written from MATLAB's index form.
+//!
+//! The antecedent is parsed with `and` binding tighter than `or` and parentheses; the engine
+//! evaluates a flat AND or a flat OR over distinct inputs, each possibly negated (`not`), so
+//! a rule that mixes the two, names an input twice or uses another hedge is reported as
+//! unsupported. `any` (always 1) is MATLAB's "don't care" in an AND rule.
+
+use crate::FuzzyError;
+use crate::error::snip;
+use crate::number::format_number;
+use crate::system::{Connection, FuzzySystem, Rule};
+
+/// Most tokens read from one rule, and most nesting of parentheses (bounded work).
+const MAX_TOKENS: usize = 4096;
+const MAX_DEPTH: usize = 64;
+
+fn syntax(line: usize, expected: &str, found: &str) -> FuzzyError {
+    FuzzyError::Parse {
+        line,
+        expected: expected.to_string(),
+        found: if found.is_empty() {
+            "the end of the rule".to_string()
+        } else {
+            format!("{:?}", snip(found))
+        },
+    }
+}
+
+fn tokens(line: usize, text: &str) -> Result<Vec<&str>, FuzzyError> {
+    let mut out = Vec::new();
+    for word in text.split_whitespace() {
+        let mut rest = word;
+        while !rest.is_empty() {
+            let cut = rest.find(['(', ')']).unwrap_or(rest.len());
+            let (head, tail) = if cut == 0 {
+                rest.split_at(1)
+            } else {
+                rest.split_at(cut)
+            };
+            out.push(head);
+            rest = tail;
+            if out.len() > MAX_TOKENS {
+                return Err(syntax(line, "a rule of at most 4096 words", "more"));
+            }
+        }
+    }
+    Ok(out)
+}
+
+enum Node {
+    /// Input index and term (1-based; negative: NOT; 0: any).
+    Leaf(usize, i32),
+    And(Box<Node>, Box<Node>),
+    Or(Box<Node>, Box<Node>),
+}
+
+struct Reader<'t, 's> {
+    format: &'static str,
+    line: usize,
+    toks: &'t [&'s str],
+    at: usize,
+    system: &'t FuzzySystem,
+}
+
+fn is(tok: Option<&&str>, word: &str) -> bool {
+    tok.is_some_and(|t| t.eq_ignore_ascii_case(word))
+}
+
+impl<'s> Reader<'_, 's> {
+    fn peek(&self) -> Option<&&'s str> {
+        self.toks.get(self.at)
+    }
+
+    fn next(&mut self, expected: &str) -> Result<&'s str, FuzzyError> {
+        let t = self
+            .peek()
+            .copied()
+            .ok_or_else(|| syntax(self.line, expected, ""))?;
+        self.at += 1;
+        Ok(t)
+    }
+
+    fn unsupported(&self, what: String) -> FuzzyError {
+        FuzzyError::Unsupported {
+            format: self.format,
+            what,
+        }
+        .at(Some(self.line))
+    }
+
+    fn or_expr(&mut self, depth: usize) -> Result<Node, FuzzyError> {
+        let mut left = self.and_expr(depth)?;
+        while is(self.peek(), "or") {
+            self.at += 1;
+            left = Node::Or(Box::new(left), Box::new(self.and_expr(depth)?));
+        }
+        Ok(left)
+    }
+
+    fn and_expr(&mut self, depth: usize) -> Result<Node, FuzzyError> {
+        let mut left = self.factor(depth)?;
+        while is(self.peek(), "and") {
+            self.at += 1;
+            left = Node::And(Box::new(left), Box::new(self.factor(depth)?));
+        }
+        Ok(left)
+    }
+
+    fn factor(&mut self, depth: usize) -> Result<Node, FuzzyError> {
+        if self.peek() == Some(&"(") {
+            if depth >= MAX_DEPTH {
+                return Err(syntax(self.line, "at most 64 nested parentheses", "more"));
+            }
+            self.at += 1;
+            let node = self.or_expr(depth + 1)?;
+            let t = self.next("')'")?;
+            if t != ")" {
+                return Err(syntax(self.line, "')'", t));
+            }
+            return Ok(node);
+        }
+        let name = self.next("an input variable")?;
+        let Some(i) = self.system.input_index(name) else {
+            if self.system.output_index(name).is_some() {
+                return Err(self.unsupported(format!(
+                    "output '{}' used in a premise (chained systems)",
+                    snip(name)
+                )));
+            }
+            return Err(syntax(self.line, "the name of an input variable", name));
+        };
+        let (negate, any, term) = self.hedges_and_term("a term of the input")?;
+        let value = if any {
+            0
+        } else {
+            let terms = &self.system.inputs[i].terms;
+            let t = terms.iter().position(|t| t.name == term).ok_or_else(|| {
+                syntax(
+                    self.line,
+                    &format!("a term of input '{}'", snip(&self.system.inputs[i].name)),
+                    term,
+                )
+            })?;
+            let t = t as i32 + 1;
+            if negate { -t } else { t }
+        };
+        Ok(Node::Leaf(i, value))
+    }
+
+    /// `is [hedges] term`: whether negated an odd number of times, whether `any`, the term.
+    fn hedges_and_term(&mut self, what: &str) -> Result<(bool, bool, &'s str), FuzzyError> {
+        let t = self.next("'is'")?;
+        if !t.eq_ignore_ascii_case("is") {
+            return Err(syntax(self.line, "'is'", t));
+        }
+        let mut negate = false;
+        loop {
+            let t = self.next(what)?;
+            match t.to_ascii_lowercase().as_str() {
+                "not" => negate = !negate,
+                "any" => {
+                    if negate {
+                        return Err(self.unsupported("'not any' (zero everywhere)".into()));
+                    }
+                    return Ok((false, true, t));
+                }
+                h @ ("very" | "somewhat" | "extremely" | "seldom") => {
+                    return Err(self.unsupported(format!(
+                        "hedge '{h}' (supported: not, and any in AND rules)"
+                    )));
+                }
+                _ => return Ok((negate, false, t)),
+            }
+        }
+    }
+}
+
+fn leaves(node: &Node, or: bool, out: &mut Vec<(usize, i32)>) -> bool {
+    match node {
+        Node::Leaf(i, t) => {
+            out.push((*i, *t));
+            true
+        }
+        Node::And(a, b) if !or => leaves(a, or, out) && leaves(b, or, out),
+        Node::Or(a, b) if or => leaves(a, or, out) && leaves(b, or, out),
+        _ => false,
+    }
+}
+
+/// Read one rule: `if ANTECEDENT then CONSEQUENT [with WEIGHT]`, keywords in any case.
+pub(crate) fn parse_rule(
+    format: &'static str,
+    line: usize,
+    text: &str,
+    system: &FuzzySystem,
+) -> Result<Rule, FuzzyError> {
+    let toks = tokens(line, text)?;
+    let mut r = Reader {
+        format,
+        line,
+        toks: &toks,
+        at: 0,
+        system,
+    };
+    let first = r.next("'if'")?;
+    if !first.eq_ignore_ascii_case("if") {
+        return Err(syntax(line, "'if'", first));
+    }
+    let tree = r.or_expr(0)?;
+    let t = r.next("'then'")?;
+    if !t.eq_ignore_ascii_case("then") {
+        return Err(syntax(line, "'and', 'or' or 'then'", t));
+    }
+    let or = matches!(tree, Node::Or(..));
+    let mut flat = Vec::new();
+    if !leaves(&tree, or, &mut flat) {
+        return Err(r.unsupported(
+            "a rule that mixes 'and' and 'or' (the engine takes a flat AND or a flat OR)".into(),
+        ));
+    }
+    let mut antecedents = vec![0; system.inputs.len()];
+    let mut seen = vec![false; system.inputs.len()];
+    for (i, t) in flat {
+        if seen[i] {
+            return Err(r.unsupported(format!(
+                "input '{}' named twice in one premise",
+                snip(&system.inputs[i].name)
+            )));
+        }
+        seen[i] = true;
+        if t == 0 && or {
+            return Err(r.unsupported("'any' in an OR rule (it makes the rule always fire)".into()));
+        }
+        antecedents[i] = t;
+    }
+    if antecedents.iter().all(|&a| a == 0) {
+        return Err(r.unsupported("a premise of only 'any' (a rule that always fires)".into()));
+    }
+    let consequents = consequents(&mut r)?;
+    let weight = match r.peek() {
+        Some(t) if t.eq_ignore_ascii_case("with") => {
+            r.at += 1;
+            let w = r.next("a weight")?;
+            w.parse::<f64>()
+                .ok()
+                .filter(|w| w.is_finite())
+                .ok_or_else(|| syntax(line, "a weight (a number in [0, 1])", w))?
+        }
+        _ => 1.0,
+    };
+    if let Some(t) = r.peek() {
+        return Err(syntax(line, "'and', 'with' or the end of the rule", t));
+    }
+    Ok(Rule {
+        antecedents,
+        consequents,
+        weight,
+        connection: if or { Connection::Or } else { Connection::And },
+    })
+}
+
+fn consequents(r: &mut Reader<'_, '_>) -> Result<Vec<i32>, FuzzyError> {
+    let system = r.system;
+    let mut out = vec![0; system.outputs.len()];
+    loop {
+        let name = r.next("an output variable")?;
+        let k = system
+            .output_index(name)
+            .ok_or_else(|| syntax(r.line, "the name of an output variable", name))?;
+        let (negate, any, term) = r.hedges_and_term("a term of the output")?;
+        if negate || any {
+            return Err(r.unsupported(
+                "a hedge in a consequent (fuzzylite applies it to the firing strength, MATLAB's NOT complements the set)".into(),
+            ));
+        }
+        let t = system.outputs[k]
+            .terms
+            .iter()
+            .position(|t| t.name == term)
+            .ok_or_else(|| {
+                syntax(
+                    r.line,
+                    &format!("a term of output '{}'", snip(&system.outputs[k].name)),
+                    term,
+                )
+            })?;
+        if out[k] != 0 {
+            return Err(r.unsupported(format!(
+                "output '{}' named twice in one conclusion",
+                snip(&system.outputs[k].name)
+            )));
+        }
+        out[k] = t as i32 + 1;
+        if is(r.peek(), "and") {
+            r.at += 1;
+        } else {
+            return Ok(out);
+        }
+    }
+}
+
+/// The text of rule `rule` (`if … then … [with w]`) with keywords as `kw` spells them
+/// (`["if", "then", "and", "or", "is", "not", "with"]`), or why the target cannot say it.
+pub(crate) fn rule_text(
+    system: &FuzzySystem,
+    rule: &Rule,
+    kw: [&str; 7],
+) -> Result<String, String> {
+    let [k_if, k_then, k_and, k_or, k_is, k_not, k_with] = kw;
+    let mut premise = Vec::new();
+    for (i, &a) in rule.antecedents.iter().enumerate() {
+        if a == 0 {
+            continue;
+        }
+        let v = system
+            .inputs
+            .get(i)
+            .ok_or("an antecedent past the last input")?;
+        let t = v
+            .terms
+            .get(a.unsigned_abs() as usize - 1)
+            .ok_or("a term index past the last term")?;
+        let not = if a < 0 {
+            format!(" {k_not}")
+        } else {
+            String::new()
+        };
+        premise.push(format!("{} {k_is}{not} {}", v.name, t.name));
+    }
+    let mut conclusion = Vec::new();
+    for (k, &c) in rule.consequents.iter().enumerate() {
+        if c == 0 {
+            continue;
+        }
+        if c < 0 {
+            return Err("a negated consequent (MATLAB complements the set; fuzzylite's 'not' would act on the firing strength)".into());
+        }
+        let v = system
+            .outputs
+            .get(k)
+            .ok_or("a consequent past the last output")?;
+        let t = v
+            .terms
+            .get(c as usize - 1)
+            .ok_or("a term index past the last term")?;
+        conclusion.push(format!("{} {k_is} {}", v.name, t.name));
+    }
+    if premise.is_empty() || conclusion.is_empty() {
+        return Err("a rule without a premise or without a conclusion".into());
+    }
+    let join = if rule.connection == Connection::Or {
+        k_or
+    } else {
+        k_and
+    };
+    let mut s = format!(
+        "{k_if} {} {k_then} {}",
+        premise.join(&format!(" {join} ")),
+        conclusion.join(&format!(" {k_and} "))
+    );
+    if rule.weight != 1.0 {
+        s.push_str(&format!(" {k_with} {}", format_number(rule.weight)));
+    }
+    Ok(s)
+}

@@ -1,0 +1,210 @@
+//! fuzzylite's term classes as MATLAB membership functions, both ways, where the two define
+//! the same function (parameters reordered; fuzzylite's optional height must be 1).
+
+use crate::FuzzyError;
+use crate::system::Term;
+
+/// fuzzylite classes that have an exact MATLAB counterpart here, with their parameter counts.
+pub(crate) const FUZZYLITE_CLASSES: &str = "Triangle, Trapezoid, Ramp, Gaussian, GaussianProduct, Bell, \
+     Sigmoid, SigmoidDifference, SigmoidProduct, SShape, ZShape, PiShape, Constant, Linear";
+
+/// fuzzylite classes known to fuzzylite but without a counterpart in this engine yet.
+const FUZZYLITE_OTHERS: [&str; 8] = [
+    "Binary",
+    "Concave",
+    "Cosine",
+    "Discrete",
+    "Function",
+    "Rectangle",
+    "Spike",
+    "Activated",
+];
+
+/// The MATLAB term of fuzzylite class `class` with parameters `p` (fuzzylite's order), for a
+/// system with `n_inputs` inputs. `format` and `what` (variable and term) label errors.
+pub(crate) fn from_fuzzylite(
+    format: &'static str,
+    what: &str,
+    name: &str,
+    class: &str,
+    p: &[f64],
+    n_inputs: usize,
+) -> Result<Term, FuzzyError> {
+    let unsupported = |why: String| FuzzyError::Unsupported {
+        format,
+        what: format!("{what}: {why}"),
+    };
+    let arity = match class {
+        "Triangle" | "Bell" => 3,
+        "Trapezoid" | "GaussianProduct" | "SigmoidDifference" | "SigmoidProduct" | "PiShape" => 4,
+        "Ramp" | "Gaussian" | "Sigmoid" | "SShape" | "ZShape" => 2,
+        "Constant" => 1,
+        "Linear" => n_inputs + 1,
+        c if FUZZYLITE_OTHERS.contains(&c) => {
+            return Err(unsupported(format!(
+                "term class {c} has no counterpart in this engine (supported: {FUZZYLITE_CLASSES})"
+            )));
+        }
+        c => {
+            return Err(unsupported(format!(
+                "unknown term class '{}' (expected one of: {FUZZYLITE_CLASSES})",
+                crate::error::snip(c)
+            )));
+        }
+    };
+    let p = match p.len() {
+        n if n == arity => p,
+        n if n == arity + 1 && class != "Linear" && class != "Constant" => {
+            if p[arity] != 1.0 {
+                return Err(unsupported(format!(
+                    "a height of {} (only height 1 is supported)",
+                    crate::number::format_number(p[arity])
+                )));
+            }
+            &p[..arity]
+        }
+        n => {
+            return Err(FuzzyError::Unsupported {
+                format,
+                what: format!("{what}: {class} takes {arity} parameters, found {n}"),
+            });
+        }
+    };
+    let (mf, params): (&str, Vec<f64>) = match class {
+        "Triangle" => ("trimf", p.to_vec()),
+        "Trapezoid" => ("trapmf", p.to_vec()),
+        "Ramp" if p[0] < p[1] => ("linsmf", p.to_vec()),
+        "Ramp" if p[0] > p[1] => ("linzmf", vec![p[1], p[0]]),
+        "Ramp" => {
+            return Err(unsupported(
+                "a Ramp with start = end (zero everywhere)".into(),
+            ));
+        }
+        "Gaussian" => ("gaussmf", vec![p[1], p[0]]),
+        "GaussianProduct" => ("gauss2mf", vec![p[1], p[0], p[3], p[2]]),
+        "Bell" => ("gbellmf", vec![p[1], p[2], p[0]]),
+        "Sigmoid" => ("sigmf", vec![p[1], p[0]]),
+        "SigmoidDifference" => ("dsigmf", vec![p[1], p[0], p[2], p[3]]),
+        "SigmoidProduct" => ("psigmf", vec![p[1], p[0], p[2], p[3]]),
+        "SShape" | "ZShape" if p[0] >= p[1] => {
+            return Err(unsupported(format!(
+                "{class} with start >= end (fuzzylite's step differs from MATLAB's)"
+            )));
+        }
+        "SShape" => ("smf", p.to_vec()),
+        "ZShape" => ("zmf", p.to_vec()),
+        "PiShape" if !(p[0] < p[1] && p[2] < p[3]) => {
+            return Err(unsupported(
+                "PiShape needs bottom-left < top-left and top-right < bottom-right".into(),
+            ));
+        }
+        "PiShape" => ("pimf", p.to_vec()),
+        "Constant" => ("constant", p.to_vec()),
+        _ => ("linear", p.to_vec()),
+    };
+    // The same shapes differ where MATLAB and fuzzylite treat degenerate parameters apart.
+    if mf == "trapmf" && p[1] > p[2] {
+        return Err(unsupported(
+            "a Trapezoid with its top vertices out of order (b > c)".into(),
+        ));
+    }
+    Ok(Term::new(name, mf, params))
+}
+
+/// fuzzylite's class and parameters (its order) for a MATLAB term, or why there is none.
+pub(crate) fn to_fuzzylite(term: &Term) -> Result<(&'static str, Vec<f64>), String> {
+    let p = &term.params;
+    let need = |n: usize| {
+        if p.len() == n {
+            Ok(())
+        } else {
+            Err(format!(
+                "{} with {} parameters (expected {n})",
+                term.mf_type,
+                p.len()
+            ))
+        }
+    };
+    Ok(match term.mf_type.as_str() {
+        "trimf" => {
+            need(3)?;
+            ("Triangle", p.clone())
+        }
+        "trapmf" => {
+            need(4)?;
+            if p[1] > p[2] {
+                return Err(
+                    "a trapmf with b > c (MATLAB lowers its top, fuzzylite does not)".into(),
+                );
+            }
+            ("Trapezoid", p.clone())
+        }
+        "linsmf" | "linzmf" => {
+            need(2)?;
+            if p[0] >= p[1] {
+                return Err(format!("a {} step (a = b)", term.mf_type));
+            }
+            if term.mf_type == "linsmf" {
+                ("Ramp", p.clone())
+            } else {
+                ("Ramp", vec![p[1], p[0]])
+            }
+        }
+        "gaussmf" => {
+            need(2)?;
+            ("Gaussian", vec![p[1], p[0]])
+        }
+        "gauss2mf" => {
+            need(4)?;
+            ("GaussianProduct", vec![p[1], p[0], p[3], p[2]])
+        }
+        "gbellmf" => {
+            need(3)?;
+            ("Bell", vec![p[2], p[0], p[1]])
+        }
+        "sigmf" => {
+            need(2)?;
+            ("Sigmoid", vec![p[1], p[0]])
+        }
+        "dsigmf" => {
+            need(4)?;
+            ("SigmoidDifference", vec![p[1], p[0], p[2], p[3]])
+        }
+        "psigmf" => {
+            need(4)?;
+            ("SigmoidProduct", vec![p[1], p[0], p[2], p[3]])
+        }
+        "smf" | "zmf" => {
+            need(2)?;
+            if p[0] >= p[1] {
+                return Err(format!("a {} step (a >= b)", term.mf_type));
+            }
+            (
+                if term.mf_type == "smf" {
+                    "SShape"
+                } else {
+                    "ZShape"
+                },
+                p.clone(),
+            )
+        }
+        "pimf" => {
+            need(4)?;
+            if !(p[0] < p[1] && p[2] < p[3]) {
+                return Err("a pimf with a >= b or c >= d".into());
+            }
+            ("PiShape", p.clone())
+        }
+        "constant" => {
+            need(1)?;
+            ("Constant", p.clone())
+        }
+        "linear" => ("Linear", p.clone()),
+        other => {
+            return Err(format!(
+                "membership function type '{}'",
+                crate::error::snip(other)
+            ));
+        }
+    })
+}

@@ -1,0 +1,153 @@
+//! fuzzylite's published examples (`tests/data/fuzzylite/`, see its README): every `.fll`
+//! whose vocabulary the engine has is read and evaluated at the `.fld` file's 1024 recorded
+//! inputs with fuzzylite's sampling (`midpoint:N`, N from the file's defuzzifier), and must
+//! give fuzzylite's printed outputs to its printed precision (9 decimals). Outputs fuzzylite
+//! printed as `nan` (nothing to defuzzify, default `nan`) must be reported as fallbacks.
+//! The other examples must be rejected with an error naming what is not supported.
+
+use std::path::{Path, PathBuf};
+
+use spacearm_fuzzy::{Engine, FuzzyError, parse_fll};
+
+fn data() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzzylite")
+}
+
+/// Examples the engine evaluates, and those it must reject with the reason's key words.
+const EVALUATED: [&str; 8] = [
+    "mamdani/SimpleDimmer",
+    "mamdani/ObstacleAvoidance",
+    "mamdani/octave/mamdani_tip_calculator",
+    "takagi-sugeno/SimpleDimmer",
+    "takagi-sugeno/ObstacleAvoidance",
+    "takagi-sugeno/octave/cubic_approximator",
+    "takagi-sugeno/octave/heart_disease_risk",
+    "takagi-sugeno/octave/linear_tip_calculator",
+];
+
+const REJECTED: [(&str, &str); 10] = [
+    ("mamdani/AllTerms", "Concave"),
+    ("mamdani/Laundry", "Discrete"),
+    ("mamdani/SimpleDimmerChained", "Cosine"),
+    ("mamdani/SimpleDimmerInverse", "Cosine"),
+    ("mamdani/octave/investment_portfolio", "EinsteinProduct"),
+    ("takagi-sugeno/approximation", "lock-previous"),
+    (
+        "takagi-sugeno/octave/sugeno_tip_calculator",
+        "EinsteinProduct",
+    ),
+    ("tsukamoto/tsukamoto", "Concave"),
+    ("hybrid/tipper", "hybrid"),
+    ("hybrid/ObstacleAvoidance", "hybrid"),
+];
+
+struct Table {
+    header: Vec<String>,
+    rows: Vec<Vec<f64>>,
+}
+
+fn read_fld(path: &Path) -> Table {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .unwrap()
+        .split_whitespace()
+        .map(String::from)
+        .collect();
+    let rows = lines
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| {
+            l.split_whitespace()
+                .map(|t| t.parse::<f64>().unwrap())
+                .collect()
+        })
+        .collect();
+    Table { header, rows }
+}
+
+/// The exact grid value a printed input stands for: fuzzylite writes the inputs of an even
+/// grid of `n` values per input, lo + i (hi − lo) / (n − 1), to 9 decimals.
+fn grid_value(printed: f64, lo: f64, hi: f64, n: usize) -> f64 {
+    let step = (hi - lo) / (n as f64 - 1.0);
+    let i = ((printed - lo) / step).round();
+    let x = lo + i * step;
+    assert!(
+        (x - printed).abs() <= 5.1e-10 * printed.abs().max(1.0),
+        "{printed} is not on the grid"
+    );
+    x
+}
+
+#[test]
+fn examples_reproduce_fuzzylite() {
+    let mut worst = Vec::new();
+    for name in EVALUATED {
+        let fll = std::fs::read_to_string(data().join(format!("{name}.fll"))).unwrap();
+        let doc = parse_fll(&fll).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let engine =
+            Engine::new(&doc.system, doc.options()).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let table = read_fld(&data().join(format!("{name}.fld")));
+        let (n_in, n_out) = (engine.num_inputs(), engine.num_outputs());
+        assert_eq!(table.header.len(), n_in + n_out, "{name}");
+        let per_input = (table.rows.len() as f64).powf(1.0 / n_in as f64).round() as usize;
+        let mut ws = engine.workspace();
+        let mut y = vec![0.0; n_out];
+        let mut max_err: f64 = 0.0;
+        for (r, row) in table.rows.iter().enumerate() {
+            let x: Vec<f64> = (0..n_in)
+                .map(|i| {
+                    let [lo, hi] = engine.input_range(i);
+                    grid_value(row[i], lo, hi, per_input)
+                })
+                .collect();
+            let report = engine.evaluate(&x, &mut y, &mut ws).unwrap();
+            for k in 0..n_out {
+                let want = row[n_in + k];
+                if want.is_nan() {
+                    assert!(
+                        report.fallback_outputs().contains(k),
+                        "{name} row {}: fuzzylite nan, ours {}",
+                        r + 2,
+                        y[k]
+                    );
+                    continue;
+                }
+                assert!(
+                    !report.fallback_outputs().contains(k),
+                    "{name} row {}: ours fell back, fuzzylite {want}",
+                    r + 2
+                );
+                let err = (y[k] - want).abs();
+                max_err = max_err.max(err);
+                assert!(
+                    err <= 5e-10 + 1e-12 * want.abs(),
+                    "{name} row {} output {k}: ours {:.12}, fuzzylite {want}",
+                    r + 2,
+                    y[k]
+                );
+            }
+        }
+        worst.push((name, max_err));
+    }
+    for (name, e) in worst {
+        eprintln!("{name}: largest difference {e:.2e}");
+    }
+}
+
+#[test]
+fn examples_beyond_the_engine_are_rejected_with_the_reason() {
+    for (name, reason) in REJECTED {
+        let fll = std::fs::read_to_string(data().join(format!("{name}.fll"))).unwrap();
+        let err = parse_fll(&fll)
+            .err()
+            .unwrap_or_else(|| panic!("{name} was accepted"));
+        let msg = err.to_string();
+        assert!(msg.contains(reason), "{name}: {msg}");
+        assert!(err.line().is_some(), "{name}: no line in {msg}");
+        assert!(
+            matches!(err.unlocated(), FuzzyError::Unsupported { .. }),
+            "{name}: {msg}"
+        );
+    }
+}

@@ -42,7 +42,7 @@ enum Command {
     Tune(tune::TuneArgs),
     /// Print the dynamics of a model at one state as one JSON object.
     Dynamics(dynamics::DynamicsArgs),
-    /// Fuzzy inference systems: evaluate and plot MATLAB .fis files.
+    /// Fuzzy inference systems: evaluate, plot and convert .fis, .fll and .fcl files.
     #[command(subcommand)]
     Fuzzy(fuzzy_cmd::FuzzyCommand),
 }

@@ -151,3 +151,30 @@ fn examples_beyond_the_engine_are_rejected_with_the_reason() {
         );
     }
 }
+
+/// fuzzylite's own FCL of each evaluated example reads into the same system as its FLL
+/// (up to what FCL does not carry: the resolution and the input range policy), so it
+/// evaluates bit for bit the same with the same options.
+#[test]
+fn fuzzylite_fcl_files_match_their_fll() {
+    for name in EVALUATED {
+        let fll = parse_fll(&std::fs::read_to_string(data().join(format!("{name}.fll"))).unwrap())
+            .unwrap();
+        let fcl_text = std::fs::read_to_string(data().join(format!("{name}.fcl"))).unwrap();
+        let fcl =
+            spacearm_fuzzy::parse_fcl(&fcl_text).unwrap_or_else(|e| panic!("{name}.fcl: {e}"));
+        assert_eq!(fcl.system.inputs, fll.system.inputs, "{name}");
+        assert_eq!(fcl.system.outputs, fll.system.outputs, "{name}");
+        assert_eq!(fcl.system.rules, fll.system.rules, "{name}");
+        let options = fll.options();
+        let a = Engine::new(&fll.system, options.clone()).unwrap();
+        let b = Engine::new(&fcl.system, options).unwrap();
+        let table = read_fld(&data().join(format!("{name}.fld")));
+        for row in &table.rows {
+            let x = &row[..a.num_inputs()];
+            let (ya, _) = a.evaluate_once(x).unwrap();
+            let (yb, _) = b.evaluate_once(x).unwrap();
+            assert_eq!(ya, yb, "{name} at {x:?}");
+        }
+    }
+}

@@ -1,27 +1,34 @@
-//! `spacearm fuzzy eval FILE.fis [--inputs FILE|-] [--resolution ...] [--out-of-range ...]`
+//! `spacearm fuzzy eval FILE [--format fis|fll|fcl] [--inputs FILE|-] [--resolution ...]
+//! [--out-of-range ...]`
 
 use std::io::{BufWriter, Read, Write};
 use std::path::PathBuf;
 
 use anyhow::{Context, bail};
 use clap::Args;
-use spacearm_fuzzy::{Engine, EngineOptions, FuzzySystem, OutOfRange, Resolution};
+use spacearm_fuzzy::{Engine, EngineOptions, Format, FuzzySystem, OutOfRange, Resolution};
 
 #[derive(Args)]
 pub struct EvalArgs {
-    /// The fuzzy system, a MATLAB .fis file.
+    /// The fuzzy system: a MATLAB .fis, fuzzylite .fll or IEC 61131-7 .fcl file.
     pub fis: PathBuf,
+    /// The file's format, when its extension does not say (fis, fll, fcl).
+    #[arg(long)]
+    pub format: Option<Format>,
     /// Rows of input values, comma or whitespace separated, with an optional header row of
     /// input names (a first line with no number in it; then columns may come in any order).
     /// Blank lines are skipped. `-` reads standard input.
     #[arg(long, default_value = "-")]
     pub inputs: String,
-    /// How Mamdani outputs are defuzzified: exact, matlab:N (evalfis grid) or midpoint:N.
-    #[arg(long, default_value = "exact")]
-    pub resolution: Resolution,
+    /// How Mamdani outputs are defuzzified: exact, matlab:N (evalfis grid) or midpoint:N
+    /// (fuzzylite's). Default: what the file asks for (an FLL `Centroid 200` is midpoint:200),
+    /// else exact.
+    #[arg(long)]
+    pub resolution: Option<Resolution>,
     /// What to do with inputs outside their range: clamp, error, or unclamped (as MATLAB).
-    #[arg(long, default_value = "clamp")]
-    pub out_of_range: OutOfRange,
+    /// Default: what the file says (FLL `lock-range`), else clamp.
+    #[arg(long)]
+    pub out_of_range: Option<OutOfRange>,
 }
 
 /// Split a data line into fields: on commas if it has any, else on whitespace.
@@ -143,14 +150,16 @@ fn header_order(
 }
 
 pub fn run(args: EvalArgs) -> anyhow::Result<()> {
-    let system = super::load_fis(&args.fis)?;
+    let doc = super::load(&args.fis, args.format)?;
+    let system = &doc.system;
+    let file = doc.options();
     let options = EngineOptions {
-        resolution: args.resolution,
-        out_of_range: args.out_of_range,
-        ..Default::default()
+        resolution: args.resolution.unwrap_or(file.resolution),
+        out_of_range: args.out_of_range.unwrap_or(file.out_of_range),
+        ..file
     };
-    let engine =
-        Engine::new(&system, options).with_context(|| format!("{}", args.fis.display()))?;
+    let policy = options.out_of_range;
+    let engine = Engine::new(system, options).with_context(|| format!("{}", args.fis.display()))?;
 
     let (source, text) = read_inputs(&args.inputs)?;
 
@@ -171,7 +180,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
         if cols.iter().all(|c| c.parse::<f64>().is_err()) {
             // A header (no field is a number): map columns to inputs by name.
             lines.next();
-            order = header_order(&source, line_no, &cols, &system)?;
+            order = header_order(&source, line_no, &cols, system)?;
         }
     }
 
@@ -226,7 +235,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
         );
     }
     if let Some(line) = first_outside {
-        let what = match args.out_of_range {
+        let what = match policy {
             OutOfRange::Unclamped => "used as given",
             _ => "clamped",
         };

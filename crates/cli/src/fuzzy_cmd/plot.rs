@@ -1,4 +1,4 @@
-//! `spacearm fuzzy plot FILE.fis --out DIR`: one chart per variable with every term labelled,
+//! `spacearm fuzzy plot FILE --out DIR` (FILE a .fis, .fll or .fcl): one chart per variable with every term labelled,
 //! and each output's control surface over the first two inputs as a heat map with a colour
 //! bar (a curve for one-input systems). PNG and SVG of each, from the figures of
 //! `spacearm_plot::fuzzy_figures`. The charts are written into a temporary sibling folder that
@@ -8,13 +8,16 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 use clap::Args;
-use spacearm_fuzzy::{Engine, EngineOptions, FuzzySystem, Resolution};
+use spacearm_fuzzy::{Engine, EngineOptions, Format, FuzzySystem, Resolution};
 use spacearm_plot::fuzzy_figures::fis_figures;
 
 #[derive(Args)]
 pub struct PlotArgs {
-    /// The fuzzy system, a MATLAB .fis file.
+    /// The fuzzy system: a MATLAB .fis, fuzzylite .fll or IEC 61131-7 .fcl file.
     pub fis: PathBuf,
+    /// The file's format, when its extension does not say (fis, fll, fcl).
+    #[arg(long)]
+    pub format: Option<Format>,
     /// Folder to write the charts into (default: out/fuzzy-plot/<file stem>). Replaced as a
     /// whole when drawing succeeds, and only if `spacearm fuzzy plot` wrote it.
     #[arg(long)]
@@ -36,10 +39,11 @@ fn draw_all(system: &FuzzySystem, engine: &Engine, dir: &Path, grid: usize) -> a
 }
 
 pub fn run(args: PlotArgs) -> anyhow::Result<()> {
-    let system = super::load_fis(&args.fis)?;
+    let doc = super::load(&args.fis, args.format)?;
+    let system = doc.system.clone();
     let options = EngineOptions {
         resolution: args.resolution,
-        ..Default::default()
+        ..doc.options()
     };
     let engine =
         Engine::new(&system, options).with_context(|| format!("{}", args.fis.display()))?;

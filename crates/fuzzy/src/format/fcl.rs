@@ -127,6 +127,34 @@ impl<'a> Cursor<'a> {
             .is_some_and(|t| t.text.eq_ignore_ascii_case(word))
     }
 
+    /// A statement of a rule block: up to the next `;` (consumed), or, as fuzzylite writes
+    /// rules without one, up to a line that starts another statement.
+    fn block_statement(&mut self) -> Result<Vec<Tok<'a>>, FuzzyError> {
+        let mut out: Vec<Tok<'a>> = Vec::new();
+        loop {
+            let t = self.next("';'")?;
+            if t.text == ";" {
+                return Ok(out);
+            }
+            out.push(t);
+            if let Some(n) = self.peek()
+                && n.line > t.line
+                && self.starts_statement()
+            {
+                return Ok(out);
+            }
+        }
+    }
+
+    /// Whether the next tokens start a rule-block statement (`RULE`, `END_RULEBLOCK`, `AND :`…).
+    fn starts_statement(&self) -> bool {
+        let word = |k: &str| self.is(k);
+        let colon = self.toks.get(self.at + 1).is_some_and(|t| t.text == ":");
+        word("RULE")
+            || word("END_RULEBLOCK")
+            || ((word("AND") || word("OR") || word("ACT") || word("ACCU")) && colon)
+    }
+
     /// Tokens up to (not including) the next `;`, which is consumed.
     fn statement(&mut self) -> Result<Vec<Tok<'a>>, FuzzyError> {
         let mut out = Vec::new();
@@ -431,7 +459,7 @@ fn rule_block(c: &mut Cursor<'_>, line: usize) -> Result<Block, FuzzyError> {
         c.at += 1; // the block's name
     }
     while !c.is("END_RULEBLOCK") {
-        let s = c.statement()?;
+        let s = c.block_statement()?;
         let Some(first) = s.first() else {
             continue;
         };
@@ -850,7 +878,8 @@ pub(super) fn write_fcl(doc: &Document) -> Result<String, FuzzyError> {
             fcl_method("implication", &sys.implication_method)?
         ));
     }
-    let kw = ["IF", "THEN", "AND", "OR", "IS", "NOT", "WITH"];
+    // Lower case: IEC 61131-7's keywords are case-insensitive, and fuzzylite reads rules only so.
+    let kw = ["if", "then", "and", "or", "is", "not", "with"];
     let mut n = 0;
     for (r, rule) in sys.rules.iter().enumerate() {
         if rule.consequents.iter().all(|&c| c == 0) && !sugeno {

@@ -74,7 +74,8 @@ impl ControllerKind {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FuzzySpec {
-    /// `preset:paper` (the default), `preset:classic-ranges`, or a .fis path relative to the scenario.
+    /// `preset:paper` (the default), `preset:classic-ranges`, or a .fis, .fll or .fcl path relative
+    /// to the scenario (the format by the extension; anything else reads as .fis).
     pub fis: String,
     pub ke: f64,
     pub kec: f64,
@@ -467,17 +468,20 @@ fn engine(f: &FuzzySpec, res: &Resources) -> Result<Engine, SimError> {
             )
         })?,
     };
-    let system = spacearm_fuzzy::parse_fis(text)
+    // .fis, .fll or .fcl by the file's extension (presets are .fis).
+    let format =
+        spacearm_fuzzy::Format::from_extension(&f.fis).unwrap_or(spacearm_fuzzy::Format::Fis);
+    let doc = spacearm_fuzzy::parse(text, format)
         .map_err(|e| bad("controller.fuzzy.fis", format!("{}: {e}", f.fis)))?;
     let resolution: Resolution = f
         .resolution
         .parse()
         .map_err(|e| bad("controller.fuzzy.resolution", format!("{e}")))?;
     Engine::new(
-        &system,
+        &doc.system,
         EngineOptions {
             resolution,
-            ..Default::default()
+            ..doc.options()
         },
     )
     .map_err(|e| bad("controller.fuzzy.fis", format!("{}: {e}", f.fis)))

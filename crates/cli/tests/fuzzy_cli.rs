@@ -364,3 +364,126 @@ fn eval_into_a_reader_that_stops_early_ends_quietly() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(stderr(&o), "", "a closed pipe is not an error to report");
 }
+
+/// `fuzzy convert` writes the paper's controller as FLL and FCL, and a closed-loop run with
+/// each (the scenario's `controller.fuzzy.fis` naming the file) records the very same time
+/// series as with the .fis, byte for byte; `fuzzy eval` gives the same numbers on all three.
+#[test]
+fn the_paper_controller_runs_the_same_in_all_three_formats() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = preset();
+    let fis = dir.path().join("paper.fis");
+    std::fs::copy(&p, &fis).unwrap();
+    for ext in ["fll", "fcl"] {
+        let to = dir.path().join(format!("paper.{ext}"));
+        let o = run(
+            &[
+                "fuzzy",
+                "convert",
+                fis.to_str().unwrap(),
+                to.to_str().unwrap(),
+            ],
+            "",
+        );
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let mut csvs = Vec::new();
+    let mut evals = Vec::new();
+    for ext in ["fis", "fll", "fcl"] {
+        let scenario = dir.path().join(format!("run-{ext}.toml"));
+        std::fs::write(
+            &scenario,
+            format!(
+                "name = \"fuzzy-{ext}\"\n[plant]\nbase = \"fixed\"\ng = 9.8\n[controller]\nkind = \"fuzzy-pid\"\n[controller.fuzzy]\nfis = \"paper.{ext}\"\n"
+            ),
+        )
+        .unwrap();
+        let out = dir.path().join(format!("out-{ext}"));
+        let o = run(
+            &[
+                "simulate",
+                scenario.to_str().unwrap(),
+                "--no-plots",
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            "",
+        );
+        assert!(
+            o.status.success(),
+            "{ext}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let csv = std::fs::read_dir(&out)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .find(|p| p.extension().is_some_and(|e| e == "csv"))
+            .expect("a time-series CSV");
+        csvs.push(std::fs::read(csv).unwrap());
+        let file = dir.path().join(format!("paper.{ext}"));
+        let o = run(
+            &[
+                "fuzzy",
+                "eval",
+                file.to_str().unwrap(),
+                "--resolution",
+                "exact",
+            ],
+            "e,ec\n0.3,-1.2\n0,0\n-2.9,3\n1e-9,-0.5\n",
+        );
+        assert!(
+            o.status.success(),
+            "{ext}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        evals.push(stdout(&o));
+    }
+    assert!(csvs[0].len() > 1000);
+    assert_eq!(csvs[0], csvs[1], "FLL run differs from .fis");
+    assert_eq!(csvs[0], csvs[2], "FCL run differs from .fis");
+    assert_eq!(evals[0], evals[1]);
+    assert_eq!(evals[0], evals[2]);
+}
+
+/// What a target cannot express is an error naming it, and nothing is written.
+#[test]
+fn convert_names_what_the_target_cannot_express() {
+    let dir = tempfile::tempdir().unwrap();
+    let fis = dir.path().join("neg.fis");
+    let text = std::fs::read_to_string(preset()).unwrap();
+    // Rule 1's first consequent negated.
+    let changed = text.replacen("\n1 1, 7 1 5 (1) : 1", "\n1 1, -7 1 5 (1) : 1", 1);
+    assert_ne!(changed, text);
+    std::fs::write(&fis, changed).unwrap();
+    let to = dir.path().join("neg.fll");
+    let o = run(
+        &[
+            "fuzzy",
+            "convert",
+            fis.to_str().unwrap(),
+            to.to_str().unwrap(),
+        ],
+        "",
+    );
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("FLL cannot express rule 1: a negated consequent"),
+        "{err}"
+    );
+    assert!(!to.exists());
+    let o = run(
+        &[
+            "fuzzy",
+            "convert",
+            fis.to_str().unwrap(),
+            dir.path().join("x.txt").to_str().unwrap(),
+        ],
+        "",
+    );
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("--format"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}

@@ -5,6 +5,20 @@
 
 #[path = "common/fis_check.rs"]
 mod fis_check;
+#[path = "common/format_check.rs"]
+mod format_check;
+
+use spacearm_fuzzy::Format;
+
+/// The checks for a file: by its extension, `.fll` and `.fcl` those of the `fll` and `fcl`
+/// targets, anything else those of `fis`.
+fn check_file(path: &Path, data: &[u8]) {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("fll") => format_check::check(data, Format::Fll),
+        Some("fcl") => format_check::check(data, Format::Fcl),
+        _ => fis_check::check(data),
+    }
+}
 
 use std::path::Path;
 use std::time::Instant;
@@ -31,7 +45,7 @@ fn fuzz_findings_stay_fixed() {
     for path in found {
         let data = std::fs::read(&path).unwrap();
         let start = Instant::now();
-        let run = std::panic::catch_unwind(|| fis_check::check(&data));
+        let run = std::panic::catch_unwind(|| check_file(&path, &data));
         assert!(run.is_ok(), "{} fails the fuzz checks", path.display());
         // Generous for an unoptimised build on a busy machine; the fuzzer's limit is 1 s
         // optimised.
@@ -62,4 +76,24 @@ fn the_fuzzers_corpus_passes_the_checks() {
         }
     }
     assert!(n > 10, "only {n} files");
+}
+
+/// The `fll` and `fcl` targets' corpora (seeded with fuzzylite's examples and the shipped
+/// systems in both formats) through their checks.
+#[test]
+fn the_format_corpora_pass_the_checks() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut n = 0;
+    for (dir, format) in [
+        ("../../fuzz/corpus/fll", Format::Fll),
+        ("../../fuzz/corpus/fcl", Format::Fcl),
+    ] {
+        for path in files(&root.join(dir)) {
+            let data = std::fs::read(&path).unwrap();
+            let run = std::panic::catch_unwind(|| format_check::check(&data, format));
+            assert!(run.is_ok(), "{} fails the fuzz checks", path.display());
+            n += 1;
+        }
+    }
+    assert!(n >= 20, "only {n} files");
 }

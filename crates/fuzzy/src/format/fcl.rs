@@ -13,7 +13,7 @@ use crate::system::{FuzzySystem, InputVariable, OutputVariable, SystemType, Term
 use super::fll::number;
 use super::rule_text::{parse_rule, rule_text};
 use super::terms::{from_fuzzylite, to_fuzzylite};
-use super::{Document, Format, check_fuzzylite_semantics};
+use super::{Document, Format, check_fuzzylite_semantics, check_names, plain_name};
 
 const FORMAT: &str = "FCL";
 /// Most tokens read from a file (bounded work and memory whatever its size).
@@ -814,8 +814,12 @@ fn fcl_method(kind: &str, m: &str) -> Result<&'static str, FuzzyError> {
 pub(super) fn write_fcl(doc: &Document) -> Result<String, FuzzyError> {
     let sys = &doc.system;
     check_fuzzylite_semantics(sys, Format::Fcl.label())?;
+    check_names(sys, Format::Fcl.label())?;
     let sugeno = sys.system_type == SystemType::Sugeno;
-    let mut out = format!("FUNCTION_BLOCK {}\n\nVAR_INPUT\n", sys.name);
+    let mut out = format!(
+        "FUNCTION_BLOCK {}\n\nVAR_INPUT\n",
+        plain_name(&sys.name, true)
+    );
     for v in &sys.inputs {
         out.push_str(&format!("  {}: REAL;\n", v.name));
     }

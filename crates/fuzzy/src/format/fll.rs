@@ -11,7 +11,7 @@ use crate::system::{FuzzySystem, InputVariable, OutputVariable, SystemType, Term
 
 use super::rule_text::{parse_rule, rule_text};
 use super::terms::{from_fuzzylite, to_fuzzylite};
-use super::{Document, Format, check_fuzzylite_semantics};
+use super::{Document, Format, check_fuzzylite_semantics, check_names, plain_name};
 
 const FORMAT: &str = "FLL";
 
@@ -672,13 +672,14 @@ pub(super) fn fuzzylite_method(kind: &str, m: &str) -> Result<&'static str, Fuzz
 pub(super) fn write_fll(doc: &Document) -> Result<String, FuzzyError> {
     let sys = &doc.system;
     check_fuzzylite_semantics(sys, Format::Fll.label())?;
+    check_names(sys, Format::Fll.label())?;
     let sugeno = sys.system_type == SystemType::Sugeno;
     let lock_inputs = doc.out_of_range != Some(OutOfRange::Unclamped);
     let resolution = match doc.resolution {
         Some(Resolution::Midpoint(n)) => n,
         _ => 100,
     };
-    let mut out = format!("Engine: {}\n", sys.name);
+    let mut out = format!("Engine: {}\n", plain_name(&sys.name, false));
     let term_line = |out: &mut String, var: &str, t: &Term| -> Result<(), FuzzyError> {
         let (class, p) = to_fuzzylite(t).map_err(|why| {
             inexpressible(format!(

@@ -199,3 +199,80 @@ pub(crate) fn check_fuzzylite_semantics(
     }
     Ok(())
 }
+
+/// Words the rule grammar of FLL and FCL reserves (in any case).
+const KEYWORDS: [&str; 13] = [
+    "if",
+    "then",
+    "and",
+    "or",
+    "is",
+    "not",
+    "with",
+    "any",
+    "very",
+    "somewhat",
+    "extremely",
+    "seldom",
+    "none",
+];
+
+/// Check that a variable or term name can be written as one word of FLL or FCL: ASCII letters,
+/// digits and `_`, not starting with a digit, not a keyword.
+pub(crate) fn check_name(format: &'static str, what: &str, name: &str) -> Result<(), FuzzyError> {
+    let word = !name.is_empty()
+        && !name.starts_with(|c: char| c.is_ascii_digit())
+        && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+    let keyword = KEYWORDS.iter().any(|k| k.eq_ignore_ascii_case(name));
+    if word && !keyword {
+        return Ok(());
+    }
+    Err(FuzzyError::Inexpressible {
+        format,
+        what: format!(
+            "{what} name {:?} (a name must be one word of letters, digits and _, not a keyword)",
+            crate::error::snip(name)
+        ),
+    })
+}
+
+/// Every variable and term name of `system` checked with [`check_name`].
+pub(crate) fn check_names(system: &FuzzySystem, format: &'static str) -> Result<(), FuzzyError> {
+    let vars = system
+        .inputs
+        .iter()
+        .map(|v| ("input", &v.name, &v.terms))
+        .chain(system.outputs.iter().map(|v| ("output", &v.name, &v.terms)));
+    for (kind, name, terms) in vars {
+        check_name(format, kind, name)?;
+        for t in terms {
+            check_name(
+                format,
+                &format!("{kind} '{}': term", crate::error::snip(name)),
+                &t.name,
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// The system's name as one word (FCL) or one line (FLL): anything else becomes `_`. The
+/// name takes no part in evaluation.
+pub(crate) fn plain_name(name: &str, one_word: bool) -> String {
+    let s: String = name
+        .chars()
+        .map(|c| {
+            let ok = if one_word {
+                c.is_ascii_alphanumeric() || c == '_'
+            } else {
+                !c.is_control() && c != '#'
+            };
+            if ok { c } else { '_' }
+        })
+        .collect();
+    if s.trim().is_empty() {
+        "system".into()
+    } else {
+        s.trim().to_string()
+    }
+}

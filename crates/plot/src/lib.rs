@@ -7,7 +7,8 @@
 //! - [`svg`]: the SVG text of a figure; [`raster`]: that SVG rasterised to PNG (resvg, with the
 //!   embedded font of [`text`]), so that the PNG and the SVG agree by construction;
 //! - [`record_figures`]: the figures of closed-loop runs ([`spacearm_sim::Record`]);
-//!   [`fuzzy_figures`]: membership functions and control surfaces of fuzzy systems.
+//!   [`fuzzy_figures`]: membership functions and control surfaces of fuzzy systems;
+//! - [`animation`]: the arm's joints, links and base body over a run, plain data for a viewer.
 //!
 //! ```
 //! use spacearm_plot::figure::{Figure, Panel, Series, Stroke};
@@ -22,6 +23,7 @@
 //! # Ok::<(), spacearm_plot::raster::RasterError>(())
 //! ```
 
+pub mod animation;
 pub mod figure;
 pub mod fuzzy_figures;
 pub mod layout;

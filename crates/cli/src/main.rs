@@ -10,6 +10,7 @@ mod out_dir;
 mod output;
 mod progress;
 mod report;
+mod report_html;
 mod reproduce;
 mod simulate;
 mod sweep;
@@ -34,7 +35,7 @@ struct Cli {
 enum Command {
     /// Run the paper's section 4: figures, summary.json, report.md and report.html.
     Reproduce(reproduce::ReproduceArgs),
-    /// Run one scenario file: CSV, resolved scenario, summary.json, figures.
+    /// Run one scenario file: CSV, resolved scenario, summary.json, figures, report.html.
     Simulate(simulate::SimulateArgs),
     /// Run one scenario over a grid of values of any of its keys.
     Sweep(sweep::SweepArgs),

@@ -99,7 +99,8 @@ fn write_all(
         comparisons: &comparisons,
         beyond_figures: &beyond_figures,
     });
-    std::fs::write(dir.join("report.html"), report::html(&md))
+    let motion = crate::report_html::reproduce_section(rep)?;
+    std::fs::write(dir.join("report.html"), report::html(&md, &motion))
         .context("cannot write report.html")?;
     std::fs::write(dir.join("report.md"), md).context("cannot write report.md")?;
     Ok(())

@@ -249,7 +249,9 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     let rec = run_case_showing_progress(&case)?;
     let metrics = Metrics::of(&rec);
     out.commit(|dir| {
-        write_case(dir, &case, &rec, !args.no_plots)?;
+        let figures = write_case(dir, &case, &rec, !args.no_plots)?;
+        let page = crate::report_html::simulate_page(&case, &rec, &metrics, &figures)?;
+        std::fs::write(dir.join("report.html"), page).context("cannot write report.html")?;
         let summary = json!({
             "cases": [case_summary(&case, &metrics, &format!("{}.csv", case.name))],
             "claims": [],

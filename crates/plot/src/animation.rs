@@ -25,8 +25,10 @@ pub enum MotionError {
 pub struct Skeleton {
     /// A name per point ("base", "base corner 1", "joint 1", "end effector").
     pub names: Vec<String>,
-    /// Segments drawn as links (the base-to-joint-1 mount included).
+    /// Segments drawn as links.
     pub links: Vec<[usize; 2]>,
+    /// Segments inside a body, drawn thin: the base centroid to joint 1.
+    pub mounts: Vec<[usize; 2]>,
     /// Points drawn as joints.
     pub joints: Vec<usize>,
     /// Closed outlines drawn as bodies (the base body of a free-floating arm).
@@ -190,11 +192,12 @@ fn skeleton(n: usize, base: bool) -> Skeleton {
     let mut names = Vec::with_capacity(first + n + 1);
     let mut links = Vec::new();
     let mut bodies = Vec::new();
+    let mut mounts = Vec::new();
     if base {
         names.push("base".to_string());
         names.extend((1..=4).map(|i| format!("base corner {i}")));
         bodies.push(vec![1, 2, 3, 4]);
-        links.push([0, first]);
+        mounts.push([0, first]);
     }
     names.extend((1..=n).map(|j| format!("joint {j}")));
     names.push("end effector".to_string());
@@ -202,6 +205,7 @@ fn skeleton(n: usize, base: bool) -> Skeleton {
     Skeleton {
         names,
         links,
+        mounts,
         joints: (first..first + n).collect(),
         bodies,
         end_effector: first + n,

@@ -1,0 +1,286 @@
+//! The animated `report.html` in a real browser: headless Chromium loads the page written by
+//! `reproduce` (and by `simulate`) from disk, and its test hook (`#test&t=…&click=…&play=…`)
+//! sets the time, presses a plot and plays; the hook writes what it did into the DOM, which
+//! `--dump-dom` prints. Checked here: the end effector is drawn where the CSV puts it (to a
+//! pixel), pressing a plot moves the arm to that time, play advances time, the page logs no
+//! error, and it is ready in under a second. Screenshots go to `target/browser-artefacts/`.
+//!
+//! Without Chromium the test is skipped with a message, unless `SPACEARM_REQUIRE_BROWSER=1`
+//! (set by `.ci/run`), which makes a missing browser a failure.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use common::{repo, spacearm};
+use serde_json::Value;
+
+/// The browser to drive: `SPACEARM_CHROMIUM`, else the first of the usual names found.
+fn chromium() -> Option<PathBuf> {
+    if let Some(p) = std::env::var_os("SPACEARM_CHROMIUM") {
+        return Some(PathBuf::from(p));
+    }
+    let path = std::env::var_os("PATH").unwrap_or_default();
+    ["chromium", "chromium-browser", "google-chrome", "google-chrome-stable"]
+        .iter()
+        .flat_map(|name| std::env::split_paths(&path).map(move |d| d.join(name)))
+        .find(|p| p.is_file())
+}
+
+/// The browser, or `None` (after saying why) when the test may be skipped.
+fn browser_or_skip() -> Option<PathBuf> {
+    let found = chromium();
+    if found.is_none() {
+        let required = std::env::var("SPACEARM_REQUIRE_BROWSER").is_ok_and(|v| v == "1");
+        assert!(
+            !required,
+            "SPACEARM_REQUIRE_BROWSER=1 but no chromium found (install the Debian package \
+             `chromium` or set SPACEARM_CHROMIUM)"
+        );
+        eprintln!(
+            "SKIPPED: no chromium on PATH (install the Debian package `chromium`); the animated \
+             report was not checked in a browser"
+        );
+    }
+    found
+}
+
+/// Where screenshots are kept: `target/browser-artefacts/`.
+fn artefacts() -> PathBuf {
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| repo().join("target"));
+    let dir = target.join("browser-artefacts");
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Headless Chromium on `page#hash` with its own profile in `profile`: the DOM after the
+/// virtual-time budget (when given) and stderr.
+fn run_browser(
+    exe: &Path,
+    profile: &Path,
+    page: &Path,
+    hash: &str,
+    extra: &[&str],
+) -> (String, String) {
+    let url = format!("file://{}#{hash}", page.display());
+    let out = Command::new(exe)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--no-first-run",
+            "--hide-scrollbars",
+            "--window-size=1200,1000",
+            "--enable-logging=stderr",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .args(extra)
+        .arg(&url)
+        .output()
+        .expect("run chromium");
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(out.status.success(), "chromium failed on {url}: {stderr}");
+    (String::from_utf8_lossy(&out.stdout).into_owned(), stderr)
+}
+
+/// The JSON the page's test hook wrote into `<pre id="sa-test">`.
+fn hook_output(dom: &str) -> Value {
+    let start = dom
+        .rfind("<pre id=\"sa-test\">")
+        .unwrap_or_else(|| panic!("the page wrote no test output: {}", &dom[..dom.len().min(2000)]));
+    let text = &dom[start + "<pre id=\"sa-test\">".len()..];
+    let text = &text[..text.find("</pre>").expect("closed pre")];
+    let text = text
+        .replace("&lt;", "<")
+        .replace("&gt;", ">")
+        .replace("&quot;", "\"")
+        .replace("&amp;", "&");
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{e}: {text}"))
+}
+
+/// Console messages Chromium logged as errors (`--enable-logging=stderr`).
+fn console_errors(stderr: &str) -> Vec<&str> {
+    stderr
+        .lines()
+        .filter(|l| l.contains("CONSOLE") && (l.contains("Uncaught") || l.contains("ERROR")))
+        .collect()
+}
+
+/// A CSV as a header and rows of numbers.
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+/// One probe of one column: the end effector drawn where the CSV has it, to a pixel; the
+/// sample shown is the last at or before the time asked for. Returns the drawn position.
+fn check_probe(csv_of: &dyn Fn(&str) -> PathBuf, p: &Value, asked: f64) -> [f64; 2] {
+    let run = p["run"].as_str().unwrap();
+    let (header, rows) = read_csv(&csv_of(run));
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let row = &rows[p["row"].as_u64().unwrap() as usize];
+    let (t, x, y) = (row[col("t")], row[col("x")], row[col("y")]);
+    assert!((t - p["t"].as_f64().unwrap()).abs() < 1e-9, "{run}: {p}");
+    let last = rows.last().unwrap()[col("t")];
+    assert!(t <= asked.min(last) + 1e-9 && asked.min(last) - t < 0.05, "{run} at {asked}: {t}");
+    let m = &p["map"];
+    let f = |k: &str| m[k].as_f64().unwrap();
+    let want = [
+        f("left") + (f("ox") + (x - f("hmin")) * f("s")) * f("ratio"),
+        f("top") + (f("oy") + (f("vmax") - y) * f("s")) * f("ratio"),
+    ];
+    let drawn = [p["ee"][0].as_f64().unwrap(), p["ee"][1].as_f64().unwrap()];
+    let off = ((drawn[0] - want[0]).powi(2) + (drawn[1] - want[1]).powi(2)).sqrt();
+    assert!(off <= 1.0, "{run} at t = {t}: drawn {drawn:?}, CSV says {want:?} ({off:.2} px)");
+    drawn
+}
+
+/// The hook's probes: every column at every time asked checked against its CSV; the end
+/// effector moves between the first two times; runs compared side by side share one scale.
+fn check_probes(out: &Value, csv_of: &dyn Fn(&str) -> PathBuf, times: &[f64]) -> usize {
+    let probes = out["probes"].as_array().unwrap();
+    assert_eq!(probes.len(), times.len());
+    let mut checked = 0;
+    let mut first: Vec<[f64; 2]> = Vec::new();
+    for (i, probe) in probes.iter().enumerate() {
+        let mut j = 0;
+        for (g, group) in probe["groups"].as_array().unwrap().iter().enumerate() {
+            let cols = group.as_array().unwrap();
+            let scale = cols[0]["map"]["s"].as_f64().unwrap();
+            for c in cols {
+                assert_eq!(c["map"]["s"].as_f64().unwrap(), scale, "group {g}: one scale");
+                let drawn = check_probe(csv_of, c, times[i]);
+                if i == 0 {
+                    first.push(drawn);
+                } else if i == 1 {
+                    let moved = (drawn[0] - first[j][0]).abs() + (drawn[1] - first[j][1]).abs();
+                    assert!(moved > 2.0, "{}: the arm did not move", c["run"]);
+                }
+                j += 1;
+                checked += 1;
+            }
+        }
+    }
+    checked
+}
+
+/// Pressing the first plot at 40 % of its width moves the clock there and the arm with it;
+/// playing for 1.5 s of (virtual) time advances it by about that much, no more.
+fn check_click_and_play(out: &Value, csv_of: &dyn Fn(&str) -> PathBuf) {
+    let click = &out["click"];
+    let span = [click["span"][0].as_f64().unwrap(), click["span"][1].as_f64().unwrap()];
+    let want = span[0] + 0.4 * (span[1] - span[0]);
+    let got = click["time"].as_f64().unwrap();
+    assert!((got - want).abs() < 0.03, "plot pressed at 40 %: time {got}, want {want}");
+    for c in click["probe"].as_array().unwrap() {
+        check_probe(csv_of, c, got);
+    }
+    let play = &out["play"];
+    let (before, after) = (play["before"].as_f64().unwrap(), play["after"].as_f64().unwrap());
+    assert!((before - got).abs() < 1e-9, "{play}");
+    assert!(
+        after > before + 0.1 && after <= before + 1.5 + 0.1,
+        "1.5 s of play moved the clock from {before} to {after}"
+    );
+}
+
+fn check_no_errors(out: &Value, stderr: &str) {
+    assert_eq!(out["errors"], Value::Array(vec![]), "the page logged errors");
+    let logged = console_errors(stderr);
+    assert!(logged.is_empty(), "console errors: {logged:#?}");
+}
+
+#[test]
+fn the_reproduce_report_draws_the_arm_where_the_csv_has_it_and_plays() {
+    let Some(exe) = browser_or_skip() else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let out_dir = dir.path().join("rp");
+    let (code, _, err) = spacearm(&[
+        "reproduce",
+        "--out",
+        out_dir.to_str().unwrap(),
+        "--quiet",
+        "--no-plots",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let page = out_dir.join("report.html");
+    let size = std::fs::metadata(&page).unwrap().len();
+    assert!(size < 600_000, "report.html is {size} bytes");
+    let csv_of = |run: &str| out_dir.join(run).join(format!("{run}.csv"));
+    let profile = dir.path().join("profile");
+    let times = [0.0, 2.5, 7.33, 10.0, 10.06, 19.99];
+    let list: Vec<String> = times.iter().map(|t| t.to_string()).collect();
+    let hash = format!("test&t={}&click=0.4&play=1500", list.join(","));
+    let (dom, stderr) = run_browser(&exe, &profile, &page, &hash, &["--virtual-time-budget=6000", "--dump-dom"]);
+    let out = hook_output(&dom);
+    // Fig. 9 | 10, Fig. 12 | 13, the three releases, any one case.
+    assert_eq!(out["groups"], 4, "{out}");
+    let checked = check_probes(&out, &csv_of, &times);
+    assert_eq!(checked, times.len() * (2 + 2 + 3 + 1));
+    check_click_and_play(&out, &csv_of);
+    check_no_errors(&out, &stderr);
+    // Ready in under a second of real time (no virtual time here).
+    let (dom, stderr) = run_browser(&exe, &profile, &page, "test", &["--dump-dom"]);
+    let out = hook_output(&dom);
+    let ready = out["ready_ms"].as_f64().unwrap();
+    assert!(ready < 1000.0, "ready after {ready} ms");
+    check_no_errors(&out, &stderr);
+    for (group, name) in [(0, "reproduce-fig09-fig10"), (2, "reproduce-releases")] {
+        let shot = artefacts().join(format!("{name}.png"));
+        let arg = format!("--screenshot={}", shot.display());
+        let hash = format!("test&focus={group}&t=12");
+        run_browser(&exe, &profile, &page, &hash, &["--virtual-time-budget=2000", &arg]);
+        assert!(std::fs::metadata(&shot).unwrap().len() > 10_000, "{}", shot.display());
+    }
+}
+
+#[test]
+fn the_simulate_report_of_one_case_plays_it() {
+    let Some(exe) = browser_or_skip() else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let out_dir = dir.path().join("sim");
+    let scenario = repo().join("examples/ground-to-orbit-pid.toml");
+    let (code, _, err) = spacearm(&[
+        "simulate",
+        scenario.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let page = out_dir.join("report.html");
+    let csv = std::fs::read_dir(&out_dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .find(|p| p.extension().is_some_and(|e| e == "csv"))
+        .expect("a CSV");
+    let csv_of = |_: &str| csv.clone();
+    let times = [0.0, 3.0, 12.5];
+    let profile = dir.path().join("profile");
+    let hash = "test&t=0,3,12.5&click=0.4&play=1500";
+    let (dom, stderr) = run_browser(&exe, &profile, &page, hash, &["--virtual-time-budget=6000", "--dump-dom"]);
+    let out = hook_output(&dom);
+    assert_eq!(out["groups"], 1, "{out}");
+    assert_eq!(check_probes(&out, &csv_of, &times), times.len());
+    check_click_and_play(&out, &csv_of);
+    check_no_errors(&out, &stderr);
+    // Its figures are shown from the folder.
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(html.contains("<img src=\"errors.png\""), "figures missing");
+    let shot = artefacts().join("simulate-ground-to-orbit-pid.png");
+    let arg = format!("--screenshot={}", shot.display());
+    run_browser(&exe, &profile, &page, "test&t=8", &["--virtual-time-budget=2000", &arg]);
+    assert!(std::fs::metadata(&shot).unwrap().len() > 10_000);
+}

@@ -140,10 +140,8 @@ fn check(model: &Model, rec: &Record) -> Result<(), MotionError> {
         });
     }
     let n = rec.len();
-    let mut signals: Vec<(&'static str, usize)> = vec![
-        ("x_des", rec.x_des.len()),
-        ("y_des", rec.y_des.len()),
-    ];
+    let mut signals: Vec<(&'static str, usize)> =
+        vec![("x_des", rec.x_des.len()), ("y_des", rec.y_des.len())];
     signals.extend(rec.q.iter().map(|q| ("q", q.len())));
     if rec.free_base() {
         signals.extend([

@@ -29,7 +29,9 @@ pub struct Group {
 
 /// A series of `values` at the kept `rows`, quantised.
 pub fn channel(values: impl Iterator<Item = f64>) -> Value {
-    let v: Vec<f64> = values.map(|x| if x.is_finite() { x } else { 0.0 }).collect();
+    let v: Vec<f64> = values
+        .map(|x| if x.is_finite() { x } else { 0.0 })
+        .collect();
     let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     if v.is_empty() || hi - lo <= 0.0 || !(hi - lo).is_finite() {
@@ -66,7 +68,11 @@ pub fn base64(bytes: &[u8]) -> String {
     const ABC: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
     for chunk in bytes.chunks(3) {
-        let b = [chunk[0], *chunk.get(1).unwrap_or(&0), *chunk.get(2).unwrap_or(&0)];
+        let b = [
+            chunk[0],
+            *chunk.get(1).unwrap_or(&0),
+            *chunk.get(2).unwrap_or(&0),
+        ];
         let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
         for i in 0..4 {
             if i <= chunk.len() {
@@ -188,7 +194,10 @@ mod tests {
         }
         let mut bytes = Vec::new();
         for q in bits.chunks(4) {
-            let n = q.iter().enumerate().fold(0, |n, (i, &x)| n | (x << (18 - 6 * i)));
+            let n = q
+                .iter()
+                .enumerate()
+                .fold(0, |n, (i, &x)| n | (x << (18 - 6 * i)));
             bytes.extend([(n >> 16) as u8, (n >> 8) as u8, n as u8]);
         }
         for (i, x) in v.iter().enumerate() {

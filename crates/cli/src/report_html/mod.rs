@@ -34,7 +34,10 @@ window.addEventListener('unhandledrejection', function (e) { window.__saErrors.p
 
 /// The motion of one case's run: on a release, the base body is the orbiting model's.
 pub fn motion(case: &Case, rec: &Record) -> anyhow::Result<Motion> {
-    let model = case.release.as_ref().map_or(&case.plant, |(_, orbit)| orbit);
+    let model = case
+        .release
+        .as_ref()
+        .map_or(&case.plant, |(_, orbit)| orbit);
     Motion::of(model, rec, stride_for(rec.len(), MAX_SAMPLES))
         .with_context(|| format!("case {}", case.name))
 }

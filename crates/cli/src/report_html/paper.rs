@@ -34,9 +34,9 @@ pub fn reproduce_section(rep: &Reproduction) -> anyhow::Result<String> {
     let groups = vec![
         Group {
             title: "Fig. 9 and Fig. 10: the PID compensating 9.8 m/s², ground and orbit".into(),
-            note: "In orbit the same torques turn and push the free base: the arm's reference \
-                   is in the base frame, so the end effector follows the circle as the base \
-                   sees it while the whole body drifts."
+            note: "In orbit the 9.8 m/s² compensation is a constant torque against a gravity \
+                   that is not there: the joints settle off their references (claim C2), and \
+                   every torque also turns and pushes the free base."
                 .into(),
             runs: pick(&[Fig09PidGround.name(), Fig10PidSpace.name()]),
             pick: false,

@@ -33,10 +33,22 @@ pub fn simulate_page(
     }];
     let mut body = format!("<h1>{}</h1>\n<table>\n", escape(&title));
     let rows = [
-        ("RMS joint error (worst joint)", worst(&metrics.rms_joint_error), "rad"),
-        ("final joint error (worst joint)", worst(&metrics.final_joint_error), "rad"),
+        (
+            "RMS joint error (worst joint)",
+            worst(&metrics.rms_joint_error),
+            "rad",
+        ),
+        (
+            "final joint error (worst joint)",
+            worst(&metrics.final_joint_error),
+            "rad",
+        ),
         ("RMS task error", metrics.rms_task_error, "m"),
-        ("peak torque (worst joint)", worst(&metrics.max_abs_torque), "N·m"),
+        (
+            "peak torque (worst joint)",
+            worst(&metrics.max_abs_torque),
+            "N·m",
+        ),
     ];
     for (what, v, unit) in rows {
         let _ = writeln!(body, "<tr><th>{what}</th><td>{v:.4} {unit}</td></tr>");
@@ -56,5 +68,9 @@ pub fn simulate_page(
             let _ = writeln!(body, "<p><img src=\"{f}\" alt=\"{f}\"></p>");
         }
     }
-    Ok(page(&format!("spacearm simulate: {}", case.name), crate::report::STYLE, &body))
+    Ok(page(
+        &format!("spacearm simulate: {}", case.name),
+        crate::report::STYLE,
+        &body,
+    ))
 }

@@ -19,7 +19,7 @@ use serde_json::Value;
 /// The browser to drive: `SPACEARM_CHROMIUM`, else the first of the usual names found.
 fn chromium() -> Option<PathBuf> {
     if let Some(p) = std::env::var_os("SPACEARM_CHROMIUM") {
-        return Some(PathBuf::from(p));
+        return Some(PathBuf::from(p)).filter(|p| p.is_file());
     }
     let path = std::env::var_os("PATH").unwrap_or_default();
     [
@@ -348,4 +348,97 @@ fn the_simulate_report_of_one_case_plays_it() {
         &["--virtual-time-budget=2000", &arg],
     );
     assert!(std::fs::metadata(&shot).unwrap().len() > 10_000);
+}
+
+/// A series of the page's data, decoded as the page does: `{c}` constant, or 16-bit steps `s`
+/// above `o` in base64.
+fn decode(ch: &Value, n: usize) -> Vec<f64> {
+    if let Some(c) = ch["c"].as_f64() {
+        return vec![c; n];
+    }
+    let abc = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let sextets: Vec<u32> = ch["b"]
+        .as_str()
+        .unwrap()
+        .chars()
+        .filter(|&c| c != '=')
+        .map(|c| abc.find(c).unwrap() as u32)
+        .collect();
+    let mut bytes = Vec::new();
+    for q in sextets.chunks(4) {
+        let v = q
+            .iter()
+            .enumerate()
+            .fold(0, |v, (i, &x)| v | (x << (18 - 6 * i)));
+        bytes.extend([(v >> 16) as u8, (v >> 8) as u8, v as u8]);
+    }
+    let (o, s) = (ch["o"].as_f64().unwrap(), ch["s"].as_f64().unwrap());
+    (0..n)
+        .map(|k| o + s * f64::from(u16::from_le_bytes([bytes[2 * k], bytes[2 * k + 1]])))
+        .collect()
+}
+
+/// Without a browser too: the page embeds its data (nothing fetched), and the end effector it
+/// would draw at every kept sample is the CSV's to 0.1 mm, the base's joint 1 where the base's
+/// size puts it.
+#[test]
+fn the_simulate_report_embeds_the_run_to_a_tenth_of_a_millimetre() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_dir = dir.path().join("sim");
+    let scenario = repo().join("examples/fuzzy-space.toml");
+    let (code, _, err) = spacearm(&[
+        "simulate",
+        scenario.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+        "--no-plots",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let html = std::fs::read_to_string(out_dir.join("report.html")).unwrap();
+    for (i, _) in html.match_indices("http") {
+        assert!(
+            html[i..].starts_with("http://www.w3.org/2000/svg"),
+            "{}",
+            &html[i..i + 60]
+        );
+    }
+    let start = html.find("id=\"spacearm-data\">").unwrap() + "id=\"spacearm-data\">".len();
+    let json = &html[start..start + html[start..].find("</script>").unwrap()];
+    let data: Value = serde_json::from_str(json).unwrap();
+    let run = &data["runs"][0];
+    let (n, stride) = (
+        run["n"].as_u64().unwrap() as usize,
+        run["stride"].as_u64().unwrap() as usize,
+    );
+    let (header, rows) = read_csv(&out_dir.join("fuzzy-space.csv"));
+    assert_eq!((rows.len() - 1) / stride + 1, n);
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let ee = &run["points"][run["skeleton"]["ee"].as_u64().unwrap() as usize];
+    let (x, y) = (decode(&ee[0], n), decode(&ee[1], n));
+    for k in 0..n {
+        let row = &rows[k * stride];
+        assert!(
+            (x[k] - row[col("x")]).abs() < 1e-4,
+            "x at row {}",
+            k * stride
+        );
+        assert!(
+            (y[k] - row[col("y")]).abs() < 1e-4,
+            "y at row {}",
+            k * stride
+        );
+    }
+    // The free base: a body of four corners; joint 1 is 0.5 m from the centroid (Table 4).
+    assert_eq!(run["skeleton"]["bodies"][0].as_array().unwrap().len(), 4);
+    let j1 = &run["points"][run["skeleton"]["joints"][0].as_u64().unwrap() as usize];
+    let (bx, by) = (
+        decode(&run["points"][0][0], n),
+        decode(&run["points"][0][1], n),
+    );
+    let (jx, jy) = (decode(&j1[0], n), decode(&j1[1], n));
+    for k in 0..n {
+        let d = ((jx[k] - bx[k]).powi(2) + (jy[k] - by[k]).powi(2)).sqrt();
+        assert!((d - 0.5).abs() < 1e-4, "{d}");
+        assert!((bx[k] - rows[k * stride][col("base_x")]).abs() < 1e-4);
+    }
 }

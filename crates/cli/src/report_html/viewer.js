@@ -286,16 +286,20 @@
     var self = this;
     if (this.t >= this.span[1]) this.setTime(this.span[0]);
     this.playing = true; this.last = null; this.playButton.textContent = '❚❚ pause';
-    var step = function (now) {
+    // Timer ticks, not animation frames: those stop in hidden and headless pages.
+    var step = function () {
       if (!self.playing) return;
+      var now = performance.now();
       if (self.last !== null) self.setTime(self.t + (now - self.last) / 1000 * self.speed);
       self.last = now;
       if (self.t >= self.span[1]) { self.pause(); return; }
-      requestAnimationFrame(step);
+      self.timer = setTimeout(step, 16);
     };
-    requestAnimationFrame(step);
+    clearTimeout(this.timer);
+    step();
   };
   Group.prototype.pause = function () {
+    clearTimeout(this.timer);
     this.playing = false; this.playButton.textContent = '▶ play';
   };
 

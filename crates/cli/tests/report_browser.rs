@@ -43,7 +43,10 @@ fn browser_or_skip() -> Option<PathBuf> {
             "SPACEARM_REQUIRE_BROWSER=1 but no chromium found (install the Debian package \
              `chromium` or set SPACEARM_CHROMIUM)"
         );
-        eprintln!(
+        // Straight to stderr, past the test harness's capture, so that the skip is seen.
+        use std::io::Write as _;
+        let _ = writeln!(
+            std::io::stderr(),
             "SKIPPED: no chromium on PATH (install the Debian package `chromium`); the animated \
              report was not checked in a browser"
         );

@@ -281,6 +281,15 @@ fn the_reproduce_report_draws_the_arm_where_the_csv_has_it_and_plays() {
     let best = ready.iter().copied().fold(f64::INFINITY, f64::min);
     assert!(best < 1000.0, "ready after {ready:?} ms");
     eprintln!("report.html: {size} bytes, ready after {ready:?} ms");
+    // The error checks would see one: the same page with a faulty script fails them.
+    let bad = dir.path().join("bad.html");
+    let html = std::fs::read_to_string(&page).unwrap();
+    let faulty = "</style><script>console.error('boom'); undefined_fn();</script>";
+    std::fs::write(&bad, html.replacen("</style>", faulty, 1)).unwrap();
+    let (dom, stderr) = run_browser(&exe, &profile, &bad, "test", &["--dump-dom"]);
+    let errors = hook_output(&dom)["errors"].clone();
+    assert_eq!(errors.as_array().map(Vec::len), Some(2), "{errors}");
+    assert_eq!(console_errors(&stderr).len(), 1, "{stderr}");
     for (group, name) in [(0, "reproduce-fig09-fig10"), (2, "reproduce-releases")] {
         let shot = artefacts().join(format!("{name}.png"));
         let arg = format!("--screenshot={}", shot.display());

@@ -235,9 +235,9 @@ mod tests {
             full.extend(q);
             let ee = model.end_effector(&mut d, &full).unwrap();
             r.t.push(t);
-            for j in 0..2 {
-                r.q[j].push(q[j]);
-                r.q_des[j].push(q[j]);
+            for (j, &qj) in q.iter().enumerate() {
+                r.q[j].push(qj);
+                r.q_des[j].push(qj);
                 r.e[j].push(0.0);
                 r.tau[j].push(0.0);
             }

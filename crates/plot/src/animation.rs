@@ -31,6 +31,8 @@ pub struct Skeleton {
     pub mounts: Vec<[usize; 2]>,
     /// Points drawn as joints.
     pub joints: Vec<usize>,
+    /// Points bolted to the ground (joint 1 of a fixed-base arm), drawn with a ground mark.
+    pub anchors: Vec<usize>,
     /// Closed outlines drawn as bodies (the base body of a free-floating arm).
     pub bodies: Vec<Vec<usize>>,
     /// The end effector, also traced as the path.
@@ -205,6 +207,7 @@ fn skeleton(n: usize, base: bool) -> Skeleton {
         links,
         mounts,
         joints: (first..first + n).collect(),
+        anchors: if base { vec![] } else { vec![0] },
         bodies,
         end_effector: first + n,
     }
@@ -284,6 +287,7 @@ mod tests {
                 }
             }
             assert_eq!(m.skeleton.bodies.len(), usize::from(free));
+            assert_eq!(m.skeleton.anchors.len(), usize::from(!free));
             assert_eq!(m.skeleton.names.len(), m.points[0].len());
         }
     }

@@ -113,7 +113,8 @@ pub fn run_json(run: &Run) -> Value {
         "desired": desired,
         "skeleton": {
             "names": s.names, "links": s.links, "joints": s.joints,
-            "bodies": s.bodies, "mounts": s.mounts, "ee": s.end_effector,
+            "bodies": s.bodies, "mounts": s.mounts, "anchors": s.anchors,
+            "ee": s.end_effector,
         },
         "plots": plots(run),
     })
@@ -143,6 +144,8 @@ fn plots(run: &Run) -> Vec<Value> {
         let line = json!({ "label": s.name, "v": at(&s.values) });
         out.push(json!({ "id": s.name, "label": s.name, "lines": [line] }));
     }
+    // A plot with nothing to draw (a record without joints) is left out.
+    out.retain(|p| p["lines"].as_array().is_some_and(|l| !l.is_empty()));
     out
 }
 

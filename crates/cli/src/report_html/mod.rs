@@ -115,3 +115,115 @@ mod tests {
         }
     }
 }
+
+/// The viewer on a spatial arm, in headless Chromium when there is one: three orthographic
+/// views, each drawing the end effector where its projection puts it.
+#[cfg(test)]
+mod spatial_tests {
+    use super::*;
+    use spacearm_plot::animation::Skeleton;
+
+    /// A 2-link spatial chain whose tip runs on a helix.
+    fn helix(n: usize) -> Motion {
+        let t: Vec<f64> = (0..n).map(|k| k as f64 * 0.02).collect();
+        let points = t
+            .iter()
+            .map(|&t| {
+                let tip = [t.cos(), t.sin(), 1.0 + 0.1 * t];
+                vec![[0.0, 0.0, 0.0], [0.0, 0.0, 1.0], tip]
+            })
+            .collect();
+        Motion {
+            rows: (0..n).collect(),
+            desired: t.iter().map(|&t| [t.cos(), t.sin(), 1.0]).collect(),
+            t,
+            points,
+            skeleton: Skeleton {
+                names: ["joint 1", "joint 2", "end effector"]
+                    .map(String::from)
+                    .into(),
+                links: vec![[0, 1], [1, 2]],
+                mounts: vec![],
+                joints: vec![0, 1],
+                anchors: vec![0],
+                bodies: vec![],
+                end_effector: 2,
+            },
+            dims: 3,
+        }
+    }
+
+    fn chromium() -> Option<std::path::PathBuf> {
+        let path = std::env::var_os("PATH").unwrap_or_default();
+        std::env::split_paths(&path)
+            .map(|d| d.join("chromium"))
+            .find(|p| p.is_file())
+    }
+
+    #[test]
+    fn a_spatial_arm_is_drawn_in_three_orthographic_views() {
+        let Some(exe) = chromium() else {
+            let required = std::env::var("SPACEARM_REQUIRE_BROWSER").is_ok_and(|v| v == "1");
+            assert!(
+                !required,
+                "SPACEARM_REQUIRE_BROWSER=1 but no chromium on PATH"
+            );
+            use std::io::Write as _;
+            let _ = writeln!(std::io::stderr(), "SKIPPED: no chromium on PATH");
+            return;
+        };
+        let m = helix(301);
+        let rec = Record::default();
+        let runs = [Run {
+            name: "helix",
+            title: "a spatial arm",
+            motion: &m,
+            record: &rec,
+            release_at: None,
+        }];
+        let groups = [Group {
+            title: "3D".into(),
+            note: String::new(),
+            runs: vec![0],
+            pick: false,
+        }];
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("helix.html");
+        let html = page("helix", "", &section("Motion", "", &runs, &groups));
+        std::fs::write(&file, html).unwrap();
+        let out = std::process::Command::new(exe)
+            .args(["--headless", "--no-sandbox", "--disable-gpu", "--dump-dom"])
+            .arg(format!(
+                "--user-data-dir={}",
+                dir.path().join("p").display()
+            ))
+            .arg(format!("file://{}#test&t=2.5", file.display()))
+            .output()
+            .unwrap();
+        let dom = String::from_utf8_lossy(&out.stdout);
+        let start = dom.rfind("<pre id=\"sa-test\">").expect("test output") + 18;
+        let json = &dom[start..start + dom[start..].find("</pre>").unwrap()];
+        let v: serde_json::Value = serde_json::from_str(&json.replace("&amp;", "&")).unwrap();
+        assert_eq!(v["errors"], serde_json::json!([]));
+        let probe = &v["probes"][0]["groups"][0][0];
+        let k = probe["k"].as_u64().unwrap() as usize;
+        assert_eq!(k, 125);
+        let views = probe["views"].as_array().unwrap();
+        assert_eq!(views.len(), 3);
+        let tip = m.end_effector(k);
+        for view in views {
+            let (h, w) = (view["h"].as_u64().unwrap(), view["v"].as_u64().unwrap());
+            let f = |key: &str| view["map"][key].as_f64().unwrap();
+            let want = [
+                f("left") + (f("ox") + (tip[h as usize] - f("hmin")) * f("s")) * f("ratio"),
+                f("top") + (f("oy") + (f("vmax") - tip[w as usize]) * f("s")) * f("ratio"),
+            ];
+            let drawn = [
+                view["ee"][0].as_f64().unwrap(),
+                view["ee"][1].as_f64().unwrap(),
+            ];
+            let off = (drawn[0] - want[0]).hypot(drawn[1] - want[1]);
+            assert!(off <= 1.0, "view {h}-{w}: drawn {drawn:?}, want {want:?}");
+        }
+    }
+}

@@ -106,6 +106,7 @@
     this.trace = el('polyline', { points: '', class: 'sa-trace' }, svg);
     var sk = run.src.skeleton;
     this.bodies = sk.bodies.map(function () { return el('polygon', { class: 'sa-body' }, svg); });
+    this.anchors = sk.anchors.map(function () { return el('path', { class: 'sa-ground' }, svg); });
     this.mounts = sk.mounts.map(function () { return el('line', { class: 'sa-mount' }, svg); });
     this.links = sk.links.map(function () { return el('line', { class: 'sa-link' }, svg); });
     this.joints = sk.joints.map(function () { return el('circle', { r: 5, class: 'sa-joint' }, svg); });
@@ -143,6 +144,11 @@
       e.setAttribute('x1', a[0]); e.setAttribute('y1', a[1]); e.setAttribute('x2', b[0]); e.setAttribute('y2', b[1]);
     };
     sk.mounts.forEach(function (l, i) { segment(l, self.mounts[i]); });
+    sk.anchors.forEach(function (a, i) {
+      var p = self.pointPx(a, k), x = p[0], y = p[1], d = 'M' + x + ' ' + y + 'l-9 13h18z M' + (x - 15) + ' ' + (y + 13) + 'h30';
+      for (var j = 0; j < 5; j++) d += 'M' + (x - 12 + 6 * j) + ' ' + (y + 13) + 'l-5 6';
+      self.anchors[i].setAttribute('d', d);
+    });
     sk.links.forEach(function (l, i) { segment(l, self.links[i]); });
     sk.joints.forEach(function (j, i) {
       var a = self.pointPx(j, k);
@@ -263,7 +269,9 @@
       col.style.width = w + 'px';
       html('h4', '', col, run.src.title);
       html('div', 'sa-name', col, run.src.name);
-      var arms = vs.map(function (v, i) { return new ArmView(col, run, v, worlds[i], w, armH); });
+      // A spatial arm: three orthographic views, two to a row.
+      var box = html('div', 'sa-views', col), vw = vs.length > 1 ? Math.floor(w / 2) - 4 : w;
+      var arms = vs.map(function (v, i) { return new ArmView(box, run, v, worlds[i], vw, vs.length > 1 ? vw : armH); });
       var plots = run.plots.map(function (p) {
         return new Plot(col, p, run.t, self.span, w, run.src.release, self);
       });
@@ -309,10 +317,13 @@
   function probe(groups) {
     return groups.map(function (g) {
       return g.columns.map(function (c) {
-        var a = c.arms[0], r = a.svg.getBoundingClientRect(), e = a.ee.getBoundingClientRect();
+        var views = c.arms.map(function (a) {
+          var r = a.svg.getBoundingClientRect(), e = a.ee.getBoundingClientRect();
+          return { h: a.view.h, v: a.view.v, ee: [e.left + e.width / 2, e.top + e.height / 2],
+            map: { left: r.left, top: r.top, ratio: r.width / a.w, s: a.map.s, hmin: a.map.hmin, vmax: a.map.vmax, ox: a.map.ox, oy: a.map.oy } };
+        });
         return { run: c.run.src.name, k: c.k, row: c.k * c.run.src.stride, t: c.run.t[c.k], time: g.t,
-          ee: [e.left + e.width / 2, e.top + e.height / 2],
-          map: { left: r.left, top: r.top, ratio: r.width / a.w, s: a.map.s, hmin: a.map.hmin, vmax: a.map.vmax, ox: a.map.ox, oy: a.map.oy } };
+          ee: views[0].ee, map: views[0].map, views: views };
       });
     });
   }

@@ -255,8 +255,13 @@
   // Build the columns for the runs with indices `ids`.
   Group.prototype.show = function (ids) {
     var self = this;
-    this.runs = ids.map(function (i) { return self.allRuns[i]; });
+    this.runs = ids.map(function (i) { return self.allRuns[i]; }).filter(Boolean);
     this.cols.textContent = '';
+    if (!this.runs.length) {
+      this.span = [0, 1]; this.columns = [];
+      html('p', 'sa-note', this.cols, 'No run to show.');
+      return;
+    }
     var lo = Infinity, hi = -Infinity;
     this.runs.forEach(function (r) { lo = Math.min(lo, r.t[0]); hi = Math.max(hi, r.t[r.n - 1]); });
     if (!(hi > lo)) hi = lo + 1;

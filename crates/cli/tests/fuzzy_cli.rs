@@ -487,3 +487,30 @@ fn convert_names_what_the_target_cannot_express() {
         String::from_utf8_lossy(&o.stderr)
     );
 }
+
+/// `fuzzy eval` on a fuzzylite FLL file takes the file's own options (`Centroid 200` is
+/// `midpoint:200`) and gives fuzzylite's recorded outputs; `--format` reads a file whose
+/// extension says nothing.
+#[test]
+fn eval_takes_an_fll_file_with_its_own_options() {
+    let fll = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../fuzzy/tests/data/fuzzylite/mamdani/SimpleDimmer.fll");
+    // Rows of SimpleDimmer.fld: Ambient = 512/1023 and 700/1023, Power printed by fuzzylite.
+    let rows = format!("{}\n{}\n", 512.0 / 1023.0, 700.0 / 1023.0);
+    let want = [0.499268293, 0.325359248];
+    let dir = tempfile::tempdir().unwrap();
+    let plain = dir.path().join("dimmer.txt");
+    std::fs::copy(&fll, &plain).unwrap();
+    for (file, extra) in [(fll.clone(), vec![]), (plain, vec!["--format", "fll"])] {
+        let mut args = vec!["fuzzy", "eval", file.to_str().unwrap()];
+        args.extend(extra);
+        let o = run(&args, &rows);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let out = stdout(&o);
+        let got: Vec<f64> = out.lines().skip(1).map(|l| l.parse().unwrap()).collect();
+        assert_eq!(out.lines().next(), Some("Power"));
+        for (g, w) in got.iter().zip(want) {
+            assert!((g - w).abs() <= 5e-10, "{g} vs fuzzylite {w}");
+        }
+    }
+}

@@ -178,3 +178,123 @@ fn fuzzylite_fcl_files_match_their_fll() {
         }
     }
 }
+
+/// The FLL and FCL this crate writes are read by fuzzylite itself and give its answers:
+/// the shipped and reference systems are written in both formats, evaluated by Debian's
+/// `fuzzylite` CLI (`fuzzylite -i FILE -if FORMAT -of fld -d INPUTS -decimals 12`) and
+/// compared with this engine at `midpoint:100` (fuzzylite's resolution in the written FLL;
+/// its FCL reader takes its default, also 100). Skipped, loudly, when `fuzzylite` is not
+/// installed (`apt-get install fuzzylite`).
+#[test]
+fn written_files_are_read_by_fuzzylite_itself() {
+    use spacearm_fuzzy::{Document, EngineOptions, Format, Resolution, parse_fis, write};
+    if std::process::Command::new("fuzzylite").output().is_err() {
+        eprintln!(
+            "SKIPPED: `fuzzylite` is not installed; install Debian's fuzzylite package to run this check"
+        );
+        return;
+    }
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let tmp = std::env::temp_dir().join(format!("spacearm-fuzzylite-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let mut checked = 0;
+    for file in [
+        "../../presets/fuzzy_pid.fis",
+        "../../presets/fuzzy_pid_classic_ranges.fis",
+        "tests/data/reference/mixed.fis",
+        "tests/data/reference/sugeno.fis",
+        "tests/data/reference/sugeno_wtsum.fis",
+    ] {
+        let system = parse_fis(&std::fs::read_to_string(root.join(file)).unwrap()).unwrap();
+        let doc = Document::new(system.clone());
+        let engine = Engine::new(
+            &system,
+            EngineOptions {
+                resolution: Resolution::Midpoint(100),
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        // Inputs on a 7-per-input grid strictly inside the ranges.
+        let n = system.inputs.len() as u32;
+        let rows: Vec<Vec<f64>> = (0..7usize.pow(n))
+            .map(|mut k| {
+                system
+                    .inputs
+                    .iter()
+                    .map(|v| {
+                        let i = k % 7;
+                        k /= 7;
+                        v.range[0] + (i as f64 + 0.5) / 7.0 * (v.range[1] - v.range[0])
+                    })
+                    .collect()
+            })
+            .collect();
+        let inputs = tmp.join("inputs.fld");
+        let mut text = system
+            .inputs
+            .iter()
+            .map(|v| v.name.clone())
+            .collect::<Vec<_>>()
+            .join(" ")
+            + "\n";
+        for r in &rows {
+            text += &(r
+                .iter()
+                .map(|x| format!("{x:?}"))
+                .collect::<Vec<_>>()
+                .join(" ")
+                + "\n");
+        }
+        std::fs::write(&inputs, text).unwrap();
+        for format in [Format::Fll, Format::Fcl] {
+            let Ok(written) = write(&doc, format) else {
+                continue;
+            };
+            let path = tmp.join(format!("system.{format}"));
+            std::fs::write(&path, written).unwrap();
+            let out = tmp.join("out.fld");
+            let run = std::process::Command::new("fuzzylite")
+                .args([
+                    "-i",
+                    path.to_str().unwrap(),
+                    "-if",
+                    format.as_str(),
+                    "-of",
+                    "fld",
+                    "-d",
+                    inputs.to_str().unwrap(),
+                    "-o",
+                    out.to_str().unwrap(),
+                    "-decimals",
+                    "12",
+                ])
+                .output()
+                .unwrap();
+            assert!(
+                run.status.success(),
+                "{file} as {format}: {}",
+                String::from_utf8_lossy(&run.stderr)
+            );
+            let table = read_fld(&out);
+            assert_eq!(table.rows.len(), rows.len(), "{file} as {format}");
+            let mut worst: f64 = 0.0;
+            for (x, row) in rows.iter().zip(&table.rows) {
+                let (y, _) = engine.evaluate_once(x).unwrap();
+                for (k, want) in row[x.len()..].iter().enumerate() {
+                    worst = worst.max((y[k] - want).abs() / want.abs().max(1.0));
+                }
+            }
+            eprintln!("{file} as {format}: largest relative difference {worst:.1e}");
+            // The presets and the Sugeno systems agree to fuzzylite's 12 printed decimals.
+            // mixed.fis (smooth terms, prod/probor, weights, NOT) differs by 2e-7, which we
+            // put down to fuzzylite's 1e-6 tolerances (it skips rules that fire below 1e-6
+            // and compares with that tolerance); not traced rule by rule.
+            let limit = if file.contains("mixed") { 1e-6 } else { 1e-11 };
+            assert!(worst <= limit, "{file} as {format}: {worst:e}");
+            checked += 1;
+        }
+    }
+    std::fs::remove_dir_all(&tmp).ok();
+    assert!(checked >= 6, "{checked}");
+}

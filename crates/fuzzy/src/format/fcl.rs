@@ -17,7 +17,7 @@ use super::{Document, Format, check_fuzzylite_semantics, check_names, plain_name
 
 const FORMAT: &str = "FCL";
 /// Most tokens read from a file (bounded work and memory whatever its size).
-const MAX_TOKENS: usize = 1 << 24;
+const MAX_TOKENS: usize = 1 << 22;
 
 #[derive(Debug, Clone, Copy)]
 struct Tok<'a> {
@@ -82,7 +82,7 @@ fn tokenize(text: &str) -> Result<Vec<Tok<'_>>, FuzzyError> {
                 text: &text[start..i],
             });
             if out.len() > MAX_TOKENS {
-                return Err(syntax(line, "a file of at most 2^24 words", "more"));
+                return Err(syntax(line, "a file of at most 2^22 words", "more"));
             }
         }
     }

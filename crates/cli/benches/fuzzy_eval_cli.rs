@@ -52,7 +52,7 @@ fn bench(c: &mut Criterion) {
                     String::from_utf8_lossy(&out.stderr)
                 );
                 assert_eq!(out.stdout.iter().filter(|&&b| b == b'\n').count(), ROWS + 1);
-            })
+            });
         });
     }
     group.finish();

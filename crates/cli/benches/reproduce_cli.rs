@@ -34,7 +34,7 @@ fn bench(c: &mut Criterion) {
                     "{}",
                     String::from_utf8_lossy(&run.stderr)
                 );
-            })
+            });
         });
     }
     group.finish();

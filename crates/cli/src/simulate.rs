@@ -82,8 +82,7 @@ pub fn build_case(path: &Path, mut scenario: Scenario) -> anyhow::Result<Case> {
 /// A scenario's fallback name: its file's stem.
 fn file_stem(path: &Path) -> String {
     path.file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "scenario".into())
+        .map_or_else(|| "scenario".into(), |s| s.to_string_lossy().into_owned())
 }
 
 /// A scenario file kept as a TOML table too, so that sweeps and tuning can set keys in it

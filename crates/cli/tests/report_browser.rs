@@ -56,9 +56,8 @@ fn browser_or_skip() -> Option<PathBuf> {
 
 /// Where screenshots are kept: `target/browser-artefacts/`.
 fn artefacts() -> PathBuf {
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| repo().join("target"));
+    let target =
+        std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| repo().join("target"), PathBuf::from);
     let dir = target.join("browser-artefacts");
     std::fs::create_dir_all(&dir).unwrap();
     dir

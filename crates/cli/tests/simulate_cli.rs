@@ -205,6 +205,7 @@ kind = "pid-gravity"
 "#;
 
 #[test]
+#[allow(clippy::too_many_lines)] // a table of bad values and the keys they must name
 fn bad_scenario_values_name_their_key() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("short.csv"), "t,x,y\n0,0.9,0.1\n").unwrap();

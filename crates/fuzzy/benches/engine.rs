@@ -61,7 +61,7 @@ fn bench(c: &mut Criterion) {
                     .evaluate(black_box(x), &mut out, &mut ws)
                     .expect("evaluates");
                 black_box(out)
-            })
+            });
         });
     }
     group.finish();
@@ -96,7 +96,7 @@ fn bench_large(c: &mut Criterion) {
                         .evaluate(black_box(x), &mut out, &mut ws)
                         .expect("evaluates");
                     black_box(out)
-                })
+                });
             });
         }
     }

@@ -46,7 +46,7 @@ fn run(c: &mut Criterion, label: &str, engine: &Engine, xs: &[Vec<f64>]) {
             i += 1;
             let _ = engine.evaluate(black_box(x), &mut out, &mut ws);
             black_box(&out);
-        })
+        });
     });
 }
 

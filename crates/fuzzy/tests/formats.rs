@@ -288,7 +288,7 @@ proptest! {
 fn inexpressible(doc: &Document, format: Format, words: &str) {
     match write(doc, format) {
         Err(e @ FuzzyError::Inexpressible { .. }) => {
-            assert!(e.to_string().contains(words), "{format}: {e}")
+            assert!(e.to_string().contains(words), "{format}: {e}");
         }
         other => panic!("{format}: expected an Inexpressible error with '{words}', got {other:?}"),
     }
@@ -350,6 +350,7 @@ fn parse_error(text: &str, format: Format) -> FuzzyError {
 }
 
 #[test]
+#[allow(clippy::too_many_lines)] // a table of malformed files and their messages
 fn malformed_files_name_the_line_and_what_was_expected() {
     let fll = write(&Document::new(paper()), Format::Fll).unwrap();
     let fcl = write(&Document::new(paper()), Format::Fcl).unwrap();

@@ -186,6 +186,7 @@ fn fuzzylite_fcl_files_match_their_fll() {
 /// its FCL reader takes its default, also 100). Skipped, loudly, when `fuzzylite` is not
 /// installed (`apt-get install fuzzylite`).
 #[test]
+#[allow(clippy::too_many_lines)] // one pass over every shipped system and format
 fn written_files_are_read_by_fuzzylite_itself() {
     use spacearm_fuzzy::{Document, EngineOptions, Format, Resolution, parse_fis, write};
     if std::process::Command::new("fuzzylite").output().is_err() {

@@ -20,7 +20,7 @@ fn forward_dynamics(c: &mut Criterion) {
                 .forward_dynamics(&mut d, black_box(&q), black_box(&qd), black_box(&tau))
                 .unwrap();
             black_box(qdd[0])
-        })
+        });
     });
 
     let free = Model::paper_table4(Mount::FreeFloating);
@@ -36,7 +36,7 @@ fn forward_dynamics(c: &mut Criterion) {
                 .forward_dynamics(&mut d, black_box(&q), black_box(&qd), black_box(&tau))
                 .unwrap();
             black_box(qdd[0])
-        })
+        });
     });
 }
 
@@ -51,7 +51,7 @@ fn rk4_step(c: &mut Criterion) {
             let mut x = x0;
             rk.step(&mut ode, 0.0, &mut x, black_box(0.001)).unwrap();
             black_box(x)
-        })
+        });
     });
 
     let free = Model::paper_table4(Mount::FreeFloating);
@@ -66,7 +66,7 @@ fn rk4_step(c: &mut Criterion) {
             let mut x = x0;
             rk.step(&mut ode, 0.0, &mut x, black_box(0.001)).unwrap();
             black_box(x)
-        })
+        });
     });
 }
 
@@ -111,7 +111,7 @@ fn long_chains(c: &mut Criterion) {
                         .forward_dynamics(&mut d, black_box(&q), black_box(&qd), black_box(&tau))
                         .unwrap();
                     black_box(qdd[0])
-                })
+                });
             });
         }
     }

@@ -44,7 +44,7 @@ pub(crate) fn ldlt_solve<const N: usize>(
         }
         m[j][j] = d;
         inv_d[j] = 1.0 / d;
-        for row in m[j + 1..].iter_mut() {
+        for row in &mut m[j + 1..] {
             let mut s = row[j];
             for k in 0..j {
                 s -= row[k] * w[k];

@@ -79,7 +79,7 @@ fn charts(c: &mut Criterion) {
     let mut group = c.benchmark_group("charts");
     group.sample_size(20);
     group.bench_function("case_charts/free_1001_samples_12_files", |b| {
-        b.iter(|| all_files(black_box(&free)))
+        b.iter(|| all_files(black_box(&free)));
     });
 
     let ground = circle_record(1001, false);
@@ -93,17 +93,17 @@ fn charts(c: &mut Criterion) {
         b.iter(|| {
             let fig = compare_runs("torques", Signal::Tau, black_box(&runs), None).unwrap();
             render(&fig).unwrap().png.len()
-        })
+        });
     });
     // A long run (dt = 1 ms): per-column thinning keeps this close to the 1001-sample cost.
     let long = circle_record(10_001, true);
     group.bench_function("case_charts/free_10001_samples_12_files", |b| {
-        b.iter(|| all_files(black_box(&long)))
+        b.iter(|| all_files(black_box(&long)));
     });
 
     // The stages of the 1001-sample case apart.
     group.bench_function("stages/figures_only", |b| {
-        b.iter(|| case_figures(&INFO, black_box(&free)).unwrap().len())
+        b.iter(|| case_figures(&INFO, black_box(&free)).unwrap().len());
     });
     let figs = case_figures(&INFO, &free).unwrap();
     group.bench_function("stages/svg_text", |b| {
@@ -111,7 +111,7 @@ fn charts(c: &mut Criterion) {
             figs.iter()
                 .map(|(_, f)| svg::render_svg(f).len())
                 .sum::<usize>()
-        })
+        });
     });
     let svgs: Vec<String> = figs.iter().map(|(_, f)| svg::render_svg(f)).collect();
     group.bench_function("stages/rasterise", |b| {
@@ -119,7 +119,7 @@ fn charts(c: &mut Criterion) {
             svgs.iter()
                 .map(|s| raster::rasterise(s).unwrap().width())
                 .sum::<u32>()
-        })
+        });
     });
     let pixmaps: Vec<_> = svgs.iter().map(|s| raster::rasterise(s).unwrap()).collect();
     group.bench_function("stages/png_encode", |b| {
@@ -128,7 +128,7 @@ fn charts(c: &mut Criterion) {
                 .iter()
                 .map(|p| raster::encode_png(p).unwrap().len())
                 .sum::<usize>()
-        })
+        });
     });
     group.finish();
 }

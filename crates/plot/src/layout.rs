@@ -425,11 +425,13 @@ pub fn title_layout(title: &str, tag: &str, width: f64) -> TitleLayout {
         TITLE_SIZES
             .iter()
             .find(|&&s| text_width(title, s) <= avail)
-            .map(|&s| (s, vec![title.to_string()]))
-            .unwrap_or_else(|| {
-                let s = TITLE_SIZES[TITLE_SIZES.len() - 1];
-                (s, wrap_title(title, s, avail))
-            })
+            .map_or_else(
+                || {
+                    let s = TITLE_SIZES[TITLE_SIZES.len() - 1];
+                    (s, wrap_title(title, s, avail))
+                },
+                |&s| (s, vec![title.to_string()]),
+            )
     };
     let widths: Vec<f64> = texts.iter().map(|t| text_width(t, size)).collect();
     let widest = widths.iter().copied().fold(0.0, f64::max);

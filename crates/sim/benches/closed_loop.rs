@@ -21,7 +21,7 @@ fn closed_loop(c: &mut Criterion) {
             .unwrap();
         let case = scenario.build(name, &Resources::default()).unwrap();
         c.bench_function(&format!("closed_loop_10s/{name}"), |b| {
-            b.iter(|| black_box(case.run().unwrap().final_state[0]))
+            b.iter(|| black_box(case.run().unwrap().final_state[0]));
         });
     }
     // Building a case includes the IK of all 1001 references and the fuzzy engine compilation.
@@ -30,7 +30,7 @@ fn closed_loop(c: &mut Criterion) {
         .find(|s| s.name.as_deref() == Some("fig13-fuzzy-space"))
         .unwrap();
     c.bench_function("build_case/fig13-fuzzy-space", |b| {
-        b.iter(|| black_box(scenario.build("fig13", &Resources::default()).unwrap().x0[0]))
+        b.iter(|| black_box(scenario.build("fig13", &Resources::default()).unwrap().x0[0]));
     });
 }
 
@@ -42,7 +42,7 @@ fn study_evaluation(c: &mut Criterion) {
     for contender in [Contender::Pid, Contender::Adrc, Contender::TunedFuzzy] {
         let tuned = presets.get(contender).unwrap();
         c.bench_function(&format!("study_evaluation/{}", contender.name()), |b| {
-            b.iter(|| black_box(cost(contender, &tuned.controller, &presets.budget)))
+            b.iter(|| black_box(cost(contender, &tuned.controller, &presets.budget)));
         });
     }
 }

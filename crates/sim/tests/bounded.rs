@@ -122,9 +122,8 @@ fn dormand_prince_stops_at_its_step_budget_per_run() {
     // Accepted and rejected steps both count; the paper's run needs at least one per period.
     assert!(full.plant_steps >= 1000, "{}", full.plant_steps);
     let budget = full.plant_steps / 2;
-    let c = match &case.controller {
-        spacearm_sim::scenario::AnyController::Pid(c) => c,
-        _ => unreachable!(),
+    let spacearm_sim::scenario::AnyController::Pid(c) = &case.controller else {
+        unreachable!()
     };
     let err = simulate_with(
         &case.plant,

@@ -73,7 +73,7 @@ fn aba(c: &mut Criterion) {
                     .aba(&mut d, black_box(&q), black_box(&v), black_box(&tau))
                     .unwrap();
                 black_box(a[0])
-            })
+            });
         });
     }
     let mut group = c.benchmark_group("aba/chain");
@@ -87,7 +87,7 @@ fn aba(c: &mut Criterion) {
                     .aba(&mut d, black_box(&q), black_box(&v), black_box(&tau))
                     .unwrap();
                 black_box(a[0])
-            })
+            });
         });
     }
     group.finish();
@@ -98,10 +98,10 @@ fn others(c: &mut Criterion) {
     let mut d = model.data();
     let (q, v, tau) = state(&model);
     c.bench_function("rnea/free_7joint", |b| {
-        b.iter(|| black_box(model.rnea(&mut d, black_box(&q), &v, &v).unwrap()[0]))
+        b.iter(|| black_box(model.rnea(&mut d, black_box(&q), &v, &v).unwrap()[0]));
     });
     c.bench_function("crba/free_7joint", |b| {
-        b.iter(|| black_box(model.crba(&mut d, black_box(&q)).unwrap()[(0, 0)]))
+        b.iter(|| black_box(model.crba(&mut d, black_box(&q)).unwrap()[(0, 0)]));
     });
     let mut ode = TreeOde::new(&model);
     ode.set_torque(&tau).unwrap();
@@ -113,7 +113,7 @@ fn others(c: &mut Criterion) {
             x.copy_from_slice(&x0);
             rk.step(&mut ode, 0.0, &mut x, black_box(1e-3)).unwrap();
             black_box(x[0])
-        })
+        });
     });
 }
 

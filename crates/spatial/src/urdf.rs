@@ -179,7 +179,7 @@ impl<'a, 'i> Reader<'a, 'i> {
         };
         let mut out = [0.0; N];
         let mut parts = text.split_whitespace();
-        for slot in out.iter_mut() {
+        for slot in &mut out {
             *slot = parts
                 .next()
                 .ok_or_else(bad)?

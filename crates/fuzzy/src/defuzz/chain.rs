@@ -217,7 +217,7 @@ mod tests {
                     // O(h²) at every kink of the clipped union (up to ~20 of them on 8 terms),
                     // about 1e-8 here; a wrong closed form is off by orders more.
                     let tol = 1e-7 + 1e-9 / area;
-                    prop_assert!((e - b).abs() < tol, "{e} vs {b} (area {area})")
+                    prop_assert!((e - b).abs() < tol, "{e} vs {b} (area {area})");
                 }
                 (None, None) => {}
                 other => prop_assert!(false, "{other:?}"),

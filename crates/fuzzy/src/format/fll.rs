@@ -226,7 +226,7 @@ fn variable_key(
         }
         ("defuzzifier", false) => var.defuzzifier = Some((line, value.to_string())),
         ("aggregation" | "accumulation", false) => {
-            var.aggregation = Some((line, value.to_string()))
+            var.aggregation = Some((line, value.to_string()));
         }
         _ => {
             let expected = if is_input {

@@ -263,7 +263,7 @@ impl Knob {
             Knob::Kd(j) => set_joint(&mut c.kd, j, v, params::KD0),
             Knob::AdaptationGain => c.adaptive.get_or_insert_with(AdaptiveSpec::default).gain = v,
             Knob::AdaptationLambda => {
-                c.adaptive.get_or_insert_with(AdaptiveSpec::default).lambda = v
+                c.adaptive.get_or_insert_with(AdaptiveSpec::default).lambda = v;
             }
             Knob::ControllerBandwidth(j) => set_joint(
                 &mut c

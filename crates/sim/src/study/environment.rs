@@ -102,7 +102,7 @@ impl Variant {
                     q_noise: ANGLE_NOISE,
                     qd_noise: std::f64::consts::SQRT_2 * ANGLE_NOISE / s.simulation.dt,
                     seed: 1,
-                })
+                });
             }
             Variant::SlowControl => {
                 s.simulation.substeps *= 2;

@@ -36,9 +36,15 @@ pub struct DynamicsArgs {
     /// Joint torques, one per joint, N·m (default zero).
     #[arg(long, num_args = 1.., value_parser = finite_f64, allow_negative_numbers = true)]
     tau: Option<Vec<f64>>,
-    /// Model file (TOML: optional [base], one [[links]] table per link); Table 4 when absent.
+    /// Model file: a planar arm (TOML: optional [base], one [[links]] table per link), or a
+    /// URDF tree (`.urdf`: z up, gravity along −z; a free base's q is x y z qx qy qz qw then
+    /// the joints, its velocity v ω in the base frame then the joint rates). Table 4 when absent.
     #[arg(long)]
     model: Option<PathBuf>,
+    /// The URDF link whose placement and Jacobian are printed (default: the last link of the
+    /// longest chain). URDF models only.
+    #[arg(long)]
+    frame: Option<String>,
 }
 
 fn rows(m: &DMatrix<f64>) -> Value {
@@ -219,6 +225,24 @@ fn quantities(
 }
 
 pub fn run(args: DynamicsArgs) -> anyhow::Result<()> {
+    if let Some(path) = args
+        .model
+        .as_deref()
+        .filter(|p| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("urdf")))
+    {
+        return crate::dynamics_urdf::run(crate::dynamics_urdf::UrdfRequest {
+            path,
+            free: args.base == BaseKind::Free,
+            g: args.g,
+            frame: args.frame.as_deref(),
+            q: &args.q,
+            qd: &args.qd,
+            tau: args.tau.as_deref(),
+        });
+    }
+    if args.frame.is_some() {
+        bail!("--frame: applies to a URDF model (--model FILE.urdf) only");
+    }
     let mount = mount(&args)?;
     let model = match &args.model {
         None => Model::paper_table4(mount),

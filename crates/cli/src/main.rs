@@ -4,6 +4,7 @@
 
 mod charts;
 mod dynamics;
+mod dynamics_urdf;
 mod fuzzy_cmd;
 mod load;
 mod out_dir;

@@ -70,7 +70,7 @@ pub fn case_summary(case: &Case, metrics: &Metrics, csv: &str) -> Value {
     json!({
         "name": case.name,
         "description": r.description,
-        "base": if case.plant.mount().is_free() { "free" } else { "fixed" },
+        "base": if case.plant.is_free() { "free" } else { "fixed" },
         "g": case.plant.gravity(),
         "controller": c.kind.name(),
         "gravity_model_g": c.gravity_model_g,

@@ -70,9 +70,20 @@ pub fn build_case(path: &Path, mut scenario: Scenario) -> anyhow::Result<Case> {
             reason: format!("{e:#}"),
         })?);
         let abs = std::path::absolute(&csv_path).unwrap_or(csv_path);
-        scenario.trajectory = TrajectorySpec::Csv {
-            file: abs.display().to_string(),
-        };
+        if let TrajectorySpec::Csv { file, .. } = &mut scenario.trajectory {
+            *file = abs.display().to_string();
+        }
+    }
+    if let Some(urdf) = scenario.urdf_file().map(str::to_string) {
+        let urdf_path = dir.join(&urdf);
+        let text = read_text(&urdf_path).map_err(|e| SimError::Invalid {
+            key: "plant.model".into(),
+            reason: format!("{e:#}"),
+        })?;
+        // URDF errors name the file as the scenario gave it, relative to the scenario.
+        res.urdf = Some((text, urdf_path.display().to_string()));
+        let abs = std::path::absolute(&urdf_path).unwrap_or(urdf_path);
+        scenario.plant.model = Some(abs.display().to_string());
     }
     scenario
         .build(&file_stem(path), &res)

@@ -5,10 +5,11 @@
 //! torque beyond its bound ([`MAX_RATE`], `torque_bound`) stops it as [`SimError::Diverged`].
 
 use spacearm_model::integrate::{DormandPrince, DormandPrinceOptions, IntegrateError, Rk4};
-use spacearm_model::{ArmOde, Model, ModelError};
+use spacearm_model::{Model, ModelError};
 
 use crate::controller::{Command, Controller, Measurement};
 use crate::error::{Input, SimError};
+use crate::plant::Plant;
 use crate::record::Record;
 use crate::reference::JointReference;
 
@@ -138,32 +139,22 @@ fn diverged(t: f64, e: impl std::fmt::Display) -> SimError {
     }
 }
 
-/// Name and unit of generalized velocity `i` when the first `nb` coordinates are the base's.
-fn velocity_name(nb: usize, i: usize) -> (String, &'static str) {
-    match (nb, i) {
-        (3, 0) => ("the base's velocity along x".into(), "m/s"),
-        (3, 1) => ("the base's velocity along y".into(), "m/s"),
-        (3, 2) => ("the base's rotation rate".into(), "rad/s"),
-        _ => (format!("joint {}'s rate", i + 1 - nb), "rad/s"),
-    }
-}
-
 /// The state after a period: non-finite, or a velocity beyond [`MAX_RATE`], is a divergence.
 #[inline]
-fn check_state(t: f64, x: &[f64], nq: usize, nb: usize) -> Result<(), SimError> {
+fn check_state<P: Plant>(t: f64, x: &[f64], nq: usize, plant: &P) -> Result<(), SimError> {
     let (q, v) = x.split_at(nq);
     // One pass each, no early exit: a NaN velocity fails `<=` too.
     if q.iter().all(|q| q.is_finite()) && v.iter().all(|v| v.abs() <= MAX_RATE) {
         Ok(())
     } else {
-        Err(runaway(t, x, nq, nb))
+        Err(runaway(t, x, nq, plant))
     }
 }
 
 /// What [`check_state`] refused: the first non-finite value, else the first runaway velocity.
 #[cold]
 #[inline(never)]
-fn runaway(t: f64, x: &[f64], nq: usize, nb: usize) -> SimError {
+fn runaway<P: Plant>(t: f64, x: &[f64], nq: usize, plant: &P) -> SimError {
     if let Some(bad) = x.iter().find(|v| !v.is_finite()) {
         return diverged(t, format!("state became {bad:?}"));
     }
@@ -171,7 +162,7 @@ fn runaway(t: f64, x: &[f64], nq: usize, nb: usize) -> SimError {
         .iter()
         .position(|v| v.abs() > MAX_RATE)
         .expect("a velocity beyond the bound");
-    let (name, unit) = velocity_name(nb, i);
+    let (name, unit) = plant.velocity_name(i);
     let v = x[nq + i];
     diverged(
         t,
@@ -182,16 +173,16 @@ fn runaway(t: f64, x: &[f64], nq: usize, nb: usize) -> SimError {
 /// Dormand–Prince used up its steps: a runaway state if the state shows one, else the work limit.
 #[cold]
 #[inline(never)]
-fn dp_gave_up(
+fn dp_gave_up<P: Plant>(
     stop: (f64, f64),
     x: &[f64],
-    (nq, nb): (usize, usize),
+    (nq, plant): (usize, &P),
     (steps, rejected): (usize, usize),
     run_total: u64,
     limit: WorkLimit,
 ) -> SimError {
     let (t, t1) = stop;
-    if let Err(e @ SimError::Diverged { .. }) = check_state(t, x, nq, nb) {
+    if let Err(e @ SimError::Diverged { .. }) = check_state(t, x, nq, plant) {
         return e;
     }
     let reason = if steps < limit.steps_per_period {
@@ -216,46 +207,42 @@ fn dp_gave_up(
 /// released into orbit on `orbit` (the same arm on a free-floating base). The base starts at rest
 /// with its attitude 0 and its centroid placed so that joint 1 stays where it was; the joints
 /// keep their angles and rates, the controller keeps its state.
-#[derive(Debug, Clone, Copy)]
-pub struct Release<'a> {
+#[derive(Debug)]
+pub struct Release<'a, P = Model> {
     pub at_step: usize,
-    pub orbit: &'a Model,
+    pub orbit: &'a P,
 }
 
+impl<P> Clone for Release<'_, P> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<P> Copy for Release<'_, P> {}
+
 /// Largest |τ| a plant accepts from the controller, N·m, for a control period `dt`: enough to
-/// take the largest inertia any joint can feel, J = Σ (I + m R²) over the moving bodies with R
-/// the distance from joint 1 (or the base centroid) to the tip, to [`MAX_RATE`] within one
-/// period, to balance the Coriolis and centrifugal torques at that rate (at most 2 J ω²) and to
-/// hold the whole arm up against gravity (m g R). Anything beyond accelerates the arm past
-/// [`MAX_RATE`] within the next period whatever else acts on it: a divergence, caught at the
-/// sample that asks for it (the last sample's torque is recorded but never applied).
-fn torque_bound(model: &Model, dt: f64) -> f64 {
-    let arm = model.arm();
-    let mut reach = model.reach();
-    let mut inertia = 0.0;
-    if let (true, Some(base)) = (model.mount().is_free(), arm.base) {
-        reach += base.b;
-        inertia += base.inertia + base.mass * reach * reach;
-    }
-    for l in &arm.links {
-        inertia += l.inertia + l.mass * reach * reach;
-    }
-    inertia * (MAX_RATE / dt + 2.0 * MAX_RATE * MAX_RATE)
-        + model.total_mass() * model.gravity() * reach
+/// take the largest inertia any joint can feel to [`MAX_RATE`] within one period, to balance the
+/// Coriolis and centrifugal torques at that rate and to hold the whole arm up against gravity
+/// (see [`Plant::torque_bound`]). Anything beyond accelerates the arm past [`MAX_RATE`] within
+/// the next period whatever else acts on it: a divergence, caught at the sample that asks for
+/// it (the last sample's torque is recorded but never applied).
+fn torque_bound<P: Plant>(plant: &P, dt: f64) -> f64 {
+    plant.torque_bound(dt, MAX_RATE)
 }
 
 /// The plant being integrated, with its scratch and stepper.
-struct Stage<'m> {
-    model: &'m Model,
-    ode: ArmOde<'m>,
-    data: spacearm_model::Data,
+struct Stage<'m, P: Plant + 'm> {
+    model: &'m P,
+    ode: P::Ode<'m>,
+    data: P::Scratch,
     stepper: Stepper,
     /// See [`torque_bound`].
     torque_bound: f64,
 }
 
-impl<'m> Stage<'m> {
-    fn new(model: &'m Model, x: &[f64], integrator: Integrator, dt: f64) -> Self {
+impl<'m, P: Plant> Stage<'m, P> {
+    fn new(model: &'m P, x: &[f64], integrator: Integrator, dt: f64) -> Self {
         let x = x.to_vec();
         let stepper = match integrator {
             Integrator::Rk4 { substeps } => Stepper::Rk4(Rk4::new(&x), substeps.max(1)),
@@ -271,8 +258,8 @@ impl<'m> Stage<'m> {
         };
         Stage {
             model,
-            ode: ArmOde::new(model),
-            data: model.data(),
+            ode: model.ode(),
+            data: model.scratch(),
             stepper,
             torque_bound: torque_bound(model, dt),
         }
@@ -316,8 +303,8 @@ impl<'m> Stage<'m> {
         steps: &mut u64,
         limit: WorkLimit,
     ) -> Result<(), SimError> {
-        self.ode.set_torque(tau)?;
-        let (nq, nb) = (self.model.nq(), self.model.base_dofs());
+        P::hold(&mut self.ode, tau)?;
+        let nq = self.model.nq();
         match &mut self.stepper {
             Stepper::Rk4(rk, sub) => {
                 rk.integrate(&mut self.ode, t, x, t1, *sub)
@@ -338,21 +325,21 @@ impl<'m> Stage<'m> {
                     }) => {
                         *steps += taken as u64;
                         let taken = (taken, rejected);
-                        return Err(dp_gave_up((stop, t1), x, (nq, nb), taken, *steps, limit));
+                        let plant = (nq, self.model);
+                        return Err(dp_gave_up((stop, t1), x, plant, taken, *steps, limit));
                     }
                     Err(e) => return Err(blew_up(t, t1, tau, &e)),
                 }
             }
         }
-        check_state(t1, x, nq, nb)
+        check_state(t1, x, nq, self.model)
     }
 }
 
 /// What a run may add to the plant and controller.
-#[derive(Clone, Copy, Default)]
-pub struct RunOptions<'a> {
+pub struct RunOptions<'a, P = Model> {
     /// Release a ground-mounted arm into orbit part-way (see [`Release`]).
-    pub release: Option<Release<'a>>,
+    pub release: Option<Release<'a, P>>,
     /// Largest |τ| each actuator delivers, N·m: commands beyond it are clipped, and the record
     /// holds the torque applied. The controller is not told (no anti-windup).
     pub torque_limit: Option<&'a [f64]>,
@@ -376,7 +363,27 @@ pub struct SensorNoise {
     pub seed: u64,
 }
 
-impl std::fmt::Debug for RunOptions<'_> {
+impl<P> Clone for RunOptions<'_, P> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<P> Copy for RunOptions<'_, P> {}
+
+impl<P> Default for RunOptions<'_, P> {
+    fn default() -> Self {
+        RunOptions {
+            release: None,
+            torque_limit: None,
+            work_limit: WorkLimit::default(),
+            progress: None,
+            noise: None,
+        }
+    }
+}
+
+impl<P: std::fmt::Debug> std::fmt::Debug for RunOptions<'_, P> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("RunOptions")
             .field("release", &self.release)
@@ -390,8 +397,8 @@ impl std::fmt::Debug for RunOptions<'_> {
 
 /// Run the loop over every instant of `reference`, starting from `x0 = [q; q̇]` (all generalized
 /// coordinates). Samples t_0..t_N are recorded; the torque computed at t_k acts on [t_k, t_k+1).
-pub fn simulate<C: Controller>(
-    plant: &Model,
+pub fn simulate<P: Plant, C: Controller>(
+    plant: &P,
     reference: &JointReference,
     controller: &C,
     x0: &[f64],
@@ -409,18 +416,18 @@ pub fn simulate<C: Controller>(
 
 /// What [`simulate_with`] checks before any work: the state's shape and speed, the release, the
 /// reference's speed and the RK4 work.
-fn check_inputs(
-    plant: &Model,
-    options: &RunOptions,
+fn check_inputs<P: Plant>(
+    plant: &P,
+    options: &RunOptions<P>,
     reference: &JointReference,
     x0: &[f64],
     integrator: Integrator,
 ) -> Result<(), SimError> {
     let bad = |input: Input, reason: String| Err(SimError::Input { input, reason });
-    if x0.len() != 2 * plant.nq() {
+    if x0.len() != plant.nq() + plant.nv() {
         return Err(SimError::Model(ModelError::Dimension {
             what: "initial state [q; qd]",
-            expected: 2 * plant.nq(),
+            expected: plant.nq() + plant.nv(),
             got: x0.len(),
         }));
     }
@@ -438,9 +445,7 @@ fn check_inputs(
         );
     }
     if let Some(r) = options.release
-        && (plant.mount().is_free()
-            || !r.orbit.mount().is_free()
-            || r.orbit.n_joints() != plant.n_joints())
+        && (plant.is_free() || !r.orbit.is_free() || r.orbit.n_joints() != plant.n_joints())
     {
         return bad(
             Input::Release,
@@ -473,9 +478,9 @@ fn check_inputs(
 
 /// [`simulate`] with a release into orbit, actuator limits, a work limit or a progress report.
 /// With a release, the base pose is recorded throughout (the bolted base before it).
-pub fn simulate_with<C: Controller>(
-    plant: &Model,
-    options: RunOptions,
+pub fn simulate_with<P: Plant, C: Controller>(
+    plant: &P,
+    options: RunOptions<P>,
     reference: &JointReference,
     controller: &C,
     x0: &[f64],
@@ -499,8 +504,12 @@ pub fn simulate_with<C: Controller>(
     let periods = samples.saturating_sub(1);
     let stride = periods.div_ceil(100).max(1);
     let signals = controller.signals();
-    let free = plant.mount().is_free() || release.is_some();
+    let free = plant.is_free() || release.is_some();
     let mut rec = Record::with_capacity(n, samples, free, signals);
+    let spatial = plant.spatial();
+    if spatial {
+        rec.make_spatial(free);
+    }
     let mut x = x0.to_vec();
     let mut stage = Stage::new(plant, &x, integrator, dt);
     let mut state = controller.new_state();
@@ -517,22 +526,17 @@ pub fn simulate_with<C: Controller>(
         let t = reference.t[k];
         if let Some(r) = release.filter(|r| r.at_step == k) {
             // Bolted until now: the base is at rest where the ground held it.
-            let b0 = r.orbit.base_to_joint1();
             let (q, qd) = x.split_at(n);
-            let mut released = vec![0.0, -b0, 0.0];
-            released.extend_from_slice(q);
-            released.extend([0.0; 3]);
-            released.extend_from_slice(qd);
-            x = released;
+            x = r.orbit.released_state(q, qd);
             stage = Stage::new(r.orbit, &x, integrator, dt);
         }
         let nq = stage.model.nq();
-        let nb = stage.model.base_dofs();
+        let (jq, jv) = stage.model.joint_offsets();
         {
             let (q, qd) = x.split_at(nq);
             let (q_seen, qd_seen) = match sensor.as_mut() {
-                Some(s) => s.measure(&q[nb..], &qd[nb..]),
-                None => (&q[nb..], &qd[nb..]),
+                Some(s) => s.measure(&q[jq..], &qd[jv..]),
+                None => (&q[jq..], &qd[jv..]),
             };
             let m = Measurement {
                 t,
@@ -555,13 +559,13 @@ pub fn simulate_with<C: Controller>(
                 .model
                 .end_effector(&mut stage.data, q)
                 .map_err(|e| diverged(t, e))?;
-            let base = match release {
-                _ if nb == 3 => Some([q[0], q[1], q[2]]),
-                Some(r) => Some([0.0, -r.orbit.base_to_joint1(), 0.0]),
-                None => None,
-            };
             let ends = (reference.x_world[k], ee);
-            push_sample(&mut rec, (&m, &q[nb..]), &cmd, ends, base);
+            push_sample(&mut rec, (&m, &q[jq..]), &cmd, ends, spatial);
+            if stage.model.is_free() {
+                stage.model.record_base(Some(q), &mut rec);
+            } else if let Some(r) = release {
+                r.orbit.record_base(None, &mut rec);
+            }
         }
         if k + 1 == samples {
             break;
@@ -599,15 +603,15 @@ impl Sensor {
 }
 
 /// Record one sample: the references, the true joint angles `q` (the controller may have seen
-/// them with noise), the command applied, the desired and actual
-/// end effector, the base pose when there is one to record.
+/// them with noise), the command applied, the desired and actual end effector (z only for a
+/// spatial record).
 #[inline(always)]
 fn push_sample(
     rec: &mut Record,
     (m, q): (&Measurement, &[f64]),
     cmd: &Command,
-    (xd, ee): (nalgebra::Vector2<f64>, nalgebra::Vector2<f64>),
-    base: Option<[f64; 3]>,
+    (xd, ee): (nalgebra::Vector3<f64>, [f64; 3]),
+    spatial: bool,
 ) {
     rec.t.push(m.t);
     for (j, (&q, &q_des)) in q.iter().zip(m.q_des).enumerate() {
@@ -627,12 +631,11 @@ fn push_sample(
     }
     rec.x_des.push(xd.x);
     rec.y_des.push(xd.y);
-    rec.x.push(ee.x);
-    rec.y.push(ee.y);
-    if let Some([x, y, angle]) = base {
-        rec.base_x.push(x);
-        rec.base_y.push(y);
-        rec.base_angle.push(angle);
+    rec.x.push(ee[0]);
+    rec.y.push(ee[1]);
+    if spatial {
+        rec.z_des.push(xd.z);
+        rec.z.push(ee[2]);
     }
 }
 

@@ -104,34 +104,94 @@ impl ErrorRate {
 /// compensating a gravity that is not there.
 #[derive(Debug, Clone)]
 pub struct GravityModel {
-    ground: Model,
+    ground: Ground,
     pub g: f64,
+}
+
+/// The ground model: the planar arm with g, or a spatial tree on a fixed base with g = 1 (its
+/// gravity vector from RNEA, scaled by g: gravity torques are linear in g).
+#[derive(Debug, Clone)]
+enum Ground {
+    Planar(Model),
+    Spatial(Box<spacearm_spatial::Model>),
+}
+
+/// Scratch of a [`GravityModel`], made once per run.
+#[derive(Debug, Clone)]
+pub enum GravityScratch {
+    Planar(Data),
+    Spatial(Box<spacearm_spatial::Data>),
 }
 
 impl GravityModel {
     pub fn new(plant: &Model, g: f64) -> Result<Self, SimError> {
         let ground = plant.remount(Mount::Fixed { g })?;
-        Ok(GravityModel { ground, g })
+        Ok(GravityModel {
+            ground: Ground::Planar(ground),
+            g,
+        })
     }
 
-    pub fn scratch(&self) -> Data {
-        self.ground.data()
+    /// The ground model of a spatial tree: the same tree bolted to the world at its root link.
+    pub fn spatial(plant: &crate::plant::TreePlant, g: f64) -> Result<Self, SimError> {
+        let ground = plant.rebased(spacearm_spatial::Base::Fixed { g: 1.0 })?;
+        Ok(GravityModel {
+            ground: Ground::Spatial(Box::new(ground.model)),
+            g,
+        })
+    }
+
+    pub fn scratch(&self) -> GravityScratch {
+        match &self.ground {
+            Ground::Planar(m) => GravityScratch::Planar(m.data()),
+            Ground::Spatial(m) => GravityScratch::Spatial(Box::new(m.data())),
+        }
+    }
+
+    /// G(q; g) into `buf`.
+    #[inline]
+    fn gravity_into(
+        &self,
+        d: &mut GravityScratch,
+        q: &[f64],
+        g: f64,
+        buf: &mut [f64],
+    ) -> Result<(), SimError> {
+        match (&self.ground, d) {
+            (Ground::Planar(m), GravityScratch::Planar(d)) => Ok(m.gravity_into(d, q, g, buf)?),
+            (Ground::Spatial(m), GravityScratch::Spatial(d)) => {
+                let unit = m.gravity_vector(d, q)?;
+                for (b, u) in buf.iter_mut().zip(unit.iter()) {
+                    *b = g * u;
+                }
+                Ok(())
+            }
+            _ => Err(SimError::Invalid {
+                key: "controller.gravity_model_g".into(),
+                reason: "scratch of another gravity model (use GravityModel::scratch)".into(),
+            }),
+        }
     }
 
     /// G(q; 1) into `buf`: gravity torques are linear in g, so this is their regressor.
-    pub fn unit_into(&self, d: &mut Data, q: &[f64], buf: &mut [f64]) -> Result<(), SimError> {
-        Ok(self.ground.gravity_into(d, q, 1.0, buf)?)
+    pub fn unit_into(
+        &self,
+        d: &mut GravityScratch,
+        q: &[f64],
+        buf: &mut [f64],
+    ) -> Result<(), SimError> {
+        self.gravity_into(d, q, 1.0, buf)
     }
 
     /// Add G(q; g) to `tau`.
     pub fn add_to(
         &self,
-        d: &mut Data,
+        d: &mut GravityScratch,
         q: &[f64],
         buf: &mut [f64],
         tau: &mut [f64],
     ) -> Result<(), SimError> {
-        self.ground.gravity_into(d, q, self.g, buf)?;
+        self.gravity_into(d, q, self.g, buf)?;
         for (t, g) in tau.iter_mut().zip(buf.iter()) {
             *t += g;
         }
@@ -145,7 +205,7 @@ pub struct PidState {
     pub integral: Vec<f64>,
     pub previous_error: Vec<f64>,
     pub started: bool,
-    pub(crate) gravity_scratch: Option<(Data, Vec<f64>)>,
+    pub(crate) gravity_scratch: Option<(GravityScratch, Vec<f64>)>,
 }
 
 impl PidState {
@@ -249,7 +309,7 @@ pub struct AdaptiveGravityPid {
 pub struct AdaptiveGravityState {
     pub pid: PidState,
     pub g_hat: f64,
-    scratch: (Data, Vec<f64>),
+    scratch: (GravityScratch, Vec<f64>),
 }
 
 impl Controller for AdaptiveGravityPid {

@@ -15,6 +15,10 @@ pub enum SimError {
     /// The model rejected a computation (e.g. an unreachable IK target).
     #[error(transparent)]
     Model(#[from] spacearm_model::ModelError),
+    /// The spatial engine rejected a model or a computation (a URDF error names its file,
+    /// line and element).
+    #[error(transparent)]
+    Spatial(#[from] spacearm_spatial::SpatialError),
     /// The fuzzy engine failed (e.g. an input out of range under the `error` policy).
     #[error("fuzzy engine: {0}")]
     Fuzzy(String),

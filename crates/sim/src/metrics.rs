@@ -68,6 +68,25 @@ fn range(v: &[f64]) -> [f64; 2] {
         })
 }
 
+/// Distance between the base positions at samples `a` and `b` of a spatial record.
+fn spatial_distance(rec: &Record, a: usize, b: usize) -> f64 {
+    let d = |v: &[f64]| v[b] - v[a];
+    d(&rec.base_x).hypot(d(&rec.base_y)).hypot(d(&rec.base_z))
+}
+
+/// Angle of the rotation from attitude `a` to attitude `b` (unit quaternions, scalar last), rad:
+/// 2 atan2(|vector part|, scalar part) of a⁻¹ ⊗ b, in [0, π].
+fn rotation_angle(a: [f64; 4], b: [f64; 4]) -> f64 {
+    let dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+    let [ax, ay, az, aw] = a;
+    let [bx, by, bz, bw] = b;
+    // Vector part of conj(a) ⊗ b.
+    let x = aw * bx - ax * bw - (ay * bz - az * by);
+    let y = aw * by - ay * bw - (az * bx - ax * bz);
+    let z = aw * bz - az * bw - (ax * by - ay * bx);
+    2.0 * (x * x + y * y + z * z).sqrt().atan2(dot.abs())
+}
+
 impl Metrics {
     pub fn of(rec: &Record) -> Metrics {
         // The gains a PID-like controller published (none for others).
@@ -91,10 +110,24 @@ impl Metrics {
                 w.iter().map(|x| x.abs()).sum::<f64>() / w.len() as f64
             }
         };
-        let task: Vec<f64> = (0..n)
-            .map(|k| (rec.x_des[k] - rec.x[k]).hypot(rec.y_des[k] - rec.y[k]))
-            .collect();
-        let (base_displacement, base_rotation) = if rec.free_base() && n > 0 {
+        let task: Vec<f64> = if rec.spatial() {
+            (0..n)
+                .map(|k| {
+                    let (dx, dy) = (rec.x_des[k] - rec.x[k], rec.y_des[k] - rec.y[k]);
+                    (dx.hypot(dy)).hypot(rec.z_des[k] - rec.z[k])
+                })
+                .collect()
+        } else {
+            (0..n)
+                .map(|k| (rec.x_des[k] - rec.x[k]).hypot(rec.y_des[k] - rec.y[k]))
+                .collect()
+        };
+        let (base_displacement, base_rotation) = if rec.free_base() && rec.spatial() && n > 0 {
+            (
+                Some(spatial_distance(rec, 0, n - 1)),
+                Some(rotation_angle(rec.base_quat[0], rec.base_quat[n - 1])),
+            )
+        } else if rec.free_base() && n > 0 {
             (
                 Some((rec.base_x[n - 1] - rec.base_x[0]).hypot(rec.base_y[n - 1] - rec.base_y[0])),
                 Some(rec.base_angle[n - 1] - rec.base_angle[0]),

@@ -23,10 +23,18 @@ pub struct Record {
     /// Actual end-effector position, world frame, m.
     pub x: Vec<f64>,
     pub y: Vec<f64>,
-    /// Base centroid and attitude (free-floating base only; empty on a fixed base).
+    /// A spatial tree's third coordinate of the desired and actual end effector, m (empty for
+    /// the planar arm).
+    pub z_des: Vec<f64>,
+    pub z: Vec<f64>,
+    /// Base centroid and attitude (free-floating base only; empty on a fixed base). A spatial
+    /// tree records the root link's origin `base_x base_y base_z` and its attitude as a unit
+    /// quaternion `[qx qy qz qw]` in `base_quat` (`base_angle` stays empty).
     pub base_x: Vec<f64>,
     pub base_y: Vec<f64>,
     pub base_angle: Vec<f64>,
+    pub base_z: Vec<f64>,
+    pub base_quat: Vec<[f64; 4]>,
     /// Samples at which some actuator's command exceeded its torque limit and was clipped.
     pub torque_limited_samples: usize,
     /// What the controller published once per sample, e.g. an adaptive controller's gravity
@@ -95,9 +103,13 @@ impl Record {
             y_des: Vec::with_capacity(samples),
             x: Vec::with_capacity(samples),
             y: Vec::with_capacity(samples),
+            z_des: Vec::new(),
+            z: Vec::new(),
             base_x: base(),
             base_y: base(),
             base_angle: base(),
+            base_z: Vec::new(),
+            base_quat: Vec::new(),
             torque_limited_samples: 0,
             signals: signals
                 .scalar
@@ -127,6 +139,24 @@ impl Record {
 
     pub fn free_base(&self) -> bool {
         !self.base_x.is_empty()
+    }
+
+    /// Prepare a record of a spatial tree: room for z and, on a free base, the base's z and
+    /// quaternion; the planar base angle is not recorded.
+    pub fn make_spatial(&mut self, free_base: bool) {
+        let samples = self.t.capacity();
+        self.z_des = Vec::with_capacity(samples);
+        self.z = Vec::with_capacity(samples);
+        if free_base {
+            self.base_z = Vec::with_capacity(samples);
+            self.base_quat = Vec::with_capacity(samples);
+            self.base_angle = Vec::new();
+        }
+    }
+
+    /// A run of a spatial tree (end effector in 3D).
+    pub fn spatial(&self) -> bool {
+        !self.z.is_empty()
     }
 
     /// The per-joint signal the controller published under `name` (`[joint][sample]`).
@@ -175,7 +205,9 @@ impl Record {
 
     /// CSV column names, in order: `t`; per joint j `q{j}_des q{j} e{j} tau{j}` and the
     /// controller's per-joint signals (`kp{j} ki{j} kd{j}` for the PIDs); `x_des y_des x y`; on
-    /// a free base `base_x base_y base_angle`; the controller's other signals (`g_hat`).
+    /// a free base `base_x base_y base_angle`; the controller's other signals (`g_hat`). A
+    /// spatial tree writes `x_des y_des z_des x y z` and, on a free base,
+    /// `base_x base_y base_z base_qx base_qy base_qz base_qw` instead.
     pub fn columns(&self) -> Vec<String> {
         let mut c = vec!["t".to_string()];
         for j in 1..=self.joints() {
@@ -184,9 +216,18 @@ impl Record {
             }
             c.extend(self.joint_signals.iter().map(|s| format!("{}{j}", s.name)));
         }
-        c.extend(["x_des", "y_des", "x", "y"].map(String::from));
-        if self.free_base() {
-            c.extend(["base_x", "base_y", "base_angle"].map(String::from));
+        if self.spatial() {
+            c.extend(["x_des", "y_des", "z_des", "x", "y", "z"].map(String::from));
+            if self.free_base() {
+                let base = ["base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz"];
+                c.extend(base.map(String::from));
+                c.push("base_qw".into());
+            }
+        } else {
+            c.extend(["x_des", "y_des", "x", "y"].map(String::from));
+            if self.free_base() {
+                c.extend(["base_x", "base_y", "base_angle"].map(String::from));
+            }
         }
         c.extend(self.signals.iter().map(|s| s.name.to_string()));
         c
@@ -202,9 +243,18 @@ impl Record {
             }
             out.extend(self.joint_signals.iter().map(|s| s.values[j][k]));
         }
-        out.extend([self.x_des[k], self.y_des[k], self.x[k], self.y[k]]);
-        if self.free_base() {
-            out.extend([self.base_x[k], self.base_y[k], self.base_angle[k]]);
+        if self.spatial() {
+            out.extend([self.x_des[k], self.y_des[k], self.z_des[k]]);
+            out.extend([self.x[k], self.y[k], self.z[k]]);
+            if self.free_base() {
+                out.extend([self.base_x[k], self.base_y[k], self.base_z[k]]);
+                out.extend(self.base_quat[k]);
+            }
+        } else {
+            out.extend([self.x_des[k], self.y_des[k], self.x[k], self.y[k]]);
+            if self.free_base() {
+                out.extend([self.base_x[k], self.base_y[k], self.base_angle[k]]);
+            }
         }
         out.extend(self.signals.iter().map(|s| s.values[k]));
     }

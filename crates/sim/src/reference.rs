@@ -4,7 +4,7 @@
 //! The task frame is anchored at joint 1's starting position, with axes along the base's
 //! starting attitude; for a fixed base it is the world frame.
 
-use nalgebra::{DVector, Matrix2, Vector2};
+use nalgebra::{DVector, Matrix2, Vector2, Vector3};
 use spacearm_model::integrate::{OdeSystem, Rk4};
 use spacearm_model::{Data, Elbow, Model, ModelError, two_link_ik, two_link_joint_rates};
 
@@ -43,17 +43,24 @@ impl IkMode {
 /// bandwidth (0.63 rad/s for the paper's circle) and far below the 1/dt = 100/s stability edge.
 pub const CLIK_GAIN: f64 = 20.0;
 
-/// Desired joint motion at every control instant, and the desired end effector in the world.
+/// Desired joint motion at every control instant (one value per joint), and the desired end
+/// effector in the world.
 #[derive(Debug, Clone, PartialEq)]
 pub struct JointReference {
     pub t: Vec<f64>,
-    pub q: Vec<[f64; 2]>,
-    pub qd: Vec<[f64; 2]>,
-    /// Desired end-effector position, world frame.
-    pub x_world: Vec<Vector2<f64>>,
-    /// Joint 1's starting position and the base's starting attitude (the task frame).
+    pub q: Vec<Vec<f64>>,
+    pub qd: Vec<Vec<f64>>,
+    /// Desired end-effector position, world frame (z = 0 for the planar arm).
+    pub x_world: Vec<Vector3<f64>>,
+    /// Joint 1's starting position and the base's starting attitude (the planar task frame;
+    /// zero for a spatial tree, whose task frame is the world).
     pub anchor: Vector2<f64>,
     pub anchor_angle: f64,
+}
+
+/// A planar point in the world as a 3-vector (z = 0).
+fn lift(p: Vector2<f64>) -> Vector3<f64> {
+    Vector3::new(p.x, p.y, 0.0)
 }
 
 fn rot(a: f64) -> Matrix2<f64> {
@@ -122,9 +129,9 @@ pub fn joint_reference(
             }
             let qd = two_link_joint_rates(l1, l2, q, p.v).map_err(|e| at_time(t, e))?;
             out.t.push(t);
-            out.q.push(q);
-            out.qd.push([qd.x, qd.y]);
-            out.x_world.push(anchor + r * p.p);
+            out.q.push(q.to_vec());
+            out.qd.push(vec![qd.x, qd.y]);
+            out.x_world.push(lift(anchor + r * p.p));
         }
         return Ok(out);
     }
@@ -147,9 +154,9 @@ pub fn joint_reference(
         // Joint rates at the sample itself, for the controller's q̇_d.
         rates.derivative(t, &s, &mut ds)?;
         out.t.push(t);
-        out.q.push([s[3], s[4]]);
-        out.qd.push(rates.joint_rates);
-        out.x_world.push(anchor + r * path.sample(t).p);
+        out.q.push(vec![s[3], s[4]]);
+        out.qd.push(rates.joint_rates.to_vec());
+        out.x_world.push(lift(anchor + r * path.sample(t).p));
         if k < steps {
             // Four substeps per control period keep the reference's own error far below
             // the tracking errors it is compared with.

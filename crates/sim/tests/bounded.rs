@@ -80,7 +80,7 @@ fn the_library_refuses_rk4_work_beyond_its_limit_before_doing_any() {
     let progress = |_: usize, _: usize| *calls.borrow_mut() += 1;
     let run = |steps_per_run| {
         simulate_with(
-            &case.plant,
+            case.plant.planar().unwrap(),
             RunOptions {
                 work_limit: WorkLimit {
                     steps_per_run,
@@ -127,7 +127,7 @@ fn dormand_prince_stops_at_its_step_budget_per_run() {
         _ => unreachable!(),
     };
     let err = simulate_with(
-        &case.plant,
+        case.plant.planar().unwrap(),
         RunOptions {
             work_limit: WorkLimit {
                 steps_per_run: budget,

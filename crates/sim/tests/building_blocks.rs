@@ -510,10 +510,12 @@ mod perturbation_and_noise {
         ));
         for (a, b) in nominal
             .plant
+            .planar()
+            .unwrap()
             .arm()
             .links
             .iter()
-            .zip(&heavy.plant.arm().links)
+            .zip(&heavy.plant.planar().unwrap().arm().links)
         {
             assert!(
                 (b.mass - 1.2 * a.mass).abs() < 1e-12

@@ -25,7 +25,7 @@ fn paper_case(name: &str) -> Scenario {
 
 /// Largest |M(q_d) q̈_d + C(q_d, q̇_d) q̇_d| along the reference, q̈_d by central differences:
 /// the torque a PD on the error must supply once gravity is compensated exactly.
-fn inertial_load(model: &Model, q: &[[f64; 2]], qd: &[[f64; 2]], dt: f64) -> f64 {
+fn inertial_load(model: &Model, q: &[Vec<f64>], qd: &[Vec<f64>], dt: f64) -> f64 {
     let mut d = model.data();
     let mut worst: f64 = 0.0;
     for k in 1..q.len() - 1 {
@@ -48,7 +48,7 @@ fn ground_pid_with_exact_gravity_compensation_tracks_within_the_inertial_bound()
     // |e| <= 2·max|M q̈_d + C q̇_d| / kp (factor 2 for the neglected M ω² and kd ω terms).
     let case = build(&paper_case("fig09-pid-ground"));
     let rec = case.run().unwrap();
-    let load = inertial_load(&case.plant, &case.reference.q, &case.reference.qd, 0.01);
+    let load = inertial_load(case.plant.planar().unwrap(), &case.reference.q, &case.reference.qd, 0.01);
     let bound = 2.0 * load / 250.0;
     let settled = rec.t.partition_point(|&t| t < 5.0);
     for j in 0..2 {
@@ -93,7 +93,7 @@ fn zero_gains_with_exact_gravity_compensation_hold_a_static_pose() {
             derivative: ErrorRate::Rate,
             gravity: Some(GravityModel::new(&plant, g).unwrap()),
         };
-        let q0 = reference.q[0];
+        let q0 = reference.q[0].clone();
         let rec = simulate(
             &plant,
             &reference,
@@ -105,7 +105,7 @@ fn zero_gains_with_exact_gravity_compensation_hold_a_static_pose() {
         let drift = rec
             .q
             .iter()
-            .zip(q0)
+            .zip(&q0)
             .map(|(qj, q0j)| qj.iter().fold(0.0f64, |m, q| m.max((q - q0j).abs())))
             .fold(0.0, f64::max);
         assert!(drift < 1e-12, "g = {g}: pose drifted by {drift} rad");
@@ -132,7 +132,7 @@ fn zero_gains_with_exact_gravity_compensation_hold_a_static_pose() {
 /// Largest centre-of-mass displacement over a free-base run, and the final momenta.
 fn momentum_drift(case: &spacearm_sim::scenario::Case) -> (f64, f64, f64, f64) {
     let rec = case.run().unwrap();
-    let m = &case.plant;
+    let m = case.plant.planar().unwrap();
     let mut d = m.data();
     let q_at = |k: usize| {
         [
@@ -292,7 +292,7 @@ fn base_frame_references_satisfy_forward_kinematics_and_differentiate_consistent
         let mut d = plant.data();
         for k in 1..1000 {
             let p = plant.end_effector(&mut d, &r.q[k]).unwrap();
-            assert!((p - r.x_world[k]).norm() < 1e-12);
+            assert!((p - r.x_world[k].xy()).norm() < 1e-12);
             for j in 0..2 {
                 let fd = (r.q[k + 1][j] - r.q[k - 1][j]) / (2.0 * dt);
                 assert!(
@@ -391,6 +391,7 @@ fn release_into_orbit_keeps_the_ground_run_until_then_and_conserves_momentum_aft
     // After it, no external force: the centre of mass moves in a straight line at the final
     // momentum's velocity.
     let (_, orbit) = case.release.as_ref().unwrap();
+    let orbit = orbit.planar().unwrap();
     let mut d = orbit.data();
     let (qf, qdf) = rec.final_state.split_at(5);
     let v = orbit.linear_momentum(&mut d, qf, qdf).unwrap() / orbit.total_mass();

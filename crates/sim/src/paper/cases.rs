@@ -194,11 +194,14 @@ fn scenario(
             arm: None,
             torque_limit: None,
             perturbation: None,
+            model: None,
+            frame: None,
         },
         trajectory: TrajectorySpec::default(),
         ik: IkSpec {
             mode: IkMode::BaseFrame,
             elbow: Elbow::Positive,
+            ..IkSpec::default()
         },
         controller,
         simulation: SimulationSpec::default(),

@@ -294,7 +294,7 @@ fn cases_table(w: &mut String, inp: &Inputs) {
             w,
             "| {} | {} | {} | {} | {} | {} | {} | {:.4} | {} | {} | {} |",
             r.case.name,
-            if r.case.plant.mount().is_free() {
+            if r.case.plant.is_free() {
                 "free"
             } else {
                 "fixed"

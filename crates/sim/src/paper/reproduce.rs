@@ -140,7 +140,9 @@ fn run_ablation(
 /// Largest |G(q_d)| per joint along a case's joint reference, on its own plant: the torque a
 /// controller without gravity compensation must find from its error and integral terms.
 pub fn gravity_load(case: &crate::scenario::Case) -> Result<Vec<f64>, crate::SimError> {
-    let model = &case.plant;
+    let Some(model) = case.plant.planar() else {
+        return Ok(Vec::new());
+    };
     let mut d = model.data();
     let nb = model.base_dofs();
     let mut q = vec![0.0; model.nq()];

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 use spacearm_fuzzy::{Engine, EngineOptions, Resolution};
-use spacearm_model::Model;
+use crate::plant::PlantModel;
 
 use super::Resources;
 use super::values::{Gains, bad, finite, gravity, non_negative};
@@ -237,7 +237,7 @@ impl ControllerSpec {
     /// the scheduler or estimate written out).
     pub fn build(
         &self,
-        plant: &Model,
+        plant: &PlantModel,
         res: &Resources,
         q_start: &[f64],
     ) -> Result<(AnyController, ControllerSpec), SimError> {
@@ -328,13 +328,13 @@ impl ControllerSpec {
         Ok(gains)
     }
 
-    fn gravity_model(&self, plant: &Model, g: f64) -> Result<GravityModel, SimError> {
-        GravityModel::new(plant, gravity("controller.gravity_model_g", g)?)
+    fn gravity_model(&self, plant: &PlantModel, g: f64) -> Result<GravityModel, SimError> {
+        ground_gravity(plant, gravity("controller.gravity_model_g", g)?)
     }
 
     fn pid(
         &self,
-        plant: &Model,
+        plant: &PlantModel,
         gains: PerJoint,
         resolved: &mut ControllerSpec,
     ) -> Result<AnyController, SimError> {
@@ -363,7 +363,7 @@ impl ControllerSpec {
 
     fn adaptive_pid(
         &self,
-        plant: &Model,
+        plant: &PlantModel,
         gains: PerJoint,
         resolved: &mut ControllerSpec,
     ) -> Result<AnyController, SimError> {
@@ -390,7 +390,7 @@ impl ControllerSpec {
                 derivative: self.derivative,
                 gravity: None,
             },
-            regressor: GravityModel::new(plant, 1.0)?,
+            regressor: ground_gravity(plant, 1.0)?,
             initial_g: a.initial_g,
             gain: a.gain,
             lambda: a.lambda,
@@ -399,7 +399,7 @@ impl ControllerSpec {
 
     fn fuzzy_pid(
         &self,
-        plant: &Model,
+        plant: &PlantModel,
         gains: PerJoint,
         res: &Resources,
         resolved: &mut ControllerSpec,
@@ -444,6 +444,14 @@ impl ControllerSpec {
         })?;
         resolved.fuzzy = Some(f);
         Ok(AnyController::Fuzzy(Box::new(controller)))
+    }
+}
+
+/// The ground gravity model of `plant` with gravity `g`.
+fn ground_gravity(plant: &PlantModel, g: f64) -> Result<GravityModel, SimError> {
+    match plant {
+        PlantModel::Planar(m) => GravityModel::new(m, g),
+        PlantModel::Spatial(t) => GravityModel::spatial(t, g),
     }
 }
 

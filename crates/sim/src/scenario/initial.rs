@@ -21,12 +21,40 @@ pub const MAX_INITIAL_ANGLE: f64 = 100.0;
 /// in rounding.
 pub const MAX_BASE_OFFSET: f64 = 1e6;
 
-/// `[ik]`: how joint references are derived.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+/// `[ik]`: how joint references are derived. `damping`, `posture` and `posture_gain` are the
+/// damped least-squares IK's of a URDF arm (see [`crate::ik3d`] and docs/choices.md).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct IkSpec {
     pub mode: IkMode,
     pub elbow: Elbow,
+    /// λ of the damped pseudo-inverse Jᵀ(JJᵀ + λ²I)⁻¹, m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub damping: Option<f64>,
+    /// Joint angles the IK starts from and pulls towards in the nullspace, rad.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub posture: Option<Vec<f64>>,
+    /// Gain of the nullspace pull towards `posture`, 1/s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub posture_gain: Option<f64>,
+}
+
+impl IkSpec {
+    /// The planar arm's IK is the closed form: the damped least-squares keys do not apply.
+    pub fn refuse_spatial_keys(&self) -> Result<(), SimError> {
+        let given = [
+            ("ik.damping", self.damping.is_some()),
+            ("ik.posture", self.posture.is_some()),
+            ("ik.posture_gain", self.posture_gain.is_some()),
+        ];
+        match given.iter().find(|(_, g)| *g) {
+            Some((key, _)) => Err(bad(
+                *key,
+                "applies to a URDF arm (plant.model) only; the planar arm's IK is the closed form",
+            )),
+            None => Ok(()),
+        }
+    }
 }
 
 /// `[initial]`: starting state. Defaults: q(0) = q_d(0), q̇(0) = 0, a free base at rest at the
@@ -142,7 +170,7 @@ fn base_start(
 }
 
 /// One value per joint, each within ±`max`; `default` when not given.
-fn joint_values(
+pub(super) fn joint_values(
     key: &str,
     v: &Option<Vec<f64>>,
     default: Vec<f64>,

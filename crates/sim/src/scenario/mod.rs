@@ -15,10 +15,10 @@ mod plant;
 mod release;
 mod sensor;
 mod simulation;
+mod spatial;
 mod values;
 
 use serde::{Deserialize, Serialize};
-use spacearm_model::Model;
 
 pub use controller::{
     AdaptiveSpec, AdrcSpec, AnyController, ControllerKind, ControllerSpec, FIS_PRESETS, FuzzySpec,
@@ -37,7 +37,9 @@ pub use simulation::{Grid, IntegratorKind, MAX_SAMPLES, MAX_SUBSTEPS, MIN_RTOL, 
 pub use values::Gains;
 
 use crate::closed_loop::{Integrator, Release, RunOptions, simulate_with};
+use crate::controller::Controller;
 use crate::error::{Input, SimError};
+use crate::plant::{Plant as PlantTrait, PlantModel};
 use crate::record::Record;
 use crate::reference::JointReference;
 use crate::trajectory::Samples;
@@ -73,19 +75,22 @@ pub struct Resources {
     pub fis_text: Option<String>,
     /// Samples of a `csv` trajectory.
     pub samples: Option<Samples>,
+    /// Text of the URDF file `plant.model` names, and the name its errors carry (the path).
+    pub urdf: Option<(String, String)>,
 }
 
 /// A validated scenario, ready to run.
 #[derive(Debug, Clone)]
 pub struct Case {
     pub name: String,
-    pub plant: Model,
+    /// The simulated plant: the planar arm, or a spatial tree from URDF.
+    pub plant: PlantModel,
     pub reference: JointReference,
     pub controller: AnyController,
     pub x0: Vec<f64>,
     pub integrator: Integrator,
     /// Ground-to-orbit release: the sample at which it happens and the orbiting plant.
-    pub release: Option<(usize, Model)>,
+    pub release: Option<(usize, PlantModel)>,
     /// Actuator limits per joint, N·m.
     pub torque_limit: Option<Vec<f64>>,
     /// Noise on what the controller measures.
@@ -105,23 +110,52 @@ impl Case {
     }
 
     fn run_reporting(&self, progress: Option<&dyn Fn(usize, usize)>) -> Result<Record, SimError> {
-        let (p, r, x0, i) = (&self.plant, &self.reference, &self.x0[..], self.integrator);
-        let o = RunOptions {
-            release: self.release.as_ref().map(|(at_step, orbit)| Release {
-                at_step: *at_step,
-                orbit,
+        let at = self.release.as_ref().map(|(k, _)| *k);
+        let orbit = self.release.as_ref().map(|(_, p)| p);
+        match (&self.plant, orbit) {
+            (PlantModel::Planar(p), None) => self.run_on(p, None, progress),
+            (PlantModel::Planar(p), Some(PlantModel::Planar(o))) => {
+                self.run_on(p, at.map(|k| (k, o)), progress)
+            }
+            (PlantModel::Spatial(p), None) => self.run_on(p.as_ref(), None, progress),
+            (PlantModel::Spatial(p), Some(PlantModel::Spatial(o))) => {
+                self.run_on(p.as_ref(), at.map(|k| (k, o.as_ref())), progress)
+            }
+            _ => Err(SimError::Invalid {
+                key: "release".into(),
+                reason: "the orbiting plant is not the same kind of arm as the ground's".into(),
             }),
+        }
+    }
+
+    /// The run on one kind of plant, with every controller.
+    fn run_on<P: PlantTrait>(
+        &self,
+        p: &P,
+        release: Option<(usize, &P)>,
+        progress: Option<&dyn Fn(usize, usize)>,
+    ) -> Result<Record, SimError> {
+        let o = RunOptions {
+            release: release.map(|(at_step, orbit)| Release { at_step, orbit }),
             torque_limit: self.torque_limit.as_deref(),
             progress,
             noise: self.noise,
             ..RunOptions::default()
         };
+        fn go<P: PlantTrait, C: Controller>(
+            case: &Case,
+            p: &P,
+            o: RunOptions<P>,
+            c: &C,
+        ) -> Result<Record, SimError> {
+            simulate_with(p, o, &case.reference, c, &case.x0, case.integrator)
+        }
         match &self.controller {
-            AnyController::Pid(c) => simulate_with(p, o, r, c, x0, i),
-            AnyController::Fuzzy(c) => simulate_with(p, o, r, c.as_ref(), x0, i),
-            AnyController::Adaptive(c) => simulate_with(p, o, r, c, x0, i),
-            AnyController::Adrc(c) => simulate_with(p, o, r, c, x0, i),
-            AnyController::Tde(c) => simulate_with(p, o, r, c, x0, i),
+            AnyController::Pid(c) => go(self, p, o, c),
+            AnyController::Fuzzy(c) => go(self, p, o, c.as_ref()),
+            AnyController::Adaptive(c) => go(self, p, o, c),
+            AnyController::Adrc(c) => go(self, p, o, c),
+            AnyController::Tde(c) => go(self, p, o, c),
         }
         .map_err(keyed)
     }
@@ -163,9 +197,14 @@ impl Scenario {
 
     pub fn csv_file(&self) -> Option<&str> {
         match &self.trajectory {
-            TrajectorySpec::Csv { file } => Some(file),
+            TrajectorySpec::Csv { file, .. } => Some(file),
             _ => None,
         }
+    }
+
+    /// The URDF file `plant.model` names, for the caller to load into [`Resources::urdf`].
+    pub fn urdf_file(&self) -> Option<&str> {
+        self.plant.model.as_deref()
     }
 
     /// Validate everything and build the runnable case, section by section.
@@ -173,6 +212,10 @@ impl Scenario {
         if let Some(name) = &self.name {
             check_name(name)?;
         }
+        if self.plant.model.is_some() {
+            return spatial::build(self, fallback_name, res);
+        }
+        self.ik.refuse_spatial_keys()?;
         let (
             Plant {
                 model,
@@ -185,24 +228,27 @@ impl Scenario {
         let release = self
             .release
             .map(|r| r.build(simulated.mount(), simulated.arm(), &grid))
-            .transpose()?;
+            .transpose()?
+            .map(|(k, orbit)| (k, PlantModel::Planar(orbit)));
         let noise = self.sensor.unwrap_or_default().build()?;
         let path = self.trajectory.build(res)?;
         let (reference, x0, initial) =
             build_start(&self.ik, &self.initial, &model, &path, &grid).map_err(keyed)?;
         let q_start = &x0[model.base_dofs()..model.nq()];
-        let (controller, controller_spec) = self.controller.build(&model, res, q_start)?;
+        let nominal = PlantModel::Planar(model);
+        let (controller, controller_spec) = self.controller.build(&nominal, res, q_start)?;
         let name = self.name_or(fallback_name);
         let resolved = Scenario {
             name: Some(name.clone()),
             plant,
+            trajectory: self.trajectory.resolved_planar(),
             initial,
             controller: controller_spec,
             ..self.clone()
         };
         Ok(Case {
             name,
-            plant: simulated,
+            plant: PlantModel::Planar(simulated),
             reference,
             controller,
             x0,

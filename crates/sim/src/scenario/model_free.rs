@@ -1,12 +1,13 @@
 //! Building the model-free controllers of `[controller]`: ADRC and TDE, with defaults taken
 //! from the arm's inertia at the start.
 
-use spacearm_model::{Model, Mount};
+use spacearm_model::Mount;
 
 use super::controller::{AdrcSpec, AnyController, ControllerSpec, TdeSpec};
 use super::values::{Gains, bad, positive};
 use crate::adrc::{Adrc, FalGains};
 use crate::error::SimError;
+use crate::plant::PlantModel;
 use crate::tde::Tde;
 
 /// Default ADRC controller bandwidth ω_c, rad/s: the paper's circle has 0.63 rad/s, and the
@@ -21,11 +22,21 @@ pub const TDE_INERTIA_FRACTION: f64 = 0.5;
 
 /// The inertia each joint feels at `q` with the others held: the diagonal of the ground
 /// model's mass matrix (the arm bolted down, whatever its mount now).
-fn nominal_inertia(plant: &Model, q: &[f64]) -> Result<Vec<f64>, SimError> {
-    let ground = plant.remount(Mount::Fixed { g: 0.0 })?;
-    let mut d = ground.data();
-    let m = ground.mass_matrix(&mut d, q)?;
-    Ok((0..ground.n_joints()).map(|j| m[(j, j)]).collect())
+fn nominal_inertia(plant: &PlantModel, q: &[f64]) -> Result<Vec<f64>, SimError> {
+    match plant {
+        PlantModel::Planar(plant) => {
+            let ground = plant.remount(Mount::Fixed { g: 0.0 })?;
+            let mut d = ground.data();
+            let m = ground.mass_matrix(&mut d, q)?;
+            Ok((0..ground.n_joints()).map(|j| m[(j, j)]).collect())
+        }
+        PlantModel::Spatial(tree) => {
+            let ground = tree.rebased(spacearm_spatial::Base::Fixed { g: 0.0 })?;
+            let mut d = ground.model.data();
+            let m = ground.model.crba(&mut d, q)?;
+            Ok((0..ground.model.nv()).map(|j| m[(j, j)]).collect())
+        }
+    }
 }
 
 /// One positive value per joint, `default` per joint when not given.
@@ -47,7 +58,7 @@ fn per_joint_positive(
 impl ControllerSpec {
     pub(super) fn adrc(
         &self,
-        plant: &Model,
+        plant: &PlantModel,
         q_start: &[f64],
         resolved: &mut ControllerSpec,
     ) -> Result<AnyController, SimError> {
@@ -91,7 +102,7 @@ impl ControllerSpec {
 
     pub(super) fn tde(
         &self,
-        plant: &Model,
+        plant: &PlantModel,
         q_start: &[f64],
         resolved: &mut ControllerSpec,
     ) -> Result<AnyController, SimError> {

@@ -11,22 +11,37 @@ use crate::trajectory::Trajectory;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case", try_from = "TrajectoryFields")]
 pub enum TrajectorySpec {
-    /// Eq. (9) by default: centre (0.85, 0) m, radius 0.28 m, period 10 s, phase 0.
+    /// Eq. (9) by default: centre (0.85, 0) m, radius 0.28 m, period 10 s, phase 0. For a URDF
+    /// arm the centre has three values and the circle lies in the plane through it normal to
+    /// `normal` (default: world z); absent, the centre is placed so that the circle starts at
+    /// the end effector in `ik.posture` (see docs/choices.md).
     Circle {
-        center: [f64; 2],
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        center: Option<Vec<f64>>,
         radius: f64,
         period: f64,
         phase: f64,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        normal: Option<[f64; 3]>,
     },
-    /// Quintic rest-to-rest move.
+    /// Quintic rest-to-rest move. For a URDF arm `from` and `to` have three values, and `from`
+    /// defaults to the end effector in `ik.posture`.
     PointToPoint {
-        from: [f64; 2],
-        to: [f64; 2],
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        from: Option<Vec<f64>>,
+        to: Vec<f64>,
         start: f64,
         duration: f64,
     },
-    /// CSV of t, x, y (path relative to the scenario file).
-    Csv { file: String },
+    /// CSV of t, x, y (path relative to the scenario file). For a URDF arm the (x, y) are
+    /// coordinates in the plane through `center` normal to `normal` (as the circle's).
+    Csv {
+        file: String,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        center: Option<Vec<f64>>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        normal: Option<[f64; 3]>,
+    },
 }
 
 /// The circle of eq. (9): centre (0.85, 0) m, radius 0.28 m, period 10 s.
@@ -37,10 +52,11 @@ const PERIOD: f64 = 10.0;
 impl Default for TrajectorySpec {
     fn default() -> Self {
         TrajectorySpec::Circle {
-            center: CENTER,
+            center: Some(CENTER.to_vec()),
             radius: RADIUS,
             period: PERIOD,
             phase: 0.0,
+            normal: None,
         }
     }
 }
@@ -52,12 +68,13 @@ impl Default for TrajectorySpec {
 #[serde(deny_unknown_fields)]
 struct TrajectoryFields {
     kind: TrajectoryKind,
-    center: Option<[f64; 2]>,
+    center: Option<Vec<f64>>,
+    normal: Option<[f64; 3]>,
     radius: Option<f64>,
     period: Option<f64>,
     phase: Option<f64>,
-    from: Option<[f64; 2]>,
-    to: Option<[f64; 2]>,
+    from: Option<Vec<f64>>,
+    to: Option<Vec<f64>>,
     start: Option<f64>,
     duration: Option<f64>,
     file: Option<String>,
@@ -81,14 +98,18 @@ impl TryFrom<TrajectoryFields> for TrajectorySpec {
 
     fn try_from(f: TrajectoryFields) -> Result<Self, String> {
         let (kind, keys) = match f.kind {
-            TrajectoryKind::Circle => ("circle", &["center", "radius", "period", "phase"][..]),
+            TrajectoryKind::Circle => (
+                "circle",
+                &["center", "radius", "period", "phase", "normal"][..],
+            ),
             TrajectoryKind::PointToPoint => {
                 ("point-to-point", &["from", "to", "start", "duration"][..])
             }
-            TrajectoryKind::Csv => ("csv", &["file"][..]),
+            TrajectoryKind::Csv => ("csv", &["file", "center", "normal"][..]),
         };
         let given = [
             ("center", f.center.is_some()),
+            ("normal", f.normal.is_some()),
             ("radius", f.radius.is_some()),
             ("period", f.period.is_some()),
             ("phase", f.phase.is_some()),
@@ -107,30 +128,60 @@ impl TryFrom<TrajectoryFields> for TrajectorySpec {
         let needs = |key: &str| format!("kind = \"{kind}\" needs `{key}`");
         Ok(match f.kind {
             TrajectoryKind::Circle => TrajectorySpec::Circle {
-                center: f.center.unwrap_or(CENTER),
+                center: f.center,
                 radius: f.radius.unwrap_or(RADIUS),
                 period: f.period.unwrap_or(PERIOD),
                 phase: f.phase.unwrap_or(0.0),
+                normal: f.normal,
             },
             TrajectoryKind::PointToPoint => TrajectorySpec::PointToPoint {
-                from: f.from.ok_or_else(|| needs("from"))?,
+                from: f.from,
                 to: f.to.ok_or_else(|| needs("to"))?,
                 start: f.start.unwrap_or(0.0),
                 duration: f.duration.ok_or_else(|| needs("duration"))?,
             },
             TrajectoryKind::Csv => TrajectorySpec::Csv {
                 file: f.file.ok_or_else(|| needs("file"))?,
+                center: f.center,
+                normal: f.normal,
             },
         })
     }
 }
 
-fn point(key: &str, p: [f64; 2]) -> Result<nalgebra::Vector2<f64>, SimError> {
-    Ok([
-        finite(&format!("{key}[0]"), p[0])?,
-        finite(&format!("{key}[1]"), p[1])?,
-    ]
-    .into())
+/// `N` finite coordinates at `key`.
+pub(super) fn coordinates<const N: usize>(key: &str, p: &[f64]) -> Result<[f64; N], SimError> {
+    if p.len() != N {
+        let arm = if N == 2 {
+            "the planar arm (three for a URDF arm)"
+        } else {
+            "a URDF arm (two for the planar arm)"
+        };
+        return Err(bad(
+            key,
+            format!("{} values, expected {N} for {arm}", p.len()),
+        ));
+    }
+    let mut out = [0.0; N];
+    for (i, (o, v)) in out.iter_mut().zip(p).enumerate() {
+        *o = finite(&format!("{key}[{i}]"), *v)?;
+    }
+    Ok(out)
+}
+
+fn point(key: &str, p: &[f64]) -> Result<nalgebra::Vector2<f64>, SimError> {
+    Ok(coordinates::<2>(key, p)?.into())
+}
+
+/// Keys of `[trajectory]` that only a URDF arm reads.
+fn refuse_spatial_keys(normal: &Option<[f64; 3]>, key: &str) -> Result<(), SimError> {
+    match normal {
+        Some(_) => Err(bad(
+            key,
+            "applies to a URDF arm (plant.model) only; the planar arm moves in its own plane",
+        )),
+        None => Ok(()),
+    }
 }
 
 impl TrajectorySpec {
@@ -142,21 +193,11 @@ impl TrajectorySpec {
                 radius,
                 period,
                 phase,
+                normal,
             } => {
-                let center = point("trajectory.center", *center)?;
-                let period = finite("trajectory.period", *period)?;
-                if period == 0.0 {
-                    return Err(bad(
-                        "trajectory.period",
-                        "got 0, expected a non-zero period (negative runs clockwise)",
-                    ));
-                }
-                Trajectory::Circle {
-                    center,
-                    radius: positive("trajectory.radius", *radius)?,
-                    period,
-                    phase: finite("trajectory.phase", *phase)?,
-                }
+                refuse_spatial_keys(normal, "trajectory.normal")?;
+                let center = point("trajectory.center", center.as_deref().unwrap_or(&CENTER))?;
+                circle(center, *radius, *period, *phase)?
             }
             TrajectorySpec::PointToPoint {
                 from,
@@ -164,16 +205,64 @@ impl TrajectorySpec {
                 start,
                 duration,
             } => Trajectory::PointToPoint {
-                from: point("trajectory.from", *from)?,
-                to: point("trajectory.to", *to)?,
+                from: point(
+                    "trajectory.from",
+                    from.as_deref()
+                        .ok_or_else(|| bad("trajectory.from", "missing; the planar arm needs it"))?,
+                )?,
+                to: point("trajectory.to", to)?,
                 start: finite("trajectory.start", *start)?,
                 duration: positive("trajectory.duration", *duration)?,
             },
-            TrajectorySpec::Csv { file } => Trajectory::Samples(
-                res.samples
-                    .clone()
-                    .ok_or_else(|| bad("trajectory.file", format!("\"{file}\" was not loaded")))?,
-            ),
+            TrajectorySpec::Csv {
+                file,
+                center,
+                normal,
+            } => {
+                refuse_spatial_keys(normal, "trajectory.normal")?;
+                if center.is_some() {
+                    refuse_spatial_keys(&Some([0.0; 3]), "trajectory.center")?;
+                }
+                Trajectory::Samples(samples(res, file)?)
+            }
         })
     }
+
+    /// This section with the planar defaults written out (the centre of eq. 9).
+    pub fn resolved_planar(&self) -> TrajectorySpec {
+        let mut out = self.clone();
+        if let TrajectorySpec::Circle { center, .. } = &mut out {
+            center.get_or_insert_with(|| CENTER.to_vec());
+        }
+        out
+    }
+}
+
+/// The samples of a `csv` path, loaded by the caller.
+pub(super) fn samples(res: &Resources, file: &str) -> Result<crate::trajectory::Samples, SimError> {
+    res.samples
+        .clone()
+        .ok_or_else(|| bad("trajectory.file", format!("\"{file}\" was not loaded")))
+}
+
+/// A circle (in the planar task frame, or in a plane's coordinates) with checked keys.
+pub(super) fn circle(
+    center: nalgebra::Vector2<f64>,
+    radius: f64,
+    period: f64,
+    phase: f64,
+) -> Result<Trajectory, SimError> {
+    let period = finite("trajectory.period", period)?;
+    if period == 0.0 {
+        return Err(bad(
+            "trajectory.period",
+            "got 0, expected a non-zero period (negative runs clockwise)",
+        ));
+    }
+    Ok(Trajectory::Circle {
+        center,
+        radius: positive("trajectory.radius", radius)?,
+        period,
+        phase: finite("trajectory.phase", phase)?,
+    })
 }

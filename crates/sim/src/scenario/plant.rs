@@ -41,6 +41,13 @@ pub struct PlantSpec {
     /// designed for (its models and defaults use the arm above).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub perturbation: Option<Perturbation>,
+    /// A URDF file (relative to the scenario) instead of the planar arm: a spatial tree on the
+    /// ground (`base = "fixed"`, gravity along −z) or on a free-flying spacecraft.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<String>,
+    /// The URDF link tracked as the end effector (default: the last link of the longest chain).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frame: Option<String>,
 }
 
 /// `[plant.perturbation]`: how the simulated arm differs from the nominal one.
@@ -108,6 +115,12 @@ impl PlantSpec {
     /// The model and actuator limits, and this section with every default filled in (the arm
     /// written out, g given on the ground).
     pub fn build(&self) -> Result<(Plant, PlantSpec), SimError> {
+        if self.frame.is_some() {
+            return Err(bad(
+                "plant.frame",
+                "applies to a URDF arm (plant.model) only; the planar arm's end effector is its tip",
+            ));
+        }
         let mut resolved = self.clone();
         let mount = match (self.base, self.g) {
             (BaseKind::Fixed, g) => {

@@ -28,6 +28,14 @@ impl ReleaseSpec {
                 "the arm must start on the ground: set plant.base = \"fixed\"",
             ));
         }
+        Ok((
+            self.sample(grid)?,
+            arm_model(arm, Mount::FreeFloating, "plant.arm.")?,
+        ))
+    }
+
+    /// The sample at which the release happens: a whole number of periods inside the run.
+    pub fn sample(&self, grid: &Grid) -> Result<usize, SimError> {
         let (dt, duration) = (grid.dt, grid.duration);
         let at = positive("release.at", self.at)?;
         let k = (at / dt).round();
@@ -39,9 +47,6 @@ impl ReleaseSpec {
                 ),
             ));
         }
-        Ok((
-            k as usize,
-            arm_model(arm, Mount::FreeFloating, "plant.arm.")?,
-        ))
+        Ok(k as usize)
     }
 }

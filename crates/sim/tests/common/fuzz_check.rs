@@ -27,6 +27,7 @@ pub fn scenario(data: &[u8]) {
     let res = Resources {
         fis_text: Some(include_str!("../../../../presets/fuzzy_pid.fis").to_string()),
         samples: Samples::new(&[(0.0, 1.0, 0.5), (100.0, 1.2, 0.4)], "line.csv").ok(),
+        urdf: None,
     };
     let case = match scenario.build("fuzz", &res) {
         Ok(c) => c,

@@ -1,0 +1,314 @@
+//! Task-space references for a spatial tree: 3D end-effector paths and their inverse
+//! kinematics by damped least squares (position task, posture in the nullspace) on a fixed
+//! base, or through the generalized Jacobian on a free-flying base.
+//!
+//! Both are closed-loop IK (CLIK) integrations of the joint rates
+//! q̇ = J⁺_λ (ẋ_d + K (x_d − x(q))) + (I − J⁺_λ J) k_p (q_posture − q), with
+//! J⁺_λ = Jᵀ (J Jᵀ + λ² I)⁻¹ the damped pseudo-inverse of the 3 × n position Jacobian. On a free
+//! base J is the position part of J* and the base follows the zero-momentum reaction
+//! v_b = −H_b⁻¹ H_bm q̇ (a base starting at rest keeps zero momentum under perfect joint
+//! tracking), so the end effector follows the path in the inertial frame while the base drifts.
+
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use spacearm_model::integrate::{OdeSystem, Rk4};
+use spacearm_spatial::Model as Tree;
+
+use crate::error::{Input, SimError};
+use crate::reference::{CLIK_GAIN, JointReference};
+use crate::trajectory::Trajectory;
+
+type V3 = Vector3<f64>;
+
+/// A desired end-effector path in the world, with its velocity.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Path3 {
+    /// A planar path (a circle, a CSV of t, x, y) drawn in a plane of the world:
+    /// p = origin + p₂.x u + p₂.y w, with u, w orthonormal axes of the plane.
+    InPlane {
+        path: Trajectory,
+        origin: V3,
+        u: V3,
+        w: V3,
+    },
+    /// Rest-to-rest straight move with the quintic time law s(τ) = 10τ³ − 15τ⁴ + 6τ⁵.
+    PointToPoint {
+        from: V3,
+        to: V3,
+        start: f64,
+        duration: f64,
+    },
+}
+
+impl Path3 {
+    /// Position and velocity at time t.
+    pub fn sample(&self, t: f64) -> (V3, V3) {
+        match self {
+            Path3::InPlane { path, origin, u, w } => {
+                let p = path.sample(t);
+                (origin + u * p.p.x + w * p.p.y, u * p.v.x + w * p.v.y)
+            }
+            Path3::PointToPoint {
+                from,
+                to,
+                start,
+                duration,
+            } => {
+                let tau = ((t - start) / duration).clamp(0.0, 1.0);
+                let s = tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau);
+                let ds = if (0.0..1.0).contains(&tau) && t >= *start {
+                    30.0 * tau * tau * (1.0 - tau) * (1.0 - tau) / duration
+                } else {
+                    0.0
+                };
+                (from + (to - from) * s, (to - from) * ds)
+            }
+        }
+    }
+}
+
+/// In-plane axes (u, w) of the plane with unit normal `n`: u is world x projected onto the plane
+/// (world y when n is nearly along x), w = n × u; for n = z they are x and y, so a circle with
+/// the default normal runs counter-clockwise seen from above, as the planar one does in its plane.
+pub fn plane_axes(n: &V3) -> Option<(V3, V3, V3)> {
+    let norm = n.norm();
+    if !(norm.is_finite() && norm > 1e-9) {
+        return None;
+    }
+    let n = n / norm;
+    let seed = if n.x.abs() < 0.9 { V3::x() } else { V3::y() };
+    let u = (seed - n * n.dot(&seed)).normalize();
+    Some((n, u, n.cross(&u)))
+}
+
+/// The IK's settings (scenario keys `ik.damping`, `ik.posture`, `ik.posture_gain`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DlsSettings {
+    /// λ of J⁺_λ, m.
+    pub damping: f64,
+    /// Joint angles the nullspace pulls towards, and the IK's starting guess, rad.
+    pub posture: Vec<f64>,
+    /// k_p of the nullspace pull, 1/s.
+    pub posture_gain: f64,
+}
+
+/// Newton iterations of the start solve; residual it must reach, m.
+const START_ITERATIONS: usize = 500;
+const START_TOLERANCE: f64 = 1e-9;
+
+/// The damped least-squares step Δq = J⁺_λ c + (I − J⁺_λ J) z for a 3 × n position Jacobian.
+fn dls_step(j: &DMatrix<f64>, c: &V3, z: &DVector<f64>, damping: f64) -> Option<DVector<f64>> {
+    let a: Matrix3<f64> = Matrix3::from_fn(|r, k| j.row(r).dot(&j.row(k)))
+        + Matrix3::identity() * (damping * damping);
+    let chol = a.cholesky()?;
+    let jz = V3::from_fn(|r, _| j.row(r).dot(&z.transpose()));
+    let y = chol.solve(&(c - jz));
+    let mut dq = z.clone();
+    for r in 0..3 {
+        dq.axpy(y[r], &j.row(r).transpose(), 1.0);
+    }
+    Some(dq)
+}
+
+fn at_time(t: f64, reason: impl std::fmt::Display) -> SimError {
+    SimError::Input {
+        input: Input::Path,
+        reason: format!("at t = {t:?} s: {reason}"),
+    }
+}
+
+/// Rows 0–2 (the origin's velocity), joint columns, of a 6 × nv Jacobian.
+fn position_rows(j: &DMatrix<f64>, first: usize, n: usize) -> DMatrix<f64> {
+    j.view((0, first), (3, n)).into_owned()
+}
+
+/// The tree's joint configuration that puts the end-effector frame at `target` (base at its
+/// neutral pose), from the posture by damped Newton steps; an error when out of reach.
+pub fn solve_start(
+    fixed: &Tree,
+    frame: usize,
+    target: &V3,
+    s: &DlsSettings,
+) -> Result<Vec<f64>, SimError> {
+    let mut d = fixed.data();
+    let mut q = DVector::from_column_slice(&s.posture);
+    let n = q.len();
+    let zero = DVector::zeros(n);
+    let mut residual = f64::INFINITY;
+    for _ in 0..START_ITERATIONS {
+        let x = fixed.frame_placement(&mut d, q.as_slice(), frame)?.translation;
+        let e = target - x;
+        residual = e.norm();
+        if residual < START_TOLERANCE {
+            return Ok(q.as_slice().to_vec());
+        }
+        let j = position_rows(fixed.frame_jacobian(&mut d, q.as_slice(), frame)?, 0, n);
+        let dq = dls_step(&j, &e, &zero, s.damping)
+            .ok_or_else(|| at_time(0.0, "the IK's damped system is singular"))?;
+        q += dq;
+    }
+    Err(at_time(
+        0.0,
+        format!(
+            "the path starts at ({:.4}, {:.4}, {:.4}) m, which the end effector cannot reach from \
+             ik.posture (closest {residual:.3e} m away); move the path or change ik.posture",
+            target.x, target.y, target.z
+        ),
+    ))
+}
+
+/// CLIK of a fixed base (or a free base read in its starting frame): state q (n).
+struct FixedRates<'a> {
+    tree: &'a Tree,
+    data: spacearm_spatial::Data,
+    frame: usize,
+    path: &'a Path3,
+    s: &'a DlsSettings,
+    rates: Vec<f64>,
+}
+
+impl OdeSystem<Vec<f64>> for FixedRates<'_> {
+    type Error = SimError;
+
+    fn derivative(&mut self, t: f64, q: &Vec<f64>, dq: &mut Vec<f64>) -> Result<(), SimError> {
+        let (xd, vd) = self.path.sample(t);
+        let x = self.tree.frame_placement(&mut self.data, q, self.frame)?.translation;
+        let n = q.len();
+        let j = position_rows(
+            self.tree.frame_jacobian(&mut self.data, q, self.frame)?,
+            0,
+            n,
+        );
+        let z = DVector::from_fn(n, |i, _| self.s.posture_gain * (self.s.posture[i] - q[i]));
+        let c = vd + (xd - x) * CLIK_GAIN;
+        let r = dls_step(&j, &c, &z, self.s.damping)
+            .ok_or_else(|| at_time(t, "the IK's damped system is singular"))?;
+        dq.copy_from_slice(r.as_slice());
+        self.rates.copy_from_slice(r.as_slice());
+        Ok(())
+    }
+}
+
+/// CLIK through the generalized Jacobian: state q (nq) of the free tree, base included.
+struct FreeRates<'a> {
+    tree: &'a Tree,
+    data: spacearm_spatial::Data,
+    frame: usize,
+    path: &'a Path3,
+    s: &'a DlsSettings,
+    v: Vec<f64>,
+    rates: Vec<f64>,
+}
+
+impl FreeRates<'_> {
+    /// Joint rates from J*, then the base twist that keeps the momentum zero.
+    fn velocity(&mut self, t: f64, q: &[f64]) -> Result<(), SimError> {
+        let (xd, vd) = self.path.sample(t);
+        let n = self.tree.n_actuated();
+        let x = self.tree.frame_placement(&mut self.data, q, self.frame)?.translation;
+        let js = self.tree.generalized_jacobian(&mut self.data, q, self.frame)?;
+        let j = position_rows(js, 0, n);
+        let z = DVector::from_fn(n, |i, _| self.s.posture_gain * (self.s.posture[i] - q[7 + i]));
+        let c = vd + (xd - x) * CLIK_GAIN;
+        let qm = dls_step(&j, &c, &z, self.s.damping)
+            .ok_or_else(|| at_time(t, "the IK's damped system is singular"))?;
+        let m = self.tree.crba(&mut self.data, q)?;
+        let hb = m.view((0, 0), (6, 6)).into_owned();
+        let hbm = m.view((0, 6), (6, n)) * &qm;
+        let vb = hb
+            .cholesky()
+            .ok_or_else(|| at_time(t, "the base inertia is not positive definite"))?
+            .solve(&hbm);
+        for k in 0..6 {
+            self.v[k] = -vb[k];
+        }
+        self.v[6..].copy_from_slice(qm.as_slice());
+        self.rates.copy_from_slice(qm.as_slice());
+        Ok(())
+    }
+}
+
+impl OdeSystem<Vec<f64>> for FreeRates<'_> {
+    type Error = SimError;
+
+    fn derivative(&mut self, t: f64, q: &Vec<f64>, dq: &mut Vec<f64>) -> Result<(), SimError> {
+        self.velocity(t, q)?;
+        Ok(self.tree.configuration_rate(q, &self.v, dq)?)
+    }
+
+    fn project(&mut self, q: &mut Vec<f64>) {
+        self.tree.normalize_configuration(q);
+    }
+}
+
+/// Integrate a CLIK system over the grid, recording q (joints from `first`) and q̇ at every
+/// sample. Four RK4 substeps per period keep the reference's own error far below the tracking
+/// errors it is compared with (as the planar resolved rates do).
+fn integrate_reference<S: OdeSystem<Vec<f64>, Error = SimError>>(
+    sys: &mut S,
+    rates: impl Fn(&S) -> Vec<f64>,
+    mut q: Vec<f64>,
+    first: usize,
+    (path, dt, steps): (&Path3, f64, usize),
+) -> Result<JointReference, SimError> {
+    let mut out = JointReference {
+        t: Vec::with_capacity(steps + 1),
+        q: Vec::with_capacity(steps + 1),
+        qd: Vec::with_capacity(steps + 1),
+        x_world: Vec::with_capacity(steps + 1),
+        anchor: nalgebra::Vector2::zeros(),
+        anchor_angle: 0.0,
+    };
+    let mut rk = Rk4::new(&q);
+    let mut dq = q.clone();
+    for k in 0..=steps {
+        let t = k as f64 * dt;
+        sys.derivative(t, &q, &mut dq)?;
+        out.t.push(t);
+        out.q.push(q[first..].to_vec());
+        out.qd.push(rates(sys));
+        out.x_world.push(path.sample(t).0);
+        if k < steps {
+            rk.integrate(sys, t, &mut q, t + dt, 4)?;
+        }
+    }
+    Ok(out)
+}
+
+/// Joint references for `tree` (fixed, or free with `generalized` resolved rates) along `path`
+/// at t_k = k·dt, k = 0..=steps; `fixed` is the same tree on a fixed base (the IK's model on
+/// the ground, and the base-frame reading on a free base). The base starts at the origin, at
+/// rest, unrotated.
+pub fn tree_reference(
+    (tree, fixed, frame): (&Tree, &Tree, usize),
+    path: &Path3,
+    generalized: bool,
+    s: &DlsSettings,
+    (dt, steps): (f64, usize),
+) -> Result<JointReference, SimError> {
+    let q0 = solve_start(fixed, frame, &path.sample(0.0).0, s)?;
+    let n = q0.len();
+    if generalized && tree.base().is_free() {
+        let mut q = tree.neutral();
+        q[7..].copy_from_slice(&q0);
+        let mut sys = FreeRates {
+            tree,
+            data: tree.data(),
+            frame,
+            path,
+            s,
+            v: vec![0.0; tree.nv()],
+            rates: vec![0.0; n],
+        };
+        integrate_reference(&mut sys, |s| s.rates.clone(), q, 7, (path, dt, steps))
+    } else {
+        let mut sys = FixedRates {
+            tree: fixed,
+            data: fixed.data(),
+            frame,
+            path,
+            s,
+            rates: vec![0.0; n],
+        };
+        integrate_reference(&mut sys, |s| s.rates.clone(), q0, 0, (path, dt, steps))
+    }
+}

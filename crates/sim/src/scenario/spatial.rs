@@ -1,0 +1,349 @@
+//! Building a scenario whose plant is a URDF file (`plant.model`): the tree on the ground or on
+//! a free-flying base, its 3D path and damped least-squares IK, the start, the release.
+
+use nalgebra::{Matrix3, Vector2, Vector3};
+use spacearm_spatial::{Base, Inertial, RobotDescription, Transform};
+
+use super::initial::{IkSpec, InitialSpec, MAX_INITIAL_ANGLE, joint_values};
+use super::path::{TrajectorySpec, circle, coordinates, samples};
+use super::plant::{BaseKind, Perturbation, PlantSpec};
+use super::values::{bad, gravity, non_negative, positive};
+use super::{Case, Resources, Scenario, keyed};
+use crate::closed_loop::MAX_REFERENCE_RATE;
+use crate::error::SimError;
+use crate::ik3d::{DlsSettings, Path3, plane_axes, tree_reference};
+use crate::plant::{PlantModel, TreePlant};
+use crate::reference::{IkMode, JointReference};
+
+type V3 = Vector3<f64>;
+
+/// Default λ of the damped pseudo-inverse, m: see docs/choices.md.
+pub const IK_DAMPING: f64 = 0.05;
+/// Default gain of the nullspace pull towards `ik.posture`, 1/s.
+pub const IK_POSTURE_GAIN: f64 = 1.0;
+/// Default gravity of a URDF arm on the ground, m/s² (the planar scenarios' default).
+const G_DEFAULT: f64 = 9.8;
+
+/// A URDF error as the key that named the file.
+fn urdf_error(e: SimError) -> SimError {
+    match e {
+        SimError::Spatial(e) => bad("plant.model", e.to_string()),
+        other => other,
+    }
+}
+
+/// The nominal tree (what the controller is designed for), the simulated one, actuator limits
+/// and `[plant]` resolved.
+fn plant(
+    spec: &PlantSpec,
+    res: &Resources,
+) -> Result<(TreePlant, TreePlant, Option<Vec<f64>>, PlantSpec), SimError> {
+    let file = spec.model.as_deref().unwrap_or_default();
+    if spec.preset.is_some() || spec.arm.is_some() {
+        let key = if spec.arm.is_some() { "plant.arm" } else { "plant.preset" };
+        return Err(bad(key, "given together with plant.model; use one"));
+    }
+    let (text, name) = res
+        .urdf
+        .as_ref()
+        .ok_or_else(|| bad("plant.model", format!("\"{file}\" was not loaded")))?;
+    let description =
+        spacearm_spatial::parse_urdf(text, name).map_err(|e| bad("plant.model", e.to_string()))?;
+    let mut resolved = spec.clone();
+    let base = match (spec.base, spec.g) {
+        (BaseKind::Fixed, g) => {
+            let g = gravity("plant.g", g.unwrap_or(G_DEFAULT))?;
+            resolved.g = Some(g);
+            Base::Fixed { g }
+        }
+        (BaseKind::Free, Some(g)) => {
+            return Err(bad(
+                "plant.g",
+                format!("got {g:?}, but a free-floating base has no gravity; remove plant.g"),
+            ));
+        }
+        (BaseKind::Free, None) => Base::ORBIT,
+    };
+    let frame = spec.frame.as_deref();
+    let nominal = TreePlant::new(description, base, frame).map_err(|e| match e {
+        SimError::Spatial(spacearm_spatial::SpatialError::UnknownFrame { .. }) => {
+            bad("plant.frame", format!("{e}: no link of that name in {file}"))
+        }
+        other => urdf_error(other),
+    })?;
+    resolved.frame = Some(nominal.model.frames()[nominal.frame].name.clone());
+    let n = nominal.model.n_actuated();
+    let torque_limit = match &spec.torque_limit {
+        None => None,
+        Some(g) => {
+            let v = g.resolve("plant.torque_limit", n)?;
+            if let Some(x) = v.iter().find(|x| **x <= 0.0) {
+                return Err(bad(
+                    "plant.torque_limit",
+                    format!("got {x:?}, expected a positive limit in N·m"),
+                ));
+            }
+            Some(v)
+        }
+    };
+    let simulated = match &spec.perturbation {
+        None => nominal.clone(),
+        Some(p) => {
+            let link = resolved.frame.as_deref().unwrap_or_default();
+            let d = perturb(&nominal.description, p, link)?;
+            TreePlant::new(d, base, frame).map_err(|e| {
+                bad(
+                    "plant.perturbation",
+                    format!("the perturbed arm is not a valid tree: {e}"),
+                )
+            })?
+        }
+    };
+    Ok((nominal, simulated, torque_limit, resolved))
+}
+
+/// The description as perturbed: every link's mass and inertia scaled, then a point payload at
+/// the origin of link `tip` (the end-effector frame) merged into that link's inertial.
+fn perturb(
+    d: &RobotDescription,
+    p: &Perturbation,
+    tip: &str,
+) -> Result<RobotDescription, SimError> {
+    let key = |k: &str| format!("plant.perturbation.{k}");
+    positive(&key("mass_scale"), p.mass_scale)?;
+    positive(&key("inertia_scale"), p.inertia_scale)?;
+    non_negative(&key("payload_mass"), p.payload_mass)?;
+    let mut d = d.clone();
+    for link in &mut d.links {
+        if let Some(i) = link.inertial.as_mut() {
+            i.mass *= p.mass_scale;
+            i.inertia.iter_mut().for_each(|x| *x *= p.inertia_scale);
+        }
+    }
+    if p.payload_mass > 0.0
+        && let Some(link) = d.links.iter_mut().find(|l| l.name == tip)
+    {
+        link.inertial = Some(with_payload(link.inertial, p.payload_mass));
+    }
+    Ok(d)
+}
+
+/// An inertial with a point mass `mp` added at the link origin: mass and centre of mass
+/// combined, the tensor about the new centre (parallel axes), in link axes.
+fn with_payload(inertial: Option<Inertial>, mp: f64) -> Inertial {
+    let (m, c, ic) = match inertial {
+        Some(i) => {
+            let r = i.origin.rotation;
+            (i.mass, i.origin.translation, r * i.tensor() * r.transpose())
+        }
+        None => (0.0, V3::zeros(), Matrix3::zeros()),
+    };
+    let total = m + mp;
+    let com = c * (m / total);
+    let shift = |mass: f64, r: V3| (Matrix3::identity() * r.norm_squared() - r * r.transpose()) * mass;
+    let t = ic + shift(m, c - com) + shift(mp, -com);
+    Inertial {
+        origin: Transform::new(Matrix3::identity(), com),
+        mass: total,
+        inertia: [t[(0, 0)], t[(0, 1)], t[(0, 2)], t[(1, 1)], t[(1, 2)], t[(2, 2)]],
+        line: inertial.map_or(0, |i| i.line),
+    }
+}
+
+/// The plane of a path: centre (default `start`) and unit normal with in-plane axes.
+fn plane(
+    center: &Option<Vec<f64>>,
+    normal: &Option<[f64; 3]>,
+    default_center: V3,
+) -> Result<(V3, [f64; 3], V3, V3), SimError> {
+    let n = normal.unwrap_or([0.0, 0.0, 1.0]);
+    let normal_v = V3::from(coordinates::<3>("trajectory.normal", &n)?);
+    let (_, u, w) = plane_axes(&normal_v)
+        .ok_or_else(|| bad("trajectory.normal", "a zero vector, expected the plane's normal"))?;
+    let c = match center {
+        Some(c) => V3::from(coordinates::<3>("trajectory.center", c)?),
+        None => default_center,
+    };
+    Ok((c, n, u, w))
+}
+
+/// The 3D path, and `[trajectory]` with its defaults written out; `start` is the end effector
+/// in `ik.posture`.
+fn path(
+    spec: &TrajectorySpec,
+    res: &Resources,
+    start: V3,
+) -> Result<(Path3, TrajectorySpec), SimError> {
+    let mut resolved = spec.clone();
+    let path = match spec {
+        TrajectorySpec::Circle {
+            center,
+            radius,
+            period,
+            phase,
+            normal,
+        } => {
+            let path = circle(Vector2::zeros(), *radius, *period, *phase)?;
+            let (_, _, u0, w0) = plane(&None, normal, start)?;
+            // Absent, the centre puts the circle's start (phase φ0) at the posture's end effector.
+            let offset = (u0 * phase.cos() + w0 * phase.sin()) * *radius;
+            let (origin, n, u, w) = plane(center, normal, start - offset)?;
+            if let TrajectorySpec::Circle { center, normal, .. } = &mut resolved {
+                *center = Some(origin.as_slice().to_vec());
+                *normal = Some(n);
+            }
+            Path3::InPlane { path, origin, u, w }
+        }
+        TrajectorySpec::PointToPoint {
+            from,
+            to,
+            start: t0,
+            duration,
+        } => {
+            let from = match from {
+                Some(f) => V3::from(coordinates::<3>("trajectory.from", f)?),
+                None => start,
+            };
+            if let TrajectorySpec::PointToPoint { from: f, .. } = &mut resolved {
+                *f = Some(from.as_slice().to_vec());
+            }
+            Path3::PointToPoint {
+                from,
+                to: V3::from(coordinates::<3>("trajectory.to", to)?),
+                start: super::values::finite("trajectory.start", *t0)?,
+                duration: positive("trajectory.duration", *duration)?,
+            }
+        }
+        TrajectorySpec::Csv {
+            file,
+            center,
+            normal,
+        } => {
+            let (origin, n, u, w) = plane(center, normal, start)?;
+            if let TrajectorySpec::Csv { center, normal, .. } = &mut resolved {
+                *center = Some(origin.as_slice().to_vec());
+                *normal = Some(n);
+            }
+            let path = crate::trajectory::Trajectory::Samples(samples(res, file)?);
+            Path3::InPlane { path, origin, u, w }
+        }
+    };
+    Ok((path, resolved))
+}
+
+/// The IK's settings for `n` joints, and `[ik]` resolved.
+fn ik_settings(ik: &IkSpec, n: usize, free: bool) -> Result<(DlsSettings, IkSpec), SimError> {
+    if ik.mode == IkMode::GeneralizedJacobian && !free {
+        return Err(bad(
+            "ik.mode",
+            "generalized-jacobian needs plant.base = \"free\"",
+        ));
+    }
+    let damping = positive("ik.damping", ik.damping.unwrap_or(IK_DAMPING))?;
+    let posture_gain = non_negative("ik.posture_gain", ik.posture_gain.unwrap_or(IK_POSTURE_GAIN))?;
+    let posture = joint_values("ik.posture", &ik.posture, vec![0.0; n], n, MAX_INITIAL_ANGLE, "rad")?;
+    let resolved = IkSpec {
+        damping: Some(damping),
+        posture: Some(posture.clone()),
+        posture_gain: Some(posture_gain),
+        ..ik.clone()
+    };
+    let s = DlsSettings {
+        damping,
+        posture,
+        posture_gain,
+    };
+    Ok((s, resolved))
+}
+
+/// The starting state [q; v] (base at the origin, unrotated, at rest) and `[initial]` resolved.
+fn start(
+    init: &InitialSpec,
+    reference: &JointReference,
+    tree: &TreePlant,
+    resting: bool,
+) -> Result<(Vec<f64>, InitialSpec), SimError> {
+    if init.base.is_some() || init.base_velocity.is_some() {
+        let key = if init.base.is_some() { "initial.base" } else { "initial.base_velocity" };
+        return Err(bad(
+            key,
+            "a URDF arm's base starts at the origin, unrotated and at rest; remove it",
+        ));
+    }
+    let n = tree.model.n_actuated();
+    let q0 = joint_values("initial.q", &init.q, reference.q[0].clone(), n, MAX_INITIAL_ANGLE, "rad")?;
+    let qd0 = joint_values("initial.qd", &init.qd, vec![0.0; n], n, MAX_REFERENCE_RATE, "rad/s")?;
+    if resting && qd0.iter().any(|v| *v != 0.0) {
+        return Err(bad(
+            "initial.qd",
+            "generalized-jacobian references assume the arm starts at rest; remove initial.qd",
+        ));
+    }
+    let mut x0 = tree.model.neutral();
+    let (jq, _) = crate::plant::Plant::joint_offsets(tree);
+    x0[jq..].copy_from_slice(&q0);
+    x0.extend(std::iter::repeat_n(0.0, tree.model.base_dofs()));
+    x0.extend(&qd0);
+    let resolved = InitialSpec {
+        q: Some(q0),
+        qd: Some(qd0),
+        base: None,
+        base_velocity: None,
+    };
+    Ok((x0, resolved))
+}
+
+/// [`Scenario::build`] for `plant.model`.
+pub(super) fn build(s: &Scenario, fallback: &str, res: &Resources) -> Result<Case, SimError> {
+    let (nominal, simulated, torque_limit, plant_spec) = plant(&s.plant, res)?;
+    let grid = s.simulation.grid()?;
+    let free = nominal.model.base().is_free();
+    let release = match s.release {
+        None => None,
+        Some(_) if free => {
+            return Err(bad(
+                "release",
+                "the arm must start on the ground: set plant.base = \"fixed\"",
+            ));
+        }
+        Some(r) => Some((r.sample(&grid)?, simulated.rebased(Base::ORBIT)?)),
+    };
+    let noise = s.sensor.unwrap_or_default().build()?;
+    let n = nominal.model.n_actuated();
+    let (settings, ik) = ik_settings(&s.ik, n, free)?;
+    // The IK reads kinematics only: the same tree bolted at its root link, no gravity.
+    let fixed = nominal.rebased(Base::Fixed { g: 0.0 })?;
+    let mut d = fixed.model.data();
+    let at_posture = fixed.model.frame_placement(&mut d, &settings.posture, fixed.frame)?;
+    let (path3, trajectory) = path(&s.trajectory, res, at_posture.translation)?;
+    let generalized = s.ik.mode == IkMode::GeneralizedJacobian;
+    let models = (&nominal.model, &fixed.model, nominal.frame);
+    let reference = tree_reference(models, &path3, generalized, &settings, (grid.dt, grid.steps))
+        .map_err(keyed)?;
+    let (x0, initial) = start(&s.initial, &reference, &nominal, generalized)?;
+    let q_start = x0[nominal.model.nq() - n..nominal.model.nq()].to_vec();
+    let nominal = PlantModel::Spatial(Box::new(nominal));
+    let (controller, controller_spec) = s.controller.build(&nominal, res, &q_start)?;
+    let name = s.name_or(fallback);
+    let resolved = Scenario {
+        name: Some(name.clone()),
+        plant: plant_spec,
+        trajectory,
+        ik,
+        initial,
+        controller: controller_spec,
+        ..s.clone()
+    };
+    Ok(Case {
+        name,
+        plant: PlantModel::Spatial(Box::new(simulated)),
+        reference,
+        controller,
+        x0,
+        integrator: grid.integrator,
+        release: release.map(|(k, orbit)| (k, PlantModel::Spatial(Box::new(orbit)))),
+        torque_limit,
+        noise,
+        resolved,
+    })
+}

@@ -29,6 +29,7 @@ pub mod palette;
 pub mod raster;
 pub mod record_figures;
 pub mod scale;
+pub mod spatial_figures;
 pub mod svg;
 pub mod text;
 

@@ -107,16 +107,26 @@ pub fn case_figures(
         ("errors", fig("joint errors", vec![error_panel(record)])),
         ("torques", fig("joint torques", torque_panels(record))),
         ("gains", fig("controller gains", gain_panels(record))),
-        (
+    ];
+    if record.spatial() {
+        let release = info.release_at.and_then(|at| sample_at(&record.t, at));
+        let views = crate::spatial_figures::path_views(record, release);
+        figures.push(("path", fig("end-effector path (top, front, side)", views)));
+        if record.free_base() {
+            let base = crate::spatial_figures::base_panels(record);
+            figures.push(("base", fig("base drift", base)));
+        }
+    } else {
+        figures.push((
             "path",
             fig(
                 "end-effector path",
                 vec![path_panel(record, info.release_at)],
             ),
-        ),
-    ];
-    if record.free_base() {
-        figures.push(("base", fig("base drift", base_panels(record))));
+        ));
+        if record.free_base() {
+            figures.push(("base", fig("base drift", base_panels(record))));
+        }
     }
     if let Some(g_hat) = record.signal("g_hat") {
         let mut g = Panel::time("gravity estimate ĝ (m/s²)");

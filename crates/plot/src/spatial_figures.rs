@@ -1,0 +1,89 @@
+//! Figures of a spatial tree's run (a record with z): the end-effector path in the three
+//! orthographic views (top x–y, front x–z, side y–z) and the free-flying base's drift (position
+//! and the angle turned since the start). Joint figures are per joint and shared with the
+//! planar ones.
+
+use spacearm_sim::Record;
+
+use crate::figure::{Marker, MarkerShape, Panel, Series, Stroke};
+use crate::palette::{self, DESIRED, START};
+
+/// The coordinate series of a record by axis index: (desired, actual).
+fn axis(record: &Record, i: usize) -> (&[f64], &[f64]) {
+    match i {
+        0 => (&record.x_des, &record.x),
+        1 => (&record.y_des, &record.y),
+        _ => (&record.z_des, &record.z),
+    }
+}
+
+const NAMES: [&str; 3] = ["x (m)", "y (m)", "z (m)"];
+
+/// One orthographic view: horizontal axis `h`, vertical axis `v`.
+fn view(record: &Record, (h, v): (usize, usize), release: Option<usize>) -> Panel {
+    let mut p = Panel::xy();
+    p.x_label = NAMES[h].into();
+    p.y_label = NAMES[v].into();
+    let ((hd, ha), (vd, va)) = (axis(record, h), axis(record, v));
+    p.series
+        .push(Series::xy(hd, vd, DESIRED, Stroke::Dashed).label("desired"));
+    p.series
+        .push(Series::xy(ha, va, palette::joint(0), Stroke::Solid).label("actual"));
+    if let (Some(&a), Some(&b)) = (ha.first(), va.first()) {
+        p.markers.push(Marker {
+            at: (a, b),
+            colour: START,
+            shape: MarkerShape::Circle,
+            label: Some("start".into()),
+        });
+    }
+    if let Some(k) = release
+        && let (Some(&a), Some(&b)) = (ha.get(k), va.get(k))
+    {
+        p.markers.push(Marker {
+            at: (a, b),
+            colour: palette::run(1),
+            shape: MarkerShape::Diamond,
+            label: Some(crate::record_figures::RELEASE.into()),
+        });
+    }
+    p
+}
+
+/// The end-effector path in the top (x–y), front (x–z) and side (y–z) views; `release` is the
+/// sample of a release, marked in each.
+pub fn path_views(record: &Record, release: Option<usize>) -> Vec<Panel> {
+    [(0, 1), (0, 2), (1, 2)]
+        .into_iter()
+        .map(|hv| view(record, hv, release))
+        .collect()
+}
+
+/// The angle turned from the first attitude to attitude k (unit quaternions, scalar last).
+fn turned(first: [f64; 4], q: [f64; 4]) -> f64 {
+    let dot: f64 = first.iter().zip(&q).map(|(a, b)| a * b).sum();
+    2.0 * dot.abs().min(1.0).acos()
+}
+
+/// The free-flying base: position of the root link's origin, and the angle turned since t = 0.
+pub fn base_panels(record: &Record) -> Vec<Panel> {
+    let t = &record.t;
+    let mut pos = Panel::time("base position (m)");
+    for (i, (name, v)) in [
+        ("base x", &record.base_x),
+        ("base y", &record.base_y),
+        ("base z", &record.base_z),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        pos.series
+            .push(Series::time(t, v, palette::run(i), Stroke::Solid).label(name));
+    }
+    let first = record.base_quat.first().copied().unwrap_or([0.0, 0.0, 0.0, 1.0]);
+    let angle: Vec<f64> = record.base_quat.iter().map(|q| turned(first, *q)).collect();
+    let mut att = Panel::time("base attitude: angle turned (rad)");
+    att.series
+        .push(Series::time(t, &angle, palette::run(3), Stroke::Solid).label("rotation"));
+    vec![pos, att]
+}

@@ -13,6 +13,7 @@ pub mod record;
 pub mod reference;
 pub mod rng;
 pub mod scenario;
+pub mod study;
 pub mod sweep;
 pub mod tde;
 pub mod trajectory;

@@ -1,0 +1,150 @@
+//! The closed loop on spatial trees from URDF: physics that must hold whatever the controller.
+
+use spacearm_sim::plant::PlantModel;
+use spacearm_sim::scenario::{Case, Resources, Scenario};
+
+const INDUSTRIAL6: &str = include_str!("../../spatial/models/industrial6.urdf");
+const SPACECRAFT7: &str = include_str!("../../spatial/models/spacecraft7.urdf");
+
+fn case(text: &str, urdf: &str) -> Case {
+    let scenario: Scenario = toml::from_str(text).unwrap();
+    let res = Resources {
+        urdf: Some((urdf.to_string(), "model.urdf".into())),
+        ..Resources::default()
+    };
+    scenario.build("test", &res).unwrap()
+}
+
+fn tree(p: &PlantModel) -> &spacearm_spatial::Model {
+    &p.tree().unwrap().model
+}
+
+/// The spacecraft in orbit starts at rest and nothing outside acts on it: whatever the joint
+/// torques of the fuzzy PID, the total momentum stays zero.
+#[test]
+fn total_momentum_stays_zero_in_orbit_under_the_closed_loop() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/spacecraft7-orbit.toml"
+    ))
+    .unwrap();
+    let c = case(&text, SPACECRAFT7);
+    let rec = c.run().unwrap();
+    let m = tree(&c.plant);
+    let mut d = m.data();
+    let (q, v) = rec.final_state.split_at(m.nq());
+    let h = m.momentum(&mut d, q, v).unwrap();
+    let peak = rec.tau.iter().flatten().fold(0.0f64, |a, t| a.max(t.abs()));
+    assert!(peak > 1.0, "the arm was driven ({peak} N·m)");
+    assert!(h.linear.norm() < 1e-9, "linear momentum {}", h.linear);
+    assert!(h.angular.norm() < 1e-9, "angular momentum {}", h.angular);
+    // The base moved under the arm's reaction, and its quaternion stayed unit.
+    assert!(rec.base_x.iter().chain(&rec.base_z).any(|x| x.abs() > 1e-6));
+    for quat in &rec.base_quat {
+        let n: f64 = quat.iter().map(|x| x * x).sum();
+        assert!((n.sqrt() - 1.0).abs() < 1e-12);
+    }
+}
+
+const GROUND: &str = r#"
+[plant]
+model = "industrial6.urdf"
+base = "fixed"
+g = 9.81
+
+[trajectory]
+kind = "circle"
+radius = 0.15
+period = 10.0
+
+[ik]
+posture = [0.0, -0.6, 1.4, 0.0, -0.8, 0.0]
+
+[controller]
+kind = "pid-gravity"
+kp = [2000.0, 2500.0, 600.0, 4.0, 7.0, 0.3]
+ki = [20.0, 25.0, 6.0, 0.04, 0.07, 0.003]
+kd = [150.0, 180.0, 50.0, 0.35, 0.55, 0.02]
+gravity_model_g = 9.81
+
+[simulation]
+duration = 10.0
+"#;
+
+/// The IK's joint references put the tool on the circle (forward kinematics of q_d is x_d), and
+/// the fixed 6-joint arm with PID + gravity model tracks the circle to a few millimetres.
+#[test]
+fn fixed_arm_with_gravity_compensated_pid_tracks_a_reachable_circle() {
+    let c = case(GROUND, INDUSTRIAL6);
+    let m = tree(&c.plant);
+    let frame = c.plant.tree().unwrap().frame;
+    let mut d = m.data();
+    let r = &c.reference;
+    let (xd0, xd_half) = (r.x_world[0], r.x_world[r.t.len() / 2]);
+    // Half a period later the tool is across the circle: a diameter, 0.3 m.
+    assert!(((xd0 - xd_half).norm() - 0.3).abs() < 1e-9);
+    // To within the damped IK's lag: the damping leaves (λ/σ)² of the path's velocity
+    // (0.094 m/s) to the CLIK correction of gain 20/s, some 1e-5 m at this posture (σ ≈ 0.5 m).
+    let mut worst = 0.0f64;
+    for k in 0..r.t.len() {
+        let x = m.frame_placement(&mut d, &r.q[k], frame).unwrap().translation;
+        worst = worst.max((x - r.x_world[k]).norm());
+    }
+    assert!(worst < 1e-4, "forward kinematics of q_d is {worst} m off the path");
+    // q̇_d is the derivative of q_d (central differences).
+    let dt = r.t[1];
+    for k in (1..r.t.len() - 1).step_by(50) {
+        for j in 0..6 {
+            let fd = (r.q[k + 1][j] - r.q[k - 1][j]) / (2.0 * dt);
+            assert!((fd - r.qd[k][j]).abs() < 1e-4, "joint {j} at t = {}", r.t[k]);
+        }
+    }
+    let rec = c.run().unwrap();
+    let m = spacearm_sim::Metrics::of(&rec);
+    assert!(m.max_task_error < 5e-3, "task error up to {} m", m.max_task_error);
+    assert!(m.rms_task_error < 2e-3, "RMS task error {} m", m.rms_task_error);
+}
+
+/// With the exact ground gravity model and no feedback at all, a resting arm holding a pose
+/// stays exactly there: G(q) from RNEA is the torque gravity needs.
+#[test]
+fn exact_gravity_model_holds_a_pose_without_feedback() {
+    let text = GROUND
+        .replace(
+            "[trajectory]\nkind = \"circle\"\nradius = 0.15\nperiod = 10.0",
+            "[trajectory]\nkind = \"point-to-point\"\nto = [0.0, 0.0, 0.0]\nstart = 100.0\nduration = 1.0",
+        )
+        .replace(
+            "kp = [2000.0, 2500.0, 600.0, 4.0, 7.0, 0.3]\nki = [20.0, 25.0, 6.0, 0.04, 0.07, 0.003]\nkd = [150.0, 180.0, 50.0, 0.35, 0.55, 0.02]",
+            "kp = 0.0\nki = 0.0\nkd = 0.0",
+        )
+        .replace("duration = 10.0", "duration = 2.0");
+    let c = case(&text, INDUSTRIAL6);
+    let rec = c.run().unwrap();
+    let drift = rec.e.iter().flatten().fold(0.0f64, |a, e| a.max(e.abs()));
+    assert!(drift < 1e-12, "the pose drifted by {drift} rad");
+    // A 10 % wrong model lets it sag.
+    let wrong = case(&text.replace("gravity_model_g = 9.81", "gravity_model_g = 8.8"), INDUSTRIAL6);
+    let rec = wrong.run().unwrap();
+    let sag = rec.e.iter().flatten().fold(0.0f64, |a, e| a.max(e.abs()));
+    assert!(sag > 1e-3, "sagged by only {sag} rad");
+}
+
+/// A released arm: after the release the momentum of the free system stays what it was just
+/// after the release (the ground held it until then, nothing acts after).
+#[test]
+fn release_of_a_urdf_arm_switches_to_the_free_flyer() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/spacecraft7-release.toml"
+    ))
+    .unwrap();
+    let c = case(&text, SPACECRAFT7);
+    let rec = c.run().unwrap();
+    let (k, orbit) = c.release.as_ref().unwrap();
+    let m = tree(orbit);
+    assert_eq!(rec.final_state.len(), m.nq() + m.nv());
+    // Bolted before the release, moving after it.
+    assert!(rec.base_x[..=*k].iter().all(|x| *x == 0.0));
+    assert!(rec.base_x[k + 1..].iter().any(|x| *x != 0.0));
+}

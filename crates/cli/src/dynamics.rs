@@ -221,11 +221,10 @@ fn quantities(
 }
 
 pub fn run(args: DynamicsArgs) -> anyhow::Result<()> {
-    if let Some(path) = args
-        .model
-        .as_deref()
-        .filter(|p| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("urdf")))
-    {
+    if let Some(path) = args.model.as_deref().filter(|p| {
+        p.extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("urdf"))
+    }) {
         return crate::dynamics_urdf::run(crate::dynamics_urdf::UrdfRequest {
             path,
             free: args.base == BaseKind::Free,

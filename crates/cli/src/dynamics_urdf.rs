@@ -142,9 +142,9 @@ pub fn run(r: UrdfRequest) -> anyhow::Result<()> {
         (false, g) => Base::Fixed {
             g: g.unwrap_or(9.81),
         },
-        (true, Some(g)) => bail!(
-            "--g {g:?}: a free-flying base has no gravity; --g applies to --base fixed only"
-        ),
+        (true, Some(g)) => {
+            bail!("--g {g:?}: a free-flying base has no gravity; --g applies to --base fixed only")
+        }
         (true, None) => Base::ORBIT,
     };
     let text = read_text(r.path)?;
@@ -172,7 +172,10 @@ pub fn run(r: UrdfRequest) -> anyhow::Result<()> {
     let n = model.n_actuated();
     let tau = r.tau.map_or_else(|| vec![0.0; n], <[f64]>::to_vec);
     if tau.len() != n {
-        bail!("--tau: expected {n} values (one per joint), got {}", tau.len());
+        bail!(
+            "--tau: expected {n} values (one per joint), got {}",
+            tau.len()
+        );
     }
     let out = quantities(&model, frame, &r, &tau).map_err(|e| anyhow!("{e}"))?;
     if let Some(key) = first_null(&out) {

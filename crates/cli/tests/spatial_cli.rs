@@ -58,7 +58,10 @@ fn dynamics_prints_every_quantity_of_each_shipped_urdf() {
             for i in 0..nv {
                 for j in 0..nv {
                     let (a, b) = (m[i][j].as_f64().unwrap(), m[j][i].as_f64().unwrap());
-                    assert!((a - b).abs() <= 1e-12 * (1.0 + a.abs()), "{file}: M not symmetric");
+                    assert!(
+                        (a - b).abs() <= 1e-12 * (1.0 + a.abs()),
+                        "{file}: M not symmetric"
+                    );
                 }
             }
             assert_eq!(d["jacobian"].as_array().unwrap().len(), 6);
@@ -75,7 +78,13 @@ fn dynamics_prints_every_quantity_of_each_shipped_urdf() {
                 }
             } else {
                 assert!(d.get("generalized_jacobian").is_none());
-                assert!(d["gravity"].as_array().unwrap().iter().any(|g| g.as_f64() != Some(0.0)));
+                assert!(
+                    d["gravity"]
+                        .as_array()
+                        .unwrap()
+                        .iter()
+                        .any(|g| g.as_f64() != Some(0.0))
+                );
             }
         }
     }
@@ -194,7 +203,10 @@ fn bad_model_paths_and_keys_are_one_line_errors_naming_the_key() {
         ),
         (
             "broken URDF",
-            format!("[plant]\nmodel = \"{}\"\nbase = \"fixed\"\n", broken.display()),
+            format!(
+                "[plant]\nmodel = \"{}\"\nbase = \"fixed\"\n",
+                broken.display()
+            ),
             &["plant.model", "broken.urdf:", "nowhere"],
         ),
         (

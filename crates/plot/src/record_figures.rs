@@ -110,6 +110,7 @@ pub fn case_figures(
     ];
     if record.spatial() {
         let release = info.release_at.and_then(|at| sample_at(&record.t, at));
+        let release = release.map(|k| (k, RELEASE));
         let views = crate::spatial_figures::path_views(record, release);
         figures.push(("path", fig("end-effector path (top, front, side)", views)));
         if record.free_base() {

@@ -20,7 +20,7 @@ fn axis(record: &Record, i: usize) -> (&[f64], &[f64]) {
 const NAMES: [&str; 3] = ["x (m)", "y (m)", "z (m)"];
 
 /// One orthographic view: horizontal axis `h`, vertical axis `v`.
-fn view(record: &Record, (h, v): (usize, usize), release: Option<usize>) -> Panel {
+fn view(record: &Record, (h, v): (usize, usize), release: Option<(usize, &str)>) -> Panel {
     let mut p = Panel::xy();
     p.x_label = NAMES[h].into();
     p.y_label = NAMES[v].into();
@@ -37,22 +37,22 @@ fn view(record: &Record, (h, v): (usize, usize), release: Option<usize>) -> Pane
             label: Some("start".into()),
         });
     }
-    if let Some(k) = release
+    if let Some((k, label)) = release
         && let (Some(&a), Some(&b)) = (ha.get(k), va.get(k))
     {
         p.markers.push(Marker {
             at: (a, b),
             colour: palette::run(1),
             shape: MarkerShape::Diamond,
-            label: Some(crate::record_figures::RELEASE.into()),
+            label: Some(label.into()),
         });
     }
     p
 }
 
 /// The end-effector path in the top (x–y), front (x–z) and side (y–z) views; `release` is the
-/// sample of a release, marked in each.
-pub fn path_views(record: &Record, release: Option<usize>) -> Vec<Panel> {
+/// sample of a release and its label, marked in each.
+pub fn path_views(record: &Record, release: Option<(usize, &str)>) -> Vec<Panel> {
     [(0, 1), (0, 2), (1, 2)]
         .into_iter()
         .map(|hv| view(record, hv, release))
@@ -80,7 +80,11 @@ pub fn base_panels(record: &Record) -> Vec<Panel> {
         pos.series
             .push(Series::time(t, v, palette::run(i), Stroke::Solid).label(name));
     }
-    let first = record.base_quat.first().copied().unwrap_or([0.0, 0.0, 0.0, 1.0]);
+    let first = record
+        .base_quat
+        .first()
+        .copied()
+        .unwrap_or([0.0, 0.0, 0.0, 1.0]);
     let angle: Vec<f64> = record.base_quat.iter().map(|q| turned(first, *q)).collect();
     let mut att = Panel::time("base attitude: angle turned (rad)");
     att.series

@@ -504,12 +504,9 @@ pub fn simulate_with<P: Plant, C: Controller>(
     let periods = samples.saturating_sub(1);
     let stride = periods.div_ceil(100).max(1);
     let signals = controller.signals();
-    let free = plant.is_free() || release.is_some();
-    let mut rec = Record::with_capacity(n, samples, free, signals);
     let spatial = plant.spatial();
-    if spatial {
-        rec.make_spatial(free);
-    }
+    let free = plant.is_free() || release.is_some();
+    let mut rec = new_record((n, samples), (free, spatial), signals);
     let mut x = x0.to_vec();
     let mut stage = Stage::new(plant, &x, integrator, dt);
     let mut state = controller.new_state();
@@ -579,6 +576,20 @@ pub fn simulate_with<P: Plant, C: Controller>(
     rec.counters = controller.counters(&state);
     rec.final_state = x;
     Ok(rec)
+}
+
+/// An empty record with room for the run: a base pose when `free`, z and a quaternion when
+/// `spatial`.
+fn new_record(
+    (joints, samples): (usize, usize),
+    (free, spatial): (bool, bool),
+    signals: crate::controller::Signals,
+) -> Record {
+    let mut rec = Record::with_capacity(joints, samples, free, signals);
+    if spatial {
+        rec.make_spatial(free);
+    }
+    rec
 }
 
 /// What the controller sees when its sensors are noisy: the true values plus noise, in buffers

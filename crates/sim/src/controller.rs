@@ -133,10 +133,10 @@ impl GravityModel {
     }
 
     /// The ground model of a spatial tree: the same tree bolted to the world at its root link.
-    pub fn spatial(plant: &crate::plant::TreePlant, g: f64) -> Result<Self, SimError> {
-        let ground = plant.rebased(spacearm_spatial::Base::Fixed { g: 1.0 })?;
+    pub fn spatial(tree: &spacearm_spatial::RobotDescription, g: f64) -> Result<Self, SimError> {
+        let ground = spacearm_spatial::Model::new(tree, spacearm_spatial::Base::Fixed { g: 1.0 })?;
         Ok(GravityModel {
-            ground: Ground::Spatial(Box::new(ground.model)),
+            ground: Ground::Spatial(Box::new(ground)),
             g,
         })
     }

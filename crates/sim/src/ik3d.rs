@@ -135,7 +135,9 @@ pub fn solve_start(
     let zero = DVector::zeros(n);
     let mut residual = f64::INFINITY;
     for _ in 0..START_ITERATIONS {
-        let x = fixed.frame_placement(&mut d, q.as_slice(), frame)?.translation;
+        let x = fixed
+            .frame_placement(&mut d, q.as_slice(), frame)?
+            .translation;
         let e = target - x;
         residual = e.norm();
         if residual < START_TOLERANCE {
@@ -171,7 +173,10 @@ impl OdeSystem<Vec<f64>> for FixedRates<'_> {
 
     fn derivative(&mut self, t: f64, q: &Vec<f64>, dq: &mut Vec<f64>) -> Result<(), SimError> {
         let (xd, vd) = self.path.sample(t);
-        let x = self.tree.frame_placement(&mut self.data, q, self.frame)?.translation;
+        let x = self
+            .tree
+            .frame_placement(&mut self.data, q, self.frame)?
+            .translation;
         let n = q.len();
         let j = position_rows(
             self.tree.frame_jacobian(&mut self.data, q, self.frame)?,
@@ -204,10 +209,17 @@ impl FreeRates<'_> {
     fn velocity(&mut self, t: f64, q: &[f64]) -> Result<(), SimError> {
         let (xd, vd) = self.path.sample(t);
         let n = self.tree.n_actuated();
-        let x = self.tree.frame_placement(&mut self.data, q, self.frame)?.translation;
-        let js = self.tree.generalized_jacobian(&mut self.data, q, self.frame)?;
+        let x = self
+            .tree
+            .frame_placement(&mut self.data, q, self.frame)?
+            .translation;
+        let js = self
+            .tree
+            .generalized_jacobian(&mut self.data, q, self.frame)?;
         let j = position_rows(js, 0, n);
-        let z = DVector::from_fn(n, |i, _| self.s.posture_gain * (self.s.posture[i] - q[7 + i]));
+        let z = DVector::from_fn(n, |i, _| {
+            self.s.posture_gain * (self.s.posture[i] - q[7 + i])
+        });
         let c = vd + (xd - x) * CLIK_GAIN;
         let qm = dls_step(&j, &c, &z, self.s.damping)
             .ok_or_else(|| at_time(t, "the IK's damped system is singular"))?;

@@ -190,9 +190,11 @@ impl TreePlant {
             let com = self.model.body_inertia(i).map_or(0.0, |b| b.com().norm());
             chain[i] + com
         });
-        let frames = self.model.frames().iter().map(|f| {
-            f.parent.map_or(0.0, |p| chain[p]) + f.placement.translation.norm()
-        });
+        let frames = self
+            .model
+            .frames()
+            .iter()
+            .map(|f| f.parent.map_or(0.0, |p| chain[p]) + f.placement.translation.norm());
         bodies.chain(frames).fold(0.0, f64::max)
     }
 }
@@ -229,7 +231,11 @@ impl Plant for TreePlant {
         self.model.data()
     }
     #[inline]
-    fn end_effector(&self, s: &mut spacearm_spatial::Data, q: &[f64]) -> Result<[f64; 3], SimError> {
+    fn end_effector(
+        &self,
+        s: &mut spacearm_spatial::Data,
+        q: &[f64],
+    ) -> Result<[f64; 3], SimError> {
         let p = self.model.frame_placement(s, q, self.frame)?.translation;
         Ok([p.x, p.y, p.z])
     }

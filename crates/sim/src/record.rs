@@ -219,7 +219,9 @@ impl Record {
         if self.spatial() {
             c.extend(["x_des", "y_des", "z_des", "x", "y", "z"].map(String::from));
             if self.free_base() {
-                let base = ["base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz"];
+                let base = [
+                    "base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz",
+                ];
                 c.extend(base.map(String::from));
                 c.push("base_qw".into());
             }

@@ -48,7 +48,12 @@ fn ground_pid_with_exact_gravity_compensation_tracks_within_the_inertial_bound()
     // |e| <= 2·max|M q̈_d + C q̇_d| / kp (factor 2 for the neglected M ω² and kd ω terms).
     let case = build(&paper_case("fig09-pid-ground"));
     let rec = case.run().unwrap();
-    let load = inertial_load(case.plant.planar().unwrap(), &case.reference.q, &case.reference.qd, 0.01);
+    let load = inertial_load(
+        case.plant.planar().unwrap(),
+        &case.reference.q,
+        &case.reference.qd,
+        0.01,
+    );
     let bound = 2.0 * load / 250.0;
     let settled = rec.t.partition_point(|&t| t < 5.0);
     for j in 0..2 {

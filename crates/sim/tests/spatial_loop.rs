@@ -87,22 +87,40 @@ fn fixed_arm_with_gravity_compensated_pid_tracks_a_reachable_circle() {
     // (0.094 m/s) to the CLIK correction of gain 20/s, some 1e-5 m at this posture (σ ≈ 0.5 m).
     let mut worst = 0.0f64;
     for k in 0..r.t.len() {
-        let x = m.frame_placement(&mut d, &r.q[k], frame).unwrap().translation;
+        let x = m
+            .frame_placement(&mut d, &r.q[k], frame)
+            .unwrap()
+            .translation;
         worst = worst.max((x - r.x_world[k]).norm());
     }
-    assert!(worst < 1e-4, "forward kinematics of q_d is {worst} m off the path");
+    assert!(
+        worst < 1e-4,
+        "forward kinematics of q_d is {worst} m off the path"
+    );
     // q̇_d is the derivative of q_d (central differences).
     let dt = r.t[1];
     for k in (1..r.t.len() - 1).step_by(50) {
         for j in 0..6 {
             let fd = (r.q[k + 1][j] - r.q[k - 1][j]) / (2.0 * dt);
-            assert!((fd - r.qd[k][j]).abs() < 1e-4, "joint {j} at t = {}", r.t[k]);
+            assert!(
+                (fd - r.qd[k][j]).abs() < 1e-4,
+                "joint {j} at t = {}",
+                r.t[k]
+            );
         }
     }
     let rec = c.run().unwrap();
     let m = spacearm_sim::Metrics::of(&rec);
-    assert!(m.max_task_error < 5e-3, "task error up to {} m", m.max_task_error);
-    assert!(m.rms_task_error < 2e-3, "RMS task error {} m", m.rms_task_error);
+    assert!(
+        m.max_task_error < 5e-3,
+        "task error up to {} m",
+        m.max_task_error
+    );
+    assert!(
+        m.rms_task_error < 2e-3,
+        "RMS task error {} m",
+        m.rms_task_error
+    );
 }
 
 /// With the exact ground gravity model and no feedback at all, a resting arm holding a pose
@@ -124,7 +142,10 @@ fn exact_gravity_model_holds_a_pose_without_feedback() {
     let drift = rec.e.iter().flatten().fold(0.0f64, |a, e| a.max(e.abs()));
     assert!(drift < 1e-12, "the pose drifted by {drift} rad");
     // A 10 % wrong model lets it sag.
-    let wrong = case(&text.replace("gravity_model_g = 9.81", "gravity_model_g = 8.8"), INDUSTRIAL6);
+    let wrong = case(
+        &text.replace("gravity_model_g = 9.81", "gravity_model_g = 8.8"),
+        INDUSTRIAL6,
+    );
     let rec = wrong.run().unwrap();
     let sag = rec.e.iter().flatten().fold(0.0f64, |a, e| a.max(e.abs()));
     assert!(sag > 1e-3, "sagged by only {sag} rad");

@@ -1,8 +1,8 @@
 //! `[controller]`: which controller, its gains, and the fuzzy scheduler or gravity estimate.
 
+use crate::plant::PlantModel;
 use serde::{Deserialize, Serialize};
 use spacearm_fuzzy::{Engine, EngineOptions, Resolution};
-use crate::plant::PlantModel;
 
 use super::Resources;
 use super::values::{Gains, bad, finite, gravity, non_negative};
@@ -462,7 +462,7 @@ impl ControllerSpec {
 fn ground_gravity(plant: &PlantModel, g: f64) -> Result<GravityModel, SimError> {
     match plant {
         PlantModel::Planar(m) => GravityModel::new(m, g),
-        PlantModel::Spatial(t) => GravityModel::spatial(t, g),
+        PlantModel::Spatial(t) => GravityModel::spatial(&t.description, g),
     }
 }
 

@@ -207,8 +207,9 @@ impl TrajectorySpec {
             } => Trajectory::PointToPoint {
                 from: point(
                     "trajectory.from",
-                    from.as_deref()
-                        .ok_or_else(|| bad("trajectory.from", "missing; the planar arm needs it"))?,
+                    from.as_deref().ok_or_else(|| {
+                        bad("trajectory.from", "missing; the planar arm needs it")
+                    })?,
                 )?,
                 to: point("trajectory.to", to)?,
                 start: finite("trajectory.start", *start)?,

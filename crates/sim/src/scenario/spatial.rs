@@ -40,7 +40,11 @@ fn plant(
 ) -> Result<(TreePlant, TreePlant, Option<Vec<f64>>, PlantSpec), SimError> {
     let file = spec.model.as_deref().unwrap_or_default();
     if spec.preset.is_some() || spec.arm.is_some() {
-        let key = if spec.arm.is_some() { "plant.arm" } else { "plant.preset" };
+        let key = if spec.arm.is_some() {
+            "plant.arm"
+        } else {
+            "plant.preset"
+        };
         return Err(bad(key, "given together with plant.model; use one"));
     }
     let (text, name) = res
@@ -66,9 +70,10 @@ fn plant(
     };
     let frame = spec.frame.as_deref();
     let nominal = TreePlant::new(description, base, frame).map_err(|e| match e {
-        SimError::Spatial(spacearm_spatial::SpatialError::UnknownFrame { .. }) => {
-            bad("plant.frame", format!("{e}: no link of that name in {file}"))
-        }
+        SimError::Spatial(spacearm_spatial::SpatialError::UnknownFrame { .. }) => bad(
+            "plant.frame",
+            format!("{e}: no link of that name in {file}"),
+        ),
         other => urdf_error(other),
     })?;
     resolved.frame = Some(nominal.model.frames()[nominal.frame].name.clone());
@@ -140,12 +145,20 @@ fn with_payload(inertial: Option<Inertial>, mp: f64) -> Inertial {
     };
     let total = m + mp;
     let com = c * (m / total);
-    let shift = |mass: f64, r: V3| (Matrix3::identity() * r.norm_squared() - r * r.transpose()) * mass;
+    let shift =
+        |mass: f64, r: V3| (Matrix3::identity() * r.norm_squared() - r * r.transpose()) * mass;
     let t = ic + shift(m, c - com) + shift(mp, -com);
     Inertial {
         origin: Transform::new(Matrix3::identity(), com),
         mass: total,
-        inertia: [t[(0, 0)], t[(0, 1)], t[(0, 2)], t[(1, 1)], t[(1, 2)], t[(2, 2)]],
+        inertia: [
+            t[(0, 0)],
+            t[(0, 1)],
+            t[(0, 2)],
+            t[(1, 1)],
+            t[(1, 2)],
+            t[(2, 2)],
+        ],
         line: inertial.map_or(0, |i| i.line),
     }
 }
@@ -158,8 +171,12 @@ fn plane(
 ) -> Result<(V3, [f64; 3], V3, V3), SimError> {
     let n = normal.unwrap_or([0.0, 0.0, 1.0]);
     let normal_v = V3::from(coordinates::<3>("trajectory.normal", &n)?);
-    let (_, u, w) = plane_axes(&normal_v)
-        .ok_or_else(|| bad("trajectory.normal", "a zero vector, expected the plane's normal"))?;
+    let (_, u, w) = plane_axes(&normal_v).ok_or_else(|| {
+        bad(
+            "trajectory.normal",
+            "a zero vector, expected the plane's normal",
+        )
+    })?;
     let c = match center {
         Some(c) => V3::from(coordinates::<3>("trajectory.center", c)?),
         None => default_center,
@@ -240,8 +257,18 @@ fn ik_settings(ik: &IkSpec, n: usize, free: bool) -> Result<(DlsSettings, IkSpec
         ));
     }
     let damping = positive("ik.damping", ik.damping.unwrap_or(IK_DAMPING))?;
-    let posture_gain = non_negative("ik.posture_gain", ik.posture_gain.unwrap_or(IK_POSTURE_GAIN))?;
-    let posture = joint_values("ik.posture", &ik.posture, vec![0.0; n], n, MAX_INITIAL_ANGLE, "rad")?;
+    let posture_gain = non_negative(
+        "ik.posture_gain",
+        ik.posture_gain.unwrap_or(IK_POSTURE_GAIN),
+    )?;
+    let posture = joint_values(
+        "ik.posture",
+        &ik.posture,
+        vec![0.0; n],
+        n,
+        MAX_INITIAL_ANGLE,
+        "rad",
+    )?;
     let resolved = IkSpec {
         damping: Some(damping),
         posture: Some(posture.clone()),
@@ -264,15 +291,33 @@ fn start(
     resting: bool,
 ) -> Result<(Vec<f64>, InitialSpec), SimError> {
     if init.base.is_some() || init.base_velocity.is_some() {
-        let key = if init.base.is_some() { "initial.base" } else { "initial.base_velocity" };
+        let key = if init.base.is_some() {
+            "initial.base"
+        } else {
+            "initial.base_velocity"
+        };
         return Err(bad(
             key,
             "a URDF arm's base starts at the origin, unrotated and at rest; remove it",
         ));
     }
     let n = tree.model.n_actuated();
-    let q0 = joint_values("initial.q", &init.q, reference.q[0].clone(), n, MAX_INITIAL_ANGLE, "rad")?;
-    let qd0 = joint_values("initial.qd", &init.qd, vec![0.0; n], n, MAX_REFERENCE_RATE, "rad/s")?;
+    let q0 = joint_values(
+        "initial.q",
+        &init.q,
+        reference.q[0].clone(),
+        n,
+        MAX_INITIAL_ANGLE,
+        "rad",
+    )?;
+    let qd0 = joint_values(
+        "initial.qd",
+        &init.qd,
+        vec![0.0; n],
+        n,
+        MAX_REFERENCE_RATE,
+        "rad/s",
+    )?;
     if resting && qd0.iter().any(|v| *v != 0.0) {
         return Err(bad(
             "initial.qd",
@@ -314,12 +359,20 @@ pub(super) fn build(s: &Scenario, fallback: &str, res: &Resources) -> Result<Cas
     // The IK reads kinematics only: the same tree bolted at its root link, no gravity.
     let fixed = nominal.rebased(Base::Fixed { g: 0.0 })?;
     let mut d = fixed.model.data();
-    let at_posture = fixed.model.frame_placement(&mut d, &settings.posture, fixed.frame)?;
+    let at_posture = fixed
+        .model
+        .frame_placement(&mut d, &settings.posture, fixed.frame)?;
     let (path3, trajectory) = path(&s.trajectory, res, at_posture.translation)?;
     let generalized = s.ik.mode == IkMode::GeneralizedJacobian;
     let models = (&nominal.model, &fixed.model, nominal.frame);
-    let reference = tree_reference(models, &path3, generalized, &settings, (grid.dt, grid.steps))
-        .map_err(keyed)?;
+    let reference = tree_reference(
+        models,
+        &path3,
+        generalized,
+        &settings,
+        (grid.dt, grid.steps),
+    )
+    .map_err(keyed)?;
     let (x0, initial) = start(&s.initial, &reference, &nominal, generalized)?;
     let q_start = x0[nominal.model.nq() - n..nominal.model.nq()].to_vec();
     let nominal = PlantModel::Spatial(Box::new(nominal));

@@ -84,7 +84,8 @@ fn fixed_arm_with_gravity_compensated_pid_tracks_a_reachable_circle() {
     // Half a period later the tool is across the circle: a diameter, 0.3 m.
     assert!(((xd0 - xd_half).norm() - 0.3).abs() < 1e-9);
     // To within the damped IK's lag: the damping leaves (λ/σ)² of the path's velocity
-    // (0.094 m/s) to the CLIK correction of gain 20/s, some 1e-5 m at this posture (σ ≈ 0.5 m).
+    // (0.094 m/s) to the CLIK correction of gain 20/s; along the arm's weakest direction
+    // (σ ≈ 0.15 m) that is a few tenths of a millimetre, a tenth of the tracking bound below.
     let mut worst = 0.0f64;
     for k in 0..r.t.len() {
         let x = m
@@ -94,7 +95,7 @@ fn fixed_arm_with_gravity_compensated_pid_tracks_a_reachable_circle() {
         worst = worst.max((x - r.x_world[k]).norm());
     }
     assert!(
-        worst < 1e-4,
+        worst < 5e-4,
         "forward kinematics of q_d is {worst} m off the path"
     );
     // q̇_d is the derivative of q_d (central differences).

@@ -55,9 +55,9 @@ fn dynamics_prints_every_quantity_of_each_shipped_urdf() {
             let d = json(&out);
             let m = d["mass_matrix"].as_array().unwrap();
             assert_eq!(m.len(), nv);
-            for i in 0..nv {
-                for j in 0..nv {
-                    let (a, b) = (m[i][j].as_f64().unwrap(), m[j][i].as_f64().unwrap());
+            for (i, row) in m.iter().enumerate() {
+                for (j, mij) in row.as_array().unwrap().iter().enumerate() {
+                    let (a, b) = (mij.as_f64().unwrap(), m[j][i].as_f64().unwrap());
                     assert!(
                         (a - b).abs() <= 1e-12 * (1.0 + a.abs()),
                         "{file}: M not symmetric"

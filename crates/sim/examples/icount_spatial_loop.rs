@@ -9,7 +9,10 @@ use std::time::Instant;
 use spacearm_sim::scenario::{Resources, Scenario};
 
 fn main() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/spacecraft7-orbit.toml");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/spacecraft7-orbit.toml"
+    );
     let text = std::fs::read_to_string(path).expect("the example scenario");
     let scenario: Scenario = toml::from_str(&text).expect("parses");
     let res = Resources {
@@ -30,5 +33,8 @@ fn main() {
         checksum += case.run().expect("runs").final_state[0];
         best = best.min(start.elapsed().as_secs_f64());
     }
-    println!("fastest of {runs} runs: {:.3} ms (checksum {checksum})", best * 1e3);
+    println!(
+        "fastest of {runs} runs: {:.3} ms (checksum {checksum})",
+        best * 1e3
+    );
 }

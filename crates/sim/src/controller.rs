@@ -116,8 +116,10 @@ enum Ground {
     Spatial(Box<spacearm_spatial::Model>),
 }
 
-/// Scratch of a [`GravityModel`], made once per run.
+/// Scratch of a [`GravityModel`], made once per run. The planar scratch stays inline: it is
+/// what the paper's runs read at every sample.
 #[derive(Debug, Clone)]
+#[allow(clippy::large_enum_variant)]
 pub enum GravityScratch {
     Planar(Data),
     Spatial(Box<spacearm_spatial::Data>),

@@ -62,7 +62,11 @@ fn a_longer_run_allocates_no_more() {
     let planar = Resources::default();
     let fuzzy_space = example("fuzzy-space.toml");
     let short = run_allocations(&fuzzy_space, &planar, 1.0);
-    assert_eq!(run_allocations(&fuzzy_space, &planar, 2.0), short, "planar fuzzy PID");
+    assert_eq!(
+        run_allocations(&fuzzy_space, &planar, 2.0),
+        short,
+        "planar fuzzy PID"
+    );
     for (file, urdf) in [
         (
             "spacecraft7-orbit.toml",

@@ -32,12 +32,17 @@ fn urdf_error(e: SimError) -> SimError {
     }
 }
 
-/// The nominal tree (what the controller is designed for), the simulated one, actuator limits
-/// and `[plant]` resolved.
-fn plant(
-    spec: &PlantSpec,
-    res: &Resources,
-) -> Result<(TreePlant, TreePlant, Option<Vec<f64>>, PlantSpec), SimError> {
+/// A built `[plant]` naming a URDF: the nominal tree (what the controller is designed for), the
+/// simulated one, actuator limits and the section resolved.
+struct Trees {
+    nominal: TreePlant,
+    simulated: TreePlant,
+    torque_limit: Option<Vec<f64>>,
+    resolved: PlantSpec,
+}
+
+/// The trees of `[plant]`.
+fn plant(spec: &PlantSpec, res: &Resources) -> Result<Trees, SimError> {
     let file = spec.model.as_deref().unwrap_or_default();
     if spec.preset.is_some() || spec.arm.is_some() {
         let key = if spec.arm.is_some() {
@@ -104,7 +109,12 @@ fn plant(
             })?
         }
     };
-    Ok((nominal, simulated, torque_limit, resolved))
+    Ok(Trees {
+        nominal,
+        simulated,
+        torque_limit,
+        resolved,
+    })
 }
 
 /// The description as perturbed: every link's mass and inertia scaled, then a point payload at
@@ -340,7 +350,12 @@ fn start(
 
 /// [`Scenario::build`] for `plant.model`.
 pub(super) fn build(s: &Scenario, fallback: &str, res: &Resources) -> Result<Case, SimError> {
-    let (nominal, simulated, torque_limit, plant_spec) = plant(&s.plant, res)?;
+    let Trees {
+        nominal,
+        simulated,
+        torque_limit,
+        resolved: plant_spec,
+    } = plant(&s.plant, res)?;
     let grid = s.simulation.grid()?;
     let free = nominal.model.base().is_free();
     let release = match s.release {

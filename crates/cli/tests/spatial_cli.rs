@@ -41,7 +41,8 @@ fn dynamics_prints_every_quantity_of_each_shipped_urdf() {
             if free {
                 q[6] = "1".into();
             }
-            q[nq - 1] = "0.3".into();
+            // Joint 2 tilted: every shipped arm then feels gravity on the ground.
+            q[nq - n + 1] = "0.3".into();
             let path = model(file);
             let mut args = vec!["dynamics", "--model", &path, "--base"];
             args.push(if free { "free" } else { "fixed" });
@@ -191,7 +192,7 @@ fn bad_model_paths_and_keys_are_one_line_errors_naming_the_key() {
     let broken = dir.path().join("broken.urdf");
     std::fs::write(
         &broken,
-        "<robot name=\"r\">\n  <link name=\"a\"/>\n  <joint name=\"j\" type=\"revolute\">\n    \
+        "<robot name=\"r\">\n  <link name=\"a\"/>\n  <joint name=\"j\" type=\"continuous\">\n    \
          <parent link=\"nowhere\"/>\n    <child link=\"a\"/>\n  </joint>\n</robot>\n",
     )
     .unwrap();

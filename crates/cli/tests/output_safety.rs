@@ -11,9 +11,10 @@ use common::{repo, spacearm_in, tree};
 /// A scratch folder with the repository's examples and presets beside it, as in a checkout.
 fn workspace() -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
-    for sub in ["examples", "presets"] {
+    // The URDF examples name the shipped models relative to themselves.
+    for sub in ["examples", "presets", "crates/spatial/models"] {
         let dest = dir.path().join(sub);
-        std::fs::create_dir(&dest).unwrap();
+        std::fs::create_dir_all(&dest).unwrap();
         for e in std::fs::read_dir(repo().join(sub)).unwrap().flatten() {
             std::fs::copy(e.path(), dest.join(e.file_name())).unwrap();
         }

@@ -170,3 +170,34 @@ fn release_of_a_urdf_arm_switches_to_the_free_flyer() {
     assert!(rec.base_x[..=*k].iter().all(|x| *x == 0.0));
     assert!(rec.base_x[k + 1..].iter().any(|x| *x != 0.0));
 }
+
+/// Every controller works per joint on a tree: the model-free ADRC and TDE (their defaults from
+/// the tree's inertia at the start), the adaptive-gravity PID (its regressor G(q; 1) from RNEA)
+/// and the fuzzy PID with relative scheduling all settle on the circle within 3 s.
+#[test]
+fn every_controller_runs_on_a_urdf_arm() {
+    let pid_gains = "kp = [2000.0, 2500.0, 600.0, 4.0, 7.0, 0.3]\nki = [20.0, 25.0, 6.0, 0.04, 0.07, 0.003]\nkd = [150.0, 180.0, 50.0, 0.35, 0.55, 0.02]";
+    for (kind, extra) in [
+        ("adrc", ""),
+        ("tde", ""),
+        ("pid-adaptive-gravity", pid_gains),
+        (
+            "fuzzy-pid",
+            &*format!(
+                "{pid_gains}\ngravity_model_g = 9.81\n[controller.fuzzy]\nscheduling = \"relative\"\nk1 = 0.1\nk2 = 0.1\nk3 = 0.1"
+            ),
+        ),
+    ] {
+        let start = GROUND.find("[controller]").unwrap();
+        let end = GROUND.find("[simulation]").unwrap();
+        let text = format!(
+            "{}[controller]\nkind = \"{kind}\"\n{extra}\n\n{}",
+            &GROUND[..start],
+            GROUND[end..].replace("duration = 10.0", "duration = 3.0")
+        );
+        let rec = case(&text, INDUSTRIAL6).run().unwrap();
+        let m = spacearm_sim::Metrics::of(&rec);
+        let worst = m.final_joint_error.iter().fold(0.0f64, |a, e| a.max(*e));
+        assert!(worst < 0.01, "{kind}: final joint error {worst} rad");
+    }
+}

@@ -32,7 +32,7 @@ struct Num(f64);
 
 impl fmt::Display for Num {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&crate::fis::format_number(self.0))
+        f.write_str(&crate::number::format_number(self.0))
     }
 }
 
@@ -44,7 +44,7 @@ impl fmt::Display for Nums<'_> {
         let all: Vec<String> = self
             .0
             .iter()
-            .map(|&x| crate::fis::format_number(x))
+            .map(|&x| crate::number::format_number(x))
             .collect();
         write!(f, "[{}]", snip(&all.join(" ")))
     }
@@ -214,6 +214,17 @@ pub enum FuzzyError {
         max: f64,
         reason: &'static str,
     },
+
+    /// Something a file states that this engine cannot evaluate exactly (a fuzzylite hedge,
+    /// norm or term without a counterpart here, a rule mixing `and` and `or`, …): `what` says
+    /// what, and what is supported instead.
+    #[error("{format}: not supported: {what}")]
+    Unsupported { format: &'static str, what: String },
+
+    /// A system that the target format cannot express, in a conversion or a write: `what`
+    /// names the part (variable, term, rule or method) and why.
+    #[error("{format} cannot express {what}")]
+    Inexpressible { format: &'static str, what: String },
 
     /// An [`crate::EngineOptions`] value is unusable.
     #[error("invalid option: {}", Snip(.message))]

@@ -105,7 +105,8 @@ fn write_all(
         study_figure: (plots && !rep.study.releases.is_empty())
             .then_some("study/errors-through-release.png"),
     });
-    std::fs::write(dir.join("report.html"), report::html(&md))
+    let motion = crate::report_html::reproduce_section(rep)?;
+    std::fs::write(dir.join("report.html"), report::html(&md, &motion))
         .context("cannot write report.html")?;
     std::fs::write(dir.join("report.md"), md).context("cannot write report.md")?;
     Ok(())

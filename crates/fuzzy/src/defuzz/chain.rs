@@ -213,7 +213,10 @@ mod tests {
             let brute = brute_centroid(&terms, &levels, lo, hi);
             match (exact, brute) {
                 (Some(e), Some((b, area))) => {
-                    let tol = 1e-8 + 1e-9 / area;
+                    // The reference's own error: the midpoint rule at h = width / 2e5 is off by
+                    // O(h²) at every kink of the clipped union (up to ~20 of them on 8 terms),
+                    // about 1e-8 here; a wrong closed form is off by orders more.
+                    let tol = 1e-7 + 1e-9 / area;
                     prop_assert!((e - b).abs() < tol, "{e} vs {b} (area {area})")
                 }
                 (None, None) => {}

@@ -80,7 +80,7 @@ fn the_library_refuses_rk4_work_beyond_its_limit_before_doing_any() {
     let progress = |_: usize, _: usize| *calls.borrow_mut() += 1;
     let run = |steps_per_run| {
         simulate_with(
-            &case.plant,
+            case.plant.planar().unwrap(),
             RunOptions {
                 work_limit: WorkLimit {
                     steps_per_run,
@@ -126,7 +126,7 @@ fn dormand_prince_stops_at_its_step_budget_per_run() {
         unreachable!()
     };
     let err = simulate_with(
-        &case.plant,
+        case.plant.planar().unwrap(),
         RunOptions {
             work_limit: WorkLimit {
                 steps_per_run: budget,
@@ -346,7 +346,7 @@ fn a_reference_faster_than_any_joint_is_refused_as_such() {
         derivative: ErrorRate::Rate,
         gravity: None,
     };
-    let mut x0 = reference.q[0].to_vec();
+    let mut x0 = reference.q[0].clone();
     x0.extend([0.0; 2]);
     let err = simulate_with(
         &model,

@@ -37,7 +37,9 @@ pub fn motion(case: &Case, rec: &Record) -> anyhow::Result<Motion> {
     let model = case
         .release
         .as_ref()
-        .map_or(&case.plant, |(_, orbit)| orbit);
+        .map_or(&case.plant, |(_, orbit)| orbit)
+        .planar()
+        .with_context(|| format!("case {}: the animation draws planar arms only", case.name))?;
     Motion::of(model, rec, stride_for(rec.len(), MAX_SAMPLES))
         .with_context(|| format!("case {}", case.name))
 }

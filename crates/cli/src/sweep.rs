@@ -8,14 +8,17 @@ use clap::Args;
 use rayon::prelude::*;
 use serde_json::{Value, json};
 use spacearm_sim::metrics::worst;
-use spacearm_sim::sweep::{Axis, RunOutcome, SweepGrid, show_value, table_columns, table_row};
-use spacearm_sim::{Metrics, SimError};
+use spacearm_sim::Metrics;
+use spacearm_sim::sweep::{
+    Axis, RunOutcome, check_grid, run_combination, show_value, table_columns, table_joints,
+    table_row,
+};
 
 use crate::charts;
 use crate::out_dir::{OutputFolder, default_dest};
 use crate::output::{write_json, write_table};
 use crate::progress::Progress;
-use crate::simulate::{Template, run_case};
+use crate::simulate::Template;
 
 #[derive(Args, Debug)]
 pub struct SweepArgs {
@@ -80,22 +83,6 @@ fn parse_axis(spec: &str) -> anyhow::Result<Axis> {
     })
 }
 
-/// Refuse a grid that is mistaken as a whole (see [`SweepGrid::new`]) or holds a value that
-/// fails on its own, before any run: a typo must not cost the whole grid's time.
-fn check_grid(template: &Template, axes: Vec<Axis>) -> anyhow::Result<SweepGrid> {
-    let grid = SweepGrid::new(axes).map_err(|e| match e {
-        SimError::Invalid { key, reason } if key.is_empty() => anyhow::anyhow!("--vary: {reason}"),
-        SimError::Invalid { key, reason } => anyhow::anyhow!("--vary {key}: {reason}"),
-        other => other.into(),
-    })?;
-    for a in grid.axes() {
-        for v in &a.values {
-            template.case("--vary", [(a.key.as_str(), v.clone())])?;
-        }
-    }
-    Ok(grid)
-}
-
 pub fn run(args: SweepArgs) -> anyhow::Result<()> {
     let path = &args.scenario;
     let template = Template::load(path)?;
@@ -104,7 +91,7 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
         .iter()
         .map(|s| parse_axis(s))
         .collect::<anyhow::Result<Vec<_>>>()?;
-    let grid = check_grid(&template, axes)?;
+    let grid = check_grid(&template, "--vary", axes)?;
     let name = &template.name;
     let dest = args
         .out
@@ -115,13 +102,7 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
     let results: Vec<(Vec<String>, RunOutcome)> = (0..grid.runs())
         .into_par_iter()
         .map(|k| {
-            let combination = grid.combination(k);
-            let labels: Vec<String> = combination.iter().map(|(_, v)| show_value(v)).collect();
-            let values = combination.into_iter().map(|(key, v)| (key, v.clone()));
-            let outcome = template
-                .case("--vary", values)
-                .and_then(|case| Ok(Metrics::of(&run_case(&case)?)))
-                .map_err(|e| format!("{e:#}"));
+            let (labels, outcome) = run_combination(&template, "--vary", &grid, k);
             progress.tick(&labels.join(", "));
             (labels, outcome)
         })
@@ -150,10 +131,7 @@ fn write_sweep(
     results: &[(Vec<String>, RunOutcome)],
     plots: bool,
 ) -> anyhow::Result<()> {
-    let joints = results
-        .iter()
-        .find_map(|(_, r)| r.as_ref().ok().map(|m| m.rms_torque.len()))
-        .unwrap_or(0);
+    let joints = table_joints(results.iter().map(|(_, r)| r));
     let rows = results.iter().map(|(l, r)| table_row(l, r, joints));
     write_table(&dir.join("sweep.csv"), &table_columns(axes, joints), rows)?;
     let entries: Vec<Value> = results

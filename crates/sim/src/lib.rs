@@ -5,6 +5,7 @@ pub mod closed_loop;
 pub mod controller;
 pub mod error;
 pub mod fuzzy_pid;
+pub mod load;
 pub mod metrics;
 pub mod paper;
 pub mod record;

@@ -2,6 +2,7 @@
 //! fixed order (first axis slowest) so that a sweep's table is the same however it is run.
 
 use crate::error::SimError;
+use crate::load::{Template, run_case};
 
 /// Most runs one sweep may ask for.
 pub const MAX_RUNS: usize = 10_000;
@@ -88,12 +89,61 @@ impl SweepGrid {
     }
 }
 
-/// A TOML value as a user would type it: strings bare (`as-printed`), others as TOML.
-pub fn show_value(v: &toml::Value) -> String {
-    match v {
-        toml::Value::String(s) => s.clone(),
-        other => other.to_string(),
+pub use crate::load::show_value;
+
+/// Refuse a grid that is mistaken as a whole (see [`SweepGrid::new`]) or holds a value that
+/// fails on its own, before any run: a typo must not cost the whole grid's time. `flag` names
+/// the option the values came from in errors (`--vary` for `spacearm sweep`).
+pub fn check_grid(template: &Template, flag: &str, axes: Vec<Axis>) -> anyhow::Result<SweepGrid> {
+    let grid = SweepGrid::new(axes).map_err(|e| match e {
+        SimError::Invalid { key, reason } if key.is_empty() => anyhow::anyhow!("{flag}: {reason}"),
+        SimError::Invalid { key, reason } => anyhow::anyhow!("{flag} {key}: {reason}"),
+        other => other.into(),
+    })?;
+    for a in grid.axes() {
+        for v in &a.values {
+            template.case(flag, [(a.key.as_str(), v.clone())])?;
+        }
     }
+    Ok(grid)
+}
+
+/// Run combination `k` of `grid`: the labels of its values (as [`show_value`] writes them) and
+/// its metrics, or the message of why it failed. The same for every caller, so a sweep's table
+/// does not depend on how its runs are spread over threads or machines.
+pub fn run_combination(
+    template: &Template,
+    flag: &str,
+    grid: &SweepGrid,
+    k: usize,
+) -> (Vec<String>, RunOutcome) {
+    let combination = grid.combination(k);
+    let values = combination.into_iter().map(|(key, v)| (key, v.clone()));
+    run_values(template, flag, values)
+}
+
+/// Run `template` with `values` set at their dotted keys (one row of a Monte Carlo sample):
+/// the labels of the values and the run's metrics or error, as [`run_combination`].
+pub fn run_values<'a>(
+    template: &Template,
+    flag: &str,
+    values: impl IntoIterator<Item = (&'a str, toml::Value)>,
+) -> (Vec<String>, RunOutcome) {
+    let values: Vec<(&str, toml::Value)> = values.into_iter().collect();
+    let labels: Vec<String> = values.iter().map(|(_, v)| show_value(v)).collect();
+    let outcome = template
+        .case(flag, values)
+        .and_then(|case| Ok(crate::Metrics::of(&run_case(&case)?)))
+        .map_err(|e| format!("{e:#}"));
+    (labels, outcome)
+}
+
+/// Joints of a sweep's table: those of its first completed run (0 when none completed).
+pub fn table_joints<'a>(outcomes: impl IntoIterator<Item = &'a RunOutcome>) -> usize {
+    outcomes
+        .into_iter()
+        .find_map(|r| r.as_ref().ok().map(|m| m.rms_torque.len()))
+        .unwrap_or(0)
 }
 
 /// The outcome of one run of a sweep: its metrics, or why it failed.

@@ -1,0 +1,99 @@
+//! numpy arrays in and out: one state (1-D) or a batch of states (2-D, one per row), read as
+//! contiguous rows of f64, and results written into one buffer handed to numpy without a copy.
+
+use ndarray::{CowArray, IxDyn};
+use numpy::{AllowTypeChange, PyArray1, PyArrayLikeDyn, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+
+use crate::error;
+
+/// Rows of an input array: `n` rows of `width` values, contiguous.
+pub struct Rows<'a> {
+    data: CowArray<'a, f64, IxDyn>,
+    pub n: usize,
+    pub width: usize,
+    /// Whether the input was 2-D (then so is the output).
+    pub batched: bool,
+}
+
+impl Rows<'_> {
+    pub fn row(&self, k: usize) -> &[f64] {
+        let all = self.data.as_slice().expect("standard layout");
+        &all[k * self.width..(k + 1) * self.width]
+    }
+}
+
+/// Borrow `a` (named `name` in errors) as rows of `width` values.
+pub fn rows<'a>(
+    a: &'a PyArrayLikeDyn<'_, f64, AllowTypeChange>,
+    name: &str,
+    width: usize,
+    layout: &str,
+) -> PyResult<Rows<'a>> {
+    let shape = a.shape().to_vec();
+    let (n, w, batched) = match shape[..] {
+        [w] => (1, w, false),
+        [n, w] => (n, w, true),
+        _ => {
+            return Err(error(format!(
+                "{name}: expected a 1-D array (one state) or a 2-D array (one state per row), got {} dimensions",
+                shape.len()
+            )));
+        }
+    };
+    if w != width {
+        return Err(error(format!(
+            "{name}: expected {width} values per row ({layout}), got {w}"
+        )));
+    }
+    let data = a.as_array().as_standard_layout();
+    Ok(Rows {
+        data,
+        n,
+        width,
+        batched,
+    })
+}
+
+/// The common row count of several inputs (all 1-D, or all 2-D with the same rows).
+pub fn common(inputs: &[(&str, &Rows<'_>)]) -> PyResult<(usize, bool)> {
+    let (first_name, first) = inputs[0];
+    for (name, r) in &inputs[1..] {
+        if r.batched != first.batched || r.n != first.n {
+            return Err(error(format!(
+                "{name}: {} rows, but {first_name} has {} (give every input as one state, or all with the same rows)",
+                if r.batched { r.n.to_string() } else { "one state, not".into() },
+                if first.batched { first.n.to_string() } else { "one state, not rows".into() },
+            )));
+        }
+    }
+    Ok((first.n, first.batched))
+}
+
+/// Hand `out` (n results of `shape` each, row-major) to numpy: shape `[n, shape..]` for a batch,
+/// `shape` for one state.
+pub fn output<'py>(
+    py: Python<'py>,
+    out: Vec<f64>,
+    n: usize,
+    batched: bool,
+    shape: &[usize],
+) -> PyResult<Bound<'py, PyAny>> {
+    let mut full = Vec::with_capacity(shape.len() + 1);
+    if batched {
+        full.push(n);
+    }
+    full.extend_from_slice(shape);
+    let flat = PyArray1::from_vec(py, out);
+    Ok(flat.reshape(full)?.into_any())
+}
+
+/// A column-major nalgebra matrix into `out`, row-major.
+pub fn put_matrix(m: &nalgebra::DMatrix<f64>, out: &mut [f64]) {
+    let c = m.ncols();
+    for i in 0..m.nrows() {
+        for j in 0..c {
+            out[i * c + j] = m[(i, j)];
+        }
+    }
+}

@@ -1,0 +1,94 @@
+//! Python values to TOML values and back (scenario dicts, swept values, resolved scenarios).
+
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+
+use crate::error;
+
+/// A Python value as TOML: bool, int, float, str, list/tuple, dict with string keys; numpy
+/// scalars through their `item()`. `key` names the value in errors.
+pub fn to_toml(v: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
+    if v.is_instance_of::<PyBool>() {
+        return Ok(toml::Value::Boolean(v.extract()?));
+    }
+    if v.is_instance_of::<PyInt>() {
+        return v.extract::<i64>().map(toml::Value::Integer).map_err(|_| {
+            error(format!("{key}: integer {v} does not fit in 64 bits"))
+        });
+    }
+    if v.is_instance_of::<PyFloat>() {
+        return Ok(toml::Value::Float(v.extract()?));
+    }
+    if v.is_instance_of::<PyString>() {
+        return Ok(toml::Value::String(v.extract()?));
+    }
+    if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
+        let items = v
+            .try_iter()?
+            .enumerate()
+            .map(|(i, x)| to_toml(&x?, &format!("{key}[{i}]")))
+            .collect::<PyResult<Vec<_>>>()?;
+        return Ok(toml::Value::Array(items));
+    }
+    if let Ok(d) = v.cast::<PyDict>() {
+        return dict_to_table(d, key).map(toml::Value::Table);
+    }
+    // numpy scalars and 0-d arrays.
+    if v.hasattr("item")? && v.hasattr("dtype")? {
+        if let Ok(x) = v.call_method0("tolist") {
+            if !x.is(v) {
+                return to_toml(&x, key);
+            }
+        }
+    }
+    Err(error(format!(
+        "{}: {} cannot be a scenario value (expected a number, string, bool, list or dict)",
+        if key.is_empty() { "value" } else { key },
+        v.get_type().name()?
+    )))
+}
+
+/// A dict with string keys as a TOML table; `prefix` is its key path.
+pub fn dict_to_table(d: &Bound<'_, PyDict>, prefix: &str) -> PyResult<toml::Table> {
+    let mut t = toml::Table::new();
+    for (k, v) in d.iter() {
+        let Ok(k) = k.extract::<String>() else {
+            return Err(error(format!(
+                "{}: keys must be strings, got {}",
+                if prefix.is_empty() { "scenario" } else { prefix },
+                k.repr()?
+            )));
+        };
+        let path = if prefix.is_empty() {
+            k.clone()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        t.insert(k, to_toml(&v, &path)?);
+    }
+    Ok(t)
+}
+
+/// A TOML value as a Python value (tables as dicts, datetimes as their text).
+pub fn to_py<'py>(py: Python<'py>, v: &toml::Value) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match v {
+        toml::Value::String(s) => s.into_pyobject(py)?.into_any(),
+        toml::Value::Integer(i) => i.into_pyobject(py)?.into_any(),
+        toml::Value::Float(f) => f.into_pyobject(py)?.into_any(),
+        toml::Value::Boolean(b) => b.into_pyobject(py)?.to_owned().into_any(),
+        toml::Value::Datetime(d) => d.to_string().into_pyobject(py)?.into_any(),
+        toml::Value::Array(a) => {
+            let items = a.iter().map(|x| to_py(py, x)).collect::<PyResult<Vec<_>>>()?;
+            PyList::new(py, items)?.into_any()
+        }
+        toml::Value::Table(t) => table_to_py(py, t)?.into_any(),
+    })
+}
+
+pub fn table_to_py<'py>(py: Python<'py>, t: &toml::Table) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (k, v) in t {
+        d.set_item(k, to_py(py, v)?)?;
+    }
+    Ok(d)
+}

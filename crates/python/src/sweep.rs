@@ -1,0 +1,256 @@
+//! `spacearm._native.Sweep`: the runs of a sweep (a grid of key values, or rows of samples)
+//! computed by `spacearm_sim::sweep` in batches, with the GIL released, so that a batch can be
+//! a Dask task. Each run's row is the one `spacearm sweep` writes to `sweep.csv`.
+
+use pyo3::prelude::*;
+use pyo3::types::{PyList, PyTuple};
+use spacearm_sim::metrics::worst;
+use spacearm_sim::sweep::{
+    Axis, RunOutcome, SweepGrid, check_grid, run_combination, run_values, table_columns,
+};
+
+use crate::convert::{to_py, to_toml};
+use crate::scenario::Scenario;
+use crate::{chain, error};
+
+/// The flag named in errors: the CLI's, so that failed runs read the same.
+const FLAG: &str = "--vary";
+
+enum Plan {
+    Grid(SweepGrid),
+    /// One row of values (one per key) per run.
+    Samples(Vec<String>, Vec<Vec<toml::Value>>),
+}
+
+/// The runs of a sweep over a scenario: `Sweep.grid(scenario, keys, values)` (every
+/// combination, first key slowest, as `spacearm sweep --vary`) or `Sweep.samples(scenario, keys,
+/// rows)` (one run per row). `run(indices)` computes some of them; pickles as its scenario and
+/// values.
+#[pyclass(module = "spacearm._native", frozen)]
+pub struct Sweep {
+    scenario: Py<Scenario>,
+    plan: Plan,
+}
+
+/// Headline numbers of a run, in `sweep.csv`'s column order after the keys (NaN where the CSV
+/// is empty).
+fn numbers(m: &spacearm_sim::Metrics) -> Vec<f64> {
+    let mut v = vec![
+        worst(&m.rms_joint_error),
+        worst(&m.final_joint_error),
+        m.rms_task_error,
+    ];
+    v.extend(m.rms_torque.iter().chain(&m.max_abs_torque));
+    v.push(m.final_gravity_estimate.unwrap_or(f64::NAN));
+    v
+}
+
+fn values_of(v: &Bound<'_, PyAny>, key: &str) -> PyResult<Vec<toml::Value>> {
+    v.try_iter()
+        .map_err(|_| error(format!("{key}: expected a list of values")))?
+        .enumerate()
+        .map(|(i, x)| to_toml(&x?, &format!("{key}[{i}]")))
+        .collect()
+}
+
+impl Sweep {
+    fn keys(&self) -> Vec<String> {
+        match &self.plan {
+            Plan::Grid(g) => g.axes().iter().map(|a| a.key.clone()).collect(),
+            Plan::Samples(keys, _) => keys.clone(),
+        }
+    }
+
+    fn runs(&self) -> usize {
+        match &self.plan {
+            Plan::Grid(g) => g.runs(),
+            Plan::Samples(_, rows) => rows.len(),
+        }
+    }
+
+    fn run_one(&self, k: usize) -> (Vec<String>, RunOutcome) {
+        let template = &self.scenario.get().template;
+        match &self.plan {
+            Plan::Grid(g) => run_combination(template, FLAG, g, k),
+            Plan::Samples(keys, rows) => {
+                let values = keys.iter().map(String::as_str).zip(rows[k].iter().cloned());
+                run_values(template, FLAG, values)
+            }
+        }
+    }
+}
+
+#[pymethods]
+impl Sweep {
+    /// Every combination of `values[i]` at `keys[i]` (dotted scenario keys), checked as
+    /// `spacearm sweep` checks its `--vary` options, before any run.
+    #[staticmethod]
+    fn grid(
+        scenario: Py<Scenario>,
+        keys: Vec<String>,
+        values: Vec<Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        if keys.len() != values.len() {
+            return Err(error("vary: one list of values per key"));
+        }
+        let axes = keys
+            .into_iter()
+            .zip(&values)
+            .map(|(key, v)| {
+                let values = values_of(v, &key)?;
+                Ok(Axis { key, values })
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        let grid = check_grid(&scenario.get().template, FLAG, axes).map_err(chain)?;
+        Ok(Sweep {
+            scenario,
+            plan: Plan::Grid(grid),
+        })
+    }
+
+    /// One run per row of `rows` (one value per key).
+    #[staticmethod]
+    fn samples(
+        scenario: Py<Scenario>,
+        keys: Vec<String>,
+        rows: Vec<Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let rows = rows
+            .iter()
+            .enumerate()
+            .map(|(i, r)| {
+                let row = values_of(r, &format!("samples[{i}]"))?;
+                if row.len() != keys.len() {
+                    return Err(error(format!(
+                        "samples[{i}]: {} values for {} keys",
+                        row.len(),
+                        keys.len()
+                    )));
+                }
+                Ok(row)
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        if rows.len() > spacearm_sim::sweep::MAX_RUNS {
+            return Err(error(format!(
+                "samples: {} runs, at most {} allowed in one sweep",
+                rows.len(),
+                spacearm_sim::sweep::MAX_RUNS
+            )));
+        }
+        Ok(Sweep {
+            scenario,
+            plan: Plan::Samples(keys, rows),
+        })
+    }
+
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
+        let py = slf.py();
+        let s = slf.get();
+        let ty = py.get_type::<Sweep>();
+        let (ctor, values) = match &s.plan {
+            Plan::Grid(g) => {
+                let v: Vec<Vec<toml::Value>> = g.axes().iter().map(|a| a.values.clone()).collect();
+                (ty.getattr("grid")?, v)
+            }
+            Plan::Samples(_, rows) => (ty.getattr("samples")?, rows.clone()),
+        };
+        let values = values
+            .iter()
+            .map(|row| {
+                let items = row.iter().map(|v| to_py(py, v)).collect::<PyResult<Vec<_>>>()?;
+                PyList::new(py, items)
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        let args = (s.scenario.clone_ref(py), s.keys(), values).into_pyobject(py)?;
+        PyTuple::new(py, [ctor, args.into_any()])
+    }
+
+    /// The scenario swept.
+    #[getter]
+    fn scenario(&self, py: Python<'_>) -> Py<Scenario> {
+        self.scenario.clone_ref(py)
+    }
+
+    /// The varied keys, in column order.
+    #[getter(keys)]
+    fn py_keys(&self) -> Vec<String> {
+        self.keys()
+    }
+
+    /// Number of runs.
+    #[getter(runs)]
+    fn py_runs(&self) -> usize {
+        self.runs()
+    }
+
+    fn __len__(&self) -> usize {
+        self.runs()
+    }
+
+    /// The columns of `sweep.csv` for a sweep of arms with `joints` joints.
+    fn columns(&self, joints: usize) -> Vec<String> {
+        let axes: Vec<Axis> = self
+            .keys()
+            .into_iter()
+            .map(|key| Axis {
+                key,
+                values: Vec::new(),
+            })
+            .collect();
+        table_columns(&axes, joints)
+    }
+
+    /// The values of run `k`, one per key (as Python values).
+    fn values<'py>(&self, py: Python<'py>, k: usize) -> PyResult<Vec<Bound<'py, PyAny>>> {
+        if k >= self.runs() {
+            return Err(error(format!("run {k}: the sweep has {} runs", self.runs())));
+        }
+        match &self.plan {
+            Plan::Grid(g) => g.combination(k).iter().map(|(_, v)| to_py(py, v)).collect(),
+            Plan::Samples(_, rows) => rows[k].iter().map(|v| to_py(py, v)).collect(),
+        }
+    }
+
+    /// Run `indices` one after the other, with the GIL released (threads > 1: on that many
+    /// threads, in parallel). One tuple per run: (index, labels as in sweep.csv, headline
+    /// numbers or None, error message or ""), in the order given.
+    #[pyo3(signature = (indices, threads=1))]
+    fn run<'py>(
+        &self,
+        py: Python<'py>,
+        indices: Vec<usize>,
+        threads: usize,
+    ) -> PyResult<Vec<Bound<'py, PyTuple>>> {
+        let runs = self.runs();
+        if let Some(k) = indices.iter().find(|&&k| k >= runs) {
+            return Err(error(format!("run {k}: the sweep has {runs} runs")));
+        }
+        let results: Vec<(Vec<String>, RunOutcome)> = py.detach(|| {
+            if threads <= 1 {
+                return indices.iter().map(|&k| self.run_one(k)).collect();
+            }
+            use rayon::prelude::*;
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build();
+            match pool {
+                Ok(pool) => pool.install(|| indices.par_iter().map(|&k| self.run_one(k)).collect()),
+                Err(_) => indices.iter().map(|&k| self.run_one(k)).collect(),
+            }
+        });
+        indices
+            .iter()
+            .zip(results)
+            .map(|(k, (labels, outcome))| {
+                let (nums, err) = match outcome {
+                    Ok(m) => (Some(numbers(&m)), String::new()),
+                    Err(e) => (None, e),
+                };
+                PyTuple::new(py, [
+                    k.into_pyobject(py)?.into_any(),
+                    labels.into_pyobject(py)?.into_any(),
+                    nums.into_pyobject(py)?.into_any(),
+                    err.into_pyobject(py)?.into_any(),
+                ])
+            })
+            .collect()
+    }
+}

@@ -1,0 +1,379 @@
+//! Scenarios from TOML text and the files they name, with errors that say where:
+//! `FILE:LINE:COL: key …: what was expected`. The one module of the library that reads files,
+//! and only through a [`Files`] source, so a caller can serve them from memory (the Python
+//! package ships a scenario's files to remote workers this way). The CLI and the Python package
+//! share everything here, so both report the same messages.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use anyhow::{Context, anyhow};
+use serde::de::DeserializeOwned;
+
+use crate::Record;
+use crate::SimError;
+use crate::scenario::{Case, Resources, Scenario, TrajectorySpec, check_name};
+use crate::trajectory::Samples;
+
+/// Where the files a scenario names come from.
+pub trait Files: Send + Sync {
+    /// The whole text of `path`; the error names the file.
+    fn read(&self, path: &Path) -> anyhow::Result<String>;
+}
+
+/// The file system.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Disk;
+
+impl Files for Disk {
+    fn read(&self, path: &Path) -> anyhow::Result<String> {
+        read_text(path)
+    }
+}
+
+/// Read a whole text file, naming it in the error.
+pub fn read_text(path: &Path) -> anyhow::Result<String> {
+    std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))
+}
+
+/// 1-based line and column of a byte offset.
+pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(text.len());
+    let before = &text[..offset];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rfind('\n').map_or(offset, |nl| offset - nl - 1) + 1;
+    (line, col)
+}
+
+/// Deserialize TOML, reporting the file, line, column and key path of the first problem.
+pub fn parse_toml<T: DeserializeOwned>(path: &Path, text: &str) -> anyhow::Result<T> {
+    let place = |span: Option<std::ops::Range<usize>>| match span {
+        Some(s) => {
+            let (l, c) = line_col(text, s.start);
+            format!("{}:{l}:{c}", path.display())
+        }
+        None => path.display().to_string(),
+    };
+    let de = toml::Deserializer::parse(text)
+        .map_err(|e| anyhow!("{}: {}", place(e.span()), e.message().trim()))?;
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let key = e.path().to_string();
+        let inner = e.into_inner();
+        let key = if key == "." || key.is_empty() {
+            String::new()
+        } else {
+            format!("key {key}: ")
+        };
+        anyhow!(
+            "{}: {key}{}",
+            place(inner.span()),
+            inner.message().trim().replace('\n', " ")
+        )
+    })
+}
+
+/// Byte span, in `text`, of the value at `key` (a path such as `trajectory.center[1]` or
+/// `plant.arm.links[0].m`), or of the nearest table or array above it that the text holds.
+pub fn key_span(text: &str, key: &str) -> Option<std::ops::Range<usize>> {
+    use toml::de::{DeTable, DeValue};
+    let root = DeTable::parse(text).ok()?;
+    let mut span = None;
+    let mut value: Option<&DeValue<'_>>;
+    let mut table = Some(root.get_ref());
+    for segment in key.split('.') {
+        let (name, indices) = match segment.find('[') {
+            Some(i) => (&segment[..i], &segment[i..]),
+            None => (segment, ""),
+        };
+        let Some((_, v)) = table?.iter().find(|(k, _)| k.get_ref().as_ref() == name) else {
+            break;
+        };
+        span = Some(v.span());
+        value = Some(v.get_ref());
+        for index in indices
+            .split(['[', ']'])
+            .filter(|s| !s.is_empty())
+            .map(str::parse::<usize>)
+        {
+            let Some(DeValue::Array(items)) = value else {
+                return span;
+            };
+            let Some(item) = index.ok().and_then(|i| items.get(i)) else {
+                return span;
+            };
+            span = Some(item.span());
+            value = Some(item.get_ref());
+        }
+        table = match value {
+            Some(DeValue::Table(t)) => Some(t),
+            _ => None,
+        };
+    }
+    span
+}
+
+/// Put the file, line and column of a scenario key in front of a validation error
+/// (`bad.toml:7:6: key simulation.dt: got -0.01, expected a positive number`).
+pub fn locate(path: &Path, text: &str, err: anyhow::Error) -> anyhow::Error {
+    match err.root_cause().downcast_ref::<SimError>() {
+        Some(SimError::Invalid { key, reason }) => match key_span(text, key) {
+            Some(span) => {
+                let (l, c) = line_col(text, span.start);
+                anyhow!("{}:{l}:{c}: key {key}: {reason}", path.display())
+            }
+            None => err,
+        },
+        _ => err,
+    }
+}
+
+/// A value given on the command line: a TOML value (`1.5`, `[60.0, 20.0]`, `"x"`), or else a
+/// bare word taken as a string (`as-printed`).
+pub fn toml_value(text: &str) -> toml::Value {
+    toml::from_str::<toml::Table>(&format!("v = {text}"))
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+        .unwrap_or_else(|| toml::Value::String(text.to_string()))
+}
+
+/// A TOML value as a user would type it: strings bare (`as-printed`), others as TOML.
+pub fn show_value(v: &toml::Value) -> String {
+    match v {
+        toml::Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+/// Set `key` (dotted, e.g. `controller.fuzzy.k2`) in a scenario table, creating intermediate
+/// tables; the scenario's own validation then judges the value.
+pub fn set_key(table: &mut toml::Table, key: &str, value: toml::Value) -> anyhow::Result<()> {
+    let mut parts: Vec<&str> = key.split('.').map(str::trim).collect();
+    let last = parts.pop().expect("a key has at least one part");
+    let mut t = table;
+    for (i, p) in parts.iter().enumerate() {
+        let entry = t
+            .entry(p.to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        t = entry
+            .as_table_mut()
+            .with_context(|| format!("{} is not a table in the scenario", parts[..=i].join(".")))?;
+    }
+    t.insert(last.to_string(), value);
+    Ok(())
+}
+
+/// The value at dotted `key` of a table, if every part exists.
+pub fn get_key<'a>(table: &'a toml::Table, key: &str) -> Option<&'a toml::Value> {
+    let mut parts = key.split('.').map(str::trim);
+    let mut v = table.get(parts.next()?)?;
+    for p in parts {
+        v = v.as_table()?.get(p)?;
+    }
+    Some(v)
+}
+
+/// Read `t, x, y` rows (comma or whitespace separated, optional header) from a CSV trajectory.
+pub fn read_samples(files: &dyn Files, path: &Path) -> anyhow::Result<Samples> {
+    let text = files.read(path)?;
+    Samples::parse(&text, &path.display().to_string()).map_err(anyhow::Error::from)
+}
+
+/// Parse a scenario file, load the files it names (relative to it) and build the case.
+pub fn load_case(path: &Path) -> anyhow::Result<Case> {
+    let text = read_text(path)?;
+    case_from_text(&Disk, path, &text)
+}
+
+/// [`load_case`] for a scenario's `text`, as if read from `path` (which names it in errors and
+/// is where the files it names are looked for, relative to it).
+pub fn case_from_text(files: &dyn Files, path: &Path, text: &str) -> anyhow::Result<Case> {
+    let scenario: Scenario = parse_toml(path, text)?;
+    build_case_from(files, path, scenario).map_err(|e| locate(path, text, e))
+}
+
+/// Load the files `scenario` names (relative to `path`, the file it came from) and build it.
+pub fn build_case(path: &Path, scenario: Scenario) -> anyhow::Result<Case> {
+    build_case_from(&Disk, path, scenario)
+}
+
+/// [`build_case`] with the files read from `files`.
+pub fn build_case_from(
+    files: &dyn Files,
+    path: &Path,
+    mut scenario: Scenario,
+) -> anyhow::Result<Case> {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let mut res = Resources::default();
+    if let Some(fis) = scenario.fis_file().map(str::to_string) {
+        let fis_path = dir.join(&fis);
+        res.fis_text = Some(files.read(&fis_path).map_err(|e| SimError::Invalid {
+            key: "controller.fuzzy.fis".into(),
+            reason: format!("{e:#}"),
+        })?);
+        // The resolved scenario must work from wherever it is written.
+        let abs = std::path::absolute(&fis_path).unwrap_or(fis_path);
+        if let Some(f) = scenario.controller.fuzzy.as_mut() {
+            f.fis = abs.display().to_string();
+        }
+    }
+    if let Some(csv) = scenario.csv_file().map(str::to_string) {
+        let csv_path = dir.join(&csv);
+        // Blamed on the scenario's key, so the message also says where the file was named.
+        res.samples = Some(
+            read_samples(files, &csv_path).map_err(|e| SimError::Invalid {
+                key: "trajectory.file".into(),
+                reason: format!("{e:#}"),
+            })?,
+        );
+        let abs = std::path::absolute(&csv_path).unwrap_or(csv_path);
+        scenario.trajectory = TrajectorySpec::Csv {
+            file: abs.display().to_string(),
+        };
+    }
+    scenario
+        .build(&file_stem(path), &res)
+        .with_context(|| path.display().to_string())
+}
+
+/// A scenario's fallback name: its file's stem.
+fn file_stem(path: &Path) -> String {
+    path.file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "scenario".into())
+}
+
+/// A scenario file kept as a TOML table too, so that sweeps and tuning can set keys in it
+/// before each build.
+#[derive(Clone)]
+pub struct Template {
+    pub path: PathBuf,
+    /// The scenario's `name`, else its file's stem.
+    pub name: String,
+    text: String,
+    table: toml::Table,
+    files: Arc<dyn Files>,
+}
+
+impl Template {
+    pub fn load(path: &Path) -> anyhow::Result<Self> {
+        let text = read_text(path)?;
+        Self::from_text(path, text, Arc::new(Disk))
+    }
+
+    /// A template of scenario `text`, as if read from `path`, whose files come from `files`.
+    pub fn from_text(path: &Path, text: String, files: Arc<dyn Files>) -> anyhow::Result<Self> {
+        // Parsed once as a scenario for the file's own errors (with lines), once as a table.
+        let scenario: Scenario = parse_toml(path, &text)?;
+        let table = toml::from_str(&text).with_context(|| path.display().to_string())?;
+        // The name picks the output folder, which is claimed before any case is built.
+        if let Some(name) = &scenario.name {
+            check_name(name).with_context(|| path.display().to_string())?;
+        }
+        Ok(Template {
+            path: path.to_path_buf(),
+            name: scenario.name_or(&file_stem(path)),
+            text,
+            table,
+            files,
+        })
+    }
+
+    /// The scenario's text as given.
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// Set `key` for every case made from now on; `flag` names the option, for errors.
+    pub fn set(&mut self, flag: &str, key: &str, value: toml::Value) -> anyhow::Result<()> {
+        set_key(&mut self.table, key, value.clone()).with_context(|| format!("{flag} {key}"))?;
+        // Judged at once, so that a mistake is the option's, before any run.
+        self.case(flag, [(key, value)]).map(|_| ())
+    }
+
+    /// The case with `values` set at their dotted keys; `flag` names the command-line option
+    /// they came from, for errors.
+    pub fn case<'a>(
+        &self,
+        flag: &str,
+        values: impl IntoIterator<Item = (&'a str, toml::Value)>,
+    ) -> anyhow::Result<Case> {
+        let values: Vec<(&str, toml::Value)> = values.into_iter().collect();
+        let mut t = self.table.clone();
+        for (key, value) in &values {
+            set_key(&mut t, key, value.clone()).with_context(|| format!("{flag} {key}"))?;
+        }
+        // An error at or under a key set here is that option's fault, not the file's.
+        let blame = |path: &str| {
+            values
+                .iter()
+                .find(|(k, _)| {
+                    path == *k
+                        || path
+                            .strip_prefix(*k)
+                            .is_some_and(|r| r.starts_with(['.', '[']))
+                })
+                .map(|(k, v)| (*k, format!("{flag} {k}={}", show_value(v))))
+        };
+        let scenario: Scenario =
+            serde_path_to_error::deserialize(toml::Value::Table(t)).map_err(|e| {
+                let path = e.path().to_string();
+                let message = e.inner().message().trim().replace('\n', " ");
+                match blame(&path) {
+                    Some((_, who)) => anyhow!("{who}: {message}"),
+                    None => anyhow!("{}: key {path}: {message}", self.path.display()),
+                }
+            })?;
+        build_case_from(self.files.as_ref(), &self.path, scenario).map_err(|e| {
+            match e.root_cause().downcast_ref::<SimError>() {
+                Some(SimError::Invalid { key, reason }) => match blame(key) {
+                    Some((k, who)) if k == key => anyhow!("{who}: {reason}"),
+                    Some((_, who)) => anyhow!("{who}: {key}: {reason}"),
+                    None => locate(&self.path, &self.text, e),
+                },
+                _ => e,
+            }
+        })
+    }
+}
+
+/// Run a case, naming it in any error.
+pub fn run_case(case: &Case) -> anyhow::Result<Record> {
+    case.run().with_context(|| format!("case {}", case.name))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn set_creates_tables_and_refuses_to_descend_into_values() {
+        let mut t: toml::Table = toml::from_str("[plant]\nbase = \"fixed\"\n").unwrap();
+        set_key(&mut t, "controller.fuzzy.k2", toml::Value::Float(10.0)).unwrap();
+        assert_eq!(t["controller"]["fuzzy"]["k2"].as_float(), Some(10.0));
+        assert!(set_key(&mut t, "plant.base.x", toml::Value::Integer(1)).is_err());
+    }
+
+    #[test]
+    fn spans_point_at_the_key_inside_tables_and_arrays() {
+        let text = "name = \"x\"\n[trajectory]\nkind = \"circle\"\ncenter = [0.8, 0.1]\n\n[[plant.arm.links]]\nm = 4.0\n[[plant.arm.links]]\nm = 3.0\n";
+        let at = |key: &str| key_span(text, key).map(|s| line_col(text, s.start));
+        assert_eq!(at("name"), Some((1, 8)));
+        assert_eq!(at("trajectory.center[1]"), Some((4, 16)));
+        assert_eq!(at("plant.arm.links[1].m"), Some((9, 5)));
+        // A key the file does not hold: the nearest table that does.
+        assert_eq!(at("trajectory.radius").map(|p| p.0), Some(2));
+        assert_eq!(at("simulation.dt"), None);
+    }
+
+    #[test]
+    fn get_finds_what_set_wrote() {
+        let mut t = toml::Table::new();
+        set_key(&mut t, "controller.fuzzy.k2", toml::Value::Float(10.0)).unwrap();
+        assert_eq!(
+            get_key(&t, "controller.fuzzy.k2"),
+            Some(&toml::Value::Float(10.0))
+        );
+        assert_eq!(get_key(&t, "controller.fuzzy.k3"), None);
+        assert_eq!(get_key(&t, "controller.fuzzy.k2.x"), None);
+    }
+}

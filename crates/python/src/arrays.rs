@@ -46,7 +46,12 @@ pub fn rows<'a>(
             "{name}: expected {width} values per row ({layout}), got {w}"
         )));
     }
-    let data = a.as_array().as_standard_layout();
+    let view = a.as_array();
+    let data = if view.is_standard_layout() {
+        CowArray::from(view)
+    } else {
+        CowArray::from(view.to_owned())
+    };
     Ok(Rows {
         data,
         n,

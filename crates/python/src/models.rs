@@ -373,10 +373,7 @@ impl Model {
             Inner::Spatial(m) => m.frames().iter().map(|f| f.name.clone()).collect(),
         }
     }
-}
 
-#[pymethods]
-impl Model {
     /// Forward dynamics: accelerations v̇ (nv) under joint torques tau (n_joints), by LDLᵀ
     /// (planar) or ABA (URDF).
     fn forward_dynamics<'py>(
@@ -465,10 +462,7 @@ impl Model {
                 |m, d| m.gravity_vector(d, x[0]).map(|g| copy(out, g.as_slice())))
         })
     }
-}
 
-#[pymethods]
-impl Model {
     /// Jacobian of a frame: planar, ∂(x, y)/∂q of the end effector (2 × nq); URDF, the 6 × nv
     /// frame Jacobian in world axes (Pinocchio's LOCAL_WORLD_ALIGNED), at `frame` (a link
     /// name; default the end effector).

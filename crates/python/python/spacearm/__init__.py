@@ -1,0 +1,35 @@
+"""spacearm: control of robot manipulators on the ground and in orbit, from Rust.
+
+The Rust crates of the spacearm workspace do the work; this package hands them numpy arrays.
+
+- :mod:`spacearm.fuzzy` -- MATLAB ``.fis`` fuzzy systems (:class:`spacearm.fuzzy.Engine`).
+- :class:`spacearm.Model` -- planar arms (``Model.planar``) and URDF trees (``Model.urdf``):
+  forward/inverse dynamics, mass matrix, bias, gravity, Jacobians, energies, momenta, on one
+  state or batched over rows.
+- :func:`spacearm.simulate` -- one closed-loop scenario (TOML path, TOML text or dict).
+- :func:`spacearm.sweep` -- a scenario over a grid of key values (or rows of samples), here;
+  :func:`spacearm.dask.sweep` does the same on a ``dask.distributed`` cluster.
+- :func:`spacearm.reproduce` -- the paper's section 4: claims, verdicts and cases.
+
+Errors are :class:`SpacearmError`, a ``ValueError``, with the ``spacearm`` CLI's message.
+"""
+
+from . import _native
+from ._native import Model, Scenario, SpacearmError, Sweep, __version__
+from ._scenario import SimulationResult, load_scenario, reproduce, simulate
+from ._sweep import sweep
+from . import fuzzy
+
+__all__ = [
+    "Model",
+    "Scenario",
+    "SimulationResult",
+    "SpacearmError",
+    "Sweep",
+    "__version__",
+    "fuzzy",
+    "load_scenario",
+    "reproduce",
+    "simulate",
+    "sweep",
+]

@@ -50,7 +50,7 @@ pub fn rows<'a>(
     let data = if view.is_standard_layout() {
         CowArray::from(view)
     } else {
-        CowArray::from(view.to_owned())
+        CowArray::from(view.as_standard_layout().into_owned())
     };
     Ok(Rows {
         data,

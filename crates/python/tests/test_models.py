@@ -1,0 +1,122 @@
+import json
+import pickle
+
+import numpy as np
+import pytest
+
+import spacearm
+from spacearm import Model
+
+URDFS = ["paper_arm.urdf", "industrial6.urdf", "spacecraft7.urdf"]
+
+
+def states(model, n, seed=1):
+    rng = np.random.default_rng(seed)
+    q = rng.uniform(-1.5, 1.5, (n, model.nq))
+    if model.kind == "urdf" and model.base == "free":
+        quat = rng.normal(size=(n, 4))
+        q[:, 3:7] = quat / np.linalg.norm(quat, axis=1, keepdims=True)
+    v = rng.uniform(-1, 1, (n, model.nv))
+    tau = rng.uniform(-5, 5, (n, model.n_joints))
+    return q, v, tau
+
+
+def dynamics_json(cli, base, q, qd, tau, extra=()):
+    r = lambda a: [repr(float(x)) for x in a]
+    args = ["dynamics", "--base", base, "--q", *r(q), "--qd", *r(qd), "--tau", *r(tau), *extra]
+    return json.loads(cli(*args).stdout)
+
+
+@pytest.mark.parametrize("base,g", [("fixed", 9.8), ("fixed", 1.62), ("free", None)])
+def test_planar_equals_cli_dynamics(cli, root, base, g):
+    files = [None, str(root / "examples/arm-model.toml")]
+    for path in files:
+        m = Model.planar(path, base=base, g=g)
+        q, v, tau = states(m, 3)
+        fd, mm, h, gr = m.forward_dynamics(q, v, tau), m.mass_matrix(q), m.bias(q, v), m.gravity(q)
+        jac, ke, pe = m.jacobian(q), m.kinetic_energy(q, v), m.potential_energy(q)
+        for k in range(3):
+            extra = ([] if g is None else ["--g", repr(g)]) + ([] if path is None else ["--model", path])
+            d = dynamics_json(cli, base, q[k], v[k], tau[k], extra)
+            assert np.array_equal(fd[k], d["qdd"])
+            assert np.array_equal(mm[k], d["mass_matrix"])
+            assert np.array_equal(h[k], d["bias"])
+            assert np.array_equal(gr[k], d["gravity"])
+            assert np.array_equal(jac[k], d["jacobian"])
+            assert ke[k] == d["kinetic_energy"] and pe[k] == d["potential_energy"]
+            if base == "free":
+                assert np.array_equal(m.generalized_jacobian(q[k]), d["generalized_jacobian"])
+                p = m.momentum(q[k], v[k])
+                assert np.array_equal(p, d["linear_momentum"] + [d["angular_momentum"]])
+
+
+def all_models(root):
+    out = [Model.planar(base="fixed"), Model.planar(base="free")]
+    for f in URDFS:
+        for base in ("fixed", "free"):
+            out.append(Model.urdf(str(root / "crates/spatial/models" / f), base=base))
+    return out
+
+
+def test_batches_equal_single_states_and_closed_forms(root):
+    for m in all_models(root):
+        q, v, tau = states(m, 20)
+        a = m.forward_dynamics(q, v, tau)
+        mm = m.mass_matrix(q)
+        assert a.shape == (20, m.nv) and mm.shape == (20, m.nv, m.nv)
+        for k in (0, 7, 19):
+            assert np.array_equal(a[k], m.forward_dynamics(q[k], v[k], tau[k]))
+            assert np.array_equal(mm[k], m.mass_matrix(q[k]))
+        # M symmetric positive definite.
+        assert np.allclose(mm, np.transpose(mm, (0, 2, 1)), rtol=0, atol=1e-12)
+        assert (np.linalg.eigvalsh(mm) > 0).all()
+        # Inverse dynamics of forward dynamics: the joint torques back, no force on a free base.
+        forces = m.inverse_dynamics(q, v, a)
+        base = m.nv - m.n_joints
+        assert np.allclose(forces[:, base:], tau, atol=1e-9)
+        assert np.allclose(forces[:, :base], 0, atol=1e-9)
+        # M a + h = [0; tau] and T = v'Mv/2.
+        ma = np.einsum("kij,kj->ki", mm, a) + m.bias(q, v)
+        assert np.allclose(ma[:, base:], tau, atol=1e-9)
+        ke = m.kinetic_energy(q, v)
+        assert np.allclose(ke, 0.5 * np.einsum("ki,kij,kj->k", v, mm, v), rtol=1e-12, atol=1e-12)
+        assert m.jacobian(q).shape[0] == 20 and m.generalized_jacobian(q).shape[2] == m.n_joints
+
+
+def test_pickle_by_file_content(root, tmp_path):
+    path = tmp_path / "arm.urdf"
+    path.write_text((root / "crates/spatial/models/paper_arm.urdf").read_text())
+    m = Model.urdf(str(path), base="free")
+    blob = pickle.dumps(m)
+    path.unlink()  # the pickle holds the file's content, not its path
+    again = pickle.loads(blob)
+    q, v, tau = states(m, 4)
+    assert np.array_equal(again.forward_dynamics(q, v, tau), m.forward_dynamics(q, v, tau))
+    p = pickle.loads(pickle.dumps(Model.planar(str(root / "examples/arm-model.toml"), base="fixed", g=3.7)))
+    assert p.g == 3.7
+
+
+def test_bad_input_raises_with_a_message(root, cli):
+    m = Model.planar(base="free")
+    with pytest.raises(spacearm.SpacearmError, match=r"q: expected 5 values per row \(x0 y0 theta0 q1 q2\), got 2"):
+        m.mass_matrix([0.0, 0.0])
+    with pytest.raises(spacearm.SpacearmError, match="rows"):
+        m.forward_dynamics(np.zeros((3, 5)), np.zeros((2, 5)), np.zeros((3, 2)))
+    with pytest.raises(spacearm.SpacearmError, match="3 dimensions"):
+        m.gravity(np.zeros((2, 2, 5)))
+    with pytest.raises(spacearm.SpacearmError, match="row 1: "):
+        m.forward_dynamics([[0.0] * 5, [np.nan] * 5], np.zeros((2, 5)), np.zeros((2, 2)))
+    with pytest.raises(spacearm.SpacearmError, match="free-floating base has no gravity"):
+        Model.planar(base="free", g=9.8)
+    with pytest.raises(spacearm.SpacearmError, match="base"):
+        Model.urdf(str(root / "crates/spatial/models/paper_arm.urdf"), base="floating")
+    with pytest.raises(spacearm.SpacearmError, match="frame"):
+        Model.urdf(str(root / "crates/spatial/models/paper_arm.urdf")).jacobian(np.zeros(2), frame="nope")
+    with pytest.raises(spacearm.SpacearmError):
+        Model.urdf_from_string("<robot name='x'><link name='a'/>", name="broken.urdf")
+    bad = "[[links]]\na = 0.5\nb = 0.5\nmass = -4.0\ninertia = 0.3\n"
+    with pytest.raises(spacearm.SpacearmError) as e:
+        Model.planar_from_string(bad, name="target/bad-arm.toml")
+    (root / "target" / "bad-arm.toml").write_text(bad)
+    msg = cli("dynamics", "--base", "fixed", "--q", "0", "--qd", "0", "--model", "target/bad-arm.toml", check=False).stderr
+    assert str(e.value) in msg

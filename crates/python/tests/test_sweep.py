@@ -1,0 +1,138 @@
+import os
+import pickle
+import signal
+import threading
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import spacearm
+import spacearm.dask
+
+from conftest import parse_number, read_csv, same_float
+
+VARY = {"plant.g": [1.62, 3.71, 9.8], "controller.kp": [100, 250, 500], "controller.ki": [0.0, 1.0]}
+
+
+def assert_same_table(df, csv_text):
+    header, rows = read_csv(csv_text)
+    assert list(df.columns) == header
+    assert len(df) == len(rows)
+    for (_, got), row in zip(df.iterrows(), rows):
+        for col, cell in zip(header, row):
+            value = got[col]
+            if col == "error":
+                assert value == cell
+            elif isinstance(value, str):
+                assert value == cell
+            else:
+                assert same_float(float(value), parse_number(cell)), (col, value, cell)
+
+
+@pytest.fixture(scope="module")
+def cli_table(cli, root, tmp_path_factory):
+    out = tmp_path_factory.mktemp("sweep") / "out"
+    args = ["sweep", "examples/pid-ground.toml", "--out", out, "--no-plots", "--quiet"]
+    for k, v in VARY.items():
+        args += ["--vary", "{}={}".format(k, ",".join(map(repr, v)))]
+    cli(*args)
+    return (out / "sweep.csv").read_text()
+
+
+def test_local_sweep_equals_cli(root, cli_table):
+    df = spacearm.sweep(root / "examples" / "pid-ground.toml", vary=VARY)
+    assert_same_table(df, cli_table)
+    assert df["error"].eq("").all()
+
+
+def test_failed_runs_and_errors(root, cli, tmp_path):
+    vary = {"simulation.dt": [0.01, -1.0]}
+    out = tmp_path / "o"
+    cli("sweep", "examples/pid-ground.toml", "--vary", "simulation.dt=0.01", "--out", out, "--no-plots", "--quiet")
+    with pytest.raises(spacearm.SpacearmError, match=r"--vary simulation.dt=-1.0: "):
+        spacearm.sweep(root / "examples" / "pid-ground.toml", vary=vary)
+    with pytest.raises(spacearm.SpacearmError, match="given twice|lies inside"):
+        spacearm.sweep(root / "examples" / "pid-ground.toml", vary={"plant": [1], "plant.g": [1.0]})
+    with pytest.raises(spacearm.SpacearmError, match="either vary"):
+        spacearm.sweep(root / "examples" / "pid-ground.toml")
+    # A run that fails on its own is a row with its error, as in sweep.csv.
+    samples = pd.DataFrame({"initial.q": [[0.1, 0.2], [1e9, 0.0]]})
+    df = spacearm.sweep(root / "examples" / "pid-ground.toml", samples=samples)
+    assert df["error"][0] == "" and "initial" in df["error"][1]
+    assert np.isnan(df["worst_rms_joint_error"][1])
+
+
+def test_sweep_pickles(root):
+    plan = spacearm._sweep.plan(root / "examples" / "pid-ground.toml", vary=VARY)
+    again = pickle.loads(pickle.dumps(plan))
+    assert again.runs == plan.runs == 18 and again.keys == plan.keys
+    assert repr(again.run([3, 17])) == repr(plan.run([3, 17]))
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+        dashboard_address=None, silence_logs=40,
+    ) as c, distributed.Client(c) as client:
+        yield client
+
+
+def test_dask_sweep_equals_serial_and_cli(root, cluster, cli_table):
+    df = spacearm.dask.sweep(root / "examples" / "pid-ground.toml", vary=VARY, client=cluster, batch_size=4)
+    assert_same_table(df, cli_table)
+    serial = spacearm.sweep(root / "examples" / "pid-ground.toml", vary=VARY, threads=1)
+    pd.testing.assert_frame_equal(df, serial, check_exact=True)
+
+
+def test_dask_monte_carlo_samples(root, cluster):
+    rng = np.random.default_rng(3)
+    samples = pd.DataFrame({
+        "plant.perturbation.payload_mass": rng.uniform(0, 2, 12),
+        "plant.perturbation.inertia_scale": rng.uniform(0.8, 1.2, 12),
+    })
+    s = root / "examples" / "ground-to-orbit-adaptive.toml"
+    df = spacearm.dask.sweep(s, samples=samples, client=cluster, batch_size=3)
+    serial = spacearm.sweep(s, samples=samples)
+    pd.testing.assert_frame_equal(df, serial, check_exact=True)
+    assert np.array_equal(df["plant.perturbation.payload_mass"], samples["plant.perturbation.payload_mass"])
+
+
+def test_dask_sweep_survives_a_killed_worker(root, cluster):
+    s = root / "examples" / "fuzzy-space.toml"
+    vary = {
+        "controller.fuzzy.k1": [0.05 * i for i in range(40)],
+        "controller.kp": [200.0, 250.0, 300.0, 350.0, 400.0],
+        "simulation.duration": [30.0],
+    }
+    pids = list(cluster.run(os.getpid).values())
+    done, killed_at = threading.Event(), []
+
+    # Kill one worker process (SIGKILL, no goodbye) as soon as a batch has finished.
+    def killer():
+        while not done.is_set():
+            tasks = cluster.run_on_scheduler(
+                lambda dask_scheduler: sum(ts.state == "memory" for ts in dask_scheduler.tasks.values())
+            )
+            if tasks >= 1:
+                os.kill(pids[0], signal.SIGKILL)
+                killed_at.append(tasks)
+                return
+            done.wait(0.01)
+
+    t = threading.Thread(target=killer)
+    t.start()
+    try:
+        df = spacearm.dask.sweep(s, vary=vary, client=cluster, batch_size=5)
+    finally:
+        done.set()
+        t.join()
+    with pytest.raises(ProcessLookupError):
+        os.kill(pids[0], 0)  # the worker really died
+    # Killed in the middle: some of the 40 batches done, not all.
+    assert killed_at and killed_at[0] < 40
+    assert len(df) == 200 and df["error"].eq("").all()
+    serial = spacearm.sweep(s, vary=vary)
+    pd.testing.assert_frame_equal(df, serial, check_exact=True)

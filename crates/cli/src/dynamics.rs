@@ -125,11 +125,7 @@ fn kinematics(model: &Model, d: &mut Data, q: &[f64]) -> Result<Vec<Field>, Mode
     ];
     if model.mount().is_free() {
         let gj = model.generalized_jacobian(d, q)?;
-        fields.push((
-            "generalized_jacobian",
-            "the generalized Jacobian",
-            rows(gj),
-        ));
+        fields.push(("generalized_jacobian", "the generalized Jacobian", rows(gj)));
     }
     Ok(fields)
 }

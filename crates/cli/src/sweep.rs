@@ -7,8 +7,8 @@ use anyhow::bail;
 use clap::Args;
 use rayon::prelude::*;
 use serde_json::{Value, json};
-use spacearm_sim::metrics::worst;
 use spacearm_sim::Metrics;
+use spacearm_sim::metrics::worst;
 use spacearm_sim::sweep::{
     Axis, RunOutcome, check_grid, run_combination, show_value, table_columns, table_joints,
     table_row,

@@ -67,8 +67,16 @@ pub fn common(inputs: &[(&str, &Rows<'_>)]) -> PyResult<(usize, bool)> {
         if r.batched != first.batched || r.n != first.n {
             return Err(error(format!(
                 "{name}: {} rows, but {first_name} has {} (give every input as one state, or all with the same rows)",
-                if r.batched { r.n.to_string() } else { "one state, not".into() },
-                if first.batched { first.n.to_string() } else { "one state, not rows".into() },
+                if r.batched {
+                    r.n.to_string()
+                } else {
+                    "one state, not".into()
+                },
+                if first.batched {
+                    first.n.to_string()
+                } else {
+                    "one state, not rows".into()
+                },
             )));
         }
     }

@@ -12,9 +12,10 @@ pub fn to_toml(v: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
         return Ok(toml::Value::Boolean(v.extract()?));
     }
     if v.is_instance_of::<PyInt>() {
-        return v.extract::<i64>().map(toml::Value::Integer).map_err(|_| {
-            error(format!("{key}: integer {v} does not fit in 64 bits"))
-        });
+        return v
+            .extract::<i64>()
+            .map(toml::Value::Integer)
+            .map_err(|_| error(format!("{key}: integer {v} does not fit in 64 bits")));
     }
     if v.is_instance_of::<PyFloat>() {
         return Ok(toml::Value::Float(v.extract()?));
@@ -34,12 +35,12 @@ pub fn to_toml(v: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
         return dict_to_table(d, key).map(toml::Value::Table);
     }
     // numpy scalars and 0-d arrays.
-    if v.hasattr("item")? && v.hasattr("dtype")? {
-        if let Ok(x) = v.call_method0("tolist") {
-            if !x.is(v) {
-                return to_toml(&x, key);
-            }
-        }
+    if v.hasattr("item")?
+        && v.hasattr("dtype")?
+        && let Ok(x) = v.call_method0("tolist")
+        && !x.is(v)
+    {
+        return to_toml(&x, key);
     }
     Err(error(format!(
         "{}: {} cannot be a scenario value (expected a number, string, bool, list or dict)",
@@ -55,7 +56,11 @@ pub fn dict_to_table(d: &Bound<'_, PyDict>, prefix: &str) -> PyResult<toml::Tabl
         let Ok(k) = k.extract::<String>() else {
             return Err(error(format!(
                 "{}: keys must be strings, got {}",
-                if prefix.is_empty() { "scenario" } else { prefix },
+                if prefix.is_empty() {
+                    "scenario"
+                } else {
+                    prefix
+                },
                 k.repr()?
             )));
         };
@@ -78,7 +83,10 @@ pub fn to_py<'py>(py: Python<'py>, v: &toml::Value) -> PyResult<Bound<'py, PyAny
         toml::Value::Boolean(b) => b.into_pyobject(py)?.to_owned().into_any(),
         toml::Value::Datetime(d) => d.to_string().into_pyobject(py)?.into_any(),
         toml::Value::Array(a) => {
-            let items = a.iter().map(|x| to_py(py, x)).collect::<PyResult<Vec<_>>>()?;
+            let items = a
+                .iter()
+                .map(|x| to_py(py, x))
+                .collect::<PyResult<Vec<_>>>()?;
             PyList::new(py, items)?.into_any()
         }
         toml::Value::Table(t) => table_to_py(py, t)?.into_any(),

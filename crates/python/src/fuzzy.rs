@@ -56,8 +56,8 @@ impl Engine {
     /// Read a MATLAB .fis file.
     #[staticmethod]
     fn from_fis(path: &str) -> PyResult<Self> {
-        let text = spacearm_sim::load::read_text(std::path::Path::new(path))
-            .map_err(crate::chain)?;
+        let text =
+            spacearm_sim::load::read_text(std::path::Path::new(path)).map_err(crate::chain)?;
         Self::from_string(&text).map_err(|e| error(format!("{path}: {e}")))
     }
 
@@ -117,13 +117,21 @@ impl Engine {
     /// Input ranges, one (min, max) per input.
     #[getter]
     fn input_ranges(&self) -> Vec<(f64, f64)> {
-        self.system.inputs.iter().map(|v| (v.range[0], v.range[1])).collect()
+        self.system
+            .inputs
+            .iter()
+            .map(|v| (v.range[0], v.range[1]))
+            .collect()
     }
 
     /// Output ranges, one (min, max) per output.
     #[getter]
     fn output_ranges(&self) -> Vec<(f64, f64)> {
-        self.system.outputs.iter().map(|v| (v.range[0], v.range[1])).collect()
+        self.system
+            .outputs
+            .iter()
+            .map(|v| (v.range[0], v.range[1]))
+            .collect()
     }
 
     /// Evaluate every row of `x` (n × inputs, or one row 1-D). `resolution` is "exact"
@@ -151,9 +159,13 @@ impl Engine {
             let mut ws = engine.workspace();
             let mut out = vec![0.0; x.n * no];
             for (k, o) in out.chunks_exact_mut(no.max(1)).enumerate().take(x.n) {
-                engine
-                    .evaluate(x.row(k), o, &mut ws)
-                    .map_err(|e| if x.batched { format!("row {k}: {e}") } else { e.to_string() })?;
+                engine.evaluate(x.row(k), o, &mut ws).map_err(|e| {
+                    if x.batched {
+                        format!("row {k}: {e}")
+                    } else {
+                        e.to_string()
+                    }
+                })?;
             }
             Ok(out)
         });

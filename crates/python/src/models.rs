@@ -71,8 +71,12 @@ fn planar_mount(base: &str, g: Option<f64>) -> PyResult<Mount> {
 
 fn spatial_base(base: &str, g: Option<f64>) -> PyResult<Base> {
     match base {
-        "fixed" => Ok(Base::Fixed { g: g.unwrap_or(9.81) }),
-        "free" => Ok(Base::FreeFlyer { g: g.unwrap_or(0.0) }),
+        "fixed" => Ok(Base::Fixed {
+            g: g.unwrap_or(9.81),
+        }),
+        "free" => Ok(Base::FreeFlyer {
+            g: g.unwrap_or(0.0),
+        }),
         other => Err(error(format!(
             "base {other:?}: expected \"fixed\" or \"free\""
         ))),
@@ -177,9 +181,8 @@ impl Model {
             for (k, o) in out.chunks_exact_mut(size.max(1)).enumerate().take(n) {
                 state.clear();
                 state.extend(rows.iter().map(|r| r.row(k)));
-                f(&self.inner, &mut scratch, &state, o).map_err(|e| {
-                    if batched { format!("row {k}: {e}") } else { e }
-                })?;
+                f(&self.inner, &mut scratch, &state, o)
+                    .map_err(|e| if batched { format!("row {k}: {e}") } else { e })?;
             }
             Ok(out)
         });
@@ -390,9 +393,14 @@ impl Model {
             ("tau", &tau, n, "one torque per joint"),
         ];
         self.batch(py, &inputs, &[nv], |inner, s, x, out| {
-            both!(inner, s,
-                |m, d| m.forward_dynamics(d, x[0], x[1], x[2]).map(|a| copy(out, a)),
-                |m, d| m.aba(d, x[0], x[1], x[2]).map(|a| copy(out, a.as_slice())))
+            both!(
+                inner,
+                s,
+                |m, d| m
+                    .forward_dynamics(d, x[0], x[1], x[2])
+                    .map(|a| copy(out, a)),
+                |m, d| m.aba(d, x[0], x[1], x[2]).map(|a| copy(out, a.as_slice()))
+            )
         })
     }
 
@@ -412,26 +420,40 @@ impl Model {
             ("a", &a, nv, "one acceleration per velocity coordinate"),
         ];
         self.batch(py, &inputs, &[nv], |inner, s, x, out| {
-            both!(inner, s,
-                |m, d| m.bias(d, x[0], x[1]).map(|h| copy(out, h.as_slice())).and_then(|()| {
-                    let mm = m.mass_matrix(d, x[0])?;
-                    for (i, o) in out.iter_mut().enumerate() {
-                        *o += (0..x[2].len()).map(|j| mm[(i, j)] * x[2][j]).sum::<f64>();
-                    }
-                    Ok(())
-                }),
-                |m, d| m.rnea(d, x[0], x[1], x[2]).map(|t| copy(out, t.as_slice())))
+            both!(
+                inner,
+                s,
+                |m, d| m
+                    .bias(d, x[0], x[1])
+                    .map(|h| copy(out, h.as_slice()))
+                    .and_then(|()| {
+                        let mm = m.mass_matrix(d, x[0])?;
+                        for (i, o) in out.iter_mut().enumerate() {
+                            *o += (0..x[2].len()).map(|j| mm[(i, j)] * x[2][j]).sum::<f64>();
+                        }
+                        Ok(())
+                    }),
+                |m, d| m.rnea(d, x[0], x[1], x[2]).map(|t| copy(out, t.as_slice()))
+            )
         })
     }
 
     /// Mass matrix M(q), nv × nv.
     fn mass_matrix<'py>(&self, py: Python<'py>, q: Array<'py>) -> PyResult<Bound<'py, PyAny>> {
         let (l, nq, nv) = (self.layout(), self.nq(), self.nv());
-        self.batch(py, &[("q", &q, nq, l.as_str())], &[nv, nv], |inner, s, x, out| {
-            both!(inner, s,
-                |m, d| m.mass_matrix(d, x[0]).map(|mm| put_matrix(mm, out)),
-                |m, d| m.crba(d, x[0]).map(|mm| put_matrix(mm, out)))
-        })
+        self.batch(
+            py,
+            &[("q", &q, nq, l.as_str())],
+            &[nv, nv],
+            |inner, s, x, out| {
+                both!(
+                    inner,
+                    s,
+                    |m, d| m.mass_matrix(d, x[0]).map(|mm| put_matrix(mm, out)),
+                    |m, d| m.crba(d, x[0]).map(|mm| put_matrix(mm, out))
+                )
+            },
+        )
     }
 
     /// Bias forces h(q, v) = C(q, v) v + G(q), nv.
@@ -447,20 +469,33 @@ impl Model {
             ("v", &v, nv, "one rate per velocity coordinate"),
         ];
         self.batch(py, &inputs, &[nv], |inner, s, x, out| {
-            both!(inner, s,
+            both!(
+                inner,
+                s,
                 |m, d| m.bias(d, x[0], x[1]).map(|h| copy(out, h.as_slice())),
-                |m, d| m.nonlinear_effects(d, x[0], x[1]).map(|h| copy(out, h.as_slice())))
+                |m, d| m
+                    .nonlinear_effects(d, x[0], x[1])
+                    .map(|h| copy(out, h.as_slice()))
+            )
         })
     }
 
     /// Gravity forces G(q), nv.
     fn gravity<'py>(&self, py: Python<'py>, q: Array<'py>) -> PyResult<Bound<'py, PyAny>> {
         let (l, nq, nv) = (self.layout(), self.nq(), self.nv());
-        self.batch(py, &[("q", &q, nq, l.as_str())], &[nv], |inner, s, x, out| {
-            both!(inner, s,
-                |m, d| m.gravity_vector(d, x[0]).map(|g| copy(out, g.as_slice())),
-                |m, d| m.gravity_vector(d, x[0]).map(|g| copy(out, g.as_slice())))
-        })
+        self.batch(
+            py,
+            &[("q", &q, nq, l.as_str())],
+            &[nv],
+            |inner, s, x, out| {
+                both!(
+                    inner,
+                    s,
+                    |m, d| m.gravity_vector(d, x[0]).map(|g| copy(out, g.as_slice())),
+                    |m, d| m.gravity_vector(d, x[0]).map(|g| copy(out, g.as_slice()))
+                )
+            },
+        )
     }
 
     /// Jacobian of a frame: planar, ∂(x, y)/∂q of the end effector (2 × nq); URDF, the 6 × nv
@@ -475,12 +510,24 @@ impl Model {
     ) -> PyResult<Bound<'py, PyAny>> {
         let f = self.frame(frame)?;
         let (l, nq, nv) = (self.layout(), self.nq(), self.nv());
-        let rows_out = if matches!(self.inner, Inner::Planar(_)) { 2 } else { 6 };
-        self.batch(py, &[("q", &q, nq, l.as_str())], &[rows_out, nv], |inner, s, x, out| {
-            both!(inner, s,
-                |m, d| m.jacobian(d, x[0]).map(|j| put_matrix(j, out)),
-                |m, d| m.frame_jacobian(d, x[0], f).map(|j| put_matrix(j, out)))
-        })
+        let rows_out = if matches!(self.inner, Inner::Planar(_)) {
+            2
+        } else {
+            6
+        };
+        self.batch(
+            py,
+            &[("q", &q, nq, l.as_str())],
+            &[rows_out, nv],
+            |inner, s, x, out| {
+                both!(
+                    inner,
+                    s,
+                    |m, d| m.jacobian(d, x[0]).map(|j| put_matrix(j, out)),
+                    |m, d| m.frame_jacobian(d, x[0], f).map(|j| put_matrix(j, out))
+                )
+            },
+        )
     }
 
     /// Generalized Jacobian J* = J_m − J_b H_b⁻¹ H_bm (2 × n planar, 6 × n URDF): the frame's
@@ -495,12 +542,26 @@ impl Model {
     ) -> PyResult<Bound<'py, PyAny>> {
         let f = self.frame(frame)?;
         let (l, nq, n) = (self.layout(), self.nq(), self.n_joints());
-        let rows_out = if matches!(self.inner, Inner::Planar(_)) { 2 } else { 6 };
-        self.batch(py, &[("q", &q, nq, l.as_str())], &[rows_out, n], |inner, s, x, out| {
-            both!(inner, s,
-                |m, d| m.generalized_jacobian(d, x[0]).map(|j| put_matrix(j, out)),
-                |m, d| m.generalized_jacobian(d, x[0], f).map(|j| put_matrix(j, out)))
-        })
+        let rows_out = if matches!(self.inner, Inner::Planar(_)) {
+            2
+        } else {
+            6
+        };
+        self.batch(
+            py,
+            &[("q", &q, nq, l.as_str())],
+            &[rows_out, n],
+            |inner, s, x, out| {
+                both!(
+                    inner,
+                    s,
+                    |m, d| m.generalized_jacobian(d, x[0]).map(|j| put_matrix(j, out)),
+                    |m, d| m
+                        .generalized_jacobian(d, x[0], f)
+                        .map(|j| put_matrix(j, out))
+                )
+            },
+        )
     }
 
     /// Kinetic energy ½ vᵀ M(q) v (a number per state).
@@ -516,9 +577,12 @@ impl Model {
             ("v", &v, nv, "one rate per velocity coordinate"),
         ];
         self.batch(py, &inputs, &[], |inner, s, x, out| {
-            both!(inner, s,
+            both!(
+                inner,
+                s,
                 |m, d| m.kinetic_energy(d, x[0], x[1]).map(|e| out[0] = e),
-                |m, d| m.kinetic_energy(d, x[0], x[1]).map(|e| out[0] = e))
+                |m, d| m.kinetic_energy(d, x[0], x[1]).map(|e| out[0] = e)
+            )
         })
     }
 
@@ -526,9 +590,12 @@ impl Model {
     fn potential_energy<'py>(&self, py: Python<'py>, q: Array<'py>) -> PyResult<Bound<'py, PyAny>> {
         let (l, nq) = (self.layout(), self.nq());
         self.batch(py, &[("q", &q, nq, l.as_str())], &[], |inner, s, x, out| {
-            both!(inner, s,
+            both!(
+                inner,
+                s,
                 |m, d| m.potential_energy(d, x[0]).map(|e| out[0] = e),
-                |m, d| m.potential_energy(d, x[0]).map(|e| out[0] = e))
+                |m, d| m.potential_energy(d, x[0]).map(|e| out[0] = e)
+            )
         })
     }
 
@@ -545,9 +612,15 @@ impl Model {
             ("q", &q, nq, l.as_str()),
             ("v", &v, nv, "one rate per velocity coordinate"),
         ];
-        let width = if matches!(self.inner, Inner::Planar(_)) { 3 } else { 6 };
+        let width = if matches!(self.inner, Inner::Planar(_)) {
+            3
+        } else {
+            6
+        };
         self.batch(py, &inputs, &[width], |inner, s, x, out| {
-            both!(inner, s,
+            both!(
+                inner,
+                s,
                 |m, d| m.linear_momentum(d, x[0], x[1]).and_then(|p| {
                     let l = m.angular_momentum(d, x[0], x[1])?;
                     out.copy_from_slice(&[p.x, p.y, l]);
@@ -556,7 +629,8 @@ impl Model {
                 |m, d| m.momentum(d, x[0], x[1]).map(|h| {
                     out[..3].copy_from_slice(h.linear.as_slice());
                     out[3..].copy_from_slice(h.angular.as_slice());
-                }))
+                })
+            )
         })
     }
 }

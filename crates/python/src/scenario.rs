@@ -114,7 +114,12 @@ impl Scenario {
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
         let py = slf.py();
         let s = slf.get();
-        let files = s.kept.files.lock().unwrap_or_else(|e| e.into_inner()).clone();
+        let files = s
+            .kept
+            .files
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .clone();
         let restore = py.get_type::<Scenario>().getattr("_restore")?;
         let path = s.template.path.display().to_string();
         let args = (path, s.template.text().to_string(), files).into_pyobject(py)?;
@@ -122,7 +127,11 @@ impl Scenario {
     }
 
     fn __repr__(&self) -> String {
-        format!("Scenario({:?}, name={:?})", self.template.path.display(), self.template.name)
+        format!(
+            "Scenario({:?}, name={:?})",
+            self.template.path.display(),
+            self.template.name
+        )
     }
 
     /// The scenario's name (its `name` key, else its file's stem).
@@ -159,7 +168,10 @@ impl Scenario {
         let resolved = toml::Value::try_from(&case.resolved).map_err(error)?;
         let resolved = resolved.as_table().cloned().unwrap_or_default();
         out.set_item("resolved", table_to_py(py, &resolved)?)?;
-        out.set_item("resolved_toml", toml::to_string(&case.resolved).map_err(error)?)?;
+        out.set_item(
+            "resolved_toml",
+            toml::to_string(&case.resolved).map_err(error)?,
+        )?;
         Ok(out)
     }
 }
@@ -182,7 +194,10 @@ pub fn reproduce(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
         case.set_item("columns", columns)?;
         case.set_item("data", data)?;
         case.set_item("metrics", metrics_dict(py, &run.metrics)?)?;
-        case.set_item("resolved_toml", toml::to_string(&run.case.resolved).map_err(error)?)?;
+        case.set_item(
+            "resolved_toml",
+            toml::to_string(&run.case.resolved).map_err(error)?,
+        )?;
         cases.set_item(&run.case.name, case)?;
     }
     out.set_item("cases", cases)?;

@@ -157,7 +157,10 @@ impl Sweep {
         let values = values
             .iter()
             .map(|row| {
-                let items = row.iter().map(|v| to_py(py, v)).collect::<PyResult<Vec<_>>>()?;
+                let items = row
+                    .iter()
+                    .map(|v| to_py(py, v))
+                    .collect::<PyResult<Vec<_>>>()?;
                 PyList::new(py, items)
             })
             .collect::<PyResult<Vec<_>>>()?;
@@ -203,7 +206,10 @@ impl Sweep {
     /// The values of run `k`, one per key (as Python values).
     fn values<'py>(&self, py: Python<'py>, k: usize) -> PyResult<Vec<Bound<'py, PyAny>>> {
         if k >= self.runs() {
-            return Err(error(format!("run {k}: the sweep has {} runs", self.runs())));
+            return Err(error(format!(
+                "run {k}: the sweep has {} runs",
+                self.runs()
+            )));
         }
         match &self.plan {
             Plan::Grid(g) => g.combination(k).iter().map(|(_, v)| to_py(py, v)).collect(),
@@ -244,12 +250,15 @@ impl Sweep {
                     Ok(m) => (Some(numbers(&m)), String::new()),
                     Err(e) => (None, e),
                 };
-                PyTuple::new(py, [
-                    k.into_pyobject(py)?.into_any(),
-                    labels.into_pyobject(py)?.into_any(),
-                    nums.into_pyobject(py)?.into_any(),
-                    err.into_pyobject(py)?.into_any(),
-                ])
+                PyTuple::new(
+                    py,
+                    [
+                        k.into_pyobject(py)?.into_any(),
+                        labels.into_pyobject(py)?.into_any(),
+                        nums.into_pyobject(py)?.into_any(),
+                        err.into_pyobject(py)?.into_any(),
+                    ],
+                )
             })
             .collect()
     }

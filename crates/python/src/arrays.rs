@@ -17,9 +17,9 @@ pub struct Rows<'a> {
 }
 
 impl Rows<'_> {
-    pub fn row(&self, k: usize) -> &[f64] {
-        let all = self.data.as_slice().expect("standard layout");
-        &all[k * self.width..(k + 1) * self.width]
+    /// Every row, one after the other.
+    pub fn all(&self) -> &[f64] {
+        self.data.as_slice().expect("standard layout")
     }
 }
 

@@ -158,8 +158,10 @@ impl Engine {
         let out = py.detach(|| -> Result<Vec<f64>, String> {
             let mut ws = engine.workspace();
             let mut out = vec![0.0; x.n * no];
+            let inputs = x.all();
             for (k, o) in out.chunks_exact_mut(no.max(1)).enumerate().take(x.n) {
-                engine.evaluate(x.row(k), o, &mut ws).map_err(|e| {
+                let row = &inputs[k * ni..(k + 1) * ni];
+                engine.evaluate(row, o, &mut ws).map_err(|e| {
                     if x.batched {
                         format!("row {k}: {e}")
                     } else {

@@ -177,10 +177,11 @@ impl Model {
         let out = py.detach(|| -> Result<Vec<f64>, String> {
             let mut out = vec![0.0; n * size];
             let mut scratch = self.scratch();
+            let all: Vec<(&[f64], usize)> = rows.iter().map(|r| (r.all(), r.width)).collect();
             let mut state: Vec<&[f64]> = Vec::with_capacity(rows.len());
             for (k, o) in out.chunks_exact_mut(size.max(1)).enumerate().take(n) {
                 state.clear();
-                state.extend(rows.iter().map(|r| r.row(k)));
+                state.extend(all.iter().map(|(a, w)| &a[k * w..(k + 1) * w]));
                 f(&self.inner, &mut scratch, &state, o)
                     .map_err(|e| if batched { format!("row {k}: {e}") } else { e })?;
             }

@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 import spacearm
+import spacearm.dask
 from spacearm.fuzzy import Engine
 
 ROOT = Path(__file__).resolve().parents[3]
@@ -97,13 +98,15 @@ def bench_sweep(cli, repeat):
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--sweep", action="store_true", help="also time the 1000-run sweep (needs dask)")
+    p.add_argument("--sweep-only", action="store_true", help="only the sweep")
     p.add_argument("--cli", default=str(ROOT / "target" / "release" / "spacearm"))
     p.add_argument("--repeat", type=int, default=5)
     a = p.parse_args()
     print("spacearm", spacearm.__version__, "Python", sys.version.split()[0], "numpy", np.__version__)
-    bench_fuzzy(a.repeat)
-    bench_dynamics(a.repeat)
-    if a.sweep:
+    if not a.sweep_only:
+        bench_fuzzy(a.repeat)
+        bench_dynamics(a.repeat)
+    if a.sweep or a.sweep_only:
         bench_sweep(a.cli, a.repeat)
 
 

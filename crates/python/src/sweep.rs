@@ -108,6 +108,29 @@ impl Sweep {
         })
     }
 
+    /// [`Sweep::grid`] without the per-value checks, for a grid already checked (unpickling
+    /// on a worker: the checks build a case per value).
+    #[staticmethod]
+    fn _restore_grid(
+        scenario: Py<Scenario>,
+        keys: Vec<String>,
+        values: Vec<Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let axes = keys
+            .into_iter()
+            .zip(&values)
+            .map(|(key, v)| {
+                let values = values_of(v, &key)?;
+                Ok(Axis { key, values })
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        let grid = SweepGrid::new(axes).map_err(error)?;
+        Ok(Sweep {
+            scenario,
+            plan: Plan::Grid(grid),
+        })
+    }
+
     /// One run per row of `rows` (one value per key).
     #[staticmethod]
     fn samples(
@@ -150,7 +173,7 @@ impl Sweep {
         let (ctor, values) = match &s.plan {
             Plan::Grid(g) => {
                 let v: Vec<Vec<toml::Value>> = g.axes().iter().map(|a| a.values.clone()).collect();
-                (ty.getattr("grid")?, v)
+                (ty.getattr("_restore_grid")?, v)
             }
             Plan::Samples(_, rows) => (ty.getattr("samples")?, rows.clone()),
         };

@@ -13,7 +13,7 @@ mod scenario;
 mod sweep;
 
 pyo3::create_exception!(
-    _native,
+    spacearm,
     SpacearmError,
     pyo3::exceptions::PyValueError,
     "Bad input to spacearm: the message is the one the `spacearm` CLI prints, with the file, \

@@ -6,6 +6,7 @@ pub mod controller;
 pub mod error;
 pub mod fuzzy_pid;
 pub mod ik3d;
+pub mod load;
 pub mod metrics;
 pub mod paper;
 pub mod plant;

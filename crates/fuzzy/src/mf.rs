@@ -42,10 +42,24 @@ pub enum MembershipFunction {
     LinearS { a: f64, b: f64 },
     /// `linzmf [a b]`, `a <= b` (a step down at `a` when `a == b`).
     LinearZ { a: f64, b: f64 },
+    /// fuzzylite's `Rectangle start end` (`rectangle [s e]`): 1 on `[s, e]`, else 0; `s <= e`.
+    Rectangle { start: f64, end: f64 },
+    /// fuzzylite's `Spike center width` (`spike [c w]`): `exp(-|10 (x - c) / w|)`, `w != 0`.
+    Spike { center: f64, width: f64 },
+    /// fuzzylite's `Cosine center width` (`cosine [c w]`): `(1 + cos(2π (x - c) / w)) / 2` on
+    /// `[c - w/2, c + w/2]`, else 0; `w > 0`.
+    Cosine { center: f64, width: f64 },
+    /// fuzzylite's `Concave inflection end` (`concave [i e]`): rising to 1 at `e` when `i <= e`
+    /// (`(e - i) / (2e - i - x)` below `e`), falling from 1 at `e` when `i > e`; 0.5 at `i`.
+    Concave { inflection: f64, end: f64 },
+    /// fuzzylite's `Binary start direction` (`binary [s d]`): 1 for `x >= s` when `d > s`, for
+    /// `x <= s` when `d < s`, else 0; `d != s`.
+    Binary { start: f64, direction: f64 },
 }
 
 /// The MATLAB names of the supported membership functions, for error messages.
-pub const MF_TYPES: &str = "trimf, trapmf, gaussmf, gauss2mf, gbellmf, sigmf, dsigmf, psigmf, zmf, smf, pimf, linsmf, linzmf";
+pub const MF_TYPES: &str = "trimf, trapmf, gaussmf, gauss2mf, gbellmf, sigmf, dsigmf, psigmf, zmf, smf, pimf, linsmf, linzmf, \
+     and fuzzylite's rectangle, spike, cosine, concave, binary";
 
 #[inline]
 fn sig(a: f64, c: f64, x: f64) -> f64 {
@@ -106,6 +120,7 @@ impl MembershipFunction {
             "trimf" | "gbellmf" => 3,
             "trapmf" | "gauss2mf" | "dsigmf" | "psigmf" | "pimf" => 4,
             "gaussmf" | "sigmf" | "zmf" | "smf" | "linsmf" | "linzmf" => 2,
+            "rectangle" | "spike" | "cosine" | "concave" | "binary" => 2,
             _ => {
                 return Err(FuzzyError::UnknownMembershipFunction {
                     variable: variable.to_string(),
@@ -225,9 +240,56 @@ impl MembershipFunction {
                 }
                 Self::LinearZ { a: p[0], b: p[1] }
             }
-            _ => unreachable!("type names were matched above"),
+            _ => Self::from_fuzzylite_params(mf_type, p)?,
         };
         Ok(mf)
+    }
+
+    /// The fuzzylite-only shapes (two parameters each, finite), or the constraint broken.
+    fn from_fuzzylite_params(mf_type: &str, p: &[f64]) -> Result<Self, &'static str> {
+        Ok(match mf_type {
+            "rectangle" => {
+                if p[0] > p[1] {
+                    return Err("rectangle needs start <= end");
+                }
+                Self::Rectangle {
+                    start: p[0],
+                    end: p[1],
+                }
+            }
+            "spike" => {
+                if p[1] == 0.0 {
+                    return Err("spike needs width != 0");
+                }
+                Self::Spike {
+                    center: p[0],
+                    width: p[1],
+                }
+            }
+            "cosine" => {
+                if p[1] <= 0.0 {
+                    return Err("cosine needs width > 0");
+                }
+                Self::Cosine {
+                    center: p[0],
+                    width: p[1],
+                }
+            }
+            "concave" => Self::Concave {
+                inflection: p[0],
+                end: p[1],
+            },
+            "binary" => {
+                if p[0] == p[1] {
+                    return Err("binary needs direction != start");
+                }
+                Self::Binary {
+                    start: p[0],
+                    direction: p[1],
+                }
+            }
+            _ => unreachable!("type names were matched above"),
+        })
     }
 
     /// MATLAB's name of this function.
@@ -246,6 +308,11 @@ impl MembershipFunction {
             Self::PiShaped { .. } => "pimf",
             Self::LinearS { .. } => "linsmf",
             Self::LinearZ { .. } => "linzmf",
+            Self::Rectangle { .. } => "rectangle",
+            Self::Spike { .. } => "spike",
+            Self::Cosine { .. } => "cosine",
+            Self::Concave { .. } => "concave",
+            Self::Binary { .. } => "binary",
         }
     }
 
@@ -270,6 +337,10 @@ impl MembershipFunction {
             | Self::SShaped { a, b }
             | Self::LinearS { a, b }
             | Self::LinearZ { a, b } => vec![a, b],
+            Self::Rectangle { start, end } => vec![start, end],
+            Self::Spike { center, width } | Self::Cosine { center, width } => vec![center, width],
+            Self::Concave { inflection, end } => vec![inflection, end],
+            Self::Binary { start, direction } => vec![start, direction],
         }
     }
 
@@ -311,6 +382,10 @@ impl MembershipFunction {
             Self::PiShaped { a, b, c, d } => spline(a, b) && spline(c, d),
             Self::ZShaped { a, b } | Self::SShaped { a, b } => spline(a, b),
             Self::LinearS { a, b } | Self::LinearZ { a, b } => fin(a, b),
+            Self::Cosine { center, width } => {
+                (center - width).is_finite() && (center + width).is_finite()
+            }
+            Self::Concave { inflection, end } => fin(inflection, end) && (2.0 * end).is_finite(),
             _ => true,
         }
     }
@@ -322,6 +397,8 @@ impl MembershipFunction {
         match *self {
             Self::Triangular { a, c, .. } => Some((a, c)),
             Self::Trapezoidal { a, d, .. } => Some((a, d)),
+            Self::Rectangle { start, end } => Some((start, end)),
+            Self::Cosine { center, width } => Some(cosine_support(center, width)),
             _ => None,
         }
     }
@@ -408,6 +485,15 @@ impl MembershipFunction {
             Self::ZShaped { a, b } => zmf(a, b, x),
             Self::SShaped { a, b } => smf(a, b, x),
             Self::PiShaped { a, b, c, d } => smf(a, b, x) * zmf(c, d, x),
+            _ => self.eval_saturating(x),
+        }
+    }
+
+    /// Membership degree of the saturating ramps and the fuzzylite-only shapes (0 for the
+    /// others, which [`Self::eval`] handles).
+    #[inline]
+    fn eval_saturating(&self, x: f64) -> f64 {
+        match *self {
             Self::LinearS { a, b } => {
                 if x < a {
                     0.0
@@ -426,6 +512,29 @@ impl MembershipFunction {
                     (b - x) / (b - a)
                 }
             }
+            Self::Rectangle { start, end } => f64::from(start <= x && x <= end),
+            Self::Spike { center, width } => (-(10.0 / width * (x - center)).abs()).exp(),
+            Self::Cosine { center, width } => {
+                let (lo, hi) = cosine_support(center, width);
+                if x < lo || x > hi {
+                    0.0
+                } else {
+                    0.5 * (1.0 + (2.0 / width * std::f64::consts::PI * (x - center)).cos())
+                }
+            }
+            Self::Concave { inflection, end } => {
+                if inflection <= end && x < end {
+                    (end - inflection) / (2.0 * end - inflection - x)
+                } else if inflection > end && x > end {
+                    (inflection - end) / (inflection - 2.0 * end + x)
+                } else {
+                    1.0
+                }
+            }
+            Self::Binary { start, direction } => {
+                f64::from((direction > start && x >= start) || (direction < start && x <= start))
+            }
+            _ => 0.0,
         }
     }
 
@@ -496,6 +605,21 @@ impl MembershipFunction {
             Self::ZShaped { a, b } | Self::SShaped { a, b } => out.extend([a, a.midpoint(b), b]),
             Self::PiShaped { a, b, c, d } => out.extend([a, a.midpoint(b), b, c, c.midpoint(d), d]),
             Self::LinearS { a, b } | Self::LinearZ { a, b } => out.extend([a, b]),
+            Self::Rectangle { start, end } => out.extend([start, end]),
+            Self::Spike { center, width } => {
+                spread(out, center, width / 10.0);
+                out.extend([center - 0.5 * width.abs(), center + 0.5 * width.abs()]);
+            }
+            Self::Cosine { center, width } => {
+                let (lo, hi) = cosine_support(center, width);
+                out.extend([lo, center - 0.25 * width, center, center + 0.25 * width, hi]);
+            }
+            Self::Concave { inflection, end } => {
+                // 1/2 at the inflection, 1/3 and 1/5 one and three widths further out.
+                let w = end - inflection;
+                out.extend([end, inflection, inflection - w, inflection - 3.0 * w]);
+            }
+            Self::Binary { start, .. } => out.push(start),
         }
     }
 
@@ -558,6 +682,12 @@ impl MembershipFunction {
             _ => None,
         }
     }
+}
+
+/// Where fuzzylite's `Cosine` is not 0: `[c - w/2, c + w/2]`.
+#[inline]
+fn cosine_support(center: f64, width: f64) -> (f64, f64) {
+    (center - 0.5 * width, center + 0.5 * width)
 }
 
 /// A Sugeno (zero- or first-order) output function.

@@ -372,10 +372,10 @@ fn malformed_files_name_the_line_and_what_was_expected() {
             "Triangle takes 3 parameters, found 2",
         ),
         (
-            replace_line(&fll, 6, "  term: NB Cosine 0 1"),
+            replace_line(&fll, 6, "  term: NB Discrete 0 1 1 0"),
             Format::Fll,
             6,
-            "term class Cosine has no counterpart",
+            "term class Discrete has no counterpart",
         ),
         (
             replace_line(&fll, 3, "  colour: blue"),
@@ -496,4 +496,80 @@ fn formats_by_extension() {
     assert_eq!(Format::from_extension("b.fis"), Some(Format::Fis));
     assert_eq!(Format::from_extension("b.txt"), None);
     assert_eq!(Format::from_extension("fis"), None);
+}
+
+/// A system using every fuzzylite-only shape on inputs and outputs.
+const FUZZYLITE_SHAPES: &str = "Engine: shapes
+InputVariable: x
+  range: 0.000 1.000
+  lock-range: true
+  term: R Rectangle 0.100 0.400
+  term: S Spike 0.500 0.600
+  term: C Cosine 0.700 0.500
+  term: V Concave 0.900 1.000
+  term: B Binary 0.300 -1.000
+OutputVariable: y
+  range: 0.000 1.000
+  aggregation: Maximum
+  defuzzifier: Centroid 200
+  default: nan
+  term: R Rectangle 0.050 0.300
+  term: S Spike 0.400 0.300
+  term: C Cosine 0.600 0.400
+  term: V Concave 0.600 0.500
+  term: B Binary 0.800 2.000
+RuleBlock:
+  conjunction: Minimum
+  disjunction: Maximum
+  implication: Minimum
+  activation: General
+  rule: if x is R then y is C
+  rule: if x is S then y is V
+  rule: if x is C then y is R
+  rule: if x is V then y is S
+  rule: if x is B then y is B
+";
+
+#[test]
+fn fuzzylite_shapes_convert_and_evaluate() {
+    let doc = parse(FUZZYLITE_SHAPES, Format::Fll).unwrap();
+    let types: Vec<&str> = doc.system.outputs[0]
+        .terms
+        .iter()
+        .map(|t| t.mf_type.as_str())
+        .collect();
+    assert_eq!(types, ["rectangle", "spike", "cosine", "concave", "binary"]);
+    // FLL and FCL carry them and read back the same system.
+    for f in [Format::Fll, Format::Fcl] {
+        let text = write(&doc, f).unwrap();
+        let back = parse(&text, f).unwrap_or_else(|e| panic!("{f}: {e}\n{text}"));
+        assert_eq!(back.system.inputs, doc.system.inputs, "{f}");
+        assert_eq!(back.system.outputs, doc.system.outputs, "{f}");
+        assert_eq!(back.system.rules, doc.system.rules, "{f}");
+    }
+    // MATLAB has none of them.
+    inexpressible(&doc, Format::Fis, "term 'R': fuzzylite's rectangle");
+    // Exact (adaptive quadrature, panels at the jumps and kinks) agrees with fine sampling,
+    // and midpoint:200 is fuzzylite's Σμx/Σμ.
+    let opts = |r| EngineOptions {
+        resolution: r,
+        ..doc.options()
+    };
+    let exact = Engine::new(&doc.system, opts(Resolution::Exact)).unwrap();
+    let fine = Engine::new(&doc.system, opts(Resolution::Midpoint(400_000))).unwrap();
+    for i in 0..=40 {
+        let x = [i as f64 / 40.0];
+        let (a, ra) = exact.evaluate_once(&x).unwrap();
+        let (b, rb) = fine.evaluate_once(&x).unwrap();
+        assert_eq!(ra.fallback_outputs(), rb.fallback_outputs(), "x = {}", x[0]);
+        if ra.fallback_outputs().is_empty() {
+            assert!(
+                (a[0] - b[0]).abs() < 2e-6,
+                "x = {}: exact {} fine {}",
+                x[0],
+                a[0],
+                b[0]
+            );
+        }
+    }
 }

@@ -26,17 +26,17 @@ const EVALUATED: [&str; 8] = [
 ];
 
 const REJECTED: [(&str, &str); 10] = [
-    ("mamdani/AllTerms", "Concave"),
+    ("mamdani/AllTerms", "Discrete"),
     ("mamdani/Laundry", "Discrete"),
-    ("mamdani/SimpleDimmerChained", "Cosine"),
-    ("mamdani/SimpleDimmerInverse", "Cosine"),
+    ("mamdani/SimpleDimmerChained", "chained"),
+    ("mamdani/SimpleDimmerInverse", "chained"),
     ("mamdani/octave/investment_portfolio", "EinsteinProduct"),
     ("takagi-sugeno/approximation", "lock-previous"),
     (
         "takagi-sugeno/octave/sugeno_tip_calculator",
         "EinsteinProduct",
     ),
-    ("tsukamoto/tsukamoto", "Concave"),
+    ("tsukamoto/tsukamoto", "Tsukamoto"),
     ("hybrid/tipper", "hybrid"),
     ("hybrid/ObstacleAvoidance", "hybrid"),
 ];

@@ -306,3 +306,132 @@ fn names_and_params_round_trip() {
         assert_eq!(m.params(), p);
     }
 }
+
+/// fuzzylite's own shapes, from the formulas of its term classes.
+#[test]
+fn fuzzylite_shapes() {
+    check(
+        "rectangle",
+        &[1.0, 2.0],
+        &[(0.5, 0.0), (1.0, 1.0), (1.5, 1.0), (2.0, 1.0), (2.5, 0.0)],
+    );
+    // Spike: exp(-|10 (x - c) / w|).
+    check(
+        "spike",
+        &[1.0, 2.0],
+        &[
+            (1.0, 1.0),
+            (1.2, (-1.0f64).exp()),
+            (0.8, (-1.0f64).exp()),
+            (2.0, (-5.0f64).exp()),
+        ],
+    );
+    // Cosine: (1 + cos(2π (x - c) / w)) / 2 on [c - w/2, c + w/2].
+    check(
+        "cosine",
+        &[1.0, 2.0],
+        &[
+            (-0.5, 0.0),
+            (0.0, 0.0),
+            (0.5, 0.5),
+            (1.0, 1.0),
+            (1.5, 0.5),
+            (2.0, 0.0),
+            (2.5, 0.0),
+        ],
+    );
+    // Concave increasing (i <= e): (e - i) / (2e - i - x) below e, 1 from e.
+    check(
+        "concave",
+        &[1.0, 2.0],
+        &[
+            (2.0, 1.0),
+            (3.0, 1.0),
+            (1.0, 0.5),
+            (0.0, 1.0 / 3.0),
+            (-2.0, 0.2),
+        ],
+    );
+    // Concave decreasing (i > e): (i - e) / (i - 2e + x) above e, 1 up to e.
+    check(
+        "concave",
+        &[2.0, 1.0],
+        &[
+            (1.0, 1.0),
+            (0.0, 1.0),
+            (2.0, 0.5),
+            (3.0, 1.0 / 3.0),
+            (5.0, 0.2),
+        ],
+    );
+    // i = e: a step up at e.
+    check(
+        "concave",
+        &[1.0, 1.0],
+        &[(0.5, 0.0), (1.0, 1.0), (2.0, 1.0)],
+    );
+    check("binary", &[1.0, 5.0], &[(0.5, 0.0), (1.0, 1.0), (9.0, 1.0)]);
+    check(
+        "binary",
+        &[1.0, -5.0],
+        &[(0.5, 1.0), (1.0, 1.0), (1.5, 0.0)],
+    );
+}
+
+#[test]
+fn fuzzylite_shapes_symmetry_and_checks() {
+    // Spike and Cosine are symmetric about their centre; a negative Spike width is its mirror.
+    let (sp, co, neg) = (
+        mf("spike", &[0.3, 0.7]),
+        mf("cosine", &[0.3, 0.7]),
+        mf("spike", &[0.3, -0.7]),
+    );
+    for i in 0..50 {
+        let d = i as f64 * 0.01;
+        assert!(
+            (sp.eval(0.3 + d) - sp.eval(0.3 - d)).abs() <= 1e-15,
+            "spike at ±{d}"
+        );
+        assert_eq!(sp.eval(0.3 + d), neg.eval(0.3 + d));
+        assert!(
+            (co.eval(0.3 + d) - co.eval(0.3 - d)).abs() <= 1e-15,
+            "cosine at ±{d}"
+        );
+    }
+    // Concave mirrored: concave [i e] at x equals concave [-i -e] at -x.
+    let (up, down) = (mf("concave", &[0.25, 0.85]), mf("concave", &[-0.25, -0.85]));
+    for i in 0..40 {
+        let x = -1.0 + i as f64 * 0.05;
+        assert!(
+            (up.eval(x) - down.eval(-x)).abs() <= 1e-15,
+            "concave at {x}"
+        );
+    }
+    assert_eq!(co.zero_outside(), Some((0.3 - 0.35, 0.3 + 0.35)));
+    assert_eq!(
+        mf("rectangle", &[1.0, 2.0]).zero_outside(),
+        Some((1.0, 2.0))
+    );
+    let e = |t: &str, p: &[f64]| MembershipFunction::from_matlab(t, p, "v", "t").unwrap_err();
+    for (t, p) in [
+        ("rectangle", [2.0, 1.0]),
+        ("spike", [0.0, 0.0]),
+        ("cosine", [0.0, 0.0]),
+        ("cosine", [0.0, -1.0]),
+        ("binary", [1.0, 1.0]),
+    ] {
+        assert!(
+            matches!(e(t, &p), FuzzyError::InvalidParameters { .. }),
+            "{t} {p:?}"
+        );
+    }
+    assert!(matches!(
+        e("spike", &[0.0]),
+        FuzzyError::ParameterCount { .. }
+    ));
+    for t in ["rectangle", "spike", "cosine", "concave", "binary"] {
+        let m = mf(t, &[1.0, 2.0]);
+        assert_eq!(m.matlab_name(), t);
+        assert_eq!(m.params(), vec![1.0, 2.0]);
+    }
+}

@@ -421,6 +421,20 @@ fn system_type(s: &Sections) -> Result<bool, FuzzyError> {
                 .into(),
         ));
     }
+    if n_crisp == 0 {
+        // Fuzzy output terms with a weighted defuzzifier: fuzzylite's Tsukamoto engine.
+        let weighted = s.outputs.iter().find_map(|v| {
+            v.defuzzifier
+                .as_ref()
+                .filter(|d| d.1.trim_start().starts_with("Weighted"))
+        });
+        if let Some((line, _)) = weighted {
+            return Err(unsupported(
+                *line,
+                "a Tsukamoto engine (fuzzy output terms with a weighted defuzzifier)".into(),
+            ));
+        }
+    }
     Ok(n_crisp != 0)
 }
 

@@ -145,6 +145,7 @@ pub fn parse(text: &str, format: Format) -> Result<Document, FuzzyError> {
 pub fn write(doc: &Document, format: Format) -> Result<String, FuzzyError> {
     match format {
         Format::Fis => {
+            check_matlab_terms(&doc.system)?;
             for (k, v) in doc.system.outputs.iter().enumerate() {
                 let mid = 0.5 * (v.range[0] + v.range[1]);
                 if let Some(d) = doc.output_defaults.get(k).copied().flatten()
@@ -165,6 +166,31 @@ pub fn write(doc: &Document, format: Format) -> Result<String, FuzzyError> {
         Format::Fll => fll::write_fll(doc),
         Format::Fcl => fcl::write_fcl(doc),
     }
+}
+
+/// The terms MATLAB has no function for (fuzzylite's own shapes) cannot go into a .fis.
+fn check_matlab_terms(system: &FuzzySystem) -> Result<(), FuzzyError> {
+    let inputs = system.inputs.iter().map(|v| (&v.name, &v.terms));
+    let vars = inputs.chain(system.outputs.iter().map(|v| (&v.name, &v.terms)));
+    for (name, terms) in vars {
+        for t in terms {
+            if matches!(
+                t.mf_type.as_str(),
+                "rectangle" | "spike" | "cosine" | "concave" | "binary"
+            ) {
+                return Err(FuzzyError::Inexpressible {
+                    format: Format::Fis.label(),
+                    what: format!(
+                        "variable '{}', term '{}': fuzzylite's {} has no MATLAB membership function",
+                        crate::error::snip(name),
+                        crate::error::snip(&t.name),
+                        t.mf_type
+                    ),
+                });
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Checks every writer of fuzzylite's semantics makes: Sugeno rules must conclude on every

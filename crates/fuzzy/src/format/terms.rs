@@ -6,19 +6,11 @@ use crate::system::Term;
 
 /// fuzzylite classes that have an exact MATLAB counterpart here, with their parameter counts.
 pub(crate) const FUZZYLITE_CLASSES: &str = "Triangle, Trapezoid, Ramp, Gaussian, GaussianProduct, Bell, \
-     Sigmoid, SigmoidDifference, SigmoidProduct, SShape, ZShape, PiShape, Constant, Linear";
+     Sigmoid, SigmoidDifference, SigmoidProduct, SShape, ZShape, PiShape, Rectangle, Spike, \
+     Cosine, Concave, Binary, Constant, Linear";
 
 /// fuzzylite classes known to fuzzylite but without a counterpart in this engine yet.
-const FUZZYLITE_OTHERS: [&str; 8] = [
-    "Binary",
-    "Concave",
-    "Cosine",
-    "Discrete",
-    "Function",
-    "Rectangle",
-    "Spike",
-    "Activated",
-];
+const FUZZYLITE_OTHERS: [&str; 3] = ["Discrete", "Function", "Activated"];
 
 /// The MATLAB term of fuzzylite class `class` with parameters `p` (fuzzylite's order), for a
 /// system with `n_inputs` inputs. `format` and `what` (variable and term) label errors.
@@ -38,6 +30,7 @@ pub(crate) fn from_fuzzylite(
         "Triangle" | "Bell" => 3,
         "Trapezoid" | "GaussianProduct" | "SigmoidDifference" | "SigmoidProduct" | "PiShape" => 4,
         "Ramp" | "Gaussian" | "Sigmoid" | "SShape" | "ZShape" => 2,
+        "Rectangle" | "Spike" | "Cosine" | "Concave" | "Binary" => 2,
         "Constant" => 1,
         "Linear" => n_inputs + 1,
         c if FUZZYLITE_OTHERS.contains(&c) => {
@@ -99,6 +92,11 @@ pub(crate) fn from_fuzzylite(
             ));
         }
         "PiShape" => ("pimf", p.to_vec()),
+        "Rectangle" => ("rectangle", p.to_vec()),
+        "Spike" => ("spike", p.to_vec()),
+        "Cosine" => ("cosine", p.to_vec()),
+        "Concave" => ("concave", p.to_vec()),
+        "Binary" => ("binary", p.to_vec()),
         "Constant" => ("constant", p.to_vec()),
         _ => ("linear", p.to_vec()),
     };
@@ -195,6 +193,10 @@ pub(crate) fn to_fuzzylite(term: &Term) -> Result<(&'static str, Vec<f64>), Stri
             }
             ("PiShape", p.clone())
         }
+        "rectangle" | "spike" | "cosine" | "concave" | "binary" => {
+            need(2)?;
+            (fuzzylite_class(&term.mf_type), p.clone())
+        }
         "constant" => {
             need(1)?;
             ("Constant", p.clone())
@@ -207,4 +209,15 @@ pub(crate) fn to_fuzzylite(term: &Term) -> Result<(&'static str, Vec<f64>), Stri
             ));
         }
     })
+}
+
+/// fuzzylite's class of one of its own shapes (`rectangle` … `binary`).
+fn fuzzylite_class(mf_type: &str) -> &'static str {
+    match mf_type {
+        "rectangle" => "Rectangle",
+        "spike" => "Spike",
+        "cosine" => "Cosine",
+        "concave" => "Concave",
+        _ => "Binary",
+    }
 }

@@ -28,6 +28,7 @@ mod error;
 mod fis;
 mod format;
 mod mf;
+pub mod norm;
 mod number;
 mod options;
 mod quad;

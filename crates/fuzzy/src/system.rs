@@ -3,6 +3,8 @@
 use std::fmt;
 use std::str::FromStr;
 
+use crate::norm::{SNorm, TNorm};
+
 /// Mamdani or Sugeno.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SystemType {
@@ -58,16 +60,57 @@ macro_rules! method_enum {
 
 method_enum!(
     /// Fuzzy AND (t-norm).
-    AndMethod, "AND", "min, prod", { Min => "min", Prod => "prod" });
+    AndMethod, "AND", "min, prod (MATLAB); bounded_difference, drastic_product, einstein_product, hamacher_product, nilpotent_minimum (fuzzylite's)", {
+        Min => "min", Prod => "prod", BoundedDifference => "bounded_difference",
+        DrasticProduct => "drastic_product", EinsteinProduct => "einstein_product",
+        HamacherProduct => "hamacher_product", NilpotentMinimum => "nilpotent_minimum" });
 method_enum!(
     /// Fuzzy OR (t-conorm).
-    OrMethod, "OR", "max, probor", { Max => "max", ProbOr => "probor" });
+    OrMethod, "OR", "max, probor (MATLAB); bounded_sum, drastic_sum, einstein_sum, hamacher_sum, nilpotent_maximum, normalized_sum (fuzzylite's)", {
+        Max => "max", ProbOr => "probor", BoundedSum => "bounded_sum", DrasticSum => "drastic_sum",
+        EinsteinSum => "einstein_sum", HamacherSum => "hamacher_sum",
+        NilpotentMaximum => "nilpotent_maximum", NormalizedSum => "normalized_sum" });
 method_enum!(
     /// How a rule's firing strength shapes its consequent set.
-    ImplicationMethod, "implication", "min, prod", { Min => "min", Prod => "prod" });
+    ImplicationMethod, "implication", "min, prod (MATLAB); einstein_product, hamacher_product (fuzzylite's)", {
+        Min => "min", Prod => "prod", EinsteinProduct => "einstein_product",
+        HamacherProduct => "hamacher_product" });
 method_enum!(
     /// How the rules' implied sets combine into one output set.
-    AggregationMethod, "aggregation", "max, sum, probor", { Max => "max", Sum => "sum", ProbOr => "probor" });
+    AggregationMethod, "aggregation", "max, sum, probor (MATLAB); einstein_sum, hamacher_sum (fuzzylite's)", {
+        Max => "max", Sum => "sum", ProbOr => "probor", EinsteinSum => "einstein_sum",
+        HamacherSum => "hamacher_sum" });
+impl AndMethod {
+    /// The T-norm this method names.
+    pub fn t_norm(self) -> TNorm {
+        match self {
+            Self::Min => TNorm::Minimum,
+            Self::Prod => TNorm::AlgebraicProduct,
+            Self::BoundedDifference => TNorm::BoundedDifference,
+            Self::DrasticProduct => TNorm::DrasticProduct,
+            Self::EinsteinProduct => TNorm::EinsteinProduct,
+            Self::HamacherProduct => TNorm::HamacherProduct,
+            Self::NilpotentMinimum => TNorm::NilpotentMinimum,
+        }
+    }
+}
+
+impl OrMethod {
+    /// The S-norm this method names.
+    pub fn s_norm(self) -> SNorm {
+        match self {
+            Self::Max => SNorm::Maximum,
+            Self::ProbOr => SNorm::AlgebraicSum,
+            Self::BoundedSum => SNorm::BoundedSum,
+            Self::DrasticSum => SNorm::DrasticSum,
+            Self::EinsteinSum => SNorm::EinsteinSum,
+            Self::HamacherSum => SNorm::HamacherSum,
+            Self::NilpotentMaximum => SNorm::NilpotentMaximum,
+            Self::NormalizedSum => SNorm::NormalizedSum,
+        }
+    }
+}
+
 method_enum!(
 /// How an output set (Mamdani) or the rule outputs (Sugeno) become one number.
 Defuzzifier, "defuzzification", "centroid, bisector, mom, som, lom (Mamdani); wtaver, wtsum (Sugeno)", {

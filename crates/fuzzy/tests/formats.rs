@@ -417,10 +417,10 @@ fn malformed_files_name_the_line_and_what_was_expected() {
             "mixes 'and' and 'or'",
         ),
         (
-            fll.replace("conjunction: Minimum", "conjunction: EinsteinProduct"),
+            fll.replace("conjunction: Minimum", "conjunction: TNormFunction"),
             Format::Fll,
             0,
-            "conjunction 'EinsteinProduct'",
+            "conjunction 'TNormFunction'",
         ),
         (
             fll.replace("defuzzifier: Centroid 100", "defuzzifier: Centroid 0"),

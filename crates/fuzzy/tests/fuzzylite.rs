@@ -26,16 +26,16 @@ const EVALUATED: [&str; 8] = [
 ];
 
 const REJECTED: [(&str, &str); 10] = [
+    ("mamdani/octave/investment_portfolio", "hedge 'extremely'"),
+    (
+        "takagi-sugeno/octave/sugeno_tip_calculator",
+        "hedge 'extremely'",
+    ),
     ("mamdani/AllTerms", "Discrete"),
     ("mamdani/Laundry", "Discrete"),
     ("mamdani/SimpleDimmerChained", "chained"),
     ("mamdani/SimpleDimmerInverse", "chained"),
-    ("mamdani/octave/investment_portfolio", "EinsteinProduct"),
     ("takagi-sugeno/approximation", "lock-previous"),
-    (
-        "takagi-sugeno/octave/sugeno_tip_calculator",
-        "EinsteinProduct",
-    ),
     ("tsukamoto/tsukamoto", "Tsukamoto"),
     ("hybrid/tipper", "hybrid"),
     ("hybrid/ObstacleAvoidance", "hybrid"),

@@ -139,11 +139,6 @@ fn linear_pieces<S: PieceSink>(
                 continue;
             }
             match ctx.imp {
-                ImplicationMethod::Prod => lines.push(Line {
-                    u: w * u,
-                    v: w * v,
-                    cap: f64::INFINITY,
-                }),
                 ImplicationMethod::Min => {
                     if u <= w && v <= w {
                         lines.push(Line {
@@ -161,6 +156,15 @@ fn linear_pieces<S: PieceSink>(
                         splits.push((w - u) / (v - u));
                         lines.push(Line { u, v, cap: w });
                     }
+                }
+                // `Strategy::build` takes this path for min and prod implication only.
+                _ => {
+                    debug_assert_eq!(ctx.imp, ImplicationMethod::Prod);
+                    lines.push(Line {
+                        u: w * u,
+                        v: w * v,
+                        cap: f64::INFINITY,
+                    });
                 }
             }
         }

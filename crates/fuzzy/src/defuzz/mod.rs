@@ -177,7 +177,11 @@ impl Strategy {
                 }
                 let knots = knots(terms, lo, hi);
                 match seg_table(terms, &knots)? {
-                    Some(seg) if agg != AggregationMethod::ProbOr => {
+                    // The closed form knows min and prod implication, max and sum aggregation.
+                    Some(seg)
+                        if matches!(imp, ImplicationMethod::Min | ImplicationMethod::Prod)
+                            && matches!(agg, AggregationMethod::Max | AggregationMethod::Sum) =>
+                    {
                         let support = supports(&seg, terms.len(), knots.len() - 1);
                         Strategy::Linear {
                             knots,

@@ -1,6 +1,7 @@
 //! An output term, implication, aggregation and the context every strategy reads.
 
 use crate::mf::MembershipFunction;
+use crate::norm::{SNorm, TNorm};
 use crate::quad::GaussLegendre;
 use crate::system::{AggregationMethod, Defuzzifier, ImplicationMethod};
 
@@ -10,6 +11,8 @@ pub(crate) fn implication(imp: ImplicationMethod, w: f64, m: f64) -> f64 {
     match imp {
         ImplicationMethod::Min => w.min(m),
         ImplicationMethod::Prod => w * m,
+        ImplicationMethod::EinsteinProduct => TNorm::EinsteinProduct.apply(w, m),
+        ImplicationMethod::HamacherProduct => TNorm::HamacherProduct.apply(w, m),
     }
 }
 
@@ -20,6 +23,8 @@ pub(crate) fn aggregate(agg: AggregationMethod, acc: f64, v: f64) -> f64 {
         AggregationMethod::Max => acc.max(v),
         AggregationMethod::Sum => acc + v,
         AggregationMethod::ProbOr => acc + v - acc * v,
+        AggregationMethod::EinsteinSum => SNorm::EinsteinSum.apply(acc, v),
+        AggregationMethod::HamacherSum => SNorm::HamacherSum.apply(acc, v),
     }
 }
 

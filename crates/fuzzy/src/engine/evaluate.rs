@@ -181,15 +181,17 @@ impl Compiled {
                     match d.methods.or {
                         OrMethod::Max => acc.max(v),
                         OrMethod::ProbOr => acc + v - acc * v,
+                        or => or.s_norm().apply(acc, v),
                     }
                 } else {
                     match d.methods.and {
                         AndMethod::Min => acc.min(v),
                         AndMethod::Prod => acc * v,
+                        and => and.t_norm().apply(acc, v),
                     }
                 };
                 if acc == 0.0 && !rule.or {
-                    break; // min(0, v) = 0 * v = 0: the rest cannot change it
+                    break; // T(0, v) = 0 for every T-norm: the rest cannot change it
                 }
             }
             let w = rule.weight * acc;

@@ -513,6 +513,16 @@ fn method((line, name): &(usize, String), kind: &str) -> Result<&'static str, Fu
         ("OR" | "ACCU", "MAX") => "max",
         ("OR" | "ACCU", "ASUM") => "probor",
         ("ACCU", "UNBOUNDEDSUM" | "SUM") => "sum",
+        (k, class)
+            if let Some(m) = super::extra_norm(
+                class,
+                true,
+                matches!(k, "AND" | "ACT"),
+                matches!(k, "AND" | "OR"),
+            ) =>
+        {
+            m
+        }
         ("METHOD", "COG") => "centroid",
         ("METHOD", "COA") => "bisector",
         ("METHOD", "MM") => "mom",
@@ -522,9 +532,10 @@ fn method((line, name): &(usize, String), kind: &str) -> Result<&'static str, Fu
         ("METHOD", "COGSS") => "wtsum",
         _ => {
             let supported = match kind {
-                "AND" | "ACT" => "MIN, PROD",
-                "OR" => "MAX, ASUM",
-                "ACCU" => "MAX, ASUM, UnboundedSum",
+                "AND" => "MIN, PROD, BDIF, DPROD, EPROD, HPROD, NMIN",
+                "ACT" => "MIN, PROD, EPROD, HPROD",
+                "OR" => "MAX, ASUM, BSUM, DSUM, ESUM, HSUM, NMAX, NSUM",
+                "ACCU" => "MAX, ASUM, UnboundedSum, ESUM, HSUM",
                 _ => "COG, COA, MM, LM, RM, COGS, COGSS",
             };
             return Err(unsupported(
@@ -799,6 +810,11 @@ fn fcl_method(kind: &str, m: &str) -> Result<&'static str, FuzzyError> {
         ("or" | "aggregation", "max") => "MAX",
         ("or" | "aggregation", "probor") => "ASUM",
         ("aggregation", "sum") => "UnboundedSum",
+        ("and" | "or" | "implication" | "aggregation", m)
+            if let Some(keyword) = super::extra_norm_name(m, true) =>
+        {
+            keyword
+        }
         ("defuzz", "centroid") => "COG",
         ("defuzz", "bisector") => "COA",
         ("defuzz", "mom") => "MM",

@@ -285,11 +285,26 @@ fn method(entry: &Option<(usize, String)>, kind: &str) -> Result<Option<&'static
         ("disjunction" | "aggregation", "Maximum") => "max",
         ("disjunction" | "aggregation", "AlgebraicSum") => "probor",
         ("aggregation", "UnboundedSum") => "sum",
+        (k, class)
+            if let Some(m) = super::extra_norm(
+                class,
+                false,
+                matches!(k, "conjunction" | "implication"),
+                matches!(k, "conjunction" | "disjunction"),
+            ) =>
+        {
+            m
+        }
         _ => {
             let supported = match kind {
-                "conjunction" | "implication" => "Minimum, AlgebraicProduct",
-                "disjunction" => "Maximum, AlgebraicSum",
-                _ => "Maximum, AlgebraicSum, UnboundedSum",
+                "conjunction" => {
+                    "Minimum, AlgebraicProduct, BoundedDifference, DrasticProduct, EinsteinProduct, HamacherProduct, NilpotentMinimum"
+                }
+                "implication" => "Minimum, AlgebraicProduct, EinsteinProduct, HamacherProduct",
+                "disjunction" => {
+                    "Maximum, AlgebraicSum, BoundedSum, DrasticSum, EinsteinSum, HamacherSum, NilpotentMaximum, NormalizedSum"
+                }
+                _ => "Maximum, AlgebraicSum, UnboundedSum, EinsteinSum, HamacherSum",
             };
             return Err(unsupported(
                 *line,
@@ -671,6 +686,11 @@ pub(super) fn fuzzylite_method(kind: &str, m: &str) -> Result<&'static str, Fuzz
         ("or" | "aggregation", "max") => "Maximum",
         ("or" | "aggregation", "probor") => "AlgebraicSum",
         ("aggregation", "sum") => "UnboundedSum",
+        ("and" | "or" | "implication" | "aggregation", m)
+            if let Some(class) = super::extra_norm_name(m, false) =>
+        {
+            class
+        }
         ("defuzz", "centroid") => "Centroid",
         ("defuzz", "bisector") => "Bisector",
         ("defuzz", "mom") => "MeanOfMaximum",

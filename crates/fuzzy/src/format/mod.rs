@@ -146,6 +146,22 @@ pub fn write(doc: &Document, format: Format) -> Result<String, FuzzyError> {
     match format {
         Format::Fis => {
             check_matlab_terms(&doc.system)?;
+            let sys = &doc.system;
+            for (kind, m) in [
+                ("AND", &sys.and_method),
+                ("OR", &sys.or_method),
+                ("implication", &sys.implication_method),
+                ("aggregation", &sys.aggregation_method),
+            ] {
+                if let Some(class) = extra_norm_name(m, false) {
+                    return Err(FuzzyError::Inexpressible {
+                        format: Format::Fis.label(),
+                        what: format!(
+                            "{kind} method {class} (fuzzylite's; MATLAB has no such method)"
+                        ),
+                    });
+                }
+            }
             for (k, v) in doc.system.outputs.iter().enumerate() {
                 let mid = 0.5 * (v.range[0] + v.range[1]);
                 if let Some(d) = doc.output_defaults.get(k).copied().flatten()
@@ -166,6 +182,65 @@ pub fn write(doc: &Document, format: Format) -> Result<String, FuzzyError> {
         Format::Fll => fll::write_fll(doc),
         Format::Fcl => fcl::write_fcl(doc),
     }
+}
+
+/// fuzzylite's norms beyond MATLAB's: the engine's method name, fuzzylite's class, FCL's
+/// keyword, and whether it is a T-norm (else an S-norm) and usable for implication or
+/// aggregation (the smooth ones) as well as AND or OR.
+pub(crate) const FUZZYLITE_NORMS: [(&str, &str, &str, bool, bool); 11] = [
+    (
+        "bounded_difference",
+        "BoundedDifference",
+        "BDIF",
+        true,
+        false,
+    ),
+    ("drastic_product", "DrasticProduct", "DPROD", true, false),
+    ("einstein_product", "EinsteinProduct", "EPROD", true, true),
+    ("hamacher_product", "HamacherProduct", "HPROD", true, true),
+    ("nilpotent_minimum", "NilpotentMinimum", "NMIN", true, false),
+    ("bounded_sum", "BoundedSum", "BSUM", false, false),
+    ("drastic_sum", "DrasticSum", "DSUM", false, false),
+    ("einstein_sum", "EinsteinSum", "ESUM", false, true),
+    ("hamacher_sum", "HamacherSum", "HSUM", false, true),
+    (
+        "nilpotent_maximum",
+        "NilpotentMaximum",
+        "NMAX",
+        false,
+        false,
+    ),
+    ("normalized_sum", "NormalizedSum", "NSUM", false, false),
+];
+
+/// The engine's name of fuzzylite's norm `class` (its class or, `fcl`, its FCL keyword) in
+/// the role `tnorm` (AND/implication) or not (OR/aggregation), `rule_level` being AND or OR
+/// (every norm) rather than implication or aggregation (the smooth ones only).
+pub(crate) fn extra_norm(
+    class: &str,
+    fcl: bool,
+    tnorm: bool,
+    rule_level: bool,
+) -> Option<&'static str> {
+    FUZZYLITE_NORMS
+        .iter()
+        .find(|n| {
+            (if fcl {
+                n.2.eq_ignore_ascii_case(class)
+            } else {
+                n.1 == class
+            }) && n.3 == tnorm
+                && (rule_level || n.4)
+        })
+        .map(|n| n.0)
+}
+
+/// fuzzylite's class (or FCL keyword) of one of the engine's extra norms.
+pub(crate) fn extra_norm_name(method: &str, fcl: bool) -> Option<&'static str> {
+    FUZZYLITE_NORMS
+        .iter()
+        .find(|n| n.0 == method)
+        .map(|n| if fcl { n.2 } else { n.1 })
 }
 
 /// The terms MATLAB has no function for (fuzzylite's own shapes) cannot go into a .fis.

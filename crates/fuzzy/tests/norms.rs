@@ -1,0 +1,244 @@
+//! fuzzylite's T-norms and S-norms: closed forms at known points, and the axioms (identity,
+//! commutativity, associativity, monotonicity, boundary) on a grid; their use in rules,
+//! implication and aggregation through FLL and FCL.
+
+use spacearm_fuzzy::norm::{SNorm, TNorm};
+use spacearm_fuzzy::{Engine, EngineOptions, Format, FuzzyError, Resolution, parse, write};
+
+const T: [TNorm; 7] = [
+    TNorm::Minimum,
+    TNorm::AlgebraicProduct,
+    TNorm::BoundedDifference,
+    TNorm::DrasticProduct,
+    TNorm::EinsteinProduct,
+    TNorm::HamacherProduct,
+    TNorm::NilpotentMinimum,
+];
+const S: [SNorm; 8] = [
+    SNorm::Maximum,
+    SNorm::AlgebraicSum,
+    SNorm::BoundedSum,
+    SNorm::DrasticSum,
+    SNorm::EinsteinSum,
+    SNorm::HamacherSum,
+    SNorm::NilpotentMaximum,
+    SNorm::NormalizedSum,
+];
+
+fn grid() -> Vec<f64> {
+    (0..=16).map(|i| i as f64 / 16.0).collect()
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-15
+}
+
+#[test]
+fn closed_forms() {
+    let (a, b) = (0.5, 0.75);
+    let t = |n: TNorm| n.apply(a, b);
+    assert_eq!(t(TNorm::BoundedDifference), 0.25);
+    assert_eq!(t(TNorm::DrasticProduct), 0.0);
+    assert_eq!(TNorm::DrasticProduct.apply(1.0, b), b);
+    // ab / (2 − (a + b − ab)) = 0.375 / 1.125.
+    assert!(close(t(TNorm::EinsteinProduct), 1.0 / 3.0));
+    // ab / (a + b − ab) = 0.375 / 0.875.
+    assert!(close(t(TNorm::HamacherProduct), 3.0 / 7.0));
+    assert_eq!(TNorm::HamacherProduct.apply(0.0, 0.0), 0.0);
+    assert_eq!(t(TNorm::NilpotentMinimum), 0.5);
+    assert_eq!(TNorm::NilpotentMinimum.apply(0.5, 0.5), 0.0);
+    let s = |n: SNorm| n.apply(a, b);
+    assert_eq!(s(SNorm::BoundedSum), 1.0);
+    assert_eq!(SNorm::BoundedSum.apply(0.25, 0.5), 0.75);
+    assert_eq!(s(SNorm::DrasticSum), 1.0);
+    assert_eq!(SNorm::DrasticSum.apply(0.0, b), b);
+    // (a + b) / (1 + ab) = 1.25 / 1.375.
+    assert!(close(s(SNorm::EinsteinSum), 10.0 / 11.0));
+    // (a + b − 2ab) / (1 − ab) = 0.5 / 0.625.
+    assert!(close(s(SNorm::HamacherSum), 0.8));
+    assert_eq!(SNorm::HamacherSum.apply(1.0, 1.0), 1.0);
+    assert_eq!(s(SNorm::NilpotentMaximum), 1.0);
+    assert_eq!(SNorm::NilpotentMaximum.apply(0.25, 0.5), 0.5);
+    assert_eq!(s(SNorm::NormalizedSum), 1.0);
+    assert_eq!(SNorm::NormalizedSum.apply(0.25, 0.5), 0.75);
+    assert_eq!(SNorm::UnboundedSum.apply(a, b), 1.25);
+}
+
+#[test]
+fn t_norm_axioms() {
+    let g = grid();
+    for n in T {
+        for &a in &g {
+            assert!(close(n.apply(a, 1.0), a), "{n:?}: T({a}, 1)");
+            assert_eq!(n.apply(a, 0.0), 0.0, "{n:?}: T({a}, 0)");
+            for &b in &g {
+                let v = n.apply(a, b);
+                assert!((0.0..=1.0).contains(&v), "{n:?}: T({a}, {b}) = {v}");
+                assert!(v <= a.min(b) + 1e-15, "{n:?}: T({a}, {b}) above min");
+                assert!(
+                    close(v, n.apply(b, a)),
+                    "{n:?}: not commutative at {a}, {b}"
+                );
+                for &c in &g {
+                    let (l, r) = (n.apply(n.apply(a, b), c), n.apply(a, n.apply(b, c)));
+                    assert!(
+                        (l - r).abs() <= 1e-14,
+                        "{n:?}: not associative at {a}, {b}, {c}"
+                    );
+                }
+                if b < 1.0 {
+                    let b2 = b + 1.0 / 16.0;
+                    assert!(
+                        n.apply(a, b2) >= v - 1e-15,
+                        "{n:?}: not monotone at {a}, {b}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn s_norm_axioms() {
+    let g = grid();
+    for n in S {
+        for &a in &g {
+            assert!(close(n.apply(a, 0.0), a), "{n:?}: S({a}, 0)");
+            assert!(close(n.apply(a, 1.0), 1.0), "{n:?}: S({a}, 1)");
+            for &b in &g {
+                let v = n.apply(a, b);
+                assert!((0.0..=1.0).contains(&v), "{n:?}: S({a}, {b}) = {v}");
+                assert!(v >= a.max(b) - 1e-15, "{n:?}: S({a}, {b}) below max");
+                assert!(
+                    close(v, n.apply(b, a)),
+                    "{n:?}: not commutative at {a}, {b}"
+                );
+                for &c in &g {
+                    let (l, r) = (n.apply(n.apply(a, b), c), n.apply(a, n.apply(b, c)));
+                    assert!(
+                        (l - r).abs() <= 1e-14,
+                        "{n:?}: not associative at {a}, {b}, {c}"
+                    );
+                }
+                if b < 1.0 {
+                    let b2 = b + 1.0 / 16.0;
+                    assert!(
+                        n.apply(a, b2) >= v - 1e-15,
+                        "{n:?}: not monotone at {a}, {b}"
+                    );
+                }
+            }
+        }
+    }
+    // On [0, 1], NormalizedSum (a + b) / max(1, a + b) is the bounded sum min(1, a + b).
+    for &a in &g {
+        for &b in &g {
+            assert!(close(
+                SNorm::NormalizedSum.apply(a, b),
+                SNorm::BoundedSum.apply(a, b)
+            ));
+        }
+    }
+}
+
+fn system(and: &str, or: &str, imp: &str, agg: &str) -> String {
+    format!(
+        "Engine: norms
+InputVariable: x
+  range: 0.000 1.000
+  lock-range: true
+  term: lo Triangle 0.000 0.000 1.000
+  term: hi Triangle 0.000 1.000 1.000
+InputVariable: z
+  range: 0.000 1.000
+  lock-range: true
+  term: lo Gaussian 0.200 0.300
+  term: hi Gaussian 0.800 0.300
+OutputVariable: y
+  range: 0.000 1.000
+  aggregation: {agg}
+  defuzzifier: Centroid 100
+  default: nan
+  term: a Triangle 0.000 0.250 0.500
+  term: b Gaussian 0.700 0.150
+RuleBlock:
+  conjunction: {and}
+  disjunction: {or}
+  implication: {imp}
+  activation: General
+  rule: if x is lo and z is hi then y is a
+  rule: if x is hi or z is lo then y is b
+  rule: if x is hi and z is hi then y is a
+"
+    )
+}
+
+#[test]
+fn norms_read_write_and_evaluate() {
+    let cases = [
+        (
+            "EinsteinProduct",
+            "EinsteinSum",
+            "EinsteinProduct",
+            "EinsteinSum",
+        ),
+        (
+            "HamacherProduct",
+            "HamacherSum",
+            "HamacherProduct",
+            "HamacherSum",
+        ),
+        ("BoundedDifference", "BoundedSum", "Minimum", "Maximum"),
+        ("DrasticProduct", "DrasticSum", "Minimum", "Maximum"),
+        (
+            "NilpotentMinimum",
+            "NilpotentMaximum",
+            "AlgebraicProduct",
+            "AlgebraicSum",
+        ),
+        ("Minimum", "NormalizedSum", "Minimum", "Maximum"),
+    ];
+    for (and, or, imp, agg) in cases {
+        let doc =
+            parse(&system(and, or, imp, agg), Format::Fll).unwrap_or_else(|e| panic!("{and}: {e}"));
+        for f in [Format::Fll, Format::Fcl] {
+            let text = write(&doc, f).unwrap();
+            let back = parse(&text, f).unwrap_or_else(|e| panic!("{f}: {e}\n{text}"));
+            assert_eq!(back.system, doc.system, "{and} through {f}");
+        }
+        match write(&doc, Format::Fis) {
+            Err(e @ FuzzyError::Inexpressible { .. }) => {
+                assert!(e.to_string().contains("fuzzylite's"), "{e}")
+            }
+            other => panic!("{and}: {other:?}"),
+        }
+        // exact against fine sampling (the smooth norms go through the adaptive quadrature).
+        let opts = |r| EngineOptions {
+            resolution: r,
+            ..doc.options()
+        };
+        let exact = Engine::new(&doc.system, opts(Resolution::Exact)).unwrap();
+        let fine = Engine::new(&doc.system, opts(Resolution::Midpoint(200_000))).unwrap();
+        for i in 0..=10 {
+            for j in 0..=10 {
+                let x = [i as f64 / 10.0, j as f64 / 10.0];
+                let (a, _) = exact.evaluate_once(&x).unwrap();
+                let (b, _) = fine.evaluate_once(&x).unwrap();
+                assert!(
+                    (a[0] - b[0]).abs() < 1e-7,
+                    "{and}/{imp} at {x:?}: {} vs {}",
+                    a[0],
+                    b[0]
+                );
+            }
+        }
+    }
+    // The non-smooth norms are not taken for implication or aggregation (yet).
+    for (imp, agg) in [("DrasticProduct", "Maximum"), ("Minimum", "BoundedSum")] {
+        let e = parse(&system("Minimum", "Maximum", imp, agg), Format::Fll).unwrap_err();
+        assert!(
+            matches!(e.unlocated(), FuzzyError::Unsupported { .. }),
+            "{e}"
+        );
+    }
+}

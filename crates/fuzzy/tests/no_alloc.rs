@@ -73,6 +73,49 @@ fn smooth_system(agg: &str, defuzz: &str) -> FuzzySystem {
     s
 }
 
+/// fuzzylite's own shapes on both sides, its Einstein and Hamacher norms, OR rules too.
+fn fuzzylite_system(and: &str, or: &str, imp: &str, agg: &str, defuzz: &str) -> FuzzySystem {
+    let mut s = FuzzySystem::mamdani("fuzzylite");
+    s.inputs = vec![
+        input(
+            "x",
+            [-3.0, 3.0],
+            vec![
+                term("r", "rectangle", &[-2.0, 0.5]),
+                term("s", "spike", &[0.0, 2.0]),
+                term("c", "cosine", &[1.0, 3.0]),
+                term("v", "concave", &[1.5, 3.0]),
+            ],
+        ),
+        input(
+            "v",
+            [-1.0, 1.0],
+            vec![
+                term("b", "binary", &[0.0, 1.0]),
+                term("n", "concave", &[0.0, -1.0]),
+            ],
+        ),
+    ];
+    s.outputs = vec![output(
+        "y",
+        [-2.0, 2.0],
+        vec![
+            term("a", "rectangle", &[-1.5, -0.5]),
+            term("b", "cosine", &[0.0, 2.0]),
+            term("c", "spike", &[1.0, 1.5]),
+        ],
+    )];
+    s.rules = (0..4)
+        .flat_map(|i| (0..2).map(move |j| rule(&[i + 1, j + 1], &[(i + j) % 3 + 1], 1.0, i == 3)))
+        .collect();
+    s.and_method = and.into();
+    s.or_method = or.into();
+    s.implication_method = imp.into();
+    s.aggregation_method = agg.into();
+    s.defuzz_method = defuzz.into();
+    s
+}
+
 #[test]
 fn evaluate_never_allocates() {
     let preset = parse_fis(include_str!("../../../presets/fuzzy_pid.fis")).unwrap();
@@ -84,6 +127,24 @@ fn evaluate_never_allocates() {
             s.aggregation_method = agg.into();
             systems.push(s);
             systems.push(smooth_system(agg, d));
+        }
+        for (and, or, imp, agg) in [
+            (
+                "einstein_product",
+                "einstein_sum",
+                "einstein_product",
+                "einstein_sum",
+            ),
+            (
+                "hamacher_product",
+                "hamacher_sum",
+                "hamacher_product",
+                "hamacher_sum",
+            ),
+            ("drastic_product", "nilpotent_maximum", "min", "max"),
+            ("bounded_difference", "normalized_sum", "prod", "sum"),
+        ] {
+            systems.push(fuzzylite_system(and, or, imp, agg, d));
         }
     }
     for s in &systems {

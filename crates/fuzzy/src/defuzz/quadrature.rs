@@ -35,7 +35,12 @@ impl QuadBuffers {
             };
         }
         Self {
-            panels: Vec::with_capacity(QUAD_MAX_PANELS + 2),
+            // Once the budget is spent every panel still pending is accepted as it is: those
+            // on the stack (at most one per halving level, plus one) and one per window left
+            // (at most QUAD_MAX_PANELS / 2 windows after thinning), two recorded halves each.
+            panels: Vec::with_capacity(
+                QUAD_MAX_PANELS + 2 * (QUAD_MAX_DEPTH as usize + 2) + QUAD_MAX_PANELS + 4,
+            ),
             stack: Vec::with_capacity(2 * QUAD_MAX_DEPTH as usize + 8),
             samples: Vec::with_capacity(MAXSET_SAMPLES + 9 * splits + 2),
             peaks: Vec::with_capacity(MAX_PEAKS),

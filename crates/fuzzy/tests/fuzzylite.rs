@@ -298,3 +298,149 @@ fn written_files_are_read_by_fuzzylite_itself() {
     std::fs::remove_dir_all(&tmp).ok();
     assert!(checked >= 6, "{checked}");
 }
+
+/// fuzzylite's own answers for `doc` written as `format`, at `rows`, run by its CLI in `tmp`.
+fn fuzzylite_answers(
+    doc: &spacearm_fuzzy::Document,
+    format: spacearm_fuzzy::Format,
+    rows: &[Vec<f64>],
+    tmp: &Path,
+) -> Table {
+    let names: Vec<String> = doc.system.inputs.iter().map(|v| v.name.clone()).collect();
+    let mut text = names.join(" ") + "\n";
+    for r in rows {
+        let cells: Vec<String> = r.iter().map(|x| format!("{x:?}")).collect();
+        text += &(cells.join(" ") + "\n");
+    }
+    let inputs = tmp.join("inputs.fld");
+    std::fs::write(&inputs, text).unwrap();
+    let path = tmp.join(format!("system.{format}"));
+    std::fs::write(&path, spacearm_fuzzy::write(doc, format).unwrap()).unwrap();
+    let out = tmp.join("out.fld");
+    let run = std::process::Command::new("fuzzylite")
+        .args([
+            "-i",
+            path.to_str().unwrap(),
+            "-if",
+            format.as_str(),
+            "-of",
+            "fld",
+        ])
+        .args(["-d", inputs.to_str().unwrap(), "-o", out.to_str().unwrap()])
+        .args(["-decimals", "12"])
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    read_fld(&out)
+}
+
+/// A system of fuzzylite's own shapes on inputs and outputs, with the norms given.
+fn vocabulary_system(and: &str, or: &str, imp: &str, agg: &str) -> String {
+    format!(
+        "Engine: vocabulary
+InputVariable: x
+  range: 0.000 1.000
+  lock-range: true
+  term: R Rectangle 0.100 0.400
+  term: S Spike 0.500 0.600
+  term: C Cosine 0.700 0.500
+  term: V Concave 0.900 1.000
+  term: B Binary 0.300 -1.000
+InputVariable: z
+  range: 0.000 1.000
+  lock-range: true
+  term: lo Concave 0.400 0.100
+  term: hi Spike 0.800 1.000
+OutputVariable: y
+  range: 0.000 1.000
+  aggregation: {agg}
+  defuzzifier: Centroid 100
+  default: nan
+  term: R Rectangle 0.050 0.300
+  term: S Spike 0.400 0.300
+  term: C Cosine 0.600 0.400
+  term: V Concave 0.600 0.500
+  term: B Binary 0.800 2.000
+RuleBlock:
+  conjunction: {and}
+  disjunction: {or}
+  implication: {imp}
+  activation: General
+  rule: if x is R and z is lo then y is C
+  rule: if x is S or z is hi then y is V
+  rule: if x is C and z is hi then y is R
+  rule: if x is V or z is lo then y is S
+  rule: if x is B then y is B
+"
+    )
+}
+
+/// fuzzylite's own shapes and norms, written by this crate as FLL and FCL and run by
+/// fuzzylite's CLI, give fuzzylite's answers at `midpoint:100` (skipped without the CLI).
+#[test]
+fn fuzzylite_vocabulary_matches_fuzzylite_itself() {
+    use spacearm_fuzzy::{Format, parse};
+    if std::process::Command::new("fuzzylite").output().is_err() {
+        eprintln!("SKIPPED: `fuzzylite` is not installed");
+        return;
+    }
+    let tmp = std::env::temp_dir().join(format!("spacearm-fl-vocab-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let rows: Vec<Vec<f64>> = (0..169)
+        .map(|k| {
+            vec![
+                ((k % 13) as f64 + 0.5) / 13.0,
+                ((k / 13) as f64 + 0.5) / 13.0,
+            ]
+        })
+        .collect();
+    for norms in [
+        ["Minimum", "Maximum", "Minimum", "Maximum"],
+        [
+            "EinsteinProduct",
+            "EinsteinSum",
+            "EinsteinProduct",
+            "EinsteinSum",
+        ],
+        [
+            "HamacherProduct",
+            "HamacherSum",
+            "HamacherProduct",
+            "HamacherSum",
+        ],
+        [
+            "BoundedDifference",
+            "BoundedSum",
+            "AlgebraicProduct",
+            "AlgebraicSum",
+        ],
+        ["DrasticProduct", "DrasticSum", "Minimum", "UnboundedSum"],
+        ["NilpotentMinimum", "NilpotentMaximum", "Minimum", "Maximum"],
+        ["AlgebraicProduct", "NormalizedSum", "Minimum", "Maximum"],
+    ] {
+        let [and, or, imp, agg] = norms;
+        let doc = parse(&vocabulary_system(and, or, imp, agg), Format::Fll).unwrap();
+        let engine = Engine::new(&doc.system, doc.options()).unwrap();
+        for format in [Format::Fll, Format::Fcl] {
+            let table = fuzzylite_answers(&doc, format, &rows, &tmp);
+            assert_eq!(table.rows.len(), rows.len());
+            let mut worst: f64 = 0.0;
+            for (x, row) in rows.iter().zip(&table.rows) {
+                let (y, report) = engine.evaluate_once(x).unwrap();
+                if row[2].is_nan() {
+                    assert!(report.fallback_outputs().contains(0), "{norms:?} at {x:?}");
+                    continue;
+                }
+                worst = worst.max((y[0] - row[2]).abs());
+            }
+            eprintln!("{norms:?} as {format}: largest difference {worst:.1e}");
+            // fuzzylite prints 12 decimals: agreement to its rounding.
+            assert!(worst <= 1e-12, "{norms:?} as {format}: {worst:e}");
+        }
+    }
+    std::fs::remove_dir_all(&tmp).ok();
+}

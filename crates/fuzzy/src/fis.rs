@@ -645,6 +645,7 @@ fn parse_rule(line: usize, text: &str, n_in: usize, n_out: usize) -> Result<Rule
         consequents,
         weight,
         connection,
+        hedges: Vec::new(),
     })
 }
 

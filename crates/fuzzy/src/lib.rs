@@ -43,6 +43,6 @@ pub use options::{
     EngineOptions, Evaluation, MAX_SAMPLES, MAX_TABLE_ENTRIES, OutOfRange, Resolution, VarSet,
 };
 pub use system::{
-    AggregationMethod, AndMethod, Connection, Defuzzifier, FuzzySystem, ImplicationMethod,
+    AggregationMethod, AndMethod, Connection, Defuzzifier, FuzzySystem, Hedge, ImplicationMethod,
     InputVariable, OrMethod, OutputVariable, Rule, SourceLines, SystemType, Term,
 };

@@ -170,12 +170,69 @@ pub enum Connection {
 
 /// One rule in MATLAB's index form: term index per input and per output (1-based; negative =
 /// NOT; 0 = don't care / no consequent for that output), a weight and the connection.
+///
+/// `hedges` is empty (MATLAB's rules) or holds one list per input: fuzzylite's hedges on that
+/// antecedent in the order they apply, from the term outward (`is not extremely A` is
+/// `[Extremely, Not]`). A .fis cannot carry them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Rule {
     pub antecedents: Vec<i32>,
     pub consequents: Vec<i32>,
     pub weight: f64,
     pub connection: Connection,
+    pub hedges: Vec<Vec<Hedge>>,
+}
+
+/// fuzzylite's hedges on a membership degree.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Hedge {
+    /// 1 − x.
+    Not,
+    /// x².
+    Very,
+    /// √x.
+    Somewhat,
+    /// 2x² up to 1/2, then 1 − 2(1 − x)².
+    Extremely,
+    /// √(x/2) up to 1/2, then 1 − √((1 − x)/2).
+    Seldom,
+}
+
+impl Hedge {
+    /// The hedge applied to degree `x`.
+    #[inline]
+    pub fn apply(self, x: f64) -> f64 {
+        match self {
+            Self::Not => 1.0 - x,
+            Self::Very => x * x,
+            Self::Somewhat => x.sqrt(),
+            Self::Extremely => {
+                if x <= 0.5 {
+                    2.0 * x * x
+                } else {
+                    1.0 - 2.0 * (1.0 - x) * (1.0 - x)
+                }
+            }
+            Self::Seldom => {
+                if x <= 0.5 {
+                    (0.5 * x).sqrt()
+                } else {
+                    1.0 - (0.5 * (1.0 - x)).sqrt()
+                }
+            }
+        }
+    }
+
+    /// fuzzylite's word for it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Not => "not",
+            Self::Very => "very",
+            Self::Somewhat => "somewhat",
+            Self::Extremely => "extremely",
+            Self::Seldom => "seldom",
+        }
+    }
 }
 
 /// A fuzzy inference system as plain data, mirroring a .fis file. Method names are kept as

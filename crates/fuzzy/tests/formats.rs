@@ -401,11 +401,11 @@ fn malformed_files_name_the_line_and_what_was_expected() {
         (
             fll.replace(
                 "rule: if e is NB and ec is NB",
-                "rule: if e is very NB and ec is NB",
+                "rule: if e is very any and ec is NB",
             ),
             Format::Fll,
             0,
-            "hedge 'very'",
+            "a hedge on 'any'",
         ),
         (
             fll.replace(

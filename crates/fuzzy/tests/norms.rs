@@ -242,3 +242,84 @@ fn norms_read_write_and_evaluate() {
         );
     }
 }
+
+#[test]
+fn hedges() {
+    use spacearm_fuzzy::Hedge;
+    let h = |h: Hedge, x: f64| h.apply(x);
+    assert_eq!(h(Hedge::Very, 0.5), 0.25);
+    assert_eq!(h(Hedge::Somewhat, 0.25), 0.5);
+    assert_eq!(h(Hedge::Extremely, 0.25), 0.125);
+    assert_eq!(h(Hedge::Extremely, 0.75), 0.875);
+    assert_eq!(h(Hedge::Seldom, 0.125), 0.25);
+    assert_eq!(h(Hedge::Seldom, 0.875), 0.75);
+    assert_eq!(h(Hedge::Not, 0.25), 0.75);
+    // Every hedge but NOT keeps 0 and 1, is monotone, and extremely/seldom are inverse.
+    for hedge in [
+        Hedge::Very,
+        Hedge::Somewhat,
+        Hedge::Extremely,
+        Hedge::Seldom,
+    ] {
+        assert_eq!(hedge.apply(0.0), 0.0, "{hedge:?}");
+        assert_eq!(hedge.apply(1.0), 1.0, "{hedge:?}");
+        for i in 0..64 {
+            let x = i as f64 / 64.0;
+            assert!(
+                hedge.apply(x + 1.0 / 64.0) >= hedge.apply(x),
+                "{hedge:?} at {x}"
+            );
+        }
+    }
+    for i in 0..=64 {
+        let x = i as f64 / 64.0;
+        assert!((Hedge::Seldom.apply(Hedge::Extremely.apply(x)) - x).abs() < 1e-15);
+    }
+    // In rules: read, written back the same by FLL and FCL, refused by the .fis writer, and
+    // applied from the term outward (`not very` = 1 − μ², `very not` = (1 − μ)²).
+    let text = system("Minimum", "Maximum", "Minimum", "Maximum")
+        .replace(
+            "if x is lo and z is hi",
+            "if x is not very lo and z is seldom hi",
+        )
+        .replace(
+            "if x is hi or z is lo",
+            "if x is very not hi or z is somewhat extremely lo",
+        );
+    let doc = parse(&text, Format::Fll).unwrap();
+    assert_eq!(doc.system.rules[0].hedges[0], [Hedge::Very, Hedge::Not]);
+    assert_eq!(doc.system.rules[1].hedges[0], [Hedge::Not, Hedge::Very]);
+    assert_eq!(
+        doc.system.rules[1].hedges[1],
+        [Hedge::Extremely, Hedge::Somewhat]
+    );
+    assert!(doc.system.rules[2].hedges.is_empty());
+    for f in [Format::Fll, Format::Fcl] {
+        let back = parse(&write(&doc, f).unwrap(), f).unwrap();
+        assert_eq!(back.system, doc.system, "{f}");
+    }
+    assert!(matches!(
+        write(&doc, Format::Fis),
+        Err(FuzzyError::Inexpressible { .. })
+    ));
+    // A rule with a hedged premise fires as the hedged degree says: with x = 0.5 both terms of
+    // x are 0.5, so `not very lo` is 0.75 and `very not hi` 0.25.
+    let one = |premise: &str| {
+        let t = system("Minimum", "Maximum", "Minimum", "Maximum");
+        let t = t
+            .lines()
+            .filter(|l| !l.trim_start().starts_with("rule:"))
+            .collect::<Vec<_>>()
+            .join("\n")
+            + &format!("\n  rule: if {premise} then y is a\n");
+        let doc = parse(&t, Format::Fll).unwrap();
+        let engine = Engine::new(&doc.system, doc.options()).unwrap();
+        let mut ws = engine.workspace();
+        let mut y = [0.0];
+        engine.evaluate(&[0.5, 0.5], &mut y, &mut ws).unwrap();
+        engine.aggregate_at(0, 0.25, &ws)
+    };
+    assert_eq!(one("x is not very lo"), 0.75);
+    assert_eq!(one("x is very not hi"), 0.25);
+    assert_eq!(one("x is very lo"), 0.25);
+}

@@ -36,6 +36,8 @@ pub(crate) struct CompiledRule {
 pub(crate) struct Antecedent {
     pub(crate) mu: usize,
     pub(crate) negate: bool,
+    /// The hedges applied after `negate`, `hedges[h.0..h.1]` of the compiled rules.
+    pub(crate) hedges: (u32, u32),
 }
 
 /// What an output is made of, by system type.
@@ -113,6 +115,8 @@ pub(crate) struct Compiled {
     pub(crate) input_support: Vec<(f64, f64)>,
     pub(crate) rules: Vec<CompiledRule>,
     pub(crate) antecedents: Vec<Antecedent>,
+    /// fuzzylite's hedges of the antecedents, in the order they apply.
+    pub(crate) hedges: Vec<crate::system::Hedge>,
     pub(crate) index: RuleIndex,
     /// Whether fired rules must be taken in rule order (sum and probor aggregation, Sugeno).
     pub(crate) ordered: bool,

@@ -172,7 +172,11 @@ impl Compiled {
             let antecedents = &d.antecedents[rule.start..rule.end];
             let value = |a: &Antecedent| {
                 let m = ws.mu[a.mu];
-                if a.negate { 1.0 - m } else { m }
+                let mut m = if a.negate { 1.0 - m } else { m };
+                for h in &d.hedges[a.hedges.0 as usize..a.hedges.1 as usize] {
+                    m = h.apply(m);
+                }
+                m
             };
             let mut acc = value(&antecedents[0]);
             for a in &antecedents[1..] {

@@ -46,7 +46,7 @@ impl Engine {
     pub fn new(system: &FuzzySystem, options: EngineOptions) -> Result<Engine, FuzzyError> {
         let methods = validate::system(system, &options)?;
         let (inputs, input_mfs) = inputs::compile(system)?;
-        let (rules, antecedents) = rules::compile(system, &inputs)?;
+        let (rules, antecedents, hedges) = rules::compile(system, &inputs)?;
         let index = RuleIndex::new(system, &inputs);
         let (outputs, shape) = outputs::compile(system, &options, &methods, input_mfs.len())?;
         // Only sum and probor aggregation and Sugeno sums depend on the order rules are taken in.
@@ -56,6 +56,7 @@ impl Engine {
             && system.inputs.len() == 2
             && methods.and == AndMethod::Min
             && index.pairs.len() == system.rules.len()
+            && hedges.is_empty()
             && outputs.iter().all(is_chain);
         let input_support = input_mfs
             .iter()
@@ -75,6 +76,7 @@ impl Engine {
                 input_mfs,
                 rules,
                 antecedents,
+                hedges,
                 index,
                 ordered,
                 grid2,

@@ -3,26 +3,31 @@
 
 use crate::FuzzyError;
 use crate::options::MAX_TABLE_ENTRIES;
-use crate::system::{Connection, FuzzySystem, Place};
+use crate::system::{Connection, FuzzySystem, Hedge, Place};
 
 use super::compiled::{Antecedent, CompiledInput, CompiledRule, RuleIndex};
 
-/// Each rule's arity, weight and antecedents.
+/// The compiled rules, their antecedents, and the antecedents' hedges.
+type Compiled = (Vec<CompiledRule>, Vec<Antecedent>, Vec<Hedge>);
+
+/// Each rule's arity, weight and antecedents (with their hedges).
 pub(super) fn compile(
     system: &FuzzySystem,
     inputs: &[CompiledInput],
-) -> Result<(Vec<CompiledRule>, Vec<Antecedent>), FuzzyError> {
+) -> Result<Compiled, FuzzyError> {
     let (n_in, n_out) = (system.inputs.len(), system.outputs.len());
     let mut rules = Vec::with_capacity(system.rules.len());
     let mut antecedents = Vec::new();
+    let mut hedges = Vec::new();
     for (r, rule) in system.rules.iter().enumerate() {
         let rule_no = r + 1;
         let at = |e: FuzzyError| e.at(system.line_of(Place::Rule(r)));
         for (what, expected, found) in [
             ("input", n_in, rule.antecedents.len()),
             ("output", n_out, rule.consequents.len()),
+            ("hedge list", n_in, rule.hedges.len()),
         ] {
-            if found != expected {
+            if found != expected && !(what == "hedge list" && found == 0) {
                 return Err(at(FuzzyError::RuleArity {
                     rule: rule_no,
                     what,
@@ -54,9 +59,12 @@ pub(super) fn compile(
                     num_terms: inp.count,
                 }));
             }
+            let h0 = hedges.len() as u32;
+            hedges.extend(rule.hedges.get(i).into_iter().flatten());
             antecedents.push(Antecedent {
                 mu: inp.first + idx - 1,
                 negate: a < 0,
+                hedges: (h0, hedges.len() as u32),
             });
         }
         if antecedents.len() == start {
@@ -69,7 +77,7 @@ pub(super) fn compile(
             or: rule.connection == Connection::Or,
         });
     }
-    Ok((rules, antecedents))
+    Ok((rules, antecedents, hedges))
 }
 
 impl RuleIndex {
@@ -93,8 +101,12 @@ impl RuleIndex {
         let mut by_pair: Vec<Vec<usize>> = vec![Vec::new(); n0 * pair_n1];
         let mut always = Vec::new();
         for (r, rule) in system.rules.iter().enumerate() {
-            let a = rule.antecedents[0];
+            // A hedged antecedent is indexed as its term only if no NOT is among its hedges
+            // (every other hedge keeps 0 at 0).
+            let negated = |i: usize| rule.hedges.get(i).is_some_and(|h| h.contains(&Hedge::Not));
+            let a = if negated(0) { 0 } else { rule.antecedents[0] };
             let b = rule.antecedents.get(1).copied().unwrap_or(0);
+            let b = if negated(1) { 0 } else { b };
             match (
                 rule.connection == Connection::And,
                 a > 0,

@@ -146,6 +146,17 @@ pub fn write(doc: &Document, format: Format) -> Result<String, FuzzyError> {
     match format {
         Format::Fis => {
             check_matlab_terms(&doc.system)?;
+            if let Some(r) = doc
+                .system
+                .rules
+                .iter()
+                .position(|r| r.hedges.iter().any(|h| !h.is_empty()))
+            {
+                return Err(FuzzyError::Inexpressible {
+                    format: Format::Fis.label(),
+                    what: format!("rule {}: fuzzylite's hedges (MATLAB has only NOT)", r + 1),
+                });
+            }
             let sys = &doc.system;
             for (kind, m) in [
                 ("AND", &sys.and_method),

@@ -9,7 +9,7 @@
 use crate::FuzzyError;
 use crate::error::snip;
 use crate::number::format_number;
-use crate::system::{Connection, FuzzySystem, Rule};
+use crate::system::{Connection, FuzzySystem, Hedge, Rule};
 
 /// Most tokens read from one rule, and most nesting of parentheses (bounded work).
 const MAX_TOKENS: usize = 4096;
@@ -49,8 +49,9 @@ fn tokens(line: usize, text: &str) -> Result<Vec<&str>, FuzzyError> {
 }
 
 enum Node {
-    /// Input index and term (1-based; negative: NOT; 0: any).
-    Leaf(usize, i32),
+    /// Input index and term (1-based; negative: NOT; 0: any), and the hedges other than a
+    /// lone NOT in the order they apply (empty for none).
+    Leaf(usize, i32, Vec<Hedge>),
     And(Box<Node>, Box<Node>),
     Or(Box<Node>, Box<Node>),
 }
@@ -130,7 +131,7 @@ impl<'s> Reader<'_, 's> {
             }
             return Err(syntax(self.line, "the name of an input variable", name));
         };
-        let (negate, any, term) = self.hedges_and_term("a term of the input")?;
+        let (negate, any, term, chain) = self.hedges_and_term("a term of the input")?;
         let value = if any {
             0
         } else {
@@ -143,43 +144,58 @@ impl<'s> Reader<'_, 's> {
                 )
             })?;
             let t = t as i32 + 1;
-            if negate { -t } else { t }
+            if negate && chain.is_empty() { -t } else { t }
         };
-        Ok(Node::Leaf(i, value))
+        Ok(Node::Leaf(i, value, chain))
     }
 
-    /// `is [hedges] term`: whether negated an odd number of times, whether `any`, the term.
-    fn hedges_and_term(&mut self, what: &str) -> Result<(bool, bool, &'s str), FuzzyError> {
+    /// `is [hedges] term`: whether negated an odd number of times, whether `any`, the term,
+    /// and, when a hedge other than `not` is present, every hedge in the order they apply
+    /// (from the term outward; else empty).
+    fn hedges_and_term(
+        &mut self,
+        what: &str,
+    ) -> Result<(bool, bool, &'s str, Vec<Hedge>), FuzzyError> {
         let t = self.next("'is'")?;
         if !t.eq_ignore_ascii_case("is") {
             return Err(syntax(self.line, "'is'", t));
         }
         let mut negate = false;
+        let mut words = Vec::new();
         loop {
             let t = self.next(what)?;
-            match t.to_ascii_lowercase().as_str() {
-                "not" => negate = !negate,
+            let hedge = match t.to_ascii_lowercase().as_str() {
+                "not" => Hedge::Not,
+                "very" => Hedge::Very,
+                "somewhat" => Hedge::Somewhat,
+                "extremely" => Hedge::Extremely,
+                "seldom" => Hedge::Seldom,
                 "any" => {
-                    if negate {
-                        return Err(self.unsupported("'not any' (zero everywhere)".into()));
+                    if !words.is_empty() {
+                        return Err(self.unsupported("a hedge on 'any'".into()));
                     }
-                    return Ok((false, true, t));
+                    return Ok((false, true, t, Vec::new()));
                 }
-                h @ ("very" | "somewhat" | "extremely" | "seldom") => {
-                    return Err(self.unsupported(format!(
-                        "hedge '{h}' (supported: not, and any in AND rules)"
-                    )));
+                _ => {
+                    let plain = words.iter().all(|h| *h == Hedge::Not);
+                    words.reverse();
+                    let chain = if plain { Vec::new() } else { words };
+                    return Ok((negate, false, t, chain));
                 }
-                _ => return Ok((negate, false, t)),
+            };
+            if words.len() >= 16 {
+                return Err(syntax(self.line, "at most 16 hedges", t));
             }
+            negate ^= hedge == Hedge::Not;
+            words.push(hedge);
         }
     }
 }
 
-fn leaves(node: &Node, or: bool, out: &mut Vec<(usize, i32)>) -> bool {
+fn leaves(node: &Node, or: bool, out: &mut Vec<(usize, i32, Vec<Hedge>)>) -> bool {
     match node {
-        Node::Leaf(i, t) => {
-            out.push((*i, *t));
+        Node::Leaf(i, t, h) => {
+            out.push((*i, *t, h.clone()));
             true
         }
         Node::And(a, b) if !or => leaves(a, or, out) && leaves(b, or, out),
@@ -221,7 +237,12 @@ pub(crate) fn parse_rule(
     }
     let mut antecedents = vec![0; system.inputs.len()];
     let mut seen = vec![false; system.inputs.len()];
-    for (i, t) in flat {
+    let mut hedges = Vec::new();
+    for (i, t, chain) in flat {
+        if !chain.is_empty() {
+            hedges.resize(system.inputs.len(), Vec::new());
+            hedges[i] = chain;
+        }
         if seen[i] {
             return Err(r.unsupported(format!(
                 "input '{}' named twice in one premise",
@@ -257,6 +278,7 @@ pub(crate) fn parse_rule(
         consequents,
         weight,
         connection: if or { Connection::Or } else { Connection::And },
+        hedges,
     })
 }
 
@@ -268,8 +290,8 @@ fn consequents(r: &mut Reader<'_, '_>) -> Result<Vec<i32>, FuzzyError> {
         let k = system
             .output_index(name)
             .ok_or_else(|| syntax(r.line, "the name of an output variable", name))?;
-        let (negate, any, term) = r.hedges_and_term("a term of the output")?;
-        if negate || any {
+        let (negate, any, term, chain) = r.hedges_and_term("a term of the output")?;
+        if negate || any || !chain.is_empty() {
             return Err(r.unsupported(
                 "a hedge in a consequent (fuzzylite applies it to the firing strength, MATLAB's NOT complements the set)".into(),
             ));
@@ -321,11 +343,16 @@ pub(crate) fn rule_text(
             .terms
             .get(a.unsigned_abs() as usize - 1)
             .ok_or("a term index past the last term")?;
-        let not = if a < 0 {
+        let mut not = if a < 0 {
             format!(" {k_not}")
         } else {
             String::new()
         };
+        // The hedges are written outermost first.
+        for h in rule.hedges.get(i).into_iter().flatten().rev() {
+            not.push(' ');
+            not.push_str(if *h == Hedge::Not { k_not } else { h.name() });
+        }
         premise.push(format!("{} {k_is}{not} {}", v.name, t.name));
     }
     let mut conclusion = Vec::new();

@@ -87,6 +87,7 @@ fn grid_rules(n: [usize; 3], n_out: usize) -> Vec<Rule> {
                     consequents: vec![((a + b + c) % n_out) as i32 + 1],
                     weight: weight(r),
                     connection: Connection::And,
+                    hedges: Vec::new(),
                 });
             }
         }

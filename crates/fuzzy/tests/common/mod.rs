@@ -29,6 +29,7 @@ pub fn rule(a: &[i32], c: &[i32], weight: f64, or: bool) -> Rule {
         consequents: c.to_vec(),
         weight,
         connection: if or { Connection::Or } else { Connection::And },
+        hedges: Vec::new(),
     }
 }
 

@@ -14,8 +14,9 @@ fn data() -> PathBuf {
 }
 
 /// Examples the engine evaluates, and those it must reject with the reason's key words.
-const EVALUATED: [&str; 8] = [
+const EVALUATED: [&str; 9] = [
     "mamdani/SimpleDimmer",
+    "mamdani/octave/investment_portfolio",
     "mamdani/ObstacleAvoidance",
     "mamdani/octave/mamdani_tip_calculator",
     "takagi-sugeno/SimpleDimmer",
@@ -25,18 +26,17 @@ const EVALUATED: [&str; 8] = [
     "takagi-sugeno/octave/linear_tip_calculator",
 ];
 
-const REJECTED: [(&str, &str); 10] = [
-    ("mamdani/AllTerms", "Concave"),
-    ("mamdani/Laundry", "Discrete"),
-    ("mamdani/SimpleDimmerChained", "Cosine"),
-    ("mamdani/SimpleDimmerInverse", "Cosine"),
-    ("mamdani/octave/investment_portfolio", "EinsteinProduct"),
-    ("takagi-sugeno/approximation", "lock-previous"),
+const REJECTED: [(&str, &str); 9] = [
     (
         "takagi-sugeno/octave/sugeno_tip_calculator",
-        "EinsteinProduct",
+        "a hedge in a consequent",
     ),
-    ("tsukamoto/tsukamoto", "Concave"),
+    ("mamdani/AllTerms", "Discrete"),
+    ("mamdani/Laundry", "Discrete"),
+    ("mamdani/SimpleDimmerChained", "chained"),
+    ("mamdani/SimpleDimmerInverse", "chained"),
+    ("takagi-sugeno/approximation", "lock-previous"),
+    ("tsukamoto/tsukamoto", "Tsukamoto"),
     ("hybrid/tipper", "hybrid"),
     ("hybrid/ObstacleAvoidance", "hybrid"),
 ];
@@ -77,6 +77,19 @@ fn grid_value(printed: f64, lo: f64, hi: f64, n: usize) -> f64 {
         "{printed} is not on the grid"
     );
     x
+}
+
+/// fuzzylite's printed precision (9 decimals), except where its 1e-6 firing threshold shows:
+/// investment_portfolio's Gaussian terms make rules fire below 1e-6, which fuzzylite 6 skips
+/// (its `isGt(activation, 0)` compares with that tolerance) and this engine does not; with
+/// those rules dropped (tried by hand) the largest difference there is 4.99e-10, without it
+/// 7.1e-6 on outputs around 50.
+fn tolerance(name: &str) -> f64 {
+    if name.ends_with("investment_portfolio") {
+        1e-5
+    } else {
+        5e-10
+    }
 }
 
 #[test]
@@ -121,7 +134,7 @@ fn examples_reproduce_fuzzylite() {
                 let err = (y[k] - want).abs();
                 max_err = max_err.max(err);
                 assert!(
-                    err <= 5e-10 + 1e-12 * want.abs(),
+                    err <= tolerance(name) + 1e-12 * want.abs(),
                     "{name} row {} output {k}: ours {:.12}, fuzzylite {want}",
                     r + 2,
                     y[k]
@@ -298,4 +311,150 @@ fn written_files_are_read_by_fuzzylite_itself() {
     }
     std::fs::remove_dir_all(&tmp).ok();
     assert!(checked >= 6, "{checked}");
+}
+
+/// fuzzylite's own answers for `doc` written as `format`, at `rows`, run by its CLI in `tmp`.
+fn fuzzylite_answers(
+    doc: &spacearm_fuzzy::Document,
+    format: spacearm_fuzzy::Format,
+    rows: &[Vec<f64>],
+    tmp: &Path,
+) -> Table {
+    let names: Vec<String> = doc.system.inputs.iter().map(|v| v.name.clone()).collect();
+    let mut text = names.join(" ") + "\n";
+    for r in rows {
+        let cells: Vec<String> = r.iter().map(|x| format!("{x:?}")).collect();
+        text += &(cells.join(" ") + "\n");
+    }
+    let inputs = tmp.join("inputs.fld");
+    std::fs::write(&inputs, text).unwrap();
+    let path = tmp.join(format!("system.{format}"));
+    std::fs::write(&path, spacearm_fuzzy::write(doc, format).unwrap()).unwrap();
+    let out = tmp.join("out.fld");
+    let run = std::process::Command::new("fuzzylite")
+        .args([
+            "-i",
+            path.to_str().unwrap(),
+            "-if",
+            format.as_str(),
+            "-of",
+            "fld",
+        ])
+        .args(["-d", inputs.to_str().unwrap(), "-o", out.to_str().unwrap()])
+        .args(["-decimals", "12"])
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    read_fld(&out)
+}
+
+/// A system of fuzzylite's own shapes on inputs and outputs, with the norms given.
+fn vocabulary_system(and: &str, or: &str, imp: &str, agg: &str) -> String {
+    format!(
+        "Engine: vocabulary
+InputVariable: x
+  range: 0.000 1.000
+  lock-range: true
+  term: R Rectangle 0.100 0.400
+  term: S Spike 0.500 0.600
+  term: C Cosine 0.700 0.500
+  term: V Concave 0.900 1.000
+  term: B Binary 0.300 -1.000
+InputVariable: z
+  range: 0.000 1.000
+  lock-range: true
+  term: lo Concave 0.400 0.100
+  term: hi Spike 0.800 1.000
+OutputVariable: y
+  range: 0.000 1.000
+  aggregation: {agg}
+  defuzzifier: Centroid 100
+  default: nan
+  term: R Rectangle 0.050 0.300
+  term: S Spike 0.400 0.300
+  term: C Cosine 0.600 0.400
+  term: V Concave 0.600 0.500
+  term: B Binary 0.800 2.000
+RuleBlock:
+  conjunction: {and}
+  disjunction: {or}
+  implication: {imp}
+  activation: General
+  rule: if x is R and z is lo then y is C
+  rule: if x is S or z is hi then y is V
+  rule: if x is C and z is hi then y is R
+  rule: if x is V or z is lo then y is S
+  rule: if x is B then y is B
+"
+    )
+}
+
+/// fuzzylite's own shapes and norms, written by this crate as FLL and FCL and run by
+/// fuzzylite's CLI, give fuzzylite's answers at `midpoint:100` (skipped without the CLI).
+#[test]
+fn fuzzylite_vocabulary_matches_fuzzylite_itself() {
+    use spacearm_fuzzy::{Format, parse};
+    if std::process::Command::new("fuzzylite").output().is_err() {
+        eprintln!("SKIPPED: `fuzzylite` is not installed");
+        return;
+    }
+    let tmp = std::env::temp_dir().join(format!("spacearm-fl-vocab-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let rows: Vec<Vec<f64>> = (0..169)
+        .map(|k| {
+            vec![
+                ((k % 13) as f64 + 0.5) / 13.0,
+                ((k / 13) as f64 + 0.5) / 13.0,
+            ]
+        })
+        .collect();
+    for norms in [
+        ["Minimum", "Maximum", "Minimum", "Maximum"],
+        [
+            "EinsteinProduct",
+            "EinsteinSum",
+            "EinsteinProduct",
+            "EinsteinSum",
+        ],
+        [
+            "HamacherProduct",
+            "HamacherSum",
+            "HamacherProduct",
+            "HamacherSum",
+        ],
+        [
+            "BoundedDifference",
+            "BoundedSum",
+            "AlgebraicProduct",
+            "AlgebraicSum",
+        ],
+        ["DrasticProduct", "DrasticSum", "Minimum", "UnboundedSum"],
+        ["NilpotentMinimum", "NilpotentMaximum", "Minimum", "Maximum"],
+        ["AlgebraicProduct", "NormalizedSum", "Minimum", "Maximum"],
+    ] {
+        let [and, or, imp, agg] = norms;
+        let doc = parse(&vocabulary_system(and, or, imp, agg), Format::Fll).unwrap();
+        let engine = Engine::new(&doc.system, doc.options()).unwrap();
+        for format in [Format::Fll, Format::Fcl] {
+            let table = fuzzylite_answers(&doc, format, &rows, &tmp);
+            assert_eq!(table.rows.len(), rows.len());
+            let mut worst: f64 = 0.0;
+            for (x, row) in rows.iter().zip(&table.rows) {
+                let (y, report) = engine.evaluate_once(x).unwrap();
+                if row[2].is_nan() {
+                    assert!(report.fallback_outputs().contains(0), "{norms:?} at {x:?}");
+                    continue;
+                }
+                worst = worst.max((y[0] - row[2]).abs());
+            }
+            eprintln!("{norms:?} as {format}: largest difference {worst:.1e}");
+            // fuzzylite prints 12 decimals: agreement to its rounding.
+            assert!(worst <= 1e-12, "{norms:?} as {format}: {worst:e}");
+        }
+    }
+    std::fs::remove_dir_all(&tmp).ok();
 }

@@ -172,7 +172,11 @@ impl Compiled {
             let antecedents = &d.antecedents[rule.start..rule.end];
             let value = |a: &Antecedent| {
                 let m = ws.mu[a.mu];
-                if a.negate { 1.0 - m } else { m }
+                let mut m = if a.negate { 1.0 - m } else { m };
+                for h in &d.hedges[a.hedges.0 as usize..a.hedges.1 as usize] {
+                    m = h.apply(m);
+                }
+                m
             };
             let mut acc = value(&antecedents[0]);
             for a in &antecedents[1..] {
@@ -181,15 +185,17 @@ impl Compiled {
                     match d.methods.or {
                         OrMethod::Max => acc.max(v),
                         OrMethod::ProbOr => acc + v - acc * v,
+                        or => or.s_norm().apply(acc, v),
                     }
                 } else {
                     match d.methods.and {
                         AndMethod::Min => acc.min(v),
                         AndMethod::Prod => acc * v,
+                        and => and.t_norm().apply(acc, v),
                     }
                 };
                 if acc == 0.0 && !rule.or {
-                    break; // min(0, v) = 0 * v = 0: the rest cannot change it
+                    break; // T(0, v) = 0 for every T-norm: the rest cannot change it
                 }
             }
             let w = rule.weight * acc;

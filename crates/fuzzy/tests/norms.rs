@@ -208,7 +208,7 @@ fn norms_read_write_and_evaluate() {
         }
         match write(&doc, Format::Fis) {
             Err(e @ FuzzyError::Inexpressible { .. }) => {
-                assert!(e.to_string().contains("fuzzylite's"), "{e}")
+                assert!(e.to_string().contains("fuzzylite's"), "{e}");
             }
             other => panic!("{and}: {other:?}"),
         }

@@ -496,11 +496,8 @@ pub fn simulate_with<P: Plant, C: Controller>(
     } = options;
     let n = plant.n_joints();
     let samples = reference.t.len();
-    let dt = if samples > 1 {
-        reference.t[1] - reference.t[0]
-    } else {
-        0.0
-    };
+    // The control period (none for a run of one sample).
+    let dt = reference.t.get(1).map_or(0.0, |t1| t1 - reference.t[0]);
     let periods = samples.saturating_sub(1);
     let stride = periods.div_ceil(100).max(1);
     let signals = controller.signals();
@@ -513,12 +510,7 @@ pub fn simulate_with<P: Plant, C: Controller>(
     let mut tau = vec![0.0; n];
     let mut per_joint = vec![0.0; signals.per_joint.len() * n];
     let mut scalar = vec![0.0; signals.scalar.len()];
-    let mut sensor = noise.map(|s| Sensor {
-        noise: s,
-        rng: crate::rng::Rng::new(s.seed),
-        q: vec![0.0; n],
-        qd: vec![0.0; n],
-    });
+    let mut sensor = noise.map(|s| Sensor::new(s, n));
     for k in 0..samples {
         let t = reference.t[k];
         if let Some(r) = release.filter(|r| r.at_step == k) {
@@ -599,6 +591,17 @@ struct Sensor {
     rng: crate::rng::Rng,
     q: Vec<f64>,
     qd: Vec<f64>,
+}
+
+impl Sensor {
+    fn new(noise: SensorNoise, joints: usize) -> Self {
+        Sensor {
+            noise,
+            rng: crate::rng::Rng::new(noise.seed),
+            q: vec![0.0; joints],
+            qd: vec![0.0; joints],
+        }
+    }
 }
 
 impl Sensor {

@@ -34,7 +34,20 @@ pub fn parse(text: &str, file: &str) -> Result<RobotDescription, SpatialError> {
             file: file.clone(),
             line: pos.row as usize,
             column: pos.col as usize,
-            message: e.to_string(),
+            // The parser quotes the offending character, which may be a line break: the
+            // message stays on one line.
+            message: e
+                .to_string()
+                .chars()
+                .flat_map(|c| {
+                    let escaped: Vec<char> = if c.is_control() {
+                        c.escape_default().collect()
+                    } else {
+                        vec![c]
+                    };
+                    escaped
+                })
+                .collect(),
         }
     })?;
     let reader = Reader {

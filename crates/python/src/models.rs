@@ -130,6 +130,14 @@ impl Model {
         }
     }
 
+    /// Rows of a frame Jacobian: the planar end effector's (x, y), a spatial frame's twist.
+    fn twist_rows(&self) -> usize {
+        match &self.inner {
+            Inner::Planar(_) => 2,
+            Inner::Spatial(_) => 6,
+        }
+    }
+
     fn n_joints(&self) -> usize {
         match &self.inner {
             Inner::Planar(m) => m.n_joints(),
@@ -511,11 +519,7 @@ impl Model {
     ) -> PyResult<Bound<'py, PyAny>> {
         let f = self.frame(frame)?;
         let (l, nq, nv) = (self.layout(), self.nq(), self.nv());
-        let rows_out = if matches!(self.inner, Inner::Planar(_)) {
-            2
-        } else {
-            6
-        };
+        let rows_out = self.twist_rows();
         self.batch(
             py,
             &[("q", &q, nq, l.as_str())],
@@ -543,11 +547,7 @@ impl Model {
     ) -> PyResult<Bound<'py, PyAny>> {
         let f = self.frame(frame)?;
         let (l, nq, n) = (self.layout(), self.nq(), self.n_joints());
-        let rows_out = if matches!(self.inner, Inner::Planar(_)) {
-            2
-        } else {
-            6
-        };
+        let rows_out = self.twist_rows();
         self.batch(
             py,
             &[("q", &q, nq, l.as_str())],

@@ -25,7 +25,7 @@ pub struct Inputs<'a> {
     pub study_figure: Option<&'a str>,
 }
 
-fn list(v: &[f64], digits: usize) -> String {
+pub(crate) fn list(v: &[f64], digits: usize) -> String {
     v.iter()
         .map(|x| format!("{x:.digits$}"))
         .collect::<Vec<_>>()
@@ -33,7 +33,7 @@ fn list(v: &[f64], digits: usize) -> String {
 }
 
 /// Text for a Markdown table cell: a literal `|` (as in |e|) would end the cell.
-fn cell(text: &str) -> String {
+pub(crate) fn cell(text: &str) -> String {
     text.replace('|', "\\|")
 }
 

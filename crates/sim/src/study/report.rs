@@ -4,9 +4,9 @@
 use super::{Environment, Evaluation, Presets, Variant, Verdict};
 use crate::paper::TRACK_TOLERANCE;
 
+/// Per-joint values with one decimal, as the paper's report writes them.
 fn pair(v: &[f64]) -> String {
-    let parts: Vec<String> = v.iter().map(|x| format!("{x:.1}")).collect();
-    parts.join(" / ")
+    crate::paper::report::list(v, 1)
 }
 
 /// Columns of the table of nominal runs.
@@ -190,7 +190,13 @@ pub fn provenance(p: &Presets) -> String {
 }
 
 fn markdown_table(header: &[String], rows: &[Vec<String>]) -> String {
-    let line = |cells: &[String]| format!("| {} |\n", cells.join(" | "));
+    let line = |cells: &[String]| {
+        let cells: Vec<String> = cells
+            .iter()
+            .map(|c| crate::paper::report::cell(c))
+            .collect();
+        format!("| {} |\n", cells.join(" | "))
+    };
     let mut s = line(header);
     s += &line(&vec!["---".to_string(); header.len()]);
     for r in rows {

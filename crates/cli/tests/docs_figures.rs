@@ -2,7 +2,7 @@
 //! figure kept there (an SVG and its PNG) must equal, byte for byte, the one a fresh
 //! reproduction writes. When this fails, run `scripts/docs-figures` and commit the result.
 
-mod common;
+use crate::common;
 
 use common::{repo, spacearm};
 

@@ -1,7 +1,7 @@
 //! `spacearm dynamics` end to end: the JSON keys, physics the numbers must satisfy, and every
 //! kind of bad input giving exit code 2 and one line that names the argument or key.
 
-mod common;
+use crate::common;
 
 use common::spacearm;
 

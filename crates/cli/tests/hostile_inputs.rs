@@ -3,7 +3,7 @@
 //! a panic, an abort, or a run without end. (The cargo-fuzz targets in `fuzz/` do the same at
 //! the library level for far longer; this is the CI-sized version.)
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::{Command, Stdio};

@@ -1,7 +1,7 @@
 //! Bad input gets one line that says where and what was expected: file, line, column and key
 //! for scenarios; the argument and its possible values for the command line.
 
-mod common;
+use crate::common;
 
 use common::spacearm;
 

@@ -2,7 +2,7 @@
 //! another command's results, and a failed, refused or killed run leaves earlier results as
 //! they were.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

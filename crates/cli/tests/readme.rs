@@ -1,7 +1,7 @@
 //! The README cannot drift: its verdict table and the figures it quotes are those of
 //! `spacearm reproduce`, and its scenario block is the example file itself.
 
-mod common;
+use crate::common;
 
 use common::{repo, spacearm_in};
 use serde_json::Value;

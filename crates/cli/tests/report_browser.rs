@@ -8,7 +8,7 @@
 //! Without Chromium the test is skipped with a message, unless `SPACEARM_REQUIRE_BROWSER=1`
 //! (set by `.ci/run`), which makes a missing browser a failure.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -2,7 +2,7 @@
 //! report's figures, every example scenario, every bad scenario value, and output folders that
 //! survive failed runs.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

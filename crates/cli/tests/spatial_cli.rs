@@ -1,7 +1,7 @@
 //! The three shipped URDF models through `dynamics`, `simulate`, `sweep` and `tune`, and the
 //! errors of bad model paths and keys.
 
-mod common;
+use crate::common;
 
 use common::{repo, spacearm};
 use serde_json::Value;

@@ -1,7 +1,7 @@
 //! `spacearm study` end to end: a short tuning of one controller, the files it writes, the
 //! presets it writes read back by the library, and bad input.
 
-mod common;
+use crate::common;
 
 use common::spacearm;
 use spacearm_sim::study::{Contender, Presets, cost};

@@ -1,6 +1,6 @@
 //! `spacearm sweep` end to end: the grid, the table, physics the rows must show, failures.
 
-mod common;
+use crate::common;
 
 use common::spacearm;
 

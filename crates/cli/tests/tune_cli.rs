@@ -1,7 +1,7 @@
 //! `spacearm tune` end to end: a tuning problem whose answer physics gives, the files it
 //! writes, and bad input.
 
-mod common;
+use crate::common;
 
 use common::spacearm;
 use serde_json::Value;

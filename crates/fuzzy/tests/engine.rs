@@ -1,7 +1,7 @@
 //! Inference and defuzzification against hand-computed values, MATLAB's documented examples,
 //! and a 10^6-cell quadrature of the aggregated set.
 
-mod common;
+use crate::common;
 
 use common::*;
 use spacearm_fuzzy::{Engine, EngineOptions, FuzzyError, FuzzySystem, OutOfRange, Resolution};

@@ -1,7 +1,7 @@
 //! Ranges near the ends of what f64 carries give the right answers, never NaN, a wrong
 //! number with success, or "no rule fired" where a rule fires (issue 7, item 11).
 
-mod common;
+use crate::common;
 
 use common::*;
 use proptest::prelude::*;

@@ -3,7 +3,7 @@
 //! output — it never contributes — but disqualifies the system from both fast paths, so the
 //! two engines differ only in the code that evaluates them.
 
-mod common;
+use crate::common;
 
 use common::*;
 use proptest::prelude::*;

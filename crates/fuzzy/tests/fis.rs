@@ -1,7 +1,5 @@
 //! Reading what MATLAB writes, writing what it reads, and precise errors for malformed files.
 
-mod common;
-
 use spacearm_fuzzy::{Connection, Engine, EngineOptions, FuzzyError, SystemType, parse_fis};
 
 /// The toolbox's classic tipping example, in the layout `writefis` produces.

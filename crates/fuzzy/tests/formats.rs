@@ -2,7 +2,7 @@
 //! .fis with their evaluation unchanged bit for bit; what a format cannot express, and what
 //! the engine cannot evaluate, is an error naming it; malformed files name their line.
 
-mod common;
+use crate::common;
 
 use common::*;
 use proptest::prelude::*;

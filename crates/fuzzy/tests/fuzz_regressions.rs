@@ -3,10 +3,8 @@
 //! the fuzzer's seeds and corpus. Each file in `tests/data/fuzz-regressions/` is named
 //! for what went wrong; see `fuzz/README.md` for how to add one.
 
-#[path = "common/fis_check.rs"]
-mod fis_check;
-#[path = "common/format_check.rs"]
-mod format_check;
+use crate::fis_check;
+use crate::format_check;
 
 use spacearm_fuzzy::Format;
 

@@ -1,9 +1,8 @@
 //! Sizes that come from the input never decide an allocation unchecked, and evaluation time
 //! grows linearly with the rule count (issue 7, items 6 and 8).
 
-mod common;
-#[path = "common/large.rs"]
-mod large;
+use crate::common;
+use crate::large;
 
 use std::sync::mpsc;
 use std::time::Duration;

@@ -1,7 +1,7 @@
 //! Error messages: found after parsing, they still name the .fis line; they count inputs and
 //! outputs from 1 as MATLAB does; numbers and echoed input stay short (issue 7, item 14).
 
-mod common;
+use crate::common;
 
 use common::*;
 use spacearm_fuzzy::{

@@ -5,43 +5,12 @@ mod common;
 #[path = "common/large.rs"]
 mod large;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use common::*;
 use spacearm_fuzzy::{Engine, EngineOptions, FuzzySystem, Resolution, parse_fis};
-
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    static WATCHED: Cell<bool> = const { Cell::new(false) };
-}
-
-fn count() {
-    if WATCHED.with(Cell::get) {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-    }
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+use spacearm_testkit::{CountingAllocator, allocations_during};
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 fn smooth_system(agg: &str, defuzz: &str) -> FuzzySystem {
     let mut s = FuzzySystem::mamdani("smooth");
@@ -171,20 +140,15 @@ fn evaluate_never_allocates() {
                     ]
                 })
                 .collect();
-            let before = ALLOCATIONS.load(Ordering::Relaxed);
-            WATCHED.with(|w| w.set(true));
-            for x in &inputs {
-                engine.evaluate(x, &mut out, &mut ws).unwrap();
-            }
-            WATCHED.with(|w| w.set(false));
-            let after = ALLOCATIONS.load(Ordering::Relaxed);
+            let n = allocations_during(|| {
+                for x in &inputs {
+                    engine.evaluate(x, &mut out, &mut ws).unwrap();
+                }
+            });
             assert_eq!(
-                after - before,
-                0,
+                n, 0,
                 "{res} {} {} {}",
-                s.name,
-                s.aggregation_method,
-                s.defuzz_method
+                s.name, s.aggregation_method, s.defuzz_method
             );
         }
     }
@@ -221,19 +185,11 @@ fn evaluate_never_allocates_on_the_paths_of_large_systems() {
                     .collect()
             })
             .collect();
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
-        WATCHED.with(|w| w.set(true));
-        for x in &inputs {
-            engine.evaluate(x, &mut out, &mut ws).unwrap();
-        }
-        WATCHED.with(|w| w.set(false));
-        let after = ALLOCATIONS.load(Ordering::Relaxed);
-        assert_eq!(
-            after - before,
-            0,
-            "{res} {} {}",
-            s.name,
-            s.aggregation_method
-        );
+        let n = allocations_during(|| {
+            for x in &inputs {
+                engine.evaluate(x, &mut out, &mut ws).unwrap();
+            }
+        });
+        assert_eq!(n, 0, "{res} {} {}", s.name, s.aggregation_method);
     }
 }

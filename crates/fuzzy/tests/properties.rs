@@ -2,7 +2,7 @@
 //! bit for bit, rule order does not matter, exact integration agrees with fine sampling, and
 //! antisymmetric rule tables give odd outputs.
 
-mod common;
+use crate::common;
 
 use common::*;
 use proptest::prelude::*;

@@ -1,7 +1,7 @@
 //! The dynamics against physics: closed forms, finite differences of the Lagrangian, the
 //! skew-symmetry of Ṁ − 2C, translation invariance, static balance.
 
-mod common;
+use crate::common;
 
 use approx::assert_relative_eq;
 use common::*;

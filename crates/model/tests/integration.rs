@@ -1,7 +1,7 @@
 //! Integrators against conservation laws and closed forms: energy, momentum, convergence order,
 //! tolerance, the generalized Jacobian along a momentum-conserving motion.
 
-mod common;
+use crate::common;
 
 use approx::assert_relative_eq;
 use common::*;

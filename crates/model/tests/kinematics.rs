@@ -1,7 +1,7 @@
 //! Kinematics against geometry: eq. (1) and (4) closed forms, finite differences of forward
 //! kinematics, IK round trips on both branches, the reachable annulus.
 
-mod common;
+use crate::common;
 
 use approx::assert_relative_eq;
 use common::*;

@@ -7,6 +7,7 @@ pub mod error;
 pub mod fuzzy_pid;
 pub mod ik3d;
 pub mod load;
+mod markdown;
 pub mod metrics;
 pub mod paper;
 pub mod plant;

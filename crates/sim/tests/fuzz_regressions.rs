@@ -1,8 +1,7 @@
 //! Inputs the `scenario` and `csv` fuzz targets (`fuzz/`) found, and their seed corpora,
 //! replayed through the same checks (`tests/common/fuzz_check.rs`) on every `cargo test`.
 
-#[path = "common/fuzz_check.rs"]
-mod fuzz_check;
+use crate::fuzz_check;
 
 use std::path::{Path, PathBuf};
 

@@ -3,7 +3,7 @@
 //! end-effector twist of a run started at rest, and the configuration's exponential map is
 //! consistent with its rate.
 
-mod common;
+use crate::common;
 
 use common::*;
 use nalgebra::DVector;

@@ -3,43 +3,12 @@
 //! generalized Jacobian, energies, momentum, centre of mass, and RK4 and Dormand–Prince steps of
 //! the tree as an ODE, on a fixed and on a free base.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use spacearm_model::integrate::{DormandPrince, DormandPrinceOptions, Rk4};
 use spacearm_spatial::{Base, Model, TreeOde};
-
-struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    // Only the measured thread counts: the test harness allocates on its own threads.
-    static WATCHED: Cell<bool> = const { Cell::new(false) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if WATCHED.with(Cell::get) {
-            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        }
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
+use spacearm_testkit::{CountingAllocator, allocations_during};
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations_during(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
-    WATCHED.with(|w| w.set(true));
-    f();
-    WATCHED.with(|w| w.set(false));
-    ALLOCATIONS.load(Ordering::SeqCst) - before
-}
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 fn check(model: &Model, q: &[f64]) {
     let (nv, n) = (model.nv(), model.n_actuated());

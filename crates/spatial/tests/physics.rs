@@ -4,7 +4,7 @@
 //! G is the gradient of V, Jacobians are the derivatives of forward kinematics, and a free-flyer
 //! is invariant under moving its base.
 
-mod common;
+use crate::common;
 
 use common::*;
 use nalgebra::{DMatrix, DVector, Matrix3};

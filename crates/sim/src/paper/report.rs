@@ -8,6 +8,7 @@ use super::cases::PaperCase;
 use super::claims::{Claim, TRACK_TOLERANCE, tracks_well};
 use super::params;
 use super::reproduce::{Reproduction, Run};
+use crate::markdown::{cell, list};
 use crate::metrics::worst;
 use crate::scenario::AnyController;
 
@@ -23,18 +24,6 @@ pub struct Inputs<'a> {
     /// The study's figure of the errors through the release (path relative to the output
     /// folder), if drawn.
     pub study_figure: Option<&'a str>,
-}
-
-pub(crate) fn list(v: &[f64], digits: usize) -> String {
-    v.iter()
-        .map(|x| format!("{x:.digits$}"))
-        .collect::<Vec<_>>()
-        .join(" / ")
-}
-
-/// Text for a Markdown table cell: a literal `|` (as in |e|) would end the cell.
-pub(crate) fn cell(text: &str) -> String {
-    text.replace('|', "\\|")
 }
 
 /// How far the fuzzy scheduler can move kp from kp⁰: k1 times the largest |ΔKp| of its output

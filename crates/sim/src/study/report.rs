@@ -6,7 +6,7 @@ use crate::paper::TRACK_TOLERANCE;
 
 /// Per-joint values with one decimal, as the paper's report writes them.
 fn pair(v: &[f64]) -> String {
-    crate::paper::report::list(v, 1)
+    crate::markdown::list(v, 1)
 }
 
 /// Columns of the table of nominal runs.
@@ -191,10 +191,7 @@ pub fn provenance(p: &Presets) -> String {
 
 fn markdown_table(header: &[String], rows: &[Vec<String>]) -> String {
     let line = |cells: &[String]| {
-        let cells: Vec<String> = cells
-            .iter()
-            .map(|c| crate::paper::report::cell(c))
-            .collect();
+        let cells: Vec<String> = cells.iter().map(|c| crate::markdown::cell(c)).collect();
         format!("| {} |\n", cells.join(" | "))
     };
     let mut s = line(header);

@@ -1,0 +1,25 @@
+//! The integration tests of `fuzzy` as one test binary (one link, one set of
+//! monomorphised dependencies, tests of every file scheduled together); each module is
+//! one file of this folder. `no_alloc.rs` stays apart: it installs a global allocator.
+
+mod common;
+mod engine;
+mod extreme_ranges;
+mod fast_paths;
+mod fis;
+#[path = "common/fis_check.rs"]
+mod fis_check;
+#[path = "common/format_check.rs"]
+mod format_check;
+mod formats;
+mod fuzz_regressions;
+mod fuzzylite;
+#[path = "common/large.rs"]
+mod large;
+mod limits;
+mod messages;
+mod mf;
+mod norms;
+mod preset;
+mod properties;
+mod reference;

@@ -1,0 +1,10 @@
+//! The integration tests of `spatial` as one test binary (one link, one set of
+//! monomorphised dependencies, tests of every file scheduled together); each module is
+//! one file of this folder. `no_alloc.rs` stays apart: it installs a global allocator.
+
+mod common;
+mod integration;
+mod physics;
+mod pinocchio;
+mod planar;
+mod urdf;

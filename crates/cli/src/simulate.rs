@@ -105,11 +105,8 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     let metrics = Metrics::of(&rec);
     out.commit(|dir| {
         let figures = write_case(dir, &case, &rec, !args.no_plots)?;
-        // The animated page draws planar arms; a URDF run has its figures and CSV.
-        if case.plant.planar().is_some() {
-            let page = crate::report_html::simulate_page(&case, &rec, &metrics, &figures)?;
-            std::fs::write(dir.join("report.html"), page).context("cannot write report.html")?;
-        }
+        let page = crate::report_html::simulate_page(&case, &rec, &metrics, &figures)?;
+        std::fs::write(dir.join("report.html"), page).context("cannot write report.html")?;
         let summary = json!({
             "cases": [case_summary(&case, &metrics, &format!("{}.csv", case.name))],
             "claims": [],

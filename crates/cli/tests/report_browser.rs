@@ -137,26 +137,37 @@ fn check_probe(csv_of: &dyn Fn(&str) -> PathBuf, p: &Value, asked: f64) -> [f64;
     let (header, rows) = read_csv(&csv_of(run));
     let col = |name: &str| header.iter().position(|h| h == name).unwrap();
     let row = &rows[p["row"].as_u64().unwrap() as usize];
-    let (t, x, y) = (row[col("t")], row[col("x")], row[col("y")]);
+    let t = row[col("t")];
     assert!((t - p["t"].as_f64().unwrap()).abs() < 1e-9, "{run}: {p}");
     let last = rows.last().unwrap()[col("t")];
     assert!(
         t <= asked.min(last) + 1e-9 && asked.min(last) - t < 0.05,
         "{run} at {asked}: {t}"
     );
-    let m = &p["map"];
-    let f = |k: &str| m[k].as_f64().unwrap();
-    let want = [
-        f("left") + (f("ox") + (x - f("hmin")) * f("s")) * f("ratio"),
-        f("top") + (f("oy") + (f("vmax") - y) * f("s")) * f("ratio"),
-    ];
-    let drawn = [p["ee"][0].as_f64().unwrap(), p["ee"][1].as_f64().unwrap()];
-    let off = ((drawn[0] - want[0]).powi(2) + (drawn[1] - want[1]).powi(2)).sqrt();
-    assert!(
-        off <= 1.0,
-        "{run} at t = {t}: drawn {drawn:?}, CSV says {want:?} ({off:.2} px)"
-    );
-    drawn
+    // Every view: a planar arm's one (x–y), a spatial arm's three (x–z, y–z, x–y).
+    let views = p["views"].as_array().unwrap();
+    for view in views {
+        let axis = |k: &str| ["x", "y", "z"][view[k].as_u64().unwrap() as usize];
+        let (h, v) = (row[col(axis("h"))], row[col(axis("v"))]);
+        let m = &view["map"];
+        let f = |k: &str| m[k].as_f64().unwrap();
+        let want = [
+            f("left") + (f("ox") + (h - f("hmin")) * f("s")) * f("ratio"),
+            f("top") + (f("oy") + (f("vmax") - v) * f("s")) * f("ratio"),
+        ];
+        let drawn = [
+            view["ee"][0].as_f64().unwrap(),
+            view["ee"][1].as_f64().unwrap(),
+        ];
+        let off = ((drawn[0] - want[0]).powi(2) + (drawn[1] - want[1]).powi(2)).sqrt();
+        assert!(
+            off <= 1.0,
+            "{run} at t = {t}, view {}–{}: drawn {drawn:?}, CSV says {want:?} ({off:.2} px)",
+            axis("h"),
+            axis("v")
+        );
+    }
+    [p["ee"][0].as_f64().unwrap(), p["ee"][1].as_f64().unwrap()]
 }
 
 /// The hook's probes: every column at every time asked checked against its CSV; the end
@@ -356,6 +367,59 @@ fn the_simulate_report_of_one_case_plays_it() {
         &profile,
         &page,
         "test&t=8",
+        &["--virtual-time-budget=2000", &arg],
+    );
+    assert!(std::fs::metadata(&shot).unwrap().len() > 10_000);
+}
+
+/// A URDF run (the 7-joint arm on its free-flying spacecraft) drawn in three orthographic
+/// views: in each the end effector is where the CSV's x, y, z put it, to a pixel; the base body
+/// is drawn as a box (six faces); play and a plot click work as for the planar arm.
+#[test]
+fn the_simulate_report_of_a_urdf_arm_draws_it_in_three_views() {
+    let Some(exe) = browser_or_skip() else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let out_dir = dir.path().join("sim");
+    let scenario = repo().join("examples/spacecraft7-orbit.toml");
+    let (code, _, err) = spacearm(&[
+        "simulate",
+        scenario.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let page = out_dir.join("report.html");
+    let csv = out_dir.join("spacecraft7-orbit.csv");
+    let csv_of = |_: &str| csv.clone();
+    let times = [0.5, 6.0];
+    let profile = dir.path().join("profile");
+    let (dom, stderr) = run_browser(
+        &exe,
+        &profile,
+        &page,
+        "test&t=0.5,6&click=0.4&play=1500",
+        &["--virtual-time-budget=6000", "--dump-dom"],
+    );
+    let out = hook_output(&dom);
+    assert_eq!(check_probes(&out, &csv_of, &times), times.len());
+    let views = &out["probes"][0]["groups"][0][0]["views"];
+    assert_eq!(views.as_array().unwrap().len(), 3, "{views}");
+    check_click_and_play(&out, &csv_of);
+    check_no_errors(&out, &stderr);
+    assert_eq!(
+        dom.matches("class=\"sa-body\"").count(),
+        6 * 3,
+        "a box in each view"
+    );
+    let shot = artefacts().join("simulate-spacecraft7-orbit.png");
+    let arg = format!("--screenshot={}", shot.display());
+    run_browser(
+        &exe,
+        &profile,
+        &page,
+        "test&t=6",
         &["--virtual-time-budget=2000", &arg],
     );
     assert!(std::fs::metadata(&shot).unwrap().len() > 10_000);

@@ -18,6 +18,8 @@ pub enum MotionError {
     NoBaseBody,
     #[error("cannot animate: signal {0} has fewer samples than the record's time")]
     Short(&'static str),
+    #[error("cannot animate: {0}")]
+    Kinematics(String),
 }
 
 /// Which points of a [`Motion`] are what: indices into each sample's points.

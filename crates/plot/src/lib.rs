@@ -8,7 +8,8 @@
 //!   embedded font of [`text`]), so that the PNG and the SVG agree by construction;
 //! - [`record_figures`]: the figures of closed-loop runs ([`spacearm_sim::Record`]);
 //!   [`fuzzy_figures`]: membership functions and control surfaces of fuzzy systems;
-//! - [`animation`]: the arm's joints, links and base body over a run, plain data for a viewer.
+//! - [`animation`]: the arm's joints, links and base body over a run, plain data for a viewer;
+//!   [`tree_motion`]: the same for a spatial tree (a URDF model), in 3D.
 //!
 //! ```
 //! use spacearm_plot::figure::{Figure, Panel, Series, Stroke};
@@ -34,6 +35,7 @@ pub mod scale;
 pub mod spatial_figures;
 pub mod svg;
 pub mod text;
+pub mod tree_motion;
 
 pub use figure::Figure;
 pub use raster::RasterError;

@@ -17,6 +17,7 @@ use std::fmt::Write as _;
 use anyhow::Context;
 use spacearm_plot::animation::{Motion, stride_for};
 use spacearm_sim::Record;
+use spacearm_sim::plant::PlantModel;
 use spacearm_sim::scenario::Case;
 
 /// Samples kept per run at most: 50 per second over the paper's 10-s runs.
@@ -34,14 +35,17 @@ window.addEventListener('unhandledrejection', function (e) { window.__saErrors.p
 
 /// The motion of one case's run: on a release, the base body is the orbiting model's.
 pub fn motion(case: &Case, rec: &Record) -> anyhow::Result<Motion> {
-    let model = case
+    // A release is drawn with the orbiting plant: the record holds its base still until then.
+    let plant = case
         .release
         .as_ref()
-        .map_or(&case.plant, |(_, orbit)| orbit)
-        .planar()
-        .with_context(|| format!("case {}: the animation draws planar arms only", case.name))?;
-    Motion::of(model, rec, stride_for(rec.len(), MAX_SAMPLES))
-        .with_context(|| format!("case {}", case.name))
+        .map_or(&case.plant, |(_, orbit)| orbit);
+    let stride = stride_for(rec.len(), MAX_SAMPLES);
+    match plant {
+        PlantModel::Planar(model) => Motion::of(model, rec, stride),
+        PlantModel::Spatial(tree) => Motion::of_tree(tree, rec, stride),
+    }
+    .with_context(|| format!("case {}", case.name))
 }
 
 /// The case's title for the page: its description, else its name.

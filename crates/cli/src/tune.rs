@@ -14,7 +14,7 @@ use spacearm_sim::tune::objective::{Cost, Objective};
 use spacearm_sim::tune::{Bounds, CmaEs, CmaStop, Generation, NelderMead, Simplex, Stop};
 
 use crate::charts;
-use crate::load::get_key;
+use crate::load::{get_key, set_key};
 use crate::out_dir::{OutputFolder, default_dest};
 use crate::output::{number, write_json, write_scenario, write_table};
 use crate::progress::Progress;
@@ -125,8 +125,12 @@ fn case(source: &Template, params: &[Param], x: &[f64]) -> anyhow::Result<Case> 
 /// per joint).
 fn start_value(case: &Case, key: &str) -> anyhow::Result<f64> {
     let table = toml::Table::try_from(&case.resolved).context("serialising the scenario")?;
-    let v = get_key(&table, key)
-        .with_context(|| format!("--param {key}: the scenario has no such key"))?;
+    let Some(v) = get_key(&table, key) else {
+        // set_key says which part is missing (a list too short, a value that is not a list).
+        set_key(&mut table.clone(), key, toml::Value::Float(0.0))
+            .map_err(|e| anyhow::anyhow!("--param {e}"))?;
+        bail!("--param {key}: the scenario has no such key");
+    };
     let num = |v: &toml::Value| v.as_float().or_else(|| v.as_integer().map(|i| i as f64));
     match v {
         toml::Value::Array(a) if !a.is_empty() => {

@@ -184,6 +184,54 @@ fn sweep_and_tune_run_urdf_scenarios() {
     assert!(out.join("tune.json").exists());
 }
 
+/// `controller.kp[1]` moves the shoulder's gain alone: the tuned scenario differs from the
+/// example in that entry only, and an index past the six joints is refused with the length.
+#[test]
+fn tune_sets_one_joints_gain_by_index() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("tune");
+    let run = |param: &str| {
+        spacearm(&[
+            "tune",
+            &example("industrial6-ground.toml"),
+            "--param",
+            param,
+            "--set",
+            "simulation.duration=0.5",
+            "--iterations",
+            "3",
+            "--out",
+            out.to_str().unwrap(),
+            "--no-plots",
+            "-q",
+        ])
+    };
+    let (code, _, err) = run("controller.kp[1]=1000..4000");
+    assert_eq!(code, 0, "{err}");
+    let tuned: toml::Table =
+        toml::from_str(&std::fs::read_to_string(out.join("best/industrial6-ground.toml")).unwrap())
+            .unwrap();
+    let kp: Vec<f64> = tuned["controller"]["kp"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_float().unwrap())
+        .collect();
+    assert_eq!(kp.len(), 6);
+    assert!((1000.0..=4000.0).contains(&kp[1]), "{kp:?}");
+    assert_ne!(kp[1], 2500.0, "the search moved from the start: {kp:?}");
+    assert_eq!(
+        [kp[0], kp[2], kp[3], kp[4], kp[5]],
+        [2000.0, 600.0, 4.0, 7.0, 0.3]
+    );
+    let (code, _, err) = run("controller.kp[6]=1000..4000");
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("index 6 is past the end") && err.contains("6 entries"),
+        "{err}"
+    );
+}
+
 /// Every refusal is one line naming the scenario file, line and key (or the URDF's own line).
 #[test]
 fn bad_model_paths_and_keys_are_one_line_errors_naming_the_key() {

@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use anyhow::{Context, anyhow};
+use anyhow::{Context, anyhow, bail};
 use serde::de::DeserializeOwned;
 
 use crate::Record;
@@ -144,32 +144,114 @@ pub fn show_value(v: &toml::Value) -> String {
     }
 }
 
-/// Set `key` (dotted, e.g. `controller.fuzzy.k2`) in a scenario table, creating intermediate
-/// tables; the scenario's own validation then judges the value.
+/// Most array indices one key part may carry (`a[0][1]` has two).
+const MAX_INDICES: usize = 4;
+
+/// One part of a dotted key: its name and the array indices after it (`kp[2]` is `kp` and
+/// `[2]`, 0-based as in the error messages' key paths).
+fn key_part(part: &str) -> anyhow::Result<(&str, Vec<usize>)> {
+    let (name, mut rest) = part.split_at(part.find('[').unwrap_or(part.len()));
+    let mut indices = Vec::new();
+    while !rest.is_empty() {
+        let close = rest
+            .find(']')
+            .filter(|_| rest.starts_with('[') && indices.len() < MAX_INDICES)
+            .with_context(|| {
+                format!("{part}: expected NAME or NAME[INDEX] (at most {MAX_INDICES} indices)")
+            })?;
+        let i = rest[1..close]
+            .trim()
+            .parse::<usize>()
+            .with_context(|| format!("{part}: an index is a whole number from 0"))?;
+        indices.push(i);
+        rest = &rest[close + 1..];
+    }
+    if name.is_empty() {
+        bail!("{part}: a key part needs a name");
+    }
+    Ok((name, indices))
+}
+
+/// Entry `indices` of `v`, an array (of arrays); `key` names it in errors.
+fn index_mut<'a>(
+    mut v: &'a mut toml::Value,
+    indices: &[usize],
+    key: &str,
+) -> anyhow::Result<&'a mut toml::Value> {
+    for &i in indices {
+        v = match v {
+            toml::Value::Array(a) => {
+                let n = a.len();
+                a.get_mut(i).with_context(|| {
+                    format!("{key}: index {i} is past the end (the scenario's list has {n} entries, 0 to {})", n.saturating_sub(1))
+                })?
+            }
+            other => bail!(
+                "{key}: the scenario writes {} here, not a list; write it per joint ([…]) to set one entry",
+                show_value(other)
+            ),
+        };
+    }
+    Ok(v)
+}
+
+/// Set `key` (dotted, e.g. `controller.fuzzy.k2`, or one entry of a list the scenario writes:
+/// `controller.kp[1]`, 0-based) in a scenario table, creating intermediate tables; the
+/// scenario's own validation then judges the value.
 pub fn set_key(table: &mut toml::Table, key: &str, value: toml::Value) -> anyhow::Result<()> {
-    let mut parts: Vec<&str> = key.split('.').map(str::trim).collect();
-    let last = parts.pop().expect("a key has at least one part");
+    let mut parts = Vec::new();
+    for p in key.split('.').map(str::trim) {
+        parts.push(key_part(p)?);
+    }
+    let (last, last_indices) = parts.pop().expect("a key has at least one part");
     let mut t = table;
-    for (i, p) in parts.iter().enumerate() {
-        let entry = t
-            .entry(p.to_string())
-            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+    for (i, (p, indices)) in parts.iter().enumerate() {
+        let shown = || key.split('.').take(i + 1).collect::<Vec<_>>().join(".");
+        let entry = if indices.is_empty() {
+            t.entry(p.to_string())
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()))
+        } else {
+            let v = t.get_mut(*p).with_context(|| {
+                format!(
+                    "{}: the scenario does not write {p}; write the list out to set one entry",
+                    shown()
+                )
+            })?;
+            index_mut(v, indices, &shown())?
+        };
         t = entry
             .as_table_mut()
-            .with_context(|| format!("{} is not a table in the scenario", parts[..=i].join(".")))?;
+            .with_context(|| format!("{} is not a table in the scenario", shown()))?;
     }
-    t.insert(last.to_string(), value);
+    if last_indices.is_empty() {
+        t.insert(last.to_string(), value);
+        return Ok(());
+    }
+    let v = t.get_mut(last).with_context(|| {
+        format!(
+            "{key}: the scenario does not write {last}; write it per joint ([…]) to set one entry"
+        )
+    })?;
+    *index_mut(v, &last_indices, key)? = value;
     Ok(())
 }
 
-/// The value at dotted `key` of a table, if every part exists.
+/// The value at dotted `key` of a table (parts may index lists: `controller.kp[1]`), if every
+/// part exists.
 pub fn get_key<'a>(table: &'a toml::Table, key: &str) -> Option<&'a toml::Value> {
-    let mut parts = key.split('.').map(str::trim);
-    let mut v = table.get(parts.next()?)?;
-    for p in parts {
-        v = v.as_table()?.get(p)?;
+    let mut v: Option<&toml::Value> = None;
+    for p in key.split('.').map(str::trim) {
+        let (name, indices) = key_part(p).ok()?;
+        let mut here = match v {
+            None => table.get(name)?,
+            Some(x) => x.as_table()?.get(name)?,
+        };
+        for i in indices {
+            here = here.as_array()?.get(i)?;
+        }
+        v = Some(here);
     }
-    Some(v)
+    v
 }
 
 /// Read `t, x, y` rows (comma or whitespace separated, optional header) from a CSV trajectory.
@@ -373,6 +455,62 @@ mod tests {
         // A key the file does not hold: the nearest table that does.
         assert_eq!(at("trajectory.radius").map(|p| p.0), Some(2));
         assert_eq!(at("simulation.dt"), None);
+    }
+
+    #[test]
+    fn list_entries_are_set_and_read_by_index() {
+        let mut t: toml::Table = toml::from_str(
+            "[controller]\nkp = [1.0, 2.0, 3.0]\nki = 4.0\n[[plant.arm.links]]\nm = 4.0\n",
+        )
+        .unwrap();
+        set_key(&mut t, "controller.kp[1]", toml::Value::Float(20.0)).unwrap();
+        assert_eq!(
+            get_key(&t, "controller.kp[1]"),
+            Some(&toml::Value::Float(20.0))
+        );
+        assert_eq!(
+            get_key(&t, "controller.kp[0]"),
+            Some(&toml::Value::Float(1.0))
+        );
+        set_key(&mut t, "plant.arm.links[0].m", toml::Value::Float(5.0)).unwrap();
+        assert_eq!(
+            get_key(&t, "plant.arm.links[0].m"),
+            Some(&toml::Value::Float(5.0))
+        );
+        let err = |key: &str| {
+            set_key(&mut t.clone(), key, toml::Value::Float(1.0))
+                .unwrap_err()
+                .to_string()
+        };
+        assert!(
+            err("controller.kp[3]").contains("3 entries, 0 to 2"),
+            "{}",
+            err("controller.kp[3]")
+        );
+        assert!(
+            err("controller.ki[0]").contains("not a list"),
+            "{}",
+            err("controller.ki[0]")
+        );
+        assert!(
+            err("controller.kd[0]").contains("does not write kd"),
+            "{}",
+            err("controller.kd[0]")
+        );
+        for bad in [
+            "controller.kp[x]",
+            "controller.kp[1",
+            "controller.[1]",
+            "controller.kp[-1]",
+        ] {
+            assert!(
+                err(bad).contains(bad.rsplit('.').next().unwrap()),
+                "{bad}: {}",
+                err(bad)
+            );
+        }
+        assert_eq!(get_key(&t, "controller.kp[7]"), None);
+        assert_eq!(get_key(&t, "controller.ki[0]"), None);
     }
 
     #[test]

@@ -52,6 +52,71 @@ impl PieceSink for AreaMoment {
     }
 }
 
+/// A grid of `n` sample points on an output range, `x_i = lo + step (i + offset)`: fuzzylite's
+/// cell midpoints (`offset` = ½).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Grid {
+    pub lo: f64,
+    pub step: f64,
+    pub offset: f64,
+    pub n: usize,
+}
+
+/// The sums Σ μ(x_i) and Σ x_i μ(x_i) over the grid points of a continuous piecewise-linear
+/// aggregate, piece by piece in closed form: on a piece the k points it holds are
+/// symmetric about their mean c, so Σ μ = k μ(c) and Σ x μ = k c μ(c) + μ′ Σ (x_i − c)², with
+/// Σ (x_i − c)² = step² k (k² − 1) / 12. O(pieces) instead of O(n): the sampled centroid
+/// without the samples. A grid point on a piece boundary belongs to the piece on its right
+/// (half-open pieces, their ends computed the same way on both sides), and where a point
+/// sits on the boundary both pieces give it the same value, the aggregate being continuous.
+struct GridSums {
+    grid: Grid,
+    total: f64,
+    moment: f64,
+    /// The end of the last piece and its index.
+    last: (f64, usize),
+}
+
+impl GridSums {
+    /// The first grid index at or after x, in [0, n].
+    #[inline]
+    fn index(&self, x: f64) -> usize {
+        let g = self.grid;
+        let v = ((x - g.lo) / g.step - g.offset).clamp(0.0, g.n as f64);
+        // ⌈v⌉ without a call to libm's ceil (not inlined without SSE4.1), through i64, one
+        // instruction each way (usize is not); v is in [0, n] (NaN: the cast gives 0).
+        let t = v as i64;
+        (if (t as f64) < v { t + 1 } else { t }) as usize
+    }
+}
+
+impl PieceSink for GridSums {
+    #[inline]
+    fn piece(&mut self, x0: f64, x1: f64, f0: f64, f1: f64) -> bool {
+        // Pieces come in increasing x, mostly end to end: reuse the last end's index.
+        let a = if x0 == self.last.0 {
+            self.last.1
+        } else {
+            self.index(x0)
+        };
+        let b = self.index(x1);
+        self.last = (x1, b);
+        if b <= a {
+            return true;
+        }
+        let g = self.grid;
+        let k = (b - a) as f64;
+        let c = g.lo + g.step * ((a + b - 1) as f64 * 0.5 + g.offset);
+        let slope = (f1 - f0) / (x1 - x0);
+        // Clamped so that rounding cannot take μ(c) outside [f0, f1] (below zero).
+        let t = ((c - x0) / (x1 - x0)).clamp(0.0, 1.0);
+        let fc = f0 + (f1 - f0) * t;
+        self.total += k * fc;
+        self.moment += k * c * fc + slope * g.step * g.step * k * (k * k - 1.0) / 12.0;
+        true
+    }
+}
+
 struct Bisector {
     target: f64,
     cum: f64,
@@ -412,6 +477,38 @@ struct Walk<'a> {
     knots: &'a [f64],
     seg: &'a [(f64, f64)],
     support: &'a [(usize, usize)],
+}
+
+/// The centroid of the contributions `contrib` sampled on `grid` (Σ x_i μ(x_i) / Σ μ(x_i), as a
+/// sampled centroid is defined), from the aggregate's linear pieces; `None` when no grid
+/// point has a positive degree. The aggregate must be continuous (see
+/// `Strategy::build`). `lines` and `splits` are buffers as for [`defuzzify`].
+#[allow(clippy::too_many_arguments)]
+pub(super) fn grid_centroid(
+    ctx: &OutputContext<'_>,
+    contrib: &[(f64, usize)],
+    lines: &mut Vec<Line>,
+    splits: &mut Vec<f64>,
+    knots: &[f64],
+    seg: &[(f64, f64)],
+    support: &[(usize, usize)],
+    grid: Grid,
+) -> Option<f64> {
+    let walk = Walk {
+        ctx,
+        contrib,
+        knots,
+        seg,
+        support,
+    };
+    let mut s = GridSums {
+        grid,
+        total: 0.0,
+        moment: 0.0,
+        last: (f64::NAN, 0),
+    };
+    linear_pieces(&walk, lines, splits, &mut s);
+    (s.total > 0.0).then(|| s.moment / s.total)
 }
 
 /// The defuzzified value of the contributions `contrib`; `None` when the set is empty.

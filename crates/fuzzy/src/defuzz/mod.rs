@@ -25,7 +25,7 @@ pub(crate) use terms::{OutputContext, OutputTerm, aggregate, implication};
 
 use crate::options::{MAX_TABLE_ENTRIES, Resolution};
 use crate::system::{AggregationMethod, Defuzzifier, ImplicationMethod};
-use linear::Line;
+use linear::{Grid, Line};
 use quadrature::{KINK_SAMPLES, QuadBuffers};
 
 /// Gauss–Legendre points per panel: exact for polynomials up to degree 19, so a probor
@@ -45,11 +45,15 @@ pub(crate) enum Strategy {
         table: Option<Vec<f64>>,
     },
     /// Closed-form integration of a piecewise-linear aggregate; `seg[p * (K - 1) + i]` holds
-    /// output term p's values at the ends of knot interval i.
+    /// output term p's values at the ends of knot interval i. With a `grid`, the centroid
+    /// of the aggregate sampled on that grid, summed piece by piece in closed form (a
+    /// continuous aggregate only): the same number as `Sampled` up to rounding, in
+    /// O(pieces) instead of O(samples × terms).
     Linear {
         knots: Vec<f64>,
         seg: Vec<(f64, f64)>,
         support: Vec<(usize, usize)>,
+        grid: Option<Grid>,
     },
     /// Exact centroid of max-aggregated, min-clipped trapezoids that form a chain: sorted, each
     /// overlapping only its neighbours and only on their flanks (the usual evenly spaced
@@ -132,6 +136,52 @@ fn supports(seg: &[(f64, f64)], n_terms: usize, nseg: usize) -> Vec<(usize, usiz
         .collect()
 }
 
+/// Below this many grid points per output term, min implication with max aggregation is
+/// faster sampled (a vectorised loop over the tabulated terms) than walked piece by piece:
+/// counted with callgrind, the paper's system at `midpoint:100` (7 terms, 14 per term)
+/// takes 6 900 instructions sampled and 7 600 walked, fuzzylite's SimpleDimmer at
+/// `midpoint:200` (3 terms, 67 per term) 2 900 and 1 800. Other methods sample one point
+/// at a time and always lose.
+const GRID_PER_TERM: usize = 32;
+
+/// The sampled centroid on `grid` summed in closed form (see `Strategy::Linear`), for the
+/// centroid with methods the closed form knows, when every term is piecewise linear and
+/// continuous on [lo, hi] (at a jump a grid point's value would depend on which side it is
+/// taken from) and the walk is the faster (see [`GRID_PER_TERM`]). `None` (sample as usual)
+/// otherwise, and when the knot table would be too large.
+fn grid_linear(
+    terms: &[OutputTerm],
+    (lo, hi): (f64, f64),
+    grid: Grid,
+    (imp, agg, defuzz): (ImplicationMethod, AggregationMethod, Defuzzifier),
+) -> Option<Strategy> {
+    let linear_methods = matches!(imp, ImplicationMethod::Min | ImplicationMethod::Prod)
+        && matches!(agg, AggregationMethod::Max | AggregationMethod::Sum);
+    let vectorised = (imp, agg) == (ImplicationMethod::Min, AggregationMethod::Max);
+    if !linear_methods
+        || defuzz != Defuzzifier::Centroid
+        || (vectorised && grid.n < GRID_PER_TERM * terms.len())
+    {
+        return None;
+    }
+    let knots = knots(terms, lo, hi);
+    let seg = seg_table(terms, &knots).ok()??;
+    let nseg = knots.len().checked_sub(1).filter(|&n| n > 0)?;
+    let continuous = seg
+        .chunks(nseg)
+        .all(|row| row.windows(2).all(|w| (w[0].1 - w[1].0).abs() <= 1e-12));
+    if !continuous {
+        return None;
+    }
+    let support = supports(&seg, terms.len(), nseg);
+    Some(Strategy::Linear {
+        knots,
+        seg,
+        support,
+        grid: Some(grid),
+    })
+}
+
 impl Strategy {
     pub fn build(
         terms: &[OutputTerm],
@@ -160,10 +210,22 @@ impl Strategy {
                 table,
             }
         };
+        // The closed form knows min and prod implication, max and sum aggregation.
+        let linear_methods = matches!(imp, ImplicationMethod::Min | ImplicationMethod::Prod)
+            && matches!(agg, AggregationMethod::Max | AggregationMethod::Sum);
         Ok(match resolution {
             // x_i = lo + i (hi - lo) / (N - 1), as evalfis computes it.
             Resolution::Matlab(n) => sampled(n, (hi - lo) / (n as f64 - 1.0), 0.0),
-            Resolution::Midpoint(n) => sampled(n, (hi - lo) / n as f64, 0.5),
+            Resolution::Midpoint(n) => {
+                let grid = Grid {
+                    lo,
+                    step: (hi - lo) / n as f64,
+                    offset: 0.5,
+                    n,
+                };
+                grid_linear(terms, (lo, hi), grid, (imp, agg, defuzz))
+                    .unwrap_or_else(|| sampled(n, grid.step, grid.offset))
+            }
             Resolution::Exact => {
                 if (imp, agg, defuzz)
                     == (
@@ -177,16 +239,13 @@ impl Strategy {
                 }
                 let knots = knots(terms, lo, hi);
                 match seg_table(terms, &knots)? {
-                    // The closed form knows min and prod implication, max and sum aggregation.
-                    Some(seg)
-                        if matches!(imp, ImplicationMethod::Min | ImplicationMethod::Prod)
-                            && matches!(agg, AggregationMethod::Max | AggregationMethod::Sum) =>
-                    {
+                    Some(seg) if linear_methods => {
                         let support = supports(&seg, terms.len(), knots.len() - 1);
                         Strategy::Linear {
                             knots,
                             seg,
                             support,
+                            grid: None,
                         }
                     }
                     seg => Strategy::Quadrature { knots, seg },
@@ -260,9 +319,15 @@ impl Strategy {
                 knots,
                 seg,
                 support,
+                grid,
             } => {
                 let (lines, splits) = (&mut b.lines, &mut b.splits);
-                linear::defuzzify(ctx, contrib, lines, splits, knots, seg, support)
+                match *grid {
+                    Some(grid) => linear::grid_centroid(
+                        ctx, contrib, lines, splits, knots, seg, support, grid,
+                    ),
+                    None => linear::defuzzify(ctx, contrib, lines, splits, knots, seg, support),
+                }
             }
             Self::Chain { traps, order } => chain_centroid(traps, order, &b.levels),
             Self::Quadrature { knots, seg } => {

@@ -1,7 +1,9 @@
 //! The aggregate on a fixed grid: MATLAB evalfis' (both ends included) or fuzzylite's (cell
 //! midpoints), defuzzified with evalfis' discrete formulas.
 
-use crate::system::{AggregationMethod, Defuzzifier, ImplicationMethod};
+use crate::system::AggregationMethod::{Max, ProbOr, Sum};
+use crate::system::Defuzzifier;
+use crate::system::ImplicationMethod::{Min, Prod};
 
 use super::terms::{OutputContext, aggregate, implication};
 
@@ -30,19 +32,30 @@ fn aggregate_samples(
             }
         };
         match (ctx.imp, ctx.agg) {
-            (ImplicationMethod::Min, AggregationMethod::Max) => {
+            (Min, Max) => {
                 // Written as comparisons (no NaN can occur) so that the loop vectorises.
                 for (s, &m) in a.iter_mut().zip(row) {
                     let v = if m < w { m } else { w };
                     *s = if v > *s { v } else { *s };
                 }
             }
-            (imp, agg) => {
-                for (s, &m) in a.iter_mut().zip(row) {
-                    *s = aggregate(agg, *s, implication(imp, w, m));
-                }
-            }
+            // The usual pairs with the methods fixed in the loop (the same functions, so the
+            // same numbers), the rest with the methods looked up per sample.
+            (Prod, Max) => fold(a, row, |s, m| aggregate(Max, s, implication(Prod, w, m))),
+            (Min, ProbOr) => fold(a, row, |s, m| aggregate(ProbOr, s, implication(Min, w, m))),
+            (Prod, ProbOr) => fold(a, row, |s, m| aggregate(ProbOr, s, implication(Prod, w, m))),
+            (Min, Sum) => fold(a, row, |s, m| aggregate(Sum, s, implication(Min, w, m))),
+            (Prod, Sum) => fold(a, row, |s, m| aggregate(Sum, s, implication(Prod, w, m))),
+            (imp, agg) => fold(a, row, |s, m| aggregate(agg, s, implication(imp, w, m))),
         }
+    }
+}
+
+/// `a[i] = f(a[i], row[i])` for every sample.
+#[inline(always)]
+fn fold(a: &mut [f64], row: &[f64], f: impl Fn(f64, f64) -> f64) {
+    for (s, &m) in a.iter_mut().zip(row) {
+        *s = f(*s, m);
     }
 }
 

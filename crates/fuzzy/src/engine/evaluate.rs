@@ -8,6 +8,10 @@ use crate::system::{AggregationMethod, AndMethod, Defuzzifier, OrMethod, SystemT
 use super::compiled::{Antecedent, Compiled, OutputKind};
 use super::workspace::Workspace;
 
+/// Rule bases up to this size are fired rule by rule: for so few rules, gathering the
+/// candidates from the index (and sorting them) costs more than it skips.
+const DIRECT_RULES: usize = 16;
+
 impl Compiled {
     /// See [`crate::Engine::evaluate`].
     pub fn evaluate(
@@ -39,8 +43,8 @@ impl Compiled {
 
         // Firing strengths, combining the inputs in order as evalfis does (rounding included).
         ws.fired.clear();
-        ws.firing.fill(0.0);
         if d.grid2 {
+            ws.firing.fill(0.0);
             self.fire_grid2(ws);
         } else {
             self.fire_candidates(ws);
@@ -139,6 +143,18 @@ impl Compiled {
     /// in rule order when the order fixes the rounding of sums.
     fn fire_candidates(&self, ws: &mut Workspace) {
         let d = self;
+        if d.rules.len() <= DIRECT_RULES {
+            // Every rule in order, each firing strength written (no fill, no candidate list).
+            for r in 0..d.rules.len() {
+                let w = self.strength(r, &ws.mu);
+                ws.firing[r] = w;
+                if w > 0.0 {
+                    ws.fired.push(r);
+                }
+            }
+            return;
+        }
+        ws.firing.fill(0.0);
         let ix = &d.index;
         ws.candidates.clear();
         ws.candidates.extend_from_slice(&ix.always);
@@ -168,42 +184,52 @@ impl Compiled {
             ws.candidates.sort_unstable();
         }
         for &r in &ws.candidates {
-            let rule = &d.rules[r];
-            let antecedents = &d.antecedents[rule.start..rule.end];
-            let value = |a: &Antecedent| {
-                let m = ws.mu[a.mu];
-                let mut m = if a.negate { 1.0 - m } else { m };
-                for h in &d.hedges[a.hedges.0 as usize..a.hedges.1 as usize] {
-                    m = h.apply(m);
-                }
-                m
-            };
-            let mut acc = value(&antecedents[0]);
-            for a in &antecedents[1..] {
-                let v = value(a);
-                acc = if rule.or {
-                    match d.methods.or {
-                        OrMethod::Max => acc.max(v),
-                        OrMethod::ProbOr => acc + v - acc * v,
-                        or => or.s_norm().apply(acc, v),
-                    }
-                } else {
-                    match d.methods.and {
-                        AndMethod::Min => acc.min(v),
-                        AndMethod::Prod => acc * v,
-                        and => and.t_norm().apply(acc, v),
-                    }
-                };
-                if acc == 0.0 && !rule.or {
-                    break; // T(0, v) = 0 for every T-norm: the rest cannot change it
-                }
-            }
-            let w = rule.weight * acc;
+            let w = self.strength(r, &ws.mu);
             ws.firing[r] = w;
             if w > 0.0 {
                 ws.fired.push(r);
             }
         }
+    }
+
+    /// Rule r's firing strength from the membership degrees `mu`: its weight times the
+    /// connection of its antecedents, taken in order.
+    #[inline(always)]
+    fn strength(&self, r: usize, mu: &[f64]) -> f64 {
+        let d = self;
+        let rule = &d.rules[r];
+        let antecedents = &d.antecedents[rule.start..rule.end];
+        let value = |a: &Antecedent| {
+            let m = mu[a.mu];
+            let mut m = if a.negate { 1.0 - m } else { m };
+            if a.hedges.1 > a.hedges.0 {
+                for h in &d.hedges[a.hedges.0 as usize..a.hedges.1 as usize] {
+                    m = h.apply(m);
+                }
+            }
+            m
+        };
+        let mut acc = value(&antecedents[0]);
+        for a in &antecedents[1..] {
+            let v = value(a);
+            acc = if rule.or {
+                match d.methods.or {
+                    OrMethod::Max => acc.max(v),
+                    OrMethod::ProbOr => acc + v - acc * v,
+                    or => or.s_norm().apply(acc, v),
+                }
+            } else {
+                match d.methods.and {
+                    AndMethod::Min => acc.min(v),
+                    AndMethod::Prod => acc * v,
+                    and => and.t_norm().apply(acc, v),
+                }
+            };
+            if acc == 0.0 && !rule.or {
+                break; // T(0, v) = 0 for every T-norm: the rest cannot change it
+            }
+        }
+        rule.weight * acc
     }
 
     fn sugeno(&self, outputs: &mut [f64], ws: &mut Workspace, ev: &mut Evaluation) {

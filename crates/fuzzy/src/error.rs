@@ -221,6 +221,19 @@ pub enum FuzzyError {
     #[error("{format}: not supported: {what}")]
     Unsupported { format: &'static str, what: String },
 
+    /// The formula of a fuzzylite `Function` term does not parse: `message` says where (the
+    /// character) and what was expected there.
+    #[error(
+        "variable '{}', term '{}': expression '{}' {message}",
+        Snip(.variable), Snip(.term), Snip(.expression)
+    )]
+    InvalidExpression {
+        variable: String,
+        term: String,
+        expression: String,
+        message: String,
+    },
+
     /// A system that the target format cannot express, in a conversion or a write: `what`
     /// names the part (variable, term, rule or method) and why.
     #[error("{format} cannot express {what}")]

@@ -25,8 +25,10 @@
 mod defuzz;
 mod engine;
 mod error;
+pub mod expr;
 mod fis;
 mod format;
+mod function;
 mod mf;
 pub mod norm;
 mod number;
@@ -38,6 +40,7 @@ pub use engine::{Engine, MAX_VARIABLES, Workspace};
 pub use error::FuzzyError;
 pub use fis::parse_fis;
 pub use format::{Document, Format, parse, parse_fcl, parse_fll, write};
+pub use function::{FunctionMf, SugenoFunction};
 pub use mf::{MF_TYPES, MembershipFunction, SugenoOutput};
 pub use options::{
     EngineOptions, Evaluation, MAX_SAMPLES, MAX_TABLE_ENTRIES, OutOfRange, Resolution, VarSet,

@@ -9,7 +9,7 @@
 use crate::FuzzyError;
 
 /// A type-1 membership function, validated. Parameters are in MATLAB's order.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum MembershipFunction {
     /// `trimf [a b c]`, `a <= b <= c`.
     Triangular { a: f64, b: f64, c: f64 },
@@ -55,6 +55,8 @@ pub enum MembershipFunction {
     /// fuzzylite's `Binary start direction` (`binary [s d]`): 1 for `x >= s` when `d > s`, for
     /// `x <= s` when `d < s`, else 0; `d != s`.
     Binary { start: f64, direction: f64 },
+    /// fuzzylite's `Function`: a formula of the variable's value `x` (see `function.rs`).
+    Function(std::sync::Arc<crate::function::FunctionMf>),
 }
 
 /// The MATLAB names of the supported membership functions, for error messages.
@@ -313,6 +315,7 @@ impl MembershipFunction {
             Self::Cosine { .. } => "cosine",
             Self::Concave { .. } => "concave",
             Self::Binary { .. } => "binary",
+            Self::Function(_) => "function",
         }
     }
 
@@ -341,6 +344,7 @@ impl MembershipFunction {
             Self::Spike { center, width } | Self::Cosine { center, width } => vec![center, width],
             Self::Concave { inflection, end } => vec![inflection, end],
             Self::Binary { start, direction } => vec![start, direction],
+            Self::Function(_) => Vec::new(),
         }
     }
 
@@ -534,6 +538,7 @@ impl MembershipFunction {
             Self::Binary { start, direction } => {
                 f64::from((direction > start && x >= start) || (direction < start && x <= start))
             }
+            Self::Function(ref f) => f.eval(x),
             _ => 0.0,
         }
     }
@@ -620,6 +625,7 @@ impl MembershipFunction {
                 out.extend([end, inflection, inflection - w, inflection - 3.0 * w]);
             }
             Self::Binary { start, .. } => out.push(start),
+            Self::Function(ref f) => out.extend_from_slice(f.knots()),
         }
     }
 
@@ -697,6 +703,9 @@ pub enum SugenoOutput {
     Constant(f64),
     /// `linear [p1 .. pn c]`: `p · x + c`, one coefficient per input then the constant.
     Linear(Vec<f64>),
+    /// fuzzylite's `Function` (see `function.rs`): evaluated by the engine with every
+    /// variable, not by [`SugenoOutput::eval`].
+    Function(crate::function::SugenoFunction),
 }
 
 impl SugenoOutput {
@@ -750,6 +759,7 @@ impl SugenoOutput {
     pub fn eval(&self, x: &[f64]) -> f64 {
         match self {
             Self::Constant(c) => *c,
+            Self::Function(f) => f.program.eval(x),
             Self::Linear(p) => {
                 let n = p.len() - 1;
                 let mut acc = 0.0;

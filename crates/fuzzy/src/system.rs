@@ -131,6 +131,8 @@ pub struct Term {
     /// `trimf`, `gaussmf`, ... for Mamdani terms and inputs; `constant` or `linear` for Sugeno outputs.
     pub mf_type: String,
     pub params: Vec<f64>,
+    /// fuzzylite's `Function` (`mf_type` `function`, no parameters): its formula, as written.
+    pub expression: Option<String>,
 }
 
 impl Term {
@@ -139,6 +141,17 @@ impl Term {
             name: name.into(),
             mf_type: mf_type.into(),
             params,
+            expression: None,
+        }
+    }
+
+    /// fuzzylite's `Function` term computing `expression` (see `docs/fuzzy.md`).
+    pub fn function(name: impl Into<String>, expression: impl Into<String>) -> Self {
+        Self {
+            name: name.into(),
+            mf_type: "function".into(),
+            params: Vec::new(),
+            expression: Some(expression.into()),
         }
     }
 }

@@ -12,6 +12,7 @@ mod fis_check;
 #[path = "common/format_check.rs"]
 mod format_check;
 mod formats;
+mod function;
 mod fuzz_regressions;
 mod fuzzylite;
 #[path = "common/large.rs"]

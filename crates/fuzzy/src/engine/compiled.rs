@@ -70,6 +70,8 @@ pub(crate) struct CompiledOutput {
     pub(crate) scale: f64,
     pub(crate) unscale: f64,
     pub(crate) kind: OutputKind,
+    /// A Sugeno output with a Function term, evaluated by `functions.rs` with every variable.
+    pub(crate) functions: bool,
 }
 
 /// The validated method names.

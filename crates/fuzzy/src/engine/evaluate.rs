@@ -246,6 +246,10 @@ impl Compiled {
             let OutputKind::Sugeno { terms, cons } = &o.kind else {
                 unreachable!("Sugeno system with Mamdani output")
             };
+            if o.functions {
+                outputs[k] = self.sugeno_functions(k, &outputs[..k], ws, total_w);
+                continue;
+            }
             let num = weighted::sum(&ws.fired, &ws.firing, cons, terms, &ws.x);
             outputs[k] = match d.methods.defuzz {
                 Defuzzifier::WeightedSum => num,

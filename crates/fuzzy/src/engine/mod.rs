@@ -9,6 +9,7 @@
 mod axis;
 mod compiled;
 mod evaluate;
+mod functions;
 mod inputs;
 mod outputs;
 mod rules;

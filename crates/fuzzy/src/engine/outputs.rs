@@ -3,7 +3,7 @@
 
 use crate::FuzzyError;
 use crate::defuzz::{self, OutputTerm, Strategy};
-use crate::mf::{MembershipFunction, SugenoOutput};
+use crate::mf::SugenoOutput;
 use crate::options::{EngineOptions, MAX_TABLE_ENTRIES};
 use crate::system::{AggregationMethod, FuzzySystem, Place, Side, SystemType};
 
@@ -42,7 +42,10 @@ pub(super) fn compile(
                 )
             }
         };
+        let functions = matches!(&kind, OutputKind::Sugeno { terms, .. }
+            if terms.iter().any(|t| matches!(t, SugenoOutput::Function(_))));
         outputs.push(CompiledOutput {
+            functions,
             lo: v.range[0] * scale,
             hi: v.range[1] * scale,
             default,
@@ -63,8 +66,12 @@ fn sugeno_output(system: &FuzzySystem, k: usize) -> Result<OutputKind, FuzzyErro
         .iter()
         .enumerate()
         .map(|(t, term)| {
-            SugenoOutput::from_matlab(&term.mf_type, &term.params, n_in, &v.name, &term.name)
-                .map_err(|e| e.at(system.line_of(Place::Term(Side::Output, k, t))))
+            if term.mf_type == "function" {
+                crate::function::sugeno(system, k, term).map(SugenoOutput::Function)
+            } else {
+                SugenoOutput::from_matlab(&term.mf_type, &term.params, n_in, &v.name, &term.name)
+            }
+            .map_err(|e| e.at(system.line_of(Place::Term(Side::Output, k, t))))
         })
         .collect::<Result<Vec<_>, _>>()?;
     let mut cons = Vec::with_capacity(system.rules.len());
@@ -114,7 +121,7 @@ fn mamdani_output(
         .iter()
         .enumerate()
         .map(|(t, term)| {
-            MembershipFunction::from_matlab(&term.mf_type, &term.params, &v.name, &term.name)
+            crate::function::membership(term, &v.name, v.range, false)
                 .and_then(|mf| on_axis(mf, scale, &v.name, &term.name, v.range))
                 .map_err(|e| e.at(system.line_of(Place::Term(Side::Output, k, t))))
         })
@@ -134,7 +141,7 @@ fn mamdani_output(
         let key = 2 * idx + usize::from(c < 0);
         let p = *slot[key].get_or_insert_with(|| {
             terms.push(OutputTerm {
-                mf: mfs[idx],
+                mf: mfs[idx].clone(),
                 negate: c < 0,
             });
             terms.len() - 1

@@ -394,7 +394,12 @@ fn term(r: &[Tok<'_>], line: usize) -> Result<(usize, Term), FuzzyError> {
             .map(|t| number(t.line, t.text, "a number"))
             .collect::<Result<Vec<f64>, _>>()
     };
-    let t = if first.text == "(" {
+    let t = if first.text == "Function" {
+        let formula: Vec<&str> = def[1..].iter().map(|t| t.text).collect();
+        let mut t = Term::function(name.text, formula.join(" "));
+        t.mf_type = "@Function".into();
+        t
+    } else if first.text == "(" {
         Term::new(name.text, "@points", points(def)?)
     } else if first.text.starts_with(|c: char| c.is_ascii_alphabetic())
         && number(line, first.text, "").is_err()
@@ -548,14 +553,24 @@ fn method((line, name): &(usize, String), kind: &str) -> Result<&'static str, Fu
 }
 
 fn build(p: Parsed) -> Result<Document, FuzzyError> {
-    let crisp = |t: &Term| t.mf_type == "@Constant" || t.mf_type == "@Linear";
-    let out_terms: Vec<&(usize, Term)> = p.defuzzify.iter().flat_map(|v| &v.terms).collect();
-    let n_crisp = out_terms.iter().filter(|t| crisp(&t.1)).count();
+    // A Function is a Takagi-Sugeno term under COGS or COGSS, else a fuzzy set.
+    let weighted = |v: &Var| {
+        v.method
+            .as_ref()
+            .is_some_and(|m| m.1.eq_ignore_ascii_case("COGS") || m.1.eq_ignore_ascii_case("COGSS"))
+    };
+    let crisp = |(v, t): &(&Var, &(usize, Term))| {
+        let c = t.1.mf_type.as_str();
+        c == "@Constant" || c == "@Linear" || (c == "@Function" && weighted(v))
+    };
+    let out_terms: Vec<(&Var, &(usize, Term))> = p
+        .defuzzify
+        .iter()
+        .flat_map(|v| v.terms.iter().map(move |t| (v, t)))
+        .collect();
+    let n_crisp = out_terms.iter().filter(|t| crisp(t)).count();
     if n_crisp != 0 && n_crisp != out_terms.len() {
-        let t = out_terms
-            .iter()
-            .find(|t| !crisp(&t.1))
-            .expect("one is fuzzy");
+        let (_, t) = out_terms.iter().find(|t| !crisp(t)).expect("one is fuzzy");
         return Err(unsupported(
             t.0,
             "outputs mixing singletons and fuzzy terms (a hybrid engine)".into(),
@@ -639,7 +654,10 @@ fn terms_of(v: &Var, n_in: usize) -> Result<([f64; 2], Vec<Term>), FuzzyError> {
     for (line, t) in &v.terms {
         let what = format!("variable '{}', term '{}'", snip(&v.name), snip(&t.name));
         let class = &t.mf_type[1..];
-        let term = if class == "points" {
+        let term = if class == "Function" {
+            let formula = t.expression.as_deref().unwrap_or("");
+            super::terms::function_term(&v.name, &t.name, formula).map_err(|e| e.at(Some(*line)))?
+        } else if class == "points" {
             from_points(&t.name, &t.params).ok_or_else(|| {
                 unsupported(*line, format!("{what}: a point list other than a triangle, trapezoid or ramp of heights 0 and 1 with increasing x"))
             })?
@@ -781,7 +799,10 @@ fn to_points(t: &Term) -> Option<String> {
     )
 }
 
-fn term_text(var: &str, t: &Term) -> Result<String, FuzzyError> {
+fn term_text(sys: &FuzzySystem, var: &str, t: &Term) -> Result<String, FuzzyError> {
+    if let Some(formula) = super::terms::function_text(sys, var, t, Format::Fcl.label())? {
+        return Ok(format!("Function {formula}"));
+    }
     if let Some(pts) = to_points(t) {
         return Ok(pts);
     }
@@ -855,7 +876,7 @@ pub(super) fn write_fcl(doc: &Document) -> Result<String, FuzzyError> {
             out.push_str(&format!(
                 "  TERM {} := {};\n",
                 t.name,
-                term_text(&v.name, t)?
+                term_text(sys, &v.name, t)?
             ));
         }
         out.push_str("END_FUZZIFY\n\n");
@@ -872,7 +893,7 @@ pub(super) fn write_fcl(doc: &Document) -> Result<String, FuzzyError> {
             out.push_str(&format!(
                 "  TERM {} := {};\n",
                 t.name,
-                term_text(&v.name, t)?
+                term_text(sys, &v.name, t)?
             ));
         }
         out.push_str(&format!("  METHOD : {method};\n"));

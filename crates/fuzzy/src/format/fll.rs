@@ -64,6 +64,8 @@ struct Var {
     range: Option<(usize, [f64; 2])>,
     /// (line, name, class, parameters)
     terms: Vec<(usize, String, String, Vec<f64>)>,
+    /// (term index, formula) of the Function terms.
+    functions: Vec<(usize, String)>,
     lock_range: Option<bool>,
     default: Option<f64>,
     defuzzifier: Option<(usize, String)>,
@@ -203,6 +205,13 @@ fn variable_key(
             let p: Vec<&str> = value.split_whitespace().collect();
             if p.len() < 2 {
                 return Err(syntax(line, "a term 'name Class parameters…'", value));
+            }
+            if p[1] == "Function" {
+                let formula = super::terms::function_formula(value);
+                var.functions.push((var.terms.len(), formula.to_string()));
+                var.terms
+                    .push((line, p[0].to_string(), p[1].to_string(), Vec::new()));
+                return Ok(());
             }
             if p.len() > 2 + 4096 {
                 return Err(syntax(line, "at most 4096 parameters", "more"));
@@ -422,14 +431,22 @@ fn name_or(name: &str) -> String {
 
 /// Sugeno when every output term is Constant or Linear, Mamdani when none is.
 fn system_type(s: &Sections) -> Result<bool, FuzzyError> {
-    let crisp = |c: &str| c == "Constant" || c == "Linear";
-    let all = s.outputs.iter().flat_map(|v| &v.terms);
-    let n_crisp = all.clone().filter(|t| crisp(&t.2)).count();
+    // A Function is a Takagi-Sugeno term under a weighted defuzzifier, else a fuzzy set.
+    let weighted = |v: &Var| {
+        v.defuzzifier
+            .as_ref()
+            .is_some_and(|d| d.1.trim_start().starts_with("Weighted"))
+    };
+    let crisp = |(v, t): &(&Var, &(usize, String, String, Vec<f64>))| {
+        t.2 == "Constant" || t.2 == "Linear" || (t.2 == "Function" && weighted(v))
+    };
+    let all = s
+        .outputs
+        .iter()
+        .flat_map(|v| v.terms.iter().map(move |t| (v, t)));
+    let n_crisp = all.clone().filter(crisp).count();
     if n_crisp != 0 && n_crisp != all.clone().count() {
-        let t = all
-            .clone()
-            .find(|t| !crisp(&t.2))
-            .expect("one is not crisp");
+        let (_, t) = all.clone().find(|t| !crisp(t)).expect("one is not crisp");
         return Err(unsupported(
             t.0,
             "outputs mixing Takagi-Sugeno (Constant, Linear) and fuzzy terms (a hybrid engine)"
@@ -465,10 +482,13 @@ fn variable(v: &Var, inputs: &[Var]) -> Result<([f64; 2], Vec<Term>), FuzzyError
         return Err(unsupported(rline, "an infinite range".into()));
     }
     let mut terms = Vec::with_capacity(v.terms.len());
-    for (line, name, class, params) in &v.terms {
+    for (i, (line, name, class, params)) in v.terms.iter().enumerate() {
         let what = format!("variable '{}', term '{}'", snip(&v.name), snip(name));
-        let t = from_fuzzylite(FORMAT, &what, name, class, params, inputs.len())
-            .map_err(|e| e.at(Some(*line)))?;
+        let t = match v.functions.iter().find(|f| f.0 == i) {
+            Some((_, formula)) => super::terms::function_term(&v.name, name, formula),
+            None => from_fuzzylite(FORMAT, &what, name, class, params, inputs.len()),
+        }
+        .map_err(|e| e.at(Some(*line)))?;
         terms.push(t);
     }
     Ok((range, terms))
@@ -715,6 +735,10 @@ pub(super) fn write_fll(doc: &Document) -> Result<String, FuzzyError> {
     };
     let mut out = format!("Engine: {}\n", plain_name(&sys.name, false));
     let term_line = |out: &mut String, var: &str, t: &Term| -> Result<(), FuzzyError> {
+        if let Some(formula) = super::terms::function_text(sys, var, t, Format::Fll.label())? {
+            out.push_str(&format!("  term: {} Function {formula}\n", t.name));
+            return Ok(());
+        }
         let (class, p) = to_fuzzylite(t).map_err(|why| {
             inexpressible(format!(
                 "variable '{}', term '{}': {why}",

@@ -10,7 +10,7 @@ pub(crate) const FUZZYLITE_CLASSES: &str = "Triangle, Trapezoid, Ramp, Gaussian,
      Cosine, Concave, Binary, Constant, Linear";
 
 /// fuzzylite classes known to fuzzylite but without a counterpart in this engine yet.
-const FUZZYLITE_OTHERS: [&str; 3] = ["Discrete", "Function", "Activated"];
+const FUZZYLITE_OTHERS: [&str; 2] = ["Discrete", "Activated"];
 
 /// The MATLAB term of fuzzylite class `class` with parameters `p` (fuzzylite's order), for a
 /// system with `n_inputs` inputs. `format` and `what` (variable and term) label errors.
@@ -220,4 +220,42 @@ fn fuzzylite_class(mf_type: &str) -> &'static str {
         "concave" => "Concave",
         _ => "Binary",
     }
+}
+
+/// The formula of an FLL term value `name Function formula…`: all after the class.
+pub(crate) fn function_formula(value: &str) -> &str {
+    let rest = value.trim_start();
+    let rest = rest[rest.find(char::is_whitespace).unwrap_or(rest.len())..].trim_start();
+    rest[rest.find(char::is_whitespace).unwrap_or(rest.len())..].trim()
+}
+
+/// The Function term `name` of variable `var` computing `formula`, checked to parse.
+pub(crate) fn function_term(var: &str, name: &str, formula: &str) -> Result<Term, FuzzyError> {
+    let t = Term::function(name, formula);
+    crate::function::parse_term(var, &t)?;
+    Ok(t)
+}
+
+/// A Function term's formula as fuzzylite 6 reads it (`None` for other terms), or the
+/// `Inexpressible` error of `format` when it does not parse.
+pub(crate) fn function_text(
+    system: &crate::system::FuzzySystem,
+    var: &str,
+    t: &Term,
+    format: &'static str,
+) -> Result<Option<String>, FuzzyError> {
+    if t.mf_type != "function" {
+        return Ok(None);
+    }
+    crate::function::fuzzylite_text(system, t)
+        .map(Some)
+        .ok_or_else(|| FuzzyError::Inexpressible {
+            format,
+            what: format!(
+                "variable '{}', term '{}': a Function whose formula does not parse ({})",
+                crate::error::snip(var),
+                crate::error::snip(&t.name),
+                crate::error::snip(t.expression.as_deref().unwrap_or(""))
+            ),
+        })
 }

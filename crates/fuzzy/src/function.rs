@@ -1,0 +1,233 @@
+//! fuzzylite's `Function` term in the engine: a membership function of its variable's value
+//! (inputs, Mamdani outputs) or a Takagi-Sugeno output computed from the engine's variables.
+//! The expression language is `expr`'s.
+
+use std::sync::Arc;
+
+use crate::FuzzyError;
+use crate::error::snip;
+use crate::expr::{self, Program, Slot};
+use crate::mf::MembershipFunction;
+use crate::system::{FuzzySystem, Term};
+
+/// Cells in which a Function membership function's range is searched for kinks and jumps
+/// (see [`FunctionMf::knots`]).
+const KINK_CELLS: usize = 1024;
+
+/// A compiled Function membership function: its text, its program (reading `x` only) and
+/// the points on its variable's range where a branch of the formula switches.
+#[derive(Debug)]
+pub struct FunctionMf {
+    text: String,
+    program: Program,
+    knots: Vec<f64>,
+}
+
+impl PartialEq for FunctionMf {
+    fn eq(&self, other: &Self) -> bool {
+        self.text == other.text && self.program == other.program
+    }
+}
+
+impl FunctionMf {
+    /// The membership degree at `x` (fuzzylite's value of the formula, unclamped).
+    #[inline]
+    pub fn eval(&self, x: f64) -> f64 {
+        self.program.eval(&[x])
+    }
+
+    /// The formula as written.
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// Where on the variable's range a branch of the formula switches (`min` and `max`
+    /// changing argument, `abs` and denominators changing sign, `floor`, `ceil`, `round`, `%`
+    /// and the comparisons changing value), found on a grid of [`KINK_CELLS`] cells and
+    /// bisected to the last bit: kinks and jumps, where quadrature panels must end. A switch
+    /// and back within one cell is not seen.
+    pub fn knots(&self) -> &[f64] {
+        &self.knots
+    }
+}
+
+/// Break points of `program` (reading `x` at index 0) on `[lo, hi]`.
+fn find_knots(program: &Program, lo: f64, hi: f64) -> Vec<f64> {
+    let state = |x: f64| program.eval_branches(&[x]).1;
+    let at = |i: usize| {
+        if i == KINK_CELLS {
+            hi
+        } else {
+            lo + (hi - lo) * (i as f64 / KINK_CELLS as f64)
+        }
+    };
+    let mut out = Vec::new();
+    let mut prev = state(lo);
+    for i in 1..=KINK_CELLS {
+        let (mut a, mut b) = (at(i - 1), at(i));
+        let s = state(b);
+        if s == prev {
+            continue;
+        }
+        let sa = prev;
+        for _ in 0..80 {
+            let m = 0.5 * (a + b);
+            if m <= a || m >= b {
+                break;
+            }
+            if state(m) == sa {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        out.push(a);
+        if b > a {
+            out.push(b);
+        }
+        prev = s;
+    }
+    out
+}
+
+/// The error for an expression that does not parse.
+fn parse_error(variable: &str, term: &str, text: &str, e: &expr::ParseError) -> FuzzyError {
+    FuzzyError::InvalidExpression {
+        variable: variable.to_string(),
+        term: term.to_string(),
+        expression: text.to_string(),
+        message: e.to_string(),
+    }
+}
+
+/// The expression of a Function term, parsed.
+pub(crate) fn parse_term(variable: &str, term: &Term) -> Result<expr::Expr, FuzzyError> {
+    let text = term.expression.as_deref().unwrap_or("");
+    expr::parse(text).map_err(|e| parse_error(variable, &term.name, text, &e))
+}
+
+fn unsupported(what: String) -> FuzzyError {
+    FuzzyError::Unsupported {
+        format: "the engine",
+        what,
+    }
+}
+
+/// The membership function of `term` of variable `variable` (range `range`): a Function
+/// term compiled, any other by [`MembershipFunction::from_matlab`]. In an input's Function
+/// (`input`), the input's own name reads its value, as `x` does.
+pub(crate) fn membership(
+    term: &Term,
+    variable: &str,
+    range: [f64; 2],
+    input: bool,
+) -> Result<MembershipFunction, FuzzyError> {
+    if term.mf_type != "function" {
+        return MembershipFunction::from_matlab(&term.mf_type, &term.params, variable, &term.name);
+    }
+    let parsed = parse_term(variable, term)?;
+    let what = || {
+        format!(
+            "variable '{}', term '{}' (Function {})",
+            snip(variable),
+            snip(&term.name),
+            snip(term.expression.as_deref().unwrap_or(""))
+        )
+    };
+    let program = parsed
+        .compile(&mut |name| {
+            if name == "x" || (input && name == variable) {
+                Ok(Slot::Var(0))
+            } else if let Some(v) = expr::constant(name) {
+                Ok(Slot::Const(v))
+            } else {
+                Err(name.to_string())
+            }
+        })
+        .map_err(|name| {
+            unsupported(format!(
+                "{}: it reads '{}'; a Function membership function may read only its variable's value x{}",
+                what(),
+                snip(&name),
+                if input { " (or the input's own name)" } else { "" }
+            ))
+        })?;
+    let m = range[0].abs().max(range[1].abs());
+    if !(2f64.powi(-400)..2f64.powi(400)).contains(&m) {
+        return Err(unsupported(format!(
+            "{}: a Function on a range beyond 2^±400 in magnitude (the engine rescales such axes)",
+            what()
+        )));
+    }
+    let knots = find_knots(&program, range[0], range[1]);
+    Ok(MembershipFunction::Function(Arc::new(FunctionMf {
+        text: term.expression.clone().unwrap_or_default(),
+        program,
+        knots,
+    })))
+}
+
+/// A Takagi-Sugeno output that is a Function: its program reads the inputs (indices
+/// `0..n_in`), the outputs before it (`n_in + j`) and the rule's firing strength as `x`
+/// (index `n_in + n_out`, as fuzzylite passes it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SugenoFunction {
+    pub(crate) text: String,
+    pub(crate) program: Program,
+}
+
+/// Compile the Function term `t` of output `k` of the Sugeno system `system`.
+pub(crate) fn sugeno(
+    system: &FuzzySystem,
+    k: usize,
+    t: &Term,
+) -> Result<SugenoFunction, FuzzyError> {
+    let v = &system.outputs[k];
+    let parsed = parse_term(&v.name, t)?;
+    let (n_in, n_out) = (system.inputs.len(), system.outputs.len());
+    let mut later = None;
+    let program = parsed
+        .compile(&mut |name| {
+            if name == "x" {
+                return Ok(Slot::Var((n_in + n_out) as u16));
+            }
+            if let Some(i) = system.input_index(name) {
+                return Ok(Slot::Var(i as u16));
+            }
+            if let Some(j) = system.output_index(name) {
+                if j < k {
+                    return Ok(Slot::Var((n_in + j) as u16));
+                }
+                later = Some(name.to_string());
+                return Err(name.to_string());
+            }
+            expr::constant(name).map(Slot::Const).ok_or_else(|| name.to_string())
+        })
+        .map_err(|name| {
+            let why = if later.is_some() {
+                "an output defuzzified at or after this one (fuzzylite reads the value of the previous evaluation)"
+            } else {
+                "no input, output or constant of that name"
+            };
+            unsupported(format!(
+                "variable '{}', term '{}' (Function {}): it reads '{}': {why}",
+                snip(&v.name),
+                snip(&t.name),
+                snip(t.expression.as_deref().unwrap_or("")),
+                snip(&name)
+            ))
+        })?;
+    Ok(SugenoFunction {
+        text: t.expression.clone().unwrap_or_default(),
+        program,
+    })
+}
+
+/// The FLL/FCL text of a Function term's expression: in fuzzylite 6's syntax, the names of
+/// `system`'s variables kept as they are. `None` when it does not parse.
+pub(crate) fn fuzzylite_text(system: &FuzzySystem, term: &Term) -> Option<String> {
+    let parsed = expr::parse(term.expression.as_deref()?).ok()?;
+    let keep =
+        |n: &str| n == "x" || system.input_index(n).is_some() || system.output_index(n).is_some();
+    Some(parsed.to_fuzzylite(&keep))
+}

@@ -1,0 +1,345 @@
+//! fuzzylite's `Function` term: its expression language against closed forms, its parse
+//! errors, its writer, and Function terms in the engine against the shapes they spell out
+//! and against fuzzylite's own CLI.
+
+use spacearm_fuzzy::expr::{Slot, parse};
+use spacearm_fuzzy::{Engine, EngineOptions, Format, FuzzyError, Resolution};
+
+/// The value of `text` with `x` at index 0 (and pi, e as constants).
+fn value(text: &str, x: f64) -> f64 {
+    let e = parse(text).unwrap_or_else(|err| panic!("{text}: {err}"));
+    let p = e
+        .compile(&mut |n| match n {
+            "x" => Ok(Slot::Var(0)),
+            "pi" => Ok(Slot::Const(std::f64::consts::PI)),
+            "e" => Ok(Slot::Const(std::f64::consts::E)),
+            _ => Err(n.to_string()),
+        })
+        .unwrap();
+    p.eval(&[x])
+}
+
+fn same(a: f64, b: f64) -> bool {
+    a == b || (a.is_nan() && b.is_nan()) || (a - b).abs() <= 1e-15 * b.abs().max(1.0)
+}
+
+#[test]
+fn precedence_and_associativity_are_fuzzylites() {
+    let cases: &[(&str, f64)] = &[
+        ("1 + 2 * 3", 7.0),
+        ("(1 + 2) * 3", 9.0),
+        ("2 ^ 3 ^ 2", 512.0),
+        ("(2 ^ 3) ^ 2", 64.0),
+        ("10 - 4 - 3", 3.0),
+        ("8 / 4 / 2", 1.0),
+        ("2 * 3 % 4", 2.0),
+        ("7 % 4 * 2", 6.0),
+        ("2 * 3 ^ 2", 18.0),
+        // fuzzylite's ~ binds tighter than ^; prefix - as in mathematics.
+        ("~2 ^ 2", 4.0),
+        ("-2 ^ 2", -4.0),
+        ("2 ^ -1", 0.5),
+        ("2 ^ ~1", 0.5),
+        ("3 - ~2", 5.0),
+        ("3 - -2", 5.0),
+        ("-3 * 2", -6.0),
+        ("+3 - +2", 1.0),
+        ("~~3", 3.0),
+        ("1 or 0 and 0", 1.0),
+        ("(1 or 0) and 0", 0.0),
+        ("1 + 0 and 1", 1.0),
+        ("!1", 0.0),
+        ("!0", 1.0),
+        ("!2 ^ 2", 1.0),
+        ("1e-3 * 1e3", 1.0),
+        (".5 + 5.", 5.5),
+        ("1E2", 100.0),
+        ("2.5e+1", 25.0),
+        ("x*x - 2*x + 1", 4.0),
+    ];
+    for &(text, want) in cases {
+        assert!(
+            same(value(text, 3.0), want),
+            "{text} = {}, expected {want}",
+            value(text, 3.0)
+        );
+    }
+}
+
+#[test]
+fn functions_at_known_points() {
+    use std::f64::consts::{E, PI};
+    let cases: &[(&str, f64)] = &[
+        ("sin(pi / 2)", 1.0),
+        ("cos(0)", 1.0),
+        ("tan(pi / 4)", (PI / 4.0).tan()),
+        ("asin(1)", PI / 2.0),
+        ("acos(1)", 0.0),
+        ("atan(1)", PI / 4.0),
+        ("atan2(1, 1)", PI / 4.0),
+        ("atan2(1, ~1)", 3.0 * PI / 4.0),
+        ("sinh(1)", (E - 1.0 / E) / 2.0),
+        ("cosh(1)", (E + 1.0 / E) / 2.0),
+        ("tanh(0)", 0.0),
+        ("log(e)", 1.0),
+        ("log10(1000)", 3.0),
+        ("log1p(0)", 0.0),
+        ("exp(1)", E),
+        ("sqrt(16)", 4.0),
+        ("abs(~3) + fabs(~4)", 7.0),
+        ("ceil(1.2) + floor(1.8)", 3.0),
+        ("round(2.5)", 3.0),
+        ("round(~2.5)", -3.0),
+        // fuzzylite rounds through floor(x + 0.5).
+        ("round(0.49999999999999994)", 1.0),
+        ("pow(2, 10)", 1024.0),
+        ("fmod(7, 3)", 1.0),
+        ("fmod(~7, 3)", -1.0),
+        ("7 % 3", 1.0),
+        ("min(2, 3) + max(2, 3)", 5.0),
+        ("min(nan, 1)", 1.0),
+        ("max(1, nan)", 1.0),
+        ("acosh(1) + asinh(0) + atanh(0)", 0.0),
+        // Comparisons with fuzzylite's tolerance of 1e-6.
+        ("eq(0.1 + 0.2, 0.3)", 1.0),
+        ("eq(1, 1.0000011)", 0.0),
+        ("eq(1, 1.0000009)", 1.0),
+        ("neq(1, 2)", 1.0),
+        ("lt(1, 1.0000001)", 0.0),
+        ("lt(1, 2)", 1.0),
+        ("le(1.0000001, 1)", 1.0),
+        ("gt(2, 1)", 1.0),
+        ("ge(1, 2)", 0.0),
+        ("0.9999995 and 1", 1.0),
+        ("!0.9999995", 0.0),
+    ];
+    for &(text, want) in cases {
+        assert!(
+            same(value(text, 0.0), want),
+            "{text} = {}, expected {want}",
+            value(text, 0.0)
+        );
+    }
+}
+
+#[test]
+fn division_by_zero_and_domain_errors_follow_ieee_as_fuzzylite() {
+    assert_eq!(value("1 / 0", 0.0), f64::INFINITY);
+    assert_eq!(value("~1 / 0", 0.0), f64::NEG_INFINITY);
+    assert!(value("0 / 0", 0.0).is_nan());
+    assert!(value("sqrt(~1)", 0.0).is_nan());
+    assert_eq!(value("log(0)", 0.0), f64::NEG_INFINITY);
+    assert!(value("log(~1)", 0.0).is_nan());
+    assert!(value("asin(2)", 0.0).is_nan());
+    assert!(value("fmod(1, 0)", 0.0).is_nan());
+    assert!(value("sin(x) / x", 0.0).is_nan());
+    assert_eq!(value("inf - 1", 0.0), f64::INFINITY);
+    assert!(value("nan", 0.0).is_nan());
+}
+
+#[test]
+fn parse_errors_name_the_position_and_what_was_expected() {
+    let cases: &[(&str, usize, &str)] = &[
+        ("sin(x", 6, "')'"),
+        ("2 +", 4, "a number, a name"),
+        ("x * * 2", 5, "a number, a name"),
+        ("foo(1)", 1, "a function"),
+        ("sin x", 5, "'(' after the function 'sin'"),
+        ("pow(1)", 6, "',' and the second argument of 'pow'"),
+        ("sin(1, 2)", 6, "'sin' takes one argument"),
+        ("1 2", 3, "an operator or the end"),
+        ("x $ 1", 3, "a number, a name, an operator"),
+        ("", 1, "an expression"),
+        ("  ", 3, "an expression"),
+        ("(x))", 4, "an operator or the end"),
+        ("x and", 6, "a number"),
+        ("and x", 1, "a number"),
+    ];
+    for &(text, position, expected) in cases {
+        let err = parse(text).expect_err(text);
+        assert_eq!(err.position, position, "{text}: {err}");
+        assert!(err.expected.contains(expected), "{text}: {err}");
+    }
+    let long = "x+".repeat(5000) + "x";
+    assert!(parse(&long).unwrap_err().expected.contains("8192 bytes"));
+    let deep = "(".repeat(65) + "x" + &")".repeat(65);
+    assert!(
+        parse(&deep)
+            .unwrap_err()
+            .expected
+            .contains("at most 64 nested")
+    );
+    let ok = "(".repeat(64) + "x" + &")".repeat(64);
+    assert!(parse(&ok).is_ok());
+    let powers = vec!["x"; 66].join("^");
+    assert!(parse(&powers).unwrap_err().expected.contains("nested"));
+    let many = vec!["1"; 2100].join("+");
+    assert!(parse(&many).unwrap_err().expected.contains("2048"));
+}
+
+#[test]
+fn written_text_reads_back_to_the_same_values_in_fuzzylites_syntax() {
+    let cases: &[(&str, &str)] = &[
+        ("sin(x)/x", "sin(x) / x"),
+        ("-x^2", "~(x ^ 2)"),
+        ("(-x)^2", "~x ^ 2"),
+        ("2^3^x", "2 ^ 3 ^ x"),
+        ("(2^3)^x", "(2 ^ 3) ^ x"),
+        ("x-(1-x)", "x - (1 - x)"),
+        ("(x-1)-x", "x - 1 - x"),
+        ("1e-7*x", "0.0000001 * x"),
+        ("pi*x", "3.141592653589793 * x"),
+        (
+            "max(0, min((x-1)/(2-1), (3-x)/(3-2)))",
+            "max(0, min((x - 1) / (2 - 1), (3 - x) / (3 - 2)))",
+        ),
+        ("!(x or 1) and lt(x, 2)", "!(x or 1) and lt(x, 2)"),
+        ("-(x*2)", "~(x * 2)"),
+        ("x * -2", "x * ~2"),
+        ("1e300 * x", "1e300 * x"),
+    ];
+    for &(text, written) in cases {
+        let e = parse(text).unwrap();
+        let w = e.to_fuzzylite(&|n| n == "x");
+        assert_eq!(w, written, "{text}");
+        let again = parse(&w).unwrap();
+        assert_eq!(again.to_fuzzylite(&|n| n == "x"), w, "{text}: idempotent");
+        for x in [-2.5, -1.0, 0.0, 0.3, 1.0, 1.7, 2.0, 2.9] {
+            let (a, b) = (value(text, x), value(&w, x));
+            assert!(
+                a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+                "{text} at {x}: {a} vs {b}"
+            );
+        }
+    }
+}
+
+/// A one-input, one-output Mamdani FLL whose terms are `a`, `b`, `c` (FLL term lines).
+fn mamdani_fll(terms_in: &str, terms_out: &str, resolution: usize) -> String {
+    format!(
+        "Engine: f
+InputVariable: x
+  enabled: true
+  range: 0.000 4.000
+  lock-range: true
+{terms_in}OutputVariable: y
+  enabled: true
+  range: 0.000 4.000
+  lock-range: false
+  aggregation: Maximum
+  defuzzifier: Centroid {resolution}
+  default: nan
+  lock-previous: false
+{terms_out}RuleBlock: rules
+  enabled: true
+  conjunction: Minimum
+  disjunction: Maximum
+  implication: Minimum
+  activation: General
+  rule: if x is lo then y is lo
+  rule: if x is mid then y is mid
+  rule: if x is hi then y is hi
+"
+    )
+}
+
+const TRIANGLES: &str =
+    "  term: lo Triangle 0 1 2\n  term: mid Triangle 1 2 3\n  term: hi Triangle 2 3 4\n";
+const FUNCTIONS: &str = "  term: lo Function max(0, min((x-0)/(1-0), (2-x)/(2-1)))
+  term: mid Function max(0, min((x-1)/(2-1), (3-x)/(3-2)))
+  term: hi Function max(0, min((x-2)/(3-2), (4-x)/(4-3)))
+";
+
+/// The same system with triangles spelled out as Functions gives the same outputs, exactly
+/// (adaptive quadrature between the kinks it finds) and sampled (the same samples).
+#[test]
+fn a_function_spelling_out_a_triangle_gives_the_triangles_outputs() {
+    for (res, tol) in [
+        (Resolution::Exact, 1e-12),
+        (Resolution::Midpoint(100), 1e-12),
+    ] {
+        let tri =
+            spacearm_fuzzy::parse(&mamdani_fll(TRIANGLES, TRIANGLES, 100), Format::Fll).unwrap();
+        let fun =
+            spacearm_fuzzy::parse(&mamdani_fll(FUNCTIONS, FUNCTIONS, 100), Format::Fll).unwrap();
+        let opts = EngineOptions {
+            resolution: res,
+            ..tri.options()
+        };
+        let a = Engine::new(&tri.system, opts.clone()).unwrap();
+        let b = Engine::new(&fun.system, opts).unwrap();
+        let mut worst: f64 = 0.0;
+        for i in 0..=400 {
+            let x = 4.0 * f64::from(i) / 400.0;
+            let (ya, _) = a.evaluate_once(&[x]).unwrap();
+            let (yb, _) = b.evaluate_once(&[x]).unwrap();
+            worst = worst.max((ya[0] - yb[0]).abs());
+        }
+        eprintln!("{res:?}: largest difference {worst:.1e}");
+        assert!(worst <= tol, "{res:?}: {worst:e}");
+    }
+}
+
+#[test]
+fn function_terms_round_trip_through_fll_and_fcl() {
+    let doc = spacearm_fuzzy::parse(&mamdani_fll(FUNCTIONS, TRIANGLES, 100), Format::Fll).unwrap();
+    for format in [Format::Fll, Format::Fcl] {
+        let text = spacearm_fuzzy::write(&doc, format).unwrap();
+        assert!(
+            text.contains("Function max(0, min((x - 0) / (1 - 0), (2 - x) / (2 - 1)))"),
+            "{text}"
+        );
+        let back = spacearm_fuzzy::parse(&text, format).unwrap();
+        let again = spacearm_fuzzy::write(&back, format).unwrap();
+        assert_eq!(text, again);
+    }
+    let fcl = "FUNCTION_BLOCK f\nVAR_INPUT x : REAL; END_VAR\nVAR_OUTPUT y : REAL; END_VAR\n\
+        FUZZIFY x\n  RANGE := (0 .. 4);\n  TERM t := Function sin(x)/x;\nEND_FUZZIFY\n\
+        DEFUZZIFY y\n  RANGE := (0 .. 1);\n  TERM c := 0.5;\n  TERM f := Function x*(1-x)+1e-3;\n  METHOD : COGS;\nEND_DEFUZZIFY\n\
+        RULEBLOCK r\n  RULE 1 : if x is t then y is f;\nEND_RULEBLOCK\nEND_FUNCTION_BLOCK\n";
+    let doc = spacearm_fuzzy::parse(fcl, Format::Fcl).unwrap();
+    assert_eq!(
+        doc.system.inputs[0].terms[0].expression.as_deref(),
+        Some("sin ( x ) / x")
+    );
+    let out = spacearm_fuzzy::write(&doc, Format::Fcl).unwrap();
+    assert!(
+        out.contains("TERM f := Function x * (1 - x) + 0.001;"),
+        "{out}"
+    );
+}
+
+#[test]
+fn what_cannot_be_matched_is_refused_by_name() {
+    // A .fis cannot carry a Function.
+    let doc = spacearm_fuzzy::parse(&mamdani_fll(FUNCTIONS, TRIANGLES, 100), Format::Fll).unwrap();
+    let err = spacearm_fuzzy::write(&doc, Format::Fis).unwrap_err();
+    assert!(matches!(err, FuzzyError::Inexpressible { .. }), "{err}");
+    assert!(err.to_string().contains("term 'lo'"), "{err}");
+    // A membership function reading another variable.
+    let fll = mamdani_fll(TRIANGLES, "  term: lo Function x * 0 + x\n  term: mid Function x/4\n  term: hi Function min(1, x + x)\n", 100)
+        .replace("term: mid Function x/4", "term: mid Function y/4");
+    let doc = spacearm_fuzzy::parse(&fll, Format::Fll).unwrap();
+    let err = Engine::new(&doc.system, doc.options()).unwrap_err();
+    let msg = err.to_string();
+    assert!(
+        msg.contains("term 'mid'") && msg.contains("reads 'y'"),
+        "{msg}"
+    );
+    assert!(
+        matches!(err.unlocated(), FuzzyError::Unsupported { .. }),
+        "{msg}"
+    );
+    // A parse error names the line and the character.
+    let fll = mamdani_fll(
+        "  term: lo Function max(0, x\n  term: mid Triangle 1 2 3\n  term: hi Triangle 2 3 4\n",
+        TRIANGLES,
+        100,
+    );
+    let err = spacearm_fuzzy::parse(&fll, Format::Fll).unwrap_err();
+    assert!(err.to_string().contains("line 6"), "{err}");
+    assert!(
+        err.to_string().contains("at character 9: expected ')'"),
+        "{err}"
+    );
+}

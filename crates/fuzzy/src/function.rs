@@ -7,7 +7,6 @@ use std::sync::Arc;
 use crate::FuzzyError;
 use crate::error::snip;
 use crate::expr::{self, Program, Slot};
-use crate::mf::MembershipFunction;
 use crate::system::{FuzzySystem, Term};
 
 /// Cells in which a Function membership function's range is searched for kinks and jumps
@@ -113,18 +112,14 @@ fn unsupported(what: String) -> FuzzyError {
     }
 }
 
-/// The membership function of `term` of variable `variable` (range `range`): a Function
-/// term compiled, any other by [`MembershipFunction::from_matlab`]. In an input's Function
-/// (`input`), the input's own name reads its value, as `x` does.
+/// The Function term `term` of variable `variable` (range `range`) compiled as a membership
+/// function (`input`: of an input), reading only `x`.
 pub(crate) fn membership(
     term: &Term,
     variable: &str,
     range: [f64; 2],
     input: bool,
-) -> Result<MembershipFunction, FuzzyError> {
-    if term.mf_type != "function" {
-        return MembershipFunction::from_matlab(&term.mf_type, &term.params, variable, &term.name);
-    }
+) -> Result<Arc<FunctionMf>, FuzzyError> {
     let parsed = parse_term(variable, term)?;
     let what = || {
         format!(
@@ -136,7 +131,7 @@ pub(crate) fn membership(
     };
     let program = parsed
         .compile(&mut |name| {
-            if name == "x" || (input && name == variable) {
+            if name == "x" {
                 Ok(Slot::Var(0))
             } else if let Some(v) = expr::constant(name) {
                 Ok(Slot::Const(v))
@@ -149,7 +144,11 @@ pub(crate) fn membership(
                 "{}: it reads '{}'; a Function membership function may read only its variable's value x{}",
                 what(),
                 snip(&name),
-                if input { " (or the input's own name)" } else { "" }
+                if input {
+                    " (fuzzylite 6 cannot load one reading its own input by name from a file)"
+                } else {
+                    " (fuzzylite would read the output's value of the previous evaluation, or another variable's)"
+                }
             ))
         })?;
     let m = range[0].abs().max(range[1].abs());
@@ -160,11 +159,11 @@ pub(crate) fn membership(
         )));
     }
     let knots = find_knots(&program, range[0], range[1]);
-    Ok(MembershipFunction::Function(Arc::new(FunctionMf {
+    Ok(Arc::new(FunctionMf {
         text: term.expression.clone().unwrap_or_default(),
         program,
         knots,
-    })))
+    }))
 }
 
 /// A Takagi-Sugeno output that is a Function: its program reads the inputs (indices

@@ -343,3 +343,180 @@ fn what_cannot_be_matched_is_refused_by_name() {
         "{err}"
     );
 }
+
+/// fuzzylite's answers (one row of output values per row of `rows`) for `doc` written as
+/// `format`, run by its CLI in `tmp`; `None` without the CLI.
+fn fuzzylite_outputs(
+    doc: &spacearm_fuzzy::Document,
+    format: Format,
+    rows: &[Vec<f64>],
+    tmp: &std::path::Path,
+) -> Option<Vec<Vec<f64>>> {
+    std::process::Command::new("fuzzylite").output().ok()?;
+    let names: Vec<String> = doc.system.inputs.iter().map(|v| v.name.clone()).collect();
+    let mut text = names.join(" ") + "\n";
+    for r in rows {
+        let cells: Vec<String> = r.iter().map(|x| format!("{x:?}")).collect();
+        text += &(cells.join(" ") + "\n");
+    }
+    let inputs = tmp.join("inputs.fld");
+    std::fs::write(&inputs, text).unwrap();
+    let path = tmp.join(format!("system.{format}"));
+    std::fs::write(&path, spacearm_fuzzy::write(doc, format).unwrap()).unwrap();
+    let out = tmp.join("out.fld");
+    let run = std::process::Command::new("fuzzylite")
+        .args([
+            "-i",
+            path.to_str().unwrap(),
+            "-if",
+            format.as_str(),
+            "-of",
+            "fld",
+        ])
+        .args(["-d", inputs.to_str().unwrap(), "-o", out.to_str().unwrap()])
+        .args(["-decimals", "12"])
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let text = std::fs::read_to_string(&out).unwrap();
+    let n_in = names.len();
+    Some(
+        text.lines()
+            .skip(1)
+            .filter(|l| !l.trim().is_empty())
+            .map(|l| {
+                l.split_whitespace()
+                    .skip(n_in)
+                    .map(|t| t.parse::<f64>().unwrap())
+                    .collect()
+            })
+            .collect(),
+    )
+}
+
+const MAMDANI_FUNCTIONS: &str = "Engine: fn_mamdani
+InputVariable: a
+  enabled: true
+  range: 0.000 1.000
+  lock-range: true
+  term: low Function exp(-(x - 0.2)^2 / 0.2)
+  term: high Function 1 / (1 + exp(-20 * (x - 0.6)))
+InputVariable: b
+  enabled: true
+  range: -1.000 1.000
+  lock-range: true
+  term: neg Function max(0, min(1, -x))
+  term: pos Function max(0, min(1, x + 0.2)) ^ 2
+OutputVariable: y
+  enabled: true
+  range: 0.000 10.000
+  lock-range: false
+  aggregation: Maximum
+  defuzzifier: Centroid 100
+  default: nan
+  lock-previous: false
+  term: small Function max(0, 1 - fabs(x - 2) / 2)
+  term: mid Function 0.5 * (1 + cos(pi * (x - 5) / 3)) * le(fabs(x - 5), 3)
+  term: big Function min(1, max(0, (x - 6) / 3)) * (1 + 1e-3 * sin(x))
+RuleBlock: rules
+  enabled: true
+  conjunction: Minimum
+  disjunction: Maximum
+  implication: Minimum
+  activation: General
+  rule: if a is low and b is neg then y is small
+  rule: if a is high or b is pos then y is big
+  rule: if a is not low and b is not neg then y is mid
+";
+
+const SUGENO_FUNCTIONS: &str = "Engine: fn_sugeno
+InputVariable: a
+  enabled: true
+  range: 0.000 1.000
+  lock-range: true
+  term: lo Triangle -1 0 1
+  term: hi Triangle 0 1 2
+InputVariable: b
+  enabled: true
+  range: 0.000 2.000
+  lock-range: true
+  term: any_b Function 1
+OutputVariable: y1
+  enabled: true
+  range: -5.000 5.000
+  lock-range: false
+  aggregation: none
+  defuzzifier: WeightedAverage TakagiSugeno
+  default: nan
+  lock-previous: false
+  term: c1 Constant 0.5
+  term: f1 Function a * b + sin(b) / (1 + b)
+OutputVariable: y2
+  enabled: true
+  range: -5.000 5.000
+  lock-range: false
+  aggregation: none
+  defuzzifier: WeightedAverage TakagiSugeno
+  default: nan
+  lock-previous: false
+  term: f2 Function y1 * 2 - a + x
+  term: f3 Function pow(b, 2) - fmod(a * 7, 3) + atan2(y1, 1)
+RuleBlock: rules
+  enabled: true
+  conjunction: AlgebraicProduct
+  disjunction: Maximum
+  implication: none
+  activation: General
+  rule: if a is lo and b is any_b then y1 is c1 and y2 is f2
+  rule: if a is hi and b is any_b then y1 is f1 and y2 is f3
+";
+
+/// Function terms on inputs, Mamdani outputs (sampled as fuzzylite samples) and
+/// Takagi-Sugeno outputs (reading inputs, an earlier output and the firing strength),
+/// written by this crate as FLL and FCL, give fuzzylite's CLI answers (skipped without it).
+#[test]
+fn function_terms_match_fuzzylite_itself() {
+    let tmp = std::env::temp_dir().join(format!("spacearm-fl-function-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let rows: Vec<Vec<f64>> = (0..121)
+        .map(|k| {
+            vec![
+                f64::from(k % 11) / 10.0,
+                f64::from(k / 11) / 5.1 - 1.0 + 0.013,
+            ]
+        })
+        .collect();
+    for (text, shift) in [(MAMDANI_FUNCTIONS, 0.0), (SUGENO_FUNCTIONS, 1.0)] {
+        let doc = spacearm_fuzzy::parse(text, Format::Fll).unwrap();
+        let engine = Engine::new(&doc.system, doc.options()).unwrap();
+        let rows: Vec<Vec<f64>> = rows.iter().map(|r| vec![r[0], r[1] + shift]).collect();
+        for format in [Format::Fll, Format::Fcl] {
+            let Some(table) = fuzzylite_outputs(&doc, format, &rows, &tmp) else {
+                eprintln!("SKIPPED: `fuzzylite` is not installed");
+                return;
+            };
+            assert_eq!(table.len(), rows.len());
+            let mut worst: f64 = 0.0;
+            for (x, theirs) in rows.iter().zip(&table) {
+                let (ours, report) = engine.evaluate_once(x).unwrap();
+                for (k, (&o, &t)) in ours.iter().zip(theirs).enumerate() {
+                    if t.is_nan() {
+                        assert!(report.fallback_outputs().contains(k), "{x:?}");
+                        continue;
+                    }
+                    worst = worst.max((o - t).abs());
+                }
+            }
+            eprintln!(
+                "{} as {format}: largest difference {worst:.1e}",
+                doc.system.name
+            );
+            assert!(worst <= 1e-9, "{} as {format}: {worst:e}", doc.system.name);
+        }
+    }
+    std::fs::remove_dir_all(&tmp).ok();
+}

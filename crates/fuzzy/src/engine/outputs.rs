@@ -121,7 +121,7 @@ fn mamdani_output(
         .iter()
         .enumerate()
         .map(|(t, term)| {
-            crate::function::membership(term, &v.name, v.range, false)
+            super::functions::membership(term, &v.name, v.range, false)
                 .and_then(|mf| on_axis(mf, scale, &v.name, &term.name, v.range))
                 .map_err(|e| e.at(system.line_of(Place::Term(Side::Output, k, t))))
         })

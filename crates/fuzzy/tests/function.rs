@@ -520,3 +520,53 @@ fn function_terms_match_fuzzylite_itself() {
     }
     std::fs::remove_dir_all(&tmp).ok();
 }
+
+/// fuzzylite's takagi-sugeno/approximation uses Function terms (and lock-previous and a
+/// premise of only `any`, refused elsewhere): with those replaced (`any` by a Function term
+/// that is 1 everywhere) it reads, `sin(inputX)/inputX` and `fabs(outputFx-trueFx)` (an output
+/// reading two earlier ones) included. Its rules leave outputs out, which this engine weighs
+/// as MATLAB does (every rule's strength in the average): on [1, 9] the strengths sum to 2.
+#[test]
+fn the_approximation_example_reads_its_function_terms() {
+    let dir =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzzylite/takagi-sugeno");
+    let fll = std::fs::read_to_string(dir.join("approximation.fll")).unwrap();
+    let err = spacearm_fuzzy::parse(&fll, Format::Fll).unwrap_err();
+    assert!(err.to_string().contains("lock-previous"), "{err}");
+    let fll = fll
+        .replace("lock-previous: true", "lock-previous: false")
+        .replace("inputX is any ", "inputX is all")
+        .replace(
+            "  term: NEAR_9 Triangle 8.000 9.000 10.000\n",
+            "  term: NEAR_9 Triangle 8.000 9.000 10.000\n  term: all Function 1\n",
+        );
+    let doc = spacearm_fuzzy::parse(&fll, Format::Fll).unwrap();
+    let terms = &doc.system.outputs[1].terms;
+    assert_eq!(terms[0].expression.as_deref(), Some("sin(inputX)/inputX"));
+    let engine = Engine::new(&doc.system, doc.options()).unwrap();
+    for i in 0..=800 {
+        let x = 1.0 + 8.0 * f64::from(i) / 800.0;
+        let (y, _) = engine.evaluate_once(&[x]).unwrap();
+        assert!((y[1] - x.sin() / x / 2.0).abs() < 1e-15, "{x}: {y:?}");
+        assert!(
+            (y[2] - (y[0] - y[1]).abs() / 2.0).abs() < 1e-15,
+            "{x}: {y:?}"
+        );
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(3000))]
+
+    /// Random token soup through the `expr` fuzz target's checks (parse errors in bounds;
+    /// what parses compiles, evaluates and writes back to the same values).
+    #[test]
+    fn random_formulas_pass_the_fuzz_checks(toks in proptest::collection::vec(
+        proptest::sample::select(vec![
+            "x", "y", "1", "0", "2.5", "1e-3", "pi", "e", "nan", "inf", "+", "-", "*", "/",
+            "%", "^", "~", "!", "(", ")", ",", " and ", " or ", "sin(", "max(", "pow(", "fmod(",
+            "round(", "eq(", "abs(", "log(", "sqrt(", " ", "$", "é",
+        ]), 0..40)) {
+        crate::expr_check::check(toks.concat().as_bytes());
+    }
+}

@@ -3,17 +3,19 @@
 //! the fuzzer's seeds and corpus. Each file in `tests/data/fuzz-regressions/` is named
 //! for what went wrong; see `fuzz/README.md` for how to add one.
 
+use crate::expr_check;
 use crate::fis_check;
 use crate::format_check;
 
 use spacearm_fuzzy::Format;
 
-/// The checks for a file: by its extension, `.fll` and `.fcl` those of the `fll` and `fcl`
-/// targets, anything else those of `fis`.
+/// The checks for a file: by its extension, `.fll`, `.fcl` and `.expr` those of the `fll`,
+/// `fcl` and `expr` targets, anything else those of `fis`.
 fn check_file(path: &Path, data: &[u8]) {
     match path.extension().and_then(|e| e.to_str()) {
         Some("fll") => format_check::check(data, Format::Fll),
         Some("fcl") => format_check::check(data, Format::Fcl),
+        Some("expr") => expr_check::check(data),
         _ => fis_check::check(data),
     }
 }
@@ -94,4 +96,17 @@ fn the_format_corpora_pass_the_checks() {
         }
     }
     assert!(n >= 20, "only {n} files");
+}
+
+/// The `expr` target's corpus (`fuzz/corpus/expr/`) through its checks.
+#[test]
+fn the_expression_corpus_passes_the_checks() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let found = files(&root.join("../../fuzz/corpus/expr"));
+    for path in &found {
+        let data = std::fs::read(path).unwrap();
+        let run = std::panic::catch_unwind(|| expr_check::check(&data));
+        assert!(run.is_ok(), "{} fails the fuzz checks", path.display());
+    }
+    assert!(found.len() >= 10, "only {} files", found.len());
 }

@@ -4,6 +4,8 @@
 
 mod common;
 mod engine;
+#[path = "common/expr_check.rs"]
+mod expr_check;
 mod extreme_ranges;
 mod fast_paths;
 mod fis;

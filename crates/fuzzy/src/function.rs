@@ -113,12 +113,11 @@ fn unsupported(what: String) -> FuzzyError {
 }
 
 /// The Function term `term` of variable `variable` (range `range`) compiled as a membership
-/// function (`input`: of an input), reading only `x`.
+/// function, reading only `x`.
 pub(crate) fn membership(
     term: &Term,
     variable: &str,
     range: [f64; 2],
-    input: bool,
 ) -> Result<Arc<FunctionMf>, FuzzyError> {
     let parsed = parse_term(variable, term)?;
     let what = || {
@@ -141,14 +140,10 @@ pub(crate) fn membership(
         })
         .map_err(|name| {
             unsupported(format!(
-                "{}: it reads '{}'; a Function membership function may read only its variable's value x{}",
+                "{}: it reads '{}'; a Function membership function may read only its variable's value x \
+                 (fuzzylite would read another variable's current value, or an output's of the previous evaluation)",
                 what(),
                 snip(&name),
-                if input {
-                    " (fuzzylite 6 cannot load one reading its own input by name from a file)"
-                } else {
-                    " (fuzzylite would read the output's value of the previous evaluation, or another variable's)"
-                }
             ))
         })?;
     let m = range[0].abs().max(range[1].abs());

@@ -154,6 +154,21 @@ impl MembershipFunction {
         Self::from_checked_params(mf_type, params).map_err(invalid)
     }
 
+    /// The membership function of `term` of variable `variable`, whose range is `range`:
+    /// fuzzylite's Function terms compiled (reading only their variable's value `x`; see
+    /// `docs/fuzzy.md`), any other by [`Self::from_matlab`].
+    pub fn of_term(
+        term: &crate::system::Term,
+        variable: &str,
+        range: [f64; 2],
+    ) -> Result<Self, FuzzyError> {
+        if term.mf_type == "function" {
+            crate::function::membership(term, variable, range).map(Self::Function)
+        } else {
+            Self::from_matlab(&term.mf_type, &term.params, variable, &term.name)
+        }
+    }
+
     /// The function of MATLAB type `mf_type` (known, with the right parameter count of finite
     /// values) from `p`, or the constraint `p` breaks.
     fn from_checked_params(mf_type: &str, p: &[f64]) -> Result<Self, &'static str> {

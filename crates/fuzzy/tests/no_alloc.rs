@@ -193,3 +193,92 @@ fn evaluate_never_allocates_on_the_paths_of_large_systems() {
         assert_eq!(n, 0, "{res} {} {}", s.name, s.aggregation_method);
     }
 }
+
+/// fuzzylite's Function terms: membership functions on inputs and Mamdani outputs (every
+/// resolution, the quadrature among them), and Takagi-Sugeno outputs reading the inputs, an
+/// earlier output and the firing strength.
+#[test]
+fn function_terms_never_allocate() {
+    use spacearm_fuzzy::Term;
+    let mut m = FuzzySystem::mamdani("functions");
+    let inputs = vec![
+        input(
+            "x",
+            [-3.0, 3.0],
+            vec![
+                Term::function("n", "max(0, min(1, -x / 3))"),
+                Term::function("p", "1 / (1 + exp(-2 * x))"),
+            ],
+        ),
+        input(
+            "v",
+            [-1.0, 1.0],
+            vec![
+                Term::function("n", "exp(-(x + 1)^2)"),
+                Term::function("p", "fabs(x) * gt(x, 0)"),
+            ],
+        ),
+    ];
+    m.inputs = inputs.clone();
+    m.outputs = vec![output(
+        "y",
+        [-2.0, 2.0],
+        vec![
+            Term::function("a", "max(0, 1 - fabs(x + 1))"),
+            Term::function("b", "0.5 * (1 + cos(pi * x / 2))"),
+        ],
+    )];
+    m.rules = vec![
+        rule(&[1, 1], &[1], 1.0, false),
+        rule(&[2, 2], &[2], 1.0, true),
+        rule(&[1, 2], &[2], 0.5, false),
+    ];
+    let mut s = FuzzySystem::sugeno("functions_ts");
+    s.inputs = inputs;
+    s.outputs = vec![
+        output(
+            "y",
+            [-2.0, 2.0],
+            vec![
+                term("c", "constant", &[0.5]),
+                Term::function("f", "x * v + sin(x)"),
+            ],
+        ),
+        output("z", [-2.0, 2.0], vec![Term::function("g", "y * 2 - x")]),
+    ];
+    s.rules = vec![
+        rule(&[1, 1], &[1, 1], 1.0, false),
+        rule(&[2, 2], &[2, 1], 1.0, true),
+    ];
+    for (sys, resolutions) in [
+        (
+            &m,
+            &[
+                Resolution::Exact,
+                Resolution::Matlab(101),
+                Resolution::Midpoint(50),
+            ][..],
+        ),
+        (&s, &[Resolution::Exact][..]),
+    ] {
+        for &res in resolutions {
+            let options = EngineOptions {
+                resolution: res,
+                ..Default::default()
+            };
+            let engine = Engine::new(sys, options).unwrap();
+            let mut ws = engine.workspace();
+            let mut out = vec![0.0; engine.num_outputs()];
+            let n = allocations_during(|| {
+                for k in 0..64 {
+                    let x = [
+                        -3.3 + 6.6 * ((k as f64 * 0.618_034) % 1.0),
+                        -1.1 + 2.2 * ((k as f64 * 0.414_214) % 1.0),
+                    ];
+                    engine.evaluate(&x, &mut out, &mut ws).unwrap();
+                }
+            });
+            assert_eq!(n, 0, "{res} {}", sys.name);
+        }
+    }
+}

@@ -65,7 +65,7 @@ fn membership_figure(
     let mut panel = Panel::fixed(var, "membership", (lo, hi), (0.0, 1.15));
     let mut placed: Vec<(f64, f64)> = Vec::new();
     for (i, term) in terms.iter().enumerate() {
-        let mf = MembershipFunction::from_matlab(&term.mf_type, &term.params, var, &term.name)?;
+        let mf = MembershipFunction::of_term(term, var, range)?;
         let colour = palette::run(i);
         let pts = samples(&mf, lo, hi);
         let mut line = Vec::with_capacity(pts.len());

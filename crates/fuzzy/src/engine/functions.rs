@@ -2,29 +2,11 @@
 //! outputs defuzzified before them in this evaluation and each rule's firing strength (`x`),
 //! as fuzzylite evaluates them.
 
-use crate::FuzzyError;
-use crate::mf::MembershipFunction;
-use crate::system::{Defuzzifier, Term};
+use crate::system::Defuzzifier;
 
 use super::MAX_VARIABLES;
 use super::compiled::{Compiled, OutputKind};
 use super::workspace::Workspace;
-
-/// The membership function of `term` of variable `variable` (range `range`): a Function
-/// term compiled (see `crate::function::membership`), any other by
-/// [`MembershipFunction::from_matlab`].
-pub(super) fn membership(
-    term: &Term,
-    variable: &str,
-    range: [f64; 2],
-    input: bool,
-) -> Result<MembershipFunction, FuzzyError> {
-    if term.mf_type == "function" {
-        crate::function::membership(term, variable, range, input).map(MembershipFunction::Function)
-    } else {
-        MembershipFunction::from_matlab(&term.mf_type, &term.params, variable, &term.name)
-    }
-}
 
 impl Compiled {
     /// Output `k` (a Sugeno output with a Function term), given the outputs before it,

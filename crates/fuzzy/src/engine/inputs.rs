@@ -20,7 +20,7 @@ pub(super) fn compile(
         let scale = frame(v.range, false);
         for (t, term) in v.terms.iter().enumerate() {
             let line = system.line_of(Place::Term(Side::Input, i, t));
-            let mf = super::functions::membership(term, &v.name, v.range, true)
+            let mf = MembershipFunction::of_term(term, &v.name, v.range)
                 .and_then(|mf| on_axis(mf, scale, &v.name, &term.name, v.range))
                 .map_err(|e| e.at(line))?;
             input_mfs.push(mf);

@@ -3,7 +3,7 @@
 
 use crate::FuzzyError;
 use crate::defuzz::{self, OutputTerm, Strategy};
-use crate::mf::SugenoOutput;
+use crate::mf::{MembershipFunction, SugenoOutput};
 use crate::options::{EngineOptions, MAX_TABLE_ENTRIES};
 use crate::system::{AggregationMethod, FuzzySystem, Place, Side, SystemType};
 
@@ -121,7 +121,7 @@ fn mamdani_output(
         .iter()
         .enumerate()
         .map(|(t, term)| {
-            super::functions::membership(term, &v.name, v.range, false)
+            MembershipFunction::of_term(term, &v.name, v.range)
                 .and_then(|mf| on_axis(mf, scale, &v.name, &term.name, v.range))
                 .map_err(|e| e.at(system.line_of(Place::Term(Side::Output, k, t))))
         })

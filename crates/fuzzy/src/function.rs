@@ -29,8 +29,9 @@ impl PartialEq for FunctionMf {
 }
 
 impl FunctionMf {
-    /// The membership degree at `x` (fuzzylite's value of the formula, unclamped).
-    #[inline]
+    /// The membership degree at `x` (fuzzylite's value of the formula, unclamped). Kept out
+    /// of line, so that `MembershipFunction::eval` stays as small for the other shapes.
+    #[inline(never)]
     pub fn eval(&self, x: f64) -> f64 {
         self.program.eval(&[x])
     }

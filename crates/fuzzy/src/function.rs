@@ -102,7 +102,7 @@ fn parse_error(variable: &str, term: &str, text: &str, e: &expr::ParseError) -> 
 
 /// The expression of a Function term, parsed.
 pub(crate) fn parse_term(variable: &str, term: &Term) -> Result<expr::Expr, FuzzyError> {
-    let text = term.expression.as_deref().unwrap_or("");
+    let text = term.formula.as_deref().unwrap_or("");
     expr::parse(text).map_err(|e| parse_error(variable, &term.name, text, &e))
 }
 
@@ -126,7 +126,7 @@ pub(crate) fn membership(
             "variable '{}', term '{}' (Function {})",
             snip(variable),
             snip(&term.name),
-            snip(term.expression.as_deref().unwrap_or(""))
+            snip(term.formula.as_deref().unwrap_or(""))
         )
     };
     let program = parsed
@@ -156,7 +156,7 @@ pub(crate) fn membership(
     }
     let knots = find_knots(&program, range[0], range[1]);
     Ok(Arc::new(FunctionMf {
-        text: term.expression.clone().unwrap_or_default(),
+        text: term.formula.clone().unwrap_or_default(),
         program,
         knots,
     }))
@@ -208,12 +208,12 @@ pub(crate) fn sugeno(
                 "variable '{}', term '{}' (Function {}): it reads '{}': {why}",
                 snip(&v.name),
                 snip(&t.name),
-                snip(t.expression.as_deref().unwrap_or("")),
+                snip(t.formula.as_deref().unwrap_or("")),
                 snip(&name)
             ))
         })?;
     Ok(SugenoFunction {
-        text: t.expression.clone().unwrap_or_default(),
+        text: t.formula.clone().unwrap_or_default(),
         program,
     })
 }
@@ -221,7 +221,7 @@ pub(crate) fn sugeno(
 /// The FLL/FCL text of a Function term's expression: in fuzzylite 6's syntax, the names of
 /// `system`'s variables kept as they are. `None` when it does not parse.
 pub(crate) fn fuzzylite_text(system: &FuzzySystem, term: &Term) -> Option<String> {
-    let parsed = expr::parse(term.expression.as_deref()?).ok()?;
+    let parsed = expr::parse(term.formula.as_deref()?).ok()?;
     let keep =
         |n: &str| n == "x" || system.input_index(n).is_some() || system.output_index(n).is_some();
     Some(parsed.to_fuzzylite(&keep))

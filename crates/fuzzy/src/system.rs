@@ -132,7 +132,7 @@ pub struct Term {
     pub mf_type: String,
     pub params: Vec<f64>,
     /// fuzzylite's `Function` (`mf_type` `function`, no parameters): its formula, as written.
-    pub expression: Option<String>,
+    pub formula: Option<String>,
 }
 
 impl Term {
@@ -141,17 +141,17 @@ impl Term {
             name: name.into(),
             mf_type: mf_type.into(),
             params,
-            expression: None,
+            formula: None,
         }
     }
 
-    /// fuzzylite's `Function` term computing `expression` (see `docs/fuzzy.md`).
-    pub fn function(name: impl Into<String>, expression: impl Into<String>) -> Self {
+    /// fuzzylite's `Function` term computing `formula` (see `docs/fuzzy.md`).
+    pub fn function(name: impl Into<String>, formula: impl Into<String>) -> Self {
         Self {
             name: name.into(),
             mf_type: "function".into(),
             params: Vec::new(),
-            expression: Some(expression.into()),
+            formula: Some(formula.into()),
         }
     }
 }

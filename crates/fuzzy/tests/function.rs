@@ -299,7 +299,7 @@ fn function_terms_round_trip_through_fll_and_fcl() {
         RULEBLOCK r\n  RULE 1 : if x is t then y is f;\nEND_RULEBLOCK\nEND_FUNCTION_BLOCK\n";
     let doc = spacearm_fuzzy::parse(fcl, Format::Fcl).unwrap();
     assert_eq!(
-        doc.system.inputs[0].terms[0].expression.as_deref(),
+        doc.system.inputs[0].terms[0].formula.as_deref(),
         Some("sin ( x ) / x")
     );
     let out = spacearm_fuzzy::write(&doc, Format::Fcl).unwrap();
@@ -542,7 +542,7 @@ fn the_approximation_example_reads_its_function_terms() {
         );
     let doc = spacearm_fuzzy::parse(&fll, Format::Fll).unwrap();
     let terms = &doc.system.outputs[1].terms;
-    assert_eq!(terms[0].expression.as_deref(), Some("sin(inputX)/inputX"));
+    assert_eq!(terms[0].formula.as_deref(), Some("sin(inputX)/inputX"));
     let engine = Engine::new(&doc.system, doc.options()).unwrap();
     for i in 0..=800 {
         let x = 1.0 + 8.0 * f64::from(i) / 800.0;

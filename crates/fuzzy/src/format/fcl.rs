@@ -655,7 +655,7 @@ fn terms_of(v: &Var, n_in: usize) -> Result<([f64; 2], Vec<Term>), FuzzyError> {
         let what = format!("variable '{}', term '{}'", snip(&v.name), snip(&t.name));
         let class = &t.mf_type[1..];
         let term = if class == "Function" {
-            let formula = t.expression.as_deref().unwrap_or("");
+            let formula = t.formula.as_deref().unwrap_or("");
             super::terms::function_term(&v.name, &t.name, formula).map_err(|e| e.at(Some(*line)))?
         } else if class == "points" {
             from_points(&t.name, &t.params).ok_or_else(|| {

@@ -255,7 +255,7 @@ pub(crate) fn function_text(
                 "variable '{}', term '{}': a Function whose formula does not parse ({})",
                 crate::error::snip(var),
                 crate::error::snip(&t.name),
-                crate::error::snip(t.expression.as_deref().unwrap_or(""))
+                crate::error::snip(t.formula.as_deref().unwrap_or(""))
             ),
         })
 }

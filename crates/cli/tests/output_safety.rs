@@ -79,7 +79,7 @@ fn a_scenario_name_is_a_label_never_a_path() {
 }
 
 /// The `spacearm` commands of the README's shell blocks, continuation lines joined, comments
-/// and pipelines left out, long tuning runs shortened.
+/// and pipelines left out, long tuning runs shortened. No quoted word holds a space.
 fn readme_commands() -> Vec<Vec<String>> {
     let text = std::fs::read_to_string(repo().join("README.md")).unwrap();
     let mut commands = Vec::new();
@@ -107,10 +107,12 @@ fn readme_commands() -> Vec<Vec<String>> {
         if !command.starts_with("spacearm ") || command.contains('|') {
             continue;
         }
+        // Words split at spaces; quotes around one word (for the shell's globbing of `[1]`)
+        // dropped, as the shell would.
         let mut words: Vec<String> = command
             .split_whitespace()
             .skip(1)
-            .map(String::from)
+            .map(|w| w.trim_matches('\'').to_string())
             .collect();
         if let Some(i) = words.iter().position(|w| w == "--iterations") {
             words[i + 1] = "2".into();

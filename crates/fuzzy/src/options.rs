@@ -112,6 +112,17 @@ pub struct EngineOptions {
     /// Value of output `k` when no rule fires for it or its output set is empty. `None` (and
     /// outputs past the end of the vector) take MATLAB's choice, the middle of the range.
     pub output_defaults: Vec<Option<f64>>,
+    /// Per output, what fuzzylite says of it beyond the system (see [`OutputOptions`]);
+    /// outputs past the end of the vector take `OutputOptions::default()`.
+    pub output_options: Vec<OutputOptions>,
+}
+
+/// What an output does beyond MATLAB's semantics (fuzzylite's output settings).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct OutputOptions {
+    /// This output's resolution, in place of [`EngineOptions::resolution`] (fuzzylite gives
+    /// each output its own, `Centroid 200` and `Centroid 500` in one engine).
+    pub resolution: Option<Resolution>,
 }
 
 impl EngineOptions {

@@ -326,7 +326,7 @@ fn build_time_validation() {
         FuzzyError::RuleWithoutPremise { rule: 1 }
     ));
     assert!(matches!(
-        bad(&|s| s.rules[0].antecedents = vec![1, 1]),
+        bad(&|s| s.rules[0].antecedents = vec![1, 1, 1]),
         FuzzyError::RuleArity { .. }
     ));
     assert!(matches!(

@@ -397,7 +397,7 @@ fn malformed_files_name_the_line_and_what_was_expected() {
             ),
             Format::Fll,
             0,
-            "expected the name of an input variable",
+            "expected the name of an input or output variable",
         ),
         (
             fll.replace(

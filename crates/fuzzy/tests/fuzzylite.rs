@@ -14,8 +14,10 @@ fn data() -> PathBuf {
 }
 
 /// Examples the engine evaluates, and those it must reject with the reason's key words.
-const EVALUATED: [&str; 9] = [
+const EVALUATED: [&str; 11] = [
     "mamdani/SimpleDimmer",
+    "mamdani/SimpleDimmerChained",
+    "mamdani/SimpleDimmerInverse",
     "mamdani/octave/investment_portfolio",
     "mamdani/ObstacleAvoidance",
     "mamdani/octave/mamdani_tip_calculator",
@@ -26,15 +28,13 @@ const EVALUATED: [&str; 9] = [
     "takagi-sugeno/octave/linear_tip_calculator",
 ];
 
-const REJECTED: [(&str, &str); 9] = [
+const REJECTED: [(&str, &str); 7] = [
     (
         "takagi-sugeno/octave/sugeno_tip_calculator",
         "a hedge in a consequent",
     ),
     ("mamdani/AllTerms", "Discrete"),
     ("mamdani/Laundry", "Discrete"),
-    ("mamdani/SimpleDimmerChained", "chained"),
-    ("mamdani/SimpleDimmerInverse", "chained"),
     ("takagi-sugeno/approximation", "lock-previous"),
     ("tsukamoto/tsukamoto", "Tsukamoto"),
     ("hybrid/tipper", "hybrid"),

@@ -125,6 +125,8 @@ pub(crate) struct Compiled {
     /// `Strategy::Chain`). Firing then needs no antecedent loop and no candidate list.
     pub(crate) grid2: bool,
     pub(crate) outputs: Vec<CompiledOutput>,
+    /// Rules reading outputs in their premises (fuzzylite's chained systems), else `None`.
+    pub(crate) chain: Option<super::chained::Chain>,
     pub(crate) gl: GaussLegendre,
     pub(crate) shape: Shape,
 }

@@ -42,6 +42,8 @@ impl Compiled {
         ws.firing.fill(0.0);
         if d.grid2 {
             self.fire_grid2(ws);
+        } else if let Some(chain) = &d.chain {
+            self.fire_chained(chain, ws);
         } else {
             self.fire_candidates(ws);
         }
@@ -168,42 +170,49 @@ impl Compiled {
             ws.candidates.sort_unstable();
         }
         for &r in &ws.candidates {
-            let rule = &d.rules[r];
-            let antecedents = &d.antecedents[rule.start..rule.end];
-            let value = |a: &Antecedent| {
-                let m = ws.mu[a.mu];
-                let mut m = if a.negate { 1.0 - m } else { m };
-                for h in &d.hedges[a.hedges.0 as usize..a.hedges.1 as usize] {
-                    m = h.apply(m);
-                }
-                m
-            };
-            let mut acc = value(&antecedents[0]);
-            for a in &antecedents[1..] {
-                let v = value(a);
-                acc = if rule.or {
-                    match d.methods.or {
-                        OrMethod::Max => acc.max(v),
-                        OrMethod::ProbOr => acc + v - acc * v,
-                        or => or.s_norm().apply(acc, v),
-                    }
-                } else {
-                    match d.methods.and {
-                        AndMethod::Min => acc.min(v),
-                        AndMethod::Prod => acc * v,
-                        and => and.t_norm().apply(acc, v),
-                    }
-                };
-                if acc == 0.0 && !rule.or {
-                    break; // T(0, v) = 0 for every T-norm: the rest cannot change it
-                }
-            }
-            let w = rule.weight * acc;
+            let w = d.rules[r].weight * self.strength(r, &ws.mu);
             ws.firing[r] = w;
             if w > 0.0 {
                 ws.fired.push(r);
             }
         }
+    }
+
+    /// Rule `r`'s premise over the membership degrees `mu` (before its weight).
+    #[inline(always)]
+    pub(super) fn strength(&self, r: usize, mu: &[f64]) -> f64 {
+        let d = self;
+        let rule = &d.rules[r];
+        let antecedents = &d.antecedents[rule.start..rule.end];
+        let value = |a: &Antecedent| {
+            let m = mu[a.mu];
+            let mut m = if a.negate { 1.0 - m } else { m };
+            for h in &d.hedges[a.hedges.0 as usize..a.hedges.1 as usize] {
+                m = h.apply(m);
+            }
+            m
+        };
+        let mut acc = value(&antecedents[0]);
+        for a in &antecedents[1..] {
+            let v = value(a);
+            acc = if rule.or {
+                match d.methods.or {
+                    OrMethod::Max => acc.max(v),
+                    OrMethod::ProbOr => acc + v - acc * v,
+                    or => or.s_norm().apply(acc, v),
+                }
+            } else {
+                match d.methods.and {
+                    AndMethod::Min => acc.min(v),
+                    AndMethod::Prod => acc * v,
+                    and => and.t_norm().apply(acc, v),
+                }
+            };
+            if acc == 0.0 && !rule.or {
+                break; // T(0, v) = 0 for every T-norm: the rest cannot change it
+            }
+        }
+        acc
     }
 
     fn sugeno(&self, outputs: &mut [f64], ws: &mut Workspace, ev: &mut Evaluation) {

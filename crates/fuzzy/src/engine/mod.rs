@@ -7,6 +7,7 @@
 //! `evaluate` with the buffers of a [`Workspace`].
 
 mod axis;
+mod chained;
 mod compiled;
 mod evaluate;
 mod inputs;
@@ -48,11 +49,16 @@ impl Engine {
         let (inputs, input_mfs) = inputs::compile(system)?;
         let (rules, antecedents, hedges) = rules::compile(system, &inputs)?;
         let index = RuleIndex::new(system, &inputs);
-        let (outputs, shape) = outputs::compile(system, &options, &methods, input_mfs.len())?;
+        let (outputs, mut shape) = outputs::compile(system, &options, &methods, input_mfs.len())?;
+        let chain = chained::Chain::new(system, input_mfs.len(), methods.agg);
+        if let Some(c) = &chain {
+            shape.mu += c.slots; // the outputs' term degrees, after the inputs'
+        }
         // Only sum and probor aggregation and Sugeno sums depend on the order rules are taken in.
         let ordered =
             system.system_type == SystemType::Sugeno || methods.agg != AggregationMethod::Max;
-        let grid2 = system.system_type == SystemType::Mamdani
+        let grid2 = chain.is_none()
+            && system.system_type == SystemType::Mamdani
             && system.inputs.len() == 2
             && methods.and == AndMethod::Min
             && index.pairs.len() == system.rules.len()
@@ -81,6 +87,7 @@ impl Engine {
                 ordered,
                 grid2,
                 outputs,
+                chain,
                 gl: GaussLegendre::new(GL_POINTS),
                 shape,
             }),

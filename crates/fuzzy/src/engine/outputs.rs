@@ -144,10 +144,14 @@ fn mamdani_output(
     }
     let (lo, hi) = (v.range[0] * scale, v.range[1] * scale);
     let methods = (m.imp, m.agg, m.defuzz);
-    let strategy =
-        Strategy::build(&terms, lo, hi, options.resolution, methods).map_err(|what| {
-            too_large(what, &v.name).at(system.line_of(Place::Section(Side::Output, k)))
-        })?;
+    let resolution = options
+        .output_options
+        .get(k)
+        .and_then(|o| o.resolution)
+        .unwrap_or(options.resolution);
+    let strategy = Strategy::build(&terms, lo, hi, resolution, methods).map_err(|what| {
+        too_large(what, &v.name).at(system.line_of(Place::Section(Side::Output, k)))
+    })?;
     let contrib = if m.agg == AggregationMethod::Max {
         terms.len()
     } else {

@@ -16,16 +16,30 @@ pub(super) fn compile(
     inputs: &[CompiledInput],
 ) -> Result<Compiled, FuzzyError> {
     let (n_in, n_out) = (system.inputs.len(), system.outputs.len());
+    // Where each antecedent slot's terms are in the membership buffer: the inputs', then (for
+    // a chained rule, one with an output in its premise) the outputs' after them.
+    let mut slots: Vec<(usize, usize)> = inputs.iter().map(|i| (i.first, i.count)).collect();
+    let mut next = inputs.last().map_or(0, |i| i.first + i.count);
+    for v in &system.outputs {
+        slots.push((next, v.terms.len()));
+        next += v.terms.len();
+    }
     let mut rules = Vec::with_capacity(system.rules.len());
     let mut antecedents = Vec::new();
     let mut hedges = Vec::new();
     for (r, rule) in system.rules.iter().enumerate() {
         let rule_no = r + 1;
         let at = |e: FuzzyError| e.at(system.line_of(Place::Rule(r)));
+        // A chained rule has one antecedent per input and then one per output.
+        let n_ante = if rule.antecedents.len() == n_in + n_out && n_out > 0 {
+            n_in + n_out
+        } else {
+            n_in
+        };
         for (what, expected, found) in [
-            ("input", n_in, rule.antecedents.len()),
+            ("input", n_ante, rule.antecedents.len()),
             ("output", n_out, rule.consequents.len()),
-            ("hedge list", n_in, rule.hedges.len()),
+            ("hedge list", n_ante, rule.hedges.len()),
         ] {
             if found != expected && !(what == "hedge list" && found == 0) {
                 return Err(at(FuzzyError::RuleArity {
@@ -48,21 +62,25 @@ pub(super) fn compile(
                 // Don't care: the identity of AND (1) and of OR (0), so it can be left out.
                 continue;
             }
-            let inp = &inputs[i];
+            let (first, count) = slots[i];
             let idx = a.unsigned_abs() as usize;
-            if idx > inp.count {
+            if idx > count {
+                let (what, variable) = match system.inputs.get(i) {
+                    Some(v) => ("input", v.name.clone()),
+                    None => ("output", system.outputs[i - n_in].name.clone()),
+                };
                 return Err(at(FuzzyError::RuleTermIndex {
                     rule: rule_no,
-                    what: "input",
-                    variable: system.inputs[i].name.clone(),
+                    what,
+                    variable,
                     index: a,
-                    num_terms: inp.count,
+                    num_terms: count,
                 }));
             }
             let h0 = hedges.len() as u32;
             hedges.extend(rule.hedges.get(i).into_iter().flatten());
             antecedents.push(Antecedent {
-                mu: inp.first + idx - 1,
+                mu: first + idx - 1,
                 negate: a < 0,
                 hedges: (h0, hedges.len() as u32),
             });

@@ -135,18 +135,19 @@ fn check_variables(system: &FuzzySystem) -> Result<(), FuzzyError> {
 }
 
 fn check_options(options: &EngineOptions, n_out: usize) -> Result<(), FuzzyError> {
-    match options.resolution {
-        Resolution::Matlab(n) if !(2..=MAX_SAMPLES).contains(&n) => {
-            return Err(FuzzyError::InvalidOption {
-                message: format!("matlab:{n} needs 2 <= N <= {MAX_SAMPLES}"),
-            });
+    check_resolution(options.resolution)?;
+    for o in &options.output_options {
+        if let Some(r) = o.resolution {
+            check_resolution(r)?;
         }
-        Resolution::Midpoint(n) if !(1..=MAX_SAMPLES).contains(&n) => {
-            return Err(FuzzyError::InvalidOption {
-                message: format!("midpoint:{n} needs 1 <= N <= {MAX_SAMPLES}"),
-            });
-        }
-        _ => {}
+    }
+    if options.output_options.len() > n_out {
+        return Err(FuzzyError::InvalidOption {
+            message: format!(
+                "{} output options given for {n_out} outputs",
+                options.output_options.len()
+            ),
+        });
     }
     if options.output_defaults.len() > n_out {
         return Err(FuzzyError::InvalidOption {
@@ -168,6 +169,23 @@ fn check_options(options: &EngineOptions, n_out: usize) -> Result<(), FuzzyError
                 k + 1
             ),
         });
+    }
+    Ok(())
+}
+
+fn check_resolution(resolution: Resolution) -> Result<(), FuzzyError> {
+    match resolution {
+        Resolution::Matlab(n) if !(2..=MAX_SAMPLES).contains(&n) => {
+            return Err(FuzzyError::InvalidOption {
+                message: format!("matlab:{n} needs 2 <= N <= {MAX_SAMPLES}"),
+            });
+        }
+        Resolution::Midpoint(n) if !(1..=MAX_SAMPLES).contains(&n) => {
+            return Err(FuzzyError::InvalidOption {
+                message: format!("midpoint:{n} needs 1 <= N <= {MAX_SAMPLES}"),
+            });
+        }
+        _ => {}
     }
     Ok(())
 }

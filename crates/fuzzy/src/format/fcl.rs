@@ -630,6 +630,7 @@ fn build(p: Parsed) -> Result<Document, FuzzyError> {
         system,
         resolution: None,
         out_of_range: None,
+        output_options: Vec::new(),
     })
 }
 

@@ -6,7 +6,7 @@
 use crate::FuzzyError;
 use crate::error::snip;
 use crate::number::format_number;
-use crate::options::{OutOfRange, Resolution};
+use crate::options::{OutOfRange, OutputOptions, Resolution};
 use crate::system::{FuzzySystem, InputVariable, OutputVariable, SystemType, Term};
 
 use super::rule_text::{parse_rule, rule_text};
@@ -377,7 +377,7 @@ pub fn parse_fll(text: &str) -> Result<Document, FuzzyError> {
         });
         defaults.push(v.default.filter(|d| !d.is_nan()));
     }
-    let resolution = methods(&s, &mut system, sugeno)?;
+    let (resolution, output_options) = resolutions(&methods(&s, &mut system, sugeno)?);
     for b in &s.blocks {
         for (line, text) in &b.rules {
             let rule = parse_rule(FORMAT, *line, text, &system)?;
@@ -409,6 +409,7 @@ pub fn parse_fll(text: &str) -> Result<Document, FuzzyError> {
         system,
         resolution,
         out_of_range,
+        output_options,
     })
 }
 
@@ -479,7 +480,7 @@ fn methods(
     s: &Sections,
     system: &mut FuzzySystem,
     sugeno: bool,
-) -> Result<Option<Resolution>, FuzzyError> {
+) -> Result<Vec<Option<usize>>, FuzzyError> {
     let conj = common(s.blocks.iter().map(|b| &b.conjunction), "conjunction")?;
     let disj = common(s.blocks.iter().map(|b| &b.disjunction), "disjunction")?;
     let imp = common(s.blocks.iter().map(|b| &b.implication), "implication")?;
@@ -527,7 +528,7 @@ fn methods(
         ));
     }
     let Some(first) = s.outputs.first() else {
-        return Ok(None);
+        return Ok(Vec::new());
     };
     let resolutions: Vec<Option<usize>> = s
         .outputs
@@ -555,12 +556,27 @@ fn methods(
         &system.outputs,
     )?
     .into();
-    Ok(match resolutions.first() {
-        Some(Some(n)) if resolutions.iter().all(|r| *r == Some(*n)) => {
-            Some(Resolution::Midpoint(*n))
+    Ok(resolutions)
+}
+
+/// One resolution for the document when every output asks for the same, else each output's
+/// own (fuzzylite samples each output at its defuzzifier's resolution).
+fn resolutions(per_output: &[Option<usize>]) -> (Option<Resolution>, Vec<OutputOptions>) {
+    match per_output.first() {
+        Some(Some(n)) if per_output.iter().all(|r| *r == Some(*n)) => {
+            (Some(Resolution::Midpoint(*n)), Vec::new())
         }
-        _ => None,
-    })
+        _ if per_output.iter().any(Option::is_some) => (
+            None,
+            per_output
+                .iter()
+                .map(|r| OutputOptions {
+                    resolution: r.map(Resolution::Midpoint),
+                })
+                .collect(),
+        ),
+        _ => (None, Vec::new()),
+    }
 }
 
 /// The resolution an output's integral defuzzifier asks for (checked).
@@ -709,7 +725,7 @@ pub(super) fn write_fll(doc: &Document) -> Result<String, FuzzyError> {
     check_names(sys, Format::Fll.label())?;
     let sugeno = sys.system_type == SystemType::Sugeno;
     let lock_inputs = doc.out_of_range != Some(OutOfRange::Unclamped);
-    let resolution = match doc.resolution {
+    let resolution = |k: usize| match doc.output_resolution(k) {
         Some(Resolution::Midpoint(n)) => n,
         _ => 100,
     };
@@ -748,7 +764,7 @@ pub(super) fn write_fll(doc: &Document) -> Result<String, FuzzyError> {
         } else {
             (
                 fuzzylite_method("aggregation", &sys.aggregation_method)?.to_string(),
-                format!("{defuzz} {resolution}"),
+                format!("{defuzz} {}", resolution(k)),
             )
         };
         out.push_str(&format!(

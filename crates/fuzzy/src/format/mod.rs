@@ -8,6 +8,7 @@
 //! part ([`FuzzyError::Inexpressible`]). Whatever both accept converts with its evaluation
 //! unchanged.
 
+mod beyond_fis;
 mod fcl;
 mod fll;
 mod rule_text;
@@ -18,7 +19,7 @@ use std::str::FromStr;
 
 use crate::FuzzyError;
 use crate::fis::parse_fis;
-use crate::options::{EngineOptions, OutOfRange, Resolution};
+use crate::options::{EngineOptions, OutOfRange, OutputOptions, Resolution};
 use crate::system::{FuzzySystem, SystemType};
 
 pub use fcl::parse_fcl;
@@ -97,6 +98,9 @@ pub struct Document {
     /// fuzzylite's `lock-range` of the inputs: `Clamp` if all are locked, `Unclamped` if none
     /// is; `None` when the file says nothing.
     pub out_of_range: Option<OutOfRange>,
+    /// Per output, fuzzylite's settings beyond the system (its own resolution when outputs
+    /// ask for different ones); empty when the file says nothing of the kind.
+    pub output_options: Vec<OutputOptions>,
 }
 
 impl Document {
@@ -108,6 +112,7 @@ impl Document {
             output_defaults: vec![None; n],
             resolution: None,
             out_of_range: None,
+            output_options: Vec::new(),
         }
     }
 
@@ -118,7 +123,17 @@ impl Document {
             resolution: self.resolution.unwrap_or(d.resolution),
             out_of_range: self.out_of_range.unwrap_or(d.out_of_range),
             output_defaults: self.output_defaults.clone(),
+            output_options: self.output_options.clone(),
         }
+    }
+
+    /// The resolution output `k` is evaluated at, when the document says (its own, else the
+    /// document's).
+    pub(crate) fn output_resolution(&self, k: usize) -> Option<Resolution> {
+        self.output_options
+            .get(k)
+            .and_then(|o| o.resolution)
+            .or(self.resolution)
     }
 
     /// The default of output `k` as the engine takes it.
@@ -146,6 +161,7 @@ pub fn write(doc: &Document, format: Format) -> Result<String, FuzzyError> {
     match format {
         Format::Fis => {
             check_matlab_terms(&doc.system)?;
+            beyond_fis::check(doc)?;
             if let Some(r) = doc
                 .system
                 .rules

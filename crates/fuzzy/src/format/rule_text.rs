@@ -49,7 +49,8 @@ fn tokens(line: usize, text: &str) -> Result<Vec<&str>, FuzzyError> {
 }
 
 enum Node {
-    /// Input index and term (1-based; negative: NOT; 0: any), and the hedges other than a
+    /// Variable slot (inputs, then outputs of a chained system) and term (1-based; negative:
+    /// NOT; 0: any), and the hedges other than a
     /// lone NOT in the order they apply (empty for none).
     Leaf(usize, i32, Vec<Hedge>),
     And(Box<Node>, Box<Node>),
@@ -122,24 +123,29 @@ impl<'s> Reader<'_, 's> {
             return Ok(node);
         }
         let name = self.next("an input variable")?;
-        let Some(i) = self.system.input_index(name) else {
-            if self.system.output_index(name).is_some() {
-                return Err(self.unsupported(format!(
-                    "output '{}' used in a premise (chained systems)",
-                    snip(name)
-                )));
-            }
-            return Err(syntax(self.line, "the name of an input variable", name));
+        // An output in a premise (a chained system) takes the slot after the inputs.
+        let n_in = self.system.inputs.len();
+        let (i, var) = match self.system.input_index(name) {
+            Some(i) => (i, &self.system.inputs[i].terms),
+            None => match self.system.output_index(name) {
+                Some(k) => (n_in + k, &self.system.outputs[k].terms),
+                None => {
+                    return Err(syntax(
+                        self.line,
+                        "the name of an input or output variable",
+                        name,
+                    ));
+                }
+            },
         };
-        let (negate, any, term, chain) = self.hedges_and_term("a term of the input")?;
+        let (negate, any, term, chain) = self.hedges_and_term("a term of the variable")?;
         let value = if any {
             0
         } else {
-            let terms = &self.system.inputs[i].terms;
-            let t = terms.iter().position(|t| t.name == term).ok_or_else(|| {
+            let t = var.iter().position(|t| t.name == term).ok_or_else(|| {
                 syntax(
                     self.line,
-                    &format!("a term of input '{}'", snip(&self.system.inputs[i].name)),
+                    &format!("a term of variable '{}'", snip(name)),
                     term,
                 )
             })?;
@@ -235,18 +241,24 @@ pub(crate) fn parse_rule(
             "a rule that mixes 'and' and 'or' (the engine takes a flat AND or a flat OR)".into(),
         ));
     }
-    let mut antecedents = vec![0; system.inputs.len()];
-    let mut seen = vec![false; system.inputs.len()];
+    let n_in = system.inputs.len();
+    let slots = n_in + system.outputs.len();
+    let mut antecedents = vec![0; slots];
+    let mut seen = vec![false; slots];
     let mut hedges = Vec::new();
     for (i, t, chain) in flat {
         if !chain.is_empty() {
-            hedges.resize(system.inputs.len(), Vec::new());
+            hedges.resize(slots, Vec::new());
             hedges[i] = chain;
         }
         if seen[i] {
+            let name = match system.inputs.get(i) {
+                Some(v) => &v.name,
+                None => &system.outputs[i - n_in].name,
+            };
             return Err(r.unsupported(format!(
-                "input '{}' named twice in one premise",
-                snip(&system.inputs[i].name)
+                "variable '{}' named twice in one premise",
+                snip(name)
             )));
         }
         seen[i] = true;
@@ -257,6 +269,15 @@ pub(crate) fn parse_rule(
     }
     if antecedents.iter().all(|&a| a == 0) {
         return Err(r.unsupported("a premise of only 'any' (a rule that always fires)".into()));
+    }
+    // Only a chained rule (an output in its premise) keeps the output slots.
+    if antecedents[n_in..].iter().all(|&a| a == 0)
+        && hedges[n_in.min(hedges.len())..].iter().all(Vec::is_empty)
+    {
+        antecedents.truncate(n_in);
+    }
+    if !hedges.is_empty() {
+        hedges.resize(antecedents.len(), Vec::new());
     }
     let consequents = consequents(&mut r)?;
     let weight = match r.peek() {
@@ -335,14 +356,17 @@ pub(crate) fn rule_text(
         if a == 0 {
             continue;
         }
-        let v = system
-            .inputs
-            .get(i)
-            .ok_or("an antecedent past the last input")?;
-        let t = v
-            .terms
-            .get(a.unsigned_abs() as usize - 1)
-            .ok_or("a term index past the last term")?;
+        let v = match system.inputs.get(i) {
+            Some(v) => (&v.name, &v.terms),
+            None => system
+                .outputs
+                .get(i - system.inputs.len())
+                .map(|v| (&v.name, &v.terms))
+                .ok_or("an antecedent past the last output")?,
+        };
+        let t =
+            v.1.get(a.unsigned_abs() as usize - 1)
+                .ok_or("a term index past the last term")?;
         let mut not = if a < 0 {
             format!(" {k_not}")
         } else {
@@ -353,7 +377,7 @@ pub(crate) fn rule_text(
             not.push(' ');
             not.push_str(if *h == Hedge::Not { k_not } else { h.name() });
         }
-        premise.push(format!("{} {k_is}{not} {}", v.name, t.name));
+        premise.push(format!("{} {k_is}{not} {}", v.0, t.name));
     }
     let mut conclusion = Vec::new();
     for (k, &c) in rule.consequents.iter().enumerate() {

@@ -17,24 +17,8 @@
 use crate::defuzz::aggregate;
 use crate::system::{AggregationMethod, FuzzySystem, SystemType};
 
-use super::compiled::Compiled;
+use super::compiled::{Chain, Compiled};
 use super::workspace::Workspace;
-
-/// The consequents of every rule as slots of the membership buffer, for systems with an
-/// output in some premise.
-#[derive(Debug)]
-pub(crate) struct Chain {
-    /// The first output-term slot (the number of input terms).
-    pub(crate) base: usize,
-    /// All output-term slots (`base..base + slots`).
-    pub(crate) slots: usize,
-    /// Rule r adds its firing strength to `targets[start[r]..start[r + 1]]`.
-    targets: Vec<usize>,
-    start: Vec<usize>,
-    /// How degrees of one term combine: the output's aggregation (Mamdani), a sum (Sugeno,
-    /// whose outputs have none in fuzzylite).
-    agg: AggregationMethod,
-}
 
 impl Chain {
     /// `None` unless some rule reads an output (its antecedents run past the inputs).

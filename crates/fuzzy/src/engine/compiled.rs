@@ -101,6 +101,22 @@ pub(crate) struct RuleIndex {
     pub(crate) always: Vec<usize>,
 }
 
+/// The consequents of every rule as slots of the membership buffer, for systems with an
+/// output in some premise.
+#[derive(Debug)]
+pub(crate) struct Chain {
+    /// The first output-term slot (the number of input terms).
+    pub(crate) base: usize,
+    /// All output-term slots (`base..base + slots`).
+    pub(crate) slots: usize,
+    /// Rule r adds its firing strength to `targets[start[r]..start[r + 1]]`.
+    pub(crate) targets: Vec<usize>,
+    pub(crate) start: Vec<usize>,
+    /// How degrees of one term combine: the output's aggregation (Mamdani), a sum (Sugeno,
+    /// whose outputs have none in fuzzylite).
+    pub(crate) agg: AggregationMethod,
+}
+
 /// Everything an engine holds (shared by its clones behind an `Arc`).
 #[derive(Debug)]
 pub(crate) struct Compiled {
@@ -126,7 +142,7 @@ pub(crate) struct Compiled {
     pub(crate) grid2: bool,
     pub(crate) outputs: Vec<CompiledOutput>,
     /// Rules reading outputs in their premises (fuzzylite's chained systems), else `None`.
-    pub(crate) chain: Option<super::chained::Chain>,
+    pub(crate) chain: Option<Chain>,
     pub(crate) gl: GaussLegendre,
     pub(crate) shape: Shape,
 }

@@ -50,7 +50,7 @@ impl Engine {
         let (rules, antecedents, hedges) = rules::compile(system, &inputs)?;
         let index = RuleIndex::new(system, &inputs);
         let (outputs, mut shape) = outputs::compile(system, &options, &methods, input_mfs.len())?;
-        let chain = chained::Chain::new(system, input_mfs.len(), methods.agg);
+        let chain = compiled::Chain::new(system, input_mfs.len(), methods.agg);
         if let Some(c) = &chain {
             shape.mu += c.slots; // the outputs' term degrees, after the inputs'
         }

@@ -33,8 +33,9 @@ mod number;
 mod options;
 mod quad;
 mod system;
+mod tsukamoto;
 
-pub use engine::{Engine, MAX_VARIABLES, Workspace};
+pub use engine::{Engine, MAX_VARIABLES, State, Workspace};
 pub use error::FuzzyError;
 pub use fis::parse_fis;
 pub use format::{Document, Format, parse, parse_fcl, parse_fll, write};

@@ -4,6 +4,7 @@ use std::fmt;
 use std::str::FromStr;
 
 use crate::FuzzyError;
+use crate::system::Defuzzifier;
 
 /// How Mamdani output sets are defuzzified. Sugeno systems ignore it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -123,6 +124,19 @@ pub struct OutputOptions {
     /// This output's resolution, in place of [`EngineOptions::resolution`] (fuzzylite gives
     /// each output its own, `Centroid 200` and `Centroid 500` in one engine).
     pub resolution: Option<Resolution>,
+    /// This output's defuzzifier, in place of the system's (fuzzylite gives each output its
+    /// own). In a Mamdani system, `wtaver`/`wtsum` on an output whose terms are `constant`
+    /// or `linear` make it a Takagi-Sugeno output of a hybrid engine, and on an output of
+    /// monotonic terms (`linsmf`, `linzmf`, `sigmf`, `smf`, `zmf`, `concave`) a Tsukamoto
+    /// output. See `docs/fuzzy.md`.
+    pub defuzzifier: Option<Defuzzifier>,
+    /// fuzzylite's `lock-previous`: when nothing can be defuzzified, the output keeps the
+    /// last value it had in the [`crate::State`] given to [`crate::Engine::evaluate_with`]
+    /// (its default while there is none).
+    pub lock_previous: bool,
+    /// fuzzylite's `lock-range` of an output: its value (defaults and kept values included)
+    /// is clamped to its range.
+    pub lock_range: bool,
 }
 
 impl EngineOptions {
@@ -161,6 +175,10 @@ impl VarSet {
     pub fn union(self, other: Self) -> Self {
         Self(self.0 | other.0)
     }
+    /// The indices in `self` and not in `other`.
+    pub fn difference(self, other: Self) -> Self {
+        Self(self.0 & !other.0)
+    }
     /// Indices in increasing order.
     pub fn iter(&self) -> impl Iterator<Item = usize> + '_ {
         let bits = self.0;
@@ -184,11 +202,16 @@ pub struct Evaluation {
     pub no_rule_fired: VarSet,
     /// Outputs whose rules fired but whose aggregated set has zero area or height; default too.
     pub empty_output_set: VarSet,
+    /// Outputs of the two sets above that are `lock-previous` and held the value they had
+    /// before, from the [`crate::State`], instead of their default.
+    pub kept_previous: VarSet,
 }
 
 impl Evaluation {
-    /// Outputs that hold their default value instead of a defuzzified one.
+    /// Outputs that hold their default value instead of a defuzzified (or kept) one.
     pub fn fallback_outputs(&self) -> VarSet {
-        self.no_rule_fired.union(self.empty_output_set)
+        self.no_rule_fired
+            .union(self.empty_output_set)
+            .difference(self.kept_previous)
     }
 }

@@ -430,10 +430,16 @@ fn malformed_files_name_the_line_and_what_was_expected() {
             "expected a resolution",
         ),
         (
-            fll.replace("lock-previous: false", "lock-previous: true"),
+            fll.replace("lock-previous: false", "lock-previous: maybe"),
             Format::Fll,
             0,
-            "lock-previous",
+            "expected true or false, found \"maybe\"",
+        ),
+        (
+            fcl.replace("DEFAULT := 0;", "DEFAULT := 0 | KEEP;"),
+            Format::Fcl,
+            0,
+            "expected ';' or '| NC', found \"|\"",
         ),
         (
             fcl.replace("RANGE := (-3 .. 3);", "RANGE := (-3 , 3);"),

@@ -14,7 +14,7 @@ fn data() -> PathBuf {
 }
 
 /// Examples the engine evaluates, and those it must reject with the reason's key words.
-const EVALUATED: [&str; 11] = [
+const EVALUATED: [&str; 14] = [
     "mamdani/SimpleDimmer",
     "mamdani/SimpleDimmerChained",
     "mamdani/SimpleDimmerInverse",
@@ -26,19 +26,19 @@ const EVALUATED: [&str; 11] = [
     "takagi-sugeno/octave/cubic_approximator",
     "takagi-sugeno/octave/heart_disease_risk",
     "takagi-sugeno/octave/linear_tip_calculator",
+    "tsukamoto/tsukamoto",
+    "hybrid/tipper",
+    "hybrid/ObstacleAvoidance",
 ];
 
-const REJECTED: [(&str, &str); 7] = [
+const REJECTED: [(&str, &str); 4] = [
     (
         "takagi-sugeno/octave/sugeno_tip_calculator",
         "a hedge in a consequent",
     ),
     ("mamdani/AllTerms", "Discrete"),
     ("mamdani/Laundry", "Discrete"),
-    ("takagi-sugeno/approximation", "lock-previous"),
-    ("tsukamoto/tsukamoto", "Tsukamoto"),
-    ("hybrid/tipper", "hybrid"),
-    ("hybrid/ObstacleAvoidance", "hybrid"),
+    ("takagi-sugeno/approximation", "Function"),
 ];
 
 struct Table {
@@ -105,6 +105,9 @@ fn examples_reproduce_fuzzylite() {
         assert_eq!(table.header.len(), n_in + n_out, "{name}");
         let per_input = (table.rows.len() as f64).powf(1.0 / n_in as f64).round() as usize;
         let mut ws = engine.workspace();
+        // fuzzylite evaluates the rows in order with one engine: lock-previous outputs keep
+        // the value of the row before.
+        let mut state = engine.state();
         let mut y = vec![0.0; n_out];
         let mut max_err: f64 = 0.0;
         for (r, row) in table.rows.iter().enumerate() {
@@ -114,7 +117,9 @@ fn examples_reproduce_fuzzylite() {
                     grid_value(row[i], lo, hi, per_input)
                 })
                 .collect();
-            let report = engine.evaluate(&x, &mut y, &mut ws).unwrap();
+            let report = engine
+                .evaluate_with(&x, &mut y, &mut ws, &mut state)
+                .unwrap();
             for k in 0..n_out {
                 let want = row[n_in + k];
                 if want.is_nan() {

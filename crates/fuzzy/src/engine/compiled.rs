@@ -57,6 +57,23 @@ pub(crate) enum OutputKind {
         /// Per rule: 0 = no consequent (rule output taken as 0, as MATLAB does), else term + 1.
         cons: Vec<usize>,
     },
+    /// A weighted-average (or weighted-sum) output of a Mamdani system, fuzzylite's way: a
+    /// Takagi-Sugeno output of a hybrid engine or a Tsukamoto output. Averages over the rules
+    /// that conclude on it only.
+    Weighted {
+        terms: Vec<WeightedTerm>,
+        /// Per rule: 0 = no consequent here, else term + 1.
+        cons: Vec<usize>,
+    },
+}
+
+/// A term of a [`OutputKind::Weighted`] output.
+#[derive(Debug)]
+pub(crate) enum WeightedTerm {
+    /// Takagi-Sugeno: the function's value at the inputs.
+    Crisp(SugenoOutput),
+    /// Tsukamoto: the x at which the (monotonic) term reaches the firing strength.
+    Monotonic(MembershipFunction),
 }
 
 /// An output: its range on the rescaled axis, its default, and its kind.
@@ -66,6 +83,14 @@ pub(crate) struct CompiledOutput {
     pub(crate) lo: f64,
     pub(crate) hi: f64,
     pub(crate) default: f64,
+    /// Whether the default was given (else it is MATLAB's middle of the range, standing for
+    /// fuzzylite's `nan`: such a fallback is no value to keep for `lock-previous`).
+    pub(crate) default_given: bool,
+    /// This output's defuzzifier (the system's unless the options give it its own).
+    pub(crate) defuzz: Defuzzifier,
+    /// fuzzylite's `lock-previous` and `lock-range` (see [`crate::OutputOptions`]).
+    pub(crate) lock_previous: bool,
+    pub(crate) lock_range: bool,
     /// Powers of two, scale · unscale = 1 (both 1 for all practical ranges).
     pub(crate) scale: f64,
     pub(crate) unscale: f64,
@@ -141,6 +166,8 @@ pub(crate) struct Compiled {
     /// `Strategy::Chain`). Firing then needs no antecedent loop and no candidate list.
     pub(crate) grid2: bool,
     pub(crate) outputs: Vec<CompiledOutput>,
+    /// Whether some output is `lock-previous` or `lock-range` (else evaluation skips them).
+    pub(crate) locks: bool,
     /// Rules reading outputs in their premises (fuzzylite's chained systems), else `None`.
     pub(crate) chain: Option<Chain>,
     pub(crate) gl: GaussLegendre,

@@ -6,6 +6,7 @@ use crate::options::{Evaluation, OutOfRange, VarSet};
 use crate::system::{AggregationMethod, AndMethod, Defuzzifier, OrMethod, SystemType};
 
 use super::compiled::{Antecedent, Compiled, OutputKind};
+use super::state::State;
 use super::workspace::Workspace;
 
 impl Compiled {
@@ -15,6 +16,7 @@ impl Compiled {
         inputs: &[f64],
         outputs: &mut [f64],
         ws: &mut Workspace,
+        state: Option<&mut State>,
     ) -> Result<Evaluation, FuzzyError> {
         let d = self;
         if inputs.len() != d.inputs.len() {
@@ -34,6 +36,9 @@ impl Compiled {
         if ws.shape != d.shape {
             return Err(FuzzyError::WorkspaceMismatch);
         }
+        if let Some(s) = &state {
+            self.check_state(s)?;
+        }
         let mut ev = Evaluation::default();
         self.fuzzify(inputs, ws, &mut ev)?;
 
@@ -52,9 +57,15 @@ impl Compiled {
             SystemType::Sugeno => self.sugeno(outputs, ws, &mut ev),
             SystemType::Mamdani => {
                 for k in 0..d.outputs.len() {
-                    outputs[k] = self.mamdani(k, ws, &mut ev);
+                    outputs[k] = match d.outputs[k].kind {
+                        OutputKind::Weighted { .. } => self.weighted(k, ws, &mut ev),
+                        _ => self.mamdani(k, ws, &mut ev),
+                    };
                 }
             }
+        }
+        if d.locks {
+            self.lock(outputs, &mut ev, state);
         }
 
         for (k, y) in outputs.iter().enumerate() {
@@ -230,7 +241,7 @@ impl Compiled {
                 unreachable!("Sugeno system with Mamdani output")
             };
             let num = weighted::sum(&ws.fired, &ws.firing, cons, terms, &ws.x);
-            outputs[k] = match d.methods.defuzz {
+            outputs[k] = match o.defuzz {
                 Defuzzifier::WeightedSum => num,
                 _ => num / total_w,
             };
@@ -300,7 +311,7 @@ impl Compiled {
             hi: o.hi,
             imp: d.methods.imp,
             agg: d.methods.agg,
-            defuzz: d.methods.defuzz,
+            defuzz: o.defuzz,
             gl: &d.gl,
         };
         match strategy.defuzzify(&ctx, &mut ws.out) {

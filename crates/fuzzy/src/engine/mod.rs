@@ -13,7 +13,9 @@ mod evaluate;
 mod inputs;
 mod outputs;
 mod rules;
+mod state;
 mod validate;
+mod weighted;
 mod workspace;
 
 use std::sync::Arc;
@@ -25,6 +27,7 @@ use crate::quad::GaussLegendre;
 use crate::system::{AggregationMethod, AndMethod, FuzzySystem, SystemType};
 
 use compiled::{Compiled, CompiledOutput, OutputKind, RuleIndex};
+pub use state::State;
 pub use workspace::Workspace;
 
 /// Most inputs, and most outputs, a system may have (the [`crate::VarSet`] reports are 64-bit
@@ -55,8 +58,13 @@ impl Engine {
             shape.mu += c.slots; // the outputs' term degrees, after the inputs'
         }
         // Only sum and probor aggregation and Sugeno sums depend on the order rules are taken in.
-        let ordered =
-            system.system_type == SystemType::Sugeno || methods.agg != AggregationMethod::Max;
+        // Weighted outputs sum in rule order too.
+        let ordered = system.system_type == SystemType::Sugeno
+            || methods.agg != AggregationMethod::Max
+            || outputs
+                .iter()
+                .any(|o| matches!(o.kind, OutputKind::Weighted { .. }));
+        let locks = outputs.iter().any(|o| o.lock_previous || o.lock_range);
         let grid2 = chain.is_none()
             && system.system_type == SystemType::Mamdani
             && system.inputs.len() == 2
@@ -87,6 +95,7 @@ impl Engine {
                 ordered,
                 grid2,
                 outputs,
+                locks,
                 chain,
                 gl: GaussLegendre::new(GL_POINTS),
                 shape,
@@ -135,7 +144,9 @@ impl Engine {
     /// Evaluate the system at `inputs` (one value per input, in order) into `outputs` (one per
     /// output). Never allocates; never returns NaN: out-of-range inputs follow the
     /// [`crate::OutOfRange`] policy, outputs with nothing to defuzzify take their default, and
-    /// both are reported in the returned [`Evaluation`].
+    /// both are reported in the returned [`Evaluation`]. Keeps nothing from one call to the
+    /// next: a `lock-previous` output falls back as on a first evaluation (see
+    /// [`Engine::evaluate_with`]).
     #[inline]
     pub fn evaluate(
         &self,
@@ -143,7 +154,27 @@ impl Engine {
         outputs: &mut [f64],
         ws: &mut Workspace,
     ) -> Result<Evaluation, FuzzyError> {
-        self.data.evaluate(inputs, outputs, ws)
+        self.data.evaluate(inputs, outputs, ws, None)
+    }
+
+    /// [`Engine::evaluate`] as one step of a sequence whose memory is `state` (made by
+    /// [`Engine::state`]): a `lock-previous` output with nothing to defuzzify keeps the value
+    /// it had (reported in [`Evaluation::kept_previous`]), and the values to keep are written
+    /// back to `state`. The engine itself never changes.
+    #[inline]
+    pub fn evaluate_with(
+        &self,
+        inputs: &[f64],
+        outputs: &mut [f64],
+        ws: &mut Workspace,
+        state: &mut State,
+    ) -> Result<Evaluation, FuzzyError> {
+        self.data.evaluate(inputs, outputs, ws, Some(state))
+    }
+
+    /// A fresh memory for [`Engine::evaluate_with`] (no value kept yet).
+    pub fn state(&self) -> State {
+        State::new(self.data.outputs.len())
     }
 
     /// Convenience for one-off use: allocates a workspace and the output vector.

@@ -5,10 +5,10 @@ use crate::FuzzyError;
 use crate::defuzz::{self, OutputTerm, Strategy};
 use crate::mf::{MembershipFunction, SugenoOutput};
 use crate::options::{EngineOptions, MAX_TABLE_ENTRIES};
-use crate::system::{AggregationMethod, FuzzySystem, Place, Side, SystemType};
+use crate::system::{AggregationMethod, Defuzzifier, FuzzySystem, Place, Side, SystemType};
 
 use super::axis::{frame, on_axis};
-use super::compiled::{CompiledOutput, Methods, OutputKind};
+use super::compiled::{CompiledOutput, Methods, OutputKind, WeightedTerm};
 use super::workspace::Shape;
 
 /// Every output, and the workspace shape (`n_mu` input terms) the engine needs.
@@ -26,19 +26,31 @@ pub(super) fn compile(
     };
     let mut outputs = Vec::with_capacity(system.outputs.len());
     for (k, v) in system.outputs.iter().enumerate() {
-        let default = options
-            .output_defaults
-            .get(k)
-            .copied()
-            .flatten()
-            .unwrap_or(v.range[0].midpoint(v.range[1]));
+        let given = options.output_defaults.get(k).copied().flatten();
+        let default = given.unwrap_or(v.range[0].midpoint(v.range[1]));
+        let own = options.output_options.get(k).copied().unwrap_or_default();
+        let defuzz = own.defuzzifier.unwrap_or(m.defuzz);
+        let weighted = matches!(
+            defuzz,
+            Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum
+        );
         let (scale, kind) = match system.system_type {
+            SystemType::Sugeno if !weighted => {
+                return Err(FuzzyError::UnknownMethod {
+                    kind: Defuzzifier::KIND,
+                    name: defuzz.as_str().into(),
+                    expected: "wtaver, wtsum (for a Sugeno system)",
+                }
+                .at(system.line_of(Place::Section(Side::Output, k))));
+            }
             SystemType::Sugeno => (1.0, sugeno_output(system, k)?),
+            SystemType::Mamdani if weighted => (1.0, weighted_output(system, k)?),
             SystemType::Mamdani => {
                 let scale = frame(v.range, true);
+                let m = Methods { defuzz, ..*m };
                 (
                     scale,
-                    mamdani_output(system, k, scale, options, m, &mut shape)?,
+                    mamdani_output(system, k, scale, options, &m, &mut shape)?,
                 )
             }
         };
@@ -46,12 +58,73 @@ pub(super) fn compile(
             lo: v.range[0] * scale,
             hi: v.range[1] * scale,
             default,
+            default_given: given.is_some(),
+            defuzz,
+            lock_previous: own.lock_previous,
+            lock_range: own.lock_range,
             scale,
             unscale: 1.0 / scale,
             kind,
         });
     }
     Ok((outputs, shape))
+}
+
+/// Output `k` of a Mamdani system with a weighted defuzzifier: every term `constant` or
+/// `linear` (a Takagi-Sugeno output of a hybrid engine), or every term monotonic (Tsukamoto).
+fn weighted_output(system: &FuzzySystem, k: usize) -> Result<OutputKind, FuzzyError> {
+    let v = &system.outputs[k];
+    let n_in = system.inputs.len();
+    let crisp = v
+        .terms
+        .first()
+        .is_some_and(|t| matches!(t.mf_type.as_str(), "constant" | "linear"));
+    let expected = if crisp {
+        "constant, linear (a Takagi-Sugeno output: its first term is one)"
+    } else {
+        "linsmf, linzmf, sigmf, smf, zmf, concave (a Tsukamoto output: monotonic terms)"
+    };
+    let mut terms = Vec::with_capacity(v.terms.len());
+    for (t, term) in v.terms.iter().enumerate() {
+        let at = |e: FuzzyError| e.at(system.line_of(Place::Term(Side::Output, k, t)));
+        let wrong = || FuzzyError::UnknownMembershipFunction {
+            variable: v.name.clone(),
+            term: term.name.clone(),
+            mf_type: term.mf_type.clone(),
+            expected,
+        };
+        let w = if crisp {
+            if !matches!(term.mf_type.as_str(), "constant" | "linear") {
+                return Err(at(wrong()));
+            }
+            WeightedTerm::Crisp(
+                SugenoOutput::from_matlab(&term.mf_type, &term.params, n_in, &v.name, &term.name)
+                    .map_err(at)?,
+            )
+        } else {
+            let mf =
+                MembershipFunction::from_matlab(&term.mf_type, &term.params, &v.name, &term.name)
+                    .map_err(at)?;
+            if !crate::tsukamoto::is_monotonic(&mf) {
+                return Err(at(wrong()));
+            }
+            WeightedTerm::Monotonic(mf)
+        };
+        terms.push(w);
+    }
+    let mut cons = Vec::with_capacity(system.rules.len());
+    for (r, rule) in system.rules.iter().enumerate() {
+        let c = rule.consequents[k];
+        let at = |e: FuzzyError| e.at(system.line_of(Place::Rule(r)));
+        if c < 0 {
+            return Err(at(FuzzyError::NegatedSugenoConsequent {
+                rule: r + 1,
+                output: v.name.clone(),
+            }));
+        }
+        cons.push(consequent_index(system, k, r, c).map_err(at)?);
+    }
+    Ok(OutputKind::Weighted { terms, cons })
 }
 
 /// Output `k` of a Sugeno system: its functions and each rule's consequent.

@@ -1,6 +1,7 @@
 //! What fuzzylite's engines do that a MATLAB `.fis` file cannot carry: outputs used in
-//! premises (chained systems). Each is an `Inexpressible` error naming the feature and
-//! where it is.
+//! premises (chained systems), an output defuzzified otherwise than the system (hybrid and
+//! Tsukamoto engines), `lock-previous` and `lock-range` outputs. Each is an `Inexpressible`
+//! error naming the feature and where it is.
 
 use crate::FuzzyError;
 use crate::error::snip;
@@ -26,6 +27,37 @@ pub(super) fn check(doc: &Document) -> Result<(), FuzzyError> {
                 r + 1,
                 snip(name)
             )));
+        }
+    }
+    for (k, v) in sys.outputs.iter().enumerate() {
+        let own = doc.output_options.get(k).copied().unwrap_or_default();
+        let name = snip(&v.name);
+        if doc.defuzzifier_of(k) != sys.defuzz_method {
+            let kind = if super::fll::crisp_output(v) {
+                "a Takagi-Sugeno output in a Mamdani system: a hybrid engine"
+            } else if matches!(doc.defuzzifier_of(k), "wtaver" | "wtsum") {
+                "a Tsukamoto output"
+            } else {
+                "outputs defuzzified apart"
+            };
+            return Err(inexpressible(format!(
+                "output '{name}' defuzzified by {} while the system is by {} ({kind}; MATLAB has one defuzzifier per system)",
+                doc.defuzzifier_of(k),
+                sys.defuzz_method
+            )));
+        }
+        for (set, what) in [
+            (own.lock_previous, "lock-previous (keeping the last value)"),
+            (
+                own.lock_range,
+                "lock-range (clamping the value to the range)",
+            ),
+        ] {
+            if set {
+                return Err(inexpressible(format!(
+                    "output '{name}': fuzzylite's {what}; MATLAB has no such setting"
+                )));
+            }
         }
     }
     Ok(())

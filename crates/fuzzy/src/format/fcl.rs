@@ -8,6 +8,7 @@
 use crate::FuzzyError;
 use crate::error::snip;
 use crate::number::format_number;
+use crate::options::OutputOptions;
 use crate::system::{FuzzySystem, InputVariable, OutputVariable, SystemType, Term};
 
 use super::fll::number;
@@ -177,6 +178,8 @@ struct Var {
     method: Option<(usize, String)>,
     accu: Option<(usize, String)>,
     default: Option<f64>,
+    /// `DEFAULT := x | NC`: no change, fuzzylite's `lock-previous`.
+    no_change: bool,
 }
 
 #[derive(Default)]
@@ -314,11 +317,12 @@ fn variable(c: &mut Cursor<'_>, line: usize, output: bool) -> Result<Var, FuzzyE
                 let (value, flags) = r
                     .split_first()
                     .ok_or_else(|| syntax(first.line, "a default value", ";"))?;
-                if !flags.is_empty() {
-                    return Err(unsupported(
-                        first.line,
-                        "a DEFAULT with NC or other flags (keeping the previous value)".into(),
-                    ));
+                match flags {
+                    [] => {}
+                    [bar, nc] if bar.text == "|" && nc.text.eq_ignore_ascii_case("NC") => {
+                        v.no_change = true;
+                    }
+                    [t, ..] => return Err(syntax(t.line, "';' or '| NC'", t.text)),
                 }
                 v.default = Some(number(value.line, value.text, "a number or nan")?);
             }
@@ -549,19 +553,21 @@ fn method((line, name): &(usize, String), kind: &str) -> Result<&'static str, Fu
 
 fn build(p: Parsed) -> Result<Document, FuzzyError> {
     let crisp = |t: &Term| t.mf_type == "@Constant" || t.mf_type == "@Linear";
-    let out_terms: Vec<&(usize, Term)> = p.defuzzify.iter().flat_map(|v| &v.terms).collect();
-    let n_crisp = out_terms.iter().filter(|t| crisp(&t.1)).count();
-    if n_crisp != 0 && n_crisp != out_terms.len() {
-        let t = out_terms
-            .iter()
-            .find(|t| !crisp(&t.1))
-            .expect("one is fuzzy");
-        return Err(unsupported(
-            t.0,
-            "outputs mixing singletons and fuzzy terms (a hybrid engine)".into(),
-        ));
+    let mut sugeno = !p.defuzzify.is_empty();
+    for v in &p.defuzzify {
+        let n = v.terms.iter().filter(|t| crisp(&t.1)).count();
+        if n != 0 && n != v.terms.len() {
+            let t = v.terms.iter().find(|t| !crisp(&t.1)).expect("one is fuzzy");
+            return Err(unsupported(
+                t.0,
+                format!(
+                    "output '{}' mixing singletons and fuzzy terms",
+                    snip(&v.name)
+                ),
+            ));
+        }
+        sugeno &= n != 0;
     }
-    let sugeno = n_crisp != 0;
     let name = if p.name.is_empty() {
         "fcl".to_string()
     } else {
@@ -619,7 +625,7 @@ fn build(p: Parsed) -> Result<Document, FuzzyError> {
             ));
         }
     }
-    methods(&p, &mut system, sugeno)?;
+    let output_options = methods(&p, &mut system, sugeno)?;
     for b in &p.blocks {
         for (line, text) in &b.rules {
             system.rules.push(parse_rule(FORMAT, *line, text, &system)?);
@@ -630,7 +636,7 @@ fn build(p: Parsed) -> Result<Document, FuzzyError> {
         system,
         resolution: None,
         out_of_range: None,
-        output_options: Vec::new(),
+        output_options,
     })
 }
 
@@ -697,7 +703,13 @@ fn one<'a>(
     Ok(first)
 }
 
-fn methods(p: &Parsed, system: &mut FuzzySystem, sugeno: bool) -> Result<(), FuzzyError> {
+/// The rule blocks' and outputs' methods, into `system`; each output's own settings (its
+/// METHOD where it differs from the system's, NC).
+fn methods(
+    p: &Parsed,
+    system: &mut FuzzySystem,
+    sugeno: bool,
+) -> Result<Vec<OutputOptions>, FuzzyError> {
     if let Some(e) = one(p.blocks.iter().map(|b| &b.and), "AND")? {
         system.and_method = method(e, "AND")?.into();
     }
@@ -707,11 +719,43 @@ fn methods(p: &Parsed, system: &mut FuzzySystem, sugeno: bool) -> Result<(), Fuz
     if let Some(e) = one(p.blocks.iter().map(|b| &b.act), "ACT")? {
         system.implication_method = method(e, "ACT")?.into();
     }
-    let accu = one(
-        p.blocks
+    // Each output's method, checked against its terms (weighted on fuzzy terms: Tsukamoto).
+    let mut own = Vec::with_capacity(system.outputs.len());
+    for (v, out) in p.defuzzify_in_order(&p.outputs).zip(&system.outputs) {
+        let Some(m) = &v.method else {
+            return Err(syntax(v.line, "METHOD : COG (or another);", "none"));
+        };
+        let name = method(m, "METHOD")?;
+        let weighted = matches!(name, "wtaver" | "wtsum");
+        let crisp = v
+            .terms
             .iter()
-            .map(|b| &b.accu)
-            .chain(p.defuzzify.iter().map(|v| &v.accu)),
+            .any(|t| matches!(t.1.mf_type.as_str(), "@Constant" | "@Linear"));
+        if crisp && !weighted {
+            return Err(unsupported(
+                m.0,
+                format!("METHOD {} with singleton terms", m.1),
+            ));
+        }
+        if matches!(name, "som" | "lom") && out.range[0] < 0.0 {
+            return Err(unsupported(
+                m.0,
+                format!(
+                    "{} on output '{}', whose range reaches below 0 (IEC picks by position, MATLAB's {name} by magnitude)",
+                    m.1,
+                    snip(&out.name)
+                ),
+            ));
+        }
+        own.push((name, v));
+    }
+    let integral = |n: &str| !matches!(n, "wtaver" | "wtsum");
+    let accu = one(
+        p.blocks.iter().map(|b| &b.accu).chain(
+            own.iter()
+                .filter(|(n, _)| integral(n))
+                .map(|(_, v)| &v.accu),
+        ),
         "ACCU",
     )?;
     if let Some(e) = accu
@@ -719,40 +763,36 @@ fn methods(p: &Parsed, system: &mut FuzzySystem, sugeno: bool) -> Result<(), Fuz
     {
         system.aggregation_method = method(e, "ACCU")?.into();
     }
-    let m = one(p.defuzzify.iter().map(|v| &v.method), "METHOD")?;
-    let Some(m) = m else {
-        return Err(syntax(
-            p.defuzzify.first().map_or(1, |v| v.line),
-            "METHOD : COG (or another);",
-            "none",
-        ));
+    let base = if sugeno {
+        own.first().map_or("wtaver", |o| o.0)
+    } else {
+        own.iter()
+            .map(|o| o.0)
+            .find(|n| integral(n))
+            .unwrap_or("centroid")
     };
-    let name = method(m, "METHOD")?;
-    let sugeno_method = matches!(name, "wtaver" | "wtsum");
-    if sugeno_method != sugeno {
-        return Err(unsupported(
-            m.0,
-            format!(
-                "METHOD {} with {} terms",
-                m.1,
-                if sugeno { "singleton" } else { "fuzzy" }
-            ),
-        ));
+    system.defuzz_method = base.into();
+    let options: Vec<OutputOptions> = own
+        .iter()
+        .map(|&(name, v)| OutputOptions {
+            defuzzifier: (name != base).then(|| name.parse().expect("a known name")),
+            lock_previous: v.no_change,
+            ..OutputOptions::default()
+        })
+        .collect();
+    if options.iter().all(|o| *o == OutputOptions::default()) {
+        return Ok(Vec::new());
     }
-    if matches!(name, "som" | "lom")
-        && let Some(v) = system.outputs.iter().find(|v| v.range[0] < 0.0)
-    {
-        return Err(unsupported(
-            m.0,
-            format!(
-                "{} on output '{}', whose range reaches below 0 (IEC picks by position, MATLAB's {name} by magnitude)",
-                m.1,
-                snip(&v.name)
-            ),
-        ));
+    Ok(options)
+}
+
+impl Parsed {
+    /// The DEFUZZIFY sections in the order `names` declares the outputs (each was found).
+    fn defuzzify_in_order<'a>(&'a self, names: &'a [String]) -> impl Iterator<Item = &'a Var> {
+        names
+            .iter()
+            .filter_map(|n| self.defuzzify.iter().find(|v| &v.name == n))
     }
-    system.defuzz_method = name.into();
-    Ok(())
 }
 
 fn inexpressible(what: String) -> FuzzyError {
@@ -861,8 +901,15 @@ pub(super) fn write_fcl(doc: &Document) -> Result<String, FuzzyError> {
         }
         out.push_str("END_FUZZIFY\n\n");
     }
-    let method = fcl_method("defuzz", &sys.defuzz_method)?;
+    let weighted = |k: usize| matches!(doc.defuzzifier_of(k), "wtaver" | "wtsum");
     for (k, v) in sys.outputs.iter().enumerate() {
+        let own = doc.output_options.get(k).copied().unwrap_or_default();
+        if own.lock_range {
+            return Err(inexpressible(format!(
+                "lock-range on output '{}' (fuzzylite's clamping of an output to its range; FCL has none)",
+                snip(&v.name)
+            )));
+        }
         out.push_str(&format!(
             "DEFUZZIFY {}\n  RANGE := ({} .. {});\n",
             v.name,
@@ -876,15 +923,17 @@ pub(super) fn write_fcl(doc: &Document) -> Result<String, FuzzyError> {
                 term_text(&v.name, t)?
             ));
         }
+        let method = fcl_method("defuzz", doc.defuzzifier_of(k))?;
         out.push_str(&format!("  METHOD : {method};\n"));
-        if !sugeno {
+        if !sugeno && !weighted(k) {
             out.push_str(&format!(
                 "  ACCU : {};\n",
                 fcl_method("aggregation", &sys.aggregation_method)?
             ));
         }
+        let nc = if own.lock_previous { " | NC" } else { "" };
         out.push_str(&format!(
-            "  DEFAULT := {};\nEND_DEFUZZIFY\n\n",
+            "  DEFAULT := {}{nc};\nEND_DEFUZZIFY\n\n",
             format_number(doc.default_of(k))
         ));
     }
@@ -893,7 +942,7 @@ pub(super) fn write_fcl(doc: &Document) -> Result<String, FuzzyError> {
         fcl_method("and", &sys.and_method)?,
         fcl_method("or", &sys.or_method)?
     ));
-    if !sugeno {
+    if !sugeno && !(0..sys.outputs.len()).all(weighted) {
         out.push_str(&format!(
             "  ACT : {};\n",
             fcl_method("implication", &sys.implication_method)?

@@ -66,6 +66,7 @@ struct Var {
     terms: Vec<(usize, String, String, Vec<f64>)>,
     lock_range: Option<bool>,
     default: Option<f64>,
+    lock_previous: bool,
     defuzzifier: Option<(usize, String)>,
     aggregation: Option<(usize, String)>,
 }
@@ -204,6 +205,16 @@ fn variable_key(
             if p.len() < 2 {
                 return Err(syntax(line, "a term 'name Class parameters…'", value));
             }
+            if p[1] == "Function" {
+                return Err(unsupported(
+                    line,
+                    format!(
+                        "variable '{}', term '{}': term class Function (fuzzylite's expressions) has no counterpart in this engine",
+                        snip(&var.name),
+                        snip(p[0])
+                    ),
+                ));
+            }
             if p.len() > 2 + 4096 {
                 return Err(syntax(line, "at most 4096 parameters", "more"));
             }
@@ -215,15 +226,7 @@ fn variable_key(
                 .push((line, p[0].to_string(), p[1].to_string(), params));
         }
         ("default", false) => var.default = Some(number(line, value, "a number or nan")?),
-        ("lock-previous" | "lock-valid", false) => {
-            if boolean(line, value)? {
-                return Err(unsupported(
-                    line,
-                    "lock-previous: true (an output that keeps its last value: evaluation with state)"
-                        .into(),
-                ));
-            }
-        }
+        ("lock-previous" | "lock-valid", false) => var.lock_previous = boolean(line, value)?,
         ("defuzzifier", false) => var.defuzzifier = Some((line, value.to_string())),
         ("aggregation" | "accumulation", false) => {
             var.aggregation = Some((line, value.to_string()));
@@ -321,7 +324,8 @@ fn common<'a>(
     what: &str,
 ) -> Result<&'a Option<(usize, String)>, FuzzyError> {
     let mut first: Option<&Option<(usize, String)>> = None;
-    for e in entries {
+    // `none` (a block or output that does not use the method) agrees with anything.
+    for e in entries.filter(|e| e.as_ref().is_none_or(|(_, v)| v != "none" && !v.is_empty())) {
         if let (Some(f), Some((line, v))) = (first.and_then(|f| f.as_ref()), e) {
             if f.1 != *v {
                 return Err(unsupported(
@@ -361,15 +365,6 @@ pub fn parse_fll(text: &str) -> Result<Document, FuzzyError> {
     let mut defaults = Vec::new();
     for v in &s.outputs {
         let (range, terms) = variable(v, &s.inputs)?;
-        if sugeno && v.lock_range == Some(true) {
-            return Err(unsupported(
-                v.line,
-                format!(
-                    "lock-range: true on Takagi-Sugeno output '{}'",
-                    snip(&v.name)
-                ),
-            ));
-        }
         system.outputs.push(OutputVariable {
             name: v.name.clone(),
             range,
@@ -377,7 +372,7 @@ pub fn parse_fll(text: &str) -> Result<Document, FuzzyError> {
         });
         defaults.push(v.default.filter(|d| !d.is_nan()));
     }
-    let (resolution, output_options) = resolutions(&methods(&s, &mut system, sugeno)?);
+    let (resolution, output_options) = resolutions(methods(&s, &mut system, sugeno)?);
     for b in &s.blocks {
         for (line, text) in &b.rules {
             let rule = parse_rule(FORMAT, *line, text, &system)?;
@@ -421,37 +416,31 @@ fn name_or(name: &str) -> String {
     }
 }
 
-/// Sugeno when every output term is Constant or Linear, Mamdani when none is.
-fn system_type(s: &Sections) -> Result<bool, FuzzyError> {
+/// Whether an output's terms are Takagi-Sugeno's (Constant, Linear): all or none of them.
+fn crisp_terms(v: &Var) -> Result<bool, FuzzyError> {
     let crisp = |c: &str| c == "Constant" || c == "Linear";
-    let all = s.outputs.iter().flat_map(|v| &v.terms);
-    let n_crisp = all.clone().filter(|t| crisp(&t.2)).count();
-    if n_crisp != 0 && n_crisp != all.clone().count() {
-        let t = all
-            .clone()
-            .find(|t| !crisp(&t.2))
-            .expect("one is not crisp");
+    let n = v.terms.iter().filter(|t| crisp(&t.2)).count();
+    if n != 0 && n != v.terms.len() {
+        let t = v.terms.iter().find(|t| !crisp(&t.2)).expect("one is fuzzy");
         return Err(unsupported(
             t.0,
-            "outputs mixing Takagi-Sugeno (Constant, Linear) and fuzzy terms (a hybrid engine)"
-                .into(),
+            format!(
+                "output '{}' mixing Takagi-Sugeno (Constant, Linear) and fuzzy terms",
+                snip(&v.name)
+            ),
         ));
     }
-    if n_crisp == 0 {
-        // Fuzzy output terms with a weighted defuzzifier: fuzzylite's Tsukamoto engine.
-        let weighted = s.outputs.iter().find_map(|v| {
-            v.defuzzifier
-                .as_ref()
-                .filter(|d| d.1.trim_start().starts_with("Weighted"))
-        });
-        if let Some((line, _)) = weighted {
-            return Err(unsupported(
-                *line,
-                "a Tsukamoto engine (fuzzy output terms with a weighted defuzzifier)".into(),
-            ));
-        }
+    Ok(n != 0)
+}
+
+/// Sugeno when every output's terms are Constant or Linear; else Mamdani, whose outputs of
+/// such terms are the Takagi-Sugeno outputs of a hybrid engine.
+fn system_type(s: &Sections) -> Result<bool, FuzzyError> {
+    let mut all = !s.outputs.is_empty();
+    for v in &s.outputs {
+        all &= crisp_terms(v)?;
     }
-    Ok(n_crisp != 0)
+    Ok(all)
 }
 
 fn variable(v: &Var, inputs: &[Var]) -> Result<([f64; 2], Vec<Term>), FuzzyError> {
@@ -480,7 +469,7 @@ fn methods(
     s: &Sections,
     system: &mut FuzzySystem,
     sugeno: bool,
-) -> Result<Vec<Option<usize>>, FuzzyError> {
+) -> Result<Vec<OutputOptions>, FuzzyError> {
     let conj = common(s.blocks.iter().map(|b| &b.conjunction), "conjunction")?;
     let disj = common(s.blocks.iter().map(|b| &b.disjunction), "disjunction")?;
     let imp = common(s.blocks.iter().map(|b| &b.implication), "implication")?;
@@ -500,9 +489,14 @@ fn methods(
     if let Some(m) = method(disj, "disjunction")? {
         system.or_method = m.into();
     }
+    let integral_output = s.outputs.iter().any(|v| {
+        v.defuzzifier
+            .as_ref()
+            .is_some_and(|d| !d.1.trim_start().starts_with("Weighted"))
+    });
     match method(imp, "implication")? {
         Some(m) => system.implication_method = m.into(),
-        None if !sugeno && !s.blocks.is_empty() => {
+        None if !sugeno && integral_output && !s.blocks.is_empty() => {
             let line = imp.as_ref().map_or(s.blocks[0].line, |e| e.0);
             return Err(syntax(
                 line,
@@ -512,75 +506,82 @@ fn methods(
         }
         None => {}
     }
-    let agg = common(s.outputs.iter().map(|v| &v.aggregation), "aggregation")?;
+    let integral = |v: &&Var| {
+        v.defuzzifier
+            .as_ref()
+            .is_some_and(|d| !d.1.trim_start().starts_with("Weighted"))
+    };
+    // Only the outputs defuzzified from their fuzzy set aggregate it.
+    let agg = common(
+        s.outputs.iter().filter(integral).map(|v| &v.aggregation),
+        "aggregation",
+    )?;
     if let Some(m) = method(agg, "aggregation")? {
-        if sugeno {
-            // fuzzylite ignores it for Takagi-Sugeno outputs, as MATLAB does.
-        } else {
-            system.aggregation_method = m.into();
-        }
-    } else if !sugeno && !s.outputs.is_empty() {
-        let line = agg.as_ref().map_or(s.outputs[0].line, |e| e.0);
+        system.aggregation_method = m.into();
+    } else if let Some(v) = s.outputs.iter().find(integral) {
+        let line = agg.as_ref().map_or(v.line, |e| e.0);
         return Err(syntax(
             line,
             "an aggregation (Maximum, AlgebraicSum or UnboundedSum)",
             "none",
         ));
     }
-    let Some(first) = s.outputs.first() else {
-        return Ok(Vec::new());
-    };
-    let resolutions: Vec<Option<usize>> = s
-        .outputs
-        .iter()
-        .map(|v| defuzzifier(v, sugeno))
-        .collect::<Result<_, _>>()?;
-    let class = |v: &Var| {
-        v.defuzzifier
-            .as_ref()
-            .and_then(|d| d.1.split_whitespace().next().map(str::to_string))
-    };
-    if let Some(v) = s.outputs.iter().find(|v| class(v) != class(first)) {
-        return Err(unsupported(
-            v.line,
-            format!(
-                "output '{}' defuzzified otherwise than output '{}' (the engine has one defuzzifier)",
-                snip(&v.name),
-                snip(&first.name)
-            ),
-        ));
+    let mut own = Vec::with_capacity(s.outputs.len());
+    for (k, v) in s.outputs.iter().enumerate() {
+        let resolution = defuzzifier(v, crisp_terms(v)?)?;
+        let entry = v.defuzzifier.as_ref().expect("checked");
+        let name = defuzzifier_name(entry, &system.outputs[k])?;
+        own.push((name, resolution));
     }
-    system.defuzz_method = defuzzifier_name(
-        s.outputs[0].defuzzifier.as_ref().expect("checked"),
-        sugeno,
-        &system.outputs,
-    )?
-    .into();
-    Ok(resolutions)
+    // The system's defuzzifier: the first output's, or a Mamdani system's first integral
+    // one (centroid if none is: a Tsukamoto engine); outputs that differ have their own.
+    let weighted = |n: &str| n == "wtaver" || n == "wtsum";
+    let base = if sugeno {
+        own.first().map_or("wtaver", |o| o.0)
+    } else {
+        own.iter()
+            .map(|o| o.0)
+            .find(|n| !weighted(n))
+            .unwrap_or("centroid")
+    };
+    system.defuzz_method = base.into();
+    let options = own
+        .iter()
+        .zip(&s.outputs)
+        .map(|(&(name, resolution), v)| {
+            let d: crate::system::Defuzzifier = name.parse().expect("a known name");
+            OutputOptions {
+                resolution: resolution.map(Resolution::Midpoint),
+                defuzzifier: (name != base).then_some(d),
+                lock_previous: v.lock_previous,
+                lock_range: v.lock_range == Some(true),
+            }
+        })
+        .collect();
+    Ok(options)
 }
 
-/// One resolution for the document when every output asks for the same, else each output's
-/// own (fuzzylite samples each output at its defuzzifier's resolution).
-fn resolutions(per_output: &[Option<usize>]) -> (Option<Resolution>, Vec<OutputOptions>) {
-    match per_output.first() {
-        Some(Some(n)) if per_output.iter().all(|r| *r == Some(*n)) => {
-            (Some(Resolution::Midpoint(*n)), Vec::new())
+/// One resolution for the document when every integral output asks for the same (kept out
+/// of the outputs' options), else each output's own; no options when none has any.
+fn resolutions(mut own: Vec<OutputOptions>) -> (Option<Resolution>, Vec<OutputOptions>) {
+    let mut asked = own.iter().filter_map(|o| o.resolution);
+    let common = match asked.next() {
+        Some(r) if asked.all(|x| x == r) => Some(r),
+        _ => None,
+    };
+    if common.is_some() {
+        for o in &mut own {
+            o.resolution = None;
         }
-        _ if per_output.iter().any(Option::is_some) => (
-            None,
-            per_output
-                .iter()
-                .map(|r| OutputOptions {
-                    resolution: r.map(Resolution::Midpoint),
-                })
-                .collect(),
-        ),
-        _ => (None, Vec::new()),
     }
+    if own.iter().all(|o| *o == OutputOptions::default()) {
+        own.clear();
+    }
+    (common, own)
 }
 
 /// The resolution an output's integral defuzzifier asks for (checked).
-fn defuzzifier(v: &Var, sugeno: bool) -> Result<Option<usize>, FuzzyError> {
+fn defuzzifier(v: &Var, crisp: bool) -> Result<Option<usize>, FuzzyError> {
     let Some((line, text)) = &v.defuzzifier else {
         return Err(syntax(
             v.line,
@@ -598,39 +599,27 @@ fn defuzzifier(v: &Var, sugeno: bool) -> Result<Option<usize>, FuzzyError> {
         class,
         "Centroid" | "Bisector" | "MeanOfMaximum" | "SmallestOfMaximum" | "LargestOfMaximum"
     );
-    if integral == sugeno
-        && matches!(
-            class,
-            "Centroid"
-                | "Bisector"
-                | "MeanOfMaximum"
-                | "SmallestOfMaximum"
-                | "LargestOfMaximum"
-                | "WeightedAverage"
-                | "WeightedSum"
-        )
-    {
+    if integral && crisp {
         return Err(unsupported(
             *line,
             format!(
-                "defuzzifier {class} on {} output '{}'",
-                if sugeno {
-                    "a Takagi-Sugeno"
-                } else {
-                    "a Mamdani"
-                },
+                "defuzzifier {class} on a Takagi-Sugeno output '{}'",
                 snip(&v.name)
             ),
         ));
     }
     if !integral {
+        // Weighted: Takagi-Sugeno on Constant and Linear terms, Tsukamoto on fuzzy ones.
+        let own = if crisp { "TakagiSugeno" } else { "Tsukamoto" };
         return match arg {
-            None | Some("Automatic" | "TakagiSugeno") => Ok(None),
+            None | Some("Automatic") => Ok(None),
+            Some(a) if a == own => Ok(None),
             Some(a) => Err(unsupported(
                 *line,
                 format!(
-                    "{class} of type '{}' (supported: Automatic, TakagiSugeno)",
-                    snip(a)
+                    "{class} of type '{}' on output '{}' (supported: Automatic, {own})",
+                    snip(a),
+                    snip(&v.name)
                 ),
             )),
         };
@@ -653,34 +642,33 @@ fn defuzzifier(v: &Var, sugeno: bool) -> Result<Option<usize>, FuzzyError> {
 
 fn defuzzifier_name(
     (line, text): &(usize, String),
-    sugeno: bool,
-    outputs: &[OutputVariable],
+    output: &OutputVariable,
 ) -> Result<&'static str, FuzzyError> {
     let class = text.split_whitespace().next().unwrap_or("");
     let by_position = |m: &'static str| {
-        if let Some(v) = outputs.iter().find(|v| v.range[0] < 0.0) {
+        if output.range[0] < 0.0 {
             return Err(unsupported(
                 *line,
                 format!(
                     "{class} on output '{}', whose range reaches below 0 (fuzzylite picks by position, MATLAB's {m} by magnitude)",
-                    snip(&v.name)
+                    snip(&output.name)
                 ),
             ));
         }
         Ok(m)
     };
-    match (class, sugeno) {
-        ("Centroid", false) => Ok("centroid"),
-        ("Bisector", false) => Ok("bisector"),
-        ("MeanOfMaximum", false) => Ok("mom"),
-        ("SmallestOfMaximum", false) => by_position("som"),
-        ("LargestOfMaximum", false) => by_position("lom"),
-        ("WeightedAverage", true) => Ok("wtaver"),
-        ("WeightedSum", true) => Ok("wtsum"),
+    match class {
+        "Centroid" => Ok("centroid"),
+        "Bisector" => Ok("bisector"),
+        "MeanOfMaximum" => Ok("mom"),
+        "SmallestOfMaximum" => by_position("som"),
+        "LargestOfMaximum" => by_position("lom"),
+        "WeightedAverage" => Ok("wtaver"),
+        "WeightedSum" => Ok("wtsum"),
         _ => Err(unsupported(
             *line,
             format!(
-                "defuzzifier '{}' (supported: Centroid, Bisector, MeanOfMaximum, SmallestOfMaximum, LargestOfMaximum; WeightedAverage, WeightedSum for Takagi-Sugeno)",
+                "defuzzifier '{}' (supported: Centroid, Bisector, MeanOfMaximum, SmallestOfMaximum, LargestOfMaximum, WeightedAverage, WeightedSum)",
                 snip(class)
             ),
         )),
@@ -716,6 +704,14 @@ pub(super) fn fuzzylite_method(kind: &str, m: &str) -> Result<&'static str, Fuzz
         ("defuzz", "wtsum") => "WeightedSum",
         _ => return Err(inexpressible(format!("{kind} method '{}'", snip(m)))),
     })
+}
+
+/// Whether an output's terms are all Takagi-Sugeno's (`constant`, `linear`).
+pub(super) fn crisp_output(v: &OutputVariable) -> bool {
+    !v.terms.is_empty()
+        && v.terms
+            .iter()
+            .all(|t| matches!(t.mf_type.as_str(), "constant" | "linear"))
 }
 
 /// Write a document as FLL (fuzzylite 6 syntax, which 7 and 8 read).
@@ -757,10 +753,17 @@ pub(super) fn write_fll(doc: &Document) -> Result<String, FuzzyError> {
             term_line(&mut out, &v.name, t)?;
         }
     }
-    let defuzz = fuzzylite_method("defuzz", &sys.defuzz_method)?;
     for (k, v) in sys.outputs.iter().enumerate() {
-        let (agg, def) = if sugeno {
-            ("none".to_string(), format!("{defuzz} TakagiSugeno"))
+        let own = doc.output_options.get(k).copied().unwrap_or_default();
+        let name = doc.defuzzifier_of(k);
+        let defuzz = fuzzylite_method("defuzz", name)?;
+        let (agg, def) = if name == "wtaver" || name == "wtsum" {
+            let kind = if sugeno || crisp_output(v) {
+                "TakagiSugeno"
+            } else {
+                "Tsukamoto"
+            };
+            ("none".to_string(), format!("{defuzz} {kind}"))
         } else {
             (
                 fuzzylite_method("aggregation", &sys.aggregation_method)?.to_string(),
@@ -768,17 +771,21 @@ pub(super) fn write_fll(doc: &Document) -> Result<String, FuzzyError> {
             )
         };
         out.push_str(&format!(
-            "OutputVariable: {}\n  enabled: true\n  range: {} {}\n  lock-range: false\n  aggregation: {agg}\n  defuzzifier: {def}\n  default: {}\n  lock-previous: false\n",
+            "OutputVariable: {}\n  enabled: true\n  range: {} {}\n  lock-range: {}\n  aggregation: {agg}\n  defuzzifier: {def}\n  default: {}\n  lock-previous: {}\n",
             v.name,
             format_number(v.range[0]),
             format_number(v.range[1]),
+            own.lock_range,
             format_number(doc.default_of(k)),
+            own.lock_previous,
         ));
         for t in &v.terms {
             term_line(&mut out, &v.name, t)?;
         }
     }
-    let implication = if sugeno {
+    let integral =
+        (0..sys.outputs.len()).any(|k| !matches!(doc.defuzzifier_of(k), "wtaver" | "wtsum"));
+    let implication = if sugeno || !integral {
         "none"
     } else {
         fuzzylite_method("implication", &sys.implication_method)?

@@ -136,6 +136,14 @@ impl Document {
             .or(self.resolution)
     }
 
+    /// The defuzzifier of output `k`: its own, else the system's.
+    pub(crate) fn defuzzifier_of(&self, k: usize) -> &str {
+        match self.output_options.get(k).and_then(|o| o.defuzzifier) {
+            Some(d) => d.as_str(),
+            None => &self.system.defuzz_method,
+        }
+    }
+
     /// The default of output `k` as the engine takes it.
     pub(crate) fn default_of(&self, k: usize) -> f64 {
         let r = self.system.outputs[k].range;

@@ -1,4 +1,5 @@
-//! fuzzylite's engines beyond MATLAB's: chained systems (outputs read by premises).
+//! fuzzylite's engines beyond MATLAB's: chained systems (outputs read by premises); the
+//! Tsukamoto, hybrid and lock tests in `fuzzylite_engines.rs` use its fuzzylite helpers.
 //! Hand-worked values, round trips through FLL and FCL, and fuzzylite's own CLI on the same
 //! files (skipped, loudly, without it).
 
@@ -194,17 +195,23 @@ pub(crate) fn check_against_fuzzylite(original: &str, rows: &[Vec<f64>], limit: 
     let n_in = names.len();
     let engine = Engine::new(&doc.system, doc.options()).unwrap();
     // FCL carries no resolution: fuzzylite's FCL reader takes its default, 100.
-    let fcl_options = EngineOptions {
+    let mut fcl_options = EngineOptions {
         resolution: Resolution::Midpoint(100),
-        output_options: Vec::new(),
         ..doc.options()
     };
+    for o in &mut fcl_options.output_options {
+        o.resolution = None;
+    }
     let fcl_engine = Engine::new(&doc.system, fcl_options).unwrap();
-    let texts = [
+    let mut texts = vec![
         (original.to_string(), Format::Fll),
         (write(&doc, Format::Fll).unwrap(), Format::Fll),
-        (write(&doc, Format::Fcl).unwrap(), Format::Fcl),
     ];
+    // FCL has no lock-range for outputs: such systems are checked in FLL only.
+    match write(&doc, Format::Fcl) {
+        Ok(fcl) => texts.push((fcl, Format::Fcl)),
+        Err(e) => assert!(e.to_string().contains("lock-range"), "{e}"),
+    }
     for (text, format) in texts {
         let table = fuzzylite(&text, format, &names, rows);
         let engine = if format == Format::Fcl {
@@ -214,10 +221,14 @@ pub(crate) fn check_against_fuzzylite(original: &str, rows: &[Vec<f64>], limit: 
         };
         assert_eq!(table.len(), rows.len());
         let mut ws = engine.workspace();
+        // fuzzylite's CLI evaluates the rows in order on one engine, which remembers.
+        let mut state = engine.state();
         let mut y = vec![0.0; engine.num_outputs()];
         let mut worst: f64 = 0.0;
         for (x, row) in rows.iter().zip(&table) {
-            let ev = engine.evaluate(x, &mut y, &mut ws).unwrap();
+            let ev = engine
+                .evaluate_with(x, &mut y, &mut ws, &mut state)
+                .unwrap();
             for (k, want) in row[n_in..].iter().enumerate() {
                 if want.is_nan() {
                     assert!(ev.fallback_outputs().contains(k), "{format} at {x:?}");

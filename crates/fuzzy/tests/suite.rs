@@ -14,6 +14,7 @@ mod format_check;
 mod formats;
 mod fuzz_regressions;
 mod fuzzylite;
+mod fuzzylite_engines;
 mod fuzzylite_state;
 #[path = "common/large.rs"]
 mod large;

@@ -737,6 +737,25 @@ fn methods(
                 format!("METHOD {} with singleton terms", m.1),
             ));
         }
+        if weighted && !crisp {
+            let monotonic = ["linsmf", "linzmf", "sigmf", "smf", "zmf", "concave"];
+            if let Some(t) = out
+                .terms
+                .iter()
+                .position(|t| !monotonic.contains(&t.mf_type.as_str()))
+            {
+                return Err(unsupported(
+                    v.terms[t].0,
+                    format!(
+                        "output '{}', term '{}': not monotonic, in a Tsukamoto output (METHOD {} on fuzzy terms needs {})",
+                        snip(&out.name),
+                        snip(&out.terms[t].name),
+                        m.1,
+                        super::fll::MONOTONIC
+                    ),
+                ));
+            }
+        }
         if matches!(name, "som" | "lom") && out.range[0] < 0.0 {
             return Err(unsupported(
                 m.0,
@@ -822,8 +841,10 @@ fn to_points(t: &Term) -> Option<String> {
     )
 }
 
-fn term_text(var: &str, t: &Term) -> Result<String, FuzzyError> {
-    if let Some(pts) = to_points(t) {
+/// A term as FCL: a point list where one is exact, unless `points` is false (a Tsukamoto
+/// output: fuzzylite reads a point list as a Discrete term, which it cannot invert).
+fn term_text(var: &str, t: &Term, points: bool) -> Result<String, FuzzyError> {
+    if let Some(pts) = to_points(t).filter(|_| points) {
         return Ok(pts);
     }
     if t.mf_type == "constant" && t.params.len() == 1 {
@@ -896,7 +917,7 @@ pub(super) fn write_fcl(doc: &Document) -> Result<String, FuzzyError> {
             out.push_str(&format!(
                 "  TERM {} := {};\n",
                 t.name,
-                term_text(&v.name, t)?
+                term_text(&v.name, t, true)?
             ));
         }
         out.push_str("END_FUZZIFY\n\n");
@@ -920,7 +941,7 @@ pub(super) fn write_fcl(doc: &Document) -> Result<String, FuzzyError> {
             out.push_str(&format!(
                 "  TERM {} := {};\n",
                 t.name,
-                term_text(&v.name, t)?
+                term_text(&v.name, t, !weighted(k))?
             ));
         }
         let method = fcl_method("defuzz", doc.defuzzifier_of(k))?;

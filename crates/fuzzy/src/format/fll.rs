@@ -611,6 +611,9 @@ fn defuzzifier(v: &Var, crisp: bool) -> Result<Option<usize>, FuzzyError> {
     if !integral {
         // Weighted: Takagi-Sugeno on Constant and Linear terms, Tsukamoto on fuzzy ones.
         let own = if crisp { "TakagiSugeno" } else { "Tsukamoto" };
+        if !crisp {
+            check_monotonic(v)?;
+        }
         return match arg {
             None | Some("Automatic") => Ok(None),
             Some(a) if a == own => Ok(None),
@@ -638,6 +641,26 @@ fn defuzzifier(v: &Var, crisp: bool) -> Result<Option<usize>, FuzzyError> {
             Ok(Some(n as usize))
         }
     }
+}
+
+/// fuzzylite's term classes Tsukamoto's inference inverts.
+pub(super) const MONOTONIC: &str = "Ramp, Sigmoid, SShape, ZShape, Concave";
+
+/// Every term of a Tsukamoto output (fuzzy terms, weighted defuzzifier) is monotonic.
+fn check_monotonic(v: &Var) -> Result<(), FuzzyError> {
+    for (line, name, class, _) in &v.terms {
+        if !MONOTONIC.split(", ").any(|c| c == class) {
+            return Err(unsupported(
+                *line,
+                format!(
+                    "output '{}', term '{}': {class} in a Tsukamoto output (a weighted defuzzifier on fuzzy terms needs monotonic ones: {MONOTONIC})",
+                    snip(&v.name),
+                    snip(name)
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn defuzzifier_name(

@@ -168,8 +168,8 @@ pub fn parse(text: &str, format: Format) -> Result<Document, FuzzyError> {
 pub fn write(doc: &Document, format: Format) -> Result<String, FuzzyError> {
     match format {
         Format::Fis => {
-            check_matlab_terms(&doc.system)?;
             beyond_fis::check(doc)?;
+            check_matlab_terms(&doc.system)?;
             if let Some(r) = doc
                 .system
                 .rules

@@ -342,3 +342,68 @@ fn engines_match_fuzzylite_itself() {
     let unranged = LOCKS.replace("lock-range: true", "lock-range: false");
     check_against_fuzzylite(&unranged, &zigzag, 1e-12);
 }
+
+/// A Takagi-Sugeno system whose rules each conclude on one output: fuzzylite averages each
+/// output over its own rules (y = 0.8, z = 0.6 wherever their rule fires), MATLAB over every
+/// rule (y = 0.8x). Read from FLL or FCL it evaluates fuzzylite's way; a .fis refuses it.
+const PARTIAL: &str = "Engine: partial
+InputVariable: x
+  enabled: true
+  range: 0.000 1.000
+  lock-range: false
+  term: A Ramp 0.000 1.000
+  term: B Ramp 1.000 0.000
+OutputVariable: y
+  enabled: true
+  range: 0.000 1.000
+  lock-range: false
+  aggregation: none
+  defuzzifier: WeightedAverage TakagiSugeno
+  default: nan
+  lock-previous: false
+  term: c Constant 0.800
+OutputVariable: z
+  enabled: true
+  range: 0.000 1.000
+  lock-range: false
+  aggregation: none
+  defuzzifier: WeightedAverage TakagiSugeno
+  default: nan
+  lock-previous: false
+  term: c Constant 0.600
+RuleBlock: rules
+  enabled: true
+  conjunction: none
+  disjunction: none
+  implication: none
+  activation: General
+  rule: if x is A then y is c
+  rule: if x is B then z is c
+";
+
+#[test]
+fn takagi_sugeno_outputs_average_over_their_own_rules() {
+    let doc = parse_fll(PARTIAL).unwrap();
+    for format in [Format::Fll, Format::Fcl] {
+        let back = parse(&write(&doc, format).unwrap(), format).unwrap();
+        assert_eq!(back.output_options, doc.output_options, "{format}");
+        let engine = Engine::new(&back.system, back.options()).unwrap();
+        for x in [0.25, 0.5, 0.9] {
+            let (y, ev) = engine.evaluate_once(&[x]).unwrap();
+            assert!(ev.fallback_outputs().is_empty());
+            assert_eq!(y, vec![0.8, 0.6], "{format} at {x}");
+        }
+    }
+    // MATLAB's reading of the same rules (as a .fis gives them) averages over both.
+    let matlab = Engine::new(&doc.system, EngineOptions::default()).unwrap();
+    let (y, _) = matlab.evaluate_once(&[0.25]).unwrap();
+    close(y[0], 0.8 * 0.25, 1e-15, "MATLAB's y");
+    let err = write(&doc, Format::Fis).unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("averaged over the rules that conclude on it"),
+        "{err}"
+    );
+    let rows: Vec<Vec<f64>> = (0..=20).map(|i| vec![f64::from(i) / 20.0]).collect();
+    check_against_fuzzylite(PARTIAL, &rows, 1e-12);
+}

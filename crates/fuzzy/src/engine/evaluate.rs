@@ -237,8 +237,13 @@ impl Compiled {
             return;
         }
         for (k, o) in d.outputs.iter().enumerate() {
-            let OutputKind::Sugeno { terms, cons } = &o.kind else {
-                unreachable!("Sugeno system with Mamdani output")
+            let (terms, cons) = match &o.kind {
+                OutputKind::Sugeno { terms, cons } => (terms, cons),
+                OutputKind::Weighted { .. } => {
+                    outputs[k] = self.weighted(k, ws, ev);
+                    continue;
+                }
+                OutputKind::Mamdani { .. } => unreachable!("Sugeno system with Mamdani output"),
             };
             let num = weighted::sum(&ws.fired, &ws.firing, cons, terms, &ws.x);
             outputs[k] = match o.defuzz {

@@ -43,6 +43,8 @@ pub(super) fn compile(
                 }
                 .at(system.line_of(Place::Section(Side::Output, k))));
             }
+            // Its own defuzzifier: fuzzylite's average over the rules concluding on it.
+            SystemType::Sugeno if own.defuzzifier.is_some() => (1.0, weighted_output(system, k)?),
             SystemType::Sugeno => (1.0, sugeno_output(system, k)?),
             SystemType::Mamdani if weighted => (1.0, weighted_output(system, k)?),
             SystemType::Mamdani => {

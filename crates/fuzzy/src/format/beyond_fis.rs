@@ -46,6 +46,11 @@ pub(super) fn check(doc: &Document) -> Result<(), FuzzyError> {
                 sys.defuzz_method
             )));
         }
+        if sys.system_type == crate::system::SystemType::Sugeno && own.defuzzifier.is_some() {
+            return Err(inexpressible(format!(
+                "output '{name}' averaged over the rules that conclude on it (fuzzylite's Takagi-Sugeno; MATLAB averages over every rule)"
+            )));
+        }
         for (set, what) in [
             (own.lock_previous, "lock-previous (keeping the last value)"),
             (

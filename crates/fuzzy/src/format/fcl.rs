@@ -631,13 +631,15 @@ fn build(p: Parsed) -> Result<Document, FuzzyError> {
             system.rules.push(parse_rule(FORMAT, *line, text, &system)?);
         }
     }
-    Ok(Document {
+    let mut doc = Document {
         output_defaults: defaults,
         system,
         resolution: None,
         out_of_range: None,
         output_options,
-    })
+    };
+    super::average_own_rules(&mut doc);
+    Ok(doc)
 }
 
 /// The range and terms of a variable; without a RANGE, the span of its terms' points.
@@ -891,7 +893,7 @@ fn fcl_method(kind: &str, m: &str) -> Result<&'static str, FuzzyError> {
 /// Write a document as FCL.
 pub(super) fn write_fcl(doc: &Document) -> Result<String, FuzzyError> {
     let sys = &doc.system;
-    check_fuzzylite_semantics(sys, Format::Fcl.label())?;
+    check_fuzzylite_semantics(doc, Format::Fcl.label())?;
     check_names(sys, Format::Fcl.label())?;
     let sugeno = sys.system_type == SystemType::Sugeno;
     let mut out = format!(

@@ -399,13 +399,15 @@ pub fn parse_fll(text: &str) -> Result<Document, FuzzyError> {
             "lock-range on some inputs and not on others (the engine has one policy)".into(),
         ));
     };
-    Ok(Document {
+    let mut doc = Document {
         output_defaults: defaults,
         system,
         resolution,
         out_of_range,
         output_options,
-    })
+    };
+    super::average_own_rules(&mut doc);
+    Ok(doc)
 }
 
 fn name_or(name: &str) -> String {
@@ -740,7 +742,7 @@ pub(super) fn crisp_output(v: &OutputVariable) -> bool {
 /// Write a document as FLL (fuzzylite 6 syntax, which 7 and 8 read).
 pub(super) fn write_fll(doc: &Document) -> Result<String, FuzzyError> {
     let sys = &doc.system;
-    check_fuzzylite_semantics(sys, Format::Fll.label())?;
+    check_fuzzylite_semantics(doc, Format::Fll.label())?;
     check_names(sys, Format::Fll.label())?;
     let sugeno = sys.system_type == SystemType::Sugeno;
     let lock_inputs = doc.out_of_range != Some(OutOfRange::Unclamped);

@@ -307,13 +307,22 @@ fn check_matlab_terms(system: &FuzzySystem) -> Result<(), FuzzyError> {
 /// output (fuzzylite averages over the rules that conclude on an output, MATLAB over all
 /// rules), and som/lom are MATLAB's by magnitude.
 pub(crate) fn check_fuzzylite_semantics(
-    system: &FuzzySystem,
+    doc: &Document,
     format: &'static str,
 ) -> Result<(), FuzzyError> {
+    let system = &doc.system;
     let inexpressible = |what: String| FuzzyError::Inexpressible { format, what };
     if system.system_type == SystemType::Sugeno {
+        // An output with its own defuzzifier already averages fuzzylite's way.
+        let matlab = |k: usize| {
+            doc.output_options
+                .get(k)
+                .is_none_or(|o| o.defuzzifier.is_none())
+        };
         for (r, rule) in system.rules.iter().enumerate() {
-            if let Some(k) = rule.consequents.iter().position(|&c| c == 0) {
+            if let Some(k) =
+                (0..rule.consequents.len()).find(|&k| rule.consequents[k] == 0 && matlab(k))
+            {
                 return Err(inexpressible(format!(
                     "rule {}: no consequent for output {} of a Sugeno system (MATLAB counts the rule's firing strength in the weighted average, fuzzylite does not)",
                     r + 1,
@@ -334,6 +343,36 @@ pub(crate) fn check_fuzzylite_semantics(
         }
     }
     Ok(())
+}
+
+/// fuzzylite averages a Takagi-Sugeno output over the rules that conclude on it: in a Sugeno
+/// document read from FLL or FCL, an output some rule leaves out gets its own defuzzifier (the
+/// system's), which makes the engine average it so (MATLAB averages over every rule).
+pub(crate) fn average_own_rules(doc: &mut Document) {
+    if doc.system.system_type != SystemType::Sugeno {
+        return;
+    }
+    let Ok(d) = doc
+        .system
+        .defuzz_method
+        .parse::<crate::system::Defuzzifier>()
+    else {
+        return;
+    };
+    for k in 0..doc.system.outputs.len() {
+        if doc
+            .system
+            .rules
+            .iter()
+            .any(|r| r.consequents.get(k) == Some(&0))
+        {
+            if doc.output_options.len() <= k {
+                doc.output_options
+                    .resize(doc.system.outputs.len(), OutputOptions::default());
+            }
+            doc.output_options[k].defuzzifier.get_or_insert(d);
+        }
+    }
 }
 
 /// Words the rule grammar of FLL and FCL reserves (in any case).

@@ -514,3 +514,33 @@ fn eval_takes_an_fll_file_with_its_own_options() {
         }
     }
 }
+
+#[test]
+fn eval_rows_are_one_sequence_for_lock_previous_outputs() {
+    // y = x where A (Ramp 0.5 1) fires, kept where it does not (nan before it ever did).
+    let fll = "Engine: locked
+InputVariable: x
+  range: 0.000 1.000
+  lock-range: false
+  term: A Ramp 0.500 1.000
+OutputVariable: y
+  range: 0.000 1.000
+  aggregation: none
+  defuzzifier: WeightedAverage TakagiSugeno
+  default: nan
+  lock-previous: true
+  term: f Linear 1.000 0.000
+RuleBlock:
+  rule: if x is A then y is f
+";
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("locked.fll");
+    std::fs::write(&path, fll).unwrap();
+    let o = run(
+        &["fuzzy", "eval", path.to_str().unwrap()],
+        "0.2\n0.75\n0.1\n0.3\n",
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let got: Vec<f64> = rows(&o).into_iter().map(|r| r[0]).collect();
+    assert_eq!(got, [0.5, 0.75, 0.75, 0.75]);
+}

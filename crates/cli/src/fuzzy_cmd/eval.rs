@@ -192,6 +192,9 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
     out.push(b'\n');
 
     let mut ws = engine.workspace();
+    // The rows are one sequence, as fuzzylite evaluates them: a lock-previous output keeps
+    // the value of the row before.
+    let mut state = engine.state();
     let mut x = vec![0.0; n_in];
     let mut y = vec![0.0; n_out];
     let mut row = String::with_capacity(32 * n_out);
@@ -200,7 +203,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
     for (line_no, line) in lines {
         parse_row(&source, line_no, line, &order, &names, &mut x)?;
         let ev = engine
-            .evaluate(&x, &mut y, &mut ws)
+            .evaluate_with(&x, &mut y, &mut ws, &mut state)
             .with_context(|| format!("{source}: line {line_no}"))?;
         rows += 1;
         if !ev.fallback_outputs().is_empty() {

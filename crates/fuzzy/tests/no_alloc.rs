@@ -193,3 +193,69 @@ fn evaluate_never_allocates_on_the_paths_of_large_systems() {
         assert_eq!(n, 0, "{res} {} {}", s.name, s.aggregation_method);
     }
 }
+
+/// fuzzylite's engines allocate nothing either: Tsukamoto and hybrid outputs, a Sugeno
+/// output averaged over its own rules, lock-previous (reading and writing the caller's
+/// state) and lock-range.
+#[test]
+fn evaluate_with_state_never_allocates_on_fuzzylites_engines() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzzylite");
+    let mut texts: Vec<String> = [
+        "tsukamoto/tsukamoto",
+        "hybrid/tipper",
+        "hybrid/ObstacleAvoidance",
+    ]
+    .iter()
+    .map(|n| std::fs::read_to_string(dir.join(format!("{n}.fll"))).unwrap())
+    .collect();
+    texts.push(
+        "Engine: locks
+InputVariable: x
+  range: 0 1
+  term: A Ramp 0.5 1
+  term: B Ramp 1 0.5
+OutputVariable: y
+  range: 0 1
+  defuzzifier: WeightedAverage TakagiSugeno
+  default: nan
+  lock-previous: true
+  lock-range: true
+  term: f Linear 2 0
+OutputVariable: z
+  range: 0 1
+  defuzzifier: WeightedAverage TakagiSugeno
+  default: 0.25
+  lock-previous: true
+  term: g Constant 0.5
+RuleBlock:
+  rule: if x is A then y is f
+  rule: if x is B then z is g
+"
+        .to_string(),
+    );
+    for text in &texts {
+        let doc = spacearm_fuzzy::parse_fll(text).unwrap();
+        let engine = Engine::new(&doc.system, doc.options()).unwrap();
+        let mut ws = engine.workspace();
+        let mut state = engine.state();
+        let mut out = vec![0.0; engine.num_outputs()];
+        let inputs: Vec<Vec<f64>> = (0..64)
+            .map(|k| {
+                (0..engine.num_inputs())
+                    .map(|i| {
+                        let [lo, hi] = engine.input_range(i);
+                        lo + (hi - lo) * ((k as f64 * 0.618_034 + i as f64 * 0.3) % 1.0)
+                    })
+                    .collect()
+            })
+            .collect();
+        let n = allocations_during(|| {
+            for x in &inputs {
+                engine
+                    .evaluate_with(x, &mut out, &mut ws, &mut state)
+                    .unwrap();
+            }
+        });
+        assert_eq!(n, 0, "{}", doc.system.name);
+    }
+}

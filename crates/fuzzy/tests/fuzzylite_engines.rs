@@ -407,3 +407,43 @@ fn takagi_sugeno_outputs_average_over_their_own_rules() {
     let rows: Vec<Vec<f64>> = (0..=20).map(|i| vec![f64::from(i) / 20.0]).collect();
     check_against_fuzzylite(PARTIAL, &rows, 1e-12);
 }
+
+/// Two Mamdani outputs defuzzified apart (Centroid beside MeanOfMaximum, SmallestOfMaximum,
+/// LargestOfMaximum): each has its own defuzzifier, as in fuzzylite. (Not Bisector: under
+/// `midpoint:N` the engine's bisector is MATLAB's rule on fuzzylite's grid, which differs
+/// from fuzzylite's own by up to 1.7e-3 here; see docs/fuzzy.md.)
+#[test]
+fn mamdani_outputs_may_each_have_their_own_defuzzifier() {
+    for other in [
+        "MeanOfMaximum 200",
+        "SmallestOfMaximum 500",
+        "LargestOfMaximum 100",
+    ] {
+        let text = HYBRID
+            .replace(
+                "term: c1 Constant 0.200\n  term: c2 Constant 0.900",
+                "term: c1 Triangle 0.000 0.200 0.400\n  term: c2 Triangle 0.300 0.900 1.000",
+            )
+            .replace("aggregation: none", "aggregation: Maximum")
+            .replace("WeightedAverage TakagiSugeno", other)
+            .replace("implication: none", "implication: Minimum");
+        let doc = parse_fll(&text).unwrap();
+        assert_eq!(doc.system.defuzz_method, "centroid");
+        assert!(doc.output_options[1].defuzzifier.is_some(), "{other}");
+        let err = write(&doc, Format::Fis).unwrap_err();
+        assert!(
+            err.to_string().contains("output 't' defuzzified by"),
+            "{err}"
+        );
+        // Off x = 1/2, where both terms are clipped at the same height (there fuzzylite's mean
+        // of maxima is the middle of the first and last maximizing points, MATLAB's — this
+        // engine's — the mean of all of them), and off the x that put a plateau's edge on a
+        // sample point, where fuzzylite's 10⁻⁶ tolerance counts the sample in (golden-ratio
+        // points).
+        let rows: Vec<Vec<f64>> = (1..40)
+            .map(|i| vec![(f64::from(i) * 0.618_033_988_749_895) % 1.0])
+            .filter(|x| (x[0] - 0.5).abs() > 0.01)
+            .collect();
+        check_against_fuzzylite(&text, &rows, 1e-12);
+    }
+}

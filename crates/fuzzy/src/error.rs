@@ -282,6 +282,15 @@ pub enum FuzzyError {
         name: String,
         value: f64,
     },
+
+    /// A Function term's formula that does not parse or names what it cannot read.
+    #[error("output '{}', term '{}': formula '{}': {reason}", Snip(.variable), Snip(.term), Snip(.formula))]
+    InvalidFormula {
+        variable: String,
+        term: String,
+        formula: String,
+        reason: String,
+    },
 }
 
 impl FuzzyError {

@@ -490,6 +490,7 @@ fn mf_entry(line: usize, v: &str) -> Result<Term, FuzzyError> {
         name: term_name.to_string(),
         mf_type: mf_type.to_string(),
         params,
+        formula: None,
     })
 }
 

@@ -27,6 +27,7 @@ mod engine;
 mod error;
 mod fis;
 mod format;
+mod function;
 mod mf;
 pub mod norm;
 mod number;

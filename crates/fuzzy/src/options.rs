@@ -205,6 +205,9 @@ pub struct Evaluation {
     /// Outputs of the two sets above that are `lock-previous` and held the value they had
     /// before, from the [`crate::State`], instead of their default.
     pub kept_previous: VarSet,
+    /// Weighted outputs whose value came out NaN or infinite (a Function term's formula, e.g.
+    /// sin(x)/x at 0, where fuzzylite gives NaN); they hold their default.
+    pub undefined: VarSet,
 }
 
 impl Evaluation {
@@ -213,5 +216,6 @@ impl Evaluation {
         self.no_rule_fired
             .union(self.empty_output_set)
             .difference(self.kept_previous)
+            .union(self.undefined)
     }
 }

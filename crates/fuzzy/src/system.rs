@@ -128,9 +128,12 @@ Defuzzifier, "defuzzification", "centroid, bisector, mom, som, lom (Mamdani); wt
 #[derive(Debug, Clone, PartialEq)]
 pub struct Term {
     pub name: String,
-    /// `trimf`, `gaussmf`, ... for Mamdani terms and inputs; `constant` or `linear` for Sugeno outputs.
+    /// `trimf`, `gaussmf`, ... for Mamdani terms and inputs; `constant` or `linear` for Sugeno
+    /// outputs; `function` for fuzzylite's Function (Takagi-Sugeno outputs).
     pub mf_type: String,
     pub params: Vec<f64>,
+    /// A `function` term's formula, as written (see `docs/fuzzy.md`); `None` for the others.
+    pub formula: Option<String>,
 }
 
 impl Term {
@@ -139,6 +142,17 @@ impl Term {
             name: name.into(),
             mf_type: mf_type.into(),
             params,
+            formula: None,
+        }
+    }
+
+    /// fuzzylite's Function term: `formula` over the system's variables.
+    pub fn function(name: impl Into<String>, formula: impl Into<String>) -> Self {
+        Self {
+            name: name.into(),
+            mf_type: "function".into(),
+            params: Vec::new(),
+            formula: Some(formula.into()),
         }
     }
 }
@@ -196,6 +210,10 @@ pub enum Hedge {
     Extremely,
     /// √(x/2) up to 1/2, then 1 − √((1 − x)/2).
     Seldom,
+    /// fuzzylite's `any`: 1 whatever the degree. Kept only for a premise of nothing but `any`
+    /// (a rule that always fires), on the first term of its variable; beside other
+    /// antecedents `any` is MATLAB's don't care (index 0).
+    Any,
 }
 
 impl Hedge {
@@ -220,6 +238,7 @@ impl Hedge {
                     1.0 - (0.5 * (1.0 - x)).sqrt()
                 }
             }
+            Self::Any => 1.0,
         }
     }
 
@@ -231,6 +250,7 @@ impl Hedge {
             Self::Somewhat => "somewhat",
             Self::Extremely => "extremely",
             Self::Seldom => "seldom",
+            Self::Any => "any",
         }
     }
 }

@@ -14,7 +14,7 @@ fn data() -> PathBuf {
 }
 
 /// Examples the engine evaluates, and those it must reject with the reason's key words.
-const EVALUATED: [&str; 14] = [
+const EVALUATED: [&str; 15] = [
     "mamdani/SimpleDimmer",
     "mamdani/SimpleDimmerChained",
     "mamdani/SimpleDimmerInverse",
@@ -26,19 +26,19 @@ const EVALUATED: [&str; 14] = [
     "takagi-sugeno/octave/cubic_approximator",
     "takagi-sugeno/octave/heart_disease_risk",
     "takagi-sugeno/octave/linear_tip_calculator",
+    "takagi-sugeno/approximation",
     "tsukamoto/tsukamoto",
     "hybrid/tipper",
     "hybrid/ObstacleAvoidance",
 ];
 
-const REJECTED: [(&str, &str); 4] = [
+const REJECTED: [(&str, &str); 3] = [
     (
         "takagi-sugeno/octave/sugeno_tip_calculator",
         "a hedge in a consequent",
     ),
     ("mamdani/AllTerms", "Discrete"),
     ("mamdani/Laundry", "Discrete"),
-    ("takagi-sugeno/approximation", "Function"),
 ];
 
 struct Table {

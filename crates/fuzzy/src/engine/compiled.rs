@@ -74,6 +74,9 @@ pub(crate) enum WeightedTerm {
     Crisp(SugenoOutput),
     /// Tsukamoto: the x at which the (monotonic) term reaches the firing strength.
     Monotonic(MembershipFunction),
+    /// fuzzylite's Function: its formula at the firing strength, the inputs and the outputs
+    /// before this one (as fuzzylite sees them: NaN for a fallback to a `nan` default).
+    Function(crate::function::Expr),
 }
 
 /// An output: its range on the rescaled axis, its default, and its kind.
@@ -166,8 +169,11 @@ pub(crate) struct Compiled {
     /// `Strategy::Chain`). Firing then needs no antecedent loop and no candidate list.
     pub(crate) grid2: bool,
     pub(crate) outputs: Vec<CompiledOutput>,
-    /// Whether some output is `lock-previous` or `lock-range` (else evaluation skips them).
-    pub(crate) locks: bool,
+    /// Whether outputs are finished one by one as they are computed (`lock-previous`,
+    /// `lock-range`, or Function terms reading earlier outputs); else evaluation skips it.
+    pub(crate) per_output: bool,
+    /// Whether some Function term reads outputs (then the workspace keeps their values).
+    pub(crate) reads_outputs: bool,
     /// Rules reading outputs in their premises (fuzzylite's chained systems), else `None`.
     pub(crate) chain: Option<Chain>,
     pub(crate) gl: GaussLegendre,

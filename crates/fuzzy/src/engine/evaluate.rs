@@ -53,19 +53,20 @@ impl Compiled {
             self.fire_candidates(ws);
         }
 
+        let mut state = state;
         match d.system_type {
-            SystemType::Sugeno => self.sugeno(outputs, ws, &mut ev),
+            SystemType::Sugeno => self.sugeno(outputs, ws, &mut ev, &mut state),
             SystemType::Mamdani => {
                 for k in 0..d.outputs.len() {
                     outputs[k] = match d.outputs[k].kind {
                         OutputKind::Weighted { .. } => self.weighted(k, ws, &mut ev),
                         _ => self.mamdani(k, ws, &mut ev),
                     };
+                    if d.per_output {
+                        self.finish(k, &mut outputs[k], &mut ev, state.as_deref_mut(), ws);
+                    }
                 }
             }
-        }
-        if d.locks {
-            self.lock(outputs, &mut ev, state);
         }
 
         for (k, y) in outputs.iter().enumerate() {
@@ -226,13 +227,22 @@ impl Compiled {
         acc
     }
 
-    fn sugeno(&self, outputs: &mut [f64], ws: &mut Workspace, ev: &mut Evaluation) {
+    fn sugeno(
+        &self,
+        outputs: &mut [f64],
+        ws: &mut Workspace,
+        ev: &mut Evaluation,
+        state: &mut Option<&mut State>,
+    ) {
         let d = self;
         let total_w: f64 = ws.fired.iter().map(|&r| ws.firing[r]).sum();
         if total_w == 0.0 {
             ev.no_rule_fired = VarSet::first_n(d.outputs.len());
-            for (y, o) in outputs.iter_mut().zip(&d.outputs) {
+            for (k, (y, o)) in outputs.iter_mut().zip(&d.outputs).enumerate() {
                 *y = o.default;
+                if d.per_output {
+                    self.finish(k, y, ev, state.as_deref_mut(), ws);
+                }
             }
             return;
         }
@@ -241,6 +251,9 @@ impl Compiled {
                 OutputKind::Sugeno { terms, cons } => (terms, cons),
                 OutputKind::Weighted { .. } => {
                     outputs[k] = self.weighted(k, ws, ev);
+                    if d.per_output {
+                        self.finish(k, &mut outputs[k], ev, state.as_deref_mut(), ws);
+                    }
                     continue;
                 }
                 OutputKind::Mamdani { .. } => unreachable!("Sugeno system with Mamdani output"),
@@ -250,6 +263,9 @@ impl Compiled {
                 Defuzzifier::WeightedSum => num,
                 _ => num / total_w,
             };
+            if d.per_output {
+                self.finish(k, &mut outputs[k], ev, state.as_deref_mut(), ws);
+            }
         }
     }
 

@@ -64,7 +64,16 @@ impl Engine {
             || outputs
                 .iter()
                 .any(|o| matches!(o.kind, OutputKind::Weighted { .. }));
-        let locks = outputs.iter().any(|o| o.lock_previous || o.lock_range);
+        let reads_outputs = outputs.iter().any(|o| match &o.kind {
+            OutputKind::Weighted { terms, .. } => terms
+                .iter()
+                .any(|t| matches!(t, compiled::WeightedTerm::Function(f) if f.reads_outputs())),
+            _ => false,
+        });
+        if reads_outputs {
+            shape.seen = outputs.len();
+        }
+        let per_output = reads_outputs || outputs.iter().any(|o| o.lock_previous || o.lock_range);
         let grid2 = chain.is_none()
             && system.system_type == SystemType::Mamdani
             && system.inputs.len() == 2
@@ -95,7 +104,8 @@ impl Engine {
                 ordered,
                 grid2,
                 outputs,
-                locks,
+                per_output,
+                reads_outputs,
                 chain,
                 gl: GaussLegendre::new(GL_POINTS),
                 shape,

@@ -43,8 +43,13 @@ pub(super) fn compile(
                 }
                 .at(system.line_of(Place::Section(Side::Output, k))));
             }
-            // Its own defuzzifier: fuzzylite's average over the rules concluding on it.
-            SystemType::Sugeno if own.defuzzifier.is_some() => (1.0, weighted_output(system, k)?),
+            // Its own defuzzifier: fuzzylite's average over the rules concluding on it (as
+            // for fuzzylite's Function terms, which MATLAB has not).
+            SystemType::Sugeno
+                if own.defuzzifier.is_some() || v.terms.iter().any(|t| t.mf_type == "function") =>
+            {
+                (1.0, weighted_output(system, k)?)
+            }
             SystemType::Sugeno => (1.0, sugeno_output(system, k)?),
             SystemType::Mamdani if weighted => (1.0, weighted_output(system, k)?),
             SystemType::Mamdani => {
@@ -77,12 +82,10 @@ pub(super) fn compile(
 fn weighted_output(system: &FuzzySystem, k: usize) -> Result<OutputKind, FuzzyError> {
     let v = &system.outputs[k];
     let n_in = system.inputs.len();
-    let crisp = v
-        .terms
-        .first()
-        .is_some_and(|t| matches!(t.mf_type.as_str(), "constant" | "linear"));
+    let is_crisp = |t: &str| matches!(t, "constant" | "linear" | "function");
+    let crisp = v.terms.first().is_some_and(|t| is_crisp(&t.mf_type));
     let expected = if crisp {
-        "constant, linear (a Takagi-Sugeno output: its first term is one)"
+        "constant, linear, function (a Takagi-Sugeno output: its first term is one)"
     } else {
         "linsmf, linzmf, sigmf, smf, zmf, concave (a Tsukamoto output: monotonic terms)"
     };
@@ -96,8 +99,14 @@ fn weighted_output(system: &FuzzySystem, k: usize) -> Result<OutputKind, FuzzyEr
             expected,
         };
         let w = if crisp {
-            if !matches!(term.mf_type.as_str(), "constant" | "linear") {
+            if !is_crisp(&term.mf_type) {
                 return Err(at(wrong()));
+            }
+            if term.mf_type == "function" {
+                terms.push(WeightedTerm::Function(
+                    formula(system, k, term).map_err(at)?,
+                ));
+                continue;
             }
             WeightedTerm::Crisp(
                 SugenoOutput::from_matlab(&term.mf_type, &term.params, n_in, &v.name, &term.name)
@@ -259,6 +268,41 @@ fn mamdani_output(
         cons,
         by_rule,
         strategy,
+    })
+}
+
+/// A Function term's formula, its names resolved: the inputs, the outputs before output `k`
+/// (fuzzylite has computed them when it computes this one), and `x`.
+fn formula(
+    system: &FuzzySystem,
+    k: usize,
+    term: &crate::system::Term,
+) -> Result<crate::function::Expr, FuzzyError> {
+    use crate::function::Slot;
+    let v = &system.outputs[k];
+    let text = term.formula.as_deref().unwrap_or("");
+    let resolve = |name: &str| {
+        if let Some(i) = system.input_index(name) {
+            return Ok(Slot::Input(i));
+        }
+        match system.output_index(name) {
+            Some(j) if j < k => Ok(Slot::Output(j)),
+            Some(_) => Err(format!(
+                "it reads output '{}', which is not computed before this one (only earlier outputs can be read)",
+                crate::error::snip(name)
+            )),
+            None if name == "x" => Ok(Slot::X),
+            None => Err(format!(
+                "unknown variable '{}' (expected an input, an earlier output or x)",
+                crate::error::snip(name)
+            )),
+        }
+    };
+    crate::function::parse(text, resolve).map_err(|reason| FuzzyError::InvalidFormula {
+        variable: v.name.clone(),
+        term: term.name.clone(),
+        formula: text.to_string(),
+        reason,
     })
 }
 

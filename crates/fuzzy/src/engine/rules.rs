@@ -121,7 +121,12 @@ impl RuleIndex {
         for (r, rule) in system.rules.iter().enumerate() {
             // A hedged antecedent is indexed as its term only if no NOT is among its hedges
             // (every other hedge keeps 0 at 0).
-            let negated = |i: usize| rule.hedges.get(i).is_some_and(|h| h.contains(&Hedge::Not));
+            // (`any` is 1 where its term is 0: not indexed either.)
+            let negated = |i: usize| {
+                rule.hedges
+                    .get(i)
+                    .is_some_and(|h| h.contains(&Hedge::Not) || h.contains(&Hedge::Any))
+            };
             let a = if negated(0) { 0 } else { rule.antecedents[0] };
             let b = rule.antecedents.get(1).copied().unwrap_or(0);
             let b = if negated(1) { 0 } else { b };

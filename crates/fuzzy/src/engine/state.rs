@@ -11,6 +11,7 @@ use crate::FuzzyError;
 use crate::options::Evaluation;
 
 use super::compiled::Compiled;
+use super::workspace::Workspace;
 
 /// The memory of a sequence of evaluations (a control loop): one per sequence, owned by the
 /// caller, made by [`crate::Engine::state`] and passed to [`crate::Engine::evaluate_with`].
@@ -52,31 +53,43 @@ impl Compiled {
         Ok(())
     }
 
-    /// `lock-previous` (from `state`; without one, as on a first evaluation) and `lock-range`
-    /// on the outputs, then the values to keep into `state`.
-    pub(super) fn lock(&self, outputs: &mut [f64], ev: &mut Evaluation, state: Option<&mut State>) {
-        let fell = ev.no_rule_fired.union(ev.empty_output_set);
-        let mut state = state;
-        for (k, (y, o)) in outputs.iter_mut().zip(&self.outputs).enumerate() {
-            let mut number = !fell.contains(k) || o.default_given;
-            if o.lock_previous
-                && fell.contains(k)
-                && let Some(p) = state.as_ref().and_then(|s| s.previous(k))
-            {
-                *y = p;
-                ev.kept_previous.insert(k);
-                number = true;
-            }
-            if o.lock_range {
-                let (lo, hi) = (o.lo * o.unscale, o.hi * o.unscale);
-                *y = y.clamp(lo, hi);
-            }
-            if o.lock_previous
-                && number
-                && let Some(s) = state.as_deref_mut()
-            {
-                s.previous[k] = *y;
-            }
+    /// Output `k` just computed into `y`: `lock-previous` (from `state`; without one, as on a
+    /// first evaluation) and `lock-range`, the value to keep into `state`, and the value
+    /// later Function terms read (fuzzylite's: NaN where it would be NaN).
+    pub(super) fn finish(
+        &self,
+        k: usize,
+        y: &mut f64,
+        ev: &mut Evaluation,
+        state: Option<&mut State>,
+        ws: &mut Workspace,
+    ) {
+        let o = &self.outputs[k];
+        let fell = ev.no_rule_fired.contains(k) || ev.empty_output_set.contains(k);
+        let undefined = ev.undefined.contains(k);
+        // What fuzzylite's value is: a number unless it fell back to a `nan` default (or came
+        // out NaN).
+        let mut number = !undefined && (!fell || o.default_given);
+        if o.lock_previous
+            && fell
+            && let Some(p) = state.as_ref().and_then(|s| s.previous(k))
+        {
+            *y = p;
+            ev.kept_previous.insert(k);
+            number = true;
+        }
+        if o.lock_range {
+            let (lo, hi) = (o.lo * o.unscale, o.hi * o.unscale);
+            *y = y.clamp(lo, hi);
+        }
+        if o.lock_previous
+            && number
+            && let Some(s) = state
+        {
+            s.previous[k] = *y;
+        }
+        if self.reads_outputs {
+            ws.seen[k] = if number { *y } else { f64::NAN };
         }
     }
 }

@@ -28,6 +28,7 @@ impl Compiled {
             let z = match &terms[c - 1] {
                 WeightedTerm::Crisp(f) => f.eval(&ws.x),
                 WeightedTerm::Monotonic(mf) => crate::tsukamoto::value(mf, w, o.lo, o.hi),
+                WeightedTerm::Function(f) => f.eval(w, &ws.x, &ws.seen),
             };
             num += w * z;
             den += w;
@@ -36,9 +37,15 @@ impl Compiled {
             ev.no_rule_fired.insert(k);
             return o.default;
         }
-        match o.defuzz {
+        let y = match o.defuzz {
             Defuzzifier::WeightedSum => num,
             _ => num / den,
+        };
+        if !y.is_finite() {
+            // A formula's NaN (fuzzylite's answer) or overflow: reported, the default held.
+            ev.undefined.insert(k);
+            return o.default;
         }
+        y
     }
 }

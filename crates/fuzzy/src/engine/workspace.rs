@@ -15,6 +15,8 @@ pub(crate) struct Shape {
     pub row: usize,
     pub splits: usize,
     pub quad: bool,
+    /// Outputs whose values Function terms read (0 when none does).
+    pub seen: usize,
 }
 
 /// Scratch buffers for [`crate::Engine::evaluate`], allocated once by
@@ -34,6 +36,8 @@ pub struct Workspace {
     pub(crate) candidates: Vec<usize>,
     /// The defuzzification buffers.
     pub(crate) out: Buffers,
+    /// The outputs so far as fuzzylite sees them, for Function terms that read them.
+    pub(crate) seen: Vec<f64>,
 }
 
 impl Workspace {
@@ -46,6 +50,7 @@ impl Workspace {
             fired: Vec::with_capacity(s.rules),
             candidates: Vec::with_capacity(s.rules),
             out: Buffers::new(s.terms, s.contrib, s.samples, s.row, s.splits, s.quad),
+            seen: vec![f64::NAN; s.seen],
         }
     }
 }

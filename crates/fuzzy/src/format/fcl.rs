@@ -398,7 +398,20 @@ fn term(r: &[Tok<'_>], line: usize) -> Result<(usize, Term), FuzzyError> {
             .map(|t| number(t.line, t.text, "a number"))
             .collect::<Result<Vec<f64>, _>>()
     };
-    let t = if first.text == "(" {
+    let t = if first.text == "Function" {
+        // The formula's words as written, a space only between two that would merge.
+        let mut formula = String::new();
+        for w in &def[1..] {
+            let word = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '.';
+            if formula.ends_with(word) && w.text.starts_with(word) {
+                formula.push(' ');
+            }
+            formula.push_str(w.text);
+        }
+        let mut t = Term::function(name.text, formula);
+        t.mf_type = "@Function".into();
+        t
+    } else if first.text == "(" {
         Term::new(name.text, "@points", points(def)?)
     } else if first.text.starts_with(|c: char| c.is_ascii_alphabetic())
         && number(line, first.text, "").is_err()
@@ -552,7 +565,7 @@ fn method((line, name): &(usize, String), kind: &str) -> Result<&'static str, Fu
 }
 
 fn build(p: Parsed) -> Result<Document, FuzzyError> {
-    let crisp = |t: &Term| t.mf_type == "@Constant" || t.mf_type == "@Linear";
+    let crisp = |t: &Term| matches!(t.mf_type.as_str(), "@Constant" | "@Linear" | "@Function");
     let mut sugeno = !p.defuzzify.is_empty();
     for v in &p.defuzzify {
         let n = v.terms.iter().filter(|t| crisp(&t.1)).count();
@@ -588,7 +601,7 @@ fn build(p: Parsed) -> Result<Document, FuzzyError> {
                 "none",
             )
         })?;
-        let (range, terms) = terms_of(v, n_in)?;
+        let (range, terms) = terms_of(v, n_in, false)?;
         system.inputs.push(InputVariable {
             name: name.clone(),
             range,
@@ -608,7 +621,7 @@ fn build(p: Parsed) -> Result<Document, FuzzyError> {
                     "none",
                 )
             })?;
-        let (range, terms) = terms_of(v, n_in)?;
+        let (range, terms) = terms_of(v, n_in, true)?;
         system.outputs.push(OutputVariable {
             name: name.clone(),
             range,
@@ -643,12 +656,22 @@ fn build(p: Parsed) -> Result<Document, FuzzyError> {
 }
 
 /// The range and terms of a variable; without a RANGE, the span of its terms' points.
-fn terms_of(v: &Var, n_in: usize) -> Result<([f64; 2], Vec<Term>), FuzzyError> {
+fn terms_of(v: &Var, n_in: usize, output: bool) -> Result<([f64; 2], Vec<Term>), FuzzyError> {
     let mut terms = Vec::with_capacity(v.terms.len());
     for (line, t) in &v.terms {
         let what = format!("variable '{}', term '{}'", snip(&v.name), snip(&t.name));
         let class = &t.mf_type[1..];
-        let term = if class == "points" {
+        let term = if class == "Function" {
+            if !output {
+                return Err(unsupported(
+                    *line,
+                    format!(
+                        "{what}: a Function term on an input (the engine takes Function terms on Takagi-Sugeno outputs)"
+                    ),
+                ));
+            }
+            Term::function(t.name.clone(), t.formula.clone().unwrap_or_default())
+        } else if class == "points" {
             from_points(&t.name, &t.params).ok_or_else(|| {
                 unsupported(*line, format!("{what}: a point list other than a triangle, trapezoid or ramp of heights 0 and 1 with increasing x"))
             })?
@@ -732,7 +755,7 @@ fn methods(
         let crisp = v
             .terms
             .iter()
-            .any(|t| matches!(t.1.mf_type.as_str(), "@Constant" | "@Linear"));
+            .any(|t| matches!(t.1.mf_type.as_str(), "@Constant" | "@Linear" | "@Function"));
         if crisp && !weighted {
             return Err(unsupported(
                 m.0,
@@ -851,6 +874,16 @@ fn term_text(var: &str, t: &Term, points: bool) -> Result<String, FuzzyError> {
     }
     if t.mf_type == "constant" && t.params.len() == 1 {
         return Ok(format_number(t.params[0]));
+    }
+    if let Some(f) = t.formula.as_deref().filter(|_| t.mf_type == "function") {
+        if f.contains(';') || f.contains("(*") || f.contains("//") || f.trim().is_empty() {
+            return Err(inexpressible(format!(
+                "variable '{}', term '{}': a formula that is empty or holds ';' or a comment",
+                snip(var),
+                snip(&t.name)
+            )));
+        }
+        return Ok(format!("Function {}", f.trim()));
     }
     let (class, p) = to_fuzzylite(t).map_err(|why| {
         inexpressible(format!(

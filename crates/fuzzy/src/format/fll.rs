@@ -64,6 +64,8 @@ struct Var {
     range: Option<(usize, [f64; 2])>,
     /// (line, name, class, parameters)
     terms: Vec<(usize, String, String, Vec<f64>)>,
+    /// The formulas of its Function terms: (line, name, formula).
+    functions: Vec<(usize, String, String)>,
     lock_range: Option<bool>,
     default: Option<f64>,
     lock_previous: bool,
@@ -206,14 +208,24 @@ fn variable_key(
                 return Err(syntax(line, "a term 'name Class parameters…'", value));
             }
             if p[1] == "Function" {
-                return Err(unsupported(
-                    line,
-                    format!(
-                        "variable '{}', term '{}': term class Function (fuzzylite's expressions) has no counterpart in this engine",
-                        snip(&var.name),
-                        snip(p[0])
-                    ),
-                ));
+                if is_input {
+                    return Err(unsupported(
+                        line,
+                        format!(
+                            "input '{}', term '{}': a Function term on an input (the engine takes Function terms on Takagi-Sugeno outputs)",
+                            snip(&var.name),
+                            snip(p[0])
+                        ),
+                    ));
+                }
+                // What follows the name and the class, as written.
+                let after_name = value.trim_start()[p[0].len()..].trim_start();
+                let formula = after_name[p[1].len()..].trim();
+                var.functions
+                    .push((line, p[0].to_string(), formula.to_string()));
+                var.terms
+                    .push((line, p[0].to_string(), "Function".into(), Vec::new()));
+                return Ok(());
             }
             if p.len() > 2 + 4096 {
                 return Err(syntax(line, "at most 4096 parameters", "more"));
@@ -420,7 +432,7 @@ fn name_or(name: &str) -> String {
 
 /// Whether an output's terms are Takagi-Sugeno's (Constant, Linear): all or none of them.
 fn crisp_terms(v: &Var) -> Result<bool, FuzzyError> {
-    let crisp = |c: &str| c == "Constant" || c == "Linear";
+    let crisp = |c: &str| c == "Constant" || c == "Linear" || c == "Function";
     let n = v.terms.iter().filter(|t| crisp(&t.2)).count();
     if n != 0 && n != v.terms.len() {
         let t = v.terms.iter().find(|t| !crisp(&t.2)).expect("one is fuzzy");
@@ -458,6 +470,11 @@ fn variable(v: &Var, inputs: &[Var]) -> Result<([f64; 2], Vec<Term>), FuzzyError
     }
     let mut terms = Vec::with_capacity(v.terms.len());
     for (line, name, class, params) in &v.terms {
+        if class == "Function" {
+            let f = v.functions.iter().find(|f| f.0 == *line).expect("kept");
+            terms.push(Term::function(name.clone(), f.2.clone()));
+            continue;
+        }
         let what = format!("variable '{}', term '{}'", snip(&v.name), snip(name));
         let t = from_fuzzylite(FORMAT, &what, name, class, params, inputs.len())
             .map_err(|e| e.at(Some(*line)))?;
@@ -736,7 +753,36 @@ pub(super) fn crisp_output(v: &OutputVariable) -> bool {
     !v.terms.is_empty()
         && v.terms
             .iter()
-            .all(|t| matches!(t.mf_type.as_str(), "constant" | "linear"))
+            .all(|t| matches!(t.mf_type.as_str(), "constant" | "linear" | "function"))
+}
+
+/// One `term:` line of variable `var`.
+fn term_line(out: &mut String, var: &str, t: &Term) -> Result<(), FuzzyError> {
+    if let Some(f) = t.formula.as_deref().filter(|_| t.mf_type == "function") {
+        if f.contains('#') || f.contains('\n') || f.trim().is_empty() {
+            return Err(inexpressible(format!(
+                "variable '{}', term '{}': a formula that is empty or holds '#' or a line break",
+                snip(var),
+                snip(&t.name)
+            )));
+        }
+        out.push_str(&format!("  term: {} Function {}\n", t.name, f.trim()));
+        return Ok(());
+    }
+    let (class, p) = to_fuzzylite(t).map_err(|why| {
+        inexpressible(format!(
+            "variable '{}', term '{}': {why}",
+            snip(var),
+            snip(&t.name)
+        ))
+    })?;
+    out.push_str(&format!("  term: {} {class}", t.name));
+    for x in p {
+        out.push(' ');
+        out.push_str(&format_number(x));
+    }
+    out.push('\n');
+    Ok(())
 }
 
 /// Write a document as FLL (fuzzylite 6 syntax, which 7 and 8 read).
@@ -751,22 +797,6 @@ pub(super) fn write_fll(doc: &Document) -> Result<String, FuzzyError> {
         _ => 100,
     };
     let mut out = format!("Engine: {}\n", plain_name(&sys.name, false));
-    let term_line = |out: &mut String, var: &str, t: &Term| -> Result<(), FuzzyError> {
-        let (class, p) = to_fuzzylite(t).map_err(|why| {
-            inexpressible(format!(
-                "variable '{}', term '{}': {why}",
-                snip(var),
-                snip(&t.name)
-            ))
-        })?;
-        out.push_str(&format!("  term: {} {class}", t.name));
-        for x in p {
-            out.push(' ');
-            out.push_str(&format_number(x));
-        }
-        out.push('\n');
-        Ok(())
-    };
     for v in &sys.inputs {
         out.push_str(&format!(
             "InputVariable: {}\n  enabled: true\n  range: {} {}\n  lock-range: {lock_inputs}\n",

@@ -210,6 +210,30 @@ fn leaves(node: &Node, or: bool, out: &mut Vec<(usize, i32, Vec<Hedge>)>) -> boo
     }
 }
 
+/// A premise of only `any`: a rule that always fires, kept as fuzzylite's hedge on the first
+/// term of the first such variable (MATLAB's all-don't-care rule has no premise).
+fn always(
+    r: &Reader<'_, '_>,
+    system: &FuzzySystem,
+    first_any: Option<usize>,
+    antecedents: &mut [i32],
+    hedges: &mut Vec<Vec<Hedge>>,
+) -> Result<(), FuzzyError> {
+    let n_in = system.inputs.len();
+    let i = first_any.ok_or_else(|| r.unsupported("a premise of nothing".into()))?;
+    let terms = match system.inputs.get(i) {
+        Some(v) => v.terms.len(),
+        None => system.outputs[i - n_in].terms.len(),
+    };
+    if terms == 0 {
+        return Err(r.unsupported("'any' of a variable without terms".into()));
+    }
+    antecedents[i] = 1;
+    hedges.resize(antecedents.len(), Vec::new());
+    hedges[i] = vec![Hedge::Any];
+    Ok(())
+}
+
 /// Read one rule: `if ANTECEDENT then CONSEQUENT [with WEIGHT]`, keywords in any case.
 pub(crate) fn parse_rule(
     format: &'static str,
@@ -245,6 +269,7 @@ pub(crate) fn parse_rule(
     let slots = n_in + system.outputs.len();
     let mut antecedents = vec![0; slots];
     let mut seen = vec![false; slots];
+    let mut first_any: Option<usize> = None;
     let mut hedges = Vec::new();
     for (i, t, chain) in flat {
         if !chain.is_empty() {
@@ -265,10 +290,13 @@ pub(crate) fn parse_rule(
         if t == 0 && or {
             return Err(r.unsupported("'any' in an OR rule (it makes the rule always fire)".into()));
         }
+        if t == 0 {
+            first_any.get_or_insert(i);
+        }
         antecedents[i] = t;
     }
     if antecedents.iter().all(|&a| a == 0) {
-        return Err(r.unsupported("a premise of only 'any' (a rule that always fires)".into()));
+        always(&r, system, first_any, &mut antecedents, &mut hedges)?;
     }
     // Only a chained rule (an output in its premise) keeps the output slots.
     if antecedents[n_in..].iter().all(|&a| a == 0)
@@ -372,6 +400,10 @@ pub(crate) fn rule_text(
         } else {
             String::new()
         };
+        if rule.hedges.get(i).is_some_and(|h| h == &[Hedge::Any]) {
+            premise.push(format!("{} {k_is} any", v.0));
+            continue;
+        }
         // The hedges are written outermost first.
         for h in rule.hedges.get(i).into_iter().flatten().rev() {
             not.push(' ');

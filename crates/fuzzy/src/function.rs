@@ -8,6 +8,9 @@
 //! `abs fabs acos asin atan acosh asinh atanh ceil cos cosh exp floor log log10 log1p round
 //! sin sinh sqrt tan tanh` and `pow atan2 fmod min max` (C's definitions; `%` is `fmod`).
 
+use crate::FuzzyError;
+use crate::system::{FuzzySystem, Term};
+
 /// A variable a formula reads.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Slot {
@@ -292,4 +295,34 @@ impl<F: Fn(&str) -> Result<Slot, String>> Parser<'_, F> {
         self.close()?;
         Ok(e)
     }
+}
+
+/// A Function term's formula, its names resolved: the inputs, the outputs before output `k`
+/// (fuzzylite has computed them when it computes this one), and `x`.
+pub(crate) fn compile(system: &FuzzySystem, k: usize, term: &Term) -> Result<Expr, FuzzyError> {
+    let v = &system.outputs[k];
+    let text = term.formula.as_deref().unwrap_or("");
+    let resolve = |name: &str| {
+        if let Some(i) = system.input_index(name) {
+            return Ok(Slot::Input(i));
+        }
+        match system.output_index(name) {
+            Some(j) if j < k => Ok(Slot::Output(j)),
+            Some(_) => Err(format!(
+                "it reads output '{}', which is not computed before this one (only earlier outputs can be read)",
+                crate::error::snip(name)
+            )),
+            None if name == "x" => Ok(Slot::X),
+            None => Err(format!(
+                "unknown variable '{}' (expected an input, an earlier output or x)",
+                crate::error::snip(name)
+            )),
+        }
+    };
+    parse(text, resolve).map_err(|reason| FuzzyError::InvalidFormula {
+        variable: v.name.clone(),
+        term: term.name.clone(),
+        formula: text.to_string(),
+        reason,
+    })
 }

@@ -447,3 +447,147 @@ fn mamdani_outputs_may_each_have_their_own_defuzzifier() {
         check_against_fuzzylite(&text, &rows, 1e-12);
     }
 }
+
+/// fuzzylite's Function terms on Takagi-Sugeno outputs: f a formula of the inputs, g one of
+/// the output f before it and of x (the firing strength), h a constant concluded by a rule
+/// of only `any` (it always fires).
+const FUNCTIONS: &str = "Engine: functions
+InputVariable: u
+  enabled: true
+  range: 0.000 2.000
+  lock-range: false
+  term: A Ramp 0.000 2.000
+InputVariable: v
+  enabled: true
+  range: -1.000 1.000
+  lock-range: false
+  term: B Ramp -1.000 1.000
+OutputVariable: f
+  enabled: true
+  range: -10.000 10.000
+  lock-range: false
+  aggregation: none
+  defuzzifier: WeightedAverage TakagiSugeno
+  default: nan
+  lock-previous: false
+  term: f1 Function u^2 - 3*u % 2 + max(u, 0.25) * fabs(v) / (1 + exp(0 - v))
+OutputVariable: g
+  enabled: true
+  range: -10.000 10.000
+  lock-range: false
+  aggregation: none
+  defuzzifier: WeightedAverage TakagiSugeno
+  default: nan
+  lock-previous: false
+  term: g1 Function f * 2 + x
+OutputVariable: h
+  enabled: true
+  range: 0.000 2.000
+  lock-range: false
+  aggregation: none
+  defuzzifier: WeightedAverage TakagiSugeno
+  default: nan
+  lock-previous: false
+  term: c Constant 1.500
+RuleBlock: rules
+  enabled: true
+  conjunction: none
+  disjunction: none
+  implication: none
+  activation: General
+  rule: if u is A then f is f1 and g is g1
+  rule: if u is any then h is c
+";
+
+#[test]
+fn function_terms_evaluate_their_formulas() {
+    let doc = parse_fll(FUNCTIONS).unwrap();
+    let engine = Engine::new(&doc.system, doc.options()).unwrap();
+    for i in 1..=8 {
+        for j in 0..=4 {
+            let (u, v) = (f64::from(i) / 4.0, f64::from(j) / 2.0 - 1.0);
+            let (y, ev) = engine.evaluate_once(&[u, v]).unwrap();
+            assert!(ev.fallback_outputs().is_empty(), "{u} {v}");
+            let f = u * u - (3.0 * u) % 2.0 + u.max(0.25) * v.abs() / (1.0 + (-v).exp());
+            close(y[0], f, 1e-14, "f");
+            close(y[1], 2.0 * f + u / 2.0, 1e-14, "g");
+            assert_eq!(y[2], 1.5);
+        }
+    }
+    // u = 0: A does not fire, f and g fall back (g would read f's NaN); h's rule still fires.
+    let (y, ev) = engine.evaluate_once(&[0.0, 0.5]).unwrap();
+    assert!(ev.no_rule_fired.contains(0) && ev.no_rule_fired.contains(1));
+    assert_eq!(y[2], 1.5);
+    // Both formats carry them; a .fis cannot.
+    for format in [Format::Fll, Format::Fcl] {
+        let back = parse(&write(&doc, format).unwrap(), format).unwrap();
+        assert_eq!(back.system.outputs, doc.system.outputs, "{format}");
+        assert_eq!(back.system.rules, doc.system.rules, "{format}");
+    }
+    let err = write(&doc, Format::Fis).unwrap_err();
+    assert!(matches!(err, FuzzyError::Inexpressible { .. }), "{err}");
+    // With every rule concluding on every output, what .fis lacks is the Function itself.
+    let mut all = doc.clone();
+    all.output_options.clear();
+    for r in &mut all.system.rules {
+        r.consequents = vec![1, 1, 1];
+    }
+    let err = write(&all, Format::Fis).unwrap_err();
+    assert!(err.to_string().contains("fuzzylite's function"), "{err}");
+    let rows: Vec<Vec<f64>> = (0..=8)
+        .flat_map(|i| (0..=4).map(move |j| vec![f64::from(i) / 4.0, f64::from(j) / 2.0 - 1.0]))
+        .collect();
+    check_against_fuzzylite(FUNCTIONS, &rows, 1e-11);
+}
+
+/// A formula's NaN (here 0/0 at u = 0 when A fires) is reported, the default held.
+#[test]
+fn a_formulas_nan_is_reported_as_undefined() {
+    let text = FUNCTIONS
+        .replace("term: A Ramp 0.000 2.000", "term: A Ramp 2.000 0.000")
+        .replace(
+            "u^2 - 3*u % 2 + max(u, 0.25) * fabs(v) / (1 + exp(0 - v))",
+            "sin(u) / u",
+        );
+    let doc = parse_fll(&text).unwrap();
+    let engine = Engine::new(&doc.system, doc.options()).unwrap();
+    let (y, ev) = engine.evaluate_once(&[0.0, 0.0]).unwrap();
+    assert!(ev.undefined.contains(0) && ev.fallback_outputs().contains(0));
+    assert_eq!(y[0], 0.0, "the middle of f's range");
+    // g reads f's NaN (as fuzzylite's f would be): undefined too.
+    assert!(ev.undefined.contains(1));
+    let (y, ev) = engine.evaluate_once(&[0.5, 0.0]).unwrap();
+    assert!(ev.fallback_outputs().is_empty());
+    close(y[0], 0.5f64.sin() / 0.5, 1e-15, "sin(u)/u");
+}
+
+#[test]
+fn bad_formulas_are_refused_with_their_line() {
+    let line = FUNCTIONS
+        .lines()
+        .position(|l| l.contains("term: g1"))
+        .unwrap()
+        + 1;
+    for (formula, words) in [
+        ("f * (2 + x", "expected ')' at the end of the formula"),
+        ("f * 2 +", "expected a number, a name or '('"),
+        (
+            "h * 2",
+            "reads output 'h', which is not computed before this one",
+        ),
+        ("q + 1", "unknown variable 'q'"),
+        ("sinh(f, 2)", "unknown function of two arguments 'sinh'"),
+        ("f $ 2", "expected an operator or the end at '$ 2'"),
+    ] {
+        let text = FUNCTIONS.replace("f * 2 + x", formula);
+        let err = parse_fll(&text).unwrap_err();
+        assert_eq!(err.line(), Some(line), "{formula}: {err}");
+        assert!(err.to_string().contains(words), "{formula}: {err}");
+    }
+    let text = FUNCTIONS.replace("term: A Ramp 0.000 2.000", "term: A Function u / 2");
+    let err = parse_fll(&text).unwrap_err();
+    assert!(
+        err.to_string().contains("a Function term on an input"),
+        "{err}"
+    );
+}

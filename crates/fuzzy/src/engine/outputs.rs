@@ -104,7 +104,7 @@ fn weighted_output(system: &FuzzySystem, k: usize) -> Result<OutputKind, FuzzyEr
             }
             if term.mf_type == "function" {
                 terms.push(WeightedTerm::Function(
-                    formula(system, k, term).map_err(at)?,
+                    crate::function::compile(system, k, term).map_err(at)?,
                 ));
                 continue;
             }
@@ -268,41 +268,6 @@ fn mamdani_output(
         cons,
         by_rule,
         strategy,
-    })
-}
-
-/// A Function term's formula, its names resolved: the inputs, the outputs before output `k`
-/// (fuzzylite has computed them when it computes this one), and `x`.
-fn formula(
-    system: &FuzzySystem,
-    k: usize,
-    term: &crate::system::Term,
-) -> Result<crate::function::Expr, FuzzyError> {
-    use crate::function::Slot;
-    let v = &system.outputs[k];
-    let text = term.formula.as_deref().unwrap_or("");
-    let resolve = |name: &str| {
-        if let Some(i) = system.input_index(name) {
-            return Ok(Slot::Input(i));
-        }
-        match system.output_index(name) {
-            Some(j) if j < k => Ok(Slot::Output(j)),
-            Some(_) => Err(format!(
-                "it reads output '{}', which is not computed before this one (only earlier outputs can be read)",
-                crate::error::snip(name)
-            )),
-            None if name == "x" => Ok(Slot::X),
-            None => Err(format!(
-                "unknown variable '{}' (expected an input, an earlier output or x)",
-                crate::error::snip(name)
-            )),
-        }
-    };
-    crate::function::parse(text, resolve).map_err(|reason| FuzzyError::InvalidFormula {
-        variable: v.name.clone(),
-        term: term.name.clone(),
-        formula: text.to_string(),
-        reason,
     })
 }
 

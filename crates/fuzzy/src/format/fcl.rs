@@ -24,6 +24,8 @@ const MAX_TOKENS: usize = 1 << 22;
 struct Tok<'a> {
     line: usize,
     text: &'a str,
+    /// The text after the token's start (for a Function's formula, kept as written).
+    rest: &'a str,
 }
 
 fn syntax(line: usize, expected: impl Into<String>, found: &str) -> FuzzyError {
@@ -81,6 +83,7 @@ fn tokenize(text: &str) -> Result<Vec<Tok<'_>>, FuzzyError> {
             out.push(Tok {
                 line,
                 text: &text[start..i],
+                rest: &text[start..],
             });
             if out.len() > MAX_TOKENS {
                 return Err(syntax(line, "a file of at most 2^22 words", "more"));
@@ -399,15 +402,11 @@ fn term(r: &[Tok<'_>], line: usize) -> Result<(usize, Term), FuzzyError> {
             .collect::<Result<Vec<f64>, _>>()
     };
     let t = if first.text == "Function" {
-        // The formula's words as written, a space only between two that would merge.
-        let mut formula = String::new();
-        for w in &def[1..] {
-            let word = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '.';
-            if formula.ends_with(word) && w.text.starts_with(word) {
-                formula.push(' ');
-            }
-            formula.push_str(w.text);
-        }
+        // The formula as written: from its first word to the end of its last.
+        let formula = match (def.get(1), def.last()) {
+            (Some(a), Some(b)) => &a.rest[..a.rest.len() - b.rest.len() + b.text.len()],
+            _ => "",
+        };
         let mut t = Term::function(name.text, formula);
         t.mf_type = "@Function".into();
         t
@@ -651,6 +650,11 @@ fn build(p: Parsed) -> Result<Document, FuzzyError> {
         out_of_range: None,
         output_options,
     };
+    let lines: Vec<Vec<usize>> = p
+        .defuzzify_in_order(&p.outputs)
+        .map(|v| v.terms.iter().map(|t| t.0).collect())
+        .collect();
+    super::check_formulas(&doc.system, &lines)?;
     super::average_own_rules(&mut doc);
     Ok(doc)
 }

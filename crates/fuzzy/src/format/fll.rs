@@ -418,6 +418,12 @@ pub fn parse_fll(text: &str) -> Result<Document, FuzzyError> {
         out_of_range,
         output_options,
     };
+    let lines: Vec<Vec<usize>> = s
+        .outputs
+        .iter()
+        .map(|v| v.terms.iter().map(|t| t.0).collect())
+        .collect();
+    super::check_formulas(&doc.system, &lines)?;
     super::average_own_rules(&mut doc);
     Ok(doc)
 }

@@ -345,6 +345,20 @@ pub(crate) fn check_fuzzylite_semantics(
     Ok(())
 }
 
+/// Every Function term's formula parses and names what it can read; an error names the
+/// line of the term (`lines[k][t]` for term t of output k).
+pub(crate) fn check_formulas(system: &FuzzySystem, lines: &[Vec<usize>]) -> Result<(), FuzzyError> {
+    for (k, v) in system.outputs.iter().enumerate() {
+        for (t, term) in v.terms.iter().enumerate() {
+            if term.mf_type == "function" {
+                crate::function::compile(system, k, term)
+                    .map_err(|e| e.at(lines.get(k).and_then(|l| l.get(t)).copied()))?;
+            }
+        }
+    }
+    Ok(())
+}
+
 /// fuzzylite averages a Takagi-Sugeno output over the rules that conclude on it: in a Sugeno
 /// document read from FLL or FCL, an output some rule leaves out gets its own defuzzifier (the
 /// system's), which makes the engine average it so (MATLAB averages over every rule).

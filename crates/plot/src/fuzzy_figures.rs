@@ -16,15 +16,19 @@ pub fn fis_figures(
     grid: usize,
 ) -> Result<Vec<(String, Figure)>, FuzzyError> {
     let mut out = Vec::new();
-    // Every input, and the outputs of a Mamdani system (Sugeno outputs are not fuzzy sets).
-    let outputs: &[spacearm_fuzzy::OutputVariable] = match system.system_type {
-        SystemType::Mamdani => &system.outputs,
-        SystemType::Sugeno => &[],
+    // Every input, and the outputs of a Mamdani system but its Takagi-Sugeno ones (a hybrid
+    // engine's): those are not fuzzy sets.
+    let fuzzy = |v: &&spacearm_fuzzy::OutputVariable| {
+        system.system_type == SystemType::Mamdani
+            && !v
+                .terms
+                .iter()
+                .any(|t| matches!(t.mf_type.as_str(), "constant" | "linear" | "function"))
     };
     let inputs = system.inputs.iter().map(|v| (&v.name, v.range, &v.terms));
-    let outputs = outputs.iter().map(|v| (&v.name, v.range, &v.terms));
+    let outputs = system.outputs.iter().enumerate().filter(|(_, v)| fuzzy(v));
     let vars = (inputs.enumerate().map(|(k, v)| ("Input", "input", k, v)))
-        .chain(outputs.enumerate().map(|(k, v)| ("Output", "output", k, v)));
+        .chain(outputs.map(|(k, v)| ("Output", "output", k, (&v.name, v.range, &v.terms))));
     for (kind, prefix, k, (name, range, terms)) in vars {
         let fig = membership_figure(&format!("{kind} {}: {name}", k + 1), name, range, terms)?;
         out.push((format!("{prefix}{}_{}", k + 1, slug(name)), fig));
@@ -296,6 +300,51 @@ mod tests {
         assert!(svg.contains("<linearGradient") && svg.contains(">dKp</text>"));
         let png = crate::render(&figs[5].1).unwrap().png;
         assert_eq!(&png[..4], b"\x89PNG");
+    }
+
+    /// fuzzylite's hybrid and Tsukamoto engines: the hybrid's Takagi-Sugeno output has no
+    /// fuzzy set to draw (but a surface), a Tsukamoto output's monotonic terms are drawn.
+    #[test]
+    fn hybrid_and_tsukamoto_outputs() {
+        let data = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../fuzzy/tests/data/fuzzylite/"
+        );
+        for (file, want) in [
+            (
+                "hybrid/tipper.fll",
+                &[
+                    "input1_service",
+                    "input2_food",
+                    "output1_mTip",
+                    "surface1_mTip",
+                    "surface2_tsTip",
+                ][..],
+            ),
+            (
+                "tsukamoto/tsukamoto.fll",
+                &[
+                    "input1_X",
+                    "output1_Ramps",
+                    "output2_Sigmoids",
+                    "output3_ZSShapes",
+                    "output4_Concaves",
+                    "surface1_Ramps",
+                    "surface2_Sigmoids",
+                    "surface3_ZSShapes",
+                    "surface4_Concaves",
+                ][..],
+            ),
+        ] {
+            let doc = spacearm_fuzzy::parse_fll(
+                &std::fs::read_to_string(data.to_string() + file).unwrap(),
+            )
+            .unwrap();
+            let engine = Engine::new(&doc.system, doc.options()).unwrap();
+            let figs = fis_figures(&doc.system, &engine, 8).unwrap();
+            let stems: Vec<&str> = figs.iter().map(|(s, _)| s.as_str()).collect();
+            assert_eq!(stems, want, "{file}");
+        }
     }
 
     #[test]

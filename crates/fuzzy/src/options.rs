@@ -128,7 +128,9 @@ pub struct OutputOptions {
     /// own). In a Mamdani system, `wtaver`/`wtsum` on an output whose terms are `constant`
     /// or `linear` make it a Takagi-Sugeno output of a hybrid engine, and on an output of
     /// monotonic terms (`linsmf`, `linzmf`, `sigmf`, `smf`, `zmf`, `concave`) a Tsukamoto
-    /// output. See `docs/fuzzy.md`.
+    /// output; in a Sugeno system, an output with its own (`wtaver`/`wtsum`) is averaged over
+    /// the rules that conclude on it (fuzzylite's way) instead of over every rule (MATLAB's).
+    /// See `docs/fuzzy.md`.
     pub defuzzifier: Option<Defuzzifier>,
     /// fuzzylite's `lock-previous`: when nothing can be defuzzified, the output keeps the
     /// last value it had in the [`crate::State`] given to [`crate::Engine::evaluate_with`]

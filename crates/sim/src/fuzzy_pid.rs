@@ -2,7 +2,7 @@
 //! scaled change kec·ec and returns ΔKp, ΔKi, ΔKd; the gains in force are
 //! kp = kp⁰ + k1·ΔKp, ki = ki⁰ + k2·ΔKi, kd = kd⁰ + k3·ΔKd.
 
-use spacearm_fuzzy::{Engine, EngineOptions, OutOfRange, Workspace};
+use spacearm_fuzzy::{Engine, EngineOptions, OutOfRange, State as FuzzyMemory, Workspace};
 
 use crate::controller::{
     Command, Controller, ErrorRate, GAINS, GravityModel, Measurement, PidState, Signals,
@@ -89,6 +89,9 @@ pub struct FuzzyPid {
 pub struct FuzzyPidState {
     pub pid: PidState,
     workspace: Workspace,
+    /// Per joint, what the engine keeps from one sample to the next (fuzzylite's
+    /// lock-previous outputs; nothing for a .fis controller).
+    memory: Vec<FuzzyMemory>,
     outputs: Vec<f64>,
     pub fallbacks: usize,
     /// Samples at which a scaled input was outside its universe.
@@ -195,6 +198,7 @@ impl Controller for FuzzyPid {
         FuzzyPidState {
             pid: PidState::new(self.params.kp0.len(), self.params.gravity.as_ref()),
             workspace: self.engine.workspace(),
+            memory: vec![self.engine.state(); self.params.kp0.len()],
             outputs: vec![0.0; self.engine.num_outputs()],
             fallbacks: 0,
             saturations: 0,
@@ -224,7 +228,7 @@ impl Controller for FuzzyPid {
             x[self.inputs[1]] = self.params.kec * ec;
             let report = self
                 .engine
-                .evaluate(&x, &mut s.outputs, &mut s.workspace)
+                .evaluate_with(&x, &mut s.outputs, &mut s.workspace, &mut s.memory[j])
                 .map_err(|err| {
                     SimError::Fuzzy(format!("joint {} at t = {:?} s: {err}", j + 1, m.t))
                 })?;

@@ -591,3 +591,27 @@ fn bad_formulas_are_refused_with_their_line() {
         "{err}"
     );
 }
+
+/// Per-output defuzzifiers that do not fit the output are refused by `Engine::new`.
+#[test]
+fn an_output_defuzzifier_must_fit_its_terms() {
+    use spacearm_fuzzy::{Defuzzifier, OutputOptions, Term};
+    let doc = parse_fll(HYBRID).unwrap();
+    // A Takagi-Sugeno output with a fuzzy term among its constants.
+    let mut mixed = doc.clone();
+    mixed.system.outputs[1].terms[1] = Term::new("c2", "trimf", vec![0.0, 0.5, 1.0]);
+    let err = Engine::new(&mixed.system, mixed.options()).unwrap_err();
+    assert!(err.to_string().contains("a Takagi-Sugeno output"), "{err}");
+    // Centroid on a Sugeno system's output.
+    let partial = parse_fll(PARTIAL).unwrap();
+    let mut options = partial.options();
+    options.output_options = vec![
+        OutputOptions {
+            defuzzifier: Some(Defuzzifier::Centroid),
+            ..Default::default()
+        };
+        2
+    ];
+    let err = Engine::new(&partial.system, options).unwrap_err();
+    assert!(err.to_string().contains("for a Sugeno system"), "{err}");
+}

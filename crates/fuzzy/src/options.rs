@@ -204,7 +204,7 @@ pub struct Evaluation {
     pub no_rule_fired: VarSet,
     /// Outputs whose rules fired but whose aggregated set has zero area or height; default too.
     pub empty_output_set: VarSet,
-    /// Outputs of the two sets above that are `lock-previous` and held the value they had
+    /// Outputs of `no_rule_fired` that are `lock-previous` and held the value they had
     /// before, from the [`crate::State`], instead of their default.
     pub kept_previous: VarSet,
     /// Weighted outputs whose value came out NaN or infinite (a Function term's formula, e.g.

@@ -615,3 +615,56 @@ fn an_output_defuzzifier_must_fit_its_terms() {
     let err = Engine::new(&partial.system, options).unwrap_err();
     assert!(err.to_string().contains("for a Sugeno system"), "{err}");
 }
+
+/// An output whose rules fire but whose set has zero area is fuzzylite's NaN, not kept by
+/// lock-previous (nor remembered): only an output no rule concluded on keeps its value.
+#[test]
+fn lock_previous_does_not_keep_over_an_empty_set() {
+    let text = "Engine: empty
+InputVariable: x
+  enabled: true
+  range: 0.000 1.000
+  lock-range: false
+  term: A Ramp 0.500 1.000
+  term: B Ramp 0.500 0.000
+OutputVariable: y
+  enabled: true
+  range: 0.000 1.000
+  lock-range: false
+  aggregation: Maximum
+  defuzzifier: Centroid 100
+  default: 0.300
+  lock-previous: true
+  term: n Triangle 0.200 0.500 0.800
+  term: z Triangle 0.501 0.501 0.501
+RuleBlock: rules
+  enabled: true
+  conjunction: none
+  disjunction: none
+  implication: Minimum
+  activation: General
+  rule: if x is A then y is n
+  rule: if x is B then y is z
+";
+    let doc = parse_fll(text).unwrap();
+    let engine = Engine::new(&doc.system, doc.options()).unwrap();
+    let (mut ws, mut state, mut y) = (engine.workspace(), engine.state(), [0.0]);
+    let mut step = |x: f64| {
+        engine
+            .evaluate_with(&[x], &mut y, &mut ws, &mut state)
+            .map(|ev| (y[0], ev))
+    };
+    let (v, _) = step(0.7).unwrap();
+    close(v, 0.5, 1e-12, "the symmetric triangle's centroid");
+    let (v, ev) = step(0.2).unwrap();
+    assert!(ev.empty_output_set.contains(0) && ev.kept_previous.is_empty());
+    assert_eq!(v, 0.3, "the default");
+    let (v, ev) = step(0.5).unwrap();
+    assert!(ev.kept_previous.contains(0));
+    close(v, 0.5, 1e-12, "kept from x = 0.7");
+    let rows: Vec<Vec<f64>> = [0.7, 0.2, 0.5, 0.1, 0.9, 0.5]
+        .iter()
+        .map(|&x| vec![x])
+        .collect();
+    check_against_fuzzylite(text, &rows, 1e-12);
+}

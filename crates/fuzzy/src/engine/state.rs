@@ -2,10 +2,12 @@
 //! never changes) and the workspace (scratch): the values fuzzylite's `lock-previous`
 //! outputs keep when nothing can be defuzzified.
 //!
-//! fuzzylite 6 remembers an output's last value when it is a number (not `nan`): a
-//! defuzzified value, a kept one, or a default given as a number, after `lock-range`. This
-//! engine's fallback to the middle of the range stands for fuzzylite's `nan` default and is
-//! not remembered.
+//! fuzzylite 6 keeps the previous value only for an output no rule concluded on (an empty
+//! set of zero area is its defuzzifier's NaN, not kept), and remembers an output's value
+//! when it is a number (not `nan`): a defuzzified value, a kept one, or a default given as a
+//! number, after `lock-range`. This engine's fallback to the middle of the range stands for
+//! fuzzylite's `nan` default, and its default for an empty set for fuzzylite's NaN: neither
+//! is remembered.
 
 use crate::FuzzyError;
 use crate::options::Evaluation;
@@ -65,11 +67,12 @@ impl Compiled {
         ws: &mut Workspace,
     ) {
         let o = &self.outputs[k];
-        let fell = ev.no_rule_fired.contains(k) || ev.empty_output_set.contains(k);
-        let undefined = ev.undefined.contains(k);
-        // What fuzzylite's value is: a number unless it fell back to a `nan` default (or came
-        // out NaN).
-        let mut number = !undefined && (!fell || o.default_given);
+        // fuzzylite keeps the previous value only when no rule concluded on the output; an
+        // empty set (zero area or height) or a formula's NaN is its defuzzifier's NaN.
+        let fell = ev.no_rule_fired.contains(k);
+        let nan = ev.undefined.contains(k) || ev.empty_output_set.contains(k);
+        // What fuzzylite's value is: a number unless it is NaN or fell back to a `nan` default.
+        let mut number = !nan && (!fell || o.default_given);
         if o.lock_previous
             && fell
             && let Some(p) = state.as_ref().and_then(|s| s.previous(k))

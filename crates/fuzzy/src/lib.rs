@@ -27,20 +27,23 @@ mod engine;
 mod error;
 mod fis;
 mod format;
+mod function;
 mod mf;
 pub mod norm;
 mod number;
 mod options;
 mod quad;
 mod system;
+mod tsukamoto;
 
-pub use engine::{Engine, MAX_VARIABLES, Workspace};
+pub use engine::{Engine, MAX_VARIABLES, State, Workspace};
 pub use error::FuzzyError;
 pub use fis::parse_fis;
 pub use format::{Document, Format, parse, parse_fcl, parse_fll, write};
 pub use mf::{MF_TYPES, MembershipFunction, SugenoOutput};
 pub use options::{
-    EngineOptions, Evaluation, MAX_SAMPLES, MAX_TABLE_ENTRIES, OutOfRange, Resolution, VarSet,
+    EngineOptions, Evaluation, MAX_SAMPLES, MAX_TABLE_ENTRIES, OutOfRange, OutputOptions,
+    Resolution, VarSet,
 };
 pub use system::{
     AggregationMethod, AndMethod, Connection, Defuzzifier, FuzzySystem, Hedge, ImplicationMethod,

@@ -4,6 +4,7 @@ use std::fmt;
 use std::str::FromStr;
 
 use crate::FuzzyError;
+use crate::system::Defuzzifier;
 
 /// How Mamdani output sets are defuzzified. Sugeno systems ignore it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -112,6 +113,32 @@ pub struct EngineOptions {
     /// Value of output `k` when no rule fires for it or its output set is empty. `None` (and
     /// outputs past the end of the vector) take MATLAB's choice, the middle of the range.
     pub output_defaults: Vec<Option<f64>>,
+    /// Per output, what fuzzylite says of it beyond the system (see [`OutputOptions`]);
+    /// outputs past the end of the vector take `OutputOptions::default()`.
+    pub output_options: Vec<OutputOptions>,
+}
+
+/// What an output does beyond MATLAB's semantics (fuzzylite's output settings).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct OutputOptions {
+    /// This output's resolution, in place of [`EngineOptions::resolution`] (fuzzylite gives
+    /// each output its own, `Centroid 200` and `Centroid 500` in one engine).
+    pub resolution: Option<Resolution>,
+    /// This output's defuzzifier, in place of the system's (fuzzylite gives each output its
+    /// own). In a Mamdani system, `wtaver`/`wtsum` on an output whose terms are `constant`
+    /// or `linear` make it a Takagi-Sugeno output of a hybrid engine, and on an output of
+    /// monotonic terms (`linsmf`, `linzmf`, `sigmf`, `smf`, `zmf`, `concave`) a Tsukamoto
+    /// output; in a Sugeno system, an output with its own (`wtaver`/`wtsum`) is averaged over
+    /// the rules that conclude on it (fuzzylite's way) instead of over every rule (MATLAB's).
+    /// See `docs/fuzzy.md`.
+    pub defuzzifier: Option<Defuzzifier>,
+    /// fuzzylite's `lock-previous`: when nothing can be defuzzified, the output keeps the
+    /// last value it had in the [`crate::State`] given to [`crate::Engine::evaluate_with`]
+    /// (its default while there is none).
+    pub lock_previous: bool,
+    /// fuzzylite's `lock-range` of an output: its value (defaults and kept values included)
+    /// is clamped to its range.
+    pub lock_range: bool,
 }
 
 impl EngineOptions {
@@ -150,6 +177,10 @@ impl VarSet {
     pub fn union(self, other: Self) -> Self {
         Self(self.0 | other.0)
     }
+    /// The indices in `self` and not in `other`.
+    pub fn difference(self, other: Self) -> Self {
+        Self(self.0 & !other.0)
+    }
     /// Indices in increasing order.
     pub fn iter(&self) -> impl Iterator<Item = usize> + '_ {
         let bits = self.0;
@@ -173,11 +204,20 @@ pub struct Evaluation {
     pub no_rule_fired: VarSet,
     /// Outputs whose rules fired but whose aggregated set has zero area or height; default too.
     pub empty_output_set: VarSet,
+    /// Outputs of `no_rule_fired` that are `lock-previous` and held the value they had
+    /// before, from the [`crate::State`], instead of their default.
+    pub kept_previous: VarSet,
+    /// Weighted outputs whose value came out NaN or infinite (a Function term's formula, e.g.
+    /// sin(x)/x at 0, where fuzzylite gives NaN); they hold their default.
+    pub undefined: VarSet,
 }
 
 impl Evaluation {
-    /// Outputs that hold their default value instead of a defuzzified one.
+    /// Outputs that hold their default value instead of a defuzzified (or kept) one.
     pub fn fallback_outputs(&self) -> VarSet {
-        self.no_rule_fired.union(self.empty_output_set)
+        self.no_rule_fired
+            .union(self.empty_output_set)
+            .difference(self.kept_previous)
+            .union(self.undefined)
     }
 }

@@ -6,6 +6,7 @@ use crate::options::{Evaluation, OutOfRange, VarSet};
 use crate::system::{AggregationMethod, AndMethod, Defuzzifier, OrMethod, SystemType};
 
 use super::compiled::{Antecedent, Compiled, OutputKind};
+use super::state::State;
 use super::workspace::Workspace;
 
 /// Rule bases up to this size are fired rule by rule: for so few rules, gathering the
@@ -19,6 +20,7 @@ impl Compiled {
         inputs: &[f64],
         outputs: &mut [f64],
         ws: &mut Workspace,
+        state: Option<&mut State>,
     ) -> Result<Evaluation, FuzzyError> {
         let d = self;
         if inputs.len() != d.inputs.len() {
@@ -38,6 +40,9 @@ impl Compiled {
         if ws.shape != d.shape {
             return Err(FuzzyError::WorkspaceMismatch);
         }
+        if let Some(s) = &state {
+            self.check_state(s)?;
+        }
         let mut ev = Evaluation::default();
         self.fuzzify(inputs, ws, &mut ev)?;
 
@@ -46,15 +51,24 @@ impl Compiled {
         if d.grid2 {
             ws.firing.fill(0.0);
             self.fire_grid2(ws);
+        } else if let Some(chain) = &d.chain {
+            self.fire_chained(chain, ws);
         } else {
             self.fire_candidates(ws);
         }
 
+        let mut state = state;
         match d.system_type {
-            SystemType::Sugeno => self.sugeno(outputs, ws, &mut ev),
+            SystemType::Sugeno => self.sugeno(outputs, ws, &mut ev, &mut state),
             SystemType::Mamdani => {
                 for k in 0..d.outputs.len() {
-                    outputs[k] = self.mamdani(k, ws, &mut ev);
+                    outputs[k] = match d.outputs[k].kind {
+                        OutputKind::Weighted { .. } => self.weighted(k, ws, &mut ev),
+                        _ => self.mamdani(k, ws, &mut ev),
+                    };
+                    if d.per_output {
+                        self.finish(k, &mut outputs[k], &mut ev, state.as_deref_mut(), ws);
+                    }
                 }
             }
         }
@@ -146,7 +160,7 @@ impl Compiled {
         if d.rules.len() <= DIRECT_RULES {
             // Every rule in order, each firing strength written (no fill, no candidate list).
             for r in 0..d.rules.len() {
-                let w = self.strength(r, &ws.mu);
+                let w = d.rules[r].weight * self.strength(r, &ws.mu);
                 ws.firing[r] = w;
                 if w > 0.0 {
                     ws.fired.push(r);
@@ -184,7 +198,7 @@ impl Compiled {
             ws.candidates.sort_unstable();
         }
         for &r in &ws.candidates {
-            let w = self.strength(r, &ws.mu);
+            let w = d.rules[r].weight * self.strength(r, &ws.mu);
             ws.firing[r] = w;
             if w > 0.0 {
                 ws.fired.push(r);
@@ -192,10 +206,9 @@ impl Compiled {
         }
     }
 
-    /// Rule r's firing strength from the membership degrees `mu`: its weight times the
-    /// connection of its antecedents, taken in order.
+    /// Rule `r`'s premise over the membership degrees `mu` (before its weight).
     #[inline(always)]
-    fn strength(&self, r: usize, mu: &[f64]) -> f64 {
+    pub(super) fn strength(&self, r: usize, mu: &[f64]) -> f64 {
         let d = self;
         let rule = &d.rules[r];
         let antecedents = &d.antecedents[rule.start..rule.end];
@@ -229,28 +242,48 @@ impl Compiled {
                 break; // T(0, v) = 0 for every T-norm: the rest cannot change it
             }
         }
-        rule.weight * acc
+        acc
     }
 
-    fn sugeno(&self, outputs: &mut [f64], ws: &mut Workspace, ev: &mut Evaluation) {
+    fn sugeno(
+        &self,
+        outputs: &mut [f64],
+        ws: &mut Workspace,
+        ev: &mut Evaluation,
+        state: &mut Option<&mut State>,
+    ) {
         let d = self;
         let total_w: f64 = ws.fired.iter().map(|&r| ws.firing[r]).sum();
         if total_w == 0.0 {
             ev.no_rule_fired = VarSet::first_n(d.outputs.len());
-            for (y, o) in outputs.iter_mut().zip(&d.outputs) {
+            for (k, (y, o)) in outputs.iter_mut().zip(&d.outputs).enumerate() {
                 *y = o.default;
+                if d.per_output {
+                    self.finish(k, y, ev, state.as_deref_mut(), ws);
+                }
             }
             return;
         }
         for (k, o) in d.outputs.iter().enumerate() {
-            let OutputKind::Sugeno { terms, cons } = &o.kind else {
-                unreachable!("Sugeno system with Mamdani output")
+            let (terms, cons) = match &o.kind {
+                OutputKind::Sugeno { terms, cons } => (terms, cons),
+                OutputKind::Weighted { .. } => {
+                    outputs[k] = self.weighted(k, ws, ev);
+                    if d.per_output {
+                        self.finish(k, &mut outputs[k], ev, state.as_deref_mut(), ws);
+                    }
+                    continue;
+                }
+                OutputKind::Mamdani { .. } => unreachable!("Sugeno system with Mamdani output"),
             };
             let num = weighted::sum(&ws.fired, &ws.firing, cons, terms, &ws.x);
-            outputs[k] = match d.methods.defuzz {
+            outputs[k] = match o.defuzz {
                 Defuzzifier::WeightedSum => num,
                 _ => num / total_w,
             };
+            if d.per_output {
+                self.finish(k, &mut outputs[k], ev, state.as_deref_mut(), ws);
+            }
         }
     }
 
@@ -317,7 +350,7 @@ impl Compiled {
             hi: o.hi,
             imp: d.methods.imp,
             agg: d.methods.agg,
-            defuzz: d.methods.defuzz,
+            defuzz: o.defuzz,
             gl: &d.gl,
         };
         match strategy.defuzzify(&ctx, &mut ws.out) {

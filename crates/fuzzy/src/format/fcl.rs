@@ -8,6 +8,7 @@
 use crate::FuzzyError;
 use crate::error::snip;
 use crate::number::format_number;
+use crate::options::OutputOptions;
 use crate::system::{FuzzySystem, InputVariable, OutputVariable, SystemType, Term};
 
 use super::fll::number;
@@ -23,6 +24,8 @@ const MAX_TOKENS: usize = 1 << 22;
 struct Tok<'a> {
     line: usize,
     text: &'a str,
+    /// The text after the token's start (for a Function's formula, kept as written).
+    rest: &'a str,
 }
 
 fn syntax(line: usize, expected: impl Into<String>, found: &str) -> FuzzyError {
@@ -80,6 +83,7 @@ fn tokenize(text: &str) -> Result<Vec<Tok<'_>>, FuzzyError> {
             out.push(Tok {
                 line,
                 text: &text[start..i],
+                rest: &text[start..],
             });
             if out.len() > MAX_TOKENS {
                 return Err(syntax(line, "a file of at most 2^22 words", "more"));
@@ -177,6 +181,8 @@ struct Var {
     method: Option<(usize, String)>,
     accu: Option<(usize, String)>,
     default: Option<f64>,
+    /// `DEFAULT := x | NC`: no change, fuzzylite's `lock-previous`.
+    no_change: bool,
 }
 
 #[derive(Default)]
@@ -314,11 +320,12 @@ fn variable(c: &mut Cursor<'_>, line: usize, output: bool) -> Result<Var, FuzzyE
                 let (value, flags) = r
                     .split_first()
                     .ok_or_else(|| syntax(first.line, "a default value", ";"))?;
-                if !flags.is_empty() {
-                    return Err(unsupported(
-                        first.line,
-                        "a DEFAULT with NC or other flags (keeping the previous value)".into(),
-                    ));
+                match flags {
+                    [] => {}
+                    [bar, nc] if bar.text == "|" && nc.text.eq_ignore_ascii_case("NC") => {
+                        v.no_change = true;
+                    }
+                    [t, ..] => return Err(syntax(t.line, "';' or '| NC'", t.text)),
                 }
                 v.default = Some(number(value.line, value.text, "a number or nan")?);
             }
@@ -394,7 +401,16 @@ fn term(r: &[Tok<'_>], line: usize) -> Result<(usize, Term), FuzzyError> {
             .map(|t| number(t.line, t.text, "a number"))
             .collect::<Result<Vec<f64>, _>>()
     };
-    let t = if first.text == "(" {
+    let t = if first.text == "Function" {
+        // The formula as written: from its first word to the end of its last.
+        let formula = match (def.get(1), def.last()) {
+            (Some(a), Some(b)) => &a.rest[..a.rest.len() - b.rest.len() + b.text.len()],
+            _ => "",
+        };
+        let mut t = Term::function(name.text, formula);
+        t.mf_type = "@Function".into();
+        t
+    } else if first.text == "(" {
         Term::new(name.text, "@points", points(def)?)
     } else if first.text.starts_with(|c: char| c.is_ascii_alphabetic())
         && number(line, first.text, "").is_err()
@@ -548,20 +564,22 @@ fn method((line, name): &(usize, String), kind: &str) -> Result<&'static str, Fu
 }
 
 fn build(p: Parsed) -> Result<Document, FuzzyError> {
-    let crisp = |t: &Term| t.mf_type == "@Constant" || t.mf_type == "@Linear";
-    let out_terms: Vec<&(usize, Term)> = p.defuzzify.iter().flat_map(|v| &v.terms).collect();
-    let n_crisp = out_terms.iter().filter(|t| crisp(&t.1)).count();
-    if n_crisp != 0 && n_crisp != out_terms.len() {
-        let t = out_terms
-            .iter()
-            .find(|t| !crisp(&t.1))
-            .expect("one is fuzzy");
-        return Err(unsupported(
-            t.0,
-            "outputs mixing singletons and fuzzy terms (a hybrid engine)".into(),
-        ));
+    let crisp = |t: &Term| matches!(t.mf_type.as_str(), "@Constant" | "@Linear" | "@Function");
+    let mut sugeno = !p.defuzzify.is_empty();
+    for v in &p.defuzzify {
+        let n = v.terms.iter().filter(|t| crisp(&t.1)).count();
+        if n != 0 && n != v.terms.len() {
+            let t = v.terms.iter().find(|t| !crisp(&t.1)).expect("one is fuzzy");
+            return Err(unsupported(
+                t.0,
+                format!(
+                    "output '{}' mixing singletons and fuzzy terms",
+                    snip(&v.name)
+                ),
+            ));
+        }
+        sugeno &= n != 0;
     }
-    let sugeno = n_crisp != 0;
     let name = if p.name.is_empty() {
         "fcl".to_string()
     } else {
@@ -582,7 +600,7 @@ fn build(p: Parsed) -> Result<Document, FuzzyError> {
                 "none",
             )
         })?;
-        let (range, terms) = terms_of(v, n_in)?;
+        let (range, terms) = terms_of(v, n_in, false)?;
         system.inputs.push(InputVariable {
             name: name.clone(),
             range,
@@ -602,7 +620,7 @@ fn build(p: Parsed) -> Result<Document, FuzzyError> {
                     "none",
                 )
             })?;
-        let (range, terms) = terms_of(v, n_in)?;
+        let (range, terms) = terms_of(v, n_in, true)?;
         system.outputs.push(OutputVariable {
             name: name.clone(),
             range,
@@ -619,27 +637,45 @@ fn build(p: Parsed) -> Result<Document, FuzzyError> {
             ));
         }
     }
-    methods(&p, &mut system, sugeno)?;
+    let output_options = methods(&p, &mut system, sugeno)?;
     for b in &p.blocks {
         for (line, text) in &b.rules {
             system.rules.push(parse_rule(FORMAT, *line, text, &system)?);
         }
     }
-    Ok(Document {
+    let mut doc = Document {
         output_defaults: defaults,
         system,
         resolution: None,
         out_of_range: None,
-    })
+        output_options,
+    };
+    let lines: Vec<Vec<usize>> = p
+        .defuzzify_in_order(&p.outputs)
+        .map(|v| v.terms.iter().map(|t| t.0).collect())
+        .collect();
+    super::check_formulas(&doc.system, &lines)?;
+    super::average_own_rules(&mut doc);
+    Ok(doc)
 }
 
 /// The range and terms of a variable; without a RANGE, the span of its terms' points.
-fn terms_of(v: &Var, n_in: usize) -> Result<([f64; 2], Vec<Term>), FuzzyError> {
+fn terms_of(v: &Var, n_in: usize, output: bool) -> Result<([f64; 2], Vec<Term>), FuzzyError> {
     let mut terms = Vec::with_capacity(v.terms.len());
     for (line, t) in &v.terms {
         let what = format!("variable '{}', term '{}'", snip(&v.name), snip(&t.name));
         let class = &t.mf_type[1..];
-        let term = if class == "points" {
+        let term = if class == "Function" {
+            if !output {
+                return Err(unsupported(
+                    *line,
+                    format!(
+                        "{what}: a Function term on an input (the engine takes Function terms on Takagi-Sugeno outputs)"
+                    ),
+                ));
+            }
+            Term::function(t.name.clone(), t.formula.clone().unwrap_or_default())
+        } else if class == "points" {
             from_points(&t.name, &t.params).ok_or_else(|| {
                 unsupported(*line, format!("{what}: a point list other than a triangle, trapezoid or ramp of heights 0 and 1 with increasing x"))
             })?
@@ -696,7 +732,13 @@ fn one<'a>(
     Ok(first)
 }
 
-fn methods(p: &Parsed, system: &mut FuzzySystem, sugeno: bool) -> Result<(), FuzzyError> {
+/// The rule blocks' and outputs' methods, into `system`; each output's own settings (its
+/// METHOD where it differs from the system's, NC).
+fn methods(
+    p: &Parsed,
+    system: &mut FuzzySystem,
+    sugeno: bool,
+) -> Result<Vec<OutputOptions>, FuzzyError> {
     if let Some(e) = one(p.blocks.iter().map(|b| &b.and), "AND")? {
         system.and_method = method(e, "AND")?.into();
     }
@@ -706,11 +748,62 @@ fn methods(p: &Parsed, system: &mut FuzzySystem, sugeno: bool) -> Result<(), Fuz
     if let Some(e) = one(p.blocks.iter().map(|b| &b.act), "ACT")? {
         system.implication_method = method(e, "ACT")?.into();
     }
-    let accu = one(
-        p.blocks
+    // Each output's method, checked against its terms (weighted on fuzzy terms: Tsukamoto).
+    let mut own = Vec::with_capacity(system.outputs.len());
+    for (v, out) in p.defuzzify_in_order(&p.outputs).zip(&system.outputs) {
+        let Some(m) = &v.method else {
+            return Err(syntax(v.line, "METHOD : COG (or another);", "none"));
+        };
+        let name = method(m, "METHOD")?;
+        let weighted = matches!(name, "wtaver" | "wtsum");
+        let crisp = v
+            .terms
             .iter()
-            .map(|b| &b.accu)
-            .chain(p.defuzzify.iter().map(|v| &v.accu)),
+            .any(|t| matches!(t.1.mf_type.as_str(), "@Constant" | "@Linear" | "@Function"));
+        if crisp && !weighted {
+            return Err(unsupported(
+                m.0,
+                format!("METHOD {} with singleton terms", m.1),
+            ));
+        }
+        if weighted && !crisp {
+            let monotonic = ["linsmf", "linzmf", "sigmf", "smf", "zmf", "concave"];
+            if let Some(t) = out
+                .terms
+                .iter()
+                .position(|t| !monotonic.contains(&t.mf_type.as_str()))
+            {
+                return Err(unsupported(
+                    v.terms[t].0,
+                    format!(
+                        "output '{}', term '{}': not monotonic, in a Tsukamoto output (METHOD {} on fuzzy terms needs {})",
+                        snip(&out.name),
+                        snip(&out.terms[t].name),
+                        m.1,
+                        super::fll::MONOTONIC
+                    ),
+                ));
+            }
+        }
+        if matches!(name, "som" | "lom") && out.range[0] < 0.0 {
+            return Err(unsupported(
+                m.0,
+                format!(
+                    "{} on output '{}', whose range reaches below 0 (IEC picks by position, MATLAB's {name} by magnitude)",
+                    m.1,
+                    snip(&out.name)
+                ),
+            ));
+        }
+        own.push((name, v));
+    }
+    let integral = |n: &str| !matches!(n, "wtaver" | "wtsum");
+    let accu = one(
+        p.blocks.iter().map(|b| &b.accu).chain(
+            own.iter()
+                .filter(|(n, _)| integral(n))
+                .map(|(_, v)| &v.accu),
+        ),
         "ACCU",
     )?;
     if let Some(e) = accu
@@ -718,40 +811,36 @@ fn methods(p: &Parsed, system: &mut FuzzySystem, sugeno: bool) -> Result<(), Fuz
     {
         system.aggregation_method = method(e, "ACCU")?.into();
     }
-    let m = one(p.defuzzify.iter().map(|v| &v.method), "METHOD")?;
-    let Some(m) = m else {
-        return Err(syntax(
-            p.defuzzify.first().map_or(1, |v| v.line),
-            "METHOD : COG (or another);",
-            "none",
-        ));
+    let base = if sugeno {
+        own.first().map_or("wtaver", |o| o.0)
+    } else {
+        own.iter()
+            .map(|o| o.0)
+            .find(|n| integral(n))
+            .unwrap_or("centroid")
     };
-    let name = method(m, "METHOD")?;
-    let sugeno_method = matches!(name, "wtaver" | "wtsum");
-    if sugeno_method != sugeno {
-        return Err(unsupported(
-            m.0,
-            format!(
-                "METHOD {} with {} terms",
-                m.1,
-                if sugeno { "singleton" } else { "fuzzy" }
-            ),
-        ));
+    system.defuzz_method = base.into();
+    let options: Vec<OutputOptions> = own
+        .iter()
+        .map(|&(name, v)| OutputOptions {
+            defuzzifier: (name != base).then(|| name.parse().expect("a known name")),
+            lock_previous: v.no_change,
+            ..OutputOptions::default()
+        })
+        .collect();
+    if options.iter().all(|o| *o == OutputOptions::default()) {
+        return Ok(Vec::new());
     }
-    if matches!(name, "som" | "lom")
-        && let Some(v) = system.outputs.iter().find(|v| v.range[0] < 0.0)
-    {
-        return Err(unsupported(
-            m.0,
-            format!(
-                "{} on output '{}', whose range reaches below 0 (IEC picks by position, MATLAB's {name} by magnitude)",
-                m.1,
-                snip(&v.name)
-            ),
-        ));
+    Ok(options)
+}
+
+impl Parsed {
+    /// The DEFUZZIFY sections in the order `names` declares the outputs (each was found).
+    fn defuzzify_in_order<'a>(&'a self, names: &'a [String]) -> impl Iterator<Item = &'a Var> {
+        names
+            .iter()
+            .filter_map(|n| self.defuzzify.iter().find(|v| &v.name == n))
     }
-    system.defuzz_method = name.into();
-    Ok(())
 }
 
 fn inexpressible(what: String) -> FuzzyError {
@@ -781,12 +870,24 @@ fn to_points(t: &Term) -> Option<String> {
     )
 }
 
-fn term_text(var: &str, t: &Term) -> Result<String, FuzzyError> {
-    if let Some(pts) = to_points(t) {
+/// A term as FCL: a point list where one is exact, unless `points` is false (a Tsukamoto
+/// output: fuzzylite reads a point list as a Discrete term, which it cannot invert).
+fn term_text(var: &str, t: &Term, points: bool) -> Result<String, FuzzyError> {
+    if let Some(pts) = to_points(t).filter(|_| points) {
         return Ok(pts);
     }
     if t.mf_type == "constant" && t.params.len() == 1 {
         return Ok(format_number(t.params[0]));
+    }
+    if let Some(f) = t.formula.as_deref().filter(|_| t.mf_type == "function") {
+        if f.contains(';') || f.contains("(*") || f.contains("//") || f.trim().is_empty() {
+            return Err(inexpressible(format!(
+                "variable '{}', term '{}': a formula that is empty or holds ';' or a comment",
+                snip(var),
+                snip(&t.name)
+            )));
+        }
+        return Ok(format!("Function {}", f.trim()));
     }
     let (class, p) = to_fuzzylite(t).map_err(|why| {
         inexpressible(format!(
@@ -829,7 +930,7 @@ fn fcl_method(kind: &str, m: &str) -> Result<&'static str, FuzzyError> {
 /// Write a document as FCL.
 pub(super) fn write_fcl(doc: &Document) -> Result<String, FuzzyError> {
     let sys = &doc.system;
-    check_fuzzylite_semantics(sys, Format::Fcl.label())?;
+    check_fuzzylite_semantics(doc, Format::Fcl.label())?;
     check_names(sys, Format::Fcl.label())?;
     let sugeno = sys.system_type == SystemType::Sugeno;
     let mut out = format!(
@@ -855,13 +956,20 @@ pub(super) fn write_fcl(doc: &Document) -> Result<String, FuzzyError> {
             out.push_str(&format!(
                 "  TERM {} := {};\n",
                 t.name,
-                term_text(&v.name, t)?
+                term_text(&v.name, t, true)?
             ));
         }
         out.push_str("END_FUZZIFY\n\n");
     }
-    let method = fcl_method("defuzz", &sys.defuzz_method)?;
+    let weighted = |k: usize| matches!(doc.defuzzifier_of(k), "wtaver" | "wtsum");
     for (k, v) in sys.outputs.iter().enumerate() {
+        let own = doc.output_options.get(k).copied().unwrap_or_default();
+        if own.lock_range {
+            return Err(inexpressible(format!(
+                "lock-range on output '{}' (fuzzylite's clamping of an output to its range; FCL has none)",
+                snip(&v.name)
+            )));
+        }
         out.push_str(&format!(
             "DEFUZZIFY {}\n  RANGE := ({} .. {});\n",
             v.name,
@@ -872,18 +980,20 @@ pub(super) fn write_fcl(doc: &Document) -> Result<String, FuzzyError> {
             out.push_str(&format!(
                 "  TERM {} := {};\n",
                 t.name,
-                term_text(&v.name, t)?
+                term_text(&v.name, t, !weighted(k))?
             ));
         }
+        let method = fcl_method("defuzz", doc.defuzzifier_of(k))?;
         out.push_str(&format!("  METHOD : {method};\n"));
-        if !sugeno {
+        if !sugeno && !weighted(k) {
             out.push_str(&format!(
                 "  ACCU : {};\n",
                 fcl_method("aggregation", &sys.aggregation_method)?
             ));
         }
+        let nc = if own.lock_previous { " | NC" } else { "" };
         out.push_str(&format!(
-            "  DEFAULT := {};\nEND_DEFUZZIFY\n\n",
+            "  DEFAULT := {}{nc};\nEND_DEFUZZIFY\n\n",
             format_number(doc.default_of(k))
         ));
     }
@@ -892,7 +1002,7 @@ pub(super) fn write_fcl(doc: &Document) -> Result<String, FuzzyError> {
         fcl_method("and", &sys.and_method)?,
         fcl_method("or", &sys.or_method)?
     ));
-    if !sugeno {
+    if !sugeno && !(0..sys.outputs.len()).all(weighted) {
         out.push_str(&format!(
             "  ACT : {};\n",
             fcl_method("implication", &sys.implication_method)?

@@ -8,6 +8,7 @@
 //! part ([`FuzzyError::Inexpressible`]). Whatever both accept converts with its evaluation
 //! unchanged.
 
+mod beyond_fis;
 mod fcl;
 mod fll;
 mod rule_text;
@@ -18,7 +19,7 @@ use std::str::FromStr;
 
 use crate::FuzzyError;
 use crate::fis::parse_fis;
-use crate::options::{EngineOptions, OutOfRange, Resolution};
+use crate::options::{EngineOptions, OutOfRange, OutputOptions, Resolution};
 use crate::system::{FuzzySystem, SystemType};
 
 pub use fcl::parse_fcl;
@@ -97,6 +98,9 @@ pub struct Document {
     /// fuzzylite's `lock-range` of the inputs: `Clamp` if all are locked, `Unclamped` if none
     /// is; `None` when the file says nothing.
     pub out_of_range: Option<OutOfRange>,
+    /// Per output, fuzzylite's settings beyond the system (its own resolution when outputs
+    /// ask for different ones); empty when the file says nothing of the kind.
+    pub output_options: Vec<OutputOptions>,
 }
 
 impl Document {
@@ -108,6 +112,7 @@ impl Document {
             output_defaults: vec![None; n],
             resolution: None,
             out_of_range: None,
+            output_options: Vec::new(),
         }
     }
 
@@ -118,6 +123,24 @@ impl Document {
             resolution: self.resolution.unwrap_or(d.resolution),
             out_of_range: self.out_of_range.unwrap_or(d.out_of_range),
             output_defaults: self.output_defaults.clone(),
+            output_options: self.output_options.clone(),
+        }
+    }
+
+    /// The resolution output `k` is evaluated at, when the document says (its own, else the
+    /// document's).
+    pub(crate) fn output_resolution(&self, k: usize) -> Option<Resolution> {
+        self.output_options
+            .get(k)
+            .and_then(|o| o.resolution)
+            .or(self.resolution)
+    }
+
+    /// The defuzzifier of output `k`: its own, else the system's.
+    pub(crate) fn defuzzifier_of(&self, k: usize) -> &str {
+        match self.output_options.get(k).and_then(|o| o.defuzzifier) {
+            Some(d) => d.as_str(),
+            None => &self.system.defuzz_method,
         }
     }
 
@@ -145,6 +168,7 @@ pub fn parse(text: &str, format: Format) -> Result<Document, FuzzyError> {
 pub fn write(doc: &Document, format: Format) -> Result<String, FuzzyError> {
     match format {
         Format::Fis => {
+            beyond_fis::check(doc)?;
             check_matlab_terms(&doc.system)?;
             if let Some(r) = doc
                 .system
@@ -262,7 +286,7 @@ fn check_matlab_terms(system: &FuzzySystem) -> Result<(), FuzzyError> {
         for t in terms {
             if matches!(
                 t.mf_type.as_str(),
-                "rectangle" | "spike" | "cosine" | "concave" | "binary"
+                "rectangle" | "spike" | "cosine" | "concave" | "binary" | "function"
             ) {
                 return Err(FuzzyError::Inexpressible {
                     format: Format::Fis.label(),
@@ -283,13 +307,22 @@ fn check_matlab_terms(system: &FuzzySystem) -> Result<(), FuzzyError> {
 /// output (fuzzylite averages over the rules that conclude on an output, MATLAB over all
 /// rules), and som/lom are MATLAB's by magnitude.
 pub(crate) fn check_fuzzylite_semantics(
-    system: &FuzzySystem,
+    doc: &Document,
     format: &'static str,
 ) -> Result<(), FuzzyError> {
+    let system = &doc.system;
     let inexpressible = |what: String| FuzzyError::Inexpressible { format, what };
     if system.system_type == SystemType::Sugeno {
+        // An output with its own defuzzifier already averages fuzzylite's way.
+        let matlab = |k: usize| {
+            doc.output_options
+                .get(k)
+                .is_none_or(|o| o.defuzzifier.is_none())
+        };
         for (r, rule) in system.rules.iter().enumerate() {
-            if let Some(k) = rule.consequents.iter().position(|&c| c == 0) {
+            if let Some(k) =
+                (0..rule.consequents.len()).find(|&k| rule.consequents[k] == 0 && matlab(k))
+            {
                 return Err(inexpressible(format!(
                     "rule {}: no consequent for output {} of a Sugeno system (MATLAB counts the rule's firing strength in the weighted average, fuzzylite does not)",
                     r + 1,
@@ -310,6 +343,50 @@ pub(crate) fn check_fuzzylite_semantics(
         }
     }
     Ok(())
+}
+
+/// Every Function term's formula parses and names what it can read; an error names the
+/// line of the term (`lines[k][t]` for term t of output k).
+pub(crate) fn check_formulas(system: &FuzzySystem, lines: &[Vec<usize>]) -> Result<(), FuzzyError> {
+    for (k, v) in system.outputs.iter().enumerate() {
+        for (t, term) in v.terms.iter().enumerate() {
+            if term.mf_type == "function" {
+                crate::function::compile(system, k, term)
+                    .map_err(|e| e.at(lines.get(k).and_then(|l| l.get(t)).copied()))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// fuzzylite averages a Takagi-Sugeno output over the rules that conclude on it: in a Sugeno
+/// document read from FLL or FCL, an output some rule leaves out gets its own defuzzifier (the
+/// system's), which makes the engine average it so (MATLAB averages over every rule).
+pub(crate) fn average_own_rules(doc: &mut Document) {
+    if doc.system.system_type != SystemType::Sugeno {
+        return;
+    }
+    let Ok(d) = doc
+        .system
+        .defuzz_method
+        .parse::<crate::system::Defuzzifier>()
+    else {
+        return;
+    };
+    for k in 0..doc.system.outputs.len() {
+        if doc
+            .system
+            .rules
+            .iter()
+            .any(|r| r.consequents.get(k) == Some(&0))
+        {
+            if doc.output_options.len() <= k {
+                doc.output_options
+                    .resize(doc.system.outputs.len(), OutputOptions::default());
+            }
+            doc.output_options[k].defuzzifier.get_or_insert(d);
+        }
+    }
 }
 
 /// Words the rule grammar of FLL and FCL reserves (in any case).

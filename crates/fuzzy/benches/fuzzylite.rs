@@ -13,8 +13,9 @@ use spacearm_fuzzy::{
     Document, Engine, EngineOptions, Format, Resolution, parse, parse_fll, write,
 };
 
-const EXAMPLES: [&str; 8] = [
+const EXAMPLES: [&str; 9] = [
     "mamdani/SimpleDimmer",
+    "mamdani/AllTerms",
     "mamdani/ObstacleAvoidance",
     "mamdani/octave/mamdani_tip_calculator",
     "takagi-sugeno/SimpleDimmer",

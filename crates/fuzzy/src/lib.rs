@@ -23,6 +23,7 @@
 //! ```
 
 mod defuzz;
+mod discrete;
 mod engine;
 mod error;
 mod fis;

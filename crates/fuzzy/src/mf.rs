@@ -9,7 +9,7 @@
 use crate::FuzzyError;
 
 /// A type-1 membership function, validated. Parameters are in MATLAB's order.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum MembershipFunction {
     /// `trimf [a b c]`, `a <= b <= c`.
     Triangular { a: f64, b: f64, c: f64 },
@@ -55,11 +55,15 @@ pub enum MembershipFunction {
     /// fuzzylite's `Binary start direction` (`binary [s d]`): 1 for `x >= s` when `d > s`, for
     /// `x <= s` when `d < s`, else 0; `d != s`.
     Binary { start: f64, direction: f64 },
+    /// fuzzylite's `Discrete x1 y1 x2 y2 …` (`discrete [x1 y1 x2 y2 …]`): linear between
+    /// points sorted by x, each degree in [0, 1], the end degrees held outside (see
+    /// [`crate::discrete`]).
+    Discrete { points: Box<[(f64, f64)]> },
 }
 
 /// The MATLAB names of the supported membership functions, for error messages.
 pub const MF_TYPES: &str = "trimf, trapmf, gaussmf, gauss2mf, gbellmf, sigmf, dsigmf, psigmf, zmf, smf, pimf, linsmf, linzmf, \
-     and fuzzylite's rectangle, spike, cosine, concave, binary";
+     and fuzzylite's rectangle, spike, cosine, concave, binary, discrete";
 
 #[inline]
 fn sig(a: f64, c: f64, x: f64) -> f64 {
@@ -121,6 +125,8 @@ impl MembershipFunction {
             "trapmf" | "gauss2mf" | "dsigmf" | "psigmf" | "pimf" => 4,
             "gaussmf" | "sigmf" | "zmf" | "smf" | "linsmf" | "linzmf" => 2,
             "rectangle" | "spike" | "cosine" | "concave" | "binary" => 2,
+            // Any even count: the points' own checks say what is wrong.
+            "discrete" => params.len(),
             _ => {
                 return Err(FuzzyError::UnknownMembershipFunction {
                     variable: variable.to_string(),
@@ -279,6 +285,9 @@ impl MembershipFunction {
                 inflection: p[0],
                 end: p[1],
             },
+            "discrete" => Self::Discrete {
+                points: crate::discrete::points(p)?,
+            },
             "binary" => {
                 if p[0] == p[1] {
                     return Err("binary needs direction != start");
@@ -313,6 +322,7 @@ impl MembershipFunction {
             Self::Cosine { .. } => "cosine",
             Self::Concave { .. } => "concave",
             Self::Binary { .. } => "binary",
+            Self::Discrete { .. } => "discrete",
         }
     }
 
@@ -341,6 +351,7 @@ impl MembershipFunction {
             Self::Spike { center, width } | Self::Cosine { center, width } => vec![center, width],
             Self::Concave { inflection, end } => vec![inflection, end],
             Self::Binary { start, direction } => vec![start, direction],
+            Self::Discrete { ref points } => points.iter().flat_map(|&(x, y)| [x, y]).collect(),
         }
     }
 
@@ -364,6 +375,8 @@ impl MembershipFunction {
                     *v = if i % 2 == 0 { *v / s } else { *v * s };
                 }
             }
+            // Positions scale, degrees do not.
+            Self::Discrete { .. } => p.iter_mut().step_by(2).for_each(|v| *v *= s),
             _ => p.iter_mut().for_each(|v| *v *= s),
         }
         p
@@ -386,6 +399,7 @@ impl MembershipFunction {
                 (center - width).is_finite() && (center + width).is_finite()
             }
             Self::Concave { inflection, end } => fin(inflection, end) && (2.0 * end).is_finite(),
+            Self::Discrete { ref points } => crate::discrete::widths_finite(points),
             _ => true,
         }
     }
@@ -399,6 +413,7 @@ impl MembershipFunction {
             Self::Trapezoidal { a, d, .. } => Some((a, d)),
             Self::Rectangle { start, end } => Some((start, end)),
             Self::Cosine { center, width } => Some(cosine_support(center, width)),
+            Self::Discrete { ref points } => crate::discrete::zero_outside(points),
             _ => None,
         }
     }
@@ -534,6 +549,7 @@ impl MembershipFunction {
             Self::Binary { start, direction } => {
                 f64::from((direction > start && x >= start) || (direction < start && x <= start))
             }
+            Self::Discrete { ref points } => crate::discrete::eval(points, x),
             _ => 0.0,
         }
     }
@@ -547,6 +563,7 @@ impl MembershipFunction {
                 | Self::Trapezoidal { .. }
                 | Self::LinearS { .. }
                 | Self::LinearZ { .. }
+                | Self::Discrete { .. }
         )
     }
 
@@ -620,6 +637,7 @@ impl MembershipFunction {
                 out.extend([end, inflection, inflection - w, inflection - 3.0 * w]);
             }
             Self::Binary { start, .. } => out.push(start),
+            Self::Discrete { ref points } => crate::discrete::knots(points, out),
         }
     }
 
@@ -679,6 +697,7 @@ impl MembershipFunction {
             } else {
                 (ramp_down(a, b, l), ramp_down(a, b, r))
             }),
+            Self::Discrete { ref points } => Some(crate::discrete::linear_piece(points, l, r)),
             _ => None,
         }
     }

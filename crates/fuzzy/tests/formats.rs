@@ -373,10 +373,10 @@ fn malformed_files_name_the_line_and_what_was_expected() {
             "Triangle takes 3 parameters, found 2",
         ),
         (
-            replace_line(&fll, 6, "  term: NB Discrete 0 1 1 0"),
+            replace_line(&fll, 6, "  term: NB Activated 1"),
             Format::Fll,
             6,
-            "term class Discrete has no counterpart",
+            "term class Activated has no counterpart",
         ),
         (
             replace_line(&fll, 3, "  colour: blue"),
@@ -450,11 +450,11 @@ fn malformed_files_name_the_line_and_what_was_expected() {
         (
             fcl.replace(
                 "TERM NM := (-3, 0) (-2, 1) (-1, 0);",
-                "TERM NM := (-3, 0) (-2, 0.5) (-1, 0);",
+                "TERM NM := (-3, 0) (-2, 1.5) (-1, 0);",
             ),
             Format::Fcl,
             0,
-            "a point list other than",
+            "a point list: discrete needs every degree in [0, 1]",
         ),
         (
             fcl.replace("END_FUNCTION_BLOCK", ""),

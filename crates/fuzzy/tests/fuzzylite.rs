@@ -14,8 +14,9 @@ fn data() -> PathBuf {
 }
 
 /// Examples the engine evaluates, and those it must reject with the reason's key words.
-const EVALUATED: [&str; 9] = [
+const EVALUATED: [&str; 10] = [
     "mamdani/SimpleDimmer",
+    "mamdani/AllTerms",
     "mamdani/octave/investment_portfolio",
     "mamdani/ObstacleAvoidance",
     "mamdani/octave/mamdani_tip_calculator",
@@ -26,13 +27,12 @@ const EVALUATED: [&str; 9] = [
     "takagi-sugeno/octave/linear_tip_calculator",
 ];
 
-const REJECTED: [(&str, &str); 9] = [
+const REJECTED: [(&str, &str); 8] = [
     (
         "takagi-sugeno/octave/sugeno_tip_calculator",
         "a hedge in a consequent",
     ),
-    ("mamdani/AllTerms", "Discrete"),
-    ("mamdani/Laundry", "Discrete"),
+    ("mamdani/Laundry", "chained"),
     ("mamdani/SimpleDimmerChained", "chained"),
     ("mamdani/SimpleDimmerInverse", "chained"),
     ("takagi-sugeno/approximation", "lock-previous"),

@@ -318,6 +318,32 @@ mod tests {
     }
 
     #[test]
+    fn a_discrete_term_is_drawn_through_its_points() {
+        let fll = "Engine: d\nInputVariable: x\n  range: 0 4\n  lock-range: false\n  \
+                   term: d Discrete 0 0 1 1 2 0.5 4 0.5\nOutputVariable: y\n  range: 0 1\n  \
+                   aggregation: Maximum\n  defuzzifier: Centroid 100\n  default: nan\n  \
+                   term: t Triangle 0 0.5 1\nRuleBlock:\n  conjunction: Minimum\n  \
+                   implication: Minimum\n  rule: if x is d then y is t\n";
+        let doc = spacearm_fuzzy::parse_fll(fll).unwrap();
+        let engine = Engine::new(&doc.system, doc.options()).unwrap();
+        let figs = fis_figures(&doc.system, &engine, 10).unwrap();
+        let points = &figs[0].1.panels[0].series[0].points;
+        // Straight strokes between the points (and just beside them), every one on the line.
+        assert!(points.len() < 20, "{}", points.len());
+        for &(x, y) in points {
+            let want = if x <= 1.0 {
+                x
+            } else if x <= 2.0 {
+                1.0 - 0.5 * (x - 1.0)
+            } else {
+                0.5
+            };
+            assert!((y - want).abs() < 1e-6, "{x}: {y}");
+        }
+        assert!(points.iter().any(|p| p.0 == 1.0 && p.1 == 1.0));
+    }
+
+    #[test]
     fn names_become_safe_file_stems() {
         assert_eq!(slug("d Kp/2"), "d_Kp_2");
         assert_eq!(slug(""), "var");

@@ -23,9 +23,9 @@ pub(super) fn chain(
     let traps: Vec<Trapezoid> = terms
         .iter()
         .map(|p| {
-            let t = match (p.negate, p.mf) {
-                (false, M::Triangular { a, b, c }) => Trapezoid { a, b, c: b, d: c },
-                (false, M::Trapezoidal { a, b, c, d }) if b <= c => Trapezoid { a, b, c, d },
+            let t = match (p.negate, &p.mf) {
+                (false, &M::Triangular { a, b, c }) => Trapezoid { a, b, c: b, d: c },
+                (false, &M::Trapezoidal { a, b, c, d }) if b <= c => Trapezoid { a, b, c, d },
                 _ => return None,
             };
             (t.a < t.d && t.a >= lo && t.d <= hi).then_some(t)

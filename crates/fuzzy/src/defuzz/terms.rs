@@ -41,7 +41,7 @@ pub(crate) struct OutputContext<'a> {
 
 /// An output term as it enters implication: a membership function, possibly complemented
 /// (a negated consequent uses `1 - mu` over the whole range, as MATLAB does).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub(crate) struct OutputTerm {
     pub mf: MembershipFunction,
     pub negate: bool,

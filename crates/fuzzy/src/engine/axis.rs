@@ -54,10 +54,11 @@ pub(super) fn on_axis(
     term: &str,
     range: [f64; 2],
 ) -> Result<MembershipFunction, FuzzyError> {
+    let params = mf.params();
     let out_of_scale = |reason| FuzzyError::OutOfScale {
         variable: variable.to_string(),
         term: term.to_string(),
-        params: mf.params(),
+        params: params.clone(),
         min: range[0],
         max: range[1],
         reason,

@@ -134,7 +134,7 @@ fn mamdani_output(
         let key = 2 * idx + usize::from(c < 0);
         let p = *slot[key].get_or_insert_with(|| {
             terms.push(OutputTerm {
-                mf: mfs[idx],
+                mf: mfs[idx].clone(),
                 negate: c < 0,
             });
             terms.len() - 1

@@ -429,7 +429,8 @@ fn points(def: &[Tok<'_>]) -> Result<Vec<f64>, FuzzyError> {
 
 /// An IEC point list as a MATLAB term: a triangle, a trapezoid or a ramp (shoulders), each
 /// of heights 0 and 1, x strictly increasing. The degree before the first point and after
-/// the last is that point's (IEC 61131-7).
+/// the last is that point's (IEC 61131-7). Any other list is a `discrete` term (the
+/// polyline; fuzzylite reads every list so), see [`terms_of`].
 fn from_points(name: &str, p: &[f64]) -> Option<Term> {
     let xs: Vec<f64> = p.iter().step_by(2).copied().collect();
     let ys: Vec<f64> = p.iter().skip(1).step_by(2).copied().collect();
@@ -640,9 +641,15 @@ fn terms_of(v: &Var, n_in: usize) -> Result<([f64; 2], Vec<Term>), FuzzyError> {
         let what = format!("variable '{}', term '{}'", snip(&v.name), snip(&t.name));
         let class = &t.mf_type[1..];
         let term = if class == "points" {
-            from_points(&t.name, &t.params).ok_or_else(|| {
-                unsupported(*line, format!("{what}: a point list other than a triangle, trapezoid or ramp of heights 0 and 1 with increasing x"))
-            })?
+            match from_points(&t.name, &t.params) {
+                Some(term) => term,
+                None => {
+                    crate::discrete::points(&t.params).map_err(|why| {
+                        unsupported(*line, format!("{what}: a point list: {why}"))
+                    })?;
+                    Term::new(&t.name, "discrete", t.params.clone())
+                }
+            }
         } else {
             from_fuzzylite(FORMAT, &what, &t.name, class, &t.params, n_in)
                 .map_err(|e| e.at(Some(*line)))?
@@ -771,6 +778,11 @@ fn to_points(t: &Term) -> Option<String> {
         }
         ("linsmf", 2) if p[0] < p[1] => vec![(p[0], 0.0), (p[1], 1.0)],
         ("linzmf", 2) if p[0] < p[1] => vec![(p[0], 1.0), (p[1], 0.0)],
+        // A Discrete whose points read back as one of the four above is written as the
+        // class instead (`Discrete x y …`), so that it reads back as itself.
+        ("discrete", n) if n >= 2 && n % 2 == 0 && from_points(&t.name, p).is_none() => {
+            p.chunks_exact(2).map(|c| (c[0], c[1])).collect()
+        }
         _ => return None,
     };
     Some(

@@ -262,7 +262,7 @@ fn check_matlab_terms(system: &FuzzySystem) -> Result<(), FuzzyError> {
         for t in terms {
             if matches!(
                 t.mf_type.as_str(),
-                "rectangle" | "spike" | "cosine" | "concave" | "binary"
+                "rectangle" | "spike" | "cosine" | "concave" | "binary" | "discrete"
             ) {
                 return Err(FuzzyError::Inexpressible {
                     format: Format::Fis.label(),

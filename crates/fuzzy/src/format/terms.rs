@@ -7,10 +7,26 @@ use crate::system::Term;
 /// fuzzylite classes that have an exact MATLAB counterpart here, with their parameter counts.
 pub(crate) const FUZZYLITE_CLASSES: &str = "Triangle, Trapezoid, Ramp, Gaussian, GaussianProduct, Bell, \
      Sigmoid, SigmoidDifference, SigmoidProduct, SShape, ZShape, PiShape, Rectangle, Spike, \
-     Cosine, Concave, Binary, Constant, Linear";
+     Cosine, Concave, Binary, Discrete, Constant, Linear";
 
 /// fuzzylite classes known to fuzzylite but without a counterpart in this engine yet.
-const FUZZYLITE_OTHERS: [&str; 3] = ["Discrete", "Function", "Activated"];
+const FUZZYLITE_OTHERS: [&str; 2] = ["Function", "Activated"];
+
+/// How many parameters fuzzylite's `class` takes (before an optional height), given `n`
+/// parameters written and `n_inputs` inputs; `None` for a class without a counterpart.
+fn arity(class: &str, n: usize, n_inputs: usize) -> Option<usize> {
+    Some(match class {
+        "Triangle" | "Bell" => 3,
+        "Trapezoid" | "GaussianProduct" | "SigmoidDifference" | "SigmoidProduct" | "PiShape" => 4,
+        "Ramp" | "Gaussian" | "Sigmoid" | "SShape" | "ZShape" => 2,
+        "Rectangle" | "Spike" | "Cosine" | "Concave" | "Binary" => 2,
+        "Constant" => 1,
+        "Linear" => n_inputs + 1,
+        // Pairs `x y`, and an odd last number is fuzzylite's height.
+        "Discrete" => n & !1,
+        _ => return None,
+    })
+}
 
 /// The MATLAB term of fuzzylite class `class` with parameters `p` (fuzzylite's order), for a
 /// system with `n_inputs` inputs. `format` and `what` (variable and term) label errors.
@@ -26,26 +42,24 @@ pub(crate) fn from_fuzzylite(
         format,
         what: format!("{what}: {why}"),
     };
-    let arity = match class {
-        "Triangle" | "Bell" => 3,
-        "Trapezoid" | "GaussianProduct" | "SigmoidDifference" | "SigmoidProduct" | "PiShape" => 4,
-        "Ramp" | "Gaussian" | "Sigmoid" | "SShape" | "ZShape" => 2,
-        "Rectangle" | "Spike" | "Cosine" | "Concave" | "Binary" => 2,
-        "Constant" => 1,
-        "Linear" => n_inputs + 1,
-        c if FUZZYLITE_OTHERS.contains(&c) => {
+    let arity = match arity(class, p.len(), n_inputs) {
+        Some(n) => n,
+        None if FUZZYLITE_OTHERS.contains(&class) => {
             return Err(unsupported(format!(
-                "term class {c} has no counterpart in this engine (supported: {FUZZYLITE_CLASSES})"
+                "term class {class} has no counterpart in this engine (supported: {FUZZYLITE_CLASSES})"
             )));
         }
-        c => {
+        None => {
             return Err(unsupported(format!(
                 "unknown term class '{}' (expected one of: {FUZZYLITE_CLASSES})",
-                crate::error::snip(c)
+                crate::error::snip(class)
             )));
         }
     };
     let p = match p.len() {
+        _ if class == "Discrete" && arity == 0 => {
+            return Err(unsupported("a Discrete term without points".into()));
+        }
         n if n == arity => p,
         n if n == arity + 1 && class != "Linear" && class != "Constant" => {
             if p[arity] != 1.0 {
@@ -97,9 +111,13 @@ pub(crate) fn from_fuzzylite(
         "Cosine" => ("cosine", p.to_vec()),
         "Concave" => ("concave", p.to_vec()),
         "Binary" => ("binary", p.to_vec()),
+        "Discrete" => ("discrete", p.to_vec()),
         "Constant" => ("constant", p.to_vec()),
         _ => ("linear", p.to_vec()),
     };
+    if mf == "discrete" {
+        crate::discrete::points(&params).map_err(|why| unsupported(why.into()))?;
+    }
     // The same shapes differ where MATLAB and fuzzylite treat degenerate parameters apart.
     if mf == "trapmf" && p[1] > p[2] {
         return Err(unsupported(
@@ -177,14 +195,12 @@ pub(crate) fn to_fuzzylite(term: &Term) -> Result<(&'static str, Vec<f64>), Stri
             if p[0] >= p[1] {
                 return Err(format!("a {} step (a >= b)", term.mf_type));
             }
-            (
-                if term.mf_type == "smf" {
-                    "SShape"
-                } else {
-                    "ZShape"
-                },
-                p.clone(),
-            )
+            let class = if term.mf_type == "smf" {
+                "SShape"
+            } else {
+                "ZShape"
+            };
+            (class, p.clone())
         }
         "pimf" => {
             need(4)?;
@@ -197,6 +213,7 @@ pub(crate) fn to_fuzzylite(term: &Term) -> Result<(&'static str, Vec<f64>), Stri
             need(2)?;
             (fuzzylite_class(&term.mf_type), p.clone())
         }
+        "discrete" => ("Discrete", p.clone()),
         "constant" => {
             need(1)?;
             ("Constant", p.clone())

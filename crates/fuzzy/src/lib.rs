@@ -41,7 +41,8 @@ pub use fis::parse_fis;
 pub use format::{Document, Format, parse, parse_fcl, parse_fll, write};
 pub use mf::{MF_TYPES, MembershipFunction, SugenoOutput};
 pub use options::{
-    EngineOptions, Evaluation, MAX_SAMPLES, MAX_TABLE_ENTRIES, OutOfRange, Resolution, VarSet,
+    EngineOptions, Evaluation, FUZZYLITE_FIRING_THRESHOLD, MAX_SAMPLES, MAX_TABLE_ENTRIES,
+    OutOfRange, Resolution, VarSet,
 };
 pub use system::{
     AggregationMethod, AndMethod, Connection, Defuzzifier, FuzzySystem, Hedge, ImplicationMethod,

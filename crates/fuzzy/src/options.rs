@@ -112,7 +112,16 @@ pub struct EngineOptions {
     /// Value of output `k` when no rule fires for it or its output set is empty. `None` (and
     /// outputs past the end of the vector) take MATLAB's choice, the middle of the range.
     pub output_defaults: Vec<Option<f64>>,
+    /// The least firing strength (weight × premise degree) at which a rule fires. `0.0` (the
+    /// default, MATLAB's `evalfis`): every rule with a strength above 0 fires. fuzzylite 6
+    /// skips rules whose strength is not above 0 by its 10⁻⁶ tolerance, i.e. below
+    /// [`FUZZYLITE_FIRING_THRESHOLD`]; set that to reproduce its answers. In [0, 1].
+    pub firing_threshold: f64,
 }
+
+/// fuzzylite 6's firing threshold (its `fuzzylite::macheps()`, 10⁻⁶): a rule fires when its
+/// strength is at least this (see [`EngineOptions::firing_threshold`]).
+pub const FUZZYLITE_FIRING_THRESHOLD: f64 = 1e-6;
 
 impl EngineOptions {
     /// Set the fallback value of output `index`.

@@ -7,7 +7,7 @@
 
 use std::path::{Path, PathBuf};
 
-use spacearm_fuzzy::{Engine, FuzzyError, parse_fll};
+use spacearm_fuzzy::{Engine, EngineOptions, FUZZYLITE_FIRING_THRESHOLD, FuzzyError, parse_fll};
 
 fn data() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzzylite")
@@ -79,18 +79,11 @@ fn grid_value(printed: f64, lo: f64, hi: f64, n: usize) -> f64 {
     x
 }
 
-/// fuzzylite's printed precision (9 decimals), except where its 1e-6 firing threshold shows:
-/// investment_portfolio's Gaussian terms make rules fire below 1e-6, which fuzzylite 6 skips
-/// (its `isGt(activation, 0)` compares with that tolerance) and this engine does not; with
-/// those rules dropped (tried by hand) the largest difference there is 4.99e-10, without it
-/// 7.1e-6 on outputs around 50.
-fn tolerance(name: &str) -> f64 {
-    if name.ends_with("investment_portfolio") {
-        1e-5
-    } else {
-        5e-10
-    }
-}
+/// fuzzylite's printed precision (9 decimals). The examples run with fuzzylite's firing
+/// threshold (`FUZZYLITE_FIRING_THRESHOLD`): investment_portfolio's Gaussian terms make rules
+/// fire below 1e-6, which fuzzylite 6 skips; without the threshold it differs by 7.1e-6 on
+/// outputs around 50 (see `the_firing_threshold_is_what_separates_investment_portfolio`).
+const TOLERANCE: f64 = 5e-10;
 
 #[test]
 fn examples_reproduce_fuzzylite() {
@@ -98,8 +91,11 @@ fn examples_reproduce_fuzzylite() {
     for name in EVALUATED {
         let fll = std::fs::read_to_string(data().join(format!("{name}.fll"))).unwrap();
         let doc = parse_fll(&fll).unwrap_or_else(|e| panic!("{name}: {e}"));
-        let engine =
-            Engine::new(&doc.system, doc.options()).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let options = EngineOptions {
+            firing_threshold: FUZZYLITE_FIRING_THRESHOLD,
+            ..doc.options()
+        };
+        let engine = Engine::new(&doc.system, options).unwrap_or_else(|e| panic!("{name}: {e}"));
         let table = read_fld(&data().join(format!("{name}.fld")));
         let (n_in, n_out) = (engine.num_inputs(), engine.num_outputs());
         assert_eq!(table.header.len(), n_in + n_out, "{name}");
@@ -134,7 +130,7 @@ fn examples_reproduce_fuzzylite() {
                 let err = (y[k] - want).abs();
                 max_err = max_err.max(err);
                 assert!(
-                    err <= tolerance(name) + 1e-12 * want.abs(),
+                    err <= TOLERANCE + 1e-12 * want.abs(),
                     "{name} row {} output {k}: ours {:.12}, fuzzylite {want}",
                     r + 2,
                     y[k]
@@ -146,6 +142,34 @@ fn examples_reproduce_fuzzylite() {
     for (name, e) in worst {
         eprintln!("{name}: largest difference {e:.2e}");
     }
+}
+
+/// Without fuzzylite's firing threshold (MATLAB's behaviour, the engine's default) the rules
+/// of investment_portfolio that fire below 1e-6 move its outputs by more than its printed
+/// precision: the threshold, not anything else, is what the example needs.
+#[test]
+fn the_firing_threshold_is_what_separates_investment_portfolio() {
+    let name = "mamdani/octave/investment_portfolio";
+    let fll = std::fs::read_to_string(data().join(format!("{name}.fll"))).unwrap();
+    let doc = parse_fll(&fll).unwrap();
+    let engine = Engine::new(&doc.system, doc.options()).unwrap();
+    let table = read_fld(&data().join(format!("{name}.fld")));
+    let n_in = engine.num_inputs();
+    let per_input = (table.rows.len() as f64).powf(1.0 / n_in as f64).round() as usize;
+    let mut worst: f64 = 0.0;
+    for row in &table.rows {
+        let x: Vec<f64> = (0..n_in)
+            .map(|i| {
+                let [lo, hi] = engine.input_range(i);
+                grid_value(row[i], lo, hi, per_input)
+            })
+            .collect();
+        let (y, _) = engine.evaluate_once(&x).unwrap();
+        if !row[n_in].is_nan() {
+            worst = worst.max((y[0] - row[n_in]).abs());
+        }
+    }
+    assert!(worst > 1e-6 && worst < 1e-4, "{worst:e}");
 }
 
 #[test]

@@ -126,8 +126,8 @@ impl Compiled {
                 let both = m0.min(m1);
                 for &r in &ix.pairs[ix.pairs_start[k]..ix.pairs_start[k + 1]] {
                     let w = d.rules[r].weight * both;
-                    ws.firing[r] = w;
-                    if w > 0.0 {
+                    ws.firing[r] = d.fires(w);
+                    if ws.firing[r] > 0.0 {
                         ws.fired.push(r);
                     }
                 }
@@ -199,10 +199,21 @@ impl Compiled {
                 }
             }
             let w = rule.weight * acc;
-            ws.firing[r] = w;
-            if w > 0.0 {
+            ws.firing[r] = d.fires(w);
+            if ws.firing[r] > 0.0 {
                 ws.fired.push(r);
             }
+        }
+    }
+
+    /// The strength `w` if the rule fires with it, else 0 (see
+    /// [`crate::EngineOptions::firing_threshold`]).
+    #[inline]
+    fn fires(&self, w: f64) -> f64 {
+        if w >= self.options.firing_threshold {
+            w
+        } else {
+            0.0
         }
     }
 

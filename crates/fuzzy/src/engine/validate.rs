@@ -148,6 +148,12 @@ fn check_options(options: &EngineOptions, n_out: usize) -> Result<(), FuzzyError
         }
         _ => {}
     }
+    let t = options.firing_threshold;
+    if !(0.0..=1.0).contains(&t) {
+        return Err(FuzzyError::InvalidOption {
+            message: format!("firing threshold {t}, expected a number in [0, 1]"),
+        });
+    }
     if options.output_defaults.len() > n_out {
         return Err(FuzzyError::InvalidOption {
             message: format!(

@@ -118,6 +118,7 @@ impl Document {
             resolution: self.resolution.unwrap_or(d.resolution),
             out_of_range: self.out_of_range.unwrap_or(d.out_of_range),
             output_defaults: self.output_defaults.clone(),
+            firing_threshold: d.firing_threshold,
         }
     }
 

@@ -646,6 +646,7 @@ fn parse_rule(line: usize, text: &str, n_in: usize, n_out: usize) -> Result<Rule
         weight,
         connection,
         hedges: Vec::new(),
+        consequent_hedges: Vec::new(),
     })
 }
 

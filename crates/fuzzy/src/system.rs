@@ -174,6 +174,14 @@ pub enum Connection {
 /// `hedges` is empty (MATLAB's rules) or holds one list per input: fuzzylite's hedges on that
 /// antecedent in the order they apply, from the term outward (`is not extremely A` is
 /// `[Extremely, Not]`). A .fis cannot carry them.
+///
+/// `consequent_hedges` is empty or holds one list per output: fuzzylite's hedges on the rule's
+/// firing strength for that output's conclusion (`then y is very A`: `[Very]`), in the order
+/// they apply. fuzzylite 6 hedges the strength in place, conclusion after conclusion, so a
+/// conclusion's list also holds the hedges of the conclusions written before it (`then y is
+/// very A and z is B`: `[Very]` for both); the FLL and FCL writers order the conclusions so
+/// that they read back as the same lists. A positive consequent index with `[Not]` is
+/// fuzzylite's `is not A` (1 − strength); a negative index is MATLAB's complemented set.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Rule {
     pub antecedents: Vec<i32>,
@@ -181,6 +189,7 @@ pub struct Rule {
     pub weight: f64,
     pub connection: Connection,
     pub hedges: Vec<Vec<Hedge>>,
+    pub consequent_hedges: Vec<Vec<Hedge>>,
 }
 
 /// fuzzylite's hedges on a membership degree.

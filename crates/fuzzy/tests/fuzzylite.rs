@@ -14,7 +14,7 @@ fn data() -> PathBuf {
 }
 
 /// Examples the engine evaluates, and those it must reject with the reason's key words.
-const EVALUATED: [&str; 10] = [
+const EVALUATED: [&str; 11] = [
     "mamdani/SimpleDimmer",
     "mamdani/AllTerms",
     "mamdani/octave/investment_portfolio",
@@ -25,13 +25,10 @@ const EVALUATED: [&str; 10] = [
     "takagi-sugeno/octave/cubic_approximator",
     "takagi-sugeno/octave/heart_disease_risk",
     "takagi-sugeno/octave/linear_tip_calculator",
+    "takagi-sugeno/octave/sugeno_tip_calculator",
 ];
 
-const REJECTED: [(&str, &str); 8] = [
-    (
-        "takagi-sugeno/octave/sugeno_tip_calculator",
-        "a hedge in a consequent",
-    ),
+const REJECTED: [(&str, &str); 7] = [
     ("mamdani/Laundry", "chained"),
     ("mamdani/SimpleDimmerChained", "chained"),
     ("mamdani/SimpleDimmerInverse", "chained"),

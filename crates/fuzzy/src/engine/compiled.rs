@@ -6,7 +6,8 @@ use crate::mf::{MembershipFunction, SugenoOutput};
 use crate::options::EngineOptions;
 use crate::quad::GaussLegendre;
 use crate::system::{
-    AggregationMethod, AndMethod, Defuzzifier, FuzzySystem, ImplicationMethod, OrMethod, SystemType,
+    AggregationMethod, AndMethod, Defuzzifier, FuzzySystem, Hedge, ImplicationMethod, OrMethod,
+    SystemType,
 };
 
 use super::workspace::Shape;
@@ -40,6 +41,48 @@ pub(crate) struct Antecedent {
     pub(crate) hedges: (u32, u32),
 }
 
+/// fuzzylite's hedges on the rules' firing strengths for one output (`then y is very A`).
+#[derive(Debug, Default)]
+pub(crate) struct ConsequentHedges {
+    pool: Vec<Hedge>,
+    /// Per rule: its hedges `pool[a..b]`, in the order they apply; empty when no rule has
+    /// any for this output.
+    by_rule: Vec<(u32, u32)>,
+}
+
+impl ConsequentHedges {
+    /// The hedges of output `k` in `system`'s rules.
+    pub(crate) fn new(system: &FuzzySystem, k: usize) -> Self {
+        let lists = || system.rules.iter().map(|r| r.consequent_hedges.get(k));
+        if lists().all(|h| h.is_none_or(Vec::is_empty)) {
+            return Self::default();
+        }
+        let mut pool = Vec::new();
+        let mut by_rule = Vec::with_capacity(system.rules.len());
+        for h in lists() {
+            let a = pool.len() as u32;
+            pool.extend(h.into_iter().flatten());
+            by_rule.push((a, pool.len() as u32));
+        }
+        Self { pool, by_rule }
+    }
+
+    pub(crate) fn is_empty(&self) -> bool {
+        self.by_rule.is_empty()
+    }
+
+    /// Rule `r`'s firing strength `w` as it enters this output.
+    #[inline]
+    pub(crate) fn apply(&self, r: usize, w: f64) -> f64 {
+        match self.by_rule.get(r) {
+            None => w,
+            Some(&(a, b)) => self.pool[a as usize..b as usize]
+                .iter()
+                .fold(w, |m, h| h.apply(m)),
+        }
+    }
+}
+
 /// What an output is made of, by system type.
 #[derive(Debug)]
 pub(crate) enum OutputKind {
@@ -51,11 +94,13 @@ pub(crate) enum OutputKind {
         /// Per rule: output term + 1, or 0 when the rule has no consequent here.
         by_rule: Vec<usize>,
         strategy: Strategy,
+        hedges: ConsequentHedges,
     },
     Sugeno {
         terms: Vec<SugenoOutput>,
         /// Per rule: 0 = no consequent (rule output taken as 0, as MATLAB does), else term + 1.
         cons: Vec<usize>,
+        hedges: ConsequentHedges,
     },
 }
 

@@ -228,14 +228,55 @@ impl Compiled {
             return;
         }
         for (k, o) in d.outputs.iter().enumerate() {
-            let OutputKind::Sugeno { terms, cons } = &o.kind else {
+            let OutputKind::Sugeno {
+                terms,
+                cons,
+                hedges,
+            } = &o.kind
+            else {
                 unreachable!("Sugeno system with Mamdani output")
             };
+            if !hedges.is_empty() {
+                outputs[k] = self.sugeno_hedged(k, ws, ev);
+                continue;
+            }
             let num = weighted::sum(&ws.fired, &ws.firing, cons, terms, &ws.x);
             outputs[k] = match d.methods.defuzz {
                 Defuzzifier::WeightedSum => num,
                 _ => num / total_w,
             };
+        }
+    }
+
+    /// Output `k` of a Sugeno system whose conclusions hedge the firing strengths: each rule
+    /// weighs in with its hedged strength, in the numerator and the denominator (fuzzylite's
+    /// weighted average of its activated terms).
+    fn sugeno_hedged(&self, k: usize, ws: &Workspace, ev: &mut Evaluation) -> f64 {
+        let d = self;
+        let o = &d.outputs[k];
+        let OutputKind::Sugeno {
+            terms,
+            cons,
+            hedges,
+        } = &o.kind
+        else {
+            unreachable!("Sugeno system with Mamdani output")
+        };
+        let (mut num, mut den) = (0.0, 0.0);
+        for &r in &ws.fired {
+            let w = hedges.apply(r, ws.firing[r]);
+            den += w;
+            if cons[r] != 0 {
+                num += w * terms[cons[r] - 1].eval(&ws.x);
+            }
+        }
+        match d.methods.defuzz {
+            Defuzzifier::WeightedSum => num,
+            _ if den == 0.0 => {
+                ev.empty_output_set.insert(k);
+                o.default
+            }
+            _ => num / den,
         }
     }
 
@@ -246,6 +287,7 @@ impl Compiled {
             terms,
             by_rule,
             strategy,
+            hedges,
             ..
         } = &o.kind
         else {
@@ -260,8 +302,12 @@ impl Compiled {
             let mut any = false;
             for &r in &ws.fired {
                 let p = by_rule[r];
-                if p > 0 && ws.firing[r] > levels[p - 1] {
-                    levels[p - 1] = ws.firing[r];
+                if p == 0 {
+                    continue;
+                }
+                let w = hedges.apply(r, ws.firing[r]);
+                if w > levels[p - 1] {
+                    levels[p - 1] = w;
                     any = true;
                 }
             }
@@ -287,8 +333,9 @@ impl Compiled {
         } else {
             for &r in &ws.fired {
                 let p = by_rule[r];
-                if p > 0 {
-                    ws.out.contrib.push((ws.firing[r], p - 1));
+                let w = hedges.apply(r, ws.firing[r]);
+                if p > 0 && w > 0.0 {
+                    ws.out.contrib.push((w, p - 1));
                 }
             }
         }
@@ -320,13 +367,23 @@ impl Compiled {
     pub fn aggregate_at(&self, k: usize, y: f64, ws: &Workspace) -> f64 {
         let d = self;
         let o = &d.outputs[k];
-        let OutputKind::Mamdani { terms, cons, .. } = &o.kind else {
+        let OutputKind::Mamdani {
+            terms,
+            cons,
+            hedges,
+            ..
+        } = &o.kind
+        else {
             return 0.0;
         };
         let y = (y * o.scale).clamp(f64::MIN, f64::MAX);
         let mut acc = 0.0;
         for &(r, p) in cons {
-            let w = ws.firing[r];
+            let w = if ws.firing[r] > 0.0 {
+                hedges.apply(r, ws.firing[r])
+            } else {
+                0.0
+            };
             if w <= 0.0 {
                 continue;
             }

@@ -8,7 +8,7 @@ use crate::options::{EngineOptions, MAX_TABLE_ENTRIES};
 use crate::system::{AggregationMethod, FuzzySystem, Place, Side, SystemType};
 
 use super::axis::{frame, on_axis};
-use super::compiled::{CompiledOutput, Methods, OutputKind};
+use super::compiled::{CompiledOutput, ConsequentHedges, Methods, OutputKind};
 use super::workspace::Shape;
 
 /// Every output, and the workspace shape (`n_mu` input terms) the engine needs.
@@ -79,7 +79,11 @@ fn sugeno_output(system: &FuzzySystem, k: usize) -> Result<OutputKind, FuzzyErro
         }
         cons.push(consequent_index(system, k, r, c).map_err(at)?);
     }
-    Ok(OutputKind::Sugeno { terms, cons })
+    Ok(OutputKind::Sugeno {
+        terms,
+        cons,
+        hedges: ConsequentHedges::new(system, k),
+    })
 }
 
 /// |c|, checked against the number of terms of output `k` (for rule `r`'s message).
@@ -180,6 +184,7 @@ fn mamdani_output(
         cons,
         by_rule,
         strategy,
+        hedges: ConsequentHedges::new(system, k),
     })
 }
 

@@ -26,8 +26,9 @@ pub(super) fn compile(
             ("input", n_in, rule.antecedents.len()),
             ("output", n_out, rule.consequents.len()),
             ("hedge list", n_in, rule.hedges.len()),
+            ("consequent hedge list", n_out, rule.consequent_hedges.len()),
         ] {
-            if found != expected && !(what == "hedge list" && found == 0) {
+            if found != expected && !(what.ends_with("hedge list") && found == 0) {
                 return Err(at(FuzzyError::RuleArity {
                     rule: rule_no,
                     what,

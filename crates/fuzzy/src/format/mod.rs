@@ -147,12 +147,12 @@ pub fn write(doc: &Document, format: Format) -> Result<String, FuzzyError> {
     match format {
         Format::Fis => {
             check_matlab_terms(&doc.system)?;
-            if let Some(r) = doc
-                .system
-                .rules
-                .iter()
-                .position(|r| r.hedges.iter().any(|h| !h.is_empty()))
-            {
+            if let Some(r) = doc.system.rules.iter().position(|r| {
+                r.hedges
+                    .iter()
+                    .chain(&r.consequent_hedges)
+                    .any(|h| !h.is_empty())
+            }) {
                 return Err(FuzzyError::Inexpressible {
                     format: Format::Fis.label(),
                     what: format!("rule {}: fuzzylite's hedges (MATLAB has only NOT)", r + 1),

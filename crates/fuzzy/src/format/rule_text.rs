@@ -258,7 +258,7 @@ pub(crate) fn parse_rule(
     if antecedents.iter().all(|&a| a == 0) {
         return Err(r.unsupported("a premise of only 'any' (a rule that always fires)".into()));
     }
-    let consequents = consequents(&mut r)?;
+    let (consequents, consequent_hedges) = consequents(&mut r)?;
     let weight = match r.peek() {
         Some(t) if t.eq_ignore_ascii_case("with") => {
             r.at += 1;
@@ -279,23 +279,35 @@ pub(crate) fn parse_rule(
         weight,
         connection: if or { Connection::Or } else { Connection::And },
         hedges,
+        consequent_hedges,
     })
 }
 
-fn consequents(r: &mut Reader<'_, '_>) -> Result<Vec<i32>, FuzzyError> {
+/// Each output's consequent term (+ 1; 0: none) and the hedges on the firing strength for it
+/// (empty when no conclusion has one). fuzzylite 6 hedges the strength in place, conclusion
+/// after conclusion, so each list holds the hedges written up to its conclusion.
+fn consequents(r: &mut Reader<'_, '_>) -> Result<(Vec<i32>, Vec<Vec<Hedge>>), FuzzyError> {
     let system = r.system;
     let mut out = vec![0; system.outputs.len()];
+    let mut hedges = vec![Vec::new(); system.outputs.len()];
+    let mut running = Vec::new();
     loop {
         let name = r.next("an output variable")?;
         let k = system
             .output_index(name)
             .ok_or_else(|| syntax(r.line, "the name of an output variable", name))?;
         let (negate, any, term, chain) = r.hedges_and_term("a term of the output")?;
-        if negate || any || !chain.is_empty() {
+        if any {
             return Err(r.unsupported(
-                "a hedge in a consequent (fuzzylite applies it to the firing strength, MATLAB's NOT complements the set)".into(),
+                "'any' in a consequent (fuzzylite would set the firing strength to 1)".into(),
             ));
         }
+        // A lone `not` (or an odd number of them) is fuzzylite's 1 − strength here.
+        if chain.is_empty() && negate {
+            running.push(Hedge::Not);
+        }
+        running.extend(chain);
+        hedges[k].clone_from(&running);
         let t = system.outputs[k]
             .terms
             .iter()
@@ -317,7 +329,10 @@ fn consequents(r: &mut Reader<'_, '_>) -> Result<Vec<i32>, FuzzyError> {
         if is(r.peek(), "and") {
             r.at += 1;
         } else {
-            return Ok(out);
+            if running.is_empty() {
+                hedges.clear();
+            }
+            return Ok((out, hedges));
         }
     }
 }
@@ -356,13 +371,9 @@ pub(crate) fn rule_text(
         premise.push(format!("{} {k_is}{not} {}", v.name, t.name));
     }
     let mut conclusion = Vec::new();
-    for (k, &c) in rule.consequents.iter().enumerate() {
-        if c == 0 {
-            continue;
-        }
-        if c < 0 {
-            return Err("a negated consequent (MATLAB complements the set; fuzzylite's 'not' would act on the firing strength)".into());
-        }
+    let mut said: &[Hedge] = &[];
+    for k in conclusion_order(rule)? {
+        let c = rule.consequents[k];
         let v = system
             .outputs
             .get(k)
@@ -371,7 +382,15 @@ pub(crate) fn rule_text(
             .terms
             .get(c as usize - 1)
             .ok_or("a term index past the last term")?;
-        conclusion.push(format!("{} {k_is} {}", v.name, t.name));
+        let chain = rule.consequent_hedges.get(k).map_or(&[][..], Vec::as_slice);
+        let mut hedged = String::new();
+        // The hedges this conclusion adds to those before it, outermost first.
+        for h in chain[said.len()..].iter().rev() {
+            hedged.push(' ');
+            hedged.push_str(if *h == Hedge::Not { k_not } else { h.name() });
+        }
+        said = chain;
+        conclusion.push(format!("{} {k_is}{hedged} {}", v.name, t.name));
     }
     if premise.is_empty() || conclusion.is_empty() {
         return Err("a rule without a premise or without a conclusion".into());
@@ -390,4 +409,34 @@ pub(crate) fn rule_text(
         s.push_str(&format!(" {k_with} {}", format_number(rule.weight)));
     }
     Ok(s)
+}
+
+/// The outputs a rule concludes on, in an order in which fuzzylite's in-place hedging of the
+/// firing strength gives each its `consequent_hedges` list (each list extends the one before),
+/// or why there is none.
+fn conclusion_order(rule: &Rule) -> Result<Vec<usize>, String> {
+    let mut ks = Vec::new();
+    for (k, &c) in rule.consequents.iter().enumerate() {
+        if c < 0 {
+            return Err("a negated consequent (MATLAB complements the set; fuzzylite's 'not' would act on the firing strength)".into());
+        }
+        if c > 0 {
+            ks.push(k);
+        }
+    }
+    let hedges = &rule.consequent_hedges;
+    if hedges.is_empty() {
+        return Ok(ks);
+    }
+    if hedges.len() != rule.consequents.len() {
+        return Err("consequent hedge lists that do not match the outputs".into());
+    }
+    ks.sort_by_key(|&k| hedges[k].len());
+    if ks
+        .windows(2)
+        .any(|w| !hedges[w[1]].starts_with(&hedges[w[0]]))
+    {
+        return Err("hedges on conclusions that fuzzylite cannot say (it hedges the firing strength in place, so each conclusion's hedges must extend those of the one before)".into());
+    }
+    Ok(ks)
 }

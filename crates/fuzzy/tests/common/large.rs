@@ -88,6 +88,7 @@ fn grid_rules(n: [usize; 3], n_out: usize) -> Vec<Rule> {
                     weight: weight(r),
                     connection: Connection::And,
                     hedges: Vec::new(),
+                    consequent_hedges: Vec::new(),
                 });
             }
         }

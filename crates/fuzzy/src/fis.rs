@@ -289,6 +289,7 @@ pub fn parse_fis(text: &str) -> Result<FuzzySystem, FuzzyError> {
         inputs,
         outputs,
         rules,
+        activation: crate::system::Activation::General,
         source: SourceLines {
             keys: h.keys,
             inputs: input_lines,

@@ -45,6 +45,7 @@ pub use options::{
     OutOfRange, Resolution, VarSet,
 };
 pub use system::{
-    AggregationMethod, AndMethod, Connection, Defuzzifier, FuzzySystem, Hedge, ImplicationMethod,
-    InputVariable, OrMethod, OutputVariable, Rule, SourceLines, SystemType, Term,
+    Activation, AggregationMethod, AndMethod, Comparison, Connection, Defuzzifier, FuzzySystem,
+    Hedge, ImplicationMethod, InputVariable, OrMethod, OutputVariable, Rule, SourceLines,
+    SystemType, Term,
 };

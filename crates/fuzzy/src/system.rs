@@ -244,6 +244,82 @@ impl Hedge {
     }
 }
 
+/// fuzzylite's rule block activation: which rules fire, and with what strength, once their
+/// strengths are known. MATLAB knows only `General`. Every method fires only rules whose
+/// strength is above 0 (and at least [`crate::EngineOptions::firing_threshold`]), as
+/// fuzzylite 6 triggers only those; comparisons are exact (fuzzylite's use its 10⁻⁶
+/// tolerance).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Activation {
+    /// Every rule (fuzzylite's `General`).
+    #[default]
+    General,
+    /// The first `rules` rules, in rule order, whose strength is at least `threshold`.
+    First { rules: u32, threshold: f64 },
+    /// The last `rules` rules, in rule order, whose strength is at least `threshold`.
+    Last { rules: u32, threshold: f64 },
+    /// The `rules` rules of highest strength (of equal strengths, the earlier rule).
+    Highest { rules: u32 },
+    /// The `rules` rules of lowest strength (of equal strengths, the earlier rule).
+    Lowest { rules: u32 },
+    /// Every rule, its strength divided by the sum of all strengths.
+    Proportional,
+    /// The rules whose strength compares with `value` as `comparison` says.
+    Threshold { comparison: Comparison, value: f64 },
+}
+
+/// The comparison of fuzzylite's `Threshold` activation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Comparison {
+    Less,
+    LessOrEqual,
+    Equal,
+    NotEqual,
+    GreaterOrEqual,
+    Greater,
+}
+
+impl Comparison {
+    /// fuzzylite's spelling (`<`, `<=`, `==`, `!=`, `>=`, `>`).
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Self::Less => "<",
+            Self::LessOrEqual => "<=",
+            Self::Equal => "==",
+            Self::NotEqual => "!=",
+            Self::GreaterOrEqual => ">=",
+            Self::Greater => ">",
+        }
+    }
+
+    /// The comparison spelled `s`.
+    pub fn from_symbol(s: &str) -> Option<Self> {
+        [
+            Self::Less,
+            Self::LessOrEqual,
+            Self::Equal,
+            Self::NotEqual,
+            Self::GreaterOrEqual,
+            Self::Greater,
+        ]
+        .into_iter()
+        .find(|c| c.symbol() == s)
+    }
+
+    /// Whether `a` compares with `b` so.
+    #[inline]
+    pub fn holds(self, a: f64, b: f64) -> bool {
+        match self {
+            Self::Less => a < b,
+            Self::LessOrEqual => a <= b,
+            Self::Equal => a == b,
+            Self::NotEqual => a != b,
+            Self::GreaterOrEqual => a >= b,
+            Self::Greater => a > b,
+        }
+    }
+}
+
 /// A fuzzy inference system as plain data, mirroring a .fis file. Method names are kept as
 /// strings so that any file reads and writes back unchanged; [`crate::Engine::new`] checks them.
 #[derive(Debug, Clone, PartialEq)]
@@ -260,6 +336,8 @@ pub struct FuzzySystem {
     pub inputs: Vec<InputVariable>,
     pub outputs: Vec<OutputVariable>,
     pub rules: Vec<Rule>,
+    /// fuzzylite's activation method (`General`, MATLAB's, for a .fis).
+    pub activation: Activation,
     /// Where each part was written, for a system read by [`crate::parse_fis`] (empty for one
     /// built in code): lets [`crate::Engine::new`] name the line of what it rejects.
     pub source: SourceLines,
@@ -360,6 +438,7 @@ impl FuzzySystem {
             inputs: Vec::new(),
             outputs: Vec::new(),
             rules: Vec::new(),
+            activation: Activation::General,
             source: SourceLines::default(),
         }
     }
@@ -378,6 +457,7 @@ impl FuzzySystem {
             inputs: Vec::new(),
             outputs: Vec::new(),
             rules: Vec::new(),
+            activation: Activation::General,
             source: SourceLines::default(),
         }
     }

@@ -479,3 +479,131 @@ fn fuzzylite_vocabulary_matches_fuzzylite_itself() {
     }
     std::fs::remove_dir_all(&tmp).ok();
 }
+
+/// Overlapping rules of different strengths, so that the activation methods choose apart.
+fn activation_system(activation: &str, sugeno: bool) -> String {
+    let (output, implication) = if sugeno {
+        (
+            "  aggregation: none
+  defuzzifier: WeightedAverage TakagiSugeno
+  default: nan
+  term: lo Constant 0.100
+  term: mid Linear 0.300 0.200 0.100
+  term: hi Constant 0.900
+",
+            "none",
+        )
+    } else {
+        (
+            "  aggregation: Maximum
+  defuzzifier: Centroid 100
+  default: nan
+  term: lo Triangle 0.000 0.200 0.500
+  term: mid Triangle 0.200 0.500 0.800
+  term: hi Triangle 0.500 0.800 1.000
+",
+            "Minimum",
+        )
+    };
+    format!(
+        "Engine: activation
+InputVariable: x
+  range: 0.000 1.000
+  lock-range: true
+  term: a Triangle -0.500 0.000 0.600
+  term: b Triangle 0.100 0.500 0.900
+  term: c Triangle 0.400 1.000 1.500
+InputVariable: z
+  range: 0.000 1.000
+  lock-range: true
+  term: p Ramp 1.000 0.000
+  term: q Ramp 0.000 1.000
+OutputVariable: y
+  range: 0.000 1.000
+{output}RuleBlock:
+  conjunction: AlgebraicProduct
+  disjunction: Maximum
+  implication: {implication}
+  activation: {activation}
+  rule: if x is a and z is p then y is lo
+  rule: if x is b then y is mid with 0.8
+  rule: if x is c or z is q then y is hi
+  rule: if x is a and z is q then y is very mid
+  rule: if x is b and z is p then y is hi with 0.6
+  rule: if x is c then y is lo with 0.9
+"
+    )
+}
+
+/// Every activation method, on a Mamdani and a Takagi-Sugeno system, written as FLL and run by
+/// fuzzylite's CLI, gives fuzzylite's answers at `midpoint:100` with its firing threshold
+/// (skipped without the CLI).
+#[test]
+fn activation_methods_match_fuzzylite_itself() {
+    use spacearm_fuzzy::{Format, parse};
+    if std::process::Command::new("fuzzylite").output().is_err() {
+        eprintln!("SKIPPED: `fuzzylite` is not installed");
+        return;
+    }
+    let tmp = std::env::temp_dir().join(format!("spacearm-fl-act-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let rows: Vec<Vec<f64>> = (0..169)
+        .map(|k| {
+            vec![
+                ((k % 13) as f64 + 0.37) / 13.0,
+                ((k / 13) as f64 + 0.61) / 13.0,
+            ]
+        })
+        .collect();
+    // fuzzylite's answers under General, to check that each method changes some answer.
+    let mut general: Vec<Vec<f64>> = Vec::new();
+    for activation in [
+        "General",
+        "First 2 0.1",
+        "Last 2 0.1",
+        "First 1 0",
+        "Highest 2",
+        "Lowest 2",
+        "Lowest 1",
+        "Proportional",
+        "Threshold >= 0.3",
+        "Threshold < 0.5",
+        "Threshold > 0.6",
+    ] {
+        for sugeno in [false, true] {
+            let doc = parse(&activation_system(activation, sugeno), Format::Fll).unwrap();
+            let options = EngineOptions {
+                firing_threshold: FUZZYLITE_FIRING_THRESHOLD,
+                ..doc.options()
+            };
+            let engine = Engine::new(&doc.system, options).unwrap();
+            let table = fuzzylite_answers(&doc, Format::Fll, &rows, &tmp);
+            let answers: Vec<f64> = table.rows.iter().map(|r| r[2]).collect();
+            if activation == "General" {
+                general.push(answers);
+            } else {
+                let g = &general[usize::from(sugeno)];
+                let changed = answers
+                    .iter()
+                    .zip(g)
+                    .any(|(a, b)| (a - b).abs() >= 1e-6 || a.is_nan() != b.is_nan());
+                assert!(changed, "{activation} (sugeno: {sugeno}) changes nothing");
+            }
+            let mut worst: f64 = 0.0;
+            for (x, row) in rows.iter().zip(&table.rows) {
+                let (y, report) = engine.evaluate_once(x).unwrap();
+                if row[2].is_nan() {
+                    assert!(
+                        report.fallback_outputs().contains(0),
+                        "{activation} at {x:?}"
+                    );
+                    continue;
+                }
+                worst = worst.max((y[0] - row[2]).abs());
+            }
+            eprintln!("{activation} (sugeno: {sugeno}): largest difference {worst:.1e}");
+            assert!(worst <= 1e-12, "{activation} (sugeno: {sugeno}): {worst:e}");
+        }
+    }
+    std::fs::remove_dir_all(&tmp).ok();
+}

@@ -3,7 +3,7 @@
 use crate::FuzzyError;
 use crate::defuzz::{self, Strategy, chain_centroid, weighted};
 use crate::options::{Evaluation, OutOfRange, VarSet};
-use crate::system::{AggregationMethod, AndMethod, Defuzzifier, OrMethod, SystemType};
+use crate::system::{Activation, AggregationMethod, AndMethod, Defuzzifier, OrMethod, SystemType};
 
 use super::compiled::{Antecedent, Compiled, OutputKind};
 use super::workspace::Workspace;
@@ -45,6 +45,7 @@ impl Compiled {
         } else {
             self.fire_candidates(ws);
         }
+        self.activate(ws);
 
         match d.system_type {
             SystemType::Sugeno => self.sugeno(outputs, ws, &mut ev),
@@ -210,7 +211,9 @@ impl Compiled {
     /// [`crate::EngineOptions::firing_threshold`]).
     #[inline]
     fn fires(&self, w: f64) -> f64 {
-        if w >= self.options.firing_threshold {
+        // Proportional activation applies the threshold to its quotients instead.
+        if w >= self.options.firing_threshold || self.system.activation == Activation::Proportional
+        {
             w
         } else {
             0.0

@@ -6,6 +6,7 @@
 //! defuzzification strategies (`outputs`). The result is plain data (`compiled`), read by
 //! `evaluate` with the buffers of a [`Workspace`].
 
+mod activation;
 mod axis;
 mod compiled;
 mod evaluate;
@@ -21,7 +22,7 @@ use crate::FuzzyError;
 use crate::defuzz::{GL_POINTS, Strategy};
 use crate::options::{EngineOptions, Evaluation};
 use crate::quad::GaussLegendre;
-use crate::system::{AggregationMethod, AndMethod, FuzzySystem, SystemType};
+use crate::system::{Activation, AggregationMethod, AndMethod, FuzzySystem, SystemType};
 
 use compiled::{Compiled, CompiledOutput, OutputKind, RuleIndex};
 pub use workspace::Workspace;
@@ -50,13 +51,17 @@ impl Engine {
         let index = RuleIndex::new(system, &inputs);
         let (outputs, shape) = outputs::compile(system, &options, &methods, input_mfs.len())?;
         // Only sum and probor aggregation and Sugeno sums depend on the order rules are taken in.
-        let ordered =
-            system.system_type == SystemType::Sugeno || methods.agg != AggregationMethod::Max;
+        // Activation methods other than General take the fired rules in rule order too.
+        let general = system.activation == Activation::General;
+        let ordered = system.system_type == SystemType::Sugeno
+            || methods.agg != AggregationMethod::Max
+            || !general;
         let grid2 = system.system_type == SystemType::Mamdani
             && system.inputs.len() == 2
             && methods.and == AndMethod::Min
             && index.pairs.len() == system.rules.len()
             && hedges.is_empty()
+            && general
             && outputs.iter().all(is_chain);
         let input_support = input_mfs
             .iter()

@@ -2,7 +2,7 @@
 
 use crate::FuzzyError;
 use crate::options::{EngineOptions, MAX_SAMPLES, Resolution};
-use crate::system::{Defuzzifier, FuzzySystem, Place, Side, SystemLines, SystemType};
+use crate::system::{Activation, Defuzzifier, FuzzySystem, Place, Side, SystemLines, SystemType};
 
 use super::MAX_VARIABLES;
 use super::compiled::Methods;
@@ -14,7 +14,23 @@ pub(super) fn system(system: &FuzzySystem, options: &EngineOptions) -> Result<Me
     check_variables(system)?;
     let methods = Methods::of(system)?;
     check_options(options, system.outputs.len())?;
+    check_activation(system.activation)?;
     Ok(methods)
+}
+
+fn check_activation(a: Activation) -> Result<(), FuzzyError> {
+    let value = match a {
+        Activation::First { threshold, .. } | Activation::Last { threshold, .. } => threshold,
+        Activation::Threshold { value, .. } => value,
+        _ => return Ok(()),
+    };
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(FuzzyError::InvalidOption {
+            message: format!("activation {a:?}: the threshold must be a finite number"),
+        })
+    }
 }
 
 fn check_name(what: &'static str, name: &str) -> Result<(), FuzzyError> {

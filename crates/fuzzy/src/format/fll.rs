@@ -9,6 +9,7 @@ use crate::number::format_number;
 use crate::options::{OutOfRange, Resolution};
 use crate::system::{FuzzySystem, InputVariable, OutputVariable, SystemType, Term};
 
+use super::activation::{activation_text, parse_activation};
 use super::rule_text::{parse_rule, rule_text};
 use super::terms::{from_fuzzylite, to_fuzzylite};
 use super::{Document, Format, check_fuzzylite_semantics, check_names, plain_name};
@@ -485,13 +486,9 @@ fn methods(
     let imp = common(s.blocks.iter().map(|b| &b.implication), "implication")?;
     let act = common(s.blocks.iter().map(|b| &b.activation), "activation")?;
     if let Some((line, a)) = act
-        && a != "General"
         && a != "none"
     {
-        return Err(unsupported(
-            *line,
-            format!("activation '{}' (supported: General)", snip(a)),
-        ));
+        system.activation = parse_activation(a).map_err(|why| syntax(*line, why, a))?;
     }
     if let Some(m) = method(conj, "conjunction")? {
         system.and_method = m.into();
@@ -768,9 +765,10 @@ pub(super) fn write_fll(doc: &Document) -> Result<String, FuzzyError> {
         fuzzylite_method("implication", &sys.implication_method)?
     };
     out.push_str(&format!(
-        "RuleBlock: rules\n  enabled: true\n  conjunction: {}\n  disjunction: {}\n  implication: {implication}\n  activation: General\n",
+        "RuleBlock: rules\n  enabled: true\n  conjunction: {}\n  disjunction: {}\n  implication: {implication}\n  activation: {}\n",
         fuzzylite_method("and", &sys.and_method)?,
         fuzzylite_method("or", &sys.or_method)?,
+        activation_text(sys.activation),
     ));
     let kw = ["if", "then", "and", "or", "is", "not", "with"];
     for (r, rule) in sys.rules.iter().enumerate() {

@@ -8,6 +8,7 @@
 //! part ([`FuzzyError::Inexpressible`]). Whatever both accept converts with its evaluation
 //! unchanged.
 
+mod activation;
 mod fcl;
 mod fll;
 mod rule_text;
@@ -144,6 +145,16 @@ pub fn parse(text: &str, format: Format) -> Result<Document, FuzzyError> {
 
 /// Write `doc` in `format`, or say what of it the format cannot express.
 pub fn write(doc: &Document, format: Format) -> Result<String, FuzzyError> {
+    let activation = doc.system.activation;
+    if activation != crate::system::Activation::General && format != Format::Fll {
+        return Err(FuzzyError::Inexpressible {
+            format: format.label(),
+            what: format!(
+                "fuzzylite's activation {} (only FLL carries an activation method)",
+                activation::activation_text(activation)
+            ),
+        });
+    }
     match format {
         Format::Fis => {
             check_matlab_terms(&doc.system)?;

@@ -72,14 +72,17 @@ method_enum!(
         NilpotentMaximum => "nilpotent_maximum", NormalizedSum => "normalized_sum" });
 method_enum!(
     /// How a rule's firing strength shapes its consequent set.
-    ImplicationMethod, "implication", "min, prod (MATLAB); einstein_product, hamacher_product (fuzzylite's)", {
-        Min => "min", Prod => "prod", EinsteinProduct => "einstein_product",
-        HamacherProduct => "hamacher_product" });
+    ImplicationMethod, "implication", "min, prod (MATLAB); bounded_difference, drastic_product, einstein_product, hamacher_product, nilpotent_minimum (fuzzylite's)", {
+        Min => "min", Prod => "prod", BoundedDifference => "bounded_difference",
+        DrasticProduct => "drastic_product", EinsteinProduct => "einstein_product",
+        HamacherProduct => "hamacher_product", NilpotentMinimum => "nilpotent_minimum" });
 method_enum!(
     /// How the rules' implied sets combine into one output set.
-    AggregationMethod, "aggregation", "max, sum, probor (MATLAB); einstein_sum, hamacher_sum (fuzzylite's)", {
-        Max => "max", Sum => "sum", ProbOr => "probor", EinsteinSum => "einstein_sum",
-        HamacherSum => "hamacher_sum" });
+    AggregationMethod, "aggregation", "max, sum, probor (MATLAB); bounded_sum, drastic_sum, einstein_sum, hamacher_sum, nilpotent_maximum, normalized_sum (fuzzylite's)", {
+        Max => "max", Sum => "sum", ProbOr => "probor", BoundedSum => "bounded_sum",
+        DrasticSum => "drastic_sum", EinsteinSum => "einstein_sum",
+        HamacherSum => "hamacher_sum", NilpotentMaximum => "nilpotent_maximum",
+        NormalizedSum => "normalized_sum" });
 impl AndMethod {
     /// The T-norm this method names.
     pub fn t_norm(self) -> TNorm {
@@ -92,6 +95,57 @@ impl AndMethod {
             Self::HamacherProduct => TNorm::HamacherProduct,
             Self::NilpotentMinimum => TNorm::NilpotentMinimum,
         }
+    }
+}
+
+impl ImplicationMethod {
+    /// The T-norm this method names.
+    pub fn t_norm(self) -> TNorm {
+        match self {
+            Self::Min => TNorm::Minimum,
+            Self::Prod => TNorm::AlgebraicProduct,
+            Self::BoundedDifference => TNorm::BoundedDifference,
+            Self::DrasticProduct => TNorm::DrasticProduct,
+            Self::EinsteinProduct => TNorm::EinsteinProduct,
+            Self::HamacherProduct => TNorm::HamacherProduct,
+            Self::NilpotentMinimum => TNorm::NilpotentMinimum,
+        }
+    }
+
+    /// Whether the implied set can jump or kink where the term's does not (fuzzylite's
+    /// bounded difference, drastic product and nilpotent minimum), which exact integration
+    /// does not look for.
+    pub(crate) fn is_non_smooth(self) -> bool {
+        matches!(
+            self,
+            Self::BoundedDifference | Self::DrasticProduct | Self::NilpotentMinimum
+        )
+    }
+}
+
+impl AggregationMethod {
+    /// The S-norm this method names (`sum`: the unbounded sum, which is none).
+    pub fn s_norm(self) -> Option<SNorm> {
+        Some(match self {
+            Self::Max => SNorm::Maximum,
+            Self::Sum => return None,
+            Self::ProbOr => SNorm::AlgebraicSum,
+            Self::BoundedSum => SNorm::BoundedSum,
+            Self::DrasticSum => SNorm::DrasticSum,
+            Self::EinsteinSum => SNorm::EinsteinSum,
+            Self::HamacherSum => SNorm::HamacherSum,
+            Self::NilpotentMaximum => SNorm::NilpotentMaximum,
+            Self::NormalizedSum => SNorm::NormalizedSum,
+        })
+    }
+
+    /// Whether the aggregate can jump or kink where no term does (fuzzylite's bounded,
+    /// drastic, nilpotent and normalized sums), which exact integration does not look for.
+    pub(crate) fn is_non_smooth(self) -> bool {
+        matches!(
+            self,
+            Self::BoundedSum | Self::DrasticSum | Self::NilpotentMaximum | Self::NormalizedSum
+        )
     }
 }
 

@@ -456,25 +456,54 @@ fn fuzzylite_vocabulary_matches_fuzzylite_itself() {
         ["DrasticProduct", "DrasticSum", "Minimum", "UnboundedSum"],
         ["NilpotentMinimum", "NilpotentMaximum", "Minimum", "Maximum"],
         ["AlgebraicProduct", "NormalizedSum", "Minimum", "Maximum"],
+        // The non-smooth norms in implication and aggregation, sampled.
+        ["Minimum", "Maximum", "DrasticProduct", "BoundedSum"],
+        ["Minimum", "Maximum", "NilpotentMinimum", "NilpotentMaximum"],
+        ["Minimum", "Maximum", "BoundedDifference", "DrasticSum"],
+        ["AlgebraicProduct", "Maximum", "Minimum", "NormalizedSum"],
     ] {
         let [and, or, imp, agg] = norms;
         let doc = parse(&vocabulary_system(and, or, imp, agg), Format::Fll).unwrap();
-        let engine = Engine::new(&doc.system, doc.options()).unwrap();
+        // With fuzzylite's firing threshold: its Spike terms make rules fire below 1e-6,
+        // which a drastic sum would otherwise turn into a full contribution.
+        let options = EngineOptions {
+            firing_threshold: FUZZYLITE_FIRING_THRESHOLD,
+            ..doc.options()
+        };
+        let engine = Engine::new(&doc.system, options).unwrap();
+        // fuzzylite compares with a 1e-6 tolerance in its drastic and nilpotent norms (is
+        // min(a, b) 0, is a + b above or below 1), the engine exactly. In AND and OR that
+        // shows nowhere here; in implication and aggregation, 100 samples per evaluation meet
+        // such near-ties (a drastic sum with a contribution of 2e-9: 1 here, its max there)
+        // and some answers differ. Traced by hand (a model of the definitions with and without
+        // the tolerance); those cases must agree on most rows.
+        let near_ties = [imp, agg]
+            .iter()
+            .any(|m| m.starts_with("Nilpotent") || m.starts_with("Drastic"));
         for format in [Format::Fll, Format::Fcl] {
             let table = fuzzylite_answers(&doc, format, &rows, &tmp);
             assert_eq!(table.rows.len(), rows.len());
-            let mut worst: f64 = 0.0;
+            let (mut worst, mut apart): (f64, usize) = (0.0, 0);
             for (x, row) in rows.iter().zip(&table.rows) {
                 let (y, report) = engine.evaluate_once(x).unwrap();
                 if row[2].is_nan() {
                     assert!(report.fallback_outputs().contains(0), "{norms:?} at {x:?}");
                     continue;
                 }
-                worst = worst.max((y[0] - row[2]).abs());
+                let d = (y[0] - row[2]).abs();
+                worst = worst.max(d);
+                apart += usize::from(d > 1e-12);
             }
-            eprintln!("{norms:?} as {format}: largest difference {worst:.1e}");
+            eprintln!("{norms:?} as {format}: largest difference {worst:.1e}, {apart} rows apart");
             // fuzzylite prints 12 decimals: agreement to its rounding.
-            assert!(worst <= 1e-12, "{norms:?} as {format}: {worst:e}");
+            if near_ties {
+                assert!(
+                    apart <= rows.len() / 20,
+                    "{norms:?} as {format}: {apart} rows"
+                );
+            } else {
+                assert!(worst <= 1e-12, "{norms:?} as {format}: {worst:e}");
+            }
         }
     }
     std::fs::remove_dir_all(&tmp).ok();

@@ -233,11 +233,28 @@ fn norms_read_write_and_evaluate() {
             }
         }
     }
-    // The non-smooth norms are not taken for implication or aggregation (yet).
-    for (imp, agg) in [("DrasticProduct", "Maximum"), ("Minimum", "BoundedSum")] {
-        let e = parse(&system("Minimum", "Maximum", imp, agg), Format::Fll).unwrap_err();
+    // The non-smooth norms in implication or aggregation are sampled only (fuzzylite's CLI
+    // checks their answers in tests/fuzzylite.rs): exact integration refuses them, naming
+    // the method and what to use instead.
+    for (imp, agg) in [
+        ("DrasticProduct", "Maximum"),
+        ("BoundedDifference", "Maximum"),
+        ("NilpotentMinimum", "Maximum"),
+        ("Minimum", "BoundedSum"),
+        ("Minimum", "DrasticSum"),
+        ("Minimum", "NilpotentMaximum"),
+        ("Minimum", "NormalizedSum"),
+    ] {
+        let doc = parse(&system("Minimum", "Maximum", imp, agg), Format::Fll).unwrap();
+        assert_eq!(doc.options().resolution, Resolution::Midpoint(100));
+        Engine::new(&doc.system, doc.options()).unwrap();
+        let exact = EngineOptions {
+            resolution: Resolution::Exact,
+            ..doc.options()
+        };
+        let e = Engine::new(&doc.system, exact).unwrap_err().to_string();
         assert!(
-            matches!(e.unlocated(), FuzzyError::Unsupported { .. }),
+            e.contains("exact integration: not supported") && e.contains("midpoint:N"),
             "{e}"
         );
     }

@@ -1,7 +1,6 @@
 //! An output term, implication, aggregation and the context every strategy reads.
 
 use crate::mf::MembershipFunction;
-use crate::norm::{SNorm, TNorm};
 use crate::quad::GaussLegendre;
 use crate::system::{AggregationMethod, Defuzzifier, ImplicationMethod};
 
@@ -11,8 +10,7 @@ pub(crate) fn implication(imp: ImplicationMethod, w: f64, m: f64) -> f64 {
     match imp {
         ImplicationMethod::Min => w.min(m),
         ImplicationMethod::Prod => w * m,
-        ImplicationMethod::EinsteinProduct => TNorm::EinsteinProduct.apply(w, m),
-        ImplicationMethod::HamacherProduct => TNorm::HamacherProduct.apply(w, m),
+        imp => imp.t_norm().apply(w, m),
     }
 }
 
@@ -23,8 +21,7 @@ pub(crate) fn aggregate(agg: AggregationMethod, acc: f64, v: f64) -> f64 {
         AggregationMethod::Max => acc.max(v),
         AggregationMethod::Sum => acc + v,
         AggregationMethod::ProbOr => acc + v - acc * v,
-        AggregationMethod::EinsteinSum => SNorm::EinsteinSum.apply(acc, v),
-        AggregationMethod::HamacherSum => SNorm::HamacherSum.apply(acc, v),
+        agg => agg.s_norm().map_or(acc + v, |s| s.apply(acc, v)),
     }
 }
 

@@ -15,7 +15,36 @@ pub(super) fn system(system: &FuzzySystem, options: &EngineOptions) -> Result<Me
     let methods = Methods::of(system)?;
     check_options(options, system.outputs.len())?;
     check_activation(system.activation)?;
+    check_exact_norms(system, &methods, options)?;
     Ok(methods)
+}
+
+/// fuzzylite's non-smooth norms in implication or aggregation make the output set jump or
+/// kink where no term does; exact integration does not look for those points, so they are
+/// sampled only (as fuzzylite samples them).
+fn check_exact_norms(
+    system: &FuzzySystem,
+    m: &Methods,
+    options: &EngineOptions,
+) -> Result<(), FuzzyError> {
+    if system.system_type != SystemType::Mamdani || options.resolution != Resolution::Exact {
+        return Ok(());
+    }
+    let (what, name, key): (_, _, fn(&SystemLines) -> Option<usize>) = if m.imp.is_non_smooth() {
+        ("implication", m.imp.as_str(), |k| k.implication_method)
+    } else if m.agg.is_non_smooth() {
+        ("aggregation", m.agg.as_str(), |k| k.aggregation_method)
+    } else {
+        return Ok(());
+    };
+    Err(FuzzyError::Unsupported {
+        format: "exact integration",
+        what: format!(
+            "{what} '{name}', whose output sets jump or kink between the terms' knots \
+             (use --resolution midpoint:N, fuzzylite's sampling, or matlab:N)"
+        ),
+    }
+    .at(system.line_of(Place::Key(key))))
 }
 
 fn check_activation(a: Activation) -> Result<(), FuzzyError> {

@@ -514,16 +514,7 @@ fn method((line, name): &(usize, String), kind: &str) -> Result<&'static str, Fu
         ("OR" | "ACCU", "MAX") => "max",
         ("OR" | "ACCU", "ASUM") => "probor",
         ("ACCU", "UNBOUNDEDSUM" | "SUM") => "sum",
-        (k, class)
-            if let Some(m) = super::extra_norm(
-                class,
-                true,
-                matches!(k, "AND" | "ACT"),
-                matches!(k, "AND" | "OR"),
-            ) =>
-        {
-            m
-        }
+        (k, class) if let Some(m) = super::extra_norm(class, true, matches!(k, "AND" | "ACT")) => m,
         ("METHOD", "COG") => "centroid",
         ("METHOD", "COA") => "bisector",
         ("METHOD", "MM") => "mom",
@@ -534,9 +525,9 @@ fn method((line, name): &(usize, String), kind: &str) -> Result<&'static str, Fu
         _ => {
             let supported = match kind {
                 "AND" => "MIN, PROD, BDIF, DPROD, EPROD, HPROD, NMIN",
-                "ACT" => "MIN, PROD, EPROD, HPROD",
+                "ACT" => "MIN, PROD, BDIF, DPROD, EPROD, HPROD, NMIN",
                 "OR" => "MAX, ASUM, BSUM, DSUM, ESUM, HSUM, NMAX, NSUM",
-                "ACCU" => "MAX, ASUM, UnboundedSum, ESUM, HSUM",
+                "ACCU" => "MAX, ASUM, UnboundedSum, BSUM, DSUM, ESUM, HSUM, NMAX, NSUM",
                 _ => "COG, COA, MM, LM, RM, COGS, COGSS",
             };
             return Err(unsupported(

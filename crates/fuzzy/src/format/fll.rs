@@ -287,12 +287,8 @@ fn method(entry: &Option<(usize, String)>, kind: &str) -> Result<Option<&'static
         ("disjunction" | "aggregation", "AlgebraicSum") => "probor",
         ("aggregation", "UnboundedSum") => "sum",
         (k, class)
-            if let Some(m) = super::extra_norm(
-                class,
-                false,
-                matches!(k, "conjunction" | "implication"),
-                matches!(k, "conjunction" | "disjunction"),
-            ) =>
+            if let Some(m) =
+                super::extra_norm(class, false, matches!(k, "conjunction" | "implication")) =>
         {
             m
         }
@@ -301,11 +297,15 @@ fn method(entry: &Option<(usize, String)>, kind: &str) -> Result<Option<&'static
                 "conjunction" => {
                     "Minimum, AlgebraicProduct, BoundedDifference, DrasticProduct, EinsteinProduct, HamacherProduct, NilpotentMinimum"
                 }
-                "implication" => "Minimum, AlgebraicProduct, EinsteinProduct, HamacherProduct",
+                "implication" => {
+                    "Minimum, AlgebraicProduct, BoundedDifference, DrasticProduct, EinsteinProduct, HamacherProduct, NilpotentMinimum"
+                }
                 "disjunction" => {
                     "Maximum, AlgebraicSum, BoundedSum, DrasticSum, EinsteinSum, HamacherSum, NilpotentMaximum, NormalizedSum"
                 }
-                _ => "Maximum, AlgebraicSum, UnboundedSum, EinsteinSum, HamacherSum",
+                _ => {
+                    "Maximum, AlgebraicSum, UnboundedSum, BoundedSum, DrasticSum, EinsteinSum, HamacherSum, NilpotentMaximum, NormalizedSum"
+                }
             };
             return Err(unsupported(
                 *line,

@@ -208,43 +208,25 @@ pub fn write(doc: &Document, format: Format) -> Result<String, FuzzyError> {
 }
 
 /// fuzzylite's norms beyond MATLAB's: the engine's method name, fuzzylite's class, FCL's
-/// keyword, and whether it is a T-norm (else an S-norm) and usable for implication or
-/// aggregation (the smooth ones) as well as AND or OR.
-pub(crate) const FUZZYLITE_NORMS: [(&str, &str, &str, bool, bool); 11] = [
-    (
-        "bounded_difference",
-        "BoundedDifference",
-        "BDIF",
-        true,
-        false,
-    ),
-    ("drastic_product", "DrasticProduct", "DPROD", true, false),
-    ("einstein_product", "EinsteinProduct", "EPROD", true, true),
-    ("hamacher_product", "HamacherProduct", "HPROD", true, true),
-    ("nilpotent_minimum", "NilpotentMinimum", "NMIN", true, false),
-    ("bounded_sum", "BoundedSum", "BSUM", false, false),
-    ("drastic_sum", "DrasticSum", "DSUM", false, false),
-    ("einstein_sum", "EinsteinSum", "ESUM", false, true),
-    ("hamacher_sum", "HamacherSum", "HSUM", false, true),
-    (
-        "nilpotent_maximum",
-        "NilpotentMaximum",
-        "NMAX",
-        false,
-        false,
-    ),
-    ("normalized_sum", "NormalizedSum", "NSUM", false, false),
+/// keyword, and whether it is a T-norm (AND and implication; else an S-norm, OR and
+/// aggregation).
+pub(crate) const FUZZYLITE_NORMS: [(&str, &str, &str, bool); 11] = [
+    ("bounded_difference", "BoundedDifference", "BDIF", true),
+    ("drastic_product", "DrasticProduct", "DPROD", true),
+    ("einstein_product", "EinsteinProduct", "EPROD", true),
+    ("hamacher_product", "HamacherProduct", "HPROD", true),
+    ("nilpotent_minimum", "NilpotentMinimum", "NMIN", true),
+    ("bounded_sum", "BoundedSum", "BSUM", false),
+    ("drastic_sum", "DrasticSum", "DSUM", false),
+    ("einstein_sum", "EinsteinSum", "ESUM", false),
+    ("hamacher_sum", "HamacherSum", "HSUM", false),
+    ("nilpotent_maximum", "NilpotentMaximum", "NMAX", false),
+    ("normalized_sum", "NormalizedSum", "NSUM", false),
 ];
 
 /// The engine's name of fuzzylite's norm `class` (its class or, `fcl`, its FCL keyword) in
-/// the role `tnorm` (AND/implication) or not (OR/aggregation), `rule_level` being AND or OR
-/// (every norm) rather than implication or aggregation (the smooth ones only).
-pub(crate) fn extra_norm(
-    class: &str,
-    fcl: bool,
-    tnorm: bool,
-    rule_level: bool,
-) -> Option<&'static str> {
+/// the role `tnorm` (AND/implication) or not (OR/aggregation).
+pub(crate) fn extra_norm(class: &str, fcl: bool, tnorm: bool) -> Option<&'static str> {
     FUZZYLITE_NORMS
         .iter()
         .find(|n| {
@@ -253,12 +235,10 @@ pub(crate) fn extra_norm(
             } else {
                 n.1 == class
             }) && n.3 == tnorm
-                && (rule_level || n.4)
         })
         .map(|n| n.0)
 }
 
-/// fuzzylite's class (or FCL keyword) of one of the engine's extra norms.
 pub(crate) fn extra_norm_name(method: &str, fcl: bool) -> Option<&'static str> {
     FUZZYLITE_NORMS
         .iter()

@@ -154,6 +154,64 @@ fn evaluate_never_allocates() {
     }
 }
 
+/// fuzzylite's activation methods, consequent hedges, the firing threshold and the
+/// non-smooth norms in implication and aggregation (sampled) allocate nothing either.
+#[test]
+fn fuzzylite_vocabulary_never_allocates() {
+    use spacearm_fuzzy::{Activation, Comparison, Hedge};
+    let activations = [
+        Activation::First {
+            rules: 2,
+            threshold: 0.1,
+        },
+        Activation::Last {
+            rules: 1,
+            threshold: 0.0,
+        },
+        Activation::Highest { rules: 2 },
+        Activation::Lowest { rules: 3 },
+        Activation::Proportional,
+        Activation::Threshold {
+            comparison: Comparison::Less,
+            value: 0.5,
+        },
+    ];
+    let mut systems = Vec::new();
+    for (imp, agg) in [
+        ("min", "max"),
+        ("prod", "sum"),
+        ("drastic_product", "bounded_sum"),
+        ("nilpotent_minimum", "drastic_sum"),
+    ] {
+        for a in activations {
+            let mut s = fuzzylite_system("min", "max", imp, agg, "centroid");
+            s.activation = a;
+            s.rules[1].consequent_hedges = vec![vec![Hedge::Very, Hedge::Not]];
+            systems.push(s);
+        }
+    }
+    for s in &systems {
+        let options = EngineOptions {
+            resolution: Resolution::Midpoint(50),
+            firing_threshold: spacearm_fuzzy::FUZZYLITE_FIRING_THRESHOLD,
+            ..Default::default()
+        };
+        let engine = Engine::new(s, options).unwrap();
+        let mut ws = engine.workspace();
+        let mut out = vec![0.0; engine.num_outputs()];
+        let n = allocations_during(|| {
+            for k in 0..64 {
+                let x = [
+                    -3.3 + 6.6 * ((k as f64 * 0.618_034) % 1.0),
+                    -1.1 + 2.2 * ((k as f64 * 0.414_214) % 1.0),
+                ];
+                engine.evaluate(&x, &mut out, &mut ws).unwrap();
+            }
+        });
+        assert_eq!(n, 0, "{:?} {}", s.activation, s.implication_method);
+    }
+}
+
 /// The paths taken only by large systems allocate nothing either: sum aggregation of more
 /// than 32 contributions per knot interval (running sums), adaptive quadrature with more
 /// split points than its panel budget (thinned), and a sampled output too large to tabulate.

@@ -636,3 +636,72 @@ fn activation_methods_match_fuzzylite_itself() {
     }
     std::fs::remove_dir_all(&tmp).ok();
 }
+
+/// Discrete terms (FCL point lists) and hedged conclusions carried over from one output to
+/// the next, written by this crate as FLL and FCL and run by fuzzylite's CLI, give its answers
+/// at `midpoint:100` (skipped without the CLI).
+#[test]
+fn discrete_terms_and_hedged_conclusions_match_fuzzylite_itself() {
+    use spacearm_fuzzy::{Format, parse};
+    if std::process::Command::new("fuzzylite").output().is_err() {
+        eprintln!("SKIPPED: `fuzzylite` is not installed");
+        return;
+    }
+    let tmp = std::env::temp_dir().join(format!("spacearm-fl-disc-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let out = |name: &str| {
+        format!(
+            "OutputVariable: {name}
+  range: 0.000 4.000
+  aggregation: Maximum
+  defuzzifier: Centroid 100
+  default: nan
+  term: lo Discrete 0 0 1 1 2 0.5 3 0
+  term: hi Discrete 1 0 2 0.25 3 1 4 1
+"
+        )
+    };
+    let text = format!(
+        "Engine: discrete
+InputVariable: x
+  range: 0.000 1.000
+  lock-range: true
+  term: a Discrete 0 1 0.3 0.8 0.7 0.1 1 0
+  term: b Discrete 0 0 0.4 0.2 0.6 0.9 1 1
+{}{}RuleBlock:
+  conjunction: Minimum
+  disjunction: Maximum
+  implication: Minimum
+  activation: General
+  rule: if x is a then z is very lo and y is lo
+  rule: if x is b then y is somewhat hi and z is not hi
+  rule: if x is not a then y is hi with 0.5
+",
+        out("y"),
+        out("z")
+    );
+    let doc = parse(&text, Format::Fll).unwrap();
+    let options = EngineOptions {
+        firing_threshold: FUZZYLITE_FIRING_THRESHOLD,
+        ..doc.options()
+    };
+    let engine = Engine::new(&doc.system, options).unwrap();
+    let rows: Vec<Vec<f64>> = (0..101).map(|k| vec![(k as f64 + 0.29) / 101.3]).collect();
+    for format in [Format::Fll, Format::Fcl] {
+        let table = fuzzylite_answers(&doc, format, &rows, &tmp);
+        let mut worst: f64 = 0.0;
+        for (x, row) in rows.iter().zip(&table.rows) {
+            let (y, report) = engine.evaluate_once(x).unwrap();
+            for k in 0..2 {
+                if row[1 + k].is_nan() {
+                    assert!(report.fallback_outputs().contains(k), "{format} at {x:?}");
+                } else {
+                    worst = worst.max((y[k] - row[1 + k]).abs());
+                }
+            }
+        }
+        eprintln!("discrete/hedges as {format}: largest difference {worst:.1e}");
+        assert!(worst <= 1e-12, "{format}: {worst:e}");
+    }
+    std::fs::remove_dir_all(&tmp).ok();
+}

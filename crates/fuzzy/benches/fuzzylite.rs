@@ -1,6 +1,7 @@
 //! fuzzylite's examples that the engine evaluates (`tests/data/fuzzylite/`), each with the
 //! options its FLL file asks for (fuzzylite's `midpoint:N` sampling for Mamdani outputs),
-//! over the 1024 inputs of its `.fld` file, one evaluation per iteration; and the paper's
+//! and fuzzylite's firing threshold, over the 1024 inputs of its `.fld` file, one evaluation
+//! per iteration; and the paper's
 //! system read from FLL, exact and at fuzzylite's default resolution (`midpoint:100`). The
 //! same systems and inputs time fuzzylite itself with `fuzzylite benchmark FILE.fll FILE.fld
 //! RUNS` (see `docs/fuzzy.md`, "Speed against fuzzylite").
@@ -10,10 +11,11 @@ use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use spacearm_fuzzy::{
-    Document, Engine, EngineOptions, Format, Resolution, parse, parse_fll, write,
+    Document, Engine, EngineOptions, FUZZYLITE_FIRING_THRESHOLD, Format, Resolution, parse,
+    parse_fll, write,
 };
 
-const EXAMPLES: [&str; 9] = [
+const EXAMPLES: [&str; 10] = [
     "mamdani/SimpleDimmer",
     "mamdani/AllTerms",
     "mamdani/ObstacleAvoidance",
@@ -23,6 +25,7 @@ const EXAMPLES: [&str; 9] = [
     "takagi-sugeno/octave/cubic_approximator",
     "takagi-sugeno/octave/heart_disease_risk",
     "takagi-sugeno/octave/linear_tip_calculator",
+    "takagi-sugeno/octave/sugeno_tip_calculator",
 ];
 
 fn inputs(fld: &str, n_in: usize) -> Vec<Vec<f64>> {
@@ -56,7 +59,12 @@ fn bench(c: &mut Criterion) {
     for name in EXAMPLES {
         let doc =
             parse_fll(&std::fs::read_to_string(data.join(format!("{name}.fll"))).unwrap()).unwrap();
-        let engine = Engine::new(&doc.system, doc.options()).unwrap();
+        // With fuzzylite's firing threshold, as the answers are checked in tests/fuzzylite.rs.
+        let options = EngineOptions {
+            firing_threshold: FUZZYLITE_FIRING_THRESHOLD,
+            ..doc.options()
+        };
+        let engine = Engine::new(&doc.system, options).unwrap();
         let fld = std::fs::read_to_string(data.join(format!("{name}.fld"))).unwrap();
         let xs = inputs(&fld, engine.num_inputs());
         run(c, &format!("fuzzylite_example/{name}"), &engine, &xs);

@@ -139,15 +139,57 @@ fn fll_and_fcl_round_trips_keep_every_bit() {
 }
 
 #[test]
-fn fis_refuses_it_naming_the_term() {
+fn fis_takes_the_shapes_matlab_has_and_refuses_the_others() {
+    // `a` (0 0 1 1) is linsmf [0 1]; `d` is no MATLAB function.
     let doc = parse(&system(""), Format::Fll).unwrap();
     let err = write(&doc, Format::Fis).unwrap_err();
     let msg = err.to_string();
     assert!(matches!(err, FuzzyError::Inexpressible { .. }), "{msg}");
     assert!(
-        msg.contains("term 'a'") && msg.contains("discrete"),
+        msg.contains("term 'd'") && msg.contains("discrete") && msg.contains("triangle"),
         "{msg}"
     );
+    // A triangle, a trapezoid and a ramp written as Discrete go as trimf, trapmf, linzmf and
+    // evaluate the same: bit for bit exactly integrated, to rounding when sampled.
+    let text = system("").replace(
+        "term: d Discrete 0 0 1 1 2 0.5 4 0.5",
+        "term: d Discrete 0 0 1 1 2 0\n  term: e Discrete 1 0 2 1 3 1 4 0\n  term: f Discrete 0 1 2 1 3 0",
+    )
+    .replace(
+        "rule: if x is a then y is d",
+        "rule: if x is a then y is d\n  rule: if x is not a then y is e\n  rule: if x is a then y is f with 0.5",
+    );
+    let doc = parse(&text, Format::Fll).unwrap();
+    let fis = write(&doc, Format::Fis).unwrap();
+    for shape in [
+        "'linsmf',[0 1]",
+        "'trimf',[0 1 2]",
+        "'trapmf',[1 2 3 4]",
+        "'linzmf',[2 3]",
+    ] {
+        assert!(fis.contains(shape), "{shape}: {fis}");
+    }
+    let back = parse(&fis, Format::Fis).unwrap();
+    for resolution in [Resolution::Exact, Resolution::Midpoint(100)] {
+        let options = EngineOptions {
+            resolution,
+            ..EngineOptions::default()
+        };
+        let a = Engine::new(&doc.system, options.clone()).unwrap();
+        let b = Engine::new(&back.system, options).unwrap();
+        for k in 0..=20 {
+            let x = [k as f64 / 20.0];
+            let (ya, yb) = (
+                a.evaluate_once(&x).unwrap().0,
+                b.evaluate_once(&x).unwrap().0,
+            );
+            if resolution == Resolution::Exact {
+                assert_eq!(ya, yb, "{x:?}");
+            } else {
+                assert!((ya[0] - yb[0]).abs() < 1e-14, "{x:?}: {ya:?} {yb:?}");
+            }
+        }
+    }
 }
 
 #[test]

@@ -427,6 +427,24 @@ fn points(def: &[Tok<'_>]) -> Result<Vec<f64>, FuzzyError> {
     Ok(out)
 }
 
+/// `system` with every Discrete term that [`from_points`] reads as a MATLAB function replaced
+/// by it (the same function: the same degrees at the points, linear between them, held
+/// outside; equal up to the rounding of the interpolation).
+pub(super) fn matlab_polylines(system: &FuzzySystem) -> FuzzySystem {
+    let mut s = system.clone();
+    let inputs = s.inputs.iter_mut().map(|v| &mut v.terms);
+    for terms in inputs.chain(s.outputs.iter_mut().map(|v| &mut v.terms)) {
+        for t in terms.iter_mut() {
+            if t.mf_type == "discrete"
+                && let Some(m) = from_points(&t.name, &t.params)
+            {
+                *t = m;
+            }
+        }
+    }
+    s
+}
+
 /// An IEC point list as a MATLAB term: a triangle, a trapezoid or a ramp (shoulders), each
 /// of heights 0 and 1, x strictly increasing. The degree before the first point and after
 /// the last is that point's (IEC 61131-7). Any other list is a `discrete` term (the

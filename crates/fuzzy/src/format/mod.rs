@@ -156,55 +156,57 @@ pub fn write(doc: &Document, format: Format) -> Result<String, FuzzyError> {
         });
     }
     match format {
-        Format::Fis => {
-            check_matlab_terms(&doc.system)?;
-            if let Some(r) = doc.system.rules.iter().position(|r| {
-                r.hedges
-                    .iter()
-                    .chain(&r.consequent_hedges)
-                    .any(|h| !h.is_empty())
-            }) {
-                return Err(FuzzyError::Inexpressible {
-                    format: Format::Fis.label(),
-                    what: format!("rule {}: fuzzylite's hedges (MATLAB has only NOT)", r + 1),
-                });
-            }
-            let sys = &doc.system;
-            for (kind, m) in [
-                ("AND", &sys.and_method),
-                ("OR", &sys.or_method),
-                ("implication", &sys.implication_method),
-                ("aggregation", &sys.aggregation_method),
-            ] {
-                if let Some(class) = extra_norm_name(m, false) {
-                    return Err(FuzzyError::Inexpressible {
-                        format: Format::Fis.label(),
-                        what: format!(
-                            "{kind} method {class} (fuzzylite's; MATLAB has no such method)"
-                        ),
-                    });
-                }
-            }
-            for (k, v) in doc.system.outputs.iter().enumerate() {
-                let mid = 0.5 * (v.range[0] + v.range[1]);
-                if let Some(d) = doc.output_defaults.get(k).copied().flatten()
-                    && d != mid
-                {
-                    return Err(FuzzyError::Inexpressible {
-                        format: Format::Fis.label(),
-                        what: format!(
-                            "output '{}': a default of {} (MATLAB always takes the middle of the range)",
-                            crate::error::snip(&v.name),
-                            crate::number::format_number(d)
-                        ),
-                    });
-                }
-            }
-            Ok(doc.system.to_fis())
-        }
+        Format::Fis => write_fis(doc),
         Format::Fll => fll::write_fll(doc),
         Format::Fcl => fcl::write_fcl(doc),
     }
+}
+
+/// `doc` as a .fis text, or what of it MATLAB cannot express. A Discrete term whose points are
+/// a triangle, trapezoid or ramp of heights 0 and 1 goes as that MATLAB function.
+fn write_fis(doc: &Document) -> Result<String, FuzzyError> {
+    let sys = fcl::matlab_polylines(&doc.system);
+    check_matlab_terms(&sys)?;
+    if let Some(r) = sys.rules.iter().position(|r| {
+        r.hedges
+            .iter()
+            .chain(&r.consequent_hedges)
+            .any(|h| !h.is_empty())
+    }) {
+        return Err(FuzzyError::Inexpressible {
+            format: Format::Fis.label(),
+            what: format!("rule {}: fuzzylite's hedges (MATLAB has only NOT)", r + 1),
+        });
+    }
+    for (kind, m) in [
+        ("AND", &sys.and_method),
+        ("OR", &sys.or_method),
+        ("implication", &sys.implication_method),
+        ("aggregation", &sys.aggregation_method),
+    ] {
+        if let Some(class) = extra_norm_name(m, false) {
+            return Err(FuzzyError::Inexpressible {
+                format: Format::Fis.label(),
+                what: format!("{kind} method {class} (fuzzylite's; MATLAB has no such method)"),
+            });
+        }
+    }
+    for (k, v) in sys.outputs.iter().enumerate() {
+        let mid = 0.5 * (v.range[0] + v.range[1]);
+        if let Some(d) = doc.output_defaults.get(k).copied().flatten()
+            && d != mid
+        {
+            return Err(FuzzyError::Inexpressible {
+                format: Format::Fis.label(),
+                what: format!(
+                    "output '{}': a default of {} (MATLAB always takes the middle of the range)",
+                    crate::error::snip(&v.name),
+                    crate::number::format_number(d)
+                ),
+            });
+        }
+    }
+    Ok(sys.to_fis())
 }
 
 /// fuzzylite's norms beyond MATLAB's: the engine's method name, fuzzylite's class, FCL's
@@ -259,10 +261,15 @@ fn check_matlab_terms(system: &FuzzySystem) -> Result<(), FuzzyError> {
                 return Err(FuzzyError::Inexpressible {
                     format: Format::Fis.label(),
                     what: format!(
-                        "variable '{}', term '{}': fuzzylite's {} has no MATLAB membership function",
+                        "variable '{}', term '{}': fuzzylite's {} has no MATLAB membership function{}",
                         crate::error::snip(name),
                         crate::error::snip(&t.name),
-                        t.mf_type
+                        t.mf_type,
+                        if t.mf_type == "discrete" {
+                            " (only a triangle, trapezoid or ramp of heights 0 and 1 with increasing x has one)"
+                        } else {
+                            ""
+                        }
                     ),
                 });
             }

@@ -57,7 +57,7 @@ pub enum MembershipFunction {
     Binary { start: f64, direction: f64 },
     /// fuzzylite's `Discrete x1 y1 x2 y2 …` (`discrete [x1 y1 x2 y2 …]`): linear between
     /// points sorted by x, each degree in [0, 1], the end degrees held outside (see
-    /// [`crate::discrete`]).
+    /// `discrete.rs`).
     Discrete { points: Box<[(f64, f64)]> },
 }
 

@@ -46,8 +46,9 @@ fn first_not_below(pts: &[(f64, f64)], x: f64) -> usize {
     pts.partition_point(|p| p.0 < x)
 }
 
-/// The degree at `x`.
-#[inline]
+/// The degree at `x`. Kept out of line so that the other membership functions' evaluation
+/// (one `match`) does not grow a larger frame for its binary search.
+#[inline(never)]
 pub(crate) fn eval(pts: &[(f64, f64)], x: f64) -> f64 {
     let (first, last) = (pts[0], pts[pts.len() - 1]);
     if x <= first.0 {

@@ -169,6 +169,11 @@ pub(crate) struct Compiled {
     /// input 0 with a term of input 1 (neither negated), every output a chain (see
     /// `Strategy::Chain`). Firing then needs no antecedent loop and no candidate list.
     pub(crate) grid2: bool,
+    /// Whether the activation method is `General` (nothing to do after firing).
+    pub(crate) general: bool,
+    /// The least strength at which a rule fires while firing: the firing threshold, or 0
+    /// under Proportional activation (which applies it to its quotients).
+    pub(crate) least_firing: f64,
     pub(crate) outputs: Vec<CompiledOutput>,
     pub(crate) gl: GaussLegendre,
     pub(crate) shape: Shape,

@@ -3,7 +3,7 @@
 use crate::FuzzyError;
 use crate::defuzz::{self, Strategy, chain_centroid, weighted};
 use crate::options::{Evaluation, OutOfRange, VarSet};
-use crate::system::{Activation, AggregationMethod, AndMethod, Defuzzifier, OrMethod, SystemType};
+use crate::system::{AggregationMethod, AndMethod, Defuzzifier, OrMethod, SystemType};
 
 use super::compiled::{Antecedent, Compiled, OutputKind};
 use super::workspace::Workspace;
@@ -45,7 +45,9 @@ impl Compiled {
         } else {
             self.fire_candidates(ws);
         }
-        self.activate(ws);
+        if !self.general {
+            self.activate(ws);
+        }
 
         match d.system_type {
             SystemType::Sugeno => self.sugeno(outputs, ws, &mut ev),
@@ -126,9 +128,9 @@ impl Compiled {
                 let k = t * i1.count + u;
                 let both = m0.min(m1);
                 for &r in &ix.pairs[ix.pairs_start[k]..ix.pairs_start[k + 1]] {
-                    let w = d.rules[r].weight * both;
-                    ws.firing[r] = d.fires(w);
-                    if ws.firing[r] > 0.0 {
+                    let w = d.fires(d.rules[r].weight * both);
+                    ws.firing[r] = w;
+                    if w > 0.0 {
                         ws.fired.push(r);
                     }
                 }
@@ -199,9 +201,9 @@ impl Compiled {
                     break; // T(0, v) = 0 for every T-norm: the rest cannot change it
                 }
             }
-            let w = rule.weight * acc;
-            ws.firing[r] = d.fires(w);
-            if ws.firing[r] > 0.0 {
+            let w = d.fires(rule.weight * acc);
+            ws.firing[r] = w;
+            if w > 0.0 {
                 ws.fired.push(r);
             }
         }
@@ -211,13 +213,7 @@ impl Compiled {
     /// [`crate::EngineOptions::firing_threshold`]).
     #[inline]
     fn fires(&self, w: f64) -> f64 {
-        // Proportional activation applies the threshold to its quotients instead.
-        if w >= self.options.firing_threshold || self.system.activation == Activation::Proportional
-        {
-            w
-        } else {
-            0.0
-        }
+        if w >= self.least_firing { w } else { 0.0 }
     }
 
     fn sugeno(&self, outputs: &mut [f64], ws: &mut Workspace, ev: &mut Evaluation) {
@@ -303,15 +299,22 @@ impl Compiled {
             let levels = &mut ws.out.levels[..terms.len()];
             levels.fill(0.0);
             let mut any = false;
-            for &r in &ws.fired {
-                let p = by_rule[r];
-                if p == 0 {
-                    continue;
+            if hedges.is_empty() {
+                for &r in &ws.fired {
+                    let p = by_rule[r];
+                    if p > 0 && ws.firing[r] > levels[p - 1] {
+                        levels[p - 1] = ws.firing[r];
+                        any = true;
+                    }
                 }
-                let w = hedges.apply(r, ws.firing[r]);
-                if w > levels[p - 1] {
-                    levels[p - 1] = w;
-                    any = true;
+            } else {
+                for &r in &ws.fired {
+                    let p = by_rule[r];
+                    let w = hedges.apply(r, ws.firing[r]);
+                    if p > 0 && w > levels[p - 1] {
+                        levels[p - 1] = w;
+                        any = true;
+                    }
                 }
             }
             if let Strategy::Chain { traps, order } = strategy {

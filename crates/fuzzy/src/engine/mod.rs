@@ -63,6 +63,11 @@ impl Engine {
             && hedges.is_empty()
             && general
             && outputs.iter().all(is_chain);
+        let least_firing = if system.activation == Activation::Proportional {
+            0.0
+        } else {
+            options.firing_threshold
+        };
         let input_support = input_mfs
             .iter()
             .map(|m| {
@@ -85,6 +90,8 @@ impl Engine {
                 index,
                 ordered,
                 grid2,
+                general,
+                least_firing,
                 outputs,
                 gl: GaussLegendre::new(GL_POINTS),
                 shape,

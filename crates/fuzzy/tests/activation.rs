@@ -158,3 +158,16 @@ fn a_malformed_activation_names_its_line() {
         );
     }
 }
+
+#[test]
+fn several_rule_blocks_are_merged_only_under_general() {
+    let text = system("Highest 1", &[0.9, 0.5]);
+    let two = format!(
+        "{text}RuleBlock:\n  conjunction: Minimum\n  implication: none\n  activation: Highest 1\n  rule: if x is a then y is c1\n"
+    );
+    let err = parse(&two, Format::Fll).unwrap_err();
+    assert!(err.to_string().contains("several rule blocks"), "{err}");
+    assert!(err.line().is_some(), "{err}");
+    let general = two.replace("Highest 1", "General");
+    assert_eq!(parse(&general, Format::Fll).unwrap().system.rules.len(), 3);
+}

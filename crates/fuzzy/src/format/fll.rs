@@ -7,7 +7,7 @@ use crate::FuzzyError;
 use crate::error::snip;
 use crate::number::format_number;
 use crate::options::{OutOfRange, Resolution};
-use crate::system::{FuzzySystem, InputVariable, OutputVariable, SystemType, Term};
+use crate::system::{Activation, FuzzySystem, InputVariable, OutputVariable, SystemType, Term};
 
 use super::activation::{activation_text, parse_activation};
 use super::rule_text::{parse_rule, rule_text};
@@ -489,6 +489,18 @@ fn methods(
         && a != "none"
     {
         system.activation = parse_activation(a).map_err(|why| syntax(*line, why, a))?;
+        // fuzzylite activates each rule block apart: merged, First, Highest, Proportional …
+        // would choose among all the rules at once.
+        if s.blocks.len() > 1 && system.activation != Activation::General {
+            return Err(unsupported(
+                s.blocks[1].line,
+                format!(
+                    "several rule blocks with activation {} (fuzzylite activates each block \
+                     apart; the engine has one block)",
+                    snip(a)
+                ),
+            ));
+        }
     }
     if let Some(m) = method(conj, "conjunction")? {
         system.and_method = m.into();

@@ -289,6 +289,7 @@ pub fn parse_fis(text: &str) -> Result<FuzzySystem, FuzzyError> {
         inputs,
         outputs,
         rules,
+        activation: crate::system::Activation::General,
         source: SourceLines {
             keys: h.keys,
             inputs: input_lines,
@@ -647,6 +648,7 @@ fn parse_rule(line: usize, text: &str, n_in: usize, n_out: usize) -> Result<Rule
         weight,
         connection,
         hedges: Vec::new(),
+        consequent_hedges: Vec::new(),
     })
 }
 

@@ -23,6 +23,7 @@
 //! ```
 
 mod defuzz;
+mod discrete;
 mod engine;
 mod error;
 mod fis;
@@ -42,10 +43,11 @@ pub use fis::parse_fis;
 pub use format::{Document, Format, parse, parse_fcl, parse_fll, write};
 pub use mf::{MF_TYPES, MembershipFunction, SugenoOutput};
 pub use options::{
-    EngineOptions, Evaluation, MAX_SAMPLES, MAX_TABLE_ENTRIES, OutOfRange, OutputOptions,
-    Resolution, VarSet,
+    EngineOptions, Evaluation, FUZZYLITE_FIRING_THRESHOLD, MAX_SAMPLES, MAX_TABLE_ENTRIES,
+    OutOfRange, OutputOptions, Resolution, VarSet,
 };
 pub use system::{
-    AggregationMethod, AndMethod, Connection, Defuzzifier, FuzzySystem, Hedge, ImplicationMethod,
-    InputVariable, OrMethod, OutputVariable, Rule, SourceLines, SystemType, Term,
+    Activation, AggregationMethod, AndMethod, Comparison, Connection, Defuzzifier, FuzzySystem,
+    Hedge, ImplicationMethod, InputVariable, OrMethod, OutputVariable, Rule, SourceLines,
+    SystemType, Term,
 };

@@ -116,6 +116,11 @@ pub struct EngineOptions {
     /// Per output, what fuzzylite says of it beyond the system (see [`OutputOptions`]);
     /// outputs past the end of the vector take `OutputOptions::default()`.
     pub output_options: Vec<OutputOptions>,
+    /// The least firing strength (weight × premise degree) at which a rule fires. `0.0` (the
+    /// default, MATLAB's `evalfis`): every rule with a strength above 0 fires. fuzzylite 6
+    /// skips rules whose strength is not above 0 by its 10⁻⁶ tolerance, i.e. below
+    /// [`FUZZYLITE_FIRING_THRESHOLD`]; set that to reproduce its answers. In [0, 1].
+    pub firing_threshold: f64,
 }
 
 /// What an output does beyond MATLAB's semantics (fuzzylite's output settings).
@@ -140,6 +145,10 @@ pub struct OutputOptions {
     /// is clamped to its range.
     pub lock_range: bool,
 }
+
+/// fuzzylite 6's firing threshold (its `fuzzylite::macheps()`, 10⁻⁶): a rule fires when its
+/// strength is at least this (see [`EngineOptions::firing_threshold`]).
+pub const FUZZYLITE_FIRING_THRESHOLD: f64 = 1e-6;
 
 impl EngineOptions {
     /// Set the fallback value of output `index`.

@@ -72,14 +72,17 @@ method_enum!(
         NilpotentMaximum => "nilpotent_maximum", NormalizedSum => "normalized_sum" });
 method_enum!(
     /// How a rule's firing strength shapes its consequent set.
-    ImplicationMethod, "implication", "min, prod (MATLAB); einstein_product, hamacher_product (fuzzylite's)", {
-        Min => "min", Prod => "prod", EinsteinProduct => "einstein_product",
-        HamacherProduct => "hamacher_product" });
+    ImplicationMethod, "implication", "min, prod (MATLAB); bounded_difference, drastic_product, einstein_product, hamacher_product, nilpotent_minimum (fuzzylite's)", {
+        Min => "min", Prod => "prod", BoundedDifference => "bounded_difference",
+        DrasticProduct => "drastic_product", EinsteinProduct => "einstein_product",
+        HamacherProduct => "hamacher_product", NilpotentMinimum => "nilpotent_minimum" });
 method_enum!(
     /// How the rules' implied sets combine into one output set.
-    AggregationMethod, "aggregation", "max, sum, probor (MATLAB); einstein_sum, hamacher_sum (fuzzylite's)", {
-        Max => "max", Sum => "sum", ProbOr => "probor", EinsteinSum => "einstein_sum",
-        HamacherSum => "hamacher_sum" });
+    AggregationMethod, "aggregation", "max, sum, probor (MATLAB); bounded_sum, drastic_sum, einstein_sum, hamacher_sum, nilpotent_maximum, normalized_sum (fuzzylite's)", {
+        Max => "max", Sum => "sum", ProbOr => "probor", BoundedSum => "bounded_sum",
+        DrasticSum => "drastic_sum", EinsteinSum => "einstein_sum",
+        HamacherSum => "hamacher_sum", NilpotentMaximum => "nilpotent_maximum",
+        NormalizedSum => "normalized_sum" });
 impl AndMethod {
     /// The T-norm this method names.
     pub fn t_norm(self) -> TNorm {
@@ -92,6 +95,57 @@ impl AndMethod {
             Self::HamacherProduct => TNorm::HamacherProduct,
             Self::NilpotentMinimum => TNorm::NilpotentMinimum,
         }
+    }
+}
+
+impl ImplicationMethod {
+    /// The T-norm this method names.
+    pub fn t_norm(self) -> TNorm {
+        match self {
+            Self::Min => TNorm::Minimum,
+            Self::Prod => TNorm::AlgebraicProduct,
+            Self::BoundedDifference => TNorm::BoundedDifference,
+            Self::DrasticProduct => TNorm::DrasticProduct,
+            Self::EinsteinProduct => TNorm::EinsteinProduct,
+            Self::HamacherProduct => TNorm::HamacherProduct,
+            Self::NilpotentMinimum => TNorm::NilpotentMinimum,
+        }
+    }
+
+    /// Whether the implied set can jump or kink where the term's does not (fuzzylite's
+    /// bounded difference, drastic product and nilpotent minimum), which exact integration
+    /// does not look for.
+    pub(crate) fn is_non_smooth(self) -> bool {
+        matches!(
+            self,
+            Self::BoundedDifference | Self::DrasticProduct | Self::NilpotentMinimum
+        )
+    }
+}
+
+impl AggregationMethod {
+    /// The S-norm this method names (`sum`: the unbounded sum, which is none).
+    pub fn s_norm(self) -> Option<SNorm> {
+        Some(match self {
+            Self::Max => SNorm::Maximum,
+            Self::Sum => return None,
+            Self::ProbOr => SNorm::AlgebraicSum,
+            Self::BoundedSum => SNorm::BoundedSum,
+            Self::DrasticSum => SNorm::DrasticSum,
+            Self::EinsteinSum => SNorm::EinsteinSum,
+            Self::HamacherSum => SNorm::HamacherSum,
+            Self::NilpotentMaximum => SNorm::NilpotentMaximum,
+            Self::NormalizedSum => SNorm::NormalizedSum,
+        })
+    }
+
+    /// Whether the aggregate can jump or kink where no term does (fuzzylite's bounded,
+    /// drastic, nilpotent and normalized sums), which exact integration does not look for.
+    pub(crate) fn is_non_smooth(self) -> bool {
+        matches!(
+            self,
+            Self::BoundedSum | Self::DrasticSum | Self::NilpotentMaximum | Self::NormalizedSum
+        )
     }
 }
 
@@ -188,6 +242,14 @@ pub enum Connection {
 /// `hedges` is empty (MATLAB's rules) or holds one list per input: fuzzylite's hedges on that
 /// antecedent in the order they apply, from the term outward (`is not extremely A` is
 /// `[Extremely, Not]`). A .fis cannot carry them.
+///
+/// `consequent_hedges` is empty or holds one list per output: fuzzylite's hedges on the rule's
+/// firing strength for that output's conclusion (`then y is very A`: `[Very]`), in the order
+/// they apply. fuzzylite 6 hedges the strength in place, conclusion after conclusion, so a
+/// conclusion's list also holds the hedges of the conclusions written before it (`then y is
+/// very A and z is B`: `[Very]` for both); the FLL and FCL writers order the conclusions so
+/// that they read back as the same lists. A positive consequent index with `[Not]` is
+/// fuzzylite's `is not A` (1 − strength); a negative index is MATLAB's complemented set.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Rule {
     pub antecedents: Vec<i32>,
@@ -195,6 +257,7 @@ pub struct Rule {
     pub weight: f64,
     pub connection: Connection,
     pub hedges: Vec<Vec<Hedge>>,
+    pub consequent_hedges: Vec<Vec<Hedge>>,
 }
 
 /// fuzzylite's hedges on a membership degree.
@@ -255,6 +318,82 @@ impl Hedge {
     }
 }
 
+/// fuzzylite's rule block activation: which rules fire, and with what strength, once their
+/// strengths are known. MATLAB knows only `General`. Every method fires only rules whose
+/// strength is above 0 (and at least [`crate::EngineOptions::firing_threshold`]), as
+/// fuzzylite 6 triggers only those; comparisons are exact (fuzzylite's use its 10⁻⁶
+/// tolerance).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Activation {
+    /// Every rule (fuzzylite's `General`).
+    #[default]
+    General,
+    /// The first `rules` rules, in rule order, whose strength is at least `threshold`.
+    First { rules: u32, threshold: f64 },
+    /// The last `rules` rules, in rule order, whose strength is at least `threshold`.
+    Last { rules: u32, threshold: f64 },
+    /// The `rules` rules of highest strength (of equal strengths, the earlier rule).
+    Highest { rules: u32 },
+    /// The `rules` rules of lowest strength (of equal strengths, the earlier rule).
+    Lowest { rules: u32 },
+    /// Every rule, its strength divided by the sum of all strengths.
+    Proportional,
+    /// The rules whose strength compares with `value` as `comparison` says.
+    Threshold { comparison: Comparison, value: f64 },
+}
+
+/// The comparison of fuzzylite's `Threshold` activation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Comparison {
+    Less,
+    LessOrEqual,
+    Equal,
+    NotEqual,
+    GreaterOrEqual,
+    Greater,
+}
+
+impl Comparison {
+    /// fuzzylite's spelling (`<`, `<=`, `==`, `!=`, `>=`, `>`).
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Self::Less => "<",
+            Self::LessOrEqual => "<=",
+            Self::Equal => "==",
+            Self::NotEqual => "!=",
+            Self::GreaterOrEqual => ">=",
+            Self::Greater => ">",
+        }
+    }
+
+    /// The comparison spelled `s`.
+    pub fn from_symbol(s: &str) -> Option<Self> {
+        [
+            Self::Less,
+            Self::LessOrEqual,
+            Self::Equal,
+            Self::NotEqual,
+            Self::GreaterOrEqual,
+            Self::Greater,
+        ]
+        .into_iter()
+        .find(|c| c.symbol() == s)
+    }
+
+    /// Whether `a` compares with `b` so.
+    #[inline]
+    pub fn holds(self, a: f64, b: f64) -> bool {
+        match self {
+            Self::Less => a < b,
+            Self::LessOrEqual => a <= b,
+            Self::Equal => a == b,
+            Self::NotEqual => a != b,
+            Self::GreaterOrEqual => a >= b,
+            Self::Greater => a > b,
+        }
+    }
+}
+
 /// A fuzzy inference system as plain data, mirroring a .fis file. Method names are kept as
 /// strings so that any file reads and writes back unchanged; [`crate::Engine::new`] checks them.
 #[derive(Debug, Clone, PartialEq)]
@@ -271,6 +410,8 @@ pub struct FuzzySystem {
     pub inputs: Vec<InputVariable>,
     pub outputs: Vec<OutputVariable>,
     pub rules: Vec<Rule>,
+    /// fuzzylite's activation method (`General`, MATLAB's, for a .fis).
+    pub activation: Activation,
     /// Where each part was written, for a system read by [`crate::parse_fis`] (empty for one
     /// built in code): lets [`crate::Engine::new`] name the line of what it rejects.
     pub source: SourceLines,
@@ -371,6 +512,7 @@ impl FuzzySystem {
             inputs: Vec::new(),
             outputs: Vec::new(),
             rules: Vec::new(),
+            activation: Activation::General,
             source: SourceLines::default(),
         }
     }
@@ -389,6 +531,7 @@ impl FuzzySystem {
             inputs: Vec::new(),
             outputs: Vec::new(),
             rules: Vec::new(),
+            activation: Activation::General,
             source: SourceLines::default(),
         }
     }

@@ -2,7 +2,10 @@
 //! monomorphised dependencies, tests of every file scheduled together); each module is
 //! one file of this folder. `no_alloc.rs` stays apart: it installs a global allocator.
 
+mod activation;
 mod common;
+mod consequent_hedges;
+mod discrete;
 mod engine;
 mod extreme_ranges;
 mod fast_paths;

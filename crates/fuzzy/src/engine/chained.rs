@@ -69,7 +69,7 @@ impl Compiled {
     pub(super) fn fire_chained(&self, chain: &Chain, ws: &mut Workspace) {
         ws.mu[chain.base..chain.base + chain.slots].fill(0.0);
         for r in 0..self.rules.len() {
-            let w = self.rules[r].weight * self.strength(r, &ws.mu);
+            let w = self.fires(self.rules[r].weight * self.strength(r, &ws.mu));
             ws.firing[r] = w;
             if w > 0.0 {
                 ws.fired.push(r);

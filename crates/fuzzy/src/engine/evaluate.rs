@@ -56,6 +56,9 @@ impl Compiled {
         } else {
             self.fire_candidates(ws);
         }
+        if !self.general {
+            self.activate(ws);
+        }
 
         let mut state = state;
         match d.system_type {
@@ -143,7 +146,7 @@ impl Compiled {
                 let k = t * i1.count + u;
                 let both = m0.min(m1);
                 for &r in &ix.pairs[ix.pairs_start[k]..ix.pairs_start[k + 1]] {
-                    let w = d.rules[r].weight * both;
+                    let w = d.fires(d.rules[r].weight * both);
                     ws.firing[r] = w;
                     if w > 0.0 {
                         ws.fired.push(r);
@@ -160,7 +163,7 @@ impl Compiled {
         if d.rules.len() <= DIRECT_RULES {
             // Every rule in order, each firing strength written (no fill, no candidate list).
             for r in 0..d.rules.len() {
-                let w = d.rules[r].weight * self.strength(r, &ws.mu);
+                let w = d.fires(d.rules[r].weight * self.strength(r, &ws.mu));
                 ws.firing[r] = w;
                 if w > 0.0 {
                     ws.fired.push(r);
@@ -198,7 +201,7 @@ impl Compiled {
             ws.candidates.sort_unstable();
         }
         for &r in &ws.candidates {
-            let w = d.rules[r].weight * self.strength(r, &ws.mu);
+            let w = d.fires(d.rules[r].weight * self.strength(r, &ws.mu));
             ws.firing[r] = w;
             if w > 0.0 {
                 ws.fired.push(r);
@@ -245,6 +248,13 @@ impl Compiled {
         acc
     }
 
+    /// The strength `w` if the rule fires with it, else 0 (see
+    /// [`crate::EngineOptions::firing_threshold`]).
+    #[inline]
+    pub(super) fn fires(&self, w: f64) -> f64 {
+        if w >= self.least_firing { w } else { 0.0 }
+    }
+
     fn sugeno(
         &self,
         outputs: &mut [f64],
@@ -265,8 +275,12 @@ impl Compiled {
             return;
         }
         for (k, o) in d.outputs.iter().enumerate() {
-            let (terms, cons) = match &o.kind {
-                OutputKind::Sugeno { terms, cons } => (terms, cons),
+            let (terms, cons, hedges) = match &o.kind {
+                OutputKind::Sugeno {
+                    terms,
+                    cons,
+                    hedges,
+                } => (terms, cons, hedges),
                 OutputKind::Weighted { .. } => {
                     outputs[k] = self.weighted(k, ws, ev);
                     if d.per_output {
@@ -276,14 +290,50 @@ impl Compiled {
                 }
                 OutputKind::Mamdani { .. } => unreachable!("Sugeno system with Mamdani output"),
             };
-            let num = weighted::sum(&ws.fired, &ws.firing, cons, terms, &ws.x);
-            outputs[k] = match o.defuzz {
-                Defuzzifier::WeightedSum => num,
-                _ => num / total_w,
+            outputs[k] = if !hedges.is_empty() {
+                self.sugeno_hedged(k, ws, ev)
+            } else {
+                let num = weighted::sum(&ws.fired, &ws.firing, cons, terms, &ws.x);
+                match o.defuzz {
+                    Defuzzifier::WeightedSum => num,
+                    _ => num / total_w,
+                }
             };
             if d.per_output {
                 self.finish(k, &mut outputs[k], ev, state.as_deref_mut(), ws);
             }
+        }
+    }
+
+    /// Output `k` of a Sugeno system whose conclusions hedge the firing strengths: each rule
+    /// weighs in with its hedged strength, in the numerator and the denominator (fuzzylite's
+    /// weighted average of its activated terms).
+    fn sugeno_hedged(&self, k: usize, ws: &Workspace, ev: &mut Evaluation) -> f64 {
+        let d = self;
+        let o = &d.outputs[k];
+        let OutputKind::Sugeno {
+            terms,
+            cons,
+            hedges,
+        } = &o.kind
+        else {
+            unreachable!("Sugeno system with Mamdani output")
+        };
+        let (mut num, mut den) = (0.0, 0.0);
+        for &r in &ws.fired {
+            let w = hedges.apply(r, ws.firing[r]);
+            den += w;
+            if cons[r] != 0 {
+                num += w * terms[cons[r] - 1].eval(&ws.x);
+            }
+        }
+        match o.defuzz {
+            Defuzzifier::WeightedSum => num,
+            _ if den == 0.0 => {
+                ev.empty_output_set.insert(k);
+                o.default
+            }
+            _ => num / den,
         }
     }
 
@@ -294,6 +344,7 @@ impl Compiled {
             terms,
             by_rule,
             strategy,
+            hedges,
             ..
         } = &o.kind
         else {
@@ -306,11 +357,22 @@ impl Compiled {
             let levels = &mut ws.out.levels[..terms.len()];
             levels.fill(0.0);
             let mut any = false;
-            for &r in &ws.fired {
-                let p = by_rule[r];
-                if p > 0 && ws.firing[r] > levels[p - 1] {
-                    levels[p - 1] = ws.firing[r];
-                    any = true;
+            if hedges.is_empty() {
+                for &r in &ws.fired {
+                    let p = by_rule[r];
+                    if p > 0 && ws.firing[r] > levels[p - 1] {
+                        levels[p - 1] = ws.firing[r];
+                        any = true;
+                    }
+                }
+            } else {
+                for &r in &ws.fired {
+                    let p = by_rule[r];
+                    let w = hedges.apply(r, ws.firing[r]);
+                    if p > 0 && w > levels[p - 1] {
+                        levels[p - 1] = w;
+                        any = true;
+                    }
                 }
             }
             if let Strategy::Chain { traps, order } = strategy {
@@ -335,8 +397,9 @@ impl Compiled {
         } else {
             for &r in &ws.fired {
                 let p = by_rule[r];
-                if p > 0 {
-                    ws.out.contrib.push((ws.firing[r], p - 1));
+                let w = hedges.apply(r, ws.firing[r]);
+                if p > 0 && w > 0.0 {
+                    ws.out.contrib.push((w, p - 1));
                 }
             }
         }
@@ -368,13 +431,23 @@ impl Compiled {
     pub fn aggregate_at(&self, k: usize, y: f64, ws: &Workspace) -> f64 {
         let d = self;
         let o = &d.outputs[k];
-        let OutputKind::Mamdani { terms, cons, .. } = &o.kind else {
+        let OutputKind::Mamdani {
+            terms,
+            cons,
+            hedges,
+            ..
+        } = &o.kind
+        else {
             return 0.0;
         };
         let y = (y * o.scale).clamp(f64::MIN, f64::MAX);
         let mut acc = 0.0;
         for &(r, p) in cons {
-            let w = ws.firing[r];
+            let w = if ws.firing[r] > 0.0 {
+                hedges.apply(r, ws.firing[r])
+            } else {
+                0.0
+            };
             if w <= 0.0 {
                 continue;
             }

@@ -6,6 +6,7 @@
 //! defuzzification strategies (`outputs`). The result is plain data (`compiled`), read by
 //! `evaluate` with the buffers of a [`Workspace`].
 
+mod activation;
 mod axis;
 mod chained;
 mod compiled;
@@ -24,7 +25,7 @@ use crate::FuzzyError;
 use crate::defuzz::{GL_POINTS, Strategy};
 use crate::options::{EngineOptions, Evaluation};
 use crate::quad::GaussLegendre;
-use crate::system::{AggregationMethod, AndMethod, FuzzySystem, SystemType};
+use crate::system::{Activation, AggregationMethod, AndMethod, FuzzySystem, SystemType};
 
 use compiled::{Compiled, CompiledOutput, OutputKind, RuleIndex};
 pub use state::State;
@@ -58,9 +59,22 @@ impl Engine {
             shape.mu += c.slots; // the outputs' term degrees, after the inputs'
         }
         // Only sum and probor aggregation and Sugeno sums depend on the order rules are taken in.
-        // Weighted outputs sum in rule order too.
+        // Weighted outputs sum in rule order too, and activation methods other than General
+        // take the fired rules in rule order.
+        let general = system.activation == Activation::General;
+        if chain.is_some() && !general {
+            // Chained premises read the degrees as the rules fire, before the activation
+            // method picks among them; fuzzylite activates rule by rule. Not reproduced.
+            return Err(FuzzyError::Unsupported {
+                format: "the engine",
+                what: "an activation method other than General in a chained system (an \
+                       output in a premise)"
+                    .into(),
+            });
+        }
         let ordered = system.system_type == SystemType::Sugeno
             || methods.agg != AggregationMethod::Max
+            || !general
             || outputs
                 .iter()
                 .any(|o| matches!(o.kind, OutputKind::Weighted { .. }));
@@ -80,7 +94,13 @@ impl Engine {
             && methods.and == AndMethod::Min
             && index.pairs.len() == system.rules.len()
             && hedges.is_empty()
+            && general
             && outputs.iter().all(is_chain);
+        let least_firing = if system.activation == Activation::Proportional {
+            0.0
+        } else {
+            options.firing_threshold
+        };
         let input_support = input_mfs
             .iter()
             .map(|m| {
@@ -103,6 +123,8 @@ impl Engine {
                 index,
                 ordered,
                 grid2,
+                general,
+                least_firing,
                 outputs,
                 per_output,
                 reads_outputs,

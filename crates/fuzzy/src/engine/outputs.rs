@@ -8,7 +8,7 @@ use crate::options::{EngineOptions, MAX_TABLE_ENTRIES};
 use crate::system::{AggregationMethod, Defuzzifier, FuzzySystem, Place, Side, SystemType};
 
 use super::axis::{frame, on_axis};
-use super::compiled::{CompiledOutput, Methods, OutputKind, WeightedTerm};
+use super::compiled::{CompiledOutput, ConsequentHedges, Methods, OutputKind, WeightedTerm};
 use super::workspace::Shape;
 
 /// Every output, and the workspace shape (`n_mu` input terms) the engine needs.
@@ -127,6 +127,18 @@ fn weighted_output(system: &FuzzySystem, k: usize) -> Result<OutputKind, FuzzyEr
     for (r, rule) in system.rules.iter().enumerate() {
         let c = rule.consequents[k];
         let at = |e: FuzzyError| e.at(system.line_of(Place::Rule(r)));
+        if rule.consequent_hedges.get(k).is_some_and(|h| !h.is_empty()) {
+            return Err(at(FuzzyError::Unsupported {
+                format: "the engine",
+                what: format!(
+                    "rule {}: a hedged conclusion on output '{}', which is averaged as a \
+                     Takagi-Sugeno or Tsukamoto output (hedges in conclusions are taken on \
+                     Mamdani and Sugeno outputs)",
+                    r + 1,
+                    crate::error::snip(&v.name)
+                ),
+            }));
+        }
         if c < 0 {
             return Err(at(FuzzyError::NegatedSugenoConsequent {
                 rule: r + 1,
@@ -163,7 +175,11 @@ fn sugeno_output(system: &FuzzySystem, k: usize) -> Result<OutputKind, FuzzyErro
         }
         cons.push(consequent_index(system, k, r, c).map_err(at)?);
     }
-    Ok(OutputKind::Sugeno { terms, cons })
+    Ok(OutputKind::Sugeno {
+        terms,
+        cons,
+        hedges: ConsequentHedges::new(system, k),
+    })
 }
 
 /// |c|, checked against the number of terms of output `k` (for rule `r`'s message).
@@ -218,7 +234,7 @@ fn mamdani_output(
         let key = 2 * idx + usize::from(c < 0);
         let p = *slot[key].get_or_insert_with(|| {
             terms.push(OutputTerm {
-                mf: mfs[idx],
+                mf: mfs[idx].clone(),
                 negate: c < 0,
             });
             terms.len() - 1
@@ -268,6 +284,7 @@ fn mamdani_output(
         cons,
         by_rule,
         strategy,
+        hedges: ConsequentHedges::new(system, k),
     })
 }
 

@@ -443,9 +443,28 @@ fn points(def: &[Tok<'_>]) -> Result<Vec<f64>, FuzzyError> {
     Ok(out)
 }
 
+/// `system` with every Discrete term that [`from_points`] reads as a MATLAB function replaced
+/// by it (the same function: the same degrees at the points, linear between them, held
+/// outside; equal up to the rounding of the interpolation).
+pub(super) fn matlab_polylines(system: &FuzzySystem) -> FuzzySystem {
+    let mut s = system.clone();
+    let inputs = s.inputs.iter_mut().map(|v| &mut v.terms);
+    for terms in inputs.chain(s.outputs.iter_mut().map(|v| &mut v.terms)) {
+        for t in terms.iter_mut() {
+            if t.mf_type == "discrete"
+                && let Some(m) = from_points(&t.name, &t.params)
+            {
+                *t = m;
+            }
+        }
+    }
+    s
+}
+
 /// An IEC point list as a MATLAB term: a triangle, a trapezoid or a ramp (shoulders), each
 /// of heights 0 and 1, x strictly increasing. The degree before the first point and after
-/// the last is that point's (IEC 61131-7).
+/// the last is that point's (IEC 61131-7). Any other list is a `discrete` term (the
+/// polyline; fuzzylite reads every list so), see [`terms_of`].
 fn from_points(name: &str, p: &[f64]) -> Option<Term> {
     let xs: Vec<f64> = p.iter().step_by(2).copied().collect();
     let ys: Vec<f64> = p.iter().skip(1).step_by(2).copied().collect();
@@ -529,16 +548,7 @@ fn method((line, name): &(usize, String), kind: &str) -> Result<&'static str, Fu
         ("OR" | "ACCU", "MAX") => "max",
         ("OR" | "ACCU", "ASUM") => "probor",
         ("ACCU", "UNBOUNDEDSUM" | "SUM") => "sum",
-        (k, class)
-            if let Some(m) = super::extra_norm(
-                class,
-                true,
-                matches!(k, "AND" | "ACT"),
-                matches!(k, "AND" | "OR"),
-            ) =>
-        {
-            m
-        }
+        (k, class) if let Some(m) = super::extra_norm(class, true, matches!(k, "AND" | "ACT")) => m,
         ("METHOD", "COG") => "centroid",
         ("METHOD", "COA") => "bisector",
         ("METHOD", "MM") => "mom",
@@ -549,9 +559,9 @@ fn method((line, name): &(usize, String), kind: &str) -> Result<&'static str, Fu
         _ => {
             let supported = match kind {
                 "AND" => "MIN, PROD, BDIF, DPROD, EPROD, HPROD, NMIN",
-                "ACT" => "MIN, PROD, EPROD, HPROD",
+                "ACT" => "MIN, PROD, BDIF, DPROD, EPROD, HPROD, NMIN",
                 "OR" => "MAX, ASUM, BSUM, DSUM, ESUM, HSUM, NMAX, NSUM",
-                "ACCU" => "MAX, ASUM, UnboundedSum, ESUM, HSUM",
+                "ACCU" => "MAX, ASUM, UnboundedSum, BSUM, DSUM, ESUM, HSUM, NMAX, NSUM",
                 _ => "COG, COA, MM, LM, RM, COGS, COGSS",
             };
             return Err(unsupported(
@@ -676,9 +686,15 @@ fn terms_of(v: &Var, n_in: usize, output: bool) -> Result<([f64; 2], Vec<Term>),
             }
             Term::function(t.name.clone(), t.formula.clone().unwrap_or_default())
         } else if class == "points" {
-            from_points(&t.name, &t.params).ok_or_else(|| {
-                unsupported(*line, format!("{what}: a point list other than a triangle, trapezoid or ramp of heights 0 and 1 with increasing x"))
-            })?
+            match from_points(&t.name, &t.params) {
+                Some(term) => term,
+                None => {
+                    crate::discrete::points(&t.params).map_err(|why| {
+                        unsupported(*line, format!("{what}: a point list: {why}"))
+                    })?;
+                    Term::new(&t.name, "discrete", t.params.clone())
+                }
+            }
         } else {
             from_fuzzylite(FORMAT, &what, &t.name, class, &t.params, n_in)
                 .map_err(|e| e.at(Some(*line)))?
@@ -860,6 +876,11 @@ fn to_points(t: &Term) -> Option<String> {
         }
         ("linsmf", 2) if p[0] < p[1] => vec![(p[0], 0.0), (p[1], 1.0)],
         ("linzmf", 2) if p[0] < p[1] => vec![(p[0], 1.0), (p[1], 0.0)],
+        // A Discrete whose points read back as one of the four above is written as the
+        // class instead (`Discrete x y …`), so that it reads back as itself.
+        ("discrete", n) if n >= 2 && n % 2 == 0 && from_points(&t.name, p).is_none() => {
+            p.chunks_exact(2).map(|c| (c[0], c[1])).collect()
+        }
         _ => return None,
     };
     Some(

@@ -7,8 +7,9 @@ use crate::FuzzyError;
 use crate::error::snip;
 use crate::number::format_number;
 use crate::options::{OutOfRange, OutputOptions, Resolution};
-use crate::system::{FuzzySystem, InputVariable, OutputVariable, SystemType, Term};
+use crate::system::{Activation, FuzzySystem, InputVariable, OutputVariable, SystemType, Term};
 
+use super::activation::{activation_text, parse_activation};
 use super::rule_text::{parse_rule, rule_text};
 use super::terms::{from_fuzzylite, to_fuzzylite};
 use super::{Document, Format, check_fuzzylite_semantics, check_names, plain_name};
@@ -301,12 +302,8 @@ fn method(entry: &Option<(usize, String)>, kind: &str) -> Result<Option<&'static
         ("disjunction" | "aggregation", "AlgebraicSum") => "probor",
         ("aggregation", "UnboundedSum") => "sum",
         (k, class)
-            if let Some(m) = super::extra_norm(
-                class,
-                false,
-                matches!(k, "conjunction" | "implication"),
-                matches!(k, "conjunction" | "disjunction"),
-            ) =>
+            if let Some(m) =
+                super::extra_norm(class, false, matches!(k, "conjunction" | "implication")) =>
         {
             m
         }
@@ -315,11 +312,15 @@ fn method(entry: &Option<(usize, String)>, kind: &str) -> Result<Option<&'static
                 "conjunction" => {
                     "Minimum, AlgebraicProduct, BoundedDifference, DrasticProduct, EinsteinProduct, HamacherProduct, NilpotentMinimum"
                 }
-                "implication" => "Minimum, AlgebraicProduct, EinsteinProduct, HamacherProduct",
+                "implication" => {
+                    "Minimum, AlgebraicProduct, BoundedDifference, DrasticProduct, EinsteinProduct, HamacherProduct, NilpotentMinimum"
+                }
                 "disjunction" => {
                     "Maximum, AlgebraicSum, BoundedSum, DrasticSum, EinsteinSum, HamacherSum, NilpotentMaximum, NormalizedSum"
                 }
-                _ => "Maximum, AlgebraicSum, UnboundedSum, EinsteinSum, HamacherSum",
+                _ => {
+                    "Maximum, AlgebraicSum, UnboundedSum, BoundedSum, DrasticSum, EinsteinSum, HamacherSum, NilpotentMaximum, NormalizedSum"
+                }
             };
             return Err(unsupported(
                 *line,
@@ -500,13 +501,21 @@ fn methods(
     let imp = common(s.blocks.iter().map(|b| &b.implication), "implication")?;
     let act = common(s.blocks.iter().map(|b| &b.activation), "activation")?;
     if let Some((line, a)) = act
-        && a != "General"
         && a != "none"
     {
-        return Err(unsupported(
-            *line,
-            format!("activation '{}' (supported: General)", snip(a)),
-        ));
+        system.activation = parse_activation(a).map_err(|why| syntax(*line, why, a))?;
+        // fuzzylite activates each rule block apart: merged, First, Highest, Proportional …
+        // would choose among all the rules at once.
+        if s.blocks.len() > 1 && system.activation != Activation::General {
+            return Err(unsupported(
+                s.blocks[1].line,
+                format!(
+                    "several rule blocks with activation {} (fuzzylite activates each block \
+                     apart; the engine has one block)",
+                    snip(a)
+                ),
+            ));
+        }
     }
     if let Some(m) = method(conj, "conjunction")? {
         system.and_method = m.into();
@@ -852,9 +861,10 @@ pub(super) fn write_fll(doc: &Document) -> Result<String, FuzzyError> {
         fuzzylite_method("implication", &sys.implication_method)?
     };
     out.push_str(&format!(
-        "RuleBlock: rules\n  enabled: true\n  conjunction: {}\n  disjunction: {}\n  implication: {implication}\n  activation: General\n",
+        "RuleBlock: rules\n  enabled: true\n  conjunction: {}\n  disjunction: {}\n  implication: {implication}\n  activation: {}\n",
         fuzzylite_method("and", &sys.and_method)?,
         fuzzylite_method("or", &sys.or_method)?,
+        activation_text(sys.activation),
     ));
     let kw = ["if", "then", "and", "or", "is", "not", "with"];
     for (r, rule) in sys.rules.iter().enumerate() {

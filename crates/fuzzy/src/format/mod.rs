@@ -8,6 +8,7 @@
 //! part ([`FuzzyError::Inexpressible`]). Whatever both accept converts with its evaluation
 //! unchanged.
 
+mod activation;
 mod beyond_fis;
 mod fcl;
 mod fll;
@@ -124,6 +125,7 @@ impl Document {
             out_of_range: self.out_of_range.unwrap_or(d.out_of_range),
             output_defaults: self.output_defaults.clone(),
             output_options: self.output_options.clone(),
+            firing_threshold: d.firing_threshold,
         }
     }
 
@@ -166,97 +168,93 @@ pub fn parse(text: &str, format: Format) -> Result<Document, FuzzyError> {
 
 /// Write `doc` in `format`, or say what of it the format cannot express.
 pub fn write(doc: &Document, format: Format) -> Result<String, FuzzyError> {
+    let activation = doc.system.activation;
+    if activation != crate::system::Activation::General && format != Format::Fll {
+        return Err(FuzzyError::Inexpressible {
+            format: format.label(),
+            what: format!(
+                "fuzzylite's activation {} (only FLL carries an activation method)",
+                activation::activation_text(activation)
+            ),
+        });
+    }
     match format {
         Format::Fis => {
             beyond_fis::check(doc)?;
-            check_matlab_terms(&doc.system)?;
-            if let Some(r) = doc
-                .system
-                .rules
-                .iter()
-                .position(|r| r.hedges.iter().any(|h| !h.is_empty()))
-            {
-                return Err(FuzzyError::Inexpressible {
-                    format: Format::Fis.label(),
-                    what: format!("rule {}: fuzzylite's hedges (MATLAB has only NOT)", r + 1),
-                });
-            }
-            let sys = &doc.system;
-            for (kind, m) in [
-                ("AND", &sys.and_method),
-                ("OR", &sys.or_method),
-                ("implication", &sys.implication_method),
-                ("aggregation", &sys.aggregation_method),
-            ] {
-                if let Some(class) = extra_norm_name(m, false) {
-                    return Err(FuzzyError::Inexpressible {
-                        format: Format::Fis.label(),
-                        what: format!(
-                            "{kind} method {class} (fuzzylite's; MATLAB has no such method)"
-                        ),
-                    });
-                }
-            }
-            for (k, v) in doc.system.outputs.iter().enumerate() {
-                let mid = 0.5 * (v.range[0] + v.range[1]);
-                if let Some(d) = doc.output_defaults.get(k).copied().flatten()
-                    && d != mid
-                {
-                    return Err(FuzzyError::Inexpressible {
-                        format: Format::Fis.label(),
-                        what: format!(
-                            "output '{}': a default of {} (MATLAB always takes the middle of the range)",
-                            crate::error::snip(&v.name),
-                            crate::number::format_number(d)
-                        ),
-                    });
-                }
-            }
-            Ok(doc.system.to_fis())
+            write_fis(doc)
         }
         Format::Fll => fll::write_fll(doc),
         Format::Fcl => fcl::write_fcl(doc),
     }
 }
 
+/// `doc` as a .fis text, or what of it MATLAB cannot express. A Discrete term whose points are
+/// a triangle, trapezoid or ramp of heights 0 and 1 goes as that MATLAB function.
+fn write_fis(doc: &Document) -> Result<String, FuzzyError> {
+    let sys = fcl::matlab_polylines(&doc.system);
+    check_matlab_terms(&sys)?;
+    if let Some(r) = sys.rules.iter().position(|r| {
+        r.hedges
+            .iter()
+            .chain(&r.consequent_hedges)
+            .any(|h| !h.is_empty())
+    }) {
+        return Err(FuzzyError::Inexpressible {
+            format: Format::Fis.label(),
+            what: format!("rule {}: fuzzylite's hedges (MATLAB has only NOT)", r + 1),
+        });
+    }
+    for (kind, m) in [
+        ("AND", &sys.and_method),
+        ("OR", &sys.or_method),
+        ("implication", &sys.implication_method),
+        ("aggregation", &sys.aggregation_method),
+    ] {
+        if let Some(class) = extra_norm_name(m, false) {
+            return Err(FuzzyError::Inexpressible {
+                format: Format::Fis.label(),
+                what: format!("{kind} method {class} (fuzzylite's; MATLAB has no such method)"),
+            });
+        }
+    }
+    for (k, v) in sys.outputs.iter().enumerate() {
+        let mid = 0.5 * (v.range[0] + v.range[1]);
+        if let Some(d) = doc.output_defaults.get(k).copied().flatten()
+            && d != mid
+        {
+            return Err(FuzzyError::Inexpressible {
+                format: Format::Fis.label(),
+                what: format!(
+                    "output '{}': a default of {} (MATLAB always takes the middle of the range)",
+                    crate::error::snip(&v.name),
+                    crate::number::format_number(d)
+                ),
+            });
+        }
+    }
+    Ok(sys.to_fis())
+}
+
 /// fuzzylite's norms beyond MATLAB's: the engine's method name, fuzzylite's class, FCL's
-/// keyword, and whether it is a T-norm (else an S-norm) and usable for implication or
-/// aggregation (the smooth ones) as well as AND or OR.
-pub(crate) const FUZZYLITE_NORMS: [(&str, &str, &str, bool, bool); 11] = [
-    (
-        "bounded_difference",
-        "BoundedDifference",
-        "BDIF",
-        true,
-        false,
-    ),
-    ("drastic_product", "DrasticProduct", "DPROD", true, false),
-    ("einstein_product", "EinsteinProduct", "EPROD", true, true),
-    ("hamacher_product", "HamacherProduct", "HPROD", true, true),
-    ("nilpotent_minimum", "NilpotentMinimum", "NMIN", true, false),
-    ("bounded_sum", "BoundedSum", "BSUM", false, false),
-    ("drastic_sum", "DrasticSum", "DSUM", false, false),
-    ("einstein_sum", "EinsteinSum", "ESUM", false, true),
-    ("hamacher_sum", "HamacherSum", "HSUM", false, true),
-    (
-        "nilpotent_maximum",
-        "NilpotentMaximum",
-        "NMAX",
-        false,
-        false,
-    ),
-    ("normalized_sum", "NormalizedSum", "NSUM", false, false),
+/// keyword, and whether it is a T-norm (AND and implication; else an S-norm, OR and
+/// aggregation).
+pub(crate) const FUZZYLITE_NORMS: [(&str, &str, &str, bool); 11] = [
+    ("bounded_difference", "BoundedDifference", "BDIF", true),
+    ("drastic_product", "DrasticProduct", "DPROD", true),
+    ("einstein_product", "EinsteinProduct", "EPROD", true),
+    ("hamacher_product", "HamacherProduct", "HPROD", true),
+    ("nilpotent_minimum", "NilpotentMinimum", "NMIN", true),
+    ("bounded_sum", "BoundedSum", "BSUM", false),
+    ("drastic_sum", "DrasticSum", "DSUM", false),
+    ("einstein_sum", "EinsteinSum", "ESUM", false),
+    ("hamacher_sum", "HamacherSum", "HSUM", false),
+    ("nilpotent_maximum", "NilpotentMaximum", "NMAX", false),
+    ("normalized_sum", "NormalizedSum", "NSUM", false),
 ];
 
 /// The engine's name of fuzzylite's norm `class` (its class or, `fcl`, its FCL keyword) in
-/// the role `tnorm` (AND/implication) or not (OR/aggregation), `rule_level` being AND or OR
-/// (every norm) rather than implication or aggregation (the smooth ones only).
-pub(crate) fn extra_norm(
-    class: &str,
-    fcl: bool,
-    tnorm: bool,
-    rule_level: bool,
-) -> Option<&'static str> {
+/// the role `tnorm` (AND/implication) or not (OR/aggregation).
+pub(crate) fn extra_norm(class: &str, fcl: bool, tnorm: bool) -> Option<&'static str> {
     FUZZYLITE_NORMS
         .iter()
         .find(|n| {
@@ -265,12 +263,10 @@ pub(crate) fn extra_norm(
             } else {
                 n.1 == class
             }) && n.3 == tnorm
-                && (rule_level || n.4)
         })
         .map(|n| n.0)
 }
 
-/// fuzzylite's class (or FCL keyword) of one of the engine's extra norms.
 pub(crate) fn extra_norm_name(method: &str, fcl: bool) -> Option<&'static str> {
     FUZZYLITE_NORMS
         .iter()
@@ -286,15 +282,20 @@ fn check_matlab_terms(system: &FuzzySystem) -> Result<(), FuzzyError> {
         for t in terms {
             if matches!(
                 t.mf_type.as_str(),
-                "rectangle" | "spike" | "cosine" | "concave" | "binary" | "function"
+                "rectangle" | "spike" | "cosine" | "concave" | "binary" | "function" | "discrete"
             ) {
                 return Err(FuzzyError::Inexpressible {
                     format: Format::Fis.label(),
                     what: format!(
-                        "variable '{}', term '{}': fuzzylite's {} has no MATLAB membership function",
+                        "variable '{}', term '{}': fuzzylite's {} has no MATLAB membership function{}",
                         crate::error::snip(name),
                         crate::error::snip(&t.name),
-                        t.mf_type
+                        t.mf_type,
+                        if t.mf_type == "discrete" {
+                            " (only a triangle, trapezoid or ramp of heights 0 and 1 with increasing x has one)"
+                        } else {
+                            ""
+                        }
                     ),
                 });
             }

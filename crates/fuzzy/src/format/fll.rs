@@ -490,15 +490,8 @@ fn variable(v: &Var, inputs: &[Var]) -> Result<([f64; 2], Vec<Term>), FuzzyError
     Ok((range, terms))
 }
 
-/// The methods of the rule blocks and outputs, into `system`; the resolution they ask for.
-fn methods(
-    s: &Sections,
-    system: &mut FuzzySystem,
-    sugeno: bool,
-) -> Result<Vec<OutputOptions>, FuzzyError> {
-    let conj = common(s.blocks.iter().map(|b| &b.conjunction), "conjunction")?;
-    let disj = common(s.blocks.iter().map(|b| &b.disjunction), "disjunction")?;
-    let imp = common(s.blocks.iter().map(|b| &b.implication), "implication")?;
+/// The rule blocks' activation method, into `system`.
+fn activation(s: &Sections, system: &mut FuzzySystem) -> Result<(), FuzzyError> {
     let act = common(s.blocks.iter().map(|b| &b.activation), "activation")?;
     if let Some((line, a)) = act
         && a != "none"
@@ -517,6 +510,19 @@ fn methods(
             ));
         }
     }
+    Ok(())
+}
+
+/// The methods of the rule blocks and outputs, into `system`; the resolution they ask for.
+fn methods(
+    s: &Sections,
+    system: &mut FuzzySystem,
+    sugeno: bool,
+) -> Result<Vec<OutputOptions>, FuzzyError> {
+    let conj = common(s.blocks.iter().map(|b| &b.conjunction), "conjunction")?;
+    let disj = common(s.blocks.iter().map(|b| &b.disjunction), "disjunction")?;
+    let imp = common(s.blocks.iter().map(|b| &b.implication), "implication")?;
+    activation(s, system)?;
     if let Some(m) = method(conj, "conjunction")? {
         system.and_method = m.into();
     }

@@ -221,19 +221,6 @@ pub enum FuzzyError {
     #[error("{format}: not supported: {what}")]
     Unsupported { format: &'static str, what: String },
 
-    /// The formula of a fuzzylite `Function` term does not parse: `message` says where (the
-    /// character) and what was expected there.
-    #[error(
-        "variable '{}', term '{}': expression '{}' {message}",
-        Snip(.variable), Snip(.term), Snip(.expression)
-    )]
-    InvalidExpression {
-        variable: String,
-        term: String,
-        expression: String,
-        message: String,
-    },
-
     /// A system that the target format cannot express, in a conversion or a write: `what`
     /// names the part (variable, term, rule or method) and why.
     #[error("{format} cannot express {what}")]
@@ -294,6 +281,15 @@ pub enum FuzzyError {
         index: usize,
         name: String,
         value: f64,
+    },
+
+    /// A Function term's formula that does not parse or names what it cannot read.
+    #[error("variable '{}', term '{}': formula '{}' {reason}", Snip(.variable), Snip(.term), Snip(.formula))]
+    InvalidFormula {
+        variable: String,
+        term: String,
+        formula: String,
+        reason: String,
     },
 }
 

@@ -92,11 +92,11 @@ fn find_knots(program: &Program, lo: f64, hi: f64) -> Vec<f64> {
 
 /// The error for an expression that does not parse.
 fn parse_error(variable: &str, term: &str, text: &str, e: &expr::ParseError) -> FuzzyError {
-    FuzzyError::InvalidExpression {
+    FuzzyError::InvalidFormula {
         variable: variable.to_string(),
         term: term.to_string(),
-        expression: text.to_string(),
-        message: e.to_string(),
+        formula: text.to_string(),
+        reason: e.to_string(),
     }
 }
 
@@ -162,25 +162,56 @@ pub(crate) fn membership(
     }))
 }
 
-/// A Takagi-Sugeno output that is a Function: its program reads the inputs (indices
-/// `0..n_in`), the outputs before it (`n_in + j`) and the rule's firing strength as `x`
-/// (index `n_in + n_out`, as fuzzylite passes it).
+/// Most values a Takagi-Sugeno formula can read: 64 inputs, 64 outputs and `x`.
+const MAX_VARS: usize = 2 * 64 + 1;
+
+/// A Takagi-Sugeno output's Function term compiled: its program reads the inputs (indices
+/// `0..n_in`), the outputs before its own (`n_in + j`) and the rule's firing strength as `x`
+/// (index `n_in + n_out`), as fuzzylite passes them.
 #[derive(Debug, Clone, PartialEq)]
-pub struct SugenoFunction {
-    pub(crate) text: String,
-    pub(crate) program: Program,
+pub struct Formula {
+    text: String,
+    program: Program,
+    n_in: usize,
+    n_out: usize,
+    reads_outputs: bool,
 }
 
-/// Compile the Function term `t` of output `k` of the Sugeno system `system`.
-pub(crate) fn sugeno(
-    system: &FuzzySystem,
-    k: usize,
-    t: &Term,
-) -> Result<SugenoFunction, FuzzyError> {
+impl Formula {
+    /// The value at firing strength `x`, inputs `inputs` and outputs `outputs` (those not
+    /// given, and those at or after this term's own, are not read). No allocation.
+    #[inline]
+    pub fn eval(&self, x: f64, inputs: &[f64], outputs: &[f64]) -> f64 {
+        let mut vars = [f64::NAN; MAX_VARS];
+        let (n_in, n_out) = (self.n_in, self.n_out);
+        let ni = inputs.len().min(n_in);
+        vars[..ni].copy_from_slice(&inputs[..ni]);
+        let no = outputs.len().min(n_out);
+        vars[n_in..n_in + no].copy_from_slice(&outputs[..no]);
+        vars[n_in + n_out] = x;
+        self.program.eval(&vars[..=n_in + n_out])
+    }
+
+    /// Whether the formula reads any output.
+    pub fn reads_outputs(&self) -> bool {
+        self.reads_outputs
+    }
+
+    /// The formula as written.
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+}
+
+/// Compile the Function term `t` of output `k` of `system` as a Takagi-Sugeno term: names
+/// are `x` (the firing strength, as fuzzylite sets it last), the inputs, the outputs before
+/// `k`, then the constants `pi` and `e`.
+pub(crate) fn compile(system: &FuzzySystem, k: usize, t: &Term) -> Result<Formula, FuzzyError> {
     let v = &system.outputs[k];
     let parsed = parse_term(&v.name, t)?;
     let (n_in, n_out) = (system.inputs.len(), system.outputs.len());
     let mut later = None;
+    let mut reads_outputs = false;
     let program = parsed
         .compile(&mut |name| {
             if name == "x" {
@@ -191,12 +222,15 @@ pub(crate) fn sugeno(
             }
             if let Some(j) = system.output_index(name) {
                 if j < k {
+                    reads_outputs = true;
                     return Ok(Slot::Var((n_in + j) as u16));
                 }
                 later = Some(name.to_string());
                 return Err(name.to_string());
             }
-            expr::constant(name).map(Slot::Const).ok_or_else(|| name.to_string())
+            expr::constant(name)
+                .map(Slot::Const)
+                .ok_or_else(|| name.to_string())
         })
         .map_err(|name| {
             let why = if later.is_some() {
@@ -212,17 +246,31 @@ pub(crate) fn sugeno(
                 snip(&name)
             ))
         })?;
-    Ok(SugenoFunction {
+    if n_in + n_out + 1 > MAX_VARS {
+        return Err(unsupported(format!(
+            "variable '{}', term '{}': a Function in a system of more than 64 inputs or outputs",
+            snip(&v.name),
+            snip(&t.name)
+        )));
+    }
+    Ok(Formula {
         text: t.formula.clone().unwrap_or_default(),
         program,
+        n_in,
+        n_out,
+        reads_outputs,
     })
 }
 
-/// The FLL/FCL text of a Function term's expression: in fuzzylite 6's syntax, the names of
-/// `system`'s variables kept as they are. `None` when it does not parse.
+/// The FLL/FCL text of a Function term's formula: as written when fuzzylite 6 reads it so,
+/// else in fuzzylite 6's syntax (the names of `system`'s variables kept as they are). `None`
+/// when it does not parse.
 pub(crate) fn fuzzylite_text(system: &FuzzySystem, term: &Term) -> Option<String> {
-    let parsed = expr::parse(term.formula.as_deref()?).ok()?;
+    let text = term.formula.as_deref()?;
     let keep =
         |n: &str| n == "x" || system.input_index(n).is_some() || system.output_index(n).is_some();
-    Some(parsed.to_fuzzylite(&keep))
+    if expr::fuzzylite_reads(text, &keep) && !text.contains(['\n', '\r']) {
+        return Some(text.trim().to_string());
+    }
+    Some(expr::parse(text).ok()?.to_fuzzylite(&keep))
 }

@@ -23,6 +23,7 @@
 //! ```
 
 mod defuzz;
+mod discrete;
 mod engine;
 mod error;
 pub mod expr;
@@ -35,17 +36,20 @@ mod number;
 mod options;
 mod quad;
 mod system;
+mod tsukamoto;
 
-pub use engine::{Engine, MAX_VARIABLES, Workspace};
+pub use engine::{Engine, MAX_VARIABLES, State, Workspace};
 pub use error::FuzzyError;
 pub use fis::parse_fis;
 pub use format::{Document, Format, parse, parse_fcl, parse_fll, write};
-pub use function::{FunctionMf, SugenoFunction};
+pub use function::{Formula, FunctionMf};
 pub use mf::{MF_TYPES, MembershipFunction, SugenoOutput};
 pub use options::{
-    EngineOptions, Evaluation, MAX_SAMPLES, MAX_TABLE_ENTRIES, OutOfRange, Resolution, VarSet,
+    EngineOptions, Evaluation, FUZZYLITE_FIRING_THRESHOLD, MAX_SAMPLES, MAX_TABLE_ENTRIES,
+    OutOfRange, OutputOptions, Resolution, VarSet,
 };
 pub use system::{
-    AggregationMethod, AndMethod, Connection, Defuzzifier, FuzzySystem, Hedge, ImplicationMethod,
-    InputVariable, OrMethod, OutputVariable, Rule, SourceLines, SystemType, Term,
+    Activation, AggregationMethod, AndMethod, Comparison, Connection, Defuzzifier, FuzzySystem,
+    Hedge, ImplicationMethod, InputVariable, OrMethod, OutputVariable, Rule, SourceLines,
+    SystemType, Term,
 };

@@ -373,10 +373,10 @@ fn malformed_files_name_the_line_and_what_was_expected() {
             "Triangle takes 3 parameters, found 2",
         ),
         (
-            replace_line(&fll, 6, "  term: NB Discrete 0 1 1 0"),
+            replace_line(&fll, 6, "  term: NB Activated 1"),
             Format::Fll,
             6,
-            "term class Discrete has no counterpart",
+            "term class Activated has no counterpart",
         ),
         (
             replace_line(&fll, 3, "  colour: blue"),
@@ -397,7 +397,7 @@ fn malformed_files_name_the_line_and_what_was_expected() {
             ),
             Format::Fll,
             0,
-            "expected the name of an input variable",
+            "expected the name of an input or output variable",
         ),
         (
             fll.replace(
@@ -430,10 +430,16 @@ fn malformed_files_name_the_line_and_what_was_expected() {
             "expected a resolution",
         ),
         (
-            fll.replace("lock-previous: false", "lock-previous: true"),
+            fll.replace("lock-previous: false", "lock-previous: maybe"),
             Format::Fll,
             0,
-            "lock-previous",
+            "expected true or false, found \"maybe\"",
+        ),
+        (
+            fcl.replace("DEFAULT := 0;", "DEFAULT := 0 | KEEP;"),
+            Format::Fcl,
+            0,
+            "expected ';' or '| NC', found \"|\"",
         ),
         (
             fcl.replace("RANGE := (-3 .. 3);", "RANGE := (-3 , 3);"),
@@ -450,11 +456,11 @@ fn malformed_files_name_the_line_and_what_was_expected() {
         (
             fcl.replace(
                 "TERM NM := (-3, 0) (-2, 1) (-1, 0);",
-                "TERM NM := (-3, 0) (-2, 0.5) (-1, 0);",
+                "TERM NM := (-3, 0) (-2, 1.5) (-1, 0);",
             ),
             Format::Fcl,
             0,
-            "a point list other than",
+            "a point list: discrete needs every degree in [0, 1]",
         ),
         (
             fcl.replace("END_FUNCTION_BLOCK", ""),

@@ -286,7 +286,7 @@ fn function_terms_round_trip_through_fll_and_fcl() {
     for format in [Format::Fll, Format::Fcl] {
         let text = spacearm_fuzzy::write(&doc, format).unwrap();
         assert!(
-            text.contains("Function max(0, min((x - 0) / (1 - 0), (2 - x) / (2 - 1)))"),
+            text.contains("Function max(0, min((x-0)/(1-0), (2-x)/(2-1)))"),
             "{text}"
         );
         let back = spacearm_fuzzy::parse(&text, format).unwrap();
@@ -300,7 +300,7 @@ fn function_terms_round_trip_through_fll_and_fcl() {
     let doc = spacearm_fuzzy::parse(fcl, Format::Fcl).unwrap();
     assert_eq!(
         doc.system.inputs[0].terms[0].formula.as_deref(),
-        Some("sin ( x ) / x")
+        Some("sin(x)/x")
     );
     let out = spacearm_fuzzy::write(&doc, Format::Fcl).unwrap();
     assert!(
@@ -319,8 +319,11 @@ fn what_cannot_be_matched_is_refused_by_name() {
     // A membership function reading another variable.
     let fll = mamdani_fll(TRIANGLES, "  term: lo Function x * 0 + x\n  term: mid Function x/4\n  term: hi Function min(1, x + x)\n", 100)
         .replace("term: mid Function x/4", "term: mid Function y/4");
-    let doc = spacearm_fuzzy::parse(&fll, Format::Fll).unwrap();
-    let err = Engine::new(&doc.system, doc.options()).unwrap_err();
+    // Refused when read (the formula names an output) or when the engine is built.
+    let err = match spacearm_fuzzy::parse(&fll, Format::Fll) {
+        Err(e) => e,
+        Ok(doc) => Engine::new(&doc.system, doc.options()).unwrap_err(),
+    };
     let msg = err.to_string();
     assert!(
         msg.contains("term 'mid'") && msg.contains("reads 'y'"),
@@ -521,37 +524,25 @@ fn function_terms_match_fuzzylite_itself() {
     std::fs::remove_dir_all(&tmp).ok();
 }
 
-/// fuzzylite's takagi-sugeno/approximation uses Function terms (and lock-previous and a
-/// premise of only `any`, refused elsewhere): with those replaced (`any` by a Function term
-/// that is 1 everywhere) it reads, `sin(inputX)/inputX` and `fabs(outputFx-trueFx)` (an output
-/// reading two earlier ones) included. Its rules leave outputs out, which this engine weighs
-/// as MATLAB does (every rule's strength in the average): on [1, 9] the strengths sum to 2.
+/// fuzzylite's takagi-sugeno/approximation reads its Function terms: `sin(inputX)/inputX`
+/// and `fabs(outputFx-trueFx)` (an output reading two earlier ones); its evaluation against
+/// fuzzylite's recorded answers is in `tests/fuzzylite.rs`.
 #[test]
 fn the_approximation_example_reads_its_function_terms() {
     let dir =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzzylite/takagi-sugeno");
     let fll = std::fs::read_to_string(dir.join("approximation.fll")).unwrap();
-    let err = spacearm_fuzzy::parse(&fll, Format::Fll).unwrap_err();
-    assert!(err.to_string().contains("lock-previous"), "{err}");
-    let fll = fll
-        .replace("lock-previous: true", "lock-previous: false")
-        .replace("inputX is any ", "inputX is all")
-        .replace(
-            "  term: NEAR_9 Triangle 8.000 9.000 10.000\n",
-            "  term: NEAR_9 Triangle 8.000 9.000 10.000\n  term: all Function 1\n",
-        );
     let doc = spacearm_fuzzy::parse(&fll, Format::Fll).unwrap();
-    let terms = &doc.system.outputs[1].terms;
-    assert_eq!(terms[0].formula.as_deref(), Some("sin(inputX)/inputX"));
+    let formula = |k: usize| doc.system.outputs[k].terms[0].formula.as_deref();
+    assert_eq!(formula(1), Some("sin(inputX)/inputX"));
+    assert_eq!(formula(2), Some("fabs(outputFx-trueFx)"));
     let engine = Engine::new(&doc.system, doc.options()).unwrap();
-    for i in 0..=800 {
-        let x = 1.0 + 8.0 * f64::from(i) / 800.0;
+    // Inside (0, 10), where some NEAR term fires (outputFx has a value).
+    for i in 1..800 {
+        let x = 10.0 * f64::from(i) / 800.0;
         let (y, _) = engine.evaluate_once(&[x]).unwrap();
-        assert!((y[1] - x.sin() / x / 2.0).abs() < 1e-15, "{x}: {y:?}");
-        assert!(
-            (y[2] - (y[0] - y[1]).abs() / 2.0).abs() < 1e-15,
-            "{x}: {y:?}"
-        );
+        assert!((y[1] - x.sin() / x).abs() < 1e-15, "{x}: {y:?}");
+        assert_eq!(y[2], (y[0] - y[1]).abs(), "{x}");
     }
 }
 

@@ -7,15 +7,18 @@
 
 use std::path::{Path, PathBuf};
 
-use spacearm_fuzzy::{Engine, FuzzyError, parse_fll};
+use spacearm_fuzzy::{Engine, EngineOptions, FUZZYLITE_FIRING_THRESHOLD, FuzzyError, parse_fll};
 
 fn data() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzzylite")
 }
 
 /// Examples the engine evaluates, and those it must reject with the reason's key words.
-const EVALUATED: [&str; 9] = [
+const EVALUATED: [&str; 17] = [
     "mamdani/SimpleDimmer",
+    "mamdani/SimpleDimmerChained",
+    "mamdani/SimpleDimmerInverse",
+    "mamdani/AllTerms",
     "mamdani/octave/investment_portfolio",
     "mamdani/ObstacleAvoidance",
     "mamdani/octave/mamdani_tip_calculator",
@@ -24,22 +27,14 @@ const EVALUATED: [&str; 9] = [
     "takagi-sugeno/octave/cubic_approximator",
     "takagi-sugeno/octave/heart_disease_risk",
     "takagi-sugeno/octave/linear_tip_calculator",
+    "takagi-sugeno/approximation",
+    "takagi-sugeno/octave/sugeno_tip_calculator",
+    "tsukamoto/tsukamoto",
+    "hybrid/tipper",
+    "hybrid/ObstacleAvoidance",
 ];
 
-const REJECTED: [(&str, &str); 9] = [
-    (
-        "takagi-sugeno/octave/sugeno_tip_calculator",
-        "a hedge in a consequent",
-    ),
-    ("mamdani/AllTerms", "Discrete"),
-    ("mamdani/Laundry", "Discrete"),
-    ("mamdani/SimpleDimmerChained", "chained"),
-    ("mamdani/SimpleDimmerInverse", "chained"),
-    ("takagi-sugeno/approximation", "lock-previous"),
-    ("tsukamoto/tsukamoto", "Tsukamoto"),
-    ("hybrid/tipper", "hybrid"),
-    ("hybrid/ObstacleAvoidance", "hybrid"),
-];
+const REJECTED: [(&str, &str); 1] = [("mamdani/Laundry", "named twice in one premise")];
 
 struct Table {
     header: Vec<String>,
@@ -79,18 +74,11 @@ fn grid_value(printed: f64, lo: f64, hi: f64, n: usize) -> f64 {
     x
 }
 
-/// fuzzylite's printed precision (9 decimals), except where its 1e-6 firing threshold shows:
-/// investment_portfolio's Gaussian terms make rules fire below 1e-6, which fuzzylite 6 skips
-/// (its `isGt(activation, 0)` compares with that tolerance) and this engine does not; with
-/// those rules dropped (tried by hand) the largest difference there is 4.99e-10, without it
-/// 7.1e-6 on outputs around 50.
-fn tolerance(name: &str) -> f64 {
-    if name.ends_with("investment_portfolio") {
-        1e-5
-    } else {
-        5e-10
-    }
-}
+/// fuzzylite's printed precision (9 decimals). The examples run with fuzzylite's firing
+/// threshold (`FUZZYLITE_FIRING_THRESHOLD`): investment_portfolio's Gaussian terms make rules
+/// fire below 1e-6, which fuzzylite 6 skips; without the threshold it differs by 7.1e-6 on
+/// outputs around 50 (see `the_firing_threshold_is_what_separates_investment_portfolio`).
+const TOLERANCE: f64 = 5e-10;
 
 #[test]
 fn examples_reproduce_fuzzylite() {
@@ -98,13 +86,19 @@ fn examples_reproduce_fuzzylite() {
     for name in EVALUATED {
         let fll = std::fs::read_to_string(data().join(format!("{name}.fll"))).unwrap();
         let doc = parse_fll(&fll).unwrap_or_else(|e| panic!("{name}: {e}"));
-        let engine =
-            Engine::new(&doc.system, doc.options()).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let options = EngineOptions {
+            firing_threshold: FUZZYLITE_FIRING_THRESHOLD,
+            ..doc.options()
+        };
+        let engine = Engine::new(&doc.system, options).unwrap_or_else(|e| panic!("{name}: {e}"));
         let table = read_fld(&data().join(format!("{name}.fld")));
         let (n_in, n_out) = (engine.num_inputs(), engine.num_outputs());
         assert_eq!(table.header.len(), n_in + n_out, "{name}");
         let per_input = (table.rows.len() as f64).powf(1.0 / n_in as f64).round() as usize;
         let mut ws = engine.workspace();
+        // fuzzylite evaluates the rows in order with one engine: lock-previous outputs keep
+        // the value of the row before.
+        let mut state = engine.state();
         let mut y = vec![0.0; n_out];
         let mut max_err: f64 = 0.0;
         for (r, row) in table.rows.iter().enumerate() {
@@ -114,7 +108,9 @@ fn examples_reproduce_fuzzylite() {
                     grid_value(row[i], lo, hi, per_input)
                 })
                 .collect();
-            let report = engine.evaluate(&x, &mut y, &mut ws).unwrap();
+            let report = engine
+                .evaluate_with(&x, &mut y, &mut ws, &mut state)
+                .unwrap();
             for k in 0..n_out {
                 let want = row[n_in + k];
                 if want.is_nan() {
@@ -134,7 +130,7 @@ fn examples_reproduce_fuzzylite() {
                 let err = (y[k] - want).abs();
                 max_err = max_err.max(err);
                 assert!(
-                    err <= tolerance(name) + 1e-12 * want.abs(),
+                    err <= TOLERANCE + 1e-12 * want.abs(),
                     "{name} row {} output {k}: ours {:.12}, fuzzylite {want}",
                     r + 2,
                     y[k]
@@ -146,6 +142,34 @@ fn examples_reproduce_fuzzylite() {
     for (name, e) in worst {
         eprintln!("{name}: largest difference {e:.2e}");
     }
+}
+
+/// Without fuzzylite's firing threshold (MATLAB's behaviour, the engine's default) the rules
+/// of investment_portfolio that fire below 1e-6 move its outputs by more than its printed
+/// precision: the threshold, not anything else, is what the example needs.
+#[test]
+fn the_firing_threshold_is_what_separates_investment_portfolio() {
+    let name = "mamdani/octave/investment_portfolio";
+    let fll = std::fs::read_to_string(data().join(format!("{name}.fll"))).unwrap();
+    let doc = parse_fll(&fll).unwrap();
+    let engine = Engine::new(&doc.system, doc.options()).unwrap();
+    let table = read_fld(&data().join(format!("{name}.fld")));
+    let n_in = engine.num_inputs();
+    let per_input = (table.rows.len() as f64).powf(1.0 / n_in as f64).round() as usize;
+    let mut worst: f64 = 0.0;
+    for row in &table.rows {
+        let x: Vec<f64> = (0..n_in)
+            .map(|i| {
+                let [lo, hi] = engine.input_range(i);
+                grid_value(row[i], lo, hi, per_input)
+            })
+            .collect();
+        let (y, _) = engine.evaluate_once(&x).unwrap();
+        if !row[n_in].is_nan() {
+            worst = worst.max((y[0] - row[n_in]).abs());
+        }
+    }
+    assert!(worst > 1e-6 && worst < 1e-4, "{worst:e}");
 }
 
 #[test]
@@ -435,26 +459,252 @@ fn fuzzylite_vocabulary_matches_fuzzylite_itself() {
         ["DrasticProduct", "DrasticSum", "Minimum", "UnboundedSum"],
         ["NilpotentMinimum", "NilpotentMaximum", "Minimum", "Maximum"],
         ["AlgebraicProduct", "NormalizedSum", "Minimum", "Maximum"],
+        // The non-smooth norms in implication and aggregation, sampled.
+        ["Minimum", "Maximum", "DrasticProduct", "BoundedSum"],
+        ["Minimum", "Maximum", "NilpotentMinimum", "NilpotentMaximum"],
+        ["Minimum", "Maximum", "BoundedDifference", "DrasticSum"],
+        ["AlgebraicProduct", "Maximum", "Minimum", "NormalizedSum"],
     ] {
         let [and, or, imp, agg] = norms;
         let doc = parse(&vocabulary_system(and, or, imp, agg), Format::Fll).unwrap();
-        let engine = Engine::new(&doc.system, doc.options()).unwrap();
+        // With fuzzylite's firing threshold: its Spike terms make rules fire below 1e-6,
+        // which a drastic sum would otherwise turn into a full contribution.
+        let options = EngineOptions {
+            firing_threshold: FUZZYLITE_FIRING_THRESHOLD,
+            ..doc.options()
+        };
+        let engine = Engine::new(&doc.system, options).unwrap();
+        // fuzzylite compares with a 1e-6 tolerance in its drastic and nilpotent norms (is
+        // min(a, b) 0, is a + b above or below 1), the engine exactly. In AND and OR that
+        // shows nowhere here; in implication and aggregation, 100 samples per evaluation meet
+        // such near-ties (a drastic sum with a contribution of 2e-9: 1 here, its max there)
+        // and some answers differ. Traced by hand (a model of the definitions with and without
+        // the tolerance); those cases must agree on most rows.
+        let near_ties = [imp, agg]
+            .iter()
+            .any(|m| m.starts_with("Nilpotent") || m.starts_with("Drastic"));
         for format in [Format::Fll, Format::Fcl] {
             let table = fuzzylite_answers(&doc, format, &rows, &tmp);
             assert_eq!(table.rows.len(), rows.len());
-            let mut worst: f64 = 0.0;
+            let (mut worst, mut apart): (f64, usize) = (0.0, 0);
             for (x, row) in rows.iter().zip(&table.rows) {
                 let (y, report) = engine.evaluate_once(x).unwrap();
                 if row[2].is_nan() {
                     assert!(report.fallback_outputs().contains(0), "{norms:?} at {x:?}");
                     continue;
                 }
+                let d = (y[0] - row[2]).abs();
+                worst = worst.max(d);
+                apart += usize::from(d > 1e-12);
+            }
+            eprintln!("{norms:?} as {format}: largest difference {worst:.1e}, {apart} rows apart");
+            // fuzzylite prints 12 decimals: agreement to its rounding.
+            if near_ties {
+                assert!(
+                    apart <= rows.len() / 20,
+                    "{norms:?} as {format}: {apart} rows"
+                );
+            } else {
+                assert!(worst <= 1e-12, "{norms:?} as {format}: {worst:e}");
+            }
+        }
+    }
+    std::fs::remove_dir_all(&tmp).ok();
+}
+
+/// Overlapping rules of different strengths, so that the activation methods choose apart.
+fn activation_system(activation: &str, sugeno: bool) -> String {
+    let (output, implication) = if sugeno {
+        (
+            "  aggregation: none
+  defuzzifier: WeightedAverage TakagiSugeno
+  default: nan
+  term: lo Constant 0.100
+  term: mid Linear 0.300 0.200 0.100
+  term: hi Constant 0.900
+",
+            "none",
+        )
+    } else {
+        (
+            "  aggregation: Maximum
+  defuzzifier: Centroid 100
+  default: nan
+  term: lo Triangle 0.000 0.200 0.500
+  term: mid Triangle 0.200 0.500 0.800
+  term: hi Triangle 0.500 0.800 1.000
+",
+            "Minimum",
+        )
+    };
+    format!(
+        "Engine: activation
+InputVariable: x
+  range: 0.000 1.000
+  lock-range: true
+  term: a Triangle -0.500 0.000 0.600
+  term: b Triangle 0.100 0.500 0.900
+  term: c Triangle 0.400 1.000 1.500
+InputVariable: z
+  range: 0.000 1.000
+  lock-range: true
+  term: p Ramp 1.000 0.000
+  term: q Ramp 0.000 1.000
+OutputVariable: y
+  range: 0.000 1.000
+{output}RuleBlock:
+  conjunction: AlgebraicProduct
+  disjunction: Maximum
+  implication: {implication}
+  activation: {activation}
+  rule: if x is a and z is p then y is lo
+  rule: if x is b then y is mid with 0.8
+  rule: if x is c or z is q then y is hi
+  rule: if x is a and z is q then y is very mid
+  rule: if x is b and z is p then y is hi with 0.6
+  rule: if x is c then y is lo with 0.9
+"
+    )
+}
+
+/// Every activation method, on a Mamdani and a Takagi-Sugeno system, written as FLL and run by
+/// fuzzylite's CLI, gives fuzzylite's answers at `midpoint:100` with its firing threshold
+/// (skipped without the CLI).
+#[test]
+fn activation_methods_match_fuzzylite_itself() {
+    use spacearm_fuzzy::{Format, parse};
+    if std::process::Command::new("fuzzylite").output().is_err() {
+        eprintln!("SKIPPED: `fuzzylite` is not installed");
+        return;
+    }
+    let tmp = std::env::temp_dir().join(format!("spacearm-fl-act-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let rows: Vec<Vec<f64>> = (0..169)
+        .map(|k| {
+            vec![
+                ((k % 13) as f64 + 0.37) / 13.0,
+                ((k / 13) as f64 + 0.61) / 13.0,
+            ]
+        })
+        .collect();
+    // fuzzylite's answers under General, to check that each method changes some answer.
+    let mut general: Vec<Vec<f64>> = Vec::new();
+    for activation in [
+        "General",
+        "First 2 0.1",
+        "Last 2 0.1",
+        "First 1 0",
+        "Highest 2",
+        "Lowest 2",
+        "Lowest 1",
+        "Proportional",
+        "Threshold >= 0.3",
+        "Threshold < 0.5",
+        "Threshold > 0.6",
+    ] {
+        for sugeno in [false, true] {
+            let doc = parse(&activation_system(activation, sugeno), Format::Fll).unwrap();
+            let options = EngineOptions {
+                firing_threshold: FUZZYLITE_FIRING_THRESHOLD,
+                ..doc.options()
+            };
+            let engine = Engine::new(&doc.system, options).unwrap();
+            let table = fuzzylite_answers(&doc, Format::Fll, &rows, &tmp);
+            let answers: Vec<f64> = table.rows.iter().map(|r| r[2]).collect();
+            if activation == "General" {
+                general.push(answers);
+            } else {
+                let g = &general[usize::from(sugeno)];
+                let changed = answers
+                    .iter()
+                    .zip(g)
+                    .any(|(a, b)| (a - b).abs() >= 1e-6 || a.is_nan() != b.is_nan());
+                assert!(changed, "{activation} (sugeno: {sugeno}) changes nothing");
+            }
+            let mut worst: f64 = 0.0;
+            for (x, row) in rows.iter().zip(&table.rows) {
+                let (y, report) = engine.evaluate_once(x).unwrap();
+                if row[2].is_nan() {
+                    assert!(
+                        report.fallback_outputs().contains(0),
+                        "{activation} at {x:?}"
+                    );
+                    continue;
+                }
                 worst = worst.max((y[0] - row[2]).abs());
             }
-            eprintln!("{norms:?} as {format}: largest difference {worst:.1e}");
-            // fuzzylite prints 12 decimals: agreement to its rounding.
-            assert!(worst <= 1e-12, "{norms:?} as {format}: {worst:e}");
+            eprintln!("{activation} (sugeno: {sugeno}): largest difference {worst:.1e}");
+            assert!(worst <= 1e-12, "{activation} (sugeno: {sugeno}): {worst:e}");
         }
+    }
+    std::fs::remove_dir_all(&tmp).ok();
+}
+
+/// Discrete terms (FCL point lists) and hedged conclusions carried over from one output to
+/// the next, written by this crate as FLL and FCL and run by fuzzylite's CLI, give its answers
+/// at `midpoint:100` (skipped without the CLI).
+#[test]
+fn discrete_terms_and_hedged_conclusions_match_fuzzylite_itself() {
+    use spacearm_fuzzy::{Format, parse};
+    if std::process::Command::new("fuzzylite").output().is_err() {
+        eprintln!("SKIPPED: `fuzzylite` is not installed");
+        return;
+    }
+    let tmp = std::env::temp_dir().join(format!("spacearm-fl-disc-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let out = |name: &str| {
+        format!(
+            "OutputVariable: {name}
+  range: 0.000 4.000
+  aggregation: Maximum
+  defuzzifier: Centroid 100
+  default: nan
+  term: lo Discrete 0 0 1 1 2 0.5 3 0
+  term: hi Discrete 1 0 2 0.25 3 1 4 1
+"
+        )
+    };
+    let text = format!(
+        "Engine: discrete
+InputVariable: x
+  range: 0.000 1.000
+  lock-range: true
+  term: a Discrete 0 1 0.3 0.8 0.7 0.1 1 0
+  term: b Discrete 0 0 0.4 0.2 0.6 0.9 1 1
+{}{}RuleBlock:
+  conjunction: Minimum
+  disjunction: Maximum
+  implication: Minimum
+  activation: General
+  rule: if x is a then z is very lo and y is lo
+  rule: if x is b then y is somewhat hi and z is not hi
+  rule: if x is not a then y is hi with 0.5
+",
+        out("y"),
+        out("z")
+    );
+    let doc = parse(&text, Format::Fll).unwrap();
+    let options = EngineOptions {
+        firing_threshold: FUZZYLITE_FIRING_THRESHOLD,
+        ..doc.options()
+    };
+    let engine = Engine::new(&doc.system, options).unwrap();
+    let rows: Vec<Vec<f64>> = (0..101).map(|k| vec![(k as f64 + 0.29) / 101.3]).collect();
+    for format in [Format::Fll, Format::Fcl] {
+        let table = fuzzylite_answers(&doc, format, &rows, &tmp);
+        let mut worst: f64 = 0.0;
+        for (x, row) in rows.iter().zip(&table.rows) {
+            let (y, report) = engine.evaluate_once(x).unwrap();
+            for k in 0..2 {
+                if row[1 + k].is_nan() {
+                    assert!(report.fallback_outputs().contains(k), "{format} at {x:?}");
+                } else {
+                    worst = worst.max((y[k] - row[1 + k]).abs());
+                }
+            }
+        }
+        eprintln!("discrete/hedges as {format}: largest difference {worst:.1e}");
+        assert!(worst <= 1e-12, "{format}: {worst:e}");
     }
     std::fs::remove_dir_all(&tmp).ok();
 }

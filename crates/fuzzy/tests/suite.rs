@@ -2,7 +2,10 @@
 //! monomorphised dependencies, tests of every file scheduled together); each module is
 //! one file of this folder. `no_alloc.rs` stays apart: it installs a global allocator.
 
+mod activation;
 mod common;
+mod consequent_hedges;
+mod discrete;
 mod engine;
 #[path = "common/expr_check.rs"]
 mod expr_check;
@@ -17,6 +20,8 @@ mod formats;
 mod function;
 mod fuzz_regressions;
 mod fuzzylite;
+mod fuzzylite_engines;
+mod fuzzylite_state;
 #[path = "common/large.rs"]
 mod large;
 mod limits;

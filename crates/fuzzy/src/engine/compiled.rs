@@ -6,7 +6,8 @@ use crate::mf::{MembershipFunction, SugenoOutput};
 use crate::options::EngineOptions;
 use crate::quad::GaussLegendre;
 use crate::system::{
-    AggregationMethod, AndMethod, Defuzzifier, FuzzySystem, ImplicationMethod, OrMethod, SystemType,
+    AggregationMethod, AndMethod, Defuzzifier, FuzzySystem, Hedge, ImplicationMethod, OrMethod,
+    SystemType,
 };
 
 use super::workspace::Shape;
@@ -40,6 +41,48 @@ pub(crate) struct Antecedent {
     pub(crate) hedges: (u32, u32),
 }
 
+/// fuzzylite's hedges on the rules' firing strengths for one output (`then y is very A`).
+#[derive(Debug, Default)]
+pub(crate) struct ConsequentHedges {
+    pool: Vec<Hedge>,
+    /// Per rule: its hedges `pool[a..b]`, in the order they apply; empty when no rule has
+    /// any for this output.
+    by_rule: Vec<(u32, u32)>,
+}
+
+impl ConsequentHedges {
+    /// The hedges of output `k` in `system`'s rules.
+    pub(crate) fn new(system: &FuzzySystem, k: usize) -> Self {
+        let lists = || system.rules.iter().map(|r| r.consequent_hedges.get(k));
+        if lists().all(|h| h.is_none_or(Vec::is_empty)) {
+            return Self::default();
+        }
+        let mut pool = Vec::new();
+        let mut by_rule = Vec::with_capacity(system.rules.len());
+        for h in lists() {
+            let a = pool.len() as u32;
+            pool.extend(h.into_iter().flatten());
+            by_rule.push((a, pool.len() as u32));
+        }
+        Self { pool, by_rule }
+    }
+
+    pub(crate) fn is_empty(&self) -> bool {
+        self.by_rule.is_empty()
+    }
+
+    /// Rule `r`'s firing strength `w` as it enters this output.
+    #[inline]
+    pub(crate) fn apply(&self, r: usize, w: f64) -> f64 {
+        match self.by_rule.get(r) {
+            None => w,
+            Some(&(a, b)) => self.pool[a as usize..b as usize]
+                .iter()
+                .fold(w, |m, h| h.apply(m)),
+        }
+    }
+}
+
 /// What an output is made of, by system type.
 #[derive(Debug)]
 pub(crate) enum OutputKind {
@@ -51,12 +94,34 @@ pub(crate) enum OutputKind {
         /// Per rule: output term + 1, or 0 when the rule has no consequent here.
         by_rule: Vec<usize>,
         strategy: Strategy,
+        hedges: ConsequentHedges,
     },
     Sugeno {
         terms: Vec<SugenoOutput>,
         /// Per rule: 0 = no consequent (rule output taken as 0, as MATLAB does), else term + 1.
         cons: Vec<usize>,
+        hedges: ConsequentHedges,
     },
+    /// A weighted-average (or weighted-sum) output of a Mamdani system, fuzzylite's way: a
+    /// Takagi-Sugeno output of a hybrid engine or a Tsukamoto output. Averages over the rules
+    /// that conclude on it only.
+    Weighted {
+        terms: Vec<WeightedTerm>,
+        /// Per rule: 0 = no consequent here, else term + 1.
+        cons: Vec<usize>,
+    },
+}
+
+/// A term of a [`OutputKind::Weighted`] output.
+#[derive(Debug)]
+pub(crate) enum WeightedTerm {
+    /// Takagi-Sugeno: the function's value at the inputs.
+    Crisp(SugenoOutput),
+    /// Tsukamoto: the x at which the (monotonic) term reaches the firing strength.
+    Monotonic(MembershipFunction),
+    /// fuzzylite's Function: its formula at the firing strength, the inputs and the outputs
+    /// before this one (as fuzzylite sees them: NaN for a fallback to a `nan` default).
+    Function(crate::function::Formula),
 }
 
 /// An output: its range on the rescaled axis, its default, and its kind.
@@ -66,12 +131,18 @@ pub(crate) struct CompiledOutput {
     pub(crate) lo: f64,
     pub(crate) hi: f64,
     pub(crate) default: f64,
+    /// Whether the default was given (else it is MATLAB's middle of the range, standing for
+    /// fuzzylite's `nan`: such a fallback is no value to keep for `lock-previous`).
+    pub(crate) default_given: bool,
+    /// This output's defuzzifier (the system's unless the options give it its own).
+    pub(crate) defuzz: Defuzzifier,
+    /// fuzzylite's `lock-previous` and `lock-range` (see [`crate::OutputOptions`]).
+    pub(crate) lock_previous: bool,
+    pub(crate) lock_range: bool,
     /// Powers of two, scale · unscale = 1 (both 1 for all practical ranges).
     pub(crate) scale: f64,
     pub(crate) unscale: f64,
     pub(crate) kind: OutputKind,
-    /// A Sugeno output with a Function term, evaluated by `functions.rs` with every variable.
-    pub(crate) functions: bool,
 }
 
 /// The validated method names.
@@ -103,6 +174,22 @@ pub(crate) struct RuleIndex {
     pub(crate) always: Vec<usize>,
 }
 
+/// The consequents of every rule as slots of the membership buffer, for systems with an
+/// output in some premise.
+#[derive(Debug)]
+pub(crate) struct Chain {
+    /// The first output-term slot (the number of input terms).
+    pub(crate) base: usize,
+    /// All output-term slots (`base..base + slots`).
+    pub(crate) slots: usize,
+    /// Rule r adds its firing strength to `targets[start[r]..start[r + 1]]`.
+    pub(crate) targets: Vec<usize>,
+    pub(crate) start: Vec<usize>,
+    /// How degrees of one term combine: the output's aggregation (Mamdani), a sum (Sugeno,
+    /// whose outputs have none in fuzzylite).
+    pub(crate) agg: AggregationMethod,
+}
+
 /// Everything an engine holds (shared by its clones behind an `Arc`).
 #[derive(Debug)]
 pub(crate) struct Compiled {
@@ -126,7 +213,19 @@ pub(crate) struct Compiled {
     /// input 0 with a term of input 1 (neither negated), every output a chain (see
     /// `Strategy::Chain`). Firing then needs no antecedent loop and no candidate list.
     pub(crate) grid2: bool,
+    /// Whether the activation method is `General` (nothing to do after firing).
+    pub(crate) general: bool,
+    /// The least strength at which a rule fires while firing: the firing threshold, or 0
+    /// under Proportional activation (which applies it to its quotients).
+    pub(crate) least_firing: f64,
     pub(crate) outputs: Vec<CompiledOutput>,
+    /// Whether outputs are finished one by one as they are computed (`lock-previous`,
+    /// `lock-range`, or Function terms reading earlier outputs); else evaluation skips it.
+    pub(crate) per_output: bool,
+    /// Whether some Function term reads outputs (then the workspace keeps their values).
+    pub(crate) reads_outputs: bool,
+    /// Rules reading outputs in their premises (fuzzylite's chained systems), else `None`.
+    pub(crate) chain: Option<Chain>,
     pub(crate) gl: GaussLegendre,
     pub(crate) shape: Shape,
 }

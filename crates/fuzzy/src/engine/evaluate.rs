@@ -6,6 +6,7 @@ use crate::options::{Evaluation, OutOfRange, VarSet};
 use crate::system::{AggregationMethod, AndMethod, Defuzzifier, OrMethod, SystemType};
 
 use super::compiled::{Antecedent, Compiled, OutputKind};
+use super::state::State;
 use super::workspace::Workspace;
 
 /// Rule bases up to this size are fired rule by rule: for so few rules, gathering the
@@ -19,6 +20,7 @@ impl Compiled {
         inputs: &[f64],
         outputs: &mut [f64],
         ws: &mut Workspace,
+        state: Option<&mut State>,
     ) -> Result<Evaluation, FuzzyError> {
         let d = self;
         if inputs.len() != d.inputs.len() {
@@ -38,6 +40,9 @@ impl Compiled {
         if ws.shape != d.shape {
             return Err(FuzzyError::WorkspaceMismatch);
         }
+        if let Some(s) = &state {
+            self.check_state(s)?;
+        }
         let mut ev = Evaluation::default();
         self.fuzzify(inputs, ws, &mut ev)?;
 
@@ -46,15 +51,27 @@ impl Compiled {
         if d.grid2 {
             ws.firing.fill(0.0);
             self.fire_grid2(ws);
+        } else if let Some(chain) = &d.chain {
+            self.fire_chained(chain, ws);
         } else {
             self.fire_candidates(ws);
         }
+        if !self.general {
+            self.activate(ws);
+        }
 
+        let mut state = state;
         match d.system_type {
-            SystemType::Sugeno => self.sugeno(outputs, ws, &mut ev),
+            SystemType::Sugeno => self.sugeno(outputs, ws, &mut ev, &mut state),
             SystemType::Mamdani => {
                 for k in 0..d.outputs.len() {
-                    outputs[k] = self.mamdani(k, ws, &mut ev);
+                    outputs[k] = match d.outputs[k].kind {
+                        OutputKind::Weighted { .. } => self.weighted(k, ws, &mut ev),
+                        _ => self.mamdani(k, ws, &mut ev),
+                    };
+                    if d.per_output {
+                        self.finish(k, &mut outputs[k], &mut ev, state.as_deref_mut(), ws);
+                    }
                 }
             }
         }
@@ -129,7 +146,7 @@ impl Compiled {
                 let k = t * i1.count + u;
                 let both = m0.min(m1);
                 for &r in &ix.pairs[ix.pairs_start[k]..ix.pairs_start[k + 1]] {
-                    let w = d.rules[r].weight * both;
+                    let w = d.fires(d.rules[r].weight * both);
                     ws.firing[r] = w;
                     if w > 0.0 {
                         ws.fired.push(r);
@@ -146,7 +163,7 @@ impl Compiled {
         if d.rules.len() <= DIRECT_RULES {
             // Every rule in order, each firing strength written (no fill, no candidate list).
             for r in 0..d.rules.len() {
-                let w = self.strength(r, &ws.mu);
+                let w = d.fires(d.rules[r].weight * self.strength(r, &ws.mu));
                 ws.firing[r] = w;
                 if w > 0.0 {
                     ws.fired.push(r);
@@ -184,7 +201,7 @@ impl Compiled {
             ws.candidates.sort_unstable();
         }
         for &r in &ws.candidates {
-            let w = self.strength(r, &ws.mu);
+            let w = d.fires(d.rules[r].weight * self.strength(r, &ws.mu));
             ws.firing[r] = w;
             if w > 0.0 {
                 ws.fired.push(r);
@@ -192,10 +209,9 @@ impl Compiled {
         }
     }
 
-    /// Rule r's firing strength from the membership degrees `mu`: its weight times the
-    /// connection of its antecedents, taken in order.
+    /// Rule `r`'s premise over the membership degrees `mu` (before its weight).
     #[inline(always)]
-    fn strength(&self, r: usize, mu: &[f64]) -> f64 {
+    pub(super) fn strength(&self, r: usize, mu: &[f64]) -> f64 {
         let d = self;
         let rule = &d.rules[r];
         let antecedents = &d.antecedents[rule.start..rule.end];
@@ -229,32 +245,95 @@ impl Compiled {
                 break; // T(0, v) = 0 for every T-norm: the rest cannot change it
             }
         }
-        rule.weight * acc
+        acc
     }
 
-    fn sugeno(&self, outputs: &mut [f64], ws: &mut Workspace, ev: &mut Evaluation) {
+    /// The strength `w` if the rule fires with it, else 0 (see
+    /// [`crate::EngineOptions::firing_threshold`]).
+    #[inline]
+    pub(super) fn fires(&self, w: f64) -> f64 {
+        if w >= self.least_firing { w } else { 0.0 }
+    }
+
+    fn sugeno(
+        &self,
+        outputs: &mut [f64],
+        ws: &mut Workspace,
+        ev: &mut Evaluation,
+        state: &mut Option<&mut State>,
+    ) {
         let d = self;
         let total_w: f64 = ws.fired.iter().map(|&r| ws.firing[r]).sum();
         if total_w == 0.0 {
             ev.no_rule_fired = VarSet::first_n(d.outputs.len());
-            for (y, o) in outputs.iter_mut().zip(&d.outputs) {
+            for (k, (y, o)) in outputs.iter_mut().zip(&d.outputs).enumerate() {
                 *y = o.default;
+                if d.per_output {
+                    self.finish(k, y, ev, state.as_deref_mut(), ws);
+                }
             }
             return;
         }
         for (k, o) in d.outputs.iter().enumerate() {
-            let OutputKind::Sugeno { terms, cons } = &o.kind else {
-                unreachable!("Sugeno system with Mamdani output")
+            let (terms, cons, hedges) = match &o.kind {
+                OutputKind::Sugeno {
+                    terms,
+                    cons,
+                    hedges,
+                } => (terms, cons, hedges),
+                OutputKind::Weighted { .. } => {
+                    outputs[k] = self.weighted(k, ws, ev);
+                    if d.per_output {
+                        self.finish(k, &mut outputs[k], ev, state.as_deref_mut(), ws);
+                    }
+                    continue;
+                }
+                OutputKind::Mamdani { .. } => unreachable!("Sugeno system with Mamdani output"),
             };
-            if o.functions {
-                outputs[k] = self.sugeno_functions(k, &outputs[..k], ws, total_w);
-                continue;
+            outputs[k] = if !hedges.is_empty() {
+                self.sugeno_hedged(k, ws, ev)
+            } else {
+                let num = weighted::sum(&ws.fired, &ws.firing, cons, terms, &ws.x);
+                match o.defuzz {
+                    Defuzzifier::WeightedSum => num,
+                    _ => num / total_w,
+                }
+            };
+            if d.per_output {
+                self.finish(k, &mut outputs[k], ev, state.as_deref_mut(), ws);
             }
-            let num = weighted::sum(&ws.fired, &ws.firing, cons, terms, &ws.x);
-            outputs[k] = match d.methods.defuzz {
-                Defuzzifier::WeightedSum => num,
-                _ => num / total_w,
-            };
+        }
+    }
+
+    /// Output `k` of a Sugeno system whose conclusions hedge the firing strengths: each rule
+    /// weighs in with its hedged strength, in the numerator and the denominator (fuzzylite's
+    /// weighted average of its activated terms).
+    fn sugeno_hedged(&self, k: usize, ws: &Workspace, ev: &mut Evaluation) -> f64 {
+        let d = self;
+        let o = &d.outputs[k];
+        let OutputKind::Sugeno {
+            terms,
+            cons,
+            hedges,
+        } = &o.kind
+        else {
+            unreachable!("Sugeno system with Mamdani output")
+        };
+        let (mut num, mut den) = (0.0, 0.0);
+        for &r in &ws.fired {
+            let w = hedges.apply(r, ws.firing[r]);
+            den += w;
+            if cons[r] != 0 {
+                num += w * terms[cons[r] - 1].eval(&ws.x);
+            }
+        }
+        match o.defuzz {
+            Defuzzifier::WeightedSum => num,
+            _ if den == 0.0 => {
+                ev.empty_output_set.insert(k);
+                o.default
+            }
+            _ => num / den,
         }
     }
 
@@ -265,6 +344,7 @@ impl Compiled {
             terms,
             by_rule,
             strategy,
+            hedges,
             ..
         } = &o.kind
         else {
@@ -277,11 +357,22 @@ impl Compiled {
             let levels = &mut ws.out.levels[..terms.len()];
             levels.fill(0.0);
             let mut any = false;
-            for &r in &ws.fired {
-                let p = by_rule[r];
-                if p > 0 && ws.firing[r] > levels[p - 1] {
-                    levels[p - 1] = ws.firing[r];
-                    any = true;
+            if hedges.is_empty() {
+                for &r in &ws.fired {
+                    let p = by_rule[r];
+                    if p > 0 && ws.firing[r] > levels[p - 1] {
+                        levels[p - 1] = ws.firing[r];
+                        any = true;
+                    }
+                }
+            } else {
+                for &r in &ws.fired {
+                    let p = by_rule[r];
+                    let w = hedges.apply(r, ws.firing[r]);
+                    if p > 0 && w > levels[p - 1] {
+                        levels[p - 1] = w;
+                        any = true;
+                    }
                 }
             }
             if let Strategy::Chain { traps, order } = strategy {
@@ -306,8 +397,9 @@ impl Compiled {
         } else {
             for &r in &ws.fired {
                 let p = by_rule[r];
-                if p > 0 {
-                    ws.out.contrib.push((ws.firing[r], p - 1));
+                let w = hedges.apply(r, ws.firing[r]);
+                if p > 0 && w > 0.0 {
+                    ws.out.contrib.push((w, p - 1));
                 }
             }
         }
@@ -321,7 +413,7 @@ impl Compiled {
             hi: o.hi,
             imp: d.methods.imp,
             agg: d.methods.agg,
-            defuzz: d.methods.defuzz,
+            defuzz: o.defuzz,
             gl: &d.gl,
         };
         match strategy.defuzzify(&ctx, &mut ws.out) {
@@ -339,13 +431,23 @@ impl Compiled {
     pub fn aggregate_at(&self, k: usize, y: f64, ws: &Workspace) -> f64 {
         let d = self;
         let o = &d.outputs[k];
-        let OutputKind::Mamdani { terms, cons, .. } = &o.kind else {
+        let OutputKind::Mamdani {
+            terms,
+            cons,
+            hedges,
+            ..
+        } = &o.kind
+        else {
             return 0.0;
         };
         let y = (y * o.scale).clamp(f64::MIN, f64::MAX);
         let mut acc = 0.0;
         for &(r, p) in cons {
-            let w = ws.firing[r];
+            let w = if ws.firing[r] > 0.0 {
+                hedges.apply(r, ws.firing[r])
+            } else {
+                0.0
+            };
             if w <= 0.0 {
                 continue;
             }

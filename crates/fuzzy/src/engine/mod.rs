@@ -6,14 +6,17 @@
 //! defuzzification strategies (`outputs`). The result is plain data (`compiled`), read by
 //! `evaluate` with the buffers of a [`Workspace`].
 
+mod activation;
 mod axis;
+mod chained;
 mod compiled;
 mod evaluate;
-mod functions;
 mod inputs;
 mod outputs;
 mod rules;
+mod state;
 mod validate;
+mod weighted;
 mod workspace;
 
 use std::sync::Arc;
@@ -22,9 +25,10 @@ use crate::FuzzyError;
 use crate::defuzz::{GL_POINTS, Strategy};
 use crate::options::{EngineOptions, Evaluation};
 use crate::quad::GaussLegendre;
-use crate::system::{AggregationMethod, AndMethod, FuzzySystem, SystemType};
+use crate::system::{Activation, AggregationMethod, AndMethod, FuzzySystem, SystemType};
 
 use compiled::{Compiled, CompiledOutput, OutputKind, RuleIndex};
+pub use state::State;
 pub use workspace::Workspace;
 
 /// Most inputs, and most outputs, a system may have (the [`crate::VarSet`] reports are 64-bit
@@ -49,16 +53,54 @@ impl Engine {
         let (inputs, input_mfs) = inputs::compile(system)?;
         let (rules, antecedents, hedges) = rules::compile(system, &inputs)?;
         let index = RuleIndex::new(system, &inputs);
-        let (outputs, shape) = outputs::compile(system, &options, &methods, input_mfs.len())?;
+        let (outputs, mut shape) = outputs::compile(system, &options, &methods, input_mfs.len())?;
+        let chain = compiled::Chain::new(system, input_mfs.len(), methods.agg);
+        if let Some(c) = &chain {
+            shape.mu += c.slots; // the outputs' term degrees, after the inputs'
+        }
         // Only sum and probor aggregation and Sugeno sums depend on the order rules are taken in.
-        let ordered =
-            system.system_type == SystemType::Sugeno || methods.agg != AggregationMethod::Max;
-        let grid2 = system.system_type == SystemType::Mamdani
+        // Weighted outputs sum in rule order too, and activation methods other than General
+        // take the fired rules in rule order.
+        let general = system.activation == Activation::General;
+        if chain.is_some() && !general {
+            // Chained premises read the degrees as the rules fire, before the activation
+            // method picks among them; fuzzylite activates rule by rule. Not reproduced.
+            return Err(FuzzyError::Unsupported {
+                format: "the engine",
+                what: "an activation method other than General in a chained system (an \
+                       output in a premise)"
+                    .into(),
+            });
+        }
+        let ordered = system.system_type == SystemType::Sugeno
+            || methods.agg != AggregationMethod::Max
+            || !general
+            || outputs
+                .iter()
+                .any(|o| matches!(o.kind, OutputKind::Weighted { .. }));
+        let reads_outputs = outputs.iter().any(|o| match &o.kind {
+            OutputKind::Weighted { terms, .. } => terms
+                .iter()
+                .any(|t| matches!(t, compiled::WeightedTerm::Function(f) if f.reads_outputs())),
+            _ => false,
+        });
+        if reads_outputs {
+            shape.seen = outputs.len();
+        }
+        let per_output = reads_outputs || outputs.iter().any(|o| o.lock_previous || o.lock_range);
+        let grid2 = chain.is_none()
+            && system.system_type == SystemType::Mamdani
             && system.inputs.len() == 2
             && methods.and == AndMethod::Min
             && index.pairs.len() == system.rules.len()
             && hedges.is_empty()
+            && general
             && outputs.iter().all(is_chain);
+        let least_firing = if system.activation == Activation::Proportional {
+            0.0
+        } else {
+            options.firing_threshold
+        };
         let input_support = input_mfs
             .iter()
             .map(|m| {
@@ -81,7 +123,12 @@ impl Engine {
                 index,
                 ordered,
                 grid2,
+                general,
+                least_firing,
                 outputs,
+                per_output,
+                reads_outputs,
+                chain,
                 gl: GaussLegendre::new(GL_POINTS),
                 shape,
             }),
@@ -129,7 +176,9 @@ impl Engine {
     /// Evaluate the system at `inputs` (one value per input, in order) into `outputs` (one per
     /// output). Never allocates; never returns NaN: out-of-range inputs follow the
     /// [`crate::OutOfRange`] policy, outputs with nothing to defuzzify take their default, and
-    /// both are reported in the returned [`Evaluation`].
+    /// both are reported in the returned [`Evaluation`]. Keeps nothing from one call to the
+    /// next: a `lock-previous` output falls back as on a first evaluation (see
+    /// [`Engine::evaluate_with`]).
     #[inline]
     pub fn evaluate(
         &self,
@@ -137,7 +186,27 @@ impl Engine {
         outputs: &mut [f64],
         ws: &mut Workspace,
     ) -> Result<Evaluation, FuzzyError> {
-        self.data.evaluate(inputs, outputs, ws)
+        self.data.evaluate(inputs, outputs, ws, None)
+    }
+
+    /// [`Engine::evaluate`] as one step of a sequence whose memory is `state` (made by
+    /// [`Engine::state`]): a `lock-previous` output with nothing to defuzzify keeps the value
+    /// it had (reported in [`Evaluation::kept_previous`]), and the values to keep are written
+    /// back to `state`. The engine itself never changes.
+    #[inline]
+    pub fn evaluate_with(
+        &self,
+        inputs: &[f64],
+        outputs: &mut [f64],
+        ws: &mut Workspace,
+        state: &mut State,
+    ) -> Result<Evaluation, FuzzyError> {
+        self.data.evaluate(inputs, outputs, ws, Some(state))
+    }
+
+    /// A fresh memory for [`Engine::evaluate_with`] (no value kept yet).
+    pub fn state(&self) -> State {
+        State::new(self.data.outputs.len())
     }
 
     /// Convenience for one-off use: allocates a workspace and the output vector.

@@ -2,7 +2,7 @@
 
 use crate::FuzzyError;
 use crate::options::{EngineOptions, MAX_SAMPLES, Resolution};
-use crate::system::{Defuzzifier, FuzzySystem, Place, Side, SystemLines, SystemType};
+use crate::system::{Activation, Defuzzifier, FuzzySystem, Place, Side, SystemLines, SystemType};
 
 use super::MAX_VARIABLES;
 use super::compiled::Methods;
@@ -14,7 +14,52 @@ pub(super) fn system(system: &FuzzySystem, options: &EngineOptions) -> Result<Me
     check_variables(system)?;
     let methods = Methods::of(system)?;
     check_options(options, system.outputs.len())?;
+    check_activation(system.activation)?;
+    check_exact_norms(system, &methods, options)?;
     Ok(methods)
+}
+
+/// fuzzylite's non-smooth norms in implication or aggregation make the output set jump or
+/// kink where no term does; exact integration does not look for those points, so they are
+/// sampled only (as fuzzylite samples them).
+fn check_exact_norms(
+    system: &FuzzySystem,
+    m: &Methods,
+    options: &EngineOptions,
+) -> Result<(), FuzzyError> {
+    if system.system_type != SystemType::Mamdani || options.resolution != Resolution::Exact {
+        return Ok(());
+    }
+    let (what, name, key): (_, _, fn(&SystemLines) -> Option<usize>) = if m.imp.is_non_smooth() {
+        ("implication", m.imp.as_str(), |k| k.implication_method)
+    } else if m.agg.is_non_smooth() {
+        ("aggregation", m.agg.as_str(), |k| k.aggregation_method)
+    } else {
+        return Ok(());
+    };
+    Err(FuzzyError::Unsupported {
+        format: "exact integration",
+        what: format!(
+            "{what} '{name}', whose output sets jump or kink between the terms' knots \
+             (use --resolution midpoint:N, fuzzylite's sampling, or matlab:N)"
+        ),
+    }
+    .at(system.line_of(Place::Key(key))))
+}
+
+fn check_activation(a: Activation) -> Result<(), FuzzyError> {
+    let value = match a {
+        Activation::First { threshold, .. } | Activation::Last { threshold, .. } => threshold,
+        Activation::Threshold { value, .. } => value,
+        _ => return Ok(()),
+    };
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(FuzzyError::InvalidOption {
+            message: format!("activation {a:?}: the threshold must be a finite number"),
+        })
+    }
 }
 
 fn check_name(what: &'static str, name: &str) -> Result<(), FuzzyError> {
@@ -135,18 +180,25 @@ fn check_variables(system: &FuzzySystem) -> Result<(), FuzzyError> {
 }
 
 fn check_options(options: &EngineOptions, n_out: usize) -> Result<(), FuzzyError> {
-    match options.resolution {
-        Resolution::Matlab(n) if !(2..=MAX_SAMPLES).contains(&n) => {
-            return Err(FuzzyError::InvalidOption {
-                message: format!("matlab:{n} needs 2 <= N <= {MAX_SAMPLES}"),
-            });
+    check_resolution(options.resolution)?;
+    for o in &options.output_options {
+        if let Some(r) = o.resolution {
+            check_resolution(r)?;
         }
-        Resolution::Midpoint(n) if !(1..=MAX_SAMPLES).contains(&n) => {
-            return Err(FuzzyError::InvalidOption {
-                message: format!("midpoint:{n} needs 1 <= N <= {MAX_SAMPLES}"),
-            });
-        }
-        _ => {}
+    }
+    if options.output_options.len() > n_out {
+        return Err(FuzzyError::InvalidOption {
+            message: format!(
+                "{} output options given for {n_out} outputs",
+                options.output_options.len()
+            ),
+        });
+    }
+    let t = options.firing_threshold;
+    if !(0.0..=1.0).contains(&t) {
+        return Err(FuzzyError::InvalidOption {
+            message: format!("firing threshold {t}, expected a number in [0, 1]"),
+        });
     }
     if options.output_defaults.len() > n_out {
         return Err(FuzzyError::InvalidOption {
@@ -168,6 +220,23 @@ fn check_options(options: &EngineOptions, n_out: usize) -> Result<(), FuzzyError
                 k + 1
             ),
         });
+    }
+    Ok(())
+}
+
+fn check_resolution(resolution: Resolution) -> Result<(), FuzzyError> {
+    match resolution {
+        Resolution::Matlab(n) if !(2..=MAX_SAMPLES).contains(&n) => {
+            return Err(FuzzyError::InvalidOption {
+                message: format!("matlab:{n} needs 2 <= N <= {MAX_SAMPLES}"),
+            });
+        }
+        Resolution::Midpoint(n) if !(1..=MAX_SAMPLES).contains(&n) => {
+            return Err(FuzzyError::InvalidOption {
+                message: format!("midpoint:{n} needs 1 <= N <= {MAX_SAMPLES}"),
+            });
+        }
+        _ => {}
     }
     Ok(())
 }

@@ -22,7 +22,7 @@ mod parse;
 mod write;
 
 pub use eval::Program;
-pub use parse::{ParseError, parse};
+pub use parse::{ParseError, fuzzylite_reads, parse};
 
 /// Longest expression, in bytes.
 pub const MAX_LEN: usize = 8192;

@@ -39,10 +39,33 @@ struct Parser<'a> {
     toks: Vec<(Tok<'a>, usize)>,
     at: usize,
     depth: usize,
+    /// Whether a prefix `-` or `+` (or a signed exponent) was read: fuzzylite 6 reads neither.
+    extended: bool,
 }
 
 /// Parse fuzzylite 6's infix `text` (see the module documentation for the language).
 pub fn parse(text: &str) -> Result<Expr, ParseError> {
+    parse_flagged(text).map(|(e, _)| e)
+}
+
+/// Whether fuzzylite 6 reads `text` as this parser does, as it is written: it parses, and
+/// uses none of the extensions (prefix `-` or `+`, a signed exponent, a name `keep` does
+/// not claim among `pi` and `e`).
+pub fn fuzzylite_reads(text: &str, keep: &dyn Fn(&str) -> bool) -> bool {
+    match parse_flagged(text) {
+        Ok((e, extended)) => {
+            !extended
+                && !e
+                    .names()
+                    .iter()
+                    .any(|n| super::constant(n).is_some() && !keep(n))
+        }
+        Err(_) => false,
+    }
+}
+
+/// The expression, and whether it uses prefix `-`/`+` or a signed exponent.
+fn parse_flagged(text: &str) -> Result<(Expr, bool), ParseError> {
     if text.len() > MAX_LEN {
         return Err(ParseError {
             position: 1,
@@ -50,12 +73,13 @@ pub fn parse(text: &str) -> Result<Expr, ParseError> {
             found: format!("{} bytes", text.len()),
         });
     }
-    let toks = tokenize(text)?;
+    let (toks, signed_exponent) = tokenize(text)?;
     let mut p = Parser {
         text,
         toks,
         at: 0,
         depth: 0,
+        extended: signed_exponent,
     };
     if p.peek() == Tok::End {
         return Err(p.error("an expression"));
@@ -64,12 +88,14 @@ pub fn parse(text: &str) -> Result<Expr, ParseError> {
     if p.peek() != Tok::End {
         return Err(p.error("an operator or the end of the expression"));
     }
-    Ok(e)
+    Ok((e, p.extended))
 }
 
-fn tokenize(text: &str) -> Result<Vec<(Tok<'_>, usize)>, ParseError> {
+/// The tokens with their byte offsets, and whether a number had a signed exponent.
+fn tokenize(text: &str) -> Result<(Vec<(Tok<'_>, usize)>, bool), ParseError> {
     let b = text.as_bytes();
     let mut out = Vec::new();
+    let mut signed_exponent = false;
     let mut i = 0;
     while i < b.len() {
         let c = b[i];
@@ -81,6 +107,7 @@ fn tokenize(text: &str) -> Result<Vec<(Tok<'_>, usize)>, ParseError> {
         let tok =
             if c.is_ascii_digit() || (c == b'.' && b.get(i + 1).is_some_and(u8::is_ascii_digit)) {
                 i = number_end(b, i);
+                signed_exponent |= text[start..i].contains(['+', '-']);
                 let v = text[start..i].parse::<f64>().map_err(|_| ParseError {
                     position: char_pos(text, start),
                     expected: "a number".into(),
@@ -117,7 +144,7 @@ fn tokenize(text: &str) -> Result<Vec<(Tok<'_>, usize)>, ParseError> {
         out.push((tok, start));
     }
     out.push((Tok::End, b.len()));
-    Ok(out)
+    Ok((out, signed_exponent))
 }
 
 /// The end of the number starting at `i`: digits, a fraction, an exponent with its sign
@@ -231,6 +258,7 @@ impl<'a> Parser<'a> {
         };
         self.at += 1;
         self.deeper()?;
+        self.extended |= op == b'-' || op == b'+';
         let operand = match op {
             // fuzzylite's ~ and ! bind tighter than every binary operator.
             b'~' | b'!' => self.prefix()?,

@@ -8,6 +8,7 @@
 use crate::FuzzyError;
 use crate::error::snip;
 use crate::number::format_number;
+use crate::options::OutputOptions;
 use crate::system::{FuzzySystem, InputVariable, OutputVariable, SystemType, Term};
 
 use super::fll::number;
@@ -23,6 +24,8 @@ const MAX_TOKENS: usize = 1 << 22;
 struct Tok<'a> {
     line: usize,
     text: &'a str,
+    /// The text after the token's start (for a Function's formula, kept as written).
+    rest: &'a str,
 }
 
 fn syntax(line: usize, expected: impl Into<String>, found: &str) -> FuzzyError {
@@ -80,6 +83,7 @@ fn tokenize(text: &str) -> Result<Vec<Tok<'_>>, FuzzyError> {
             out.push(Tok {
                 line,
                 text: &text[start..i],
+                rest: &text[start..],
             });
             if out.len() > MAX_TOKENS {
                 return Err(syntax(line, "a file of at most 2^22 words", "more"));
@@ -177,6 +181,8 @@ struct Var {
     method: Option<(usize, String)>,
     accu: Option<(usize, String)>,
     default: Option<f64>,
+    /// `DEFAULT := x | NC`: no change, fuzzylite's `lock-previous`.
+    no_change: bool,
 }
 
 #[derive(Default)]
@@ -314,11 +320,12 @@ fn variable(c: &mut Cursor<'_>, line: usize, output: bool) -> Result<Var, FuzzyE
                 let (value, flags) = r
                     .split_first()
                     .ok_or_else(|| syntax(first.line, "a default value", ";"))?;
-                if !flags.is_empty() {
-                    return Err(unsupported(
-                        first.line,
-                        "a DEFAULT with NC or other flags (keeping the previous value)".into(),
-                    ));
+                match flags {
+                    [] => {}
+                    [bar, nc] if bar.text == "|" && nc.text.eq_ignore_ascii_case("NC") => {
+                        v.no_change = true;
+                    }
+                    [t, ..] => return Err(syntax(t.line, "';' or '| NC'", t.text)),
                 }
                 v.default = Some(number(value.line, value.text, "a number or nan")?);
             }
@@ -395,8 +402,12 @@ fn term(r: &[Tok<'_>], line: usize) -> Result<(usize, Term), FuzzyError> {
             .collect::<Result<Vec<f64>, _>>()
     };
     let t = if first.text == "Function" {
-        let formula: Vec<&str> = def[1..].iter().map(|t| t.text).collect();
-        let mut t = Term::function(name.text, formula.join(" "));
+        // The formula as written: from its first word to the end of its last.
+        let formula = match (def.get(1), def.last()) {
+            (Some(a), Some(b)) => &a.rest[..a.rest.len() - b.rest.len() + b.text.len()],
+            _ => "",
+        };
+        let mut t = Term::function(name.text, formula);
         t.mf_type = "@Function".into();
         t
     } else if first.text == "(" {
@@ -432,9 +443,28 @@ fn points(def: &[Tok<'_>]) -> Result<Vec<f64>, FuzzyError> {
     Ok(out)
 }
 
+/// `system` with every Discrete term that [`from_points`] reads as a MATLAB function replaced
+/// by it (the same function: the same degrees at the points, linear between them, held
+/// outside; equal up to the rounding of the interpolation).
+pub(super) fn matlab_polylines(system: &FuzzySystem) -> FuzzySystem {
+    let mut s = system.clone();
+    let inputs = s.inputs.iter_mut().map(|v| &mut v.terms);
+    for terms in inputs.chain(s.outputs.iter_mut().map(|v| &mut v.terms)) {
+        for t in terms.iter_mut() {
+            if t.mf_type == "discrete"
+                && let Some(m) = from_points(&t.name, &t.params)
+            {
+                *t = m;
+            }
+        }
+    }
+    s
+}
+
 /// An IEC point list as a MATLAB term: a triangle, a trapezoid or a ramp (shoulders), each
 /// of heights 0 and 1, x strictly increasing. The degree before the first point and after
-/// the last is that point's (IEC 61131-7).
+/// the last is that point's (IEC 61131-7). Any other list is a `discrete` term (the
+/// polyline; fuzzylite reads every list so), see [`terms_of`].
 fn from_points(name: &str, p: &[f64]) -> Option<Term> {
     let xs: Vec<f64> = p.iter().step_by(2).copied().collect();
     let ys: Vec<f64> = p.iter().skip(1).step_by(2).copied().collect();
@@ -518,16 +548,7 @@ fn method((line, name): &(usize, String), kind: &str) -> Result<&'static str, Fu
         ("OR" | "ACCU", "MAX") => "max",
         ("OR" | "ACCU", "ASUM") => "probor",
         ("ACCU", "UNBOUNDEDSUM" | "SUM") => "sum",
-        (k, class)
-            if let Some(m) = super::extra_norm(
-                class,
-                true,
-                matches!(k, "AND" | "ACT"),
-                matches!(k, "AND" | "OR"),
-            ) =>
-        {
-            m
-        }
+        (k, class) if let Some(m) = super::extra_norm(class, true, matches!(k, "AND" | "ACT")) => m,
         ("METHOD", "COG") => "centroid",
         ("METHOD", "COA") => "bisector",
         ("METHOD", "MM") => "mom",
@@ -538,9 +559,9 @@ fn method((line, name): &(usize, String), kind: &str) -> Result<&'static str, Fu
         _ => {
             let supported = match kind {
                 "AND" => "MIN, PROD, BDIF, DPROD, EPROD, HPROD, NMIN",
-                "ACT" => "MIN, PROD, EPROD, HPROD",
+                "ACT" => "MIN, PROD, BDIF, DPROD, EPROD, HPROD, NMIN",
                 "OR" => "MAX, ASUM, BSUM, DSUM, ESUM, HSUM, NMAX, NSUM",
-                "ACCU" => "MAX, ASUM, UnboundedSum, ESUM, HSUM",
+                "ACCU" => "MAX, ASUM, UnboundedSum, BSUM, DSUM, ESUM, HSUM, NMAX, NSUM",
                 _ => "COG, COA, MM, LM, RM, COGS, COGSS",
             };
             return Err(unsupported(
@@ -552,31 +573,37 @@ fn method((line, name): &(usize, String), kind: &str) -> Result<&'static str, Fu
     Ok(m)
 }
 
+/// Whether term `t` of output `v` is a Takagi-Sugeno term: a singleton, a Linear, or a
+/// Function under COGS or COGSS (under another method a Function is a fuzzy set).
+fn crisp_term(v: &Var, t: &Term) -> bool {
+    let weighted = v
+        .method
+        .as_ref()
+        .is_some_and(|m| m.1.eq_ignore_ascii_case("COGS") || m.1.eq_ignore_ascii_case("COGSS"));
+    matches!(t.mf_type.as_str(), "@Constant" | "@Linear") || (t.mf_type == "@Function" && weighted)
+}
+
 fn build(p: Parsed) -> Result<Document, FuzzyError> {
-    // A Function is a Takagi-Sugeno term under COGS or COGSS, else a fuzzy set.
-    let weighted = |v: &Var| {
-        v.method
-            .as_ref()
-            .is_some_and(|m| m.1.eq_ignore_ascii_case("COGS") || m.1.eq_ignore_ascii_case("COGSS"))
-    };
-    let crisp = |(v, t): &(&Var, &(usize, Term))| {
-        let c = t.1.mf_type.as_str();
-        c == "@Constant" || c == "@Linear" || (c == "@Function" && weighted(v))
-    };
-    let out_terms: Vec<(&Var, &(usize, Term))> = p
-        .defuzzify
-        .iter()
-        .flat_map(|v| v.terms.iter().map(move |t| (v, t)))
-        .collect();
-    let n_crisp = out_terms.iter().filter(|t| crisp(t)).count();
-    if n_crisp != 0 && n_crisp != out_terms.len() {
-        let (_, t) = out_terms.iter().find(|t| !crisp(t)).expect("one is fuzzy");
-        return Err(unsupported(
-            t.0,
-            "outputs mixing singletons and fuzzy terms (a hybrid engine)".into(),
-        ));
+    let crisp = crisp_term;
+    let mut sugeno = !p.defuzzify.is_empty();
+    for v in &p.defuzzify {
+        let n = v.terms.iter().filter(|t| crisp(v, &t.1)).count();
+        if n != 0 && n != v.terms.len() {
+            let t = v
+                .terms
+                .iter()
+                .find(|t| !crisp(v, &t.1))
+                .expect("one is fuzzy");
+            return Err(unsupported(
+                t.0,
+                format!(
+                    "output '{}' mixing singletons and fuzzy terms",
+                    snip(&v.name)
+                ),
+            ));
+        }
+        sugeno &= n != 0;
     }
-    let sugeno = n_crisp != 0;
     let name = if p.name.is_empty() {
         "fcl".to_string()
     } else {
@@ -634,18 +661,26 @@ fn build(p: Parsed) -> Result<Document, FuzzyError> {
             ));
         }
     }
-    methods(&p, &mut system, sugeno)?;
+    let output_options = methods(&p, &mut system, sugeno)?;
     for b in &p.blocks {
         for (line, text) in &b.rules {
             system.rules.push(parse_rule(FORMAT, *line, text, &system)?);
         }
     }
-    Ok(Document {
+    let mut doc = Document {
         output_defaults: defaults,
         system,
         resolution: None,
         out_of_range: None,
-    })
+        output_options,
+    };
+    let lines: Vec<Vec<usize>> = p
+        .defuzzify_in_order(&p.outputs)
+        .map(|v| v.terms.iter().map(|t| t.0).collect())
+        .collect();
+    super::check_formulas(&doc.system, &lines)?;
+    super::average_own_rules(&mut doc);
+    Ok(doc)
 }
 
 /// The range and terms of a variable; without a RANGE, the span of its terms' points.
@@ -658,9 +693,15 @@ fn terms_of(v: &Var, n_in: usize) -> Result<([f64; 2], Vec<Term>), FuzzyError> {
             let formula = t.formula.as_deref().unwrap_or("");
             super::terms::function_term(&v.name, &t.name, formula).map_err(|e| e.at(Some(*line)))?
         } else if class == "points" {
-            from_points(&t.name, &t.params).ok_or_else(|| {
-                unsupported(*line, format!("{what}: a point list other than a triangle, trapezoid or ramp of heights 0 and 1 with increasing x"))
-            })?
+            match from_points(&t.name, &t.params) {
+                Some(term) => term,
+                None => {
+                    crate::discrete::points(&t.params).map_err(|why| {
+                        unsupported(*line, format!("{what}: a point list: {why}"))
+                    })?;
+                    Term::new(&t.name, "discrete", t.params.clone())
+                }
+            }
         } else {
             from_fuzzylite(FORMAT, &what, &t.name, class, &t.params, n_in)
                 .map_err(|e| e.at(Some(*line)))?
@@ -714,7 +755,13 @@ fn one<'a>(
     Ok(first)
 }
 
-fn methods(p: &Parsed, system: &mut FuzzySystem, sugeno: bool) -> Result<(), FuzzyError> {
+/// The rule blocks' and outputs' methods, into `system`; each output's own settings (its
+/// METHOD where it differs from the system's, NC).
+fn methods(
+    p: &Parsed,
+    system: &mut FuzzySystem,
+    sugeno: bool,
+) -> Result<Vec<OutputOptions>, FuzzyError> {
     if let Some(e) = one(p.blocks.iter().map(|b| &b.and), "AND")? {
         system.and_method = method(e, "AND")?.into();
     }
@@ -724,11 +771,59 @@ fn methods(p: &Parsed, system: &mut FuzzySystem, sugeno: bool) -> Result<(), Fuz
     if let Some(e) = one(p.blocks.iter().map(|b| &b.act), "ACT")? {
         system.implication_method = method(e, "ACT")?.into();
     }
+    // Each output's method, checked against its terms (weighted on fuzzy terms: Tsukamoto).
+    let mut own = Vec::with_capacity(system.outputs.len());
+    for (v, out) in p.defuzzify_in_order(&p.outputs).zip(&system.outputs) {
+        let Some(m) = &v.method else {
+            return Err(syntax(v.line, "METHOD : COG (or another);", "none"));
+        };
+        let name = method(m, "METHOD")?;
+        let weighted = matches!(name, "wtaver" | "wtsum");
+        let crisp = v.terms.iter().any(|t| crisp_term(v, &t.1));
+        if crisp && !weighted {
+            return Err(unsupported(
+                m.0,
+                format!("METHOD {} with singleton terms", m.1),
+            ));
+        }
+        if weighted && !crisp {
+            let monotonic = ["linsmf", "linzmf", "sigmf", "smf", "zmf", "concave"];
+            if let Some(t) = out
+                .terms
+                .iter()
+                .position(|t| !monotonic.contains(&t.mf_type.as_str()))
+            {
+                return Err(unsupported(
+                    v.terms[t].0,
+                    format!(
+                        "output '{}', term '{}': not monotonic, in a Tsukamoto output (METHOD {} on fuzzy terms needs {})",
+                        snip(&out.name),
+                        snip(&out.terms[t].name),
+                        m.1,
+                        super::fll::MONOTONIC
+                    ),
+                ));
+            }
+        }
+        if matches!(name, "som" | "lom") && out.range[0] < 0.0 {
+            return Err(unsupported(
+                m.0,
+                format!(
+                    "{} on output '{}', whose range reaches below 0 (IEC picks by position, MATLAB's {name} by magnitude)",
+                    m.1,
+                    snip(&out.name)
+                ),
+            ));
+        }
+        own.push((name, v));
+    }
+    let integral = |n: &str| !matches!(n, "wtaver" | "wtsum");
     let accu = one(
-        p.blocks
-            .iter()
-            .map(|b| &b.accu)
-            .chain(p.defuzzify.iter().map(|v| &v.accu)),
+        p.blocks.iter().map(|b| &b.accu).chain(
+            own.iter()
+                .filter(|(n, _)| integral(n))
+                .map(|(_, v)| &v.accu),
+        ),
         "ACCU",
     )?;
     if let Some(e) = accu
@@ -736,40 +831,36 @@ fn methods(p: &Parsed, system: &mut FuzzySystem, sugeno: bool) -> Result<(), Fuz
     {
         system.aggregation_method = method(e, "ACCU")?.into();
     }
-    let m = one(p.defuzzify.iter().map(|v| &v.method), "METHOD")?;
-    let Some(m) = m else {
-        return Err(syntax(
-            p.defuzzify.first().map_or(1, |v| v.line),
-            "METHOD : COG (or another);",
-            "none",
-        ));
+    let base = if sugeno {
+        own.first().map_or("wtaver", |o| o.0)
+    } else {
+        own.iter()
+            .map(|o| o.0)
+            .find(|n| integral(n))
+            .unwrap_or("centroid")
     };
-    let name = method(m, "METHOD")?;
-    let sugeno_method = matches!(name, "wtaver" | "wtsum");
-    if sugeno_method != sugeno {
-        return Err(unsupported(
-            m.0,
-            format!(
-                "METHOD {} with {} terms",
-                m.1,
-                if sugeno { "singleton" } else { "fuzzy" }
-            ),
-        ));
+    system.defuzz_method = base.into();
+    let options: Vec<OutputOptions> = own
+        .iter()
+        .map(|&(name, v)| OutputOptions {
+            defuzzifier: (name != base).then(|| name.parse().expect("a known name")),
+            lock_previous: v.no_change,
+            ..OutputOptions::default()
+        })
+        .collect();
+    if options.iter().all(|o| *o == OutputOptions::default()) {
+        return Ok(Vec::new());
     }
-    if matches!(name, "som" | "lom")
-        && let Some(v) = system.outputs.iter().find(|v| v.range[0] < 0.0)
-    {
-        return Err(unsupported(
-            m.0,
-            format!(
-                "{} on output '{}', whose range reaches below 0 (IEC picks by position, MATLAB's {name} by magnitude)",
-                m.1,
-                snip(&v.name)
-            ),
-        ));
+    Ok(options)
+}
+
+impl Parsed {
+    /// The DEFUZZIFY sections in the order `names` declares the outputs (each was found).
+    fn defuzzify_in_order<'a>(&'a self, names: &'a [String]) -> impl Iterator<Item = &'a Var> {
+        names
+            .iter()
+            .filter_map(|n| self.defuzzify.iter().find(|v| &v.name == n))
     }
-    system.defuzz_method = name.into();
-    Ok(())
 }
 
 fn inexpressible(what: String) -> FuzzyError {
@@ -789,6 +880,11 @@ fn to_points(t: &Term) -> Option<String> {
         }
         ("linsmf", 2) if p[0] < p[1] => vec![(p[0], 0.0), (p[1], 1.0)],
         ("linzmf", 2) if p[0] < p[1] => vec![(p[0], 1.0), (p[1], 0.0)],
+        // A Discrete whose points read back as one of the four above is written as the
+        // class instead (`Discrete x y …`), so that it reads back as itself.
+        ("discrete", n) if n >= 2 && n % 2 == 0 && from_points(&t.name, p).is_none() => {
+            p.chunks_exact(2).map(|c| (c[0], c[1])).collect()
+        }
         _ => return None,
     };
     Some(
@@ -799,15 +895,27 @@ fn to_points(t: &Term) -> Option<String> {
     )
 }
 
-fn term_text(sys: &FuzzySystem, var: &str, t: &Term) -> Result<String, FuzzyError> {
+/// A term as FCL: a point list where one is exact, unless `points` is false (a Tsukamoto
+/// output: fuzzylite reads a point list as a Discrete term, which it cannot invert).
+fn term_text(sys: &FuzzySystem, var: &str, t: &Term, points: bool) -> Result<String, FuzzyError> {
     if let Some(formula) = super::terms::function_text(sys, var, t, Format::Fcl.label())? {
         return Ok(format!("Function {formula}"));
     }
-    if let Some(pts) = to_points(t) {
+    if let Some(pts) = to_points(t).filter(|_| points) {
         return Ok(pts);
     }
     if t.mf_type == "constant" && t.params.len() == 1 {
         return Ok(format_number(t.params[0]));
+    }
+    if let Some(f) = t.formula.as_deref().filter(|_| t.mf_type == "function") {
+        if f.contains(';') || f.contains("(*") || f.contains("//") || f.trim().is_empty() {
+            return Err(inexpressible(format!(
+                "variable '{}', term '{}': a formula that is empty or holds ';' or a comment",
+                snip(var),
+                snip(&t.name)
+            )));
+        }
+        return Ok(format!("Function {}", f.trim()));
     }
     let (class, p) = to_fuzzylite(t).map_err(|why| {
         inexpressible(format!(
@@ -850,7 +958,7 @@ fn fcl_method(kind: &str, m: &str) -> Result<&'static str, FuzzyError> {
 /// Write a document as FCL.
 pub(super) fn write_fcl(doc: &Document) -> Result<String, FuzzyError> {
     let sys = &doc.system;
-    check_fuzzylite_semantics(sys, Format::Fcl.label())?;
+    check_fuzzylite_semantics(doc, Format::Fcl.label())?;
     check_names(sys, Format::Fcl.label())?;
     let sugeno = sys.system_type == SystemType::Sugeno;
     let mut out = format!(
@@ -876,13 +984,20 @@ pub(super) fn write_fcl(doc: &Document) -> Result<String, FuzzyError> {
             out.push_str(&format!(
                 "  TERM {} := {};\n",
                 t.name,
-                term_text(sys, &v.name, t)?
+                term_text(sys, &v.name, t, true)?
             ));
         }
         out.push_str("END_FUZZIFY\n\n");
     }
-    let method = fcl_method("defuzz", &sys.defuzz_method)?;
+    let weighted = |k: usize| matches!(doc.defuzzifier_of(k), "wtaver" | "wtsum");
     for (k, v) in sys.outputs.iter().enumerate() {
+        let own = doc.output_options.get(k).copied().unwrap_or_default();
+        if own.lock_range {
+            return Err(inexpressible(format!(
+                "lock-range on output '{}' (fuzzylite's clamping of an output to its range; FCL has none)",
+                snip(&v.name)
+            )));
+        }
         out.push_str(&format!(
             "DEFUZZIFY {}\n  RANGE := ({} .. {});\n",
             v.name,
@@ -893,18 +1008,20 @@ pub(super) fn write_fcl(doc: &Document) -> Result<String, FuzzyError> {
             out.push_str(&format!(
                 "  TERM {} := {};\n",
                 t.name,
-                term_text(sys, &v.name, t)?
+                term_text(sys, &v.name, t, !weighted(k))?
             ));
         }
+        let method = fcl_method("defuzz", doc.defuzzifier_of(k))?;
         out.push_str(&format!("  METHOD : {method};\n"));
-        if !sugeno {
+        if !sugeno && !weighted(k) {
             out.push_str(&format!(
                 "  ACCU : {};\n",
                 fcl_method("aggregation", &sys.aggregation_method)?
             ));
         }
+        let nc = if own.lock_previous { " | NC" } else { "" };
         out.push_str(&format!(
-            "  DEFAULT := {};\nEND_DEFUZZIFY\n\n",
+            "  DEFAULT := {}{nc};\nEND_DEFUZZIFY\n\n",
             format_number(doc.default_of(k))
         ));
     }
@@ -913,7 +1030,7 @@ pub(super) fn write_fcl(doc: &Document) -> Result<String, FuzzyError> {
         fcl_method("and", &sys.and_method)?,
         fcl_method("or", &sys.or_method)?
     ));
-    if !sugeno {
+    if !sugeno && !(0..sys.outputs.len()).all(weighted) {
         out.push_str(&format!(
             "  ACT : {};\n",
             fcl_method("implication", &sys.implication_method)?

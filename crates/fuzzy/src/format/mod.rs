@@ -8,6 +8,8 @@
 //! part ([`FuzzyError::Inexpressible`]). Whatever both accept converts with its evaluation
 //! unchanged.
 
+mod activation;
+mod beyond_fis;
 mod fcl;
 mod fll;
 mod rule_text;
@@ -18,7 +20,7 @@ use std::str::FromStr;
 
 use crate::FuzzyError;
 use crate::fis::parse_fis;
-use crate::options::{EngineOptions, OutOfRange, Resolution};
+use crate::options::{EngineOptions, OutOfRange, OutputOptions, Resolution};
 use crate::system::{FuzzySystem, SystemType};
 
 pub use fcl::parse_fcl;
@@ -97,6 +99,9 @@ pub struct Document {
     /// fuzzylite's `lock-range` of the inputs: `Clamp` if all are locked, `Unclamped` if none
     /// is; `None` when the file says nothing.
     pub out_of_range: Option<OutOfRange>,
+    /// Per output, fuzzylite's settings beyond the system (its own resolution when outputs
+    /// ask for different ones); empty when the file says nothing of the kind.
+    pub output_options: Vec<OutputOptions>,
 }
 
 impl Document {
@@ -108,6 +113,7 @@ impl Document {
             output_defaults: vec![None; n],
             resolution: None,
             out_of_range: None,
+            output_options: Vec::new(),
         }
     }
 
@@ -118,6 +124,25 @@ impl Document {
             resolution: self.resolution.unwrap_or(d.resolution),
             out_of_range: self.out_of_range.unwrap_or(d.out_of_range),
             output_defaults: self.output_defaults.clone(),
+            output_options: self.output_options.clone(),
+            firing_threshold: d.firing_threshold,
+        }
+    }
+
+    /// The resolution output `k` is evaluated at, when the document says (its own, else the
+    /// document's).
+    pub(crate) fn output_resolution(&self, k: usize) -> Option<Resolution> {
+        self.output_options
+            .get(k)
+            .and_then(|o| o.resolution)
+            .or(self.resolution)
+    }
+
+    /// The defuzzifier of output `k`: its own, else the system's.
+    pub(crate) fn defuzzifier_of(&self, k: usize) -> &str {
+        match self.output_options.get(k).and_then(|o| o.defuzzifier) {
+            Some(d) => d.as_str(),
+            None => &self.system.defuzz_method,
         }
     }
 
@@ -143,96 +168,93 @@ pub fn parse(text: &str, format: Format) -> Result<Document, FuzzyError> {
 
 /// Write `doc` in `format`, or say what of it the format cannot express.
 pub fn write(doc: &Document, format: Format) -> Result<String, FuzzyError> {
+    let activation = doc.system.activation;
+    if activation != crate::system::Activation::General && format != Format::Fll {
+        return Err(FuzzyError::Inexpressible {
+            format: format.label(),
+            what: format!(
+                "fuzzylite's activation {} (only FLL carries an activation method)",
+                activation::activation_text(activation)
+            ),
+        });
+    }
     match format {
         Format::Fis => {
-            check_matlab_terms(&doc.system)?;
-            if let Some(r) = doc
-                .system
-                .rules
-                .iter()
-                .position(|r| r.hedges.iter().any(|h| !h.is_empty()))
-            {
-                return Err(FuzzyError::Inexpressible {
-                    format: Format::Fis.label(),
-                    what: format!("rule {}: fuzzylite's hedges (MATLAB has only NOT)", r + 1),
-                });
-            }
-            let sys = &doc.system;
-            for (kind, m) in [
-                ("AND", &sys.and_method),
-                ("OR", &sys.or_method),
-                ("implication", &sys.implication_method),
-                ("aggregation", &sys.aggregation_method),
-            ] {
-                if let Some(class) = extra_norm_name(m, false) {
-                    return Err(FuzzyError::Inexpressible {
-                        format: Format::Fis.label(),
-                        what: format!(
-                            "{kind} method {class} (fuzzylite's; MATLAB has no such method)"
-                        ),
-                    });
-                }
-            }
-            for (k, v) in doc.system.outputs.iter().enumerate() {
-                let mid = 0.5 * (v.range[0] + v.range[1]);
-                if let Some(d) = doc.output_defaults.get(k).copied().flatten()
-                    && d != mid
-                {
-                    return Err(FuzzyError::Inexpressible {
-                        format: Format::Fis.label(),
-                        what: format!(
-                            "output '{}': a default of {} (MATLAB always takes the middle of the range)",
-                            crate::error::snip(&v.name),
-                            crate::number::format_number(d)
-                        ),
-                    });
-                }
-            }
-            Ok(doc.system.to_fis())
+            beyond_fis::check(doc)?;
+            write_fis(doc)
         }
         Format::Fll => fll::write_fll(doc),
         Format::Fcl => fcl::write_fcl(doc),
     }
 }
 
+/// `doc` as a .fis text, or what of it MATLAB cannot express. A Discrete term whose points are
+/// a triangle, trapezoid or ramp of heights 0 and 1 goes as that MATLAB function.
+fn write_fis(doc: &Document) -> Result<String, FuzzyError> {
+    let sys = fcl::matlab_polylines(&doc.system);
+    check_matlab_terms(&sys)?;
+    if let Some(r) = sys.rules.iter().position(|r| {
+        r.hedges
+            .iter()
+            .chain(&r.consequent_hedges)
+            .any(|h| !h.is_empty())
+    }) {
+        return Err(FuzzyError::Inexpressible {
+            format: Format::Fis.label(),
+            what: format!("rule {}: fuzzylite's hedges (MATLAB has only NOT)", r + 1),
+        });
+    }
+    for (kind, m) in [
+        ("AND", &sys.and_method),
+        ("OR", &sys.or_method),
+        ("implication", &sys.implication_method),
+        ("aggregation", &sys.aggregation_method),
+    ] {
+        if let Some(class) = extra_norm_name(m, false) {
+            return Err(FuzzyError::Inexpressible {
+                format: Format::Fis.label(),
+                what: format!("{kind} method {class} (fuzzylite's; MATLAB has no such method)"),
+            });
+        }
+    }
+    for (k, v) in sys.outputs.iter().enumerate() {
+        let mid = 0.5 * (v.range[0] + v.range[1]);
+        if let Some(d) = doc.output_defaults.get(k).copied().flatten()
+            && d != mid
+        {
+            return Err(FuzzyError::Inexpressible {
+                format: Format::Fis.label(),
+                what: format!(
+                    "output '{}': a default of {} (MATLAB always takes the middle of the range)",
+                    crate::error::snip(&v.name),
+                    crate::number::format_number(d)
+                ),
+            });
+        }
+    }
+    Ok(sys.to_fis())
+}
+
 /// fuzzylite's norms beyond MATLAB's: the engine's method name, fuzzylite's class, FCL's
-/// keyword, and whether it is a T-norm (else an S-norm) and usable for implication or
-/// aggregation (the smooth ones) as well as AND or OR.
-pub(crate) const FUZZYLITE_NORMS: [(&str, &str, &str, bool, bool); 11] = [
-    (
-        "bounded_difference",
-        "BoundedDifference",
-        "BDIF",
-        true,
-        false,
-    ),
-    ("drastic_product", "DrasticProduct", "DPROD", true, false),
-    ("einstein_product", "EinsteinProduct", "EPROD", true, true),
-    ("hamacher_product", "HamacherProduct", "HPROD", true, true),
-    ("nilpotent_minimum", "NilpotentMinimum", "NMIN", true, false),
-    ("bounded_sum", "BoundedSum", "BSUM", false, false),
-    ("drastic_sum", "DrasticSum", "DSUM", false, false),
-    ("einstein_sum", "EinsteinSum", "ESUM", false, true),
-    ("hamacher_sum", "HamacherSum", "HSUM", false, true),
-    (
-        "nilpotent_maximum",
-        "NilpotentMaximum",
-        "NMAX",
-        false,
-        false,
-    ),
-    ("normalized_sum", "NormalizedSum", "NSUM", false, false),
+/// keyword, and whether it is a T-norm (AND and implication; else an S-norm, OR and
+/// aggregation).
+pub(crate) const FUZZYLITE_NORMS: [(&str, &str, &str, bool); 11] = [
+    ("bounded_difference", "BoundedDifference", "BDIF", true),
+    ("drastic_product", "DrasticProduct", "DPROD", true),
+    ("einstein_product", "EinsteinProduct", "EPROD", true),
+    ("hamacher_product", "HamacherProduct", "HPROD", true),
+    ("nilpotent_minimum", "NilpotentMinimum", "NMIN", true),
+    ("bounded_sum", "BoundedSum", "BSUM", false),
+    ("drastic_sum", "DrasticSum", "DSUM", false),
+    ("einstein_sum", "EinsteinSum", "ESUM", false),
+    ("hamacher_sum", "HamacherSum", "HSUM", false),
+    ("nilpotent_maximum", "NilpotentMaximum", "NMAX", false),
+    ("normalized_sum", "NormalizedSum", "NSUM", false),
 ];
 
 /// The engine's name of fuzzylite's norm `class` (its class or, `fcl`, its FCL keyword) in
-/// the role `tnorm` (AND/implication) or not (OR/aggregation), `rule_level` being AND or OR
-/// (every norm) rather than implication or aggregation (the smooth ones only).
-pub(crate) fn extra_norm(
-    class: &str,
-    fcl: bool,
-    tnorm: bool,
-    rule_level: bool,
-) -> Option<&'static str> {
+/// the role `tnorm` (AND/implication) or not (OR/aggregation).
+pub(crate) fn extra_norm(class: &str, fcl: bool, tnorm: bool) -> Option<&'static str> {
     FUZZYLITE_NORMS
         .iter()
         .find(|n| {
@@ -241,12 +263,10 @@ pub(crate) fn extra_norm(
             } else {
                 n.1 == class
             }) && n.3 == tnorm
-                && (rule_level || n.4)
         })
         .map(|n| n.0)
 }
 
-/// fuzzylite's class (or FCL keyword) of one of the engine's extra norms.
 pub(crate) fn extra_norm_name(method: &str, fcl: bool) -> Option<&'static str> {
     FUZZYLITE_NORMS
         .iter()
@@ -262,15 +282,20 @@ fn check_matlab_terms(system: &FuzzySystem) -> Result<(), FuzzyError> {
         for t in terms {
             if matches!(
                 t.mf_type.as_str(),
-                "rectangle" | "spike" | "cosine" | "concave" | "binary" | "function"
+                "rectangle" | "spike" | "cosine" | "concave" | "binary" | "function" | "discrete"
             ) {
                 return Err(FuzzyError::Inexpressible {
                     format: Format::Fis.label(),
                     what: format!(
-                        "variable '{}', term '{}': fuzzylite's {} has no MATLAB membership function",
+                        "variable '{}', term '{}': fuzzylite's {} has no MATLAB membership function{}",
                         crate::error::snip(name),
                         crate::error::snip(&t.name),
-                        t.mf_type
+                        t.mf_type,
+                        if t.mf_type == "discrete" {
+                            " (only a triangle, trapezoid or ramp of heights 0 and 1 with increasing x has one)"
+                        } else {
+                            ""
+                        }
                     ),
                 });
             }
@@ -283,13 +308,22 @@ fn check_matlab_terms(system: &FuzzySystem) -> Result<(), FuzzyError> {
 /// output (fuzzylite averages over the rules that conclude on an output, MATLAB over all
 /// rules), and som/lom are MATLAB's by magnitude.
 pub(crate) fn check_fuzzylite_semantics(
-    system: &FuzzySystem,
+    doc: &Document,
     format: &'static str,
 ) -> Result<(), FuzzyError> {
+    let system = &doc.system;
     let inexpressible = |what: String| FuzzyError::Inexpressible { format, what };
     if system.system_type == SystemType::Sugeno {
+        // An output with its own defuzzifier already averages fuzzylite's way.
+        let matlab = |k: usize| {
+            doc.output_options
+                .get(k)
+                .is_none_or(|o| o.defuzzifier.is_none())
+        };
         for (r, rule) in system.rules.iter().enumerate() {
-            if let Some(k) = rule.consequents.iter().position(|&c| c == 0) {
+            if let Some(k) =
+                (0..rule.consequents.len()).find(|&k| rule.consequents[k] == 0 && matlab(k))
+            {
                 return Err(inexpressible(format!(
                     "rule {}: no consequent for output {} of a Sugeno system (MATLAB counts the rule's firing strength in the weighted average, fuzzylite does not)",
                     r + 1,
@@ -310,6 +344,50 @@ pub(crate) fn check_fuzzylite_semantics(
         }
     }
     Ok(())
+}
+
+/// Every Function term's formula parses and names what it can read; an error names the
+/// line of the term (`lines[k][t]` for term t of output k).
+pub(crate) fn check_formulas(system: &FuzzySystem, lines: &[Vec<usize>]) -> Result<(), FuzzyError> {
+    for (k, v) in system.outputs.iter().enumerate() {
+        for (t, term) in v.terms.iter().enumerate() {
+            if term.mf_type == "function" {
+                crate::function::compile(system, k, term)
+                    .map_err(|e| e.at(lines.get(k).and_then(|l| l.get(t)).copied()))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// fuzzylite averages a Takagi-Sugeno output over the rules that conclude on it: in a Sugeno
+/// document read from FLL or FCL, an output some rule leaves out gets its own defuzzifier (the
+/// system's), which makes the engine average it so (MATLAB averages over every rule).
+pub(crate) fn average_own_rules(doc: &mut Document) {
+    if doc.system.system_type != SystemType::Sugeno {
+        return;
+    }
+    let Ok(d) = doc
+        .system
+        .defuzz_method
+        .parse::<crate::system::Defuzzifier>()
+    else {
+        return;
+    };
+    for k in 0..doc.system.outputs.len() {
+        if doc
+            .system
+            .rules
+            .iter()
+            .any(|r| r.consequents.get(k) == Some(&0))
+        {
+            if doc.output_options.len() <= k {
+                doc.output_options
+                    .resize(doc.system.outputs.len(), OutputOptions::default());
+            }
+            doc.output_options[k].defuzzifier.get_or_insert(d);
+        }
+    }
 }
 
 /// Words the rule grammar of FLL and FCL reserves (in any case).

@@ -51,6 +51,26 @@ impl FunctionMf {
     }
 }
 
+/// Most switches looked for in one cell.
+const SWITCHES_PER_CELL: usize = 16;
+
+/// The adjacent points `(l, r)` in `[a, b]` between which `state` first changes from `sa`
+/// (its value at `a`), bisected to the last bit.
+fn first_switch(state: &impl Fn(f64) -> u64, mut a: f64, mut b: f64, sa: u64) -> (f64, f64) {
+    for _ in 0..80 {
+        let m = 0.5 * (a + b);
+        if m <= a || m >= b {
+            break;
+        }
+        if state(m) == sa {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    (a, b)
+}
+
 /// Break points of `program` (reading `x` at index 0) on `[lo, hi]`.
 fn find_knots(program: &Program, lo: f64, hi: f64) -> Vec<f64> {
     let state = |x: f64| program.eval_branches(&[x]).1;
@@ -64,28 +84,26 @@ fn find_knots(program: &Program, lo: f64, hi: f64) -> Vec<f64> {
     let mut out = Vec::new();
     let mut prev = state(lo);
     for i in 1..=KINK_CELLS {
-        let (mut a, mut b) = (at(i - 1), at(i));
-        let s = state(b);
-        if s == prev {
-            continue;
-        }
-        let sa = prev;
-        for _ in 0..80 {
-            let m = 0.5 * (a + b);
-            if m <= a || m >= b {
+        let b = at(i);
+        let sb = state(b);
+        // Every switch in the cell, one after the other: from the start, bisect to the first
+        // change of state, then go on from just after it until the state is b's.
+        let (mut a, mut sa) = (at(i - 1), prev);
+        for _ in 0..SWITCHES_PER_CELL {
+            if sa == sb {
                 break;
             }
-            if state(m) == sa {
-                a = m;
-            } else {
-                b = m;
+            let (l, r) = first_switch(&state, a, b, sa);
+            out.push(l);
+            if r > l {
+                out.push(r);
             }
+            if r >= b {
+                break;
+            }
+            (a, sa) = (r, state(r));
         }
-        out.push(a);
-        if b > a {
-            out.push(b);
-        }
-        prev = s;
+        prev = sb;
     }
     out
 }

@@ -561,3 +561,39 @@ proptest::proptest! {
         crate::expr_check::check(toks.concat().as_bytes());
     }
 }
+
+/// Under `exact`, the knots found where a formula's branches switch put panel ends on its
+/// jumps and kinks: a step spelled with `floor` integrates as fuzzylite's Binary does, `fabs`
+/// as the triangle it is, and a rectangle of floors as the Rectangle, although comparisons
+/// (multiplied by 0) switch 10⁻⁶ from its edges, in the same grid cell (every switch in a
+/// cell is found: with only the first, the edge 10⁻⁶ away fell inside a panel whose
+/// quadrature points never saw it, an error of 5·10⁻⁷).
+#[test]
+fn exact_integration_finds_the_jumps_and_kinks_of_a_formula() {
+    let out = |terms: &str| {
+        let text = mamdani_fll(TRIANGLES, terms, 100);
+        let doc = spacearm_fuzzy::parse(&text, Format::Fll).unwrap();
+        let opts = EngineOptions {
+            resolution: Resolution::Exact,
+            ..doc.options()
+        };
+        let engine = Engine::new(&doc.system, opts).unwrap();
+        (0..=40)
+            .map(|i| engine.evaluate_once(&[0.1 * f64::from(i)]).unwrap().0[0])
+            .collect::<Vec<f64>>()
+    };
+    let shapes =
+        "  term: lo Binary 2.3 3\n  term: mid Triangle 1.3 2 2.7\n  term: hi Rectangle 3.1 3.6\n";
+    let formulas = "  term: lo Function min(1, floor(x / 2.3))
+  term: mid Function max(0, 1 - fabs(x - 2) / 0.7)
+  term: hi Function ge(x, 3.1) * le(x, 3.6) * 0 + min(1, floor(x / 3.1)) * min(1, floor(3.6 / x))
+";
+    let (a, b) = (out(shapes), out(formulas));
+    let worst = a
+        .iter()
+        .zip(&b)
+        .map(|(p, q)| (p - q).abs())
+        .fold(0.0, f64::max);
+    eprintln!("largest difference {worst:.1e}");
+    assert!(worst < 1e-12, "{worst:e}");
+}

@@ -544,3 +544,41 @@ RuleBlock:
     let got: Vec<f64> = rows(&o).into_iter().map(|r| r[0]).collect();
     assert_eq!(got, [0.5, 0.75, 0.75, 0.75]);
 }
+
+/// `--firing-threshold fuzzylite` skips the rules fuzzylite 6 skips: on its
+/// investment_portfolio example (Gaussian terms, rules firing below 1e-6) the row where the
+/// two differ most gives fuzzylite's printed 67.362058048 with it and misses by 7e-6 without.
+#[test]
+fn eval_firing_threshold_reproduces_fuzzylites_skipped_rules() {
+    let fll = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../fuzzy/tests/data/fuzzylite/mamdani/octave/investment_portfolio.fll");
+    let at = |extra: &[&str]| {
+        let mut args = vec!["fuzzy", "eval", fll.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        let o = run(&args, "32.903225806 6.129032258\n");
+        assert!(o.status.success(), "{}", stderr(&o));
+        rows(&o)[0][0]
+    };
+    let want = 67.362058048;
+    assert!((at(&["--firing-threshold", "fuzzylite"]) - want).abs() < 1e-8);
+    assert!((at(&["--firing-threshold", "1e-6"]) - want).abs() < 1e-8);
+    assert!((at(&[]) - want).abs() > 5e-6);
+    for bad in ["2", "1.5", "nan", "often"] {
+        let o = run(
+            &[
+                "fuzzy",
+                "eval",
+                fll.to_str().unwrap(),
+                "--firing-threshold",
+                bad,
+            ],
+            "",
+        );
+        assert_eq!(o.status.code(), Some(2), "{bad}");
+        assert!(
+            stderr(&o).contains("a number in [0, 1] or fuzzylite"),
+            "{bad}: {}",
+            stderr(&o)
+        );
+    }
+}

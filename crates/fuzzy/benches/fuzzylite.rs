@@ -15,17 +15,24 @@ use spacearm_fuzzy::{
     parse_fll, write,
 };
 
-const EXAMPLES: [&str; 10] = [
+const EXAMPLES: [&str; 17] = [
     "mamdani/SimpleDimmer",
+    "mamdani/SimpleDimmerChained",
+    "mamdani/SimpleDimmerInverse",
     "mamdani/AllTerms",
     "mamdani/ObstacleAvoidance",
+    "mamdani/octave/investment_portfolio",
     "mamdani/octave/mamdani_tip_calculator",
     "takagi-sugeno/SimpleDimmer",
     "takagi-sugeno/ObstacleAvoidance",
+    "takagi-sugeno/approximation",
     "takagi-sugeno/octave/cubic_approximator",
     "takagi-sugeno/octave/heart_disease_risk",
     "takagi-sugeno/octave/linear_tip_calculator",
     "takagi-sugeno/octave/sugeno_tip_calculator",
+    "tsukamoto/tsukamoto",
+    "hybrid/tipper",
+    "hybrid/ObstacleAvoidance",
 ];
 
 fn inputs(fld: &str, n_in: usize) -> Vec<Vec<f64>> {
@@ -42,13 +49,15 @@ fn inputs(fld: &str, n_in: usize) -> Vec<Vec<f64>> {
 
 fn run(c: &mut Criterion, label: &str, engine: &Engine, xs: &[Vec<f64>]) {
     let mut ws = engine.workspace();
+    // One sequence, as fuzzylite's benchmark runs its rows (lock-previous outputs remember).
+    let mut state = engine.state();
     let mut out = vec![0.0; engine.num_outputs()];
     let mut i = 0;
     c.bench_function(label, |b| {
         b.iter(|| {
             let x = &xs[i % xs.len()];
             i += 1;
-            let _ = engine.evaluate(black_box(x), &mut out, &mut ws);
+            let _ = engine.evaluate_with(black_box(x), &mut out, &mut ws, &mut state);
             black_box(&out);
         });
     });

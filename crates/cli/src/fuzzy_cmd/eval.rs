@@ -1,5 +1,5 @@
 //! `spacearm fuzzy eval FILE [--format fis|fll|fcl] [--inputs FILE|-] [--resolution ...]
-//! [--out-of-range ...]`
+//! [--out-of-range ...] [--firing-threshold T|fuzzylite]`
 
 use std::io::{BufWriter, Read, Write};
 use std::path::PathBuf;
@@ -29,6 +29,24 @@ pub struct EvalArgs {
     /// Default: what the file says (FLL `lock-range`), else clamp.
     #[arg(long)]
     pub out_of_range: Option<OutOfRange>,
+    /// The least firing strength at which a rule fires: a number in [0, 1], or `fuzzylite`
+    /// (its 1e-6, below which fuzzylite 6 skips a rule). Default 0: every rule with a
+    /// strength above 0 fires, as MATLAB's evalfis.
+    #[arg(long, value_parser = firing_threshold)]
+    pub firing_threshold: Option<f64>,
+}
+
+/// `--firing-threshold`: `fuzzylite` or a number in [0, 1].
+fn firing_threshold(s: &str) -> Result<f64, String> {
+    if s == "fuzzylite" {
+        return Ok(spacearm_fuzzy::FUZZYLITE_FIRING_THRESHOLD);
+    }
+    match s.parse::<f64>() {
+        Ok(t) if (0.0..=1.0).contains(&t) => Ok(t),
+        _ => Err(format!(
+            "expected a number in [0, 1] or fuzzylite, got {s:?}"
+        )),
+    }
 }
 
 /// Split a data line into fields: on commas if it has any, else on whitespace.
@@ -156,6 +174,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
     let options = EngineOptions {
         resolution: args.resolution.unwrap_or(file.resolution),
         out_of_range: args.out_of_range.unwrap_or(file.out_of_range),
+        firing_threshold: args.firing_threshold.unwrap_or(file.firing_threshold),
         ..file
     };
     let policy = options.out_of_range;

@@ -1,9 +1,9 @@
 //! The aggregate on a fixed grid: MATLAB evalfis' (both ends included) or fuzzylite's (cell
 //! midpoints), defuzzified with evalfis' discrete formulas.
 
-use crate::system::AggregationMethod::{Max, ProbOr, Sum};
+use crate::system::AggregationMethod::{EinsteinSum, HamacherSum, Max, ProbOr, Sum};
 use crate::system::Defuzzifier;
-use crate::system::ImplicationMethod::{Min, Prod};
+use crate::system::ImplicationMethod::{EinsteinProduct, HamacherProduct, Min, Prod};
 
 use super::terms::{OutputContext, aggregate, implication};
 
@@ -46,6 +46,12 @@ fn aggregate_samples(
             (Prod, ProbOr) => fold(a, row, |s, m| aggregate(ProbOr, s, implication(Prod, w, m))),
             (Min, Sum) => fold(a, row, |s, m| aggregate(Sum, s, implication(Min, w, m))),
             (Prod, Sum) => fold(a, row, |s, m| aggregate(Sum, s, implication(Prod, w, m))),
+            (EinsteinProduct, EinsteinSum) => fold(a, row, |s, m| {
+                aggregate(EinsteinSum, s, implication(EinsteinProduct, w, m))
+            }),
+            (HamacherProduct, HamacherSum) => fold(a, row, |s, m| {
+                aggregate(HamacherSum, s, implication(HamacherProduct, w, m))
+            }),
             (imp, agg) => fold(a, row, |s, m| aggregate(agg, s, implication(imp, w, m))),
         }
     }

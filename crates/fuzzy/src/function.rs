@@ -282,7 +282,7 @@ pub(crate) fn compile(system: &FuzzySystem, k: usize, t: &Term) -> Result<Formul
 
 /// The FLL/FCL text of a Function term's formula: as written when fuzzylite 6 reads it so,
 /// else in fuzzylite 6's syntax (the names of `system`'s variables kept as they are). `None`
-/// when it does not parse.
+/// when it does not parse, or would not once spelled out (beyond the bounds).
 pub(crate) fn fuzzylite_text(system: &FuzzySystem, term: &Term) -> Option<String> {
     let text = term.formula.as_deref()?;
     let keep =
@@ -290,5 +290,8 @@ pub(crate) fn fuzzylite_text(system: &FuzzySystem, term: &Term) -> Option<String
     if expr::fuzzylite_reads(text, &keep) && !text.contains(['\n', '\r']) {
         return Some(text.trim().to_string());
     }
-    Some(expr::parse(text).ok()?.to_fuzzylite(&keep))
+    let written = expr::parse(text).ok()?.to_fuzzylite(&keep);
+    // Spelled out (constants as digits, parentheses added), it may outgrow the bounds.
+    expr::parse(&written).ok()?;
+    Some(written)
 }

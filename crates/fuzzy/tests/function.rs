@@ -597,3 +597,25 @@ fn exact_integration_finds_the_jumps_and_kinks_of_a_formula() {
     eprintln!("largest difference {worst:.1e}");
     assert!(worst < 1e-12, "{worst:e}");
 }
+
+/// The writer's `~(…)` for prefix minus nests no deeper than the `-` it was read from (a
+/// finding of the `expr` fuzz target: it did, and the text no longer read back).
+#[test]
+fn prefix_minus_chains_are_written_within_the_bounds() {
+    let text = "-x^".repeat(31) + "x";
+    let e = parse(&text).unwrap();
+    let written = e.to_fuzzylite(&|n| n == "x");
+    assert!(written.starts_with("~(x ^ ~(x ^"), "{written}");
+    let again = parse(&written).unwrap();
+    assert_eq!(again.to_fuzzylite(&|n| n == "x"), written);
+    for x in [0.5, 1.0, 1.5] {
+        assert_eq!(value(&text, x).to_bits(), value(&written, x).to_bits());
+    }
+    let data = std::fs::read(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/data/fuzz-regressions/expr-prefix-minus-written-deeper-than-read.expr"),
+    )
+    .unwrap();
+    let e = parse(std::str::from_utf8(&data).unwrap()).unwrap();
+    parse(&e.to_fuzzylite(&|_| true)).unwrap();
+}

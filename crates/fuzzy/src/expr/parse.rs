@@ -257,14 +257,21 @@ impl<'a> Parser<'a> {
             return self.primary();
         };
         self.at += 1;
-        self.deeper()?;
+        // A prefix operator right before '(' is counted with the parenthesis, once: so `~(…)`,
+        // as the writer spells `-x^2`, nests no deeper than what it was read from.
+        let counted = self.peek() != Tok::Sym(b'(');
+        if counted {
+            self.deeper()?;
+        }
         self.extended |= op == b'-' || op == b'+';
         let operand = match op {
             // fuzzylite's ~ and ! bind tighter than every binary operator.
             b'~' | b'!' => self.prefix()?,
             _ => self.expr(PREFIX_MINUS)?,
         };
-        self.depth -= 1;
+        if counted {
+            self.depth -= 1;
+        }
         Ok(match op {
             b'+' => operand,
             b'!' => Expr::Unary(Unary::Not, Box::new(operand)),

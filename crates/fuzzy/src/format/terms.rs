@@ -262,7 +262,7 @@ pub(crate) fn function_text(
         .ok_or_else(|| FuzzyError::Inexpressible {
             format,
             what: format!(
-                "variable '{}', term '{}': a Function whose formula does not parse ({})",
+                "variable '{}', term '{}': a Function whose formula does not parse, or not within the bounds once spelled in fuzzylite 6's syntax ({})",
                 crate::error::snip(var),
                 crate::error::snip(&t.name),
                 crate::error::snip(t.formula.as_deref().unwrap_or(""))

@@ -52,7 +52,15 @@ pub fn check(data: &[u8]) {
     let p = compile(&e);
     let keep = |n: &str| n != "pi" && n != "e";
     let written = e.to_fuzzylite(&keep);
-    let again = parse(&written).unwrap_or_else(|err| panic!("{written:?}: {err}"));
+    let again = match parse(&written) {
+        Ok(again) => again,
+        // Spelled out (constants as digits, parentheses for prefix minus), a formula may
+        // outgrow the bounds; the writers then refuse it.
+        Err(err) if err.expected.starts_with("at most") || err.expected.contains("bytes") => {
+            return;
+        }
+        Err(err) => panic!("{written:?}: {err}"),
+    };
     assert_eq!(again.to_fuzzylite(&keep), written, "not idempotent");
     let q = compile(&again);
     for x in POINTS {

@@ -355,7 +355,9 @@ fn fuzzylite_outputs(
     rows: &[Vec<f64>],
     tmp: &std::path::Path,
 ) -> Option<Vec<Vec<f64>>> {
-    std::process::Command::new("fuzzylite").output().ok()?;
+    if !crate::fuzzylite_state::has_fuzzylite() {
+        return None;
+    }
     let names: Vec<String> = doc.system.inputs.iter().map(|v| v.name.clone()).collect();
     let mut text = names.join(" ") + "\n";
     for r in rows {

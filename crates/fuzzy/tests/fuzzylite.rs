@@ -226,10 +226,7 @@ fn fuzzylite_fcl_files_match_their_fll() {
 #[allow(clippy::too_many_lines)] // one pass over every shipped system and format
 fn written_files_are_read_by_fuzzylite_itself() {
     use spacearm_fuzzy::{Document, EngineOptions, Format, Resolution, parse_fis, write};
-    if std::process::Command::new("fuzzylite").output().is_err() {
-        eprintln!(
-            "SKIPPED: `fuzzylite` is not installed; install Debian's fuzzylite package to run this check"
-        );
+    if !crate::fuzzylite_state::has_fuzzylite() {
         return;
     }
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -422,8 +419,7 @@ RuleBlock:
 #[test]
 fn fuzzylite_vocabulary_matches_fuzzylite_itself() {
     use spacearm_fuzzy::{Format, parse};
-    if std::process::Command::new("fuzzylite").output().is_err() {
-        eprintln!("SKIPPED: `fuzzylite` is not installed");
+    if !crate::fuzzylite_state::has_fuzzylite() {
         return;
     }
     let tmp = std::env::temp_dir().join(format!("spacearm-fl-vocab-{}", std::process::id()));
@@ -573,8 +569,7 @@ OutputVariable: y
 #[test]
 fn activation_methods_match_fuzzylite_itself() {
     use spacearm_fuzzy::{Format, parse};
-    if std::process::Command::new("fuzzylite").output().is_err() {
-        eprintln!("SKIPPED: `fuzzylite` is not installed");
+    if !crate::fuzzylite_state::has_fuzzylite() {
         return;
     }
     let tmp = std::env::temp_dir().join(format!("spacearm-fl-act-{}", std::process::id()));
@@ -646,8 +641,7 @@ fn activation_methods_match_fuzzylite_itself() {
 #[test]
 fn discrete_terms_and_hedged_conclusions_match_fuzzylite_itself() {
     use spacearm_fuzzy::{Format, parse};
-    if std::process::Command::new("fuzzylite").output().is_err() {
-        eprintln!("SKIPPED: `fuzzylite` is not installed");
+    if !crate::fuzzylite_state::has_fuzzylite() {
         return;
     }
     let tmp = std::env::temp_dir().join(format!("spacearm-fl-disc-{}", std::process::id()));

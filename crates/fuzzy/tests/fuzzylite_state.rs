@@ -176,8 +176,14 @@ fn fuzzylite(text: &str, format: Format, names: &[String], rows: &[Vec<f64>]) ->
         .collect()
 }
 
+/// Whether Debian's `fuzzylite` CLI runs here; without it the checks against fuzzylite skip,
+/// loudly, unless `SPACEARM_REQUIRE_FUZZYLITE` is set (CI sets it), when they fail.
 pub(crate) fn has_fuzzylite() -> bool {
     if std::process::Command::new("fuzzylite").output().is_err() {
+        assert!(
+            std::env::var_os("SPACEARM_REQUIRE_FUZZYLITE").is_none(),
+            "SPACEARM_REQUIRE_FUZZYLITE is set but `fuzzylite` does not run (apt-get install fuzzylite)"
+        );
         eprintln!("SKIPPED: `fuzzylite` is not installed (apt-get install fuzzylite)");
         return false;
     }

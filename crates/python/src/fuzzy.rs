@@ -1,25 +1,30 @@
-//! `spacearm.fuzzy.Engine`: a MATLAB .fis system evaluated over rows of inputs.
+//! `spacearm.fuzzy.Engine`: a fuzzy system (MATLAB .fis, fuzzylite FLL or IEC 61131-7 FCL)
+//! evaluated over rows of inputs.
 
 use std::sync::Mutex;
 
 use numpy::{AllowTypeChange, PyArrayLikeDyn};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
-use spacearm_fuzzy::{EngineOptions, FuzzySystem, OutOfRange, Resolution};
+use spacearm_fuzzy::{Document, EngineOptions, Format, FuzzySystem, OutOfRange, Resolution};
 
 use crate::arrays::{output, rows};
 use crate::error;
 
-/// A fuzzy inference system (Mamdani or Sugeno) read from MATLAB .fis text.
+/// A fuzzy inference system read from MATLAB .fis, fuzzylite FLL or IEC 61131-7 FCL text.
 ///
-/// `eval(x)` evaluates every row of `x` (n × inputs, or one row 1-D) and returns n × outputs
-/// (or one row), with the GIL released. Inputs outside their range are clamped, as
-/// `spacearm fuzzy eval` does by default. Pickles as its .fis text.
+/// `eval(x)` evaluates every row of `x` (n × inputs, or one row 1-D), in order as one
+/// sequence (fuzzylite's lock-previous outputs keep the row before's value), and returns n ×
+/// outputs (or one row), with the GIL released. Options default to what the file says, as
+/// `spacearm fuzzy eval` takes them. Pickles as its text and format.
 #[pyclass(module = "spacearm._native", frozen)]
 pub struct Engine {
     system: FuzzySystem,
-    fis: String,
-    /// Engines built so far, one per (resolution, out-of-range policy).
+    /// The file's options (resolution, input policy, per-output settings).
+    file: EngineOptions,
+    text: String,
+    format: Format,
+    /// Engines built so far, one per set of options.
     engines: Mutex<Vec<(EngineOptions, spacearm_fuzzy::Engine)>>,
 }
 
@@ -29,6 +34,19 @@ fn resolution(text: &str) -> PyResult<Resolution> {
 
 fn out_of_range(text: &str) -> PyResult<OutOfRange> {
     text.parse().map_err(error)
+}
+
+/// `firing_threshold`: "fuzzylite" or a number in [0, 1].
+fn firing_threshold(v: &Bound<'_, PyAny>) -> PyResult<f64> {
+    if v.extract::<String>().is_ok_and(|s| s == "fuzzylite") {
+        return Ok(spacearm_fuzzy::FUZZYLITE_FIRING_THRESHOLD);
+    }
+    match v.extract::<f64>() {
+        Ok(t) if (0.0..=1.0).contains(&t) => Ok(t),
+        _ => Err(error(format!(
+            "firing_threshold: expected a number in [0, 1] or \"fuzzylite\", got {v}"
+        ))),
+    }
 }
 
 impl Engine {
@@ -56,34 +74,72 @@ impl Engine {
     /// Read a MATLAB .fis file.
     #[staticmethod]
     fn from_fis(path: &str) -> PyResult<Self> {
-        let text =
-            spacearm_sim::load::read_text(std::path::Path::new(path)).map_err(crate::chain)?;
-        Self::from_string(&text).map_err(|e| error(format!("{path}: {e}")))
+        Self::from_file(path, Some("fis"))
     }
 
-    /// Parse MATLAB .fis text.
+    /// Read a .fis, .fll or .fcl file, the format told by its extension unless `format`
+    /// ("fis", "fll", "fcl") says.
     #[staticmethod]
-    fn from_string(text: &str) -> PyResult<Self> {
-        let system = spacearm_fuzzy::parse_fis(text).map_err(error)?;
+    #[pyo3(signature = (path, format=None))]
+    fn from_file(path: &str, format: Option<&str>) -> PyResult<Self> {
+        let format = match format {
+            Some(f) => f.parse::<Format>().map_err(error)?,
+            None => Format::from_extension(path).ok_or_else(|| {
+                error(format!(
+                    "{path}: the extension says no format (.fis, .fll, .fcl); pass format="
+                ))
+            })?,
+        };
+        let text =
+            spacearm_sim::load::read_text(std::path::Path::new(path)).map_err(crate::chain)?;
+        Self::from_string(&text, format.as_str()).map_err(|e| error(format!("{path}: {e}")))
+    }
+
+    /// Parse .fis (the default), FLL or FCL text.
+    #[staticmethod]
+    #[pyo3(signature = (text, format="fis"))]
+    fn from_string(text: &str, format: &str) -> PyResult<Self> {
+        let format: Format = format.parse().map_err(error)?;
+        let doc: Document = spacearm_fuzzy::parse(text, format).map_err(error)?;
         let engine = Engine {
-            system,
-            fis: text.to_string(),
+            file: doc.options(),
+            system: doc.system,
+            text: text.to_string(),
+            format,
             engines: Mutex::new(Vec::new()),
         };
         // Validated now, so that a bad system fails here, not at the first evaluation.
-        engine.engine(EngineOptions::default())?;
+        engine.engine(engine.file.clone())?;
         Ok(engine)
     }
 
-    /// The system as MATLAB .fis text.
-    fn to_fis(&self) -> String {
-        self.system.to_fis()
+    /// The system as MATLAB .fis text (an error naming what a .fis cannot carry).
+    fn to_fis(&self) -> PyResult<String> {
+        self.to_string("fis")
+    }
+
+    /// The system written as "fis", "fll" or "fcl" text (an error naming what the format
+    /// cannot carry).
+    fn to_string(&self, format: &str) -> PyResult<String> {
+        let format: Format = format.parse().map_err(error)?;
+        let doc = Document {
+            system: self.system.clone(),
+            ..spacearm_fuzzy::parse(&self.text, self.format).map_err(error)?
+        };
+        spacearm_fuzzy::write(&doc, format).map_err(error)
+    }
+
+    /// The file's format: "fis", "fll" or "fcl".
+    #[getter]
+    fn format(&self) -> &'static str {
+        self.format.as_str()
     }
 
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
         let py = slf.py();
         let restore = py.get_type::<Engine>().getattr("from_string")?;
-        let args = (slf.get().fis.clone(),).into_pyobject(py)?;
+        let me = slf.get();
+        let args = (me.text.clone(), me.format.as_str()).into_pyobject(py)?;
         PyTuple::new(py, [restore, args.into_any()])
     }
 
@@ -134,22 +190,28 @@ impl Engine {
             .collect()
     }
 
-    /// Evaluate every row of `x` (n × inputs, or one row 1-D). `resolution` is "exact"
-    /// (centroids integrated exactly), "matlab:N" (N samples as MATLAB's evalfis, N = 101
-    /// there) or "midpoint:N" (fuzzylite's sampling); `out_of_range` is "clamp", "error" or
-    /// "unclamped" (as MATLAB).
-    #[pyo3(signature = (x, resolution="exact", out_of_range="clamp"))]
+    /// Evaluate every row of `x` (n × inputs, or one row 1-D), in order as one sequence.
+    /// `resolution` is "exact" (centroids integrated exactly), "matlab:N" (N samples as
+    /// MATLAB's evalfis, N = 101 there) or "midpoint:N" (fuzzylite's sampling);
+    /// `out_of_range` is "clamp", "error" or "unclamped" (as MATLAB); `firing_threshold` the
+    /// least strength at which a rule fires (a number in [0, 1], or "fuzzylite" for its
+    /// 1e-6). Each defaults to what the file says, else exact, clamp and 0.
+    #[pyo3(signature = (x, resolution=None, out_of_range=None, firing_threshold=None))]
     fn eval<'py>(
         &self,
         py: Python<'py>,
         x: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
-        resolution: &str,
-        out_of_range: &str,
+        resolution: Option<&str>,
+        out_of_range: Option<&str>,
+        firing_threshold: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
+        let file = &self.file;
         let options = EngineOptions {
-            resolution: self::resolution(resolution)?,
-            out_of_range: self::out_of_range(out_of_range)?,
-            ..EngineOptions::default()
+            resolution: resolution.map_or(Ok(file.resolution), self::resolution)?,
+            out_of_range: out_of_range.map_or(Ok(file.out_of_range), self::out_of_range)?,
+            firing_threshold: firing_threshold
+                .map_or(Ok(file.firing_threshold), self::firing_threshold)?,
+            ..file.clone()
         };
         let engine = self.engine(options)?;
         let (ni, no) = (engine.num_inputs(), engine.num_outputs());
@@ -157,17 +219,20 @@ impl Engine {
         let x = rows(&x, "x", ni, &layout)?;
         let out = py.detach(|| -> Result<Vec<f64>, String> {
             let mut ws = engine.workspace();
+            let mut state = engine.state();
             let mut out = vec![0.0; x.n * no];
             let inputs = x.all();
             for (k, o) in out.chunks_exact_mut(no.max(1)).enumerate().take(x.n) {
                 let row = &inputs[k * ni..(k + 1) * ni];
-                engine.evaluate(row, o, &mut ws).map_err(|e| {
-                    if x.batched {
-                        format!("row {k}: {e}")
-                    } else {
-                        e.to_string()
-                    }
-                })?;
+                engine
+                    .evaluate_with(row, o, &mut ws, &mut state)
+                    .map_err(|e| {
+                        if x.batched {
+                            format!("row {k}: {e}")
+                        } else {
+                            e.to_string()
+                        }
+                    })?;
             }
             Ok(out)
         });

@@ -75,3 +75,52 @@ def test_errors_are_value_errors_with_the_message(engine, cli, root):
     (root / "target" / "bad-test.fis").write_text(bad)
     msg = cli("fuzzy", "eval", "target/bad-test.fis", input="0 0\n", check=False).stderr
     assert str(e.value) in msg
+
+
+FUZZYLITE = "crates/fuzzy/tests/data/fuzzylite"
+
+
+@pytest.mark.parametrize(
+    "name",
+    ["mamdani/SimpleDimmer.fll", "takagi-sugeno/approximation.fll", "hybrid/tipper.fcl", "tsukamoto/tsukamoto.fll"],
+)
+def test_fll_and_fcl_files_evaluate_as_the_cli_does(root, cli, name):
+    """Any of the three formats, with the file's options, the rows one sequence (approximation's
+    lock-previous outputs keep the row before's value): bit for bit the CLI's answers."""
+    path = f"{FUZZYLITE}/{name}"
+    engine = Engine.from_file(str(root / path))
+    assert engine.format == name.rsplit(".", 1)[1]
+    rng = np.random.default_rng(11)
+    lo, hi = np.array(engine.input_ranges).T
+    x = lo + (hi - lo) * rng.uniform(0, 1, (200, len(lo)))
+    x[::7] = lo  # rows where no rule fires, so that lock-previous matters
+    text = "\n".join(" ".join(repr(v) for v in r) for r in x.tolist()) + "\n"
+    header, body = read_csv(cli("fuzzy", "eval", path, input=text).stdout)
+    assert header == engine.output_names
+    expected = np.array([[float(c) if c != "" else np.nan for c in r] for r in body])
+    assert np.array_equal(engine.eval(x), expected, equal_nan=True)
+    again = pickle.loads(pickle.dumps(engine))
+    assert again.format == engine.format
+    assert np.array_equal(again.eval(x), expected, equal_nan=True)
+
+
+def test_formats_convert_and_the_firing_threshold_is_fuzzylites(root):
+    path = root / FUZZYLITE / "mamdani/octave/investment_portfolio.fll"
+    engine = Engine.from_file(str(path))
+    # fuzzylite prints 67.362058048 here; it skips rules firing below 1e-6, the engine by
+    # default does not.
+    row = [32.903225806, 6.129032258]
+    assert abs(engine.eval(row, firing_threshold="fuzzylite")[0] - 67.362058048) < 1e-8
+    assert abs(engine.eval(row, firing_threshold=1e-6)[0] - 67.362058048) < 1e-8
+    assert abs(engine.eval(row)[0] - 67.362058048) > 5e-6
+    for bad in [2.0, -0.5, float("nan"), "often"]:
+        with pytest.raises(spacearm.SpacearmError, match="firing_threshold"):
+            engine.eval(row, firing_threshold=bad)
+    fcl = Engine.from_string(engine.to_string("fcl"), "fcl")
+    x = np.array([[30.0, 5.0], [60.0, 2.0]])
+    options = dict(resolution="midpoint:200", out_of_range="unclamped")
+    assert np.array_equal(fcl.eval(x, **options), engine.eval(x, **options))
+    with pytest.raises(spacearm.SpacearmError, match="cannot express"):
+        engine.to_fis()
+    with pytest.raises(spacearm.SpacearmError, match="extension"):
+        Engine.from_file(str(root / "README.md"))

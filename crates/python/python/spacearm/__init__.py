@@ -2,7 +2,7 @@
 
 The Rust crates of the spacearm workspace do the work; this package hands them numpy arrays.
 
-- :mod:`spacearm.fuzzy` -- MATLAB ``.fis`` fuzzy systems (:class:`spacearm.fuzzy.Engine`).
+- :mod:`spacearm.fuzzy` -- fuzzy systems from ``.fis``, ``.fll`` or ``.fcl`` (:class:`spacearm.fuzzy.Engine`).
 - :class:`spacearm.Model` -- planar arms (``Model.planar``) and URDF trees (``Model.urdf``):
   forward/inverse dynamics, mass matrix, bias, gravity, Jacobians, energies, momenta, on one
   state or batched over rows.

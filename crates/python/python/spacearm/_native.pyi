@@ -12,12 +12,18 @@ class SpacearmError(ValueError):
     """Bad input; the message is the `spacearm` CLI's (file, line, key path)."""
 
 class Engine:
-    """A MATLAB .fis fuzzy system. Pickles as its .fis text."""
+    """A fuzzy system from MATLAB .fis, fuzzylite FLL or IEC 61131-7 FCL. Pickles as its text
+    and format."""
     @staticmethod
     def from_fis(path: str) -> "Engine": ...
     @staticmethod
-    def from_string(text: str) -> "Engine": ...
+    def from_file(path: str, format: Optional[str] = None) -> "Engine": ...
+    @staticmethod
+    def from_string(text: str, format: str = "fis") -> "Engine": ...
     def to_fis(self) -> str: ...
+    def to_string(self, format: str) -> str: ...
+    @property
+    def format(self) -> str: ...
     @property
     def name(self) -> str: ...
     @property
@@ -28,9 +34,17 @@ class Engine:
     def input_ranges(self) -> List[Tuple[float, float]]: ...
     @property
     def output_ranges(self) -> List[Tuple[float, float]]: ...
-    def eval(self, x: ArrayLike, resolution: str = "exact", out_of_range: str = "clamp") -> np.ndarray:
-        """(n, inputs) -> (n, outputs), or one row -> one row. resolution: "exact",
-        "matlab:N" or "midpoint:N"; out_of_range: "clamp", "error" or "unclamped"."""
+    def eval(
+        self,
+        x: ArrayLike,
+        resolution: Optional[str] = None,
+        out_of_range: Optional[str] = None,
+        firing_threshold: Union[float, str, None] = None,
+    ) -> np.ndarray:
+        """(n, inputs) -> (n, outputs), or one row -> one row; the rows one sequence.
+        resolution: "exact", "matlab:N" or "midpoint:N"; out_of_range: "clamp", "error" or
+        "unclamped"; firing_threshold: a number in [0, 1] or "fuzzylite". Defaults: what the
+        file says, else exact, clamp, 0."""
 
 class Model:
     """A planar arm or a URDF tree. Methods take one state (1-D) or a batch (2-D, one state

@@ -1,4 +1,5 @@
-"""Fuzzy inference systems read from MATLAB ``.fis`` files.
+"""Fuzzy inference systems read from MATLAB ``.fis``, fuzzylite ``.fll`` or IEC 61131-7 ``.fcl``
+files.
 
 >>> from spacearm.fuzzy import Engine
 >>> e = Engine.from_fis("presets/fuzzy_pid.fis")          # doctest: +SKIP

@@ -348,57 +348,22 @@ fn what_cannot_be_matched_is_refused_by_name() {
 }
 
 /// fuzzylite's answers (one row of output values per row of `rows`) for `doc` written as
-/// `format`, run by its CLI in `tmp`; `None` without the CLI.
+/// `format`; `None` without the CLI.
 fn fuzzylite_outputs(
     doc: &spacearm_fuzzy::Document,
     format: Format,
     rows: &[Vec<f64>],
-    tmp: &std::path::Path,
 ) -> Option<Vec<Vec<f64>>> {
     if !crate::fuzzylite_state::has_fuzzylite() {
         return None;
     }
     let names: Vec<String> = doc.system.inputs.iter().map(|v| v.name.clone()).collect();
-    let mut text = names.join(" ") + "\n";
-    for r in rows {
-        let cells: Vec<String> = r.iter().map(|x| format!("{x:?}")).collect();
-        text += &(cells.join(" ") + "\n");
-    }
-    let inputs = tmp.join("inputs.fld");
-    std::fs::write(&inputs, text).unwrap();
-    let path = tmp.join(format!("system.{format}"));
-    std::fs::write(&path, spacearm_fuzzy::write(doc, format).unwrap()).unwrap();
-    let out = tmp.join("out.fld");
-    let run = std::process::Command::new("fuzzylite")
-        .args([
-            "-i",
-            path.to_str().unwrap(),
-            "-if",
-            format.as_str(),
-            "-of",
-            "fld",
-        ])
-        .args(["-d", inputs.to_str().unwrap(), "-o", out.to_str().unwrap()])
-        .args(["-decimals", "12"])
-        .output()
-        .unwrap();
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
-    let text = std::fs::read_to_string(&out).unwrap();
-    let n_in = names.len();
+    let text = spacearm_fuzzy::write(doc, format).unwrap();
+    let table = crate::fuzzylite_state::fuzzylite(&text, format, &names, rows);
     Some(
-        text.lines()
-            .skip(1)
-            .filter(|l| !l.trim().is_empty())
-            .map(|l| {
-                l.split_whitespace()
-                    .skip(n_in)
-                    .map(|t| t.parse::<f64>().unwrap())
-                    .collect()
-            })
+        table
+            .into_iter()
+            .map(|r| r[names.len()..].to_vec())
             .collect(),
     )
 }
@@ -485,8 +450,6 @@ RuleBlock: rules
 /// written by this crate as FLL and FCL, give fuzzylite's CLI answers (skipped without it).
 #[test]
 fn function_terms_match_fuzzylite_itself() {
-    let tmp = std::env::temp_dir().join(format!("spacearm-fl-function-{}", std::process::id()));
-    std::fs::create_dir_all(&tmp).unwrap();
     let rows: Vec<Vec<f64>> = (0..121)
         .map(|k| {
             vec![
@@ -500,7 +463,7 @@ fn function_terms_match_fuzzylite_itself() {
         let engine = Engine::new(&doc.system, doc.options()).unwrap();
         let rows: Vec<Vec<f64>> = rows.iter().map(|r| vec![r[0], r[1] + shift]).collect();
         for format in [Format::Fll, Format::Fcl] {
-            let Some(table) = fuzzylite_outputs(&doc, format, &rows, &tmp) else {
+            let Some(table) = fuzzylite_outputs(&doc, format, &rows) else {
                 eprintln!("SKIPPED: `fuzzylite` is not installed");
                 return;
             };
@@ -523,7 +486,6 @@ fn function_terms_match_fuzzylite_itself() {
             assert!(worst <= 1e-9, "{} as {format}: {worst:e}", doc.system.name);
         }
     }
-    std::fs::remove_dir_all(&tmp).ok();
 }
 
 /// fuzzylite's takagi-sugeno/approximation reads its Function terms: `sin(inputX)/inputX`

@@ -230,8 +230,6 @@ fn written_files_are_read_by_fuzzylite_itself() {
         return;
     }
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let tmp = std::env::temp_dir().join(format!("spacearm-fuzzylite-{}", std::process::id()));
-    std::fs::create_dir_all(&tmp).unwrap();
     let mut checked = 0;
     for file in [
         "../../presets/fuzzy_pid.fis",
@@ -265,56 +263,15 @@ fn written_files_are_read_by_fuzzylite_itself() {
                     .collect()
             })
             .collect();
-        let inputs = tmp.join("inputs.fld");
-        let mut text = system
-            .inputs
-            .iter()
-            .map(|v| v.name.clone())
-            .collect::<Vec<_>>()
-            .join(" ")
-            + "\n";
-        for r in &rows {
-            text += &(r
-                .iter()
-                .map(|x| format!("{x:?}"))
-                .collect::<Vec<_>>()
-                .join(" ")
-                + "\n");
-        }
-        std::fs::write(&inputs, text).unwrap();
+        let names: Vec<String> = system.inputs.iter().map(|v| v.name.clone()).collect();
         for format in [Format::Fll, Format::Fcl] {
             let Ok(written) = write(&doc, format) else {
                 continue;
             };
-            let path = tmp.join(format!("system.{format}"));
-            std::fs::write(&path, written).unwrap();
-            let out = tmp.join("out.fld");
-            let run = std::process::Command::new("fuzzylite")
-                .args([
-                    "-i",
-                    path.to_str().unwrap(),
-                    "-if",
-                    format.as_str(),
-                    "-of",
-                    "fld",
-                    "-d",
-                    inputs.to_str().unwrap(),
-                    "-o",
-                    out.to_str().unwrap(),
-                    "-decimals",
-                    "12",
-                ])
-                .output()
-                .unwrap();
-            assert!(
-                run.status.success(),
-                "{file} as {format}: {}",
-                String::from_utf8_lossy(&run.stderr)
-            );
-            let table = read_fld(&out);
-            assert_eq!(table.rows.len(), rows.len(), "{file} as {format}");
+            let table = crate::fuzzylite_state::fuzzylite(&written, format, &names, &rows);
+            assert_eq!(table.len(), rows.len(), "{file} as {format}");
             let mut worst: f64 = 0.0;
-            for (x, row) in rows.iter().zip(&table.rows) {
+            for (x, row) in rows.iter().zip(&table) {
                 let (y, _) = engine.evaluate_once(x).unwrap();
                 for (k, want) in row[x.len()..].iter().enumerate() {
                     worst = worst.max((y[k] - want).abs() / want.abs().max(1.0));
@@ -330,47 +287,19 @@ fn written_files_are_read_by_fuzzylite_itself() {
             checked += 1;
         }
     }
-    std::fs::remove_dir_all(&tmp).ok();
     assert!(checked >= 6, "{checked}");
 }
 
-/// fuzzylite's own answers for `doc` written as `format`, at `rows`, run by its CLI in `tmp`.
+/// fuzzylite's own answers for `doc` written as `format`, at `rows`: its rows, inputs then
+/// outputs.
 fn fuzzylite_answers(
     doc: &spacearm_fuzzy::Document,
     format: spacearm_fuzzy::Format,
     rows: &[Vec<f64>],
-    tmp: &Path,
-) -> Table {
+) -> Vec<Vec<f64>> {
     let names: Vec<String> = doc.system.inputs.iter().map(|v| v.name.clone()).collect();
-    let mut text = names.join(" ") + "\n";
-    for r in rows {
-        let cells: Vec<String> = r.iter().map(|x| format!("{x:?}")).collect();
-        text += &(cells.join(" ") + "\n");
-    }
-    let inputs = tmp.join("inputs.fld");
-    std::fs::write(&inputs, text).unwrap();
-    let path = tmp.join(format!("system.{format}"));
-    std::fs::write(&path, spacearm_fuzzy::write(doc, format).unwrap()).unwrap();
-    let out = tmp.join("out.fld");
-    let run = std::process::Command::new("fuzzylite")
-        .args([
-            "-i",
-            path.to_str().unwrap(),
-            "-if",
-            format.as_str(),
-            "-of",
-            "fld",
-        ])
-        .args(["-d", inputs.to_str().unwrap(), "-o", out.to_str().unwrap()])
-        .args(["-decimals", "12"])
-        .output()
-        .unwrap();
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
-    read_fld(&out)
+    let text = spacearm_fuzzy::write(doc, format).unwrap();
+    crate::fuzzylite_state::fuzzylite(&text, format, &names, rows)
 }
 
 /// A system of fuzzylite's own shapes on inputs and outputs, with the norms given.
@@ -422,8 +351,6 @@ fn fuzzylite_vocabulary_matches_fuzzylite_itself() {
     if !crate::fuzzylite_state::has_fuzzylite() {
         return;
     }
-    let tmp = std::env::temp_dir().join(format!("spacearm-fl-vocab-{}", std::process::id()));
-    std::fs::create_dir_all(&tmp).unwrap();
     let rows: Vec<Vec<f64>> = (0..169)
         .map(|k| {
             vec![
@@ -480,10 +407,10 @@ fn fuzzylite_vocabulary_matches_fuzzylite_itself() {
             .iter()
             .any(|m| m.starts_with("Nilpotent") || m.starts_with("Drastic"));
         for format in [Format::Fll, Format::Fcl] {
-            let table = fuzzylite_answers(&doc, format, &rows, &tmp);
-            assert_eq!(table.rows.len(), rows.len());
+            let table = fuzzylite_answers(&doc, format, &rows);
+            assert_eq!(table.len(), rows.len());
             let (mut worst, mut apart): (f64, usize) = (0.0, 0);
-            for (x, row) in rows.iter().zip(&table.rows) {
+            for (x, row) in rows.iter().zip(&table) {
                 let (y, report) = engine.evaluate_once(x).unwrap();
                 if row[2].is_nan() {
                     assert!(report.fallback_outputs().contains(0), "{norms:?} at {x:?}");
@@ -505,7 +432,6 @@ fn fuzzylite_vocabulary_matches_fuzzylite_itself() {
             }
         }
     }
-    std::fs::remove_dir_all(&tmp).ok();
 }
 
 /// Overlapping rules of different strengths, so that the activation methods choose apart.
@@ -572,8 +498,6 @@ fn activation_methods_match_fuzzylite_itself() {
     if !crate::fuzzylite_state::has_fuzzylite() {
         return;
     }
-    let tmp = std::env::temp_dir().join(format!("spacearm-fl-act-{}", std::process::id()));
-    std::fs::create_dir_all(&tmp).unwrap();
     let rows: Vec<Vec<f64>> = (0..169)
         .map(|k| {
             vec![
@@ -604,8 +528,8 @@ fn activation_methods_match_fuzzylite_itself() {
                 ..doc.options()
             };
             let engine = Engine::new(&doc.system, options).unwrap();
-            let table = fuzzylite_answers(&doc, Format::Fll, &rows, &tmp);
-            let answers: Vec<f64> = table.rows.iter().map(|r| r[2]).collect();
+            let table = fuzzylite_answers(&doc, Format::Fll, &rows);
+            let answers: Vec<f64> = table.iter().map(|r| r[2]).collect();
             if activation == "General" {
                 general.push(answers);
             } else {
@@ -617,7 +541,7 @@ fn activation_methods_match_fuzzylite_itself() {
                 assert!(changed, "{activation} (sugeno: {sugeno}) changes nothing");
             }
             let mut worst: f64 = 0.0;
-            for (x, row) in rows.iter().zip(&table.rows) {
+            for (x, row) in rows.iter().zip(&table) {
                 let (y, report) = engine.evaluate_once(x).unwrap();
                 if row[2].is_nan() {
                     assert!(
@@ -632,7 +556,6 @@ fn activation_methods_match_fuzzylite_itself() {
             assert!(worst <= 1e-12, "{activation} (sugeno: {sugeno}): {worst:e}");
         }
     }
-    std::fs::remove_dir_all(&tmp).ok();
 }
 
 /// Discrete terms (FCL point lists) and hedged conclusions carried over from one output to
@@ -644,8 +567,6 @@ fn discrete_terms_and_hedged_conclusions_match_fuzzylite_itself() {
     if !crate::fuzzylite_state::has_fuzzylite() {
         return;
     }
-    let tmp = std::env::temp_dir().join(format!("spacearm-fl-disc-{}", std::process::id()));
-    std::fs::create_dir_all(&tmp).unwrap();
     let out = |name: &str| {
         format!(
             "OutputVariable: {name}
@@ -685,9 +606,9 @@ InputVariable: x
     let engine = Engine::new(&doc.system, options).unwrap();
     let rows: Vec<Vec<f64>> = (0..101).map(|k| vec![(k as f64 + 0.29) / 101.3]).collect();
     for format in [Format::Fll, Format::Fcl] {
-        let table = fuzzylite_answers(&doc, format, &rows, &tmp);
+        let table = fuzzylite_answers(&doc, format, &rows);
         let mut worst: f64 = 0.0;
-        for (x, row) in rows.iter().zip(&table.rows) {
+        for (x, row) in rows.iter().zip(&table) {
             let (y, report) = engine.evaluate_once(x).unwrap();
             for k in 0..2 {
                 if row[1 + k].is_nan() {
@@ -700,5 +621,4 @@ InputVariable: x
         eprintln!("discrete/hedges as {format}: largest difference {worst:.1e}");
         assert!(worst <= 1e-12, "{format}: {worst:e}");
     }
-    std::fs::remove_dir_all(&tmp).ok();
 }

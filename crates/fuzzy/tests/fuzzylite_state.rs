@@ -135,12 +135,20 @@ fn chained_rules_round_trip_and_fis_refuses_them() {
     assert!(err.to_string().contains("'p'"), "{err}");
 }
 
-/// Rows of one-input values, written as an FLD input file for fuzzylite's CLI.
-fn fuzzylite(text: &str, format: Format, names: &[String], rows: &[Vec<f64>]) -> Vec<Vec<f64>> {
+/// fuzzylite's CLI on `text` (a system in `format`) at `rows` (one value per input, in the
+/// order of `names`, written as an FLD input file): every row it prints, inputs then outputs
+/// (NaN where it prints `nan`), to 12 decimals. Each call works in a folder of its own.
+pub(crate) fn fuzzylite(
+    text: &str,
+    format: Format,
+    names: &[String],
+    rows: &[Vec<f64>],
+) -> Vec<Vec<f64>> {
+    static RUN: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
     let tmp = std::env::temp_dir().join(format!(
-        "spacearm-fl-state-{}-{:x}",
+        "spacearm-fuzzylite-{}-{}",
         std::process::id(),
-        text.len() + rows.len() * 7 + format.as_str().len()
+        RUN.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
     ));
     std::fs::create_dir_all(&tmp).unwrap();
     let mut fld = names.join(" ") + "\n";

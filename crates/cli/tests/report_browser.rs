@@ -93,6 +93,23 @@ fn run_browser(
     (String::from_utf8_lossy(&out.stdout).into_owned(), stderr)
 }
 
+/// `spacearm simulate examples/EXAMPLE --out DIR/sim` with `extra` arguments, which must
+/// succeed; the output folder.
+fn simulate_into(dir: &Path, example: &str, extra: &[&str]) -> PathBuf {
+    let out_dir = dir.join("sim");
+    let scenario = repo().join("examples").join(example);
+    let mut args = vec![
+        "simulate",
+        scenario.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let (code, _, err) = spacearm(&args);
+    assert_eq!(code, 0, "{err}");
+    out_dir
+}
+
 /// The JSON the page's test hook wrote into `<pre id="sa-test">`.
 fn hook_output(dom: &str) -> Value {
     let start = dom.rfind("<pre id=\"sa-test\">").unwrap_or_else(|| {
@@ -325,15 +342,7 @@ fn the_simulate_report_of_one_case_plays_it() {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
-    let out_dir = dir.path().join("sim");
-    let scenario = repo().join("examples/ground-to-orbit-pid.toml");
-    let (code, _, err) = spacearm(&[
-        "simulate",
-        scenario.to_str().unwrap(),
-        "--out",
-        out_dir.to_str().unwrap(),
-    ]);
-    assert_eq!(code, 0, "{err}");
+    let out_dir = simulate_into(dir.path(), "ground-to-orbit-pid.toml", &[]);
     let page = out_dir.join("report.html");
     let csv = std::fs::read_dir(&out_dir)
         .unwrap()
@@ -381,15 +390,7 @@ fn the_simulate_report_of_a_urdf_arm_draws_it_in_three_views() {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
-    let out_dir = dir.path().join("sim");
-    let scenario = repo().join("examples/spacecraft7-orbit.toml");
-    let (code, _, err) = spacearm(&[
-        "simulate",
-        scenario.to_str().unwrap(),
-        "--out",
-        out_dir.to_str().unwrap(),
-    ]);
-    assert_eq!(code, 0, "{err}");
+    let out_dir = simulate_into(dir.path(), "spacecraft7-orbit.toml", &[]);
     let page = out_dir.join("report.html");
     let csv = out_dir.join("spacecraft7-orbit.csv");
     let csv_of = |_: &str| csv.clone();
@@ -459,16 +460,7 @@ fn decode(ch: &Value, n: usize) -> Vec<f64> {
 #[test]
 fn the_simulate_report_embeds_the_run_to_a_tenth_of_a_millimetre() {
     let dir = tempfile::tempdir().unwrap();
-    let out_dir = dir.path().join("sim");
-    let scenario = repo().join("examples/fuzzy-space.toml");
-    let (code, _, err) = spacearm(&[
-        "simulate",
-        scenario.to_str().unwrap(),
-        "--out",
-        out_dir.to_str().unwrap(),
-        "--no-plots",
-    ]);
-    assert_eq!(code, 0, "{err}");
+    let out_dir = simulate_into(dir.path(), "fuzzy-space.toml", &["--no-plots"]);
     let html = std::fs::read_to_string(out_dir.join("report.html")).unwrap();
     for (i, _) in html.match_indices("http") {
         assert!(

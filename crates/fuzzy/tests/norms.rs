@@ -64,6 +64,30 @@ fn closed_forms() {
     assert_eq!(SNorm::UnboundedSum.apply(a, b), 1.25);
 }
 
+/// What T- and S-norms share, at (a, b) of the grid `g`: f(a, b) = f(b, a), f(f(a, b), c) =
+/// f(a, f(b, c)) for every c of the grid, and f(a, b + 1/16) ≥ f(a, b).
+fn commutative_associative_monotone(
+    n: &str,
+    f: impl Fn(f64, f64) -> f64,
+    g: &[f64],
+    a: f64,
+    b: f64,
+) {
+    let v = f(a, b);
+    assert!(close(v, f(b, a)), "{n}: not commutative at {a}, {b}");
+    for &c in g {
+        let (l, r) = (f(f(a, b), c), f(a, f(b, c)));
+        assert!(
+            (l - r).abs() <= 1e-14,
+            "{n}: not associative at {a}, {b}, {c}"
+        );
+    }
+    if b < 1.0 {
+        let b2 = b + 1.0 / 16.0;
+        assert!(f(a, b2) >= v - 1e-15, "{n}: not monotone at {a}, {b}");
+    }
+}
+
 #[test]
 fn t_norm_axioms() {
     let g = grid();
@@ -75,24 +99,7 @@ fn t_norm_axioms() {
                 let v = n.apply(a, b);
                 assert!((0.0..=1.0).contains(&v), "{n:?}: T({a}, {b}) = {v}");
                 assert!(v <= a.min(b) + 1e-15, "{n:?}: T({a}, {b}) above min");
-                assert!(
-                    close(v, n.apply(b, a)),
-                    "{n:?}: not commutative at {a}, {b}"
-                );
-                for &c in &g {
-                    let (l, r) = (n.apply(n.apply(a, b), c), n.apply(a, n.apply(b, c)));
-                    assert!(
-                        (l - r).abs() <= 1e-14,
-                        "{n:?}: not associative at {a}, {b}, {c}"
-                    );
-                }
-                if b < 1.0 {
-                    let b2 = b + 1.0 / 16.0;
-                    assert!(
-                        n.apply(a, b2) >= v - 1e-15,
-                        "{n:?}: not monotone at {a}, {b}"
-                    );
-                }
+                commutative_associative_monotone(&format!("{n:?}"), |x, y| n.apply(x, y), &g, a, b);
             }
         }
     }
@@ -109,24 +116,7 @@ fn s_norm_axioms() {
                 let v = n.apply(a, b);
                 assert!((0.0..=1.0).contains(&v), "{n:?}: S({a}, {b}) = {v}");
                 assert!(v >= a.max(b) - 1e-15, "{n:?}: S({a}, {b}) below max");
-                assert!(
-                    close(v, n.apply(b, a)),
-                    "{n:?}: not commutative at {a}, {b}"
-                );
-                for &c in &g {
-                    let (l, r) = (n.apply(n.apply(a, b), c), n.apply(a, n.apply(b, c)));
-                    assert!(
-                        (l - r).abs() <= 1e-14,
-                        "{n:?}: not associative at {a}, {b}, {c}"
-                    );
-                }
-                if b < 1.0 {
-                    let b2 = b + 1.0 / 16.0;
-                    assert!(
-                        n.apply(a, b2) >= v - 1e-15,
-                        "{n:?}: not monotone at {a}, {b}"
-                    );
-                }
+                commutative_associative_monotone(&format!("{n:?}"), |x, y| n.apply(x, y), &g, a, b);
             }
         }
     }

@@ -136,6 +136,13 @@ fn supports(seg: &[(f64, f64)], n_terms: usize, nseg: usize) -> Vec<(usize, usiz
         .collect()
 }
 
+/// Whether the closed form of `linear` knows the methods: min and prod implication, max and
+/// sum aggregation.
+fn linear_methods(imp: ImplicationMethod, agg: AggregationMethod) -> bool {
+    matches!(imp, ImplicationMethod::Min | ImplicationMethod::Prod)
+        && matches!(agg, AggregationMethod::Max | AggregationMethod::Sum)
+}
+
 /// Below this many grid points per output term, min implication with max aggregation is
 /// faster sampled (a vectorised loop over the tabulated terms) than walked piece by piece:
 /// counted with callgrind, the paper's system at `midpoint:100` (7 terms, 14 per term)
@@ -155,10 +162,8 @@ fn grid_linear(
     grid: Grid,
     (imp, agg, defuzz): (ImplicationMethod, AggregationMethod, Defuzzifier),
 ) -> Option<Strategy> {
-    let linear_methods = matches!(imp, ImplicationMethod::Min | ImplicationMethod::Prod)
-        && matches!(agg, AggregationMethod::Max | AggregationMethod::Sum);
     let vectorised = (imp, agg) == (ImplicationMethod::Min, AggregationMethod::Max);
-    if !linear_methods
+    if !linear_methods(imp, agg)
         || defuzz != Defuzzifier::Centroid
         || (vectorised && grid.n < GRID_PER_TERM * terms.len())
     {
@@ -210,9 +215,6 @@ impl Strategy {
                 table,
             }
         };
-        // The closed form knows min and prod implication, max and sum aggregation.
-        let linear_methods = matches!(imp, ImplicationMethod::Min | ImplicationMethod::Prod)
-            && matches!(agg, AggregationMethod::Max | AggregationMethod::Sum);
         Ok(match resolution {
             // x_i = lo + i (hi - lo) / (N - 1), as evalfis computes it.
             Resolution::Matlab(n) => sampled(n, (hi - lo) / (n as f64 - 1.0), 0.0),
@@ -239,7 +241,7 @@ impl Strategy {
                 }
                 let knots = knots(terms, lo, hi);
                 match seg_table(terms, &knots)? {
-                    Some(seg) if linear_methods => {
+                    Some(seg) if linear_methods(imp, agg) => {
                         let support = supports(&seg, terms.len(), knots.len() - 1);
                         Strategy::Linear {
                             knots,

@@ -183,6 +183,10 @@ pub enum FuzzyError {
     #[error("rule {rule}: every antecedent is 0 (don't care), so the rule has no premise")]
     RuleWithoutPremise { rule: usize },
 
+    /// A general premise (see [`crate::Rule::premise`]) that cannot be evaluated as written.
+    #[error("rule {rule}: its premise {what}")]
+    RulePremise { rule: usize, what: String },
+
     /// Sugeno systems cannot negate a consequent (there is no complement of a crisp value).
     #[error(
         "rule {rule}: output '{}' has a negated consequent, which a Sugeno system does not allow",

@@ -649,6 +649,7 @@ fn parse_rule(line: usize, text: &str, n_in: usize, n_out: usize) -> Result<Rule
         connection,
         hedges: Vec::new(),
         consequent_hedges: Vec::new(),
+        premise: Vec::new(),
     })
 }
 

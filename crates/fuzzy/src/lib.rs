@@ -45,11 +45,11 @@ pub use format::{Document, Format, parse, parse_fcl, parse_fll, write};
 pub use function::{Formula, FunctionMf};
 pub use mf::{MF_TYPES, MembershipFunction, SugenoOutput};
 pub use options::{
-    EngineOptions, Evaluation, FUZZYLITE_FIRING_THRESHOLD, MAX_SAMPLES, MAX_TABLE_ENTRIES,
+    EngineOptions, Evaluation, FUZZYLITE_FIRING_THRESHOLD, MAX_SAMPLES, MAX_TABLE_ENTRIES, Maxima,
     OutOfRange, OutputOptions, Resolution, VarSet,
 };
 pub use system::{
     Activation, AggregationMethod, AndMethod, Comparison, Connection, Defuzzifier, FuzzySystem,
-    Hedge, ImplicationMethod, InputVariable, OrMethod, OutputVariable, Rule, SourceLines,
-    SystemType, Term,
+    Hedge, ImplicationMethod, InputVariable, OrMethod, OutputVariable, PremiseStep, Rule,
+    SourceLines, SystemType, Term,
 };

@@ -105,6 +105,44 @@ impl fmt::Display for OutOfRange {
     }
 }
 
+/// Which point of the set where a Mamdani output is maximal `mom`, `som` and `lom` give.
+/// MATLAB's and fuzzylite 6's definitions agree on one plateau in a range that does not
+/// reach below 0, and differ elsewhere.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Maxima {
+    /// MATLAB's `evalfis` (and fuzzylite 7–8's mom): mom is the mean of every maximal x;
+    /// som and lom the maximal x of smallest and of largest magnitude (the smaller x of a tie).
+    #[default]
+    Matlab,
+    /// fuzzylite 6 (Debian's, QtFuzzyLite's, and IEC 61131-7's leftmost and rightmost
+    /// maximum): mom is the middle of the first maximal plateau, som the smallest maximal x,
+    /// lom the largest. Sampled (`midpoint:N`), degrees within fuzzylite's 10⁻⁶ count as
+    /// equal, as it compares them. The default for FLL and FCL files.
+    Fuzzylite,
+}
+
+impl FromStr for Maxima {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim() {
+            "matlab" => Ok(Self::Matlab),
+            "fuzzylite" => Ok(Self::Fuzzylite),
+            other => Err(format!(
+                "expected matlab or fuzzylite (which maximum mom, som and lom take), found {other:?}"
+            )),
+        }
+    }
+}
+
+impl fmt::Display for Maxima {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Self::Matlab => "matlab",
+            Self::Fuzzylite => "fuzzylite",
+        })
+    }
+}
+
 /// Options fixed when an [`crate::Engine`] is built.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct EngineOptions {
@@ -121,6 +159,8 @@ pub struct EngineOptions {
     /// skips rules whose strength is not above 0 by its 10⁻⁶ tolerance, i.e. below
     /// [`FUZZYLITE_FIRING_THRESHOLD`]; set that to reproduce its answers. In [0, 1].
     pub firing_threshold: f64,
+    /// Which maximum mom, som and lom take (see [`Maxima`]).
+    pub maxima: Maxima,
 }
 
 /// What an output does beyond MATLAB's semantics (fuzzylite's output settings).

@@ -250,6 +250,10 @@ pub enum Connection {
 /// very A and z is B`: `[Very]` for both); the FLL and FCL writers order the conclusions so
 /// that they read back as the same lists. A positive consequent index with `[Not]` is
 /// fuzzylite's `is not A` (1 − strength); a negative index is MATLAB's complemented set.
+///
+/// `premise` is empty for a premise the index form can say. When it is not, it is the whole
+/// premise (fuzzylite's general one: `and` and `or` mixed, a variable named twice), and
+/// `antecedents` and `hedges` hold nothing (every index 0).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Rule {
     pub antecedents: Vec<i32>,
@@ -258,6 +262,42 @@ pub struct Rule {
     pub connection: Connection,
     pub hedges: Vec<Vec<Hedge>>,
     pub consequent_hedges: Vec<Vec<Hedge>>,
+    pub premise: Vec<PremiseStep>,
+}
+
+/// One step of a general premise in postfix order (`A or B and C` is `A B C and or`): a
+/// proposition pushes its degree, an operator combines the two degrees on top with the
+/// rule block's conjunction (`And`) or disjunction (`Or`).
+#[derive(Debug, Clone, PartialEq)]
+pub enum PremiseStep {
+    /// `variable is [hedges] term`: the variable's slot (the inputs, then the outputs of a
+    /// chained system), its term (1-based; negative: a lone NOT) and the hedges other than a
+    /// lone NOT in the order they apply, as [`Rule::hedges`] holds them.
+    Is {
+        variable: usize,
+        term: i32,
+        hedges: Vec<Hedge>,
+    },
+    And,
+    Or,
+}
+
+impl Rule {
+    /// The variable slots the premise reads, each once per mention.
+    pub fn premise_variables(&self) -> impl Iterator<Item = usize> + '_ {
+        let flat = self.premise.is_empty();
+        let indexed = self
+            .antecedents
+            .iter()
+            .enumerate()
+            .filter(move |(_, a)| flat && **a != 0)
+            .map(|(i, _)| i);
+        let general = self.premise.iter().filter_map(|s| match s {
+            PremiseStep::Is { variable, .. } => Some(*variable),
+            _ => None,
+        });
+        indexed.chain(general)
+    }
 }
 
 /// fuzzylite's hedges on a membership degree.

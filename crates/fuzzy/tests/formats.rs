@@ -260,7 +260,20 @@ proptest! {
     /// on the evaluation as well, at random points in every resolution.
     #[test]
     fn random_systems_round_trip(s in expressible(), u in prop::collection::vec(0.0..1.0f64, 6)) {
-        let (_, _, back) = chain(&s).unwrap_or_else(|e| panic!("{e}\n{}", s.to_fis()));
+        let back = if s.defuzz_method == "mom" {
+            // MATLAB's mom (every plateau) is not fuzzylite 6's (the first): refused, and
+            // one declared fuzzylite's goes FLL → FCL → FLL.
+            let err = write(&Document::new(s.clone()), Format::Fll).unwrap_err();
+            prop_assert!(err.to_string().contains("mom on output 'out0'"), "{}", err);
+            let doc = Document { maxima: Some(spacearm_fuzzy::Maxima::Fuzzylite), ..Document::new(s.clone()) };
+            let fll = parse(&write(&doc, Format::Fll).unwrap(), Format::Fll).unwrap();
+            let fcl = parse(&write(&fll, Format::Fcl).unwrap(), Format::Fcl).unwrap();
+            let err = write(&fcl, Format::Fis).unwrap_err();
+            prop_assert!(err.to_string().contains("fuzzylite 6's definition"), "{}", err);
+            parse(&write(&fcl, Format::Fll).unwrap(), Format::Fll).unwrap().system
+        } else {
+            chain(&s).unwrap_or_else(|e| panic!("{e}\n{}", s.to_fis())).2
+        };
         prop_assert_eq!(&back.inputs, &s.inputs);
         prop_assert_eq!(&back.outputs, &s.outputs);
         // A rule of one antecedent reads back as AND, which is the same rule.
@@ -407,15 +420,6 @@ fn malformed_files_name_the_line_and_what_was_expected() {
             Format::Fll,
             0,
             "a hedge on 'any'",
-        ),
-        (
-            fll.replace(
-                "rule: if e is NB and ec is NB",
-                "rule: if (e is NB or ec is NB) and e is NM",
-            ),
-            Format::Fll,
-            0,
-            "mixes 'and' and 'or'",
         ),
         (
             fll.replace("conjunction: Minimum", "conjunction: TNormFunction"),

@@ -3,19 +3,19 @@
 //! inputs with fuzzylite's sampling (`midpoint:N`, N from the file's defuzzifier), and must
 //! give fuzzylite's printed outputs to its printed precision (9 decimals). Outputs fuzzylite
 //! printed as `nan` (nothing to defuzzify, default `nan`) must be reported as fallbacks.
-//! The other examples must be rejected with an error naming what is not supported.
 
 use std::path::{Path, PathBuf};
 
-use spacearm_fuzzy::{Engine, EngineOptions, FUZZYLITE_FIRING_THRESHOLD, FuzzyError, parse_fll};
+use spacearm_fuzzy::{Engine, EngineOptions, FUZZYLITE_FIRING_THRESHOLD, parse_fll};
 
 fn data() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzzylite")
 }
 
-/// Examples the engine evaluates, and those it must reject with the reason's key words.
-const EVALUATED: [&str; 17] = [
+/// The examples, every one of which the engine evaluates.
+const EVALUATED: [&str; 18] = [
     "mamdani/SimpleDimmer",
+    "mamdani/Laundry",
     "mamdani/SimpleDimmerChained",
     "mamdani/SimpleDimmerInverse",
     "mamdani/AllTerms",
@@ -33,8 +33,6 @@ const EVALUATED: [&str; 17] = [
     "hybrid/tipper",
     "hybrid/ObstacleAvoidance",
 ];
-
-const REJECTED: [(&str, &str); 1] = [("mamdani/Laundry", "named twice in one premise")];
 
 struct Table {
     header: Vec<String>,
@@ -172,26 +170,18 @@ fn the_firing_threshold_is_what_separates_investment_portfolio() {
     assert!(worst > 1e-6 && worst < 1e-4, "{worst:e}");
 }
 
-#[test]
-fn examples_beyond_the_engine_are_rejected_with_the_reason() {
-    for (name, reason) in REJECTED {
-        let fll = std::fs::read_to_string(data().join(format!("{name}.fll"))).unwrap();
-        let err = parse_fll(&fll)
-            .err()
-            .unwrap_or_else(|| panic!("{name} was accepted"));
-        let msg = err.to_string();
-        assert!(msg.contains(reason), "{name}: {msg}");
-        assert!(err.line().is_some(), "{name}: no line in {msg}");
-        assert!(
-            matches!(err.unlocated(), FuzzyError::Unsupported { .. }),
-            "{name}: {msg}"
-        );
-    }
+/// Every variable of `d`: name, range and terms, inputs first.
+fn variables(d: &spacearm_fuzzy::Document) -> Vec<(&String, [f64; 2], &Vec<spacearm_fuzzy::Term>)> {
+    let s = &d.system;
+    let ins = s.inputs.iter().map(|v| (&v.name, v.range, &v.terms));
+    ins.chain(s.outputs.iter().map(|v| (&v.name, v.range, &v.terms)))
+        .collect()
 }
 
 /// fuzzylite's own FCL of each evaluated example reads into the same system as its FLL
 /// (up to what FCL does not carry: the resolution and the input range policy), so it
-/// evaluates bit for bit the same with the same options.
+/// evaluates bit for bit the same with the same options, or to rounding where a point list
+/// reads as the MATLAB function it draws.
 #[test]
 fn fuzzylite_fcl_files_match_their_fll() {
     for name in EVALUATED {
@@ -200,8 +190,33 @@ fn fuzzylite_fcl_files_match_their_fll() {
         let fcl_text = std::fs::read_to_string(data().join(format!("{name}.fcl"))).unwrap();
         let fcl =
             spacearm_fuzzy::parse_fcl(&fcl_text).unwrap_or_else(|e| panic!("{name}.fcl: {e}"));
-        assert_eq!(fcl.system.inputs, fll.system.inputs, "{name}");
-        assert_eq!(fcl.system.outputs, fll.system.outputs, "{name}");
+        // FCL writes a polyline where FLL names a Discrete term; a list of heights 0 and 1
+        // reads as the MATLAB function it draws (Laundry's `normal`, a triangle).
+        let mut read_as_matlab = false;
+        for ((name_a, range, ta), (name_b, range_b, tb)) in
+            variables(&fll).into_iter().zip(variables(&fcl))
+        {
+            assert_eq!((name_a, range), (name_b, range_b), "{name}");
+            assert_eq!(ta.len(), tb.len(), "{name}: {name_a}");
+            for (a, b) in ta.iter().zip(tb) {
+                if a == b {
+                    continue;
+                }
+                assert_eq!(a.mf_type, "discrete", "{name}: {name_a}.{}", a.name);
+                read_as_matlab = true;
+                let fa = spacearm_fuzzy::MembershipFunction::of_term(a, name_a, range).unwrap();
+                let fb = spacearm_fuzzy::MembershipFunction::of_term(b, name_a, range).unwrap();
+                for i in 0..=1000 {
+                    let x = range[0] + (range[1] - range[0]) * i as f64 / 1000.0;
+                    let (ya, yb) = (fa.eval(x), fb.eval(x));
+                    assert!(
+                        (ya - yb).abs() <= 1e-15,
+                        "{name}: {}({x}) {ya} {yb}",
+                        a.name
+                    );
+                }
+            }
+        }
         assert_eq!(fcl.system.rules, fll.system.rules, "{name}");
         let options = fll.options();
         let a = Engine::new(&fll.system, options.clone()).unwrap();
@@ -211,7 +226,13 @@ fn fuzzylite_fcl_files_match_their_fll() {
             let x = &row[..a.num_inputs()];
             let (ya, _) = a.evaluate_once(x).unwrap();
             let (yb, _) = b.evaluate_once(x).unwrap();
-            assert_eq!(ya, yb, "{name} at {x:?}");
+            if read_as_matlab {
+                for (p, q) in ya.iter().zip(&yb) {
+                    assert!((p - q).abs() <= 1e-12 * p.abs().max(1.0), "{name} at {x:?}");
+                }
+            } else {
+                assert_eq!(ya, yb, "{name} at {x:?}");
+            }
         }
     }
 }

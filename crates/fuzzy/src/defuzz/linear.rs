@@ -567,7 +567,7 @@ pub(super) fn defuzzify(
                 set: MaxSet::new(),
             };
             linear_pieces(&walk, lines, splits, &mut a);
-            a.set.result(ctx.defuzz)
+            a.set.result(ctx.defuzz, ctx.maxima)
         }
     }
 }

@@ -2,6 +2,7 @@
 //! exact pieces ([`MaxSet`], by the piecewise-linear strategy) or searched numerically on a
 //! general aggregate ([`max_set`], by adaptive quadrature).
 
+use crate::options::Maxima;
 use crate::system::Defuzzifier;
 
 use super::terms::OutputContext;
@@ -14,7 +15,8 @@ pub(super) const MAX_PEAKS: usize = 64;
 pub(super) const MAX_TOLERANCE: f64 = 1e-12;
 
 /// Accumulates the set where the aggregate attains its maximum (intervals and points) and
-/// answers mom, som and lom on it. som/lom pick by magnitude, ties to the smaller x (MATLAB).
+/// answers mom, som and lom on it: MATLAB's (som/lom by magnitude, ties to the smaller x)
+/// or fuzzylite 6's (the first plateau's middle, the leftmost and the rightmost x).
 #[derive(Debug, Clone, Copy)]
 pub(super) struct MaxSet {
     len: f64,
@@ -24,6 +26,9 @@ pub(super) struct MaxSet {
     last_pt: f64,
     som: Option<f64>,
     lom: Option<f64>,
+    /// The leftmost connected piece seen so far (pieces that touch it join it).
+    first: Option<(f64, f64)>,
+    rightmost: f64,
 }
 
 impl MaxSet {
@@ -36,7 +41,21 @@ impl MaxSet {
             last_pt: f64::NAN,
             som: None,
             lom: None,
+            first: None,
+            rightmost: f64::NEG_INFINITY,
         }
+    }
+
+    /// Keep the leftmost connected piece: `[l, r]` replaces it when it lies wholly left of it,
+    /// joins it when they touch, and is ignored when it lies right of it.
+    fn piece(&mut self, l: f64, r: f64) {
+        self.rightmost = self.rightmost.max(r);
+        self.first = Some(match self.first {
+            None => (l, r),
+            Some((a, _)) if r < a => (l, r),
+            Some((a, b)) if l <= b => (a.min(l), b.max(r)),
+            Some(f) => f,
+        });
     }
 
     fn candidate(&mut self, near: f64, far_l: f64, far_r: f64) {
@@ -60,6 +79,7 @@ impl MaxSet {
         if r <= l {
             return self.point(l);
         }
+        self.piece(l, r);
         self.len += r - l;
         self.wsum += (r - l) * 0.5 * (l + r);
         let near = if l <= 0.0 && 0.0 <= r {
@@ -73,6 +93,7 @@ impl MaxSet {
     }
 
     pub(super) fn point(&mut self, x: f64) {
+        self.piece(x, x);
         if x != self.last_pt {
             self.npts += 1.0;
             self.psum += x;
@@ -81,7 +102,15 @@ impl MaxSet {
         self.candidate(x, x, x);
     }
 
-    pub(super) fn result(&self, defuzz: Defuzzifier) -> Option<f64> {
+    pub(super) fn result(&self, defuzz: Defuzzifier, maxima: Maxima) -> Option<f64> {
+        if maxima == Maxima::Fuzzylite {
+            let (l, r) = self.first?;
+            return Some(match defuzz {
+                Defuzzifier::MeanOfMaximum => 0.5 * (l + r),
+                Defuzzifier::SmallestOfMaximum => l,
+                _ => self.rightmost,
+            });
+        }
         match defuzz {
             Defuzzifier::MeanOfMaximum => {
                 if self.len > 0.0 {
@@ -210,5 +239,5 @@ pub(super) fn max_set(
             set.point(x);
         }
     }
-    set.result(ctx.defuzz)
+    set.result(ctx.defuzz, ctx.maxima)
 }

@@ -1,6 +1,7 @@
 //! The aggregate on a fixed grid: MATLAB evalfis' (both ends included) or fuzzylite's (cell
 //! midpoints), defuzzified with evalfis' discrete formulas.
 
+use crate::options::Maxima;
 use crate::system::AggregationMethod::{EinsteinSum, HamacherSum, Max, ProbOr, Sum};
 use crate::system::Defuzzifier;
 use crate::system::ImplicationMethod::{EinsteinProduct, HamacherProduct, Min, Prod};
@@ -102,6 +103,13 @@ pub(super) fn defuzzify(
             }
             Some(xs[n - 1])
         }
+        Defuzzifier::MeanOfMaximum
+        | Defuzzifier::SmallestOfMaximum
+        | Defuzzifier::LargestOfMaximum
+            if ctx.maxima == Maxima::Fuzzylite =>
+        {
+            fuzzylite_maxima(ctx.defuzz, a, xs)
+        }
         Defuzzifier::MeanOfMaximum => {
             let top = a.iter().copied().fold(0.0, f64::max);
             if top <= 0.0 {
@@ -142,4 +150,47 @@ pub(super) fn defuzzify(
             unreachable!("Sugeno defuzzifier on a Mamdani output")
         }
     }
+}
+
+/// fuzzylite 6's mom, som and lom on samples `a` at `xs`, its comparisons included (degrees
+/// within its 10⁻⁶ are equal): mom the middle of the first plateau of the highest degree,
+/// som its first sample, lom the last sample at least as high as every one before it.
+fn fuzzylite_maxima(defuzz: Defuzzifier, a: &[f64], xs: &[f64]) -> Option<f64> {
+    const EPS: f64 = crate::options::FUZZYLITE_FIRING_THRESHOLD;
+    let eq = |p: f64, q: f64| p == q || (p - q).abs() < EPS;
+    if a.iter().all(|&m| m <= 0.0) {
+        return None;
+    }
+    let mut top = -1.0;
+    let (mut smallest, mut largest) = (xs[0], xs[xs.len() - 1]);
+    let mut plateau = false;
+    for (&m, &x) in a.iter().zip(xs) {
+        let greater = m > top && !eq(m, top);
+        match defuzz {
+            Defuzzifier::MeanOfMaximum => {
+                if greater {
+                    (top, smallest, largest, plateau) = (m, x, x, true);
+                } else if plateau && eq(m, top) {
+                    largest = x;
+                } else if m < top && !eq(m, top) {
+                    plateau = false;
+                }
+            }
+            Defuzzifier::SmallestOfMaximum => {
+                if greater {
+                    (top, smallest) = (m, x);
+                }
+            }
+            _ => {
+                if greater || eq(m, top) {
+                    (top, largest) = (m, x);
+                }
+            }
+        }
+    }
+    Some(match defuzz {
+        Defuzzifier::MeanOfMaximum => 0.5 * (largest + smallest),
+        Defuzzifier::SmallestOfMaximum => smallest,
+        _ => largest,
+    })
 }

@@ -1,6 +1,7 @@
 //! An output term, implication, aggregation and the context every strategy reads.
 
 use crate::mf::MembershipFunction;
+use crate::options::Maxima;
 use crate::quad::GaussLegendre;
 use crate::system::{AggregationMethod, Defuzzifier, ImplicationMethod};
 
@@ -33,6 +34,8 @@ pub(crate) struct OutputContext<'a> {
     pub imp: ImplicationMethod,
     pub agg: AggregationMethod,
     pub defuzz: Defuzzifier,
+    /// Whose mom, som and lom `defuzz` means.
+    pub maxima: Maxima,
     pub gl: &'a GaussLegendre,
 }
 

@@ -21,13 +21,13 @@ use super::compiled::{Chain, Compiled};
 use super::workspace::Workspace;
 
 impl Chain {
-    /// `None` unless some rule reads an output (its antecedents run past the inputs).
+    /// `None` unless some rule reads an output (a premise variable past the inputs).
     pub(super) fn new(system: &FuzzySystem, base: usize, agg: AggregationMethod) -> Option<Chain> {
         let n_in = system.inputs.len();
         if !system
             .rules
             .iter()
-            .any(|r| r.antecedents.iter().skip(n_in).any(|&a| a != 0))
+            .any(|r| r.premise_variables().any(|i| i >= n_in))
         {
             return None;
         }

@@ -30,7 +30,23 @@ pub(crate) struct CompiledRule {
     pub(crate) end: usize,
     pub(crate) weight: f64,
     pub(crate) or: bool,
+    /// A general premise: `premise_ops[program.0..program.1]` of the compiled rules, over
+    /// its antecedents in order; empty for the flat AND or OR.
+    pub(crate) program: (u32, u32),
 }
+
+/// A step of a general premise in postfix order (see [`crate::PremiseStep`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum PremiseOp {
+    /// Push the degree of the rule's next antecedent.
+    Push,
+    And,
+    Or,
+}
+
+/// Most degrees a general premise keeps at once while it is evaluated (a fixed stack, so
+/// evaluation does not allocate; deeper premises are refused when the engine is built).
+pub(crate) const PREMISE_STACK: usize = 32;
 
 /// One antecedent: which membership degree (index into the workspace's `mu`), negated or not.
 #[derive(Debug, Clone, Copy)]
@@ -204,6 +220,8 @@ pub(crate) struct Compiled {
     pub(crate) input_support: Vec<(f64, f64)>,
     pub(crate) rules: Vec<CompiledRule>,
     pub(crate) antecedents: Vec<Antecedent>,
+    /// The steps of the rules' general premises (see [`CompiledRule::program`]).
+    pub(crate) premise_ops: Vec<PremiseOp>,
     /// fuzzylite's hedges of the antecedents, in the order they apply.
     pub(crate) hedges: Vec<crate::system::Hedge>,
     pub(crate) index: RuleIndex,

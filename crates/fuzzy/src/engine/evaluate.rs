@@ -5,7 +5,7 @@ use crate::defuzz::{self, Strategy, chain_centroid, weighted};
 use crate::options::{Evaluation, OutOfRange, VarSet};
 use crate::system::{AggregationMethod, AndMethod, Defuzzifier, OrMethod, SystemType};
 
-use super::compiled::{Antecedent, Compiled, OutputKind};
+use super::compiled::{Antecedent, Compiled, OutputKind, PREMISE_STACK, PremiseOp};
 use super::state::State;
 use super::workspace::Workspace;
 
@@ -214,17 +214,11 @@ impl Compiled {
     pub(super) fn strength(&self, r: usize, mu: &[f64]) -> f64 {
         let d = self;
         let rule = &d.rules[r];
+        if rule.program.1 > rule.program.0 {
+            return self.general_strength(r, mu);
+        }
         let antecedents = &d.antecedents[rule.start..rule.end];
-        let value = |a: &Antecedent| {
-            let m = mu[a.mu];
-            let mut m = if a.negate { 1.0 - m } else { m };
-            if a.hedges.1 > a.hedges.0 {
-                for h in &d.hedges[a.hedges.0 as usize..a.hedges.1 as usize] {
-                    m = h.apply(m);
-                }
-            }
-            m
-        };
+        let value = |a: &Antecedent| d.degree(a, mu);
         let mut acc = value(&antecedents[0]);
         for a in &antecedents[1..] {
             let v = value(a);
@@ -246,6 +240,48 @@ impl Compiled {
             }
         }
         acc
+    }
+
+    /// Rule `r`'s general premise (see [`crate::Rule::premise`]), its steps in postfix order
+    /// on a fixed stack (its depth was checked when the engine was built).
+    #[inline(never)]
+    fn general_strength(&self, r: usize, mu: &[f64]) -> f64 {
+        let d = self;
+        let rule = &d.rules[r];
+        let mut stack = [0.0; PREMISE_STACK];
+        let (mut top, mut next) = (0, rule.start);
+        for op in &d.premise_ops[rule.program.0 as usize..rule.program.1 as usize] {
+            match op {
+                PremiseOp::Push => {
+                    stack[top] = d.degree(&d.antecedents[next], mu);
+                    top += 1;
+                    next += 1;
+                }
+                PremiseOp::And | PremiseOp::Or => {
+                    top -= 1;
+                    let (a, b) = (stack[top - 1], stack[top]);
+                    stack[top - 1] = if *op == PremiseOp::And {
+                        d.methods.and.t_norm().apply(a, b)
+                    } else {
+                        d.methods.or.s_norm().apply(a, b)
+                    };
+                }
+            }
+        }
+        stack[0]
+    }
+
+    /// The degree of one antecedent: its term's membership, negated, then hedged.
+    #[inline(always)]
+    fn degree(&self, a: &Antecedent, mu: &[f64]) -> f64 {
+        let m = mu[a.mu];
+        let mut m = if a.negate { 1.0 - m } else { m };
+        if a.hedges.1 > a.hedges.0 {
+            for h in &self.hedges[a.hedges.0 as usize..a.hedges.1 as usize] {
+                m = h.apply(m);
+            }
+        }
+        m
     }
 
     /// The strength `w` if the rule fires with it, else 0 (see
@@ -414,6 +450,7 @@ impl Compiled {
             imp: d.methods.imp,
             agg: d.methods.agg,
             defuzz: o.defuzz,
+            maxima: d.options.maxima,
             gl: &d.gl,
         };
         match strategy.defuzzify(&ctx, &mut ws.out) {

@@ -51,7 +51,12 @@ impl Engine {
     pub fn new(system: &FuzzySystem, options: EngineOptions) -> Result<Engine, FuzzyError> {
         let methods = validate::system(system, &options)?;
         let (inputs, input_mfs) = inputs::compile(system)?;
-        let (rules, antecedents, hedges) = rules::compile(system, &inputs)?;
+        let rules::Compiled {
+            rules,
+            antecedents,
+            hedges,
+            premise_ops,
+        } = rules::compile(system, &inputs)?;
         let index = RuleIndex::new(system, &inputs);
         let (outputs, mut shape) = outputs::compile(system, &options, &methods, input_mfs.len())?;
         let chain = compiled::Chain::new(system, input_mfs.len(), methods.agg);
@@ -119,6 +124,7 @@ impl Engine {
                 input_mfs,
                 rules,
                 antecedents,
+                premise_ops,
                 hedges,
                 index,
                 ordered,

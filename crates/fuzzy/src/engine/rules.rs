@@ -3,12 +3,20 @@
 
 use crate::FuzzyError;
 use crate::options::MAX_TABLE_ENTRIES;
-use crate::system::{Connection, FuzzySystem, Hedge, Place};
+use crate::system::{Connection, FuzzySystem, Hedge, Place, PremiseStep, Rule};
 
-use super::compiled::{Antecedent, CompiledInput, CompiledRule, RuleIndex};
+use super::compiled::{
+    Antecedent, CompiledInput, CompiledRule, PREMISE_STACK, PremiseOp, RuleIndex,
+};
 
-/// The compiled rules, their antecedents, and the antecedents' hedges.
-type Compiled = (Vec<CompiledRule>, Vec<Antecedent>, Vec<Hedge>);
+/// The compiled rules, their antecedents, the antecedents' hedges and the steps of the
+/// general premises.
+pub(super) struct Compiled {
+    pub(super) rules: Vec<CompiledRule>,
+    pub(super) antecedents: Vec<Antecedent>,
+    pub(super) hedges: Vec<Hedge>,
+    pub(super) premise_ops: Vec<PremiseOp>,
+}
 
 /// Each rule's arity, weight and antecedents (with their hedges).
 pub(super) fn compile(
@@ -24,9 +32,12 @@ pub(super) fn compile(
         slots.push((next, v.terms.len()));
         next += v.terms.len();
     }
-    let mut rules = Vec::with_capacity(system.rules.len());
-    let mut antecedents = Vec::new();
-    let mut hedges = Vec::new();
+    let mut out = Compiled {
+        rules: Vec::with_capacity(system.rules.len()),
+        antecedents: Vec::new(),
+        hedges: Vec::new(),
+        premise_ops: Vec::new(),
+    };
     for (r, rule) in system.rules.iter().enumerate() {
         let rule_no = r + 1;
         let at = |e: FuzzyError| e.at(system.line_of(Place::Rule(r)));
@@ -57,46 +68,131 @@ pub(super) fn compile(
                 weight: rule.weight,
             }));
         }
-        let start = antecedents.len();
-        for (i, &a) in rule.antecedents.iter().enumerate() {
-            if a == 0 {
-                // Don't care: the identity of AND (1) and of OR (0), so it can be left out.
-                continue;
+        let start = out.antecedents.len();
+        let ops_start = out.premise_ops.len() as u32;
+        if rule.premise.is_empty() {
+            for (i, &a) in rule.antecedents.iter().enumerate() {
+                if a == 0 {
+                    // Don't care: the identity of AND (1) and of OR (0), so it can be left out.
+                    continue;
+                }
+                let hedges = rule.hedges.get(i).map_or(&[][..], Vec::as_slice);
+                out.push(system, &slots, (rule_no, i, a), hedges)
+                    .map_err(at)?;
             }
-            let (first, count) = slots[i];
-            let idx = a.unsigned_abs() as usize;
-            if idx > count {
-                let (what, variable) = match system.inputs.get(i) {
-                    Some(v) => ("input", v.name.clone()),
-                    None => ("output", system.outputs[i - n_in].name.clone()),
-                };
-                return Err(at(FuzzyError::RuleTermIndex {
-                    rule: rule_no,
-                    what,
-                    variable,
-                    index: a,
-                    num_terms: count,
-                }));
-            }
-            let h0 = hedges.len() as u32;
-            hedges.extend(rule.hedges.get(i).into_iter().flatten());
-            antecedents.push(Antecedent {
-                mu: first + idx - 1,
-                negate: a < 0,
-                hedges: (h0, hedges.len() as u32),
-            });
+        } else {
+            general(system, &slots, (rule_no, rule), &mut out).map_err(at)?;
         }
-        if antecedents.len() == start {
+        if out.antecedents.len() == start {
             return Err(at(FuzzyError::RuleWithoutPremise { rule: rule_no }));
         }
-        rules.push(CompiledRule {
+        out.rules.push(CompiledRule {
             start,
-            end: antecedents.len(),
+            end: out.antecedents.len(),
             weight: rule.weight,
             or: rule.connection == Connection::Or,
+            program: (ops_start, out.premise_ops.len() as u32),
         });
     }
-    Ok((rules, antecedents, hedges))
+    Ok(out)
+}
+
+impl Compiled {
+    /// Term `a` of variable slot `i` (signed: negative is NOT) with `hedges`, as the rule's
+    /// next antecedent.
+    fn push(
+        &mut self,
+        system: &FuzzySystem,
+        slots: &[(usize, usize)],
+        (rule, i, a): (usize, usize, i32),
+        hedges: &[Hedge],
+    ) -> Result<(), FuzzyError> {
+        let n_in = system.inputs.len();
+        let (what, variable) = match system.inputs.get(i) {
+            Some(v) => ("input", v.name.clone()),
+            None => ("output", system.outputs[i - n_in].name.clone()),
+        };
+        let (first, count) = slots[i];
+        let idx = a.unsigned_abs() as usize;
+        if a == 0 || idx > count {
+            return Err(FuzzyError::RuleTermIndex {
+                rule,
+                what,
+                variable,
+                index: a,
+                num_terms: count,
+            });
+        }
+        let h0 = self.hedges.len() as u32;
+        self.hedges.extend_from_slice(hedges);
+        self.antecedents.push(Antecedent {
+            mu: first + idx - 1,
+            negate: a < 0,
+            hedges: (h0, self.hedges.len() as u32),
+        });
+        Ok(())
+    }
+}
+
+/// A general premise: its propositions as antecedents in postfix order, its operators as
+/// steps, checked to leave exactly one degree within the fixed stack.
+fn general(
+    system: &FuzzySystem,
+    slots: &[(usize, usize)],
+    (rule_no, rule): (usize, &Rule),
+    out: &mut Compiled,
+) -> Result<(), FuzzyError> {
+    let fail = |what: String| FuzzyError::RulePremise {
+        rule: rule_no,
+        what,
+    };
+    if rule.antecedents.iter().any(|&a| a != 0) || !rule.hedges.is_empty() {
+        return Err(fail(
+            "is given twice (as a tree and as term indices; one of them must be empty)".into(),
+        ));
+    }
+    let mut depth = 0usize;
+    for step in &rule.premise {
+        match step {
+            PremiseStep::Is {
+                variable,
+                term,
+                hedges,
+            } => {
+                if *variable >= slots.len() {
+                    return Err(fail(format!(
+                        "reads variable slot {variable}, past the {} inputs and outputs",
+                        slots.len()
+                    )));
+                }
+                out.push(system, slots, (rule_no, *variable, *term), hedges)?;
+                out.premise_ops.push(PremiseOp::Push);
+                depth += 1;
+                if depth > PREMISE_STACK {
+                    return Err(fail(format!(
+                        "keeps more than {PREMISE_STACK} degrees at once (nested too deep)"
+                    )));
+                }
+            }
+            PremiseStep::And | PremiseStep::Or => {
+                if depth < 2 {
+                    return Err(fail("has an operator without two operands".into()));
+                }
+                depth -= 1;
+                out.premise_ops.push(if *step == PremiseStep::And {
+                    PremiseOp::And
+                } else {
+                    PremiseOp::Or
+                });
+            }
+        }
+    }
+    if depth != 1 {
+        return Err(fail(format!(
+            "leaves {depth} degrees where one is expected (an operator is missing)"
+        )));
+    }
+    Ok(())
 }
 
 impl RuleIndex {

@@ -20,6 +20,12 @@ pub(super) fn check(doc: &Document) -> Result<(), FuzzyError> {
     let sys = &doc.system;
     let n_in = sys.inputs.len();
     for (r, rule) in sys.rules.iter().enumerate() {
+        if !rule.premise.is_empty() {
+            return Err(inexpressible(format!(
+                "rule {}: a premise that mixes 'and' and 'or', names a variable twice or puts 'any' in an 'or' (MATLAB's rules are a flat AND or OR over distinct inputs)",
+                r + 1
+            )));
+        }
         if let Some(k) = rule.antecedents.iter().skip(n_in).position(|&a| a != 0) {
             let name = sys.outputs.get(k).map_or("?", |v| v.name.as_str());
             return Err(inexpressible(format!(

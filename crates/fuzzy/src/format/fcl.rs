@@ -8,7 +8,7 @@
 use crate::FuzzyError;
 use crate::error::snip;
 use crate::number::format_number;
-use crate::options::OutputOptions;
+use crate::options::{Maxima, OutputOptions};
 use crate::system::{FuzzySystem, InputVariable, OutputVariable, SystemType, Term};
 
 use super::fll::number;
@@ -673,6 +673,7 @@ fn build(p: Parsed) -> Result<Document, FuzzyError> {
         resolution: None,
         out_of_range: None,
         output_options,
+        maxima: Some(Maxima::Fuzzylite),
     };
     let lines: Vec<Vec<usize>> = p
         .defuzzify_in_order(&p.outputs)
@@ -804,16 +805,6 @@ fn methods(
                     ),
                 ));
             }
-        }
-        if matches!(name, "som" | "lom") && out.range[0] < 0.0 {
-            return Err(unsupported(
-                m.0,
-                format!(
-                    "{} on output '{}', whose range reaches below 0 (IEC picks by position, MATLAB's {name} by magnitude)",
-                    m.1,
-                    snip(&out.name)
-                ),
-            ));
         }
         own.push((name, v));
     }

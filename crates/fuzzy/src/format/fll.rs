@@ -6,7 +6,7 @@
 use crate::FuzzyError;
 use crate::error::snip;
 use crate::number::format_number;
-use crate::options::{OutOfRange, OutputOptions, Resolution};
+use crate::options::{Maxima, OutOfRange, OutputOptions, Resolution};
 use crate::system::{Activation, FuzzySystem, InputVariable, OutputVariable, SystemType, Term};
 
 use super::activation::{activation_text, parse_activation};
@@ -408,6 +408,7 @@ pub fn parse_fll(text: &str) -> Result<Document, FuzzyError> {
         resolution,
         out_of_range,
         output_options,
+        maxima: Some(Maxima::Fuzzylite),
     };
     let lines: Vec<Vec<usize>> = s
         .outputs
@@ -564,10 +565,10 @@ fn methods(
         ));
     }
     let mut own = Vec::with_capacity(s.outputs.len());
-    for (k, v) in s.outputs.iter().enumerate() {
+    for v in &s.outputs {
         let resolution = defuzzifier(v, crisp_terms(v)?)?;
         let entry = v.defuzzifier.as_ref().expect("checked");
-        let name = defuzzifier_name(entry, &system.outputs[k])?;
+        let name = defuzzifier_name(entry)?;
         own.push((name, resolution));
     }
     // The system's defuzzifier: the first output's, or a Mamdani system's first integral
@@ -700,29 +701,14 @@ fn check_monotonic(v: &Var) -> Result<(), FuzzyError> {
     Ok(())
 }
 
-fn defuzzifier_name(
-    (line, text): &(usize, String),
-    output: &OutputVariable,
-) -> Result<&'static str, FuzzyError> {
+fn defuzzifier_name((line, text): &(usize, String)) -> Result<&'static str, FuzzyError> {
     let class = text.split_whitespace().next().unwrap_or("");
-    let by_position = |m: &'static str| {
-        if output.range[0] < 0.0 {
-            return Err(unsupported(
-                *line,
-                format!(
-                    "{class} on output '{}', whose range reaches below 0 (fuzzylite picks by position, MATLAB's {m} by magnitude)",
-                    snip(&output.name)
-                ),
-            ));
-        }
-        Ok(m)
-    };
     match class {
         "Centroid" => Ok("centroid"),
         "Bisector" => Ok("bisector"),
         "MeanOfMaximum" => Ok("mom"),
-        "SmallestOfMaximum" => by_position("som"),
-        "LargestOfMaximum" => by_position("lom"),
+        "SmallestOfMaximum" => Ok("som"),
+        "LargestOfMaximum" => Ok("lom"),
         "WeightedAverage" => Ok("wtaver"),
         "WeightedSum" => Ok("wtsum"),
         _ => Err(unsupported(

@@ -20,7 +20,7 @@ use std::str::FromStr;
 
 use crate::FuzzyError;
 use crate::fis::parse_fis;
-use crate::options::{EngineOptions, OutOfRange, OutputOptions, Resolution};
+use crate::options::{EngineOptions, Maxima, OutOfRange, OutputOptions, Resolution};
 use crate::system::{FuzzySystem, SystemType};
 
 pub use fcl::parse_fcl;
@@ -102,6 +102,9 @@ pub struct Document {
     /// Per output, fuzzylite's settings beyond the system (its own resolution when outputs
     /// ask for different ones); empty when the file says nothing of the kind.
     pub output_options: Vec<OutputOptions>,
+    /// Whose definition of mom, som and lom the file's defuzzifiers mean: fuzzylite 6's for
+    /// FLL and FCL, `None` (MATLAB's) for a .fis.
+    pub maxima: Option<Maxima>,
 }
 
 impl Document {
@@ -114,6 +117,7 @@ impl Document {
             resolution: None,
             out_of_range: None,
             output_options: Vec::new(),
+            maxima: None,
         }
     }
 
@@ -126,6 +130,7 @@ impl Document {
             output_defaults: self.output_defaults.clone(),
             output_options: self.output_options.clone(),
             firing_threshold: d.firing_threshold,
+            maxima: self.maxima.unwrap_or(d.maxima),
         }
     }
 
@@ -181,6 +186,7 @@ pub fn write(doc: &Document, format: Format) -> Result<String, FuzzyError> {
     match format {
         Format::Fis => {
             beyond_fis::check(doc)?;
+            check_maxima(doc, Maxima::Matlab, Format::Fis.label())?;
             write_fis(doc)
         }
         Format::Fll => fll::write_fll(doc),
@@ -306,7 +312,7 @@ fn check_matlab_terms(system: &FuzzySystem) -> Result<(), FuzzyError> {
 
 /// Checks every writer of fuzzylite's semantics makes: Sugeno rules must conclude on every
 /// output (fuzzylite averages over the rules that conclude on an output, MATLAB over all
-/// rules), and som/lom are MATLAB's by magnitude.
+/// rules), and mom, som and lom must mean fuzzylite 6's (see [`check_maxima`]).
 pub(crate) fn check_fuzzylite_semantics(
     doc: &Document,
     format: &'static str,
@@ -332,16 +338,45 @@ pub(crate) fn check_fuzzylite_semantics(
             }
         }
     }
-    if matches!(system.defuzz_method.as_str(), "som" | "lom") {
-        for v in &system.outputs {
-            if v.range[0] < 0.0 {
-                return Err(inexpressible(format!(
-                    "{} on output '{}', whose range reaches below 0 (MATLAB picks by magnitude, fuzzylite by position)",
-                    system.defuzz_method,
-                    crate::error::snip(&v.name)
-                )));
+    check_maxima(doc, Maxima::Fuzzylite, format)
+}
+
+/// The maxima a target format's readers take (`target`) say what `doc`'s mom, som and lom
+/// mean, or the conversion is refused where the two definitions can differ: mom always
+/// (several plateaus), som and lom on a range reaching below 0 (magnitude or position).
+pub(crate) fn check_maxima(
+    doc: &Document,
+    target: Maxima,
+    format: &'static str,
+) -> Result<(), FuzzyError> {
+    let own = doc.maxima.unwrap_or_default();
+    if own == target {
+        return Ok(());
+    }
+    let says = |m: Maxima| match m {
+        Maxima::Matlab => "MATLAB's",
+        Maxima::Fuzzylite => "fuzzylite 6's",
+    };
+    for (k, v) in doc.system.outputs.iter().enumerate() {
+        let name = crate::error::snip(&v.name);
+        let why = match doc.defuzzifier_of(k) {
+            "mom" => {
+                "one takes the mean of every maximal x, the other the middle of the first maximal plateau"
             }
-        }
+            "som" | "lom" if v.range[0] < 0.0 => {
+                "its range reaches below 0, where one picks by magnitude and the other by position"
+            }
+            _ => continue,
+        };
+        return Err(FuzzyError::Inexpressible {
+            format,
+            what: format!(
+                "{} on output '{name}' as {} definition, which the target reads as {} ({why})",
+                doc.defuzzifier_of(k),
+                says(own),
+                says(target)
+            ),
+        });
     }
     Ok(())
 }

@@ -1,15 +1,16 @@
 //! Rules written as text, `if e is NB and ec is not PS then du is Z with 0.5`, as FLL and FCL
 //! write them (keywords in any case), read into and written from MATLAB's index form.
 //!
-//! The antecedent is parsed with `and` binding tighter than `or` and parentheses; the engine
-//! evaluates a flat AND or a flat OR over distinct inputs, each possibly negated (`not`), so
-//! a rule that mixes the two, names an input twice or uses another hedge is reported as
-//! unsupported. `any` (always 1) is MATLAB's "don't care" in an AND rule.
+//! The antecedent is parsed with `and` binding tighter than `or` and parentheses. A flat AND
+//! or a flat OR over distinct variables is kept in MATLAB's index form (`any`, always 1, is
+//! MATLAB's "don't care" in an AND rule); any other premise (the two mixed, a variable named
+//! twice, `any` in an OR) as fuzzylite keeps it, a tree ([`Rule::premise`]), written back
+//! with the parentheses its shape needs.
 
 use crate::FuzzyError;
 use crate::error::snip;
 use crate::number::format_number;
-use crate::system::{Connection, FuzzySystem, Hedge, Rule};
+use crate::system::{Connection, FuzzySystem, Hedge, PremiseStep, Rule};
 
 /// Most tokens read from one rule, and most nesting of parentheses (bounded work).
 const MAX_TOKENS: usize = 4096;
@@ -258,55 +259,15 @@ pub(crate) fn parse_rule(
     if !t.eq_ignore_ascii_case("then") {
         return Err(syntax(line, "'and', 'or' or 'then'", t));
     }
-    let or = matches!(tree, Node::Or(..));
-    let mut flat = Vec::new();
-    if !leaves(&tree, or, &mut flat) {
-        return Err(r.unsupported(
-            "a rule that mixes 'and' and 'or' (the engine takes a flat AND or a flat OR)".into(),
-        ));
-    }
-    let n_in = system.inputs.len();
-    let slots = n_in + system.outputs.len();
-    let mut antecedents = vec![0; slots];
-    let mut seen = vec![false; slots];
-    let mut first_any: Option<usize> = None;
-    let mut hedges = Vec::new();
-    for (i, t, chain) in flat {
-        if !chain.is_empty() {
-            hedges.resize(slots, Vec::new());
-            hedges[i] = chain;
-        }
-        if seen[i] {
-            let name = match system.inputs.get(i) {
-                Some(v) => &v.name,
-                None => &system.outputs[i - n_in].name,
-            };
-            return Err(r.unsupported(format!(
-                "variable '{}' named twice in one premise",
-                snip(name)
-            )));
-        }
-        seen[i] = true;
-        if t == 0 && or {
-            return Err(r.unsupported("'any' in an OR rule (it makes the rule always fire)".into()));
-        }
-        if t == 0 {
-            first_any.get_or_insert(i);
-        }
-        antecedents[i] = t;
-    }
-    if antecedents.iter().all(|&a| a == 0) {
-        always(&r, system, first_any, &mut antecedents, &mut hedges)?;
-    }
-    // Only a chained rule (an output in its premise) keeps the output slots.
-    if antecedents[n_in..].iter().all(|&a| a == 0)
-        && hedges[n_in.min(hedges.len())..].iter().all(Vec::is_empty)
-    {
-        antecedents.truncate(n_in);
-    }
-    if !hedges.is_empty() {
-        hedges.resize(antecedents.len(), Vec::new());
-    }
+    let (antecedents, connection, hedges, premise) = match flat_premise(&r, system, &tree)? {
+        Some((antecedents, connection, hedges)) => (antecedents, connection, hedges, Vec::new()),
+        None => (
+            vec![0; system.inputs.len()],
+            Connection::And,
+            Vec::new(),
+            general_premise(&r, system, &tree)?,
+        ),
+    };
     let (consequents, consequent_hedges) = consequents(&mut r)?;
     let weight = match r.peek() {
         Some(t) if t.eq_ignore_ascii_case("with") => {
@@ -326,10 +287,118 @@ pub(crate) fn parse_rule(
         antecedents,
         consequents,
         weight,
-        connection: if or { Connection::Or } else { Connection::And },
+        connection,
         hedges,
         consequent_hedges,
+        premise,
     })
+}
+
+type Flat = (Vec<i32>, Connection, Vec<Vec<Hedge>>);
+
+/// The premise in MATLAB's index form (a flat AND or a flat OR naming each variable once),
+/// or `None` when that form cannot say it.
+fn flat_premise(
+    r: &Reader<'_, '_>,
+    system: &FuzzySystem,
+    tree: &Node,
+) -> Result<Option<Flat>, FuzzyError> {
+    let or = matches!(tree, Node::Or(..));
+    let mut flat = Vec::new();
+    if !leaves(tree, or, &mut flat) {
+        return Ok(None);
+    }
+    let n_in = system.inputs.len();
+    let slots = n_in + system.outputs.len();
+    let mut seen = vec![false; slots];
+    for (i, _, _) in &flat {
+        if std::mem::replace(&mut seen[*i], true) {
+            return Ok(None);
+        }
+    }
+    let mut antecedents = vec![0; slots];
+    let mut first_any: Option<usize> = None;
+    let mut hedges = Vec::new();
+    for (i, t, chain) in flat {
+        if !chain.is_empty() {
+            hedges.resize(slots, Vec::new());
+            hedges[i] = chain;
+        }
+        if t == 0 && or {
+            // fuzzylite's `any` in a disjunction makes the rule always fire; MATLAB's 0
+            // would leave the input out.
+            return Ok(None);
+        }
+        if t == 0 {
+            first_any.get_or_insert(i);
+        }
+        antecedents[i] = t;
+    }
+    if antecedents.iter().all(|&a| a == 0) {
+        always(r, system, first_any, &mut antecedents, &mut hedges)?;
+    }
+    // Only a chained rule (an output in its premise) keeps the output slots.
+    if antecedents[n_in..].iter().all(|&a| a == 0)
+        && hedges[n_in.min(hedges.len())..].iter().all(Vec::is_empty)
+    {
+        antecedents.truncate(n_in);
+    }
+    if !hedges.is_empty() {
+        hedges.resize(antecedents.len(), Vec::new());
+    }
+    let connection = if or { Connection::Or } else { Connection::And };
+    Ok(Some((antecedents, connection, hedges)))
+}
+
+/// The premise as fuzzylite keeps it, a tree, in postfix order. `any` is its hedge on the
+/// variable's first term (1 whatever the degree).
+fn general_premise(
+    r: &Reader<'_, '_>,
+    system: &FuzzySystem,
+    tree: &Node,
+) -> Result<Vec<PremiseStep>, FuzzyError> {
+    fn walk(
+        r: &Reader<'_, '_>,
+        system: &FuzzySystem,
+        node: &Node,
+        out: &mut Vec<PremiseStep>,
+    ) -> Result<(), FuzzyError> {
+        match node {
+            Node::Leaf(i, 0, _) => {
+                let n_in = system.inputs.len();
+                let terms = match system.inputs.get(*i) {
+                    Some(v) => v.terms.len(),
+                    None => system.outputs[i - n_in].terms.len(),
+                };
+                if terms == 0 {
+                    return Err(r.unsupported("'any' of a variable without terms".into()));
+                }
+                out.push(PremiseStep::Is {
+                    variable: *i,
+                    term: 1,
+                    hedges: vec![Hedge::Any],
+                });
+            }
+            Node::Leaf(i, t, h) => out.push(PremiseStep::Is {
+                variable: *i,
+                term: *t,
+                hedges: h.clone(),
+            }),
+            Node::And(a, b) | Node::Or(a, b) => {
+                walk(r, system, a, out)?;
+                walk(r, system, b, out)?;
+                out.push(if matches!(node, Node::And(..)) {
+                    PremiseStep::And
+                } else {
+                    PremiseStep::Or
+                });
+            }
+        }
+        Ok(())
+    }
+    let mut out = Vec::new();
+    walk(r, system, tree, &mut out)?;
+    Ok(out)
 }
 
 /// Each output's consequent term (+ 1; 0: none) and the hedges on the firing strength for it
@@ -396,35 +465,17 @@ pub(crate) fn rule_text(
     let [k_if, k_then, k_and, k_or, k_is, k_not, k_with] = kw;
     let mut premise = Vec::new();
     for (i, &a) in rule.antecedents.iter().enumerate() {
-        if a == 0 {
-            continue;
+        if a != 0 {
+            let hedges = rule.hedges.get(i).map_or(&[][..], Vec::as_slice);
+            premise.push(proposition(system, (i, a, hedges), [k_is, k_not])?);
         }
-        let v = match system.inputs.get(i) {
-            Some(v) => (&v.name, &v.terms),
-            None => system
-                .outputs
-                .get(i - system.inputs.len())
-                .map(|v| (&v.name, &v.terms))
-                .ok_or("an antecedent past the last output")?,
-        };
-        let t =
-            v.1.get(a.unsigned_abs() as usize - 1)
-                .ok_or("a term index past the last term")?;
-        let mut not = if a < 0 {
-            format!(" {k_not}")
-        } else {
-            String::new()
-        };
-        if rule.hedges.get(i).is_some_and(|h| h == &[Hedge::Any]) {
-            premise.push(format!("{} {k_is} any", v.0));
-            continue;
-        }
-        // The hedges are written outermost first.
-        for h in rule.hedges.get(i).into_iter().flatten().rev() {
-            not.push(' ');
-            not.push_str(if *h == Hedge::Not { k_not } else { h.name() });
-        }
-        premise.push(format!("{} {k_is}{not} {}", v.0, t.name));
+    }
+    if !rule.premise.is_empty() {
+        premise = vec![general_text(
+            system,
+            &rule.premise,
+            [k_and, k_or, k_is, k_not],
+        )?];
     }
     let mut conclusion = Vec::new();
     let mut said: &[Hedge] = &[];
@@ -465,6 +516,84 @@ pub(crate) fn rule_text(
         s.push_str(&format!(" {k_with} {}", format_number(rule.weight)));
     }
     Ok(s)
+}
+
+/// `variable is [hedges] term` for term `a` (signed: negative is NOT) of slot `i`.
+fn proposition(
+    system: &FuzzySystem,
+    (i, a, hedges): (usize, i32, &[Hedge]),
+    [k_is, k_not]: [&str; 2],
+) -> Result<String, String> {
+    let v = match system.inputs.get(i) {
+        Some(v) => (&v.name, &v.terms),
+        None => system
+            .outputs
+            .get(i - system.inputs.len())
+            .map(|v| (&v.name, &v.terms))
+            .ok_or("an antecedent past the last output")?,
+    };
+    let t = (a != 0)
+        .then(|| v.1.get(a.unsigned_abs() as usize - 1))
+        .flatten()
+        .ok_or("a term index past the last term")?;
+    if hedges == [Hedge::Any] {
+        return Ok(format!("{} {k_is} any", v.0));
+    }
+    let mut not = if a < 0 {
+        format!(" {k_not}")
+    } else {
+        String::new()
+    };
+    // The hedges are written outermost first.
+    for h in hedges.iter().rev() {
+        not.push(' ');
+        not.push_str(if *h == Hedge::Not { k_not } else { h.name() });
+    }
+    Ok(format!("{} {k_is}{not} {}", v.0, t.name))
+}
+
+/// A general premise in infix, with the parentheses that make it read back as the same tree
+/// (`and` binds tighter than `or`, both group from the left).
+fn general_text(
+    system: &FuzzySystem,
+    steps: &[PremiseStep],
+    [k_and, k_or, k_is, k_not]: [&str; 4],
+) -> Result<String, String> {
+    // (text, operator at its root: None for a proposition)
+    let mut stack: Vec<(String, Option<bool>)> = Vec::new();
+    for step in steps {
+        let or = match step {
+            PremiseStep::Is {
+                variable,
+                term,
+                hedges,
+            } => {
+                let text = proposition(system, (*variable, *term, hedges), [k_is, k_not])?;
+                stack.push((text, None));
+                continue;
+            }
+            PremiseStep::And => false,
+            PremiseStep::Or => true,
+        };
+        let (b, b_or) = stack.pop().ok_or("an operator without operands")?;
+        let (a, a_or) = stack.pop().ok_or("an operator without operands")?;
+        let a = if !or && a_or == Some(true) {
+            format!("({a})")
+        } else {
+            a
+        };
+        let b = match b_or {
+            // Only an AND right of an OR needs none.
+            Some(b_or) if !or || b_or => format!("({b})"),
+            _ => b,
+        };
+        let k = if or { k_or } else { k_and };
+        stack.push((format!("{a} {k} {b}"), Some(or)));
+    }
+    match (stack.pop(), stack.is_empty()) {
+        (Some((text, _)), true) => Ok(text),
+        _ => Err("a premise that does not reduce to one degree".into()),
+    }
 }
 
 /// The outputs a rule concludes on, in an order in which fuzzylite's in-place hedging of the

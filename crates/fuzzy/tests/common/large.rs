@@ -89,6 +89,7 @@ fn grid_rules(n: [usize; 3], n_out: usize) -> Vec<Rule> {
                     connection: Connection::And,
                     hedges: Vec::new(),
                     consequent_hedges: Vec::new(),
+                    premise: Vec::new(),
                 });
             }
         }

@@ -31,6 +31,7 @@ pub fn rule(a: &[i32], c: &[i32], weight: f64, or: bool) -> Rule {
         connection: if or { Connection::Or } else { Connection::And },
         hedges: Vec::new(),
         consequent_hedges: Vec::new(),
+        premise: Vec::new(),
     }
 }
 

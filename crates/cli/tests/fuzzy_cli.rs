@@ -582,3 +582,32 @@ fn eval_firing_threshold_reproduces_fuzzylites_skipped_rules() {
         );
     }
 }
+
+/// An FLL file's MeanOfMaximum is fuzzylite 6's (the first maximal plateau): on its Laundry
+/// example, where Detergent's set has two plateaus at one height, the default gives
+/// fuzzylite's printed 34.8 and `--maxima matlab` the mean over both plateaus.
+#[test]
+fn eval_maxima_follow_the_file_and_the_flag() {
+    let fll = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../fuzzy/tests/data/fuzzylite/mamdani/Laundry.fll");
+    let at = |extra: &[&str]| {
+        let mut args = vec!["fuzzy", "eval", fll.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        let o = run(&args, "3.483870968 3.096774194\n");
+        assert!(o.status.success(), "{}", stderr(&o));
+        rows(&o)[0][0]
+    };
+    assert!((at(&[]) - 34.8).abs() < 1e-9);
+    assert!((at(&["--maxima", "fuzzylite"]) - 34.8).abs() < 1e-9);
+    assert!(at(&["--maxima", "matlab"]) > 45.0);
+    let o = run(
+        &["fuzzy", "eval", fll.to_str().unwrap(), "--maxima", "first"],
+        "",
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("expected matlab or fuzzylite"),
+        "{}",
+        stderr(&o)
+    );
+}

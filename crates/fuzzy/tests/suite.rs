@@ -28,6 +28,7 @@ mod limits;
 mod messages;
 mod mf;
 mod norms;
+mod premises;
 mod preset;
 mod properties;
 mod reference;

@@ -195,8 +195,10 @@ impl Engine {
     /// MATLAB's evalfis, N = 101 there) or "midpoint:N" (fuzzylite's sampling);
     /// `out_of_range` is "clamp", "error" or "unclamped" (as MATLAB); `firing_threshold` the
     /// least strength at which a rule fires (a number in [0, 1], or "fuzzylite" for its
-    /// 1e-6). Each defaults to what the file says, else exact, clamp and 0.
-    #[pyo3(signature = (x, resolution=None, out_of_range=None, firing_threshold=None))]
+    /// 1e-6); `maxima` whose mom, som and lom ("matlab": every maximal x, by magnitude;
+    /// "fuzzylite": version 6's first plateau, by position). Each defaults to what the file
+    /// says, else exact, clamp, 0 and matlab (fuzzylite for FLL and FCL files).
+    #[pyo3(signature = (x, resolution=None, out_of_range=None, firing_threshold=None, maxima=None))]
     fn eval<'py>(
         &self,
         py: Python<'py>,
@@ -204,6 +206,7 @@ impl Engine {
         resolution: Option<&str>,
         out_of_range: Option<&str>,
         firing_threshold: Option<&Bound<'py, PyAny>>,
+        maxima: Option<&str>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let file = &self.file;
         let options = EngineOptions {
@@ -211,6 +214,10 @@ impl Engine {
             out_of_range: out_of_range.map_or(Ok(file.out_of_range), self::out_of_range)?,
             firing_threshold: firing_threshold
                 .map_or(Ok(file.firing_threshold), self::firing_threshold)?,
+            maxima: maxima.map_or(Ok(file.maxima), |m| {
+                m.parse::<spacearm_fuzzy::Maxima>()
+                    .map_err(|e| error(format!("maxima: {e}")))
+            })?,
             ..file.clone()
         };
         let engine = self.engine(options)?;

@@ -124,3 +124,24 @@ def test_formats_convert_and_the_firing_threshold_is_fuzzylites(root):
         engine.to_fis()
     with pytest.raises(spacearm.SpacearmError, match="extension"):
         Engine.from_file(str(root / "README.md"))
+
+
+def test_maxima_follow_the_file_and_the_argument(root):
+    # Laundry: Detergent's set has two plateaus at one height here; fuzzylite 6 takes the
+    # first (its printed 34.8), MATLAB's mom the mean over both.
+    engine = Engine.from_file(str(root / FUZZYLITE / "mamdani/Laundry.fll"))
+    row = [3.483870968, 3.096774194]
+    assert abs(engine.eval(row)[0] - 34.8) < 1e-9
+    assert abs(engine.eval(row, maxima="fuzzylite")[0] - 34.8) < 1e-9
+    assert engine.eval(row, maxima="matlab")[0] > 45.0
+    with pytest.raises(spacearm.SpacearmError, match="maxima"):
+        engine.eval(row, maxima="first")
+    # Its premise names Detergent twice, which FLL and FCL say and a .fis cannot. FCL
+    # carries no resolution: exact by default, fuzzylite's sampling on demand.
+    again = Engine.from_string(engine.to_string("fcl"), "fcl")
+    assert abs(again.eval(row, resolution="midpoint:500")[0] - 34.8) < 1e-9
+    # Exact: the first plateau is less_than_usual (10, 40, 50) clipped at h = 0.483870968,
+    # over [10 + 30 h, 50 - 10 h]; its middle is 30 + 10 h.
+    assert abs(again.eval(row)[0] - (30 + 10 * 0.483870968)) < 1e-9
+    with pytest.raises(spacearm.SpacearmError, match="premise"):
+        engine.to_fis()

@@ -1,12 +1,12 @@
 //! `spacearm fuzzy eval FILE [--format fis|fll|fcl] [--inputs FILE|-] [--resolution ...]
-//! [--out-of-range ...] [--firing-threshold T|fuzzylite]`
+//! [--out-of-range ...] [--firing-threshold T|fuzzylite] [--maxima matlab|fuzzylite]`
 
 use std::io::{BufWriter, Read, Write};
 use std::path::PathBuf;
 
 use anyhow::{Context, bail};
 use clap::Args;
-use spacearm_fuzzy::{Engine, EngineOptions, Format, FuzzySystem, OutOfRange, Resolution};
+use spacearm_fuzzy::{Engine, EngineOptions, Format, FuzzySystem, Maxima, OutOfRange, Resolution};
 
 #[derive(Args)]
 pub struct EvalArgs {
@@ -34,6 +34,11 @@ pub struct EvalArgs {
     /// strength above 0 fires, as MATLAB's evalfis.
     #[arg(long, value_parser = firing_threshold)]
     pub firing_threshold: Option<f64>,
+    /// Which maximum mom, som and lom take: matlab (mom the mean of every maximal x, som and
+    /// lom by magnitude) or fuzzylite (6: mom the middle of the first maximal plateau, som
+    /// and lom by position). Default: fuzzylite for FLL and FCL files, matlab for a .fis.
+    #[arg(long)]
+    pub maxima: Option<Maxima>,
 }
 
 /// `--firing-threshold`: `fuzzylite` or a number in [0, 1].
@@ -175,6 +180,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
         resolution: args.resolution.unwrap_or(file.resolution),
         out_of_range: args.out_of_range.unwrap_or(file.out_of_range),
         firing_threshold: args.firing_threshold.unwrap_or(file.firing_threshold),
+        maxima: args.maxima.unwrap_or(file.maxima),
         ..file
     };
     let policy = options.out_of_range;

@@ -41,6 +41,12 @@ pub struct Workspace {
 }
 
 impl Workspace {
+    /// Each rule's firing strength (weight × premise degree, after the activation method) in
+    /// the last evaluation on this workspace, 0 for the rules that did not fire.
+    pub fn firing_strengths(&self) -> &[f64] {
+        &self.firing
+    }
+
     pub(crate) fn new(s: Shape) -> Self {
         Workspace {
             shape: s,

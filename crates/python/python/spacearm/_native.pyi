@@ -40,11 +40,13 @@ class Engine:
         resolution: Optional[str] = None,
         out_of_range: Optional[str] = None,
         firing_threshold: Union[float, str, None] = None,
+        maxima: Optional[str] = None,
     ) -> np.ndarray:
         """(n, inputs) -> (n, outputs), or one row -> one row; the rows one sequence.
         resolution: "exact", "matlab:N" or "midpoint:N"; out_of_range: "clamp", "error" or
-        "unclamped"; firing_threshold: a number in [0, 1] or "fuzzylite". Defaults: what the
-        file says, else exact, clamp, 0."""
+        "unclamped"; firing_threshold: a number in [0, 1] or "fuzzylite"; maxima: "matlab"
+        or "fuzzylite" (whose mom, som and lom). Defaults: what the file says, else exact,
+        clamp, 0, matlab (fuzzylite for FLL and FCL)."""
 
 class Model:
     """A planar arm or a URDF tree. Methods take one state (1-D) or a batch (2-D, one state

@@ -1,4 +1,4 @@
-//! fuzzylite's examples that the engine evaluates (`tests/data/fuzzylite/`), each with the
+//! fuzzylite's examples (`tests/data/fuzzylite/`, all of which the engine evaluates), each with the
 //! options its FLL file asks for (fuzzylite's `midpoint:N` sampling for Mamdani outputs),
 //! and fuzzylite's firing threshold, over the 1024 inputs of its `.fld` file, one evaluation
 //! per iteration; and the paper's
@@ -15,8 +15,9 @@ use spacearm_fuzzy::{
     parse_fll, write,
 };
 
-const EXAMPLES: [&str; 17] = [
+const EXAMPLES: [&str; 18] = [
     "mamdani/SimpleDimmer",
+    "mamdani/Laundry",
     "mamdani/SimpleDimmerChained",
     "mamdani/SimpleDimmerInverse",
     "mamdani/AllTerms",

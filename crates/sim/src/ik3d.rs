@@ -11,7 +11,7 @@
 
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use spacearm_model::integrate::{OdeSystem, Rk4};
-use spacearm_spatial::Model as Tree;
+use spacearm_spatial::{Force, Model as Tree, Transform};
 
 use crate::error::{Input, SimError};
 use crate::reference::{CLIK_GAIN, JointReference};
@@ -200,6 +200,9 @@ struct FreeRates<'a> {
     frame: usize,
     path: &'a Path3,
     s: &'a DlsSettings,
+    /// The system's spatial momentum about the world origin, world axes, when it is not zero
+    /// (an arm released into orbit while it moves); conserved, so the base carries it.
+    momentum: Option<Force>,
     v: Vec<f64>,
     rates: Vec<f64>,
 }
@@ -220,7 +223,13 @@ impl FreeRates<'_> {
         let z = DVector::from_fn(n, |i, _| {
             self.s.posture_gain * (self.s.posture[i] - q[7 + i])
         });
-        let c = vd + (xd - x) * CLIK_GAIN;
+        let mut c = vd + (xd - x) * CLIK_GAIN;
+        // With momentum h (base frame), H_b v_b + H_bm q̇ = h: the base drifts by H_b⁻¹ h
+        // whatever the joints do, which moves the end effector by J_b H_b⁻¹ h.
+        let drift = match self.momentum {
+            None => None,
+            Some(h) => Some(self.drift(t, q, &h, &mut c)?),
+        };
         let qm = dls_step(&j, &c, &z, self.s.damping)
             .ok_or_else(|| at_time(t, "the IK's damped system is singular"))?;
         let m = self.tree.crba(&mut self.data, q)?;
@@ -231,11 +240,45 @@ impl FreeRates<'_> {
             .ok_or_else(|| at_time(t, "the base inertia is not positive definite"))?
             .solve(&hbm);
         for k in 0..6 {
-            self.v[k] = -vb[k];
+            self.v[k] = match &drift {
+                None => -vb[k],
+                Some(v0) => v0[k] - vb[k],
+            };
         }
         self.v[6..].copy_from_slice(qm.as_slice());
         self.rates.copy_from_slice(qm.as_slice());
         Ok(())
+    }
+}
+
+impl FreeRates<'_> {
+    /// The base twist H_b⁻¹ h that momentum `h` (world) gives at `q`, with the end effector's
+    /// share of it taken out of the commanded velocity `c`.
+    fn drift(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        h: &Force,
+        c: &mut V3,
+    ) -> Result<DVector<f64>, SimError> {
+        let base = spacearm_spatial::quaternion_matrix([q[3], q[4], q[5], q[6]])
+            .ok_or_else(|| at_time(t, "the base quaternion is zero"))?;
+        let placement = Transform::new(base, V3::new(q[0], q[1], q[2]));
+        let hb_momentum =
+            DVector::from_column_slice(placement.act_inv_force(h).to_vector().as_slice());
+        let m = self.tree.crba(&mut self.data, q)?;
+        let hb = m.view((0, 0), (6, 6)).into_owned();
+        let v0 = hb
+            .cholesky()
+            .ok_or_else(|| at_time(t, "the base inertia is not positive definite"))?
+            .solve(&hb_momentum);
+        let jb = self
+            .tree
+            .frame_jacobian(&mut self.data, q, self.frame)?
+            .view((0, 0), (3, 6))
+            * &v0;
+        *c -= V3::new(jb[0], jb[1], jb[2]);
+        Ok(v0)
     }
 }
 
@@ -260,7 +303,7 @@ fn integrate_reference<S: OdeSystem<Vec<f64>, Error = SimError>>(
     rates: impl Fn(&S) -> Vec<f64>,
     mut q: Vec<f64>,
     first: usize,
-    (path, dt, steps): (&Path3, f64, usize),
+    (path, dt, k0, steps): (&Path3, f64, usize, usize),
 ) -> Result<JointReference, SimError> {
     let mut out = JointReference {
         t: Vec::with_capacity(steps + 1),
@@ -272,7 +315,7 @@ fn integrate_reference<S: OdeSystem<Vec<f64>, Error = SimError>>(
     };
     let mut rk = Rk4::new(&q);
     let mut dq = q.clone();
-    for k in 0..=steps {
+    for k in k0..=steps {
         let t = k as f64 * dt;
         sys.derivative(t, &q, &mut dq)?;
         out.t.push(t);
@@ -308,10 +351,11 @@ pub fn tree_reference(
             frame,
             path,
             s,
+            momentum: None,
             v: vec![0.0; tree.nv()],
             rates: vec![0.0; n],
         };
-        integrate_reference(&mut sys, |s| s.rates.clone(), q, 7, (path, dt, steps))
+        integrate_reference(&mut sys, |s| s.rates.clone(), q, 7, (path, dt, 0, steps))
     } else {
         let mut sys = FixedRates {
             tree: fixed,
@@ -321,6 +365,52 @@ pub fn tree_reference(
             s,
             rates: vec![0.0; n],
         };
-        integrate_reference(&mut sys, |s| s.rates.clone(), q0, 0, (path, dt, steps))
+        integrate_reference(&mut sys, |s| s.rates.clone(), q0, 0, (path, dt, 0, steps))
     }
+}
+
+/// Joint references for an arm on the ground released into orbit at sample `at_step`: on the
+/// ground (the fixed `ground` tree's kinematics) up to the release, then through the
+/// generalized Jacobian of `orbit` (the same arm on a free-flyer) from the reference's own
+/// state at the release: the base at rest where the ground held it, the joints at their
+/// references' angles and rates, so the system carries the momentum those rates give it,
+/// which the resolved rates account for. The end effector keeps following `path` in the
+/// world while the base drifts.
+pub fn release_reference(
+    (orbit, ground, frame): (&Tree, &Tree, usize),
+    path: &Path3,
+    s: &DlsSettings,
+    (dt, steps, at_step): (f64, usize, usize),
+) -> Result<JointReference, SimError> {
+    let mut out = tree_reference((ground, ground, frame), path, false, s, (dt, at_step))?;
+    let n = orbit.n_actuated();
+    let (q_rel, qd_rel) = (out.q[at_step].clone(), out.qd[at_step].clone());
+    let mut q = orbit.neutral();
+    q[7..].copy_from_slice(&q_rel);
+    let mut v = vec![0.0; orbit.nv()];
+    v[6..].copy_from_slice(&qd_rel);
+    let momentum = orbit.momentum(&mut orbit.data(), &q, &v)?;
+    let mut sys = FreeRates {
+        tree: orbit,
+        data: orbit.data(),
+        frame,
+        path,
+        s,
+        momentum: Some(momentum),
+        v: vec![0.0; orbit.nv()],
+        rates: vec![0.0; n],
+    };
+    let after = integrate_reference(
+        &mut sys,
+        |s| s.rates.clone(),
+        q,
+        7,
+        (path, dt, at_step, steps),
+    )?;
+    // The release sample is the ground's (the rates the arm has when it is let go).
+    out.t.extend_from_slice(&after.t[1..]);
+    out.q.extend_from_slice(&after.q[1..]);
+    out.qd.extend_from_slice(&after.qd[1..]);
+    out.x_world.extend_from_slice(&after.x_world[1..]);
+    Ok(out)
 }

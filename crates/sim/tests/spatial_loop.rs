@@ -201,3 +201,58 @@ fn every_controller_runs_on_a_urdf_arm() {
         assert!(worst < 0.01, "{kind}: final joint error {worst} rad");
     }
 }
+
+/// The end effector's distance from the desired point, world frame, at every sample from
+/// `t0` on: its RMS and its last value.
+fn world_error_after(rec: &spacearm_sim::Record, t0: f64) -> (f64, f64) {
+    let e: Vec<f64> = (0..rec.t.len())
+        .filter(|&k| rec.t[k] >= t0)
+        .map(|k| {
+            let d = [
+                rec.x_des[k] - rec.x[k],
+                rec.y_des[k] - rec.y[k],
+                rec.z_des[k] - rec.z[k],
+            ];
+            d.iter().map(|v| v * v).sum::<f64>().sqrt()
+        })
+        .collect();
+    let rms = (e.iter().map(|v| v * v).sum::<f64>() / e.len() as f64).sqrt();
+    (rms, *e.last().unwrap())
+}
+
+/// Ground to orbit with the generalized Jacobian: after the release the references come from
+/// J* of the arm in orbit with the momentum the arm carries at the release, so once the
+/// gravity estimate has fallen the tool is back on the circle in the inertial frame (the true
+/// dynamics conserve that momentum on their own). References kept in the bus frame drift off
+/// it with the bus; before the release the two are the same ground IK.
+#[test]
+fn released_arm_tracks_in_the_inertial_frame_through_the_generalized_jacobian() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/spacecraft7-ground-to-orbit.toml"
+    ))
+    .unwrap();
+    let gj = case(&text, SPACECRAFT7);
+    let base_frame = case(
+        &text.replace("mode = \"generalized-jacobian\"", "mode = \"base-frame\""),
+        SPACECRAFT7,
+    );
+    let k = gj.release.as_ref().unwrap().0;
+    assert_eq!(gj.reference.q[..=k], base_frame.reference.q[..=k]);
+    assert_ne!(gj.reference.q[k + 1], base_frame.reference.q[k + 1]);
+    let (a, b) = (gj.run().unwrap(), base_frame.run().unwrap());
+    let (rms_gj, last_gj) = world_error_after(&a, 7.0);
+    let (rms_bf, last_bf) = world_error_after(&b, 7.0);
+    assert!(
+        rms_gj < 5e-3 && last_gj < 1e-2,
+        "J*: {rms_gj} m RMS, {last_gj} m at the end"
+    );
+    assert!(
+        rms_bf > 10.0 * rms_gj,
+        "bus frame {rms_bf} m against J* {rms_gj} m"
+    );
+    assert!(last_bf > 5e-2, "bus frame ends {last_bf} m off");
+    // The bus drifted: the inertial-frame tracking is not the ground's.
+    let drift = a.base_x.last().unwrap().abs() + a.base_y.last().unwrap().abs();
+    assert!(drift > 1e-3, "the bus moved {drift} m");
+}

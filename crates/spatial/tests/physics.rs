@@ -201,6 +201,22 @@ proptest! {
         let pred = &js * &qm;
         prop_assert!((pred - tw).amax() <= 1e-10 * (1.0 + tw.amax()));
     }
+
+    /// The base rows of M give the system's momentum in the base frame about the base origin:
+    /// [H_b H_bm] v is the world momentum (about the world origin) carried into the base frame.
+    /// (The released arm's references rest on it: the base drift H_b⁻¹ h at momentum h.)
+    #[test]
+    fn base_rows_of_the_mass_matrix_are_the_momentum_in_the_base_frame((model, q, v, _tau) in model_state(Just(Base::ORBIT), 8)) {
+        let mut d = model.data();
+        let m = model.crba(&mut d, &q).unwrap().clone();
+        let rows = m.view((0, 0), (6, model.nv())) * DVector::from_column_slice(&v);
+        let h = model.momentum(&mut d, &q, &v).unwrap();
+        let r = spacearm_spatial::quaternion_matrix([q[3], q[4], q[5], q[6]]).unwrap();
+        let base = spacearm_spatial::Transform::new(r, spacearm_spatial::V3::new(q[0], q[1], q[2]));
+        let local = base.act_inv_force(&h).to_vector();
+        let hs = 1.0 + model.total_mass() * max_abs(v.iter().copied()) * (1.0 + max_abs(q[..3].iter().copied()));
+        prop_assert!((&rows - local).amax() <= 1e-10 * hs, "{rows} against {local}");
+    }
 }
 
 #[test]

@@ -172,17 +172,21 @@ fn header_order(
     Ok(order)
 }
 
-pub fn run(args: EvalArgs) -> anyhow::Result<()> {
-    let doc = super::load(&args.fis, args.format)?;
-    let system = &doc.system;
-    let file = doc.options();
-    let options = EngineOptions {
+/// The file's options, each overridden by its flag when given.
+fn options(args: &EvalArgs, file: EngineOptions) -> EngineOptions {
+    EngineOptions {
         resolution: args.resolution.unwrap_or(file.resolution),
         out_of_range: args.out_of_range.unwrap_or(file.out_of_range),
         firing_threshold: args.firing_threshold.unwrap_or(file.firing_threshold),
         maxima: args.maxima.unwrap_or(file.maxima),
         ..file
-    };
+    }
+}
+
+pub fn run(args: EvalArgs) -> anyhow::Result<()> {
+    let doc = super::load(&args.fis, args.format)?;
+    let system = &doc.system;
+    let options = options(&args, doc.options());
     let policy = options.out_of_range;
     let engine = Engine::new(system, options).with_context(|| format!("{}", args.fis.display()))?;
 

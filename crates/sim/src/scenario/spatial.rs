@@ -11,7 +11,7 @@ use super::values::{bad, gravity, non_negative, positive};
 use super::{Case, Resources, Scenario, keyed};
 use crate::closed_loop::MAX_REFERENCE_RATE;
 use crate::error::SimError;
-use crate::ik3d::{DlsSettings, Path3, plane_axes, tree_reference};
+use crate::ik3d::{DlsSettings, Path3, plane_axes, release_reference, tree_reference};
 use crate::plant::{PlantModel, TreePlant};
 use crate::reference::{IkMode, JointReference};
 
@@ -258,12 +258,13 @@ fn path(
     Ok((path, resolved))
 }
 
-/// The IK's settings for `n` joints, and `[ik]` resolved.
-fn ik_settings(ik: &IkSpec, n: usize, free: bool) -> Result<(DlsSettings, IkSpec), SimError> {
-    if ik.mode == IkMode::GeneralizedJacobian && !free {
+/// The IK's settings for `n` joints, and `[ik]` resolved; `orbit` when the arm is or will
+/// be in orbit (a free base, or a release).
+fn ik_settings(ik: &IkSpec, n: usize, orbit: bool) -> Result<(DlsSettings, IkSpec), SimError> {
+    if ik.mode == IkMode::GeneralizedJacobian && !orbit {
         return Err(bad(
             "ik.mode",
-            "generalized-jacobian needs plant.base = \"free\"",
+            "generalized-jacobian needs plant.base = \"free\", or a [release] into orbit",
         ));
     }
     let damping = positive("ik.damping", ik.damping.unwrap_or(IK_DAMPING))?;
@@ -370,7 +371,7 @@ pub(super) fn build(s: &Scenario, fallback: &str, res: &Resources) -> Result<Cas
     };
     let noise = s.sensor.unwrap_or_default().build()?;
     let n = nominal.model.n_actuated();
-    let (settings, ik) = ik_settings(&s.ik, n, free)?;
+    let (settings, ik) = ik_settings(&s.ik, n, free || release.is_some())?;
     // The IK reads kinematics only: the same tree bolted at its root link, no gravity.
     let fixed = nominal.rebased(Base::Fixed { g: 0.0 })?;
     let mut d = fixed.model.data();
@@ -379,16 +380,26 @@ pub(super) fn build(s: &Scenario, fallback: &str, res: &Resources) -> Result<Cas
         .frame_placement(&mut d, &settings.posture, fixed.frame)?;
     let (path3, trajectory) = path(&s.trajectory, res, at_posture.translation)?;
     let generalized = s.ik.mode == IkMode::GeneralizedJacobian;
-    let models = (&nominal.model, &fixed.model, nominal.frame);
-    let reference = tree_reference(
-        models,
-        &path3,
-        generalized,
-        &settings,
-        (grid.dt, grid.steps),
-    )
+    let reference = match release {
+        // On the ground, then through J* of the arm in orbit (the controller's model of it).
+        Some((at_step, _)) if generalized => {
+            let orbit = nominal.rebased(Base::ORBIT)?;
+            let models = (&orbit.model, &fixed.model, nominal.frame);
+            release_reference(models, &path3, &settings, (grid.dt, grid.steps, at_step))
+        }
+        _ => {
+            let models = (&nominal.model, &fixed.model, nominal.frame);
+            tree_reference(
+                models,
+                &path3,
+                generalized,
+                &settings,
+                (grid.dt, grid.steps),
+            )
+        }
+    }
     .map_err(keyed)?;
-    let (x0, initial) = start(&s.initial, &reference, &nominal, generalized)?;
+    let (x0, initial) = start(&s.initial, &reference, &nominal, generalized && free)?;
     let q_start = x0[nominal.model.nq() - n..nominal.model.nq()].to_vec();
     let nominal = PlantModel::Spatial(Box::new(nominal));
     let (controller, controller_spec) = s.controller.build(&nominal, res, &q_start)?;

@@ -268,6 +268,14 @@ fn bad_scenario_values_name_their_key() {
             &["controller.fuzzy.resolution"],
         ),
         (
+            "[plant]\nbase = \"fixed\"\n[controller]\nkind = \"fuzzy-pid\"\n[controller.fuzzy]\nfiring_threshold = 2.0\n",
+            &["controller.fuzzy.firing_threshold", "[0, 1]"],
+        ),
+        (
+            "[plant]\nbase = \"fixed\"\n[controller]\nkind = \"fuzzy-pid\"\n[controller.fuzzy]\nmaxima = \"first\"\n",
+            &["controller.fuzzy.maxima", "matlab or fuzzylite"],
+        ),
+        (
             "[plant]\nbase = \"fixed\"\n[controller]\nkind = \"fuzzy-pid\"\n[controller.fuzzy]\nfis = \"missing.fis\"\n",
             &["missing.fis"],
         ),

@@ -541,3 +541,31 @@ fn relative_scheduling_scales_the_gains_by_their_initial_values() {
         );
     }
 }
+
+/// `controller.fuzzy.firing_threshold` reaches the engine: at 1 only rules whose premise is
+/// fully true fire, so on most samples no rule fires, every ΔK takes its default (0, the
+/// middle of its range) and kp stays kp⁰ = 250; at the default 0 the scheduler moves kp
+/// on most samples. `maxima` is accepted for the centroid system and changes nothing.
+#[test]
+fn the_fuzzy_firing_threshold_and_maxima_keys_reach_the_engine() {
+    let run = |extra: &str| {
+        let text = format!(
+            "[plant]\nbase = \"fixed\"\n[controller]\nkind = \"fuzzy-pid\"\n[controller.fuzzy]\n{extra}\n[simulation]\nduration = 2.0\n"
+        );
+        let s: spacearm_sim::scenario::Scenario = toml::from_str(&text).unwrap();
+        s.build("t", &spacearm_sim::scenario::Resources::default())
+            .unwrap()
+            .run()
+            .unwrap()
+    };
+    let at_kp0 = |rec: &spacearm_sim::Record| {
+        let kp = rec.joint_signal("kp").unwrap();
+        let all = kp.iter().flatten().count();
+        kp.iter().flatten().filter(|k| **k == 250.0).count() as f64 / all as f64
+    };
+    let (default, strict) = (run(""), run("firing_threshold = 1.0"));
+    assert!(at_kp0(&default) < 0.1, "{}", at_kp0(&default));
+    assert!(at_kp0(&strict) > 0.9, "{}", at_kp0(&strict));
+    let fuzzylite = run("maxima = \"fuzzylite\"");
+    assert_eq!(fuzzylite.q, default.q);
+}

@@ -94,6 +94,14 @@ pub struct FuzzySpec {
     pub resolution: String,
     /// `absolute` (eq. 8: kp = kp⁰ + k1·ΔKp) or `relative` (kp = kp⁰·(1 + k1·ΔKp)).
     pub scheduling: GainScheduling,
+    /// The least firing strength at which a rule fires, in [0, 1]; unset, 0 (MATLAB's
+    /// evalfis). fuzzylite 6 skips rules below 1e-6.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub firing_threshold: Option<f64>,
+    /// Whose mom, som and lom: `matlab` or `fuzzylite` (6); unset, the file's (fuzzylite for
+    /// FLL and FCL, matlab for a .fis).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub maxima: Option<String>,
 }
 
 impl Default for FuzzySpec {
@@ -111,6 +119,8 @@ impl Default for FuzzySpec {
             gain_floor: GainFloor::None,
             resolution: "exact".into(),
             scheduling: GainScheduling::Absolute,
+            firing_threshold: None,
+            maxima: None,
         }
     }
 }
@@ -496,12 +506,27 @@ fn engine(f: &FuzzySpec, res: &Resources) -> Result<Engine, SimError> {
         .resolution
         .parse()
         .map_err(|e| bad("controller.fuzzy.resolution", format!("{e}")))?;
-    Engine::new(
-        &doc.system,
-        EngineOptions {
-            resolution,
-            ..doc.options()
-        },
-    )
-    .map_err(|e| bad("controller.fuzzy.fis", format!("{}: {e}", f.fis)))
+    let file = doc.options();
+    let firing_threshold = match f.firing_threshold {
+        None => file.firing_threshold,
+        Some(t) if (0.0..=1.0).contains(&t) => t,
+        Some(t) => {
+            return Err(bad(
+                "controller.fuzzy.firing_threshold",
+                format!("got {t:?}, expected a number in [0, 1] (fuzzylite 6's is 1e-6)"),
+            ));
+        }
+    };
+    let maxima = match &f.maxima {
+        None => file.maxima,
+        Some(m) => m.parse().map_err(|e| bad("controller.fuzzy.maxima", e))?,
+    };
+    let options = EngineOptions {
+        resolution,
+        firing_threshold,
+        maxima,
+        ..file
+    };
+    Engine::new(&doc.system, options)
+        .map_err(|e| bad("controller.fuzzy.fis", format!("{}: {e}", f.fis)))
 }

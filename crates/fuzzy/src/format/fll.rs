@@ -312,9 +312,18 @@ fn method(entry: &Option<(usize, String)>, kind: &str) -> Result<Option<&'static
                     "Maximum, AlgebraicSum, UnboundedSum, BoundedSum, DrasticSum, EinsteinSum, HamacherSum, NilpotentMaximum, NormalizedSum"
                 }
             };
+            // fuzzylite writes these by class name only: no file carries their formula.
+            let why = if matches!(name.as_str(), "TNormFunction" | "SNormFunction") {
+                "; FLL names the class without its formula, so no file says which function it is"
+            } else {
+                ""
+            };
             return Err(unsupported(
                 *line,
-                format!("{kind} '{}' (supported: {supported}, none)", snip(name)),
+                format!(
+                    "{kind} '{}' (supported: {supported}, none{why})",
+                    snip(name)
+                ),
             ));
         }
     };

@@ -685,7 +685,11 @@ fn write_numbers(out: &mut String, xs: &[f64]) {
 
 impl FuzzySystem {
     /// The system as .fis text, in the layout MATLAB's `writefis` uses. Numbers are written so
-    /// that [`parse_fis`] returns an identical system.
+    /// that [`parse_fis`] returns an identical system — for a system a .fis can carry (one
+    /// read from a .fis, or MATLAB's vocabulary). Only MATLAB's index form is written: what
+    /// fuzzylite adds (hedges, general premises, its terms and norms) is not, so for a system
+    /// read from FLL or FCL use [`crate::write`] with [`crate::Format::Fis`], which names what
+    /// a .fis cannot carry instead of leaving it out.
     pub fn to_fis(&self) -> String {
         use std::fmt::Write as _;
         let mut out = String::new();

@@ -313,9 +313,10 @@ pub enum Hedge {
     Extremely,
     /// √(x/2) up to 1/2, then 1 − √((1 − x)/2).
     Seldom,
-    /// fuzzylite's `any`: 1 whatever the degree. Kept only for a premise of nothing but `any`
-    /// (a rule that always fires), on the first term of its variable; beside other
-    /// antecedents `any` is MATLAB's don't care (index 0).
+    /// fuzzylite's `any`: 1 whatever the degree, on the first term of its variable. Kept for
+    /// a premise of nothing but `any` (a rule that always fires) and inside general premises
+    /// ([`Rule::premise`]); beside other antecedents of a flat AND `any` is MATLAB's don't
+    /// care (index 0).
     Any,
 }
 

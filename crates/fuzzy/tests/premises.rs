@@ -238,7 +238,7 @@ fn malformed_trees_built_in_code_are_refused() {
             }],
             "variable slot 9",
         ),
-        (vec![is.clone(); 40], "more than 32 degrees"),
+        (vec![is.clone(); 140], "more than 132 degrees"),
         (
             vec![PremiseStep::Is {
                 variable: 0,
@@ -367,4 +367,123 @@ fn general_premises_match_fuzzylite_itself() {
         }
     }
     check_against_fuzzylite(PREMISES, &rows, 1e-12);
+}
+
+/// A chained premise reads what earlier rules gave the output's term through their
+/// conclusions' hedges: `then y is very high` gives `high` the degree a², not a.
+const HEDGED_CHAIN: &str = "Engine: hedged_chain
+InputVariable: a
+  enabled: true
+  range: 0.000 1.000
+  lock-range: false
+  term: hi Ramp 0.000 1.000
+OutputVariable: y
+  enabled: true
+  range: 0.000 1.000
+  lock-range: false
+  aggregation: Maximum
+  defuzzifier: Centroid 100
+  default: nan
+  lock-previous: false
+  term: high Triangle 0.000 0.500 1.000
+OutputVariable: z
+  enabled: true
+  range: 0.000 1.000
+  lock-range: false
+  aggregation: Maximum
+  defuzzifier: Centroid 100
+  default: nan
+  lock-previous: false
+  term: left Triangle 0.000 0.250 0.500
+  term: right Triangle 0.500 0.750 1.000
+RuleBlock: 
+  enabled: true
+  conjunction: Minimum
+  disjunction: Maximum
+  implication: Minimum
+  activation: General
+  rule: if a is hi then y is very high
+  rule: if y is high then z is left
+  rule: if y is not high then z is right with 0.9
+";
+
+#[test]
+fn chained_premises_read_the_hedged_conclusions() {
+    let d = parse_fll(HEDGED_CHAIN).unwrap();
+    let engine = Engine::new(&d.system, d.options()).unwrap();
+    for a in [0.1, 0.3, 0.5, 0.8, 1.0] {
+        let w = strengths(&engine, &[a]);
+        let want = [a, a * a, 0.9 * (1.0 - a * a)];
+        for (got, want) in w.iter().zip(want) {
+            assert!((got - want).abs() <= 1e-15, "a = {a}: {w:?}");
+        }
+    }
+    let rows: Vec<Vec<f64>> = (0..=20).map(|i| vec![f64::from(i) / 20.0]).collect();
+    check_against_fuzzylite(HEDGED_CHAIN, &rows, 1e-12);
+}
+
+/// The deepest premise the readers take (64 levels of parentheses, each holding an `or`
+/// whose right side is an `and`) evaluates: with a = b = c = ½ under product and algebraic
+/// sum, each level maps its inner degree d to a ⊕ (b · d).
+#[test]
+fn the_deepest_premise_the_readers_take_evaluates() {
+    let mut premise = String::from("c is hi");
+    for _ in 0..64 {
+        premise = format!("a is hi or b is hi and ({premise})");
+    }
+    let text = PREMISES.replace(
+        "if a is hi or b is hi and c is lo",
+        &format!("if {premise}"),
+    );
+    let d = parse_fll(&text).unwrap();
+    let engine = Engine::new(&d.system, d.options()).unwrap();
+    let w = strengths(&engine, &[0.5, 0.5, 0.5]);
+    let mut want = 0.5;
+    for _ in 0..64 {
+        want = probor(0.5, 0.5 * want);
+    }
+    assert!((w[0] - want).abs() <= 1e-15, "{} against {want}", w[0]);
+    // One level more is refused by the reader, naming the limit.
+    let deeper = PREMISES.replace(
+        "if a is hi or b is hi and c is lo",
+        &format!("if a is hi and ({premise})"),
+    );
+    let err = parse_fll(&deeper).unwrap_err();
+    assert!(err.to_string().contains("64 nested parentheses"), "{err}");
+}
+
+/// fuzzylite compares degrees within 10⁻⁶ as equal, and so does `Maxima::Fuzzylite` when it
+/// samples: z's second plateau 5·10⁻⁷ above the first is the same height to it, so mom stays
+/// the first plateau's middle (0.2), while MATLAB's definition, and the exact maximal set,
+/// take the higher one (0.8); 2·10⁻⁶ above, fuzzylite too takes the second.
+#[test]
+fn sampled_fuzzylite_maxima_compare_within_its_tolerance() {
+    let mom = |above: f64, maxima: Maxima, resolution: Resolution| {
+        let text = PREMISES.replace(
+            "then z is right with 0.5",
+            &format!("then z is right with {}", 0.5 + above),
+        );
+        let d = parse_fll(&text).unwrap();
+        let mut o = EngineOptions {
+            maxima,
+            ..d.options()
+        };
+        o.output_options[1].resolution = Some(resolution);
+        let e = Engine::new(&d.system, o).unwrap();
+        e.evaluate_once(&[0.3, 0.6, 0.2]).unwrap().0[1]
+    };
+    let near = |y: f64, want: f64| (y - want).abs() < 1e-9;
+    let sampled = Resolution::Midpoint(100);
+    assert!(near(mom(5e-7, Maxima::Fuzzylite, sampled), 0.2));
+    assert!(near(mom(5e-7, Maxima::Matlab, sampled), 0.8));
+    assert!(near(mom(5e-7, Maxima::Fuzzylite, Resolution::Exact), 0.8));
+    assert!(near(mom(2e-6, Maxima::Fuzzylite, sampled), 0.8));
+    // And fuzzylite itself says so, on either side of its tolerance.
+    for above in [5e-7, 2e-6] {
+        let text = PREMISES.replace(
+            "then z is right with 0.5",
+            &format!("then z is right with {}", 0.5 + above),
+        );
+        check_against_fuzzylite(&text, &[vec![0.3, 0.6, 0.2], vec![0.9, 0.1, 0.5]], 1e-12);
+    }
 }

@@ -208,7 +208,8 @@ struct FreeRates<'a> {
 }
 
 impl FreeRates<'_> {
-    /// Joint rates from J*, then the base twist that keeps the momentum zero.
+    /// Joint rates from J*, then the base twist that keeps the momentum what it is: zero, or
+    /// the momentum given (`momentum`).
     fn velocity(&mut self, t: f64, q: &[f64]) -> Result<(), SimError> {
         let (xd, vd) = self.path.sample(t);
         let n = self.tree.n_actuated();
@@ -413,4 +414,64 @@ pub fn release_reference(
     out.qd.extend_from_slice(&after.qd[1..]);
     out.x_world.extend_from_slice(&after.x_world[1..]);
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use spacearm_spatial::{Base, Model};
+
+    /// Whatever the state, the resolved rates with a momentum h keep the system's momentum h:
+    /// the base twist they give, with the joint rates, has momentum h about the world origin
+    /// (the identity the released arm's references rest on). Checked at rotated, displaced
+    /// base poses and bent joints, against the tree's own momentum.
+    #[test]
+    fn resolved_rates_keep_the_momentum_given() {
+        let urdf = include_str!("../../spatial/models/spacecraft7.urdf");
+        let desc = spacearm_spatial::parse_urdf(urdf, "spacecraft7.urdf").unwrap();
+        let tree = Model::new(&desc, Base::ORBIT).unwrap();
+        let fixed = Model::new(&desc, Base::Fixed { g: 0.0 }).unwrap();
+        let frame = tree.end_effector();
+        let s = DlsSettings {
+            damping: 0.05,
+            posture: vec![0.0, 1.2, 0.0, 1.6, 0.0, 1.2, 0.0],
+            posture_gain: 1.0,
+        };
+        let mut d = fixed.data();
+        let start = fixed
+            .frame_placement(&mut d, &s.posture, frame)
+            .unwrap()
+            .translation;
+        let path = Path3::PointToPoint {
+            from: start,
+            to: start + V3::new(0.0, 0.1, -0.05),
+            start: 0.0,
+            duration: 2.0,
+        };
+        let h = Force::new(V3::new(3.0, -1.5, 0.7), V3::new(-2.0, 0.4, 1.1));
+        let mut sys = FreeRates {
+            tree: &tree,
+            data: tree.data(),
+            frame,
+            path: &path,
+            s: &s,
+            momentum: Some(h),
+            v: vec![0.0; tree.nv()],
+            rates: vec![0.0; tree.n_actuated()],
+        };
+        let (c, sn) = (0.3f64.cos(), 0.3f64.sin());
+        for (k, quat) in [[0.0, 0.0, 0.0, 1.0], [sn * 0.6, sn * 0.8, 0.0, c]]
+            .into_iter()
+            .enumerate()
+        {
+            let mut q = tree.neutral();
+            q[..3].copy_from_slice(&[0.4, -0.2, 0.9 * k as f64]);
+            q[3..7].copy_from_slice(&quat);
+            q[7..].copy_from_slice(&[0.1, 1.0, -0.2, 1.4, 0.3, 1.1, -0.1]);
+            sys.velocity(0.7, &q).unwrap();
+            let got = tree.momentum(&mut tree.data(), &q, &sys.v).unwrap();
+            let err = (got.linear - h.linear).norm() + (got.angular - h.angular).norm();
+            assert!(err < 1e-9, "pose {k}: momentum {got:?} against {h:?}");
+        }
+    }
 }

@@ -545,7 +545,8 @@ fn relative_scheduling_scales_the_gains_by_their_initial_values() {
 /// `controller.fuzzy.firing_threshold` reaches the engine: at 1 only rules whose premise is
 /// fully true fire, so on most samples no rule fires, every ΔK takes its default (0, the
 /// middle of its range) and kp stays kp⁰ = 250; at the default 0 the scheduler moves kp
-/// on most samples. `maxima` is accepted for the centroid system and changes nothing.
+/// on most samples. `maxima` changes nothing for the paper's centroid system and picks the
+/// maximum of a mom system.
 #[test]
 fn the_fuzzy_firing_threshold_and_maxima_keys_reach_the_engine() {
     let run = |extra: &str| {
@@ -568,4 +569,39 @@ fn the_fuzzy_firing_threshold_and_maxima_keys_reach_the_engine() {
     assert!(at_kp0(&strict) > 0.9, "{}", at_kp0(&strict));
     let fuzzylite = run("maxima = \"fuzzylite\"");
     assert_eq!(fuzzylite.q, default.q);
+    // A scheduler whose every output set is two spikes at full height, at -0.5 and 0.5: mom
+    // is their mean 0 by MATLAB's definition and the first, -0.5, by fuzzylite 6's, so kp is
+    // kp⁰ = 250 or kp⁰ − k1 · 0.5 = 249.95 throughout.
+    let mom = |maxima: &str| {
+        let text = format!(
+            "[plant]\nbase = \"fixed\"\n[controller]\nkind = \"fuzzy-pid\"\n[controller.fuzzy]\nfis = \"mom.fis\"\nmaxima = \"{maxima}\"\n[simulation]\nduration = 0.5\n"
+        );
+        let s: spacearm_sim::scenario::Scenario = toml::from_str(&text).unwrap();
+        let mut fis = String::from(
+            "[System]\nName='mom'\nType='mamdani'\nNumInputs=2\nNumOutputs=3\nNumRules=2\nAndMethod='min'\nOrMethod='max'\nImpMethod='min'\nAggMethod='max'\nDefuzzMethod='mom'\n",
+        );
+        for i in 1..=2 {
+            fis += &format!(
+                "[Input{i}]\nName='in{i}'\nRange=[-3 3]\nNumMFs=1\nMF1='all':'trapmf',[-4 -3 3 4]\n"
+            );
+        }
+        for k in 1..=3 {
+            fis += &format!(
+                "[Output{k}]\nName='out{k}'\nRange=[-1 1]\nNumMFs=2\nMF1='L':'trimf',[-1 -0.5 0]\nMF2='R':'trimf',[0 0.5 1]\n"
+            );
+        }
+        fis += "[Rules]\n1 1, 1 1 1 (1) : 1\n1 1, 2 2 2 (1) : 1\n";
+        let res = spacearm_sim::scenario::Resources {
+            fis_text: Some(fis),
+            ..Default::default()
+        };
+        s.build("t", &res).unwrap().run().unwrap()
+    };
+    let kp = |r: &spacearm_sim::Record| r.joint_signal("kp").unwrap()[0].clone();
+    assert!(kp(&mom("matlab")).iter().all(|k| (k - 250.0).abs() < 1e-12));
+    assert!(
+        kp(&mom("fuzzylite"))
+            .iter()
+            .all(|k| (k - 249.95).abs() < 1e-12)
+    );
 }

@@ -154,7 +154,8 @@ pub(super) fn defuzzify(
 
 /// fuzzylite 6's mom, som and lom on samples `a` at `xs`, its comparisons included (degrees
 /// within its 10⁻⁶ are equal): mom the middle of the first plateau of the highest degree,
-/// som its first sample, lom the last sample at least as high as every one before it.
+/// som its first sample, lom the last sample at least as high as the last one it took (within
+/// the tolerance, so on a slowly falling set lom can drift below the top, as fuzzylite's does).
 fn fuzzylite_maxima(defuzz: Defuzzifier, a: &[f64], xs: &[f64]) -> Option<f64> {
     const EPS: f64 = crate::options::FUZZYLITE_FIRING_THRESHOLD;
     let eq = |p: f64, q: f64| p == q || (p - q).abs() < EPS;

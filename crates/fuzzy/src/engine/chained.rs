@@ -44,7 +44,7 @@ impl Chain {
             // another set than the term: it raises no term's degree.
             for (k, &c) in rule.consequents.iter().enumerate() {
                 if c > 0 {
-                    targets.push(first[k] + c as usize - 1);
+                    targets.push((first[k] + c as usize - 1, k));
                 }
             }
             start.push(targets.len());
@@ -73,7 +73,12 @@ impl Compiled {
             ws.firing[r] = w;
             if w > 0.0 {
                 ws.fired.push(r);
-                for &s in &chain.targets[chain.start[r]..chain.start[r + 1]] {
+                for &(s, k) in &chain.targets[chain.start[r]..chain.start[r + 1]] {
+                    // What the rule gives the term: its strength through the conclusion's
+                    // hedges (`then y is very A` adds very(w)), as fuzzylite's consequent does.
+                    let w = self.outputs[k]
+                        .consequent_hedges()
+                        .map_or(w, |h| h.apply(r, w));
                     ws.mu[s] = aggregate(chain.agg, ws.mu[s], w);
                 }
             }

@@ -45,8 +45,10 @@ pub(crate) enum PremiseOp {
 }
 
 /// Most degrees a general premise keeps at once while it is evaluated (a fixed stack, so
-/// evaluation does not allocate; deeper premises are refused when the engine is built).
-pub(crate) const PREMISE_STACK: usize = 32;
+/// evaluation does not allocate; deeper premises are refused when the engine is built). A
+/// rule read from text keeps at most two pending degrees per level of parentheses (an `or`'s
+/// left side and an `and`'s) and the innermost one: 2 × 64 + 3 for the readers' 64 levels.
+pub(crate) const PREMISE_STACK: usize = 132;
 
 /// One antecedent: which membership degree (index into the workspace's `mu`), negated or not.
 #[derive(Debug, Clone, Copy)]
@@ -161,6 +163,20 @@ pub(crate) struct CompiledOutput {
     pub(crate) kind: OutputKind,
 }
 
+impl CompiledOutput {
+    /// The hedges its conclusions put on the rules' strengths, when it has any.
+    pub(crate) fn consequent_hedges(&self) -> Option<&ConsequentHedges> {
+        match &self.kind {
+            OutputKind::Mamdani { hedges, .. } | OutputKind::Sugeno { hedges, .. }
+                if !hedges.is_empty() =>
+            {
+                Some(hedges)
+            }
+            _ => None,
+        }
+    }
+}
+
 /// The validated method names.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Methods {
@@ -198,8 +214,9 @@ pub(crate) struct Chain {
     pub(crate) base: usize,
     /// All output-term slots (`base..base + slots`).
     pub(crate) slots: usize,
-    /// Rule r adds its firing strength to `targets[start[r]..start[r + 1]]`.
-    pub(crate) targets: Vec<usize>,
+    /// Rule r adds its firing strength (through the hedges of its conclusion on output k) to
+    /// the slots of `targets[start[r]..start[r + 1]]`, each (slot, k).
+    pub(crate) targets: Vec<(usize, usize)>,
     pub(crate) start: Vec<usize>,
     /// How degrees of one term combine: the output's aggregation (Mamdani), a sum (Sugeno,
     /// whose outputs have none in fuzzylite).

@@ -385,9 +385,23 @@ pub fn parse_fll(text: &str) -> Result<Document, FuzzyError> {
         defaults.push(v.default.filter(|d| !d.is_nan()));
     }
     let (resolution, output_options) = resolutions(methods(&s, &mut system, sugeno)?);
+    let given = |kind: &str, entries: Vec<&Option<(usize, String)>>| -> Result<bool, FuzzyError> {
+        Ok(method(common(entries.into_iter(), kind)?, kind)?.is_some())
+    };
+    let norms = (
+        given(
+            "conjunction",
+            s.blocks.iter().map(|b| &b.conjunction).collect(),
+        )?,
+        given(
+            "disjunction",
+            s.blocks.iter().map(|b| &b.disjunction).collect(),
+        )?,
+    );
     for b in &s.blocks {
         for (line, text) in &b.rules {
             let rule = parse_rule(FORMAT, *line, text, &system)?;
+            super::rule_text::check_norms(FORMAT, *line, &rule, norms)?;
             system.rules.push(rule);
         }
     }

@@ -296,6 +296,48 @@ pub(crate) fn parse_rule(
 
 type Flat = (Vec<i32>, Connection, Vec<Vec<Hedge>>);
 
+/// A rule that combines degrees with `and` (or `or`) needs the rule block's conjunction (or
+/// disjunction): fuzzylite refuses to evaluate it without one, so the reader refuses it too
+/// rather than supply MATLAB's default. `(conjunction, disjunction)` say which are given.
+pub(crate) fn check_norms(
+    format: &'static str,
+    line: usize,
+    rule: &Rule,
+    (conjunction, disjunction): (bool, bool),
+) -> Result<(), FuzzyError> {
+    let combined = rule.antecedents.iter().filter(|&&a| a != 0).count() > 1;
+    let uses = |step: PremiseStep, connection: Connection| {
+        rule.premise.contains(&step) || (combined && rule.connection == connection)
+    };
+    for (given, step, connection, word, key) in [
+        (
+            conjunction,
+            PremiseStep::And,
+            Connection::And,
+            "and",
+            "conjunction",
+        ),
+        (
+            disjunction,
+            PremiseStep::Or,
+            Connection::Or,
+            "or",
+            "disjunction",
+        ),
+    ] {
+        if !given && uses(step, connection) {
+            return Err(FuzzyError::Unsupported {
+                format,
+                what: format!(
+                    "a rule with '{word}' in a rule block whose {key} is none or missing (fuzzylite cannot evaluate it; name the {key})"
+                ),
+            }
+            .at(Some(line)));
+        }
+    }
+    Ok(())
+}
+
 /// The premise in MATLAB's index form (a flat AND or a flat OR naming each variable once),
 /// or `None` when that form cannot say it.
 fn flat_premise(

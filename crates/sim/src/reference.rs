@@ -20,7 +20,9 @@ pub enum IkMode {
     BaseFrame,
     /// Resolved rates q̇_d = J*⁻¹ ẋ_d with the generalized Jacobian, integrated along the
     /// zero-momentum motion the base would make under perfect joint tracking, so the end
-    /// effector follows the path in the inertial frame while the base drifts.
+    /// effector follows the path in the inertial frame while the base drifts. With a release,
+    /// the ground's IK until it and these rates after it, with the momentum the arm has then
+    /// (see [`release_joint_reference`]).
     GeneralizedJacobian,
 }
 
@@ -116,9 +118,8 @@ pub fn joint_reference(
         anchor,
         anchor_angle,
     };
-    let times = (0..=steps).map(|k| k as f64 * dt);
     if mode == IkMode::BaseFrame || !free {
-        for t in times {
+        for t in (0..=steps).map(|k| k as f64 * dt) {
             let p = path.sample(t);
             let mut q = two_link_ik(l1, l2, p.p, elbow).map_err(|e| at_time(t, e))?;
             // IK returns angles in (−π, π]; keep the reference continuous across ±π.
@@ -139,30 +140,89 @@ pub fn joint_reference(
     // Resolved rates on the predicted zero-momentum motion; state (x0, y0, θ0, q1, q2).
     let p0 = path.sample(0.0);
     let q0 = two_link_ik(l1, l2, p0.p, elbow).map_err(|e| at_time(0.0, e))?;
-    let mut s = vec![base0[0], base0[1], base0[2], q0[0], q0[1]];
+    let s = vec![base0[0], base0[1], base0[2], q0[0], q0[1]];
     let mut rates = ResolvedRates {
         model,
         data: model.data(),
         path,
         anchor,
         r,
+        momentum: None,
         joint_rates: [0.0; 2],
     };
+    resolve(&mut rates, s, (dt, 0, steps), &mut out)?;
+    Ok(out)
+}
+
+/// Integrate the resolved rates from state `s` at sample `k0` to sample `steps`, recording
+/// every sample into `out`.
+fn resolve(
+    rates: &mut ResolvedRates<'_>,
+    mut s: Vec<f64>,
+    (dt, k0, steps): (f64, usize, usize),
+    out: &mut JointReference,
+) -> Result<(), SimError> {
     let mut rk = Rk4::new(&s);
     let mut ds = s.clone();
-    for (k, t) in times.enumerate() {
+    for k in k0..=steps {
+        let t = k as f64 * dt;
         // Joint rates at the sample itself, for the controller's q̇_d.
         rates.derivative(t, &s, &mut ds)?;
         out.t.push(t);
         out.q.push(vec![s[3], s[4]]);
         out.qd.push(rates.joint_rates.to_vec());
-        out.x_world.push(lift(anchor + r * path.sample(t).p));
+        out.x_world
+            .push(lift(rates.anchor + rates.r * rates.path.sample(t).p));
         if k < steps {
             // Four substeps per control period keep the reference's own error far below
             // the tracking errors it is compared with.
-            rk.integrate(&mut rates, t, &mut s, t + dt, 4)?;
+            rk.integrate(rates, t, &mut s, t + dt, 4)?;
         }
     }
+    Ok(())
+}
+
+/// The references of the 2-link arm bolted to the ground (`ground`) and released into orbit
+/// (`orbit`, the same arm free-floating) at sample `at_step`: the ground's closed-form IK up
+/// to the release, then resolved rates through J* of the arm in orbit from the references'
+/// own state at the release — base at rest, its centroid below joint 1 as the release puts
+/// it, joints at their reference angles and rates — carrying the momentum those rates give
+/// the system (see [`ResolvedRates::momentum`]).
+pub fn release_joint_reference(
+    (ground, orbit): (&Model, &Model),
+    path: &Trajectory,
+    elbow: Elbow,
+    (dt, steps, at_step): (f64, usize, usize),
+) -> Result<JointReference, SimError> {
+    let mut out = joint_reference(
+        ground,
+        path,
+        IkMode::BaseFrame,
+        elbow,
+        [0.0; 3],
+        dt,
+        at_step,
+    )?;
+    let (q, qd) = (out.q.pop().expect("sample"), out.qd.pop().expect("sample"));
+    out.t.pop();
+    out.x_world.pop();
+    let s = vec![0.0, -orbit.base_to_joint1(), 0.0, q[0], q[1]];
+    let v = [0.0, 0.0, 0.0, qd[0], qd[1]];
+    let mut d = orbit.data();
+    let linear = orbit.linear_momentum(&mut d, &s, &v)?;
+    let angular = orbit.angular_momentum(&mut d, &s, &v)?;
+    let mut rates = ResolvedRates {
+        model: orbit,
+        data: orbit.data(),
+        path,
+        anchor: Vector2::zeros(),
+        r: Matrix2::identity(),
+        momentum: Some((linear, angular)),
+        joint_rates: [0.0; 2],
+    };
+    resolve(&mut rates, s, (dt, at_step, steps), &mut out)?;
+    // The release sample keeps the ground's rates (those the arm has when it is let go).
+    out.qd[at_step] = qd;
     Ok(out)
 }
 
@@ -173,6 +233,12 @@ struct ResolvedRates<'a> {
     path: &'a Trajectory,
     anchor: Vector2<f64>,
     r: Matrix2<f64>,
+    /// The system's linear momentum and angular momentum about the world origin, when not
+    /// zero (an arm released while it moves); both conserved. The base rows of M give the
+    /// generalized momentum [P; L_O − c₀ × P] (the angle's about the base centroid c₀), so the
+    /// base drifts by H_b⁻¹ of it, and the end effector by J_b H_b⁻¹ of it, which the CLIK
+    /// takes out of the commanded velocity.
+    momentum: Option<(Vector2<f64>, f64)>,
     joint_rates: [f64; 2],
 }
 
@@ -187,7 +253,31 @@ impl OdeSystem<Vec<f64>> for ResolvedRates<'_> {
         let x = m.end_effector(&mut self.data, s)?;
         let jstar = m.generalized_jacobian(&mut self.data, s)?;
         let js = Matrix2::new(jstar[(0, 0)], jstar[(0, 1)], jstar[(1, 0)], jstar[(1, 1)]);
-        let cmd = v_d + (x_d - x) * CLIK_GAIN;
+        let mut cmd = v_d + (x_d - x) * CLIK_GAIN;
+        let drift = match self.momentum {
+            None => None,
+            Some((p, l)) => {
+                let pb = DVector::from_column_slice(&[p.x, p.y, l - (s[0] * p.y - s[1] * p.x)]);
+                let mm = m.mass_matrix(&mut self.data, s)?;
+                let hb = mm.view((0, 0), (3, 3)).into_owned();
+                let v0 = hb
+                    .cholesky()
+                    .ok_or_else(|| {
+                        at_time(
+                            t,
+                            ModelError::NotPositiveDefinite {
+                                pivot: 0,
+                                value: f64::NAN,
+                            },
+                        )
+                    })?
+                    .solve(&pb);
+                let j = m.jacobian(&mut self.data, s)?;
+                let jb = j.view((0, 0), (2, 3)) * &v0;
+                cmd -= Vector2::new(jb[0], jb[1]);
+                Some(v0)
+            }
+        };
         let det = js.determinant();
         if det.abs() < 1e-9 {
             return Err(at_time(
@@ -212,11 +302,51 @@ impl OdeSystem<Vec<f64>> for ResolvedRates<'_> {
                 )
             })?
             .solve(&hbm);
-        let qb: DVector<f64> = -qb;
+        let qb: DVector<f64> = match drift {
+            None => -qb,
+            Some(v0) => v0 - qb,
+        };
         ds[..3].copy_from_slice(qb.as_slice());
         ds[3] = qm.x;
         ds[4] = qm.y;
         self.joint_rates = [qm.x, qm.y];
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use spacearm_model::{Arm, Mount};
+
+    /// Whatever the state, the resolved rates with momentum (P, L_O) keep it: the base rates
+    /// they give, with the joint rates, carry linear momentum P and angular momentum L_O about
+    /// the world origin (checked against the model's own momenta, at displaced, turned bases).
+    #[test]
+    fn resolved_rates_keep_the_momentum_given() {
+        let model = Model::new(Arm::paper_table4(), Mount::FreeFloating).unwrap();
+        let path = Trajectory::paper_circle();
+        let (p, l) = (Vector2::new(0.8, -0.3), 0.45);
+        let mut rates = ResolvedRates {
+            model: &model,
+            data: model.data(),
+            path: &path,
+            anchor: Vector2::zeros(),
+            r: Matrix2::identity(),
+            momentum: Some((p, l)),
+            joint_rates: [0.0; 2],
+        };
+        for s in [
+            vec![0.0, -0.5, 0.0, 0.3, 1.2],
+            vec![0.4, -0.9, 0.7, -0.6, 1.9],
+        ] {
+            let mut ds = vec![0.0; 5];
+            rates.derivative(0.3, &s, &mut ds).unwrap();
+            let mut d = model.data();
+            let got_p = model.linear_momentum(&mut d, &s, &ds).unwrap();
+            let got_l = model.angular_momentum(&mut d, &s, &ds).unwrap();
+            assert!((got_p - p).norm() < 1e-12, "{got_p} against {p}");
+            assert!((got_l - l).abs() < 1e-12, "{got_l} against {l}");
+        }
     }
 }

@@ -605,3 +605,48 @@ fn the_fuzzy_firing_threshold_and_maxima_keys_reach_the_engine() {
             .all(|k| (k - 249.95).abs() < 1e-12)
     );
 }
+
+/// The end effector's distance from the desired point (world) from `t0` on: RMS and last.
+fn planar_world_error_after(rec: &spacearm_sim::Record, t0: f64) -> (f64, f64) {
+    let e: Vec<f64> = (0..rec.t.len())
+        .filter(|&k| rec.t[k] >= t0)
+        .map(|k| (rec.x_des[k] - rec.x[k]).hypot(rec.y_des[k] - rec.y[k]))
+        .collect();
+    let rms = (e.iter().map(|v| v * v).sum::<f64>() / e.len() as f64).sqrt();
+    (rms, *e.last().unwrap())
+}
+
+/// The paper's arm released into orbit with references resolved through J* from the release
+/// on (carrying the momentum of the arm moving at the release): once ĝ has fallen the tool is
+/// back on the circle in the inertial frame, while base-frame references leave it with the
+/// drifting base. Before the release both are the ground's closed-form IK.
+#[test]
+fn the_released_paper_arm_tracks_in_the_inertial_frame_through_the_generalized_jacobian() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/ground-to-orbit-inertial.toml"
+    ))
+    .unwrap();
+    let build = |text: &str| {
+        let s: spacearm_sim::scenario::Scenario = toml::from_str(text).unwrap();
+        s.build("t", &spacearm_sim::scenario::Resources::default())
+            .unwrap()
+    };
+    let gj = build(&text);
+    let bf = build(&text.replace("mode = \"generalized-jacobian\"", "mode = \"base-frame\""));
+    let k = gj.release.as_ref().unwrap().0;
+    assert_eq!(gj.reference.q[..=k], bf.reference.q[..=k]);
+    assert_eq!(gj.reference.qd[..=k], bf.reference.qd[..=k]);
+    assert_ne!(gj.reference.q[k + 1], bf.reference.q[k + 1]);
+    let (a, b) = (gj.run().unwrap(), bf.run().unwrap());
+    let (rms_gj, last_gj) = planar_world_error_after(&a, 15.0);
+    let (rms_bf, _) = planar_world_error_after(&b, 15.0);
+    assert!(
+        rms_gj < 5e-3 && last_gj < 5e-3,
+        "J*: {rms_gj} m RMS, {last_gj} m at the end"
+    );
+    assert!(
+        rms_bf > 50.0 * rms_gj,
+        "base frame {rms_bf} m against J* {rms_gj} m"
+    );
+}

@@ -7,7 +7,7 @@ use super::simulation::Grid;
 use super::values::{bad, bounded};
 use crate::closed_loop::MAX_REFERENCE_RATE;
 use crate::error::SimError;
-use crate::reference::{IkMode, JointReference, joint_reference};
+use crate::reference::{IkMode, JointReference, joint_reference, release_joint_reference};
 use crate::trajectory::Trajectory;
 
 /// Largest |initial angle| of a joint or of the free base, rad: 16 turns. The controllers act on
@@ -75,11 +75,12 @@ pub struct InitialSpec {
 }
 
 /// The joint references over the grid and the starting state x0 = [q; q̇] (all generalized
-/// coordinates), with `[initial]` resolved (every value written out).
+/// coordinates), with `[initial]` resolved (every value written out). `release` is the
+/// sample of a release into orbit and the controller's model of the arm there.
 pub fn build_start(
-    ik: &IkSpec,
-    init: &InitialSpec,
+    (ik, init): (&IkSpec, &InitialSpec),
     plant: &Model,
+    release: Option<(usize, &Model)>,
     path: &Trajectory,
     grid: &Grid,
 ) -> Result<(JointReference, Vec<f64>, InitialSpec), SimError> {
@@ -91,15 +92,26 @@ pub fn build_start(
             format!("{n} links; the closed-form IK of the trajectory needs exactly 2"),
         ));
     }
-    let resting = ik.mode == IkMode::GeneralizedJacobian;
-    if resting && !free {
+    let generalized = ik.mode == IkMode::GeneralizedJacobian;
+    if generalized && !free && release.is_none() {
         return Err(bad(
             "ik.mode",
-            "generalized-jacobian needs plant.base = \"free\"",
+            "generalized-jacobian needs plant.base = \"free\", or a [release] into orbit",
         ));
     }
+    // Zero-momentum references from the start need the arm at rest; after a release they
+    // carry whatever momentum the arm has then.
+    let resting = generalized && free;
     let (base0, base_v0) = base_start(init, free, resting)?;
-    let reference = joint_reference(plant, path, ik.mode, ik.elbow, base0, grid.dt, grid.steps)?;
+    let reference = match release {
+        Some((at_step, orbit)) if generalized => release_joint_reference(
+            (plant, orbit),
+            path,
+            ik.elbow,
+            (grid.dt, grid.steps, at_step),
+        )?,
+        _ => joint_reference(plant, path, ik.mode, ik.elbow, base0, grid.dt, grid.steps)?,
+    };
     let q_ref = reference.q[0].clone();
     let q0 = joint_values("initial.q", &init.q, q_ref, n, MAX_INITIAL_ANGLE, "rad")?;
     let qd0 = joint_values(

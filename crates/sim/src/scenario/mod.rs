@@ -232,8 +232,19 @@ impl Scenario {
             .map(|(k, orbit)| (k, PlantModel::Planar(orbit)));
         let noise = self.sensor.unwrap_or_default().build()?;
         let path = self.trajectory.build(res)?;
-        let (reference, x0, initial) =
-            build_start(&self.ik, &self.initial, &model, &path, &grid).map_err(keyed)?;
+        // The controller's own arm in orbit, which the references after a release plan with.
+        let nominal_orbit = self
+            .release
+            .map(|r| r.build(model.mount(), model.arm(), &grid))
+            .transpose()?;
+        let (reference, x0, initial) = build_start(
+            (&self.ik, &self.initial),
+            &model,
+            nominal_orbit.as_ref().map(|(k, m)| (*k, m)),
+            &path,
+            &grid,
+        )
+        .map_err(keyed)?;
         let q_start = &x0[model.base_dofs()..model.nq()];
         let nominal = PlantModel::Planar(model);
         let (controller, controller_spec) = self.controller.build(&nominal, res, q_start)?;

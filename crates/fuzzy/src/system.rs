@@ -83,35 +83,29 @@ method_enum!(
         DrasticSum => "drastic_sum", EinsteinSum => "einstein_sum",
         HamacherSum => "hamacher_sum", NilpotentMaximum => "nilpotent_maximum",
         NormalizedSum => "normalized_sum" });
-impl AndMethod {
-    /// The T-norm this method names.
-    pub fn t_norm(self) -> TNorm {
-        match self {
-            Self::Min => TNorm::Minimum,
-            Self::Prod => TNorm::AlgebraicProduct,
-            Self::BoundedDifference => TNorm::BoundedDifference,
-            Self::DrasticProduct => TNorm::DrasticProduct,
-            Self::EinsteinProduct => TNorm::EinsteinProduct,
-            Self::HamacherProduct => TNorm::HamacherProduct,
-            Self::NilpotentMinimum => TNorm::NilpotentMinimum,
+/// `t_norm()` for the methods that name T-norms (AND and implication share their names).
+macro_rules! t_norm_methods {
+    ($($name:ident),+) => {$(
+        impl $name {
+            /// The T-norm this method names.
+            pub fn t_norm(self) -> TNorm {
+                match self {
+                    Self::Min => TNorm::Minimum,
+                    Self::Prod => TNorm::AlgebraicProduct,
+                    Self::BoundedDifference => TNorm::BoundedDifference,
+                    Self::DrasticProduct => TNorm::DrasticProduct,
+                    Self::EinsteinProduct => TNorm::EinsteinProduct,
+                    Self::HamacherProduct => TNorm::HamacherProduct,
+                    Self::NilpotentMinimum => TNorm::NilpotentMinimum,
+                }
+            }
         }
-    }
+    )+};
 }
 
-impl ImplicationMethod {
-    /// The T-norm this method names.
-    pub fn t_norm(self) -> TNorm {
-        match self {
-            Self::Min => TNorm::Minimum,
-            Self::Prod => TNorm::AlgebraicProduct,
-            Self::BoundedDifference => TNorm::BoundedDifference,
-            Self::DrasticProduct => TNorm::DrasticProduct,
-            Self::EinsteinProduct => TNorm::EinsteinProduct,
-            Self::HamacherProduct => TNorm::HamacherProduct,
-            Self::NilpotentMinimum => TNorm::NilpotentMinimum,
-        }
-    }
+t_norm_methods!(AndMethod, ImplicationMethod);
 
+impl ImplicationMethod {
     /// Whether the implied set can jump or kink where the term's does not (fuzzylite's
     /// bounded difference, drastic product and nilpotent minimum), which exact integration
     /// does not look for.

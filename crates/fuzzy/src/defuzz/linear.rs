@@ -479,48 +479,37 @@ struct Walk<'a> {
     support: &'a [(usize, usize)],
 }
 
-/// The centroid of the contributions `contrib` sampled on `grid` (Σ x_i μ(x_i) / Σ μ(x_i), as a
-/// sampled centroid is defined), from the aggregate's linear pieces; `None` when no grid
-/// point has a positive degree. The aggregate must be continuous (see
-/// `Strategy::build`). `lines` and `splits` are buffers as for [`defuzzify`].
-#[allow(clippy::too_many_arguments)]
-pub(super) fn grid_centroid(
-    ctx: &OutputContext<'_>,
-    contrib: &[(f64, usize)],
+/// The centroid sampled on `grid` (Σ x_i μ(x_i) / Σ μ(x_i), as a sampled centroid is
+/// defined), from the aggregate's linear pieces; `None` when no grid point has a positive
+/// degree. The aggregate must be continuous (see `Strategy::build`).
+fn grid_centroid(
+    walk: &Walk<'_>,
     lines: &mut Vec<Line>,
     splits: &mut Vec<f64>,
-    knots: &[f64],
-    seg: &[(f64, f64)],
-    support: &[(usize, usize)],
     grid: Grid,
 ) -> Option<f64> {
-    let walk = Walk {
-        ctx,
-        contrib,
-        knots,
-        seg,
-        support,
-    };
     let mut s = GridSums {
         grid,
         total: 0.0,
         moment: 0.0,
         last: (f64::NAN, 0),
     };
-    linear_pieces(&walk, lines, splits, &mut s);
+    linear_pieces(walk, lines, splits, &mut s);
     (s.total > 0.0).then(|| s.moment / s.total)
 }
 
-/// The defuzzified value of the contributions `contrib`; `None` when the set is empty.
-/// `lines` and `splits` are buffers (capacity: one per contribution).
+/// The terms' linear pieces: knots, pieces and supports (see [`Walk`]).
+pub(super) type Pieces<'a> = (&'a [f64], &'a [(f64, f64)], &'a [(usize, usize)]);
+
+/// The defuzzified value of the contributions `contrib` over the terms' linear pieces
+/// `(knots, seg, support)` (see [`Walk`]), exact, or sampled on `grid` when given (a
+/// centroid); `None` when the set is empty. `lines` and `splits` are buffers (capacity: one
+/// per contribution).
 pub(super) fn defuzzify(
-    ctx: &OutputContext<'_>,
-    contrib: &[(f64, usize)],
-    lines: &mut Vec<Line>,
-    splits: &mut Vec<f64>,
-    knots: &[f64],
-    seg: &[(f64, f64)],
-    support: &[(usize, usize)],
+    (ctx, contrib): (&OutputContext<'_>, &[(f64, usize)]),
+    (lines, splits): (&mut Vec<Line>, &mut Vec<f64>),
+    (knots, seg, support): Pieces<'_>,
+    grid: Option<Grid>,
 ) -> Option<f64> {
     let walk = Walk {
         ctx,
@@ -529,6 +518,9 @@ pub(super) fn defuzzify(
         seg,
         support,
     };
+    if let Some(grid) = grid {
+        return grid_centroid(&walk, lines, splits, grid);
+    }
     match ctx.defuzz {
         Defuzzifier::Centroid => {
             let mut s = AreaMoment {

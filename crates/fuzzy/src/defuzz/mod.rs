@@ -323,13 +323,8 @@ impl Strategy {
                 support,
                 grid,
             } => {
-                let (lines, splits) = (&mut b.lines, &mut b.splits);
-                match *grid {
-                    Some(grid) => linear::grid_centroid(
-                        ctx, contrib, lines, splits, knots, seg, support, grid,
-                    ),
-                    None => linear::defuzzify(ctx, contrib, lines, splits, knots, seg, support),
-                }
+                let buffers = (&mut b.lines, &mut b.splits);
+                linear::defuzzify((ctx, contrib), buffers, (knots, seg, support), *grid)
             }
             Self::Chain { traps, order } => chain_centroid(traps, order, &b.levels),
             Self::Quadrature { knots, seg } => {

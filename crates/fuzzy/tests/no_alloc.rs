@@ -85,6 +85,22 @@ fn fuzzylite_system(and: &str, or: &str, imp: &str, agg: &str, defuzz: &str) -> 
     s
 }
 
+/// Allocations while `engine` (two inputs) evaluates 64 points spread over
+/// [−3.3, 3.3] × [−1.1, 1.1], a little beyond the paper's universes, on one workspace.
+fn allocations_over_the_grid(engine: &Engine) -> usize {
+    let mut ws = engine.workspace();
+    let mut out = vec![0.0; engine.num_outputs()];
+    allocations_during(|| {
+        for k in 0..64 {
+            let x = [
+                -3.3 + 6.6 * ((k as f64 * 0.618_034) % 1.0),
+                -1.1 + 2.2 * ((k as f64 * 0.414_214) % 1.0),
+            ];
+            engine.evaluate(&x, &mut out, &mut ws).unwrap();
+        }
+    })
+}
+
 #[test]
 fn evaluate_never_allocates() {
     let preset = parse_fis(include_str!("../../../presets/fuzzy_pid.fis")).unwrap();
@@ -130,21 +146,7 @@ fn evaluate_never_allocates() {
                 },
             )
             .unwrap();
-            let mut ws = engine.workspace();
-            let mut out = vec![0.0; engine.num_outputs()];
-            let inputs: Vec<[f64; 2]> = (0..64)
-                .map(|k| {
-                    [
-                        -3.3 + 6.6 * ((k as f64 * 0.618_034) % 1.0),
-                        -1.1 + 2.2 * ((k as f64 * 0.414_214) % 1.0),
-                    ]
-                })
-                .collect();
-            let n = allocations_during(|| {
-                for x in &inputs {
-                    engine.evaluate(x, &mut out, &mut ws).unwrap();
-                }
-            });
+            let n = allocations_over_the_grid(&engine);
             assert_eq!(
                 n, 0,
                 "{res} {} {} {}",
@@ -197,17 +199,7 @@ fn fuzzylite_vocabulary_never_allocates() {
             ..Default::default()
         };
         let engine = Engine::new(s, options).unwrap();
-        let mut ws = engine.workspace();
-        let mut out = vec![0.0; engine.num_outputs()];
-        let n = allocations_during(|| {
-            for k in 0..64 {
-                let x = [
-                    -3.3 + 6.6 * ((k as f64 * 0.618_034) % 1.0),
-                    -1.1 + 2.2 * ((k as f64 * 0.414_214) % 1.0),
-                ];
-                engine.evaluate(&x, &mut out, &mut ws).unwrap();
-            }
-        });
+        let n = allocations_over_the_grid(&engine);
         assert_eq!(n, 0, "{:?} {}", s.activation, s.implication_method);
     }
 }
@@ -391,17 +383,7 @@ fn function_terms_never_allocate() {
                 ..Default::default()
             };
             let engine = Engine::new(sys, options).unwrap();
-            let mut ws = engine.workspace();
-            let mut out = vec![0.0; engine.num_outputs()];
-            let n = allocations_during(|| {
-                for k in 0..64 {
-                    let x = [
-                        -3.3 + 6.6 * ((k as f64 * 0.618_034) % 1.0),
-                        -1.1 + 2.2 * ((k as f64 * 0.414_214) % 1.0),
-                    ];
-                    engine.evaluate(&x, &mut out, &mut ws).unwrap();
-                }
-            });
+            let n = allocations_over_the_grid(&engine);
             assert_eq!(n, 0, "{res} {}", sys.name);
         }
     }

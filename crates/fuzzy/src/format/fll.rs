@@ -384,20 +384,8 @@ pub fn parse_fll(text: &str) -> Result<Document, FuzzyError> {
         });
         defaults.push(v.default.filter(|d| !d.is_nan()));
     }
-    let (resolution, output_options) = resolutions(methods(&s, &mut system, sugeno)?);
-    let given = |kind: &str, entries: Vec<&Option<(usize, String)>>| -> Result<bool, FuzzyError> {
-        Ok(method(common(entries.into_iter(), kind)?, kind)?.is_some())
-    };
-    let norms = (
-        given(
-            "conjunction",
-            s.blocks.iter().map(|b| &b.conjunction).collect(),
-        )?,
-        given(
-            "disjunction",
-            s.blocks.iter().map(|b| &b.disjunction).collect(),
-        )?,
-    );
+    let (own, norms) = methods(&s, &mut system, sugeno)?;
+    let (resolution, output_options) = resolutions(own);
     for b in &s.blocks {
         for (line, text) in &b.rules {
             let rule = parse_rule(FORMAT, *line, text, &system)?;
@@ -534,20 +522,22 @@ fn activation(s: &Sections, system: &mut FuzzySystem) -> Result<(), FuzzyError> 
     Ok(())
 }
 
-/// The methods of the rule blocks and outputs, into `system`; the resolution they ask for.
+/// The methods of the rule blocks and outputs, into `system`; the resolution they ask for,
+/// and whether a conjunction and a disjunction are given (not `none` nor missing).
 fn methods(
     s: &Sections,
     system: &mut FuzzySystem,
     sugeno: bool,
-) -> Result<Vec<OutputOptions>, FuzzyError> {
+) -> Result<(Vec<OutputOptions>, (bool, bool)), FuzzyError> {
     let conj = common(s.blocks.iter().map(|b| &b.conjunction), "conjunction")?;
     let disj = common(s.blocks.iter().map(|b| &b.disjunction), "disjunction")?;
     let imp = common(s.blocks.iter().map(|b| &b.implication), "implication")?;
     activation(s, system)?;
-    if let Some(m) = method(conj, "conjunction")? {
+    let (and, or) = (method(conj, "conjunction")?, method(disj, "disjunction")?);
+    if let Some(m) = and {
         system.and_method = m.into();
     }
-    if let Some(m) = method(disj, "disjunction")? {
+    if let Some(m) = or {
         system.or_method = m.into();
     }
     let integral_output = s.outputs.iter().any(|v| {
@@ -619,7 +609,7 @@ fn methods(
             }
         })
         .collect();
-    Ok(options)
+    Ok((options, (and.is_some(), or.is_some())))
 }
 
 /// One resolution for the document when every integral output asks for the same (kept out

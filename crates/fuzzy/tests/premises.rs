@@ -487,3 +487,45 @@ fn sampled_fuzzylite_maxima_compare_within_its_tolerance() {
         check_against_fuzzylite(&text, &[vec![0.3, 0.6, 0.2], vec![0.9, 0.1, 0.5]], 1e-12);
     }
 }
+
+/// A rule that combines with `and` or `or` needs the rule block's norm for it: with the
+/// conjunction or disjunction `none` (or missing), fuzzylite cannot evaluate it, and the
+/// reader refuses it naming its line rather than supply MATLAB's min or max. A rule of one
+/// proposition needs neither.
+#[test]
+fn a_rule_combining_without_its_norm_is_refused() {
+    for (norm, words) in [
+        (
+            "conjunction: AlgebraicProduct",
+            "'and' in a rule block whose conjunction",
+        ),
+        (
+            "disjunction: AlgebraicSum",
+            "'or' in a rule block whose disjunction",
+        ),
+    ] {
+        for missing in [
+            norm.replace(norm.split(": ").nth(1).unwrap(), "none"),
+            String::new(),
+        ] {
+            let text = PREMISES.replace(
+                &format!("  {norm}\n"),
+                &if missing.is_empty() {
+                    String::new()
+                } else {
+                    format!("  {missing}\n")
+                },
+            );
+            let err = parse_fll(&text).unwrap_err();
+            assert!(err.to_string().contains(words), "{err}");
+            let first_rule = text.lines().position(|l| l.contains("rule:")).unwrap() + 1;
+            assert_eq!(err.line(), Some(first_rule), "{err}");
+        }
+    }
+    let single = PREMISES
+        .replace("  conjunction: AlgebraicProduct\n", "  conjunction: none\n")
+        .replace("  disjunction: AlgebraicSum\n", "  disjunction: none\n");
+    let rules = single.find("  rule:").unwrap();
+    let single = single[..rules].to_string() + "  rule: if a is hi then y is high\n";
+    assert!(parse_fll(&single).is_ok());
+}

@@ -494,33 +494,23 @@ fn sampled_fuzzylite_maxima_compare_within_its_tolerance() {
 /// proposition needs neither.
 #[test]
 fn a_rule_combining_without_its_norm_is_refused() {
-    for (norm, words) in [
+    let and = "'and' in a rule block whose conjunction";
+    let or = "'or' in a rule block whose disjunction";
+    for (norm, instead, words) in [
         (
-            "conjunction: AlgebraicProduct",
-            "'and' in a rule block whose conjunction",
+            "  conjunction: AlgebraicProduct\n",
+            "  conjunction: none\n",
+            and,
         ),
-        (
-            "disjunction: AlgebraicSum",
-            "'or' in a rule block whose disjunction",
-        ),
+        ("  conjunction: AlgebraicProduct\n", "", and),
+        ("  disjunction: AlgebraicSum\n", "  disjunction: none\n", or),
+        ("  disjunction: AlgebraicSum\n", "", or),
     ] {
-        for missing in [
-            norm.replace(norm.split(": ").nth(1).unwrap(), "none"),
-            String::new(),
-        ] {
-            let text = PREMISES.replace(
-                &format!("  {norm}\n"),
-                &if missing.is_empty() {
-                    String::new()
-                } else {
-                    format!("  {missing}\n")
-                },
-            );
-            let err = parse_fll(&text).unwrap_err();
-            assert!(err.to_string().contains(words), "{err}");
-            let first_rule = text.lines().position(|l| l.contains("rule:")).unwrap() + 1;
-            assert_eq!(err.line(), Some(first_rule), "{err}");
-        }
+        let text = PREMISES.replace(norm, instead);
+        let err = parse_fll(&text).unwrap_err();
+        assert!(err.to_string().contains(words), "{err}");
+        let first_rule = text.lines().position(|l| l.contains("rule:")).unwrap() + 1;
+        assert_eq!(err.line(), Some(first_rule), "{err}");
     }
     let single = PREMISES
         .replace("  conjunction: AlgebraicProduct\n", "  conjunction: none\n")

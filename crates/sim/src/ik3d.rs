@@ -9,7 +9,7 @@
 //! v_b = −H_b⁻¹ H_bm q̇ (a base starting at rest keeps zero momentum under perfect joint
 //! tracking), so the end effector follows the path in the inertial frame while the base drifts.
 
-use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use nalgebra::{Cholesky, DMatrix, DVector, Dyn, Matrix3, Vector3};
 use spacearm_model::integrate::{OdeSystem, Rk4};
 use spacearm_spatial::{Force, Model as Tree, Transform};
 
@@ -225,21 +225,22 @@ impl FreeRates<'_> {
             self.s.posture_gain * (self.s.posture[i] - q[7 + i])
         });
         let mut c = vd + (xd - x) * CLIK_GAIN;
+        let m = self.tree.crba(&mut self.data, q)?;
+        let hbm = m.view((0, 6), (6, n)).into_owned();
+        let hb = m
+            .view((0, 0), (6, 6))
+            .into_owned()
+            .cholesky()
+            .ok_or_else(|| at_time(t, "the base inertia is not positive definite"))?;
         // With momentum h (base frame), H_b v_b + H_bm q̇ = h: the base drifts by H_b⁻¹ h
         // whatever the joints do, which moves the end effector by J_b H_b⁻¹ h.
         let drift = match self.momentum {
             None => None,
-            Some(h) => Some(self.drift(t, q, &h, &mut c)?),
+            Some(h) => Some(self.drift(t, q, (&h, &hb), &mut c)?),
         };
         let qm = dls_step(&j, &c, &z, self.s.damping)
             .ok_or_else(|| at_time(t, "the IK's damped system is singular"))?;
-        let m = self.tree.crba(&mut self.data, q)?;
-        let hb = m.view((0, 0), (6, 6)).into_owned();
-        let hbm = m.view((0, 6), (6, n)) * &qm;
-        let vb = hb
-            .cholesky()
-            .ok_or_else(|| at_time(t, "the base inertia is not positive definite"))?
-            .solve(&hbm);
+        let vb = hb.solve(&(hbm * &qm));
         for k in 0..6 {
             self.v[k] = match &drift {
                 None => -vb[k],
@@ -253,13 +254,14 @@ impl FreeRates<'_> {
 }
 
 impl FreeRates<'_> {
-    /// The base twist H_b⁻¹ h that momentum `h` (world) gives at `q`, with the end effector's
-    /// share of it taken out of the commanded velocity `c`.
+    /// The base twist H_b⁻¹ h that momentum `h` (world) gives at `q` (`hb`: H_b's Cholesky
+    /// factor there), with the end effector's share of it taken out of the commanded
+    /// velocity `c`.
     fn drift(
         &mut self,
         t: f64,
         q: &[f64],
-        h: &Force,
+        (h, hb): (&Force, &Cholesky<f64, Dyn>),
         c: &mut V3,
     ) -> Result<DVector<f64>, SimError> {
         let base = spacearm_spatial::quaternion_matrix([q[3], q[4], q[5], q[6]])
@@ -267,12 +269,7 @@ impl FreeRates<'_> {
         let placement = Transform::new(base, V3::new(q[0], q[1], q[2]));
         let hb_momentum =
             DVector::from_column_slice(placement.act_inv_force(h).to_vector().as_slice());
-        let m = self.tree.crba(&mut self.data, q)?;
-        let hb = m.view((0, 0), (6, 6)).into_owned();
-        let v0 = hb
-            .cholesky()
-            .ok_or_else(|| at_time(t, "the base inertia is not positive definite"))?
-            .solve(&hb_momentum);
+        let v0 = hb.solve(&hb_momentum);
         let jb = self
             .tree
             .frame_jacobian(&mut self.data, q, self.frame)?

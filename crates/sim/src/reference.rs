@@ -254,30 +254,6 @@ impl OdeSystem<Vec<f64>> for ResolvedRates<'_> {
         let jstar = m.generalized_jacobian(&mut self.data, s)?;
         let js = Matrix2::new(jstar[(0, 0)], jstar[(0, 1)], jstar[(1, 0)], jstar[(1, 1)]);
         let mut cmd = v_d + (x_d - x) * CLIK_GAIN;
-        let drift = match self.momentum {
-            None => None,
-            Some((p, l)) => {
-                let pb = DVector::from_column_slice(&[p.x, p.y, l - (s[0] * p.y - s[1] * p.x)]);
-                let mm = m.mass_matrix(&mut self.data, s)?;
-                let hb = mm.view((0, 0), (3, 3)).into_owned();
-                let v0 = hb
-                    .cholesky()
-                    .ok_or_else(|| {
-                        at_time(
-                            t,
-                            ModelError::NotPositiveDefinite {
-                                pivot: 0,
-                                value: f64::NAN,
-                            },
-                        )
-                    })?
-                    .solve(&pb);
-                let j = m.jacobian(&mut self.data, s)?;
-                let jb = j.view((0, 0), (2, 3)) * &v0;
-                cmd -= Vector2::new(jb[0], jb[1]);
-                Some(v0)
-            }
-        };
         let det = js.determinant();
         if det.abs() < 1e-9 {
             return Err(at_time(
@@ -285,12 +261,11 @@ impl OdeSystem<Vec<f64>> for ResolvedRates<'_> {
                 ModelError::SingularJacobian { determinant: det },
             ));
         }
-        let qm = js.try_inverse().expect("determinant checked") * cmd;
-        // Base reaction from zero momentum.
         let mm = m.mass_matrix(&mut self.data, s)?;
-        let hb = mm.view((0, 0), (3, 3)).into_owned();
-        let hbm = mm.view((0, 3), (3, 2)) * qm;
-        let qb = hb
+        let hbm = mm.view((0, 3), (3, 2)).into_owned();
+        let hb = mm
+            .view((0, 0), (3, 3))
+            .into_owned()
             .cholesky()
             .ok_or_else(|| {
                 at_time(
@@ -300,8 +275,21 @@ impl OdeSystem<Vec<f64>> for ResolvedRates<'_> {
                         value: f64::NAN,
                     },
                 )
-            })?
-            .solve(&hbm);
+            })?;
+        let drift = match self.momentum {
+            None => None,
+            Some((p, l)) => {
+                let pb = DVector::from_column_slice(&[p.x, p.y, l - (s[0] * p.y - s[1] * p.x)]);
+                let v0 = hb.solve(&pb);
+                let j = m.jacobian(&mut self.data, s)?;
+                let jb = j.view((0, 0), (2, 3)) * &v0;
+                cmd -= Vector2::new(jb[0], jb[1]);
+                Some(v0)
+            }
+        };
+        let qm = js.try_inverse().expect("determinant checked") * cmd;
+        // The base's reaction to the joints (and, with momentum, its drift).
+        let qb = hb.solve(&(hbm * qm));
         let qb: DVector<f64> = match drift {
             None => -qb,
             Some(v0) => v0 - qb,

@@ -606,16 +606,6 @@ fn the_fuzzy_firing_threshold_and_maxima_keys_reach_the_engine() {
     );
 }
 
-/// The end effector's distance from the desired point (world) from `t0` on: RMS and last.
-fn planar_world_error_after(rec: &spacearm_sim::Record, t0: f64) -> (f64, f64) {
-    let e: Vec<f64> = (0..rec.t.len())
-        .filter(|&k| rec.t[k] >= t0)
-        .map(|k| (rec.x_des[k] - rec.x[k]).hypot(rec.y_des[k] - rec.y[k]))
-        .collect();
-    let rms = (e.iter().map(|v| v * v).sum::<f64>() / e.len() as f64).sqrt();
-    (rms, *e.last().unwrap())
-}
-
 /// The paper's arm released into orbit with references resolved through J* from the release
 /// on (carrying the momentum of the arm moving at the release): once ĝ has fallen the tool is
 /// back on the circle in the inertial frame, while base-frame references leave it with the
@@ -639,8 +629,8 @@ fn the_released_paper_arm_tracks_in_the_inertial_frame_through_the_generalized_j
     assert_eq!(gj.reference.qd[..=k], bf.reference.qd[..=k]);
     assert_ne!(gj.reference.q[k + 1], bf.reference.q[k + 1]);
     let (a, b) = (gj.run().unwrap(), bf.run().unwrap());
-    let (rms_gj, last_gj) = planar_world_error_after(&a, 15.0);
-    let (rms_bf, _) = planar_world_error_after(&b, 15.0);
+    let (rms_gj, last_gj) = crate::tracking::world_error_after(&a, 15.0);
+    let (rms_bf, _) = crate::tracking::world_error_after(&b, 15.0);
     assert!(
         rms_gj < 5e-3 && last_gj < 5e-3,
         "J*: {rms_gj} m RMS, {last_gj} m at the end"

@@ -202,24 +202,6 @@ fn every_controller_runs_on_a_urdf_arm() {
     }
 }
 
-/// The end effector's distance from the desired point, world frame, at every sample from
-/// `t0` on: its RMS and its last value.
-fn world_error_after(rec: &spacearm_sim::Record, t0: f64) -> (f64, f64) {
-    let e: Vec<f64> = (0..rec.t.len())
-        .filter(|&k| rec.t[k] >= t0)
-        .map(|k| {
-            let d = [
-                rec.x_des[k] - rec.x[k],
-                rec.y_des[k] - rec.y[k],
-                rec.z_des[k] - rec.z[k],
-            ];
-            d.iter().map(|v| v * v).sum::<f64>().sqrt()
-        })
-        .collect();
-    let rms = (e.iter().map(|v| v * v).sum::<f64>() / e.len() as f64).sqrt();
-    (rms, *e.last().unwrap())
-}
-
 /// Ground to orbit with the generalized Jacobian: after the release the references come from
 /// J* of the arm in orbit with the momentum the arm carries at the release, so once the
 /// gravity estimate has fallen the tool is back on the circle in the inertial frame (the true
@@ -241,8 +223,8 @@ fn released_arm_tracks_in_the_inertial_frame_through_the_generalized_jacobian() 
     assert_eq!(gj.reference.q[..=k], base_frame.reference.q[..=k]);
     assert_ne!(gj.reference.q[k + 1], base_frame.reference.q[k + 1]);
     let (a, b) = (gj.run().unwrap(), base_frame.run().unwrap());
-    let (rms_gj, last_gj) = world_error_after(&a, 7.0);
-    let (rms_bf, last_bf) = world_error_after(&b, 7.0);
+    let (rms_gj, last_gj) = crate::tracking::world_error_after(&a, 7.0);
+    let (rms_bf, last_bf) = crate::tracking::world_error_after(&b, 7.0);
     assert!(
         rms_gj < 5e-3 && last_gj < 1e-2,
         "J*: {rms_gj} m RMS, {last_gj} m at the end"

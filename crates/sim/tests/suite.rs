@@ -11,4 +11,6 @@ mod fuzz_regressions;
 mod model_free;
 mod spatial_loop;
 mod study;
+#[path = "common/tracking.rs"]
+mod tracking;
 mod tune;

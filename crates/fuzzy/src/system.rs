@@ -583,6 +583,19 @@ impl FuzzySystem {
 }
 
 impl FuzzySystem {
+    /// Variable slot `i` of a rule's premise (the inputs, then the outputs, which a chained
+    /// system's premises read): whether it is an input, its name and its terms; `None` past
+    /// the last output.
+    pub(crate) fn premise_variable(&self, i: usize) -> Option<(bool, &str, &[Term])> {
+        match self.inputs.get(i) {
+            Some(v) => Some((true, &v.name, &v.terms)),
+            None => self
+                .outputs
+                .get(i - self.inputs.len())
+                .map(|v| (false, v.name.as_str(), v.terms.as_slice())),
+        }
+    }
+
     /// The source line of `place`, if this system was read from a .fis text and the recorded
     /// lines still fit its shape.
     pub(crate) fn line_of(&self, place: Place) -> Option<usize> {

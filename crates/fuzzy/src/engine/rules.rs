@@ -107,11 +107,8 @@ impl Compiled {
         (rule, i, a): (usize, usize, i32),
         hedges: &[Hedge],
     ) -> Result<(), FuzzyError> {
-        let n_in = system.inputs.len();
-        let (what, variable) = match system.inputs.get(i) {
-            Some(v) => ("input", v.name.clone()),
-            None => ("output", system.outputs[i - n_in].name.clone()),
-        };
+        let (input, name, _) = system.premise_variable(i).expect("a checked slot");
+        let (what, variable) = (if input { "input" } else { "output" }, name.to_string());
         let (first, count) = slots[i];
         let idx = a.unsigned_abs() as usize;
         if a == 0 || idx > count {

@@ -211,6 +211,14 @@ fn leaves(node: &Node, or: bool, out: &mut Vec<(usize, i32, Vec<Hedge>)>) -> boo
     }
 }
 
+/// `any` stands on the first term of variable slot `i` (1 whatever its degree): it needs one.
+fn any_term(r: &Reader<'_, '_>, system: &FuzzySystem, i: usize) -> Result<(), FuzzyError> {
+    match system.premise_variable(i) {
+        Some((_, _, terms)) if !terms.is_empty() => Ok(()),
+        _ => Err(r.unsupported("'any' of a variable without terms".into())),
+    }
+}
+
 /// A premise of only `any`: a rule that always fires, kept as fuzzylite's hedge on the first
 /// term of the first such variable (MATLAB's all-don't-care rule has no premise).
 fn always(
@@ -220,15 +228,8 @@ fn always(
     antecedents: &mut [i32],
     hedges: &mut Vec<Vec<Hedge>>,
 ) -> Result<(), FuzzyError> {
-    let n_in = system.inputs.len();
     let i = first_any.ok_or_else(|| r.unsupported("a premise of nothing".into()))?;
-    let terms = match system.inputs.get(i) {
-        Some(v) => v.terms.len(),
-        None => system.outputs[i - n_in].terms.len(),
-    };
-    if terms == 0 {
-        return Err(r.unsupported("'any' of a variable without terms".into()));
-    }
+    any_term(r, system, i)?;
     antecedents[i] = 1;
     hedges.resize(antecedents.len(), Vec::new());
     hedges[i] = vec![Hedge::Any];
@@ -407,14 +408,7 @@ fn general_premise(
     ) -> Result<(), FuzzyError> {
         match node {
             Node::Leaf(i, 0, _) => {
-                let n_in = system.inputs.len();
-                let terms = match system.inputs.get(*i) {
-                    Some(v) => v.terms.len(),
-                    None => system.outputs[i - n_in].terms.len(),
-                };
-                if terms == 0 {
-                    return Err(r.unsupported("'any' of a variable without terms".into()));
-                }
+                any_term(r, system, *i)?;
                 out.push(PremiseStep::Is {
                     variable: *i,
                     term: 1,
@@ -566,20 +560,15 @@ fn proposition(
     (i, a, hedges): (usize, i32, &[Hedge]),
     [k_is, k_not]: [&str; 2],
 ) -> Result<String, String> {
-    let v = match system.inputs.get(i) {
-        Some(v) => (&v.name, &v.terms),
-        None => system
-            .outputs
-            .get(i - system.inputs.len())
-            .map(|v| (&v.name, &v.terms))
-            .ok_or("an antecedent past the last output")?,
-    };
+    let (_, name, terms) = system
+        .premise_variable(i)
+        .ok_or("an antecedent past the last output")?;
     let t = (a != 0)
-        .then(|| v.1.get(a.unsigned_abs() as usize - 1))
+        .then(|| terms.get(a.unsigned_abs() as usize - 1))
         .flatten()
         .ok_or("a term index past the last term")?;
     if hedges == [Hedge::Any] {
-        return Ok(format!("{} {k_is} any", v.0));
+        return Ok(format!("{name} {k_is} any"));
     }
     let mut not = if a < 0 {
         format!(" {k_not}")
@@ -591,7 +580,7 @@ fn proposition(
         not.push(' ');
         not.push_str(if *h == Hedge::Not { k_not } else { h.name() });
     }
-    Ok(format!("{} {k_is}{not} {}", v.0, t.name))
+    Ok(format!("{name} {k_is}{not} {}", t.name))
 }
 
 /// A general premise in infix, with the parentheses that make it read back as the same tree

@@ -126,8 +126,12 @@ fn blew_up(t: f64, t1: f64, tau: &[f64], e: &dyn std::fmt::Display) -> SimError 
     diverged(
         t,
         format!(
-            "the plant could not be integrated to t = {t1:?} s under torque {tau:?} N·m ({e}); \
-             {UNSTABLE}"
+            "the plant could not be integrated to t = {t1:?} s under torque [{}] N·m ({e}); \
+             {UNSTABLE}",
+            tau.iter()
+                .map(|v| crate::error::short(*v))
+                .collect::<Vec<_>>()
+                .join(", ")
         ),
     )
 }
@@ -163,10 +167,10 @@ fn runaway<P: Plant>(t: f64, x: &[f64], nq: usize, plant: &P) -> SimError {
         .position(|v| v.abs() > MAX_RATE)
         .expect("a velocity beyond the bound");
     let (name, unit) = plant.velocity_name(i);
-    let v = x[nq + i];
+    let v = crate::error::short(x[nq + i]);
     diverged(
         t,
-        format!("{name} reached {v:?} {unit}, beyond {MAX_RATE:e} {unit}; {UNSTABLE}"),
+        format!("{name} reached {v} {unit}, beyond {MAX_RATE:e} {unit}; {UNSTABLE}"),
     )
 }
 
@@ -487,6 +491,74 @@ pub fn simulate_with<P: Plant, C: Controller>(
     integrator: Integrator,
 ) -> Result<Record, SimError> {
     check_inputs(plant, &options, reference, x0, integrator)?;
+    let start = start_offset(plant, reference, x0);
+    run_loop(plant, options, reference, controller, x0, integrator)
+        .map_err(|e| blame_the_start(e, start))
+}
+
+/// How far from its reference a run starts: the largest joint angle error and rate error at
+/// t₀, each with its joint (0-based).
+fn start_offset<P: Plant>(plant: &P, reference: &JointReference, x0: &[f64]) -> [(usize, f64); 2] {
+    let (jq, jv) = plant.joint_offsets();
+    let (q, v) = x0.split_at(plant.nq());
+    let worst = |actual: &[f64], wanted: &[f64]| {
+        actual
+            .iter()
+            .zip(wanted)
+            .map(|(a, w)| (w - a).abs())
+            .enumerate()
+            .fold((0, 0.0), |m, (j, e)| if e > m.1 { (j, e) } else { m })
+    };
+    match (reference.q.first(), reference.qd.first()) {
+        (Some(qd0), Some(vd0)) => [worst(&q[jq..], qd0), worst(&v[jv..], vd0)],
+        _ => [(0, 0.0); 2],
+    }
+}
+
+/// A start this far off the reference (rad, rad/s) is named as the cause of a divergence: a
+/// joint a radian off its path asks a PID for kp·1 rad at once, and the paper's runs start on
+/// their path (0 rad off) at the path's rates (below 1 rad/s).
+pub const FAR_START: [f64; 2] = [1.0, 10.0];
+
+/// A divergence of a run that started far from its reference blames that start, not the loop.
+fn blame_the_start(e: SimError, [(jq, dq), (jv, dv)]: [(usize, f64); 2]) -> SimError {
+    let SimError::Diverged { t, reason } = e else {
+        return e;
+    };
+    let start = if dq > FAR_START[0] {
+        format!(
+            "the run started {} rad from its reference at joint {} (the initial state)",
+            crate::error::short(dq),
+            jq + 1
+        )
+    } else if dv > FAR_START[1] {
+        format!(
+            "the run started {} rad/s from its reference rate at joint {} (the initial state)",
+            crate::error::short(dv),
+            jv + 1
+        )
+    } else {
+        return SimError::Diverged { t, reason };
+    };
+    let reason = match reason.strip_suffix(UNSTABLE) {
+        Some(what) => format!(
+            "{what}{start}: a start that far off the path, not the control period or the gains \
+             alone, drives the loop unstable; start nearer the reference"
+        ),
+        None => format!("{reason}; {start}"),
+    };
+    SimError::Diverged { t, reason }
+}
+
+/// The loop of [`simulate_with`], its inputs checked.
+fn run_loop<P: Plant, C: Controller>(
+    plant: &P,
+    options: RunOptions<P>,
+    reference: &JointReference,
+    controller: &C,
+    x0: &[f64],
+    integrator: Integrator,
+) -> Result<Record, SimError> {
     let RunOptions {
         release,
         torque_limit,
@@ -663,6 +735,7 @@ fn torque_runaway(t: f64, tau: &[f64], bound: f64) -> SimError {
         .or_else(|| tau.iter().position(|v| v.abs() > bound))
         .expect("a torque beyond the bound");
     let v = tau[j];
+    let shown = crate::error::short(v);
     let what = if v.is_finite() {
         format!(
             "beyond the {bound:.3e} N·m that would spin the arm past {MAX_RATE:e} rad/s within one period"
@@ -673,7 +746,7 @@ fn torque_runaway(t: f64, tau: &[f64], bound: f64) -> SimError {
     diverged(
         t,
         format!(
-            "the controller asked joint {} for {v:?} N·m, {what}; {UNSTABLE}",
+            "the controller asked joint {} for {shown} N·m, {what}; {UNSTABLE}",
             j + 1
         ),
     )

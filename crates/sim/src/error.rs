@@ -62,3 +62,19 @@ impl std::fmt::Display for Input {
         })
     }
 }
+
+/// A measured number for a message: four significant digits (a message names a magnitude; the
+/// record keeps the exact value).
+pub(crate) fn short(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 || !v.is_finite() || (1e-2..1e5).contains(&a) {
+        // Decimals for four significant digits: |v| < 1e5 keeps the exponent small.
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let decimals = (3.0 - a.log10().floor()).max(0.0) as usize;
+        let s = format!("{v:.decimals$}");
+        let s = s.trim_end_matches('0');
+        s.strip_suffix('.').unwrap_or(s).to_string()
+    } else {
+        format!("{v:.3e}")
+    }
+}

@@ -229,6 +229,36 @@ fn a_control_period_far_too_long_is_a_divergence_not_a_result() {
 }
 
 #[test]
+fn a_run_that_diverges_from_a_start_far_off_its_path_blames_the_start() {
+    // Angles 99 rad off the path (accepted: within ±100 rad) and a 300 rad/s start (accepted:
+    // within 1000 rad/s) both diverge under the paper's gains; the cause is the start.
+    for (initial, words) in [
+        ("q = [99.0, -99.0]", ["101.5 rad from", "joint 1"]),
+        ("qd = [300.0, 0.0]", ["299.8 rad/s from", "joint 1"]),
+    ] {
+        let (_, reason) = diverged(&format!("{GROUND}[initial]\n{initial}\n"));
+        assert!(reason.contains("initial state"), "{initial}: {reason}");
+        assert!(
+            !reason.contains("at this control period or these gains"),
+            "{reason}"
+        );
+        for w in words {
+            assert!(reason.contains(w), "{initial}: {w:?} in {reason}");
+        }
+        // Numbers in the message are short.
+        assert!(!reason.contains("0000000"), "{reason}");
+    }
+    // A run that starts on its path and diverges is still the loop's fault.
+    let (_, reason) = diverged(&format!(
+        "{GROUND}[simulation]\nduration = 100.0\ndt = 100.0\n"
+    ));
+    assert!(
+        reason.contains("at this control period or these gains"),
+        "{reason}"
+    );
+}
+
+#[test]
 fn a_huge_but_finite_torque_is_a_divergence_even_at_the_last_sample() {
     // kp = 1e300 over a single period: the first torque is gravity alone, the second
     // (never applied, but recorded) is 1e296 N·m. That used to be a success.

@@ -496,7 +496,7 @@ fn runaway_work_and_absurd_physics_fail_fast_naming_the_cause() {
         // 5e9 RK4 steps: this ran for about half an hour.
         (
             format!("{GOOD}[simulation]\ndt = 2e-5\nsubsteps = 10000\n"),
-            &["simulation.substeps", "5e9 RK4 steps", "at most 1e8"],
+            &["simulation.substeps", "5e9 RK4 steps", "at most 1.000e8"],
         ),
         // Dormand–Prince used to take a million ever smaller steps per period on this arm.
         (light.to_string(), &["unstable"]),

@@ -34,7 +34,8 @@ impl Integrator {
 /// Most plant integration steps one run may take. RK4's are known before the run (control
 /// periods × substeps) and a run asking for more is refused before any work; Dormand–Prince's,
 /// accepted and rejected alike, are counted as the run goes. At 0.2–0.6 µs per step on this
-/// project's machine (controller included) this is about a minute of work at most; every run in the repository takes at most
+/// project's machine (controller included) this is about a minute of work at most for a plant of up
+/// to five velocities; a bigger plant gets fewer ([`WorkLimit::for_plant`]). Every run in the repository takes at most
 /// 1e4 (the paper's take 1e3), and the largest grid a scenario accepts with one step per period
 /// ([`crate::scenario::MAX_SAMPLES`]) 1e6.
 pub const MAX_PLANT_STEPS: u64 = 100_000_000;
@@ -78,6 +79,26 @@ impl Default for WorkLimit {
     }
 }
 
+/// Coordinates of the plant whose steps [`WorkLimit::steps_per_run`] counts; a plant with more
+/// velocities `nv` is allowed (5/nv)² as many steps.
+pub const WORK_REFERENCE_NV: usize = 5;
+
+impl WorkLimit {
+    /// The limit for a plant of `nv` velocities. A step's cost grows with the coordinates (mass
+    /// matrix, bias and the controller's model, about as nv² at these sizes): a 13-coordinate
+    /// spacecraft step costs some 20 times the planar free-floating arm's, so a step count that
+    /// is a minute of work on the planar arm would be twenty on the spacecraft.
+    pub fn for_plant(self, nv: usize) -> Self {
+        let nv = nv.max(WORK_REFERENCE_NV) as u128;
+        let r = WORK_REFERENCE_NV as u128;
+        let steps = u128::from(self.steps_per_run) * (r * r) / (nv * nv);
+        WorkLimit {
+            steps_per_run: u64::try_from(steps).unwrap_or(u64::MAX),
+            ..self
+        }
+    }
+}
+
 impl Integrator {
     /// Plant steps a run of `periods` control periods takes, when known before it runs (RK4).
     pub fn planned_steps(&self, periods: usize) -> Option<u64> {
@@ -101,8 +122,9 @@ pub fn check_work(
             Err(SimError::Input {
                 input: Input::Work,
                 reason: format!(
-                    "{periods} control periods × {substeps} substeps = {:e} RK4 steps, at most {:e} \
-                     allowed; use fewer substeps or a longer control period",
+                    "{periods} control periods × {substeps} substeps = {:e} RK4 steps, at most \
+                     {:.3e} allowed for this plant (fewer, the more coordinates it has); use fewer \
+                     substeps or a longer control period",
                     steps as f64, limit.steps_per_run as f64
                 ),
             })
@@ -490,6 +512,11 @@ pub fn simulate_with<P: Plant, C: Controller>(
     x0: &[f64],
     integrator: Integrator,
 ) -> Result<Record, SimError> {
+    let mut options = options;
+    let nv = options
+        .release
+        .map_or(plant.nv(), |r| r.orbit.nv().max(plant.nv()));
+    options.work_limit = options.work_limit.for_plant(nv);
     check_inputs(plant, &options, reference, x0, integrator)?;
     let start = start_offset(plant, reference, x0);
     run_loop(plant, options, reference, controller, x0, integrator)

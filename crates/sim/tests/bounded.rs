@@ -65,7 +65,7 @@ fn rk4_work_beyond_the_limit_is_refused_before_the_run() {
     .unwrap_err();
     let (key, reason) = invalid_key(err);
     assert_eq!(key, "simulation.substeps");
-    for part in ["500000", "10000", "5e9 RK4 steps", "at most 1e8"] {
+    for part in ["500000", "10000", "5e9 RK4 steps", "at most 1.000e8"] {
         assert!(reason.contains(part), "{part:?} in {reason}");
     }
     assert_eq!(MAX_PLANT_STEPS, 100_000_000);

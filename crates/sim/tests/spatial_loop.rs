@@ -238,3 +238,34 @@ fn released_arm_tracks_in_the_inertial_frame_through_the_generalized_jacobian() 
     let drift = a.base_x.last().unwrap().abs() + a.base_y.last().unwrap().abs();
     assert!(drift > 1e-3, "the bus moved {drift} m");
 }
+
+/// The work limit counts a step of a bigger plant as more work: 2.5e7 RK4 steps pass for the
+/// planar arm (under 1e8) but not for the 13-velocity spacecraft, refused before any work.
+#[test]
+fn a_bigger_plant_may_take_fewer_steps_refused_before_the_run() {
+    use spacearm_sim::closed_loop::{MAX_PLANT_STEPS, WorkLimit};
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/spacecraft7-orbit.toml"
+    ))
+    .unwrap()
+    .replace("[simulation]\n", "[simulation]\nsubsteps = 5000\n")
+    .replace("duration = 10.0", "duration = 50.0");
+    let c = case(&text, SPACECRAFT7);
+    let start = std::time::Instant::now();
+    let err = c.run().unwrap_err().to_string();
+    assert!(start.elapsed().as_secs() < 5, "refused before the run");
+    assert!(
+        err.contains("2.5e7 RK4 steps") && err.contains("for this plant"),
+        "{err}"
+    );
+    // The planar plants keep the whole limit; (5/nv)² of it beyond five velocities.
+    for nv in 1..=5 {
+        assert_eq!(
+            WorkLimit::default().for_plant(nv).steps_per_run,
+            MAX_PLANT_STEPS
+        );
+    }
+    let l13 = WorkLimit::default().for_plant(13).steps_per_run;
+    assert!((l13 as f64 - 1e8 * 25.0 / 169.0).abs() < 200.0, "{l13}");
+}

@@ -24,13 +24,16 @@ pub struct DynamicsArgs {
     /// Fixed base on the ground, or free-floating base in orbit.
     #[arg(long, value_enum)]
     base: BaseKind,
-    /// Gravity in m/s² along −y (fixed base only; default 9.8).
+    /// Gravity in m/s²: planar arms along −y, fixed base only (default 9.8); URDF trees along −z
+    /// (default 9.81 fixed, 0 free: a free-flyer under gravity falls freely, as in Pinocchio).
     #[arg(long, value_parser = finite_f64, allow_negative_numbers = true)]
     g: Option<f64>,
-    /// Generalized coordinates: q1..qn, or x0 y0 θ0 q1..qn on a free base (rad, m).
+    /// Generalized coordinates: q1..qn, or on a free base x0 y0 θ0 q1..qn (planar) or
+    /// x y z qx qy qz qw q1..qn (URDF: a unit quaternion, scalar last) (rad, m).
     #[arg(long, required = true, num_args = 1.., value_parser = finite_f64, allow_negative_numbers = true)]
     q: Vec<f64>,
-    /// Generalized velocities, same layout as --q.
+    /// Generalized velocities: the layout of --q, except a URDF free base's v ω (6 values, in
+    /// the base frame) in place of its position and quaternion.
     #[arg(long, required = true, num_args = 1.., value_parser = finite_f64, allow_negative_numbers = true)]
     qd: Vec<f64>,
     /// Joint torques, one per joint, N·m (default zero).

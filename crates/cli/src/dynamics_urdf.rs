@@ -133,19 +133,59 @@ fn first_null(m: &Map<String, Value>) -> Option<&str> {
             _ => false,
         }
     }
-    m.iter().find(|(_, v)| has_null(v)).map(|(k, _)| k.as_str())
+    // In the order of what each depends on (q, then g, then q̇, then τ), so that the first
+    // result to overflow names the input that did it.
+    const ORDER: [&str; 12] = [
+        "mass_matrix",
+        "end_effector",
+        "jacobian",
+        "generalized_jacobian",
+        "com",
+        "potential_energy",
+        "gravity",
+        "bias",
+        "kinetic_energy",
+        "linear_momentum",
+        "angular_momentum",
+        "qdd",
+    ];
+    ORDER
+        .iter()
+        .copied()
+        .find(|k| m.get(*k).is_some_and(has_null))
+        .or_else(|| m.iter().find(|(_, v)| has_null(v)).map(|(k, _)| k.as_str()))
+}
+
+/// The input that overflowed `key` (the last one it depends on, the earlier ones having given
+/// finite results) and what would be expected of it.
+fn culprit(key: &str, r: &UrdfRequest) -> (&'static str, &'static str) {
+    match key {
+        "gravity" | "potential_energy" if r.g.is_some() => ("--g", "a smaller gravity"),
+        "bias" | "kinetic_energy" | "linear_momentum" | "angular_momentum" => {
+            ("--qd", "smaller rates")
+        }
+        "qdd" => ("--tau", "smaller torques"),
+        _ => ("--q", "smaller coordinates"),
+    }
 }
 
 /// Print the quantities of the URDF tree `r.path` at `r.q`, `r.qd`, `r.tau`.
 pub fn run(r: UrdfRequest) -> anyhow::Result<()> {
+    if let Some(g) =
+        r.g.filter(|g| !(0.0..=spacearm_model::MAX_GRAVITY).contains(g))
+    {
+        bail!(
+            "--g {g:?}: expected 0 <= g <= {} m/s² (gravity points along -z)",
+            spacearm_model::MAX_GRAVITY
+        );
+    }
     let base = match (r.free, r.g) {
         (false, g) => Base::Fixed {
             g: g.unwrap_or(9.81),
         },
-        (true, Some(g)) => {
-            bail!("--g {g:?}: a free-flying base has no gravity; --g applies to --base fixed only")
-        }
-        (true, None) => Base::ORBIT,
+        (true, g) => Base::FreeFlyer {
+            g: g.unwrap_or(Base::ORBIT.gravity()),
+        },
     };
     let text = read_text(r.path)?;
     let name = r.path.display().to_string();
@@ -179,7 +219,11 @@ pub fn run(r: UrdfRequest) -> anyhow::Result<()> {
     }
     let out = quantities(&model, frame, &r, &tau).map_err(|e| anyhow!("{e}"))?;
     if let Some(key) = first_null(&out) {
-        bail!("--q/--qd/--tau: overflow in {key} (not finite); expected smaller rates or torques");
+        bail!(
+            "{}: overflow in {key} (not finite); expected {}",
+            culprit(key, &r).0,
+            culprit(key, &r).1
+        );
     }
     println!(
         "{}",

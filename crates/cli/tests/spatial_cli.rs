@@ -295,3 +295,80 @@ fn bad_model_paths_and_keys_are_one_line_errors_naming_the_key() {
         assert!(err.contains("s.toml"), "{what}: {err}");
     }
 }
+
+/// A URDF result that overflows names the input that made it; gravity out of its range is
+/// refused as on the planar arm.
+#[test]
+fn urdf_results_that_overflow_name_the_input() {
+    let path = model("industrial6.urdf");
+    let q = ["0.1", "0.2", "0.3", "0.4", "0.5", "0.6"];
+    let run = |extra: &[&str]| {
+        let mut args = vec!["dynamics", "--model", &path, "--base", "fixed", "--q"];
+        args.extend_from_slice(&q);
+        args.extend_from_slice(extra);
+        spacearm(&args)
+    };
+    let cases: [(&[&str], &str); 3] = [
+        (
+            &["--qd", "1e200", "1e200", "1e200", "1e200", "1e200", "1e200"],
+            "--qd: overflow",
+        ),
+        (
+            &[
+                "--qd", "0", "0", "0", "0", "0", "0", "--tau", "1e308", "1e308", "1e308", "1e308",
+                "1e308", "1e308",
+            ],
+            "--tau: overflow in qdd",
+        ),
+        (
+            &["--g", "1e308", "--qd", "0", "0", "0", "0", "0", "0"],
+            "--g 1e308: expected 0 <= g <= 1000",
+        ),
+    ];
+    for (extra, expect) in cases {
+        let (code, out, err) = run(extra);
+        assert_eq!(code, 2, "{extra:?}: {out}");
+        assert!(out.is_empty());
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(
+            err.contains(expect),
+            "{extra:?}: expected {expect:?} in {err}"
+        );
+    }
+}
+
+/// Gravity on a free-flying base is free fall: every body accelerates at g along −z and
+/// nothing else changes, so q̈(g) − q̈(0) is the base's (0, 0, −g) in its own frame (identity
+/// attitude here) and zero on every joint, whatever the rates.
+#[test]
+fn a_free_flyer_under_gravity_falls_freely() {
+    let path = model("spacecraft7.urdf");
+    let mut q = vec!["0.1", "-0.2", "0.3", "0", "0", "0", "1"];
+    q.extend(["0.3", "-0.4", "0.5", "-0.6", "0.7", "-0.8", "0.9"]);
+    let qd = [
+        "0.01", "0.02", "-0.01", "0.02", "-0.03", "0.01", "0.2", "-0.1", "0.3", "0.1", "-0.2",
+        "0.1", "0.05",
+    ];
+    let qdd = |g: &str| {
+        let mut args = vec![
+            "dynamics", "--model", &path, "--base", "free", "--g", g, "--q",
+        ];
+        args.extend_from_slice(&q);
+        args.push("--qd");
+        args.extend_from_slice(&qd);
+        let (code, out, err) = spacearm(&args);
+        assert_eq!(code, 0, "{err}");
+        let v: Vec<f64> = json(&out)["qdd"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        v
+    };
+    let (a, b) = (qdd("9.81"), qdd("0"));
+    for (i, (x, y)) in a.iter().zip(&b).enumerate() {
+        let want = if i == 2 { -9.81 } else { 0.0 };
+        assert!((x - y - want).abs() < 1e-9, "coordinate {i}: {x} - {y}");
+    }
+}

@@ -358,7 +358,13 @@ fn check_destination(dest: &Path, command: &str) -> anyhow::Result<()> {
 /// A folder inside another run's results would be deleted when that run is repeated.
 fn check_ancestors(parent: &Path, dest: &Path) -> anyhow::Result<()> {
     let abs = std::path::absolute(parent).unwrap_or_else(|_| parent.to_path_buf());
-    for dir in abs.ancestors() {
+    // Where the path really goes: a symbolic link in it may lead into another command's
+    // results, which its lexical ancestors do not show.
+    let real = abs.ancestors().find_map(|d| std::fs::canonicalize(d).ok());
+    for dir in abs
+        .ancestors()
+        .chain(real.iter().flat_map(|r| r.ancestors()))
+    {
         if let Some(Owner::Command(c)) = read_owner(dir) {
             bail!(
                 "refusing to write {} inside {}, the results of `spacearm {c}`, which its next run replaces whole; choose an output folder outside it",
@@ -541,6 +547,22 @@ mod tests {
         std::fs::create_dir(&legacy).unwrap();
         std::fs::write(legacy.join(MARKER), "Written by spacearm; old.\n").unwrap();
         write(&legacy.join("simulate").join("x"), "simulate", "z").unwrap();
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_symbolic_link_into_another_commands_results_is_followed_and_refused() {
+        let root = tempfile::tempdir().unwrap();
+        let owner = root.path().join("rep");
+        write(&owner, "reproduce", "x").unwrap();
+        std::fs::create_dir(owner.join("study")).unwrap();
+        let link = root.path().join("st");
+        std::os::unix::fs::symlink(owner.join("study"), &link).unwrap();
+        let err = write(&link.join("x"), "simulate", "y")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("inside") && err.contains("reproduce"), "{err}");
+        assert!(!owner.join("study").join("x").exists());
     }
 
     #[test]

@@ -39,8 +39,7 @@ pub fn run(args: ConvertArgs) -> anyhow::Result<()> {
             .write_all(text.as_bytes())
             .context("writing output")?;
     } else {
-        std::fs::write(&args.output, text)
-            .with_context(|| format!("writing {}", args.output.display()))?;
+        crate::output::replace_file(&args.output, text.as_bytes())?;
     }
     Ok(())
 }

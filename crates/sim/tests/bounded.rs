@@ -328,6 +328,11 @@ fn absurd_physical_inputs_are_refused_naming_their_key() {
             "initial.base_velocity[2]",
             &["1e300"],
         ),
+        (
+            &format!("{GROUND}[trajectory]\nkind = \"circle\"\nradius = 1e300\n"),
+            "trajectory.radius",
+            &["1e300", "1e3 m"],
+        ),
         // Tolerances below the f64 precision: the step used to shrink until the integrator gave
         // up, reported as an unstable loop.
         (

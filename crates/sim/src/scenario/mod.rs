@@ -29,7 +29,7 @@ pub use model_free::{
     ADRC_CONTROLLER_BANDWIDTH, ADRC_OBSERVER_RATIO, TDE_BANDWIDTH, TDE_INERTIA_FRACTION,
 };
 pub use name::{MAX_NAME_LEN, check_name, name_from};
-pub use path::TrajectorySpec;
+pub use path::{MAX_RADIUS, TrajectorySpec};
 pub use plant::{BaseKind, Perturbation, Plant, PlantSpec, arm_model};
 pub use release::ReleaseSpec;
 pub use sensor::SensorSpec;

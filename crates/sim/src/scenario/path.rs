@@ -246,6 +246,10 @@ pub(super) fn samples(res: &Resources, file: &str) -> Result<crate::trajectory::
         .ok_or_else(|| bad("trajectory.file", format!("\"{file}\" was not loaded")))
 }
 
+/// Largest circle radius a scenario accepts, m: a kilometre, far beyond any arm's reach, so that
+/// an absurd radius is named as such rather than as an unreachable IK target of infinite distance.
+pub const MAX_RADIUS: f64 = 1e3;
+
 /// A circle (in the planar task frame, or in a plane's coordinates) with checked keys.
 pub(super) fn circle(
     center: nalgebra::Vector2<f64>,
@@ -260,9 +264,16 @@ pub(super) fn circle(
             "got 0, expected a non-zero period (negative runs clockwise)",
         ));
     }
+    let radius = positive("trajectory.radius", radius)?;
+    if radius > MAX_RADIUS {
+        return Err(bad(
+            "trajectory.radius",
+            format!("got {radius:e} m, expected at most {MAX_RADIUS:e} m"),
+        ));
+    }
     Ok(Trajectory::Circle {
         center,
-        radius: positive("trajectory.radius", radius)?,
+        radius,
         period,
         phase: finite("trajectory.phase", phase)?,
     })

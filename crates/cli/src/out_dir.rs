@@ -102,8 +102,13 @@ impl OutputFolder {
             lock: None,
             created,
         };
-        claim.lock = Some(claim.take_lock()?);
-        lock_in_progress().locks.push(claim.lock_path.clone());
+        {
+            // Held while the lock file is made and locked: a signal handler waiting for this
+            // list finds the file in it, never a file made and not yet listed.
+            let mut list = lock_in_progress();
+            claim.lock = Some(claim.take_lock()?);
+            list.locks.push(claim.lock_path.clone());
+        }
         claim.recover()?;
         // Checked again under the lock: a run that finished meanwhile may have written it.
         check_destination(dest, command)?;
@@ -202,9 +207,14 @@ impl OutputFolder {
         let pid = std::process::id();
         let tmp = self.parent.join(format!(".{}.partial-{pid}", self.name));
         let _ = std::fs::remove_dir_all(&tmp);
-        std::fs::create_dir(&tmp)
-            .with_context(|| format!("cannot create a folder beside {}", self.dest.display()))?;
-        lock_in_progress().partials.push(tmp.clone());
+        {
+            // Made and listed under the list's lock, as the lock file is (see `claim`).
+            let mut list = lock_in_progress();
+            std::fs::create_dir(&tmp).with_context(|| {
+                format!("cannot create a folder beside {}", self.dest.display())
+            })?;
+            list.partials.push(tmp.clone());
+        }
         let filled = fill(&tmp).and_then(|()| {
             std::fs::write(
                 tmp.join(MARKER),

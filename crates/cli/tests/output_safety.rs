@@ -312,9 +312,9 @@ fn interrupt(dir: &Path, args: &[&str], signal: i32, when: u64, after_partial: b
     // SAFETY: signalling a child we started and have not reaped.
     unsafe { libc::kill(child.id() as i32, signal) };
     let status = child.wait().unwrap();
-    if signal == libc::SIGINT && status.code().is_some_and(|c| c != 0) {
-        // The handler's exit: 128 + SIGINT. (0 if the run finished first.)
-        assert_eq!(status.code(), Some(130), "{status:?}");
+    if signal != libc::SIGKILL && status.code().is_some_and(|c| c != 0) {
+        // The handler's exit: 128 + the signal (0 if the run finished first).
+        assert_eq!(status.code(), Some(128 + signal), "{status:?}");
     }
 }
 
@@ -336,32 +336,41 @@ fn survives_kills(first: &[&str], again: &[&str]) {
     let whole_old = tree(&dir.join("res"));
     assert_ne!(whole_old, whole_new, "the two runs must be told apart");
     let args = [again, &["--out", "res"]].concat();
-    for i in 0..8u64 {
-        let signal = if i % 2 == 0 {
-            libc::SIGKILL
-        } else {
-            libc::SIGINT
-        };
+    // Kill points drawn at random (the seed is printed with any failure): the first half any
+    // time from the start, the second half once the partial folder exists (during the writing
+    // and the swap).
+    let seed = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(1, |d| d.as_nanos() as u64)
+        | 1;
+    let mut state = seed;
+    let mut draw = |below: u64| {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state % below
+    };
+    for i in 0..9u64 {
+        let signal = [libc::SIGKILL, libc::SIGINT, libc::SIGTERM][(i % 3) as usize];
         let after_partial = i >= 4;
-        let when = if after_partial {
-            (i - 4) * 40
-        } else {
-            50 + i * 250
-        };
+        let when = if after_partial { draw(200) } else { draw(2000) };
+        let before = hidden(dir);
         interrupt(dir, &args, signal, when, after_partial);
         let now = tree(&dir.join("res"));
         assert!(
             now == whole_old || now == whole_new,
-            "kill {i}: res is neither result ({} files)",
+            "kill {i} (signal {signal} after {when} ms, seed {seed}): res is neither result ({} files)",
             now.len()
         );
         let summary = std::fs::read_to_string(dir.join("res/summary.json")).unwrap();
         serde_json::from_str::<serde_json::Value>(&summary).unwrap();
-        if signal == libc::SIGINT {
-            assert_eq!(
-                hidden(dir),
-                Vec::<String>::new(),
-                "kill {i}: SIGINT cleans up"
+        if signal != libc::SIGKILL {
+            // The handler removes what its run made; what an earlier SIGKILL left may stay if
+            // the signal came before this run claimed the destination (and cleaned it).
+            let after = hidden(dir);
+            assert!(
+                after.iter().all(|h| before.contains(h)),
+                "kill {i} (signal {signal} after {when} ms, seed {seed}): left {after:?}, before {before:?}"
             );
         }
     }
@@ -386,4 +395,44 @@ fn sweep_killed_anywhere_leaves_the_earlier_result_or_the_new_one() {
     let kp = "controller.kp=100,120,140,160,180,200,220,240,260,280,300,320";
     let base = ["sweep", "examples/fuzzy-space.toml", "--vary", kp];
     survives_kills(&[&base[..], &["--no-plots"]].concat(), &base);
+}
+
+/// Two processes into one destination: while the first holds it, the second is refused at
+/// once, naming the other run, and the first completes untouched.
+#[cfg(unix)]
+#[test]
+fn a_second_process_into_a_destination_in_use_is_refused() {
+    use std::time::{Duration, Instant};
+    let ws = workspace();
+    let dir = ws.path();
+    let mut first = std::process::Command::new(env!("CARGO_BIN_EXE_spacearm"))
+        .current_dir(dir)
+        .args(["reproduce", "--out", "res"])
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let lock = dir.join(".res.lock");
+    let start = Instant::now();
+    // Its process id is written once the lock is held.
+    let pid = first.id().to_string();
+    while std::fs::read_to_string(&lock).unwrap_or_default() != pid
+        && first.try_wait().unwrap().is_none()
+    {
+        assert!(start.elapsed() < Duration::from_secs(60), "no lock taken");
+        std::thread::sleep(Duration::from_millis(1));
+    }
+    let (code, _, err) = spacearm_in(dir, &["reproduce", "--out", "res"]);
+    let status = first.wait().unwrap();
+    assert!(status.success(), "{status:?}");
+    // The second run came while the first held the lock (the first takes over a second).
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("being written by another spacearm run"),
+        "{err}"
+    );
+    assert!(err.contains(&first.id().to_string()), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    let summary = std::fs::read_to_string(dir.join("res/summary.json")).unwrap();
+    serde_json::from_str::<serde_json::Value>(&summary).unwrap();
+    assert_eq!(hidden(dir), Vec::<String>::new());
 }

@@ -27,6 +27,7 @@
 pub mod animation;
 pub mod figure;
 pub mod fuzzy_figures;
+pub mod lap;
 pub mod layout;
 pub mod palette;
 pub mod raster;

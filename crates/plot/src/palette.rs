@@ -15,12 +15,20 @@ pub const TEXT: Colour = Colour::rgb(0, 0, 0);
 pub const TAG: Colour = Colour::rgb(110, 110, 110);
 pub const BACKGROUND: Colour = Colour::rgb(255, 255, 255);
 
-/// Joint colours: joint 1 blue, joint 2 red, then green and purple.
-pub const JOINTS: [Colour; 4] = [
+/// Joint colours: joint 1 blue, joint 2 red, then green and purple, then the rest of "tab10",
+/// ten distinct colours in all, so that a 7-joint arm has no two joints alike. The animated
+/// report takes its colours from here too.
+pub const JOINTS: [Colour; 10] = [
     Colour::rgb(31, 119, 180),
     Colour::rgb(214, 39, 40),
     Colour::rgb(44, 160, 44),
     Colour::rgb(148, 103, 189),
+    Colour::rgb(255, 127, 14),
+    Colour::rgb(140, 86, 75),
+    Colour::rgb(227, 119, 194),
+    Colour::rgb(127, 127, 127),
+    Colour::rgb(188, 189, 34),
+    Colour::rgb(23, 190, 207),
 ];
 
 /// Run (and series) colours, the familiar "tab10" order.
@@ -87,9 +95,18 @@ mod tests {
 
     #[test]
     fn colours_cycle() {
-        assert_eq!(joint(4), joint(0));
+        assert_eq!(joint(10), joint(0));
         assert_eq!(run(10), run(0));
         assert_ne!(run(1), run(0));
         assert_eq!(Colour::rgb(31, 119, 180).hex(), "#1f77b4");
+    }
+
+    /// A 7-joint arm (the URDF spacecraft) repeated joint 1's colour on joint 5 before.
+    #[test]
+    fn the_joints_of_a_seven_joint_arm_have_distinct_colours() {
+        let c: Vec<Colour> = (0..10).map(joint).collect();
+        for (i, a) in c.iter().enumerate() {
+            assert!(c[..i].iter().all(|b| b != a), "joint {} repeats", i + 1);
+        }
     }
 }

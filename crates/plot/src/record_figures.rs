@@ -7,6 +7,8 @@ use spacearm_sim::Record;
 use crate::figure::{Bar, Figure, Marker, MarkerShape, Panel, Series, Stroke, VLine};
 use crate::palette::{self, DESIRED, EVENT, START};
 
+pub use crate::lap::{one_lap, one_lap_of};
+
 /// Why a figure cannot be made from the data given.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum FigureError {
@@ -261,33 +263,6 @@ fn desired_path(record: &Record) -> Series {
         Stroke::Dashed,
     )
     .label("desired")
-}
-
-/// How many leading points of the path (x, y) to draw: up to and including the point that
-/// closes its first lap, when from there on the path repeats itself (every point within a
-/// millionth of the path's extent of the point one lap earlier); all of them otherwise.
-pub fn one_lap(x: &[f64], y: &[f64]) -> usize {
-    let n = x.len().min(y.len());
-    if n < 3 {
-        return n;
-    }
-    let extent = |v: &[f64]| {
-        let (lo, hi) = v
-            .iter()
-            .filter(|v| v.is_finite())
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
-                (l.min(v), h.max(v))
-            });
-        if hi >= lo { hi - lo } else { 0.0 }
-    };
-    let tol = 1e-6 * extent(&x[..n]).max(extent(&y[..n]));
-    if !(tol > 0.0 && tol.is_finite()) {
-        return n;
-    }
-    let near = |i: usize, j: usize| (x[i] - x[j]).abs() <= tol && (y[i] - y[j]).abs() <= tol;
-    (1..n)
-        .find(|&k| near(k, 0) && (k..n).all(|i| near(i, i - k)))
-        .map_or(n, |k| k + 1)
 }
 
 /// One figure comparing the same signal across several runs: one panel per joint, one line per

@@ -6,6 +6,7 @@
 use spacearm_sim::Record;
 
 use crate::figure::{Marker, MarkerShape, Panel, Series, Stroke};
+use crate::lap::one_lap_of;
 use crate::palette::{self, DESIRED, START};
 
 /// The coordinate series of a record by axis index: (desired, actual).
@@ -19,14 +20,27 @@ fn axis(record: &Record, i: usize) -> (&[f64], &[f64]) {
 
 const NAMES: [&str; 3] = ["x (m)", "y (m)", "z (m)"];
 
-/// One orthographic view: horizontal axis `h`, vertical axis `v`.
-fn view(record: &Record, (h, v): (usize, usize), release: Option<(usize, &str)>) -> Panel {
+/// One orthographic view: horizontal axis `h`, vertical axis `v`; the desired path's first
+/// `lap` points (one lap of a periodic path, see [`one_lap_of`]).
+fn view(
+    record: &Record,
+    (h, v): (usize, usize),
+    lap: usize,
+    release: Option<(usize, &str)>,
+) -> Panel {
     let mut p = Panel::xy();
     p.x_label = NAMES[h].into();
     p.y_label = NAMES[v].into();
     let ((hd, ha), (vd, va)) = (axis(record, h), axis(record, v));
-    p.series
-        .push(Series::xy(hd, vd, DESIRED, Stroke::Dashed).label("desired"));
+    p.series.push(
+        Series::xy(
+            &hd[..lap.min(hd.len())],
+            &vd[..lap.min(vd.len())],
+            DESIRED,
+            Stroke::Dashed,
+        )
+        .label("desired"),
+    );
     p.series
         .push(Series::xy(ha, va, palette::joint(0), Stroke::Solid).label("actual"));
     if let (Some(&a), Some(&b)) = (ha.first(), va.first()) {
@@ -53,9 +67,15 @@ fn view(record: &Record, (h, v): (usize, usize), release: Option<(usize, &str)>)
 /// The end-effector path in the top (x–y), front (x–z) and side (y–z) views; `release` is the
 /// sample of a release and its label, marked in each.
 pub fn path_views(record: &Record, release: Option<(usize, &str)>) -> Vec<Panel> {
+    let desired: Vec<&[f64]> = [&record.x_des, &record.y_des, &record.z_des]
+        .into_iter()
+        .map(Vec::as_slice)
+        .filter(|a| !a.is_empty())
+        .collect();
+    let lap = one_lap_of(&desired);
     [(0, 1), (0, 2), (1, 2)]
         .into_iter()
-        .map(|hv| view(record, hv, release))
+        .map(|hv| view(record, hv, lap, release))
         .collect()
 }
 

@@ -17,7 +17,7 @@ use crate::text::{CAP_MIDDLE, FONT_FAMILY};
 
 const DASH: &str = "9 6";
 const EVENT_DASH: &str = "5 4";
-const MARKER_RADIUS: f64 = 5.5;
+const MARKER_RADIUS: f64 = 6.5;
 const EVENT_SIZE: f64 = 11.0;
 const ANNOTATION_SIZE: f64 = 16.0;
 /// Polylines are simplified to within this distance, px: invisible, and far fewer segments.
@@ -188,16 +188,17 @@ fn draw_panel(s: &mut String, i: usize, panel: &Panel, pl: &PanelLayout) {
             text(s, x, y - 4.0, ANNOTATION_SIZE, "middle", a.colour, &a.text);
         }
     }
-    // Larger shapes first, so that a start circle on the same spot as a release diamond shows.
-    let diamonds = panel
-        .markers
-        .iter()
-        .filter(|m| m.shape == MarkerShape::Diamond);
+    // Circles (the start) under diamonds (the release): the circle is the wider, so a release
+    // where the run started (after whole laps) shows as a diamond inside the start's ring.
     let circles = panel
         .markers
         .iter()
         .filter(|m| m.shape == MarkerShape::Circle);
-    for m in diamonds.chain(circles) {
+    let diamonds = panel
+        .markers
+        .iter()
+        .filter(|m| m.shape == MarkerShape::Diamond);
+    for m in circles.chain(diamonds) {
         if m.at.0.is_finite() && m.at.1.is_finite() {
             let x = pl.x.to_px(m.at.0).clamp(p.x, p.right());
             let y = pl.y.to_px(m.at.1).clamp(p.y, p.bottom());
@@ -405,9 +406,16 @@ fn marker(s: &mut String, x: f64, y: f64, m: &Marker) {
     marker_shape(s, x, y, m.shape, m.colour, MARKER_RADIUS);
 }
 
+/// A circle's radius over `r`: wider than a diamond's half-diagonal ([`DIAMOND`] r), so that a
+/// diamond drawn on a circle leaves the circle's rim showing all round.
+const CIRCLE: f64 = 1.2;
+/// A diamond's half-diagonal over `r`.
+const DIAMOND: f64 = 1.0;
+
 fn marker_shape(s: &mut String, x: f64, y: f64, shape: MarkerShape, c: Colour, r: f64) {
     match shape {
         MarkerShape::Circle => {
+            let r = r * CIRCLE;
             let _ = writeln!(
                 s,
                 "<circle cx=\"{}\" cy=\"{}\" r=\"{}\" fill=\"{}\" stroke=\"#000000\"/>",
@@ -418,7 +426,7 @@ fn marker_shape(s: &mut String, x: f64, y: f64, shape: MarkerShape, c: Colour, r
             );
         }
         MarkerShape::Diamond => {
-            let r = r * 1.35;
+            let r = r * DIAMOND;
             let _ = writeln!(
                 s,
                 "<path d=\"M{} {}L{} {} {} {} {} {}Z\" fill=\"{}\" stroke=\"#000000\"/>",
@@ -457,7 +465,7 @@ fn draw_legend(s: &mut String, panel: &Panel, side: Rect) {
                 );
             }
             Glyph::Marker(shape) => {
-                marker_shape(s, x0 + LEGEND_GLYPH / 2.0, y, shape, entry.colour, 6.0);
+                marker_shape(s, x0 + LEGEND_GLYPH / 2.0, y, shape, entry.colour, 5.0);
             }
         }
         let base = y + CAP_MIDDLE * LEGEND_SIZE;

@@ -443,3 +443,56 @@ fn the_release_is_marked_on_time_plots_and_on_the_path() {
     let fig = compare_runs("e", Signal::Error, &[("pid", &two)], Some(10.0)).unwrap();
     assert!(fig.panels.iter().all(|p| p.vlines.len() == 1));
 }
+
+/// The colour of the PNG's pixel nearest (x, y), px.
+fn pixel_at(p: &resvg::tiny_skia::Pixmap, (x, y): (f64, f64)) -> (u8, u8, u8) {
+    let c = p.pixel(x.round() as u32, y.round() as u32).unwrap();
+    (c.red(), c.green(), c.blue())
+}
+
+/// A release after whole laps puts the arm back where it started: the release diamond was
+/// drawn under the start circle and hidden. Read back from the pixels: the release colour at
+/// the spot, the start's black rim still around it, in the planar path and in each of the
+/// three views of a spatial one.
+#[test]
+fn a_release_where_the_run_started_shows_over_the_start_marker() {
+    let mut two = circle_run(2001, true, 20.0);
+    two.x[1000] = two.x[0];
+    two.y[1000] = two.y[0];
+    let released = CaseInfo {
+        name: "beyond-release-pid",
+        title: "Release",
+        release_at: Some(10.0),
+    };
+    let mut spatial = two.clone();
+    spatial.z = vec![0.3; spatial.len()];
+    spatial.z_des = vec![0.3; spatial.len()];
+    for (rec, panels) in [(&two, 1), (&spatial, 3)] {
+        let figs = case_figures(&released, rec).unwrap();
+        let (stem, fig) = &figs[4];
+        assert_eq!(*stem, "path");
+        let svg = crate::svg::render_svg(fig);
+        let pixels = crate::raster::rasterise(&svg).unwrap();
+        let l = layout(fig);
+        assert_eq!(l.panels.len(), panels);
+        for (panel, pl) in fig.panels.iter().zip(&l.panels) {
+            let m = |label: &str| {
+                let m = panel.markers.iter();
+                m.clone()
+                    .find(|m| m.label.as_deref() == Some(label))
+                    .unwrap()
+                    .at
+            };
+            let (start, release) = (m("start"), m(RELEASE));
+            assert_eq!(start, release);
+            let at = (pl.x.to_px(release.0), pl.y.to_px(release.1));
+            let c = palette::run(1);
+            assert_eq!(pixel_at(&pixels, at), (c.r, c.g, c.b), "release hidden");
+            // The start's rim (radius 7.8 px) shows beside the diamond's tips (6.5 px).
+            let rim = (0..=20)
+                .map(|i| pixel_at(&pixels, (at.0 + 7.0 + 0.1 * f64::from(i), at.1)))
+                .any(|(r, g, b)| r < 90 && g < 90 && b < 90);
+            assert!(rim, "start hidden");
+        }
+    }
+}

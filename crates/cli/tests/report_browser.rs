@@ -147,9 +147,18 @@ fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     (header, rows)
 }
 
+/// Where one view drew the end effector (client px) and where the CSV has it along the view's
+/// axes (m), with the view's pixels per metre read from its scale bar.
+struct Drawn {
+    px: [f64; 2],
+    world: [f64; 2],
+    px_per_m: f64,
+}
+
 /// One probe of one column: the end effector drawn where the CSV has it, to a pixel; the
-/// sample shown is the last at or before the time asked for. Returns the drawn position.
-fn check_probe(csv_of: &dyn Fn(&str) -> PathBuf, p: &Value, asked: f64) -> [f64; 2] {
+/// sample shown is the last at or before the time asked for; each view drawn as
+/// [`check_view`] wants. Returns what each view drew.
+fn check_probe(csv_of: &dyn Fn(&str) -> PathBuf, p: &Value, asked: f64) -> Vec<Drawn> {
     let run = p["run"].as_str().unwrap();
     let (header, rows) = read_csv(&csv_of(run));
     let col = |name: &str| header.iter().position(|h| h == name).unwrap();
@@ -163,6 +172,7 @@ fn check_probe(csv_of: &dyn Fn(&str) -> PathBuf, p: &Value, asked: f64) -> [f64;
     );
     // Every view: a planar arm's one (x–y), a spatial arm's three (x–z, y–z, x–y).
     let views = p["views"].as_array().unwrap();
+    let mut drawn_all = Vec::new();
     for view in views {
         let axis = |k: &str| ["x", "y", "z"][view[k].as_u64().unwrap() as usize];
         let (h, v) = (row[col(axis("h"))], row[col(axis("v"))]);
@@ -183,17 +193,167 @@ fn check_probe(csv_of: &dyn Fn(&str) -> PathBuf, p: &Value, asked: f64) -> [f64;
             axis("h"),
             axis("v")
         );
+        let px_per_m = check_view(run, view);
+        drawn_all.push(Drawn {
+            px: drawn,
+            world: [h, v],
+            px_per_m,
+        });
     }
-    [p["ee"][0].as_f64().unwrap(), p["ee"][1].as_f64().unwrap()]
+    check_one_scale(run, views);
+    for plot in p["plots"].as_array().unwrap() {
+        check_plot(run, plot);
+    }
+    drawn_all
+}
+
+fn num(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+/// A box `[left, top, right, bottom]` as drawn.
+fn rect(v: &Value) -> [f64; 4] {
+    [num(&v[0]), num(&v[1]), num(&v[2]), num(&v[3])]
+}
+
+fn overlap(a: [f64; 4], b: [f64; 4]) -> bool {
+    a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]
+}
+
+fn inside(a: [f64; 4], outer: [f64; 4]) -> bool {
+    a[0] >= outer[0] - 0.5
+        && a[1] >= outer[1] - 0.5
+        && a[2] <= outer[2] + 0.5
+        && a[3] <= outer[3] + 0.5
+}
+
+/// One arm view as drawn: bodies and ground marks under the paths and the end effector (which
+/// is what the browser finds on top at its centre); ground marks inside the view and off the
+/// scale bar, and none in a top view (x–y of a spatial arm). Returns the scale bar's px/m.
+fn check_view(run: &str, view: &Value) -> f64 {
+    let classes: Vec<&str> = view["order"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c.as_str().unwrap())
+        .collect();
+    let first = |c: &str| classes.iter().position(|k| *k == c);
+    let last_under = classes
+        .iter()
+        .rposition(|k| *k == "sa-body" || *k == "sa-ground");
+    for over in ["sa-desired", "sa-trace", "sa-ee"] {
+        let at = first(over).unwrap_or_else(|| panic!("{run}: no {over}"));
+        assert!(
+            last_under.is_none_or(|u| u < at),
+            "{run}: {over} drawn under a body: {classes:?}"
+        );
+    }
+    assert_eq!(view["on_top"], "sa-ee", "{run}: the end effector is hidden");
+    let svg = rect(&view["svg"]);
+    let scale = &view["scale"];
+    let bar: Vec<[f64; 4]> = scale["box"].as_array().unwrap().iter().map(rect).collect();
+    let ground = view["ground"].as_array().unwrap();
+    if view["name"].as_str().unwrap().starts_with("top") {
+        assert!(ground.is_empty(), "{run}: a ground mark in the top view");
+    }
+    for g in ground.iter().map(rect) {
+        assert!(
+            inside(g, svg),
+            "{run}: ground mark {g:?} leaves the view {svg:?}"
+        );
+        for b in &bar {
+            assert!(
+                !overlap(g, *b),
+                "{run}: ground mark {g:?} on the scale bar {b:?}"
+            );
+        }
+    }
+    let (m, px) = (num(&scale["m"]), num(&scale["px"]));
+    assert!(m > 0.0 && px > 10.0, "{run}: scale bar {scale}");
+    px / m
+}
+
+/// The views of one run share one scale: the same metres and pixels on every scale bar.
+fn check_one_scale(run: &str, views: &[Value]) {
+    let s0 = &views[0]["scale"];
+    for v in views {
+        assert_eq!(v["scale"]["m"], s0["m"], "{run}: scale bars differ");
+        assert!(
+            (num(&v["scale"]["px"]) - num(&s0["px"])).abs() < 1e-6,
+            "{run}"
+        );
+        assert_eq!(v["map"]["s"], views[0]["map"]["s"], "{run}: scales differ");
+    }
+}
+
+/// One time plot as drawn: at least four distinct y tick labels and four on the time axis,
+/// the time axis labelled, every legend key inside the plot and clear of the title and of the
+/// other keys, and as many line colours as lines (up to ten).
+fn check_plot(run: &str, plot: &Value) {
+    let id = plot["id"].as_str().unwrap();
+    let labels = |k: &str| -> Vec<String> {
+        plot[k]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|t| t.as_str().unwrap().to_string())
+            .collect()
+    };
+    for axis in ["yticks", "tticks"] {
+        let mut l = labels(axis);
+        assert!(l.len() >= 4, "{run} plot {id}: {axis} {l:?}");
+        l.dedup();
+        assert_eq!(
+            l.len(),
+            labels(axis).len(),
+            "{run} plot {id}: repeated {axis}"
+        );
+    }
+    assert_eq!(labels("taxis"), ["t (s)"], "{run} plot {id}");
+    let area = [
+        num(&plot["left"]),
+        f64::NEG_INFINITY,
+        num(&plot["right"]),
+        f64::INFINITY,
+    ];
+    let title = rect(&plot["title"]);
+    assert!(
+        inside(title, area),
+        "{run} plot {id}: title {title:?} past the plot {area:?}"
+    );
+    let mut taken = vec![title];
+    for key in plot["keys"].as_array().unwrap() {
+        let b = rect(&key["box"]);
+        assert!(
+            inside(b, area),
+            "{run} plot {id}: key {key} past the plot {area:?}"
+        );
+        assert!(
+            taken.iter().all(|t| !overlap(*t, b)),
+            "{run} plot {id}: key {key} overlaps"
+        );
+        taken.push(b);
+    }
+    let strokes = plot["strokes"].as_array().unwrap();
+    let mut distinct: Vec<&Value> = strokes.iter().collect();
+    distinct.sort_by_key(|v| v.to_string());
+    distinct.dedup();
+    assert_eq!(
+        distinct.len(),
+        strokes.len().min(10),
+        "{run} plot {id}: colours {strokes:?}"
+    );
 }
 
 /// The hook's probes: every column at every time asked checked against its CSV; the end
-/// effector moves between the first two times; runs compared side by side share one scale.
+/// effector moves between the first two times, and in every view by the CSV's distance times
+/// the scale bar's pixels per metre (the drawing is to the scale it states); runs compared
+/// side by side share one scale and line up.
 fn check_probes(out: &Value, csv_of: &dyn Fn(&str) -> PathBuf, times: &[f64]) -> usize {
     let probes = out["probes"].as_array().unwrap();
     assert_eq!(probes.len(), times.len());
     let mut checked = 0;
-    let mut first: Vec<[f64; 2]> = Vec::new();
+    let mut first: Vec<Vec<Drawn>> = Vec::new();
     for (i, probe) in probes.iter().enumerate() {
         let mut j = 0;
         for (g, group) in probe["groups"].as_array().unwrap().iter().enumerate() {
@@ -209,43 +369,122 @@ fn check_probes(out: &Value, csv_of: &dyn Fn(&str) -> PathBuf, times: &[f64]) ->
                 if i == 0 {
                     first.push(drawn);
                 } else if i == 1 {
-                    let moved = (drawn[0] - first[j][0]).abs() + (drawn[1] - first[j][1]).abs();
-                    assert!(moved > 2.0, "{}: the arm did not move", c["run"]);
+                    for (a, b) in first[j].iter().zip(&drawn) {
+                        check_to_scale(&c["run"], a, b);
+                    }
                 }
                 j += 1;
                 checked += 1;
             }
+            check_aligned(g, cols);
+        }
+    }
+    checked
+}
+
+/// The end effector's drawn move between two instants is the CSV's move times the scale bar's
+/// pixels per metre, to a pixel.
+fn check_to_scale(run: &Value, a: &Drawn, b: &Drawn) {
+    let drawn = (b.px[0] - a.px[0]).hypot(b.px[1] - a.px[1]);
+    let metres = (b.world[0] - a.world[0]).hypot(b.world[1] - a.world[1]);
+    let want = metres * a.px_per_m;
+    assert!(
+        (drawn - want).abs() <= 1.0 + 0.002 * want,
+        "{run}: drawn {drawn:.2} px, the CSV's {metres:.4} m at the scale bar's {:.2} px/m is {want:.2} px",
+        a.px_per_m
+    );
+}
+
+/// Columns side by side line up: their first views at one height, and the areas of their
+/// i-th plots at one height with the cursor at the same place across them.
+fn check_aligned(g: usize, cols: &[Value]) {
+    let tops: Vec<f64> = cols.iter().map(|c| num(&c["views"][0]["svg"][1])).collect();
+    assert!(
+        tops.iter().all(|t| (t - tops[0]).abs() < 0.5),
+        "group {g}: arm views at {tops:?}"
+    );
+    let rows = cols
+        .iter()
+        .map(|c| c["plots"].as_array().unwrap().len())
+        .min()
+        .unwrap_or(0);
+    for i in 0..rows {
+        let row: Vec<&Value> = cols.iter().map(|c| &c["plots"][i]).collect();
+        for p in &row {
+            assert!(
+                (num(&p["area_top"]) - num(&row[0]["area_top"])).abs() < 0.5,
+                "group {g}, plot {i}: areas at different heights"
+            );
+            assert!(
+                (num(&p["cursor"]) - num(&row[0]["cursor"])).abs() < 0.01,
+                "group {g}, plot {i}: cursors differ"
+            );
+        }
+    }
+}
+
+/// The desired path is drawn once: its drawn length in each view is one lap of the CSV's
+/// desired path (the `period` s from the start) at the scale bar's pixels per metre. The
+/// release runs track two laps of the circle; drawn whole, the second lap's dashes filled the
+/// first's gaps.
+fn check_desired_once(out: &Value, csv_of: &dyn Fn(&str) -> PathBuf, period: f64) -> usize {
+    let mut checked = 0;
+    for group in out["probes"][0]["groups"].as_array().unwrap() {
+        for c in group.as_array().unwrap() {
+            let run = c["run"].as_str().unwrap();
+            let (header, rows) = read_csv(&csv_of(run));
+            let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+            let lap: Vec<&Vec<f64>> = rows
+                .iter()
+                .filter(|r| r[col("t")] <= period + 1e-9)
+                .collect();
+            for view in c["views"].as_array().unwrap() {
+                let axis =
+                    |k: &str| ["x_des", "y_des", "z_des"][view[k].as_u64().unwrap() as usize];
+                let (h, v) = (col(axis("h")), col(axis("v")));
+                let metres: f64 = lap
+                    .windows(2)
+                    .map(|w| (w[1][h] - w[0][h]).hypot(w[1][v] - w[0][v]))
+                    .sum();
+                let want = metres * num(&view["scale"]["px"]) / num(&view["scale"]["m"]);
+                let drawn = num(&view["desired_px"]);
+                assert!(
+                    (drawn - want).abs() <= 0.01 * want + 1.0,
+                    "{run}: the desired path is drawn {drawn:.1} px long, one lap is {want:.1} px"
+                );
+            }
+            checked += 1;
         }
     }
     checked
 }
 
 /// Pressing the first plot at 40 % of its width moves the clock there and the arm with it;
-/// playing for 1.5 s of (virtual) time advances it by about that much, no more.
-fn check_click_and_play(out: &Value, csv_of: &dyn Fn(&str) -> PathBuf) {
-    let click = &out["click"];
-    let span = [
-        click["span"][0].as_f64().unwrap(),
-        click["span"][1].as_f64().unwrap(),
-    ];
-    let want = span[0] + 0.4 * (span[1] - span[0]);
-    let got = click["time"].as_f64().unwrap();
-    assert!(
-        (got - want).abs() < 0.03,
-        "plot pressed at 40 %: time {got}, want {want}"
-    );
-    for c in click["probe"].as_array().unwrap() {
-        check_probe(csv_of, c, got);
+/// dragging the slider to 25 % does the same; at speed 2×, playing for 1.5 s of (virtual) time
+/// advances the clock by about 3 s, no more.
+fn check_click_slider_and_play(out: &Value, csv_of: &dyn Fn(&str) -> PathBuf) {
+    let mut at = 0.0;
+    for (what, fraction, tolerance) in [("click", 0.4, 0.03), ("slider", 0.25, 0.001)] {
+        let o = &out[what];
+        let span = [num(&o["span"][0]), num(&o["span"][1])];
+        let want = span[0] + fraction * (span[1] - span[0]);
+        let got = num(&o["time"]);
+        assert!(
+            (got - want).abs() < tolerance * (span[1] - span[0]),
+            "{what} at {fraction}: time {got}, want {want}"
+        );
+        for c in o["probe"].as_array().unwrap() {
+            check_probe(csv_of, c, got);
+        }
+        at = got;
     }
     let play = &out["play"];
-    let (before, after) = (
-        play["before"].as_f64().unwrap(),
-        play["after"].as_f64().unwrap(),
-    );
-    assert!((before - got).abs() < 1e-9, "{play}");
+    let (before, after) = (num(&play["before"]), num(&play["after"]));
+    assert!((before - at).abs() < 1e-9, "{play}");
+    assert_eq!(num(&play["speed"]), 2.0, "{play}");
     assert!(
-        after > before + 0.1 && after <= before + 1.5 + 0.1,
-        "1.5 s of play moved the clock from {before} to {after}"
+        after > before + 1.5 + 0.3 && after <= before + 3.0 + 0.2,
+        "1.5 s of play at 2× moved the clock from {before} to {after}"
     );
 }
 
@@ -281,7 +520,10 @@ fn the_reproduce_report_draws_the_arm_where_the_csv_has_it_and_plays() {
     let profile = dir.path().join("profile");
     let times = [0.0, 2.5, 7.33, 10.0, 10.06, 19.99];
     let list: Vec<String> = times.iter().map(|t| t.to_string()).collect();
-    let hash = format!("test&t={}&click=0.4&play=1500", list.join(","));
+    let hash = format!(
+        "test&t={}&click=0.4&slider=0.25&speed=2&play=1500",
+        list.join(",")
+    );
     let (dom, stderr) = run_browser(
         &exe,
         &profile,
@@ -294,7 +536,9 @@ fn the_reproduce_report_draws_the_arm_where_the_csv_has_it_and_plays() {
     assert_eq!(out["groups"], 4, "{out}");
     let checked = check_probes(&out, &csv_of, &times);
     assert_eq!(checked, times.len() * (2 + 2 + 3 + 1));
-    check_click_and_play(&out, &csv_of);
+    // Every run here tracks the paper's circle, one lap in 10 s (the releases two).
+    assert_eq!(check_desired_once(&out, &csv_of, 10.0), 2 + 2 + 3 + 1);
+    check_click_slider_and_play(&out, &csv_of);
     check_no_errors(&out, &stderr);
     // Ready in under a second of real time (no virtual time here): the best of three loads,
     // since other builds may share the machine.
@@ -353,7 +597,7 @@ fn the_simulate_report_of_one_case_plays_it() {
     let csv_of = |_: &str| csv.clone();
     let times = [0.0, 3.0, 12.5];
     let profile = dir.path().join("profile");
-    let hash = "test&t=0,3,12.5&click=0.4&play=1500";
+    let hash = "test&t=0,3,12.5&click=0.4&slider=0.25&speed=2&play=1500";
     let (dom, stderr) = run_browser(
         &exe,
         &profile,
@@ -364,7 +608,9 @@ fn the_simulate_report_of_one_case_plays_it() {
     let out = hook_output(&dom);
     assert_eq!(out["groups"], 1, "{out}");
     assert_eq!(check_probes(&out, &csv_of, &times), times.len());
-    check_click_and_play(&out, &csv_of);
+    // 20 s on the 10-s circle: one lap drawn.
+    assert_eq!(check_desired_once(&out, &csv_of, 10.0), 1);
+    check_click_slider_and_play(&out, &csv_of);
     check_no_errors(&out, &stderr);
     // Its figures are shown from the folder.
     let html = std::fs::read_to_string(&page).unwrap();
@@ -400,14 +646,14 @@ fn the_simulate_report_of_a_urdf_arm_draws_it_in_three_views() {
         &exe,
         &profile,
         &page,
-        "test&t=0.5,6&click=0.4&play=1500",
+        "test&t=0.5,6&click=0.4&slider=0.25&speed=2&play=1500",
         &["--virtual-time-budget=6000", "--dump-dom"],
     );
     let out = hook_output(&dom);
     assert_eq!(check_probes(&out, &csv_of, &times), times.len());
     let views = &out["probes"][0]["groups"][0][0]["views"];
     assert_eq!(views.as_array().unwrap().len(), 3, "{views}");
-    check_click_and_play(&out, &csv_of);
+    check_click_slider_and_play(&out, &csv_of);
     check_no_errors(&out, &stderr);
     assert_eq!(
         dom.matches("class=\"sa-body\"").count(),
@@ -421,6 +667,68 @@ fn the_simulate_report_of_a_urdf_arm_draws_it_in_three_views() {
         &profile,
         &page,
         "test&t=6",
+        &["--virtual-time-budget=2000", &arg],
+    );
+    assert!(std::fs::metadata(&shot).unwrap().len() > 10_000);
+}
+
+/// A fixed-base URDF arm (the 6-joint industrial arm): its ground mark under joint 1 in the
+/// front and side views, inside them and off their scale bars, and none in the top view (see
+/// [`check_view`]); its 6 joints in 6 colours; the three views at one scale.
+#[test]
+fn the_simulate_report_of_a_fixed_urdf_arm_marks_the_ground_where_it_means_something() {
+    let Some(exe) = browser_or_skip() else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let out_dir = simulate_into(dir.path(), "industrial6-ground.toml", &["--no-plots"]);
+    let page = out_dir.join("report.html");
+    let csv = out_dir.join("industrial6-ground.csv");
+    let csv_of = |_: &str| csv.clone();
+    let times = [0.0, 3.0];
+    let profile = dir.path().join("profile");
+    let (dom, stderr) = run_browser(
+        &exe,
+        &profile,
+        &page,
+        "test&t=0,3",
+        &["--virtual-time-budget=4000", "--dump-dom"],
+    );
+    let out = hook_output(&dom);
+    assert_eq!(check_probes(&out, &csv_of, &times), times.len());
+    check_no_errors(&out, &stderr);
+    let col = &out["probes"][1]["groups"][0][0];
+    let marks: Vec<(String, usize)> = col["views"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| {
+            (
+                v["name"].as_str().unwrap().to_string(),
+                v["ground"].as_array().unwrap().len(),
+            )
+        })
+        .collect();
+    let count = |prefix: &str| marks.iter().find(|(n, _)| n.starts_with(prefix)).unwrap().1;
+    assert_eq!(
+        (count("front"), count("side"), count("top")),
+        (1, 1, 0),
+        "{marks:?}"
+    );
+    let tau = col["plots"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|p| p["id"] == "tau")
+        .unwrap();
+    assert_eq!(tau["strokes"].as_array().unwrap().len(), 6);
+    let shot = artefacts().join("simulate-industrial6-ground.png");
+    let arg = format!("--screenshot={}", shot.display());
+    run_browser(
+        &exe,
+        &profile,
+        &page,
+        "test&t=3",
         &["--virtual-time-budget=2000", &arg],
     );
     assert!(std::fs::metadata(&shot).unwrap().len() > 10_000);

@@ -5,6 +5,8 @@
 
 use serde_json::{Value, json};
 use spacearm_plot::animation::Motion;
+use spacearm_plot::lap::one_lap_of;
+use spacearm_plot::palette;
 use spacearm_sim::Record;
 
 /// One run as a report page shows it.
@@ -111,6 +113,7 @@ pub fn run_json(run: &Run) -> Value {
         "t": times(&m.t),
         "points": points,
         "desired": desired,
+        "lap": desired_lap(run),
         "skeleton": {
             "names": s.names, "links": s.links, "joints": s.joints,
             "bodies": s.bodies, "mounts": s.mounts, "anchors": s.anchors,
@@ -118,6 +121,35 @@ pub fn run_json(run: &Run) -> Value {
         },
         "plots": plots(run),
     })
+}
+
+/// How many kept samples of the desired path to draw: one lap of a periodic path (a two-lap
+/// circle drawn twice fills the gaps of its own dashes), found on the record's every sample
+/// (so whatever the stride) and closed at the first kept sample at or past the lap's end.
+fn desired_lap(run: &Run) -> usize {
+    let (m, r) = (run.motion, run.record);
+    let axes: Vec<&[f64]> = [&r.x_des, &r.y_des, &r.z_des]
+        .into_iter()
+        .map(Vec::as_slice)
+        .filter(|a| !a.is_empty())
+        .collect();
+    let covered = m
+        .rows
+        .last()
+        .is_some_and(|&last| axes.len() >= m.dims.min(2) && axes.iter().all(|a| a.len() > last));
+    if !covered {
+        // A motion without its record (tests): the kept samples themselves.
+        let kept: Vec<Vec<f64>> = (0..m.dims)
+            .map(|a| m.desired.iter().map(|p| p[a]).collect())
+            .collect();
+        let kept: Vec<&[f64]> = kept.iter().map(Vec::as_slice).collect();
+        return one_lap_of(&kept);
+    }
+    let closing = one_lap_of(&axes).saturating_sub(1);
+    m.rows
+        .iter()
+        .position(|&row| row >= closing)
+        .map_or(m.len(), |i| i + 1)
 }
 
 /// The time plots of a run: one per per-joint signal (a line per joint) and per scalar signal.
@@ -155,9 +187,12 @@ pub fn page_json(runs: &[Run], groups: &[Group]) -> String {
         .iter()
         .map(|g| json!({ "title": g.title, "note": g.note, "runs": g.runs, "pick": g.pick }))
         .collect();
+    // The joints' colours are the figures' (one palette, enough colours for 7 joints and more).
+    let colors: Vec<String> = palette::JOINTS.iter().map(|c| c.hex()).collect();
     let v = json!({
         "runs": runs.iter().map(run_json).collect::<Vec<_>>(),
         "groups": groups,
+        "colors": colors,
     });
     // Inside <script>: no "</" may appear, and JSON allows "\/" for "/".
     v.to_string().replace("</", "<\\/")

@@ -5,7 +5,14 @@
 (function () {
   'use strict';
   var SVG = 'http://www.w3.org/2000/svg';
-  var COLORS = ['#1f77b4', '#d62728', '#2ca02c', '#9467bd', '#ff7f0e', '#8c564b'];
+  // Replaced by the page's own (the figures' palette, spacearm_plot::palette::JOINTS).
+  var COLORS = ['#1f77b4', '#d62728', '#2ca02c', '#9467bd', '#ff7f0e', '#8c564b', '#e377c2', '#7f7f7f'];
+  // Pixels of an arm view: the label row on top, the scale bar's strip at the bottom, the
+  // room around a drawn point (joint circles, the link's width) and around a ground mark.
+  var LABEL_ROW = 18, SCALE_STRIP = 22, POINT_PAD = 8;
+  var GROUND = { side: 18, below: 20 };
+  // Pixels between legend rows: an 11-px label's box is 13 px tall.
+  var LEGEND_ROW = 14;
   var SPEEDS = [0.25, 0.5, 1, 2, 4];
 
   function el(tag, attrs, parent) {
@@ -66,69 +73,104 @@
 
   function views(dims) {
     if (dims === 3) {
-      return [{ h: 0, v: 2, name: 'front (x–z)' }, { h: 1, v: 2, name: 'side (y–z)' }, { h: 0, v: 1, name: 'top (x–y)' }];
+      // The ground mark only where up is up (z): a top view looks down on it.
+      return [{ h: 0, v: 2, name: 'front (x–z)', ground: true }, { h: 1, v: 2, name: 'side (y–z)', ground: true },
+        { h: 0, v: 1, name: 'top (x–y)', ground: false }];
     }
-    return [{ h: 0, v: 1, name: 'plane of the arm (x–y)' }];
+    return [{ h: 0, v: 1, name: 'plane of the arm (x–y)', ground: true }];
   }
 
-  // World bounds of the runs along axes h and v, padded, as [hmin, hmax, vmin, vmax].
-  function bounds(runs, view) {
-    var b = [Infinity, -Infinity, Infinity, -Infinity];
-    function add(xs, ys) {
+  // What a view must show of the runs, per axis: [coordinate, pixels before, pixels after]
+  // (drawn points with room for their circles; ground marks with room for the hatching).
+  function extents(runs, view) {
+    var hs = [], vs = [];
+    function add(xs, ys, ph, pv) {
+      var lo = [Infinity, -Infinity, Infinity, -Infinity];
       for (var i = 0; i < xs.length; i++) {
-        b[0] = Math.min(b[0], xs[i]); b[1] = Math.max(b[1], xs[i]);
-        b[2] = Math.min(b[2], ys[i]); b[3] = Math.max(b[3], ys[i]);
+        lo[0] = Math.min(lo[0], xs[i]); lo[1] = Math.max(lo[1], xs[i]);
+        lo[2] = Math.min(lo[2], ys[i]); lo[3] = Math.max(lo[3], ys[i]);
       }
+      hs.push([lo[0]].concat(ph), [lo[1]].concat(ph)); vs.push([lo[2]].concat(pv), [lo[3]].concat(pv));
     }
     runs.forEach(function (r) {
-      r.points.forEach(function (p) { add(p[view.h], p[view.v]); });
-      add(r.desired[view.h], r.desired[view.v]);
+      var sk = r.src.skeleton;
+      r.points.forEach(function (p) { add(p[view.h], p[view.v], [POINT_PAD, POINT_PAD], [POINT_PAD, POINT_PAD]); });
+      add(r.desired[view.h], r.desired[view.v], [POINT_PAD, POINT_PAD], [POINT_PAD, POINT_PAD]);
+      if (view.ground) {
+        sk.anchors.forEach(function (a) {
+          add(r.points[a][view.h], r.points[a][view.v], [GROUND.side, GROUND.side], [GROUND.below, POINT_PAD]);
+        });
+      }
     });
-    var pad = 0.08 * Math.max(b[1] - b[0], b[3] - b[2], 0.1);
-    return [b[0] - pad, b[1] + pad, b[2] - pad, b[3] + pad];
+    return { h: hs, v: vs };
+  }
+  // Pixel span of items [c, before, after] at scale s: [low, high].
+  function span(items, s) {
+    var lo = Infinity, hi = -Infinity;
+    items.forEach(function (it) { lo = Math.min(lo, it[0] * s - it[1]); hi = Math.max(hi, it[0] * s + it[2]); });
+    return [lo, hi];
+  }
+  // One scale for every view of a group (so a metre is as long in the front, side and top views
+  // and in every column): the largest at which each view's extents fit its box, found by
+  // bisection (the spans grow with s). Each view centred in its box; returns the maps.
+  function fitViews(all, w, h) {
+    var boxW = w, boxH = h - LABEL_ROW - SCALE_STRIP;
+    var fits = function (s) {
+      return all.every(function (e) {
+        var a = span(e.h, s), b = span(e.v, s);
+        return a[1] - a[0] <= boxW && b[1] - b[0] <= boxH;
+      });
+    };
+    var lo = 0, hi = 1;
+    while (fits(hi) && hi < 1e9) hi *= 2;
+    for (var i = 0; i < 60; i++) { var mid = (lo + hi) / 2; if (fits(mid)) lo = mid; else hi = mid; }
+    var s = lo > 0 ? lo : 1;
+    return all.map(function (e) {
+      var a = span(e.h, s), b = span(e.v, s);
+      // px = ox + (x - hmin) s, py = oy + (vmax - y) s, with hmin = vmax = 0.
+      return { s: s, hmin: 0, vmax: 0, ox: (boxW - (a[1] - a[0])) / 2 - a[0],
+        oy: LABEL_ROW + (boxH - (b[1] - b[0])) / 2 + b[1] };
+    });
   }
 
-  // An arm view: world to pixel with equal scale, centred.
-  function ArmView(parent, run, view, world, w, h) {
-    this.run = run; this.view = view; this.w = w; this.h = h;
-    var s = Math.min(w / (world[1] - world[0]), (h - 18) / (world[3] - world[2]));
-    this.map = { s: s, hmin: world[0], vmax: world[3],
-      ox: (w - s * (world[1] - world[0])) / 2, oy: 18 + (h - 18 - s * (world[3] - world[2])) / 2 };
+  // An arm view: world to pixel by `map` (see fitViews). Drawn bottom up: bodies and the ground,
+  // the arm, then the paths and the markers, so that no body hides a path or the end effector.
+  function ArmView(parent, run, view, map, w, h) {
+    this.run = run; this.view = view; this.w = w; this.h = h; this.map = map;
     var svg = this.svg = el('svg', { width: w, height: h, viewBox: '0 0 ' + w + ' ' + h, class: 'sa-arm' }, parent);
     el('rect', { x: 0, y: 0, width: w, height: h, class: 'sa-bg' }, svg);
     var label = el('text', { x: 6, y: 13, class: 'sa-label' }, svg);
     label.textContent = view.name;
     this.state = el('text', { x: w - 6, y: 13, class: 'sa-label sa-state', 'text-anchor': 'end' }, svg);
     this.scaleBar(svg);
-    var d = run.desired, self = this, pts = [];
-    for (var k = 0; k < run.n; k++) pts.push(this.px(d[view.h][k], d[view.v][k]).join(','));
-    el('polyline', { points: pts.join(' '), class: 'sa-desired' }, svg);
-    this.trace = el('polyline', { points: '', class: 'sa-trace' }, svg);
-    var sk = run.src.skeleton;
+    var sk = run.src.skeleton, self = this;
     this.bodies = sk.bodies.map(function () { return el('polygon', { class: 'sa-body' }, svg); });
-    this.anchors = sk.anchors.map(function () { return el('path', { class: 'sa-ground' }, svg); });
+    this.anchors = view.ground ? sk.anchors.map(function () { return el('path', { class: 'sa-ground' }, svg); }) : [];
     this.mounts = sk.mounts.map(function () { return el('line', { class: 'sa-mount' }, svg); });
     this.links = sk.links.map(function () { return el('line', { class: 'sa-link' }, svg); });
     this.joints = sk.joints.map(function () { return el('circle', { r: 5, class: 'sa-joint' }, svg); });
+    // The desired path once: one lap when it repeats (its dashes would fill their own gaps).
+    var d = run.desired, pts = [], lap = Math.min(run.n, run.src.lap || run.n);
+    for (var k = 0; k < lap; k++) pts.push(this.px(d[view.h][k], d[view.v][k]).join(','));
+    this.desired = el('polyline', { points: pts.join(' '), class: 'sa-desired' }, svg);
+    this.trace = el('polyline', { points: '', class: 'sa-trace' }, svg);
     this.target = el('circle', { r: 4, class: 'sa-target' }, svg);
     this.ee = el('circle', { r: 4.5, class: 'sa-ee' }, svg);
     this.tracePts = [];
-    for (k = 0; k < run.n; k++) {
-      var p = run.points[sk.ee];
-      this.tracePts.push(self.px(p[view.h][k], p[view.v][k]).join(','));
-    }
+    for (k = 0; k < run.n; k++) this.tracePts.push(self.pointPx(sk.ee, k).join(','));
   }
   ArmView.prototype.px = function (x, y) {
     var m = this.map;
     return [m.ox + (x - m.hmin) * m.s, m.oy + (m.vmax - y) * m.s];
   };
+  // In the strip below the drawing, which nothing else enters.
   ArmView.prototype.scaleBar = function (svg) {
     var max = 0.3 * this.w / this.map.s, len = Math.pow(10, Math.floor(Math.log10(max)));
     if (5 * len <= max) len *= 5; else if (2 * len <= max) len *= 2;
     var x = 10, y = this.h - 10, L = len * this.map.s;
-    el('line', { x1: x, y1: y, x2: x + L, y2: y, class: 'sa-scale' }, svg);
-    var t = el('text', { x: x + L + 4, y: y + 4, class: 'sa-label' }, svg);
-    t.textContent = len + ' m';
+    this.scale = { m: len, line: el('line', { x1: x, y1: y, x2: x + L, y2: y, class: 'sa-scale' }, svg) };
+    this.scale.text = el('text', { x: x + L + 4, y: y + 4, class: 'sa-label' }, svg);
+    this.scale.text.textContent = +len.toPrecision(6) + ' m';
   };
   ArmView.prototype.pointPx = function (i, k) {
     var p = this.run.points[i];
@@ -145,6 +187,7 @@
     };
     sk.mounts.forEach(function (l, i) { segment(l, self.mounts[i]); });
     sk.anchors.forEach(function (a, i) {
+      if (!self.anchors[i]) return;
       var p = self.pointPx(a, k), x = p[0], y = p[1], d = 'M' + x + ' ' + y + 'l-9 13h18z M' + (x - 15) + ' ' + (y + 13) + 'h30';
       for (var j = 0; j < 5; j++) d += 'M' + (x - 12 + 6 * j) + ' ' + (y + 13) + 'l-5 6';
       self.anchors[i].setAttribute('d', d);
@@ -162,50 +205,80 @@
     this.state.textContent = rel === null ? '' : (t < rel ? 'bolted to the ground' : 'released into orbit');
   };
 
-  function niceStep(span, n) {
-    var raw = span / n, p = Math.pow(10, Math.floor(Math.log10(raw))), f = raw / p;
-    return p * (f < 1.5 ? 1 : f < 3.5 ? 2 : f < 7.5 ? 5 : 10);
+  // Ticks of [lo, hi]: the largest step 1, 2, 2.5 or 5 × 10^k that puts at least four inside
+  // it (as many as the figures get, spacearm_plot::scale); each tick k × step, labelled with
+  // the decimals the step needs. Steps shrink by at most half, so there are at most eight.
+  function ticks(lo, hi) {
+    var e = Math.floor(Math.log10(hi - lo));
+    for (var p = e + 1; p >= e - 2; p--) {
+      var steps = [5, 2.5, 2, 1];
+      for (var i = 0; i < steps.length; i++) {
+        var step = steps[i] * Math.pow(10, p), a = Math.ceil(lo / step - 1e-9), b = Math.floor(hi / step + 1e-9);
+        if (b - a + 1 < 4) continue;
+        var dec = Math.max(0, -p + (steps[i] === 2.5 ? 1 : 0)), out = [];
+        for (var k = a; k <= b; k++) {
+          var v = k * step;
+          out.push({ v: v, label: k === 0 ? '0' : v.toFixed(dec) });
+        }
+        return out;
+      }
+    }
+    return [];
   }
 
-  // A time plot with a cursor; pressing or dragging on it sets the group's time.
+  // The title and, for several lines, a key per line after it, wrapped onto more rows when
+  // they do not fit in `width`; returns the rows used.
+  function legend(svg, plot, x0, width) {
+    var title = el('text', { x: x0, y: 12, class: 'sa-label sa-ptitle' }, svg);
+    title.textContent = plot.label;
+    if (plot.lines.length < 2) return 1;
+    var size = function (t, text) { return t.getComputedTextLength() || 6 * text.length; };
+    var x = x0 + size(title, plot.label) + 10, row = 0;
+    plot.lines.forEach(function (l, i) {
+      var text = '■ ' + l.label, key = el('text', { x: x, y: 12, class: 'sa-label sa-key', fill: COLORS[i % COLORS.length] }, svg);
+      key.textContent = text;
+      var wk = size(key, text);
+      if (x + wk > x0 + width && x > x0) {
+        row += 1; x = x0;
+        key.setAttribute('x', x); key.setAttribute('y', 12 + LEGEND_ROW * row);
+      }
+      x += wk + 8;
+    });
+    return row + 1;
+  }
+
+  // A time plot with a cursor; pressing or dragging on it sets the group's time. The legend
+  // rows on top, then the plot area, then the time axis (labelled "t (s)" past its end).
   function Plot(parent, plot, times, span, w, release, group) {
-    var h = 104, ml = 48, mr = 8, mt = 16, mb = 18;
-    this.span = span; this.ml = ml; this.pw = w - ml - mr; this.mt = mt; this.ph = h - mt - mb;
-    var svg = this.svg = el('svg', { width: w, height: h, viewBox: '0 0 ' + w + ' ' + h, class: 'sa-plot' }, parent);
+    var ml = 48, mr = 34, mb = 18, ph = 84, self = this;
+    var svg = this.svg = el('svg', { width: w, class: 'sa-plot' }, parent);
     svg.dataset.plot = plot.id;
+    var rows = legend(svg, plot, ml + 4, w - ml - 12), mt = 16 + LEGEND_ROW * (rows - 1), h = mt + ph + mb;
+    svg.setAttribute('height', h); svg.setAttribute('viewBox', '0 0 ' + w + ' ' + h);
+    this.span = span; this.ml = ml; this.pw = w - ml - mr; this.mt = mt; this.ph = ph; this.h = h;
     var lo = Infinity, hi = -Infinity;
     plot.lines.forEach(function (l) { for (var i = 0; i < l.v.length; i++) { lo = Math.min(lo, l.v[i]); hi = Math.max(hi, l.v[i]); } });
     if (!(hi > lo)) { lo -= 1; hi += 1; }
     var pad = 0.05 * (hi - lo); lo -= pad; hi += pad;
-    var self = this;
     var X = function (t) { return ml + (t - span[0]) / (span[1] - span[0]) * self.pw; };
-    var Y = function (v) { return mt + (hi - v) / (hi - lo) * self.ph; };
+    var Y = function (v) { return mt + (hi - v) / (hi - lo) * ph; };
     this.X = X;
-    el('rect', { x: ml, y: mt, width: this.pw, height: this.ph, class: 'sa-bg' }, svg);
-    var step = niceStep(hi - lo, 3);
-    for (var v = Math.ceil(lo / step) * step; v <= hi; v += step) {
-      el('line', { x1: ml, x2: ml + this.pw, y1: Y(v), y2: Y(v), class: 'sa-grid' }, svg);
-      var lab = el('text', { x: ml - 4, y: Y(v) + 4, class: 'sa-tick', 'text-anchor': 'end' }, svg);
-      lab.textContent = Math.abs(v) < step / 1e6 ? '0' : v.toFixed(Math.max(0, -Math.floor(Math.log10(step) + 1e-9)));
-    }
-    var ts = niceStep(span[1] - span[0], 5);
-    for (var t = Math.ceil(span[0] / ts) * ts; t <= span[1] + 1e-9; t += ts) {
-      var tl = el('text', { x: X(t), y: h - 5, class: 'sa-tick', 'text-anchor': 'middle' }, svg);
-      tl.textContent = +t.toPrecision(4);
-    }
-    if (release !== null) el('line', { x1: X(release), x2: X(release), y1: mt, y2: mt + this.ph, class: 'sa-release' }, svg);
-    var title = el('text', { x: ml + 4, y: 12, class: 'sa-label' }, svg);
-    title.textContent = plot.label + (plot.lines.length > 1 ? '   ' : '');
+    svg.insertBefore(el('rect', { x: ml, y: mt, width: this.pw, height: ph, class: 'sa-bg' }), svg.firstChild);
+    ticks(lo, hi).forEach(function (tk) {
+      el('line', { x1: ml, x2: ml + self.pw, y1: Y(tk.v), y2: Y(tk.v), class: 'sa-grid' }, svg);
+      el('text', { x: ml - 4, y: Y(tk.v) + 4, class: 'sa-tick sa-ytick', 'text-anchor': 'end' }, svg).textContent = tk.label;
+    });
+    ticks(span[0], span[1]).forEach(function (tk) {
+      el('text', { x: X(tk.v), y: h - 5, class: 'sa-tick sa-ttick', 'text-anchor': 'middle' }, svg).textContent = +tk.label;
+    });
+    el('text', { x: ml + self.pw + 12, y: h - 5, class: 'sa-tick sa-taxis' }, svg).textContent = 't (s)';
+    if (release !== null) el('line', { x1: X(release), x2: X(release), y1: mt, y2: mt + ph, class: 'sa-release' }, svg);
     plot.lines.forEach(function (l, i) {
       var pts = [];
       for (var k = 0; k < l.v.length; k++) pts.push(X(times[k]).toFixed(1) + ',' + Y(l.v[k]).toFixed(1));
       el('polyline', { points: pts.join(' '), class: 'sa-line', stroke: COLORS[i % COLORS.length] }, svg);
-      if (plot.lines.length > 1) {
-        var key = el('tspan', { fill: COLORS[i % COLORS.length] }, title);
-        key.textContent = ' ■ ' + l.label;
-      }
     });
-    this.cursor = el('line', { y1: mt, y2: mt + this.ph, class: 'sa-cursor' }, svg);
+    this.cursor = el('line', { y1: mt, y2: mt + ph, class: 'sa-cursor' }, svg);
     var press = function (ev) {
       if (ev.type === 'pointermove' && !(ev.buttons & 1)) return;
       var r = svg.getBoundingClientRect(), ratio = r.width / w;
@@ -267,23 +340,43 @@
     if (!(hi > lo)) hi = lo + 1;
     this.span = [lo, hi];
     var n = this.runs.length, w = n === 1 ? 520 : n === 2 ? 500 : 330, armH = n === 1 ? 380 : n === 2 ? 360 : 300;
-    var vs = views(this.runs[0].src.dims);
-    var worlds = vs.map(function (v) { return bounds(self.runs, v); });
+    // A spatial arm: three orthographic views, two to a row; one scale for all of them.
+    var vs = views(this.runs[0].src.dims), vw = vs.length > 1 ? Math.floor(w / 2) - 4 : w, vh = vs.length > 1 ? vw : armH;
+    var maps = fitViews(vs.map(function (v) { return extents(self.runs, v); }), vw, vh);
     this.columns = this.runs.map(function (run) {
       var col = html('div', 'sa-col', self.cols);
       col.style.width = w + 'px';
-      html('h4', '', col, run.src.title);
-      html('div', 'sa-name', col, run.src.name);
-      // A spatial arm: three orthographic views, two to a row.
-      var box = html('div', 'sa-views', col), vw = vs.length > 1 ? Math.floor(w / 2) - 4 : w;
-      var arms = vs.map(function (v, i) { return new ArmView(box, run, v, worlds[i], vw, vs.length > 1 ? vw : armH); });
+      var head = html('div', 'sa-head', col);
+      html('h4', '', head, run.src.title);
+      html('div', 'sa-name', head, run.src.name);
+      var box = html('div', 'sa-views', col);
+      var arms = vs.map(function (v, i) { return new ArmView(box, run, v, maps[i], vw, vh); });
       var plots = run.plots.map(function (p) {
         return new Plot(col, p, run.t, self.span, w, run.src.release, self);
       });
-      return { run: run, arms: arms, plots: plots, k: 0 };
+      return { run: run, head: head, arms: arms, plots: plots, k: 0 };
     });
+    alignColumns(this.columns);
     this.setTime(this.t);
   };
+  // Side by side, the columns line up: every header as tall as the tallest (titles wrap to
+  // different line counts), the i-th plots' areas at one height (legends take different rows).
+  function alignColumns(columns) {
+    if (columns.length < 2) return;
+    var most = 0;
+    columns.forEach(function (c) { most = Math.max(most, c.head.getBoundingClientRect().height); });
+    columns.forEach(function (c) { c.head.style.minHeight = most + 'px'; });
+    for (var i = 0; ; i++) {
+      var row = columns.map(function (c) { return c.plots[i]; }).filter(Boolean);
+      if (!row.length) break;
+      var top = Math.max.apply(null, row.map(function (p) { return p.mt; }));
+      var bottom = Math.max.apply(null, row.map(function (p) { return p.h - p.mt; }));
+      row.forEach(function (p) {
+        p.svg.style.marginTop = (top - p.mt) + 'px';
+        p.svg.style.marginBottom = 'calc(0.3rem + ' + (bottom - (p.h - p.mt)) + 'px)';
+      });
+    }
+  }
   Group.prototype.setTime = function (t) {
     t = Math.min(this.span[1], Math.max(this.span[0], t));
     this.t = t;
@@ -316,19 +409,51 @@
     this.playing = false; this.playButton.textContent = '▶ play';
   };
 
-  // Test hook: #test&focus=0&t=1,2.5&click=0.25&play=1000 shows only group 0, probes the drawn end effector at those times
-  // in every group, presses the first plot of the first group at that fraction of its width,
+  // Test hook: #test&focus=0&t=1,2.5&click=0.25&slider=0.3&speed=2&play=1000 shows only group 0,
+  // probes what is drawn at those times in every group, presses the first plot of the first
+  // group at that fraction of its width, drags its slider to that fraction, picks that speed,
   // plays for that many ms; results as JSON in the text of a new element with id sa-test.
+  function box(e) {
+    var r = e.getBoundingClientRect();
+    return [r.left, r.top, r.right, r.bottom];
+  }
+  // One arm view as drawn: the end effector, the map, the scale bar, the desired path's drawn
+  // length, the ground marks, and which element is on top at the end effector's centre.
+  function probeView(a) {
+    // The hit test only sees the viewport: scrolled there and back.
+    var sx = window.scrollX, sy = window.scrollY;
+    a.ee.scrollIntoView({ block: 'center', inline: 'center' });
+    var c = a.ee.getBoundingClientRect(), top = document.elementFromPoint(c.left + c.width / 2, c.top + c.height / 2);
+    window.scrollTo(sx, sy);
+    var r = a.svg.getBoundingClientRect(), e = a.ee.getBoundingClientRect(), ratio = r.width / a.w;
+    var ee = [e.left + e.width / 2, e.top + e.height / 2];
+    var order = Array.prototype.map.call(a.svg.children, function (c) { return c.getAttribute('class') || ''; });
+    var sl = a.scale.line;
+    return { h: a.view.h, v: a.view.v, name: a.view.name, ee: ee, svg: box(a.svg), on_top: top ? top.getAttribute('class') : null,
+      order: order, desired_px: a.desired.getTotalLength() * ratio, desired_points: a.desired.points.numberOfItems,
+      scale: { m: +a.scale.text.textContent.split(' ')[0], px: (+sl.getAttribute('x2') - +sl.getAttribute('x1')) * ratio,
+        box: [box(sl), box(a.scale.text)] },
+      ground: a.anchors.map(box),
+      map: { left: r.left, top: r.top, ratio: ratio, s: a.map.s, hmin: a.map.hmin, vmax: a.map.vmax, ox: a.map.ox, oy: a.map.oy } };
+  }
+  // One time plot as drawn: where its area and cursor are, its labels, its lines' colours.
+  function probePlot(p) {
+    var r = p.svg.getBoundingClientRect(), ratio = r.width / p.svg.width.baseVal.value;
+    var texts = function (cls) {
+      return Array.prototype.map.call(p.svg.querySelectorAll('.' + cls), function (t) { return t.textContent; });
+    };
+    return { id: p.svg.dataset.plot, area_top: r.top + p.mt * ratio, left: r.left, right: r.right,
+      cursor: +p.cursor.getAttribute('x1') * ratio, yticks: texts('sa-ytick'), tticks: texts('sa-ttick'), taxis: texts('sa-taxis'),
+      title: box(p.svg.querySelector('.sa-ptitle')),
+      keys: Array.prototype.map.call(p.svg.querySelectorAll('.sa-key'), function (k) { return { text: k.textContent, fill: k.getAttribute('fill'), box: box(k) }; }),
+      strokes: Array.prototype.map.call(p.svg.querySelectorAll('.sa-line'), function (l) { return l.getAttribute('stroke'); }) };
+  }
   function probe(groups) {
     return groups.map(function (g) {
       return g.columns.map(function (c) {
-        var views = c.arms.map(function (a) {
-          var r = a.svg.getBoundingClientRect(), e = a.ee.getBoundingClientRect();
-          return { h: a.view.h, v: a.view.v, ee: [e.left + e.width / 2, e.top + e.height / 2],
-            map: { left: r.left, top: r.top, ratio: r.width / a.w, s: a.map.s, hmin: a.map.hmin, vmax: a.map.vmax, ox: a.map.ox, oy: a.map.oy } };
-        });
+        var views = c.arms.map(probeView);
         return { run: c.run.src.name, k: c.k, row: c.k * c.run.src.stride, t: c.run.t[c.k], time: g.t,
-          ee: views[0].ee, map: views[0].map, views: views };
+          ee: views[0].ee, map: views[0].map, views: views, plots: c.plots.map(probePlot) };
       });
     });
   }
@@ -363,6 +488,16 @@
       p.svg.dispatchEvent(new PointerEvent('pointerdown', { clientX: x, clientY: y, buttons: 1, bubbles: true }));
       out.click = { fraction: +args.click, span: g.span, time: g.t, probe: probe([g])[0] };
     }
+    if (args.slider !== undefined && g) {
+      // As a user drags it: the value, then the input event.
+      g.slider.value = Math.round(+args.slider * 1000);
+      g.slider.dispatchEvent(new Event('input', { bubbles: true }));
+      out.slider = { fraction: +args.slider, span: g.span, time: g.t, probe: probe([g])[0] };
+    }
+    if (args.speed !== undefined && g) {
+      g.speedSelect.value = args.speed;
+      g.speedSelect.dispatchEvent(new Event('change', { bubbles: true }));
+    }
     if (args.play !== undefined && g) {
       var before = g.t;
       g.playButton.click();
@@ -381,6 +516,7 @@
     var node = document.getElementById('spacearm-data');
     if (!node) return;
     var data = JSON.parse(node.textContent);
+    if (data.colors && data.colors.length) COLORS = data.colors;
     var runs = data.runs.map(loadRun);
     var groups = [];
     document.querySelectorAll('.sa-group').forEach(function (root) {

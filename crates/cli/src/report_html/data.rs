@@ -256,6 +256,70 @@ mod tests {
         assert!(times(&[1.0]).get("c").is_some());
     }
 
+    /// A circle of period 10 s run for 15 s, 1501 rows kept every 3rd: one lap closes at row
+    /// 1000, which no kept sample hits; drawn to the first kept one past it (row 1002).
+    #[test]
+    fn the_desired_path_of_a_repeating_run_is_one_lap_whatever_the_stride() {
+        use spacearm_plot::animation::Skeleton;
+        let n = 1501;
+        let (x, y): (Vec<f64>, Vec<f64>) = (0..n)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / 1000.0;
+                (0.85 + 0.28 * a.cos(), 0.28 * a.sin())
+            })
+            .unzip();
+        let record = Record {
+            x_des: x.clone(),
+            y_des: y.clone(),
+            ..Record::default()
+        };
+        let rows: Vec<usize> = (0..n).step_by(3).collect();
+        let motion = Motion {
+            t: rows.iter().map(|&k| k as f64 * 0.01).collect(),
+            desired: rows.iter().map(|&k| [x[k], y[k], 0.0]).collect(),
+            points: rows.iter().map(|&k| vec![[x[k], y[k], 0.0]]).collect(),
+            rows,
+            skeleton: Skeleton {
+                names: vec!["end effector".into()],
+                links: vec![],
+                mounts: vec![],
+                joints: vec![],
+                anchors: vec![],
+                bodies: vec![],
+                end_effector: 0,
+            },
+            dims: 2,
+        };
+        let run = Run {
+            name: "circle",
+            title: "circle",
+            motion: &motion,
+            record: &record,
+            release_at: None,
+        };
+        assert_eq!(run_json(&run)["lap"], 335);
+        assert_eq!(motion.rows[334], 1002);
+        // Less than a lap: all of it.
+        let short = Record {
+            x_des: x[..900].to_vec(),
+            y_des: y[..900].to_vec(),
+            ..Record::default()
+        };
+        let m = Motion {
+            rows: motion.rows[..300].to_vec(),
+            t: motion.t[..300].to_vec(),
+            desired: motion.desired[..300].to_vec(),
+            points: motion.points[..300].to_vec(),
+            ..motion.clone()
+        };
+        let run = Run {
+            motion: &m,
+            record: &short,
+            ..run
+        };
+        assert_eq!(run_json(&run)["lap"], 300);
+    }
+
     #[test]
     fn the_json_never_closes_its_script() {
         let groups = [Group {

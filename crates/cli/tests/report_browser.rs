@@ -286,9 +286,10 @@ fn check_one_scale(run: &str, views: &[Value]) {
     }
 }
 
-/// One time plot as drawn: at least four distinct y tick labels and four on the time axis,
-/// the time axis labelled, every legend key inside the plot and clear of the title and of the
-/// other keys, and as many line colours as lines (up to ten).
+/// One time plot as drawn: at least four distinct y tick labels, none cut at the edge, and four
+/// on the time axis, the time axis labelled, every legend key inside the plot, clear of the
+/// title and of the other keys and in its line's colour, and as many line colours as lines (up
+/// to ten).
 fn check_plot(run: &str, plot: &Value) {
     let id = plot["id"].as_str().unwrap();
     let labels = |k: &str| -> Vec<String> {
@@ -334,7 +335,22 @@ fn check_plot(run: &str, plot: &Value) {
         );
         taken.push(b);
     }
+    for b in plot["ytick_boxes"].as_array().unwrap().iter().map(rect) {
+        assert!(
+            inside(b, area),
+            "{run} plot {id}: a tick label {b:?} cut at the edge"
+        );
+    }
     let strokes = plot["strokes"].as_array().unwrap();
+    let keys = plot["keys"].as_array().unwrap();
+    if strokes.len() > 1 {
+        let fills: Vec<&Value> = keys.iter().map(|k| &k["fill"]).collect();
+        assert_eq!(
+            fills,
+            strokes.iter().collect::<Vec<_>>(),
+            "{run} plot {id}: keys not in their line's colour"
+        );
+    }
     let mut distinct: Vec<&Value> = strokes.iter().collect();
     distinct.sort_by_key(|v| v.to_string());
     distinct.dedup();

@@ -235,7 +235,9 @@
     var size = function (t, text) { return t.getComputedTextLength() || 6 * text.length; };
     var x = x0 + size(title, plot.label) + 10, row = 0;
     plot.lines.forEach(function (l, i) {
-      var text = '■ ' + l.label, key = el('text', { x: x, y: 12, class: 'sa-label sa-key', fill: COLORS[i % COLORS.length] }, svg);
+      var text = '■ ' + l.label, key = el('text', { x: x, y: 12, class: 'sa-label sa-key' }, svg);
+      // A style, not an attribute: the class's fill would win over an attribute.
+      key.style.fill = COLORS[i % COLORS.length];
       key.textContent = text;
       var wk = size(key, text);
       if (x + wk > x0 + width && x > x0) {
@@ -250,7 +252,8 @@
   // A time plot with a cursor; pressing or dragging on it sets the group's time. The legend
   // rows on top, then the plot area, then the time axis (labelled "t (s)" past its end).
   function Plot(parent, plot, times, span, w, release, group) {
-    var ml = 48, mr = 34, mb = 18, ph = 84, self = this;
+    // The left margin holds an 8-character tick label ("249.9075") at 10 px.
+    var ml = 58, mr = 34, mb = 18, ph = 84, self = this;
     var svg = this.svg = el('svg', { width: w, class: 'sa-plot' }, parent);
     svg.dataset.plot = plot.id;
     var rows = legend(svg, plot, ml + 4, w - ml - 12), mt = 16 + LEGEND_ROW * (rows - 1), h = mt + ph + mb;
@@ -445,8 +448,9 @@
     return { id: p.svg.dataset.plot, area_top: r.top + p.mt * ratio, left: r.left, right: r.right,
       cursor: +p.cursor.getAttribute('x1') * ratio, yticks: texts('sa-ytick'), tticks: texts('sa-ttick'), taxis: texts('sa-taxis'),
       title: box(p.svg.querySelector('.sa-ptitle')),
-      keys: Array.prototype.map.call(p.svg.querySelectorAll('.sa-key'), function (k) { return { text: k.textContent, fill: k.getAttribute('fill'), box: box(k) }; }),
-      strokes: Array.prototype.map.call(p.svg.querySelectorAll('.sa-line'), function (l) { return l.getAttribute('stroke'); }) };
+      ytick_boxes: Array.prototype.map.call(p.svg.querySelectorAll('.sa-ytick'), box),
+      keys: Array.prototype.map.call(p.svg.querySelectorAll('.sa-key'), function (k) { return { text: k.textContent, fill: getComputedStyle(k).fill, box: box(k) }; }),
+      strokes: Array.prototype.map.call(p.svg.querySelectorAll('.sa-line'), function (l) { return getComputedStyle(l).stroke; }) };
   }
   function probe(groups) {
     return groups.map(function (g) {

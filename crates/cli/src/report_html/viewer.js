@@ -226,24 +226,31 @@
     return [];
   }
 
+  // Width of a label (.sa-label's font) in px, measured on a canvas: asking the SVG text for
+  // its length would lay the page out again for every key.
+  var measure = null;
+  function labelWidth(text) {
+    if (!measure) {
+      measure = document.createElement('canvas').getContext('2d');
+      if (measure) measure.font = '11px system-ui, sans-serif';
+    }
+    return (measure ? measure.measureText(text).width : 6.5 * text.length) + 1;
+  }
+
   // The title and, for several lines, a key per line after it, wrapped onto more rows when
   // they do not fit in `width`; returns the rows used.
   function legend(svg, plot, x0, width) {
     var title = el('text', { x: x0, y: 12, class: 'sa-label sa-ptitle' }, svg);
     title.textContent = plot.label;
     if (plot.lines.length < 2) return 1;
-    var size = function (t, text) { return t.getComputedTextLength() || 6 * text.length; };
-    var x = x0 + size(title, plot.label) + 10, row = 0;
+    var x = x0 + labelWidth(plot.label) + 10, row = 0;
     plot.lines.forEach(function (l, i) {
-      var text = '■ ' + l.label, key = el('text', { x: x, y: 12, class: 'sa-label sa-key' }, svg);
+      var text = '■ ' + l.label, wk = labelWidth(text);
+      if (x + wk > x0 + width && x > x0) { row += 1; x = x0; }
+      var key = el('text', { x: x, y: 12 + LEGEND_ROW * row, class: 'sa-label sa-key' }, svg);
+      key.textContent = text;
       // A style, not an attribute: the class's fill would win over an attribute.
       key.style.fill = COLORS[i % COLORS.length];
-      key.textContent = text;
-      var wk = size(key, text);
-      if (x + wk > x0 + width && x > x0) {
-        row += 1; x = x0;
-        key.setAttribute('x', x); key.setAttribute('y', 12 + LEGEND_ROW * row);
-      }
       x += wk + 8;
     });
     return row + 1;

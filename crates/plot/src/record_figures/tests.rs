@@ -453,7 +453,7 @@ fn pixel_at(p: &resvg::tiny_skia::Pixmap, (x, y): (f64, f64)) -> (u8, u8, u8) {
 /// A release after whole laps puts the arm back where it started: the release diamond was
 /// drawn under the start circle and hidden. Read back from the pixels: the release colour at
 /// the spot, the start's black rim still around it, in the planar path and in each of the
-/// three views of a spatial one.
+/// three views of a spatial one (whose desired path is drawn one lap long, as the planar one).
 #[test]
 fn a_release_where_the_run_started_shows_over_the_start_marker() {
     let mut two = circle_run(2001, true, 20.0);
@@ -476,6 +476,9 @@ fn a_release_where_the_run_started_shows_over_the_start_marker() {
         let l = layout(fig);
         assert_eq!(l.panels.len(), panels);
         for (panel, pl) in fig.panels.iter().zip(&l.panels) {
+            // One lap of the two-lap desired path, in the spatial views too.
+            assert_eq!(panel.series[0].label.as_deref(), Some("desired"));
+            assert_eq!(panel.series[0].points.len(), 1001);
             let m = |label: &str| {
                 let m = panel.markers.iter();
                 m.clone()

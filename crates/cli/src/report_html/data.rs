@@ -5,6 +5,8 @@
 
 use serde_json::{Value, json};
 use spacearm_plot::animation::Motion;
+use spacearm_plot::lap::one_lap_of;
+use spacearm_plot::palette;
 use spacearm_sim::Record;
 
 /// One run as a report page shows it.
@@ -111,6 +113,7 @@ pub fn run_json(run: &Run) -> Value {
         "t": times(&m.t),
         "points": points,
         "desired": desired,
+        "lap": desired_lap(run),
         "skeleton": {
             "names": s.names, "links": s.links, "joints": s.joints,
             "bodies": s.bodies, "mounts": s.mounts, "anchors": s.anchors,
@@ -118,6 +121,35 @@ pub fn run_json(run: &Run) -> Value {
         },
         "plots": plots(run),
     })
+}
+
+/// How many kept samples of the desired path to draw: one lap of a periodic path (a two-lap
+/// circle drawn twice fills the gaps of its own dashes), found on the record's every sample
+/// (so whatever the stride) and closed at the first kept sample at or past the lap's end.
+fn desired_lap(run: &Run) -> usize {
+    let (m, r) = (run.motion, run.record);
+    let axes: Vec<&[f64]> = [&r.x_des, &r.y_des, &r.z_des]
+        .into_iter()
+        .map(Vec::as_slice)
+        .filter(|a| !a.is_empty())
+        .collect();
+    let covered = m
+        .rows
+        .last()
+        .is_some_and(|&last| axes.len() >= m.dims.min(2) && axes.iter().all(|a| a.len() > last));
+    if !covered {
+        // A motion without its record (tests): the kept samples themselves.
+        let kept: Vec<Vec<f64>> = (0..m.dims)
+            .map(|a| m.desired.iter().map(|p| p[a]).collect())
+            .collect();
+        let kept: Vec<&[f64]> = kept.iter().map(Vec::as_slice).collect();
+        return one_lap_of(&kept);
+    }
+    let closing = one_lap_of(&axes).saturating_sub(1);
+    m.rows
+        .iter()
+        .position(|&row| row >= closing)
+        .map_or(m.len(), |i| i + 1)
 }
 
 /// The time plots of a run: one per per-joint signal (a line per joint) and per scalar signal.
@@ -155,9 +187,12 @@ pub fn page_json(runs: &[Run], groups: &[Group]) -> String {
         .iter()
         .map(|g| json!({ "title": g.title, "note": g.note, "runs": g.runs, "pick": g.pick }))
         .collect();
+    // The joints' colours are the figures' (one palette, enough colours for 7 joints and more).
+    let colors: Vec<String> = palette::JOINTS.iter().map(|c| c.hex()).collect();
     let v = json!({
         "runs": runs.iter().map(run_json).collect::<Vec<_>>(),
         "groups": groups,
+        "colors": colors,
     });
     // Inside <script>: no "</" may appear, and JSON allows "\/" for "/".
     v.to_string().replace("</", "<\\/")
@@ -219,6 +254,70 @@ mod tests {
         bent[500] += 1e-3;
         assert!(times(&bent).get("b").is_some());
         assert!(times(&[1.0]).get("c").is_some());
+    }
+
+    /// A circle of period 10 s run for 15 s, 1501 rows kept every 3rd: one lap closes at row
+    /// 1000, which no kept sample hits; drawn to the first kept one past it (row 1002).
+    #[test]
+    fn the_desired_path_of_a_repeating_run_is_one_lap_whatever_the_stride() {
+        use spacearm_plot::animation::Skeleton;
+        let n = 1501;
+        let (x, y): (Vec<f64>, Vec<f64>) = (0..n)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / 1000.0;
+                (0.85 + 0.28 * a.cos(), 0.28 * a.sin())
+            })
+            .unzip();
+        let record = Record {
+            x_des: x.clone(),
+            y_des: y.clone(),
+            ..Record::default()
+        };
+        let rows: Vec<usize> = (0..n).step_by(3).collect();
+        let motion = Motion {
+            t: rows.iter().map(|&k| k as f64 * 0.01).collect(),
+            desired: rows.iter().map(|&k| [x[k], y[k], 0.0]).collect(),
+            points: rows.iter().map(|&k| vec![[x[k], y[k], 0.0]]).collect(),
+            rows,
+            skeleton: Skeleton {
+                names: vec!["end effector".into()],
+                links: vec![],
+                mounts: vec![],
+                joints: vec![],
+                anchors: vec![],
+                bodies: vec![],
+                end_effector: 0,
+            },
+            dims: 2,
+        };
+        let run = Run {
+            name: "circle",
+            title: "circle",
+            motion: &motion,
+            record: &record,
+            release_at: None,
+        };
+        assert_eq!(run_json(&run)["lap"], 335);
+        assert_eq!(motion.rows[334], 1002);
+        // Less than a lap: all of it.
+        let short = Record {
+            x_des: x[..900].to_vec(),
+            y_des: y[..900].to_vec(),
+            ..Record::default()
+        };
+        let m = Motion {
+            rows: motion.rows[..300].to_vec(),
+            t: motion.t[..300].to_vec(),
+            desired: motion.desired[..300].to_vec(),
+            points: motion.points[..300].to_vec(),
+            ..motion.clone()
+        };
+        let run = Run {
+            motion: &m,
+            record: &short,
+            ..run
+        };
+        assert_eq!(run_json(&run)["lap"], 300);
     }
 
     #[test]

@@ -61,6 +61,24 @@ impl Progress {
         }
     }
 
+    /// `done` steps of the total done (one long job reporting its own count).
+    pub fn at(&self, done: usize, what: &str) {
+        match &self.mode {
+            Mode::Quiet => {}
+            Mode::Bar(bar) => {
+                bar.set_message(what.to_string());
+                bar.set_position(done as u64);
+            }
+            Mode::Lines { every, done: last } => {
+                let mut last = last.lock().unwrap_or_else(|e| e.into_inner());
+                if done / every > *last / every || (done == self.total && *last < done) {
+                    eprintln!("{} [{done}/{}] {what}", self.label, self.total);
+                }
+                *last = done;
+            }
+        }
+    }
+
     /// Remove the bar before the command's summary line.
     pub fn finish(&self) {
         if let Mode::Bar(bar) = &self.mode {

@@ -1,8 +1,7 @@
 //! `spacearm simulate SCENARIO.toml` and the pieces `reproduce` shares with it: loading a
 //! scenario and what it refers to, running it, writing one case's files.
 
-use std::cell::Cell;
-use std::io::IsTerminal;
+use std::cell::OnceCell;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -16,6 +15,7 @@ use spacearm_sim::{Metrics, Record};
 use crate::charts::{self, CaseInfo};
 use crate::out_dir::{OutputFolder, default_dest};
 use crate::output::{case_summary, write_csv, write_json, write_scenario};
+use crate::progress::Progress;
 
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
@@ -28,6 +28,10 @@ pub struct SimulateArgs {
     /// Skip the PNG/SVG figures.
     #[arg(long)]
     no_plots: bool,
+    /// No progress on stderr (shown only for long runs: a bar on a terminal, a few lines
+    /// otherwise).
+    #[arg(long)]
+    quiet: bool,
 }
 
 pub use spacearm_sim::load::{Template, load_case, run_case};
@@ -35,33 +39,30 @@ pub use spacearm_sim::load::{Template, load_case, run_case};
 /// Planned RK4 steps beyond which `simulate` shows its progress on a terminal from the start.
 const LONG_RUN_STEPS: u64 = 1_000_000;
 
-/// [`run_case`], with a progress line on stderr when stderr is a terminal and the run is long:
-/// more than [`LONG_RUN_STEPS`] RK4 steps planned, or still running after a second (the only
-/// sign for Dormand–Prince, whose steps are not known ahead). Nothing otherwise.
-fn run_case_showing_progress(case: &Case) -> anyhow::Result<Record> {
-    if !std::io::stderr().is_terminal() {
-        return run_case(case);
-    }
+/// [`run_case`], with progress on stderr (see [`Progress`]) once the run proves long: more than
+/// [`LONG_RUN_STEPS`] RK4 steps planned, or still running after a second (the only sign for
+/// Dormand–Prince, whose steps are not known ahead). Nothing for a short run or with `quiet`.
+fn run_case_showing_progress(case: &Case, quiet: bool) -> anyhow::Result<Record> {
     let periods = case.reference.t.len().saturating_sub(1);
     let long = case
         .integrator
         .planned_steps(periods)
         .is_some_and(|steps| steps > LONG_RUN_STEPS);
     let start = Instant::now();
-    let shown = Cell::new(false);
+    let progress: OnceCell<Progress> = OnceCell::new();
     let show = |done: usize, total: usize| {
-        if long || start.elapsed() >= Duration::from_secs(1) {
-            let percent = done * 100 / total.max(1);
-            eprint!("\r{}: {percent:3}% of {total} control periods", case.name);
-            shown.set(true);
+        if quiet || !(long || start.elapsed() >= Duration::from_secs(1)) {
+            return;
         }
+        progress
+            .get_or_init(|| Progress::new("simulate", total, false))
+            .at(done, "control periods");
     };
     let rec = case
         .run_with_progress(&show)
         .with_context(|| format!("case {}", case.name));
-    if shown.get() {
-        // Erase the progress line: the summary or the error takes its place.
-        eprint!("\r\x1b[2K");
+    if let Some(p) = progress.get() {
+        p.finish();
     }
     rec
 }
@@ -101,7 +102,7 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
         .out
         .unwrap_or_else(|| default_dest("simulate", &case.name));
     let out = OutputFolder::claim(&dest, "simulate")?;
-    let rec = run_case_showing_progress(&case)?;
+    let rec = run_case_showing_progress(&case, args.quiet)?;
     let metrics = Metrics::of(&rec);
     out.commit(|dir| {
         let figures = write_case(dir, &case, &rec, !args.no_plots)?;

@@ -156,6 +156,41 @@ fn progress_goes_to_stderr_as_a_few_lines_and_quiet_silences_it() {
     assert_eq!(err.lines().count(), 1, "{err}");
 }
 
+/// A long single run (over 1e6 RK4 steps planned: 1000 periods × 1001) reports its progress in a few lines on a
+/// log; a short one and `--quiet` print nothing but the summary.
+#[test]
+fn a_long_simulation_shows_its_progress_and_quiet_silences_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(common::repo().join("examples/pid-ground.toml")).unwrap()
+        + "\n[simulation]\nsubsteps = 1001\n";
+    let long = dir.path().join("long.toml");
+    std::fs::write(&long, text).unwrap();
+    let run = |scenario: &std::path::Path, quiet: bool| {
+        let out = dir.path().join("o");
+        let mut args = vec!["simulate", scenario.to_str().unwrap(), "--no-plots"];
+        args.extend(["--out", out.to_str().unwrap()]);
+        if quiet {
+            args.push("--quiet");
+        }
+        let (code, _, err) = spacearm(&args);
+        assert_eq!(code, 0, "{err}");
+        err
+    };
+    let err = run(&long, false);
+    let progress: Vec<&str> = err
+        .lines()
+        .filter(|l| l.starts_with("simulate ["))
+        .collect();
+    assert!((5..=21).contains(&progress.len()), "{err}");
+    assert!(
+        progress.last().unwrap().starts_with("simulate [1000/1000]"),
+        "{err}"
+    );
+    assert_eq!(run(&long, true).lines().count(), 1);
+    let short = common::repo().join("examples/pid-ground.toml");
+    assert_eq!(run(&short, false).lines().count(), 1);
+}
+
 #[test]
 fn a_huge_key_or_value_in_a_file_is_not_echoed_whole() {
     let long = "x".repeat(3000);

@@ -35,6 +35,8 @@ CASES = [
     ("spacecraft7", "models/spacecraft7.urdf", "fixed", 9.81, "tool"),
     ("branched", "tests/data/pinocchio/branched.urdf", "fixed", 9.81, "l_tool"),
     ("branched", "tests/data/pinocchio/branched.urdf", "free", 9.81, "l_tool"),
+    # Last, so that the random states of the cases above stay what they were.
+    ("industrial6", "models/industrial6.urdf", "free", 0.0, "tool"),
 ]
 
 

@@ -330,7 +330,8 @@ proptest! {
         prop_assert!((x1.rotation - x2.rotation).amax() <= 1e-11);
     }
 
-    /// Momentum is conserved on random free-flying trees too (RK4, 2 s at 1 ms).
+    /// Momentum is conserved on random free-flying trees too (RK4, 10 s at 1 ms, under joint
+    /// torques and no gravity).
     #[test]
     fn random_free_flyers_conserve_momentum((model, q, v, _tau) in model_state(Just(Base::ORBIT), 5)) {
         let nq = model.nq();
@@ -340,13 +341,13 @@ proptest! {
         let mut x: Vec<f64> = q.iter().chain(&v).copied().collect();
         let pd = Pd::new(&model, &x, 0.5);
         let mut rk = Rk4::new(&x);
-        for i in 0..2_000 {
+        for i in 0..10_000 {
             let t = i as f64 * 1e-3;
             ode.set_torque(&pd.torque(&model, &x, t)).unwrap();
             rk.step(&mut ode, t, &mut x, 1e-3).unwrap();
         }
         let h = model.momentum(&mut d, &x[..nq], &x[nq..]).unwrap();
         let scale = 1.0 + h0.to_vector().amax();
-        prop_assert!((h - h0).to_vector().amax() <= 1e-8 * scale, "{h:?} vs {h0:?}");
+        prop_assert!((h - h0).to_vector().amax() <= 1e-9 * scale, "{h:?} vs {h0:?}");
     }
 }

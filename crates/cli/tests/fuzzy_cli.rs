@@ -87,6 +87,28 @@ fn eval_numbers_round_trip_exactly() {
     }
 }
 
+/// Names that need CSV quoting (a comma, a quote) are read quoted in the header and written
+/// quoted in the output's header, by the csv crate's rules.
+#[test]
+fn eval_quotes_names_as_csv_does() {
+    let dir = tempfile::tempdir().unwrap();
+    let fis = std::fs::read_to_string(preset())
+        .unwrap()
+        .replace("Name='e'", "Name='e,1'")
+        .replace("Name='dKp'", "Name='dK\"p'");
+    let path = dir.path().join("quoted.fis");
+    std::fs::write(&path, fis).unwrap();
+    let o = run(
+        &["fuzzy", "eval", path.to_str().unwrap()],
+        "ec,\"e,1\"\n-1.2, 0.3\n",
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert_eq!(out.lines().next(), Some("\"dK\"\"p\",dKi,dKd"), "{out}");
+    let plain = eval("0.3 -1.2\n", &[]);
+    assert_eq!(out.lines().nth(1), stdout(&plain).lines().nth(1));
+}
+
 #[test]
 fn eval_reads_a_file_with_a_header_in_any_column_order() {
     let dir = tempfile::tempdir().unwrap();

@@ -54,12 +54,68 @@ fn firing_threshold(s: &str) -> Result<f64, String> {
     }
 }
 
-/// Split a data line into fields: on commas if it has any, else on whitespace.
-fn fields(line: &str) -> Vec<&str> {
-    if line.contains(',') {
-        line.split(',').map(str::trim).collect()
-    } else {
-        line.split_whitespace().collect()
+/// The non-blank lines of the input rows as fields with their line numbers: a file with a
+/// comma in its first line is CSV, read by the csv crate (quoted fields, trimmed; a line with
+/// no comma in it is split on whitespace); otherwise fields are separated by whitespace, as in
+/// fuzzylite's `.fld` files.
+struct Rows<'a> {
+    csv: Option<csv::Reader<&'a [u8]>>,
+    lines: std::iter::Enumerate<std::str::Lines<'a>>,
+    record: csv::StringRecord,
+}
+
+impl<'a> Rows<'a> {
+    fn new(text: &'a str) -> Self {
+        let first = text.lines().find(|l| !l.trim().is_empty()).unwrap_or("");
+        let csv = first.contains(',').then(|| {
+            csv::ReaderBuilder::new()
+                .has_headers(false)
+                .flexible(true)
+                .trim(csv::Trim::All)
+                .from_reader(text.as_bytes())
+        });
+        Rows {
+            csv,
+            lines: text.lines().enumerate(),
+            record: csv::StringRecord::new(),
+        }
+    }
+
+    /// Call `f` with each row's line number and fields, in order, until it fails.
+    fn each(
+        mut self,
+        source: &str,
+        mut f: impl FnMut(usize, &[&str]) -> anyhow::Result<()>,
+    ) -> anyhow::Result<()> {
+        if let Some(reader) = self.csv.as_mut() {
+            while reader
+                .read_record(&mut self.record)
+                .map_err(|e| anyhow::anyhow!("{source}: {e}"))?
+            {
+                let line = self.record.position().map_or(0, |p| p.line() as usize);
+                // A line of blanks is one empty field: skipped, as blank lines are.
+                if self.record.len() > 1 || self.record.get(0).is_some_and(|x| !x.is_empty()) {
+                    // A line without a comma among CSV lines: its fields are separated by
+                    // whitespace, as in a file that has no comma at all.
+                    let fields: Vec<&str> = if self.record.len() == 1 {
+                        self.record[0].split_whitespace().collect()
+                    } else {
+                        self.record.iter().collect()
+                    };
+                    f(line, &fields)?;
+                }
+            }
+            return Ok(());
+        }
+        let mut fields: Vec<&str> = Vec::new();
+        for (i, line) in self.lines {
+            if !line.trim().is_empty() {
+                fields.clear();
+                fields.extend(line.split_whitespace());
+                f(i + 1, &fields)?;
+            }
+        }
+        Ok(())
     }
 }
 
@@ -70,14 +126,6 @@ fn echo(text: &str) -> String {
         s.push('…');
     }
     s
-}
-
-fn csv_field(name: &str) -> String {
-    if name.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", name.replace('"', "\"\""))
-    } else {
-        name.to_string()
-    }
 }
 
 /// The name of the input rows' source (for messages) and its text; `-` is standard input.
@@ -98,12 +146,11 @@ fn read_inputs(inputs: &str) -> anyhow::Result<(String, String)> {
 fn parse_row(
     source: &str,
     line_no: usize,
-    line: &str,
+    cols: &[&str],
     order: &[usize],
     names: &[&str],
     x: &mut [f64],
 ) -> anyhow::Result<()> {
-    let cols = fields(line);
     if cols.len() != x.len() {
         let wanted: Vec<&str> = order.iter().map(|&i| names[i]).collect();
         bail!(
@@ -195,30 +242,15 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
     let n_in = engine.num_inputs();
     let n_out = engine.num_outputs();
     let names: Vec<&str> = system.inputs.iter().map(|v| v.name.as_str()).collect();
-    // column c of a row feeds input order[c]
-    let mut order: Vec<usize> = (0..n_in).collect();
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.trim()))
-        .filter(|(_, l)| !l.is_empty())
-        .peekable();
-
-    if let Some(&(line_no, first)) = lines.peek() {
-        let cols = fields(first);
-        if cols.iter().all(|c| c.parse::<f64>().is_err()) {
-            // A header (no field is a number): map columns to inputs by name.
-            lines.next();
-            order = header_order(&source, line_no, &cols, system)?;
-        }
-    }
+    // column c of a row feeds input order[c]; a first row with no number is a header
+    let mut order: Option<Vec<usize>> = None;
 
     // The whole result is built in memory and written at the end, so a bad row leaves no
     // partial CSV behind (the input is in memory already).
-    let mut out: Vec<u8> = Vec::with_capacity(text.len() + 64);
-    let header: Vec<String> = system.outputs.iter().map(|v| csv_field(&v.name)).collect();
-    out.extend_from_slice(header.join(",").as_bytes());
-    out.push(b'\n');
+    let mut out = csv::Writer::from_writer(Vec::with_capacity(text.len() + 64));
+    let fail = |e: csv::Error| anyhow::anyhow!("writing output: {e}");
+    out.write_record(system.outputs.iter().map(|v| v.name.as_str()))
+        .map_err(fail)?;
 
     let mut ws = engine.workspace();
     // The rows are one sequence, as fuzzylite evaluates them: a lock-previous output keeps
@@ -226,11 +258,20 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
     let mut state = engine.state();
     let mut x = vec![0.0; n_in];
     let mut y = vec![0.0; n_out];
-    let mut row = String::with_capacity(32 * n_out);
+    let mut field = String::with_capacity(32);
     let (mut rows, mut fallbacks, mut outside) = (0usize, 0usize, 0usize);
     let (mut first_fallback, mut first_outside) = (None, None);
-    for (line_no, line) in lines {
-        parse_row(&source, line_no, line, &order, &names, &mut x)?;
+    Rows::new(&text).each(&source, |line_no, cols| {
+        let order = match &order {
+            Some(o) => o,
+            None if cols.iter().all(|c| c.parse::<f64>().is_err()) => {
+                // A header: columns mapped to inputs by name.
+                order = Some(header_order(&source, line_no, cols, system)?);
+                return Ok(());
+            }
+            None => order.insert((0..n_in).collect()),
+        };
+        parse_row(&source, line_no, cols, order, &names, &mut x)?;
         let ev = engine
             .evaluate_with(&x, &mut y, &mut ws, &mut state)
             .with_context(|| format!("{source}: line {line_no}"))?;
@@ -243,18 +284,18 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
             outside += 1;
             first_outside.get_or_insert(line_no);
         }
-        row.clear();
-        for (k, v) in y.iter().enumerate() {
-            if k > 0 {
-                row.push(',');
-            }
+        for v in &y {
             // Display prints the shortest text that parses back to the same f64.
             use std::fmt::Write as _;
-            let _ = write!(row, "{v}");
+            field.clear();
+            let _ = write!(field, "{v}");
+            out.write_field(&field).map_err(fail)?;
         }
-        row.push('\n');
-        out.extend_from_slice(row.as_bytes());
-    }
+        out.write_record(None::<&[u8]>).map_err(fail)
+    })?;
+    let out = out
+        .into_inner()
+        .map_err(|e| anyhow::anyhow!("writing output: {e}"))?;
     let stdout = std::io::stdout();
     let mut w = BufWriter::with_capacity(1 << 16, stdout.lock());
     w.write_all(&out)

@@ -168,8 +168,8 @@ impl GravityModel {
                 }
                 Ok(())
             }
-            _ => Err(SimError::Invalid {
-                key: "controller.gravity_model_g".into(),
+            _ => Err(SimError::Input {
+                input: crate::error::Input::GravityModel,
                 reason: "scratch of another gravity model (use GravityModel::scratch)".into(),
             }),
         }

@@ -49,6 +49,8 @@ pub enum Input {
     FuzzySystem,
     /// The task-space path (e.g. a point out of reach).
     Path,
+    /// The ground gravity model of a controller (e.g. handed the scratch of another model).
+    GravityModel,
 }
 
 impl std::fmt::Display for Input {
@@ -59,6 +61,7 @@ impl std::fmt::Display for Input {
             Input::Work => "integration work",
             Input::FuzzySystem => "fuzzy system",
             Input::Path => "trajectory",
+            Input::GravityModel => "gravity model",
         })
     }
 }

@@ -170,6 +170,7 @@ fn keyed(e: SimError) -> SimError {
                 Input::Release => "release",
                 Input::Work => "simulation.substeps",
                 Input::FuzzySystem => "controller.fuzzy.fis",
+                Input::GravityModel => "controller.gravity_model_g",
                 _ => "trajectory",
             }
             .into(),

@@ -542,13 +542,16 @@ fn rule_block(c: &mut Cursor<'_>, line: usize) -> Result<Block, FuzzyError> {
 
 /// FCL's name of a method as MATLAB's.
 fn method((line, name): &(usize, String), kind: &str) -> Result<&'static str, FuzzyError> {
-    let m = match (kind, name.to_ascii_uppercase().as_str()) {
+    let upper = name.to_ascii_uppercase();
+    // fuzzylite's further norms (written before the match: `if let` guards need Rust 1.94).
+    let extra = super::extra_norm(&upper, true, matches!(kind, "AND" | "ACT"));
+    let m = match (kind, upper.as_str()) {
         ("AND" | "ACT", "MIN") => "min",
         ("AND" | "ACT", "PROD") => "prod",
         ("OR" | "ACCU", "MAX") => "max",
         ("OR" | "ACCU", "ASUM") => "probor",
         ("ACCU", "UNBOUNDEDSUM" | "SUM") => "sum",
-        (k, class) if let Some(m) = super::extra_norm(class, true, matches!(k, "AND" | "ACT")) => m,
+        _ if extra.is_some() => extra.unwrap_or_default(),
         ("METHOD", "COG") => "centroid",
         ("METHOD", "COA") => "bisector",
         ("METHOD", "MM") => "mom",
@@ -924,17 +927,16 @@ fn term_text(sys: &FuzzySystem, var: &str, t: &Term, points: bool) -> Result<Str
 }
 
 fn fcl_method(kind: &str, m: &str) -> Result<&'static str, FuzzyError> {
+    let extra = matches!(kind, "and" | "or" | "implication" | "aggregation")
+        .then(|| super::extra_norm_name(m, true))
+        .flatten();
     Ok(match (kind, m) {
         ("and" | "implication", "min") => "MIN",
         ("and" | "implication", "prod") => "PROD",
         ("or" | "aggregation", "max") => "MAX",
         ("or" | "aggregation", "probor") => "ASUM",
         ("aggregation", "sum") => "UnboundedSum",
-        ("and" | "or" | "implication" | "aggregation", m)
-            if let Some(keyword) = super::extra_norm_name(m, true) =>
-        {
-            keyword
-        }
+        _ if extra.is_some() => extra.unwrap_or_default(),
         ("defuzz", "centroid") => "COG",
         ("defuzz", "bisector") => "COA",
         ("defuzz", "mom") => "MM",

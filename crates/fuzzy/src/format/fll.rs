@@ -284,6 +284,8 @@ fn method(entry: &Option<(usize, String)>, kind: &str) -> Result<Option<&'static
     let Some((line, name)) = entry else {
         return Ok(None);
     };
+    // fuzzylite's further norms (written before the match: `if let` guards need Rust 1.94).
+    let extra = super::extra_norm(name, false, matches!(kind, "conjunction" | "implication"));
     let m = match (kind, name.as_str()) {
         (_, "none" | "") => return Ok(None),
         ("conjunction" | "implication", "Minimum") => "min",
@@ -291,12 +293,7 @@ fn method(entry: &Option<(usize, String)>, kind: &str) -> Result<Option<&'static
         ("disjunction" | "aggregation", "Maximum") => "max",
         ("disjunction" | "aggregation", "AlgebraicSum") => "probor",
         ("aggregation", "UnboundedSum") => "sum",
-        (k, class)
-            if let Some(m) =
-                super::extra_norm(class, false, matches!(k, "conjunction" | "implication")) =>
-        {
-            m
-        }
+        _ if extra.is_some() => extra.unwrap_or_default(),
         _ => {
             let supported = match kind {
                 "conjunction" => {
@@ -743,17 +740,16 @@ fn inexpressible(what: String) -> FuzzyError {
 
 /// fuzzylite's name of a MATLAB method.
 pub(super) fn fuzzylite_method(kind: &str, m: &str) -> Result<&'static str, FuzzyError> {
+    let extra = matches!(kind, "and" | "or" | "implication" | "aggregation")
+        .then(|| super::extra_norm_name(m, false))
+        .flatten();
     Ok(match (kind, m) {
         ("and" | "implication", "min") => "Minimum",
         ("and" | "implication", "prod") => "AlgebraicProduct",
         ("or" | "aggregation", "max") => "Maximum",
         ("or" | "aggregation", "probor") => "AlgebraicSum",
         ("aggregation", "sum") => "UnboundedSum",
-        ("and" | "or" | "implication" | "aggregation", m)
-            if let Some(class) = super::extra_norm_name(m, false) =>
-        {
-            class
-        }
+        _ if extra.is_some() => extra.unwrap_or_default(),
         ("defuzz", "centroid") => "Centroid",
         ("defuzz", "bisector") => "Bisector",
         ("defuzz", "mom") => "MeanOfMaximum",

@@ -452,6 +452,17 @@ fn check_inputs<P: Plant>(
             "a release goes from a fixed base to a free-floating base of the same arm".into(),
         );
     }
+    let n = plant.n_joints();
+    let shaped = |rows: &[Vec<f64>]| rows.len() == reference.t.len() && rows.iter().all(|r| r.len() == n);
+    if !(shaped(&reference.q) && shaped(&reference.qd) && shaped(&reference.qdd)) {
+        return bad(
+            Input::Path,
+            format!(
+                "the joint reference needs q, qd and qdd at each of its {} instants, {n} values each",
+                reference.t.len()
+            ),
+        );
+    }
     let fastest = reference
         .qd
         .iter()
@@ -532,6 +543,7 @@ pub fn simulate_with<P: Plant, C: Controller>(
                 dt,
                 q_des: &reference.q[k],
                 qd_des: &reference.qd[k],
+                qdd_des: &reference.qdd[k],
                 q: q_seen,
                 qd: qd_seen,
             };

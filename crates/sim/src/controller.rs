@@ -14,6 +14,8 @@ pub struct Measurement<'a> {
     pub dt: f64,
     pub q_des: &'a [f64],
     pub qd_des: &'a [f64],
+    /// Desired joint accelerations (read by computed torque only).
+    pub qdd_des: &'a [f64],
     pub q: &'a [f64],
     pub qd: &'a [f64],
 }

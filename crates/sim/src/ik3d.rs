@@ -307,6 +307,7 @@ fn integrate_reference<S: OdeSystem<Vec<f64>, Error = SimError>>(
         t: Vec::with_capacity(steps + 1),
         q: Vec::with_capacity(steps + 1),
         qd: Vec::with_capacity(steps + 1),
+        qdd: Vec::new(),
         x_world: Vec::with_capacity(steps + 1),
         anchor: nalgebra::Vector2::zeros(),
         anchor_angle: 0.0,
@@ -324,6 +325,7 @@ fn integrate_reference<S: OdeSystem<Vec<f64>, Error = SimError>>(
             rk.integrate(sys, t, &mut q, t + dt, 4)?;
         }
     }
+    out.qdd = crate::reference::rate_differences(&out.t, &out.qd);
     Ok(out)
 }
 
@@ -410,6 +412,7 @@ pub fn release_reference(
     out.q.extend_from_slice(&after.q[1..]);
     out.qd.extend_from_slice(&after.qd[1..]);
     out.x_world.extend_from_slice(&after.x_world[1..]);
+    out.qdd = crate::reference::rate_differences(&out.t, &out.qd);
     Ok(out)
 }
 

@@ -2,10 +2,12 @@
 
 pub mod adrc;
 pub mod closed_loop;
+pub mod computed_torque;
 pub mod controller;
 pub mod error;
 pub mod fuzzy_pid;
 pub mod ik3d;
+pub mod joint_trajectory;
 pub mod load;
 mod markdown;
 pub mod metrics;

@@ -52,6 +52,9 @@ pub struct JointReference {
     pub t: Vec<f64>,
     pub q: Vec<Vec<f64>>,
     pub qd: Vec<Vec<f64>>,
+    /// Desired joint accelerations (for computed torque): exact for a joint-space path; for a
+    /// task-space path, differences of `qd` over the grid (see [`rate_differences`]).
+    pub qdd: Vec<Vec<f64>>,
     /// Desired end-effector position, world frame (z = 0 for the planar arm).
     pub x_world: Vec<Vector3<f64>>,
     /// Joint 1's starting position and the base's starting attitude (the planar task frame;
@@ -114,6 +117,7 @@ pub fn joint_reference(
         t: Vec::with_capacity(steps + 1),
         q: Vec::with_capacity(steps + 1),
         qd: Vec::with_capacity(steps + 1),
+        qdd: Vec::new(),
         x_world: Vec::with_capacity(steps + 1),
         anchor,
         anchor_angle,
@@ -134,6 +138,7 @@ pub fn joint_reference(
             out.qd.push(vec![qd.x, qd.y]);
             out.x_world.push(lift(anchor + r * p.p));
         }
+        out.qdd = rate_differences(&out.t, &out.qd);
         return Ok(out);
     }
 
@@ -151,7 +156,25 @@ pub fn joint_reference(
         joint_rates: [0.0; 2],
     };
     resolve(&mut rates, s, (dt, 0, steps), &mut out)?;
+    out.qdd = rate_differences(&out.t, &out.qd);
     Ok(out)
+}
+
+/// q̈ from the rates of a reference sampled on a grid: central differences inside, one-sided at
+/// the ends (second-order accurate inside: the reference's own q̇ is only known at the samples
+/// for a task-space path). A jump in the rates (a release) shows as a spike over one sample.
+pub fn rate_differences(t: &[f64], qd: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    let n = t.len();
+    (0..n)
+        .map(|k| {
+            if n < 2 {
+                return vec![0.0; qd[k].len()];
+            }
+            let (a, b) = (k.saturating_sub(1), (k + 1).min(n - 1));
+            let h = t[b] - t[a];
+            qd[b].iter().zip(&qd[a]).map(|(y1, y0)| (y1 - y0) / h).collect()
+        })
+        .collect()
 }
 
 /// Integrate the resolved rates from state `s` at sample `k0` to sample `steps`, recording
@@ -223,6 +246,7 @@ pub fn release_joint_reference(
     resolve(&mut rates, s, (dt, at_step, steps), &mut out)?;
     // The release sample keeps the ground's rates (those the arm has when it is let go).
     out.qd[at_step] = qd;
+    out.qdd = rate_differences(&out.t, &out.qd);
     Ok(out)
 }
 

@@ -98,81 +98,10 @@ impl Samples {
     /// blank lines skipped, an optional header row. Errors name `what` (the file) and the
     /// line, and quote at most 40 characters of a bad field.
     pub fn parse(text: &str, what: &str) -> Result<Self, SimError> {
-        let at = |line: usize, reason: String| SimError::Invalid {
-            key: format!("{what}:{line}"),
-            reason,
-        };
-        let mut rows: Vec<(f64, f64, f64)> = Vec::new();
-        let mut first = true;
-        let mut previous_line = 0;
-        for (i, line) in text.lines().enumerate() {
-            let line_no = i + 1;
-            let line = line.trim();
-            if line.is_empty() || line.starts_with('#') {
-                continue;
-            }
-            let mut fields = line
-                .split(|c: char| c == ',' || c.is_whitespace())
-                .filter(|f| !f.is_empty());
-            let mut v = [0.0; 3];
-            let mut count = 0;
-            let mut bad = None;
-            for f in fields.by_ref().take(3) {
-                match f.parse::<f64>() {
-                    Ok(x) => v[count] = x,
-                    Err(_) => bad = bad.or(Some((count, f))),
-                }
-                count += 1;
-            }
-            count += fields.count();
-            if std::mem::take(&mut first) && bad.is_some() {
-                continue; // a header row such as `t,x,y`
-            }
-            if let Some((c, f)) = bad {
-                return Err(at(
-                    line_no,
-                    format!("column {}: expected a number, found {}", c + 1, shorten(f)),
-                ));
-            }
-            if count != 3 {
-                return Err(at(
-                    line_no,
-                    format!("expected 3 columns (t, x, y), found {count}"),
-                ));
-            }
-            if let Some(c) = v.iter().position(|x| !x.is_finite()) {
-                return Err(at(
-                    line_no,
-                    format!(
-                        "column {}: expected a finite number, found {:?}",
-                        c + 1,
-                        v[c]
-                    ),
-                ));
-            }
-            if let Some(&(t0, x0, y0)) = rows.last() {
-                if v[0] <= t0 {
-                    return Err(at(
-                        line_no,
-                        format!(
-                            "t = {:?} does not increase (line {previous_line} has t = {t0:?})",
-                            v[0]
-                        ),
-                    ));
-                }
-                let speed = ((v[1] - x0) / (v[0] - t0)).hypot((v[2] - y0) / (v[0] - t0));
-                if !speed.is_finite() {
-                    return Err(at(
-                        line_no,
-                        format!(
-                            "the path from line {previous_line} moves faster than a number can hold"
-                        ),
-                    ));
-                }
-            }
-            rows.push((v[0], v[1], v[2]));
-            previous_line = line_no;
-        }
+        let rows: Vec<(f64, f64, f64)> = parse_table(text, what, Columns::TaskXy)?
+            .into_iter()
+            .map(|r| (r[0], r[1], r[2]))
+            .collect();
         Samples::new(&rows, what)
     }
 
@@ -198,25 +127,164 @@ impl Samples {
         let i = self.t.partition_point(|&ti| ti <= t) - 1;
         let h = self.t[i + 1] - self.t[i];
         let s = (t - self.t[i]) / h;
-        let (s2, s3) = (s * s, s * s * s);
-        let (h00, h10, h01, h11) = (
-            2.0 * s3 - 3.0 * s2 + 1.0,
-            s3 - 2.0 * s2 + s,
-            -2.0 * s3 + 3.0 * s2,
-            s3 - s2,
-        );
-        let (d00, d10, d01, d11) = (
-            6.0 * s2 - 6.0 * s,
-            3.0 * s2 - 4.0 * s + 1.0,
-            -6.0 * s2 + 6.0 * s,
-            3.0 * s2 - 2.0 * s,
-        );
+        let [h00, h10, h01, h11] = hermite(s).value;
+        let [d00, d10, d01, d11] = hermite(s).slope;
         let (p0, p1, m0, m1) = (self.p[i], self.p[i + 1], self.m[i], self.m[i + 1]);
         TaskPoint {
             p: p0 * h00 + m0 * (h * h10) + p1 * h01 + m1 * (h * h11),
             v: (p0 * d00 + p1 * d01) / h + m0 * d10 + m1 * d11,
         }
     }
+}
+
+/// The cubic Hermite basis at s ∈ [0, 1] (for p0, h·m0, p1, h·m1) and its first and second
+/// derivatives in s; shared by the task-space and the joint-space splines.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Hermite {
+    pub value: [f64; 4],
+    pub slope: [f64; 4],
+    pub curvature: [f64; 4],
+}
+
+#[inline]
+pub(crate) fn hermite(s: f64) -> Hermite {
+    let (s2, s3) = (s * s, s * s * s);
+    Hermite {
+        value: [
+            2.0 * s3 - 3.0 * s2 + 1.0,
+            s3 - 2.0 * s2 + s,
+            -2.0 * s3 + 3.0 * s2,
+            s3 - s2,
+        ],
+        slope: [
+            6.0 * s2 - 6.0 * s,
+            3.0 * s2 - 4.0 * s + 1.0,
+            -6.0 * s2 + 6.0 * s,
+            3.0 * s2 - 2.0 * s,
+        ],
+        curvature: [
+            12.0 * s - 6.0,
+            6.0 * s - 4.0,
+            -12.0 * s + 6.0,
+            6.0 * s - 2.0,
+        ],
+    }
+}
+
+/// How many columns a CSV table has.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Columns {
+    /// `t, x, y`.
+    TaskXy,
+    /// `t, q1 … qn`: as many as the first data row, at least two.
+    AsFirstRow,
+}
+
+/// One data row of a table: its numbers, and the line it was read from.
+type Row = (usize, Vec<f64>);
+
+/// Split one line into its fields and parse them: the numbers, the count, and the first bad
+/// field (column and text).
+fn fields(line: &str) -> (Vec<f64>, Option<(usize, &str)>) {
+    let mut values = Vec::new();
+    let mut bad = None;
+    for (c, f) in line
+        .split(|c: char| c == ',' || c.is_whitespace())
+        .filter(|f| !f.is_empty())
+        .enumerate()
+    {
+        match f.parse::<f64>() {
+            Ok(x) => values.push(x),
+            Err(_) => {
+                bad = bad.or(Some((c, f)));
+                values.push(f64::NAN);
+            }
+        }
+    }
+    (values, bad)
+}
+
+/// Read a table of `t, …` rows from CSV text: comma- or whitespace-separated, `#` comments and
+/// blank lines skipped, an optional header row; every value finite, t strictly increasing and
+/// the motion between rows finite. Errors name `what` (the file) and the line, and quote at
+/// most 40 characters of a bad field.
+pub(crate) fn parse_table(text: &str, what: &str, columns: Columns) -> Result<Vec<Vec<f64>>, SimError> {
+    let at = |line: usize, reason: String| SimError::Invalid {
+        key: format!("{what}:{line}"),
+        reason,
+    };
+    let mut rows: Vec<Row> = Vec::new();
+    let mut first = true;
+    for (i, line) in text.lines().enumerate() {
+        let line_no = i + 1;
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let (v, bad) = fields(line);
+        // A task table reads its first three fields; a longer row is a count error.
+        let bad = bad.filter(|(c, _)| columns != Columns::TaskXy || *c < 3);
+        if std::mem::take(&mut first) && bad.is_some() {
+            continue; // a header row such as `t,x,y`
+        }
+        if let Some((c, f)) = bad {
+            return Err(at(
+                line_no,
+                format!("column {}: expected a number, found {}", c + 1, shorten(f)),
+            ));
+        }
+        let width = match (columns, rows.first()) {
+            (Columns::TaskXy, _) => 3,
+            (Columns::AsFirstRow, Some((_, r))) => r.len(),
+            (Columns::AsFirstRow, None) => v.len().max(2),
+        };
+        if v.len() != width {
+            let names = match (columns, rows.first()) {
+                (Columns::TaskXy, _) => "(t, x, y)".to_string(),
+                (_, Some((l, _))) => format!("(t and one per joint, as line {l})"),
+                (_, None) => "(t and at least one joint)".to_string(),
+            };
+            return Err(at(
+                line_no,
+                format!("expected {width} columns {names}, found {}", v.len()),
+            ));
+        }
+        if let Some(c) = v.iter().position(|x| !x.is_finite()) {
+            return Err(at(
+                line_no,
+                format!(
+                    "column {}: expected a finite number, found {:?}",
+                    c + 1,
+                    v[c]
+                ),
+            ));
+        }
+        if let Some((previous_line, last)) = rows.last() {
+            let t0 = last[0];
+            if v[0] <= t0 {
+                return Err(at(
+                    line_no,
+                    format!(
+                        "t = {:?} does not increase (line {previous_line} has t = {t0:?})",
+                        v[0]
+                    ),
+                ));
+            }
+            let speed = (1..width)
+                .map(|c| (v[c] - last[c]) / (v[0] - t0))
+                .fold(0.0, f64::hypot);
+            if !speed.is_finite() {
+                return Err(at(
+                    line_no,
+                    format!(
+                        "the path from line {previous_line} moves faster than a number can hold"
+                    ),
+                ));
+            }
+        }
+        rows.push((line_no, v));
+    }
+    Ok(rows.into_iter().map(|(_, v)| v).collect())
 }
 
 impl Trajectory {

@@ -196,6 +196,7 @@ fn run_controller<C: Controller>(
                 dt,
                 q_des: &q_des,
                 qd_des: &qd_des,
+                qdd_des: &[0.0; 2],
                 q: &q,
                 qd: &qd,
             };

@@ -19,6 +19,7 @@ fn regulate<C: Controller>(c: &C, inertia: f64, load: f64, dt: f64, samples: usi
             dt,
             q_des: &[0.0],
             qd_des: &[0.0],
+            qdd_des: &[0.0],
             q: &[q],
             qd: &[qd],
         };

@@ -7,6 +7,8 @@ use spacearm_fuzzy::{Engine, EngineOptions, Resolution};
 use super::Resources;
 use super::values::{Gains, bad, finite, gravity, non_negative};
 use crate::adrc::Adrc;
+use super::computed_torque::ComputedTorqueSpec;
+use crate::computed_torque::ComputedTorque;
 use crate::controller::{AdaptiveGravityPid, ErrorRate, GravityModel, Pid};
 use crate::error::SimError;
 use crate::fuzzy_pid::{FuzzyPid, FuzzyPidParams, GainFloor, GainScheduling, TableAssignment};
@@ -41,6 +43,8 @@ pub enum ControllerKind {
     Adrc,
     /// Beyond the paper, model-free: time-delay estimation control.
     Tde,
+    /// Beyond the paper, model-based: computed torque (inverse dynamics) from the nominal model.
+    ComputedTorque,
 }
 
 spacearm_model::keyword_serde!(ControllerKind {
@@ -49,7 +53,8 @@ spacearm_model::keyword_serde!(ControllerKind {
     FuzzyPid = "fuzzy-pid",
     PidAdaptiveGravity = "pid-adaptive-gravity",
     Adrc = "adrc",
-    Tde = "tde"
+    Tde = "tde",
+    ComputedTorque = "computed-torque"
 });
 
 impl ControllerKind {
@@ -61,12 +66,24 @@ impl ControllerKind {
             ControllerKind::PidAdaptiveGravity => "pid-adaptive-gravity",
             ControllerKind::Adrc => "adrc",
             ControllerKind::Tde => "tde",
+            ControllerKind::ComputedTorque => "computed-torque",
         }
     }
 
     /// Whether the controller is a PID with the gains kp, ki, kd.
     pub fn has_pid_gains(self) -> bool {
-        !matches!(self, ControllerKind::Adrc | ControllerKind::Tde)
+        !matches!(
+            self,
+            ControllerKind::Adrc | ControllerKind::Tde | ControllerKind::ComputedTorque
+        )
+    }
+
+    /// The section holding this kind's own settings, for kinds without PID gains.
+    fn section(self) -> &'static str {
+        match self {
+            ControllerKind::ComputedTorque => "computed_torque",
+            other => other.name(),
+        }
     }
 }
 
@@ -206,6 +223,8 @@ pub struct ControllerSpec {
     pub adrc: Option<AdrcSpec>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tde: Option<TdeSpec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub computed_torque: Option<ComputedTorqueSpec>,
 }
 
 impl ControllerSpec {
@@ -233,6 +252,7 @@ impl ControllerSpec {
             adaptive: None,
             adrc: None,
             tde: None,
+            computed_torque: None,
         }
     }
 }
@@ -245,6 +265,7 @@ pub enum AnyController {
     Adaptive(AdaptiveGravityPid),
     Adrc(Adrc),
     Tde(Tde),
+    ComputedTorque(ComputedTorque),
 }
 
 /// Gains resolved per joint.
@@ -268,6 +289,7 @@ impl ControllerSpec {
         let controller = match self.kind {
             ControllerKind::Adrc => self.adrc(plant, q_start, &mut resolved)?,
             ControllerKind::Tde => self.tde(plant, q_start, &mut resolved)?,
+            ControllerKind::ComputedTorque => self.computed_torque(plant, &mut resolved)?,
             kind => {
                 let gains = self.pid_gains(plant.n_joints(), &mut resolved)?;
                 match kind {
@@ -298,6 +320,11 @@ impl ControllerSpec {
             ),
             ("controller.adrc", self.adrc.is_some(), ControllerKind::Adrc),
             ("controller.tde", self.tde.is_some(), ControllerKind::Tde),
+            (
+                "controller.computed_torque",
+                self.computed_torque.is_some(),
+                ControllerKind::ComputedTorque,
+            ),
         ];
         if let Some((key, _, owner)) = sections
             .iter()
@@ -320,11 +347,11 @@ impl ControllerSpec {
                     format!(
                         "given for kind = \"{}\", which has no PID gains; see [controller.{}]",
                         kind.name(),
-                        kind.name()
+                        kind.section()
                     ),
                 ));
             }
-            if self.gravity_model_g.is_some() {
+            if self.gravity_model_g.is_some() && kind != ControllerKind::ComputedTorque {
                 return Err(bad(
                     "controller.gravity_model_g",
                     format!("given for kind = \"{}\", which is model-free", kind.name()),

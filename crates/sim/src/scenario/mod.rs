@@ -6,6 +6,7 @@
 //! Key paths (`controller.fuzzy.k2`) are named here and only here: domain code returns typed
 //! errors, and this layer says which key of the file set the value.
 
+mod computed_torque;
 mod controller;
 mod initial;
 mod model_free;
@@ -20,6 +21,7 @@ mod values;
 
 use serde::{Deserialize, Serialize};
 
+pub use computed_torque::{CT_DAMPING_RATIO, CT_NATURAL_FREQUENCY, ComputedTorqueSpec};
 pub use controller::{
     AdaptiveSpec, AdrcSpec, AnyController, ControllerKind, ControllerSpec, FIS_PRESETS, FuzzySpec,
     TdeSpec, fis_preset,
@@ -156,6 +158,7 @@ impl Case {
             AnyController::Adaptive(c) => go(self, p, o, c),
             AnyController::Adrc(c) => go(self, p, o, c),
             AnyController::Tde(c) => go(self, p, o, c),
+            AnyController::ComputedTorque(c) => go(self, p, o, c),
         }
         .map_err(keyed)
     }

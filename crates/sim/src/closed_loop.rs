@@ -453,7 +453,8 @@ fn check_inputs<P: Plant>(
         );
     }
     let n = plant.n_joints();
-    let shaped = |rows: &[Vec<f64>]| rows.len() == reference.t.len() && rows.iter().all(|r| r.len() == n);
+    let shaped =
+        |rows: &[Vec<f64>]| rows.len() == reference.t.len() && rows.iter().all(|r| r.len() == n);
     if !(shaped(&reference.q) && shaped(&reference.qd) && shaped(&reference.qdd)) {
         return bad(
             Input::Path,

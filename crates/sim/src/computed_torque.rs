@@ -59,9 +59,16 @@ impl NominalModel {
         }
     }
 
-    fn mass_into(&self, d: &mut NominalData, q: &[f64], out: &mut DMatrix<f64>) -> Result<(), SimError> {
+    fn mass_into(
+        &self,
+        d: &mut NominalData,
+        q: &[f64],
+        out: &mut DMatrix<f64>,
+    ) -> Result<(), SimError> {
         match (self, d) {
-            (NominalModel::Planar(m), NominalData::Planar(d)) => out.copy_from(m.mass_matrix(d, q)?),
+            (NominalModel::Planar(m), NominalData::Planar(d)) => {
+                out.copy_from(m.mass_matrix(d, q)?)
+            }
             (NominalModel::Spatial(m), NominalData::Spatial(d)) => out.copy_from(m.crba(d, q)?),
             _ => return Err(mismatch()),
         }

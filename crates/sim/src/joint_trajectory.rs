@@ -3,6 +3,7 @@
 //! a CSV of `t, q1 … qn` (the task-space CSV's spline, see [`crate::trajectory`]).
 
 use crate::error::SimError;
+use crate::reference::JointReference;
 use crate::trajectory::{Columns, hermite, parse_table};
 
 /// Desired joint motion at one instant, written into caller buffers of one value per joint.
@@ -204,4 +205,43 @@ impl JointPath {
             }
         }
     }
+}
+
+/// The joint reference at t_k = k·dt, k = 0..=steps, straight from `path` (q̈_d exact), with the
+/// desired end effector `end_effector(q_d)` in the world and the planar task frame `anchor`
+/// (joint 1's start and the base's starting attitude; zero for a URDF arm).
+pub fn joint_space_reference(
+    path: &JointPath,
+    (dt, steps): (f64, usize),
+    (anchor, anchor_angle): (nalgebra::Vector2<f64>, f64),
+    mut end_effector: impl FnMut(&[f64]) -> Result<nalgebra::Vector3<f64>, SimError>,
+) -> Result<JointReference, SimError> {
+    let n = path.joints();
+    let mut out = JointReference {
+        t: Vec::with_capacity(steps + 1),
+        q: Vec::with_capacity(steps + 1),
+        qd: Vec::with_capacity(steps + 1),
+        qdd: Vec::with_capacity(steps + 1),
+        x_world: Vec::with_capacity(steps + 1),
+        anchor,
+        anchor_angle,
+    };
+    for k in 0..=steps {
+        let t = k as f64 * dt;
+        let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        path.sample(
+            t,
+            &mut JointSample {
+                q: &mut q,
+                qd: &mut qd,
+                qdd: &mut qdd,
+            },
+        );
+        out.x_world.push(end_effector(&q)?);
+        out.t.push(t);
+        out.q.push(q);
+        out.qd.push(qd);
+        out.qdd.push(qdd);
+    }
+    Ok(out)
 }

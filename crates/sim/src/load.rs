@@ -260,6 +260,16 @@ pub fn read_samples(files: &dyn Files, path: &Path) -> anyhow::Result<Samples> {
     Samples::parse(&text, &path.display().to_string()).map_err(anyhow::Error::from)
 }
 
+/// Read `t, q1 … qn` rows (as [`read_samples`] reads `t, x, y`) from a joint-space CSV.
+pub fn read_joint_waypoints(
+    files: &dyn Files,
+    path: &Path,
+) -> anyhow::Result<crate::joint_trajectory::Waypoints> {
+    let text = files.read(path)?;
+    crate::joint_trajectory::Waypoints::parse(&text, &path.display().to_string())
+        .map_err(anyhow::Error::from)
+}
+
 /// Parse a scenario file, load the files it names (relative to it) and build the case.
 pub fn load_case(path: &Path) -> anyhow::Result<Case> {
     let text = read_text(path)?;
@@ -301,14 +311,19 @@ pub fn build_case_from(
     if let Some(csv) = scenario.csv_file().map(str::to_string) {
         let csv_path = dir.join(&csv);
         // Blamed on the scenario's key, so the message also says where the file was named.
-        res.samples = Some(
-            read_samples(files, &csv_path).map_err(|e| SimError::Invalid {
-                key: "trajectory.file".into(),
-                reason: format!("{e:#}"),
-            })?,
-        );
+        let blame = |e: anyhow::Error| SimError::Invalid {
+            key: "trajectory.file".into(),
+            reason: format!("{e:#}"),
+        };
+        if scenario.trajectory.is_joint_space() {
+            res.joint_waypoints = Some(read_joint_waypoints(files, &csv_path).map_err(blame)?);
+        } else {
+            res.samples = Some(read_samples(files, &csv_path).map_err(blame)?);
+        }
         let abs = std::path::absolute(&csv_path).unwrap_or(csv_path);
-        if let TrajectorySpec::Csv { file, .. } = &mut scenario.trajectory {
+        if let TrajectorySpec::Csv { file, .. } | TrajectorySpec::JointCsv { file } =
+            &mut scenario.trajectory
+        {
             *file = abs.display().to_string();
         }
     }

@@ -172,7 +172,11 @@ pub fn rate_differences(t: &[f64], qd: &[Vec<f64>]) -> Vec<Vec<f64>> {
             }
             let (a, b) = (k.saturating_sub(1), (k + 1).min(n - 1));
             let h = t[b] - t[a];
-            qd[b].iter().zip(&qd[a]).map(|(y1, y0)| (y1 - y0) / h).collect()
+            qd[b]
+                .iter()
+                .zip(&qd[a])
+                .map(|(y1, y0)| (y1 - y0) / h)
+                .collect()
         })
         .collect()
 }

@@ -208,7 +208,11 @@ fn fields(line: &str) -> (Vec<f64>, Option<(usize, &str)>) {
 /// blank lines skipped, an optional header row; every value finite, t strictly increasing and
 /// the motion between rows finite. Errors name `what` (the file) and the line, and quote at
 /// most 40 characters of a bad field.
-pub(crate) fn parse_table(text: &str, what: &str, columns: Columns) -> Result<Vec<Vec<f64>>, SimError> {
+pub(crate) fn parse_table(
+    text: &str,
+    what: &str,
+    columns: Columns,
+) -> Result<Vec<Vec<f64>>, SimError> {
     let at = |line: usize, reason: String| SimError::Invalid {
         key: format!("{what}:{line}"),
         reason,

@@ -30,8 +30,16 @@ pub struct ComputedTorqueSpec {
 }
 
 /// One positive, finite value per joint at `key`, `default` where not given.
-fn per_joint(key: &str, given: &Option<Gains>, default: f64, n: usize) -> Result<Vec<f64>, SimError> {
-    let v = given.as_ref().unwrap_or(&Gains::All(default)).resolve(key, n)?;
+fn per_joint(
+    key: &str,
+    given: &Option<Gains>,
+    default: f64,
+    n: usize,
+) -> Result<Vec<f64>, SimError> {
+    let v = given
+        .as_ref()
+        .unwrap_or(&Gains::All(default))
+        .resolve(key, n)?;
     for (j, x) in v.iter().enumerate() {
         positive(&format!("{key}[{j}]"), *x)?;
         if !x.is_finite() {
@@ -85,17 +93,20 @@ impl ControllerSpec {
             resolved.gravity_model_g = Some(g);
             match plant {
                 PlantModel::Planar(m) => NominalModel::Planar(m.remount(Mount::Fixed { g })?),
-                PlantModel::Spatial(t) => NominalModel::Spatial(Box::new(
-                    spacearm_spatial::Model::new(&t.description, spacearm_spatial::Base::Fixed { g })?,
-                )),
+                PlantModel::Spatial(t) => {
+                    NominalModel::Spatial(Box::new(spacearm_spatial::Model::new(
+                        &t.description,
+                        spacearm_spatial::Base::Fixed { g },
+                    )?))
+                }
             }
         };
         resolved.computed_torque = Some(ComputedTorqueSpec {
             natural_frequency: Some(Gains::PerJoint(omega.clone())),
             damping_ratio: Some(Gains::PerJoint(zeta.clone())),
         });
-        Ok(AnyController::ComputedTorque(ComputedTorque::from_frequency(
-            model, &omega, &zeta,
-        )))
+        Ok(AnyController::ComputedTorque(
+            ComputedTorque::from_frequency(model, &omega, &zeta),
+        ))
     }
 }

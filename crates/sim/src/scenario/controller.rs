@@ -5,9 +5,9 @@ use serde::{Deserialize, Serialize};
 use spacearm_fuzzy::{Engine, EngineOptions, Resolution};
 
 use super::Resources;
+use super::computed_torque::ComputedTorqueSpec;
 use super::values::{Gains, bad, finite, gravity, non_negative};
 use crate::adrc::Adrc;
-use super::computed_torque::ComputedTorqueSpec;
 use crate::computed_torque::ComputedTorque;
 use crate::controller::{AdaptiveGravityPid, ErrorRate, GravityModel, Pid};
 use crate::error::SimError;

@@ -7,6 +7,7 @@ use super::simulation::Grid;
 use super::values::{bad, bounded};
 use crate::closed_loop::MAX_REFERENCE_RATE;
 use crate::error::SimError;
+use crate::joint_trajectory::{JointPath, joint_space_reference};
 use crate::reference::{IkMode, JointReference, joint_reference, release_joint_reference};
 use crate::trajectory::Trajectory;
 
@@ -89,7 +90,11 @@ pub fn build_start(
     if n != 2 {
         return Err(bad(
             "plant.arm.links",
-            format!("{n} links; the closed-form IK of the trajectory needs exactly 2"),
+            format!(
+                "{n} links; the closed-form IK of a task-space trajectory needs exactly 2. \
+                 Give a joint-space trajectory (trajectory.kind = \"joint-quintic\" or \
+                 \"joint-csv\"), or the arm as a URDF (plant.model) for damped least-squares IK"
+            ),
         ));
     }
     let generalized = ik.mode == IkMode::GeneralizedJacobian;
@@ -112,6 +117,19 @@ pub fn build_start(
         )?,
         _ => joint_reference(plant, path, ik.mode, ik.elbow, base0, grid.dt, grid.steps)?,
     };
+    assemble(init, plant, reference, (base0, base_v0), resting)
+}
+
+/// The start x0 = [q; q̇] for `reference` (q(0) = q_d(0) unless given) and `[initial]` resolved.
+fn assemble(
+    init: &InitialSpec,
+    plant: &Model,
+    reference: JointReference,
+    (base0, base_v0): ([f64; 3], [f64; 3]),
+    resting: bool,
+) -> Result<(JointReference, Vec<f64>, InitialSpec), SimError> {
+    let free = plant.mount().is_free();
+    let n = plant.n_joints();
     let q_ref = reference.q[0].clone();
     let q0 = joint_values("initial.q", &init.q, q_ref, n, MAX_INITIAL_ANGLE, "rad")?;
     let qd0 = joint_values(
@@ -144,6 +162,37 @@ pub fn build_start(
         base_velocity: free.then_some(base_v0),
     };
     Ok((reference, x0, resolved))
+}
+
+/// [`build_start`] for a joint-space path: the reference straight from `path` (any number of
+/// links), its end effector by forward kinematics with the base where it starts.
+pub fn build_joint_start(
+    (ik, init): (&IkSpec, &InitialSpec),
+    plant: &Model,
+    path: &JointPath,
+    grid: &Grid,
+) -> Result<(JointReference, Vec<f64>, InitialSpec), SimError> {
+    if ik.mode == IkMode::GeneralizedJacobian {
+        return Err(bad(
+            "ik.mode",
+            "generalized-jacobian resolves a task-space path; a joint-space trajectory has no IK",
+        ));
+    }
+    let free = plant.mount().is_free();
+    let (base0, base_v0) = base_start(init, free, false)?;
+    let anchor = crate::reference::joint1_position(plant, base0);
+    let anchor_angle = if free { base0[2] } else { 0.0 };
+    let mut d = plant.data();
+    let mut q_full = if free { base0.to_vec() } else { Vec::new() };
+    let nb = q_full.len();
+    q_full.resize(plant.nq(), 0.0);
+    let reference =
+        joint_space_reference(path, (grid.dt, grid.steps), (anchor, anchor_angle), |q| {
+            q_full[nb..].copy_from_slice(q);
+            let p = plant.end_effector(&mut d, &q_full)?;
+            Ok(nalgebra::Vector3::new(p.x, p.y, 0.0))
+        })?;
+    assemble(init, plant, reference, (base0, base_v0), false)
 }
 
 /// The free base's starting pose and velocity (zero on the ground, where none may be given).

@@ -26,7 +26,9 @@ pub use controller::{
     AdaptiveSpec, AdrcSpec, AnyController, ControllerKind, ControllerSpec, FIS_PRESETS, FuzzySpec,
     TdeSpec, fis_preset,
 };
-pub use initial::{IkSpec, InitialSpec, MAX_BASE_OFFSET, MAX_INITIAL_ANGLE, build_start};
+pub use initial::{
+    IkSpec, InitialSpec, MAX_BASE_OFFSET, MAX_INITIAL_ANGLE, build_joint_start, build_start,
+};
 pub use model_free::{
     ADRC_CONTROLLER_BANDWIDTH, ADRC_OBSERVER_RATIO, TDE_BANDWIDTH, TDE_INERTIA_FRACTION,
 };
@@ -77,6 +79,8 @@ pub struct Resources {
     pub fis_text: Option<String>,
     /// Samples of a `csv` trajectory.
     pub samples: Option<Samples>,
+    /// Rows of a `joint-csv` trajectory.
+    pub joint_waypoints: Option<crate::joint_trajectory::Waypoints>,
     /// Text of the URDF file `plant.model` names, and the name its errors carry (the path).
     pub urdf: Option<(String, String)>,
 }
@@ -200,7 +204,7 @@ impl Scenario {
 
     pub fn csv_file(&self) -> Option<&str> {
         match &self.trajectory {
-            TrajectorySpec::Csv { file, .. } => Some(file),
+            TrajectorySpec::Csv { file, .. } | TrajectorySpec::JointCsv { file } => Some(file),
             _ => None,
         }
     }
@@ -234,19 +238,25 @@ impl Scenario {
             .transpose()?
             .map(|(k, orbit)| (k, PlantModel::Planar(orbit)));
         let noise = self.sensor.unwrap_or_default().build()?;
-        let path = self.trajectory.build(res)?;
-        // The controller's own arm in orbit, which the references after a release plan with.
-        let nominal_orbit = self
-            .release
-            .map(|r| r.build(model.mount(), model.arm(), &grid))
-            .transpose()?;
-        let (reference, x0, initial) = build_start(
-            (&self.ik, &self.initial),
-            &model,
-            nominal_orbit.as_ref().map(|(k, m)| (*k, m)),
-            &path,
-            &grid,
-        )
+        let (reference, x0, initial) = match self.trajectory.joint_path(res, model.n_joints())? {
+            Some(path) => build_joint_start((&self.ik, &self.initial), &model, &path, &grid),
+            None => {
+                let path = self.trajectory.build(res)?;
+                // The controller's own arm in orbit, which the references after a release
+                // plan with.
+                let nominal_orbit = self
+                    .release
+                    .map(|r| r.build(model.mount(), model.arm(), &grid))
+                    .transpose()?;
+                build_start(
+                    (&self.ik, &self.initial),
+                    &model,
+                    nominal_orbit.as_ref().map(|(k, m)| (*k, m)),
+                    &path,
+                    &grid,
+                )
+            }
+        }
         .map_err(keyed)?;
         let q_start = &x0[model.base_dofs()..model.nq()];
         let nominal = PlantModel::Planar(model);

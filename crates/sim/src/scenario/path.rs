@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 use super::Resources;
 use super::values::{bad, finite, positive};
 use crate::error::SimError;
+use crate::joint_trajectory::{JointPath, Waypoints};
 use crate::trajectory::Trajectory;
 
 /// `[trajectory]`.
@@ -42,6 +43,16 @@ pub enum TrajectorySpec {
         #[serde(default, skip_serializing_if = "Option::is_none")]
         normal: Option<[f64; 3]>,
     },
+    /// Joint space: rest-to-rest quintics between `waypoints` (one angle per joint, rad; m for
+    /// a prismatic joint) reached at `times` (s, strictly increasing). No IK: any number of
+    /// joints, planar or URDF.
+    JointQuintic {
+        times: Vec<f64>,
+        waypoints: Vec<Vec<f64>>,
+    },
+    /// Joint space: a CSV of `t, q1 … qn` (path relative to the scenario file) through which a
+    /// cubic spline runs, as through the task-space CSV's rows.
+    JointCsv { file: String },
 }
 
 /// The circle of eq. (9): centre (0.85, 0) m, radius 0.28 m, period 10 s.
@@ -78,6 +89,8 @@ struct TrajectoryFields {
     start: Option<f64>,
     duration: Option<f64>,
     file: Option<String>,
+    times: Option<Vec<f64>>,
+    waypoints: Option<Vec<Vec<f64>>>,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -85,12 +98,16 @@ enum TrajectoryKind {
     Circle,
     PointToPoint,
     Csv,
+    JointQuintic,
+    JointCsv,
 }
 
 spacearm_model::keyword_serde!(TrajectoryKind {
     Circle = "circle",
     PointToPoint = "point-to-point",
-    Csv = "csv"
+    Csv = "csv",
+    JointQuintic = "joint-quintic",
+    JointCsv = "joint-csv"
 });
 
 impl TryFrom<TrajectoryFields> for TrajectorySpec {
@@ -106,6 +123,8 @@ impl TryFrom<TrajectoryFields> for TrajectorySpec {
                 ("point-to-point", &["from", "to", "start", "duration"][..])
             }
             TrajectoryKind::Csv => ("csv", &["file", "center", "normal"][..]),
+            TrajectoryKind::JointQuintic => ("joint-quintic", &["times", "waypoints"][..]),
+            TrajectoryKind::JointCsv => ("joint-csv", &["file"][..]),
         };
         let given = [
             ("center", f.center.is_some()),
@@ -118,6 +137,8 @@ impl TryFrom<TrajectoryFields> for TrajectorySpec {
             ("start", f.start.is_some()),
             ("duration", f.duration.is_some()),
             ("file", f.file.is_some()),
+            ("times", f.times.is_some()),
+            ("waypoints", f.waypoints.is_some()),
         ];
         if let Some((key, _)) = given.iter().find(|(k, g)| *g && !keys.contains(k)) {
             return Err(format!(
@@ -144,6 +165,13 @@ impl TryFrom<TrajectoryFields> for TrajectorySpec {
                 file: f.file.ok_or_else(|| needs("file"))?,
                 center: f.center,
                 normal: f.normal,
+            },
+            TrajectoryKind::JointQuintic => TrajectorySpec::JointQuintic {
+                times: f.times.ok_or_else(|| needs("times"))?,
+                waypoints: f.waypoints.ok_or_else(|| needs("waypoints"))?,
+            },
+            TrajectoryKind::JointCsv => TrajectorySpec::JointCsv {
+                file: f.file.ok_or_else(|| needs("file"))?,
             },
         })
     }
@@ -185,6 +213,45 @@ fn refuse_spatial_keys(normal: &Option<[f64; 3]>, key: &str) -> Result<(), SimEr
 }
 
 impl TrajectorySpec {
+    /// Whether the path is given in joint space (no IK).
+    pub fn is_joint_space(&self) -> bool {
+        matches!(
+            self,
+            TrajectorySpec::JointQuintic { .. } | TrajectorySpec::JointCsv { .. }
+        )
+    }
+
+    /// The joint-space path for an arm of `joints` joints, or None for a task-space path; a
+    /// CSV's rows come from `res`.
+    pub fn joint_path(
+        &self,
+        res: &Resources,
+        joints: usize,
+    ) -> Result<Option<JointPath>, SimError> {
+        Ok(Some(match self {
+            TrajectorySpec::JointQuintic { times, waypoints } => {
+                JointPath::Quintic(Waypoints::new("trajectory", times, waypoints, joints)?)
+            }
+            TrajectorySpec::JointCsv { file } => {
+                let w = res
+                    .joint_waypoints
+                    .clone()
+                    .ok_or_else(|| bad("trajectory.file", format!("\"{file}\" was not loaded")))?;
+                if w.joints() != joints {
+                    return Err(bad(
+                        "trajectory.file",
+                        format!(
+                            "\"{file}\" has {} joint columns after t, the arm has {joints} joints",
+                            w.joints()
+                        ),
+                    ));
+                }
+                JointPath::Spline(w)
+            }
+            _ => return Ok(None),
+        }))
+    }
+
     /// The path; a CSV path takes its samples from `res`.
     pub fn build(&self, res: &Resources) -> Result<Trajectory, SimError> {
         Ok(match self {
@@ -225,6 +292,12 @@ impl TrajectorySpec {
                     refuse_spatial_keys(&Some([0.0; 3]), "trajectory.center")?;
                 }
                 Trajectory::Samples(samples(res, file)?)
+            }
+            TrajectorySpec::JointQuintic { .. } | TrajectorySpec::JointCsv { .. } => {
+                return Err(bad(
+                    "trajectory.kind",
+                    "a joint-space path has no end-effector path (build it with joint_path)",
+                ));
             }
         })
     }

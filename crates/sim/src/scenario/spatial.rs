@@ -254,6 +254,12 @@ fn path(
             let path = crate::trajectory::Trajectory::Samples(samples(res, file)?);
             Path3::InPlane { path, origin, u, w }
         }
+        TrajectorySpec::JointQuintic { .. } | TrajectorySpec::JointCsv { .. } => {
+            return Err(bad(
+                "trajectory.kind",
+                "a joint-space path has no task-space path",
+            ));
+        }
     };
     Ok((path, resolved))
 }
@@ -349,6 +355,75 @@ fn start(
     Ok((x0, resolved))
 }
 
+/// The reference of a joint-space path; the end effector by forward kinematics of the tree
+/// bolted at its root link. `[ik]` has nothing to resolve: none of its keys apply.
+fn joint_reference(
+    path: &crate::joint_trajectory::JointPath,
+    ik: &IkSpec,
+    fixed: &TreePlant,
+    grid: &super::simulation::Grid,
+) -> Result<JointReference, SimError> {
+    if *ik != IkSpec::default() {
+        return Err(bad(
+            "ik",
+            "applies to task-space paths; a joint-space trajectory has no IK, remove [ik]",
+        ));
+    }
+    let mut d = fixed.model.data();
+    crate::joint_trajectory::joint_space_reference(
+        path,
+        (grid.dt, grid.steps),
+        (Vector2::zeros(), 0.0),
+        |q| {
+            Ok(fixed
+                .model
+                .frame_placement(&mut d, q, fixed.frame)?
+                .translation)
+        },
+    )
+}
+
+/// The reference of a task-space path by damped least squares, with `[trajectory]` and `[ik]`
+/// resolved, and whether it follows the generalized Jacobian.
+fn task_reference(
+    s: &Scenario,
+    res: &Resources,
+    (nominal, fixed): (&TreePlant, &TreePlant),
+    release: Option<usize>,
+    grid: &super::simulation::Grid,
+) -> Result<(JointReference, TrajectorySpec, IkSpec, bool), SimError> {
+    let free = nominal.model.base().is_free();
+    let n = nominal.model.n_actuated();
+    let (settings, ik) = ik_settings(&s.ik, n, free || release.is_some())?;
+    // The IK reads kinematics only: the same tree bolted at its root link, no gravity.
+    let mut d = fixed.model.data();
+    let at_posture = fixed
+        .model
+        .frame_placement(&mut d, &settings.posture, fixed.frame)?;
+    let (path3, trajectory) = path(&s.trajectory, res, at_posture.translation)?;
+    let generalized = s.ik.mode == IkMode::GeneralizedJacobian;
+    let reference = match release {
+        // On the ground, then through J* of the arm in orbit (the controller's model of it).
+        Some(at_step) if generalized => {
+            let orbit = nominal.rebased(Base::ORBIT)?;
+            let models = (&orbit.model, &fixed.model, nominal.frame);
+            release_reference(models, &path3, &settings, (grid.dt, grid.steps, at_step))
+        }
+        _ => {
+            let models = (&nominal.model, &fixed.model, nominal.frame);
+            tree_reference(
+                models,
+                &path3,
+                generalized,
+                &settings,
+                (grid.dt, grid.steps),
+            )
+        }
+    }
+    .map_err(keyed)?;
+    Ok((reference, trajectory, ik, generalized))
+}
+
 /// [`Scenario::build`] for `plant.model`.
 pub(super) fn build(s: &Scenario, fallback: &str, res: &Resources) -> Result<Case, SimError> {
     let Trees {
@@ -371,34 +446,20 @@ pub(super) fn build(s: &Scenario, fallback: &str, res: &Resources) -> Result<Cas
     };
     let noise = s.sensor.unwrap_or_default().build()?;
     let n = nominal.model.n_actuated();
-    let (settings, ik) = ik_settings(&s.ik, n, free || release.is_some())?;
-    // The IK reads kinematics only: the same tree bolted at its root link, no gravity.
     let fixed = nominal.rebased(Base::Fixed { g: 0.0 })?;
-    let mut d = fixed.model.data();
-    let at_posture = fixed
-        .model
-        .frame_placement(&mut d, &settings.posture, fixed.frame)?;
-    let (path3, trajectory) = path(&s.trajectory, res, at_posture.translation)?;
-    let generalized = s.ik.mode == IkMode::GeneralizedJacobian;
-    let reference = match release {
-        // On the ground, then through J* of the arm in orbit (the controller's model of it).
-        Some((at_step, _)) if generalized => {
-            let orbit = nominal.rebased(Base::ORBIT)?;
-            let models = (&orbit.model, &fixed.model, nominal.frame);
-            release_reference(models, &path3, &settings, (grid.dt, grid.steps, at_step))
+    let (reference, trajectory, ik, generalized) = match s.trajectory.joint_path(res, n)? {
+        Some(joint_path) => {
+            let reference = joint_reference(&joint_path, &s.ik, &fixed, &grid)?;
+            (reference, s.trajectory.clone(), s.ik.clone(), false)
         }
-        _ => {
-            let models = (&nominal.model, &fixed.model, nominal.frame);
-            tree_reference(
-                models,
-                &path3,
-                generalized,
-                &settings,
-                (grid.dt, grid.steps),
-            )
-        }
-    }
-    .map_err(keyed)?;
+        None => task_reference(
+            s,
+            res,
+            (&nominal, &fixed),
+            release.as_ref().map(|(k, _)| *k),
+            &grid,
+        )?,
+    };
     let (x0, initial) = start(&s.initial, &reference, &nominal, generalized && free)?;
     let q_start = x0[nominal.model.nq() - n..nominal.model.nq()].to_vec();
     let nominal = PlantModel::Spatial(Box::new(nominal));

@@ -8,6 +8,7 @@ mod closed_loop;
 #[path = "common/fuzz_check.rs"]
 mod fuzz_check;
 mod fuzz_regressions;
+mod joint_space;
 mod model_free;
 mod spatial_loop;
 mod study;

@@ -8,6 +8,7 @@ use spacearm_model::Mount;
 use super::controller::{AnyController, ControllerSpec};
 use super::values::{Gains, bad, gravity, positive};
 use crate::computed_torque::{ComputedTorque, NominalModel};
+use crate::controller::ErrorRate;
 use crate::error::SimError;
 use crate::plant::PlantModel;
 
@@ -55,6 +56,12 @@ impl ControllerSpec {
         plant: &PlantModel,
         resolved: &mut ControllerSpec,
     ) -> Result<AnyController, SimError> {
+        if self.derivative != ErrorRate::Rate {
+            return Err(bad(
+                "controller.derivative",
+                "computed torque imposes its error dynamics with ė = q̇_d − q̇; remove it",
+            ));
+        }
         let spec = self.computed_torque.clone().unwrap_or_default();
         let n = plant.n_joints();
         let omega = per_joint(

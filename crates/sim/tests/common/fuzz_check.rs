@@ -27,6 +27,14 @@ pub fn scenario(data: &[u8]) {
     let res = Resources {
         fis_text: Some(include_str!("../../../../presets/fuzzy_pid.fis").to_string()),
         samples: Samples::new(&[(0.0, 1.0, 0.5), (100.0, 1.2, 0.4)], "line.csv").ok(),
+        // And a `joint-csv` trajectory two rows for a 2-joint arm.
+        joint_waypoints: spacearm_sim::joint_trajectory::Waypoints::parse(
+            "0, 0.1, 0.2
+100, 0.3, 0.4
+",
+            "joints.csv",
+        )
+        .ok(),
         urdf: None,
     };
     let case = match scenario.build("fuzz", &res) {

@@ -26,8 +26,15 @@ fn example(name: &str) -> String {
     .unwrap()
 }
 
+/// One test: the counting allocator counts every thread's allocations, so two tests running
+/// side by side would count each other's.
 #[test]
 fn a_longer_run_allocates_no_more() {
+    existing_controllers();
+    computed_torque();
+}
+
+fn existing_controllers() {
     let planar = Resources::default();
     let fuzzy_space = example("fuzzy-space.toml");
     let short = run_allocations(&fuzzy_space, &planar, 1.0);
@@ -59,4 +66,53 @@ fn a_longer_run_allocates_no_more() {
         let short = run_allocations(&text, &res, 6.0);
         assert_eq!(run_allocations(&text, &res, 8.0), short, "{file}");
     }
+}
+
+/// Computed torque (mass matrix, bias, the base's share solved on the stack) on the planar arm
+/// on the ground and in orbit, on a URDF arm on the ground and on the free-flying spacecraft.
+fn computed_torque() {
+    let planar = Resources::default();
+    for base in ["fixed", "free"] {
+        let text =
+            format!("[plant]\nbase = \"{base}\"\n[controller]\nkind = \"computed-torque\"\n");
+        let short = run_allocations(&text, &planar, 1.0);
+        assert_eq!(run_allocations(&text, &planar, 2.0), short, "planar {base}");
+    }
+    let industrial = Resources {
+        urdf: Some((
+            include_str!("../../spatial/models/industrial6.urdf").to_string(),
+            "model.urdf".into(),
+        )),
+        ..Resources::default()
+    };
+    let text = example("industrial6-computed-torque.toml");
+    let short = run_allocations(&text, &industrial, 2.0);
+    assert_eq!(
+        run_allocations(&text, &industrial, 4.0),
+        short,
+        "industrial6"
+    );
+    let spacecraft = Resources {
+        urdf: Some((
+            include_str!("../../spatial/models/spacecraft7.urdf").to_string(),
+            "model.urdf".into(),
+        )),
+        ..Resources::default()
+    };
+    let orbit = example("spacecraft7-orbit.toml");
+    let (i, j) = (
+        orbit.find("[controller]").unwrap(),
+        orbit.find("[simulation]").unwrap(),
+    );
+    let text = format!(
+        "{}[controller]\nkind = \"computed-torque\"\n\n{}",
+        &orbit[..i],
+        &orbit[j..]
+    );
+    let short = run_allocations(&text, &spacecraft, 2.0);
+    assert_eq!(
+        run_allocations(&text, &spacecraft, 4.0),
+        short,
+        "spacecraft7 free"
+    );
 }

@@ -2,10 +2,9 @@
 //! model (the plant as designed: the ground model on a fixed base, the zero-momentum joint
 //! dynamics on a free-floating one; see [`crate::computed_torque`]).
 
-use serde::{Deserialize, Serialize};
 use spacearm_model::Mount;
 
-use super::controller::{AnyController, ControllerSpec};
+use super::controller::{AnyController, ComputedTorqueSpec, ControllerSpec};
 use super::values::{Gains, bad, gravity, positive};
 use crate::computed_torque::{ComputedTorque, NominalModel};
 use crate::controller::ErrorRate;
@@ -17,18 +16,6 @@ use crate::plant::PlantModel;
 pub const CT_NATURAL_FREQUENCY: f64 = 10.0;
 /// Default damping ratio ζ: critical, the fastest error decay without overshoot.
 pub const CT_DAMPING_RATIO: f64 = 1.0;
-
-/// `[controller.computed_torque]`: K_p = ω_n², K_d = 2ζω_n per joint.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields, default)]
-pub struct ComputedTorqueSpec {
-    /// ω_n, rad/s: one number or one per joint.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub natural_frequency: Option<Gains>,
-    /// ζ (dimensionless): one number or one per joint.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub damping_ratio: Option<Gains>,
-}
 
 /// One positive, finite value per joint at `key`, `default` where not given.
 fn per_joint(

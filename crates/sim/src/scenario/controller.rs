@@ -5,7 +5,6 @@ use serde::{Deserialize, Serialize};
 use spacearm_fuzzy::{Engine, EngineOptions, Resolution};
 
 use super::Resources;
-use super::computed_torque::ComputedTorqueSpec;
 use super::values::{Gains, bad, finite, gravity, non_negative};
 use crate::adrc::Adrc;
 use crate::computed_torque::ComputedTorque;
@@ -194,6 +193,18 @@ pub struct TdeSpec {
     /// Bandwidth ω_n of the error dynamics, rad/s.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub bandwidth: Option<Gains>,
+}
+
+/// `[controller.computed_torque]`: K_p = ω_n², K_d = 2ζω_n per joint.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct ComputedTorqueSpec {
+    /// ω_n, rad/s: one number or one per joint.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub natural_frequency: Option<Gains>,
+    /// ζ (dimensionless): one number or one per joint.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub damping_ratio: Option<Gains>,
 }
 
 /// `[controller]`. `kind` is required; the PIDs' gains default to the paper's.

@@ -21,10 +21,10 @@ mod values;
 
 use serde::{Deserialize, Serialize};
 
-pub use computed_torque::{CT_DAMPING_RATIO, CT_NATURAL_FREQUENCY, ComputedTorqueSpec};
+pub use computed_torque::{CT_DAMPING_RATIO, CT_NATURAL_FREQUENCY};
 pub use controller::{
-    AdaptiveSpec, AdrcSpec, AnyController, ControllerKind, ControllerSpec, FIS_PRESETS, FuzzySpec,
-    TdeSpec, fis_preset,
+    AdaptiveSpec, AdrcSpec, AnyController, ComputedTorqueSpec, ControllerKind, ControllerSpec,
+    FIS_PRESETS, FuzzySpec, TdeSpec, fis_preset,
 };
 pub use initial::{
     IkSpec, InitialSpec, MAX_BASE_OFFSET, MAX_INITIAL_ANGLE, build_joint_start, build_start,

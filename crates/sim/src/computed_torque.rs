@@ -67,7 +67,7 @@ impl NominalModel {
     ) -> Result<(), SimError> {
         match (self, d) {
             (NominalModel::Planar(m), NominalData::Planar(d)) => {
-                out.copy_from(m.mass_matrix(d, q)?)
+                out.copy_from(m.mass_matrix(d, q)?);
             }
             (NominalModel::Spatial(m), NominalData::Spatial(d)) => out.copy_from(m.crba(d, q)?),
             _ => return Err(mismatch()),

@@ -1,6 +1,7 @@
 //! The closed loop's step does not touch the heap: a run allocates what its record and state
 //! need once, so a run twice as long makes exactly as many allocations — on the planar paper
-//! case and on a spatial tree from URDF (plant, controller with its RNEA gravity model, record).
+//! case and on a spatial tree from URDF (plant, controller with its RNEA gravity model, record),
+//! and for computed torque on both, fixed and free.
 
 use spacearm_sim::scenario::{Resources, Scenario};
 use spacearm_testkit::{CountingAllocator, allocations_during};

@@ -394,3 +394,88 @@ fn computed_torque_refuses_keys_that_do_not_apply() {
         "{e}"
     );
 }
+
+/// A scenario and the one CSV it names, served from memory.
+struct OneCsv(&'static str);
+
+impl spacearm_sim::load::Files for OneCsv {
+    fn read(&self, path: &std::path::Path) -> anyhow::Result<String> {
+        assert!(path.ends_with("joints.csv"), "{}", path.display());
+        Ok(self.0.to_string())
+    }
+}
+
+const THREE_LINKS: &str = r#"
+[plant]
+base = "fixed"
+g = 9.8
+[plant.arm]
+[[plant.arm.links]]
+a = 0.5
+b = 0.5
+mass = 4.0
+inertia = 0.333
+[[plant.arm.links]]
+a = 0.4
+b = 0.4
+mass = 3.0
+inertia = 0.16
+[[plant.arm.links]]
+a = 0.25
+b = 0.25
+mass = 1.0
+inertia = 0.02
+[trajectory]
+kind = "joint-csv"
+file = "joints.csv"
+[initial]
+qd = [0.2, -0.1, 0.2]
+[controller]
+kind = "computed-torque"
+[simulation]
+duration = 2.0
+"#;
+
+/// Through the scenario loader: a joint CSV of straight lines gives those lines as the 3-link
+/// arm's reference at every sample, and computed torque holds the arm on them: started on them,
+/// the error is only the held torque missing how the Coriolis torques change within a period
+/// as the arm moves (2e-4 rad at dt = 0.01 s), and it shrinks with the period.
+#[test]
+fn a_joint_csv_drives_a_three_link_arm_through_the_loader() {
+    // From t = -1, so that the run starts inside the rows, on the lines' rates.
+    let csv = "t, q1, q2, q3\n-1, -0.1, 0.6, -0.4\n1, 0.3, 0.4, 0.0\n2, 0.5, 0.3, 0.2\n";
+    let path = std::path::Path::new("/nowhere/three.toml");
+    let c = spacearm_sim::load::case_from_text(&OneCsv(csv), path, THREE_LINKS).unwrap();
+    for (t, q) in c.reference.t.iter().zip(&c.reference.q) {
+        let line = [0.1 + 0.2 * t, 0.5 - 0.1 * t, -0.2 + 0.2 * t];
+        for j in 0..3 {
+            assert!((q[j] - line[j]).abs() < 1e-12, "q_d{} at {t}", j + 1);
+        }
+    }
+    // Until the end row, where the reference stops at once.
+    let peak = |c: &Case| {
+        let rec = c.run().unwrap();
+        let last = rec.t.iter().position(|t| *t >= 2.0 - 1e-9).unwrap();
+        rec.e
+            .iter()
+            .flat_map(|e| &e[..last])
+            .fold(0.0f64, |a, x| a.max(x.abs()))
+    };
+    let coarse = peak(&c);
+    let fine_text = format!("{THREE_LINKS}dt = 0.005\n");
+    let fine = peak(&spacearm_sim::load::case_from_text(&OneCsv(csv), path, &fine_text).unwrap());
+    assert!(coarse < 1e-3, "{coarse}");
+    assert!(
+        fine < 0.6 * coarse,
+        "{fine} at dt = 0.005 s against {coarse} at 0.01 s"
+    );
+    // Two joint columns for three joints: an error at trajectory.file naming both.
+    let two = "0, 0.1, 0.5\n1, 0.3, 0.4\n";
+    let e = spacearm_sim::load::case_from_text(&OneCsv(two), path, THREE_LINKS)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("trajectory.file") && e.contains("2 joint columns") && e.contains("3 joints"),
+        "{e}"
+    );
+}

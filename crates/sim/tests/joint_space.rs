@@ -393,6 +393,13 @@ fn computed_torque_refuses_keys_that_do_not_apply() {
         e.contains("trajectory.waypoints[1]") && e.contains("expected 2"),
         "{e}"
     );
+    // Angles no run means (the first waypoint is where the arm starts), at their waypoint.
+    let far = text.replace("[1.0]]", "[1.0, 1e300]]");
+    let e = case(&far, None).unwrap_err().to_string();
+    assert!(
+        e.contains("trajectory.waypoints[1]") && e.contains("within"),
+        "{e}"
+    );
 }
 
 /// A scenario and the one CSV it names, served from memory.

@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::Resources;
+use super::initial::MAX_INITIAL_ANGLE;
 use super::values::{bad, finite, positive};
 use crate::error::SimError;
 use crate::joint_trajectory::{JointPath, Waypoints};
@@ -250,6 +251,31 @@ impl TrajectorySpec {
             }
             _ => return Ok(None),
         }))
+        .and_then(|path| {
+            // As initial angles are: the reference starts the arm at its first waypoint.
+            let w = path.as_ref().map(JointPath::waypoints);
+            let far = w.and_then(|w| {
+                w.points().iter().enumerate().find_map(|(i, p)| {
+                    p.iter()
+                        .find(|v| v.abs() > MAX_INITIAL_ANGLE)
+                        .map(|v| (i, *v))
+                })
+            });
+            match (far, self) {
+                (None, _) => Ok(path),
+                (Some((i, v)), TrajectorySpec::JointQuintic { .. }) => Err(bad(
+                    format!("trajectory.waypoints[{i}]"),
+                    format!("{v:?}, expected within ±{MAX_INITIAL_ANGLE} (rad or m)"),
+                )),
+                (Some((i, v)), _) => Err(bad(
+                    "trajectory.file",
+                    format!(
+                        "data row {}: {v:?}, expected joint values within ±{MAX_INITIAL_ANGLE} (rad or m)",
+                        i + 1
+                    ),
+                )),
+            }
+        })
     }
 
     /// The path; a CSV path takes its samples from `res`.

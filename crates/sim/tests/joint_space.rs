@@ -486,3 +486,40 @@ fn a_joint_csv_drives_a_three_link_arm_through_the_loader() {
         "{e}"
     );
 }
+
+/// With every default (ω_n = 10 rad/s, ζ = 1, the plant's own g) computed torque tracks the
+/// paper's circle on the ground and, with the zero-momentum model, on the free-floating base.
+/// The arm starts at rest while the circle starts moving, so the error is the linear ODE's from
+/// ė(0) = q̇_d(0): e(t) = ė(0)·t·e^{−ωt} (peak 5 mrad), within 0.6 mrad — what the torque held
+/// over the 0.01 s period leaves (it halves with dt: 0.51, 0.25, 0.13 mrad at 10, 5, 2.5 ms on
+/// the free base); after 1 s every joint is within 1 mrad of the circle's reference.
+#[test]
+fn computed_torque_defaults_track_the_papers_circle() {
+    for base in ["fixed", "free"] {
+        let text =
+            format!("[plant]\nbase = \"{base}\"\n[controller]\nkind = \"computed-torque\"\n");
+        let c = case(&text, None).unwrap();
+        let rec = c.run().unwrap();
+        let start = &c.reference.qd[0];
+        assert!(
+            start.iter().any(|v| v.abs() > 0.05),
+            "the circle starts moving: {start:?}"
+        );
+        for (j, e) in rec.e.iter().enumerate() {
+            let edot0 = start[j];
+            for (k, t) in rec.t.iter().enumerate() {
+                let linear = edot0 * t * (-10.0 * t).exp();
+                let off = (e[k] - linear).abs();
+                assert!(
+                    off < 6e-4,
+                    "{base} base, joint {} at {t} s: {} against {linear}",
+                    j + 1,
+                    e[k]
+                );
+                if *t > 1.0 {
+                    assert!(e[k].abs() < 1e-3, "{base} base, joint {} at {t} s", j + 1);
+                }
+            }
+        }
+    }
+}

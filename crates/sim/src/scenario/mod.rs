@@ -6,6 +6,7 @@
 //! Key paths (`controller.fuzzy.k2`) are named here and only here: domain code returns typed
 //! errors, and this layer says which key of the file set the value.
 
+mod computed_torque;
 mod controller;
 mod initial;
 mod model_free;
@@ -20,11 +21,14 @@ mod values;
 
 use serde::{Deserialize, Serialize};
 
+pub use computed_torque::{CT_DAMPING_RATIO, CT_NATURAL_FREQUENCY};
 pub use controller::{
-    AdaptiveSpec, AdrcSpec, AnyController, ControllerKind, ControllerSpec, FIS_PRESETS, FuzzySpec,
-    TdeSpec, fis_preset,
+    AdaptiveSpec, AdrcSpec, AnyController, ComputedTorqueSpec, ControllerKind, ControllerSpec,
+    FIS_PRESETS, FuzzySpec, TdeSpec, fis_preset,
 };
-pub use initial::{IkSpec, InitialSpec, MAX_BASE_OFFSET, MAX_INITIAL_ANGLE, build_start};
+pub use initial::{
+    IkSpec, InitialSpec, MAX_BASE_OFFSET, MAX_INITIAL_ANGLE, build_joint_start, build_start,
+};
 pub use model_free::{
     ADRC_CONTROLLER_BANDWIDTH, ADRC_OBSERVER_RATIO, TDE_BANDWIDTH, TDE_INERTIA_FRACTION,
 };
@@ -75,6 +79,8 @@ pub struct Resources {
     pub fis_text: Option<String>,
     /// Samples of a `csv` trajectory.
     pub samples: Option<Samples>,
+    /// Rows of a `joint-csv` trajectory.
+    pub joint_waypoints: Option<crate::joint_trajectory::Waypoints>,
     /// Text of the URDF file `plant.model` names, and the name its errors carry (the path).
     pub urdf: Option<(String, String)>,
 }
@@ -156,6 +162,7 @@ impl Case {
             AnyController::Adaptive(c) => go(self, p, o, c),
             AnyController::Adrc(c) => go(self, p, o, c),
             AnyController::Tde(c) => go(self, p, o, c),
+            AnyController::ComputedTorque(c) => go(self, p, o, c),
         }
         .map_err(keyed)
     }
@@ -198,7 +205,7 @@ impl Scenario {
 
     pub fn csv_file(&self) -> Option<&str> {
         match &self.trajectory {
-            TrajectorySpec::Csv { file, .. } => Some(file),
+            TrajectorySpec::Csv { file, .. } | TrajectorySpec::JointCsv { file } => Some(file),
             _ => None,
         }
     }
@@ -232,19 +239,25 @@ impl Scenario {
             .transpose()?
             .map(|(k, orbit)| (k, PlantModel::Planar(orbit)));
         let noise = self.sensor.unwrap_or_default().build()?;
-        let path = self.trajectory.build(res)?;
-        // The controller's own arm in orbit, which the references after a release plan with.
-        let nominal_orbit = self
-            .release
-            .map(|r| r.build(model.mount(), model.arm(), &grid))
-            .transpose()?;
-        let (reference, x0, initial) = build_start(
-            (&self.ik, &self.initial),
-            &model,
-            nominal_orbit.as_ref().map(|(k, m)| (*k, m)),
-            &path,
-            &grid,
-        )
+        let (reference, x0, initial) = match self.trajectory.joint_path(res, model.n_joints())? {
+            Some(path) => build_joint_start((&self.ik, &self.initial), &model, &path, &grid),
+            None => {
+                let path = self.trajectory.build(res)?;
+                // The controller's own arm in orbit, which the references after a release
+                // plan with.
+                let nominal_orbit = self
+                    .release
+                    .map(|r| r.build(model.mount(), model.arm(), &grid))
+                    .transpose()?;
+                build_start(
+                    (&self.ik, &self.initial),
+                    &model,
+                    nominal_orbit.as_ref().map(|(k, m)| (*k, m)),
+                    &path,
+                    &grid,
+                )
+            }
+        }
         .map_err(keyed)?;
         let q_start = &x0[model.base_dofs()..model.nq()];
         let nominal = PlantModel::Planar(model);

@@ -104,4 +104,12 @@ impl Budget {
     pub fn cost(&self, s: &Score) -> f64 {
         s.rms_error.max(s.final_error) + self.effort_price * self.effort(s)
     }
+
+    /// What a controller costs over its runs (one per environment): the worst run's cost,
+    /// infinite when a run failed (`None`), 0 for no runs.
+    pub fn worst<'a>(&self, runs: impl IntoIterator<Item = Option<&'a Score>>) -> f64 {
+        runs.into_iter().fold(0.0f64, |worst, s| {
+            worst.max(s.map_or(f64::INFINITY, |s| self.cost(s)))
+        })
+    }
 }

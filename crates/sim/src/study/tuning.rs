@@ -36,11 +36,15 @@ pub fn run(
 
 /// The cost of a controller: the worst over the three environments, infinite when a run fails.
 pub fn cost(contender: Contender, controller: &ControllerSpec, budget: &Budget) -> f64 {
-    Environment::ALL.iter().fold(0.0f64, |worst, env| {
-        let c = run(contender, controller, budget, *env, Variant::Nominal)
-            .map_or(f64::INFINITY, |(_, s)| budget.cost(&s));
-        worst.max(c)
-    })
+    let scores: Vec<Option<Score>> = Environment::ALL
+        .iter()
+        .map(|env| {
+            run(contender, controller, budget, *env, Variant::Nominal)
+                .ok()
+                .map(|(_, s)| s)
+        })
+        .collect();
+    budget.worst(scores.iter().map(Option::as_ref))
 }
 
 /// A tuned contender, as the presets keep it.

@@ -100,8 +100,11 @@ pub fn run(args: StudyArgs) -> anyhow::Result<()> {
         progress.finish();
         if !args.quiet {
             eprintln!(
-                "study: {label}: cost {:.5} -> {:.5} in {} evaluations",
-                t.start_cost, t.cost, t.evaluations
+                "study: {label}: cost {:.5} -> {:.5} in {} evaluations, {} restarts",
+                t.start_cost,
+                t.cost,
+                t.evaluations,
+                t.restarts.unwrap_or(0)
             );
         }
         tuned.push(t);

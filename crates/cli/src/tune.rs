@@ -22,6 +22,9 @@ use crate::simulate::{Template, run_case};
 
 /// Most iterations one tuning run may ask for.
 const MAX_ITERATIONS: usize = 100_000;
+/// Most CMA-ES evaluations one tuning run may ask for: as many points as the most Nelder–Mead
+/// iterations (each evaluation runs every scenario once; about a day at 1 s per point).
+const MAX_EVALUATIONS: usize = 100_000;
 
 #[derive(Args, Debug)]
 pub struct TuneArgs {
@@ -44,10 +47,10 @@ pub struct TuneArgs {
     /// population with restarts).
     #[arg(long, value_enum, default_value_t = Method::NelderMead)]
     method: Method,
-    /// Most Nelder–Mead iterations.
+    /// Most Nelder–Mead iterations, at most 100 000.
     #[arg(long, default_value_t = 200)]
     iterations: usize,
-    /// Most CMA-ES evaluations (each runs every scenario once).
+    /// Most CMA-ES evaluations (each runs every scenario once), at most 100 000.
     #[arg(long, default_value_t = 2000)]
     evaluations: usize,
     /// Seed of the CMA-ES sampling: the same seed, the same search.
@@ -187,6 +190,12 @@ fn request(args: &TuneArgs) -> anyhow::Result<(Vec<Param>, Vec<Template>)> {
             args.iterations
         );
     }
+    if args.evaluations == 0 || args.evaluations > MAX_EVALUATIONS {
+        bail!(
+            "--evaluations {}: expected 1 to {MAX_EVALUATIONS}",
+            args.evaluations
+        );
+    }
     let params = args
         .params
         .iter()
@@ -224,6 +233,15 @@ fn request(args: &TuneArgs) -> anyhow::Result<(Vec<Param>, Vec<Template>)> {
     Ok((params, sources))
 }
 
+/// The CMA-ES search the arguments ask for.
+fn cma_es(args: &TuneArgs) -> CmaEs {
+    CmaEs {
+        seed: args.seed,
+        max_evaluations: args.evaluations,
+        ..CmaEs::default()
+    }
+}
+
 /// One row of `history.csv`: iteration, evaluations so far, best cost, best point.
 type HistoryRow = (usize, usize, f64, Vec<f64>);
 
@@ -239,6 +257,8 @@ struct Search {
     evaluations: usize,
     history: Vec<HistoryRow>,
     failed: usize,
+    /// CMA-ES only: how many times a run converged and the search began again.
+    restarts: Option<usize>,
 }
 
 /// What is tuned: the scenarios, the parameters, the objective.
@@ -262,7 +282,7 @@ fn search(
         }
         e.cost
     };
-    let (x, value, stop, iterations, evaluations) = match args.method {
+    let (x, value, stop, iterations, evaluations, restarts) = match args.method {
         Method::NelderMead => {
             let solver = NelderMead {
                 max_iterations: args.iterations,
@@ -277,14 +297,10 @@ fn search(
                 Stop::Converged => "converged",
                 Stop::MaxIterations => "iteration limit",
             };
-            (o.x, o.value, stop, o.iterations, o.evaluations)
+            (o.x, o.value, stop, o.iterations, o.evaluations, None)
         }
         Method::CmaEs => {
-            let solver = CmaEs {
-                seed: args.seed,
-                max_evaluations: args.evaluations,
-                ..CmaEs::default()
-            };
+            let solver = cma_es(args);
             let mut generations = 0;
             let o = solver.minimize(f, bounds, start.0, |g: &Generation| {
                 generations += 1;
@@ -295,7 +311,15 @@ fn search(
                 CmaStop::Converged => "converged",
                 CmaStop::MaxEvaluations => "evaluation limit",
             };
-            (o.x, o.value, stop, generations, o.evaluations)
+            let restarts = o.runs.saturating_sub(1);
+            (
+                o.x,
+                o.value,
+                stop,
+                generations,
+                o.evaluations,
+                Some(restarts),
+            )
         }
     };
     Search {
@@ -306,6 +330,7 @@ fn search(
         evaluations,
         history,
         failed: failed.into_inner(),
+        restarts,
     }
 }
 
@@ -342,7 +367,7 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
     // One tick per iteration or generation; a converged run ends early.
     let steps = match args.method {
         Method::NelderMead => args.iterations + 1,
-        Method::CmaEs => args.evaluations / (4 + 3 * params.len()).max(1),
+        Method::CmaEs => args.evaluations / cma_es(&args).first_population(params.len()),
     };
     let progress = Progress::new("tune", steps, args.quiet);
     let problem = (&sources[..], &params[..], &objective);
@@ -446,7 +471,7 @@ impl Report<'_> {
     }
 
     fn write(&self, dir: &Path, plots: bool) -> anyhow::Result<()> {
-        let summary = json!({
+        let mut summary = json!({
             "scenarios": self.sources.iter().map(|s| s.path.display().to_string()).collect::<Vec<_>>(),
             "params": self.params.iter().zip(self.x0).zip(self.x_best).map(|((p, x0), xb)| json!({
                 "key": p.key, "lo": p.lo, "hi": p.hi, "scenario_value": x0, "best": xb,
@@ -464,6 +489,9 @@ impl Report<'_> {
             "evaluations": self.found.evaluations,
             "evaluations_with_a_failed_run": self.found.failed,
         });
+        if let Some(r) = self.found.restarts {
+            summary["restarts"] = json!(r);
+        }
         write_json(&dir.join("tune.json"), &summary)?;
 
         let mut header: Vec<String> = ["iteration", "evaluations", "cost"]

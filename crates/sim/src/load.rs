@@ -378,8 +378,10 @@ impl Template {
     /// Set `key` for every case made from now on; `flag` names the option, for errors.
     pub fn set(&mut self, flag: &str, key: &str, value: toml::Value) -> anyhow::Result<()> {
         set_key(&mut self.table, key, value.clone()).with_context(|| format!("{flag} {key}"))?;
-        // Judged at once, so that a mistake is the option's, before any run.
-        self.case(flag, [(key, value)]).map(|_| ())
+        // Judged at once, so that a mistake is the option's, before any run; the name follows
+        // (`--set name="x"` renames every case made from now on, and their output files).
+        self.name = self.case(flag, [(key, value)])?.name;
+        Ok(())
     }
 
     /// The case with `values` set at their dotted keys; `flag` names the command-line option

@@ -301,6 +301,97 @@ mod cma_es {
         );
     }
 
+    /// Every point a search samples, generation by generation (each generation's points
+    /// sorted, as they are evaluated in parallel), and its outcome.
+    fn trace(
+        seed: u64,
+        f: fn(&[f64]) -> f64,
+        x0: &[f64],
+    ) -> (Vec<Vec<f64>>, spacearm_sim::tune::CmaOutcome) {
+        let bounds = Bounds::new(vec![-5.12; 2], vec![5.12; 2]).unwrap();
+        let seen = std::sync::Mutex::new(Vec::new());
+        let mut generations = Vec::new();
+        let out = CmaEs {
+            seed,
+            max_evaluations: 3000,
+            max_restarts: 5,
+            ..CmaEs::default()
+        }
+        .minimize(
+            |x| {
+                seen.lock().unwrap().push(x.to_vec());
+                f(x)
+            },
+            &bounds,
+            x0,
+            |_| {
+                let mut g = std::mem::take(&mut *seen.lock().unwrap());
+                // The start point is evaluated first whatever the seed: not a sample.
+                g.retain(|p| p != x0);
+                g.sort_by(|a, b| a.partial_cmp(b).unwrap());
+                generations.extend(g);
+            },
+        );
+        (generations, out)
+    }
+
+    #[test]
+    fn different_seeds_search_differently_and_one_seed_searches_the_same_way() {
+        let sphere = |x: &[f64]| (x[0] - 1.0).powi(2) + (x[1] + 2.0).powi(2);
+        let (a, out_a) = trace(1, sphere, &[4.0, 4.0]);
+        let (again, out_again) = trace(1, sphere, &[4.0, 4.0]);
+        let (b, out_b) = trace(2, sphere, &[4.0, 4.0]);
+        assert_eq!(a, again, "the same seed, the same points");
+        assert_eq!((out_a.x.clone(), out_a.runs), (out_again.x, out_again.runs));
+        // Another seed samples other points from the first generation on...
+        assert_eq!(a[0].len(), 2);
+        let first = CmaEs::default().first_population(2);
+        assert!(a[..first].iter().zip(&b[..first]).all(|(p, q)| p != q));
+        // ...and both find the sphere's one minimum, (1, −2).
+        for out in [&out_a, &out_b] {
+            assert!(
+                (out.x[0] - 1.0).abs() < 1e-5 && (out.x[1] + 2.0).abs() < 1e-5,
+                "{:?}",
+                out.x
+            );
+        }
+        // On Rastrigin the restarts begin at random points: the seeds take other routes.
+        let (ra, _) = trace(1, rastrigin, &[4.0, -3.0]);
+        let (rb, _) = trace(2, rastrigin, &[4.0, -3.0]);
+        assert_ne!(ra, rb);
+    }
+
+    #[test]
+    fn the_first_population_is_hansens_default_unless_given() {
+        // λ = 4 + ⌊3 ln n⌋: 4 at n = 1, 6 at n = 2 (3 ln 2 = 2.08), 10 at n = 10 (6.91),
+        // 17 at n = 100 (13.8).
+        let cma = CmaEs::default();
+        for (n, lambda) in [(1, 4), (2, 6), (10, 10), (100, 17)] {
+            assert_eq!(cma.first_population(n), lambda, "n = {n}");
+        }
+        let given = CmaEs {
+            population: 12,
+            ..CmaEs::default()
+        };
+        assert_eq!(given.first_population(2), 12);
+        // The first generation of a search has that many points.
+        let (points, _) = trace(1, rastrigin, &[4.0, -3.0]);
+        let bounds = Bounds::new(vec![-5.12; 2], vec![5.12; 2]).unwrap();
+        let mut first = 0;
+        CmaEs {
+            max_evaluations: 100,
+            ..CmaEs::default()
+        }
+        .minimize(rastrigin, &bounds, &[4.0, -3.0], |g| {
+            if first == 0 {
+                first = g.evaluations;
+            }
+        });
+        assert_eq!(first, 1 + 6, "the start point, then λ = 6");
+        assert!(points.len() > 6);
+        assert!(!points.contains(&vec![4.0, -3.0]));
+    }
+
     #[test]
     fn failed_points_rank_last_and_the_budget_is_kept() {
         let bounds = Bounds::new(vec![0.0], vec![1.0]).unwrap();

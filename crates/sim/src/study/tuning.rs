@@ -57,6 +57,10 @@ pub struct Tuned {
     pub start_cost: f64,
     pub cost: f64,
     pub evaluations: usize,
+    /// How many times CMA-ES restarted (a run converged before the evaluations were spent);
+    /// absent in presets written before it was recorded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub restarts: Option<usize>,
     pub controller: ControllerSpec,
 }
 
@@ -115,6 +119,7 @@ pub fn tune(
         start_cost: cost(contender, &start, budget),
         cost: outcome.value,
         evaluations: outcome.evaluations,
+        restarts: Some(outcome.runs.saturating_sub(1)),
         controller: at(&start, &knobs, &outcome.x),
     })
 }

@@ -196,6 +196,16 @@ fn ranked(v: f64) -> f64 {
 }
 
 impl CmaEs {
+    /// The population λ of the first run in `n` dimensions: [`CmaEs::population`] if given (at
+    /// least 2), else Hansen's default 4 + ⌊3 ln n⌋. Each restart doubles it.
+    pub fn first_population(&self, n: usize) -> usize {
+        if self.population > 0 {
+            self.population.max(2)
+        } else {
+            4 + (3.0 * (n.max(1) as f64).ln()).floor() as usize
+        }
+    }
+
     /// Minimise `f` over the box from `x0`, calling `observe` after every generation. The
     /// outcome is the best point evaluated, `x0` (clamped into the box) included.
     pub fn minimize(
@@ -211,11 +221,7 @@ impl CmaEs {
         bounds.clamp(&mut start);
         let mut best = (start.clone(), ranked(f(&start)));
         let mut evaluations = 1;
-        let mut lambda = if self.population > 0 {
-            self.population.max(2)
-        } else {
-            4 + (3.0 * (n as f64).ln()).floor() as usize
-        };
+        let mut lambda = self.first_population(n);
         let mut runs = 0;
         let stop = loop {
             // The first run starts from x0; each restart from a point drawn uniformly over the

@@ -123,6 +123,34 @@ fn bad_tuning_requests_name_the_argument_and_leave_earlier_results_alone() {
             vec!["--param", "controller.kp=1..9", "--effort", "-1"],
             "--effort",
         ),
+        // Bounded work: u64::MAX evaluations ran for ever.
+        (
+            vec![
+                "--param",
+                "controller.kp=1..9",
+                "--method",
+                "cma-es",
+                "--evaluations",
+                "18446744073709551615",
+            ],
+            "--evaluations 18446744073709551615: expected 1 to 100000",
+        ),
+        (
+            vec!["--param", "controller.kp=1..9", "--evaluations", "0"],
+            "--evaluations",
+        ),
+        (
+            vec!["--param", "controller.kp=1..9", "--set", "plant.nonsense=1"],
+            "--set plant.nonsense",
+        ),
+        (
+            vec!["--param", "controller.kp=1..9", "--set", "plant.g"],
+            "--set plant.g: expected KEY=VALUE",
+        ),
+        (
+            vec!["--param", "controller.kp=1..9", "--set", "name=\"a/b\""],
+            "--set name",
+        ),
     ] {
         let mut all = vec!["tune", earth.as_str(), "--out", out.to_str().unwrap()];
         all.extend(args.iter().copied());
@@ -193,4 +221,155 @@ fn two_scenarios_of_one_name_are_refused_since_their_tuned_files_would_collide()
     let (code, _, err) = spacearm(&["tune", &earth, &twin, "--param", "controller.kp=1..9"]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("both named \"earth\""), "{err}");
+}
+
+#[test]
+fn a_name_given_by_set_is_the_one_checked_for_collisions() {
+    // Both files renamed "same" by --set would write one best/same.toml and lose the other.
+    let dir = tempfile::tempdir().unwrap();
+    let earth = write(dir.path(), "earth.toml", 9.8);
+    let moon = write(dir.path(), "moon.toml", 1.62);
+    let out = dir.path().join("tuned");
+    let (code, _, err) = spacearm(&[
+        "tune",
+        &earth,
+        &moon,
+        "--param",
+        "controller.kp=1..9",
+        "--set",
+        "name=\"same\"",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("both named \"same\""), "{err}");
+    assert!(!out.exists());
+    // One file renamed: its tuned scenario is written under the new name, and says so.
+    let (code, _, err) = spacearm(&[
+        "tune",
+        &earth,
+        "--param",
+        "controller.kp=100..800",
+        "--iterations",
+        "1",
+        "--set",
+        "name=\"renamed\"",
+        "--out",
+        out.to_str().unwrap(),
+        "--no-plots",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let best = std::fs::read_to_string(out.join("best/renamed.toml")).unwrap();
+    assert!(best.contains("name = \"renamed\""), "{best}");
+    assert!(!out.join("best/earth.toml").exists());
+}
+
+#[test]
+fn set_changes_every_scenario_before_tuning() {
+    // The Earth's PD with --set plant.g=1.62 is the Moon's: its steady error G(q)/kp falls
+    // with g, by 9.8/1.62 = 6.05 at the same kp, and the tuned scenario keeps the new g.
+    let dir = tempfile::tempdir().unwrap();
+    let earth = write(dir.path(), "earth.toml", 9.8);
+    let start_error = |set: &[&str], out: &str| {
+        let out = dir.path().join(out);
+        let mut args = vec![
+            "tune",
+            earth.as_str(),
+            "--param",
+            "controller.kp=100..800",
+            "--cost",
+            "final",
+            "--iterations",
+            "1",
+            "--no-plots",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend(set);
+        let (code, _, err) = spacearm(&args);
+        assert_eq!(code, 0, "{err}");
+        let best = std::fs::read_to_string(out.join("best/earth.toml")).unwrap();
+        (
+            json(&out.join("tune.json"))["start"]["cost"]
+                .as_f64()
+                .unwrap(),
+            best,
+        )
+    };
+    let (on_earth, _) = start_error(&[], "earth");
+    let (on_moon, best) = start_error(&["--set", "plant.g=1.62"], "moon");
+    let ratio = on_earth / on_moon;
+    assert!(
+        (ratio - 9.8 / 1.62).abs() < 0.15 * 9.8 / 1.62,
+        "ratio {ratio}"
+    );
+    assert!(best.contains("g = 1.62"), "{best}");
+}
+
+/// `tune --method cma-es` on the PD against gravity: tune.json, and its history.
+fn cma_es(dir: &std::path::Path, seed: &str, out: &str) -> (Value, String) {
+    let earth = write(dir, "earth.toml", 9.8);
+    let out = dir.join(out);
+    let (code, _, err) = spacearm(&[
+        "tune",
+        &earth,
+        "--param",
+        "controller.kp=100..800",
+        "--cost",
+        "final",
+        "--method",
+        "cma-es",
+        "--seed",
+        seed,
+        "--evaluations",
+        "30",
+        "--no-plots",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("points tried"), "{err}");
+    (
+        json(&out.join("tune.json")),
+        std::fs::read_to_string(out.join("history.csv")).unwrap(),
+    )
+}
+
+#[test]
+fn cma_es_goes_to_the_stiffest_kp_and_its_seed_decides_the_search() {
+    let dir = tempfile::tempdir().unwrap();
+    let (t, history) = cma_es(dir.path(), "1", "a");
+    assert_eq!(t["method"], "cma-es");
+    // The steady error G/kp falls as kp rises: the search heads for the upper bound and ends
+    // well above the start (250), costing less by about the ratio of the gains.
+    let kp = t["best"]["values"]["controller.kp"].as_f64().unwrap();
+    assert!(kp > 600.0 && kp <= 800.0, "kp {kp}");
+    let (start, best) = (
+        t["start"]["cost"].as_f64().unwrap(),
+        t["best"]["cost"].as_f64().unwrap(),
+    );
+    assert!(
+        (start / best - kp / 250.0).abs() < 0.25 * kp / 250.0,
+        "{start} -> {best}"
+    );
+    // At most the evaluations asked for; one generation is λ = 4 + ⌊3 ln 1⌋ = 4 points after
+    // the start; the restarts are recorded.
+    let evaluations = t["evaluations"].as_u64().unwrap();
+    assert!(evaluations <= 30, "{evaluations}");
+    assert_eq!(
+        (evaluations - 1) % 4,
+        0,
+        "{evaluations}: the start, then generations of 4"
+    );
+    assert!(t["restarts"].as_u64().is_some(), "{t}");
+    assert_eq!(
+        history.lines().count(),
+        2 + t["iterations"].as_u64().unwrap() as usize
+    );
+    // The same seed repeats the search; another seed searches elsewhere.
+    let (again, history_again) = cma_es(dir.path(), "1", "b");
+    assert_eq!(history_again, history);
+    assert_eq!(again["best"], t["best"]);
+    let (_, other) = cma_es(dir.path(), "2", "c");
+    assert_ne!(other, history);
 }

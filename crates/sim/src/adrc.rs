@@ -78,8 +78,14 @@ impl Adrc {
     /// Integrate joint `j`'s observer over one period of length `dt`, the torque held and the
     /// angle going linearly from `q0` to `q1`.
     fn propagate(&self, j: usize, z: &mut [f64; 3], (q0, q1): (f64, f64), tau: f64, dt: f64) {
-        // RK4 is stable for h·ω_o below 2.78; 0.5 keeps it accurate as well.
-        let steps = ((self.observer_bandwidth[j] * dt / 0.5).ceil() as usize).max(1);
+        // RK4 is stable for h·ω below 2.78; 0.5 keeps it accurate as well. Inside its zone fal
+        // multiplies the gains by δ^(α−1): β₂ by δ^(−1/2), β₃ by δ^(−3/4), as a linear
+        // observer of bandwidth ω_o δ^(−1/4) has, so that is the speed to resolve.
+        let speed = match self.fal {
+            Some(f) if f.delta < 1.0 => self.observer_bandwidth[j] * f.delta.powf(-0.25),
+            _ => self.observer_bandwidth[j],
+        };
+        let steps = ((speed * dt / 0.5).ceil() as usize).max(1);
         let h = dt / steps as f64;
         let q_at = |s: f64| q0 + (q1 - q0) * (s / dt);
         for i in 0..steps {

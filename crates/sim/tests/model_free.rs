@@ -2,7 +2,7 @@
 //! finds a constant disturbance at the rate its bandwidth sets; TDE knows a constant load after
 //! one control period.
 
-use spacearm_sim::adrc::{Adrc, fal};
+use spacearm_sim::adrc::{Adrc, FalGains, fal};
 use spacearm_sim::controller::{Command, Controller, Measurement};
 use spacearm_sim::tde::Tde;
 
@@ -105,6 +105,41 @@ fn an_adrc_with_the_wrong_input_gain_still_finds_the_total_disturbance() {
 }
 
 #[test]
+fn the_fal_observer_finds_a_constant_disturbance_in_the_loop() {
+    // Han's fal gains: at rest on target the observer's corrections vanish only when
+    // z₃ = f = d/J, whatever the nonlinearity, so the estimate must end there; sampled at
+    // 1 ms and at the paper's 10 ms, with a narrow and a wide linear zone.
+    let (inertia, load) = (2.0, -7.0);
+    let f = load / inertia;
+    for (dt, wo, wc) in [(1e-3, 40.0, 5.0), (0.01, 40.0, 10.0)] {
+        for delta in [0.01, 0.1] {
+            let c = Adrc {
+                fal: Some(FalGains { delta }),
+                ..adrc(1.0 / inertia, wo, wc)
+            };
+            let samples = (6.0 / dt) as usize;
+            let z3 = regulate(&c, inertia, load, dt, samples);
+            let last = *z3.last().unwrap();
+            assert!(
+                ((last - f) / f).abs() < 1e-6,
+                "dt {dt}, δ {delta}: z3 = {last}, f = {f}"
+            );
+            if dt == 1e-3 && delta == 0.01 {
+                // Inside its zone fal(e, α, δ) = δ^(α−1) e: gains δ^(−1/2) and δ^(−3/4) times
+                // the linear ones, so the small-error end of the transient is faster.
+                let linear = settled(
+                    &regulate(&adrc(1.0 / inertia, wo, wc), inertia, load, dt, samples),
+                    f,
+                    1e-3,
+                );
+                let nonlinear = settled(&z3, f, 1e-3);
+                assert!(nonlinear < linear, "{nonlinear} vs {linear} samples");
+            }
+        }
+    }
+}
+
+#[test]
 fn fal_is_continuous_odd_and_linear_inside_its_zone() {
     for alpha in [1.0, 0.5, 0.25] {
         let delta = 0.01;
@@ -172,6 +207,59 @@ mod on_the_paper_arm {
                 assert!(m.kp_range.is_empty(), "no gains to report");
             }
         }
+    }
+
+    /// The resolved ADRC of a scenario on the paper's arm: (ω_c, ω_o, b₀) per joint.
+    fn adrc_defaults(extra: &str) -> [Vec<f64>; 3] {
+        let text = format!("[plant]\nbase = \"fixed\"\n{extra}\n[controller]\nkind = \"adrc\"\n");
+        let s: Scenario = toml::from_str(&text).unwrap();
+        let a = s
+            .build("t", &Resources::default())
+            .unwrap()
+            .resolved
+            .controller
+            .adrc
+            .unwrap();
+        let v = |g: Option<spacearm_sim::scenario::Gains>| match g {
+            Some(spacearm_sim::scenario::Gains::PerJoint(v)) => v,
+            other => panic!("{other:?}"),
+        };
+        [v(a.controller_bandwidth), v(a.observer_bandwidth), v(a.b0)]
+    }
+
+    #[test]
+    fn the_adrc_defaults_follow_the_control_period_and_the_actuator_budget() {
+        // Sampled at 0.01 s: ω_o = 0.4/dt = 40 rad/s (ω_o dt/2 = 0.2 rad of phase lost to the
+        // held torque) and ω_c = ω_o/4 = 10 rad/s; at 0.02 s both halve.
+        let [wc, wo, b0] = adrc_defaults("");
+        for j in 0..2 {
+            assert!(
+                (wc[j] - 10.0).abs() < 1e-12 && (wo[j] - 40.0).abs() < 1e-12,
+                "{wc:?} {wo:?}"
+            );
+        }
+        let [wc, wo, _] = adrc_defaults("[simulation]\ndt = 0.02\nsubsteps = 20\n");
+        for j in 0..2 {
+            assert!(
+                (wc[j] - 5.0).abs() < 1e-12 && (wo[j] - 20.0).abs() < 1e-12,
+                "{wc:?} {wo:?}"
+            );
+        }
+        // Weak actuators: ω_c is the bandwidth at which a 0.1 rad error asks for the whole
+        // limit, M_jj ω_c² · 0.1 = τ_max (M_jj = 1/b₀), and the observer stays 4 ω_c.
+        let [wc, wo, b0_weak] = adrc_defaults("torque_limit = [6.0, 1.0]");
+        assert_eq!(b0_weak, b0, "b₀ is the arm's, whatever the actuators");
+        for (j, limit) in [6.0, 1.0].into_iter().enumerate() {
+            let full = wc[j] * wc[j] * 0.1 / b0[j];
+            assert!(
+                (full - limit).abs() < 1e-9 * limit,
+                "joint {j}: {full} N·m vs {limit}"
+            );
+            assert!(wc[j] < 10.0 && (wo[j] - 4.0 * wc[j]).abs() < 1e-12);
+        }
+        // The study's budget (60 and 20 N·m) leaves the paper's arm at the sampling limit.
+        let [wc, _, _] = adrc_defaults("torque_limit = [60.0, 20.0]");
+        assert_eq!(wc, [10.0, 10.0], "b₀ = {b0:?}");
     }
 
     #[test]

@@ -237,6 +237,15 @@ impl ControllerSpec {
     }
 }
 
+/// What the loop around a controller sets: the control period and the actuator limits.
+#[derive(Debug, Clone, Copy)]
+pub struct LoopSetting<'a> {
+    /// Control period, s.
+    pub dt: f64,
+    /// Largest |τ| per joint, N·m, if the actuators saturate.
+    pub torque_limit: Option<&'a [f64]>,
+}
+
 /// The controller of a case.
 #[derive(Debug, Clone)]
 pub enum AnyController {
@@ -255,18 +264,20 @@ struct PerJoint {
 }
 
 impl ControllerSpec {
-    /// The controller for `plant`, and this section resolved (gains per joint, the model's g,
+    /// The controller for `plant` in a loop of `setting` (ADRC's defaults depend on it), and
+    /// this section resolved (gains per joint, the model's g,
     /// the scheduler or estimate written out).
     pub fn build(
         &self,
         plant: &PlantModel,
         res: &Resources,
         q_start: &[f64],
+        setting: LoopSetting,
     ) -> Result<(AnyController, ControllerSpec), SimError> {
         self.check_sections()?;
         let mut resolved = self.clone();
         let controller = match self.kind {
-            ControllerKind::Adrc => self.adrc(plant, q_start, &mut resolved)?,
+            ControllerKind::Adrc => self.adrc(plant, q_start, setting, &mut resolved)?,
             ControllerKind::Tde => self.tde(plant, q_start, &mut resolved)?,
             kind => {
                 let gains = self.pid_gains(plant.n_joints(), &mut resolved)?;

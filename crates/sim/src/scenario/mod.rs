@@ -22,11 +22,12 @@ use serde::{Deserialize, Serialize};
 
 pub use controller::{
     AdaptiveSpec, AdrcSpec, AnyController, ControllerKind, ControllerSpec, FIS_PRESETS, FuzzySpec,
-    TdeSpec, fis_preset,
+    LoopSetting, TdeSpec, fis_preset,
 };
 pub use initial::{IkSpec, InitialSpec, MAX_BASE_OFFSET, MAX_INITIAL_ANGLE, build_start};
 pub use model_free::{
-    ADRC_CONTROLLER_BANDWIDTH, ADRC_OBSERVER_RATIO, TDE_BANDWIDTH, TDE_INERTIA_FRACTION,
+    ADRC_LINEAR_ERROR, ADRC_OBSERVER_DT, ADRC_OBSERVER_RATIO, TDE_BANDWIDTH, TDE_INERTIA_FRACTION,
+    adrc_controller_bandwidth,
 };
 pub use name::{MAX_NAME_LEN, check_name, name_from};
 pub use path::TrajectorySpec;
@@ -247,7 +248,12 @@ impl Scenario {
         .map_err(keyed)?;
         let q_start = &x0[model.base_dofs()..model.nq()];
         let nominal = PlantModel::Planar(model);
-        let (controller, controller_spec) = self.controller.build(&nominal, res, q_start)?;
+        let setting = LoopSetting {
+            dt: grid.dt,
+            torque_limit: torque_limit.as_deref(),
+        };
+        let (controller, controller_spec) =
+            self.controller.build(&nominal, res, q_start, setting)?;
         let name = self.name_or(fallback_name);
         let resolved = Scenario {
             name: Some(name.clone()),

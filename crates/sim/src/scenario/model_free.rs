@@ -1,20 +1,27 @@
 //! Building the model-free controllers of `[controller]`: ADRC and TDE, with defaults taken
-//! from the arm's inertia at the start.
+//! from the arm's inertia at the start, the control period and the actuator limits.
 
 use spacearm_model::Mount;
 
-use super::controller::{AdrcSpec, AnyController, ControllerSpec, TdeSpec};
+use super::controller::{AdrcSpec, AnyController, ControllerSpec, LoopSetting, TdeSpec};
 use super::values::{Gains, bad, positive};
 use crate::adrc::{Adrc, FalGains};
 use crate::error::SimError;
 use crate::plant::PlantModel;
 use crate::tde::Tde;
 
-/// Default ADRC controller bandwidth ω_c, rad/s: the paper's circle has 0.63 rad/s, and the
-/// control period 0.01 s leaves room to 1/(10 dt).
-pub const ADRC_CONTROLLER_BANDWIDTH: f64 = 10.0;
-/// Default ratio ω_o / ω_c: the observer several times faster than the loop it serves.
+/// The default ADRC observer is at most this many radians of the sampling rate: ω_o·dt ≤ 0.4.
+/// The torque is held over each period, which delays it by dt/2 on average; at the observer's
+/// bandwidth that costs ω_o·dt/2 = 0.2 rad (11°) of phase, small enough that the continuous
+/// design (all poles at −ω_o) still describes the sampled loop. At dt = 0.01 s: 40 rad/s.
+pub const ADRC_OBSERVER_DT: f64 = 0.4;
+/// Default ratio ω_o / ω_c: the observer several times faster than the loop it serves, so the
+/// loop sees the disturbance estimate settled (Gao's rule of thumb is 3 to 5).
 pub const ADRC_OBSERVER_RATIO: f64 = 4.0;
+/// With actuator limits, the default ω_c of joint j keeps the feedback linear up to this error,
+/// rad: M_jj ω_c² · 0.1 rad ≤ τ_max,j, so a 0.1 rad (5.7°) error asks for at most the whole
+/// actuator and the loop does not saturate where its pole placement is meant to hold.
+pub const ADRC_LINEAR_ERROR: f64 = 0.1;
 /// Default TDE bandwidth ω_n, rad/s.
 pub const TDE_BANDWIDTH: f64 = 10.0;
 /// Default TDE inertia estimate as a fraction of the inertia each joint feels on the ground.
@@ -55,26 +62,44 @@ fn per_joint_positive(
     Ok(v)
 }
 
+/// The default ADRC controller bandwidth ω_c per joint: the sampling limit of the observer
+/// divided by the observer ratio, ω_c = [`ADRC_OBSERVER_DT`] / ([`ADRC_OBSERVER_RATIO`] dt), and
+/// with actuator limits no more than √(τ_max,j / (M_jj · [`ADRC_LINEAR_ERROR`])).
+pub fn adrc_controller_bandwidth(inertia: &[f64], setting: LoopSetting) -> Vec<f64> {
+    let sampled = ADRC_OBSERVER_DT / (ADRC_OBSERVER_RATIO * setting.dt);
+    inertia
+        .iter()
+        .enumerate()
+        .map(|(j, m)| {
+            let budget = setting
+                .torque_limit
+                .and_then(|l| l.get(j))
+                .map_or(f64::INFINITY, |t| (t / (m * ADRC_LINEAR_ERROR)).sqrt());
+            sampled.min(budget)
+        })
+        .collect()
+}
+
 impl ControllerSpec {
     pub(super) fn adrc(
         &self,
         plant: &PlantModel,
         q_start: &[f64],
+        setting: LoopSetting,
         resolved: &mut ControllerSpec,
     ) -> Result<AnyController, SimError> {
         let spec = self.adrc.clone().unwrap_or_default();
-        let n = plant.n_joints();
+        let inertia = nominal_inertia(plant, q_start)?;
         let wc = per_joint_positive(
             "controller.adrc.controller_bandwidth",
             &spec.controller_bandwidth,
-            vec![ADRC_CONTROLLER_BANDWIDTH; n],
+            adrc_controller_bandwidth(&inertia, setting),
         )?;
         let wo = per_joint_positive(
             "controller.adrc.observer_bandwidth",
             &spec.observer_bandwidth,
             wc.iter().map(|w| ADRC_OBSERVER_RATIO * w).collect(),
         )?;
-        let inertia = nominal_inertia(plant, q_start)?;
         let b0 = per_joint_positive(
             "controller.adrc.b0",
             &spec.b0,

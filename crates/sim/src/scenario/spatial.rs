@@ -402,7 +402,11 @@ pub(super) fn build(s: &Scenario, fallback: &str, res: &Resources) -> Result<Cas
     let (x0, initial) = start(&s.initial, &reference, &nominal, generalized && free)?;
     let q_start = x0[nominal.model.nq() - n..nominal.model.nq()].to_vec();
     let nominal = PlantModel::Spatial(Box::new(nominal));
-    let (controller, controller_spec) = s.controller.build(&nominal, res, &q_start)?;
+    let setting = super::LoopSetting {
+        dt: grid.dt,
+        torque_limit: torque_limit.as_deref(),
+    };
+    let (controller, controller_spec) = s.controller.build(&nominal, res, &q_start, setting)?;
     let name = s.name_or(fallback);
     let resolved = Scenario {
         name: Some(name.clone()),

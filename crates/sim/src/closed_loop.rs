@@ -358,8 +358,12 @@ pub struct RunOptions<'a, P = Model> {
 pub struct SensorNoise {
     /// Standard deviation on q, rad.
     pub q: f64,
-    /// Standard deviation on q̇, rad/s.
+    /// Standard deviation of independent noise on q̇, rad/s.
     pub qd: f64,
+    /// Whether q̇ also carries the angle noise differenced over the period, (n_k − n_{k−1})/dt,
+    /// as a rate differenced from the noisy angles does: variance 2σ²/dt², correlated with the
+    /// angle's noise and −½ from one sample to the next.
+    pub differenced: bool,
     pub seed: u64,
 }
 
@@ -510,7 +514,7 @@ pub fn simulate_with<P: Plant, C: Controller>(
     let mut tau = vec![0.0; n];
     let mut per_joint = vec![0.0; signals.per_joint.len() * n];
     let mut scalar = vec![0.0; signals.scalar.len()];
-    let mut sensor = noise.map(|s| Sensor::new(s, n));
+    let mut sensor = noise.map(|s| Sensor::new(s, n, dt));
     for k in 0..samples {
         let t = reference.t[k];
         if let Some(r) = release.filter(|r| r.at_step == k) {
@@ -591,26 +595,45 @@ struct Sensor {
     rng: crate::rng::Rng,
     q: Vec<f64>,
     qd: Vec<f64>,
+    /// The angle noise of the previous sample (differenced rates only).
+    previous: Vec<f64>,
+    dt: f64,
 }
 
 impl Sensor {
-    fn new(noise: SensorNoise, joints: usize) -> Self {
+    fn new(noise: SensorNoise, joints: usize, dt: f64) -> Self {
+        let mut rng = crate::rng::Rng::new(noise.seed);
+        // A differentiator running before the first sample: its rate is noisy from the start.
+        let previous = if noise.differenced {
+            (0..joints).map(|_| noise.q * rng.normal()).collect()
+        } else {
+            Vec::new()
+        };
         Sensor {
             noise,
-            rng: crate::rng::Rng::new(noise.seed),
+            rng,
             q: vec![0.0; joints],
             qd: vec![0.0; joints],
+            previous,
+            dt,
         }
     }
 }
 
 impl Sensor {
     fn measure(&mut self, q: &[f64], qd: &[f64]) -> (&[f64], &[f64]) {
-        for (seen, v) in self.q.iter_mut().zip(q) {
-            *seen = v + self.noise.q * self.rng.normal();
+        for (j, (seen, v)) in self.q.iter_mut().zip(q).enumerate() {
+            let n = self.noise.q * self.rng.normal();
+            *seen = v + n;
+            if self.noise.differenced {
+                self.qd[j] = (n - self.previous[j]) / self.dt;
+                self.previous[j] = n;
+            } else {
+                self.qd[j] = 0.0;
+            }
         }
         for (seen, v) in self.qd.iter_mut().zip(qd) {
-            *seen = v + self.noise.qd * self.rng.normal();
+            *seen += v + self.noise.qd * self.rng.normal();
         }
         (&self.q, &self.qd)
     }
@@ -677,4 +700,56 @@ fn torque_runaway(t: f64, tau: &[f64], bound: f64) -> SimError {
             j + 1
         ),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Sensor, SensorNoise};
+
+    #[test]
+    fn a_differenced_rate_carries_the_angle_noise_differenced_over_the_period() {
+        let (sigma, dt, samples) = (1e-4, 0.01, 200_000);
+        let noise = SensorNoise {
+            q: sigma,
+            qd: 0.0,
+            differenced: true,
+            seed: 3,
+        };
+        let mut sensor = Sensor::new(noise, 1, dt);
+        // The arm at rest: what is seen is the noise alone.
+        let (mut q, mut qd) = (Vec::new(), Vec::new());
+        for _ in 0..samples {
+            let (a, b) = sensor.measure(&[0.0], &[0.0]);
+            q.push(a[0]);
+            qd.push(b[0]);
+        }
+        // Exactly what a differentiator on the noisy angles gives.
+        for k in 1..samples {
+            assert!((qd[k] * dt - (q[k] - q[k - 1])).abs() < 1e-18, "sample {k}");
+        }
+        // Var = 2σ²/dt², and successive rates correlate by −½ (they share one angle's noise).
+        let mean_sq = |a: &[f64], b: &[f64]| {
+            a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>() / a.len() as f64
+        };
+        let var = mean_sq(&qd, &qd);
+        let want = 2.0 * sigma * sigma / (dt * dt);
+        assert!((var / want - 1.0).abs() < 0.02, "{var} vs {want}");
+        let lag1 = mean_sq(&qd[1..], &qd[..samples - 1]) / var;
+        assert!((lag1 + 0.5).abs() < 0.02, "{lag1}");
+        // Independent rate noise of the same variance has none of that correlation.
+        let mut independent = Sensor::new(
+            SensorNoise {
+                qd: want.sqrt(),
+                differenced: false,
+                ..noise
+            },
+            1,
+            dt,
+        );
+        let qd: Vec<f64> = (0..samples)
+            .map(|_| independent.measure(&[0.0], &[0.0]).1[0])
+            .collect();
+        let lag1 = mean_sq(&qd[1..], &qd[..samples - 1]) / mean_sq(&qd, &qd);
+        assert!(lag1.abs() < 0.02, "{lag1}");
+    }
 }

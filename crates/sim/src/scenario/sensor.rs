@@ -12,9 +12,13 @@ use crate::error::SimError;
 pub struct SensorSpec {
     /// Standard deviation of the noise on each joint angle, rad.
     pub q_noise: f64,
-    /// Standard deviation of the noise on each joint rate, rad/s. A rate differenced from
-    /// angles sampled with noise σ every dt carries about √2·σ/dt.
+    /// Standard deviation of independent noise on each joint rate, rad/s.
     pub qd_noise: f64,
+    /// The rate carries the angle noise differenced over the control period,
+    /// (n_k − n_{k−1})/dt, as a rate differenced from the noisy angles does (√2·σ/dt, but
+    /// correlated with the angle noise and between samples); `qd_noise` adds to it.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub qd_differenced: bool,
     /// Seed of the noise: the same seed, the same run.
     pub seed: u64,
 }
@@ -24,6 +28,7 @@ impl Default for SensorSpec {
         SensorSpec {
             q_noise: 0.0,
             qd_noise: 0.0,
+            qd_differenced: false,
             seed: 1,
         }
     }
@@ -37,6 +42,7 @@ impl SensorSpec {
         Ok((q > 0.0 || qd > 0.0).then_some(SensorNoise {
             q,
             qd,
+            differenced: self.qd_differenced,
             seed: self.seed,
         }))
     }

@@ -47,8 +47,9 @@ pub enum Variant {
     Lighter,
     /// A 5 kg point mass at the end effector.
     Payload,
-    /// Noise on the measured angles (σ = [`ANGLE_NOISE`]) and on the rates as differencing
-    /// them would give (√2·σ/dt).
+    /// Noise on the measured angles (σ = [`ANGLE_NOISE`]), and on the rates the same noise
+    /// differenced over the control period, (n_k − n_{k−1})/dt, as a rate differenced from the
+    /// angles carries.
     Noise,
     /// A control period of 0.02 s instead of 0.01 s (the plant still integrated at 0.01 s).
     SlowControl,
@@ -100,7 +101,8 @@ impl Variant {
             Variant::Noise => {
                 s.sensor = Some(SensorSpec {
                     q_noise: ANGLE_NOISE,
-                    qd_noise: std::f64::consts::SQRT_2 * ANGLE_NOISE / s.simulation.dt,
+                    qd_noise: 0.0,
+                    qd_differenced: true,
                     seed: 1,
                 });
             }

@@ -230,7 +230,7 @@ pub fn markdown(ev: &Evaluation, presets: &Presets, figure: Option<&str>) -> Str
     if let Some(f) = figure {
         s += &format!("\n![Joint errors of every controller through the release]({f})\n");
     }
-    s += "\n### Robustness\n\nEach tuned controller re-run, unchanged, with every body's mass and inertia +20 % or −20 %, a 5 kg payload at the end effector, noise on the measured angles (σ = 1e-4 rad, and √2·σ/dt on the rates, as differencing the angles gives) and a control period of 0.02 s. Each cell: max(RMS, final) worst-joint error, rad; ✗ above the tolerance.\n\n";
+    s += "\n### Robustness\n\nEach tuned controller re-run, unchanged, with every body's mass and inertia +20 % or −20 %, a 5 kg payload at the end effector, noise on the measured angles (σ = 1e-4 rad; the rates carry the same noise differenced over the control period, (n_k − n_(k−1))/dt, as a rate differenced from the angles does) and a control period of 0.02 s. Each cell: max(RMS, final) worst-joint error, rad; ✗ above the tolerance.\n\n";
     s += &format!(
         "Holding the arm with the 5 kg payload on the circle at 9.8 m/s² takes up to {} N·m (|G(q_d)| of the loaded arm) against limits of {} N·m{}.\n\n",
         pair(&ev.payload_holding_torque),

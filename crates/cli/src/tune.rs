@@ -1,4 +1,4 @@
-//! `spacearm tune SCENARIO.toml [MORE.toml ...] --param KEY=LO..HI ...`: Nelder–Mead over any
+//! `spacearm tune SCENARIO.toml [MORE.toml ...] --param KEY=LO..HI ...`: Nelder–Mead or CMA-ES over any
 //! numeric scenario keys, minimising the worst cost over all the scenarios given, so that one
 //! set of gains must serve every environment (the ground and orbit, say).
 

@@ -247,6 +247,6 @@ pub fn markdown(ev: &Evaluation, presets: &Presets, figure: Option<&str>) -> Str
         }
     );
     s += &markdown_table(&robustness_columns(), &robustness_rows(ev));
-    s += "\nTo re-derive the presets: `spacearm study` (about a minute per controller on two cores; see the README), then copy `out/study/study.toml` over `presets/study.toml`.\n";
+    s += "\nTo re-derive the presets: `spacearm study` (28 s for one controller's 2000 evaluations, 16 s of CPU, measured on 2026-12-16 on two AMD EPYC cores at a load average of 8 to 10 from other builds; see the README), then copy `out/study/study.toml` over `presets/study.toml`.\n";
     s
 }

@@ -51,6 +51,51 @@ fn check_csv(path: &Path, free: bool) {
     }
 }
 
+/// The study beyond the paper in a `reproduce` folder: its tables (seven controllers × ground,
+/// orbit, release), its figure, its report section with the answer, its numbers in summary.json.
+fn check_study(out: &Path, summary: &Value, report: &str) {
+    let study = out.join("study");
+    let table = std::fs::read_to_string(study.join("table.csv")).unwrap();
+    assert!(
+        table.starts_with("controller,model-free,environment,"),
+        "{table}"
+    );
+    let robustness = std::fs::read_to_string(study.join("robustness.csv")).unwrap();
+    assert!(
+        robustness.starts_with("controller,environment,nominal,"),
+        "{robustness}"
+    );
+    for csv in [&table, &robustness] {
+        assert_eq!(csv.lines().count(), 1 + 7 * 3, "{csv}");
+        for env in ["ground", "orbit", "release"] {
+            assert_eq!(csv.matches(&format!(",{env},")).count(), 7, "{env}: {csv}");
+        }
+    }
+    for ext in ["png", "svg"] {
+        assert!(
+            study
+                .join(format!("errors-through-release.{ext}"))
+                .is_file(),
+            "{ext}"
+        );
+    }
+    let answer = summary["study"]["answer"].as_str().unwrap();
+    let section = std::fs::read_to_string(study.join("study.md")).unwrap();
+    for md in [report, section.as_str()] {
+        assert!(md.contains("Which controller tracks in both worlds?"));
+        assert!(
+            md.contains("### Robustness") && md.contains(answer),
+            "{answer}"
+        );
+    }
+    assert!(report.contains("](study/errors-through-release.png)"));
+    assert_eq!(summary["study"]["verdicts"].as_array().unwrap().len(), 7);
+    assert_eq!(
+        summary["study"]["runs"].as_array().unwrap().len(),
+        7 * 3 * 6
+    );
+}
+
 #[test]
 fn reproduce_writes_the_summary_csvs_report_and_figures() {
     let dir = tempfile::tempdir().unwrap();
@@ -136,48 +181,7 @@ fn reproduce_writes_the_summary_csvs_report_and_figures() {
     }
     assert!(links >= 30, "{links} figures linked");
     assert!(report.contains("C3") && report.contains("Ablation"));
-    // The study beyond the paper: its tables (seven controllers × ground, orbit, release), its
-    // figure, its report section with the answer, and its numbers in summary.json.
-    let study = out.join("study");
-    let table = std::fs::read_to_string(study.join("table.csv")).unwrap();
-    assert!(
-        table.starts_with("controller,model-free,environment,"),
-        "{table}"
-    );
-    let robustness = std::fs::read_to_string(study.join("robustness.csv")).unwrap();
-    assert!(
-        robustness.starts_with("controller,environment,nominal,"),
-        "{robustness}"
-    );
-    for csv in [&table, &robustness] {
-        assert_eq!(csv.lines().count(), 1 + 7 * 3, "{csv}");
-        for env in ["ground", "orbit", "release"] {
-            assert_eq!(csv.matches(&format!(",{env},")).count(), 7, "{env}: {csv}");
-        }
-    }
-    for ext in ["png", "svg"] {
-        assert!(
-            study
-                .join(format!("errors-through-release.{ext}"))
-                .is_file(),
-            "{ext}"
-        );
-    }
-    let answer = summary["study"]["answer"].as_str().unwrap();
-    let section = std::fs::read_to_string(study.join("study.md")).unwrap();
-    for md in [&report, &section] {
-        assert!(md.contains("Which controller tracks in both worlds?"));
-        assert!(
-            md.contains("### Robustness") && md.contains(answer),
-            "{answer}"
-        );
-    }
-    assert!(report.contains("](study/errors-through-release.png)"));
-    assert_eq!(summary["study"]["verdicts"].as_array().unwrap().len(), 7);
-    assert_eq!(
-        summary["study"]["runs"].as_array().unwrap().len(),
-        7 * 3 * 6
-    );
+    check_study(&out, &summary, &report);
     // Same inputs, same bytes out.
     let again = dir.path().join("again");
     assert_eq!(

@@ -364,10 +364,12 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
         effort: args.effort,
     };
     let start = score(start_cases.into_iter().map(Ok).collect(), &objective);
-    // One tick per iteration or generation; a converged run ends early.
+    // One tick per iteration or generation; a converged run ends early. CMA-ES evaluates the
+    // start, then generations of λ points while they fit the budget (restarts double λ, so
+    // they take fewer).
     let steps = match args.method {
         Method::NelderMead => args.iterations + 1,
-        Method::CmaEs => args.evaluations / cma_es(&args).first_population(params.len()),
+        Method::CmaEs => (args.evaluations - 1) / cma_es(&args).first_population(params.len()),
     };
     let progress = Progress::new("tune", steps, args.quiet);
     let problem = (&sources[..], &params[..], &objective);

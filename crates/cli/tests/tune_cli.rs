@@ -373,3 +373,34 @@ fn cma_es_goes_to_the_stiffest_kp_and_its_seed_decides_the_search() {
     let (_, other) = cma_es(dir.path(), "2", "c");
     assert_ne!(other, history);
 }
+
+#[test]
+fn cma_es_progress_counts_generations_of_the_solvers_population() {
+    // Two parameters: λ = 4 + ⌊3 ln 2⌋ = 6, so 30 evaluations are the start and 4 generations
+    // (4 + 3·2 = 10 per generation would have said 2).
+    let dir = tempfile::tempdir().unwrap();
+    let earth = write(dir.path(), "earth.toml", 9.8);
+    let out = dir.path().join("tuned");
+    let (code, _, err) = spacearm(&[
+        "tune",
+        &earth,
+        "--param",
+        "controller.kp=100..800",
+        "--param",
+        "controller.kd=10..100",
+        "--method",
+        "cma-es",
+        "--evaluations",
+        "30",
+        "--no-plots",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    for k in 1..=4 {
+        assert!(err.contains(&format!("tune [{k}/4]")), "{err}");
+    }
+    let t = json(&out.join("tune.json"));
+    assert_eq!(t["evaluations"], 25, "{t}");
+    assert_eq!(t["iterations"], 4);
+}

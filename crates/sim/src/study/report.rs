@@ -186,7 +186,24 @@ pub fn provenance(p: &Presets) -> String {
         p.max_evaluations,
         pair(&p.budget.torque_limit),
         p.budget.effort_price
-    )
+    ) + &restarts(p)
+}
+
+/// How many times each search restarted, when the presets say.
+fn restarts(p: &Presets) -> String {
+    let known: Vec<(&str, usize)> = p
+        .tuned
+        .iter()
+        .filter_map(|t| t.restarts.map(|r| (t.contender.as_str(), r)))
+        .collect();
+    if known.is_empty() {
+        String::new()
+    } else if known.iter().all(|(_, r)| *r == 0) && known.len() == p.tuned.len() {
+        " No search restarted: each spent its evaluations in its first run.".into()
+    } else {
+        let each: Vec<String> = known.iter().map(|(c, r)| format!("{c} {r}")).collect();
+        format!(" Restarts: {}.", each.join(", "))
+    }
 }
 
 fn markdown_table(header: &[String], rows: &[Vec<String>]) -> String {

@@ -24,13 +24,14 @@ use serde::{Deserialize, Serialize};
 pub use computed_torque::{CT_DAMPING_RATIO, CT_NATURAL_FREQUENCY};
 pub use controller::{
     AdaptiveSpec, AdrcSpec, AnyController, ComputedTorqueSpec, ControllerKind, ControllerSpec,
-    FIS_PRESETS, FuzzySpec, TdeSpec, fis_preset,
+    FIS_PRESETS, FuzzySpec, LoopSetting, TdeSpec, fis_preset,
 };
 pub use initial::{
     IkSpec, InitialSpec, MAX_BASE_OFFSET, MAX_INITIAL_ANGLE, build_joint_start, build_start,
 };
 pub use model_free::{
-    ADRC_CONTROLLER_BANDWIDTH, ADRC_OBSERVER_RATIO, TDE_BANDWIDTH, TDE_INERTIA_FRACTION,
+    ADRC_LINEAR_ERROR, ADRC_OBSERVER_DT, ADRC_OBSERVER_RATIO, TDE_BANDWIDTH, TDE_INERTIA_FRACTION,
+    adrc_controller_bandwidth,
 };
 pub use name::{MAX_NAME_LEN, check_name, name_from};
 pub use path::{MAX_RADIUS, TrajectorySpec};
@@ -261,7 +262,12 @@ impl Scenario {
         .map_err(keyed)?;
         let q_start = &x0[model.base_dofs()..model.nq()];
         let nominal = PlantModel::Planar(model);
-        let (controller, controller_spec) = self.controller.build(&nominal, res, q_start)?;
+        let setting = LoopSetting {
+            dt: grid.dt,
+            torque_limit: torque_limit.as_deref(),
+        };
+        let (controller, controller_spec) =
+            self.controller.build(&nominal, res, q_start, setting)?;
         let name = self.name_or(fallback_name);
         let resolved = Scenario {
             name: Some(name.clone()),

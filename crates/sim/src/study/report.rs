@@ -186,7 +186,24 @@ pub fn provenance(p: &Presets) -> String {
         p.max_evaluations,
         pair(&p.budget.torque_limit),
         p.budget.effort_price
-    )
+    ) + &restarts(p)
+}
+
+/// How many times each search restarted, when the presets say.
+fn restarts(p: &Presets) -> String {
+    let known: Vec<(&str, usize)> = p
+        .tuned
+        .iter()
+        .filter_map(|t| t.restarts.map(|r| (t.contender.as_str(), r)))
+        .collect();
+    if known.is_empty() {
+        String::new()
+    } else if known.iter().all(|(_, r)| *r == 0) && known.len() == p.tuned.len() {
+        " No search restarted: each spent its evaluations in its first run.".into()
+    } else {
+        let each: Vec<String> = known.iter().map(|(c, r)| format!("{c} {r}")).collect();
+        format!(" Restarts: {}.", each.join(", "))
+    }
 }
 
 fn markdown_table(header: &[String], rows: &[Vec<String>]) -> String {
@@ -230,7 +247,7 @@ pub fn markdown(ev: &Evaluation, presets: &Presets, figure: Option<&str>) -> Str
     if let Some(f) = figure {
         s += &format!("\n![Joint errors of every controller through the release]({f})\n");
     }
-    s += "\n### Robustness\n\nEach tuned controller re-run, unchanged, with every body's mass and inertia +20 % or −20 %, a 5 kg payload at the end effector, noise on the measured angles (σ = 1e-4 rad, and √2·σ/dt on the rates, as differencing the angles gives) and a control period of 0.02 s. Each cell: max(RMS, final) worst-joint error, rad; ✗ above the tolerance.\n\n";
+    s += "\n### Robustness\n\nEach tuned controller re-run, unchanged, with every body's mass and inertia +20 % or −20 %, a 5 kg payload at the end effector, noise on the measured angles (σ = 1e-4 rad; the rates carry the same noise differenced over the control period, (n_k − n_(k−1))/dt, as a rate differenced from the angles does) and a control period of 0.02 s. Each cell: max(RMS, final) worst-joint error, rad; ✗ above the tolerance.\n\n";
     s += &format!(
         "Holding the arm with the 5 kg payload on the circle at 9.8 m/s² takes up to {} N·m (|G(q_d)| of the loaded arm) against limits of {} N·m{}.\n\n",
         pair(&ev.payload_holding_torque),
@@ -247,6 +264,6 @@ pub fn markdown(ev: &Evaluation, presets: &Presets, figure: Option<&str>) -> Str
         }
     );
     s += &markdown_table(&robustness_columns(), &robustness_rows(ev));
-    s += "\nTo re-derive the presets: `spacearm study` (about a minute per controller on two cores; see the README), then copy `out/study/study.toml` over `presets/study.toml`.\n";
+    s += "\nTo re-derive the presets: `spacearm study` (28 s for one controller's 2000 evaluations, 16 s of CPU, measured on 2026-12-16 on two AMD EPYC cores at a load average of 8 to 10 from other builds; see the README), then copy `out/study/study.toml` over `presets/study.toml`.\n";
     s
 }

@@ -36,11 +36,15 @@ pub fn run(
 
 /// The cost of a controller: the worst over the three environments, infinite when a run fails.
 pub fn cost(contender: Contender, controller: &ControllerSpec, budget: &Budget) -> f64 {
-    Environment::ALL.iter().fold(0.0f64, |worst, env| {
-        let c = run(contender, controller, budget, *env, Variant::Nominal)
-            .map_or(f64::INFINITY, |(_, s)| budget.cost(&s));
-        worst.max(c)
-    })
+    let scores: Vec<Option<Score>> = Environment::ALL
+        .iter()
+        .map(|env| {
+            run(contender, controller, budget, *env, Variant::Nominal)
+                .ok()
+                .map(|(_, s)| s)
+        })
+        .collect();
+    budget.worst(scores.iter().map(Option::as_ref))
 }
 
 /// A tuned contender, as the presets keep it.
@@ -53,6 +57,10 @@ pub struct Tuned {
     pub start_cost: f64,
     pub cost: f64,
     pub evaluations: usize,
+    /// How many times CMA-ES restarted (a run converged before the evaluations were spent);
+    /// absent in presets written before it was recorded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub restarts: Option<usize>,
     pub controller: ControllerSpec,
 }
 
@@ -111,6 +119,7 @@ pub fn tune(
         start_cost: cost(contender, &start, budget),
         cost: outcome.value,
         evaluations: outcome.evaluations,
+        restarts: Some(outcome.runs.saturating_sub(1)),
         controller: at(&start, &knobs, &outcome.x),
     })
 }

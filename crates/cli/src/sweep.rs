@@ -20,6 +20,10 @@ use crate::output::{write_json, write_table};
 use crate::progress::Progress;
 use crate::simulate::Template;
 
+/// Most completed runs drawn as bar charts (one bar per run); a larger sweep writes its table
+/// and summary only, and says so on stderr.
+pub const MAX_CHART_RUNS: usize = 60;
+
 #[derive(Args, Debug)]
 pub struct SweepArgs {
     /// Scenario file (TOML) to vary.
@@ -33,7 +37,8 @@ pub struct SweepArgs {
     /// succeeds, and only if `spacearm sweep` wrote it.
     #[arg(long)]
     out: Option<PathBuf>,
-    /// Skip the charts.
+    /// Skip the charts (skipped anyway above MAX_CHART_RUNS = 60 completed runs: one bar per
+    /// run).
     #[arg(long)]
     no_plots: bool,
     /// No progress on stderr (the summary line and errors still print).
@@ -154,7 +159,13 @@ fn write_sweep(
         "runs": entries,
     });
     write_json(&dir.join("summary.json"), &summary)?;
-    if plots {
+    let ok = results.iter().filter(|(_, r)| r.is_ok()).count();
+    if plots && ok > MAX_CHART_RUNS {
+        eprintln!(
+            "sweep: {ok} completed runs, more than {MAX_CHART_RUNS} bars: no bar charts \
+             (the table is sweep.csv)"
+        );
+    } else if plots {
         sweep_charts(dir, axes, results)?;
     }
     Ok(())

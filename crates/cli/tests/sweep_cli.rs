@@ -82,6 +82,26 @@ fn sweep_over_gravity_shows_the_uncompensated_load_growing_with_g() {
 }
 
 #[test]
+fn a_sweep_of_more_runs_than_bars_writes_its_table_without_bar_charts_and_says_so() {
+    let dir = tempfile::tempdir().unwrap();
+    // 61 completed runs: one more than MAX_CHART_RUNS.
+    let kp: Vec<String> = (0..61).map(|i| format!("{}", 200 + i)).collect();
+    let vary = format!("controller.kp={}", kp.join(","));
+    let (code, err, out) = sweep(
+        dir.path(),
+        &["--vary", &vary, "--vary", "simulation.duration=2.0", "-q"],
+    );
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(rows(&out.join("sweep.csv")).len(), 1 + 61);
+    assert!(
+        err.contains("61 completed runs, more than 60 bars: no bar charts"),
+        "{err}"
+    );
+    assert!(!out.join("rms-joint-error.png").exists());
+    assert!(!out.join("rms-torque.svg").exists());
+}
+
+#[test]
 fn a_run_that_fails_is_a_row_and_a_key_that_always_fails_is_an_error() {
     let dir = tempfile::tempdir().unwrap();
     let (code, err, out) = sweep(
@@ -138,7 +158,7 @@ fn a_mistaken_grid_is_refused_before_any_run_and_names_the_vary_argument() {
         args.extend(["--vary", m.as_str()]);
     }
     for (args, expect) in [
-        (args, "combinations, at most 10000"),
+        (args, "combinations, at most 1000000"),
         (
             vec!["--vary", "plant.g=1,2", "--vary", "plant.g=3"],
             "given twice",

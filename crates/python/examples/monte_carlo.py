@@ -5,7 +5,11 @@ into orbit) on a Dask cluster, summarised as a table and a histogram.
     python crates/python/examples/monte_carlo.py [--runs 1000] [--workers 2] [--out docs/figures/monte-carlo.png]
 
 The controller keeps the nominal arm model; the plant carries the drawn payload (kg, at the
-end effector) and inertia scale (every link's and the base's centroidal inertia).
+end effector) and one inertia scale per body, drawn independently: link 1's, link 2's and the
+base's centroidal inertia (``plant.perturbation.inertia_scale = [k1, k2, k_base]``).
+
+Needs matplotlib for the histogram: ``pip install "./crates/python[examples]"`` (dask, pandas
+and matplotlib).
 """
 
 import argparse
@@ -30,9 +34,10 @@ def main():
 
     rng = np.random.default_rng(a.seed)
     samples = pd.DataFrame({
-        # A payload of 0 to 3 kg (the last link weighs 3 kg) and inertias within ±20 %.
+        # A payload of 0 to 3 kg (the last link weighs 3 kg) and, for each of link 1, link 2
+        # and the base, its own inertia factor from N(1, 0.1) clipped to [0.7, 1.3].
         "plant.perturbation.payload_mass": rng.uniform(0.0, 3.0, a.runs),
-        "plant.perturbation.inertia_scale": rng.normal(1.0, 0.1, a.runs).clip(0.7, 1.3),
+        "plant.perturbation.inertia_scale": rng.normal(1.0, 0.1, (a.runs, 3)).clip(0.7, 1.3).tolist(),
     })
     with LocalCluster(n_workers=a.workers, threads_per_worker=1, dashboard_address=None) as cluster, Client(cluster) as client:
         df = spacearm.dask.sweep(ROOT / "examples" / "ground-to-orbit-adaptive.toml", samples=samples, client=client)
@@ -59,7 +64,7 @@ def main():
     ax.hist(ok["worst_rms_joint_error"] * 1e3, bins=40, color="#2a7ab0")
     ax.set_xlabel("worst-joint RMS tracking error over the run (mrad)")
     ax.set_ylabel("runs")
-    ax.set_title("Ground-to-orbit release, adaptive PID: {} runs, payload 0-3 kg, inertia ±10 %".format(len(ok)), fontsize=9)
+    ax.set_title("Ground-to-orbit release, adaptive PID: {} runs, payload 0-3 kg, per-body inertia ±10 %".format(len(ok)), fontsize=9)
     fig.tight_layout()
     fig.savefig(a.out)
     print("histogram ->", a.out)

@@ -202,8 +202,19 @@ impl Model {
         self.coordinates().join(" ")
     }
 
+    /// Names of q's coordinates, as `spacearm dynamics` prints them: a planar arm's joints are
+    /// q1..qn, a URDF tree's are its joints' names.
     fn coordinates(&self) -> Vec<String> {
-        let joints = (1..=self.n_joints()).map(|j| format!("q{j}"));
+        let joints: Vec<String> = match &self.inner {
+            Inner::Planar(_) => (1..=self.n_joints()).map(|j| format!("q{j}")).collect(),
+            Inner::Spatial(m) => m
+                .joints()
+                .iter()
+                .filter(|j| j.parent.is_some() || !m.base().is_free())
+                .map(|j| j.name.clone())
+                .collect(),
+        };
+        let joints = joints.into_iter();
         match &self.inner {
             Inner::Planar(m) if m.mount().is_free() => ["x0", "y0", "theta0"]
                 .map(String::from)
@@ -598,6 +609,34 @@ impl Model {
                 |m, d| m.potential_energy(d, x[0]).map(|e| out[0] = e)
             )
         })
+    }
+
+    /// Centre of mass of every moving body, world frame: planar [x, y] (the base included when
+    /// it floats), URDF [x, y, z] (as `spacearm dynamics`'s `com`).
+    fn center_of_mass<'py>(&self, py: Python<'py>, q: Array<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let (l, nq) = (self.layout(), self.nq());
+        let width = if matches!(self.inner, Inner::Planar(_)) {
+            2
+        } else {
+            3
+        };
+        self.batch(
+            py,
+            &[("q", &q, nq, l.as_str())],
+            &[width],
+            |inner, s, x, out| {
+                both!(
+                    inner,
+                    s,
+                    |m, d| m
+                        .center_of_mass(d, x[0])
+                        .map(|c| out.copy_from_slice(c.as_slice())),
+                    |m, d| m
+                        .center_of_mass(d, x[0])
+                        .map(|c| out.copy_from_slice(c.as_slice()))
+                )
+            },
+        )
     }
 
     /// Total momentum about the world origin: planar [p_x, p_y, L] (linear, then angular);

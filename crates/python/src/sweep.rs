@@ -83,9 +83,11 @@ impl Sweep {
 #[pymethods]
 impl Sweep {
     /// Every combination of `values[i]` at `keys[i]` (dotted scenario keys), checked as
-    /// `spacearm sweep` checks its `--vary` options, before any run.
+    /// `spacearm sweep` checks its `--vary` options, before any run (a case built per value,
+    /// with the GIL released).
     #[staticmethod]
     fn grid(
+        py: Python<'_>,
         scenario: Py<Scenario>,
         keys: Vec<String>,
         values: Vec<Bound<'_, PyAny>>,
@@ -101,7 +103,10 @@ impl Sweep {
                 Ok(Axis { key, values })
             })
             .collect::<PyResult<Vec<_>>>()?;
-        let grid = check_grid(&scenario.get().template, FLAG, axes).map_err(chain)?;
+        let template = &scenario.get().template;
+        let grid = py
+            .detach(|| check_grid(template, FLAG, axes))
+            .map_err(chain)?;
         Ok(Sweep {
             scenario,
             plan: Plan::Grid(grid),
@@ -131,33 +136,34 @@ impl Sweep {
         })
     }
 
-    /// One run per row of `rows` (one value per key).
+    /// One run per row of `rows` (one value per key), at most `MAX_RUNS` rows, counted before
+    /// any is read. Reading the rows needs the GIL (they are Python objects); checking their
+    /// widths does not and runs with it released.
     #[staticmethod]
     fn samples(
+        py: Python<'_>,
         scenario: Py<Scenario>,
         keys: Vec<String>,
         rows: Vec<Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let rows = rows
-            .iter()
-            .enumerate()
-            .map(|(i, r)| {
-                let row = values_of(r, &format!("samples[{i}]"))?;
-                if row.len() != keys.len() {
-                    return Err(error(format!(
-                        "samples[{i}]: {} values for {} keys",
-                        row.len(),
-                        keys.len()
-                    )));
-                }
-                Ok(row)
-            })
-            .collect::<PyResult<Vec<_>>>()?;
         if rows.len() > spacearm_sim::sweep::MAX_RUNS {
             return Err(error(format!(
                 "samples: {} runs, at most {} allowed in one sweep",
                 rows.len(),
                 spacearm_sim::sweep::MAX_RUNS
+            )));
+        }
+        let rows = rows
+            .iter()
+            .enumerate()
+            .map(|(i, r)| values_of(r, &format!("samples[{i}]")))
+            .collect::<PyResult<Vec<_>>>()?;
+        let width = keys.len();
+        let wrong = py.detach(|| rows.iter().position(|r| r.len() != width));
+        if let Some(i) = wrong {
+            return Err(error(format!(
+                "samples[{i}]: {} values for {width} keys",
+                rows[i].len()
             )));
         }
         Ok(Sweep {
@@ -224,6 +230,31 @@ impl Sweep {
             })
             .collect();
         table_columns(&axes, joints)
+    }
+
+    /// The runs `indices` of this sweep as a sweep of their own (one sample per run, in the
+    /// order given; run i of it is run `indices[i]` of this one, with the same labels and
+    /// numbers): what one Dask task needs, without the other runs' values.
+    fn subset(&self, py: Python<'_>, indices: Vec<usize>) -> PyResult<Self> {
+        let runs = self.runs();
+        if let Some(k) = indices.iter().find(|&&k| k >= runs) {
+            return Err(error(format!("run {k}: the sweep has {runs} runs")));
+        }
+        let rows = indices
+            .iter()
+            .map(|&k| match &self.plan {
+                Plan::Grid(g) => g
+                    .combination(k)
+                    .into_iter()
+                    .map(|(_, v)| v.clone())
+                    .collect(),
+                Plan::Samples(_, rows) => rows[k].clone(),
+            })
+            .collect();
+        Ok(Sweep {
+            scenario: self.scenario.clone_ref(py),
+            plan: Plan::Samples(self.keys(), rows),
+        })
     }
 
     /// The values of run `k`, one per key (as Python values).

@@ -48,7 +48,9 @@ def test_properties_and_fis_round_trip(engine):
     assert engine.input_names == ["e", "ec"]
     assert engine.output_names == ["dKp", "dKi", "dKd"]
     assert engine.input_ranges == [(-3.0, 3.0), (-3.0, 3.0)]
+    assert engine.output_ranges == [(-3.0, 3.0)] * 3
     again = Engine.from_string(engine.to_fis())
+    assert (again.input_ranges, again.output_ranges) == (engine.input_ranges, engine.output_ranges)
     x = np.array([[0.5, -1.2], [2.0, 1.0]])
     assert np.array_equal(again.eval(x), engine.eval(x))
     assert "Engine(" in repr(engine) and help is not None

@@ -120,3 +120,98 @@ def test_bad_input_raises_with_a_message(root, cli):
     (root / "target" / "bad-arm.toml").write_text(bad)
     msg = cli("dynamics", "--base", "fixed", "--q", "0", "--qd", "0", "--model", "target/bad-arm.toml", check=False).stderr
     assert str(e.value) in msg
+
+
+def close(got, want, what):
+    """Equal to 1e-12 relative to the largest entry of `want` (entries that cancel to ~1e-17
+    in one and 0 in the other compare equal)."""
+    got, want = np.asarray(got, dtype=float), np.asarray(want, dtype=float)
+    assert got.shape == want.shape, (what, got.shape, want.shape)
+    scale = max(1.0, float(np.abs(want).max(initial=0.0)))
+    assert np.abs(got - want).max(initial=0.0) <= 1e-12 * scale, (what, got, want)
+
+
+@pytest.mark.parametrize("base", ["fixed", "free"])
+@pytest.mark.parametrize("urdf", URDFS)
+def test_urdf_equals_cli_dynamics(cli, root, urdf, base):
+    path = str(root / "crates/spatial/models" / urdf)
+    m = Model.urdf(path, base=base)
+    q, v, tau = states(m, 2, seed=5)
+    # The default frame (the last link of the longest chain), then a named one.
+    frames = [None, m.frames[len(m.frames) // 2]]
+    for k in range(2):
+        for frame in frames:
+            extra = ["--model", path] + ([] if frame is None else ["--frame", frame])
+            d = dynamics_json(cli, base, q[k], v[k], tau[k], extra)
+            assert d["coordinates"] == m.coordinates and d["base"] == base, (d["coordinates"], m.coordinates)
+            close(m.mass_matrix(q[k]), d["mass_matrix"], "mass_matrix")
+            close(m.bias(q[k], v[k]), d["bias"], "bias")
+            close(m.gravity(q[k]), d["gravity"], "gravity")
+            close(m.forward_dynamics(q[k], v[k], tau[k]), d["qdd"], "qdd")
+            close(m.kinetic_energy(q[k], v[k]), d["kinetic_energy"], "kinetic_energy")
+            close(m.potential_energy(q[k]), d["potential_energy"], "potential_energy")
+            close(m.center_of_mass(q[k]), d["com"], "com")
+            close(m.jacobian(q[k], frame=frame), d["jacobian"], "jacobian")
+            if base == "free":
+                close(m.generalized_jacobian(q[k], frame=frame), d["generalized_jacobian"], "J*")
+                close(m.momentum(q[k], v[k]), d["linear_momentum"] + d["angular_momentum"], "momentum")
+    # Batched, the same rows.
+    close(m.center_of_mass(q)[1], m.center_of_mass(q[1]), "batched com")
+
+
+def test_planar_fixed_base_momentum_and_com_are_the_closed_forms(root):
+    # examples/arm-model.toml: a_i, b_i, m_i, I_i of Table 4; angles from +y, counter-clockwise.
+    a, b, mass, inertia = [0.5, 0.5], [0.5, 0.5], [4.0, 3.0], [0.333, 0.25]
+    for path in (None, str(root / "examples/arm-model.toml")):
+        m = Model.planar(path, base="fixed", g=9.8)
+        q, v, _ = states(m, 5, seed=9)
+        got_p, got_c = m.momentum(q, v), m.center_of_mass(q)
+        for k in range(5):
+            q1, q12 = q[k, 0], q[k, 0] + q[k, 1]
+            w1, w12 = v[k, 0], v[k, 0] + v[k, 1]
+            l1 = a[0] + b[0]
+            c1 = np.array([-a[0] * np.sin(q1), a[0] * np.cos(q1)])
+            c2 = np.array([-l1 * np.sin(q1) - a[1] * np.sin(q12), l1 * np.cos(q1) + a[1] * np.cos(q12)])
+            v1 = np.array([-a[0] * np.cos(q1) * w1, -a[0] * np.sin(q1) * w1])
+            v2 = np.array([
+                -l1 * np.cos(q1) * w1 - a[1] * np.cos(q12) * w12,
+                -l1 * np.sin(q1) * w1 - a[1] * np.sin(q12) * w12,
+            ])
+            p = mass[0] * v1 + mass[1] * v2
+            cross = lambda r, u: r[0] * u[1] - r[1] * u[0]
+            L = mass[0] * cross(c1, v1) + mass[1] * cross(c2, v2) + inertia[0] * w1 + inertia[1] * w12
+            close(got_p[k], [p[0], p[1], L], "planar fixed momentum")
+            close(got_c[k], (mass[0] * c1 + mass[1] * c2) / sum(mass), "planar fixed com")
+
+
+def test_help_and_docstrings_are_useful():
+    import inspect
+    import pydoc
+
+    import spacearm.dask
+    import spacearm.fuzzy
+
+    assert "resolution" in spacearm.fuzzy.Engine.eval.__doc__
+    assert "matlab:" in spacearm.fuzzy.Engine.eval.__doc__
+    assert "batch" in Model.__doc__ and "torques" in Model.forward_dynamics.__doc__
+    missing = []
+    for mod in (spacearm, spacearm.fuzzy, spacearm.dask):
+        assert (mod.__doc__ or "").strip(), mod.__name__
+        names = getattr(mod, "__all__", None) or [n for n in dir(mod) if not n.startswith("_")]
+        for name in names:
+            obj = getattr(mod, name)
+            if not (inspect.isclass(obj) or callable(obj)):
+                continue
+            if not (obj.__doc__ or "").strip():
+                missing.append("{}.{}".format(mod.__name__, name))
+            if inspect.isclass(obj):
+                for attr, member in vars(obj).items():
+                    if attr.startswith("_"):
+                        continue
+                    if not (getattr(member, "__doc__", None) or "").strip():
+                        missing.append("{}.{}.{}".format(mod.__name__, name, attr))
+    assert not missing, missing
+    text = pydoc.render_doc(Model, renderer=pydoc.plaintext)
+    for word in ("forward_dynamics", "mass_matrix", "jacobian", "momentum", "center_of_mass"):
+        assert word in text
+    assert "resolution" in pydoc.render_doc(spacearm.fuzzy.Engine, renderer=pydoc.plaintext)

@@ -63,6 +63,56 @@ def test_failed_runs_and_errors(root, cli, tmp_path):
     assert np.isnan(df["worst_rms_joint_error"][1])
 
 
+LIST_VARY = {"initial.q": [[0.1, 0.2], [0.3, -0.1], [0.0, 1.0]], "controller.kp": [100, 250.0], "controller.ki": [0.0]}
+
+
+@pytest.fixture(scope="module")
+def cli_list_table(cli, tmp_path_factory):
+    out = tmp_path_factory.mktemp("sweep-list") / "out"
+    cli(
+        "sweep", "examples/pid-ground.toml", "--out", out, "--no-plots", "--quiet",
+        "--vary", "initial.q=[0.1, 0.2],[0.3, -0.1],[0.0, 1.0]", "--vary", "controller.kp=100,250.0",
+        "--vary", "controller.ki=0.0",
+    )
+    return (out / "sweep.csv").read_text()
+
+
+def test_list_valued_key_columns_are_sweep_csvs_text(root, cli_list_table):
+    df = spacearm.sweep(root / "examples" / "pid-ground.toml", vary=LIST_VARY)
+    header, rows = read_csv(cli_list_table)
+    assert list(df.columns) == header
+    # The list key is the CSV's text; numbers stay numbers.
+    assert list(df["initial.q"]) == [r[0] for r in rows]
+    assert df["initial.q"][0] == "[0.1, 0.2]"
+    assert list(df["controller.kp"]) == [100, 250.0] * 3
+    assert_same_table(df, cli_list_table)
+
+
+def test_a_sub_plan_carries_only_its_runs(root):
+    rng = np.random.default_rng(2)
+    s = root / "examples" / "pid-ground.toml"
+    big = spacearm._sweep.plan(s, samples={"controller.kp": rng.uniform(100, 300, 10_000)})
+    small = spacearm._sweep.plan(s, samples={"controller.kp": rng.uniform(100, 300, 100)})
+    grid = spacearm._sweep.plan(s, vary=VARY)
+    for plan in (big, grid):
+        batch = range(5, 10)
+        sub = plan.subset(list(batch))
+        assert sub.runs == 5 and sub.keys == plan.keys
+        assert [sub.values(i) for i in range(5)] == [plan.values(k) for k in batch]
+        # The batch's results, under their indices in the whole sweep.
+        assert repr(spacearm._sweep.run_batch(sub, batch)) == repr(plan.run(list(batch)))
+        again = pickle.loads(pickle.dumps(sub))
+        assert repr(again.run([0, 4])) == repr(sub.run([0, 4]))
+    # A task's pickle does not grow with the sweep: the same 50 runs' worth from 100 or 10^4.
+    size = lambda p: len(pickle.dumps(p.subset(list(range(50)))))
+    assert size(big) < 1.1 * size(small)
+    assert size(big) * 20 < len(pickle.dumps(big))
+    with pytest.raises(spacearm.SpacearmError, match="run 18: the sweep has 18 runs"):
+        grid.subset([0, 18])
+    with pytest.raises(spacearm.SpacearmError, match="2 runs for 3 indices"):
+        spacearm._sweep.run_batch(grid.subset([0, 1]), range(3))
+
+
 def test_sweep_pickles(root):
     plan = spacearm._sweep.plan(root / "examples" / "pid-ground.toml", vary=VARY)
     again = pickle.loads(pickle.dumps(plan))
@@ -87,17 +137,48 @@ def test_dask_sweep_equals_serial_and_cli(root, cluster, cli_table):
     pd.testing.assert_frame_equal(df, serial, check_exact=True)
 
 
+class SubmitSpy:
+    """A client that records what each task was given."""
+
+    def __init__(self, client):
+        self.client, self.tasks = client, []
+
+    def submit(self, fn, *args, **kw):
+        self.tasks.append(args)
+        return self.client.submit(fn, *args, **kw)
+
+    def __getattr__(self, name):
+        return getattr(self.client, name)
+
+
+def test_dask_tasks_carry_their_batch_only_and_list_keys(root, cluster, cli_list_table):
+    spy = SubmitSpy(cluster)
+    df = spacearm.dask.sweep(root / "examples" / "pid-ground.toml", vary=LIST_VARY, client=spy, batch_size=4)
+    assert_same_table(df, cli_list_table)
+    assert [len(b) for _, b in spy.tasks] == [4, 2]
+    assert all(sub.runs == len(b) for sub, b in spy.tasks)
+    assert [v for sub, _ in spy.tasks for v in (sub.values(i) for i in range(sub.runs))] == [
+        [q, kp, 0.0] for q in LIST_VARY["initial.q"] for kp in LIST_VARY["controller.kp"]
+    ]
+
+
 def test_dask_monte_carlo_samples(root, cluster):
     rng = np.random.default_rng(3)
     samples = pd.DataFrame({
         "plant.perturbation.payload_mass": rng.uniform(0, 2, 12),
         "plant.perturbation.inertia_scale": rng.uniform(0.8, 1.2, 12),
     })
+    # One inertia factor per link, then the base (a list-valued column).
+    samples["plant.perturbation.inertia_scale"] = list(rng.uniform(0.8, 1.2, (12, 3)).tolist())
     s = root / "examples" / "ground-to-orbit-adaptive.toml"
     df = spacearm.dask.sweep(s, samples=samples, client=cluster, batch_size=3)
     serial = spacearm.sweep(s, samples=samples)
     pd.testing.assert_frame_equal(df, serial, check_exact=True)
     assert np.array_equal(df["plant.perturbation.payload_mass"], samples["plant.perturbation.payload_mass"])
+    assert df["error"].eq("").all()
+    assert df["plant.perturbation.inertia_scale"][0] == "[{}]".format(
+        ", ".join(repr(x) for x in samples["plant.perturbation.inertia_scale"][0])
+    )
 
 
 def test_dask_sweep_survives_a_killed_worker(root, cluster):

@@ -5,7 +5,7 @@ use crate::error::SimError;
 use crate::load::{Template, run_case};
 
 /// Most runs one sweep may ask for.
-pub const MAX_RUNS: usize = 10_000;
+pub const MAX_RUNS: usize = 1_000_000;
 
 /// One varied key (dotted, e.g. `controller.fuzzy.k2`) and the values it takes.
 #[derive(Debug, Clone, PartialEq)]

@@ -469,7 +469,7 @@ mod sweep_grid {
 
 mod perturbation_and_noise {
     use spacearm_model::{Arm, Link};
-    use spacearm_sim::scenario::{Perturbation, Resources, Scenario};
+    use spacearm_sim::scenario::{BodyScales, Perturbation, Resources, Scenario};
 
     #[test]
     fn a_payload_merges_into_the_last_link_with_its_mass_centroid_and_inertia() {
@@ -528,6 +528,47 @@ mod perturbation_and_noise {
             heavy.resolved.controller.adrc
         );
         assert_eq!(heavy.resolved.plant.arm, nominal.resolved.plant.arm);
+    }
+
+    #[test]
+    fn inertia_scale_may_be_one_factor_per_link_then_the_base() {
+        let arm = Arm::paper_table4();
+        let p = |k: BodyScales| Perturbation {
+            inertia_scale: k,
+            ..Perturbation::default()
+        };
+        let scaled = p(BodyScales::PerBody(vec![0.5, 2.0, 1.5]))
+            .apply(&arm)
+            .unwrap();
+        assert_eq!(scaled.links[0].inertia, 0.5 * arm.links[0].inertia);
+        assert_eq!(scaled.links[1].inertia, 2.0 * arm.links[1].inertia);
+        let (b0, b1) = (arm.base.as_ref().unwrap(), scaled.base.as_ref().unwrap());
+        assert_eq!(b1.inertia, 1.5 * b0.inertia);
+        assert_eq!(b1.mass, b0.mass, "masses untouched");
+        // One factor for every body is the same as the list of it.
+        assert_eq!(
+            p(BodyScales::All(1.2)).apply(&arm).unwrap(),
+            p(BodyScales::PerBody(vec![1.2; 3])).apply(&arm).unwrap()
+        );
+        let err = p(BodyScales::PerBody(vec![1.0, 1.0]))
+            .apply(&arm)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("plant.perturbation.inertia_scale")
+                && err.contains("2 values, expected one number or 3"),
+            "{err}"
+        );
+        let err = p(BodyScales::PerBody(vec![1.0, -1.0, 1.0]))
+            .apply(&arm)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("expected a positive number"), "{err}");
+        // From a scenario: a list in TOML.
+        let t = "[plant]\nbase = \"free\"\n[plant.perturbation]\ninertia_scale = [0.5, 2.0, 1.5]\n[controller]\nkind = \"pid\"\n";
+        let s: Scenario = toml::from_str(t).unwrap();
+        let built = s.build("t", &Resources::default()).unwrap();
+        assert_eq!(built.plant.planar().unwrap().arm(), &scaled);
     }
 
     #[test]

@@ -38,8 +38,13 @@ def _values(column):
 
 
 def run_batch(plan, indices):
-    """Run the given runs of a plan (a Dask task): a list of (index, labels, numbers, error)."""
-    return plan.run(list(indices))
+    """Run a batch (a Dask task): ``plan`` holds the batch's runs only (``Sweep.subset`` of the
+    whole sweep at ``indices``), run i of it being run ``indices[i]`` of the sweep. A list of
+    (index in the sweep, labels, numbers, error)."""
+    indices = list(indices)
+    if plan.runs != len(indices):
+        raise SpacearmError("sweep batch: {} runs for {} indices".format(plan.runs, len(indices)))
+    return [(k,) + tuple(r[1:]) for k, r in zip(indices, plan.run(list(range(plan.runs))))]
 
 
 def batches(runs, batch_size):
@@ -49,7 +54,9 @@ def batches(runs, batch_size):
 
 def table(plan, results):
     """The sweep's table from every run's result: the columns of ``sweep.csv`` (the varied
-    keys, the headline metrics, the error of a failed run), one row per run in run order. A
+    keys, the headline metrics, the error of a failed run), one row per run in run order. A key
+    column holds numbers as numbers and any other value (a list such as ``initial.q``, a bool,
+    text) as the text ``sweep.csv`` has for it. A
     ``pandas.DataFrame`` when pandas is installed, else a dict of columns."""
     results = sorted(results, key=lambda r: r[0])
     if [r[0] for r in results] != list(range(plan.runs)):
@@ -61,9 +68,9 @@ def table(plan, results):
     keys = plan.keys
     width = 3 + 2 * joints + 1
     data = {c: [] for c in columns}
-    for k, _labels, numbers, error in results:
-        for key, value in zip(keys, plan.values(k)):
-            data[key].append(value)
+    for k, labels, numbers, error in results:
+        for key, value, label in zip(keys, plan.values(k), labels):
+            data[key].append(_key_cell(value, label))
         numbers = numbers if numbers is not None else [math.nan] * width
         for c, v in zip(columns[len(keys):-1], numbers):
             data[c].append(v)
@@ -73,6 +80,14 @@ def table(plan, results):
     except ImportError:  # pragma: no cover - depends on the environment
         return data
     return pd.DataFrame(data, columns=columns)
+
+
+def _key_cell(value, label):
+    """A key column's cell: a number as itself, anything else (a list, a table, a bool, text) as
+    its label, the text of that cell in ``sweep.csv``."""
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return value
+    return label
 
 
 def sweep(scenario, vary=None, samples=None, threads=None):

@@ -1,8 +1,9 @@
 """Sweeps on a ``dask.distributed`` cluster (``pip install "spacearm[dask]"``).
 
 The runs are cut into batches, each a Dask task that runs its batch in Rust (GIL released) on
-a worker; the scenario travels with each task as its text and the files it names, so workers
-need no shared file system. A task lost with its worker is run again elsewhere by Dask, and the
+a worker; the scenario travels with each task as its text and the files it names, with the
+values of that batch's runs only, so workers need no shared file system and a task's size does
+not grow with the sweep. A task lost with its worker is run again elsewhere by Dask, and the
 table is the same: each run's numbers depend only on the scenario and its values.
 """
 
@@ -33,8 +34,12 @@ def sweep(scenario, vary=None, samples=None, client=None, batch_size=None):
         threads = sum(w.get("nthreads", 1) for w in workers.values()) or 1
         batch_size = max(1, min(250, -(-plan.runs // (4 * threads))))
     token = uuid.uuid4().hex
+    # Each task carries its batch's runs only (a sub-plan and their indices in the sweep), not
+    # the whole plan: its pickle does not grow with the sweep.
     futures = [
-        client.submit(_sweep.run_batch, plan, b, key="spacearm-sweep-{}-{}".format(token, b.start))
+        client.submit(
+            _sweep.run_batch, plan.subset(list(b)), b, key="spacearm-sweep-{}-{}".format(token, b.start)
+        )
         for b in _sweep.batches(plan.runs, int(batch_size))
     ]
     results = [r for batch in client.gather(futures) for r in batch]

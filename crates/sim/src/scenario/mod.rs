@@ -30,7 +30,7 @@ pub use model_free::{
 };
 pub use name::{MAX_NAME_LEN, check_name, name_from};
 pub use path::TrajectorySpec;
-pub use plant::{BaseKind, Perturbation, Plant, PlantSpec, arm_model};
+pub use plant::{BaseKind, BodyScales, Perturbation, Plant, PlantSpec, arm_model};
 pub use release::ReleaseSpec;
 pub use sensor::SensorSpec;
 pub use simulation::{Grid, IntegratorKind, MAX_SAMPLES, MAX_SUBSTEPS, MIN_RTOL, SimulationSpec};

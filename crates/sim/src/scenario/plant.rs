@@ -51,13 +51,14 @@ pub struct PlantSpec {
 }
 
 /// `[plant.perturbation]`: how the simulated arm differs from the nominal one.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Perturbation {
     /// Every link's (and the base's) mass times this.
     pub mass_scale: f64,
-    /// Every link's (and the base's) centroidal inertia times this.
-    pub inertia_scale: f64,
+    /// Every link's (and the base's) centroidal inertia times this: one number for every body,
+    /// or one per body (see [`BodyScales`]).
+    pub inertia_scale: BodyScales,
     /// A point mass at the end effector (the tip of the last link), kg.
     pub payload_mass: f64,
 }
@@ -66,7 +67,7 @@ impl Default for Perturbation {
     fn default() -> Self {
         Perturbation {
             mass_scale: 1.0,
-            inertia_scale: 1.0,
+            inertia_scale: BodyScales::All(1.0),
             payload_mass: 0.0,
         }
     }
@@ -78,16 +79,21 @@ impl Perturbation {
     pub fn apply(&self, arm: &Arm) -> Result<Arm, SimError> {
         let key = |k: &str| format!("plant.perturbation.{k}");
         super::values::positive(&key("mass_scale"), self.mass_scale)?;
-        super::values::positive(&key("inertia_scale"), self.inertia_scale)?;
+        let bodies = arm.links.len() + usize::from(arm.base.is_some());
+        let inertia = self.inertia_scale.resolve(
+            &key("inertia_scale"),
+            bodies,
+            "link, then the base if free",
+        )?;
         super::values::non_negative(&key("payload_mass"), self.payload_mass)?;
         let mut arm = arm.clone();
+        for (l, k) in arm.links.iter_mut().zip(&inertia) {
+            l.mass *= self.mass_scale;
+            l.inertia *= k;
+        }
         if let Some(b) = arm.base.as_mut() {
             b.mass *= self.mass_scale;
-            b.inertia *= self.inertia_scale;
-        }
-        for l in &mut arm.links {
-            l.mass *= self.mass_scale;
-            l.inertia *= self.inertia_scale;
+            b.inertia *= inertia[bodies - 1];
         }
         if let Some(last) = arm.links.last_mut().filter(|_| self.payload_mass > 0.0) {
             let (m, mp, l) = (last.mass, self.payload_mass, last.length());
@@ -97,6 +103,53 @@ impl Perturbation {
             (last.a, last.b) = (a, l - a);
         }
         Ok(arm)
+    }
+}
+
+/// `plant.perturbation.inertia_scale`: one factor for every body, or one per body in a fixed
+/// order (the planar arm: its links from the base outwards, then the base when it floats; a
+/// URDF tree: its `<link>`s in the file's order, the root included).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum BodyScales {
+    All(f64),
+    PerBody(Vec<f64>),
+}
+
+impl<'de> Deserialize<'de> for BodyScales {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        match Gains::deserialize(d)? {
+            Gains::All(k) => Ok(BodyScales::All(k)),
+            Gains::PerJoint(v) => Ok(BodyScales::PerBody(v)),
+        }
+    }
+}
+
+impl BodyScales {
+    /// One positive finite factor per body (`bodies` of them, ordered as `order` says).
+    pub(crate) fn resolve(
+        &self,
+        key: &str,
+        bodies: usize,
+        order: &str,
+    ) -> Result<Vec<f64>, SimError> {
+        let v = match self {
+            BodyScales::All(k) => vec![*k; bodies],
+            BodyScales::PerBody(v) if v.len() == bodies => v.clone(),
+            BodyScales::PerBody(v) => {
+                return Err(bad(
+                    key,
+                    format!(
+                        "{} values, expected one number or {bodies} (one per {order})",
+                        v.len()
+                    ),
+                ));
+            }
+        };
+        for k in &v {
+            super::values::positive(key, *k)?;
+        }
+        Ok(v)
     }
 }
 

@@ -126,13 +126,17 @@ fn perturb(
 ) -> Result<RobotDescription, SimError> {
     let key = |k: &str| format!("plant.perturbation.{k}");
     positive(&key("mass_scale"), p.mass_scale)?;
-    positive(&key("inertia_scale"), p.inertia_scale)?;
+    let inertia = p.inertia_scale.resolve(
+        &key("inertia_scale"),
+        d.links.len(),
+        "<link> of the URDF file, in its order",
+    )?;
     non_negative(&key("payload_mass"), p.payload_mass)?;
     let mut d = d.clone();
-    for link in &mut d.links {
+    for (link, k) in d.links.iter_mut().zip(inertia) {
         if let Some(i) = link.inertial.as_mut() {
             i.mass *= p.mass_scale;
-            i.inertia.iter_mut().for_each(|x| *x *= p.inertia_scale);
+            i.inertia.iter_mut().for_each(|x| *x *= k);
         }
     }
     if p.payload_mass > 0.0

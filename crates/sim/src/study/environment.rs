@@ -3,7 +3,7 @@
 
 use crate::paper::{self, RELEASE_AT, params};
 use crate::scenario::{
-    BaseKind, ControllerSpec, Gains, Perturbation, ReleaseSpec, Scenario, SensorSpec,
+    BaseKind, BodyScales, ControllerSpec, Gains, Perturbation, ReleaseSpec, Scenario, SensorSpec,
 };
 
 /// An environment every controller must serve with the same settings.
@@ -85,7 +85,7 @@ impl Variant {
                     s,
                     Perturbation {
                         mass_scale: k,
-                        inertia_scale: k,
+                        inertia_scale: BodyScales::All(k),
                         ..Perturbation::default()
                     },
                 );

@@ -113,6 +113,18 @@ def test_a_sub_plan_carries_only_its_runs(root):
         spacearm._sweep.run_batch(grid.subset([0, 1]), range(3))
 
 
+def test_at_most_a_million_runs(root):
+    scenario = spacearm.load_scenario(root / "examples" / "pid-ground.toml")
+    # Refused before any value is read or any case built.
+    with pytest.raises(spacearm.SpacearmError, match="samples: 1000001 runs, at most 1000000 allowed"):
+        spacearm.Sweep.samples(scenario, ["controller.kp"], [[1.0]] * 1_000_001)
+    with pytest.raises(spacearm.SpacearmError, match=r"--vary: 1001 × 1000 combinations, at most 1000000 allowed"):
+        spacearm.Sweep.grid(scenario, ["controller.kp", "plant.g"], [[1.0] * 1001, [1.0] * 1000])
+    # 10^5 combinations are a plan like any other (checked per distinct value, not per run).
+    plan = spacearm.Sweep.grid(scenario, ["controller.kp", "plant.g"], [list(range(100, 600)), [1.0 + i / 10 for i in range(200)]])
+    assert plan.runs == 100_000 and plan.values(99_999) == [599, 20.9]
+
+
 def test_sweep_pickles(root):
     plan = spacearm._sweep.plan(root / "examples" / "pid-ground.toml", vary=VARY)
     again = pickle.loads(pickle.dumps(plan))

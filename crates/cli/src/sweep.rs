@@ -16,7 +16,7 @@ use spacearm_sim::sweep::{
 
 use crate::charts;
 use crate::out_dir::{OutputFolder, default_dest};
-use crate::output::{write_json, write_table};
+use crate::output::write_table;
 use crate::progress::Progress;
 use crate::simulate::Template;
 
@@ -139,26 +139,7 @@ fn write_sweep(
     let joints = table_joints(results.iter().map(|(_, r)| r));
     let rows = results.iter().map(|(l, r)| table_row(l, r, joints));
     write_table(&dir.join("sweep.csv"), &table_columns(axes, joints), rows)?;
-    let entries: Vec<Value> = results
-        .iter()
-        .map(|(labels, r)| {
-            let values: serde_json::Map<String, Value> = axes
-                .iter()
-                .zip(labels)
-                .map(|(a, l)| (a.key.clone(), json!(l)))
-                .collect();
-            match r {
-                Ok(m) => json!({"values": values, "metrics": m}),
-                Err(e) => json!({"values": values, "error": e}),
-            }
-        })
-        .collect();
-    let summary = json!({
-        "scenario": path.display().to_string(),
-        "vary": axes.iter().map(|a| json!({"key": a.key, "values": a.values.iter().map(show_value).collect::<Vec<_>>()})).collect::<Vec<_>>(),
-        "runs": entries,
-    });
-    write_json(&dir.join("summary.json"), &summary)?;
+    write_summary(&dir.join("summary.json"), path, axes, results)?;
     let ok = results.iter().filter(|(_, r)| r.is_ok()).count();
     if plots && ok > MAX_CHART_RUNS {
         eprintln!(
@@ -169,6 +150,55 @@ fn write_sweep(
         sweep_charts(dir, axes, results)?;
     }
     Ok(())
+}
+
+/// `summary.json` (the scenario, the grid, one entry per run), written as it is serialized:
+/// one run's JSON tree at a time, not the whole document's (a 10⁵-run sweep's tree took about
+/// 1 GB).
+fn write_summary(
+    file: &Path,
+    path: &Path,
+    axes: &[Axis],
+    results: &[(Vec<String>, RunOutcome)],
+) -> anyhow::Result<()> {
+    struct Runs<'a>(&'a [Axis], &'a [(Vec<String>, RunOutcome)]);
+    impl serde::Serialize for Runs<'_> {
+        fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+            s.collect_seq(self.1.iter().map(|(labels, r)| {
+                let values: serde_json::Map<String, Value> = self
+                    .0
+                    .iter()
+                    .zip(labels)
+                    .map(|(a, l)| (a.key.clone(), json!(l)))
+                    .collect();
+                match r {
+                    Ok(m) => json!({"values": values, "metrics": m}),
+                    Err(e) => json!({"values": values, "error": e}),
+                }
+            }))
+        }
+    }
+    // The keys in the order a JSON object of them is written (sorted).
+    #[derive(serde::Serialize)]
+    struct Summary<'a> {
+        runs: Runs<'a>,
+        scenario: String,
+        vary: Vec<Value>,
+    }
+    let summary = Summary {
+        runs: Runs(axes, results),
+        scenario: path.display().to_string(),
+        vary: axes
+            .iter()
+            .map(|a| json!({"key": a.key, "values": a.values.iter().map(show_value).collect::<Vec<_>>()}))
+            .collect(),
+    };
+    let fail = |e: &dyn std::fmt::Display| anyhow::anyhow!("cannot write {}: {e}", file.display());
+    let out = std::fs::File::create(file).map_err(|e| fail(&e))?;
+    let mut w = std::io::BufWriter::new(out);
+    serde_json::to_writer_pretty(&mut w, &summary).map_err(|e| fail(&e))?;
+    std::io::Write::write_all(&mut w, b"\n").map_err(|e| fail(&e))?;
+    std::io::Write::flush(&mut w).map_err(|e| fail(&e))
 }
 
 /// Bar charts of the headline metrics, one bar per completed run.

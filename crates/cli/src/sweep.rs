@@ -16,9 +16,13 @@ use spacearm_sim::sweep::{
 
 use crate::charts;
 use crate::out_dir::{OutputFolder, default_dest};
-use crate::output::{write_json, write_table};
+use crate::output::write_table;
 use crate::progress::Progress;
 use crate::simulate::Template;
+
+/// Most completed runs drawn as bar charts (one bar per run); a larger sweep writes its table
+/// and summary only, and says so on stderr.
+pub const MAX_CHART_RUNS: usize = 60;
 
 #[derive(Args, Debug)]
 pub struct SweepArgs {
@@ -33,7 +37,8 @@ pub struct SweepArgs {
     /// succeeds, and only if `spacearm sweep` wrote it.
     #[arg(long)]
     out: Option<PathBuf>,
-    /// Skip the charts.
+    /// Skip the charts (skipped anyway above MAX_CHART_RUNS = 60 completed runs: one bar per
+    /// run).
     #[arg(long)]
     no_plots: bool,
     /// No progress on stderr (the summary line and errors still print).
@@ -134,30 +139,66 @@ fn write_sweep(
     let joints = table_joints(results.iter().map(|(_, r)| r));
     let rows = results.iter().map(|(l, r)| table_row(l, r, joints));
     write_table(&dir.join("sweep.csv"), &table_columns(axes, joints), rows)?;
-    let entries: Vec<Value> = results
-        .iter()
-        .map(|(labels, r)| {
-            let values: serde_json::Map<String, Value> = axes
-                .iter()
-                .zip(labels)
-                .map(|(a, l)| (a.key.clone(), json!(l)))
-                .collect();
-            match r {
-                Ok(m) => json!({"values": values, "metrics": m}),
-                Err(e) => json!({"values": values, "error": e}),
-            }
-        })
-        .collect();
-    let summary = json!({
-        "scenario": path.display().to_string(),
-        "vary": axes.iter().map(|a| json!({"key": a.key, "values": a.values.iter().map(show_value).collect::<Vec<_>>()})).collect::<Vec<_>>(),
-        "runs": entries,
-    });
-    write_json(&dir.join("summary.json"), &summary)?;
-    if plots {
+    write_summary(&dir.join("summary.json"), path, axes, results)?;
+    let ok = results.iter().filter(|(_, r)| r.is_ok()).count();
+    if plots && ok > MAX_CHART_RUNS {
+        eprintln!(
+            "sweep: {ok} completed runs, more than {MAX_CHART_RUNS} bars: no bar charts \
+             (the table is sweep.csv)"
+        );
+    } else if plots {
         sweep_charts(dir, axes, results)?;
     }
     Ok(())
+}
+
+/// `summary.json` (the scenario, the grid, one entry per run), written as it is serialized:
+/// one run's JSON tree at a time, not the whole document's (a 10⁵-run sweep's tree took about
+/// 1 GB).
+fn write_summary(
+    file: &Path,
+    path: &Path,
+    axes: &[Axis],
+    results: &[(Vec<String>, RunOutcome)],
+) -> anyhow::Result<()> {
+    struct Runs<'a>(&'a [Axis], &'a [(Vec<String>, RunOutcome)]);
+    impl serde::Serialize for Runs<'_> {
+        fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+            s.collect_seq(self.1.iter().map(|(labels, r)| {
+                let values: serde_json::Map<String, Value> = self
+                    .0
+                    .iter()
+                    .zip(labels)
+                    .map(|(a, l)| (a.key.clone(), json!(l)))
+                    .collect();
+                match r {
+                    Ok(m) => json!({"values": values, "metrics": m}),
+                    Err(e) => json!({"values": values, "error": e}),
+                }
+            }))
+        }
+    }
+    // The keys in the order a JSON object of them is written (sorted).
+    #[derive(serde::Serialize)]
+    struct Summary<'a> {
+        runs: Runs<'a>,
+        scenario: String,
+        vary: Vec<Value>,
+    }
+    let summary = Summary {
+        runs: Runs(axes, results),
+        scenario: path.display().to_string(),
+        vary: axes
+            .iter()
+            .map(|a| json!({"key": a.key, "values": a.values.iter().map(show_value).collect::<Vec<_>>()}))
+            .collect(),
+    };
+    let fail = |e: &dyn std::fmt::Display| anyhow::anyhow!("cannot write {}: {e}", file.display());
+    let out = std::fs::File::create(file).map_err(|e| fail(&e))?;
+    let mut w = std::io::BufWriter::new(out);
+    serde_json::to_writer_pretty(&mut w, &summary).map_err(|e| fail(&e))?;
+    std::io::Write::write_all(&mut w, b"\n").map_err(|e| fail(&e))?;
+    std::io::Write::flush(&mut w).map_err(|e| fail(&e))
 }
 
 /// Bar charts of the headline metrics, one bar per completed run.

@@ -1,4 +1,5 @@
-//! The `spacearm` binary: the only place in the workspace that does file or terminal I/O.
+//! The `spacearm` binary: arguments, the terminal, and every file a command writes (the sim
+//! crate reads a scenario's own files through the `Files` source this binary gives it).
 // Doc comments on the argument structs are clap's help text, written for a terminal, not rustdoc.
 #![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
 

@@ -1,6 +1,7 @@
 //! Task-space references for a spatial tree: 3D end-effector paths and their inverse
-//! kinematics by damped least squares (position task, posture in the nullspace) on a fixed
-//! base, or through the generalized Jacobian on a free-flying base.
+//! kinematics by damped least squares (position task, or position and a held orientation;
+//! posture in the nullspace) on a fixed base, or through the generalized Jacobian on a
+//! free-flying base.
 //!
 //! Both are closed-loop IK (CLIK) integrations of the joint rates
 //! q̇ = J⁺_λ (ẋ_d + K (x_d − x(q))) + (I − J⁺_λ J) k_p (q_posture − q), with
@@ -89,6 +90,9 @@ pub struct DlsSettings {
     pub posture: Vec<f64>,
     /// k_p of the nullspace pull, 1/s.
     pub posture_gain: f64,
+    /// Hold the end-effector frame's orientation at its start (a 6-row task: position and the
+    /// rotation error log(R₀ Rᵀ)), rather than leave it free (the 3-row position task).
+    pub hold_orientation: bool,
 }
 
 /// Newton iterations of the start solve; residual it must reach, m.
@@ -107,6 +111,38 @@ fn dls_step(j: &DMatrix<f64>, c: &V3, z: &DVector<f64>, damping: f64) -> Option<
         dq.axpy(y[r], &j.row(r).transpose(), 1.0);
     }
     Some(dq)
+}
+
+/// The damped least-squares step for a k × n task Jacobian (k = 6: position and orientation).
+fn dls_step_k(
+    j: &DMatrix<f64>,
+    c: &DVector<f64>,
+    z: &DVector<f64>,
+    damping: f64,
+) -> Option<DVector<f64>> {
+    let k = j.nrows();
+    let a = j * j.transpose() + DMatrix::identity(k, k) * (damping * damping);
+    let y = a.cholesky()?.solve(&(c - j * z));
+    Some(z + j.transpose() * y)
+}
+
+/// The rotation (world axes, rad) that takes the frame's orientation `r` to `held`: the
+/// orientation part of the 6-row task, log(R₀ Rᵀ).
+fn orientation_error(held: &Matrix3<f64>, r: &Matrix3<f64>) -> V3 {
+    nalgebra::Rotation3::from_matrix_unchecked(held * r.transpose()).scaled_axis()
+}
+
+/// The 6-row task of a held orientation: the commanded linear velocity `c` above the CLIK pull
+/// towards `held` (the desired angular velocity is zero), with all six rows of the Jacobian.
+fn held_task(
+    j6: &DMatrix<f64>,
+    (first, n): (usize, usize),
+    c: &V3,
+    (held, r): (&Matrix3<f64>, &Matrix3<f64>),
+) -> (DMatrix<f64>, DVector<f64>) {
+    let w = orientation_error(held, r) * CLIK_GAIN;
+    let task = DVector::from_column_slice(&[c.x, c.y, c.z, w.x, w.y, w.z]);
+    (j6.view((0, first), (6, n)).into_owned(), task)
 }
 
 fn at_time(t: f64, reason: impl std::fmt::Display) -> SimError {
@@ -165,6 +201,8 @@ struct FixedRates<'a> {
     frame: usize,
     path: &'a Path3,
     s: &'a DlsSettings,
+    /// The orientation held (world), when [`DlsSettings::hold_orientation`].
+    held: Option<Matrix3<f64>>,
     rates: Vec<f64>,
 }
 
@@ -173,20 +211,20 @@ impl OdeSystem<Vec<f64>> for FixedRates<'_> {
 
     fn derivative(&mut self, t: f64, q: &Vec<f64>, dq: &mut Vec<f64>) -> Result<(), SimError> {
         let (xd, vd) = self.path.sample(t);
-        let x = self
-            .tree
-            .frame_placement(&mut self.data, q, self.frame)?
-            .translation;
+        let placement = self.tree.frame_placement(&mut self.data, q, self.frame)?;
+        let (x, rot) = (placement.translation, placement.rotation);
         let n = q.len();
-        let j = position_rows(
-            self.tree.frame_jacobian(&mut self.data, q, self.frame)?,
-            0,
-            n,
-        );
+        let j6 = self.tree.frame_jacobian(&mut self.data, q, self.frame)?;
         let z = DVector::from_fn(n, |i, _| self.s.posture_gain * (self.s.posture[i] - q[i]));
         let c = vd + (xd - x) * CLIK_GAIN;
-        let r = dls_step(&j, &c, &z, self.s.damping)
-            .ok_or_else(|| at_time(t, "the IK's damped system is singular"))?;
+        let r = match &self.held {
+            None => dls_step(&position_rows(j6, 0, n), &c, &z, self.s.damping),
+            Some(held) => {
+                let (j, task) = held_task(j6, (0, n), &c, (held, &rot));
+                dls_step_k(&j, &task, &z, self.s.damping)
+            }
+        }
+        .ok_or_else(|| at_time(t, "the IK's damped system is singular"))?;
         dq.copy_from_slice(r.as_slice());
         self.rates.copy_from_slice(r.as_slice());
         Ok(())
@@ -203,6 +241,8 @@ struct FreeRates<'a> {
     /// The system's spatial momentum about the world origin, world axes, when it is not zero
     /// (an arm released into orbit while it moves); conserved, so the base carries it.
     momentum: Option<Force>,
+    /// The orientation held (world), when [`DlsSettings::hold_orientation`] (zero momentum only).
+    held: Option<Matrix3<f64>>,
     v: Vec<f64>,
     rates: Vec<f64>,
 }
@@ -213,14 +253,13 @@ impl FreeRates<'_> {
     fn velocity(&mut self, t: f64, q: &[f64]) -> Result<(), SimError> {
         let (xd, vd) = self.path.sample(t);
         let n = self.tree.n_actuated();
-        let x = self
-            .tree
-            .frame_placement(&mut self.data, q, self.frame)?
-            .translation;
+        let placement = self.tree.frame_placement(&mut self.data, q, self.frame)?;
+        let (x, rot) = (placement.translation, placement.rotation);
         let js = self
             .tree
-            .generalized_jacobian(&mut self.data, q, self.frame)?;
-        let j = position_rows(js, 0, n);
+            .generalized_jacobian(&mut self.data, q, self.frame)?
+            .clone();
+        let j = position_rows(&js, 0, n);
         let z = DVector::from_fn(n, |i, _| {
             self.s.posture_gain * (self.s.posture[i] - q[7 + i])
         });
@@ -238,8 +277,14 @@ impl FreeRates<'_> {
             None => None,
             Some(h) => Some(self.drift(t, q, (&h, &hb), &mut c)?),
         };
-        let qm = dls_step(&j, &c, &z, self.s.damping)
-            .ok_or_else(|| at_time(t, "the IK's damped system is singular"))?;
+        let qm = match &self.held {
+            None => dls_step(&j, &c, &z, self.s.damping),
+            Some(held) => {
+                let (j6, task) = held_task(&js, (0, n), &c, (held, &rot));
+                dls_step_k(&j6, &task, &z, self.s.damping)
+            }
+        }
+        .ok_or_else(|| at_time(t, "the IK's damped system is singular"))?;
         let vb = hb.solve(&(hbm * &qm));
         for k in 0..6 {
             self.v[k] = match &drift {
@@ -342,6 +387,16 @@ pub fn tree_reference(
 ) -> Result<JointReference, SimError> {
     let q0 = solve_start(fixed, frame, &path.sample(0.0).0, s)?;
     let n = q0.len();
+    // The start's orientation (the base starts unrotated, so fixed and free agree on it).
+    let held = if s.hold_orientation {
+        Some(
+            fixed
+                .frame_placement(&mut fixed.data(), &q0, frame)?
+                .rotation,
+        )
+    } else {
+        None
+    };
     if generalized && tree.base().is_free() {
         let mut q = tree.neutral();
         q[7..].copy_from_slice(&q0);
@@ -352,6 +407,7 @@ pub fn tree_reference(
             path,
             s,
             momentum: None,
+            held,
             v: vec![0.0; tree.nv()],
             rates: vec![0.0; n],
         };
@@ -363,6 +419,7 @@ pub fn tree_reference(
             frame,
             path,
             s,
+            held,
             rates: vec![0.0; n],
         };
         integrate_reference(&mut sys, |s| s.rates.clone(), q0, 0, (path, dt, 0, steps))
@@ -397,6 +454,8 @@ pub fn release_reference(
         path,
         s,
         momentum: Some(momentum),
+        // Refused by the scenario layer (the drift's share of the rotation is not taken out).
+        held: None,
         v: vec![0.0; orbit.nv()],
         rates: vec![0.0; n],
     };
@@ -436,6 +495,7 @@ mod tests {
             damping: 0.05,
             posture: vec![0.0, 1.2, 0.0, 1.6, 0.0, 1.2, 0.0],
             posture_gain: 1.0,
+            hold_orientation: false,
         };
         let mut d = fixed.data();
         let start = fixed
@@ -456,6 +516,7 @@ mod tests {
             path: &path,
             s: &s,
             momentum: Some(h),
+            held: None,
             v: vec![0.0; tree.nv()],
             rates: vec![0.0; tree.n_actuated()],
         };

@@ -269,3 +269,69 @@ fn a_bigger_plant_may_take_fewer_steps_refused_before_the_run() {
     let l13 = WorkLimit::default().for_plant(13).steps_per_run;
     assert!((l13 as f64 - 1e8 * 25.0 / 169.0).abs() < 200.0, "{l13}");
 }
+
+/// The tool's rotation along a fixed arm's reference, as the largest angle from its start
+/// (rad), and the worst distance of the reference's forward kinematics from the path (m).
+fn rotation_and_path_error(c: &Case) -> (f64, f64) {
+    let m = tree(&c.plant);
+    let frame = c.plant.tree().unwrap().frame;
+    let mut d = m.data();
+    let r = &c.reference;
+    let (mut turn, mut off) = (0.0f64, 0.0f64);
+    let mut start = None;
+    for k in 0..r.t.len() {
+        let x = m.frame_placement(&mut d, &r.q[k], frame).unwrap();
+        let r0 = *start.get_or_insert(x.rotation);
+        let rel = nalgebra::Rotation3::from_matrix_unchecked(r0.transpose() * x.rotation);
+        turn = turn.max(rel.angle());
+        off = off.max((x.translation - r.x_world[k]).norm());
+    }
+    (turn, off)
+}
+
+/// `ik.orientation = "held"`: the 6-joint arm keeps its tool's orientation of the start along
+/// the whole circle (to the CLIK's lag), where the position task alone lets it turn by tenths
+/// of a radian; the path is followed as closely either way. Refused on a planar arm and with a
+/// release.
+#[test]
+fn a_held_orientation_keeps_the_tool_turned_as_it_started() {
+    let held = GROUND.replace("[ik]\n", "[ik]\norientation = \"held\"\n");
+    let (turn_free, off_free) = rotation_and_path_error(&case(GROUND, INDUSTRIAL6));
+    let c = case(&held, INDUSTRIAL6);
+    let (turn_held, off_held) = rotation_and_path_error(&c);
+    assert!(turn_free > 0.05, "the free tool turns: {turn_free} rad");
+    assert!(turn_held < 1e-3, "the held tool turns {turn_held} rad");
+    assert!(off_held < 1e-3 && off_free < 1e-3, "{off_held} {off_free}");
+    assert_eq!(
+        c.resolved.ik.orientation,
+        Some(spacearm_sim::scenario::IkOrientation::Held)
+    );
+    // It runs in closed loop.
+    let rec = c.run().unwrap();
+    assert!(rec.t.len() > 1);
+    // The planar arm has no orientation to hold; a release is refused for now.
+    let planar: Scenario = toml::from_str(
+        "[plant]\nbase = \"fixed\"\n[controller]\nkind = \"pid\"\n[ik]\norientation = \"held\"\n",
+    )
+    .unwrap();
+    let e = planar
+        .build("t", &Resources::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("ik.orientation"), "{e}");
+    // On the free-flying spacecraft the generalized Jacobian's six rows hold it too: the
+    // reference is built and the closed loop runs.
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/spacecraft7-orbit.toml"
+    ))
+    .unwrap();
+    let orbit = if text.contains("[ik]\n") {
+        text.replace("[ik]\n", "[ik]\norientation = \"held\"\n")
+    } else {
+        text + "\n[ik]\norientation = \"held\"\n"
+    };
+    let c = case(&orbit, SPACECRAFT7);
+    assert!(c.reference.q.iter().flatten().all(|q| q.is_finite()));
+    c.run().unwrap();
+}

@@ -38,6 +38,21 @@ pub struct IkSpec {
     /// Gain of the nullspace pull towards `posture`, 1/s.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub posture_gain: Option<f64>,
+    /// The end-effector frame's orientation along a task-space path: `free` (a position task,
+    /// the default) or `held` at its start.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub orientation: Option<IkOrientation>,
+}
+
+/// `ik.orientation`: what a URDF arm's IK does with the tool's orientation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum IkOrientation {
+    /// Position only: the orientation follows from the posture in the nullspace.
+    #[default]
+    Free,
+    /// Position, and the orientation the tool has at the start, held (a 6-row task).
+    Held,
 }
 
 impl IkSpec {
@@ -47,6 +62,7 @@ impl IkSpec {
             ("ik.damping", self.damping.is_some()),
             ("ik.posture", self.posture.is_some()),
             ("ik.posture_gain", self.posture_gain.is_some()),
+            ("ik.orientation", self.orientation.is_some()),
         ];
         match given.iter().find(|(_, g)| *g) {
             Some((key, _)) => Err(bad(

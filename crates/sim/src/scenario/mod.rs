@@ -27,7 +27,8 @@ pub use controller::{
     FIS_PRESETS, FuzzySpec, LoopSetting, TdeSpec, fis_preset,
 };
 pub use initial::{
-    IkSpec, InitialSpec, MAX_BASE_OFFSET, MAX_INITIAL_ANGLE, build_joint_start, build_start,
+    IkOrientation, IkSpec, InitialSpec, MAX_BASE_OFFSET, MAX_INITIAL_ANGLE, build_joint_start,
+    build_start,
 };
 pub use model_free::{
     ADRC_LINEAR_ERROR, ADRC_OBSERVER_DT, ADRC_OBSERVER_RATIO, TDE_BANDWIDTH, TDE_INERTIA_FRACTION,

@@ -4,7 +4,7 @@
 use nalgebra::{Matrix3, Vector2, Vector3};
 use spacearm_spatial::{Base, Inertial, RobotDescription, Transform};
 
-use super::initial::{IkSpec, InitialSpec, MAX_INITIAL_ANGLE, joint_values};
+use super::initial::{IkOrientation, IkSpec, InitialSpec, MAX_INITIAL_ANGLE, joint_values};
 use super::path::{TrajectorySpec, circle, coordinates, samples};
 use super::plant::{BaseKind, Perturbation, PlantSpec};
 use super::values::{bad, gravity, non_negative, positive};
@@ -290,16 +290,19 @@ fn ik_settings(ik: &IkSpec, n: usize, orbit: bool) -> Result<(DlsSettings, IkSpe
         MAX_INITIAL_ANGLE,
         "rad",
     )?;
+    let orientation = ik.orientation.unwrap_or_default();
     let resolved = IkSpec {
         damping: Some(damping),
         posture: Some(posture.clone()),
         posture_gain: Some(posture_gain),
+        orientation: Some(orientation),
         ..ik.clone()
     };
     let s = DlsSettings {
         damping,
         posture,
         posture_gain,
+        hold_orientation: orientation == IkOrientation::Held,
     };
     Ok((s, resolved))
 }
@@ -399,6 +402,13 @@ fn task_reference(
     let free = nominal.model.base().is_free();
     let n = nominal.model.n_actuated();
     let (settings, ik) = ik_settings(&s.ik, n, free || release.is_some())?;
+    if settings.hold_orientation && release.is_some() {
+        return Err(bad(
+            "ik.orientation",
+            "held is not available with a [release] yet (the released arm's momentum turns the \
+             base, whose share of the tool's rotation the IK does not take out); use free",
+        ));
+    }
     // The IK reads kinematics only: the same tree bolted at its root link, no gravity.
     let mut d = fixed.model.data();
     let at_posture = fixed

@@ -185,14 +185,12 @@ type Row = (usize, Vec<f64>);
 
 /// Split one line into its fields and parse them: the numbers, the count, and the first bad
 /// field (column and text).
-fn fields(line: &str) -> (Vec<f64>, Option<(usize, &str)>) {
+/// The numbers of one row's fields (NaN for a field that is not one), and the first such field
+/// with its column.
+fn fields<'a>(raw: impl Iterator<Item = &'a str>) -> (Vec<f64>, Option<(usize, &'a str)>) {
     let mut values = Vec::new();
     let mut bad = None;
-    for (c, f) in line
-        .split(|c: char| c == ',' || c.is_whitespace())
-        .filter(|f| !f.is_empty())
-        .enumerate()
-    {
+    for (c, f) in raw.enumerate() {
         match f.parse::<f64>() {
             Ok(x) => values.push(x),
             Err(_) => {
@@ -202,6 +200,64 @@ fn fields(line: &str) -> (Vec<f64>, Option<(usize, &str)>) {
         }
     }
     (values, bad)
+}
+
+/// The line (from 1) where the record the csv crate places at byte `byte` starts: its count
+/// skips blank lines, and its offset is where it began skipping blank and comment lines.
+fn line_of(text: &str, byte: u64) -> usize {
+    let bytes = text.as_bytes();
+    let mut at = usize::try_from(byte)
+        .unwrap_or(bytes.len())
+        .min(bytes.len());
+    loop {
+        while at < bytes.len() && bytes[at].is_ascii_whitespace() {
+            at += 1;
+        }
+        if at < bytes.len() && bytes[at] == b'#' {
+            while at < bytes.len() && bytes[at] != b'\n' {
+                at += 1;
+            }
+        } else {
+            break;
+        }
+    }
+    bytes[..at].iter().filter(|&&b| b == b'\n').count() + 1
+}
+
+/// The rows of CSV text with their line numbers, read by the csv crate (quoted fields, `#`
+/// comments, trimmed), each field further split on whitespace so that whitespace-separated
+/// files read as well; blank and comment lines skipped.
+fn records(text: &str, what: &str) -> Result<Vec<(usize, Vec<String>)>, SimError> {
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .from_reader(text.as_bytes());
+    let mut out = Vec::new();
+    let mut record = csv::StringRecord::new();
+    loop {
+        let more = reader
+            .read_record(&mut record)
+            .map_err(|e| SimError::Invalid {
+                key: what.to_string(),
+                reason: format!("not CSV: {}", shorten(&e.to_string())),
+            })?;
+        if !more {
+            return Ok(out);
+        }
+        let line = line_of(text, record.position().map_or(0, csv::Position::byte));
+        let split: Vec<String> = record
+            .iter()
+            .flat_map(str::split_whitespace)
+            .map(str::to_string)
+            .collect();
+        // Blank, and comments after leading blanks (the csv crate sees `#` only first).
+        if split.is_empty() || split[0].starts_with('#') {
+            continue;
+        }
+        out.push((line, split));
+    }
 }
 
 /// Read a table of `t, …` rows from CSV text: comma- or whitespace-separated, `#` comments and
@@ -219,13 +275,8 @@ pub(crate) fn parse_table(
     };
     let mut rows: Vec<Row> = Vec::new();
     let mut first = true;
-    for (i, line) in text.lines().enumerate() {
-        let line_no = i + 1;
-        let line = line.trim();
-        if line.is_empty() || line.starts_with('#') {
-            continue;
-        }
-        let (v, bad) = fields(line);
+    for (line_no, raw) in records(text, what)? {
+        let (v, bad) = fields(raw.iter().map(String::as_str));
         // A task table reads its first three fields; a longer row is a count error.
         let bad = bad.filter(|(c, _)| columns != Columns::TaskXy || *c < 3);
         if std::mem::take(&mut first) && bad.is_some() {

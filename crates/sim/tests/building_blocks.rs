@@ -173,6 +173,35 @@ fn bad_samples_name_their_row() {
     );
 }
 
+/// The same three samples written five ways read the same: commas, whitespace, a quoted
+/// header (CSV's quoting, read by the csv crate), comments, indented comments and blank lines;
+/// a bad field names its line, counted in the file.
+#[test]
+fn csv_samples_read_alike_however_the_file_is_written() {
+    let want: Vec<(f64, f64, f64)> = vec![(0.0, 1.0, 0.5), (0.5, 1.1, 0.4), (1.0, 1.2, 0.3)];
+    for text in [
+        "0,1,0.5\n0.5,1.1,0.4\n1,1.2,0.3\n",
+        "t x y\n0 1 0.5\n0.5   1.1 0.4\n1\t1.2 0.3\n",
+        "\"t\",\"x\",\"y\"\n0, 1, 0.5\n\n0.5,1.1,0.4\n1,1.2,0.3",
+        "# a path\n0,1,0.5\n   # indented\n0.5,1.1,0.4\n\n1,1.2,0.3\n",
+        "0,1,0.5\r\n0.5,1.1,0.4\r\n1,1.2,0.3\r\n",
+    ] {
+        let s = Samples::parse(text, "p.csv").unwrap_or_else(|e| panic!("{text:?}: {e}"));
+        assert_eq!(s.rows().collect::<Vec<_>>(), want, "{text:?}");
+    }
+    let e = Samples::parse("t,x,y\n0,1,0.5\n\n0.5,abc,0.4\n", "p.csv")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("p.csv:4") && e.contains("column 2") && e.contains("abc"),
+        "{e}"
+    );
+    let e = Samples::parse("# c\n\n0,1,0.5\n  # d\n# e\n0.5,1,x\n", "p.csv")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("p.csv:6") && e.contains("column 3"), "{e}");
+}
+
 // ---------------------------------------------------------------- controllers
 
 /// Run `controller` for `samples` samples of period dt against a fixed measurement generator.

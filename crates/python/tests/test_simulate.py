@@ -93,3 +93,27 @@ def test_reproduce_returns_claims_and_cases(tmp_path):
     assert case["data"].shape[1] == len(case["columns"])
     assert (tmp_path / "rep" / name / (name + ".csv")).exists()
     assert math.isfinite(case["metrics"]["rms_task_error"])
+
+
+def test_reproduce_never_replaces_what_it_did_not_write(tmp_path):
+    mine = tmp_path / "notes"
+    mine.mkdir()
+    (mine / "thesis.txt").write_text("keep me")
+    with pytest.raises(spacearm.SpacearmError, match="did not write"):
+        spacearm.reproduce(out=mine)
+    assert [p.name for p in mine.iterdir()] == ["thesis.txt"]
+    # Inside another command's results (the CLI's marker names `spacearm reproduce`).
+    cli = tmp_path / "cli-out"
+    cli.mkdir()
+    (cli / ".spacearm-output").write_text("spacearm reproduce\n")
+    with pytest.raises(spacearm.SpacearmError, match="spacearm reproduce"):
+        spacearm.reproduce(out=cli / "inner")
+    assert not (cli / "inner").exists()
+    # Its own folder is replaced whole, with nothing left beside it.
+    out = tmp_path / "rep"
+    spacearm.reproduce(out=out)
+    (out / "stale.txt").write_text("from before")
+    spacearm.reproduce(out=out)
+    assert not (out / "stale.txt").exists()
+    assert (out / "claims.json").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["cli-out", "notes", "rep"]

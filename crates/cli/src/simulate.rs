@@ -34,12 +34,12 @@ pub struct SimulateArgs {
     quiet: bool,
 }
 
-pub use spacearm_sim::load::{Template, load_case, run_case};
+pub use spacearm_sim::load::{Template, load_case};
 
 /// Planned RK4 steps beyond which `simulate` shows its progress on a terminal from the start.
 const LONG_RUN_STEPS: u64 = 1_000_000;
 
-/// [`run_case`], with progress on stderr (see [`Progress`]) once the run proves long: more than
+/// [`spacearm_sim::load::run_case`], with progress on stderr (see [`Progress`]) once the run proves long: more than
 /// [`LONG_RUN_STEPS`] RK4 steps planned, or still running after a second (the only sign for
 /// Dormand–Prince, whose steps are not known ahead). Nothing for a short run or with `quiet`.
 fn run_case_showing_progress(case: &Case, quiet: bool) -> anyhow::Result<Record> {

@@ -6,19 +6,18 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 use clap::Args;
-use rayon::prelude::*;
 use serde_json::{Value, json};
-use spacearm_sim::Metrics;
-use spacearm_sim::scenario::Case;
 use spacearm_sim::tune::objective::{Cost, Objective};
-use spacearm_sim::tune::{Bounds, CmaEs, CmaStop, Generation, NelderMead, Simplex, Stop};
+use spacearm_sim::tune::session::{
+    self, Evaluation, Param, Search, case, evaluate, score, start_value,
+};
+use spacearm_sim::tune::{Bounds, CmaEs};
 
 use crate::charts;
-use crate::load::{get_key, set_key};
 use crate::out_dir::{OutputFolder, default_dest};
 use crate::output::{number, write_json, write_scenario, write_table};
 use crate::progress::Progress;
-use crate::simulate::{Template, run_case};
+use crate::simulate::Template;
 
 /// Most iterations one tuning run may ask for.
 const MAX_ITERATIONS: usize = 100_000;
@@ -85,14 +84,6 @@ fn non_negative(s: &str) -> Result<f64, String> {
     }
 }
 
-/// One tuned key and its bounds.
-#[derive(Debug, Clone, PartialEq)]
-struct Param {
-    key: String,
-    lo: f64,
-    hi: f64,
-}
-
 fn parse_param(spec: &str) -> anyhow::Result<Param> {
     let usage = || format!("--param {spec}: expected KEY=LO..HI (e.g. controller.fuzzy.k2=0..60)");
     let (key, range) = spec.split_once('=').with_context(usage)?;
@@ -113,72 +104,6 @@ fn parse_param(spec: &str) -> anyhow::Result<Param> {
         lo,
         hi,
     })
-}
-
-/// The case of `source` with `x` written into the parameters' keys.
-fn case(source: &Template, params: &[Param], x: &[f64]) -> anyhow::Result<Case> {
-    let values = params
-        .iter()
-        .zip(x)
-        .map(|(p, v)| (p.key.as_str(), toml::Value::Float(*v)));
-    source.case("--param", values)
-}
-
-/// The parameter's value in a resolved scenario: a number, or a list of equal numbers (one
-/// per joint).
-fn start_value(case: &Case, key: &str) -> anyhow::Result<f64> {
-    let table = toml::Table::try_from(&case.resolved).context("serialising the scenario")?;
-    let Some(v) = get_key(&table, key) else {
-        // set_key says which part is missing (a list too short, a value that is not a list).
-        set_key(&mut table.clone(), key, toml::Value::Float(0.0))
-            .map_err(|e| anyhow::anyhow!("--param {e}"))?;
-        bail!("--param {key}: the scenario has no such key");
-    };
-    let num = |v: &toml::Value| v.as_float().or_else(|| v.as_integer().map(|i| i as f64));
-    match v {
-        toml::Value::Array(a) if !a.is_empty() => {
-            let first = num(&a[0]);
-            if a.iter().all(|x| num(x).is_some() && num(x) == first) {
-                Ok(first.unwrap_or(0.0))
-            } else {
-                bail!("--param {key}: the scenario holds {v}; tuning sets one value for all joints")
-            }
-        }
-        other => num(other).with_context(|| format!("--param {key}: {other} is not a number")),
-    }
-}
-
-/// One evaluated point: per scenario the case run and its metrics (or why it failed), and
-/// the combined cost.
-struct Evaluation {
-    runs: Vec<Result<(Case, Metrics), String>>,
-    cost: f64,
-}
-
-/// Run the cases of one point (a failed build fails its run) and combine their costs.
-fn score(built: Vec<anyhow::Result<Case>>, objective: &Objective) -> Evaluation {
-    let runs: Vec<Result<(Case, Metrics), String>> = built
-        .into_par_iter()
-        .map(|case| {
-            case.and_then(|case| {
-                let metrics = Metrics::of(&run_case(&case)?);
-                Ok((case, metrics))
-            })
-            .map_err(|e| format!("{e:#}"))
-        })
-        .collect();
-    let cost = objective.point_cost(runs.iter().map(|r| r.as_ref().ok().map(|(_, m)| m)));
-    Evaluation { runs, cost }
-}
-
-fn evaluate(
-    sources: &[Template],
-    params: &[Param],
-    x: &[f64],
-    objective: &Objective,
-) -> Evaluation {
-    let built = sources.iter().map(|s| case(s, params, x)).collect();
-    score(built, objective)
 }
 
 /// The parameters and scenarios of a request, checked: keys once each, scenario names distinct
@@ -242,98 +167,6 @@ fn cma_es(args: &TuneArgs) -> CmaEs {
     }
 }
 
-/// One row of `history.csv`: iteration, evaluations so far, best cost, best point.
-type HistoryRow = (usize, usize, f64, Vec<f64>);
-
-/// What the search found: the best point evaluated, why the search stopped, its history (row 0
-/// the start point) and how many evaluated points had a failed run.
-struct Search {
-    x: Vec<f64>,
-    value: f64,
-    /// For the summary line and tune.json.
-    stop: &'static str,
-    /// Nelder–Mead iterations or CMA-ES generations.
-    iterations: usize,
-    evaluations: usize,
-    history: Vec<HistoryRow>,
-    failed: usize,
-    /// CMA-ES only: how many times a run converged and the search began again.
-    restarts: Option<usize>,
-}
-
-/// What is tuned: the scenarios, the parameters, the objective.
-type Problem<'a> = (&'a [Template], &'a [Param], &'a Objective);
-
-fn search(
-    problem: Problem,
-    bounds: &Bounds,
-    start: (&[f64], f64),
-    args: &TuneArgs,
-    progress: &Progress,
-) -> Search {
-    let (sources, params, objective) = problem;
-    // Row 0 is the start point as given (the first best may be another point).
-    let mut history: Vec<HistoryRow> = vec![(0, 0, start.1, start.0.to_vec())];
-    let failed = std::sync::atomic::AtomicUsize::new(0);
-    let f = |x: &[f64]| {
-        let e = evaluate(sources, params, x, objective);
-        if e.runs.iter().any(|r| r.is_err()) {
-            failed.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        }
-        e.cost
-    };
-    let (x, value, stop, iterations, evaluations, restarts) = match args.method {
-        Method::NelderMead => {
-            let solver = NelderMead {
-                max_iterations: args.iterations,
-                ..NelderMead::default()
-            };
-            let o = solver.minimize(f, bounds, start.0, |s: &Simplex| {
-                let (x, v) = s.best();
-                history.push((s.iterations, s.evaluations, v, x.to_vec()));
-                progress.tick(&format!("best cost {v:.6}"));
-            });
-            let stop = match o.stop {
-                Stop::Converged => "converged",
-                Stop::MaxIterations => "iteration limit",
-            };
-            (o.x, o.value, stop, o.iterations, o.evaluations, None)
-        }
-        Method::CmaEs => {
-            let solver = cma_es(args);
-            let mut generations = 0;
-            let o = solver.minimize(f, bounds, start.0, |g: &Generation| {
-                generations += 1;
-                history.push((generations, g.evaluations, g.best_value, g.best.to_vec()));
-                progress.tick(&format!("best cost {:.6}", g.best_value));
-            });
-            let stop = match o.stop {
-                CmaStop::Converged => "converged",
-                CmaStop::MaxEvaluations => "evaluation limit",
-            };
-            let restarts = o.runs.saturating_sub(1);
-            (
-                o.x,
-                o.value,
-                stop,
-                generations,
-                o.evaluations,
-                Some(restarts),
-            )
-        }
-    };
-    Search {
-        x,
-        value,
-        stop,
-        iterations,
-        evaluations,
-        history,
-        failed: failed.into_inner(),
-        restarts,
-    }
-}
-
 pub fn run(args: TuneArgs) -> anyhow::Result<()> {
     let (params, sources) = request(&args)?;
     let dest = args
@@ -373,7 +206,19 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
     };
     let progress = Progress::new("tune", steps, args.quiet);
     let problem = (&sources[..], &params[..], &objective);
-    let found = search(problem, &bounds, (&x_start, start.cost), &args, &progress);
+    let method = match args.method {
+        Method::NelderMead => session::Method::NelderMead {
+            iterations: args.iterations,
+        },
+        Method::CmaEs => session::Method::CmaEs(cma_es(&args)),
+    };
+    let found = session::search(
+        problem,
+        &bounds,
+        (&x_start, start.cost),
+        &method,
+        &|what: &str| progress.tick(what),
+    );
     progress.finish();
     let outcome = &found;
     if !outcome.value.is_finite() {

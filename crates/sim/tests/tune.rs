@@ -415,3 +415,66 @@ mod cma_es {
         ));
     }
 }
+
+/// A whole tuning session as `spacearm tune` runs it, from the library alone: the PD gain of
+/// the paper's ground PID over two scenarios (the ground and the Moon), the worst of the two
+/// minimised. The history starts at the start point, the best is never worse than it, and a
+/// larger kp lowers the error of a gravity-loaded PD (e ≈ G/kp): the search moves kp up.
+#[test]
+fn a_session_tunes_scenario_keys_from_the_start_point() {
+    use spacearm_sim::load::Template;
+    use spacearm_sim::tune::objective::{Cost, Objective};
+    use spacearm_sim::tune::session::{Method, Param, case, evaluate, search, start_value};
+    let path = std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/pid-ground.toml"
+    ));
+    let ground = Template::load(path).unwrap();
+    let mut moon = Template::load(path).unwrap();
+    moon.set("--set", "plant.g", toml::Value::Float(1.62))
+        .unwrap();
+    moon.set("--set", "name", toml::Value::String("moon".into()))
+        .unwrap();
+    let sources = [ground, moon];
+    let params = [Param {
+        key: "controller.kp".into(),
+        lo: 50.0,
+        hi: 2000.0,
+    }];
+    let first = case(&sources[0], &[], &[]).unwrap();
+    let x0 = vec![start_value(&first, "controller.kp").unwrap()];
+    let objective = Objective {
+        cost: Cost::Rms,
+        effort: 0.0,
+    };
+    let start = evaluate(&sources, &params, &x0, &objective);
+    assert!(start.runs.iter().all(Result::is_ok) && start.cost.is_finite());
+    let bounds = Bounds::new(vec![50.0], vec![2000.0]).unwrap();
+    let ticks = std::cell::Cell::new(0);
+    let found = search(
+        (&sources, &params, &objective),
+        &bounds,
+        (&x0, start.cost),
+        &Method::NelderMead { iterations: 6 },
+        &|_: &str| ticks.set(ticks.get() + 1),
+    );
+    assert_eq!(
+        found.history[0],
+        (0, 0, start.cost, x0.clone()),
+        "row 0 is the start"
+    );
+    assert!(
+        found.value <= start.cost,
+        "{} > {}",
+        found.value,
+        start.cost
+    );
+    assert!(
+        found.x[0] > x0[0],
+        "a stiffer PD holds the arm closer: kp {} from {}",
+        found.x[0],
+        x0[0]
+    );
+    assert_eq!(ticks.get(), found.history.len() - 1);
+    assert_eq!(found.failed, 0);
+}

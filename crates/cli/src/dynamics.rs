@@ -92,7 +92,7 @@ fn flag(name: &str, values: &[f64]) -> String {
 }
 
 /// Whether a JSON value holds a number that was not finite (serde_json writes those as null).
-fn has_null(v: &Value) -> bool {
+pub(crate) fn has_null(v: &Value) -> bool {
     match v {
         Value::Null => true,
         Value::Array(a) => a.iter().any(has_null),
@@ -102,15 +102,15 @@ fn has_null(v: &Value) -> bool {
 }
 
 /// One JSON key, what it is (for errors), its value.
-type Field = (&'static str, &'static str, Value);
+pub(crate) type Field = (&'static str, &'static str, Value);
 
 /// Results that the input named by `input` is the last to feed: added to `out` when all are
 /// finite, else an error naming that input and the first result that overflowed.
-fn add_checked(
+pub(crate) fn add_checked<E: std::fmt::Display>(
     out: &mut Map<String, Value>,
     input: &str,
     expected: &str,
-    fields: Result<Vec<Field>, ModelError>,
+    fields: Result<Vec<Field>, E>,
 ) -> anyhow::Result<()> {
     let fields = fields.map_err(|e| anyhow!("{input}: {e}"))?;
     if let Some((_, what, _)) = fields.iter().find(|(_, _, v)| has_null(v)) {

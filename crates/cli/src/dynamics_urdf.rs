@@ -6,6 +6,7 @@ use nalgebra::DMatrix;
 use serde_json::{Map, Value, json};
 use spacearm_spatial::{Base, Data, Model, SpatialError};
 
+use crate::dynamics::{Field, add_checked};
 use crate::load::read_text;
 
 /// What the command was given, for a URDF model.
@@ -58,13 +59,93 @@ fn check_len(name: &str, v: &[f64], names: &[String]) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The quantities, every result checked finite.
+/// What depends on the tree and the coordinates only.
+fn kinematics(
+    model: &Model,
+    d: &mut Data,
+    (q, frame, free): (&[f64], usize, bool),
+) -> Result<Vec<Field>, SpatialError> {
+    let x = model.frame_placement(d, q, frame)?;
+    let rotation: Vec<Vec<f64>> = (0..3)
+        .map(|i| (0..3).map(|k| x.rotation[(i, k)]).collect())
+        .collect();
+    let ee = json!({"position": x.translation.as_slice(), "rotation": rotation});
+    let mut fields = vec![
+        ("mass_matrix", "mass_matrix", rows(model.crba(d, q)?)),
+        ("com", "com", json!(model.center_of_mass(d, q)?.as_slice())),
+        ("end_effector", "end_effector", ee),
+        (
+            "jacobian",
+            "jacobian",
+            rows(model.frame_jacobian(d, q, frame)?),
+        ),
+    ];
+    if free {
+        let gj = rows(model.generalized_jacobian(d, q, frame)?);
+        fields.push(("generalized_jacobian", "generalized_jacobian", gj));
+    }
+    Ok(fields)
+}
+
+/// What gravity adds.
+fn weight(model: &Model, d: &mut Data, q: &[f64]) -> Result<Vec<Field>, SpatialError> {
+    Ok(vec![
+        (
+            "gravity",
+            "gravity",
+            json!(model.gravity_vector(d, q)?.as_slice()),
+        ),
+        (
+            "potential_energy",
+            "potential_energy",
+            json!(model.potential_energy(d, q)?),
+        ),
+    ])
+}
+
+/// What the rates add.
+fn motion(
+    model: &Model,
+    d: &mut Data,
+    (q, v, free): (&[f64], &[f64], bool),
+) -> Result<Vec<Field>, SpatialError> {
+    let mut fields = vec![
+        (
+            "bias",
+            "bias",
+            json!(model.nonlinear_effects(d, q, v)?.as_slice()),
+        ),
+        (
+            "kinetic_energy",
+            "kinetic_energy",
+            json!(model.kinetic_energy(d, q, v)?),
+        ),
+    ];
+    if free {
+        let h = model.momentum(d, q, v)?;
+        fields.push((
+            "linear_momentum",
+            "linear_momentum",
+            json!(h.linear.as_slice()),
+        ));
+        fields.push((
+            "angular_momentum",
+            "angular_momentum",
+            json!(h.angular.as_slice()),
+        ));
+    }
+    Ok(fields)
+}
+
+/// Every quantity, checked group by group in the order the inputs enter them (coordinates,
+/// gravity, rates, torques), so that an overflow names its cause, as on the planar arm (each
+/// result named by its JSON key).
 fn quantities(
     model: &Model,
     frame: usize,
     r: &UrdfRequest,
     tau: &[f64],
-) -> Result<Map<String, Value>, SpatialError> {
+) -> anyhow::Result<Map<String, Value>> {
     let mut d: Data = model.data();
     let (q, v) = (r.q, r.qd);
     let mut out = Map::new();
@@ -74,99 +155,22 @@ fn quantities(
     out.insert("coordinates".into(), json!(qn));
     out.insert("velocities".into(), json!(vn));
     out.insert("frame".into(), json!(model.frames()[frame].name));
-    out.insert("mass_matrix".into(), rows(model.crba(&mut d, q)?));
-    out.insert(
-        "bias".into(),
-        json!(model.nonlinear_effects(&mut d, q, v)?.as_slice()),
-    );
-    out.insert(
-        "gravity".into(),
-        json!(model.gravity_vector(&mut d, q)?.as_slice()),
-    );
-    out.insert(
-        "qdd".into(),
-        json!(model.aba(&mut d, q, v, tau)?.as_slice()),
-    );
-    out.insert(
-        "kinetic_energy".into(),
-        json!(model.kinetic_energy(&mut d, q, v)?),
-    );
-    out.insert(
-        "potential_energy".into(),
-        json!(model.potential_energy(&mut d, q)?),
-    );
-    out.insert(
-        "com".into(),
-        json!(model.center_of_mass(&mut d, q)?.as_slice()),
-    );
-    let x = model.frame_placement(&mut d, q, frame)?;
-    let rotation: Vec<Vec<f64>> = (0..3)
-        .map(|i| (0..3).map(|k| x.rotation[(i, k)]).collect())
-        .collect();
-    out.insert(
-        "end_effector".into(),
-        json!({"position": x.translation.as_slice(), "rotation": rotation}),
-    );
-    out.insert(
-        "jacobian".into(),
-        rows(model.frame_jacobian(&mut d, q, frame)?),
-    );
-    if r.free {
-        let h = model.momentum(&mut d, q, v)?;
-        out.insert("linear_momentum".into(), json!(h.linear.as_slice()));
-        out.insert("angular_momentum".into(), json!(h.angular.as_slice()));
-        out.insert(
-            "generalized_jacobian".into(),
-            rows(model.generalized_jacobian(&mut d, q, frame)?),
-        );
-    }
+    let coordinates = "smaller coordinates";
+    let k = kinematics(model, &mut d, (q, frame, r.free));
+    add_checked(&mut out, "--q", coordinates, k)?;
+    let (weight_input, weight_expected) = match r.g {
+        Some(_) => ("--g", "a smaller gravity"),
+        None => ("--q", coordinates),
+    };
+    let w = weight(model, &mut d, q);
+    add_checked(&mut out, weight_input, weight_expected, w)?;
+    let m = motion(model, &mut d, (q, v, r.free));
+    add_checked(&mut out, "--qd", "smaller rates", m)?;
+    let qdd = model
+        .aba(&mut d, q, v, tau)
+        .map(|a| vec![("qdd", "qdd", json!(a.as_slice()))]);
+    add_checked(&mut out, "--tau", "smaller torques", qdd)?;
     Ok(out)
-}
-
-/// Whether a JSON value holds a number that was not finite (serde_json writes those as null).
-fn first_null(m: &Map<String, Value>) -> Option<&str> {
-    fn has_null(v: &Value) -> bool {
-        match v {
-            Value::Null => true,
-            Value::Array(a) => a.iter().any(has_null),
-            Value::Object(o) => o.values().any(has_null),
-            _ => false,
-        }
-    }
-    // In the order of what each depends on (q, then g, then q̇, then τ), so that the first
-    // result to overflow names the input that did it.
-    const ORDER: [&str; 12] = [
-        "mass_matrix",
-        "end_effector",
-        "jacobian",
-        "generalized_jacobian",
-        "com",
-        "potential_energy",
-        "gravity",
-        "bias",
-        "kinetic_energy",
-        "linear_momentum",
-        "angular_momentum",
-        "qdd",
-    ];
-    ORDER
-        .iter()
-        .copied()
-        .find(|k| m.get(*k).is_some_and(has_null))
-        .or_else(|| m.iter().find(|(_, v)| has_null(v)).map(|(k, _)| k.as_str()))
-}
-
-/// The input that overflowed `key` (the last one it depends on, the earlier ones having given
-/// finite results) and what would be expected of it.
-fn culprit(key: &str, r: &UrdfRequest) -> (&'static str, &'static str) {
-    match key {
-        "gravity" | "potential_energy" if r.g.is_some() => ("--g", "a smaller gravity"),
-        "bias" | "kinetic_energy" | "linear_momentum" | "angular_momentum" => {
-            ("--qd", "smaller rates")
-        }
-        "qdd" => ("--tau", "smaller torques"),
-        _ => ("--q", "smaller coordinates"),
-    }
 }
 
 /// Print the quantities of the URDF tree `r.path` at `r.q`, `r.qd`, `r.tau`.
@@ -217,14 +221,7 @@ pub fn run(r: UrdfRequest) -> anyhow::Result<()> {
             tau.len()
         );
     }
-    let out = quantities(&model, frame, &r, &tau).map_err(|e| anyhow!("{e}"))?;
-    if let Some(key) = first_null(&out) {
-        bail!(
-            "{}: overflow in {key} (not finite); expected {}",
-            culprit(key, &r).0,
-            culprit(key, &r).1
-        );
-    }
+    let out = quantities(&model, frame, &r, &tau)?;
     println!(
         "{}",
         serde_json::to_string(&Value::Object(out)).context("writing JSON")?

@@ -166,6 +166,21 @@ impl JointPath {
         self.waypoints().joints()
     }
 
+    /// (q, q̇, q̈) at `t`, in new vectors (see [`JointPath::sample`] to fill given ones).
+    pub fn at(&self, t: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let n = self.joints();
+        let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        self.sample(
+            t,
+            &mut JointSample {
+                q: &mut q,
+                qd: &mut qd,
+                qdd: &mut qdd,
+            },
+        );
+        (q, qd, qdd)
+    }
+
     /// q_d, q̇_d, q̈_d at time t.
     pub fn sample(&self, t: f64, out: &mut JointSample) {
         let w = self.waypoints();
@@ -216,7 +231,6 @@ pub fn joint_space_reference(
     (anchor, anchor_angle): (nalgebra::Vector2<f64>, f64),
     mut end_effector: impl FnMut(&[f64]) -> Result<nalgebra::Vector3<f64>, SimError>,
 ) -> Result<JointReference, SimError> {
-    let n = path.joints();
     let mut out = JointReference {
         t: Vec::with_capacity(steps + 1),
         q: Vec::with_capacity(steps + 1),
@@ -228,15 +242,7 @@ pub fn joint_space_reference(
     };
     for k in 0..=steps {
         let t = k as f64 * dt;
-        let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        path.sample(
-            t,
-            &mut JointSample {
-                q: &mut q,
-                qd: &mut qd,
-                qdd: &mut qdd,
-            },
-        );
+        let (q, qd, qdd) = path.at(t);
         out.x_world.push(end_effector(&q)?);
         out.t.push(t);
         out.q.push(q);

@@ -1,7 +1,7 @@
 //! Joint-space trajectories and computed torque: the quintic's and the spline's mathematics,
 //! and the closed-loop error dynamics computed torque imposes with the exact model.
 
-use spacearm_sim::joint_trajectory::{JointPath, JointSample, Waypoints};
+use spacearm_sim::joint_trajectory::{JointPath, Waypoints};
 use spacearm_sim::scenario::{Case, Resources, Scenario};
 
 const INDUSTRIAL6: &str = include_str!("../../spatial/models/industrial6.urdf");
@@ -24,21 +24,6 @@ fn example(name: &str) -> String {
     .unwrap()
 }
 
-/// (q, q̇, q̈) of `path` at `t`.
-fn at(path: &JointPath, t: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-    let n = path.joints();
-    let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    path.sample(
-        t,
-        &mut JointSample {
-            q: &mut q,
-            qd: &mut qd,
-            qdd: &mut qdd,
-        },
-    );
-    (q, qd, qdd)
-}
-
 fn quintic() -> JointPath {
     let times = [0.5, 2.0, 2.7, 5.0];
     let points = vec![
@@ -57,7 +42,7 @@ fn the_quintic_stops_at_every_waypoint() {
     for (t, p) in w.times().iter().zip(w.points()) {
         // At the waypoint's time, and an instant either side (continuity).
         for dt in [-1e-9, 0.0, 1e-9] {
-            let (q, qd, qdd) = at(&path, t + dt);
+            let (q, qd, qdd) = path.at(t + dt);
             for j in 0..3 {
                 assert!((q[j] - p[j]).abs() < 1e-8, "q at t = {t}");
                 assert!(qd[j].abs() < 1e-6, "q̇ at t = {t}: {}", qd[j]);
@@ -66,8 +51,8 @@ fn the_quintic_stops_at_every_waypoint() {
         }
     }
     // Resting before the first and after the last.
-    assert_eq!(at(&path, -3.0).0, w.points()[0]);
-    assert_eq!(at(&path, 9.0).0, w.points()[3]);
+    assert_eq!(path.at(-3.0).0, w.points()[0]);
+    assert_eq!(path.at(9.0).0, w.points()[3]);
 }
 
 #[test]
@@ -76,9 +61,9 @@ fn the_quintics_rates_are_the_finite_differences_of_its_angles() {
     let h = 1e-5;
     for k in 1..100 {
         let t = 0.5 + 4.5 * f64::from(k) / 100.0;
-        let (qm, qdm, _) = at(&path, t - h);
-        let (_, qd, qdd) = at(&path, t);
-        let (qp, qdp, _) = at(&path, t + h);
+        let (qm, qdm, _) = path.at(t - h);
+        let (_, qd, qdd) = path.at(t);
+        let (qp, qdp, _) = path.at(t + h);
         for j in 0..3 {
             let v = (qp[j] - qm[j]) / (2.0 * h);
             let a = (qdp[j] - qdm[j]) / (2.0 * h);
@@ -110,10 +95,10 @@ fn a_quintic_segment_peaks_at_fifteen_eighths_of_its_mean_speed() {
     .unwrap();
     let path = JointPath::Quintic(w);
     let peak = (0..=10_000)
-        .map(|k| at(&path, 1.0 + big_t * f64::from(k) / 10_000.0).1[0])
+        .map(|k| path.at(1.0 + big_t * f64::from(k) / 10_000.0).1[0])
         .fold(0.0f64, f64::max);
     assert!((peak - 15.0 / 8.0 * dq / big_t).abs() < 1e-12, "{peak}");
-    assert!((at(&path, 1.0 + big_t / 2.0).1[0] - 15.0 / 8.0 * dq / big_t).abs() < 1e-12);
+    assert!((path.at(1.0 + big_t / 2.0).1[0] - 15.0 / 8.0 * dq / big_t).abs() < 1e-12);
 }
 
 /// On rows q = a + b t every Catmull–Rom tangent is b, so the cubic spline is the line itself.
@@ -127,7 +112,7 @@ fn the_joint_csv_spline_is_exact_on_a_straight_line() {
     let path = JointPath::Spline(Waypoints::parse(&text, "line.csv").unwrap());
     for k in 0..=300 {
         let t = 3.0 * f64::from(k) / 300.0;
-        let (q, qd, qdd) = at(&path, t);
+        let (q, qd, qdd) = path.at(t);
         for j in 0..2 {
             assert!((q[j] - (a[j] + b[j] * t)).abs() < 1e-13, "q at {t}");
             // Outside the rows (t ≤ 0, t ≥ 3) it rests: rates inside only.

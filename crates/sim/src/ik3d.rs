@@ -133,16 +133,25 @@ fn orientation_error(held: &Matrix3<f64>, r: &Matrix3<f64>) -> V3 {
 }
 
 /// The 6-row task of a held orientation: the commanded linear velocity `c` above the CLIK pull
-/// towards `held` (the desired angular velocity is zero), with all six rows of the Jacobian.
-fn held_task(
-    j6: &DMatrix<f64>,
-    (first, n): (usize, usize),
-    c: &V3,
-    (held, r): (&Matrix3<f64>, &Matrix3<f64>),
-) -> (DMatrix<f64>, DVector<f64>) {
+/// towards `held` (the desired angular velocity is zero).
+fn held_task(c: &V3, (held, r): (&Matrix3<f64>, &Matrix3<f64>)) -> DVector<f64> {
     let w = orientation_error(held, r) * CLIK_GAIN;
-    let task = DVector::from_column_slice(&[c.x, c.y, c.z, w.x, w.y, w.z]);
-    (j6.view((0, first), (6, n)).into_owned(), task)
+    DVector::from_column_slice(&[c.x, c.y, c.z, w.x, w.y, w.z])
+}
+
+/// The damped least-squares rates for the task rows `j` (3, or 6 with a held orientation) and
+/// the commanded linear velocity `c`.
+fn task_step(
+    j: &DMatrix<f64>,
+    c: &V3,
+    (held, r): (Option<&Matrix3<f64>>, &Matrix3<f64>),
+    z: &DVector<f64>,
+    damping: f64,
+) -> Option<DVector<f64>> {
+    match held {
+        None => dls_step(j, c, z, damping),
+        Some(held) => dls_step_k(j, &held_task(c, (held, r)), z, damping),
+    }
 }
 
 fn at_time(t: f64, reason: impl std::fmt::Display) -> SimError {
@@ -154,7 +163,14 @@ fn at_time(t: f64, reason: impl std::fmt::Display) -> SimError {
 
 /// Rows 0–2 (the origin's velocity), joint columns, of a 6 × nv Jacobian.
 fn position_rows(j: &DMatrix<f64>, first: usize, n: usize) -> DMatrix<f64> {
-    j.view((0, first), (3, n)).into_owned()
+    task_rows(j, first, n, false)
+}
+
+/// The task's rows of a 6 × nv Jacobian, joint columns: the origin's velocity (rows 0–2), and
+/// the angular velocity too (rows 3–5) when the orientation is `held`.
+fn task_rows(j: &DMatrix<f64>, first: usize, n: usize, held: bool) -> DMatrix<f64> {
+    j.view((0, first), (if held { 6 } else { 3 }, n))
+        .into_owned()
 }
 
 /// The tree's joint configuration that puts the end-effector frame at `target` (base at its
@@ -214,17 +230,16 @@ impl OdeSystem<Vec<f64>> for FixedRates<'_> {
         let placement = self.tree.frame_placement(&mut self.data, q, self.frame)?;
         let (x, rot) = (placement.translation, placement.rotation);
         let n = q.len();
-        let j6 = self.tree.frame_jacobian(&mut self.data, q, self.frame)?;
+        let j = task_rows(
+            self.tree.frame_jacobian(&mut self.data, q, self.frame)?,
+            0,
+            n,
+            self.held.is_some(),
+        );
         let z = DVector::from_fn(n, |i, _| self.s.posture_gain * (self.s.posture[i] - q[i]));
         let c = vd + (xd - x) * CLIK_GAIN;
-        let r = match &self.held {
-            None => dls_step(&position_rows(j6, 0, n), &c, &z, self.s.damping),
-            Some(held) => {
-                let (j, task) = held_task(j6, (0, n), &c, (held, &rot));
-                dls_step_k(&j, &task, &z, self.s.damping)
-            }
-        }
-        .ok_or_else(|| at_time(t, "the IK's damped system is singular"))?;
+        let r = task_step(&j, &c, (self.held.as_ref(), &rot), &z, self.s.damping)
+            .ok_or_else(|| at_time(t, "the IK's damped system is singular"))?;
         dq.copy_from_slice(r.as_slice());
         self.rates.copy_from_slice(r.as_slice());
         Ok(())
@@ -255,11 +270,13 @@ impl FreeRates<'_> {
         let n = self.tree.n_actuated();
         let placement = self.tree.frame_placement(&mut self.data, q, self.frame)?;
         let (x, rot) = (placement.translation, placement.rotation);
-        let js = self
-            .tree
-            .generalized_jacobian(&mut self.data, q, self.frame)?
-            .clone();
-        let j = position_rows(&js, 0, n);
+        let j = task_rows(
+            self.tree
+                .generalized_jacobian(&mut self.data, q, self.frame)?,
+            0,
+            n,
+            self.held.is_some(),
+        );
         let z = DVector::from_fn(n, |i, _| {
             self.s.posture_gain * (self.s.posture[i] - q[7 + i])
         });
@@ -277,14 +294,8 @@ impl FreeRates<'_> {
             None => None,
             Some(h) => Some(self.drift(t, q, (&h, &hb), &mut c)?),
         };
-        let qm = match &self.held {
-            None => dls_step(&j, &c, &z, self.s.damping),
-            Some(held) => {
-                let (j6, task) = held_task(&js, (0, n), &c, (held, &rot));
-                dls_step_k(&j6, &task, &z, self.s.damping)
-            }
-        }
-        .ok_or_else(|| at_time(t, "the IK's damped system is singular"))?;
+        let qm = task_step(&j, &c, (self.held.as_ref(), &rot), &z, self.s.damping)
+            .ok_or_else(|| at_time(t, "the IK's damped system is singular"))?;
         let vb = hb.solve(&(hbm * &qm));
         for k in 0..6 {
             self.v[k] = match &drift {

@@ -109,6 +109,20 @@ fn eval_quotes_names_as_csv_does() {
     assert_eq!(out.lines().nth(1), stdout(&plain).lines().nth(1));
 }
 
+/// Errors name the row's line in the file, blank lines counted (the csv crate's own count
+/// skips them).
+#[test]
+fn eval_errors_count_blank_lines() {
+    let o = eval("e,ec\n0.1,0.2\n\n\n0.3,x\n", &[]);
+    assert!(stderr(&o).contains("line 5, column 2"), "{}", stderr(&o));
+    let o = eval("0.1,0.2\n\n  \n0.3,0.2,0.1\n", &[]);
+    assert!(
+        stderr(&o).contains("line 4: expected 2 columns"),
+        "{}",
+        stderr(&o)
+    );
+}
+
 #[test]
 fn eval_reads_a_file_with_a_header_in_any_column_order() {
     let dir = tempfile::tempdir().unwrap();

@@ -202,9 +202,10 @@ fn fields<'a>(raw: impl Iterator<Item = &'a str>) -> (Vec<f64>, Option<(usize, &
     (values, bad)
 }
 
-/// The line (from 1) where the record the csv crate places at byte `byte` starts: its count
-/// skips blank lines, and its offset is where it began skipping blank and comment lines.
-fn line_of(text: &str, byte: u64) -> usize {
+/// The line (from 1) where the record the csv crate places at byte `byte` of `text` starts:
+/// the crate's own line count skips blank lines, and its offset is where it began skipping
+/// blank lines (and, with `comments`, lines starting with `#`).
+pub fn record_line(text: &str, byte: u64, comments: bool) -> usize {
     let bytes = text.as_bytes();
     let mut at = usize::try_from(byte)
         .unwrap_or(bytes.len())
@@ -213,7 +214,7 @@ fn line_of(text: &str, byte: u64) -> usize {
         while at < bytes.len() && bytes[at].is_ascii_whitespace() {
             at += 1;
         }
-        if at < bytes.len() && bytes[at] == b'#' {
+        if comments && at < bytes.len() && bytes[at] == b'#' {
             while at < bytes.len() && bytes[at] != b'\n' {
                 at += 1;
             }
@@ -246,7 +247,7 @@ fn records(text: &str, what: &str) -> Result<Vec<(usize, Vec<String>)>, SimError
         if !more {
             return Ok(out);
         }
-        let line = line_of(text, record.position().map_or(0, csv::Position::byte));
+        let line = record_line(text, record.position().map_or(0, csv::Position::byte), true);
         let split: Vec<String> = record
             .iter()
             .flat_map(str::split_whitespace)

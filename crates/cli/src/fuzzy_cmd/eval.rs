@@ -59,6 +59,7 @@ fn firing_threshold(s: &str) -> Result<f64, String> {
 /// no comma in it is split on whitespace); otherwise fields are separated by whitespace, as in
 /// fuzzylite's `.fld` files.
 struct Rows<'a> {
+    text: &'a str,
     csv: Option<csv::Reader<&'a [u8]>>,
     lines: std::iter::Enumerate<std::str::Lines<'a>>,
     record: csv::StringRecord,
@@ -75,6 +76,7 @@ impl<'a> Rows<'a> {
                 .from_reader(text.as_bytes())
         });
         Rows {
+            text,
             csv,
             lines: text.lines().enumerate(),
             record: csv::StringRecord::new(),
@@ -92,7 +94,8 @@ impl<'a> Rows<'a> {
                 .read_record(&mut self.record)
                 .map_err(|e| anyhow::anyhow!("{source}: {e}"))?
             {
-                let line = self.record.position().map_or(0, |p| p.line() as usize);
+                let byte = self.record.position().map_or(0, csv::Position::byte);
+                let line = spacearm_sim::trajectory::record_line(self.text, byte, false);
                 // A line of blanks is one empty field: skipped, as blank lines are.
                 if self.record.len() > 1 || self.record.get(0).is_some_and(|x| !x.is_empty()) {
                     // A line without a comma among CSV lines: its fields are separated by

@@ -2,13 +2,14 @@
 
 use std::path::PathBuf;
 
-use anyhow::{anyhow, bail};
+use anyhow::bail;
 use clap::{Args, ValueEnum};
 use nalgebra::DMatrix;
 use serde_json::{Map, Value, json};
 use spacearm_model::{Arm, Data, MAX_GRAVITY, Model, ModelError, Mount};
 use spacearm_sim::scenario::arm_model;
 
+use crate::checked_json::{Field, add_checked};
 use crate::load::{finite_f64, locate, parse_toml, read_text};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -89,35 +90,6 @@ fn mount(args: &DynamicsArgs) -> anyhow::Result<Mount> {
 fn flag(name: &str, values: &[f64]) -> String {
     let values: Vec<String> = values.iter().map(|v| format!("{v:?}")).collect();
     format!("{name} {}", values.join(" "))
-}
-
-/// Whether a JSON value holds a number that was not finite (serde_json writes those as null).
-pub(crate) fn has_null(v: &Value) -> bool {
-    match v {
-        Value::Null => true,
-        Value::Array(a) => a.iter().any(has_null),
-        Value::Object(o) => o.values().any(has_null),
-        _ => false,
-    }
-}
-
-/// One JSON key, what it is (for errors), its value.
-pub(crate) type Field = (&'static str, &'static str, Value);
-
-/// Results that the input named by `input` is the last to feed: added to `out` when all are
-/// finite, else an error naming that input and the first result that overflowed.
-pub(crate) fn add_checked<E: std::fmt::Display>(
-    out: &mut Map<String, Value>,
-    input: &str,
-    expected: &str,
-    fields: Result<Vec<Field>, E>,
-) -> anyhow::Result<()> {
-    let fields = fields.map_err(|e| anyhow!("{input}: {e}"))?;
-    if let Some((_, what, _)) = fields.iter().find(|(_, _, v)| has_null(v)) {
-        bail!("{input}: overflow in {what} (not finite); expected {expected}");
-    }
-    out.extend(fields.into_iter().map(|(k, _, v)| (k.to_string(), v)));
-    Ok(())
 }
 
 /// What depends on the model and the coordinates only.

@@ -6,7 +6,7 @@ use nalgebra::DMatrix;
 use serde_json::{Map, Value, json};
 use spacearm_spatial::{Base, Data, Model, SpatialError};
 
-use crate::dynamics::{Field, add_checked};
+use crate::checked_json::{Field, add_checked};
 use crate::load::read_text;
 
 /// What the command was given, for a URDF model.

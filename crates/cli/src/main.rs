@@ -4,6 +4,7 @@
 #![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
 
 mod charts;
+mod checked_json;
 mod dynamics;
 mod dynamics_urdf;
 mod fuzzy_cmd;

@@ -4,8 +4,10 @@
 //! which pairs are links, which loops are bodies), so a chain of any length (and, with `z`, a
 //! spatial one drawn in orthographic views) needs no change on the drawing side.
 
-use spacearm_model::{Arm, Model};
 use spacearm_sim::Record;
+use spacearm_sim::plant::{Robot, World};
+
+pub use spacearm_sim::plant::{Skeleton, base_side};
 
 /// Why a run cannot be turned into a [`Motion`].
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -20,25 +22,6 @@ pub enum MotionError {
     Short(&'static str),
     #[error("cannot animate: {0}")]
     Kinematics(String),
-}
-
-/// Which points of a [`Motion`] are what: indices into each sample's points.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Skeleton {
-    /// A name per point ("base", "base corner 1", "joint 1", "end effector").
-    pub names: Vec<String>,
-    /// Segments drawn as links.
-    pub links: Vec<[usize; 2]>,
-    /// Segments inside a body, drawn thin: the base centroid to joint 1.
-    pub mounts: Vec<[usize; 2]>,
-    /// Points drawn as joints.
-    pub joints: Vec<usize>,
-    /// Points bolted to the ground (joint 1 of a fixed-base arm), drawn with a ground mark.
-    pub anchors: Vec<usize>,
-    /// Closed outlines drawn as bodies (the base body of a free-floating arm).
-    pub bodies: Vec<Vec<usize>>,
-    /// The end effector, also traced as the path.
-    pub end_effector: usize,
 }
 
 /// The positions of an arm over a run, plain data for a viewer.
@@ -58,62 +41,37 @@ pub struct Motion {
     pub dims: usize,
 }
 
-/// Side of the square plate the base body is drawn as: the uniform square of the base's mass
-/// with its moment of inertia (I = m s²/6), so the Table 4 base (40 kg, 6.667 kg·m²) is the
-/// 1 m square whose top edge carries joint 1 (b = 0.5 m). Falls back to 2b when mass or
-/// inertia give no size.
-pub fn base_side(arm: &Arm) -> Option<f64> {
-    let base = arm.base?;
-    let s = (6.0 * base.inertia / base.mass).sqrt();
-    Some(if s.is_finite() && s > 0.0 {
-        s
-    } else {
-        2.0 * base.b
-    })
-}
-
 /// Every `stride`-th sample (≥ 1) such that at most about `max` samples are kept.
 pub fn stride_for(samples: usize, max: usize) -> usize {
     samples.saturating_sub(1).div_ceil(max.max(2) - 1).max(1)
 }
 
 impl Motion {
-    /// The motion of `rec`, run on `model`, keeping every `stride`-th sample (0 counts as 1).
+    /// The motion of `rec`, run on `robot`, keeping every `stride`-th sample (0 counts as 1).
     /// When the record has a base pose (a free-floating run, or one released into orbit), the
-    /// base body is taken from `model`'s arm, whichever its mount: pass the orbiting model of a
-    /// release. The end effector is the chain's tip, computed here from the link lengths; it
-    /// matches the record's `x, y` to rounding.
-    pub fn of(model: &Model, rec: &Record, stride: usize) -> Result<Motion, MotionError> {
-        check(model, rec)?;
-        let arm = model.arm();
-        let lengths = arm.lengths();
-        let base = if rec.free_base() {
-            let b = arm.base.ok_or(MotionError::NoBaseBody)?;
-            Some((b.b, base_side(arm).unwrap_or(2.0 * b.b)))
-        } else {
-            None
-        };
-        let skeleton = skeleton(lengths.len(), base.is_some());
+    /// base body is `robot`'s: pass the orbiting robot of a release, whose base the record holds
+    /// still until the release. The end effector is the robot's tracked frame, which the
+    /// record's end effector is to rounding.
+    pub fn of(robot: &dyn Robot, rec: &Record, stride: usize) -> Result<Motion, MotionError> {
+        check(robot, rec)?;
+        let base_body = rec.free_base();
+        let skeleton = robot.skeleton(base_body).ok_or(MotionError::NoBaseBody)?;
         let rows: Vec<usize> = (0..rec.len()).step_by(stride.max(1)).collect();
-        let mut points = Vec::with_capacity(rows.len());
-        for &k in &rows {
-            let pose = base.map(|(b, side)| {
-                let pose = [rec.base_x[k], rec.base_y[k], rec.base_angle[k]];
-                (pose, b, side)
-            });
-            let q: Vec<f64> = rec.q.iter().map(|qj| qj[k]).collect();
-            points.push(chain_points(&lengths, &q, pose));
-        }
+        let points = robot
+            .skeleton_points(rec, &rows, base_body)
+            .map_err(|e| MotionError::Kinematics(e.to_string()))?;
+        let space = robot.world() == World::Space;
+        let z_des = |k: usize| if space { rec.z_des[k] } else { 0.0 };
         Ok(Motion {
             t: rows.iter().map(|&k| rec.t[k]).collect(),
             desired: rows
                 .iter()
-                .map(|&k| [rec.x_des[k], rec.y_des[k], 0.0])
+                .map(|&k| [rec.x_des[k], rec.y_des[k], z_des(k)])
                 .collect(),
             rows,
             points,
             skeleton,
-            dims: 2,
+            dims: robot.world().dims(),
         })
     }
 
@@ -131,28 +89,37 @@ impl Motion {
     }
 }
 
-/// The record's shape against the model's: joints, and every signal the motion reads as long
-/// as the time.
-fn check(model: &Model, rec: &Record) -> Result<(), MotionError> {
+/// The record's shape against the robot's: joints, and every signal the motion reads as long
+/// as the time (z and a quaternion base in space, a planar base's angle in the plane).
+fn check(robot: &dyn Robot, rec: &Record) -> Result<(), MotionError> {
     if rec.is_empty() {
         return Err(MotionError::NoSamples);
     }
-    if rec.joints() != model.n_joints() {
+    let joints = robot.sizes().joints;
+    if rec.joints() != joints {
         return Err(MotionError::Joints {
             record: rec.joints(),
-            model: model.n_joints(),
+            model: joints,
         });
     }
     let n = rec.len();
+    let space = robot.world() == World::Space;
     let mut signals: Vec<(&'static str, usize)> =
         vec![("x_des", rec.x_des.len()), ("y_des", rec.y_des.len())];
+    if space {
+        signals.push(("z_des", rec.z_des.len()));
+    }
     signals.extend(rec.q.iter().map(|q| ("q", q.len())));
     if rec.free_base() {
-        signals.extend([
-            ("base_x", rec.base_x.len()),
-            ("base_y", rec.base_y.len()),
-            ("base_angle", rec.base_angle.len()),
-        ]);
+        signals.extend([("base_x", rec.base_x.len()), ("base_y", rec.base_y.len())]);
+        signals.extend(if space {
+            vec![
+                ("base_z", rec.base_z.len()),
+                ("base_quat", rec.base_quat.len()),
+            ]
+        } else {
+            vec![("base_angle", rec.base_angle.len())]
+        });
     }
     match signals.into_iter().find(|(_, len)| *len < n) {
         Some((name, _)) => Err(MotionError::Short(name)),
@@ -160,65 +127,10 @@ fn check(model: &Model, rec: &Record) -> Result<(), MotionError> {
     }
 }
 
-/// Points of a planar chain: on a base `([x0, y0, θ0], b, side)` the base centroid and the four
-/// corners of its square, then joint 1 (`b` along the base's +y), the other joints and the end
-/// effector; on the ground joint 1 at the origin. Angles as in the model: counter-clockwise from
-/// +y, a link at absolute angle φ along (−sin φ, cos φ).
-fn chain_points(lengths: &[f64], q: &[f64], base: Option<([f64; 3], f64, f64)>) -> Vec<[f64; 3]> {
-    let mut out = Vec::with_capacity(lengths.len() + 6);
-    let (mut p, mut phi) = ([0.0, 0.0], 0.0);
-    if let Some(([x0, y0, th], b, side)) = base {
-        let (s, c) = th.sin_cos();
-        let to_world = |u: f64, v: f64| [x0 + c * u - s * v, y0 + s * u + c * v, 0.0];
-        out.push([x0, y0, 0.0]);
-        let h = side / 2.0;
-        for (u, v) in [(-h, -h), (h, -h), (h, h), (-h, h)] {
-            out.push(to_world(u, v));
-        }
-        let j1 = to_world(0.0, b);
-        (p, phi) = ([j1[0], j1[1]], th);
-    }
-    out.push([p[0], p[1], 0.0]);
-    for (l, qj) in lengths.iter().zip(q) {
-        phi += qj;
-        p = [p[0] - l * phi.sin(), p[1] + l * phi.cos()];
-        out.push([p[0], p[1], 0.0]);
-    }
-    out
-}
-
-/// Which point is what, for `n` links with or without a base body (the order of
-/// [`chain_points`]).
-fn skeleton(n: usize, base: bool) -> Skeleton {
-    let first = if base { 5 } else { 0 };
-    let mut names = Vec::with_capacity(first + n + 1);
-    let mut links = Vec::new();
-    let mut bodies = Vec::new();
-    let mut mounts = Vec::new();
-    if base {
-        names.push("base".to_string());
-        names.extend((1..=4).map(|i| format!("base corner {i}")));
-        bodies.push(vec![1, 2, 3, 4]);
-        mounts.push([0, first]);
-    }
-    names.extend((1..=n).map(|j| format!("joint {j}")));
-    names.push("end effector".to_string());
-    links.extend((0..n).map(|j| [first + j, first + j + 1]));
-    Skeleton {
-        names,
-        links,
-        mounts,
-        joints: (first..first + n).collect(),
-        anchors: if base { vec![] } else { vec![0] },
-        bodies,
-        end_effector: first + n,
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use spacearm_model::Mount;
+    use spacearm_model::{Arm, Model, Mount};
 
     fn record(free: bool, n: usize) -> Record {
         let signals = spacearm_sim::controller::Signals {
@@ -331,5 +243,126 @@ mod tests {
             let s = stride_for(n, 100);
             assert!((n - 1) / s < 100, "{n}: {s}");
         }
+    }
+}
+
+#[cfg(test)]
+mod tree_tests {
+    use super::*;
+    use spacearm_sim::plant::TreePlant;
+    use spacearm_spatial::{Base, parse_urdf};
+
+    fn tree(file: &str, base: Base) -> TreePlant {
+        let path = format!("{}/../spatial/models/{file}", env!("CARGO_MANIFEST_DIR"));
+        let text = std::fs::read_to_string(&path).unwrap();
+        TreePlant::new(parse_urdf(&text, file).unwrap(), base, None).unwrap()
+    }
+
+    /// A record of `n` samples at configurations that move every joint and, on a free base,
+    /// translate and turn the base; x, y, z from the model's own kinematics.
+    fn record(tree: &TreePlant, n: usize) -> Record {
+        let model = &tree.model;
+        let free = model.base().is_free();
+        let joints = model.n_actuated();
+        let signals = spacearm_sim::controller::Signals {
+            per_joint: &[],
+            scalar: &[],
+        };
+        let mut r = Record::with_capacity(joints, n, free, signals);
+        r.make_spatial(free);
+        let mut d = model.data();
+        for k in 0..n {
+            let t = k as f64 * 0.1;
+            let mut q = Vec::new();
+            if free {
+                let (s, c) = (0.2 * t).sin_cos();
+                // A unit quaternion about the axis (1, 2, 2) / 3.
+                let quat = [s / 3.0, 2.0 * s / 3.0, 2.0 * s / 3.0, c];
+                q.extend([0.1 * t, -0.05 * t, 0.02 * t]);
+                q.extend(quat);
+                r.base_x.push(q[0]);
+                r.base_y.push(q[1]);
+                r.base_z.push(q[2]);
+                r.base_quat.push(quat);
+            }
+            for j in 0..joints {
+                let qj = 0.3 * ((j + 1) as f64 * t).sin();
+                q.push(qj);
+                r.q[j].push(qj);
+            }
+            let ee = model.frame_placement(&mut d, &q, tree.frame).unwrap();
+            r.t.push(t);
+            r.x.push(ee.translation.x);
+            r.y.push(ee.translation.y);
+            r.z.push(ee.translation.z);
+            r.x_des.push(ee.translation.x);
+            r.y_des.push(ee.translation.y);
+            r.z_des.push(ee.translation.z + 0.01);
+        }
+        r
+    }
+
+    fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
+        ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+    }
+
+    #[test]
+    fn the_end_effector_is_the_records_and_every_segment_is_rigid() {
+        for (file, base) in [
+            ("industrial6.urdf", Base::Fixed { g: 9.81 }),
+            ("spacecraft7.urdf", Base::ORBIT),
+        ] {
+            let tree = tree(file, base);
+            let rec = record(&tree, 31);
+            let m = Motion::of(&tree, &rec, 2).unwrap();
+            assert_eq!(m.dims, 3);
+            assert_eq!(m.rows.len(), 16);
+            assert_eq!(m.skeleton.names.len(), m.points[0].len(), "{file}");
+            assert_eq!(m.skeleton.joints.len(), tree.model.n_actuated(), "{file}");
+            let free = tree.model.base().is_free();
+            assert_eq!(m.skeleton.bodies.len(), if free { 6 } else { 0 }, "{file}");
+            assert_eq!(m.skeleton.anchors.len(), usize::from(!free), "{file}");
+            let mut segments: Vec<[usize; 2]> = m.skeleton.links.clone();
+            segments.extend(&m.skeleton.mounts);
+            for b in &m.skeleton.bodies {
+                segments.extend((0..b.len()).map(|i| [b[i], b[(i + 1) % b.len()]]));
+            }
+            for (k, &row) in m.rows.iter().enumerate() {
+                let ee = m.end_effector(k);
+                let want = [rec.x[row], rec.y[row], rec.z[row]];
+                assert!(dist(ee, want) < 1e-12, "{file} sample {k}");
+                assert_eq!(m.desired[k][2], rec.z_des[row]);
+                // Links and the base box are rigid: every segment keeps its sample-0 length.
+                for s in &segments {
+                    let l0 = dist(m.points[0][s[0]], m.points[0][s[1]]);
+                    let l = dist(m.points[k][s[0]], m.points[k][s[1]]);
+                    assert!((l - l0).abs() < 1e-12, "{file} sample {k} segment {s:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn records_that_do_not_fit_the_tree_are_errors() {
+        let free = tree("spacecraft7.urdf", Base::ORBIT);
+        let fixed = tree("spacecraft7.urdf", Base::Fixed { g: 9.81 });
+        let rec = record(&free, 4);
+        assert_eq!(Motion::of(&fixed, &rec, 1), Err(MotionError::NoBaseBody));
+        let ground = tree("industrial6.urdf", Base::Fixed { g: 9.81 });
+        assert!(matches!(
+            Motion::of(&ground, &rec, 1),
+            Err(MotionError::Joints {
+                record: 7,
+                model: 6
+            })
+        ));
+        let mut short = rec.clone();
+        short.z_des.pop();
+        assert_eq!(
+            Motion::of(&free, &short, 1),
+            Err(MotionError::Short("z_des"))
+        );
+        let empty = record(&free, 0);
+        assert_eq!(Motion::of(&free, &empty, 1), Err(MotionError::NoSamples));
     }
 }

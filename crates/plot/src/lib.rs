@@ -9,7 +9,7 @@
 //! - [`record_figures`]: the figures of closed-loop runs ([`spacearm_sim::Record`]);
 //!   [`fuzzy_figures`]: membership functions and control surfaces of fuzzy systems;
 //! - [`animation`]: the arm's joints, links and base body over a run, plain data for a viewer;
-//!   [`tree_motion`]: the same for a spatial tree (a URDF model), in 3D.
+//!   a planar arm in its plane, a URDF tree in 3D, from the robot behind the run.
 //!
 //! ```
 //! use spacearm_plot::figure::{Figure, Panel, Series, Stroke};
@@ -36,7 +36,6 @@ pub mod scale;
 pub mod spatial_figures;
 pub mod svg;
 pub mod text;
-pub mod tree_motion;
 
 pub use figure::Figure;
 pub use raster::RasterError;

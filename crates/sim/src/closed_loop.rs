@@ -7,9 +7,9 @@
 use spacearm_model::integrate::{DormandPrince, DormandPrinceOptions, IntegrateError, Rk4};
 use spacearm_model::{Model, ModelError};
 
-use crate::controller::{Command, Controller, Measurement};
+use crate::controller::{Command, Controller, DynController, Measurement};
 use crate::error::{Input, SimError};
-use crate::plant::Plant;
+use crate::plant::{Plant, Robot};
 use crate::record::Record;
 use crate::reference::JointReference;
 
@@ -330,7 +330,7 @@ impl<'m, P: Plant> Stage<'m, P> {
         limit: WorkLimit,
     ) -> Result<(), SimError> {
         P::hold(&mut self.ode, tau)?;
-        let nq = self.model.nq();
+        let nq = self.model.sizes().nq;
         match &mut self.stepper {
             Stepper::Rk4(rk, sub) => {
                 rk.integrate(&mut self.ode, t, x, t1, *sub)
@@ -427,7 +427,7 @@ impl<P: std::fmt::Debug> std::fmt::Debug for RunOptions<'_, P> {
 
 /// Run the loop over every instant of `reference`, starting from `x0 = [q; q̇]` (all generalized
 /// coordinates). Samples t_0..t_N are recorded; the torque computed at t_k acts on [t_k, t_k+1).
-pub fn simulate<P: Plant, C: Controller>(
+pub fn simulate<P: Plant, C: Controller + ?Sized>(
     plant: &P,
     reference: &JointReference,
     controller: &C,
@@ -454,14 +454,15 @@ fn check_inputs<P: Plant>(
     integrator: Integrator,
 ) -> Result<(), SimError> {
     let bad = |input: Input, reason: String| Err(SimError::Input { input, reason });
-    if x0.len() != plant.nq() + plant.nv() {
+    let sizes = plant.sizes();
+    if x0.len() != sizes.nq + sizes.nv {
         return Err(SimError::Model(ModelError::Dimension {
             what: "initial state [q; qd]",
-            expected: plant.nq() + plant.nv(),
+            expected: sizes.nq + sizes.nv,
             got: x0.len(),
         }));
     }
-    let (q0, v0) = x0.split_at(plant.nq());
+    let (q0, v0) = x0.split_at(sizes.nq);
     if let Some(v) = q0.iter().chain(v0).find(|v| !v.is_finite()) {
         return bad(
             Input::InitialState,
@@ -475,14 +476,14 @@ fn check_inputs<P: Plant>(
         );
     }
     if let Some(r) = options.release
-        && (plant.is_free() || !r.orbit.is_free() || r.orbit.n_joints() != plant.n_joints())
+        && (plant.is_free() || !r.orbit.is_free() || r.orbit.sizes().joints != sizes.joints)
     {
         return bad(
             Input::Release,
             "a release goes from a fixed base to a free-floating base of the same arm".into(),
         );
     }
-    let n = plant.n_joints();
+    let n = sizes.joints;
     let shaped =
         |rows: &[Vec<f64>]| rows.len() == reference.t.len() && rows.iter().all(|r| r.len() == n);
     if !(shaped(&reference.q) && shaped(&reference.qd) && shaped(&reference.qdd)) {
@@ -520,7 +521,7 @@ fn check_inputs<P: Plant>(
 
 /// [`simulate`] with a release into orbit, actuator limits, a work limit or a progress report.
 /// With a release, the base pose is recorded throughout (the bolted base before it).
-pub fn simulate_with<P: Plant, C: Controller>(
+pub fn simulate_with<P: Plant, C: Controller + ?Sized>(
     plant: &P,
     options: RunOptions<P>,
     reference: &JointReference,
@@ -529,9 +530,9 @@ pub fn simulate_with<P: Plant, C: Controller>(
     integrator: Integrator,
 ) -> Result<Record, SimError> {
     let mut options = options;
-    let nv = options
-        .release
-        .map_or(plant.nv(), |r| r.orbit.nv().max(plant.nv()));
+    let nv = options.release.map_or(plant.sizes().nv, |r| {
+        r.orbit.sizes().nv.max(plant.sizes().nv)
+    });
     options.work_limit = options.work_limit.for_plant(nv);
     check_inputs(plant, &options, reference, x0, integrator)?;
     let start = start_offset(plant, reference, x0);
@@ -542,8 +543,9 @@ pub fn simulate_with<P: Plant, C: Controller>(
 /// How far from its reference a run starts: the largest joint angle error and rate error at
 /// t₀, each with its joint (0-based).
 fn start_offset<P: Plant>(plant: &P, reference: &JointReference, x0: &[f64]) -> [(usize, f64); 2] {
-    let (jq, jv) = plant.joint_offsets();
-    let (q, v) = x0.split_at(plant.nq());
+    let sizes = plant.sizes();
+    let (jq, jv) = (sizes.joint_q, sizes.joint_v);
+    let (q, v) = x0.split_at(sizes.nq);
     let worst = |actual: &[f64], wanted: &[f64]| {
         actual
             .iter()
@@ -594,7 +596,7 @@ fn blame_the_start(e: SimError, [(jq, dq), (jv, dv)]: [(usize, f64); 2]) -> SimE
 }
 
 /// The loop of [`simulate_with`], its inputs checked.
-fn run_loop<P: Plant, C: Controller>(
+fn run_loop<P: Plant, C: Controller + ?Sized>(
     plant: &P,
     options: RunOptions<P>,
     reference: &JointReference,
@@ -609,14 +611,14 @@ fn run_loop<P: Plant, C: Controller>(
         progress,
         noise,
     } = options;
-    let n = plant.n_joints();
+    let n = plant.sizes().joints;
     let samples = reference.t.len();
     // The control period (none for a run of one sample).
     let dt = reference.t.get(1).map_or(0.0, |t1| t1 - reference.t[0]);
     let periods = samples.saturating_sub(1);
     let stride = periods.div_ceil(100).max(1);
     let signals = controller.signals();
-    let spatial = plant.spatial();
+    let spatial = plant.world() == crate::plant::World::Space;
     let free = plant.is_free() || release.is_some();
     let mut rec = new_record((n, samples), (free, spatial), signals);
     let mut x = x0.to_vec();
@@ -634,8 +636,8 @@ fn run_loop<P: Plant, C: Controller>(
             x = r.orbit.released_state(q, qd);
             stage = Stage::new(r.orbit, &x, integrator, dt);
         }
-        let nq = stage.model.nq();
-        let (jq, jv) = stage.model.joint_offsets();
+        let sizes = stage.model.sizes();
+        let (nq, jq, jv) = (sizes.nq, sizes.joint_q, sizes.joint_v);
         {
             let (q, qd) = x.split_at(nq);
             let (q_seen, qd_seen) = match sensor.as_mut() {
@@ -662,7 +664,7 @@ fn run_loop<P: Plant, C: Controller>(
             rec.torque_limited_samples += usize::from(clipped);
             let ee = stage
                 .model
-                .end_effector(&mut stage.data, q)
+                .end_effector_position(&mut stage.data, q)
                 .map_err(|e| diverged(t, e))?;
             let ends = (reference.x_world[k], ee);
             push_sample(&mut rec, (&m, &q[jq..]), &cmd, ends, spatial);
@@ -812,6 +814,67 @@ fn torque_runaway(t: f64, tau: &[f64], bound: f64) -> SimError {
             "the controller asked joint {} for {shown} N·m, {what}; {UNSTABLE}",
             j + 1
         ),
+    )
+}
+
+/// One run of the closed loop on a robot whose engine the caller need not know (see
+/// [`crate::plant::Robot::simulate`]): everything [`simulate_with`] takes but the plant.
+#[derive(Clone, Copy)]
+pub struct Job<'a> {
+    pub reference: &'a JointReference,
+    pub controller: &'a dyn DynController,
+    /// Starting state `[q; v]`.
+    pub x0: &'a [f64],
+    pub integrator: Integrator,
+    /// The sample of a ground-to-orbit release, and the same arm in orbit (same engine).
+    pub release: Option<(usize, &'a dyn Robot)>,
+    /// See [`RunOptions::torque_limit`].
+    pub torque_limit: Option<&'a [f64]>,
+    /// See [`RunOptions::progress`].
+    pub progress: Option<&'a dyn Fn(usize, usize)>,
+    /// See [`RunOptions::noise`].
+    pub noise: Option<SensorNoise>,
+}
+
+impl std::fmt::Debug for Job<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Job")
+            .field("controller", &self.controller)
+            .field("integrator", &self.integrator)
+            .field("release", &self.release.map(|(k, _)| k))
+            .finish_non_exhaustive()
+    }
+}
+
+/// [`Job`] on plant `P`, monomorphised: what each engine's [`Robot::simulate`] calls.
+pub fn run_job<P: Plant>(plant: &P, job: &Job) -> Result<Record, SimError> {
+    let release = match job.release {
+        None => None,
+        Some((at_step, orbit)) => Some(Release {
+            at_step,
+            orbit: orbit
+                .as_any()
+                .downcast_ref::<P>()
+                .ok_or_else(|| SimError::Input {
+                    input: Input::Release,
+                    reason: "the orbiting plant is not the same kind of arm as the ground's".into(),
+                })?,
+        }),
+    };
+    let options = RunOptions {
+        release,
+        torque_limit: job.torque_limit,
+        progress: job.progress,
+        noise: job.noise,
+        ..RunOptions::default()
+    };
+    simulate_with(
+        plant,
+        options,
+        job.reference,
+        job.controller,
+        job.x0,
+        job.integrator,
     )
 }
 

@@ -11,94 +11,24 @@
 //! One formula serves both, τ = H_m a + h_m − H_bmᵀH_b⁻¹(H_bm a + h_b), with no base rows on a
 //! fixed base.
 
+use std::sync::Arc;
+
 use nalgebra::{DMatrix, DVector};
-use spacearm_model::{Data, Model};
 
 use crate::controller::{Command, Controller, Measurement};
 use crate::error::SimError;
+use crate::plant::{Robot, Workspace};
 
 /// The most base coordinates a nominal model has (a spatial free-flyer's six).
 const MAX_BASE: usize = 6;
 
-/// The model computed torque inverts: the planar arm or a spatial tree, fixed or free.
-#[derive(Debug, Clone)]
-pub enum NominalModel {
-    Planar(Model),
-    Spatial(Box<spacearm_spatial::Model>),
-}
+/// The model computed torque inverts: the arm as designed, fixed or free.
+pub type NominalModel = Arc<dyn Robot>;
 
-/// Scratch of a [`NominalModel`].
-#[derive(Debug, Clone)]
-#[allow(clippy::large_enum_variant)]
-pub enum NominalData {
-    Planar(Data),
-    Spatial(Box<spacearm_spatial::Data>),
-}
-
-impl NominalModel {
-    fn data(&self) -> NominalData {
-        match self {
-            NominalModel::Planar(m) => NominalData::Planar(m.data()),
-            NominalModel::Spatial(m) => NominalData::Spatial(Box::new(m.data())),
-        }
-    }
-
-    /// (nq, nv, base velocity coordinates).
-    pub fn sizes(&self) -> (usize, usize, usize) {
-        match self {
-            NominalModel::Planar(m) => (m.nq(), m.nq(), m.base_dofs()),
-            NominalModel::Spatial(m) => (m.nq(), m.nv(), m.base_dofs()),
-        }
-    }
-
-    /// The configuration with the base at the origin, unrotated (joints filled in later).
-    fn neutral(&self) -> Vec<f64> {
-        match self {
-            NominalModel::Planar(m) => vec![0.0; m.nq()],
-            NominalModel::Spatial(m) => m.neutral(),
-        }
-    }
-
-    fn mass_into(
-        &self,
-        d: &mut NominalData,
-        q: &[f64],
-        out: &mut DMatrix<f64>,
-    ) -> Result<(), SimError> {
-        match (self, d) {
-            (NominalModel::Planar(m), NominalData::Planar(d)) => {
-                out.copy_from(m.mass_matrix(d, q)?);
-            }
-            (NominalModel::Spatial(m), NominalData::Spatial(d)) => out.copy_from(m.crba(d, q)?),
-            _ => return Err(mismatch()),
-        }
-        Ok(())
-    }
-
-    fn bias_into(
-        &self,
-        d: &mut NominalData,
-        q: &[f64],
-        v: &[f64],
-        out: &mut DVector<f64>,
-    ) -> Result<(), SimError> {
-        match (self, d) {
-            (NominalModel::Planar(m), NominalData::Planar(d)) => out.copy_from(m.bias(d, q, v)?),
-            (NominalModel::Spatial(m), NominalData::Spatial(d)) => {
-                out.copy_from(m.nonlinear_effects(d, q, v)?);
-            }
-            _ => return Err(mismatch()),
-        }
-        Ok(())
-    }
-}
-
-#[cold]
-fn mismatch() -> SimError {
-    SimError::Invalid {
-        key: "controller".into(),
-        reason: "scratch of another nominal model".into(),
-    }
+/// (nq, nv, base velocity coordinates) of a nominal model.
+fn sizes(model: &dyn Robot) -> (usize, usize, usize) {
+    let s = model.sizes();
+    (s.nq, s.nv, s.joint_v)
 }
 
 /// τ = M̂(q)(q̈_d + K_d ė + K_p e) + ĥ(q, q̇), per joint gains K_p = ω_n², K_d = 2ζω_n.
@@ -114,7 +44,7 @@ pub struct ComputedTorque {
 /// Buffers of a run, made once: the configuration and velocity with the base filled in, M and h.
 #[derive(Debug, Clone)]
 pub struct ComputedTorqueState {
-    data: NominalData,
+    data: Workspace,
     q: Vec<f64>,
     v: Vec<f64>,
     a: Vec<f64>,
@@ -179,9 +109,9 @@ impl Controller for ComputedTorque {
     type State = ComputedTorqueState;
 
     fn new_state(&self) -> ComputedTorqueState {
-        let (_, nv, _) = self.model.sizes();
+        let (_, nv, _) = sizes(self.model.as_ref());
         ComputedTorqueState {
-            data: self.model.data(),
+            data: self.model.workspace(),
             q: self.model.neutral(),
             v: vec![0.0; nv],
             a: vec![0.0; self.kp.len()],
@@ -196,7 +126,7 @@ impl Controller for ComputedTorque {
         m: &Measurement,
         out: &mut Command,
     ) -> Result<(), SimError> {
-        let (nq, nv, nb) = self.model.sizes();
+        let (nq, nv, nb) = sizes(self.model.as_ref());
         let n = self.kp.len();
         let (jq, jv) = (nq - n, nv - n);
         for j in 0..n {
@@ -205,7 +135,7 @@ impl Controller for ComputedTorque {
             s.a[j] = m.qdd_des[j] + self.kd[j] * edot + self.kp[j] * e;
         }
         s.q[jq..].copy_from_slice(m.q);
-        self.model.mass_into(&mut s.data, &s.q, &mut s.mass)?;
+        self.model.mass_matrix(&mut s.data, &s.q, &mut s.mass)?;
         // The base velocity zero momentum implies: v_b = −H_b⁻¹ H_bm q̇.
         let mut vb = [0.0; MAX_BASE];
         for (b, x) in vb.iter_mut().enumerate().take(nb) {
@@ -214,7 +144,8 @@ impl Controller for ComputedTorque {
         s.base_solve(nb, &mut vb)?;
         s.v[..nb].copy_from_slice(&vb[..nb]);
         s.v[jv..].copy_from_slice(m.qd);
-        self.model.bias_into(&mut s.data, &s.q, &s.v, &mut s.bias)?;
+        self.model
+            .bias(&mut s.data, &s.q, &s.v, s.bias.as_mut_slice())?;
         // z = H_b⁻¹ (H_bm a + h_b): the base's share, taken back out of the joints' torques.
         let mut z = [0.0; MAX_BASE];
         for (b, x) in z.iter_mut().enumerate().take(nb) {

@@ -2,7 +2,12 @@
 //! sample. Parameters live in the controller value, everything that evolves (integral, previous
 //! error, scratch) in its `State` (rapier's parameters/state split).
 
-use spacearm_model::{Data, Model, Mount};
+use std::any::Any;
+use std::sync::Arc;
+
+use spacearm_spatial::Base;
+
+use crate::plant::{Robot, Workspace};
 
 use crate::error::SimError;
 
@@ -77,6 +82,96 @@ pub trait Controller {
     }
 }
 
+/// A [`Controller`] whose state the caller does not name: what a scenario holds, whatever
+/// its kind, and what the closed loop runs through `dyn DynController` (the state boxed once
+/// per run, the law called through a vtable: a few nanoseconds a sample).
+pub trait DynController: std::fmt::Debug + Send + Sync {
+    /// Fresh state for a run.
+    fn new_state_dyn(&self) -> Box<dyn Any + Send>;
+    /// See [`Controller::signals`].
+    fn signals_dyn(&self) -> Signals;
+    /// See [`Controller::update`].
+    fn update_dyn(
+        &self,
+        state: &mut dyn Any,
+        m: &Measurement,
+        out: &mut Command,
+    ) -> Result<(), SimError>;
+    /// See [`Controller::applied`].
+    fn applied_dyn(&self, state: &mut dyn Any, tau: &[f64]);
+    /// See [`Controller::counters`].
+    fn counters_dyn(&self, state: &dyn Any) -> Vec<(&'static str, usize)>;
+}
+
+/// The state handed back is always the one [`DynController::new_state_dyn`] made.
+fn own<T: Any>(state: &mut dyn Any) -> Result<&mut T, SimError> {
+    state.downcast_mut::<T>().ok_or_else(|| SimError::Invalid {
+        key: "controller".into(),
+        reason: "the state of another controller".into(),
+    })
+}
+
+impl<C> DynController for C
+where
+    C: Controller + std::fmt::Debug + Send + Sync,
+    C::State: Send + 'static,
+{
+    fn new_state_dyn(&self) -> Box<dyn Any + Send> {
+        Box::new(self.new_state())
+    }
+    fn signals_dyn(&self) -> Signals {
+        self.signals()
+    }
+    #[inline]
+    fn update_dyn(
+        &self,
+        state: &mut dyn Any,
+        m: &Measurement,
+        out: &mut Command,
+    ) -> Result<(), SimError> {
+        self.update(own(state)?, m, out)
+    }
+    #[inline]
+    fn applied_dyn(&self, state: &mut dyn Any, tau: &[f64]) {
+        if let Some(s) = state.downcast_mut() {
+            self.applied(s, tau);
+        }
+    }
+    fn counters_dyn(&self, state: &dyn Any) -> Vec<(&'static str, usize)> {
+        state
+            .downcast_ref()
+            .map(|s| self.counters(s))
+            .unwrap_or_default()
+    }
+}
+
+impl Controller for dyn DynController + '_ {
+    type State = Box<dyn Any + Send>;
+
+    fn new_state(&self) -> Self::State {
+        self.new_state_dyn()
+    }
+    fn signals(&self) -> Signals {
+        self.signals_dyn()
+    }
+    #[inline]
+    fn update(
+        &self,
+        state: &mut Self::State,
+        m: &Measurement,
+        out: &mut Command,
+    ) -> Result<(), SimError> {
+        self.update_dyn(state.as_mut(), m, out)
+    }
+    #[inline]
+    fn applied(&self, state: &mut Self::State, tau: &[f64]) {
+        self.applied_dyn(state.as_mut(), tau);
+    }
+    fn counters(&self, state: &Self::State) -> Vec<(&'static str, usize)> {
+        self.counters_dyn(state.as_ref())
+    }
+}
+
 /// How the derivative of the error is obtained.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ErrorRate {
@@ -106,50 +201,25 @@ impl ErrorRate {
 /// compensating a gravity that is not there.
 #[derive(Debug, Clone)]
 pub struct GravityModel {
-    ground: Ground,
+    /// The arm bolted down (its own gravity is not read: see [`Robot::gravity_torques`]).
+    ground: Arc<dyn Robot>,
     pub g: f64,
 }
 
-/// The ground model: the planar arm with g, or a spatial tree on a fixed base with g = 1 (its
-/// gravity vector from RNEA, scaled by g: gravity torques are linear in g).
-#[derive(Debug, Clone)]
-enum Ground {
-    Planar(Model),
-    Spatial(Box<spacearm_spatial::Model>),
-}
-
-/// Scratch of a [`GravityModel`], made once per run. The planar scratch stays inline: it is
-/// what the paper's runs read at every sample.
-#[derive(Debug, Clone)]
-#[allow(clippy::large_enum_variant)]
-pub enum GravityScratch {
-    Planar(Data),
-    Spatial(Box<spacearm_spatial::Data>),
-}
+/// Scratch of a [`GravityModel`], made once per run.
+pub type GravityScratch = Workspace;
 
 impl GravityModel {
-    pub fn new(plant: &Model, g: f64) -> Result<Self, SimError> {
-        let ground = plant.remount(Mount::Fixed { g })?;
+    /// The ground model of `plant`: the same arm bolted to the world at its root, gravity `g`.
+    pub fn new(plant: &dyn Robot, g: f64) -> Result<Self, SimError> {
         Ok(GravityModel {
-            ground: Ground::Planar(ground),
-            g,
-        })
-    }
-
-    /// The ground model of a spatial tree: the same tree bolted to the world at its root link.
-    pub fn spatial(tree: &spacearm_spatial::RobotDescription, g: f64) -> Result<Self, SimError> {
-        let ground = spacearm_spatial::Model::new(tree, spacearm_spatial::Base::Fixed { g: 1.0 })?;
-        Ok(GravityModel {
-            ground: Ground::Spatial(Box::new(ground)),
+            ground: plant.on_base(Base::Fixed { g })?,
             g,
         })
     }
 
     pub fn scratch(&self) -> GravityScratch {
-        match &self.ground {
-            Ground::Planar(m) => GravityScratch::Planar(m.data()),
-            Ground::Spatial(m) => GravityScratch::Spatial(Box::new(m.data())),
-        }
+        self.ground.workspace()
     }
 
     /// G(q; g) into `buf`.
@@ -161,20 +231,7 @@ impl GravityModel {
         g: f64,
         buf: &mut [f64],
     ) -> Result<(), SimError> {
-        match (&self.ground, d) {
-            (Ground::Planar(m), GravityScratch::Planar(d)) => Ok(m.gravity_into(d, q, g, buf)?),
-            (Ground::Spatial(m), GravityScratch::Spatial(d)) => {
-                let unit = m.gravity_vector(d, q)?;
-                for (b, u) in buf.iter_mut().zip(unit.iter()) {
-                    *b = g * u;
-                }
-                Ok(())
-            }
-            _ => Err(SimError::Input {
-                input: crate::error::Input::GravityModel,
-                reason: "scratch of another gravity model (use GravityModel::scratch)".into(),
-            }),
-        }
+        self.ground.gravity_torques(d, q, g, buf)
     }
 
     /// G(q; 1) into `buf`: gravity torques are linear in g, so this is their regressor.

@@ -403,7 +403,7 @@ fn every_legitimate_run_of_the_paper_is_far_inside_the_bounds() {
         let case = s.build("p", &Resources::default()).unwrap();
         let rec = case.run().unwrap();
         assert_eq!(rec.plant_steps, 1000);
-        let n = case.plant.nq();
+        let n = case.plant.sizes().nq;
         let peak_rate = rec.final_state[n..]
             .iter()
             .fold(0.0f64, |m, v| m.max(v.abs()));

@@ -305,7 +305,7 @@ substeps = 4
 #[test]
 fn a_three_link_planar_arm_tracks_a_joint_quintic_with_pid_and_gravity_model() {
     let c = case(&example("three-link-joint-space.toml"), None).unwrap();
-    assert_eq!(c.plant.n_joints(), 3);
+    assert_eq!(c.plant.sizes().joints, 3);
     let rec = c.run().unwrap();
     for (j, e) in rec.e.iter().enumerate() {
         let peak = e.iter().fold(0.0f64, |a, x| a.max(x.abs()));

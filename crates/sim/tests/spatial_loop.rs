@@ -1,6 +1,6 @@
 //! The closed loop on spatial trees from URDF: physics that must hold whatever the controller.
 
-use spacearm_sim::plant::PlantModel;
+use spacearm_sim::plant::{Robot, TreePlant};
 use spacearm_sim::scenario::{Case, Resources, Scenario};
 
 const INDUSTRIAL6: &str = include_str!("../../spatial/models/industrial6.urdf");
@@ -15,8 +15,8 @@ fn case(text: &str, urdf: &str) -> Case {
     scenario.build("test", &res).unwrap()
 }
 
-fn tree(p: &PlantModel) -> &spacearm_spatial::Model {
-    &p.tree().unwrap().model
+fn tree(p: &std::sync::Arc<dyn Robot>) -> &spacearm_spatial::Model {
+    &p.as_any().downcast_ref::<TreePlant>().unwrap().model
 }
 
 /// The spacecraft in orbit starts at rest and nothing outside acts on it: whatever the joint
@@ -77,7 +77,7 @@ duration = 10.0
 fn fixed_arm_with_gravity_compensated_pid_tracks_a_reachable_circle() {
     let c = case(GROUND, INDUSTRIAL6);
     let m = tree(&c.plant);
-    let frame = c.plant.tree().unwrap().frame;
+    let frame = c.plant.end_effector();
     let mut d = m.data();
     let r = &c.reference;
     let (xd0, xd_half) = (r.x_world[0], r.x_world[r.t.len() / 2]);
@@ -274,7 +274,7 @@ fn a_bigger_plant_may_take_fewer_steps_refused_before_the_run() {
 /// (rad), and the worst distance of the reference's forward kinematics from the path (m).
 fn rotation_and_path_error(c: &Case) -> (f64, f64) {
     let m = tree(&c.plant);
-    let frame = c.plant.tree().unwrap().frame;
+    let frame = c.plant.end_effector();
     let mut d = m.data();
     let r = &c.reference;
     let (mut turn, mut off) = (0.0f64, 0.0f64);

@@ -47,6 +47,19 @@ impl Model {
         Ok(&d.tau)
     }
 
+    /// G(q) per unit of gravity, ∂G/∂g (in v coordinates), into `d.tau`: gravity torques are
+    /// linear in g, so g times this is G(q) under any gravity g along −z, whatever the model's
+    /// own (what a controller's ground model computes).
+    pub fn gravity_regressor<'d>(
+        &self,
+        d: &'d mut Data,
+        q: &[f64],
+    ) -> Result<&'d DVector<f64>, SpatialError> {
+        self.check_q(q)?;
+        self.rnea_unchecked(d, q, None, None, 1.0);
+        Ok(&d.tau)
+    }
+
     /// Gravity vector G(q) = ∂V/∂q (in v coordinates), into `d.tau`.
     pub fn gravity_vector<'d>(
         &self,

@@ -330,24 +330,33 @@ proptest! {
         prop_assert!((x1.rotation - x2.rotation).amax() <= 1e-11);
     }
 
-    /// Momentum is conserved on random free-flying trees too (RK4, 10 s at 1 ms, under joint
-    /// torques and no gravity).
+    /// Momentum is conserved on random free-flying trees too (RK4 over 10 s under joint torques
+    /// and no gravity): the drift is at rounding level, or, on a fast-spinning tree, RK4's own
+    /// truncation error, which halving the step cuts by about 2⁴ (at least 8 is asked).
     #[test]
     fn random_free_flyers_conserve_momentum((model, q, v, _tau) in model_state(Just(Base::ORBIT), 5)) {
-        let nq = model.nq();
         let mut d = model.data();
         let h0 = model.momentum(&mut d, &q, &v).unwrap();
-        let mut ode = TreeOde::new(&model);
-        let mut x: Vec<f64> = q.iter().chain(&v).copied().collect();
-        let pd = Pd::new(&model, &x, 0.5);
-        let mut rk = Rk4::new(&x);
-        for i in 0..10_000 {
-            let t = i as f64 * 1e-3;
-            ode.set_torque(&pd.torque(&model, &x, t)).unwrap();
-            rk.step(&mut ode, t, &mut x, 1e-3).unwrap();
-        }
-        let h = model.momentum(&mut d, &x[..nq], &x[nq..]).unwrap();
         let scale = 1.0 + h0.to_vector().amax();
-        prop_assert!((h - h0).to_vector().amax() <= 1e-9 * scale, "{h:?} vs {h0:?}");
+        let drift = |dt: f64| {
+            let nq = model.nq();
+            let mut ode = TreeOde::new(&model);
+            let mut x: Vec<f64> = q.iter().chain(&v).copied().collect();
+            let pd = Pd::new(&model, &x, 0.5);
+            let mut rk = Rk4::new(&x);
+            let steps = (10.0 / dt).round() as usize;
+            for i in 0..steps {
+                let t = i as f64 * dt;
+                ode.set_torque(&pd.torque(&model, &x, t)).unwrap();
+                rk.step(&mut ode, t, &mut x, dt).unwrap();
+            }
+            let h = model.momentum(&mut model.data(), &x[..nq], &x[nq..]).unwrap();
+            (h - h0).to_vector().amax()
+        };
+        let coarse = drift(1e-3);
+        if coarse > 1e-9 * scale {
+            let fine = drift(5e-4);
+            prop_assert!(fine <= coarse / 8.0, "drift {coarse:e} at 1 ms, {fine:e} at 0.5 ms (scale {scale})");
+        }
     }
 }

@@ -17,7 +17,6 @@ use std::fmt::Write as _;
 use anyhow::Context;
 use spacearm_plot::animation::{Motion, stride_for};
 use spacearm_sim::Record;
-use spacearm_sim::plant::PlantModel;
 use spacearm_sim::scenario::Case;
 
 /// Samples kept per run at most: 50 per second over the paper's 10-s runs.
@@ -41,11 +40,7 @@ pub fn motion(case: &Case, rec: &Record) -> anyhow::Result<Motion> {
         .as_ref()
         .map_or(&case.plant, |(_, orbit)| orbit);
     let stride = stride_for(rec.len(), MAX_SAMPLES);
-    match plant {
-        PlantModel::Planar(model) => Motion::of(model, rec, stride),
-        PlantModel::Spatial(tree) => Motion::of_tree(tree, rec, stride),
-    }
-    .with_context(|| format!("case {}", case.name))
+    Motion::of(plant.as_ref(), rec, stride).with_context(|| format!("case {}", case.name))
 }
 
 /// The case's title for the page: its description, else its name.

@@ -2,14 +2,14 @@
 //! model (the plant as designed: the ground model on a fixed base, the zero-momentum joint
 //! dynamics on a free-floating one; see [`crate::computed_torque`]).
 
-use spacearm_model::Mount;
+use spacearm_spatial::Base;
 
 use super::controller::{AnyController, ComputedTorqueSpec, ControllerSpec};
 use super::values::{Gains, bad, gravity, positive};
-use crate::computed_torque::{ComputedTorque, NominalModel};
+use crate::computed_torque::ComputedTorque;
 use crate::controller::ErrorRate;
 use crate::error::SimError;
-use crate::plant::PlantModel;
+use crate::plant::Robot;
 
 /// Default natural frequency ω_n of each joint's error, rad/s: as ADRC's and TDE's bandwidth,
 /// far above the paper's circle (0.63 rad/s) and a tenth of 1/dt at the paper's 0.01 s period.
@@ -40,7 +40,7 @@ fn per_joint(
 impl ControllerSpec {
     pub(super) fn computed_torque(
         &self,
-        plant: &PlantModel,
+        plant: &dyn Robot,
         resolved: &mut ControllerSpec,
     ) -> Result<AnyController, SimError> {
         if self.derivative != ErrorRate::Rate {
@@ -50,7 +50,7 @@ impl ControllerSpec {
             ));
         }
         let spec = self.computed_torque.clone().unwrap_or_default();
-        let n = plant.n_joints();
+        let n = plant.sizes().joints;
         let omega = per_joint(
             "controller.computed_torque.natural_frequency",
             &spec.natural_frequency,
@@ -74,10 +74,7 @@ impl ControllerSpec {
                 ));
             }
             resolved.gravity_model_g = None;
-            match plant {
-                PlantModel::Planar(m) => NominalModel::Planar(m.clone()),
-                PlantModel::Spatial(t) => NominalModel::Spatial(Box::new(t.model.clone())),
-            }
+            plant.on_base(Base::ORBIT)?
         } else {
             // The plant's own gravity unless told otherwise (the nominal model is exact).
             let g = gravity(
@@ -85,15 +82,7 @@ impl ControllerSpec {
                 self.gravity_model_g.unwrap_or(plant.gravity()),
             )?;
             resolved.gravity_model_g = Some(g);
-            match plant {
-                PlantModel::Planar(m) => NominalModel::Planar(m.remount(Mount::Fixed { g })?),
-                PlantModel::Spatial(t) => {
-                    NominalModel::Spatial(Box::new(spacearm_spatial::Model::new(
-                        &t.description,
-                        spacearm_spatial::Base::Fixed { g },
-                    )?))
-                }
-            }
+            plant.on_base(Base::Fixed { g })?
         };
         resolved.computed_torque = Some(ComputedTorqueSpec {
             natural_frequency: Some(Gains::PerJoint(omega.clone())),

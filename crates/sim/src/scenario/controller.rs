@@ -1,6 +1,6 @@
 //! `[controller]`: which controller, its gains, and the fuzzy scheduler or gravity estimate.
 
-use crate::plant::PlantModel;
+use crate::plant::Robot;
 use serde::{Deserialize, Serialize};
 use spacearm_fuzzy::{Engine, EngineOptions, Resolution};
 
@@ -288,6 +288,20 @@ pub enum AnyController {
     ComputedTorque(ComputedTorque),
 }
 
+impl AnyController {
+    /// The controller, whatever its kind, as the closed loop runs it.
+    pub fn as_dyn(&self) -> &dyn crate::controller::DynController {
+        match self {
+            AnyController::Pid(c) => c,
+            AnyController::Fuzzy(c) => c.as_ref(),
+            AnyController::Adaptive(c) => c,
+            AnyController::Adrc(c) => c,
+            AnyController::Tde(c) => c,
+            AnyController::ComputedTorque(c) => c,
+        }
+    }
+}
+
 /// Gains resolved per joint.
 struct PerJoint {
     kp: Vec<f64>,
@@ -301,7 +315,7 @@ impl ControllerSpec {
     /// the scheduler or estimate written out).
     pub fn build(
         &self,
-        plant: &PlantModel,
+        plant: &dyn Robot,
         res: &Resources,
         q_start: &[f64],
         setting: LoopSetting,
@@ -313,7 +327,7 @@ impl ControllerSpec {
             ControllerKind::Tde => self.tde(plant, q_start, &mut resolved)?,
             ControllerKind::ComputedTorque => self.computed_torque(plant, &mut resolved)?,
             kind => {
-                let gains = self.pid_gains(plant.n_joints(), &mut resolved)?;
+                let gains = self.pid_gains(plant.sizes().joints, &mut resolved)?;
                 match kind {
                     ControllerKind::PidAdaptiveGravity => {
                         self.adaptive_pid(plant, gains, &mut resolved)?
@@ -399,13 +413,13 @@ impl ControllerSpec {
         Ok(gains)
     }
 
-    fn gravity_model(&self, plant: &PlantModel, g: f64) -> Result<GravityModel, SimError> {
+    fn gravity_model(&self, plant: &dyn Robot, g: f64) -> Result<GravityModel, SimError> {
         ground_gravity(plant, gravity("controller.gravity_model_g", g)?)
     }
 
     fn pid(
         &self,
-        plant: &PlantModel,
+        plant: &dyn Robot,
         gains: PerJoint,
         resolved: &mut ControllerSpec,
     ) -> Result<AnyController, SimError> {
@@ -434,7 +448,7 @@ impl ControllerSpec {
 
     fn adaptive_pid(
         &self,
-        plant: &PlantModel,
+        plant: &dyn Robot,
         gains: PerJoint,
         resolved: &mut ControllerSpec,
     ) -> Result<AnyController, SimError> {
@@ -470,7 +484,7 @@ impl ControllerSpec {
 
     fn fuzzy_pid(
         &self,
-        plant: &PlantModel,
+        plant: &dyn Robot,
         gains: PerJoint,
         res: &Resources,
         resolved: &mut ControllerSpec,
@@ -519,11 +533,8 @@ impl ControllerSpec {
 }
 
 /// The ground gravity model of `plant` with gravity `g`.
-fn ground_gravity(plant: &PlantModel, g: f64) -> Result<GravityModel, SimError> {
-    match plant {
-        PlantModel::Planar(m) => GravityModel::new(m, g),
-        PlantModel::Spatial(t) => GravityModel::spatial(&t.description, g),
-    }
+fn ground_gravity(plant: &dyn Robot, g: f64) -> Result<GravityModel, SimError> {
+    GravityModel::new(plant, g)
 }
 
 /// The fuzzy engine of `[controller.fuzzy]`: a shipped preset or the loaded file's text.

@@ -42,10 +42,11 @@ pub use sensor::SensorSpec;
 pub use simulation::{Grid, IntegratorKind, MAX_SAMPLES, MAX_SUBSTEPS, MIN_RTOL, SimulationSpec};
 pub use values::Gains;
 
-use crate::closed_loop::{Integrator, Release, RunOptions, simulate_with};
-use crate::controller::Controller;
+use std::sync::Arc;
+
+use crate::closed_loop::{Integrator, Job};
 use crate::error::{Input, SimError};
-use crate::plant::{Plant as PlantTrait, PlantModel};
+use crate::plant::Robot;
 use crate::record::Record;
 use crate::reference::JointReference;
 use crate::trajectory::Samples;
@@ -92,13 +93,13 @@ pub struct Resources {
 pub struct Case {
     pub name: String,
     /// The simulated plant: the planar arm, or a spatial tree from URDF.
-    pub plant: PlantModel,
+    pub plant: Arc<dyn Robot>,
     pub reference: JointReference,
     pub controller: AnyController,
     pub x0: Vec<f64>,
     pub integrator: Integrator,
     /// Ground-to-orbit release: the sample at which it happens and the orbiting plant.
-    pub release: Option<(usize, PlantModel)>,
+    pub release: Option<(usize, Arc<dyn Robot>)>,
     /// Actuator limits per joint, N·m.
     pub torque_limit: Option<Vec<f64>>,
     /// Noise on what the controller measures.
@@ -118,55 +119,17 @@ impl Case {
     }
 
     fn run_reporting(&self, progress: Option<&dyn Fn(usize, usize)>) -> Result<Record, SimError> {
-        let at = self.release.as_ref().map(|(k, _)| *k);
-        let orbit = self.release.as_ref().map(|(_, p)| p);
-        match (&self.plant, orbit) {
-            (PlantModel::Planar(p), None) => self.run_on(p, None, progress),
-            (PlantModel::Planar(p), Some(PlantModel::Planar(o))) => {
-                self.run_on(p, at.map(|k| (k, o)), progress)
-            }
-            (PlantModel::Spatial(p), None) => self.run_on(p.as_ref(), None, progress),
-            (PlantModel::Spatial(p), Some(PlantModel::Spatial(o))) => {
-                self.run_on(p.as_ref(), at.map(|k| (k, o.as_ref())), progress)
-            }
-            _ => Err(SimError::Invalid {
-                key: "release".into(),
-                reason: "the orbiting plant is not the same kind of arm as the ground's".into(),
-            }),
-        }
-    }
-
-    /// The run on one kind of plant, with every controller.
-    fn run_on<P: PlantTrait>(
-        &self,
-        p: &P,
-        release: Option<(usize, &P)>,
-        progress: Option<&dyn Fn(usize, usize)>,
-    ) -> Result<Record, SimError> {
-        let o = RunOptions {
-            release: release.map(|(at_step, orbit)| Release { at_step, orbit }),
+        let job = Job {
+            reference: &self.reference,
+            controller: self.controller.as_dyn(),
+            x0: &self.x0,
+            integrator: self.integrator,
+            release: self.release.as_ref().map(|(k, p)| (*k, p.as_ref())),
             torque_limit: self.torque_limit.as_deref(),
             progress,
             noise: self.noise,
-            ..RunOptions::default()
         };
-        fn go<P: PlantTrait, C: Controller>(
-            case: &Case,
-            p: &P,
-            o: RunOptions<P>,
-            c: &C,
-        ) -> Result<Record, SimError> {
-            simulate_with(p, o, &case.reference, c, &case.x0, case.integrator)
-        }
-        match &self.controller {
-            AnyController::Pid(c) => go(self, p, o, c),
-            AnyController::Fuzzy(c) => go(self, p, o, c.as_ref()),
-            AnyController::Adaptive(c) => go(self, p, o, c),
-            AnyController::Adrc(c) => go(self, p, o, c),
-            AnyController::Tde(c) => go(self, p, o, c),
-            AnyController::ComputedTorque(c) => go(self, p, o, c),
-        }
-        .map_err(keyed)
+        self.plant.simulate(&job).map_err(keyed)
     }
 }
 
@@ -239,7 +202,7 @@ impl Scenario {
             .release
             .map(|r| r.build(simulated.mount(), simulated.arm(), &grid))
             .transpose()?
-            .map(|(k, orbit)| (k, PlantModel::Planar(orbit)));
+            .map(|(k, orbit)| (k, Arc::new(orbit) as Arc<dyn Robot>));
         let noise = self.sensor.unwrap_or_default().build()?;
         let (reference, x0, initial) = match self.trajectory.joint_path(res, model.n_joints())? {
             Some(path) => build_joint_start((&self.ik, &self.initial), &model, &path, &grid),
@@ -262,13 +225,14 @@ impl Scenario {
         }
         .map_err(keyed)?;
         let q_start = &x0[model.base_dofs()..model.nq()];
-        let nominal = PlantModel::Planar(model);
+        let nominal: Arc<dyn Robot> = Arc::new(model);
         let setting = LoopSetting {
             dt: grid.dt,
             torque_limit: torque_limit.as_deref(),
         };
         let (controller, controller_spec) =
-            self.controller.build(&nominal, res, q_start, setting)?;
+            self.controller
+                .build(nominal.as_ref(), res, q_start, setting)?;
         let name = self.name_or(fallback_name);
         let resolved = Scenario {
             name: Some(name.clone()),
@@ -280,7 +244,7 @@ impl Scenario {
         };
         Ok(Case {
             name,
-            plant: PlantModel::Planar(simulated),
+            plant: Arc::new(simulated),
             reference,
             controller,
             x0,

@@ -1,13 +1,13 @@
 //! Building the model-free controllers of `[controller]`: ADRC and TDE, with defaults taken
 //! from the arm's inertia at the start, the control period and the actuator limits.
 
-use spacearm_model::Mount;
+use spacearm_spatial::Base;
 
 use super::controller::{AdrcSpec, AnyController, ControllerSpec, LoopSetting, TdeSpec};
 use super::values::{Gains, bad, positive};
 use crate::adrc::{Adrc, FalGains};
 use crate::error::SimError;
-use crate::plant::PlantModel;
+use crate::plant::Robot;
 use crate::tde::Tde;
 
 /// The default ADRC observer is at most this many radians of the sampling rate: ω_o·dt ≤ 0.4.
@@ -29,21 +29,8 @@ pub const TDE_INERTIA_FRACTION: f64 = 0.5;
 
 /// The inertia each joint feels at `q` with the others held: the diagonal of the ground
 /// model's mass matrix (the arm bolted down, whatever its mount now).
-fn nominal_inertia(plant: &PlantModel, q: &[f64]) -> Result<Vec<f64>, SimError> {
-    match plant {
-        PlantModel::Planar(plant) => {
-            let ground = plant.remount(Mount::Fixed { g: 0.0 })?;
-            let mut d = ground.data();
-            let m = ground.mass_matrix(&mut d, q)?;
-            Ok((0..ground.n_joints()).map(|j| m[(j, j)]).collect())
-        }
-        PlantModel::Spatial(tree) => {
-            let ground = tree.rebased(spacearm_spatial::Base::Fixed { g: 0.0 })?;
-            let mut d = ground.model.data();
-            let m = ground.model.crba(&mut d, q)?;
-            Ok((0..ground.model.nv()).map(|j| m[(j, j)]).collect())
-        }
-    }
+fn nominal_inertia(plant: &dyn Robot, q: &[f64]) -> Result<Vec<f64>, SimError> {
+    plant.on_base(Base::Fixed { g: 0.0 })?.inertia_diagonal(q)
 }
 
 /// One positive value per joint, `default` per joint when not given.
@@ -83,7 +70,7 @@ pub fn adrc_controller_bandwidth(inertia: &[f64], setting: LoopSetting) -> Vec<f
 impl ControllerSpec {
     pub(super) fn adrc(
         &self,
-        plant: &PlantModel,
+        plant: &dyn Robot,
         q_start: &[f64],
         setting: LoopSetting,
         resolved: &mut ControllerSpec,
@@ -127,12 +114,12 @@ impl ControllerSpec {
 
     pub(super) fn tde(
         &self,
-        plant: &PlantModel,
+        plant: &dyn Robot,
         q_start: &[f64],
         resolved: &mut ControllerSpec,
     ) -> Result<AnyController, SimError> {
         let spec = self.tde.clone().unwrap_or_default();
-        let n = plant.n_joints();
+        let n = plant.sizes().joints;
         let nominal = nominal_inertia(plant, q_start)?;
         let inertia = per_joint_positive(
             "controller.tde.inertia",

@@ -1,6 +1,8 @@
 //! Building a scenario whose plant is a URDF file (`plant.model`): the tree on the ground or on
 //! a free-flying base, its 3D path and damped least-squares IK, the start, the release.
 
+use std::sync::Arc;
+
 use nalgebra::{Matrix3, Vector2, Vector3};
 use spacearm_spatial::{Base, Inertial, RobotDescription, Transform};
 
@@ -12,7 +14,7 @@ use super::{Case, Resources, Scenario, keyed};
 use crate::closed_loop::MAX_REFERENCE_RATE;
 use crate::error::SimError;
 use crate::ik3d::{DlsSettings, Path3, plane_axes, release_reference, tree_reference};
-use crate::plant::{PlantModel, TreePlant};
+use crate::plant::{Robot, TreePlant};
 use crate::reference::{IkMode, JointReference};
 
 type V3 = Vector3<f64>;
@@ -349,7 +351,7 @@ fn start(
         ));
     }
     let mut x0 = tree.model.neutral();
-    let (jq, _) = crate::plant::Plant::joint_offsets(tree);
+    let jq = tree.sizes().joint_q;
     x0[jq..].copy_from_slice(&q0);
     x0.extend(std::iter::repeat_n(0.0, tree.model.base_dofs()));
     x0.extend(&qd0);
@@ -476,12 +478,14 @@ pub(super) fn build(s: &Scenario, fallback: &str, res: &Resources) -> Result<Cas
     };
     let (x0, initial) = start(&s.initial, &reference, &nominal, generalized && free)?;
     let q_start = x0[nominal.model.nq() - n..nominal.model.nq()].to_vec();
-    let nominal = PlantModel::Spatial(Box::new(nominal));
+    let nominal: Arc<dyn Robot> = Arc::new(nominal);
     let setting = super::LoopSetting {
         dt: grid.dt,
         torque_limit: torque_limit.as_deref(),
     };
-    let (controller, controller_spec) = s.controller.build(&nominal, res, &q_start, setting)?;
+    let (controller, controller_spec) =
+        s.controller
+            .build(nominal.as_ref(), res, &q_start, setting)?;
     let name = s.name_or(fallback);
     let resolved = Scenario {
         name: Some(name.clone()),
@@ -494,12 +498,12 @@ pub(super) fn build(s: &Scenario, fallback: &str, res: &Resources) -> Result<Cas
     };
     Ok(Case {
         name,
-        plant: PlantModel::Spatial(Box::new(simulated)),
+        plant: Arc::new(simulated),
         reference,
         controller,
         x0,
         integrator: grid.integrator,
-        release: release.map(|(k, orbit)| (k, PlantModel::Spatial(Box::new(orbit)))),
+        release: release.map(|(k, orbit)| (k, Arc::new(orbit) as Arc<dyn Robot>)),
         torque_limit,
         noise,
         resolved,

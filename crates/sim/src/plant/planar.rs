@@ -309,7 +309,7 @@ impl Robot for Model {
     fn on_base(&self, base: Base) -> Result<Arc<dyn Robot>, SimError> {
         let mount = match base {
             Base::Fixed { g } => Mount::Fixed { g },
-            Base::FreeFlyer { g } if g == 0.0 => Mount::FreeFloating,
+            Base::FreeFlyer { g: 0.0 } => Mount::FreeFloating,
             Base::FreeFlyer { g } => {
                 return Err(SimError::Invalid {
                     key: "plant.g".into(),

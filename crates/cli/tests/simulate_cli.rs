@@ -287,7 +287,7 @@ fn bad_scenario_values_name_their_key() {
         ),
         (
             "[plant]\nbase = \"fixed\"\n[controller]\nkind = \"lqr\"\n",
-            &["controller.kind", "unknown variant"],
+            &["controller.kind", "unknown controller"],
         ),
         (
             "[plant]\nbase = \"fixed\"\n[controller]\nkind = \"pid\"\nkp = [1.0, 2.0, 3.0]\n",
@@ -424,7 +424,7 @@ fn bad_scenario_values_name_their_key() {
         ),
         (
             "[plant]\nbase = \"fixed\"\n[controller]\nkind = \"pid-adaptive-gravity\"\ngravity_model_g = 9.8\n",
-            &["controller.gravity_model_g", "initial_g"],
+            &["controller.gravity_model_g", "kind = \"pid-gravity\""],
         ),
     ];
     for (i, (text, expect)) in cases.iter().enumerate() {

@@ -101,6 +101,8 @@ pub trait DynController: std::fmt::Debug + Send + Sync {
     fn applied_dyn(&self, state: &mut dyn Any, tau: &[f64]);
     /// See [`Controller::counters`].
     fn counters_dyn(&self, state: &dyn Any) -> Vec<(&'static str, usize)>;
+    /// The controller itself, to read a law's own settings (a fuzzy PID's engine).
+    fn as_any(&self) -> &dyn Any;
 }
 
 /// The state handed back is always the one [`DynController::new_state_dyn`] made.
@@ -113,7 +115,7 @@ fn own<T: Any>(state: &mut dyn Any) -> Result<&mut T, SimError> {
 
 impl<C> DynController for C
 where
-    C: Controller + std::fmt::Debug + Send + Sync,
+    C: Controller + std::fmt::Debug + Send + Sync + 'static,
     C::State: Send + 'static,
 {
     fn new_state_dyn(&self) -> Box<dyn Any + Send> {
@@ -142,6 +144,9 @@ where
             .downcast_ref()
             .map(|s| self.counters(s))
             .unwrap_or_default()
+    }
+    fn as_any(&self) -> &dyn Any {
+        self
     }
 }
 
@@ -256,160 +261,6 @@ impl GravityModel {
         for (t, g) in tau.iter_mut().zip(buf.iter()) {
             *t += g;
         }
-        Ok(())
-    }
-}
-
-/// The running parts of a PID: integral of the error and the previous sample's error.
-#[derive(Debug, Clone)]
-pub struct PidState {
-    pub integral: Vec<f64>,
-    pub previous_error: Vec<f64>,
-    pub started: bool,
-    pub(crate) gravity_scratch: Option<(GravityScratch, Vec<f64>)>,
-}
-
-impl PidState {
-    pub(crate) fn new(joints: usize, gravity: Option<&GravityModel>) -> Self {
-        PidState {
-            integral: vec![0.0; joints],
-            previous_error: vec![0.0; joints],
-            started: false,
-            gravity_scratch: gravity.map(|g| (g.scratch(), vec![0.0; joints])),
-        }
-    }
-
-    /// Forget the integral and the previous error.
-    pub fn reset(&mut self) {
-        self.integral.iter_mut().for_each(|x| *x = 0.0);
-        self.previous_error.iter_mut().for_each(|x| *x = 0.0);
-        self.started = false;
-    }
-
-    /// Update the integral (rectangle rule, current sample included) and return ė for joint j.
-    pub(crate) fn advance(
-        &mut self,
-        j: usize,
-        e: f64,
-        edot_rate: f64,
-        m: &Measurement,
-        rate: ErrorRate,
-    ) -> f64 {
-        self.integral[j] += e * m.dt;
-        match rate {
-            ErrorRate::Rate => edot_rate,
-            ErrorRate::Difference if self.started => (e - self.previous_error[j]) / m.dt,
-            ErrorRate::Difference => 0.0,
-        }
-    }
-}
-
-/// τ = kp·e + ki·∫e + kd·ė per joint, optionally + G(q; g_model).
-#[derive(Debug, Clone)]
-pub struct Pid {
-    pub kp: Vec<f64>,
-    pub ki: Vec<f64>,
-    pub kd: Vec<f64>,
-    pub derivative: ErrorRate,
-    pub gravity: Option<GravityModel>,
-}
-
-impl Controller for Pid {
-    type State = PidState;
-
-    fn new_state(&self) -> PidState {
-        PidState::new(self.kp.len(), self.gravity.as_ref())
-    }
-
-    fn signals(&self) -> Signals {
-        Signals {
-            per_joint: GAINS,
-            scalar: &[],
-        }
-    }
-
-    fn update(&self, s: &mut PidState, m: &Measurement, out: &mut Command) -> Result<(), SimError> {
-        for j in 0..self.kp.len() {
-            let e = m.q_des[j] - m.q[j];
-            let edot = s.advance(j, e, m.qd_des[j] - m.qd[j], m, self.derivative);
-            out.tau[j] = self.kp[j] * e + self.ki[j] * s.integral[j] + self.kd[j] * edot;
-            out.set(0, j, self.kp[j]);
-            out.set(1, j, self.ki[j]);
-            out.set(2, j, self.kd[j]);
-            s.previous_error[j] = e;
-        }
-        s.started = true;
-        if let (Some(g), Some((d, buf))) = (&self.gravity, s.gravity_scratch.as_mut()) {
-            g.add_to(d, m.q, buf, out.tau)?;
-        }
-        Ok(())
-    }
-}
-
-/// PID plus gravity compensation with an estimate ĝ learnt online, so that the same controller
-/// carries the arm on the ground and stops pushing against a missing gravity in orbit. Gravity
-/// torques are linear in g, G(q; g) = g·φ(q), and ĝ follows the gradient law
-/// dĝ/dt = γ·φ(q)ᵀ(ė + λe) (the adaptive gravity compensation of Slotine and Li, with one
-/// parameter), integrated once per sample.
-#[derive(Debug, Clone)]
-pub struct AdaptiveGravityPid {
-    /// The PID part (its own gravity model must be `None`).
-    pub pid: Pid,
-    /// Ground model of the arm used for the regressor φ(q) = G(q; 1).
-    pub regressor: GravityModel,
-    /// Starting estimate ĝ(0), m/s² (the ground value a controller is tuned with).
-    pub initial_g: f64,
-    /// Adaptation gain γ.
-    pub gain: f64,
-    /// Weight λ of the error in ė + λe, 1/s.
-    pub lambda: f64,
-}
-
-/// State of an adaptive run: the PID's, the estimate, and scratch for the regressor.
-#[derive(Debug, Clone)]
-pub struct AdaptiveGravityState {
-    pub pid: PidState,
-    pub g_hat: f64,
-    scratch: (GravityScratch, Vec<f64>),
-}
-
-impl Controller for AdaptiveGravityPid {
-    type State = AdaptiveGravityState;
-
-    fn new_state(&self) -> AdaptiveGravityState {
-        let n = self.pid.kp.len();
-        AdaptiveGravityState {
-            pid: PidState::new(n, None),
-            g_hat: self.initial_g,
-            scratch: (self.regressor.scratch(), vec![0.0; n]),
-        }
-    }
-
-    fn signals(&self) -> Signals {
-        Signals {
-            per_joint: GAINS,
-            scalar: &["g_hat"],
-        }
-    }
-
-    fn update(
-        &self,
-        s: &mut AdaptiveGravityState,
-        m: &Measurement,
-        out: &mut Command,
-    ) -> Result<(), SimError> {
-        self.pid.update(&mut s.pid, m, out)?;
-        let (d, phi) = &mut s.scratch;
-        self.regressor.unit_into(d, m.q, phi)?;
-        // The estimate moves with this sample's error (as the integral does), then acts.
-        let drive: f64 = (0..phi.len())
-            .map(|j| phi[j] * ((m.qd_des[j] - m.qd[j]) + self.lambda * (m.q_des[j] - m.q[j])))
-            .sum();
-        s.g_hat += self.gain * drive * m.dt;
-        for (t, p) in out.tau.iter_mut().zip(phi.iter()) {
-            *t += s.g_hat * p;
-        }
-        out.scalar[0] = s.g_hat;
         Ok(())
     }
 }

@@ -1,11 +1,9 @@
 //! Trajectories, controllers, the closed loop, metrics and scenarios.
 
-pub mod adrc;
 pub mod closed_loop;
-pub mod computed_torque;
 pub mod controller;
+pub mod controllers;
 pub mod error;
-pub mod fuzzy_pid;
 pub mod ik3d;
 pub mod joint_trajectory;
 pub mod load;
@@ -19,9 +17,9 @@ pub mod rng;
 pub mod scenario;
 pub mod study;
 pub mod sweep;
-pub mod tde;
 pub mod trajectory;
 pub mod tune;
+pub mod values;
 
 pub use error::SimError;
 pub use metrics::Metrics;

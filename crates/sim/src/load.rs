@@ -59,16 +59,23 @@ pub fn parse_toml<T: DeserializeOwned>(path: &Path, text: &str) -> anyhow::Resul
     serde_path_to_error::deserialize(de).map_err(|e| {
         let key = e.path().to_string();
         let inner = e.into_inner();
+        let message = inner.message().trim().replace('\n', " ");
+        // A section read by its own rules (`[controller]` by its kind) names the key inside
+        // it: placed at that key's line.
+        if let Some((nested, reason)) = message
+            .strip_prefix("key ")
+            .and_then(|m| m.split_once(": "))
+            .filter(|(nested, _)| nested.starts_with(&format!("{key}.")))
+        {
+            let span = key_span(text, nested).or(inner.span());
+            return anyhow!("{}: key {nested}: {reason}", place(span));
+        }
         let key = if key == "." || key.is_empty() {
             String::new()
         } else {
             format!("key {key}: ")
         };
-        anyhow!(
-            "{}: {key}{}",
-            place(inner.span()),
-            inner.message().trim().replace('\n', " ")
-        )
+        anyhow!("{}: {key}{message}", place(inner.span()))
     })
 }
 
@@ -296,17 +303,24 @@ pub fn build_case_from(
 ) -> anyhow::Result<Case> {
     let dir = path.parent().unwrap_or(Path::new("."));
     let mut res = Resources::default();
-    if let Some(fis) = scenario.fis_file().map(str::to_string) {
-        let fis_path = dir.join(&fis);
-        res.fis_text = Some(files.read(&fis_path).map_err(|e| SimError::Invalid {
-            key: "controller.fuzzy.fis".into(),
+    let named: Vec<(&str, String)> = scenario
+        .controller_files()
+        .into_iter()
+        .map(|(key, file)| (key, file.to_string()))
+        .collect();
+    for (key, file) in named {
+        let file_path = dir.join(&file);
+        let text = files.read(&file_path).map_err(|e| SimError::Invalid {
+            key: key.into(),
             reason: format!("{e:#}"),
-        })?);
+        })?;
+        res.files.insert(key.to_string(), text);
         // The resolved scenario must work from wherever it is written.
-        let abs = std::path::absolute(&fis_path).unwrap_or(fis_path);
-        if let Some(f) = scenario.controller.fuzzy.as_mut() {
-            f.fis = abs.display().to_string();
-        }
+        let abs = std::path::absolute(&file_path).unwrap_or(file_path);
+        scenario
+            .controller
+            .spec_mut()
+            .set_file(key, abs.display().to_string());
     }
     if let Some(csv) = scenario.csv_file().map(str::to_string) {
         let csv_path = dir.join(&csv);

@@ -12,7 +12,8 @@ use spacearm_sim::closed_loop::{
     Integrator, MAX_PLANT_STEPS, MAX_RATE, MAX_STEPS_PER_PERIOD, RunOptions, WorkLimit,
     simulate_with,
 };
-use spacearm_sim::controller::{ErrorRate, Pid};
+use spacearm_sim::controller::ErrorRate;
+use spacearm_sim::controllers::pid::law::Pid;
 use spacearm_sim::error::Input;
 use spacearm_sim::paper;
 use spacearm_sim::reference::{IkMode, joint_reference};
@@ -90,10 +91,7 @@ fn the_library_refuses_rk4_work_beyond_its_limit_before_doing_any() {
                 ..RunOptions::default()
             },
             &case.reference,
-            match &case.controller {
-                spacearm_sim::scenario::AnyController::Pid(c) => c,
-                _ => unreachable!(),
-            },
+            case.controller.as_any().downcast_ref::<Pid>().unwrap(),
             &case.x0,
             case.integrator,
         )
@@ -122,9 +120,7 @@ fn dormand_prince_stops_at_its_step_budget_per_run() {
     // Accepted and rejected steps both count; the paper's run needs at least one per period.
     assert!(full.plant_steps >= 1000, "{}", full.plant_steps);
     let budget = full.plant_steps / 2;
-    let spacearm_sim::scenario::AnyController::Pid(c) = &case.controller else {
-        unreachable!()
-    };
+    let c = case.controller.as_any().downcast_ref::<Pid>().unwrap();
     let err = simulate_with(
         case.plant.planar().unwrap(),
         RunOptions {

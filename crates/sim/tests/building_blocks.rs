@@ -7,7 +7,8 @@ use nalgebra::Vector2;
 use proptest::prelude::*;
 use spacearm_model::{Model, Mount};
 use spacearm_sim::Metrics;
-use spacearm_sim::controller::{Command, Controller, ErrorRate, GravityModel, Measurement, Pid};
+use spacearm_sim::controller::{Command, Controller, ErrorRate, GravityModel, Measurement};
+use spacearm_sim::controllers::pid::law::Pid;
 use spacearm_sim::record::Record;
 use spacearm_sim::trajectory::{Samples, Trajectory};
 
@@ -554,8 +555,14 @@ mod perturbation_and_noise {
         }
         // b0 comes from the nominal arm: the same in both resolved scenarios.
         assert_eq!(
-            nominal.resolved.controller.adrc,
-            heavy.resolved.controller.adrc
+            nominal
+                .resolved
+                .controller
+                .get::<spacearm_sim::controllers::adrc::AdrcSpec>(),
+            heavy
+                .resolved
+                .controller
+                .get::<spacearm_sim::controllers::adrc::AdrcSpec>()
         );
         assert_eq!(heavy.resolved.plant.arm, nominal.resolved.plant.arm);
     }

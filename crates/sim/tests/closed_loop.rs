@@ -6,10 +6,13 @@ use nalgebra::DVector;
 use spacearm_model::{Model, Mount};
 use spacearm_sim::Metrics;
 use spacearm_sim::closed_loop::{Integrator, simulate};
-use spacearm_sim::controller::{ErrorRate, GravityModel, Pid};
+use spacearm_sim::controller::{ErrorRate, GravityModel};
+use spacearm_sim::controllers::fuzzy_pid::FuzzyPidSpec;
+use spacearm_sim::controllers::fuzzy_pid::law::FuzzyPid;
+use spacearm_sim::controllers::pid::law::Pid;
 use spacearm_sim::paper;
 use spacearm_sim::reference::{IkMode, joint_reference};
-use spacearm_sim::scenario::{AnyController, Resources, Scenario};
+use spacearm_sim::scenario::{Resources, Scenario};
 use spacearm_sim::trajectory::Trajectory;
 
 fn build(s: &Scenario) -> spacearm_sim::scenario::Case {
@@ -211,9 +214,11 @@ fn one_rk4_step_per_control_period_is_converged() {
 fn fuzzy_pid_gains_follow_eq_8() {
     let case = build(&paper_case("fig12-fuzzy-ground"));
     let rec = case.run().unwrap();
-    let AnyController::Fuzzy(c) = &case.controller else {
-        panic!("fuzzy case")
-    };
+    let c = case
+        .controller
+        .as_any()
+        .downcast_ref::<FuzzyPid>()
+        .expect("fuzzy case");
     let engine = c.engine();
     let sys = engine.system();
     let (ie, iec) = (
@@ -450,13 +455,20 @@ fn a_sampled_loop_past_its_stability_limit_stops_with_a_reason_in_control_terms(
 
 #[test]
 fn a_zero_gain_floor_keeps_every_scheduled_gain_non_negative() {
-    use spacearm_sim::fuzzy_pid::GainFloor;
+    use spacearm_sim::controllers::fuzzy_pid::law::GainFloor;
     // Fig. 13 with the ground's gravity compensation: eq. (8) as written drives ki below zero.
     let mut s = paper_case("fig13-fuzzy-space");
-    s.controller.gravity_model_g = Some(9.8);
+    s.controller
+        .get_mut::<FuzzyPidSpec>()
+        .unwrap()
+        .gravity_model_g = Some(9.8);
     let as_written = Metrics::of(&build(&s).run().unwrap());
     assert!(as_written.ki_range[0][0] < 0.0, "{:?}", as_written.ki_range);
-    s.controller.fuzzy.as_mut().unwrap().gain_floor = GainFloor::Zero;
+    s.controller
+        .get_mut::<FuzzyPidSpec>()
+        .unwrap()
+        .fuzzy_mut()
+        .gain_floor = GainFloor::Zero;
     let floored = Metrics::of(&build(&s).run().unwrap());
     for range in [&floored.kp_range, &floored.ki_range, &floored.kd_range] {
         assert!(range.iter().all(|r| r[0] >= 0.0), "{range:?}");
@@ -592,7 +604,7 @@ fn the_fuzzy_firing_threshold_and_maxima_keys_reach_the_engine() {
         }
         fis += "[Rules]\n1 1, 1 1 1 (1) : 1\n1 1, 2 2 2 (1) : 1\n";
         let res = spacearm_sim::scenario::Resources {
-            fis_text: Some(fis),
+            files: [("controller.fuzzy.fis".to_string(), fis)].into(),
             ..Default::default()
         };
         s.build("t", &res).unwrap().run().unwrap()

@@ -344,23 +344,29 @@ fn a_urdf_arm_tracks_a_joint_quintic_with_computed_torque() {
 
 #[test]
 fn computed_torque_refuses_keys_that_do_not_apply() {
-    let msg = |extra: &str| {
-        let text =
-            format!("[plant]\nbase = \"free\"\n[controller]\nkind = \"computed-torque\"\n{extra}");
-        case(&text, None).unwrap_err().to_string()
+    let text = |extra: &str| {
+        format!("[plant]\nbase = \"free\"\n[controller]\nkind = \"computed-torque\"\n{extra}")
     };
-    let e = msg("kp = 10.0\n");
+    let msg = |extra: &str| case(&text(extra), None).unwrap_err().to_string();
+    // Keys of other kinds are parse errors at their key, listing the kind's own.
+    let parse = |extra: &str| {
+        let t = text(extra);
+        spacearm_sim::load::parse_toml::<Scenario>(std::path::Path::new("ct.toml"), &t)
+            .unwrap_err()
+            .to_string()
+    };
+    let e = parse("kp = 10.0\n");
     assert!(
-        e.contains("controller.kp") && e.contains("controller.computed_torque"),
+        e.contains("ct.toml:5:6: key controller.kp") && e.contains("computed_torque"),
         "{e}"
     );
+    let e = parse("derivative = \"difference\"\n");
+    assert!(e.contains("key controller.derivative"), "{e}");
     let e = msg("gravity_model_g = 9.8\n");
     assert!(
         e.contains("controller.gravity_model_g") && e.contains("free-floating"),
         "{e}"
     );
-    let e = msg("derivative = \"difference\"\n");
-    assert!(e.contains("controller.derivative"), "{e}");
     let e = msg("[controller.computed_torque]\nnatural_frequency = [1.0, 2.0, 3.0]\n");
     assert!(
         e.contains("controller.computed_torque.natural_frequency"),

@@ -2,9 +2,9 @@
 //! finds a constant disturbance at the rate its bandwidth sets; TDE knows a constant load after
 //! one control period.
 
-use spacearm_sim::adrc::{Adrc, FalGains, fal};
 use spacearm_sim::controller::{Command, Controller, Measurement};
-use spacearm_sim::tde::Tde;
+use spacearm_sim::controllers::adrc::law::{Adrc, FalGains, fal};
+use spacearm_sim::controllers::tde::law::Tde;
 
 /// A rigid joint J q̈ = τ + d under torque held over each period, integrated exactly; the
 /// controller regulates it at q = 0. Returns the controller's published signal per sample.
@@ -219,7 +219,10 @@ mod on_the_paper_arm {
             .unwrap()
             .resolved
             .controller
+            .get::<spacearm_sim::controllers::adrc::AdrcSpec>()
+            .unwrap()
             .adrc
+            .clone()
             .unwrap();
         let v = |g: Option<spacearm_sim::scenario::Gains>| match g {
             Some(spacearm_sim::scenario::Gains::PerJoint(v)) => v,
@@ -265,23 +268,30 @@ mod on_the_paper_arm {
 
     #[test]
     fn gains_and_models_of_other_kinds_are_refused_by_key() {
+        // Keys of another kind are refused as the file is read, at their line.
+        let parsed = |text: &str| {
+            spacearm_sim::load::parse_toml::<Scenario>(std::path::Path::new("k.toml"), text)
+                .map(|_| ())
+                .unwrap_err()
+                .to_string()
+        };
+        let head = "[plant]\nbase = \"fixed\"\n[controller]\n";
+        let e = parsed(&format!("{head}kind = \"adrc\"\nkp = 100.0\n"));
+        assert!(
+            e.starts_with("k.toml:5:6: key controller.kp: unknown field"),
+            "{e}"
+        );
+        let e = parsed(&format!("{head}kind = \"tde\"\ngravity_model_g = 9.8\n"));
+        assert!(
+            e.starts_with("k.toml:5:19: key controller.gravity_model_g"),
+            "{e}"
+        );
+        let e = parsed(&format!("{head}kind = \"pid\"\n[controller.adrc]\n"));
+        assert!(e.starts_with("k.toml:5:1: key controller.adrc"), "{e}");
         let key = |text: &str| match run(text) {
             Err(SimError::Invalid { key, .. }) => key,
             other => panic!("{other:?}"),
         };
-        let head = "[plant]\nbase = \"fixed\"\n[controller]\n";
-        assert_eq!(
-            key(&format!("{head}kind = \"adrc\"\nkp = 100.0\n")),
-            "controller.kp"
-        );
-        assert_eq!(
-            key(&format!("{head}kind = \"tde\"\ngravity_model_g = 9.8\n")),
-            "controller.gravity_model_g"
-        );
-        assert_eq!(
-            key(&format!("{head}kind = \"pid\"\n[controller.adrc]\n")),
-            "controller.adrc"
-        );
         assert_eq!(
             key(&format!(
                 "{head}kind = \"adrc\"\n[controller.adrc]\nobserver_bandwidth = -1.0\n"

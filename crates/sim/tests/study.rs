@@ -10,19 +10,26 @@ use spacearm_sim::tune::CmaEs;
 fn every_knob_reads_back_what_was_set_and_stays_inside_its_box() {
     let budget = Budget::default();
     for c in Contender::ALL {
-        let mut spec = resolved_start(c, &budget).unwrap();
-        for (i, k) in c.knobs().iter().enumerate() {
-            let (lo, hi) = k.bounds();
+        let (start, joints) = resolved_start(c, &budget).unwrap();
+        let knobs = c.knobs(joints);
+        // A value inside the box, distinct per knob, so that a knob writing another's field
+        // is caught below.
+        let value = |i: usize, k: &study::Knob| {
+            let (lo, hi) = k.bounds;
+            lo * (hi / lo).powf((i as f64 + 1.0) / (knobs.len() as f64 + 2.0))
+        };
+        let set: Vec<(&study::Knob, f64)> = knobs
+            .iter()
+            .enumerate()
+            .map(|(i, k)| (k, value(i, k)))
+            .collect();
+        for k in &knobs {
+            let (lo, hi) = k.bounds;
             assert!(0.0 < lo && lo < hi, "{c:?} {k:?}");
-            // A value inside the box, distinct per knob, so that a knob writing another's
-            // field is caught below.
-            let v = lo * (hi / lo).powf((i as f64 + 1.0) / (c.knobs().len() as f64 + 2.0));
-            k.set(&mut spec, v);
         }
-        for (i, k) in c.knobs().iter().enumerate() {
-            let (lo, hi) = k.bounds();
-            let v = lo * (hi / lo).powf((i as f64 + 1.0) / (c.knobs().len() as f64 + 2.0));
-            assert_eq!(k.get(&spec), Some(v), "{c:?} {}", k.key());
+        let spec = study::with_knobs(&start, &set).unwrap();
+        for (i, k) in knobs.iter().enumerate() {
+            assert_eq!(k.get(&spec), Some(value(i, k)), "{c:?} {}", k.key);
         }
         // The controller so set is one the scenario layer accepts.
         let s = study::scenario(
@@ -185,7 +192,7 @@ fn the_study_cost_of_a_controller_is_the_worst_of_ground_orbit_and_release() {
     // circle, so the three environments cost differently and the worst is a ground one.
     let budget = Budget::default();
     let c = Contender::Pid;
-    let start = resolved_start(c, &budget).unwrap();
+    let (start, _) = resolved_start(c, &budget).unwrap();
     let each: Vec<f64> = Environment::ALL
         .iter()
         .map(|&env| {

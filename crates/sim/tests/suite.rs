@@ -11,6 +11,7 @@ mod fuzz_check;
 mod fuzz_regressions;
 mod joint_space;
 mod model_free;
+mod registry;
 mod spatial_loop;
 mod study;
 #[path = "common/tracking.rs"]

@@ -4,10 +4,11 @@ use spacearm_model::Elbow;
 
 use super::claims::tracks_well;
 use crate::controller::ErrorRate;
-use crate::fuzzy_pid::{GainFloor, TableAssignment};
+use crate::controllers::fuzzy_pid::law::{GainFloor, TableAssignment};
+use crate::controllers::fuzzy_pid::{FuzzyPidSpec, FuzzySettings};
 use crate::metrics::Metrics;
 use crate::reference::IkMode;
-use crate::scenario::{BaseKind, FuzzySpec, Scenario};
+use crate::scenario::{BaseKind, Scenario};
 
 /// One alternative to a default choice in the ablation.
 #[derive(Debug, Clone)]
@@ -21,8 +22,15 @@ pub struct Variant {
     pub apply: fn(&mut Scenario),
 }
 
-fn fuzzy(s: &mut Scenario) -> &mut FuzzySpec {
-    s.controller.fuzzy.get_or_insert_with(FuzzySpec::default)
+/// The fuzzy PID of the ablation's scenarios (the paper's cases it varies are all fuzzy PIDs).
+fn fuzzy_pid(s: &mut Scenario) -> &mut FuzzyPidSpec {
+    s.controller
+        .get_mut::<FuzzyPidSpec>()
+        .expect("the ablation varies the paper's fuzzy PID")
+}
+
+fn fuzzy(s: &mut Scenario) -> &mut FuzzySettings {
+    fuzzy_pid(s).fuzzy_mut()
 }
 
 /// The open choices, each changed alone from the default. The first entry is the default itself.
@@ -68,14 +76,14 @@ pub fn ablation_variants() -> Vec<Variant> {
             option: "controller.gravity_model_g",
             value: "9.8",
             note: "the fuzzy PID also adds the 9.8 m/s² gravity compensation the PID has",
-            apply: |s| s.controller.gravity_model_g = Some(9.8),
+            apply: |s| fuzzy_pid(s).gravity_model_g = Some(9.8),
         },
         Variant {
             option: "controller.gravity_model_g + gain_floor",
             value: "9.8, zero",
             note: "gravity compensation with gains clipped at zero",
             apply: |s| {
-                s.controller.gravity_model_g = Some(9.8);
+                fuzzy_pid(s).gravity_model_g = Some(9.8);
                 fuzzy(s).gain_floor = GainFloor::Zero;
             },
         },
@@ -83,7 +91,7 @@ pub fn ablation_variants() -> Vec<Variant> {
             option: "controller.derivative",
             value: "difference",
             note: "derivative term from a backward difference of sampled errors",
-            apply: |s| s.controller.derivative = ErrorRate::Difference,
+            apply: |s| fuzzy_pid(s).derivative = ErrorRate::Difference,
         },
         Variant {
             option: "controller.fuzzy.resolution",

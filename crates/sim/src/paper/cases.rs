@@ -3,10 +3,13 @@
 use spacearm_model::Elbow;
 
 use super::params;
+use crate::controllers::ControllerSection;
+use crate::controllers::adaptive::AdaptiveGravitySpec;
+use crate::controllers::fuzzy_pid::FuzzyPidSpec;
+use crate::controllers::pid::PidGravitySpec;
 use crate::reference::IkMode;
 use crate::scenario::{
-    AdaptiveSpec, BaseKind, ControllerKind, ControllerSpec, FuzzySpec, IkSpec, InitialSpec,
-    PlantSpec, ReleaseSpec, Scenario, SimulationSpec, TrajectorySpec,
+    BaseKind, IkSpec, InitialSpec, PlantSpec, ReleaseSpec, Scenario, SimulationSpec, TrajectorySpec,
 };
 
 /// The six simulations of section 4, in the paper's figure order.
@@ -182,7 +185,7 @@ pub(crate) fn scenario(
     description: &str,
     base: BaseKind,
     g: Option<f64>,
-    controller: ControllerSpec,
+    controller: ControllerSection,
 ) -> Scenario {
     Scenario {
         name: Some(name.to_string()),
@@ -211,25 +214,16 @@ pub(crate) fn scenario(
     }
 }
 
-fn pid_gravity() -> ControllerSpec {
-    ControllerSpec {
-        gravity_model_g: Some(params::G),
-        ..ControllerSpec::paper(ControllerKind::PidGravity)
-    }
+fn pid_gravity() -> ControllerSection {
+    ControllerSection::new(PidGravitySpec::paper())
 }
 
 /// The paper's fuzzy PID with every open choice at its default (see `docs/choices.md`).
-pub fn fuzzy_pid() -> ControllerSpec {
-    ControllerSpec {
-        fuzzy: Some(FuzzySpec::default()),
-        ..ControllerSpec::paper(ControllerKind::FuzzyPid)
-    }
+pub fn fuzzy_pid() -> ControllerSection {
+    ControllerSection::new(FuzzyPidSpec::paper())
 }
 
 /// Beyond the paper: its PID gains with gravity compensation learnt from 9.8 m/s².
-fn adaptive() -> ControllerSpec {
-    ControllerSpec {
-        adaptive: Some(AdaptiveSpec::default()),
-        ..ControllerSpec::paper(ControllerKind::PidAdaptiveGravity)
-    }
+fn adaptive() -> ControllerSection {
+    ControllerSection::new(AdaptiveGravitySpec::paper())
 }

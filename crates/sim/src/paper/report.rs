@@ -8,9 +8,11 @@ use super::cases::PaperCase;
 use super::claims::{Claim, TRACK_TOLERANCE, tracks_well};
 use super::params;
 use super::reproduce::{Reproduction, Run};
+use crate::controllers::fuzzy_pid::FuzzyPidSpec;
+use crate::controllers::fuzzy_pid::law::FuzzyPid;
+use crate::controllers::pid::PidGains;
 use crate::markdown::{cell, list};
 use crate::metrics::worst;
-use crate::scenario::AnyController;
 
 /// What the report shows besides the numbers: the figure files written beside it.
 pub struct Inputs<'a> {
@@ -29,10 +31,15 @@ pub struct Inputs<'a> {
 /// How far the fuzzy scheduler can move kp from kp⁰: k1 times the largest |ΔKp| of its output
 /// universe.
 fn kp_reach(run: &Run) -> Option<f64> {
-    let AnyController::Fuzzy(f) = &run.case.controller else {
-        return None;
-    };
-    let k1 = run.case.resolved.controller.fuzzy.as_ref()?.k1;
+    let f = run.case.controller.as_any().downcast_ref::<FuzzyPid>()?;
+    let k1 = run
+        .case
+        .resolved
+        .controller
+        .get::<FuzzyPidSpec>()?
+        .fuzzy
+        .as_ref()?
+        .k1;
     let system = f.engine().system();
     let out = system.output_index("dKp").unwrap_or(0);
     let [lo, hi] = system.outputs.get(out)?.range;
@@ -189,7 +196,13 @@ fn c3_reason(w: &mut String, inp: &Inputs) {
 fn c3_ground(w: &mut String, inp: &Inputs, ground: &Run) {
     let g = &ground.metrics;
     let load = &inp.rep.gravity_load;
-    let kp0 = match &ground.case.resolved.controller.kp {
+    let gains = ground
+        .case
+        .resolved
+        .controller
+        .get::<FuzzyPidSpec>()
+        .map_or_else(PidGains::default, FuzzyPidSpec::gains);
+    let kp0 = match &gains.kp {
         Some(crate::scenario::Gains::PerJoint(v)) => v.first().copied().unwrap_or(params::KP0),
         Some(crate::scenario::Gains::All(k)) => *k,
         None => params::KP0,
@@ -297,8 +310,9 @@ fn cases_table(w: &mut String, inp: &Inputs) {
                 "fixed"
             },
             r.case.plant.gravity(),
-            c.kind.name(),
-            c.gravity_model_g
+            c.kind(),
+            c.spec()
+                .gravity_model_g()
                 .map_or("none".to_string(), |g| format!("{g} m/s²")),
             list(&m.rms_joint_error, 4),
             list(&m.final_joint_error, 4),

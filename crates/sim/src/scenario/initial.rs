@@ -4,12 +4,12 @@ use serde::{Deserialize, Serialize};
 use spacearm_model::{Elbow, Model};
 
 use super::simulation::Grid;
-use super::values::{bad, bounded};
 use crate::closed_loop::MAX_REFERENCE_RATE;
 use crate::error::SimError;
 use crate::joint_trajectory::{JointPath, joint_space_reference};
 use crate::reference::{IkMode, JointReference, joint_reference, release_joint_reference};
 use crate::trajectory::Trajectory;
+use crate::values::{bad, bounded};
 
 /// Largest |initial angle| of a joint or of the free base, rad: 16 turns. The controllers act on
 /// the raw angle error (no wrapping), so a start k turns from the reference asks the arm to

@@ -6,10 +6,7 @@
 //! Key paths (`controller.fuzzy.k2`) are named here and only here: domain code returns typed
 //! errors, and this layer says which key of the file set the value.
 
-mod computed_torque;
-mod controller;
 mod initial;
-mod model_free;
 mod name;
 mod path;
 mod plant;
@@ -17,22 +14,14 @@ mod release;
 mod sensor;
 mod simulation;
 mod spatial;
-mod values;
 
 use serde::{Deserialize, Serialize};
 
-pub use computed_torque::{CT_DAMPING_RATIO, CT_NATURAL_FREQUENCY};
-pub use controller::{
-    AdaptiveSpec, AdrcSpec, AnyController, ComputedTorqueSpec, ControllerKind, ControllerSpec,
-    FIS_PRESETS, FuzzySpec, LoopSetting, TdeSpec, fis_preset,
-};
+pub use crate::controllers::ControllerSection;
+pub use crate::values::Gains;
 pub use initial::{
     IkOrientation, IkSpec, InitialSpec, MAX_BASE_OFFSET, MAX_INITIAL_ANGLE, build_joint_start,
     build_start,
-};
-pub use model_free::{
-    ADRC_LINEAR_ERROR, ADRC_OBSERVER_DT, ADRC_OBSERVER_RATIO, TDE_BANDWIDTH, TDE_INERTIA_FRACTION,
-    adrc_controller_bandwidth,
 };
 pub use name::{MAX_NAME_LEN, check_name, name_from};
 pub use path::{MAX_RADIUS, TrajectorySpec};
@@ -40,11 +29,12 @@ pub use plant::{BaseKind, BodyScales, Perturbation, Plant, PlantSpec, arm_model}
 pub use release::ReleaseSpec;
 pub use sensor::SensorSpec;
 pub use simulation::{Grid, IntegratorKind, MAX_SAMPLES, MAX_SUBSTEPS, MIN_RTOL, SimulationSpec};
-pub use values::Gains;
 
 use std::sync::Arc;
 
 use crate::closed_loop::{Integrator, Job};
+use crate::controller::DynController;
+use crate::controllers::BuildContext;
 use crate::error::{Input, SimError};
 use crate::plant::Robot;
 use crate::record::Record;
@@ -64,7 +54,7 @@ pub struct Scenario {
     pub trajectory: TrajectorySpec,
     #[serde(default)]
     pub ik: IkSpec,
-    pub controller: ControllerSpec,
+    pub controller: ControllerSection,
     #[serde(default)]
     pub simulation: SimulationSpec,
     #[serde(default)]
@@ -78,8 +68,8 @@ pub struct Scenario {
 /// What a scenario refers to outside itself, loaded by the caller (the library does no I/O).
 #[derive(Debug, Clone, Default)]
 pub struct Resources {
-    /// Text of the .fis the scenario names when it is a file, not a preset.
-    pub fis_text: Option<String>,
+    /// Texts of the files the controller names (a .fis), by the key that names each.
+    pub files: std::collections::BTreeMap<String, String>,
     /// Samples of a `csv` trajectory.
     pub samples: Option<Samples>,
     /// Rows of a `joint-csv` trajectory.
@@ -95,7 +85,7 @@ pub struct Case {
     /// The simulated plant: the planar arm, or a spatial tree from URDF.
     pub plant: Arc<dyn Robot>,
     pub reference: JointReference,
-    pub controller: AnyController,
+    pub controller: Arc<dyn DynController>,
     pub x0: Vec<f64>,
     pub integrator: Integrator,
     /// Ground-to-orbit release: the sample at which it happens and the orbiting plant.
@@ -121,7 +111,7 @@ impl Case {
     fn run_reporting(&self, progress: Option<&dyn Fn(usize, usize)>) -> Result<Record, SimError> {
         let job = Job {
             reference: &self.reference,
-            controller: self.controller.as_dyn(),
+            controller: self.controller.as_ref(),
             x0: &self.x0,
             integrator: self.integrator,
             release: self.release.as_ref().map(|(k, p)| (*k, p.as_ref())),
@@ -153,19 +143,35 @@ fn keyed(e: SimError) -> SimError {
 }
 
 impl Scenario {
+    /// The controller for `plant` (its nominal model) in a loop of period `dt` with actuator
+    /// limits, and `[controller]` resolved.
+    pub(crate) fn build_controller(
+        &self,
+        plant: &dyn Robot,
+        res: &Resources,
+        q_start: &[f64],
+        (dt, torque_limit): (f64, Option<&[f64]>),
+    ) -> Result<(Arc<dyn DynController>, ControllerSection), SimError> {
+        let cx = BuildContext {
+            plant,
+            q_start,
+            dt,
+            torque_limit,
+            files: &res.files,
+        };
+        let (controller, resolved) = self.controller.spec().build(&cx)?;
+        Ok((Arc::from(controller), ControllerSection(resolved)))
+    }
+
     /// A name for outputs: the scenario's own, or `fallback` made into a valid name (see
     /// [`check_name`]).
     pub fn name_or(&self, fallback: &str) -> String {
         self.name.clone().unwrap_or_else(|| name_from(fallback))
     }
 
-    /// Which file, if any, the scenario needs loaded into [`Resources`].
-    pub fn fis_file(&self) -> Option<&str> {
-        self.controller
-            .fuzzy
-            .as_ref()
-            .map(|f| f.fis.as_str())
-            .filter(|f| !f.starts_with("preset:"))
+    /// The files the controller needs loaded into [`Resources::files`]: (key, path).
+    pub fn controller_files(&self) -> Vec<(&'static str, &str)> {
+        self.controller.spec().files()
     }
 
     pub fn csv_file(&self) -> Option<&str> {
@@ -226,13 +232,12 @@ impl Scenario {
         .map_err(keyed)?;
         let q_start = &x0[model.base_dofs()..model.nq()];
         let nominal: Arc<dyn Robot> = Arc::new(model);
-        let setting = LoopSetting {
-            dt: grid.dt,
-            torque_limit: torque_limit.as_deref(),
-        };
-        let (controller, controller_spec) =
-            self.controller
-                .build(nominal.as_ref(), res, q_start, setting)?;
+        let (controller, controller_spec) = self.build_controller(
+            nominal.as_ref(),
+            res,
+            q_start,
+            (grid.dt, torque_limit.as_deref()),
+        )?;
         let name = self.name_or(fallback_name);
         let resolved = Scenario {
             name: Some(name.clone()),

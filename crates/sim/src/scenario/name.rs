@@ -1,7 +1,7 @@
 //! Scenario names: labels that also name result files and folders.
 
-use super::values::bad;
 use crate::error::SimError;
+use crate::values::bad;
 
 /// Longest scenario name, in characters.
 pub const MAX_NAME_LEN: usize = 64;

@@ -4,10 +4,10 @@ use serde::{Deserialize, Serialize};
 
 use super::Resources;
 use super::initial::MAX_INITIAL_ANGLE;
-use super::values::{bad, finite, positive};
 use crate::error::SimError;
 use crate::joint_trajectory::{JointPath, Waypoints};
 use crate::trajectory::Trajectory;
+use crate::values::{bad, finite, positive};
 
 /// `[trajectory]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

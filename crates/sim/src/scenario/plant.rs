@@ -3,8 +3,8 @@
 use serde::{Deserialize, Serialize};
 use spacearm_model::{Arm, Model, ModelError, Mount};
 
-use super::values::{Gains, bad, gravity};
 use crate::error::SimError;
+use crate::values::{Gains, bad, gravity};
 
 /// `plant.base`: on the ground or in orbit. A scenario keyword: the domain's [`Mount`] also
 /// carries g, which the file gives as its own key.
@@ -78,14 +78,14 @@ impl Perturbation {
     /// link (its centroid moves towards the tip, its inertia gains the parallel-axis terms).
     pub fn apply(&self, arm: &Arm) -> Result<Arm, SimError> {
         let key = |k: &str| format!("plant.perturbation.{k}");
-        super::values::positive(&key("mass_scale"), self.mass_scale)?;
+        crate::values::positive(&key("mass_scale"), self.mass_scale)?;
         let bodies = arm.links.len() + usize::from(arm.base.is_some());
         let inertia = self.inertia_scale.resolve(
             &key("inertia_scale"),
             bodies,
             "link, then the base if free",
         )?;
-        super::values::non_negative(&key("payload_mass"), self.payload_mass)?;
+        crate::values::non_negative(&key("payload_mass"), self.payload_mass)?;
         let mut arm = arm.clone();
         for (l, k) in arm.links.iter_mut().zip(&inertia) {
             l.mass *= self.mass_scale;
@@ -147,7 +147,7 @@ impl BodyScales {
             }
         };
         for k in &v {
-            super::values::positive(key, *k)?;
+            crate::values::positive(key, *k)?;
         }
         Ok(v)
     }

@@ -5,8 +5,8 @@ use spacearm_model::{Arm, Model, Mount};
 
 use super::plant::arm_model;
 use super::simulation::Grid;
-use super::values::{bad, positive};
 use crate::error::SimError;
+use crate::values::{bad, positive};
 
 /// `[release]`. The arm starts bolted to the ground (`plant.base = "fixed"`) and at `at`
 /// seconds is released into orbit on a free-floating base, at rest, joint 1 where it was; the

@@ -2,9 +2,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::values::non_negative;
 use crate::closed_loop::SensorNoise;
 use crate::error::SimError;
+use crate::values::non_negative;
 
 /// `[sensor]`. Defaults: no noise.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

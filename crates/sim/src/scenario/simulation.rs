@@ -2,9 +2,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::values::{bad, positive};
 use crate::closed_loop::{Integrator, WorkLimit, check_work};
 use crate::error::SimError;
+use crate::values::{bad, positive};
 
 /// Largest number of control samples a run may have (10 s at 10 µs).
 pub const MAX_SAMPLES: usize = 1_000_000;

@@ -9,13 +9,13 @@ use spacearm_spatial::{Base, Inertial, RobotDescription, Transform};
 use super::initial::{IkOrientation, IkSpec, InitialSpec, MAX_INITIAL_ANGLE, joint_values};
 use super::path::{TrajectorySpec, circle, coordinates, samples};
 use super::plant::{BaseKind, Perturbation, PlantSpec};
-use super::values::{bad, gravity, non_negative, positive};
 use super::{Case, Resources, Scenario, keyed};
 use crate::closed_loop::MAX_REFERENCE_RATE;
 use crate::error::SimError;
 use crate::ik3d::{DlsSettings, Path3, plane_axes, release_reference, tree_reference};
 use crate::plant::{Robot, TreePlant};
 use crate::reference::{IkMode, JointReference};
+use crate::values::{bad, gravity, non_negative, positive};
 
 type V3 = Vector3<f64>;
 
@@ -243,7 +243,7 @@ fn path(
             Path3::PointToPoint {
                 from,
                 to: V3::from(coordinates::<3>("trajectory.to", to)?),
-                start: super::values::finite("trajectory.start", *t0)?,
+                start: crate::values::finite("trajectory.start", *t0)?,
                 duration: positive("trajectory.duration", *duration)?,
             }
         }
@@ -479,13 +479,12 @@ pub(super) fn build(s: &Scenario, fallback: &str, res: &Resources) -> Result<Cas
     let (x0, initial) = start(&s.initial, &reference, &nominal, generalized && free)?;
     let q_start = x0[nominal.model.nq() - n..nominal.model.nq()].to_vec();
     let nominal: Arc<dyn Robot> = Arc::new(nominal);
-    let setting = super::LoopSetting {
-        dt: grid.dt,
-        torque_limit: torque_limit.as_deref(),
-    };
-    let (controller, controller_spec) =
-        s.controller
-            .build(nominal.as_ref(), res, &q_start, setting)?;
+    let (controller, controller_spec) = s.build_controller(
+        nominal.as_ref(),
+        res,
+        &q_start,
+        (grid.dt, torque_limit.as_deref()),
+    )?;
     let name = s.name_or(fallback);
     let resolved = Scenario {
         name: Some(name.clone()),

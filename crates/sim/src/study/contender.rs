@@ -1,13 +1,13 @@
 //! The controllers of the study and the parameters the tuner may move for each.
 
-use crate::fuzzy_pid::{GainFloor, GainScheduling};
-use crate::paper::params;
-use crate::scenario::{
-    AdaptiveSpec, AdrcSpec, ControllerKind, ControllerSpec, FuzzySpec, Gains, TdeSpec,
-};
-
-/// Joints of the study's arm (the paper's).
-pub const JOINTS: usize = 2;
+use crate::controllers::adaptive::AdaptiveGravitySpec;
+use crate::controllers::adrc::{AdrcSettings, AdrcSpec};
+use crate::controllers::fuzzy_pid::law::{GainFloor, GainScheduling};
+use crate::controllers::fuzzy_pid::{FuzzyPidSpec, FuzzySettings};
+use crate::controllers::pid::{PidGravitySpec, PidSpec};
+use crate::controllers::tde::{TdeSettings, TdeSpec};
+use crate::controllers::{ControllerSection, Kind};
+use crate::error::SimError;
 
 /// One controller of the study, from its starting point to what the tuner moves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -75,237 +75,160 @@ impl Contender {
     }
 
     /// The starting point: the paper's gains, or the documented defaults.
-    pub fn start(self) -> ControllerSpec {
+    pub fn start(self) -> ControllerSection {
         match self {
-            Contender::Pid => ControllerSpec::paper(ControllerKind::Pid),
-            Contender::PidGravity => ControllerSpec {
-                gravity_model_g: Some(params::G),
-                ..ControllerSpec::paper(ControllerKind::PidGravity)
-            },
+            Contender::Pid => ControllerSection::new(PidSpec::paper()),
+            Contender::PidGravity => ControllerSection::new(PidGravitySpec::paper()),
             Contender::PaperFuzzy => crate::paper::fuzzy_pid(),
-            Contender::AdaptiveGravity => ControllerSpec {
-                adaptive: Some(AdaptiveSpec::default()),
-                ..ControllerSpec::paper(ControllerKind::PidAdaptiveGravity)
-            },
-            Contender::Adrc => ControllerSpec {
-                adrc: Some(AdrcSpec::default()),
-                ..ControllerSpec::bare(ControllerKind::Adrc)
-            },
-            Contender::Tde => ControllerSpec {
-                tde: Some(TdeSpec::default()),
-                ..ControllerSpec::bare(ControllerKind::Tde)
-            },
-            Contender::TunedFuzzy => ControllerSpec {
-                fuzzy: Some(FuzzySpec {
+            Contender::AdaptiveGravity => ControllerSection::new(AdaptiveGravitySpec::paper()),
+            Contender::Adrc => ControllerSection::new(AdrcSpec {
+                adrc: Some(AdrcSettings::default()),
+            }),
+            Contender::Tde => ControllerSection::new(TdeSpec {
+                tde: Some(TdeSettings::default()),
+            }),
+            Contender::TunedFuzzy => ControllerSection::new(FuzzyPidSpec {
+                fuzzy: Some(FuzzySettings {
                     scheduling: GainScheduling::Relative,
                     // Relative scalings of ±30 % keep every gain positive; the floor makes
                     // that hold whatever the tuner picks.
                     k2: 0.1,
                     k3: 0.1,
                     gain_floor: GainFloor::Zero,
-                    ..FuzzySpec::default()
+                    ..FuzzySettings::default()
                 }),
-                ..crate::paper::fuzzy_pid()
-            },
+                ..FuzzyPidSpec::paper()
+            }),
         }
     }
 
-    /// What the tuner moves, in order.
-    pub fn knobs(self) -> Vec<Knob> {
-        let per_joint = |f: fn(usize) -> Knob| (0..JOINTS).map(f).collect::<Vec<_>>();
+    /// What the tuner moves for an arm of `joints` joints, in order: every key a dotted
+    /// scenario key with its range.
+    pub fn knobs(self, joints: usize) -> Vec<Knob> {
+        let per_joint = |name: &str, range: (f64, f64)| {
+            (0..joints)
+                .map(|j| Knob::new(format!("controller.{name}[{j}]"), range))
+                .collect::<Vec<_>>()
+        };
+        let one =
+            |name: &str, range: (f64, f64)| vec![Knob::new(format!("controller.{name}"), range)];
         let pid = || {
             [
-                per_joint(Knob::Kp),
-                per_joint(Knob::Ki),
-                per_joint(Knob::Kd),
+                per_joint("kp", KP),
+                per_joint("ki", KI),
+                per_joint("kd", KD),
             ]
             .concat()
         };
         match self {
             Contender::Pid | Contender::PidGravity | Contender::PaperFuzzy => pid(),
-            Contender::AdaptiveGravity => {
-                [pid(), vec![Knob::AdaptationGain, Knob::AdaptationLambda]].concat()
-            }
-            Contender::Adrc => [
-                per_joint(Knob::ControllerBandwidth),
-                per_joint(Knob::ObserverBandwidth),
-                per_joint(Knob::B0),
+            Contender::AdaptiveGravity => [
+                pid(),
+                one("adaptive.gain", (1e-2, 1e3)),
+                one("adaptive.lambda", (0.1, 100.0)),
             ]
             .concat(),
-            Contender::Tde => [per_joint(Knob::TdeInertia), per_joint(Knob::TdeBandwidth)].concat(),
+            Contender::Adrc => [
+                per_joint("adrc.controller_bandwidth", BANDWIDTH),
+                per_joint("adrc.observer_bandwidth", (2.0, 300.0)),
+                per_joint("adrc.b0", (1e-2, 100.0)),
+            ]
+            .concat(),
+            Contender::Tde => [
+                per_joint("tde.inertia", (1e-2, 20.0)),
+                per_joint("tde.bandwidth", BANDWIDTH),
+            ]
+            .concat(),
             Contender::TunedFuzzy => [
                 pid(),
-                vec![Knob::K1, Knob::K2, Knob::K3, Knob::Ke, Knob::Kec],
+                one("fuzzy.k1", SCALING),
+                one("fuzzy.k2", SCALING),
+                one("fuzzy.k3", SCALING),
+                one("fuzzy.ke", (0.1, 1000.0)),
+                one("fuzzy.kec", (0.01, 100.0)),
             ]
             .concat(),
         }
     }
 }
 
-/// One tuned parameter. Every one is positive and spans decades, so the tuner moves its
-/// logarithm between the bounds.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Knob {
-    Kp(usize),
-    Ki(usize),
-    Kd(usize),
-    AdaptationGain,
-    AdaptationLambda,
-    ControllerBandwidth(usize),
-    ObserverBandwidth(usize),
-    B0(usize),
-    TdeInertia(usize),
-    TdeBandwidth(usize),
-    K1,
-    K2,
-    K3,
-    Ke,
-    Kec,
-}
+/// Ranges searched, in the key's unit. Wide enough that the actuator budget, not the box, is
+/// what stops the gains: kp = 1e4 N·m/rad asks for the whole 60 N·m at 6 mrad. Bandwidths stay
+/// below 1/(2 dt) = 50 rad/s for the loop and 300 rad/s for observers.
+const KP: (f64, f64) = (1.0, 1e4);
+const KI: (f64, f64) = (1e-2, 1e4);
+const KD: (f64, f64) = (0.1, 1e3);
+const BANDWIDTH: (f64, f64) = (1.0, 50.0);
+/// Relative scalings: |ΔK| ≤ 3, so 1/3 is the largest that never reverses a gain.
+const SCALING: (f64, f64) = (1e-3, 1.0 / 3.0);
 
-/// Set joint `j` of per-joint gains (all joints start at `fill`).
-fn set_joint(g: &mut Option<Gains>, j: usize, v: f64, fill: f64) {
-    let mut all = match g.take() {
-        Some(Gains::PerJoint(v)) if v.len() == JOINTS => v,
-        Some(Gains::All(x)) => vec![x; JOINTS],
-        _ => vec![fill; JOINTS],
-    };
-    all[j] = v;
-    *g = Some(Gains::PerJoint(all));
-}
-
-fn get_joint(g: &Option<Gains>, j: usize) -> Option<f64> {
-    match g {
-        Some(Gains::All(x)) => Some(*x),
-        Some(Gains::PerJoint(v)) => v.get(j).copied(),
-        None => None,
-    }
+/// One tuned parameter: a dotted scenario key and its range. Every one is positive and spans
+/// decades, so the tuner moves its logarithm between the bounds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Knob {
+    /// The scenario key it sets (`controller.kp[1]`, `controller.fuzzy.k2`).
+    pub key: String,
+    /// The range searched, in the key's unit.
+    pub bounds: (f64, f64),
 }
 
 impl Knob {
-    /// The scenario key it sets.
-    pub fn key(self) -> String {
-        let j = |name: &str, j: usize| format!("controller.{name}[{j}]");
-        match self {
-            Knob::Kp(i) => j("kp", i),
-            Knob::Ki(i) => j("ki", i),
-            Knob::Kd(i) => j("kd", i),
-            Knob::AdaptationGain => "controller.adaptive.gain".into(),
-            Knob::AdaptationLambda => "controller.adaptive.lambda".into(),
-            Knob::ControllerBandwidth(i) => j("adrc.controller_bandwidth", i),
-            Knob::ObserverBandwidth(i) => j("adrc.observer_bandwidth", i),
-            Knob::B0(i) => j("adrc.b0", i),
-            Knob::TdeInertia(i) => j("tde.inertia", i),
-            Knob::TdeBandwidth(i) => j("tde.bandwidth", i),
-            Knob::K1 => "controller.fuzzy.k1".into(),
-            Knob::K2 => "controller.fuzzy.k2".into(),
-            Knob::K3 => "controller.fuzzy.k3".into(),
-            Knob::Ke => "controller.fuzzy.ke".into(),
-            Knob::Kec => "controller.fuzzy.kec".into(),
-        }
-    }
-
-    /// The range searched, in the key's unit. Wide enough that the actuator budget, not the
-    /// box, is what stops the gains: kp = 1e4 N·m/rad asks for the whole 60 N·m at 6 mrad.
-    /// Bandwidths stay below 1/(2 dt) = 50 rad/s for the loop and 300 rad/s for observers.
-    pub fn bounds(self) -> (f64, f64) {
-        match self {
-            Knob::Kp(_) => (1.0, 1e4),
-            Knob::Ki(_) => (1e-2, 1e4),
-            Knob::Kd(_) => (0.1, 1e3),
-            Knob::AdaptationGain => (1e-2, 1e3),
-            Knob::AdaptationLambda => (0.1, 100.0),
-            Knob::ControllerBandwidth(_) => (1.0, 50.0),
-            Knob::ObserverBandwidth(_) => (2.0, 300.0),
-            Knob::B0(_) => (1e-2, 100.0),
-            Knob::TdeInertia(_) => (1e-2, 20.0),
-            Knob::TdeBandwidth(_) => (1.0, 50.0),
-            // Relative scalings: |ΔK| ≤ 3, so 1/3 is the largest that never reverses a gain.
-            Knob::K1 | Knob::K2 | Knob::K3 => (1e-3, 1.0 / 3.0),
-            Knob::Ke => (0.1, 1000.0),
-            Knob::Kec => (0.01, 100.0),
-        }
+    fn new(key: String, bounds: (f64, f64)) -> Self {
+        Knob { key, bounds }
     }
 
     /// The value in a resolved controller (every default written out).
-    pub fn get(self, c: &ControllerSpec) -> Option<f64> {
-        let fuzzy = c.fuzzy.as_ref();
-        match self {
-            Knob::Kp(j) => get_joint(&c.kp, j),
-            Knob::Ki(j) => get_joint(&c.ki, j),
-            Knob::Kd(j) => get_joint(&c.kd, j),
-            Knob::AdaptationGain => c.adaptive.map(|a| a.gain),
-            Knob::AdaptationLambda => c.adaptive.map(|a| a.lambda),
-            Knob::ControllerBandwidth(j) => c
-                .adrc
-                .as_ref()
-                .and_then(|a| get_joint(&a.controller_bandwidth, j)),
-            Knob::ObserverBandwidth(j) => c
-                .adrc
-                .as_ref()
-                .and_then(|a| get_joint(&a.observer_bandwidth, j)),
-            Knob::B0(j) => c.adrc.as_ref().and_then(|a| get_joint(&a.b0, j)),
-            Knob::TdeInertia(j) => c.tde.as_ref().and_then(|t| get_joint(&t.inertia, j)),
-            Knob::TdeBandwidth(j) => c.tde.as_ref().and_then(|t| get_joint(&t.bandwidth, j)),
-            Knob::K1 => fuzzy.map(|f| f.k1),
-            Knob::K2 => fuzzy.map(|f| f.k2),
-            Knob::K3 => fuzzy.map(|f| f.k3),
-            Knob::Ke => fuzzy.map(|f| f.ke),
-            Knob::Kec => fuzzy.map(|f| f.kec),
-        }
+    pub fn get(&self, c: &ControllerSection) -> Option<f64> {
+        let table = scenario_table(c).ok()?;
+        crate::load::get_key(&table, &self.key).and_then(toml::Value::as_float)
     }
+}
 
-    /// Set the value (the section it belongs to is created when missing).
-    pub fn set(self, c: &mut ControllerSpec, v: f64) {
-        match self {
-            Knob::Kp(j) => set_joint(&mut c.kp, j, v, params::KP0),
-            Knob::Ki(j) => set_joint(&mut c.ki, j, v, params::KI0),
-            Knob::Kd(j) => set_joint(&mut c.kd, j, v, params::KD0),
-            Knob::AdaptationGain => c.adaptive.get_or_insert_with(AdaptiveSpec::default).gain = v,
-            Knob::AdaptationLambda => {
-                c.adaptive.get_or_insert_with(AdaptiveSpec::default).lambda = v;
+/// `{controller = c}`: the table the knobs' keys address.
+fn scenario_table(c: &ControllerSection) -> Result<toml::Table, SimError> {
+    let section = toml::Table::try_from(c).map_err(|e| SimError::Invalid {
+        key: "controller".into(),
+        reason: e.to_string(),
+    })?;
+    let mut t = toml::Table::new();
+    t.insert("controller".into(), toml::Value::Table(section));
+    Ok(t)
+}
+
+/// `c` with every knob set to its value, through the scenario's own keys (so a value a spec
+/// refuses is refused as it would be in a file).
+pub fn with_knobs(
+    c: &ControllerSection,
+    set: &[(&Knob, f64)],
+) -> Result<ControllerSection, SimError> {
+    let mut table = scenario_table(c)?;
+    for (knob, v) in set {
+        crate::load::set_key(&mut table, &knob.key, toml::Value::Float(*v)).map_err(|e| {
+            SimError::Invalid {
+                key: knob.key.clone(),
+                reason: format!("{e:#}"),
             }
-            Knob::ControllerBandwidth(j) => set_joint(
-                &mut c
-                    .adrc
-                    .get_or_insert_with(Default::default)
-                    .controller_bandwidth,
-                j,
-                v,
-                v,
-            ),
-            Knob::ObserverBandwidth(j) => set_joint(
-                &mut c
-                    .adrc
-                    .get_or_insert_with(Default::default)
-                    .observer_bandwidth,
-                j,
-                v,
-                v,
-            ),
-            Knob::B0(j) => set_joint(&mut c.adrc.get_or_insert_with(Default::default).b0, j, v, v),
-            Knob::TdeInertia(j) => set_joint(
-                &mut c.tde.get_or_insert_with(Default::default).inertia,
-                j,
-                v,
-                v,
-            ),
-            Knob::TdeBandwidth(j) => set_joint(
-                &mut c.tde.get_or_insert_with(Default::default).bandwidth,
-                j,
-                v,
-                v,
-            ),
-            Knob::K1 | Knob::K2 | Knob::K3 | Knob::Ke | Knob::Kec => {
-                let f = c.fuzzy.get_or_insert_with(FuzzySpec::default);
-                match self {
-                    Knob::K1 => f.k1 = v,
-                    Knob::K2 => f.k2 = v,
-                    Knob::K3 => f.k3 = v,
-                    Knob::Ke => f.ke = v,
-                    _ => f.kec = v,
-                }
-            }
-        }
+        })?;
+    }
+    let section = table
+        .remove("controller")
+        .unwrap_or(toml::Value::Table(toml::Table::new()));
+    section
+        .try_into()
+        .map_err(|e: toml::de::Error| SimError::Invalid {
+            key: "controller".into(),
+            reason: e.message().to_string(),
+        })
+}
+
+/// The kind a contender's controller is of (its spec's `KIND`).
+pub fn kind_of(c: Contender) -> &'static str {
+    match c {
+        Contender::Pid => PidSpec::KIND,
+        Contender::PidGravity => PidGravitySpec::KIND,
+        Contender::PaperFuzzy | Contender::TunedFuzzy => FuzzyPidSpec::KIND,
+        Contender::AdaptiveGravity => AdaptiveGravitySpec::KIND,
+        Contender::Adrc => AdrcSpec::KIND,
+        Contender::Tde => TdeSpec::KIND,
     }
 }

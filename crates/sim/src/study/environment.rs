@@ -1,9 +1,10 @@
 //! Where the study's controllers must track: the three environments of the paper's question,
 //! and the perturbations of the robustness check.
 
+use crate::controllers::ControllerSection;
 use crate::paper::{self, RELEASE_AT, params};
 use crate::scenario::{
-    BaseKind, BodyScales, ControllerSpec, Gains, Perturbation, ReleaseSpec, Scenario, SensorSpec,
+    BaseKind, BodyScales, Gains, Perturbation, ReleaseSpec, Scenario, SensorSpec,
 };
 
 /// An environment every controller must serve with the same settings.
@@ -118,7 +119,7 @@ impl Variant {
 /// actuators limited to `torque_limit`, in `env`, changed by `variant`.
 pub fn scenario(
     name: &str,
-    controller: &ControllerSpec,
+    controller: &ControllerSection,
     torque_limit: &[f64],
     env: Environment,
     variant: Variant,

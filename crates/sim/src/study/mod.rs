@@ -13,7 +13,7 @@ mod tuning;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-pub use contender::{Contender, JOINTS, Knob};
+pub use contender::{Contender, Knob, kind_of, with_knobs};
 pub use environment::{ANGLE_NOISE, Environment, Variant, scenario};
 pub use score::{Budget, EFFORT_PRICE, Score, TORQUE_LIMIT, chattering};
 pub use tuning::{Tuned, at, at_bounds, cost, resolved_start, run, tune};

@@ -159,17 +159,18 @@ pub fn bound_notes(p: &Presets) -> Vec<String> {
         .iter()
         .filter_map(|t| {
             let c = super::Contender::from_name(&t.contender)?;
-            let keys: Vec<String> = super::at_bounds(c, &t.controller)
+            let joints = p.budget.torque_limit.len();
+            let keys: Vec<String> = super::at_bounds(c, &t.controller, joints)
                 .iter()
                 .map(|k| {
-                    let (lo, hi) = k.bounds();
+                    let (lo, hi) = k.bounds;
                     let v = k.get(&t.controller).unwrap_or(f64::NAN);
                     let edge = if (v / lo).ln().abs() < (v / hi).ln().abs() {
                         lo
                     } else {
                         hi
                     };
-                    format!("`{}` = {edge}", k.key())
+                    format!("`{}` = {edge}", k.key)
                 })
                 .collect();
             (!keys.is_empty()).then(|| format!("{}: {}", c.description(), keys.join(", ")))

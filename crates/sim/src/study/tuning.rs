@@ -3,19 +3,20 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::contender::{Contender, Knob};
+use super::contender::{Contender, Knob, with_knobs};
 use super::environment::{Environment, Variant, scenario};
 use super::score::{Budget, Score};
+use crate::controllers::ControllerSection;
 use crate::error::SimError;
 use crate::metrics::Metrics;
 use crate::record::Record;
-use crate::scenario::{ControllerSpec, Resources};
+use crate::scenario::Resources;
 use crate::tune::{Bounds, CmaEs, Generation};
 
 /// Run `controller` in `env` changed by `variant`: its record and score.
 pub fn run(
     contender: Contender,
-    controller: &ControllerSpec,
+    controller: &ControllerSection,
     budget: &Budget,
     env: Environment,
     variant: Variant,
@@ -35,7 +36,7 @@ pub fn run(
 }
 
 /// The cost of a controller: the worst over the three environments, infinite when a run fails.
-pub fn cost(contender: Contender, controller: &ControllerSpec, budget: &Budget) -> f64 {
+pub fn cost(contender: Contender, controller: &ControllerSection, budget: &Budget) -> f64 {
     let scores: Vec<Option<Score>> = Environment::ALL
         .iter()
         .map(|env| {
@@ -61,12 +62,15 @@ pub struct Tuned {
     /// absent in presets written before it was recorded.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub restarts: Option<usize>,
-    pub controller: ControllerSpec,
+    pub controller: ControllerSection,
 }
 
 /// The contender's starting controller with every default written out (ADRC's b₀ and TDE's
-/// M̄ come from the arm), so its knobs can be read.
-pub fn resolved_start(contender: Contender, budget: &Budget) -> Result<ControllerSpec, SimError> {
+/// M̄ come from the arm), so its knobs can be read, and the arm's joints.
+pub fn resolved_start(
+    contender: Contender,
+    budget: &Budget,
+) -> Result<(ControllerSection, usize), SimError> {
     let s = scenario(
         contender.name(),
         &contender.start(),
@@ -74,18 +78,23 @@ pub fn resolved_start(contender: Contender, budget: &Budget) -> Result<Controlle
         Environment::Ground,
         Variant::Nominal,
     );
-    Ok(s.build(contender.name(), &Resources::default())?
-        .resolved
-        .controller)
+    let case = s.build(contender.name(), &Resources::default())?;
+    Ok((case.resolved.controller, case.plant.sizes().joints))
 }
 
-/// The controller at the point `x` (log10 of each knob).
-pub fn at(start: &ControllerSpec, knobs: &[Knob], x: &[f64]) -> ControllerSpec {
-    let mut c = start.clone();
-    for (k, v) in knobs.iter().zip(x) {
-        k.set(&mut c, 10f64.powf(*v));
-    }
-    c
+/// The controller at the point `x` (log10 of each knob); a point the spec refuses is infinitely
+/// costly, not an abort.
+pub fn at(
+    start: &ControllerSection,
+    knobs: &[Knob],
+    x: &[f64],
+) -> Result<ControllerSection, SimError> {
+    let set: Vec<(&Knob, f64)> = knobs
+        .iter()
+        .zip(x)
+        .map(|(k, v)| (k, 10f64.powf(*v)))
+        .collect();
+    with_knobs(start, &set)
 }
 
 /// Tune `contender` with `search`, calling `observe` after every generation.
@@ -95,12 +104,12 @@ pub fn tune(
     search: &CmaEs,
     observe: impl FnMut(&Generation),
 ) -> Result<Tuned, SimError> {
-    let start = resolved_start(contender, budget)?;
-    let knobs = contender.knobs();
+    let (start, joints) = resolved_start(contender, budget)?;
+    let knobs = contender.knobs(joints);
     let (lo, hi): (Vec<f64>, Vec<f64>) = knobs
         .iter()
         .map(|k| {
-            let (l, h) = k.bounds();
+            let (l, h) = k.bounds;
             (l.log10(), h.log10())
         })
         .unzip();
@@ -110,9 +119,12 @@ pub fn tune(
     })?;
     let x0: Vec<f64> = knobs
         .iter()
-        .map(|k| k.get(&start).unwrap_or(k.bounds().0).log10())
+        .map(|k| k.get(&start).unwrap_or(k.bounds.0).log10())
         .collect();
-    let f = |x: &[f64]| cost(contender, &at(&start, &knobs, x), budget);
+    let f = |x: &[f64]| match at(&start, &knobs, x) {
+        Ok(c) => cost(contender, &c, budget),
+        Err(_) => f64::INFINITY,
+    };
     let outcome = search.minimize(f, &bounds, &x0, observe);
     Ok(Tuned {
         contender: contender.name().to_string(),
@@ -120,18 +132,18 @@ pub fn tune(
         cost: outcome.value,
         evaluations: outcome.evaluations,
         restarts: Some(outcome.runs.saturating_sub(1)),
-        controller: at(&start, &knobs, &outcome.x),
+        controller: at(&start, &knobs, &outcome.x)?,
     })
 }
 
 /// The knobs of a tuned controller that ended within 1 % (on the log scale) of an edge of the
 /// search box: where the box, not the cost, stopped the search.
-pub fn at_bounds(contender: Contender, controller: &ControllerSpec) -> Vec<Knob> {
+pub fn at_bounds(contender: Contender, controller: &ControllerSection, joints: usize) -> Vec<Knob> {
     contender
-        .knobs()
+        .knobs(joints)
         .into_iter()
         .filter(|k| {
-            let (lo, hi) = k.bounds();
+            let (lo, hi) = k.bounds;
             let (lo, hi) = (lo.log10(), hi.log10());
             k.get(controller).is_some_and(|v| {
                 let x = v.log10();

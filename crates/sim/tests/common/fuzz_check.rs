@@ -25,7 +25,11 @@ pub fn scenario(data: &[u8]) {
     };
     // A CSV path gets two samples of a line, so a `csv` trajectory can be built too.
     let res = Resources {
-        fis_text: Some(include_str!("../../../../presets/fuzzy_pid.fis").to_string()),
+        files: [(
+            "controller.fuzzy.fis".to_string(),
+            include_str!("../../../../presets/fuzzy_pid.fis").to_string(),
+        )]
+        .into(),
         samples: Samples::new(&[(0.0, 1.0, 0.5), (100.0, 1.2, 0.4)], "line.csv").ok(),
         // And a `joint-csv` trajectory two rows for a 2-joint arm.
         joint_waypoints: spacearm_sim::joint_trajectory::Waypoints::parse(

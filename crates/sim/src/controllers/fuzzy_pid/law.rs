@@ -5,8 +5,9 @@
 use spacearm_fuzzy::{Engine, EngineOptions, OutOfRange, State as FuzzyMemory, Workspace};
 
 use crate::controller::{
-    Command, Controller, ErrorRate, GAINS, GravityModel, Measurement, PidState, Signals,
+    Command, Controller, ErrorRate, GAINS, GravityModel, Measurement, Signals,
 };
+use crate::controllers::pid::law::PidState;
 use crate::error::{Input, SimError};
 
 /// Which printed table drives which gain. The .fis keeps the printed titles (Table 3 → ΔKp,

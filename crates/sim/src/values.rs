@@ -6,14 +6,14 @@ use spacearm_model::MAX_GRAVITY;
 
 use crate::error::SimError;
 
-pub(crate) fn bad(key: impl Into<String>, reason: impl Into<String>) -> SimError {
+pub fn bad(key: impl Into<String>, reason: impl Into<String>) -> SimError {
     SimError::Invalid {
         key: key.into(),
         reason: reason.into(),
     }
 }
 
-pub(crate) fn finite(key: &str, v: f64) -> Result<f64, SimError> {
+pub fn finite(key: &str, v: f64) -> Result<f64, SimError> {
     if v.is_finite() {
         Ok(v)
     } else {
@@ -21,7 +21,7 @@ pub(crate) fn finite(key: &str, v: f64) -> Result<f64, SimError> {
     }
 }
 
-pub(crate) fn positive(key: &str, v: f64) -> Result<f64, SimError> {
+pub fn positive(key: &str, v: f64) -> Result<f64, SimError> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
@@ -30,7 +30,7 @@ pub(crate) fn positive(key: &str, v: f64) -> Result<f64, SimError> {
 }
 
 /// A finite value ≥ 0.
-pub(crate) fn non_negative(key: &str, v: f64) -> Result<f64, SimError> {
+pub fn non_negative(key: &str, v: f64) -> Result<f64, SimError> {
     if v.is_finite() && v >= 0.0 {
         Ok(v)
     } else {
@@ -39,7 +39,7 @@ pub(crate) fn non_negative(key: &str, v: f64) -> Result<f64, SimError> {
 }
 
 /// Gravity in [0, [`MAX_GRAVITY`]] m/s².
-pub(crate) fn gravity(key: &str, g: f64) -> Result<f64, SimError> {
+pub fn gravity(key: &str, g: f64) -> Result<f64, SimError> {
     if (0.0..=MAX_GRAVITY).contains(&g) {
         Ok(g)
     } else {
@@ -51,7 +51,7 @@ pub(crate) fn gravity(key: &str, g: f64) -> Result<f64, SimError> {
 }
 
 /// A finite value with |v| ≤ `max` (in `unit`).
-pub(crate) fn bounded(key: &str, v: f64, max: f64, unit: &str) -> Result<f64, SimError> {
+pub fn bounded(key: &str, v: f64, max: f64, unit: &str) -> Result<f64, SimError> {
     if v.abs() <= max {
         Ok(v)
     } else {
@@ -101,7 +101,7 @@ impl<'de> Deserialize<'de> for Gains {
 
 impl Gains {
     /// One finite value per joint.
-    pub(crate) fn resolve(&self, key: &str, joints: usize) -> Result<Vec<f64>, SimError> {
+    pub fn resolve(&self, key: &str, joints: usize) -> Result<Vec<f64>, SimError> {
         let v = match self {
             Gains::All(g) => vec![*g; joints],
             Gains::PerJoint(v) if v.len() == joints => v.clone(),

@@ -4,7 +4,7 @@ pub mod closed_loop;
 pub mod controller;
 pub mod controllers;
 pub mod error;
-pub mod ik3d;
+pub mod ik;
 pub mod joint_trajectory;
 pub mod load;
 mod markdown;

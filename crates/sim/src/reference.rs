@@ -63,6 +63,22 @@ pub struct JointReference {
     pub anchor_angle: f64,
 }
 
+impl JointReference {
+    /// An empty reference with room for `samples` samples, in the task frame anchored at
+    /// `anchor` with attitude `anchor_angle`.
+    pub fn with_capacity(samples: usize, anchor: Vector2<f64>, anchor_angle: f64) -> Self {
+        JointReference {
+            t: Vec::with_capacity(samples),
+            q: Vec::with_capacity(samples),
+            qd: Vec::with_capacity(samples),
+            qdd: Vec::new(),
+            x_world: Vec::with_capacity(samples),
+            anchor,
+            anchor_angle,
+        }
+    }
+}
+
 /// A planar point in the world as a 3-vector (z = 0).
 fn lift(p: Vector2<f64>) -> Vector3<f64> {
     Vector3::new(p.x, p.y, 0.0)
@@ -113,15 +129,7 @@ pub fn joint_reference(
     let anchor = joint1_position(model, base0);
     let anchor_angle = if free { base0[2] } else { 0.0 };
     let r = rot(anchor_angle);
-    let mut out = JointReference {
-        t: Vec::with_capacity(steps + 1),
-        q: Vec::with_capacity(steps + 1),
-        qd: Vec::with_capacity(steps + 1),
-        qdd: Vec::new(),
-        x_world: Vec::with_capacity(steps + 1),
-        anchor,
-        anchor_angle,
-    };
+    let mut out = JointReference::with_capacity(steps + 1, anchor, anchor_angle);
     if mode == IkMode::BaseFrame || !free {
         for t in (0..=steps).map(|k| k as f64 * dt) {
             let p = path.sample(t);

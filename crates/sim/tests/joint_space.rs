@@ -300,8 +300,8 @@ substeps = 4
     );
 }
 
-/// A planar arm of three links runs on a joint quintic (the closed-form IK needs two): the
-/// gravity-compensated PID keeps every joint within 0.05 rad of it and ends within 0.02 rad.
+/// A planar arm of three links runs on a joint quintic: the gravity-compensated PID keeps every
+/// joint within 0.05 rad of it and ends within 0.02 rad.
 #[test]
 fn a_three_link_planar_arm_tracks_a_joint_quintic_with_pid_and_gravity_model() {
     let c = case(&example("three-link-joint-space.toml"), None).unwrap();
@@ -312,16 +312,17 @@ fn a_three_link_planar_arm_tracks_a_joint_quintic_with_pid_and_gravity_model() {
         assert!(peak < 0.05, "joint {}: peak error {peak} rad", j + 1);
         assert!(e.last().unwrap().abs() < 0.02, "joint {} final", j + 1);
     }
-    // The task-space path of the same arm is refused, pointing to joint-space paths.
+    // The closed form of the same arm's task-space path is refused, pointing to the others.
     let text = example("three-link-joint-space.toml");
     let i = text.find("[trajectory]").unwrap();
     let j = text.find("[controller]").unwrap();
-    let task = format!("{}{}", &text[..i], &text[j..]);
-    let e = case(&task, None).unwrap_err().to_string();
-    assert!(
-        e.contains("plant.arm.links") && e.contains("joint-quintic"),
-        "{e}"
+    let task = format!(
+        "{}[ik]\nsolver = \"closed-form\"\n{}",
+        &text[..i],
+        &text[j..]
     );
+    let e = case(&task, None).unwrap_err().to_string();
+    assert!(e.contains("ik.solver") && e.contains("\"dls\""), "{e}");
 }
 
 /// The URDF arm on computed torque: from 0.05 rad off, the initial error is gone after 1 s

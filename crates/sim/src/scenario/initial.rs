@@ -1,15 +1,18 @@
 //! `[ik]` and `[initial]`: how joint references come from the path, and where the run starts.
 
+use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use spacearm_model::{Elbow, Model};
 
 use super::simulation::Grid;
 use crate::closed_loop::MAX_REFERENCE_RATE;
 use crate::error::SimError;
+use crate::ik::{DlsSettings, Path3, tree_reference};
 use crate::joint_trajectory::{JointPath, joint_space_reference};
 use crate::reference::{IkMode, JointReference, joint_reference, release_joint_reference};
 use crate::trajectory::Trajectory;
 use crate::values::{bad, bounded};
+use crate::values::{non_negative, positive};
 
 /// Largest |initial angle| of a joint or of the free base, rad: 16 turns. The controllers act on
 /// the raw angle error (no wrapping), so a start k turns from the reference asks the arm to
@@ -22,13 +25,33 @@ pub const MAX_INITIAL_ANGLE: f64 = 100.0;
 /// in rounding.
 pub const MAX_BASE_OFFSET: f64 = 1e6;
 
+/// Default λ of the damped pseudo-inverse, m: see docs/choices.md.
+pub const IK_DAMPING: f64 = 0.05;
+/// Default gain of the nullspace pull towards `ik.posture`, 1/s.
+pub const IK_POSTURE_GAIN: f64 = 1.0;
+/// `ik.solver`: how joint angles come from end-effector positions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum IkSolver {
+    /// The 2-link planar arm's closed form (the paper's), with exact resolved rates through
+    /// J* on a free base: the default for that arm.
+    ClosedForm,
+    /// Damped least squares with a posture in the nullspace ([`crate::ik`]): any arm, the
+    /// default for every arm but the 2-link planar one. On a planar free base, references in
+    /// the base frame only (`ik.mode = "base-frame"`).
+    Dls,
+}
+
 /// `[ik]`: how joint references are derived. `damping`, `posture` and `posture_gain` are the
-/// damped least-squares IK's of a URDF arm (see [`crate::ik3d`] and docs/choices.md).
+/// damped least-squares IK's of a URDF arm (see [`crate::ik`] and docs/choices.md).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct IkSpec {
     pub mode: IkMode,
     pub elbow: Elbow,
+    /// `closed-form` (the 2-link planar arm's, its default) or `dls` (any arm).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub solver: Option<IkSolver>,
     /// λ of the damped pseudo-inverse Jᵀ(JJᵀ + λ²I)⁻¹, m.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub damping: Option<f64>,
@@ -56,7 +79,7 @@ pub enum IkOrientation {
 }
 
 impl IkSpec {
-    /// The planar arm's IK is the closed form: the damped least-squares keys do not apply.
+    /// The closed form has no damped least-squares keys.
     pub fn refuse_spatial_keys(&self) -> Result<(), SimError> {
         let given = [
             ("ik.damping", self.damping.is_some()),
@@ -67,7 +90,7 @@ impl IkSpec {
         match given.iter().find(|(_, g)| *g) {
             Some((key, _)) => Err(bad(
                 *key,
-                "applies to a URDF arm (plant.model) only; the planar arm's IK is the closed form",
+                "applies to the damped least-squares IK (ik.solver = \"dls\"), not the closed form",
             )),
             None => Ok(()),
         }
@@ -100,19 +123,27 @@ pub fn build_start(
     release: Option<(usize, &Model)>,
     path: &Trajectory,
     grid: &Grid,
-) -> Result<(JointReference, Vec<f64>, InitialSpec), SimError> {
+) -> Result<(JointReference, Vec<f64>, InitialSpec, IkSpec), SimError> {
     let free = plant.mount().is_free();
     let n = plant.n_joints();
+    let solver = ik.solver.unwrap_or(if n == 2 {
+        IkSolver::ClosedForm
+    } else {
+        IkSolver::Dls
+    });
+    if solver == IkSolver::Dls {
+        return dls_start((ik, init), plant, release, path, grid);
+    }
     if n != 2 {
         return Err(bad(
-            "plant.arm.links",
+            "ik.solver",
             format!(
-                "{n} links; the closed-form IK of a task-space trajectory needs exactly 2. \
-                 Give a joint-space trajectory (trajectory.kind = \"joint-quintic\" or \
-                 \"joint-csv\"), or the arm as a URDF (plant.model) for damped least-squares IK"
+                "\"closed-form\" is the 2-link arm's; this arm has {n} links: use \"dls\" \
+                 (damped least squares), or a joint-space trajectory"
             ),
         ));
     }
+    ik.refuse_spatial_keys()?;
     let generalized = ik.mode == IkMode::GeneralizedJacobian;
     if generalized && !free && release.is_none() {
         return Err(bad(
@@ -133,7 +164,57 @@ pub fn build_start(
         )?,
         _ => joint_reference(plant, path, ik.mode, ik.elbow, base0, grid.dt, grid.steps)?,
     };
-    assemble(init, plant, reference, (base0, base_v0), resting)
+    let (reference, x0, initial) = assemble(init, plant, reference, (base0, base_v0), resting)?;
+    Ok((reference, x0, initial, ik.clone()))
+}
+
+/// [`build_start`] by damped least squares for a planar arm of any number of links: the
+/// references in the base frame (the arm's kinematics bolted down at joint 1), the desired end
+/// effector placed in the world where the base starts, as the closed form does.
+fn dls_start(
+    (ik, init): (&IkSpec, &InitialSpec),
+    plant: &Model,
+    release: Option<(usize, &Model)>,
+    path: &Trajectory,
+    grid: &Grid,
+) -> Result<(JointReference, Vec<f64>, InitialSpec, IkSpec), SimError> {
+    let free = plant.mount().is_free();
+    if ik.mode == IkMode::GeneralizedJacobian || release.is_some() {
+        return Err(bad(
+            "ik.solver",
+            "\"dls\" on the planar arm gives references in the base frame only (ik.mode = \
+             \"base-frame\", no [release]); the 2-link arm's \"closed-form\" has the \
+             generalized Jacobian",
+        ));
+    }
+    let (settings, resolved) = ik_settings(ik, plant.n_joints(), free)?;
+    let (base0, base_v0) = base_start(init, free, false)?;
+    let fixed = plant.remount(spacearm_model::Mount::Fixed { g: 0.0 })?;
+    // The path in the task frame (joint 1 at the origin, the base's starting attitude), which
+    // is the bolted-down arm's world, then the desired end effector where the base starts.
+    let in_plane = |origin: Vector3<f64>, angle: f64| Path3::InPlane {
+        path: path.clone(),
+        origin,
+        u: Vector3::new(angle.cos(), angle.sin(), 0.0),
+        w: Vector3::new(-angle.sin(), angle.cos(), 0.0),
+    };
+    let task = in_plane(Vector3::zeros(), 0.0);
+    let mut reference = tree_reference(
+        (&fixed, &fixed, 0),
+        &task,
+        false,
+        &settings,
+        (grid.dt, grid.steps),
+    )?;
+    let anchor = crate::reference::joint1_position(plant, base0);
+    let angle = if free { base0[2] } else { 0.0 };
+    let world = in_plane(Vector3::new(anchor.x, anchor.y, 0.0), angle);
+    for (x, t) in reference.x_world.iter_mut().zip(&reference.t) {
+        *x = world.sample(*t).0;
+    }
+    (reference.anchor, reference.anchor_angle) = (anchor, angle);
+    let (reference, x0, initial) = assemble(init, plant, reference, (base0, base_v0), false)?;
+    Ok((reference, x0, initial, resolved))
 }
 
 /// The start x0 = [q; q̇] for `reference` (q(0) = q_d(0) unless given) and `[initial]` resolved.
@@ -268,4 +349,48 @@ pub(super) fn joint_values(
             Ok(v.clone())
         }
     }
+}
+
+/// The IK's settings for `n` joints, and `[ik]` resolved; `orbit` when the arm is or will
+/// be in orbit (a free base, or a release).
+pub(super) fn ik_settings(
+    ik: &IkSpec,
+    n: usize,
+    orbit: bool,
+) -> Result<(DlsSettings, IkSpec), SimError> {
+    if ik.mode == IkMode::GeneralizedJacobian && !orbit {
+        return Err(bad(
+            "ik.mode",
+            "generalized-jacobian needs plant.base = \"free\", or a [release] into orbit",
+        ));
+    }
+    let damping = positive("ik.damping", ik.damping.unwrap_or(IK_DAMPING))?;
+    let posture_gain = non_negative(
+        "ik.posture_gain",
+        ik.posture_gain.unwrap_or(IK_POSTURE_GAIN),
+    )?;
+    let posture = joint_values(
+        "ik.posture",
+        &ik.posture,
+        vec![0.0; n],
+        n,
+        MAX_INITIAL_ANGLE,
+        "rad",
+    )?;
+    let orientation = ik.orientation.unwrap_or_default();
+    let resolved = IkSpec {
+        solver: Some(IkSolver::Dls),
+        damping: Some(damping),
+        posture: Some(posture.clone()),
+        posture_gain: Some(posture_gain),
+        orientation: Some(orientation),
+        ..ik.clone()
+    };
+    let s = DlsSettings {
+        damping,
+        posture,
+        posture_gain,
+        hold_orientation: orientation == IkOrientation::Held,
+    };
+    Ok((s, resolved))
 }

@@ -20,8 +20,8 @@ use serde::{Deserialize, Serialize};
 pub use crate::controllers::ControllerSection;
 pub use crate::values::Gains;
 pub use initial::{
-    IkOrientation, IkSpec, InitialSpec, MAX_BASE_OFFSET, MAX_INITIAL_ANGLE, build_joint_start,
-    build_start,
+    IkOrientation, IkSolver, IkSpec, InitialSpec, MAX_BASE_OFFSET, MAX_INITIAL_ANGLE,
+    build_joint_start, build_start,
 };
 pub use name::{MAX_NAME_LEN, check_name, name_from};
 pub use path::{MAX_RADIUS, TrajectorySpec};
@@ -194,7 +194,6 @@ impl Scenario {
         if self.plant.model.is_some() {
             return spatial::build(self, fallback_name, res);
         }
-        self.ik.refuse_spatial_keys()?;
         let (
             Plant {
                 model,
@@ -210,26 +209,31 @@ impl Scenario {
             .transpose()?
             .map(|(k, orbit)| (k, Arc::new(orbit) as Arc<dyn Robot>));
         let noise = self.sensor.unwrap_or_default().build()?;
-        let (reference, x0, initial) = match self.trajectory.joint_path(res, model.n_joints())? {
-            Some(path) => build_joint_start((&self.ik, &self.initial), &model, &path, &grid),
-            None => {
-                let path = self.trajectory.build(res)?;
-                // The controller's own arm in orbit, which the references after a release
-                // plan with.
-                let nominal_orbit = self
-                    .release
-                    .map(|r| r.build(model.mount(), model.arm(), &grid))
-                    .transpose()?;
-                build_start(
-                    (&self.ik, &self.initial),
-                    &model,
-                    nominal_orbit.as_ref().map(|(k, m)| (*k, m)),
-                    &path,
-                    &grid,
-                )
+        let (reference, x0, initial, ik) =
+            match self.trajectory.joint_path(res, model.n_joints())? {
+                Some(path) => {
+                    self.ik.refuse_spatial_keys()?;
+                    build_joint_start((&self.ik, &self.initial), &model, &path, &grid)
+                        .map(|(r, x0, i)| (r, x0, i, self.ik.clone()))
+                }
+                None => {
+                    let path = self.trajectory.build(res)?;
+                    // The controller's own arm in orbit, which the references after a release
+                    // plan with.
+                    let nominal_orbit = self
+                        .release
+                        .map(|r| r.build(model.mount(), model.arm(), &grid))
+                        .transpose()?;
+                    build_start(
+                        (&self.ik, &self.initial),
+                        &model,
+                        nominal_orbit.as_ref().map(|(k, m)| (*k, m)),
+                        &path,
+                        &grid,
+                    )
+                }
             }
-        }
-        .map_err(keyed)?;
+            .map_err(keyed)?;
         let q_start = &x0[model.base_dofs()..model.nq()];
         let nominal: Arc<dyn Robot> = Arc::new(model);
         let (controller, controller_spec) = self.build_controller(
@@ -243,6 +247,7 @@ impl Scenario {
             name: Some(name.clone()),
             plant,
             trajectory: self.trajectory.resolved_planar(),
+            ik,
             initial,
             controller: controller_spec,
             ..self.clone()

@@ -6,23 +6,19 @@ use std::sync::Arc;
 use nalgebra::{Matrix3, Vector2, Vector3};
 use spacearm_spatial::{Base, Inertial, RobotDescription, Transform};
 
-use super::initial::{IkOrientation, IkSpec, InitialSpec, MAX_INITIAL_ANGLE, joint_values};
+use super::initial::{IkSpec, InitialSpec, MAX_INITIAL_ANGLE, ik_settings, joint_values};
 use super::path::{TrajectorySpec, circle, coordinates, samples};
 use super::plant::{BaseKind, Perturbation, PlantSpec};
 use super::{Case, Resources, Scenario, keyed};
 use crate::closed_loop::MAX_REFERENCE_RATE;
 use crate::error::SimError;
-use crate::ik3d::{DlsSettings, Path3, plane_axes, release_reference, tree_reference};
+use crate::ik::{Path3, plane_axes, release_reference, tree_reference};
 use crate::plant::{Robot, TreePlant};
 use crate::reference::{IkMode, JointReference};
 use crate::values::{bad, gravity, non_negative, positive};
 
 type V3 = Vector3<f64>;
 
-/// Default λ of the damped pseudo-inverse, m: see docs/choices.md.
-pub const IK_DAMPING: f64 = 0.05;
-/// Default gain of the nullspace pull towards `ik.posture`, 1/s.
-pub const IK_POSTURE_GAIN: f64 = 1.0;
 /// Default gravity of a URDF arm on the ground, m/s² (the planar scenarios' default).
 const G_DEFAULT: f64 = 9.8;
 
@@ -270,45 +266,6 @@ fn path(
     Ok((path, resolved))
 }
 
-/// The IK's settings for `n` joints, and `[ik]` resolved; `orbit` when the arm is or will
-/// be in orbit (a free base, or a release).
-fn ik_settings(ik: &IkSpec, n: usize, orbit: bool) -> Result<(DlsSettings, IkSpec), SimError> {
-    if ik.mode == IkMode::GeneralizedJacobian && !orbit {
-        return Err(bad(
-            "ik.mode",
-            "generalized-jacobian needs plant.base = \"free\", or a [release] into orbit",
-        ));
-    }
-    let damping = positive("ik.damping", ik.damping.unwrap_or(IK_DAMPING))?;
-    let posture_gain = non_negative(
-        "ik.posture_gain",
-        ik.posture_gain.unwrap_or(IK_POSTURE_GAIN),
-    )?;
-    let posture = joint_values(
-        "ik.posture",
-        &ik.posture,
-        vec![0.0; n],
-        n,
-        MAX_INITIAL_ANGLE,
-        "rad",
-    )?;
-    let orientation = ik.orientation.unwrap_or_default();
-    let resolved = IkSpec {
-        damping: Some(damping),
-        posture: Some(posture.clone()),
-        posture_gain: Some(posture_gain),
-        orientation: Some(orientation),
-        ..ik.clone()
-    };
-    let s = DlsSettings {
-        damping,
-        posture,
-        posture_gain,
-        hold_orientation: orientation == IkOrientation::Held,
-    };
-    Ok((s, resolved))
-}
-
 /// The starting state [q; v] (base at the origin, unrotated, at rest) and `[initial]` resolved.
 fn start(
     init: &InitialSpec,
@@ -422,11 +379,11 @@ fn task_reference(
         // On the ground, then through J* of the arm in orbit (the controller's model of it).
         Some(at_step) if generalized => {
             let orbit = nominal.rebased(Base::ORBIT)?;
-            let models = (&orbit.model, &fixed.model, nominal.frame);
+            let models: (&dyn Robot, &dyn Robot, usize) = (&orbit, fixed, nominal.frame);
             release_reference(models, &path3, &settings, (grid.dt, grid.steps, at_step))
         }
         _ => {
-            let models = (&nominal.model, &fixed.model, nominal.frame);
+            let models: (&dyn Robot, &dyn Robot, usize) = (nominal, fixed, nominal.frame);
             tree_reference(
                 models,
                 &path3,

@@ -1,20 +1,23 @@
-//! Task-space references for a spatial tree: 3D end-effector paths and their inverse
+//! Task-space references for any robot: end-effector paths in its world and their inverse
 //! kinematics by damped least squares (position task, or position and a held orientation;
 //! posture in the nullspace) on a fixed base, or through the generalized Jacobian on a
-//! free-flying base.
+//! free-floating base. One algorithm for every arm: a tree's task is 3D (rows x, y, z and, held,
+//! the three rotations), the planar arm's is its plane's (x, y and, held, the rotation about z).
+//! (The paper's 2-link arm also has its closed form, [`crate::reference`].)
 //!
 //! Both are closed-loop IK (CLIK) integrations of the joint rates
 //! q̇ = J⁺_λ (ẋ_d + K (x_d − x(q))) + (I − J⁺_λ J) k_p (q_posture − q), with
-//! J⁺_λ = Jᵀ (J Jᵀ + λ² I)⁻¹ the damped pseudo-inverse of the 3 × n position Jacobian. On a free
-//! base J is the position part of J* and the base follows the zero-momentum reaction
+//! J⁺_λ = Jᵀ (J Jᵀ + λ² I)⁻¹ the damped pseudo-inverse of the k × n task Jacobian. On a free
+//! base J is the task part of J* and the base follows the zero-momentum reaction
 //! v_b = −H_b⁻¹ H_bm q̇ (a base starting at rest keeps zero momentum under perfect joint
 //! tracking), so the end effector follows the path in the inertial frame while the base drifts.
 
 use nalgebra::{Cholesky, DMatrix, DVector, Dyn, Matrix3, Vector3};
 use spacearm_model::integrate::{OdeSystem, Rk4};
-use spacearm_spatial::{Force, Model as Tree, Transform};
+use spacearm_spatial::Force;
 
 use crate::error::{Input, SimError};
+use crate::plant::{Robot, Workspace, World};
 use crate::reference::{CLIK_GAIN, JointReference};
 use crate::trajectory::Trajectory;
 
@@ -139,18 +142,28 @@ fn held_task(c: &V3, (held, r): (&Matrix3<f64>, &Matrix3<f64>)) -> DVector<f64> 
     DVector::from_column_slice(&[c.x, c.y, c.z, w.x, w.y, w.z])
 }
 
-/// The damped least-squares rates for the task rows `j` (3, or 6 with a held orientation) and
-/// the commanded linear velocity `c`.
+/// The damped least-squares rates for the task rows `j` (the position rows, and the rotation
+/// rows with a held orientation) and the commanded linear velocity `c` (world, 3D).
 fn task_step(
-    j: &DMatrix<f64>,
+    (j, world): (&DMatrix<f64>, World),
     c: &V3,
     (held, r): (Option<&Matrix3<f64>>, &Matrix3<f64>),
     z: &DVector<f64>,
     damping: f64,
 ) -> Option<DVector<f64>> {
-    match held {
-        None => dls_step(j, c, z, damping),
-        Some(held) => dls_step_k(j, &held_task(c, (held, r)), z, damping),
+    let (pos, rot) = world.task_rows();
+    match (held, world) {
+        // The 3-row position task of a tree, on the stack.
+        (None, World::Space) => dls_step(j, c, z, damping),
+        (Some(held), World::Space) => dls_step_k(j, &held_task(c, (held, r)), z, damping),
+        (held, World::Plane) => {
+            let mut task: Vec<f64> = pos.iter().map(|&i| c[i]).collect();
+            if let Some(held) = held {
+                let w = orientation_error(held, r) * CLIK_GAIN;
+                task.extend(rot.iter().map(|&i| w[i - 3]));
+            }
+            dls_step_k(j, &DVector::from_vec(task), z, damping)
+        }
     }
 }
 
@@ -161,43 +174,71 @@ fn at_time(t: f64, reason: impl std::fmt::Display) -> SimError {
     }
 }
 
-/// Rows 0–2 (the origin's velocity), joint columns, of a 6 × nv Jacobian.
-fn position_rows(j: &DMatrix<f64>, first: usize, n: usize) -> DMatrix<f64> {
-    task_rows(j, first, n, false)
+/// The task's rows of a 6 × nv Jacobian, joint columns from `first`: the position rows of the
+/// robot's world, and its rotation rows too when the orientation is `held`.
+fn task_rows(
+    j: &DMatrix<f64>,
+    world: World,
+    (first, n): (usize, usize),
+    held: bool,
+) -> DMatrix<f64> {
+    match world {
+        // Rows 0–2 (the origin's velocity), and 3–5 (the angular velocity) when held.
+        World::Space => j
+            .view((0, first), (if held { 6 } else { 3 }, n))
+            .into_owned(),
+        World::Plane => {
+            let (pos, rot) = world.task_rows();
+            let rows: Vec<usize> = pos
+                .iter()
+                .chain(if held { rot } else { &[] })
+                .copied()
+                .collect();
+            DMatrix::from_fn(rows.len(), n, |r, c| j[(rows[r], first + c)])
+        }
+    }
 }
 
-/// The task's rows of a 6 × nv Jacobian, joint columns: the origin's velocity (rows 0–2), and
-/// the angular velocity too (rows 3–5) when the orientation is `held`.
-fn task_rows(j: &DMatrix<f64>, first: usize, n: usize, held: bool) -> DMatrix<f64> {
-    j.view((0, first), (if held { 6 } else { 3 }, n))
-        .into_owned()
+/// The same arm bolted at its root with no gravity: what the IK reads its kinematics from.
+pub fn kinematic_model(robot: &dyn Robot) -> Result<std::sync::Arc<dyn Robot>, SimError> {
+    robot.on_base(spacearm_spatial::Base::Fixed { g: 0.0 })
 }
 
-/// The tree's joint configuration that puts the end-effector frame at `target` (base at its
-/// neutral pose), from the posture by damped Newton steps; an error when out of reach.
+/// The joint configuration that puts the end-effector frame at `target` (base at its neutral
+/// pose), from the posture by damped Newton steps; an error when out of reach.
 pub fn solve_start(
-    fixed: &Tree,
+    fixed: &dyn Robot,
     frame: usize,
     target: &V3,
     s: &DlsSettings,
 ) -> Result<Vec<f64>, SimError> {
-    let mut d = fixed.data();
+    let mut ws = fixed.workspace();
+    let world = fixed.world();
     let mut q = DVector::from_column_slice(&s.posture);
     let n = q.len();
+    let nv = fixed.sizes().nv;
     let zero = DVector::zeros(n);
+    let mut full = DMatrix::zeros(6, nv);
     let mut residual = f64::INFINITY;
     for _ in 0..START_ITERATIONS {
         let x = fixed
-            .frame_placement(&mut d, q.as_slice(), frame)?
+            .frame_placement(&mut ws, q.as_slice(), frame)?
             .translation;
         let e = target - x;
         residual = e.norm();
         if residual < START_TOLERANCE {
             return Ok(q.as_slice().to_vec());
         }
-        let j = position_rows(fixed.frame_jacobian(&mut d, q.as_slice(), frame)?, 0, n);
-        let dq = dls_step(&j, &e, &zero, s.damping)
-            .ok_or_else(|| at_time(0.0, "the IK's damped system is singular"))?;
+        fixed.frame_jacobian(&mut ws, q.as_slice(), frame, &mut full)?;
+        let j = task_rows(&full, world, (0, n), false);
+        let dq = task_step(
+            (&j, world),
+            &e,
+            (None, &Matrix3::identity()),
+            &zero,
+            s.damping,
+        )
+        .ok_or_else(|| at_time(0.0, "the IK's damped system is singular"))?;
         q += dq;
     }
     Err(at_time(
@@ -212,8 +253,9 @@ pub fn solve_start(
 
 /// CLIK of a fixed base (or a free base read in its starting frame): state q (n).
 struct FixedRates<'a> {
-    tree: &'a Tree,
-    data: spacearm_spatial::Data,
+    robot: &'a dyn Robot,
+    ws: Workspace,
+    jacobian: DMatrix<f64>,
     frame: usize,
     path: &'a Path3,
     s: &'a DlsSettings,
@@ -227,29 +269,33 @@ impl OdeSystem<Vec<f64>> for FixedRates<'_> {
 
     fn derivative(&mut self, t: f64, q: &Vec<f64>, dq: &mut Vec<f64>) -> Result<(), SimError> {
         let (xd, vd) = self.path.sample(t);
-        let placement = self.tree.frame_placement(&mut self.data, q, self.frame)?;
+        let placement = self.robot.frame_placement(&mut self.ws, q, self.frame)?;
         let (x, rot) = (placement.translation, placement.rotation);
         let n = q.len();
-        let j = task_rows(
-            self.tree.frame_jacobian(&mut self.data, q, self.frame)?,
-            0,
-            n,
-            self.held.is_some(),
-        );
+        let world = self.robot.world();
+        self.robot
+            .frame_jacobian(&mut self.ws, q, self.frame, &mut self.jacobian)?;
+        let j = task_rows(&self.jacobian, world, (0, n), self.held.is_some());
         let z = DVector::from_fn(n, |i, _| self.s.posture_gain * (self.s.posture[i] - q[i]));
         let c = vd + (xd - x) * CLIK_GAIN;
-        let r = task_step(&j, &c, (self.held.as_ref(), &rot), &z, self.s.damping)
-            .ok_or_else(|| at_time(t, "the IK's damped system is singular"))?;
+        let r = task_step(
+            (&j, world),
+            &c,
+            (self.held.as_ref(), &rot),
+            &z,
+            self.s.damping,
+        )
+        .ok_or_else(|| at_time(t, "the IK's damped system is singular"))?;
         dq.copy_from_slice(r.as_slice());
         self.rates.copy_from_slice(r.as_slice());
         Ok(())
     }
 }
 
-/// CLIK through the generalized Jacobian: state q (nq) of the free tree, base included.
+/// CLIK through the generalized Jacobian: state q (nq) of the free robot, base included.
 struct FreeRates<'a> {
-    tree: &'a Tree,
-    data: spacearm_spatial::Data,
+    robot: &'a dyn Robot,
+    ws: Workspace,
     frame: usize,
     path: &'a Path3,
     s: &'a DlsSettings,
@@ -258,59 +304,89 @@ struct FreeRates<'a> {
     momentum: Option<Force>,
     /// The orientation held (world), when [`DlsSettings::hold_orientation`] (zero momentum only).
     held: Option<Matrix3<f64>>,
+    /// Scratch: J* (6 × n), J (6 × nv), M (nv × nv).
+    jstar: DMatrix<f64>,
+    jacobian: DMatrix<f64>,
+    mass: DMatrix<f64>,
     v: Vec<f64>,
     rates: Vec<f64>,
 }
 
-impl FreeRates<'_> {
+impl<'a> FreeRates<'a> {
+    fn new(
+        (robot, frame): (&'a dyn Robot, usize),
+        (path, s): (&'a Path3, &'a DlsSettings),
+        momentum: Option<Force>,
+        held: Option<Matrix3<f64>>,
+    ) -> Self {
+        let sizes = robot.sizes();
+        FreeRates {
+            robot,
+            ws: robot.workspace(),
+            frame,
+            path,
+            s,
+            momentum,
+            held,
+            jstar: DMatrix::zeros(6, sizes.joints),
+            jacobian: DMatrix::zeros(6, sizes.nv),
+            mass: DMatrix::zeros(sizes.nv, sizes.nv),
+            v: vec![0.0; sizes.nv],
+            rates: vec![0.0; sizes.joints],
+        }
+    }
+
     /// Joint rates from J*, then the base twist that keeps the momentum what it is: zero, or
     /// the momentum given (`momentum`).
     fn velocity(&mut self, t: f64, q: &[f64]) -> Result<(), SimError> {
         let (xd, vd) = self.path.sample(t);
-        let n = self.tree.n_actuated();
-        let placement = self.tree.frame_placement(&mut self.data, q, self.frame)?;
+        let sizes = self.robot.sizes();
+        let (n, nb, jq) = (sizes.joints, sizes.joint_v, sizes.joint_q);
+        let world = self.robot.world();
+        let placement = self.robot.frame_placement(&mut self.ws, q, self.frame)?;
         let (x, rot) = (placement.translation, placement.rotation);
-        let j = task_rows(
-            self.tree
-                .generalized_jacobian(&mut self.data, q, self.frame)?,
-            0,
-            n,
-            self.held.is_some(),
-        );
+        self.robot
+            .generalized_jacobian(&mut self.ws, q, self.frame, &mut self.jstar)?;
+        let j = task_rows(&self.jstar, world, (0, n), self.held.is_some());
         let z = DVector::from_fn(n, |i, _| {
-            self.s.posture_gain * (self.s.posture[i] - q[7 + i])
+            self.s.posture_gain * (self.s.posture[i] - q[jq + i])
         });
         let mut c = vd + (xd - x) * CLIK_GAIN;
-        let m = self.tree.crba(&mut self.data, q)?;
-        let hbm = m.view((0, 6), (6, n)).into_owned();
+        self.robot.mass_matrix(&mut self.ws, q, &mut self.mass)?;
+        let m = &self.mass;
+        let hbm = m.view((0, nb), (nb, n)).into_owned();
         let hb = m
-            .view((0, 0), (6, 6))
+            .view((0, 0), (nb, nb))
             .into_owned()
             .cholesky()
             .ok_or_else(|| at_time(t, "the base inertia is not positive definite"))?;
-        // With momentum h (base frame), H_b v_b + H_bm q̇ = h: the base drifts by H_b⁻¹ h
+        // With momentum h (base rows), H_b v_b + H_bm q̇ = h: the base drifts by H_b⁻¹ h
         // whatever the joints do, which moves the end effector by J_b H_b⁻¹ h.
         let drift = match self.momentum {
             None => None,
             Some(h) => Some(self.drift(t, q, (&h, &hb), &mut c)?),
         };
-        let qm = task_step(&j, &c, (self.held.as_ref(), &rot), &z, self.s.damping)
-            .ok_or_else(|| at_time(t, "the IK's damped system is singular"))?;
+        let qm = task_step(
+            (&j, world),
+            &c,
+            (self.held.as_ref(), &rot),
+            &z,
+            self.s.damping,
+        )
+        .ok_or_else(|| at_time(t, "the IK's damped system is singular"))?;
         let vb = hb.solve(&(hbm * &qm));
-        for k in 0..6 {
+        for k in 0..nb {
             self.v[k] = match &drift {
                 None => -vb[k],
                 Some(v0) => v0[k] - vb[k],
             };
         }
-        self.v[6..].copy_from_slice(qm.as_slice());
+        self.v[nb..].copy_from_slice(qm.as_slice());
         self.rates.copy_from_slice(qm.as_slice());
         Ok(())
     }
-}
 
-impl FreeRates<'_> {
-    /// The base twist H_b⁻¹ h that momentum `h` (world) gives at `q` (`hb`: H_b's Cholesky
+    /// The base velocity H_b⁻¹ h that momentum `h` (world) gives at `q` (`hb`: H_b's Cholesky
     /// factor there), with the end effector's share of it taken out of the commanded
     /// velocity `c`.
     fn drift(
@@ -320,18 +396,16 @@ impl FreeRates<'_> {
         (h, hb): (&Force, &Cholesky<f64, Dyn>),
         c: &mut V3,
     ) -> Result<DVector<f64>, SimError> {
-        let base = spacearm_spatial::quaternion_matrix([q[3], q[4], q[5], q[6]])
-            .ok_or_else(|| at_time(t, "the base quaternion is zero"))?;
-        let placement = Transform::new(base, V3::new(q[0], q[1], q[2]));
-        let hb_momentum =
-            DVector::from_column_slice(placement.act_inv_force(h).to_vector().as_slice());
-        let v0 = hb.solve(&hb_momentum);
-        let jb = self
-            .tree
-            .frame_jacobian(&mut self.data, q, self.frame)?
-            .view((0, 0), (3, 6))
-            * &v0;
-        *c -= V3::new(jb[0], jb[1], jb[2]);
+        let base_rows = self.robot.base_momentum(q, h).map_err(|e| at_time(t, e))?;
+        let nb = base_rows.len();
+        let v0 = hb.solve(&DVector::from_vec(base_rows));
+        self.robot
+            .frame_jacobian(&mut self.ws, q, self.frame, &mut self.jacobian)?;
+        let rows = self.robot.world().dims();
+        let jb = self.jacobian.view((0, 0), (rows, nb)) * &v0;
+        for (i, v) in jb.iter().enumerate() {
+            c[i] -= v;
+        }
         Ok(v0)
     }
 }
@@ -341,11 +415,11 @@ impl OdeSystem<Vec<f64>> for FreeRates<'_> {
 
     fn derivative(&mut self, t: f64, q: &Vec<f64>, dq: &mut Vec<f64>) -> Result<(), SimError> {
         self.velocity(t, q)?;
-        Ok(self.tree.configuration_rate(q, &self.v, dq)?)
+        self.robot.configuration_rate(q, &self.v, dq)
     }
 
     fn project(&mut self, q: &mut Vec<f64>) {
-        self.tree.normalize_configuration(q);
+        self.robot.normalize(q);
     }
 }
 
@@ -359,15 +433,7 @@ fn integrate_reference<S: OdeSystem<Vec<f64>, Error = SimError>>(
     first: usize,
     (path, dt, k0, steps): (&Path3, f64, usize, usize),
 ) -> Result<JointReference, SimError> {
-    let mut out = JointReference {
-        t: Vec::with_capacity(steps + 1),
-        q: Vec::with_capacity(steps + 1),
-        qd: Vec::with_capacity(steps + 1),
-        qdd: Vec::new(),
-        x_world: Vec::with_capacity(steps + 1),
-        anchor: nalgebra::Vector2::zeros(),
-        anchor_angle: 0.0,
-    };
+    let mut out = JointReference::with_capacity(steps + 1, nalgebra::Vector2::zeros(), 0.0);
     let mut rk = Rk4::new(&q);
     let mut dq = q.clone();
     for k in k0..=steps {
@@ -385,12 +451,12 @@ fn integrate_reference<S: OdeSystem<Vec<f64>, Error = SimError>>(
     Ok(out)
 }
 
-/// Joint references for `tree` (fixed, or free with `generalized` resolved rates) along `path`
-/// at t_k = k·dt, k = 0..=steps; `fixed` is the same tree on a fixed base (the IK's model on
-/// the ground, and the base-frame reading on a free base). The base starts at the origin, at
-/// rest, unrotated.
+/// Joint references for `robot` (fixed, or free with `generalized` resolved rates) along
+/// `path` at t_k = k·dt, k = 0..=steps; `fixed` is the same arm bolted at its root (the IK's
+/// model on the ground, and the base-frame reading on a free base). The base starts at the
+/// origin, at rest, unrotated.
 pub fn tree_reference(
-    (tree, fixed, frame): (&Tree, &Tree, usize),
+    (robot, fixed, frame): (&dyn Robot, &dyn Robot, usize),
     path: &Path3,
     generalized: bool,
     s: &DlsSettings,
@@ -402,31 +468,23 @@ pub fn tree_reference(
     let held = if s.hold_orientation {
         Some(
             fixed
-                .frame_placement(&mut fixed.data(), &q0, frame)?
+                .frame_placement(&mut fixed.workspace(), &q0, frame)?
                 .rotation,
         )
     } else {
         None
     };
-    if generalized && tree.base().is_free() {
-        let mut q = tree.neutral();
-        q[7..].copy_from_slice(&q0);
-        let mut sys = FreeRates {
-            tree,
-            data: tree.data(),
-            frame,
-            path,
-            s,
-            momentum: None,
-            held,
-            v: vec![0.0; tree.nv()],
-            rates: vec![0.0; n],
-        };
-        integrate_reference(&mut sys, |s| s.rates.clone(), q, 7, (path, dt, 0, steps))
+    if generalized && robot.is_free() {
+        let jq = robot.sizes().joint_q;
+        let mut q = robot.neutral();
+        q[jq..].copy_from_slice(&q0);
+        let mut sys = FreeRates::new((robot, frame), (path, s), None, held);
+        integrate_reference(&mut sys, |s| s.rates.clone(), q, jq, (path, dt, 0, steps))
     } else {
         let mut sys = FixedRates {
-            tree: fixed,
-            data: fixed.data(),
+            robot: fixed,
+            ws: fixed.workspace(),
+            jacobian: DMatrix::zeros(6, fixed.sizes().nv),
             frame,
             path,
             s,
@@ -438,43 +496,34 @@ pub fn tree_reference(
 }
 
 /// Joint references for an arm on the ground released into orbit at sample `at_step`: on the
-/// ground (the fixed `ground` tree's kinematics) up to the release, then through the
-/// generalized Jacobian of `orbit` (the same arm on a free-flyer) from the reference's own
+/// ground (the fixed `ground` arm's kinematics) up to the release, then through the
+/// generalized Jacobian of `orbit` (the same arm free-floating) from the reference's own
 /// state at the release: the base at rest where the ground held it, the joints at their
 /// references' angles and rates, so the system carries the momentum those rates give it,
 /// which the resolved rates account for. The end effector keeps following `path` in the
 /// world while the base drifts.
 pub fn release_reference(
-    (orbit, ground, frame): (&Tree, &Tree, usize),
+    (orbit, ground, frame): (&dyn Robot, &dyn Robot, usize),
     path: &Path3,
     s: &DlsSettings,
     (dt, steps, at_step): (f64, usize, usize),
 ) -> Result<JointReference, SimError> {
     let mut out = tree_reference((ground, ground, frame), path, false, s, (dt, at_step))?;
-    let n = orbit.n_actuated();
+    let sizes = orbit.sizes();
     let (q_rel, qd_rel) = (out.q[at_step].clone(), out.qd[at_step].clone());
     let mut q = orbit.neutral();
-    q[7..].copy_from_slice(&q_rel);
-    let mut v = vec![0.0; orbit.nv()];
-    v[6..].copy_from_slice(&qd_rel);
-    let momentum = orbit.momentum(&mut orbit.data(), &q, &v)?;
-    let mut sys = FreeRates {
-        tree: orbit,
-        data: orbit.data(),
-        frame,
-        path,
-        s,
-        momentum: Some(momentum),
-        // Refused by the scenario layer (the drift's share of the rotation is not taken out).
-        held: None,
-        v: vec![0.0; orbit.nv()],
-        rates: vec![0.0; n],
-    };
+    q[sizes.joint_q..].copy_from_slice(&q_rel);
+    let mut v = vec![0.0; sizes.nv];
+    v[sizes.joint_v..].copy_from_slice(&qd_rel);
+    let momentum = orbit.momentum(&mut orbit.workspace(), &q, &v)?;
+    // Held orientation is refused by the scenario layer with a release (the drift's share of
+    // the rotation is not taken out).
+    let mut sys = FreeRates::new((orbit, frame), (path, s), Some(momentum), None);
     let after = integrate_reference(
         &mut sys,
         |s| s.rates.clone(),
         q,
-        7,
+        sizes.joint_q,
         (path, dt, at_step, steps),
     )?;
     // The release sample is the ground's (the rates the arm has when it is let go).
@@ -489,7 +538,8 @@ pub fn release_reference(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use spacearm_spatial::{Base, Model};
+    use crate::plant::TreePlant;
+    use spacearm_spatial::Base;
 
     /// Whatever the state, the resolved rates with a momentum h keep the system's momentum h:
     /// the base twist they give, with the joint rates, has momentum h about the world origin
@@ -499,16 +549,16 @@ mod tests {
     fn resolved_rates_keep_the_momentum_given() {
         let urdf = include_str!("../../spatial/models/spacecraft7.urdf");
         let desc = spacearm_spatial::parse_urdf(urdf, "spacecraft7.urdf").unwrap();
-        let tree = Model::new(&desc, Base::ORBIT).unwrap();
-        let fixed = Model::new(&desc, Base::Fixed { g: 0.0 }).unwrap();
-        let frame = tree.end_effector();
+        let tree = TreePlant::new(desc.clone(), Base::ORBIT, None).unwrap();
+        let fixed = TreePlant::new(desc, Base::Fixed { g: 0.0 }, None).unwrap();
+        let frame = tree.frame;
         let s = DlsSettings {
             damping: 0.05,
             posture: vec![0.0, 1.2, 0.0, 1.6, 0.0, 1.2, 0.0],
             posture_gain: 1.0,
             hold_orientation: false,
         };
-        let mut d = fixed.data();
+        let mut d = fixed.workspace();
         let start = fixed
             .frame_placement(&mut d, &s.posture, frame)
             .unwrap()
@@ -520,28 +570,21 @@ mod tests {
             duration: 2.0,
         };
         let h = Force::new(V3::new(3.0, -1.5, 0.7), V3::new(-2.0, 0.4, 1.1));
-        let mut sys = FreeRates {
-            tree: &tree,
-            data: tree.data(),
-            frame,
-            path: &path,
-            s: &s,
-            momentum: Some(h),
-            held: None,
-            v: vec![0.0; tree.nv()],
-            rates: vec![0.0; tree.n_actuated()],
-        };
+        let mut sys = FreeRates::new((&tree, frame), (&path, &s), Some(h), None);
         let (c, sn) = (0.3f64.cos(), 0.3f64.sin());
         for (k, quat) in [[0.0, 0.0, 0.0, 1.0], [sn * 0.6, sn * 0.8, 0.0, c]]
             .into_iter()
             .enumerate()
         {
-            let mut q = tree.neutral();
+            let mut q = Robot::neutral(&tree);
             q[..3].copy_from_slice(&[0.4, -0.2, 0.9 * k as f64]);
             q[3..7].copy_from_slice(&quat);
             q[7..].copy_from_slice(&[0.1, 1.0, -0.2, 1.4, 0.3, 1.1, -0.1]);
             sys.velocity(0.7, &q).unwrap();
-            let got = tree.momentum(&mut tree.data(), &q, &sys.v).unwrap();
+            let got = tree
+                .model
+                .momentum(&mut tree.model.data(), &q, &sys.v)
+                .unwrap();
             let err = (got.linear - h.linear).norm() + (got.angular - h.angular).norm();
             assert!(err < 1e-9, "pose {k}: momentum {got:?} against {h:?}");
         }

@@ -3,17 +3,12 @@
 // Doc comments on the argument structs are clap's help text, written for a terminal, not rustdoc.
 #![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
 
-mod charts;
 mod checked_json;
 mod dynamics;
 mod dynamics_urdf;
 mod fuzzy_cmd;
 mod load;
-mod out_dir;
-mod output;
 mod progress;
-mod report;
-mod report_html;
 mod reproduce;
 mod simulate;
 mod study;
@@ -73,7 +68,7 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    out_dir::install_signal_cleanup();
+    spacearm_output::folder::install_signal_cleanup();
     let result = match cli.command {
         Command::Reproduce(args) => reproduce::run(args),
         Command::Simulate(args) => simulate::run(args),

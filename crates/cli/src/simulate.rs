@@ -1,20 +1,19 @@
-//! `spacearm simulate SCENARIO.toml` and the pieces `reproduce` shares with it: loading a
-//! scenario and what it refers to, running it, writing one case's files.
+//! `spacearm simulate SCENARIO.toml`: loading a scenario and what it refers to, running it
+//! with progress, writing its folder (through `spacearm_output::case`).
 
 use std::cell::OnceCell;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use anyhow::Context;
 use clap::Args;
-use serde_json::json;
 use spacearm_sim::metrics::worst;
 use spacearm_sim::scenario::Case;
 use spacearm_sim::{Metrics, Record};
 
-use crate::charts::{self, CaseInfo};
-use crate::out_dir::{OutputFolder, default_dest};
-use crate::output::{case_summary, write_csv, write_json, write_scenario};
+use spacearm_output::case::write_simulation;
+use spacearm_output::{OutputFolder, default_dest};
+
 use crate::progress::Progress;
 
 #[derive(Args, Debug)]
@@ -67,35 +66,6 @@ fn run_case_showing_progress(case: &Case, quiet: bool) -> anyhow::Result<Record>
     rec
 }
 
-/// Write one case's files into `dir`: `<name>.csv`, `scenario.toml` and, unless `plots` is
-/// false, its figures. Returns the figure file names.
-pub fn write_case(
-    dir: &Path,
-    case: &Case,
-    rec: &Record,
-    plots: bool,
-) -> anyhow::Result<Vec<String>> {
-    write_csv(&dir.join(format!("{}.csv", case.name)), rec)?;
-    write_scenario(&dir.join("scenario.toml"), &case.resolved)?;
-    if !plots {
-        return Ok(Vec::new());
-    }
-    let title = case
-        .resolved
-        .description
-        .clone()
-        .unwrap_or_else(|| case.name.clone());
-    charts::case_charts(
-        dir,
-        &CaseInfo {
-            name: &case.name,
-            title: &title,
-            release_at: case.resolved.release.map(|r| r.at),
-        },
-        rec,
-    )
-}
-
 pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     let case = load_case(&args.scenario)?;
     let dest = args
@@ -104,16 +74,7 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     let out = OutputFolder::claim(&dest, "simulate")?;
     let rec = run_case_showing_progress(&case, args.quiet)?;
     let metrics = Metrics::of(&rec);
-    out.commit(|dir| {
-        let figures = write_case(dir, &case, &rec, !args.no_plots)?;
-        let page = crate::report_html::simulate_page(&case, &rec, &metrics, &figures)?;
-        std::fs::write(dir.join("report.html"), page).context("cannot write report.html")?;
-        let summary = json!({
-            "cases": [case_summary(&case, &metrics, &format!("{}.csv", case.name))],
-            "claims": [],
-        });
-        write_json(&dir.join("summary.json"), &summary)
-    })?;
+    out.commit(|dir| write_simulation(dir, &case, &rec, &metrics, !args.no_plots))?;
     eprintln!(
         "{}: RMS joint error {:.4} rad, final {:.4} rad, RMS task error {:.4} m, peak torque {:.2} N·m -> {}",
         case.name,

@@ -2,17 +2,17 @@
 //! budget, then re-run the tuned ones in the three environments and under the perturbations,
 //! and write the tables, the figure, the report and the presets.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use anyhow::{Context, bail};
 use clap::Args;
-use spacearm_sim::study::{self, Budget, Contender, Evaluation, Presets};
+use spacearm_sim::study::{self, Budget, Contender, Presets};
 use spacearm_sim::tune::CmaEs;
 
-use crate::charts;
-use crate::out_dir::OutputFolder;
-use crate::output::write_table;
+use spacearm_output::OutputFolder;
+use spacearm_output::study::{summary, write_study};
+
 use crate::progress::Progress;
 
 /// Most evaluations one controller's search may ask for.
@@ -121,7 +121,7 @@ pub fn run(args: StudyArgs) -> anyhow::Result<()> {
     out.commit(|dir| {
         std::fs::write(dir.join("study.toml"), presets.to_toml()).context("writing study.toml")?;
         write_study(dir, &ev, &presets, plots)?;
-        crate::output::write_json(&dir.join("summary.json"), &summary(&ev, &presets))
+        spacearm_output::files::write_json(&dir.join("summary.json"), &summary(&ev, &presets))
     })?;
     eprintln!(
         "study: {} -> {}",
@@ -129,78 +129,4 @@ pub fn run(args: StudyArgs) -> anyhow::Result<()> {
         dest.display()
     );
     Ok(())
-}
-
-/// Write the study's tables, figure and report section (`study.md`) into `dir`.
-pub fn write_study(
-    dir: &Path,
-    ev: &Evaluation,
-    presets: &Presets,
-    plots: bool,
-) -> anyhow::Result<()> {
-    write_table(
-        &dir.join("table.csv"),
-        &study::report::table_columns(),
-        study::report::table_rows(ev),
-    )?;
-    write_table(
-        &dir.join("robustness.csv"),
-        &study::report::robustness_columns(),
-        study::report::robustness_rows(ev),
-    )?;
-    let figure = if plots && !ev.releases.is_empty() {
-        let runs: Vec<(&str, &spacearm_sim::Record)> = ev
-            .releases
-            .iter()
-            .map(|(c, r)| (c.description(), r))
-            .collect();
-        charts::compare_runs(
-            dir,
-            "errors-through-release",
-            "Joint errors through the ground-to-orbit release, tuned controllers",
-            spacearm_plot::record_figures::Signal::Error,
-            &runs,
-            Some(spacearm_sim::paper::RELEASE_AT),
-        )?;
-        Some("errors-through-release.png")
-    } else {
-        None
-    };
-    let md = study::report::markdown(ev, presets, figure);
-    std::fs::write(dir.join("study.md"), md).context("writing study.md")?;
-    Ok(())
-}
-
-/// The study's numbers for a summary.json: how it was tuned, the verdicts, every run.
-pub fn summary(ev: &Evaluation, presets: &Presets) -> serde_json::Value {
-    let rows: Vec<serde_json::Value> = ev
-        .rows
-        .iter()
-        .map(|r| {
-            let mut v = serde_json::json!({
-                "controller": r.contender,
-                "environment": r.environment,
-                "variant": r.variant,
-            });
-            let o = v.as_object_mut().expect("object");
-            match &r.score {
-                Ok(s) => {
-                    o.insert("score".into(), serde_json::json!(s));
-                    o.insert("tracks_well".into(), serde_json::json!(s.tracks_well()));
-                }
-                Err(e) => {
-                    o.insert("error".into(), serde_json::json!(e));
-                }
-            }
-            v
-        })
-        .collect();
-    serde_json::json!({
-        "command": presets.command,
-        "budget": presets.budget,
-        "answer": study::report::answer(&ev.verdicts()),
-        "verdicts": ev.verdicts(),
-        "payload_holding_torque": ev.payload_holding_torque,
-        "runs": rows,
-    })
 }

@@ -1,22 +1,15 @@
 //! `spacearm sweep SCENARIO.toml --vary KEY=V1,V2,...`: the same scenario over a grid of values
 //! of any of its keys, in parallel, one row of metrics per combination.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::bail;
 use clap::Args;
 use rayon::prelude::*;
-use serde_json::{Value, json};
-use spacearm_sim::Metrics;
-use spacearm_sim::metrics::worst;
-use spacearm_sim::sweep::{
-    Axis, RunOutcome, check_grid, run_combination, show_value, table_columns, table_joints,
-    table_row,
-};
+use spacearm_output::sweep::write_sweep;
+use spacearm_output::{OutputFolder, default_dest};
+use spacearm_sim::sweep::{Axis, RunOutcome, check_grid, run_combination};
 
-use crate::charts;
-use crate::out_dir::{OutputFolder, default_dest};
-use crate::output::write_table;
 use crate::progress::Progress;
 use crate::simulate::Template;
 
@@ -119,131 +112,20 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
     {
         bail!("every run of the sweep failed; the first: {first}");
     }
-    out.commit(|dir| write_sweep(dir, path, grid.axes(), &results, !args.no_plots))?;
     let ok = results.iter().filter(|(_, r)| r.is_ok()).count();
+    if !args.no_plots && ok > MAX_CHART_RUNS {
+        eprintln!(
+            "sweep: {ok} completed runs, more than {MAX_CHART_RUNS} bars: no bar charts \
+             (the table is sweep.csv)"
+        );
+    }
+    let charts = !args.no_plots && ok <= MAX_CHART_RUNS;
+    out.commit(|dir| write_sweep(dir, path, grid.axes(), &results, charts))?;
     eprintln!(
         "sweep {name}: {ok} of {} runs completed -> {}",
         results.len(),
         dest.display()
     );
-    Ok(())
-}
-
-fn write_sweep(
-    dir: &Path,
-    path: &Path,
-    axes: &[Axis],
-    results: &[(Vec<String>, RunOutcome)],
-    plots: bool,
-) -> anyhow::Result<()> {
-    let joints = table_joints(results.iter().map(|(_, r)| r));
-    let rows = results.iter().map(|(l, r)| table_row(l, r, joints));
-    write_table(&dir.join("sweep.csv"), &table_columns(axes, joints), rows)?;
-    write_summary(&dir.join("summary.json"), path, axes, results)?;
-    let ok = results.iter().filter(|(_, r)| r.is_ok()).count();
-    if plots && ok > MAX_CHART_RUNS {
-        eprintln!(
-            "sweep: {ok} completed runs, more than {MAX_CHART_RUNS} bars: no bar charts \
-             (the table is sweep.csv)"
-        );
-    } else if plots {
-        sweep_charts(dir, axes, results)?;
-    }
-    Ok(())
-}
-
-/// `summary.json` (the scenario, the grid, one entry per run), written as it is serialized:
-/// one run's JSON tree at a time, not the whole document's (a 10⁵-run sweep's tree took about
-/// 1 GB).
-fn write_summary(
-    file: &Path,
-    path: &Path,
-    axes: &[Axis],
-    results: &[(Vec<String>, RunOutcome)],
-) -> anyhow::Result<()> {
-    struct Runs<'a>(&'a [Axis], &'a [(Vec<String>, RunOutcome)]);
-    impl serde::Serialize for Runs<'_> {
-        fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-            s.collect_seq(self.1.iter().map(|(labels, r)| {
-                let values: serde_json::Map<String, Value> = self
-                    .0
-                    .iter()
-                    .zip(labels)
-                    .map(|(a, l)| (a.key.clone(), json!(l)))
-                    .collect();
-                match r {
-                    Ok(m) => json!({"values": values, "metrics": m}),
-                    Err(e) => json!({"values": values, "error": e}),
-                }
-            }))
-        }
-    }
-    // The keys in the order a JSON object of them is written (sorted).
-    #[derive(serde::Serialize)]
-    struct Summary<'a> {
-        runs: Runs<'a>,
-        scenario: String,
-        vary: Vec<Value>,
-    }
-    let summary = Summary {
-        runs: Runs(axes, results),
-        scenario: path.display().to_string(),
-        vary: axes
-            .iter()
-            .map(|a| json!({"key": a.key, "values": a.values.iter().map(show_value).collect::<Vec<_>>()}))
-            .collect(),
-    };
-    let fail = |e: &dyn std::fmt::Display| anyhow::anyhow!("cannot write {}: {e}", file.display());
-    let out = std::fs::File::create(file).map_err(|e| fail(&e))?;
-    let mut w = std::io::BufWriter::new(out);
-    serde_json::to_writer_pretty(&mut w, &summary).map_err(|e| fail(&e))?;
-    std::io::Write::write_all(&mut w, b"\n").map_err(|e| fail(&e))?;
-    std::io::Write::flush(&mut w).map_err(|e| fail(&e))
-}
-
-/// Bar charts of the headline metrics, one bar per completed run.
-fn sweep_charts(
-    dir: &Path,
-    axes: &[Axis],
-    results: &[(Vec<String>, RunOutcome)],
-) -> anyhow::Result<()> {
-    let label = |labels: &[String]| {
-        axes.iter()
-            .zip(labels)
-            .map(|(a, l)| format!("{} = {l}", a.key))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    let ok: Vec<(String, &Metrics)> = results
-        .iter()
-        .filter_map(|(l, r)| r.as_ref().ok().map(|m| (label(l), m)))
-        .collect();
-    let bars = |f: &dyn Fn(&Metrics) -> f64| {
-        ok.iter()
-            .map(|(l, m)| (l.as_str(), f(m)))
-            .collect::<Vec<_>>()
-    };
-    charts::bar_chart(
-        dir,
-        "rms-joint-error",
-        "Sweep: worst-joint RMS tracking error",
-        "RMS joint error (rad)",
-        &bars(&|m| worst(&m.rms_joint_error)),
-    )?;
-    charts::bar_chart(
-        dir,
-        "final-joint-error",
-        "Sweep: worst-joint error over the last second",
-        "mean |e| (rad)",
-        &bars(&|m| worst(&m.final_joint_error)),
-    )?;
-    charts::bar_chart(
-        dir,
-        "rms-torque",
-        "Sweep: worst-joint RMS torque",
-        "RMS torque (N·m)",
-        &bars(&|m| worst(&m.rms_torque)),
-    )?;
     Ok(())
 }
 

@@ -13,11 +13,11 @@ use spacearm_sim::tune::session::{
 };
 use spacearm_sim::tune::{Bounds, CmaEs};
 
-use crate::charts;
-use crate::out_dir::{OutputFolder, default_dest};
-use crate::output::{number, write_json, write_scenario, write_table};
 use crate::progress::Progress;
 use crate::simulate::Template;
+use spacearm_output::charts;
+use spacearm_output::files::{number, write_json, write_scenario, write_table};
+use spacearm_output::{OutputFolder, default_dest};
 
 /// Most iterations one tuning run may ask for.
 const MAX_ITERATIONS: usize = 100_000;

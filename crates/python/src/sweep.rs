@@ -4,10 +4,9 @@
 
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyTuple};
+use spacearm_output::sweep::table_columns;
 use spacearm_sim::metrics::worst;
-use spacearm_sim::sweep::{
-    Axis, RunOutcome, SweepGrid, check_grid, run_combination, run_values, table_columns,
-};
+use spacearm_sim::sweep::{Axis, RunOutcome, SweepGrid, check_grid, run_combination, run_values};
 
 use crate::convert::{to_py, to_toml};
 use crate::scenario::Scenario;

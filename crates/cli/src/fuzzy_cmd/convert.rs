@@ -39,7 +39,7 @@ pub fn run(args: ConvertArgs) -> anyhow::Result<()> {
             .write_all(text.as_bytes())
             .context("writing output")?;
     } else {
-        crate::output::replace_file(&args.output, text.as_bytes())?;
+        spacearm_output::files::replace_file(&args.output, text.as_bytes())?;
     }
     Ok(())
 }

@@ -33,7 +33,7 @@ pub struct PlotArgs {
 /// Every chart of the system, as PNG and SVG, into `dir`.
 fn draw_all(system: &FuzzySystem, engine: &Engine, dir: &Path, grid: usize) -> anyhow::Result<()> {
     for (stem, fig) in fis_figures(system, engine, grid)? {
-        crate::charts::write_figure(dir, &stem, &fig)?;
+        spacearm_output::charts::write_figure(dir, &stem, &fig)?;
     }
     Ok(())
 }
@@ -52,8 +52,8 @@ pub fn run(args: PlotArgs) -> anyhow::Result<()> {
     }
     let dest = args.out.clone().unwrap_or_else(|| {
         let stem = args.fis.file_stem().unwrap_or_default().to_string_lossy();
-        crate::out_dir::default_dest("fuzzy-plot", &spacearm_sim::scenario::name_from(&stem))
+        spacearm_output::default_dest("fuzzy-plot", &spacearm_sim::scenario::name_from(&stem))
     });
-    let out = crate::out_dir::OutputFolder::claim(&dest, "fuzzy-plot")?;
+    let out = spacearm_output::OutputFolder::claim(&dest, "fuzzy-plot")?;
     out.commit(|tmp| draw_all(&system, &engine, tmp, args.grid))
 }

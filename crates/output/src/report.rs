@@ -28,6 +28,7 @@ pub fn html(markdown: &str, motion: &str) -> String {
 /// Where the animated section goes: before the figures.
 const FIGURES: &str = "<h2>Figures</h2>";
 
+/// The style of the report pages (`report.html` of `reproduce` and `simulate`).
 pub const STYLE: &str = "body { font-family: system-ui, -apple-system, 'Segoe UI', sans-serif; color: #222; background: #fafafa; margin: 0; }
 main { max-width: 1100px; margin: 0 auto; padding: 1.5rem 2rem 4rem; background: #fff; line-height: 1.5; }
 h1 { font-size: 1.6rem; } h2 { margin-top: 2.5rem; border-bottom: 1px solid #ddd; } h3 { margin-top: 2rem; }

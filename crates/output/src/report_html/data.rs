@@ -11,9 +11,13 @@ use spacearm_sim::Record;
 
 /// One run as a report page shows it.
 pub struct Run<'a> {
+    /// The case's name (its folder).
     pub name: &'a str,
+    /// What the page shows above the run.
     pub title: &'a str,
+    /// The arm's points over the run.
     pub motion: &'a Motion,
+    /// The time series the plots are drawn from.
     pub record: &'a Record,
     /// Time of a ground-to-orbit release, s.
     pub release_at: Option<f64>,
@@ -21,7 +25,9 @@ pub struct Run<'a> {
 
 /// A panel of runs played together on one clock (side by side when there are several).
 pub struct Group {
+    /// The group's heading.
     pub title: String,
+    /// A sentence under the heading (empty for none).
     pub note: String,
     /// Indices into the page's runs.
     pub runs: Vec<usize>,

@@ -119,7 +119,7 @@ pub fn run(args: StudyArgs) -> anyhow::Result<()> {
     let ev = study::evaluate(&presets, &|| {})?;
     let plots = !args.no_plots;
     out.commit(|dir| {
-        std::fs::write(dir.join("study.toml"), presets.to_toml()).context("writing study.toml")?;
+        spacearm_output::files::write_text(&dir.join("study.toml"), presets.to_toml())?;
         write_study(dir, &ev, &presets, plots)?;
         spacearm_output::files::write_json(&dir.join("summary.json"), &summary(&ev, &presets))
     })?;

@@ -3,13 +3,13 @@
 
 use std::path::Path;
 
-use anyhow::Context;
 use serde_json::json;
 use spacearm_sim::scenario::Case;
 use spacearm_sim::{Metrics, Record};
 
 use crate::charts::{self, CaseInfo};
-use crate::files::{case_summary, write_csv, write_json, write_scenario};
+use crate::error::OutputError;
+use crate::files::{case_summary, write_csv, write_json, write_scenario, write_text};
 
 /// Write one case's files into `dir`: `<name>.csv`, `scenario.toml` and, unless `plots` is
 /// false, its figures. Returns the figure file names.
@@ -18,7 +18,7 @@ pub fn write_case(
     case: &Case,
     rec: &Record,
     plots: bool,
-) -> anyhow::Result<Vec<String>> {
+) -> Result<Vec<String>, OutputError> {
     write_csv(&dir.join(format!("{}.csv", case.name)), rec)?;
     write_scenario(&dir.join("scenario.toml"), &case.resolved)?;
     if !plots {
@@ -48,10 +48,10 @@ pub fn write_simulation(
     rec: &Record,
     metrics: &Metrics,
     plots: bool,
-) -> anyhow::Result<()> {
+) -> Result<(), OutputError> {
     let figures = write_case(dir, case, rec, plots)?;
     let page = crate::report_html::simulate_page(case, rec, metrics, &figures)?;
-    std::fs::write(dir.join("report.html"), page).context("cannot write report.html")?;
+    write_text(&dir.join("report.html"), page)?;
     let summary = json!({
         "cases": [case_summary(case, metrics, &format!("{}.csv", case.name))],
         "claims": [],

@@ -6,12 +6,14 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result};
+use crate::error::{IoContext, OutputError};
 use spacearm_plot::Figure;
 use spacearm_plot::record_figures as figures;
 use spacearm_sim::Record;
 
 pub use spacearm_plot::record_figures::{CaseInfo, SeriesPanel, Signal};
+
+type Result<T> = std::result::Result<T, OutputError>;
 
 /// Writes, into `dir` (which exists), for one run: `joints`, `errors`, `torques`, `gains`,
 /// `path`, on a free base `base`, and for an adaptive controller `gravity-estimate`, each as
@@ -58,8 +60,11 @@ pub fn bar_chart(
     value_label: &str,
     bars: &[(&str, f64)],
 ) -> Result<Vec<String>> {
-    let fig = figures::bar_chart(title, value_label, bars)
-        .with_context(|| format!("bar chart {file_stem}"))?;
+    let fig =
+        figures::bar_chart(title, value_label, bars).map_err(|source| OutputError::Chart {
+            what: format!("bar chart {file_stem}"),
+            source,
+        })?;
     write_figure(dir, file_stem, &fig)
 }
 
@@ -72,21 +77,27 @@ pub fn series_chart(
     x: &[f64],
     panels: &[SeriesPanel],
 ) -> Result<Vec<String>> {
-    let fig = figures::series_chart(title, x_label, x, panels)
-        .with_context(|| format!("chart {file_stem}"))?;
+    let fig =
+        figures::series_chart(title, x_label, x, panels).map_err(|source| OutputError::Chart {
+            what: format!("chart {file_stem}"),
+            source,
+        })?;
     write_figure(dir, file_stem, &fig)
 }
 
 /// Renders `fig` and writes `<stem>.png` and `<stem>.svg` into `dir`; returns their names.
 /// Both are rendered before either is written: a drawing error leaves no file behind.
 pub fn write_figure(dir: &Path, stem: &str, fig: &Figure) -> Result<Vec<String>> {
-    let out = spacearm_plot::render(fig).with_context(|| format!("drawing {stem}"))?;
+    let out = spacearm_plot::render(fig).map_err(|source| OutputError::Drawing {
+        stem: stem.to_string(),
+        source,
+    })?;
     let png_name = format!("{stem}.png");
     let png = dir.join(&png_name);
-    std::fs::write(&png, &out.png).with_context(|| format!("writing {}", png.display()))?;
+    std::fs::write(&png, &out.png).or_io(|| format!("writing {}", png.display()))?;
     let svg_name = format!("{stem}.svg");
     let svg = dir.join(&svg_name);
-    std::fs::write(&svg, &out.svg).with_context(|| format!("writing {}", svg.display()))?;
+    std::fs::write(&svg, &out.svg).or_io(|| format!("writing {}", svg.display()))?;
     Ok(vec![png_name, svg_name])
 }
 

@@ -3,15 +3,26 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use anyhow::Context;
+use crate::error::{IoContext, OutputError};
 use serde_json::{Value, json};
 use spacearm_sim::scenario::{Case, Scenario};
 use spacearm_sim::{Metrics, Record};
 
 /// A CSV file: the csv crate quotes a field that needs it (a key holding a comma, an error
 /// message) and nothing else.
-pub fn csv_file(path: &Path) -> anyhow::Result<csv::Writer<std::fs::File>> {
-    csv::Writer::from_path(path).with_context(|| format!("cannot create {}", path.display()))
+pub fn csv_file(path: &Path) -> Result<csv::Writer<std::fs::File>, OutputError> {
+    csv::Writer::from_path(path).map_err(|source| OutputError::Table {
+        what: format!("cannot create {}", path.display()),
+        source,
+    })
+}
+
+/// A field that the csv crate could not write into `path`.
+fn table_error(path: &Path) -> impl Fn(csv::Error) -> OutputError + '_ {
+    move |source| OutputError::Table {
+        what: format!("cannot write {}", path.display()),
+        source,
+    }
 }
 
 /// Numbers in the shortest form that reads back to the same f64 (`{:?}`: 0.1, 1e-7, 250.0).
@@ -20,47 +31,47 @@ pub fn number(v: f64) -> String {
 }
 
 /// Write `rows` (each already in fields) under `header` into `path`.
-pub fn write_table<R, F>(path: &Path, header: &[String], rows: R) -> anyhow::Result<()>
+pub fn write_table<R, F>(path: &Path, header: &[String], rows: R) -> Result<(), OutputError>
 where
     R: IntoIterator<Item = Vec<F>>,
     F: AsRef<[u8]>,
 {
     let mut w = csv_file(path)?;
-    let fail = |e: csv::Error| anyhow::anyhow!("cannot write {}: {e}", path.display());
-    w.write_record(header).map_err(fail)?;
+    let fail = table_error(path);
+    w.write_record(header).map_err(&fail)?;
     for row in rows {
-        w.write_record(&row).map_err(fail)?;
+        w.write_record(&row).map_err(&fail)?;
     }
     w.flush()
-        .with_context(|| format!("cannot write {}", path.display()))
+        .or_io(|| format!("cannot write {}", path.display()))
 }
 
 /// The time series as CSV: a header of [`Record::columns`], one row per sample.
-pub fn write_csv(path: &Path, rec: &Record) -> anyhow::Result<()> {
+pub fn write_csv(path: &Path, rec: &Record) -> Result<(), OutputError> {
     let mut w = csv_file(path)?;
-    let fail = |e: csv::Error| anyhow::anyhow!("cannot write {}: {e}", path.display());
-    w.write_record(rec.columns()).map_err(fail)?;
+    let fail = table_error(path);
+    w.write_record(rec.columns()).map_err(&fail)?;
     let (mut row, mut field) = (Vec::new(), String::new());
     for k in 0..rec.len() {
         rec.row(k, &mut row);
         for v in &row {
             field.clear();
             let _ = write!(field, "{v:?}");
-            w.write_field(&field).map_err(fail)?;
+            w.write_field(&field).map_err(&fail)?;
         }
-        w.write_record(None::<&[u8]>).map_err(fail)?;
+        w.write_record(None::<&[u8]>).map_err(&fail)?;
     }
     w.flush()
-        .with_context(|| format!("cannot write {}", path.display()))
+        .or_io(|| format!("cannot write {}", path.display()))
 }
 
 /// The resolved scenario as TOML.
-pub fn write_scenario(path: &Path, scenario: &Scenario) -> anyhow::Result<()> {
-    let text = toml::to_string(scenario).context("cannot serialise the resolved scenario")?;
+pub fn write_scenario(path: &Path, scenario: &Scenario) -> Result<(), OutputError> {
+    let text = toml::to_string(scenario).map_err(OutputError::Scenario)?;
     let header = "# Fully resolved scenario: every default filled in. `spacearm simulate` on this file\n\
                   # reproduces the results beside it.\n";
     std::fs::write(path, format!("{header}{text}"))
-        .with_context(|| format!("cannot write {}", path.display()))
+        .or_io(|| format!("cannot write {}", path.display()))
 }
 
 /// One entry of `summary.json` `cases`.
@@ -83,19 +94,28 @@ pub fn case_summary(case: &Case, metrics: &Metrics, csv: &str) -> Value {
 }
 
 /// Write pretty JSON with a trailing newline.
-pub fn write_json(path: &Path, v: &Value) -> anyhow::Result<()> {
+pub fn write_json(path: &Path, v: &Value) -> Result<(), OutputError> {
     let mut text = serde_json::to_string_pretty(v)?;
     text.push('\n');
-    std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
+    write_text(path, text)
+}
+
+/// Create the folder `path` (its parent exists).
+pub fn create_dir(path: &Path) -> Result<(), OutputError> {
+    std::fs::create_dir(path).or_io(|| format!("cannot create {}", path.display()))
+}
+
+/// Write `text` (or bytes) into a new file at `path`.
+pub fn write_text(path: &Path, text: impl AsRef<[u8]>) -> Result<(), OutputError> {
+    std::fs::write(path, text).or_io(|| format!("cannot write {}", path.display()))
 }
 
 /// Write `bytes` to `path` whole or not at all: into a hidden file beside it, then renamed over
 /// it, so that a failed or killed run leaves the earlier file as it was.
-pub fn replace_file(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    use anyhow::Context as _;
+pub fn replace_file(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     let name = path
         .file_name()
-        .with_context(|| format!("{}: not a file name", path.display()))?;
+        .ok_or_else(|| OutputError::Refused(format!("{}: not a file name", path.display())))?;
     let tmp = path.with_file_name(format!(
         ".{}.partial-{}",
         name.to_string_lossy(),
@@ -104,7 +124,7 @@ pub fn replace_file(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     let written = std::fs::write(&tmp, bytes).and_then(|()| std::fs::rename(&tmp, path));
     if let Err(e) = written {
         let _ = std::fs::remove_file(&tmp);
-        return Err(e).with_context(|| format!("writing {}", path.display()));
+        return Err(e).or_io(|| format!("writing {}", path.display()));
     }
     Ok(())
 }

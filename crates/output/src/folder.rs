@@ -20,7 +20,10 @@ use std::fs::File;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use anyhow::{Context, bail};
+use crate::error::{IoContext, OutputError, chain_text};
+
+/// What the folder functions return.
+type Result<T, E = OutputError> = std::result::Result<T, E>;
 
 /// Marker file in every folder spacearm writes; its first line names the command.
 pub const MARKER: &str = ".spacearm-output";
@@ -72,18 +75,18 @@ pub struct OutputFolder {
 
 impl OutputFolder {
     /// Check that `command` may write `dest`, lock it, and clean what killed runs left there.
-    pub fn claim(dest: &Path, command: &'static str) -> anyhow::Result<Self> {
+    pub fn claim(dest: &Path, command: &'static str) -> Result<Self> {
         let name = dest
             .file_name()
             .filter(|n| !n.is_empty())
-            .with_context(|| format!("output folder {} has no name", dest.display()))?
+            .ok_or_else(|| refused(format!("output folder {} has no name", dest.display())))?
             .to_string_lossy()
             .into_owned();
         if name == "." || name == ".." {
-            bail!(
+            return Err(refused(format!(
                 "output folder {}: give a folder name, not {name}",
                 dest.display()
-            );
+            )));
         }
         let parent = match dest.parent() {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
@@ -115,7 +118,7 @@ impl OutputFolder {
         Ok(claim)
     }
 
-    fn take_lock(&self) -> anyhow::Result<File> {
+    fn take_lock(&self) -> Result<File> {
         loop {
             let file = std::fs::OpenOptions::new()
                 .create(true)
@@ -123,23 +126,22 @@ impl OutputFolder {
                 .read(true)
                 .write(true)
                 .open(&self.lock_path)
-                .with_context(|| format!("cannot create {}", self.lock_path.display()))?;
+                .or_io(|| format!("cannot create {}", self.lock_path.display()))?;
             match file.try_lock() {
                 Ok(()) => {}
                 Err(std::fs::TryLockError::WouldBlock) => {
                     let pid = std::fs::read_to_string(&self.lock_path).unwrap_or_default();
-                    let who = match pid.trim() {
+                    let holder = match pid.trim() {
                         "" => String::new(),
                         p => format!(" (process {p})"),
                     };
-                    bail!(
-                        "{} is being written by another spacearm run{who}; wait for it to finish or choose another output folder",
-                        self.dest.display()
-                    );
+                    return Err(OutputError::Busy {
+                        dest: self.dest.display().to_string(),
+                        holder,
+                    });
                 }
                 Err(std::fs::TryLockError::Error(e)) => {
-                    return Err(e)
-                        .with_context(|| format!("cannot lock {}", self.lock_path.display()));
+                    return Err(e).or_io(|| format!("cannot lock {}", self.lock_path.display()));
                 }
             }
             // The previous holder removes the file when it ends: make sure we locked the file
@@ -154,12 +156,12 @@ impl OutputFolder {
     }
 
     /// Hidden leftovers of this destination: (partial folders, previous results).
-    fn leftovers(&self) -> anyhow::Result<(Vec<PathBuf>, Vec<PathBuf>)> {
+    fn leftovers(&self) -> Result<(Vec<PathBuf>, Vec<PathBuf>)> {
         let (mut partial, mut previous) = (Vec::new(), Vec::new());
         let partial_prefix = format!(".{}.partial-", self.name);
         let previous_prefix = format!(".{}.previous-", self.name);
         let entries = std::fs::read_dir(&self.parent)
-            .with_context(|| format!("cannot read {}", self.parent.display()))?;
+            .or_io(|| format!("cannot read {}", self.parent.display()))?;
         for entry in entries.flatten() {
             let file_name = entry.file_name();
             let Some(n) = file_name.to_str() else {
@@ -180,12 +182,12 @@ impl OutputFolder {
 
     /// Under the lock every leftover belongs to a run that is gone: remove it, first putting a
     /// previous result back if a kill left the destination missing.
-    fn recover(&self) -> anyhow::Result<()> {
+    fn recover(&self) -> Result<()> {
         let (partial, mut previous) = self.leftovers()?;
         if !self.dest.exists() && !previous.is_empty() {
             previous.sort_by_key(|p| std::fs::metadata(p).and_then(|m| m.modified()).ok());
             if let Some(newest) = previous.pop() {
-                std::fs::rename(&newest, &self.dest).with_context(|| {
+                std::fs::rename(&newest, &self.dest).or_io(|| {
                     format!(
                         "cannot restore the previous results of {} left by an interrupted run",
                         self.dest.display()
@@ -194,37 +196,41 @@ impl OutputFolder {
             }
         }
         for p in partial.iter().chain(&previous) {
-            std::fs::remove_dir_all(p).with_context(|| {
-                format!("cannot remove {}, left by an interrupted run", p.display())
-            })?;
+            std::fs::remove_dir_all(p)
+                .or_io(|| format!("cannot remove {}, left by an interrupted run", p.display()))?;
         }
         Ok(())
     }
 
     /// Fill a new folder with `fill`, then swap it into place. On error the destination is left
-    /// as it was, and messages name the destination, never the hidden partial folder.
-    pub fn commit(mut self, fill: impl FnOnce(&Path) -> anyhow::Result<()>) -> anyhow::Result<()> {
+    /// as it was, and messages name the destination, never the hidden partial folder (a
+    /// failure of `fill` is an [`OutputError::Fill`] holding its message and causes).
+    pub fn commit<E>(mut self, fill: impl FnOnce(&Path) -> Result<(), E>) -> Result<()>
+    where
+        E: Into<Box<dyn std::error::Error + Send + Sync>>,
+    {
         let pid = std::process::id();
         let tmp = self.parent.join(format!(".{}.partial-{pid}", self.name));
         let _ = std::fs::remove_dir_all(&tmp);
         {
             // Made and listed under the list's lock, as the lock file is (see `claim`).
             let mut list = lock_in_progress();
-            std::fs::create_dir(&tmp).with_context(|| {
-                format!("cannot create a folder beside {}", self.dest.display())
-            })?;
+            std::fs::create_dir(&tmp)
+                .or_io(|| format!("cannot create a folder beside {}", self.dest.display()))?;
             list.partials.push(tmp.clone());
         }
-        let filled = fill(&tmp).and_then(|()| {
-            std::fs::write(
-                tmp.join(MARKER),
-                format!(
-                    "spacearm {0}\nWritten by `spacearm {0}`; the next `spacearm {0}` into this folder replaces it whole.\n",
-                    self.command
-                ),
-            )
-            .context("cannot write the output marker")
-        });
+        let filled = fill(&tmp)
+            .map_err(|e| OutputError::Fill(chain_text(&*e.into())))
+            .and_then(|()| {
+                std::fs::write(
+                    tmp.join(MARKER),
+                    format!(
+                        "spacearm {0}\nWritten by `spacearm {0}`; the next `spacearm {0}` into this folder replaces it whole.\n",
+                        self.command
+                    ),
+                )
+                .or_io(|| "cannot write the output marker".into())
+            });
         let result = filled.and_then(|()| self.swap_in(&tmp));
         let mut list = lock_in_progress();
         list.partials.retain(|p| p != &tmp);
@@ -234,21 +240,24 @@ impl OutputFolder {
             self.created.clear();
         }
         result.map_err(|e| {
-            let text = format!("{e:#}");
-            anyhow::anyhow!(
-                "{}",
-                text.replace(&tmp.display().to_string(), &self.dest.display().to_string())
-            )
+            let (tmp, dest) = (tmp.display().to_string(), self.dest.display().to_string());
+            match e {
+                OutputError::Fill(text) => OutputError::Fill(text.replace(&tmp, &dest)),
+                OutputError::Io { what, source } => OutputError::Io {
+                    what: what.replace(&tmp, &dest),
+                    source,
+                },
+                other => other,
+            }
         })
     }
 
     /// Put `tmp` at the destination; afterwards `tmp` holds the previous results (or nothing).
-    fn swap_in(&self, tmp: &Path) -> anyhow::Result<()> {
+    fn swap_in(&self, tmp: &Path) -> Result<()> {
         let _signals_wait = lock_in_progress();
         if !self.dest.is_dir() {
-            return std::fs::rename(tmp, &self.dest).with_context(|| {
-                format!("cannot move the new results into {}", self.dest.display())
-            });
+            return std::fs::rename(tmp, &self.dest)
+                .or_io(|| format!("cannot move the new results into {}", self.dest.display()));
         }
         if exchange(tmp, &self.dest)? {
             return Ok(());
@@ -258,20 +267,20 @@ impl OutputFolder {
 
     /// Without an atomic exchange: two renames. A kill between them leaves the previous result
     /// as `.NAME.previous-PID`, which the next run's [`recover`](Self::recover) puts back.
-    fn swap_by_renames(&self, tmp: &Path) -> anyhow::Result<()> {
+    fn swap_by_renames(&self, tmp: &Path) -> Result<()> {
         let old = self
             .parent
             .join(format!(".{}.previous-{}", self.name, std::process::id()));
         std::fs::rename(&self.dest, &old)
-            .with_context(|| format!("cannot move the previous {} aside", self.dest.display()))?;
+            .or_io(|| format!("cannot move the previous {} aside", self.dest.display()))?;
         if let Err(e) = std::fs::rename(tmp, &self.dest) {
             let _ = std::fs::rename(&old, &self.dest);
-            return Err(e).with_context(|| {
-                format!("cannot move the new results into {}", self.dest.display())
-            });
+            return Err(e)
+                .or_io(|| format!("cannot move the new results into {}", self.dest.display()));
         }
-        std::fs::rename(&old, tmp).or_else(|_| std::fs::remove_dir_all(&old))?;
-        Ok(())
+        std::fs::rename(&old, tmp)
+            .or_else(|_| std::fs::remove_dir_all(&old))
+            .or_io(|| format!("cannot remove the previous {}", self.dest.display()))
     }
 }
 
@@ -330,43 +339,50 @@ pub fn install_signal_cleanup() {
     }
 }
 
+fn refused(message: String) -> OutputError {
+    OutputError::Refused(message)
+}
+
 /// A result folder may be replaced only by the command that wrote it.
-fn check_destination(dest: &Path, command: &str) -> anyhow::Result<()> {
+fn check_destination(dest: &Path, command: &str) -> Result<()> {
     if dest.exists() && !dest.is_dir() {
-        bail!("output {} exists and is not a folder", dest.display());
+        return Err(refused(format!(
+            "output {} exists and is not a folder",
+            dest.display()
+        )));
     }
     if !dest.is_dir() {
         return Ok(());
     }
     match read_owner(dest) {
         Some(Owner::Command(c)) if c == command => Ok(()),
-        Some(Owner::Command(c)) => bail!(
+        Some(Owner::Command(c)) => Err(refused(format!(
             "refusing to replace {}: it holds the results of `spacearm {c}`, and `spacearm {command}` replaces only its own; choose another output folder",
             dest.display()
-        ),
-        Some(Owner::Legacy) => bail!(
+        ))),
+        Some(Owner::Legacy) => Err(refused(format!(
             "refusing to replace {}: it was written by an earlier spacearm version, which kept several commands' results in one folder; move it away or remove it",
             dest.display()
-        ),
+        ))),
         None => {
             let empty = std::fs::read_dir(dest)
-                .with_context(|| format!("cannot read {}", dest.display()))?
+                .or_io(|| format!("cannot read {}", dest.display()))?
                 .next()
                 .is_none();
             if empty {
                 Ok(())
             } else {
-                bail!(
+                Err(refused(format!(
                     "refusing to replace {}: it is not empty and was not written by spacearm (no {MARKER} in it); choose another output folder",
                     dest.display()
-                )
+                )))
             }
         }
     }
 }
 
 /// A folder inside another run's results would be deleted when that run is repeated.
-fn check_ancestors(parent: &Path, dest: &Path) -> anyhow::Result<()> {
+fn check_ancestors(parent: &Path, dest: &Path) -> Result<()> {
     let abs = std::path::absolute(parent).unwrap_or_else(|_| parent.to_path_buf());
     // Where the path really goes: a symbolic link in it may lead into another command's
     // results, which its lexical ancestors do not show.
@@ -376,24 +392,24 @@ fn check_ancestors(parent: &Path, dest: &Path) -> anyhow::Result<()> {
         .chain(real.iter().flat_map(|r| r.ancestors()))
     {
         if let Some(Owner::Command(c)) = read_owner(dir) {
-            bail!(
+            return Err(refused(format!(
                 "refusing to write {} inside {}, the results of `spacearm {c}`, which its next run replaces whole; choose an output folder outside it",
                 dest.display(),
                 dir.display()
-            );
+            )));
         }
     }
     Ok(())
 }
 
 /// Create `dir` and its missing parents; returns those created, outermost first.
-fn create_parents(dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
+fn create_parents(dir: &Path) -> Result<Vec<PathBuf>> {
     let missing: Vec<PathBuf> = dir
         .ancestors()
         .take_while(|d| !d.as_os_str().is_empty() && !d.exists())
         .map(Path::to_path_buf)
         .collect();
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    std::fs::create_dir_all(dir).or_io(|| format!("cannot create {}", dir.display()))?;
     Ok(missing.into_iter().rev().collect())
 }
 
@@ -413,7 +429,7 @@ fn same_file(_: &File, path: &Path) -> bool {
 
 /// Atomically exchange two existing folders. `Ok(false)`: not supported here, use the fallback.
 #[cfg(target_os = "linux")]
-fn exchange(a: &Path, b: &Path) -> anyhow::Result<bool> {
+fn exchange(a: &Path, b: &Path) -> Result<bool> {
     use std::os::unix::ffi::OsStrExt;
     let c = |p: &Path| std::ffi::CString::new(p.as_os_str().as_bytes());
     let (Ok(ca), Ok(cb)) = (c(a), c(b)) else {
@@ -435,12 +451,12 @@ fn exchange(a: &Path, b: &Path) -> anyhow::Result<bool> {
     let err = std::io::Error::last_os_error();
     match err.raw_os_error() {
         Some(libc::EINVAL | libc::ENOSYS | libc::EOPNOTSUPP) => Ok(false),
-        _ => Err(err).with_context(|| format!("cannot move the new results into {}", b.display())),
+        _ => Err(err).or_io(|| format!("cannot move the new results into {}", b.display())),
     }
 }
 
 #[cfg(not(target_os = "linux"))]
-fn exchange(_: &Path, _: &Path) -> anyhow::Result<bool> {
+fn exchange(_: &Path, _: &Path) -> Result<bool> {
     Ok(false)
 }
 
@@ -463,8 +479,8 @@ mod tests {
         v
     }
 
-    fn write(dest: &Path, command: &'static str, text: &str) -> anyhow::Result<()> {
-        OutputFolder::claim(dest, command)?.commit(|d| Ok(std::fs::write(d.join("a.txt"), text)?))
+    fn write(dest: &Path, command: &'static str, text: &str) -> Result<()> {
+        OutputFolder::claim(dest, command)?.commit(|d| std::fs::write(d.join("a.txt"), text))
     }
 
     #[test]
@@ -475,8 +491,11 @@ mod tests {
         let err = OutputFolder::claim(&dest, "simulate")
             .unwrap()
             .commit(|d| {
-                std::fs::write(d.join("a.txt"), "second")?;
-                anyhow::bail!("cannot write {}: the run failed half-way", d.display())
+                std::fs::write(d.join("a.txt"), "second").unwrap();
+                Err(format!(
+                    "cannot write {}: the run failed half-way",
+                    d.display()
+                ))
             })
             .unwrap_err()
             .to_string();
@@ -592,7 +611,7 @@ mod tests {
         // Another destination in the same parent is independent.
         write(&root.path().join("other"), "sweep", "x").unwrap();
         first
-            .commit(|d| Ok(std::fs::write(d.join("a.txt"), "first")?))
+            .commit(|d| std::fs::write(d.join("a.txt"), "first"))
             .unwrap();
         // Released: the lock file is gone and the next run proceeds.
         assert_eq!(names(root.path()), ["busy", "other"]);

@@ -15,6 +15,7 @@
 
 pub mod case;
 pub mod charts;
+pub mod error;
 pub mod files;
 pub mod folder;
 pub mod report;
@@ -23,4 +24,5 @@ pub mod reproduce;
 pub mod study;
 pub mod sweep;
 
+pub use error::OutputError;
 pub use folder::{MARKER, OutputFolder, default_dest};

@@ -3,7 +3,6 @@
 
 use std::path::Path;
 
-use anyhow::Context;
 use rayon::prelude::*;
 use serde_json::{Value, json};
 use spacearm_sim::Record;
@@ -11,7 +10,8 @@ use spacearm_sim::paper::{self, AblationRow, BeyondCase, PaperCase, Reproduction
 
 use crate::case::write_case;
 use crate::charts::{self, Signal};
-use crate::files::{case_summary, write_json};
+use crate::error::OutputError;
+use crate::files::{case_summary, create_dir, write_json, write_text};
 use crate::report;
 
 /// Every file of the reproduction into `dir`: a folder per case, the cross-case figures,
@@ -22,13 +22,12 @@ pub fn write_reproduction(
     rep: &Reproduction,
     plots: bool,
     figures_drawn: &dyn Fn(),
-) -> anyhow::Result<()> {
-    let write_runs = |list: &[Run]| -> anyhow::Result<Vec<Vec<String>>> {
+) -> Result<(), OutputError> {
+    let write_runs = |list: &[Run]| -> Result<Vec<Vec<String>>, OutputError> {
         list.par_iter()
             .map(|r| {
                 let sub = dir.join(&r.case.name);
-                std::fs::create_dir(&sub)
-                    .with_context(|| format!("cannot create {}", sub.display()))?;
+                create_dir(&sub)?;
                 write_case(&sub, &r.case, &r.record, plots)
             })
             .collect()
@@ -43,8 +42,7 @@ pub fn write_reproduction(
         Vec::new()
     };
     let study_dir = dir.join("study");
-    std::fs::create_dir(&study_dir)
-        .with_context(|| format!("cannot create {}", study_dir.display()))?;
+    create_dir(&study_dir)?;
     crate::study::write_study(&study_dir, &rep.study, &rep.study_presets, plots)?;
     write_json(&dir.join("summary.json"), &summary_json(rep))?;
     let md = paper::report::markdown(&paper::report::Inputs {
@@ -56,16 +54,17 @@ pub fn write_reproduction(
             .then_some("study/errors-through-release.png"),
     });
     let motion = crate::report_html::reproduce_section(rep)?;
-    std::fs::write(dir.join("report.html"), report::html(&md, &motion))
-        .context("cannot write report.html")?;
-    std::fs::write(dir.join("report.md"), md).context("cannot write report.md")?;
-    Ok(())
+    write_text(&dir.join("report.html"), report::html(&md, &motion))?;
+    write_text(&dir.join("report.md"), md)
 }
 
 /// The cross-case figures: Fig. 11 (gains of the fuzzy cases), torques across environments,
 /// and the end-effector paths.
-fn comparison_figures(dir: &Path, rep: &Reproduction) -> anyhow::Result<Vec<(String, String)>> {
-    std::fs::create_dir(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+fn comparison_figures(
+    dir: &Path,
+    rep: &Reproduction,
+) -> Result<Vec<(String, String)>, OutputError> {
+    create_dir(dir)?;
     let pick = |cases: &[PaperCase]| -> Vec<(&'static str, &Record)> {
         cases
             .iter()
@@ -174,7 +173,7 @@ fn task_frame_runs(rep: &Reproduction) -> Vec<(&'static str, Record)> {
 fn draw_all(
     dir: &Path,
     jobs: &[(&str, &str, &str, Chart)],
-) -> anyhow::Result<Vec<(String, String)>> {
+) -> Result<Vec<(String, String)>, OutputError> {
     let release_at = Some(paper::RELEASE_AT);
     jobs.par_iter()
         .map(|(stem, caption, title, chart)| {

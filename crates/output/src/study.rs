@@ -3,11 +3,11 @@
 
 use std::path::Path;
 
-use anyhow::Context;
 use spacearm_sim::study::{self, Evaluation, Presets};
 
 use crate::charts;
-use crate::files::write_table;
+use crate::error::OutputError;
+use crate::files::{write_table, write_text};
 
 /// Write the study's tables, figure and report section (`study.md`) into `dir`.
 pub fn write_study(
@@ -15,7 +15,7 @@ pub fn write_study(
     ev: &Evaluation,
     presets: &Presets,
     plots: bool,
-) -> anyhow::Result<()> {
+) -> Result<(), OutputError> {
     write_table(
         &dir.join("table.csv"),
         &study::report::table_columns(),
@@ -45,8 +45,7 @@ pub fn write_study(
         None
     };
     let md = study::report::markdown(ev, presets, figure);
-    std::fs::write(dir.join("study.md"), md).context("writing study.md")?;
-    Ok(())
+    write_text(&dir.join("study.md"), md)
 }
 
 /// The study's numbers for a summary.json: how it was tuned, the verdicts, every run.

@@ -10,7 +10,8 @@ use spacearm_sim::metrics::worst;
 use spacearm_sim::sweep::{Axis, RunOutcome, show_value};
 
 use crate::charts;
-use crate::files::write_table;
+use crate::error::{IoContext, OutputError};
+use crate::files::{number, write_table};
 
 /// Joints of a sweep's table: those of its first completed run (0 when none completed).
 pub fn table_joints<'a>(outcomes: impl IntoIterator<Item = &'a RunOutcome>) -> usize {
@@ -38,28 +39,29 @@ pub fn table_columns(axes: &[Axis], joints: usize) -> Vec<String> {
     c
 }
 
-/// One row of the table for a run whose varied values read `labels` (numbers in the shortest
-/// form that reads back to the same f64).
+/// The numbers of a completed run in the table's order after the keys: the worst joint's RMS
+/// and final errors, the RMS task error, per joint the RMS then the peak torque, and the final
+/// gravity estimate (NaN for a controller without one: an empty cell in `sweep.csv`).
+pub fn headline_numbers(m: &Metrics) -> Vec<f64> {
+    let mut v = vec![
+        worst(&m.rms_joint_error),
+        worst(&m.final_joint_error),
+        m.rms_task_error,
+    ];
+    v.extend(m.rms_torque.iter().chain(&m.max_abs_torque));
+    v.push(m.final_gravity_estimate.unwrap_or(f64::NAN));
+    v
+}
+
+/// One row of the table for a run whose varied values read `labels`: numbers as
+/// [`number`] writes them, a failed run's cells empty but its error.
 pub fn table_row(labels: &[String], outcome: &RunOutcome, joints: usize) -> Vec<String> {
-    use spacearm_sim::metrics::worst;
-    let number = |v: f64| format!("{v:?}");
     let mut row = labels.to_vec();
     match outcome {
         Ok(m) => {
-            row.extend(
-                [
-                    worst(&m.rms_joint_error),
-                    worst(&m.final_joint_error),
-                    m.rms_task_error,
-                ]
-                .map(number),
-            );
-            row.extend(
-                m.rms_torque
-                    .iter()
-                    .chain(&m.max_abs_torque)
-                    .map(|v| number(*v)),
-            );
+            let numbers = headline_numbers(m);
+            let (_, measured) = numbers.split_last().expect("the gravity estimate's cell");
+            row.extend(measured.iter().map(|v| number(*v)));
             row.push(m.final_gravity_estimate.map_or(String::new(), number));
             row.push(String::new());
         }
@@ -79,7 +81,7 @@ pub fn write_sweep(
     axes: &[Axis],
     results: &[(Vec<String>, RunOutcome)],
     charts: bool,
-) -> anyhow::Result<()> {
+) -> Result<(), OutputError> {
     let joints = table_joints(results.iter().map(|(_, r)| r));
     let rows = results.iter().map(|(l, r)| table_row(l, r, joints));
     write_table(&dir.join("sweep.csv"), &table_columns(axes, joints), rows)?;
@@ -98,7 +100,7 @@ fn write_summary(
     path: &Path,
     axes: &[Axis],
     results: &[(Vec<String>, RunOutcome)],
-) -> anyhow::Result<()> {
+) -> Result<(), OutputError> {
     struct Runs<'a>(&'a [Axis], &'a [(Vec<String>, RunOutcome)]);
     impl serde::Serialize for Runs<'_> {
         fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
@@ -131,12 +133,14 @@ fn write_summary(
             .map(|a| json!({"key": a.key, "values": a.values.iter().map(show_value).collect::<Vec<_>>()}))
             .collect(),
     };
-    let fail = |e: &dyn std::fmt::Display| anyhow::anyhow!("cannot write {}: {e}", file.display());
-    let out = std::fs::File::create(file).map_err(|e| fail(&e))?;
+    let what = || format!("cannot write {}", file.display());
+    let out = std::fs::File::create(file).or_io(what)?;
     let mut w = std::io::BufWriter::new(out);
-    serde_json::to_writer_pretty(&mut w, &summary).map_err(|e| fail(&e))?;
-    std::io::Write::write_all(&mut w, b"\n").map_err(|e| fail(&e))?;
-    std::io::Write::flush(&mut w).map_err(|e| fail(&e))
+    serde_json::to_writer_pretty(&mut w, &summary)
+        .map_err(std::io::Error::from)
+        .or_io(what)?;
+    std::io::Write::write_all(&mut w, b"\n").or_io(what)?;
+    std::io::Write::flush(&mut w).or_io(what)
 }
 
 /// Bar charts of the headline metrics, one bar per completed run.
@@ -144,7 +148,7 @@ fn sweep_charts(
     dir: &Path,
     axes: &[Axis],
     results: &[(Vec<String>, RunOutcome)],
-) -> anyhow::Result<()> {
+) -> Result<(), OutputError> {
     let label = |labels: &[String]| {
         axes.iter()
             .zip(labels)

@@ -4,8 +4,7 @@
 
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyTuple};
-use spacearm_output::sweep::table_columns;
-use spacearm_sim::metrics::worst;
+use spacearm_output::sweep::{headline_numbers, table_columns};
 use spacearm_sim::sweep::{Axis, RunOutcome, SweepGrid, check_grid, run_combination, run_values};
 
 use crate::convert::{to_py, to_toml};
@@ -29,19 +28,6 @@ enum Plan {
 pub struct Sweep {
     scenario: Py<Scenario>,
     plan: Plan,
-}
-
-/// Headline numbers of a run, in `sweep.csv`'s column order after the keys (NaN where the CSV
-/// is empty).
-fn numbers(m: &spacearm_sim::Metrics) -> Vec<f64> {
-    let mut v = vec![
-        worst(&m.rms_joint_error),
-        worst(&m.final_joint_error),
-        m.rms_task_error,
-    ];
-    v.extend(m.rms_torque.iter().chain(&m.max_abs_torque));
-    v.push(m.final_gravity_estimate.unwrap_or(f64::NAN));
-    v
 }
 
 fn values_of(v: &Bound<'_, PyAny>, key: &str) -> PyResult<Vec<toml::Value>> {
@@ -300,7 +286,7 @@ impl Sweep {
             .zip(results)
             .map(|(k, (labels, outcome))| {
                 let (nums, err) = match outcome {
-                    Ok(m) => (Some(numbers(&m)), String::new()),
+                    Ok(m) => (Some(headline_numbers(&m)), String::new()),
                     Err(e) => (None, e),
                 };
                 PyTuple::new(

@@ -55,5 +55,6 @@ pub fn run(args: PlotArgs) -> anyhow::Result<()> {
         spacearm_output::default_dest("fuzzy-plot", &spacearm_sim::scenario::name_from(&stem))
     });
     let out = spacearm_output::OutputFolder::claim(&dest, "fuzzy-plot")?;
-    out.commit(|tmp| draw_all(&system, &engine, tmp, args.grid))
+    out.commit(|tmp| draw_all(&system, &engine, tmp, args.grid))?;
+    Ok(())
 }

@@ -14,11 +14,12 @@ pub use data::{Group, Run};
 
 use std::fmt::Write as _;
 
-use anyhow::Context;
 use spacearm_plot::animation::{Motion, stride_for};
 use spacearm_sim::Record;
 use spacearm_sim::plant::PlantModel;
 use spacearm_sim::scenario::Case;
+
+use crate::error::OutputError;
 
 /// Samples kept per run at most: 50 per second over the paper's 10-s runs.
 pub const MAX_SAMPLES: usize = 501;
@@ -34,7 +35,7 @@ window.addEventListener('unhandledrejection', function (e) { window.__saErrors.p
 (function () { var o = console.error; console.error = function () { window.__saErrors.push(Array.prototype.join.call(arguments, ' ')); o.apply(console, arguments); }; })();";
 
 /// The motion of one case's run: on a release, the base body is the orbiting model's.
-pub fn motion(case: &Case, rec: &Record) -> anyhow::Result<Motion> {
+pub fn motion(case: &Case, rec: &Record) -> Result<Motion, OutputError> {
     // A release is drawn with the orbiting plant: the record holds its base still until then.
     let plant = case
         .release
@@ -45,7 +46,10 @@ pub fn motion(case: &Case, rec: &Record) -> anyhow::Result<Motion> {
         PlantModel::Planar(model) => Motion::of(model, rec, stride),
         PlantModel::Spatial(tree) => Motion::of_tree(tree, rec, stride),
     }
-    .with_context(|| format!("case {}", case.name))
+    .map_err(|source| OutputError::Motion {
+        case: case.name.clone(),
+        source,
+    })
 }
 
 /// The case's title for the page: its description, else its name.

@@ -5,15 +5,16 @@ use spacearm_plot::animation::Motion;
 use spacearm_sim::paper::{BeyondCase, PaperCase, Reproduction};
 
 use super::{Group, Run, motion, section, title};
+use crate::error::OutputError;
 
 /// Every run of the reproduction (the paper's, then those beyond it) and the groups that play
 /// them, as the section's HTML.
-pub fn reproduce_section(rep: &Reproduction) -> anyhow::Result<String> {
+pub fn reproduce_section(rep: &Reproduction) -> Result<String, OutputError> {
     let all: Vec<&spacearm_sim::paper::Run> = rep.runs.iter().chain(&rep.beyond).collect();
     let motions: Vec<Motion> = all
         .iter()
         .map(|r| motion(&r.case, &r.record))
-        .collect::<anyhow::Result<_>>()?;
+        .collect::<Result<_, _>>()?;
     let titles: Vec<String> = all.iter().map(|r| title(&r.case)).collect();
     let runs: Vec<Run> = all
         .iter()

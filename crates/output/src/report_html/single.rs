@@ -8,6 +8,7 @@ use spacearm_sim::scenario::Case;
 use spacearm_sim::{Metrics, Record};
 
 use super::{Group, Run, escape, motion, page, section, title};
+use crate::error::OutputError;
 
 /// The whole page of one case; `figures` are the PNG files beside it.
 pub fn simulate_page(
@@ -15,7 +16,7 @@ pub fn simulate_page(
     rec: &Record,
     metrics: &Metrics,
     figures: &[String],
-) -> anyhow::Result<String> {
+) -> Result<String, OutputError> {
     let m = motion(case, rec)?;
     let title = title(case);
     let runs = [Run {

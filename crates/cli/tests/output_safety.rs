@@ -436,3 +436,111 @@ fn a_second_process_into_a_destination_in_use_is_refused() {
     serde_json::from_str::<serde_json::Value>(&summary).unwrap();
     assert_eq!(hidden(dir), Vec::<String>::new());
 }
+
+/// `fuzzy convert IN OUT` writes only a regular file (or a new one): a FIFO, a device, a
+/// folder and the input itself are refused before anything is written; a link to a regular
+/// file has that file replaced and stays a link.
+#[cfg(unix)]
+#[test]
+fn convert_writes_only_a_regular_file_and_never_its_input() {
+    use std::os::unix::fs::{FileTypeExt, symlink};
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let input = d.join("pid.fis");
+    std::fs::copy(repo().join("presets/fuzzy_pid.fis"), &input).unwrap();
+    let original = std::fs::read(&input).unwrap();
+    let fifo = d.join("pipe.fll");
+    let c = std::ffi::CString::new(fifo.to_str().unwrap()).unwrap();
+    // SAFETY: a valid NUL-terminated path.
+    assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o644) }, 0);
+    symlink("pid.fis", d.join("soft.fis")).unwrap();
+    std::fs::hard_link(&input, d.join("hard.fis")).unwrap();
+    symlink("missing.fll", d.join("dangling.fll")).unwrap();
+    std::fs::create_dir(d.join("folder.fll")).unwrap();
+    for (out, why) in [
+        ("pipe.fll", "a FIFO, not a regular file"),
+        ("pid.fis", "is the input"),
+        ("./pid.fis", "is the input"),
+        ("soft.fis", "is the input"),
+        ("hard.fis", "is the input"),
+        (
+            "dangling.fll",
+            "symbolic link to missing.fll, which does not exist",
+        ),
+        ("folder.fll", "a folder, not a regular file"),
+    ] {
+        let (code, _, err) = spacearm_in(d, &["fuzzy", "convert", "pid.fis", out]);
+        assert_eq!(code, 2, "{out}: {err}");
+        assert!(
+            err.contains(why) && err.contains("refusing to write"),
+            "{out}: {err}"
+        );
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+    }
+    assert!(
+        std::fs::symlink_metadata(&fifo)
+            .unwrap()
+            .file_type()
+            .is_fifo()
+    );
+    assert_eq!(std::fs::read(&input).unwrap(), original);
+    assert!(!d.join("missing.fll").exists());
+    // A link to an earlier conversion: the file it names is replaced, the link stays.
+    std::fs::write(d.join("old.fll"), "earlier conversion").unwrap();
+    symlink("old.fll", d.join("latest.fll")).unwrap();
+    let (code, _, err) = spacearm_in(d, &["fuzzy", "convert", "pid.fis", "latest.fll"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        std::fs::symlink_metadata(d.join("latest.fll"))
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    let text = std::fs::read_to_string(d.join("old.fll")).unwrap();
+    assert!(text.starts_with("Engine:"), "{text}");
+    assert_eq!(hidden(d), Vec::<String>::new(), "no partial file left");
+}
+
+/// `--out` naming a symbolic link: the folder it leads to is replaced and the link stays; a
+/// link to nothing is refused before the run.
+#[cfg(unix)]
+#[test]
+fn an_out_link_has_its_target_replaced_and_a_dangling_one_is_refused_first() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let pid = repo().join("examples/pid-ground.toml");
+    let pid = pid.to_str().unwrap();
+    let run = |out: &str| spacearm_in(d, &["simulate", pid, "--no-plots", "--out", out]);
+    let (code, _, err) = run("run-1");
+    assert_eq!(code, 0, "{err}");
+    // A file of the earlier run that the next one does not write: gone when its folder is
+    // replaced whole.
+    std::fs::write(d.join("run-1/stale.txt"), "from before").unwrap();
+    std::os::unix::fs::symlink("run-1", d.join("latest")).unwrap();
+    let (code, _, err) = run("latest");
+    assert_eq!(code, 0, "{err}");
+    let link = std::fs::symlink_metadata(d.join("latest")).unwrap();
+    assert!(link.file_type().is_symlink(), "the link is still a link");
+    assert!(
+        !d.join("run-1/stale.txt").exists(),
+        "the link's target was replaced"
+    );
+    assert!(d.join("run-1/pid-ground.csv").exists());
+    assert_eq!(hidden(d), Vec::<String>::new());
+    // Dangling, and a loop: refused at once, naming the link, nothing created.
+    std::os::unix::fs::symlink("nowhere", d.join("dangling")).unwrap();
+    std::os::unix::fs::symlink("loop-b", d.join("loop-a")).unwrap();
+    std::os::unix::fs::symlink("loop-a", d.join("loop-b")).unwrap();
+    let listing = tree(d);
+    for (out, why) in [
+        ("dangling", "symbolic link to nowhere, which does not exist"),
+        ("loop-a", "symbolic link that leads nowhere"),
+    ] {
+        let (code, _, err) = run(out);
+        assert_eq!(code, 2, "{err}");
+        assert!(err.contains(why), "{err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+    }
+    assert_eq!(tree(d), listing);
+    assert!(!d.join("nowhere").exists());
+}

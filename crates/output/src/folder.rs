@@ -7,14 +7,19 @@
 //! two renames whose interruption the next run repairs). The rules:
 //!
 //! - a folder is replaced only by the command that wrote it (its `.spacearm-output` marker names
-//!   the command); a non-empty folder without a marker, or with another command's marker, is
+//!   the command; `spacearm reproduce` and `spacearm.reproduce` in Python are one command,
+//!   `reproduce`); a non-empty folder without a marker, or with another command's marker, is
 //!   refused, and so is a destination inside another command's folder (that command would
 //!   delete it on its next run);
+//! - a destination that is a symbolic link is followed: its target is replaced and the link
+//!   stays; a link to nothing (dangling, or a loop) is refused before any work;
 //! - while one run holds the lock (`.NAME.lock` beside the folder, removed when the run ends),
 //!   a second run into the same folder is refused at once with a clear message;
-//! - SIGINT, SIGTERM and SIGHUP remove the partial folder of the run before it exits; after a
-//!   SIGKILL the next run into the same folder removes what was left, and restores the previous
-//!   result if the kill fell between the two renames of the fallback.
+//! - SIGINT, SIGTERM and SIGHUP remove the partial folder of the run before it exits (in a
+//!   program that calls [`install_signal_cleanup`]: the binary does, the Python package leaves
+//!   the interpreter's signals alone); after a SIGKILL the next run into the same folder removes
+//!   what was left, and restores the previous result if the kill fell between the two renames
+//!   of the fallback.
 
 use std::fs::File;
 use std::path::{Path, PathBuf};
@@ -75,7 +80,12 @@ pub struct OutputFolder {
 
 impl OutputFolder {
     /// Check that `command` may write `dest`, lock it, and clean what killed runs left there.
+    ///
+    /// A `dest` that is a symbolic link stands for the folder it leads to: that folder is
+    /// checked, locked and replaced, and the link stays. A link that leads nowhere (dangling,
+    /// or a loop) is refused here, before any work.
     pub fn claim(dest: &Path, command: &'static str) -> Result<Self> {
+        let dest = &through_link(dest)?;
         let name = dest
             .file_name()
             .filter(|n| !n.is_empty())
@@ -339,6 +349,43 @@ pub fn install_signal_cleanup() {
     }
 }
 
+/// Markers a command replaces although they name another: what `spacearm.reproduce` in Python
+/// wrote (`python-reproduce`) before it shared this library with the CLI.
+const FORMER_NAMES: [(&str, &str); 1] = [("reproduce", "python-reproduce")];
+
+/// `dest` itself, or, when it is a symbolic link, the path it leads to: results replace the
+/// link's target, never the link (an exchange with the link would move the link away and
+/// leave the results beside its target).
+fn through_link(dest: &Path) -> Result<PathBuf> {
+    // The last component as named, so that `link/` is seen as the link it is.
+    let Some(name) = dest.file_name() else {
+        return Ok(dest.to_path_buf());
+    };
+    let path = dest
+        .parent()
+        .map_or_else(|| PathBuf::from(name), |p| p.join(name));
+    let is_link = std::fs::symlink_metadata(&path).is_ok_and(|m| m.file_type().is_symlink());
+    if !is_link {
+        return Ok(dest.to_path_buf());
+    }
+    std::fs::canonicalize(&path).map_err(|e| {
+        let target = std::fs::read_link(&path)
+            .map(|t| t.display().to_string())
+            .unwrap_or_default();
+        refused(if e.kind() == std::io::ErrorKind::NotFound {
+            format!(
+                "output folder {} is a symbolic link to {target}, which does not exist; create that folder or choose another output folder",
+                dest.display()
+            )
+        } else {
+            format!(
+                "output folder {} is a symbolic link that leads nowhere ({e}); choose another output folder",
+                dest.display()
+            )
+        })
+    })
+}
+
 fn refused(message: String) -> OutputError {
     OutputError::Refused(message)
 }
@@ -355,7 +402,11 @@ fn check_destination(dest: &Path, command: &str) -> Result<()> {
         return Ok(());
     }
     match read_owner(dest) {
-        Some(Owner::Command(c)) if c == command => Ok(()),
+        Some(Owner::Command(c))
+            if c == command || FORMER_NAMES.contains(&(command, c.as_str())) =>
+        {
+            Ok(())
+        }
         Some(Owner::Command(c)) => Err(refused(format!(
             "refusing to replace {}: it holds the results of `spacearm {c}`, and `spacearm {command}` replaces only its own; choose another output folder",
             dest.display()
@@ -592,6 +643,88 @@ mod tests {
             .to_string();
         assert!(err.contains("inside") && err.contains("reproduce"), "{err}");
         assert!(!owner.join("study").join("x").exists());
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_link_to_an_earlier_result_has_its_target_replaced_and_stays_a_link() {
+        let root = tempfile::tempdir().unwrap();
+        let target = root.path().join("run-1");
+        write(&target, "simulate", "first").unwrap();
+        let link = root.path().join("latest");
+        std::os::unix::fs::symlink("run-1", &link).unwrap();
+        write(&link, "simulate", "second").unwrap();
+        assert!(
+            std::fs::symlink_metadata(&link)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        assert_eq!(std::fs::read_link(&link).unwrap(), Path::new("run-1"));
+        assert_eq!(
+            std::fs::read_to_string(target.join("a.txt")).unwrap(),
+            "second"
+        );
+        assert_eq!(
+            names(root.path()),
+            ["latest", "run-1"],
+            "nothing beside them"
+        );
+        // `latest/` (a trailing slash) is the same link.
+        write(&root.path().join("latest/"), "simulate", "third").unwrap();
+        assert_eq!(
+            std::fs::read_to_string(target.join("a.txt")).unwrap(),
+            "third"
+        );
+        assert_eq!(names(root.path()), ["latest", "run-1"]);
+        // A link to another command's results is refused as that folder is.
+        let other = root.path().join("sweep-run");
+        write(&other, "sweep", "x").unwrap();
+        let to_other = root.path().join("to-sweep");
+        std::os::unix::fs::symlink(&other, &to_other).unwrap();
+        let err = write(&to_other, "simulate", "y").unwrap_err().to_string();
+        assert!(err.contains("`spacearm sweep`"), "{err}");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_link_that_leads_nowhere_is_refused_at_the_claim() {
+        let root = tempfile::tempdir().unwrap();
+        let dangling = root.path().join("dangling");
+        std::os::unix::fs::symlink("gone", &dangling).unwrap();
+        let err = OutputFolder::claim(&dangling, "simulate")
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(
+            err.contains("symbolic link to gone, which does not exist"),
+            "{err}"
+        );
+        let (a, b) = (root.path().join("a"), root.path().join("b"));
+        std::os::unix::fs::symlink("b", &a).unwrap();
+        std::os::unix::fs::symlink("a", &b).unwrap();
+        let err = OutputFolder::claim(&a, "simulate")
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(err.contains("symbolic link that leads nowhere"), "{err}");
+        assert_eq!(
+            names(root.path()),
+            ["a", "b", "dangling"],
+            "no lock, nothing created"
+        );
+    }
+
+    #[test]
+    fn reproduce_replaces_what_the_python_package_wrote_before_it_shared_this_library() {
+        let root = tempfile::tempdir().unwrap();
+        let dest = root.path().join("rep");
+        write(&dest, "python-reproduce", "old python result").unwrap();
+        write(&dest, "reproduce", "new").unwrap();
+        let marker = std::fs::read_to_string(dest.join(MARKER)).unwrap();
+        assert!(marker.starts_with("spacearm reproduce\n"), "{marker}");
+        // ...and nothing else does.
+        write(&dest, "python-reproduce", "x").unwrap_err();
     }
 
     #[test]

@@ -237,6 +237,5 @@ pub fn run(args: DynamicsArgs) -> anyhow::Result<()> {
     let tau = args.tau.clone().unwrap_or_else(|| vec![0.0; n]);
     check("--tau", &tau, n, "one torque per joint".into())?;
     let out = quantities(&model, &args, &tau)?;
-    println!("{}", serde_json::to_string(&Value::Object(out))?);
-    Ok(())
+    crate::print_line(&serde_json::to_string(&Value::Object(out))?)
 }

@@ -222,9 +222,5 @@ pub fn run(r: UrdfRequest) -> anyhow::Result<()> {
         );
     }
     let out = quantities(&model, frame, &r, &tau)?;
-    println!(
-        "{}",
-        serde_json::to_string(&Value::Object(out)).context("writing JSON")?
-    );
-    Ok(())
+    crate::print_line(&serde_json::to_string(&Value::Object(out)).context("writing JSON")?)
 }

@@ -3,6 +3,15 @@
 // Doc comments on the argument structs are clap's help text, written for a terminal, not rustdoc.
 #![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
 
+/// `eprintln!` that never panics: a line of progress, a summary or an error on stderr, dropped
+/// when stderr cannot take it (closed, or a full disk) instead of ending the run with a panic.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
+
 mod checked_json;
 mod dynamics;
 mod dynamics_urdf;
@@ -55,16 +64,22 @@ fn main() -> ExitCode {
         Ok(cli) => cli,
         Err(err) => {
             if !err.use_stderr() {
-                // --help and --version go to stdout and succeed.
-                let _ = err.print();
-                return ExitCode::SUCCESS;
+                // --help and --version go to stdout and succeed, if stdout takes them.
+                return match err.print() {
+                    Ok(()) => ExitCode::SUCCESS,
+                    Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+                    Err(e) => {
+                        say!("error: writing output: {e}");
+                        ExitCode::from(2)
+                    }
+                };
             }
             if err.kind() == clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
                 // `spacearm` alone (or a command group alone): the help is the useful answer.
                 let _ = err.print();
                 return ExitCode::from(2);
             }
-            eprintln!("{}", one_line(&err.render().to_string()));
+            say!("{}", one_line(&err.render().to_string()));
             return ExitCode::from(2);
         }
     };
@@ -82,7 +97,7 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) if reader_went_away(&err) => ExitCode::SUCCESS,
         Err(err) => {
-            eprintln!("error: {}", shorten_long_words(&format!("{err:#}")));
+            say!("error: {}", shorten_long_words(&format!("{err:#}")));
             ExitCode::from(2)
         }
     }
@@ -139,6 +154,16 @@ fn shorten_long_words(message: &str) -> String {
         })
         .collect::<Vec<_>>()
         .join(" ")
+}
+
+/// Print `line` and a newline on stdout: a stdout that cannot take it (a full disk, `/dev/full`)
+/// is an error ("writing output: …", exit 2), not the panic of `println!`.
+fn print_line(line: &str) -> anyhow::Result<()> {
+    use std::io::Write as _;
+    let mut out = std::io::stdout().lock();
+    writeln!(out, "{line}")
+        .and_then(|()| out.flush())
+        .map_err(|e| anyhow::Error::new(e).context("writing output"))
 }
 
 /// `spacearm fuzzy eval … | head`: the reader closing the pipe early is what

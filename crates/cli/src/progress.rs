@@ -55,7 +55,7 @@ impl Progress {
                 let mut done = done.lock().unwrap_or_else(|e| e.into_inner());
                 *done += 1;
                 if *done % every == 0 || *done == self.total {
-                    eprintln!("{} [{}/{}] {what}", self.label, *done, self.total);
+                    say!("{} [{}/{}] {what}", self.label, *done, self.total);
                 }
             }
         }
@@ -72,7 +72,7 @@ impl Progress {
             Mode::Lines { every, done: last } => {
                 let mut last = last.lock().unwrap_or_else(|e| e.into_inner());
                 if done / every > *last / every || (done == self.total && *last < done) {
-                    eprintln!("{} [{done}/{}] {what}", self.label, self.total);
+                    say!("{} [{done}/{}] {what}", self.label, self.total);
                 }
                 *last = done;
             }

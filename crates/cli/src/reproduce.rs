@@ -42,7 +42,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         .filter(|c| !c.holds)
         .map(|c| c.id)
         .collect();
-    eprintln!(
+    say!(
         "reproduce: {} cases, {} ablation variants, {} runs beyond the paper in {:.2} s -> {}/report.md; claims not holding: {}",
         rep.runs.len(),
         rep.ablation.len(),

@@ -75,7 +75,7 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     let rec = run_case_showing_progress(&case, args.quiet)?;
     let metrics = Metrics::of(&rec);
     out.commit(|dir| write_simulation(dir, &case, &rec, &metrics, !args.no_plots))?;
-    eprintln!(
+    say!(
         "{}: RMS joint error {:.4} rad, final {:.4} rad, RMS task error {:.4} m, peak torque {:.2} N·m -> {}",
         case.name,
         worst(&metrics.rms_joint_error),

@@ -99,7 +99,7 @@ pub fn run(args: StudyArgs) -> anyhow::Result<()> {
         })?;
         progress.finish();
         if !args.quiet {
-            eprintln!(
+            say!(
                 "study: {label}: cost {:.5} -> {:.5} in {} evaluations, {} restarts",
                 t.start_cost,
                 t.cost,
@@ -123,7 +123,7 @@ pub fn run(args: StudyArgs) -> anyhow::Result<()> {
         write_study(dir, &ev, &presets, plots)?;
         spacearm_output::files::write_json(&dir.join("summary.json"), &summary(&ev, &presets))
     })?;
-    eprintln!(
+    say!(
         "study: {} -> {}",
         study::report::answer(&ev.verdicts()),
         dest.display()

@@ -114,14 +114,14 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
     }
     let ok = results.iter().filter(|(_, r)| r.is_ok()).count();
     if !args.no_plots && ok > MAX_CHART_RUNS {
-        eprintln!(
+        say!(
             "sweep: {ok} completed runs, more than {MAX_CHART_RUNS} bars: no bar charts \
              (the table is sweep.csv)"
         );
     }
     let charts = !args.no_plots && ok <= MAX_CHART_RUNS;
     out.commit(|dir| write_sweep(dir, path, grid.axes(), &results, charts))?;
-    eprintln!(
+    say!(
         "sweep {name}: {ok} of {} runs completed -> {}",
         results.len(),
         dest.display()

@@ -254,7 +254,7 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
         method: args.method,
     };
     out.commit(|dir| report.write(dir, !args.no_plots))?;
-    eprintln!("{} -> {}", report.summary_line(), dest.display());
+    say!("{} -> {}", report.summary_line(), dest.display());
     Ok(())
 }
 

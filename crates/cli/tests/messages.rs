@@ -203,3 +203,74 @@ fn a_huge_key_or_value_in_a_file_is_not_echoed_whole() {
         assert!(err.contains("xxxxxxxxxx…"), "{err}");
     }
 }
+
+/// Run `spacearm ARGS` (in the repository, `input` on stdin) with stdout and/or stderr on
+/// `/dev/full`: exit code and stderr (empty when stderr is the full one).
+#[cfg(target_os = "linux")]
+fn into_a_full_disk(args: &[&str], input: &str, stdout: bool, stderr: bool) -> (i32, String) {
+    use std::io::Write as _;
+    use std::process::{Command, Stdio};
+    let full = || {
+        std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap()
+    };
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_spacearm"));
+    cmd.current_dir(common::repo())
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(if stdout { full().into() } else { Stdio::null() })
+        .stderr(if stderr {
+            full().into()
+        } else {
+            Stdio::piped()
+        });
+    let mut child = cmd.spawn().unwrap();
+    let _ = child.stdin.take().unwrap().write_all(input.as_bytes());
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// Every command that prints to stdout, with stdout on a full disk: exit 2 and one line
+/// saying so, never the panic of a failed `println!` (exit 101).
+#[cfg(target_os = "linux")]
+#[test]
+fn output_that_cannot_be_written_is_one_line_and_exit_2() {
+    let fis = "presets/fuzzy_pid.fis";
+    let urdf = "crates/spatial/models/paper_arm.urdf";
+    let planar = [
+        "dynamics", "--base", "fixed", "--q", "0", "0", "--qd", "0", "0",
+    ];
+    let tree = [
+        "dynamics", "--model", urdf, "--base", "fixed", "--q", "0", "0", "--qd", "0", "0",
+    ];
+    let cases: [(&[&str], &str); 8] = [
+        (&planar, ""),
+        (&tree, ""),
+        (&["fuzzy", "eval", fis], "0.1 0.2\n0.3 0.4\n"),
+        (&["fuzzy", "convert", fis, "-", "--to", "fll"], ""),
+        (&["--help"], ""),
+        (&["--version"], ""),
+        (&["fuzzy", "--help"], ""),
+        (&["dynamics", "--help"], ""),
+    ];
+    for (args, input) in cases {
+        let (code, err) = into_a_full_disk(args, input, true, false);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(err.starts_with("error: writing output"), "{args:?}: {err}");
+        assert!(err.contains("No space left on device"), "{args:?}: {err}");
+    }
+    // With stderr full too: still exit 2 (no panic on the error line itself); a run that
+    // succeeds with only stderr full still succeeds.
+    let (code, _) = into_a_full_disk(&planar, "", true, true);
+    assert_eq!(code, 2);
+    let (code, _) = into_a_full_disk(&["dynamics", "--base", "sideways"], "", false, true);
+    assert_eq!(code, 2);
+    let (code, _) = into_a_full_disk(&["fuzzy", "eval", fis], "0.1 0.2\n", false, true);
+    assert_eq!(code, 0);
+}

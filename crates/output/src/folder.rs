@@ -85,7 +85,8 @@ impl OutputFolder {
     /// checked, locked and replaced, and the link stays. A link that leads nowhere (dangling,
     /// or a loop) is refused here, before any work.
     pub fn claim(dest: &Path, command: &'static str) -> Result<Self> {
-        let dest = &through_link(dest)?;
+        let resolved = through_link(dest)?;
+        let dest = resolved.as_path();
         let name = dest
             .file_name()
             .filter(|n| !n.is_empty())

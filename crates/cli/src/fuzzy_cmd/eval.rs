@@ -306,7 +306,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
         .context("writing output")?;
 
     if let Some(line) = first_fallback {
-        eprintln!(
+        say!(
             "warning: {fallbacks} of {rows} rows had an output with no rule fired (or an empty output set), which took its default; first on {source} line {line}"
         );
     }
@@ -315,7 +315,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
             OutOfRange::Unclamped => "used as given",
             _ => "clamped",
         };
-        eprintln!(
+        say!(
             "warning: {outside} of {rows} rows had inputs outside their range ({what}); first on {source} line {line}"
         );
     }

@@ -1,5 +1,6 @@
 //! `spacearm.simulate` and `spacearm.reproduce`: scenarios from a path, TOML text or a dict,
-//! built and run by `spacearm_sim` exactly as the CLI does (same messages, same numbers).
+//! built and run by `spacearm_sim` exactly as the CLI does (same messages, same numbers), the
+//! reproduction's folder written by `spacearm_output` as the CLI writes it.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -9,6 +10,9 @@ use numpy::PyArray1;
 use numpy::PyArrayMethods;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
+use spacearm_output::OutputFolder;
+use spacearm_output::error::chain_text;
+use spacearm_output::reproduce::write_reproduction;
 use spacearm_sim::load::{Files, Template, read_text, run_case};
 use spacearm_sim::{Metrics, Record};
 
@@ -177,12 +181,36 @@ impl Scenario {
 }
 
 /// Run the paper's section 4 (GIL released): a dict of `claims` (id, statement, verdict, ...)
-/// and `cases` (name -> columns, data, metrics, resolved scenario).
+/// and `cases` (name -> columns, data, metrics, resolved scenario). With `out`, the folder is
+/// claimed first (checked and locked, as `spacearm reproduce --out` does, before any work) and
+/// then written by `spacearm_output::reproduce`, figures included unless `plots` is false: the
+/// same files, bytes and marker as the CLI's.
 #[pyfunction]
-pub fn reproduce(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+#[pyo3(signature = (out=None, plots=true))]
+pub fn reproduce(py: Python<'_>, out: Option<PathBuf>, plots: bool) -> PyResult<Bound<'_, PyDict>> {
+    let claim = out
+        .map(|dest| OutputFolder::claim(&dest, "reproduce"))
+        .transpose()
+        .map_err(output_error)?;
     let rep = py
         .detach(|| spacearm_sim::paper::reproduce(&|_| {}))
         .map_err(error)?;
+    if let Some(claim) = claim {
+        py.detach(|| claim.commit(|dir| write_reproduction(dir, &rep, plots, &|| {})))
+            .map_err(output_error)?;
+    }
+    reproduction_dict(py, &rep)
+}
+
+/// An error of the output library with its causes, as the CLI prints it.
+fn output_error(e: spacearm_output::OutputError) -> PyErr {
+    error(chain_text(&e))
+}
+
+fn reproduction_dict<'py>(
+    py: Python<'py>,
+    rep: &spacearm_sim::paper::Reproduction,
+) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
     let claims = serde_json::to_string(&rep.claims).map_err(error)?;
     let json = py.import("json")?;

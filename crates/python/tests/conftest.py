@@ -31,6 +31,12 @@ def root():
 
 
 @pytest.fixture(scope="session")
+def cli_binary():
+    """The path of the `spacearm` binary the tests run."""
+    return _binary()
+
+
+@pytest.fixture(scope="session")
 def cli():
     """Run the CLI from the repository root: cli(*args, input=None) -> CompletedProcess."""
     binary = _binary()

@@ -1,3 +1,4 @@
+import json
 import math
 import pickle
 
@@ -85,35 +86,46 @@ def test_other_bad_inputs():
 
 
 def test_reproduce_returns_claims_and_cases(tmp_path):
-    rep = spacearm.reproduce(out=tmp_path / "rep")
+    rep = spacearm.reproduce(out=tmp_path / "rep", plots=False)
     verdicts = {c["id"]: c["holds"] for c in rep["claims"]}
     assert verdicts["C1"] and not verdicts["C3"]
     assert len(rep["cases"]) >= 6
     name, case = next(iter(rep["cases"].items()))
     assert case["data"].shape[1] == len(case["columns"])
-    assert (tmp_path / "rep" / name / (name + ".csv")).exists()
+    written, _ = read_csv((tmp_path / "rep" / name / (name + ".csv")).read_text())
+    assert written == case["columns"]
     assert math.isfinite(case["metrics"]["rms_task_error"])
+    # The returned claims are those of summary.json.
+    summary = json.loads((tmp_path / "rep" / "summary.json").read_text())
+    assert [c["id"] for c in summary["claims"]] == [c["id"] for c in rep["claims"]]
 
 
 def test_reproduce_never_replaces_what_it_did_not_write(tmp_path):
     mine = tmp_path / "notes"
     mine.mkdir()
     (mine / "thesis.txt").write_text("keep me")
-    with pytest.raises(spacearm.SpacearmError, match="did not write"):
-        spacearm.reproduce(out=mine)
+    with pytest.raises(spacearm.SpacearmError, match="not written by spacearm"):
+        spacearm.reproduce(out=mine, plots=False)
     assert [p.name for p in mine.iterdir()] == ["thesis.txt"]
-    # Inside another command's results (the CLI's marker names `spacearm reproduce`).
+    # Inside another command's results.
     cli = tmp_path / "cli-out"
     cli.mkdir()
-    (cli / ".spacearm-output").write_text("spacearm reproduce\n")
-    with pytest.raises(spacearm.SpacearmError, match="spacearm reproduce"):
-        spacearm.reproduce(out=cli / "inner")
+    (cli / ".spacearm-output").write_text("spacearm simulate\n")
+    with pytest.raises(spacearm.SpacearmError, match="spacearm simulate"):
+        spacearm.reproduce(out=cli / "inner", plots=False)
     assert not (cli / "inner").exists()
     # Its own folder is replaced whole, with nothing left beside it.
     out = tmp_path / "rep"
-    spacearm.reproduce(out=out)
+    spacearm.reproduce(out=out, plots=False)
     (out / "stale.txt").write_text("from before")
-    spacearm.reproduce(out=out)
+    spacearm.reproduce(out=out, plots=False)
     assert not (out / "stale.txt").exists()
-    assert (out / "claims.json").exists()
+    assert (out / "summary.json").exists()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["cli-out", "notes", "rep"]
+    # A folder the Python package wrote before it shared the CLI's writers is its own.
+    old = tmp_path / "old"
+    old.mkdir()
+    (old / ".spacearm-output").write_text("spacearm python-reproduce\n")
+    (old / "claims.json").write_text("[]")
+    spacearm.reproduce(out=old, plots=False)
+    assert not (old / "claims.json").exists()

@@ -1,8 +1,6 @@
 """Scenarios: loading from a path, TOML text or a dict; one run; the paper's reproduction."""
 
-import json
 import os
-from pathlib import Path
 
 from ._native import Scenario, SpacearmError
 from ._native import reproduce as _reproduce
@@ -75,99 +73,18 @@ def simulate(scenario):
     return SimulationResult(load_scenario(scenario).simulate())
 
 
-def reproduce(out=None):
+def reproduce(out=None, plots=True):
     """Run the paper's section 4 (six cases, the claims C1-C6, the ablation, the runs beyond
-    the paper) and return a dict: ``claims`` (a list of dicts: id, statement, holds,
-    evidence), ``cases`` (name -> dict of columns, data, metrics, resolved_toml) and
-    ``gravity_load``.
+    the paper, the controller study) and return a dict: ``claims`` (a list of dicts: id,
+    statement, holds, evidence), ``cases`` (name -> dict of columns, data, metrics,
+    resolved_toml) and ``gravity_load``.
 
-    With ``out`` (a folder), also writes ``claims.json`` and, per case, a folder with
-    ``<name>.csv`` (the record) and ``scenario.toml``. The folder is replaced whole only if an
-    earlier ``spacearm.reproduce`` wrote it: a folder holding anything else, or inside another
-    command's results, is refused with a :class:`spacearm.SpacearmError` before any work, and a
-    failed write leaves the earlier folder as it was. The full report with figures is
-    ``spacearm reproduce``'s."""
-    dest = None if out is None else _claim(Path(out))
-    rep = _reproduce()
-    if dest is not None:
-        _replace(dest, lambda d: _write_reproduction(d, rep))
-    return rep
-
-
-# The marker the CLI's output folders carry (crates/cli/src/out_dir.rs): its first line names
-# the command that owns the folder, so neither writes into the other's results.
-_MARKER = ".spacearm-output"
-_COMMAND = "python-reproduce"
-
-
-def _owner(folder):
-    try:
-        first = (folder / _MARKER).read_text().splitlines()[:1]
-    except OSError:
-        return None
-    return first[0].removeprefix("spacearm ") if first and first[0].startswith("spacearm ") else "?"
-
-
-def _claim(dest):
-    """``dest`` resolved, after checking that this command may replace it."""
-    dest = dest.resolve()
-    for folder in dest.parents:
-        owner = _owner(folder)
-        # A folder of the first release (a marker naming no command) owned all under it.
-        if owner not in (None, "?"):
-            raise SpacearmError(
-                "refusing to write {} inside {}, the results of `spacearm {}`; choose an output "
-                "folder outside it".format(dest, folder, owner)
-            )
-    if dest.exists() and not dest.is_dir():
-        raise SpacearmError("output {} exists and is not a folder".format(dest))
-    if dest.is_dir() and any(dest.iterdir()) and _owner(dest) != _COMMAND:
-        raise SpacearmError(
-            "refusing to replace {}: it holds files spacearm.reproduce did not write; choose "
-            "another output folder".format(dest)
-        )
-    return dest
-
-
-def _replace(dest, fill):
-    """Fill a hidden folder beside ``dest``, then put it in ``dest``'s place (the earlier
-    result moved aside and removed only once the new one is there)."""
-    import shutil
-
-    dest.parent.mkdir(parents=True, exist_ok=True)
-    tmp = dest.parent / ".{}.partial-{}".format(dest.name, os.getpid())
-    old = dest.parent / ".{}.previous-{}".format(dest.name, os.getpid())
-    shutil.rmtree(tmp, ignore_errors=True)
-    tmp.mkdir()
-    try:
-        fill(tmp)
-        (tmp / _MARKER).write_text(
-            "spacearm {0}\nWritten by `spacearm.reproduce`; the next one into this folder "
-            "replaces it whole.\n".format(_COMMAND)
-        )
-        if dest.exists():
-            dest.rename(old)
-            try:
-                tmp.rename(dest)
-            except OSError:
-                old.rename(dest)
-                raise
-            shutil.rmtree(old, ignore_errors=True)
-        else:
-            tmp.rename(dest)
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
-
-
-def _write_reproduction(folder, rep):
-    import csv
-
-    (folder / "claims.json").write_text(json.dumps(rep["claims"], indent=2) + "\n")
-    for name, case in rep["cases"].items():
-        sub = folder / name
-        sub.mkdir()
-        (sub / "scenario.toml").write_text(case["resolved_toml"])
-        with open(sub / (name + ".csv"), "w", newline="") as f:
-            w = csv.writer(f, lineterminator="\n")
-            w.writerow(case["columns"])
-            w.writerows([repr(float(v)) for v in row] for row in case["data"])
+    With ``out`` (a folder), also writes what ``spacearm reproduce --out`` writes, by the same
+    library, byte for byte: a folder per case (CSV, resolved scenario, figures), the cross-case
+    figures, the study, ``summary.json``, ``report.md`` and ``report.html``; ``plots=False``
+    leaves out the PNG/SVG figures, as ``--no-plots`` does. The folder is checked and locked
+    before any work, exactly as the CLI does: it is replaced whole only if a reproduction (from
+    Python or the CLI) wrote it; a folder holding anything else, another command's results, a
+    path inside them, or a folder another run is writing is refused with a
+    :class:`spacearm.SpacearmError`; a failed write leaves the earlier folder as it was."""
+    return _reproduce(None if out is None else os.fspath(out), bool(plots))

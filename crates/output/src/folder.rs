@@ -7,20 +7,28 @@
 //! two renames whose interruption the next run repairs). The rules:
 //!
 //! - a folder is replaced only by the command that wrote it (its `.spacearm-output` marker names
-//!   the command); a non-empty folder without a marker, or with another command's marker, is
+//!   the command; `spacearm reproduce` and `spacearm.reproduce` in Python are one command,
+//!   `reproduce`); a non-empty folder without a marker, or with another command's marker, is
 //!   refused, and so is a destination inside another command's folder (that command would
 //!   delete it on its next run);
+//! - a destination that is a symbolic link is followed: its target is replaced and the link
+//!   stays; a link to nothing (dangling, or a loop) is refused before any work;
 //! - while one run holds the lock (`.NAME.lock` beside the folder, removed when the run ends),
 //!   a second run into the same folder is refused at once with a clear message;
-//! - SIGINT, SIGTERM and SIGHUP remove the partial folder of the run before it exits; after a
-//!   SIGKILL the next run into the same folder removes what was left, and restores the previous
-//!   result if the kill fell between the two renames of the fallback.
+//! - SIGINT, SIGTERM and SIGHUP remove the partial folder of the run before it exits (in a
+//!   program that calls [`install_signal_cleanup`]: the binary does, the Python package leaves
+//!   the interpreter's signals alone); after a SIGKILL the next run into the same folder removes
+//!   what was left, and restores the previous result if the kill fell between the two renames
+//!   of the fallback.
 
 use std::fs::File;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use anyhow::{Context, bail};
+use crate::error::{IoContext, OutputError, chain_text};
+
+/// What the folder functions return.
+type Result<T, E = OutputError> = std::result::Result<T, E>;
 
 /// Marker file in every folder spacearm writes; its first line names the command.
 pub const MARKER: &str = ".spacearm-output";
@@ -72,18 +80,24 @@ pub struct OutputFolder {
 
 impl OutputFolder {
     /// Check that `command` may write `dest`, lock it, and clean what killed runs left there.
-    pub fn claim(dest: &Path, command: &'static str) -> anyhow::Result<Self> {
+    ///
+    /// A `dest` that is a symbolic link stands for the folder it leads to: that folder is
+    /// checked, locked and replaced, and the link stays. A link that leads nowhere (dangling,
+    /// or a loop) is refused here, before any work.
+    pub fn claim(dest: &Path, command: &'static str) -> Result<Self> {
+        let resolved = through_link(dest)?;
+        let dest = resolved.as_path();
         let name = dest
             .file_name()
             .filter(|n| !n.is_empty())
-            .with_context(|| format!("output folder {} has no name", dest.display()))?
+            .ok_or_else(|| refused(format!("output folder {} has no name", dest.display())))?
             .to_string_lossy()
             .into_owned();
         if name == "." || name == ".." {
-            bail!(
+            return Err(refused(format!(
                 "output folder {}: give a folder name, not {name}",
                 dest.display()
-            );
+            )));
         }
         let parent = match dest.parent() {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
@@ -115,7 +129,7 @@ impl OutputFolder {
         Ok(claim)
     }
 
-    fn take_lock(&self) -> anyhow::Result<File> {
+    fn take_lock(&self) -> Result<File> {
         loop {
             let file = std::fs::OpenOptions::new()
                 .create(true)
@@ -123,23 +137,22 @@ impl OutputFolder {
                 .read(true)
                 .write(true)
                 .open(&self.lock_path)
-                .with_context(|| format!("cannot create {}", self.lock_path.display()))?;
+                .or_io(|| format!("cannot create {}", self.lock_path.display()))?;
             match file.try_lock() {
                 Ok(()) => {}
                 Err(std::fs::TryLockError::WouldBlock) => {
                     let pid = std::fs::read_to_string(&self.lock_path).unwrap_or_default();
-                    let who = match pid.trim() {
+                    let holder = match pid.trim() {
                         "" => String::new(),
                         p => format!(" (process {p})"),
                     };
-                    bail!(
-                        "{} is being written by another spacearm run{who}; wait for it to finish or choose another output folder",
-                        self.dest.display()
-                    );
+                    return Err(OutputError::Busy {
+                        dest: self.dest.display().to_string(),
+                        holder,
+                    });
                 }
                 Err(std::fs::TryLockError::Error(e)) => {
-                    return Err(e)
-                        .with_context(|| format!("cannot lock {}", self.lock_path.display()));
+                    return Err(e).or_io(|| format!("cannot lock {}", self.lock_path.display()));
                 }
             }
             // The previous holder removes the file when it ends: make sure we locked the file
@@ -154,12 +167,12 @@ impl OutputFolder {
     }
 
     /// Hidden leftovers of this destination: (partial folders, previous results).
-    fn leftovers(&self) -> anyhow::Result<(Vec<PathBuf>, Vec<PathBuf>)> {
+    fn leftovers(&self) -> Result<(Vec<PathBuf>, Vec<PathBuf>)> {
         let (mut partial, mut previous) = (Vec::new(), Vec::new());
         let partial_prefix = format!(".{}.partial-", self.name);
         let previous_prefix = format!(".{}.previous-", self.name);
         let entries = std::fs::read_dir(&self.parent)
-            .with_context(|| format!("cannot read {}", self.parent.display()))?;
+            .or_io(|| format!("cannot read {}", self.parent.display()))?;
         for entry in entries.flatten() {
             let file_name = entry.file_name();
             let Some(n) = file_name.to_str() else {
@@ -180,12 +193,12 @@ impl OutputFolder {
 
     /// Under the lock every leftover belongs to a run that is gone: remove it, first putting a
     /// previous result back if a kill left the destination missing.
-    fn recover(&self) -> anyhow::Result<()> {
+    fn recover(&self) -> Result<()> {
         let (partial, mut previous) = self.leftovers()?;
         if !self.dest.exists() && !previous.is_empty() {
             previous.sort_by_key(|p| std::fs::metadata(p).and_then(|m| m.modified()).ok());
             if let Some(newest) = previous.pop() {
-                std::fs::rename(&newest, &self.dest).with_context(|| {
+                std::fs::rename(&newest, &self.dest).or_io(|| {
                     format!(
                         "cannot restore the previous results of {} left by an interrupted run",
                         self.dest.display()
@@ -194,37 +207,41 @@ impl OutputFolder {
             }
         }
         for p in partial.iter().chain(&previous) {
-            std::fs::remove_dir_all(p).with_context(|| {
-                format!("cannot remove {}, left by an interrupted run", p.display())
-            })?;
+            std::fs::remove_dir_all(p)
+                .or_io(|| format!("cannot remove {}, left by an interrupted run", p.display()))?;
         }
         Ok(())
     }
 
     /// Fill a new folder with `fill`, then swap it into place. On error the destination is left
-    /// as it was, and messages name the destination, never the hidden partial folder.
-    pub fn commit(mut self, fill: impl FnOnce(&Path) -> anyhow::Result<()>) -> anyhow::Result<()> {
+    /// as it was, and messages name the destination, never the hidden partial folder (a
+    /// failure of `fill` is an [`OutputError::Fill`] holding its message and causes).
+    pub fn commit<E>(mut self, fill: impl FnOnce(&Path) -> Result<(), E>) -> Result<()>
+    where
+        E: Into<Box<dyn std::error::Error + Send + Sync>>,
+    {
         let pid = std::process::id();
         let tmp = self.parent.join(format!(".{}.partial-{pid}", self.name));
         let _ = std::fs::remove_dir_all(&tmp);
         {
             // Made and listed under the list's lock, as the lock file is (see `claim`).
             let mut list = lock_in_progress();
-            std::fs::create_dir(&tmp).with_context(|| {
-                format!("cannot create a folder beside {}", self.dest.display())
-            })?;
+            std::fs::create_dir(&tmp)
+                .or_io(|| format!("cannot create a folder beside {}", self.dest.display()))?;
             list.partials.push(tmp.clone());
         }
-        let filled = fill(&tmp).and_then(|()| {
-            std::fs::write(
-                tmp.join(MARKER),
-                format!(
-                    "spacearm {0}\nWritten by `spacearm {0}`; the next `spacearm {0}` into this folder replaces it whole.\n",
-                    self.command
-                ),
-            )
-            .context("cannot write the output marker")
-        });
+        let filled = fill(&tmp)
+            .map_err(|e| OutputError::Fill(chain_text(&*e.into())))
+            .and_then(|()| {
+                std::fs::write(
+                    tmp.join(MARKER),
+                    format!(
+                        "spacearm {0}\nWritten by `spacearm {0}`; the next `spacearm {0}` into this folder replaces it whole.\n",
+                        self.command
+                    ),
+                )
+                .or_io(|| "cannot write the output marker".into())
+            });
         let result = filled.and_then(|()| self.swap_in(&tmp));
         let mut list = lock_in_progress();
         list.partials.retain(|p| p != &tmp);
@@ -234,21 +251,24 @@ impl OutputFolder {
             self.created.clear();
         }
         result.map_err(|e| {
-            let text = format!("{e:#}");
-            anyhow::anyhow!(
-                "{}",
-                text.replace(&tmp.display().to_string(), &self.dest.display().to_string())
-            )
+            let (tmp, dest) = (tmp.display().to_string(), self.dest.display().to_string());
+            match e {
+                OutputError::Fill(text) => OutputError::Fill(text.replace(&tmp, &dest)),
+                OutputError::Io { what, source } => OutputError::Io {
+                    what: what.replace(&tmp, &dest),
+                    source,
+                },
+                other => other,
+            }
         })
     }
 
     /// Put `tmp` at the destination; afterwards `tmp` holds the previous results (or nothing).
-    fn swap_in(&self, tmp: &Path) -> anyhow::Result<()> {
+    fn swap_in(&self, tmp: &Path) -> Result<()> {
         let _signals_wait = lock_in_progress();
         if !self.dest.is_dir() {
-            return std::fs::rename(tmp, &self.dest).with_context(|| {
-                format!("cannot move the new results into {}", self.dest.display())
-            });
+            return std::fs::rename(tmp, &self.dest)
+                .or_io(|| format!("cannot move the new results into {}", self.dest.display()));
         }
         if exchange(tmp, &self.dest)? {
             return Ok(());
@@ -258,20 +278,20 @@ impl OutputFolder {
 
     /// Without an atomic exchange: two renames. A kill between them leaves the previous result
     /// as `.NAME.previous-PID`, which the next run's [`recover`](Self::recover) puts back.
-    fn swap_by_renames(&self, tmp: &Path) -> anyhow::Result<()> {
+    fn swap_by_renames(&self, tmp: &Path) -> Result<()> {
         let old = self
             .parent
             .join(format!(".{}.previous-{}", self.name, std::process::id()));
         std::fs::rename(&self.dest, &old)
-            .with_context(|| format!("cannot move the previous {} aside", self.dest.display()))?;
+            .or_io(|| format!("cannot move the previous {} aside", self.dest.display()))?;
         if let Err(e) = std::fs::rename(tmp, &self.dest) {
             let _ = std::fs::rename(&old, &self.dest);
-            return Err(e).with_context(|| {
-                format!("cannot move the new results into {}", self.dest.display())
-            });
+            return Err(e)
+                .or_io(|| format!("cannot move the new results into {}", self.dest.display()));
         }
-        std::fs::rename(&old, tmp).or_else(|_| std::fs::remove_dir_all(&old))?;
-        Ok(())
+        std::fs::rename(&old, tmp)
+            .or_else(|_| std::fs::remove_dir_all(&old))
+            .or_io(|| format!("cannot remove the previous {}", self.dest.display()))
     }
 }
 
@@ -330,43 +350,91 @@ pub fn install_signal_cleanup() {
     }
 }
 
+/// Markers a command replaces although they name another: what `spacearm.reproduce` in Python
+/// wrote (`python-reproduce`) before it shared this library with the CLI.
+const FORMER_NAMES: [(&str, &str); 1] = [("reproduce", "python-reproduce")];
+
+/// `dest` itself, or, when it is a symbolic link, the path it leads to: results replace the
+/// link's target, never the link (an exchange with the link would move the link away and
+/// leave the results beside its target).
+fn through_link(dest: &Path) -> Result<PathBuf> {
+    // The last component as named, so that `link/` is seen as the link it is.
+    let Some(name) = dest.file_name() else {
+        return Ok(dest.to_path_buf());
+    };
+    let path = dest
+        .parent()
+        .map_or_else(|| PathBuf::from(name), |p| p.join(name));
+    let is_link = std::fs::symlink_metadata(&path).is_ok_and(|m| m.file_type().is_symlink());
+    if !is_link {
+        return Ok(dest.to_path_buf());
+    }
+    std::fs::canonicalize(&path).map_err(|e| {
+        let target = std::fs::read_link(&path)
+            .map(|t| t.display().to_string())
+            .unwrap_or_default();
+        refused(if e.kind() == std::io::ErrorKind::NotFound {
+            format!(
+                "output folder {} is a symbolic link to {target}, which does not exist; create that folder or choose another output folder",
+                dest.display()
+            )
+        } else {
+            format!(
+                "output folder {} is a symbolic link that leads nowhere ({e}); choose another output folder",
+                dest.display()
+            )
+        })
+    })
+}
+
+fn refused(message: String) -> OutputError {
+    OutputError::Refused(message)
+}
+
 /// A result folder may be replaced only by the command that wrote it.
-fn check_destination(dest: &Path, command: &str) -> anyhow::Result<()> {
+fn check_destination(dest: &Path, command: &str) -> Result<()> {
     if dest.exists() && !dest.is_dir() {
-        bail!("output {} exists and is not a folder", dest.display());
+        return Err(refused(format!(
+            "output {} exists and is not a folder",
+            dest.display()
+        )));
     }
     if !dest.is_dir() {
         return Ok(());
     }
     match read_owner(dest) {
-        Some(Owner::Command(c)) if c == command => Ok(()),
-        Some(Owner::Command(c)) => bail!(
+        Some(Owner::Command(c))
+            if c == command || FORMER_NAMES.contains(&(command, c.as_str())) =>
+        {
+            Ok(())
+        }
+        Some(Owner::Command(c)) => Err(refused(format!(
             "refusing to replace {}: it holds the results of `spacearm {c}`, and `spacearm {command}` replaces only its own; choose another output folder",
             dest.display()
-        ),
-        Some(Owner::Legacy) => bail!(
+        ))),
+        Some(Owner::Legacy) => Err(refused(format!(
             "refusing to replace {}: it was written by an earlier spacearm version, which kept several commands' results in one folder; move it away or remove it",
             dest.display()
-        ),
+        ))),
         None => {
             let empty = std::fs::read_dir(dest)
-                .with_context(|| format!("cannot read {}", dest.display()))?
+                .or_io(|| format!("cannot read {}", dest.display()))?
                 .next()
                 .is_none();
             if empty {
                 Ok(())
             } else {
-                bail!(
+                Err(refused(format!(
                     "refusing to replace {}: it is not empty and was not written by spacearm (no {MARKER} in it); choose another output folder",
                     dest.display()
-                )
+                )))
             }
         }
     }
 }
 
 /// A folder inside another run's results would be deleted when that run is repeated.
-fn check_ancestors(parent: &Path, dest: &Path) -> anyhow::Result<()> {
+fn check_ancestors(parent: &Path, dest: &Path) -> Result<()> {
     let abs = std::path::absolute(parent).unwrap_or_else(|_| parent.to_path_buf());
     // Where the path really goes: a symbolic link in it may lead into another command's
     // results, which its lexical ancestors do not show.
@@ -376,24 +444,24 @@ fn check_ancestors(parent: &Path, dest: &Path) -> anyhow::Result<()> {
         .chain(real.iter().flat_map(|r| r.ancestors()))
     {
         if let Some(Owner::Command(c)) = read_owner(dir) {
-            bail!(
+            return Err(refused(format!(
                 "refusing to write {} inside {}, the results of `spacearm {c}`, which its next run replaces whole; choose an output folder outside it",
                 dest.display(),
                 dir.display()
-            );
+            )));
         }
     }
     Ok(())
 }
 
 /// Create `dir` and its missing parents; returns those created, outermost first.
-fn create_parents(dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
+fn create_parents(dir: &Path) -> Result<Vec<PathBuf>> {
     let missing: Vec<PathBuf> = dir
         .ancestors()
         .take_while(|d| !d.as_os_str().is_empty() && !d.exists())
         .map(Path::to_path_buf)
         .collect();
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    std::fs::create_dir_all(dir).or_io(|| format!("cannot create {}", dir.display()))?;
     Ok(missing.into_iter().rev().collect())
 }
 
@@ -413,7 +481,7 @@ fn same_file(_: &File, path: &Path) -> bool {
 
 /// Atomically exchange two existing folders. `Ok(false)`: not supported here, use the fallback.
 #[cfg(target_os = "linux")]
-fn exchange(a: &Path, b: &Path) -> anyhow::Result<bool> {
+fn exchange(a: &Path, b: &Path) -> Result<bool> {
     use std::os::unix::ffi::OsStrExt;
     let c = |p: &Path| std::ffi::CString::new(p.as_os_str().as_bytes());
     let (Ok(ca), Ok(cb)) = (c(a), c(b)) else {
@@ -435,12 +503,12 @@ fn exchange(a: &Path, b: &Path) -> anyhow::Result<bool> {
     let err = std::io::Error::last_os_error();
     match err.raw_os_error() {
         Some(libc::EINVAL | libc::ENOSYS | libc::EOPNOTSUPP) => Ok(false),
-        _ => Err(err).with_context(|| format!("cannot move the new results into {}", b.display())),
+        _ => Err(err).or_io(|| format!("cannot move the new results into {}", b.display())),
     }
 }
 
 #[cfg(not(target_os = "linux"))]
-fn exchange(_: &Path, _: &Path) -> anyhow::Result<bool> {
+fn exchange(_: &Path, _: &Path) -> Result<bool> {
     Ok(false)
 }
 
@@ -463,8 +531,8 @@ mod tests {
         v
     }
 
-    fn write(dest: &Path, command: &'static str, text: &str) -> anyhow::Result<()> {
-        OutputFolder::claim(dest, command)?.commit(|d| Ok(std::fs::write(d.join("a.txt"), text)?))
+    fn write(dest: &Path, command: &'static str, text: &str) -> Result<()> {
+        OutputFolder::claim(dest, command)?.commit(|d| std::fs::write(d.join("a.txt"), text))
     }
 
     #[test]
@@ -475,8 +543,11 @@ mod tests {
         let err = OutputFolder::claim(&dest, "simulate")
             .unwrap()
             .commit(|d| {
-                std::fs::write(d.join("a.txt"), "second")?;
-                anyhow::bail!("cannot write {}: the run failed half-way", d.display())
+                std::fs::write(d.join("a.txt"), "second").unwrap();
+                Err(format!(
+                    "cannot write {}: the run failed half-way",
+                    d.display()
+                ))
             })
             .unwrap_err()
             .to_string();
@@ -575,6 +646,88 @@ mod tests {
         assert!(!owner.join("study").join("x").exists());
     }
 
+    #[cfg(unix)]
+    #[test]
+    fn a_link_to_an_earlier_result_has_its_target_replaced_and_stays_a_link() {
+        let root = tempfile::tempdir().unwrap();
+        let target = root.path().join("run-1");
+        write(&target, "simulate", "first").unwrap();
+        let link = root.path().join("latest");
+        std::os::unix::fs::symlink("run-1", &link).unwrap();
+        write(&link, "simulate", "second").unwrap();
+        assert!(
+            std::fs::symlink_metadata(&link)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        assert_eq!(std::fs::read_link(&link).unwrap(), Path::new("run-1"));
+        assert_eq!(
+            std::fs::read_to_string(target.join("a.txt")).unwrap(),
+            "second"
+        );
+        assert_eq!(
+            names(root.path()),
+            ["latest", "run-1"],
+            "nothing beside them"
+        );
+        // `latest/` (a trailing slash) is the same link.
+        write(&root.path().join("latest/"), "simulate", "third").unwrap();
+        assert_eq!(
+            std::fs::read_to_string(target.join("a.txt")).unwrap(),
+            "third"
+        );
+        assert_eq!(names(root.path()), ["latest", "run-1"]);
+        // A link to another command's results is refused as that folder is.
+        let other = root.path().join("sweep-run");
+        write(&other, "sweep", "x").unwrap();
+        let to_other = root.path().join("to-sweep");
+        std::os::unix::fs::symlink(&other, &to_other).unwrap();
+        let err = write(&to_other, "simulate", "y").unwrap_err().to_string();
+        assert!(err.contains("`spacearm sweep`"), "{err}");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_link_that_leads_nowhere_is_refused_at_the_claim() {
+        let root = tempfile::tempdir().unwrap();
+        let dangling = root.path().join("dangling");
+        std::os::unix::fs::symlink("gone", &dangling).unwrap();
+        let err = OutputFolder::claim(&dangling, "simulate")
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(
+            err.contains("symbolic link to gone, which does not exist"),
+            "{err}"
+        );
+        let (a, b) = (root.path().join("a"), root.path().join("b"));
+        std::os::unix::fs::symlink("b", &a).unwrap();
+        std::os::unix::fs::symlink("a", &b).unwrap();
+        let err = OutputFolder::claim(&a, "simulate")
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(err.contains("symbolic link that leads nowhere"), "{err}");
+        assert_eq!(
+            names(root.path()),
+            ["a", "b", "dangling"],
+            "no lock, nothing created"
+        );
+    }
+
+    #[test]
+    fn reproduce_replaces_what_the_python_package_wrote_before_it_shared_this_library() {
+        let root = tempfile::tempdir().unwrap();
+        let dest = root.path().join("rep");
+        write(&dest, "python-reproduce", "old python result").unwrap();
+        write(&dest, "reproduce", "new").unwrap();
+        let marker = std::fs::read_to_string(dest.join(MARKER)).unwrap();
+        assert!(marker.starts_with("spacearm reproduce\n"), "{marker}");
+        // ...and nothing else does.
+        write(&dest, "python-reproduce", "x").unwrap_err();
+    }
+
     #[test]
     fn a_second_run_into_the_same_folder_is_refused_while_the_first_holds_it() {
         let root = tempfile::tempdir().unwrap();
@@ -592,7 +745,7 @@ mod tests {
         // Another destination in the same parent is independent.
         write(&root.path().join("other"), "sweep", "x").unwrap();
         first
-            .commit(|d| Ok(std::fs::write(d.join("a.txt"), "first")?))
+            .commit(|d| std::fs::write(d.join("a.txt"), "first"))
             .unwrap();
         // Released: the lock file is gone and the next run proceeds.
         assert_eq!(names(root.path()), ["busy", "other"]);

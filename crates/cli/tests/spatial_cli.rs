@@ -273,7 +273,7 @@ fn bad_model_paths_and_keys_are_one_line_errors_naming_the_key() {
         (
             "posture of the planar arm",
             "[plant]\nbase = \"fixed\"\n[ik]\nposture = [0.0, 1.0]\n".into(),
-            &["ik.posture", "URDF"],
+            &["ik.posture", "ik.solver = \"dls\""],
         ),
         (
             "unreachable circle",

@@ -30,10 +30,10 @@ pub mod fuzzy_figures;
 pub mod lap;
 pub mod layout;
 pub mod palette;
+pub mod path_figures;
 pub mod raster;
 pub mod record_figures;
 pub mod scale;
-pub mod spatial_figures;
 pub mod svg;
 pub mod text;
 

@@ -110,26 +110,17 @@ pub fn case_figures(
         ("torques", fig("joint torques", torque_panels(record))),
         ("gains", fig("controller gains", gain_panels(record))),
     ];
-    if record.spatial() {
-        let release = info.release_at.and_then(|at| sample_at(&record.t, at));
-        let release = release.map(|k| (k, RELEASE));
-        let views = crate::spatial_figures::path_views(record, release);
-        figures.push(("path", fig("end-effector path (top, front, side)", views)));
-        if record.free_base() {
-            let base = crate::spatial_figures::base_panels(record);
-            figures.push(("base", fig("base drift", base)));
-        }
+    let release = info.release_at.and_then(|at| sample_at(&record.t, at));
+    let views = crate::path_figures::path_views(record, release.map(|k| (k, RELEASE)));
+    let path_title = if record.spatial() {
+        "end-effector path (top, front, side)"
     } else {
-        figures.push((
-            "path",
-            fig(
-                "end-effector path",
-                vec![path_panel(record, info.release_at)],
-            ),
-        ));
-        if record.free_base() {
-            figures.push(("base", fig("base drift", base_panels(record))));
-        }
+        "end-effector path"
+    };
+    figures.push(("path", fig(path_title, views)));
+    if record.free_base() {
+        let base = crate::path_figures::base_panels(record);
+        figures.push(("base", fig("base drift", base)));
     }
     if let Some(g_hat) = record.signal("g_hat") {
         let mut g = Panel::time("gravity estimate ĝ (m/s²)");
@@ -214,27 +205,6 @@ fn gain_panels(record: &Record) -> Vec<Panel> {
         p
     })
     .collect()
-}
-
-fn path_panel(record: &Record, release_at: Option<f64>) -> Panel {
-    let mut p = Panel::xy();
-    p.series.push(desired_path(record));
-    p.series
-        .push(Series::xy(&record.x, &record.y, palette::joint(0), Stroke::Solid).label("actual"));
-    if let (Some(&x), Some(&y)) = (record.x.first(), record.y.first()) {
-        p.markers.push(start_marker((x, y)));
-    }
-    if let Some(k) = release_at.and_then(|at| sample_at(&record.t, at))
-        && let (Some(&x), Some(&y)) = (record.x.get(k), record.y.get(k))
-    {
-        p.markers.push(Marker {
-            at: (x, y),
-            colour: palette::run(1),
-            shape: MarkerShape::Diamond,
-            label: Some(RELEASE.into()),
-        });
-    }
-    p
 }
 
 fn start_marker(at: (f64, f64)) -> Marker {
@@ -367,19 +337,6 @@ pub fn series_chart(
         })
         .collect();
     Ok(Figure::new(title, "", panels))
-}
-
-fn base_panels(record: &Record) -> Vec<Panel> {
-    let t = &record.t;
-    let mut pos = Panel::time("base position (m)");
-    pos.series
-        .push(Series::time(t, &record.base_x, palette::run(0), Stroke::Solid).label("base x"));
-    pos.series
-        .push(Series::time(t, &record.base_y, palette::run(1), Stroke::Solid).label("base y"));
-    let mut att = Panel::time("base attitude θ0 (rad)");
-    att.series
-        .push(Series::time(t, &record.base_angle, palette::run(2), Stroke::Solid).label("base θ0"));
-    vec![pos, att]
 }
 
 fn check_record(r: &Record, what: &str) -> Result<(), FigureError> {

@@ -1,7 +1,7 @@
-//! Figures of a spatial tree's run (a record with z): the end-effector path in the three
-//! orthographic views (top x–y, front x–z, side y–z) and the free-flying base's drift (position
-//! and the angle turned since the start). Joint figures are per joint and shared with the
-//! planar ones.
+//! The figures of a run's motion in its world: the end-effector path (the plane of a planar
+//! arm, or the top x–y, front x–z and side y–z views of a tree's 3D path) and the drift of a
+//! free base (its position, and its attitude: the planar angle θ0, or the angle a tree's base has
+//! turned since the start). Joint figures are per joint and the same for every arm.
 
 use spacearm_sim::Record;
 
@@ -64,18 +64,21 @@ fn view(
     p
 }
 
-/// The end-effector path in the top (x–y), front (x–z) and side (y–z) views; `release` is the
-/// sample of a release and its label, marked in each.
+/// The end-effector path: the plane (x–y) of a planar run, or the top (x–y), front (x–z) and
+/// side (y–z) views of a 3D one; `release` is the sample of a release and its label, marked in
+/// each.
 pub fn path_views(record: &Record, release: Option<(usize, &str)>) -> Vec<Panel> {
-    let desired: Vec<&[f64]> = [&record.x_des, &record.y_des, &record.z_des]
-        .into_iter()
-        .map(Vec::as_slice)
-        .filter(|a| !a.is_empty())
-        .collect();
+    let mut desired = vec![record.x_des.as_slice(), record.y_des.as_slice()];
+    let views: &[(usize, usize)] = if record.spatial() {
+        desired.push(record.z_des.as_slice());
+        &[(0, 1), (0, 2), (1, 2)]
+    } else {
+        &[(0, 1)]
+    };
     let lap = one_lap_of(&desired);
-    [(0, 1), (0, 2), (1, 2)]
-        .into_iter()
-        .map(|hv| view(record, hv, lap, release))
+    views
+        .iter()
+        .map(|hv| view(record, *hv, lap, release))
         .collect()
 }
 
@@ -85,29 +88,36 @@ fn turned(first: [f64; 4], q: [f64; 4]) -> f64 {
     2.0 * dot.abs().min(1.0).acos()
 }
 
-/// The free-flying base: position of the root link's origin, and the angle turned since t = 0.
+/// A free base: its position, and its attitude (the planar angle θ0, or the angle a 3D base
+/// has turned since t = 0).
 pub fn base_panels(record: &Record) -> Vec<Panel> {
     let t = &record.t;
+    let mut axes = vec![("base x", &record.base_x), ("base y", &record.base_y)];
+    if record.spatial() {
+        axes.push(("base z", &record.base_z));
+    }
     let mut pos = Panel::time("base position (m)");
-    for (i, (name, v)) in [
-        ("base x", &record.base_x),
-        ("base y", &record.base_y),
-        ("base z", &record.base_z),
-    ]
-    .into_iter()
-    .enumerate()
-    {
+    for (i, (name, v)) in axes.into_iter().enumerate() {
         pos.series
             .push(Series::time(t, v, palette::run(i), Stroke::Solid).label(name));
     }
-    let first = record
-        .base_quat
-        .first()
-        .copied()
-        .unwrap_or([0.0, 0.0, 0.0, 1.0]);
-    let angle: Vec<f64> = record.base_quat.iter().map(|q| turned(first, *q)).collect();
-    let mut att = Panel::time("base attitude: angle turned (rad)");
-    att.series
-        .push(Series::time(t, &angle, palette::run(3), Stroke::Solid).label("rotation"));
+    let att = if record.spatial() {
+        let first = record
+            .base_quat
+            .first()
+            .copied()
+            .unwrap_or([0.0, 0.0, 0.0, 1.0]);
+        let angle: Vec<f64> = record.base_quat.iter().map(|q| turned(first, *q)).collect();
+        let mut att = Panel::time("base attitude: angle turned (rad)");
+        att.series
+            .push(Series::time(t, &angle, palette::run(3), Stroke::Solid).label("rotation"));
+        att
+    } else {
+        let mut att = Panel::time("base attitude θ0 (rad)");
+        att.series.push(
+            Series::time(t, &record.base_angle, palette::run(2), Stroke::Solid).label("base θ0"),
+        );
+        att
+    };
     vec![pos, att]
 }

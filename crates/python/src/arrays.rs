@@ -1,8 +1,9 @@
 //! numpy arrays in and out: one state (1-D) or a batch of states (2-D, one per row), read as
 //! contiguous rows of f64, and results written into one buffer handed to numpy without a copy.
 
-use ndarray::{CowArray, IxDyn};
+use ndarray::{ArrayD, CowArray, IxDyn};
 use numpy::{AllowTypeChange, PyArray1, PyArrayLikeDyn, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::exceptions::PyMemoryError;
 use pyo3::prelude::*;
 
 use crate::error;
@@ -50,7 +51,12 @@ pub fn rows<'a>(
     let data = if view.is_standard_layout() {
         CowArray::from(view)
     } else {
-        CowArray::from(view.as_standard_layout().into_owned())
+        // A strided or broadcast view is copied into rows: a zero-stride view of 10¹¹ rows
+        // takes no memory, its copy 1.6 TB, refused as numpy refuses it.
+        let mut copy = buffer(name, n, width)?;
+        copy.extend(view.iter().copied());
+        let copy = ArrayD::from_shape_vec(view.raw_dim(), copy).expect("the view's shape");
+        CowArray::from(copy)
     };
     Ok(Rows {
         data,
@@ -81,6 +87,29 @@ pub fn common(inputs: &[(&str, &Rows<'_>)]) -> PyResult<(usize, bool)> {
         }
     }
     Ok((first.n, first.batched))
+}
+
+/// An empty buffer with room for `n` rows of `width` values, or a `MemoryError` (named `name`)
+/// when there is not: sizes come from the caller's arrays, and a failed allocation must be an
+/// exception, not the abort of the interpreter.
+pub fn buffer(name: &str, n: usize, width: usize) -> PyResult<Vec<f64>> {
+    let too_large = || {
+        PyMemoryError::new_err(format!(
+            "{name}: cannot allocate {n} rows of {width} values ({} bytes)",
+            n as u128 * width as u128 * 8
+        ))
+    };
+    let len = n.checked_mul(width).ok_or_else(too_large)?;
+    let mut v = Vec::new();
+    v.try_reserve_exact(len).map_err(|_| too_large())?;
+    Ok(v)
+}
+
+/// `n` rows of `width` zeros, or a `MemoryError` (see [`buffer`]).
+pub fn zeros(name: &str, n: usize, width: usize) -> PyResult<Vec<f64>> {
+    let mut v = buffer(name, n, width)?;
+    v.resize(n * width, 0.0);
+    Ok(v)
 }
 
 /// Hand `out` (n results of `shape` each, row-major) to numpy: shape `[n, shape..]` for a batch,

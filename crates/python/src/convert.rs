@@ -5,9 +5,52 @@ use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 
 use crate::error;
 
+/// Deepest nesting of lists and dicts taken in a scenario value. A scenario nests a few levels
+/// (a table of tables holding a list of lists: `[trajectory] waypoints = [[…]]`); the bound
+/// keeps the conversion's recursion far from the end of the native stack, which a 10⁴-deep
+/// list would otherwise reach (a crash of the interpreter, not an exception).
+pub const MAX_NESTING: usize = 32;
+
+/// The lists and dicts being converted, outermost first: a value met again among them
+/// contains itself and would never end.
+#[derive(Default)]
+struct Path {
+    open: Vec<usize>,
+}
+
+impl Path {
+    /// Enter container `v` at `key`, or the error saying why not.
+    fn enter(&mut self, v: &Bound<'_, PyAny>, key: &str) -> PyResult<()> {
+        let id = v.as_ptr() as usize;
+        if self.open.contains(&id) {
+            return Err(error(format!(
+                "{}: the {} contains itself (a cycle); expected plain values",
+                shown(key),
+                v.get_type().name()?
+            )));
+        }
+        if self.open.len() >= MAX_NESTING {
+            return Err(error(format!(
+                "{}: nested more than {MAX_NESTING} levels deep; a scenario value nests a few",
+                shown(key)
+            )));
+        }
+        self.open.push(id);
+        Ok(())
+    }
+}
+
+fn shown(key: &str) -> &str {
+    if key.is_empty() { "value" } else { key }
+}
+
 /// A Python value as TOML: bool, int, float, str, list/tuple, dict with string keys; numpy
 /// scalars through their `item()`. `key` names the value in errors.
 pub fn to_toml(v: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
+    value(v, key, &mut Path::default())
+}
+
+fn value(v: &Bound<'_, PyAny>, key: &str, path: &mut Path) -> PyResult<toml::Value> {
     if v.is_instance_of::<PyBool>() {
         return Ok(toml::Value::Boolean(v.extract()?));
     }
@@ -24,33 +67,43 @@ pub fn to_toml(v: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
         return Ok(toml::Value::String(v.extract()?));
     }
     if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
+        path.enter(v, key)?;
         let items = v
             .try_iter()?
             .enumerate()
-            .map(|(i, x)| to_toml(&x?, &format!("{key}[{i}]")))
+            .map(|(i, x)| value(&x?, &format!("{key}[{i}]"), path))
             .collect::<PyResult<Vec<_>>>()?;
+        path.open.pop();
         return Ok(toml::Value::Array(items));
     }
     if let Ok(d) = v.cast::<PyDict>() {
-        return dict_to_table(d, key).map(toml::Value::Table);
+        return table(d, key, path).map(toml::Value::Table);
     }
-    // numpy scalars and 0-d arrays.
+    // numpy scalars and arrays (an array's `tolist` is a list, nested as deep as its axes).
     if v.hasattr("item")?
         && v.hasattr("dtype")?
         && let Ok(x) = v.call_method0("tolist")
         && !x.is(v)
     {
-        return to_toml(&x, key);
+        path.enter(v, key)?;
+        let x = value(&x, key, path)?;
+        path.open.pop();
+        return Ok(x);
     }
     Err(error(format!(
         "{}: {} cannot be a scenario value (expected a number, string, bool, list or dict)",
-        if key.is_empty() { "value" } else { key },
+        shown(key),
         v.get_type().name()?
     )))
 }
 
 /// A dict with string keys as a TOML table; `prefix` is its key path.
 pub fn dict_to_table(d: &Bound<'_, PyDict>, prefix: &str) -> PyResult<toml::Table> {
+    table(d, prefix, &mut Path::default())
+}
+
+fn table(d: &Bound<'_, PyDict>, prefix: &str, path: &mut Path) -> PyResult<toml::Table> {
+    path.enter(d.as_any(), prefix)?;
     let mut t = toml::Table::new();
     for (k, v) in d.iter() {
         let Ok(k) = k.extract::<String>() else {
@@ -64,13 +117,14 @@ pub fn dict_to_table(d: &Bound<'_, PyDict>, prefix: &str) -> PyResult<toml::Tabl
                 k.repr()?
             )));
         };
-        let path = if prefix.is_empty() {
+        let key = if prefix.is_empty() {
             k.clone()
         } else {
             format!("{prefix}.{k}")
         };
-        t.insert(k, to_toml(&v, &path)?);
+        t.insert(k, value(&v, &key, path)?);
     }
+    path.open.pop();
     Ok(t)
 }
 

@@ -8,8 +8,9 @@ use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use spacearm_fuzzy::{Document, EngineOptions, Format, FuzzySystem, OutOfRange, Resolution};
 
-use crate::arrays::{output, rows};
+use crate::arrays::{output, rows, zeros};
 use crate::error;
+use crate::interrupt::each_row;
 
 /// A fuzzy inference system read from MATLAB .fis, fuzzylite FLL or IEC 61131-7 FCL text.
 ///
@@ -224,25 +225,25 @@ impl Engine {
         let (ni, no) = (engine.num_inputs(), engine.num_outputs());
         let layout = self.names(false).join(", ");
         let x = rows(&x, "x", ni, &layout)?;
-        let out = py.detach(|| -> Result<Vec<f64>, String> {
-            let mut ws = engine.workspace();
-            let mut state = engine.state();
-            let mut out = vec![0.0; x.n * no];
-            let inputs = x.all();
-            for (k, o) in out.chunks_exact_mut(no.max(1)).enumerate().take(x.n) {
-                let row = &inputs[k * ni..(k + 1) * ni];
-                engine
-                    .evaluate_with(row, o, &mut ws, &mut state)
-                    .map_err(|e| {
-                        if x.batched {
-                            format!("row {k}: {e}")
-                        } else {
-                            e.to_string()
-                        }
-                    })?;
-            }
-            Ok(out)
-        });
-        output(py, out.map_err(error)?, x.n, x.batched, &[no])
+        let mut out = zeros("eval", x.n, no)?;
+        let mut ws = engine.workspace();
+        let mut state = engine.state();
+        let inputs = x.all();
+        // One sequence, so rows go in order; signals are checked between slices of rows.
+        each_row(py, x.n, |k| {
+            let row = &inputs[k * ni..(k + 1) * ni];
+            let o = &mut out[k * no..(k + 1) * no];
+            engine
+                .evaluate_with(row, o, &mut ws, &mut state)
+                .map(|_| ())
+                .map_err(|e| {
+                    if x.batched {
+                        format!("row {k}: {e}")
+                    } else {
+                        e.to_string()
+                    }
+                })
+        })?;
+        output(py, out, x.n, x.batched, &[no])
     }
 }

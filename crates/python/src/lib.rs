@@ -1,13 +1,16 @@
 //! The `spacearm` Python package's native module, `spacearm._native`: a thin binding over the
-//! library crates. Every call that loops over rows or runs releases the GIL; arrays go in and
-//! out as numpy arrays, never as per-row Python objects. Errors are `spacearm.SpacearmError`, a
-//! `ValueError` subclass, carrying the CLI's message.
+//! library crates. Every call that loops over rows or runs releases the GIL and still answers
+//! Ctrl-C (`interrupt.rs`); arrays go in and out as numpy arrays, never as per-row Python
+//! objects. Errors are `spacearm.SpacearmError`, a `ValueError` subclass, carrying the CLI's
+//! message; an allocation sized by the caller's arrays that fails is a `MemoryError`, never an
+//! abort of the interpreter.
 
 use pyo3::prelude::*;
 
 mod arrays;
 mod convert;
 mod fuzzy;
+mod interrupt;
 mod models;
 mod scenario;
 mod sweep;

@@ -9,7 +9,8 @@ use pyo3::types::PyTuple;
 use spacearm_model::{Arm, MAX_GRAVITY, Mount};
 use spacearm_spatial::Base;
 
-use crate::arrays::{Rows, common, output, put_matrix, rows};
+use crate::arrays::{Rows, common, output, put_matrix, rows, zeros};
+use crate::interrupt::each_row;
 use crate::{chain, error};
 
 type Array<'py> = PyArrayLikeDyn<'py, f64, AllowTypeChange>;
@@ -182,20 +183,18 @@ impl Model {
         let named: Vec<(&str, &Rows<'_>)> = inputs.iter().map(|i| i.0).zip(&rows).collect();
         let (n, batched) = common(&named)?;
         let size: usize = shape.iter().product();
-        let out = py.detach(|| -> Result<Vec<f64>, String> {
-            let mut out = vec![0.0; n * size];
-            let mut scratch = self.scratch();
-            let all: Vec<(&[f64], usize)> = rows.iter().map(|r| (r.all(), r.width)).collect();
-            let mut state: Vec<&[f64]> = Vec::with_capacity(rows.len());
-            for (k, o) in out.chunks_exact_mut(size.max(1)).enumerate().take(n) {
-                state.clear();
-                state.extend(all.iter().map(|(a, w)| &a[k * w..(k + 1) * w]));
-                f(&self.inner, &mut scratch, &state, o)
-                    .map_err(|e| if batched { format!("row {k}: {e}") } else { e })?;
-            }
-            Ok(out)
-        });
-        output(py, out.map_err(error)?, n, batched, shape)
+        let mut out = zeros("result", n, size)?;
+        let mut scratch = self.scratch();
+        let all: Vec<(&[f64], usize)> = rows.iter().map(|r| (r.all(), r.width)).collect();
+        let mut state: Vec<&[f64]> = Vec::with_capacity(rows.len());
+        each_row(py, n, |k| {
+            state.clear();
+            state.extend(all.iter().map(|(a, w)| &a[k * w..(k + 1) * w]));
+            let o = &mut out[k * size..(k + 1) * size];
+            f(&self.inner, &mut scratch, &state, o)
+                .map_err(|e| if batched { format!("row {k}: {e}") } else { e })
+        })?;
+        output(py, out, n, batched, shape)
     }
 
     fn layout(&self) -> String {

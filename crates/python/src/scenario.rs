@@ -13,6 +13,7 @@ use spacearm_sim::load::{Files, Template, read_text, run_case};
 use spacearm_sim::{Metrics, Record};
 
 use crate::convert::{dict_to_table, table_to_py};
+use crate::interrupt::in_background;
 use crate::{chain, error};
 
 /// The files a scenario named, read once and kept, so that the scenario pickles with them and
@@ -38,16 +39,20 @@ impl Files for Kept {
 /// dict with the same keys (`from_dict`). Pickles as its text and the files it names.
 #[pyclass(module = "spacearm._native", frozen)]
 pub struct Scenario {
-    pub(crate) template: Template,
+    /// Shared with the runs of a sweep, which may outlive an interrupted call.
+    pub(crate) template: Arc<Template>,
     kept: Arc<Kept>,
 }
 
 impl Scenario {
-    fn new(path: &str, text: String, kept: Arc<Kept>) -> PyResult<Self> {
+    fn new(py: Python<'_>, path: &str, text: String, kept: Arc<Kept>) -> PyResult<Self> {
         let template = Template::from_text(Path::new(path), text, kept.clone()).map_err(chain)?;
+        let template = Arc::new(template);
         // Built once now: the scenario's own mistakes are errors here, and the files it names
-        // are read (and kept) while the caller's working directory is the one it meant.
-        template.case("", []).map_err(chain)?;
+        // are read (and kept) while the caller's working directory is the one it meant. A
+        // long path's references take a while to build: Ctrl-C must reach the caller.
+        let check = template.clone();
+        in_background(py, move |_| check.case("", []).map(drop))?.map_err(chain)?;
         Ok(Scenario { template, kept })
     }
 }
@@ -81,34 +86,40 @@ pub fn metrics_dict<'py>(py: Python<'py>, m: &Metrics) -> PyResult<Bound<'py, Py
 impl Scenario {
     /// A scenario file; the files it names are relative to it.
     #[staticmethod]
-    fn from_path(path: &str) -> PyResult<Self> {
+    fn from_path(py: Python<'_>, path: &str) -> PyResult<Self> {
         let text = read_text(Path::new(path)).map_err(chain)?;
-        Self::new(path, text, Arc::default())
+        Self::new(py, path, text, Arc::default())
     }
 
     /// Scenario TOML text; `path` names it in errors and the files it names are relative to
     /// it (default: the working directory).
     #[staticmethod]
     #[pyo3(signature = (text, path="<string>"))]
-    fn from_text(text: String, path: &str) -> PyResult<Self> {
-        Self::new(path, text, Arc::default())
+    fn from_text(py: Python<'_>, text: String, path: &str) -> PyResult<Self> {
+        Self::new(py, path, text, Arc::default())
     }
 
     /// A dict with the keys of a scenario file (nested dicts for tables).
     #[staticmethod]
     #[pyo3(signature = (scenario, path="<dict>"))]
     fn from_dict(scenario: &Bound<'_, PyDict>, path: &str) -> PyResult<Self> {
+        let py = scenario.py();
         let table = dict_to_table(scenario, "")?;
         let text = toml::to_string(&table).map_err(|e| error(format!("{path}: {e}")))?;
-        Self::new(path, text, Arc::default())
+        Self::new(py, path, text, Arc::default())
     }
 
     #[staticmethod]
-    fn _restore(path: &str, text: String, files: BTreeMap<PathBuf, String>) -> PyResult<Self> {
+    fn _restore(
+        py: Python<'_>,
+        path: &str,
+        text: String,
+        files: BTreeMap<PathBuf, String>,
+    ) -> PyResult<Self> {
         let kept = Arc::new(Kept {
             files: Mutex::new(files),
         });
-        Self::new(path, text, kept)
+        Self::new(py, path, text, kept)
     }
 
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
@@ -156,8 +167,15 @@ impl Scenario {
     /// CSV of `spacearm simulate`), `metrics` (as in summary.json), `resolved` (every default
     /// filled in, as a dict) and `resolved_toml`.
     fn simulate<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let case = self.template.case("", []).map_err(chain)?;
-        let rec = py.detach(|| run_case(&case)).map_err(chain)?;
+        // On a thread of its own, so that Ctrl-C returns at once; a run cannot be stopped
+        // midway, so an interrupted one ends in the background and is dropped.
+        let template = self.template.clone();
+        let (case, rec) = in_background(py, move |_| -> anyhow::Result<_> {
+            let case = template.case("", [])?;
+            let rec = run_case(&case)?;
+            Ok((case, rec))
+        })?
+        .map_err(chain)?;
         let metrics = Metrics::of(&rec);
         let (columns, data) = record_arrays(py, &rec)?;
         let out = PyDict::new(py);

@@ -2,19 +2,34 @@
 //! computed by `spacearm_sim::sweep` in batches, with the GIL released, so that a batch can be
 //! a Dask task. Each run's row is the one `spacearm sweep` writes to `sweep.csv`.
 
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyTuple};
+use spacearm_sim::load::Template;
 use spacearm_sim::metrics::worst;
 use spacearm_sim::sweep::{
-    Axis, RunOutcome, SweepGrid, check_grid, run_combination, run_values, table_columns,
+    Axis, MAX_RUNS, RunOutcome, SweepGrid, check_grid, check_keys, run_combination, run_values,
+    table_columns,
 };
 
 use crate::convert::{to_py, to_toml};
+use crate::interrupt::in_background;
 use crate::scenario::Scenario;
 use crate::{chain, error};
 
 /// The flag named in errors: the CLI's, so that failed runs read the same.
 const FLAG: &str = "--vary";
+
+/// Most threads `run` starts: more than any machine's cores, so only a mistaken count (which
+/// would start threads until the system refuses) is refused.
+const MAX_THREADS: usize = 1024;
+
+/// Most joints `columns` names: a URDF tree has at most 1000 (`spacearm_spatial::limits`), a
+/// planar arm is no longer in practice; a larger count is a mistake, whose list of names would
+/// not fit in memory.
+const MAX_TABLE_JOINTS: usize = 1_000_000;
 
 enum Plan {
     Grid(SweepGrid),
@@ -29,7 +44,8 @@ enum Plan {
 #[pyclass(module = "spacearm._native", frozen)]
 pub struct Sweep {
     scenario: Py<Scenario>,
-    plan: Plan,
+    /// Shared with the runs, which may outlive an interrupted call.
+    plan: Arc<Plan>,
 }
 
 /// Headline numbers of a run, in `sweep.csv`'s column order after the keys (NaN where the CSV
@@ -55,28 +71,56 @@ fn values_of(v: &Bound<'_, PyAny>, key: &str) -> PyResult<Vec<toml::Value>> {
 
 impl Sweep {
     fn keys(&self) -> Vec<String> {
-        match &self.plan {
+        match self.plan.as_ref() {
             Plan::Grid(g) => g.axes().iter().map(|a| a.key.clone()).collect(),
             Plan::Samples(keys, _) => keys.clone(),
         }
     }
 
     fn runs(&self) -> usize {
-        match &self.plan {
+        match self.plan.as_ref() {
             Plan::Grid(g) => g.runs(),
             Plan::Samples(_, rows) => rows.len(),
         }
     }
 
-    fn run_one(&self, k: usize) -> (Vec<String>, RunOutcome) {
-        let template = &self.scenario.get().template;
-        match &self.plan {
-            Plan::Grid(g) => run_combination(template, FLAG, g, k),
-            Plan::Samples(keys, rows) => {
-                let values = keys.iter().map(String::as_str).zip(rows[k].iter().cloned());
-                run_values(template, FLAG, values)
-            }
+    fn new(scenario: Py<Scenario>, plan: Plan) -> Self {
+        Sweep {
+            scenario,
+            plan: Arc::new(plan),
         }
+    }
+}
+
+/// Run `k` of `plan` over `template`: its labels and outcome.
+fn run_one(template: &Template, plan: &Plan, k: usize) -> (Vec<String>, RunOutcome) {
+    match plan {
+        Plan::Grid(g) => run_combination(template, FLAG, g, k),
+        Plan::Samples(keys, rows) => {
+            let values = keys.iter().map(String::as_str).zip(rows[k].iter().cloned());
+            run_values(template, FLAG, values)
+        }
+    }
+}
+
+/// Runs `indices` of `plan` on `threads` threads (one: in order), each started only while `stop`
+/// is not raised; `None` for a run not started.
+fn run_all(
+    template: &Template,
+    plan: &Plan,
+    indices: &[usize],
+    threads: usize,
+    stop: &AtomicBool,
+) -> Vec<Option<(Vec<String>, RunOutcome)>> {
+    let one = |k: usize| (!stop.load(Ordering::Relaxed)).then(|| run_one(template, plan, k));
+    if threads <= 1 {
+        return indices.iter().map(|&k| one(k)).collect();
+    }
+    use rayon::prelude::*;
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build();
+    match pool {
+        Ok(pool) => pool.install(|| indices.par_iter().map(|&k| one(k)).collect()),
+        Err(_) => indices.iter().map(|&k| one(k)).collect(),
     }
 }
 
@@ -103,14 +147,11 @@ impl Sweep {
                 Ok(Axis { key, values })
             })
             .collect::<PyResult<Vec<_>>>()?;
-        let template = &scenario.get().template;
-        let grid = py
-            .detach(|| check_grid(template, FLAG, axes))
-            .map_err(chain)?;
-        Ok(Sweep {
-            scenario,
-            plan: Plan::Grid(grid),
-        })
+        // A case is built per value: on a thread of its own, so that Ctrl-C returns at once
+        // (the checks then end in the background).
+        let template = scenario.get().template.clone();
+        let grid = in_background(py, move |_| check_grid(&template, FLAG, axes))?.map_err(chain)?;
+        Ok(Sweep::new(scenario, Plan::Grid(grid)))
     }
 
     /// [`Sweep::grid`] without the per-value checks, for a grid already checked (unpickling
@@ -130,10 +171,7 @@ impl Sweep {
             })
             .collect::<PyResult<Vec<_>>>()?;
         let grid = SweepGrid::new(axes).map_err(error)?;
-        Ok(Sweep {
-            scenario,
-            plan: Plan::Grid(grid),
-        })
+        Ok(Sweep::new(scenario, Plan::Grid(grid)))
     }
 
     /// One run per row of `rows` (one value per key), at most `MAX_RUNS` rows, counted before
@@ -146,13 +184,15 @@ impl Sweep {
         keys: Vec<String>,
         rows: Vec<Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        if rows.len() > spacearm_sim::sweep::MAX_RUNS {
+        if rows.len() > MAX_RUNS {
             return Err(error(format!(
-                "samples: {} runs, at most {} allowed in one sweep",
-                rows.len(),
-                spacearm_sim::sweep::MAX_RUNS
+                "samples: {} runs, at most {MAX_RUNS} allowed in one sweep",
+                rows.len()
             )));
         }
+        // Keys as the grid takes them: one spelling each, none twice, none inside another.
+        let keys = check_keys(keys.iter().map(String::as_str))
+            .map_err(|e| error(format!("samples {e}")))?;
         let rows = rows
             .iter()
             .enumerate()
@@ -166,17 +206,14 @@ impl Sweep {
                 rows[i].len()
             )));
         }
-        Ok(Sweep {
-            scenario,
-            plan: Plan::Samples(keys, rows),
-        })
+        Ok(Sweep::new(scenario, Plan::Samples(keys, rows)))
     }
 
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
         let py = slf.py();
         let s = slf.get();
         let ty = py.get_type::<Sweep>();
-        let (ctor, values) = match &s.plan {
+        let (ctor, values) = match s.plan.as_ref() {
             Plan::Grid(g) => {
                 let v: Vec<Vec<toml::Value>> = g.axes().iter().map(|a| a.values.clone()).collect();
                 (ty.getattr("_restore_grid")?, v)
@@ -220,7 +257,12 @@ impl Sweep {
     }
 
     /// The columns of `sweep.csv` for a sweep of arms with `joints` joints.
-    fn columns(&self, joints: usize) -> Vec<String> {
+    fn columns(&self, joints: usize) -> PyResult<Vec<String>> {
+        if joints > MAX_TABLE_JOINTS {
+            return Err(error(format!(
+                "joints {joints}: expected at most {MAX_TABLE_JOINTS} (the joints of the swept arm)"
+            )));
+        }
         let axes: Vec<Axis> = self
             .keys()
             .into_iter()
@@ -229,20 +271,26 @@ impl Sweep {
                 values: Vec::new(),
             })
             .collect();
-        table_columns(&axes, joints)
+        Ok(table_columns(&axes, joints))
     }
 
     /// The runs `indices` of this sweep as a sweep of their own (one sample per run, in the
     /// order given; run i of it is run `indices[i]` of this one, with the same labels and
     /// numbers): what one Dask task needs, without the other runs' values.
     fn subset(&self, py: Python<'_>, indices: Vec<usize>) -> PyResult<Self> {
+        if indices.len() > MAX_RUNS {
+            return Err(error(format!(
+                "subset: {} runs, at most {MAX_RUNS} allowed in one sweep",
+                indices.len()
+            )));
+        }
         let runs = self.runs();
         if let Some(k) = indices.iter().find(|&&k| k >= runs) {
             return Err(error(format!("run {k}: the sweep has {runs} runs")));
         }
         let rows = indices
             .iter()
-            .map(|&k| match &self.plan {
+            .map(|&k| match self.plan.as_ref() {
                 Plan::Grid(g) => g
                     .combination(k)
                     .into_iter()
@@ -251,10 +299,10 @@ impl Sweep {
                 Plan::Samples(_, rows) => rows[k].clone(),
             })
             .collect();
-        Ok(Sweep {
-            scenario: self.scenario.clone_ref(py),
-            plan: Plan::Samples(self.keys(), rows),
-        })
+        Ok(Sweep::new(
+            self.scenario.clone_ref(py),
+            Plan::Samples(self.keys(), rows),
+        ))
     }
 
     /// The values of run `k`, one per key (as Python values).
@@ -265,7 +313,7 @@ impl Sweep {
                 self.runs()
             )));
         }
-        match &self.plan {
+        match self.plan.as_ref() {
             Plan::Grid(g) => g.combination(k).iter().map(|(_, v)| to_py(py, v)).collect(),
             Plan::Samples(_, rows) => rows[k].iter().map(|v| to_py(py, v)).collect(),
         }
@@ -285,17 +333,21 @@ impl Sweep {
         if let Some(k) = indices.iter().find(|&&k| k >= runs) {
             return Err(error(format!("run {k}: the sweep has {runs} runs")));
         }
-        let results: Vec<(Vec<String>, RunOutcome)> = py.detach(|| {
-            if threads <= 1 {
-                return indices.iter().map(|&k| self.run_one(k)).collect();
-            }
-            use rayon::prelude::*;
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build();
-            match pool {
-                Ok(pool) => pool.install(|| indices.par_iter().map(|&k| self.run_one(k)).collect()),
-                Err(_) => indices.iter().map(|&k| self.run_one(k)).collect(),
-            }
-        });
+        if threads > MAX_THREADS {
+            return Err(error(format!(
+                "threads {threads}: expected at most {MAX_THREADS}"
+            )));
+        }
+        // On a thread of its own, so that Ctrl-C here stops the sweep at once: the runs then
+        // in progress end in the background, and no other starts.
+        let (template, plan) = (self.scenario.get().template.clone(), self.plan.clone());
+        let todo = indices.clone();
+        let results = in_background(py, move |stop| {
+            run_all(&template, &plan, &todo, threads, stop)
+        })?;
+        let results = results
+            .into_iter()
+            .map(|r| r.expect("every run started: nothing raised the stop"));
         indices
             .iter()
             .zip(results)

@@ -62,7 +62,7 @@ def test_pickle_round_trip(engine, rows):
     assert np.array_equal(again.eval(rows, resolution="matlab:101"), engine.eval(rows, resolution="matlab:101"))
 
 
-def test_errors_are_value_errors_with_the_message(engine, cli, root):
+def test_errors_are_value_errors_with_the_message(engine, cli, root, tmp_path):
     with pytest.raises(spacearm.SpacearmError, match="3 values per row|expected 2 values per row"):
         engine.eval(np.zeros((4, 3)))
     with pytest.raises(ValueError, match="resolution"):
@@ -74,8 +74,8 @@ def test_errors_are_value_errors_with_the_message(engine, cli, root):
     bad = "[System]\nName='x'\nNumInputs=banana\n"
     with pytest.raises(spacearm.SpacearmError) as e:
         Engine.from_string(bad)
-    (root / "target" / "bad-test.fis").write_text(bad)
-    msg = cli("fuzzy", "eval", "target/bad-test.fis", input="0 0\n", check=False).stderr
+    (tmp_path / "bad-test.fis").write_text(bad)
+    msg = cli("fuzzy", "eval", tmp_path / "bad-test.fis", input="0 0\n", check=False).stderr
     assert str(e.value) in msg
 
 

@@ -96,7 +96,7 @@ def test_pickle_by_file_content(root, tmp_path):
     assert p.g == 3.7
 
 
-def test_bad_input_raises_with_a_message(root, cli):
+def test_bad_input_raises_with_a_message(root, cli, tmp_path):
     m = Model.planar(base="free")
     with pytest.raises(spacearm.SpacearmError, match=r"q: expected 5 values per row \(x0 y0 theta0 q1 q2\), got 2"):
         m.mass_matrix([0.0, 0.0])
@@ -115,10 +115,11 @@ def test_bad_input_raises_with_a_message(root, cli):
     with pytest.raises(spacearm.SpacearmError):
         Model.urdf_from_string("<robot name='x'><link name='a'/>", name="broken.urdf")
     bad = "[[links]]\na = 0.5\nb = 0.5\nmass = -4.0\ninertia = 0.3\n"
+    path = tmp_path / "bad-arm.toml"
     with pytest.raises(spacearm.SpacearmError) as e:
-        Model.planar_from_string(bad, name="target/bad-arm.toml")
-    (root / "target" / "bad-arm.toml").write_text(bad)
-    msg = cli("dynamics", "--base", "fixed", "--q", "0", "--qd", "0", "--model", "target/bad-arm.toml", check=False).stderr
+        Model.planar_from_string(bad, name=str(path))
+    path.write_text(bad)
+    msg = cli("dynamics", "--base", "fixed", "--q", "0", "--qd", "0", "--model", path, check=False).stderr
     assert str(e.value) in msg
 
 

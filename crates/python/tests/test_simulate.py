@@ -61,13 +61,12 @@ BAD = [
 
 
 @pytest.mark.parametrize("text,key", BAD)
-def test_errors_carry_the_cli_message(cli, root, text, key, monkeypatch):
-    monkeypatch.chdir(root)
-    bad = root / "target" / "bad-scenario.toml"
+def test_errors_carry_the_cli_message(cli, text, key, tmp_path):
+    bad = tmp_path / "bad-scenario.toml"
     bad.write_text(text)
-    msg = cli("simulate", "target/bad-scenario.toml", "--no-plots", "--out", root / "target" / "bad-out", check=False).stderr
+    msg = cli("simulate", bad, "--no-plots", "--out", tmp_path / "bad-out", check=False).stderr
     with pytest.raises(spacearm.SpacearmError) as e:
-        spacearm.simulate("target/bad-scenario.toml")
+        spacearm.simulate(str(bad))
     assert isinstance(e.value, ValueError)
     assert key in str(e.value)
     assert msg.strip() == "error: " + str(e.value)

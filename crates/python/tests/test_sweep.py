@@ -63,6 +63,38 @@ def test_failed_runs_and_errors(root, cli, tmp_path):
     assert np.isnan(df["worst_rms_joint_error"][1])
 
 
+def test_one_key_in_two_spellings_is_refused_as_the_cli_refuses_it(root, cli, tmp_path, cluster):
+    s = root / "examples" / "pid-ground.toml"
+    for spelling in (" plant.g", "plant. g"):
+        p = cli(
+            "sweep", "examples/pid-ground.toml", "--vary", spelling + "=1.0", "--vary", "plant.g=5.0",
+            "--out", tmp_path / "o", "--no-plots", "--quiet", check=False,
+        )
+        assert p.returncode == 2 and "--vary plant.g: given twice" in p.stderr, p.stderr
+    # Here, on Dask too: refused before any run, so that no table says g = 1 of a run at g = 5.
+    for sweep in (spacearm.sweep, lambda *a, **kw: spacearm.dask.sweep(*a, client=cluster, **kw)):
+        with pytest.raises(
+            spacearm.SpacearmError,
+            match=r'^samples plant\.g: given twice \("plant\.g" and " plant\.g" are one key\); give all its values at once$',
+        ):
+            sweep(s, samples={"plant.g": [1.0], " plant.g": [5.0]})
+        with pytest.raises(spacearm.SpacearmError, match=r'^--vary plant\.g: given twice \("plant\.g" and "plant\. g" are one key\)'):
+            sweep(s, vary={"plant.g": [1.0], "plant. g": [5.0]})
+    scenario = spacearm.load_scenario(s)
+    with pytest.raises(spacearm.SpacearmError, match=r"^samples plant\.g: given twice; give all its values at once$"):
+        spacearm.Sweep.samples(scenario, ["plant.g", "plant.g"], [[1.0, 5.0]])
+    # An entry of a list key sets part of that key: also one key twice.
+    with pytest.raises(spacearm.SpacearmError, match=r"^samples controller\.kp\[1\]: one key lies inside the other \(controller\.kp\)$"):
+        spacearm.sweep(s, samples={"controller.kp": [[100.0, 100.0]], "controller.kp [ 1 ]": [5.0]})
+    # One key in another spelling is that key: the same runs, under the key's one name.
+    spaced = spacearm.sweep(s, samples={" plant . g ": [1.0, 5.0]})
+    plain = spacearm.sweep(s, samples={"plant.g": [1.0, 5.0]})
+    pd.testing.assert_frame_equal(spaced, plain, check_exact=True)
+    assert list(plain["plant.g"]) == [1.0, 5.0]
+    # ...and g is what the table says: the runs differ.
+    assert plain["worst_rms_joint_error"][0] != plain["worst_rms_joint_error"][1]
+
+
 LIST_VARY = {"initial.q": [[0.1, 0.2], [0.3, -0.1], [0.0, 1.0]], "controller.kp": [100, 250.0], "controller.ki": [0.0]}
 
 

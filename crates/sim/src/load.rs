@@ -166,10 +166,27 @@ fn key_part(part: &str) -> anyhow::Result<(&str, Vec<usize>)> {
         indices.push(i);
         rest = &rest[close + 1..];
     }
+    let name = name.trim_end();
     if name.is_empty() {
         bail!("{part}: a key part needs a name");
     }
     Ok((name, indices))
+}
+
+/// `key` written the one way [`set_key`] reads it: parts trimmed, indices as `[i]` (` plant. g`
+/// is `plant.g`, `kp [ 1 ]` is `kp[1]`). Two spellings of one key have one normal form, which is
+/// how a sweep tells that a key is given twice.
+pub fn normal_key(key: &str) -> anyhow::Result<String> {
+    let mut parts = Vec::new();
+    for p in key.split('.').map(str::trim) {
+        if p.is_empty() {
+            bail!("expected a dotted path such as controller.kp (a part is empty)");
+        }
+        let (name, indices) = key_part(p)?;
+        let indices: String = indices.iter().map(|i| format!("[{i}]")).collect();
+        parts.push(format!("{name}{indices}"));
+    }
+    Ok(parts.join("."))
 }
 
 /// Entry `indices` of `v`, an array (of arrays); `key` names it in errors.

@@ -2,7 +2,7 @@
 //! fixed order (first axis slowest) so that a sweep's table is the same however it is run.
 
 use crate::error::SimError;
-use crate::load::{Template, run_case};
+use crate::load::{Template, normal_key, run_case};
 
 /// Most runs one sweep may ask for.
 pub const MAX_RUNS: usize = 1_000_000;
@@ -29,23 +29,49 @@ fn refuse(key: &str, reason: String) -> SimError {
     }
 }
 
+/// The dotted keys of a sweep in their normal form ([`normal_key`]), refused when one is given
+/// twice (in any spelling) or lies inside another (`plant` and `plant.g`, `kp` and `kp[1]`): a
+/// run would set one over the other while the table showed both.
+pub fn check_keys<'a>(keys: impl IntoIterator<Item = &'a str>) -> Result<Vec<String>, SimError> {
+    let inside = |outer: &str, inner: &str| {
+        inner
+            .strip_prefix(outer)
+            .is_some_and(|rest| rest.starts_with(['.', '[']))
+    };
+    let mut normal: Vec<(String, &str)> = Vec::new();
+    for key in keys {
+        let k = normal_key(key).map_err(|e| refuse(key.trim(), format!("{e:#}")))?;
+        if let Some((b, given)) = normal
+            .iter()
+            .find(|(b, _)| *b == k || inside(b, &k) || inside(&k, b))
+        {
+            return Err(if *b == k && *given != key {
+                refuse(
+                    &k,
+                    format!(
+                        "given twice ({given:?} and {key:?} are one key); give all its values at once"
+                    ),
+                )
+            } else if *b == k {
+                refuse(&k, "given twice; give all its values at once".into())
+            } else {
+                refuse(&k, format!("one key lies inside the other ({b})"))
+            });
+        }
+        normal.push((k, key));
+    }
+    Ok(normal.into_iter().map(|(k, _)| k).collect())
+}
+
 impl SweepGrid {
-    pub fn new(axes: Vec<Axis>) -> Result<Self, SimError> {
-        for (i, a) in axes.iter().enumerate() {
-            if a.values.is_empty() {
-                return Err(refuse(&a.key, "no values to try".into()));
-            }
-            let inside = |outer: &str, inner: &str| inner.starts_with(&format!("{outer}."));
-            if let Some(b) = axes[..i]
-                .iter()
-                .find(|b| b.key == a.key || inside(&b.key, &a.key) || inside(&a.key, &b.key))
-            {
-                return Err(if b.key == a.key {
-                    refuse(&a.key, "given twice; give all its values at once".into())
-                } else {
-                    refuse(&a.key, format!("one key lies inside the other ({})", b.key))
-                });
-            }
+    /// The grid of `axes`, their keys in normal form (see [`check_keys`]).
+    pub fn new(mut axes: Vec<Axis>) -> Result<Self, SimError> {
+        if let Some(a) = axes.iter().find(|a| a.values.is_empty()) {
+            return Err(refuse(&a.key, "no values to try".into()));
+        }
+        let keys = check_keys(axes.iter().map(|a| a.key.as_str()))?;
+        for (a, k) in axes.iter_mut().zip(keys) {
+            a.key = k;
         }
         let runs = axes
             .iter()

@@ -495,6 +495,37 @@ mod sweep_grid {
         assert!(SweepGrid::new(vec![axis("plant.g", 2), axis("plant.gg", 1)]).is_ok());
         assert!(SweepGrid::new(vec![axis("plant.g", 0)]).is_err());
     }
+
+    /// A key has one normal form, the one `set_key` reads: two spellings of it are one key
+    /// given twice, and an entry of a list key lies inside that key.
+    #[test]
+    fn one_key_in_two_spellings_is_one_key_given_twice() {
+        use spacearm_sim::load::{get_key, normal_key, set_key};
+        assert_eq!(normal_key(" plant . g ").unwrap(), "plant.g");
+        assert_eq!(
+            normal_key("controller.kp [ 1 ]").unwrap(),
+            "controller.kp[1]"
+        );
+        assert!(normal_key("plant..g").is_err() && normal_key("").is_err());
+        let mut t = toml::Table::new();
+        set_key(&mut t, "controller.kp", toml::Value::from(vec![1.0, 2.0])).unwrap();
+        set_key(&mut t, " controller . kp [ 1 ]", toml::Value::from(5.0)).unwrap();
+        assert_eq!(
+            get_key(&t, "controller.kp[1]"),
+            Some(&toml::Value::from(5.0))
+        );
+        let twice = SweepGrid::new(vec![axis("plant.g", 1), axis(" plant. g", 1)]);
+        assert!(
+            twice
+                .unwrap_err()
+                .to_string()
+                .contains("plant.g: given twice")
+        );
+        let inside = SweepGrid::new(vec![axis("controller.kp", 1), axis("controller.kp[1]", 1)]);
+        assert!(inside.unwrap_err().to_string().contains("lies inside"));
+        let grid = SweepGrid::new(vec![axis(" plant . g", 2)]).unwrap();
+        assert_eq!(grid.axes()[0].key, "plant.g");
+    }
 }
 
 mod perturbation_and_noise {

@@ -114,16 +114,36 @@ interrupted(lambda: m.generalized_jacobian(q),
 
 
 @posix_only
-def test_sweep_stops_at_ctrl_c():
+def test_sweep_stops_at_ctrl_c_during_its_runs():
+    # Samples: no value is checked up front, the time is the runs'.
     delay, after = delay_after_sigint(
         """
-def vary(n):
+def samples(n):
     return {{"controller.kp": [100.0 + i for i in range(n)]}}
-def sweep(vary):
-    return spacearm.sweep("examples/pid-ground.toml", vary=vary, threads=2)
-grid = sized(vary, sweep, {}, n=10)
-one = sweep(vary(1))
-interrupted(lambda: sweep(grid), lambda: sweep(vary(1)).equals(one))
+def sweep(samples):
+    return spacearm.sweep("examples/pid-ground.toml", samples=samples, threads=2)
+many = sized(samples, sweep, {}, n=10)
+one = sweep(samples(1))
+interrupted(lambda: sweep(many), lambda: sweep(samples(1)).equals(one))
+""".format(AFTER + LONGER)
+    )
+    assert delay < 0.5
+    assert after == "afterwards True"
+
+
+@posix_only
+def test_sweep_stops_at_ctrl_c_while_checking_its_grid():
+    # A grid's values are each checked (a case built) before any run: sized on the checks alone.
+    delay, after = delay_after_sigint(
+        """
+path = "examples/pid-ground.toml"
+scenario = spacearm.load_scenario(path)
+def values(n):
+    return [100.0 + i for i in range(n)]
+many = sized(values, lambda v: spacearm.Sweep.grid(scenario, ["controller.kp"], [v]), {}, n=10)
+one = spacearm.sweep(path, vary={{"controller.kp": [100.0]}})
+interrupted(lambda: spacearm.sweep(path, vary={{"controller.kp": many}}),
+            lambda: spacearm.sweep(path, vary={{"controller.kp": [100.0]}}).equals(one))
 """.format(AFTER + LONGER)
     )
     assert delay < 0.5

@@ -14,11 +14,11 @@ pub const MAX_NESTING: usize = 32;
 /// The lists and dicts being converted, outermost first: a value met again among them
 /// contains itself and would never end.
 #[derive(Default)]
-struct Path {
+struct Nesting {
     open: Vec<usize>,
 }
 
-impl Path {
+impl Nesting {
     /// Enter container `v` at `key`, or the error saying why not.
     fn enter(&mut self, v: &Bound<'_, PyAny>, key: &str) -> PyResult<()> {
         let id = v.as_ptr() as usize;
@@ -38,6 +38,10 @@ impl Path {
         self.open.push(id);
         Ok(())
     }
+
+    fn leave(&mut self) {
+        self.open.pop();
+    }
 }
 
 fn shown(key: &str) -> &str {
@@ -47,10 +51,10 @@ fn shown(key: &str) -> &str {
 /// A Python value as TOML: bool, int, float, str, list/tuple, dict with string keys; numpy
 /// scalars through their `item()`. `key` names the value in errors.
 pub fn to_toml(v: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
-    value(v, key, &mut Path::default())
+    value(v, key, &mut Nesting::default())
 }
 
-fn value(v: &Bound<'_, PyAny>, key: &str, path: &mut Path) -> PyResult<toml::Value> {
+fn value(v: &Bound<'_, PyAny>, key: &str, nesting: &mut Nesting) -> PyResult<toml::Value> {
     if v.is_instance_of::<PyBool>() {
         return Ok(toml::Value::Boolean(v.extract()?));
     }
@@ -67,17 +71,17 @@ fn value(v: &Bound<'_, PyAny>, key: &str, path: &mut Path) -> PyResult<toml::Val
         return Ok(toml::Value::String(v.extract()?));
     }
     if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
-        path.enter(v, key)?;
+        nesting.enter(v, key)?;
         let items = v
             .try_iter()?
             .enumerate()
-            .map(|(i, x)| value(&x?, &format!("{key}[{i}]"), path))
+            .map(|(i, x)| value(&x?, &format!("{key}[{i}]"), nesting))
             .collect::<PyResult<Vec<_>>>()?;
-        path.open.pop();
+        nesting.leave();
         return Ok(toml::Value::Array(items));
     }
     if let Ok(d) = v.cast::<PyDict>() {
-        return table(d, key, path).map(toml::Value::Table);
+        return table(d, key, nesting).map(toml::Value::Table);
     }
     // numpy scalars and arrays (an array's `tolist` is a list, nested as deep as its axes).
     if v.hasattr("item")?
@@ -85,9 +89,9 @@ fn value(v: &Bound<'_, PyAny>, key: &str, path: &mut Path) -> PyResult<toml::Val
         && let Ok(x) = v.call_method0("tolist")
         && !x.is(v)
     {
-        path.enter(v, key)?;
-        let x = value(&x, key, path)?;
-        path.open.pop();
+        nesting.enter(v, key)?;
+        let x = value(&x, key, nesting)?;
+        nesting.leave();
         return Ok(x);
     }
     Err(error(format!(
@@ -99,11 +103,11 @@ fn value(v: &Bound<'_, PyAny>, key: &str, path: &mut Path) -> PyResult<toml::Val
 
 /// A dict with string keys as a TOML table; `prefix` is its key path.
 pub fn dict_to_table(d: &Bound<'_, PyDict>, prefix: &str) -> PyResult<toml::Table> {
-    table(d, prefix, &mut Path::default())
+    table(d, prefix, &mut Nesting::default())
 }
 
-fn table(d: &Bound<'_, PyDict>, prefix: &str, path: &mut Path) -> PyResult<toml::Table> {
-    path.enter(d.as_any(), prefix)?;
+fn table(d: &Bound<'_, PyDict>, prefix: &str, nesting: &mut Nesting) -> PyResult<toml::Table> {
+    nesting.enter(d.as_any(), prefix)?;
     let mut t = toml::Table::new();
     for (k, v) in d.iter() {
         let Ok(k) = k.extract::<String>() else {
@@ -122,9 +126,9 @@ fn table(d: &Bound<'_, PyDict>, prefix: &str, path: &mut Path) -> PyResult<toml:
         } else {
             format!("{prefix}.{k}")
         };
-        t.insert(k, value(&v, &key, path)?);
+        t.insert(k, value(&v, &key, nesting)?);
     }
-    path.open.pop();
+    nesting.leave();
     Ok(t)
 }
 

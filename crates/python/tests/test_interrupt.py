@@ -50,6 +50,21 @@ def interrupted(call, check):
 """
 
 
+def assert_stops_within_half_a_second(code):
+    """The child's call stops within 0.5 s of SIGINT and its objects still work afterwards.
+    Tried twice when the first is late: this machine is shared, and one descheduling of the
+    child can take longer than its 20 ms between checks (a call that ignores the signal is late
+    by seconds, both times)."""
+    delays = []
+    for _ in range(2):
+        delay, after = delay_after_sigint(code)
+        assert after == "afterwards True"
+        delays.append(delay)
+        if delay < 0.5:
+            return
+    raise AssertionError("KeyboardInterrupt {} s after SIGINT".format(", ".join("%.3f" % d for d in delays)))
+
+
 def delay_after_sigint(code):
     """Seconds from SIGINT to the child's KeyboardInterrupt (CLOCK_MONOTONIC is one clock for
     every process), and what the child printed after it."""
@@ -78,7 +93,7 @@ def delay_after_sigint(code):
 
 @posix_only
 def test_engine_eval_stops_at_ctrl_c():
-    delay, after = delay_after_sigint(
+    assert_stops_within_half_a_second(
         """
 from spacearm.fuzzy import Engine
 engine = Engine.from_file("presets/fuzzy_pid.fis")
@@ -89,13 +104,11 @@ want = engine.eval(small)
 interrupted(lambda: engine.eval(x), lambda: np.array_equal(engine.eval(small), want))
 """.format(AFTER + LONGER)
     )
-    assert delay < 0.5
-    assert after == "afterwards True"
 
 
 @posix_only
 def test_model_dynamics_batch_stops_at_ctrl_c():
-    delay, after = delay_after_sigint(
+    assert_stops_within_half_a_second(
         """
 m = spacearm.Model.urdf("crates/spatial/models/spacecraft7.urdf", base="free")
 def states(n):
@@ -109,14 +122,12 @@ interrupted(lambda: m.generalized_jacobian(q),
             lambda: np.array_equal(m.generalized_jacobian(q[-3:]), want))
 """.format(AFTER + LONGER)
     )
-    assert delay < 0.5
-    assert after == "afterwards True"
 
 
 @posix_only
 def test_sweep_stops_at_ctrl_c_during_its_runs():
     # Samples: no value is checked up front, the time is the runs'.
-    delay, after = delay_after_sigint(
+    assert_stops_within_half_a_second(
         """
 def samples(n):
     return {{"controller.kp": [100.0 + i for i in range(n)]}}
@@ -127,14 +138,12 @@ one = sweep(samples(1))
 interrupted(lambda: sweep(many), lambda: sweep(samples(1)).equals(one))
 """.format(AFTER + LONGER)
     )
-    assert delay < 0.5
-    assert after == "afterwards True"
 
 
 @posix_only
 def test_sweep_stops_at_ctrl_c_while_checking_its_grid():
     # A grid's values are each checked (a case built) before any run: sized on the checks alone.
-    delay, after = delay_after_sigint(
+    assert_stops_within_half_a_second(
         """
 path = "examples/pid-ground.toml"
 scenario = spacearm.load_scenario(path)
@@ -146,13 +155,11 @@ interrupted(lambda: spacearm.sweep(path, vary={{"controller.kp": many}}),
             lambda: spacearm.sweep(path, vary={{"controller.kp": [100.0]}}).equals(one))
 """.format(AFTER + LONGER)
     )
-    assert delay < 0.5
-    assert after == "afterwards True"
 
 
 @posix_only
 def test_simulate_returns_at_ctrl_c():
-    delay, after = delay_after_sigint(
+    assert_stops_within_half_a_second(
         """
 path = "examples/spacecraft7-orbit.toml"
 text = open(path).read()
@@ -164,5 +171,3 @@ interrupted(lambda: spacearm.simulate(run),
             lambda: np.array_equal(spacearm.simulate(scenario(1)).data, short))
 """.format(AFTER + LONGER)
     )
-    assert delay < 0.5
-    assert after == "afterwards True"

@@ -14,9 +14,9 @@ The Rust crates of the spacearm workspace do the work; this package hands them n
 Errors are :class:`SpacearmError`, a ``ValueError``, with the ``spacearm`` CLI's message. A batch
 whose copy or result does not fit in memory raises ``MemoryError`` (as numpy does); a scenario
 value nested more than 32 levels deep, or holding itself, is a ``SpacearmError`` naming its key.
-Long calls (``Engine.eval`` and ``Model`` batches, ``simulate``, sweeps) stop at Ctrl-C with
-``KeyboardInterrupt`` within about 20 ms; a run already started (of ``simulate`` or a sweep)
-then ends in the background and is dropped.
+Long calls (``Engine.eval`` and ``Model`` batches, ``simulate``, sweeps) check for signals every
+20 ms and stop at Ctrl-C with ``KeyboardInterrupt`` (within 0.5 s, tested); a run already started
+(of ``simulate`` or a sweep) then ends in the background and is dropped.
 """
 
 from . import _native

@@ -1,12 +1,17 @@
-//! `spacearm.Model`: a planar arm (spacearm-model) or a 3D tree from URDF (spacearm-spatial),
-//! with its dynamics on one state or on every row of a batch.
+//! `spacearm.Model`: a planar arm or a 3D tree from URDF, one robot interface
+//! (`spacearm_sim::plant::Robot`) whichever engine computes it, with its dynamics on one state
+//! or on every row of a batch.
 
 use std::path::Path;
 
 use numpy::{AllowTypeChange, PyArrayLikeDyn};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
+use std::sync::Arc;
+
 use spacearm_model::{Arm, MAX_GRAVITY, Mount};
+use spacearm_sim::SimError;
+use spacearm_sim::plant::{Robot, TreePlant, Workspace, World};
 use spacearm_spatial::Base;
 
 use crate::arrays::{Rows, common, output, put_matrix, rows, zeros};
@@ -28,16 +33,6 @@ struct Source {
     g: Option<f64>,
 }
 
-enum Inner {
-    Planar(spacearm_model::Model),
-    Spatial(spacearm_spatial::Model),
-}
-
-enum Scratch {
-    Planar(spacearm_model::Data),
-    Spatial(spacearm_spatial::Data),
-}
-
 /// A robot model: a planar arm (`Model.planar`) or a URDF tree (`Model.urdf`).
 ///
 /// Every dynamics method takes one state as 1-D arrays (q, v, tau) or a batch as 2-D arrays
@@ -45,7 +40,7 @@ enum Scratch {
 /// Rust with the GIL released.
 #[pyclass(module = "spacearm._native", frozen)]
 pub struct Model {
-    inner: Inner,
+    robot: Arc<dyn Robot>,
     source: Source,
 }
 
@@ -84,9 +79,10 @@ fn spatial_base(base: &str, g: Option<f64>) -> PyResult<Base> {
     }
 }
 
+/// The one place that chooses the engine: a planar arm's TOML or the paper's, or a URDF.
 fn build(source: Source) -> PyResult<Model> {
-    let inner = match (source.kind.as_str(), &source.text) {
-        ("planar", None) => Inner::Planar(spacearm_model::Model::paper_table4(planar_mount(
+    let robot: Arc<dyn Robot> = match (source.kind.as_str(), &source.text) {
+        ("planar", None) => Arc::new(spacearm_model::Model::paper_table4(planar_mount(
             &source.base,
             source.g,
         )?)),
@@ -96,17 +92,16 @@ fn build(source: Source) -> PyResult<Model> {
             let arm: Arm = spacearm_sim::load::parse_toml(path, text).map_err(chain)?;
             let model = spacearm_sim::scenario::arm_model(&arm, mount, "")
                 .map_err(|e| chain(spacearm_sim::load::locate(path, text, e.into())))?;
-            Inner::Planar(model)
+            Arc::new(model)
         }
         ("urdf", Some(text)) => {
             let base = spatial_base(&source.base, source.g)?;
-            let model =
-                spacearm_spatial::Model::from_urdf(text, &source.name, base).map_err(error)?;
-            Inner::Spatial(model)
+            let description = spacearm_spatial::parse_urdf(text, &source.name).map_err(error)?;
+            Arc::new(TreePlant::new(description, base, None).map_err(error)?)
         }
         (kind, _) => return Err(error(format!("unknown model kind {kind:?}"))),
     };
-    Ok(Model { inner, source })
+    Ok(Model { robot, source })
 }
 
 fn read(path: &str) -> PyResult<String> {
@@ -118,49 +113,30 @@ type Inputs<'s> = [&'s [f64]];
 
 impl Model {
     fn nv(&self) -> usize {
-        match &self.inner {
-            Inner::Planar(m) => m.nq(),
-            Inner::Spatial(m) => m.nv(),
-        }
+        self.robot.sizes().nv
     }
 
     fn nq(&self) -> usize {
-        match &self.inner {
-            Inner::Planar(m) => m.nq(),
-            Inner::Spatial(m) => m.nq(),
-        }
-    }
-
-    /// Rows of a frame Jacobian: the planar end effector's (x, y), a spatial frame's twist.
-    fn twist_rows(&self) -> usize {
-        match &self.inner {
-            Inner::Planar(_) => 2,
-            Inner::Spatial(_) => 6,
-        }
+        self.robot.sizes().nq
     }
 
     fn n_joints(&self) -> usize {
-        match &self.inner {
-            Inner::Planar(m) => m.n_joints(),
-            Inner::Spatial(m) => m.n_actuated(),
-        }
+        self.robot.sizes().joints
     }
 
-    fn scratch(&self) -> Scratch {
-        match &self.inner {
-            Inner::Planar(m) => Scratch::Planar(m.data()),
-            Inner::Spatial(m) => Scratch::Spatial(m.data()),
+    /// Rows of a frame Jacobian as the API gives it: the planar end effector's (x, y), a
+    /// spatial frame's twist `[v; ω]`.
+    fn twist_rows(&self) -> &'static [usize] {
+        match self.robot.world() {
+            World::Plane => &[0, 1],
+            World::Space => &[0, 1, 2, 3, 4, 5],
         }
     }
 
     fn frame(&self, frame: Option<&str>) -> PyResult<usize> {
-        match (&self.inner, frame) {
-            (Inner::Spatial(m), None) => Ok(m.end_effector()),
-            (Inner::Spatial(m), Some(f)) => m.frame_id(f).map_err(error),
-            (Inner::Planar(_), None | Some("end_effector")) => Ok(0),
-            (Inner::Planar(_), Some(f)) => Err(error(format!(
-                "frame {f:?}: a planar arm has one frame, \"end_effector\""
-            ))),
+        match frame {
+            None => Ok(self.robot.end_effector()),
+            Some(f) => self.robot.frame_id(f).map_err(error),
         }
     }
 
@@ -174,7 +150,7 @@ impl Model {
         f: F,
     ) -> PyResult<Bound<'py, PyAny>>
     where
-        F: Fn(&Inner, &mut Scratch, &Inputs<'_>, &mut [f64]) -> Result<(), String> + Sync,
+        F: Fn(&dyn Robot, &mut Workspace, &Inputs<'_>, &mut [f64]) -> Result<(), SimError> + Sync,
     {
         let rows: Vec<Rows<'_>> = inputs
             .iter()
@@ -184,15 +160,20 @@ impl Model {
         let (n, batched) = common(&named)?;
         let size: usize = shape.iter().product();
         let mut out = zeros("result", n, size)?;
-        let mut scratch = self.scratch();
+        let mut scratch = self.robot.workspace();
         let all: Vec<(&[f64], usize)> = rows.iter().map(|r| (r.all(), r.width)).collect();
         let mut state: Vec<&[f64]> = Vec::with_capacity(rows.len());
         each_row(py, n, |k| {
             state.clear();
             state.extend(all.iter().map(|(a, w)| &a[k * w..(k + 1) * w]));
             let o = &mut out[k * size..(k + 1) * size];
-            f(&self.inner, &mut scratch, &state, o)
-                .map_err(|e| if batched { format!("row {k}: {e}") } else { e })
+            f(self.robot.as_ref(), &mut scratch, &state, o).map_err(|e| {
+                if batched {
+                    format!("row {k}: {e}")
+                } else {
+                    e.to_string()
+                }
+            })
         })?;
         output(py, out, n, batched, shape)
     }
@@ -204,44 +185,18 @@ impl Model {
     /// Names of q's coordinates, as `spacearm dynamics` prints them: a planar arm's joints are
     /// q1..qn, a URDF tree's are its joints' names.
     fn coordinates(&self) -> Vec<String> {
-        let joints: Vec<String> = match &self.inner {
-            Inner::Planar(_) => (1..=self.n_joints()).map(|j| format!("q{j}")).collect(),
-            Inner::Spatial(m) => m
-                .joints()
-                .iter()
-                .filter(|j| j.parent.is_some() || !m.base().is_free())
-                .map(|j| j.name.clone())
-                .collect(),
-        };
-        let joints = joints.into_iter();
-        match &self.inner {
-            Inner::Planar(m) if m.mount().is_free() => ["x0", "y0", "theta0"]
-                .map(String::from)
-                .into_iter()
-                .chain(joints)
-                .collect(),
-            Inner::Spatial(m) if m.base().is_free() => ["x", "y", "z", "qx", "qy", "qz", "qw"]
-                .map(String::from)
-                .into_iter()
-                .chain(joints)
-                .collect(),
-            _ => joints.collect(),
-        }
+        self.robot.coordinate_names()
     }
 }
 
-fn copy(dst: &mut [f64], src: &[f64]) {
-    dst.copy_from_slice(src);
-}
-
-macro_rules! both {
-    ($inner:expr, $scratch:expr, |$m:ident, $d:ident| $planar:expr, |$m2:ident, $d2:ident| $spatial:expr) => {
-        match ($inner, $scratch) {
-            (Inner::Planar($m), Scratch::Planar($d)) => $planar.map_err(|e| e.to_string()),
-            (Inner::Spatial($m2), Scratch::Spatial($d2)) => $spatial.map_err(|e| e.to_string()),
-            _ => unreachable!("scratch made by the same model"),
+/// Rows `rows` of a 6-row matrix into `out`, row-major.
+fn put_rows(m: &nalgebra::DMatrix<f64>, rows: &[usize], out: &mut [f64]) {
+    let cols = m.ncols();
+    for (r, &row) in rows.iter().enumerate() {
+        for c in 0..cols {
+            out[r * cols + c] = m[(row, c)];
         }
-    };
+    }
 }
 
 #[pymethods]
@@ -356,10 +311,7 @@ impl Model {
     /// Gravity, m/s² (0 on a free planar base).
     #[getter]
     fn g(&self) -> f64 {
-        match &self.inner {
-            Inner::Planar(m) => m.gravity(),
-            Inner::Spatial(m) => m.gravity(),
-        }
+        self.robot.gravity()
     }
 
     /// Length of q.
@@ -390,10 +342,7 @@ impl Model {
     /// planar arm).
     #[getter]
     fn frames(&self) -> Vec<String> {
-        match &self.inner {
-            Inner::Planar(_) => vec!["end_effector".into()],
-            Inner::Spatial(m) => m.frames().iter().map(|f| f.name.clone()).collect(),
-        }
+        self.robot.frame_names()
     }
 
     /// Forward dynamics: accelerations v̇ (nv) under joint torques tau (n_joints), by LDLᵀ
@@ -411,15 +360,8 @@ impl Model {
             ("v", &v, nv, "one rate per velocity coordinate"),
             ("tau", &tau, n, "one torque per joint"),
         ];
-        self.batch(py, &inputs, &[nv], |inner, s, x, out| {
-            both!(
-                inner,
-                s,
-                |m, d| m
-                    .forward_dynamics(d, x[0], x[1], x[2])
-                    .map(|a| copy(out, a)),
-                |m, d| m.aba(d, x[0], x[1], x[2]).map(|a| copy(out, a.as_slice()))
-            )
+        self.batch(py, &inputs, &[nv], |robot, ws, x, out| {
+            robot.forward_dynamics(ws, (x[0], x[1]), x[2], out)
         })
     }
 
@@ -438,22 +380,8 @@ impl Model {
             ("v", &v, nv, "one rate per velocity coordinate"),
             ("a", &a, nv, "one acceleration per velocity coordinate"),
         ];
-        self.batch(py, &inputs, &[nv], |inner, s, x, out| {
-            both!(
-                inner,
-                s,
-                |m, d| m
-                    .bias(d, x[0], x[1])
-                    .map(|h| copy(out, h.as_slice()))
-                    .and_then(|()| {
-                        let mm = m.mass_matrix(d, x[0])?;
-                        for (i, o) in out.iter_mut().enumerate() {
-                            *o += (0..x[2].len()).map(|j| mm[(i, j)] * x[2][j]).sum::<f64>();
-                        }
-                        Ok(())
-                    }),
-                |m, d| m.rnea(d, x[0], x[1], x[2]).map(|t| copy(out, t.as_slice()))
-            )
+        self.batch(py, &inputs, &[nv], |robot, ws, x, out| {
+            robot.inverse_dynamics(ws, (x[0], x[1]), x[2], out)
         })
     }
 
@@ -464,13 +392,12 @@ impl Model {
             py,
             &[("q", &q, nq, l.as_str())],
             &[nv, nv],
-            |inner, s, x, out| {
-                both!(
-                    inner,
-                    s,
-                    |m, d| m.mass_matrix(d, x[0]).map(|mm| put_matrix(mm, out)),
-                    |m, d| m.crba(d, x[0]).map(|mm| put_matrix(mm, out))
-                )
+            |robot, ws, x, out| {
+                let n = robot.sizes().nv;
+                let mut m = nalgebra::DMatrix::zeros(n, n);
+                robot.mass_matrix(ws, x[0], &mut m)?;
+                put_matrix(&m, out);
+                Ok(())
             },
         )
     }
@@ -487,15 +414,8 @@ impl Model {
             ("q", &q, nq, l.as_str()),
             ("v", &v, nv, "one rate per velocity coordinate"),
         ];
-        self.batch(py, &inputs, &[nv], |inner, s, x, out| {
-            both!(
-                inner,
-                s,
-                |m, d| m.bias(d, x[0], x[1]).map(|h| copy(out, h.as_slice())),
-                |m, d| m
-                    .nonlinear_effects(d, x[0], x[1])
-                    .map(|h| copy(out, h.as_slice()))
-            )
+        self.batch(py, &inputs, &[nv], |robot, ws, x, out| {
+            robot.bias(ws, x[0], x[1], out)
         })
     }
 
@@ -506,14 +426,7 @@ impl Model {
             py,
             &[("q", &q, nq, l.as_str())],
             &[nv],
-            |inner, s, x, out| {
-                both!(
-                    inner,
-                    s,
-                    |m, d| m.gravity_vector(d, x[0]).map(|g| copy(out, g.as_slice())),
-                    |m, d| m.gravity_vector(d, x[0]).map(|g| copy(out, g.as_slice()))
-                )
-            },
+            |robot, ws, x, out| robot.gravity_vector(ws, x[0], out),
         )
     }
 
@@ -529,18 +442,17 @@ impl Model {
     ) -> PyResult<Bound<'py, PyAny>> {
         let f = self.frame(frame)?;
         let (l, nq, nv) = (self.layout(), self.nq(), self.nv());
-        let rows_out = self.twist_rows();
+        let rows = self.twist_rows();
+        let rows_out = rows.len();
         self.batch(
             py,
             &[("q", &q, nq, l.as_str())],
             &[rows_out, nv],
-            |inner, s, x, out| {
-                both!(
-                    inner,
-                    s,
-                    |m, d| m.jacobian(d, x[0]).map(|j| put_matrix(j, out)),
-                    |m, d| m.frame_jacobian(d, x[0], f).map(|j| put_matrix(j, out))
-                )
+            |robot, ws, x, out| {
+                let mut j = nalgebra::DMatrix::zeros(6, robot.sizes().nv);
+                robot.frame_jacobian(ws, x[0], f, &mut j)?;
+                put_rows(&j, rows, out);
+                Ok(())
             },
         )
     }
@@ -557,20 +469,17 @@ impl Model {
     ) -> PyResult<Bound<'py, PyAny>> {
         let f = self.frame(frame)?;
         let (l, nq, n) = (self.layout(), self.nq(), self.n_joints());
-        let rows_out = self.twist_rows();
+        let rows = self.twist_rows();
+        let rows_out = rows.len();
         self.batch(
             py,
             &[("q", &q, nq, l.as_str())],
             &[rows_out, n],
-            |inner, s, x, out| {
-                both!(
-                    inner,
-                    s,
-                    |m, d| m.generalized_jacobian(d, x[0]).map(|j| put_matrix(j, out)),
-                    |m, d| m
-                        .generalized_jacobian(d, x[0], f)
-                        .map(|j| put_matrix(j, out))
-                )
+            |robot, ws, x, out| {
+                let mut j = nalgebra::DMatrix::zeros(6, robot.sizes().joints);
+                robot.generalized_jacobian(ws, x[0], f, &mut j)?;
+                put_rows(&j, rows, out);
+                Ok(())
             },
         )
     }
@@ -587,53 +496,39 @@ impl Model {
             ("q", &q, nq, l.as_str()),
             ("v", &v, nv, "one rate per velocity coordinate"),
         ];
-        self.batch(py, &inputs, &[], |inner, s, x, out| {
-            both!(
-                inner,
-                s,
-                |m, d| m.kinetic_energy(d, x[0], x[1]).map(|e| out[0] = e),
-                |m, d| m.kinetic_energy(d, x[0], x[1]).map(|e| out[0] = e)
-            )
+        self.batch(py, &inputs, &[], |robot, ws, x, out| {
+            out[0] = robot.kinetic_energy(ws, x[0], x[1])?;
+            Ok(())
         })
     }
 
     /// Potential energy in gravity (a number per state; 0 in orbit).
     fn potential_energy<'py>(&self, py: Python<'py>, q: Array<'py>) -> PyResult<Bound<'py, PyAny>> {
         let (l, nq) = (self.layout(), self.nq());
-        self.batch(py, &[("q", &q, nq, l.as_str())], &[], |inner, s, x, out| {
-            both!(
-                inner,
-                s,
-                |m, d| m.potential_energy(d, x[0]).map(|e| out[0] = e),
-                |m, d| m.potential_energy(d, x[0]).map(|e| out[0] = e)
-            )
-        })
+        self.batch(
+            py,
+            &[("q", &q, nq, l.as_str())],
+            &[],
+            |robot, ws, x, out| {
+                out[0] = robot.potential_energy(ws, x[0])?;
+                Ok(())
+            },
+        )
     }
 
     /// Centre of mass of every moving body, world frame: planar [x, y] (the base included when
     /// it floats), URDF [x, y, z] (as `spacearm dynamics`'s `com`).
     fn center_of_mass<'py>(&self, py: Python<'py>, q: Array<'py>) -> PyResult<Bound<'py, PyAny>> {
         let (l, nq) = (self.layout(), self.nq());
-        let width = if matches!(self.inner, Inner::Planar(_)) {
-            2
-        } else {
-            3
-        };
+        let width = self.robot.world().dims();
         self.batch(
             py,
             &[("q", &q, nq, l.as_str())],
             &[width],
-            |inner, s, x, out| {
-                both!(
-                    inner,
-                    s,
-                    |m, d| m
-                        .center_of_mass(d, x[0])
-                        .map(|c| out.copy_from_slice(c.as_slice())),
-                    |m, d| m
-                        .center_of_mass(d, x[0])
-                        .map(|c| out.copy_from_slice(c.as_slice()))
-                )
+            |robot, ws, x, out| {
+                let c = robot.center_of_mass(ws, x[0])?;
+                out.copy_from_slice(&c[..out.len()]);
+                Ok(())
             },
         )
     }
@@ -651,25 +546,20 @@ impl Model {
             ("q", &q, nq, l.as_str()),
             ("v", &v, nv, "one rate per velocity coordinate"),
         ];
-        let width = if matches!(self.inner, Inner::Planar(_)) {
-            3
-        } else {
-            6
+        let width = match self.robot.world() {
+            World::Plane => 3,
+            World::Space => 6,
         };
-        self.batch(py, &inputs, &[width], |inner, s, x, out| {
-            both!(
-                inner,
-                s,
-                |m, d| m.linear_momentum(d, x[0], x[1]).and_then(|p| {
-                    let l = m.angular_momentum(d, x[0], x[1])?;
-                    out.copy_from_slice(&[p.x, p.y, l]);
-                    Ok(())
-                }),
-                |m, d| m.momentum(d, x[0], x[1]).map(|h| {
+        self.batch(py, &inputs, &[width], |robot, ws, x, out| {
+            let h = robot.momentum(ws, x[0], x[1])?;
+            match robot.world() {
+                World::Plane => out.copy_from_slice(&[h.linear.x, h.linear.y, h.angular.z]),
+                World::Space => {
                     out[..3].copy_from_slice(h.linear.as_slice());
                     out[3..].copy_from_slice(h.angular.as_slice());
-                })
-            )
+                }
+            }
+            Ok(())
         })
     }
 }

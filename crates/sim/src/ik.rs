@@ -57,10 +57,11 @@ impl Path3 {
                 start,
                 duration,
             } => {
-                let tau = ((t - start) / duration).clamp(0.0, 1.0);
-                let s = tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau);
-                let ds = if (0.0..1.0).contains(&tau) && t >= *start {
-                    30.0 * tau * tau * (1.0 - tau) * (1.0 - tau) / duration
+                let tau = (t - start) / duration;
+                let (s, rate) = crate::trajectory::quintic(tau, *duration);
+                // At rest outside the move (the rate's formula gives 0 at both ends anyway).
+                let ds = if (0.0..1.0).contains(&tau.clamp(0.0, 1.0)) && t >= *start {
+                    rate
                 } else {
                     0.0
                 };

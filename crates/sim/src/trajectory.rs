@@ -376,9 +376,7 @@ impl Trajectory {
                 start,
                 duration,
             } => {
-                let tau = ((t - start) / duration).clamp(0.0, 1.0);
-                let s = tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau);
-                let ds = 30.0 * tau * tau * (1.0 - tau) * (1.0 - tau) / duration;
+                let (s, ds) = quintic((t - start) / duration, *duration);
                 TaskPoint {
                     p: from + (to - from) * s,
                     v: (to - from) * ds,
@@ -387,4 +385,12 @@ impl Trajectory {
             Trajectory::Samples(samples) => samples.sample(t),
         }
     }
+}
+
+/// The rest-to-rest quintic time law at τ = (t − t₀)/T, clamped to [0, 1]: s = 10τ³ − 15τ⁴ + 6τ⁵
+/// and its rate ds/dt = 30τ²(1 − τ)²/T (the same for a planar and a 3D move).
+pub fn quintic(tau: f64, duration: f64) -> (f64, f64) {
+    let tau = tau.clamp(0.0, 1.0);
+    let s = tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau);
+    (s, 30.0 * tau * tau * (1.0 - tau) * (1.0 - tau) / duration)
 }

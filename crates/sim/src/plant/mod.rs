@@ -203,6 +203,13 @@ pub trait Robot: Debug + Send + Sync + Any {
         v: &[f64],
         out: &mut [f64],
     ) -> Result<(), SimError>;
+    /// Gravity torques G(q) under the robot's own gravity, nv values into `out`.
+    fn gravity_vector(
+        &self,
+        ws: &mut Workspace,
+        q: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), SimError>;
     /// Gravity torques G(q) under gravity `g` (m/s², along the world's down), whatever the
     /// robot's own: what a controller's ground model computes. nv values into `out`.
     fn gravity_torques(

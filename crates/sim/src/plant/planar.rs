@@ -136,11 +136,8 @@ impl Robot for Model {
             Ok(0)
         } else {
             Err(SimError::Invalid {
-                key: "frame".into(),
-                reason: format!(
-                    "\"{}\": a planar arm has one frame, \"{END_EFFECTOR}\"",
-                    name.escape_debug()
-                ),
+                key: format!("frame {name:?}"),
+                reason: format!("a planar arm has one frame, \"{END_EFFECTOR}\""),
             })
         }
     }
@@ -171,6 +168,15 @@ impl Robot for Model {
         out: &mut [f64],
     ) -> Result<(), SimError> {
         out.copy_from_slice(Model::bias(self, data(ws)?, q, v)?.as_slice());
+        Ok(())
+    }
+    fn gravity_vector(
+        &self,
+        ws: &mut Workspace,
+        q: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), SimError> {
+        out.copy_from_slice(Model::gravity_vector(self, data(ws)?, q)?.as_slice());
         Ok(())
     }
     fn gravity_torques(

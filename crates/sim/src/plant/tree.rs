@@ -224,6 +224,15 @@ impl Robot for TreePlant {
         out.copy_from_slice(self.model.nonlinear_effects(data(ws)?, q, v)?.as_slice());
         Ok(())
     }
+    fn gravity_vector(
+        &self,
+        ws: &mut Workspace,
+        q: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), SimError> {
+        out.copy_from_slice(self.model.gravity_vector(data(ws)?, q)?.as_slice());
+        Ok(())
+    }
     /// g times the unit-gravity torques (gravity torques are linear in g).
     fn gravity_torques(
         &self,

@@ -11,6 +11,7 @@ mod fuzz_check;
 mod fuzz_regressions;
 mod joint_space;
 mod model_free;
+mod planar_description;
 mod planar_dls;
 mod registry;
 mod spatial_loop;

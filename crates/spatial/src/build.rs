@@ -16,7 +16,7 @@ use nalgebra::{DMatrix, SymmetricEigen};
 use crate::algebra::{Inertia, M3, Transform, V3, axis_angle};
 use crate::articulated::Sym3;
 use crate::description::{Inertial, JointDescription, JointType, Limits, RobotDescription};
-use crate::error::{Location, SpatialError, short};
+use crate::error::{Location, SpatialError, printable};
 use crate::limits::{
     MAX_GRAVITY, MAX_INERTIA, MAX_JOINTS, MAX_LENGTH, MAX_LINKS, MAX_MASS, MAX_NAME,
 };
@@ -26,7 +26,7 @@ fn at(file: &str, line: usize, kind: &str, name: &str) -> Location {
     Location {
         file: file.to_string(),
         line,
-        element: format!("{kind} \"{}\"", short(name)),
+        element: format!("{kind} \"{}\"", printable(name)),
     }
 }
 
@@ -160,7 +160,7 @@ impl Tree {
                     .ok_or_else(|| SpatialError::UnknownLink {
                         at: at(file, joint.line, "joint", &joint.name),
                         role,
-                        link: short(name),
+                        link: printable(name),
                     })
             };
             let parent = find("parent", &joint.parent)?;
@@ -169,8 +169,8 @@ impl Tree {
                 let first = &desc.joints[first];
                 return Err(SpatialError::TwoParents {
                     at: at(file, joint.line, "joint", &joint.name),
-                    link: short(&joint.child),
-                    first_joint: short(&first.name),
+                    link: printable(&joint.child),
+                    first_joint: printable(&first.name),
                     first_line: first.line,
                 });
             }
@@ -184,15 +184,15 @@ impl Tree {
             let joint = &desc.joints[0];
             return Err(SpatialError::Cycle {
                 at: at(file, joint.line, "joint", &joint.name),
-                link: short(&joint.child),
+                link: printable(&joint.child),
             });
         };
         if let Some(second) = roots.next() {
             let link = &desc.links[second];
             return Err(SpatialError::SeveralRoots {
                 at: at(file, link.line, "link", &link.name),
-                first: short(&desc.links[root].name),
-                second: short(&link.name),
+                first: printable(&desc.links[root].name),
+                second: printable(&link.name),
             });
         }
         Ok(Tree {
@@ -219,7 +219,7 @@ impl Tree {
             let joint = &desc.joints[self.parent_joint[lost].unwrap_or(0)];
             return Err(SpatialError::Cycle {
                 at: at(&desc.file, joint.line, "joint", &joint.name),
-                link: short(&desc.links[lost].name),
+                link: printable(&desc.links[lost].name),
             });
         }
         Ok(order)
@@ -326,7 +326,13 @@ fn joint_axis(file: &str, joint: &JointDescription) -> Result<V3, SpatialError> 
     let loc = at(file, joint.line, "joint", &joint.name);
     check_origin(&loc, &joint.origin)?;
     let a = joint.axis;
-    finite_bounded(&loc, "axis", a.as_slice(), MAX_LENGTH, "a finite axis")?;
+    finite_bounded(
+        &loc,
+        "axis",
+        a.as_slice(),
+        MAX_LENGTH,
+        "finite components up to 1e4 in magnitude (only its direction counts)",
+    )?;
     let n = a.norm();
     if n.is_nan() || n <= 1e-12 {
         return Err(SpatialError::ZeroAxis {
@@ -515,7 +521,12 @@ impl<'d> Compiler<'d> {
     }
 
     fn finish(self) -> Model {
-        let total_mass = self.hot.iter().map(|h| h.inertia.mass()).sum();
+        // From +0: an empty sum (no moving body) is 0, not Rust's -0.
+        let total_mass = self
+            .hot
+            .iter()
+            .map(|h| h.inertia.mass())
+            .fold(0.0, |a, m| a + m);
         let mut end_effector = 0;
         for (i, f) in self.frames.iter().enumerate() {
             if f.depth > self.frames[end_effector].depth {
@@ -595,8 +606,12 @@ fn align(model: &mut Model) {
         .collect();
 }
 
+/// A pivot of M's LDLᵀ at most this fraction of M's largest diagonal entry counts as zero.
+const SINGULAR_PIVOT: f64 = 1e-12;
+
 /// M at the neutral configuration must be positive definite: a zero pivot names the first joint
-/// that moves nothing (with every body's inertia positive definite M is then so everywhere).
+/// that moves nothing (with every body's inertia positive definite M is then so everywhere),
+/// and the error says why it does.
 fn check_mass_matrix(model: &Model) -> Result<(), SpatialError> {
     if model.nv == 0 {
         return Ok(());
@@ -604,15 +619,15 @@ fn check_mass_matrix(model: &Model) -> Result<(), SpatialError> {
     let mut data = model.data();
     let q = model.neutral();
     let m = model.crba(&mut data, &q)?.clone();
-    let Err(pivot) = ldlt_pivots(m) else {
+    let Err(pivot) = ldlt_pivots(m.clone()) else {
         return Ok(());
     };
-    let joint = model
+    let k = model
         .joints
         .iter()
-        .rev()
-        .find(|j| j.idx_v <= pivot)
-        .unwrap_or(&model.joints[0]);
+        .rposition(|j| j.idx_v <= pivot)
+        .unwrap_or(0);
+    let joint = &model.joints[k];
     let element = if joint.kind == JointKind::FreeFlyer {
         ("free-flyer root link", model.frames[0].name.as_str())
     } else {
@@ -620,7 +635,85 @@ fn check_mass_matrix(model: &Model) -> Result<(), SpatialError> {
     };
     Err(SpatialError::MassMatrixSingular {
         at: at(&model.file, joint.line, element.0, element.1),
+        reason: singular_reason(model, &m, k, pivot),
     })
+}
+
+/// Why pivot `pivot` of the mass matrix `m`, joint `k`'s, is zero: the joint moves nothing, or
+/// too little beside the rest, or something before it can move in its place.
+fn singular_reason(model: &Model, m: &DMatrix<f64>, k: usize, pivot: usize) -> String {
+    let joint = &model.joints[k];
+    if joint.kind == JointKind::FreeFlyer {
+        return format!(
+            "the free-flyer's links carry {} kg in all: nothing resists the base's motion",
+            sig(model.total_mass)
+        );
+    }
+    // Joints are in topological order: a joint's subtree follows it.
+    let mut below = vec![false; model.hot.len()];
+    below[k] = true;
+    for i in k + 1..model.hot.len() {
+        let p = model.hot[i].parent;
+        below[i] = p != WORLD && below[p];
+    }
+    let mass: f64 = (0..model.hot.len())
+        .filter(|&i| below[i])
+        .map(|i| model.hot[i].inertia.mass())
+        .fold(0.0, |a, b| a + b);
+    let own = m[(pivot, pivot)];
+    let unit = match joint.kind {
+        JointKind::Prismatic { .. } => "kg",
+        _ => "kg·m²",
+    };
+    let scale = m.diagonal().iter().fold(0.0f64, |a, &b| a.max(b.abs()));
+    if mass == 0.0 && own == 0.0 {
+        return "moves no inertia about its axis (a massless subtree)".to_string();
+    }
+    if own <= SINGULAR_PIVOT * scale {
+        return format!(
+            "moves only {} {unit} about its axis ({} kg), less than {SINGULAR_PIVOT:e} \
+             of the largest diagonal entry of the mass matrix ({}): too little to tell \
+             from none beside the rest",
+            sig(own),
+            sig(mass),
+            sig(scale)
+        );
+    }
+    // The joints' own mass matrix (the base held still) past this pivot: the base is the cause.
+    let base = model.base_dofs();
+    let n = model.nv - base;
+    let held = || ldlt_pivots(m.view((base, base), (n, n)).clone_owned());
+    if base > 0 && held().map_or_else(|p| p + base > pivot, |()| true) {
+        let root = model.hot[0].inertia.mass();
+        let carries = if root == 0.0 {
+            "is massless".to_string()
+        } else {
+            format!("carries only {} kg", sig(root))
+        };
+        return format!(
+            "moves {} kg, but the free-flyer base can move in its place with next to no \
+             inertia of its own (the root link \"{}\" {carries})",
+            sig(mass),
+            printable(&model.frames[0].name)
+        );
+    }
+    format!(
+        "moves {} {unit} about its axis ({} kg), but the joints before it can make \
+         the same motion moving only massless links (its axis in line with an earlier joint's \
+         across massless links?)",
+        sig(own),
+        sig(mass)
+    )
+}
+
+/// A number in a message, to four significant digits.
+fn sig(x: f64) -> String {
+    let r: f64 = format!("{x:.3e}").parse().unwrap_or(x);
+    if r == 0.0 || (1e-3..1e6).contains(&r.abs()) {
+        format!("{r}")
+    } else {
+        format!("{r:e}")
+    }
 }
 
 /// LDLᵀ in place; the index of the first pivot that is not clearly positive on failure.
@@ -632,7 +725,7 @@ fn ldlt_pivots(mut m: DMatrix<f64>) -> Result<(), usize> {
         for k in 0..j {
             d -= m[(j, k)] * m[(j, k)] * m[(k, k)];
         }
-        if !(d > 1e-12 * scale && d.is_finite()) {
+        if !(d > SINGULAR_PIVOT * scale && d.is_finite()) {
             return Err(j);
         }
         m[(j, j)] = d;

@@ -162,7 +162,8 @@ impl Model {
             .iter()
             .zip(&d.v)
             .map(|(h, vi)| h.inertia.kinetic_energy(vi))
-            .sum())
+            // From +0: with no moving body the energy is 0, not Rust's empty sum -0.
+            .fold(0.0, |a, e| a + e))
     }
 
     /// Potential energy Σ m g z_c, zero at z = 0 (zero without gravity).

@@ -5,9 +5,33 @@ use std::fmt;
 
 use thiserror::Error;
 
-/// A name cut to [`crate::limits::MAX_NAME`] characters, for messages.
-pub(crate) fn short(name: &str) -> String {
-    name.chars().take(crate::limits::MAX_NAME).collect()
+/// A name (or any piece of the input) as a message shows it: cut to
+/// [`crate::limits::MAX_NAME`] characters, with control characters and Unicode's line and
+/// paragraph separators escaped (`a\nb`), so that every message stays on one line. Every
+/// name, file name or input text an error of this crate echoes goes through here, and so do
+/// the names the CLI echoes.
+pub fn printable(text: &str) -> String {
+    text.chars()
+        .take(crate::limits::MAX_NAME)
+        .flat_map(|c| {
+            let breaks = c.is_control() || matches!(c, '\u{2028}' | '\u{2029}');
+            let escaped: Vec<char> = if breaks {
+                c.escape_default().collect()
+            } else {
+                vec![c]
+            };
+            escaped
+        })
+        .collect()
+}
+
+/// `file:line:column`, or the file alone when the line is 0.
+fn xml_place(file: &str, line: usize, column: usize) -> String {
+    if line > 0 {
+        format!("{file}:{line}:{column}")
+    } else {
+        file.to_string()
+    }
 }
 
 /// Where in a robot description something is: the file (the name the caller passed), the
@@ -33,8 +57,9 @@ impl fmt::Display for Location {
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum SpatialError {
-    /// The text is not well-formed XML (or has a DTD, which is refused).
-    #[error("{file}:{line}:{column}: not well-formed XML: {message}")]
+    /// The text is not well-formed XML (or has a DTD, which is refused); line and column are 0
+    /// when the problem is nowhere in particular (a limit reached).
+    #[error("{}: not well-formed XML: {message}", xml_place(file, *line, *column))]
     Xml {
         file: String,
         line: usize,
@@ -127,11 +152,11 @@ pub enum SpatialError {
         reason: &'static str,
         moments: [f64; 3],
     },
-    /// A joint that moves no mass, so the mass matrix is singular.
-    #[error(
-        "{at}: moves no inertia about its axis (a massless subtree), so the mass matrix is singular"
-    )]
-    MassMatrixSingular { at: Location },
+    /// A joint whose motion moves no inertia (or too little to tell from none, or none that
+    /// the joints before it cannot move in its place), so the mass matrix is singular; `reason`
+    /// says which.
+    #[error("{at}: {reason}, so the mass matrix is singular")]
+    MassMatrixSingular { at: Location, reason: String },
     /// Gravity out of [0, [`crate::limits::MAX_GRAVITY`]].
     #[error("gravity g = {value:?}: expected 0 <= g <= {max} m/s² (gravity points along -z)", max = crate::limits::MAX_GRAVITY)]
     InvalidGravity { value: f64 },

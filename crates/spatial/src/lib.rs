@@ -98,7 +98,7 @@ pub use data::Data;
 pub use description::{
     Inertial, JointDescription, JointType, Limits, LinkDescription, RobotDescription,
 };
-pub use error::{Location, SpatialError};
+pub use error::{Location, SpatialError, printable};
 pub use model::{Base, Frame, Joint, JointKind, Model};
 pub use plant::TreeOde;
 pub use urdf::parse as parse_urdf;

@@ -208,7 +208,7 @@ impl Model {
             .iter()
             .position(|f| f.name == name)
             .ok_or_else(|| SpatialError::UnknownFrame {
-                name: crate::error::short(name),
+                name: crate::error::printable(name),
             })
     }
 

@@ -9,12 +9,12 @@ use crate::algebra::{Transform, V3};
 use crate::description::{
     Inertial, JointDescription, JointType, Limits, LinkDescription, RobotDescription,
 };
-use crate::error::{Location, SpatialError, short};
+use crate::error::{Location, SpatialError, printable};
 use crate::limits::{MAX_BYTES, MAX_JOINTS, MAX_LINKS, MAX_NAME, MAX_XML_NODES};
 
 /// Parse a URDF text; `file` is the name errors carry.
 pub fn parse(text: &str, file: &str) -> Result<RobotDescription, SpatialError> {
-    let file = short(file);
+    let file = printable(file);
     if text.len() > MAX_BYTES {
         return Err(SpatialError::TooLarge {
             file,
@@ -29,25 +29,13 @@ pub fn parse(text: &str, file: &str) -> Result<RobotDescription, SpatialError> {
         ..ParsingOptions::default()
     };
     let doc = Document::parse_with_options(text, options).map_err(|e| {
-        let pos = e.pos();
+        let (line, column) = xml_error_at(text, &e);
         SpatialError::Xml {
             file: file.clone(),
-            line: pos.row as usize,
-            column: pos.col as usize,
-            // The parser quotes the offending character, which may be a line break: the
-            // message stays on one line.
-            message: e
-                .to_string()
-                .chars()
-                .flat_map(|c| {
-                    let escaped: Vec<char> = if c.is_control() {
-                        c.escape_default().collect()
-                    } else {
-                        vec![c]
-                    };
-                    escaped
-                })
-                .collect(),
+            line,
+            column,
+            // The parser quotes the offending character, which may be a line break.
+            message: printable(&e.to_string()),
         }
     })?;
     let reader = Reader {
@@ -55,6 +43,39 @@ pub fn parse(text: &str, file: &str) -> Result<RobotDescription, SpatialError> {
         file: &file,
     };
     reader.robot()
+}
+
+/// Where an XML error is, 1-based (0, 0 when nowhere in particular). The parser gives no
+/// position (it says 1:1) for what it finds at the end of the text, such as a file cut short,
+/// nor for a DTD or a limit.
+fn xml_error_at(text: &str, e: &roxmltree::Error) -> (usize, usize) {
+    use roxmltree::Error as E;
+    let at = |offset: usize| {
+        let before = &text[..offset];
+        let line = before.matches('\n').count() + 1;
+        let start = before.rfind('\n').map_or(0, |nl| nl + 1);
+        (line, before[start..].chars().count() + 1)
+    };
+    match e {
+        // Just past the last character that is not blank: a file cut at line 55 says 55.
+        E::UnclosedRootNode | E::UnexpectedEndOfStream | E::NoRootNode => at(text.trim_end().len()),
+        E::DtdDetected => text.find("<!DOCTYPE").map_or((0, 0), at),
+        E::NodesLimitReached | E::AttributesLimitReached | E::NamespacesLimitReached => (0, 0),
+        _ => {
+            let pos = e.pos();
+            (pos.row as usize, pos.col as usize)
+        }
+    }
+}
+
+/// The robot's name as kept, cut to [`MAX_NAME`] characters.
+fn cut(name: &str) -> String {
+    cut_to(name, MAX_NAME)
+}
+
+/// The first `n` characters of `text`.
+fn cut_to(text: &str, n: usize) -> String {
+    text.chars().take(n).collect()
 }
 
 struct Reader<'a, 'i> {
@@ -79,7 +100,7 @@ impl<'a, 'i> Reader<'a, 'i> {
         let root = self.doc.root_element();
         if root.tag_name().name() != "robot" {
             return Err(SpatialError::Missing {
-                at: self.loc(root, format!("<{}>", short(root.tag_name().name()))),
+                at: self.loc(root, format!("<{}>", printable(root.tag_name().name()))),
                 what: "a <robot> root element".to_string(),
             });
         }
@@ -98,8 +119,7 @@ impl<'a, 'i> Reader<'a, 'i> {
                 });
             }
         }
-        let mut desc =
-            RobotDescription::new(self.file, short(root.attribute("name").unwrap_or("")));
+        let mut desc = RobotDescription::new(self.file, cut(root.attribute("name").unwrap_or("")));
         desc.links.reserve(count("link"));
         desc.joints.reserve(count("joint"));
         for node in root.children().filter(Node::is_element) {
@@ -187,7 +207,7 @@ impl<'a, 'i> Reader<'a, 'i> {
         let bad = || SpatialError::BadNumber {
             at: self.loc(node, element.to_string()),
             attribute: attr,
-            text: text.chars().take(64).collect(),
+            text: printable(&cut_to(text, 64)),
             expected: if N == 1 { "a number" } else { "three numbers" },
         };
         let mut out = [0.0; N];
@@ -236,7 +256,7 @@ impl<'a, 'i> Reader<'a, 'i> {
 
     fn link(&self, node: Node<'a, 'i>) -> Result<LinkDescription, SpatialError> {
         let name = self.name(node, "link")?;
-        let element = format!("link \"{name}\"");
+        let element = format!("link \"{}\"", printable(&name));
         let inertial = match self.child(node, "inertial", &element)? {
             None => None,
             Some(i) => Some(self.inertial(i, &format!("{element} <inertial>"))?),
@@ -271,12 +291,13 @@ impl<'a, 'i> Reader<'a, 'i> {
 
     fn joint(&self, node: Node<'a, 'i>) -> Result<JointDescription, SpatialError> {
         let name = self.name(node, "joint")?;
-        let element = format!("joint \"{name}\"");
+        let element = format!("joint \"{}\"", printable(&name));
         let kind = self.joint_type(node, &element)?;
         let link_of = |tag: &str| -> Result<String, SpatialError> {
             let n = self.required_child(node, tag, &element)?;
             let link = self.required(n, "link", format!("{element} <{tag}>"))?;
-            Ok(short(link))
+            // As written: a name longer than any link's matches none.
+            Ok(link.to_string())
         };
         let (parent, child) = (link_of("parent")?, link_of("child")?);
         let origin = self.origin(node, &element)?;
@@ -306,7 +327,7 @@ impl<'a, 'i> Reader<'a, 'i> {
         let t = self.required(node, "type", element.to_string())?;
         let unsupported = |kind: &str, hint| SpatialError::UnsupportedJoint {
             at: self.loc(node, element.to_string()),
-            kind: kind.chars().take(64).collect(),
+            kind: printable(&cut_to(kind, 64)),
             hint,
         };
         let kind = match t {

@@ -8,3 +8,4 @@ mod physics;
 mod pinocchio;
 mod planar;
 mod urdf;
+mod urdf_messages;

@@ -10,7 +10,7 @@ use spacearm_model::{Arm, Data, MAX_GRAVITY, Model, ModelError, Mount};
 use spacearm_sim::scenario::arm_model;
 
 use crate::checked_json::{Field, add_checked};
-use crate::load::{finite_f64, locate, parse_toml, read_text};
+use crate::load::{ReadLimit, finite_f64, locate, parse_toml, read_text};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum BaseKind {
@@ -30,15 +30,16 @@ pub struct DynamicsArgs {
     #[arg(long, value_parser = finite_f64, allow_negative_numbers = true)]
     g: Option<f64>,
     /// Generalized coordinates: q1..qn, or on a free base x0 y0 θ0 q1..qn (planar) or
-    /// x y z qx qy qz qw q1..qn (URDF: a unit quaternion, scalar last) (rad, m).
-    #[arg(long, required = true, num_args = 1.., value_parser = finite_f64, allow_negative_numbers = true)]
+    /// x y z qx qy qz qw q1..qn (URDF: a unit quaternion, scalar last) (rad, m). A URDF tree
+    /// on a fixed base with no moving joint has none: `--q` alone.
+    #[arg(long, required = true, num_args = 0.., value_parser = finite_f64, allow_negative_numbers = true)]
     q: Vec<f64>,
     /// Generalized velocities: the layout of --q, except a URDF free base's v ω (6 values, in
     /// the base frame) in place of its position and quaternion.
-    #[arg(long, required = true, num_args = 1.., value_parser = finite_f64, allow_negative_numbers = true)]
+    #[arg(long, required = true, num_args = 0.., value_parser = finite_f64, allow_negative_numbers = true)]
     qd: Vec<f64>,
     /// Joint torques, one per joint, N·m (default zero).
-    #[arg(long, num_args = 1.., value_parser = finite_f64, allow_negative_numbers = true)]
+    #[arg(long, num_args = 0.., value_parser = finite_f64, allow_negative_numbers = true)]
     tau: Option<Vec<f64>>,
     /// Model file: a planar arm (TOML: optional [base], one [[links]] table per link), or a
     /// URDF tree (`.urdf`: z up, gravity along −z; a free base's q is x y z qx qy qz qw then
@@ -217,7 +218,7 @@ pub fn run(args: DynamicsArgs) -> anyhow::Result<()> {
     let model = match &args.model {
         None => Model::paper_table4(mount),
         Some(path) => {
-            let text = read_text(path)?;
+            let text = read_text(path, ReadLimit::TOML)?;
             let arm: Arm = parse_toml(path, &text)?;
             arm_model(&arm, mount, "").map_err(|e| locate(path, &text, e.into()))?
         }

@@ -4,10 +4,10 @@
 use anyhow::{Context, anyhow, bail};
 use nalgebra::DMatrix;
 use serde_json::{Map, Value, json};
-use spacearm_spatial::{Base, Data, Model, SpatialError};
+use spacearm_spatial::{Base, Data, Model, SpatialError, printable};
 
 use crate::checked_json::{Field, add_checked};
-use crate::load::read_text;
+use crate::load::{ReadLimit, read_text};
 
 /// What the command was given, for a URDF model.
 pub struct UrdfRequest<'a> {
@@ -48,7 +48,14 @@ fn layout(model: &Model) -> (Vec<String>, Vec<String>) {
 }
 
 fn check_len(name: &str, v: &[f64], names: &[String]) -> anyhow::Result<()> {
+    if names.is_empty() && !v.is_empty() {
+        bail!(
+            "{name}: expected no values (the model has no moving joint: give {name} alone), got {}",
+            v.len()
+        );
+    }
     if v.len() != names.len() {
+        let names: Vec<String> = names.iter().map(|n| printable(n)).collect();
         bail!(
             "{name}: expected {} values ({}), got {}",
             names.len(),
@@ -166,11 +173,33 @@ fn quantities(
     add_checked(&mut out, weight_input, weight_expected, w)?;
     let m = motion(model, &mut d, (q, v, r.free));
     add_checked(&mut out, "--qd", "smaller rates", m)?;
-    let qdd = model
-        .aba(&mut d, q, v, tau)
-        .map(|a| vec![("qdd", "qdd", json!(a.as_slice()))]);
+    let qdd = match model.aba(&mut d, q, v, tau) {
+        Ok(a) => Ok(vec![("qdd", "qdd", json!(a.as_slice()))]),
+        Err(e @ SpatialError::NotPositiveDefinite { .. }) => return Err(singular_at(&vn, &e)),
+        Err(e) => Err(e),
+    };
     add_checked(&mut out, "--tau", "smaller torques", qdd)?;
     Ok(out)
+}
+
+/// The error of an articulated inertia that is not positive definite: the configuration's
+/// doing (the inertias the ABA divides by depend on q alone, never on the rates or torques).
+fn singular_at(velocities: &[String], e: &SpatialError) -> anyhow::Error {
+    let SpatialError::NotPositiveDefinite { what, pivot, value } = e else {
+        return anyhow!("--q: {e}");
+    };
+    let whose = if what.contains("base") {
+        "the free-flyer base".to_string()
+    } else {
+        let name = velocities.get(*pivot).map_or("", String::as_str);
+        format!("joint \"{}\"", printable(name))
+    };
+    anyhow!(
+        "--q: the mass matrix is singular at this configuration (the articulated inertia of \
+         {whose} is {value:e}, not positive: joint axes in line across massless links, as at \
+         a gimbal lock?), so no accelerations follow from the torques; expected a configuration \
+         away from it"
+    )
 }
 
 /// Print the quantities of the URDF tree `r.path` at `r.q`, `r.qd`, `r.tau`.
@@ -191,7 +220,7 @@ pub fn run(r: UrdfRequest) -> anyhow::Result<()> {
             g: g.unwrap_or(Base::ORBIT.gravity()),
         },
     };
-    let text = read_text(r.path)?;
+    let text = read_text(r.path, ReadLimit::URDF)?;
     let name = r.path.display().to_string();
     let model = Model::from_urdf(&text, &name, base).map_err(|e| anyhow!("{e}"))?;
     let frame = match r.frame {
@@ -215,6 +244,12 @@ pub fn run(r: UrdfRequest) -> anyhow::Result<()> {
     }
     let n = model.n_actuated();
     let tau = r.tau.map_or_else(|| vec![0.0; n], <[f64]>::to_vec);
+    if n == 0 && !tau.is_empty() {
+        bail!(
+            "--tau: expected no values (the model has no moving joint), got {}",
+            tau.len()
+        );
+    }
     if tau.len() != n {
         bail!(
             "--tau: expected {n} values (one per joint), got {}",

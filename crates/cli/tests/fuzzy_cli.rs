@@ -238,7 +238,7 @@ fn eval_warns_once_about_fallbacks_and_clamping() {
 fn eval_reports_missing_and_malformed_fis_files() {
     let o = run(&["fuzzy", "eval", "/nonexistent/x.fis"], "");
     assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("reading /nonexistent/x.fis"));
+    assert!(stderr(&o).contains("cannot read /nonexistent/x.fis"));
     let dir = tempfile::tempdir().unwrap();
     let fis = dir.path().join("bad.fis");
     std::fs::write(&fis, "[System]\nName='x'\nType='fuzzy'\n").unwrap();

@@ -203,3 +203,121 @@ fn a_huge_key_or_value_in_a_file_is_not_echoed_whole() {
         assert!(err.contains("xxxxxxxxxx…"), "{err}");
     }
 }
+
+/// A scenario cut short misses a whole table: the file misses it, at no one line (it was
+/// reported at 1:1); a table cut short still names its line.
+#[test]
+fn a_scenario_cut_short_is_not_blamed_on_its_first_line() {
+    let full = std::fs::read_to_string(common::repo().join("examples/pid-ground.toml")).unwrap();
+    let cut: String = full
+        .lines()
+        .take_while(|l| !l.starts_with("[controller"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let err = simulate(&cut);
+    assert!(
+        err.starts_with("error: DIR/bad.toml: missing field `controller`"),
+        "{err}"
+    );
+    let err = simulate("[plant]\nbase = \"fixed\"\n[controller]\n");
+    assert!(
+        err.contains("bad.toml:3:1: key controller: missing field `kind`"),
+        "{err}"
+    );
+}
+
+/// `dynamics --model FILE.urdf` (as the hostile pass found it): names with line breaks stay on
+/// one line, a gimbal lock blames the configuration, a tree without moving joints is queried
+/// with empty `--q` and `--qd`.
+#[test]
+fn dynamics_of_urdf_trees_says_what_is_wrong() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, text: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        p.display().to_string()
+    };
+    let arm = std::fs::read_to_string(common::repo().join("crates/spatial/models/paper_arm.urdf"))
+        .unwrap();
+    let newline = write(
+        "nl.urdf",
+        &arm.replace("name=\"joint2\"", "name=\"joint&#10;2\""),
+    );
+    let (code, _, err) = spacearm(&[
+        "dynamics", "--base", "fixed", "--model", &newline, "--q", "0", "--qd", "0", "0",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("expected 2 values (joint1 joint\\n2), got 1"),
+        "{err}"
+    );
+
+    let gimbal = write(
+        "gimbal.urdf",
+        r#"<robot name="gimbal">
+  <link name="base"><inertial><mass value="10"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+  <joint name="yaw" type="continuous"><parent link="base"/><child link="ring1"/><axis xyz="0 0 1"/></joint>
+  <link name="ring1"/>
+  <joint name="pitch" type="continuous"><parent link="ring1"/><child link="ring2"/><axis xyz="0 1 0"/></joint>
+  <link name="ring2"/>
+  <joint name="roll" type="continuous"><parent link="ring2"/><child link="body"/><axis xyz="1 0 0"/></joint>
+  <link name="body"><inertial><mass value="2"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.2" iyz="0" izz="0.3"/></inertial></link>
+</robot>"#,
+    );
+    let (code, _, err) = spacearm(&[
+        "dynamics",
+        "--base",
+        "fixed",
+        "--model",
+        &gimbal,
+        "--q",
+        "0",
+        "1.5707963267948966",
+        "0",
+        "--qd",
+        "0",
+        "0",
+        "0",
+        "--tau",
+        "1",
+        "0",
+        "0",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.starts_with("error: --q: the mass matrix is singular at this configuration")
+            && err.contains("joint \"yaw\"")
+            && !err.contains("--tau"),
+        "{err}"
+    );
+
+    let statue = write(
+        "statue.urdf",
+        r#"<robot name="statue">
+  <link name="base"><inertial><mass value="10"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+  <joint name="weld" type="fixed"><parent link="base"/><child link="tip"/><origin xyz="0 0 1"/></joint>
+  <link name="tip"/>
+</robot>"#,
+    );
+    let (code, out, err) = spacearm(&[
+        "dynamics", "--base", "fixed", "--model", &statue, "--q", "--qd",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["mass_matrix"], serde_json::json!([]));
+    assert_eq!(v["qdd"], serde_json::json!([]));
+    assert_eq!(v["kinetic_energy"], serde_json::json!(0.0));
+    assert_eq!(
+        v["end_effector"]["position"],
+        serde_json::json!([0.0, 0.0, 1.0])
+    );
+    let (code, _, err) = spacearm(&[
+        "dynamics", "--base", "fixed", "--model", &statue, "--q", "0", "--qd",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--q: expected no values (the model has no moving joint"),
+        "{err}"
+    );
+}

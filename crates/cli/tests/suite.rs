@@ -2,6 +2,7 @@
 //! monomorphised dependencies, tests of every file scheduled together); each module is
 //! one file of this folder. `no_alloc.rs` stays apart: it installs a global allocator.
 
+mod bounded_reads;
 mod common;
 mod docs_figures;
 mod dynamics_cli;

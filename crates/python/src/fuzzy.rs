@@ -90,8 +90,11 @@ impl Engine {
                 ))
             })?,
         };
-        let text =
-            spacearm_sim::load::read_text(std::path::Path::new(path)).map_err(crate::chain)?;
+        let text = spacearm_sim::load::read_text(
+            std::path::Path::new(path),
+            spacearm_sim::load::ReadLimit::FUZZY_SYSTEM,
+        )
+        .map_err(crate::chain)?;
         Self::from_string(&text, format.as_str()).map_err(|e| error(format!("{path}: {e}")))
     }
 

@@ -108,8 +108,9 @@ fn build(source: Source) -> PyResult<Model> {
     Ok(Model { inner, source })
 }
 
-fn read(path: &str) -> PyResult<String> {
-    spacearm_sim::load::read_text(Path::new(path)).map_err(chain)
+/// A model file's text, bounded as `limit` says.
+fn read(path: &str, limit: spacearm_sim::load::ReadLimit) -> PyResult<String> {
+    spacearm_sim::load::read_text(Path::new(path), limit).map_err(chain)
 }
 
 /// One state's inputs, in the order the operation takes them.
@@ -253,7 +254,9 @@ impl Model {
     #[staticmethod]
     #[pyo3(signature = (path=None, base="fixed", g=None))]
     fn planar(path: Option<&str>, base: &str, g: Option<f64>) -> PyResult<Self> {
-        let text = path.map(read).transpose()?;
+        let text = path
+            .map(|p| read(p, spacearm_sim::load::ReadLimit::TOML))
+            .transpose()?;
         build(Source {
             kind: "planar".into(),
             text,
@@ -282,7 +285,12 @@ impl Model {
     #[staticmethod]
     #[pyo3(signature = (path, base="fixed", g=None))]
     fn urdf(path: &str, base: &str, g: Option<f64>) -> PyResult<Self> {
-        Self::urdf_from_string(&read(path)?, base, g, path)
+        Self::urdf_from_string(
+            &read(path, spacearm_sim::load::ReadLimit::URDF)?,
+            base,
+            g,
+            path,
+        )
     }
 
     /// A 3D tree from URDF text; `name` names it in errors.

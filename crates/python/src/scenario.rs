@@ -9,7 +9,7 @@ use numpy::PyArray1;
 use numpy::PyArrayMethods;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
-use spacearm_sim::load::{Files, Template, read_text, run_case};
+use spacearm_sim::load::{Files, ReadLimit, Template, read_text, run_case};
 use spacearm_sim::{Metrics, Record};
 
 use crate::convert::{dict_to_table, table_to_py};
@@ -23,12 +23,14 @@ pub struct Kept {
 }
 
 impl Files for Kept {
-    fn read(&self, path: &Path) -> anyhow::Result<String> {
+    fn read(&self, path: &Path, limit: ReadLimit) -> anyhow::Result<String> {
         let mut files = self.files.lock().unwrap_or_else(|e| e.into_inner());
         if let Some(text) = files.get(path) {
+            // Kept files may come from a pickle: bounded as a file read is.
+            limit.check(&path.display().to_string(), text.len() as u64)?;
             return Ok(text.clone());
         }
-        let text = read_text(path)?;
+        let text = read_text(path, limit)?;
         files.insert(path.to_path_buf(), text.clone());
         Ok(text)
     }
@@ -82,7 +84,7 @@ impl Scenario {
     /// A scenario file; the files it names are relative to it.
     #[staticmethod]
     fn from_path(path: &str) -> PyResult<Self> {
-        let text = read_text(Path::new(path)).map_err(chain)?;
+        let text = read_text(Path::new(path), ReadLimit::TOML).map_err(chain)?;
         Self::new(path, text, Arc::default())
     }
 

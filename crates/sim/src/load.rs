@@ -17,8 +17,8 @@ use crate::trajectory::Samples;
 
 /// Where the files a scenario names come from.
 pub trait Files: Send + Sync {
-    /// The whole text of `path`; the error names the file.
-    fn read(&self, path: &Path) -> anyhow::Result<String>;
+    /// The whole text of `path`, refused when larger than `limit`; the error names the file.
+    fn read(&self, path: &Path, limit: ReadLimit) -> anyhow::Result<String>;
 }
 
 /// The file system.
@@ -26,14 +26,131 @@ pub trait Files: Send + Sync {
 pub struct Disk;
 
 impl Files for Disk {
-    fn read(&self, path: &Path) -> anyhow::Result<String> {
-        read_text(path)
+    fn read(&self, path: &Path, limit: ReadLimit) -> anyhow::Result<String> {
+        read_text(path, limit)
     }
 }
 
-/// Read a whole text file, naming it in the error.
-pub fn read_text(path: &Path) -> anyhow::Result<String> {
-    std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))
+/// The most bytes read for one kind of input file, and what that kind is called (in the
+/// error refusing one). Each bound is far above any real file of its kind and far below what
+/// would exhaust the memory of the machine reading it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ReadLimit {
+    pub max_bytes: usize,
+    pub what: &'static str,
+}
+
+impl ReadLimit {
+    /// A scenario or a planar arm (TOML): the shipped ones are under 3 KB, and the TOML parser
+    /// holds about 7 bytes per byte of text, so 4 MiB stays under 30 MB.
+    pub const TOML: ReadLimit = ReadLimit {
+        max_bytes: 4 << 20,
+        what: "a TOML file",
+    };
+    /// A URDF: the spatial crate's own bound, beyond which its parser refuses the text.
+    pub const URDF: ReadLimit = ReadLimit {
+        max_bytes: spacearm_spatial::limits::MAX_BYTES,
+        what: "a URDF",
+    };
+    /// A fuzzy system (.fis, .fll, .fcl): the shipped ones are under 6 KB; 32 MiB holds the
+    /// 2^20 rules the FLL and FCL readers accept at 32 bytes a rule.
+    pub const FUZZY_SYSTEM: ReadLimit = ReadLimit {
+        max_bytes: 32 << 20,
+        what: "a fuzzy system",
+    };
+    /// A CSV path or joint waypoints: 64 MiB holds a million rows (the most samples a run
+    /// takes) of three numbers at full precision.
+    pub const TABLE: ReadLimit = ReadLimit {
+        max_bytes: 64 << 20,
+        what: "a CSV table",
+    };
+
+    /// An error unless `bytes` fit; `name` names the input.
+    pub fn check(&self, name: &str, bytes: u64) -> anyhow::Result<()> {
+        if bytes > self.max_bytes as u64 {
+            bail!(
+                "{name}: {bytes} bytes, more than the {} accepted for {}",
+                self.max_bytes,
+                self.what
+            );
+        }
+        Ok(())
+    }
+}
+
+/// The text of the file at `path`, naming it in errors. Its size is checked before anything is
+/// read, and no more than `limit` allows plus one byte is ever read (the file may grow, or be a
+/// pipe, whose size is not known): what does not fit is refused, as are devices (`/dev/zero`)
+/// and directories. Every file the CLI and the Python package read comes through here.
+pub fn read_text(path: &Path, limit: ReadLimit) -> anyhow::Result<String> {
+    let name = path.display().to_string();
+    let cannot = || format!("cannot read {name}");
+    // Looked at before opening: opening a device may already do something.
+    check_kind(&name, &std::fs::metadata(path).with_context(cannot)?)?;
+    let file = std::fs::File::open(path).with_context(cannot)?;
+    let meta = file.metadata().with_context(cannot)?;
+    check_kind(&name, &meta)?;
+    limit.check(&name, meta.len())?;
+    // Room for what the file holds now (a pipe says 0), and the byte that tells it grew.
+    read_bounded(file, &name, limit, meta.len() as usize + 1)
+}
+
+/// Regular files and pipes are read; anything else is refused.
+fn check_kind(name: &str, meta: &std::fs::Metadata) -> anyhow::Result<()> {
+    let kind = meta.file_type();
+    #[cfg(unix)]
+    let pipe = {
+        use std::os::unix::fs::FileTypeExt;
+        kind.is_fifo() || kind.is_socket()
+    };
+    #[cfg(not(unix))]
+    let pipe = false;
+    if kind.is_dir() {
+        bail!("{name}: a directory, expected a file");
+    }
+    if !(kind.is_file() || pipe) {
+        bail!("{name}: not a regular file or a pipe (a device?), expected a file");
+    }
+    Ok(())
+}
+
+/// The text of `source` (standard input, a pipe, an opened file), `name` naming it: at most
+/// `limit` bytes are accepted, and one byte more is all that is read to find out.
+pub fn read_at_most(
+    source: impl std::io::Read,
+    name: &str,
+    limit: ReadLimit,
+) -> anyhow::Result<String> {
+    read_bounded(source, name, limit, 0)
+}
+
+/// [`read_at_most`] into a buffer made with room for `capacity` bytes.
+fn read_bounded(
+    source: impl std::io::Read,
+    name: &str,
+    limit: ReadLimit,
+    capacity: usize,
+) -> anyhow::Result<String> {
+    use std::io::Read;
+    let mut bytes = Vec::with_capacity(capacity);
+    source
+        .take(limit.max_bytes as u64 + 1)
+        .read_to_end(&mut bytes)
+        .with_context(|| format!("cannot read {name}"))?;
+    if bytes.len() > limit.max_bytes {
+        bail!(
+            "{name}: more than the {} bytes accepted for {}",
+            limit.max_bytes,
+            limit.what
+        );
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+        // The bytes before the first bad one are text.
+        let before = std::str::from_utf8(valid).unwrap_or_default();
+        let (line, col) = line_col(before, before.len());
+        anyhow!("{name}:{line}:{col}: not UTF-8 text")
+    })
 }
 
 /// 1-based line and column of a byte offset.
@@ -47,6 +164,8 @@ pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
 
 /// Deserialize TOML, reporting the file, line, column and key path of the first problem.
 pub fn parse_toml<T: DeserializeOwned>(path: &Path, text: &str) -> anyhow::Result<T> {
+    // Text from anywhere (a file, a Python string or dict) is bounded before it is parsed.
+    ReadLimit::TOML.check(&path.display().to_string(), text.len() as u64)?;
     let place = |span: Option<std::ops::Range<usize>>| match span {
         Some(s) => {
             let (l, c) = line_col(text, s.start);
@@ -59,14 +178,18 @@ pub fn parse_toml<T: DeserializeOwned>(path: &Path, text: &str) -> anyhow::Resul
     serde_path_to_error::deserialize(de).map_err(|e| {
         let key = e.path().to_string();
         let inner = e.into_inner();
-        let key = if key == "." || key.is_empty() {
+        let top = key == "." || key.is_empty();
+        let key = if top {
             String::new()
         } else {
             format!("key {key}: ")
         };
+        // A top-level key missing (as in a file cut short) is at no one line of the text, whose
+        // whole span the error carries: its first line would mislead.
+        let span = inner.span().filter(|s| !(top && s.start == 0));
         anyhow!(
             "{}: {key}{}",
-            place(inner.span()),
+            place(span),
             inner.message().trim().replace('\n', " ")
         )
     })
@@ -256,7 +379,7 @@ pub fn get_key<'a>(table: &'a toml::Table, key: &str) -> Option<&'a toml::Value>
 
 /// Read `t, x, y` rows (comma or whitespace separated, optional header) from a CSV trajectory.
 pub fn read_samples(files: &dyn Files, path: &Path) -> anyhow::Result<Samples> {
-    let text = files.read(path)?;
+    let text = files.read(path, ReadLimit::TABLE)?;
     Samples::parse(&text, &path.display().to_string()).map_err(anyhow::Error::from)
 }
 
@@ -265,14 +388,14 @@ pub fn read_joint_waypoints(
     files: &dyn Files,
     path: &Path,
 ) -> anyhow::Result<crate::joint_trajectory::Waypoints> {
-    let text = files.read(path)?;
+    let text = files.read(path, ReadLimit::TABLE)?;
     crate::joint_trajectory::Waypoints::parse(&text, &path.display().to_string())
         .map_err(anyhow::Error::from)
 }
 
 /// Parse a scenario file, load the files it names (relative to it) and build the case.
 pub fn load_case(path: &Path) -> anyhow::Result<Case> {
-    let text = read_text(path)?;
+    let text = read_text(path, ReadLimit::TOML)?;
     case_from_text(&Disk, path, &text)
 }
 
@@ -298,10 +421,14 @@ pub fn build_case_from(
     let mut res = Resources::default();
     if let Some(fis) = scenario.fis_file().map(str::to_string) {
         let fis_path = dir.join(&fis);
-        res.fis_text = Some(files.read(&fis_path).map_err(|e| SimError::Invalid {
-            key: "controller.fuzzy.fis".into(),
-            reason: format!("{e:#}"),
-        })?);
+        res.fis_text = Some(
+            files
+                .read(&fis_path, ReadLimit::FUZZY_SYSTEM)
+                .map_err(|e| SimError::Invalid {
+                    key: "controller.fuzzy.fis".into(),
+                    reason: format!("{e:#}"),
+                })?,
+        );
         // The resolved scenario must work from wherever it is written.
         let abs = std::path::absolute(&fis_path).unwrap_or(fis_path);
         if let Some(f) = scenario.controller.fuzzy.as_mut() {
@@ -329,10 +456,12 @@ pub fn build_case_from(
     }
     if let Some(urdf) = scenario.urdf_file().map(str::to_string) {
         let urdf_path = dir.join(&urdf);
-        let text = files.read(&urdf_path).map_err(|e| SimError::Invalid {
-            key: "plant.model".into(),
-            reason: format!("{e:#}"),
-        })?;
+        let text = files
+            .read(&urdf_path, ReadLimit::URDF)
+            .map_err(|e| SimError::Invalid {
+                key: "plant.model".into(),
+                reason: format!("{e:#}"),
+            })?;
         // URDF errors name the file as the scenario gave it, relative to the scenario.
         res.urdf = Some((text, urdf_path.display().to_string()));
         let abs = std::path::absolute(&urdf_path).unwrap_or(urdf_path);
@@ -363,7 +492,7 @@ pub struct Template {
 
 impl Template {
     pub fn load(path: &Path) -> anyhow::Result<Self> {
-        let text = read_text(path)?;
+        let text = read_text(path, ReadLimit::TOML)?;
         Self::from_text(path, text, Arc::new(Disk))
     }
 

@@ -391,7 +391,11 @@ fn computed_torque_refuses_keys_that_do_not_apply() {
 struct OneCsv(&'static str);
 
 impl spacearm_sim::load::Files for OneCsv {
-    fn read(&self, path: &std::path::Path) -> anyhow::Result<String> {
+    fn read(
+        &self,
+        path: &std::path::Path,
+        _limit: spacearm_sim::load::ReadLimit,
+    ) -> anyhow::Result<String> {
         assert!(path.ends_with("joints.csv"), "{}", path.display());
         Ok(self.0.to_string())
     }

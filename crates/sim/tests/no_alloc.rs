@@ -4,7 +4,7 @@
 //! and for computed torque on both, fixed and free.
 
 use spacearm_sim::scenario::{Resources, Scenario};
-use spacearm_testkit::{CountingAllocator, allocations_during};
+use spacearm_testkit::{CountingAllocator, allocations_during, bytes_allocated_during};
 
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;
@@ -33,6 +33,45 @@ fn example(name: &str) -> String {
 fn a_longer_run_allocates_no_more() {
     existing_controllers();
     computed_torque();
+    a_file_too_large_is_refused_without_reading_it();
+}
+
+/// A 1 GiB file (sparse: made in no time) of each kind is refused from its size, having
+/// asked the allocator for a few hundred bytes (the message), not for the file; a pipe as
+/// endless is read only to the bound.
+fn a_file_too_large_is_refused_without_reading_it() {
+    use spacearm_sim::load::{ReadLimit, read_at_most, read_text};
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("huge.urdf");
+    std::fs::File::create(&path)
+        .unwrap()
+        .set_len(1 << 30)
+        .unwrap();
+    for limit in [
+        ReadLimit::TOML,
+        ReadLimit::URDF,
+        ReadLimit::FUZZY_SYSTEM,
+        ReadLimit::TABLE,
+    ] {
+        let mut refused = false;
+        let bytes = bytes_allocated_during(|| refused = read_text(&path, limit).is_err());
+        assert!(
+            refused && bytes < 64 << 10,
+            "{} bytes for {}",
+            bytes,
+            limit.what
+        );
+    }
+    let limit = ReadLimit::URDF;
+    let bytes = bytes_allocated_during(|| {
+        assert!(read_at_most(std::io::repeat(0), "<endless>", limit).is_err());
+    });
+    // A buffer doubling to hold the bound and one byte more: every size it took, in all
+    // under five times the bound.
+    assert!(
+        bytes > limit.max_bytes && bytes < 5 * limit.max_bytes,
+        "{bytes} bytes"
+    );
 }
 
 fn existing_controllers() {

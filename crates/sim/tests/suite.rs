@@ -3,6 +3,7 @@
 //! one file of this folder. `no_alloc.rs` stays apart: it installs a global allocator.
 
 mod bounded;
+mod bounded_reads;
 mod builders;
 mod building_blocks;
 mod closed_loop;

@@ -12,15 +12,18 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 pub struct CountingAllocator;
 
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+/// Bytes asked for by those allocations (a reallocation counts its new size).
+static BYTES: AtomicUsize = AtomicUsize::new(0);
 
 thread_local! {
     static WATCHED: Cell<bool> = const { Cell::new(false) };
 }
 
-fn count() {
+fn count(bytes: usize) {
     // `try_with`: the allocator runs while thread-locals are torn down, too.
     if WATCHED.try_with(Cell::get).unwrap_or(false) {
         ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        BYTES.fetch_add(bytes, Ordering::Relaxed);
     }
 }
 
@@ -28,18 +31,18 @@ fn count() {
 // atomic and a const-initialised thread-local, neither of which allocates.
 unsafe impl GlobalAlloc for CountingAllocator {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
+        count(layout.size());
         unsafe { System.alloc(layout) }
     }
     unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        count();
+        count(layout.size());
         unsafe { System.alloc_zeroed(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
+        count(new_size);
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -47,9 +50,27 @@ unsafe impl GlobalAlloc for CountingAllocator {
 /// The number of allocations (and reallocations) `f` makes on the calling thread; zero unless
 /// the binary's global allocator is a [`CountingAllocator`].
 pub fn allocations_during(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    watched(f).0
+}
+
+/// The bytes `f` asks the allocator for on the calling thread (every allocation's size and
+/// every reallocation's new size, freed or not); zero unless the binary's global allocator is
+/// a [`CountingAllocator`].
+pub fn bytes_allocated_during(f: impl FnOnce()) -> usize {
+    watched(f).1
+}
+
+/// Allocations and bytes while `f` runs on this thread.
+fn watched(f: impl FnOnce()) -> (usize, usize) {
+    let before = (
+        ALLOCATIONS.load(Ordering::Relaxed),
+        BYTES.load(Ordering::Relaxed),
+    );
     WATCHED.with(|w| w.set(true));
     f();
     WATCHED.with(|w| w.set(false));
-    ALLOCATIONS.load(Ordering::Relaxed) - before
+    (
+        ALLOCATIONS.load(Ordering::Relaxed) - before.0,
+        BYTES.load(Ordering::Relaxed) - before.1,
+    )
 }

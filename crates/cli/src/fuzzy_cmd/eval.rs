@@ -1,9 +1,10 @@
 //! `spacearm fuzzy eval FILE [--format fis|fll|fcl] [--inputs FILE|-] [--resolution ...]
 //! [--out-of-range ...] [--firing-threshold T|fuzzylite] [--maxima matlab|fuzzylite]`
 
-use std::io::{BufWriter, Read, Write};
+use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 
+use crate::load::{ReadLimit, read_at_most, read_text};
 use anyhow::{Context, bail};
 use clap::Args;
 use spacearm_fuzzy::{Engine, EngineOptions, Format, FuzzySystem, Maxima, OutOfRange, Resolution};
@@ -131,16 +132,23 @@ fn echo(text: &str) -> String {
     s
 }
 
+/// The most input rows read: they are held in memory while they stream through the engine,
+/// and 256 MiB is ten million rows of two inputs at full precision.
+const INPUT_ROWS: ReadLimit = ReadLimit {
+    max_bytes: 256 << 20,
+    what: "input rows",
+};
+
 /// The name of the input rows' source (for messages) and its text; `-` is standard input.
 fn read_inputs(inputs: &str) -> anyhow::Result<(String, String)> {
     if inputs == "-" {
-        let mut s = String::new();
-        std::io::stdin()
-            .read_to_string(&mut s)
-            .context("reading standard input")?;
-        Ok(("<stdin>".to_string(), s))
+        let name = "<stdin>";
+        Ok((
+            name.into(),
+            read_at_most(std::io::stdin(), name, INPUT_ROWS)?,
+        ))
     } else {
-        let s = std::fs::read_to_string(inputs).with_context(|| format!("reading {inputs}"))?;
+        let s = read_text(std::path::Path::new(inputs), INPUT_ROWS)?;
         Ok((inputs.to_string(), s))
     }
 }

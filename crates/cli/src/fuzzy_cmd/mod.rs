@@ -45,7 +45,6 @@ fn format_of(path: &Path, format: Option<Format>) -> anyhow::Result<Format> {
 /// Read and parse a fuzzy system file; errors name the file (and the line, from the parser).
 fn load(path: &Path, format: Option<Format>) -> anyhow::Result<Document> {
     let format = format_of(path, format)?;
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let text = crate::load::read_text(path, crate::load::ReadLimit::FUZZY_SYSTEM)?;
     spacearm_fuzzy::parse(&text, format).with_context(|| format!("{}", path.display()))
 }

@@ -3,9 +3,12 @@
 //! one file of this folder. `no_alloc.rs` stays apart: it installs a global allocator.
 
 mod common;
+mod fuzz_regressions;
 mod integration;
 mod physics;
 mod pinocchio;
 mod planar;
 mod urdf;
+#[path = "common/urdf_check.rs"]
+mod urdf_check;
 mod urdf_messages;

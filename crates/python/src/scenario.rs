@@ -13,7 +13,7 @@ use pyo3::types::{PyDict, PyTuple};
 use spacearm_output::OutputFolder;
 use spacearm_output::error::chain_text;
 use spacearm_output::reproduce::write_reproduction;
-use spacearm_sim::load::{Files, Template, read_text, run_case};
+use spacearm_sim::load::{Files, ReadLimit, Template, read_text, run_case};
 use spacearm_sim::{Metrics, Record};
 
 use crate::convert::{dict_to_table, table_to_py};
@@ -28,12 +28,14 @@ pub struct Kept {
 }
 
 impl Files for Kept {
-    fn read(&self, path: &Path) -> anyhow::Result<String> {
+    fn read(&self, path: &Path, limit: ReadLimit) -> anyhow::Result<String> {
         let mut files = self.files.lock().unwrap_or_else(|e| e.into_inner());
         if let Some(text) = files.get(path) {
+            // Kept files may come from a pickle: bounded as a file read is.
+            limit.check(&path.display().to_string(), text.len() as u64)?;
             return Ok(text.clone());
         }
-        let text = read_text(path)?;
+        let text = read_text(path, limit)?;
         files.insert(path.to_path_buf(), text.clone());
         Ok(text)
     }
@@ -91,7 +93,7 @@ impl Scenario {
     /// A scenario file; the files it names are relative to it.
     #[staticmethod]
     fn from_path(py: Python<'_>, path: &str) -> PyResult<Self> {
-        let text = read_text(Path::new(path)).map_err(chain)?;
+        let text = read_text(Path::new(path), ReadLimit::TOML).map_err(chain)?;
         Self::new(py, path, text, Arc::default())
     }
 

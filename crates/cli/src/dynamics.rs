@@ -6,7 +6,7 @@ use anyhow::bail;
 use clap::{Args, ValueEnum};
 use nalgebra::DMatrix;
 use serde_json::{Map, Value, json};
-use spacearm_model::{Arm, Data, MAX_GRAVITY, Model, ModelError, Mount};
+use spacearm_planar::{Arm, Data, MAX_GRAVITY, Model, ModelError, Mount};
 use spacearm_sim::scenario::arm_model;
 
 use crate::checked_json::{Field, add_checked};

@@ -205,11 +205,11 @@ fn singular_at(velocities: &[String], e: &SpatialError) -> anyhow::Error {
 /// Print the quantities of the URDF tree `r.path` at `r.q`, `r.qd`, `r.tau`.
 pub fn run(r: UrdfRequest) -> anyhow::Result<()> {
     if let Some(g) =
-        r.g.filter(|g| !(0.0..=spacearm_model::MAX_GRAVITY).contains(g))
+        r.g.filter(|g| !(0.0..=spacearm_planar::MAX_GRAVITY).contains(g))
     {
         bail!(
             "--g {g:?}: expected 0 <= g <= {} m/s² (gravity points along -z)",
-            spacearm_model::MAX_GRAVITY
+            spacearm_planar::MAX_GRAVITY
         );
     }
     let base = match (r.free, r.g) {

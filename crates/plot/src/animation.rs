@@ -130,7 +130,7 @@ fn check(robot: &dyn Robot, rec: &Record) -> Result<(), MotionError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use spacearm_model::{Arm, Model, Mount};
+    use spacearm_planar::{Arm, Model, Mount};
 
     fn record(free: bool, n: usize) -> Record {
         let signals = spacearm_sim::controller::Signals {

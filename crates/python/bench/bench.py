@@ -5,7 +5,7 @@
 1. Engine.eval over 10^6 rows of the paper's fuzzy system (the inputs of
    crates/fuzzy/benches/engine.rs: its golden-ratio set of 4096 points, repeated), per row.
 2. Model.forward_dynamics over 10^5 states of the paper's arm, fixed and free-floating (the
-   states of crates/model/benches/dynamics.rs, repeated), per state.
+   states of crates/planar/benches/dynamics.rs, repeated), per state.
 3. With --sweep: a 1000-run sweep of examples/fuzzy-space.toml (40 x 25 grid) by the CLI
    (`spacearm sweep --no-plots --quiet`, wall time of the process, on every core) and by
    spacearm.dask.sweep on LocalClusters of 1 and 2 single-threaded worker processes (started

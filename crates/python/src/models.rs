@@ -9,7 +9,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use std::sync::Arc;
 
-use spacearm_model::{Arm, MAX_GRAVITY, Mount};
+use spacearm_planar::{Arm, MAX_GRAVITY, Mount};
 use spacearm_sim::SimError;
 use spacearm_sim::plant::{Robot, TreePlant, Workspace, World};
 use spacearm_spatial::Base;
@@ -82,7 +82,7 @@ fn spatial_base(base: &str, g: Option<f64>) -> PyResult<Base> {
 /// The one place that chooses the engine: a planar arm's TOML or the paper's, or a URDF.
 fn build(source: Source) -> PyResult<Model> {
     let robot: Arc<dyn Robot> = match (source.kind.as_str(), &source.text) {
-        ("planar", None) => Arc::new(spacearm_model::Model::paper_table4(planar_mount(
+        ("planar", None) => Arc::new(spacearm_planar::Model::paper_table4(planar_mount(
             &source.base,
             source.g,
         )?)),

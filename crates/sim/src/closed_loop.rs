@@ -4,8 +4,8 @@
 //! A run does bounded work ([`WorkLimit`]) and succeeds only with physical numbers: a state or
 //! torque beyond its bound ([`MAX_RATE`], `torque_bound`) stops it as [`SimError::Diverged`].
 
-use spacearm_model::integrate::{DormandPrince, DormandPrinceOptions, IntegrateError, Rk4};
-use spacearm_model::{Model, ModelError};
+use spacearm_integrate::{DormandPrince, DormandPrinceOptions, IntegrateError, Rk4};
+use spacearm_planar::{Model, ModelError};
 
 use crate::controller::{Command, Controller, DynController, Measurement};
 use crate::error::{Input, SimError};

@@ -187,7 +187,7 @@ pub enum ErrorRate {
     Difference,
 }
 
-spacearm_model::keyword_serde!(ErrorRate {
+spacearm_planar::keyword_serde!(ErrorRate {
     Rate = "rate",
     Difference = "difference"
 });

@@ -14,7 +14,7 @@ pub enum SimError {
     Input { input: Input, reason: String },
     /// The model rejected a computation (e.g. an unreachable IK target).
     #[error(transparent)]
-    Model(#[from] spacearm_model::ModelError),
+    Model(#[from] spacearm_planar::ModelError),
     /// The spatial engine rejected a model or a computation (a URDF error names its file,
     /// line and element).
     #[error(transparent)]

@@ -13,7 +13,7 @@
 //! tracking), so the end effector follows the path in the inertial frame while the base drifts.
 
 use nalgebra::{Cholesky, DMatrix, DVector, Dyn, Matrix3, Vector3};
-use spacearm_model::integrate::{OdeSystem, Rk4};
+use spacearm_integrate::{OdeSystem, Rk4};
 use spacearm_spatial::Force;
 
 use crate::error::{Input, SimError};

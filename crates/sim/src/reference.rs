@@ -5,8 +5,8 @@
 //! starting attitude; for a fixed base it is the world frame.
 
 use nalgebra::{DVector, Matrix2, Vector2, Vector3};
-use spacearm_model::integrate::{OdeSystem, Rk4};
-use spacearm_model::{Data, Elbow, Model, ModelError, two_link_ik, two_link_joint_rates};
+use spacearm_integrate::{OdeSystem, Rk4};
+use spacearm_planar::{Data, Elbow, Model, ModelError, two_link_ik, two_link_joint_rates};
 
 use crate::error::{Input, SimError};
 use crate::trajectory::Trajectory;
@@ -26,7 +26,7 @@ pub enum IkMode {
     GeneralizedJacobian,
 }
 
-spacearm_model::keyword_serde!(IkMode {
+spacearm_planar::keyword_serde!(IkMode {
     BaseFrame = "base-frame",
     GeneralizedJacobian = "generalized-jacobian"
 });
@@ -341,7 +341,7 @@ impl OdeSystem<Vec<f64>> for ResolvedRates<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use spacearm_model::{Arm, Mount};
+    use spacearm_planar::{Arm, Mount};
 
     /// Whatever the state, the resolved rates with momentum (P, L_O) keep it: the base rates
     /// they give, with the joint rates, carry linear momentum P and angular momentum L_O about

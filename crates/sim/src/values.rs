@@ -2,7 +2,7 @@
 
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize};
-use spacearm_model::MAX_GRAVITY;
+use spacearm_planar::MAX_GRAVITY;
 
 use crate::error::SimError;
 

@@ -6,7 +6,7 @@
 
 use std::cell::RefCell;
 
-use spacearm_model::{Elbow, Model, Mount};
+use spacearm_planar::{Elbow, Model, Mount};
 use spacearm_sim::SimError;
 use spacearm_sim::closed_loop::{
     Integrator, MAX_PLANT_STEPS, MAX_RATE, MAX_STEPS_PER_PERIOD, RunOptions, WorkLimit,

@@ -26,7 +26,7 @@ fn the_plant_section_alone_builds_table_4_on_the_ground() {
     let lengths: Vec<f64> = arm.links.iter().map(|l| l.a + l.b).collect();
     assert_eq!(lengths, [1.0, 1.0]);
     assert_eq!(resolved.g, Some(9.8));
-    assert_eq!(plant.model.mount(), spacearm_model::Mount::Fixed { g: 9.8 });
+    assert_eq!(plant.model.mount(), spacearm_planar::Mount::Fixed { g: 9.8 });
     // A payload changes the simulated arm by its mass and leaves the designed one alone.
     let (p, _) = section::<PlantSpec>("base = \"fixed\"\n[perturbation]\npayload_mass = 5.0\n")
         .build()

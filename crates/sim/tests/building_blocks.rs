@@ -5,7 +5,7 @@
 
 use nalgebra::Vector2;
 use proptest::prelude::*;
-use spacearm_model::{Model, Mount};
+use spacearm_planar::{Model, Mount};
 use spacearm_sim::Metrics;
 use spacearm_sim::controller::{Command, Controller, ErrorRate, GravityModel, Measurement};
 use spacearm_sim::controllers::pid::law::Pid;
@@ -530,7 +530,7 @@ mod sweep_grid {
 }
 
 mod perturbation_and_noise {
-    use spacearm_model::{Arm, Link};
+    use spacearm_planar::{Arm, Link};
     use spacearm_sim::scenario::{BodyScales, Perturbation, Resources, Scenario};
 
     #[test]

@@ -3,7 +3,7 @@
 //! integrator convergence, the fuzzy PID's gains following eq. (8).
 
 use nalgebra::DVector;
-use spacearm_model::{Model, Mount};
+use spacearm_planar::{Model, Mount};
 use spacearm_sim::Metrics;
 use spacearm_sim::closed_loop::{Integrator, simulate};
 use spacearm_sim::controller::{ErrorRate, GravityModel};
@@ -88,7 +88,7 @@ fn zero_gains_with_exact_gravity_compensation_hold_a_static_pose() {
             &plant,
             &path,
             IkMode::BaseFrame,
-            spacearm_model::Elbow::Positive,
+            spacearm_planar::Elbow::Positive,
             [0.0; 3],
             0.01,
             1000,
@@ -286,8 +286,8 @@ fn base_frame_references_satisfy_forward_kinematics_and_differentiate_consistent
     let plant = Model::paper_table4(Mount::Fixed { g: 9.8 });
     let dt = 0.01;
     for elbow in [
-        spacearm_model::Elbow::Positive,
-        spacearm_model::Elbow::Negative,
+        spacearm_planar::Elbow::Positive,
+        spacearm_planar::Elbow::Negative,
     ] {
         let r = joint_reference(
             &plant,

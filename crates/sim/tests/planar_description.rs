@@ -9,7 +9,7 @@
 
 use nalgebra::{DMatrix, DVector, Vector3};
 use proptest::prelude::*;
-use spacearm_model::{Arm, BaseBody, Link, Model, Mount};
+use spacearm_planar::{Arm, BaseBody, Link, Model, Mount};
 use spacearm_spatial::Base;
 
 fn close_all(a: &[f64], b: &[f64], what: &str) -> Result<(), TestCaseError> {

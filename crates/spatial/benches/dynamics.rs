@@ -7,7 +7,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use spacearm_model::integrate::Rk4;
+use spacearm_integrate::Rk4;
 use spacearm_spatial::{
     Base, Inertial, JointType, Model, RobotDescription, Transform, TreeOde, V3,
 };

@@ -1,7 +1,7 @@
 //! The tree as an ODE: state `[q (nq); v (nv)]`, joint torques held constant while it is
 //! integrated (a sampled controller's zero-order hold), the base quaternion kept unit.
 
-use spacearm_model::integrate::{OdeState, OdeSystem};
+use spacearm_integrate::{OdeState, OdeSystem};
 
 use crate::data::Data;
 use crate::error::SpatialError;
@@ -11,7 +11,7 @@ use crate::model::Model;
 ///
 /// The derivative of the quaternion, ½ q ⊗ (ω, 0), is orthogonal to q, so its length drifts only
 /// by truncation error; [`OdeSystem::project`] rescales it after every step of
-/// [`spacearm_model::integrate::Rk4`] and [`spacearm_model::integrate::DormandPrince`], and
+/// [`spacearm_integrate::Rk4`] and [`spacearm_integrate::DormandPrince`], and
 /// intermediate stages use the normalised rotation.
 #[derive(Debug, Clone)]
 pub struct TreeOde<'m> {

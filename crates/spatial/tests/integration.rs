@@ -8,7 +8,7 @@ use crate::common;
 use common::*;
 use nalgebra::DVector;
 use proptest::prelude::*;
-use spacearm_model::integrate::{DormandPrince, DormandPrinceOptions, OdeSystem, Rk4};
+use spacearm_integrate::{DormandPrince, DormandPrinceOptions, OdeSystem, Rk4};
 use spacearm_spatial::{Base, Inertial, Model, RobotDescription, SpatialError, Transform, TreeOde};
 
 fn quaternion_error(x: &[f64]) -> f64 {

@@ -3,7 +3,7 @@
 //! generalized Jacobian, energies, momentum, centre of mass, and RK4 and Dormand–Prince steps of
 //! the tree as an ODE, on a fixed and on a free base.
 
-use spacearm_model::integrate::{DormandPrince, DormandPrinceOptions, Rk4};
+use spacearm_integrate::{DormandPrince, DormandPrinceOptions, Rk4};
 use spacearm_spatial::{Base, Model, TreeOde};
 use spacearm_testkit::{CountingAllocator, allocations_during};
 

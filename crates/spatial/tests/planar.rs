@@ -9,7 +9,7 @@
 
 use nalgebra::{DMatrix, DVector, Vector3};
 use proptest::prelude::*;
-use spacearm_model::{Model as Planar, Mount};
+use spacearm_planar::{Model as Planar, Mount};
 use spacearm_spatial::{Base, Model};
 
 const URDF: &str = include_str!("../models/paper_arm.urdf");

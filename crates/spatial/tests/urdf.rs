@@ -542,7 +542,7 @@ fn evaluation_errors_name_the_argument() {
         Err(SpatialError::InvalidGravity { .. })
     ));
     // The ODE refuses states and derivative buffers of the wrong size instead of slicing them.
-    use spacearm_model::integrate::OdeSystem;
+    use spacearm_integrate::OdeSystem;
     let mut ode = spacearm_spatial::TreeOde::new(&m);
     let (x, mut short) = (vec![0.0; 2], vec![0.0; 1]);
     let e = ode.derivative(0.0, &x, &mut short).unwrap_err();

@@ -1,6 +1,6 @@
 //! The ablation: each choice the paper leaves open changed alone from its default.
 
-use spacearm_model::Elbow;
+use spacearm_planar::Elbow;
 
 use super::claims::tracks_well;
 use crate::controller::ErrorRate;

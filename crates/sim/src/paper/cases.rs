@@ -1,6 +1,6 @@
 //! The runs: the six cases of the paper's section 4, and the runs shown beyond it.
 
-use spacearm_model::Elbow;
+use spacearm_planar::Elbow;
 
 use super::params;
 use crate::controllers::ControllerSection;

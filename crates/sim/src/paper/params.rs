@@ -1,5 +1,5 @@
 //! The paper's numbers, named once: the controller gains of section 4 and the fuzzy scalings.
-//! (Table 4's arm is [`spacearm_model::Arm::paper_table4`]; eq. (9)'s circle is the default
+//! (Table 4's arm is [`spacearm_planar::Arm::paper_table4`]; eq. (9)'s circle is the default
 //! `[trajectory]`.)
 
 /// Initial PID gains kp⁰, ki⁰, kd⁰ (section 4), the same for both joints.

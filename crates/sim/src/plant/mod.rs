@@ -1,5 +1,5 @@
 //! What the closed loop drives and what everything above it asks of a robot: one abstraction
-//! over the planar arm of `spacearm-model` and the spatial trees of `spacearm-spatial`.
+//! over the planar arm of `spacearm-planar` and the spatial trees of `spacearm-spatial`.
 //!
 //! Two traits, for two kinds of caller:
 //!
@@ -10,7 +10,7 @@
 //!   `Model` hold an `Arc<dyn Robot>` and never ask which engine is behind it.
 //! - [`Plant`], generic: what the closed loop integrates between samples (the plant as an ODE
 //!   with the torque held, and what a record needs at every sample). The loop is monomorphised
-//!   over it, so the paper's planar runs keep the fast stack kernel of `spacearm-model`.
+//!   over it, so the paper's planar runs keep the fast stack kernel of `spacearm-planar`.
 //!
 //! Both engines implement both ([`planar`] and [`tree`]); nothing else names an engine but the
 //! scenario's `[plant]` section, which chooses one.
@@ -24,7 +24,7 @@ use std::fmt::Debug;
 use std::sync::Arc;
 
 use nalgebra::DMatrix;
-use spacearm_model::integrate::OdeSystem;
+use spacearm_integrate::OdeSystem;
 use spacearm_spatial::{Base, Force, RobotDescription, Transform};
 
 use crate::closed_loop::Job;
@@ -298,7 +298,7 @@ pub trait Robot: Debug + Send + Sync + Any {
 
 impl dyn Robot {
     /// The planar arm behind this robot, if it is one.
-    pub fn planar(&self) -> Option<&spacearm_model::Model> {
+    pub fn planar(&self) -> Option<&spacearm_planar::Model> {
         self.as_any().downcast_ref()
     }
 

@@ -1,4 +1,4 @@
-//! The paper's planar arm (`spacearm-model`) as a [`Robot`] and a [`Plant`]: its fast kernel
+//! The paper's planar arm (`spacearm-planar`) as a [`Robot`] and a [`Plant`]: its fast kernel
 //! behind the common interface, in the paper's conventions (the x–y plane, angles from +y,
 //! gravity along −y, q = `[x0, y0, θ0, q…]` on a free base).
 
@@ -6,7 +6,7 @@ use std::any::Any;
 use std::sync::Arc;
 
 use nalgebra::{DMatrix, Matrix3, Vector3};
-use spacearm_model::{ArmOde, Data, Model, Mount};
+use spacearm_planar::{ArmOde, Data, Model, Mount};
 use spacearm_spatial::{Base, Force, RobotDescription, Transform};
 
 use super::{Plant, Robot, Sizes, Skeleton, Workspace, World, skeleton};
@@ -30,7 +30,7 @@ fn tool_angle(model: &Model, q: &[f64]) -> f64 {
 
 impl Plant for Model {
     type Ode<'m> = ArmOde<'m>;
-    type OdeError = spacearm_model::ModelError;
+    type OdeError = spacearm_planar::ModelError;
     type Scratch = Data;
 
     fn ode(&self) -> ArmOde<'_> {
@@ -207,7 +207,7 @@ impl Robot for Model {
     ) -> Result<(), SimError> {
         let d = data(ws)?;
         if a.len() != self.nq() {
-            return Err(spacearm_model::ModelError::Dimension {
+            return Err(spacearm_planar::ModelError::Dimension {
                 what: "a",
                 expected: self.nq(),
                 got: a.len(),

@@ -3,7 +3,7 @@
 //! plane with the base body as the uniform square of its mass and inertia; a tree is every
 //! moving joint's origin with a free base as the uniform box of its inertia.
 
-use spacearm_model::{Arm, Model};
+use spacearm_planar::{Arm, Model};
 use spacearm_spatial::{JointKind, Transform, V3};
 
 use super::TreePlant;

@@ -2,7 +2,7 @@
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
-use spacearm_model::{Elbow, Model};
+use spacearm_planar::{Elbow, Model};
 
 use super::simulation::Grid;
 use crate::closed_loop::MAX_REFERENCE_RATE;
@@ -189,7 +189,7 @@ fn dls_start(
     }
     let (settings, resolved) = ik_settings(ik, plant.n_joints(), free)?;
     let (base0, base_v0) = base_start(init, free, false)?;
-    let fixed = plant.remount(spacearm_model::Mount::Fixed { g: 0.0 })?;
+    let fixed = plant.remount(spacearm_planar::Mount::Fixed { g: 0.0 })?;
     // The path in the task frame (joint 1 at the origin, the base's starting attitude), which
     // is the bolted-down arm's world, then the desired end effector where the base starts.
     let in_plane = |origin: Vector3<f64>, angle: f64| Path3::InPlane {

@@ -103,7 +103,7 @@ enum TrajectoryKind {
     JointCsv,
 }
 
-spacearm_model::keyword_serde!(TrajectoryKind {
+spacearm_planar::keyword_serde!(TrajectoryKind {
     Circle = "circle",
     PointToPoint = "point-to-point",
     Csv = "csv",

@@ -1,7 +1,7 @@
 //! `[plant]`: the arm and where it is.
 
 use serde::{Deserialize, Serialize};
-use spacearm_model::{Arm, Model, ModelError, Mount};
+use spacearm_planar::{Arm, Model, ModelError, Mount};
 
 use crate::error::SimError;
 use crate::values::{Gains, bad, gravity};
@@ -14,7 +14,7 @@ pub enum BaseKind {
     Free,
 }
 
-spacearm_model::keyword_serde!(BaseKind {
+spacearm_planar::keyword_serde!(BaseKind {
     Fixed = "fixed",
     Free = "free"
 });
@@ -280,7 +280,7 @@ fn model_error_key(e: ModelError, prefix: &str) -> SimError {
             format!("{prefix}g"),
             format!(
                 "got {value:?}, expected 0 <= g <= {} m/s² (along -y)",
-                spacearm_model::MAX_GRAVITY
+                spacearm_planar::MAX_GRAVITY
             ),
         ),
         other => (prefix.trim_end_matches('.').to_string(), other.to_string()),

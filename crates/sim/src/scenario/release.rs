@@ -1,7 +1,7 @@
 //! `[release]`: beyond the paper, a ground-to-orbit transition in one run.
 
 use serde::{Deserialize, Serialize};
-use spacearm_model::{Arm, Model, Mount};
+use spacearm_planar::{Arm, Model, Mount};
 
 use super::plant::arm_model;
 use super::simulation::Grid;

@@ -25,7 +25,7 @@ pub enum IntegratorKind {
     Dopri5,
 }
 
-spacearm_model::keyword_serde!(IntegratorKind {
+spacearm_planar::keyword_serde!(IntegratorKind {
     Rk4 = "rk4",
     Dopri5 = "dopri5"
 });

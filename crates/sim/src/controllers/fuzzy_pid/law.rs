@@ -19,7 +19,7 @@ pub enum TableAssignment {
     Swapped,
 }
 
-spacearm_model::keyword_serde!(TableAssignment {
+spacearm_planar::keyword_serde!(TableAssignment {
     AsPrinted = "as-printed",
     Swapped = "swapped"
 });
@@ -45,7 +45,7 @@ pub enum GainScheduling {
     Relative,
 }
 
-spacearm_model::keyword_serde!(GainScheduling {
+spacearm_planar::keyword_serde!(GainScheduling {
     Absolute = "absolute",
     Relative = "relative"
 });
@@ -60,7 +60,7 @@ pub enum GainFloor {
     Zero,
 }
 
-spacearm_model::keyword_serde!(GainFloor {
+spacearm_planar::keyword_serde!(GainFloor {
     None = "none",
     Zero = "zero"
 });

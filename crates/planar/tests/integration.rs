@@ -5,10 +5,10 @@ use crate::common;
 
 use approx::assert_relative_eq;
 use common::*;
-use spacearm_model::integrate::{
+use spacearm_integrate::{
     DormandPrince, DormandPrinceOptions, IntegrateError, OdeSystem, Rk4,
 };
-use spacearm_model::{ArmOde, Model, Mount};
+use spacearm_planar::{ArmOde, Model, Mount};
 
 fn energy(model: &Model, x: &[f64]) -> f64 {
     let mut d = model.data();
@@ -299,7 +299,7 @@ fn long_chain(n: usize, mount: Mount) -> Model {
     let links = (0..n)
         .map(|i| {
             let s = (i as f64 * 0.7).sin();
-            spacearm_model::Link {
+            spacearm_planar::Link {
                 a: 0.2 + 0.05 * s,
                 b: 0.25 - 0.04 * s,
                 mass: 1.0 + 0.3 * s,
@@ -307,12 +307,12 @@ fn long_chain(n: usize, mount: Mount) -> Model {
             }
         })
         .collect();
-    let base = Some(spacearm_model::BaseBody {
+    let base = Some(spacearm_planar::BaseBody {
         mass: 40.0,
         inertia: 6.0,
         b: 0.5,
     });
-    Model::new(spacearm_model::Arm { base, links }, mount).unwrap()
+    Model::new(spacearm_planar::Arm { base, links }, mount).unwrap()
 }
 
 /// Largest change of `invariant` along an RK4 run of `ode` from `x0` over `t_end` in `steps`.

@@ -6,7 +6,7 @@
 //! absolute angle φ points along (−sin φ, cos φ), gravity along −y.
 //!
 //! ```
-//! use spacearm_model::{Model, Mount};
+//! use spacearm_planar::{Model, Mount};
 //! let model = Model::paper_table4(Mount::FreeFloating);
 //! let mut data = model.data();
 //! let q = [0.0, 0.0, 0.0, 0.3, -0.4];
@@ -20,7 +20,7 @@ mod data;
 mod dynamics;
 mod error;
 mod fast;
-pub mod integrate;
+
 mod keyword;
 mod kinematics;
 mod plant;

@@ -1,7 +1,7 @@
 #![allow(dead_code)]
 
 use proptest::prelude::*;
-use spacearm_model::{Arm, BaseBody, Link, Model, Mount};
+use spacearm_planar::{Arm, BaseBody, Link, Model, Mount};
 
 /// Random link parameters in a physically plausible box.
 pub fn link() -> impl Strategy<Value = Link> {

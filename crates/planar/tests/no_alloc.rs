@@ -4,8 +4,8 @@
 //! and the articulated-body path, energies, momenta).
 
 use nalgebra::SVector;
-use spacearm_model::integrate::{DormandPrince, DormandPrinceOptions, Rk4};
-use spacearm_model::{Arm, ArmOde, Link, Model, Mount};
+use spacearm_integrate::{DormandPrince, DormandPrinceOptions, Rk4};
+use spacearm_planar::{Arm, ArmOde, Link, Model, Mount};
 use spacearm_testkit::{CountingAllocator, allocations_during};
 
 #[global_allocator]
@@ -48,7 +48,7 @@ fn integrator_steps_do_not_allocate() {
 }
 
 /// Every function that computes into `Data`, once, for a state of the model's size.
-fn every_data_function(model: &Model, d: &mut spacearm_model::Data, q: &[f64], qd: &[f64]) {
+fn every_data_function(model: &Model, d: &mut spacearm_planar::Data, q: &[f64], qd: &[f64]) {
     let tau: [f64; 16] = std::array::from_fn(|i| 0.5 - 0.1 * i as f64);
     let tau = &tau[..model.n_joints()];
     let mut g = [0.0; 19];

@@ -7,8 +7,8 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::SVector;
-use spacearm_model::integrate::Rk4;
-use spacearm_model::{Arm, ArmOde, BaseBody, Link, Model, Mount};
+use spacearm_integrate::Rk4;
+use spacearm_planar::{Arm, ArmOde, BaseBody, Link, Model, Mount};
 
 fn forward_dynamics(c: &mut Criterion) {
     let fixed = Model::paper_table4(Mount::Fixed { g: 9.8 });

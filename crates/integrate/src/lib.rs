@@ -49,8 +49,8 @@ impl OdeState for DVector<f64> {
     }
 }
 
-/// A right-hand side ẋ = f(t, x). `&mut self` lets it keep scratch space (e.g. a model's
-/// [`crate::Data`]); an `Err` stops the integration (e.g. a state that went non-finite).
+/// A right-hand side ẋ = f(t, x). `&mut self` lets it keep scratch space (e.g. an engine's
+/// per-state data); an `Err` stops the integration (e.g. a state that went non-finite).
 pub trait OdeSystem<S: OdeState> {
     type Error;
     fn derivative(&mut self, t: f64, x: &S, dxdt: &mut S) -> Result<(), Self::Error>;

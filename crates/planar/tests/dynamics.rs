@@ -7,7 +7,7 @@ use approx::assert_relative_eq;
 use common::*;
 use nalgebra::DVector;
 use proptest::prelude::*;
-use spacearm_model::{Model, ModelError, Mount};
+use spacearm_planar::{Model, ModelError, Mount};
 
 fn shifted(q: &[f64], i: usize, h: f64) -> Vec<f64> {
     let mut v = q.to_vec();
@@ -25,12 +25,12 @@ fn along(q: &[f64], dir: &[f64], h: f64) -> Vec<f64> {
 fn bias_from_lagrangian(model: &Model, q: &[f64], qd: &[f64]) -> DVector<f64> {
     let mut d = model.data();
     let nq = model.nq();
-    let t = |d: &mut spacearm_model::Data, q: &[f64], qd: &[f64]| {
+    let t = |d: &mut spacearm_planar::Data, q: &[f64], qd: &[f64]| {
         model.kinetic_energy(d, q, qd).unwrap()
     };
-    let v = |d: &mut spacearm_model::Data, q: &[f64]| model.potential_energy(d, q).unwrap();
+    let v = |d: &mut spacearm_planar::Data, q: &[f64]| model.potential_energy(d, q).unwrap();
     let dv = 1e-3; // T is quadratic in q̇: central differences in q̇ are exact up to round-off.
-    let momentum = |d: &mut spacearm_model::Data, q: &[f64], i: usize| {
+    let momentum = |d: &mut spacearm_planar::Data, q: &[f64], i: usize| {
         (t(d, q, &shifted(qd, i, dv)) - t(d, q, &shifted(qd, i, -dv))) / (2.0 * dv)
     };
     let eps = 1e-5;
@@ -86,9 +86,9 @@ fn fixed_two_link_mass_matrix_and_gravity_match_the_textbook_closed_form() {
 #[test]
 fn single_link_pendulum_obeys_its_equation_of_motion() {
     // I_pivot q̈ = τ + m g a sin q (angle from the upward vertical: gravity tips it over).
-    let arm = spacearm_model::Arm {
+    let arm = spacearm_planar::Arm {
         base: None,
-        links: vec![spacearm_model::Link {
+        links: vec![spacearm_planar::Link {
             a: 0.4,
             b: 0.6,
             mass: 2.0,
@@ -175,14 +175,14 @@ fn bad_states_are_errors_not_panics() {
             ..
         })
     ));
-    let bad = spacearm_model::Arm {
-        links: vec![spacearm_model::Link {
+    let bad = spacearm_planar::Arm {
+        links: vec![spacearm_planar::Link {
             a: 0.5,
             b: 0.5,
             mass: -1.0,
             inertia: 0.1,
         }],
-        ..spacearm_model::Arm::paper_table4()
+        ..spacearm_planar::Arm::paper_table4()
     };
     assert!(matches!(
         Model::new(bad, Mount::Fixed { g: 9.8 }),
@@ -194,14 +194,14 @@ fn bad_states_are_errors_not_panics() {
     ));
     assert!(matches!(
         Model::new(
-            spacearm_model::Arm::paper_table4(),
+            spacearm_planar::Arm::paper_table4(),
             Mount::Fixed { g: -1.0 }
         ),
         Err(ModelError::InvalidGravity { .. })
     ));
     // Gravity is bounded: at 1e300 the gravity forces overflow.
-    let gravity = |g| Model::new(spacearm_model::Arm::paper_table4(), Mount::Fixed { g });
-    assert!(gravity(spacearm_model::MAX_GRAVITY).is_ok());
+    let gravity = |g| Model::new(spacearm_planar::Arm::paper_table4(), Mount::Fixed { g });
+    assert!(gravity(spacearm_planar::MAX_GRAVITY).is_ok());
     for g in [1000.5, 1e300] {
         let err = gravity(g).unwrap_err();
         assert!(matches!(err, ModelError::InvalidGravity { .. }), "{err}");

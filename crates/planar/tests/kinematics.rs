@@ -7,7 +7,7 @@ use approx::assert_relative_eq;
 use common::*;
 use nalgebra::{DVector, Vector2};
 use proptest::prelude::*;
-use spacearm_model::{
+use spacearm_planar::{
     Elbow, Model, ModelError, Mount, two_link_ik, two_link_jacobian, two_link_joint_rates,
 };
 
@@ -51,9 +51,9 @@ fn unreachable_targets_name_the_point_and_the_annulus() {
     assert!(err.to_string().contains("[0.5, 1.5]"), "{err}");
     assert!(two_link_ik(1.0, 0.5, Vector2::new(0.1, 0.1), Elbow::Negative).is_err());
     let three = Model::new(
-        spacearm_model::Arm {
-            links: vec![spacearm_model::Arm::paper_table4().links[0]; 3],
-            ..spacearm_model::Arm::paper_table4()
+        spacearm_planar::Arm {
+            links: vec![spacearm_planar::Arm::paper_table4().links[0]; 3],
+            ..spacearm_planar::Arm::paper_table4()
         },
         Mount::Fixed { g: 0.0 },
     )

@@ -14,8 +14,8 @@
 use std::hint::black_box;
 
 use nalgebra::SVector;
-use spacearm_model::integrate::Rk4;
-use spacearm_model::{Arm, ArmOde, BaseBody, Link, Model, Mount};
+use spacearm_integrate::Rk4;
+use spacearm_planar::{Arm, ArmOde, BaseBody, Link, Model, Mount};
 
 /// A chain of `n` links whose parameters vary along it (the bench's `long_chain`).
 fn chain(n: usize, mount: Mount) -> Model {

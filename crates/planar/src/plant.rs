@@ -4,7 +4,7 @@
 use crate::chain::Model;
 use crate::data::Data;
 use crate::error::ModelError;
-use crate::integrate::{OdeState, OdeSystem};
+use spacearm_integrate::{OdeState, OdeSystem};
 
 /// ẋ = (q̇, M⁻¹(τ − h)) with `tau` held. Owns its scratch [`Data`], borrows the model.
 #[derive(Debug, Clone)]

@@ -5,7 +5,7 @@
 
 use libfuzzer_sys::fuzz_target;
 
-#[path = "../../crates/sim/tests/common/fuzz_check.rs"]
+#[path = "../../crates/scenario/tests/common/fuzz_check.rs"]
 mod fuzz_check;
 
 fuzz_target!(|data: &[u8]| fuzz_check::scenario(data));

@@ -7,7 +7,7 @@ use clap::{Args, ValueEnum};
 use nalgebra::DMatrix;
 use serde_json::{Map, Value, json};
 use spacearm_planar::{Arm, Data, MAX_GRAVITY, Model, ModelError, Mount};
-use spacearm_sim::scenario::arm_model;
+use spacearm_scenario::arm_model;
 
 use crate::checked_json::{Field, add_checked};
 use crate::load::{ReadLimit, finite_f64, locate, parse_toml, read_text};

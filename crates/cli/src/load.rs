@@ -1,7 +1,9 @@
 //! Reading input files with errors that say where: `FILE:LINE:COL: key …: what was expected`.
-//! The reading itself lives in `spacearm_sim::load`, shared with the Python package.
+//! The reading itself lives in `spacearm_scenario::load`, shared with the Python package.
 
-pub use spacearm_sim::load::{ReadLimit, locate, parse_toml, read_at_most, read_text, toml_value};
+pub use spacearm_scenario::load::{
+    ReadLimit, locate, parse_toml, read_at_most, read_text, toml_value,
+};
 
 /// A clap value parser for finite numbers: NaN and infinities are bad input, not values.
 pub fn finite_f64(s: &str) -> Result<f64, String> {

@@ -7,7 +7,7 @@ use std::time::Instant;
 use clap::Args;
 use spacearm_output::OutputFolder;
 use spacearm_output::reproduce::write_reproduction;
-use spacearm_sim::paper;
+use spacearm_paper as paper;
 
 use crate::progress::Progress;
 

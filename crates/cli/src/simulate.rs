@@ -7,8 +7,8 @@ use std::time::{Duration, Instant};
 
 use anyhow::Context;
 use clap::Args;
+use spacearm_scenario::Case;
 use spacearm_sim::metrics::worst;
-use spacearm_sim::scenario::Case;
 use spacearm_sim::{Metrics, Record};
 
 use spacearm_output::case::write_simulation;
@@ -33,12 +33,12 @@ pub struct SimulateArgs {
     quiet: bool,
 }
 
-pub use spacearm_sim::load::{Template, load_case};
+pub use spacearm_scenario::load::{Template, load_case};
 
 /// Planned RK4 steps beyond which `simulate` shows its progress on a terminal from the start.
 const LONG_RUN_STEPS: u64 = 1_000_000;
 
-/// [`spacearm_sim::load::run_case`], with progress on stderr (see [`Progress`]) once the run proves long: more than
+/// [`spacearm_scenario::load::run_case`], with progress on stderr (see [`Progress`]) once the run proves long: more than
 /// [`LONG_RUN_STEPS`] RK4 steps planned, or still running after a second (the only sign for
 /// Dormand–Prince, whose steps are not known ahead). Nothing for a short run or with `quiet`.
 fn run_case_showing_progress(case: &Case, quiet: bool) -> anyhow::Result<Record> {

@@ -7,8 +7,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use anyhow::{Context, bail};
 use clap::Args;
-use spacearm_sim::study::{self, Budget, Contender, Presets};
-use spacearm_sim::tune::CmaEs;
+use spacearm_paper::study::{self, Budget, Contender, Presets};
+use spacearm_tune::CmaEs;
 
 use spacearm_output::OutputFolder;
 use spacearm_output::study::{summary, write_study};

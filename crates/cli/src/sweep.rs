@@ -8,7 +8,7 @@ use clap::Args;
 use rayon::prelude::*;
 use spacearm_output::sweep::write_sweep;
 use spacearm_output::{OutputFolder, default_dest};
-use spacearm_sim::sweep::{Axis, RunOutcome, check_grid, run_combination};
+use spacearm_scenario::sweep::{Axis, RunOutcome, check_grid, run_combination};
 
 use crate::progress::Progress;
 use crate::simulate::Template;

@@ -7,11 +7,9 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, bail};
 use clap::Args;
 use serde_json::{Value, json};
-use spacearm_sim::tune::objective::{Cost, Objective};
-use spacearm_sim::tune::session::{
-    self, Evaluation, Param, Search, case, evaluate, score, start_value,
-};
-use spacearm_sim::tune::{Bounds, CmaEs};
+use spacearm_tune::objective::{Cost, Objective};
+use spacearm_tune::session::{self, Evaluation, Param, Search, case, evaluate, score, start_value};
+use spacearm_tune::{Bounds, CmaEs};
 
 use crate::progress::Progress;
 use crate::simulate::Template;

@@ -4,7 +4,7 @@
 use crate::common;
 
 use common::spacearm;
-use spacearm_sim::study::{Contender, Presets, cost};
+use spacearm_paper::study::{Contender, Presets, cost};
 
 #[test]
 fn a_short_study_writes_presets_that_rerun_to_their_recorded_cost() {

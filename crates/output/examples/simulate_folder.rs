@@ -8,8 +8,8 @@ use std::path::PathBuf;
 
 use spacearm_output::OutputFolder;
 use spacearm_output::case::write_simulation;
+use spacearm_scenario::load::{load_case, run_case};
 use spacearm_sim::Metrics;
-use spacearm_sim::load::{load_case, run_case};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);

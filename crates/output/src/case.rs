@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use serde_json::json;
-use spacearm_sim::scenario::Case;
+use spacearm_scenario::Case;
 use spacearm_sim::{Metrics, Record};
 
 use crate::charts::{self, CaseInfo};

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use crate::error::{IoContext, OutputError};
 use serde_json::{Value, json};
-use spacearm_sim::scenario::{Case, Scenario};
+use spacearm_scenario::{Case, Scenario};
 use spacearm_sim::{Metrics, Record};
 
 /// A CSV file: the csv crate quotes a field that needs it (a key holding a comma, an error

@@ -1,4 +1,4 @@
-//! `report.html` of `spacearm reproduce`: the Markdown report (from [`spacearm_sim::paper::report`])
+//! `report.html` of `spacearm reproduce`: the Markdown report (from [`spacearm_paper::report`])
 //! as one styled page, with the arm in motion (see [`crate::report_html`]) ahead of the figures.
 
 /// The report as one self-contained HTML page (same content as the Markdown, styled), for

@@ -5,8 +5,8 @@ use std::path::Path;
 
 use rayon::prelude::*;
 use serde_json::{Value, json};
+use spacearm_paper::{self as paper, AblationRow, BeyondCase, PaperCase, Reproduction, Run};
 use spacearm_sim::Record;
-use spacearm_sim::paper::{self, AblationRow, BeyondCase, PaperCase, Reproduction, Run};
 
 use crate::case::write_case;
 use crate::charts::{self, Signal};

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use spacearm_sim::study::{self, Evaluation, Presets};
+use spacearm_paper::study::{self, Evaluation, Presets};
 
 use crate::charts;
 use crate::error::OutputError;
@@ -38,7 +38,7 @@ pub fn write_study(
             "Joint errors through the ground-to-orbit release, tuned controllers",
             spacearm_plot::record_figures::Signal::Error,
             &runs,
-            Some(spacearm_sim::paper::RELEASE_AT),
+            Some(spacearm_paper::RELEASE_AT),
         )?;
         Some("errors-through-release.png")
     } else {

@@ -5,9 +5,9 @@
 use std::path::Path;
 
 use serde_json::{Value, json};
+use spacearm_scenario::sweep::{Axis, RunOutcome, show_value};
 use spacearm_sim::Metrics;
 use spacearm_sim::metrics::worst;
-use spacearm_sim::sweep::{Axis, RunOutcome, show_value};
 
 use crate::charts;
 use crate::error::{IoContext, OutputError};

@@ -5,9 +5,7 @@ use crate::common;
 
 use approx::assert_relative_eq;
 use common::*;
-use spacearm_integrate::{
-    DormandPrince, DormandPrinceOptions, IntegrateError, OdeSystem, Rk4,
-};
+use spacearm_integrate::{DormandPrince, DormandPrinceOptions, IntegrateError, OdeSystem, Rk4};
 use spacearm_planar::{ArmOde, Model, Mount};
 
 fn energy(model: &Model, x: &[f64]) -> f64 {

@@ -91,9 +91,9 @@ impl Engine {
                 ))
             })?,
         };
-        let text = spacearm_sim::load::read_text(
+        let text = spacearm_scenario::load::read_text(
             std::path::Path::new(path),
-            spacearm_sim::load::ReadLimit::FUZZY_SYSTEM,
+            spacearm_scenario::load::ReadLimit::FUZZY_SYSTEM,
         )
         .map_err(crate::chain)?;
         Self::from_string(&text, format.as_str()).map_err(|e| error(format!("{path}: {e}")))

@@ -89,9 +89,9 @@ fn build(source: Source) -> PyResult<Model> {
         ("planar", Some(text)) => {
             let mount = planar_mount(&source.base, source.g)?;
             let path = Path::new(&source.name);
-            let arm: Arm = spacearm_sim::load::parse_toml(path, text).map_err(chain)?;
-            let model = spacearm_sim::scenario::arm_model(&arm, mount, "")
-                .map_err(|e| chain(spacearm_sim::load::locate(path, text, e.into())))?;
+            let arm: Arm = spacearm_scenario::load::parse_toml(path, text).map_err(chain)?;
+            let model = spacearm_scenario::arm_model(&arm, mount, "")
+                .map_err(|e| chain(spacearm_scenario::load::locate(path, text, e.into())))?;
             Arc::new(model)
         }
         ("urdf", Some(text)) => {
@@ -105,8 +105,8 @@ fn build(source: Source) -> PyResult<Model> {
 }
 
 /// A model file's text, bounded as `limit` says.
-fn read(path: &str, limit: spacearm_sim::load::ReadLimit) -> PyResult<String> {
-    spacearm_sim::load::read_text(Path::new(path), limit).map_err(chain)
+fn read(path: &str, limit: spacearm_scenario::load::ReadLimit) -> PyResult<String> {
+    spacearm_scenario::load::read_text(Path::new(path), limit).map_err(chain)
 }
 
 /// One state's inputs, in the order the operation takes them.
@@ -209,7 +209,7 @@ impl Model {
     #[pyo3(signature = (path=None, base="fixed", g=None))]
     fn planar(path: Option<&str>, base: &str, g: Option<f64>) -> PyResult<Self> {
         let text = path
-            .map(|p| read(p, spacearm_sim::load::ReadLimit::TOML))
+            .map(|p| read(p, spacearm_scenario::load::ReadLimit::TOML))
             .transpose()?;
         build(Source {
             kind: "planar".into(),
@@ -240,7 +240,7 @@ impl Model {
     #[pyo3(signature = (path, base="fixed", g=None))]
     fn urdf(path: &str, base: &str, g: Option<f64>) -> PyResult<Self> {
         Self::urdf_from_string(
-            &read(path, spacearm_sim::load::ReadLimit::URDF)?,
+            &read(path, spacearm_scenario::load::ReadLimit::URDF)?,
             base,
             g,
             path,

@@ -13,7 +13,7 @@ use pyo3::types::{PyDict, PyTuple};
 use spacearm_output::OutputFolder;
 use spacearm_output::error::chain_text;
 use spacearm_output::reproduce::write_reproduction;
-use spacearm_sim::load::{Files, ReadLimit, Template, read_text, run_case};
+use spacearm_scenario::load::{Files, ReadLimit, Template, read_text, run_case};
 use spacearm_sim::{Metrics, Record};
 
 use crate::convert::{dict_to_table, table_to_py};
@@ -213,7 +213,7 @@ pub fn reproduce(py: Python<'_>, out: Option<PathBuf>, plots: bool) -> PyResult<
         .transpose()
         .map_err(output_error)?;
     let rep = py
-        .detach(|| spacearm_sim::paper::reproduce(&|_| {}))
+        .detach(|| spacearm_paper::reproduce(&|_| {}))
         .map_err(error)?;
     if let Some(claim) = claim {
         py.detach(|| claim.commit(|dir| write_reproduction(dir, &rep, plots, &|| {})))
@@ -229,7 +229,7 @@ fn output_error(e: spacearm_output::OutputError) -> PyErr {
 
 fn reproduction_dict<'py>(
     py: Python<'py>,
-    rep: &spacearm_sim::paper::Reproduction,
+    rep: &spacearm_paper::Reproduction,
 ) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
     let claims = serde_json::to_string(&rep.claims).map_err(error)?;

@@ -1,5 +1,5 @@
 //! `spacearm._native.Sweep`: the runs of a sweep (a grid of key values, or rows of samples)
-//! computed by `spacearm_sim::sweep` in batches, with the GIL released, so that a batch can be
+//! computed by `spacearm_scenario::sweep` in batches, with the GIL released, so that a batch can be
 //! a Dask task. Each run's row is the one `spacearm sweep` writes to `sweep.csv`.
 
 use std::sync::Arc;
@@ -8,8 +8,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyTuple};
 use spacearm_output::sweep::{headline_numbers, table_columns};
-use spacearm_sim::load::Template;
-use spacearm_sim::sweep::{
+use spacearm_scenario::load::Template;
+use spacearm_scenario::sweep::{
     Axis, MAX_RUNS, RunOutcome, SweepGrid, check_grid, check_keys, run_combination, run_values,
 };
 

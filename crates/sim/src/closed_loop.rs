@@ -7,29 +7,12 @@
 use spacearm_integrate::{DormandPrince, DormandPrinceOptions, IntegrateError, Rk4};
 use spacearm_planar::{Model, ModelError};
 
-use crate::controller::{Command, Controller, DynController, Measurement};
+use crate::controller::{Command, Controller, Measurement};
 use crate::error::{Input, SimError};
-use crate::plant::{Plant, Robot};
+use crate::plant::{Job, Plant};
 use crate::record::Record;
 use crate::reference::JointReference;
-
-/// How the plant is integrated over one control period.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Integrator {
-    /// Classical RK4 with `substeps` equal steps per control period.
-    Rk4 { substeps: usize },
-    /// Adaptive Dormand–Prince 5(4), landing on every control instant.
-    DormandPrince { rtol: f64, atol: f64 },
-}
-
-impl Integrator {
-    pub fn name(&self) -> &'static str {
-        match self {
-            Integrator::Rk4 { .. } => "rk4",
-            Integrator::DormandPrince { .. } => "dopri5",
-        }
-    }
-}
+pub use crate::settings::{Integrator, SensorNoise};
 
 /// Most plant integration steps one run may take. RK4's are known before the run (control
 /// periods × substeps) and a run asking for more is refused before any work; Dormand–Prince's,
@@ -95,18 +78,6 @@ impl WorkLimit {
         WorkLimit {
             steps_per_run: u64::try_from(steps).unwrap_or(u64::MAX),
             ..self
-        }
-    }
-}
-
-impl Integrator {
-    /// Plant steps a run of `periods` control periods takes, when known before it runs (RK4).
-    pub fn planned_steps(&self, periods: usize) -> Option<u64> {
-        match *self {
-            Integrator::Rk4 { substeps } => {
-                Some((periods as u64).saturating_mul(substeps.max(1) as u64))
-            }
-            Integrator::DormandPrince { .. } => None,
         }
     }
 }
@@ -376,21 +347,6 @@ pub struct RunOptions<'a, P = Model> {
     pub progress: Option<&'a dyn Fn(usize, usize)>,
     /// Noise on what the controller measures; the record keeps the true motion.
     pub noise: Option<SensorNoise>,
-}
-
-/// Gaussian noise added to the joint angles and rates the controller sees, independent at each
-/// sample and joint, from a seeded generator (the same seed, the same run).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SensorNoise {
-    /// Standard deviation on q, rad.
-    pub q: f64,
-    /// Standard deviation of independent noise on q̇, rad/s.
-    pub qd: f64,
-    /// Whether q̇ also carries the angle noise differenced over the period, (n_k − n_{k−1})/dt,
-    /// as a rate differenced from the noisy angles does: variance 2σ²/dt², correlated with the
-    /// angle's noise and −½ from one sample to the next.
-    pub differenced: bool,
-    pub seed: u64,
 }
 
 impl<P> Clone for RunOptions<'_, P> {
@@ -815,35 +771,6 @@ fn torque_runaway(t: f64, tau: &[f64], bound: f64) -> SimError {
             j + 1
         ),
     )
-}
-
-/// One run of the closed loop on a robot whose engine the caller need not know (see
-/// [`crate::plant::Robot::simulate`]): everything [`simulate_with`] takes but the plant.
-#[derive(Clone, Copy)]
-pub struct Job<'a> {
-    pub reference: &'a JointReference,
-    pub controller: &'a dyn DynController,
-    /// Starting state `[q; v]`.
-    pub x0: &'a [f64],
-    pub integrator: Integrator,
-    /// The sample of a ground-to-orbit release, and the same arm in orbit (same engine).
-    pub release: Option<(usize, &'a dyn Robot)>,
-    /// See [`RunOptions::torque_limit`].
-    pub torque_limit: Option<&'a [f64]>,
-    /// See [`RunOptions::progress`].
-    pub progress: Option<&'a dyn Fn(usize, usize)>,
-    /// See [`RunOptions::noise`].
-    pub noise: Option<SensorNoise>,
-}
-
-impl std::fmt::Debug for Job<'_> {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Job")
-            .field("controller", &self.controller)
-            .field("integrator", &self.integrator)
-            .field("release", &self.release.map(|(k, _)| k))
-            .finish_non_exhaustive()
-    }
 }
 
 /// [`Job`] on plant `P`, monomorphised: what each engine's [`Robot::simulate`] calls.

@@ -3,11 +3,6 @@
 //! error, scratch) in its `State` (rapier's parameters/state split).
 
 use std::any::Any;
-use std::sync::Arc;
-
-use spacearm_spatial::Base;
-
-use crate::plant::{Robot, Workspace};
 
 use crate::error::SimError;
 
@@ -25,15 +20,7 @@ pub struct Measurement<'a> {
     pub qd: &'a [f64],
 }
 
-/// Names of what a controller publishes at every sample besides its torques, for the record
-/// and the figures. The closed loop knows no particular controller: it records these by name.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct Signals {
-    /// One value per joint each, e.g. the gains in force `["kp", "ki", "kd"]`.
-    pub per_joint: &'static [&'static str],
-    /// One value each, e.g. a gravity estimate `["g_hat"]`.
-    pub scalar: &'static [&'static str],
-}
+pub use crate::record::Signals;
 
 /// What a PID-like controller publishes: the gains in force at each sample.
 pub const GAINS: &[&str] = &["kp", "ki", "kd"];
@@ -198,69 +185,5 @@ impl ErrorRate {
             ErrorRate::Rate => "rate",
             ErrorRate::Difference => "difference",
         }
-    }
-}
-
-/// Gravity compensation with a ground model: G(q; g_model) of the same arm bolted to the ground,
-/// at the measured joint angles. It knows nothing of the base attitude, so in orbit it keeps
-/// compensating a gravity that is not there.
-#[derive(Debug, Clone)]
-pub struct GravityModel {
-    /// The arm bolted down (its own gravity is not read: see [`Robot::gravity_torques`]).
-    ground: Arc<dyn Robot>,
-    pub g: f64,
-}
-
-/// Scratch of a [`GravityModel`], made once per run.
-pub type GravityScratch = Workspace;
-
-impl GravityModel {
-    /// The ground model of `plant`: the same arm bolted to the world at its root, gravity `g`.
-    pub fn new(plant: &dyn Robot, g: f64) -> Result<Self, SimError> {
-        Ok(GravityModel {
-            ground: plant.on_base(Base::Fixed { g })?,
-            g,
-        })
-    }
-
-    pub fn scratch(&self) -> GravityScratch {
-        self.ground.workspace()
-    }
-
-    /// G(q; g) into `buf`.
-    #[inline]
-    fn gravity_into(
-        &self,
-        d: &mut GravityScratch,
-        q: &[f64],
-        g: f64,
-        buf: &mut [f64],
-    ) -> Result<(), SimError> {
-        self.ground.gravity_torques(d, q, g, buf)
-    }
-
-    /// G(q; 1) into `buf`: gravity torques are linear in g, so this is their regressor.
-    pub fn unit_into(
-        &self,
-        d: &mut GravityScratch,
-        q: &[f64],
-        buf: &mut [f64],
-    ) -> Result<(), SimError> {
-        self.gravity_into(d, q, 1.0, buf)
-    }
-
-    /// Add G(q; g) to `tau`.
-    pub fn add_to(
-        &self,
-        d: &mut GravityScratch,
-        q: &[f64],
-        buf: &mut [f64],
-        tau: &mut [f64],
-    ) -> Result<(), SimError> {
-        self.gravity_into(d, q, self.g, buf)?;
-        for (t, g) in tau.iter_mut().zip(buf.iter()) {
-            *t += g;
-        }
-        Ok(())
     }
 }

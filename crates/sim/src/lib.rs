@@ -1,24 +1,23 @@
-//! Trajectories, controllers, the closed loop, metrics and scenarios.
+//! The simulation core of spacearm: the robot interface both engines implement (the planar
+//! arm's and the URDF trees'), the closed loop (controller sampled with zero-order hold, plant
+//! integrated between samples), the controllers as a registry of kinds, task- and joint-space
+//! references with their inverse kinematics, records and metrics. Typed errors
+//! ([`SimError`]); no scenario files, no I/O (see `spacearm-scenario` for those).
 
 pub mod closed_loop;
 pub mod controller;
 pub mod controllers;
+pub mod defaults;
 pub mod error;
 pub mod ik;
 pub mod joint_trajectory;
-pub mod load;
-mod markdown;
 pub mod metrics;
-pub mod paper;
 pub mod plant;
 pub mod record;
 pub mod reference;
 pub mod rng;
-pub mod scenario;
-pub mod study;
-pub mod sweep;
+pub mod settings;
 pub mod trajectory;
-pub mod tune;
 pub mod values;
 
 pub use error::SimError;

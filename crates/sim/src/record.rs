@@ -1,6 +1,16 @@
 //! The time series of one closed-loop run, one `Vec` per signal (column-major), sampled at every
 //! control instant t_k = k·dt, k = 0..=N.
 
+/// Names of what a controller publishes at every sample besides its torques, for the record
+/// and the figures. The closed loop knows no particular controller: it records these by name.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Signals {
+    /// One value per joint each, e.g. the gains in force `["kp", "ki", "kd"]`.
+    pub per_joint: &'static [&'static str],
+    /// One value each, e.g. a gravity estimate `["g_hat"]`.
+    pub scalar: &'static [&'static str],
+}
+
 /// Every signal a run records. Per-joint signals are indexed `[joint][sample]`.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Record {
@@ -15,7 +25,7 @@ pub struct Record {
     /// Joint torques applied from this sample to the next (zero-order hold), N·m.
     pub tau: Vec<Vec<f64>>,
     /// What the controller published per joint at each sample (see
-    /// [`crate::controller::Signals`]), e.g. the gains in force `kp`, `ki`, `kd`.
+    /// [`Signals`]), e.g. the gains in force `kp`, `ki`, `kd`.
     pub joint_signals: Vec<JointSignal>,
     /// Desired end-effector position, world frame, m.
     pub x_des: Vec<f64>,
@@ -67,12 +77,7 @@ pub struct Signal {
 impl Record {
     /// Empty record with room for `samples` samples of `joints` joints and the controller's
     /// signals.
-    pub fn with_capacity(
-        joints: usize,
-        samples: usize,
-        free_base: bool,
-        signals: crate::controller::Signals,
-    ) -> Self {
+    pub fn with_capacity(joints: usize, samples: usize, free_base: bool, signals: Signals) -> Self {
         let per_joint = || {
             (0..joints)
                 .map(|_| Vec::with_capacity(samples))

@@ -1,22 +1,5 @@
-//! The integration tests of `sim` as one test binary (one link, one set of
-//! monomorphised dependencies, tests of every file scheduled together); each module is
-//! one file of this folder. `no_alloc.rs` stays apart: it installs a global allocator.
+//! The integration tests of `sim` as one test binary; each module is one file of this folder.
+//! (The closed loop through scenario files is tested in `spacearm-scenario`, the paper's runs in
+//! `spacearm-paper`.)
 
-mod bounded;
-mod bounded_reads;
-mod builders;
-mod building_blocks;
-mod closed_loop;
-#[path = "common/fuzz_check.rs"]
-mod fuzz_check;
-mod fuzz_regressions;
-mod joint_space;
-mod model_free;
 mod planar_description;
-mod planar_dls;
-mod registry;
-mod spatial_loop;
-mod study;
-#[path = "common/tracking.rs"]
-mod tracking;
-mod tune;

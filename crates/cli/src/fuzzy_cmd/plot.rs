@@ -52,7 +52,7 @@ pub fn run(args: PlotArgs) -> anyhow::Result<()> {
     }
     let dest = args.out.clone().unwrap_or_else(|| {
         let stem = args.fis.file_stem().unwrap_or_default().to_string_lossy();
-        spacearm_output::default_dest("fuzzy-plot", &spacearm_sim::scenario::name_from(&stem))
+        spacearm_output::default_dest("fuzzy-plot", &spacearm_scenario::name_from(&stem))
     });
     let out = spacearm_output::OutputFolder::claim(&dest, "fuzzy-plot")?;
     out.commit(|tmp| draw_all(&system, &engine, tmp, args.grid))?;

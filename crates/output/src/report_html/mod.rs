@@ -15,8 +15,8 @@ pub use data::{Group, Run};
 use std::fmt::Write as _;
 
 use spacearm_plot::animation::{Motion, stride_for};
+use spacearm_scenario::Case;
 use spacearm_sim::Record;
-use spacearm_sim::scenario::Case;
 
 use crate::error::OutputError;
 

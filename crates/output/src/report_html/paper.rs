@@ -1,8 +1,8 @@
 //! The animated section of `reproduce`'s report: the paper's comparisons side by side (Fig. 9
 //! with Fig. 10, Fig. 12 with Fig. 13), the three releases into orbit, and any one case.
 
+use spacearm_paper::{BeyondCase, PaperCase, Reproduction};
 use spacearm_plot::animation::Motion;
-use spacearm_sim::paper::{BeyondCase, PaperCase, Reproduction};
 
 use super::{Group, Run, motion, section, title};
 use crate::error::OutputError;
@@ -10,7 +10,7 @@ use crate::error::OutputError;
 /// Every run of the reproduction (the paper's, then those beyond it) and the groups that play
 /// them, as the section's HTML.
 pub fn reproduce_section(rep: &Reproduction) -> Result<String, OutputError> {
-    let all: Vec<&spacearm_sim::paper::Run> = rep.runs.iter().chain(&rep.beyond).collect();
+    let all: Vec<&spacearm_paper::Run> = rep.runs.iter().chain(&rep.beyond).collect();
     let motions: Vec<Motion> = all
         .iter()
         .map(|r| motion(&r.case, &r.record))
@@ -52,7 +52,7 @@ pub fn reproduce_section(rep: &Reproduction) -> Result<String, OutputError> {
             title: "Ground to orbit: three controllers through the release".into(),
             note: format!(
                 "Bolted to the ground until {} s (dashed line on the plots), then free in orbit.",
-                spacearm_sim::paper::RELEASE_AT
+                spacearm_paper::RELEASE_AT
             ),
             runs: pick(&releases),
             pick: false,

@@ -3,8 +3,8 @@
 
 use std::fmt::Write as _;
 
+use spacearm_scenario::Case;
 use spacearm_sim::metrics::worst;
-use spacearm_sim::scenario::Case;
 use spacearm_sim::{Metrics, Record};
 
 use super::{Group, Run, escape, motion, page, section, title};

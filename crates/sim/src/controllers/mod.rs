@@ -22,6 +22,7 @@ pub mod adaptive;
 pub mod adrc;
 pub mod computed_torque;
 pub mod fuzzy_pid;
+pub mod gravity;
 pub mod pid;
 mod section;
 pub mod tde;

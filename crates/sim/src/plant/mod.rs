@@ -27,9 +27,11 @@ use nalgebra::DMatrix;
 use spacearm_integrate::OdeSystem;
 use spacearm_spatial::{Base, Force, RobotDescription, Transform};
 
-use crate::closed_loop::Job;
+use crate::controller::DynController;
 use crate::error::SimError;
 use crate::record::Record;
+use crate::reference::JointReference;
+use crate::settings::{Integrator, SensorNoise};
 
 pub use planar::{END_EFFECTOR, planar_description};
 pub use skeleton::{Skeleton, base_side};
@@ -290,7 +292,7 @@ pub trait Robot: Debug + Send + Sync + Any {
     ) -> Result<Vec<Vec<[f64; 3]>>, SimError>;
     /// The same robot as a tree description (links, joints, inertias) for the spatial engine.
     fn description(&self) -> RobotDescription;
-    /// Run the closed loop on this robot (see [`crate::closed_loop::Job`]).
+    /// Run the closed loop on this robot (see [`Job`]).
     fn simulate(&self, job: &Job) -> Result<Record, SimError>;
     /// For the few choices that only one engine offers (the planar arm's closed-form IK).
     fn as_any(&self) -> &dyn Any;
@@ -308,5 +310,33 @@ impl dyn Robot {
         let mut m = DMatrix::zeros(nv, nv);
         self.mass_matrix(&mut self.workspace(), q, &mut m)?;
         Ok((0..nv).map(|i| m[(i, i)]).collect())
+    }
+}
+
+/// One run of the closed loop on a robot whose engine the caller need not know (see [`Robot::simulate`]): everything [`simulate_with`] takes but the plant.
+#[derive(Clone, Copy)]
+pub struct Job<'a> {
+    pub reference: &'a JointReference,
+    pub controller: &'a dyn DynController,
+    /// Starting state `[q; v]`.
+    pub x0: &'a [f64],
+    pub integrator: Integrator,
+    /// The sample of a ground-to-orbit release, and the same arm in orbit (same engine).
+    pub release: Option<(usize, &'a dyn Robot)>,
+    /// See `RunOptions::torque_limit` of the closed loop.
+    pub torque_limit: Option<&'a [f64]>,
+    /// See `RunOptions::progress`.
+    pub progress: Option<&'a dyn Fn(usize, usize)>,
+    /// See `RunOptions::noise`.
+    pub noise: Option<SensorNoise>,
+}
+
+impl std::fmt::Debug for Job<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Job")
+            .field("controller", &self.controller)
+            .field("integrator", &self.integrator)
+            .field("release", &self.release.map(|(k, _)| k))
+            .finish_non_exhaustive()
     }
 }

@@ -9,8 +9,9 @@ use nalgebra::{DMatrix, Matrix3, Vector3};
 use spacearm_planar::{ArmOde, Data, Model, Mount};
 use spacearm_spatial::{Base, Force, RobotDescription, Transform};
 
+use super::Job;
 use super::{Plant, Robot, Sizes, Skeleton, Workspace, World, skeleton};
-use crate::closed_loop::{Job, run_job};
+use crate::closed_loop::run_job;
 use crate::error::SimError;
 use crate::record::Record;
 

@@ -8,8 +8,9 @@ use std::sync::Arc;
 use nalgebra::DMatrix;
 use spacearm_spatial::{Base, Data, Force, RobotDescription, Transform, TreeOde};
 
+use super::Job;
 use super::{Plant, Robot, Sizes, Skeleton, Workspace, World, skeleton};
-use crate::closed_loop::{Job, run_job};
+use crate::closed_loop::run_job;
 use crate::error::SimError;
 use crate::record::Record;
 

@@ -1,9 +1,8 @@
 //! PID plus a gravity compensation that learns g online.
 
 use super::super::pid::law::{Pid, PidState};
-use crate::controller::{
-    Command, Controller, GAINS, GravityModel, GravityScratch, Measurement, Signals,
-};
+use crate::controller::{Command, Controller, GAINS, Measurement, Signals};
+use crate::controllers::gravity::{GravityModel, GravityScratch};
 use crate::error::SimError;
 
 /// PID plus gravity compensation with an estimate ĝ learnt online, so that the same controller

@@ -8,9 +8,10 @@ use serde::{Deserialize, Serialize};
 
 use super::pid::PidGains;
 use super::{BuildContext, Built, Kind};
-use crate::controller::{ErrorRate, GravityModel};
+use crate::controller::ErrorRate;
+use crate::controllers::gravity::GravityModel;
+use crate::defaults as params;
 use crate::error::SimError;
-use crate::paper::params;
 use crate::values::{Gains, finite, non_negative};
 use law::AdaptiveGravityPid;
 

@@ -4,9 +4,8 @@
 
 use spacearm_fuzzy::{Engine, EngineOptions, OutOfRange, State as FuzzyMemory, Workspace};
 
-use crate::controller::{
-    Command, Controller, ErrorRate, GAINS, GravityModel, Measurement, Signals,
-};
+use crate::controller::{Command, Controller, ErrorRate, GAINS, Measurement, Signals};
+use crate::controllers::gravity::GravityModel;
 use crate::controllers::pid::law::PidState;
 use crate::error::{Input, SimError};
 

@@ -11,9 +11,10 @@ use spacearm_fuzzy::{Engine, EngineOptions, Resolution};
 
 use super::pid::PidGains;
 use super::{BuildContext, Built, Kind};
-use crate::controller::{ErrorRate, GravityModel};
+use crate::controller::ErrorRate;
+use crate::controllers::gravity::GravityModel;
+use crate::defaults as params;
 use crate::error::SimError;
-use crate::paper::params;
 use crate::values::{Gains, bad, finite, gravity};
 use law::{FuzzyPid, FuzzyPidParams, GainFloor, GainScheduling, TableAssignment};
 

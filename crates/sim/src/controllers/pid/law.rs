@@ -1,8 +1,7 @@
 //! τ = kp·e + ki·∫e + kd·ė per joint, optionally + G(q; g_model) from a ground model.
 
-use crate::controller::{
-    Command, Controller, ErrorRate, GAINS, GravityModel, GravityScratch, Measurement, Signals,
-};
+use crate::controller::{Command, Controller, ErrorRate, GAINS, Measurement, Signals};
+use crate::controllers::gravity::{GravityModel, GravityScratch};
 use crate::error::SimError;
 
 /// The running parts of a PID: integral of the error and the previous sample's error.

@@ -7,9 +7,10 @@ pub mod law;
 use serde::{Deserialize, Serialize};
 
 use super::{BuildContext, Built, Kind, per_joint};
-use crate::controller::{ErrorRate, GravityModel};
+use crate::controller::ErrorRate;
+use crate::controllers::gravity::GravityModel;
+use crate::defaults as params;
 use crate::error::SimError;
-use crate::paper::params;
 use crate::values::{Gains, gravity};
 use law::Pid;
 

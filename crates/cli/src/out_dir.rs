@@ -215,6 +215,7 @@ impl OutputFolder {
             })?;
             list.partials.push(tmp.clone());
         }
+        let unwinding = RemovedOnPanic(&tmp);
         let filled = fill(&tmp).and_then(|()| {
             std::fs::write(
                 tmp.join(MARKER),
@@ -225,6 +226,7 @@ impl OutputFolder {
             )
             .context("cannot write the output marker")
         });
+        std::mem::forget(unwinding);
         let result = filled.and_then(|()| self.swap_in(&tmp));
         let mut list = lock_in_progress();
         list.partials.retain(|p| p != &tmp);
@@ -272,6 +274,18 @@ impl OutputFolder {
         }
         std::fs::rename(&old, tmp).or_else(|_| std::fs::remove_dir_all(&old))?;
         Ok(())
+    }
+}
+
+/// A partial folder whose filling panicked: removed while the panic unwinds (a panic is a
+/// bug, but it must not leave a hidden folder behind as well).
+struct RemovedOnPanic<'a>(&'a Path);
+
+impl Drop for RemovedOnPanic<'_> {
+    fn drop(&mut self) {
+        let mut list = lock_in_progress();
+        list.partials.retain(|p| p != self.0);
+        let _ = std::fs::remove_dir_all(self.0);
     }
 }
 

@@ -6,6 +6,7 @@ mod common;
 mod docs_figures;
 mod dynamics_cli;
 mod fuzzy_cli;
+mod fuzzy_plot_limits;
 mod hostile_inputs;
 mod messages;
 mod output_safety;

@@ -51,6 +51,10 @@ fn first_not_below(pts: &[(f64, f64)], x: f64) -> usize {
 #[inline(never)]
 pub(crate) fn eval(pts: &[(f64, f64)], x: f64) -> f64 {
     let (first, last) = (pts[0], pts[pts.len() - 1]);
+    // No point compares with NaN: the search below would find none (fuzzylite: NaN too).
+    if x.is_nan() {
+        return f64::NAN;
+    }
     if x <= first.0 {
         return first.1;
     }
@@ -75,6 +79,9 @@ pub(crate) fn knots(pts: &[(f64, f64)], out: &mut Vec<f64>) {
 pub(crate) fn linear_piece(pts: &[(f64, f64)], l: f64, r: f64) -> (f64, f64) {
     let (first, last) = (pts[0], pts[pts.len() - 1]);
     let m = 0.5 * (l + r);
+    if m.is_nan() {
+        return (f64::NAN, f64::NAN);
+    }
     if m <= first.0 {
         return (first.1, first.1);
     }
@@ -131,6 +138,18 @@ mod tests {
         assert_eq!(eval(&p, 1.5), 0.75);
         assert_eq!(linear_piece(&p, 0.0, 1.0), (0.0, 0.25));
         assert_eq!(linear_piece(&p, 1.0, 2.0), (0.75, 0.75));
+    }
+
+    /// NaN lies before, after and between no point: it was searched for and indexed one
+    /// before the first point (a panic).
+    #[test]
+    fn nan_has_no_degree() {
+        let p = points(&[0.0, 0.0, 1.0, 1.0, 2.0, 0.0]).unwrap();
+        assert!(eval(&p, f64::NAN).is_nan());
+        let (u, v) = linear_piece(&p, f64::NAN, 1.0);
+        assert!(u.is_nan() && v.is_nan());
+        let mf = crate::MembershipFunction::Discrete { points: p };
+        assert!(mf.eval(f64::NAN).is_nan());
     }
 
     #[test]

@@ -2,23 +2,85 @@
 //! its peak, and each output's control surface over the first two inputs as a heat map with a
 //! colour bar (a curve for one-input systems; further inputs held at mid-range).
 
-use spacearm_fuzzy::{Engine, FuzzyError, FuzzySystem, MembershipFunction, SystemType, Term};
+use spacearm_fuzzy::{
+    Engine, FuzzyError, FuzzySystem, MembershipFunction, OutputVariable, SystemType, Term,
+};
 
 use crate::figure::{Annotation, Figure, HeatMap, Panel, Range, Series, Stroke};
 use crate::palette;
+use crate::scale::{at_fraction, fraction};
+
+/// Most terms drawn on one chart: each is a stroke and a label, and beyond this many on a
+/// 1000-pixel axis (8 pixels a label) neither can be told apart; placing the labels clear of
+/// each other is also quadratic in their number.
+pub const MAX_TERMS_PER_CHART: usize = 100;
+
+/// Most charts one system gets (one per variable, one surface per output): each is rasterised
+/// and written twice (PNG and SVG), so this bounds the work and the files of one run.
+pub const MAX_CHARTS: usize = 100;
+
+/// Characters of a name shown in a label, axis or title (longer ones end in "…"): a label
+/// longer than this runs into its neighbours, and the text of one without bound made the
+/// layout and the rasteriser take minutes and gigabytes.
+pub const MAX_NAME_CHARS: usize = 40;
+
+/// Characters of a name kept in a file stem (file names are limited to 255 bytes).
+pub const MAX_STEM_CHARS: usize = 40;
+
+/// Most rule and term evaluations behind the control surfaces (points × (rules + terms)): the
+/// paper's system, 85 per point, on the largest grid `fuzzy plot` takes (1000 × 1000 cells)
+/// needs 8.5·10⁷.
+pub const MAX_SURFACE_WORK: u64 = 100_000_000;
+
+/// Narrowest range drawn, relative to its magnitude: the 400 samples of a curved term and the
+/// tick labels (at most 15 significant digits) must be distinct numbers.
+pub const MIN_RELATIVE_WIDTH: f64 = 1e-12;
+
+/// Narrowest range drawn, absolute: tick steps are built from powers of ten, which stop at
+/// 1e-308, and pixel positions divide by the width.
+pub const MIN_WIDTH: f64 = 1e-300;
+
+/// Why a fuzzy system's figures cannot be drawn.
+#[derive(Debug, thiserror::Error)]
+pub enum FuzzyFigureError {
+    #[error(transparent)]
+    Fuzzy(#[from] FuzzyError),
+    #[error("variable '{variable}' has {terms} terms; a chart shows at most {MAX_TERMS_PER_CHART}")]
+    TooManyTerms { variable: String, terms: usize },
+    #[error(
+        "the system needs {charts} charts (one per variable, one surface per output); `fuzzy plot` draws at most {MAX_CHARTS}"
+    )]
+    TooManyCharts { charts: usize },
+    #[error(
+        "variable '{variable}': the range [{min:e} {max:e}] is too narrow to draw (its width must be at least {MIN_RELATIVE_WIDTH:e} of its magnitude and {MIN_WIDTH:e})"
+    )]
+    TooNarrow {
+        variable: String,
+        min: f64,
+        max: f64,
+    },
+    #[error(
+        "the control surfaces need {work} rule and term evaluations ({points} points × {per_point}); at most {MAX_SURFACE_WORK}: use a smaller --grid"
+    )]
+    TooMuchWork {
+        work: u64,
+        points: u64,
+        per_point: u64,
+    },
+}
 
 /// Every figure of `system` (evaluated by `engine`, built from it) with its file stem:
 /// `input{k}_{name}`, for Mamdani systems `output{k}_{name}`, and `surface{k}_{name}` per
-/// output. Heat maps have `grid` × `grid` cells (at least 2).
+/// output. Heat maps have `grid` × `grid` cells (at least 2). The work is checked against the
+/// bounds above before anything is drawn.
 pub fn fis_figures(
     system: &FuzzySystem,
     engine: &Engine,
     grid: usize,
-) -> Result<Vec<(String, Figure)>, FuzzyError> {
-    let mut out = Vec::new();
+) -> Result<Vec<(String, Figure)>, FuzzyFigureError> {
     // Every input, and the outputs of a Mamdani system but its Takagi-Sugeno ones (a hybrid
     // engine's): those are not fuzzy sets.
-    let fuzzy = |v: &&spacearm_fuzzy::OutputVariable| {
+    let fuzzy = |v: &&OutputVariable| {
         system.system_type == SystemType::Mamdani
             && !v
                 .terms
@@ -27,10 +89,18 @@ pub fn fis_figures(
     };
     let inputs = system.inputs.iter().map(|v| (&v.name, v.range, &v.terms));
     let outputs = system.outputs.iter().enumerate().filter(|(_, v)| fuzzy(v));
-    let vars = (inputs.enumerate().map(|(k, v)| ("Input", "input", k, v)))
-        .chain(outputs.map(|(k, v)| ("Output", "output", k, (&v.name, v.range, &v.terms))));
+    let vars: Vec<_> = (inputs.enumerate().map(|(k, v)| ("Input", "input", k, v)))
+        .chain(outputs.map(|(k, v)| ("Output", "output", k, (&v.name, v.range, &v.terms))))
+        .collect();
+    check_work(system, &vars, grid)?;
+    let mut out = Vec::new();
     for (kind, prefix, k, (name, range, terms)) in vars {
-        let fig = membership_figure(&format!("{kind} {}: {name}", k + 1), name, range, terms)?;
+        let fig = membership_figure(
+            &format!("{kind} {}: {}", k + 1, short(name)),
+            name,
+            range,
+            terms,
+        )?;
         out.push((format!("{prefix}{}_{}", k + 1, slug(name)), fig));
     }
     if system.inputs.len() == 1 {
@@ -41,10 +111,91 @@ pub fn fis_figures(
     Ok(out)
 }
 
-/// A file-name-safe version of a variable name.
+type Variable<'a> = (
+    &'a str,
+    &'a str,
+    usize,
+    (&'a String, [f64; 2], &'a Vec<Term>),
+);
+
+/// The bounds of this module, checked before any work: charts, terms per chart, each drawn
+/// range's width, the evaluations behind the surfaces.
+fn check_work(
+    system: &FuzzySystem,
+    vars: &[Variable<'_>],
+    grid: usize,
+) -> Result<(), FuzzyFigureError> {
+    let surfaces = if system.inputs.is_empty() {
+        0
+    } else {
+        system.outputs.len()
+    };
+    let charts = vars.len() + surfaces;
+    if charts > MAX_CHARTS {
+        return Err(FuzzyFigureError::TooManyCharts { charts });
+    }
+    for (_, _, _, (name, range, terms)) in vars {
+        if terms.len() > MAX_TERMS_PER_CHART {
+            return Err(FuzzyFigureError::TooManyTerms {
+                variable: short(name),
+                terms: terms.len(),
+            });
+        }
+        if !drawable(*range) {
+            let [min, max] = *range;
+            return Err(FuzzyFigureError::TooNarrow {
+                variable: short(name),
+                min,
+                max,
+            });
+        }
+    }
+    let n = grid.max(2) as u64;
+    let points = if system.inputs.len() == 1 {
+        4 * n + 1
+    } else {
+        n * n
+    };
+    let terms = |ts: &[Term]| ts.len() as u64;
+    let per_point = 1
+        + system.rules.len() as u64
+        + system.inputs.iter().map(|v| terms(&v.terms)).sum::<u64>()
+        + system.outputs.iter().map(|v| terms(&v.terms)).sum::<u64>();
+    let work = points.saturating_mul(per_point);
+    if surfaces > 0 && work > MAX_SURFACE_WORK {
+        return Err(FuzzyFigureError::TooMuchWork {
+            work,
+            points,
+            per_point,
+        });
+    }
+    Ok(())
+}
+
+/// Whether a range is wide enough to draw (see [`MIN_WIDTH`], [`MIN_RELATIVE_WIDTH`]); a
+/// width that overflows f64 is drawn on the axis's halves.
+fn drawable([lo, hi]: [f64; 2]) -> bool {
+    let half = hi / 2.0 - lo / 2.0;
+    let mag = lo.abs().max(hi.abs());
+    lo.is_finite()
+        && hi.is_finite()
+        && half >= MIN_WIDTH / 2.0
+        && half >= MIN_RELATIVE_WIDTH / 2.0 * mag
+}
+
+/// `name` cut to [`MAX_NAME_CHARS`] characters, "…" marking the cut.
+pub fn short(name: &str) -> String {
+    match name.char_indices().nth(MAX_NAME_CHARS) {
+        Some((at, _)) => format!("{}…", &name[..at]),
+        None => name.to_string(),
+    }
+}
+
+/// A file-name-safe version of a variable name, at most [`MAX_STEM_CHARS`] characters.
 pub fn slug(name: &str) -> String {
     let s: String = name
         .chars()
+        .take(MAX_STEM_CHARS)
         .map(|c| {
             if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
                 c
@@ -66,7 +217,7 @@ fn membership_figure(
     terms: &[Term],
 ) -> Result<Figure, FuzzyError> {
     let [lo, hi] = range;
-    let mut panel = Panel::fixed(var, "membership", (lo, hi), (0.0, 1.15));
+    let mut panel = Panel::fixed(short(var), "membership", (lo, hi), (0.0, 1.15));
     let mut placed: Vec<(f64, f64)> = Vec::new();
     for (i, term) in terms.iter().enumerate() {
         let mf = MembershipFunction::of_term(term, var, range)?;
@@ -87,7 +238,7 @@ fn membership_figure(
         let at = label_position(&pts, lo, hi, &mut placed);
         panel.annotations.push(Annotation {
             at,
-            text: term.name.clone(),
+            text: short(&term.name),
             colour,
         });
     }
@@ -99,11 +250,12 @@ fn membership_figure(
 fn samples(mf: &MembershipFunction, lo: f64, hi: f64) -> Vec<(f64, f64)> {
     let steps = if mf.is_piecewise_linear() { 1 } else { 400 };
     let mut xs: Vec<f64> = (0..=steps)
-        .map(|k| lo + (hi - lo) * k as f64 / steps as f64)
+        .map(|k| at_fraction(lo, hi, k as f64, steps as f64))
         .collect();
     let mut knots = Vec::new();
     mf.knots(&mut knots);
-    let eps = (hi - lo) * 1e-9;
+    // 1e-9 of the width, taken on its half so that it cannot overflow.
+    let eps = (hi / 2.0 - lo / 2.0) * 2e-9;
     for k in knots.into_iter().filter(|k| *k > lo && *k < hi) {
         xs.extend([k - eps, k, k + eps]);
     }
@@ -112,7 +264,8 @@ fn samples(mf: &MembershipFunction, lo: f64, hi: f64) -> Vec<(f64, f64)> {
 }
 
 /// Where a term's name goes: above the middle of its top, nudged up while it would collide
-/// with a name already placed.
+/// with a name already placed (positions compared as fractions of the range, whose width
+/// may overflow).
 fn label_position(
     pts: &[(f64, f64)],
     lo: f64,
@@ -129,11 +282,17 @@ fn label_position(
         (Some(a), Some(b)) => 0.5 * (a + b),
         _ => 0.5 * (lo + hi),
     };
-    let x = x.clamp(lo + 0.03 * (hi - lo), hi - 0.03 * (hi - lo));
+    // NaN (a term that is NaN everywhere) goes to the middle, as clamp would not take it.
+    let x = if x.is_nan() { 0.5 * lo + 0.5 * hi } else { x };
+    let x = x.clamp(
+        at_fraction(lo, hi, 0.03, 1.0),
+        at_fraction(lo, hi, 0.97, 1.0),
+    );
     let mut y = top.min(1.0) + 0.02;
+    let at = |v: f64| fraction(v, lo, hi);
     while placed
         .iter()
-        .any(|(px, py)| (px - x).abs() < 0.06 * (hi - lo) && (py - y).abs() < 0.05)
+        .any(|(px, py)| (at(*px) - at(x)).abs() < 0.06 && (py - y).abs() < 0.05)
     {
         y += 0.05;
     }
@@ -153,7 +312,7 @@ fn curves(
     let mut y = vec![0.0; engine.num_outputs()];
     let mut curves: Vec<Vec<(f64, f64)>> = vec![Vec::with_capacity(n + 1); y.len()];
     for s in 0..=n {
-        let x = v.range[0] + (v.range[1] - v.range[0]) * s as f64 / n as f64;
+        let x = at_fraction(v.range[0], v.range[1], s as f64, n as f64);
         engine.evaluate(&[x], &mut y, &mut ws)?;
         for (k, c) in curves.iter_mut().enumerate() {
             c.push((x, y[k]));
@@ -165,11 +324,17 @@ fn curves(
         .zip(curves)
         .enumerate()
         .map(|(k, (o, points))| {
-            let mut p = Panel::fixed(&v.name, &o.name, (v.range[0], v.range[1]), (0.0, 1.0));
+            let mut p = Panel::fixed(
+                short(&v.name),
+                short(&o.name),
+                (v.range[0], v.range[1]),
+                (0.0, 1.0),
+            );
             p.y_range = Range::Auto { pad: 0.05 };
             p.series
                 .push(Series::points(points, palette::run(0), Stroke::Solid).width(3.0));
-            let fig = Figure::new(format!("{} over {}", o.name, v.name), "", vec![p]);
+            let title = format!("{} over {}", short(&o.name), short(&v.name));
+            let fig = Figure::new(title, "", vec![p]);
             (format!("surface{}_{}", k + 1, slug(&o.name)), fig)
         })
         .collect())
@@ -190,12 +355,12 @@ fn surfaces(
     let mut x: Vec<f64> = system
         .inputs
         .iter()
-        .map(|v| 0.5 * (v.range[0] + v.range[1]))
+        .map(|v| 0.5 * v.range[0] + 0.5 * v.range[1])
         .collect();
     for j in 0..n {
         for i in 0..n {
-            x[0] = a.range[0] + (a.range[1] - a.range[0]) * (i as f64 + 0.5) / n as f64;
-            x[1] = b.range[0] + (b.range[1] - b.range[0]) * (j as f64 + 0.5) / n as f64;
+            x[0] = at_fraction(a.range[0], a.range[1], i as f64 + 0.5, n as f64);
+            x[1] = at_fraction(b.range[0], b.range[1], j as f64 + 0.5, n as f64);
             engine.evaluate(&x, &mut y, &mut ws)?;
             for (k, v) in values.iter_mut().enumerate() {
                 v.push(y[k]);
@@ -220,10 +385,11 @@ fn surfaces(
                 rows: n,
                 range: value_range(&values),
                 values,
-                label: o.name.clone(),
+                label: short(&o.name),
             };
-            let title = format!("{} over {} and {}{others}", o.name, a.name, b.name);
-            let fig = Figure::new(title, "", vec![Panel::heat_map(&a.name, &b.name, map)]);
+            let (on, an, bn) = (short(&o.name), short(&a.name), short(&b.name));
+            let title = format!("{on} over {an} and {bn}{others}");
+            let fig = Figure::new(title, "", vec![Panel::heat_map(an, bn, map)]);
             (format!("surface{}_{}", k + 1, slug(&o.name)), fig)
         })
         .collect())
@@ -390,6 +556,89 @@ mod tests {
             assert!((y - want).abs() < 1e-6, "{x}: {y}");
         }
         assert!(points.iter().any(|p| p.0 == 1.0 && p.1 == 1.0));
+    }
+
+    fn one_input(range: [f64; 2], terms: &str) -> (FuzzySystem, Engine) {
+        let fll = format!(
+            "Engine: w\nInputVariable: x\n  range: {} {}\n  lock-range: false\n{terms}\n\
+             OutputVariable: y\n  range: 0 1\n  aggregation: Maximum\n  defuzzifier: Centroid 100\n  \
+             default: nan\n  term: t Triangle 0 0.5 1\nRuleBlock:\n  conjunction: Minimum\n  \
+             implication: Minimum\n  rule: if x is a then y is t\n",
+            range[0], range[1]
+        );
+        let doc = spacearm_fuzzy::parse_fll(&fll).unwrap();
+        let engine = Engine::new(&doc.system, doc.options()).unwrap();
+        (doc.system, engine)
+    }
+
+    /// A triangle over most of a range whose width overflows f64 is drawn across the axis
+    /// (its samples were NaN, lo + inf · 0, and its label's clamp had min > max).
+    #[test]
+    fn a_range_wider_than_f64_is_drawn_across_its_axis() {
+        let (system, engine) = one_input(
+            [-1.7e308, 1.7e308],
+            "  term: a Discrete -1e308 0 0 1 1e308 0",
+        );
+        let figs = fis_figures(&system, &engine, 4).unwrap();
+        let panel = &figs[0].1.panels[0];
+        let l = crate::layout::layout(&figs[0].1);
+        let px: Vec<f64> = panel.series[0]
+            .points
+            .iter()
+            .filter(|p| p.0.is_finite())
+            .map(|p| l.panels[0].x.to_px(p.0))
+            .collect();
+        let (x0, x1) = l.panels[0].x.px;
+        // -1e308 and 1e308 sit at 0.206 and 0.794 of the axis.
+        let at = |f: f64| x0 + f * (x1 - x0);
+        let (first, last) = (px[0], px[px.len() - 1]);
+        assert!(
+            (first - at(0.2059)).abs() < 1.0 && (last - at(0.7941)).abs() < 1.0,
+            "{px:?}"
+        );
+        assert!(panel.annotations[0].at.0.abs() < 1e300);
+        assert!(crate::svg::render_svg(&figs[0].1).contains(">a</text>"));
+    }
+
+    #[test]
+    fn what_cannot_be_drawn_is_an_error_before_any_work() {
+        let many: String = (0..=MAX_TERMS_PER_CHART)
+            .map(|i| {
+                format!(
+                    "  term: {} Triangle {i} {i}.5 {}\n",
+                    if i == 0 { "a".into() } else { format!("b{i}") },
+                    i + 1
+                )
+            })
+            .collect();
+        let (system, engine) = one_input([0.0, 200.0], &many);
+        let e = fis_figures(&system, &engine, 4).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "variable 'x' has 101 terms; a chart shows at most 100"
+        );
+        let (system, engine) = one_input(
+            [1e-310, 1.00001e-310],
+            "  term: a Triangle 1e-310 1e-310 1.00001e-310",
+        );
+        let e = fis_figures(&system, &engine, 4).unwrap_err();
+        assert!(e.to_string().contains("too narrow to draw"), "{e}");
+        // The paper's system (85 evaluations a point) on the largest grid is within the
+        // bound; a grid beyond it is not.
+        let (system, _) = super::tests::engine(PAPER);
+        assert!(check_work(&system, &[], 1000).is_ok());
+        let e = check_work(&system, &[], 1100).unwrap_err();
+        assert!(e.to_string().contains("use a smaller --grid"), "{e}");
+    }
+
+    #[test]
+    fn long_names_are_cut() {
+        let long = "é".repeat(10 * MAX_NAME_CHARS);
+        let s = short(&long);
+        assert_eq!(s.chars().count(), MAX_NAME_CHARS + 1);
+        assert!(s.ends_with('…'));
+        assert_eq!(short("dKp"), "dKp");
+        assert_eq!(slug(&long).len(), MAX_STEM_CHARS);
     }
 
     #[test]

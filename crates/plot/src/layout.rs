@@ -3,8 +3,8 @@
 //! ticks. Plain numbers, so that tests can check the geometry without rendering.
 
 use crate::figure::{Figure, Panel, Range};
-use crate::scale::{Bounds, equal_aspect, labelled_ticks};
-use crate::text::{CAP_MIDDLE, text_width};
+use crate::scale::{Bounds, equal_aspect, fraction, labelled_ticks};
+use crate::text::{CAP_MIDDLE, char_em, text_width};
 
 /// Title font sizes tried in turn before the title wraps (at the last one).
 pub const TITLE_SIZES: [f64; 3] = [20.0, 18.0, 16.0];
@@ -95,7 +95,7 @@ pub struct Axis {
 impl Axis {
     pub fn to_px(&self, v: f64) -> f64 {
         let (r0, r1) = self.range;
-        self.px.0 + (v - r0) / (r1 - r0) * (self.px.1 - self.px.0)
+        self.px.0 + fraction(v, r0, r1) * (self.px.1 - self.px.0)
     }
 
     pub fn contains(&self, v: f64) -> bool {
@@ -330,9 +330,10 @@ fn resolve(range: Range, data: Bounds) -> (f64, f64) {
     }
 }
 
-/// `(lo, hi)` if it is a usable range, else a band around what it holds.
+/// `(lo, hi)` if it is a usable range (its width may overflow: the axis maps it on its
+/// halves, see [`fraction`]), else a band around what it holds.
 fn checked_range(lo: f64, hi: f64) -> (f64, f64) {
-    if lo < hi && (hi - lo).is_finite() {
+    if lo < hi && lo.is_finite() && hi.is_finite() {
         return (lo, hi);
     }
     let mut b = Bounds::default();
@@ -495,13 +496,19 @@ pub fn wrap(text: &str, size: f64, max_w: f64) -> Vec<String> {
         if !line.is_empty() {
             lines.push(std::mem::take(&mut line));
         }
-        // The word alone, broken where it must be.
+        // The word alone, broken where it must be: its width grown one advance at a time (as
+        // `text_width` sums them), not measured again per character, which was quadratic in
+        // the word's length.
+        let (mut em, mut count) = (0.0f32, 0usize);
         for c in word.chars() {
             line.push(c);
-            if text_width(&line, size) > max_w && line.chars().count() > 1 {
+            em += char_em(c);
+            count += 1;
+            if f64::from(em) * size > max_w && count > 1 {
                 line.pop();
                 lines.push(std::mem::take(&mut line));
                 line.push(c);
+                (em, count) = (char_em(c), 1);
             }
         }
     }

@@ -41,7 +41,12 @@ impl Bounds {
         let mag = lo.abs().max(hi.abs());
         let span = hi - lo;
         if span <= 1e-9 * mag || span == 0.0 {
-            let pad = if mag > 0.0 { 0.05 * mag } else { 1.0 };
+            // 5 % of a value a few subnormals from zero is zero: pad by the value itself.
+            let pad = match 0.05 * mag {
+                p if p > 0.0 => p,
+                _ if mag > 0.0 => mag,
+                _ => 1.0,
+            };
             return (lo - pad, hi + pad);
         }
         (lo - frac * span, hi + frac * span)
@@ -62,6 +67,31 @@ pub fn equal_aspect(xr: (f64, f64), yr: (f64, f64), pw: f64, ph: f64) -> ((f64, 
 /// The fewest ticks an axis may be asked for: enough for the proof in [`tick_step`].
 pub const MAX_TICKS_FLOOR: usize = 8;
 
+/// The most ticks an axis may be asked for: a figure is 1000 pixels wide, so more labels could
+/// not be told apart, and [`ticks`] allocates one value per tick.
+pub const MAX_TICKS_CEIL: usize = 1000;
+
+/// `lo + (hi − lo) · num / den` for `0 ≤ num ≤ den`, also where `hi − lo` or its product
+/// with `num` overflows (then on the halved axis, with the fraction taken first).
+pub fn at_fraction(lo: f64, hi: f64, num: f64, den: f64) -> f64 {
+    let scaled = (hi - lo) * num;
+    if scaled.is_finite() {
+        lo + scaled / den
+    } else {
+        2.0 * (lo / 2.0 + (hi / 2.0 - lo / 2.0) * (num / den))
+    }
+}
+
+/// Where `v` lies between `lo` (0) and `hi` (1), also where `hi − lo` overflows.
+pub fn fraction(v: f64, lo: f64, hi: f64) -> f64 {
+    let width = hi - lo;
+    if width.is_finite() {
+        (v - lo) / width
+    } else {
+        (v / 2.0 - lo / 2.0) / (hi / 2.0 - lo / 2.0)
+    }
+}
+
 /// The tick step for `range`: the smallest 1, 2 or 5 × 10ᵏ that puts at most `max_ticks` ticks
 /// in it (`max_ticks` raised to [`MAX_TICKS_FLOOR`] if smaller), halved to 2.5 × 10ᵏ when a
 /// 5 × 10ᵏ step leaves fewer than [`MIN_TICKS`].
@@ -69,15 +99,28 @@ pub const MAX_TICKS_FLOOR: usize = 8;
 /// Why at least [`MIN_TICKS`]: the next smaller candidate s′ gave more than 8 ticks, so the span
 /// is at least 8 s′. After a 1 or a 2, s′ = s / 2 and the span holds 4 steps s. After a 5,
 /// s′ = 2 s / 5 and the span holds 3.2 steps; if that gives 3 ticks the span is under 4 s, so
-/// s / 2 fits at most 8 ticks and at least 6. An empty or non-finite range gets a step of 1.
+/// s / 2 fits at most 8 ticks and at least 6. An empty or non-finite range gets a step of 1;
+/// `max_ticks` is also capped at [`MAX_TICKS_CEIL`].
 pub fn tick_step(range: (f64, f64), max_ticks: usize) -> f64 {
-    let max = max_ticks.max(MAX_TICKS_FLOOR);
+    let max = max_ticks.clamp(MAX_TICKS_FLOOR, MAX_TICKS_CEIL);
     let span = range.1 - range.0;
-    if !(span > 0.0 && span.is_finite() && range.0.is_finite() && range.1.is_finite()) {
+    if !(range.0 < range.1 && range.0.is_finite() && range.1.is_finite()) {
         return 1.0;
     }
-    // Start a decade below any step that could fit, so the first candidate never fits.
-    let mut exp = (span / max as f64).log10().floor() as i32 - 1;
+    if span.is_infinite() {
+        // Ticks k·s of the halved range are the ticks k·2s of the range itself.
+        return 2.0 * tick_step((range.0 / 2.0, range.1 / 2.0), max);
+    }
+    // Start a decade below any step that could fit, so the first candidate never fits. A span
+    // of a few subnormals divided by `max` is 0, whose logarithm would start the search at
+    // i32::MIN: take the difference of the logarithms there.
+    let per_tick = span / max as f64;
+    let decade = if per_tick > 0.0 {
+        per_tick.log10()
+    } else {
+        span.log10() - (max as f64).log10()
+    };
+    let mut exp = decade.floor() as i32 - 1;
     loop {
         for m in [1.0, 2.0, 5.0] {
             let step = m * 10f64.powi(exp);
@@ -392,6 +435,67 @@ mod tests {
         assert_eq!(labelled_ticks((1.0, 181.0), 8)[0].1, "25");
         let tiny = labelled_ticks((1e-7, 1.81e-5), 8);
         assert_eq!(tiny.last().unwrap().1, "1.75e-5");
+    }
+
+    /// A span of a few subnormals started the step search at 10^i32::MIN (log10(0)): two
+    /// billion decades to climb. Now the search ends, with at most the ticks asked for.
+    #[test]
+    fn subnormal_spans_end_the_step_search() {
+        for range in [
+            (0.0, 5e-324),
+            (0.0, 1e-320),
+            (-1e-310, 1e-310),
+            (1e-310, 1.00001e-310),
+            (-f64::MIN_POSITIVE, f64::MIN_POSITIVE),
+        ] {
+            let step = tick_step(range, 8);
+            assert!(step > 0.0 && step.is_finite(), "{range:?}: {step}");
+            let t = labelled_ticks(range, 8);
+            assert!(t.len() <= 8, "{range:?}: {t:?}");
+        }
+    }
+
+    /// Ranges whose width overflows f64 get ticks as their halves do, twice as far apart.
+    #[test]
+    fn ranges_wider_than_f64_get_ticks() {
+        let range = (-1.7e308, 1.7e308);
+        let t = labelled_ticks(range, 11);
+        assert!(t.len() >= MIN_TICKS && t.len() <= 11, "{t:?}");
+        assert!(
+            t.iter().all(|(v, _)| *v >= range.0 && *v <= range.1),
+            "{t:?}"
+        );
+        assert_eq!(
+            tick_step(range, 11),
+            2.0 * tick_step((-0.85e308, 0.85e308), 11)
+        );
+        let (lo, hi) = (-f64::MAX, f64::MAX);
+        assert_eq!(at_fraction(lo, hi, 1.0, 2.0), 0.0);
+        assert_eq!(at_fraction(lo, hi, 1.0, 1.0), hi);
+        assert_eq!(at_fraction(-1e308, 1e308, 400.0, 400.0), 1e308);
+        assert_eq!(fraction(hi, lo, hi), 1.0);
+        assert_eq!(fraction(0.0, lo, hi), 0.5);
+        // Where nothing overflows, the same numbers as the plain formulas.
+        assert_eq!(
+            at_fraction(0.1, 0.7, 3.0, 7.0),
+            0.1 + (0.7 - 0.1) * 3.0 / 7.0
+        );
+        assert_eq!(fraction(0.3, 0.1, 0.7), (0.3 - 0.1) / (0.7 - 0.1));
+    }
+
+    /// However many ticks are asked for, at most MAX_TICKS_CEIL are made (one value each).
+    #[test]
+    fn the_tick_count_is_capped() {
+        assert!(ticks((0.0, 1.0), usize::MAX).len() <= MAX_TICKS_CEIL);
+        assert!(ticks((0.0, 1e6), 1 << 40).len() <= MAX_TICKS_CEIL);
+    }
+
+    #[test]
+    fn subnormal_values_get_a_band() {
+        let mut b = Bounds::default();
+        b.add(5e-324);
+        let (lo, hi) = b.padded(0.05);
+        assert!(lo < hi, "{lo:e} {hi:e}");
     }
 
     #[test]

@@ -12,7 +12,7 @@ use crate::layout::{
     TICK_SIZE, layout,
 };
 use crate::palette::{self, BACKGROUND, TAG, TEXT};
-use crate::scale::{finite_runs, significant, simplify, thin_per_column};
+use crate::scale::{at_fraction, finite_runs, fraction, significant, simplify, thin_per_column};
 use crate::text::{CAP_MIDDLE, FONT_FAMILY};
 
 const DASH: &str = "9 6";
@@ -533,15 +533,15 @@ fn draw_heat_map(s: &mut String, map: &HeatMap, pl: &PanelLayout) {
         return;
     }
     let scale = pl.colour_bar.as_ref().map_or(map.range, |c| c.axis.range);
-    let t = |v: f64| (v - scale.0) / (scale.1 - scale.0);
+    let t = |v: f64| fraction(v, scale.0, scale.1);
     let xe: Vec<f64> = (0..=cols)
         .map(|i| {
-            pl.x.to_px(map.x.0 + (map.x.1 - map.x.0) * i as f64 / cols as f64)
+            pl.x.to_px(at_fraction(map.x.0, map.x.1, i as f64, cols as f64))
         })
         .collect();
     let ye: Vec<f64> = (0..=rows)
         .map(|j| {
-            pl.y.to_px(map.y.0 + (map.y.1 - map.y.0) * j as f64 / rows as f64)
+            pl.y.to_px(at_fraction(map.y.0, map.y.1, j as f64, rows as f64))
         })
         .collect();
     s.push_str("<g shape-rendering=\"crispEdges\">\n");

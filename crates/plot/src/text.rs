@@ -42,17 +42,20 @@ fn advance(font: &FontRef<'_>, c: char) -> f32 {
         .unwrap_or(0.6)
 }
 
-/// Width of `text` set at `size` px, from the glyph advances (no kerning: DejaVu's kerning moves
-/// a label by a pixel or two at most).
-pub fn text_width(text: &str, size: f64) -> f64 {
+/// Advance width of `c`, em.
+pub fn char_em(c: char) -> f32 {
     let a = &*ADVANCES;
-    let em: f32 = text
-        .chars()
-        .map(|c| match a.ascii.get(c as usize) {
-            Some(w) => *w,
-            None => advance(&a.font, c),
-        })
-        .sum();
+    match a.ascii.get(c as usize) {
+        Some(w) => *w,
+        None => advance(&a.font, c),
+    }
+}
+
+/// Width of `text` set at `size` px, from the glyph advances (no kerning: DejaVu's kerning moves
+/// a label by a pixel or two at most): `size` times the advances summed in order, so a width
+/// can also be grown one character at a time with [`char_em`].
+pub fn text_width(text: &str, size: f64) -> f64 {
+    let em: f32 = text.chars().map(char_em).sum();
     f64::from(em) * size
 }
 

@@ -8,7 +8,8 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 use clap::Args;
-use spacearm_fuzzy::{Engine, EngineOptions, Format, FuzzySystem, Resolution};
+use spacearm_fuzzy::{Engine, EngineOptions, Format, Resolution};
+use spacearm_plot::Figure;
 use spacearm_plot::fuzzy_figures::fis_figures;
 
 #[derive(Args)]
@@ -30,10 +31,10 @@ pub struct PlotArgs {
     pub resolution: Resolution,
 }
 
-/// Every chart of the system, as PNG and SVG, into `dir`.
-fn draw_all(system: &FuzzySystem, engine: &Engine, dir: &Path, grid: usize) -> anyhow::Result<()> {
-    for (stem, fig) in fis_figures(system, engine, grid)? {
-        crate::charts::write_figure(dir, &stem, &fig)?;
+/// Every chart, as PNG and SVG, into `dir`.
+fn draw_all(figures: &[(String, Figure)], dir: &Path) -> anyhow::Result<()> {
+    for (stem, fig) in figures {
+        crate::charts::write_figure(dir, stem, fig)?;
     }
     Ok(())
 }
@@ -55,5 +56,8 @@ pub fn run(args: PlotArgs) -> anyhow::Result<()> {
         crate::out_dir::default_dest("fuzzy-plot", &spacearm_sim::scenario::name_from(&stem))
     });
     let out = crate::out_dir::OutputFolder::claim(&dest, "fuzzy-plot")?;
-    out.commit(|tmp| draw_all(&system, &engine, tmp, args.grid))
+    // The figures are plain data: made (and their bounds checked) before anything is written.
+    let figures = fis_figures(&system, &engine, args.grid)
+        .with_context(|| format!("{}", args.fis.display()))?;
+    out.commit(|tmp| draw_all(&figures, tmp))
 }

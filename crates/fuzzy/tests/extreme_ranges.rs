@@ -343,3 +343,89 @@ fn flat_sigmoids_stay_flat_far_away() {
         assert_eq!(y[0], 0.5, "{x:e}");
     }
 }
+
+/// Issue 20, item 6: a term of ordinary size in an output range of ±1e300 gave the centroid 0
+/// (exit 0) for 0.75: the axis was rescaled for the range, by 2^−596, and the term's first
+/// moment underflowed. Its centroid is its own, whatever the range around it.
+#[test]
+fn ordinary_terms_in_huge_output_ranges_give_their_centroid() {
+    for r in [1.0, 1e250, 1e300, 1e307, 1e308, f64::MAX] {
+        let s = single_rule([-r, r], vec![term("b", "trimf", &[0.5, 0.75, 1.0])], 1);
+        let e = engine(&s, Resolution::Exact);
+        for x in [1.0, 0.5, 1e-3] {
+            let (y, ev) = e.evaluate_once(&[x]).unwrap();
+            assert!(ev.fallback_outputs().is_empty(), "±{r:e} at {x}");
+            // Isosceles: every clipped version is symmetric about its peak.
+            assert!((y[0] - 0.75).abs() < 1e-15, "±{r:e} at {x}: {:e}", y[0]);
+        }
+    }
+}
+
+/// Terms on scales that no one power of two can carry together (a term over ±1e300 beside
+/// one of width 0.5: 2^−484 and more would underflow the narrow one's moments, 2^−596 and
+/// less overflow the wide one's): an error naming the narrow term, not a centroid of 0.
+#[test]
+fn terms_that_no_rescaling_carries_together_are_an_error() {
+    let mut s = single_rule(
+        [-1e300, 1e300],
+        vec![
+            term("wide", "trimf", &[-1e300, 0.0, 1e300]),
+            term("narrow", "trimf", &[0.5, 0.75, 1.0]),
+        ],
+        2,
+    );
+    s.rules.push(rule(&[-1], &[1], 1.0, false));
+    let e = Engine::new(&s, EngineOptions::default()).unwrap_err();
+    assert!(matches!(e, FuzzyError::OutOfScale { .. }), "{e:?}");
+    let msg = e.to_string();
+    assert!(
+        msg.starts_with("variable 'y': term 'narrow'") && msg.contains("midpoint:N"),
+        "{msg}"
+    );
+    // Sampled, the grid is the range's: the same system is evaluated (a grid point may miss
+    // the narrow term, which is reported as an empty output set).
+    assert!(
+        Engine::new(
+            &s,
+            EngineOptions {
+                resolution: Resolution::Midpoint(100),
+                ..Default::default()
+            }
+        )
+        .is_ok()
+    );
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    /// The exact centroid at every scale from 1e-300 to 1e300, and in output ranges up to 1e300
+    /// times wider than the terms: an isosceles triangle clipped at any level has its peak as
+    /// centroid, and any triangle fully fired has the mean of its corners.
+    #[test]
+    fn the_exact_centroid_scales_with_the_terms(
+        scale_exp in -300i32..=300,
+        scale_mantissa in 1.0f64..10.0,
+        wider_exp in 0i32..=300,
+        peak in -0.5f64..0.5,
+        (left, right) in (0.01f64..0.5, 0.01f64..0.5),
+        level in 0.001f64..1.0,
+    ) {
+        let s = scale_mantissa * 10f64.powi(scale_exp);
+        // The range: the terms' scale times 10^wider_exp, within f64.
+        let half = (s * 10f64.powi(wider_exp)).min(1e308).max(s);
+        let fired = |a: f64, b: f64, c: f64, x: f64| {
+            let sys = single_rule([-half, half], vec![term("t", "trimf", &[a, b, c])], 1);
+            let (y, ev) = engine(&sys, Resolution::Exact).evaluate_once(&[x]).unwrap();
+            assert!(ev.fallback_outputs().is_empty());
+            y[0]
+        };
+        let (b, d) = (peak * s, left * s);
+        let y = fired(b - d, b, b + d, level);
+        prop_assert!((y - b).abs() <= 1e-12 * s, "{y:e} for {b:e} (±{half:e})");
+        let (a, c) = (b - left * s, b + right * s);
+        let y = fired(a, b, c, 1.0);
+        let mean = a / 3.0 + b / 3.0 + c / 3.0;
+        prop_assert!((y - mean).abs() <= 1e-12 * s, "{y:e} for {mean:e} (±{half:e})");
+    }
+}

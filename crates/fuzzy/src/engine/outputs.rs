@@ -4,10 +4,10 @@
 use crate::FuzzyError;
 use crate::defuzz::{self, OutputTerm, Strategy};
 use crate::mf::{MembershipFunction, SugenoOutput};
-use crate::options::{EngineOptions, MAX_TABLE_ENTRIES};
+use crate::options::{EngineOptions, MAX_TABLE_ENTRIES, Resolution};
 use crate::system::{AggregationMethod, Defuzzifier, FuzzySystem, Place, Side, SystemType};
 
-use super::axis::{frame, on_axis};
+use super::axis::{exact_frame, frame, on_axis};
 use super::compiled::{CompiledOutput, ConsequentHedges, Methods, OutputKind, WeightedTerm};
 use super::workspace::Shape;
 
@@ -53,12 +53,8 @@ pub(super) fn compile(
             SystemType::Sugeno => (1.0, sugeno_output(system, k)?),
             SystemType::Mamdani if weighted => (1.0, weighted_output(system, k)?),
             SystemType::Mamdani => {
-                let scale = frame(v.range, true);
                 let m = Methods { defuzz, ..*m };
-                (
-                    scale,
-                    mamdani_output(system, k, scale, options, &m, &mut shape)?,
-                )
+                mamdani_output(system, k, options, &m, &mut shape)?
             }
         };
         outputs.push(CompiledOutput {
@@ -198,29 +194,29 @@ fn consequent_index(system: &FuzzySystem, k: usize, r: usize, c: i32) -> Result<
     Ok(idx)
 }
 
-/// Output `k` of a Mamdani system: its terms on the axis multiplied by `scale`, one
-/// output term per (term, negated?) pair some rule uses, and the defuzzification strategy.
+/// Output `k` of a Mamdani system: the power of two its axis is multiplied by (see
+/// [`output_scale`]), its terms on that axis, one output term per (term, negated?) pair some
+/// rule uses, and the defuzzification strategy.
 fn mamdani_output(
     system: &FuzzySystem,
     k: usize,
-    scale: f64,
     options: &EngineOptions,
     m: &Methods,
     shape: &mut Shape,
-) -> Result<OutputKind, FuzzyError> {
+) -> Result<(f64, OutputKind), FuzzyError> {
     let v = &system.outputs[k];
-    let mfs = v
+    let at_term = |t: usize| system.line_of(Place::Term(Side::Output, k, t));
+    let raw = v
         .terms
         .iter()
         .enumerate()
         .map(|(t, term)| {
-            MembershipFunction::of_term(term, &v.name, v.range)
-                .and_then(|mf| on_axis(mf, scale, &v.name, &term.name, v.range))
-                .map_err(|e| e.at(system.line_of(Place::Term(Side::Output, k, t))))
+            MembershipFunction::of_term(term, &v.name, v.range).map_err(|e| e.at(at_term(t)))
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let mut slot: Vec<Option<usize>> = vec![None; 2 * mfs.len()];
-    let mut terms = Vec::new();
+    let mut slot: Vec<Option<usize>> = vec![None; 2 * raw.len()];
+    // (term index, negated) of each output term, in order of first use.
+    let mut used = Vec::new();
     let mut cons = Vec::new();
     let mut by_rule = vec![0; system.rules.len()];
     for (r, rule) in system.rules.iter().enumerate() {
@@ -233,22 +229,47 @@ fn mamdani_output(
             - 1;
         let key = 2 * idx + usize::from(c < 0);
         let p = *slot[key].get_or_insert_with(|| {
-            terms.push(OutputTerm {
-                mf: mfs[idx].clone(),
-                negate: c < 0,
-            });
-            terms.len() - 1
+            used.push((idx, c < 0));
+            used.len() - 1
         });
         cons.push((r, p));
         by_rule[r] = p + 1;
     }
-    let (lo, hi) = (v.range[0] * scale, v.range[1] * scale);
-    let methods = (m.imp, m.agg, m.defuzz);
     let resolution = options
         .output_options
         .get(k)
         .and_then(|o| o.resolution)
         .unwrap_or(options.resolution);
+    let scale = output_scale(v.range, &raw, &used, resolution).map_err(|t| {
+        FuzzyError::OutOfScale {
+            variable: v.name.clone(),
+            term: v.terms[t].name.clone(),
+            params: v.terms[t].params.clone(),
+            min: v.range[0],
+            max: v.range[1],
+            reason: "too narrow beside the output's range and other terms for the exact \
+                     integrals, which would underflow or overflow f64 on any rescaled axis; \
+                     narrow the range or use --resolution midpoint:N",
+        }
+        .at(at_term(t))
+    })?;
+    let mfs = raw
+        .into_iter()
+        .zip(&v.terms)
+        .enumerate()
+        .map(|(t, (mf, term))| {
+            on_axis(mf, scale, &v.name, &term.name, v.range).map_err(|e| e.at(at_term(t)))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let terms: Vec<OutputTerm> = used
+        .iter()
+        .map(|&(idx, negate)| OutputTerm {
+            mf: mfs[idx].clone(),
+            negate,
+        })
+        .collect();
+    let (lo, hi) = (v.range[0] * scale, v.range[1] * scale);
+    let methods = (m.imp, m.agg, m.defuzz);
     let strategy = Strategy::build(&terms, lo, hi, resolution, methods).map_err(|what| {
         too_large(what, &v.name).at(system.line_of(Place::Section(Side::Output, k)))
     })?;
@@ -279,13 +300,41 @@ fn mamdani_output(
     shape.row = shape.row.max(strategy.row());
     shape.splits = shape.splits.max(splits);
     shape.quad |= strategy.is_quadrature();
-    Ok(OutputKind::Mamdani {
+    let kind = OutputKind::Mamdani {
         terms,
         cons,
         by_rule,
         strategy,
         hedges: ConsequentHedges::new(system, k),
-    })
+    };
+    Ok((scale, kind))
+}
+
+/// The power of two a Mamdani output's axis is multiplied by: for the exact strategies chosen
+/// from where the used terms are ([`exact_frame`]), for the sampled ones from the range, whose
+/// grid they sample. `Err(t)`: no such power carries term `t`.
+fn output_scale(
+    range: [f64; 2],
+    mfs: &[MembershipFunction],
+    used: &[(usize, bool)],
+    resolution: Resolution,
+) -> Result<f64, usize> {
+    if resolution != Resolution::Exact {
+        return Ok(frame(range, true));
+    }
+    let [lo, hi] = range;
+    let supports: Vec<(f64, f64)> = used
+        .iter()
+        .map(|&(idx, negate)| match mfs[idx].zero_outside() {
+            // A complement is 1 where the term is 0.
+            Some((a, b)) if !negate => {
+                let (l, u) = (a.max(lo), b.min(hi));
+                if l < u { (l, u) } else { (0.0, 0.0) }
+            }
+            _ => (lo, hi),
+        })
+        .collect();
+    exact_frame(range, &supports).map_err(|i| used[i].0)
 }
 
 fn too_large(what: defuzz::TooLarge, output: &str) -> FuzzyError {

@@ -65,9 +65,10 @@ pub enum FuzzyError {
         found: String,
     },
 
-    /// A .fis text with nothing in it but blank lines and comments.
-    #[error("empty file: expected a [System] section")]
-    EmptyFile,
+    /// A text with nothing in it but blank lines and comments; `expected` is what a file of
+    /// its format starts with.
+    #[error("the file is empty: expected {expected}")]
+    EmptyFile { expected: &'static str },
 
     /// An error found after parsing (by [`crate::Engine::new`]) in a system read from a .fis
     /// text: `error` is what is wrong, `line` (1-based) where the offending entry was written.
@@ -318,10 +319,12 @@ impl FuzzyError {
     /// names its line keeps it.
     pub(crate) fn at(self, line: Option<usize>) -> Self {
         match line {
-            Some(line) if self.line().is_none() && self != Self::EmptyFile => Self::AtLine {
-                line,
-                error: Box::new(self),
-            },
+            Some(line) if self.line().is_none() && !matches!(self, Self::EmptyFile { .. }) => {
+                Self::AtLine {
+                    line,
+                    error: Box::new(self),
+                }
+            }
             _ => self,
         }
     }

@@ -94,7 +94,9 @@ fn sections(text: &str) -> Result<(Vec<Section<'_>>, usize), FuzzyError> {
         }
     }
     if sections.is_empty() {
-        return Err(FuzzyError::EmptyFile);
+        return Err(FuzzyError::EmptyFile {
+            expected: "a [System] section",
+        });
     }
     Ok((sections, last_line + 1))
 }
@@ -247,7 +249,7 @@ fn header(line: usize, sys: &KeyValues<'_>) -> Result<Header, FuzzyError> {
 
 /// Parse the text of a .fis file.
 pub fn parse_fis(text: &str) -> Result<FuzzySystem, FuzzyError> {
-    let (sections, end_line) = sections(text)?;
+    let (sections, end_line) = sections(crate::format::without_bom(text))?;
     let layout = Layout::of(&sections)?;
     let (sys_line, sys) = layout
         .system

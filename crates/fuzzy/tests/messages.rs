@@ -244,8 +244,24 @@ fn rule_arity_messages_quote_the_rule_once() {
 fn an_empty_file_says_so() {
     for text in ["", "\n\n", "% only a comment\n   # and another\n"] {
         let e = parse_fis(text).unwrap_err();
-        assert_eq!(e, FuzzyError::EmptyFile);
-        assert_eq!(e.to_string(), "empty file: expected a [System] section");
+        assert!(matches!(e, FuzzyError::EmptyFile { .. }), "{e:?}");
+        assert_eq!(
+            e.to_string(),
+            "the file is empty: expected a [System] section"
+        );
+    }
+    // FLL and FCL files say what they start with (an empty .fll was "expected a [System]
+    // section", a .fis section).
+    for text in ["", "\n# a comment\n"] {
+        let e = spacearm_fuzzy::parse_fll(text).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "the file is empty: expected an `Engine:` line and variables"
+        );
+    }
+    for text in ["", "(* a comment *)\n"] {
+        let e = spacearm_fuzzy::parse_fcl(text).unwrap_err().to_string();
+        assert_eq!(e, "the file is empty: expected a FUNCTION_BLOCK");
     }
     // Sections but no [System]: the ordinary message.
     let msg = parse_fis("[Rules]\n").unwrap_err().to_string();
@@ -371,4 +387,33 @@ fn echoed_input_is_cut_short() {
         .unwrap_err()
         .to_string();
     assert!(msg.len() < 300 && msg.contains(&cut), "{msg}");
+}
+
+/// A UTF-8 byte-order mark before the text (as editors on Windows write it) is skipped by all
+/// three readers, as by the URDF, TOML and CSV ones: the same system, and errors on the same
+/// lines. It was "expected the [System] section header, found \"\\u{feff}\"".
+#[test]
+fn a_byte_order_mark_is_skipped_in_every_format() {
+    use spacearm_fuzzy::{Document, Format, parse, write};
+    let paper = parse_fis(include_str!("../../../presets/fuzzy_pid.fis")).unwrap();
+    let doc = Document::new(paper.clone());
+    for format in [Format::Fis, Format::Fll, Format::Fcl] {
+        let text = write(&doc, format).unwrap();
+        let plain = parse(&text, format).unwrap();
+        let marked =
+            parse(&format!("\u{feff}{text}"), format).unwrap_or_else(|e| panic!("{format:?}: {e}"));
+        assert_eq!(marked.system, plain.system, "{format:?}");
+        // A line broken after the mark is reported where it is.
+        let mut lines: Vec<&str> = text.lines().collect();
+        let at = lines.len() / 2;
+        lines[at] = "%%% ]]] not a line of any format [[[";
+        let broken = lines.join("\n");
+        let line = |t: &str| parse(t, format).unwrap_err().line();
+        assert!(line(&broken).is_some(), "{format:?}");
+        assert_eq!(
+            line(&format!("\u{feff}{broken}")),
+            line(&broken),
+            "{format:?}"
+        );
+    }
 }

@@ -206,9 +206,11 @@ struct Parsed {
 
 /// Read an FCL text.
 pub fn parse_fcl(text: &str) -> Result<Document, FuzzyError> {
-    let toks = tokenize(text)?;
+    let toks = tokenize(super::without_bom(text))?;
     if toks.is_empty() {
-        return Err(FuzzyError::EmptyFile);
+        return Err(FuzzyError::EmptyFile {
+            expected: "a FUNCTION_BLOCK",
+        });
     }
     let mut c = Cursor { toks, at: 0 };
     let p = blocks(&mut c)?;

@@ -175,7 +175,9 @@ fn sections(text: &str) -> Result<Sections, FuzzyError> {
         }
     }
     if !seen_any {
-        return Err(FuzzyError::EmptyFile);
+        return Err(FuzzyError::EmptyFile {
+            expected: "an `Engine:` line and variables",
+        });
     }
     Ok(s)
 }
@@ -355,7 +357,7 @@ fn common<'a>(
 
 /// Read an FLL text.
 pub fn parse_fll(text: &str) -> Result<Document, FuzzyError> {
-    let s = sections(text)?;
+    let s = sections(super::without_bom(text))?;
     let sugeno = system_type(&s)?;
     let mut system = if sugeno {
         FuzzySystem::sugeno(name_or(&s.name))

@@ -247,9 +247,16 @@ fn header(line: usize, sys: &KeyValues<'_>) -> Result<Header, FuzzyError> {
     })
 }
 
+/// `text` without a leading UTF-8 byte-order mark (editors on Windows write one; the URDF,
+/// TOML and CSV readers skip it too), for all three readers. It sits on line 1, so line
+/// numbers do not change.
+pub(crate) fn without_bom(text: &str) -> &str {
+    text.strip_prefix('\u{feff}').unwrap_or(text)
+}
+
 /// Parse the text of a .fis file.
 pub fn parse_fis(text: &str) -> Result<FuzzySystem, FuzzyError> {
-    let (sections, end_line) = sections(crate::format::without_bom(text))?;
+    let (sections, end_line) = sections(without_bom(text))?;
     let layout = Layout::of(&sections)?;
     let (sys_line, sys) = layout
         .system

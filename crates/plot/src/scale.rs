@@ -71,6 +71,10 @@ pub const MAX_TICKS_FLOOR: usize = 8;
 /// not be told apart, and [`ticks`] allocates one value per tick.
 pub const MAX_TICKS_CEIL: usize = 1000;
 
+/// The finest tick step, in ulps (f64::EPSILON) of the range's magnitude: even halved once
+/// for [`MIN_TICKS`], 8 ulps keep neighbouring ticks apart after rounding.
+const FINEST_STEP_ULPS: f64 = 16.0;
+
 /// `lo + (hi − lo) · num / den` for `0 ≤ num ≤ den`, also where `hi − lo` or its product
 /// with `num` overflows (then on the halved axis, with the fraction taken first).
 pub fn at_fraction(lo: f64, hi: f64, num: f64, den: f64) -> f64 {
@@ -121,11 +125,14 @@ pub fn tick_step(range: (f64, f64), max_ticks: usize) -> f64 {
         span.log10() - (max as f64).log10()
     };
     let mut exp = decade.floor() as i32 - 1;
+    // Ticks k·step closer than a few ulps of the values round onto each other: on a range
+    // only tens of ulps wide the count alone would pick such a step.
+    let finest = FINEST_STEP_ULPS * f64::EPSILON * range.0.abs().max(range.1.abs());
     loop {
         for m in [1.0, 2.0, 5.0] {
             let step = m * 10f64.powi(exp);
             let n = tick_count(range, step);
-            if step > 0.0 && step.is_finite() && n <= max {
+            if step > 0.0 && step.is_finite() && step >= finest && n <= max {
                 return if n < MIN_TICKS { step / 2.0 } else { step };
             }
         }
@@ -481,6 +488,18 @@ mod tests {
             0.1 + (0.7 - 0.1) * 3.0 / 7.0
         );
         assert_eq!(fraction(0.3, 0.1, 0.7), (0.3 - 0.1) / (0.7 - 0.1));
+    }
+
+    /// A range 35 ulps wide asked for 255 ticks got steps of 2 ulps, and ticks that rounded
+    /// onto each other (found by the `scales` fuzz target).
+    #[test]
+    fn ticks_stay_apart_on_ranges_a_few_ulps_wide() {
+        let range = (32.501960784313475, 32.501960784313724);
+        let t = labelled_ticks(range, 255);
+        assert!(!t.is_empty());
+        for w in t.windows(2) {
+            assert!(w[0].0 < w[1].0 && w[0].1 != w[1].1, "{t:?}");
+        }
     }
 
     /// However many ticks are asked for, at most MAX_TICKS_CEIL are made (one value each).

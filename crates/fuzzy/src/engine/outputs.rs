@@ -214,27 +214,7 @@ fn mamdani_output(
             MembershipFunction::of_term(term, &v.name, v.range).map_err(|e| e.at(at_term(t)))
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let mut slot: Vec<Option<usize>> = vec![None; 2 * raw.len()];
-    // (term index, negated) of each output term, in order of first use.
-    let mut used = Vec::new();
-    let mut cons = Vec::new();
-    let mut by_rule = vec![0; system.rules.len()];
-    for (r, rule) in system.rules.iter().enumerate() {
-        let c = rule.consequents[k];
-        if c == 0 {
-            continue;
-        }
-        let idx = consequent_index(system, k, r, c)
-            .map_err(|e| e.at(system.line_of(Place::Rule(r))))?
-            - 1;
-        let key = 2 * idx + usize::from(c < 0);
-        let p = *slot[key].get_or_insert_with(|| {
-            used.push((idx, c < 0));
-            used.len() - 1
-        });
-        cons.push((r, p));
-        by_rule[r] = p + 1;
-    }
+    let (used, cons, by_rule) = consequents(system, k)?;
     let resolution = options
         .output_options
         .get(k)
@@ -308,6 +288,35 @@ fn mamdani_output(
         hedges: ConsequentHedges::new(system, k),
     };
     Ok((scale, kind))
+}
+
+/// The conclusions of the rules on Mamdani output `k`: the (term index, negated) pair of each
+/// output term, in order of first use; (rule, output term) of each conclusion; and per rule
+/// its output term + 1 (0: none).
+type Consequents = (Vec<(usize, bool)>, Vec<(usize, usize)>, Vec<usize>);
+
+fn consequents(system: &FuzzySystem, k: usize) -> Result<Consequents, FuzzyError> {
+    let mut slot: Vec<Option<usize>> = vec![None; 2 * system.outputs[k].terms.len()];
+    let mut used = Vec::new();
+    let mut cons = Vec::new();
+    let mut by_rule = vec![0; system.rules.len()];
+    for (r, rule) in system.rules.iter().enumerate() {
+        let c = rule.consequents[k];
+        if c == 0 {
+            continue;
+        }
+        let idx = consequent_index(system, k, r, c)
+            .map_err(|e| e.at(system.line_of(Place::Rule(r))))?
+            - 1;
+        let key = 2 * idx + usize::from(c < 0);
+        let p = *slot[key].get_or_insert_with(|| {
+            used.push((idx, c < 0));
+            used.len() - 1
+        });
+        cons.push((r, p));
+        by_rule[r] = p + 1;
+    }
+    Ok((used, cons, by_rule))
 }
 
 /// The power of two a Mamdani output's axis is multiplied by: for the exact strategies chosen

@@ -206,7 +206,7 @@ struct Parsed {
 
 /// Read an FCL text.
 pub fn parse_fcl(text: &str) -> Result<Document, FuzzyError> {
-    let toks = tokenize(super::without_bom(text))?;
+    let toks = tokenize(crate::fis::without_bom(text))?;
     if toks.is_empty() {
         return Err(FuzzyError::EmptyFile {
             expected: "a FUNCTION_BLOCK",

@@ -357,7 +357,7 @@ fn common<'a>(
 
 /// Read an FLL text.
 pub fn parse_fll(text: &str) -> Result<Document, FuzzyError> {
-    let s = sections(super::without_bom(text))?;
+    let s = sections(crate::fis::without_bom(text))?;
     let sugeno = system_type(&s)?;
     let mut system = if sugeno {
         FuzzySystem::sugeno(name_or(&s.name))

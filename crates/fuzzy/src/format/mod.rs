@@ -163,12 +163,6 @@ impl Document {
 }
 
 /// Read `text` in `format`.
-/// `text` without a leading UTF-8 byte-order mark (editors on Windows write one; the URDF,
-/// TOML and CSV readers skip it too). It sits on line 1, so line numbers do not change.
-pub(crate) fn without_bom(text: &str) -> &str {
-    text.strip_prefix('\u{feff}').unwrap_or(text)
-}
-
 pub fn parse(text: &str, format: Format) -> Result<Document, FuzzyError> {
     match format {
         Format::Fis => parse_fis(text).map(Document::new),

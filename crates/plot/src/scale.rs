@@ -130,7 +130,7 @@ pub fn tick_step(range: (f64, f64), max_ticks: usize) -> f64 {
     let finest = FINEST_STEP_ULPS * f64::EPSILON * range.0.abs().max(range.1.abs());
     loop {
         for m in [1.0, 2.0, 5.0] {
-            let step = m * 10f64.powi(exp);
+            let step = m * pow10(exp);
             let n = tick_count(range, step);
             if step > 0.0 && step.is_finite() && step >= finest && n <= max {
                 return if n < MIN_TICKS { step / 2.0 } else { step };
@@ -140,6 +140,16 @@ pub fn tick_step(range: (f64, f64), max_ticks: usize) -> f64 {
         if exp > 310 {
             return span;
         }
+    }
+}
+
+/// 10^`exp`, also below 1e-308, where `powi` divides by an infinite 10^-exp: subnormal
+/// ranges need subnormal steps (else their only tick falls outside them).
+fn pow10(exp: i32) -> f64 {
+    if exp >= -300 {
+        10f64.powi(exp)
+    } else {
+        10f64.powi(exp + 300) * 1e-300
     }
 }
 

@@ -36,8 +36,9 @@ impl Bounds {
         if self.is_empty() {
             return (-1.0, 1.0);
         }
-        // Keep hi − lo finite however wild the data.
-        let (lo, hi) = (self.lo.max(-1e300), self.hi.min(1e300));
+        // Keep hi − lo finite however wild the data (both ends clamped: data all beyond
+        // -1e300 had lo = -1e300 above hi).
+        let (lo, hi) = (self.lo.clamp(-1e300, 1e300), self.hi.clamp(-1e300, 1e300));
         let mag = lo.abs().max(hi.abs());
         let span = hi - lo;
         if span <= 1e-9 * mag || span == 0.0 {
@@ -517,6 +518,14 @@ mod tests {
     fn the_tick_count_is_capped() {
         assert!(ticks((0.0, 1.0), usize::MAX).len() <= MAX_TICKS_CEIL);
         assert!(ticks((0.0, 1e6), 1 << 40).len() <= MAX_TICKS_CEIL);
+    }
+
+    #[test]
+    fn data_beyond_1e300_on_one_side_gets_a_band() {
+        let mut b = Bounds::default();
+        b.add(-4.1e304);
+        let (lo, hi) = b.padded(0.05);
+        assert!(lo < hi && hi <= -0.9e300, "{lo:e} {hi:e}");
     }
 
     #[test]

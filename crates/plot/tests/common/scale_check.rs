@@ -81,7 +81,10 @@ fn ticks(range: (f64, f64), max: usize) {
     if !(lo < hi && lo.is_finite() && hi.is_finite()) {
         return;
     }
-    let slack = 1e-6 * (hi / 2.0 - lo / 2.0);
+    // A tick k·step is one rounding of a product: it may sit an ulp outside a range only
+    // tens of ulps wide.
+    let ulps = 4.0 * f64::EPSILON * lo.abs().max(hi.abs());
+    let slack = (1e-6 * (hi / 2.0 - lo / 2.0)).max(ulps);
     for (v, _) in &t {
         assert!(
             *v >= lo - slack && *v <= hi + slack,

@@ -515,6 +515,31 @@ mod tests {
         assert_eq!(names(&dest), [MARKER, "a.txt"]);
     }
 
+    /// A panic while the folder is filled (a bug: `fuzzy plot` had some) unwinds through
+    /// `commit`: the previous results stay and the hidden partial folder goes with the panic
+    /// (it was left behind); the lock goes with the claim.
+    #[test]
+    fn a_panicking_fill_leaves_no_partial_folder() {
+        let root = tempfile::tempdir().unwrap();
+        let dest = root.path().join("results");
+        write(&dest, "fuzzy-plot", "first").unwrap();
+        let run = std::panic::catch_unwind(|| {
+            OutputFolder::claim(&dest, "fuzzy-plot")
+                .unwrap()
+                .commit(|d| {
+                    std::fs::write(d.join("a.txt"), "second")?;
+                    panic!("a bug half-way");
+                })
+        });
+        assert!(run.is_err());
+        assert_eq!(names(root.path()), ["results"], "no partial, no lock left");
+        assert_eq!(
+            std::fs::read_to_string(dest.join("a.txt")).unwrap(),
+            "first"
+        );
+        assert!(lock_in_progress().partials.is_empty());
+    }
+
     #[test]
     fn a_folder_spacearm_did_not_write_is_never_replaced() {
         let root = tempfile::tempdir().unwrap();

@@ -479,14 +479,14 @@ fn malformed_files_name_the_line_and_what_was_expected() {
             1,
             "'*)' closing the comment",
         ),
-        (String::new(), Format::Fll, 0, "empty file"),
+        (String::new(), Format::Fll, 0, "file is empty"),
         (
             "  \n# only a comment\n".into(),
             Format::Fll,
             0,
-            "empty file",
+            "file is empty",
         ),
-        ("(* nothing *)".into(), Format::Fcl, 0, "empty file"),
+        ("(* nothing *)".into(), Format::Fcl, 0, "file is empty"),
     ];
     for (text, format, line, words) in cases {
         let e = parse_error(&text, format);

@@ -2,7 +2,7 @@
 //! fixed order (first axis slowest) so that a sweep's table is the same however it is run.
 
 use crate::error::SimError;
-use crate::load::{Template, run_case};
+use crate::load::{Template, normal_key, run_case};
 
 /// Most runs one sweep may ask for.
 pub const MAX_RUNS: usize = 1_000_000;
@@ -29,23 +29,49 @@ fn refuse(key: &str, reason: String) -> SimError {
     }
 }
 
+/// The dotted keys of a sweep in their normal form ([`normal_key`]), refused when one is given
+/// twice (in any spelling) or lies inside another (`plant` and `plant.g`, `kp` and `kp[1]`): a
+/// run would set one over the other while the table showed both.
+pub fn check_keys<'a>(keys: impl IntoIterator<Item = &'a str>) -> Result<Vec<String>, SimError> {
+    let inside = |outer: &str, inner: &str| {
+        inner
+            .strip_prefix(outer)
+            .is_some_and(|rest| rest.starts_with(['.', '[']))
+    };
+    let mut normal: Vec<(String, &str)> = Vec::new();
+    for key in keys {
+        let k = normal_key(key).map_err(|e| refuse(key.trim(), format!("{e:#}")))?;
+        if let Some((b, given)) = normal
+            .iter()
+            .find(|(b, _)| *b == k || inside(b, &k) || inside(&k, b))
+        {
+            return Err(if *b == k && *given != key {
+                refuse(
+                    &k,
+                    format!(
+                        "given twice ({given:?} and {key:?} are one key); give all its values at once"
+                    ),
+                )
+            } else if *b == k {
+                refuse(&k, "given twice; give all its values at once".into())
+            } else {
+                refuse(&k, format!("one key lies inside the other ({b})"))
+            });
+        }
+        normal.push((k, key));
+    }
+    Ok(normal.into_iter().map(|(k, _)| k).collect())
+}
+
 impl SweepGrid {
-    pub fn new(axes: Vec<Axis>) -> Result<Self, SimError> {
-        for (i, a) in axes.iter().enumerate() {
-            if a.values.is_empty() {
-                return Err(refuse(&a.key, "no values to try".into()));
-            }
-            let inside = |outer: &str, inner: &str| inner.starts_with(&format!("{outer}."));
-            if let Some(b) = axes[..i]
-                .iter()
-                .find(|b| b.key == a.key || inside(&b.key, &a.key) || inside(&a.key, &b.key))
-            {
-                return Err(if b.key == a.key {
-                    refuse(&a.key, "given twice; give all its values at once".into())
-                } else {
-                    refuse(&a.key, format!("one key lies inside the other ({})", b.key))
-                });
-            }
+    /// The grid of `axes`, their keys in normal form (see [`check_keys`]).
+    pub fn new(mut axes: Vec<Axis>) -> Result<Self, SimError> {
+        if let Some(a) = axes.iter().find(|a| a.values.is_empty()) {
+            return Err(refuse(&a.key, "no values to try".into()));
+        }
+        let keys = check_keys(axes.iter().map(|a| a.key.as_str()))?;
+        for (a, k) in axes.iter_mut().zip(keys) {
+            a.key = k;
         }
         let runs = axes
             .iter()
@@ -138,64 +164,5 @@ pub fn run_values<'a>(
     (labels, outcome)
 }
 
-/// Joints of a sweep's table: those of its first completed run (0 when none completed).
-pub fn table_joints<'a>(outcomes: impl IntoIterator<Item = &'a RunOutcome>) -> usize {
-    outcomes
-        .into_iter()
-        .find_map(|r| r.as_ref().ok().map(|m| m.rms_torque.len()))
-        .unwrap_or(0)
-}
-
 /// The outcome of one run of a sweep: its metrics, or why it failed.
 pub type RunOutcome = Result<crate::Metrics, String>;
-
-/// The columns of a sweep's table: the varied keys, the headline metrics (worst joint), per joint
-/// the RMS and peak torques, the final gravity estimate, and the error of a failed run.
-pub fn table_columns(axes: &[Axis], joints: usize) -> Vec<String> {
-    let mut c: Vec<String> = axes.iter().map(|a| a.key.clone()).collect();
-    c.extend(
-        [
-            "worst_rms_joint_error",
-            "worst_final_joint_error",
-            "rms_task_error",
-        ]
-        .map(String::from),
-    );
-    c.extend((1..=joints).map(|j| format!("rms_torque{j}")));
-    c.extend((1..=joints).map(|j| format!("max_abs_torque{j}")));
-    c.extend(["final_gravity_estimate", "error"].map(String::from));
-    c
-}
-
-/// One row of the table for a run whose varied values read `labels` (numbers in the shortest
-/// form that reads back to the same f64).
-pub fn table_row(labels: &[String], outcome: &RunOutcome, joints: usize) -> Vec<String> {
-    use crate::metrics::worst;
-    let number = |v: f64| format!("{v:?}");
-    let mut row = labels.to_vec();
-    match outcome {
-        Ok(m) => {
-            row.extend(
-                [
-                    worst(&m.rms_joint_error),
-                    worst(&m.final_joint_error),
-                    m.rms_task_error,
-                ]
-                .map(number),
-            );
-            row.extend(
-                m.rms_torque
-                    .iter()
-                    .chain(&m.max_abs_torque)
-                    .map(|v| number(*v)),
-            );
-            row.push(m.final_gravity_estimate.map_or(String::new(), number));
-            row.push(String::new());
-        }
-        Err(e) => {
-            row.extend(std::iter::repeat_n(String::new(), 3 + 2 * joints + 1));
-            row.push(e.clone());
-        }
-    }
-    row
-}

@@ -7,7 +7,8 @@ use nalgebra::Vector2;
 use proptest::prelude::*;
 use spacearm_model::{Model, Mount};
 use spacearm_sim::Metrics;
-use spacearm_sim::controller::{Command, Controller, ErrorRate, GravityModel, Measurement, Pid};
+use spacearm_sim::controller::{Command, Controller, ErrorRate, GravityModel, Measurement};
+use spacearm_sim::controllers::pid::law::Pid;
 use spacearm_sim::record::Record;
 use spacearm_sim::trajectory::{Samples, Trajectory};
 
@@ -495,6 +496,37 @@ mod sweep_grid {
         assert!(SweepGrid::new(vec![axis("plant.g", 2), axis("plant.gg", 1)]).is_ok());
         assert!(SweepGrid::new(vec![axis("plant.g", 0)]).is_err());
     }
+
+    /// A key has one normal form, the one `set_key` reads: two spellings of it are one key
+    /// given twice, and an entry of a list key lies inside that key.
+    #[test]
+    fn one_key_in_two_spellings_is_one_key_given_twice() {
+        use spacearm_sim::load::{get_key, normal_key, set_key};
+        assert_eq!(normal_key(" plant . g ").unwrap(), "plant.g");
+        assert_eq!(
+            normal_key("controller.kp [ 1 ]").unwrap(),
+            "controller.kp[1]"
+        );
+        assert!(normal_key("plant..g").is_err() && normal_key("").is_err());
+        let mut t = toml::Table::new();
+        set_key(&mut t, "controller.kp", toml::Value::from(vec![1.0, 2.0])).unwrap();
+        set_key(&mut t, " controller . kp [ 1 ]", toml::Value::from(5.0)).unwrap();
+        assert_eq!(
+            get_key(&t, "controller.kp[1]"),
+            Some(&toml::Value::from(5.0))
+        );
+        let twice = SweepGrid::new(vec![axis("plant.g", 1), axis(" plant. g", 1)]);
+        assert!(
+            twice
+                .unwrap_err()
+                .to_string()
+                .contains("plant.g: given twice")
+        );
+        let inside = SweepGrid::new(vec![axis("controller.kp", 1), axis("controller.kp[1]", 1)]);
+        assert!(inside.unwrap_err().to_string().contains("lies inside"));
+        let grid = SweepGrid::new(vec![axis(" plant . g", 2)]).unwrap();
+        assert_eq!(grid.axes()[0].key, "plant.g");
+    }
 }
 
 mod perturbation_and_noise {
@@ -554,8 +586,14 @@ mod perturbation_and_noise {
         }
         // b0 comes from the nominal arm: the same in both resolved scenarios.
         assert_eq!(
-            nominal.resolved.controller.adrc,
-            heavy.resolved.controller.adrc
+            nominal
+                .resolved
+                .controller
+                .get::<spacearm_sim::controllers::adrc::AdrcSpec>(),
+            heavy
+                .resolved
+                .controller
+                .get::<spacearm_sim::controllers::adrc::AdrcSpec>()
         );
         assert_eq!(heavy.resolved.plant.arm, nominal.resolved.plant.arm);
     }

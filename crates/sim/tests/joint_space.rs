@@ -300,28 +300,29 @@ substeps = 4
     );
 }
 
-/// A planar arm of three links runs on a joint quintic (the closed-form IK needs two): the
-/// gravity-compensated PID keeps every joint within 0.05 rad of it and ends within 0.02 rad.
+/// A planar arm of three links runs on a joint quintic: the gravity-compensated PID keeps every
+/// joint within 0.05 rad of it and ends within 0.02 rad.
 #[test]
 fn a_three_link_planar_arm_tracks_a_joint_quintic_with_pid_and_gravity_model() {
     let c = case(&example("three-link-joint-space.toml"), None).unwrap();
-    assert_eq!(c.plant.n_joints(), 3);
+    assert_eq!(c.plant.sizes().joints, 3);
     let rec = c.run().unwrap();
     for (j, e) in rec.e.iter().enumerate() {
         let peak = e.iter().fold(0.0f64, |a, x| a.max(x.abs()));
         assert!(peak < 0.05, "joint {}: peak error {peak} rad", j + 1);
         assert!(e.last().unwrap().abs() < 0.02, "joint {} final", j + 1);
     }
-    // The task-space path of the same arm is refused, pointing to joint-space paths.
+    // The closed form of the same arm's task-space path is refused, pointing to the others.
     let text = example("three-link-joint-space.toml");
     let i = text.find("[trajectory]").unwrap();
     let j = text.find("[controller]").unwrap();
-    let task = format!("{}{}", &text[..i], &text[j..]);
-    let e = case(&task, None).unwrap_err().to_string();
-    assert!(
-        e.contains("plant.arm.links") && e.contains("joint-quintic"),
-        "{e}"
+    let task = format!(
+        "{}[ik]\nsolver = \"closed-form\"\n{}",
+        &text[..i],
+        &text[j..]
     );
+    let e = case(&task, None).unwrap_err().to_string();
+    assert!(e.contains("ik.solver") && e.contains("\"dls\""), "{e}");
 }
 
 /// The URDF arm on computed torque: from 0.05 rad off, the initial error is gone after 1 s
@@ -344,23 +345,29 @@ fn a_urdf_arm_tracks_a_joint_quintic_with_computed_torque() {
 
 #[test]
 fn computed_torque_refuses_keys_that_do_not_apply() {
-    let msg = |extra: &str| {
-        let text =
-            format!("[plant]\nbase = \"free\"\n[controller]\nkind = \"computed-torque\"\n{extra}");
-        case(&text, None).unwrap_err().to_string()
+    let text = |extra: &str| {
+        format!("[plant]\nbase = \"free\"\n[controller]\nkind = \"computed-torque\"\n{extra}")
     };
-    let e = msg("kp = 10.0\n");
+    let msg = |extra: &str| case(&text(extra), None).unwrap_err().to_string();
+    // Keys of other kinds are parse errors at their key, listing the kind's own.
+    let parse = |extra: &str| {
+        let t = text(extra);
+        spacearm_sim::load::parse_toml::<Scenario>(std::path::Path::new("ct.toml"), &t)
+            .unwrap_err()
+            .to_string()
+    };
+    let e = parse("kp = 10.0\n");
     assert!(
-        e.contains("controller.kp") && e.contains("controller.computed_torque"),
+        e.contains("ct.toml:5:6: key controller.kp") && e.contains("computed_torque"),
         "{e}"
     );
+    let e = parse("derivative = \"difference\"\n");
+    assert!(e.contains("key controller.derivative"), "{e}");
     let e = msg("gravity_model_g = 9.8\n");
     assert!(
         e.contains("controller.gravity_model_g") && e.contains("free-floating"),
         "{e}"
     );
-    let e = msg("derivative = \"difference\"\n");
-    assert!(e.contains("controller.derivative"), "{e}");
     let e = msg("[controller.computed_torque]\nnatural_frequency = [1.0, 2.0, 3.0]\n");
     assert!(
         e.contains("controller.computed_torque.natural_frequency"),

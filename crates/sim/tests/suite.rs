@@ -11,6 +11,8 @@ mod fuzz_check;
 mod fuzz_regressions;
 mod joint_space;
 mod model_free;
+mod planar_dls;
+mod registry;
 mod spatial_loop;
 mod study;
 #[path = "common/tracking.rs"]

@@ -34,7 +34,7 @@ pub struct PlotArgs {
 /// Every chart, as PNG and SVG, into `dir`.
 fn draw_all(figures: &[(String, Figure)], dir: &Path) -> anyhow::Result<()> {
     for (stem, fig) in figures {
-        crate::charts::write_figure(dir, stem, fig)?;
+        spacearm_output::charts::write_figure(dir, stem, fig)?;
     }
     Ok(())
 }
@@ -53,11 +53,12 @@ pub fn run(args: PlotArgs) -> anyhow::Result<()> {
     }
     let dest = args.out.clone().unwrap_or_else(|| {
         let stem = args.fis.file_stem().unwrap_or_default().to_string_lossy();
-        crate::out_dir::default_dest("fuzzy-plot", &spacearm_sim::scenario::name_from(&stem))
+        spacearm_output::default_dest("fuzzy-plot", &spacearm_sim::scenario::name_from(&stem))
     });
-    let out = crate::out_dir::OutputFolder::claim(&dest, "fuzzy-plot")?;
+    let out = spacearm_output::OutputFolder::claim(&dest, "fuzzy-plot")?;
     // The figures are plain data: made (and their bounds checked) before anything is written.
     let figures = fis_figures(&system, &engine, args.grid)
         .with_context(|| format!("{}", args.fis.display()))?;
-    out.commit(|tmp| draw_all(&figures, tmp))
+    out.commit(|tmp| draw_all(&figures, tmp))?;
+    Ok(())
 }

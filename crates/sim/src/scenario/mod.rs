@@ -6,10 +6,7 @@
 //! Key paths (`controller.fuzzy.k2`) are named here and only here: domain code returns typed
 //! errors, and this layer says which key of the file set the value.
 
-mod computed_torque;
-mod controller;
 mod initial;
-mod model_free;
 mod name;
 mod path;
 mod plant;
@@ -17,22 +14,14 @@ mod release;
 mod sensor;
 mod simulation;
 mod spatial;
-mod values;
 
 use serde::{Deserialize, Serialize};
 
-pub use computed_torque::{CT_DAMPING_RATIO, CT_NATURAL_FREQUENCY};
-pub use controller::{
-    AdaptiveSpec, AdrcSpec, AnyController, ComputedTorqueSpec, ControllerKind, ControllerSpec,
-    FIS_PRESETS, FuzzySpec, LoopSetting, TdeSpec, fis_preset,
-};
+pub use crate::controllers::ControllerSection;
+pub use crate::values::Gains;
 pub use initial::{
-    IkOrientation, IkSpec, InitialSpec, MAX_BASE_OFFSET, MAX_INITIAL_ANGLE, build_joint_start,
-    build_start,
-};
-pub use model_free::{
-    ADRC_LINEAR_ERROR, ADRC_OBSERVER_DT, ADRC_OBSERVER_RATIO, TDE_BANDWIDTH, TDE_INERTIA_FRACTION,
-    adrc_controller_bandwidth,
+    IkOrientation, IkSolver, IkSpec, InitialSpec, MAX_BASE_OFFSET, MAX_INITIAL_ANGLE,
+    build_joint_start, build_start,
 };
 pub use name::{MAX_NAME_LEN, check_name, name_from};
 pub use path::{MAX_RADIUS, TrajectorySpec};
@@ -40,12 +29,14 @@ pub use plant::{BaseKind, BodyScales, Perturbation, Plant, PlantSpec, arm_model}
 pub use release::ReleaseSpec;
 pub use sensor::SensorSpec;
 pub use simulation::{Grid, IntegratorKind, MAX_SAMPLES, MAX_SUBSTEPS, MIN_RTOL, SimulationSpec};
-pub use values::Gains;
 
-use crate::closed_loop::{Integrator, Release, RunOptions, simulate_with};
-use crate::controller::Controller;
+use std::sync::Arc;
+
+use crate::closed_loop::{Integrator, Job};
+use crate::controller::DynController;
+use crate::controllers::BuildContext;
 use crate::error::{Input, SimError};
-use crate::plant::{Plant as PlantTrait, PlantModel};
+use crate::plant::Robot;
 use crate::record::Record;
 use crate::reference::JointReference;
 use crate::trajectory::Samples;
@@ -63,7 +54,7 @@ pub struct Scenario {
     pub trajectory: TrajectorySpec,
     #[serde(default)]
     pub ik: IkSpec,
-    pub controller: ControllerSpec,
+    pub controller: ControllerSection,
     #[serde(default)]
     pub simulation: SimulationSpec,
     #[serde(default)]
@@ -77,8 +68,8 @@ pub struct Scenario {
 /// What a scenario refers to outside itself, loaded by the caller (the library does no I/O).
 #[derive(Debug, Clone, Default)]
 pub struct Resources {
-    /// Text of the .fis the scenario names when it is a file, not a preset.
-    pub fis_text: Option<String>,
+    /// Texts of the files the controller names (a .fis), by the key that names each.
+    pub files: std::collections::BTreeMap<String, String>,
     /// Samples of a `csv` trajectory.
     pub samples: Option<Samples>,
     /// Rows of a `joint-csv` trajectory.
@@ -92,13 +83,13 @@ pub struct Resources {
 pub struct Case {
     pub name: String,
     /// The simulated plant: the planar arm, or a spatial tree from URDF.
-    pub plant: PlantModel,
+    pub plant: Arc<dyn Robot>,
     pub reference: JointReference,
-    pub controller: AnyController,
+    pub controller: Arc<dyn DynController>,
     pub x0: Vec<f64>,
     pub integrator: Integrator,
     /// Ground-to-orbit release: the sample at which it happens and the orbiting plant.
-    pub release: Option<(usize, PlantModel)>,
+    pub release: Option<(usize, Arc<dyn Robot>)>,
     /// Actuator limits per joint, N·m.
     pub torque_limit: Option<Vec<f64>>,
     /// Noise on what the controller measures.
@@ -118,55 +109,17 @@ impl Case {
     }
 
     fn run_reporting(&self, progress: Option<&dyn Fn(usize, usize)>) -> Result<Record, SimError> {
-        let at = self.release.as_ref().map(|(k, _)| *k);
-        let orbit = self.release.as_ref().map(|(_, p)| p);
-        match (&self.plant, orbit) {
-            (PlantModel::Planar(p), None) => self.run_on(p, None, progress),
-            (PlantModel::Planar(p), Some(PlantModel::Planar(o))) => {
-                self.run_on(p, at.map(|k| (k, o)), progress)
-            }
-            (PlantModel::Spatial(p), None) => self.run_on(p.as_ref(), None, progress),
-            (PlantModel::Spatial(p), Some(PlantModel::Spatial(o))) => {
-                self.run_on(p.as_ref(), at.map(|k| (k, o.as_ref())), progress)
-            }
-            _ => Err(SimError::Invalid {
-                key: "release".into(),
-                reason: "the orbiting plant is not the same kind of arm as the ground's".into(),
-            }),
-        }
-    }
-
-    /// The run on one kind of plant, with every controller.
-    fn run_on<P: PlantTrait>(
-        &self,
-        p: &P,
-        release: Option<(usize, &P)>,
-        progress: Option<&dyn Fn(usize, usize)>,
-    ) -> Result<Record, SimError> {
-        let o = RunOptions {
-            release: release.map(|(at_step, orbit)| Release { at_step, orbit }),
+        let job = Job {
+            reference: &self.reference,
+            controller: self.controller.as_ref(),
+            x0: &self.x0,
+            integrator: self.integrator,
+            release: self.release.as_ref().map(|(k, p)| (*k, p.as_ref())),
             torque_limit: self.torque_limit.as_deref(),
             progress,
             noise: self.noise,
-            ..RunOptions::default()
         };
-        fn go<P: PlantTrait, C: Controller>(
-            case: &Case,
-            p: &P,
-            o: RunOptions<P>,
-            c: &C,
-        ) -> Result<Record, SimError> {
-            simulate_with(p, o, &case.reference, c, &case.x0, case.integrator)
-        }
-        match &self.controller {
-            AnyController::Pid(c) => go(self, p, o, c),
-            AnyController::Fuzzy(c) => go(self, p, o, c.as_ref()),
-            AnyController::Adaptive(c) => go(self, p, o, c),
-            AnyController::Adrc(c) => go(self, p, o, c),
-            AnyController::Tde(c) => go(self, p, o, c),
-            AnyController::ComputedTorque(c) => go(self, p, o, c),
-        }
-        .map_err(keyed)
+        self.plant.simulate(&job).map_err(keyed)
     }
 }
 
@@ -190,19 +143,35 @@ fn keyed(e: SimError) -> SimError {
 }
 
 impl Scenario {
+    /// The controller for `plant` (its nominal model) in a loop of period `dt` with actuator
+    /// limits, and `[controller]` resolved.
+    pub(crate) fn build_controller(
+        &self,
+        plant: &dyn Robot,
+        res: &Resources,
+        q_start: &[f64],
+        (dt, torque_limit): (f64, Option<&[f64]>),
+    ) -> Result<(Arc<dyn DynController>, ControllerSection), SimError> {
+        let cx = BuildContext {
+            plant,
+            q_start,
+            dt,
+            torque_limit,
+            files: &res.files,
+        };
+        let (controller, resolved) = self.controller.spec().build(&cx)?;
+        Ok((Arc::from(controller), ControllerSection(resolved)))
+    }
+
     /// A name for outputs: the scenario's own, or `fallback` made into a valid name (see
     /// [`check_name`]).
     pub fn name_or(&self, fallback: &str) -> String {
         self.name.clone().unwrap_or_else(|| name_from(fallback))
     }
 
-    /// Which file, if any, the scenario needs loaded into [`Resources`].
-    pub fn fis_file(&self) -> Option<&str> {
-        self.controller
-            .fuzzy
-            .as_ref()
-            .map(|f| f.fis.as_str())
-            .filter(|f| !f.starts_with("preset:"))
+    /// The files the controller needs loaded into [`Resources::files`]: (key, path).
+    pub fn controller_files(&self) -> Vec<(&'static str, &str)> {
+        self.controller.spec().files()
     }
 
     pub fn csv_file(&self) -> Option<&str> {
@@ -225,7 +194,6 @@ impl Scenario {
         if self.plant.model.is_some() {
             return spatial::build(self, fallback_name, res);
         }
-        self.ik.refuse_spatial_keys()?;
         let (
             Plant {
                 model,
@@ -239,48 +207,54 @@ impl Scenario {
             .release
             .map(|r| r.build(simulated.mount(), simulated.arm(), &grid))
             .transpose()?
-            .map(|(k, orbit)| (k, PlantModel::Planar(orbit)));
+            .map(|(k, orbit)| (k, Arc::new(orbit) as Arc<dyn Robot>));
         let noise = self.sensor.unwrap_or_default().build()?;
-        let (reference, x0, initial) = match self.trajectory.joint_path(res, model.n_joints())? {
-            Some(path) => build_joint_start((&self.ik, &self.initial), &model, &path, &grid),
-            None => {
-                let path = self.trajectory.build(res)?;
-                // The controller's own arm in orbit, which the references after a release
-                // plan with.
-                let nominal_orbit = self
-                    .release
-                    .map(|r| r.build(model.mount(), model.arm(), &grid))
-                    .transpose()?;
-                build_start(
-                    (&self.ik, &self.initial),
-                    &model,
-                    nominal_orbit.as_ref().map(|(k, m)| (*k, m)),
-                    &path,
-                    &grid,
-                )
+        let (reference, x0, initial, ik) =
+            match self.trajectory.joint_path(res, model.n_joints())? {
+                Some(path) => {
+                    self.ik.refuse_spatial_keys()?;
+                    build_joint_start((&self.ik, &self.initial), &model, &path, &grid)
+                        .map(|(r, x0, i)| (r, x0, i, self.ik.clone()))
+                }
+                None => {
+                    let path = self.trajectory.build(res)?;
+                    // The controller's own arm in orbit, which the references after a release
+                    // plan with.
+                    let nominal_orbit = self
+                        .release
+                        .map(|r| r.build(model.mount(), model.arm(), &grid))
+                        .transpose()?;
+                    build_start(
+                        (&self.ik, &self.initial),
+                        &model,
+                        nominal_orbit.as_ref().map(|(k, m)| (*k, m)),
+                        &path,
+                        &grid,
+                    )
+                }
             }
-        }
-        .map_err(keyed)?;
+            .map_err(keyed)?;
         let q_start = &x0[model.base_dofs()..model.nq()];
-        let nominal = PlantModel::Planar(model);
-        let setting = LoopSetting {
-            dt: grid.dt,
-            torque_limit: torque_limit.as_deref(),
-        };
-        let (controller, controller_spec) =
-            self.controller.build(&nominal, res, q_start, setting)?;
+        let nominal: Arc<dyn Robot> = Arc::new(model);
+        let (controller, controller_spec) = self.build_controller(
+            nominal.as_ref(),
+            res,
+            q_start,
+            (grid.dt, torque_limit.as_deref()),
+        )?;
         let name = self.name_or(fallback_name);
         let resolved = Scenario {
             name: Some(name.clone()),
             plant,
             trajectory: self.trajectory.resolved_planar(),
+            ik,
             initial,
             controller: controller_spec,
             ..self.clone()
         };
         Ok(Case {
             name,
-            plant: PlantModel::Planar(simulated),
+            plant: Arc::new(simulated),
             reference,
             controller,
             x0,

@@ -647,3 +647,33 @@ fn eval_maxima_follow_the_file_and_the_flag() {
         stderr(&o)
     );
 }
+
+/// An empty system file is "empty", named, in every format (an empty .fll was reported as
+/// missing a "[System]" section); a byte-order mark before a system is read past.
+#[test]
+fn empty_files_are_named_and_byte_order_marks_skipped() {
+    let dir = tempfile::tempdir().unwrap();
+    for (ext, expected) in [
+        ("fis", "a [System] section"),
+        ("fll", "an `Engine:` line and variables"),
+        ("fcl", "a FUNCTION_BLOCK"),
+    ] {
+        let path = dir.path().join(format!("empty.{ext}"));
+        std::fs::write(&path, "\n").unwrap();
+        let o = run(&["fuzzy", "eval", path.to_str().unwrap()], "1\n");
+        assert_eq!(o.status.code(), Some(2));
+        assert_eq!(
+            stderr(&o).trim(),
+            format!(
+                "error: {}: the file is empty: expected {expected}",
+                path.display()
+            )
+        );
+    }
+    let marked = dir.path().join("marked.fis");
+    let text = std::fs::read_to_string(preset()).unwrap();
+    std::fs::write(&marked, format!("\u{feff}{text}")).unwrap();
+    let o = run(&["fuzzy", "eval", marked.to_str().unwrap()], "0.3 -1.2\n");
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(stdout(&o), stdout(&eval("0.3 -1.2\n", &[])));
+}

@@ -361,6 +361,22 @@ fn ordinary_terms_in_huge_output_ranges_give_their_centroid() {
     }
 }
 
+/// The same for a Gaussian, which is nowhere 0 but negligible far from its centre: of width
+/// 0.1 in a range of ±1e300 its centroid came out 0 for 0.75.
+#[test]
+fn gaussians_in_huge_output_ranges_give_their_centroid() {
+    for r in [2.0, 1e250, 1e300, f64::MAX] {
+        let s = single_rule([-r, r], vec![term("g", "gaussmf", &[0.1, 0.75])], 1);
+        let e = engine(&s, Resolution::Exact);
+        for x in [1.0, 0.5] {
+            let (y, ev) = e.evaluate_once(&[x]).unwrap();
+            assert!(ev.fallback_outputs().is_empty(), "±{r:e} at {x}");
+            // Symmetric about its centre, clipped or not (its tails beyond ±2 are below 1e-100).
+            assert!((y[0] - 0.75).abs() < 1e-12, "±{r:e} at {x}: {:e}", y[0]);
+        }
+    }
+}
+
 /// Terms on scales that no one power of two can carry together (a term over ±1e300 beside
 /// one of width 0.5: 2^−484 and more would underflow the narrow one's moments, 2^−596 and
 /// less overflow the wide one's): an error naming the narrow term, not a centroid of 0.

@@ -332,18 +332,41 @@ fn output_scale(
         return Ok(frame(range, true));
     }
     let [lo, hi] = range;
+    let within = |(a, b): (f64, f64)| {
+        let (l, u) = (a.max(lo), b.min(hi));
+        if l < u { (l, u) } else { (0.0, 0.0) }
+    };
+    let mut knots = Vec::new();
     let supports: Vec<(f64, f64)> = used
         .iter()
-        .map(|&(idx, negate)| match mfs[idx].zero_outside() {
-            // A complement is 1 where the term is 0.
-            Some((a, b)) if !negate => {
-                let (l, u) = (a.max(lo), b.min(hi));
-                if l < u { (l, u) } else { (0.0, 0.0) }
+        .map(|&(idx, negate)| {
+            let mf = &mfs[idx];
+            match mf.zero_outside() {
+                // A complement is 1 where the term is 0.
+                Some(support) if !negate => within(support),
+                _ if !negate && localized(mf, range) => {
+                    knots.clear();
+                    mf.knots(&mut knots);
+                    let (a, b) = knots
+                        .iter()
+                        .fold((hi, lo), |(a, b), &k| (a.min(k), b.max(k)));
+                    within((a, b))
+                }
+                _ => (lo, hi),
             }
-            _ => (lo, hi),
         })
         .collect();
     exact_frame(range, &supports).map_err(|i| used[i].0)
+}
+
+/// Whether a term without a bounded support still holds its mass near its knots: negligible
+/// (below 2^-60) at both ends of the range, as a Gaussian or a bell in a range far wider than
+/// it. Its knots (centre and widths) then stand for its support in [`exact_frame`]: a
+/// Gaussian of width 0.1 in a range of ±1e300 was rescaled with the range, and its moments
+/// underflowed to a centroid of 0, as a triangle's did.
+fn localized(mf: &MembershipFunction, [lo, hi]: [f64; 2]) -> bool {
+    let negligible = |x: f64| mf.eval(x) <= f64::EPSILON / 256.0;
+    negligible(lo) && negligible(hi)
 }
 
 fn too_large(what: defuzz::TooLarge, output: &str) -> FuzzyError {

@@ -230,6 +230,7 @@ impl OutputFolder {
                 .or_io(|| format!("cannot create a folder beside {}", self.dest.display()))?;
             list.partials.push(tmp.clone());
         }
+        let unwinding = RemovedOnPanic(&tmp);
         let filled = fill(&tmp)
             .map_err(|e| OutputError::Fill(chain_text(&*e.into())))
             .and_then(|()| {
@@ -242,6 +243,7 @@ impl OutputFolder {
                 )
                 .or_io(|| "cannot write the output marker".into())
             });
+        std::mem::forget(unwinding);
         let result = filled.and_then(|()| self.swap_in(&tmp));
         let mut list = lock_in_progress();
         list.partials.retain(|p| p != &tmp);
@@ -292,6 +294,18 @@ impl OutputFolder {
         std::fs::rename(&old, tmp)
             .or_else(|_| std::fs::remove_dir_all(&old))
             .or_io(|| format!("cannot remove the previous {}", self.dest.display()))
+    }
+}
+
+/// A partial folder whose filling panicked: removed while the panic unwinds (a panic is a
+/// bug, but it must not leave a hidden folder behind as well).
+struct RemovedOnPanic<'a>(&'a Path);
+
+impl Drop for RemovedOnPanic<'_> {
+    fn drop(&mut self) {
+        let mut list = lock_in_progress();
+        list.partials.retain(|p| p != self.0);
+        let _ = std::fs::remove_dir_all(self.0);
     }
 }
 
@@ -570,6 +584,31 @@ mod tests {
         assert!(!dest.join("stale.txt").exists());
         assert_eq!(names(root.path()), ["results"]);
         assert_eq!(names(&dest), [MARKER, "a.txt"]);
+    }
+
+    /// A panic while the folder is filled (a bug: `fuzzy plot` had some) unwinds through
+    /// `commit`: the previous results stay and the hidden partial folder goes with the panic
+    /// (it was left behind); the lock goes with the claim.
+    #[test]
+    fn a_panicking_fill_leaves_no_partial_folder() {
+        let root = tempfile::tempdir().unwrap();
+        let dest = root.path().join("results");
+        write(&dest, "fuzzy-plot", "first").unwrap();
+        let run = std::panic::catch_unwind(|| {
+            OutputFolder::claim(&dest, "fuzzy-plot")
+                .unwrap()
+                .commit(|d| -> std::io::Result<()> {
+                    std::fs::write(d.join("a.txt"), "second")?;
+                    panic!("a bug half-way");
+                })
+        });
+        assert!(run.is_err());
+        assert_eq!(names(root.path()), ["results"], "no partial, no lock left");
+        assert_eq!(
+            std::fs::read_to_string(dest.join("a.txt")).unwrap(),
+            "first"
+        );
+        assert!(lock_in_progress().partials.is_empty());
     }
 
     #[test]

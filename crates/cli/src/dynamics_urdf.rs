@@ -78,7 +78,7 @@ fn kinematics(
         .collect();
     let ee = json!({"position": x.translation.as_slice(), "rotation": rotation});
     let mut fields = vec![
-        ("mass_matrix", "mass_matrix", rows(model.crba(d, q)?)),
+        ("mass_matrix", "mass_matrix", rows(model.mass_matrix(d, q)?)),
         ("com", "com", json!(model.center_of_mass(d, q)?.as_slice())),
         ("end_effector", "end_effector", ee),
         (
@@ -117,11 +117,7 @@ fn motion(
     (q, v, free): (&[f64], &[f64], bool),
 ) -> Result<Vec<Field>, SpatialError> {
     let mut fields = vec![
-        (
-            "bias",
-            "bias",
-            json!(model.nonlinear_effects(d, q, v)?.as_slice()),
-        ),
+        ("bias", "bias", json!(model.bias(d, q, v)?.as_slice())),
         (
             "kinetic_energy",
             "kinetic_energy",
@@ -173,7 +169,7 @@ fn quantities(
     add_checked(&mut out, weight_input, weight_expected, w)?;
     let m = motion(model, &mut d, (q, v, r.free));
     add_checked(&mut out, "--qd", "smaller rates", m)?;
-    let qdd = match model.aba(&mut d, q, v, tau) {
+    let qdd = match model.forward_dynamics(&mut d, q, v, tau) {
         Ok(a) => Ok(vec![("qdd", "qdd", json!(a.as_slice()))]),
         Err(e @ SpatialError::NotPositiveDefinite { .. }) => return Err(singular_at(&vn, &e)),
         Err(e) => Err(e),

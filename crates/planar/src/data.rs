@@ -64,6 +64,8 @@ pub struct Data {
     pub generalized_jacobian: DMatrix<f64>,
     /// Generalized accelerations of the last forward-dynamics call.
     pub qdd: DVector<f64>,
+    /// Generalized forces M(q) a + h(q, q̇) of the last [`Model::inverse_dynamics`] call.
+    pub tau: DVector<f64>,
 }
 
 impl Data {
@@ -88,6 +90,7 @@ impl Data {
             jacobian: DMatrix::zeros(2, nq),
             generalized_jacobian: DMatrix::zeros(2, model.n_joints()),
             qdd: DVector::zeros(nq),
+            tau: DVector::zeros(nq),
         }
     }
 

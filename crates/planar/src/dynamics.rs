@@ -229,6 +229,29 @@ impl Model {
         Ok(&d.coriolis_matrix)
     }
 
+    /// Inverse dynamics τ = M(q) a + h(q, q̇) (nq values: on a free base the first three are the
+    /// force and torque on the base), into `d.tau`.
+    pub fn inverse_dynamics<'d>(
+        &self,
+        d: &'d mut Data,
+        q: &[f64],
+        qd: &[f64],
+        a: &[f64],
+    ) -> Result<&'d DVector<f64>, ModelError> {
+        self.check_len("a", a, self.nq())?;
+        self.bias(d, q, qd)?;
+        let mut tau = std::mem::take(&mut d.tau);
+        tau.copy_from(&d.bias);
+        self.mass_matrix(d, q)?;
+        for (i, t) in tau.iter_mut().enumerate() {
+            *t += (0..a.len())
+                .map(|j| d.mass_matrix[(i, j)] * a[j])
+                .sum::<f64>();
+        }
+        d.tau = tau;
+        Ok(&d.tau)
+    }
+
     /// Forward dynamics q̈ = M⁻¹(τ − h); `tau` holds one torque per joint. Allocation-free: the
     /// result lives in `d.qdd`.
     pub fn forward_dynamics<'d>(

@@ -84,11 +84,11 @@ proptest! {
         let description = spacearm_sim::plant::planar_description(&planar);
         let tree = spacearm_spatial::Model::new(&description, Base::Fixed { g }).unwrap();
         let (mut dp, mut ds) = (planar.data(), tree.data());
-        close_all(tree.crba(&mut ds, q).unwrap().as_slice(), planar.mass_matrix(&mut dp, q).unwrap().as_slice(), "M")?;
-        close_all(tree.nonlinear_effects(&mut ds, q, v).unwrap().as_slice(), planar.bias(&mut dp, q, v).unwrap().as_slice(), "h")?;
+        close_all(tree.mass_matrix(&mut ds, q).unwrap().as_slice(), planar.mass_matrix(&mut dp, q).unwrap().as_slice(), "M")?;
+        close_all(tree.bias(&mut ds, q, v).unwrap().as_slice(), planar.bias(&mut dp, q, v).unwrap().as_slice(), "h")?;
         close_all(tree.gravity_vector(&mut ds, q).unwrap().as_slice(), planar.gravity_vector(&mut dp, q).unwrap().as_slice(), "G")?;
         let a = planar.forward_dynamics(&mut dp, q, v, tau).unwrap().to_vec();
-        close_all(tree.aba(&mut ds, q, v, tau).unwrap().as_slice(), &a, "q̈")?;
+        close_all(tree.forward_dynamics(&mut ds, q, v, tau).unwrap().as_slice(), &a, "q̈")?;
         // The tool is where the planar end effector is, in the x–z plane.
         let x = tree.frame_placement(&mut ds, q, tree.end_effector()).unwrap().translation;
         let e = planar.end_effector(&mut dp, q).unwrap();
@@ -108,7 +108,7 @@ proptest! {
         let tree = spacearm_spatial::Model::new(&description, Base::ORBIT).unwrap();
         let (mut dp, mut ds) = (planar.data(), tree.data());
         let (q3, v3, p) = lift(qp, qdp);
-        let ms = tree.crba(&mut ds, &q3).unwrap().clone();
+        let ms = tree.mass_matrix(&mut ds, &q3).unwrap().clone();
         let mp = planar.mass_matrix(&mut dp, qp).unwrap().clone();
         close_all((p.transpose() * &ms * &p).as_slice(), mp.as_slice(), "PᵀMP")?;
         // v̇ = P q̈_p + Ṗ q̇_p, Ṗ q̇_p = (−ω_b × v_b, 0): the body-frame base velocity turns.
@@ -118,6 +118,6 @@ proptest! {
         let mut pdot = DVector::zeros(6 + n);
         pdot.rows_mut(0, 3).copy_from(&(-wb.cross(&vb)));
         let expected = &p * ap + pdot;
-        close_all(tree.aba(&mut ds, &q3, &v3, tau).unwrap().as_slice(), expected.as_slice(), "v̇")?;
+        close_all(tree.forward_dynamics(&mut ds, &q3, &v3, tau).unwrap().as_slice(), expected.as_slice(), "v̇")?;
     }
 }

@@ -70,7 +70,7 @@ fn aba(c: &mut Criterion) {
         c.bench_function(&format!("aba/{name}"), |b| {
             b.iter(|| {
                 let a = model
-                    .aba(&mut d, black_box(&q), black_box(&v), black_box(&tau))
+                    .forward_dynamics(&mut d, black_box(&q), black_box(&v), black_box(&tau))
                     .unwrap();
                 black_box(a[0])
             });
@@ -84,7 +84,7 @@ fn aba(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
             b.iter(|| {
                 let a = model
-                    .aba(&mut d, black_box(&q), black_box(&v), black_box(&tau))
+                    .forward_dynamics(&mut d, black_box(&q), black_box(&v), black_box(&tau))
                     .unwrap();
                 black_box(a[0])
             });
@@ -98,10 +98,16 @@ fn others(c: &mut Criterion) {
     let mut d = model.data();
     let (q, v, tau) = state(&model);
     c.bench_function("rnea/free_7joint", |b| {
-        b.iter(|| black_box(model.rnea(&mut d, black_box(&q), &v, &v).unwrap()[0]));
+        b.iter(|| {
+            black_box(
+                model
+                    .inverse_dynamics(&mut d, black_box(&q), &v, &v)
+                    .unwrap()[0],
+            )
+        });
     });
     c.bench_function("crba/free_7joint", |b| {
-        b.iter(|| black_box(model.crba(&mut d, black_box(&q)).unwrap()[(0, 0)]));
+        b.iter(|| black_box(model.mass_matrix(&mut d, black_box(&q)).unwrap()[(0, 0)]));
     });
     let mut ode = TreeOde::new(&model);
     ode.set_torque(&tau).unwrap();

@@ -22,7 +22,8 @@ use crate::model::{Model, Motion1};
 impl Model {
     /// Forward dynamics v̇ = M⁻¹(τ − h) into `d.ddq` (nv values). `tau` holds the n joint
     /// torques (forces for prismatic joints); a free-flyer's base receives no generalized force.
-    pub fn aba<'d>(
+    #[doc(alias = "aba")]
+    pub fn forward_dynamics<'d>(
         &self,
         d: &'d mut Data,
         q: &[f64],
@@ -36,7 +37,7 @@ impl Model {
         Ok(&d.ddq)
     }
 
-    /// [`Model::aba`] without the argument checks (sizes must be right; a non-finite state
+    /// [`Model::forward_dynamics`] without the argument checks (sizes must be right; a non-finite state
     /// surfaces as a [`SpatialError::NotPositiveDefinite`]).
     pub(crate) fn aba_unchecked(
         &self,

@@ -618,7 +618,7 @@ fn check_mass_matrix(model: &Model) -> Result<(), SpatialError> {
     }
     let mut data = model.data();
     let q = model.neutral();
-    let m = model.crba(&mut data, &q)?.clone();
+    let m = model.mass_matrix(&mut data, &q)?.clone();
     let Err(pivot) = ldlt_pivots(m.clone()) else {
         return Ok(());
     };

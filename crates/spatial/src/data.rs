@@ -47,12 +47,12 @@ pub struct Data {
     pub(crate) f: Vec<Force>,
     /// Composite rigid-body inertias (CRBA).
     pub(crate) ycrb: Vec<Inertia>,
-    /// Generalized forces of the last [`Model::rnea`], [`Model::nonlinear_effects`] or
+    /// Generalized forces of the last [`Model::inverse_dynamics`], [`Model::bias`] or
     /// [`Model::gravity_vector`] call (nv values).
     pub tau: DVector<f64>,
-    /// Generalized accelerations of the last [`Model::aba`] call (nv values).
+    /// Generalized accelerations of the last [`Model::forward_dynamics`] call (nv values).
     pub ddq: DVector<f64>,
-    /// Mass matrix of the last [`Model::crba`] call (nv × nv, both triangles filled).
+    /// Mass matrix of the last [`Model::mass_matrix`] call (nv × nv, both triangles filled).
     pub mass_matrix: DMatrix<f64>,
     /// Frame Jacobian of the last [`Model::frame_jacobian`] call (6 × nv).
     pub jacobian: DMatrix<f64>,

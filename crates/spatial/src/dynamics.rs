@@ -20,7 +20,8 @@ pub(crate) fn world_acceleration(g: f64) -> Motion {
 impl Model {
     /// Inverse dynamics τ = M(q) a + h(q, v) into `d.tau` (nv values; on a free-flyer the first
     /// six are the wrench on the base, `[f; n]` in the base frame).
-    pub fn rnea<'d>(
+    #[doc(alias = "rnea")]
+    pub fn inverse_dynamics<'d>(
         &self,
         d: &'d mut Data,
         q: &[f64],
@@ -35,7 +36,8 @@ impl Model {
     }
 
     /// Bias h(q, v) = C(q, v) v + G(q): RNEA with zero acceleration, into `d.tau`.
-    pub fn nonlinear_effects<'d>(
+    #[doc(alias = "nonlinear_effects")]
+    pub fn bias<'d>(
         &self,
         d: &'d mut Data,
         q: &[f64],
@@ -127,7 +129,12 @@ impl Model {
 
     /// Mass matrix M(q) by the composite rigid-body algorithm, into `d.mass_matrix` (symmetric,
     /// both triangles written).
-    pub fn crba<'d>(&self, d: &'d mut Data, q: &[f64]) -> Result<&'d DMatrix<f64>, SpatialError> {
+    #[doc(alias = "crba")]
+    pub fn mass_matrix<'d>(
+        &self,
+        d: &'d mut Data,
+        q: &[f64],
+    ) -> Result<&'d DMatrix<f64>, SpatialError> {
         self.check_q(q)?;
         self.crba_unchecked(d, q);
         Ok(&d.mass_matrix)

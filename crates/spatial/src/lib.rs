@@ -11,7 +11,7 @@
 //! let mut data = model.data();
 //! let q = model.neutral(); // [x y z qx qy qz qw, q1, q2]
 //! let v = vec![0.0; model.nv()]; // [v ω (base frame), q̇1, q̇2]
-//! let vdot = model.aba(&mut data, &q, &v, &[1.0, 0.0]).unwrap();
+//! let vdot = model.forward_dynamics(&mut data, &q, &v, &[1.0, 0.0]).unwrap();
 //! assert_eq!(vdot.len(), 8);
 //! ```
 //!

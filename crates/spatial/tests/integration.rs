@@ -139,7 +139,7 @@ impl Pd {
     fn new(model: &Model, x0: &[f64], amplitude: f64) -> Pd {
         let (nq, n) = (model.nq(), model.n_actuated());
         let mut d = model.data();
-        let m = model.crba(&mut d, &x0[..nq]).unwrap().clone();
+        let m = model.mass_matrix(&mut d, &x0[..nq]).unwrap().clone();
         let minv = m.try_inverse().unwrap();
         let b = model.base_dofs();
         Pd {

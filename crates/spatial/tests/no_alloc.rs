@@ -27,11 +27,11 @@ fn check(model: &Model, q: &[f64]) {
                 .x;
             sink += model.frame_placements(&mut d, q).unwrap()[ee].translation.y;
             sink += model.frame_placement(&mut d, q, ee).unwrap().translation.z;
-            sink += model.rnea(&mut d, q, &v, &a).unwrap()[0];
-            sink += model.nonlinear_effects(&mut d, q, &v).unwrap()[0];
+            sink += model.inverse_dynamics(&mut d, q, &v, &a).unwrap()[0];
+            sink += model.bias(&mut d, q, &v).unwrap()[0];
             sink += model.gravity_vector(&mut d, q).unwrap()[0];
-            sink += model.crba(&mut d, q).unwrap()[(0, 0)];
-            sink += model.aba(&mut d, q, &v, &tau).unwrap()[0];
+            sink += model.mass_matrix(&mut d, q).unwrap()[(0, 0)];
+            sink += model.forward_dynamics(&mut d, q, &v, &tau).unwrap()[0];
             sink += model.frame_jacobian(&mut d, q, ee).unwrap()[(0, 0)];
             sink += model.generalized_jacobian(&mut d, q, ee).unwrap()[(0, 0)];
             sink += model.frame_velocity(&mut d, q, &v, ee).unwrap().linear.x;

@@ -50,7 +50,7 @@ proptest! {
     #[test]
     fn mass_matrix_is_the_kinetic_energy_and_positive_definite((model, q, v, _tau) in model_state(base(), 8)) {
         let mut d = model.data();
-        let m = model.crba(&mut d, &q).unwrap().clone();
+        let m = model.mass_matrix(&mut d, &q).unwrap().clone();
         prop_assert_eq!(&m, &m.transpose());
         prop_assert!(m.clone().cholesky().is_some(), "M not positive definite: {m}");
         let vv = DVector::from_column_slice(&v);
@@ -63,17 +63,17 @@ proptest! {
     #[test]
     fn aba_is_the_inverse_of_rnea((model, q, v, tau) in model_state(base(), 8)) {
         let mut d = model.data();
-        let m = model.crba(&mut d, &q).unwrap().clone();
-        let h = model.nonlinear_effects(&mut d, &q, &v).unwrap().clone();
+        let m = model.mass_matrix(&mut d, &q).unwrap().clone();
+        let h = model.bias(&mut d, &q, &v).unwrap().clone();
         let tf = full_tau(&model, &tau);
         let expected = m.clone().cholesky().unwrap().solve(&(&tf - &h));
-        let a = model.aba(&mut d, &q, &v, &tau).unwrap().clone();
+        let a = model.forward_dynamics(&mut d, &q, &v, &tau).unwrap().clone();
         let scale = 1.0 + max_abs(expected.iter().copied());
         prop_assert!((&a - &expected).amax() <= 1e-9 * scale, "ABA {a} vs M⁻¹(τ − h) {expected}");
-        let back = model.rnea(&mut d, &q, &v, a.as_slice()).unwrap().clone();
+        let back = model.inverse_dynamics(&mut d, &q, &v, a.as_slice()).unwrap().clone();
         prop_assert!((&back - &tf).amax() <= 1e-9 * (1.0 + tf.amax()), "RNEA(ABA) {back} vs τ {tf}");
         let probe = DVector::from_fn(model.nv(), |i, _| ((i * 7 % 5) as f64) - 2.0);
-        let t = model.rnea(&mut d, &q, &v, probe.as_slice()).unwrap().clone();
+        let t = model.inverse_dynamics(&mut d, &q, &v, probe.as_slice()).unwrap().clone();
         let mah = &m * &probe + &h;
         prop_assert!((&t - &mah).amax() <= 1e-10 * (1.0 + mah.amax()));
     }
@@ -86,14 +86,14 @@ proptest! {
     ) {
         let mut d = model.data();
         let vv = DVector::from_column_slice(&v);
-        let h = model.nonlinear_effects(&mut d, &q, &v).unwrap().clone();
+        let h = model.bias(&mut d, &q, &v).unwrap().clone();
         let eps = 1e-6;
-        let mp = model.crba(&mut d, &moved(&model, &q, &v, eps)).unwrap().clone();
-        let mm = model.crba(&mut d, &moved(&model, &q, &v, -eps)).unwrap().clone();
+        let mp = model.mass_matrix(&mut d, &moved(&model, &q, &v, eps)).unwrap().clone();
+        let mm = model.mass_matrix(&mut d, &moved(&model, &q, &v, -eps)).unwrap().clone();
         let mdot = (mp - mm) / (2.0 * eps);
         let lhs = vv.dot(&h);
         let rhs = 0.5 * vv.dot(&(&mdot * &vv));
-        let m = model.crba(&mut d, &q).unwrap();
+        let m = model.mass_matrix(&mut d, &q).unwrap();
         let scale = 1.0 + vv.dot(&(m * &vv)) * (1.0 + vv.amax());
         prop_assert!((lhs - rhs).abs() <= 1e-6 * scale, "vᵀh = {lhs}, ½vᵀṀv = {rhs}");
     }
@@ -170,11 +170,11 @@ proptest! {
             q2[6] = 1.0;
         }
         model.normalize_configuration(&mut q2);
-        let m1 = model.crba(&mut d, &q).unwrap().clone();
-        let m2 = model.crba(&mut d, &q2).unwrap().clone();
+        let m1 = model.mass_matrix(&mut d, &q).unwrap().clone();
+        let m2 = model.mass_matrix(&mut d, &q2).unwrap().clone();
         prop_assert!((&m1 - &m2).amax() <= 1e-11 * (1.0 + m1.amax()));
-        let h1 = model.nonlinear_effects(&mut d, &q, &v).unwrap().clone();
-        let h2 = model.nonlinear_effects(&mut d, &q2, &v).unwrap().clone();
+        let h1 = model.bias(&mut d, &q, &v).unwrap().clone();
+        let h2 = model.bias(&mut d, &q2, &v).unwrap().clone();
         prop_assert!((&h1 - &h2).amax() <= 1e-10 * (1.0 + h1.amax()));
     }
 
@@ -185,7 +185,7 @@ proptest! {
         let mut d = model.data();
         let n = model.n_actuated();
         prop_assume!(n > 0);
-        let m = model.crba(&mut d, &q).unwrap().clone();
+        let m = model.mass_matrix(&mut d, &q).unwrap().clone();
         let qm = DVector::from_column_slice(&v[6..]);
         let hb = m.view((0, 0), (6, 6)).into_owned();
         let hbm = m.view((0, 6), (6, n)).into_owned();
@@ -208,7 +208,7 @@ proptest! {
     #[test]
     fn base_rows_of_the_mass_matrix_are_the_momentum_in_the_base_frame((model, q, v, _tau) in model_state(Just(Base::ORBIT), 8)) {
         let mut d = model.data();
-        let m = model.crba(&mut d, &q).unwrap().clone();
+        let m = model.mass_matrix(&mut d, &q).unwrap().clone();
         let rows = m.view((0, 0), (6, model.nv())) * DVector::from_column_slice(&v);
         let h = model.momentum(&mut d, &q, &v).unwrap();
         let r = spacearm_spatial::quaternion_matrix([q[3], q[4], q[5], q[6]]).unwrap();

@@ -133,7 +133,7 @@ fn run_case(case: &Case, errors: &mut Errors) {
         let mut tau_v = vec![0.0; b];
         tau_v.extend(&s.tau);
         let tau = map.vector(&tau_v)[b..].to_vec();
-        let m = model.crba(&mut d, &q).unwrap().clone();
+        let m = model.mass_matrix(&mut d, &q).unwrap().clone();
         let mut theirs = vec![0.0; nv * nv];
         for (r, row) in s.M.iter().enumerate() {
             for (c, x) in row.iter().enumerate() {
@@ -141,13 +141,13 @@ fn run_case(case: &Case, errors: &mut Errors) {
             }
         }
         errors.check("M (crba)", m.as_slice(), &theirs);
-        let h = model.nonlinear_effects(&mut d, &q, &v).unwrap();
+        let h = model.bias(&mut d, &q, &v).unwrap();
         errors.check("h (nle)", h.as_slice(), &map.vector(&s.nle));
         let g = model.gravity_vector(&mut d, &q).unwrap();
         errors.check("G (gravity)", g.as_slice(), &map.vector(&s.gravity));
-        let tau_rnea = model.rnea(&mut d, &q, &v, &a).unwrap();
+        let tau_rnea = model.inverse_dynamics(&mut d, &q, &v, &a).unwrap();
         errors.check("tau (rnea)", tau_rnea.as_slice(), &map.vector(&s.rnea));
-        let vdot = model.aba(&mut d, &q, &v, &tau).unwrap();
+        let vdot = model.forward_dynamics(&mut d, &q, &v, &tau).unwrap();
         errors.check("vdot (aba)", vdot.as_slice(), &map.vector(&s.aba));
         let x = model.frame_placement(&mut d, &q, frame).unwrap();
         let rot: Vec<f64> = s.frame_rotation.concat();

@@ -44,16 +44,16 @@ proptest! {
         let spatial = Model::from_urdf(URDF, "paper_arm.urdf", Base::Fixed { g }).unwrap();
         let (mut dp, mut ds) = (planar.data(), spatial.data());
         let mp = planar.mass_matrix(&mut dp, &q).unwrap().clone();
-        let ms = spatial.crba(&mut ds, &q).unwrap().clone();
+        let ms = spatial.mass_matrix(&mut ds, &q).unwrap().clone();
         close_all(ms.as_slice(), mp.as_slice(), "M")?;
         let hp = planar.bias(&mut dp, &q, &qd).unwrap().clone();
-        let hs = spatial.nonlinear_effects(&mut ds, &q, &qd).unwrap().clone();
+        let hs = spatial.bias(&mut ds, &q, &qd).unwrap().clone();
         close_all(hs.as_slice(), hp.as_slice(), "h")?;
         let gp = planar.gravity_vector(&mut dp, &q).unwrap();
         let gs = spatial.gravity_vector(&mut ds, &q).unwrap().clone();
         close_all(gs.as_slice(), gp.as_slice(), "G")?;
         let ap = planar.forward_dynamics(&mut dp, &q, &qd, &tau).unwrap().to_vec();
-        let as_ = spatial.aba(&mut ds, &q, &qd, &tau).unwrap().clone();
+        let as_ = spatial.forward_dynamics(&mut ds, &q, &qd, &tau).unwrap().clone();
         close_all(as_.as_slice(), &ap, "qdd")?;
         close(spatial.kinetic_energy(&mut ds, &q, &qd).unwrap(), planar.kinetic_energy(&mut dp, &q, &qd).unwrap(), "T")?;
         // The spatial world origin is b0 below joint 1, the planar origin is at joint 1.
@@ -83,17 +83,17 @@ proptest! {
         let (q3, v3, p) = lift(&qp, &qdp);
         // M_p = Pᵀ M P.
         let mp = planar.mass_matrix(&mut dp, &qp).unwrap().clone();
-        let ms = spatial.crba(&mut ds, &q3).unwrap().clone();
+        let ms = spatial.mass_matrix(&mut ds, &q3).unwrap().clone();
         let mapped = p.transpose() * &ms * &p;
         close_all(mapped.as_slice(), mp.as_slice(), "PᵀMP")?;
         // h_p = Pᵀ (h + M Ṗ q̇_p).
         let hp = planar.bias(&mut dp, &qp, &qdp).unwrap().clone();
-        let hs = spatial.nonlinear_effects(&mut ds, &q3, &v3).unwrap().clone();
+        let hs = spatial.bias(&mut ds, &q3, &v3).unwrap().clone();
         let mapped = p.transpose() * (hs + &ms * pdot_qdot(&v3));
         close_all(mapped.as_slice(), hp.as_slice(), "Pᵀ(h + MṖq̇)")?;
         // v̇ = P q̈_p + Ṗ q̇_p.
         let ap = DVector::from_column_slice(planar.forward_dynamics(&mut dp, &qp, &qdp, &tau).unwrap());
-        let as_ = spatial.aba(&mut ds, &q3, &v3, &tau).unwrap().clone();
+        let as_ = spatial.forward_dynamics(&mut ds, &q3, &v3, &tau).unwrap().clone();
         let expected = &p * ap + pdot_qdot(&v3);
         close_all(as_.as_slice(), expected.as_slice(), "v̇")?;
         close(spatial.kinetic_energy(&mut ds, &q3, &v3).unwrap(), planar.kinetic_energy(&mut dp, &qp, &qdp).unwrap(), "T")?;

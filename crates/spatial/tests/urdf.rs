@@ -518,9 +518,13 @@ fn a_joint_moving_no_mass_is_refused() {
 fn evaluation_errors_name_the_argument() {
     let m = load(GOOD).unwrap();
     let mut d = m.data();
-    let e = m.aba(&mut d, &[0.0, 1.0], &[0.0], &[0.0]).unwrap_err();
+    let e = m
+        .forward_dynamics(&mut d, &[0.0, 1.0], &[0.0], &[0.0])
+        .unwrap_err();
     assert_eq!(e.to_string(), "q has 2 values, expected 1");
-    let e = m.rnea(&mut d, &[0.0], &[f64::NAN], &[0.0]).unwrap_err();
+    let e = m
+        .inverse_dynamics(&mut d, &[0.0], &[f64::NAN], &[0.0])
+        .unwrap_err();
     assert!(matches!(
         e,
         SpatialError::NotFinite {
@@ -535,7 +539,7 @@ fn evaluation_errors_name_the_argument() {
     ));
     let free = Model::from_urdf(GOOD, FILE, Base::ORBIT).unwrap();
     let mut d = free.data();
-    let e = free.crba(&mut d, &[0.0; 8]).unwrap_err();
+    let e = free.mass_matrix(&mut d, &[0.0; 8]).unwrap_err();
     assert!(matches!(e, SpatialError::ZeroQuaternion { .. }));
     assert!(matches!(
         Model::from_urdf(GOOD, FILE, Base::Fixed { g: -1.0 }),
@@ -640,8 +644,8 @@ proptest! {
                 let q = m.neutral();
                 let v = vec![0.3; m.nv()];
                 let tau = vec![1.0; m.n_actuated()];
-                let _ = m.aba(&mut d, &q, &v, &tau);
-                let _ = m.crba(&mut d, &q);
+                let _ = m.forward_dynamics(&mut d, &q, &v, &tau);
+                let _ = m.mass_matrix(&mut d, &q);
                 let _ = m.generalized_jacobian(&mut d, &q, m.end_effector());
             }
         }

@@ -244,8 +244,11 @@ fn a_tree_with_no_moving_joint_has_an_empty_configuration() {
     let model = Model::from_urdf(text, "s.urdf", Base::Fixed { g: 9.81 }).unwrap();
     assert_eq!((model.nq(), model.nv(), model.n_actuated()), (0, 0, 0));
     let mut d = model.data();
-    assert_eq!(model.aba(&mut d, &[], &[], &[]).unwrap().len(), 0);
-    assert_eq!(model.crba(&mut d, &[]).unwrap().len(), 0);
+    assert_eq!(
+        model.forward_dynamics(&mut d, &[], &[], &[]).unwrap().len(),
+        0
+    );
+    assert_eq!(model.mass_matrix(&mut d, &[]).unwrap().len(), 0);
     // Nothing moves, so nothing has energy: +0, not an empty sum's -0.
     let ke = model.kinetic_energy(&mut d, &[], &[]).unwrap();
     let pe = model.potential_energy(&mut d, &[]).unwrap();
@@ -274,13 +277,15 @@ fn the_aba_at_a_gimbal_lock_is_an_error() {
     let mut d = model.data();
     let lock = [0.0, std::f64::consts::FRAC_PI_2, 0.0];
     for tau in [[0.0; 3], [1.0, -2.0, 3.0]] {
-        let e = model.aba(&mut d, &lock, &[0.0; 3], &tau).unwrap_err();
+        let e = model
+            .forward_dynamics(&mut d, &lock, &[0.0; 3], &tau)
+            .unwrap_err();
         assert!(
             matches!(e, SpatialError::NotPositiveDefinite { .. }),
             "{e:?}"
         );
     }
     model
-        .aba(&mut d, &[0.0, 0.5, 0.0], &[0.0; 3], &[1.0, -2.0, 3.0])
+        .forward_dynamics(&mut d, &[0.0, 0.5, 0.0], &[0.0; 3], &[1.0, -2.0, 3.0])
         .unwrap();
 }

@@ -206,20 +206,7 @@ impl Robot for Model {
         a: &[f64],
         out: &mut [f64],
     ) -> Result<(), SimError> {
-        let d = data(ws)?;
-        if a.len() != self.nq() {
-            return Err(spacearm_planar::ModelError::Dimension {
-                what: "a",
-                expected: self.nq(),
-                got: a.len(),
-            }
-            .into());
-        }
-        out.copy_from_slice(Model::bias(self, d, q, v)?.as_slice());
-        let m = Model::mass_matrix(self, d, q)?;
-        for (i, o) in out.iter_mut().enumerate() {
-            *o += (0..a.len()).map(|j| m[(i, j)] * a[j]).sum::<f64>();
-        }
+        out.copy_from_slice(Model::inverse_dynamics(self, data(ws)?, q, v, a)?.as_slice());
         Ok(())
     }
     fn frame_placement(

@@ -212,7 +212,7 @@ impl Robot for TreePlant {
         q: &[f64],
         out: &mut DMatrix<f64>,
     ) -> Result<(), SimError> {
-        out.copy_from(self.model.crba(data(ws)?, q)?);
+        out.copy_from(self.model.mass_matrix(data(ws)?, q)?);
         Ok(())
     }
     fn bias(
@@ -222,7 +222,7 @@ impl Robot for TreePlant {
         v: &[f64],
         out: &mut [f64],
     ) -> Result<(), SimError> {
-        out.copy_from_slice(self.model.nonlinear_effects(data(ws)?, q, v)?.as_slice());
+        out.copy_from_slice(self.model.bias(data(ws)?, q, v)?.as_slice());
         Ok(())
     }
     fn gravity_vector(
@@ -255,7 +255,11 @@ impl Robot for TreePlant {
         tau: &[f64],
         out: &mut [f64],
     ) -> Result<(), SimError> {
-        out.copy_from_slice(self.model.aba(data(ws)?, q, v, tau)?.as_slice());
+        out.copy_from_slice(
+            self.model
+                .forward_dynamics(data(ws)?, q, v, tau)?
+                .as_slice(),
+        );
         Ok(())
     }
     fn inverse_dynamics(
@@ -265,7 +269,7 @@ impl Robot for TreePlant {
         a: &[f64],
         out: &mut [f64],
     ) -> Result<(), SimError> {
-        out.copy_from_slice(self.model.rnea(data(ws)?, q, v, a)?.as_slice());
+        out.copy_from_slice(self.model.inverse_dynamics(data(ws)?, q, v, a)?.as_slice());
         Ok(())
     }
     fn frame_placement(

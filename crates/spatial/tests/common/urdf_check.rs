@@ -44,7 +44,7 @@ fn evaluate(model: &Model) {
     let v = vec![1.0; model.nv()];
     let tau = vec![0.0; model.n_actuated()];
     for q in [&neutral, &turned] {
-        let m = match model.crba(&mut d, q) {
+        let m = match model.mass_matrix(&mut d, q) {
             Ok(m) => m.clone(),
             Err(e) => return one_short_line(&e),
         };
@@ -72,11 +72,11 @@ fn evaluate(model: &Model) {
         }
         let finite =
             |what: &str, x: &[f64]| assert!(x.iter().all(|v| v.is_finite()), "{what}: {x:?}");
-        match model.nonlinear_effects(&mut d, q, &v) {
+        match model.bias(&mut d, q, &v) {
             Ok(h) => finite("bias", h.as_slice()),
             Err(e) => one_short_line(&e),
         }
-        if let Err(e) = model.aba(&mut d, q, &v, &tau) {
+        if let Err(e) = model.forward_dynamics(&mut d, q, &v, &tau) {
             one_short_line(&e);
         }
         let frame = model.end_effector();

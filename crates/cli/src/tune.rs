@@ -8,7 +8,13 @@ use anyhow::{Context, bail};
 use clap::Args;
 use serde_json::{Value, json};
 use spacearm_tune::objective::{Cost, Objective};
-use spacearm_tune::session::{self, Evaluation, Param, Search, case, evaluate, score, start_value};
+use spacearm_tune::session::{
+    self, Evaluation, Param, Problem, Search, case, evaluate, score, start_value,
+};
+use spacearm_tune::{NelderMead, Solver};
+
+/// The option the tuned keys come from, as errors name it.
+const ORIGIN: &str = "--param";
 use spacearm_tune::{Bounds, CmaEs};
 
 use crate::progress::Progress;
@@ -173,10 +179,10 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
         .unwrap_or_else(|| default_dest("tune", &sources[0].name));
     let out = OutputFolder::claim(&dest, "tune")?;
     // Start from the first scenario's own values; every scenario must accept every key.
-    let first = case(&sources[0], &[], &[])?;
+    let first = case(&sources[0], (&[], ORIGIN), &[])?;
     let x0 = params
         .iter()
-        .map(|p| start_value(&first, &p.key))
+        .map(|p| start_value(&first, &p.key, ORIGIN))
         .collect::<anyhow::Result<Vec<_>>>()?;
     let bounds = Bounds::new(
         params.iter().map(|p| p.lo).collect(),
@@ -188,7 +194,7 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
     // Every scenario must accept every key: a build that fails here is a mistake in the command.
     let start_cases = sources
         .iter()
-        .map(|s| case(s, &params, &x_start))
+        .map(|s| case(s, (&params, ORIGIN), &x_start))
         .collect::<anyhow::Result<Vec<_>>>()?;
     let objective = Objective {
         cost: args.cost,
@@ -198,23 +204,25 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
     // One tick per iteration or generation; a converged run ends early. CMA-ES evaluates the
     // start, then generations of λ points while they fit the budget (restarts double λ, so
     // they take fewer).
-    let steps = match args.method {
-        Method::NelderMead => args.iterations + 1,
-        Method::CmaEs => (args.evaluations - 1) / cma_es(&args).first_population(params.len()),
+    let solver: Box<dyn Solver> = match args.method {
+        Method::NelderMead => Box::new(NelderMead {
+            max_iterations: args.iterations,
+            ..NelderMead::default()
+        }),
+        Method::CmaEs => Box::new(cma_es(&args)),
     };
-    let progress = Progress::new("tune", steps, args.quiet);
-    let problem = (&sources[..], &params[..], &objective);
-    let method = match args.method {
-        Method::NelderMead => session::Method::NelderMead {
-            iterations: args.iterations,
-        },
-        Method::CmaEs => session::Method::CmaEs(cma_es(&args)),
+    let progress = Progress::new("tune", solver.planned_iterations(params.len()), args.quiet);
+    let problem = Problem {
+        sources: &sources,
+        params: &params,
+        origin: ORIGIN,
+        objective: &objective,
     };
     let found = session::search(
-        problem,
+        &problem,
         &bounds,
         (&x_start, start.cost),
-        &method,
+        solver.as_ref(),
         &|what: &str| progress.tick(what),
     );
     progress.finish();
@@ -236,7 +244,7 @@ pub fn run(args: TuneArgs) -> anyhow::Result<()> {
     let (x_best, best): (&[f64], &Evaluation) = if start.cost <= outcome.value {
         (&x_start, &start)
     } else {
-        evaluated = evaluate(&sources, &params, &outcome.x, &objective);
+        evaluated = evaluate(&problem, &outcome.x);
         (&outcome.x, &evaluated)
     };
     let report = Report {

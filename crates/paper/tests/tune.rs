@@ -423,8 +423,9 @@ mod cma_es {
 #[test]
 fn a_session_tunes_scenario_keys_from_the_start_point() {
     use spacearm_scenario::load::Template;
+    use spacearm_tune::NelderMead;
     use spacearm_tune::objective::{Cost, Objective};
-    use spacearm_tune::session::{Method, Param, case, evaluate, search, start_value};
+    use spacearm_tune::session::{Param, Problem, case, evaluate, search, start_value};
     let path = std::path::Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../examples/pid-ground.toml"
@@ -441,23 +442,29 @@ fn a_session_tunes_scenario_keys_from_the_start_point() {
         lo: 50.0,
         hi: 2000.0,
     }];
-    let first = case(&sources[0], &[], &[]).unwrap();
-    let x0 = vec![start_value(&first, "controller.kp").unwrap()];
+    let first = case(&sources[0], (&[], "param"), &[]).unwrap();
+    let x0 = vec![start_value(&first, "controller.kp", "param").unwrap()];
     let objective = Objective {
         cost: Cost::Rms,
         effort: 0.0,
     };
-    let start = evaluate(&sources, &params, &x0, &objective);
+    let problem = Problem {
+        sources: &sources,
+        params: &params,
+        origin: "param",
+        objective: &objective,
+    };
+    let start = evaluate(&problem, &x0);
     assert!(start.runs.iter().all(Result::is_ok) && start.cost.is_finite());
     let bounds = Bounds::new(vec![50.0], vec![2000.0]).unwrap();
     let ticks = std::cell::Cell::new(0);
-    let found = search(
-        (&sources, &params, &objective),
-        &bounds,
-        (&x0, start.cost),
-        &Method::NelderMead { iterations: 6 },
-        &|_: &str| ticks.set(ticks.get() + 1),
-    );
+    let solver = NelderMead {
+        max_iterations: 6,
+        ..NelderMead::default()
+    };
+    let found = search(&problem, &bounds, (&x0, start.cost), &solver, &|_: &str| {
+        ticks.set(ticks.get() + 1)
+    });
     assert_eq!(
         found.history[0],
         (0, 0, start.cost, x0.clone()),

@@ -1,12 +1,12 @@
 //! A tuning session over scenario files: a point of the search is the scenarios with the
 //! tuned keys set to its values, run (in parallel) and scored by an [`Objective`]; the search
-//! (Nelder–Mead or CMA-ES) records its history from the start point on. The binary parses the
-//! request and writes what [`search`] returns.
+//! (any [`Solver`]) records its history from the start point on. The binary parses the request
+//! and writes what [`search`] returns.
 
 use rayon::prelude::*;
 
 use super::objective::Objective;
-use super::{Bounds, CmaEs, CmaStop, Generation, NelderMead, Simplex, Stop};
+use super::{Bounds, Progress, Solver};
 use spacearm_scenario::Case;
 use spacearm_scenario::load::{Template, get_key, run_case, set_key};
 use spacearm_sim::Metrics;
@@ -19,35 +19,30 @@ pub struct Param {
     pub hi: f64,
 }
 
-/// The search and its budget.
-#[derive(Debug, Clone)]
-pub enum Method {
-    /// At most this many iterations.
-    NelderMead {
-        iterations: usize,
-    },
-    CmaEs(CmaEs),
-}
-
-/// The case of `source` with `x` written into the parameters' keys.
-pub fn case(source: &Template, params: &[Param], x: &[f64]) -> anyhow::Result<Case> {
+/// The case of `source` with `x` written into the parameters' keys; `origin` names where the
+/// parameters came from in errors (the command-line option, say).
+pub fn case(
+    source: &Template,
+    (params, origin): (&[Param], &str),
+    x: &[f64],
+) -> anyhow::Result<Case> {
     let values = params
         .iter()
         .zip(x)
         .map(|(p, v)| (p.key.as_str(), toml::Value::Float(*v)));
-    source.case("--param", values)
+    source.case(origin, values)
 }
 
 /// The parameter's value in a resolved scenario: a number, or a list of equal numbers (one
-/// per joint).
-pub fn start_value(case: &Case, key: &str) -> anyhow::Result<f64> {
+/// per joint); `origin` names where the key came from in errors.
+pub fn start_value(case: &Case, key: &str, origin: &str) -> anyhow::Result<f64> {
     let table = toml::Table::try_from(&case.resolved)
         .map_err(|e| anyhow::anyhow!("serialising the scenario: {e}"))?;
     let Some(v) = get_key(&table, key) else {
         // set_key says which part is missing (a list too short, a value that is not a list).
         set_key(&mut table.clone(), key, toml::Value::Float(0.0))
-            .map_err(|e| anyhow::anyhow!("--param {e}"))?;
-        anyhow::bail!("--param {key}: the scenario has no such key");
+            .map_err(|e| anyhow::anyhow!("{origin} {e}"))?;
+        anyhow::bail!("{origin} {key}: the scenario has no such key");
     };
     let num = |v: &toml::Value| v.as_float().or_else(|| v.as_integer().map(|i| i as f64));
     match v {
@@ -57,12 +52,12 @@ pub fn start_value(case: &Case, key: &str) -> anyhow::Result<f64> {
                 Ok(first.unwrap_or(0.0))
             } else {
                 anyhow::bail!(
-                    "--param {key}: the scenario holds {v}; tuning sets one value for all joints"
+                    "{origin} {key}: the scenario holds {v}; tuning sets one value for all joints"
                 )
             }
         }
         other => {
-            num(other).ok_or_else(|| anyhow::anyhow!("--param {key}: {other} is not a number"))
+            num(other).ok_or_else(|| anyhow::anyhow!("{origin} {key}: {other} is not a number"))
         }
     }
 }
@@ -91,14 +86,13 @@ pub fn score(built: Vec<anyhow::Result<Case>>, objective: &Objective) -> Evaluat
 }
 
 /// Build and score the point `x`.
-pub fn evaluate(
-    sources: &[Template],
-    params: &[Param],
-    x: &[f64],
-    objective: &Objective,
-) -> Evaluation {
-    let built = sources.iter().map(|s| case(s, params, x)).collect();
-    score(built, objective)
+pub fn evaluate(problem: &Problem, x: &[f64]) -> Evaluation {
+    let built = problem
+        .sources
+        .iter()
+        .map(|s| case(s, (problem.params, problem.origin), x))
+        .collect();
+    score(built, problem.objective)
 }
 
 /// One row of `history.csv`: iteration, evaluations so far, best cost, best point.
@@ -120,76 +114,48 @@ pub struct Search {
     pub restarts: Option<usize>,
 }
 
-/// What is tuned: the scenarios, the parameters, the objective.
-pub type Problem<'a> = (&'a [Template], &'a [Param], &'a Objective);
+/// What is tuned: the scenarios, the parameters (and where they came from, for errors), the
+/// objective.
+#[derive(Clone, Copy)]
+pub struct Problem<'a> {
+    pub sources: &'a [Template],
+    pub params: &'a [Param],
+    /// Names the parameters' origin in errors (`--param` for the command line).
+    pub origin: &'a str,
+    pub objective: &'a Objective,
+}
 
-/// Search `bounds` from `start` (the point and its cost) by `method`; `tick` hears of every
-/// iteration or generation (a progress line).
+/// Search `bounds` from `start` (the point and its cost) with `solver`; `tick` hears of every
+/// iteration (a progress line).
 pub fn search(
-    problem: Problem,
+    problem: &Problem,
     bounds: &Bounds,
     start: (&[f64], f64),
-    method: &Method,
+    solver: &dyn Solver,
     tick: &dyn Fn(&str),
 ) -> Search {
-    let (sources, params, objective) = problem;
     // Row 0 is the start point as given (the first best may be another point).
     let mut history: Vec<HistoryRow> = vec![(0, 0, start.1, start.0.to_vec())];
     let failed = std::sync::atomic::AtomicUsize::new(0);
     let f = |x: &[f64]| {
-        let e = evaluate(sources, params, x, objective);
+        let e = evaluate(problem, x);
         if e.runs.iter().any(|r| r.is_err()) {
             failed.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         }
         e.cost
     };
-    let (x, value, stop, iterations, evaluations, restarts) = match method {
-        Method::NelderMead { iterations } => {
-            let solver = NelderMead {
-                max_iterations: *iterations,
-                ..NelderMead::default()
-            };
-            let o = solver.minimize(f, bounds, start.0, |s: &Simplex| {
-                let (x, v) = s.best();
-                history.push((s.iterations, s.evaluations, v, x.to_vec()));
-                tick(&format!("best cost {v:.6}"));
-            });
-            let stop = match o.stop {
-                Stop::Converged => "converged",
-                Stop::MaxIterations => "iteration limit",
-            };
-            (o.x, o.value, stop, o.iterations, o.evaluations, None)
-        }
-        Method::CmaEs(solver) => {
-            let mut generations = 0;
-            let o = solver.minimize(f, bounds, start.0, |g: &Generation| {
-                generations += 1;
-                history.push((generations, g.evaluations, g.best_value, g.best.to_vec()));
-                tick(&format!("best cost {:.6}", g.best_value));
-            });
-            let stop = match o.stop {
-                CmaStop::Converged => "converged",
-                CmaStop::MaxEvaluations => "evaluation limit",
-            };
-            let restarts = o.runs.saturating_sub(1);
-            (
-                o.x,
-                o.value,
-                stop,
-                generations,
-                o.evaluations,
-                Some(restarts),
-            )
-        }
-    };
+    let found = solver.minimize(&f, bounds, start.0, &mut |p: &Progress| {
+        history.push((p.iteration, p.evaluations, p.best_value, p.best.to_vec()));
+        tick(&format!("best cost {:.6}", p.best_value));
+    });
     Search {
-        x,
-        value,
-        stop,
-        iterations,
-        evaluations,
+        x: found.x,
+        value: found.value,
+        stop: found.stop,
+        iterations: found.iterations,
+        evaluations: found.evaluations,
         history,
         failed: failed.into_inner(),
-        restarts,
+        restarts: found.restarts,
     }
 }

@@ -463,7 +463,7 @@ fn a_session_tunes_scenario_keys_from_the_start_point() {
         ..NelderMead::default()
     };
     let found = search(&problem, &bounds, (&x0, start.cost), &solver, &|_: &str| {
-        ticks.set(ticks.get() + 1)
+        ticks.set(ticks.get() + 1);
     });
     assert_eq!(
         found.history[0],

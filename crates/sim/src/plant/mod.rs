@@ -51,12 +51,11 @@ pub trait Plant: Robot + Sized {
     /// The ODE of this plant, no torque held yet.
     fn ode(&self) -> Self::Ode<'_>;
     /// Hold `tau` (one per joint) until changed.
-    fn hold(ode: &mut Self::Ode<'_>, tau: &[f64]) -> Result<(), SimError>;
+    fn hold(ode: &mut Self::Ode<'_>, tau: &[f64]) -> Res;
     /// Scratch made once per run.
     fn scratch(&self) -> Self::Scratch;
     /// End-effector position in the world, m (z = 0 for the planar arm).
-    fn end_effector_position(&self, s: &mut Self::Scratch, q: &[f64])
-    -> Result<[f64; 3], SimError>;
+    fn end_effector_position(&self, s: &mut Self::Scratch, q: &[f64]) -> Res<[f64; 3]>;
     /// Largest |τ| the plant accepts within a control period `dt` (see
     /// [`crate::closed_loop::MAX_RATE`], passed as `max_rate`).
     fn torque_bound(&self, dt: f64, max_rate: f64) -> f64;
@@ -67,6 +66,15 @@ pub trait Plant: Robot + Sized {
     /// stays where the ground held it.
     fn released_state(&self, q: &[f64], qd: &[f64]) -> Vec<f64>;
 }
+
+/// What a robot's queries return: a value or the engine's error.
+pub type Res<T = ()> = Result<T, SimError>;
+/// A dense matrix of a robot's queries (mass matrix, Jacobians).
+pub type Mat = DMatrix<f64>;
+/// Points of a drawn robot, per kept sample (see [`Skeleton`]), world frame, m.
+pub type Points = Vec<Vec<[f64; 3]>>;
+/// A robot's state as its queries take it: (q, v).
+pub type State<'a> = (&'a [f64], &'a [f64]);
 
 /// The world a robot moves in: the paper's vertical plane (x, y; gravity along −y, rotations
 /// about z) or space (x, y, z; gravity along −z).
@@ -182,7 +190,7 @@ pub trait Robot: Debug + Send + Sync + Any {
     /// Names of the frames (the planar arm has one, `end_effector`).
     fn frame_names(&self) -> Vec<String>;
     /// The frame of a name.
-    fn frame_id(&self, name: &str) -> Result<usize, SimError>;
+    fn frame_id(&self, name: &str) -> Res<usize>;
     /// The frame tracked as the end effector.
     fn end_effector(&self) -> usize;
     /// The configuration with the base at the origin, unrotated, and every joint at 0.
@@ -191,90 +199,39 @@ pub trait Robot: Debug + Send + Sync + Any {
     fn workspace(&self) -> Workspace;
 
     /// Mass matrix M(q), nv × nv, into `out`.
-    fn mass_matrix(
-        &self,
-        ws: &mut Workspace,
-        q: &[f64],
-        out: &mut DMatrix<f64>,
-    ) -> Result<(), SimError>;
+    fn mass_matrix(&self, ws: &mut Workspace, q: &[f64], out: &mut Mat) -> Res;
     /// Bias h(q, v) = C(q, v) v + G(q), nv values, into `out`.
-    fn bias(
-        &self,
-        ws: &mut Workspace,
-        q: &[f64],
-        v: &[f64],
-        out: &mut [f64],
-    ) -> Result<(), SimError>;
+    fn bias(&self, ws: &mut Workspace, q: &[f64], v: &[f64], out: &mut [f64]) -> Res;
     /// Gravity torques G(q) under the robot's own gravity, nv values into `out`.
-    fn gravity_vector(
-        &self,
-        ws: &mut Workspace,
-        q: &[f64],
-        out: &mut [f64],
-    ) -> Result<(), SimError>;
+    fn gravity_vector(&self, ws: &mut Workspace, q: &[f64], out: &mut [f64]) -> Res;
     /// Gravity torques G(q) under gravity `g` (m/s², along the world's down), whatever the
     /// robot's own: what a controller's ground model computes. nv values into `out`.
-    fn gravity_torques(
-        &self,
-        ws: &mut Workspace,
-        q: &[f64],
-        g: f64,
-        out: &mut [f64],
-    ) -> Result<(), SimError>;
+    fn gravity_torques(&self, ws: &mut Workspace, q: &[f64], g: f64, out: &mut [f64]) -> Res;
     /// Forward dynamics v̇ (nv values) under one torque per joint, into `out`.
-    fn forward_dynamics(
-        &self,
-        ws: &mut Workspace,
-        state: (&[f64], &[f64]),
-        tau: &[f64],
-        out: &mut [f64],
-    ) -> Result<(), SimError>;
+    fn forward_dynamics(&self, ws: &mut Workspace, s: State, tau: &[f64], out: &mut [f64]) -> Res;
     /// Inverse dynamics M(q) a + h(q, v) (nv values: a free base's wrench first), into `out`.
-    fn inverse_dynamics(
-        &self,
-        ws: &mut Workspace,
-        state: (&[f64], &[f64]),
-        a: &[f64],
-        out: &mut [f64],
-    ) -> Result<(), SimError>;
+    fn inverse_dynamics(&self, ws: &mut Workspace, s: State, a: &[f64], out: &mut [f64]) -> Res;
     /// Placement of `frame` in the world.
-    fn frame_placement(
-        &self,
-        ws: &mut Workspace,
-        q: &[f64],
-        frame: usize,
-    ) -> Result<Transform, SimError>;
+    fn frame_placement(&self, ws: &mut Workspace, q: &[f64], frame: usize) -> Res<Transform>;
     /// Jacobian of `frame`, 6 × nv, world axes, into `out`.
-    fn frame_jacobian(
-        &self,
-        ws: &mut Workspace,
-        q: &[f64],
-        frame: usize,
-        out: &mut DMatrix<f64>,
-    ) -> Result<(), SimError>;
-    /// Generalized Jacobian J* = J_m − J_b H_b⁻¹ H_bm of `frame`, 6 × joints, into `out`: the
+    fn frame_jacobian(&self, ws: &mut Workspace, q: &[f64], frame: usize, out: &mut Mat) -> Res;
+    /// Generalized Jacobian J* = J_m − J_b H_b⁻¹ H_bm of frame `f`, 6 × joints, into `out`: the
     /// frame's twist per joint rate at zero momentum, the base reacting freely (the joint
     /// columns of the Jacobian on a fixed base).
-    fn generalized_jacobian(
-        &self,
-        ws: &mut Workspace,
-        q: &[f64],
-        frame: usize,
-        out: &mut DMatrix<f64>,
-    ) -> Result<(), SimError>;
+    fn generalized_jacobian(&self, ws: &mut Workspace, q: &[f64], f: usize, out: &mut Mat) -> Res;
     /// Kinetic energy, J.
-    fn kinetic_energy(&self, ws: &mut Workspace, q: &[f64], v: &[f64]) -> Result<f64, SimError>;
+    fn kinetic_energy(&self, ws: &mut Workspace, q: &[f64], v: &[f64]) -> Res<f64>;
     /// Potential energy in the robot's gravity, J.
-    fn potential_energy(&self, ws: &mut Workspace, q: &[f64]) -> Result<f64, SimError>;
+    fn potential_energy(&self, ws: &mut Workspace, q: &[f64]) -> Res<f64>;
     /// Centre of mass of every moving body, world frame.
-    fn center_of_mass(&self, ws: &mut Workspace, q: &[f64]) -> Result<[f64; 3], SimError>;
+    fn center_of_mass(&self, ws: &mut Workspace, q: &[f64]) -> Res<[f64; 3]>;
     /// Total momentum about the world origin, world axes.
-    fn momentum(&self, ws: &mut Workspace, q: &[f64], v: &[f64]) -> Result<Force, SimError>;
+    fn momentum(&self, ws: &mut Workspace, q: &[f64], v: &[f64]) -> Res<Force>;
     /// The base rows of M v that a system momentum `h` (about the world origin, world axes)
     /// gives at configuration `q`: what H_b v_b + H_bm q̇ equals (none on a fixed base).
-    fn base_momentum(&self, q: &[f64], h: &Force) -> Result<Vec<f64>, SimError>;
+    fn base_momentum(&self, q: &[f64], h: &Force) -> Res<Vec<f64>>;
     /// dq/dt for velocity `v` at `q`, into `dq`.
-    fn configuration_rate(&self, q: &[f64], v: &[f64], dq: &mut [f64]) -> Result<(), SimError>;
+    fn configuration_rate(&self, q: &[f64], v: &[f64], dq: &mut [f64]) -> Res;
     /// Put `q` back on its manifold (a unit quaternion); nothing in a vector space.
     fn normalize(&self, q: &mut [f64]);
     /// The same arm on another base: bolted down with gravity g, or free-floating.
@@ -284,16 +241,11 @@ pub trait Robot: Debug + Send + Sync + Any {
     fn skeleton(&self, base_body: bool) -> Option<Skeleton>;
     /// Where each point of [`Robot::skeleton`] is at each sample `rows` of `rec` (its joint
     /// angles and, with the base body, its recorded base pose), world frame.
-    fn skeleton_points(
-        &self,
-        rec: &Record,
-        rows: &[usize],
-        base_body: bool,
-    ) -> Result<Vec<Vec<[f64; 3]>>, SimError>;
+    fn skeleton_points(&self, rec: &Record, rows: &[usize], base_body: bool) -> Res<Points>;
     /// The same robot as a tree description (links, joints, inertias) for the spatial engine.
     fn description(&self) -> RobotDescription;
     /// Run the closed loop on this robot (see [`Job`]).
-    fn simulate(&self, job: &Job) -> Result<Record, SimError>;
+    fn simulate(&self, job: &Job) -> Res<Record>;
     /// For the few choices that only one engine offers (the planar arm's closed-form IK).
     fn as_any(&self) -> &dyn Any;
 }
@@ -305,7 +257,7 @@ impl dyn Robot {
     }
 
     /// The diagonal of M(q): the inertia each coordinate feels with the others held.
-    pub fn inertia_diagonal(&self, q: &[f64]) -> Result<Vec<f64>, SimError> {
+    pub fn inertia_diagonal(&self, q: &[f64]) -> Res<Vec<f64>> {
         let nv = self.sizes().nv;
         let mut m = DMatrix::zeros(nv, nv);
         self.mass_matrix(&mut self.workspace(), q, &mut m)?;

@@ -5,12 +5,12 @@
 use std::any::Any;
 use std::sync::Arc;
 
-use nalgebra::{DMatrix, Matrix3, Vector3};
+use nalgebra::{Matrix3, Vector3};
 use spacearm_planar::{ArmOde, Data, Model, Mount};
 use spacearm_spatial::{Base, Force, RobotDescription, Transform};
 
 use super::Job;
-use super::{Plant, Robot, Sizes, Skeleton, Workspace, World, skeleton};
+use super::{Mat, Plant, Points, Res, Robot, Sizes, Skeleton, State, Workspace, World, skeleton};
 use crate::closed_loop::run_job;
 use crate::error::SimError;
 use crate::record::Record;
@@ -38,14 +38,14 @@ impl Plant for Model {
         ArmOde::new(self)
     }
     #[inline]
-    fn hold(ode: &mut ArmOde<'_>, tau: &[f64]) -> Result<(), SimError> {
+    fn hold(ode: &mut ArmOde<'_>, tau: &[f64]) -> Res {
         Ok(ode.set_torque(tau)?)
     }
     fn scratch(&self) -> Data {
         self.data()
     }
     #[inline]
-    fn end_effector_position(&self, s: &mut Data, q: &[f64]) -> Result<[f64; 3], SimError> {
+    fn end_effector_position(&self, s: &mut Data, q: &[f64]) -> Res<[f64; 3]> {
         let p = Model::end_effector(self, s, q)?;
         Ok([p.x, p.y, 0.0])
     }
@@ -132,7 +132,7 @@ impl Robot for Model {
     fn frame_names(&self) -> Vec<String> {
         vec![END_EFFECTOR.into()]
     }
-    fn frame_id(&self, name: &str) -> Result<usize, SimError> {
+    fn frame_id(&self, name: &str) -> Res<usize> {
         if name == END_EFFECTOR {
             Ok(0)
         } else {
@@ -152,81 +152,36 @@ impl Robot for Model {
         Workspace::new(self.data())
     }
 
-    fn mass_matrix(
-        &self,
-        ws: &mut Workspace,
-        q: &[f64],
-        out: &mut DMatrix<f64>,
-    ) -> Result<(), SimError> {
+    fn mass_matrix(&self, ws: &mut Workspace, q: &[f64], out: &mut Mat) -> Res {
         out.copy_from(Model::mass_matrix(self, data(ws)?, q)?);
         Ok(())
     }
-    fn bias(
-        &self,
-        ws: &mut Workspace,
-        q: &[f64],
-        v: &[f64],
-        out: &mut [f64],
-    ) -> Result<(), SimError> {
+    fn bias(&self, ws: &mut Workspace, q: &[f64], v: &[f64], out: &mut [f64]) -> Res {
         out.copy_from_slice(Model::bias(self, data(ws)?, q, v)?.as_slice());
         Ok(())
     }
-    fn gravity_vector(
-        &self,
-        ws: &mut Workspace,
-        q: &[f64],
-        out: &mut [f64],
-    ) -> Result<(), SimError> {
+    fn gravity_vector(&self, ws: &mut Workspace, q: &[f64], out: &mut [f64]) -> Res {
         out.copy_from_slice(Model::gravity_vector(self, data(ws)?, q)?.as_slice());
         Ok(())
     }
-    fn gravity_torques(
-        &self,
-        ws: &mut Workspace,
-        q: &[f64],
-        g: f64,
-        out: &mut [f64],
-    ) -> Result<(), SimError> {
+    fn gravity_torques(&self, ws: &mut Workspace, q: &[f64], g: f64, out: &mut [f64]) -> Res {
         Ok(self.gravity_into(data(ws)?, q, g, out)?)
     }
-    fn forward_dynamics(
-        &self,
-        ws: &mut Workspace,
-        (q, v): (&[f64], &[f64]),
-        tau: &[f64],
-        out: &mut [f64],
-    ) -> Result<(), SimError> {
-        out.copy_from_slice(Model::forward_dynamics(self, data(ws)?, q, v, tau)?);
+    fn forward_dynamics(&self, ws: &mut Workspace, s: State, tau: &[f64], out: &mut [f64]) -> Res {
+        out.copy_from_slice(Model::forward_dynamics(self, data(ws)?, s.0, s.1, tau)?);
         Ok(())
     }
-    fn inverse_dynamics(
-        &self,
-        ws: &mut Workspace,
-        (q, v): (&[f64], &[f64]),
-        a: &[f64],
-        out: &mut [f64],
-    ) -> Result<(), SimError> {
-        out.copy_from_slice(Model::inverse_dynamics(self, data(ws)?, q, v, a)?.as_slice());
+    fn inverse_dynamics(&self, ws: &mut Workspace, s: State, a: &[f64], out: &mut [f64]) -> Res {
+        out.copy_from_slice(Model::inverse_dynamics(self, data(ws)?, s.0, s.1, a)?.as_slice());
         Ok(())
     }
-    fn frame_placement(
-        &self,
-        ws: &mut Workspace,
-        q: &[f64],
-        frame: usize,
-    ) -> Result<Transform, SimError> {
+    fn frame_placement(&self, ws: &mut Workspace, q: &[f64], frame: usize) -> Res<Transform> {
         check_frame(frame)?;
         let p = Model::end_effector(self, data(ws)?, q)?;
         let r = nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), tool_angle(self, q));
         Ok(Transform::new(*r.matrix(), Vector3::new(p.x, p.y, 0.0)))
     }
-    fn frame_jacobian(
-        &self,
-        ws: &mut Workspace,
-        q: &[f64],
-        frame: usize,
-        out: &mut DMatrix<f64>,
-    ) -> Result<(), SimError> {
+    fn frame_jacobian(&self, ws: &mut Workspace, q: &[f64], frame: usize, out: &mut Mat) -> Res {
         check_frame(frame)?;
         let j = self.jacobian(data(ws)?, q)?;
         out.fill(0.0);
@@ -238,14 +193,8 @@ impl Robot for Model {
         }
         Ok(())
     }
-    fn generalized_jacobian(
-        &self,
-        ws: &mut Workspace,
-        q: &[f64],
-        frame: usize,
-        out: &mut DMatrix<f64>,
-    ) -> Result<(), SimError> {
-        check_frame(frame)?;
+    fn generalized_jacobian(&self, ws: &mut Workspace, q: &[f64], f: usize, out: &mut Mat) -> Res {
+        check_frame(f)?;
         let d = data(ws)?;
         let js = Model::generalized_jacobian(self, d, q)?;
         out.fill(0.0);
@@ -268,17 +217,17 @@ impl Robot for Model {
         }
         Ok(())
     }
-    fn kinetic_energy(&self, ws: &mut Workspace, q: &[f64], v: &[f64]) -> Result<f64, SimError> {
+    fn kinetic_energy(&self, ws: &mut Workspace, q: &[f64], v: &[f64]) -> Res<f64> {
         Ok(Model::kinetic_energy(self, data(ws)?, q, v)?)
     }
-    fn potential_energy(&self, ws: &mut Workspace, q: &[f64]) -> Result<f64, SimError> {
+    fn potential_energy(&self, ws: &mut Workspace, q: &[f64]) -> Res<f64> {
         Ok(Model::potential_energy(self, data(ws)?, q)?)
     }
-    fn center_of_mass(&self, ws: &mut Workspace, q: &[f64]) -> Result<[f64; 3], SimError> {
+    fn center_of_mass(&self, ws: &mut Workspace, q: &[f64]) -> Res<[f64; 3]> {
         let c = Model::center_of_mass(self, data(ws)?, q)?;
         Ok([c.x, c.y, 0.0])
     }
-    fn momentum(&self, ws: &mut Workspace, q: &[f64], v: &[f64]) -> Result<Force, SimError> {
+    fn momentum(&self, ws: &mut Workspace, q: &[f64], v: &[f64]) -> Res<Force> {
         let d = data(ws)?;
         let p = self.linear_momentum(d, q, v)?;
         let l = self.angular_momentum(d, q, v)?;
@@ -288,14 +237,14 @@ impl Robot for Model {
         ))
     }
     /// The base rows of M: [P; L_O − c₀ × P] (the angle's about the base centroid c₀).
-    fn base_momentum(&self, q: &[f64], h: &Force) -> Result<Vec<f64>, SimError> {
+    fn base_momentum(&self, q: &[f64], h: &Force) -> Res<Vec<f64>> {
         if !self.mount().is_free() {
             return Ok(Vec::new());
         }
         let (p, l) = (h.linear, h.angular.z);
         Ok(vec![p.x, p.y, l - (q[0] * p.y - q[1] * p.x)])
     }
-    fn configuration_rate(&self, _q: &[f64], v: &[f64], dq: &mut [f64]) -> Result<(), SimError> {
+    fn configuration_rate(&self, _q: &[f64], v: &[f64], dq: &mut [f64]) -> Res {
         dq.copy_from_slice(v);
         Ok(())
     }
@@ -321,12 +270,7 @@ impl Robot for Model {
     fn skeleton(&self, base_body: bool) -> Option<Skeleton> {
         skeleton::planar_skeleton(self, base_body)
     }
-    fn skeleton_points(
-        &self,
-        rec: &Record,
-        rows: &[usize],
-        base_body: bool,
-    ) -> Result<Vec<Vec<[f64; 3]>>, SimError> {
+    fn skeleton_points(&self, rec: &Record, rows: &[usize], base_body: bool) -> Res<Points> {
         Ok(rows
             .iter()
             .map(|&k| {
@@ -336,7 +280,7 @@ impl Robot for Model {
             })
             .collect())
     }
-    fn simulate(&self, job: &Job) -> Result<Record, SimError> {
+    fn simulate(&self, job: &Job) -> Res<Record> {
         run_job(self, job)
     }
     fn as_any(&self) -> &dyn Any {
@@ -344,7 +288,7 @@ impl Robot for Model {
     }
 }
 
-fn check_frame(frame: usize) -> Result<(), SimError> {
+fn check_frame(frame: usize) -> Res {
     if frame == 0 {
         Ok(())
     } else {

@@ -5,11 +5,10 @@
 use std::any::Any;
 use std::sync::Arc;
 
-use nalgebra::DMatrix;
 use spacearm_spatial::{Base, Data, Force, RobotDescription, Transform, TreeOde};
 
 use super::Job;
-use super::{Plant, Robot, Sizes, Skeleton, Workspace, World, skeleton};
+use super::{Mat, Plant, Points, Res, Robot, Sizes, Skeleton, State, Workspace, World, skeleton};
 use crate::closed_loop::run_job;
 use crate::error::SimError;
 use crate::record::Record;
@@ -84,18 +83,14 @@ impl Plant for TreePlant {
         TreeOde::new(&self.model)
     }
     #[inline]
-    fn hold(ode: &mut TreeOde<'_>, tau: &[f64]) -> Result<(), SimError> {
+    fn hold(ode: &mut TreeOde<'_>, tau: &[f64]) -> Res {
         Ok(ode.set_torque(tau)?)
     }
     fn scratch(&self) -> spacearm_spatial::Data {
         self.model.data()
     }
     #[inline]
-    fn end_effector_position(
-        &self,
-        s: &mut spacearm_spatial::Data,
-        q: &[f64],
-    ) -> Result<[f64; 3], SimError> {
+    fn end_effector_position(&self, s: &mut spacearm_spatial::Data, q: &[f64]) -> Res<[f64; 3]> {
         let p = self.model.frame_placement(s, q, self.frame)?.translation;
         Ok([p.x, p.y, p.z])
     }
@@ -193,7 +188,7 @@ impl Robot for TreePlant {
     fn frame_names(&self) -> Vec<String> {
         self.model.frames().iter().map(|f| f.name.clone()).collect()
     }
-    fn frame_id(&self, name: &str) -> Result<usize, SimError> {
+    fn frame_id(&self, name: &str) -> Res<usize> {
         Ok(self.model.frame_id(name)?)
     }
     fn end_effector(&self) -> usize {
@@ -206,115 +201,68 @@ impl Robot for TreePlant {
         Workspace::new(self.model.data())
     }
 
-    fn mass_matrix(
-        &self,
-        ws: &mut Workspace,
-        q: &[f64],
-        out: &mut DMatrix<f64>,
-    ) -> Result<(), SimError> {
+    fn mass_matrix(&self, ws: &mut Workspace, q: &[f64], out: &mut Mat) -> Res {
         out.copy_from(self.model.mass_matrix(data(ws)?, q)?);
         Ok(())
     }
-    fn bias(
-        &self,
-        ws: &mut Workspace,
-        q: &[f64],
-        v: &[f64],
-        out: &mut [f64],
-    ) -> Result<(), SimError> {
+    fn bias(&self, ws: &mut Workspace, q: &[f64], v: &[f64], out: &mut [f64]) -> Res {
         out.copy_from_slice(self.model.bias(data(ws)?, q, v)?.as_slice());
         Ok(())
     }
-    fn gravity_vector(
-        &self,
-        ws: &mut Workspace,
-        q: &[f64],
-        out: &mut [f64],
-    ) -> Result<(), SimError> {
+    fn gravity_vector(&self, ws: &mut Workspace, q: &[f64], out: &mut [f64]) -> Res {
         out.copy_from_slice(self.model.gravity_vector(data(ws)?, q)?.as_slice());
         Ok(())
     }
     /// g times the unit-gravity torques (gravity torques are linear in g).
-    fn gravity_torques(
-        &self,
-        ws: &mut Workspace,
-        q: &[f64],
-        g: f64,
-        out: &mut [f64],
-    ) -> Result<(), SimError> {
+    fn gravity_torques(&self, ws: &mut Workspace, q: &[f64], g: f64, out: &mut [f64]) -> Res {
         let unit = self.model.gravity_regressor(data(ws)?, q)?;
         for (o, u) in out.iter_mut().zip(unit.iter()) {
             *o = g * u;
         }
         Ok(())
     }
-    fn forward_dynamics(
-        &self,
-        ws: &mut Workspace,
-        (q, v): (&[f64], &[f64]),
-        tau: &[f64],
-        out: &mut [f64],
-    ) -> Result<(), SimError> {
+    fn forward_dynamics(&self, ws: &mut Workspace, s: State, tau: &[f64], out: &mut [f64]) -> Res {
         out.copy_from_slice(
             self.model
-                .forward_dynamics(data(ws)?, q, v, tau)?
+                .forward_dynamics(data(ws)?, s.0, s.1, tau)?
                 .as_slice(),
         );
         Ok(())
     }
-    fn inverse_dynamics(
-        &self,
-        ws: &mut Workspace,
-        (q, v): (&[f64], &[f64]),
-        a: &[f64],
-        out: &mut [f64],
-    ) -> Result<(), SimError> {
-        out.copy_from_slice(self.model.inverse_dynamics(data(ws)?, q, v, a)?.as_slice());
+    fn inverse_dynamics(&self, ws: &mut Workspace, s: State, a: &[f64], out: &mut [f64]) -> Res {
+        out.copy_from_slice(
+            self.model
+                .inverse_dynamics(data(ws)?, s.0, s.1, a)?
+                .as_slice(),
+        );
         Ok(())
     }
-    fn frame_placement(
-        &self,
-        ws: &mut Workspace,
-        q: &[f64],
-        frame: usize,
-    ) -> Result<Transform, SimError> {
+    fn frame_placement(&self, ws: &mut Workspace, q: &[f64], frame: usize) -> Res<Transform> {
         Ok(self.model.frame_placement(data(ws)?, q, frame)?)
     }
-    fn frame_jacobian(
-        &self,
-        ws: &mut Workspace,
-        q: &[f64],
-        frame: usize,
-        out: &mut DMatrix<f64>,
-    ) -> Result<(), SimError> {
+    fn frame_jacobian(&self, ws: &mut Workspace, q: &[f64], frame: usize, out: &mut Mat) -> Res {
         out.copy_from(self.model.frame_jacobian(data(ws)?, q, frame)?);
         Ok(())
     }
-    fn generalized_jacobian(
-        &self,
-        ws: &mut Workspace,
-        q: &[f64],
-        frame: usize,
-        out: &mut DMatrix<f64>,
-    ) -> Result<(), SimError> {
-        out.copy_from(self.model.generalized_jacobian(data(ws)?, q, frame)?);
+    fn generalized_jacobian(&self, ws: &mut Workspace, q: &[f64], f: usize, out: &mut Mat) -> Res {
+        out.copy_from(self.model.generalized_jacobian(data(ws)?, q, f)?);
         Ok(())
     }
-    fn kinetic_energy(&self, ws: &mut Workspace, q: &[f64], v: &[f64]) -> Result<f64, SimError> {
+    fn kinetic_energy(&self, ws: &mut Workspace, q: &[f64], v: &[f64]) -> Res<f64> {
         Ok(self.model.kinetic_energy(data(ws)?, q, v)?)
     }
-    fn potential_energy(&self, ws: &mut Workspace, q: &[f64]) -> Result<f64, SimError> {
+    fn potential_energy(&self, ws: &mut Workspace, q: &[f64]) -> Res<f64> {
         Ok(self.model.potential_energy(data(ws)?, q)?)
     }
-    fn center_of_mass(&self, ws: &mut Workspace, q: &[f64]) -> Result<[f64; 3], SimError> {
+    fn center_of_mass(&self, ws: &mut Workspace, q: &[f64]) -> Res<[f64; 3]> {
         let c = self.model.center_of_mass(data(ws)?, q)?;
         Ok([c.x, c.y, c.z])
     }
-    fn momentum(&self, ws: &mut Workspace, q: &[f64], v: &[f64]) -> Result<Force, SimError> {
+    fn momentum(&self, ws: &mut Workspace, q: &[f64], v: &[f64]) -> Res<Force> {
         Ok(self.model.momentum(data(ws)?, q, v)?)
     }
     /// The momentum in the base frame, about the base origin: the base rows of M v.
-    fn base_momentum(&self, q: &[f64], h: &Force) -> Result<Vec<f64>, SimError> {
+    fn base_momentum(&self, q: &[f64], h: &Force) -> Res<Vec<f64>> {
         if !self.model.base().is_free() {
             return Ok(Vec::new());
         }
@@ -327,7 +275,7 @@ impl Robot for TreePlant {
         let placement = Transform::new(r, nalgebra::Vector3::new(q[0], q[1], q[2]));
         Ok(placement.act_inv_force(h).to_vector().as_slice().to_vec())
     }
-    fn configuration_rate(&self, q: &[f64], v: &[f64], dq: &mut [f64]) -> Result<(), SimError> {
+    fn configuration_rate(&self, q: &[f64], v: &[f64], dq: &mut [f64]) -> Res {
         Ok(self.model.configuration_rate(q, v, dq)?)
     }
     fn normalize(&self, q: &mut [f64]) {
@@ -343,12 +291,7 @@ impl Robot for TreePlant {
         skeleton::tree_skeleton(self, base_body).map(|l| l.skeleton)
     }
     /// From the tree's forward kinematics at the recorded configuration.
-    fn skeleton_points(
-        &self,
-        rec: &Record,
-        rows: &[usize],
-        base_body: bool,
-    ) -> Result<Vec<Vec<[f64; 3]>>, SimError> {
+    fn skeleton_points(&self, rec: &Record, rows: &[usize], base_body: bool) -> Res<Points> {
         let layout = skeleton::tree_skeleton(self, base_body).ok_or_else(|| SimError::Invalid {
             key: "record".into(),
             reason: "a base pose recorded for an arm on a fixed base".into(),
@@ -374,7 +317,7 @@ impl Robot for TreePlant {
         }
         Ok(points)
     }
-    fn simulate(&self, job: &Job) -> Result<Record, SimError> {
+    fn simulate(&self, job: &Job) -> Res<Record> {
         run_job(self, job)
     }
     fn as_any(&self) -> &dyn Any {

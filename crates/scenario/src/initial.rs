@@ -227,22 +227,7 @@ fn assemble(
 ) -> Result<(JointReference, Vec<f64>, InitialSpec), SimError> {
     let free = plant.mount().is_free();
     let n = plant.n_joints();
-    let q_ref = reference.q[0].clone();
-    let q0 = joint_values("initial.q", &init.q, q_ref, n, MAX_INITIAL_ANGLE, "rad")?;
-    let qd0 = joint_values(
-        "initial.qd",
-        &init.qd,
-        vec![0.0; n],
-        n,
-        MAX_REFERENCE_RATE,
-        "rad/s",
-    )?;
-    if resting && qd0.iter().any(|v| *v != 0.0) {
-        return Err(bad(
-            "initial.qd",
-            "generalized-jacobian references assume the arm starts at rest; remove initial.qd",
-        ));
-    }
+    let (q0, qd0) = joint_start(init, &reference, n, resting)?;
     let mut x0 = Vec::with_capacity(2 * plant.nq());
     if free {
         x0.extend(base0);
@@ -325,6 +310,27 @@ fn base_start(
         ));
     }
     Ok((base0, base_v0))
+}
+
+/// The joints' starting angles (the reference's first unless given) and rates (zero unless
+/// given; none allowed when the references assume a start at rest), `[initial]`'s q and qd.
+pub(super) fn joint_start(
+    init: &InitialSpec,
+    reference: &JointReference,
+    n: usize,
+    resting: bool,
+) -> Result<(Vec<f64>, Vec<f64>), SimError> {
+    let q_ref = reference.q[0].clone();
+    let q0 = joint_values("initial.q", &init.q, q_ref, n, MAX_INITIAL_ANGLE, "rad")?;
+    let zero = vec![0.0; n];
+    let qd0 = joint_values("initial.qd", &init.qd, zero, n, MAX_REFERENCE_RATE, "rad/s")?;
+    if resting && qd0.iter().any(|v| *v != 0.0) {
+        return Err(bad(
+            "initial.qd",
+            "generalized-jacobian references assume the arm starts at rest; remove initial.qd",
+        ));
+    }
+    Ok((q0, qd0))
 }
 
 /// One value per joint, each within ±`max`; `default` when not given.

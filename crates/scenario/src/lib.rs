@@ -145,7 +145,63 @@ fn keyed(e: SimError) -> SimError {
     }
 }
 
+/// What the builder of either engine hands over: the plants, the references and the start,
+/// and the sections it resolved; [`Scenario::assemble`] adds the controller.
+pub(crate) struct Parts {
+    /// The arm as designed (the controller's model) and as simulated.
+    pub nominal: Arc<dyn Robot>,
+    pub simulated: Arc<dyn Robot>,
+    pub reference: JointReference,
+    pub x0: Vec<f64>,
+    pub release: Option<(usize, Arc<dyn Robot>)>,
+    pub torque_limit: Option<Vec<f64>>,
+    pub noise: Option<spacearm_sim::closed_loop::SensorNoise>,
+    /// The control period and the integrator.
+    pub grid: (f64, Integrator),
+    /// `[plant]`, `[trajectory]`, `[ik]` and `[initial]` resolved.
+    pub sections: (PlantSpec, TrajectorySpec, IkSpec, InitialSpec),
+}
+
 impl Scenario {
+    /// The case of `parts` with its controller (built for the nominal arm at the start) and
+    /// the scenario resolved.
+    pub(crate) fn assemble(
+        &self,
+        p: Parts,
+        fallback_name: &str,
+        res: &Resources,
+    ) -> Result<Case, SimError> {
+        let sizes = p.nominal.sizes();
+        let q_start = &p.x0[sizes.joint_q..sizes.nq];
+        let (dt, integrator) = p.grid;
+        let limits = (dt, p.torque_limit.as_deref());
+        let (controller, controller_spec) =
+            self.build_controller(p.nominal.as_ref(), res, q_start, limits)?;
+        let name = self.name_or(fallback_name);
+        let (plant, trajectory, ik, initial) = p.sections;
+        let resolved = Scenario {
+            name: Some(name.clone()),
+            plant,
+            trajectory,
+            ik,
+            initial,
+            controller: controller_spec,
+            ..self.clone()
+        };
+        Ok(Case {
+            name,
+            plant: p.simulated,
+            reference: p.reference,
+            controller,
+            x0: p.x0,
+            integrator,
+            release: p.release,
+            torque_limit: p.torque_limit,
+            noise: p.noise,
+            resolved,
+        })
+    }
+
     /// The controller for `plant` (its nominal model) in a loop of period `dt` with actuator
     /// limits, and `[controller]` resolved.
     pub(crate) fn build_controller(
@@ -237,35 +293,17 @@ impl Scenario {
                 }
             }
             .map_err(keyed)?;
-        let q_start = &x0[model.base_dofs()..model.nq()];
-        let nominal: Arc<dyn Robot> = Arc::new(model);
-        let (controller, controller_spec) = self.build_controller(
-            nominal.as_ref(),
-            res,
-            q_start,
-            (grid.dt, torque_limit.as_deref()),
-        )?;
-        let name = self.name_or(fallback_name);
-        let resolved = Scenario {
-            name: Some(name.clone()),
-            plant,
-            trajectory: self.trajectory.resolved_planar(),
-            ik,
-            initial,
-            controller: controller_spec,
-            ..self.clone()
-        };
-        Ok(Case {
-            name,
-            plant: Arc::new(simulated),
+        let parts = Parts {
+            nominal: Arc::new(model),
+            simulated: Arc::new(simulated),
             reference,
-            controller,
             x0,
-            integrator: grid.integrator,
             release,
             torque_limit,
             noise,
-            resolved,
-        })
+            grid: (grid.dt, grid.integrator),
+            sections: (plant, self.trajectory.resolved_planar(), ik, initial),
+        };
+        self.assemble(parts, fallback_name, res)
     }
 }

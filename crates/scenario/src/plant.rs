@@ -210,19 +210,7 @@ impl PlantSpec {
         resolved.preset = None;
         resolved.arm = Some(arm);
         let n = model.n_joints();
-        let torque_limit = match &self.torque_limit {
-            None => None,
-            Some(g) => {
-                let v = g.resolve("plant.torque_limit", n)?;
-                if let Some(x) = v.iter().find(|x| **x <= 0.0) {
-                    return Err(bad(
-                        "plant.torque_limit",
-                        format!("got {x:?}, expected a positive limit in N·m"),
-                    ));
-                }
-                Some(v)
-            }
-        };
+        let torque_limit = torque_limits(self.torque_limit.as_ref(), n)?;
         let simulated = match &self.perturbation {
             None => model.clone(),
             Some(p) => {
@@ -286,4 +274,19 @@ fn model_error_key(e: ModelError, prefix: &str) -> SimError {
         other => (prefix.trim_end_matches('.').to_string(), other.to_string()),
     };
     SimError::Invalid { key, reason }
+}
+
+/// `plant.torque_limit` for `n` joints: one positive limit per joint, N·m, or none.
+pub(crate) fn torque_limits(given: Option<&Gains>, n: usize) -> Result<Option<Vec<f64>>, SimError> {
+    let Some(g) = given else {
+        return Ok(None);
+    };
+    let v = g.resolve("plant.torque_limit", n)?;
+    if let Some(x) = v.iter().find(|x| **x <= 0.0) {
+        return Err(bad(
+            "plant.torque_limit",
+            format!("got {x:?}, expected a positive limit in N·m"),
+        ));
+    }
+    Ok(Some(v))
 }

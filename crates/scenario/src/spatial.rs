@@ -6,11 +6,10 @@ use std::sync::Arc;
 use nalgebra::{Matrix3, Vector2, Vector3};
 use spacearm_spatial::{Base, Inertial, RobotDescription, Transform};
 
-use super::initial::{IkSpec, InitialSpec, MAX_INITIAL_ANGLE, ik_settings, joint_values};
+use super::initial::{IkSpec, InitialSpec, ik_settings, joint_start};
 use super::path::{TrajectorySpec, circle, coordinates, samples};
 use super::plant::{BaseKind, Perturbation, PlantSpec};
 use super::{Case, Resources, Scenario, keyed};
-use spacearm_sim::closed_loop::MAX_REFERENCE_RATE;
 use spacearm_sim::error::SimError;
 use spacearm_sim::ik::{Path3, plane_axes, release_reference, tree_reference};
 use spacearm_sim::plant::{Robot, TreePlant};
@@ -81,19 +80,7 @@ fn plant(spec: &PlantSpec, res: &Resources) -> Result<Trees, SimError> {
     })?;
     resolved.frame = Some(nominal.model.frames()[nominal.frame].name.clone());
     let n = nominal.model.n_actuated();
-    let torque_limit = match &spec.torque_limit {
-        None => None,
-        Some(g) => {
-            let v = g.resolve("plant.torque_limit", n)?;
-            if let Some(x) = v.iter().find(|x| **x <= 0.0) {
-                return Err(bad(
-                    "plant.torque_limit",
-                    format!("got {x:?}, expected a positive limit in N·m"),
-                ));
-            }
-            Some(v)
-        }
-    };
+    let torque_limit = super::plant::torque_limits(spec.torque_limit.as_ref(), n)?;
     let simulated = match &spec.perturbation {
         None => nominal.clone(),
         Some(p) => {
@@ -285,28 +272,7 @@ fn start(
         ));
     }
     let n = tree.model.n_actuated();
-    let q0 = joint_values(
-        "initial.q",
-        &init.q,
-        reference.q[0].clone(),
-        n,
-        MAX_INITIAL_ANGLE,
-        "rad",
-    )?;
-    let qd0 = joint_values(
-        "initial.qd",
-        &init.qd,
-        vec![0.0; n],
-        n,
-        MAX_REFERENCE_RATE,
-        "rad/s",
-    )?;
-    if resting && qd0.iter().any(|v| *v != 0.0) {
-        return Err(bad(
-            "initial.qd",
-            "generalized-jacobian references assume the arm starts at rest; remove initial.qd",
-        ));
-    }
+    let (q0, qd0) = joint_start(init, reference, n, resting)?;
     let mut x0 = tree.model.neutral();
     let jq = tree.sizes().joint_q;
     x0[jq..].copy_from_slice(&q0);
@@ -434,34 +400,16 @@ pub(super) fn build(s: &Scenario, fallback: &str, res: &Resources) -> Result<Cas
         )?,
     };
     let (x0, initial) = start(&s.initial, &reference, &nominal, generalized && free)?;
-    let q_start = x0[nominal.model.nq() - n..nominal.model.nq()].to_vec();
-    let nominal: Arc<dyn Robot> = Arc::new(nominal);
-    let (controller, controller_spec) = s.build_controller(
-        nominal.as_ref(),
-        res,
-        &q_start,
-        (grid.dt, torque_limit.as_deref()),
-    )?;
-    let name = s.name_or(fallback);
-    let resolved = Scenario {
-        name: Some(name.clone()),
-        plant: plant_spec,
-        trajectory,
-        ik,
-        initial,
-        controller: controller_spec,
-        ..s.clone()
-    };
-    Ok(Case {
-        name,
-        plant: Arc::new(simulated),
+    let parts = super::Parts {
+        nominal: Arc::new(nominal),
+        simulated: Arc::new(simulated),
         reference,
-        controller,
         x0,
-        integrator: grid.integrator,
         release: release.map(|(k, orbit)| (k, Arc::new(orbit) as Arc<dyn Robot>)),
         torque_limit,
         noise,
-        resolved,
-    })
+        grid: (grid.dt, grid.integrator),
+        sections: (plant_spec, trajectory, ik, initial),
+    };
+    s.assemble(parts, fallback, res)
 }

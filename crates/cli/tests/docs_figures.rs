@@ -42,20 +42,30 @@ fn docs_figures_are_not_stale() {
 }
 
 #[test]
-fn every_image_the_readme_shows_exists() {
-    let readme = std::fs::read_to_string(repo().join("README.md")).unwrap();
-    let images: Vec<&str> = readme
-        .match_indices("](docs/figures/")
-        .map(|(i, _)| {
-            let rest = &readme[i + 2..];
-            &rest[..rest.find(')').unwrap()]
-        })
-        .collect();
-    assert!(
-        images.contains(&"docs/figures/report-motion.png"),
-        "{images:?}"
-    );
-    for img in images {
-        assert!(repo().join(img).is_file(), "README shows missing {img}");
+fn every_image_the_readme_and_the_docs_show_exists() {
+    // The README's images are under docs/figures/, the docs' under figures/ beside them.
+    let mut pages = vec![("README.md".to_string(), "docs/figures/")];
+    for entry in std::fs::read_dir(repo().join("docs")).unwrap() {
+        let name = entry.unwrap().file_name().into_string().unwrap();
+        if name.ends_with(".md") {
+            pages.push((format!("docs/{name}"), "figures/"));
+        }
     }
+    let mut shown = Vec::new();
+    for (page, prefix) in &pages {
+        let text = std::fs::read_to_string(repo().join(page)).unwrap();
+        for (i, _) in text.match_indices(&format!("]({prefix}")) {
+            let rest = &text[i + 2..];
+            let img = format!(
+                "docs/figures/{}",
+                &rest[prefix.len()..rest.find(')').unwrap()]
+            );
+            assert!(repo().join(&img).is_file(), "{page} shows missing {img}");
+            shown.push(img);
+        }
+    }
+    assert!(
+        shown.iter().any(|i| i == "docs/figures/report-motion.png"),
+        "{shown:?}"
+    );
 }

@@ -1,5 +1,6 @@
 //! The README cannot drift: its verdict table and the figures it quotes are those of
-//! `spacearm reproduce`, and its scenario block is the example file itself.
+//! `spacearm reproduce`, the scenario block of docs/scenarios.md is the example file itself,
+//! and every file they link or name exists.
 
 use crate::common;
 
@@ -120,48 +121,67 @@ fn the_verdict_table_and_quoted_figures_are_those_of_reproduce() {
 
 #[test]
 fn the_scenario_block_is_the_example_file() {
-    let text = readme();
+    let text = std::fs::read_to_string(repo().join("docs/scenarios.md")).unwrap();
     let start = text.find("```toml\n").expect("a toml block") + "```toml\n".len();
     let block = &text[start..start + text[start..].find("```").unwrap()];
     let example = std::fs::read_to_string(repo().join("examples/fuzzy-space.toml")).unwrap();
     assert_eq!(
         block, example,
-        "paste examples/fuzzy-space.toml into the README"
+        "paste examples/fuzzy-space.toml into docs/scenarios.md"
     );
 }
 
-#[test]
-fn every_file_the_readme_links_or_names_exists() {
-    let text = readme();
+/// GitHub's heading anchors of a Markdown text: lower case, spaces to '-', punctuation dropped.
+fn anchors(text: &str) -> Vec<String> {
+    text.lines()
+        .filter_map(|l| l.strip_prefix('#'))
+        .map(|h| {
+            h.trim_start_matches('#')
+                .trim()
+                .to_lowercase()
+                .chars()
+                .filter(|c| c.is_alphanumeric() || *c == ' ' || *c == '-')
+                .map(|c| if c == ' ' { '-' } else { c })
+                .collect()
+        })
+        .collect()
+}
+
+/// Every relative link of `page` (a Markdown file of the repository) leads to a file, and to
+/// one of its headings when it names one.
+fn links_resolve(page: &str) {
+    let path = repo().join(page);
+    let dir = path.parent().unwrap().to_path_buf();
+    let text = std::fs::read_to_string(&path).unwrap();
     for link in text.split("](").skip(1) {
         let target = link.split(')').next().unwrap();
         if target.starts_with("http") || target.starts_with('#') {
             continue;
         }
         let (file, anchor) = target.split_once('#').unwrap_or((target, ""));
-        assert!(repo().join(file).exists(), "README links {target}");
+        let linked = dir.join(file);
+        assert!(linked.exists(), "{page} links {target}");
         if !anchor.is_empty() {
-            // GitHub's heading anchors: lower case, spaces to '-', punctuation dropped.
-            let text = std::fs::read_to_string(repo().join(file)).unwrap();
-            let slugs: Vec<String> = text
-                .lines()
-                .filter_map(|l| l.strip_prefix('#'))
-                .map(|h| {
-                    h.trim_start_matches('#')
-                        .trim()
-                        .to_lowercase()
-                        .chars()
-                        .filter(|c| c.is_alphanumeric() || *c == ' ' || *c == '-')
-                        .map(|c| if c == ' ' { '-' } else { c })
-                        .collect()
-                })
-                .collect();
+            let text = std::fs::read_to_string(&linked).unwrap();
             assert!(
-                slugs.iter().any(|s| s == anchor),
-                "{file} has no heading #{anchor}"
+                anchors(&text).iter().any(|s| s == anchor),
+                "{page}: {file} has no heading #{anchor}"
             );
         }
     }
+}
+
+#[test]
+fn every_file_the_readme_and_the_docs_link_or_name_exists() {
+    links_resolve("README.md");
+    links_resolve("ARCHITECTURE.md");
+    for entry in std::fs::read_dir(repo().join("docs")).unwrap() {
+        let name = entry.unwrap().file_name().into_string().unwrap();
+        if name.ends_with(".md") {
+            links_resolve(&format!("docs/{name}"));
+        }
+    }
+    let text = readme();
     for word in text.split(|c: char| c.is_whitespace() || c == '`') {
         if (word.starts_with("examples/") || word.starts_with("presets/")) && word.contains('.') {
             let word = word.trim_end_matches([',', ')', '.', ':']);

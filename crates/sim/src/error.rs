@@ -70,14 +70,48 @@ impl std::fmt::Display for Input {
 /// record keeps the exact value).
 pub(crate) fn short(v: f64) -> String {
     let a = v.abs();
-    if a == 0.0 || !v.is_finite() || (1e-2..1e5).contains(&a) {
+    if a == 0.0 || !v.is_finite() {
+        // No magnitude to take digits from (log10 of 0 is −∞).
+        return format!("{v:?}").trim_end_matches(".0").to_string();
+    }
+    if (1e-2..1e5).contains(&a) {
         // Decimals for four significant digits: |v| < 1e5 keeps the exponent small.
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         let decimals = (3.0 - a.log10().floor()).max(0.0) as usize;
         let s = format!("{v:.decimals$}");
+        // Trailing zeros are dropped after a decimal point only: 22180 stays 22180.
+        if !s.contains('.') {
+            return s;
+        }
         let s = s.trim_end_matches('0');
         s.strip_suffix('.').unwrap_or(s).to_string()
     } else {
         format!("{v:.3e}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::short;
+
+    /// A magnitude keeps its order: four significant digits, never a zero of the integer part
+    /// dropped (22180 was shown as 2218, "beyond 1e4" while it was beyond it).
+    #[test]
+    fn short_numbers_keep_their_magnitude() {
+        for (v, shown) in [
+            (22180.0, "22180"),
+            (10000.0, "10000"),
+            (2218.4, "2218"),
+            (1.5, "1.5"),
+            (0.012_345, "0.01235"),
+            (-300.0, "-300"),
+            (0.0, "0"),
+            (f64::INFINITY, "inf"),
+            (123_456.0, "1.235e5"),
+        ] {
+            assert_eq!(short(v), shown, "{v}");
+            let back: f64 = short(v).parse().unwrap();
+            assert!(back == v || (back - v).abs() <= 5e-4 * v.abs(), "{v}: {back}");
+        }
     }
 }

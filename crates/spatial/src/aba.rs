@@ -126,16 +126,20 @@ impl Model {
         Ok(())
     }
 
-    fn aba_accelerations(&self, d: &mut Data, q: &[f64]) -> Result<(), SpatialError> {
-        // Gravity as an upward acceleration of the world, in the reference frame.
+    /// Gravity as an upward acceleration of the world, in the reference frame of the ABA.
+    pub(crate) fn reference_gravity(&self, q: &[f64]) -> Motion {
         let g = V3::new(0.0, 0.0, self.gravity());
-        let aw = match self.base {
+        match self.base {
             crate::Base::FreeFlyer { .. } => {
                 let r = quaternion_matrix([q[3], q[4], q[5], q[6]]).unwrap_or_default();
                 Motion::new(r.tr_mul(&g), V3::zeros())
             }
             crate::Base::Fixed { .. } => Motion::new(g, V3::zeros()),
-        };
+        }
+    }
+
+    fn aba_accelerations(&self, d: &mut Data, q: &[f64]) -> Result<(), SpatialError> {
+        let aw = self.reference_gravity(q);
         let bodies = &mut d.aba;
         for (i, h) in self.hot.iter().enumerate() {
             let (head, tail) = bodies.split_at_mut(i);

@@ -5,6 +5,7 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::algebra::{Force, Inertia, Motion, Transform};
 use crate::articulated::ArticulatedInertia;
+use crate::derivatives::{DerivBody, DerivColumn};
 use crate::model::Model;
 
 /// One body in the ABA, all in the reference frame (the world, or a free-flyer's base frame):
@@ -58,6 +59,23 @@ pub struct Data {
     pub jacobian: DMatrix<f64>,
     /// Generalized Jacobian of the last [`Model::generalized_jacobian`] call (6 × n).
     pub generalized_jacobian: DMatrix<f64>,
+    /// Per body, then per subtree, what the derivative passes sum.
+    pub(crate) deriv: Vec<DerivBody>,
+    /// Per velocity coordinate, its column and the motions the derivatives are made of.
+    pub(crate) cols: Vec<DerivColumn>,
+    /// ∂τ/∂q of the last [`Model::rnea_derivatives`] (or of the RNEA at the ABA's acceleration
+    /// in [`Model::aba_derivatives`]), nv × nv, tangent-space columns.
+    pub dtau_dq: DMatrix<f64>,
+    /// ∂τ/∂v, as [`Data::dtau_dq`].
+    pub dtau_dv: DMatrix<f64>,
+    /// ∂q̈/∂q of the last [`Model::aba_derivatives`], nv × nv, tangent-space columns.
+    pub dqdd_dq: DMatrix<f64>,
+    /// ∂q̈/∂v of the last [`Model::aba_derivatives`], nv × nv.
+    pub dqdd_dv: DMatrix<f64>,
+    /// ∂q̈/∂τ = M⁻¹ of the last [`Model::aba_derivatives`], nv × nv.
+    pub dqdd_dtau: DMatrix<f64>,
+    /// M, then its Cholesky factor's inverse, inside [`Model::aba_derivatives`].
+    pub(crate) mass_scratch: DMatrix<f64>,
 }
 
 impl Model {
@@ -86,6 +104,14 @@ impl Data {
             mass_matrix: DMatrix::zeros(nv, nv),
             jacobian: DMatrix::zeros(6, nv),
             generalized_jacobian: DMatrix::zeros(6, n),
+            deriv: vec![DerivBody::default(); nb],
+            cols: vec![DerivColumn::default(); nv],
+            dtau_dq: DMatrix::zeros(nv, nv),
+            dtau_dv: DMatrix::zeros(nv, nv),
+            dqdd_dq: DMatrix::zeros(nv, nv),
+            dqdd_dv: DMatrix::zeros(nv, nv),
+            dqdd_dtau: DMatrix::zeros(nv, nv),
+            mass_scratch: DMatrix::zeros(nv, nv),
         }
     }
 

@@ -58,6 +58,8 @@ mod articulated;
 mod build;
 mod config;
 mod data;
+mod dense;
+mod derivatives;
 mod description;
 mod dynamics;
 mod error;

@@ -123,6 +123,18 @@ pub(crate) struct Hot {
     pub centroidal: Sym3,
 }
 
+impl Hot {
+    /// Velocity coordinates of the joint: 6 for the free-flyer, 1 otherwise.
+    #[inline(always)]
+    pub fn nv(&self) -> usize {
+        if self.motion == Motion1::FreeFlyer {
+            6
+        } else {
+            1
+        }
+    }
+}
+
 /// A validated kinematic tree on a base. It never changes; everything per state lives in
 /// [`crate::Data`]. Built by [`Model::new`] or [`Model::from_urdf`].
 ///

@@ -1,7 +1,7 @@
 //! The hot path never touches the heap: a counting global allocator watches forward kinematics,
-//! frame placements, RNEA, the bias and gravity vectors, CRBA, ABA, frame Jacobians, the
-//! generalized Jacobian, energies, momentum, centre of mass, and RK4 and Dormand–Prince steps of
-//! the tree as an ODE, on a fixed and on a free base.
+//! frame placements, RNEA, the bias and gravity vectors, CRBA, ABA, the derivatives of RNEA and
+//! ABA, frame Jacobians, the generalized Jacobian, energies, momentum, centre of mass, and RK4
+//! and Dormand–Prince steps of the tree as an ODE, on a fixed and on a free base.
 
 use spacearm_model::integrate::{DormandPrince, DormandPrinceOptions, Rk4};
 use spacearm_spatial::{Base, Model, TreeOde};
@@ -32,6 +32,8 @@ fn check(model: &Model, q: &[f64]) {
             sink += model.gravity_vector(&mut d, q).unwrap()[0];
             sink += model.crba(&mut d, q).unwrap()[(0, 0)];
             sink += model.aba(&mut d, q, &v, &tau).unwrap()[0];
+            sink += model.rnea_derivatives(&mut d, q, &v, &a).unwrap().0[(0, 0)];
+            sink += model.aba_derivatives(&mut d, q, &v, &tau).unwrap().2[(0, 0)];
             sink += model.frame_jacobian(&mut d, q, ee).unwrap()[(0, 0)];
             sink += model.generalized_jacobian(&mut d, q, ee).unwrap()[(0, 0)];
             sink += model.frame_velocity(&mut d, q, &v, ee).unwrap().linear.x;

@@ -1,5 +1,5 @@
-//! Every quantity against Pinocchio's, to 1e-10 relative, on the shipped models and a branched
-//! test tree, fixed and free. The reference numbers were computed once by
+//! Every quantity against Pinocchio's, to 1e-10 relative (the dynamics derivatives to 1e-8), on
+//! the shipped models and a branched test tree, fixed and free. The reference numbers were computed once by
 //! `tests/data/pinocchio/make_reference.py` (see the README there) and committed: this test only
 //! reads `reference.json`, so Python is never needed by `cargo test`.
 //!
@@ -13,6 +13,9 @@ use serde::Deserialize;
 use spacearm_spatial::{Base, Model};
 
 const TOLERANCE: f64 = 1e-10;
+/// The derivatives' (the bound): their entries sum many products of large and small
+/// terms, and M⁻¹ is the inverse of the ABA's articulated inertias in one frame.
+const DERIVATIVE_TOLERANCE: f64 = 1e-8;
 
 #[derive(Deserialize)]
 struct Reference {
@@ -51,6 +54,11 @@ struct State {
     momentum_angular: Vec<f64>,
     kinetic: f64,
     potential: f64,
+    dtau_dq: Vec<Vec<f64>>,
+    dtau_dv: Vec<Vec<f64>>,
+    ddq_dq: Vec<Vec<f64>>,
+    ddq_dv: Vec<Vec<f64>>,
+    ddq_dtau: Vec<Vec<f64>>,
 }
 
 /// Our velocity index of each of Pinocchio's, and our q from the reference's (joints by name).
@@ -84,6 +92,18 @@ impl Map {
             q[bq + iv - bv] = pin_q[bq + k];
         }
         q
+    }
+
+    /// An nv × nv matrix of Pinocchio's order (rows of nested lists) in ours, column-major.
+    fn matrix(&self, pin: &[Vec<f64>]) -> Vec<f64> {
+        let nv = self.v.len();
+        let mut out = vec![0.0; nv * nv];
+        for (r, row) in pin.iter().enumerate() {
+            for (c, x) in row.iter().enumerate() {
+                out[self.v[r] + nv * self.v[c]] = *x;
+            }
+        }
+        out
     }
 
     /// A v-indexed vector of Pinocchio's order in ours.
@@ -134,13 +154,8 @@ fn run_case(case: &Case, errors: &mut Errors) {
         tau_v.extend(&s.tau);
         let tau = map.vector(&tau_v)[b..].to_vec();
         let m = model.crba(&mut d, &q).unwrap().clone();
-        let mut theirs = vec![0.0; nv * nv];
-        for (r, row) in s.M.iter().enumerate() {
-            for (c, x) in row.iter().enumerate() {
-                theirs[map.v[r] + nv * map.v[c]] = *x;
-            }
-        }
-        errors.check("M (crba)", m.as_slice(), &theirs);
+        errors.check("M (crba)", m.as_slice(), &map.matrix(&s.M));
+        check_derivatives(&model, &mut d, &map, s, (&q, &v, &a, &tau), errors);
         let h = model.nonlinear_effects(&mut d, &q, &v).unwrap();
         errors.check("h (nle)", h.as_slice(), &map.vector(&s.nle));
         let g = model.gravity_vector(&mut d, &q).unwrap();
@@ -182,6 +197,41 @@ fn run_case(case: &Case, errors: &mut Errors) {
     }
 }
 
+/// computeRNEADerivatives and computeABADerivatives: Pinocchio's columns are along its tangent
+/// space, as ours (a continuous joint's one angle, the free-flyer's integrate).
+fn check_derivatives(
+    model: &Model,
+    d: &mut spacearm_spatial::Data,
+    map: &Map,
+    s: &State,
+    (q, v, a, tau): (&[f64], &[f64], &[f64], &[f64]),
+    errors: &mut Errors,
+) {
+    let (dq, dv) = model.rnea_derivatives(d, q, v, a).unwrap();
+    errors.check(
+        "∂τ/∂q (rnea derivatives)",
+        dq.as_slice(),
+        &map.matrix(&s.dtau_dq),
+    );
+    errors.check(
+        "∂τ/∂v (rnea derivatives)",
+        dv.as_slice(),
+        &map.matrix(&s.dtau_dv),
+    );
+    let (dq, dv, dtau) = model.aba_derivatives(d, q, v, tau).unwrap();
+    errors.check(
+        "∂q̈/∂q (aba derivatives)",
+        dq.as_slice(),
+        &map.matrix(&s.ddq_dq),
+    );
+    errors.check(
+        "∂q̈/∂v (aba derivatives)",
+        dv.as_slice(),
+        &map.matrix(&s.ddq_dv),
+    );
+    errors.check("∂q̈/∂τ = M⁻¹", dtau.as_slice(), &map.matrix(&s.ddq_dtau));
+}
+
 #[test]
 fn every_quantity_matches_pinocchio() {
     let text = include_str!("data/pinocchio/reference.json");
@@ -193,8 +243,14 @@ fn every_quantity_matches_pinocchio() {
         run_case(case, &mut errors);
         states += case.states.len();
         for (what, e) in errors.0 {
+            // The derivatives are the quantities named ∂…
+            let tolerance = if what.starts_with('∂') {
+                DERIVATIVE_TOLERANCE
+            } else {
+                TOLERANCE
+            };
             assert!(
-                e < TOLERANCE,
+                e < tolerance,
                 "{} ({}, g = {}): {what} relative error {e:e}",
                 case.model,
                 case.base,

@@ -3,6 +3,7 @@
 //! one file of this folder. `no_alloc.rs` stays apart: it installs a global allocator.
 
 mod common;
+mod derivatives;
 mod integration;
 mod physics;
 mod pinocchio;

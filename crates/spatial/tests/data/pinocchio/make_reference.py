@@ -4,6 +4,8 @@
 Loads each URDF (fixed base, or with pin.JointModelFreeFlyer() as root), draws random states with
 a fixed seed and writes reference.json beside this script: mass matrix, nonlinear effects, gravity
 vector, RNEA at a random acceleration, ABA (the free-flyer's base gets zero generalized force),
+the derivatives of both (computeRNEADerivatives at that acceleration, computeABADerivatives at
+that torque: nv x nv, columns along the tangent space, q (+) delta = pin.integrate(q, delta)),
 the end-effector frame's placement and LOCAL_WORLD_ALIGNED Jacobian, centre of mass, total
 momentum about the world origin (world axes), kinetic and potential energy.
 
@@ -98,6 +100,31 @@ def momentum_about_origin(model, data, q, v):
     return total
 
 
+def derivatives(model, data, q, v, a, tau_full):
+    """computeRNEADerivatives at (q, v, a) and computeABADerivatives at (q, v, tau_full): nv x nv
+    each, columns along the tangent space (a continuous joint's one angle, a free-flyer's
+    q (+) delta = integrate(q, delta)). Checked here: ddq_dq = -Minv dtau_dq at the ABA's
+    acceleration, and ddq_dv likewise (the relation the Rust code relies on)."""
+    dtau_dq, dtau_dv, _ = (np.array(m) for m in pin.computeRNEADerivatives(model, data, q, v, a))
+    ddq_dq, ddq_dv, minv = (np.array(m) for m in pin.computeABADerivatives(model, data, q, v, tau_full))
+    minv = np.triu(minv) + np.triu(minv, 1).T
+    qdd = pin.aba(model, data, q, v, tau_full)
+    at_qdd = [np.array(m) for m in pin.computeRNEADerivatives(model, data, q, v, qdd)[:2]]
+    scale = 1.0 + np.abs(ddq_dq).max()
+    assert np.abs(ddq_dq + minv @ at_qdd[0]).max() < 1e-9 * scale
+    assert np.abs(ddq_dv + minv @ at_qdd[1]).max() < 1e-9 * (1.0 + np.abs(ddq_dv).max())
+    m = pin.crba(model, data, q)
+    m = np.triu(m) + np.triu(m, 1).T
+    assert np.abs(m @ minv - np.eye(model.nv)).max() < 1e-9
+    return {
+        "dtau_dq": dtau_dq,
+        "dtau_dv": dtau_dv,
+        "ddq_dq": ddq_dq,
+        "ddq_dv": ddq_dv,
+        "ddq_dtau": minv,
+    }
+
+
 def state_record(model, data, frame, joints, free, rng):
     my_q, q, v, a, tau = draw(rng, model, joints, free)
     tau_full = np.zeros(model.nv)
@@ -109,6 +136,7 @@ def state_record(model, data, frame, joints, free, rng):
     rec["gravity"] = pin.computeGeneralizedGravity(model, data, q)
     rec["rnea"] = pin.rnea(model, data, q, v, a)
     rec["aba"] = pin.aba(model, data, q, v, tau_full)
+    rec.update(derivatives(model, data, q, v, a, tau_full))
     pin.forwardKinematics(model, data, q)
     pin.updateFramePlacements(model, data)
     placement = data.oMf[frame]

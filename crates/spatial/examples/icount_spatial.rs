@@ -51,8 +51,8 @@ fn run(model: &Model, algorithm: &str, calls: usize) -> f64 {
             "aba" => model.aba(&mut d, q, v, black_box(&tau)).unwrap()[0],
             "rnea" => model.rnea(&mut d, q, v, v).unwrap()[0],
             "crba" => model.crba(&mut d, q).unwrap()[(0, 0)],
-            "rnea_derivatives" => model.rnea_derivatives(&mut d, q, v, v).unwrap().0[(0, 0)],
-            "aba_derivatives" => model.aba_derivatives(&mut d, q, v, &tau).unwrap().0[(0, 0)],
+            "rnea_derivatives" => model.rnea_derivatives(&mut d, q, v, v).unwrap().0[(6, 6)],
+            "aba_derivatives" => model.aba_derivatives(&mut d, q, v, &tau).unwrap().0[(6, 6)],
             other => panic!("unknown algorithm {other}"),
         };
     }

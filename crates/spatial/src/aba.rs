@@ -45,12 +45,24 @@ impl Model {
         v: &[f64],
         tau: &[f64],
     ) -> Result<(), SpatialError> {
-        self.aba_forward(d, q, v);
+        self.aba_passes::<false>(d, q, v, tau)
+    }
+
+    /// The three passes; with `KEEP`, every body's rigid inertia in the reference frame is
+    /// also kept for the derivatives (`d.deriv`).
+    pub(crate) fn aba_passes<const KEEP: bool>(
+        &self,
+        d: &mut Data,
+        q: &[f64],
+        v: &[f64],
+        tau: &[f64],
+    ) -> Result<(), SpatialError> {
+        self.aba_forward::<KEEP>(d, q, v);
         self.aba_backward(d, tau)?;
         self.aba_accelerations(d, q)
     }
 
-    fn aba_forward(&self, d: &mut Data, q: &[f64], v: &[f64]) {
+    fn aba_forward<const KEEP: bool>(&self, d: &mut Data, q: &[f64], v: &[f64]) {
         let bodies = &mut d.aba;
         for (i, h) in self.hot.iter().enumerate() {
             let (head, tail) = bodies.split_at_mut(i);
@@ -85,6 +97,9 @@ impl Model {
                     )
                 }
             };
+            if KEEP {
+                d.deriv[i].set_inertia(&ia);
+            }
             let vi = b.v;
             b.pa = vi.cross_force(&ia.apply_rigid(&vi));
             b.ia = ia;

@@ -220,6 +220,13 @@ impl ArticulatedInertia {
     /// positive (a singular or non-finite inertia).
     #[inline(always)]
     pub fn solve(&self, b: &Force) -> Option<Motion> {
+        Some(self.factor()?.solve(b))
+    }
+
+    /// The LDLᵀ factors of the lower triangle, to solve for several right-hand sides; `None`
+    /// when a pivot is not positive.
+    #[inline(always)]
+    pub fn factor(&self) -> Option<Ldlt6> {
         let (a, bb, c) = (&self.a, &self.b, &self.c);
         // Lower triangle, rows: [A; Bᵀ | C].
         let mut m = [
@@ -230,19 +237,8 @@ impl ArticulatedInertia {
             [bb.m12, bb.m22, bb.m32, c.xy, c.yy, 0.0],
             [bb.m13, bb.m23, bb.m33, c.xz, c.yz, c.zz],
         ];
-        let mut x = [
-            b.linear.x,
-            b.linear.y,
-            b.linear.z,
-            b.angular.x,
-            b.angular.y,
-            b.angular.z,
-        ];
-        ldlt6(&mut m, &mut x)?;
-        Some(Motion::new(
-            V3::new(x[0], x[1], x[2]),
-            V3::new(x[3], x[4], x[5]),
-        ))
+        let inv_d = ldlt6_factor(&mut m)?;
+        Some(Ldlt6 { l: m, inv_d })
     }
 
     #[cfg(test)]
@@ -257,11 +253,36 @@ impl ArticulatedInertia {
     }
 }
 
-/// LDLᵀ of the lower triangle of `m` in place, then `x ← m⁻¹ x`. Written with indices: the
-/// rows and columns of a factorisation are the clearest names.
+/// The factors of a symmetric 6 × 6 matrix: unit lower triangle L (below the diagonal of `l`)
+/// and 1/D.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Ldlt6 {
+    l: [[f64; 6]; 6],
+    inv_d: [f64; 6],
+}
+
+impl Ldlt6 {
+    /// `x` with L D Lᵀ x = b.
+    #[inline(always)]
+    pub fn solve(&self, b: &Force) -> Motion {
+        let mut x = [
+            b.linear.x,
+            b.linear.y,
+            b.linear.z,
+            b.angular.x,
+            b.angular.y,
+            b.angular.z,
+        ];
+        ldlt6_substitute(&self.l, &self.inv_d, &mut x);
+        Motion::new(V3::new(x[0], x[1], x[2]), V3::new(x[3], x[4], x[5]))
+    }
+}
+
+/// LDLᵀ of the lower triangle of `m` in place; 1/D, or `None` when a pivot is not positive.
+/// Written with indices: the rows and columns of a factorisation are the clearest names.
 #[inline(always)]
 #[allow(clippy::needless_range_loop)]
-fn ldlt6(m: &mut [[f64; 6]; 6], x: &mut [f64; 6]) -> Option<()> {
+fn ldlt6_factor(m: &mut [[f64; 6]; 6]) -> Option<[f64; 6]> {
     let mut inv_d = [0.0; 6];
     for j in 0..6 {
         let mut w = [0.0; 6];
@@ -283,6 +304,13 @@ fn ldlt6(m: &mut [[f64; 6]; 6], x: &mut [f64; 6]) -> Option<()> {
             m[i][j] = s * inv_d[j];
         }
     }
+    Some(inv_d)
+}
+
+/// `x ← (L D Lᵀ)⁻¹ x` from the factors of [`ldlt6_factor`].
+#[inline(always)]
+#[allow(clippy::needless_range_loop)]
+fn ldlt6_substitute(m: &[[f64; 6]; 6], inv_d: &[f64; 6], x: &mut [f64; 6]) {
     for i in 0..6 {
         for k in 0..i {
             x[i] -= m[i][k] * x[k];
@@ -296,7 +324,6 @@ fn ldlt6(m: &mut [[f64; 6]; 6], x: &mut [f64; 6]) -> Option<()> {
             x[i] -= m[k][i] * x[k];
         }
     }
-    Some(())
 }
 
 #[cfg(test)]

@@ -536,10 +536,45 @@ impl<'d> Compiler<'d> {
             nv: self.nv,
             total_mass,
             end_effector,
+            support: Vec::new(),
+            support_start: Vec::new(),
+            subtree_nv: Vec::new(),
         };
         align(&mut model);
+        supports(&mut model);
         model
     }
+}
+
+/// Each joint's support (its own velocity coordinates, then its parent's, up to the root) and
+/// the size of its subtree in velocity coordinates.
+fn supports(model: &mut Model) {
+    let mut start = Vec::with_capacity(model.hot.len() + 1);
+    let mut cols = Vec::new();
+    for i in 0..model.hot.len() {
+        start.push(cols.len());
+        let mut j = i;
+        loop {
+            let h = &model.hot[j];
+            cols.extend(h.iv..h.iv + h.nv());
+            if h.parent == WORLD {
+                break;
+            }
+            j = h.parent;
+        }
+    }
+    start.push(cols.len());
+    model.support = cols;
+    model.support_start = start;
+    let mut sub: Vec<usize> = model.hot.iter().map(Hot::nv).collect();
+    for i in (0..model.hot.len()).rev() {
+        if let Some(&own) = sub.get(i)
+            && model.hot[i].parent != WORLD
+        {
+            sub[model.hot[i].parent] += own;
+        }
+    }
+    model.subtree_nv = sub;
 }
 
 /// A rotation A with A ẑ = `a` (unit): about ẑ × a by the angle between them.

@@ -74,8 +74,10 @@ pub struct Data {
     pub dqdd_dv: DMatrix<f64>,
     /// ∂q̈/∂τ = M⁻¹ of the last [`Model::aba_derivatives`], nv × nv.
     pub dqdd_dtau: DMatrix<f64>,
-    /// M, then its Cholesky factor's inverse, inside [`Model::aba_derivatives`].
-    pub(crate) mass_scratch: DMatrix<f64>,
+    /// Per velocity coordinate, the bias force of M⁻¹'s backward pass.
+    pub(crate) minv_force: Vec<Force>,
+    /// Per body and velocity coordinate (body-major), the accelerations of M⁻¹'s forward pass.
+    pub(crate) minv_accel: Vec<Motion>,
 }
 
 impl Model {
@@ -111,7 +113,8 @@ impl Data {
             dqdd_dq: DMatrix::zeros(nv, nv),
             dqdd_dv: DMatrix::zeros(nv, nv),
             dqdd_dtau: DMatrix::zeros(nv, nv),
-            mass_scratch: DMatrix::zeros(nv, nv),
+            minv_force: vec![Force::ZERO; nv],
+            minv_accel: vec![Motion::ZERO; nb * nv],
         }
     }
 

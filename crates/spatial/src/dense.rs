@@ -1,112 +1,98 @@
-//! The two dense kernels of the dynamics derivatives, on column-major nv × nv buffers made once:
-//! the inverse of a symmetric positive definite matrix (M⁻¹, by Cholesky) and the product
-//! −A·B. Written on slices, columns contiguous, so that the inner loops are plain axpys the
-//! compiler vectorises.
+//! The dense kernel of the ABA derivatives, on column-major nv × nv buffers made once: the
+//! products −A·B₁, −A·B₂ with one A (−M⁻¹ times ∂τ/∂q and ∂τ/∂v). Matrices this small
+//! (nv ≈ 6–30) spend more on loop overhead than on arithmetic, so the loops run over pre-cut
+//! contiguous slices and keep blocks of four rows of two outputs in registers.
 
 use nalgebra::DMatrix;
 
-/// `out = A⁻¹` for A symmetric positive definite, by A = L Lᵀ and A⁻¹ = L⁻ᵀ L⁻¹. Only A's
-/// lower triangle is read; `a` is overwritten by L⁻¹ (lower triangle). `Err(j)` when pivot j is
-/// not positive (a singular or non-finite matrix), with the pivot's value.
-pub(crate) fn invert_spd(a: &mut DMatrix<f64>, out: &mut DMatrix<f64>) -> Result<(), (usize, f64)> {
+/// `out₁ = −A B₁` and `out₂ = −A B₂` for n × n column-major matrices, A symmetric. Column j of
+/// both outputs in one pass over A, four rows at a time; a zero column of B₁ (a free-flyer's base
+/// position, or its attitude in orbit) costs nothing.
+pub(crate) fn neg_products(
+    a: &DMatrix<f64>,
+    b1: &DMatrix<f64>,
+    b2: &DMatrix<f64>,
+    out1: &mut DMatrix<f64>,
+    out2: &mut DMatrix<f64>,
+) {
     let n = a.nrows();
-    let l = a.as_mut_slice();
-    cholesky_lower(l, n)?;
-    invert_lower(l, n);
-    // out = L⁻ᵀ L⁻¹: entry (i, j) is the dot product of columns i and j of L⁻¹, rows from
-    // max(i, j) down (L⁻¹ is lower triangular).
-    let o = out.as_mut_slice();
-    for j in 0..n {
-        let cj = &l[j * n..(j + 1) * n];
-        for i in j..n {
-            let ci = &l[i * n..(i + 1) * n];
-            let s = dot(&ci[i..], &cj[i..]);
-            o[i + j * n] = s;
-            o[j + i * n] = s;
+    let a = a.as_slice();
+    let columns = b1
+        .as_slice()
+        .chunks_exact(n)
+        .zip(b2.as_slice().chunks_exact(n))
+        .zip(
+            out1.as_mut_slice()
+                .chunks_exact_mut(n)
+                .zip(out2.as_mut_slice().chunks_exact_mut(n)),
+        );
+    for ((x1, x2), (o1, o2)) in columns {
+        if x1.iter().all(|&x| x == 0.0) {
+            o1.fill(0.0);
+            neg_product_column(a, n, x2, o2);
+            continue;
+        }
+        let mut r = 0;
+        while r + 4 <= n {
+            let (mut s1, mut s2) = ([0.0f64; 4], [0.0f64; 4]);
+            for ((ac, &y1), &y2) in a.chunks_exact(n).zip(x1).zip(x2) {
+                let a4: &[f64; 4] = ac[r..r + 4].try_into().expect("four rows");
+                for t in 0..4 {
+                    s1[t] += a4[t] * y1;
+                    s2[t] += a4[t] * y2;
+                }
+            }
+            for t in 0..4 {
+                o1[r + t] = -s1[t];
+                o2[r + t] = -s2[t];
+            }
+            r += 4;
+        }
+        // The last rows: A is symmetric, so row i is column i, a contiguous dot product.
+        for i in r..n {
+            let ai = &a[i * n..(i + 1) * n];
+            o1[i] = -dot(ai, x1);
+            o2[i] = -dot(ai, x2);
         }
     }
-    Ok(())
 }
 
-/// Left-looking Cholesky in place on the lower triangle of the column-major n × n `l`.
-fn cholesky_lower(l: &mut [f64], n: usize) -> Result<(), (usize, f64)> {
-    for j in 0..n {
-        // Column j below the diagonal minus the columns k < j scaled by L[j, k].
-        for k in 0..j {
-            let ljk = l[j + k * n];
-            if ljk != 0.0 {
-                let (left, right) = l.split_at_mut(j * n);
-                axpy(&mut right[j..n], -ljk, &left[k * n + j..k * n + n]);
+/// `o = −A x` for one column, as [`neg_products`].
+fn neg_product_column(a: &[f64], n: usize, x: &[f64], o: &mut [f64]) {
+    let mut r = 0;
+    while r + 4 <= n {
+        let mut s = [0.0f64; 4];
+        for (ac, &y) in a.chunks_exact(n).zip(x) {
+            let a4: &[f64; 4] = ac[r..r + 4].try_into().expect("four rows");
+            for t in 0..4 {
+                s[t] += a4[t] * y;
             }
         }
-        let d = l[j + j * n];
-        if !(d > 0.0 && d.is_finite()) {
-            return Err((j, d));
+        for t in 0..4 {
+            o[r + t] = -s[t];
         }
-        let root = d.sqrt();
-        let inv = 1.0 / root;
-        l[j + j * n] = root;
-        for x in &mut l[j * n + j + 1..(j + 1) * n] {
-            *x *= inv;
-        }
+        r += 4;
     }
-    Ok(())
-}
-
-/// The lower-triangular `l` (column-major, n × n) replaced by its inverse, column by column from
-/// the first: column j of L⁻¹ solves L x = e_j by forward substitution, which reads only the
-/// columns after j (still L's own) and overwrites column j with x.
-fn invert_lower(l: &mut [f64], n: usize) {
-    for j in 0..n {
-        let (head, tail) = l.split_at_mut((j + 1) * n);
-        let col = &mut head[j * n..];
-        let xj = 1.0 / col[j];
-        col[j] = xj;
-        for x in &mut col[j + 1..] {
-            *x *= -xj;
-        }
-        // Rows k > j: x_k = r_k / L[k, k], then r below k loses L[.., k] x_k.
-        for k in j + 1..n {
-            let lk = &tail[(k - j - 1) * n..(k - j) * n];
-            let xk = col[k] / lk[k];
-            col[k] = xk;
-            if xk != 0.0 {
-                axpy(&mut col[k + 1..n], -xk, &lk[k + 1..n]);
-            }
-        }
+    for i in r..n {
+        o[i] = -dot(&a[i * n..(i + 1) * n], x);
     }
 }
 
-/// `out = −A B` for n × n column-major matrices; exact zeros of B are skipped (whole columns of
-/// B vanish on a free-flyer in orbit).
-pub(crate) fn neg_product(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
-    let n = a.nrows();
-    let (a, b) = (a.as_slice(), b.as_slice());
-    for (oc, bc) in out
-        .as_mut_slice()
-        .chunks_exact_mut(n)
-        .zip(b.chunks_exact(n))
-    {
-        oc.fill(0.0);
-        for (ac, &bk) in a.chunks_exact(n).zip(bc) {
-            if bk != 0.0 {
-                axpy(oc, -bk, ac);
-            }
-        }
-    }
-}
-
-/// `y += s x`.
-#[inline(always)]
-fn axpy(y: &mut [f64], s: f64, x: &[f64]) {
-    for (yi, xi) in y.iter_mut().zip(x) {
-        *yi += s * xi;
-    }
-}
-
+/// `a · b` in two lanes (even and odd entries), then their sum.
 #[inline(always)]
 fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+    let mut lanes = [0.0f64; 2];
+    let (ca, cb) = (a.chunks_exact(2), b.chunks_exact(2));
+    let tail = ca
+        .remainder()
+        .iter()
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y);
+    for (x, y) in ca.zip(cb) {
+        lanes[0] += x[0] * y[0];
+        lanes[1] += x[1] * y[1];
+    }
+    lanes[0] + lanes[1] + tail.sum::<f64>()
 }
 
 #[cfg(test)]
@@ -114,24 +100,16 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_inverse_and_the_product_match_nalgebra() {
-        for n in [1, 2, 5, 13] {
+    fn the_products_match_nalgebra() {
+        for n in [1, 2, 3, 4, 5, 7, 8, 13, 21] {
             let r = DMatrix::from_fn(n, n, |i, j| ((i * 7 + j * 3) % 11) as f64 / 11.0 - 0.4);
-            let spd = &r * r.transpose() + DMatrix::identity(n, n) * 0.5;
-            let mut a = spd.clone();
-            let mut inv = DMatrix::zeros(n, n);
-            invert_spd(&mut a, &mut inv).unwrap();
-            let expected = spd.clone().cholesky().unwrap().inverse();
-            assert!(
-                (&inv - &expected).amax() < 1e-12 * expected.amax(),
-                "n = {n}"
-            );
-            let mut p = DMatrix::zeros(n, n);
-            neg_product(&inv, &r, &mut p);
-            assert!((p + &expected * &r).amax() < 1e-12 * expected.amax());
+            let a = &r * r.transpose() + DMatrix::identity(n, n) * 0.5;
+            let mut b1 = r.clone();
+            b1.column_mut(0).fill(0.0);
+            let (mut p1, mut p2) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
+            neg_products(&a, &b1, &r, &mut p1, &mut p2);
+            assert!((p1 + &a * &b1).amax() < 1e-13 * a.amax(), "n = {n}");
+            assert!((p2 + &a * &r).amax() < 1e-13 * a.amax(), "n = {n}");
         }
-        let mut singular = DMatrix::from_element(3, 3, 1.0);
-        let mut out = DMatrix::zeros(3, 3);
-        assert_eq!(invert_spd(&mut singular, &mut out).unwrap_err().0, 1);
     }
 }

@@ -1,7 +1,7 @@
 //! Analytical derivatives of inverse and forward dynamics (Carpentier & Mansard, "Analytical
 //! derivatives of rigid body dynamics algorithms", RSS 2018): ∂τ/∂q and ∂τ/∂v of the RNEA by
 //! one extra backward pass, and those of the ABA as −M⁻¹ times the RNEA's at the ABA's
-//! acceleration, with ∂q̈/∂τ = M⁻¹.
+//! acceleration, with ∂q̈/∂τ = M⁻¹ from the ABA's own factors (their Minv algorithm, O(n d)).
 //!
 //! Everything is in the ABA's reference frame (the world on a fixed base, the base frame on a
 //! free-flyer), so a body k's columns S_k, twists v and accelerations a (gravity as an upward
@@ -48,6 +48,14 @@ pub(crate) struct DerivBody {
 }
 
 impl DerivBody {
+    /// Take the rigid inertia of `ia` (a rigid body's, as the ABA's forward pass makes it).
+    #[inline(always)]
+    pub(crate) fn set_inertia(&mut self, ia: &ArticulatedInertia) {
+        self.m = ia.a.xx;
+        self.p = V3::new(ia.b.m23, ia.b.m31, ia.b.m12);
+        self.io = ia.c;
+    }
+
     /// `Y x` (a momentum from a motion).
     #[inline(always)]
     fn inertia(&self, x: &Motion) -> Force {
@@ -83,13 +91,54 @@ impl DerivBody {
     }
 }
 
-/// One velocity coordinate k: its column S_k in the reference frame and dV_k, dA_k, dAv_k.
+/// One velocity coordinate k: its column S_k in the reference frame and dV_k, dA_k, dAv_k, and
+/// the same packed for the backward pass's dot products: `q = [dA_k; ω(dV_k); 0]` and
+/// `v = [dAv_k; ω(S_k); 0]` against a row `[Yc S_r; ω(Bcᵀ S_r); 0]`, and `s6 = S_k`.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct DerivColumn {
     s: Motion,
     dv: Motion,
     da: Motion,
     dav: Motion,
+    q: [f64; 10],
+    v: [f64; 10],
+    s6: [f64; 6],
+}
+
+impl DerivColumn {
+    #[inline(always)]
+    fn new(s: Motion, dv: Motion, da: Motion, dav: Motion) -> DerivColumn {
+        let pack = |m: &Motion, w: &V3| {
+            let (l, a) = (&m.linear, &m.angular);
+            [l.x, l.y, l.z, a.x, a.y, a.z, w.x, w.y, w.z, 0.0]
+        };
+        DerivColumn {
+            s,
+            dv,
+            da,
+            dav,
+            q: pack(&da, &dv.angular),
+            v: pack(&dav, &s.angular),
+            s6: six(&s.linear, &s.angular),
+        }
+    }
+}
+
+#[inline(always)]
+fn six(l: &V3, a: &V3) -> [f64; 6] {
+    [l.x, l.y, l.z, a.x, a.y, a.z]
+}
+
+/// `a · b` in two lanes (even and odd entries), then their sum: fixed sizes the compiler turns
+/// into packed multiplies and adds.
+#[inline(always)]
+fn dot<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
+    let mut lanes = [0.0f64; 2];
+    for (x, y) in a.chunks_exact(2).zip(b.chunks_exact(2)) {
+        lanes[0] += x[0] * y[0];
+        lanes[1] += x[1] * y[1];
+    }
+    lanes[0] + lanes[1]
 }
 
 impl Model {
@@ -112,7 +161,7 @@ impl Model {
         let aw = self.reference_gravity(q);
         self.reference_kinematics(d, q, v, a, &aw);
         self.derivative_bodies(d, &aw);
-        self.derivative_backward::<false>(d);
+        self.derivative_backward(d);
         Ok((&d.dtau_dq, &d.dtau_dv))
     }
 
@@ -133,19 +182,18 @@ impl Model {
         self.check_q(q)?;
         self.check_vec("v", v, self.nv)?;
         self.check_vec("tau", tau, self.n_actuated())?;
-        self.aba_unchecked(d, q, v, tau)?;
+        self.aba_passes::<true>(d, q, v, tau)?;
         let aw = self.reference_gravity(q);
         self.derivative_bodies(d, &aw);
-        self.derivative_backward::<true>(d);
-        dense::invert_spd(&mut d.mass_scratch, &mut d.dqdd_dtau).map_err(|(pivot, value)| {
-            SpatialError::NotPositiveDefinite {
-                what: "mass matrix",
-                pivot,
-                value,
-            }
-        })?;
-        dense::neg_product(&d.dqdd_dtau, &d.dtau_dq, &mut d.dqdd_dq);
-        dense::neg_product(&d.dqdd_dtau, &d.dtau_dv, &mut d.dqdd_dv);
+        self.derivative_backward(d);
+        self.mass_inverse(d)?;
+        dense::neg_products(
+            &d.dqdd_dtau,
+            &d.dtau_dq,
+            &d.dtau_dv,
+            &mut d.dqdd_dq,
+            &mut d.dqdd_dv,
+        );
         Ok((&d.dqdd_dq, &d.dqdd_dv, &d.dqdd_dtau))
     }
 
@@ -162,6 +210,7 @@ impl Model {
                     b.v = base_twist(v, h.iv);
                     b.c = Motion::ZERO;
                     b.a = *aw + base_twist(a, h.iv);
+                    d.deriv[i].set_inertia(&ArticulatedInertia::rigid_local(&h.inertia));
                 }
                 m => {
                     let local = joint::placement(h, q);
@@ -177,131 +226,173 @@ impl Model {
                     b.s = s;
                     b.c = vi.cross(&vj);
                     b.a = ap + b.c + s * a[h.iv];
+                    let m = h.inertia.mass();
+                    let ia = ArticulatedInertia::rigid_centroidal(m, &h.com, &h.centroidal, &x);
+                    d.deriv[i].set_inertia(&ia);
                 }
             }
         }
     }
 
-    /// Per body: rigid inertia, momentum, force and B in the reference frame; per coordinate:
-    /// S, dV, dA, dAv (module header).
+    /// Per body: momentum, force and B in the reference frame from the rigid inertia the
+    /// forward pass kept; per coordinate: S, dV, dA, dAv (module header).
     fn derivative_bodies(&self, d: &mut Data, aw: &Motion) {
         for (i, h) in self.hot.iter().enumerate() {
             let b = &d.aba[i];
-            let (m, p, io) = match h.motion {
-                Motion1::FreeFlyer => {
-                    let inertia = &h.inertia;
-                    let io = Sym3::from_matrix(&inertia.origin_inertia());
-                    (inertia.mass(), inertia.first_moment(), io)
-                }
-                _ => {
-                    let m = h.inertia.mass();
-                    let r = ArticulatedInertia::rigid_centroidal(m, &h.com, &h.centroidal, &b.x);
-                    (m, V3::new(r.b.m23, r.b.m31, r.b.m12), r.c)
-                }
-            };
             let (v, a) = (b.v, b.a);
-            let body = rigid_body(m, p, io, &v, &a);
+            let body = &mut d.deriv[i];
+            rigid_body(body, &v, &a);
             let (vp, ap) = match d.aba.get(h.parent) {
                 Some(parent) => (parent.v, parent.a),
                 None => (Motion::ZERO, *aw),
             };
-            d.deriv[i] = body;
-            match h.motion {
-                Motion1::FreeFlyer => {
-                    for r in 0..6 {
-                        let mut s = Motion::ZERO;
-                        if r < 3 {
-                            s.linear[r] = 1.0;
-                        } else {
-                            s.angular[r - 3] = 1.0;
-                        }
-                        d.cols[h.iv + r] = DerivColumn {
-                            s,
-                            dv: Motion::ZERO,
-                            da: ap.cross(&s),
-                            dav: v.cross(&s),
-                        };
+            if h.motion == Motion1::FreeFlyer {
+                for r in 0..6 {
+                    let mut s = Motion::ZERO;
+                    if r < 3 {
+                        s.linear[r] = 1.0;
+                    } else {
+                        s.angular[r - 3] = 1.0;
                     }
+                    d.cols[h.iv + r] = DerivColumn::new(s, Motion::ZERO, ap.cross(&s), v.cross(&s));
                 }
-                _ => {
-                    let s = b.s;
-                    let dv = vp.cross(&s);
-                    // v_k × S_k = v_λ × S_k for one column (S × S = 0).
-                    d.cols[h.iv] = DerivColumn {
-                        s,
-                        dv,
-                        da: ap.cross(&s) + vp.cross(&dv),
-                        dav: dv * 2.0,
-                    };
-                }
+            } else {
+                let s = b.s;
+                let dv = vp.cross(&s);
+                // v_k × S_k = v_λ × S_k for one column (S × S = 0).
+                let da = ap.cross(&s) + vp.cross(&dv);
+                d.cols[h.iv] = DerivColumn::new(s, dv, da, dv * 2.0);
             }
         }
     }
 
     /// The backward pass: composites summed leaf to root; at each body the rows of its
-    /// coordinates against its own and its ancestors' columns, and its columns against its
-    /// ancestors' rows (module header). With `MASS`, M (the same products against S) into
-    /// `d.mass_scratch`.
-    fn derivative_backward<const MASS: bool>(&self, d: &mut Data) {
-        d.dtau_dq.fill(0.0);
-        d.dtau_dv.fill(0.0);
-        if MASS {
-            d.mass_scratch.fill(0.0);
-        }
+    /// coordinates against its support's columns (its own and its ancestors'), and its columns
+    /// against its ancestors' rows (module header).
+    fn derivative_backward(&self, d: &mut Data) {
+        let nv = self.nv;
+        let Data {
+            deriv,
+            cols,
+            dtau_dq,
+            dtau_dv,
+            ..
+        } = d;
+        let (dq, dv) = (dtau_dq.as_mut_slice(), dtau_dv.as_mut_slice());
+        // Pairs of joints on different branches stay zero.
+        dq.fill(0.0);
+        dv.fill(0.0);
         for (i, h) in self.hot.iter().enumerate().rev() {
-            let body = d.deriv[i];
-            for r in h.iv..h.iv + h.nv() {
-                let col = d.cols[r];
-                let y = body.inertia(&col.s);
-                let bt = body.b_transpose(&col.s);
-                let mut j = i;
-                loop {
-                    let hj = &self.hot[j];
-                    for k in hj.iv..hj.iv + hj.nv() {
-                        let ck = &d.cols[k];
-                        d.dtau_dq[(r, k)] = ck.da.dot(&y) + bt.dot(&ck.dv.angular);
-                        d.dtau_dv[(r, k)] = ck.dav.dot(&y) + bt.dot(&ck.s.angular);
-                        if MASS && k <= r {
-                            let m = ck.s.dot(&y);
-                            d.mass_scratch[(r, k)] = m;
-                            d.mass_scratch[(k, r)] = m;
-                        }
-                    }
-                    if hj.parent == WORLD {
-                        break;
-                    }
-                    j = hj.parent;
+            let body = deriv[i];
+            let support = self.support(i);
+            let own = h.nv();
+            for r in h.iv..h.iv + own {
+                let col = &cols[r];
+                let (y, bt) = (body.inertia(&col.s), body.b_transpose(&col.s));
+                let (yl, ya) = (&y.linear, &y.angular);
+                let row = [yl.x, yl.y, yl.z, ya.x, ya.y, ya.z, bt.x, bt.y, bt.z, 0.0];
+                for &k in support {
+                    let ck = &cols[k];
+                    dq[r + nv * k] = dot(&row, &ck.q);
+                    dv[r + nv * k] = dot(&row, &ck.v);
                 }
                 if h.parent == WORLD {
                     continue;
                 }
                 let g = col.s.cross_force(&body.f) + body.inertia(&col.da) + body.b(&col.dv);
                 let gv = body.inertia(&col.dav) + body.b(&col.s);
-                let mut j = h.parent;
-                loop {
-                    let hj = &self.hot[j];
-                    for k in hj.iv..hj.iv + hj.nv() {
-                        let sk = &d.cols[k].s;
-                        d.dtau_dq[(k, r)] = sk.dot(&g);
-                        d.dtau_dv[(k, r)] = sk.dot(&gv);
-                    }
-                    if hj.parent == WORLD {
-                        break;
-                    }
-                    j = hj.parent;
+                let (g, gv) = (six(&g.linear, &g.angular), six(&gv.linear, &gv.angular));
+                for &k in &support[own..] {
+                    let sk = &cols[k].s6;
+                    dq[k + nv * r] = dot(sk, &g);
+                    dv[k + nv * r] = dot(sk, &gv);
                 }
             }
-            if h.parent != WORLD {
-                d.deriv[h.parent].add(&body);
+            if let Some(parent) = deriv.get_mut(h.parent) {
+                parent.add(&body);
             }
         }
     }
 }
 
-/// A rigid body's share (module header) from its inertia (m, first moment p, rotational inertia
-/// io about the origin), twist v and acceleration a.
+impl Model {
+    /// M⁻¹ into `d.dqdd_dtau` from the factors the ABA leaves (Carpentier & Mansard's
+    /// algorithm): column c of M⁻¹ is the ABA's q̈ under the unit generalized force e_c with
+    /// v = 0 and no gravity. Backward, the bias forces of every column at once (`F`, one 6-vector
+    /// per column: a body's columns are those of its subtree, which siblings do not share, so
+    /// one set serves the tree); then the base's 6 × 6 solve; forward, the accelerations (`A`,
+    /// one set per body) for the upper triangle, mirrored.
+    fn mass_inverse(&self, d: &mut Data) -> Result<(), SpatialError> {
+        let nv = self.nv;
+        let Data {
+            aba,
+            dqdd_dtau,
+            minv_force: f,
+            minv_accel: acc,
+            ..
+        } = d;
+        let out = dqdd_dtau.as_mut_slice();
+        f.fill(Force::ZERO);
+        for (i, h) in self.hot.iter().enumerate().rev() {
+            if h.motion == Motion1::FreeFlyer {
+                continue;
+            }
+            let b = &aba[i];
+            for c in h.iv..h.iv + self.subtree_nv[i] {
+                let unit = if c == h.iv { 1.0 } else { 0.0 };
+                let w = (unit - b.s.dot(&f[c])) * b.d_inv;
+                out[h.iv + nv * c] = w;
+                f[c] += b.u_col * w;
+            }
+        }
+        for (i, h) in self.hot.iter().enumerate() {
+            let b = &aba[i];
+            let (head, tail) = acc.split_at_mut(i * nv);
+            let ai = &mut tail[..nv];
+            if h.motion == Motion1::FreeFlyer {
+                // The root: M⁻¹'s base rows solve IA_b x = e_c − F_c.
+                let lu = b.ia.factor().ok_or(SpatialError::NotPositiveDefinite {
+                    what: "articulated inertia of the base",
+                    pivot: 0,
+                    value: b.ia.a.xx,
+                })?;
+                for (c, (fc, ac)) in f.iter().zip(ai.iter_mut()).enumerate() {
+                    let mut rhs = -*fc;
+                    if c < 3 {
+                        rhs.linear[c] += 1.0;
+                    } else if c < 6 {
+                        rhs.angular[c - 3] += 1.0;
+                    }
+                    let x = lu.solve(&rhs).to_vector();
+                    out[nv * c..nv * c + 6].copy_from_slice(x.as_slice());
+                    *ac = Motion::from_vector(&x);
+                }
+                continue;
+            }
+            let parent = (h.parent != WORLD).then(|| &head[h.parent * nv..(h.parent + 1) * nv]);
+            let end = h.iv + self.subtree_nv[i];
+            for c in h.iv..nv {
+                let w = if c < end { out[h.iv + nv * c] } else { 0.0 };
+                let ap = parent.map_or(Motion::ZERO, |p| p[c]);
+                let m = w - b.d_inv * ap.dot(&b.u_col);
+                out[h.iv + nv * c] = m;
+                ai[c] = ap + b.s * m;
+            }
+        }
+        for c in 0..nv {
+            for r in c + 1..nv {
+                out[r + nv * c] = out[c + nv * r];
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A rigid body's share (module header), its inertia (m, first moment p, rotational inertia io
+/// about the origin) already in `body`, from its twist v and acceleration a.
 #[inline(always)]
-fn rigid_body(m: f64, p: V3, io: Sym3, v: &Motion, a: &Motion) -> DerivBody {
+fn rigid_body(body: &mut DerivBody, v: &Motion, a: &Motion) {
+    let (m, p, io) = (body.m, body.p, body.io);
     let (vl, w) = (&v.linear, &v.angular);
     let hl = vl * m - cross(&p, w);
     let hn = io.mul(w) + cross(&p, vl);
@@ -309,7 +400,7 @@ fn rigid_body(m: f64, p: V3, io: Sym3, v: &Motion, a: &Motion) -> DerivBody {
         linear: a.linear * m - cross(&p, &a.angular),
         angular: io.mul(&a.angular) + cross(&p, &a.linear),
     };
-    let f = ya + v.cross_force(&Force::new(hl, hn));
+    body.f = ya + v.cross_force(&Force::new(hl, hn));
     // [ω] I: its columns are ω × (columns of I).
     let c0 = cross(w, &V3::new(io.xx, io.xy, io.xz));
     let c1 = cross(w, &V3::new(io.xy, io.yy, io.yz));
@@ -318,13 +409,6 @@ fn rigid_body(m: f64, p: V3, io: Sym3, v: &Motion, a: &Motion) -> DerivBody {
     let sym = wi + wi.transpose();
     let pv = p * vl.transpose();
     let diag = 2.0 * vl.dot(&p);
-    let b22 = sym - pv - pv.transpose() + M3::from_diagonal_element(diag) - crate::skew(&hn);
-    DerivBody {
-        m,
-        p,
-        io,
-        hl,
-        b22,
-        f,
-    }
+    body.b22 = sym - pv - pv.transpose() + M3::from_diagonal_element(diag) - crate::skew(&hn);
+    body.hl = hl;
 }

@@ -158,6 +158,14 @@ pub struct Model {
     pub(crate) nv: usize,
     pub(crate) total_mass: f64,
     pub(crate) end_effector: usize,
+    /// Per joint i, the velocity coordinates of i and of every joint above it (i's own first,
+    /// then up to the root): `support[support_start[i]..support_start[i + 1]]`. The derivative
+    /// passes pair a joint's rows with exactly these columns.
+    pub(crate) support: Vec<usize>,
+    pub(crate) support_start: Vec<usize>,
+    /// Per joint, the velocity coordinates of its subtree (itself included): in topological
+    /// order they are `idx_v .. idx_v + subtree_nv`.
+    pub(crate) subtree_nv: Vec<usize>,
 }
 
 impl Model {
@@ -243,6 +251,12 @@ impl Model {
             q[6] = 1.0;
         }
         q
+    }
+
+    /// Velocity coordinates of joint i and of the joints above it, i's own first.
+    #[inline(always)]
+    pub(crate) fn support(&self, i: usize) -> &[usize] {
+        &self.support[self.support_start[i]..self.support_start[i + 1]]
     }
 
     pub(crate) fn check_frame(&self, frame: usize) -> Result<&Frame, SpatialError> {

@@ -6,8 +6,8 @@
 use nalgebra::DMatrix;
 
 /// `out₁ = −A B₁` and `out₂ = −A B₂` for n × n column-major matrices, A symmetric. Column j of
-/// both outputs in one pass over A, four rows at a time; a zero column of B₁ (a free-flyer's base
-/// position, or its attitude in orbit) costs nothing.
+/// both outputs in one pass over A, in blocks of eight and four rows kept in registers; a
+/// zero column of B₁ (a free-flyer's base position, or its attitude in orbit) costs nothing.
 pub(crate) fn neg_products(
     a: &DMatrix<f64>,
     b1: &DMatrix<f64>,
@@ -27,72 +27,79 @@ pub(crate) fn neg_products(
                 .zip(out2.as_mut_slice().chunks_exact_mut(n)),
         );
     for ((x1, x2), (o1, o2)) in columns {
-        if x1.iter().all(|&x| x == 0.0) {
+        let r = if x1.iter().all(|&x| x == 0.0) {
             o1.fill(0.0);
-            neg_product_column(a, n, x2, o2);
-            continue;
-        }
-        let mut r = 0;
-        while r + 4 <= n {
-            let (mut s1, mut s2) = ([0.0f64; 4], [0.0f64; 4]);
-            for ((ac, &y1), &y2) in a.chunks_exact(n).zip(x1).zip(x2) {
-                let a4: &[f64; 4] = ac[r..r + 4].try_into().expect("four rows");
-                for t in 0..4 {
-                    s1[t] += a4[t] * y1;
-                    s2[t] += a4[t] * y2;
-                }
-            }
-            for t in 0..4 {
-                o1[r + t] = -s1[t];
-                o2[r + t] = -s2[t];
-            }
-            r += 4;
-        }
-        // The last rows: A is symmetric, so row i is column i, a contiguous dot product.
+            let r = rows::<8, 1>(a, n, 0, [x2, x2], [o2, &mut []]);
+            rows::<4, 1>(a, n, r, [x2, x2], [o2, &mut []])
+        } else {
+            let r = rows::<8, 2>(a, n, 0, [x1, x2], [o1, o2]);
+            rows::<4, 2>(a, n, r, [x1, x2], [o1, o2])
+        };
+        // The last rows (fewer than four): A is symmetric, so row i is column i, and its
+        // products with x are contiguous dot products.
         for i in r..n {
             let ai = &a[i * n..(i + 1) * n];
-            o1[i] = -dot(ai, x1);
-            o2[i] = -dot(ai, x2);
+            let [d1, d2] = dots(ai, [x1, x2]);
+            o1[i] = -d1;
+            o2[i] = -d2;
         }
     }
 }
 
-/// `o = −A x` for one column, as [`neg_products`].
-fn neg_product_column(a: &[f64], n: usize, x: &[f64], o: &mut [f64]) {
-    let mut r = 0;
-    while r + 4 <= n {
-        let mut s = [0.0f64; 4];
-        for (ac, &y) in a.chunks_exact(n).zip(x) {
-            let a4: &[f64; 4] = ac[r..r + 4].try_into().expect("four rows");
-            for t in 0..4 {
-                s[t] += a4[t] * y;
+/// `[a · x₀, a · x₁]`, two lanes each (even and odd entries).
+#[inline(always)]
+fn dots(a: &[f64], x: [&[f64]; 2]) -> [f64; 2] {
+    let mut s = [[0.0f64; 2]; 2];
+    let pairs = a
+        .chunks_exact(2)
+        .zip(x[0].chunks_exact(2))
+        .zip(x[1].chunks_exact(2));
+    for ((p, q0), q1) in pairs {
+        s[0][0] += p[0] * q0[0];
+        s[0][1] += p[1] * q0[1];
+        s[1][0] += p[0] * q1[0];
+        s[1][1] += p[1] * q1[1];
+    }
+    let mut out = [s[0][0] + s[0][1], s[1][0] + s[1][1]];
+    if a.len() % 2 == 1 {
+        let k = a.len() - 1;
+        out[0] += a[k] * x[0][k];
+        out[1] += a[k] * x[1][k];
+    }
+    out
+}
+
+/// Rows r.. of `o_c = −A x_c` (the first C of the pair) in blocks of R while they fit; the
+/// first row not done.
+#[inline(always)]
+fn rows<const R: usize, const C: usize>(
+    a: &[f64],
+    n: usize,
+    mut r: usize,
+    x: [&[f64]; 2],
+    o: [&mut [f64]; 2],
+) -> usize {
+    let [o0, o1] = o;
+    while r + R <= n {
+        let mut s = [[0.0f64; R]; C];
+        for ((ac, &y0), &y1) in a.chunks_exact(n).zip(x[0]).zip(x[1]) {
+            let block: &[f64; R] = ac[r..r + R].try_into().expect("R rows");
+            let y = [y0, y1];
+            for c in 0..C {
+                for t in 0..R {
+                    s[c][t] += block[t] * y[c];
+                }
             }
         }
-        for t in 0..4 {
-            o[r + t] = -s[t];
+        for t in 0..R {
+            o0[r + t] = -s[0][t];
+            if C == 2 {
+                o1[r + t] = -s[C - 1][t];
+            }
         }
-        r += 4;
+        r += R;
     }
-    for i in r..n {
-        o[i] = -dot(&a[i * n..(i + 1) * n], x);
-    }
-}
-
-/// `a · b` in two lanes (even and odd entries), then their sum.
-#[inline(always)]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let mut lanes = [0.0f64; 2];
-    let (ca, cb) = (a.chunks_exact(2), b.chunks_exact(2));
-    let tail = ca
-        .remainder()
-        .iter()
-        .zip(cb.remainder())
-        .map(|(x, y)| x * y);
-    for (x, y) in ca.zip(cb) {
-        lanes[0] += x[0] * y[0];
-        lanes[1] += x[1] * y[1];
-    }
-    lanes[0] + lanes[1] + tail.sum::<f64>()
+    r
 }
 
 #[cfg(test)]

@@ -161,7 +161,7 @@ impl Model {
         let aw = self.reference_gravity(q);
         self.reference_kinematics(d, q, v, a, &aw);
         self.derivative_bodies(d, &aw);
-        self.derivative_backward(d);
+        self.derivative_backward(d, &aw);
         Ok((&d.dtau_dq, &d.dtau_dv))
     }
 
@@ -185,7 +185,7 @@ impl Model {
         self.aba_passes::<true>(d, q, v, tau)?;
         let aw = self.reference_gravity(q);
         self.derivative_bodies(d, &aw);
-        self.derivative_backward(d);
+        self.derivative_backward(d, &aw);
         self.mass_inverse(d)?;
         dense::neg_products(
             &d.dqdd_dtau,
@@ -254,7 +254,11 @@ impl Model {
                     } else {
                         s.angular[r - 3] = 1.0;
                     }
-                    d.cols[h.iv + r] = DerivColumn::new(s, Motion::ZERO, ap.cross(&s), v.cross(&s));
+                    // The backward pass treats the base's columns apart (`base_columns`).
+                    d.cols[h.iv + r] = DerivColumn {
+                        s,
+                        ..DerivColumn::default()
+                    };
                 }
             } else {
                 let s = b.s;
@@ -268,10 +272,14 @@ impl Model {
 
     /// The backward pass: composites summed leaf to root; at each body the rows of its
     /// coordinates against its support's columns (its own and its ancestors'), and its columns
-    /// against its ancestors' rows (module header).
-    fn derivative_backward(&self, d: &mut Data) {
+    /// against its ancestors' rows (module header). A free-flyer's base columns are unit
+    /// twists, so their entries are a few cross products (`base_columns`) and a joint column's
+    /// base rows are G itself.
+    fn derivative_backward(&self, d: &mut Data, aw: &Motion) {
         let nv = self.nv;
+        let base = self.base_dofs();
         let Data {
+            aba,
             deriv,
             cols,
             dtau_dq,
@@ -279,6 +287,7 @@ impl Model {
             ..
         } = d;
         let (dq, dv) = (dtau_dq.as_mut_slice(), dtau_dv.as_mut_slice());
+        let vb = aba.first().map_or(Motion::ZERO, |b| b.v);
         // Pairs of joints on different branches stay zero.
         dq.fill(0.0);
         dv.fill(0.0);
@@ -286,15 +295,24 @@ impl Model {
             let body = deriv[i];
             let support = self.support(i);
             let own = h.nv();
+            // The base's columns close every support on a free-flyer.
+            let joints = &support[..support.len() - base];
             for r in h.iv..h.iv + own {
                 let col = &cols[r];
                 let (y, bt) = (body.inertia(&col.s), body.b_transpose(&col.s));
                 let (yl, ya) = (&y.linear, &y.angular);
                 let row = [yl.x, yl.y, yl.z, ya.x, ya.y, ya.z, bt.x, bt.y, bt.z, 0.0];
-                for &k in support {
+                for &k in joints {
                     let ck = &cols[k];
                     dq[r + nv * k] = dot(&row, &ck.q);
                     dv[r + nv * k] = dot(&row, &ck.v);
+                }
+                if base == 6 {
+                    let (q6, v6) = base_columns(&y, &bt, &aw.linear, &vb);
+                    for c in 0..6 {
+                        dq[r + nv * c] = q6[c];
+                        dv[r + nv * c] = v6[c];
+                    }
                 }
                 if h.parent == WORLD {
                     continue;
@@ -302,17 +320,31 @@ impl Model {
                 let g = col.s.cross_force(&body.f) + body.inertia(&col.da) + body.b(&col.dv);
                 let gv = body.inertia(&col.dav) + body.b(&col.s);
                 let (g, gv) = (six(&g.linear, &g.angular), six(&gv.linear, &gv.angular));
-                for &k in &support[own..] {
+                for &k in &joints[own.min(joints.len())..] {
                     let sk = &cols[k].s6;
                     dq[k + nv * r] = dot(sk, &g);
                     dv[k + nv * r] = dot(sk, &gv);
                 }
+                dq[nv * r..nv * r + base].copy_from_slice(&g[..base]);
+                dv[nv * r..nv * r + base].copy_from_slice(&gv[..base]);
             }
             if let Some(parent) = deriv.get_mut(h.parent) {
                 parent.add(&body);
             }
         }
     }
+}
+
+/// A row's entries in the six base columns (unit twists e_c in the base frame, dV = 0,
+/// dA = a_w × e_c, dAv = v_b × e_c) from y = Yc S_r and the angular part of Bcᵀ S_r:
+/// ∂τ/∂q is y_lin × g on the attitude (zero on the position, gravity being uniform), ∂τ/∂v is
+/// y_lin × ω on the linear and y_lin × v + y_ang × ω + bt on the angular velocity.
+#[inline(always)]
+fn base_columns(y: &Force, bt: &V3, g: &V3, vb: &Motion) -> ([f64; 6], [f64; 6]) {
+    let q = cross(&y.linear, g);
+    let vl = cross(&y.linear, &vb.angular);
+    let va = cross(&y.linear, &vb.linear) + cross(&y.angular, &vb.angular) + bt;
+    ([0.0, 0.0, 0.0, q.x, q.y, q.z], six(&vl, &va))
 }
 
 impl Model {

@@ -1,7 +1,8 @@
 //! Forward dynamics (ABA) of the 7-joint spacecraft arm, fixed and free-flying, and of generated
-//! chains of 8 to 64 joints (to show linear growth); RNEA and CRBA of the 7-joint arm and one RK4
-//! step of the free-flyer for scale. Targets: ABA ≤ 0.5 µs fixed, ≤ 0.8 µs free, ≤ 4 µs for 32
-//! joints.
+//! chains of 8 to 64 joints (to show linear growth); RNEA, CRBA and the derivatives of RNEA and
+//! ABA of the 7-joint arm, fixed and free, and one RK4 step of the free-flyer for scale. Targets
+//! (issue 23): ABA ≤ 0.45 µs fixed, ≤ 0.55 µs free; CRBA ≤ 0.25 µs; RNEA ≤ 0.3 µs; ABA
+//! derivatives ≤ 3 ABAs. Results and where the time goes: docs/benchmarks.md.
 
 use std::hint::black_box;
 use std::time::Duration;
@@ -94,15 +95,37 @@ fn aba(c: &mut Criterion) {
 }
 
 fn others(c: &mut Criterion) {
+    for (name, model) in [
+        ("fixed_7joint", spacecraft(Base::Fixed { g: 9.81 })),
+        ("free_7joint", spacecraft(Base::ORBIT)),
+    ] {
+        let mut d = model.data();
+        let (q, v, tau) = state(&model);
+        c.bench_function(&format!("rnea/{name}"), |b| {
+            b.iter(|| black_box(model.rnea(&mut d, black_box(&q), &v, &v).unwrap()[0]));
+        });
+        c.bench_function(&format!("crba/{name}"), |b| {
+            b.iter(|| black_box(model.crba(&mut d, black_box(&q)).unwrap()[(0, 0)]));
+        });
+        c.bench_function(&format!("rnea_derivatives/{name}"), |b| {
+            b.iter(|| {
+                let (dq, _) = model
+                    .rnea_derivatives(&mut d, black_box(&q), &v, &v)
+                    .unwrap();
+                black_box(dq[(0, 0)])
+            });
+        });
+        c.bench_function(&format!("aba_derivatives/{name}"), |b| {
+            b.iter(|| {
+                let (dq, _, _) = model
+                    .aba_derivatives(&mut d, black_box(&q), &v, &tau)
+                    .unwrap();
+                black_box(dq[(0, 0)])
+            });
+        });
+    }
     let model = spacecraft(Base::ORBIT);
-    let mut d = model.data();
     let (q, v, tau) = state(&model);
-    c.bench_function("rnea/free_7joint", |b| {
-        b.iter(|| black_box(model.rnea(&mut d, black_box(&q), &v, &v).unwrap()[0]));
-    });
-    c.bench_function("crba/free_7joint", |b| {
-        b.iter(|| black_box(model.crba(&mut d, black_box(&q)).unwrap()[(0, 0)]));
-    });
     let mut ode = TreeOde::new(&model);
     ode.set_torque(&tau).unwrap();
     let x0 = ode.state(&q, &v).unwrap();

@@ -430,22 +430,36 @@ impl Inertia {
         0.5 * v.dot(&self.apply(v))
     }
 
-    /// The same body expressed in frame a, given `x = aMb` and self expressed in b.
+    /// The same body expressed in frame a, given `x = aMb` and self expressed in b:
+    /// h' = R h + m t, I' = R I Rᵀ − [Rh][t] − ([Rh][t])ᵀ − m [t][t]. The products are written
+    /// out (`mm`, `mv`) in the order nalgebra's generic products take, so the numbers are
+    /// theirs, without their loops.
     #[inline(always)]
     pub fn transformed(&self, x: &Transform) -> Inertia {
         let r = &x.rotation;
         let t = &x.translation;
-        let hr = r * self.first_moment;
+        let hr = mv(r, &self.first_moment);
         let st = skew(t);
         let sh = skew(&hr);
-        let cross = sh * st;
+        let cross = mm(&sh, &st);
+        let rirt = mm(&mm(r, &self.origin_inertia), &r.transpose());
+        let tt = mm(&st, &st);
+        let m = self.mass;
+        let e = |i: usize, j: usize| rirt[(i, j)] - cross[(i, j)] - cross[(j, i)] - tt[(i, j)] * m;
         Inertia {
-            mass: self.mass,
-            first_moment: hr + t * self.mass,
-            origin_inertia: r * self.origin_inertia * r.transpose()
-                - cross
-                - cross.transpose()
-                - st * st * self.mass,
+            mass: m,
+            first_moment: hr + t * m,
+            origin_inertia: M3::new(
+                e(0, 0),
+                e(0, 1),
+                e(0, 2),
+                e(1, 0),
+                e(1, 1),
+                e(1, 2),
+                e(2, 0),
+                e(2, 1),
+                e(2, 2),
+            ),
         }
     }
 

@@ -80,34 +80,9 @@ impl Model {
         a: Option<&[f64]>,
         g: f64,
     ) {
-        let aw = world_acceleration(g);
-        let rate = |x: Option<&[f64]>, i: usize| x.map_or(0.0, |x| x[i]);
-        for (i, h) in self.hot.iter().enumerate() {
-            let x = joint::placement(h, q);
-            d.li_m_i[i] = x;
-            let (vp, ap) = if h.parent == WORLD {
-                (Motion::ZERO, aw)
-            } else {
-                (d.v[h.parent], d.a[h.parent])
-            };
-            let (vi, ai) = match h.motion {
-                Motion1::FreeFlyer => {
-                    let vb = v.map_or(Motion::ZERO, |v| base_twist(v, h.iv));
-                    let ab = a.map_or(Motion::ZERO, |a| base_twist(a, h.iv));
-                    (vb, x.act_inv_motion(&ap) + ab)
-                }
-                m => {
-                    let vj = joint::motion(&m, rate(v, h.iv));
-                    let vi = x.act_inv_motion(&vp) + vj;
-                    let ai =
-                        x.act_inv_motion(&ap) + joint::motion(&m, rate(a, h.iv)) + vi.cross(&vj);
-                    (vi, ai)
-                }
-            };
-            d.v[i] = vi;
-            d.a[i] = ai;
-            let inertia = &h.inertia;
-            d.f[i] = inertia.apply(&ai) + vi.cross_force(&inertia.apply(&vi));
+        match v {
+            Some(v) => self.rnea_forward::<true>(d, q, v, a, g),
+            None => self.rnea_forward::<false>(d, q, &[], a, g),
         }
         for (i, h) in self.hot.iter().enumerate().rev() {
             let f = d.f[i];
@@ -122,6 +97,65 @@ impl Model {
                 let fp = d.li_m_i[i].act_force(&f);
                 d.f[h.parent] += fp;
             }
+        }
+    }
+
+    /// The outward pass: placements, twists and accelerations in the joint frames, and each
+    /// body's force. A 1-DOF joint's motion is one coordinate of its frame (its axis is z), so
+    /// S q̇ and the bias v × S q̇ are written out (`joint::add_rate`, `joint::bias`); without
+    /// velocities (`MOVING` false: gravity alone, or zero rates) every velocity term vanishes.
+    /// Both give the general products' numbers: the terms dropped are exact zeros.
+    fn rnea_forward<const MOVING: bool>(
+        &self,
+        d: &mut Data,
+        q: &[f64],
+        v: &[f64],
+        a: Option<&[f64]>,
+        g: f64,
+    ) {
+        let aw = world_acceleration(g);
+        for (i, h) in self.hot.iter().enumerate() {
+            let x = joint::placement(h, q);
+            d.li_m_i[i] = x;
+            let (vp, ap) = if h.parent == WORLD {
+                (Motion::ZERO, aw)
+            } else {
+                (d.v[h.parent], d.a[h.parent])
+            };
+            let (vi, ai) = match h.motion {
+                Motion1::FreeFlyer => {
+                    let vb = if MOVING {
+                        base_twist(v, h.iv)
+                    } else {
+                        Motion::ZERO
+                    };
+                    let ab = a.map_or(Motion::ZERO, |a| base_twist(a, h.iv));
+                    (vb, x.act_inv_motion(&ap) + ab)
+                }
+                m => {
+                    let mut ai = x.act_inv_motion(&ap);
+                    if let Some(a) = a {
+                        joint::add_rate(&m, &mut ai, a[h.iv]);
+                    }
+                    if MOVING {
+                        let mut vi = x.act_inv_motion(&vp);
+                        let qd = v[h.iv];
+                        joint::add_rate(&m, &mut vi, qd);
+                        joint::add_bias(&m, &mut ai, &vi, qd);
+                        (vi, ai)
+                    } else {
+                        (Motion::ZERO, ai)
+                    }
+                }
+            };
+            d.v[i] = vi;
+            d.a[i] = ai;
+            let inertia = &h.inertia;
+            d.f[i] = if MOVING {
+                inertia.apply(&ai) + vi.cross_force(&inertia.apply(&vi))
+            } else {
+                inertia.apply(&ai)
+            };
         }
     }
 

@@ -50,6 +50,37 @@ pub(crate) fn motion(m: &Motion1, x: f64) -> Motion {
     }
 }
 
+/// `m += S x` for a 1-DOF joint in its own frame: one coordinate (adding S x in full adds exact
+/// zeros to the other five).
+#[inline(always)]
+pub(crate) fn add_rate(j: &Motion1, m: &mut Motion, x: f64) {
+    match j {
+        Motion1::Revolute => m.angular.z += x,
+        Motion1::Prismatic => m.linear.z += x,
+        Motion1::FreeFlyer => {}
+    }
+}
+
+/// `a += v × (S q̇)`, the bias acceleration of a 1-DOF joint in its own frame, written out: for
+/// a rotation about z, `(v_y q̇, −v_x q̇, 0)` on both parts (the general cross product's other
+/// terms are products with zero).
+#[inline(always)]
+pub(crate) fn add_bias(j: &Motion1, a: &mut Motion, v: &Motion, qd: f64) {
+    match j {
+        Motion1::Revolute => {
+            a.linear.x += v.linear.y * qd;
+            a.linear.y += -(v.linear.x * qd);
+            a.angular.x += v.angular.y * qd;
+            a.angular.y += -(v.angular.x * qd);
+        }
+        Motion1::Prismatic => {
+            a.linear.x += v.angular.y * qd;
+            a.linear.y += -(v.angular.x * qd);
+        }
+        Motion1::FreeFlyer => {}
+    }
+}
+
 /// `Sᵀ·f` for a 1-DOF joint in its own frame.
 #[inline(always)]
 pub(crate) fn project(m: &Motion1, f: &Force) -> f64 {

@@ -78,6 +78,10 @@ pub struct Data {
     pub(crate) minv_force: Vec<Force>,
     /// Per body and velocity coordinate (body-major), the accelerations of M⁻¹'s forward pass.
     pub(crate) minv_accel: Vec<Motion>,
+    /// ∂(J* q̇)/∂q of the last [`Model::generalized_jacobian_derivative`], 6 × nv.
+    pub generalized_jacobian_derivative: DMatrix<f64>,
+    /// A velocity vector (nv values) assembled inside an algorithm.
+    pub(crate) rates: Vec<f64>,
 }
 
 impl Model {
@@ -115,6 +119,8 @@ impl Data {
             dqdd_dtau: DMatrix::zeros(nv, nv),
             minv_force: vec![Force::ZERO; nv],
             minv_accel: vec![Motion::ZERO; nb * nv],
+            generalized_jacobian_derivative: DMatrix::zeros(6, nv),
+            rates: vec![0.0; nv],
         }
     }
 

@@ -39,9 +39,9 @@ use crate::model::{Model, Motion1, WORLD};
 /// linear momentum and the 3 × 3 block B₂₂ of B (see the module header), and the force f.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct DerivBody {
-    m: f64,
-    p: V3,
-    io: Sym3,
+    pub(crate) m: f64,
+    pub(crate) p: V3,
+    pub(crate) io: Sym3,
     hl: V3,
     b22: M3,
     f: Force,
@@ -58,7 +58,7 @@ impl DerivBody {
 
     /// `Y x` (a momentum from a motion).
     #[inline(always)]
-    fn inertia(&self, x: &Motion) -> Force {
+    pub(crate) fn inertia(&self, x: &Motion) -> Force {
         Force {
             linear: x.linear * self.m - cross(&self.p, &x.angular),
             angular: self.io.mul(&x.angular) + cross(&self.p, &x.linear),
@@ -78,6 +78,23 @@ impl DerivBody {
     #[inline(always)]
     fn b_transpose(&self, s: &Motion) -> V3 {
         cross(&self.hl, &s.linear) * 2.0 + mtv(&self.b22, &s.angular)
+    }
+
+    /// The momentum slot (the force's, unused outside the RNEA derivatives).
+    pub(crate) fn set_momentum(&mut self, h: Force) {
+        self.f = h;
+    }
+
+    pub(crate) fn momentum(&self) -> Force {
+        self.f
+    }
+
+    /// Add another body's inertia and momentum (the generalized Jacobian's derivative).
+    pub(crate) fn add_rigid(&mut self, o: &DerivBody) {
+        self.m += o.m;
+        self.p += o.p;
+        self.io.add_assign(&o.io);
+        self.f += o.f;
     }
 
     #[inline(always)]
@@ -159,7 +176,7 @@ impl Model {
         self.check_vec("v", v, self.nv)?;
         self.check_vec("a", a, self.nv)?;
         let aw = self.reference_gravity(q);
-        self.reference_kinematics(d, q, v, a, &aw);
+        self.reference_kinematics(d, q, v, Some(a), &aw);
         self.derivative_bodies(d, &aw);
         self.derivative_backward(d, &aw);
         Ok((&d.dtau_dq, &d.dtau_dv))
@@ -197,9 +214,17 @@ impl Model {
         Ok((&d.dqdd_dq, &d.dqdd_dv, &d.dqdd_dtau))
     }
 
-    /// Placements, columns S, twists and accelerations (gravity included) of every body in the
-    /// reference frame at (q, v, a), where the ABA leaves them.
-    fn reference_kinematics(&self, d: &mut Data, q: &[f64], v: &[f64], a: &[f64], aw: &Motion) {
+    /// Placements, columns S, twists and accelerations (gravity included; `a` absent: zero) of
+    /// every body in the reference frame at (q, v, a), where the ABA leaves them, and their rigid
+    /// inertias there (`d.deriv`).
+    pub(crate) fn reference_kinematics(
+        &self,
+        d: &mut Data,
+        q: &[f64],
+        v: &[f64],
+        a: Option<&[f64]>,
+        aw: &Motion,
+    ) {
         let bodies = &mut d.aba;
         for (i, h) in self.hot.iter().enumerate() {
             let (head, tail) = bodies.split_at_mut(i);
@@ -209,7 +234,7 @@ impl Model {
                     b.x = crate::algebra::Transform::IDENTITY;
                     b.v = base_twist(v, h.iv);
                     b.c = Motion::ZERO;
-                    b.a = *aw + base_twist(a, h.iv);
+                    b.a = *aw + a.map_or(Motion::ZERO, |a| base_twist(a, h.iv));
                     d.deriv[i].set_inertia(&ArticulatedInertia::rigid_local(&h.inertia));
                 }
                 m => {
@@ -225,7 +250,7 @@ impl Model {
                     b.v = vi;
                     b.s = s;
                     b.c = vi.cross(&vj);
-                    b.a = ap + b.c + s * a[h.iv];
+                    b.a = ap + b.c + s * a.map_or(0.0, |a| a[h.iv]);
                     let m = h.inertia.mass();
                     let ia = ArticulatedInertia::rigid_centroidal(m, &h.com, &h.centroidal, &x);
                     d.deriv[i].set_inertia(&ia);

@@ -63,6 +63,7 @@ mod derivatives;
 mod description;
 mod dynamics;
 mod error;
+mod generalized;
 mod joint;
 mod kinematics;
 mod model;

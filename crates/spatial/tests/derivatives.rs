@@ -3,7 +3,7 @@
 //! prismatic and fixed joints about random axes) on fixed and free bases, at random states.
 //! Configuration columns are tangent directions: q ⊕ ε e_k by the exponential map
 //! ([`Model::integrate_configuration`]), Pinocchio's `integrate`. ∂q̈/∂τ is M⁻¹: M times it is
-//! the identity.
+//! the identity. The derivative of the generalized Jacobian's product J* q̇ likewise.
 
 use crate::common;
 
@@ -116,6 +116,26 @@ proptest! {
         let m = model.crba(&mut d, &q).unwrap();
         prop_assert!(relative(&(m * &dq), &(-rq)) < 1e-9);
         prop_assert!(relative(&(m * &dv), &(-rv)) < 1e-9);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(150))]
+
+    /// ∂(J* q̇)/∂q is the finite difference of the generalized Jacobian times the joint rates,
+    /// for every frame, on fixed bases (where J* is the frame Jacobian) and free ones.
+    #[test]
+    fn generalized_jacobian_derivative_is_the_finite_difference((model, q, v, _tau) in model_state(base(), 8)) {
+        let mut d = model.data();
+        let (nv, b) = (model.nv(), model.base_dofs());
+        let qd = v[b..].to_vec();
+        let qdv = DVector::from_column_slice(&qd);
+        for frame in 0..model.frames().len() {
+            let ours = model.generalized_jacobian_derivative(&mut d, &q, &qd, frame).unwrap().clone();
+            let mut jq = |q: &[f64]| model.generalized_jacobian(&mut d, q, frame).unwrap() * &qdv;
+            let fd = central(6, nv, EPS, |k, e| along_q(&model, &q, k, e), |x| jq(x));
+            prop_assert!(relative(&ours, &fd) < TOL, "frame {frame}: {ours} against {fd}");
+        }
     }
 }
 

@@ -1,7 +1,8 @@
 //! The hot path never touches the heap: a counting global allocator watches forward kinematics,
 //! frame placements, RNEA, the bias and gravity vectors, CRBA, ABA, the derivatives of RNEA and
-//! ABA, frame Jacobians, the generalized Jacobian, energies, momentum, centre of mass, and RK4
-//! and Dormand–Prince steps of the tree as an ODE, on a fixed and on a free base.
+//! ABA, frame Jacobians, the generalized Jacobian and its product's derivative, energies,
+//! momentum, centre of mass, and RK4 and Dormand–Prince steps of the tree as an ODE, on a fixed
+//! and on a free base.
 
 use spacearm_model::integrate::{DormandPrince, DormandPrinceOptions, Rk4};
 use spacearm_spatial::{Base, Model, TreeOde};
@@ -36,6 +37,9 @@ fn check(model: &Model, q: &[f64]) {
             sink += model.aba_derivatives(&mut d, q, &v, &tau).unwrap().2[(0, 0)];
             sink += model.frame_jacobian(&mut d, q, ee).unwrap()[(0, 0)];
             sink += model.generalized_jacobian(&mut d, q, ee).unwrap()[(0, 0)];
+            sink += model
+                .generalized_jacobian_derivative(&mut d, q, &tau, ee)
+                .unwrap()[(0, 0)];
             sink += model.frame_velocity(&mut d, q, &v, ee).unwrap().linear.x;
             sink += model.kinetic_energy(&mut d, q, &v).unwrap();
             sink += model.potential_energy(&mut d, q).unwrap();

@@ -48,8 +48,8 @@ impl Model {
         self.aba_passes::<false>(d, q, v, tau)
     }
 
-    /// The three passes; with `KEEP`, every body's rigid inertia in the reference frame is
-    /// also kept for the derivatives (`d.deriv`).
+    /// The three passes; with `KEEP`, every body's rigid inertia in the reference frame and a
+    /// free-flyer base's factors are also kept for the derivatives (`d.deriv`, `d.base_factors`).
     pub(crate) fn aba_passes<const KEEP: bool>(
         &self,
         d: &mut Data,
@@ -59,7 +59,7 @@ impl Model {
     ) -> Result<(), SpatialError> {
         self.aba_forward::<KEEP>(d, q, v);
         self.aba_backward(d, tau)?;
-        self.aba_accelerations(d, q)
+        self.aba_accelerations::<KEEP>(d, q)
     }
 
     fn aba_forward<const KEEP: bool>(&self, d: &mut Data, q: &[f64], v: &[f64]) {
@@ -153,7 +153,11 @@ impl Model {
         }
     }
 
-    fn aba_accelerations(&self, d: &mut Data, q: &[f64]) -> Result<(), SpatialError> {
+    fn aba_accelerations<const KEEP: bool>(
+        &self,
+        d: &mut Data,
+        q: &[f64],
+    ) -> Result<(), SpatialError> {
         let aw = self.reference_gravity(q);
         let bodies = &mut d.aba;
         for (i, h) in self.hot.iter().enumerate() {
@@ -161,11 +165,15 @@ impl Model {
             let b = &mut tail[0];
             let ap = head.get(h.parent).map_or(aw, |p| p.a);
             if h.motion == Motion1::FreeFlyer {
-                let a0 = -b.ia.solve(&b.pa).ok_or(SpatialError::NotPositiveDefinite {
+                let lu = b.ia.factor().ok_or(SpatialError::NotPositiveDefinite {
                     what: "articulated inertia of the base",
                     pivot: 0,
                     value: b.ia.a.xx,
                 })?;
+                let a0 = -lu.solve(&b.pa);
+                if KEEP {
+                    d.base_factors = lu;
+                }
                 d.ddq.rows_mut(h.iv, 6).copy_from(&(a0 - ap).to_vector());
                 b.a = a0;
             } else {

@@ -218,7 +218,7 @@ impl ArticulatedInertia {
 
     /// Solve `self · a = b` by LDLᵀ on the lower triangle; `None` when a pivot is not
     /// positive (a singular or non-finite inertia).
-    #[inline(always)]
+    #[cfg(test)]
     pub fn solve(&self, b: &Force) -> Option<Motion> {
         Some(self.factor()?.solve(b))
     }
@@ -255,7 +255,7 @@ impl ArticulatedInertia {
 
 /// The factors of a symmetric 6 × 6 matrix: unit lower triangle L (below the diagonal of `l`)
 /// and 1/D.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct Ldlt6 {
     l: [[f64; 6]; 6],
     inv_d: [f64; 6],

@@ -4,7 +4,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::algebra::{Force, Inertia, Motion, Transform};
-use crate::articulated::ArticulatedInertia;
+use crate::articulated::{ArticulatedInertia, Ldlt6};
 use crate::derivatives::{DerivBody, DerivColumn};
 use crate::model::Model;
 
@@ -74,6 +74,9 @@ pub struct Data {
     pub dqdd_dv: DMatrix<f64>,
     /// ∂q̈/∂τ = M⁻¹ of the last [`Model::aba_derivatives`], nv × nv.
     pub dqdd_dtau: DMatrix<f64>,
+    /// The LDLᵀ factors of a free-flyer base's articulated inertia, from the last ABA run for
+    /// the derivatives.
+    pub(crate) base_factors: Ldlt6,
     /// Per velocity coordinate, the bias force of M⁻¹'s backward pass.
     pub(crate) minv_force: Vec<Force>,
     /// Per body and velocity coordinate (body-major), the accelerations of M⁻¹'s forward pass.
@@ -117,6 +120,7 @@ impl Data {
             dqdd_dq: DMatrix::zeros(nv, nv),
             dqdd_dv: DMatrix::zeros(nv, nv),
             dqdd_dtau: DMatrix::zeros(nv, nv),
+            base_factors: Ldlt6::default(),
             minv_force: vec![Force::ZERO; nv],
             minv_accel: vec![Motion::ZERO; nb * nv],
             generalized_jacobian_derivative: DMatrix::zeros(6, nv),

@@ -384,6 +384,7 @@ impl Model {
         let Data {
             aba,
             dqdd_dtau,
+            base_factors,
             minv_force: f,
             minv_accel: acc,
             ..
@@ -407,12 +408,9 @@ impl Model {
             let (head, tail) = acc.split_at_mut(i * nv);
             let ai = &mut tail[..nv];
             if h.motion == Motion1::FreeFlyer {
-                // The root: M⁻¹'s base rows solve IA_b x = e_c − F_c.
-                let lu = b.ia.factor().ok_or(SpatialError::NotPositiveDefinite {
-                    what: "articulated inertia of the base",
-                    pivot: 0,
-                    value: b.ia.a.xx,
-                })?;
+                // The root: M⁻¹'s base rows solve IA_b x = e_c − F_c, with the factors the
+                // ABA made (independent substitutions, one per column).
+                let lu = &*base_factors;
                 for (c, (fc, ac)) in f.iter().zip(ai.iter_mut()).enumerate() {
                     let mut rhs = -*fc;
                     if c < 3 {
@@ -420,19 +418,34 @@ impl Model {
                     } else if c < 6 {
                         rhs.angular[c - 3] += 1.0;
                     }
-                    let x = lu.solve(&rhs).to_vector();
-                    out[nv * c..nv * c + 6].copy_from_slice(x.as_slice());
-                    *ac = Motion::from_vector(&x);
+                    let x = lu.solve(&rhs);
+                    let (l, a) = (&x.linear, &x.angular);
+                    out[nv * c..nv * c + 6].copy_from_slice(&[l.x, l.y, l.z, a.x, a.y, a.z]);
+                    *ac = x;
                 }
                 continue;
             }
-            let parent = (h.parent != WORLD).then(|| &head[h.parent * nv..(h.parent + 1) * nv]);
             let end = h.iv + self.subtree_nv[i];
-            for c in h.iv..nv {
-                let w = if c < end { out[h.iv + nv * c] } else { 0.0 };
-                let ap = parent.map_or(Motion::ZERO, |p| p[c]);
-                let m = w - b.d_inv * ap.dot(&b.u_col);
-                out[h.iv + nv * c] = m;
+            let row = |c: usize| h.iv + nv * c;
+            if h.parent == WORLD {
+                // A fixed base's first joint: no acceleration from above.
+                for c in h.iv..nv {
+                    let m = if c < end { out[row(c)] } else { 0.0 };
+                    ai[c] = b.s * m;
+                }
+                continue;
+            }
+            let parent = &head[h.parent * nv..(h.parent + 1) * nv];
+            for c in h.iv..end {
+                let ap = parent[c];
+                let m = out[row(c)] - b.d_inv * ap.dot(&b.u_col);
+                out[row(c)] = m;
+                ai[c] = ap + b.s * m;
+            }
+            for c in end..nv {
+                let ap = parent[c];
+                let m = -(b.d_inv * ap.dot(&b.u_col));
+                out[row(c)] = m;
                 ai[c] = ap + b.s * m;
             }
         }
@@ -458,14 +471,26 @@ fn rigid_body(body: &mut DerivBody, v: &Motion, a: &Motion) {
         angular: io.mul(&a.angular) + cross(&p, &a.linear),
     };
     body.f = ya + v.cross_force(&Force::new(hl, hn));
-    // [ω] I: its columns are ω × (columns of I).
-    let c0 = cross(w, &V3::new(io.xx, io.xy, io.xz));
-    let c1 = cross(w, &V3::new(io.xy, io.yy, io.yz));
-    let c2 = cross(w, &V3::new(io.xz, io.yz, io.zz));
-    let wi = M3::from_columns(&[c0, c1, c2]);
-    let sym = wi + wi.transpose();
-    let pv = p * vl.transpose();
-    let diag = 2.0 * vl.dot(&p);
-    body.b22 = sym - pv - pv.transpose() + M3::from_diagonal_element(diag) - crate::skew(&hn);
+    // [ω] I: its columns are ω × (columns of I); entry (i, j) of B₂₂ is
+    // W_ij + W_ji − (p_i v_j + v_i p_j) + 2 (v·p) δ_ij − [h_ang]_ij.
+    let c = [
+        cross(w, &V3::new(io.xx, io.xy, io.xz)),
+        cross(w, &V3::new(io.xy, io.yy, io.yz)),
+        cross(w, &V3::new(io.xz, io.yz, io.zz)),
+    ];
+    let (pa, va) = ([p.x, p.y, p.z], [vl.x, vl.y, vl.z]);
+    let diag = 2.0 * (va[0] * pa[0] + va[1] * pa[1] + va[2] * pa[2]);
+    let e = |i: usize, j: usize| c[j][i] + c[i][j] - (pa[i] * va[j] + va[i] * pa[j]);
+    body.b22 = M3::new(
+        e(0, 0) + diag,
+        e(0, 1) + hn.z,
+        e(0, 2) - hn.y,
+        e(1, 0) - hn.z,
+        e(1, 1) + diag,
+        e(1, 2) + hn.x,
+        e(2, 0) + hn.y,
+        e(2, 1) - hn.x,
+        e(2, 2) + diag,
+    );
     body.hl = hl;
 }

@@ -431,9 +431,9 @@ impl Inertia {
     }
 
     /// The same body expressed in frame a, given `x = aMb` and self expressed in b:
-    /// h' = R h + m t, I' = R I Rᵀ − [Rh][t] − ([Rh][t])ᵀ − m [t][t]. The products are written
-    /// out (`mm`, `mv`) in the order nalgebra's generic products take, so the numbers are
-    /// theirs, without their loops.
+    /// h' = R h + m t, I' = R I Rᵀ − S(Rh) S(t) − (S(Rh) S(t))ᵀ − m S(t)² (S the cross-product
+    /// matrix, [`skew`]). The products are written out (`mm`, `mv`) in the order nalgebra's
+    /// generic products take, so the numbers are theirs, without their loops.
     #[inline(always)]
     pub fn transformed(&self, x: &Transform) -> Inertia {
         let r = &x.rotation;

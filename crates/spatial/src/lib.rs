@@ -46,6 +46,11 @@
 //!   rows 0–2 give the velocity of the frame's origin, rows 3–5 its angular velocity, both in
 //!   world axes. [`Model::generalized_jacobian`] is J* = J_m − J_b H_b⁻¹ H_bm (6 × n).
 //! - **Momentum**: [`Model::momentum`] is about the world origin, world axes.
+//! - **Derivatives** ([`Model::rnea_derivatives`], [`Model::aba_derivatives`],
+//!   [`Model::generalized_jacobian_derivative`]): along the tangent space, as Pinocchio's: column
+//!   k is d/dε at q ⊕ ε e_k ([`Model::integrate_configuration`], Pinocchio's `integrate`: on a
+//!   free-flyer the pose times exp(ε e_k), a twist in the base frame), so every matrix has nv
+//!   columns; rows and the other columns in v's order.
 //! - **Units**: SI (m, kg, s, rad, N, N·m).
 //! - **Errors**: one [`SpatialError`]; loading errors name the file (the name passed in), the
 //!   line and the element; every input is bounded ([`limits`]); nothing panics on any input.

@@ -106,6 +106,9 @@ impl Model {
         }
     }
 
+    // Inlined into each instantiation of the passes, as it was with one: called, it costs the
+    // ABA a few percent.
+    #[inline(always)]
     fn aba_backward(&self, d: &mut Data, tau: &[f64]) -> Result<(), SpatialError> {
         let base = self.base_dofs();
         let bodies = &mut d.aba;
@@ -142,6 +145,7 @@ impl Model {
     }
 
     /// Gravity as an upward acceleration of the world, in the reference frame of the ABA.
+    #[inline(always)]
     pub(crate) fn reference_gravity(&self, q: &[f64]) -> Motion {
         let g = V3::new(0.0, 0.0, self.gravity());
         match self.base {
@@ -165,15 +169,19 @@ impl Model {
             let b = &mut tail[0];
             let ap = head.get(h.parent).map_or(aw, |p| p.a);
             if h.motion == Motion1::FreeFlyer {
-                let lu = b.ia.factor().ok_or(SpatialError::NotPositiveDefinite {
+                let singular = SpatialError::NotPositiveDefinite {
                     what: "articulated inertia of the base",
                     pivot: 0,
                     value: b.ia.a.xx,
-                })?;
-                let a0 = -lu.solve(&b.pa);
-                if KEEP {
+                };
+                // The same numbers either way; the derivatives keep the factors.
+                let a0 = if KEEP {
+                    let lu = b.ia.factor().ok_or(singular)?;
                     d.base_factors = lu;
-                }
+                    -lu.solve(&b.pa)
+                } else {
+                    -b.ia.solve(&b.pa).ok_or(singular)?
+                };
                 d.ddq.rows_mut(h.iv, 6).copy_from(&(a0 - ap).to_vector());
                 b.a = a0;
             } else {

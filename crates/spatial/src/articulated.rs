@@ -218,27 +218,48 @@ impl ArticulatedInertia {
 
     /// Solve `self · a = b` by LDLᵀ on the lower triangle; `None` when a pivot is not
     /// positive (a singular or non-finite inertia).
-    #[cfg(test)]
+    #[inline(always)]
     pub fn solve(&self, b: &Force) -> Option<Motion> {
-        Some(self.factor()?.solve(b))
+        // The factors and the substitution in one place (the ABA's path): as fast as it was
+        // before the factors could be kept.
+        let mut f = self.lower();
+        let inv_d = ldlt6_factor(&mut f)?;
+        let mut x = [
+            b.linear.x,
+            b.linear.y,
+            b.linear.z,
+            b.angular.x,
+            b.angular.y,
+            b.angular.z,
+        ];
+        ldlt6_substitute(&f, &inv_d, &mut x);
+        Some(Motion::new(
+            V3::new(x[0], x[1], x[2]),
+            V3::new(x[3], x[4], x[5]),
+        ))
     }
 
     /// The LDLᵀ factors of the lower triangle, to solve for several right-hand sides; `None`
     /// when a pivot is not positive.
     #[inline(always)]
     pub fn factor(&self) -> Option<Ldlt6> {
+        let mut m = self.lower();
+        let inv_d = ldlt6_factor(&mut m)?;
+        Some(Ldlt6 { l: m, inv_d })
+    }
+
+    /// The lower triangle as rows: [A; Bᵀ | C].
+    #[inline(always)]
+    fn lower(&self) -> [[f64; 6]; 6] {
         let (a, bb, c) = (&self.a, &self.b, &self.c);
-        // Lower triangle, rows: [A; Bᵀ | C].
-        let mut m = [
+        [
             [a.xx, 0.0, 0.0, 0.0, 0.0, 0.0],
             [a.xy, a.yy, 0.0, 0.0, 0.0, 0.0],
             [a.xz, a.yz, a.zz, 0.0, 0.0, 0.0],
             [bb.m11, bb.m21, bb.m31, c.xx, 0.0, 0.0],
             [bb.m12, bb.m22, bb.m32, c.xy, c.yy, 0.0],
             [bb.m13, bb.m23, bb.m33, c.xz, c.yz, c.zz],
-        ];
-        let inv_d = ldlt6_factor(&mut m)?;
-        Some(Ldlt6 { l: m, inv_d })
+        ]
     }
 
     #[cfg(test)]

@@ -49,7 +49,7 @@ impl Model {
     }
 
     /// The three passes; with `KEEP`, every body's rigid inertia in the reference frame and a
-    /// free-flyer base's factors are also kept for the derivatives (`d.deriv`, `d.base_factors`).
+    /// free-flyer base's factors are also kept for the derivatives (`d.work.deriv`, `d.work.base_factors`).
     pub(crate) fn aba_passes<const KEEP: bool>(
         &self,
         d: &mut Data,
@@ -98,7 +98,7 @@ impl Model {
                 }
             };
             if KEEP {
-                d.deriv[i].set_inertia(&ia);
+                d.work.deriv[i].set_inertia(&ia);
             }
             let vi = b.v;
             b.pa = vi.cross_force(&ia.apply_rigid(&vi));
@@ -177,7 +177,7 @@ impl Model {
                 // The same numbers either way; the derivatives keep the factors.
                 let a0 = if KEEP {
                     let lu = b.ia.factor().ok_or(singular)?;
-                    d.base_factors = lu;
+                    d.work.base_factors = lu;
                     -lu.solve(&b.pa)
                 } else {
                     -b.ia.solve(&b.pa).ok_or(singular)?

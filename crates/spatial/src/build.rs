@@ -449,6 +449,8 @@ impl<'d> Compiler<'d> {
             inertia: Inertia::ZERO,
             com: V3::zeros(),
             centroidal: Sym3::default(),
+            support: (0, 0),
+            subtree_nv: 0,
         });
         self.nq += joint.kind.nq();
         self.nv += joint.kind.nv();
@@ -537,8 +539,6 @@ impl<'d> Compiler<'d> {
             total_mass,
             end_effector,
             support: Vec::new(),
-            support_start: Vec::new(),
-            subtree_nv: Vec::new(),
         };
         align(&mut model);
         supports(&mut model);
@@ -549,10 +549,9 @@ impl<'d> Compiler<'d> {
 /// Each joint's support (its own velocity coordinates, then its parent's, up to the root) and
 /// the size of its subtree in velocity coordinates.
 fn supports(model: &mut Model) {
-    let mut start = Vec::with_capacity(model.hot.len() + 1);
     let mut cols = Vec::new();
     for i in 0..model.hot.len() {
-        start.push(cols.len());
+        let start = cols.len();
         let mut j = i;
         loop {
             let h = &model.hot[j];
@@ -562,19 +561,18 @@ fn supports(model: &mut Model) {
             }
             j = h.parent;
         }
+        model.hot[i].support = (start, cols.len());
     }
-    start.push(cols.len());
     model.support = cols;
-    model.support_start = start;
-    let mut sub: Vec<usize> = model.hot.iter().map(Hot::nv).collect();
+    for h in &mut model.hot {
+        h.subtree_nv = h.nv();
+    }
     for i in (0..model.hot.len()).rev() {
-        if let Some(&own) = sub.get(i)
-            && model.hot[i].parent != WORLD
-        {
-            sub[model.hot[i].parent] += own;
+        let (own, parent) = (model.hot[i].subtree_nv, model.hot[i].parent);
+        if parent != WORLD {
+            model.hot[parent].subtree_nv += own;
         }
     }
-    model.subtree_nv = sub;
 }
 
 /// A rotation A with A ẑ = `a` (unit): about ẑ × a by the angle between them.

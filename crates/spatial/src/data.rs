@@ -59,10 +59,6 @@ pub struct Data {
     pub jacobian: DMatrix<f64>,
     /// Generalized Jacobian of the last [`Model::generalized_jacobian`] call (6 × n).
     pub generalized_jacobian: DMatrix<f64>,
-    /// Per body, then per subtree, what the derivative passes sum.
-    pub(crate) deriv: Vec<DerivBody>,
-    /// Per velocity coordinate, its column and the motions the derivatives are made of.
-    pub(crate) cols: Vec<DerivColumn>,
     /// ∂τ/∂q of the last [`Model::rnea_derivatives`] (or of the RNEA at the ABA's acceleration
     /// in [`Model::aba_derivatives`]), nv × nv, tangent-space columns.
     pub dtau_dq: DMatrix<f64>,
@@ -74,17 +70,28 @@ pub struct Data {
     pub dqdd_dv: DMatrix<f64>,
     /// ∂q̈/∂τ = M⁻¹ of the last [`Model::aba_derivatives`], nv × nv.
     pub dqdd_dtau: DMatrix<f64>,
-    /// The LDLᵀ factors of a free-flyer base's articulated inertia, from the last ABA run for
-    /// the derivatives.
-    pub(crate) base_factors: Ldlt6,
-    /// Per velocity coordinate, the bias force of M⁻¹'s backward pass.
-    pub(crate) minv_force: Vec<Force>,
-    /// Per body and velocity coordinate (body-major), the accelerations of M⁻¹'s forward pass.
-    pub(crate) minv_accel: Vec<Motion>,
     /// ∂(J* q̇)/∂q of the last [`Model::generalized_jacobian_derivative`], 6 × nv.
     pub generalized_jacobian_derivative: DMatrix<f64>,
+    /// The derivatives' scratch, behind one pointer (so that `Data` stays small to move).
+    pub(crate) work: Box<DerivWork>,
+}
+
+/// The scratch of the dynamics derivatives.
+#[derive(Debug, Clone)]
+pub(crate) struct DerivWork {
+    /// Per body, then per subtree, what the derivative passes sum.
+    pub deriv: Vec<DerivBody>,
+    /// Per velocity coordinate, its column and the motions the derivatives are made of.
+    pub cols: Vec<DerivColumn>,
+    /// The LDLᵀ factors of a free-flyer base's articulated inertia, from the last ABA run for
+    /// the derivatives.
+    pub base_factors: Ldlt6,
+    /// Per velocity coordinate, the bias force of M⁻¹'s backward pass.
+    pub minv_force: Vec<Force>,
+    /// Per body and velocity coordinate (body-major), the accelerations of M⁻¹'s forward pass.
+    pub minv_accel: Vec<Motion>,
     /// A velocity vector (nv values) assembled inside an algorithm.
-    pub(crate) rates: Vec<f64>,
+    pub rates: Vec<f64>,
 }
 
 impl Model {
@@ -113,18 +120,20 @@ impl Data {
             mass_matrix: DMatrix::zeros(nv, nv),
             jacobian: DMatrix::zeros(6, nv),
             generalized_jacobian: DMatrix::zeros(6, n),
-            deriv: vec![DerivBody::default(); nb],
-            cols: vec![DerivColumn::default(); nv],
             dtau_dq: DMatrix::zeros(nv, nv),
             dtau_dv: DMatrix::zeros(nv, nv),
             dqdd_dq: DMatrix::zeros(nv, nv),
             dqdd_dv: DMatrix::zeros(nv, nv),
             dqdd_dtau: DMatrix::zeros(nv, nv),
-            base_factors: Ldlt6::default(),
-            minv_force: vec![Force::ZERO; nv],
-            minv_accel: vec![Motion::ZERO; nb * nv],
             generalized_jacobian_derivative: DMatrix::zeros(6, nv),
-            rates: vec![0.0; nv],
+            work: Box::new(DerivWork {
+                deriv: vec![DerivBody::default(); nb],
+                cols: vec![DerivColumn::default(); nv],
+                base_factors: Ldlt6::default(),
+                minv_force: vec![Force::ZERO; nv],
+                minv_accel: vec![Motion::ZERO; nb * nv],
+                rates: vec![0.0; nv],
+            }),
         }
     }
 

@@ -27,7 +27,7 @@ use nalgebra::DMatrix;
 
 use crate::algebra::{Force, M3, Motion, V3, cross, mtv, mv};
 use crate::articulated::{ArticulatedInertia, Sym3};
-use crate::data::Data;
+use crate::data::{Data, DerivWork};
 use crate::dense;
 use crate::error::SpatialError;
 use crate::joint;
@@ -216,7 +216,7 @@ impl Model {
 
     /// Placements, columns S, twists and accelerations (gravity included; `a` absent: zero) of
     /// every body in the reference frame at (q, v, a), where the ABA leaves them, and their rigid
-    /// inertias there (`d.deriv`).
+    /// inertias there (`d.work.deriv`).
     pub(crate) fn reference_kinematics(
         &self,
         d: &mut Data,
@@ -235,7 +235,7 @@ impl Model {
                     b.v = base_twist(v, h.iv);
                     b.c = Motion::ZERO;
                     b.a = *aw + a.map_or(Motion::ZERO, |a| base_twist(a, h.iv));
-                    d.deriv[i].set_inertia(&ArticulatedInertia::rigid_local(&h.inertia));
+                    d.work.deriv[i].set_inertia(&ArticulatedInertia::rigid_local(&h.inertia));
                 }
                 m => {
                     let local = joint::placement(h, q);
@@ -253,7 +253,7 @@ impl Model {
                     b.a = ap + b.c + s * a.map_or(0.0, |a| a[h.iv]);
                     let m = h.inertia.mass();
                     let ia = ArticulatedInertia::rigid_centroidal(m, &h.com, &h.centroidal, &x);
-                    d.deriv[i].set_inertia(&ia);
+                    d.work.deriv[i].set_inertia(&ia);
                 }
             }
         }
@@ -265,7 +265,7 @@ impl Model {
         for (i, h) in self.hot.iter().enumerate() {
             let b = &d.aba[i];
             let (v, a) = (b.v, b.a);
-            let body = &mut d.deriv[i];
+            let body = &mut d.work.deriv[i];
             rigid_body(body, &v, &a);
             let (vp, ap) = match d.aba.get(h.parent) {
                 Some(parent) => (parent.v, parent.a),
@@ -280,7 +280,7 @@ impl Model {
                         s.angular[r - 3] = 1.0;
                     }
                     // The backward pass treats the base's columns apart (`base_columns`).
-                    d.cols[h.iv + r] = DerivColumn {
+                    d.work.cols[h.iv + r] = DerivColumn {
                         s,
                         ..DerivColumn::default()
                     };
@@ -290,7 +290,7 @@ impl Model {
                 let dv = vp.cross(&s);
                 // v_k × S_k = v_λ × S_k for one column (S × S = 0).
                 let da = ap.cross(&s) + vp.cross(&dv);
-                d.cols[h.iv] = DerivColumn::new(s, dv, da, dv * 2.0);
+                d.work.cols[h.iv] = DerivColumn::new(s, dv, da, dv * 2.0);
             }
         }
     }
@@ -305,12 +305,12 @@ impl Model {
         let base = self.base_dofs();
         let Data {
             aba,
-            deriv,
-            cols,
+            work,
             dtau_dq,
             dtau_dv,
             ..
         } = d;
+        let DerivWork { deriv, cols, .. } = &mut **work;
         let (dq, dv) = (dtau_dq.as_mut_slice(), dtau_dv.as_mut_slice());
         let vb = aba.first().map_or(Motion::ZERO, |b| b.v);
         // Pairs of joints on different branches stay zero.
@@ -384,11 +384,15 @@ impl Model {
         let Data {
             aba,
             dqdd_dtau,
+            work,
+            ..
+        } = d;
+        let DerivWork {
             base_factors,
             minv_force: f,
             minv_accel: acc,
             ..
-        } = d;
+        } = &mut **work;
         let out = dqdd_dtau.as_mut_slice();
         f.fill(Force::ZERO);
         for (i, h) in self.hot.iter().enumerate().rev() {
@@ -396,7 +400,7 @@ impl Model {
                 continue;
             }
             let b = &aba[i];
-            for c in h.iv..h.iv + self.subtree_nv[i] {
+            for c in h.iv..h.iv + h.subtree_nv {
                 let unit = if c == h.iv { 1.0 } else { 0.0 };
                 let w = (unit - b.s.dot(&f[c])) * b.d_inv;
                 out[h.iv + nv * c] = w;
@@ -425,7 +429,7 @@ impl Model {
                 }
                 continue;
             }
-            let end = h.iv + self.subtree_nv[i];
+            let end = h.iv + h.subtree_nv;
             let row = |c: usize| h.iv + nv * c;
             if h.parent == WORLD {
                 // A fixed base's first joint: no acceleration from above.

@@ -41,11 +41,11 @@ impl Model {
         };
         // The kinematics with the base at rest, then the base twist of zero momentum added to
         // every body (in the reference frame a body's twist is the base's plus the joints').
-        d.rates.fill(0.0);
-        d.rates[b..].copy_from_slice(qd);
-        let rates = std::mem::take(&mut d.rates);
+        d.work.rates.fill(0.0);
+        d.work.rates[b..].copy_from_slice(qd);
+        let rates = std::mem::take(&mut d.work.rates);
         self.reference_kinematics(d, q, &rates, None, &Motion::ZERO);
-        d.rates = rates;
+        d.work.rates = rates;
         let (hb_lu, nu) = self.zero_momentum_base(d)?;
         for body in &mut d.aba {
             body.v += nu;
@@ -74,7 +74,7 @@ impl Model {
                     col.angular = dve.angular;
                 }
                 if let (Some(lu), true) = (&hb_lu, h.motion != Motion1::FreeFlyer) {
-                    let c = &d.deriv[i];
+                    let c = &d.work.deriv[i];
                     let dh = s.cross_force(&c.momentum()) + c.inertia(&dv);
                     let x = -lu.solve(&dh);
                     col.linear += x.linear + cross(&x.angular, &p);
@@ -116,7 +116,7 @@ impl Model {
             return Ok((None, Motion::ZERO));
         }
         let (mut total, mut h) = (Rigid::default(), Force::ZERO);
-        for (body, b) in d.deriv.iter().zip(&d.aba) {
+        for (body, b) in d.work.deriv.iter().zip(&d.aba) {
             total.add(body);
             h += body.inertia(&b.v);
         }
@@ -133,16 +133,16 @@ impl Model {
     }
 
     /// Each body's momentum, then subtree sums of inertia and momentum, leaf to root, in
-    /// `d.deriv`.
+    /// `d.work.deriv`.
     fn subtree_momenta(&self, d: &mut Data) {
-        for (body, b) in d.deriv.iter_mut().zip(&d.aba) {
+        for (body, b) in d.work.deriv.iter_mut().zip(&d.aba) {
             let h = body.inertia(&b.v);
             body.set_momentum(h);
         }
         for (i, h) in self.hot.iter().enumerate().rev() {
             if h.parent != WORLD {
-                let c = d.deriv[i];
-                d.deriv[h.parent].add_rigid(&c);
+                let c = d.work.deriv[i];
+                d.work.deriv[h.parent].add_rigid(&c);
             }
         }
     }

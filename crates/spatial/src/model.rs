@@ -121,6 +121,11 @@ pub(crate) struct Hot {
     /// The same inertia as the ABA reads it: centre of mass and rotational inertia about it.
     pub com: V3,
     pub centroidal: Sym3,
+    /// Where this joint's support lies in `Model::support`.
+    pub support: (usize, usize),
+    /// The velocity coordinates of its subtree (itself included): in topological order they
+    /// are `iv .. iv + subtree_nv`.
+    pub subtree_nv: usize,
 }
 
 impl Hot {
@@ -158,14 +163,10 @@ pub struct Model {
     pub(crate) nv: usize,
     pub(crate) total_mass: f64,
     pub(crate) end_effector: usize,
-    /// Per joint i, the velocity coordinates of i and of every joint above it (i's own first,
-    /// then up to the root): `support[support_start[i]..support_start[i + 1]]`. The derivative
-    /// passes pair a joint's rows with exactly these columns.
+    /// Every joint's support (`Hot::support` indexes it): the velocity coordinates of the joint
+    /// and of every joint above it, its own first, then up to the root. The derivative passes
+    /// pair a joint's rows with exactly these columns.
     pub(crate) support: Vec<usize>,
-    pub(crate) support_start: Vec<usize>,
-    /// Per joint, the velocity coordinates of its subtree (itself included): in topological
-    /// order they are `idx_v .. idx_v + subtree_nv`.
-    pub(crate) subtree_nv: Vec<usize>,
 }
 
 impl Model {
@@ -256,7 +257,8 @@ impl Model {
     /// Velocity coordinates of joint i and of the joints above it, i's own first.
     #[inline(always)]
     pub(crate) fn support(&self, i: usize) -> &[usize] {
-        &self.support[self.support_start[i]..self.support_start[i + 1]]
+        let (start, end) = self.hot[i].support;
+        &self.support[start..end]
     }
 
     pub(crate) fn check_frame(&self, frame: usize) -> Result<&Frame, SpatialError> {

@@ -111,7 +111,10 @@ mod tests {
         ] {
             assert_eq!(short(v), shown, "{v}");
             let back: f64 = short(v).parse().unwrap();
-            assert!(back == v || (back - v).abs() <= 5e-4 * v.abs(), "{v}: {back}");
+            assert!(
+                back == v || (back - v).abs() <= 5e-4 * v.abs(),
+                "{v}: {back}"
+            );
         }
     }
 }

@@ -46,12 +46,24 @@ impl Model {
         v: &[f64],
         tau: &[f64],
     ) -> Result<(), SpatialError> {
-        self.aba_forward(d, q, v);
-        self.aba_backward(d, tau)?;
-        self.aba_accelerations(d, q)
+        self.aba_passes::<false>(d, q, v, tau)
     }
 
-    fn aba_forward(&self, d: &mut Data, q: &[f64], v: &[f64]) {
+    /// The three passes; with `KEEP`, every body's rigid inertia in the reference frame and a
+    /// free-flyer base's factors are also kept for the derivatives (`d.work.deriv`, `d.work.base_factors`).
+    pub(crate) fn aba_passes<const KEEP: bool>(
+        &self,
+        d: &mut Data,
+        q: &[f64],
+        v: &[f64],
+        tau: &[f64],
+    ) -> Result<(), SpatialError> {
+        self.aba_forward::<KEEP>(d, q, v);
+        self.aba_backward(d, tau)?;
+        self.aba_accelerations::<KEEP>(d, q)
+    }
+
+    fn aba_forward<const KEEP: bool>(&self, d: &mut Data, q: &[f64], v: &[f64]) {
         let bodies = &mut d.aba;
         for (i, h) in self.hot.iter().enumerate() {
             let (head, tail) = bodies.split_at_mut(i);
@@ -86,12 +98,18 @@ impl Model {
                     )
                 }
             };
+            if KEEP {
+                d.work.deriv[i].set_inertia(&ia);
+            }
             let vi = b.v;
             b.pa = vi.cross_force(&ia.apply_rigid(&vi));
             b.ia = ia;
         }
     }
 
+    // Inlined into each instantiation of the passes, as it was with one: called, it costs the
+    // ABA a few percent.
+    #[inline(always)]
     fn aba_backward(&self, d: &mut Data, tau: &[f64]) -> Result<(), SpatialError> {
         let base = self.base_dofs();
         let bodies = &mut d.aba;
@@ -127,27 +145,44 @@ impl Model {
         Ok(())
     }
 
-    fn aba_accelerations(&self, d: &mut Data, q: &[f64]) -> Result<(), SpatialError> {
-        // Gravity as an upward acceleration of the world, in the reference frame.
+    /// Gravity as an upward acceleration of the world, in the reference frame of the ABA.
+    #[inline(always)]
+    pub(crate) fn reference_gravity(&self, q: &[f64]) -> Motion {
         let g = V3::new(0.0, 0.0, self.gravity());
-        let aw = match self.base {
+        match self.base {
             crate::Base::FreeFlyer { .. } => {
                 let r = quaternion_matrix([q[3], q[4], q[5], q[6]]).unwrap_or_default();
                 Motion::new(r.tr_mul(&g), V3::zeros())
             }
             crate::Base::Fixed { .. } => Motion::new(g, V3::zeros()),
-        };
+        }
+    }
+
+    fn aba_accelerations<const KEEP: bool>(
+        &self,
+        d: &mut Data,
+        q: &[f64],
+    ) -> Result<(), SpatialError> {
+        let aw = self.reference_gravity(q);
         let bodies = &mut d.aba;
         for (i, h) in self.hot.iter().enumerate() {
             let (head, tail) = bodies.split_at_mut(i);
             let b = &mut tail[0];
             let ap = head.get(h.parent).map_or(aw, |p| p.a);
             if h.motion == Motion1::FreeFlyer {
-                let a0 = -b.ia.solve(&b.pa).ok_or(SpatialError::NotPositiveDefinite {
+                let singular = SpatialError::NotPositiveDefinite {
                     what: "articulated inertia of the base",
                     pivot: 0,
                     value: b.ia.a.xx,
-                })?;
+                };
+                // The same numbers either way; the derivatives keep the factors.
+                let a0 = if KEEP {
+                    let lu = b.ia.factor().ok_or(singular)?;
+                    d.work.base_factors = lu;
+                    -lu.solve(&b.pa)
+                } else {
+                    -b.ia.solve(&b.pa).ok_or(singular)?
+                };
                 d.ddq.rows_mut(h.iv, 6).copy_from(&(a0 - ap).to_vector());
                 b.a = a0;
             } else {

@@ -455,6 +455,8 @@ impl<'d> Compiler<'d> {
             inertia: Inertia::ZERO,
             com: V3::zeros(),
             centroidal: Sym3::default(),
+            support: (0, 0),
+            subtree_nv: 0,
         });
         self.nq += joint.kind.nq();
         self.nv += joint.kind.nv();
@@ -547,9 +549,40 @@ impl<'d> Compiler<'d> {
             nv: self.nv,
             total_mass,
             end_effector,
+            support: Vec::new(),
         };
         align(&mut model);
+        supports(&mut model);
         model
+    }
+}
+
+/// Each joint's support (its own velocity coordinates, then its parent's, up to the root) and
+/// the size of its subtree in velocity coordinates.
+fn supports(model: &mut Model) {
+    let mut cols = Vec::new();
+    for i in 0..model.hot.len() {
+        let start = cols.len();
+        let mut j = i;
+        loop {
+            let h = &model.hot[j];
+            cols.extend(h.iv..h.iv + h.nv());
+            if h.parent == WORLD {
+                break;
+            }
+            j = h.parent;
+        }
+        model.hot[i].support = (start, cols.len());
+    }
+    model.support = cols;
+    for h in &mut model.hot {
+        h.subtree_nv = h.nv();
+    }
+    for i in (0..model.hot.len()).rev() {
+        let (own, parent) = (model.hot[i].subtree_nv, model.hot[i].parent);
+        if parent != WORLD {
+            model.hot[parent].subtree_nv += own;
+        }
     }
 }
 

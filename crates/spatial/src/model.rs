@@ -121,6 +121,23 @@ pub(crate) struct Hot {
     /// The same inertia as the ABA reads it: centre of mass and rotational inertia about it.
     pub com: V3,
     pub centroidal: Sym3,
+    /// Where this joint's support lies in `Model::support`.
+    pub support: (usize, usize),
+    /// The velocity coordinates of its subtree (itself included): in topological order they
+    /// are `iv .. iv + subtree_nv`.
+    pub subtree_nv: usize,
+}
+
+impl Hot {
+    /// Velocity coordinates of the joint: 6 for the free-flyer, 1 otherwise.
+    #[inline(always)]
+    pub fn nv(&self) -> usize {
+        if self.motion == Motion1::FreeFlyer {
+            6
+        } else {
+            1
+        }
+    }
 }
 
 /// A validated kinematic tree on a base. It never changes; everything per state lives in
@@ -146,6 +163,10 @@ pub struct Model {
     pub(crate) nv: usize,
     pub(crate) total_mass: f64,
     pub(crate) end_effector: usize,
+    /// Every joint's support (`Hot::support` indexes it): the velocity coordinates of the joint
+    /// and of every joint above it, its own first, then up to the root. The derivative passes
+    /// pair a joint's rows with exactly these columns.
+    pub(crate) support: Vec<usize>,
 }
 
 impl Model {
@@ -231,6 +252,13 @@ impl Model {
             q[6] = 1.0;
         }
         q
+    }
+
+    /// Velocity coordinates of joint i and of the joints above it, i's own first.
+    #[inline(always)]
+    pub(crate) fn support(&self, i: usize) -> &[usize] {
+        let (start, end) = self.hot[i].support;
+        &self.support[start..end]
     }
 
     pub(crate) fn check_frame(&self, frame: usize) -> Result<&Frame, SpatialError> {

@@ -4,12 +4,42 @@
 //! The shape follows argmin's solver/state split: a stepper holds its options and stage buffers,
 //! and steps a state it does not own. Stage buffers are allocated once from a template state, so
 //! stepping never allocates, whatever the state type.
+//!
+//! The crate knows nothing of units: `t` and the step are in whatever unit the right-hand side
+//! uses (seconds for every plant of spacearm), and the state is a flat vector of `f64`. A
+//! state that lives on a manifold (a unit quaternion) is brought back onto it by
+//! [`OdeSystem::project`] after each step.
+//!
+//! ```
+//! use spacearm_integrate::{OdeSystem, Rk4};
+//!
+//! /// ẋ = −x, whose solution from x(0) = 1 is e^(−t).
+//! struct Decay;
+//! impl OdeSystem<[f64; 1]> for Decay {
+//!     type Error = std::convert::Infallible;
+//!     fn derivative(&mut self, _t: f64, x: &[f64; 1], dxdt: &mut [f64; 1]) -> Result<(), Self::Error> {
+//!         dxdt[0] = -x[0];
+//!         Ok(())
+//!     }
+//! }
+//!
+//! let mut x = [1.0];
+//! Rk4::new(&x).integrate(&mut Decay, 0.0, &mut x, 1.0, 100).unwrap();
+//! assert!((x[0] - (-1.0f64).exp()).abs() < 1e-9);
+//! ```
+#![warn(missing_docs)]
 
 use nalgebra::{DVector, SVector};
 
 /// A state vector an integrator can step: a flat slice of f64 underneath.
+///
+/// The integrators clone a template state once for their stage buffers and then only read and
+/// write through these slices, so every clone of a state must have the same length as the
+/// template (true of fixed-size arrays, and of a `Vec` or `DVector` the caller does not resize).
 pub trait OdeState: Clone {
+    /// The components, in the order the right-hand side reads them.
     fn as_slice(&self) -> &[f64];
+    /// The components, writable; the same length and order as [`OdeState::as_slice`].
     fn as_mut_slice(&mut self) -> &mut [f64];
 }
 
@@ -52,7 +82,13 @@ impl OdeState for DVector<f64> {
 /// A right-hand side ẋ = f(t, x). `&mut self` lets it keep scratch space (e.g. an engine's
 /// per-state data); an `Err` stops the integration (e.g. a state that went non-finite).
 pub trait OdeSystem<S: OdeState> {
+    /// Why the right-hand side could not be evaluated; the integrators pass it through unchanged
+    /// ([`Rk4`] as is, [`DormandPrince`] inside [`IntegrateError::System`] with the time).
     type Error;
+
+    /// Write ẋ = f(t, x) into `dxdt` (every component: its previous contents are a stage of the
+    /// integrator, not zeros). An `Err` aborts the step; the integrator's state is then left at
+    /// the start of that step.
     fn derivative(&mut self, t: f64, x: &S, dxdt: &mut S) -> Result<(), Self::Error>;
 
     /// Bring a state back onto the manifold it lives on (e.g. rescale a unit quaternion) after
@@ -92,7 +128,12 @@ impl<S: OdeState> Rk4<S> {
         }
     }
 
-    /// Advance `x` from `t` to `t + h` in one step.
+    /// Advance `x` from `t` to `t + h` in one step (four evaluations of the right-hand side,
+    /// then [`OdeSystem::project`]). A negative `h` steps backwards.
+    ///
+    /// # Errors
+    ///
+    /// The first error of [`OdeSystem::derivative`]; `x` is then unchanged.
     pub fn step<F: OdeSystem<S>>(
         &mut self,
         sys: &mut F,
@@ -131,7 +172,13 @@ impl<S: OdeState> Rk4<S> {
         Ok(())
     }
 
-    /// Advance `x` from `t0` to `t1` in `steps` equal steps.
+    /// Advance `x` from `t0` to `t1` in `steps` equal steps of `(t1 − t0) / steps` (a `steps`
+    /// of 0 is taken as 1).
+    ///
+    /// # Errors
+    ///
+    /// The first error of [`OdeSystem::derivative`]; `x` is then left at the end of the last
+    /// step that succeeded.
     pub fn integrate<F: OdeSystem<S>>(
         &mut self,
         sys: &mut F,
@@ -149,7 +196,11 @@ impl<S: OdeState> Rk4<S> {
     }
 }
 
-/// Options of the adaptive Dormand–Prince 5(4) integrator.
+/// Options of the adaptive Dormand–Prince 5(4) integrator. Steps are in the unit of `t`
+/// (seconds for spacearm's plants); the tolerances are in the unit of each state component.
+///
+/// They are not checked: a zero `rtol` and `atol` rejects every step and ends in
+/// [`IntegrateError::StepTooSmall`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DormandPrinceOptions {
     /// Relative tolerance per component.
@@ -180,29 +231,48 @@ impl Default for DormandPrinceOptions {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum IntegrateError<E> {
-    /// The right-hand side failed.
+    /// The right-hand side failed. The state is left where the last accepted step landed.
     #[error("right-hand side failed at t = {t:?}: {source}")]
-    System { t: f64, source: E },
-    /// The tolerances asked for a step below `min_step`.
+    System {
+        /// The time of the failed evaluation (a stage time, inside the trial step).
+        t: f64,
+        /// The right-hand side's own error.
+        source: E,
+    },
+    /// The tolerances asked for a step below `min_step`: after a rejection, the reduced step
+    /// was smaller than [`DormandPrinceOptions::min_step`]. A right-hand side that turns
+    /// non-finite makes every trial error infinite and ends here too. The state is left at `t`.
     #[error("step size {h:?} fell below the minimum at t = {t:?}")]
-    StepTooSmall { t: f64, h: f64 },
+    StepTooSmall {
+        /// Where the last accepted step landed.
+        t: f64,
+        /// The step that was refused.
+        h: f64,
+    },
     /// `max_steps` steps (accepted or rejected; `rejected` of them rejected) did not reach the
     /// end; `t` is where the last accepted step landed, and the state is left there.
     #[error(
         "{steps} steps ({rejected} of them rejected) did not reach the end time (stopped at t = {t:?})"
     )]
     TooManySteps {
+        /// Where the last accepted step landed.
         t: f64,
+        /// The limit reached, [`DormandPrinceOptions::max_steps`].
         steps: usize,
+        /// How many of those steps were rejected.
         rejected: usize,
     },
 }
 
-/// Counters of one adaptive integration.
+/// Counters of one adaptive integration ([`DormandPrince::integrate`]).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct IntegrationStats {
+    /// Steps whose error estimate passed the tolerances.
     pub accepted: usize,
+    /// Steps retried with a smaller step.
     pub rejected: usize,
+    /// Evaluations of the right-hand side: one at the start, six per trial step (the seventh
+    /// stage of an accepted step is the next step's first).
     pub evaluations: usize,
 }
 
@@ -249,6 +319,8 @@ const E: [f64; 7] = [
 /// `|err_i| ≤ atol + rtol·max(|x_i|, |x_new_i|)` in the RMS norm.
 #[derive(Debug, Clone)]
 pub struct DormandPrince<S> {
+    /// The tolerances and step bounds; read at the start of every [`DormandPrince::integrate`]
+    /// call, so they may be changed between calls.
     pub options: DormandPrinceOptions,
     k: [S; 7],
     tmp: S,
@@ -258,6 +330,8 @@ pub struct DormandPrince<S> {
 }
 
 impl<S: OdeState> DormandPrince<S> {
+    /// An integrator whose stage buffers are shaped like `template`, with no step history (the
+    /// first call picks its first step by Hairer's heuristic).
     pub fn new(template: &S, options: DormandPrinceOptions) -> Self {
         DormandPrince {
             options,
@@ -277,6 +351,15 @@ impl<S: OdeState> DormandPrince<S> {
     ///
     /// The first stage is evaluated afresh at `t0`, so the right-hand side may change between
     /// calls (a zero-order-hold torque, say) without corrupting the first-same-as-last reuse.
+    /// The last step planned is kept for the next call (see [`DormandPrince::reset`]). A span
+    /// `t1 ≤ t0` does nothing and returns zero counters.
+    ///
+    /// # Errors
+    ///
+    /// [`IntegrateError::System`] when the right-hand side fails, [`IntegrateError::StepTooSmall`]
+    /// when the tolerances cannot be met above `min_step`, [`IntegrateError::TooManySteps`] when
+    /// `max_steps` trial steps do not reach `t1`. In every case `x` holds the state at the last
+    /// accepted step.
     pub fn integrate<F: OdeSystem<S>>(
         &mut self,
         sys: &mut F,

@@ -35,7 +35,7 @@ impl Link {
 pub struct BaseBody {
     /// Mass, kg.
     pub mass: f64,
-    /// Centroidal moment of inertia, kg·m².
+    /// Centroidal moment of inertia about the z axis, kg·m².
     pub inertia: f64,
     /// Base centroid to joint 1, m, along the base's own +y axis.
     pub b: f64,
@@ -48,11 +48,13 @@ pub struct BaseBody {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct Arm {
+    /// The base body (the spacecraft); needed on a free-floating mount, ignored on a fixed one.
     #[cfg_attr(
         feature = "serde",
         serde(default, skip_serializing_if = "Option::is_none")
     )]
     pub base: Option<BaseBody>,
+    /// The links from joint 1 outwards; at least one.
     pub links: Vec<Link>,
 }
 
@@ -97,14 +99,17 @@ pub const MAX_GRAVITY: f64 = 1000.0;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Mount {
     /// Joint 1 at the world origin; gravity `g` (m/s², 0 ≤ g ≤ [`MAX_GRAVITY`]) along −y.
-    Fixed { g: f64 },
+    Fixed {
+        /// Gravitational acceleration, m/s² (9.81 on Earth, 0 for a fixed arm without gravity).
+        g: f64,
+    },
     /// Base free in the plane with coordinates `[x0, y0, θ0]` ahead of the joints; no gravity,
     /// no external force, torques on the joints only.
     FreeFloating,
 }
 
 impl Mount {
-    /// Gravity acting on the plant (zero in orbit).
+    /// Gravity acting on the plant, m/s² along −y (zero in orbit).
     pub fn gravity(&self) -> f64 {
         match *self {
             Mount::Fixed { g } => g,
@@ -112,6 +117,7 @@ impl Mount {
         }
     }
 
+    /// Whether the base floats freely (three base coordinates ahead of the joints).
     pub fn is_free(&self) -> bool {
         matches!(self, Mount::FreeFloating)
     }
@@ -158,6 +164,13 @@ fn check(
 impl Model {
     /// Validate an arm on a mount: masses and inertias positive, `a`, `b` not negative, link
     /// lengths positive, gravity in [0, [`MAX_GRAVITY`]].
+    ///
+    /// # Errors
+    ///
+    /// [`ModelError::NoLinks`] for an empty chain; [`ModelError::InvalidLink`] (the first
+    /// offending link and field; a zero length `a + b` is reported under `a` with the length as
+    /// its value); [`ModelError::InvalidGravity`]; on a free mount [`ModelError::MissingBase`]
+    /// or [`ModelError::InvalidBase`]. NaN and infinite values are refused as out of domain.
     pub fn new(arm: Arm, mount: Mount) -> Result<Self, ModelError> {
         if arm.links.is_empty() {
             return Err(ModelError::NoLinks);
@@ -259,10 +272,16 @@ impl Model {
     }
 
     /// The same arm on another mount (ground to orbit), validated again.
+    ///
+    /// # Errors
+    ///
+    /// As [`Model::new`]: typically [`ModelError::MissingBase`] when an arm without a base body
+    /// is sent into orbit, or [`ModelError::InvalidGravity`].
     pub fn remount(&self, mount: Mount) -> Result<Self, ModelError> {
         Model::new(self.arm.clone(), mount)
     }
 
+    /// The arm as given to [`Model::new`] (its base body included even on a fixed mount).
     pub fn arm(&self) -> &Arm {
         &self.arm
     }
@@ -276,11 +295,12 @@ impl Model {
         }
     }
 
+    /// How the arm is mounted.
     pub fn mount(&self) -> Mount {
         self.mount
     }
 
-    /// Gravity acting on this plant.
+    /// Gravity acting on this plant, m/s² along −y (zero in orbit).
     pub fn gravity(&self) -> f64 {
         self.mount.gravity()
     }
@@ -305,12 +325,12 @@ impl Model {
         if self.mount.is_free() { 2 } else { 0 }
     }
 
-    /// Total mass of every body that moves (base included on a free mount).
+    /// Total mass of every body that moves (base included on a free mount), kg.
     pub fn total_mass(&self) -> f64 {
         self.total_mass
     }
 
-    /// Outer radius of the workspace: the sum of the link lengths.
+    /// Outer radius of the workspace about joint 1: the sum of the link lengths, m.
     pub fn reach(&self) -> f64 {
         self.arm.links.iter().map(Link::length).sum()
     }

@@ -119,7 +119,12 @@ impl Model {
         Ok(())
     }
 
-    /// Mass matrix M(q), symmetric positive definite, into `d.mass_matrix`.
+    /// Mass matrix M(q), symmetric positive definite, into `d.mass_matrix` (nq × nq; kg·m² on
+    /// the angles, kg on the base translation, kg·m between them).
+    ///
+    /// # Errors
+    ///
+    /// `q` of the wrong length or not finite.
     pub fn mass_matrix<'d>(
         &self,
         d: &'d mut Data,
@@ -131,7 +136,12 @@ impl Model {
         Ok(&d.mass_matrix)
     }
 
-    /// Bias h(q, q̇) = C(q, q̇)q̇ + G(q), into `d.bias`.
+    /// Bias h(q, q̇) = C(q, q̇)q̇ + G(q), into `d.bias`: the generalized force (N·m on angles,
+    /// N on the base translation) the actuators must supply to keep q̈ = 0.
+    ///
+    /// # Errors
+    ///
+    /// `q` or `qd` of the wrong length or not finite.
     pub fn bias<'d>(
         &self,
         d: &'d mut Data,
@@ -147,6 +157,10 @@ impl Model {
     }
 
     /// Gravity vector G(q) = ∂V/∂q (zero on a free-floating base), into `d.gravity`.
+    ///
+    /// # Errors
+    ///
+    /// `q` of the wrong length or not finite.
     pub fn gravity_vector<'d>(
         &self,
         d: &'d mut Data,
@@ -157,7 +171,11 @@ impl Model {
 
     /// Gravity vector of this chain as if it stood on the ground under `g` — what a controller
     /// with a ground model computes, whatever the plant's actual environment — into
-    /// `d.gravity`.
+    /// `d.gravity`. `g` (m/s², along −y) is not checked against [`crate::MAX_GRAVITY`].
+    ///
+    /// # Errors
+    ///
+    /// `q` of the wrong length or not finite.
     pub fn gravity_vector_for<'d>(
         &self,
         d: &'d mut Data,
@@ -174,6 +192,10 @@ impl Model {
 
     /// [`Model::gravity_vector_for`] into a caller's buffer of nq values: the form a
     /// controller's gravity compensation calls every sample.
+    ///
+    /// # Errors
+    ///
+    /// `q` of the wrong length or not finite; `out` not nq long (`"gravity output"`).
     pub fn gravity_into(
         &self,
         d: &mut Data,
@@ -195,7 +217,11 @@ impl Model {
     }
 
     /// Coriolis matrix C(q, q̇) with C q̇ + G = h and Ṁ − 2C skew-symmetric, into
-    /// `d.coriolis_matrix`.
+    /// `d.coriolis_matrix` (nq × nq).
+    ///
+    /// # Errors
+    ///
+    /// `q` or `qd` of the wrong length or not finite.
     pub fn coriolis_matrix<'d>(
         &self,
         d: &'d mut Data,
@@ -230,7 +256,13 @@ impl Model {
     }
 
     /// Inverse dynamics τ = M(q) a + h(q, q̇) (nq values: on a free base the first three are the
-    /// force and torque on the base), into `d.tau`.
+    /// force and torque on the base, zero when `a` is an acceleration the free arm can have
+    /// unforced), into `d.tau`. `a` is a generalized acceleration of nq values. Also leaves M
+    /// in `d.mass_matrix` and h in `d.bias`.
+    ///
+    /// # Errors
+    ///
+    /// `q`, `qd` or `a` of the wrong length or not finite.
     pub fn inverse_dynamics<'d>(
         &self,
         d: &'d mut Data,
@@ -252,8 +284,14 @@ impl Model {
         Ok(&d.tau)
     }
 
-    /// Forward dynamics q̈ = M⁻¹(τ − h); `tau` holds one torque per joint. Allocation-free: the
-    /// result lives in `d.qdd`.
+    /// Forward dynamics q̈ = M⁻¹(τ − h); `tau` holds one torque per joint (N·m; the base of a
+    /// free arm is unforced). Returns the nq generalized accelerations (rad/s², and m/s² for
+    /// the base translation). Allocation-free: the result lives in `d.qdd`.
+    ///
+    /// # Errors
+    ///
+    /// `q`, `qd` (nq) or `tau` (n) of the wrong length or not finite;
+    /// [`ModelError::NotPositiveDefinite`] if M cannot be factorised.
     pub fn forward_dynamics<'d>(
         &self,
         d: &'d mut Data,
@@ -267,7 +305,10 @@ impl Model {
     }
 
     /// [`Model::forward_dynamics`] without the argument checks, for integrators that already
-    /// know the sizes. A non-finite state still surfaces as a factorisation error.
+    /// know the sizes. A non-finite joint angle surfaces as a factorisation error
+    /// ([`ModelError::NotPositiveDefinite`]), but a non-finite rate, torque or base position
+    /// (x0, y0) does not enter M and comes out as non-finite accelerations in an `Ok`: the
+    /// caller checks the result. Arguments of the wrong length may panic.
     pub fn forward_dynamics_unchecked<'d>(
         &self,
         d: &'d mut Data,
@@ -303,7 +344,11 @@ impl Model {
         Ok(d.qdd.as_slice())
     }
 
-    /// Kinetic energy ½ Σ (m |v_c|² + I ω²), computed from body velocities (not from M).
+    /// Kinetic energy ½ Σ (m |v_c|² + I ω²), J, computed from body velocities (not from M).
+    ///
+    /// # Errors
+    ///
+    /// `q` or `qd` of the wrong length or not finite.
     pub fn kinetic_energy(&self, d: &mut Data, q: &[f64], qd: &[f64]) -> Result<f64, ModelError> {
         self.check_state(q, Some(qd))?;
         self.pass(d, q, Some(qd));
@@ -318,7 +363,12 @@ impl Model {
             .sum())
     }
 
-    /// Potential energy Σ m g y_c, zero at y = 0 (zero in orbit).
+    /// Potential energy Σ m g y_c, J, zero at y = 0 (joint 1's height on a fixed mount; zero
+    /// everywhere in orbit).
+    ///
+    /// # Errors
+    ///
+    /// `q` of the wrong length or not finite.
     pub fn potential_energy(&self, d: &mut Data, q: &[f64]) -> Result<f64, ModelError> {
         self.check_state(q, None)?;
         self.pass(d, q, None);
@@ -331,7 +381,11 @@ impl Model {
             .sum())
     }
 
-    /// Centre of mass of every moving body, world frame.
+    /// Centre of mass of every moving body (the base included on a free mount), world frame, m.
+    ///
+    /// # Errors
+    ///
+    /// `q` of the wrong length or not finite.
     pub fn center_of_mass(&self, d: &mut Data, q: &[f64]) -> Result<Vector2<f64>, ModelError> {
         self.check_state(q, None)?;
         self.pass(d, q, None);
@@ -344,7 +398,11 @@ impl Model {
         Ok(Vector2::new(d.root[0] + s[0] / mt, d.root[1] + s[1] / mt))
     }
 
-    /// Linear momentum Σ m v_c of every moving body.
+    /// Linear momentum Σ m v_c of every moving body, kg·m/s (conserved on a free base).
+    ///
+    /// # Errors
+    ///
+    /// `q` or `qd` of the wrong length or not finite.
     pub fn linear_momentum(
         &self,
         d: &mut Data,
@@ -360,7 +418,12 @@ impl Model {
         Ok(p)
     }
 
-    /// Angular momentum about the world origin, Σ (m c × v_c + I ω).
+    /// Angular momentum about the world origin, Σ (m c × v_c + I ω), kg·m²/s (conserved on a
+    /// free base).
+    ///
+    /// # Errors
+    ///
+    /// `q` or `qd` of the wrong length or not finite.
     pub fn angular_momentum(&self, d: &mut Data, q: &[f64], qd: &[f64]) -> Result<f64, ModelError> {
         self.check_state(q, Some(qd))?;
         self.pass(d, q, Some(qd));

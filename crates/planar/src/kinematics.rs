@@ -25,6 +25,7 @@ crate::keyword_serde!(Elbow {
 });
 
 impl Elbow {
+    /// The keyword of the branch in scenario files: `"positive"` or `"negative"`.
     pub fn name(self) -> &'static str {
         match self {
             Elbow::Positive => "positive",
@@ -47,7 +48,12 @@ impl std::str::FromStr for Elbow {
 }
 
 impl Model {
-    /// End-effector position in the world frame.
+    /// End-effector position in the world frame, m (on a free base it includes the base's
+    /// position and attitude).
+    ///
+    /// # Errors
+    ///
+    /// `q` of the wrong length or not finite.
     pub fn end_effector(&self, d: &mut Data, q: &[f64]) -> Result<Vector2<f64>, ModelError> {
         self.check_len("q", q, self.nq())?;
         self.pass(d, q, None);
@@ -55,7 +61,11 @@ impl Model {
     }
 
     /// Jacobian ∂(x, y)/∂q of the end effector over every generalized coordinate (2 × nq),
-    /// into `d.jacobian`.
+    /// into `d.jacobian`: columns in m/rad for angles, the identity for (x0, y0) on a free base.
+    ///
+    /// # Errors
+    ///
+    /// `q` of the wrong length or not finite.
     pub fn jacobian<'d>(&self, d: &'d mut Data, q: &[f64]) -> Result<&'d DMatrix<f64>, ModelError> {
         self.check_len("q", q, self.nq())?;
         self.pass(d, q, None);
@@ -75,7 +85,13 @@ impl Model {
     /// Generalized Jacobian J* = J_m − J_b H_b⁻¹ H_bm (2 × n), into `d.generalized_jacobian`:
     /// end-effector velocity per joint rate when the arm's total momentum is zero and the base
     /// reacts freely (Umetani–Yoshida). On a fixed mount there is no base to react and J* is the
-    /// ordinary 2 × n Jacobian. Also leaves J in `d.jacobian` and M in `d.mass_matrix`.
+    /// ordinary 2 × n Jacobian. Also leaves J in `d.jacobian` and M in `d.mass_matrix` (M only
+    /// on a free mount).
+    ///
+    /// # Errors
+    ///
+    /// `q` of the wrong length or not finite; [`ModelError::NotPositiveDefinite`] if the base
+    /// block of M cannot be factorised.
     pub fn generalized_jacobian<'d>(
         &self,
         d: &'d mut Data,
@@ -104,7 +120,13 @@ impl Model {
     }
 
     /// Closed-form inverse kinematics of a 2-link arm, for a target given relative to joint 1
-    /// in the frame where the base attitude is zero. Returns `[q1, q2]` on the chosen branch.
+    /// in the frame where the base attitude is zero. Returns `[q1, q2]` on the chosen branch,
+    /// rad, q1 wrapped into (−π, π].
+    ///
+    /// # Errors
+    ///
+    /// [`ModelError::IkNeedsTwoLinks`] unless the arm has two links; otherwise as
+    /// [`two_link_ik`].
     pub fn inverse_kinematics(
         &self,
         target: Vector2<f64>,
@@ -121,6 +143,15 @@ impl Model {
 /// Closed-form 2-link inverse kinematics under eq. (1): x = −l1 sin q1 − l2 sin(q1+q2),
 /// y = l1 cos q1 + l2 cos(q1+q2). Rotating the frame by −90° (X = y, Y = −x) turns this into the
 /// textbook form X = l1 cos q1 + l2 cos(q1+q2), Y = l1 sin q1 + l2 sin(q1+q2).
+///
+/// `l1`, `l2` are the link lengths (m), `target` the point relative to joint 1 (m). Returns
+/// `[q1, q2]` (rad) with q1 wrapped into (−π, π] and q2 in [0, π] or [−π, 0] by `elbow`.
+///
+/// # Errors
+///
+/// [`ModelError::Unreachable`] when the target is not finite or lies outside the annulus
+/// |l1 − l2| ≤ r ≤ l1 + l2 by more than 1e-12·(l1 + l2) (points within that round-off are
+/// moved onto the edge).
 pub fn two_link_ik(
     l1: f64,
     l2: f64,
@@ -164,7 +195,8 @@ pub fn wrap_angle(a: f64) -> f64 {
     w
 }
 
-/// Jacobian of eq. (1) for a 2-link arm at joint angles `q`.
+/// Jacobian ∂(x, y)/∂(q1, q2) of eq. (1) for a 2-link arm of link lengths `l1`, `l2` (m) at
+/// joint angles `q` (rad), on a fixed base: rows x and y, m/rad.
 pub fn two_link_jacobian(l1: f64, l2: f64, q: [f64; 2]) -> Matrix2<f64> {
     let (s1, c1) = q[0].sin_cos();
     let (s12, c12) = (q[0] + q[1]).sin_cos();
@@ -176,7 +208,12 @@ pub fn two_link_jacobian(l1: f64, l2: f64, q: [f64; 2]) -> Matrix2<f64> {
     )
 }
 
-/// Joint rates q̇ = J⁻¹ ẋ for a 2-link arm; a singular J (stretched or folded arm) is an error.
+/// Joint rates q̇ = J⁻¹ ẋ (rad/s) for a 2-link arm of link lengths `l1`, `l2` (m) at joint
+/// angles `q` (rad), for an end-effector velocity `xdot` (m/s).
+///
+/// # Errors
+///
+/// [`ModelError::SingularJacobian`] when |sin q2| ≤ 1e-9 (the arm stretched out or folded).
 pub fn two_link_joint_rates(
     l1: f64,
     l2: f64,

@@ -7,6 +7,13 @@ use crate::error::ModelError;
 use spacearm_integrate::{OdeState, OdeSystem};
 
 /// ẋ = (q̇, M⁻¹(τ − h)) with `tau` held. Owns its scratch [`Data`], borrows the model.
+///
+/// The state is `[q; q̇]`, 2·nq values in the order of the model's generalized coordinates; the
+/// time argument is ignored (the dynamics is autonomous while the torque is held). A state of
+/// the wrong length is [`ModelError::Dimension`], a non-finite joint angle
+/// [`ModelError::NotPositiveDefinite`] (M cannot be factorised); a non-finite rate or base
+/// position is not an error and gives a non-finite derivative (see
+/// [`Model::forward_dynamics_unchecked`]).
 #[derive(Debug, Clone)]
 pub struct ArmOde<'m> {
     model: &'m Model,
@@ -16,6 +23,7 @@ pub struct ArmOde<'m> {
 }
 
 impl<'m> ArmOde<'m> {
+    /// The arm with zero torque held.
     pub fn new(model: &'m Model) -> Self {
         ArmOde {
             model,
@@ -24,17 +32,23 @@ impl<'m> ArmOde<'m> {
         }
     }
 
+    /// The model being integrated.
     pub fn model(&self) -> &'m Model {
         self.model
     }
 
-    /// Hold new joint torques (one per joint).
+    /// Hold new joint torques, N·m, one per joint, until the next call.
+    ///
+    /// # Errors
+    ///
+    /// [`ModelError::Dimension`] or [`ModelError::NotFinite`]; the torque held is then unchanged.
     pub fn set_torque(&mut self, tau: &[f64]) -> Result<(), ModelError> {
         self.model.check_len("tau", tau, self.model.n_joints())?;
         self.tau.copy_from_slice(tau);
         Ok(())
     }
 
+    /// The joint torques held, N·m.
     pub fn torque(&self) -> &[f64] {
         &self.tau
     }

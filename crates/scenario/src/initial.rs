@@ -47,7 +47,10 @@ pub enum IkSolver {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct IkSpec {
+    /// `base-frame` (the paper's reading, the default) or `generalized-jacobian` (the path
+    /// followed in the inertial frame on a free base): see [`IkMode`].
     pub mode: IkMode,
+    /// The 2-link closed form's branch: `positive` (q2 ≥ 0, the default) or `negative`.
     pub elbow: Elbow,
     /// `closed-form` (the 2-link planar arm's, its default) or `dls` (any arm).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -102,14 +105,19 @@ impl IkSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct InitialSpec {
+    /// Joint angles at t = 0, one per joint, rad (m for a prismatic joint), within
+    /// ±[`MAX_INITIAL_ANGLE`]; absent, the reference's q_d(0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub q: Option<Vec<f64>>,
+    /// Joint rates at t = 0, one per joint, rad/s; absent, zero.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub qd: Option<Vec<f64>>,
-    /// Free base pose [x0, y0, θ0].
+    /// Free base pose [x0, y0, θ0] (m, m, rad) of the planar arm; refused on a fixed base and
+    /// for a URDF arm.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub base: Option<[f64; 3]>,
-    /// Free base velocity [ẋ0, ẏ0, θ̇0].
+    /// Free base velocity [ẋ0, ẏ0, θ̇0] (m/s, m/s, rad/s) of the planar arm; refused as
+    /// `base` is.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub base_velocity: Option<[f64; 3]>,
 }

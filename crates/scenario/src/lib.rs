@@ -5,6 +5,7 @@
 //!
 //! Key paths (`controller.fuzzy.k2`) are named here and only here: domain code returns typed
 //! errors, and this layer says which key of the file set the value.
+#![warn(missing_docs)]
 
 mod initial;
 pub mod load;
@@ -44,26 +45,38 @@ use spacearm_sim::record::Record;
 use spacearm_sim::reference::JointReference;
 use spacearm_sim::trajectory::Samples;
 
-/// A whole scenario file.
+/// A whole scenario file. Only `[plant]` and `[controller]` are required; every other
+/// section has the paper's default (docs/choices.md). Unknown keys are parse errors.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
+    /// The name of the run and of its output files (checked by [`check_name`]); absent, the
+    /// scenario file's stem.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
+    /// Free text for the reader, carried into the outputs (`summary.json`, the report page).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub description: Option<String>,
+    /// `[plant]`: the arm (planar or URDF), its mount and gravity, actuator limits.
     pub plant: PlantSpec,
+    /// `[trajectory]`: the desired path, in task or joint space (default: eq. 9's circle).
     #[serde(default)]
     pub trajectory: TrajectorySpec,
+    /// `[ik]`: how a task-space path becomes joint references.
     #[serde(default)]
     pub ik: IkSpec,
+    /// `[controller]`: the control law, chosen by its `kind`, and its parameters.
     pub controller: ControllerSection,
+    /// `[simulation]`: run length, control period, integrator.
     #[serde(default)]
     pub simulation: SimulationSpec,
+    /// `[initial]`: the starting state (default: on the reference, at rest).
     #[serde(default)]
     pub initial: InitialSpec,
+    /// `[release]`: a ground-to-orbit release during the run, if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub release: Option<ReleaseSpec>,
+    /// `[sensor]`: noise on what the controller measures, if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sensor: Option<SensorSpec>,
 }
@@ -81,15 +94,24 @@ pub struct Resources {
     pub urdf: Option<(String, String)>,
 }
 
-/// A validated scenario, ready to run.
+/// A validated scenario, ready to run. Immutable once built: [`Case::run`] may be called from
+/// several threads at once, and every run of one case gives the same record.
 #[derive(Debug, Clone)]
 pub struct Case {
+    /// The name of the run (the scenario's `name`, or the file's stem), valid as a file name.
     pub name: String,
     /// The simulated plant: the planar arm, or a spatial tree from URDF.
     pub plant: Arc<dyn Robot>,
+    /// The desired joint positions, rates and accelerations at every control sample.
     pub reference: JointReference,
+    /// The controller, built for the nominal plant (`plant.perturbation` leaves it unchanged).
     pub controller: Arc<dyn DynController>,
+    /// The starting state `[q; v]` of the simulated plant, every generalized coordinate: for
+    /// the planar arm `[x0, y0, θ0,] q1..qn` then their rates; for a URDF tree Pinocchio's
+    /// configuration (a free-flyer's `[x y z qx qy qz qw]` first) then its velocity
+    /// (`[v ω]` in the base frame first).
     pub x0: Vec<f64>,
+    /// How the plant is integrated between control samples.
     pub integrator: Integrator,
     /// Ground-to-orbit release: the sample at which it happens and the orbiting plant.
     pub release: Option<(usize, Arc<dyn Robot>)>,
@@ -102,6 +124,14 @@ pub struct Case {
 }
 
 impl Case {
+    /// Run the closed loop over the whole grid and return its record.
+    ///
+    /// # Errors
+    ///
+    /// The simulation's [`SimError`]s (a state that diverged, an integrator that gave up, a
+    /// controller that failed), with errors about the case's own inputs (the initial state, the
+    /// release, the work asked for, the fuzzy system, the gravity model, the path) turned into
+    /// [`SimError::Invalid`] naming the scenario key behind them.
     pub fn run(&self) -> Result<Record, SimError> {
         self.run_reporting(None)
     }
@@ -177,6 +207,8 @@ impl Scenario {
         self.controller.spec().files()
     }
 
+    /// The CSV file a `csv` or `joint-csv` trajectory names (relative to the scenario), for the
+    /// caller to load into [`Resources::samples`] or [`Resources::joint_waypoints`].
     pub fn csv_file(&self) -> Option<&str> {
         match &self.trajectory {
             TrajectorySpec::Csv { file, .. } | TrajectorySpec::JointCsv { file } => Some(file),
@@ -189,7 +221,14 @@ impl Scenario {
         self.plant.model.as_deref()
     }
 
-    /// Validate everything and build the runnable case, section by section.
+    /// Validate everything and build the runnable case, section by section; `fallback_name`
+    /// names the case when the scenario has no `name`.
+    ///
+    /// # Errors
+    ///
+    /// [`SimError::Invalid`] naming the key of the first value refused (`simulation.dt`,
+    /// `plant.arm.links[1].mass`, …) and why; a file named by the scenario but missing from
+    /// `res` is refused at the key that names it.
     pub fn build(&self, fallback_name: &str, res: &Resources) -> Result<Case, SimError> {
         if let Some(name) = &self.name {
             check_name(name)?;

@@ -36,7 +36,9 @@ impl Files for Disk {
 /// would exhaust the memory of the machine reading it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ReadLimit {
+    /// The most bytes accepted.
     pub max_bytes: usize,
+    /// The kind of file, as the refusal names it (`"a TOML file"`).
     pub what: &'static str,
 }
 
@@ -511,6 +513,7 @@ fn file_stem(path: &Path) -> String {
 /// before each build.
 #[derive(Clone)]
 pub struct Template {
+    /// The scenario file: errors name it, and the files it names are read relative to it.
     pub path: PathBuf,
     /// The scenario's `name`, else its file's stem.
     pub name: String,
@@ -520,6 +523,13 @@ pub struct Template {
 }
 
 impl Template {
+    /// Read and parse the scenario file at `path` (its named files are read from disk when a
+    /// case is built).
+    ///
+    /// # Errors
+    ///
+    /// The file cannot be read or exceeds [`ReadLimit::TOML`]; the TOML or the schema is wrong
+    /// (file, line, column and key); the `name` is not a valid name.
     pub fn load(path: &Path) -> anyhow::Result<Self> {
         let text = read_text(path, ReadLimit::TOML)?;
         Self::from_text(path, text, Arc::new(Disk))

@@ -18,29 +18,43 @@ pub enum TrajectorySpec {
     /// `normal` (default: world z); absent, the centre is placed so that the circle starts at
     /// the end effector in `ik.posture` (see docs/choices.md).
     Circle {
+        /// Centre, m: (x, y) in the planar task frame (joint 1 at the origin), (x, y, z) in
+        /// the world for a URDF arm.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         center: Option<Vec<f64>>,
+        /// Radius, m (positive, at most [`MAX_RADIUS`]).
         radius: f64,
+        /// Time of one lap, s; non-zero, negative runs clockwise.
         period: f64,
+        /// Angle on the circle at t = 0, rad, from the plane's first axis (+x for the planar
+        /// arm), positive towards its second (+y).
         phase: f64,
+        /// Normal of the circle's plane, for a URDF arm only.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         normal: Option<[f64; 3]>,
     },
     /// Quintic rest-to-rest move. For a URDF arm `from` and `to` have three values, and `from`
     /// defaults to the end effector in `ik.posture`.
     PointToPoint {
+        /// Start point, m (required for the planar arm).
         #[serde(default, skip_serializing_if = "Option::is_none")]
         from: Option<Vec<f64>>,
+        /// End point, m.
         to: Vec<f64>,
+        /// When the move begins, s (default 0); the end effector rests at `from` before.
         start: f64,
+        /// How long the move lasts, s (positive); it rests at `to` after.
         duration: f64,
     },
     /// CSV of t, x, y (path relative to the scenario file). For a URDF arm the (x, y) are
     /// coordinates in the plane through `center` normal to `normal` (as the circle's).
     Csv {
+        /// The CSV file, relative to the scenario (absolute in the resolved scenario).
         file: String,
+        /// Origin of the samples' plane, m, for a URDF arm only.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         center: Option<Vec<f64>>,
+        /// Normal of the samples' plane, for a URDF arm only.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         normal: Option<[f64; 3]>,
     },
@@ -48,12 +62,17 @@ pub enum TrajectorySpec {
     /// a prismatic joint) reached at `times` (s, strictly increasing). No IK: any number of
     /// joints, planar or URDF.
     JointQuintic {
+        /// When each waypoint is reached, s, strictly increasing.
         times: Vec<f64>,
+        /// One joint vector per time.
         waypoints: Vec<Vec<f64>>,
     },
     /// Joint space: a CSV of `t, q1 … qn` (path relative to the scenario file) through which a
     /// cubic spline runs, as through the task-space CSV's rows.
-    JointCsv { file: String },
+    JointCsv {
+        /// The CSV file, relative to the scenario (absolute in the resolved scenario).
+        file: String,
+    },
 }
 
 /// The circle of eq. (9): centre (0.85, 0) m, radius 0.28 m, period 10 s.

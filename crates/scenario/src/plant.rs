@@ -10,7 +10,9 @@ use spacearm_sim::values::{Gains, bad, gravity};
 /// carries g, which the file gives as its own key.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum BaseKind {
+    /// `"fixed"`: bolted to the ground under gravity.
     Fixed,
+    /// `"free"`: a free-floating (planar) or free-flying (URDF) base in orbit, no gravity.
     Free,
 }
 
@@ -31,6 +33,8 @@ pub struct PlantSpec {
     /// A named arm (`table4`, the default), or give `[plant.arm]` instead.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub preset: Option<String>,
+    /// `[plant.arm]`: the planar arm's base body and links written out (SI units, see
+    /// [`Arm`]); the resolved scenario always holds it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub arm: Option<Arm>,
     /// Actuator limit |τ| ≤ limit, N·m: one number or one per joint; absent, unlimited (the
@@ -112,7 +116,9 @@ impl Perturbation {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum BodyScales {
+    /// One factor for every body.
     All(f64),
+    /// One factor per body, in the order above.
     PerBody(Vec<f64>),
 }
 

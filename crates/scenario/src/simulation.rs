@@ -20,8 +20,10 @@ pub const MIN_RTOL: f64 = 10.0 * f64::EPSILON;
 /// `simulation.integrator`: the keyword; the domain's [`Integrator`] carries its settings.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum IntegratorKind {
+    /// `"rk4"`: classical RK4, `substeps` equal steps per control period (the default).
     #[default]
     Rk4,
+    /// `"dopri5"`: adaptive Dormand–Prince 5(4) with `rtol` and `atol`.
     Dopri5,
 }
 
@@ -42,8 +44,9 @@ pub struct SimulationSpec {
     pub integrator: IntegratorKind,
     /// RK4 plant steps per control period.
     pub substeps: usize,
-    /// Dormand–Prince tolerances.
+    /// Dormand–Prince relative tolerance, at least [`MIN_RTOL`] (default 1e-9).
     pub rtol: f64,
+    /// Dormand–Prince absolute tolerance, positive, in the state's units (default 1e-12).
     pub atol: f64,
 }
 
@@ -64,15 +67,27 @@ impl Default for SimulationSpec {
 /// the integrator.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Grid {
+    /// Run length, s.
     pub duration: f64,
+    /// Control period, s.
     pub dt: f64,
+    /// Control periods in the run, `duration / dt` (a whole number); the record has
+    /// `steps + 1` samples.
     pub steps: usize,
+    /// The integrator with its settings.
     pub integrator: Integrator,
 }
 
 impl SimulationSpec {
     /// Validate the grid and the integrator, and refuse before any work a run whose RK4 steps
     /// exceed [`MAX_PLANT_STEPS`](spacearm_sim::closed_loop::MAX_PLANT_STEPS).
+    ///
+    /// # Errors
+    ///
+    /// [`SimError::Invalid`] at `simulation.duration` or `simulation.dt` (not positive, dt
+    /// longer than the run, not a whole number of periods, more than [`MAX_SAMPLES`]
+    /// samples), `simulation.substeps` (0, over [`MAX_SUBSTEPS`], or too much work in all),
+    /// `simulation.rtol` or `simulation.atol`.
     pub fn grid(&self) -> Result<Grid, SimError> {
         let duration = positive("simulation.duration", self.duration)?;
         let dt = positive("simulation.dt", self.dt)?;

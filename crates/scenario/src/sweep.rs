@@ -10,7 +10,9 @@ pub const MAX_RUNS: usize = 1_000_000;
 /// One varied key (dotted, e.g. `controller.fuzzy.k2`) and the values it takes.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Axis {
+    /// The dotted scenario key (normal form once in a [`SweepGrid`]).
     pub key: String,
+    /// The values tried, in order; each is judged by the scenario's own validation.
     pub values: Vec<toml::Value>,
 }
 
@@ -90,6 +92,7 @@ impl SweepGrid {
         Ok(SweepGrid { axes, runs })
     }
 
+    /// The axes, keys in normal form, in the order given (the first varies slowest).
     pub fn axes(&self) -> &[Axis] {
         &self.axes
     }

@@ -57,20 +57,30 @@ pub enum CmaStop {
 /// point and value so far.
 #[derive(Debug, Clone)]
 pub struct Generation<'a> {
+    /// Which run this generation belongs to: 1 for the first, 2 after the first restart, …
     pub run: usize,
+    /// Generations done in this run (1 after its first).
     pub generation: usize,
+    /// Cost evaluations so far, over every run, the start point included.
     pub evaluations: usize,
+    /// The best point evaluated so far, over every run.
     pub best: &'a [f64],
+    /// Its cost (NaN costs counted as `+∞`).
     pub best_value: f64,
 }
 
 /// The result: the best point evaluated (in the box) and why the search stopped.
 #[derive(Debug, Clone)]
 pub struct CmaOutcome {
+    /// The best point evaluated, in the box.
     pub x: Vec<f64>,
+    /// Its cost (`+∞` when every evaluation failed).
     pub value: f64,
+    /// Why the search ended.
     pub stop: CmaStop,
+    /// Cost evaluations, the start point included; at most `max_evaluations`.
     pub evaluations: usize,
+    /// Runs made: 1 plus the restarts.
     pub runs: usize,
 }
 
@@ -206,8 +216,10 @@ impl CmaEs {
         }
     }
 
-    /// Minimise `f` over the box from `x0`, calling `observe` after every generation. The
-    /// outcome is the best point evaluated, `x0` (clamped into the box) included.
+    /// Minimise `f` over the box from `x0` (`bounds.dim()` values), calling `observe` after
+    /// every generation. The outcome is the best point evaluated, `x0` (clamped into the box)
+    /// included. `f` is called from several threads at once (a generation in parallel); the
+    /// search is the same for the same seed whatever the number of threads.
     pub fn minimize(
         &self,
         f: impl Fn(&[f64]) -> f64 + Sync,

@@ -10,12 +10,19 @@
 /// Lower and upper bound of each coordinate.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Bounds {
+    /// Lower bound per coordinate.
     pub lo: Vec<f64>,
+    /// Upper bound per coordinate, above `lo`.
     pub hi: Vec<f64>,
 }
 
 impl Bounds {
     /// Bounds with lo < hi in every coordinate, all finite.
+    ///
+    /// # Errors
+    ///
+    /// A message when `lo` and `hi` differ in length or are empty, or naming the first
+    /// coordinate (1-based) whose bounds are not finite with lo < hi.
     pub fn new(lo: Vec<f64>, hi: Vec<f64>) -> Result<Self, String> {
         if lo.len() != hi.len() || lo.is_empty() {
             return Err(format!(
@@ -35,6 +42,7 @@ impl Bounds {
         Ok(Bounds { lo, hi })
     }
 
+    /// Number of coordinates.
     pub fn dim(&self) -> usize {
         self.lo.len()
     }
@@ -83,8 +91,9 @@ pub struct NelderMead {
     /// Stop when every vertex is within this fraction of each range from the best.
     pub size_tolerance: f64,
     /// Fresh simplices around the best point after convergence; the run ends when one finds
-    /// nothing better. A simplex can collapse onto a face of the box (trial points are
-    /// clamped) or stall away from the minimum; a restart undoes both.
+    /// nothing better (by more than `value_tolerance`). A simplex can stall away from the
+    /// minimum, or flatten where the change of variables does (near a face of the box, where
+    /// sin z turns); a restart undoes both.
     pub max_restarts: usize,
 }
 
@@ -120,13 +129,16 @@ pub struct Simplex {
     z: Vec<Vec<f64>>,
     /// The same vertices in the box.
     pub vertices: Vec<Vec<f64>>,
+    /// The cost at each vertex, ascending (NaN stored as `+∞`).
     pub values: Vec<f64>,
+    /// Iterations done (not reset by a restart).
     pub iterations: usize,
     /// Calls of the objective so far.
     pub evaluations: usize,
 }
 
 impl Simplex {
+    /// The best vertex and its cost.
     pub fn best(&self) -> (&[f64], f64) {
         (&self.vertices[0], self.values[0])
     }
@@ -148,10 +160,15 @@ impl Simplex {
 /// The result of a minimisation.
 #[derive(Debug, Clone)]
 pub struct Outcome {
+    /// The best point evaluated, in the box.
     pub x: Vec<f64>,
+    /// Its cost (`+∞` when every evaluation failed).
     pub value: f64,
+    /// Why the last run stopped.
     pub stop: Stop,
+    /// Iterations done, over every restart.
     pub iterations: usize,
+    /// Cost evaluations, over every restart.
     pub evaluations: usize,
 }
 
@@ -163,7 +180,8 @@ fn value_of(f: &mut impl FnMut(&[f64]) -> f64, x: &[f64], evaluations: &mut usiz
 
 impl NelderMead {
     /// The first simplex around `x0` (clamped into the box): one vertex per coordinate, a step
-    /// of `initial_step` of its range towards the box's wider side.
+    /// of `initial_step` of its range towards the box's wider side. `x0` must have
+    /// `bounds.dim()` values (a shorter one panics).
     pub fn start(&self, f: &mut impl FnMut(&[f64]) -> f64, bounds: &Bounds, x0: &[f64]) -> Simplex {
         let mut x = x0.to_vec();
         bounds.clamp(&mut x);
@@ -276,8 +294,9 @@ impl NelderMead {
     }
 
     /// Minimise `f` over the box from `x0`, calling `observe` after the start and each
-    /// iteration (for a history). The outcome is the best point evaluated, the start (clamped
-    /// into the box) included, so it is never worse than the start.
+    /// iteration (for a history; not after a restart's new simplex). The outcome is the best
+    /// point evaluated, the start (clamped into the box) included, so it is never worse than
+    /// the start. `x0` must have `bounds.dim()` values (a shorter one panics).
     pub fn minimize(
         &self,
         mut f: impl FnMut(&[f64]) -> f64,

@@ -47,6 +47,7 @@ impl Cost {
 /// The objective of a tuning run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Objective {
+    /// What each run's error is measured by.
     pub cost: Cost,
     /// Weight on effort: W × the worst joint's RMS torque (N·m) is added to each run's cost.
     pub effort: f64,
@@ -67,7 +68,8 @@ impl Objective {
     }
 
     /// A point's cost from its runs' metrics (`None` for a run that failed): the worst of
-    /// them, infinity when any failed.
+    /// them, infinity when any failed, 0 for no runs. A NaN run cost is ignored by the
+    /// maximum (metrics of a finished run are finite).
     pub fn point_cost<'a>(&self, runs: impl IntoIterator<Item = Option<&'a Metrics>>) -> f64 {
         runs.into_iter().fold(0.0f64, |c, m| {
             c.max(m.map_or(f64::INFINITY, |m| self.run_cost(m)))

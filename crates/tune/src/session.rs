@@ -14,13 +14,22 @@ use spacearm_sim::Metrics;
 /// One tuned key and its bounds.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Param {
+    /// The dotted scenario key (`controller.kp`, `controller.kp[1]`); a list key is set to
+    /// the one value for every entry.
     pub key: String,
+    /// Lower bound, in the key's unit.
     pub lo: f64,
+    /// Upper bound, in the key's unit.
     pub hi: f64,
 }
 
 /// The case of `source` with `x` written into the parameters' keys; `origin` names where the
 /// parameters came from in errors (the command-line option, say).
+///
+/// # Errors
+///
+/// A key the scenario cannot hold, or a value its validation refuses, blamed on `origin` and
+/// the key.
 pub fn case(
     source: &Template,
     (params, origin): (&[Param], &str),
@@ -35,6 +44,11 @@ pub fn case(
 
 /// The parameter's value in a resolved scenario: a number, or a list of equal numbers (one
 /// per joint); `origin` names where the key came from in errors.
+///
+/// # Errors
+///
+/// The resolved scenario has no such key, holds a list of different values (tuning sets one
+/// value for all joints), or holds something that is not a number.
 pub fn start_value(case: &Case, key: &str, origin: &str) -> anyhow::Result<f64> {
     let table = toml::Table::try_from(&case.resolved)
         .map_err(|e| anyhow::anyhow!("serialising the scenario: {e}"))?;
@@ -65,7 +79,10 @@ pub fn start_value(case: &Case, key: &str, origin: &str) -> anyhow::Result<f64> 
 /// One evaluated point: per scenario the case run and its metrics (or why it failed), and
 /// the combined cost.
 pub struct Evaluation {
+    /// One entry per scenario, in the order of the sources: the case and its metrics, or the
+    /// error (building or running) in words.
     pub runs: Vec<Result<(Case, Metrics), String>>,
+    /// The point's cost ([`Objective::point_cost`]): `+∞` when any run failed.
     pub cost: f64,
 }
 
@@ -101,14 +118,19 @@ pub type HistoryRow = (usize, usize, f64, Vec<f64>);
 /// What the search found: the best point evaluated, why the search stopped, its history (row 0
 /// the start point) and how many evaluated points had a failed run.
 pub struct Search {
+    /// The best point evaluated, one value per parameter.
     pub x: Vec<f64>,
+    /// Its cost.
     pub value: f64,
     /// For the summary line and tune.json.
     pub stop: &'static str,
     /// Nelder–Mead iterations or CMA-ES generations.
     pub iterations: usize,
+    /// Points evaluated (each point runs every scenario).
     pub evaluations: usize,
+    /// Row 0 the start point as given, then one row per iteration reported by the solver.
     pub history: Vec<HistoryRow>,
+    /// Evaluated points of which at least one run failed.
     pub failed: usize,
     /// CMA-ES only: how many times a run converged and the search began again.
     pub restarts: Option<usize>,
@@ -118,10 +140,13 @@ pub struct Search {
 /// objective.
 #[derive(Clone, Copy)]
 pub struct Problem<'a> {
+    /// The scenarios every point is run on; its cost is the worst of theirs.
     pub sources: &'a [Template],
+    /// The tuned keys, in the order of a point's coordinates.
     pub params: &'a [Param],
     /// Names the parameters' origin in errors (`--param` for the command line).
     pub origin: &'a str,
+    /// How the runs are scored.
     pub objective: &'a Objective,
 }
 

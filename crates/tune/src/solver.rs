@@ -11,21 +11,27 @@ pub struct Progress<'a> {
     pub iteration: usize,
     /// Cost evaluations so far.
     pub evaluations: usize,
-    /// The best point so far and its cost.
+    /// The best point evaluated so far.
     pub best: &'a [f64],
+    /// Its cost (NaN counted as `+∞`).
     pub best_value: f64,
 }
 
 /// What a search found: its best point evaluated, how it stopped, and its effort.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Found {
+    /// The best point evaluated, in the box.
     pub x: Vec<f64>,
+    /// Its cost.
     pub value: f64,
     /// Why it stopped, in words (`converged`, `iteration limit`, `evaluation limit`).
     pub stop: &'static str,
+    /// Iterations (Nelder–Mead steps, CMA-ES generations) done.
     pub iterations: usize,
+    /// Cost evaluations done.
     pub evaluations: usize,
-    /// How many times a converged run began again, where the solver reports it.
+    /// How many times a converged run began again, where the solver reports it (CMA-ES;
+    /// Nelder–Mead restarts too but does not count them: `None`).
     pub restarts: Option<usize>,
 }
 
@@ -35,7 +41,8 @@ pub trait Solver {
     fn name(&self) -> &'static str;
     /// Iterations it takes at most with `dims` parameters (for a progress bar).
     fn planned_iterations(&self, dims: usize) -> usize;
-    /// Minimise `f` over `bounds` from `x0`, calling `observe` after every iteration.
+    /// Minimise `f` over `bounds` from `x0` (`bounds.dim()` values), calling `observe` after
+    /// every iteration; returns the best point evaluated, the start included.
     fn minimize(
         &self,
         f: &(dyn Fn(&[f64]) -> f64 + Sync),

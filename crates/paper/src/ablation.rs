@@ -19,6 +19,7 @@ pub struct Variant {
     pub value: &'static str,
     /// Why this alternative is plausible.
     pub note: &'static str,
+    /// Change a scenario (the paper's ground or space case, as written) to this alternative.
     pub apply: fn(&mut Scenario),
 }
 
@@ -122,7 +123,10 @@ pub fn ablation_variants() -> Vec<Variant> {
 /// failed.
 #[derive(Debug, Clone)]
 pub struct AblationRow {
+    /// The alternative tried.
     pub variant: Variant,
+    /// The metrics of the fuzzy PID's ground case (Fig. 12) and space case (Fig. 13) under it,
+    /// or the error of the first run that failed.
     pub outcome: Result<(Metrics, Metrics), String>,
 }
 

@@ -30,6 +30,7 @@ pub enum PaperCase {
 }
 
 impl PaperCase {
+    /// Every case, in the paper's figure order (the order of [`crate::Reproduction::runs`]).
     pub const ALL: [PaperCase; 6] = [
         PaperCase::Fig09PidGround,
         PaperCase::Fig10PidSpace,
@@ -51,6 +52,7 @@ impl PaperCase {
         }
     }
 
+    /// One sentence saying what the case is (the scenario's `description`).
     pub fn description(self) -> &'static str {
         match self {
             PaperCase::Fig09PidGround => {
@@ -91,11 +93,18 @@ pub fn cases() -> Vec<Scenario> {
 /// (10 s bolted down, then 10 s free-floating, one run each).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum BeyondCase {
+    /// PID with a gravity estimate learnt online from 9.8 m/s², on the ground.
     AdaptiveGround,
+    /// The same adaptive PID on the free-floating base, where it should learn g = 0.
     AdaptiveSpace,
+    /// The paper's fuzzy PID in orbit, references through the generalized Jacobian (the end
+    /// effector on the circle in the inertial frame, not the base's).
     OrbitTaskSpace,
+    /// The paper's PID with its fixed 9.8 m/s² model through a release at [`RELEASE_AT`].
     ReleasePid,
+    /// The paper's fuzzy PID through a release.
     ReleaseFuzzy,
+    /// The adaptive PID through a release.
     ReleaseAdaptive,
 }
 
@@ -103,6 +112,7 @@ pub enum BeyondCase {
 pub const RELEASE_AT: f64 = 10.0;
 
 impl BeyondCase {
+    /// Every run beyond the paper, in report order (the order of [`crate::Reproduction::beyond`]).
     pub const ALL: [BeyondCase; 6] = [
         BeyondCase::AdaptiveGround,
         BeyondCase::AdaptiveSpace,
@@ -119,6 +129,7 @@ impl BeyondCase {
         BeyondCase::ReleaseAdaptive,
     ];
 
+    /// The run's name: its scenario's `name`, its folder and CSV.
     pub fn name(self) -> &'static str {
         match self {
             BeyondCase::AdaptiveGround => "beyond-adaptive-ground",
@@ -130,6 +141,7 @@ impl BeyondCase {
         }
     }
 
+    /// One sentence saying what the run is (the scenario's `description`).
     pub fn description(self) -> &'static str {
         match self {
             BeyondCase::AdaptiveGround => {
@@ -153,6 +165,8 @@ impl BeyondCase {
         }
     }
 
+    /// The run's scenario: the paper's arm, circle and settings with this run's controller,
+    /// base and (for the releases) 20 s with a release at [`RELEASE_AT`].
     pub fn scenario(self) -> Scenario {
         let ground = (BaseKind::Fixed, Some(params::G));
         let ((base, g), controller) = match self {

@@ -17,9 +17,13 @@ pub const STEADY_STATE_RATIO: f64 = 10.0;
 /// One claim of the paper and its verdict.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Claim {
+    /// `C1` to `C6`, in the order of the paper's conclusions.
     pub id: &'static str,
+    /// The claim as the paper makes it, with the figures it rests on.
     pub statement: &'static str,
+    /// Whether the numbers bear it out, by the threshold stated in `evidence`.
     pub holds: bool,
+    /// The numbers the verdict rests on, and its threshold, in one paragraph.
     pub evidence: String,
 }
 
@@ -40,15 +44,22 @@ fn fmt_list(v: &[f64], digits: usize) -> String {
 
 /// The metrics of the six cases, by name.
 pub struct PaperResults<'a> {
+    /// Fig. 9: PID with gravity compensation, ground.
     pub pid_ground: &'a Metrics,
+    /// Fig. 10: the same PID in orbit.
     pub pid_space: &'a Metrics,
+    /// Fig. 12: fuzzy PID, ground at 9.8 m/s².
     pub fuzzy_ground: &'a Metrics,
+    /// Fig. 13: fuzzy PID in orbit.
     pub fuzzy_space: &'a Metrics,
+    /// Fig. 14: fuzzy PID, ground at 4.9 m/s².
     pub fuzzy_g49: &'a Metrics,
+    /// Fig. 15: fuzzy PID, ground at 1.0 m/s².
     pub fuzzy_g10: &'a Metrics,
 }
 
-/// Judge the paper's conclusions from the numbers, each with its threshold in the evidence.
+/// Judge the paper's conclusions from the numbers, each with its threshold in the evidence:
+/// C1 to C6 in order. The metrics must be of two-joint runs (C4 and C5 compare per joint).
 pub fn judge(r: &PaperResults) -> Vec<Claim> {
     let tol = format!(
         "Threshold: RMS and final (mean |e| over the last second) joint error <= {TRACK_TOLERANCE} rad on every joint"

@@ -1,6 +1,7 @@
 //! The paper as an application of spacearm: its section 4 as data and computation, its six simulation cases, the claims of its
 //! conclusions judged from the numbers, an ablation over the choices it leaves open, the runs
 //! beyond it, and the report's text.
+#![warn(missing_docs)]
 
 mod ablation;
 mod cases;

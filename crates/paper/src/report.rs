@@ -16,6 +16,7 @@ use spacearm_sim::metrics::worst;
 
 /// What the report shows besides the numbers: the figure files written beside it.
 pub struct Inputs<'a> {
+    /// The numbers: every run, the verdicts, the ablation, the study.
     pub rep: &'a Reproduction,
     /// Figure files of each paper case (in [`PaperCase::ALL`] order), relative to its folder.
     pub figures: &'a [Vec<String>],
@@ -54,6 +55,9 @@ fn verdict(holds: bool) -> &'static str {
     }
 }
 
+/// The whole `report.md` of `spacearm reproduce`: the verdicts on C1–C6, the reasons, the
+/// tables of every run, the ablation, the runs beyond the paper, the study and the open
+/// choices, with the figures of `inp` linked by their relative paths.
 pub fn markdown(inp: &Inputs) -> String {
     let mut s = String::new();
     let w = &mut s;

@@ -15,8 +15,11 @@ use spacearm_sim::record::Record;
 /// A case built and run.
 #[derive(Debug, Clone)]
 pub struct Run {
+    /// The case as built (its resolved scenario included).
     pub case: Case,
+    /// Its time series.
     pub record: Record,
+    /// Its tracking and effort metrics.
     pub metrics: Metrics,
 }
 
@@ -27,6 +30,7 @@ pub struct Reproduction {
     pub runs: Vec<Run>,
     /// The runs beyond the paper, in [`BeyondCase::ALL`] order.
     pub beyond: Vec<Run>,
+    /// The verdicts on C1–C6, judged from `runs`.
     pub claims: Vec<Claim>,
     /// The defaults first, then each open choice changed alone.
     pub ablation: Vec<AblationRow>,
@@ -34,15 +38,18 @@ pub struct Reproduction {
     pub gravity_load: Vec<f64>,
     /// The shipped tuned controllers of the study, and their re-runs.
     pub study_presets: Presets,
+    /// The shipped study controllers re-run in every environment under every variant.
     pub study: Evaluation,
 }
 
 impl Reproduction {
+    /// The run of one paper case.
     pub fn run(&self, case: PaperCase) -> &Run {
         let i = PaperCase::ALL.iter().position(|c| *c == case);
         &self.runs[i.expect("every case is in ALL")]
     }
 
+    /// The run of one case beyond the paper.
     pub fn beyond_run(&self, case: BeyondCase) -> &Run {
         let i = BeyondCase::ALL.iter().position(|c| *c == case);
         &self.beyond[i.expect("every case is in ALL")]
@@ -78,7 +85,16 @@ fn build_and_run(s: &Scenario) -> Result<Run, SimError> {
     })
 }
 
-/// Run everything; `progress` is called with each finished step's name (from worker threads).
+/// Run everything; `progress` is called with each finished step's name (from worker threads):
+/// each paper case, each run beyond it, each ablation variant (its two runs), each study run,
+/// [`steps`] in all with the shipped presets. The numbers do not depend on the number of
+/// threads.
+///
+/// # Errors
+///
+/// A paper case or a run beyond it that fails to build or run ([`SimError::Case`] naming it),
+/// the shipped study presets not parsing, or a study controller unknown. A failed ablation
+/// variant or study run is not an error: it is recorded in its row.
 pub fn reproduce(progress: &(dyn Fn(&str) + Sync)) -> Result<Reproduction, SimError> {
     let run_all = |list: Vec<Scenario>| -> Result<Vec<Run>, SimError> {
         list.par_iter()

@@ -29,6 +29,7 @@ pub enum Contender {
 }
 
 impl Contender {
+    /// Every contender, in the study's table order.
     pub const ALL: [Contender; 7] = [
         Contender::Pid,
         Contender::PidGravity,
@@ -39,6 +40,7 @@ impl Contender {
         Contender::TunedFuzzy,
     ];
 
+    /// The name presets and tables use.
     pub fn name(self) -> &'static str {
         match self {
             Contender::Pid => "pid",
@@ -51,10 +53,12 @@ impl Contender {
         }
     }
 
+    /// The contender of a [`Contender::name`], if any.
     pub fn from_name(name: &str) -> Option<Contender> {
         Contender::ALL.into_iter().find(|c| c.name() == name)
     }
 
+    /// A short label for tables.
     pub fn description(self) -> &'static str {
         match self {
             Contender::Pid => "PID",

@@ -19,12 +19,14 @@ pub enum Environment {
 }
 
 impl Environment {
+    /// The three environments, in table order.
     pub const ALL: [Environment; 3] = [
         Environment::Ground,
         Environment::Orbit,
         Environment::Release,
     ];
 
+    /// The name tables and scenario names use.
     pub fn name(self) -> &'static str {
         match self {
             Environment::Ground => "ground",
@@ -57,6 +59,7 @@ pub enum Variant {
 }
 
 impl Variant {
+    /// Every variant, [`Variant::Nominal`] first.
     pub const ALL: [Variant; 6] = [
         Variant::Nominal,
         Variant::Heavier,
@@ -66,6 +69,7 @@ impl Variant {
         Variant::SlowControl,
     ];
 
+    /// The label tables use.
     pub fn name(self) -> &'static str {
         match self {
             Variant::Nominal => "nominal",

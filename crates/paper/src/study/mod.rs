@@ -30,15 +30,23 @@ pub const SHIPPED: &str = include_str!("../../../../presets/study.toml");
 pub struct Presets {
     /// The command that wrote them.
     pub command: String,
+    /// Seed of every contender's CMA-ES search.
     pub seed: u64,
     /// Evaluation budget of each contender's search.
     pub max_evaluations: usize,
+    /// The actuator limits and the effort price the contenders were tuned under.
     pub budget: Budget,
+    /// One tuned controller per contender, in the order they were tuned.
     pub tuned: Vec<Tuned>,
 }
 
 impl Presets {
     /// Read presets from TOML text.
+    ///
+    /// # Errors
+    ///
+    /// [`SimError::Invalid`] at `study presets` when the text is not TOML or not this schema
+    /// (unknown keys are refused).
     pub fn parse(text: &str) -> Result<Presets, SimError> {
         toml::from_str(text).map_err(|e| SimError::Invalid {
             key: "study presets".into(),
@@ -51,6 +59,7 @@ impl Presets {
         Presets::parse(SHIPPED)
     }
 
+    /// The presets as TOML text, as `spacearm study` writes `presets/study.toml`.
     pub fn to_toml(&self) -> String {
         toml::to_string(self).expect("presets are plain data")
     }
@@ -64,8 +73,11 @@ impl Presets {
 /// One re-run of a tuned contender.
 #[derive(Debug, Clone, Serialize)]
 pub struct Row {
+    /// The controller.
     pub contender: Contender,
+    /// Where it ran.
     pub environment: Environment,
+    /// What was changed from the tuning conditions.
     pub variant: Variant,
     /// The score, or why the run failed.
     pub score: Result<Score, String>,
@@ -76,7 +88,9 @@ pub struct Row {
 pub struct Evaluation {
     /// The contenders evaluated, in the presets' order.
     pub contenders: Vec<Contender>,
+    /// The budget the runs were made under (the presets').
     pub budget: Budget,
+    /// One row per contender, environment and variant.
     pub rows: Vec<Row>,
     /// The nominal release runs, in the contenders' order (those that ran).
     pub releases: Vec<(Contender, Record)>,
@@ -102,8 +116,11 @@ pub fn holding_torque(variant: Variant) -> Result<Vec<f64>, SimError> {
 /// perturbations it still does.
 #[derive(Debug, Clone, Serialize)]
 pub struct Verdict {
+    /// The controller judged.
     pub contender: Contender,
+    /// Whether it needs no model of the arm ([`Contender::model_free`]).
     pub model_free: bool,
+    /// Whether it tracks well in all three environments, nominal.
     pub tracks_everywhere: bool,
     /// Environments where it does not track well (nominal).
     pub fails_in: Vec<Environment>,
@@ -136,7 +153,11 @@ pub fn runs_per_contender() -> usize {
 }
 
 /// Re-run every contender of `presets` in every environment under every variant, in
-/// parallel; `progress` is called after each run.
+/// parallel; `progress` is called after each run. A run that fails is a row with its error.
+///
+/// # Errors
+///
+/// A preset naming an unknown controller, or the payload's holding torque not computable.
 pub fn evaluate(presets: &Presets, progress: &(dyn Fn() + Sync)) -> Result<Evaluation, SimError> {
     let mut jobs = Vec::new();
     let mut contenders = Vec::new();
@@ -193,7 +214,7 @@ pub fn evaluate(presets: &Presets, progress: &(dyn Fn() + Sync)) -> Result<Evalu
 }
 
 impl Evaluation {
-    /// The row of one run.
+    /// The row of one run. Panics for a contender that is not in [`Evaluation::contenders`].
     pub fn row(&self, c: Contender, env: Environment, v: Variant) -> &Row {
         self.rows
             .iter()

@@ -70,6 +70,7 @@ pub fn chattering(rec: &Record) -> f64 {
 }
 
 impl Score {
+    /// The score of one run from its record and metrics (worst joint where per joint).
     pub fn of(rec: &Record, m: &Metrics) -> Score {
         Score {
             rms_error: worst(&m.rms_joint_error),

@@ -54,14 +54,18 @@ pub fn cost(contender: Contender, controller: &ControllerSection, budget: &Budge
 pub struct Tuned {
     /// [`Contender::name`].
     pub contender: String,
-    /// Cost at the start (the paper's gains or the documented defaults) and as tuned.
+    /// Cost at the start (the paper's gains or the documented defaults), rad (see [`cost`]).
     pub start_cost: f64,
+    /// Cost as tuned, rad: the best the search evaluated, its start (the knobs of the start,
+    /// through their logarithms and clamped into the box) included.
     pub cost: f64,
+    /// Cost evaluations the search made (each runs the three environments).
     pub evaluations: usize,
     /// How many times CMA-ES restarted (a run converged before the evaluations were spent);
     /// absent in presets written before it was recorded.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub restarts: Option<usize>,
+    /// The tuned `[controller]` section, every default written out.
     pub controller: ControllerSection,
 }
 

@@ -12,14 +12,24 @@ pub use spacearm_sim::plant::{Skeleton, base_side};
 /// Why a run cannot be turned into a [`Motion`].
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum MotionError {
+    /// The record is empty.
     #[error("cannot animate: the record has no samples")]
     NoSamples,
+    /// The record is of another arm.
     #[error("cannot animate: the record has {record} joints, the model {model}")]
-    Joints { record: usize, model: usize },
+    Joints {
+        /// Joints in the record.
+        record: usize,
+        /// Joints of the robot given.
+        model: usize,
+    },
+    /// The record has a base pose, but the robot has no base body to draw.
     #[error("cannot animate: the record has a free base but the arm has no base body")]
     NoBaseBody,
+    /// A signal the drawing needs (named) is shorter than the record's time.
     #[error("cannot animate: signal {0} has fewer samples than the record's time")]
     Short(&'static str),
+    /// The robot's forward kinematics failed at a recorded configuration (the message).
     #[error("cannot animate: {0}")]
     Kinematics(String),
 }
@@ -36,6 +46,7 @@ pub struct Motion {
     pub points: Vec<Vec<[f64; 3]>>,
     /// Desired end-effector position at each kept sample, world frame, m.
     pub desired: Vec<[f64; 3]>,
+    /// Which points are joints, which pairs links, which loops bodies, which the end effector.
     pub skeleton: Skeleton,
     /// 2 for a planar arm (drawn in its plane), 3 for a spatial one (three orthographic views).
     pub dims: usize,
@@ -52,6 +63,11 @@ impl Motion {
     /// base body is `robot`'s: pass the orbiting robot of a release, whose base the record holds
     /// still until the release. The end effector is the robot's tracked frame, which the
     /// record's end effector is to rounding.
+    ///
+    /// # Errors
+    ///
+    /// [`MotionError`]: an empty record, one of another number of joints or with signals
+    /// shorter than its time, a base pose without a base body, or kinematics that fail.
     pub fn of(robot: &dyn Robot, rec: &Record, stride: usize) -> Result<Motion, MotionError> {
         check(robot, rec)?;
         let base_body = rec.free_base();
@@ -75,10 +91,12 @@ impl Motion {
         })
     }
 
+    /// Samples kept.
     pub fn len(&self) -> usize {
         self.t.len()
     }
 
+    /// Whether no sample is kept.
     pub fn is_empty(&self) -> bool {
         self.t.is_empty()
     }

@@ -8,12 +8,16 @@
 /// An sRGB colour.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Colour {
+    /// Red, 0–255.
     pub r: u8,
+    /// Green, 0–255.
     pub g: u8,
+    /// Blue, 0–255.
     pub b: u8,
 }
 
 impl Colour {
+    /// The colour of these sRGB components.
     pub const fn rgb(r: u8, g: u8, b: u8) -> Self {
         Colour { r, g, b }
     }
@@ -27,6 +31,7 @@ impl Colour {
 /// How a line is stroked.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Stroke {
+    /// Measured or simulated values.
     Solid,
     /// Reference lines (desired values): drawn on top of the solid ones.
     Dashed,
@@ -35,8 +40,11 @@ pub enum Stroke {
 /// A polyline in data units. Non-finite points break the line.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
+    /// The vertices (x, y), data units, in drawing order.
     pub points: Vec<(f64, f64)>,
+    /// Line colour.
     pub colour: Colour,
+    /// Solid or dashed.
     pub stroke: Stroke,
     /// Stroke width, px.
     pub width: f64,
@@ -82,52 +90,69 @@ impl Series {
         }
     }
 
+    /// This series with a legend entry.
     pub fn label(mut self, label: impl Into<String>) -> Self {
         self.label = Some(label.into());
         self
     }
 
+    /// This series with another stroke width, px.
     pub fn width(mut self, width: f64) -> Self {
         self.width = width;
         self
     }
 }
 
+/// The shape of a [`Marker`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum MarkerShape {
+    /// A disc (a start point).
     Circle,
+    /// A square on its corner (an event such as a release).
     Diamond,
 }
 
 /// A point of interest (start, release), filled with `colour` and rimmed in black.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Marker {
+    /// Where, data units.
     pub at: (f64, f64),
+    /// Fill colour.
     pub colour: Colour,
+    /// Its shape.
     pub shape: MarkerShape,
+    /// Shown in the legend when present.
     pub label: Option<String>,
 }
 
 /// A vertical line across the plot at `x` marking an event, labelled at its top.
 #[derive(Debug, Clone, PartialEq)]
 pub struct VLine {
+    /// Where, data units of the x axis.
     pub x: f64,
+    /// The text at its top.
     pub label: String,
+    /// Line and text colour.
     pub colour: Colour,
 }
 
 /// Text centred just above a data point (e.g. the name of a membership function at its peak).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Annotation {
+    /// The data point the text sits above.
     pub at: (f64, f64),
+    /// The text.
     pub text: String,
+    /// Text colour.
     pub colour: Colour,
 }
 
 /// One horizontal bar of a bar panel: its value is printed at its end.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Bar {
+    /// The category, written on the y axis.
     pub label: String,
+    /// Its length, in the x axis's unit.
     pub value: f64,
 }
 
@@ -135,10 +160,13 @@ pub struct Bar {
 /// colour bar beside the plot.
 #[derive(Debug, Clone, PartialEq)]
 pub struct HeatMap {
-    /// Extent along x and y, data units.
+    /// Extent along x, data units.
     pub x: (f64, f64),
+    /// Extent along y, data units.
     pub y: (f64, f64),
+    /// Grid cells along x.
     pub columns: usize,
+    /// Grid cells along y.
     pub rows: usize,
     /// `values[row * columns + column]`, row 0 at the bottom (low y), column 0 at low x.
     pub values: Vec<f64>,
@@ -152,7 +180,10 @@ pub struct HeatMap {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Range {
     /// From the data, padded by this fraction of the span on each side.
-    Auto { pad: f64 },
+    Auto {
+        /// The fraction of the data's span added beyond each end (0.05 for 5 %).
+        pad: f64,
+    },
     /// Exactly these ends.
     Fixed(f64, f64),
 }
@@ -160,9 +191,13 @@ pub enum Range {
 /// One plot with its axes and its legend (or colour bar) strip.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Panel {
+    /// The x axis's caption, with its unit (`t (s)`).
     pub x_label: String,
+    /// The y axis's caption, with its unit.
     pub y_label: String,
+    /// How the x range is found.
     pub x_range: Range,
+    /// How the y range is found.
     pub y_range: Range,
     /// A data unit is as long on both axes (x–y paths).
     pub equal_aspect: bool,
@@ -170,12 +205,17 @@ pub struct Panel {
     pub shared_x: bool,
     /// Light grid lines at the ticks.
     pub grid: bool,
+    /// Lines, drawn solid first and dashed on top, each group in order.
     pub series: Vec<Series>,
+    /// Points of interest, drawn over the lines.
     pub markers: Vec<Marker>,
+    /// Vertical event lines.
     pub vlines: Vec<VLine>,
+    /// Text labels in the plot.
     pub annotations: Vec<Annotation>,
     /// When not empty, a bar panel: one bar per entry, the first on top, categories on y.
     pub bars: Vec<Bar>,
+    /// A heat map under everything else, with a colour bar instead of a legend.
     pub heat_map: Option<HeatMap>,
 }
 
@@ -285,14 +325,20 @@ impl Panel {
 /// One row of a legend.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LegendEntry<'a> {
+    /// The text.
     pub label: &'a str,
+    /// The colour of its glyph.
     pub colour: Colour,
+    /// What is drawn before the text.
     pub glyph: Glyph,
 }
 
+/// The sample drawn beside a legend entry.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Glyph {
+    /// A short line stroked as the series is.
     Line(Stroke),
+    /// The marker's shape.
     Marker(MarkerShape),
 }
 
@@ -308,9 +354,11 @@ pub const STACKED_PANEL_HEIGHT: u32 = 290;
 /// A whole figure: what a PNG or an SVG file shows.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Figure {
+    /// The title, wrapped when it does not fit beside the tag.
     pub title: String,
     /// A short name shown in grey right of the title (the case); empty for none.
     pub tag: String,
+    /// The panels, top to bottom.
     pub panels: Vec<Panel>,
     /// Width, px.
     pub width: u32,

@@ -43,28 +43,48 @@ pub const MIN_WIDTH: f64 = 1e-300;
 /// Why a fuzzy system's figures cannot be drawn.
 #[derive(Debug, thiserror::Error)]
 pub enum FuzzyFigureError {
+    /// The engine failed to evaluate a point of a surface.
     #[error(transparent)]
     Fuzzy(#[from] FuzzyError),
+    /// A variable has more than [`MAX_TERMS_PER_CHART`] terms.
     #[error("variable '{variable}' has {terms} terms; a chart shows at most {MAX_TERMS_PER_CHART}")]
-    TooManyTerms { variable: String, terms: usize },
+    TooManyTerms {
+        /// The variable (shortened to [`MAX_NAME_CHARS`]).
+        variable: String,
+        /// Its number of terms.
+        terms: usize,
+    },
+    /// The system needs more than [`MAX_CHARTS`] charts.
     #[error(
         "the system needs {charts} charts (one per variable, one surface per output); `fuzzy plot` draws at most {MAX_CHARTS}"
     )]
-    TooManyCharts { charts: usize },
+    TooManyCharts {
+        /// Charts the system would need.
+        charts: usize,
+    },
+    /// A variable's range is narrower than [`MIN_RELATIVE_WIDTH`] of its magnitude or than
+    /// [`MIN_WIDTH`].
     #[error(
         "variable '{variable}': the range [{min:e} {max:e}] is too narrow to draw (its width must be at least {MIN_RELATIVE_WIDTH:e} of its magnitude and {MIN_WIDTH:e})"
     )]
     TooNarrow {
+        /// The variable (shortened to [`MAX_NAME_CHARS`]).
         variable: String,
+        /// Its lower end.
         min: f64,
+        /// Its upper end.
         max: f64,
     },
+    /// The surfaces need more than [`MAX_SURFACE_WORK`] rule and term evaluations.
     #[error(
         "the control surfaces need {work} rule and term evaluations ({points} points × {per_point}); at most {MAX_SURFACE_WORK}: use a smaller --grid"
     )]
     TooMuchWork {
+        /// `points × per_point`, saturated.
         work: u64,
+        /// Grid points of a surface (n × n, or 4n + 1 for a one-input curve).
         points: u64,
+        /// Evaluations per point: 1 + rules + every input and output term.
         per_point: u64,
     },
 }
@@ -73,6 +93,11 @@ pub enum FuzzyFigureError {
 /// `input{k}_{name}`, for Mamdani systems `output{k}_{name}`, and `surface{k}_{name}` per
 /// output. Heat maps have `grid` × `grid` cells (at least 2). The work is checked against the
 /// bounds above before anything is drawn.
+///
+/// # Errors
+///
+/// [`FuzzyFigureError`]: too many charts or terms, a range too narrow, too much work for the
+/// surfaces (all checked first), or an evaluation of the engine that fails.
 pub fn fis_figures(
     system: &FuzzySystem,
     engine: &Engine,

@@ -8,20 +8,27 @@ use crate::text::{CAP_MIDDLE, char_em, text_width};
 
 /// Title font sizes tried in turn before the title wraps (at the last one).
 pub const TITLE_SIZES: [f64; 3] = [20.0, 18.0, 16.0];
+/// Font size of the tag right of the title, px.
 pub const TAG_SIZE: f64 = 13.0;
 /// Space left and right of the title strip, px.
 pub const TITLE_MARGIN: f64 = 12.0;
 /// Least space between the title and the tag, px.
 pub const TAG_GAP: f64 = 16.0;
+/// Font size of tick labels, px.
 pub const TICK_SIZE: f64 = 13.0;
+/// Font size of the axis captions, px.
 pub const DESC_SIZE: f64 = 15.0;
+/// Font size of legend entries, px.
 pub const LEGEND_SIZE: f64 = 14.0;
+/// Height of one legend entry, px.
 pub const LEGEND_ROW: f64 = 22.0;
+/// Width of a legend entry's line sample, px.
 pub const LEGEND_GLYPH: f64 = 30.0;
 /// Length of a tick mark outside the plot, px.
 pub const TICK_LENGTH: f64 = 5.0;
 /// At most this many ticks on x and y (at least [`crate::scale::MIN_TICKS`]).
 pub const X_TICKS: usize = 11;
+/// At most this many ticks on y.
 pub const Y_TICKS: usize = 8;
 
 const Y_LABEL_AREA: f64 = 78.0;
@@ -36,19 +43,26 @@ const MARGIN_BOTTOM: f64 = 4.0;
 const COLOUR_BAR_STRIP: f64 = 150.0;
 const COLOUR_BAR_WIDTH: f64 = 22.0;
 
+/// A rectangle in pixels, y pointing down from the top of the image (SVG's convention).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rect {
+    /// Left edge, px.
     pub x: f64,
+    /// Top edge, px.
     pub y: f64,
+    /// Width, px.
     pub w: f64,
+    /// Height, px.
     pub h: f64,
 }
 
 impl Rect {
+    /// Right edge, px.
     pub fn right(&self) -> f64 {
         self.x + self.w
     }
 
+    /// Bottom edge, px.
     pub fn bottom(&self) -> f64 {
         self.y + self.h
     }
@@ -57,13 +71,19 @@ impl Rect {
 /// One line of text: `x` is its centre (title lines) or its right end (the tag).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TextLine {
+    /// The text.
     pub text: String,
+    /// Its anchor, px (see above).
     pub x: f64,
+    /// Its baseline, px from the top.
     pub baseline: f64,
+    /// Font size, px.
     pub size: f64,
+    /// Its width as measured with the embedded font, px.
     pub width: f64,
 }
 
+/// The title strip: the title's lines and the tag.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TitleLayout {
     /// Centred lines.
@@ -87,17 +107,22 @@ impl TitleLayout {
 /// An axis: data range, the pixels its ends map to, and labelled ticks.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Axis {
+    /// The data values at the two ends.
     pub range: (f64, f64),
+    /// The pixels the two ends map to (for y the first is the bottom, the larger pixel).
     pub px: (f64, f64),
+    /// The ticks: data value and its label.
     pub ticks: Vec<(f64, String)>,
 }
 
 impl Axis {
+    /// The pixel of data value `v` (linear; outside the range for a value outside it).
     pub fn to_px(&self, v: f64) -> f64 {
         let (r0, r1) = self.range;
         self.px.0 + fraction(v, r0, r1) * (self.px.1 - self.px.0)
     }
 
+    /// Whether `v` lies within the range, ends included.
     pub fn contains(&self, v: f64) -> bool {
         v >= self.range.0.min(self.range.1) && v <= self.range.0.max(self.range.1)
     }
@@ -106,11 +131,15 @@ impl Axis {
 /// A heat map's colour bar: the gradient's rectangle and its value axis.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ColourBar {
+    /// The gradient.
     pub rect: Rect,
+    /// The value axis along it.
     pub axis: Axis,
+    /// Baseline of the caption above it, px.
     pub caption_baseline: f64,
 }
 
+/// Where one panel's parts go.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PanelLayout {
     /// The whole band of the figure this panel owns.
@@ -119,20 +148,30 @@ pub struct PanelLayout {
     pub plot: Rect,
     /// The legend (or colour bar) strip right of the plot.
     pub side: Rect,
+    /// The x axis.
     pub x: Axis,
+    /// The y axis.
     pub y: Axis,
+    /// Whether the x caption is drawn (not on a panel above another that shares its x axis).
     pub show_x_label: bool,
+    /// Baseline of the x caption, px.
     pub x_label_baseline: f64,
     /// Baseline of the rotated y label (an x position).
     pub y_label_baseline: f64,
+    /// A heat map's colour bar, in the side strip.
     pub colour_bar: Option<ColourBar>,
 }
 
+/// A whole figure in pixels.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Layout {
+    /// Image width, px.
     pub width: f64,
+    /// Image height, px.
     pub height: f64,
+    /// The title strip.
     pub title: TitleLayout,
+    /// One per panel of the figure, top to bottom.
     pub panels: Vec<PanelLayout>,
 }
 

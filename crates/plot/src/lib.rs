@@ -7,7 +7,9 @@
 //! - [`svg`]: the SVG text of a figure; [`raster`]: that SVG rasterised to PNG (resvg, with the
 //!   embedded font of [`text`]), so that the PNG and the SVG agree by construction;
 //! - [`record_figures`]: the figures of closed-loop runs ([`spacearm_sim::Record`]);
-//!   [`fuzzy_figures`]: membership functions and control surfaces of fuzzy systems;
+//!   [`path_figures`]: the end-effector path in the arm's world and a free base's drift;
+//!   [`lap`]: a periodic path's first lap; [`fuzzy_figures`]: membership functions and
+//!   control surfaces of fuzzy systems;
 //! - [`animation`]: the arm's joints, links and base body over a run, plain data for a viewer;
 //!   a planar arm in its plane, a URDF tree in 3D, from the robot behind the run.
 //!
@@ -23,6 +25,7 @@
 //! assert_eq!(&out.png[..4], b"\x89PNG");
 //! # Ok::<(), spacearm_plot::raster::RasterError>(())
 //! ```
+#![warn(missing_docs)]
 
 pub mod animation;
 pub mod figure;
@@ -43,11 +46,17 @@ pub use raster::RasterError;
 /// A figure drawn both ways.
 #[derive(Debug, Clone)]
 pub struct Rendered {
+    /// The SVG text.
     pub svg: String,
+    /// The PNG bytes, rasterised from that SVG (so the two agree).
     pub png: Vec<u8>,
 }
 
 /// The SVG of `fig` and the PNG rasterised from it.
+///
+/// # Errors
+///
+/// [`RasterError`] when the image cannot be allocated (a zero or huge size) or encoded.
 pub fn render(fig: &Figure) -> Result<Rendered, RasterError> {
     let l = layout::layout(fig);
     let svg = svg::render_svg_with(fig, &l);

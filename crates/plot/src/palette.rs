@@ -13,6 +13,7 @@ pub const EVENT: Colour = Colour::rgb(68, 68, 68);
 pub const TEXT: Colour = Colour::rgb(0, 0, 0);
 /// The tag beside a title.
 pub const TAG: Colour = Colour::rgb(110, 110, 110);
+/// The page.
 pub const BACKGROUND: Colour = Colour::rgb(255, 255, 255);
 
 /// Joint colours: joint 1 blue, joint 2 red, then green and purple, then the rest of "tab10",
@@ -45,10 +46,12 @@ pub const RUNS: [Colour; 10] = [
     Colour::rgb(23, 190, 207),
 ];
 
+/// The colour of joint `j` (0-based), [`JOINTS`] repeating after ten.
 pub fn joint(j: usize) -> Colour {
     JOINTS[j % JOINTS.len()]
 }
 
+/// The colour of run or series `k` (0-based), [`RUNS`] repeating after ten.
 pub fn run(k: usize) -> Colour {
     RUNS[k % RUNS.len()]
 }

@@ -11,10 +11,13 @@ use crate::text::{FONT_BYTES, FONT_FAMILY};
 /// Why a PNG could not be made.
 #[derive(Debug, thiserror::Error)]
 pub enum RasterError {
+    /// The SVG text does not parse (not one this crate wrote).
     #[error("the figure's SVG does not parse: {0}")]
     Svg(#[from] usvg::Error),
+    /// No pixmap of this width × height, px, can be made (zero, or too large).
     #[error("cannot make a {0}×{1} image")]
     Size(u32, u32),
+    /// The PNG encoder failed.
     #[error("PNG encoding failed: {0}")]
     Png(#[from] png::EncodingError),
 }

@@ -12,14 +12,19 @@ pub use crate::lap::{one_lap, one_lap_of};
 /// Why a figure cannot be made from the data given.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum FigureError {
+    /// The record (of the case named) is empty.
     #[error("cannot chart {0}: the record has no samples")]
     NoSamples(String),
+    /// The record (of the case named) has no joint signals.
     #[error("cannot chart {0}: the record has no joints")]
     NoJoints(String),
+    /// A comparison was asked of no runs.
     #[error("nothing to compare: no runs given")]
     NoRuns,
+    /// A bar chart was asked of no bars.
     #[error("no bars to draw")]
     NoBars,
+    /// A series chart was asked of no panels or no x values.
     #[error("nothing to draw")]
     Nothing,
 }
@@ -309,7 +314,9 @@ pub fn bar_chart(
 /// One panel of [`series_chart`]: its y label and its `(label, values)` lines.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SeriesPanel {
+    /// The panel's y caption, with its unit.
     pub y_label: String,
+    /// One line per entry: its legend label and its values, one per x.
     pub lines: Vec<(String, Vec<f64>)>,
 }
 

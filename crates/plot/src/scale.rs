@@ -7,7 +7,9 @@ pub const MIN_TICKS: usize = 4;
 /// Running min/max of the values seen.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Bounds {
+    /// Smallest value seen (+∞ when none).
     pub lo: f64,
+    /// Largest value seen (−∞ when none).
     pub hi: f64,
 }
 
@@ -21,11 +23,13 @@ impl Default for Bounds {
 }
 
 impl Bounds {
+    /// Widen to include `v` (a NaN is ignored).
     pub fn add(&mut self, v: f64) {
         self.lo = self.lo.min(v);
         self.hi = self.hi.max(v);
     }
 
+    /// Whether no value has been added.
     pub fn is_empty(&self) -> bool {
         self.lo > self.hi
     }
@@ -230,6 +234,7 @@ impl TickFormat {
         f
     }
 
+    /// The label of tick value `v`.
     pub fn format(&self, v: f64) -> String {
         // Ticks are products of floats: the tick at zero may come out as ±1e-21.
         if v.abs() <= self.step * 1e-6 {

@@ -2,7 +2,9 @@
 //! resolved scenario, `summary.json`, `report.html`), claimed before the run as the CLI claims
 //! it: a folder of yours, or another command's results, is refused before any work.
 //!
-//! `cargo run -p spacearm-output --example simulate_folder -- examples/pid-ground.toml out/example`
+//! `cargo run -p spacearm-output --example simulate_folder [-- SCENARIO.toml [FOLDER]]`: by
+//! default the shipped `examples/pid-ground.toml` into `spacearm-example-simulate` under the
+//! system's temporary folder (replaced by the next run, as `spacearm simulate` replaces its own).
 
 use std::path::PathBuf;
 
@@ -13,8 +15,14 @@ use spacearm_sim::Metrics;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
-    let scenario = PathBuf::from(args.next().unwrap_or("examples/pid-ground.toml".into()));
-    let dest = PathBuf::from(args.next().unwrap_or("out/example".into()));
+    let scenario = args.next().map_or_else(
+        || PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/pid-ground.toml"),
+        PathBuf::from,
+    );
+    let dest = args.next().map_or_else(
+        || std::env::temp_dir().join("spacearm-example-simulate"),
+        PathBuf::from,
+    );
     let case = load_case(&scenario)?;
     // Checked and locked first: a refusal costs nothing.
     let folder = OutputFolder::claim(&dest, "simulate")?;

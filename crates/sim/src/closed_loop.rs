@@ -20,7 +20,7 @@ pub use crate::settings::{Integrator, SensorNoise};
 /// project's machine (controller included) this is about a minute of work at most for a plant of up
 /// to five velocities; a bigger plant gets fewer ([`WorkLimit::for_plant`]). Every run in the repository takes at most
 /// 1e4 (the paper's take 1e3), and the largest grid a scenario accepts with one step per period
-/// ([`crate::scenario::MAX_SAMPLES`]) 1e6.
+/// (`spacearm_scenario::MAX_SAMPLES`) 1e6.
 pub const MAX_PLANT_STEPS: u64 = 100_000_000;
 
 /// Most Dormand–Prince steps (accepted and rejected) within one control period: about 0.1 s of
@@ -206,7 +206,9 @@ fn dp_gave_up<P: Plant>(
 /// keep their angles and rates, the controller keeps its state.
 #[derive(Debug)]
 pub struct Release<'a, P = Model> {
+    /// The control sample at which the arm is released (0 < at_step < the run's periods).
     pub at_step: usize,
+    /// The same arm on a free-floating base, simulated from the release on.
     pub orbit: &'a P,
 }
 
@@ -773,7 +775,7 @@ fn torque_runaway(t: f64, tau: &[f64], bound: f64) -> SimError {
     )
 }
 
-/// [`Job`] on plant `P`, monomorphised: what each engine's [`Robot::simulate`] calls.
+/// [`Job`] on plant `P`, monomorphised: what each engine's [`Robot::simulate`](crate::plant::Robot::simulate) calls.
 pub fn run_job<P: Plant>(plant: &P, job: &Job) -> Result<Record, SimError> {
     let release = match job.release {
         None => None,

@@ -9,14 +9,19 @@ use crate::error::SimError;
 /// What a controller sees at a sample: references and measured joint motion (never the base).
 #[derive(Debug, Clone, Copy)]
 pub struct Measurement<'a> {
+    /// Time of the sample, s.
     pub t: f64,
     /// Control period, s.
     pub dt: f64,
+    /// Desired joint positions, rad (m for a prismatic joint).
     pub q_des: &'a [f64],
+    /// Desired joint rates, rad/s (m/s).
     pub qd_des: &'a [f64],
     /// Desired joint accelerations (read by computed torque only).
     pub qdd_des: &'a [f64],
+    /// Measured joint positions (with the sensor noise of the run, if any).
     pub q: &'a [f64],
+    /// Measured joint rates.
     pub qd: &'a [f64],
 }
 
@@ -28,9 +33,12 @@ pub const GAINS: &[&str] = &["kp", "ki", "kd"];
 /// What a controller returns: torques, and the values of its [`Signals`].
 #[derive(Debug)]
 pub struct Command<'a> {
+    /// Joint torques (N·m; N for a prismatic joint), one per joint, held until the next
+    /// sample; the loop clips them to the actuator limits afterwards.
     pub tau: &'a mut [f64],
     /// Per-joint signals, signal-major: entry `s * joints + j` is signal `s` of joint `j`.
     pub per_joint: &'a mut [f64],
+    /// Scalar signals, in the order of [`Signals::scalar`].
     pub scalar: &'a mut [f64],
 }
 
@@ -44,6 +52,8 @@ impl Command<'_> {
 
 /// A sampled joint-space controller.
 pub trait Controller {
+    /// What evolves during a run (integrals, previous errors, observers, scratch); the
+    /// controller value itself never changes, so one controller serves parallel runs.
     type State;
     /// Fresh state for a run (zero integral, no previous error).
     fn new_state(&self) -> Self::State;
@@ -180,6 +190,7 @@ spacearm_planar::keyword_serde!(ErrorRate {
 });
 
 impl ErrorRate {
+    /// The keyword in scenario files: `"rate"` or `"difference"`.
     pub fn name(self) -> &'static str {
         match self {
             ErrorRate::Rate => "rate",

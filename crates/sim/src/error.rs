@@ -2,16 +2,28 @@
 
 use thiserror::Error;
 
+/// Everything that can go wrong building or running a simulation. Each message is one line
+/// that names what was wrong (a key, an input, a case) and what was expected.
 #[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum SimError {
     /// A scenario or model value is out of its domain; `key` is its path in the file.
     #[error("{key}: {reason}")]
-    Invalid { key: String, reason: String },
+    Invalid {
+        /// The dotted key (`simulation.dt`, `plant.arm.links[1].mass`).
+        key: String,
+        /// What was given and what was expected.
+        reason: String,
+    },
     /// An input of a run is out of its domain. Domain code says which input; the scenario
     /// layer turns this into [`SimError::Invalid`] with the key of the file that set it.
     #[error("{input}: {reason}")]
-    Input { input: Input, reason: String },
+    Input {
+        /// Which input.
+        input: Input,
+        /// What was wrong with it.
+        reason: String,
+    },
     /// The model rejected a computation (e.g. an unreachable IK target).
     #[error(transparent)]
     Model(#[from] spacearm_planar::ModelError),
@@ -25,14 +37,29 @@ pub enum SimError {
     /// The closed loop could not continue: a state or torque went non-finite or beyond its
     /// physical bound (see [`crate::closed_loop::MAX_RATE`]), or the integrator failed.
     #[error("simulation stopped at t = {t:?} s: {reason}")]
-    Diverged { t: f64, reason: String },
+    Diverged {
+        /// Simulation time of the failure, s.
+        t: f64,
+        /// What went wrong, with the offending value.
+        reason: String,
+    },
     /// An error in the named case (of a set of cases run together).
     #[error("case {name}: {source}")]
-    Case { name: String, source: Box<SimError> },
+    Case {
+        /// The case's name.
+        name: String,
+        /// Its error.
+        source: Box<SimError>,
+    },
     /// The run used up the integration work it may do (see
     /// [`crate::closed_loop::WorkLimit`]) without a sign of divergence.
     #[error("simulation stopped at t = {t:?} s: {reason}")]
-    WorkLimit { t: f64, reason: String },
+    WorkLimit {
+        /// Simulation time at which the run stopped, s.
+        t: f64,
+        /// The work done and the limit.
+        reason: String,
+    },
 }
 
 /// The inputs of a run that domain code judges (see [`SimError::Input`]).

@@ -29,16 +29,24 @@ pub enum Path3 {
     /// A planar path (a circle, a CSV of t, x, y) drawn in a plane of the world:
     /// p = origin + p₂.x u + p₂.y w, with u, w orthonormal axes of the plane.
     InPlane {
+        /// The path in the plane's coordinates (p₂.x along `u`, p₂.y along `w`), m.
         path: Trajectory,
+        /// Where the plane's coordinates are zero, world frame, m.
         origin: V3,
+        /// The plane's first axis (unit).
         u: V3,
+        /// The plane's second axis (unit, orthogonal to `u`).
         w: V3,
     },
     /// Rest-to-rest straight move with the quintic time law s(τ) = 10τ³ − 15τ⁴ + 6τ⁵.
     PointToPoint {
+        /// Start point, world frame, m.
         from: V3,
+        /// End point, world frame, m.
         to: V3,
+        /// When the move begins, s.
         start: f64,
+        /// How long it lasts, s.
         duration: f64,
     },
 }

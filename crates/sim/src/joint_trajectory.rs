@@ -8,8 +8,11 @@ use crate::trajectory::{Columns, hermite, parse_table};
 
 /// Desired joint motion at one instant, written into caller buffers of one value per joint.
 pub struct JointSample<'a> {
+    /// Desired positions, rad (m for a prismatic joint).
     pub q: &'a mut [f64],
+    /// Desired rates, rad/s (m/s).
     pub qd: &'a mut [f64],
+    /// Desired accelerations, rad/s² (m/s²).
     pub qdd: &'a mut [f64],
 }
 
@@ -132,10 +135,12 @@ impl Waypoints {
         self.q[0].len()
     }
 
+    /// The waypoints' times, s, strictly increasing.
     pub fn times(&self) -> &[f64] {
         &self.t
     }
 
+    /// The waypoints, one joint vector per time.
     pub fn points(&self) -> &[Vec<f64>] {
         &self.q
     }
@@ -156,12 +161,14 @@ impl Waypoints {
 }
 
 impl JointPath {
+    /// The waypoints the path runs through.
     pub fn waypoints(&self) -> &Waypoints {
         match self {
             JointPath::Quintic(w) | JointPath::Spline(w) => w,
         }
     }
 
+    /// Joints per waypoint.
     pub fn joints(&self) -> usize {
         self.waypoints().joints()
     }

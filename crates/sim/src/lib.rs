@@ -3,9 +3,12 @@
 //! integrated between samples), the controllers as a registry of kinds, task- and joint-space
 //! references with their inverse kinematics, records and metrics. Typed errors
 //! ([`SimError`]); no scenario files, no I/O (see `spacearm-scenario` for those).
+#![warn(missing_docs)]
 
 pub mod closed_loop;
 pub mod controller;
+// Documented with the no_std control crate.
+#[allow(missing_docs)]
 pub mod controllers;
 pub mod defaults;
 pub mod error;

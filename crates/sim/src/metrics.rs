@@ -8,6 +8,10 @@ use crate::record::Record;
 /// Window at the end of a run over which the final error is averaged, s.
 pub const FINAL_WINDOW: f64 = 1.0;
 
+/// What a run's [`Record`] amounts to: per-joint tracking errors (rad, or m for a prismatic
+/// joint), end-effector errors (m), effort (N·m), the gains a scheduler reached, the drift of
+/// a free base, and the counters of what went out of its design range. `summary.json` holds
+/// these for every run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Metrics {
     /// RMS of e = q_d − q per joint.
@@ -22,17 +26,24 @@ pub struct Metrics {
     pub max_task_error: f64,
     /// Mean end-effector distance over the last second.
     pub final_task_error: f64,
+    /// Largest |τ| per joint, N·m.
     pub max_abs_torque: Vec<f64>,
+    /// RMS of τ per joint, N·m.
     pub rms_torque: Vec<f64>,
     /// Smallest and largest gains reached, per joint (a plain PID keeps them constant).
     pub kp_range: Vec<[f64; 2]>,
+    /// The same for ki.
     pub ki_range: Vec<[f64; 2]>,
+    /// The same for kd.
     pub kd_range: Vec<[f64; 2]>,
-    /// Free base only: how far the base centroid ended from where it started, m, and its final
-    /// attitude change, rad.
+    /// Free base only: how far the base (the planar base's centroid, a tree's root link
+    /// origin) ended from where it started, m.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub base_displacement: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// Free base only: its attitude change over the run, rad: θ0(end) − θ0(start), signed, for
+    /// the planar arm; the angle of the rotation between the first and last quaternion, ≥ 0,
+    /// for a tree.
     pub base_rotation: Option<f64>,
     /// Samples at which the fuzzy system fired no rule for some output.
     pub fuzzy_fallbacks: usize,
@@ -88,6 +99,7 @@ fn rotation_angle(a: [f64; 4], b: [f64; 4]) -> f64 {
 }
 
 impl Metrics {
+    /// The metrics of `rec`; an empty record gives zeros and empty lists.
     pub fn of(rec: &Record) -> Metrics {
         // The gains a PID-like controller published (none for others).
         let ranges = |name: &str| -> Vec<[f64; 2]> {

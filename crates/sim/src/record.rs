@@ -29,21 +29,28 @@ pub struct Record {
     pub joint_signals: Vec<JointSignal>,
     /// Desired end-effector position, world frame, m.
     pub x_des: Vec<f64>,
+    /// Desired end-effector y, world frame, m.
     pub y_des: Vec<f64>,
     /// Actual end-effector position, world frame, m.
     pub x: Vec<f64>,
+    /// Actual end-effector y, world frame, m.
     pub y: Vec<f64>,
     /// A spatial tree's third coordinate of the desired and actual end effector, m (empty for
     /// the planar arm).
     pub z_des: Vec<f64>,
+    /// Actual end-effector z, m (empty for the planar arm).
     pub z: Vec<f64>,
     /// Base centroid and attitude (free-floating base only; empty on a fixed base). A spatial
     /// tree records the root link's origin `base_x base_y base_z` and its attitude as a unit
     /// quaternion `[qx qy qz qw]` in `base_quat` (`base_angle` stays empty).
     pub base_x: Vec<f64>,
+    /// Base y, world frame, m.
     pub base_y: Vec<f64>,
+    /// Planar base attitude θ0, rad, counter-clockwise.
     pub base_angle: Vec<f64>,
+    /// A tree's base z, m.
     pub base_z: Vec<f64>,
+    /// A tree's base attitude, unit quaternion `[qx qy qz qw]` (world from base).
     pub base_quat: Vec<[f64; 4]>,
     /// Samples at which some actuator's command exceeded its torque limit and was clipped.
     pub torque_limited_samples: usize,
@@ -53,7 +60,8 @@ pub struct Record {
     /// What the controller counted over the run, e.g. samples at which its fuzzy system fired
     /// no rule (`fuzzy_fallbacks`).
     pub counters: Vec<(&'static str, usize)>,
-    /// Plant state [q; q̇] (all generalized coordinates) at the last sample, to continue from.
+    /// Plant state `[q; v]` (every configuration and velocity coordinate, in the engine's
+    /// conventions) at the last sample, to continue from.
     pub final_state: Vec<f64>,
     /// Plant integration steps the run took: RK4 steps, or Dormand–Prince steps accepted and
     /// rejected (see [`crate::closed_loop::WorkLimit`]).
@@ -63,14 +71,18 @@ pub struct Record {
 /// A per-joint signal: `values[joint][sample]`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct JointSignal {
+    /// Its name (a CSV column stem: `kp` gives `kp1`, `kp2`, …).
     pub name: &'static str,
+    /// `values[joint][sample]`.
     pub values: Vec<Vec<f64>>,
 }
 
 /// A signal with one value per sample.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Signal {
+    /// Its name (the CSV column).
     pub name: &'static str,
+    /// One value per sample.
     pub values: Vec<f64>,
 }
 
@@ -130,18 +142,22 @@ impl Record {
         }
     }
 
+    /// Joints recorded.
     pub fn joints(&self) -> usize {
         self.q.len()
     }
 
+    /// Samples recorded.
     pub fn len(&self) -> usize {
         self.t.len()
     }
 
+    /// Whether no sample is recorded.
     pub fn is_empty(&self) -> bool {
         self.t.is_empty()
     }
 
+    /// Whether the base pose is recorded (a free base, or a release into orbit).
     pub fn free_base(&self) -> bool {
         !self.base_x.is_empty()
     }

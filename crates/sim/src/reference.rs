@@ -32,6 +32,7 @@ spacearm_planar::keyword_serde!(IkMode {
 });
 
 impl IkMode {
+    /// The keyword in scenario files (`ik.mode`).
     pub fn name(self) -> &'static str {
         match self {
             IkMode::BaseFrame => "base-frame",
@@ -49,8 +50,11 @@ pub const CLIK_GAIN: f64 = 20.0;
 /// effector in the world.
 #[derive(Debug, Clone, PartialEq)]
 pub struct JointReference {
+    /// Sample times, s: 0, dt, 2·dt, …
     pub t: Vec<f64>,
+    /// Desired joint positions `q[sample][joint]`, rad (m for a prismatic joint).
     pub q: Vec<Vec<f64>>,
+    /// Desired joint rates `qd[sample][joint]`, rad/s.
     pub qd: Vec<Vec<f64>>,
     /// Desired joint accelerations (for computed torque): exact for a joint-space path; for a
     /// task-space path, differences of `qd` over the grid (see [`rate_differences`]).
@@ -60,6 +64,7 @@ pub struct JointReference {
     /// Joint 1's starting position and the base's starting attitude (the planar task frame;
     /// zero for a spatial tree, whose task frame is the world).
     pub anchor: Vector2<f64>,
+    /// The base's starting attitude θ0, rad (see `anchor`).
     pub anchor_angle: f64,
 }
 
@@ -222,7 +227,7 @@ fn resolve(
 /// to the release, then resolved rates through J* of the arm in orbit from the references'
 /// own state at the release — base at rest, its centroid below joint 1 as the release puts
 /// it, joints at their reference angles and rates — carrying the momentum those rates give
-/// the system (see [`ResolvedRates::momentum`]).
+/// the system (see `ResolvedRates::momentum`).
 pub fn release_joint_reference(
     (ground, orbit): (&Model, &Model),
     path: &Trajectory,

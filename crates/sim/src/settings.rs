@@ -6,12 +6,21 @@
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Integrator {
     /// Classical RK4 with `substeps` equal steps per control period.
-    Rk4 { substeps: usize },
+    Rk4 {
+        /// Steps per control period, at least 1.
+        substeps: usize,
+    },
     /// Adaptive Dormand–Prince 5(4), landing on every control instant.
-    DormandPrince { rtol: f64, atol: f64 },
+    DormandPrince {
+        /// Relative tolerance per state component.
+        rtol: f64,
+        /// Absolute tolerance per state component (rad, m, rad/s, m/s).
+        atol: f64,
+    },
 }
 
 impl Integrator {
+    /// The keyword in scenario files (`simulation.integrator`): `"rk4"` or `"dopri5"`.
     pub fn name(&self) -> &'static str {
         match self {
             Integrator::Rk4 { .. } => "rk4",
@@ -44,5 +53,6 @@ pub struct SensorNoise {
     /// as a rate differenced from the noisy angles does: variance 2σ²/dt², correlated with the
     /// angle's noise and −½ from one sample to the next.
     pub differenced: bool,
+    /// Seed of the noise generator.
     pub seed: u64,
 }

@@ -8,7 +8,9 @@ use crate::error::SimError;
 /// Desired end-effector position and velocity at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TaskPoint {
+    /// Desired end-effector position, m.
     pub p: Vector2<f64>,
+    /// Its velocity, m/s.
     pub v: Vector2<f64>,
 }
 
@@ -18,17 +20,25 @@ pub enum Trajectory {
     /// p = c + r (cos(ωt + φ0), sin(ωt + φ0)), ω = 2π / period (counter-clockwise for period > 0).
     /// The paper's eq. (9): c = (0.85, 0), r = 0.28, period 10 s (ω = π/5), φ0 = 0.
     Circle {
+        /// c, m.
         center: Vector2<f64>,
+        /// r, m.
         radius: f64,
+        /// Time of one lap, s (negative: clockwise).
         period: f64,
+        /// φ0, rad.
         phase: f64,
     },
     /// Rest-to-rest move from `from` to `to` starting at `start` and lasting `duration`, with the
     /// quintic time law s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ (zero velocity and acceleration at both ends).
     PointToPoint {
+        /// Start point, m.
         from: Vector2<f64>,
+        /// End point, m.
         to: Vector2<f64>,
+        /// When the move begins, s.
         start: f64,
+        /// How long it lasts, s.
         duration: f64,
     },
     /// Samples (t, x, y) with strictly increasing t, interpolated by a C¹ cubic Hermite spline
@@ -105,6 +115,7 @@ impl Samples {
         Samples::new(&rows, what)
     }
 
+    /// The samples as `(t, x, y)` rows, s and m.
     pub fn rows(&self) -> impl Iterator<Item = (f64, f64, f64)> + '_ {
         self.t.iter().zip(&self.p).map(|(&t, p)| (t, p.x, p.y))
     }

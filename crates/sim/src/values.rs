@@ -6,6 +6,7 @@ use spacearm_planar::MAX_GRAVITY;
 
 use crate::error::SimError;
 
+/// [`SimError::Invalid`] at `key` for `reason`.
 pub fn bad(key: impl Into<String>, reason: impl Into<String>) -> SimError {
     SimError::Invalid {
         key: key.into(),
@@ -13,6 +14,7 @@ pub fn bad(key: impl Into<String>, reason: impl Into<String>) -> SimError {
     }
 }
 
+/// `v` if finite, else an error at `key`.
 pub fn finite(key: &str, v: f64) -> Result<f64, SimError> {
     if v.is_finite() {
         Ok(v)
@@ -21,6 +23,7 @@ pub fn finite(key: &str, v: f64) -> Result<f64, SimError> {
     }
 }
 
+/// `v` if finite and > 0, else an error at `key`.
 pub fn positive(key: &str, v: f64) -> Result<f64, SimError> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
@@ -66,7 +69,9 @@ pub fn bounded(key: &str, v: f64, max: f64, unit: &str) -> Result<f64, SimError>
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum Gains {
+    /// One value for every joint.
     All(f64),
+    /// One value per joint, joint 1 first.
     PerJoint(Vec<f64>),
 }
 

@@ -12,7 +12,7 @@
 //!   with the torque held, and what a record needs at every sample). The loop is monomorphised
 //!   over it, so the paper's planar runs keep the fast stack kernel of `spacearm-planar`.
 //!
-//! Both engines implement both ([`planar`] and [`tree`]); nothing else names an engine but the
+//! Both engines implement both (`plant/planar.rs` and `plant/tree.rs`); nothing else names an engine but the
 //! scenario's `[plant]` section, which chooses one.
 
 mod planar;
@@ -313,21 +313,24 @@ impl dyn Robot {
     }
 }
 
-/// One run of the closed loop on a robot whose engine the caller need not know (see [`Robot::simulate`]): everything [`simulate_with`] takes but the plant.
+/// One run of the closed loop on a robot whose engine the caller need not know (see [`Robot::simulate`]): everything [`simulate_with`](crate::closed_loop::simulate_with) takes but the plant.
 #[derive(Clone, Copy)]
 pub struct Job<'a> {
+    /// The desired joint motion; one control period per step of its grid.
     pub reference: &'a JointReference,
+    /// The controller (a new state is made for the run).
     pub controller: &'a dyn DynController,
     /// Starting state `[q; v]`.
     pub x0: &'a [f64],
+    /// How the plant is integrated between samples.
     pub integrator: Integrator,
     /// The sample of a ground-to-orbit release, and the same arm in orbit (same engine).
     pub release: Option<(usize, &'a dyn Robot)>,
-    /// See `RunOptions::torque_limit` of the closed loop.
+    /// See [`RunOptions::torque_limit`](crate::closed_loop::RunOptions::torque_limit).
     pub torque_limit: Option<&'a [f64]>,
-    /// See `RunOptions::progress`.
+    /// See [`RunOptions::progress`](crate::closed_loop::RunOptions::progress).
     pub progress: Option<&'a dyn Fn(usize, usize)>,
-    /// See `RunOptions::noise`.
+    /// See [`RunOptions::noise`](crate::closed_loop::RunOptions::noise).
     pub noise: Option<SensorNoise>,
 }
 

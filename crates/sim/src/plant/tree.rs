@@ -22,7 +22,10 @@ fn data(ws: &mut Workspace) -> Result<&mut Data, SimError> {
 /// another base or with another gravity), the compiled model and the end-effector frame.
 #[derive(Debug, Clone)]
 pub struct TreePlant {
+    /// The tree as parsed (from URDF), before it was compiled on a base.
     pub description: RobotDescription,
+    /// The compiled model: fixed or free-flyer base, gravity along −z (Pinocchio's
+    /// conventions: free-flyer q = [x y z qx qy qz qw, q…], v = [v ω (base frame), q̇…]).
     pub model: spacearm_spatial::Model,
     /// The frame tracked as the end effector (the model's default unless chosen).
     pub frame: usize,

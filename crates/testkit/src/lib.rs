@@ -1,8 +1,12 @@
 //! Test support for the workspace's "allocates nothing" tests.
 //!
 //! A test binary installs [`CountingAllocator`] as its global allocator and wraps the code under
-//! test in [`allocations_during`]. Only the calling thread counts: the test harness allocates on
-//! its own threads meanwhile, and each test measures on its own thread.
+//! test in [`allocations_during`]. Only watched threads count: the test harness allocates on
+//! its own threads meanwhile, and each test measures on its own thread. The counters are shared,
+//! though: two tests watching at the same time each see the other's allocations, so a test that
+//! must see zero is exact only while no other watched region allocates (a zero-allocation test
+//! beside another zero-allocation test is safe).
+#![warn(missing_docs)]
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;

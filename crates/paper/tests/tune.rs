@@ -190,6 +190,12 @@ fn a_point_costs_its_worst_scenario_and_infinity_if_one_failed() {
         by(Cost::Rms, 0.0).point_cost([Some(&ground), None]),
         f64::INFINITY
     );
+    // A run whose cost is not a number is as bad as a failed one, not ignored by the maximum.
+    let nan = metrics([f64::NAN, 0.0], [0.0, 0.0], 0.0, [0.0, 0.0]);
+    assert_eq!(
+        by(Cost::Rms, 0.0).point_cost([Some(&nan), Some(&orbit)]),
+        f64::INFINITY
+    );
     assert_eq!("final".parse::<Cost>(), Ok(Cost::Final));
     assert!("best".parse::<Cost>().unwrap_err().contains("rms"));
 }

@@ -56,7 +56,7 @@ pub enum FuzzyFigureError {
     },
     /// The system needs more than [`MAX_CHARTS`] charts.
     #[error(
-        "the system needs {charts} charts (one per variable, one surface per output); `fuzzy plot` draws at most {MAX_CHARTS}"
+        "the system needs {charts} charts (one per variable, one surface per output); at most {MAX_CHARTS} are drawn"
     )]
     TooManyCharts {
         /// Charts the system would need.
@@ -77,7 +77,7 @@ pub enum FuzzyFigureError {
     },
     /// The surfaces need more than [`MAX_SURFACE_WORK`] rule and term evaluations.
     #[error(
-        "the control surfaces need {work} rule and term evaluations ({points} points × {per_point}); at most {MAX_SURFACE_WORK}: use a smaller --grid"
+        "the control surfaces need {work} rule and term evaluations ({points} points × {per_point}); at most {MAX_SURFACE_WORK}: use a coarser grid"
     )]
     TooMuchWork {
         /// `points × per_point`, saturated.
@@ -653,7 +653,7 @@ mod tests {
         let (system, _) = super::tests::engine(PAPER);
         assert!(check_work(&system, &[], 1000).is_ok());
         let e = check_work(&system, &[], 1100).unwrap_err();
-        assert!(e.to_string().contains("use a smaller --grid"), "{e}");
+        assert!(e.to_string().contains("use a coarser grid"), "{e}");
     }
 
     #[test]

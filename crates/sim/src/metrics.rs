@@ -56,9 +56,17 @@ pub struct Metrics {
     pub final_gravity_estimate: Option<f64>,
 }
 
-/// The worst joint's value of a per-joint metric (they are all ≥ 0; 0 for no joints).
+/// The worst joint's value of a per-joint metric (they are all ≥ 0; 0 for no joints; NaN when
+/// any is NaN).
 pub fn worst(v: &[f64]) -> f64 {
-    v.iter().fold(0.0, |m, x| m.max(*x))
+    // NaN wins: a joint whose error is not a number is the worst (f64::max would drop it).
+    v.iter().fold(0.0, |m, &x| {
+        if x.is_nan() || m.is_nan() {
+            f64::NAN
+        } else {
+            m.max(x)
+        }
+    })
 }
 
 fn rms(v: &[f64]) -> f64 {

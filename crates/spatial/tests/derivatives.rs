@@ -61,6 +61,13 @@ fn acceleration(v: &[f64]) -> Vec<f64> {
 const EPS: f64 = 1e-6;
 const TOL: f64 = 1e-6;
 
+/// The tolerance a comparison with central differences at `eps` can claim: `TOL`, or more on
+/// an ill-conditioned tree (light bodies, large M⁻¹), where the differences at `eps` and
+/// `eps / 2` already disagree; `fd` and `fd_half` are those two.
+fn fd_tolerance(fd: &DMatrix<f64>, fd_half: &DMatrix<f64>) -> f64 {
+    TOL.max(8.0 * relative(fd, fd_half))
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(150))]
 
@@ -93,8 +100,10 @@ proptest! {
         let fq = central(nv, nv, EPS, |k, e| along_q(&model, &q, k, e), |x| aba(x, &v, &tau));
         let fv = central(nv, nv, EPS, |k, e| along(&v, k, e), |x| aba(&q, x, &tau));
         let ft = central(nv, n, EPS, |k, e| along(&tau, k, e), |x| aba(&q, &v, x));
-        prop_assert!(relative(&dq, &fq) < TOL, "∂q̈/∂q {dq} against {fq}");
-        prop_assert!(relative(&dv, &fv) < TOL, "∂q̈/∂v {dv} against {fv}");
+        let fq2 = central(nv, nv, EPS / 2.0, |k, e| along_q(&model, &q, k, e), |x| aba(x, &v, &tau));
+        let fv2 = central(nv, nv, EPS / 2.0, |k, e| along(&v, k, e), |x| aba(&q, x, &tau));
+        prop_assert!(relative(&dq, &fq2) < fd_tolerance(&fq, &fq2), "∂q̈/∂q {dq} against {fq2}");
+        prop_assert!(relative(&dv, &fv2) < fd_tolerance(&fv, &fv2), "∂q̈/∂v {dv} against {fv2}");
         let joints = dtau.columns(b, n).into_owned();
         prop_assert!(relative(&joints, &ft) < TOL, "∂q̈/∂τ {joints} against {ft}");
         let m = model.mass_matrix(&mut d, &q).unwrap();

@@ -1,38 +1,35 @@
 //! Test support for the workspace's "allocates nothing" tests.
 //!
 //! A test binary installs [`CountingAllocator`] as its global allocator and wraps the code under
-//! test in [`allocations_during`]. Only watched threads count: the test harness allocates on
-//! its own threads meanwhile, and each test measures on its own thread. The counters are shared,
-//! though: two tests watching at the same time each see the other's allocations, so a test that
-//! must see zero is exact only while no other watched region allocates (a zero-allocation test
-//! beside another zero-allocation test is safe).
+//! test in [`allocations_during`]. Each thread counts its own allocations while it is watched:
+//! the test harness allocates on its own threads meanwhile, and two tests measuring at the same
+//! time on their own threads never see each other's allocations.
 #![warn(missing_docs)]
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// The system allocator, counting every allocation and reallocation made by a watched thread.
 pub struct CountingAllocator;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-/// Bytes asked for by those allocations (a reallocation counts its new size).
-static BYTES: AtomicUsize = AtomicUsize::new(0);
-
 thread_local! {
     static WATCHED: Cell<bool> = const { Cell::new(false) };
+    /// This thread's allocations (and reallocations) while watched.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+    /// Bytes asked for by those allocations (a reallocation counts its new size).
+    static BYTES: Cell<usize> = const { Cell::new(0) };
 }
 
 fn count(bytes: usize) {
     // `try_with`: the allocator runs while thread-locals are torn down, too.
     if WATCHED.try_with(Cell::get).unwrap_or(false) {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        BYTES.fetch_add(bytes, Ordering::Relaxed);
+        let _ = ALLOCATIONS.try_with(|a| a.set(a.get() + 1));
+        let _ = BYTES.try_with(|b| b.set(b.get().saturating_add(bytes)));
     }
 }
 
-// SAFETY: every call is forwarded unchanged to the system allocator; counting touches only an
-// atomic and a const-initialised thread-local, neither of which allocates.
+// SAFETY: every call is forwarded unchanged to the system allocator; counting touches only
+// const-initialised thread-locals without destructors, which do not allocate.
 unsafe impl GlobalAlloc for CountingAllocator {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         count(layout.size());
@@ -66,15 +63,12 @@ pub fn bytes_allocated_during(f: impl FnOnce()) -> usize {
 
 /// Allocations and bytes while `f` runs on this thread.
 fn watched(f: impl FnOnce()) -> (usize, usize) {
-    let before = (
-        ALLOCATIONS.load(Ordering::Relaxed),
-        BYTES.load(Ordering::Relaxed),
-    );
+    let before = (ALLOCATIONS.with(Cell::get), BYTES.with(Cell::get));
     WATCHED.with(|w| w.set(true));
     f();
     WATCHED.with(|w| w.set(false));
     (
-        ALLOCATIONS.load(Ordering::Relaxed) - before.0,
-        BYTES.load(Ordering::Relaxed) - before.1,
+        ALLOCATIONS.with(Cell::get) - before.0,
+        BYTES.with(Cell::get) - before.1,
     )
 }

@@ -16,4 +16,4 @@ mod solver;
 
 pub use cmaes::{CmaEs, CmaOutcome, CmaStop, Generation};
 pub use nelder_mead::{Bounds, NelderMead, Outcome, Simplex, Stop};
-pub use solver::{Found, Progress, Solver};
+pub use solver::{Found, Progress, Solver, check_start};

@@ -168,6 +168,8 @@ pub struct Outcome {
     pub stop: Stop,
     /// Iterations done, over every restart.
     pub iterations: usize,
+    /// How many times a converged simplex began again from its best vertex.
+    pub restarts: usize,
     /// Cost evaluations, over every restart.
     pub evaluations: usize,
 }
@@ -346,6 +348,7 @@ impl NelderMead {
             stop,
             iterations,
             evaluations,
+            restarts,
         }
     }
 }

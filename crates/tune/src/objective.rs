@@ -68,11 +68,12 @@ impl Objective {
     }
 
     /// A point's cost from its runs' metrics (`None` for a run that failed): the worst of
-    /// them, infinity when any failed, 0 for no runs. A NaN run cost is ignored by the
-    /// maximum (metrics of a finished run are finite).
+    /// them, infinity when any failed or cost NaN, 0 for no runs.
     pub fn point_cost<'a>(&self, runs: impl IntoIterator<Item = Option<&'a Metrics>>) -> f64 {
         runs.into_iter().fold(0.0f64, |c, m| {
-            c.max(m.map_or(f64::INFINITY, |m| self.run_cost(m)))
+            // A run whose cost is not a number is as bad as a failed one (max ignores NaN).
+            let run = m.map_or(f64::INFINITY, |m| self.run_cost(m));
+            c.max(if run.is_nan() { f64::INFINITY } else { run })
         })
     }
 }

@@ -52,6 +52,31 @@ pub trait Solver {
     ) -> Found;
 }
 
+/// Why a search cannot start: the start point's size against the box's.
+pub fn check_start(bounds: &Bounds, x0: &[f64]) -> Result<(), String> {
+    if x0.len() == bounds.dim() {
+        Ok(())
+    } else {
+        Err(format!(
+            "the start point has {} values, the box {} dimensions",
+            x0.len(),
+            bounds.dim()
+        ))
+    }
+}
+
+/// The outcome of a search that could not start: nothing evaluated, the start kept.
+fn not_started(x0: &[f64]) -> Found {
+    Found {
+        x: x0.to_vec(),
+        value: f64::INFINITY,
+        stop: "the start point does not fit the box",
+        iterations: 0,
+        evaluations: 0,
+        restarts: None,
+    }
+}
+
 impl Solver for NelderMead {
     fn name(&self) -> &'static str {
         "nelder-mead"
@@ -68,6 +93,9 @@ impl Solver for NelderMead {
         x0: &[f64],
         observe: &mut dyn FnMut(&Progress),
     ) -> Found {
+        if check_start(bounds, x0).is_err() {
+            return not_started(x0);
+        }
         let o = NelderMead::minimize(self, f, bounds, x0, |s: &Simplex| {
             let (x, v) = s.best();
             observe(&Progress {
@@ -86,7 +114,7 @@ impl Solver for NelderMead {
             },
             iterations: o.iterations,
             evaluations: o.evaluations,
-            restarts: None,
+            restarts: Some(o.restarts),
         }
     }
 }
@@ -107,6 +135,9 @@ impl Solver for CmaEs {
         x0: &[f64],
         observe: &mut dyn FnMut(&Progress),
     ) -> Found {
+        if check_start(bounds, x0).is_err() {
+            return not_started(x0);
+        }
         let mut generations = 0;
         let o = CmaEs::minimize(self, f, bounds, x0, |g: &Generation| {
             generations += 1;
@@ -166,6 +197,9 @@ mod tests {
             assert!(seen.windows(2).all(|w| w[1].1 >= w[0].1), "{name}");
             assert!(found.evaluations >= seen.last().unwrap().1, "{name}");
             assert!(found.iterations <= solver.planned_iterations(2), "{name}");
+            // A start of the wrong size evaluates nothing and says so, never a panic.
+            let bad = solver.minimize(&bowl, &bounds, &[0.5], &mut |_: &Progress| {});
+            assert_eq!((bad.evaluations, bad.value), (0, f64::INFINITY), "{name}");
         }
     }
 }

@@ -6,7 +6,7 @@
 //! A spec is a [`Kind`]: a serde struct with `deny_unknown_fields` and a `KIND` name. The
 //! scenario's `[controller]` table is read by its `kind` key into the registered spec of that
 //! name, so a key of another kind is a parse error naming the key, and adding a controller is
-//! two files and one [`register`] call — from inside this crate ([`builtin`]) or from outside
+//! two files and one [`register`] call — from inside this crate (the `builtin` list) or from outside
 //! it. See ARCHITECTURE.md for the recipe.
 //!
 //! | kind | law | spec |

@@ -43,7 +43,7 @@ impl FunctionMf {
 
     /// Where on the variable's range a branch of the formula switches (`min` and `max`
     /// changing argument, `abs` and denominators changing sign, `floor`, `ceil`, `round`, `%`
-    /// and the comparisons changing value), found on a grid of [`KINK_CELLS`] cells and
+    /// and the comparisons changing value), found on a grid of 1024 cells and
     /// bisected to the last bit: kinks and jumps, where quadrature panels must end. A switch
     /// and back within one cell is not seen.
     pub fn knots(&self) -> &[f64] {

@@ -49,10 +49,10 @@ fn dot<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
 
 impl Model {
     /// ∂τ/∂q and ∂τ/∂v of inverse dynamics τ = RNEA(q, v, a), nv × nv each, into `d.dtau_dq`
-    /// and `d.dtau_dv` (∂τ/∂a is M, [`Model::crba`]). Column k is the derivative along
+    /// and `d.dtau_dv` (∂τ/∂a is M, [`Model::mass_matrix`]). Column k is the derivative along
     /// coordinate k of the tangent space: on a free-flyer the first six columns move the base by
     /// q ⊕ δ (Pinocchio's `integrate`: the pose times exp(δ), δ a twist in the base frame), and
-    /// rows 0–5 are the base wrench in the base frame as [`Model::rnea`] returns it.
+    /// rows 0–5 are the base wrench in the base frame as [`Model::inverse_dynamics`] returns it.
     #[allow(clippy::type_complexity)]
     pub fn rnea_derivatives<'d>(
         &self,
@@ -73,7 +73,7 @@ impl Model {
 
     /// ∂q̈/∂q, ∂q̈/∂v and ∂q̈/∂τ = M⁻¹ of forward dynamics q̈ = ABA(q, v, τ), nv × nv each, into
     /// `d.dqdd_dq`, `d.dqdd_dv` and `d.dqdd_dtau`; q̈ itself into `d.ddq` (the same numbers as
-    /// [`Model::aba`]) and the RNEA derivatives at (q, v, q̈) into `d.dtau_dq`, `d.dtau_dv`.
+    /// [`Model::forward_dynamics`]) and the RNEA derivatives at (q, v, q̈) into `d.dtau_dq`, `d.dtau_dv`.
     /// Columns along the tangent space as in [`Model::rnea_derivatives`]; on a free-flyer the
     /// first six columns of ∂q̈/∂τ are the response to a wrench on the base (in the base frame),
     /// which `tau` (the n joint torques) does not carry.
